@@ -1,0 +1,6 @@
+"""compiler: the gaitkeeper spec language, its checks, and its back ends.
+
+Layers (each a module with one job): parsing -> AST -> semantics (types, GR(1)
+fragment, section rules) -> back ends (.structuredslugs, .slugsin, symbol table),
+plus the reader of strategy automata. Knows nothing of ``sim`` or ``psp``.
+"""

@@ -1,0 +1,7 @@
+"""Allow ``python -m gaitkeeper``."""
+
+import sys
+
+from gaitkeeper.cli import main
+
+sys.exit(main())

@@ -1,0 +1,92 @@
+"""The ``gaitkeeper`` command: a dispatcher over the subcommands of each package.
+
+Each subcommand lives in the package that owns its work and is registered here as
+``name -> ("module:function", one-line help, issue)``. The function reads the
+remaining arguments ``argv`` and the program name ``prog`` and returns the exit
+status. Modules are imported only when their subcommand runs, so ``gaitkeeper
+--help`` stays fast and one package's import cost never burdens another's command.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import sys
+from typing import Callable
+
+# name -> (entry point "module:function", help, tracking issue)
+SUBCOMMANDS: dict[str, tuple[str, str, int]] = {
+    "compile": ("compiler.cli:compile_main", "check a spec and lower it to .structuredslugs or .slugsin", 4),
+    "synth": ("compiler.cli:synth_main", "compile, synthesize, decode and verify a strategy automaton", 4),
+    "verify": ("compiler.automata.cli:verify_main", "check independently that an automaton is a winning strategy", 7),
+    "diff": ("compiler.automata.cli:diff_main", "behavioural difference between two automata", 7),
+    "policy": ("psp.cli:policy_main", "keyframe policy; --emit writes the spec fragment for specs/action.ltl", 5),
+    "figures": ("psp.cli:figures_main", "phase portraits (Fig. 4) and viability surfaces (Fig. 5)", 5),
+    "sim": ("sim.cli:sim_main", "run the automata on Cassie in MuJoCo; video, figures and metrics", 8),
+    "campaign": ("sim.cli:campaign_main", "many seeded episodes against a (possibly adversarial) obstacle", 8),
+}
+
+
+def _usage() -> str:
+    width = max(len(name) for name in SUBCOMMANDS)
+    lines = ["usage: gaitkeeper COMMAND [ARGS...]", "", "commands:"]
+    for name, (_, text, _) in SUBCOMMANDS.items():
+        lines.append(f"  {name.ljust(width)}  {text}")
+    lines.append("")
+    lines.append("Run 'gaitkeeper COMMAND --help' for the arguments of one command.")
+    return "\n".join(lines)
+
+
+def resolve(name: str) -> Callable[[list[str], str], int] | None:
+    """Return the entry point of subcommand ``name``, or None when its module or
+    function does not exist yet (the feature has not landed)."""
+    target, _, _ = SUBCOMMANDS[name]
+    module_name, _, function_name = target.partition(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ModuleNotFoundError as exc:
+        # Only a missing module of our own means "not landed"; a missing
+        # third-party dependency is a real error and must be reported as such.
+        if exc.name is not None and (module_name == exc.name or module_name.startswith(exc.name + ".")):
+            return None
+        raise
+    return getattr(module, function_name, None)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Dispatch ``gaitkeeper COMMAND ARGS...``; returns the exit status."""
+    args = sys.argv[1:] if argv is None else list(argv)
+    if not args or args[0] in ("-h", "--help", "help"):
+        print(_usage())
+        return 0 if args else 2
+    if args[0] == "--version":
+        from gaitkeeper import __version__
+
+        print(f"gaitkeeper {__version__}")
+        return 0
+    name, rest = args[0], args[1:]
+    if name not in SUBCOMMANDS:
+        print(f"gaitkeeper: unknown command '{name}' (commands: {', '.join(SUBCOMMANDS)})", file=sys.stderr)
+        return 2
+    try:
+        entry = resolve(name)
+        if entry is None:
+            issue = SUBCOMMANDS[name][2]
+            print(f"gaitkeeper: '{name}' is not available yet (it arrives with issue {issue})", file=sys.stderr)
+            return 2
+        return int(entry(rest, f"gaitkeeper {name}") or 0)
+    except KeyboardInterrupt:
+        print("gaitkeeper: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+    except Exception as exc:  # noqa: BLE001 - last line of defence: never a traceback
+        if os.environ.get("GAITKEEPER_DEBUG"):
+            raise
+        print(f"gaitkeeper {name}: internal error: {type(exc).__name__}: {exc} "
+              "(set GAITKEEPER_DEBUG=1 for a traceback)", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

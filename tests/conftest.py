@@ -1,0 +1,32 @@
+"""Shared test configuration.
+
+- ``REPO``: the repository root; ``SHARED``: ``../shared`` when present (paper, corpus,
+  offline menagerie), else None. Tests that need it skip cleanly without it.
+- ``MENAGERIE_ROOT`` defaults to ``../shared/menagerie`` when that folder exists.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+_shared = REPO.parent / "shared"
+SHARED: Path | None = _shared if _shared.is_dir() else None
+
+if SHARED is not None and (SHARED / "menagerie").is_dir():
+    os.environ.setdefault("MENAGERIE_ROOT", str(SHARED / "menagerie"))
+
+
+@pytest.fixture(scope="session")
+def repo() -> Path:
+    return REPO
+
+
+@pytest.fixture(scope="session")
+def shared() -> Path:
+    if SHARED is None:
+        pytest.skip("../shared is not present on this machine")
+    return SHARED
