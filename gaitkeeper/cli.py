@@ -17,7 +17,7 @@ from typing import Callable
 # name -> (entry point "module:function", help, tracking issue)
 SUBCOMMANDS: dict[str, tuple[str, str, int]] = {
     "compile": ("compiler.cli:compile_main", "check a spec and lower it to .structuredslugs or .slugsin", 4),
-    "synth": ("compiler.cli:synth_main", "compile, synthesize, decode and verify a strategy automaton", 4),
+    "synth": ("compiler.synth:synth_main", "compile, synthesize, decode and verify a strategy automaton", 4),
     "verify": ("compiler.automata.cli:verify_main", "check independently that an automaton is a winning strategy", 7),
     "diff": ("compiler.automata.cli:diff_main", "behavioural difference between two automata", 7),
     "policy": ("psp.cli:policy_main", "keyframe policy; --emit writes the spec fragment for specs/action.ltl", 5),
