@@ -13,7 +13,10 @@ The format (documented in SLUGS's README, section "structuredslugs"): sections h
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import re
+from dataclasses import dataclass, field, replace
+
+from compiler.diagnostics import Diagnostic, SpecError
 
 #: The eight formula sections, in the order SLUGS's slugsin lists them.
 SECTIONS: tuple[str, ...] = (
@@ -50,10 +53,27 @@ class Variable:
 
     @property
     def width(self) -> int:
-        """Number of slugsin bits: 1 for a bool, else the bits needed for ``hi - lo``."""
+        """Number of slugsin bits: 1 for a bool, else the bits needed to write ``hi - lo``
+        in binary (SLUGS's convention: the least n with ``2**n > hi - lo``, so a
+        one-value range ``x:5...5`` has no bits at all)."""
         if self.kind == "bool":
             return 1
-        return max(1, (self.hi - self.lo).bit_length())
+        return (self.hi - self.lo).bit_length()
+
+    @property
+    def bits(self) -> tuple[str, ...]:
+        """The slugsin bit names, least significant first: ``x@0.lo.hi``, ``x@1``, ... for
+        an int (SLUGS's naming, doc/input_formats.md), ``(name,)`` for a bool."""
+        if self.kind == "bool":
+            return (self.name,)
+        return tuple(f"{self.name}@0.{self.lo}.{self.hi}" if i == 0 else f"{self.name}@{i}"
+                     for i in range(self.width))
+
+    @property
+    def needs_limit(self) -> bool:
+        """Whether SLUGS adds range constraints: an int whose ``hi - lo + 1`` values are not
+        exactly the ``2**width`` bit patterns."""
+        return self.kind == "int" and (1 << self.width) != self.hi - self.lo + 1
 
 
 @dataclass(frozen=True)
@@ -94,3 +114,566 @@ class StructuredSpec:
     def variables(self) -> list[tuple[str, Variable]]:
         """All variables as ``(owner, variable)``, owner ``"input"`` or ``"output"``, inputs first."""
         return [("input", v) for v in self.inputs] + [("output", v) for v in self.outputs]
+
+
+# ---------------------------------------------------------------------------------------
+# Formula syntax trees
+#
+# A parsed formula is a tree of tuples (cheap to build and to walk):
+#   Boolean:  ("b", bit, primed)         a Boolean variable, or one bit of an int, by name
+#             ("c", value)               TRUE / FALSE
+#             ("!", f)  ("->", f, g)  ("<->", f, g)
+#             ("&", (f1, f2, ...))  ("|", (...))  ("^", (...))   chains, left to right
+#             ("cmp", op, e1, e2)        op in = != < <= > >=
+#   Integer:  ("i", variable, primed)    an integer variable (value = bits + lo)
+#             ("n", value)               a literal
+#             ("+", e1, e2)  ("-", e1, e2)  ("neg", e)
+# ---------------------------------------------------------------------------------------
+
+BOOL_TAGS = frozenset({"b", "c", "!", "->", "<->", "&", "|", "^", "cmp"})
+INT_TAGS = frozenset({"i", "n", "+", "-", "neg"})
+COMPARATORS = ("=", "!=", "<", "<=", ">", ">=")
+
+#: Words SLUGS's structuredslugs tokenizer reserves (temporal operators and constants).
+RESERVED = frozenset({"TRUE", "FALSE", "X", "F", "G", "U", "W", "next"})
+
+# Which variables each section may mention (as in the slugsin rules of contract C2):
+# (inputs, outputs, primed inputs, primed outputs).
+SECTION_RULES: dict[str, tuple[bool, bool, bool, bool]] = {
+    "ENV_INIT": (True, False, False, False),
+    "SYS_INIT": (True, True, False, False),
+    "ENV_TRANS": (True, True, True, False),
+    "SYS_TRANS": (True, True, True, True),
+    "ENV_LIVENESS": (True, True, True, True),
+    "SYS_LIVENESS": (True, True, True, True),
+}
+_RULE_TEXT = {
+    "ENV_INIT": "only unprimed input variables",
+    "SYS_INIT": "only unprimed variables",
+    "ENV_TRANS": "unprimed variables and primed input variables only",
+}
+
+_TOKEN_RE = re.compile(
+    r"(?P<ws>\s+)"
+    r"|(?P<num>[0-9]+)"
+    r"|(?P<id>[A-Za-z_.][A-Za-z0-9_.@]*'?)"
+    r"|(?P<op><-->|<->|-->|->|<=|>=|!=|&&|\|\||/\\|\\/|[!~&|^=<>+\-*/()])"
+    r"|(?P<bad>.)"
+)
+_OP_ALIASES = {"~": "!", "&&": "&", "/\\": "&", "||": "|", "\\/": "|", "-->": "->", "<-->": "<->"}
+# Binary logic operators by binding strength (SLUGS's grammar.wi: & binds tightest, then
+# |, ^, ->, <->; all left-associative).
+_LOGIC_LEVELS = ("<->", "->", "^", "|", "&")
+_LOGIC_PREC = {op: i for i, op in enumerate(_LOGIC_LEVELS)}
+_NARY = frozenset({"&", "|", "^"})
+
+_DECL_RE = re.compile(r"^([A-Za-z_.][A-Za-z0-9_.]*)\s*(?::\s*([+-]?[0-9]+)\s*\.\.\.\s*([+-]?[0-9]+))?$")
+_VALUES_RE = re.compile(r"^##\s*values\s+([A-Za-z_.][A-Za-z0-9_.]*)\s*:(.*)$")
+
+
+class FormulaError(Exception):
+    """A problem in one formula line: ``offset`` is the 0-based character position."""
+
+    def __init__(self, offset: int, message: str):
+        super().__init__(message)
+        self.offset = offset
+        self.message = message
+
+
+class Scope:
+    """The names a formula may use: variables of a spec, and the bit names of its ints
+    (SLUGS lets formulas mention ``x@1`` directly). Built once per spec."""
+
+    def __init__(self, inputs: list[Variable], outputs: list[Variable]):
+        self.vars: dict[str, tuple[Variable, str]] = {}
+        self.bits: dict[str, str] = {}  # bit name -> owner
+        for owner, group in (("input", inputs), ("output", outputs)):
+            for v in group:
+                self.vars[v.name] = (v, owner)
+                if v.kind == "int":
+                    for b in v.bits:
+                        self.bits[b] = owner
+
+    def owner_of_bit(self, name: str) -> str | None:
+        """Owner of a Boolean atom name (a bool variable or an int's bit), else None."""
+        entry = self.vars.get(name)
+        if entry is not None:
+            return entry[1] if entry[0].kind == "bool" else None
+        return self.bits.get(name)
+
+
+def _check_use(scope_owner: str, primed: bool, section: str, name: str, offset: int) -> None:
+    rule = SECTION_RULES[section]
+    allowed = rule[(2 if primed else 0) + (0 if scope_owner == "input" else 1)]
+    if not allowed:
+        what = ("primed " if primed else "") + scope_owner + " variable"
+        shown = name + ("'" if primed else "")
+        raise FormulaError(offset, f"{what} '{shown}' cannot be used in [{section}], "
+                                   f"which may mention {_RULE_TEXT[section]}")
+
+
+class _InfixParser:
+    """Precedence-climbing parser for one infix structuredslugs formula line.
+
+    Grammar (SLUGS's grammar.wi, as documented in its doc/input_formats.md):
+    ``<->`` < ``->`` < ``^`` < ``|`` < ``&`` (loosest to tightest, left-associative), then
+    the unary ``!``/``~`` and ``X``/``next`` (prime the operand), then one comparison
+    ``e1 op e2`` between integer expressions, then ``+``/``-`` (left-associative), unary
+    minus, and atoms: numerals, variables (``x`` or ``x'``), ``TRUE``, ``FALSE``,
+    parenthesised formulas or expressions. Types are checked while parsing.
+    """
+
+    __slots__ = ("toks", "pos", "scope", "section", "primed", "n")
+
+    def __init__(self, text: str, scope: Scope, section: str):
+        toks = []
+        for m in _TOKEN_RE.finditer(text):
+            kind = m.lastgroup
+            if kind == "ws":
+                continue
+            val = m.group()
+            if kind == "bad":
+                if val == "#":
+                    break  # a trailing comment
+                raise FormulaError(m.start(), f"unexpected character {val!r}")
+            if kind == "op":
+                val = _OP_ALIASES.get(val, val)
+            elif kind == "id" and val in RESERVED:
+                kind = "kw"
+            toks.append((kind, val, m.start()))
+        toks.append(("end", "", len(text.rstrip())))
+        self.toks = toks
+        self.pos = 0
+        self.scope = scope
+        self.section = section
+        self.primed = False
+
+    def parse(self):
+        node, off = self.formula(0)
+        kind, val, o = self.toks[self.pos]
+        if kind != "end":
+            if val == ")":
+                raise FormulaError(o, "unmatched ')'")
+            raise FormulaError(o, f"unexpected {self._describe(kind, val)} after a complete formula")
+        if node[0] not in BOOL_TAGS:
+            raise FormulaError(off, "this line is an integer expression, not a formula "
+                                    "(compare it with = != < <= > >=)")
+        return node
+
+    @staticmethod
+    def _describe(kind: str, val: str) -> str:
+        if kind == "end":
+            return "end of line"
+        if kind == "num":
+            return f"number {val}"
+        if kind in ("id", "kw"):
+            return f"'{val}'"
+        return f"'{val}'"
+
+    def _expect_bool(self, node, off: int, op: str):
+        if node[0] not in BOOL_TAGS:
+            raise FormulaError(off, f"operand of '{op}' is an integer expression, not a formula")
+
+    def formula(self, min_level: int):
+        """Binary logic operators of level >= min_level (precedence climbing)."""
+        left, loff = self.unary()
+        toks = self.toks
+        while True:
+            kind, op, ooff = toks[self.pos]
+            if kind != "op":
+                return left, loff
+            level = _LOGIC_PREC.get(op)
+            if level is None or level < min_level:
+                if op in ("U", "W"):
+                    raise FormulaError(ooff, f"temporal operator '{op}' is not allowed in GR(1) sections")
+                return left, loff
+            self._expect_bool(left, loff, op)
+            if op in _NARY:
+                parts = [left]
+                while toks[self.pos][0] == "op" and toks[self.pos][1] == op:
+                    self.pos += 1
+                    right, roff = self.formula(level + 1)
+                    self._expect_bool(right, roff, op)
+                    parts.append(right)
+                left = (op, tuple(parts))
+            else:
+                self.pos += 1
+                right, roff = self.formula(level + 1)
+                self._expect_bool(right, roff, op)
+                left = (op, left, right)
+
+    def unary(self):
+        kind, val, off = self.toks[self.pos]
+        if kind == "op" and val == "!":
+            self.pos += 1
+            node, noff = self.unary()
+            self._expect_bool(node, noff, "!")
+            return ("!", node), off
+        if kind == "kw" and val in ("X", "next"):
+            if self.primed:
+                raise FormulaError(off, f"nested '{val}': a formula can look only one step ahead")
+            self.pos += 1
+            self.primed = True
+            try:
+                node, noff = self.unary()
+            finally:
+                self.primed = False
+            return node, off
+        if kind == "kw" and val in ("F", "G"):
+            raise FormulaError(off, f"temporal operator '{val}' is not allowed here: the section "
+                                    "already says when the formula must hold")
+        return self.comparison()
+
+    def comparison(self):
+        left, loff = self.sum()
+        kind, op, ooff = self.toks[self.pos]
+        if kind != "op" or op not in COMPARATORS:
+            return left, loff
+        self.pos += 1
+        right, roff = self.sum()
+        if left[0] not in INT_TAGS:
+            raise FormulaError(loff, f"left side of '{op}' is a formula, not an integer expression")
+        if right[0] not in INT_TAGS:
+            raise FormulaError(roff, f"right side of '{op}' is a formula, not an integer expression")
+        kind2, op2, o2 = self.toks[self.pos]
+        if kind2 == "op" and op2 in COMPARATORS:
+            raise FormulaError(o2, f"comparisons do not chain: parenthesise, e.g. (a {op} b) & (b {op2} c)")
+        return ("cmp", op, left, right), loff
+
+    def sum(self):
+        left, loff = self.negation()
+        toks = self.toks
+        while True:
+            kind, op, ooff = toks[self.pos]
+            if kind != "op" or op not in ("+", "-"):
+                if kind == "op" and op in ("*", "/"):
+                    raise FormulaError(ooff, f"'{op}' is not supported (SLUGS compiles only + and comparisons)")
+                return left, loff
+            self.pos += 1
+            right, roff = self.negation()
+            if left[0] not in INT_TAGS:
+                raise FormulaError(loff, f"left operand of '{op}' is a formula, not an integer expression")
+            if right[0] not in INT_TAGS:
+                raise FormulaError(roff, f"right operand of '{op}' is a formula, not an integer expression")
+            left = (op, left, right)
+
+    def negation(self):
+        kind, val, off = self.toks[self.pos]
+        if kind == "op" and val == "-":
+            self.pos += 1
+            node, noff = self.negation()
+            if node[0] not in INT_TAGS:
+                raise FormulaError(noff, "operand of unary '-' is a formula, not an integer expression")
+            if node[0] == "n":
+                return ("n", -node[1]), off
+            return ("neg", node), off
+        return self.atom()
+
+    def atom(self):
+        kind, val, off = self.toks[self.pos]
+        self.pos += 1
+        if kind == "num":
+            return ("n", int(val)), off
+        if kind == "id":
+            return self.identifier(val, off), off
+        if kind == "kw":
+            if val == "TRUE":
+                return ("c", True), off
+            if val == "FALSE":
+                return ("c", False), off
+            if val in ("X", "next", "F", "G"):
+                self.pos -= 1
+                return self.unary()
+            raise FormulaError(off, f"temporal operator '{val}' is not allowed in GR(1) sections")
+        if kind == "op" and val == "(":
+            node, noff = self.formula(0)
+            k2, v2, o2 = self.toks[self.pos]
+            if k2 == "op" and v2 == ")":
+                self.pos += 1
+                return node, off
+            raise FormulaError(o2, f"expected ')' to close the '(' at column {off + 1}, "
+                                   f"found {self._describe(k2, v2)}")
+        if kind == "op" and val in ("!", "-"):
+            self.pos -= 1
+            return self.unary()
+        if kind == "end":
+            raise FormulaError(off, "formula ends too early: expected a variable, number or '('")
+        raise FormulaError(off, f"expected a variable, number or '(', found {self._describe(kind, val)}")
+
+    def identifier(self, text: str, off: int):
+        primed = text.endswith("'")
+        name = text[:-1] if primed else text
+        if primed and self.primed:
+            raise FormulaError(off, f"'{text}' is primed inside X/next: a formula can look only one step ahead")
+        primed = primed or self.primed
+        scope = self.scope
+        entry = scope.vars.get(name)
+        if entry is not None:
+            var, owner = entry
+            _check_use(owner, primed, self.section, name, off)
+            if var.kind == "bool":
+                return ("b", name, primed)
+            return ("i", var, primed)
+        owner = scope.bits.get(name)
+        if owner is not None:
+            _check_use(owner, primed, self.section, name, off)
+            return ("b", name, primed)
+        raise FormulaError(off, f"unknown variable '{name}'")
+
+
+_PREFIX_BINARY = frozenset({"&", "|", "^"})
+
+
+def _parse_prefix(text: str, scope: Scope, section: str):
+    """Read ``text`` as a line that is already in slugsin's prefix form over Boolean atoms
+    (operators ``! & | ^``, constants ``0``/``1``); SLUGS's compiler passes such lines
+    through unchanged. Returns the tree, or None when the line is not of that form
+    (then it is read as infix). Section rules are checked on the atoms."""
+    tokens = [(m.group(), m.start()) for m in re.finditer(r"\S+", text)]
+    if not tokens or tokens[0][0].startswith("#"):
+        return None
+    stack: list = []
+    for tok, off in reversed(tokens):
+        if tok == "!":
+            if not stack:
+                return None
+            stack.append(("!", stack.pop()))
+        elif tok in _PREFIX_BINARY:
+            if len(stack) < 2:
+                return None
+            a = stack.pop()
+            b = stack.pop()
+            stack.append((tok, (a, b)))
+        elif tok == "0" or tok == "1":
+            stack.append(("c", tok == "1"))
+        else:
+            primed = tok.endswith("'")
+            name = tok[:-1] if primed else tok
+            owner = scope.owner_of_bit(name)
+            if owner is None:
+                return None
+            stack.append(("b", name, primed, off))
+    if len(stack) != 1:
+        return None
+    # Atoms carry offsets only until the section rules are checked.
+    return _strip_offsets(stack[0], section, scope)
+
+
+def _strip_offsets(node, section: str, scope: Scope):
+    work = [node]
+    out: dict[int, object] = {}
+    # Iterative rebuild (prefix lines can be long chains).
+    order = []
+    while work:
+        n = work.pop()
+        order.append(n)
+        tag = n[0]
+        if tag == "!":
+            work.append(n[1])
+        elif tag in _PREFIX_BINARY:
+            work.extend(n[1])
+    for n in reversed(order):
+        tag = n[0]
+        if tag == "b":
+            _check_use(scope.owner_of_bit(n[1]), n[2], section, n[1], n[3])
+            out[id(n)] = ("b", n[1], n[2])
+        elif tag == "c":
+            out[id(n)] = n
+        elif tag == "!":
+            out[id(n)] = ("!", out[id(n[1])])
+        else:
+            out[id(n)] = (tag, tuple(out[id(c)] for c in n[1]))
+    return out[id(node)]
+
+
+def parse_formula(text: str, scope: Scope, section: str):
+    """Parse one formula line of ``section`` (prefix slugsin form first, as SLUGS does,
+    then infix). Returns the tree described above; raises :class:`FormulaError`."""
+    node = _parse_prefix(text, scope, section)
+    if node is not None:
+        return node
+    return _InfixParser(text, scope, section).parse()
+
+
+# ---------------------------------------------------------------------------------------
+# Reading and writing .structuredslugs files
+# ---------------------------------------------------------------------------------------
+
+_ALL_SECTIONS = DECLARATIONS + SECTIONS
+
+
+def _parse_declaration(stripped: str) -> tuple[Variable | None, int, str]:
+    """``name`` or ``name:lo...hi`` -> (variable, 0, "") or (None, offset, message)."""
+    m = _DECL_RE.match(stripped)
+    if m:
+        name, lo, hi = m.group(1), m.group(2), m.group(3)
+        if name in RESERVED:
+            return None, 0, f"'{name}' is a reserved word and cannot name a variable"
+        if lo is None:
+            return Variable(name, "bool"), 0, ""
+        lo_i, hi_i = int(lo), int(hi)
+        if lo_i > hi_i:
+            return None, stripped.index(":") + 1, f"empty range {lo_i}...{hi_i}: the lower bound exceeds the upper bound"
+        return Variable(name, "int", lo_i, hi_i), 0, ""
+    for ch in "'@":
+        if ch in stripped:
+            return None, stripped.index(ch), f"variable names must not contain {ch!r}"
+    if ":" in stripped:
+        colon = stripped.index(":")
+        if not re.match(r"^[A-Za-z_.][A-Za-z0-9_.]*\s*$", stripped[:colon]):
+            return None, 0, f"'{stripped[:colon].strip()}' is not a valid variable name"
+        return None, colon + 1, "expected an integer range 'lo...hi' after ':' (e.g. x:0...7)"
+    return None, 0, (f"'{stripped}' is not a variable declaration "
+                     "(expected a name, or name:lo...hi for an integer)")
+
+
+def _spec_name(path: str) -> str:
+    if path.startswith("<"):
+        return "spec"
+    base = path.replace("\\", "/").rsplit("/", 1)[-1]
+    for suffix in (".structuredslugs", ".structureslugs", ".slugsin", ".ltl"):
+        if base.endswith(suffix):
+            return base[: -len(suffix)] or "spec"
+    return base.rsplit(".", 1)[0] if "." in base[1:] else base
+
+
+def parse_structuredslugs(text: str, path: str = "<string>") -> StructuredSpec:
+    """Read a SLUGS ``.structuredslugs`` file (format in the module docstring).
+
+    Reads ``text`` (the file's contents; ``path`` names it in messages and gives the spec
+    its name, the file's stem). Every formula is parsed and checked: syntax, unknown
+    names, types (bool vs int), and the section rules (an ``[ENV_INIT]`` line may mention
+    only unprimed inputs, ``[SYS_INIT]`` only unprimed variables, ``[ENV_TRANS]`` no
+    primed outputs). Lines already in slugsin prefix form are accepted, as SLUGS does.
+    Comments ``## values x: 0=a 1=b`` (gaitkeeper's, written by
+    :func:`render_structuredslugs`) restore ``value_names``.
+
+    Returns a :class:`StructuredSpec` whose clauses carry ``origin = (path, line,
+    column of the first character)``. Raises :class:`compiler.diagnostics.SpecError` with
+    one located diagnostic per bad line (all of them).
+    """
+    diags: list[Diagnostic] = []
+    section: str | None = None
+    decls: dict[str, list[tuple[str, int, int]]] = {"INPUT": [], "OUTPUT": []}
+    formulas: list[tuple[str, str, int, int]] = []  # (section, text, line, col)
+    values: list[tuple[str, str, int, int]] = []
+    for lineno, raw in enumerate(text.splitlines(), start=1):
+        stripped = raw.strip()
+        if not stripped:
+            continue
+        col = len(raw) - len(raw.lstrip()) + 1
+        if stripped.startswith("#"):
+            if stripped.startswith("##"):
+                m = _VALUES_RE.match(stripped)
+                if m:
+                    values.append((m.group(1), m.group(2), lineno, col))
+            continue
+        if stripped.startswith("["):
+            name = stripped[1:-1].strip() if stripped.endswith("]") else None
+            if name in _ALL_SECTIONS:
+                section = name
+            else:
+                diags.append(Diagnostic(path, lineno, col, f"unknown section header '{stripped}' (expected one of "
+                                        + " ".join(f"[{s}]" for s in _ALL_SECTIONS) + ")"))
+                section = "?"
+            continue
+        if section is None:
+            diags.append(Diagnostic(path, lineno, col, "this line comes before any section header "
+                                    "(start with [INPUT], [OUTPUT], [SYS_TRANS], ...)"))
+            section = "?"
+            continue
+        if section == "?":
+            continue
+        if section in decls:
+            decls[section].append((stripped, lineno, col))
+        else:
+            formulas.append((section, stripped, lineno, col))
+
+    inputs: list[Variable] = []
+    outputs: list[Variable] = []
+    seen: dict[str, int] = {}
+    for sec, group in (("INPUT", inputs), ("OUTPUT", outputs)):
+        for stripped, lineno, col in decls[sec]:
+            var, off, msg = _parse_declaration(stripped)
+            if var is None:
+                diags.append(Diagnostic(path, lineno, col + off, msg))
+                continue
+            if var.name in seen:
+                diags.append(Diagnostic(path, lineno, col, f"variable '{var.name}' is already declared "
+                                        f"on line {seen[var.name]}"))
+                continue
+            seen[var.name] = lineno
+            group.append(var)
+
+    # Value names (our own comment convention) are attached before formulas are read.
+    named: dict[str, dict[int, str]] = {}
+    all_vars = {v.name: v for v in inputs + outputs}
+    for vname, body, lineno, col in values:
+        var = all_vars.get(vname)
+        if var is None or var.kind != "int":
+            diags.append(Diagnostic(path, lineno, col, f"'## values' names '{vname}', which is not an "
+                                    "integer variable of this spec"))
+            continue
+        table: dict[int, str] = {}
+        for item in body.split():
+            k, eq, label = item.partition("=")
+            if not eq or not re.fullmatch(r"[+-]?[0-9]+", k) or not label:
+                diags.append(Diagnostic(path, lineno, col, f"'## values' entry {item!r} is not value=name"))
+                break
+            table[int(k)] = label
+        named[vname] = table
+    if named:
+        inputs = [replace(v, value_names=named.get(v.name, v.value_names)) for v in inputs]
+        outputs = [replace(v, value_names=named.get(v.name, v.value_names)) for v in outputs]
+
+    spec = StructuredSpec(name=_spec_name(path), inputs=inputs, outputs=outputs)
+    scope = Scope(inputs, outputs)
+    for sec, stripped, lineno, col in formulas:
+        try:
+            parse_formula(stripped, scope, sec)
+        except FormulaError as err:
+            diags.append(Diagnostic(path, lineno, col + err.offset, err.message))
+            continue
+        spec.section(sec).append(Clause(stripped, (path, lineno, col)))
+    if diags:
+        raise SpecError(diags, {path: text})
+    return spec
+
+
+def read_structuredslugs(path) -> StructuredSpec:
+    """Read and parse the ``.structuredslugs`` file at ``path`` (str or Path)."""
+    with open(path, encoding="utf-8", errors="replace") as fh:
+        text = fh.read()
+    return parse_structuredslugs(text, str(path))
+
+
+def render_structuredslugs(spec: StructuredSpec) -> str:
+    """The ``.structuredslugs`` text of ``spec``: declarations, then the six sections in
+    the order of :data:`SECTIONS` (each written once, even when empty), one clause per
+    line, verbatim. Value names go into ``## values`` comments, which SLUGS ignores and
+    :func:`parse_structuredslugs` reads back. Deterministic; raises ValueError for a
+    clause that is not one line."""
+    out = [f"# {spec.name}: structuredslugs (SLUGS's structured input format)", ""]
+    for header, group in (("INPUT", spec.inputs), ("OUTPUT", spec.outputs)):
+        out.append(f"[{header}]")
+        for v in group:
+            out.append(v.name if v.kind == "bool" else f"{v.name}:{v.lo}...{v.hi}")
+        out.append("")
+    for v in spec.inputs + spec.outputs:
+        if v.value_names:
+            for label in v.value_names.values():
+                if not label or any(c.isspace() or c == "=" for c in label):
+                    raise ValueError(f"value name {label!r} of {v.name} must be non-empty, without blanks or '='")
+            items = " ".join(f"{k}={v.value_names[k]}" for k in sorted(v.value_names))
+            out.append(f"## values {v.name}: {items}")
+    if out[-1] != "":
+        out.append("")
+    for sec in SECTIONS:
+        out.append(f"[{sec}]")
+        for clause in spec.section(sec):
+            text = clause.text.strip()
+            if "\n" in text or "\r" in text or not text:
+                raise ValueError(f"clause {clause.text!r} in [{sec}] must be exactly one non-empty line")
+            out.append(text)
+        out.append("")
+    return "\n".join(out)
