@@ -456,3 +456,86 @@ def plan_from_dict(d: Mapping) -> MotionPlan:
         ),
         info=dict(d.get("info", {})),
     )
+
+
+# --------------------------------------------------------------------------------------------
+# A synthetic scenario (for tests, benches and demos, until and besides the executor)
+# --------------------------------------------------------------------------------------------
+
+
+def synthetic_scenario(step_time: float = 0.4, double_support: float = 0.08,
+                       com_height: float = 1.0, hip_width: float = 0.135) -> tuple[Terrain, MotionPlan]:
+    """A hand-made 2x3 world and walk: straight east in the upper room, a 90-degree right turn
+    in four 22.5-degree steps, then down a stair (0.3 m room, two 0.1 m treads) south into the lower room, stop.
+
+    The centre line is built from simple formulas (step length 0.35 m east, 0.3 m turning,
+    0.4 m south = the tread depth, so every southward foothold lands in the middle of a tread);
+    feet sit ``hip_width`` [m] either side of it; foothold j touches down at ``j*step_time`` and
+    the previous one of the same foot lifts off ``double_support`` [s] after the other foot's
+    touchdown.  The CoM passes over the centre-line point of the stance step at mid-step (the
+    pendulum's apex, paper Sec. II), ``com_height`` [m] above the terrain there, interpolated
+    monotonically (PCHIP) in time.  A mobile robot paces north-south in cell (1, 2).
+    Returns (terrain, plan)."""
+    from scipy.interpolate import PchipInterpolator
+
+    s = CELL_SIZE
+    upper, lower = 0.3, 0.0
+    edge = s  # y of the boundary between row 0 (north, upper room) and row 1 (south)
+    tread = 0.4
+    # centre line, before the y shift that aligns the southward steps with the treads
+    pts = [np.array([s / 2, 1.5 * s])]
+    heads = [0.0]
+    for _ in range(5):
+        pts.append(pts[-1] + 0.35 * np.array([1.0, 0.0]))
+        heads.append(0.0)
+    for k in range(1, 5):
+        th = -k * math.pi / 8
+        pts.append(pts[-1] + 0.3 * np.array([math.cos(th), math.sin(th)]))
+        heads.append(th)
+    y_turned = pts[-1][1]
+    shift = (edge + tread / 2 - y_turned) % tread
+    pts = [p + np.array([0.0, shift]) for p in pts]
+    while pts[-1][1] > 1.2:
+        pts.append(pts[-1] + np.array([0.0, -tread]))
+        heads.append(-math.pi / 2)
+    x_stair = float(pts[-1][0])
+    steps = stair_flight((x_stair, edge), yaw=-math.pi / 2, width=1.0, depth=tread, tops=(0.2, 0.1))
+    terrain = Terrain(rows=2, cols=3, ground=((upper,) * 3, (lower,) * 3), obstacles={(0, 2)},
+                      stairs=steps, goals=((0, 0), (1, 1)), names={"start": (0, 0), "goal": (1, 1)})
+
+    n = len(pts) - 1
+    normal = lambda th: np.array([-math.sin(th), math.cos(th)])  # noqa: E731
+    T, ds = step_time, double_support
+    t_td = [j * T for j in range(n + 2)]
+
+    def hold(j, foot, p, th, td, lo):
+        side = 1.0 if foot == LEFT else -1.0
+        xy = p + side * hip_width * normal(th)
+        return Foothold((xy[0], xy[1], terrain.height_at(*xy)), th, foot, td, lo)
+
+    feet = [hold(0, LEFT, pts[0], heads[0], 0.0, ds), hold(0, RIGHT, pts[0], heads[0], 0.0, t_td[1] + ds)]
+    for j in range(1, n + 1):
+        foot = LEFT if j % 2 else RIGHT
+        lo = t_td[j + 1] + ds if j < n else math.inf
+        feet.append(hold(j, foot, pts[j], heads[j], t_td[j], lo))
+    last = RIGHT if n % 2 else LEFT  # the closing step brings the other foot alongside
+    feet.append(hold(n, last, pts[n], heads[n], t_td[n + 1], math.inf))
+
+    knots_t = [0.0] + [t_td[j] + T / 2 for j in range(1, n + 1)] + [t_td[n + 1] + T]
+    knots_p = [pts[0]] + pts[1:] + [pts[n]]
+    knots_z = [terrain.height_at(*p) + com_height for p in knots_p]
+    knots = np.column_stack([np.array(knots_p), knots_z])
+    spline = PchipInterpolator(knots_t, knots, axis=0)
+    times = np.round(np.arange(0.0, knots_t[-1] + 1e-9, 0.01), 6)
+    com = spline(times)
+    vel = spline(times, 1)
+    ot = np.linspace(0.0, times[-1], 9)
+    oy = 1.35 + 0.8 * np.sin(np.linspace(0.0, 2 * math.pi, 9))
+    plan = MotionPlan(times=times, com_pos=com, com_vel=vel, footholds=tuple(feet),
+                      obstacle_times=ot, obstacle_xy=np.column_stack([np.full(9, 2.5 * s), oy]),
+                      coarse=(CoarseState(0.0, (0, 0), 0, (1, 2), False, {(0, 0), (0, 1)},
+                                          {(1, 2), (1, 1), (1, 0)}),
+                              CoarseState(t_td[6], (0, 1), 12, (1, 2), True,
+                                          {(0, 1), (1, 1), (1, 2), (0, 0)}, {(1, 2)})),
+                      info={"scenario": "synthetic: straight, right turn, stairs down"})
+    return terrain, plan

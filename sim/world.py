@@ -1,0 +1,232 @@
+"""The MuJoCo world of a run, built from a :class:`~sim.plan.Terrain` with ``mujoco.MjSpec``.
+
+Contract C6.  No XML is written by hand: the floor of every coarse cell, the stair steps, the
+static obstacles and the goal markers are geoms added to the world body of an ``MjSpec``; the
+mobile-robot obstacle is a mocap body (moved by setting ``data.mocap_pos``); Cassie is the
+menagerie model (``agility_cassie/cassie.xml``, via :func:`sim.menagerie.cassie_model_path`)
+attached under the prefix ``cassie/`` with ``MjSpec.attach``.
+
+Scene layout (paper Sec. V: two rooms at different ground heights joined by stairs, static
+obstacles, one dynamic obstacle):
+
+* each cell is a box whose top is the cell's ground height (so a room is a plateau); cells are
+  shaded in a checkerboard so the 2.7 m coarse grid is visible in the video;
+* stair steps are boxes from below the lowest ground up to the step's top;
+* static obstacle cells hold a red box of ``terrain.obstacle_height``;
+* goals are thin green visual-only tiles;
+* collision bits: Cassie's capsules use contype 1/2/4 (pelvis / left / right leg); terrain and
+  obstacles have contype 0 and conaffinity 7, so MuJoCo's collision detection reports exactly
+  the robot-versus-world contacts (used by the penetration check in ``sim/cassie.py``).
+
+Cassie is attached first so that it is body 1, which ``mink.ComTask`` takes as the robot's
+subtree.  Two sites are added to Cassie's feet, ``cassie/left-sole`` and ``cassie/right-sole``:
+at the centre of the foot's collision capsule, oriented so that at the ``home`` keyframe (Cassie
+standing flat) they are aligned with the world axes; a foothold with yaw psi is then the site
+frame Rz(psi) at height ``terrain + FOOT_RADIUS``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from sim.menagerie import cassie_model_path
+from sim.plan import Terrain
+
+PREFIX = "cassie/"
+FEET = ("left", "right")
+#: Radius of Cassie's foot collision capsule in the menagerie model [m].
+FOOT_RADIUS = 0.02
+
+_TERRAIN_AFFINITY = 7  # collides with Cassie's contype bits 1 (pelvis), 2 (left), 4 (right)
+
+
+class ModelUnavailable(RuntimeError):
+    """No Cassie model can be had (no ``MENAGERIE_ROOT``, no cache, no internet)."""
+
+
+@dataclass
+class World:
+    """A compiled world.  ``model`` is the MjModel; ``terrain`` the terrain it was built from;
+    ``home_qpos`` Cassie's ``home`` keyframe (standing at the origin, feet flat on z = 0);
+    the id sets name the geoms of each kind (used by the checks); ``obstacle_mocap`` is the
+    mocap index of the mobile robot, ``obstacle_height`` its body's height [m]."""
+
+    model: mujoco.MjModel
+    terrain: Terrain
+    home_qpos: np.ndarray
+    pelvis_body: int
+    sole_sites: dict[str, int]
+    terrain_geoms: frozenset[int]
+    static_obstacle_geoms: frozenset[int]
+    mobile_obstacle_geoms: frozenset[int]
+    cassie_geoms: frozenset[int]
+    obstacle_mocap: int
+    cassie_xml: Path
+    obstacle_height: float = 0.6
+    info: dict = field(default_factory=dict)
+
+    @staticmethod
+    def name(cassie_name: str) -> str:
+        """The world's name of a Cassie element (``"left-foot"`` -> ``"cassie/left-foot"``)."""
+        return PREFIX + cassie_name
+
+
+def _add_sole_sites(cassie: mujoco.MjSpec) -> None:
+    """Add the ``<side>-sole`` sites to Cassie's foot bodies (see the module docstring)."""
+    model = cassie.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    mujoco.mj_forward(model, data)
+    for side in FEET:
+        body = model.body(f"{side}-foot").id
+        rot = data.xmat[body].reshape(3, 3)
+        geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == body
+                 and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE]
+        if len(geoms) != 1:
+            raise ModelUnavailable(f"{side}-foot should have one capsule, has {len(geoms)}")
+        local = rot.T @ (data.geom_xpos[geoms[0]] - data.xpos[body])
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, rot.T.copy().reshape(-1))
+        site = cassie.body(f"{side}-foot").add_site()
+        site.name = f"{side}-sole"
+        site.pos = local
+        site.quat = quat
+        site.size = [0.012, 0.0, 0.0]
+        site.rgba = [0.1, 0.3, 0.9, 1.0]
+
+
+def _box(body, name, center, half, rgba, *, collide=True):
+    g = body.add_geom()
+    g.name = name
+    g.type = mujoco.mjtGeom.mjGEOM_BOX
+    g.pos = [float(v) for v in center]
+    g.size = [float(v) for v in half]
+    g.rgba = rgba
+    g.contype = 0
+    g.conaffinity = _TERRAIN_AFFINITY if collide else 0
+    return g
+
+
+def build_world(terrain: Terrain, cassie_xml: Path | None = None, *,
+                offscreen: tuple[int, int] = (640, 480)) -> World:
+    """Build and compile the world of ``terrain`` with Cassie in it.
+
+    Reads: ``terrain`` (:class:`~sim.plan.Terrain`); ``cassie_xml``, the menagerie's
+    ``cassie.xml`` (default: :func:`~sim.menagerie.cassie_model_path`); ``offscreen``, the
+    largest (width, height) the renderer will ask for.
+    Returns a :class:`World`.  Raises :class:`ModelUnavailable` when no Cassie model is found.
+    The result depends only on the arguments (deterministic)."""
+    path = Path(cassie_xml) if cassie_xml is not None else cassie_model_path()
+    if path is None or not Path(path).is_file():
+        raise ModelUnavailable("no Cassie model: set MENAGERIE_ROOT to an offline menagerie root "
+                               "(e.g. ../shared/menagerie) or go online for mujoco-menagerie")
+    cassie = mujoco.MjSpec.from_file(str(path))
+    _add_sole_sites(cassie)
+
+    spec = mujoco.MjSpec()
+    spec.modelname = "gaitkeeper"
+    spec.option.timestep = cassie.option.timestep  # keep the model's 0.5 ms (avoids an attach conflict)
+    spec.visual.global_.offwidth = max(offscreen[0], 640)
+    spec.visual.global_.offheight = max(offscreen[1], 480)
+    spec.visual.quality.shadowsize = 2048
+    spec.visual.headlight.diffuse = [0.55, 0.55, 0.55]
+    spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
+    spec.visual.headlight.specular = [0.0, 0.0, 0.0]
+    spec.stat.center = [terrain.extent[0] / 2, terrain.extent[1] / 2, 0.0]
+    spec.stat.extent = float(max(terrain.extent))
+
+    # Cassie first: body 1 must be its pelvis (mink.ComTask uses subtree 1).
+    frame = spec.worldbody.add_frame()
+    spec.attach(cassie, frame=frame, prefix=PREFIX)
+
+    world = spec.worldbody
+    s = terrain.cell_size
+    heights = [h for row in terrain.ground for h in row] + [st.top for st in terrain.stairs]
+    base = min(heights) - 0.5
+    hi, lo = max(heights), min(heights)
+    names: dict[str, list[str]] = {"terrain": [], "static": [], "mobile": []}
+    for r in range(terrain.rows):
+        for c in range(terrain.cols):
+            h = terrain.ground[r][c]
+            x0, x1, y0, y1 = terrain.cell_bounds((r, c))
+            level = 0.0 if hi == lo else (h - lo) / (hi - lo)
+            shade = 0.06 if (r + c) % 2 else 0.0
+            rgba = [0.30 + 0.25 * level + shade, 0.34 + 0.12 * level + shade, 0.40 - 0.05 * level + shade, 1.0]
+            name = f"cell_r{r}c{c}"
+            _box(world, name, ((x0 + x1) / 2, (y0 + y1) / 2, (h + base) / 2),
+                 ((x1 - x0) / 2, (y1 - y0) / 2, (h - base) / 2), rgba)
+            names["terrain"].append(name)
+    for k, st in enumerate(terrain.stairs):
+        name = f"stair{k}"
+        _box(world, name, ((st.x_min + st.x_max) / 2, (st.y_min + st.y_max) / 2, (st.top + base) / 2),
+             ((st.x_max - st.x_min) / 2, (st.y_max - st.y_min) / 2, (st.top - base) / 2),
+             [0.62, 0.55, 0.45, 1.0])
+        names["terrain"].append(name)
+    for r, c in sorted(terrain.obstacles):
+        h = terrain.ground[r][c]
+        x, y = terrain.cell_center((r, c))
+        name = f"static_r{r}c{c}"
+        _box(world, name, (x, y, h + terrain.obstacle_height / 2),
+             (0.45 * s, 0.45 * s, terrain.obstacle_height / 2), [0.75, 0.12, 0.12, 1.0])
+        names["static"].append(name)
+    for k, (r, c) in enumerate(terrain.goals):
+        x, y = terrain.cell_center((r, c))
+        _box(world, f"goal{k}", (x, y, terrain.ground[r][c] + 0.002), (0.4 * s, 0.4 * s, 0.002),
+             [0.15, 0.7, 0.2, 0.6], collide=False)
+
+    # The mobile robot: a mocap body (kinematic, placed by data.mocap_pos), a cylinder with a cap.
+    obstacle_height = 0.6
+    mobile = world.add_body()
+    mobile.name = "obstacle"
+    mobile.mocap = True
+    cx, cy = terrain.cell_center((0, 0))
+    mobile.pos = [cx, cy, terrain.ground[0][0]]
+    cyl = mobile.add_geom()
+    cyl.name = "obstacle_body"
+    cyl.type = mujoco.mjtGeom.mjGEOM_CYLINDER
+    cyl.size = [terrain.obstacle_radius, obstacle_height / 2, 0.0]
+    cyl.pos = [0.0, 0.0, obstacle_height / 2 + 0.05]
+    cyl.rgba = [0.95, 0.55, 0.1, 1.0]
+    cyl.contype, cyl.conaffinity = 0, _TERRAIN_AFFINITY
+    cap = mobile.add_geom()
+    cap.name = "obstacle_cap"
+    cap.type = mujoco.mjtGeom.mjGEOM_BOX
+    cap.size = [0.5 * terrain.obstacle_radius, 0.15 * terrain.obstacle_radius, 0.04]
+    cap.pos = [0.6 * terrain.obstacle_radius, 0.0, obstacle_height + 0.09]
+    cap.rgba = [0.2, 0.2, 0.2, 1.0]
+    cap.contype, cap.conaffinity = 0, 0
+    names["mobile"].append("obstacle_body")
+
+    top = world.add_light()
+    top.name = "sun"
+    top.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
+    top.pos = [terrain.extent[0] / 2, terrain.extent[1] / 2, 10.0]
+    top.dir = [0.3, 0.2, -1.0]
+    top.diffuse = [0.5, 0.5, 0.5]
+    top.castshadow = False
+
+    model = spec.compile()
+    if model.body(1).name != PREFIX + "cassie-pelvis":
+        raise RuntimeError("Cassie's pelvis must be body 1")
+    home = model.key(PREFIX + "home").qpos.copy()
+    cassie_body_ids = {b for b in range(model.nbody) if model.body(b).name.startswith(PREFIX)}
+    gid = lambda n: model.geom(n).id  # noqa: E731
+    return World(
+        model=model,
+        terrain=terrain,
+        home_qpos=home,
+        pelvis_body=model.body(PREFIX + "cassie-pelvis").id,
+        sole_sites={side: model.site(f"{PREFIX}{side}-sole").id for side in FEET},
+        terrain_geoms=frozenset(map(gid, names["terrain"])),
+        static_obstacle_geoms=frozenset(map(gid, names["static"])),
+        mobile_obstacle_geoms=frozenset(map(gid, names["mobile"])),
+        cassie_geoms=frozenset(g for g in range(model.ngeom) if model.geom_bodyid[g] in cassie_body_ids
+                               and model.geom_contype[g] != 0),
+        obstacle_mocap=int(model.body_mocapid[model.body("obstacle").id]),
+        cassie_xml=Path(path),
+        obstacle_height=obstacle_height,
+    )
