@@ -1,0 +1,89 @@
+"""``gaitkeeper verify`` and ``gaitkeeper diff``.
+
+Exit status: verify 0 = a winning strategy, 1 = not winning or an error, 2 = usage;
+diff 0 = no behavioural difference, 1 = different, 2 = usage or error (as diff(1)).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from compiler.diagnostics import SpecError
+
+from .canonical import read_automaton, with_bits
+from .diff import diff
+from .loading import load_spec
+from .model import AutomatonError
+from .verify import verify
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # usage errors: one line, exit 2
+        self.print_usage(sys.stderr)
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def _report_error(prog: str, exc: Exception) -> None:
+    if isinstance(exc, SpecError):
+        print(exc.render(), file=sys.stderr)
+    elif isinstance(exc, OSError):
+        print(f"{exc.filename or prog}: error: {exc.strerror or exc}", file=sys.stderr)
+    else:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+
+
+def verify_main(argv: list[str], prog: str = "gaitkeeper verify") -> int:
+    """``gaitkeeper verify SPEC AUTOMATON``: check independently that AUTOMATON (canonical
+    format) is a winning strategy for SPEC (.ltl, .structuredslugs or .slugsin)."""
+    p = _Parser(prog=prog, description="Check that an automaton is a winning strategy of a spec "
+                                       "(without the synthesizer's code).")
+    p.add_argument("spec", help="the spec (.ltl, .structuredslugs, or .slugsin with its .symbols.json)")
+    p.add_argument("automaton", help="the automaton in canonical form")
+    p.add_argument("--max-reports", type=int, default=20, metavar="N", help="violations shown per kind (20)")
+    p.add_argument("--ignore-hash", action="store_true",
+                   help="check even if the automaton was made for a differently compiled spec")
+    try:
+        args = p.parse_args(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    try:
+        spec = load_spec(args.spec)
+        aut = read_automaton(args.automaton)
+        if not args.ignore_hash and aut.slugsin_sha256 not in ("-", spec.sha256):
+            print(f"{args.automaton}: error: made for another compilation of the spec (slugsin-sha256 "
+                  f"{aut.slugsin_sha256[:12]}..., the spec compiles to {spec.sha256[:12]}...); "
+                  "re-synthesize or pass --ignore-hash", file=sys.stderr)
+            return 1
+        aut = with_bits(aut, spec.variables)
+    except (SpecError, OSError, AutomatonError) as exc:
+        _report_error(prog, exc)
+        return 1
+    report = verify(spec.slugsin, aut, max_reports=args.max_reports)
+    for v in report.violations:
+        print(f"{args.automaton}: error: {v}", file=sys.stderr)
+    print(f"{args.automaton}: {report.summary()}")
+    return 0 if report.ok else 1
+
+
+def diff_main(argv: list[str], prog: str = "gaitkeeper diff") -> int:
+    """``gaitkeeper diff OLD NEW``: what changed in behaviour between two automata."""
+    p = _Parser(prog=prog, description="Behavioural difference between two automata: reachable "
+                                       "valuations added or removed, decisions that changed.")
+    p.add_argument("old")
+    p.add_argument("new")
+    p.add_argument("--all", action="store_true", help="list every difference (default: 20 per kind)")
+    try:
+        args = p.parse_args(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    try:
+        old = read_automaton(args.old)
+        new = read_automaton(args.new)
+    except (SpecError, OSError) as exc:
+        _report_error(prog, exc)
+        return 2
+    rep = diff(old, new)
+    print(rep.render(None if args.all else 20))
+    return 0 if rep.same else 1

@@ -1,0 +1,161 @@
+"""Behavioural difference between two strategy automata (``gaitkeeper diff``).
+
+Two automata of the same variables are compared as strategies, not as text:
+
+- *reachable valuations* added or removed (a valuation is a state's values; copies of one
+  valuation with different memory count once);
+- *decisions*: both automata are run in lockstep from corresponding initial states (same
+  inputs); at every pair of states reached with equal valuations and for every next input
+  that either handles, the outputs each chooses are compared. A difference is reported at
+  the state where it happens, once per (state valuation, input); lockstep runs stop at the
+  first divergence, so one changed decision is not reported again for all its consequences.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass, field
+
+from .model import Automaton
+
+
+@dataclass
+class Change:
+    """One changed decision: at the state with valuation ``where`` (old and new labels),
+    on next inputs ``inputs``, the outputs went from ``old`` to ``new`` (None: the input is
+    not handled by that automaton)."""
+
+    old_state: str | None
+    new_state: str | None
+    where: str
+    inputs: str
+    old: str | None
+    new: str | None
+
+    def __str__(self) -> str:
+        at = self.where if self.where else "the start"
+        labels = f" (old {self.old_state}, new {self.new_state})" if self.old_state is not None else ""
+        if self.old is None:
+            return f"at {at}{labels}: on {self.inputs} new answers {self.new}; old had no move"
+        if self.new is None:
+            return f"at {at}{labels}: on {self.inputs} old answered {self.old}; new has no move"
+        return f"at {at}{labels}: on {self.inputs} new answers {self.new} (old: {self.old})"
+
+
+@dataclass
+class DiffReport:
+    header: list[str] = field(default_factory=list)
+    added: list[str] = field(default_factory=list)
+    removed: list[str] = field(default_factory=list)
+    changes: list[Change] = field(default_factory=list)
+    comparable: bool = True
+
+    @property
+    def same(self) -> bool:
+        """No behavioural difference (headers may still differ)."""
+        return self.comparable and not (self.added or self.removed or self.changes)
+
+    def render(self, limit: int | None = 20) -> str:
+        out = list(self.header)
+        if not self.comparable:
+            return "\n".join(out)
+
+        def block(title: str, items: list) -> None:
+            if not items:
+                return
+            out.append(f"{title} ({len(items)}):")
+            shown = items if limit is None else items[:limit]
+            out.extend(f"  {x}" for x in shown)
+            if len(shown) < len(items):
+                out.append(f"  ... {len(items) - len(shown)} more (--all shows them)")
+
+        block("reachable valuations added", self.added)
+        block("reachable valuations removed", self.removed)
+        block("decisions changed", self.changes)
+        if self.same:
+            out.append("no behavioural difference")
+        return "\n".join(out)
+
+
+def _sig(a: Automaton) -> list[tuple]:
+    return [(v.name, v.owner, v.kind, v.lo, v.hi) for v in a.variables]
+
+
+def diff(old: Automaton, new: Automaton) -> DiffReport:
+    """What changed in behaviour from ``old`` to ``new`` (module docstring)."""
+    rep = DiffReport()
+    rep.header.append(f"old: {len(old)} states, {old.n_transitions()} transitions; "
+                      f"new: {len(new)} states, {new.n_transitions()} transitions")
+    if old.slugsin_sha256 != new.slugsin_sha256:
+        rep.header.append(f"compiled spec changed: {old.slugsin_sha256[:12]} -> {new.slugsin_sha256[:12]}")
+    if _sig(old) != _sig(new):
+        o, n = {s[0]: s for s in _sig(old)}, {s[0]: s for s in _sig(new)}
+        gone = sorted(set(o) - set(n))
+        came = sorted(set(n) - set(o))
+        changed = sorted(k for k in set(o) & set(n) if o[k] != n[k])
+        rep.header.append("variables differ; behaviours are not comparable"
+                          + (f"; removed: {', '.join(gone)}" if gone else "")
+                          + (f"; added: {', '.join(came)}" if came else "")
+                          + (f"; changed: {', '.join(changed)}" if changed else ""))
+        rep.comparable = False
+        return rep
+    k = old.n_inputs
+    ov = {v for v in old.values}
+    nv = {v for v in new.values}
+    rep.added = [new.valuation_text(v) for v in sorted(nv - ov, key=_order(new))]
+    rep.removed = [old.valuation_text(v) for v in sorted(ov - nv, key=_order(old))]
+
+    def out_text(a: Automaton, s: int) -> str:
+        return " ".join(f"{v.name}={v.show(x)}" for v, x in zip(a.variables[k:], a.values[s][k:])) or "(no outputs)"
+
+    def in_text(a: Automaton, values) -> str:
+        return " ".join(f"{v.name}={v.show(x)}" for v, x in zip(a.variables[:k], values)) or "(no inputs)"
+
+    def first_by_input(a: Automaton, states) -> dict:
+        table: dict = {}
+        for s in states:
+            table.setdefault(a.values[s][:k], s)
+        return table
+
+    seen_change: set = set()
+
+    def note(o, n, where, x, old_s, new_s):
+        key = (where, x)
+        if key in seen_change:
+            return
+        seen_change.add(key)
+        rep.changes.append(Change(None if o is None else old.label(o), None if n is None else new.label(n),
+                                  where, in_text(old, x), None if old_s is None else out_text(old, old_s),
+                                  None if new_s is None else out_text(new, new_s)))
+
+    start_o = first_by_input(old, old.initial)
+    start_n = first_by_input(new, new.initial)
+    queue: deque = deque()
+    seen: set = set()
+    by_inputs = _order(old)  # zip stops at the inputs when given only inputs
+    for x in sorted(set(start_o) | set(start_n), key=by_inputs):
+        so, sn = start_o.get(x), start_n.get(x)
+        if so is None or sn is None or old.values[so] != new.values[sn]:
+            note(None, None, "", x, so, sn)
+            continue
+        if (so, sn) not in seen:
+            seen.add((so, sn))
+            queue.append((so, sn))
+    while queue:
+        so, sn = queue.popleft()
+        where = old.valuation_text(old.values[so])
+        to = first_by_input(old, old.successors[so])
+        tn = first_by_input(new, new.successors[sn])
+        for x in sorted(set(to) | set(tn), key=by_inputs):
+            a, b = to.get(x), tn.get(x)
+            if a is None or b is None or old.values[a] != new.values[b]:
+                note(so, sn, where, x, a, b)
+                continue
+            if (a, b) not in seen:
+                seen.add((a, b))
+                queue.append((a, b))
+    return rep
+
+
+def _order(a: Automaton):
+    return lambda values: tuple(v.index(x) for v, x in zip(a.variables, values))

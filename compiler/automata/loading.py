@@ -1,0 +1,76 @@
+"""Loading a spec for the automaton tools: its compiled ``.slugsin`` and its variables.
+
+A ``.slugsin`` is read as is, with the symbol table ``<stem>.symbols.json`` beside it when
+present (else the variables are inferred from SLUGS's bit naming); any other spec
+(``.ltl``, ``.structuredslugs``) is compiled with ``compiler.compile_spec`` (contract C3).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from compiler.slugsin_reader import SlugsinSpec, parse_slugsin
+
+from .model import AutomatonError, VarInfo, variables_from_bits, variables_from_symbols
+
+SLUGSIN_SUFFIXES = (".slugsin",)
+
+
+@dataclass
+class LoadedSpec:
+    """``name``: the spec's name; ``slugsin_text``/``sha256``: the compiled spec and its
+    hash; ``slugsin``: it parsed (C2); ``variables``: source variables with their bits;
+    ``symbols``: the symbol table (None when inferred from bit names)."""
+
+    name: str
+    slugsin_text: str
+    sha256: str
+    slugsin: SlugsinSpec
+    variables: tuple[VarInfo, ...]
+    symbols: dict | None
+
+
+def sha256_text(text: str) -> str:
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def from_slugsin_text(text: str, path: str, name: str, symbols: dict | None) -> LoadedSpec:
+    """A :class:`LoadedSpec` from slugsin text (raises ``SpecError`` when it is malformed)."""
+    spec = parse_slugsin(text, path)
+    if symbols is not None:
+        variables = variables_from_symbols(symbols)
+        bits = [b for v in variables for b in v.bits]
+        if sorted(bits) != sorted(spec.inputs + spec.outputs):
+            raise AutomatonError(f"{path}: the symbol table does not describe this spec's bits")
+    else:
+        variables = variables_from_bits(spec.inputs, spec.outputs)
+    return LoadedSpec(name, text, sha256_text(text), spec, variables, symbols)
+
+
+def load_spec(path: str | Path) -> LoadedSpec:
+    """Load ``path`` (module docstring). Raises ``SpecError`` (bad spec), ``OSError``
+    (unreadable) or :class:`AutomatonError` (bad symbol table)."""
+    p = Path(path)
+    if p.suffix in SLUGSIN_SUFFIXES:
+        text = p.read_text(encoding="utf-8", errors="replace")
+        sym_path = p.with_name(p.stem + ".symbols.json")
+        symbols = None
+        if sym_path.is_file():
+            try:
+                symbols = json.loads(sym_path.read_text(encoding="utf-8"))
+            except ValueError as exc:
+                raise AutomatonError(f"{sym_path}: not JSON: {exc}") from None
+        name = (symbols or {}).get("spec") or p.stem
+        return from_slugsin_text(text, str(p), name, symbols)
+    import compiler
+
+    compile_spec = getattr(compiler, "compile_spec", None)
+    if compile_spec is None:
+        raise AutomatonError(f"{p}: compiling {p.suffix or 'this'} specs needs compiler.compile_spec, "
+                             "which has not landed yet (give the .slugsin instead)")
+    compiled = compile_spec(str(p))
+    name = compiled.symbols.get("spec") or getattr(compiled.structured, "name", None) or p.stem
+    return from_slugsin_text(compiled.slugsin_text, str(p), name, compiled.symbols)

@@ -1,0 +1,229 @@
+"""The independent verifier: is an automaton a winning strategy of a ``.slugsin`` spec?
+
+It reads the spec only through :mod:`compiler.slugsin_reader` (contract C2) and never
+uses the synthesizer's code. The conditions are those of GR(1) realizability with SLUGS's
+default semantics (Bloem, Jobstmann, Piterman, Pnueli and Sa'ar, "Synthesis of
+Reactive(1) designs", JCSS 2012, section 2; SLUGS README for the section rules):
+
+1. *Initial coverage*: every input valuation allowed by ENV_INIT has an initial state with
+   those inputs; every initial state satisfies ENV_INIT and SYS_INIT.
+2. *Successor coverage*: from every reachable state ``u``, every next input allowed by
+   ENV_TRANS(u, x') has a successor with those inputs.
+3. *Safety*: every successor ``v`` of ``u`` reached by an allowed input satisfies
+   SYS_TRANS(u, v).
+4. *Liveness*: on every cycle of allowed transitions that visits every environment goal,
+   every system goal is visited too. Goals may use primed bits, so they are evaluated on
+   transitions (u, v). Checked per system goal j: drop the transitions satisfying goal j;
+   a strongly connected component (networkx) of the rest with an internal transition for
+   every environment goal is a counterexample (a cycle through all those transitions
+   exists inside a strongly connected component).
+
+Condition 2 never enumerates 2^n inputs: ENV_TRANS is restricted by ``u``'s bits (see
+:mod:`compiler.automata.residual`) and split over the primed inputs only as far as its
+constraints need.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import networkx as nx
+
+from compiler.slugsin_reader import TRUE, Formula, SlugsinSpec, evaluate
+
+from .canonical import reachable
+from .model import Automaton, VarInfo, state_bits
+from .residual import restrict_all, residuals_by_state, uncovered_move
+
+
+@dataclass(frozen=True)
+class Violation:
+    """One reason the automaton is not a winning strategy. ``state`` is the label of the
+    state concerned (None for a missing initial state); ``kind`` one of ``initial``,
+    ``coverage``, ``safety``, ``liveness``, ``structure``."""
+
+    kind: str
+    state: str | None
+    message: str
+
+    def __str__(self) -> str:
+        where = f"state {self.state}: " if self.state is not None else ""
+        return f"{self.kind}: {where}{self.message}"
+
+
+@dataclass
+class Report:
+    """The verdict: ``ok`` iff no violations; sizes and time for the summary line."""
+
+    violations: list[Violation] = field(default_factory=list)
+    states: int = 0
+    transitions: int = 0
+    seconds: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        return not self.violations
+
+    def summary(self) -> str:
+        verdict = "winning strategy" if self.ok else f"NOT a winning strategy ({len(self.violations)} problem(s))"
+        return f"{verdict}: {self.states} reachable states, {self.transitions} transitions checked in {self.seconds:.2f} s"
+
+
+def _show_move(variables: Sequence[VarInfo], bits: Sequence[str], values: Sequence[bool]) -> str:
+    """Source-level text of an assignment to (some variables') bits; codes outside a
+    variable's range are shown as ``lo+code (out of range)``."""
+    got = dict(zip(bits, values))
+    parts = []
+    for v in variables:
+        if not all(b in got for b in v.bits):
+            continue
+        code = sum(1 << i for i, b in enumerate(v.bits) if got[b])
+        if v.kind == "bool":
+            parts.append(f"{v.name}={'true' if code else 'false'}")
+        elif v.lo + code > v.hi:
+            parts.append(f"{v.name}={v.lo + code}(out of range {v.lo}..{v.hi})")
+        else:
+            parts.append(f"{v.name}={v.show(v.lo + code)}")
+    return " ".join(parts)
+
+
+def _holds(clauses: Sequence[Formula], assignment: dict[str, bool]) -> bool:
+    return all(evaluate(c, assignment) for c in clauses)
+
+
+def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
+           progress: Callable[[str], None] | None = None) -> Report:
+    """Check that ``automaton`` (its variables carrying the slugsin bit names, e.g. from
+    :func:`compiler.automata.canonical.with_bits`) is a winning strategy for ``spec``.
+
+    Returns a :class:`Report`; each violation names the state (its canonical label) and
+    what fails in source terms. Stops collecting after ``max_reports`` violations of one
+    kind. ``progress`` receives a short text before each stage.
+    """
+    t0 = time.perf_counter()
+    a = automaton
+    report = Report()
+    say = progress or (lambda _msg: None)
+    variables = a.variables
+    in_vars = [v for v in variables if v.owner == "input"]
+    in_bits = [b for v in in_vars for b in v.bits]
+    in_bits_primed = [b + "'" for b in in_bits]
+    out_bits = {b for v in variables if v.owner == "output" for b in v.bits}
+    if set(in_bits) != set(spec.inputs) or out_bits != set(spec.outputs):
+        report.violations.append(Violation("structure", None, "the automaton's variables do not match the spec's bits"))
+        report.seconds = time.perf_counter() - t0
+        return report
+
+    def add(kind: str, state: int | None, message: str) -> bool:
+        if sum(1 for v in report.violations if v.kind == kind) < max_reports:
+            report.violations.append(Violation(kind, None if state is None else a.label(state), message))
+            return True
+        return False
+
+    live = reachable(a)
+    report.states = len(live)
+    bits_of = {s: state_bits(variables, a.values[s]) for s in live}
+    primed_of = {s: state_bits(variables, a.values[s], prime=True) for s in live}
+
+    # 1. initial states
+    say("initial states")
+    good_initial = []
+    for s in dict.fromkeys(a.initial):
+        if not _holds(spec.env_init, bits_of[s]):
+            add("initial", s, f"initial state {a.describe(s)} violates the environment's initial condition")
+        elif not _holds(spec.sys_init, bits_of[s]):
+            add("initial", s, f"initial state {a.describe(s)} violates the system's initial condition")
+        else:
+            good_initial.append(s)
+    covered = [tuple(bits_of[s][b] for b in in_bits) for s in good_initial]
+    missing = uncovered_move(restrict_all(spec.env_init, {}), in_bits, covered)
+    if missing is not None:
+        add("initial", None, f"no initial state for the allowed initial inputs {_show_move(in_vars, in_bits, missing)}")
+
+    # Residuals of every transition formula and goal, per reachable state.
+    say(f"restricting the spec to {len(live)} states")
+    env_live = list(spec.env_liveness) or [TRUE]
+    sys_live = list(spec.sys_liveness) or [TRUE]
+    formulas = list(spec.env_trans) + list(spec.sys_trans) + env_live + sys_live
+    cuts = [len(spec.env_trans), len(spec.env_trans) + len(spec.sys_trans),
+            len(spec.env_trans) + len(spec.sys_trans) + len(env_live)]
+    groups = [v.bits for v in variables]
+    per_var = [[{b: bits_of[s][b] for b in v.bits} for v in variables] for s in live]
+    res = residuals_by_state(formulas, groups, per_var)
+
+    # 2. and 3. successors
+    say("successors")
+    graph = nx.DiGraph()
+    graph.add_nodes_from(live)
+    edge_goals: dict[tuple[int, int], tuple[list[bool], list[bool]]] = {}
+    for k, s in enumerate(live):
+        r = res[k]
+        env_r = restrict_all(r[: cuts[0]], {})
+        sys_r = restrict_all(r[cuts[0]: cuts[1]], {})
+        succ = a.successors[s]
+        allowed = []
+        for t in succ:
+            if env_r is not None and _holds(env_r, primed_of[t]):
+                allowed.append(t)
+        report.transitions += len(allowed)
+        missing = uncovered_move(env_r, in_bits_primed, [tuple(primed_of[t][b] for b in in_bits_primed) for t in allowed])
+        if missing is not None:
+            add("coverage", s, f"no successor of {a.describe(s)} for the allowed environment move "
+                               f"{_show_move(in_vars, in_bits, missing)}")
+        for t in allowed:
+            if sys_r is None or not _holds(sys_r, primed_of[t]):
+                add("safety", s, f"the transition from {a.describe(s)} to {a.describe(t)} violates the system's "
+                                 "safety guarantees")
+                continue
+            env_g = [evaluate(g, primed_of[t]) for g in r[cuts[1]: cuts[2]]]
+            sys_g = [evaluate(g, primed_of[t]) for g in r[cuts[2]:]]
+            graph.add_edge(s, t)
+            edge_goals[(s, t)] = (env_g, sys_g)
+
+    # 4. liveness
+    say("liveness cycles")
+    order = {s: i for i, s in enumerate(live)}
+    for j in range(len(sys_live)):
+        keep = [e for e, (_, sg) in edge_goals.items() if not sg[j]]
+        if not keep:
+            continue
+        sub = nx.DiGraph()
+        sub.add_edges_from(keep)
+        comps = list(nx.strongly_connected_components(sub))
+        comp_of = {x: c for c, members in enumerate(comps) for x in members}
+        inside: dict[int, list[tuple[int, int]]] = {}
+        for e in keep:
+            if comp_of[e[0]] == comp_of[e[1]]:
+                inside.setdefault(comp_of[e[0]], []).append(e)
+        for c, internal in sorted(inside.items()):
+            comp = comps[c]
+            witness = []
+            for i in range(len(env_live)):
+                hit = next((e for e in internal if edge_goals[e][0][i]), None)
+                if hit is None:
+                    break
+                witness.append(hit)
+            else:
+                first = min(comp, key=order.__getitem__)
+                cycle = _cycle_through(sub.subgraph(comp), [first] + [x for e in witness for x in e])
+                shown = " -> ".join(a.label(x) for x in cycle[:12]) + (" ..." if len(cycle) > 12 else "")
+                goal = f"system goal {j + 1} of {len(sys_live)}"
+                add("liveness", first, f"the cycle {shown} visits every environment goal but never {goal} "
+                                       f"(from {a.describe(first)}; {len(comp)} states in the component)")
+    report.seconds = time.perf_counter() - t0
+    return report
+
+
+def _cycle_through(graph: nx.DiGraph, stops: list[int]) -> list[int]:
+    """A closed walk in the strongly connected ``graph`` visiting ``stops`` in order and
+    returning to the first: concatenated shortest paths (the witness for a liveness
+    violation). The result lists states, the first repeated at the end."""
+    walk = [stops[0]]
+    for target in stops[1:] + [stops[0]]:
+        path = nx.shortest_path(graph, walk[-1], target) if walk[-1] != target else [target]
+        walk.extend(path[1:])
+    if len(walk) == 1:  # a self-loop
+        walk.append(stops[0])
+    return walk

@@ -1,0 +1,188 @@
+"""The independent verifier accepts synthesized strategies and rejects every corruption
+that matters (issue 7 mutation tests), naming the state concerned."""
+
+from __future__ import annotations
+
+import dataclasses
+import random
+
+import pytest
+from automata_support import good_automaton
+
+from compiler.automata.canonical import canonicalize, parse_automaton, with_bits, write_text
+from compiler.automata.model import Automaton
+from compiler.automata.verify import verify
+
+# Two requests, mutually exclusive grants, every request answered at once (two system goals).
+ARBITER = """[INPUT]
+r1
+r2
+[OUTPUT]
+g1
+g2
+[SYS_INIT]
+! g1
+! g2
+[SYS_TRANS]
+! & g1' g2'
+[SYS_LIVENESS]
+| ! r1' g1'
+| ! r2' g2'
+"""
+
+# GF req -> GF grant with no safety constraint: only liveness can be broken.
+REQ_GRANT = """[INPUT]
+req
+[OUTPUT]
+grant
+[ENV_INIT]
+! req
+[SYS_INIT]
+! grant
+[ENV_LIVENESS]
+req
+[SYS_LIVENESS]
+grant
+"""
+
+# A 2-bit counter that counts the environment's ticks; the environment must tick
+# infinitely often, must not tick twice in a row, and the counter must reach 3 infinitely often.
+COUNTER = """[INPUT]
+tick
+[OUTPUT]
+c0
+c1
+[ENV_INIT]
+! tick
+[ENV_TRANS]
+! & tick tick'
+[SYS_INIT]
+! c0
+! c1
+[SYS_TRANS]
+| tick' & ! ^ c0' c0 ! ^ c1' c1
+| ! tick' & ^ c0' c0 ! ^ c1' ^ c1 c0
+[ENV_LIVENESS]
+tick
+[SYS_LIVENESS]
+& c0 c1
+"""
+
+SPECS = {"arbiter": ARBITER, "req_grant": REQ_GRANT, "counter": COUNTER}
+
+
+def copy(a: Automaton) -> Automaton:
+    return dataclasses.replace(a, values=list(a.values), successors=list(a.successors), labels=list(a.labels))
+
+
+@pytest.mark.parametrize("name", sorted(SPECS))
+def test_synthesized_strategies_are_winning(name):
+    spec, aut = good_automaton(SPECS[name], name)
+    report = verify(spec.slugsin, aut)
+    assert report.ok, [str(v) for v in report.violations]
+    assert report.states == len(aut) and report.transitions == aut.n_transitions()
+
+
+@pytest.mark.parametrize("name", sorted(SPECS))
+def test_round_trip_through_text_still_verifies(name):
+    spec, aut = good_automaton(SPECS[name], name)
+    back = with_bits(parse_automaton(write_text(aut)), spec.variables)
+    assert verify(spec.slugsin, back).ok
+
+
+@pytest.mark.parametrize("name", sorted(SPECS))
+def test_dropping_any_successor_is_a_coverage_violation_at_that_state(name):
+    spec, aut = good_automaton(SPECS[name], name)
+    rng = random.Random(7)
+    states = [s for s in range(len(aut)) if aut.successors[s]]
+    for s in rng.sample(states, min(5, len(states))):
+        for t in aut.successors[s]:
+            bad = copy(aut)
+            bad.successors[s] = tuple(x for x in aut.successors[s] if x != t)
+            report = verify(spec.slugsin, bad)
+            kinds = {(v.kind, v.state) for v in report.violations}
+            assert ("coverage", aut.labels[s]) in kinds, (aut.labels[s], aut.labels[t], kinds)
+
+
+def test_changing_an_output_breaks_safety_naming_the_predecessor():
+    spec, aut = good_automaton(ARBITER, "arbiter")
+    target = next(s for s in range(len(aut)) if any(s in aut.successors[p] for p in range(len(aut))))
+    preds = {aut.labels[p] for p in range(len(aut)) if target in aut.successors[p]}
+    bad = copy(aut)
+    bad.values[target] = aut.values[target][:2] + (True, True)  # both grants: forbidden
+    report = verify(spec.slugsin, bad)
+    safety = {v.state for v in report.violations if v.kind == "safety"}
+    assert safety and safety <= preds
+
+
+def test_changing_an_output_of_an_initial_state_breaks_the_initial_condition():
+    spec, aut = good_automaton(COUNTER, "counter")
+    s = aut.initial[0]
+    bad = copy(aut)
+    bad.values[s] = (aut.values[s][0], True, aut.values[s][2])  # counter starts at 1
+    report = verify(spec.slugsin, bad)
+    assert ("initial", aut.labels[s]) in {(v.kind, v.state) for v in report.violations}
+
+
+def test_breaking_the_liveness_cycle_is_caught_with_a_cycle_through_the_state():
+    spec, aut = good_automaton(REQ_GRANT, "req_grant")
+    granting = [s for s in range(len(aut)) if aut.values[s][1]]
+    assert granting
+    bad = copy(aut)
+    for s in granting:  # the system stops granting: no safety rule is broken
+        bad.values[s] = (aut.values[s][0], False)
+    report = verify(spec.slugsin, bad)
+    live = [v for v in report.violations if v.kind == "liveness"]
+    assert live and not [v for v in report.violations if v.kind != "liveness"]
+    assert "never system goal 1" in live[0].message and live[0].state in aut.labels
+
+
+def test_liveness_break_in_one_of_two_goals_names_the_goal():
+    spec, aut = good_automaton(ARBITER, "arbiter")
+    bad = copy(aut)
+    for s in range(len(aut)):  # never grant 1, which keeps g1 & g2 false
+        bad.values[s] = aut.values[s][:2] + (False, aut.values[s][3])
+    report = verify(spec.slugsin, bad)
+    live = [v for v in report.violations if v.kind == "liveness"]
+    assert live and all("system goal 1 of 2" in v.message for v in live)
+
+
+def test_removing_an_initial_state_leaves_initial_inputs_uncovered():
+    spec, aut = good_automaton(ARBITER, "arbiter")
+    for s in aut.initial:
+        same_inputs = [t for t in aut.initial if aut.values[t][:2] == aut.values[s][:2]]
+        bad = copy(aut)
+        bad.initial = tuple(t for t in aut.initial if t not in same_inputs)
+        report = verify(spec.slugsin, bad)
+        msgs = [v.message for v in report.violations if v.kind == "initial"]
+        r1, r2 = ("true" if x else "false" for x in aut.values[s][:2])
+        assert msgs == [f"no initial state for the allowed initial inputs r1={r1} r2={r2}"]
+
+
+def test_env_moves_excluded_by_assumptions_need_no_successor():
+    spec, aut = good_automaton(COUNTER, "counter")
+    # After a tick the environment may not tick again: such states have one successor.
+    ticked = [s for s in range(len(aut)) if aut.values[s][0]]
+    assert ticked and all(len(aut.successors[s]) == 1 for s in ticked)
+    assert verify(spec.slugsin, aut).ok
+
+
+def test_wide_inputs_are_not_enumerated_blindly():
+    # 20 input bits of which ENV_TRANS pins all but one per step: 2 moves per state, not 2^20.
+    n = 20
+    ins = [f"x{i}" for i in range(n)]
+    lines = ["[INPUT]", *ins, "[OUTPUT]", "y", "[ENV_INIT]", *[f"! {x}" for x in ins], "[ENV_TRANS]"]
+    lines += [f"! ^ {x}' {x}" for x in ins[1:]]
+    lines += ["[SYS_TRANS]", "! ^ y' x0'"]
+    text = "\n".join(lines) + "\n"
+    from compiler.automata.loading import from_slugsin_text
+
+    spec = from_slugsin_text(text, "wide.slugsin", "wide", None)
+    vals = [tuple([False] * n + [False]), tuple([True] + [False] * (n - 1) + [True])]
+    aut = canonicalize(Automaton(spec.variables, vals, [(0, 1), (0, 1)], (0,), "wide", spec.sha256))
+    report = verify(spec.slugsin, aut)
+    assert report.ok, [str(v) for v in report.violations]
+    assert report.seconds < 2.0
+    bad = copy(aut)
+    bad.successors[1] = (1,)
+    assert [v.kind for v in verify(spec.slugsin, bad).violations] == ["coverage"]
