@@ -1,0 +1,195 @@
+"""The viability-kernel-guided keyframe policy s_n = P(s_c, a) (paper Def. 3.2, Sec. III-B).
+
+The transition map T of Def. 3.1 is non-deterministic (many next apex velocities are
+viable); the policy picks one, deterministically, and only among transitions that pass every
+check of Theorem 3.1 (psp.transition).  When no candidate passes it returns None and says why.
+
+Rules (Def. 3.2 with footnotes 2-4):
+
+* Next apex velocities are multiples of 0.05 m/s in [0.1, 0.45] m/s (footnote 2).
+* Straight walking keeps the apex velocity continuous: the preferred v_n is the current one,
+  or one 0.05 m/s increment towards the policy's ``v_target`` when it has one.
+* Steering (dtheta != 0) needs a **small** v_n (in [0.1, 0.3] m/s); the preferred v_n is
+  the small value nearest the straight-walking preference.
+* A stop (c_stop) has v_n = 0; from standing, a stop keeps standing, and a start needs
+  dtheta = 0 and begins at the lowest velocity.
+* A discrete action (C7 vocabulary) names a step-length range; the policy tries the lengths
+  of that range (multiples of 0.1 m for straight walking, footnote 3; 0.05 m when steering)
+  nearest the nominal one first: 0.4 m for straight walking (Def. 3.2), the middle of the
+  range when steering.  The step-length rules of Def. 3.2 (large d when steering away from
+  the stance foot, small d when steering towards it) are not imposed: they follow from the
+  viability checks, and psp.emit derives them for the action planner.
+
+Ties are broken towards the smaller velocity and the shorter step, so the choice is unique.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from psp import constants as K
+from psp.keyframe import ApexState, DiscreteAction, Foot, KeyframeAction
+from psp.transition import CHECKS, Transition, transition
+
+_V_GRID = np.asarray(K.velocity_grid())
+#: candidate next velocities: the grid, then 0 (stop)
+_CANDIDATES = np.concatenate([_V_GRID, [0.0]])
+_SMALL_HI = K.V_APEX_RANGES["small"][1]
+
+
+@dataclass(frozen=True)
+class Decision:
+    """The policy's answer for one (state, action).
+
+    ``next_state`` is None when no viable transition exists; then ``reason`` names the checks
+    that reject the preferred candidate.  ``action`` is the concrete action executed (its
+    ``d`` chosen inside the commanded range for discrete actions); ``v_n`` [m/s]."""
+
+    next_state: ApexState | None
+    action: KeyframeAction
+    v_n: float
+    reason: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.next_state is not None
+
+
+def _preferences(v_c: NDArray, steering: NDArray, stop: NDArray, v_target: float | None) -> NDArray:
+    """Rank (lower is better, inf = not allowed) of each candidate velocity, shape (N, C)."""
+    v_c = v_c[:, None]
+    cand = _CANDIDATES[None, :]
+    step = K.V_APEX_STEP
+    if v_target is None:
+        goal = np.where(v_c > 0.0, v_c, _V_GRID[0])
+    else:
+        goal = np.clip(v_target, v_c - step, v_c + step)
+    goal = np.where(steering[:, None], np.minimum(goal, _SMALL_HI), goal)
+    rank = np.abs(cand - goal) + 1e-6 * cand  # ties towards the smaller velocity
+    allowed = np.where(stop[:, None], cand == 0.0, cand > 0.0)
+    allowed &= ~(steering[:, None] & (cand > _SMALL_HI + 1e-9))
+    return np.where(allowed, rank, np.inf)
+
+
+class KeyframePolicy:
+    """Deterministic keyframe policy P(s_c, a) of Definition 3.2.
+
+    ``v_target`` [m/s] (optional): the cruising apex velocity straight walking moves towards
+    by one 0.05 m/s increment per step; without it straight walking keeps its velocity.
+    ``omega`` [1/s], ``h_apex`` [m]: the pendulum (defaults in psp.constants).
+    """
+
+    def __init__(self, v_target: float | None = None, omega: float = K.OMEGA, h_apex: float = K.H_APEX):
+        if v_target is not None and not (_V_GRID[0] <= v_target <= _V_GRID[-1]):
+            raise ValueError(f"v_target must lie in [{_V_GRID[0]}, {_V_GRID[-1]}] m/s, got {v_target!r}")
+        self.v_target = v_target
+        self.omega = omega
+        self.h_apex = h_apex
+
+    # -- vectorised core ------------------------------------------------------------------
+
+    def choose(self, v_c: ArrayLike, dy1_c: ArrayLike, dy2_c: ArrayLike, stance_sign: ArrayLike,
+               d: ArrayLike, dtheta: ArrayLike, dz_foot: ArrayLike, c_stop: ArrayLike
+               ) -> tuple[NDArray[np.float64], NDArray[np.bool_], Transition]:
+        """Vectorised decision for N (state, concrete action) pairs (1-D arrays that
+        broadcast to N).  Returns ``(v_n, ok, step)``: the chosen next apex velocity [m/s]
+        (NaN where nothing is viable), the mask of pairs with a viable transition, and the
+        :class:`Transition` of the chosen candidates (shape (N,); its fields for rows
+        without a viable choice describe the preferred, rejected candidate).
+        Standing + stop ("keep standing") rows are reported ok with v_n = 0 and a zero-length
+        step; callers treat them as "no motion"."""
+        arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float))
+                                     for a in (v_c, dy1_c, dy2_c, stance_sign, d, dtheta, dz_foot, c_stop)))
+        vc, dy1, dy2, sgn, dd, dth, dz, stop = arrs
+        stop = stop.astype(bool)
+        steering = np.abs(dth) > 1e-12
+        rank = _preferences(vc, steering, stop, self.v_target)
+        col = lambda a: a[:, None]  # noqa: E731
+        res = transition(col(vc), col(dy1), col(dy2), col(sgn), col(dd), col(dth), _CANDIDATES[None, :],
+                         col(dz), self.omega, self.h_apex)
+        score = np.where(res.viable, rank, np.inf)
+        best = np.argmin(score, axis=1)
+        fallback = np.argmin(rank, axis=1)
+        rows = np.arange(vc.shape[0])
+        ok = np.isfinite(score[rows, best])
+        pick = np.where(ok, best, fallback)
+        v_n = _CANDIDATES[pick]
+        chosen = transition(vc, dy1, dy2, sgn, dd, dth, v_n, dz, self.omega, self.h_apex)
+        keep_standing = (vc <= 0.0) & stop
+        ok = ok | keep_standing
+        return np.where(ok, v_n, np.nan), ok, chosen
+
+    # -- one decision ---------------------------------------------------------------------
+
+    def decide(self, state: ApexState, action: KeyframeAction) -> Decision:
+        """P(s_c, a) for one concrete action, with the reason when nothing is viable."""
+        if state.standing and action.c_stop:
+            return Decision(state, action, 0.0)
+        v_n, ok, step = self.choose(state.v_apex, state.dy1, state.dy2, action.i_st.lateral_sign,
+                                    action.d, action.dtheta, action.dz_foot, action.c_stop)
+        if not ok[0]:
+            failed = step.failed(0) or ("no allowed next velocity",)
+            return Decision(None, action, math.nan,
+                            "no viable transition: the preferred candidate fails " + ", ".join(failed))
+        nxt = ApexState(v_apex=float(v_n[0]), z_apex=state.z_apex + action.dz_foot,
+                        dy1=float(step.dy1_n[0]), dy2=float(step.dy2_n[0]))
+        return Decision(nxt, action, float(v_n[0]))
+
+    def next_state(self, state: ApexState, action: KeyframeAction) -> ApexState | None:
+        """Contract C5: the next apex state, or None when no viable transition exists."""
+        return self.decide(state, action).next_state
+
+    def decide_discrete(self, state: ApexState, action: DiscreteAction) -> Decision:
+        """P(s_c, a) for an action of the action planner (C7 vocabulary): tries the step
+        lengths of the commanded range in the order of the module docstring and returns the
+        first viable decision (or the rejection of the nominal length)."""
+        dtheta = action.heading_change.radians
+        lengths = step_lengths(action.step_length.value, steering=dtheta != 0.0)
+        first: Decision | None = None
+        for d in lengths:
+            concrete = KeyframeAction(d=d, dtheta=dtheta, dz_foot=action.step_height.metres,
+                                      i_st=action.i_st, c_stop=action.c_stop)
+            decision = self.decide(state, concrete)
+            if decision.ok:
+                return decision
+            first = first or decision
+        assert first is not None
+        return first
+
+
+def step_lengths(range_name: str, steering: bool) -> tuple[float, ...]:
+    """Step lengths [m] the policy tries for a step-length range, best first (module
+    docstring): multiples of 0.1 m nearest 0.4 m for straight walking, multiples of 0.05 m
+    nearest the middle of the range when steering; ties towards the shorter step."""
+    lo, hi = K.STEP_LENGTH_RANGES[range_name]
+    cands = K.step_length_candidates(range_name)
+    if steering:
+        nominal = 0.5 * (lo + hi)
+    else:
+        cands = tuple(c for c in cands if abs(round(c / 0.1) * 0.1 - c) < 1e-9)
+        nominal = K.STRAIGHT_STEP_LENGTH
+    return tuple(sorted(cands, key=lambda c: (round(abs(c - nominal), 9), c)))
+
+
+def steady_state(v_apex: float, stance: Foot | str, dy2_magnitude: float = 0.05, z_apex: float = K.H_APEX,
+                 d: float = K.STRAIGHT_STEP_LENGTH) -> ApexState:
+    """The apex state of periodic straight walking at ``v_apex`` [m/s] on ``stance`` with
+    |Delta y_2| = ``dy2_magnitude`` [m] (default 5 cm, a Cassie-like stance width) and step
+    length ``d`` [m]."""
+    from psp.transition import steady_indicators
+
+    sgn = Foot(stance).lateral_sign
+    dy2 = sgn * dy2_magnitude
+    return ApexState(v_apex=v_apex, z_apex=z_apex, dy1=float(steady_indicators(v_apex, dy2, d)), dy2=dy2)
+
+
+def standing_state(z_apex: float = K.H_APEX) -> ApexState:
+    """The stopped state: CoM at rest over the stance foot (v_apex = 0, indicators 0)."""
+    return ApexState(v_apex=0.0, z_apex=z_apex, dy1=0.0, dy2=0.0)
+
+
+__all__ = ["CHECKS", "Decision", "KeyframePolicy", "standing_state", "steady_state", "step_lengths"]
