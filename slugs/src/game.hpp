@@ -1,0 +1,62 @@
+// The symbolic GR(1) game: BuDDy set-up, variable layout and the specification as BDDs.
+#pragma once
+
+#include <bdd.h>
+
+#include <string>
+#include <vector>
+
+#include "spec.hpp"
+
+namespace gk {
+
+/// BDD variable of the current (unprimed) copy of bit k, and of its next (primed) copy.
+/// The two are adjacent in the initial order and kept together by a reordering block,
+/// so renaming between them (bdd_replace) never has to move nodes across levels.
+inline int cur_var(int bit) { return 2 * bit; }
+inline int next_var(int bit) { return 2 * bit + 1; }
+
+/// Options of the BDD package.
+struct BddOptions {
+    bool reorder = true;   ///< dynamic variable reordering (sifting over the x/x' blocks)
+    bool verbose = false;  ///< report reordering and garbage collections on stderr
+};
+
+/// The game of a Spec (Bloem et al., JCSS 2012, Sec. 3): theta_e, theta_s, rho_e, rho_s as
+/// BDDs, the liveness goals (never empty: an empty section is the single goal TRUE), and
+/// the cubes and renamings the fixpoint algorithms need.
+class Game {
+public:
+    /// Initialises BuDDy (once per process) with a node table sized from the spec, and
+    /// translates every section into a BDD.
+    Game(const Spec& spec, const BddOptions& opts);
+    ~Game();
+    Game(const Game&) = delete;
+    Game& operator=(const Game&) = delete;
+
+    const Spec& spec;
+    int n_in, n_out;
+    bdd env_init, sys_init, env_trans, sys_trans;
+    std::vector<bdd> env_goals, sys_goals;
+
+    bdd cube_cur_in, cube_cur_out, cube_cur;        ///< x, y, x&y
+    bdd cube_next_in, cube_next_out, cube_next;     ///< x', y', x'&y'
+
+    /// f with every unprimed bit renamed to its primed copy (f over unprimed bits only).
+    bdd prime(const bdd& f) const { return bdd_replace(f, to_next_); }
+    /// f with every primed bit renamed to its unprimed copy (f over primed bits only).
+    bdd unprime(const bdd& f) const { return bdd_replace(f, to_cur_); }
+
+    /// The literal of the given BDD variable with value `v`.
+    static bdd literal(int var, bool v) { return v ? bdd_ithvar(var) : bdd_nithvar(var); }
+
+    /// Switches dynamic reordering off (explicit extraction wants stable BDD sizes only).
+    void freeze_order() { bdd_disable_reorder(); }
+
+private:
+    bddPair* to_next_ = nullptr;
+    bddPair* to_cur_ = nullptr;
+    bdd translate_section(const std::vector<bdd>& node_bdds, Section s) const;
+};
+
+}  // namespace gk

@@ -1,0 +1,110 @@
+// GR(1) realizability (see gr1.hpp for the fixpoint formula).
+#include "gr1.hpp"
+
+#include <cstdio>
+
+namespace gk {
+
+bool initial_condition_holds(const Game& g, const bdd& w, bool robotics) {
+    if (robotics) return bdd_imp(g.env_init & g.sys_init, w) == bddtrue;
+    bdd some_output = bdd_appex(g.sys_init, w, bddop_and, g.cube_cur_out);
+    return bdd_appall(g.env_init, some_output, bddop_imp, g.cube_cur_in) == bddtrue;
+}
+
+Gr1Result solve_gr1(const Game& g, const SolveOptions& opts) {
+    Gr1Result res;
+    const size_t nj = g.sys_goals.size(), ni = g.env_goals.size();
+
+    // rho_s & !J^e_i, the transitions that stay in X without the environment goal.
+    std::vector<bdd> sys_trans_not_goal(ni);
+    for (size_t i = 0; i < ni; ++i) sys_trans_not_goal[i] = g.sys_trans & !g.env_goals[i];
+    const bdd not_env_trans = !g.env_trans;
+
+    // Recycled inner fixpoints: recycled[j][k][i] from the previous Z iteration;
+    // recycled_final[j] says whether its last layer confirmed the Y fixpoint (then it bounds
+    // every later layer too).
+    std::vector<std::vector<std::vector<bdd>>> recycled(nj);
+    std::vector<bool> recycled_final(nj, false);
+
+    std::vector<GoalLayers> layers(opts.keep_layers ? nj : 0);
+
+    bdd z = bddtrue;
+    for (;;) {
+        ++res.outer_iterations;
+        bdd z_next = z;
+        const bdd z_primed = g.prime(z);
+        for (size_t j = 0; j < nj; ++j) {
+            const bdd goal_and_z = g.sys_goals[j] & z_primed;
+            std::vector<std::vector<bdd>> this_rec;
+            bool this_final = false;
+            if (opts.keep_layers) {
+                layers[j].y_below.clear();
+                layers[j].x.clear();
+            }
+            bdd y = bddfalse;
+            size_t layers_count = 0;
+            for (size_t k = 0;; ++k, ++layers_count) {
+                // Targets that do not depend on X: the goal inside Z, or a lower Y layer.
+                const bdd reach = goal_and_z | g.prime(y);
+                // !rho_e | exists y'. rho_s & reach   (over x, y, x')
+                const bdd fixed_part = not_env_trans | bdd_appex(g.sys_trans, reach, bddop_and, g.cube_next_out);
+                std::vector<bdd> xs(ni);
+                bdd y_next = y;
+                for (size_t i = 0; i < ni; ++i) {
+                    bdd x = z;
+                    if (opts.recycling && !recycled[j].empty()) {
+                        if (k < recycled[j].size()) x &= recycled[j][k][i];
+                        else if (recycled_final[j]) x &= recycled[j].back()[i];
+                    }
+                    if (sys_trans_not_goal[i] == bddfalse) {
+                        x &= bdd_forall(fixed_part, g.cube_next_in);
+                    } else {
+                        for (;;) {
+                            // forall x'. (!rho_e | exists y'. rho_s & (reach | (!J^e_i & X')))
+                            bdd stay = bdd_appex(sys_trans_not_goal[i], g.prime(x), bddop_and, g.cube_next_out);
+                            bdd x_new = bdd_appall(fixed_part, stay, bddop_or, g.cube_next_in) & x;
+                            if (x_new == x) break;
+                            x = x_new;
+                        }
+                    }
+                    xs[i] = x;
+                    y_next |= x;
+                }
+                if (opts.recycling) this_rec.push_back(xs);
+                if (y_next == y) {
+                    this_final = true;
+                    break;
+                }
+                if (opts.keep_layers) {
+                    layers[j].y_below.push_back(y);
+                    layers[j].x.push_back(xs);
+                }
+                y = y_next;
+                if (y == z) break;  // Y is bounded by Z: no further layer can add states
+            }
+            if (opts.recycling) {
+                recycled[j].swap(this_rec);
+                recycled_final[j] = this_final;
+            }
+            z_next &= y;
+            if (opts.verbose)
+                std::fprintf(stderr, "[gr1] Z iteration %d, goal %zu: %zu Y layers, |Z| = %d nodes, table %d nodes\n",
+                             res.outer_iterations, j, layers_count, bdd_nodecount(z_next), bdd_getnodenum());
+            if (opts.early_exit && !initial_condition_holds(g, z_next, opts.robotics_semantics)) {
+                res.realizable = false;
+                res.complete = false;
+                res.winning = z_next;
+                return res;
+            }
+        }
+        if (z_next == z) break;
+        z = z_next;
+    }
+    res.complete = true;
+    res.winning = z;
+    res.realizable = initial_condition_holds(g, z, opts.robotics_semantics);
+    res.layers.swap(layers);
+    return res;
+}
+
+}  // namespace gk

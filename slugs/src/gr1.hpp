@@ -1,0 +1,51 @@
+// GR(1) realizability: the Piterman-Pnueli-Sa'ar triple fixpoint for the system player.
+#pragma once
+
+#include <vector>
+
+#include "game.hpp"
+
+namespace gk {
+
+struct SolveOptions {
+    bool robotics_semantics = false;  ///< --sysInitRoboticsSemantics
+    bool recycling = false;           ///< --fixedPointRecycling
+    bool keep_layers = false;         ///< memorise the Y/X layers for strategy extraction
+    bool early_exit = true;           ///< stop as soon as the initial condition fails
+    bool verbose = false;             ///< progress on stderr
+};
+
+/// The memorised layers of the middle (mu Y) fixpoint for one system goal j, in the last
+/// iteration of the outer fixpoint (Bloem et al., JCSS 2012, Sec. 5): layer k was computed
+/// from `y_below[k]` (the Y value before it; FALSE for k = 0) and has one inner value
+/// `x[k][i]` per environment goal i.
+struct GoalLayers {
+    std::vector<bdd> y_below;
+    std::vector<std::vector<bdd>> x;
+};
+
+/// Result of solving the game for the system.
+struct Gr1Result {
+    bool realizable = false;
+    bool complete = false;             ///< the winning region was computed to its fixpoint
+    bdd winning;                       ///< Z (over unprimed bits); an over-approximation if !complete
+    std::vector<GoalLayers> layers;    ///< per system goal (keep_layers only)
+    int outer_iterations = 0;
+};
+
+/// Solves the game (Piterman, Pnueli, Sa'ar, VMCAI 2006; Bloem et al., JCSS 2012, eq. (6)):
+///
+///   W = nu Z. /\_j mu Y. \/_i nu X. cpre( (J^s_j & Z') | Y' | (!J^e_i & X') )
+///   cpre(T) = forall x'. (rho_e -> exists y'. (rho_s & T))
+///
+/// Goals are read on transitions (they may use primed bits), as SLUGS does. X is
+/// restricted below Z (sound: at the fixpoint every Y_j equals Z), which lets the mu Y
+/// loop stop as soon as Y reaches Z. With `recycling`, each nu X starts from its value in
+/// the previous Z iteration (an upper bound, since Z only shrinks).
+Gr1Result solve_gr1(const Game& g, const SolveOptions& opts);
+
+/// Whether the winning region `w` satisfies the initial condition: standard semantics
+/// forall x. theta_e -> exists y. theta_s & w; robotics semantics theta_e & theta_s -> w.
+bool initial_condition_holds(const Game& g, const bdd& w, bool robotics);
+
+}  // namespace gk

@@ -1,0 +1,99 @@
+// slugs: a GR(1) synthesizer with SLUGS's command line and formats (contract C1).
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "counter.hpp"
+#include "diagnostics.hpp"
+#include "game.hpp"
+#include "gr1.hpp"
+#include "options.hpp"
+#include "parser.hpp"
+#include "strategy.hpp"
+
+namespace {
+
+/// Writes `text` to the output file (or standard output when `path` is empty).
+bool emit(const std::string& path, const std::string& text) {
+    if (path.empty()) {
+        std::cout << text;
+        std::cout.flush();
+        return static_cast<bool>(std::cout);
+    }
+    std::ofstream f(path, std::ios::binary);
+    if (!f) return false;
+    f << text;
+    f.close();
+    return static_cast<bool>(f);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int run(const gk::Options& opts) {
+    auto t0 = std::chrono::steady_clock::now();
+    gk::Spec spec = gk::read_slugsin(opts.input);
+    gk::BddOptions bopts;
+    bopts.reorder = !opts.no_reorder;
+    bopts.verbose = opts.verbose;
+    gk::Game game(spec, bopts);
+    if (opts.verbose) std::fprintf(stderr, "[slugs] parsed and translated in %.3f s\n", seconds_since(t0));
+
+    gk::SolveOptions sopts;
+    sopts.robotics_semantics = opts.robotics;
+    sopts.recycling = opts.recycling;
+    sopts.keep_layers = opts.explicit_strategy;
+    sopts.verbose = opts.verbose;
+    gk::Gr1Result res = gk::solve_gr1(game, sopts);
+    if (opts.verbose)
+        std::fprintf(stderr, "[slugs] solved in %.3f s (%d outer iterations)\n", seconds_since(t0), res.outer_iterations);
+
+    std::cerr << (res.realizable ? "RESULT: Specification is realizable.\n" : "RESULT: Specification is unrealizable.\n");
+    const bool env_init_empty = game.env_init == bddfalse;
+    if (res.realizable && env_init_empty)
+        std::cerr << "slugs: note: ENV_INIT is unsatisfiable, so the specification is realizable with no initial state\n";
+
+    std::ostringstream text;
+    bool write = false;
+    if (opts.explicit_strategy && res.realizable) {
+        game.freeze_order();
+        gk::write_explicit_strategy(game, res, opts.json, text);
+        write = true;
+    } else if (opts.counter_strategy && !res.realizable) {
+        res = gk::Gr1Result();  // free the system's layers before the dual fixpoint
+        gk::EnvSolution env = gk::solve_env(game);
+        game.freeze_order();
+        gk::write_counterstrategy(game, env, opts.robotics, text);
+        write = true;
+    }
+    if (write && !emit(opts.output, text.str())) {
+        std::fprintf(stderr, "%s: error: cannot write the output file\n", opts.output.empty() ? "<stdout>" : opts.output.c_str());
+        return 1;
+    }
+    if (opts.verbose) std::fprintf(stderr, "[slugs] done in %.3f s\n", seconds_since(t0));
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    gk::Options opts;
+    int rc = gk::parse_options(argc, argv, opts);
+    if (rc == 2) return 0;
+    if (rc != 0) return 1;
+    try {
+        return run(opts);
+    } catch (const gk::SpecError& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 1;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "slugs: error: out of memory\n");
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "slugs: internal error: %s\n", e.what());
+        return 1;
+    }
+}

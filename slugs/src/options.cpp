@@ -1,0 +1,83 @@
+// Command-line parsing (see options.hpp).
+#include "options.hpp"
+
+#include <cstdio>
+#include <cstring>
+
+namespace gk {
+namespace {
+
+/// SLUGS flags this synthesizer does not implement: refused with a clear message.
+const char* const kUnsupported[] = {
+    "--symbolicStrategy", "--simpleSymbolicStrategy", "--computeWeakenedSafetyAssumptions", "--biasForAction",
+    "--computeCNFFormOfTheSpecification", "--simpleRecovery", "--interactiveStrategy", "--IROSfastslow",
+    "--analyzeInterleaving", "--analyzeInitialPositions", "--restrictToReachableStates", "--analyzeAssumptions",
+    "--analyzeSafetyLivenessInteraction", "--computeInterestingRunOfTheSystem", "--computeAbstractWinningTrace",
+    "--extractExplicitPermissiveStrategy", "--computeIncompleteInformationEstimator", "--nonDeterministicMotion",
+    "--twoDimensionalCost", "--cooperativeGR1Strategy",
+};
+
+void usage(FILE* out) {
+    std::fputs(
+        "usage: slugs [--explicitStrategy [--jsonOutput]] [--counterStrategy] [--fixedPointRecycling]\n"
+        "             [--sysInitRoboticsSemantics] INPUT.slugsin [OUTPUT]\n"
+        "Decides GR(1) realizability of INPUT (verdict on stderr); --explicitStrategy writes a\n"
+        "strategy for a realizable spec, --counterStrategy an environment strategy for an\n"
+        "unrealizable one, to OUTPUT or standard output. See docs/slugs.md.\n",
+        out);
+}
+
+}  // namespace
+
+int parse_options(int argc, char** argv, Options& opts) {
+    int positional = 0;
+    for (int k = 1; k < argc; ++k) {
+        const char* a = argv[k];
+        if (a[0] == '-' && a[1] != '\0') {
+            if (!std::strcmp(a, "--explicitStrategy")) opts.explicit_strategy = true;
+            else if (!std::strcmp(a, "--jsonOutput")) opts.json = true;
+            else if (!std::strcmp(a, "--counterStrategy")) opts.counter_strategy = true;
+            else if (!std::strcmp(a, "--fixedPointRecycling")) opts.recycling = true;
+            else if (!std::strcmp(a, "--sysInitRoboticsSemantics")) opts.robotics = true;
+            else if (!std::strcmp(a, "--noReordering")) opts.no_reorder = true;
+            else if (!std::strcmp(a, "--verbose")) opts.verbose = true;
+            else if (!std::strcmp(a, "--help") || !std::strcmp(a, "-h")) {
+                usage(stdout);
+                return 2;
+            } else {
+                for (const char* u : kUnsupported) {
+                    if (!std::strcmp(a, u)) {
+                        std::fprintf(stderr, "slugs: error: option '%s' of SLUGS is not supported by this synthesizer (see docs/slugs.md)\n", a);
+                        return 1;
+                    }
+                }
+                std::fprintf(stderr, "slugs: error: unknown option '%s' (try --help)\n", a);
+                return 1;
+            }
+        } else {
+            if (positional == 0) opts.input = a;
+            else if (positional == 1) opts.output = a;
+            else {
+                std::fprintf(stderr, "slugs: error: unexpected argument '%s' (at most an input and an output file)\n", a);
+                return 1;
+            }
+            ++positional;
+        }
+    }
+    if (opts.input.empty()) {
+        std::fprintf(stderr, "slugs: error: no input file given\n");
+        usage(stderr);
+        return 1;
+    }
+    if (opts.json && !opts.explicit_strategy) {
+        std::fprintf(stderr, "slugs: error: --jsonOutput needs --explicitStrategy\n");
+        return 1;
+    }
+    if (opts.counter_strategy && (opts.explicit_strategy || opts.json)) {
+        std::fprintf(stderr, "slugs: error: --counterStrategy cannot be combined with --explicitStrategy or --jsonOutput\n");
+        return 1;
+    }
+    return 0;
+}
+
+}  // namespace gk
