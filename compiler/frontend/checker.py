@@ -1,0 +1,1421 @@
+"""Semantics of ``.ltl``: names, types, section rules, the GR(1) fragment, expansion.
+
+:func:`check_file` reads a spec (and its imports), checks it and returns a
+:class:`compiler.structured.StructuredSpec` (contract C3), or raises :class:`SpecError` with
+every problem found. The language is documented in ``docs/language.md``.
+
+How it works. Statements are collected from every file (imports inlined where they appear,
+each file once). Declarations are registered first so that names can be used before their
+statement. Each clause is then *evaluated* by a compile-time interpreter over the parse tree:
+constants fold, quantifiers and parameterised macros expand, and what is left is a formula
+over the declared variables (:mod:`compiler.frontend.formula`). Integer arithmetic that
+structuredslugs can express stays symbolic (``x + 1 <= y'``); anything else over variables
+(built-ins such as ``adjacent(robot, robot')``, comparisons between differently encoded
+cells) is expanded over the finite domains of the variables involved into a decision tree
+whose equal branches are merged, so ``adjacent(robot, robot')`` becomes, per current cell,
+the compact set of allowed next cells. ``next(e)`` primes every variable of the value of
+``e``; a second prime is the "nested next" error.
+
+The GR(1) shape of a clause (paper Sec. IV-C; SLUGS's sections) is read off the top of its
+tree: ``initially F``/``F``, ``always F``, ``always eventually F``, with ``forall`` and ``&``
+over such clauses splitting into several clauses; every other temporal operator is reported.
+"""
+
+from __future__ import annotations
+
+import difflib
+import itertools
+import re
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+from typing import Any, Callable
+
+from lark import Token, Tree
+
+from compiler.diagnostics import Diagnostic, SpecError
+from compiler.frontend import formula as fm
+from compiler.frontend.parser import parse_text
+from compiler.frontend.types import (
+    BOOL, ERR, _Err, AmbiguousEnum, CasesT, CellType, Const, EnumType, IntType, LinT, OpaqueT, SetType,
+    SetVal, Term, VarInfo, VarT, same_family,
+)
+
+Pos = tuple[str, int, int]
+
+#: Largest number of variable-value combinations one expression may be expanded over.
+MAX_EXPANSION = 400_000
+
+BUILTINS = {
+    "adjacent": "adjacent(a, b)", "distance": "distance(a, b)", "row": "row(a)", "col": "col(a)",
+    "height": "height(a)", "visible": "visible(a, b) or visible(a, b, range)",
+    "rows": "rows(first, last)", "cols": "cols(first, last)", "block": "block(corner, corner)",
+    "cells": "cells(map)", "free": "free(map)", "obstacles": "obstacles(map)",
+}
+_CELL_NAME = re.compile(r"^r(\d+)c(\d+)$")
+_TEMPORAL = ("always", "eventually", "initially")
+
+
+@dataclass(eq=False)
+class Sym:
+    """A global name: ``kind`` in const, define, var, type, enumval, map, cell, region, belief."""
+
+    kind: str
+    name: str
+    pos: Pos
+    node: Any = None
+    value: Any = None
+    state: str = ""          # "" | "busy" | "done" for lazily evaluated symbols
+    path: str = ""
+    params: tuple[str, ...] | None = None
+
+
+@dataclass(eq=False)
+class MapInfo:
+    name: str
+    grid: Any
+    pos: Pos
+    visibility_range: float | None = None
+    ctype: CellType | None = None
+
+
+@dataclass
+class ClauseOut:
+    section: str
+    node: fm.Node
+    origin: Pos
+
+
+class _Fatal(Exception):
+    """Stops checking a file set that cannot be read at all."""
+
+
+class Checker:
+    """One compilation: collects diagnostics, symbols, variables and clauses."""
+
+    def __init__(self) -> None:
+        self.diags: list[Diagnostic] = []
+        self.sources: dict[str, str] = {}
+        self.globals: dict[str, Sym] = {}
+        self.items: list[tuple[str, Tree]] = []
+        self.variables: list[VarInfo] = []
+        self.maps: list[MapInfo] = []
+        self.clauses: list[ClauseOut] = []
+        self.spec_name: str | None = None
+        self.path = ""
+        self.uses: dict[str, Pos] = {}
+        self.expanding: list[str] = []
+        self.enum_of_node: dict[int, EnumType] = {}
+        self.loaded: set[str] = set()
+        self.syntax_failed = False
+        self.render_cache: dict[fm.Node, str] = {}
+
+    # ------------------------------------------------------------------ diagnostics
+    def error(self, where, message: str):
+        if isinstance(where, tuple):
+            path, line, col = where
+        else:
+            path, (line, col) = self.path, _line_col(where)
+        self.diags.append(Diagnostic(path, line, col, message))
+        return ERR
+
+    def pos(self, node) -> Pos:
+        line, col = _line_col(node)
+        return (self.path, line, col)
+
+    # ------------------------------------------------------------------ loading
+    def load(self, path: str, display: str, stack: tuple[str, ...], site: Pos | None) -> None:
+        real = str(Path(path).resolve())
+        if real in stack:
+            chain = " -> ".join(Path(p).name for p in stack[stack.index(real):] + (real,))
+            self.error(site, f"cyclic import: {chain}")
+            return
+        if real in self.loaded:
+            return
+        self.loaded.add(real)
+        try:
+            text = Path(path).read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else "cannot be read as UTF-8 text"
+            if site is None:
+                self.diags.append(Diagnostic(display, 1, 1, f"cannot read the spec: {reason}"))
+            else:
+                self.error(site, f"cannot import {display!r}: {reason}")
+            return
+        self.sources[display] = text
+        try:
+            tree = parse_text(text, display)
+        except SpecError as exc:
+            self.diags.extend(exc.diagnostics)
+            self.syntax_failed = True
+            return
+        for item in tree.children:
+            if item.data == "import_decl":
+                self.path = display
+                tok = item.children[0]
+                target = str(tok)[1:-1]
+                target_path = str(Path(path).parent / target)
+                target_display = str(Path(display).parent / target) if Path(display).parent != Path(".") else target
+                self.load(target_path, target_display, stack + (real,), self.pos(tok))
+            else:
+                self.items.append((display, item))
+
+    # ------------------------------------------------------------------ registration
+    def declare(self, sym: Sym, node) -> None:
+        if sym.name in BUILTINS or sym.name in ("true", "false", "next"):
+            self.error(self.pos(node), f"'{sym.name}' is a built-in name and cannot be redeclared")
+            return
+        old = self.globals.get(sym.name)
+        if old is not None:
+            if old.kind == "enumval" and sym.kind == "enumval":
+                old.value = old.value + sym.value
+                return
+            self.error(self.pos(node), f"'{sym.name}' is already declared at "
+                                       f"{old.pos[0]}:{old.pos[1]}:{old.pos[2]}")
+            return
+        self.globals[sym.name] = sym
+
+    def register(self) -> None:
+        for path, item in self.items:
+            self.path = path
+            kind = item.data
+            ch = item.children
+            if kind == "spec_decl":
+                self.spec_name = str(ch[0])
+            elif kind == "const_decl":
+                self.declare(Sym("const", str(ch[0]), self.pos(ch[0]), node=ch[1], path=path), ch[0])
+            elif kind == "type_decl":
+                self.declare(Sym("type", str(ch[0]), self.pos(ch[0]), node=ch[1], path=path), ch[0])
+                self.register_enum(ch[1], str(ch[0]))
+            elif kind == "var_decl":
+                for tok in ch[1:-1]:
+                    self.declare(Sym("var", str(tok), self.pos(tok), node=item, path=path), tok)
+                self.register_enum(ch[-1], str(ch[1]))
+            elif kind == "define_decl":
+                params = None
+                body = ch[-1]
+                if len(ch) == 3:
+                    params = tuple(str(p) for p in ch[1].children)
+                    if len(set(params)) != len(params):
+                        self.error(self.pos(ch[1]), f"repeated parameter name in define '{ch[0]}'")
+                self.declare(Sym("define", str(ch[0]), self.pos(ch[0]), node=body, path=path,
+                                 params=params), ch[0])
+            elif kind == "map_decl":
+                self.build_map(item)
+            elif kind == "belief_decl":
+                self.declare(Sym("belief", str(ch[0]), self.pos(ch[0]), node=item, path=path), ch[0])
+
+    def register_enum(self, type_node, label: str) -> None:
+        if isinstance(type_node, Tree) and type_node.data == "enum_type":
+            names = [str(t) for t in type_node.children]
+            enum = EnumType(tuple(names), label)
+            self.enum_of_node[id(type_node)] = enum
+            seen: set[str] = set()
+            for i, tok in enumerate(type_node.children):
+                if str(tok) in seen:
+                    self.error(self.pos(tok), f"enum value '{tok}' is listed twice")
+                    continue
+                seen.add(str(tok))
+                self.declare(Sym("enumval", str(tok), self.pos(tok), value=((enum, i),)), tok)
+
+    # ------------------------------------------------------------------ maps
+    def build_map(self, item: Tree) -> None:
+        from compiler import maps as gm
+
+        name_tok = item.children[0]
+        info = MapInfo(str(name_tok), None, self.pos(name_tok))
+        self.declare(Sym("map", info.name, info.pos, value=info), name_tok)
+        layout = heights = regions_rows = None
+        cell_size = 1.0
+        legend: dict[str, float] = {str(d): float(d) for d in range(10)}
+        renames: list[tuple[Token, Token]] = []
+        region_terms: list[tuple[Token, Tree]] = []
+        names: dict[str, Any] = {}
+        name_pos: dict[str, Pos] = {}
+        for sub in item.children[1:]:
+            kind = sub.data
+            if kind == "map_cell_size":
+                cell_size = float(self.number(sub.children[0]))
+            elif kind == "map_layout":
+                layout = sub.children
+            elif kind == "map_heights":
+                heights = sub.children
+            elif kind == "map_regions":
+                regions_rows = sub.children
+            elif kind == "map_height":
+                ch = str(sub.children[0])[1:-1]
+                if len(ch) != 1:
+                    self.error(self.pos(sub.children[0]), "a height legend entry names one character, e.g. height \"1\" = 0.3")
+                else:
+                    legend[ch] = float(self.number(sub.children[1]))
+            elif kind == "map_range":
+                info.visibility_range = self.number(sub.children[0])
+            elif kind == "map_region":
+                target = sub.children[1]
+                if isinstance(target, Token) and target.type == "STRING":
+                    renames.append((sub.children[0], target))
+                else:
+                    region_terms.append((sub.children[0], target))
+            elif kind == "map_named_cell":
+                nm, target = sub.children
+                name_pos[str(nm)] = self.pos(nm)
+                if target.type == "STRING":
+                    names[str(nm)] = str(target)[1:-1]
+                else:
+                    m = _CELL_NAME.match(str(target))
+                    if m is None:
+                        self.error(self.pos(target), f"expected a cell such as r1c2 or a layout mark in quotes, found '{target}'")
+                        continue
+                    names[str(nm)] = (int(m.group(1)), int(m.group(2)))
+        if layout is None:
+            self.error(info.pos, f"map '{info.name}' has no layout")
+            return
+        try:
+            grid = gm.GridMap.from_ascii([str(t)[1:-1] for t in layout], cell_size=cell_size,
+                                         origin=self.origin(layout, gm))
+            if heights is not None:
+                grid = grid.with_heights([str(t)[1:-1] for t in heights], legend, origin=self.origin(heights, gm))
+            if regions_rows is not None:
+                grid = grid.with_regions([str(t)[1:-1] for t in regions_rows], origin=self.origin(regions_rows, gm))
+            if names:
+                grid = grid.with_names(names, positions=name_pos)
+        except SpecError as exc:
+            self.diags.extend(exc.diagnostics)
+            return
+        info.grid = grid
+        info.ctype = CellType(info.name, info)
+        regions = dict(grid.regions)
+        for nm, ch in renames:
+            letter = str(ch)[1:-1]
+            if letter not in regions:
+                self.error(self.pos(ch), f"region letter {ch} does not occur in the regions layer of '{info.name}'")
+                continue
+            regions[str(nm)] = regions.pop(letter)
+        for nm, cells in regions.items():
+            self.declare(Sym("region", nm, info.pos if nm not in {str(n) for n, _ in renames}
+                             else self.pos(next(n for n, _ in renames if str(n) == nm)),
+                             value=SetVal(info.ctype, tuple(sorted(cells))), state="done"), name_tok)
+        for nm, cell in grid.names.items():
+            self.declare(Sym("cell", nm, name_pos.get(nm, info.pos), value=Const(info.ctype, cell)), name_tok)
+        for nm, node in region_terms:
+            self.declare(Sym("region", str(nm), self.pos(nm), node=node, path=self.path, value=info), nm)
+        self.maps.append(info)
+
+    def origin(self, rows, gm):
+        return gm.Origin(self.path, tuple((t.line, t.column + 1) for t in rows))
+
+    def number(self, node) -> Fraction:
+        if isinstance(node, Tree):
+            value = self.number(node.children[0])
+            return -value if node.data == "neg_number" else value
+        return Fraction(str(node))
+
+    def finish_maps(self) -> None:
+        """Evaluate region terms and store every region in its map's GridMap."""
+        from dataclasses import replace
+
+        for sym in list(self.globals.values()):
+            if sym.kind == "region" and sym.node is not None:
+                self.region_value(sym)
+        for info in self.maps:
+            regions = dict(info.grid.regions)
+            for sym in self.globals.values():
+                if sym.kind == "region" and isinstance(sym.value, SetVal) and \
+                        isinstance(sym.value.elem, CellType) and sym.value.elem.grid is info:
+                    regions[sym.name] = frozenset(sym.value.values)
+            info.grid = replace(info.grid, regions=regions)
+
+    def region_value(self, sym: Sym):
+        if sym.state == "done":
+            return sym.value
+        if sym.state == "busy":
+            return self.error(sym.pos, f"region '{sym.name}' is defined in terms of itself")
+        sym.state = "busy"
+        saved, self.path = self.path, sym.path
+        value = self.ev(sym.node, {})
+        self.path = saved
+        info = sym.value
+        if value is not ERR and not (isinstance(value, SetVal) and isinstance(value.elem, CellType)):
+            value = self.error(self.pos(sym.node), f"region '{sym.name}' must be a set of cells")
+        elif value is not ERR and value.elem.grid is not info:
+            value = self.error(self.pos(sym.node), f"region '{sym.name}' holds cells of another map")
+        sym.value, sym.state = value, "done"
+        return value
+
+    def the_map(self, where) -> MapInfo | None:
+        good = [m for m in self.maps if m.grid is not None]
+        if len(good) == 1:
+            return good[0]
+        if not good:
+            self.error(where, "no map is declared")
+        else:
+            self.error(where, "several maps are declared: name the map, e.g. free(" + good[0].name + ")")
+        return None
+
+    # ------------------------------------------------------------------ variables
+    def declare_variables(self) -> None:
+        done: set[int] = set()
+        for path, item in self.items:
+            if item.data != "var_decl" or id(item) in done:
+                continue
+            done.add(id(item))
+            self.path = path
+            owner = item.children[0].data
+            ty = self.eval_type(item.children[-1])
+            for tok in item.children[1:-1]:
+                sym = self.globals.get(str(tok))
+                if sym is None or sym.node is not item:
+                    continue
+                if ty is ERR:
+                    sym.value = ERR
+                    continue
+                sym.value = self.make_var(str(tok), owner, ty, self.pos(tok))
+
+    def make_var(self, name: str, owner: str, ty, pos: Pos) -> VarInfo:
+        if ty is BOOL:
+            info = VarInfo(name, owner, BOOL, (False, True), 0, pos)
+        elif isinstance(ty, IntType):
+            info = VarInfo(name, owner, ty, tuple(range(int(ty.lo), int(ty.hi) + 1)), int(ty.lo), pos)
+        elif isinstance(ty, EnumType):
+            info = VarInfo(name, owner, ty, tuple(range(len(ty.values))), 0, pos,
+                           value_names={i: v for i, v in enumerate(ty.values)})
+        else:
+            cells, ctype = ty
+            grid = ctype.grid.grid
+            info = VarInfo(name, owner, ctype, tuple(cells), 0, pos,
+                           value_names={i: grid.value_name(c) for i, c in enumerate(cells)})
+        self.variables.append(info)
+        return info
+
+    def eval_type(self, node):
+        kind = node.data
+        if kind == "bool_type":
+            return BOOL
+        if kind == "range_type":
+            lo, hi = (self.const_int(c) for c in node.children)
+            if lo is ERR or hi is ERR:
+                return ERR
+            if lo > hi:
+                return self.error(self.pos(node), f"empty range {lo}..{hi}")
+            return IntType(lo, hi)
+        if kind == "enum_type":
+            return self.enum_of_node[id(node)]
+        if kind in ("cell_type", "cell_of_type"):
+            if kind == "cell_type":
+                info = self.the_map(self.pos(node))
+            else:
+                sym = self.globals.get(str(node.children[0]))
+                info = sym.value if sym is not None and sym.kind == "map" else None
+                if info is None:
+                    return self.error(self.pos(node.children[0]), f"'{node.children[0]}' is not a map")
+            if info is None or info.grid is None:
+                return ERR
+            return (info.grid.cells, info.ctype)
+        if kind == "cell_in_type":
+            value = self.ev(node.children[0], {})
+            if value is ERR:
+                return ERR
+            if not (isinstance(value, SetVal) and isinstance(value.elem, CellType)):
+                return self.error(self.pos(node.children[0]), "'cell in' needs a region (a set of cells)")
+            if not value.values:
+                return self.error(self.pos(node.children[0]), "the region is empty")
+            return (tuple(sorted(value.values)), value.elem)
+        if kind == "named_type":
+            sym = self.globals.get(str(node.children[0]))
+            if sym is None or sym.kind != "type":
+                return self.error(self.pos(node.children[0]), f"unknown type '{node.children[0]}'" +
+                                  self.suggest(str(node.children[0]), ("type",)))
+            if sym.state == "busy":
+                return self.error(sym.pos, f"type '{sym.name}' is defined in terms of itself")
+            if sym.state != "done":
+                sym.state = "busy"
+                saved, self.path = self.path, sym.path
+                sym.value = self.eval_type(sym.node)
+                self.path = saved
+                sym.state = "done"
+            return sym.value
+        return self.error(self.pos(node), "unknown type")
+
+    def const_int(self, node):
+        value = self.ev(node, {})
+        if value is ERR:
+            return ERR
+        if isinstance(value, Const) and isinstance(value.type, IntType) and Fraction(value.value).denominator == 1:
+            return int(value.value)
+        return self.error(self.pos(node), "expected an integer constant")
+
+    # ------------------------------------------------------------------ clauses
+    def check_clauses(self) -> None:
+        for path, item in self.items:
+            if item.data != "clause":
+                continue
+            self.path = path
+            role = item.children[0].data
+            for kind, tree, env, where in self.clause_parts(item.children[1], {}, self.pos(item)):
+                self.uses = {}
+                value = self.ev(tree, env)
+                node = self.as_formula(value, tree)
+                if node is ERR:
+                    continue
+                section = ("ENV_" if role == "assume" else "SYS_") + kind
+                if self.section_ok(section, node, where, role):
+                    self.clauses.append(ClauseOut(section, node, where))
+
+    def clause_parts(self, tree, env, where):
+        if isinstance(tree, Tree):
+            kind = tree.data
+            if kind == "forall" and _has_temporal(tree):
+                for env2 in self.bindings(tree, env):
+                    yield from self.clause_parts(tree.children[-1], env2, where)
+                return
+            if kind == "conj" and _has_temporal(tree):
+                for sub in tree.children:
+                    yield from self.clause_parts(sub, env, self.pos(sub))
+                return
+            if kind == "always":
+                body = tree.children[0]
+                if isinstance(body, Tree) and body.data == "eventually":
+                    yield "LIVENESS", body.children[0], env, where
+                else:
+                    yield "TRANS", body, env, where
+                return
+            if kind == "initially":
+                yield "INIT", tree.children[0], env, where
+                return
+            if kind == "eventually":
+                body = tree.children[0]
+                if isinstance(body, Tree) and body.data == "always":
+                    self.error(self.pos(tree), "'eventually always' (persistence) is not GR(1); a GR(1) "
+                               "clause is 'initially F', 'always F' or 'always eventually F'")
+                else:
+                    self.error(self.pos(tree), "'eventually' without 'always' is not GR(1): a goal must "
+                               "recur; write 'always eventually F'")
+                return
+        yield "INIT", tree, env, where
+
+    def section_ok(self, section: str, node: fm.Node, where: Pos, role: str) -> bool:
+        ok = True
+        owners = {v.name: v.owner for v in self.variables}
+        for name, primed in sorted(fm.variables(node)):
+            at = self.uses.get(name, where)
+            owner = owners.get(name)
+            if section.endswith("INIT") and primed:
+                self.error(at, f"next value of '{name}' in an initial condition: 'initially' clauses "
+                               "describe the first state only")
+                ok = False
+            elif section == "ENV_INIT" and owner == "sys":
+                self.error(at, f"system variable '{name}' in an environment initial condition: "
+                               "'assume initially' may only mention environment variables")
+                ok = False
+            elif section == "ENV_TRANS" and owner == "sys" and primed:
+                self.error(at, f"next value of system variable '{name}' in an environment assumption: "
+                               "the environment moves first, so 'assume always' may only use next() "
+                               "of environment variables")
+                ok = False
+        return ok
+
+    # ------------------------------------------------------------------ evaluation
+    def ev(self, t, env: dict):
+        """The value of expression tree ``t``: a formula Node, a Term, a SetVal, or ERR."""
+        if isinstance(t, Token):
+            return self.ev_name(t, env)
+        handler = getattr(self, "ev_" + t.data, None)
+        if handler is None:
+            return self.error(self.pos(t), f"unexpected '{t.data}' in an expression")
+        return handler(t, env)
+
+    def ev_int(self, t, env):
+        return Const(IntType(int(t.children[0]), int(t.children[0])), int(t.children[0]), literal=self.pos(t))
+
+    def ev_decimal(self, t, env):
+        v = Fraction(str(t.children[0]))
+        return Const(IntType(v, v), v, literal=self.pos(t))
+
+    def ev_true(self, t, env):
+        return fm.TRUE
+
+    def ev_false(self, t, env):
+        return fm.FALSE
+
+    def ev_name(self, t, env):
+        tok = t.children[0] if isinstance(t, Tree) else t
+        name = str(tok)
+        if name in env:
+            return env[name]
+        sym = self.globals.get(name)
+        if sym is None:
+            m = _CELL_NAME.match(name)
+            if m is not None:
+                cell = (int(m.group(1)), int(m.group(2)))
+                owners = [mi for mi in self.maps if mi.grid is not None and mi.grid.in_bounds(cell)]
+                if len(owners) == 1:
+                    return Const(owners[0].ctype, cell, literal=self.pos(tok))
+                if len(owners) > 1:
+                    return self.error(self.pos(tok), f"cell '{name}' exists in several maps")
+                if self.maps:
+                    sizes = ", ".join(f"{mi.name} is {mi.grid.rows} x {mi.grid.cols}" for mi in self.maps if mi.grid)
+                    return self.error(self.pos(tok), f"cell '{name}' is outside the map ({sizes})")
+            if name in ("cells", "free", "obstacles"):
+                info = self.the_map(self.pos(tok))
+                return self.builtin_region(name, info) if info else ERR
+            if name in BUILTINS:
+                return self.error(self.pos(tok), f"built-in '{name}' needs arguments: {BUILTINS[name]}")
+            return self.error(self.pos(tok), f"unknown name '{name}'" + self.suggest(name, None, env))
+        kind = sym.kind
+        if kind == "var":
+            info = sym.value
+            if info is None or info is ERR:
+                return ERR
+            self.uses.setdefault(name, self.pos(tok))
+            if info.type is BOOL:
+                return fm.boolvar(name)
+            return VarT(info)
+        if kind == "const":
+            return self.lazy(sym, "constant")
+        if kind == "define":
+            if sym.params:
+                return self.error(self.pos(tok), f"'{name}' needs {len(sym.params)} argument(s): "
+                                                 f"{name}({', '.join(sym.params)})")
+            return self.lazy(sym, "define")
+        if kind == "enumval":
+            cands = sym.value
+            if len(cands) == 1:
+                return Const(cands[0][0], cands[0][1], literal=self.pos(tok))
+            return Const(AmbiguousEnum(name, cands), None, literal=self.pos(tok))
+        if kind == "cell":
+            return Const(sym.value.type, sym.value.value, literal=self.pos(tok))
+        if kind == "region":
+            value = self.region_value(sym) if sym.state != "done" else sym.value
+            return value
+        if kind == "type":
+            ty = self.eval_type(sym.node) if sym.state != "done" else sym.value
+            if isinstance(ty, EnumType):
+                return SetVal(ty, tuple(range(len(ty.values))))
+            if isinstance(ty, IntType):
+                return SetVal(IntType(ty.lo, ty.hi), tuple(range(int(ty.lo), int(ty.hi) + 1)))
+            return self.error(self.pos(tok), f"type '{name}' cannot be used as a value here")
+        if kind == "map":
+            return self.error(self.pos(tok), f"'{name}' is a map, not a value")
+        if kind == "belief":
+            return self.error(self.pos(tok), f"'{name}' is a belief declaration, not a value")
+        return self.error(self.pos(tok), f"'{name}' cannot be used here")
+
+    def suggest(self, name: str, kinds, env=None) -> str:
+        pool = [n for n, s in self.globals.items() if kinds is None or s.kind in kinds]
+        if env:
+            pool += list(env)
+        close = difflib.get_close_matches(name, pool, n=1)
+        return f" (did you mean '{close[0]}'?)" if close else ""
+
+    def lazy(self, sym: Sym, what: str):
+        if sym.state == "done":
+            return sym.value
+        if sym.state == "busy":
+            sym.value, sym.state = self.error(sym.pos, f"cyclic {what}: '{sym.name}' depends on itself"), "done"
+            return ERR
+        sym.state = "busy"
+        saved_path, saved_uses = self.path, self.uses
+        self.path = sym.path
+        self.uses = {}
+        value = self.ev(sym.node, {})
+        if what == "constant" and value is not ERR and not _is_constant(value):
+            value = self.error(self.pos(sym.node), f"constant '{sym.name}' must be known at compile time")
+        self.path = saved_path
+        for k, v in self.uses.items():
+            saved_uses.setdefault(k, v)
+        self.uses = saved_uses
+        if sym.state == "busy":
+            sym.value, sym.state = value, "done"
+        return sym.value
+
+    # ---- temporal operators inside expressions
+    def ev_always(self, t, env):
+        return self.error(self.pos(t), "'always' may only begin a clause (GR(1) clauses are "
+                                       "'initially F', 'always F' and 'always eventually F')")
+
+    def ev_eventually(self, t, env):
+        return self.error(self.pos(t), "'eventually' is only allowed as 'always eventually' at the "
+                                       "beginning of a clause (GR(1))")
+
+    def ev_initially(self, t, env):
+        return self.error(self.pos(t), "'initially' may only begin a clause")
+
+    def ev_until(self, t, env):
+        return self.error(self.pos(t), "'until' is not GR(1); express the obligation with an "
+                                       "auxiliary system variable and 'always eventually'")
+
+    # ---- quantifiers
+    def bindings(self, t, env):
+        children = t.children
+        binders = [c for c in children if isinstance(c, Tree) and c.data == "binder"]
+        where = next((c for c in children if isinstance(c, Tree) and c.data == "where"), None)
+
+        def rec(i, cur):
+            if i == len(binders):
+                if where is not None:
+                    cond = self.ev(where.children[0], cur)
+                    if cond is ERR:
+                        return
+                    if cond not in (fm.TRUE, fm.FALSE):
+                        self.error(self.pos(where.children[0]), "the 'where' condition must be known at "
+                                                                "compile time (it may not use variables)")
+                        return
+                    if cond is fm.FALSE:
+                        return
+                yield cur
+                return
+            name_tok, dom = binders[i].children
+            values = self.domain(dom, cur)
+            if values is ERR:
+                return
+            for v in values:
+                nxt = dict(cur)
+                nxt[str(name_tok)] = v
+                yield from rec(i + 1, nxt)
+
+        yield from rec(0, env)
+
+    def domain(self, dom: Tree, env):
+        if dom.data == "range_domain":
+            lo, hi = (self.ev(c, env) for c in dom.children)
+            if lo is ERR or hi is ERR:
+                return ERR
+            for v, c in ((lo, dom.children[0]), (hi, dom.children[1])):
+                if not (isinstance(v, Const) and isinstance(v.type, IntType)):
+                    return self.error(self.pos(c), "range bounds must be integer constants")
+            return [Const(IntType(i, i), i) for i in range(int(lo.value), int(hi.value) + 1)]
+        value = self.ev(dom.children[0], env)
+        if value is ERR:
+            return ERR
+        if not isinstance(value, SetVal):
+            return self.error(self.pos(dom.children[0]), "a quantifier ranges over a region, an enum type, "
+                                                         "a set {a, b} or a range lo..hi")
+        elem = value.elem
+        out = []
+        for v in value.values:
+            ty = IntType(v, v) if isinstance(elem, IntType) else elem
+            out.append(fm.const(v) if elem is BOOL else Const(ty, v))
+        return out
+
+    def ev_forall(self, t, env):
+        body = t.children[-1]
+        parts = []
+        for env2 in self.bindings(t, env):
+            v = self.as_formula(self.ev(body, env2), body)
+            if v is ERR:
+                return ERR
+            parts.append(v)
+        return fm.conj(parts)
+
+    def ev_exists(self, t, env):
+        body = t.children[-1]
+        parts = []
+        for env2 in self.bindings(t, env):
+            v = self.as_formula(self.ev(body, env2), body)
+            if v is ERR:
+                return ERR
+            parts.append(v)
+        return fm.disj(parts)
+
+    # ---- boolean connectives
+    def as_formula(self, v, t):
+        if v is ERR or isinstance(v, fm.Node):
+            return v
+        return self.error(self.pos(t), f"expected a formula, found {_describe(v)}")
+
+    def _binary_formula(self, t, env, build):
+        a = self.as_formula(self.ev(t.children[0], env), t.children[0])
+        b = self.as_formula(self.ev(t.children[-1], env), t.children[-1])
+        if a is ERR or b is ERR:
+            return ERR
+        return build(a, b)
+
+    def ev_conj(self, t, env):
+        return self._binary_formula(t, env, lambda a, b: fm.conj((a, b)))
+
+    def ev_disj(self, t, env):
+        return self._binary_formula(t, env, lambda a, b: fm.disj((a, b)))
+
+    def ev_xor(self, t, env):
+        return self._binary_formula(t, env, fm.xor)
+
+    def ev_implies(self, t, env):
+        return self._binary_formula(t, env, fm.implies)
+
+    def ev_iff(self, t, env):
+        return self._binary_formula(t, env, fm.iff)
+
+    def ev_neg(self, t, env):
+        a = self.as_formula(self.ev(t.children[0], env), t.children[0])
+        return ERR if a is ERR else fm.neg(a)
+
+    # ---- conditionals
+    def ev_ite(self, t, env):
+        ch = t.children
+        conds = [(ch[0], ch[1])]
+        for e in ch[2:-1]:
+            conds.append((e.children[0], e.children[1]))
+        result = self.ev(ch[-1], env)
+        for cnode, vnode in reversed(conds):
+            c = self.as_formula(self.ev(cnode, env), cnode)
+            v = self.ev(vnode, env)
+            if ERR in (c, v, result):
+                return ERR
+            result = self.ite(c, v, result, t)
+        return result
+
+    def ite(self, c, a, b, t):
+        if c is fm.TRUE:
+            return a
+        if c is fm.FALSE:
+            return b
+        if isinstance(a, fm.Node) and isinstance(b, fm.Node):
+            return fm.conj((fm.implies(c, a), fm.implies(fm.neg(c), b)))
+        if isinstance(a, fm.Node) or isinstance(b, fm.Node) or isinstance(a, SetVal) or isinstance(b, SetVal):
+            return self.error(self.pos(t), "both branches of 'if' must be formulas, or both terms")
+        ty = a.type if not isinstance(a.type, AmbiguousEnum) else b.type
+        if not isinstance(a.type, AmbiguousEnum) and not isinstance(b.type, AmbiguousEnum) \
+                and not same_family(a.type, b.type):
+            return self.error(self.pos(t), f"the branches of 'if' have different types "
+                                           f"({a.type.describe()} and {b.type.describe()})")
+        if isinstance(a.type, IntType) and isinstance(b.type, IntType):
+            ty = IntType(min(a.type.lo, b.type.lo), max(a.type.hi, b.type.hi))
+        cases = []
+        for guard, term in ((c, a), (fm.neg(c), b)):
+            if isinstance(term, CasesT):
+                cases.extend((fm.conj((guard, g)), x) for g, x in term.cases)
+            else:
+                cases.append((guard, term))
+        return CasesT(ty, tuple(cases))
+
+    # ---- next
+    def ev_next(self, t, env):
+        return self.prime(self.ev(t.children[0], env), t)
+
+    def ev_prime(self, t, env):
+        return self.prime(self.ev(t.children[0], env), t)
+
+    def prime(self, v, t):
+        if v is ERR or isinstance(v, SetVal):
+            return v
+        nested = lambda: self.error(self.pos(t), "nested next: a GR(1) formula may look at most one "
+                                                 "step ahead")
+        if isinstance(v, fm.Node):
+            p = fm.prime(v)
+            return nested() if p is None else p
+        if isinstance(v, Const):
+            return v
+        if isinstance(v, VarT):
+            return nested() if v.primed else VarT(v.var, True)
+        if isinstance(v, LinT):
+            if any(k[1] for k in v.terms):
+                return nested()
+            return LinT({(k[0], True): x for k, x in v.terms.items()}, v.const, v.type)
+        if isinstance(v, OpaqueT):
+            if any(x.primed for x in v.vars):
+                return nested()
+            return OpaqueT(v.type, tuple(VarT(x.var, True) for x in v.vars), v.fn)
+        if isinstance(v, CasesT):
+            cases = []
+            for g, x in v.cases:
+                pg, px = self.prime(g, t), self.prime(x, t)
+                if pg is ERR or px is ERR:
+                    return ERR
+                cases.append((pg, px))
+            return CasesT(v.type, tuple(cases))
+        return v
+
+    # ---- sets
+    def ev_set(self, t, env):
+        values = []
+        for c in t.children:
+            v = self.ev(c, env)
+            if v is ERR:
+                return ERR
+            if v is fm.TRUE or v is fm.FALSE:
+                values.append(Const(BOOL, v is fm.TRUE))
+                continue
+            if not isinstance(v, Const):
+                return self.error(self.pos(c), "the elements of a set {...} must be known at compile time")
+            values.append(v)
+        typed = [v.type for v in values if not isinstance(v.type, AmbiguousEnum)]
+        elem = typed[0] if typed else None
+        out = []
+        for v, c in zip(values, t.children):
+            if isinstance(v.type, AmbiguousEnum):
+                if not isinstance(elem, EnumType):
+                    # stays ambiguous: resolved when compared with a variable
+                    out.append(v)
+                    continue
+                idx = v.type.resolve(elem)
+                if idx is None:
+                    return self.error(self.pos(c), f"'{v.type.name}' is not a value of {elem.describe()}")
+                out.append(Const(elem, idx))
+            elif not (v.type is BOOL and elem is BOOL) and not same_family(v.type, elem):
+                return self.error(self.pos(c), f"a set mixes {elem.describe()} and {v.type.describe()}")
+            else:
+                out.append(v)
+        if elem is None:
+            return SetVal(values[0].type, tuple(v for v in out))
+        if isinstance(elem, IntType):
+            vals = [v.value for v in out]
+            elem = IntType(min(vals), max(vals))
+        return SetVal(elem, tuple(dict.fromkeys(v.value for v in out)), literal=self.pos(t))
+
+    def ev_member(self, t, env):
+        a = self.ev(t.children[0], env)
+        s = self.ev(t.children[1], env)
+        if a is ERR or s is ERR:
+            return ERR
+        if not isinstance(s, SetVal):
+            return self.error(self.pos(t.children[1]), f"'in' needs a region or a set on its right, found {_describe(s)}")
+        return self.member(a, s, t)
+
+    def member(self, a, s: SetVal, t):
+        if isinstance(s.elem, AmbiguousEnum):     # {left, right} with nothing to resolve it yet
+            target = a.type if isinstance(a, Term) else None
+            if not isinstance(target, EnumType):
+                return self.error(self.pos(t), f"cannot tell which enumeration '{s.elem.name}' belongs to")
+            vals = []
+            for c in s.values:
+                idx = c.type.resolve(target)
+                if idx is None:
+                    return self.error(self.pos(t), f"'{c.type.name}' is not a value of {target.describe()}")
+                vals.append(idx)
+            s = SetVal(target, tuple(vals))
+        if isinstance(a, fm.Node):
+            if s.elem is not BOOL:
+                return self.error(self.pos(t), "a formula can only be a member of a set of booleans")
+            return fm.disj(fm.iff(a, fm.const(v)) for v in s.values)
+        if isinstance(a, SetVal):
+            return self.error(self.pos(t), "'in' needs a value on its left, found a set")
+        if isinstance(a, CasesT):
+            return _guarded((g, self.member(x, s, t)) for g, x in a.cases)
+        if not self.compatible(a.type, s.elem):
+            return self.error(self.pos(t), f"cannot test whether {a.type.describe()} is in a set of "
+                                           f"{s.elem.describe()}")
+        if isinstance(a, Const):
+            return fm.const(a.value in s.values)
+        if isinstance(a, VarT):
+            return self.var_in(a, set(s.values))
+        members = set(s.values)
+        return self.enumerate(self.term_vars(a), lambda vals, f=self.leaf(a, self.term_vars(a)): f(vals) in members, t)
+
+    def compatible(self, a, b) -> bool:
+        if isinstance(a, IntType) and isinstance(b, IntType):
+            return True
+        return same_family(a, b)
+
+    def builtin_region(self, name: str, info: MapInfo) -> SetVal:
+        grid = info.grid
+        cells = {"cells": grid.cells, "free": grid.free_cells,
+                 "obstacles": tuple(sorted(grid.obstacles))}[name]
+        return SetVal(info.ctype, tuple(cells))
+
+    # ---- comparisons and arithmetic
+    def ev_cmp(self, t, env):
+        a = self.ev(t.children[0], env)
+        op = str(t.children[1])
+        b = self.ev(t.children[2], env)
+        if a is ERR or b is ERR:
+            return ERR
+        return self.compare(op, a, b, t)
+
+    def compare(self, op: str, a, b, t):
+        if isinstance(a, SetVal) or isinstance(b, SetVal):
+            return self.error(self.pos(t), f"cannot compare sets with '{op}' (use 'in' for membership)")
+        if isinstance(a, fm.Node) or isinstance(b, fm.Node):
+            if not (isinstance(a, fm.Node) and isinstance(b, fm.Node)):
+                other = b if isinstance(a, fm.Node) else a
+                return self.error(self.pos(t), f"cannot compare a formula with {_describe(other)}")
+            if op == "=":
+                return fm.iff(a, b)
+            if op == "!=":
+                return fm.xor(a, b)
+            return self.error(self.pos(t), f"'{op}' needs integers; booleans only have = and !=")
+        if isinstance(a, CasesT):
+            return _guarded((g, self.compare(op, x, b, t)) for g, x in a.cases)
+        if isinstance(b, CasesT):
+            return _guarded((g, self.compare(op, a, x, t)) for g, x in b.cases)
+        a, b = self.resolve_enums(a, b, t)
+        if a is ERR or b is ERR:
+            return ERR
+        ta, tb = a.type, b.type
+        if not self.compatible(ta, tb):
+            return self.error(self.pos(t), f"cannot compare {ta.describe()} with {tb.describe()}")
+        if op not in ("=", "!=") and not isinstance(ta, IntType):
+            return self.error(self.pos(t), f"'{op}' needs integers; {ta.describe()} values only have = and !=")
+        if isinstance(a, Const) and isinstance(b, Const):
+            return fm.const(_cmp_values(op, a.value, b.value))
+        if op in ("=", "!="):
+            for x, y in ((a, b), (b, a)):
+                if isinstance(x, VarT) and isinstance(y, Const) and y.literal is not None \
+                        and x.var.encode(y.value) is None:
+                    return self.error(y.literal, f"{_value_text(y)} is not a value of '{x.var.name}' "
+                                                 f"({_domain_text(x.var)})")
+        if isinstance(ta, IntType):
+            la, lb = self.linear(a), self.linear(b)
+            if la is not None and lb is not None:
+                terms: dict = {}
+                bounds = {}
+                for lin, sign in ((la, 1), (lb, -1)):
+                    for k, (info, coef) in lin.terms.items():
+                        terms[k] = terms.get(k, 0) + sign * coef
+                        bounds[k] = (info.lo, info.hi)
+                c = Fraction(la.const) - Fraction(lb.const)
+                if c.denominator == 1:
+                    return fm.compare(op, terms, int(c), bounds)
+        else:
+            if isinstance(a, Const):
+                a, b = b, a
+            if isinstance(a, VarT) and isinstance(b, Const):
+                enc = a.var.encode(b.value)
+                if enc is None:
+                    return fm.const(op == "!=")
+                return fm.compare(op, {a.key: 1}, -enc, {a.key: (a.var.lo, a.var.hi)})
+            if isinstance(a, VarT) and isinstance(b, VarT) and a.var.values == b.var.values:
+                return fm.compare(op, {a.key: 1, b.key: -1} if a.key != b.key else {}, 0,
+                                  {a.key: (a.var.lo, a.var.hi), b.key: (b.var.lo, b.var.hi)})
+        vars_ = self.term_vars(a, b)
+        fa, fb = self.leaf(a, vars_), self.leaf(b, vars_)
+        return self.enumerate(vars_, lambda vals: _cmp_values(op, fa(vals), fb(vals)), t)
+
+    def resolve_enums(self, a, b, t):
+        for x, y in ((a, b), (b, a)):
+            if isinstance(x.type, AmbiguousEnum):
+                if isinstance(y.type, EnumType):
+                    idx = x.type.resolve(y.type)
+                    if idx is None:
+                        self.error(x.literal or self.pos(t), f"'{x.type.name}' is not a value of {y.type.describe()}")
+                        return ERR, ERR
+                    fixed = Const(y.type, idx, literal=x.literal)
+                    return (fixed, b) if x is a else (a, fixed)
+                if isinstance(y.type, AmbiguousEnum):
+                    self.error(self.pos(t), f"cannot tell which enumeration '{x.type.name}' and "
+                                            f"'{y.type.name}' belong to")
+                    return ERR, ERR
+                self.error(self.pos(t), f"cannot compare enum value '{x.type.name}' with {y.type.describe()}")
+                return ERR, ERR
+        return a, b
+
+    def linear(self, v) -> LinT | None:
+        if isinstance(v, Const) and isinstance(v.type, IntType):
+            return LinT({}, v.value)
+        if isinstance(v, VarT) and isinstance(v.type, IntType):
+            return LinT({v.key: (v.var, 1)}, 0)
+        if isinstance(v, LinT):
+            return v
+        return None
+
+    def int_term(self, v, t):
+        if v is ERR:
+            return ERR
+        if isinstance(v, Term) and isinstance(v.type, IntType):
+            return v
+        return self.error(self.pos(t), f"expected an integer, found {_describe(v)}")
+
+    def arith(self, t, env, sign: int):
+        a = self.ev(t.children[0], env)
+        b = self.ev(t.children[1], env)
+        if a is ERR or b is ERR:
+            return ERR
+        if isinstance(a, SetVal) and isinstance(b, SetVal):
+            if not same_family(a.elem, b.elem) and a.values and b.values:
+                return self.error(self.pos(t), "cannot combine sets of different kinds")
+            if sign > 0:
+                return SetVal(a.elem, tuple(dict.fromkeys(a.values + b.values)))
+            drop = set(b.values)
+            return SetVal(a.elem, tuple(v for v in a.values if v not in drop))
+        a, b = self.int_term(a, t.children[0]), self.int_term(b, t.children[1])
+        if a is ERR or b is ERR:
+            return ERR
+        return self.combine(a, b, sign)
+
+    def combine(self, a, b, sign: int):
+        if isinstance(a, CasesT):
+            return CasesT(a.type, tuple((g, self.combine(x, b, sign)) for g, x in a.cases))
+        if isinstance(b, CasesT):
+            return CasesT(b.type, tuple((g, self.combine(a, x, sign)) for g, x in b.cases))
+        lo = a.type.lo + (b.type.lo if sign > 0 else -b.type.hi)
+        hi = a.type.hi + (b.type.hi if sign > 0 else -b.type.lo)
+        ty = IntType(lo, hi)
+        if isinstance(a, Const) and isinstance(b, Const):
+            v = a.value + sign * b.value
+            return Const(IntType(v, v), v)
+        la, lb = self.linear(a), self.linear(b)
+        if la is not None and lb is not None:
+            terms = dict(la.terms)
+            for k, (info, coef) in lb.terms.items():
+                old = terms.get(k, (info, 0))[1]
+                terms[k] = (info, old + sign * coef)
+            return LinT({k: v for k, v in terms.items() if v[1] != 0}, la.const + sign * lb.const, ty)
+        vars_ = self.term_vars(a, b)
+        fa, fb = self.leaf(a, vars_), self.leaf(b, vars_)
+        return OpaqueT(ty, vars_, lambda *vals: fa(vals) + sign * fb(vals))
+
+    def ev_add(self, t, env):
+        return self.arith(t, env, 1)
+
+    def ev_sub(self, t, env):
+        return self.arith(t, env, -1)
+
+    def ev_minus(self, t, env):
+        a = self.int_term(self.ev(t.children[0], env), t.children[0])
+        if a is ERR:
+            return ERR
+        return self.combine(Const(IntType(0, 0), 0), a, -1)
+
+    # ---- calls: built-ins and parameterised defines
+    def ev_call(self, t, env):
+        name_tok = t.children[0]
+        name = str(name_tok)
+        args = [self.ev(a, env) for a in t.children[1:]]
+        if name in env:
+            return self.error(self.pos(name_tok), f"'{name}' is not a function")
+        sym = self.globals.get(name)
+        if sym is None:
+            if name in BUILTINS:
+                if ERR in args:
+                    return ERR
+                return self.builtin(name, args, t)
+            return self.error(self.pos(name_tok), f"unknown function '{name}'" +
+                              self.suggest(name, ("define",)))
+        if sym.kind != "define" or sym.params is None:
+            return self.error(self.pos(name_tok), f"'{name}' is not a parameterised define")
+        if len(args) != len(sym.params):
+            return self.error(self.pos(name_tok), f"'{name}' takes {len(sym.params)} argument(s), "
+                                                  f"{len(args)} given")
+        if ERR in args:
+            return ERR
+        if name in self.expanding:
+            return self.error(sym.pos, f"cyclic define: '{name}' uses itself")
+        self.expanding.append(name)
+        saved = self.path
+        self.path = sym.path
+        value = self.ev(sym.node, dict(zip(sym.params, args)))
+        self.path = saved
+        self.expanding.pop()
+        return value
+
+    def cell_arg(self, v, t, i):
+        if isinstance(v, Term) and isinstance(v.type, CellType):
+            return v
+        return self.error(self.pos(t.children[i + 1]), f"expected a cell, found {_describe(v)}")
+
+    def builtin(self, name: str, args: list, t):
+        arity = {"adjacent": (2,), "distance": (2,), "row": (1,), "col": (1,), "height": (1,),
+                 "visible": (2, 3), "rows": (2,), "cols": (2,), "block": (2,), "cells": (1,),
+                 "free": (1,), "obstacles": (1,)}[name]
+        if len(args) not in arity:
+            return self.error(self.pos(t.children[0]), f"{BUILTINS[name]} takes {' or '.join(map(str, arity))} "
+                                                       f"argument(s), {len(args)} given")
+        if name in ("cells", "free", "obstacles"):
+            tok = t.children[1]
+            sym = self.globals.get(str(tok)) if isinstance(tok, Tree) and tok.data == "name" else None
+            if sym is None or sym.kind != "map":
+                return self.error(self.pos(tok), f"{name}() takes the name of a map")
+            return self.builtin_region(name, sym.value) if sym.value.grid is not None else ERR
+        if name in ("rows", "cols"):
+            info = self.the_map(self.pos(t.children[0]))
+            lo, hi = (self.const_of(a, t, i, IntType) for i, a in enumerate(args))
+            if info is None or lo is ERR or hi is ERR:
+                return ERR
+            grid = info.grid
+            cells = [c for c in grid.cells if lo <= (c[0] if name == "rows" else c[1]) <= hi]
+            return SetVal(info.ctype, tuple(cells))
+        if name == "block":
+            a, b = (self.const_of(x, t, i, CellType) for i, x in enumerate(args))
+            if a is ERR or b is ERR:
+                return ERR
+            info = args[0].type.grid
+            r0, r1 = sorted((a[0], b[0]))
+            c0, c1 = sorted((a[1], b[1]))
+            return SetVal(info.ctype, tuple(c for c in info.grid.cells if r0 <= c[0] <= r1 and c0 <= c[1] <= c1))
+        cells = [self.cell_arg(a, t, i) for i, a in enumerate(args[:2] if name in ("adjacent", "distance", "visible") else args[:1])]
+        if ERR in cells:
+            return ERR
+        grids = {id(c.type.grid) for c in cells}
+        if len(grids) > 1:
+            return self.error(self.pos(t), f"{name}() of cells of different maps")
+        info = cells[0].type.grid
+        grid = info.grid
+        if name == "adjacent":
+            return self.lift(cells, lambda a, b: grid.adjacent(a, b), BOOL, t)
+        if name == "distance":
+            return self.lift(cells, lambda a, b: grid.distance(a, b), IntType(0, grid.rows + grid.cols), t)
+        if name == "row":
+            return self.lift(cells, lambda a: a[0], IntType(0, grid.rows - 1), t)
+        if name == "col":
+            return self.lift(cells, lambda a: a[1], IntType(0, grid.cols - 1), t)
+        if name == "height":
+            hs = [Fraction(str(h)) for h in grid.heights.values()] or [Fraction(0)]
+            return self.lift(cells, lambda a: Fraction(str(grid.height(a))), IntType(min(hs + [0]), max(hs + [0])), t)
+        if name == "visible":
+            if len(args) == 3:
+                rng = self.const_of(args[2], t, 2, IntType)
+                if rng is ERR:
+                    return ERR
+            else:
+                rng = info.visibility_range
+                if rng is None:
+                    return self.error(self.pos(t), f"visible() needs a range: visible(a, b, range), or set "
+                                                   f"visibility_range in map '{info.name}'")
+            memo: dict = {}
+
+            def vis(a, b):
+                key = (a, b)
+                if key not in memo:
+                    memo[key] = grid.visible(a, b, float(rng))
+                return memo[key]
+
+            return self.lift(cells, vis, BOOL, t)
+        return self.error(self.pos(t), f"unknown built-in {name}")
+
+    def const_of(self, v, t, i, kind):
+        if isinstance(v, Const) and isinstance(v.type, kind):
+            return v.value
+        what = "an integer" if kind is IntType else "a cell"
+        return self.error(self.pos(t.children[i + 1]), f"expected {what} known at compile time, found {_describe(v)}")
+
+    def lift(self, args: list, fn: Callable, result, t):
+        """Apply compile-time function ``fn`` to terms: folded for constants, distributed over
+        conditional terms, else an OpaqueT (a formula, enumerated, when ``result`` is BOOL)."""
+        for i, a in enumerate(args):
+            if isinstance(a, CasesT):
+                branches = [(g, self.lift(args[:i] + [x] + args[i + 1:], fn, result, t)) for g, x in a.cases]
+                if any(b is ERR for _, b in branches):
+                    return ERR
+                if result is BOOL:
+                    return fm.disj(fm.conj((g, b)) for g, b in branches)
+                return CasesT(result, tuple(branches))
+        if all(isinstance(a, Const) for a in args):
+            v = fn(*(a.value for a in args))
+            if result is BOOL:
+                return fm.const(bool(v))
+            return Const(IntType(v, v), v)
+        vars_ = self.term_vars(*args)
+        leaves = [self.leaf(a, vars_) for a in args]
+        opaque = OpaqueT(result, vars_, lambda *vals: fn(*(f(vals) for f in leaves)))
+        if result is BOOL:
+            return self.enumerate(vars_, lambda vals: bool(opaque.fn(*vals)), t)
+        return opaque
+
+    # ---- finite-domain expansion
+    def term_vars(self, *terms) -> tuple[VarT, ...]:
+        seen: dict = {}
+        for a in terms:
+            if isinstance(a, VarT):
+                seen.setdefault(a.key, a)
+            elif isinstance(a, LinT):
+                for k, (info, _) in a.terms.items():
+                    seen.setdefault(k, VarT(info, k[1]))
+            elif isinstance(a, OpaqueT):
+                for v in a.vars:
+                    seen.setdefault(v.key, v)
+        return tuple(seen.values())
+
+    def leaf(self, a, vars_: tuple[VarT, ...]) -> Callable:
+        """A function from the source values of ``vars_`` (a tuple) to the value of term ``a``."""
+        index = {v.key: i for i, v in enumerate(vars_)}
+        if isinstance(a, Const):
+            value = a.value
+            return lambda vals: value
+        if isinstance(a, VarT):
+            i = index[a.key]
+            return lambda vals: vals[i]
+        if isinstance(a, LinT):
+            parts = [(index[k], coef) for k, (_, coef) in a.terms.items()]
+            c = a.const
+            return lambda vals: c + sum(coef * vals[i] for i, coef in parts)
+        if isinstance(a, OpaqueT):
+            idx = [index[v.key] for v in a.vars]
+            fn = a.fn
+            return lambda vals: fn(*(vals[i] for i in idx))
+        raise TypeError(a)
+
+    def enumerate(self, vars_: tuple[VarT, ...], pred: Callable, t) -> fm.Node:
+        """The formula over ``vars_`` that holds exactly where ``pred(values)`` does: a decision
+        tree over the variables in order, each level grouping the values whose sub-trees are
+        equal (hash-consed) into one compact membership test (:meth:`var_in`)."""
+        total = 1
+        for v in vars_:
+            total *= len(v.var.values)
+        if total > MAX_EXPANSION:
+            return self.error(self.pos(t), f"expanding this expression needs {total} combinations of "
+                                           f"variable values (limit {MAX_EXPANSION}); simplify it")
+        n = len(vars_)
+        vals: list = [None] * n
+
+        def build(i: int) -> fm.Node:
+            if i == n:
+                return fm.const(bool(pred(tuple(vals))))
+            groups: dict[fm.Node, list] = {}
+            for value in vars_[i].var.values:
+                vals[i] = value
+                groups.setdefault(build(i + 1), []).append(value)
+            if len(groups) == 1:
+                return next(iter(groups))
+            parts = []
+            for sub, values in groups.items():
+                if sub is fm.FALSE:
+                    continue
+                parts.append(fm.conj((self.var_in(vars_[i], set(values)), sub)))
+            return fm.disj(parts)
+
+        return build(0)
+
+    def var_in(self, v: VarT, values: set) -> fm.Node:
+        """``v`` takes one of the source ``values``: the shortest of a list of equalities, the
+        negated list of the other values, or interval bounds over the encoding."""
+        info = v.var
+        if info.type is BOOL:
+            atom = fm.boolvar(info.name, v.primed)
+            if True in values and False in values:
+                return fm.TRUE
+            return atom if True in values else (fm.neg(atom) if False in values else fm.FALSE)
+        key = v.key
+        encs = sorted(e for e in (info.encode(x) for x in values) if e is not None)
+        if not encs:
+            return fm.FALSE
+        lo, hi = info.lo, info.hi
+        if len(encs) == hi - lo + 1:
+            return fm.TRUE
+        bounds = {key: (lo, hi)}
+        inside = set(encs)
+        outside = [e for e in range(lo, hi + 1) if e not in inside]
+
+        def runs(seq):
+            out = []
+            for e in seq:
+                if out and out[-1][1] == e - 1:
+                    out[-1][1] = e
+                else:
+                    out.append([e, e])
+            return out
+
+        def run_formula(a, b):
+            if a == b:
+                return fm.compare("=", {key: 1}, -a, bounds)
+            return fm.conj((fm.compare(">=", {key: 1}, -a, bounds), fm.compare("<=", {key: 1}, -b, bounds)))
+
+        def cost(rs):
+            return sum(1 if a == b else (a != lo) + (b != hi) for a, b in rs)
+
+        rin, rout = runs(encs), runs(outside)
+        if cost(rin) <= cost(rout):
+            return fm.disj(run_formula(a, b) for a, b in rin)
+        return fm.neg(fm.disj(run_formula(a, b) for a, b in rout))
+
+
+# ---------------------------------------------------------------------- helpers
+def _line_col(node) -> tuple[int, int]:
+    if isinstance(node, Token):
+        return (node.line or 1, node.column or 1)
+    meta = getattr(node, "meta", None)
+    if meta is not None and not getattr(meta, "empty", True):
+        return (meta.line, meta.column)
+    if isinstance(node, Tree):
+        for c in node.children:
+            lc = _line_col(c)
+            if lc != (1, 1):
+                return lc
+    return (1, 1)
+
+
+def _guarded(pairs) -> fm.Node | _Err:
+    """``|(guard & value)`` over (guard, formula) pairs; ERR if any value is ERR."""
+    parts = []
+    for g, v in pairs:
+        if v is ERR:
+            return ERR
+        parts.append(fm.conj((g, v)))
+    return fm.disj(parts)
+
+
+def _has_temporal(t) -> bool:
+    if isinstance(t, Tree):
+        if t.data in _TEMPORAL:
+            return True
+        return any(_has_temporal(c) for c in t.children)
+    return False
+
+
+def _is_constant(v) -> bool:
+    return v is fm.TRUE or v is fm.FALSE or isinstance(v, (Const, SetVal))
+
+
+def _cmp_values(op: str, a, b) -> bool:
+    if op == "=":
+        return a == b
+    if op == "!=":
+        return a != b
+    if op == "<":
+        return a < b
+    if op == "<=":
+        return a <= b
+    if op == ">":
+        return a > b
+    return a >= b
+
+
+def _describe(v) -> str:
+    if isinstance(v, fm.Node):
+        return "a formula"
+    if isinstance(v, SetVal):
+        return "a set"
+    if isinstance(v, Term):
+        ty = v.type
+        if isinstance(ty, IntType):
+            return "an integer"
+        return ty.describe() if not isinstance(ty, AmbiguousEnum) else f"enum value '{ty.name}'"
+    return "a value"
+
+
+def _value_text(c: Const) -> str:
+    if isinstance(c.type, CellType):
+        return f"cell {c.type.grid.grid.value_name(c.value)}"
+    if isinstance(c.type, EnumType):
+        return f"'{c.type.values[c.value]}'"
+    return str(c.value)
+
+
+def _domain_text(info: VarInfo) -> str:
+    ty = info.type
+    if isinstance(ty, IntType):
+        return f"range {info.values[0]}..{info.values[-1]}"
+    if isinstance(ty, CellType):
+        return f"{len(info.values)} cells of {ty.map_name}"
+    return ty.describe()
+
+
+
+
+def check_file(path: str | Path, display: str | None = None):
+    """Check ``.ltl`` file ``path`` (and its imports); returns ``(checker, StructuredSpec)`` or
+    raises SpecError with every diagnostic (sources attached for carets)."""
+    from compiler.structured import Clause, StructuredSpec, Variable
+
+    display = display or str(path)
+    ck = Checker()
+    ck.load(str(path), display, (), None)
+    if ck.syntax_failed or ck.diags:
+        raise SpecError(sorted(set(ck.diags)), ck.sources)
+    ck.register()
+    ck.finish_maps()
+    ck.declare_variables()
+    from compiler.frontend.beliefs import expand_beliefs
+    expand_beliefs(ck)
+    ck.check_clauses()
+    if ck.diags:
+        raise SpecError(sorted(set(ck.diags)), ck.sources)
+    spec = StructuredSpec(name=ck.spec_name or Path(display).stem)
+    for info in ck.variables:
+        kind = "bool" if info.type is BOOL else "int"
+        var = Variable(info.name, kind, info.lo if kind == "int" else 0, info.hi if kind == "int" else 1,
+                       dict(info.value_names))
+        (spec.inputs if info.owner == "env" else spec.outputs).append(var)
+    for out in ck.clauses:
+        if out.node is fm.TRUE:
+            continue
+        spec.section(out.section).append(Clause(fm.render(out.node, ck.render_cache), out.origin))
+    return ck, spec
