@@ -32,6 +32,7 @@ from compiler.structured import (
     StructuredSpec,
     Variable,
     parse_formula,
+    parsed_trees,
 )
 
 FALSE = 0
@@ -341,36 +342,47 @@ def _comparison(circuit: Circuit, op: str, left, right) -> int:
     return circuit.less(rhs, lhs, False)  # >=
 
 
-def lower_formula(circuit: Circuit, node) -> int:
-    """The circuit node of a Boolean syntax tree (see :mod:`compiler.structured`)."""
+def lower_formula(circuit: Circuit, node, cache: dict | None = None) -> int:
+    """The circuit node of a Boolean syntax tree (see :mod:`compiler.structured`).
+
+    ``cache`` (optional) maps comparison trees already lowered into ``circuit`` to their
+    nodes, so a comparison repeated across the lines of a spec is built once.
+    """
     tag = node[0]
     if tag == "b":
         return circuit.var(node[1] + "'" if node[2] else node[1])
     if tag == "c":
         return TRUE if node[1] else FALSE
     if tag == "!":
-        return circuit.neg(lower_formula(circuit, node[1]))
+        return circuit.neg(lower_formula(circuit, node[1], cache))
     if tag == "&":
         r = TRUE
         for part in node[1]:
-            r = circuit.conj(r, lower_formula(circuit, part))
+            r = circuit.conj(r, lower_formula(circuit, part, cache))
         return r
     if tag == "|":
         r = FALSE
         for part in node[1]:
-            r = circuit.disj(r, lower_formula(circuit, part))
+            r = circuit.disj(r, lower_formula(circuit, part, cache))
         return r
     if tag == "^":
         r = FALSE
         for part in node[1]:
-            r = circuit.xor(r, lower_formula(circuit, part))
+            r = circuit.xor(r, lower_formula(circuit, part, cache))
         return r
     if tag == "->":
-        return circuit.disj(circuit.neg(lower_formula(circuit, node[1])), lower_formula(circuit, node[2]))
+        return circuit.disj(circuit.neg(lower_formula(circuit, node[1], cache)),
+                            lower_formula(circuit, node[2], cache))
     if tag == "<->":
-        return circuit.neg(circuit.xor(lower_formula(circuit, node[1]), lower_formula(circuit, node[2])))
+        return circuit.neg(circuit.xor(lower_formula(circuit, node[1], cache),
+                                       lower_formula(circuit, node[2], cache)))
     if tag == "cmp":
-        return _comparison(circuit, node[1], node[2], node[3])
+        if cache is None:
+            return _comparison(circuit, node[1], node[2], node[3])
+        n = cache.get(node)
+        if n is None:
+            n = cache[node] = _comparison(circuit, node[1], node[2], node[3])
+        return n
     raise AssertionError(f"not a formula: {node!r}")  # pragma: no cover
 
 
@@ -413,6 +425,9 @@ def lower(spec: StructuredSpec) -> tuple[str, dict]:
             diags.append(Diagnostic(f"<{spec.name}>", 1, 1, f"variable '{v.name}' is declared twice"))
         seen.add(v.name)
     scope = Scope(spec.inputs, spec.outputs)
+    trees = parsed_trees(spec)
+    circuit = Circuit()
+    cache: dict = {}
     out: list[str] = []
     out.append("[INPUT]")
     out.extend(b for v in spec.inputs for b in v.bits)
@@ -423,12 +438,14 @@ def lower(spec: StructuredSpec) -> tuple[str, dict]:
     for sec in SECTIONS:
         out.append(f"[{sec}]")
         for clause in spec.section(sec):
-            try:
-                node = parse_formula(clause.text, scope, sec)
-            except FormulaError as err:
-                diags.append(_locate(clause.origin, err.offset, clause.text, err.message, f"<{spec.name}>"))
-                continue
-            out.append(lower_text(node))
+            node = trees.get((sec, clause.text))
+            if node is None:
+                try:
+                    node = parse_formula(clause.text, scope, sec)
+                except FormulaError as err:
+                    diags.append(_locate(clause.origin, err.offset, clause.text, err.message, f"<{spec.name}>"))
+                    continue
+            out.append(circuit.emit(lower_formula(circuit, node, cache)))
         kind = sec.split("_")[1]
         if kind in ("INIT", "TRANS"):
             group = spec.inputs if sec.startswith("ENV") else spec.outputs

@@ -187,12 +187,14 @@ class Scope:
     def __init__(self, inputs: list[Variable], outputs: list[Variable]):
         self.vars: dict[str, tuple[Variable, str]] = {}
         self.bits: dict[str, str] = {}  # bit name -> owner
+        self.bit_of: dict[str, tuple[Variable, int]] = {}  # bit name -> (int variable, index)
         for owner, group in (("input", inputs), ("output", outputs)):
             for v in group:
                 self.vars[v.name] = (v, owner)
                 if v.kind == "int":
-                    for b in v.bits:
+                    for i, b in enumerate(v.bits):
                         self.bits[b] = owner
+                        self.bit_of[b] = (v, i)
 
     def owner_of_bit(self, name: str) -> str | None:
         """Owner of a Boolean atom name (a bool variable or an int's bit), else None."""
@@ -223,9 +225,10 @@ class _InfixParser:
     parenthesised formulas or expressions. Types are checked while parsing.
     """
 
-    __slots__ = ("toks", "pos", "scope", "section", "primed", "n")
+    __slots__ = ("toks", "pos", "scope", "section", "primed", "base")
 
-    def __init__(self, text: str, scope: Scope, section: str):
+    def __init__(self, text: str, scope: Scope, section: str, base_col: int = 1):
+        self.base = base_col
         toks = []
         for m in _TOKEN_RE.finditer(text):
             kind = m.lastgroup
@@ -347,7 +350,7 @@ class _InfixParser:
             kind, op, ooff = toks[self.pos]
             if kind != "op" or op not in ("+", "-"):
                 if kind == "op" and op in ("*", "/"):
-                    raise FormulaError(ooff, f"'{op}' is not supported (SLUGS compiles only + and comparisons)")
+                    raise FormulaError(ooff, f"'{op}' is not supported (integer expressions have only + and -)")
                 return left, loff
             self.pos += 1
             right, roff = self.negation()
@@ -391,7 +394,7 @@ class _InfixParser:
             if k2 == "op" and v2 == ")":
                 self.pos += 1
                 return node, off
-            raise FormulaError(o2, f"expected ')' to close the '(' at column {off + 1}, "
+            raise FormulaError(o2, f"expected ')' to close the '(' at column {off + self.base}, "
                                    f"found {self._describe(k2, v2)}")
         if kind == "op" and val in ("!", "-"):
             self.pos -= 1
@@ -427,20 +430,20 @@ _PREFIX_BINARY = frozenset({"&", "|", "^"})
 def _parse_prefix(text: str, scope: Scope, section: str):
     """Read ``text`` as a line that is already in slugsin's prefix form over Boolean atoms
     (operators ``! & | ^``, constants ``0``/``1``); SLUGS's compiler passes such lines
-    through unchanged. Returns the tree, or None when the line is not of that form
-    (then it is read as infix). Section rules are checked on the atoms."""
+    through unchanged. Returns ``(tree, "")``, or ``(None, reason)`` when the line is not
+    of that form (then it is read as infix). Section rules are checked on the atoms."""
     tokens = [(m.group(), m.start()) for m in re.finditer(r"\S+", text)]
-    if not tokens or tokens[0][0].startswith("#"):
-        return None
+    if not tokens:
+        return None, "the line is empty"
     stack: list = []
     for tok, off in reversed(tokens):
         if tok == "!":
             if not stack:
-                return None
+                return None, f"'!' at column {off + 1} has no operand"
             stack.append(("!", stack.pop()))
         elif tok in _PREFIX_BINARY:
             if len(stack) < 2:
-                return None
+                return None, f"'{tok}' at column {off + 1} needs two operands after it"
             a = stack.pop()
             b = stack.pop()
             stack.append((tok, (a, b)))
@@ -451,12 +454,12 @@ def _parse_prefix(text: str, scope: Scope, section: str):
             name = tok[:-1] if primed else tok
             owner = scope.owner_of_bit(name)
             if owner is None:
-                return None
+                return None, f"'{tok}' is not a Boolean variable or bit"
             stack.append(("b", name, primed, off))
     if len(stack) != 1:
-        return None
+        return None, f"it leaves {len(stack)} formulas instead of one"
     # Atoms carry offsets only until the section rules are checked.
-    return _strip_offsets(stack[0], section, scope)
+    return _strip_offsets(stack[0], section, scope), ""
 
 
 def _strip_offsets(node, section: str, scope: Scope):
@@ -486,13 +489,21 @@ def _strip_offsets(node, section: str, scope: Scope):
     return out[id(node)]
 
 
-def parse_formula(text: str, scope: Scope, section: str):
+def parse_formula(text: str, scope: Scope, section: str, base_col: int = 1):
     """Parse one formula line of ``section`` (prefix slugsin form first, as SLUGS does,
-    then infix). Returns the tree described above; raises :class:`FormulaError`."""
-    node = _parse_prefix(text, scope, section)
+    then infix). ``base_col`` is the line's column in its file (for messages). Returns
+    the tree described above; raises :class:`FormulaError`."""
+    node, reason = _parse_prefix(text, scope, section)
     if node is not None:
         return node
-    return _InfixParser(text, scope, section).parse()
+    try:
+        return _InfixParser(text, scope, section, base_col).parse()
+    except FormulaError as err:
+        first = text.lstrip()[:1]
+        if first in ("|", "&", "^") and err.offset == len(text) - len(text.lstrip()):
+            raise FormulaError(err.offset, f"this line starts with '{first}' but is not a valid prefix "
+                                           f"(slugsin) formula: {reason}") from None
+        raise
 
 
 # ---------------------------------------------------------------------------------------
@@ -628,16 +639,29 @@ def parse_structuredslugs(text: str, path: str = "<string>") -> StructuredSpec:
 
     spec = StructuredSpec(name=_spec_name(path), inputs=inputs, outputs=outputs)
     scope = Scope(inputs, outputs)
+    trees: dict = {}
     for sec, stripped, lineno, col in formulas:
         try:
-            parse_formula(stripped, scope, sec)
+            trees[(sec, stripped)] = parse_formula(stripped, scope, sec, col)
         except FormulaError as err:
             diags.append(Diagnostic(path, lineno, col + err.offset, err.message))
             continue
         spec.section(sec).append(Clause(stripped, (path, lineno, col)))
     if diags:
         raise SpecError(diags, {path: text})
+    # The trees are kept for lowering, valid while the declarations stay as they are.
+    spec.__dict__["_parsed"] = ((tuple(inputs), tuple(outputs)), trees)
     return spec
+
+
+def parsed_trees(spec: StructuredSpec) -> dict:
+    """The syntax trees :func:`parse_structuredslugs` already built for ``spec``, keyed by
+    ``(section, clause text)``; empty when the spec was built otherwise or its
+    declarations changed since (then callers parse the clauses themselves)."""
+    cached = spec.__dict__.get("_parsed")
+    if cached is None or cached[0] != (tuple(spec.inputs), tuple(spec.outputs)):
+        return {}
+    return cached[1]
 
 
 def read_structuredslugs(path) -> StructuredSpec:
@@ -677,3 +701,55 @@ def render_structuredslugs(spec: StructuredSpec) -> str:
             out.append(text)
         out.append("")
     return "\n".join(out)
+
+
+def evaluate(tree, values, scope: Scope | None = None) -> bool | int:
+    """The value of a parsed formula or integer expression in the source semantics.
+
+    ``values`` maps variable names to their current values (bools, or ints for integer
+    variables) and ``name + "'"`` to their next values. An int's bit name ``x@i`` used
+    as a Boolean atom reads bit ``i`` of ``x - lo`` (``scope`` must then be given).
+    Integers are exact (no overflow), as in the lowering: this is the reference semantics
+    the lowering is tested against.
+    """
+    tag = tree[0]
+    if tag == "b":
+        key = tree[1] + "'" if tree[2] else tree[1]
+        if key in values:
+            return bool(values[key])
+        if scope is None or tree[1] not in scope.bit_of:
+            raise KeyError(key)
+        var, index = scope.bit_of[tree[1]]
+        raw = values[var.name + "'" if tree[2] else var.name]
+        return bool((raw - var.lo) >> index & 1)
+    if tag == "c":
+        return tree[1]
+    if tag == "!":
+        return not evaluate(tree[1], values, scope)
+    if tag == "&":
+        return all(evaluate(t, values, scope) for t in tree[1])
+    if tag == "|":
+        return any(evaluate(t, values, scope) for t in tree[1])
+    if tag == "^":
+        r = False
+        for t in tree[1]:
+            r ^= bool(evaluate(t, values, scope))
+        return r
+    if tag == "->":
+        return (not evaluate(tree[1], values, scope)) or bool(evaluate(tree[2], values, scope))
+    if tag == "<->":
+        return bool(evaluate(tree[1], values, scope)) == bool(evaluate(tree[2], values, scope))
+    if tag == "cmp":
+        a, b = evaluate(tree[2], values, scope), evaluate(tree[3], values, scope)
+        return {"=": a == b, "!=": a != b, "<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b}[tree[1]]
+    if tag == "i":
+        return values[tree[1].name + "'" if tree[2] else tree[1].name]
+    if tag == "n":
+        return tree[1]
+    if tag == "+":
+        return evaluate(tree[1], values, scope) + evaluate(tree[2], values, scope)
+    if tag == "-":
+        return evaluate(tree[1], values, scope) - evaluate(tree[2], values, scope)
+    if tag == "neg":
+        return -evaluate(tree[1], values, scope)
+    raise ValueError(f"not a syntax tree: {tree!r}")
