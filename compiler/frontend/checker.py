@@ -51,7 +51,10 @@ BUILTINS = {
     "height": "height(a)", "visible": "visible(a, b) or visible(a, b, range)",
     "rows": "rows(first, last)", "cols": "cols(first, last)", "block": "block(corner, corner)",
     "cells": "cells(map)", "free": "free(map)", "obstacles": "obstacles(map)",
+    "may_be_at": "may_be_at(belief, cell)", "may_reach": "may_reach(belief, cell)",
+    "closest_within": "closest_within(belief, distance)", "seen": "seen(belief)",
 }
+_BELIEF_PREDICATES = ("may_be_at", "may_reach", "closest_within", "seen")
 _CELL_NAME = re.compile(r"^r(\d+)c(\d+)$")
 _TEMPORAL = ("always", "eventually", "initially")
 
@@ -101,6 +104,7 @@ class Checker:
         self.variables: list[VarInfo] = []
         self.maps: list[MapInfo] = []
         self.clauses: list[ClauseOut] = []
+        self.raw_clauses: list[tuple[str, str, Pos]] = []
         self.spec_name: str | None = None
         self.path = ""
         self.uses: dict[str, Pos] = {}
@@ -597,7 +601,8 @@ class Checker:
         if kind == "map":
             return self.error(self.pos(tok), f"'{name}' is a map, not a value")
         if kind == "belief":
-            return self.error(self.pos(tok), f"'{name}' is a belief declaration, not a value")
+            return self.error(self.pos(tok), f"'{name}' is a belief: use may_be_at({name}, c), "
+                                             f"may_reach({name}, c), closest_within({name}, d) or seen({name})")
         return self.error(self.pos(tok), f"'{name}' cannot be used here")
 
     def suggest(self, name: str, kinds, env=None) -> str:
@@ -1069,6 +1074,10 @@ class Checker:
     def ev_call(self, t, env):
         name_tok = t.children[0]
         name = str(name_tok)
+        if name in _BELIEF_PREDICATES and name not in env and name not in self.globals:
+            from compiler.frontend.beliefs import predicate
+
+            return predicate(self, name, list(t.children[1:]), t)
         args = [self.ev(a, env) for a in t.children[1:]]
         if name in env:
             return self.error(self.pos(name_tok), f"'{name}' is not a function")
@@ -1212,7 +1221,8 @@ class Checker:
             elif isinstance(a, OpaqueT):
                 for v in a.vars:
                     seen.setdefault(v.key, v)
-        return tuple(seen.values())
+        order = {info.name: i for i, info in enumerate(self.variables)}
+        return tuple(sorted(seen.values(), key=lambda v: (v.primed, order.get(v.var.name, 0))))
 
     def leaf(self, a, vars_: tuple[VarT, ...]) -> Callable:
         """A function from the source values of ``vars_`` (a tuple) to the value of term ``a``."""
@@ -1414,6 +1424,8 @@ def check_file(path: str | Path, display: str | None = None):
         var = Variable(info.name, kind, info.lo if kind == "int" else 0, info.hi if kind == "int" else 1,
                        dict(info.value_names))
         (spec.inputs if info.owner == "env" else spec.outputs).append(var)
+    for section, text, origin in ck.raw_clauses:
+        spec.section(section).append(Clause(text, origin))
     for out in ck.clauses:
         if out.node is fm.TRUE:
             continue
