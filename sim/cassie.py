@@ -175,7 +175,7 @@ def _yaw_rotation(yaw: float) -> mink.SO3:
 def _limited_joints(model: mujoco.MjModel) -> list[tuple[str, int, float, float]]:
     out = []
     for j in range(model.njnt):
-        if model.jnt_limited[j] and model.jnt_type[j] in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE):
+        if model.jnt_limited[j] and int(model.jnt_type[j]) in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)):
             lo, hi = model.jnt_range[j]
             out.append((model.joint(j).name, int(model.jnt_qposadr[j]), float(lo), float(hi)))
     return out
@@ -184,7 +184,7 @@ def _limited_joints(model: mujoco.MjModel) -> list[tuple[str, int, float, float]
 def equality_residual(model: mujoco.MjModel, data: mujoco.MjData) -> float:
     """Largest violation [m] of the model's equality constraints (the four ``connect`` closed
     loops) in ``data`` after ``mj_forward``: the max |efc_pos| over equality rows."""
-    rows = data.efc_type[: data.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
+    rows = data.efc_type[: data.nefc] == int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)
     return float(np.abs(data.efc_pos[: data.nefc][rows]).max(initial=0.0))
 
 

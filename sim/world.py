@@ -100,6 +100,7 @@ def _add_sole_sites(cassie: mujoco.MjSpec) -> None:
 
 
 def _box(body, name, center, half, rgba, *, collide=True):
+    """A box geom; collision boxes in geom group 0, visual-only ones in group 1."""
     g = body.add_geom()
     g.name = name
     g.type = mujoco.mjtGeom.mjGEOM_BOX
@@ -108,6 +109,7 @@ def _box(body, name, center, half, rgba, *, collide=True):
     g.rgba = rgba
     g.contype = 0
     g.conaffinity = _TERRAIN_AFFINITY if collide else 0
+    g.group = 0 if collide else 1
     return g
 
 
@@ -147,6 +149,32 @@ def build_world(terrain: Terrain, cassie_xml: Path | None = None, *,
     s = terrain.cell_size
     heights = [h for row in terrain.ground for h in row] + [st.top for st in terrain.stairs]
     base = min(heights) - 0.5
+
+    sky = spec.add_texture()
+    sky.name = "sky"
+    sky.type = mujoco.mjtTexture.mjTEXTURE_SKYBOX
+    sky.builtin = mujoco.mjtBuiltin.mjBUILTIN_GRADIENT
+    sky.rgb1, sky.rgb2 = [0.55, 0.7, 0.85], [0.1, 0.12, 0.18]
+    sky.width, sky.height = 256, 1536
+    checker = spec.add_texture()
+    checker.name = "floor"
+    checker.type = mujoco.mjtTexture.mjTEXTURE_2D
+    checker.builtin = mujoco.mjtBuiltin.mjBUILTIN_CHECKER
+    checker.rgb1, checker.rgb2 = [0.22, 0.26, 0.3], [0.18, 0.21, 0.25]
+    checker.width = checker.height = 256
+    floor_mat = spec.add_material()
+    floor_mat.name = "floor"
+    floor_mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "floor"
+    floor_mat.texrepeat = [1.0, 1.0]
+    floor_mat.texuniform = True
+    # the floor around the grid, below every room (the rooms are the plateaus on it)
+    floor = world.add_geom()
+    floor.name = "floor"
+    floor.type = mujoco.mjtGeom.mjGEOM_PLANE
+    floor.size = [0.0, 0.0, 0.1]
+    floor.pos = [terrain.extent[0] / 2, terrain.extent[1] / 2, base]
+    floor.material = "floor"
+    floor.contype, floor.conaffinity = 0, _TERRAIN_AFFINITY
     hi, lo = max(heights), min(heights)
     names: dict[str, list[str]] = {"terrain": [], "static": [], "mobile": []}
     for r in range(terrain.rows):
@@ -160,6 +188,7 @@ def build_world(terrain: Terrain, cassie_xml: Path | None = None, *,
             _box(world, name, ((x0 + x1) / 2, (y0 + y1) / 2, (h + base) / 2),
                  ((x1 - x0) / 2, (y1 - y0) / 2, (h - base) / 2), rgba)
             names["terrain"].append(name)
+    names["terrain"].append("floor")
     for k, st in enumerate(terrain.stairs):
         name = f"stair{k}"
         _box(world, name, ((st.x_min + st.x_max) / 2, (st.y_min + st.y_max) / 2, (st.top + base) / 2),

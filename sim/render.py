@@ -1,0 +1,466 @@
+"""Pictures of a run: the MuJoCo video of Cassie, a top-down grid figure (paper Fig. 7) and a
+3D trajectory figure (paper Fig. 8); and :func:`render_run`, the one call the executor makes.
+
+Video: headless MuJoCo rendering (``MUJOCO_GL=egl`` through Mesa; ``osmesa`` when EGL cannot
+make a context), frames rendered by ``workers`` processes in order and encoded to H.264 MP4 by
+imageio-ffmpeg with bit-exact flags, so the same inputs give the same bytes.  Rendering costs
+about 0.3-0.4 s per 640x480 frame per core here, so the video is capped at ``max_frames``
+frames: a plan longer than ``max_frames / fps`` seconds plays faster than real time (the
+speed-up is reported).
+
+Figures: matplotlib (Agg), PNG without the software-version metadata.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import multiprocessing as mp
+import os
+import subprocess
+import sys
+import time
+from functools import lru_cache
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from sim.plan import LEFT, CoarseState, MotionPlan, Terrain, plan_to_dict, terrain_to_dict
+
+VIDEO_NAME = "cassie.mp4"
+TOPDOWN_NAME = "topdown.png"
+TRAJECTORY_NAME = "trajectory3d.png"
+CHECKS_NAME = "mujoco_checks.json"
+
+
+# --------------------------------------------------------------------------------------------
+# Headless GL
+# --------------------------------------------------------------------------------------------
+
+_PROBE = (
+    "import mujoco\n"
+    "m = mujoco.MjModel.from_xml_string('<mujoco><worldbody><geom size=\"1\"/></worldbody></mujoco>')\n"
+    "r = mujoco.Renderer(m, 8, 8); d = mujoco.MjData(m); r.update_scene(d); r.render(); r.close()\n"
+)
+
+
+@lru_cache(maxsize=None)
+def choose_gl_backend(preferred: str | None = None) -> str | None:
+    """The first of ``preferred`` / ``$MUJOCO_GL`` / egl / osmesa with which MuJoCo can render
+    a tiny scene in a fresh process (a process cannot switch GL backends once it has rendered),
+    or None when none works.  The answer is cached for the process."""
+    order = []
+    for b in (preferred, os.environ.get("MUJOCO_GL"), "egl", "osmesa"):
+        if b and b not in order:
+            order.append(b)
+    for backend in order:
+        env = dict(os.environ, MUJOCO_GL=backend, PYOPENGL_PLATFORM=backend)
+        try:
+            ok = subprocess.run([sys.executable, "-c", _PROBE], env=env, capture_output=True,
+                                timeout=60).returncode == 0
+        except (OSError, subprocess.TimeoutExpired):
+            ok = False
+        if ok:
+            return backend
+    return None
+
+
+# --------------------------------------------------------------------------------------------
+# Video
+# --------------------------------------------------------------------------------------------
+
+
+def camera_track(com: np.ndarray, yaw: np.ndarray, fps: float, smooth_seconds: float = 1.5,
+                 distance: float = 3.8, elevation: float = -22.0, side: float = 55.0) -> np.ndarray:
+    """Free-camera parameters per video frame: rows (lookat x, y, z, distance, azimuth [deg],
+    elevation [deg]).  The camera looks at the CoM and from behind-and-beside the robot
+    (``side`` degrees off its heading); both are smoothed by a moving average over
+    ``smooth_seconds`` so the view does not shake with each step."""
+    n = len(com)
+    k = max(1, int(round(smooth_seconds * fps)))
+    pad = lambda a: np.concatenate([np.repeat(a[:1], k, 0), a, np.repeat(a[-1:], k, 0)])  # noqa: E731
+    kernel = np.ones(2 * k + 1) / (2 * k + 1)
+    look = np.column_stack([np.convolve(pad(com[:, i]), kernel, "valid") for i in range(3)])
+    yaw_s = np.convolve(pad(np.unwrap(yaw)), kernel, "valid")
+    out = np.zeros((n, 6))
+    out[:, :3] = look
+    out[:, 2] -= 0.2
+    out[:, 3] = distance
+    out[:, 4] = np.degrees(yaw_s) + side
+    out[:, 5] = elevation
+    return out
+
+
+def _worker_init(terrain_dict, cassie_xml, size, backend):
+    os.environ["MUJOCO_GL"] = backend
+    os.environ["PYOPENGL_PLATFORM"] = backend
+    import mujoco
+
+    from sim.plan import terrain_from_dict
+    from sim.world import build_world
+
+    global _W, _R, _D, _CAM, _OPT
+    _W = build_world(terrain_from_dict(terrain_dict), Path(cassie_xml), offscreen=size)
+    _R = mujoco.Renderer(_W.model, size[1], size[0])
+    _D = mujoco.MjData(_W.model)
+    _CAM = mujoco.MjvCamera()
+    global _OPT
+    _OPT = mujoco.MjvOption()
+    _OPT.geomgroup[3] = 1  # Cassie's collision capsules (all the offline model has)
+
+
+def _render_chunk(job):
+    import mujoco
+
+    out = []
+    for qpos, mocap, cam in zip(*job):
+        _D.qpos[:] = qpos
+        _D.mocap_pos[_W.obstacle_mocap] = mocap
+        mujoco.mj_kinematics(_W.model, _D)
+        _CAM.lookat[:] = cam[:3]
+        _CAM.distance, _CAM.azimuth, _CAM.elevation = cam[3], cam[4], cam[5]
+        _R.update_scene(_D, _CAM, _OPT)
+        out.append(_R.render().tobytes())
+    return out
+
+
+def render_video(world, anim, path: Path, *, width: int = 640, height: int = 480, fps: float = 20.0,
+                 max_frames: int = 720, workers: int = 2, backend: str | None = None,
+                 progress: Callable[[int, int], None] | None = None) -> dict:
+    """Render the :class:`~sim.cassie.Animation` ``anim`` of ``world`` to an MP4 at ``path``.
+
+    Frames are taken at ``fps`` per second of plan time, or sparser when that would exceed
+    ``max_frames`` (then the video is a time-lapse).  ``workers`` processes render (each builds
+    its own copy of the world); ``backend`` is the GL backend (default :func:`choose_gl_backend`).
+    Returns {"path", "frames", "fps", "speedup", "backend", "seconds", "seconds_per_frame"}.
+    Raises RuntimeError when no GL backend works."""
+    import imageio_ffmpeg
+
+    backend = backend or choose_gl_backend()
+    if backend is None:
+        raise RuntimeError("no headless GL backend works (tried egl and osmesa)")
+    duration = float(anim.times[-1] - anim.times[0])
+    frames = int(min(max_frames, max(1, math.floor(duration * fps) + 1)))
+    speedup = max(1.0, duration * fps / max(frames - 1, 1)) if frames > 1 else 1.0
+    sample_t = anim.times[0] + np.arange(frames) * speedup / fps
+    idx = np.clip(np.searchsorted(anim.times, sample_t - 1e-9), 0, len(anim.times) - 1)
+    yaw = np.array([_yaw_of_quat(q[3:7]) for q in anim.qpos[idx]])
+    cams = camera_track(anim.com[idx], yaw, fps)
+    chunk = 6
+    jobs = [(anim.qpos[idx[i:i + chunk]], anim.mocap[idx[i:i + chunk]], cams[i:i + chunk])
+            for i in range(0, frames, chunk)]
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    writer = imageio_ffmpeg.write_frames(
+        str(path), (width, height), fps=fps, codec="libx264", pix_fmt_out="yuv420p",
+        macro_block_size=8, ffmpeg_log_level="error",
+        output_params=["-threads", "1", "-preset", "veryfast", "-crf", "23",
+                       "-fflags", "+bitexact", "-flags:v", "+bitexact", "-map_metadata", "-1"])
+    writer.send(None)
+    start = time.perf_counter()
+    done = 0
+    init = (terrain_to_dict(world.terrain), str(world.cassie_xml), (width, height), backend)
+    ctx = mp.get_context("spawn")
+    with ctx.Pool(max(1, workers), initializer=_worker_init, initargs=init) as pool:
+        for images in pool.imap(_render_chunk, jobs):
+            for img in images:
+                writer.send(img)
+            done += len(images)
+            if progress is not None:
+                progress(done, frames)
+    writer.close()
+    seconds = time.perf_counter() - start
+    return {"path": str(path), "frames": frames, "fps": fps, "speedup": speedup, "backend": backend,
+            "size": [width, height], "seconds": seconds, "seconds_per_frame": seconds / frames}
+
+
+def _yaw_of_quat(q) -> float:
+    w, x, y, z = q
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+# --------------------------------------------------------------------------------------------
+# Figures
+# --------------------------------------------------------------------------------------------
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path: Path) -> str:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120, metadata={"Software": None})
+    return str(path)
+
+
+def pick_snapshot(plan: MotionPlan) -> CoarseState | None:
+    """The coarse snapshot the top-down figure shows by default: the first one in which the
+    obstacle is out of sight and believed in more than one cell (the belief case of Fig. 7a),
+    else the first with the obstacle visible, else the last, else None."""
+    if not plan.coarse:
+        return None
+    for c in plan.coarse:
+        if not c.obstacle_visible and len(c.belief_cells) > 1:
+            return c
+    for c in plan.coarse:
+        if c.obstacle_visible:
+            return c
+    return plan.coarse[-1]
+
+
+def closest_belief_point(terrain: Terrain, robot_xy, cells) -> tuple[float, float] | None:
+    """Centre of the belief cell nearest (Euclidean, ties by (row, col)) to ``robot_xy``: the
+    closest the obstacle could be, as the planner believes (the pink circle of Fig. 7)."""
+    if not cells:
+        return None
+    best = min(sorted(cells), key=lambda c: math.dist(terrain.cell_center(c), robot_xy))
+    return terrain.cell_center(best)
+
+
+def topdown_figure(terrain: Terrain, plan: MotionPlan, path: Path, *,
+                   snapshot: CoarseState | None = None) -> str:
+    """Draw the coarse grid at one coarse decision, like paper Fig. 7, to ``path`` (PNG).
+
+    White: cells the robot sees; grey: out-of-sight cells where the obstacle may be (the belief);
+    dark: other out-of-sight cells; red: static obstacles; green: goals; blue circle: the
+    robot; orange circle: the obstacle; pink circle: the closest believed obstacle position
+    (when out of sight); thin blue line: the CoM path; labels: cell names and ground heights.
+    ``snapshot`` defaults to :func:`pick_snapshot`.  Returns the path written."""
+    plt = _pyplot()
+    from matplotlib.patches import Circle, Rectangle
+
+    snap = snapshot if snapshot is not None else pick_snapshot(plan)
+    w, h = terrain.extent
+    fig, ax = plt.subplots(figsize=(2.0 + 1.1 * terrain.cols, 1.0 + 1.1 * terrain.rows))
+    for r in range(terrain.rows):
+        for c in range(terrain.cols):
+            cell = (r, c)
+            x0, x1, y0, y1 = terrain.cell_bounds(cell)
+            if cell in terrain.obstacles:
+                color = "#c62828"
+            elif snap is None or cell in snap.visible_cells:
+                color = "white"
+            elif cell in snap.belief_cells:
+                color = "#9e9e9e"
+            else:
+                color = "#303030"
+            ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, facecolor=color, edgecolor="black", lw=1.0))
+            if cell in terrain.goals:
+                ax.add_patch(Rectangle((x0 + 0.15, y0 + 0.15), x1 - x0 - 0.3, y1 - y0 - 0.3,
+                                       facecolor="none", edgecolor="#2e7d32", lw=4))
+            dark = color in ("#303030", "#c62828")
+            ax.text(x0 + 0.1, y0 + 0.1, f"r{r}c{c}  z={terrain.ground[r][c]:+.2f}", fontsize=6,
+                    color="white" if dark else "black")
+    for name, cell in sorted(terrain.names.items()):
+        x, y = terrain.cell_center(cell)
+        ax.text(x, y + 0.9, name, ha="center", fontsize=7, color="#2e7d32", weight="bold")
+    for st in terrain.stairs:
+        ax.add_patch(Rectangle((st.x_min, st.y_min), st.x_max - st.x_min, st.y_max - st.y_min,
+                               facecolor="none", edgecolor="#8d6e63", hatch="///", lw=0.6))
+    ax.plot(plan.com_pos[:, 0], plan.com_pos[:, 1], color="#1565c0", lw=0.8, alpha=0.6)
+    title = "coarse grid"
+    if snap is not None:
+        robot_xy = terrain.cell_center(snap.robot_cell)
+        t = snap.time
+        com = plan.com_at(t)
+        robot_xy = (com[0], com[1])
+        ax.add_patch(Circle(robot_xy, 0.55, facecolor="#1e88e5", edgecolor="black", zorder=5))
+        obst = plan.obstacle_at(t)
+        if obst is None and snap.obstacle_cell is not None:
+            obst = terrain.cell_center(snap.obstacle_cell)
+        if obst is not None:
+            ax.add_patch(Circle(tuple(obst), 0.5, facecolor="#fb8c00", edgecolor="black", zorder=5,
+                                alpha=1.0 if snap.obstacle_visible else 0.45))
+        if not snap.obstacle_visible:
+            pink = closest_belief_point(terrain, robot_xy, snap.belief_cells)
+            if pink is not None:
+                ax.add_patch(Circle(pink, 0.6, facecolor="none", edgecolor="#ec407a", lw=3, zorder=6))
+        title = (f"t = {t:.1f} s, robot {snap.robot_cell}, obstacle "
+                 f"{'seen' if snap.obstacle_visible else 'out of sight'}")
+    ax.set_xlim(0, w)
+    ax.set_ylim(0, h)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    out = _save(fig, path)
+    plt.close(fig)
+    return out
+
+
+def trajectory_figure(terrain: Terrain, plan: MotionPlan, path: Path, *, anim=None) -> str:
+    """Draw the run in 3D, like paper Fig. 8, to ``path`` (PNG): the terrain (cell plateaus,
+    stair treads, static obstacles), the planned CoM trajectory (and Cassie's IK CoM when
+    ``anim`` is given), the footholds (blue left, red right) and the obstacle trajectory
+    (orange).  Returns the path written."""
+    plt = _pyplot()
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    fig = plt.figure(figsize=(9, 6))
+    ax = fig.add_subplot(projection="3d")
+    polys, colors = [], []
+    for r in range(terrain.rows):
+        for c in range(terrain.cols):
+            x0, x1, y0, y1 = terrain.cell_bounds((r, c))
+            z = terrain.ground[r][c]
+            polys.append([(x0, y0, z), (x1, y0, z), (x1, y1, z), (x0, y1, z)])
+            colors.append("#b0bec5" if (r + c) % 2 else "#cfd8dc")
+    for st in terrain.stairs:
+        z = st.top
+        polys.append([(st.x_min, st.y_min, z), (st.x_max, st.y_min, z), (st.x_max, st.y_max, z), (st.x_min, st.y_max, z)])
+        colors.append("#a1887f")
+    ax.add_collection3d(Poly3DCollection(polys, facecolors=colors, edgecolors="#78909c", linewidths=0.3, alpha=0.5))
+    for r, c in sorted(terrain.obstacles):
+        x0, x1, y0, y1 = terrain.cell_bounds((r, c))
+        m = 0.05 * terrain.cell_size
+        ax.bar3d(x0 + m, y0 + m, terrain.ground[r][c], x1 - x0 - 2 * m, y1 - y0 - 2 * m,
+                 terrain.obstacle_height, color="#e53935", alpha=0.35, shade=True)
+    ax.plot(plan.com_pos[:, 0], plan.com_pos[:, 1], plan.com_pos[:, 2], color="black", lw=1.2, label="CoM (plan)")
+    if anim is not None:
+        ax.plot(anim.com[:, 0], anim.com[:, 1], anim.com[:, 2], color="#6a1b9a", lw=0.8, ls="--",
+                label="CoM (Cassie IK)")
+    for foot, color in ((LEFT, "#1e88e5"), ("right", "#e53935")):
+        pts = np.array([f.position for f in plan.foot_sequence(foot)])
+        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=8, color=color, depthshade=False, label=f"{foot} foothold")
+    if plan.obstacle_times.size:
+        oz = terrain.heights_at(plan.obstacle_xy) + 0.3
+        ax.plot(plan.obstacle_xy[:, 0], plan.obstacle_xy[:, 1], oz, color="#fb8c00", lw=1.5, label="obstacle")
+    w, h = terrain.extent
+    zs = [v for row in terrain.ground for v in row] + list(plan.com_pos[:, 2])
+    z0, z1 = min(zs) - 0.1, max(max(zs), terrain.obstacle_height) + 0.1
+    ax.set_xlim(0, w)
+    ax.set_ylim(0, h)
+    ax.set_zlim(z0, z1)
+    ax.set_box_aspect((w, h, max(1.5 * (z1 - z0), 0.15 * max(w, h))))
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.view_init(elev=35, azim=-60)
+    ax.legend(loc="upper left", fontsize=7)
+    fig.tight_layout()
+    out = _save(fig, path)
+    plt.close(fig)
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# The executor's entry point
+# --------------------------------------------------------------------------------------------
+
+
+def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool = True,
+               ik_options=None, width: int = 640, height: int = 480, fps: float = 20.0,
+               max_frames: int = 720, workers: int = 2, cassie_xml: Path | None = None,
+               progress: bool = False) -> dict:
+    """Turn a plan into checks and pictures under ``out_dir`` (contract C6).
+
+    Reads: ``plan`` and ``terrain`` (``sim/plan.py``); ``video``: also render the MP4 (the slow
+    part); ``ik_options``: :class:`sim.cassie.IKOptions`; video size, ``fps``, ``max_frames``
+    and ``workers`` as in :func:`render_video`; ``cassie_xml`` (default: from the menagerie);
+    ``progress``: show tqdm bars on stderr.
+    Writes ``topdown.png`` (Fig. 7), ``trajectory3d.png`` (Fig. 8), ``mujoco_checks.json``
+    (the IK checks and timings, keys sorted) and, when ``video`` and a GL backend exist,
+    ``cassie.mp4``.
+    Returns a dict: ``topdown``, ``trajectory``, ``checks_json``, ``video`` (paths as strings, or
+    None for what was not written), ``checks`` (:func:`sim.cassie.summarise` report, or None
+    when no Cassie model could be had), ``ok`` (checks passed; None without a model),
+    ``skipped`` (list of reasons for what was not done), ``timing`` (seconds, frames per
+    second of IK and rendering)."""
+    from sim.cassie import IKOptions, animate
+    from sim.world import ModelUnavailable, build_world
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    result: dict = {"video": None, "checks": None, "ok": None, "skipped": [], "timing": {}}
+    anim = world = None
+    bars = _progress_bars(progress)
+    try:
+        start = time.perf_counter()
+        world = build_world(terrain, cassie_xml, offscreen=(width, height))
+        result["timing"]["build_world_s"] = time.perf_counter() - start
+        start = time.perf_counter()
+        anim = animate(world, plan, ik_options or IKOptions(), progress=bars("IK"))
+        result["timing"]["ik_s"] = time.perf_counter() - start
+        result["timing"]["ik_frames_per_second"] = anim.report["ik_frames_per_second"]
+        result["timing"]["ik_ms_per_solve"] = anim.report["ik_ms_per_solve"]
+        result["checks"] = {k: v for k, v in anim.report.items() if not k.startswith("ik_")}
+        result["ok"] = bool(anim.report["ok"])
+    except ModelUnavailable as exc:
+        result["skipped"].append(f"Cassie: {exc}")
+    result["topdown"] = topdown_figure(terrain, plan, out_dir / TOPDOWN_NAME)
+    result["trajectory"] = trajectory_figure(terrain, plan, out_dir / TRAJECTORY_NAME, anim=anim)
+    if video and anim is not None:
+        try:
+            info = render_video(world, anim, out_dir / VIDEO_NAME, width=width, height=height, fps=fps,
+                                max_frames=max_frames, workers=workers, progress=bars("render"))
+            result["video"] = info["path"]
+            result["timing"].update({"render_s": info["seconds"], "render_frames": info["frames"],
+                                     "render_frames_per_second": info["frames"] / info["seconds"],
+                                     "video_speedup": info["speedup"], "gl_backend": info["backend"]})
+        except RuntimeError as exc:
+            result["skipped"].append(f"video: {exc}")
+    elif video:
+        result["skipped"].append("video: no Cassie model")
+    checks_path = out_dir / CHECKS_NAME
+    # timings vary between runs; the JSON keeps only deterministic content
+    payload = {"checks": result["checks"], "ok": result["ok"], "skipped": result["skipped"],
+               "com_offset": None if anim is None else anim.com_offset,
+               "frames": None if anim is None else len(anim.times)}
+    checks_path.write_text(json.dumps(payload, indent=2, sort_keys=True) + "\n")
+    result["checks_json"] = str(checks_path)
+    return result
+
+
+def _progress_bars(enabled: bool):
+    """A factory of ``progress(done, total)`` callables drawing tqdm bars (or None)."""
+    def make(label):
+        if not enabled:
+            return None
+        from tqdm import tqdm
+
+        state = {}
+
+        def update(done, total):
+            bar = state.get("bar")
+            if bar is None:
+                bar = state["bar"] = tqdm(total=total, desc=label, unit="frame", leave=False)
+            bar.update(done - bar.n)
+            if done >= total:
+                bar.close()
+        return update
+    return make
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m sim.render [OUT_DIR] [--no-video]``: render the synthetic scenario of
+    :func:`sim.plan.synthetic_scenario` (a demo until the executor drives this)."""
+    from sim.plan import synthetic_scenario
+
+    args = list(sys.argv[1:] if argv is None else argv)
+    video = "--no-video" not in args
+    args = [a for a in args if a != "--no-video"]
+    out = Path(args[0]) if args else Path("build/sim/synthetic")
+    terrain, plan = synthetic_scenario()
+    res = render_run(plan, terrain, out, video=video, progress=True)
+    (out / "plan.json").write_text(json.dumps(plan_to_dict(plan), sort_keys=True) + "\n")
+    for key in ("video", "topdown", "trajectory", "checks_json"):
+        if res.get(key):
+            print(f"{key}: {res[key]}")
+    for reason in res["skipped"]:
+        print(f"skipped {reason}")
+    print("timing: " + ", ".join(f"{k}={v:.3g}" if isinstance(v, float) else f"{k}={v}"
+                                for k, v in sorted(res["timing"].items())))
+    return 0 if res["ok"] in (True, None) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,74 @@
+"""sim/render.py: figures, the executor's entry point without a model, a tiny deterministic video."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+
+import numpy as np
+import pytest
+
+from sim.plan import CoarseState, Terrain
+from sim.render import closest_belief_point, pick_snapshot, render_run, topdown_figure, trajectory_figure
+
+
+def _sha(path):
+    return hashlib.sha256(open(path, "rb").read()).hexdigest()
+
+
+def test_closest_belief_point_is_the_nearest_cell_centre():
+    t = Terrain.flat(3, 3)
+    robot = t.cell_center((0, 0))
+    assert closest_belief_point(t, robot, {(2, 2), (0, 2), (1, 1)}) == t.cell_center((1, 1))
+    assert closest_belief_point(t, robot, set()) is None
+
+
+def test_snapshot_prefers_the_belief_case(scenario):
+    plan = scenario[1]
+    snap = pick_snapshot(plan)
+    assert snap is not None and not snap.obstacle_visible and len(snap.belief_cells) > 1
+
+
+def test_figures_are_deterministic(tmp_path, scenario):
+    terrain, plan = scenario
+    a = topdown_figure(terrain, plan, tmp_path / "a.png")
+    b = topdown_figure(terrain, plan, tmp_path / "b.png")
+    assert _sha(a) == _sha(b)
+    c = trajectory_figure(terrain, plan, tmp_path / "c.png")
+    d = trajectory_figure(terrain, plan, tmp_path / "d.png")
+    assert _sha(c) == _sha(d)
+    assert open(a, "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+def test_render_run_without_a_model_still_draws(tmp_path, scenario):
+    terrain, plan = scenario
+    res = render_run(plan, terrain, tmp_path, video=True, cassie_xml=tmp_path / "missing.xml")
+    assert res["checks"] is None and res["ok"] is None and res["video"] is None
+    assert any(r.startswith("Cassie:") for r in res["skipped"])
+    assert (tmp_path / "topdown.png").is_file() and (tmp_path / "trajectory3d.png").is_file()
+    assert json.loads((tmp_path / "mujoco_checks.json").read_text())["checks"] is None
+
+
+def test_tiny_video_is_deterministic(tmp_path, world, scenario):
+    """Three 160x120 frames rendered twice give byte-identical MP4s (skips without GL)."""
+    from sim.cassie import IKOptions, animate
+    from sim.render import choose_gl_backend, render_video
+
+    backend = choose_gl_backend()
+    if backend is None:
+        pytest.skip("no headless GL backend (egl, osmesa)")
+    terrain, plan = scenario
+    anim = animate(world, plan, IKOptions(rate=2.0))
+    anim.times, anim.qpos, anim.mocap, anim.com = anim.times[:3], anim.qpos[:3], anim.mocap[:3], anim.com[:3]
+    infos = [render_video(world, anim, tmp_path / f"v{i}.mp4", width=160, height=120, fps=2.0,
+                          workers=1, backend=backend) for i in range(2)]
+    assert infos[0]["frames"] == 3
+    assert _sha(tmp_path / "v0.mp4") == _sha(tmp_path / "v1.mp4")
+    import imageio_ffmpeg
+
+    reader = imageio_ffmpeg.read_frames(str(tmp_path / "v0.mp4"))
+    meta = next(reader)
+    frames = [np.frombuffer(f, dtype=np.uint8) for f in reader]
+    assert meta["size"] == (160, 120) and len(frames) == 3
+    assert frames[0].std() > 5  # not a blank image
