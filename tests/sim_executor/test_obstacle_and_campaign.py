@@ -1,0 +1,60 @@
+"""Obstacle policies respect assumptions (a)-(c); campaign totals and summary line."""
+
+from __future__ import annotations
+
+import functools
+import json
+
+from compiler.belief import BeliefModel
+from compiler.maps import GridMap
+from sim.campaign import run_campaign, summarise, summary_line, write_summary
+from sim.obstacle import ObstaclePolicy
+
+GRID = GridMap.from_ascii(["....", ".#..", "...."]).with_regions(["aabb", "a.bb", "aabb"])
+MODEL = BeliefModel(grid=GRID, range=1.0, robot_start=(0, 0), obstacle_start=(2, 3))
+
+
+def test_adversarial_obstacle_approaches_then_backs_off():
+    policy = ObstaclePolicy(MODEL, kind="adversarial", seed=1, patience=3, retreat=2)
+    robot, obstacle = (0, 0), (2, 3)
+    dists = []
+    for _ in range(12):
+        nxt = policy.choose(obstacle, robot, robot)  # the robot stands still
+        assert nxt in MODEL.moves(obstacle)          # (b): one move at most
+        assert nxt != robot                          # (a): never into a robot standing still
+        obstacle = nxt
+        dists.append(MODEL.steps_to(robot)[obstacle])
+    assert min(dists[:5]) == 1                       # it heads for the robot ...
+    assert max(dists[5:]) >= 2                       # ... and eventually gives way (c)
+
+
+def test_random_policy_is_seeded():
+    def walk(seed):
+        p, o, out = ObstaclePolicy(MODEL, kind="random", seed=seed), (2, 3), []
+        for _ in range(10):
+            o = p.choose(o, (0, 0), (0, 1))
+            out.append(o)
+        return out
+    assert walk(3) == walk(3)
+    assert any(walk(3) != walk(s) for s in range(4, 10))
+
+
+def _fake_episode(seed: int, goal: str = "pickup") -> dict:
+    return {"seed": seed, "collisions": seed % 2, "violations": 0, "assumption_breaks": 0,
+            "goal_visits": {goal: 3 + seed, "dropoff": 2}}
+
+
+def test_campaign_runs_in_seed_order_and_totals(tmp_path):
+    episodes = run_campaign(functools.partial(_fake_episode), list(range(6)), workers=2, progress=False)
+    assert [e["seed"] for e in episodes] == list(range(6))
+    summary = summarise(episodes)
+    assert summary["collisions"] == 3 and summary["min_goal_visits"] == 2
+    assert summary_line(summary) == "episodes=6 collisions=3 violations=0 assumption_breaks=0 min_goal_visits=2"
+    out = tmp_path / "c.json"
+    write_summary(out, episodes, summary, {"episodes": 6})
+    assert json.loads(out.read_text())["summary"]["episodes"] == 6
+
+
+def test_goal_never_visited_counts_as_zero():
+    eps = [_fake_episode(0), {**_fake_episode(1), "goal_visits": {"dropoff": 1}}]
+    assert summarise(eps)["min_goal_visits"] == 0
