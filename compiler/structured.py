@@ -753,3 +753,51 @@ def evaluate(tree, values, scope: Scope | None = None) -> bool | int:
     if tag == "neg":
         return -evaluate(tree[1], values, scope)
     raise ValueError(f"not a syntax tree: {tree!r}")
+
+
+def slugs_compatibility(spec: StructuredSpec) -> list[Diagnostic]:
+    """What a real SLUGS structuredslugs compiler would not accept in ``spec``.
+
+    Reads the spec's declarations and clauses; returns warnings (``severity="warning"``,
+    located at each clause's origin, or at ``<name>:1:1`` for generated ones) for the
+    gaitkeeper extensions: negative bounds, subtraction, unary minus or negative literals
+    (SLUGS's compiler rejects ``-`` and loops on negative numbers), trailing ``#`` comments,
+    and prefix lines using ``^`` (SLUGS's pass-through check knows only ``! & |``).
+    The lowering handles all of these exactly; this only tells whether the text is portable.
+    """
+    out: list[Diagnostic] = []
+    where = f"<{spec.name}>"
+
+    def warn(origin, message):
+        path, line, col = origin if origin else (where, 1, 1)
+        out.append(Diagnostic(path, line, col, message, "warning"))
+
+    for v in spec.inputs + spec.outputs:
+        if v.kind == "int" and v.lo < 0:
+            warn(None, f"variable '{v.name}' has a negative lower bound ({v.lo}), which SLUGS cannot compile")
+    scope = Scope(spec.inputs, spec.outputs)
+    for sec in SECTIONS:
+        for clause in spec.section(sec):
+            try:
+                tree = parse_formula(clause.text, scope, sec)
+            except FormulaError:
+                continue  # reported as an error elsewhere
+            if "#" in clause.text:
+                warn(clause.origin, "SLUGS allows comments only on lines of their own")
+            prefix, _ = _parse_prefix(clause.text, scope, sec)
+            if prefix is not None and "^" in clause.text.split():
+                warn(clause.origin, "SLUGS passes through prefix lines with ! & | only, not ^")
+            stack = [tree]
+            while stack:
+                n = stack.pop()
+                tag = n[0]
+                if tag in ("-", "neg") or (tag == "n" and n[1] < 0):
+                    warn(clause.origin, "SLUGS's compiler does not support subtraction or negative numbers")
+                    break
+                if tag in ("&", "|", "^"):
+                    stack.extend(n[1])
+                elif tag in ("!", "->", "<->", "+", "-", "neg"):
+                    stack.extend(n[1:])
+                elif tag == "cmp":
+                    stack.extend(n[2:])
+    return out

@@ -171,3 +171,17 @@ def test_render_rejects_multi_line_clauses():
     spec.sys_trans.append(Clause("a\n& a"))
     with pytest.raises(ValueError):
         render_structuredslugs(spec)
+
+
+def test_slugs_compatibility_flags_only_our_extensions():
+    from compiler.structured import slugs_compatibility
+
+    portable = parse_structuredslugs(
+        "[INPUT]\na\nx:0...5\n[SYS_TRANS]\nx' = x + 1 | a\n| ! a' a\n", "ok.structuredslugs")
+    assert slugs_compatibility(portable) == []
+    ours = parse_structuredslugs(
+        "[INPUT]\na\nx:-1...5\n[SYS_TRANS]\nx' - x = 1\nx = -1\n^ a a'\na # note\n", "ext.structuredslugs")
+    warnings = slugs_compatibility(ours)
+    assert all(w.severity == "warning" for w in warnings)
+    assert sorted((w.line, w.message.split()[0]) for w in warnings) == [
+        (1, "variable"), (5, "SLUGS's"), (6, "SLUGS's"), (7, "SLUGS"), (8, "SLUGS")]
