@@ -247,11 +247,15 @@ class Checker:
             elif kind == "map_regions":
                 regions_rows = sub.children
             elif kind == "map_height":
-                ch = str(sub.children[0])[1:-1]
-                if len(ch) != 1:
-                    self.error(self.pos(sub.children[0]), "a height legend entry names one character, e.g. height \"1\" = 0.3")
+                word, chtok, value = sub.children
+                ch = str(chtok)[1:-1]
+                if str(word) != "height":
+                    self.error(self.pos(word), f"unexpected '{word}' in a map block; expected cell_size, layout, "
+                                               "heights, height, regions, region, cell or visibility_range")
+                elif len(ch) != 1:
+                    self.error(self.pos(chtok), "a height legend entry names one character, e.g. height \"1\" = 0.3")
                 else:
-                    legend[ch] = float(self.number(sub.children[1]))
+                    legend[ch] = float(self.number(value))
             elif kind == "map_range":
                 info.visibility_range = self.number(sub.children[0])
             elif kind == "map_region":
@@ -447,6 +451,13 @@ class Checker:
         if isinstance(value, Const) and isinstance(value.type, IntType) and Fraction(value.value).denominator == 1:
             return int(value.value)
         return self.error(self.pos(node), "expected an integer constant")
+
+    def check_unused(self) -> None:
+        """Evaluate every constant and parameterless define once, so that errors in them are
+        reported even when nothing uses them."""
+        for sym in list(self.globals.values()):
+            if sym.kind == "const" or (sym.kind == "define" and not sym.params):
+                self.lazy(sym, "constant" if sym.kind == "const" else "define")
 
     # ------------------------------------------------------------------ clauses
     def check_clauses(self) -> None:
@@ -920,7 +931,7 @@ class Checker:
     # ---- comparisons and arithmetic
     def ev_cmp(self, t, env):
         a = self.ev(t.children[0], env)
-        op = str(t.children[1])
+        op = str(t.children[1].children[0])
         b = self.ev(t.children[2], env)
         if a is ERR or b is ERR:
             return ERR
@@ -1068,7 +1079,10 @@ class Checker:
         a = self.int_term(self.ev(t.children[0], env), t.children[0])
         if a is ERR:
             return ERR
-        return self.combine(Const(IntType(0, 0), 0), a, -1)
+        value = self.combine(Const(IntType(0, 0), 0), a, -1)
+        if isinstance(a, Const) and a.literal is not None:
+            value.literal = self.pos(t)
+        return value
 
     # ---- calls: built-ins and parameterised defines
     def ev_call(self, t, env):
@@ -1413,6 +1427,7 @@ def check_file(path: str | Path, display: str | None = None):
     ck.register()
     ck.finish_maps()
     ck.declare_variables()
+    ck.check_unused()
     from compiler.frontend.beliefs import expand_beliefs
     expand_beliefs(ck)
     ck.check_clauses()

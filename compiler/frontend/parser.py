@@ -28,7 +28,7 @@ _STATEMENT_LINE = re.compile(r"^[ \t]*(%s)\b" % "|".join(STATEMENT_WORDS))
 #: Friendly names of the grammar's pattern terminals in "expected ..." lists.
 _TERMINAL_NAMES = {
     "NAME": "a name", "INT": "an integer", "DECIMAL": "a decimal number", "STRING": "a string",
-    "CMP": "a comparison (= != < <= > >=)", "$END": "end of file",
+"$END": "end of file",
 }
 _MAX_SYNTAX_ERRORS = 50
 
@@ -36,7 +36,7 @@ _MAX_SYNTAX_ERRORS = 50
 @lru_cache(maxsize=1)
 def parser() -> Lark:
     """The LALR parser (built once per process; positions propagated to every tree node)."""
-    return Lark(GRAMMAR_PATH.read_text(encoding="utf-8"), parser="lalr", lexer="contextual",
+    return Lark(GRAMMAR_PATH.read_text(encoding="utf-8"), parser="lalr", lexer="basic", cache=True,
                 propagate_positions=True, maybe_placeholders=False)
 
 
@@ -65,9 +65,8 @@ def expected_text(names) -> str:
 def _syntax_diagnostic(exc: UnexpectedInput, path: str, text: str) -> Diagnostic:
     if isinstance(exc, UnexpectedCharacters):
         ch = text[exc.pos_in_stream] if 0 <= exc.pos_in_stream < len(text) else "?"
+        # The basic lexer knows no parser state, so no list of expected tokens here.
         message = f"unexpected character {ch!r}"
-        if exc.allowed:
-            message += f"; expected {expected_text(exc.allowed)}"
         return Diagnostic(path, exc.line, exc.column, message)
     if isinstance(exc, UnexpectedToken):
         tok = exc.token

@@ -1,0 +1,2 @@
+import "cyclic_import.ltl"
+env h : bool
