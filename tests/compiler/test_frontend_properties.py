@@ -1,0 +1,137 @@
+"""Hypothesis tests of the .ltl frontend.
+
+1. Random well-typed formulas over small domains: the source semantics (an evaluator built
+   here alongside each generated formula, independent of the compiler) agrees with the lowered
+   .slugsin, evaluated with compiler/slugsin_reader.py, on every assignment of current and
+   next values.
+2. Fuzzing: random text and random mutations of a good spec never produce anything but a
+   SpecError (no traceback, whatever the input).
+"""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+from compiler.api import compile_spec
+from compiler.diagnostics import SpecError
+from compiler.slugsin_reader import evaluate, parse_slugsin
+from compiler.symbols import encode
+
+REPO = Path(__file__).resolve().parents[2]
+HEADER = """env x : -1..1
+sys y : 0..2
+sys b : bool
+sys e : {p, q, r}
+"""
+ENUM = ("p", "q", "r")
+
+# ---- generators of (text, evaluator) pairs; env maps "x", "x'", ... to source values
+def _var(name):
+    return st.sampled_from([(name, lambda v, n=name: v[n]), (name + "'", lambda v, n=name + "'": v[n])])
+
+
+ints = st.recursive(
+    st.one_of(st.integers(-2, 3).map(lambda k: (str(k) if k >= 0 else f"({k})", lambda v, k=k: k)),
+              _var("x"), _var("y")),
+    lambda sub: st.one_of(
+        st.tuples(sub, sub).map(lambda ab: (f"({ab[0][0]} + {ab[1][0]})", lambda v, a=ab[0][1], b=ab[1][1]: a(v) + b(v))),
+        st.tuples(sub, sub).map(lambda ab: (f"({ab[0][0]} - {ab[1][0]})", lambda v, a=ab[0][1], b=ab[1][1]: a(v) - b(v))),
+    ),
+    max_leaves=3,
+)
+
+CMPS = {"=": lambda a, b: a == b, "!=": lambda a, b: a != b, "<": lambda a, b: a < b,
+        "<=": lambda a, b: a <= b, ">": lambda a, b: a > b, ">=": lambda a, b: a >= b}
+
+
+def _atoms():
+    cmp_ = st.tuples(ints, st.sampled_from(sorted(CMPS)), ints).map(
+        lambda t: (f"{t[0][0]} {t[1]} {t[2][0]}", lambda v, a=t[0][1], op=CMPS[t[1]], b=t[2][1]: op(a(v), b(v))))
+    enum_eq = st.tuples(st.sampled_from(["e", "e'"]), st.sampled_from(["=", "!="]), st.sampled_from(ENUM)).map(
+        lambda t: (f"{t[0]} {t[1]} {t[2]}", lambda v, n=t[0], op=t[1], k=ENUM.index(t[2]): (v[n] == k) == (op == "=")))
+    enum_in = st.tuples(st.sampled_from(["e", "e'"]), st.sets(st.sampled_from(ENUM), min_size=1)).map(
+        lambda t: (f"{t[0]} in {{{', '.join(sorted(t[1]))}}}",
+                   lambda v, n=t[0], s=frozenset(ENUM.index(k) for k in t[1]): v[n] in s))
+    ite = st.tuples(_var("b"), ints, ints, ints).map(
+        lambda t: (f"(if {t[0][0]} then {t[1][0]} else {t[2][0]}) <= {t[3][0]}",
+                   lambda v, c=t[0][1], a=t[1][1], b=t[2][1], d=t[3][1]: (a(v) if c(v) else b(v)) <= d(v)))
+    quant = ints.map(lambda t: (f"(exists k in 0..2: {t[0]} = k + y)",
+                                lambda v, a=t[1]: any(a(v) == k + v["y"] for k in range(3))))
+    consts = st.sampled_from([("true", lambda v: True), ("false", lambda v: False)])
+    return st.one_of(cmp_, enum_eq, enum_in, ite, quant, _var("b"), consts)
+
+
+BINOPS = {"&": lambda a, b: a and b, "|": lambda a, b: a or b, "->": lambda a, b: (not a) or b,
+          "<->": lambda a, b: a == b, "^": lambda a, b: a != b}
+
+formulas = st.recursive(
+    _atoms(),
+    lambda sub: st.one_of(
+        sub.map(lambda f: (f"!({f[0]})", lambda v, g=f[1]: not g(v))),
+        st.tuples(sub, st.sampled_from(sorted(BINOPS)), sub).map(
+            lambda t: (f"({t[0][0]}) {t[1]} ({t[2][0]})",
+                       lambda v, a=t[0][1], op=BINOPS[t[1]], b=t[2][1]: op(a(v), b(v)))),
+    ),
+    max_leaves=4,
+)
+
+DOMAINS = {"x": range(-1, 2), "y": range(0, 3), "b": (False, True), "e": range(3)}
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(formulas)
+def test_source_semantics_equals_lowered_slugsin(tmp_path_factory, case):
+    text, truth = case
+    path = tmp_path_factory.mktemp("prop") / "p.ltl"
+    path.write_text(HEADER + f"guarantee always {text}\n")
+    compiled = compile_spec(path)
+    slugsin = parse_slugsin(compiled.slugsin_text)
+    symbols = compiled.symbols
+    clauses = slugsin.sys_trans
+    names = sorted(DOMAINS)
+    for now in itertools.product(*(DOMAINS[n] for n in names)):
+        cur = dict(zip(names, now))
+        bits_now = encode(symbols, cur)
+        for nxt in itertools.product(*(DOMAINS[n] for n in names)):
+            after = dict(zip(names, nxt))
+            env = {**cur, **{n + "'": v for n, v in after.items()}}
+            bits = {**bits_now, **encode(symbols, after, primed=True)}
+            lowered = all(evaluate(c, bits) for c in clauses)
+            assert lowered == bool(truth(env)), (text, env)
+
+
+GOOD = (REPO / "tests" / "specs" / "corridor.ltl").read_text()
+ALPHABET = st.sampled_from(list("abxyz019 \n\t(){}[]<>=!&|^-+'.,:#\"") +
+                           ["always ", "eventually ", "next(", "forall c in free: ", "->", "..", "guarantee ",
+                            "env ", "sys ", "map m {", "}", "define f(a) = ", "import \"p.ltl\"\n", "r0c0"])
+
+
+def _compile_never_crashes(tmp_path_factory, text: str) -> None:
+    path = tmp_path_factory.mktemp("fuzz") / "p.ltl"
+    path.write_text(text)
+    try:
+        compile_spec(path)
+    except SpecError as exc:
+        assert exc.diagnostics
+        for d in exc.diagnostics:
+            assert d.line >= 1 and d.column >= 1
+        exc.render()
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.lists(ALPHABET, max_size=40).map("".join))
+def test_random_text_never_crashes(tmp_path_factory, text):
+    _compile_never_crashes(tmp_path_factory, text)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.lists(st.tuples(st.integers(0, len(GOOD)), st.integers(0, 6), ALPHABET), min_size=1, max_size=4))
+def test_mutated_spec_never_crashes(tmp_path_factory, edits):
+    text = GOOD
+    for at, cut, insert in edits:
+        at = min(at, len(text))
+        text = text[:at] + insert + text[at + cut:]
+    _compile_never_crashes(tmp_path_factory, text)
