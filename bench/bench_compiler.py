@@ -136,13 +136,15 @@ def bdd_mismatches(reference_text: str, ours_text: str) -> tuple[int, int, list[
     return compared, bad, notes
 
 
-def _time_ours(path: Path, repeats: int = 5) -> float:
-    best = float("inf")
+def _time_ours(path: Path, repeats: int = 5) -> tuple[float, float]:
+    """Best wall-clock and best CPU time of parse + lower over ``repeats`` runs."""
+    best = cpu = float("inf")
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         lower_file(path)
         best = min(best, time.perf_counter() - start)
-    return best
+        cpu = min(cpu, time.process_time() - start_cpu)
+    return best, cpu
 
 
 def _slugs_compiler_baseline(path: Path) -> tuple[float, str] | None:
@@ -242,7 +244,8 @@ def main(args=None) -> int:
 
     print("-- 4. speed: parse + lower of the paper's coarse spec (195 KB), best of 5")
     coarse = CORPUS / f"{COARSE}.structuredslugs"
-    ours = _time_ours(coarse)
+    ours, ours_cpu = _time_ours(coarse)
+    print(f"  (CPU time {ours_cpu:.3f} s; the machine's load average is {os.getloadavg()[0]:.1f})")
     start = time.perf_counter()
     parse_slugsin(lowered.get(f"{COARSE}.structuredslugs", ""), "x.slugsin")
     reader = time.perf_counter() - start

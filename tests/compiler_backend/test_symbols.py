@@ -75,3 +75,18 @@ def test_files(tmp_path):
     (tmp_path / "other.json").write_text('{"format": "else"}')
     with pytest.raises(ValueError):
         read_symbols(tmp_path / "other.json")
+
+
+def test_lowering_errors_are_located_at_the_clause_origin():
+    """Clauses built by the frontend carry the .ltl position; lowering errors point there."""
+    from compiler.diagnostics import SpecError
+
+    spec = StructuredSpec(name="gen", inputs=[Variable("a")], outputs=[Variable("c")])
+    spec.env_init.append(Clause("a & c", ("mission.ltl", 7, 3)))     # output in ENV_INIT
+    spec.sys_trans.append(Clause("a +", ("mission.ltl", 9, 1)))
+    spec.sys_trans.append(Clause("a -> c'", None))                    # fine
+    with pytest.raises(SpecError) as info:
+        lower(spec)
+    diags = info.value.diagnostics
+    assert [(d.path, d.line, d.column) for d in diags] == [("mission.ltl", 7, 3), ("mission.ltl", 9, 1)]
+    assert "cannot be used in [ENV_INIT]" in diags[0].message and "`a & c`" in diags[0].message
