@@ -19,84 +19,93 @@ from __future__ import annotations
 import itertools
 from typing import Mapping, Sequence
 
-from compiler.slugsin_reader import FALSE, TRUE, Formula, conj, disj, neg, xor
+from compiler.slugsin_reader import FALSE, TRUE, Formula, conj, disj, neg, variables_of, xor
 
 
 def restrict(formula: Formula, fixed: Mapping[str, bool], memo: dict | None = None) -> Formula:
     """``formula`` with the bits in ``fixed`` replaced by constants and simplified
     (constants folded, ``!!f = f``, ``f & f = f``, ``f | f = f``, ``f ^ f = 0``).
-    ``memo`` (node id -> result) may be shared between calls with the same ``fixed``.
-    Iterative, so deep formulas are fine; shared nodes are visited once."""
+    The right operand of ``&``/``|`` is not visited when the left one decides (so a
+    clause ``| ! guard body`` whose guard is false costs only the guard). ``memo`` (node ->
+    result) may be shared between calls with the same ``fixed``. Iterative, so deep
+    formulas are fine; shared nodes are visited once."""
     if memo is None:
         memo = {}
-    root = id(formula)
-    if root in memo:
-        return memo[root]
-    stack: list[tuple[Formula, bool]] = [(formula, False)]
+    if formula in memo:
+        return memo[formula]
+    # stage 0: first visit; 1: left operand done; 2: both done
+    stack: list[tuple[Formula, int]] = [(formula, 0)]
     while stack:
-        node, ready = stack.pop()
-        key = id(node)
-        if key in memo:
+        node, stage = stack.pop()
+        if stage == 0 and node in memo:
             continue
         op = node.op
         if op == "const":
-            memo[key] = node
+            memo[node] = node
             continue
         if op == "var":
             value = fixed.get(node.name)  # type: ignore[arg-type]
-            memo[key] = node if value is None else (TRUE if value else FALSE)
+            memo[node] = node if value is None else (TRUE if value else FALSE)
             continue
-        if not ready:
-            stack.append((node, True))
-            for a in node.args:
-                if id(a) not in memo:
-                    stack.append((a, False))
+        args = node.args
+        if stage == 0:
+            stack.append((node, 1))
+            if args[0] not in memo:
+                stack.append((args[0], 0))
             continue
+        a = memo[args[0]]
         if op == "not":
-            a = memo[id(node.args[0])]
             if a is TRUE:
                 out = FALSE
             elif a is FALSE:
                 out = TRUE
             elif a.op == "not":
                 out = a.args[0]
-            elif a is node.args[0]:
+            elif a is args[0]:
                 out = node
             else:
                 out = neg(a)
-        else:
-            a = memo[id(node.args[0])]
-            b = memo[id(node.args[1])]
-            if op == "and":
-                if a is FALSE or b is FALSE:
-                    out = FALSE
-                elif a is TRUE:
-                    out = b
-                elif b is TRUE or a is b:
-                    out = a
-                else:
-                    out = node if (a is node.args[0] and b is node.args[1]) else conj(a, b)
-            elif op == "or":
-                if a is TRUE or b is TRUE:
-                    out = TRUE
-                elif a is FALSE:
-                    out = b
-                elif b is FALSE or a is b:
-                    out = a
-                else:
-                    out = node if (a is node.args[0] and b is node.args[1]) else disj(a, b)
-            else:  # xor
-                if a is b:
-                    out = FALSE
-                elif a.op == "const" and b.op == "const":
-                    out = TRUE if a.value != b.value else FALSE
-                elif a.op == "const" or b.op == "const":
-                    c, f = (a, b) if a.op == "const" else (b, a)
-                    out = f if c is FALSE else (f.args[0] if f.op == "not" else neg(f))
-                else:
-                    out = node if (a is node.args[0] and b is node.args[1]) else xor(a, b)
-        memo[key] = out
-    return memo[root]
+            memo[node] = out
+            continue
+        if stage == 1:
+            if (op == "and" and a is FALSE) or (op == "or" and a is TRUE):
+                memo[node] = a
+                continue
+            stack.append((node, 2))
+            if args[1] not in memo:
+                stack.append((args[1], 0))
+            continue
+        b = memo[args[1]]
+        if op == "and":
+            if b is FALSE:
+                out = FALSE
+            elif a is TRUE:
+                out = b
+            elif b is TRUE or a is b:
+                out = a
+            else:
+                out = node if (a is args[0] and b is args[1]) else conj(a, b)
+        elif op == "or":
+            if b is TRUE:
+                out = TRUE
+            elif a is FALSE:
+                out = b
+            elif b is FALSE or a is b:
+                out = a
+            else:
+                out = node if (a is args[0] and b is args[1]) else disj(a, b)
+        else:  # xor
+            if a is b:
+                out = FALSE
+            elif a.op == "const" and b.op == "const":
+                out = TRUE if a.value != b.value else FALSE
+            elif a.op == "const" or b.op == "const":
+                c, f = (a, b) if a.op == "const" else (b, a)
+                out = f if c is FALSE else (f.args[0] if f.op == "not" else neg(f))
+            else:
+                out = node if (a is args[0] and b is args[1]) else xor(a, b)
+        memo[node] = out
+    return memo[formula]
 
 
 Clauses = tuple[Formula, ...] | None  # None stands for FALSE (a violated conjunct)
@@ -116,32 +125,52 @@ def restrict_all(clauses: Sequence[Formula], fixed: Mapping[str, bool]) -> Claus
     return tuple(dict.fromkeys(out))
 
 
-def residuals_by_state(formulas: Sequence[Formula], groups: Sequence[Sequence[str]],
-                       states: Sequence[Sequence[Mapping[str, bool]]]) -> list[list[Formula]]:
-    """For each state, every formula in ``formulas`` restricted by that state's bits.
+def residuals_by_state(formulas: Sequence[Formula], states: Sequence[Mapping[str, bool]],
+                       conjoin: bool) -> list:
+    """Every formula restricted by each state's (unprimed) bits.
 
-    ``groups[k]`` are the bit names of variable k; ``states[s][k]`` the bits of variable k
-    in state s. Returns ``out[s][i]`` = ``formulas[i]`` restricted by all of state s.
-    States sharing a prefix of variable values share the restriction of that prefix.
+    Formulas are grouped by the unprimed bits they mention; within a group, states that
+    agree on those bits share one restriction (a clause about the robot's cell is
+    restricted once per cell, not once per state). With ``conjoin`` the formulas are one
+    conjunction and each state gets its :data:`Clauses` (non-TRUE residuals, None for
+    FALSE); otherwise each state gets the list of residuals, one per formula.
     """
-    n = len(groups)
-    out: list[list[Formula]] = [[] for _ in states]
-    # Explicit stack: (current formulas, depth, state indices).
-    stack: list[tuple[list[Formula], int, list[int]]] = [(list(formulas), 0, list(range(len(states))))]
-    while stack:
-        current, depth, members = stack.pop()
-        if depth == n or all(f.op == "const" for f in current):
-            for s in members:
-                out[s] = current
-            continue
-        by_value: dict[tuple, list[int]] = {}
-        for s in members:
-            bits = states[s][depth]
-            by_value.setdefault(tuple(bits[b] for b in groups[depth]), []).append(s)
-        for value, group in by_value.items():
-            fixed = dict(zip(groups[depth], value))
-            memo: dict = {}
-            stack.append(([restrict(f, fixed, memo) for f in current], depth + 1, group))
+    groups: dict[tuple[str, ...], list[int]] = {}
+    for i, f in enumerate(formulas):
+        unprimed = tuple(sorted(b for b in support([f]) if not b.endswith("'")))
+        groups.setdefault(unprimed, []).append(i)
+    plan = sorted(groups.items())
+    caches: list[dict] = [{} for _ in plan]
+    out: list = []
+    for st in states:
+        if conjoin:
+            acc: list[Formula] | None = []
+        else:
+            each: list = [None] * len(formulas)
+        for g, (bits, members) in enumerate(plan):
+            key = tuple(st[b] for b in bits)
+            cache = caches[g]
+            got = cache.get(key)
+            if got is None:
+                fixed = dict(zip(bits, key))
+                memo: dict = {}
+                got = cache[key] = [restrict(formulas[i], fixed, memo) for i in members]
+            if conjoin:
+                if acc is None:
+                    continue
+                for r in got:
+                    if r is FALSE:
+                        acc = None
+                        break
+                    if r is not TRUE:
+                        acc.append(r)
+            else:
+                for i, r in zip(members, got):
+                    each[i] = r
+        if conjoin:
+            out.append(None if acc is None else tuple(dict.fromkeys(acc)))
+        else:
+            out.append(each)
     return out
 
 
@@ -198,3 +227,86 @@ def uncovered_move(clauses: Clauses, bits: Sequence[str],
             if nxt is not None:
                 stack.append((nxt, d + 1, [c for c in cands if c[d] == value], prefix + (value,)))
     return None
+
+
+def evaluate_masks(formulas: Sequence[Formula], masks: Mapping[str, int], full: int) -> list[int]:
+    """Evaluate ``formulas`` on many assignments at once: ``masks[b]`` has bit k set when
+    bit ``b`` is true in assignment k, ``full`` has every assignment's bit set. Returns one
+    mask per formula (bit k set when it holds in assignment k). One walk of the shared DAG
+    serves all assignments (bit-parallel evaluation with Python integers)."""
+    memo: dict[Formula, int] = {}
+    out = []
+    for f in formulas:
+        stack: list[tuple[Formula, bool]] = [(f, False)]
+        while stack:
+            node, ready = stack.pop()
+            if node in memo:
+                continue
+            op = node.op
+            if op == "const":
+                memo[node] = full if node.value else 0
+            elif op == "var":
+                memo[node] = masks[node.name]  # type: ignore[index]
+            elif not ready:
+                stack.append((node, True))
+                stack.extend((a, False) for a in node.args if a not in memo)
+            elif op == "not":
+                memo[node] = full ^ memo[node.args[0]]
+            elif op == "and":
+                memo[node] = memo[node.args[0]] & memo[node.args[1]]
+            elif op == "or":
+                memo[node] = memo[node.args[0]] | memo[node.args[1]]
+            else:
+                memo[node] = memo[node.args[0]] ^ memo[node.args[1]]
+        out.append(memo[f])
+    return out
+
+
+def _pattern(i: int, m: int) -> int:
+    """The mask over the 2^m assignments of m bits in which bit i is true (assignment k
+    gives bit i the value of bit i of k)."""
+    block = 1 << i
+    period = block << 1
+    unit = ((1 << block) - 1) << block
+    reps = (1 << m) // period
+    return unit * (((1 << (period * reps)) - 1) // ((1 << period) - 1))
+
+
+_SUPPORT: dict[Formula, frozenset[str]] = {}
+
+
+def support(clauses: Sequence[Formula]) -> frozenset[str]:
+    """The bits the conjunction ``clauses`` mentions (cached per formula)."""
+    out: set[str] = set()
+    for c in clauses:
+        got = _SUPPORT.get(c)
+        if got is None:
+            got = _SUPPORT[c] = variables_of(c)
+        out |= got
+    return frozenset(out)
+
+
+def count_models(clauses: Clauses, bits: Sequence[str], direct: int = 14) -> int:
+    """The number of valuations of ``bits`` satisfying the conjunction ``clauses`` (which
+    mentions no other bits). Splits (DPLL) on mentioned bits until at most ``direct`` of
+    them remain, then counts those 2^direct valuations bit-parallel; unmentioned bits
+    double the count each."""
+    if clauses is None:
+        return 0
+    if not clauses:
+        return 1 << len(bits)
+    mentioned = support(clauses)
+    if not mentioned <= set(bits):
+        raise ValueError(f"formula mentions bits outside the moves: {sorted(mentioned - set(bits))[:5]}")
+    order = [b for b in bits if b in mentioned]
+    free = len(bits) - len(order)
+    if len(order) <= direct:
+        m = len(order)
+        full = (1 << (1 << m)) - 1
+        masks = {b: _pattern(i, m) for i, b in enumerate(order)}
+        result = full
+        for mask in evaluate_masks(clauses, masks, full):
+            result &= mask
+        return bin(result).count("1") << free
+    b, rest = order[0], [x for x in bits if x != order[0]]
+    return sum(count_models(restrict_all(clauses, {b: v}), rest, direct) for v in (False, True))

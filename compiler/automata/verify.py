@@ -35,7 +35,7 @@ from compiler.slugsin_reader import TRUE, Formula, SlugsinSpec, evaluate
 
 from .canonical import reachable
 from .model import Automaton, VarInfo, state_bits
-from .residual import restrict_all, residuals_by_state, uncovered_move
+from .residual import count_models, evaluate_masks, restrict_all, residuals_by_state, uncovered_move
 
 
 @dataclass(frozen=True)
@@ -146,41 +146,55 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
     say(f"restricting the spec to {len(live)} states")
     env_live = list(spec.env_liveness) or [TRUE]
     sys_live = list(spec.sys_liveness) or [TRUE]
-    formulas = list(spec.env_trans) + list(spec.sys_trans) + env_live + sys_live
-    cuts = [len(spec.env_trans), len(spec.env_trans) + len(spec.sys_trans),
-            len(spec.env_trans) + len(spec.sys_trans) + len(env_live)]
-    groups = [v.bits for v in variables]
-    per_var = [[{b: bits_of[s][b] for b in v.bits} for v in variables] for s in live]
-    res = residuals_by_state(formulas, groups, per_var)
+    states_bits = [bits_of[s] for s in live]
+    env_res = residuals_by_state(spec.env_trans, states_bits, conjoin=True)
+    sys_res = residuals_by_state(spec.sys_trans, states_bits, conjoin=True)
+    goal_res = residuals_by_state(env_live + sys_live, states_bits, conjoin=False)
 
-    # 2. and 3. successors
+    # 2. and 3. successors, evaluated bit-parallel over each state's successors
     say("successors")
     graph = nx.DiGraph()
     graph.add_nodes_from(live)
     edge_goals: dict[tuple[int, int], tuple[list[bool], list[bool]]] = {}
+    primed_names = [b + "'" for v in variables for b in v.bits]
+    count_memo: dict[tuple, int] = {}
     for k, s in enumerate(live):
-        r = res[k]
-        env_r = restrict_all(r[: cuts[0]], {})
-        sys_r = restrict_all(r[cuts[0]: cuts[1]], {})
+        env_r = env_res[k]
+        if env_r is None:
+            continue  # the environment has no legal move: nothing to check
         succ = a.successors[s]
-        allowed = []
-        for t in succ:
-            if env_r is not None and _holds(env_r, primed_of[t]):
-                allowed.append(t)
+        full = (1 << len(succ)) - 1
+        masks = {b: sum(1 << i for i, t in enumerate(succ) if primed_of[t][b]) for b in primed_names}
+        env_mask = full
+        for m in evaluate_masks(env_r, masks, full):
+            env_mask &= m
+        allowed = [t for i, t in enumerate(succ) if env_mask >> i & 1]
         report.transitions += len(allowed)
-        missing = uncovered_move(env_r, in_bits_primed, [tuple(primed_of[t][b] for b in in_bits_primed) for t in allowed])
-        if missing is not None:
+        moves = {tuple(primed_of[t][b] for b in in_bits_primed) for t in allowed}
+        if env_r not in count_memo:
+            count_memo[env_r] = count_models(env_r, in_bits_primed)
+        if len(moves) != count_memo[env_r]:
+            missing = uncovered_move(env_r, in_bits_primed, list(moves))
             add("coverage", s, f"no successor of {a.describe(s)} for the allowed environment move "
-                               f"{_show_move(in_vars, in_bits, missing)}")
-        for t in allowed:
-            if sys_r is None or not _holds(sys_r, primed_of[t]):
+                               f"{_show_move(in_vars, in_bits, missing) if missing else '(not found)'}")
+        sys_r = sys_res[k]
+        sys_mask = 0
+        if sys_r is not None:
+            sys_mask = full
+            for m in evaluate_masks(sys_r, masks, full):
+                sys_mask &= m
+        goal_masks = evaluate_masks(goal_res[k], masks, full)
+        n_env = len(env_live)
+        for i, t in enumerate(succ):
+            if not env_mask >> i & 1:
+                continue
+            if not sys_mask >> i & 1:
                 add("safety", s, f"the transition from {a.describe(s)} to {a.describe(t)} violates the system's "
                                  "safety guarantees")
                 continue
-            env_g = [evaluate(g, primed_of[t]) for g in r[cuts[1]: cuts[2]]]
-            sys_g = [evaluate(g, primed_of[t]) for g in r[cuts[2]:]]
+            bits_i = [bool(g >> i & 1) for g in goal_masks]
             graph.add_edge(s, t)
-            edge_goals[(s, t)] = (env_g, sys_g)
+            edge_goals[(s, t)] = (bits_i[:n_env], bits_i[n_env:])
 
     # 4. liveness
     say("liveness cycles")

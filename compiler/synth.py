@@ -1,0 +1,296 @@
+"""``gaitkeeper synth SPEC``: compile, synthesize, decode, verify, write the automaton.
+
+Steps (issue 4, ``make synth``; formats in docs/automata.md):
+
+1. compile SPEC (``compiler.compile_spec``, contract C3; a ``.slugsin`` is taken as is) and
+   write ``build/<stem>.slugsin`` and ``build/<stem>.symbols.json``;
+2. run the backend -- our ``slugs/build/slugs`` or a real SLUGS (``--backend slugs
+   --slugs PATH``) -- with ``--explicitStrategy --jsonOutput`` (contract C1);
+3. realizable: decode the JSON strategy through the symbol table, optionally minimise it
+   (bisimulation quotient), verify it with the independent verifier (a failure is an
+   error, exit 1), write the canonical automaton to ``automata/<stem>.gka`` (or ``-o``);
+4. unrealizable: run the backend again with ``--counterStrategy``, print the environment's
+   winning strategy in source terms, exit 3.
+
+Work is skipped when its inputs have not changed: the key is the hash of the compiled
+slugsin, the backend binary's hash, the options, and the automata tools' own source.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from compiler.automata.canonical import EXTENSION, canonicalize, minimise, write_text
+from compiler.automata.loading import LoadedSpec, load_spec
+from compiler.automata.model import AutomatonError
+from compiler.automata.strategy import decode_strategy, parse_counterstrategy, render_counterstrategy
+from compiler.automata.verify import verify
+from compiler.diagnostics import SpecError
+
+REPO = Path(__file__).resolve().parent.parent
+OUR_SLUGS = REPO / "slugs" / "build" / "slugs"
+EXIT_UNREALIZABLE = 3
+
+
+class SynthError(Exception):
+    """An error of the pipeline (not of the spec): one line for the user."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        raise SystemExit(2)
+
+
+class Progress:
+    """Elapsed-time progress on stderr: rewritten in place on a terminal, otherwise one
+    line per stage and a reminder every ``every`` seconds of long stages."""
+
+    def __init__(self, enabled: bool, every: float = 30.0):
+        self.tty = enabled and sys.stderr.isatty()
+        self.enabled = enabled
+        self.every = every
+        self.stage = ""
+        self.t0 = time.monotonic()
+        self.last = 0.0
+
+    def start(self, stage: str) -> None:
+        self.finish()
+        self.stage, self.t0, self.last = stage, time.monotonic(), 0.0
+        if self.enabled and not self.tty:
+            print(f"  {stage} ...", file=sys.stderr, flush=True)
+        self.tick()
+
+    def tick(self) -> None:
+        if not self.enabled or not self.stage:
+            return
+        t = time.monotonic() - self.t0
+        if self.tty:
+            print(f"\r  {self.stage} ... {t:5.0f} s", end="", file=sys.stderr, flush=True)
+        elif t - self.last >= self.every:
+            self.last = t
+            print(f"  {self.stage} ... still running after {t:.0f} s", file=sys.stderr, flush=True)
+
+    def finish(self) -> None:
+        if self.tty and self.stage:
+            print("\r\033[K", end="", file=sys.stderr, flush=True)
+        self.stage = ""
+
+
+def _sha256_file(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _tools_hash() -> str:
+    """Hash of the code that turns a strategy into the written automaton (so a change of
+    the canonical form re-runs the work)."""
+    h = hashlib.sha256()
+    here = Path(__file__).resolve().parent
+    for p in sorted((here / "automata").glob("*.py")) + [Path(__file__).resolve()]:
+        h.update(p.name.encode())
+        h.update(p.read_bytes())
+    return h.hexdigest()
+
+
+def _write_if_changed(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not path.is_file() or path.read_text(encoding="utf-8") != text:
+        path.write_text(text, encoding="utf-8")
+
+
+def _symbols_json(spec: LoadedSpec) -> str:
+    """The symbol table (C3 format); inferred from bit names for a raw ``.slugsin``."""
+    table = spec.symbols
+    if table is None:
+        table = {"format": "gaitkeeper-symbols/1", "spec": spec.name, "slugsin_sha256": spec.sha256,
+                 "variables": [{"name": v.name, "owner": v.owner, "kind": v.kind, "lo": v.lo, "hi": v.hi,
+                                "bits": list(v.bits), "value_names": {str(k): n for k, n in v.value_names.items()}}
+                               for v in spec.variables]}
+    return json.dumps(table, sort_keys=True, indent=2) + "\n"
+
+
+def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path,
+                progress: Progress, stage: str) -> tuple[str, str]:
+    """Run the synthesizer; return (verdict, strategy text). The verdict is read from the
+    ``RESULT:`` line on stderr (C1); the strategy from OUTPUT or, if absent, stdout."""
+    if output.exists():
+        output.unlink()
+    cmd = [str(binary), *options, str(slugsin), str(output)]
+    progress.start(stage)
+    try:
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    except OSError as exc:
+        progress.finish()
+        raise SynthError(f"cannot run {binary}: {exc.strerror or exc}") from None
+    out_chunks: list[str] = []
+    err_chunks: list[str] = []
+    import threading
+
+    def pump(stream, sink):
+        for chunk in iter(lambda: stream.read(65536), ""):
+            sink.append(chunk)
+
+    threads = [threading.Thread(target=pump, args=(proc.stdout, out_chunks), daemon=True),
+               threading.Thread(target=pump, args=(proc.stderr, err_chunks), daemon=True)]
+    for t in threads:
+        t.start()
+    try:
+        while proc.poll() is None:
+            time.sleep(0.2)
+            progress.tick()
+    except KeyboardInterrupt:
+        proc.kill()
+        proc.wait()
+        progress.finish()
+        raise
+    for t in threads:
+        t.join()
+    progress.finish()
+    stdout, stderr = "".join(out_chunks), "".join(err_chunks)
+    if "Specification is unrealizable" in stderr or "Specification is unrealizable" in stdout:
+        verdict = "unrealizable"
+    elif "Specification is realizable" in stderr or "Specification is realizable" in stdout:
+        verdict = "realizable"
+    else:
+        lines = [ln for ln in stderr.splitlines() if ln.strip()] or [f"exit status {proc.returncode}, no verdict"]
+        raise SynthError(f"{binary.name} failed: " + "; ".join(lines[:3]))
+    if proc.returncode != 0:
+        raise SynthError(f"{binary.name} printed a verdict but exited with status {proc.returncode}")
+    text = output.read_text(encoding="utf-8") if output.is_file() else stdout
+    return verdict, text
+
+
+def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
+    """``gaitkeeper synth SPEC [-o AUTOMATON] [--backend gaitkeeper|slugs] [--slugs PATH]
+    [--minimise] [--force] [--quiet]``. Exit 0 realizable, 3 unrealizable, 1 error, 2 usage."""
+    p = _Parser(prog=prog, description="Compile, synthesize, decode and verify a strategy automaton.")
+    p.add_argument("spec", help="the spec (.ltl, .structuredslugs or .slugsin)")
+    p.add_argument("-o", "--output", help=f"the automaton to write (default automata/<stem>{EXTENSION})")
+    p.add_argument("--backend", choices=("gaitkeeper", "slugs"), default="gaitkeeper",
+                   help="our slugs/build/slugs (default) or a real SLUGS given by --slugs")
+    p.add_argument("--slugs", metavar="PATH", help="the real SLUGS binary (with --backend slugs)")
+    p.add_argument("--minimise", "--minimize", action="store_true",
+                   help="merge behaviourally equivalent states (bisimulation quotient) before writing")
+    p.add_argument("--build-dir", default="build", help="where intermediates go (default build/)")
+    p.add_argument("--force", action="store_true", help="redo the work even if nothing changed")
+    p.add_argument("--quiet", action="store_true", help="no progress messages")
+    try:
+        args = p.parse_args(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    try:
+        return _synth(args, prog)
+    except SpecError as exc:
+        print(exc.render(), file=sys.stderr)
+        return 1
+    except OSError as exc:
+        print(f"{exc.filename or args.spec}: error: {exc.strerror or exc}", file=sys.stderr)
+        return 1
+    except (SynthError, AutomatonError) as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 1
+
+
+def _backend(args) -> tuple[Path, str]:
+    if args.backend == "slugs":
+        if not args.slugs:
+            raise SynthError("--backend slugs needs --slugs PATH (a real SLUGS binary)")
+        binary = Path(args.slugs)
+    else:
+        if args.slugs:
+            raise SynthError("--slugs is only for --backend slugs")
+        binary = OUR_SLUGS
+    if not binary.is_file() or not os.access(binary, os.X_OK):
+        hint = " (run 'make build')" if args.backend == "gaitkeeper" else ""
+        raise SynthError(f"the synthesizer {binary} is not an executable file{hint}")
+    return binary, f"{args.backend}:{_sha256_file(binary)}"
+
+
+def _synth(args, prog: str) -> int:
+    progress = Progress(not args.quiet)
+    spec_path = Path(args.spec)
+    stem = spec_path.stem
+    build = Path(args.build_dir)
+    out_path = Path(args.output) if args.output else Path("automata") / f"{stem}{EXTENSION}"
+    progress.start(f"compiling {spec_path}")
+    spec = load_spec(spec_path)
+    progress.finish()
+    slugsin_path = build / f"{stem}.slugsin"
+    _write_if_changed(slugsin_path, spec.slugsin_text)
+    _write_if_changed(build / f"{stem}.symbols.json", _symbols_json(spec))
+    binary, backend_id = _backend(args)
+
+    key = hashlib.sha256(json.dumps([spec.sha256, backend_id, bool(args.minimise), str(out_path), _tools_hash()])
+                         .encode()).hexdigest()
+    stamp_path = build / f"{stem}.synth.json"
+    counter_path = build / f"{stem}.counterstrategy.txt"
+    if not args.force and stamp_path.is_file():
+        try:
+            stamp = json.loads(stamp_path.read_text(encoding="utf-8"))
+        except ValueError:
+            stamp = {}
+        if stamp.get("key") == key:
+            if stamp.get("verdict") == "realizable" and out_path.is_file() \
+                    and _sha256_file(out_path) == stamp.get("automaton_sha256"):
+                print(f"{spec_path}: realizable (up to date): {out_path}, {stamp['summary']}")
+                return 0
+            if stamp.get("verdict") == "unrealizable" and counter_path.is_file():
+                print(f"{spec_path}: unrealizable (up to date); the environment wins with:")
+                print(counter_path.read_text(encoding="utf-8"), end="")
+                return EXIT_UNREALIZABLE
+
+    strategy_path = build / f"{stem}.strategy.json"
+    verdict, text = run_backend(binary, ["--explicitStrategy", "--jsonOutput"], slugsin_path, strategy_path,
+                                progress, f"synthesizing with {binary}")
+    if verdict == "unrealizable":
+        counter_raw = build / f"{stem}.counterstrategy.raw"
+        _, ctext = run_backend(binary, ["--counterStrategy"], slugsin_path, counter_raw, progress,
+                               "computing the counterstrategy")
+        try:
+            rendered = render_counterstrategy(parse_counterstrategy(ctext, spec.variables), spec.variables)
+        except AutomatonError as exc:
+            rendered = f"  (could not decode the counterstrategy: {exc}; raw output in {counter_raw})"
+        _write_if_changed(counter_path, rendered + "\n")
+        stamp_path.write_text(json.dumps({"key": key, "verdict": verdict}, sort_keys=True, indent=2) + "\n")
+        print(f"{spec_path}: unrealizable; the environment wins with (states in source terms, "
+              "inputs | outputs):")
+        print(rendered)
+        return EXIT_UNREALIZABLE
+
+    progress.start("decoding the strategy")
+    raw = decode_strategy(text, spec, str(strategy_path))
+    aut = canonicalize(raw)
+    sizes = f"{len(aut)} states, {aut.n_transitions()} transitions"
+    if args.minimise:
+        before = sizes
+        progress.start("minimising")
+        aut = minimise(aut)
+        sizes = f"{len(aut)} states, {aut.n_transitions()} transitions (minimised from {before})"
+    progress.finish()
+    report = verify(spec.slugsin, aut, progress=lambda stage: progress.start(f"verifying: {stage}"))
+    progress.finish()
+    if not report.ok:
+        for v in report.violations:
+            print(f"{out_path}: error: {v}", file=sys.stderr)
+        raise SynthError(f"the synthesized strategy failed verification ({len(report.violations)} problem(s)); "
+                         f"not written. Strategy kept in {strategy_path}")
+    out_path.parent.mkdir(parents=True, exist_ok=True)
+    _write_if_changed(out_path, write_text(aut))
+    summary = f"{sizes}; verified in {report.seconds:.2f} s"
+    stamp_path.write_text(json.dumps({"key": key, "verdict": verdict, "automaton": str(out_path),
+                                      "automaton_sha256": _sha256_file(out_path), "summary": summary},
+                                     sort_keys=True, indent=2) + "\n")
+    print(f"{spec_path}: realizable: {out_path}, {summary}")
+    return 0
