@@ -1,0 +1,189 @@
+"""``gaitkeeper synth``, ``verify`` and ``diff`` end to end: with our slugs/ when it is built,
+and with stand-in backends (the explicit synthesizer of automata_support, possibly
+corrupted) that speak SLUGS's command line (contract C1)."""
+
+from __future__ import annotations
+
+import os
+import stat
+import sys
+from pathlib import Path
+
+import pytest
+from test_verify import ARBITER, COUNTER
+
+from compiler.automata.canonical import read_automaton
+from compiler.automata.cli import diff_main, verify_main
+from compiler.synth import OUR_SLUGS, synth_main
+
+HERE = Path(__file__).resolve().parent
+
+UNREALIZABLE = """[INPUT]
+a
+[OUTPUT]
+x
+[SYS_TRANS]
+! ^ x' a'
+| ! a' ! x'
+"""
+
+FAKE = """#!{python}
+# A stand-in for SLUGS: the explicit synthesizer of the automata tests, optionally corrupted.
+import json, sys
+sys.path.insert(0, {here!r})
+sys.path.insert(0, {repo!r})
+from automata_support import synthesize
+from compiler.slugsin_reader import read_slugsin
+args = [a for a in sys.argv[1:] if not a.startswith("--")]
+strategy = synthesize(read_slugsin(args[0]))
+if strategy is None:
+    sys.stderr.write("RESULT: Specification is unrealizable.\\n")
+    sys.exit(0)
+data = json.loads(strategy)
+if {corrupt}:
+    node = next(n for n in data["nodes"].values() if len(n["trans"]) > 1)
+    node["trans"] = node["trans"][1:]
+open(args[1], "w").write(json.dumps(data))
+sys.stderr.write("RESULT: Specification is realizable.\\n")
+"""
+
+
+def fake_backend(tmp_path: Path, corrupt: bool = False) -> str:
+    path = tmp_path / ("fake_slugs_bad" if corrupt else "fake_slugs")
+    path.write_text(FAKE.format(python=sys.executable, here=str(HERE), repo=str(HERE.parent.parent),
+                                corrupt=corrupt))
+    path.chmod(path.stat().st_mode | stat.S_IXUSR)
+    return str(path)
+
+
+def write_spec(tmp_path: Path, name: str, text: str) -> str:
+    p = tmp_path / f"{name}.slugsin"
+    p.write_text(text)
+    return str(p)
+
+
+def run(argv, capsys):
+    code = synth_main(argv + ["--quiet"], "gaitkeeper synth")
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_fake_backend_realizable_then_up_to_date_then_redone(tmp_path, capsys):
+    spec = write_spec(tmp_path, "arbiter", ARBITER)
+    out = tmp_path / "arbiter.gka"
+    base = [spec, "-o", str(out), "--build-dir", str(tmp_path / "build"), "--backend", "slugs",
+            "--slugs", fake_backend(tmp_path)]
+    code, stdout, _ = run(base, capsys)
+    assert code == 0 and "realizable" in stdout and out.is_file()
+    first = out.read_bytes()
+    assert (tmp_path / "build" / "arbiter.slugsin").read_text() == ARBITER
+    assert (tmp_path / "build" / "arbiter.symbols.json").is_file()
+    code, stdout, _ = run(base, capsys)
+    assert code == 0 and "up to date" in stdout
+    code, stdout, _ = run(base + ["--force"], capsys)
+    assert code == 0 and "up to date" not in stdout and out.read_bytes() == first
+    Path(spec).write_text(ARBITER.replace("! g2\n[SYS_TRANS]", "[SYS_TRANS]"))  # the spec changed
+    code, stdout, _ = run(base, capsys)
+    assert code == 0 and "up to date" not in stdout
+    assert read_automaton(out).slugsin_sha256 != read_automaton_from_bytes(tmp_path, first).slugsin_sha256
+
+
+def read_automaton_from_bytes(tmp_path: Path, data: bytes):
+    p = tmp_path / "old.gka"
+    p.write_bytes(data)
+    return read_automaton(p)
+
+
+def test_a_strategy_that_fails_verification_is_an_error_and_not_written(tmp_path, capsys):
+    spec = write_spec(tmp_path, "counter", COUNTER)
+    out = tmp_path / "counter.gka"
+    code, _, stderr = run([spec, "-o", str(out), "--build-dir", str(tmp_path / "b"), "--backend", "slugs",
+                           "--slugs", fake_backend(tmp_path, corrupt=True)], capsys)
+    assert code == 1 and "failed verification" in stderr and "coverage: state" in stderr
+    assert not out.exists()
+
+
+def test_minimise_prints_both_sizes_and_verifies(tmp_path, capsys):
+    spec = write_spec(tmp_path, "arbiter", ARBITER)
+    code, stdout, _ = run([spec, "-o", str(tmp_path / "m.gka"), "--build-dir", str(tmp_path / "b"),
+                           "--backend", "slugs", "--slugs", fake_backend(tmp_path), "--minimise"], capsys)
+    assert code == 0 and "minimised from" in stdout
+    assert verify_main([spec, str(tmp_path / "m.gka")], "gaitkeeper verify") == 0
+
+
+def test_usage_and_input_errors(tmp_path, capsys):
+    assert synth_main(["--backend", "nope", "x.slugsin"], "gaitkeeper synth") == 2
+    assert "invalid choice" in capsys.readouterr().err
+    code, _, stderr = run([str(tmp_path / "missing.slugsin"), "--backend", "slugs", "--slugs",
+                           fake_backend(tmp_path)], capsys)
+    assert code == 1 and stderr.count("\n") == 1 and "missing.slugsin" in stderr
+    code, _, stderr = run([write_spec(tmp_path, "x", ARBITER), "--backend", "slugs"], capsys)
+    assert code == 1 and "--slugs PATH" in stderr
+    bad = write_spec(tmp_path, "bad", "[INPUT]\na\n[SYS_TRANS]\n& a\n")
+    code, _, stderr = run([bad, "--backend", "slugs", "--slugs", fake_backend(tmp_path)], capsys)
+    assert code == 1 and "bad.slugsin:4:" in stderr and "Traceback" not in stderr
+
+
+needs_slugs = pytest.mark.skipif(not (OUR_SLUGS.is_file() and os.access(OUR_SLUGS, os.X_OK)),
+                                 reason="slugs/build/slugs is not built")
+
+
+@needs_slugs
+def test_our_slugs_end_to_end_and_deterministic(tmp_path, capsys):
+    spec = write_spec(tmp_path, "arbiter", ARBITER)
+    outs = []
+    for k in range(2):
+        out = tmp_path / f"a{k}.gka"
+        code, stdout, _ = run([spec, "-o", str(out), "--build-dir", str(tmp_path / f"b{k}")], capsys)
+        assert code == 0, stdout
+        outs.append(out.read_bytes())
+    assert outs[0] == outs[1]
+    assert verify_main([spec, str(tmp_path / "a0.gka")], "gaitkeeper verify") == 0
+    assert "winning strategy" in capsys.readouterr().out
+
+
+@needs_slugs
+def test_our_slugs_unrealizable_prints_counterstrategy_in_source_terms(tmp_path, capsys):
+    spec = write_spec(tmp_path, "unreal", UNREALIZABLE)
+    code, stdout, _ = run([spec, "--build-dir", str(tmp_path / "b"), "-o", str(tmp_path / "u.gka")], capsys)
+    assert code == 3 and "unrealizable" in stdout and "a=true" in stdout
+    assert not (tmp_path / "u.gka").exists()
+    code, stdout, _ = run([spec, "--build-dir", str(tmp_path / "b"), "-o", str(tmp_path / "u.gka")], capsys)
+    assert code == 3 and "up to date" in stdout
+
+
+def test_verify_cli_rejects_a_corrupted_file_and_a_foreign_hash(tmp_path, capsys):
+    spec = write_spec(tmp_path, "arbiter", ARBITER)
+    out = tmp_path / "a.gka"
+    assert run([spec, "-o", str(out), "--build-dir", str(tmp_path / "b"), "--backend", "slugs",
+                "--slugs", fake_backend(tmp_path)], capsys)[0] == 0
+    lines = out.read_text().splitlines()
+    body = next(i for i, line in enumerate(lines) if "->" in line and line.split("->")[1].strip())
+    lines[body] = lines[body].rsplit(" ", 1)[0]  # drop the last successor
+    bad = tmp_path / "bad.gka"
+    bad.write_text("\n".join(lines) + "\n")
+    bad_text = bad.read_text()
+    bad.write_text(bad_text.replace(bad_text.split("states ")[1].split("\n")[0],
+                                    _recount(bad_text)))
+    assert verify_main([spec, str(bad)], "gaitkeeper verify") == 1
+    err = capsys.readouterr().err
+    assert f"state {lines[body].split(':')[0]}" in err and "coverage" in err
+    other = write_spec(tmp_path, "other", COUNTER)
+    assert verify_main([other, str(out)], "gaitkeeper verify") == 1
+    assert "another compilation" in capsys.readouterr().err
+
+
+def _recount(text: str) -> str:
+    rows = [line for line in text.splitlines() if "->" in line and ":" in line]
+    trans = sum(len(line.split("->")[1].split()) for line in rows)
+    return f"{len(rows)} transitions {trans}"
+
+
+def test_diff_cli_reports_changed_decisions(tmp_path, capsys):
+    spec = write_spec(tmp_path, "arbiter", ARBITER)
+    a = tmp_path / "a.gka"
+    assert run([spec, "-o", str(a), "--build-dir", str(tmp_path / "b"), "--backend", "slugs",
+                "--slugs", fake_backend(tmp_path)], capsys)[0] == 0
+    assert diff_main([str(a), str(a)], "gaitkeeper diff") == 0
+    assert "no behavioural difference" in capsys.readouterr().out
+    assert diff_main([str(a), str(tmp_path / "nope.gka")], "gaitkeeper diff") == 2
