@@ -176,6 +176,10 @@ def predicate(ck, name: str, args_nodes: list, t):
     model, reach = ty.model, ty.emission._reach
     pairs = reach.pairs
     bvar, rvar = VarT(info), VarT(ty.robot)
+
+    def prune(i, vals):
+        # only reachable (belief, robot cell) pairs are ever true: cut the tree at depth 2
+        return i == 2 and (vals[0], vals[1]) not in pairs
     if name == "seen":
         return ck.var_in(bvar, {b for b in reach.values if isinstance(b, tuple)})
     arg = ck.ev(args_nodes[1], {})
@@ -189,7 +193,7 @@ def predicate(ck, name: str, args_nodes: list, t):
         def test(b, r):
             c = model.closest(b, r)
             return c is not None and c <= d
-        return ck.enumerate((bvar, rvar), lambda vals: (vals[0], vals[1]) in pairs and test(*vals), t)
+        return ck.enumerate((bvar, rvar), lambda vals: (vals[0], vals[1]) in pairs and test(*vals), t, prune)
     if not (hasattr(arg, "type") and isinstance(arg.type, CellType)):
         return ck.error(ck.pos(args_nodes[1]), f"{name}() needs a cell as its second argument")
     if name == "may_be_at":
@@ -204,9 +208,19 @@ def predicate(ck, name: str, args_nodes: list, t):
             memo[key] = rel(b, r)
         return memo[key]
 
+    if isinstance(arg, VarT) and arg.key not in (bvar.key, rvar.key):
+        # the common case may_reach(B, robot'): per reachable (belief, robot) pair, the set of
+        # cells of the argument variable at once
+        def last(vals):
+            return cells_of(vals[0], vals[1]) if (vals[0], vals[1]) in pairs else set()
+        return ck.enumerate((bvar, rvar, arg), lambda vals: (vals[0], vals[1]) in pairs
+                            and vals[2] in cells_of(vals[0], vals[1]), t, prune, last)
     if isinstance(arg, Const):
         cell = arg.value
-        return ck.enumerate((bvar, rvar), lambda vals: (vals[0], vals[1]) in pairs and cell in cells_of(*vals), t)
+        return ck.enumerate((bvar, rvar), lambda vals: (vals[0], vals[1]) in pairs and cell in cells_of(*vals), t, prune)
     vars_ = ck.term_vars(bvar, rvar, arg)
+    if vars_[:2] != (bvar, rvar) and [v.key for v in vars_[:2]] != [bvar.key, rvar.key]:
+        vars_ = (bvar, rvar) + tuple(v for v in vars_ if v.key not in (bvar.key, rvar.key))
     f = ck.leaf(arg, vars_)
-    return ck.enumerate(vars_, lambda vals: (vals[0], vals[1]) in pairs and f(vals) in cells_of(vals[0], vals[1]), t)
+    return ck.enumerate(vars_, lambda vals: (vals[0], vals[1]) in pairs and f(vals) in cells_of(vals[0], vals[1]),
+                        t, prune)

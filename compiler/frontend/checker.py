@@ -113,6 +113,8 @@ class Checker:
         self.loaded: set[str] = set()
         self.syntax_failed = False
         self.render_cache: dict[fm.Node, str] = {}
+        self._handlers: dict[str, Callable | None] = {}
+        self.call_memo: dict[tuple, Any] = {}
 
     # ------------------------------------------------------------------ diagnostics
     def error(self, where, message: str):
@@ -534,7 +536,9 @@ class Checker:
         """The value of expression tree ``t``: a formula Node, a Term, a SetVal, or ERR."""
         if isinstance(t, Token):
             return self.ev_name(t, env)
-        handler = getattr(self, "ev_" + t.data, None)
+        handler = self._handlers.get(t.data)
+        if handler is None:
+            handler = self._handlers[t.data] = getattr(self, "ev_" + t.data, None)
         if handler is None:
             return self.error(self.pos(t), f"unexpected '{t.data}' in an expression")
         return handler(t, env)
@@ -662,31 +666,33 @@ class Checker:
 
     # ---- quantifiers
     def bindings(self, t, env):
-        children = t.children
-        binders = [c for c in children if isinstance(c, Tree) and c.data == "binder"]
-        where = next((c for c in children if isinstance(c, Tree) and c.data == "where"), None)
+        """Every environment extending ``env`` with one value per binder of quantifier ``t``,
+        in order; each binder's ``where`` filter is checked as soon as its name is bound, so
+        an early filter prunes the later binders' loops."""
+        binders = [c for c in t.children if isinstance(c, Tree) and c.data == "binder"]
 
         def rec(i, cur):
             if i == len(binders):
-                if where is not None:
-                    cond = self.ev(where.children[0], cur)
-                    if cond is ERR:
-                        return
-                    if cond not in (fm.TRUE, fm.FALSE):
-                        self.error(self.pos(where.children[0]), "the 'where' condition must be known at "
-                                                                "compile time (it may not use variables)")
-                        return
-                    if cond is fm.FALSE:
-                        return
                 yield cur
                 return
-            name_tok, dom = binders[i].children
+            name_tok, dom, *rest = binders[i].children
             values = self.domain(dom, cur)
             if values is ERR:
                 return
+            where = rest[0].children[0] if rest else None
             for v in values:
                 nxt = dict(cur)
                 nxt[str(name_tok)] = v
+                if where is not None:
+                    cond = self.ev(where, nxt)
+                    if cond is ERR:
+                        return
+                    if cond is not fm.TRUE and cond is not fm.FALSE:
+                        self.error(self.pos(where), "the 'where' condition must be known at "
+                                                    "compile time (it may not use variables)")
+                        return
+                    if cond is fm.FALSE:
+                        continue
                 yield from rec(i + 1, nxt)
 
         yield from rec(0, env)
@@ -739,24 +745,31 @@ class Checker:
             return v
         return self.error(self.pos(t), f"expected a formula, found {_describe(v)}")
 
-    def _binary_formula(self, t, env, build):
+    def _binary_formula(self, t, env, build, short=None):
+        """Evaluate both operands and combine them; when the left operand is the compile-time
+        constant ``short`` the right one cannot matter and is skipped (this is what makes
+        ``forall c in free, n in free: adjacent(c, n) & ...`` cheap)."""
         a = self.as_formula(self.ev(t.children[0], env), t.children[0])
+        if a is ERR:
+            return ERR
+        if a is short:
+            return build(a, fm.TRUE)
         b = self.as_formula(self.ev(t.children[-1], env), t.children[-1])
-        if a is ERR or b is ERR:
+        if b is ERR:
             return ERR
         return build(a, b)
 
     def ev_conj(self, t, env):
-        return self._binary_formula(t, env, lambda a, b: fm.conj((a, b)))
+        return self._binary_formula(t, env, lambda a, b: fm.conj((a, b)), fm.FALSE)
 
     def ev_disj(self, t, env):
-        return self._binary_formula(t, env, lambda a, b: fm.disj((a, b)))
+        return self._binary_formula(t, env, lambda a, b: fm.disj((a, b)), fm.TRUE)
 
     def ev_xor(self, t, env):
         return self._binary_formula(t, env, fm.xor)
 
     def ev_implies(self, t, env):
-        return self._binary_formula(t, env, fm.implies)
+        return self._binary_formula(t, env, fm.implies, fm.FALSE)
 
     def ev_iff(self, t, env):
         return self._binary_formula(t, env, fm.iff)
@@ -1112,11 +1125,20 @@ class Checker:
             return ERR
         if name in self.expanding:
             return self.error(sym.pos, f"cyclic define: '{name}' uses itself")
+        key = _memo_key(name, args)
+        if key is not None and key in self.call_memo:
+            return self.call_memo[key]
         self.expanding.append(name)
-        saved = self.path
+        saved, saved_uses = self.path, self.uses
         self.path = sym.path
+        if key is not None:
+            self.uses = {}
         value = self.ev(sym.node, dict(zip(sym.params, args)))
-        self.path = saved
+        if key is not None:
+            for k, v in self.uses.items():
+                saved_uses.setdefault(k, v)
+            self.call_memo[key] = value
+        self.path, self.uses = saved, saved_uses
         self.expanding.pop()
         return value
 
@@ -1257,22 +1279,32 @@ class Checker:
             return lambda vals: fn(*(vals[i] for i in idx))
         raise TypeError(a)
 
-    def enumerate(self, vars_: tuple[VarT, ...], pred: Callable, t) -> fm.Node:
+    def enumerate(self, vars_: tuple[VarT, ...], pred: Callable, t,
+                  prune: Callable[[int, list], bool] | None = None,
+                  last_set: Callable[[list], set] | None = None) -> fm.Node:
         """The formula over ``vars_`` that holds exactly where ``pred(values)`` does: a decision
         tree over the variables in order, each level grouping the values whose sub-trees are
-        equal (hash-consed) into one compact membership test (:meth:`var_in`)."""
+        equal (hash-consed) into one compact membership test (:meth:`var_in`).
+        ``prune(i, values)``, when given, may declare that every completion of the first ``i``
+        values is false, which skips that sub-tree; ``last_set(values)``, when given, returns
+        at once the set of values of the last variable for which ``pred`` holds after the
+        other values (a shortcut that must agree with ``pred``)."""
         total = 1
         for v in vars_:
             total *= len(v.var.values)
-        if total > MAX_EXPANSION:
+        if total > MAX_EXPANSION and prune is None:
             return self.error(self.pos(t), f"expanding this expression needs {total} combinations of "
                                            f"variable values (limit {MAX_EXPANSION}); simplify it")
         n = len(vars_)
         vals: list = [None] * n
 
         def build(i: int) -> fm.Node:
+            if prune is not None and 0 < i < n and prune(i, vals):
+                return fm.FALSE
             if i == n:
                 return fm.const(bool(pred(tuple(vals))))
+            if last_set is not None and i == n - 1:
+                return self.var_in(vars_[i], last_set(vals))
             groups: dict[fm.Node, list] = {}
             for value in vars_[i].var.values:
                 vals[i] = value
@@ -1344,6 +1376,20 @@ def _line_col(node) -> tuple[int, int]:
             if lc != (1, 1):
                 return lc
     return (1, 1)
+
+
+def _memo_key(name: str, args: list) -> tuple | None:
+    """A cache key for a define call whose arguments are all compile-time values (the call
+    is then a pure function of them), else None."""
+    parts: list = [name]
+    for a in args:
+        if a is fm.TRUE or a is fm.FALSE:
+            parts.append(a)
+        elif isinstance(a, Const) and not isinstance(a.type, AmbiguousEnum):
+            parts.append((id(a.type) if not isinstance(a.type, IntType) else "int", a.value))
+        else:
+            return None
+    return tuple(parts)
 
 
 def _guarded(pairs) -> fm.Node | _Err:
