@@ -26,6 +26,7 @@ from __future__ import annotations
 import difflib
 import itertools
 import re
+import sys
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
@@ -42,6 +43,9 @@ from compiler.frontend.types import (
 )
 
 Pos = tuple[str, int, int]
+
+#: Python recursion limit while checking (deeply nested expressions recurse).
+RECURSION_LIMIT = 20_000
 
 #: Largest number of variable-value combinations one expression may be expanded over.
 MAX_EXPANSION = 400_000
@@ -759,11 +763,30 @@ class Checker:
             return ERR
         return build(a, b)
 
+    def _chain(self, t, env, kind: str, short, build):
+        """A left-nested chain ``a & b & c ...`` evaluated without recursion (long chains are
+        common in generated specs); stops at the first constant ``short`` operand."""
+        operands = []
+        node = t
+        while isinstance(node, Tree) and node.data == kind:
+            operands.append(node.children[1])
+            node = node.children[0]
+        operands.append(node)
+        parts = []
+        for sub in reversed(operands):
+            v = self.as_formula(self.ev(sub, env), sub)
+            if v is ERR:
+                return ERR
+            if v is short:
+                return short
+            parts.append(v)
+        return build(parts)
+
     def ev_conj(self, t, env):
-        return self._binary_formula(t, env, lambda a, b: fm.conj((a, b)), fm.FALSE)
+        return self._chain(t, env, "conj", fm.FALSE, fm.conj)
 
     def ev_disj(self, t, env):
-        return self._binary_formula(t, env, lambda a, b: fm.disj((a, b)), fm.TRUE)
+        return self._chain(t, env, "disj", fm.TRUE, fm.disj)
 
     def ev_xor(self, t, env):
         return self._binary_formula(t, env, fm.xor)
@@ -1403,10 +1426,13 @@ def _guarded(pairs) -> fm.Node | _Err:
 
 
 def _has_temporal(t) -> bool:
-    if isinstance(t, Tree):
-        if t.data in _TEMPORAL:
-            return True
-        return any(_has_temporal(c) for c in t.children)
+    stack = [t]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, Tree):
+            if n.data in _TEMPORAL:
+                return True
+            stack.extend(n.children)
     return False
 
 
@@ -1466,6 +1492,20 @@ def check_file(path: str | Path, display: str | None = None):
     from compiler.structured import Clause, StructuredSpec, Variable
 
     display = display or str(path)
+    limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(limit, RECURSION_LIMIT))
+    try:
+        return _check_file(path, display)
+    except RecursionError:
+        raise SpecError([Diagnostic(display, 1, 1, "the spec nests expressions too deeply to compile "
+                                                   f"(more than about {RECURSION_LIMIT // 8} levels)")]) from None
+    finally:
+        sys.setrecursionlimit(limit)
+
+
+def _check_file(path, display: str):
+    from compiler.structured import Clause, StructuredSpec, Variable
+
     ck = Checker()
     ck.load(str(path), display, (), None)
     if ck.syntax_failed or ck.diags:
