@@ -117,6 +117,12 @@ Game::Game(const Spec& s, const BddOptions& opts)
     if (sys_goals.empty()) sys_goals.push_back(bddtrue);
     node_bdds.clear();
     node_bdds.shrink_to_fit();
+    // One sifting pass now that the transition relations exist: the declaration order is
+    // often poor for them (on the paper's coarse spec it shrinks rho_s 15-fold).
+    if (opts.reorder) {
+        bdd_reorder(BDD_REORDER_SIFT);
+        if (g_verbose) std::fprintf(stderr, "[bdd] after sifting: rho_e %d, rho_s %d nodes\n", bdd_nodecount(env_trans), bdd_nodecount(sys_trans));
+    }
 
 }
 

@@ -2,6 +2,7 @@
 #include "gr1.hpp"
 
 #include <cstdio>
+#include <ctime>
 
 namespace gk {
 
@@ -18,7 +19,6 @@ Gr1Result solve_gr1(const Game& g, const SolveOptions& opts) {
     // rho_s & !J^e_i, the transitions that stay in X without the environment goal.
     std::vector<bdd> sys_trans_not_goal(ni);
     for (size_t i = 0; i < ni; ++i) sys_trans_not_goal[i] = g.sys_trans & !g.env_goals[i];
-    const bdd not_env_trans = !g.env_trans;
 
     // Recycled inner fixpoints: recycled[j][k][i] from the previous Z iteration;
     // recycled_final[j] says whether its last layer confirmed the Y fixpoint (then it bounds
@@ -44,10 +44,10 @@ Gr1Result solve_gr1(const Game& g, const SolveOptions& opts) {
             bdd y = bddfalse;
             size_t layers_count = 0;
             for (size_t k = 0;; ++k, ++layers_count) {
-                // Targets that do not depend on X: the goal inside Z, or a lower Y layer.
+                // Targets that do not depend on X: the goal inside Z, or a lower Y layer;
+                // the states and next inputs from which the system can move there.
                 const bdd reach = goal_and_z | g.prime(y);
-                // !rho_e | exists y'. rho_s & reach   (over x, y, x')
-                const bdd fixed_part = not_env_trans | bdd_appex(g.sys_trans, reach, bddop_and, g.cube_next_out);
+                const bdd reach_moves = bdd_appex(g.sys_trans, reach, bddop_and, g.cube_next_out);  // (x, y, x')
                 std::vector<bdd> xs(ni);
                 bdd y_next = y;
                 for (size_t i = 0; i < ni; ++i) {
@@ -57,12 +57,15 @@ Gr1Result solve_gr1(const Game& g, const SolveOptions& opts) {
                         else if (recycled_final[j]) x &= recycled[j].back()[i];
                     }
                     if (sys_trans_not_goal[i] == bddfalse) {
-                        x &= bdd_forall(fixed_part, g.cube_next_in);
+                        ++res.cpre_calls;
+                        x &= bdd_appall(g.env_trans, reach_moves, bddop_imp, g.cube_next_in);
                     } else {
                         for (;;) {
-                            // forall x'. (!rho_e | exists y'. rho_s & (reach | (!J^e_i & X')))
+                            ++res.cpre_calls;
+                            // cpre(reach | (!J^e_i & X')) =
+                            //   forall x'. (rho_e -> (reach_moves | exists y'. rho_s & !J^e_i & X'))
                             bdd stay = bdd_appex(sys_trans_not_goal[i], g.prime(x), bddop_and, g.cube_next_out);
-                            bdd x_new = bdd_appall(fixed_part, stay, bddop_or, g.cube_next_in) & x;
+                            bdd x_new = bdd_appall(g.env_trans, reach_moves | stay, bddop_imp, g.cube_next_in) & x;
                             if (x_new == x) break;
                             x = x_new;
                         }
@@ -88,8 +91,9 @@ Gr1Result solve_gr1(const Game& g, const SolveOptions& opts) {
             }
             z_next &= y;
             if (opts.verbose)
-                std::fprintf(stderr, "[gr1] Z iteration %d, goal %zu: %zu Y layers, |Z| = %d nodes, table %d nodes\n",
-                             res.outer_iterations, j, layers_count, bdd_nodecount(z_next), bdd_getnodenum());
+                std::fprintf(stderr, "[gr1] %.2f s cpu: Z iteration %d, goal %zu: %zu Y layers, %ld cpre so far, |Z| = %d nodes, table %d nodes\n",
+                             static_cast<double>(std::clock()) / CLOCKS_PER_SEC, res.outer_iterations, j, layers_count,
+                             res.cpre_calls, bdd_nodecount(z_next), bdd_getnodenum());
             if (opts.early_exit && !initial_condition_holds(g, z_next, opts.robotics_semantics)) {
                 res.realizable = false;
                 res.complete = false;

@@ -31,6 +31,7 @@ struct Gr1Result {
     bdd winning;                       ///< Z (over unprimed bits); an over-approximation if !complete
     std::vector<GoalLayers> layers;    ///< per system goal (keep_layers only)
     int outer_iterations = 0;
+    long cpre_calls = 0;               ///< inner (nu X) iterations, for profiling
 };
 
 /// Solves the game (Piterman, Pnueli, Sa'ar, VMCAI 2006; Bloem et al., JCSS 2012, eq. (6)):

@@ -40,7 +40,9 @@ int run(const gk::Options& opts) {
     bopts.reorder = !opts.no_reorder;
     bopts.verbose = opts.verbose;
     gk::Game game(spec, bopts);
-    if (opts.verbose) std::fprintf(stderr, "[slugs] parsed and translated in %.3f s\n", seconds_since(t0));
+    if (opts.verbose)
+        std::fprintf(stderr, "[slugs] parsed and translated in %.3f s: rho_e %d nodes, rho_s %d nodes, %d bits\n",
+                     seconds_since(t0), bdd_nodecount(game.env_trans), bdd_nodecount(game.sys_trans), spec.num_bits());
 
     gk::SolveOptions sopts;
     sopts.robotics_semantics = opts.robotics;

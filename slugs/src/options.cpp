@@ -40,6 +40,7 @@ int parse_options(int argc, char** argv, Options& opts) {
             else if (!std::strcmp(a, "--fixedPointRecycling")) opts.recycling = true;
             else if (!std::strcmp(a, "--sysInitRoboticsSemantics")) opts.robotics = true;
             else if (!std::strcmp(a, "--noReordering")) opts.no_reorder = true;
+            else if (!std::strcmp(a, "--noRecycling")) opts.recycling = false;
             else if (!std::strcmp(a, "--verbose")) opts.verbose = true;
             else if (!std::strcmp(a, "--help") || !std::strcmp(a, "-h")) {
                 usage(stdout);

@@ -9,7 +9,7 @@ struct Options {
     bool explicit_strategy = false;   ///< --explicitStrategy
     bool json = false;                ///< --jsonOutput
     bool counter_strategy = false;    ///< --counterStrategy
-    bool recycling = false;           ///< --fixedPointRecycling
+    bool recycling = true;            ///< always on; --fixedPointRecycling is accepted, --noRecycling (ours) turns it off
     bool robotics = false;            ///< --sysInitRoboticsSemantics
     bool no_reorder = false;          ///< --noReordering (ours: for measurements)
     bool verbose = false;             ///< --verbose (ours: BDD statistics on stderr)
