@@ -116,6 +116,7 @@ class Checker:
         self.enum_of_node: dict[int, EnumType] = {}
         self.loaded: set[str] = set()
         self.syntax_failed = False
+        self.broken_maps = False      # a map that could not be built: later name errors would only cascade
         self.render_cache: dict[fm.Node, str] = {}
         self._handlers: dict[str, Callable | None] = {}
         self.call_memo: dict[tuple, Any] = {}
@@ -238,6 +239,7 @@ class Checker:
         layout = heights = regions_rows = None
         cell_size = 1.0
         legend: dict[str, float] = {str(d): float(d) for d in range(10)}
+        legend["#"] = 0.0          # walls may be drawn in the height layer too
         renames: list[tuple[Token, Token]] = []
         region_terms: list[tuple[Token, Tree]] = []
         names: dict[str, Any] = {}
@@ -283,6 +285,7 @@ class Checker:
                     names[str(nm)] = (int(m.group(1)), int(m.group(2)))
         if layout is None:
             self.error(info.pos, f"map '{info.name}' has no layout")
+            self.broken_maps = True
             return
         try:
             grid = gm.GridMap.from_ascii([str(t)[1:-1] for t in layout], cell_size=cell_size,
@@ -295,6 +298,7 @@ class Checker:
                 grid = grid.with_names(names, positions=name_pos)
         except SpecError as exc:
             self.diags.extend(exc.diagnostics)
+            self.broken_maps = True
             return
         info.grid = grid
         info.ctype = CellType(info.name, info)
@@ -1105,6 +1109,65 @@ class Checker:
         fa, fb = self.leaf(a, vars_), self.leaf(b, vars_)
         return OpaqueT(ty, vars_, lambda *vals: fa(vals) + sign * fb(vals))
 
+    def ev_mul(self, t, env):
+        return self.product(t, env, "*")
+
+    def ev_div(self, t, env):
+        return self.product(t, env, "/")
+
+    def ev_mod(self, t, env):
+        return self.product(t, env, "mod")
+
+    def product(self, t, env, op: str):
+        """``a * b`` (one side a constant keeps a linear term linear), ``a / k`` (integer
+        division rounding down) and ``a mod k`` (result in 0..k-1) for a positive constant k;
+        over variables they are expanded over the variables' domains when compared."""
+        a = self.int_term(self.ev(t.children[0], env), t.children[0])
+        b = self.int_term(self.ev(t.children[1], env), t.children[1])
+        if a is ERR or b is ERR:
+            return ERR
+        if op != "*":
+            if not (isinstance(b, Const) and b.value == int(b.value) and b.value > 0):
+                return self.error(self.pos(t.children[1]), f"the right side of '{op}' must be a positive "
+                                                           "integer constant")
+            k = int(b.value)
+            fn = (lambda x: x // k) if op == "/" else (lambda x: x % k)
+            ty = IntType(0, k - 1) if op == "mod" else IntType(a.type.lo // k, a.type.hi // k)
+            return self.map_term(a, fn, ty)
+        if isinstance(a, Const) and isinstance(b, Const):
+            return Const(IntType(a.value * b.value, a.value * b.value), a.value * b.value)
+        if isinstance(a, Const):
+            a, b = b, a
+        if isinstance(b, Const) and Fraction(b.value).denominator == 1:
+            k = int(b.value)
+            lo, hi = sorted((a.type.lo * k, a.type.hi * k))
+            lin = self.linear(a)
+            if lin is not None:
+                return LinT({key: (info, coef * k) for key, (info, coef) in lin.terms.items() if coef * k},
+                            lin.const * k, IntType(lo, hi))
+            return self.map_term(a, lambda x: x * k, IntType(lo, hi))
+        if isinstance(a, CasesT):
+            return CasesT(a.type, tuple((g, self.product_terms(x, b)) for g, x in a.cases))
+        if isinstance(b, CasesT):
+            return CasesT(b.type, tuple((g, self.product_terms(a, x)) for g, x in b.cases))
+        return self.product_terms(a, b)
+
+    def product_terms(self, a, b):
+        corners = [x * y for x in (a.type.lo, a.type.hi) for y in (b.type.lo, b.type.hi)]
+        vars_ = self.term_vars(a, b)
+        fa, fb = self.leaf(a, vars_), self.leaf(b, vars_)
+        return OpaqueT(IntType(min(corners), max(corners)), vars_, lambda *vals: fa(vals) * fb(vals))
+
+    def map_term(self, a, fn, ty):
+        if isinstance(a, Const):
+            v = fn(a.value)
+            return Const(IntType(v, v), v)
+        if isinstance(a, CasesT):
+            return CasesT(ty, tuple((g, self.map_term(x, fn, ty)) for g, x in a.cases))
+        vars_ = self.term_vars(a)
+        f = self.leaf(a, vars_)
+        return OpaqueT(ty, vars_, lambda *vals: fn(f(vals)))
+
     def ev_add(self, t, env):
         return self.arith(t, env, 1)
 
@@ -1511,6 +1574,8 @@ def _check_file(path, display: str):
     if ck.syntax_failed or ck.diags:
         raise SpecError(sorted(set(ck.diags)), ck.sources)
     ck.register()
+    if ck.broken_maps:
+        raise SpecError(sorted(set(ck.diags)), ck.sources)
     ck.finish_maps()
     ck.declare_variables()
     ck.check_unused()

@@ -39,6 +39,11 @@ ints = st.recursive(
     lambda sub: st.one_of(
         st.tuples(sub, sub).map(lambda ab: (f"({ab[0][0]} + {ab[1][0]})", lambda v, a=ab[0][1], b=ab[1][1]: a(v) + b(v))),
         st.tuples(sub, sub).map(lambda ab: (f"({ab[0][0]} - {ab[1][0]})", lambda v, a=ab[0][1], b=ab[1][1]: a(v) - b(v))),
+        st.tuples(sub, st.integers(-2, 3)).map(
+            lambda ak: (f"({ak[0][0]} * {ak[1] if ak[1] >= 0 else f'({ak[1]})'})", lambda v, a=ak[0][1], k=ak[1]: a(v) * k)),
+        st.tuples(sub, st.integers(1, 3), st.booleans()).map(
+            lambda akm: (f"({akm[0][0]} {'mod' if akm[2] else '/'} {akm[1]})",
+                         lambda v, a=akm[0][1], k=akm[1], m=akm[2]: a(v) % k if m else a(v) // k)),
     ),
     max_leaves=3,
 )
