@@ -1,0 +1,57 @@
+"""Compile speed of .ltl specs (issue 4 target: specs/pickup.ltl in under 0.5 s).
+
+For every bundled spec (specs/*.ltl, tests/specs/*.ltl): the best-of-3 time to check and
+expand it (frontend), to lower the result to slugsin (backend) and, as the baseline measured
+in the same run, to only parse its text (Lark LALR); CPU time beside wall time because the
+machine is shared. The ratio says what checking and expansion cost on top of reading.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def _best(fn, repeat: int = 3) -> tuple[float, float]:
+    """Best wall and best CPU seconds of ``fn()`` over ``repeat`` runs."""
+    wall = cpu = float("inf")
+    for _ in range(repeat):
+        w, c = time.perf_counter(), time.process_time()
+        fn()
+        wall = min(wall, time.perf_counter() - w)
+        cpu = min(cpu, time.process_time() - c)
+    return wall, cpu
+
+
+def main(args=None) -> int:
+    from compiler.diagnostics import SpecError
+    from compiler.frontend.checker import check_file
+    from compiler.frontend.parser import parse_text, parser
+    from compiler.lowering import lower
+
+    parser()
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
+    specs = sorted((REPO / "specs").glob("*.ltl")) + sorted((REPO / "tests" / "specs").glob("*.ltl"))
+    for spec in specs:
+        name = spec.relative_to(REPO)
+        text = spec.read_text()
+        try:
+            structured = check_file(spec)[1]
+        except SpecError as exc:
+            print(f"{name}: does not compile ({len(exc.diagnostics)} errors)")
+            continue
+        parse_w, parse_c = _best(lambda: parse_text(text, str(spec)))
+        front_w, front_c = _best(lambda: check_file(spec))
+        low_w, low_c = _best(lambda: lower(structured))
+        target = "  (target: total under 0.5 s)" if spec.name == "pickup.ltl" else ""
+        print(f"{name}: frontend {front_w:.3f} s wall / {front_c:.3f} s CPU, lowering {low_w:.3f} / {low_c:.3f}, "
+              f"total CPU {front_c + low_c:.3f} s; parse-only baseline {parse_c:.4f} s CPU, "
+              f"frontend/parse = {front_c / max(parse_c, 1e-9):.0f}x{target}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
