@@ -116,6 +116,7 @@ class Checker:
         self.enum_of_node: dict[int, EnumType] = {}
         self.loaded: set[str] = set()
         self.syntax_failed = False
+        self.define_depth = 0
         self.broken_maps = False      # a map that could not be built: later name errors would only cascade
         self.render_cache: dict[fm.Node, str] = {}
         self._handlers: dict[str, Callable | None] = {}
@@ -645,7 +646,9 @@ class Checker:
         saved_path, saved_uses = self.path, self.uses
         self.path = sym.path
         self.uses = {}
+        self.define_depth += what == "define"
         value = self.ev(sym.node, {})
+        self.define_depth -= what == "define"
         if what == "constant" and value is not ERR and not _is_constant(value):
             value = self.error(self.pos(sym.node), f"constant '{sym.name}' must be known at compile time")
         self.path = saved_path
@@ -657,16 +660,20 @@ class Checker:
         return sym.value
 
     # ---- temporal operators inside expressions
+    def _in_define(self) -> str:
+        return ("; a define holds a formula without temporal operators: put them in the clause "
+                "that uses it") if self.define_depth else ""
+
     def ev_always(self, t, env):
         return self.error(self.pos(t), "'always' may only begin a clause (GR(1) clauses are "
-                                       "'initially F', 'always F' and 'always eventually F')")
+                                       "'initially F', 'always F' and 'always eventually F')" + self._in_define())
 
     def ev_eventually(self, t, env):
         return self.error(self.pos(t), "'eventually' is only allowed as 'always eventually' at the "
-                                       "beginning of a clause (GR(1))")
+                                       "beginning of a clause (GR(1))" + self._in_define())
 
     def ev_initially(self, t, env):
-        return self.error(self.pos(t), "'initially' may only begin a clause")
+        return self.error(self.pos(t), "'initially' may only begin a clause" + self._in_define())
 
     def ev_until(self, t, env):
         return self.error(self.pos(t), "'until' is not GR(1); express the obligation with an "
@@ -1219,7 +1226,9 @@ class Checker:
         self.path = sym.path
         if key is not None:
             self.uses = {}
+        self.define_depth += 1
         value = self.ev(sym.node, dict(zip(sym.params, args)))
+        self.define_depth -= 1
         if key is not None:
             for k, v in self.uses.items():
                 saved_uses.setdefault(k, v)
