@@ -494,6 +494,12 @@ class Checker:
                 for env2 in self.bindings(tree, env):
                     yield from self.clause_parts(tree.children[-1], env2, where)
                 return
+            if kind in ("exists", "disj") and _has_temporal(tree):
+                what = "'exists'" if kind == "exists" else "'|'"
+                self.error(self.pos(tree), f"{what} over temporal clauses is not GR(1) (GR(1) conjoins "
+                                           "clauses); move it inside: 'always eventually (A | B)', "
+                                           "'always eventually (exists x in D: F)'")
+                return
             if kind == "conj" and _has_temporal(tree):
                 for sub in tree.children:
                     yield from self.clause_parts(sub, env, self.pos(sub))
