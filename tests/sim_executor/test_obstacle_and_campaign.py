@@ -10,22 +10,24 @@ from compiler.maps import GridMap
 from sim.campaign import run_campaign, summarise, summary_line, write_summary
 from sim.obstacle import ObstaclePolicy
 
-GRID = GridMap.from_ascii(["....", ".#..", "...."]).with_regions(["aabb", "a.bb", "aabb"])
-MODEL = BeliefModel(grid=GRID, range=1.0, robot_start=(0, 0), obstacle_start=(2, 3))
+GRID = GridMap.from_ascii(["......", ".#....", "......"]).with_regions(["aaabbb", "a.abbb", "aaabbb"])
+MODEL = BeliefModel(grid=GRID, range=3.0, robot_start=(0, 0), obstacle_start=(2, 5))
 
 
-def test_adversarial_obstacle_approaches_then_backs_off():
-    policy = ObstaclePolicy(MODEL, kind="adversarial", seed=1, patience=3, retreat=2)
-    robot, obstacle = (0, 0), (2, 3)
+def test_adversarial_obstacle_chases_a_moving_robot_and_yields_to_a_waiting_one():
+    policy = ObstaclePolicy(MODEL, kind="adversarial", seed=1, patience=3, clearance=2)
+    robot, obstacle = (0, 0), (2, 5)
     dists = []
-    for _ in range(12):
-        nxt = policy.choose(obstacle, robot, robot)  # the robot stands still
+    for k in range(14):
+        robot_next = (0, 1) if k == 0 else robot     # one move, then the robot waits
+        nxt = policy.choose(obstacle, robot, robot_next)
         assert nxt in MODEL.moves(obstacle)          # (b): one move at most
-        assert nxt != robot                          # (a): never into a robot standing still
-        obstacle = nxt
+        assert not (robot_next == robot and nxt == robot)  # (a): never into a standing robot
+        obstacle, robot = nxt, robot_next
         dists.append(MODEL.steps_to(robot)[obstacle])
-    assert min(dists[:5]) == 1                       # it heads for the robot ...
-    assert max(dists[5:]) >= 2                       # ... and eventually gives way (c)
+    assert dists[1] < dists[0]                       # it heads for the robot ...
+    # ... and once the robot has waited long enough it shows itself far away (c)
+    assert obstacle in MODEL.seen_from(robot) and dists[-1] > 2
 
 
 def test_random_policy_is_seeded():

@@ -1,0 +1,92 @@
+"""A navigation mission as the simulator needs it: the spec's map, its belief model, the
+variables' roles, and the terrain the MuJoCo world is built from.
+
+Everything is read from the compiled spec (the compiler's checker), never from hand-written
+tables: the map (``compiler.maps.GridMap``), the belief declaration's model
+(``compiler.belief.BeliefModel``), the structured clauses (to name a broken assumption), and
+the goals (the system's liveness clauses).
+
+Vocabulary of the navigation spec (documented at the top of ``specs/pickup.ltl``): the robot's
+cell (an environment input set by the last navigation action), its cardinal heading, the
+navigation action (a system output: ``stop`` or ``go_<direction>``), and the belief variable.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from compiler.belief import BeliefModel
+from compiler.maps import CARDINAL, Cell, GridMap
+from compiler.structured import StructuredSpec
+
+#: Navigation actions by name -> the direction they move the robot (None: stop).
+NAV_ACTIONS = {"stop": None, "go_north": "north", "go_east": "east", "go_south": "south", "go_west": "west"}
+
+
+class MissionError(Exception):
+    """The spec does not have the shape the simulator needs (one line, names the spec)."""
+
+
+@dataclass(frozen=True)
+class Mission:
+    """What the executor reads from a navigation spec.
+
+    ``path``: the spec; ``structured``: its StructuredSpec; ``grid``: its map;
+    ``belief``: the BeliefModel of its belief declaration; ``belief_var``, ``robot_var``,
+    ``heading_var``, ``action_var``: variable names; ``goals``: (label, cell) of the named goal
+    cells the system must visit infinitely often, in liveness order."""
+
+    path: str
+    structured: StructuredSpec
+    grid: GridMap
+    belief: BeliefModel
+    belief_var: str
+    robot_var: str
+    heading_var: str
+    action_var: str
+    goals: tuple[tuple[str, Cell], ...]
+
+    def next_cell(self, cell: Cell, action: str) -> Cell:
+        """succ_r (Sec. IV-C): the cell the navigation action ``action`` leads to."""
+        direction = NAV_ACTIONS[action]
+        if direction is None:
+            return cell
+        dr, dc = CARDINAL[direction]
+        return (cell[0] + dr, cell[1] + dc)
+
+
+def load_mission(path: str | Path) -> Mission:
+    """Check the ``.ltl`` navigation spec at ``path`` and collect what the simulator needs.
+
+    Raises :class:`compiler.diagnostics.SpecError` for errors in the spec and
+    :class:`MissionError` when it lacks a map, a belief declaration or the navigation vocabulary."""
+    from compiler.frontend.beliefs import BeliefType
+    from compiler.frontend.checker import check_file
+
+    checker, structured = check_file(path, str(path))
+    grids = [m.grid for m in checker.maps if m.grid is not None]
+    if len(grids) != 1:
+        raise MissionError(f"{path}: the simulator needs exactly one map, the spec has {len(grids)}")
+    beliefs = [v for v in checker.variables if isinstance(v.type, BeliefType)]
+    if len(beliefs) != 1:
+        raise MissionError(f"{path}: the simulator needs exactly one belief declaration, the spec has {len(beliefs)}")
+    belief_info = beliefs[0]
+    model = belief_info.type.model
+    robot_var = belief_info.type.robot.name
+    outputs = [v for v in structured.outputs if set(v.value_names.values()) == set(NAV_ACTIONS)]
+    if len(outputs) != 1:
+        raise MissionError(f"{path}: no system variable with the navigation actions {', '.join(NAV_ACTIONS)}")
+    headings = [v for v in structured.inputs if set(v.value_names.values()) == set(CARDINAL)]
+    if len(headings) != 1:
+        raise MissionError(f"{path}: no environment variable with the headings {', '.join(CARDINAL)}")
+    grid = grids[0]
+    goals = []
+    for i, name in enumerate(("pickup", "dropoff")):
+        cell = grid.lookup(name)
+        if cell is None:
+            raise MissionError(f"{path}: the map names no '{name}' cell")
+        goals.append((f"GT{i + 1}", cell))
+    return Mission(path=str(path), structured=structured, grid=grid, belief=model,
+                   belief_var=belief_info.name, robot_var=robot_var, heading_var=headings[0].name,
+                   action_var=outputs[0].name, goals=tuple(goals))
