@@ -55,6 +55,7 @@ BUILTINS = {
     "height": "height(a)", "visible": "visible(a, b) or visible(a, b, range)",
     "rows": "rows(first, last)", "cols": "cols(first, last)", "block": "block(corner, corner)",
     "cells": "cells(map)", "free": "free(map)", "obstacles": "obstacles(map)",
+    "neighbours": "neighbours(cell)",
     "may_be_at": "may_be_at(belief, cell)", "may_reach": "may_reach(belief, cell)",
     "closest_within": "closest_within(belief, distance)", "seen": "seen(belief)",
 }
@@ -1251,7 +1252,7 @@ class Checker:
     def builtin(self, name: str, args: list, t):
         arity = {"adjacent": (2,), "distance": (2,), "row": (1,), "col": (1,), "height": (1,),
                  "visible": (2, 3), "rows": (2,), "cols": (2,), "block": (2,), "cells": (1,),
-                 "free": (1,), "obstacles": (1,)}[name]
+                 "free": (1,), "obstacles": (1,), "neighbours": (1,)}[name]
         if len(args) not in arity:
             return self.error(self.pos(t.children[0]), f"{BUILTINS[name]} takes {' or '.join(map(str, arity))} "
                                                        f"argument(s), {len(args)} given")
@@ -1269,6 +1270,12 @@ class Checker:
             grid = info.grid
             cells = [c for c in grid.cells if lo <= (c[0] if name == "rows" else c[1]) <= hi]
             return SetVal(info.ctype, tuple(cells))
+        if name == "neighbours":
+            cell = self.const_of(args[0], t, 0, CellType)
+            if cell is ERR:
+                return ERR
+            info = args[0].type.grid
+            return SetVal(info.ctype, tuple(sorted(info.grid.neighbours(cell, free_only=True))))
         if name == "block":
             a, b = (self.const_of(x, t, i, CellType) for i, x in enumerate(args))
             if a is ERR or b is ERR:

@@ -302,3 +302,16 @@ sys r : cell in free
     a = _compile_text(tmp_path, early, "a.ltl")[1].sys_trans
     b = _compile_text(tmp_path, late, "b.ltl")[1].sys_trans
     assert [c.text for c in a] == [c.text for c in b] and a[0].text != "TRUE"
+
+
+def test_neighbours_equals_adjacent_free_cells(tmp_path: Path):
+    body = """
+map m {
+    layout = "..#."
+             "...."
+}
+sys r : cell in free
+"""
+    a = _compile_text(tmp_path, body + "guarantee always forall c in free, n in neighbours(c): r = c -> r' != n\n", "a.ltl")
+    b = _compile_text(tmp_path, body + "guarantee always forall c in free, n in free where adjacent(c, n): r = c -> r' != n\n", "b.ltl")
+    assert [c.text for c in a[1].sys_trans] == [c.text for c in b[1].sys_trans]
