@@ -1,0 +1,114 @@
+"""``gaitkeeper sim`` and ``gaitkeeper campaign`` (issue 8)."""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import json
+import os
+import sys
+from pathlib import Path
+
+DEFAULT_SPEC = "specs/pickup.ltl"
+DEFAULT_ACTION_SPEC = "specs/action.ltl"
+#: Navigation steps per campaign episode.  The shortest pick-up -> drop-off -> pick-up round trip
+#: of specs/pickup.ltl is 20 coarse moves; 200 steps leave room for several round trips even when
+#: the obstacle makes the robot wait (it yields after 3 waiting steps, assumption (c)).
+EPISODE_STEPS = 200
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # usage errors: one line, status 2
+        raise SystemExit(f"{self.prog}: error: {message}")
+
+
+def _usage_exit(exc: SystemExit) -> int:
+    if isinstance(exc.code, str):
+        print(exc.code, file=sys.stderr)
+        return 2
+    return int(exc.code or 0)
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--spec", default=DEFAULT_SPEC, help=f"navigation spec (default {DEFAULT_SPEC})")
+    p.add_argument("--action-spec", default=DEFAULT_ACTION_SPEC,
+                   help=f"action planner spec (default {DEFAULT_ACTION_SPEC}; 'none' to skip the motion layer)")
+    p.add_argument("--obstacle", choices=("random", "adversarial"), default="adversarial",
+                   help="the dynamic obstacle's policy (default adversarial)")
+
+
+def _prepare(args) -> tuple[str, str | None]:
+    """Up-to-date automata for the specs; returns (navigation automaton path, action spec or None)."""
+    from sim.automata_io import automaton_path, ensure_automaton
+
+    ensure_automaton(args.spec)
+    action = None if args.action_spec in ("none", "") else args.action_spec
+    if action is not None:
+        if not Path(action).is_file():
+            print(f"{action}: not found; running without the motion layer", file=sys.stderr)
+            action = None
+        else:
+            ensure_automaton(action)
+    return str(automaton_path(args.spec)), action
+
+
+def _errors(fn):
+    """Report spec, mission and automaton errors in one line (or with carets), never a traceback."""
+
+    @functools.wraps(fn)
+    def wrapper(argv, prog):
+        from compiler.diagnostics import SpecError
+        from sim.automata_io import AutomatonUnavailable
+        from sim.mission import MissionError
+
+        try:
+            return fn(argv, prog)
+        except SystemExit as exc:
+            return _usage_exit(exc)
+        except SpecError as exc:
+            print(exc.render(), file=sys.stderr)
+            return 1
+        except (MissionError, AutomatonUnavailable) as exc:
+            print(f"{prog}: error: {exc}", file=sys.stderr)
+            return 1
+        except OSError as exc:
+            print(f"{prog}: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+            return 1
+
+    return wrapper
+
+
+@_errors
+def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
+    """``gaitkeeper campaign --episodes N --obstacle adversarial``: N seeded episodes on all cores."""
+    from sim.campaign import run_campaign, summarise, summary_line, write_summary
+    from sim.episode import run_episode
+
+    p = _Parser(prog=prog, description="Run many seeded episodes and summarise collisions, "
+                                        "safety-criterion violations, assumption breaks and goal visits.")
+    _common(p)
+    p.add_argument("--episodes", type=int, default=100, help="number of episodes (default 100)")
+    p.add_argument("--steps", type=int, default=EPISODE_STEPS,
+                   help=f"navigation steps per episode (default {EPISODE_STEPS})")
+    p.add_argument("--seed", type=int, default=0, help="first seed (episodes use seed, seed+1, ...)")
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
+    p.add_argument("--out", default="build/campaign/summary.json", help="the JSON summary to write")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    args = p.parse_args(argv)
+    if args.episodes < 1 or args.steps < 1:
+        p.error("--episodes and --steps must be positive")
+    nav_path, action = _prepare(args)
+    episode = functools.partial(run_episode, spec=args.spec, automaton=nav_path, obstacle=args.obstacle,
+                                steps=args.steps, action_spec=action)
+    seeds = list(range(args.seed, args.seed + args.episodes))
+    episodes = run_campaign(episode, seeds, workers=args.workers, progress=not args.no_progress)
+    summary = summarise(episodes)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    config = {"spec": args.spec, "action_spec": action, "obstacle": args.obstacle, "episodes": args.episodes,
+              "steps": args.steps, "first_seed": args.seed}
+    write_summary(out, episodes, summary, config)
+    print(f"wrote {out}")
+    print(summary_line(summary))
+    failed = summary["collisions"] or summary["violations"] or summary["assumption_breaks"]
+    return 1 if failed else 0

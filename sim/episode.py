@@ -1,0 +1,48 @@
+"""One seeded episode of the whole hierarchy, as a picklable function for campaigns.
+
+An episode plays ``steps`` navigation steps of the navigation automaton against the obstacle
+policy and checks, per step, collisions and assumptions (:mod:`sim.navigation`); when a motion
+layer is given it also executes every navigation move with the action planner and the keyframe
+policy and checks the keyframe transitions against psp's safety criteria
+(:mod:`sim.motion`).  Loaded specs and automata are cached per process.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from sim.mission import load_mission
+from sim.navigation import NavigationExecutor
+from sim.obstacle import ObstaclePolicy
+
+
+@lru_cache(maxsize=4)
+def _loaded(spec: str, automaton: str):
+    from compiler.automata import read_automaton
+
+    return load_mission(spec), read_automaton(automaton)
+
+
+@lru_cache(maxsize=2)
+def _motion(action_spec: str | None):
+    if action_spec is None:
+        return None
+    from sim.motion import MotionLayer
+
+    return MotionLayer.load(action_spec)
+
+
+def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: int,
+                action_spec: str | None = None) -> dict:
+    """The JSON-able result of episode ``seed`` (see :mod:`sim.campaign` for the keys)."""
+    mission, nav = _loaded(spec, automaton)
+    run = NavigationExecutor(mission, nav, ObstaclePolicy(mission.belief, obstacle, seed)).run(steps)
+    result = {"seed": seed, **run.summary(), "violations": 0, "keyframes": 0}
+    motion = _motion(action_spec)
+    if motion is not None:
+        checked = motion.check_run(mission, run)
+        result["violations"] = checked["violations"]
+        result["keyframes"] = checked["keyframes"]
+        result["collisions"] += checked["continuous_collisions"]
+        result["violation_details"] = checked["details"][:5]
+    return result
