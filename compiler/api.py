@@ -24,6 +24,11 @@ class CompiledSpec:
 
     structured: object
     path: str = ""
+    #: every map block of a .ltl spec, by name (compiler.maps.GridMap; regions included)
+    maps: dict = field(default_factory=dict)
+    #: every belief declaration, by name: (compiler.belief.BeliefModel, BeliefEmission); the
+    #: emission's ``belief`` and ``robot`` attributes name the belief and robot variables
+    beliefs: dict = field(default_factory=dict)
     _lowered: tuple[str, dict] | None = field(default=None, repr=False)
 
     def _lower(self) -> tuple[str, dict]:
@@ -70,6 +75,8 @@ def compile_spec(path: str | Path, display: str | None = None, *, lower_now: boo
     ``display`` is the path shown in messages (default ``str(path)``). With ``lower_now`` the
     lowering runs immediately, so lowering errors surface here as SpecError."""
     display = display or str(path)
+    maps: dict = {}
+    beliefs: dict = {}
     if str(path).endswith(STRUCTURED_SUFFIXES):
         structured = read_structured(path, display)
         sources = {}
@@ -78,7 +85,9 @@ def compile_spec(path: str | Path, display: str | None = None, *, lower_now: boo
 
         checker, structured = check_file(path, display)
         sources = checker.sources
-    compiled = CompiledSpec(structured, display)
+        maps = {m.name: m.grid for m in checker.maps if m.grid is not None}
+        beliefs = dict(checker.beliefs)
+    compiled = CompiledSpec(structured, display, maps, beliefs)
     if lower_now:
         try:
             compiled._lower()

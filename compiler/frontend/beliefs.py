@@ -16,7 +16,7 @@ from typing import Any
 
 from compiler.diagnostics import SpecError
 from compiler.frontend import formula as fm
-from compiler.frontend.types import BOOL, ERR, CellType, Const, IntType, SetVal, Type, VarInfo, VarT
+from compiler.frontend.types import ERR, CasesT, CellType, Const, IntType, SetVal, Type, VarInfo, VarT
 
 KEYS = ("robot", "range", "robot_start", "obstacle_start", "partition", "obstacle_cells",
         "robot_cells", "track", "safe_moves_only")
@@ -78,8 +78,9 @@ def expand_beliefs(ck) -> None:
             continue
         var = emission.variable
         info = VarInfo(sym.name, "env", BeliefType(model, emission, robot),
-                       tuple(emission._reach.values), 0, sym.pos, value_names=dict(var.value_names))
+                       tuple(_reachable(emission).values), 0, sym.pos, value_names=dict(var.value_names))
         ck.variables.append(info)
+        ck.beliefs[sym.name] = (model, emission)
         sym.value = info
         for text in emission.env_init:
             ck.raw_clauses.append(("ENV_INIT", text, sym.pos))
@@ -158,31 +159,39 @@ def _model_arguments(ck, sym, values) -> dict | None:
     return args if ok else None
 
 
-def predicate(ck, name: str, args_nodes: list, t):
+def _reachable(emission):
+    return getattr(emission, "reachable", None) or emission._reach
+
+
+def predicate(ck, name: str, args_nodes: list, t, env=None):
     """``may_be_at(B, c)``, ``may_reach(B, c)``, ``closest_within(B, d)``, ``seen(B)``: formulas
-    over belief variable B and its robot variable (and the variables of ``c``)."""
+    over belief variable B and its robot variable (and the variables of ``c``), true exactly on
+    the reachable (belief, robot cell) pairs where the BeliefModel's relation holds. ``env``
+    holds the quantifier bindings of the call site."""
+    env = env or {}
     arity = {"may_be_at": 2, "may_reach": 2, "closest_within": 2, "seen": 1}[name]
     if len(args_nodes) != arity:
         return ck.error(ck.pos(t), f"{name}() takes {arity} argument(s), {len(args_nodes)} given")
     first = args_nodes[0]
     sym = ck.globals.get(str(first.children[0])) if getattr(first, "data", "") == "name" else None
-    if sym is None or sym.kind != "belief":
+    if sym is None or sym.kind != "belief" or str(first.children[0]) in env:
         return ck.error(ck.pos(first), f"the first argument of {name}() must name a belief declaration")
     info = sym.value
     if not isinstance(info, VarInfo):
         return ERR
     ck.uses.setdefault(info.name, ck.pos(first))
     ty: BeliefType = info.type
-    model, reach = ty.model, ty.emission._reach
+    model, reach = ty.model, _reachable(ty.emission)
     pairs = reach.pairs
     bvar, rvar = VarT(info), VarT(ty.robot)
 
     def prune(i, vals):
         # only reachable (belief, robot cell) pairs are ever true: cut the tree at depth 2
         return i == 2 and (vals[0], vals[1]) not in pairs
+
     if name == "seen":
         return ck.var_in(bvar, {b for b in reach.values if isinstance(b, tuple)})
-    arg = ck.ev(args_nodes[1], {})
+    arg = ck.ev(args_nodes[1], env)
     if arg is ERR:
         return ERR
     if name == "closest_within":
@@ -190,37 +199,43 @@ def predicate(ck, name: str, args_nodes: list, t):
             return ck.error(ck.pos(args_nodes[1]), "closest_within() needs a distance known at compile time")
         d = arg.value
 
-        def test(b, r):
+        def near(b, r):
             c = model.closest(b, r)
             return c is not None and c <= d
-        return ck.enumerate((bvar, rvar), lambda vals: (vals[0], vals[1]) in pairs and test(*vals), t, prune)
-    if not (hasattr(arg, "type") and isinstance(arg.type, CellType)):
-        return ck.error(ck.pos(args_nodes[1]), f"{name}() needs a cell as its second argument")
-    if name == "may_be_at":
-        rel = model.poss
-    else:
-        rel = lambda b, r: model.next_cells(b, r, None)  # noqa: E731
+        return ck.enumerate((bvar, rvar), lambda vals: (vals[0], vals[1]) in pairs and near(*vals), t, prune)
+    if not (hasattr(arg, "type") and isinstance(arg.type, CellType) and arg.type.grid.grid is model.grid):
+        return ck.error(ck.pos(args_nodes[1]), f"{name}() needs a cell of the belief's map as its second argument")
+    rel = model.poss if name == "may_be_at" else (lambda b, r: model.next_cells(b, r, None))
     memo: dict = {}
 
     def cells_of(b, r):
         key = (b, r)
         if key not in memo:
-            memo[key] = rel(b, r)
+            memo[key] = rel(b, r) if key in pairs else frozenset()
         return memo[key]
 
-    if isinstance(arg, VarT) and arg.key not in (bvar.key, rvar.key):
-        # the common case may_reach(B, robot'): per reachable (belief, robot) pair, the set of
-        # cells of the argument variable at once
-        def last(vals):
-            return cells_of(vals[0], vals[1]) if (vals[0], vals[1]) in pairs else set()
-        return ck.enumerate((bvar, rvar, arg), lambda vals: (vals[0], vals[1]) in pairs
-                            and vals[2] in cells_of(vals[0], vals[1]), t, prune, last)
+    return _cell_predicate(ck, bvar, rvar, arg, cells_of, prune, t)
+
+
+def _cell_predicate(ck, bvar, rvar, arg, cells_of, prune, t):
+    """``arg in cells_of(belief, robot)`` as a formula, for a cell term ``arg``."""
+    if isinstance(arg, CasesT):
+        parts = []
+        for guard, term in arg.cases:
+            sub = _cell_predicate(ck, bvar, rvar, term, cells_of, prune, t)
+            if sub is ERR:
+                return ERR
+            parts.append(fm.conj((guard, sub)))
+        return fm.disj(parts)
     if isinstance(arg, Const):
         cell = arg.value
-        return ck.enumerate((bvar, rvar), lambda vals: (vals[0], vals[1]) in pairs and cell in cells_of(*vals), t, prune)
-    vars_ = ck.term_vars(bvar, rvar, arg)
-    if vars_[:2] != (bvar, rvar) and [v.key for v in vars_[:2]] != [bvar.key, rvar.key]:
-        vars_ = (bvar, rvar) + tuple(v for v in vars_ if v.key not in (bvar.key, rvar.key))
+        return ck.enumerate((bvar, rvar), lambda vals: cell in cells_of(vals[0], vals[1]), t, prune)
+    if isinstance(arg, VarT) and arg.key not in (bvar.key, rvar.key):
+        # the common case may_reach(B, robot'): per (belief, robot) pair the set of cells at once
+        return ck.enumerate((bvar, rvar, arg), lambda vals: vals[2] in cells_of(vals[0], vals[1]), t, prune,
+                            lambda vals: cells_of(vals[0], vals[1]))
+    # any other cell term: the belief and robot variables first, then the term's own variables
+    others = tuple(v for v in ck.term_vars(arg) if v.key not in (bvar.key, rvar.key))
+    vars_ = (bvar, rvar) + others
     f = ck.leaf(arg, vars_)
-    return ck.enumerate(vars_, lambda vals: (vals[0], vals[1]) in pairs and f(vals) in cells_of(vals[0], vals[1]),
-                        t, prune)
+    return ck.enumerate(vars_, lambda vals: f(vals) in cells_of(vals[0], vals[1]), t, prune)

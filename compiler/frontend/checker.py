@@ -110,6 +110,7 @@ class Checker:
         self.maps: list[MapInfo] = []
         self.clauses: list[ClauseOut] = []
         self.raw_clauses: list[tuple[str, str, Pos]] = []
+        self.beliefs: dict[str, tuple] = {}      # belief name -> (BeliefModel, BeliefEmission)
         self.spec_name: str | None = None
         self.path = ""
         self.uses: dict[str, Pos] = {}
@@ -1204,7 +1205,7 @@ class Checker:
         if name in _BELIEF_PREDICATES and name not in env and name not in self.globals:
             from compiler.frontend.beliefs import predicate
 
-            return predicate(self, name, list(t.children[1:]), t)
+            return predicate(self, name, list(t.children[1:]), t, env)
         args = [self.ev(a, env) for a in t.children[1:]]
         if name in env:
             return self.error(self.pos(name_tok), f"'{name}' is not a function")

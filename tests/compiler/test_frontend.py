@@ -315,3 +315,31 @@ sys r : cell in free
     a = _compile_text(tmp_path, body + "guarantee always forall c in free, n in neighbours(c): r = c -> r' != n\n", "a.ltl")
     b = _compile_text(tmp_path, body + "guarantee always forall c in free, n in free where adjacent(c, n): r = c -> r' != n\n", "b.ltl")
     assert [c.text for c in a[1].sys_trans] == [c.text for c in b[1].sys_trans]
+
+
+def test_belief_predicates_take_quantified_and_conditional_cells(tmp_path: Path):
+    text = (REPO / "tests" / "specs" / "belief_small.ltl").read_text()
+    ck, spec = _compile_text(tmp_path, text + """
+guarantee always forall n in {r1c0}: may_be_at(obstacle, n)
+guarantee always may_be_at(obstacle, r1c0)
+guarantee always may_reach(obstacle, (if robot = start then r1c0 else goal))
+guarantee always (robot = start & may_reach(obstacle, r1c0)) | (robot != start & may_reach(obstacle, goal))
+""")
+    texts = [c.text for c in spec.sys_trans[-4:]]
+    assert texts[0] == texts[1]
+    a, b = (c.node for c in ck.clauses[-2:])
+    belief, robot = ck.variables[-1], ck.variables[0]
+    for bv in belief.values:
+        for r in robot.values:
+            env = {("obstacle", False): belief.encode(bv), ("robot", False): robot.encode(r)}
+            assert fm.evaluate(a, env) == fm.evaluate(b, env)
+
+
+def test_compiled_spec_exposes_maps_and_beliefs():
+    spec = REPO / "tests" / "specs" / "belief_small.ltl"
+    compiled = compile_spec(spec, lower_now=False)
+    assert set(compiled.maps) == {"room"} and compiled.maps["room"].rows == 3
+    assert set(compiled.maps["room"].regions) >= {"west", "east"}
+    model, emission = compiled.beliefs["obstacle"]
+    assert emission.belief == "obstacle" and emission.robot == "robot"
+    assert model.grid is compiled.maps["room"] or model.grid.rows == 3
