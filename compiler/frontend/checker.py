@@ -62,6 +62,9 @@ BUILTINS = {
 _BELIEF_PREDICATES = ("may_be_at", "may_reach", "closest_within", "seen")
 _CELL_NAME = re.compile(r"^r(\d+)c(\d+)$")
 _TEMPORAL = ("always", "eventually", "initially")
+#: Words the structuredslugs reader reserves (compiler.structured.RESERVED); variables keep
+#: their names in the output, so they cannot be used.
+_STRUCTURED_RESERVED = frozenset({"TRUE", "FALSE", "X", "F", "G", "U", "W"})
 
 
 @dataclass(eq=False)
@@ -203,6 +206,10 @@ class Checker:
                 self.register_enum(ch[1], str(ch[0]))
             elif kind == "var_decl":
                 for tok in ch[1:-1]:
+                    if str(tok) in _STRUCTURED_RESERVED:
+                        self.error(self.pos(tok), f"'{tok}' is a reserved word of structuredslugs and cannot "
+                                                  "name a variable")
+                        continue
                     self.declare(Sym("var", str(tok), self.pos(tok), node=item, path=path), tok)
                 self.register_enum(ch[-1], str(ch[1]))
             elif kind == "define_decl":
@@ -217,6 +224,10 @@ class Checker:
             elif kind == "map_decl":
                 self.build_map(item)
             elif kind == "belief_decl":
+                if str(ch[0]) in _STRUCTURED_RESERVED:
+                    self.error(self.pos(ch[0]), f"'{ch[0]}' is a reserved word of structuredslugs and cannot "
+                                                "name a belief variable")
+                    continue
                 self.declare(Sym("belief", str(ch[0]), self.pos(ch[0]), node=item, path=path), ch[0])
 
     def register_enum(self, type_node, label: str) -> None:
