@@ -74,11 +74,28 @@ def _syntax_diagnostic(exc: UnexpectedInput, path: str, text: str) -> Diagnostic
             line, col = _end_position(text)
             return Diagnostic(path, line, col, f"unexpected end of file; expected {expected_text(exc.expected)}")
         return Diagnostic(path, tok.line, tok.column,
-                          f"unexpected {_token_text(tok)}; expected {expected_text(exc.expected)}")
+                          f"unexpected {_token_text(tok)}; expected {expected_text(exc.expected)}"
+                          + _hint(tok, text))
     if isinstance(exc, UnexpectedEOF):
         line, col = _end_position(text)
         return Diagnostic(path, line, col, f"unexpected end of file; expected {expected_text(exc.expected)}")
     return Diagnostic(path, getattr(exc, "line", 1) or 1, getattr(exc, "column", 1) or 1, "syntax error")
+
+
+_WORD_HINTS = {"and": "'&'", "or": "'|'", "not": "'!'", "implies": "'->'", "iff": "'<->'",
+               "xor": "'^'", "X": "next(...)", "G": "always", "F": "eventually"}
+
+
+def _hint(tok, text: str) -> str:
+    """A suggestion for a few habits from other languages (``==``, ``&&``, ``and``, ``=>``)."""
+    value = str(tok)
+    if tok.type == "NAME" and value in _WORD_HINTS:
+        return f" (write {_WORD_HINTS[value]} instead of '{value}')"
+    before = text[tok.start_pos - 1] if tok.start_pos and tok.start_pos > 0 else ""
+    pairs = {("=", "="): "equality is a single '='", ("&", "&"): "'and' is a single '&'",
+             ("|", "|"): "'or' is a single '|'", ("=", ">"): "implication is written '->'"}
+    hint = pairs.get((before, value))
+    return f" ({hint})" if hint else ""
 
 
 def _token_text(tok) -> str:
