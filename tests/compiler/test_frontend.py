@@ -26,7 +26,7 @@ REPO = Path(__file__).resolve().parents[2]
 FLAWED = sorted((REPO / "tests" / "flawed_specs").glob("*.ltl"))
 GOOD = sorted((REPO / "tests" / "specs").glob("*.ltl"))
 GOLDEN = REPO / "tests" / "compiler" / "golden"
-GOLDEN_SPECS = ("corridor", "belief_small")
+GOLDEN_SPECS = ("corridor", "belief_small", "features")
 
 
 def rel(p: Path) -> str:
