@@ -232,7 +232,7 @@ def _synth(args, prog: str) -> int:
     _write_if_changed(build / f"{stem}.symbols.json", _symbols_json(spec))
     binary, backend_id = _backend(args)
 
-    key = hashlib.sha256(json.dumps([spec.sha256, backend_id, bool(args.minimise), str(out_path), _tools_hash()])
+    key = hashlib.sha256(json.dumps([spec.sha256, backend_id, bool(args.minimise), _tools_hash()])
                          .encode()).hexdigest()
     stamp_path = build / f"{stem}.synth.json"
     counter_path = build / f"{stem}.counterstrategy.txt"
@@ -242,8 +242,11 @@ def _synth(args, prog: str) -> int:
         except ValueError:
             stamp = {}
         if stamp.get("key") == key:
-            if stamp.get("verdict") == "realizable" and out_path.is_file() \
-                    and _sha256_file(out_path) == stamp.get("automaton_sha256"):
+            done = Path(stamp.get("automaton", out_path))
+            if stamp.get("verdict") == "realizable" and done.is_file() \
+                    and _sha256_file(done) == stamp.get("automaton_sha256"):
+                if done != out_path:  # the same automaton, asked for at another place
+                    _write_if_changed(out_path, done.read_text(encoding="utf-8"))
                 print(f"{spec_path}: realizable (up to date): {out_path}, {stamp['summary']}")
                 return 0
             if stamp.get("verdict") == "unrealizable" and counter_path.is_file():

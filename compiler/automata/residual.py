@@ -288,25 +288,62 @@ def support(clauses: Sequence[Formula]) -> frozenset[str]:
 
 def count_models(clauses: Clauses, bits: Sequence[str], direct: int = 14) -> int:
     """The number of valuations of ``bits`` satisfying the conjunction ``clauses`` (which
-    mentions no other bits). Splits (DPLL) on mentioned bits until at most ``direct`` of
-    them remain, then counts those 2^direct valuations bit-parallel; unmentioned bits
-    double the count each."""
+    mentions no other bits).
+
+    The clauses are first split into components that share no bits (union-find over each
+    clause's bits); the count is the product of the components' counts, times 2 for each
+    unmentioned bit. A component with at most ``direct`` bits is counted bit-parallel over
+    its 2^direct valuations; a larger one is split (DPLL) on its first bit.
+    """
     if clauses is None:
         return 0
     if not clauses:
         return 1 << len(bits)
-    mentioned = support(clauses)
-    if not mentioned <= set(bits):
-        raise ValueError(f"formula mentions bits outside the moves: {sorted(mentioned - set(bits))[:5]}")
-    order = [b for b in bits if b in mentioned]
-    free = len(bits) - len(order)
-    if len(order) <= direct:
-        m = len(order)
+    position = {b: i for i, b in enumerate(bits)}
+    parent: dict[str, str] = {}
+
+    def find(x: str) -> str:
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    supports = []
+    for c in clauses:
+        sup = support([c])
+        if not sup <= position.keys():
+            raise ValueError(f"formula mentions bits outside the moves: {sorted(sup - position.keys())[:5]}")
+        supports.append(sup)
+        names = sorted(sup)
+        for b in names:
+            parent.setdefault(b, b)
+        for b in names[1:]:
+            ra, rb = find(names[0]), find(b)
+            if ra != rb:
+                parent[rb] = ra
+    components: dict[str, list[Formula]] = {}
+    for c, sup in zip(clauses, supports):
+        if sup:
+            components.setdefault(find(next(iter(sup))), []).append(c)
+        elif c is FALSE:
+            return 0
+    total = 1
+    for root, members in sorted(components.items()):
+        comp_bits = sorted((b for b in parent if find(b) == root), key=position.__getitem__)
+        total *= _count_component(tuple(members), comp_bits, direct)
+        if total == 0:
+            return 0
+    return total << (len(bits) - len(parent))
+
+
+def _count_component(clauses: tuple[Formula, ...], bits: list[str], direct: int) -> int:
+    if len(bits) <= direct:
+        m = len(bits)
         full = (1 << (1 << m)) - 1
-        masks = {b: _pattern(i, m) for i, b in enumerate(order)}
+        masks = {b: _pattern(i, m) for i, b in enumerate(bits)}
         result = full
         for mask in evaluate_masks(clauses, masks, full):
             result &= mask
-        return bin(result).count("1") << free
-    b, rest = order[0], [x for x in bits if x != order[0]]
+        return bin(result).count("1")
+    b, rest = bits[0], bits[1:]
     return sum(count_models(restrict_all(clauses, {b: v}), rest, direct) for v in (False, True))
