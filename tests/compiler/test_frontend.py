@@ -248,15 +248,21 @@ guarantee always policy_ok
     assert [c.text for c in spec.sys_trans] == ["step' != 1 | !fast"]
 
 
-def test_lowered_spec_is_realizable_with_our_synthesizer(tmp_path: Path):
+@pytest.mark.parametrize("stem,verdict", [("corridor", "realizable"), ("features", "realizable"),
+                                          ("belief_small", "unrealizable")])
+def test_lowered_spec_verdict_with_our_synthesizer(tmp_path: Path, stem: str, verdict: str):
+    """Verdicts derived by hand: the corridor robot can always walk around the wall (features
+    likewise has a free path and no hostile input); in belief_small the environment wins by
+    leaving the obstacle on the goal cell where it starts (staying is a move of M(o), and no
+    assumption forces it away), since the robot may never enter a cell the obstacle may reach."""
     slugs = REPO / "slugs" / "build" / "slugs"
     if not slugs.is_file():
         pytest.skip("slugs/build/slugs is not built")
-    spec = REPO / "tests" / "specs" / "corridor.ltl"
-    out = tmp_path / "corridor.slugsin"
+    spec = REPO / "tests" / "specs" / f"{stem}.ltl"
+    out = tmp_path / f"{stem}.slugsin"
     out.write_text(compile_spec(spec).slugsin_text)
     run = subprocess.run([str(slugs), str(out)], capture_output=True, text=True, timeout=60)
-    assert "Specification is realizable" in run.stderr
+    assert f"Specification is {verdict}." in run.stderr
 
 
 def test_belief_predicates_match_the_belief_model(tmp_path: Path):
