@@ -31,6 +31,7 @@ from compiler.structured import (
     Scope,
     StructuredSpec,
     Variable,
+    deep_call,
     parse_formula,
     parsed_trees,
 )
@@ -135,22 +136,25 @@ class Circuit:
             value >>= 1
         return bits
 
-    def add(self, xs: list[int], ys: list[int]) -> list[int]:
-        """Ripple-carry sum, one bit wider than the wider operand (exact, no overflow)."""
+    def add(self, xs: list[int], ys: list[int], bound: int | None = None) -> list[int]:
+        """Ripple-carry sum, exact (no overflow): as wide as ``bound`` needs when the
+        caller knows the sum never exceeds ``bound`` (higher bits are then provably 0),
+        else one bit wider than the wider operand."""
         if not xs:
             return ys
         if not ys:
             return xs
         n = max(len(xs), len(ys))
+        width = n + 1 if bound is None else bound.bit_length()
         out = []
         carry = FALSE
-        for i in range(n):
+        for i in range(width):
             x = xs[i] if i < len(xs) else FALSE
             y = ys[i] if i < len(ys) else FALSE
             half = self.xor(x, y)
             out.append(self.xor(half, carry))
-            carry = self.disj(self.conj(x, y), self.conj(carry, half))
-        out.append(carry)
+            if i + 1 < width:
+                carry = self.disj(self.conj(x, y), self.conj(carry, half))
         while out and out[-1] == FALSE:
             out.pop()
         return out
@@ -319,16 +323,23 @@ def _comparison(circuit: Circuit, op: str, left, right) -> int:
                 kept.append(occ)
         pos, neg = kept, remaining
     k = const[0]
+    # Each side is a sum of bit vectors; its bound is the sum of their largest bit
+    # patterns (2**width - 1, not hi - lo: out-of-range patterns keep their arithmetic
+    # meaning, as in SLUGS), which fixes how wide each partial sum needs to be.
     lhs: list[int] = []
+    lmax = 0
     for var, primed in pos:
-        lhs = circuit.add(lhs, _bits_of(circuit, var, primed))
+        lmax += (1 << var.width) - 1
+        lhs = circuit.add(lhs, _bits_of(circuit, var, primed), lmax)
     rhs: list[int] = []
+    rmax = 0
     for var, primed in neg:
-        rhs = circuit.add(rhs, _bits_of(circuit, var, primed))
+        rmax += (1 << var.width) - 1
+        rhs = circuit.add(rhs, _bits_of(circuit, var, primed), rmax)
     if k > 0:
-        lhs = circuit.add(lhs, circuit.constant(k))
+        lhs = circuit.add(lhs, circuit.constant(k), lmax + k)
     elif k < 0:
-        rhs = circuit.add(rhs, circuit.constant(-k))
+        rhs = circuit.add(rhs, circuit.constant(-k), rmax - k)
     if op == "=":
         return circuit.equal(lhs, rhs)
     if op == "!=":
@@ -445,7 +456,10 @@ def lower(spec: StructuredSpec) -> tuple[str, dict]:
                 except FormulaError as err:
                     diags.append(_locate(clause.origin, err.offset, clause.text, err.message, f"<{spec.name}>"))
                     continue
-            out.append(circuit.emit(lower_formula(circuit, node, cache)))
+            try:
+                out.append(deep_call(lambda: circuit.emit(lower_formula(circuit, node, cache))))
+            except FormulaError as err:
+                diags.append(_locate(clause.origin, err.offset, clause.text, err.message, f"<{spec.name}>"))
         kind = sec.split("_")[1]
         if kind in ("INIT", "TRANS"):
             group = spec.inputs if sec.startswith("ENV") else spec.outputs

@@ -14,6 +14,7 @@ The format (documented in SLUGS's README, section "structuredslugs"): sections h
 from __future__ import annotations
 
 import re
+import sys
 from dataclasses import dataclass, field, replace
 
 from compiler.diagnostics import Diagnostic, SpecError
@@ -489,10 +490,34 @@ def _strip_offsets(node, section: str, scope: Scope):
     return out[id(node)]
 
 
+#: Python recursion allowed while parsing and lowering deeply nested formulas (pure-Python
+#: frames; CPython 3.11+ does not grow the C stack for them).
+DEEP_RECURSION = 200_000
+
+
+def deep_call(fn, *args):
+    """``fn(*args)`` with the recursion limit raised to :data:`DEEP_RECURSION`; a formula
+    nested deeper still raises :class:`FormulaError` instead of a traceback."""
+    old = sys.getrecursionlimit()
+    if old < DEEP_RECURSION:
+        sys.setrecursionlimit(DEEP_RECURSION)
+    try:
+        return fn(*args)
+    except RecursionError:
+        raise FormulaError(0, "formula nested too deeply to process") from None
+    finally:
+        if old < DEEP_RECURSION:
+            sys.setrecursionlimit(old)
+
+
 def parse_formula(text: str, scope: Scope, section: str, base_col: int = 1):
     """Parse one formula line of ``section`` (prefix slugsin form first, as SLUGS does,
     then infix). ``base_col`` is the line's column in its file (for messages). Returns
     the tree described above; raises :class:`FormulaError`."""
+    return deep_call(_parse_formula, text, scope, section, base_col)
+
+
+def _parse_formula(text: str, scope: Scope, section: str, base_col: int):
     node, reason = _parse_prefix(text, scope, section)
     if node is not None:
         return node
@@ -712,6 +737,11 @@ def evaluate(tree, values, scope: Scope | None = None) -> bool | int:
     Integers are exact (no overflow), as in the lowering: this is the reference semantics
     the lowering is tested against.
     """
+    return deep_call(_evaluate, tree, values, scope)
+
+
+def _evaluate(tree, values, scope: Scope | None = None) -> bool | int:
+    """Recursive worker of :func:`evaluate`."""
     tag = tree[0]
     if tag == "b":
         key = tree[1] + "'" if tree[2] else tree[1]
@@ -725,33 +755,33 @@ def evaluate(tree, values, scope: Scope | None = None) -> bool | int:
     if tag == "c":
         return tree[1]
     if tag == "!":
-        return not evaluate(tree[1], values, scope)
+        return not _evaluate(tree[1], values, scope)
     if tag == "&":
-        return all(evaluate(t, values, scope) for t in tree[1])
+        return all(_evaluate(t, values, scope) for t in tree[1])
     if tag == "|":
-        return any(evaluate(t, values, scope) for t in tree[1])
+        return any(_evaluate(t, values, scope) for t in tree[1])
     if tag == "^":
         r = False
         for t in tree[1]:
-            r ^= bool(evaluate(t, values, scope))
+            r ^= bool(_evaluate(t, values, scope))
         return r
     if tag == "->":
-        return (not evaluate(tree[1], values, scope)) or bool(evaluate(tree[2], values, scope))
+        return (not _evaluate(tree[1], values, scope)) or bool(_evaluate(tree[2], values, scope))
     if tag == "<->":
-        return bool(evaluate(tree[1], values, scope)) == bool(evaluate(tree[2], values, scope))
+        return bool(_evaluate(tree[1], values, scope)) == bool(_evaluate(tree[2], values, scope))
     if tag == "cmp":
-        a, b = evaluate(tree[2], values, scope), evaluate(tree[3], values, scope)
+        a, b = _evaluate(tree[2], values, scope), _evaluate(tree[3], values, scope)
         return {"=": a == b, "!=": a != b, "<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b}[tree[1]]
     if tag == "i":
         return values[tree[1].name + "'" if tree[2] else tree[1].name]
     if tag == "n":
         return tree[1]
     if tag == "+":
-        return evaluate(tree[1], values, scope) + evaluate(tree[2], values, scope)
+        return _evaluate(tree[1], values, scope) + _evaluate(tree[2], values, scope)
     if tag == "-":
-        return evaluate(tree[1], values, scope) - evaluate(tree[2], values, scope)
+        return _evaluate(tree[1], values, scope) - _evaluate(tree[2], values, scope)
     if tag == "neg":
-        return -evaluate(tree[1], values, scope)
+        return -_evaluate(tree[1], values, scope)
     raise ValueError(f"not a syntax tree: {tree!r}")
 
 

@@ -185,3 +185,28 @@ def test_lowering_is_deterministic():
     first = lower(spec_with(text))
     second = lower(spec_with(text))
     assert first == second
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(st.sampled_from([("x", False), ("w", True), ("y", False)]), min_size=1, max_size=9),
+       st.lists(st.sampled_from([("x", False), ("w", True)]), max_size=3),
+       st.integers(-4, 40), st.sampled_from(["=", "!=", "<", "<=", ">", ">="]))
+def test_long_sums_stay_exact(left, right, k, op):
+    """Sums of many terms (partial sums are cut to the width their bound needs) against
+    other sums and constants, checked for every assignment."""
+    lhs = " + ".join(n + ("'" if p else "") for n, p in left)
+    rhs = " + ".join([n + ("'" if p else "") for n, p in right] + [str(k) if k >= 0 else f"-{-k}"])
+    text = f"{lhs} {op} {rhs}"
+    slugsin, symbols = lower(spec_with(text))
+    lowered = parse_slugsin(slugsin, "sum.slugsin").sys_trans[0]
+    occ = sorted(set(left) | set(right))
+    all_bits = {b + p: False for v in symbols["variables"] for b in v["bits"] for p in ("", "'")}
+    for combo in itertools.product(*(domain(n) for n, _ in occ)):
+        env = dict(zip(occ, combo))
+        a = sum(env[t] for t in left)
+        b = sum(env[t] for t in right) + k
+        expected = {"=": a == b, "!=": a != b, "<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b}[op]
+        bits = dict(all_bits)
+        for (name, primed), val in env.items():
+            bits.update(encode(symbols, {name: val}, primed=primed))
+        assert eval_slugsin(lowered, bits) == expected, (text, env)
