@@ -125,39 +125,41 @@ def restrict_all(clauses: Sequence[Formula], fixed: Mapping[str, bool]) -> Claus
     return tuple(dict.fromkeys(out))
 
 
-def residuals_by_state(formulas: Sequence[Formula], states: Sequence[Mapping[str, bool]],
-                       conjoin: bool) -> list:
-    """Every formula restricted by each state's (unprimed) bits.
+class Restrictor:
+    """Restricts a list of formulas by the (unprimed) bits of one state at a time.
 
     Formulas are grouped by the unprimed bits they mention; within a group, states that
     agree on those bits share one restriction (a clause about the robot's cell is
     restricted once per cell, not once per state). With ``conjoin`` the formulas are one
-    conjunction and each state gets its :data:`Clauses` (non-TRUE residuals, None for
-    FALSE); otherwise each state gets the list of residuals, one per formula.
+    conjunction and a state gets its :data:`Clauses` (non-TRUE residuals, None for FALSE);
+    otherwise the list of residuals, one per formula.
     """
-    groups: dict[tuple[str, ...], list[int]] = {}
-    for i, f in enumerate(formulas):
-        unprimed = tuple(sorted(b for b in support([f]) if not b.endswith("'")))
-        groups.setdefault(unprimed, []).append(i)
-    plan = sorted(groups.items())
-    caches: list[dict] = [{} for _ in plan]
-    out: list = []
-    for st in states:
-        if conjoin:
-            acc: list[Formula] | None = []
-        else:
-            each: list = [None] * len(formulas)
-        for g, (bits, members) in enumerate(plan):
+
+    def __init__(self, formulas: Sequence[Formula], conjoin: bool):
+        self.formulas = list(formulas)
+        self.conjoin = conjoin
+        groups: dict[tuple[str, ...], list[int]] = {}
+        for i, f in enumerate(self.formulas):
+            unprimed = tuple(sorted(b for b in support([f]) if not b.endswith("'")))
+            groups.setdefault(unprimed, []).append(i)
+        self.plan = sorted(groups.items())
+        self.caches: list[dict] = [{} for _ in self.plan]
+
+    def __call__(self, st: Mapping[str, bool]):
+        formulas = self.formulas
+        acc: list[Formula] | None = []
+        each: list = [None] * len(formulas)
+        for g, (bits, members) in enumerate(self.plan):
             key = tuple(st[b] for b in bits)
-            cache = caches[g]
+            cache = self.caches[g]
             got = cache.get(key)
             if got is None:
                 fixed = dict(zip(bits, key))
                 memo: dict = {}
                 got = cache[key] = [restrict(formulas[i], fixed, memo) for i in members]
-            if conjoin:
+            if self.conjoin:
                 if acc is None:
-                    continue
+                    break
                 for r in got:
                     if r is FALSE:
                         acc = None
@@ -167,11 +169,16 @@ def residuals_by_state(formulas: Sequence[Formula], states: Sequence[Mapping[str
             else:
                 for i, r in zip(members, got):
                     each[i] = r
-        if conjoin:
-            out.append(None if acc is None else tuple(dict.fromkeys(acc)))
-        else:
-            out.append(each)
-    return out
+        if self.conjoin:
+            return None if acc is None else tuple(dict.fromkeys(acc))
+        return each
+
+
+def residuals_by_state(formulas: Sequence[Formula], states: Sequence[Mapping[str, bool]],
+                       conjoin: bool) -> list:
+    """:class:`Restrictor` applied to each of ``states`` (a list of results)."""
+    r = Restrictor(formulas, conjoin)
+    return [r(st) for st in states]
 
 
 def _model(clauses: tuple[Formula, ...], bits: Sequence[str], depth: int) -> tuple[bool, ...] | None:

@@ -33,9 +33,8 @@ import networkx as nx
 
 from compiler.slugsin_reader import TRUE, Formula, SlugsinSpec, evaluate
 
-from .canonical import reachable
 from .model import Automaton, VarInfo, state_bits
-from .residual import count_models, evaluate_masks, restrict_all, residuals_by_state, uncovered_move
+from .residual import Restrictor, count_models, evaluate_masks, restrict_all, uncovered_move
 
 
 @dataclass(frozen=True)
@@ -122,10 +121,8 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
             return True
         return False
 
-    live = reachable(a)
-    report.states = len(live)
-    bits_of = {s: state_bits(variables, a.values[s]) for s in live}
-    primed_of = {s: state_bits(variables, a.values[s], prime=True) for s in live}
+    bits_of = {s: state_bits(variables, a.values[s]) for s in range(len(a))}
+    primed_of = {s: state_bits(variables, a.values[s], prime=True) for s in range(len(a))}
 
     # 1. initial states
     say("initial states")
@@ -142,24 +139,22 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
     if missing is not None:
         add("initial", None, f"no initial state for the allowed initial inputs {_show_move(in_vars, in_bits, missing)}")
 
-    # Residuals of every transition formula and goal, per reachable state.
-    say(f"restricting the spec to {len(live)} states")
+    # Residuals of every transition formula and goal, per state (see residual.py). States
+    # are explored breadth-first from the good initial states along *allowed* moves only:
+    # a successor for a move the assumptions exclude can never be taken.
+    say("successors")
     env_live = list(spec.env_liveness) or [TRUE]
     sys_live = list(spec.sys_liveness) or [TRUE]
-    states_bits = [bits_of[s] for s in live]
-    env_res = residuals_by_state(spec.env_trans, states_bits, conjoin=True)
-    sys_res = residuals_by_state(spec.sys_trans, states_bits, conjoin=True)
-    goal_res = residuals_by_state(env_live + sys_live, states_bits, conjoin=False)
-
-    # 2. and 3. successors, evaluated bit-parallel over each state's successors
-    say("successors")
-    graph = nx.DiGraph()
-    graph.add_nodes_from(live)
+    env_restrict = Restrictor(spec.env_trans, conjoin=True)
+    sys_restrict = Restrictor(spec.sys_trans, conjoin=True)
+    goal_restrict = Restrictor(env_live + sys_live, conjoin=False)
     edge_goals: dict[tuple[int, int], tuple[list[bool], list[bool]]] = {}
     primed_names = [b + "'" for v in variables for b in v.bits]
     count_memo: dict[tuple, int] = {}
-    for k, s in enumerate(live):
-        env_r = env_res[k]
+    live = list(dict.fromkeys(good_initial))
+    seen = set(live)
+    for s in live:  # grows while we iterate: breadth-first
+        env_r = env_restrict(bits_of[s])
         if env_r is None:
             continue  # the environment has no legal move: nothing to check
         succ = a.successors[s]
@@ -170,6 +165,10 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
             env_mask &= m
         allowed = [t for i, t in enumerate(succ) if env_mask >> i & 1]
         report.transitions += len(allowed)
+        for t in allowed:
+            if t not in seen:
+                seen.add(t)
+                live.append(t)
         moves = {tuple(primed_of[t][b] for b in in_bits_primed) for t in allowed}
         if env_r not in count_memo:
             count_memo[env_r] = count_models(env_r, in_bits_primed)
@@ -177,13 +176,13 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
             missing = uncovered_move(env_r, in_bits_primed, list(moves))
             add("coverage", s, f"no successor of {a.describe(s)} for the allowed environment move "
                                f"{_show_move(in_vars, in_bits, missing) if missing else '(not found)'}")
-        sys_r = sys_res[k]
+        sys_r = sys_restrict(bits_of[s])
         sys_mask = 0
         if sys_r is not None:
             sys_mask = full
             for m in evaluate_masks(sys_r, masks, full):
                 sys_mask &= m
-        goal_masks = evaluate_masks(goal_res[k], masks, full)
+        goal_masks = evaluate_masks(goal_restrict(bits_of[s]), masks, full)
         n_env = len(env_live)
         for i, t in enumerate(succ):
             if not env_mask >> i & 1:
@@ -193,8 +192,9 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
                                  "safety guarantees")
                 continue
             bits_i = [bool(g >> i & 1) for g in goal_masks]
-            graph.add_edge(s, t)
             edge_goals[(s, t)] = (bits_i[:n_env], bits_i[n_env:])
+
+    report.states = len(live)
 
     # 4. liveness
     say("liveness cycles")

@@ -186,3 +186,15 @@ def test_wide_inputs_are_not_enumerated_blindly():
     bad = copy(aut)
     bad.successors[1] = (1,)
     assert [v.kind for v in verify(spec.slugsin, bad).violations] == ["coverage"]
+
+
+def test_successors_for_moves_the_assumptions_exclude_are_never_explored():
+    spec, aut = good_automaton(COUNTER, "counter")
+    ticked = next(s for s in range(len(aut)) if aut.values[s][0])
+    # a junk state (counter jumps to 2) reached only by a forbidden second tick
+    junk = Automaton(aut.variables, list(aut.values) + [(True, False, True)],
+                     list(aut.successors) + [()], aut.initial, aut.spec, aut.slugsin_sha256,
+                     list(aut.labels) + ["junk"])
+    junk.successors[ticked] = tuple(sorted(aut.successors[ticked] + (len(aut),)))
+    report = verify(spec.slugsin, junk)
+    assert report.ok and report.states == len(aut)
