@@ -121,13 +121,15 @@ def _symbols_json(spec: LoadedSpec) -> str:
     return json.dumps(table, sort_keys=True, indent=2) + "\n"
 
 
-def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path,
+def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path | None,
                 progress: Progress, stage: str) -> tuple[str, str]:
     """Run the synthesizer; return (verdict, strategy text). The verdict is read from the
-    ``RESULT:`` line on stderr (C1); the strategy from OUTPUT or, if absent, stdout."""
-    if output.exists():
+    ``RESULT:`` line on stderr (C1); the strategy from OUTPUT or, if absent, stdout.
+    With ``output`` None the strategy is read from stdout (SLUGS's ``--counterStrategy``
+    takes no output file)."""
+    if output is not None and output.exists():
         output.unlink()
-    cmd = [str(binary), *options, str(slugsin), str(output)]
+    cmd = [str(binary), *options, str(slugsin)] + ([str(output)] if output is not None else [])
     progress.start(stage)
     try:
         proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -168,7 +170,7 @@ def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path,
         raise SynthError(f"{binary.name} failed: " + "; ".join(lines[:3]))
     if proc.returncode != 0:
         raise SynthError(f"{binary.name} printed a verdict but exited with status {proc.returncode}")
-    text = output.read_text(encoding="utf-8") if output.is_file() else stdout
+    text = output.read_text(encoding="utf-8") if output is not None and output.is_file() else stdout
     return verdict, text
 
 
@@ -195,6 +197,8 @@ def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     except SpecError as exc:
         print(exc.render(), file=sys.stderr)
         return 1
+    except BrokenPipeError:
+        raise  # the dispatcher ends quietly
     except OSError as exc:
         print(f"{exc.filename or args.spec}: error: {exc.strerror or exc}", file=sys.stderr)
         return 1
@@ -259,8 +263,9 @@ def _synth(args, prog: str) -> int:
                                 progress, f"synthesizing with {binary}")
     if verdict == "unrealizable":
         counter_raw = build / f"{stem}.counterstrategy.raw"
-        _, ctext = run_backend(binary, ["--counterStrategy"], slugsin_path, counter_raw, progress,
+        _, ctext = run_backend(binary, ["--counterStrategy"], slugsin_path, None, progress,
                                "computing the counterstrategy")
+        counter_raw.write_text(ctext, encoding="utf-8")
         try:
             rendered = render_counterstrategy(parse_counterstrategy(ctext, spec.variables), spec.variables)
         except AutomatonError as exc:

@@ -187,3 +187,26 @@ def test_diff_cli_reports_changed_decisions(tmp_path, capsys):
     assert diff_main([str(a), str(a)], "gaitkeeper diff") == 0
     assert "no behavioural difference" in capsys.readouterr().out
     assert diff_main([str(a), str(tmp_path / "nope.gka")], "gaitkeeper diff") == 2
+
+
+REAL_SLUGS = os.environ.get("SLUGS")
+
+
+@pytest.mark.skipif(not (REAL_SLUGS and os.access(REAL_SLUGS, os.X_OK) and OUR_SLUGS.is_file()),
+                    reason="set SLUGS=/path/to/a/real/slugs (and build slugs/) to compare backends")
+@pytest.mark.parametrize("text", [ARBITER, COUNTER])
+def test_our_slugs_and_real_slugs_give_byte_identical_automata(text, tmp_path, capsys):
+    spec = write_spec(tmp_path, "s", text)
+    ours, theirs = tmp_path / "ours.gka", tmp_path / "theirs.gka"
+    assert run([spec, "-o", str(ours), "--build-dir", str(tmp_path / "b1")], capsys)[0] == 0
+    assert run([spec, "-o", str(theirs), "--build-dir", str(tmp_path / "b2"), "--backend", "slugs",
+                "--slugs", REAL_SLUGS], capsys)[0] == 0
+    assert ours.read_bytes() == theirs.read_bytes()
+
+
+@pytest.mark.skipif(not (REAL_SLUGS and os.access(REAL_SLUGS, os.X_OK)), reason="set SLUGS=/path/to/slugs")
+def test_real_slugs_counterstrategy_is_decoded(tmp_path, capsys):
+    spec = write_spec(tmp_path, "unreal", UNREALIZABLE)
+    code, stdout, _ = run([spec, "--build-dir", str(tmp_path / "b"), "-o", str(tmp_path / "u.gka"),
+                           "--backend", "slugs", "--slugs", REAL_SLUGS], capsys)
+    assert code == 3 and "a=true" in stdout and "state 0" in stdout
