@@ -192,44 +192,27 @@ class Circuit:
         op, a, b = self.op, self.a, self.b
         if root < 2:
             return str(root)
-        # Occurrences of each node if printed in full, counting a shared node once.
-        reach = []
-        seen = {root}
-        stack = [root]
+        # How often each node would be printed, counting a shared parent once: every
+        # edge from a distinct parent counts 1, and a negation is transparent (its edges
+        # count for the negated node, since "! x" is never worth a buffer entry).
+        count: dict[int, int] = {}
+        start = a[root] if op[root] == "!" else root
+        stack = [start]
+        seen = {start}
         while stack:
             n = stack.pop()
-            reach.append(n)
-            o = op[n]
-            if o == "v":
+            if op[n] == "v":
                 continue
-            for c in ((a[n],) if o == "!" else (a[n], b[n])):
-                if c > 1 and c not in seen:
+            for c in (a[n], b[n]):
+                if c < 2:
+                    continue
+                if op[c] == "!":
+                    c = a[c]
+                count[c] = count.get(c, 0) + 1
+                if c not in seen:
                     seen.add(c)
                     stack.append(c)
-        reach.sort(reverse=True)  # parents before children
-        occ = dict.fromkeys(reach, 0)
-        occ[root] = 1
-        shared = set()
-        for n in reach:
-            o = op[n]
-            if o == "v":
-                continue
-            if n != root and occ[n] > 1 and o != "!":
-                shared.add(n)
-                eff = 1
-            else:
-                eff = occ[n]
-            if o == "!":
-                c = a[n]
-                if c > 1:
-                    occ[c] += eff
-            else:
-                c = a[n]
-                if c > 1:
-                    occ[c] += eff
-                c = b[n]
-                if c > 1:
-                    occ[c] += eff
+        shared = [n for n, k in count.items() if k > 1 and op[n] != "v"]
         index: dict[int, int] = {}
         entries = []
         for n in sorted(shared):

@@ -426,6 +426,8 @@ class _InfixParser:
 
 
 _PREFIX_BINARY = frozenset({"&", "|", "^"})
+# Characters of infix syntax only: a line with one of them is not a prefix line.
+_NOT_PREFIX = re.compile(r"[=<>()+\-~/\\*]")
 
 
 def _parse_prefix(text: str, scope: Scope, section: str):
@@ -433,6 +435,9 @@ def _parse_prefix(text: str, scope: Scope, section: str):
     (operators ``! & | ^``, constants ``0``/``1``); SLUGS's compiler passes such lines
     through unchanged. Returns ``(tree, "")``, or ``(None, reason)`` when the line is not
     of that form (then it is read as infix). Section rules are checked on the atoms."""
+    bad = _NOT_PREFIX.search(text)
+    if bad:
+        return None, f"{bad.group()!r} cannot occur in a prefix line"
     tokens = [(m.group(), m.start()) for m in re.finditer(r"\S+", text)]
     if not tokens:
         return None, "the line is empty"
