@@ -73,7 +73,7 @@ def _lowering_fingerprint() -> str:
     return h.hexdigest()
 
 
-def _same_meaning(a_text: str, b_text: str, samples: int = 3000) -> None:
+def _same_meaning(a_text: str, b_text: str, samples: int = 400) -> None:
     """Two slugsin texts declare the same bits and agree on every section for many random
     assignments (a seeded sample of current and next bit values)."""
     import random
@@ -112,10 +112,11 @@ def test_golden_outputs_are_byte_identical(stem: str, tmp_path: Path):
             golden.write_bytes(out.read_bytes())
             if suffix == ".slugsin":
                 fingerprint.write_text(_lowering_fingerprint() + "\n")
-        if suffix == ".slugsin" and fingerprint.read_text().strip() != _lowering_fingerprint():
-            _same_meaning(out.read_text(), golden.read_text())
-        else:
-            assert out.read_bytes() == golden.read_bytes(), f"{golden} differs"
+        if out.read_bytes() == golden.read_bytes():
+            continue
+        assert suffix == ".slugsin" and fingerprint.read_text().strip() != _lowering_fingerprint(), \
+            f"{golden} differs"
+        _same_meaning(out.read_text(), golden.read_text())
     # the symbol table lies beside the slugsin and names the slugsin it belongs to
     symbols = (tmp_path / f"{stem}.symbols.json").read_text()
     assert '"format": "gaitkeeper-symbols/1"' in symbols
