@@ -1,0 +1,34 @@
+"""The MuJoCo terrain read off a spec's map: rooms, walls, and the stair flight."""
+
+import pytest
+
+from compiler.maps import GridMap
+from sim.terrain import FINE_CELLS, stair_steps, terrain_from_grid, tread_widths
+
+# two rooms (0.4 m west, 0.0 m east) joined by a stair cell '^' in a wall
+GRID = (GridMap.from_ascii(["..#..", "..^..", "..#.."], cell_size=2.6)
+        .with_heights(["hh#ll", "hh^ll", "hh#ll"], {"h": 0.4, "l": 0.0, "^": 0.2, "#": 0.0}))
+
+
+def test_tread_widths_cover_the_cell():
+    assert tread_widths(4) == [6, 5, 5, 5, 5] and sum(tread_widths(4)) == FINE_CELLS
+    assert tread_widths(1, fine=10) == [5, 5]
+
+
+def test_stair_descends_in_risers_from_the_high_side():
+    t = terrain_from_grid(GRID)
+    fine = 2.6 / FINE_CELLS
+    y = t.cell_center((1, 2))[1]
+    x0 = 2 * 2.6
+    # sample the middle of each fine cell across the stair cell, west to east
+    heights = [round(t.height_at(x0 + (i + 0.5) * fine, y), 6) for i in range(FINE_CELLS)]
+    expected = [0.4] * 6 + [0.3] * 5 + [0.2] * 5 + [0.1] * 5 + [0.0] * 5
+    assert heights == expected
+    assert t.ground[1][0] == 0.4 and t.ground[1][4] == 0.0
+    assert (0, 2) in t.obstacles and (1, 2) not in t.obstacles
+
+
+def test_uneven_height_difference_is_rejected():
+    bad = GRID.with_heights(["hh#ll", "hh^ll", "hh#ll"], {"h": 0.35, "l": 0.0, "^": 0.2, "#": 0.0})
+    with pytest.raises(ValueError, match="whole number"):
+        stair_steps(bad, (1, 2))
