@@ -210,3 +210,19 @@ def test_long_sums_stay_exact(left, right, k, op):
         for (name, primed), val in env.items():
             bits.update(encode(symbols, {name: val}, primed=primed))
         assert eval_slugsin(lowered, bits) == expected, (text, env)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(st.tuples(st.sampled_from(["SYS_TRANS", "SYS_LIVENESS", "ENV_LIVENESS"]), formulas(),
+                          st.booleans(), st.integers(0, 2)), max_size=5))
+def test_render_then_parse_lowers_identically(clauses):
+    """render_structuredslugs writes text that reads back to the same spec: lowering the
+    re-read spec gives byte-identical slugsin and the same symbol table."""
+    from compiler.structured import parse_structuredslugs, render_structuredslugs
+
+    spec = StructuredSpec(name="trip", inputs=list(INPUTS),
+                          outputs=[OUTPUTS[0], OUTPUTS[1], Variable("w", "int", 1, 5, {1: "low", 5: "high"})])
+    for section, tree, minimal, alias in clauses:
+        spec.section(section).append(Clause(render(tree, minimal, alias)[0]))
+    again = parse_structuredslugs(render_structuredslugs(spec), "trip.structuredslugs")
+    assert lower(again) == lower(spec)
