@@ -55,6 +55,11 @@ STEP_RISE = 0.1
 #: foot a start from standing begins.  1 cm of a 0.8 m pendulum is 0.7 degrees of lean.
 STOP_OFFSET = 0.01
 
+#: A start from standing leaves the stance foot along the unstable asymptotes, from a
+#: sagittal offset of STOP_OFFSET and a lateral offset (towards the swing foot) of this
+#: ratio times it; the ratio sets the lateral sway of the first step.
+START_LATERAL_RATIO = 0.5
+
 #: Lateral half distance between the feet when the robot stands still [m].
 STANCE_HALF_WIDTH = 0.12
 

@@ -39,6 +39,7 @@ _V_GRID = np.asarray(K.velocity_grid())
 #: candidate next velocities: the grid, then 0 (stop)
 _CANDIDATES = np.concatenate([_V_GRID, [0.0]])
 _SMALL_HI = K.V_APEX_RANGES["small"][1]
+_LENGTH_NAMES = ("small", "medium", "large")
 
 
 @dataclass(frozen=True)
@@ -92,7 +93,7 @@ class KeyframePolicy:
 
     # -- vectorised core ------------------------------------------------------------------
 
-    def choose(self, v_c: ArrayLike, dy1_c: ArrayLike, dy2_c: ArrayLike, stance_sign: ArrayLike,
+    def choose(self, v_c: ArrayLike, dy2_c: ArrayLike, stance_sign: ArrayLike,
                d: ArrayLike, dtheta: ArrayLike, dz_foot: ArrayLike, c_stop: ArrayLike
                ) -> tuple[NDArray[np.float64], NDArray[np.bool_], Transition]:
         """Vectorised decision for N (state, concrete action) pairs (1-D arrays that
@@ -103,13 +104,13 @@ class KeyframePolicy:
         Standing + stop ("keep standing") rows are reported ok with v_n = 0 and a zero-length
         step; callers treat them as "no motion"."""
         arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float))
-                                     for a in (v_c, dy1_c, dy2_c, stance_sign, d, dtheta, dz_foot, c_stop)))
-        vc, dy1, dy2, sgn, dd, dth, dz, stop = arrs
+                                     for a in (v_c, dy2_c, stance_sign, d, dtheta, dz_foot, c_stop)))
+        vc, dy2, sgn, dd, dth, dz, stop = arrs
         stop = stop.astype(bool)
         steering = np.abs(dth) > 1e-12
         rank = _preferences(vc, steering, stop, self.v_target)
         col = lambda a: a[:, None]  # noqa: E731
-        res = transition(col(vc), col(dy1), col(dy2), col(sgn), col(dd), col(dth), _CANDIDATES[None, :],
+        res = transition(col(vc), col(dy2), col(sgn), col(dd), col(dth), _CANDIDATES[None, :],
                          col(dz), self.omega, self.h_apex)
         score = np.where(res.viable, rank, np.inf)
         best = np.argmin(score, axis=1)
@@ -118,7 +119,7 @@ class KeyframePolicy:
         ok = np.isfinite(score[rows, best])
         pick = np.where(ok, best, fallback)
         v_n = _CANDIDATES[pick]
-        chosen = transition(vc, dy1, dy2, sgn, dd, dth, v_n, dz, self.omega, self.h_apex)
+        chosen = transition(vc, dy2, sgn, dd, dth, v_n, dz, self.omega, self.h_apex)
         keep_standing = (vc <= 0.0) & stop
         ok = ok | keep_standing
         return np.where(ok, v_n, np.nan), ok, chosen
@@ -129,7 +130,7 @@ class KeyframePolicy:
         """P(s_c, a) for one concrete action, with the reason when nothing is viable."""
         if state.standing and action.c_stop:
             return Decision(state, action, 0.0)
-        v_n, ok, step = self.choose(state.v_apex, state.dy1, state.dy2, action.i_st.lateral_sign,
+        v_n, ok, step = self.choose(state.v_apex, state.dy2, action.i_st.lateral_sign,
                                     action.d, action.dtheta, action.dz_foot, action.c_stop)
         if not ok[0]:
             failed = step.failed(0) or ("no allowed next velocity",)
@@ -143,22 +144,52 @@ class KeyframePolicy:
         """Contract C5: the next apex state, or None when no viable transition exists."""
         return self.decide(state, action).next_state
 
+    def choose_discrete(self, v_c: ArrayLike, dy2_c: ArrayLike, stance_sign: ArrayLike,
+                        dtheta: ArrayLike, length_index: ArrayLike, dz_foot: ArrayLike, c_stop: ArrayLike
+                        ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_], Transition]:
+        """Vectorised decision for N (state, discrete action) pairs: like :meth:`choose` but
+        the step length is a range, ``length_index`` 0/1/2 = small/medium/large, and the
+        policy tries that range's lengths (:func:`step_lengths`) best first.
+        Returns ``(d, v_n, ok, step)`` with ``d`` [m] the chosen length (the nominal one where
+        nothing is viable)."""
+        arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float))
+                                     for a in (v_c, dy2_c, stance_sign, dtheta, length_index, dz_foot, c_stop)))
+        vc, dy2, sgn, dth, li, dz, stop = arrs
+        n = vc.shape[0]
+        steering = np.abs(dth) > 1e-12
+        # candidate lengths per row, best first, padded with NaN: shape (n, L)
+        width = 3
+        table = {}
+        for i, name in enumerate(_LENGTH_NAMES):
+            for steer in (False, True):
+                row = list(step_lengths(name, steer))
+                table[(i, steer)] = row + [math.nan] * (width - len(row))
+        cand = np.empty((n, width))
+        for (i, steer), row in table.items():
+            cand[(li == i) & (steering == steer)] = row
+        rep = lambda a: np.repeat(a, width)  # noqa: E731
+        flat_d = cand.reshape(-1)
+        valid = np.isfinite(flat_d)
+        v_n, ok, _ = self.choose(rep(vc), rep(dy2), rep(sgn), np.where(valid, flat_d, 0.3),
+                                 rep(dth), rep(dz), rep(stop))
+        ok = (ok & valid).reshape(n, width)
+        first = np.where(ok.any(axis=1), np.argmax(ok, axis=1), 0)
+        d = cand[np.arange(n), first]
+        # the same deterministic choice again for the chosen lengths, to return its step
+        v_n, ok, step = self.choose(vc, dy2, sgn, d, dth, dz, stop)
+        return d, v_n, ok, step
+
     def decide_discrete(self, state: ApexState, action: DiscreteAction) -> Decision:
         """P(s_c, a) for an action of the action planner (C7 vocabulary): tries the step
         lengths of the commanded range in the order of the module docstring and returns the
         first viable decision (or the rejection of the nominal length)."""
         dtheta = action.heading_change.radians
-        lengths = step_lengths(action.step_length.value, steering=dtheta != 0.0)
-        first: Decision | None = None
-        for d in lengths:
-            concrete = KeyframeAction(d=d, dtheta=dtheta, dz_foot=action.step_height.metres,
-                                      i_st=action.i_st, c_stop=action.c_stop)
-            decision = self.decide(state, concrete)
-            if decision.ok:
-                return decision
-            first = first or decision
-        assert first is not None
-        return first
+        d, v_n, ok, _ = self.choose_discrete(state.v_apex, state.dy2, action.i_st.lateral_sign,
+                                             dtheta, _LENGTH_NAMES.index(action.step_length.value),
+                                             action.step_height.metres, action.c_stop)
+        concrete = KeyframeAction(d=float(d[0]), dtheta=dtheta, dz_foot=action.step_height.metres,
+                                  i_st=action.i_st, c_stop=action.c_stop)
+        return self.decide(state, concrete)
 
 
 def step_lengths(range_name: str, steering: bool) -> tuple[float, ...]:

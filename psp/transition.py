@@ -19,9 +19,11 @@ new heading theta_c + dtheta, y to the left):
    y_s - y_foot,n = -ydot_s coth(omega t2) / omega, which gives
    Delta y_2,n = -ydot_s / (omega sinh(omega t2)).  For a stop (t2 -> inf) the CoM lands on
    the stable asymptote and comes to rest over the foot (Delta y_2,n = 0).
-5. Waypoints: the path of the new heading passes through the current waypoint (the point of
-   the old path abreast of the current apex, Delta y_1,c to the CoM's side), so in the new
-   frame it is the line y = dy1_c cos(dtheta); Delta y_1,n = that y minus y_apex,n.
+5. Waypoints: the waypoint of the next apex lies on the line the feet straddle, midway
+   between the current and the next foothold (in the new frame, y_w = (y_foot,c + y_foot,n)/2),
+   and Delta y_1,n = y_w - y_apex,n.  So Delta y_1 measures the lateral sway of the CoM about
+   the walking line ("to limit the amplitude of the lateral CoM oscillations", Sec. III-A),
+   and, as in Fig. 5, it is a function of (v_apex, Delta y_2,c) and the action only.
 
 Checks (Theorem 3.1 and kinematics; each a boolean array in ``Transition.checks``):
 ``prop_2_1`` (Eq. (2)); ``velocity`` (Eqs. (3)/(7)/(8), equal to Eq. (5)); ``climb``
@@ -97,20 +99,20 @@ class Transition:
         return tuple(name for name in CHECKS if not bool(np.asarray(self.checks[name])[index]))
 
 
-def transition(v_c: ArrayLike, dy1_c: ArrayLike, dy2_c: ArrayLike, stance_sign: ArrayLike,
+def transition(v_c: ArrayLike, dy2_c: ArrayLike, stance_sign: ArrayLike,
                d: ArrayLike, dtheta: ArrayLike, v_n: ArrayLike, dz_foot: ArrayLike = 0.0,
                omega: float = K.OMEGA, h_apex: float = K.H_APEX) -> Transition:
     """Evaluate T(s_c, a) for candidate next apex velocities, vectorised.
 
     Reads (arrays that broadcast together): current apex velocity ``v_c`` [m/s] (0 =
-    standing), indicators ``dy1_c``, ``dy2_c`` [m] in the current local frame,
+    standing), safety indicator ``dy2_c`` [m] in the current local frame,
     ``stance_sign`` (-1 left, +1 right: the current stance foot), step length ``d`` [m],
     heading change ``dtheta`` [rad], next apex velocity ``v_n`` [m/s] (0 = stop),
     ``dz_foot`` [m]; ``omega`` [1/s] and ``h_apex`` [m] of the pendulum.
     Returns a :class:`Transition` (module docstring for the construction and the checks).
     """
-    vc, dy1, dy2, sgn, d, dth, vn, dz = np.broadcast_arrays(
-        *(np.asarray(a, dtype=float) for a in (v_c, dy1_c, dy2_c, stance_sign, d, dtheta, v_n, dz_foot)))
+    vc, dy2, sgn, d, dth, vn, dz = np.broadcast_arrays(
+        *(np.asarray(a, dtype=float) for a in (v_c, dy2_c, stance_sign, d, dtheta, v_n, dz_foot)))
     w = omega
     standing = vc <= 0.0
     stopping = vn <= 0.0
@@ -120,8 +122,9 @@ def transition(v_c: ArrayLike, dy1_c: ArrayLike, dy2_c: ArrayLike, stance_sign: 
     # 1. current state in the new frame, relative to the current foot
     u0x = np.where(standing, eps, dy2 * sin)
     v0x = np.where(standing, w * eps, vc * cos)
-    u0y = np.where(standing, sgn * eps, dy2 * cos)
-    v0y = np.where(standing, sgn * w * eps, -vc * sin)
+    eps_y = K.START_LATERAL_RATIO * eps
+    u0y = np.where(standing, sgn * eps_y, dy2 * cos)
+    v0y = np.where(standing, sgn * w * eps_y, -vc * sin)
     xfc, yfc = -u0x, -u0y
 
     # 2. switch position, Eq. (4), and Eq. (5)
@@ -152,7 +155,7 @@ def transition(v_c: ArrayLike, dy1_c: ArrayLike, dy2_c: ArrayLike, stance_sign: 
     y_apex_n = yfn + dy2_n
 
     # 5. waypoints
-    y_w = np.where(standing, dy1, dy1 * cos)
+    y_w = 0.5 * (yfc + yfn)
     dy1_n = y_w - y_apex_n
 
     # kinematics at the switch

@@ -3,9 +3,8 @@
 For a given action (step length d, heading change dtheta, stance foot), sample the current
 safety indicator Delta y_2,c and the apex velocity v_apex (v_apex,c = v_apex,n, as in
 Fig. 5), compute the transition with psp.transition and keep the samples that satisfy every
-check of Theorem 3.1.  The current state is that of periodic straight walking at the
-straight-walking step length (Delta y_1,c from psp.transition.steady_indicators), i.e. the
-first step of a turn, the case the paper's Eqs. (9)-(10) address.
+check of Theorem 3.1.  As in Fig. 5, Delta y_1,n is a function of (v_apex, Delta y_2,c) for a
+given action (psp.transition, step 5).
 """
 
 from __future__ import annotations
@@ -18,7 +17,7 @@ from numpy.typing import NDArray
 
 from psp import constants as K
 from psp.keyframe import Foot
-from psp.transition import Transition, steady_indicators, transition
+from psp.transition import Transition, transition
 
 #: Default sampling of Fig. 5: v_apex in [0.1, 0.45] m/s, |Delta y_2,c| in [0, 0.2] m.
 V_SAMPLES = np.round(np.linspace(0.10, 0.45, 36), 9)
@@ -69,20 +68,17 @@ class ViabilityMap:
 
 def viability_map(d: float, dtheta: float, stance: Foot | str = Foot.RIGHT,
                   v_apex: NDArray[np.float64] | None = None,
-                  dy2_magnitude: NDArray[np.float64] | None = None,
-                  d_previous: float = K.STRAIGHT_STEP_LENGTH) -> ViabilityMap:
+                  dy2_magnitude: NDArray[np.float64] | None = None) -> ViabilityMap:
     """Sample T(s_c, a) for step length ``d`` [m] and heading change ``dtheta`` [rad] on
     ``stance`` over ``v_apex`` [m/s] x ``dy2_magnitude`` [m] (defaults :data:`V_SAMPLES`,
-    :data:`DY2_SAMPLES`), the current state being periodic straight walking with step length
-    ``d_previous``.  Returns a :class:`ViabilityMap`."""
+    :data:`DY2_SAMPLES`).  Returns a :class:`ViabilityMap`."""
     stance = Foot(stance)
     v = V_SAMPLES if v_apex is None else np.asarray(v_apex, dtype=float)
     mag = DY2_SAMPLES if dy2_magnitude is None else np.asarray(dy2_magnitude, dtype=float)
     sgn = stance.lateral_sign
     vv, mm = np.meshgrid(v, mag, indexing="ij")
     dy2 = sgn * mm
-    dy1 = steady_indicators(vv, dy2, d_previous)
-    res = transition(vv, dy1, dy2, sgn, d, dtheta, vv)
+    res = transition(vv, dy2, sgn, d, dtheta, vv)
     return ViabilityMap(v_apex=v, dy2_c=sgn * mag, dy1_n=res.dy1_n, dy2_n=res.dy2_n,
                         viable=res.viable, d=float(d), dtheta=float(dtheta), stance=stance, result=res)
 

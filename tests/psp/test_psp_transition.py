@@ -53,8 +53,7 @@ CASES = [
 @pytest.mark.parametrize("v_c,dy2,d,dth,v_n", CASES)
 def test_step_matches_simulation(v_c, dy2, d, dth, v_n):
     sgn = 1 if dy2 > 0 else -1
-    dy1 = float(steady_indicators(v_c, dy2))
-    res = transition(v_c, dy1, dy2, sgn, d, dth, v_n)
+    res = transition(v_c, dy2, sgn, d, dth, v_n)
     t1, t2, apex = _simulate_step(res)
     assert float(res.t1) == pytest.approx(t1, rel=1e-6)
     assert float(res.t2) == pytest.approx(t2, rel=1e-6)
@@ -70,7 +69,7 @@ def test_step_matches_simulation(v_c, dy2, d, dth, v_n):
 def test_steady_straight_walking_is_periodic():
     for v in (0.15, 0.3, 0.45):
         dy2 = -0.05
-        res = transition(v, steady_indicators(v, dy2), dy2, -1, 0.4, 0.0, v)
+        res = transition(v, dy2, -1, 0.4, 0.0, v)
         assert float(res.dy2_n) == pytest.approx(-dy2, rel=1e-9)
         assert float(res.dy1_n) == pytest.approx(-float(steady_indicators(v, dy2)), rel=1e-9)
         assert float(res.x_switch) == pytest.approx(0.2, rel=1e-12)
@@ -78,7 +77,7 @@ def test_steady_straight_walking_is_periodic():
 
 
 def test_stop_comes_to_rest_over_the_next_foot():
-    res = transition(0.3, -0.077, -0.05, -1, 0.3, 0.0, 0.0)
+    res = transition(0.3, -0.05, -1, 0.3, 0.0, 0.0)
     assert bool(res.viable), res.failed()
     assert np.isinf(res.t2) and float(res.dy2_n) == 0.0
     # the state at the switch lies on the stable asymptotes of the next foot in both directions
@@ -88,27 +87,26 @@ def test_stop_comes_to_rest_over_the_next_foot():
 
 
 def test_start_from_standing_needs_a_straight_step():
-    straight = transition(0.0, 0.0, 0.0, 1, 0.3, 0.0, 0.1)
+    straight = transition(0.0, 0.0, 1, 0.3, 0.0, 0.1)
     assert bool(straight.viable), straight.failed()
-    turning = transition(0.0, 0.0, 0.0, 1, 0.3, DTHETA_STEP, 0.1)
+    turning = transition(0.0, 0.0, 1, 0.3, DTHETA_STEP, 0.1)
     assert not bool(turning.viable) and "prop_2_1" in turning.failed()
 
 
 def test_hand_made_unsafe_transitions_are_rejected():
     # too fast for a 45-degree turn on a narrow stance (Prop. 2.1's upper bound is 0.18 m/s)
-    r = transition(0.4, 0.05, 0.05, 1, 0.3, math.radians(45), 0.3)
+    r = transition(0.4, 0.05, 1, 0.3, math.radians(45), 0.3)
     assert "prop_2_1" in r.failed()
     # stopping from 0.45 m/s within 0.1 m is impossible (Prop. 2.2 lower bound)
-    r = transition(1.5, 0.0, 0.05, 1, 0.1, 0.0, 0.0)
+    r = transition(1.5, 0.05, 1, 0.1, 0.0, 0.0)
     assert "velocity" in r.failed()
     # a 0.2 m riser on a 0.2 m step is steeper than the CoM plane may be
-    dy1 = float(steady_indicators(0.3, 0.05, 0.2))
-    assert bool(transition(0.3, dy1, 0.05, 1, 0.2, 0.0, 0.3, dz_foot=0.0).viable)
-    r = transition(0.3, dy1, 0.05, 1, 0.2, 0.0, 0.3, dz_foot=0.2)
+    assert bool(transition(0.3, 0.05, 1, 0.2, 0.0, 0.3, dz_foot=0.0).viable)
+    r = transition(0.3, 0.05, 1, 0.2, 0.0, 0.3, dz_foot=0.2)
     assert r.failed() == ("slope",)
 
 
 def test_broadcasting_and_check_names():
-    res = transition(np.array([0.2, 0.3, 0.4])[:, None], 0.05, 0.05, 1, 0.4, 0.0, np.array([0.2, 0.3]))
+    res = transition(np.array([0.2, 0.3, 0.4])[:, None], 0.05, 1, 0.4, 0.0, np.array([0.2, 0.3]))
     assert res.viable.shape == (3, 2)
     assert set(res.checks) == set(CHECKS)
