@@ -704,13 +704,24 @@ class Checker:
         in order; each binder's ``where`` filter is checked as soon as its name is bound, so
         an early filter prunes the later binders' loops."""
         binders = [c for c in t.children if isinstance(c, Tree) and c.data == "binder"]
+        bound = [str(b.children[0]) for b in binders]
+        # a domain that mentions none of the earlier binders is the same for every outer value
+        fixed: dict[int, Any] = {}
+        for i, b in enumerate(binders):
+            if not _mentions(b.children[1], set(bound[:i])):
+                fixed[i] = None
 
         def rec(i, cur):
             if i == len(binders):
                 yield cur
                 return
             name_tok, dom, *rest = binders[i].children
-            values = self.domain(dom, cur)
+            if i in fixed:
+                if fixed[i] is None:
+                    fixed[i] = self.domain(dom, cur)
+                values = fixed[i]
+            else:
+                values = self.domain(dom, cur)
             if values is ERR:
                 return
             where = rest[0].children[0] if rest else None
@@ -1239,7 +1250,10 @@ class Checker:
             return self.error(sym.pos, f"cyclic define: '{name}' uses itself")
         key = _memo_key(name, args)
         if key is not None and key in self.call_memo:
-            return self.call_memo[key]
+            value, uses = self.call_memo[key]
+            for k, v in uses.items():
+                self.uses.setdefault(k, v)
+            return value
         self.expanding.append(name)
         saved, saved_uses = self.path, self.uses
         self.path = sym.path
@@ -1251,7 +1265,7 @@ class Checker:
         if key is not None:
             for k, v in self.uses.items():
                 saved_uses.setdefault(k, v)
-            self.call_memo[key] = value
+            self.call_memo[key] = (value, self.uses)
         self.path, self.uses = saved, saved_uses
         self.expanding.pop()
         return value
@@ -1499,17 +1513,35 @@ def _line_col(node) -> tuple[int, int]:
 
 
 def _memo_key(name: str, args: list) -> tuple | None:
-    """A cache key for a define call whose arguments are all compile-time values (the call
-    is then a pure function of them), else None."""
+    """A cache key for a define call, when every argument has a value-based identity: a
+    compile-time value, a formula (hash-consed) or a variable reference. The call is then a
+    pure function of the key. Other terms (sums, conditional or expanded terms) give None."""
     parts: list = [name]
     for a in args:
-        if a is fm.TRUE or a is fm.FALSE:
+        if isinstance(a, fm.Node):
             parts.append(a)
         elif isinstance(a, Const) and not isinstance(a.type, AmbiguousEnum):
             parts.append((id(a.type) if not isinstance(a.type, IntType) else "int", a.value))
+        elif isinstance(a, VarT):
+            parts.append(("var", a.var.name, a.primed))
         else:
             return None
     return tuple(parts)
+
+
+def _mentions(tree, names: set) -> bool:
+    """Does ``tree`` contain a NAME token among ``names``?"""
+    if not names:
+        return False
+    stack = [tree]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, Token):
+            if n.type == "NAME" and str(n) in names:
+                return True
+        elif isinstance(n, Tree):
+            stack.extend(n.children)
+    return False
 
 
 def _guarded(pairs) -> fm.Node | _Err:
