@@ -88,6 +88,7 @@ class MapInfo:
     pos: Pos
     visibility_range: float | None = None
     ctype: CellType | None = None
+    exact_heights: dict | None = None
 
 
 @dataclass
@@ -1055,8 +1056,8 @@ class Checker:
                     for k, (info, coef) in lin.terms.items():
                         terms[k] = terms.get(k, 0) + sign * coef
                         bounds[k] = (info.lo, info.hi)
-                c = Fraction(la.const) - Fraction(lb.const)
-                if c.denominator == 1:
+                c = la.const - lb.const
+                if isinstance(c, int) or Fraction(c).denominator == 1:
                     return fm.compare(op, terms, int(c), bounds)
         else:
             if isinstance(a, Const):
@@ -1327,8 +1328,11 @@ class Checker:
         if name == "col":
             return self.lift(cells, lambda a: a[1], IntType(0, grid.cols - 1), t)
         if name == "height":
-            hs = [Fraction(str(h)) for h in grid.heights.values()] or [Fraction(0)]
-            return self.lift(cells, lambda a: Fraction(str(grid.height(a))), IntType(min(hs + [0]), max(hs + [0])), t)
+            table = info.exact_heights
+            if table is None:     # heights as exact decimals (0.1 + 0.2 = 0.3), once per map
+                table = info.exact_heights = {c: Fraction(str(grid.height(c))) for c in grid.cells}
+            hs = list(table.values()) + [Fraction(0)]
+            return self.lift(cells, table.__getitem__, IntType(min(hs), max(hs)), t)
         if name == "visible":
             if len(args) == 3:
                 rng = self.const_of(args[2], t, 2, IntType)
