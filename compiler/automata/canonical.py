@@ -339,9 +339,16 @@ def parse_automaton(text: str, path: str = "<automaton>") -> Automaton:
                      header.get("spec", "-"), header.get("slugsin-sha256", "-"), labels)
 
 
+_LINES_CACHE: dict[int, tuple[str, list[str]]] = {}
+
+
 def raw_col(text: str, lineno: int, token: str) -> int:
     """1-based column of ``token`` in line ``lineno`` of ``text`` (1 if not found)."""
-    line = text.splitlines()[lineno - 1]
+    cached = _LINES_CACHE.get(id(text))
+    if cached is None or cached[0] is not text:
+        _LINES_CACHE.clear()
+        cached = _LINES_CACHE[id(text)] = (text, text.splitlines())
+    line = cached[1][lineno - 1]
     pos = line.find(token)
     return pos + 1 if pos >= 0 else 1
 

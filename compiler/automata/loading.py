@@ -65,12 +65,13 @@ def load_spec(path: str | Path) -> LoadedSpec:
                 raise AutomatonError(f"{sym_path}: not JSON: {exc}") from None
         name = (symbols or {}).get("spec") or p.stem
         return from_slugsin_text(text, str(p), name, symbols)
-    import compiler
-
-    compile_spec = getattr(compiler, "compile_spec", None)
-    if compile_spec is None:
+    try:
+        # From compiler.api itself, not the package: a test folder named ``compiler``
+        # can shadow the package's __init__ under pytest.
+        from compiler.api import compile_spec
+    except ImportError:
         raise AutomatonError(f"{p}: compiling {p.suffix or 'this'} specs needs compiler.compile_spec, "
-                             "which has not landed yet (give the .slugsin instead)")
+                             "which is not available (give the .slugsin instead)") from None
     compiled = compile_spec(str(p))
     name = compiled.symbols.get("spec") or getattr(compiled.structured, "name", None) or p.stem
     return from_slugsin_text(compiled.slugsin_text, str(p), name, compiled.symbols)

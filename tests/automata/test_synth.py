@@ -210,3 +210,36 @@ def test_real_slugs_counterstrategy_is_decoded(tmp_path, capsys):
     code, stdout, _ = run([spec, "--build-dir", str(tmp_path / "b"), "-o", str(tmp_path / "u.gka"),
                            "--backend", "slugs", "--slugs", REAL_SLUGS], capsys)
     assert code == 3 and "a=true" in stdout and "state 0" in stdout
+
+
+CORRIDOR = """spec corridor
+map hall {
+    cell_size = 1.0
+    layout = "A..B"
+    cell home = "A"
+    cell far  = "B"
+}
+env door_open : bool
+sys robot : cell in free
+sys heading : {east, west}
+guarantee initially robot = home
+guarantee always robot' = robot | adjacent(robot, robot')
+guarantee always eventually robot = far
+guarantee always eventually robot = home
+"""
+
+
+def test_ltl_spec_through_the_compiler_with_cells_and_enums_by_name(tmp_path, capsys):
+    spec = tmp_path / "corridor.ltl"
+    spec.write_text(CORRIDOR)
+    out = tmp_path / "corridor.gka"
+    code, stdout, stderr = run([str(spec), "-o", str(out), "--build-dir", str(tmp_path / "b"),
+                                "--backend", "slugs", "--slugs", fake_backend(tmp_path)], capsys)
+    assert code == 0, stderr
+    a = read_automaton(out)
+    assert a.spec == "corridor" and a.inputs == ("door_open",) and a.outputs == ("robot", "heading")
+    text = out.read_text()
+    assert "robot=home" in text and "robot=far" in text and ("heading=east" in text or "heading=west" in text)
+    assert verify_main([str(spec), str(out)], "gaitkeeper verify") == 0
+    s = a.initial_state({"door_open": True})
+    assert a.decoded(s)["robot"] == "home"
