@@ -154,12 +154,9 @@ _RULE_TEXT = {
     "ENV_TRANS": "unprimed variables and primed input variables only",
 }
 
-_TOKEN_RE = re.compile(
-    r"(?P<ws>\s+)"
-    r"|(?P<num>[0-9]+)"
-    r"|(?P<id>[A-Za-z_.][A-Za-z0-9_.@]*'?)"
-    r"|(?P<op><-->|<->|-->|->|<=|>=|!=|&&|\|\||/\\|\\/|[!~&|^=<>+\-*/()])"
-    r"|(?P<bad>.)"
+_FAST_TOKEN_RE = re.compile(
+    r"(\s*)(?:([0-9]+)|([A-Za-z_.][A-Za-z0-9_.@]*'?)"
+    r"|(<-->|<->|-->|->|<=|>=|!=|&&|\|\||/\\|\\/|[!~&|^=<>+\-*/()])|(\S))"
 )
 _OP_ALIASES = {"~": "!", "&&": "&", "/\\": "&", "||": "|", "\\/": "|", "-->": "->", "<-->": "<->"}
 # Binary logic operators by binding strength (SLUGS's grammar.wi: & binds tightest, then
@@ -231,20 +228,25 @@ class _InfixParser:
     def __init__(self, text: str, scope: Scope, section: str, base_col: int = 1):
         self.base = base_col
         toks = []
-        for m in _TOKEN_RE.finditer(text):
-            kind = m.lastgroup
-            if kind == "ws":
-                continue
-            val = m.group()
-            if kind == "bad":
-                if val == "#":
+        append = toks.append
+        pos = 0
+        # One findall (fast) with the blanks before each token as the first group, so the
+        # offsets follow from the lengths.
+        for blank, num, ident, op, bad in _FAST_TOKEN_RE.findall(text):
+            pos += len(blank)
+            if ident:
+                append(("kw" if ident in RESERVED else "id", ident, pos))
+                pos += len(ident)
+            elif op:
+                append(("op", _OP_ALIASES.get(op, op), pos))
+                pos += len(op)
+            elif num:
+                append(("num", num, pos))
+                pos += len(num)
+            else:
+                if bad == "#":
                     break  # a trailing comment
-                raise FormulaError(m.start(), f"unexpected character {val!r}")
-            if kind == "op":
-                val = _OP_ALIASES.get(val, val)
-            elif kind == "id" and val in RESERVED:
-                kind = "kw"
-            toks.append((kind, val, m.start()))
+                raise FormulaError(pos, f"unexpected character {bad!r}")
         toks.append(("end", "", len(text.rstrip())))
         self.toks = toks
         self.pos = 0
