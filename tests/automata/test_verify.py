@@ -198,3 +198,68 @@ def test_successors_for_moves_the_assumptions_exclude_are_never_explored():
     junk.successors[ticked] = tuple(sorted(aut.successors[ticked] + (len(aut),)))
     report = verify(spec.slugsin, junk)
     assert report.ok and report.states == len(aut)
+
+
+def naive_safety_problems(spec, aut) -> set[tuple[str, str | None]]:
+    """Brute force, for the cross-check: every input valuation is tried at every state
+    reachable by allowed moves, every formula evaluated in full with the reader."""
+    from itertools import product
+
+    from compiler.automata.model import state_bits
+    from compiler.slugsin_reader import evaluate
+
+    s_spec = spec.slugsin
+    ins = list(s_spec.inputs)
+    out: set[tuple[str, str | None]] = set()
+    bits = [state_bits(aut.variables, v) for v in aut.values]
+    good = []
+    for s in aut.initial:
+        if all(evaluate(f, bits[s]) for f in s_spec.env_init + s_spec.sys_init):
+            good.append(s)
+        else:
+            out.add(("initial", aut.labels[s]))
+    for x in product((False, True), repeat=len(ins)):
+        env = dict(zip(ins, x))
+        if all(evaluate(f, env) for f in s_spec.env_init) and not any(
+                all(bits[s][b] == env[b] for b in ins) for s in good):
+            out.add(("initial", None))
+    todo, seen = list(good), set(good)
+    while todo:
+        s = todo.pop()
+        for x in product((False, True), repeat=len(ins)):
+            nxt = {b + "'": v for b, v in zip(ins, x)}
+            if not all(evaluate(f, {**bits[s], **nxt}) for f in s_spec.env_trans):
+                continue
+            succ = [t for t in aut.successors[s] if all(bits[t][b] == nxt[b + "'"] for b in ins)]
+            if not succ:
+                out.add(("coverage", aut.labels[s]))
+            for t in succ:
+                full = {**bits[s], **{b + "'": v for b, v in bits[t].items()}}
+                if not all(evaluate(f, full) for f in s_spec.sys_trans):
+                    out.add(("safety", aut.labels[s]))
+                if t not in seen:
+                    seen.add(t)
+                    todo.append(t)
+    return out
+
+
+@pytest.mark.parametrize("name", sorted(SPECS))
+def test_random_mutations_agree_with_brute_force_on_init_coverage_and_safety(name):
+    spec, aut = good_automaton(SPECS[name], name)
+    rng = random.Random(hash(name) & 0xFFFF)
+    for _ in range(60):
+        bad = copy(aut)
+        bad.initial = tuple(aut.initial)
+        kind = rng.randrange(4)
+        s = rng.randrange(len(aut))
+        if kind == 0:  # change some values of a state
+            bad.values[s] = tuple(rng.random() < 0.5 for _ in aut.values[s])
+        elif kind == 1 and aut.successors[s]:  # drop a successor
+            bad.successors[s] = tuple(t for t in aut.successors[s] if t != rng.choice(aut.successors[s]))
+        elif kind == 2:  # add a successor
+            bad.successors[s] = tuple(sorted(set(aut.successors[s]) | {rng.randrange(len(aut))}))
+        else:  # remove an initial state
+            bad.initial = tuple(t for t in aut.initial if t != rng.choice(aut.initial))
+        mine = {(v.kind, v.state) for v in verify(spec.slugsin, bad, max_reports=1000).violations
+                if v.kind != "liveness"}
+        assert mine == naive_safety_problems(spec, bad), (kind, aut.labels[s])
