@@ -76,6 +76,11 @@ def expand_beliefs(ck) -> None:
         except SpecError as exc:
             ck.diags.extend(exc.diagnostics)
             continue
+        except (ValueError, KeyError, TypeError, IndexError) as exc:
+            # compiler/belief.py reports inconsistent declarations as SpecError; anything else it
+            # raises on an odd declaration still becomes a located error, never a traceback
+            ck.error(sym.pos, f"belief '{sym.name}' cannot be built: {exc}")
+            continue
         var = emission.variable
         info = VarInfo(sym.name, "env", BeliefType(model, emission, robot),
                        tuple(_reachable(emission).values), 0, sym.pos, value_names=dict(var.value_names))
@@ -103,7 +108,10 @@ def _model_arguments(ck, sym, values) -> dict | None:
             ck.error(ck.pos(tok), f"belief item '{key}' takes one value")
             ok = False
             return None
-        return ck.ev(exprs[0], {}) if key != "partition" else [ck.ev(e, {}) for e in exprs]
+        value = ck.ev(exprs[0], {}) if key != "partition" else [ck.ev(e, {}) for e in exprs]
+        if value is ERR or (isinstance(value, list) and ERR in value):
+            ok = False          # already reported
+        return value
 
     robot = one("robot")
     if robot is not None and robot is not ERR:

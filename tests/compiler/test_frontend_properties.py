@@ -108,14 +108,19 @@ def test_source_semantics_equals_lowered_slugsin(tmp_path_factory, case):
             assert lowered == bool(truth(env)), (text, env)
 
 
-GOOD = (REPO / "tests" / "specs" / "corridor.ltl").read_text()
+GOOD = [(REPO / "tests" / "specs" / f"{stem}.ltl").read_text() for stem in ("corridor", "belief_small", "features")]
 ALPHABET = st.sampled_from(list("abxyz019 \n\t(){}[]<>=!&|^-+'.,:#\"") +
                            ["always ", "eventually ", "next(", "forall c in free: ", "->", "..", "guarantee ",
-                            "env ", "sys ", "map m {", "}", "define f(a) = ", "import \"p.ltl\"\n", "r0c0"])
+                            "env ", "sys ", "map m {", "}", "define f(a) = ", "import \"p.ltl\"\n", "r0c0",
+                            "mod ", "if ", " then ", " else ", "where ", "neighbours(", "may_reach(obstacle, ",
+                            "belief ", "cell in ", "region ", "height ", "exists n in free: "])
 
 
 def _compile_never_crashes(tmp_path_factory, text: str) -> None:
-    path = tmp_path_factory.mktemp("fuzz") / "p.ltl"
+    folder = tmp_path_factory.mktemp("fuzz")
+    (folder / "fragments").mkdir()
+    (folder / "fragments" / "turns.ltl").write_text((REPO / "tests" / "specs" / "fragments" / "turns.ltl").read_text())
+    path = folder / "p.ltl"
     path.write_text(text)
     try:
         compile_spec(path)
@@ -133,9 +138,9 @@ def test_random_text_never_crashes(tmp_path_factory, text):
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(st.lists(st.tuples(st.integers(0, len(GOOD)), st.integers(0, 6), ALPHABET), min_size=1, max_size=4))
-def test_mutated_spec_never_crashes(tmp_path_factory, edits):
-    text = GOOD
+@given(st.sampled_from(GOOD), st.lists(st.tuples(st.integers(0, 4000), st.integers(0, 6), ALPHABET),
+                                      min_size=1, max_size=4))
+def test_mutated_spec_never_crashes(tmp_path_factory, text, edits):
     for at, cut, insert in edits:
         at = min(at, len(text))
         text = text[:at] + insert + text[at + cut:]
