@@ -263,3 +263,74 @@ def test_random_mutations_agree_with_brute_force_on_init_coverage_and_safety(nam
         mine = {(v.kind, v.state) for v in verify(spec.slugsin, bad, max_reports=1000).violations
                 if v.kind != "liveness"}
         assert mine == naive_safety_problems(spec, bad), (kind, aut.labels[s])
+
+
+def naive_liveness_violated(spec, aut) -> bool:
+    """Brute force: is there a closed walk of allowed, safe transitions that takes a
+    transition of every environment goal and none of some system goal j? Decided with a
+    transitive closure (Warshall) and by trying every choice of one transition per
+    environment goal: such a walk exists iff all chosen transitions lie in one closed,
+    mutually reachable set avoiding goal j's transitions."""
+    from itertools import product
+
+    from compiler.automata.model import state_bits
+    from compiler.slugsin_reader import TRUE, evaluate
+
+    s_spec = spec.slugsin
+    env_g = list(s_spec.env_liveness) or [TRUE]
+    sys_g = list(s_spec.sys_liveness) or [TRUE]
+    bits = [state_bits(aut.variables, v) for v in aut.values]
+    edges, allowed = [], []
+    for s in range(len(aut)):
+        for t in aut.successors[s]:
+            full = {**bits[s], **{b + "'": v for b, v in bits[t].items()}}
+            if all(evaluate(f, full) for f in s_spec.env_trans):
+                allowed.append((s, t))
+                if all(evaluate(f, full) for f in s_spec.sys_trans):
+                    edges.append((s, t, [evaluate(g, full) for g in env_g], [evaluate(g, full) for g in sys_g]))
+    # only what is reachable from the good initial states along allowed moves
+    reach = {s for s in aut.initial if all(evaluate(f, bits[s]) for f in s_spec.env_init + s_spec.sys_init)}
+    changed = True
+    while changed:
+        changed = False
+        for s, t in allowed:
+            if s in reach and t not in reach:
+                reach.add(t)
+                changed = True
+    n = len(aut)
+    for j in range(len(sys_g)):
+        kept = [(s, t, e) for s, t, e, g in edges if not g[j] and s in reach]
+        r = [[False] * n for _ in range(n)]
+        for s, t, _ in kept:
+            r[s][t] = True
+        for k in range(n):
+            for a in range(n):
+                if r[a][k]:
+                    for b in range(n):
+                        if r[k][b]:
+                            r[a][b] = True
+        candidates = [[(s, t) for s, t, e in kept if e[i] and (s == t or r[t][s])] for i in range(len(env_g))]
+        for choice in product(*candidates):
+            nodes = {x for st in choice for x in st}
+            if all(a == b or (r[a][b] and r[b][a]) for a in nodes for b in nodes):
+                return True
+    return False
+
+
+@pytest.mark.parametrize("name", sorted(SPECS))
+def test_random_mutations_agree_with_brute_force_on_liveness(name):
+    spec, aut = good_automaton(SPECS[name], name)
+    rng = random.Random(99 + len(name))
+    seen_violation = False
+    for _ in range(60):
+        bad = copy(aut)
+        for _ in range(rng.randint(1, 3)):
+            s = rng.randrange(len(aut))
+            if rng.random() < 0.5:
+                bad.values[s] = tuple(rng.random() < 0.5 for _ in aut.values[s])
+            else:
+                bad.successors[s] = tuple(sorted(set(bad.successors[s]) | {rng.randrange(len(aut))}))
+        mine = any(v.kind == "liveness" for v in verify(spec.slugsin, bad, max_reports=1000).violations)
+        assert mine == naive_liveness_violated(spec, bad)
+        seen_violation |= mine
+    assert seen_violation or name == "counter"
