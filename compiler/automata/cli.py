@@ -11,10 +11,11 @@ import sys
 
 from compiler.diagnostics import SpecError
 
-from .canonical import read_automaton, with_bits
+from .canonical import canonicalize, read_automaton, with_bits
 from .diff import diff
 from .loading import load_spec
 from .model import AutomatonError
+from .strategy import decode_strategy
 from .verify import verify
 
 
@@ -40,7 +41,7 @@ def verify_main(argv: list[str], prog: str = "gaitkeeper verify") -> int:
     p = _Parser(prog=prog, description="Check that an automaton is a winning strategy of a spec "
                                        "(without the synthesizer's code).")
     p.add_argument("spec", help="the spec (.ltl, .structuredslugs, or .slugsin with its .symbols.json)")
-    p.add_argument("automaton", help="the automaton in canonical form")
+    p.add_argument("automaton", help="the automaton in canonical form (.gka), or a SLUGS JSON strategy (.json)")
     p.add_argument("--max-reports", type=int, default=20, metavar="N", help="violations shown per kind (20)")
     p.add_argument("--ignore-hash", action="store_true",
                    help="check even if the automaton was made for a differently compiled spec")
@@ -50,7 +51,11 @@ def verify_main(argv: list[str], prog: str = "gaitkeeper verify") -> int:
         return int(exc.code or 0)
     try:
         spec = load_spec(args.spec)
-        aut = read_automaton(args.automaton)
+        if args.automaton.endswith(".json"):  # a synthesizer's raw strategy (contract C1)
+            with open(args.automaton, encoding="utf-8") as fh:
+                aut = canonicalize(decode_strategy(fh.read(), spec, args.automaton))
+        else:
+            aut = read_automaton(args.automaton)
         if not args.ignore_hash and aut.slugsin_sha256 not in ("-", spec.sha256):
             print(f"{args.automaton}: error: made for another compilation of the spec (slugsin-sha256 "
                   f"{aut.slugsin_sha256[:12]}..., the spec compiles to {spec.sha256[:12]}...); "

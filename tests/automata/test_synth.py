@@ -243,3 +243,15 @@ def test_ltl_spec_through_the_compiler_with_cells_and_enums_by_name(tmp_path, ca
     assert verify_main([str(spec), str(out)], "gaitkeeper verify") == 0
     s = a.initial_state({"door_open": True})
     assert a.decoded(s)["robot"] == "home"
+
+
+def test_verify_cli_reads_a_raw_slugs_json_strategy(tmp_path, capsys):
+    from automata_support import synthesize
+
+    from compiler.slugsin_reader import parse_slugsin
+
+    spec = write_spec(tmp_path, "arbiter", ARBITER)
+    strategy = tmp_path / "arbiter.json"
+    strategy.write_text(synthesize(parse_slugsin(ARBITER)))
+    assert verify_main([spec, str(strategy)], "gaitkeeper verify") == 0
+    assert "winning strategy" in capsys.readouterr().out
