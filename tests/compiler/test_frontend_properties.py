@@ -145,3 +145,75 @@ def test_mutated_spec_never_crashes(tmp_path_factory, text, edits):
         at = min(at, len(text))
         text = text[:at] + insert + text[at + cut:]
     _compile_never_crashes(tmp_path_factory, text)
+
+
+# ---- cells: built-ins over a small map, against compiler/maps.py evaluated directly
+from compiler.maps import GridMap  # noqa: E402
+
+MAP_ROWS = ("..#", "...")
+GRID = GridMap.from_ascii(list(MAP_ROWS))
+CELL_HEADER = """map m {
+    layout = "..#"
+             "..."
+    visibility_range = 2
+}
+env s : cell
+sys r : cell in free
+"""
+FREE = GRID.free_cells
+ALL = GRID.cells
+
+
+def _cell_term():
+    consts = st.sampled_from(FREE).map(lambda c: (f"r{c[0]}c{c[1]}", lambda v, c=c: c))
+    names = st.sampled_from(["r", "r'", "s", "s'"]).map(lambda n: (n, lambda v, n=n: v[n]))
+    return st.one_of(consts, names)
+
+
+def _cell_atoms():
+    t = _cell_term()
+    k = st.integers(0, 3)
+    return st.one_of(
+        st.tuples(t, t).map(lambda ab: (f"adjacent({ab[0][0]}, {ab[1][0]})",
+                                        lambda v, a=ab[0][1], b=ab[1][1]: GRID.adjacent(a(v), b(v)))),
+        st.tuples(t, t, k).map(lambda abk: (f"distance({abk[0][0]}, {abk[1][0]}) <= {abk[2]}",
+                                            lambda v, a=abk[0][1], b=abk[1][1], k=abk[2]: GRID.distance(a(v), b(v)) <= k)),
+        st.tuples(t, t).map(lambda ab: (f"row({ab[0][0]}) < col({ab[1][0]})",
+                                        lambda v, a=ab[0][1], b=ab[1][1]: a(v)[0] < b(v)[1])),
+        st.tuples(t, t).map(lambda ab: (f"{ab[0][0]} = {ab[1][0]}", lambda v, a=ab[0][1], b=ab[1][1]: a(v) == b(v))),
+        st.tuples(t, t, st.integers(1, 2)).map(lambda abk: (
+            f"visible({abk[0][0]}, {abk[1][0]}, {abk[2]})",
+            lambda v, a=abk[0][1], b=abk[1][1], k=abk[2]: GRID.visible(a(v), b(v), k))),
+        t.map(lambda a: (f"{a[0]} in rows(1, 1)", lambda v, a=a[1]: a(v)[0] == 1)),
+    )
+
+
+cell_formulas = st.recursive(
+    _cell_atoms(),
+    lambda sub: st.one_of(
+        sub.map(lambda f: (f"!({f[0]})", lambda v, g=f[1]: not g(v))),
+        st.tuples(sub, st.sampled_from(sorted(BINOPS)), sub).map(
+            lambda t: (f"({t[0][0]}) {t[1]} ({t[2][0]})",
+                       lambda v, a=t[0][1], op=BINOPS[t[1]], b=t[2][1]: op(a(v), b(v)))),
+    ),
+    max_leaves=3,
+)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(cell_formulas)
+def test_cell_builtins_agree_with_the_map_after_lowering(tmp_path_factory, case):
+    text, truth = case
+    path = tmp_path_factory.mktemp("cells") / "c.ltl"
+    path.write_text(CELL_HEADER + f"guarantee always {text}\n")
+    compiled = compile_spec(path)
+    slugsin = parse_slugsin(compiled.slugsin_text)
+    symbols = compiled.symbols
+    name = GRID.value_name
+    for r, s in itertools.product(FREE, ALL):
+        now = encode(symbols, {"r": name(r), "s": name(s)})
+        for r2, s2 in itertools.product(FREE, ALL):
+            bits = {**now, **encode(symbols, {"r": name(r2), "s": name(s2)}, primed=True)}
+            env = {"r": r, "s": s, "r'": r2, "s'": s2}
+            lowered = all(evaluate(c, bits) for c in slugsin.sys_trans)
+            assert lowered == bool(truth(env)), (text, env)
