@@ -254,8 +254,9 @@ def _omega_applicable(path: Path) -> str | None:
 @dataclass
 class Run:
     verdict: str  # "realizable", "unrealizable", "timeout", "error: ..."
-    seconds: float
+    seconds: float  # wall time
     peak_mib: float
+    cpu: float = float("nan")  # user + system CPU seconds of the child
 
 
 def _spawn_wait4(argv: list[str], timeout: float) -> Run:
@@ -287,7 +288,7 @@ def _spawn_wait4(argv: list[str], timeout: float) -> Run:
         fout.seek(0)
         ferr.seek(0)
         verdict = _verdict(fout.read(), ferr.read(), proc.returncode)
-        return Run(verdict, seconds, usage.ru_maxrss / 1024.0)
+        return Run(verdict, seconds, usage.ru_maxrss / 1024.0, usage.ru_utime + usage.ru_stime)
 
 
 def _verdict(out: str, err: str, code: int) -> str:
@@ -374,7 +375,8 @@ def _fmt(run: Run | None) -> str:
     if run is None:
         return "-"
     mem = "" if run.peak_mib != run.peak_mib else f" {run.peak_mib:.0f}MiB"
-    return f"{run.verdict[:12]} {run.seconds:.3f}s{mem}"
+    cpu = "" if run.cpu != run.cpu else f" cpu {run.cpu:.2f}"
+    return f"{run.verdict[:12]} {run.seconds:.2f}s{cpu}{mem}"
 
 
 def _plot(cases: list[Case], path: Path) -> None:
@@ -421,7 +423,9 @@ def main(args) -> int:
         print("bench_slugs: no real SLUGS given (--slugs/SLUGS=): ratios against it are left out")
     cases = _corpus_cases(quick) + _family_cases(quick)
     print(f"bench_slugs: {len(cases)} cases, timeout {timeout:.0f} s per run, omega up to {OMEGA_MAX_BITS} bits")
-    header = f"{'case':58} {'ours':>26} {'slugs':>26} {'omega':>26} {'ours/slugs':>10} {'ours/omega':>10} flag"
+    print("bench_slugs: per tool: verdict, wall s, CPU s, peak RSS; ratios are of wall times "
+          "(the machine is shared: compare CPU when the load is high)")
+    header = f"{'case':44} {'ours':>34} {'slugs':>34} {'omega':>34} {'ours/slugs':>10} {'ours/omega':>10} flag"
     print(header)
     bad = 0
     for case in cases:
@@ -456,8 +460,8 @@ def main(args) -> int:
         note = " ".join(filter(None, [case.note, f"omega skipped: {why_not}" if why_not else ""]))
         if case.reference_seconds and case.reference_seconds == case.reference_seconds and ours.verdict in decided:
             note += f" ours/expected.tsv-time {ours.seconds / case.reference_seconds:.3f}"
-        print(f"{case.name[:58]:58} {_fmt(ours):>26} {_fmt(case.runs.get('slugs')):>26} "
-              f"{_fmt(case.runs.get('omega')):>26} {ratio('slugs'):>10} {ratio('omega'):>10} "
+        print(f"{case.name[:44]:44} {_fmt(ours):>34} {_fmt(case.runs.get('slugs')):>34} "
+              f"{_fmt(case.runs.get('omega')):>34} {ratio('slugs'):>10} {ratio('omega'):>10} "
               f"{'; '.join(flags)} {note}".rstrip(), flush=True)
     plot = OUT / "slugs_scaling.png"
     _plot(cases, plot)
