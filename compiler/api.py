@@ -29,6 +29,10 @@ class CompiledSpec:
     #: every belief declaration, by name: (compiler.belief.BeliefModel, BeliefEmission); the
     #: emission's ``belief`` and ``robot`` attributes name the belief and robot variables
     beliefs: dict = field(default_factory=dict)
+    #: warnings about the spec (``Diagnostic`` with severity "warning"), e.g. a clause that is always false
+    warnings: list = field(default_factory=list)
+    #: source texts by displayed path (to show warnings with their line and caret)
+    sources: dict = field(default_factory=dict)
     _lowered: tuple[str, dict] | None = field(default=None, repr=False)
 
     def _lower(self) -> tuple[str, dict]:
@@ -77,6 +81,7 @@ def compile_spec(path: str | Path, display: str | None = None, *, lower_now: boo
     display = display or str(path)
     maps: dict = {}
     beliefs: dict = {}
+    warnings: list = []
     if str(path).endswith(STRUCTURED_SUFFIXES):
         structured = read_structured(path, display)
         sources = {}
@@ -87,7 +92,8 @@ def compile_spec(path: str | Path, display: str | None = None, *, lower_now: boo
         sources = checker.sources
         maps = {m.name: m.grid for m in checker.maps if m.grid is not None}
         beliefs = dict(checker.beliefs)
-    compiled = CompiledSpec(structured, display, maps, beliefs)
+        warnings = sorted(set(checker.warnings))
+    compiled = CompiledSpec(structured, display, maps, beliefs, warnings, dict(sources))
     if lower_now:
         try:
             compiled._lower()

@@ -67,6 +67,8 @@ def compile_main(argv: list[str], prog: str = "gaitkeeper compile") -> int:
             raise
         print(f"{args.spec}:1:1: error: the spec nests too deeply to compile", file=sys.stderr)
         return 1
+    for warning in compiled.warnings:
+        print(warning.render(compiled.sources.get(warning.path)), file=sys.stderr)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text(text, encoding="utf-8")

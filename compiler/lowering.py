@@ -49,13 +49,18 @@ class Circuit:
     identities (x & x, x ^ !x, !!x, ...).
     """
 
-    __slots__ = ("op", "a", "b", "table")
+    __slots__ = ("op", "a", "b", "table", "opaque", "plain")
+
+    #: Largest comparison circuit (inner nodes) printed from a cache.
+    OPAQUE_LIMIT = 256
 
     def __init__(self) -> None:
         self.op: list[str] = ["c", "c"]
         self.a: list = [0, 1]
         self.b: list = [0, 0]
         self.table: dict = {}
+        self.opaque: dict[int, frozenset] = {}
+        self.plain: dict[int, str] = {}
 
     def _node(self, op: str, a, b=0) -> int:
         key = (op, a, b)
@@ -185,13 +190,47 @@ class Circuit:
 
     # -- printing -------------------------------------------------------------------------
 
+    def mark_opaque(self, n: int) -> None:
+        """Remember ``n`` (a comparison's result) as an opaque unit when its sub-circuit
+        is tree-shaped (no inner node reachable twice; literals may repeat) and small:
+        :meth:`emit` then prints it from a cache unless the line shares its insides."""
+        op, a, b = self.op, self.a, self.b
+        if n > 1 and op[n] == "!":
+            n = a[n]
+        if n < 2 or op[n] == "v" or n in self.opaque:
+            return
+        inner = {n}
+        stack = [n]
+        while stack:
+            m = stack.pop()
+            for c in (a[m], b[m]):
+                if c < 2:
+                    continue
+                if op[c] == "!":
+                    c = a[c]
+                if op[c] == "v":
+                    continue
+                if c in inner or len(inner) >= self.OPAQUE_LIMIT:
+                    return  # shared inside (it needs a memo buffer), or too big to bother
+                inner.add(c)
+                stack.append(c)
+        self.opaque[n] = frozenset(inner)
+
     def emit(self, root: int) -> str:
         """The slugsin prefix text of ``root``: sub-circuits that would be printed more
         than once become entries of a ``$ N`` memo buffer (referenced as ``? i``), in
         ascending node order; the buffer's last entry is the formula itself."""
-        op, a, b = self.op, self.a, self.b
         if root < 2:
             return str(root)
+        # Fast path: opaque units (see mark_opaque) are not entered, which gives the same
+        # counts as the full walk whenever no two of them (nor the rest) share an inner
+        # node; otherwise walk everything.
+        result = self._emit(root, True)
+        return result if result is not None else self._emit(root, False)
+
+    def _emit(self, root: int, use_opaque: bool) -> str | None:
+        op, a, b = self.op, self.a, self.b
+        opaque = self.opaque if use_opaque else {}
         # How often each node would be printed, counting a shared parent once: every
         # edge from a distinct parent counts 1, and a negation is transparent (its edges
         # count for the negated node, since "! x" is never worth a buffer entry).
@@ -199,9 +238,13 @@ class Circuit:
         start = a[root] if op[root] == "!" else root
         stack = [start]
         seen = {start}
+        units = []
         while stack:
             n = stack.pop()
             if op[n] == "v":
+                continue
+            if n in opaque:
+                units.append(n)
                 continue
             for c in (a[n], b[n]):
                 if c < 2:
@@ -212,40 +255,60 @@ class Circuit:
                 if c not in seen:
                     seen.add(c)
                     stack.append(c)
+        if units:
+            # Inner nodes of the units must be disjoint from each other and from the rest.
+            taken = seen.difference(units)
+            for u in units:
+                inner = opaque[u]
+                if not taken.isdisjoint(inner.difference((u,))):
+                    return None
+                taken |= inner
         shared = [n for n, k in count.items() if k > 1 and op[n] != "v"]
         index: dict[int, int] = {}
         entries = []
         for n in sorted(shared):
-            entries.append(self._text(n, index))
+            entries.append(self._plain(n) if n in opaque else self._text(n, index, opaque))
             index[n] = len(index)
-        body = self._text(root, index)
+        body = self._text(root, index, opaque)
         if not entries:
             return body
         entries.append(body)
         return f"$ {len(entries)} " + " ".join(entries)
 
-    def _text(self, n: int, index: dict[int, int]) -> str:
+    def _plain(self, n: int) -> str:
+        """The fully expanded text of an opaque unit (cached)."""
+        text = self.plain.get(n)
+        if text is None:
+            text = self.plain[n] = self._text(n, {}, {})
+        return text
+
+    def _text(self, n: int, index: dict[int, int], opaque) -> str:
         op, a, b = self.op, self.a, self.b
         out = []
+        append = out.append
         stack = [n]
         first = True
         while stack:
             m = stack.pop()
             if m < 2:
-                out.append("1" if m else "0")
+                append("1" if m else "0")
                 continue
-            if not first and m in index:
-                out.append(f"? {index[m]}")
-                continue
+            if not first:
+                if m in index:
+                    append(f"? {index[m]}")
+                    continue
+                if m in opaque:
+                    append(self._plain(m))
+                    continue
             first = False
             o = op[m]
             if o == "v":
-                out.append(a[m])
+                append(a[m])
             elif o == "!":
-                out.append("!")
+                append("!")
                 stack.append(a[m])
             else:
-                out.append(o)
+                append(o)
                 stack.append(b[m])
                 stack.append(a[m])
         return " ".join(out)
@@ -376,6 +439,7 @@ def lower_formula(circuit: Circuit, node, cache: dict | None = None) -> int:
         n = cache.get(node)
         if n is None:
             n = cache[node] = _comparison(circuit, node[1], node[2], node[3])
+            circuit.mark_opaque(n)
         return n
     raise AssertionError(f"not a formula: {node!r}")  # pragma: no cover
 

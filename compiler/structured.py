@@ -134,6 +134,8 @@ class StructuredSpec:
 BOOL_TAGS = frozenset({"b", "c", "!", "->", "<->", "&", "|", "^", "cmp"})
 INT_TAGS = frozenset({"i", "n", "+", "-", "neg"})
 COMPARATORS = ("=", "!=", "<", "<=", ">", ">=")
+_COMPARATOR_SET = frozenset(COMPARATORS)
+_ARITH_OR_CMP = frozenset(COMPARATORS + ("+", "-", "*", "/"))
 
 #: Words SLUGS's structuredslugs tokenizer reserves (temporal operators and constants).
 RESERVED = frozenset({"TRUE", "FALSE", "X", "F", "G", "U", "W", "next"})
@@ -331,6 +333,19 @@ class _InfixParser:
         return self.comparison()
 
     def comparison(self):
+        toks = self.toks
+        p = self.pos
+        kind, val, off = toks[p]
+        if kind == "id":
+            # Fast path for the commonest atom, "variable op numeral" (e.g. robot' = 12).
+            k1, op, _ = toks[p + 1]
+            if k1 == "op" and op in _COMPARATOR_SET and toks[p + 2][0] == "num":
+                k3, v3, _ = toks[p + 3]
+                if k3 != "op" or (v3 not in _ARITH_OR_CMP):
+                    left = self.identifier(val, off)
+                    if left[0] == "i":
+                        self.pos = p + 3
+                        return ("cmp", op, left, ("n", int(toks[p + 2][1]))), off
         left, loff = self.sum()
         kind, op, ooff = self.toks[self.pos]
         if kind != "op" or op not in COMPARATORS:

@@ -107,6 +107,7 @@ class Checker:
 
     def __init__(self) -> None:
         self.diags: list[Diagnostic] = []
+        self.warnings: list[Diagnostic] = []
         self.sources: dict[str, str] = {}
         self.globals: dict[str, Sym] = {}
         self.items: list[tuple[str, Tree]] = []
@@ -498,6 +499,12 @@ class Checker:
                 if node is ERR:
                     continue
                 section = ("ENV_" if role == "assume" else "SYS_") + kind
+                if node is fm.FALSE:
+                    consequence = ("every play violates it: the spec is unrealizable" if role == "guarantee"
+                                   else "the environment can never satisfy it: the spec is trivially realizable")
+                    noun = "assumption" if role == "assume" else "guarantee"
+                    self.warnings.append(Diagnostic(where[0], where[1], where[2],
+                                                    f"this {noun} is always false ({consequence})", "warning"))
                 if self.section_ok(section, node, where, role):
                     self.clauses.append(ClauseOut(section, node, where))
 

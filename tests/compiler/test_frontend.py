@@ -350,3 +350,13 @@ def test_compiled_spec_exposes_maps_and_beliefs():
     model, emission = compiled.beliefs["obstacle"]
     assert emission.belief == "obstacle" and emission.robot == "robot"
     assert model.grid is compiled.maps["room"] or model.grid.rows == 3
+
+
+def test_always_false_clauses_are_warned_about(tmp_path: Path, capsys):
+    spec = tmp_path / "w.ltl"
+    spec.write_text("sys x : 0..3\nguarantee always x > 5\nassume always eventually false\n")
+    compiled = compile_spec(spec, "w.ltl")
+    assert [(w.line, w.severity) for w in compiled.warnings] == [(2, "warning"), (3, "warning")]
+    assert "unrealizable" in compiled.warnings[0].message
+    assert compile_main([str(spec), "-o", str(tmp_path / "w.slugsin")], "gk") == 0
+    assert capsys.readouterr().err.count(": warning: ") == 2
