@@ -181,8 +181,8 @@ class Checker:
 
     # ------------------------------------------------------------------ registration
     def declare(self, sym: Sym, node) -> None:
-        if sym.name in BUILTINS or sym.name in ("true", "false", "next"):
-            self.error(self.pos(node), f"'{sym.name}' is a built-in name and cannot be redeclared")
+        if sym.name in BUILTINS and sym.kind != "define":
+            self.error(self.pos(node), f"'{sym.name}' is a built-in name; only a define may replace it")
             return
         old = self.globals.get(sym.name)
         if old is not None:

@@ -360,3 +360,20 @@ def test_always_false_clauses_are_warned_about(tmp_path: Path, capsys):
     assert "unrealizable" in compiled.warnings[0].message
     assert compile_main([str(spec), "-o", str(tmp_path / "w.slugsin")], "gk") == 0
     assert capsys.readouterr().err.count(": warning: ") == 2
+
+
+def test_a_define_may_replace_a_builtin(tmp_path: Path):
+    ck, spec = _compile_text(tmp_path, """
+map m {
+    layout = "..."
+             "..."
+}
+sys r : cell
+define adjacent(a, b) = a != b & distance(a, b) <= 2
+guarantee always adjacent(r, r')
+""")
+    node = ck.clauses[0].node
+    info = ck.variables[0]
+    for a, b in itertools.product(info.values, repeat=2):
+        env = {("r", False): info.encode(a), ("r", True): info.encode(b)}
+        assert fm.evaluate(node, env) == (a != b and abs(a[0] - b[0]) + abs(a[1] - b[1]) <= 2)
