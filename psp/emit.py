@@ -126,6 +126,19 @@ def _name(combo: Combo) -> str:
     return f"{hc.value}/{length.value}/{height.value}" + ("/stop" if stop else "")
 
 
+def _reachable_through(start, priority: int, succs) -> set:
+    """Nodes reachable from ``start`` through edges of actions at least as important as
+    ``priority`` (for them :func:`_culprits` is empty)."""
+    seen, stack = set(start), list(start)
+    while stack:
+        n = stack.pop()
+        for t, combo in succs.get(n, ()):
+            if t not in seen and _priority(n[0], combo) >= priority:
+                seen.add(t)
+                stack.append(t)
+    return seen
+
+
 def _culprits(node, priority: int, preds, initial) -> list[tuple[Situation, Combo]]:
     """The less important actions that bring the robot to ``node``: search backwards from it
     through edges of actions more important than ``priority``; the edges of other actions at
@@ -173,8 +186,11 @@ def _priority(sit: Situation, combo: Combo) -> int:
     return 0
 
 
+@functools.lru_cache(maxsize=4)
 def analyse(v_target: float = DEFAULT_V_TARGET) -> Analysis:
-    """Run the viability analysis of the module docstring for ``KeyframePolicy(v_target)``."""
+    """Run the viability analysis of the module docstring for ``KeyframePolicy(v_target)``.
+    The result is cached per ``v_target`` (treat it as read-only); ``analyse.__wrapped__``
+    recomputes."""
     policy = KeyframePolicy(v_target=v_target)
     level = tuple(c for c in ALL_COMBOS if c[2] is StepHeight.FLAT)
     allowed: dict[Situation, set[Combo]] = {s: set() for s in SITUATIONS}
@@ -234,6 +250,11 @@ def analyse(v_target: float = DEFAULT_V_TARGET) -> Analysis:
             victims: dict[tuple[Situation, Combo], str] = {}
             blame: dict[tuple, list] = {}
             initial = set(start)
+            important: dict[int, set] = {}
+            succs: dict[tuple, list] = {}
+            for n_to, ways in preds.items():
+                for n_from, c in ways:
+                    succs.setdefault(n_from, []).append((n_to, c))
             for node in sorted(seen, key=_node_order):
                 sit, _pt = node
                 ok, _v, _a, why = outcome[node]
@@ -246,7 +267,11 @@ def analyse(v_target: float = DEFAULT_V_TARGET) -> Analysis:
                     if ok[j]:
                         continue
                     prio = _priority(sit, combo)
-                    if (node, prio) not in blame:
+                    if prio not in important:
+                        important[prio] = _reachable_through(start, prio, succs)
+                    if node in important[prio]:
+                        blame[(node, prio)] = []
+                    elif (node, prio) not in blame:
                         blame[(node, prio)] = _culprits(node, prio, preds, initial)
                     culprits = blame[(node, prio)]
                     if culprits:
