@@ -67,7 +67,15 @@ def compile_main(argv: list[str], prog: str = "gaitkeeper compile") -> int:
             raise
         print(f"{args.spec}:1:1: error: the spec nests too deeply to compile", file=sys.stderr)
         return 1
-    for warning in compiled.warnings:
+    warnings = list(compiled.warnings)
+    if out.suffix == ".structuredslugs":
+        try:  # what a real SLUGS would not accept in the text (the backend's check)
+            from compiler.structured import slugs_compatibility
+        except ImportError:
+            slugs_compatibility = None
+        if slugs_compatibility is not None:
+            warnings += slugs_compatibility(compiled.structured)
+    for warning in warnings:
         print(warning.render(compiled.sources.get(warning.path)), file=sys.stderr)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
