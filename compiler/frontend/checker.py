@@ -324,13 +324,24 @@ class Checker:
             if letter not in regions:
                 self.error(self.pos(ch), f"region letter {ch} does not occur in the regions layer of '{info.name}'")
                 continue
+            if str(nm) in regions:
+                self.error(self.pos(nm), f"region '{nm}' is already declared in map '{info.name}'")
+                continue
             regions[str(nm)] = regions.pop(letter)
+        # where each name was written: a renamed region at its 'region' item, a named cell at its
+        # 'cell' item, an unrenamed region letter at the map's name
+        written: dict[str, Token] = {}
+        for nm, _ in renames:
+            written.setdefault(str(nm), nm)
+        cell_tokens = {str(sub.children[0]): sub.children[0] for sub in item.children[1:]
+                       if isinstance(sub, Tree) and sub.data == "map_named_cell"}
         for nm, cells in regions.items():
-            self.declare(Sym("region", nm, info.pos if nm not in {str(n) for n, _ in renames}
-                             else self.pos(next(n for n, _ in renames if str(n) == nm)),
-                             value=SetVal(info.ctype, tuple(sorted(cells))), state="done"), name_tok)
+            tok = written.get(nm, name_tok)
+            self.declare(Sym("region", nm, self.pos(tok), value=SetVal(info.ctype, tuple(sorted(cells))),
+                             state="done"), tok)
         for nm, cell in grid.names.items():
-            self.declare(Sym("cell", nm, name_pos.get(nm, info.pos), value=Const(info.ctype, cell)), name_tok)
+            tok = cell_tokens.get(nm, name_tok)
+            self.declare(Sym("cell", nm, self.pos(tok), value=Const(info.ctype, cell)), tok)
         for nm, node in region_terms:
             self.declare(Sym("region", str(nm), self.pos(nm), node=node, path=self.path, value=info), nm)
         self.maps.append(info)
