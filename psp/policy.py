@@ -103,25 +103,30 @@ class KeyframePolicy:
         without a viable choice describe the preferred, rejected candidate).
         Standing + stop ("keep standing") rows are reported ok with v_n = 0 and a zero-length
         step; callers treat them as "no motion"."""
-        arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float))
-                                     for a in (v_c, dy2_c, stance_sign, d, dtheta, dz_foot, c_stop)))
-        vc, dy2, sgn, dd, dth, dz, stop = arrs
+        vc, dy2, sgn, dd, dth, dz, stop = np.broadcast_arrays(
+            *(np.atleast_1d(np.asarray(a, dtype=float)) for a in (v_c, dy2_c, stance_sign, d, dtheta, dz_foot, c_stop)))
+        score, rank = self._scores(vc, dy2, sgn, dd, dth, dz, stop)
+        return self._pick(score, rank, vc, dy2, sgn, dd, dth, dz, stop)
+
+    def _scores(self, vc, dy2, sgn, dd, dth, dz, stop) -> tuple[NDArray, NDArray]:
+        """Preference rank of every candidate velocity (N, C) and the same with inf where the
+        transition is not viable."""
         stop = stop.astype(bool)
         steering = np.abs(dth) > 1e-12
         rank = _preferences(vc, steering, stop, self.v_target)
         col = lambda a: a[:, None]  # noqa: E731
         res = transition(col(vc), col(dy2), col(sgn), col(dd), col(dth), _CANDIDATES[None, :],
                          col(dz), self.omega, self.h_apex)
-        score = np.where(res.viable, rank, np.inf)
+        return np.where(res.viable, rank, np.inf), rank
+
+    def _pick(self, score, rank, vc, dy2, sgn, dd, dth, dz, stop):
         best = np.argmin(score, axis=1)
-        fallback = np.argmin(rank, axis=1)
         rows = np.arange(vc.shape[0])
         ok = np.isfinite(score[rows, best])
-        pick = np.where(ok, best, fallback)
+        pick = np.where(ok, best, np.argmin(rank, axis=1))
         v_n = _CANDIDATES[pick]
         chosen = transition(vc, dy2, sgn, dd, dth, v_n, dz, self.omega, self.h_apex)
-        keep_standing = (vc <= 0.0) & stop
-        ok = ok | keep_standing
+        ok = ok | ((vc <= 0.0) & (stop > 0.0))  # keep standing
         return np.where(ok, v_n, np.nan), ok, chosen
 
     # -- one decision ---------------------------------------------------------------------
@@ -170,13 +175,16 @@ class KeyframePolicy:
         rep = lambda a: np.repeat(a, width)  # noqa: E731
         flat_d = cand.reshape(-1)
         valid = np.isfinite(flat_d)
-        v_n, ok, _ = self.choose(rep(vc), rep(dy2), rep(sgn), np.where(valid, flat_d, 0.3),
-                                 rep(dth), rep(dz), rep(stop))
-        ok = (ok & valid).reshape(n, width)
+        score, rank = self._scores(rep(vc), rep(dy2), rep(sgn), np.where(valid, flat_d, 0.3),
+                                   rep(dth), rep(dz), rep(stop))
+        score = np.where(valid[:, None], score, np.inf)
+        keep = rep((vc <= 0.0) & (stop > 0.0))
+        ok = (np.isfinite(score).any(axis=1) | keep).reshape(n, width) & valid.reshape(n, width)
         first = np.where(ok.any(axis=1), np.argmax(ok, axis=1), 0)
-        d = cand[np.arange(n), first]
-        # the same deterministic choice again for the chosen lengths, to return its step
-        v_n, ok, step = self.choose(vc, dy2, sgn, d, dth, dz, stop)
+        rows = np.arange(n)
+        sel = rows * width + first
+        d = cand[rows, first]
+        v_n, ok, step = self._pick(score[sel], rank[sel], vc, dy2, sgn, d, dth, dz, stop)
         return d, v_n, ok, step
 
     def decide_discrete(self, state: ApexState, action: DiscreteAction) -> Decision:
