@@ -24,10 +24,9 @@ over such clauses splitting into several clauses; every other temporal operator 
 from __future__ import annotations
 
 import difflib
-import itertools
 import re
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 from typing import Any, Callable
@@ -38,7 +37,7 @@ from compiler.diagnostics import Diagnostic, SpecError
 from compiler.frontend import formula as fm
 from compiler.frontend.parser import parse_text
 from compiler.frontend.types import (
-    BOOL, ERR, _Err, AmbiguousEnum, CasesT, CellType, Const, EnumType, IntType, LinT, OpaqueT, SetType,
+    BOOL, ERR, _Err, AmbiguousEnum, CasesT, CellType, Const, EnumType, IntType, LinT, OpaqueT,
     SetVal, Term, VarInfo, VarT, same_family,
 )
 
