@@ -20,6 +20,8 @@ import os
 import subprocess
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from functools import lru_cache
 from pathlib import Path
 from typing import Callable
@@ -117,16 +119,20 @@ def _render_chunk(job):
     for qpos, mocap, cam in zip(*job):
         _D.qpos[:] = qpos
         _D.mocap_pos[_W.obstacle_mocap] = mocap
-        mujoco.mj_kinematics(_W.model, _D)
+        mujoco.mj_forward(_W.model, _D)  # also places the lights (mj_camlight), not just the bodies
         _CAM.lookat[:] = cam[:3]
         _CAM.distance, _CAM.azimuth, _CAM.elevation = cam[3], cam[4], cam[5]
+        # twice: one update of the abstract scene depends slightly on the previous frame's
+        # (faint differences in the far floor), so a frame would depend on which worker
+        # rendered what before it; the second update depends on this frame only
+        _R.update_scene(_D, _CAM, _OPT)
         _R.update_scene(_D, _CAM, _OPT)
         out.append(_R.render().tobytes())
     return out
 
 
-def render_video(world, anim, path: Path, *, width: int = 640, height: int = 480, fps: float = 20.0,
-                 max_frames: int = 720, workers: int = 2, backend: str | None = None,
+def render_video(world, anim, path: Path, *, width: int = 640, height: int = 480, fps: float = 15.0,
+                 max_frames: int = 450, workers: int = 2, backend: str | None = None,
                  progress: Callable[[int, int], None] | None = None) -> dict:
     """Render the :class:`~sim.cassie.Animation` ``anim`` of ``world`` to an MP4 at ``path``.
 
@@ -162,13 +168,30 @@ def render_video(world, anim, path: Path, *, width: int = 640, height: int = 480
     done = 0
     init = (terrain_to_dict(world.terrain), str(world.cassie_xml), (width, height), backend)
     ctx = mp.get_context("spawn")
-    with ctx.Pool(max(1, workers), initializer=_worker_init, initargs=init) as pool:
-        for images in pool.imap(_render_chunk, jobs):
-            for img in images:
-                writer.send(img)
-            done += len(images)
-            if progress is not None:
-                progress(done, frames)
+    # spawned children read MUJOCO_GL when they first import mujoco, which may happen before
+    # _worker_init runs (when they re-import the parent's main module), so set it in the
+    # environment they inherit
+    saved = {k: os.environ.get(k) for k in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
+    os.environ["MUJOCO_GL"] = os.environ["PYOPENGL_PLATFORM"] = backend
+    # ProcessPoolExecutor (not multiprocessing.Pool): a worker that dies raises
+    # BrokenProcessPool here instead of being respawned forever.
+    with ProcessPoolExecutor(max(1, workers), mp_context=ctx, initializer=_worker_init, initargs=init) as pool:
+        try:
+            for images in pool.map(_render_chunk, jobs):
+                for img in images:
+                    writer.send(img)
+                done += len(images)
+                if progress is not None:
+                    progress(done, frames)
+        except BrokenProcessPool as exc:
+            writer.close()
+            raise RuntimeError(f"a rendering process died ({exc})") from None
+        finally:
+            for k, v in saved.items():
+                if v is None:
+                    os.environ.pop(k, None)
+                else:
+                    os.environ[k] = v
     writer.close()
     seconds = time.perf_counter() - start
     return {"path": str(path), "frames": frames, "fps": fps, "speedup": speedup, "backend": backend,
@@ -358,8 +381,8 @@ def trajectory_figure(terrain: Terrain, plan: MotionPlan, path: Path, *, anim=No
 
 
 def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool = True,
-               ik_options=None, width: int = 640, height: int = 480, fps: float = 20.0,
-               max_frames: int = 720, workers: int = 2, cassie_xml: Path | None = None,
+               ik_options=None, width: int = 640, height: int = 480, fps: float = 15.0,
+               max_frames: int = 450, workers: int = 2, cassie_xml: Path | None = None,
                progress: bool = False) -> dict:
     """Turn a plan into checks and pictures under ``out_dir`` (contract C6).
 

@@ -205,7 +205,7 @@ def build_world(terrain: Terrain, cassie_xml: Path | None = None, *,
     for k, (r, c) in enumerate(terrain.goals):
         x, y = terrain.cell_center((r, c))
         _box(world, f"goal{k}", (x, y, terrain.ground[r][c] + 0.002), (0.4 * s, 0.4 * s, 0.002),
-             [0.15, 0.7, 0.2, 0.6], collide=False)
+             [0.2, 0.55, 0.25, 1.0], collide=False)  # opaque: transparent geoms are depth-sorted, which made frames depend on the previous one
 
     # The mobile robot: a mocap body (kinematic, placed by data.mocap_pos), a cylinder with a cap.
     obstacle_height = 0.6

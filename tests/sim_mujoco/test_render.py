@@ -51,7 +51,8 @@ def test_render_run_without_a_model_still_draws(tmp_path, scenario):
 
 
 def test_tiny_video_is_deterministic(tmp_path, world, scenario):
-    """Three 160x120 frames rendered twice give byte-identical MP4s (skips without GL)."""
+    """Eight 160x120 frames rendered by one process and by two give byte-identical MP4s
+    (skips without GL)."""
     from sim.cassie import IKOptions, animate
     from sim.render import choose_gl_backend, render_video
 
@@ -60,15 +61,15 @@ def test_tiny_video_is_deterministic(tmp_path, world, scenario):
         pytest.skip("no headless GL backend (egl, osmesa)")
     terrain, plan = scenario
     anim = animate(world, plan, IKOptions(rate=2.0))
-    anim.times, anim.qpos, anim.mocap, anim.com = anim.times[:3], anim.qpos[:3], anim.mocap[:3], anim.com[:3]
+    anim.times, anim.qpos, anim.mocap, anim.com = anim.times[:8], anim.qpos[:8], anim.mocap[:8], anim.com[:8]
     infos = [render_video(world, anim, tmp_path / f"v{i}.mp4", width=160, height=120, fps=2.0,
-                          workers=1, backend=backend) for i in range(2)]
-    assert infos[0]["frames"] == 3
+                          workers=1 + i, backend=backend) for i in range(2)]
+    assert infos[0]["frames"] == 8
     assert _sha(tmp_path / "v0.mp4") == _sha(tmp_path / "v1.mp4")
     import imageio_ffmpeg
 
     reader = imageio_ffmpeg.read_frames(str(tmp_path / "v0.mp4"))
     meta = next(reader)
     frames = [np.frombuffer(f, dtype=np.uint8) for f in reader]
-    assert meta["size"] == (160, 120) and len(frames) == 3
+    assert meta["size"] == (160, 120) and len(frames) == 8
     assert frames[0].std() > 5  # not a blank image
