@@ -236,37 +236,90 @@ def uncovered_move(clauses: Clauses, bits: Sequence[str],
     return None
 
 
-def evaluate_masks(formulas: Sequence[Formula], masks: Mapping[str, int], full: int) -> list[int]:
-    """Evaluate ``formulas`` on many assignments at once: ``masks[b]`` has bit k set when
-    bit ``b`` is true in assignment k, ``full`` has every assignment's bit set. Returns one
-    mask per formula (bit k set when it holds in assignment k). One walk of the shared DAG
-    serves all assignments (bit-parallel evaluation with Python integers)."""
-    memo: dict[Formula, int] = {}
-    out = []
+def _topological(formulas: Sequence[Formula]) -> list[Formula]:
+    """The nodes of the DAG of ``formulas``, children before parents, each once."""
+    order: list[Formula] = []
+    done: set[Formula] = set()
     for f in formulas:
         stack: list[tuple[Formula, bool]] = [(f, False)]
         while stack:
             node, ready = stack.pop()
-            if node in memo:
+            if node in done:
                 continue
-            op = node.op
-            if op == "const":
-                memo[node] = full if node.value else 0
-            elif op == "var":
-                memo[node] = masks[node.name]  # type: ignore[index]
-            elif not ready:
-                stack.append((node, True))
-                stack.extend((a, False) for a in node.args if a not in memo)
-            elif op == "not":
-                memo[node] = full ^ memo[node.args[0]]
-            elif op == "and":
-                memo[node] = memo[node.args[0]] & memo[node.args[1]]
-            elif op == "or":
-                memo[node] = memo[node.args[0]] | memo[node.args[1]]
+            if ready or not node.args:
+                done.add(node)
+                order.append(node)
             else:
-                memo[node] = memo[node.args[0]] ^ memo[node.args[1]]
-        out.append(memo[f])
-    return out
+                stack.append((node, True))
+                stack.extend((a, False) for a in node.args if a not in done)
+    return order
+
+
+_COMPILED: dict[tuple[Formula, ...], object] = {}
+_COMPILED_LIMIT = 20000
+
+
+def _compile(formulas: tuple[Formula, ...]):
+    """A Python function ``(masks, full) -> list[int]`` that evaluates ``formulas``
+    bit-parallel: the DAG written out as straight-line code, one local per node (the
+    interpreter then runs one bytecode per operator instead of a generic walk)."""
+    order = _topological(formulas)
+    name = {node: f"v{i}" for i, node in enumerate(order)}
+    lines = ["def _f(m, full):"]
+    for node in order:
+        op, v = node.op, name[node]
+        if op == "const":
+            lines.append(f" {v} = full" if node.value else f" {v} = 0")
+        elif op == "var":
+            lines.append(f" {v} = m[{node.name!r}]")
+        elif op == "not":
+            lines.append(f" {v} = full ^ {name[node.args[0]]}")
+        else:
+            sym = {"and": "&", "or": "|", "xor": "^"}[op]
+            lines.append(f" {v} = {name[node.args[0]]} {sym} {name[node.args[1]]}")
+    lines.append(f" return [{', '.join(name[f] for f in formulas)}]")
+    scope: dict = {}
+    exec(compile("\n".join(lines), "<formula>", "exec"), scope)  # noqa: S102 - code built from our own DAG
+    return scope["_f"]
+
+
+def evaluate_masks(formulas: Sequence[Formula], masks: Mapping[str, int], full: int) -> list[int]:
+    """Evaluate ``formulas`` on many assignments at once: ``masks[b]`` has bit k set when
+    bit ``b`` is true in assignment k, ``full`` has every assignment's bit set. Returns one
+    mask per formula (bit k set when it holds in assignment k). One pass over the shared
+    DAG serves all assignments (bit-parallel evaluation with Python integers); the pass is
+    compiled to straight-line code once per distinct tuple of formulas and reused."""
+    key = tuple(formulas)
+    fn = _COMPILED.get(key)
+    if fn is None:
+        if len(_COMPILED) >= _COMPILED_LIMIT:
+            _COMPILED.clear()
+        # Compiling costs about ten walks: walk on first use, compile on the second.
+        _COMPILED[key] = _walk
+        return _walk(key, masks, full)
+    if fn is _walk:
+        fn = _COMPILED[key] = _compile(key)
+    return fn(masks, full)  # type: ignore[operator]
+
+
+def _walk(formulas: Sequence[Formula], masks: Mapping[str, int], full: int) -> list[int]:
+    """:func:`evaluate_masks` by walking the DAG (no compilation)."""
+    memo: dict[Formula, int] = {}
+    for node in _topological(formulas):
+        op = node.op
+        if op == "const":
+            memo[node] = full if node.value else 0
+        elif op == "var":
+            memo[node] = masks[node.name]  # type: ignore[index]
+        elif op == "not":
+            memo[node] = full ^ memo[node.args[0]]
+        elif op == "and":
+            memo[node] = memo[node.args[0]] & memo[node.args[1]]
+        elif op == "or":
+            memo[node] = memo[node.args[0]] | memo[node.args[1]]
+        else:
+            memo[node] = memo[node.args[0]] ^ memo[node.args[1]]
+    return [memo[f] for f in formulas]
 
 
 def _pattern(i: int, m: int) -> int:

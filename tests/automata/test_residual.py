@@ -50,10 +50,11 @@ def test_masks_counts_and_missing_moves_agree_with_brute_force(seed):
     truth = [all(evaluate(c, e) for c in clauses) for e in envs]
     masks = {b: sum(1 << k for k, e in enumerate(envs) if e[b]) for b in BITS}
     full = (1 << len(envs)) - 1
-    got = full
-    for m in evaluate_masks(clauses, masks, full):
-        got &= m
-    assert [bool(got >> k & 1) for k in range(len(envs))] == truth
+    for _ in range(3):  # walked on first use, compiled to straight-line code afterwards
+        got = full
+        for m in evaluate_masks(clauses, masks, full):
+            got &= m
+        assert [bool(got >> k & 1) for k in range(len(envs))] == truth
     residual = restrict_all(clauses, {})
     for direct in (0, 2, 14):
         assert count_models(residual, BITS, direct) == sum(truth)
