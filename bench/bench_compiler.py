@@ -6,13 +6,15 @@
    ``slugs/build/slugs`` (skipped with a note when it is not built) and the verdict is compared
    with ``expected.tsv`` (SLUGS's own). Files whose reference time exceeds ``--budget``
    seconds (default 30, or $BENCH_COMPILER_BUDGET) are skipped and named.
-3. The paper's coarse spec lowered by us is compared, formula by formula, with the authors'
-   own SLUGS compilation (``Belief_Evasion_coarse_cdc_map.slugsin``) by BDD equivalence
-   (the ``dd`` package), so "semantics equal to SLUGS's compiler" is checked, not assumed.
-4. Speed: parse+lower of the paper's coarse spec (195 KB), best of 5, against a baseline
-   measured in the same run: SLUGS's own Python compiler when ``/work/refslugs`` (or
-   ``$SLUGS_COMPILER``) provides ``compiler.py`` and a Python 2, else only our time beside
-   the 1 s target of issue 4, and the time the C2 reader takes to read our output.
+3. Semantics equal to SLUGS's compiler, checked, not assumed: each lowered file is compared
+   formula by formula, by BDD equivalence (the ``dd`` package), with the output of SLUGS's
+   own structuredslugs compiler when one is present (``$SLUGS_COMPILER``, else
+   ``../refslugs/bin/compile-structuredslugs``), and the paper's coarse spec also with the
+   authors' published compilation (``Belief_Evasion_coarse_cdc_map.slugsin``).
+4. Speed: parse+lower of the paper's coarse spec (195 KB), best of 5 (wall and CPU time),
+   against SLUGS's compiler on the same file in the same run when present, else beside the
+   1 s target of issue 4; the pass/fail check uses CPU time (the wall clock depends on the
+   machine's load).
 """
 
 from __future__ import annotations
@@ -147,26 +149,30 @@ def _time_ours(path: Path, repeats: int = 5) -> tuple[float, float]:
     return best, cpu
 
 
-def _slugs_compiler_baseline(path: Path) -> tuple[float, str] | None:
-    """Time SLUGS's own structuredslugs compiler on ``path`` if one is available here."""
-    candidates = [os.environ.get("SLUGS_COMPILER", ""),
-                  "/work/refslugs/tools/StructuredSlugsParser/compiler.py"]
-    script = next((c for c in candidates if c and Path(c).is_file()), None)
-    python2 = next((p for p in ("python2", "python2.7") if _which(p)), None)
-    if script is None or python2 is None:
-        return None
+def slugs_compiler() -> list[str] | None:
+    """The command of SLUGS's own structuredslugs compiler, if one is present here."""
+    env = os.environ.get("SLUGS_COMPILER")
+    if env:
+        return env.split()
+    wrapper = REPO.parent / "refslugs" / "bin" / "compile-structuredslugs"
+    if wrapper.is_file() and os.access(wrapper, os.X_OK):
+        return [str(wrapper)]
+    script = REPO.parent / "refslugs" / "slugs" / "tools" / "StructuredSlugsParser" / "compiler.py"
+    if script.is_file():
+        return ["python3", str(script)]
+    return None
+
+
+def run_slugs_compiler(command: list[str], path: Path, timeout: float = 600) -> tuple[str, float] | None:
+    """(slugsin text, seconds) from SLUGS's compiler on ``path``, or None if it failed."""
     start = time.perf_counter()
-    proc = subprocess.run([python2, script, str(path)], capture_output=True, text=True, timeout=600)
-    elapsed = time.perf_counter() - start
-    if proc.returncode != 0:
+    try:
+        proc = subprocess.run(command + [str(path)], capture_output=True, text=True, timeout=timeout)
+    except (OSError, subprocess.TimeoutExpired):
         return None
-    return elapsed, f"{python2} {script}"
-
-
-def _which(name: str) -> bool:
-    from shutil import which
-
-    return which(name) is not None
+    if proc.returncode != 0 or "[INPUT]" not in proc.stdout:
+        return None
+    return proc.stdout, time.perf_counter() - start
 
 
 def main(args=None) -> int:
@@ -228,19 +234,39 @@ def main(args=None) -> int:
         print(f"  verdicts: {agree} agree, {disagree} differ, {skipped} skipped for time")
         status = status or (1 if disagree else 0)
 
-    print("-- 3. paper coarse spec: ours vs the authors' SLUGS compilation, BDD equivalence per formula")
-    ref_path = CORPUS / f"{COARSE}.slugsin"
-    if f"{COARSE}.structuredslugs" in lowered and ref_path.is_file():
-        try:
+    print("-- 3. semantics: ours vs SLUGS's compilations, BDD equivalence per formula")
+    command = slugs_compiler()
+    baseline_seconds = None
+    try:
+        import dd  # noqa: F401
+        have_dd = True
+    except ImportError:
+        have_dd = False
+        print("  skipped: the dd package is not installed")
+    if have_dd and command is None:
+        print("  no SLUGS structuredslugs compiler here ($SLUGS_COMPILER or ../refslugs): only the paper's file")
+    if have_dd:
+        for key, text in lowered.items():
+            if command is None:
+                break
+            ref = run_slugs_compiler(command, CORPUS / key)
+            if ref is None:
+                print(f"  {key}: SLUGS's compiler failed; not compared")
+                continue
+            if key == f"{COARSE}.structuredslugs":
+                baseline_seconds = ref[1]
+            compared, bad, notes = bdd_mismatches(ref[0], text)
+            print(f"  {key}: {compared} formulas, {bad} differ from SLUGS's compiler "
+                  f"(its output {len(ref[0])} bytes, ours {len(text)}; it took {ref[1]:.2f} s)"
+                  + "".join(f"\n    {n}" for n in notes[:10]))
+            status = status or (1 if bad else 0)
+        ref_path = CORPUS / f"{COARSE}.slugsin"
+        if f"{COARSE}.structuredslugs" in lowered and ref_path.is_file():
             compared, bad, notes = bdd_mismatches(ref_path.read_text(encoding="utf-8"),
                                                   lowered[f"{COARSE}.structuredslugs"])
-            print(f"  {compared} formulas compared, {bad} differ" + "".join(f"\n    {n}" for n in notes[:10]))
+            print(f"  {COARSE}: {compared} formulas, {bad} differ from the authors' published .slugsin"
+                  + "".join(f"\n    {n}" for n in notes[:10]))
             status = status or (1 if bad else 0)
-        except ImportError:
-            print("  skipped: the dd package is not installed")
-        size_ref = ref_path.stat().st_size
-        size_ours = len(lowered[f"{COARSE}.structuredslugs"].encode())
-        print(f"  size: ours {size_ours} bytes, SLUGS's {size_ref} bytes (ratio {size_ours / size_ref:.2f})")
 
     print("-- 4. speed: parse + lower of the paper's coarse spec (195 KB), best of 5")
     coarse = CORPUS / f"{COARSE}.structuredslugs"
@@ -249,13 +275,16 @@ def main(args=None) -> int:
     start = time.perf_counter()
     parse_slugsin(lowered.get(f"{COARSE}.structuredslugs", ""), "x.slugsin")
     reader = time.perf_counter() - start
-    baseline = _slugs_compiler_baseline(coarse)
-    if baseline is not None:
-        print(f"  ours {ours:.3f} s; SLUGS's compiler ({baseline[1]}) {baseline[0]:.3f} s; "
-              f"speed-up {baseline[0] / ours:.1f}x")
+    if baseline_seconds is None and command is not None:
+        ref = run_slugs_compiler(command, coarse)
+        baseline_seconds = ref[1] if ref else None
+    if baseline_seconds is not None:
+        print(f"  ours {ours:.3f} s wall, {ours_cpu:.3f} s CPU; SLUGS's compiler {baseline_seconds:.3f} s wall "
+              f"(same run): ours is {baseline_seconds / ours:.1f}x faster (target < 1 s CPU: "
+              f"{'met' if ours_cpu < 1 else 'MISSED'})")
     else:
         print(f"  ours {ours:.3f} s wall, {ours_cpu:.3f} s CPU (target < 1 s: {'met' if ours_cpu < 1 else 'MISSED'}; "
-              f"ratio to target {ours / 1.0:.2f}); no SLUGS compiler with a Python 2 here for a baseline")
+              f"ratio to target {ours / 1.0:.2f}); no SLUGS compiler here for a baseline")
     print(f"  for scale, reading our output back with the C2 reader takes {reader:.3f} s "
           f"(ours/reader {ours / reader:.2f})")
     status = status or (0 if ours_cpu < 1 else 1)  # CPU time: the wall clock depends on the load

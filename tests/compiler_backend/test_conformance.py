@@ -68,3 +68,23 @@ def test_small_corpus_verdicts_through_our_synthesizer(corpus):
         assert run_synthesizer(OUR_SLUGS, text, timeout=60) == row["verdict"], path.name
         checked += 1
     assert checked >= 8
+
+
+def test_small_corpus_equals_slugs_own_compiler(corpus):
+    """Formula by formula, BDD-equivalent to what SLUGS's own structuredslugs compiler
+    writes (when one is present: $SLUGS_COMPILER or ../refslugs)."""
+    pytest.importorskip("dd")
+    command = bench.slugs_compiler()
+    if command is None:
+        pytest.skip("no SLUGS structuredslugs compiler ($SLUGS_COMPILER or ../refslugs)")
+    rows = expected_rows(corpus)
+    checked = 0
+    for path in structured_files(corpus):
+        if rows[str(path.relative_to(corpus))]["reference_seconds"] > 1.0:
+            continue
+        ref = bench.run_slugs_compiler(command, path, timeout=120)
+        assert ref is not None, f"SLUGS's compiler failed on {path.name}"
+        compared, bad, notes = bdd_mismatches(ref[0], lower_file(path)[0])
+        assert compared > 0 and bad == 0, (path.name, notes[:5])
+        checked += 1
+    assert checked >= 8
