@@ -24,6 +24,7 @@ import json
 import os
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -138,7 +139,6 @@ def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path | 
         raise SynthError(f"cannot run {binary}: {exc.strerror or exc}") from None
     out_chunks: list[str] = []
     err_chunks: list[str] = []
-    import threading
 
     def pump(stream, sink):
         for chunk in iter(lambda: stream.read(65536), ""):

@@ -19,6 +19,10 @@ from __future__ import annotations
 import itertools
 import json
 
+from compiler.automata import canonical as _canonical
+from compiler.automata.loading import from_slugsin_text
+from compiler.automata.model import from_slugs_json
+from compiler.automata.strategy import mark_initial
 from compiler.slugsin_reader import TRUE, SlugsinSpec, evaluate
 
 
@@ -145,11 +149,6 @@ def synthesize(spec: SlugsinSpec) -> str | None:
 
 
 # -- helpers for the automata tests ----------------------------------------------------
-
-from compiler.automata import canonical as _canonical  # noqa: E402
-from compiler.automata.loading import from_slugsin_text  # noqa: E402
-from compiler.automata.model import from_slugs_json  # noqa: E402
-from compiler.automata.strategy import mark_initial  # noqa: E402
 
 
 def good_automaton(text: str, name: str = "test"):
