@@ -24,9 +24,7 @@ over such clauses splitting into several clauses; every other temporal operator 
 from __future__ import annotations
 
 import difflib
-import re
 import sys
-from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 from typing import Any, Callable
@@ -35,73 +33,28 @@ from lark import Token, Tree
 
 from compiler.diagnostics import Diagnostic, SpecError
 from compiler.frontend import formula as fm
+from compiler.frontend.builtins import BUILTINS, Builtins
+from compiler.frontend.common import CELL_NAME as _CELL_NAME, ClauseOut, MapInfo, Pos, Sym
+from compiler.frontend.common import describe as _describe, line_col as _line_col
+from compiler.frontend.expansion import MAX_EXPANSION, Expansion  # noqa: F401  (re-exported)
+from compiler.frontend.mapblocks import MapBlocks
 from compiler.frontend.parser import parse_text
 from compiler.frontend.types import (
     BOOL, ERR, _Err, AmbiguousEnum, CasesT, CellType, Const, EnumType, IntType, LinT, OpaqueT,
     SetVal, Term, VarInfo, VarT, same_family,
 )
 
-Pos = tuple[str, int, int]
-
 #: Python recursion limit while checking (deeply nested expressions recurse).
 RECURSION_LIMIT = 20_000
 
-#: Largest number of variable-value combinations one expression may be expanded over.
-MAX_EXPANSION = 400_000
-
-BUILTINS = {
-    "adjacent": "adjacent(a, b)", "distance": "distance(a, b)", "row": "row(a)", "col": "col(a)",
-    "height": "height(a)", "visible": "visible(a, b) or visible(a, b, range)",
-    "rows": "rows(first, last)", "cols": "cols(first, last)", "block": "block(corner, corner)",
-    "cells": "cells(map)", "free": "free(map)", "obstacles": "obstacles(map)",
-    "neighbours": "neighbours(cell)",
-    "may_be_at": "may_be_at(belief, cell)", "may_reach": "may_reach(belief, cell)",
-    "closest_within": "closest_within(belief, distance)", "seen": "seen(belief)",
-}
 _BELIEF_PREDICATES = ("may_be_at", "may_reach", "closest_within", "seen")
-_CELL_NAME = re.compile(r"^r(\d+)c(\d+)$")
 _TEMPORAL = ("always", "eventually", "initially")
 #: Words the structuredslugs reader reserves (compiler.structured.RESERVED); variables keep
 #: their names in the output, so they cannot be used.
 _STRUCTURED_RESERVED = frozenset({"TRUE", "FALSE", "X", "F", "G", "U", "W"})
 
 
-@dataclass(eq=False)
-class Sym:
-    """A global name: ``kind`` in const, define, var, type, enumval, map, cell, region, belief."""
-
-    kind: str
-    name: str
-    pos: Pos
-    node: Any = None
-    value: Any = None
-    state: str = ""          # "" | "busy" | "done" for lazily evaluated symbols
-    path: str = ""
-    params: tuple[str, ...] | None = None
-
-
-@dataclass(eq=False)
-class MapInfo:
-    name: str
-    grid: Any
-    pos: Pos
-    visibility_range: float | None = None
-    ctype: CellType | None = None
-    exact_heights: dict | None = None
-
-
-@dataclass
-class ClauseOut:
-    section: str
-    node: fm.Node
-    origin: Pos
-
-
-class _Fatal(Exception):
-    """Stops checking a file set that cannot be read at all."""
-
-
-class Checker:
+class Checker(MapBlocks, Builtins, Expansion):
     """One compilation: collects diagnostics, symbols, variables and clauses."""
 
     def __init__(self) -> None:
@@ -243,158 +196,6 @@ class Checker:
                     continue
                 seen.add(str(tok))
                 self.declare(Sym("enumval", str(tok), self.pos(tok), value=((enum, i),)), tok)
-
-    # ------------------------------------------------------------------ maps
-    def build_map(self, item: Tree) -> None:
-        from compiler import maps as gm
-
-        name_tok = item.children[0]
-        info = MapInfo(str(name_tok), None, self.pos(name_tok))
-        self.declare(Sym("map", info.name, info.pos, value=info), name_tok)
-        layout = heights = regions_rows = None
-        cell_size = 1.0
-        legend: dict[str, float] = {str(d): float(d) for d in range(10)}
-        legend["#"] = 0.0          # walls may be drawn in the height layer too
-        renames: list[tuple[Token, Token]] = []
-        region_terms: list[tuple[Token, Tree]] = []
-        names: dict[str, Any] = {}
-        name_pos: dict[str, Pos] = {}
-        for sub in item.children[1:]:
-            kind = sub.data
-            if kind == "map_cell_size":
-                cell_size = float(self.number(sub.children[0]))
-            elif kind == "map_layout":
-                layout = sub.children
-            elif kind == "map_heights":
-                heights = sub.children
-            elif kind == "map_regions":
-                regions_rows = sub.children
-            elif kind == "map_height":
-                word, chtok, value = sub.children
-                ch = str(chtok)[1:-1]
-                if str(word) != "height":
-                    self.error(self.pos(word), f"unexpected '{word}' in a map block; expected cell_size, layout, "
-                                               "heights, height, regions, region, cell or visibility_range")
-                elif len(ch) != 1:
-                    self.error(self.pos(chtok), "a height legend entry names one character, e.g. height \"1\" = 0.3")
-                else:
-                    legend[ch] = float(self.number(value))
-            elif kind == "map_range":
-                info.visibility_range = self.number(sub.children[0])
-            elif kind == "map_region":
-                target = sub.children[1]
-                if isinstance(target, Token) and target.type == "STRING":
-                    renames.append((sub.children[0], target))
-                else:
-                    region_terms.append((sub.children[0], target))
-            elif kind == "map_named_cell":
-                nm, target = sub.children
-                name_pos[str(nm)] = self.pos(nm)
-                if target.type == "STRING":
-                    names[str(nm)] = str(target)[1:-1]
-                else:
-                    m = _CELL_NAME.match(str(target))
-                    if m is None:
-                        self.error(self.pos(target), f"expected a cell such as r1c2 or a layout mark in quotes, found '{target}'")
-                        continue
-                    names[str(nm)] = (int(m.group(1)), int(m.group(2)))
-        if layout is None:
-            self.error(info.pos, f"map '{info.name}' has no layout")
-            self.broken_maps = True
-            return
-        try:
-            grid = gm.GridMap.from_ascii([str(t)[1:-1] for t in layout], cell_size=cell_size,
-                                         origin=self.origin(layout, gm))
-            if heights is not None:
-                grid = grid.with_heights([str(t)[1:-1] for t in heights], legend, origin=self.origin(heights, gm))
-            if regions_rows is not None:
-                grid = grid.with_regions([str(t)[1:-1] for t in regions_rows], origin=self.origin(regions_rows, gm))
-            if names:
-                grid = grid.with_names(names, positions=name_pos)
-        except SpecError as exc:
-            self.diags.extend(exc.diagnostics)
-            self.broken_maps = True
-            return
-        info.grid = grid
-        info.ctype = CellType(info.name, info)
-        regions = dict(grid.regions)
-        for nm, ch in renames:
-            letter = str(ch)[1:-1]
-            if letter not in regions:
-                self.error(self.pos(ch), f"region letter {ch} does not occur in the regions layer of '{info.name}'")
-                continue
-            if str(nm) in regions:
-                self.error(self.pos(nm), f"region '{nm}' is already declared in map '{info.name}'")
-                continue
-            regions[str(nm)] = regions.pop(letter)
-        # where each name was written: a renamed region at its 'region' item, a named cell at its
-        # 'cell' item, an unrenamed region letter at the map's name
-        written: dict[str, Token] = {}
-        for nm, _ in renames:
-            written.setdefault(str(nm), nm)
-        cell_tokens = {str(sub.children[0]): sub.children[0] for sub in item.children[1:]
-                       if isinstance(sub, Tree) and sub.data == "map_named_cell"}
-        for nm, cells in regions.items():
-            tok = written.get(nm, name_tok)
-            self.declare(Sym("region", nm, self.pos(tok), value=SetVal(info.ctype, tuple(sorted(cells))),
-                             state="done"), tok)
-        for nm, cell in grid.names.items():
-            tok = cell_tokens.get(nm, name_tok)
-            self.declare(Sym("cell", nm, self.pos(tok), value=Const(info.ctype, cell)), tok)
-        for nm, node in region_terms:
-            self.declare(Sym("region", str(nm), self.pos(nm), node=node, path=self.path, value=info), nm)
-        self.maps.append(info)
-
-    def origin(self, rows, gm):
-        return gm.Origin(self.path, tuple((t.line, t.column + 1) for t in rows))
-
-    def number(self, node) -> Fraction:
-        if isinstance(node, Tree):
-            value = self.number(node.children[0])
-            return -value if node.data == "neg_number" else value
-        return Fraction(str(node))
-
-    def finish_maps(self) -> None:
-        """Evaluate region terms and store every region in its map's GridMap."""
-        from dataclasses import replace
-
-        for sym in list(self.globals.values()):
-            if sym.kind == "region" and sym.node is not None:
-                self.region_value(sym)
-        for info in self.maps:
-            regions = dict(info.grid.regions)
-            for sym in self.globals.values():
-                if sym.kind == "region" and isinstance(sym.value, SetVal) and \
-                        isinstance(sym.value.elem, CellType) and sym.value.elem.grid is info:
-                    regions[sym.name] = frozenset(sym.value.values)
-            info.grid = replace(info.grid, regions=regions)
-
-    def region_value(self, sym: Sym):
-        if sym.state == "done":
-            return sym.value
-        if sym.state == "busy":
-            return self.error(sym.pos, f"region '{sym.name}' is defined in terms of itself")
-        sym.state = "busy"
-        saved, self.path = self.path, sym.path
-        value = self.ev(sym.node, {})
-        self.path = saved
-        info = sym.value
-        if value is not ERR and not (isinstance(value, SetVal) and isinstance(value.elem, CellType)):
-            value = self.error(self.pos(sym.node), f"region '{sym.name}' must be a set of cells")
-        elif value is not ERR and value.elem.grid is not info:
-            value = self.error(self.pos(sym.node), f"region '{sym.name}' holds cells of another map")
-        sym.value, sym.state = value, "done"
-        return value
-
-    def the_map(self, where) -> MapInfo | None:
-        good = [m for m in self.maps if m.grid is not None]
-        if len(good) == 1:
-            return good[0]
-        if not good:
-            self.error(where, "no map is declared")
-        else:
-            self.error(where, "several maps are declared: name the map, e.g. free(" + good[0].name + ")")
-        return None
 
     # ------------------------------------------------------------------ variables
     def declare_variables(self) -> None:
@@ -1017,12 +818,6 @@ class Checker:
             return True
         return same_family(a, b)
 
-    def builtin_region(self, name: str, info: MapInfo) -> SetVal:
-        grid = info.grid
-        cells = {"cells": grid.cells, "free": grid.free_cells,
-                 "obstacles": tuple(sorted(grid.obstacles))}[name]
-        return SetVal(info.ctype, tuple(cells))
-
     # ---- comparisons and arithmetic
     def ev_cmp(self, t, env):
         a = self.ev(t.children[0], env)
@@ -1288,251 +1083,7 @@ class Checker:
         self.expanding.pop()
         return value
 
-    def cell_arg(self, v, t, i):
-        if isinstance(v, Term) and isinstance(v.type, CellType):
-            return v
-        return self.error(self.pos(t.children[i + 1]), f"expected a cell, found {_describe(v)}")
-
-    def builtin(self, name: str, args: list, t):
-        arity = {"adjacent": (2,), "distance": (2,), "row": (1,), "col": (1,), "height": (1,),
-                 "visible": (2, 3), "rows": (2,), "cols": (2,), "block": (2,), "cells": (1,),
-                 "free": (1,), "obstacles": (1,), "neighbours": (1,)}[name]
-        if len(args) not in arity:
-            return self.error(self.pos(t.children[0]), f"{BUILTINS[name]} takes {' or '.join(map(str, arity))} "
-                                                       f"argument(s), {len(args)} given")
-        if name in ("cells", "free", "obstacles"):
-            tok = t.children[1]
-            sym = self.globals.get(str(tok)) if isinstance(tok, Tree) and tok.data == "name" else None
-            if sym is None or sym.kind != "map":
-                return self.error(self.pos(tok), f"{name}() takes the name of a map")
-            return self.builtin_region(name, sym.value) if sym.value.grid is not None else ERR
-        if name in ("rows", "cols"):
-            info = self.the_map(self.pos(t.children[0]))
-            lo, hi = (self.const_of(a, t, i, IntType) for i, a in enumerate(args))
-            if info is None or lo is ERR or hi is ERR:
-                return ERR
-            grid = info.grid
-            cells = [c for c in grid.cells if lo <= (c[0] if name == "rows" else c[1]) <= hi]
-            return SetVal(info.ctype, tuple(cells))
-        if name == "neighbours":
-            cell = self.const_of(args[0], t, 0, CellType)
-            if cell is ERR:
-                return ERR
-            info = args[0].type.grid
-            return SetVal(info.ctype, tuple(sorted(info.grid.neighbours(cell, free_only=True))))
-        if name == "block":
-            a, b = (self.const_of(x, t, i, CellType) for i, x in enumerate(args))
-            if a is ERR or b is ERR:
-                return ERR
-            info = args[0].type.grid
-            r0, r1 = sorted((a[0], b[0]))
-            c0, c1 = sorted((a[1], b[1]))
-            return SetVal(info.ctype, tuple(c for c in info.grid.cells if r0 <= c[0] <= r1 and c0 <= c[1] <= c1))
-        cells = [self.cell_arg(a, t, i) for i, a in enumerate(args[:2] if name in ("adjacent", "distance", "visible") else args[:1])]
-        if ERR in cells:
-            return ERR
-        grids = {id(c.type.grid) for c in cells}
-        if len(grids) > 1:
-            return self.error(self.pos(t), f"{name}() of cells of different maps")
-        info = cells[0].type.grid
-        grid = info.grid
-        if name == "adjacent":
-            return self.lift(cells, lambda a, b: grid.adjacent(a, b), BOOL, t)
-        if name == "distance":
-            return self.lift(cells, lambda a, b: grid.distance(a, b), IntType(0, grid.rows + grid.cols), t)
-        if name == "row":
-            return self.lift(cells, lambda a: a[0], IntType(0, grid.rows - 1), t)
-        if name == "col":
-            return self.lift(cells, lambda a: a[1], IntType(0, grid.cols - 1), t)
-        if name == "height":
-            table = info.exact_heights
-            if table is None:     # heights as exact decimals (0.1 + 0.2 = 0.3), once per map
-                table = info.exact_heights = {c: Fraction(str(grid.height(c))) for c in grid.cells}
-            hs = list(table.values()) + [Fraction(0)]
-            return self.lift(cells, table.__getitem__, IntType(min(hs), max(hs)), t)
-        if name == "visible":
-            if len(args) == 3:
-                rng = self.const_of(args[2], t, 2, IntType)
-                if rng is ERR:
-                    return ERR
-            else:
-                rng = info.visibility_range
-                if rng is None:
-                    return self.error(self.pos(t), f"visible() needs a range: visible(a, b, range), or set "
-                                                   f"visibility_range in map '{info.name}'")
-            memo: dict = {}
-
-            def vis(a, b):
-                key = (a, b)
-                if key not in memo:
-                    memo[key] = grid.visible(a, b, float(rng))
-                return memo[key]
-
-            return self.lift(cells, vis, BOOL, t)
-        return self.error(self.pos(t), f"unknown built-in {name}")
-
-    def const_of(self, v, t, i, kind):
-        if isinstance(v, Const) and isinstance(v.type, kind):
-            return v.value
-        what = "an integer" if kind is IntType else "a cell"
-        return self.error(self.pos(t.children[i + 1]), f"expected {what} known at compile time, found {_describe(v)}")
-
-    def lift(self, args: list, fn: Callable, result, t):
-        """Apply compile-time function ``fn`` to terms: folded for constants, distributed over
-        conditional terms, else an OpaqueT (a formula, enumerated, when ``result`` is BOOL)."""
-        for i, a in enumerate(args):
-            if isinstance(a, CasesT):
-                branches = [(g, self.lift(args[:i] + [x] + args[i + 1:], fn, result, t)) for g, x in a.cases]
-                if any(b is ERR for _, b in branches):
-                    return ERR
-                if result is BOOL:
-                    return fm.disj(fm.conj((g, b)) for g, b in branches)
-                return CasesT(result, tuple(branches))
-        if all(isinstance(a, Const) for a in args):
-            v = fn(*(a.value for a in args))
-            if result is BOOL:
-                return fm.const(bool(v))
-            return Const(IntType(v, v), v)
-        vars_ = self.term_vars(*args)
-        leaves = [self.leaf(a, vars_) for a in args]
-        opaque = OpaqueT(result, vars_, lambda *vals: fn(*(f(vals) for f in leaves)))
-        if result is BOOL:
-            return self.enumerate(vars_, lambda vals: bool(opaque.fn(*vals)), t)
-        return opaque
-
-    # ---- finite-domain expansion
-    def term_vars(self, *terms) -> tuple[VarT, ...]:
-        seen: dict = {}
-        for a in terms:
-            if isinstance(a, VarT):
-                seen.setdefault(a.key, a)
-            elif isinstance(a, LinT):
-                for k, (info, _) in a.terms.items():
-                    seen.setdefault(k, VarT(info, k[1]))
-            elif isinstance(a, OpaqueT):
-                for v in a.vars:
-                    seen.setdefault(v.key, v)
-        order = {info.name: i for i, info in enumerate(self.variables)}
-        return tuple(sorted(seen.values(), key=lambda v: (v.primed, order.get(v.var.name, 0))))
-
-    def leaf(self, a, vars_: tuple[VarT, ...]) -> Callable:
-        """A function from the source values of ``vars_`` (a tuple) to the value of term ``a``."""
-        index = {v.key: i for i, v in enumerate(vars_)}
-        if isinstance(a, Const):
-            value = a.value
-            return lambda vals: value
-        if isinstance(a, VarT):
-            i = index[a.key]
-            return lambda vals: vals[i]
-        if isinstance(a, LinT):
-            parts = [(index[k], coef) for k, (_, coef) in a.terms.items()]
-            c = a.const
-            return lambda vals: c + sum(coef * vals[i] for i, coef in parts)
-        if isinstance(a, OpaqueT):
-            idx = [index[v.key] for v in a.vars]
-            fn = a.fn
-            return lambda vals: fn(*(vals[i] for i in idx))
-        raise TypeError(a)
-
-    def enumerate(self, vars_: tuple[VarT, ...], pred: Callable, t,
-                  prune: Callable[[int, list], bool] | None = None,
-                  last_set: Callable[[list], set] | None = None) -> fm.Node:
-        """The formula over ``vars_`` that holds exactly where ``pred(values)`` does: a decision
-        tree over the variables in order, each level grouping the values whose sub-trees are
-        equal (hash-consed) into one compact membership test (:meth:`var_in`).
-        ``prune(i, values)``, when given, may declare that every completion of the first ``i``
-        values is false, which skips that sub-tree; ``last_set(values)``, when given, returns
-        at once the set of values of the last variable for which ``pred`` holds after the
-        other values (a shortcut that must agree with ``pred``)."""
-        total = 1
-        for v in vars_:
-            total *= len(v.var.values)
-        if total > MAX_EXPANSION and prune is None:
-            return self.error(self.pos(t), f"expanding this expression needs {total} combinations of "
-                                           f"variable values (limit {MAX_EXPANSION}); simplify it")
-        n = len(vars_)
-        vals: list = [None] * n
-
-        def build(i: int) -> fm.Node:
-            if prune is not None and 0 < i < n and prune(i, vals):
-                return fm.FALSE
-            if i == n:
-                return fm.const(bool(pred(tuple(vals))))
-            if last_set is not None and i == n - 1:
-                return self.var_in(vars_[i], last_set(vals))
-            groups: dict[fm.Node, list] = {}
-            for value in vars_[i].var.values:
-                vals[i] = value
-                groups.setdefault(build(i + 1), []).append(value)
-            if len(groups) == 1:
-                return next(iter(groups))
-            parts = []
-            for sub, values in groups.items():
-                if sub is fm.FALSE:
-                    continue
-                parts.append(fm.conj((self.var_in(vars_[i], set(values)), sub)))
-            return fm.disj(parts)
-
-        return build(0)
-
-    def var_in(self, v: VarT, values: set) -> fm.Node:
-        """``v`` takes one of the source ``values``: the shortest of a list of equalities, the
-        negated list of the other values, or interval bounds over the encoding."""
-        info = v.var
-        if info.type is BOOL:
-            atom = fm.boolvar(info.name, v.primed)
-            if True in values and False in values:
-                return fm.TRUE
-            return atom if True in values else (fm.neg(atom) if False in values else fm.FALSE)
-        key = v.key
-        encs = sorted(e for e in (info.encode(x) for x in values) if e is not None)
-        if not encs:
-            return fm.FALSE
-        lo, hi = info.lo, info.hi
-        if len(encs) == hi - lo + 1:
-            return fm.TRUE
-        bounds = {key: (lo, hi)}
-        inside = set(encs)
-        outside = [e for e in range(lo, hi + 1) if e not in inside]
-
-        def runs(seq):
-            out = []
-            for e in seq:
-                if out and out[-1][1] == e - 1:
-                    out[-1][1] = e
-                else:
-                    out.append([e, e])
-            return out
-
-        def run_formula(a, b):
-            if a == b:
-                return fm.compare("=", {key: 1}, -a, bounds)
-            return fm.conj((fm.compare(">=", {key: 1}, -a, bounds), fm.compare("<=", {key: 1}, -b, bounds)))
-
-        def cost(rs):
-            return sum(1 if a == b else (a != lo) + (b != hi) for a, b in rs)
-
-        rin, rout = runs(encs), runs(outside)
-        if cost(rin) <= cost(rout):
-            return fm.disj(run_formula(a, b) for a, b in rin)
-        return fm.neg(fm.disj(run_formula(a, b) for a, b in rout))
-
-
 # ---------------------------------------------------------------------- helpers
-def _line_col(node) -> tuple[int, int]:
-    if isinstance(node, Token):
-        return (node.line or 1, node.column or 1)
-    meta = getattr(node, "meta", None)
-    if meta is not None and not getattr(meta, "empty", True):
-        return (meta.line, meta.column)
-    if isinstance(node, Tree):
-        for c in node.children:
-            lc = _line_col(c)
-            if lc != (1, 1):
-                return lc
-    return (1, 1)
-
-
 def _memo_key(name: str, args: list) -> tuple | None:
     """A cache key for a define call, when every argument has a value-based identity: a
     compile-time value, a formula (hash-consed) or a variable reference. The call is then a
@@ -1602,19 +1153,6 @@ def _cmp_values(op: str, a, b) -> bool:
     if op == ">":
         return a > b
     return a >= b
-
-
-def _describe(v) -> str:
-    if isinstance(v, fm.Node):
-        return "a formula"
-    if isinstance(v, SetVal):
-        return "a set"
-    if isinstance(v, Term):
-        ty = v.type
-        if isinstance(ty, IntType):
-            return "an integer"
-        return ty.describe() if not isinstance(ty, AmbiguousEnum) else f"enum value '{ty.name}'"
-    return "a value"
 
 
 def _value_text(c: Const) -> str:

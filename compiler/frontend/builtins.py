@@ -1,0 +1,146 @@
+"""The built-in functions of ``.ltl`` over cells (docs/language.md, *Built-ins over cells*),
+defined by :class:`compiler.maps.GridMap`: adjacent, distance, row, col, height, visible, the
+region terms rows/cols/block/neighbours and the built-in regions cells/free/obstacles.
+
+A built-in applied to constants folds; applied to variables it becomes an expansion over their
+domains (:mod:`.expansion`). A mixin of :class:`compiler.frontend.checker.Checker`.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Callable
+
+from lark import Tree
+
+from compiler.frontend import formula as fm
+from compiler.frontend.common import describe as _describe
+from compiler.frontend.types import BOOL, ERR, CasesT, CellType, Const, IntType, OpaqueT, SetVal, Term
+
+#: name -> how to call it (for messages)
+BUILTINS = {
+    "adjacent": "adjacent(a, b)", "distance": "distance(a, b)", "row": "row(a)", "col": "col(a)",
+    "height": "height(a)", "visible": "visible(a, b) or visible(a, b, range)",
+    "rows": "rows(first, last)", "cols": "cols(first, last)", "block": "block(corner, corner)",
+    "cells": "cells(map)", "free": "free(map)", "obstacles": "obstacles(map)",
+    "neighbours": "neighbours(cell)",
+    "may_be_at": "may_be_at(belief, cell)", "may_reach": "may_reach(belief, cell)",
+    "closest_within": "closest_within(belief, distance)", "seen": "seen(belief)",
+}
+
+
+class Builtins:
+    """Evaluating calls of built-ins (mixin of the checker)."""
+
+    def cell_arg(self, v, t, i):
+        if isinstance(v, Term) and isinstance(v.type, CellType):
+            return v
+        return self.error(self.pos(t.children[i + 1]), f"expected a cell, found {_describe(v)}")
+
+    def builtin(self, name: str, args: list, t):
+        arity = {"adjacent": (2,), "distance": (2,), "row": (1,), "col": (1,), "height": (1,),
+                 "visible": (2, 3), "rows": (2,), "cols": (2,), "block": (2,), "cells": (1,),
+                 "free": (1,), "obstacles": (1,), "neighbours": (1,)}[name]
+        if len(args) not in arity:
+            return self.error(self.pos(t.children[0]), f"{BUILTINS[name]} takes {' or '.join(map(str, arity))} "
+                                                       f"argument(s), {len(args)} given")
+        if name in ("cells", "free", "obstacles"):
+            tok = t.children[1]
+            sym = self.globals.get(str(tok)) if isinstance(tok, Tree) and tok.data == "name" else None
+            if sym is None or sym.kind != "map":
+                return self.error(self.pos(tok), f"{name}() takes the name of a map")
+            return self.builtin_region(name, sym.value) if sym.value.grid is not None else ERR
+        if name in ("rows", "cols"):
+            info = self.the_map(self.pos(t.children[0]))
+            lo, hi = (self.const_of(a, t, i, IntType) for i, a in enumerate(args))
+            if info is None or lo is ERR or hi is ERR:
+                return ERR
+            grid = info.grid
+            cells = [c for c in grid.cells if lo <= (c[0] if name == "rows" else c[1]) <= hi]
+            return SetVal(info.ctype, tuple(cells))
+        if name == "neighbours":
+            cell = self.const_of(args[0], t, 0, CellType)
+            if cell is ERR:
+                return ERR
+            info = args[0].type.grid
+            return SetVal(info.ctype, tuple(sorted(info.grid.neighbours(cell, free_only=True))))
+        if name == "block":
+            a, b = (self.const_of(x, t, i, CellType) for i, x in enumerate(args))
+            if a is ERR or b is ERR:
+                return ERR
+            info = args[0].type.grid
+            r0, r1 = sorted((a[0], b[0]))
+            c0, c1 = sorted((a[1], b[1]))
+            return SetVal(info.ctype, tuple(c for c in info.grid.cells if r0 <= c[0] <= r1 and c0 <= c[1] <= c1))
+        cells = [self.cell_arg(a, t, i) for i, a in enumerate(args[:2] if name in ("adjacent", "distance", "visible") else args[:1])]
+        if ERR in cells:
+            return ERR
+        grids = {id(c.type.grid) for c in cells}
+        if len(grids) > 1:
+            return self.error(self.pos(t), f"{name}() of cells of different maps")
+        info = cells[0].type.grid
+        grid = info.grid
+        if name == "adjacent":
+            return self.lift(cells, lambda a, b: grid.adjacent(a, b), BOOL, t)
+        if name == "distance":
+            return self.lift(cells, lambda a, b: grid.distance(a, b), IntType(0, grid.rows + grid.cols), t)
+        if name == "row":
+            return self.lift(cells, lambda a: a[0], IntType(0, grid.rows - 1), t)
+        if name == "col":
+            return self.lift(cells, lambda a: a[1], IntType(0, grid.cols - 1), t)
+        if name == "height":
+            table = info.exact_heights
+            if table is None:     # heights as exact decimals (0.1 + 0.2 = 0.3), once per map
+                table = info.exact_heights = {c: Fraction(str(grid.height(c))) for c in grid.cells}
+            hs = list(table.values()) + [Fraction(0)]
+            return self.lift(cells, table.__getitem__, IntType(min(hs), max(hs)), t)
+        if name == "visible":
+            if len(args) == 3:
+                rng = self.const_of(args[2], t, 2, IntType)
+                if rng is ERR:
+                    return ERR
+            else:
+                rng = info.visibility_range
+                if rng is None:
+                    return self.error(self.pos(t), f"visible() needs a range: visible(a, b, range), or set "
+                                                   f"visibility_range in map '{info.name}'")
+            memo: dict = {}
+
+            def vis(a, b):
+                key = (a, b)
+                if key not in memo:
+                    memo[key] = grid.visible(a, b, float(rng))
+                return memo[key]
+
+            return self.lift(cells, vis, BOOL, t)
+        return self.error(self.pos(t), f"unknown built-in {name}")
+
+    def const_of(self, v, t, i, kind):
+        if isinstance(v, Const) and isinstance(v.type, kind):
+            return v.value
+        what = "an integer" if kind is IntType else "a cell"
+        return self.error(self.pos(t.children[i + 1]), f"expected {what} known at compile time, found {_describe(v)}")
+
+    def lift(self, args: list, fn: Callable, result, t):
+        """Apply compile-time function ``fn`` to terms: folded for constants, distributed over
+        conditional terms, else an OpaqueT (a formula, enumerated, when ``result`` is BOOL)."""
+        for i, a in enumerate(args):
+            if isinstance(a, CasesT):
+                branches = [(g, self.lift(args[:i] + [x] + args[i + 1:], fn, result, t)) for g, x in a.cases]
+                if any(b is ERR for _, b in branches):
+                    return ERR
+                if result is BOOL:
+                    return fm.disj(fm.conj((g, b)) for g, b in branches)
+                return CasesT(result, tuple(branches))
+        if all(isinstance(a, Const) for a in args):
+            v = fn(*(a.value for a in args))
+            if result is BOOL:
+                return fm.const(bool(v))
+            return Const(IntType(v, v), v)
+        vars_ = self.term_vars(*args)
+        leaves = [self.leaf(a, vars_) for a in args]
+        opaque = OpaqueT(result, vars_, lambda *vals: fn(*(f(vals) for f in leaves)))
+        if result is BOOL:
+            return self.enumerate(vars_, lambda vals: bool(opaque.fn(*vals)), t)
+        return opaque
+
