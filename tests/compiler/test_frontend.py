@@ -376,3 +376,25 @@ guarantee always adjacent(r, r')
     for a, b in itertools.product(info.values, repeat=2):
         env = {("r", False): info.encode(a), ("r", True): info.encode(b)}
         assert fm.evaluate(node, env) == (a != b and abs(a[0] - b[0]) + abs(a[1] - b[1]) <= 2)
+
+
+def test_psp_generated_fragment_compiles_with_the_c7_vocabulary(tmp_path: Path):
+    """Contract C7: the committed keyframe-policy fragment (written by psp, defines only) is
+    valid .ltl over the action vocabulary and defines both entry points."""
+    fragment = REPO / "specs" / "generated" / "keyframe_policy.ltl"
+    if not fragment.is_file():
+        pytest.skip("specs/generated/keyframe_policy.ltl has not been generated")
+    (tmp_path / "generated").mkdir()
+    (tmp_path / "generated" / "keyframe_policy.ltl").write_text(fragment.read_text())
+    ck, spec = _compile_text(tmp_path, """
+env heading : 0..15
+env stance : {left, right}
+sys heading_change : {left, none, right}
+sys step_length : {small, medium, large}
+sys step_height : {down2, down1, flat, up1, up2}
+sys stop : bool
+import "generated/keyframe_policy.ltl"
+guarantee initially keyframe_initial_ok
+guarantee always keyframe_policy_ok
+""")
+    assert spec.sys_init and spec.sys_trans
