@@ -181,6 +181,12 @@ def _limited_joints(model: mujoco.MjModel) -> list[tuple[str, int, float, float]
     return out
 
 
+def _geom_label(model: mujoco.MjModel, g: int) -> str:
+    """A geom's name, or for an unnamed one (Cassie's capsules) its body's name and index."""
+    name = model.geom(g).name
+    return name if name else f"{model.body(model.geom_bodyid[g]).name}#{g}"
+
+
 def equality_residual(model: mujoco.MjModel, data: mujoco.MjData) -> float:
     """Largest violation [m] of the model's equality constraints (the four ``connect`` closed
     loops) in ``data`` after ``mj_forward``: the max |efc_pos| over equality rows."""
@@ -210,7 +216,7 @@ def check_frame(world: World, data: mujoco.MjData, tolerance: float,
         cassie = pair & world.cassie_geoms
         if not cassie:
             continue
-        names = tuple(sorted(model.geom(g).name or f"geom{g}" for g in pair))
+        names = tuple(sorted(_geom_label(model, g) for g in pair))
         if pair & world.terrain_geoms:
             deepest = max(deepest, depth)
             if depth > tolerance:
