@@ -78,11 +78,22 @@ class DiffReport:
 
 
 def _sig(a: Automaton) -> list[tuple]:
-    return [(v.name, v.owner, v.kind, v.lo, v.hi) for v in a.variables]
+    return [(v.name, v.owner) for v in a.variables]
+
+
+def _domain(a: Automaton) -> dict[str, tuple]:
+    return {v.name: (v.kind, v.lo, v.hi, tuple(sorted(v.value_names.items()))) for v in a.variables}
+
+
+def _sort_key(shown: tuple[str, ...]) -> tuple:
+    return tuple((0, int(t), "") if t.lstrip("-").isdigit() else (1, 0, t) for t in shown)
 
 
 def diff(old: Automaton, new: Automaton) -> DiffReport:
-    """What changed in behaviour from ``old`` to ``new`` (module docstring)."""
+    """What changed in behaviour from ``old`` to ``new`` (module docstring). States are
+    compared by their values in source terms (value names), so automata whose variables
+    changed domain (an enumeration or a map grew) are still compared; automata with other
+    variable names or owners are not comparable."""
     rep = DiffReport()
     rep.header.append(f"old: {len(old)} states, {old.n_transitions()} transitions; "
                       f"new: {len(new)} states, {new.n_transitions()} transitions")
@@ -96,25 +107,32 @@ def diff(old: Automaton, new: Automaton) -> DiffReport:
         rep.header.append("variables differ; behaviours are not comparable"
                           + (f"; removed: {', '.join(gone)}" if gone else "")
                           + (f"; added: {', '.join(came)}" if came else "")
-                          + (f"; changed: {', '.join(changed)}" if changed else ""))
+                          + (f"; owner or order changed: {', '.join(changed)}" if changed or not (gone or came) else ""))
         rep.comparable = False
         return rep
+    od, nd = _domain(old), _domain(new)
+    redomained = [name for name in od if od[name] != nd[name]]
+    if redomained:
+        rep.header.append(f"domains changed: {', '.join(redomained)} (states compared by value names)")
     k = old.n_inputs
-    ov = {v for v in old.values}
-    nv = {v for v in new.values}
-    rep.added = [new.valuation_text(v) for v in sorted(nv - ov, key=_order(new))]
-    rep.removed = [old.valuation_text(v) for v in sorted(ov - nv, key=_order(old))]
+    names = [v.name for v in old.variables]
+    shown_o = [tuple(v.show(x) for v, x in zip(old.variables, vals)) for vals in old.values]
+    shown_n = [tuple(v.show(x) for v, x in zip(new.variables, vals)) for vals in new.values]
 
-    def out_text(a: Automaton, s: int) -> str:
-        return " ".join(f"{v.name}={v.show(x)}" for v, x in zip(a.variables[k:], a.values[s][k:])) or "(no outputs)"
+    def text(shown: tuple[str, ...], lo: int = 0, hi: int | None = None, bar: bool = True) -> str:
+        parts = [f"{n}={t}" for n, t in zip(names[lo:hi], shown)]
+        if bar and lo == 0 and hi is None and k:
+            parts.insert(k, "|")
+        return " ".join(parts)
 
-    def in_text(a: Automaton, values) -> str:
-        return " ".join(f"{v.name}={v.show(x)}" for v, x in zip(a.variables[:k], values)) or "(no inputs)"
+    ov, nv = set(shown_o), set(shown_n)
+    rep.added = [text(v) for v in sorted(nv - ov, key=_sort_key)]
+    rep.removed = [text(v) for v in sorted(ov - nv, key=_sort_key)]
 
-    def first_by_input(a: Automaton, states) -> dict:
+    def first_by_input(shown, states) -> dict:
         table: dict = {}
         for s in states:
-            table.setdefault(a.values[s][:k], s)
+            table.setdefault(shown[s][:k], s)
         return table
 
     seen_change: set = set()
@@ -124,18 +142,19 @@ def diff(old: Automaton, new: Automaton) -> DiffReport:
         if key in seen_change:
             return
         seen_change.add(key)
-        rep.changes.append(Change(None if o is None else old.label(o), None if n is None else new.label(n),
-                                  where, in_text(old, x), None if old_s is None else out_text(old, old_s),
-                                  None if new_s is None else out_text(new, new_s)))
+        rep.changes.append(Change(
+            None if o is None else old.label(o), None if n is None else new.label(n), where,
+            text(x, 0, k) or "(no inputs)",
+            None if old_s is None else (text(shown_o[old_s][k:], k) or "(no outputs)"),
+            None if new_s is None else (text(shown_n[new_s][k:], k) or "(no outputs)")))
 
-    start_o = first_by_input(old, old.initial)
-    start_n = first_by_input(new, new.initial)
+    start_o = first_by_input(shown_o, old.initial)
+    start_n = first_by_input(shown_n, new.initial)
     queue: deque = deque()
     seen: set = set()
-    by_inputs = _order(old)  # zip stops at the inputs when given only inputs
-    for x in sorted(set(start_o) | set(start_n), key=by_inputs):
+    for x in sorted(set(start_o) | set(start_n), key=_sort_key):
         so, sn = start_o.get(x), start_n.get(x)
-        if so is None or sn is None or old.values[so] != new.values[sn]:
+        if so is None or sn is None or shown_o[so] != shown_n[sn]:
             note(None, None, "", x, so, sn)
             continue
         if (so, sn) not in seen:
@@ -143,19 +162,15 @@ def diff(old: Automaton, new: Automaton) -> DiffReport:
             queue.append((so, sn))
     while queue:
         so, sn = queue.popleft()
-        where = old.valuation_text(old.values[so])
-        to = first_by_input(old, old.successors[so])
-        tn = first_by_input(new, new.successors[sn])
-        for x in sorted(set(to) | set(tn), key=by_inputs):
+        where = text(shown_o[so])
+        to = first_by_input(shown_o, old.successors[so])
+        tn = first_by_input(shown_n, new.successors[sn])
+        for x in sorted(set(to) | set(tn), key=_sort_key):
             a, b = to.get(x), tn.get(x)
-            if a is None or b is None or old.values[a] != new.values[b]:
+            if a is None or b is None or shown_o[a] != shown_n[b]:
                 note(so, sn, where, x, a, b)
                 continue
             if (a, b) not in seen:
                 seen.add((a, b))
                 queue.append((a, b))
     return rep
-
-
-def _order(a: Automaton):
-    return lambda values: tuple(v.index(x) for v, x in zip(a.variables, values))

@@ -44,3 +44,17 @@ def test_moves_handled_by_only_one_side_and_other_variables():
     other = canonicalize(Automaton(v[:1], [(False,)], [(0,)], (0,)))
     rep = diff(old, other)
     assert not rep.comparable and not rep.same and "removed: y" in rep.render()
+
+
+def test_a_grown_enumeration_is_compared_by_value_names():
+    x = VarInfo("x", "input", "bool", 0, 1, ("x",))
+    small = VarInfo("mode", "output", "int", 0, 1, (), {0: "idle", 1: "run"})
+    big = VarInfo("mode", "output", "int", 0, 2, (), {0: "halt", 1: "idle", 2: "run"})
+    old = canonicalize(Automaton((x, small), [(False, 0), (True, 1)], [(0, 1), (0, 1)], (0,)))
+    new = canonicalize(Automaton((x, big), [(False, 1), (True, 2)], [(0, 1), (0, 1)], (0,)))
+    rep = diff(old, new)
+    assert rep.comparable and rep.same and "domains changed: mode" in rep.render()
+    newer = canonicalize(Automaton((x, big), [(False, 1), (True, 0)], [(0, 1), (0, 1)], (0,)))
+    rep = diff(old, newer)
+    assert [str(c) for c in rep.changes] == [
+        "at x=false | mode=idle (old 0, new 1): on x=true new answers mode=halt (old: mode=run)"]
