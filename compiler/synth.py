@@ -287,7 +287,8 @@ def _synth(args, prog: str) -> int:
         aut = minimise(aut)
         sizes = f"{len(aut)} states, {aut.n_transitions()} transitions (minimised from {before})"
     progress.finish()
-    report = verify(spec.slugsin, aut, progress=lambda stage: progress.start(f"verifying: {stage}"))
+    report = verify(spec.slugsin, aut, progress=lambda stage: progress.start(f"verifying: {stage}"),
+                    sys_goal_origins=spec.sys_goal_origins)
     progress.finish()
     if not report.ok:
         for v in report.violations:

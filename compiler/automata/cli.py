@@ -65,7 +65,7 @@ def verify_main(argv: list[str], prog: str = "gaitkeeper verify") -> int:
     except (SpecError, OSError, AutomatonError) as exc:
         _report_error(prog, exc)
         return 1
-    report = verify(spec.slugsin, aut, max_reports=args.max_reports)
+    report = verify(spec.slugsin, aut, max_reports=args.max_reports, sys_goal_origins=spec.sys_goal_origins)
     for v in report.violations:
         print(f"{args.automaton}: error: {v}", file=sys.stderr)
     print(f"{args.automaton}: {report.summary()}")

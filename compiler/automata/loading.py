@@ -31,6 +31,7 @@ class LoadedSpec:
     slugsin: SlugsinSpec
     variables: tuple[VarInfo, ...]
     symbols: dict | None
+    sys_goal_origins: tuple[str | None, ...] = ()  # "path:line:col" of each system goal, when known
 
 
 def sha256_text(text: str) -> str:
@@ -74,4 +75,9 @@ def load_spec(path: str | Path) -> LoadedSpec:
                              "which is not available (give the .slugsin instead)") from None
     compiled = compile_spec(str(p))
     name = compiled.symbols.get("spec") or getattr(compiled.structured, "name", None) or p.stem
-    return from_slugsin_text(compiled.slugsin_text, str(p), name, compiled.symbols)
+    loaded = from_slugsin_text(compiled.slugsin_text, str(p), name, compiled.symbols)
+    clauses = list(getattr(compiled.structured, "sys_liveness", []) or [])
+    if len(clauses) == len(loaded.slugsin.sys_liveness):  # one slugsin goal per source goal
+        loaded.sys_goal_origins = tuple(f"{c.origin[0]}:{c.origin[1]}:{c.origin[2]}" if c.origin else None
+                                        for c in clauses)
+    return loaded

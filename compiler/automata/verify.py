@@ -93,13 +93,15 @@ def _holds(clauses: Sequence[Formula], assignment: dict[str, bool]) -> bool:
 
 
 def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
-           progress: Callable[[str], None] | None = None) -> Report:
+           progress: Callable[[str], None] | None = None,
+           sys_goal_origins: Sequence[str | None] = ()) -> Report:
     """Check that ``automaton`` (its variables carrying the slugsin bit names, e.g. from
     :func:`compiler.automata.canonical.with_bits`) is a winning strategy for ``spec``.
 
     Returns a :class:`Report`; each violation names the state (its canonical label) and
     what fails in source terms. Stops collecting after ``max_reports`` violations of one
-    kind. ``progress`` receives a short text before each stage.
+    kind. ``progress`` receives a short text before each stage. ``sys_goal_origins[j]``,
+    when given, is where system goal j comes from in the source (shown in messages).
     """
     t0 = time.perf_counter()
     a = automaton
@@ -224,6 +226,8 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
                 cycle = _cycle_through(sub.subgraph(comp), [first] + [x for e in witness for x in e])
                 shown = " -> ".join(a.label(x) for x in cycle[:12]) + (" ..." if len(cycle) > 12 else "")
                 goal = f"system goal {j + 1} of {len(sys_live)}"
+                if j < len(sys_goal_origins) and sys_goal_origins[j]:
+                    goal += f" ({sys_goal_origins[j]})"
                 add("liveness", first, f"the cycle {shown} visits every environment goal but never {goal} "
                                        f"(from {a.describe(first)}; {len(comp)} states in the component)")
     report.seconds = time.perf_counter() - t0

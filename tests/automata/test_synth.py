@@ -255,3 +255,24 @@ def test_verify_cli_reads_a_raw_slugs_json_strategy(tmp_path, capsys):
     strategy.write_text(synthesize(parse_slugsin(ARBITER)))
     assert verify_main([spec, str(strategy)], "gaitkeeper verify") == 0
     assert "winning strategy" in capsys.readouterr().out
+
+
+def test_liveness_violations_cite_the_goal_in_the_source(tmp_path, capsys):
+    from compiler.automata.canonical import with_bits
+    from compiler.automata.loading import load_spec
+    from compiler.automata.verify import verify
+
+    spec_path = tmp_path / "corridor.ltl"
+    spec_path.write_text(CORRIDOR)
+    out = tmp_path / "corridor.gka"
+    assert run([str(spec_path), "-o", str(out), "--build-dir", str(tmp_path / "b"),
+                "--backend", "slugs", "--slugs", fake_backend(tmp_path)], capsys)[0] == 0
+    spec = load_spec(spec_path)
+    assert [o.split(":")[-2] for o in spec.sys_goal_origins] == ["13", "14"]
+    aut = with_bits(read_automaton(out), spec.variables)
+    robot = [v.name for v in aut.variables].index("robot")
+    home = next(n for n, name in aut.variables[robot].value_names.items() if name == "home")
+    aut.values = [vals[:robot] + (home,) + vals[robot + 1:] for vals in aut.values]  # never leaves home
+    report = verify(spec.slugsin, aut, sys_goal_origins=spec.sys_goal_origins)
+    live = [v.message for v in report.violations if v.kind == "liveness"]
+    assert live and all("system goal 1 of 2" in m and "corridor.ltl:13:" in m for m in live)
