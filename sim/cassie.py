@@ -305,6 +305,7 @@ def animate(world: World, plan: MotionPlan, options: IKOptions = IKOptions(), *,
     solves = 0
     solve_time = 0.0
     tracking_time = 0.0  # IK time of the frames after the first (the first one settles)
+    failures: list[int] = []  # frames where the QP had no solution
     hidden = np.array([-50.0, -50.0, -50.0])
     data = mujoco.MjData(model)
     for k, t in enumerate(times):
@@ -322,8 +323,12 @@ def animate(world: World, plan: MotionPlan, options: IKOptions = IKOptions(), *,
         iterations = options.settle_iterations if k == 0 else options.iterations
         start = time.perf_counter()
         for _ in range(iterations):
-            v = mink.solve_ik(conf, tasks, 1.0, "daqp", damping=options.damping,
-                              limits=limits, constraints=[loops, springs])
+            try:
+                v = mink.solve_ik(conf, tasks, 1.0, "daqp", damping=options.damping,
+                                  limits=limits, constraints=[loops, springs])
+            except mink.NoSolutionFound:
+                failures.append(k)  # keep the previous configuration; reported, not fatal
+                break
             conf.integrate_inplace(v, 1.0)
         elapsed = time.perf_counter() - start
         solve_time += elapsed
@@ -344,6 +349,11 @@ def animate(world: World, plan: MotionPlan, options: IKOptions = IKOptions(), *,
     anim = Animation(times=times, qpos=qpos, mocap=mocap, com_target=com_t, foot_target=foot_t,
                      stance=stance, com=com_real, feet=feet_real, com_offset=dz)
     anim.report = summarise(anim, checks, options.tolerance)
+    anim.report["ik_failure_frames"] = len(set(failures))
+    if failures:
+        anim.report["ok"] = False
+        anim.report["first_violations"].append([round(float(times[failures[0]]), 4), "ik_failure",
+                                                "the IK QP had no solution"])
     anim.report["ik_ms_per_solve"] = 1e3 * solve_time / max(solves, 1)
     anim.report["ik_frames_per_second"] = (n - 1) / tracking_time if n > 1 and tracking_time > 0 else 0.0
     return anim
@@ -357,7 +367,8 @@ def summarise(anim: Animation, checks: list[dict], tolerance: float) -> dict:
     ``leg_contact_frames``; ``joint_limit_frames`` and ``max_limit_excess`` [rad];
     ``max_loop_residual`` [m]; ``max_com_error`` [m]; ``max_stance_foot_error`` and
     ``max_swing_foot_error`` [m]; ``first_violations`` (up to 10 (time, kind, detail));
-    ``ok`` (no penetration, obstacle contact, leg contact or limit violation)."""
+    ``ok`` (no penetration, obstacle contact, leg contact or limit violation; :func:`animate`
+    adds ``ik_failure_frames`` and clears ``ok`` when the QP had no solution)."""
     first: list = []
 
     def note(k, kind, detail):

@@ -220,7 +220,7 @@ def _pyplot():
 def _save(fig, path: Path) -> str:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120, metadata={"Software": None})
+    fig.savefig(path, dpi=120, metadata={"Software": None}, bbox_inches="tight")
     return str(path)
 
 
@@ -262,7 +262,7 @@ def topdown_figure(terrain: Terrain, plan: MotionPlan, path: Path, *,
 
     snap = snapshot if snapshot is not None else pick_snapshot(plan)
     w, h = terrain.extent
-    fig, ax = plt.subplots(figsize=(2.0 + 1.1 * terrain.cols, 1.0 + 1.1 * terrain.rows))
+    fig, ax = plt.subplots(figsize=(max(6.0, 2.0 + 1.1 * terrain.cols), 2.0 + 1.1 * terrain.rows))
     for r in range(terrain.rows):
         for c in range(terrain.cols):
             cell = (r, c)
@@ -308,6 +308,19 @@ def topdown_figure(terrain: Terrain, plan: MotionPlan, path: Path, *,
                 ax.add_patch(Circle(pink, 0.6, facecolor="none", edgecolor="#ec407a", lw=3, zorder=6))
         title = (f"t = {t:.1f} s, robot {snap.robot_cell}, obstacle "
                  f"{'seen' if snap.obstacle_visible else 'out of sight'}")
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    handles = [Patch(facecolor="white", edgecolor="black", label="visible"),
+               Patch(facecolor="#9e9e9e", edgecolor="black", label="believed obstacle cells"),
+               Patch(facecolor="#303030", edgecolor="black", label="hidden"),
+               Patch(facecolor="#c62828", edgecolor="black", label="static obstacle"),
+               Patch(facecolor="none", edgecolor="#2e7d32", lw=3, label="goal"),
+               Line2D([], [], marker="o", ls="", color="#1e88e5", markeredgecolor="black", ms=9, label="robot"),
+               Line2D([], [], marker="o", ls="", color="#fb8c00", markeredgecolor="black", ms=9, label="obstacle"),
+               Line2D([], [], marker="o", ls="", color="none", markeredgecolor="#ec407a", mew=2, ms=10,
+                      label="closest believed obstacle")]
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=4, fontsize=7, frameon=False)
     ax.set_xlim(0, w)
     ax.set_ylim(0, h)
     ax.set_aspect("equal")
