@@ -52,8 +52,9 @@ class _Parser(argparse.ArgumentParser):
 
 
 class Progress:
-    """Elapsed-time progress on stderr: rewritten in place on a terminal, otherwise one
-    line per stage and a reminder every ``every`` seconds of long stages."""
+    """Elapsed-time progress on stderr for long stages: rewritten in place on a terminal,
+    otherwise one line per stage and a reminder every ``every`` seconds. A daemon thread
+    ticks while a stage runs, so stages that never yield (verification) show it too."""
 
     def __init__(self, enabled: bool, every: float = 30.0):
         self.tty = enabled and sys.stderr.isatty()
@@ -62,28 +63,41 @@ class Progress:
         self.stage = ""
         self.t0 = time.monotonic()
         self.last = 0.0
+        self.lock = threading.Lock()
+        self.thread: threading.Thread | None = None
+
+    def _run(self) -> None:
+        while True:
+            time.sleep(0.5 if self.tty else 1.0)
+            self.tick()
 
     def start(self, stage: str) -> None:
         self.finish()
-        self.stage, self.t0, self.last = stage, time.monotonic(), 0.0
-        if self.enabled and not self.tty:
-            print(f"  {stage} ...", file=sys.stderr, flush=True)
+        with self.lock:
+            self.stage, self.t0, self.last = stage, time.monotonic(), 0.0
+            if self.enabled and not self.tty:
+                print(f"  {stage} ...", file=sys.stderr, flush=True)
+        if self.enabled and self.thread is None:
+            self.thread = threading.Thread(target=self._run, daemon=True)
+            self.thread.start()
         self.tick()
 
     def tick(self) -> None:
-        if not self.enabled or not self.stage:
-            return
-        t = time.monotonic() - self.t0
-        if self.tty:
-            print(f"\r  {self.stage} ... {t:5.0f} s", end="", file=sys.stderr, flush=True)
-        elif t - self.last >= self.every:
-            self.last = t
-            print(f"  {self.stage} ... still running after {t:.0f} s", file=sys.stderr, flush=True)
+        with self.lock:
+            if not self.enabled or not self.stage:
+                return
+            t = time.monotonic() - self.t0
+            if self.tty:
+                print(f"\r  {self.stage} ... {t:5.0f} s", end="", file=sys.stderr, flush=True)
+            elif t - self.last >= self.every:
+                self.last = t
+                print(f"  {self.stage} ... still running after {t:.0f} s", file=sys.stderr, flush=True)
 
     def finish(self) -> None:
-        if self.tty and self.stage:
-            print("\r\033[K", end="", file=sys.stderr, flush=True)
-        self.stage = ""
+        with self.lock:
+            if self.tty and self.stage:
+                print("\r\033[K", end="", file=sys.stderr, flush=True)
+            self.stage = ""
 
 
 def _sha256_file(path: Path) -> str:
@@ -151,7 +165,6 @@ def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path | 
     try:
         while proc.poll() is None:
             time.sleep(0.2)
-            progress.tick()
     except KeyboardInterrupt:
         proc.kill()
         proc.wait()
