@@ -11,7 +11,7 @@
 
 namespace gk {
 
-EnvSolution solve_env(const Game& g) {
+EnvSolution solve_env(Game& g) {
     EnvSolution sol;
     const size_t nj = g.sys_goals.size(), ni = g.env_goals.size();
     // forall y'. (rho_s -> T) splits over the conjuncts of T: precompute !rho_s | J^e_i.
@@ -42,6 +42,7 @@ EnvSolution solve_env(const Game& g) {
                         bdd x_new = bdd_appex(env_ok, goal_or_x, bddop_and, g.cube_next_in) | x;
                         if (x_new == x) break;
                         x = x_new;
+                        g.checkpoint();
                         x_layers[i].push_back(x);
                     }
                     y_next &= x;

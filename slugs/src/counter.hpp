@@ -23,7 +23,7 @@ struct EnvSolution {
     std::vector<std::vector<std::vector<std::vector<bdd>>>> x;
 };
 
-EnvSolution solve_env(const Game& g);
+EnvSolution solve_env(Game& g);
 
 /// Writes an explicit environment strategy in SLUGS's counterstrategy text format:
 /// `State N with rank (i,j) -> <a:0, b:1, c:0>` then `\tWith successors : 3, 4`, where i is

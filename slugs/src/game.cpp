@@ -2,13 +2,17 @@
 #include "game.hpp"
 
 #include <algorithm>
+#include <functional>
+#include <map>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 
 namespace gk {
 namespace {
 
 bool g_verbose = false;
+long g_live_after_gbc = 0;  // live nodes after the last garbage collection
 
 /// BuDDy reports errors (e.g. out of memory) through this hook: one line, exit status 1.
 void bdd_error_handler(int code) {
@@ -17,6 +21,7 @@ void bdd_error_handler(int code) {
 }
 
 void gbc_handler(int pre, bddGbcStat* s) {
+    if (!pre) g_live_after_gbc = static_cast<long>(s->nodes) - s->freenodes;
     if (g_verbose && !pre)
         std::fprintf(stderr, "[bdd] garbage collection #%d: %d nodes, %d free, %ld ms\n", s->num, s->nodes,
                      s->freenodes, static_cast<long>(s->time * 1000 / CLOCKS_PER_SEC));
@@ -66,12 +71,11 @@ Game::Game(const Spec& s, const BddOptions& opts)
     // Dynamic reordering: sifting over blocks {x, x'}; inside a block the order is fixed,
     // so x stays directly above x'.
     for (int b = 0; b < nbits; ++b) bdd_intaddvarblock(cur_var(b), next_var(b), BDD_REORDER_FIXED);
-    if (opts.reorder) {
-        bdd_autoreorder(BDD_REORDER_SIFT);
-        bdd_reorder_verbose(0);
-    } else {
-        bdd_autoreorder(BDD_REORDER_NONE);
-    }
+    // BuDDy's own trigger (on node-table growth) fires too late to help the first outer
+    // iteration, so reordering is driven by Game::checkpoint() instead.
+    bdd_autoreorder(BDD_REORDER_NONE);
+    bdd_reorder_verbose(0);
+    reorder_ = opts.reorder;
 
     // Renamings x <-> x'.
     to_next_ = bdd_newpair();
@@ -110,6 +114,7 @@ Game::Game(const Spec& s, const BddOptions& opts)
     env_init = translate_section(node_bdds, ENV_INIT);
     sys_init = translate_section(node_bdds, SYS_INIT);
     env_trans = translate_section(node_bdds, ENV_TRANS);
+    partition_env_trans(node_bdds);
     sys_trans = translate_section(node_bdds, SYS_TRANS);
     for (int r : s.formulas[ENV_LIVENESS]) env_goals.push_back(node_bdds[r]);
     for (int r : s.formulas[SYS_LIVENESS]) sys_goals.push_back(node_bdds[r]);
@@ -123,17 +128,99 @@ Game::Game(const Spec& s, const BddOptions& opts)
         bdd_reorder(BDD_REORDER_SIFT);
         if (g_verbose) std::fprintf(stderr, "[bdd] after sifting: rho_e %d, rho_s %d nodes\n", bdd_nodecount(env_trans), bdd_nodecount(sys_trans));
     }
+    bdd_gbc();
+    reorder_threshold_ = std::max(4 * g_live_after_gbc, 100000L);
 
+}
+
+void Game::checkpoint(bool force) {
+    if (!reorder_) return;
+    const double now = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+    // Sift when asked, when the live nodes have doubled, or periodically, spending at most
+    // about a tenth of the CPU time on reordering (the best order drifts as the fixpoint
+    // iterates change: on basicEvasion a stale order makes each cpre 5-10x slower).
+    const bool grown = g_live_after_gbc > reorder_threshold_;
+    const bool due = now - last_reorder_end_ > std::max(10.0 * last_reorder_cost_, 0.5);
+    if (!force && !grown && !due) return;
+    bdd_reorder(BDD_REORDER_SIFT);
+    bdd_gbc();
+    ++reorderings;
+    const double end = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+    last_reorder_cost_ = end - now;
+    last_reorder_end_ = end;
+    reorder_threshold_ = std::max({2 * g_live_after_gbc, reorder_threshold_, 100000L});
+    if (g_verbose)
+        std::fprintf(stderr, "[bdd] %.2f s cpu: reordered in %.3f s: %ld live nodes\n", end, last_reorder_cost_, g_live_after_gbc);
 }
 
 Game::~Game() {
     env_init = sys_init = env_trans = sys_trans = bddfalse;
+    env_parts_.clear();
+    env_part_cubes_.clear();
     env_goals.clear();
     sys_goals.clear();
     cube_cur_in = cube_cur_out = cube_cur = cube_next_in = cube_next_out = cube_next = bddfalse;
     bdd_freepair(to_next_);
     bdd_freepair(to_cur_);
     bdd_done();
+}
+
+/// Groups the lines of ENV_TRANS into clusters with pairwise disjoint sets of primed
+/// inputs (connected components of "shares a primed bit"), so that the universal
+/// quantification in cpre can be done cluster by cluster (early quantification):
+///   forall x'. (C_1 & ... & C_n -> M) = forall Q_1. (C_1 -> ... forall Q_n. (C_n -> M) ...)
+/// where Q_k are the primed inputs of C_k (valid because C_k mentions no Q_l, l != k).
+/// Primed inputs that no line mentions are quantified innermost. Clusters are ordered by
+/// size, the largest outermost, so the big relation meets an M that has already lost most
+/// of its primed inputs.
+void Game::partition_env_trans(const std::vector<bdd>& node_bdds) {
+    const std::vector<int>& lines = spec.formulas[ENV_TRANS];
+    std::vector<int> parent(n_in);
+    for (int b = 0; b < n_in; ++b) parent[b] = b;
+    std::function<int(int)> find = [&](int b) { return parent[b] == b ? b : parent[b] = find(parent[b]); };
+    std::vector<std::vector<int>> primed_of(lines.size());
+    for (size_t l = 0; l < lines.size(); ++l) {
+        for (bdd c = bdd_support(node_bdds[lines[l]]); c != bddtrue && c != bddfalse; c = bdd_high(c)) {
+            int v = bdd_var(c);
+            if (v % 2 == 1 && v / 2 < n_in) primed_of[l].push_back(v / 2);
+        }
+        for (size_t t = 1; t < primed_of[l].size(); ++t) parent[find(primed_of[l][t])] = find(primed_of[l][0]);
+    }
+    // Cluster per component root, plus one (index -1) for lines without primed inputs.
+    std::map<int, std::vector<bdd>> parts;
+    for (size_t l = 0; l < lines.size(); ++l)
+        parts[primed_of[l].empty() ? -1 : find(primed_of[l][0])].push_back(node_bdds[lines[l]]);
+    std::vector<std::pair<bdd, std::vector<int>>> clusters;
+    std::vector<bool> used(n_in, false);
+    for (auto& kv : parts) {
+        if (kv.first < 0) continue;
+        std::vector<int> vars;
+        for (int b = 0; b < n_in; ++b)
+            if (find(b) == kv.first) vars.push_back(next_var(b)), used[b] = true;
+        clusters.push_back({conjoin(kv.second), vars});
+    }
+    std::vector<int> free_vars;
+    for (int b = 0; b < n_in; ++b)
+        if (!used[b]) free_vars.push_back(next_var(b));
+    bdd current_only = parts.count(-1) ? conjoin(parts[-1]) : bddtrue;
+    if (clusters.empty()) clusters.push_back({bddtrue, {}});
+    std::stable_sort(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) {
+        return bdd_nodecount(a.first) > bdd_nodecount(b.first);
+    });
+    clusters.front().first &= current_only;
+    clusters.back().second.insert(clusters.back().second.end(), free_vars.begin(), free_vars.end());
+    env_parts_.clear();
+    env_part_cubes_.clear();
+    for (auto& c : clusters) {
+        env_parts_.push_back(c.first);
+        env_part_cubes_.push_back(bdd_makeset(c.second.data(), static_cast<int>(c.second.size())));
+    }
+}
+
+bdd Game::forall_env(const bdd& m) const {
+    bdd r = m;
+    for (size_t k = env_parts_.size(); k-- > 0;) r = bdd_appall(env_parts_[k], r, bddop_imp, env_part_cubes_[k]);
+    return r;
 }
 
 bdd Game::translate_section(const std::vector<bdd>& node_bdds, Section s) const {

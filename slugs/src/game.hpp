@@ -47,16 +47,33 @@ public:
     /// f with every primed bit renamed to its unprimed copy (f over primed bits only).
     bdd unprime(const bdd& f) const { return bdd_replace(f, to_cur_); }
 
+    /// forall x'. (rho_e -> m), by early quantification over the clusters of ENV_TRANS
+    /// (see partition_env_trans in game.cpp); equal to bdd_appall(env_trans, m, imp, x').
+    bdd forall_env(const bdd& m) const;
+    size_t env_clusters() const { return env_parts_.size(); }
+
     /// The literal of the given BDD variable with value `v`.
     static bdd literal(int var, bool v) { return v ? bdd_ithvar(var) : bdd_nithvar(var); }
 
     /// Switches dynamic reordering off (explicit extraction wants stable BDD sizes only).
-    void freeze_order() { bdd_disable_reorder(); }
+    void freeze_order() { reorder_ = false; }
+
+    /// A safe point between BDD operations: sifts the variable order (x/x' blocks) when
+    /// `force`, when the live nodes after the last garbage collection have doubled, or when
+    /// ten times the cost of the last sifting has passed. Reordering changes only speed,
+    /// never a result.
+    void checkpoint(bool force = false);
+    int reorderings = 0;
 
 private:
+    bool reorder_ = true;
+    long reorder_threshold_ = 0;
+    double last_reorder_end_ = 0, last_reorder_cost_ = 0;
     bddPair* to_next_ = nullptr;
     bddPair* to_cur_ = nullptr;
+    std::vector<bdd> env_parts_, env_part_cubes_;  ///< clusters of rho_e, outermost first
     bdd translate_section(const std::vector<bdd>& node_bdds, Section s) const;
+    void partition_env_trans(const std::vector<bdd>& node_bdds);
 };
 
 }  // namespace gk

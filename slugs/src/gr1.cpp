@@ -12,7 +12,7 @@ bool initial_condition_holds(const Game& g, const bdd& w, bool robotics) {
     return bdd_appall(g.env_init, some_output, bddop_imp, g.cube_cur_in) == bddtrue;
 }
 
-Gr1Result solve_gr1(const Game& g, const SolveOptions& opts) {
+Gr1Result solve_gr1(Game& g, const SolveOptions& opts) {
     Gr1Result res;
     const size_t nj = g.sys_goals.size(), ni = g.env_goals.size();
 
@@ -47,6 +47,7 @@ Gr1Result solve_gr1(const Game& g, const SolveOptions& opts) {
                 // Targets that do not depend on X: the goal inside Z, or a lower Y layer;
                 // the states and next inputs from which the system can move there.
                 const bdd reach = goal_and_z | g.prime(y);
+                g.checkpoint();
                 const bdd reach_moves = bdd_appex(g.sys_trans, reach, bddop_and, g.cube_next_out);  // (x, y, x')
                 std::vector<bdd> xs(ni);
                 bdd y_next = y;
@@ -58,21 +59,29 @@ Gr1Result solve_gr1(const Game& g, const SolveOptions& opts) {
                     }
                     if (sys_trans_not_goal[i] == bddfalse) {
                         ++res.cpre_calls;
-                        x &= bdd_appall(g.env_trans, reach_moves, bddop_imp, g.cube_next_in);
+                        x &= g.forall_env(reach_moves);
                     } else {
                         for (;;) {
                             ++res.cpre_calls;
                             // cpre(reach | (!J^e_i & X')) =
                             //   forall x'. (rho_e -> (reach_moves | exists y'. rho_s & !J^e_i & X'))
                             bdd stay = bdd_appex(sys_trans_not_goal[i], g.prime(x), bddop_and, g.cube_next_out);
-                            bdd x_new = bdd_appall(g.env_trans, reach_moves | stay, bddop_imp, g.cube_next_in) & x;
+                            bdd x_new = g.forall_env(reach_moves | stay) & x;
                             if (x_new == x) break;
                             x = x_new;
+                            g.checkpoint();
                         }
                     }
                     xs[i] = x;
                     y_next |= x;
                 }
+                if (opts.verbose && res.outer_iterations == 1 && (k % 5 == 0))
+                    std::fprintf(stderr, "[gr1]   %.2f s cpu: layer %zu, %ld cpre, |Y| %d, |X0| %d, |moves| %d, live %d\n", double(std::clock()) / CLOCKS_PER_SEC, k,
+                                 res.cpre_calls, bdd_nodecount(y_next), bdd_nodecount(xs[0]), bdd_nodecount(reach_moves), bdd_getnodenum());
+                // The order chosen for the transition relations alone can be poor for the
+                // fixpoint iterates (10x slower cpre on basicEvasion): sift again once the
+                // first layer exists.
+                if (res.outer_iterations == 1 && j == 0 && k == 0) g.checkpoint(true);
                 if (opts.recycling) this_rec.push_back(xs);
                 if (y_next == y) {
                     this_final = true;
@@ -91,9 +100,9 @@ Gr1Result solve_gr1(const Game& g, const SolveOptions& opts) {
             }
             z_next &= y;
             if (opts.verbose)
-                std::fprintf(stderr, "[gr1] %.2f s cpu: Z iteration %d, goal %zu: %zu Y layers, %ld cpre so far, |Z| = %d nodes, table %d nodes\n",
+                std::fprintf(stderr, "[gr1] %.2f s cpu: Z iteration %d, goal %zu: %zu Y layers, %ld cpre so far, |Z| = %d nodes, table %d nodes, %d reorderings\n",
                              static_cast<double>(std::clock()) / CLOCKS_PER_SEC, res.outer_iterations, j, layers_count,
-                             res.cpre_calls, bdd_nodecount(z_next), bdd_getnodenum());
+                             res.cpre_calls, bdd_nodecount(z_next), bdd_getnodenum(), g.reorderings);
             if (opts.early_exit && !initial_condition_holds(g, z_next, opts.robotics_semantics)) {
                 res.realizable = false;
                 res.complete = false;

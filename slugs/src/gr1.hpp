@@ -43,7 +43,7 @@ struct Gr1Result {
 /// restricted below Z (sound: at the fixpoint every Y_j equals Z), which lets the mu Y
 /// loop stop as soon as Y reaches Z. With `recycling`, each nu X starts from its value in
 /// the previous Z iteration (an upper bound, since Z only shrinks).
-Gr1Result solve_gr1(const Game& g, const SolveOptions& opts);
+Gr1Result solve_gr1(Game& g, const SolveOptions& opts);
 
 /// Whether the winning region `w` satisfies the initial condition: standard semantics
 /// forall x. theta_e -> exists y. theta_s & w; robotics semantics theta_e & theta_s -> w.
