@@ -60,6 +60,17 @@ STOP_OFFSET = 0.01
 #: ratio times it; the ratio sets the lateral sway of the first step.
 START_LATERAL_RATIO = 0.5
 
+#: Gait ratios r = omega |Delta y_2| / v_apex the keyframe policy steers towards on steering
+#: steps (psp.policy): after a step steering away from the stance foot (which ends each half
+#: of a turn) and after one steering towards it.  A start from standing gives 0.49-0.62 and a
+#: drift-free 90-degree turn passes through about 1.35 and 0.58; Prop. 2.1 needs
+#: tan(22.5 deg) <= r <= 1 / tan(22.5 deg) for the next turn.
+GAIT_RATIO = 0.58
+GAIT_RATIO_TOWARD = 1.35
+
+#: Relative tolerance (on ln r) within which two gait ratios count as equally good.
+GAIT_RATIO_TOL = 0.03
+
 #: Lateral half distance between the feet when the robot stands still [m].
 STANCE_HALF_WIDTH = 0.12
 

@@ -15,11 +15,11 @@ abstraction:
 * Concrete state: (v_apex, |Delta y_2|), Delta y_2 rounded to 1 mm (velocities are on the
   0.05 m/s grid); Delta y_1 of the next step depends on nothing else (psp.transition).
 * Reachable states: breadth-first from standing at a cardinal heading (the robot starts
-  standing), applying every allowed action, up to :data:`HORIZON` steps.  The horizon is
-  needed: in this model the lateral gait ratio omega |Delta y_2| / v_apex is nearly
-  invariant in straight walking and grows by ~12 % with every 90-degree turn, so after about
-  five consecutive turns without a stop a further turn fails Prop. 2.1; the policy has no
-  lateral authority to undo it (see docs/psp.md).  A stop resets the state.
+  standing), applying every allowed action, until no step reaches a new state: the set is
+  closed, so the result holds for plans of any length.  That it closes is owed to the
+  policy's lateral regulation (psp.policy): in this model the gait ratio
+  omega |Delta y_2| / v_apex barely changes in straight walking, and without regulation it
+  grew by ~12 % with every 90-degree turn until a later turn failed Prop. 2.1.
 * Actions are admitted in tiers of importance (level straight walking at cardinal headings;
   stopping there; turn steps that start or continue a turn with the step length of
   Def. 3.2; other turn lengths; straight walking off the cardinal headings and other stops;
@@ -62,9 +62,9 @@ STATE_QUANTUM = 1e-3
 #: Bound on the number of concrete states (an error if the reachable set grows beyond it).
 MAX_STATES = 200_000
 
-#: Horizon of the analysis: the concrete states considered are those the robot can reach in
-#: at most this many steps after standing (see the module docstring for why).
-HORIZON = 12
+#: Bound on the breadth-first depth: the reachable set must close (no new concrete states)
+#: within this many steps after standing, or the analysis fails loudly.
+HORIZON = 400
 
 # (hclass, stance, previous heading change, standing)
 Situation = tuple[int, Foot, HeadingChange, bool]
@@ -80,13 +80,15 @@ class Analysis:
     """Result of :func:`analyse`: ``allowed[situation]`` is the tuple of safe combos (in
     :data:`ALL_COMBOS` order); ``envelope[situation]`` the invariant box of concrete states
     (v_lo, v_hi, |dy2|_lo, |dy2|_hi) or None where the robot never is; ``passes`` the number
-    of growth passes; ``rejected`` maps (situation, combo) to the reason it is not safe."""
+    of passes; ``rejected`` maps (situation, combo) to the reason it is not safe; ``depth`` the
+    number of steps after which the reachable set closed (no new states)."""
 
     allowed: dict[Situation, tuple[Combo, ...]]
     reachable: dict[Situation, tuple[tuple[float, float], ...]]
     passes: int
     rejected: dict[tuple[Situation, Combo], str]
     v_target: float
+    depth: int
 
 
 def _successor(sit: Situation, combo: Combo) -> Situation:
@@ -236,8 +238,9 @@ def analyse(v_target: float = DEFAULT_V_TARGET) -> Analysis:
             frontier = sorted(nxt, key=_node_order)
             if len(seen) > MAX_STATES:
                 raise RuntimeError("psp.emit: the reachable set does not close")
-        evaluate(frontier)
-        return seen, preds
+        if frontier:
+            raise RuntimeError(f"psp.emit: the reachable set did not close within {HORIZON} steps")
+        return seen, preds, depth
 
     passes = 0
     # admit the actions tier by tier, most important first, each time withdrawing what fails
@@ -246,7 +249,7 @@ def analyse(v_target: float = DEFAULT_V_TARGET) -> Analysis:
             allowed[sit] |= {c for c in level if _priority(sit, c) == tier}
         while True:
             passes += 1
-            seen, preds = closure()
+            seen, preds, depth = closure()
             victims: dict[tuple[Situation, Combo], str] = {}
             blame: dict[tuple, list] = {}
             initial = set(start)
@@ -307,7 +310,7 @@ def analyse(v_target: float = DEFAULT_V_TARGET) -> Analysis:
             else:
                 rejected[(sit, combo)] = next(w for w in why[:, j] if w)
         final[sit] = tuple(c for c in ALL_COMBOS if c in keep)
-    return Analysis(final, {s: tuple(p) for s, p in points.items()}, passes, rejected, v_target)
+    return Analysis(final, {s: tuple(p) for s, p in points.items()}, passes, rejected, v_target, depth)
 
 
 # --------------------------------------------------------------------------------------------
@@ -358,7 +361,8 @@ def render(analysis: Analysis) -> str:
         "# The keyframe policy's safe actions (paper Sec. III-B and V, bottom-up link), derived by",
         "# psp's viability analysis (psp/emit.py): an action is allowed in a situation when the",
         "# keyframe policy finds a viable transition (Theorem 3.1) from every concrete keyframe state",
-        f"# the robot can reach there within {HORIZON} steps of standing, with the allowed actions.",
+        "# the robot can reach there from standing with the allowed actions (the reachable set",
+        f"# closes after {analysis.depth} steps: no further step reaches a new state).",
         f"# Keyframe policy: cruising apex velocity {analysis.v_target} m/s; pendulum h_apex = {K.H_APEX} m;",
         f"# step height levels of {K.STEP_RISE} m.",
         "#",

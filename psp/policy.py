@@ -9,8 +9,14 @@ Rules (Def. 3.2 with footnotes 2-4):
 * Next apex velocities are multiples of 0.05 m/s in [0.1, 0.45] m/s (footnote 2).
 * Straight walking keeps the apex velocity continuous: the preferred v_n is the current one,
   or one 0.05 m/s increment towards the policy's ``v_target`` when it has one.
-* Steering (dtheta != 0) needs a **small** v_n (in [0.1, 0.3] m/s); the preferred v_n is
-  the small value nearest the straight-walking preference.
+* Steering (dtheta != 0) needs a **small** v_n (in [0.1, 0.3] m/s).  Among the viable ones
+  the policy first regulates the lateral gait: it prefers the v_n whose gait ratio
+  r_n = omega |Delta y_2,n| / v_n is nearest GAIT_RATIO (0.58) after a step steering away from
+  the stance foot and GAIT_RATIO_TOWARD (1.35) after one steering towards it (within 3 %),
+  then the small value nearest the straight-walking preference.  In straight walking r is
+  nearly invariant (r_n = r_c x_switch / (d - x_switch)), so turns are where it can be
+  steered; without this, r drifts up by ~12 % per 90-degree turn until a turn fails Prop. 2.1
+  (psp.emit relies on the regulation for its reachable set to close).
 * A stop (c_stop) has v_n = 0; from standing, a stop keeps standing, and a start needs
   dtheta = 0 and begins at the lowest velocity.
 * A discrete action (C7 vocabulary) names a step-length range; the policy tries the lengths
@@ -117,6 +123,14 @@ class KeyframePolicy:
         col = lambda a: a[:, None]  # noqa: E731
         res = transition(col(vc), col(dy2), col(sgn), col(dd), col(dth), _CANDIDATES[None, :],
                          col(dz), self.omega, self.h_apex)
+        # lateral regulation on steering steps (module docstring): gait-ratio error first, in
+        # steps of GAIT_RATIO_TOL, then the usual speed preference
+        s = (dy2 * np.sin(dth))[:, None]
+        target = np.where(s > 0.0, K.GAIT_RATIO, K.GAIT_RATIO_TOWARD)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            err = np.abs(np.log(self.omega * np.abs(res.dy2_n) / (target * _CANDIDATES[None, :])))
+        err = np.floor(np.where(np.isfinite(err), err, 1e3) / K.GAIT_RATIO_TOL)
+        rank = np.where((s != 0.0) & np.isfinite(rank), err + rank, rank)
         return np.where(res.viable, rank, np.inf), rank
 
     def _pick(self, score, rank, vc, dy2, sgn, dd, dth, dz, stop):

@@ -8,6 +8,7 @@ import math
 import pytest
 
 from psp.cli import figures_main, policy_main
+from psp.constants import OMEGA
 from psp.emit import HORIZON, SITUATIONS, analyse, render
 from psp.keyframe import ApexState, DiscreteAction, Foot, HeadingChange, StepHeight, StepLength
 from psp.policy import KeyframePolicy
@@ -71,6 +72,8 @@ def test_def_3_2_turning_rules_are_derived(analysis):
 
 
 def test_every_allowed_action_is_viable_from_every_reachable_state(analysis):
+    """Sampled re-check with the one-decision API, and closure: every allowed action from every
+    reachable state leads to a state that is itself in the reachable set."""
     policy = KeyframePolicy(v_target=analysis.v_target)
     checked = 0
     for sit in SITUATIONS:
@@ -82,7 +85,8 @@ def test_every_allowed_action_is_viable_from_every_reachable_state(analysis):
                 assert dec.ok, (sit, (v, a), hc, length, height, stop, dec.reason)
                 checked += 1
     assert checked > 100
-    assert HORIZON >= 8  # at least a start, a ramp to cruising speed and a 90-degree turn
+    # the reachable set closed: more than a start, a ramp to cruising speed and a 90-degree turn
+    assert 9 <= analysis.depth < HORIZON
 
 
 def test_fragment_compiles_with_the_compiler(tmp_path, text):
@@ -125,3 +129,39 @@ def test_figures_cli_writes_fig4_and_fig5(tmp_path, capsys):
     blocked.write_text("x")
     assert figures_main(["--out", str(blocked / "fig")], "gaitkeeper figures") == 1
     assert "error:" in capsys.readouterr().err
+
+
+def test_reachable_set_is_closed_under_the_allowed_actions(analysis):
+    policy = KeyframePolicy(v_target=analysis.v_target)
+    from psp.emit import _successor
+
+    for sit in SITUATIONS:
+        states = analysis.reachable[sit]
+        if not states or not analysis.allowed[sit]:
+            continue
+        _h, stance, _p, standing = sit
+        for v, a in states[::5]:
+            for combo in analysis.allowed[sit][::3]:
+                hc, length, height, stop = combo
+                if standing and stop:
+                    continue
+                state = ApexState(v, 0.8, 0.0, stance.lateral_sign * a)
+                dec = policy.decide_discrete(state, DiscreteAction(stance, hc, length, height, stop))
+                key = (0.0, 0.0) if stop else (round(dec.next_state.v_apex, 9), round(abs(dec.next_state.dy2), 3))
+                target = {(round(x, 9), round(y, 3)) for x, y in analysis.reachable[_successor(sit, combo)]}
+                assert key in target, (sit, combo, (v, a), key)
+
+
+def test_turning_repeatedly_does_not_drift(analysis):
+    """Lateral regulation: eight 90-degree turns in a row stay viable (the gait ratio settles)."""
+    policy = KeyframePolicy(v_target=0.3)
+    state, foot = ApexState(0.3, 0.8, 0.0, 0.05), Foot.RIGHT
+    ratios = []
+    for k in range(32):
+        toward = foot is Foot.RIGHT
+        dec = policy.decide_discrete(state, DiscreteAction(foot, "right", "small" if toward else "large"))
+        assert dec.ok, (k, dec.reason)
+        state, foot = dec.next_state, foot.other
+        if k % 4 == 3:
+            ratios.append(OMEGA * abs(state.dy2) / state.v_apex)
+    assert max(ratios) - min(ratios) < 0.1
