@@ -148,7 +148,64 @@ def synthesize(spec: SlugsinSpec) -> str | None:
     return json.dumps(out)
 
 
-# -- helpers for the automata tests ----------------------------------------------------
+# -- specs and helpers for the automata tests ------------------------------------------
+
+# Two requests, mutually exclusive grants, every request answered at once (two system goals).
+ARBITER = """[INPUT]
+r1
+r2
+[OUTPUT]
+g1
+g2
+[SYS_INIT]
+! g1
+! g2
+[SYS_TRANS]
+! & g1' g2'
+[SYS_LIVENESS]
+| ! r1' g1'
+| ! r2' g2'
+"""
+
+# GF req -> GF grant with no safety constraint: only liveness can be broken.
+REQ_GRANT = """[INPUT]
+req
+[OUTPUT]
+grant
+[ENV_INIT]
+! req
+[SYS_INIT]
+! grant
+[ENV_LIVENESS]
+req
+[SYS_LIVENESS]
+grant
+"""
+
+# A 2-bit counter that counts the environment's ticks; the environment must tick
+# infinitely often, must not tick twice in a row, and the counter must reach 3 infinitely often.
+COUNTER = """[INPUT]
+tick
+[OUTPUT]
+c0
+c1
+[ENV_INIT]
+! tick
+[ENV_TRANS]
+! & tick tick'
+[SYS_INIT]
+! c0
+! c1
+[SYS_TRANS]
+| tick' & ! ^ c0' c0 ! ^ c1' c1
+| ! tick' & ^ c0' c0 ! ^ c1' ^ c1 c0
+[ENV_LIVENESS]
+tick
+[SYS_LIVENESS]
+& c0 c1
+"""
+
+SPECS = {"arbiter": ARBITER, "req_grant": REQ_GRANT, "counter": COUNTER}
 
 
 def good_automaton(text: str, name: str = "test"):

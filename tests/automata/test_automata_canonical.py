@@ -7,8 +7,7 @@ import json
 import random
 
 import pytest
-from automata_support import good_automaton, synthesize
-from test_verify import ARBITER, COUNTER, REQ_GRANT
+from automata_support import ARBITER, COUNTER, REQ_GRANT, good_automaton, synthesize
 
 from compiler.automata.canonical import (canonicalize, minimise, parse_automaton, radix_number, read_automaton,
                                          with_bits, write_automaton, write_text)

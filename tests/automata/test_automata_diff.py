@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from automata_support import good_automaton
-from test_verify import ARBITER, REQ_GRANT
+from automata_support import ARBITER, REQ_GRANT, good_automaton
 
 from compiler.automata.canonical import canonicalize, minimise
 from compiler.automata.diff import diff

@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from test_verify import ARBITER, COUNTER
+from automata_support import ARBITER, COUNTER
 
 from compiler.automata.canonical import read_automaton
 from compiler.automata.cli import diff_main, verify_main

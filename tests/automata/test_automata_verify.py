@@ -7,68 +7,12 @@ import dataclasses
 import random
 
 import pytest
-from automata_support import good_automaton
+from automata_support import ARBITER, COUNTER, REQ_GRANT, SPECS, good_automaton
 
 from compiler.automata.canonical import canonicalize, parse_automaton, with_bits, write_text
 from compiler.automata.model import Automaton
 from compiler.automata.verify import verify
 
-# Two requests, mutually exclusive grants, every request answered at once (two system goals).
-ARBITER = """[INPUT]
-r1
-r2
-[OUTPUT]
-g1
-g2
-[SYS_INIT]
-! g1
-! g2
-[SYS_TRANS]
-! & g1' g2'
-[SYS_LIVENESS]
-| ! r1' g1'
-| ! r2' g2'
-"""
-
-# GF req -> GF grant with no safety constraint: only liveness can be broken.
-REQ_GRANT = """[INPUT]
-req
-[OUTPUT]
-grant
-[ENV_INIT]
-! req
-[SYS_INIT]
-! grant
-[ENV_LIVENESS]
-req
-[SYS_LIVENESS]
-grant
-"""
-
-# A 2-bit counter that counts the environment's ticks; the environment must tick
-# infinitely often, must not tick twice in a row, and the counter must reach 3 infinitely often.
-COUNTER = """[INPUT]
-tick
-[OUTPUT]
-c0
-c1
-[ENV_INIT]
-! tick
-[ENV_TRANS]
-! & tick tick'
-[SYS_INIT]
-! c0
-! c1
-[SYS_TRANS]
-| tick' & ! ^ c0' c0 ! ^ c1' c1
-| ! tick' & ^ c0' c0 ! ^ c1' ^ c1 c0
-[ENV_LIVENESS]
-tick
-[SYS_LIVENESS]
-& c0 c1
-"""
-
-SPECS = {"arbiter": ARBITER, "req_grant": REQ_GRANT, "counter": COUNTER}
 
 
 def copy(a: Automaton) -> Automaton:
