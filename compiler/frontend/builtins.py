@@ -15,7 +15,7 @@ from lark import Tree
 
 from compiler.frontend import formula as fm
 from compiler.frontend.common import describe as _describe
-from compiler.frontend.types import BOOL, ERR, CasesT, CellType, Const, IntType, OpaqueT, SetVal, Term
+from compiler.frontend.types import BOOL, ERR, CasesT, CellType, Const, IntType, OpaqueT, SetVal, Term, VarT
 
 #: name -> how to call it (for messages)
 BUILTINS = {
@@ -81,6 +81,10 @@ class Builtins:
         info = cells[0].type.grid
         grid = info.grid
         if name == "adjacent":
+            pair = self._relation_of_two_variables(cells, lambda a: grid.neighbours(a, free_only=False),
+                                                   grid.adjacent, t)
+            if pair is not None:
+                return pair
             return self.lift(cells, lambda a, b: grid.adjacent(a, b), BOOL, t)
         if name == "distance":
             return self.lift(cells, lambda a, b: grid.distance(a, b), IntType(0, grid.rows + grid.cols), t)
@@ -112,8 +116,29 @@ class Builtins:
                     memo[key] = grid.visible(a, b, float(rng))
                 return memo[key]
 
+            reach = int(float(rng))
+
+            def seen_from(a):      # only cells within the range's bounding box can be visible
+                return [c for c in grid.cells if abs(c[0] - a[0]) <= reach and abs(c[1] - a[1]) <= reach
+                        and vis(a, c)]
+
+            pair = self._relation_of_two_variables(cells, seen_from, vis, t)
+            if pair is not None:
+                return pair
             return self.lift(cells, vis, BOOL, t)
         return self.error(self.pos(t), f"unknown built-in {name}")
+
+    def _relation_of_two_variables(self, cells, related: Callable, test: Callable, t):
+        """``R(x, y)`` for two different cell variables and a symmetric relation R given by
+        ``related(a)`` (the cells b with R(a, b)) and ``test(a, b)``: per value of the first
+        variable, the set of the second at once (so ``adjacent(robot, robot')`` over a 26 x 26
+        grid costs 676 small sets, not 676 x 676 tests). None when the arguments are not two
+        different variables."""
+        if not (len(cells) == 2 and all(isinstance(c, VarT) for c in cells) and cells[0].key != cells[1].key):
+            return None
+        vars_ = self.term_vars(*cells)
+        return self.enumerate(vars_, lambda vals: bool(test(vals[0], vals[1])), t,
+                              last_set=lambda vals: set(related(vals[0])))
 
     def const_of(self, v, t, i, kind):
         if isinstance(v, Const) and isinstance(v.type, kind):

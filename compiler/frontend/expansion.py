@@ -16,8 +16,9 @@ from typing import Callable
 from compiler.frontend import formula as fm
 from compiler.frontend.types import BOOL, Const, LinT, OpaqueT, VarT
 
-#: Largest number of variable-value combinations one expression may be expanded over.
-MAX_EXPANSION = 400_000
+#: Largest number of variable-value combinations one expression may be expanded over
+#: (scaled by the last variable's domain when its values come as sets, ``last_set``).
+MAX_EXPANSION = 1_000_000
 
 
 class Expansion:
@@ -69,9 +70,10 @@ class Expansion:
         total = 1
         for v in vars_:
             total *= len(v.var.values)
-        if total > MAX_EXPANSION and prune is None:
+        limit = MAX_EXPANSION * (len(vars_[-1].var.values) if last_set is not None and vars_ else 1)
+        if total > limit and prune is None:
             return self.error(self.pos(t), f"expanding this expression needs {total} combinations of "
-                                           f"variable values (limit {MAX_EXPANSION}); simplify it")
+                                           f"variable values (limit {limit}); simplify it")
         n = len(vars_)
         vals: list = [None] * n
 
@@ -80,8 +82,16 @@ class Expansion:
                 return fm.FALSE
             if i == n:
                 return fm.const(bool(pred(tuple(vals))))
-            if last_set is not None and i == n - 1:
-                return self.var_in(vars_[i], last_set(vals))
+            if i == n - 1:
+                # the last variable: collect its values where pred holds, in one tight loop
+                if last_set is not None:
+                    return self.var_in(vars_[i], last_set(vals))
+                hits = set()
+                for value in vars_[i].var.values:
+                    vals[i] = value
+                    if pred(tuple(vals)):
+                        hits.add(value)
+                return self.var_in(vars_[i], hits)
             groups: dict[fm.Node, list] = {}
             for value in vars_[i].var.values:
                 vals[i] = value
