@@ -13,7 +13,7 @@ from __future__ import annotations
 import itertools
 from pathlib import Path
 
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, assume, given, settings, strategies as st
 
 from compiler.api import compile_spec
 from compiler.diagnostics import SpecError
@@ -92,7 +92,12 @@ def test_source_semantics_equals_lowered_slugsin(tmp_path_factory, case):
     text, truth = case
     path = tmp_path_factory.mktemp("prop") / "p.ltl"
     path.write_text(HEADER + f"guarantee always {text}\n")
-    compiled = compile_spec(path)
+    try:
+        compiled = compile_spec(path)
+    except SpecError as exc:
+        # comparing a variable with a literal outside its range is rejected by design
+        assume(not all("is not a value of" in d.message for d in exc.diagnostics))
+        raise
     slugsin = parse_slugsin(compiled.slugsin_text)
     symbols = compiled.symbols
     clauses = slugsin.sys_trans
