@@ -375,12 +375,14 @@ def _cell(c: Iterable[int]) -> Cell:
 
 
 def _num(v: float):
-    """JSON-safe float (inf as the string "inf")."""
-    return "inf" if v == math.inf else float(v)
+    """JSON-safe float (+-inf as the strings "inf" / "-inf")."""
+    if math.isinf(v):
+        return "inf" if v > 0 else "-inf"
+    return float(v)
 
 
 def _unnum(v) -> float:
-    return math.inf if v == "inf" else float(v)
+    return float(v)  # float() reads "inf" and "-inf" too
 
 
 def terrain_to_dict(t: Terrain) -> dict:

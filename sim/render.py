@@ -396,15 +396,16 @@ def trajectory_figure(terrain: Terrain, plan: MotionPlan, path: Path, *, anim=No
 def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool = True,
                ik_options=None, width: int = 640, height: int = 480, fps: float = 15.0,
                max_frames: int = 450, workers: int = 2, cassie_xml: Path | None = None,
-               progress: bool = False) -> dict:
+               snapshot: CoarseState | None = None, progress: bool = False) -> dict:
     """Turn a plan into checks and pictures under ``out_dir`` (contract C6).
 
     Reads: ``plan`` and ``terrain`` (``sim/plan.py``); ``video``: also render the MP4 (the slow
     part); ``ik_options``: :class:`sim.cassie.IKOptions`; video size, ``fps``, ``max_frames``
     and ``workers`` as in :func:`render_video`; ``cassie_xml`` (default: from the menagerie);
+    ``snapshot``: the coarse decision the top-down figure shows (default :func:`pick_snapshot`);
     ``progress``: show tqdm bars on stderr.
     Writes ``topdown.png`` (Fig. 7), ``trajectory3d.png`` (Fig. 8), ``mujoco_checks.json``
-    (the IK checks and timings, keys sorted) and, when ``video`` and a GL backend exist,
+    (the IK checks, keys sorted; no timings, so the file is deterministic) and, when ``video`` and a GL backend exist,
     ``cassie.mp4``.
     Returns a dict: ``topdown``, ``trajectory``, ``checks_json``, ``video`` (paths as strings, or
     None for what was not written), ``checks`` (:func:`sim.cassie.summarise` report, or None
@@ -432,7 +433,7 @@ def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool
         result["ok"] = bool(anim.report["ok"])
     except ModelUnavailable as exc:
         result["skipped"].append(f"Cassie: {exc}")
-    result["topdown"] = topdown_figure(terrain, plan, out_dir / TOPDOWN_NAME)
+    result["topdown"] = topdown_figure(terrain, plan, out_dir / TOPDOWN_NAME, snapshot=snapshot)
     result["trajectory"] = trajectory_figure(terrain, plan, out_dir / TRAJECTORY_NAME, anim=anim)
     if video and anim is not None:
         try:

@@ -95,3 +95,4 @@ def test_json_round_trip():
     p2 = plan_from_dict(json.loads(json.dumps(d, sort_keys=True)))
     assert json.dumps(plan_to_dict(p2), sort_keys=True) == json.dumps(d, sort_keys=True)
     assert p2.footholds == p.footholds and p2.coarse == p.coarse
+    assert "Infinity" not in json.dumps(d)  # -inf touchdowns are written as strings, valid JSON
