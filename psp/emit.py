@@ -38,7 +38,6 @@ from __future__ import annotations
 
 import functools
 import itertools
-from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -78,9 +77,9 @@ SITUATIONS: tuple[Situation, ...] = tuple(itertools.product(range(4), FEET, HEAD
 @dataclass(frozen=True)
 class Analysis:
     """Result of :func:`analyse`: ``allowed[situation]`` is the tuple of safe combos (in
-    :data:`ALL_COMBOS` order); ``envelope[situation]`` the invariant box of concrete states
-    (v_lo, v_hi, |dy2|_lo, |dy2|_hi) or None where the robot never is; ``passes`` the number
-    of passes; ``rejected`` maps (situation, combo) to the reason it is not safe; ``depth`` the
+    :data:`ALL_COMBOS` order); ``reachable[situation]`` the concrete states (v_apex,
+    |Delta y_2|) the robot can be in there (empty: never there); ``passes`` the number of
+    withdrawal passes; ``rejected`` maps (situation, combo) to the reason it is not safe; ``depth`` the
     number of steps after which the reachable set closed (no new states)."""
 
     allowed: dict[Situation, tuple[Combo, ...]]
@@ -305,10 +304,23 @@ def analyse(v_target: float = DEFAULT_V_TARGET) -> Analysis:
         ok, v_n, a_n, why = _evaluate(policy, sit, points[sit], combos)
         keep = set()
         for j, combo in enumerate(combos):
-            if ok[:, j].all():
+            if not ok[:, j].all():
+                rejected[(sit, combo)] = next(w for w in why[:, j] if w)
+                continue
+            # the step must lead to states of the closed set (a height change may make the
+            # policy pick another length inside the range, hence another successor)
+            succ = _successor(sit, combo)
+            known = set(points[succ])
+            if sit[3] and combo[3]:
+                leads_in = True
+            elif combo[3]:
+                leads_in = (0.0, 0.0) in known
+            else:
+                leads_in = all((float(v_n[i, j]), float(a_n[i, j])) in known for i in range(len(points[sit])))
+            if leads_in:
                 keep.add(combo)
             else:
-                rejected[(sit, combo)] = next(w for w in why[:, j] if w)
+                rejected[(sit, combo)] = "leads outside the reachable set"
         final[sit] = tuple(c for c in ALL_COMBOS if c in keep)
     return Analysis(final, {s: tuple(p) for s, p in points.items()}, passes, rejected, v_target, depth)
 
