@@ -6,9 +6,10 @@ tables: the map (``compiler.maps.GridMap``), the belief declaration's model
 (``compiler.belief.BeliefModel``), the structured clauses (to name a broken assumption), and
 the goals (the system's liveness clauses).
 
-Vocabulary of the navigation spec (documented at the top of ``specs/pickup.ltl``): the robot's
-cell (an environment input set by the last navigation action), its cardinal heading, the
-navigation action (a system output: ``stop`` or ``go_<direction>``), and the belief variable.
+Vocabulary of the navigation spec (documented in ``specs/common/navigation.ltl``): the robot's
+cell (an environment input set by the last navigation action), its cardinal heading (a variable
+over ``north, east, south, west``), the navigation action (a system output: ``stop`` or a
+direction, spelt ``north`` or ``go_north``), and the belief variable.
 """
 
 from __future__ import annotations
@@ -20,8 +21,14 @@ from compiler.belief import BeliefModel
 from compiler.maps import CARDINAL, Cell, GridMap
 from compiler.structured import StructuredSpec
 
-#: Navigation actions by name -> the direction they move the robot (None: stop).
-NAV_ACTIONS = {"stop": None, "go_north": "north", "go_east": "east", "go_south": "south", "go_west": "west"}
+#: Navigation actions by name -> the direction they move the robot (None: stop).  A spec may
+#: name the moves ``north`` ... or ``go_north`` ...
+NAV_ACTIONS = {"stop": None, **{d: d for d in CARDINAL}, **{f"go_{d}": d for d in CARDINAL}}
+
+
+def _is_action_domain(names: set[str]) -> bool:
+    return "stop" in names and len(names) == 5 and names <= set(NAV_ACTIONS) \
+        and {NAV_ACTIONS[n] for n in names} == {None, *CARDINAL}
 
 
 class MissionError(Exception):
@@ -74,12 +81,14 @@ def load_mission(path: str | Path) -> Mission:
     belief_info = beliefs[0]
     model = belief_info.type.model
     robot_var = belief_info.type.robot.name
-    outputs = [v for v in structured.outputs if set(v.value_names.values()) == set(NAV_ACTIONS)]
+    outputs = [v for v in structured.outputs if _is_action_domain(set(v.value_names.values()))]
     if len(outputs) != 1:
-        raise MissionError(f"{path}: no system variable with the navigation actions {', '.join(NAV_ACTIONS)}")
-    headings = [v for v in structured.inputs if set(v.value_names.values()) == set(CARDINAL)]
+        raise MissionError(f"{path}: no system variable whose values are the navigation actions "
+                           "(stop and the four directions)")
+    headings = [v for v in structured.inputs + structured.outputs
+                if set(v.value_names.values()) == set(CARDINAL)]
     if len(headings) != 1:
-        raise MissionError(f"{path}: no environment variable with the headings {', '.join(CARDINAL)}")
+        raise MissionError(f"{path}: no variable whose values are the headings {', '.join(CARDINAL)}")
     grid = grids[0]
     goals = []
     for i, name in enumerate(("pickup", "dropoff")):

@@ -69,8 +69,11 @@ class NavigationExecutor:
                 raise ValueError(f"automaton of {automaton.spec!r} has no variable {name!r}")
 
     def _inputs(self, robot: Cell, heading: str, tracker: BeliefTracker) -> dict[str, str]:
+        """The automaton's input values for this situation (the heading only when the
+        environment owns it)."""
         m = self.mission
-        return {m.robot_var: m.grid.value_name(robot), m.heading_var: heading, m.belief_var: tracker.name()}
+        values = {m.robot_var: m.grid.value_name(robot), m.heading_var: heading, m.belief_var: tracker.name()}
+        return {k: v for k, v in values.items() if self._var[k].owner == "input"}
 
     def _raw(self, values: dict[str, object]) -> dict[str, int]:
         return {k: int(self._var[k].coerce(v)) for k, v in values.items()}
@@ -88,6 +91,8 @@ class NavigationExecutor:
             state = a.initial_state(self._inputs(robot, heading, tracker))
             if state is not None:
                 break
+        if state is not None and self._var[m.heading_var].owner == "output":
+            heading = str(a.decoded(state)[m.heading_var])
         if state is None:
             run.assumption_breaks.append("initial state: no initial state of the automaton matches the start")
             return run
@@ -107,7 +112,6 @@ class NavigationExecutor:
                 run.collisions.append(f"step {k}: robot {m.grid.value_name(robot)}->{m.grid.value_name(robot_next)}, "
                                       f"obstacle {m.grid.value_name(obstacle)}->{m.grid.value_name(obstacle_next)}")
             try:
-                tracker_before = tracker.belief
                 tracker.step(robot, robot_next, obstacle_next)
             except AssumptionBreak as exc:
                 run.assumption_breaks.append(f"step {k}: {exc}")
@@ -115,13 +119,13 @@ class NavigationExecutor:
             nxt = self._inputs(robot_next, heading_next, tracker)
             succ = a.successor(state, nxt)
             if succ is None:
-                current = {**self._raw({m.robot_var: m.grid.value_name(robot), m.heading_var: heading}),
-                           m.belief_var: int(self._var[m.belief_var].coerce(model.value_name(tracker_before))),
-                           **self._raw({m.action_var: action})}
+                current = {v.name: int(v.coerce(x)) for v, x in zip(a.variables, a.values[state])}
                 broken = self.monitor.broken(current, self._raw(nxt))
                 named = "; ".join(map(str, broken)) or "no clause fails (the automaton lacks an allowed move)"
                 run.assumption_breaks.append(f"step {k}: environment move {nxt} breaks {named}")
                 break
+            if self._var[m.heading_var].owner == "output":
+                heading_next = str(a.decoded(succ)[m.heading_var])
             state, robot, heading, obstacle = succ, robot_next, heading_next, obstacle_next
             for label, cell in m.goals:  # visits are entries into the goal cell
                 run.goal_visits[label] += robot == cell and before != cell

@@ -1,0 +1,73 @@
+"""The navigation executor on a small hand-checkable game synthesized by our slugs/."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from compiler.automata import read_automaton
+from sim.belief_tracker import AssumptionBreak
+from sim.mission import load_mission
+from sim.navigation import NavigationExecutor
+from sim.obstacle import ObstaclePolicy
+
+SPEC = Path(__file__).parent / "specs" / "tiny_nav.ltl"
+
+
+@pytest.fixture(scope="module")
+def game(tmp_path_factory, repo):
+    out = tmp_path_factory.mktemp("nav")
+    automaton = out / "tiny_nav.gka"
+    result = subprocess.run([sys.executable, "-m", "gaitkeeper", "synth", str(SPEC), "-o", str(automaton),
+                             "--build-dir", str(out), "--quiet"], capture_output=True, text=True, cwd=repo)
+    assert result.returncode == 0, result.stderr
+    return load_mission(SPEC), read_automaton(automaton)
+
+
+def test_mission_vocabulary_is_read_from_the_spec(game):
+    mission, _ = game
+    assert (mission.robot_var, mission.heading_var, mission.action_var, mission.belief_var) == \
+        ("robot", "heading", "nav", "obstacle")
+    assert mission.goals == (("GT1", (0, 0)), ("GT2", (0, 3)))
+    assert mission.next_cell((0, 1), "east") == (0, 2) and mission.next_cell((0, 1), "stop") == (0, 1)
+
+
+@pytest.mark.parametrize("kind", ["random", "adversarial"])
+def test_runs_are_collision_free_and_reach_both_goals(game, kind):
+    mission, automaton = game
+    for seed in range(20):
+        run = NavigationExecutor(mission, automaton, ObstaclePolicy(mission.belief, kind, seed, clearance=2)).run(80)
+        assert run.collisions == [] and run.assumption_breaks == []
+        assert min(run.goal_visits.values()) >= 1
+        for a, b in zip(run.steps, run.steps[1:]):
+            # the robot moves exactly as the action of the previous step says (succ_r)
+            assert b.robot == mission.next_cell(a.robot, a.action)
+            # and never into a cell the obstacle could reach (the spec's collision rule)
+            if b.robot != a.robot:
+                assert b.robot not in mission.belief.next_cells(_belief_of(mission, a), a.robot, b.robot)
+
+
+def _belief_of(mission, step):
+    model = mission.belief
+    for b in model.reachable.values:
+        if model.value_name(b) == step.belief:
+            return b
+    raise AssertionError(step.belief)
+
+
+class _Teleporting(ObstaclePolicy):
+    """Breaks assumption (b): jumps across the map."""
+
+    def choose(self, obstacle, robot, robot_next):
+        return (1, 0) if obstacle[1] >= 2 else (1, 3)
+
+
+def test_an_impossible_obstacle_move_stops_the_run_and_names_the_assumption(game):
+    mission, automaton = game
+    run = NavigationExecutor(mission, automaton, _Teleporting(mission.belief, "random", 0)).run(10)
+    assert len(run.assumption_breaks) == 1 and "assumption (b)" in run.assumption_breaks[0]
+    assert len(run.steps) == 1  # stopped at the first bad move, safely
