@@ -814,7 +814,7 @@ def slugs_compatibility(spec: StructuredSpec) -> list[Diagnostic]:
     located at each clause's origin, or at ``<name>:1:1`` for generated ones) for the
     gaitkeeper extensions: negative bounds, subtraction, unary minus or negative literals
     (SLUGS's compiler rejects ``-`` and loops on negative numbers), trailing ``#`` comments,
-    and prefix lines using ``^`` (SLUGS's pass-through check knows only ``! & |``).
+    and infix ``^`` (in SLUGS's grammar, but its translator has no case for it).
     The lowering handles all of these exactly; this only tells whether the text is portable.
     """
     out: list[Diagnostic] = []
@@ -837,8 +837,8 @@ def slugs_compatibility(spec: StructuredSpec) -> list[Diagnostic]:
             if "#" in clause.text:
                 warn(clause.origin, "SLUGS allows comments only on lines of their own")
             prefix, _ = _parse_prefix(clause.text, scope, sec)
-            if prefix is not None and "^" in clause.text.split():
-                warn(clause.origin, "SLUGS passes through prefix lines with ! & | only, not ^")
+            if prefix is None and "^" in clause.text:
+                warn(clause.origin, "SLUGS's compiler parses infix '^' but cannot translate it")
             stack = [tree]
             while stack:
                 n = stack.pop()

@@ -180,8 +180,8 @@ def test_slugs_compatibility_flags_only_our_extensions():
         "[INPUT]\na\nx:0...5\n[SYS_TRANS]\nx' = x + 1 | a\n| ! a' a\n", "ok.structuredslugs")
     assert slugs_compatibility(portable) == []
     ours = parse_structuredslugs(
-        "[INPUT]\na\nx:-1...5\n[SYS_TRANS]\nx' - x = 1\nx = -1\n^ a a'\na # note\n", "ext.structuredslugs")
+        "[INPUT]\na\nx:-1...5\n[SYS_TRANS]\nx' - x = 1\nx = -1\na ^ a'\na # note\n^ a a'\n", "ext.structuredslugs")
     warnings = slugs_compatibility(ours)
     assert all(w.severity == "warning" for w in warnings)
     assert sorted((w.line, w.message.split()[0]) for w in warnings) == [
-        (1, "variable"), (5, "SLUGS's"), (6, "SLUGS's"), (7, "SLUGS"), (8, "SLUGS")]
+        (1, "variable"), (5, "SLUGS's"), (6, "SLUGS's"), (7, "SLUGS's"), (8, "SLUGS")]

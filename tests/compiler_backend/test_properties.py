@@ -226,3 +226,64 @@ def test_render_then_parse_lowers_identically(clauses):
         spec.section(section).append(Clause(render(tree, minimal, alias)[0]))
     again = parse_structuredslugs(render_structuredslugs(spec), "trip.structuredslugs")
     assert lower(again) == lower(spec)
+
+
+# -- differential: our lowering vs SLUGS's own structuredslugs compiler -----------------
+
+SLUGS_INPUTS = [Variable("a"), Variable("x", "int", 0, 2), Variable("y", "int", 1, 4)]
+SLUGS_OUTPUTS = [Variable("b"), Variable("z", "int", 3, 3), Variable("w", "int", 1, 5)]
+SLUGS_INTS = [(v.name, p) for v in SLUGS_INPUTS + SLUGS_OUTPUTS if v.kind == "int" for p in (False, True)]
+SLUGS_BOOLS = [(v.name, p) for v in SLUGS_INPUTS + SLUGS_OUTPUTS if v.kind == "bool" for p in (False, True)]
+
+
+@st.composite
+def slugs_formulas(draw):
+    """Formulas in the fragment SLUGS's compiler translates: + only, numerals >= 0, no
+    infix ^ (its grammar has it, its translator does not)."""
+    atoms = st.sampled_from(SLUGS_INTS).map(lambda a: ("var",) + a)
+    iexp = st.recursive(st.one_of(atoms, st.integers(0, 12).map(lambda k: ("num", k))),
+                        lambda sub: st.tuples(st.just("+"), sub, sub), max_leaves=3)
+    leaf = st.one_of(
+        st.tuples(st.sampled_from(["=", "!=", "<", "<=", ">", ">="]), iexp, iexp).map(lambda t: ("cmp",) + t),
+        st.sampled_from(SLUGS_BOOLS).map(lambda a: ("var",) + a),
+        st.booleans().map(lambda v: ("const", v)),
+    )
+    return draw(st.recursive(leaf, lambda sub: st.one_of(
+        st.tuples(st.just("!"), sub),
+        st.tuples(st.sampled_from(["&", "|", "->", "<->"]), sub, sub)), max_leaves=5))
+
+
+def _bench():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "bench" / "bench_compiler.py"
+    spec = importlib.util.spec_from_file_location("bench_compiler_for_properties", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(st.tuples(slugs_formulas(), st.booleans(), st.integers(0, 2)), min_size=20, max_size=30))
+def test_lowering_equals_slugs_compiler_on_random_specs(tmp_path_factory, items):
+    """Random specs (many formulas per file, one SLUGS run each) lowered by us and by SLUGS's
+    own compiler are BDD-equivalent formula by formula. Skipped without that compiler."""
+    import pytest
+
+    pytest.importorskip("dd")
+    bench = _bench()
+    command = bench.slugs_compiler()
+    if command is None:
+        pytest.skip("no SLUGS structuredslugs compiler ($SLUGS_COMPILER or ../refslugs)")
+    from compiler.structured import render_structuredslugs
+
+    spec = StructuredSpec(name="random", inputs=list(SLUGS_INPUTS), outputs=list(SLUGS_OUTPUTS))
+    for i, (tree, minimal, alias) in enumerate(items):
+        spec.section("SYS_LIVENESS" if i % 7 == 6 else "SYS_TRANS").append(Clause(render(tree, minimal, alias)[0]))
+    path = tmp_path_factory.mktemp("differential") / "random.structuredslugs"
+    path.write_text(render_structuredslugs(spec), encoding="utf-8")
+    ref = bench.run_slugs_compiler(command, path, timeout=120)
+    assert ref is not None, path.read_text()
+    compared, bad, notes = bench.bdd_mismatches(ref[0], lower(spec)[0])
+    assert compared >= len(items) and bad == 0, (notes[:5], path.read_text())
