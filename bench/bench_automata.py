@@ -1,7 +1,7 @@
 """Automata benchmarks (issue 7): verifier speed and diff size, with baselines from the same run.
 
-1. Verifier: on corpus specs, the independent verifier (restriction + bit-parallel checks)
-   against the obvious baseline that evaluates ENV_TRANS and SYS_TRANS in full with the C2
+1. Verifier: on corpus specs and the paper's coarse navigation spec, the independent
+   verifier (restriction + bit-parallel checks) against the obvious baseline that evaluates ENV_TRANS and SYS_TRANS in full with the C2
    reader's ``evaluate`` on every transition (the baseline checks less -- no coverage
    counting, no liveness -- and is still the slower one). The baseline gets a time budget
    and is extrapolated from the share of states it finished.
@@ -29,6 +29,7 @@ from compiler.slugsin_reader import evaluate
 from compiler.synth import OUR_SLUGS, synth_main
 
 CORPUS = Path(__file__).resolve().parent.parent.parent / "shared" / "corpus" / "slugs-examples"
+PAPER = CORPUS.parent / "paper" / "Belief_Evasion_coarse_cdc_map.slugsin"
 VERIFY_SPECS = ["firefighting.slugsin", "water_reservoir.structuredslugs",
                 "specification_debugging_examples_multi_robot_scenario.structuredslugs",
                 "fastslow_fastslow_ICRA.slugsin"]
@@ -95,8 +96,8 @@ def main(args) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         print("verifier: ours vs full evaluation of ENV_TRANS/SYS_TRANS per transition (baseline)")
-        for name in VERIFY_SPECS:
-            spec_path = CORPUS / name
+        for spec_path in [CORPUS / name for name in VERIFY_SPECS] + ([PAPER] if PAPER.is_file() else []):
+            name = spec_path.name
             out = tmp / (spec_path.stem + ".gka")
             if not _synth(spec_path, out, tmp / "build", backend):
                 print(f"  {name}: synthesis failed")
