@@ -7,8 +7,8 @@ names a real SLUGS binary). Cases:
   its ``.structuredslugs`` files lowered by ``compiler.lowering`` (C3) when that module
   exists; verdicts are compared with ``expected.tsv``;
 - two scalable families generated here as ``.slugsin`` (written to ``build/bench/slugs/``):
-  ``evasion-N``, an obstacle moving in the interior of an N x N grid (N = 4 ... 64) that
-  the robot must evade while visiting two opposite corners forever, and ``pickup-N``, a pickup/delivery
+  ``evasion-N``, an obstacle moving on an N x N grid (N = 4 ... 64) that the robot (moving
+  like a chess king) must evade while visiting two opposite corners forever, and ``pickup-N``, a pickup/delivery
   robot that must cross a wall through two doors the environment may close (one at a time,
   each open infinitely often), at growing N.
 
@@ -22,7 +22,8 @@ expected.tsv is flagged and makes ``main`` return 1. A plot of time against grid
 written to ``build/bench/slugs_scaling.png``.
 
 Environment knobs: ``GK_BENCH_TIMEOUT`` (seconds per run, default 900),
-``GK_BENCH_QUICK=1`` (grids up to 16 only, corpus files with a reference time under 10 s).
+``GK_BENCH_QUICK=1`` (grids up to 16 only, corpus files with a reference time under 10 s),
+``GK_BENCH_CASES=a,b`` (only cases whose name contains one of these substrings).
 """
 
 from __future__ import annotations
@@ -122,27 +123,32 @@ def _spec(inputs, outputs, **sections) -> str:
     return "\n".join(lines)
 
 
+def _king_step(row: list[str], col: list[str], row2: list[str], col2: list[str]) -> str:
+    """(row2, col2) is (row, col) or one of its 8 neighbours (diagonals included)."""
+    d_row = _or(_equal(row, row2), _successor(row, row2), _successor(row2, row))
+    d_col = _or(_equal(col, col2), _successor(col, col2), _successor(col2, col))
+    return _and(d_row, d_col)
+
+
 def evasion_slugsin(n: int) -> str:
     """The moving-obstacle evasion game on an n x n grid (n a power of two >= 4).
 
-    Inputs: the obstacle's row/column bits; outputs: the robot's. Both move to a
-    4-neighbour or stay each step; the obstacle roams the interior (never the border
-    rows/columns); the robot, moving after it and seeing its move, must never share its
-    cell and must visit the corners (0, 0) and (n-1, n-1) infinitely often. Realizable
-    (the border is always free); with the obstacle allowed anywhere but the two corners,
-    it can block the robot (unrealizable already at n = 4, by the reference solver)."""
+    Inputs: the obstacle's row/column bits; outputs: the robot's. The obstacle moves to a
+    4-neighbour or stays, anywhere but the two goal corners (0, 0) and (n-1, n-1); the
+    robot, moving after it and seeing its move, goes to any of its 8 neighbours or stays,
+    must never share the obstacle's cell, and must visit both corners infinitely often.
+    Realizable (by the reference solver at n = 4, by SLUGS up to 64); with 4-neighbour
+    moves for the robot as well, the obstacle can block it (unrealizable at n = 4)."""
     k = max(1, (n - 1).bit_length())
     orow, ocol, rrow, rcol = _bits("orow", k), _bits("ocol", k), _bits("rrow", k), _bits("rcol", k)
     goal_a, goal_b = (0, 0), (n - 1, n - 1)
     orp, ocp = _p(orow), _p(ocol)
-    interior = _and(_not(_equals_const(orp, 0)), _not(_equals_const(orp, n - 1)),
-                    _not(_equals_const(ocp, 0)), _not(_equals_const(ocp, n - 1)))
     return _spec(
         orow + ocol, rrow + rcol,
         env_init=[_cell(orow, ocol, n // 2, n // 2 - 1)],
         sys_init=[_cell(rrow, rcol, *goal_a)],
-        env_trans=[_step(orow, ocol, orp, ocp), interior],
-        sys_trans=[_step(rrow, rcol, _p(rrow), _p(rcol)),
+        env_trans=[_step(orow, ocol, orp, ocp), _not(_cell(orp, ocp, *goal_a)), _not(_cell(orp, ocp, *goal_b))],
+        sys_trans=[_king_step(rrow, rcol, _p(rrow), _p(rcol)),
                    _not(_and(_equal(_p(rrow), orp), _equal(_p(rcol), ocp)))],
         sys_liveness=[_cell(rrow, rcol, *goal_a), _cell(rrow, rcol, *goal_b)],
     )
@@ -422,10 +428,13 @@ def main(args) -> int:
     if not real:
         print("bench_slugs: no real SLUGS given (--slugs/SLUGS=): ratios against it are left out")
     cases = _corpus_cases(quick) + _family_cases(quick)
+    wanted = [w for w in os.environ.get("GK_BENCH_CASES", "").split(",") if w]
+    if wanted:
+        cases = [c for c in cases if any(w in c.name for w in wanted)]
     print(f"bench_slugs: {len(cases)} cases, timeout {timeout:.0f} s per run, omega up to {OMEGA_MAX_BITS} bits")
-    print("bench_slugs: per tool: verdict, wall s, CPU s, peak RSS; ratios are of wall times "
-          "(the machine is shared: compare CPU when the load is high)")
-    header = f"{'case':44} {'ours':>34} {'slugs':>34} {'omega':>34} {'ours/slugs':>10} {'ours/omega':>10} flag"
+    print("bench_slugs: per tool: verdict, wall s, CPU s, peak RSS; ratios ours/reference as "
+          "wall/CPU (on a shared machine the CPU ratio is the steadier one)")
+    header = f"{'case':44} {'ours':>34} {'slugs':>34} {'omega':>34} {'ours/slugs':>11} {'ours/omega':>11} flag"
     print(header)
     bad = 0
     for case in cases:
@@ -452,16 +461,17 @@ def main(args) -> int:
             bad += 1
 
         def ratio(ref: str) -> str:
+            """Our wall time / the reference's, then our CPU time / the reference's."""
             r = case.runs.get(ref)
             if r is None or r.verdict not in decided or ours.verdict not in decided:
                 return "-"
-            return f"{ours.seconds / max(r.seconds, 1e-9):.2f}"
+            return f"{ours.seconds / max(r.seconds, 1e-9):.2f}/{ours.cpu / max(r.cpu, 1e-3):.2f}"
 
         note = " ".join(filter(None, [case.note, f"omega skipped: {why_not}" if why_not else ""]))
         if case.reference_seconds and case.reference_seconds == case.reference_seconds and ours.verdict in decided:
             note += f" ours/expected.tsv-time {ours.seconds / case.reference_seconds:.3f}"
         print(f"{case.name[:44]:44} {_fmt(ours):>34} {_fmt(case.runs.get('slugs')):>34} "
-              f"{_fmt(case.runs.get('omega')):>34} {ratio('slugs'):>10} {ratio('omega'):>10} "
+              f"{_fmt(case.runs.get('omega')):>34} {ratio('slugs'):>11} {ratio('omega'):>11} "
               f"{'; '.join(flags)} {note}".rstrip(), flush=True)
     plot = OUT / "slugs_scaling.png"
     _plot(cases, plot)
