@@ -56,7 +56,7 @@ Game::Game(const Spec& s, const BddOptions& opts)
     // Node table: BuDDy grows it on demand; start from a size proportional to the formula
     // text so that big specifications do not spend their first seconds resizing.
     long formula_nodes = static_cast<long>(s.nodes.size());
-    int init_nodes = static_cast<int>(std::min<long>(std::max<long>(1L << 18, formula_nodes * 4), 1L << 23));
+    int init_nodes = static_cast<int>(std::min<long>(std::max<long>(1L << 16, formula_nodes * 4), 1L << 23));
     bdd_init(init_nodes, init_nodes / 4);
     bdd_error_hook(bdd_error_handler);
     bdd_gbc_hook(gbc_handler);
