@@ -391,22 +391,24 @@ def _plot(cases: list[Case], path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), dpi=110)
     styles = {"ours": "-o", "slugs": "--s", "omega": ":^"}
-    for family in ("evasion", "pickup"):
-        for tool, style in styles.items():
-            pts = [(c.size, c.runs[tool].seconds) for c in cases
-                   if c.family == family and tool in c.runs and c.runs[tool].verdict in ("realizable", "unrealizable")]
-            if pts:
-                xs, ys = zip(*pts)
-                ax.plot(xs, ys, style, label=f"{family}: {tool}")
-    ax.set_xscale("log", base=2)
-    ax.set_yscale("log")
-    ax.set_xlabel("grid side N (N x N cells)")
-    ax.set_ylabel("wall time [s]")
-    ax.set_title("GR(1) synthesis time against grid size")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    for ax, what, label in ((axes[0], "seconds", "wall time [s]"), (axes[1], "cpu", "CPU time of the child [s]")):
+        for family in ("evasion", "pickup"):
+            for tool, style in styles.items():
+                pts = [(c.size, getattr(c.runs[tool], what)) for c in cases
+                       if c.family == family and tool in c.runs
+                       and c.runs[tool].verdict in ("realizable", "unrealizable")]
+                if pts:
+                    xs, ys = zip(*pts)
+                    ax.plot(xs, ys, style, label=f"{family}: {tool}")
+        ax.set_xscale("log", base=2)
+        ax.set_yscale("log")
+        ax.set_xlabel("grid side N (N x N cells)")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("GR(1) synthesis time against grid size (evasion, pickup)")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, metadata={"Software": None})
