@@ -518,17 +518,39 @@ class Checker(MapBlocks, Builtins, Expansion):
                                        "auxiliary system variable and 'always eventually'")
 
     # ---- quantifiers
-    def bindings(self, t, env):
+    def bindings(self, t, env, status: list | None = None):
         """Every environment extending ``env`` with one value per binder of quantifier ``t``,
-        in order; each binder's ``where`` filter is checked as soon as its name is bound, so
-        an early filter prunes the later binders' loops."""
+        in order. Each binder's ``where`` filter is checked as soon as its name is bound, and a
+        later binder's filter is tried early too, with the names not yet bound standing for
+        "unknown" (ERR, which every operation propagates): when it is already false, as
+        ``adjacent(c, n)`` in ``where adjacent(c, n) & ...`` with ``d`` unbound, the inner loops
+        are skipped. ``status[0]`` becomes True when a domain or filter has an error."""
         binders = [c for c in t.children if isinstance(c, Tree) and c.data == "binder"]
         bound = [str(b.children[0]) for b in binders]
+        wheres = [(k, b.children[2].children[0]) for k, b in enumerate(binders) if len(b.children) > 2]
         # a domain that mentions none of the earlier binders is the same for every outer value
         fixed: dict[int, Any] = {}
         for i, b in enumerate(binders):
             if not _mentions(b.children[1], set(bound[:i])):
                 fixed[i] = None
+
+        def failed():
+            if status is not None:
+                status[0] = True
+
+        def doomed(i, cur) -> bool:
+            for k, where in wheres:
+                if k <= i:
+                    continue
+                trial = dict(cur)
+                for j in range(i + 1, k + 1):
+                    trial[bound[j]] = ERR
+                mark = len(self.diags)
+                cond = self.ev(where, trial)
+                del self.diags[mark:]          # a trial never reports anything
+                if cond is fm.FALSE:
+                    return True
+            return False
 
         def rec(i, cur):
             if i == len(binders):
@@ -542,6 +564,7 @@ class Checker(MapBlocks, Builtins, Expansion):
             else:
                 values = self.domain(dom, cur)
             if values is ERR:
+                failed()
                 return
             where = rest[0].children[0] if rest else None
             for v in values:
@@ -550,13 +573,17 @@ class Checker(MapBlocks, Builtins, Expansion):
                 if where is not None:
                     cond = self.ev(where, nxt)
                     if cond is ERR:
+                        failed()
                         return
                     if cond is not fm.TRUE and cond is not fm.FALSE:
                         self.error(self.pos(where), "the 'where' condition must be known at "
                                                     "compile time (it may not use variables)")
+                        failed()
                         return
                     if cond is fm.FALSE:
                         continue
+                if i + 1 < len(binders) and doomed(i, nxt):
+                    continue
                 yield from rec(i + 1, nxt)
 
         yield from rec(0, env)
@@ -586,22 +613,24 @@ class Checker(MapBlocks, Builtins, Expansion):
     def ev_forall(self, t, env):
         body = t.children[-1]
         parts = []
-        for env2 in self.bindings(t, env):
+        status = [False]
+        for env2 in self.bindings(t, env, status):
             v = self.as_formula(self.ev(body, env2), body)
             if v is ERR:
                 return ERR
             parts.append(v)
-        return fm.conj(parts)
+        return ERR if status[0] else fm.conj(parts)
 
     def ev_exists(self, t, env):
         body = t.children[-1]
         parts = []
-        for env2 in self.bindings(t, env):
+        status = [False]
+        for env2 in self.bindings(t, env, status):
             v = self.as_formula(self.ev(body, env2), body)
             if v is ERR:
                 return ERR
             parts.append(v)
-        return fm.disj(parts)
+        return ERR if status[0] else fm.disj(parts)
 
     # ---- boolean connectives
     def as_formula(self, v, t):

@@ -398,3 +398,22 @@ guarantee initially keyframe_initial_ok
 guarantee always keyframe_policy_ok
 """)
     assert spec.sys_init and spec.sys_trans
+
+
+def test_early_trial_of_later_filters_never_drops_a_combination(tmp_path: Path):
+    """The filter of the last binder is tried as soon as the first is bound, with the others
+    unknown; a filter whose domain needs the unknown name must not count as false."""
+    ck, spec = _compile_text(tmp_path, """
+sys x : 0..9
+guarantee always forall a in 0..2, b in 0..2 where (exists k in 0..b: k = a) & a != 1: x' != a + 3 * b
+""")
+    expected = sorted(a + 3 * b for a in range(3) for b in range(3) if a <= b and a != 1)
+    node = ck.clauses[0].node
+    allowed = [v for v in range(10) if fm.evaluate(node, {("x", True): v})]
+    assert sorted(set(range(10)) - set(allowed)) == expected
+
+
+def test_errors_in_filters_are_reported_once(tmp_path: Path):
+    with pytest.raises(SpecError) as info:
+        _compile_text(tmp_path, "sys x : 0..3\nguarantee always forall a in 0..2, b in 0..2 where nope(a, b): x != a\n")
+    assert [d.message for d in info.value.diagnostics] == ["unknown function 'nope'"]
