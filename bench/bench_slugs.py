@@ -471,7 +471,8 @@ def main(args) -> int:
 
         note = " ".join(filter(None, [case.note, f"omega skipped: {why_not}" if why_not else ""]))
         if case.reference_seconds and case.reference_seconds == case.reference_seconds and ours.verdict in decided:
-            note += f" ours/expected.tsv-time {ours.seconds / case.reference_seconds:.3f}"
+            note += (f" ours/expected.tsv-time {ours.seconds / case.reference_seconds:.3f}"
+                     f"/{ours.cpu / case.reference_seconds:.3f}")
         print(f"{case.name[:44]:44} {_fmt(ours):>34} {_fmt(case.runs.get('slugs')):>34} "
               f"{_fmt(case.runs.get('omega')):>34} {ratio('slugs'):>11} {ratio('omega'):>11} "
               f"{'; '.join(flags)} {note}".rstrip(), flush=True)
