@@ -1086,8 +1086,9 @@ class Checker(MapBlocks, Builtins, Expansion):
         if len(args) != len(sym.params):
             return self.error(self.pos(name_tok), f"'{name}' takes {len(sym.params)} argument(s), "
                                                   f"{len(args)} given")
-        if ERR in args:
-            return ERR
+        # An argument that is ERR (an error already reported, or an unknown value while a
+        # quantifier filter is tried early) is passed on: the body may not need it, as in
+        # `adjacent(c, n) & ...` when adjacent(c, n) is false; otherwise the result is ERR.
         if name in self.expanding:
             return self.error(sym.pos, f"cyclic define: '{name}' uses itself")
         key = _memo_key(name, args)
