@@ -10,7 +10,6 @@ Skips (exit 0, with a message) without a Cassie model or a headless GL backend.
 
 from __future__ import annotations
 
-import math
 import tempfile
 import time
 from pathlib import Path
@@ -22,13 +21,11 @@ def _cold_start_fps(world, plan, frames: int, tol: float = 2e-3) -> tuple[float,
     """Frames per second when each frame's IK starts from the home pose (re-placed under the
     CoM) and iterates until CoM and feet are within ``tol`` of their targets."""
     import mink
-    import mujoco
 
     from sim import cassie as C
 
     opt = C.IKOptions()
     model = world.model
-    tasks = None
     total_iters = 0
     times = np.linspace(plan.times[0], plan.times[-1], frames)
     start = time.perf_counter()
@@ -55,7 +52,7 @@ def _cold_start_fps(world, plan, frames: int, tol: float = 2e-3) -> tuple[float,
         springs = mink.DofFreezingTask(model, dof_indices=[int(model.jnt_dofadr[model.joint("cassie/" + j).id])
                                                             for j in C.SPRING_JOINTS])
         tasks = [com, pelvis, feet["left"], feet["right"], posture]
-        for it in range(100):
+        for _ in range(100):
             v = mink.solve_ik(conf, tasks, 1.0, "daqp", damping=opt.damping,
                               limits=[mink.ConfigurationLimit(model)], constraints=[loops, springs])
             conf.integrate_inplace(v, 1.0)
@@ -64,7 +61,6 @@ def _cold_start_fps(world, plan, frames: int, tol: float = 2e-3) -> tuple[float,
                       *(np.linalg.norm(conf.data.site_xpos[world.sole_sites[s]] - targets[s]) for s in targets))
             if err < tol:
                 break
-    del mujoco
     return frames / (time.perf_counter() - start), total_iters
 
 
@@ -98,7 +94,6 @@ def main(args) -> int:
     if backend is None:
         print("rendering skipped: no headless GL backend")
         return 0 if rep["ok"] else 1
-    sub = anim
     n = 24
     idx = np.linspace(0, len(anim.times) - 1, n).astype(int)
     from dataclasses import replace

@@ -510,18 +510,18 @@ def synthetic_scenario(step_time: float = 0.4, double_support: float = 0.08,
     T, ds = step_time, double_support
     t_td = [j * T for j in range(n + 2)]
 
-    def hold(j, foot, p, th, td, lo):
+    def hold(foot, p, th, td, lo):
         side = 1.0 if foot == LEFT else -1.0
         xy = p + side * hip_width * normal(th)
         return Foothold((xy[0], xy[1], terrain.height_at(*xy)), th, foot, td, lo)
 
-    feet = [hold(0, LEFT, pts[0], heads[0], 0.0, ds), hold(0, RIGHT, pts[0], heads[0], 0.0, t_td[1] + ds)]
+    feet = [hold(LEFT, pts[0], heads[0], 0.0, ds), hold(RIGHT, pts[0], heads[0], 0.0, t_td[1] + ds)]
     for j in range(1, n + 1):
         foot = LEFT if j % 2 else RIGHT
         lo = t_td[j + 1] + ds if j < n else math.inf
-        feet.append(hold(j, foot, pts[j], heads[j], t_td[j], lo))
+        feet.append(hold(foot, pts[j], heads[j], t_td[j], lo))
     last = RIGHT if n % 2 else LEFT  # the closing step brings the other foot alongside
-    feet.append(hold(n, last, pts[n], heads[n], t_td[n + 1], math.inf))
+    feet.append(hold(last, pts[n], heads[n], t_td[n + 1], math.inf))
 
     knots_t = [0.0] + [t_td[j] + T / 2 for j in range(1, n + 1)] + [t_td[n + 1] + T]
     knots_p = [pts[0]] + pts[1:] + [pts[n]]

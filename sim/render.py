@@ -94,7 +94,7 @@ def camera_track(com: np.ndarray, yaw: np.ndarray, fps: float, smooth_seconds: f
     return out
 
 
-def _worker_init(terrain_dict, cassie_xml, size, backend, shadows=True):
+def _worker_init(terrain_dict, cassie_xml, size, backend, shadows=False):
     os.environ["MUJOCO_GL"] = backend
     os.environ["PYOPENGL_PLATFORM"] = backend
     import mujoco
@@ -135,13 +135,14 @@ def _render_chunk(job):
 
 def render_video(world, anim, path: Path, *, width: int = 640, height: int = 480, fps: float = 15.0,
                  max_frames: int = 450, workers: int = 2, backend: str | None = None,
-                 shadows: bool = True, progress: Callable[[int, int], None] | None = None) -> dict:
+                 shadows: bool = False, progress: Callable[[int, int], None] | None = None) -> dict:
     """Render the :class:`~sim.cassie.Animation` ``anim`` of ``world`` to an MP4 at ``path``.
 
     Frames are taken at ``fps`` per second of plan time, or sparser when that would exceed
     ``max_frames`` (then the video is a time-lapse).  ``workers`` processes render (each builds
     its own copy of the world); ``backend`` is the GL backend (default :func:`choose_gl_backend`);
-    ``shadows=False`` renders about twice as fast (measured 0.21 against 0.44 s per frame).
+    ``shadows=True`` adds the spotlight's shadows at about twice the cost (0.44 against 0.21 s per
+    frame per core measured here), so they are off by default.
     Returns {"path", "frames", "fps", "speedup", "backend", "seconds", "seconds_per_frame"}.
     Raises RuntimeError when no GL backend works."""
     import imageio_ffmpeg
@@ -399,7 +400,7 @@ def trajectory_figure(terrain: Terrain, plan: MotionPlan, path: Path, *, anim=No
 def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool = True,
                ik_options=None, width: int = 640, height: int = 480, fps: float = 15.0,
                max_frames: int = 450, workers: int = 2, cassie_xml: Path | None = None,
-               snapshot: CoarseState | None = None, shadows: bool = True, progress: bool = False) -> dict:
+               snapshot: CoarseState | None = None, shadows: bool = False, progress: bool = False) -> dict:
     """Turn a plan into checks and pictures under ``out_dir`` (contract C6).
 
     Reads: ``plan`` and ``terrain`` (``sim/plan.py``); ``video``: also render the MP4 (the slow

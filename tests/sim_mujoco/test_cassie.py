@@ -4,15 +4,13 @@ closed-loop constraints, and the checks catching deliberately bad plans."""
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import mujoco
 import numpy as np
 import pytest
 
 from sim.cassie import IKOptions, animate, check_frame, swing_apex, swing_pose
-from sim.plan import Foothold, MotionPlan
-from sim.world import FOOT_RADIUS
+from sim.plan import MotionPlan
 
 
 def test_synthetic_walk_passes_every_check(animation, scenario):

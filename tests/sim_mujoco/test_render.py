@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 
 import numpy as np
 import pytest
 
-from sim.plan import CoarseState, Terrain
+from sim.plan import Terrain
 from sim.render import closest_belief_point, pick_snapshot, render_run, topdown_figure, trajectory_figure
 
 
