@@ -6,8 +6,9 @@ For every game (tests/slugs/games.py, seed ``SEED``, ``GAMES`` of them):
   game) does that of ``--sysInitRoboticsSemantics`` (with its strategy checked too) and
   (for every eighth game) that of ``--fixedPointRecycling``;
 - a realizable game's ``--explicitStrategy --jsonOutput`` strategy passes
-  strategy_check.check_strategy (walked state by state, goals checked on its cycles), and
-  for every tenth one the text strategy lists the same nodes;
+  strategy_check.check_strategy (walked state by state, goals checked on its cycles);
+  for every tenth one the text strategy lists the same nodes, and for every twentieth
+  the strategy written to a trailing OUTPUT file is the one printed on stdout;
 - an unrealizable game's ``--counterStrategy`` passes strategy_check.check_counterstrategy.
 Mutated games with one broken line must fail with exit status 1 and a one-line
 ``file:line:`` error naming the line that compiler/slugsin_reader.py rejects.
@@ -113,6 +114,13 @@ def test_game(index: int, binary: Path, game_dir: Path):
             problems.append(f"strategy is not JSON: {err}")
         else:
             problems += [f"strategy: {p}" for p in check_strategy(game, data)]
+            if index % 20 == 0 and not problems:
+                # The optional trailing OUTPUT argument gets the same strategy.
+                target = game_dir / f"game{index:03d}.json"
+                subprocess.run([str(binary), "--explicitStrategy", "--jsonOutput", str(path), str(target)],
+                               capture_output=True, text=True, timeout=TIMEOUT)
+                if not target.exists() or target.read_text() != out:
+                    problems.append("the strategy written to the OUTPUT file differs from the one on stdout")
             if index % 10 == 0 and not problems:
                 _, text_out, _ = run(binary, ["--explicitStrategy"], path)
                 try:
