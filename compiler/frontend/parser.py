@@ -36,8 +36,12 @@ _MAX_SYNTAX_ERRORS = 50
 @lru_cache(maxsize=1)
 def parser() -> Lark:
     """The LALR parser (built once per process; positions propagated to every tree node)."""
-    return Lark(GRAMMAR_PATH.read_text(encoding="utf-8"), parser="lalr", lexer="basic", cache=True,
-                propagate_positions=True, maybe_placeholders=False)
+    grammar = GRAMMAR_PATH.read_text(encoding="utf-8")
+    options = dict(parser="lalr", lexer="basic", propagate_positions=True, maybe_placeholders=False)
+    try:   # Lark's cache (a pickle in the temp folder, keyed by the grammar) saves ~0.1 s per run
+        return Lark(grammar, cache=True, **options)
+    except Exception:  # noqa: BLE001 - an unreadable or half-written cache file: build afresh
+        return Lark(grammar, **options)
 
 
 def _describe(name: str) -> str:

@@ -417,3 +417,19 @@ def test_errors_in_filters_are_reported_once(tmp_path: Path):
     with pytest.raises(SpecError) as info:
         _compile_text(tmp_path, "sys x : 0..3\nguarantee always forall a in 0..2, b in 0..2 where nope(a, b): x != a\n")
     assert [d.message for d in info.value.diagnostics] == ["unknown function 'nope'"]
+
+
+def test_output_is_identical_across_hash_seeds(tmp_path: Path):
+    """Byte-identical artefacts whatever Python's string-hash seed (set iteration order)."""
+    import sys
+
+    spec = REPO / "tests" / "specs" / "features.ltl"
+    outputs = []
+    for seed in ("1", "2"):
+        out = tmp_path / f"f{seed}.slugsin"
+        code = f"from compiler.cli import compile_main; raise SystemExit(compile_main([{str(spec)!r}, '-o', {str(out)!r}]))"
+        run = subprocess.run([sys.executable, "-c", code], cwd=REPO, env={**os.environ, "PYTHONHASHSEED": seed},
+                             capture_output=True, text=True, timeout=120)
+        assert run.returncode == 0, run.stderr
+        outputs.append((out.read_bytes(), (tmp_path / f"f{seed}.symbols.json").read_bytes()))
+    assert outputs[0] == outputs[1]
