@@ -111,13 +111,20 @@ def diff(old: Automaton, new: Automaton) -> DiffReport:
         rep.comparable = False
         return rep
     od, nd = _domain(old), _domain(new)
-    redomained = [name for name in od if od[name] != nd[name]]
-    if redomained:
-        rep.header.append(f"domains changed: {', '.join(redomained)} (states compared by value names)")
+    # A variable whose range is unchanged is compared by number (its value names may have
+    # been renamed); one whose range changed, by value name (an enumeration or map grew).
+    by_name = [od[v.name][:3] != nd[v.name][:3] for v in old.variables]
+    renamed = [v.name for v, b in zip(old.variables, by_name) if not b and od[v.name] != nd[v.name]]
+    regrown = [v.name for v, b in zip(old.variables, by_name) if b]
+    if regrown:
+        rep.header.append(f"domains changed: {', '.join(regrown)} (compared by value name)")
+    if renamed:
+        rep.header.append(f"value names changed: {', '.join(renamed)} (compared by number, shown with the new names)")
     k = old.n_inputs
     names = [v.name for v in old.variables]
-    shown_o = [tuple(v.show(x) for v, x in zip(old.variables, vals)) for vals in old.values]
     shown_n = [tuple(v.show(x) for v, x in zip(new.variables, vals)) for vals in new.values]
+    shown_o = [tuple((ov.show(x) if b else nv.show(x)) for ov, nv, b, x in zip(old.variables, new.variables, by_name, vals))
+               for vals in old.values]
 
     def text(shown: tuple[str, ...], lo: int = 0, hi: int | None = None, bar: bool = True) -> str:
         parts = [f"{n}={t}" for n, t in zip(names[lo:hi], shown)]

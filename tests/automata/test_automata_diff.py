@@ -57,3 +57,13 @@ def test_a_grown_enumeration_is_compared_by_value_names():
     rep = diff(old, newer)
     assert [str(c) for c in rep.changes] == [
         "at x=false | mode=idle (old 0, new 1): on x=true new answers mode=halt (old: mode=run)"]
+
+
+def test_renamed_values_are_compared_by_number():
+    x = VarInfo("x", "input", "bool", 0, 1, ("x",))
+    old_v = VarInfo("move", "output", "int", 0, 1, (), {0: "go_stop", 1: "go_east"})
+    new_v = VarInfo("move", "output", "int", 0, 1, (), {0: "stop", 1: "east"})
+    old = canonicalize(Automaton((x, old_v), [(False, 0), (True, 1)], [(0, 1), (0, 1)], (0,)))
+    new = canonicalize(Automaton((x, new_v), [(False, 0), (True, 1)], [(0, 1), (0, 1)], (0,)))
+    rep = diff(old, new)
+    assert rep.same and "value names changed: move" in rep.render()
