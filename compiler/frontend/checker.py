@@ -220,7 +220,7 @@ class Checker(MapBlocks, Builtins, Expansion):
         if ty is BOOL:
             info = VarInfo(name, owner, BOOL, (False, True), 0, pos)
         elif isinstance(ty, IntType):
-            info = VarInfo(name, owner, ty, tuple(range(int(ty.lo), int(ty.hi) + 1)), int(ty.lo), pos)
+            info = VarInfo(name, owner, ty, range(int(ty.lo), int(ty.hi) + 1), int(ty.lo), pos)
         elif isinstance(ty, EnumType):
             info = VarInfo(name, owner, ty, tuple(range(len(ty.values))), 0, pos,
                            value_names={i: v for i, v in enumerate(ty.values)})

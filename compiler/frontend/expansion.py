@@ -124,8 +124,6 @@ class Expansion:
         if len(encs) == hi - lo + 1:
             return fm.TRUE
         bounds = {key: (lo, hi)}
-        inside = set(encs)
-        outside = [e for e in range(lo, hi + 1) if e not in inside]
 
         def runs(seq):
             out = []
@@ -144,7 +142,18 @@ class Expansion:
         def cost(rs):
             return sum(1 if a == b else (a != lo) + (b != hi) for a, b in rs)
 
-        rin, rout = runs(encs), runs(outside)
+        def gaps(rs):          # the runs of the other values of lo..hi (encodings are contiguous)
+            out, nxt = [], lo
+            for a, b in rs:
+                if a > nxt:
+                    out.append([nxt, a - 1])
+                nxt = b + 1
+            if nxt <= hi:
+                out.append([nxt, hi])
+            return out
+
+        rin = runs(encs)
+        rout = gaps(rin)
         if cost(rin) <= cost(rout):
             return fm.disj(run_formula(a, b) for a, b in rin)
         return fm.neg(fm.disj(run_formula(a, b) for a, b in rout))

@@ -109,7 +109,7 @@ def same_family(a: Type, b: Type) -> bool:
 @dataclass(eq=False)
 class VarInfo:
     """A declared variable: ``owner`` is ``"env"`` or ``"sys"``; ``values`` its source values
-    in encoding order (encoding = position + ``offset``; ints have offset lo)."""
+    in encoding order (encoding = position + ``offset``; ints have offset lo and a ``range``)."""
 
     name: str
     owner: str
@@ -121,10 +121,17 @@ class VarInfo:
     _index: dict = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
-        self._index = {v: i + self.offset for i, v in enumerate(self.values)}
+        if not isinstance(self.values, range):      # integers: arithmetic, no table
+            self._index = {v: i + self.offset for i, v in enumerate(self.values)}
 
     def encode(self, value) -> int | None:
         """The structuredslugs integer of source ``value``, None when outside the domain."""
+        if isinstance(self.values, range):
+            if isinstance(value, bool) or not isinstance(value, int) and not (
+                    hasattr(value, "denominator") and value.denominator == 1):
+                return None
+            value = int(value)
+            return value - self.values.start + self.offset if value in self.values else None
         return self._index.get(value)
 
     @property
