@@ -2,7 +2,7 @@
 
 For every bundled spec (specs/*.ltl, tests/specs/*.ltl): the best-of-3 time to check and
 expand it (frontend), to lower the result to slugsin (backend) and, as the baseline measured
-in the same run, to only parse its text (Lark LALR); CPU time beside wall time because the
+in the same run, to only parse its text and its imports (Lark LALR); CPU time beside wall time because the
 machine is shared. The ratio says what checking and expansion cost on top of reading.
 """
 
@@ -37,13 +37,13 @@ def main(args=None) -> int:
     specs = sorted((REPO / "specs").glob("*.ltl")) + sorted((REPO / "tests" / "specs").glob("*.ltl"))
     for spec in specs:
         name = spec.relative_to(REPO)
-        text = spec.read_text()
         try:
-            structured = check_file(spec)[1]
+            checker, structured = check_file(spec)
         except SpecError as exc:
             print(f"{name}: does not compile ({len(exc.diagnostics)} errors)")
             continue
-        parse_w, parse_c = _best(lambda: parse_text(text, str(spec)))
+        texts = dict(checker.sources)          # the spec and every file it imports
+        parse_w, parse_c = _best(lambda: [parse_text(t, p) for p, t in texts.items()])
         front_w, front_c = _best(lambda: check_file(spec))
         low_w, low_c = _best(lambda: lower(structured))
         target = "  (target: total under 0.5 s)" if spec.name == "pickup.ltl" else ""
