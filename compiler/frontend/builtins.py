@@ -29,6 +29,19 @@ BUILTINS = {
 }
 
 
+_ARITY = {"adjacent": (2,), "distance": (2,), "row": (1,), "col": (1,), "height": (1,),
+          "visible": (2, 3), "rows": (2,), "cols": (2,), "block": (2,), "cells": (1,),
+          "free": (1,), "obstacles": (1,), "neighbours": (1,)}
+
+#: built-ins computed directly when every argument is a constant cell of one map
+_CONSTANT_FAST = {
+    "adjacent": (2, lambda grid, a, b: grid.adjacent(a, b)),
+    "distance": (2, lambda grid, a, b: grid.distance(a, b)),
+    "row": (1, lambda grid, a: a[0]),
+    "col": (1, lambda grid, a: a[1]),
+}
+
+
 class Builtins:
     """Evaluating calls of built-ins (mixin of the checker)."""
 
@@ -38,9 +51,15 @@ class Builtins:
         return self.error(self.pos(t.children[i + 1]), f"expected a cell, found {_describe(v)}")
 
     def builtin(self, name: str, args: list, t):
-        arity = {"adjacent": (2,), "distance": (2,), "row": (1,), "col": (1,), "height": (1,),
-                 "visible": (2, 3), "rows": (2,), "cols": (2,), "block": (2,), "cells": (1,),
-                 "free": (1,), "obstacles": (1,), "neighbours": (1,)}[name]
+        """The value of built-in ``name`` applied to evaluated ``args`` (call tree ``t``)."""
+        if name in _CONSTANT_FAST and len(args) == _CONSTANT_FAST[name][0]:
+            # the common case inside quantifiers: a relation between two constant cells
+            a = args[0]
+            if isinstance(a, Const) and isinstance(a.type, CellType) and all(
+                    isinstance(b, Const) and b.type is a.type for b in args[1:]):
+                value = _CONSTANT_FAST[name][1](a.type.grid.grid, *(b.value for b in args))
+                return fm.const(value) if isinstance(value, bool) else Const(IntType(value, value), value)
+        arity = _ARITY[name]
         if len(args) not in arity:
             return self.error(self.pos(t.children[0]), f"{BUILTINS[name]} takes {' or '.join(map(str, arity))} "
                                                        f"argument(s), {len(args)} given")
