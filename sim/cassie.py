@@ -53,7 +53,7 @@ class IKOptions:
     ``tolerance`` [m]: penetration depth tolerated by the checks (IK residual);
     ``costs``: task weights."""
 
-    rate: float = 50.0
+    rate: float = 30.0
     iterations: int = 3
     settle_iterations: int = 40
     com_height: float | None = NOMINAL_COM_HEIGHT
@@ -132,11 +132,12 @@ def swing_pose(a: Foothold, b: Foothold, tau: float, apex: float) -> tuple[np.nd
 
 
 def foot_target(plan: MotionPlan, terrain: Terrain, foot: str, t: float,
-                clearance: float) -> tuple[np.ndarray, float, bool]:
+                clearance: float, apex_cache: dict | None = None) -> tuple[np.ndarray, float, bool]:
     """Where ``foot`` should be at time ``t``: (sole point (x, y, z) [m], yaw [rad], in stance).
 
     In stance on a foothold between its touchdown and liftoff (and before the first / after the
-    last foothold); otherwise in swing between the last liftoff and the next touchdown."""
+    last foothold); otherwise in swing between the last liftoff and the next touchdown.
+    ``apex_cache`` (a dict) keeps each swing's :func:`swing_apex` across calls."""
     seq = plan.foot_sequence(foot)
     if t <= seq[0].touchdown:
         return np.array(seq[0].position), seq[0].yaw, True
@@ -146,7 +147,13 @@ def foot_target(plan: MotionPlan, terrain: Terrain, foot: str, t: float,
         if k + 1 < len(seq) and f.liftoff < t < seq[k + 1].touchdown:
             nxt = seq[k + 1]
             tau = (t - f.liftoff) / (nxt.touchdown - f.liftoff)
-            pos, yaw = swing_pose(f, nxt, tau, swing_apex(f, nxt, terrain, clearance))
+            key = (f, nxt, clearance)
+            apex = apex_cache.get(key) if apex_cache is not None else None
+            if apex is None:
+                apex = swing_apex(f, nxt, terrain, clearance)
+                if apex_cache is not None:
+                    apex_cache[key] = apex
+            pos, yaw = swing_pose(f, nxt, tau, apex)
             return pos, yaw, False
     last = seq[-1]
     return np.array(last.position), last.yaw, True
@@ -306,6 +313,7 @@ def animate(world: World, plan: MotionPlan, options: IKOptions = IKOptions(), *,
     solve_time = 0.0
     tracking_time = 0.0  # IK time of the frames after the first (the first one settles)
     failures: list[int] = []  # frames where the QP had no solution
+    apexes: dict = {}  # swing apex per (foothold, next foothold)
     hidden = np.array([-50.0, -50.0, -50.0])
     data = mujoco.MjData(model)
     for k, t in enumerate(times):
@@ -314,7 +322,7 @@ def animate(world: World, plan: MotionPlan, options: IKOptions = IKOptions(), *,
         com_task.set_target(c)
         pelvis_task.set_target(mink.SE3.from_rotation_and_translation(_yaw_rotation(plan.torso_yaw(t)), np.zeros(3)))
         for i, side in enumerate(FEET):
-            pos, yaw, down = foot_target(plan, terrain, side, t, options.swing_clearance)
+            pos, yaw, down = foot_target(plan, terrain, side, t, options.swing_clearance, apexes)
             foot_t[k, i] = pos
             stance[k, i] = down
             site = pos + np.array([0.0, 0.0, FOOT_RADIUS])

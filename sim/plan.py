@@ -314,6 +314,9 @@ class MotionPlan:
         object.__setattr__(self, "footholds", tuple(self.footholds))
         object.__setattr__(self, "coarse", tuple(self.coarse))
         object.__setattr__(self, "info", dict(self.info))
+        object.__setattr__(self, "_sequences", {
+            foot: tuple(sorted((f for f in self.footholds if f.foot == foot), key=lambda f: f.touchdown))
+            for foot in (LEFT, RIGHT)})
         for foot in (LEFT, RIGHT):
             seq = self.foot_sequence(foot)
             if not seq:
@@ -330,7 +333,7 @@ class MotionPlan:
 
     def foot_sequence(self, foot: str) -> tuple[Foothold, ...]:
         """The footholds of one foot in touchdown order."""
-        return tuple(sorted((f for f in self.footholds if f.foot == foot), key=lambda f: f.touchdown))
+        return self._sequences[foot]
 
     def com_at(self, t: float) -> np.ndarray:
         """CoM position [m] at time ``t`` (linear interpolation, clamped to the plan)."""

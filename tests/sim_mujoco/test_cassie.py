@@ -15,7 +15,9 @@ from sim.plan import MotionPlan
 
 def test_synthetic_walk_passes_every_check(animation, scenario):
     rep = animation.report
-    assert rep["frames"] == len(animation.times) >= 300
+    plan = scenario[1]
+    # one frame per 1/rate seconds of plan, both ends included
+    assert rep["frames"] == len(animation.times) == round(plan.duration * IKOptions().rate) + 1
     assert rep["ok"], rep["first_violations"]
     assert rep["penetration_frames"] == 0 and rep["joint_limit_frames"] == 0
     assert rep["obstacle_contact_frames"] == 0 and rep["leg_contact_frames"] == 0
