@@ -96,6 +96,8 @@ class Checker(MapBlocks, Builtins, Expansion):
 
     # ------------------------------------------------------------------ loading
     def load(self, path: str, display: str, stack: tuple[str, ...], site: Pos | None) -> None:
+        """Read and parse ``path`` (shown as ``display``) and, depth first, every file it
+        imports (each once; ``stack`` detects cycles), appending their statements in order."""
         real = str(Path(path).resolve())
         if real in stack:
             chain = " -> ".join(Path(p).name for p in stack[stack.index(real):] + (real,))
@@ -147,6 +149,8 @@ class Checker(MapBlocks, Builtins, Expansion):
         self.globals[sym.name] = sym
 
     def register(self) -> None:
+        """First pass: declare every global name (constants, types, variables, defines, enum
+        values, maps with their cells and regions, beliefs) so later uses may precede them."""
         for path, item in self.items:
             self.path = path
             kind = item.data
@@ -199,6 +203,7 @@ class Checker(MapBlocks, Builtins, Expansion):
 
     # ------------------------------------------------------------------ variables
     def declare_variables(self) -> None:
+        """Evaluate each variable declaration's type and create its VarInfo, in statement order."""
         done: set[int] = set()
         for path, item in self.items:
             if item.data != "var_decl" or id(item) in done:
@@ -233,6 +238,8 @@ class Checker(MapBlocks, Builtins, Expansion):
         return info
 
     def eval_type(self, node):
+        """The type denoted by a ``type_expr`` tree: BOOL, an IntType, an EnumType, or for cells
+        ``(cells, CellType)`` (the domain in row-major order); ERR after reporting."""
         kind = node.data
         if kind == "bool_type":
             return BOOL
@@ -298,6 +305,7 @@ class Checker(MapBlocks, Builtins, Expansion):
 
     # ------------------------------------------------------------------ clauses
     def check_clauses(self) -> None:
+        """Evaluate every assume/guarantee, split into GR(1) clauses, check the section rules."""
         for path, item in self.items:
             if item.data != "clause":
                 continue
@@ -320,6 +328,9 @@ class Checker(MapBlocks, Builtins, Expansion):
                     self.clauses.append(ClauseOut(section, node, where))
 
     def clause_parts(self, tree, env, where):
+        """Yield ``(kind, formula tree, env, origin)`` per GR(1) clause of a clause body, kind in
+        INIT/TRANS/LIVENESS (SLUGS's sections); ``forall`` and ``&`` over temporal clauses split,
+        every other use of a temporal operator at this level is reported."""
         if isinstance(tree, Tree):
             kind = tree.data
             if kind == "forall" and _has_temporal(tree):
@@ -358,6 +369,8 @@ class Checker(MapBlocks, Builtins, Expansion):
         yield "INIT", tree, env, where
 
     def section_ok(self, section: str, node: fm.Node, where: Pos, role: str) -> bool:
+        """Check SLUGS's rules for which variables (and next values) ``section`` may mention;
+        report each violation at the variable's first use in the clause."""
         ok = True
         owners = {v.name: v.owner for v in self.variables}
         for name, primed in sorted(fm.variables(node)):
@@ -475,6 +488,7 @@ class Checker(MapBlocks, Builtins, Expansion):
         return f" (did you mean '{close[0]}'?)" if close else ""
 
     def lazy(self, sym: Sym, what: str):
+        """The value of a constant or parameterless define, evaluated once (cycles reported)."""
         if sym.state == "done":
             return sym.value
         if sym.state == "busy":
@@ -706,6 +720,7 @@ class Checker(MapBlocks, Builtins, Expansion):
         return result
 
     def ite(self, c, a, b, t):
+        """``if c then a else b``: a formula for formula branches, else a CasesT term."""
         if c is fm.TRUE:
             return a
         if c is fm.FALSE:
@@ -737,6 +752,8 @@ class Checker(MapBlocks, Builtins, Expansion):
         return self.prime(self.ev(t.children[0], env), t)
 
     def prime(self, v, t):
+        """``next(v)``: every variable of value ``v`` replaced by its next value; a variable that
+        is already primed is the nested-next error (outside GR(1))."""
         if v is ERR or isinstance(v, SetVal):
             return v
         nested = lambda: self.error(self.pos(t), "nested next: a GR(1) formula may look at most one "
@@ -813,6 +830,7 @@ class Checker(MapBlocks, Builtins, Expansion):
         return self.member(a, s, t)
 
     def member(self, a, s: SetVal, t):
+        """``a in s`` as a formula (``s`` a compile-time set, ambiguous enum names resolved by ``a``)."""
         if isinstance(s.elem, AmbiguousEnum):     # {left, right} with nothing to resolve it yet
             target = a.type if isinstance(a, Term) else None
             if not isinstance(target, EnumType):
@@ -857,6 +875,9 @@ class Checker(MapBlocks, Builtins, Expansion):
         return self.compare(op, a, b, t)
 
     def compare(self, op: str, a, b, t):
+        """``a op b`` as a formula: booleans as <->/^, conditional terms distributed, constants
+        folded, linear integer terms kept symbolic (structuredslugs arithmetic), variables of one
+        encoding compared directly, anything else expanded over the variables' domains."""
         if isinstance(a, SetVal) or isinstance(b, SetVal):
             return self.error(self.pos(t), f"cannot compare sets with '{op}' (use 'in' for membership)")
         if isinstance(a, fm.Node) or isinstance(b, fm.Node):
@@ -916,6 +937,7 @@ class Checker(MapBlocks, Builtins, Expansion):
         return self.enumerate(vars_, lambda vals: _cmp_values(op, fa(vals), fb(vals)), t)
 
     def resolve_enums(self, a, b, t):
+        """Resolve an enum value name shared by several enumerations from the other operand."""
         for x, y in ((a, b), (b, a)):
             if isinstance(x.type, AmbiguousEnum):
                 if isinstance(y.type, EnumType):
@@ -967,6 +989,7 @@ class Checker(MapBlocks, Builtins, Expansion):
         return self.combine(a, b, sign)
 
     def combine(self, a, b, sign: int):
+        """``a + b`` (sign 1) or ``a - b`` (sign -1) of integer terms."""
         if isinstance(a, CasesT):
             return CasesT(a.type, tuple((g, self.combine(x, b, sign)) for g, x in a.cases))
         if isinstance(b, CasesT):
