@@ -112,3 +112,79 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     print(summary_line(summary))
     failed = summary["collisions"] or summary["violations"] or summary["assumption_breaks"]
     return 1 if failed else 0
+
+
+#: Navigation steps of the ``make sim`` run: about two pick-up/drop-off legs.
+SIM_STEPS = 40
+
+
+@_errors
+def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
+    """``gaitkeeper sim``: one seeded run of the whole hierarchy on Cassie in MuJoCo."""
+    import time
+
+    from compiler.automata import read_automaton
+    from sim.mission import load_mission
+    from sim.motion import ActionGame, ActionGameError, build_motion
+    from sim.navigation import NavigationExecutor
+    from sim.obstacle import ObstaclePolicy
+    from sim.terrain import terrain_from_grid
+
+    p = _Parser(prog=prog, description="Run the navigation and action automata, the keyframe policy and "
+                                        "the phase-space planner on Cassie in MuJoCo; write a video, figures "
+                                        "and the run's metrics.")
+    _common(p)
+    p.add_argument("--seed", type=int, default=0, help="the obstacle's seed (default 0)")
+    p.add_argument("--steps", type=int, default=SIM_STEPS, help=f"navigation steps (default {SIM_STEPS})")
+    p.add_argument("--out", default="build/sim", help="output folder (default build/sim)")
+    p.add_argument("--no-video", action="store_true", help="checks and figures only")
+    args = p.parse_args(argv)
+    if args.steps < 1:
+        p.error("--steps must be positive")
+    out = Path(args.out)
+    started = time.perf_counter()
+    nav_path, action = _prepare(args)
+    if action is None:
+        print(f"{prog}: error: the motion layer needs the action spec ({args.action_spec})", file=sys.stderr)
+        return 1
+    mission = load_mission(args.spec)
+    nav = read_automaton(nav_path)
+    from sim.automata_io import automaton_path
+
+    game = ActionGame.load(action, read_automaton(automaton_path(action)))
+    policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed)
+    run = NavigationExecutor(mission, nav, policy).run(args.steps)
+    terrain = terrain_from_grid(mission.grid, goals=tuple(c for _, c in mission.goals),
+                                names=dict(mission.grid.names))
+    try:
+        plan, motion = build_motion(mission, game, run, terrain)
+    except ActionGameError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 1
+    planned = time.perf_counter() - started
+    print(f"planned {len(run.steps)} navigation steps, {motion['keyframes']} keyframes, "
+          f"{motion['duration']:.0f} s of walking in {planned:.1f} s", file=sys.stderr)
+    from sim.render import render_run
+
+    rendered = render_run(plan, terrain, out, video=not args.no_video, progress=True)
+    nav_summary = run.summary()
+    metrics = {
+        "spec": args.spec, "action_spec": action, "seed": args.seed, "obstacle": args.obstacle,
+        "navigation": nav_summary, "motion": motion,
+        "mujoco": {"ok": rendered["ok"], "checks": rendered["checks"], "skipped": rendered["skipped"]},
+        "files": {k: rendered.get(k) for k in ("video", "topdown", "trajectory", "checks_json")},
+    }
+    metrics_path = out / "metrics.json"
+    metrics_path.write_text(json.dumps(metrics, indent=1, sort_keys=True, default=str) + "\n")
+    for label, path in (("video", rendered.get("video")), ("top-down figure (Fig. 7)", rendered.get("topdown")),
+                        ("3D figure (Fig. 8)", rendered.get("trajectory")), ("metrics", str(metrics_path))):
+        if path:
+            print(f"{label}: {path}")
+    for reason in rendered["skipped"]:
+        print(f"skipped: {reason}")
+    bad = (nav_summary["collisions"] + nav_summary["assumption_breaks"] + motion["violations"]
+           + motion["continuous_collisions"])
+    print(f"collisions={nav_summary['collisions'] + motion['continuous_collisions']} "
+          f"violations={motion['violations']} assumption_breaks={nav_summary['assumption_breaks']} "
+          f"goal_visits={nav_summary['goal_visits']} mujoco_ok={rendered['ok']}")
+    return 1 if bad or rendered["ok"] is False else 0

@@ -1,0 +1,293 @@
+"""The action game and the keyframe policy at run time (paper Fig. 3, lower layers; Sec. IV-B,
+III-B, V-B).
+
+For each navigation move the action planner's automaton (``specs/action.ltl``) is played from
+the centre of the robot's coarse cell, with its environment inputs -- the requested direction,
+the heading the robot entered with, and the terrain of the move -- held fixed as the spec
+assumes, until the action game's goal (its ``always eventually`` guarantee, ``arrived``) holds.
+Every automaton state gives one keyframe action a = (d, dtheta, dz_foot, i_st, c_stop) in the C7
+vocabulary.  The keyframe policy (psp) picks v_apex for each keyframe and psp's trajectory gives
+the CoM and the footholds (``psp.trajectory.plan``), from standing at the cell centre.
+
+Waypoint tracking: psp picks the step length inside the commanded range, so a move's CoM ends
+near, not at, the next cell's centre.  The gap ``e`` (the tracking error, reported per move) is
+removed by shifting the move's samples by ``e * t / T`` (t from the move's start, T its duration)
+and each foothold by the shift at its touch-down, so that consecutive moves join exactly.
+
+Every executed keyframe transition is checked again against psp's safety criteria and Theorem 3.1
+(``psp.transition.transition(...).viable``); the keyframe sequence and psp plan of a move depend
+only on the move's inputs, so both are cached.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+
+from compiler.automata import Automaton
+from compiler.structured import Scope, StructuredSpec, evaluate, parse_formula
+
+#: The action spec's inputs held fixed during one play (documented at the top of specs/action.ltl).
+REQUEST, FROM, TERRAIN = "request", "from", "terrain"
+C7_VARIABLES = ("heading", "stance", "heading_change", "step_length", "step_height", "stop")
+#: C7 heading index of each cardinal direction (heading * 22.5 deg counter-clockwise from east).
+HEADING_OF = {"east": 0, "north": 4, "west": 8, "south": 12}
+YAW_OF = {d: h * math.pi / 8 for d, h in HEADING_OF.items()}
+#: Longest play of the action game accepted for one coarse move (keyframes).
+MAX_KEYFRAMES = 80
+
+
+class ActionGameError(Exception):
+    """The action automaton could not realise a navigation move (the message says which)."""
+
+
+@dataclass
+class MoveSegment:
+    """One coarse move in world coordinates: ``traj`` (the psp Trajectory, shifted), the keyframe
+    ``actions``, ``duration`` [s], ``tracking_error`` [m] (the gap psp's CoM left at the next
+    cell's centre) and ``violations`` (keyframe transitions outside the safety criteria)."""
+
+    t: np.ndarray
+    com: np.ndarray
+    com_vel: np.ndarray
+    heading: np.ndarray
+    footholds: np.ndarray
+    foot_sides: tuple[str, ...]
+    foot_times: np.ndarray
+    duration: float
+    keyframes: int
+    tracking_error: float
+    violations: tuple[str, ...]
+
+
+@dataclass
+class ActionGame:
+    """The action planner: its structured spec, its automaton, and per-move caches."""
+
+    structured: StructuredSpec
+    automaton: Automaton
+    _keyframes: dict = field(default_factory=dict)
+    _local: dict = field(default_factory=dict)
+
+    @classmethod
+    def load(cls, spec_path: str | Path, automaton: Automaton) -> "ActionGame":
+        """The game of ``spec_path`` (compiled now) with its ``automaton``; checks the vocabulary."""
+        from compiler.api import compile_spec
+
+        structured = compile_spec(spec_path).structured
+        names = {v.name: v for v in automaton.variables}
+        missing = [n for n in (*C7_VARIABLES, REQUEST, FROM, TERRAIN) if n not in names]
+        if missing:
+            raise ActionGameError(f"{spec_path}: the action spec lacks the variable(s) {', '.join(missing)}")
+        return cls(structured, automaton)
+
+    @cached_property
+    def _goals(self) -> list:
+        scope = Scope(self.structured.inputs, self.structured.outputs)
+        return [(parse_formula(c.text, scope, "SYS_LIVENESS"), scope) for c in self.structured.sys_liveness]
+
+    @cached_property
+    def terrain_values(self) -> tuple[str, ...]:
+        var = next(v for v in self.automaton.variables if v.name == TERRAIN)
+        return tuple(var.value_names[k] for k in sorted(var.value_names))
+
+    def _raw(self, state: int) -> dict[str, int]:
+        return {v.name: int(v.coerce(x)) for v, x in zip(self.automaton.variables, self.automaton.values[state])}
+
+    def _goal_holds(self, state: int, nxt: int) -> bool:
+        values = self._raw(state)
+        values.update({f"{k}'": v for k, v in self._raw(nxt).items()})
+        return all(evaluate(tree, values, scope) for tree, scope in self._goals)
+
+    def keyframes(self, request: str, entered: str, terrain: str) -> list:
+        """The keyframe actions (psp DiscreteAction) of one play, up to and including the state
+        where the goal holds.  Raises ActionGameError when the automaton has no play for these
+        inputs or does not arrive within MAX_KEYFRAMES."""
+        from psp.keyframe import DiscreteAction
+
+        key = (request, entered, terrain)
+        if key in self._keyframes:
+            return self._keyframes[key]
+        a = self.automaton
+        inputs = {REQUEST: request, FROM: entered, TERRAIN: terrain}
+        state = a.initial_state(inputs)
+        if state is None:
+            raise ActionGameError(f"action automaton has no initial state for {inputs}")
+        actions = []
+        for _ in range(MAX_KEYFRAMES):
+            v = a.decoded(state)
+            actions.append(DiscreteAction(str(v["stance"]), str(v["heading_change"]), str(v["step_length"]),
+                                          str(v["step_height"]), bool(v["stop"])))
+            nxt = a.successor(state, inputs)
+            if nxt is None:
+                raise ActionGameError(f"action automaton is stuck at {a.describe(state)} for {inputs}")
+            if self._goal_holds(state, nxt) or self._goal_holds(nxt, nxt):
+                if not self._goal_holds(state, nxt):
+                    v = a.decoded(nxt)
+                    actions.append(DiscreteAction(str(v["stance"]), str(v["heading_change"]),
+                                                  str(v["step_length"]), str(v["step_height"]), bool(v["stop"])))
+                break
+            state = nxt
+        else:
+            raise ActionGameError(f"action automaton did not arrive within {MAX_KEYFRAMES} keyframes for {inputs}")
+        self._keyframes[key] = actions
+        return actions
+
+    def local_plan(self, request: str, entered: str, terrain: str):
+        """psp's plan of the move from standing at the origin (cached), and its violations."""
+        from psp.trajectory import InfeasibleStep, plan
+
+        key = (request, entered, terrain)
+        if key not in self._local:
+            actions = self.keyframes(request, entered, terrain)
+            try:
+                traj = plan(actions, yaw=YAW_OF[entered])
+                violations = tuple(check_transitions(traj))
+            except InfeasibleStep as exc:
+                traj, violations = None, (f"{request} from {entered} on {terrain}: {exc}",)
+            self._local[key] = (traj, len(actions), violations)
+        return self._local[key]
+
+
+def check_transitions(traj) -> list[str]:
+    """Keyframe transitions of a psp Trajectory that fail psp's safety criteria (Props. 2.1-2.2,
+    Corollaries 1-2) or another check of Theorem 3.1, re-evaluated from the executed states."""
+    from psp.transition import transition
+
+    bad = []
+    for i, (s_c, act, s_n) in enumerate(zip(traj.states, traj.actions, traj.states[1:])):
+        if s_c.standing and act.c_stop:
+            continue  # standing still: no step
+        step = transition(s_c.v_apex, s_c.dy2, act.i_st.lateral_sign, act.d, act.dtheta, s_n.v_apex, act.dz_foot)
+        if not bool(np.all(step.viable)):
+            failed = [name for name, ok in step.checks.items() if not bool(np.all(ok))]
+            bad.append(f"keyframe {i}: {', '.join(failed)}")
+    return bad
+
+
+def move_segment(game: ActionGame, start_xy: tuple[float, float], end_xy: tuple[float, float], z0: float,
+                 request: str, entered: str, terrain: str, t0: float) -> MoveSegment:
+    """The world-frame motion of one coarse move from ``start_xy`` to ``end_xy`` (cell centres),
+    starting at time ``t0`` on ground height ``z0`` (see the module docstring)."""
+    traj, n_keyframes, violations = game.local_plan(request, entered, terrain)
+    if traj is None:
+        raise ActionGameError(violations[0])
+    t = np.asarray(traj.t, dtype=float)
+    T = float(t[-1]) if t[-1] > 0 else 1.0
+    offset = np.array([start_xy[0], start_xy[1], z0])
+    com = np.asarray(traj.com, dtype=float) + offset
+    error = np.asarray(end_xy) - com[-1, :2]
+    ramp = np.clip(t / T, 0.0, 1.0)[:, None]
+    com[:, :2] += ramp * error
+    vel = np.asarray(traj.com_vel, dtype=float).copy()
+    vel[:, :2] += error / T
+    feet = np.asarray(traj.footholds, dtype=float) + offset
+    ftimes = np.asarray(traj.foot_times, dtype=float)
+    feet[:, :2] += np.clip(ftimes / T, 0.0, 1.0)[:, None] * error
+    heading = np.interp(t, np.asarray(traj.apex_times, dtype=float), np.unwrap(np.asarray(traj.headings)))
+    return MoveSegment(t=t + t0, com=com, com_vel=vel, heading=heading, footholds=feet,
+                       foot_sides=tuple(traj.foot_sides), foot_times=ftimes + t0, duration=T,
+                       keyframes=n_keyframes, tracking_error=float(np.hypot(*error)), violations=violations)
+
+
+#: How long the robot stands for a navigation ``stop`` [s]: about one coarse move of walking,
+#: so that the obstacle's one-cell-per-step motion (assumption (b)) keeps a plausible speed.
+STOP_DURATION = 6.0
+#: Continuous-space safety radius between the robot's CoM and the obstacle's centre [m]:
+#: Cassie's half-width (~0.3 m) + the obstacle's radius (0.35 m) + a margin.
+SAFETY_RADIUS = 1.0
+
+
+def terrain_of(grid, cell, nxt, values: tuple[str, ...]) -> str:
+    """The action game's terrain input for the move ``cell -> nxt`` (see specs/action.ltl)."""
+    stairs = grid.stairs
+    if "stair_here" in values:
+        if cell in stairs:
+            return "stair_here"
+        if nxt in stairs:
+            return "stair_ahead"
+        return "flat"
+    return "stairs" if cell in stairs and "stairs" in values else "flat"
+
+
+def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]:
+    """The MotionPlan of a navigation run (robot, obstacle, coarse snapshots) and its metrics:
+    keyframes, keyframe-criterion violations, continuous collisions (CoM closer than
+    SAFETY_RADIUS to the obstacle), the largest tracking error, and the duration."""
+    from sim.motion_plan import footholds_from
+    from sim.plan import CoarseState, MotionPlan
+
+    grid, model = mission.grid, mission.belief
+    ts, coms, vels, heads = [], [], [], []
+    feet, sides, ftimes = [], [], []
+    step_times, obstacle_xy, coarse = [], [], []
+    violations: list[str] = []
+    tracking, keyframes, clock = 0.0, 0, 0.0
+    from psp import constants as K
+
+    def centre(cell):
+        return terrain.cell_center(cell)
+
+    yaw = YAW_OF[run.steps[0].heading] if run.steps else 0.0
+    for k, step in enumerate(run.steps):
+        cell = step.robot
+        nxt = run.steps[k + 1].robot if k + 1 < len(run.steps) else mission.next_cell(cell, step.action)
+        step_times.append(clock)
+        obstacle_xy.append(centre(step.obstacle))
+        coarse.append(CoarseState(clock, cell, HEADING_OF[step.heading], step.obstacle, step.visible,
+                                  model.seen_from(cell), step.possible))
+        z0 = terrain.ground_height(cell) if cell not in grid.stairs else terrain.height_at(*centre(cell))
+        if nxt == cell:  # stand still
+            n = 4
+            tt = clock + np.linspace(0.0, STOP_DURATION, n)
+            ts.append(tt), coms.append(np.tile([*centre(cell), z0 + K.H_APEX], (n, 1)))
+            vels.append(np.zeros((n, 3))), heads.append(np.full(n, yaw))
+            if not feet:  # the very first stance: both feet beside the centre
+                half = K.STANCE_HALF_WIDTH
+                c, s = math.cos(yaw), math.sin(yaw)
+                for side, sign in (("left", 1.0), ("right", -1.0)):
+                    x, y = centre(cell)
+                    feet.append(np.array([x - s * sign * half, y + c * sign * half, z0]))
+                    sides.append(side), ftimes.append(clock)
+            clock += STOP_DURATION
+            continue
+        direction = next(d for d in HEADING_OF if mission.next_cell(cell, d) == nxt)
+        seg = move_segment(game, centre(cell), centre(nxt), z0, direction, step.heading,
+                           terrain_of(grid, cell, nxt, game.terrain_values), clock)
+        keyframes += seg.keyframes
+        violations.extend(f"step {k}: {v}" for v in seg.violations)
+        tracking = max(tracking, seg.tracking_error)
+        first = 2 if feet else 0  # a move starts standing: its two initial feet are already down
+        ts.append(seg.t), coms.append(seg.com), vels.append(seg.com_vel), heads.append(seg.heading)
+        feet.extend(seg.footholds[first:]), sides.extend(seg.foot_sides[first:])
+        ftimes.extend(seg.foot_times[first:])
+        clock += seg.duration
+        yaw = float(seg.heading[-1])
+    step_times.append(clock)
+    if run.steps:
+        last = run.steps[-1]
+        obstacle_xy.append(centre(last.obstacle))
+    t = np.concatenate(ts)
+    keep = np.concatenate([[True], np.diff(t) > 1e-9])
+    com, vel, heading = np.concatenate(coms)[keep], np.concatenate(vels)[keep], np.concatenate(heads)[keep]
+    t = t[keep]
+    o_t = np.asarray(step_times)
+    o_xy = np.asarray(obstacle_xy, dtype=float)
+    ox = np.interp(t, o_t, o_xy[:, 0])
+    oy = np.interp(t, o_t, o_xy[:, 1])
+    gaps = np.hypot(com[:, 0] - ox, com[:, 1] - oy)
+    close = gaps < SAFETY_RADIUS
+    yaws = np.interp(np.asarray(ftimes), t, heading)
+    plan = MotionPlan(times=t, com_pos=com, com_vel=vel, heading=heading,
+                      footholds=footholds_from(np.asarray(feet), sides, np.asarray(ftimes), yaws),
+                      obstacle_times=o_t, obstacle_xy=o_xy, coarse=tuple(coarse),
+                      info={"spec": mission.path, "navigation_steps": len(run.steps)})
+    metrics = {"keyframes": keyframes, "violations": len(violations), "violation_details": violations[:10],
+               "continuous_collisions": int(np.count_nonzero(close[1:] & ~close[:-1]) + int(close[0])),
+               "min_obstacle_distance": float(gaps.min()), "max_tracking_error": tracking,
+               "duration": float(t[-1] - t[0])}
+    return plan, metrics
