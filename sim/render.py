@@ -482,23 +482,65 @@ def _progress_bars(enabled: bool):
     return make
 
 
-def main(argv: list[str] | None = None) -> int:
-    """``python -m sim.render [OUT_DIR] [--no-video]``: render the synthetic scenario of
-    :func:`sim.plan.synthetic_scenario` (a demo until the executor drives this)."""
-    from sim.plan import synthetic_scenario
+def _load_json(path: str, kind: str, reader):
+    """Read ``path`` with ``reader`` (terrain_from_dict / plan_from_dict); a one-line error
+    ``path: error: ...`` (SystemExit) for a missing file or a malformed document."""
+    try:
+        return reader(json.loads(Path(path).read_text()))
+    except OSError as exc:
+        raise SystemExit(f"{path}: error: cannot read the {kind}: {exc.strerror or exc}") from None
+    except json.JSONDecodeError as exc:
+        raise SystemExit(f"{path}:{exc.lineno}:{exc.colno}: error: not JSON: {exc.msg}") from None
+    except (KeyError, TypeError, ValueError) as exc:
+        raise SystemExit(f"{path}: error: not a {kind} ({type(exc).__name__}: {exc})") from None
 
-    args = list(sys.argv[1:] if argv is None else argv)
-    video = "--no-video" not in args
-    args = [a for a in args if a != "--no-video"]
-    out = Path(args[0]) if args else Path("build/sim/synthetic")
-    terrain, plan = synthetic_scenario()
-    res = render_run(plan, terrain, out, video=video, progress=True)
-    (out / "plan.json").write_text(json.dumps(plan_to_dict(plan), sort_keys=True) + "\n")
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m sim.render [OUT_DIR] [--plan PLAN.json --terrain TERRAIN.json] [--no-video]
+    [--shadows]``: render a saved run (the JSON of :func:`sim.plan.plan_to_dict` and
+    :func:`sim.plan.terrain_to_dict`), or by default the synthetic scenario of
+    :func:`sim.plan.synthetic_scenario`.  Prints where the files are; exit 1 when a check fails."""
+    import argparse
+
+    from sim.plan import plan_from_dict, synthetic_scenario, terrain_from_dict
+
+    class _Parser(argparse.ArgumentParser):
+        def error(self, message):
+            raise SystemExit(f"{self.prog}: error: {message}")
+
+    p = _Parser(prog="python -m sim.render", description="Cassie in MuJoCo: checks, video and figures of a run.")
+    p.add_argument("out", nargs="?", default="build/sim/synthetic", help="output folder")
+    p.add_argument("--plan", help="a MotionPlan as JSON (with --terrain)")
+    p.add_argument("--terrain", help="a Terrain as JSON (with --plan)")
+    p.add_argument("--no-video", action="store_true", help="checks and figures only")
+    p.add_argument("--shadows", action="store_true", help="render shadows (about twice as slow)")
+    try:
+        args = p.parse_args(sys.argv[1:] if argv is None else argv)
+        if (args.plan is None) != (args.terrain is None):
+            p.error("--plan and --terrain go together")
+        if args.plan is not None:
+            terrain = _load_json(args.terrain, "terrain", terrain_from_dict)
+            plan = _load_json(args.plan, "motion plan", plan_from_dict)
+        else:
+            terrain, plan = synthetic_scenario()
+    except SystemExit as exc:
+        if isinstance(exc.code, str):
+            print(exc.code, file=sys.stderr)
+            return 2
+        return int(exc.code or 0)
+    out = Path(args.out)
+    res = render_run(plan, terrain, out, video=not args.no_video, shadows=args.shadows, progress=True)
+    if args.plan is None:
+        (out / "plan.json").write_text(json.dumps(plan_to_dict(plan), sort_keys=True) + "\n")
+        (out / "terrain.json").write_text(json.dumps(terrain_to_dict(terrain), sort_keys=True) + "\n")
     for key in ("video", "topdown", "trajectory", "checks_json"):
         if res.get(key):
             print(f"{key}: {res[key]}")
     for reason in res["skipped"]:
         print(f"skipped {reason}")
+    if res["checks"] is not None and not res["ok"]:
+        for when, kind, detail in res["checks"]["first_violations"]:
+            print(f"violation at t={when} s: {kind}: {detail}")
     print("timing: " + ", ".join(f"{k}={v:.3g}" if isinstance(v, float) else f"{k}={v}"
                                 for k, v in sorted(res["timing"].items())))
     return 0 if res["ok"] in (True, None) else 1

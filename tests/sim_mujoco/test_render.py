@@ -72,3 +72,31 @@ def test_tiny_video_is_deterministic(tmp_path, world, scenario):
     frames = [np.frombuffer(f, dtype=np.uint8) for f in reader]
     assert meta["size"] == (160, 120) and len(frames) == 8
     assert frames[0].std() > 5  # not a blank image
+
+
+def test_cli_renders_a_saved_run_like_the_api(tmp_path, cassie_xml, scenario):
+    """``python -m sim.render --plan --terrain --no-video`` on the JSON of a run gives the same
+    checks as render_run on the objects (a round trip through the files)."""
+    from sim.plan import plan_to_dict, terrain_to_dict
+    from sim.render import main
+
+    terrain, plan = scenario
+    (tmp_path / "p.json").write_text(json.dumps(plan_to_dict(plan)))
+    (tmp_path / "t.json").write_text(json.dumps(terrain_to_dict(terrain)))
+    assert main([str(tmp_path / "cli"), "--plan", str(tmp_path / "p.json"), "--terrain",
+                 str(tmp_path / "t.json"), "--no-video"]) == 0
+    render_run(plan, terrain, tmp_path / "api", video=False, cassie_xml=cassie_xml)
+    assert (tmp_path / "cli" / "mujoco_checks.json").read_bytes() == (tmp_path / "api" / "mujoco_checks.json").read_bytes()
+    assert _sha(tmp_path / "cli" / "topdown.png") == _sha(tmp_path / "api" / "topdown.png")
+
+
+def test_cli_bad_input_is_one_line(tmp_path, capsys):
+    from sim.render import main
+
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"rows": 1,\n  oops}')
+    assert main([str(tmp_path), "--plan", str(bad), "--terrain", str(bad)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"{bad}:2:") and "error: not JSON" in err[0]
+    assert main([str(tmp_path), "--plan", str(bad)]) == 2
+    assert "go together" in capsys.readouterr().err
