@@ -353,12 +353,27 @@ def raw_col(text: str, lineno: int, token: str) -> int:
     return pos + 1 if pos >= 0 else 1
 
 
+def read_text_file(path) -> str:
+    """The text of ``path`` as UTF-8. Raises :class:`SpecError` located at the first byte
+    that is not UTF-8 (binary or mis-encoded input is a user error, not a crash) and
+    ``OSError`` if the file cannot be read."""
+    with open(path, "rb") as fh:
+        data = fh.read()
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        before = data[:exc.start]
+        line = before.count(b"\n") + 1
+        column = exc.start - (before.rfind(b"\n") + 1) + 1
+        raise SpecError([Diagnostic(str(path), line, column,
+                                    f"not UTF-8 text (byte 0x{data[exc.start]:02x}); "
+                                    "is this an automaton file?")]) from None
+
+
 def read_automaton(path) -> Automaton:
     """Read a canonical automaton file (the executor's entry point). Raises
     :class:`SpecError` (located diagnostics) on malformed files, ``OSError`` if unreadable."""
-    with open(path, encoding="utf-8") as fh:
-        text = fh.read()
-    return parse_automaton(text, str(path))
+    return parse_automaton(read_text_file(path), str(path))
 
 
 def with_bits(a: Automaton, variables: Sequence[VarInfo]) -> Automaton:

@@ -11,7 +11,7 @@ import sys
 
 from compiler.diagnostics import SpecError
 
-from .canonical import canonicalize, read_automaton, with_bits
+from .canonical import canonicalize, read_automaton, read_text_file, with_bits
 from .diff import diff
 from .loading import load_spec
 from .model import AutomatonError
@@ -52,8 +52,7 @@ def verify_main(argv: list[str], prog: str = "gaitkeeper verify") -> int:
     try:
         spec = load_spec(args.spec)
         if args.automaton.endswith(".json"):  # a synthesizer's raw strategy (contract C1)
-            with open(args.automaton, encoding="utf-8") as fh:
-                aut = canonicalize(decode_strategy(fh.read(), spec, args.automaton))
+            aut = canonicalize(decode_strategy(read_text_file(args.automaton), spec, args.automaton))
         else:
             aut = read_automaton(args.automaton)
         if not args.ignore_hash and aut.slugsin_sha256 not in ("-", spec.sha256):

@@ -276,3 +276,22 @@ def test_liveness_violations_cite_the_goal_in_the_source(tmp_path, capsys):
     report = verify(spec.slugsin, aut, sys_goal_origins=spec.sys_goal_origins)
     live = [v.message for v in report.violations if v.kind == "liveness"]
     assert live and all("system goal 1 of 2" in m and "corridor.ltl:13:" in m for m in live)
+
+
+def test_binary_automaton_files_give_a_located_error_not_a_crash(tmp_path, capsys):
+    """verify and diff on a file that is not UTF-8 (a binary, a mis-encoded file): one located
+    line with the documented exit status (verify 1, diff 2), no internal error."""
+    spec = write_spec(tmp_path, "arbiter", ARBITER)
+    junk = tmp_path / "junk.gka"
+    junk.write_bytes(b"# ok\nab\x8e\xff\x00\n")
+    raw = tmp_path / "junk.json"
+    raw.write_bytes(b"\xff\xfe{}")
+    assert verify_main([spec, str(junk)], "gaitkeeper verify") == 1
+    err = capsys.readouterr().err
+    assert err.startswith(f"{junk}:2:3: error: not UTF-8") and err.count("\n") == 1
+    assert verify_main([spec, str(raw)], "gaitkeeper verify") == 1
+    err = capsys.readouterr().err
+    assert err.startswith(f"{raw}:1:1: error: not UTF-8") and "internal error" not in err
+    assert diff_main([str(junk), str(junk)], "gaitkeeper diff") == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{junk}:2:3: error:") and err.count("\n") == 1
