@@ -1,0 +1,131 @@
+"""The benchmark runner (``python -m bench``) on tiny fake benchmark packages.
+
+The real benchmarks are never run here: each test writes a throw-away package of
+``bench_*.py`` modules to a temporary folder and points the runner at it (``--package``).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import stat
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from bench.__main__ import main, select
+
+PASSING = '''\
+"""Passes, and records the arguments it was given."""
+import json, os
+
+def main(args):
+    print("passing module ran")
+    with open(os.environ["FAKE_BENCH_ARGS"], "w") as fh:
+        json.dump({"slugs": args.slugs, "quick": args.quick, "shared": args.shared is not None}, fh)
+    return 0
+'''
+
+RAISING = '''\
+"""Raises in the middle of its work."""
+
+def main(args):
+    print("raising module started")
+    raise ValueError("corpus file is malformed\\nsecond line of the message")
+'''
+
+
+def make_package(tmp_path: Path, monkeypatch, name: str, modules: dict[str, str]) -> str:
+    """Write package ``name`` with ``modules`` (file stem -> source) under ``tmp_path`` and put
+    it on sys.path; returns the package name."""
+    pkg = tmp_path / name
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    for stem, source in modules.items():
+        (pkg / f"{stem}.py").write_text(textwrap.dedent(source))
+    monkeypatch.syspath_prepend(str(tmp_path))
+    return name
+
+
+def fake_slugs(tmp_path: Path) -> Path:
+    """An executable file standing in for a real SLUGS (the runner checks that it exists)."""
+    path = tmp_path / "slugs"
+    path.write_text("#!/bin/sh\nexit 0\n")
+    path.chmod(path.stat().st_mode | stat.S_IXUSR)
+    return path
+
+
+def test_raising_module_is_one_line_and_the_others_still_run(tmp_path, monkeypatch, capsys):
+    # bench_a raises and comes first in name order, so bench_b running proves the runner went on.
+    pkg = make_package(tmp_path, monkeypatch, "gk_fake_bench_mixed", {"bench_a_raise": RAISING, "bench_b_pass": PASSING})
+    args_file = tmp_path / "args.json"
+    monkeypatch.setenv("FAKE_BENCH_ARGS", str(args_file))
+    monkeypatch.delenv("GAITKEEPER_DEBUG", raising=False)
+    report = tmp_path / "out" / "report.txt"
+    slugs = fake_slugs(tmp_path)
+
+    code = main(["--package", pkg, "--report", str(report), "--slugs", str(slugs), "--quick"])
+    out = capsys.readouterr().out
+
+    assert code == 1
+    assert "bench_a_raise: ValueError: corpus file is malformed\n" in out
+    assert "second line of the message" not in out and "Traceback" not in out
+    assert "raising module started" in out and "passing module ran" in out
+    table = out[out.index("== summary"):].splitlines()
+    rows = {line.split()[0]: line.split()[1] for line in table[3:] if line.startswith("bench_")}
+    assert rows == {"bench_a_raise": "ERROR", "bench_b_pass": "ok"}
+    # the options reached the module, the SLUGS path made absolute
+    assert json.loads(args_file.read_text()) == {"slugs": str(slugs.resolve()), "quick": True, "shared": True}
+    # the report file holds exactly what was printed
+    assert report.read_text() == out
+
+
+def test_all_passing_exits_zero_and_no_shared_hides_the_corpus(tmp_path, monkeypatch, capsys):
+    pkg = make_package(tmp_path, monkeypatch, "gk_fake_bench_pass", {"bench_only": PASSING})
+    args_file = tmp_path / "args.json"
+    monkeypatch.setenv("FAKE_BENCH_ARGS", str(args_file))
+    code = main(["--package", pkg, "--report", str(tmp_path / "r.txt"), "--no-shared"])
+    out = capsys.readouterr().out
+    assert code == 0
+    assert json.loads(args_file.read_text()) == {"slugs": None, "quick": False, "shared": False}
+    assert "0 failed" in out
+
+
+def test_list_reads_docstrings_without_running(tmp_path, monkeypatch, capsys):
+    marker = tmp_path / "imported"
+    side_effect = f'"""Would write a marker when imported."""\nopen({str(marker)!r}, "w").close()\n'
+    pkg = make_package(tmp_path, monkeypatch, "gk_fake_bench_list", {"bench_x": side_effect, "bench_y": RAISING})
+    assert main(["--package", pkg, "--list", "--report", str(tmp_path / "r.txt")]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert [line.split()[0] for line in out] == ["bench_x", "bench_y"]
+    assert out[1].endswith("Raises in the middle of its work.")
+    assert not marker.exists() and not (tmp_path / "r.txt").exists()
+
+
+def test_missing_slugs_is_an_error_before_anything_runs(tmp_path, monkeypatch, capsys):
+    pkg = make_package(tmp_path, monkeypatch, "gk_fake_bench_slugs", {"bench_only": PASSING})
+    monkeypatch.setenv("FAKE_BENCH_ARGS", str(tmp_path / "args.json"))
+    assert main(["--package", pkg, "--slugs", str(tmp_path / "nope"), "--report", str(tmp_path / "r.txt")]) == 2
+    assert "not an executable file" in capsys.readouterr().err
+    assert not (tmp_path / "args.json").exists()
+
+
+@pytest.mark.parametrize("only, expected", [
+    ("", ["bench_compiler", "bench_compiler_frontend", "bench_slugs"]),
+    ("compiler", ["bench_compiler"]),                     # exact name wins over substring
+    ("bench_compiler", ["bench_compiler"]),
+    ("compiler_f", ["bench_compiler_frontend"]),          # substring when no exact name
+    ("slugs,compiler", ["bench_compiler", "bench_slugs"]),  # name order, not option order
+    ("nothing", []),
+])
+def test_select(only, expected):
+    assert select(["bench_compiler", "bench_compiler_frontend", "bench_slugs"], only) == expected
+
+
+def test_runner_does_not_leave_the_environment_changed(tmp_path, monkeypatch, capsys):
+    pkg = make_package(tmp_path, monkeypatch, "gk_fake_bench_env", {"bench_only": PASSING})
+    monkeypatch.setenv("FAKE_BENCH_ARGS", str(tmp_path / "args.json"))
+    before = dict(os.environ)
+    main(["--package", pkg, "--quick", "--no-shared", "--report", str(tmp_path / "r.txt")])
+    assert dict(os.environ) == before
