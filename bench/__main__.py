@@ -9,7 +9,9 @@ the modules print (stdout and stderr, merged) is shown and also written to
 failed, raised, crashed or timed out, else 0.
 
 Usage: ``python -m bench [--list] [--only A,B] [--quick] [--slugs PATH] [--no-shared]
-[--timeout S] [--report PATH]``. ``GAITKEEPER_DEBUG=1`` prints the traceback of a module
+[--timeout S] [--report PATH]``; the environment gives defaults (``SLUGS``, ``GK_BENCH_ONLY``,
+``GK_BENCH_QUICK=1``, ``GK_BENCH_MODULE_TIMEOUT``), so ``make bench GK_BENCH_QUICK=1
+GK_BENCH_ONLY=psp`` works through make. ``GAITKEEPER_DEBUG=1`` prints the traceback of a module
 that raises (otherwise one line: ``module: ExceptionType: message``).
 """
 
@@ -62,8 +64,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ``--result-file`` are internal (the child process and the tests use them)."""
     p = argparse.ArgumentParser(prog="python -m bench", description="Run the benchmark modules bench/bench_*.py.")
     p.add_argument("--list", action="store_true", help="list the modules and what each measures, then stop")
-    p.add_argument("--only", default="", help="comma-separated module names (with or without bench_) or substrings")
-    p.add_argument("--quick", action="store_true", help="short workloads, for modules that support it")
+    p.add_argument("--only", default=os.environ.get("GK_BENCH_ONLY", ""),
+                   help="comma-separated module names (with or without bench_) or substrings (default: $GK_BENCH_ONLY)")
+    p.add_argument("--quick", action="store_true", default=os.environ.get("GK_BENCH_QUICK") == "1",
+                   help="short workloads, for modules that support it (default: on when $GK_BENCH_QUICK=1)")
     p.add_argument("--slugs", default=os.environ.get("SLUGS") or None, help="a real SLUGS binary to compare against "
                    "(default: $SLUGS)")
     p.add_argument("--no-shared", action="store_true", help="behave as if ../shared were absent (modules that read "

@@ -45,6 +45,8 @@ def make_package(tmp_path: Path, monkeypatch, name: str, modules: dict[str, str]
     for stem, source in modules.items():
         (pkg / f"{stem}.py").write_text(textwrap.dedent(source))
     monkeypatch.syspath_prepend(str(tmp_path))
+    for var in ("SLUGS", "GK_BENCH_QUICK", "GK_BENCH_ONLY", "GK_BENCH_MODULE_TIMEOUT", "GK_SHARED"):
+        monkeypatch.delenv(var, raising=False)  # the runner reads defaults from these
     return name
 
 
