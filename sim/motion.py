@@ -114,6 +114,9 @@ class ActionGame:
             return self._keyframes[key]
         a = self.automaton
         inputs = {REQUEST: request, FROM: entered, TERRAIN: terrain}
+        for v in a.variables:  # other constant inputs (e.g. an entry offset): their neutral value
+            if v.owner == "input" and v.name not in inputs:
+                inputs[v.name] = 0 if v.lo <= 0 <= v.hi else v.lo
         state = a.initial_state(inputs)
         if state is None:
             raise ActionGameError(f"action automaton has no initial state for {inputs}")
