@@ -33,6 +33,7 @@ from compiler.automata.loading import LoadedSpec, load_spec
 from compiler.automata.model import AutomatonError
 from compiler.automata.strategy import decode_strategy, parse_counterstrategy, render_counterstrategy
 from compiler.automata.verify import verify
+from compiler.symbols import dumps as symbols_dumps
 from compiler.diagnostics import SpecError
 
 REPO = Path(__file__).resolve().parent.parent
@@ -133,7 +134,7 @@ def _symbols_json(spec: LoadedSpec) -> str:
                  "variables": [{"name": v.name, "owner": v.owner, "kind": v.kind, "lo": v.lo, "hi": v.hi,
                                 "bits": list(v.bits), "value_names": {str(k): n for k, n in v.value_names.items()}}
                                for v in spec.variables]}
-    return json.dumps(table, sort_keys=True, indent=2) + "\n"
+    return symbols_dumps(table)
 
 
 def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path | None,

@@ -7,11 +7,11 @@ present (else the variables are inferred from SLUGS's bit naming); any other spe
 
 from __future__ import annotations
 
-import hashlib
 import json
 from dataclasses import dataclass
 from pathlib import Path
 
+from compiler.lowering import sha256_text  # the symbol table's slugsin_sha256 (C3), one definition
 from compiler.slugsin_reader import SlugsinSpec, parse_slugsin
 
 from .model import AutomatonError, VarInfo, variables_from_bits, variables_from_symbols
@@ -32,10 +32,6 @@ class LoadedSpec:
     variables: tuple[VarInfo, ...]
     symbols: dict | None
     sys_goal_origins: tuple[str | None, ...] = ()  # "path:line:col" of each system goal, when known
-
-
-def sha256_text(text: str) -> str:
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 def from_slugsin_text(text: str, path: str, name: str, symbols: dict | None) -> LoadedSpec:
