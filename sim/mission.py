@@ -1,7 +1,7 @@
 """A navigation mission as the simulator needs it: the spec's map, its belief model, the
 variables' roles, and the terrain the MuJoCo world is built from.
 
-Everything is read from the compiled spec (the compiler's checker), never from hand-written
+Everything is read from the compiled spec (``compiler.compile_spec``), never from hand-written
 tables: the map (``compiler.maps.GridMap``), the belief declaration's model
 (``compiler.belief.BeliefModel``), the structured clauses (to name a broken assumption), and
 the goals (the system's liveness clauses).
@@ -68,19 +68,18 @@ def load_mission(path: str | Path) -> Mission:
 
     Raises :class:`compiler.diagnostics.SpecError` for errors in the spec and
     :class:`MissionError` when it lacks a map, a belief declaration or the navigation vocabulary."""
-    from compiler.frontend.beliefs import BeliefType
-    from compiler.frontend.checker import check_file
+    from compiler.api import compile_spec
 
-    checker, structured = check_file(path, str(path))
-    grids = [m.grid for m in checker.maps if m.grid is not None]
+    compiled = compile_spec(path, lower_now=False)
+    structured = compiled.structured
+    grids = list(compiled.maps.values())
     if len(grids) != 1:
         raise MissionError(f"{path}: the simulator needs exactly one map, the spec has {len(grids)}")
-    beliefs = [v for v in checker.variables if isinstance(v.type, BeliefType)]
-    if len(beliefs) != 1:
-        raise MissionError(f"{path}: the simulator needs exactly one belief declaration, the spec has {len(beliefs)}")
-    belief_info = beliefs[0]
-    model = belief_info.type.model
-    robot_var = belief_info.type.robot.name
+    if len(compiled.beliefs) != 1:
+        raise MissionError(f"{path}: the simulator needs exactly one belief declaration, "
+                           f"the spec has {len(compiled.beliefs)}")
+    (belief_var, (model, emission)), = compiled.beliefs.items()
+    robot_var = emission.robot
     outputs = [v for v in structured.outputs if _is_action_domain(set(v.value_names.values()))]
     if len(outputs) != 1:
         raise MissionError(f"{path}: no system variable whose values are the navigation actions "
@@ -97,5 +96,5 @@ def load_mission(path: str | Path) -> Mission:
             raise MissionError(f"{path}: the map names no '{name}' cell")
         goals.append((f"GT{i + 1}", cell))
     return Mission(path=str(path), structured=structured, grid=grid, belief=model,
-                   belief_var=belief_info.name, robot_var=robot_var, heading_var=headings[0].name,
+                   belief_var=belief_var, robot_var=robot_var, heading_var=headings[0].name,
                    action_var=outputs[0].name, goals=tuple(goals))
