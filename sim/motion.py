@@ -29,10 +29,14 @@ from pathlib import Path
 import numpy as np
 
 from compiler.automata import Automaton
+from compiler.maps import CARDINAL
 from compiler.structured import Scope, StructuredSpec, evaluate, parse_formula
 
 #: The action spec's inputs held fixed during one play (documented at the top of specs/action.ltl).
-REQUEST, FROM, TERRAIN = "request", "from", "terrain"
+REQUEST, FROM, TERRAIN, OFFSET = "request", "from", "terrain", "offset"
+#: The fine position (fine cells of a 3 x 3 coarse-cell window; the current cell's centre is
+#: FINE_CENTRE) and the fine cells per coarse cell (paper Sec. V-A: 26 x 26).
+FINE_X, FINE_Y, FINE_CENTRE, FINE_PER_CELL = "fx", "fy", 39, 26
 C7_VARIABLES = ("heading", "stance", "heading_change", "step_length", "step_height", "stop")
 #: C7 heading index of each cardinal direction (heading * 22.5 deg counter-clockwise from east).
 HEADING_OF = {"east": 0, "north": 4, "west": 8, "south": 12}
@@ -43,6 +47,21 @@ MAX_KEYFRAMES = 80
 
 class ActionGameError(Exception):
     """The action automaton could not realise a navigation move (the message says which)."""
+
+
+@dataclass(frozen=True)
+class Play:
+    """One play of the action game: ``actions`` (psp DiscreteAction per keyframe) and the fine
+    positions ``start`` and ``end`` (fx, fy) where the robot stands before and after it."""
+
+    actions: tuple
+    start: tuple[int, int]
+    end: tuple[int, int]
+
+
+def lateral_offset(direction: str, dx: int, dy: int) -> int:
+    """Fine cells left of the travel line of heading ``direction`` for a displacement (dx, dy)."""
+    return {"east": dy, "west": -dy, "north": -dx, "south": dx}[direction]
 
 
 @dataclass
@@ -80,7 +99,7 @@ class ActionGame:
 
         structured = compile_spec(spec_path).structured
         names = {v.name: v for v in automaton.variables}
-        missing = [n for n in (*C7_VARIABLES, REQUEST, FROM, TERRAIN) if n not in names]
+        missing = [n for n in (*C7_VARIABLES, REQUEST, FROM, TERRAIN, FINE_X, FINE_Y) if n not in names]
         if missing:
             raise ActionGameError(f"{spec_path}: the action spec lacks the variable(s) {', '.join(missing)}")
         return cls(structured, automaton)
@@ -103,24 +122,27 @@ class ActionGame:
         values.update({f"{k}'": v for k, v in self._raw(nxt).items()})
         return all(evaluate(tree, values, scope) for tree, scope in self._goals)
 
-    def keyframes(self, request: str, entered: str, terrain: str) -> list:
-        """The keyframe actions (psp DiscreteAction) of one play, up to and including the state
-        where the goal holds.  Raises ActionGameError when the automaton has no play for these
-        inputs or does not arrive within MAX_KEYFRAMES."""
+    def keyframes(self, request: str, entered: str, terrain: str, offset: int = 0) -> "Play":
+        """One play of the game: the keyframe actions (psp DiscreteAction) up to and including
+        the state where the goal holds, and the fine positions where it starts and ends.
+        Raises ActionGameError when the automaton has no play for these inputs or does not
+        arrive within MAX_KEYFRAMES."""
         from psp.keyframe import DiscreteAction
 
-        key = (request, entered, terrain)
+        key = (request, entered, terrain, offset)
         if key in self._keyframes:
             return self._keyframes[key]
         a = self.automaton
         inputs = {REQUEST: request, FROM: entered, TERRAIN: terrain}
-        for v in a.variables:  # other constant inputs (e.g. an entry offset): their neutral value
-            if v.owner == "input" and v.name not in inputs:
-                inputs[v.name] = 0 if v.lo <= 0 <= v.hi else v.lo
+        if OFFSET in {v.name for v in a.variables}:
+            inputs[OFFSET] = offset
+        elif offset:
+            raise ActionGameError(f"the action spec has no '{OFFSET}' input for an entry offset of {offset}")
         state = a.initial_state(inputs)
         if state is None:
             raise ActionGameError(f"action automaton has no initial state for {inputs}")
         actions = []
+        start = self._fine(state)
         for _ in range(MAX_KEYFRAMES):
             v = a.decoded(state)
             actions.append(DiscreteAction(str(v["stance"]), str(v["heading_change"]), str(v["step_length"]),
@@ -128,31 +150,33 @@ class ActionGame:
             nxt = a.successor(state, inputs)
             if nxt is None:
                 raise ActionGameError(f"action automaton is stuck at {a.describe(state)} for {inputs}")
-            if self._goal_holds(state, nxt) or self._goal_holds(nxt, nxt):
-                if not self._goal_holds(state, nxt):
-                    v = a.decoded(nxt)
-                    actions.append(DiscreteAction(str(v["stance"]), str(v["heading_change"]),
-                                                  str(v["step_length"]), str(v["step_height"]), bool(v["stop"])))
+            if self._goal_holds(state, nxt):
                 break
             state = nxt
         else:
             raise ActionGameError(f"action automaton did not arrive within {MAX_KEYFRAMES} keyframes for {inputs}")
-        self._keyframes[key] = actions
-        return actions
+        play = Play(tuple(actions), start, self._fine(state))
+        self._keyframes[key] = play
+        return play
 
-    def local_plan(self, request: str, entered: str, terrain: str):
-        """psp's plan of the move from standing at the origin (cached), and its violations."""
+    def _fine(self, state: int) -> tuple[int, int]:
+        v = self.automaton.decoded(state)
+        return int(v[FINE_X]), int(v[FINE_Y])
+
+    def local_plan(self, request: str, entered: str, terrain: str, offset: int = 0):
+        """psp's plan of the move from standing at the origin (cached), the play, and the
+        keyframe transitions that fail psp's criteria."""
         from psp.trajectory import InfeasibleStep, plan
 
-        key = (request, entered, terrain)
+        key = (request, entered, terrain, offset)
         if key not in self._local:
-            actions = self.keyframes(request, entered, terrain)
+            play = self.keyframes(request, entered, terrain, offset)
             try:
-                traj = plan(actions, yaw=YAW_OF[entered])
+                traj = plan(list(play.actions), yaw=YAW_OF[entered])
                 violations = tuple(check_transitions(traj))
             except InfeasibleStep as exc:
                 traj, violations = None, (f"{request} from {entered} on {terrain}: {exc}",)
-            self._local[key] = (traj, len(actions), violations)
+            self._local[key] = (traj, play, violations)
         return self._local[key]
 
 
@@ -172,13 +196,17 @@ def check_transitions(traj) -> list[str]:
     return bad
 
 
-def move_segment(game: ActionGame, start_xy: tuple[float, float], end_xy: tuple[float, float], z0: float,
-                 request: str, entered: str, terrain: str, t0: float) -> MoveSegment:
-    """The world-frame motion of one coarse move from ``start_xy`` to ``end_xy`` (cell centres),
-    starting at time ``t0`` on ground height ``z0`` (see the module docstring)."""
-    traj, n_keyframes, violations = game.local_plan(request, entered, terrain)
+def move_segment(game: ActionGame, centre: tuple[float, float], cell_size: float, z0: float,
+                 request: str, entered: str, terrain: str, t0: float, offset: int = 0) -> tuple["MoveSegment", Play]:
+    """The world-frame motion of one coarse move from the cell whose centre is ``centre``,
+    starting at time ``t0`` on ground height ``z0``; the play's fine start and end positions
+    fix where it starts and ends (see the module docstring).  Returns the segment and the play."""
+    traj, play, violations = game.local_plan(request, entered, terrain, offset)
     if traj is None:
         raise ActionGameError(violations[0])
+    fine = cell_size / FINE_PER_CELL
+    start_xy = (centre[0] + (play.start[0] - FINE_CENTRE) * fine, centre[1] + (play.start[1] - FINE_CENTRE) * fine)
+    end_xy = (centre[0] + (play.end[0] - FINE_CENTRE) * fine, centre[1] + (play.end[1] - FINE_CENTRE) * fine)
     t = np.asarray(traj.t, dtype=float)
     T = float(t[-1]) if t[-1] > 0 else 1.0
     offset = np.array([start_xy[0], start_xy[1], z0])
@@ -194,7 +222,8 @@ def move_segment(game: ActionGame, start_xy: tuple[float, float], end_xy: tuple[
     heading = np.interp(t, np.asarray(traj.apex_times, dtype=float), np.unwrap(np.asarray(traj.headings)))
     return MoveSegment(t=t + t0, com=com, com_vel=vel, heading=heading, footholds=feet,
                        foot_sides=tuple(traj.foot_sides), foot_times=ftimes + t0, duration=T,
-                       keyframes=n_keyframes, tracking_error=float(np.hypot(*error)), violations=violations)
+                       keyframes=len(play.actions), tracking_error=float(np.hypot(*error)),
+                       violations=violations), play
 
 
 #: How long the robot stands for a navigation ``stop`` [s]: about one coarse move of walking,
@@ -236,6 +265,8 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         return terrain.cell_center(cell)
 
     yaw = YAW_OF[run.steps[0].heading] if run.steps else 0.0
+    offset = 0  # fine cells left of the travel line, carried from one move to the next
+    position = centre(run.steps[0].robot) if run.steps else (0.0, 0.0)  # the robot's CoM (x, y)
     for k, step in enumerate(run.steps):
         cell = step.robot
         nxt = run.steps[k + 1].robot if k + 1 < len(run.steps) else mission.next_cell(cell, step.action)
@@ -247,20 +278,23 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         if nxt == cell:  # stand still
             n = 4
             tt = clock + np.linspace(0.0, STOP_DURATION, n)
-            ts.append(tt), coms.append(np.tile([*centre(cell), z0 + K.H_APEX], (n, 1)))
+            ts.append(tt), coms.append(np.tile([*position, z0 + K.H_APEX], (n, 1)))
             vels.append(np.zeros((n, 3))), heads.append(np.full(n, yaw))
             if not feet:  # the very first stance: both feet beside the centre
                 half = K.STANCE_HALF_WIDTH
                 c, s = math.cos(yaw), math.sin(yaw)
                 for side, sign in (("left", 1.0), ("right", -1.0)):
-                    x, y = centre(cell)
+                    x, y = position
                     feet.append(np.array([x - s * sign * half, y + c * sign * half, z0]))
                     sides.append(side), ftimes.append(clock)
             clock += STOP_DURATION
             continue
         direction = next(d for d in HEADING_OF if mission.next_cell(cell, d) == nxt)
-        seg = move_segment(game, centre(cell), centre(nxt), z0, direction, step.heading,
-                           terrain_of(grid, cell, nxt, game.terrain_values), clock)
+        seg, play = move_segment(game, centre(cell), grid.cell_size, z0, direction, step.heading,
+                                 terrain_of(grid, cell, nxt, game.terrain_values), clock, offset)
+        dr, dc = CARDINAL[direction]  # the arrival, relative to the next cell's centre
+        offset = lateral_offset(direction, play.end[0] - FINE_CENTRE - FINE_PER_CELL * dc,
+                                play.end[1] - FINE_CENTRE + FINE_PER_CELL * dr)
         keyframes += seg.keyframes
         violations.extend(f"step {k}: {v}" for v in seg.violations)
         tracking = max(tracking, seg.tracking_error)
@@ -270,6 +304,7 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         ftimes.extend(seg.foot_times[first:])
         clock += seg.duration
         yaw = float(seg.heading[-1])
+        position = (float(seg.com[-1, 0]), float(seg.com[-1, 1]))
     step_times.append(clock)
     if run.steps:
         last = run.steps[-1]

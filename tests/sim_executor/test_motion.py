@@ -11,7 +11,7 @@ import pytest
 
 from psp.keyframe import ApexState, DiscreteAction, Foot, KeyframeAction
 from psp.trajectory import plan
-from sim.motion import YAW_OF, check_transitions, move_segment
+from sim.motion import YAW_OF, Play, check_transitions, lateral_offset, move_segment
 
 
 def _straight(n=8):
@@ -39,15 +39,18 @@ class _FixedGame:
     def __init__(self, actions):
         self.actions = actions
 
-    def local_plan(self, request, entered, terrain):
+    def __init__(self, actions, start=(39, 39), end=(65, 39)):
+        self.actions, self.start, self.end = actions, start, end
+
+    def local_plan(self, request, entered, terrain, offset=0):
         traj = plan(self.actions, yaw=YAW_OF[entered])
-        return traj, len(self.actions), tuple(check_transitions(traj))
+        return traj, Play(tuple(self.actions), self.start, self.end), tuple(check_transitions(traj))
 
 
-def test_a_move_ends_exactly_on_the_next_cell_centre_and_reports_the_gap():
+def test_a_move_ends_exactly_where_the_action_game_arrives_and_reports_the_gap():
     game = _FixedGame(_straight(8))
-    start, end = (1.35, 1.35), (4.05, 1.35)
-    seg = move_segment(game, start, end, 0.4, "east", "east", "flat", t0=10.0)
+    start, end = (1.35, 1.35), (4.05, 1.35)  # fine (39, 39) -> (65, 39): the east neighbour's centre
+    seg, play = move_segment(game, start, 2.7, 0.4, "east", "east", "flat", t0=10.0)
     raw = plan(game.actions, yaw=0.0)
     gap = math.dist((raw.com[-1, 0] + start[0], raw.com[-1, 1] + start[1]), end)
     assert seg.tracking_error == pytest.approx(gap)
@@ -58,3 +61,12 @@ def test_a_move_ends_exactly_on_the_next_cell_centre_and_reports_the_gap():
     # the CoM height follows the start cell's ground plus psp's apex height
     assert seg.com[0, 2] == pytest.approx(0.4 + raw.com[0, 2])
     assert seg.violations == ()
+
+
+def test_an_off_centre_arrival_lands_off_centre_and_becomes_the_next_entry_offset():
+    game = _FixedGame(_straight(8), start=(39, 39), end=(65, 42))  # 3 fine cells north of centre
+    seg, play = move_segment(game, (1.35, 1.35), 2.7, 0.0, "east", "east", "flat", t0=0.0)
+    assert np.allclose(seg.com[-1, :2], (4.05, 1.35 + 3 * 2.7 / 26))
+    # left of east is north; of north, west; the offset is measured from the next cell's centre
+    assert lateral_offset("east", 0, 3) == 3 and lateral_offset("north", 0, 3) == 0
+    assert lateral_offset("north", -2, 0) == 2 and lateral_offset("south", -2, 0) == -2
