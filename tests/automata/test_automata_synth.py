@@ -204,6 +204,22 @@ def test_our_slugs_and_real_slugs_give_byte_identical_automata(text, tmp_path, c
     assert ours.read_bytes() == theirs.read_bytes()
 
 
+@pytest.mark.skipif(not (REAL_SLUGS and os.access(REAL_SLUGS, os.X_OK) and OUR_SLUGS.is_file()),
+                    reason="set SLUGS=/path/to/a/real/slugs (and build slugs/) to compare backends")
+@pytest.mark.parametrize("name", ["firefighting.slugsin", "networks.slugsin",
+                                  "specification_debugging_examples_multi_robot_scenario.structuredslugs"])
+def test_corpus_automata_are_byte_identical_across_backends(name, shared, tmp_path, capsys):
+    """docs/automata.md's claim, on the corpus specs that take well under a second each."""
+    spec = shared / "corpus" / "slugs-examples" / name
+    if not spec.is_file():
+        pytest.skip(f"{name} is not in the corpus")
+    ours, theirs = tmp_path / "ours.gka", tmp_path / "theirs.gka"
+    assert run([str(spec), "-o", str(ours), "--build-dir", str(tmp_path / "b1")], capsys)[0] == 0
+    assert run([str(spec), "-o", str(theirs), "--build-dir", str(tmp_path / "b2"), "--backend", "slugs",
+                "--slugs", REAL_SLUGS], capsys)[0] == 0
+    assert ours.read_bytes() == theirs.read_bytes()
+
+
 @pytest.mark.skipif(not (REAL_SLUGS and os.access(REAL_SLUGS, os.X_OK)), reason="set SLUGS=/path/to/slugs")
 def test_real_slugs_counterstrategy_is_decoded(tmp_path, capsys):
     spec = write_spec(tmp_path, "unreal", UNREALIZABLE)
