@@ -189,7 +189,8 @@ def child_command(opts: argparse.Namespace, name: str, result_file: str) -> list
 def child_env(opts: argparse.Namespace) -> dict[str, str]:
     """The child's environment: the repository and the package's parent on PYTHONPATH,
     unbuffered output, ``GK_BENCH_QUICK=1`` for ``--quick`` (bench_slugs reads it),
-    ``GK_SHARED=""`` for ``--no-shared``."""
+    ``MENAGERIE_ROOT`` defaulting to ``../shared/menagerie``; for ``--no-shared``,
+    ``GK_SHARED=""`` and no ``MENAGERIE_ROOT`` that points into the shared folder."""
     env = dict(os.environ)
     pkg_parent = str(Path(importlib.import_module(opts.package).__path__[0]).resolve().parent)
     paths = [pkg_parent, str(REPO)] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p]
@@ -197,8 +198,14 @@ def child_env(opts: argparse.Namespace) -> dict[str, str]:
     env["PYTHONUNBUFFERED"] = "1"
     if opts.quick:
         env["GK_BENCH_QUICK"] = "1"
+    shared = shared_dir()
     if opts.no_shared:
         env[SHARED_ENV] = ""
+        root = env.get("MENAGERIE_ROOT")
+        if shared and root and Path(root).resolve().is_relative_to(shared.resolve()):
+            del env["MENAGERIE_ROOT"]
+    elif shared and "MENAGERIE_ROOT" not in env and (shared / "menagerie").is_dir():
+        env["MENAGERIE_ROOT"] = str(shared / "menagerie")  # as the Makefile and tests/conftest.py do
     return env
 
 

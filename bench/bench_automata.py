@@ -8,7 +8,13 @@
 2. Diff proportionality: one-line changes of a spec (water_reservoir, e.g. ``level' <= 100``
    becomes ``<= 90``); lines of ``git diff``-style text diff with content-addressed labels
    (ours) against plain breadth-first numbering, next to the behavioural diff's count.
-3. With ``--slugs``: whether our slugs/ and the real SLUGS give byte-identical automata.
+3. With ``--slugs``: whether our slugs/ and the real SLUGS give byte-identical automata (on
+   the first three specs of 1; 1 and 2 use our synthesizer when it is built).
+
+The corpus is ``bench.common.shared_dir()`` (``../shared``, hidden by ``--no-shared``); without
+it, or without a synthesizer, the module raises ``Skipped``. ``--quick`` leaves out the paper's
+spec and gives the baseline ``QUICK_BUDGET`` instead of ``BUDGET`` seconds per spec (it is
+extrapolated either way).
 """
 
 from __future__ import annotations
@@ -20,6 +26,7 @@ import time
 from collections import deque
 from pathlib import Path
 
+from bench.common import Skipped, shared_dir
 from compiler.automata.canonical import minimise, read_automaton, with_bits
 from compiler.automata.diff import diff
 from compiler.automata.loading import load_spec
@@ -28,12 +35,12 @@ from compiler.automata.verify import verify
 from compiler.slugsin_reader import evaluate
 from compiler.synth import OUR_SLUGS, synth_main
 
-CORPUS = Path(__file__).resolve().parent.parent.parent / "shared" / "corpus" / "slugs-examples"
-PAPER = CORPUS.parent / "paper" / "Belief_Evasion_coarse_cdc_map.slugsin"
+PAPER_SPEC = Path("paper") / "Belief_Evasion_coarse_cdc_map.slugsin"
 VERIFY_SPECS = ["firefighting.slugsin", "water_reservoir.structuredslugs",
                 "specification_debugging_examples_multi_robot_scenario.structuredslugs",
                 "fastslow_fastslow_ICRA.slugsin"]
 BUDGET = 20.0
+QUICK_BUDGET = 5.0
 VARIANTS = [("(level'<=100)", "(level'<=90)"), ("level = 10", "level = 40"),
             ("(!inflow1 & ! inflow2 & outflow) -> (level'+3 = level)", "(!inflow1 & ! inflow2 & outflow) -> (level'+2 = level)")]
 
@@ -44,8 +51,9 @@ def _synth(spec: Path, out: Path, build: Path, backend: list[str]) -> bool:
     return code == 0
 
 
-def _baseline(spec, aut) -> tuple[float, int, int]:
-    """Seconds for full-formula evaluation of every transition (within BUDGET), states done."""
+def _baseline(spec, aut, budget: float) -> tuple[float, int, int]:
+    """Seconds for full-formula evaluation of every transition (within ``budget`` seconds),
+    states done, states in all."""
     t0 = time.perf_counter()
     env = spec.slugsin.env_trans
     sysf = spec.slugsin.sys_trans
@@ -58,7 +66,7 @@ def _baseline(spec, aut) -> tuple[float, int, int]:
             if all(evaluate(f, full) for f in env):
                 all(evaluate(f, full) for f in sysf)
         done += 1
-        if time.perf_counter() - t0 > BUDGET:
+        if time.perf_counter() - t0 > budget:
             break
     return time.perf_counter() - t0, done, len(aut)
 
@@ -85,18 +93,27 @@ def _changed_lines(old: list[str], new: list[str]) -> int:
 
 
 def main(args) -> int:
-    backend = ["--backend", "slugs", "--slugs", args.slugs] if getattr(args, "slugs", None) else []
-    if not backend and not (OUR_SLUGS.is_file() and os.access(OUR_SLUGS, os.X_OK)):
-        print("automata: slugs/build/slugs is not built; skipped")
-        return 0
-    if not CORPUS.is_dir():
-        print("automata: ../shared/corpus is not present; skipped")
-        return 0
+    real = ["--backend", "slugs", "--slugs", args.slugs] if getattr(args, "slugs", None) else []
+    ours_built = OUR_SLUGS.is_file() and os.access(OUR_SLUGS, os.X_OK)
+    if not real and not ours_built:
+        raise Skipped("slugs/build/slugs is not built (make build)")
+    # Sections 1 and 2 measure the verifier and the diff, not synthesis: they use our
+    # synthesizer when it is built (the real SLUGS needs ~200 s for the paper's spec).
+    backend = [] if ours_built else real
+    shared = shared_dir()
+    if shared is None or not (shared / "corpus" / "slugs-examples").is_dir():
+        raise Skipped("../shared/corpus is not present")
+    corpus = shared / "corpus" / "slugs-examples"
+    paper = shared / "corpus" / PAPER_SPEC
+    budget = QUICK_BUDGET if getattr(args, "quick", False) else BUDGET
     status = 0
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         print("verifier: ours vs full evaluation of ENV_TRANS/SYS_TRANS per transition (baseline)")
-        for spec_path in [CORPUS / name for name in VERIFY_SPECS] + ([PAPER] if PAPER.is_file() else []):
+        quick = getattr(args, "quick", False)
+        if quick:
+            print("  --quick: the paper's coarse spec (about a minute of synthesis and verification) is left out")
+        for spec_path in [corpus / name for name in VERIFY_SPECS] + ([paper] if paper.is_file() and not quick else []):
             name = spec_path.name
             out = tmp / (spec_path.stem + ".gka")
             if not _synth(spec_path, out, tmp / "build", backend):
@@ -108,7 +125,7 @@ def main(args) -> int:
             t0 = time.perf_counter()
             rep = verify(spec.slugsin, aut)
             ours = time.perf_counter() - t0
-            base, done, total = _baseline(spec, aut)
+            base, done, total = _baseline(spec, aut, budget)
             base_full = base * total / max(done, 1)
             note = "" if done == total else f" (extrapolated from {done}/{total} states)"
             print(f"  {name}: {len(aut)} states, {aut.n_transitions()} transitions: ours {ours:.2f} s "
@@ -117,9 +134,9 @@ def main(args) -> int:
             status = status or (0 if rep.ok else 1)
 
         print("diff size for one-line spec changes of water_reservoir")
-        src = (CORPUS / "water_reservoir.structuredslugs").read_text()
+        src = (corpus / "water_reservoir.structuredslugs").read_text()
         old_out = tmp / "old.gka"
-        if not _synth(CORPUS / "water_reservoir.structuredslugs", old_out, tmp / "b1", backend):
+        if not _synth(corpus / "water_reservoir.structuredslugs", old_out, tmp / "b1", backend):
             return 1
         old = read_automaton(old_out)
         for k, (before, after) in enumerate(VARIANTS):
@@ -140,13 +157,15 @@ def main(args) -> int:
         m_old = minimise(old)
         print(f"  minimised: {len(old)} -> {len(m_old)} states")
 
-        if backend:
+        if real and ours_built:
             print("byte-identity across backends (ours vs --slugs)")
             for name in VERIFY_SPECS[:3]:
                 a, b = tmp / "ours.gka", tmp / "theirs.gka"
-                if OUR_SLUGS.is_file() and _synth(CORPUS / name, a, tmp / "b3", []) and \
-                        _synth(CORPUS / name, b, tmp / "b4", backend):
+                if _synth(corpus / name, a, tmp / "b3", []) and _synth(corpus / name, b, tmp / "b4", real):
                     same = a.read_bytes() == b.read_bytes()
                     same_min = diff(read_automaton(a), read_automaton(b)).same
                     print(f"  {name}: identical files {same}; behaviourally equal {same_min}")
+                else:
+                    print(f"  {name}: synthesis failed with one of the backends")
+                    status = 1
     return status

@@ -12,6 +12,9 @@ step is sampled (40 CoM samples, psp.trajectory.sample_local) and placed in the 
   (``choose_discrete`` and ``sample_local`` called once per pair) on the first
   ``BASELINE_N`` pairs, scaled to 10,000; both paths, and the one-decision API
   ``decide_discrete`` on 100 pairs, must agree on every decision.
+
+With ``--quick`` the baseline loop runs on ``QUICK_BASELINE_N`` pairs (it dominates the run
+time); the vectorised path still runs on all 10,000.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ import numpy as np
 
 N = 10_000
 BASELINE_N = 1_000
+QUICK_BASELINE_N = 200
 TARGET_S = 1.0
 
 
@@ -57,6 +61,7 @@ def main(args) -> int:
     from psp.policy import KeyframePolicy
     from psp.trajectory import sample_local
 
+    baseline_n = QUICK_BASELINE_N if getattr(args, "quick", False) else BASELINE_N
     rng = np.random.default_rng(0)
     pairs, arrays, yaw = _workload(rng)
     policy = KeyframePolicy(v_target=0.3)
@@ -71,15 +76,15 @@ def main(args) -> int:
     samples = wx.size
 
     t0 = time.perf_counter()
-    loop_d, loop_v = np.empty(BASELINE_N), np.empty(BASELINE_N)
-    for i in range(BASELINE_N):
+    loop_d, loop_v = np.empty(baseline_n), np.empty(baseline_n)
+    for i in range(baseline_n):
         row = [float(a[i]) for a in arrays]
         di, vi, _ok, one = policy.choose_discrete(*row)
         one_loc = sample_local(one, per_phase=20)
         _to_world(one_loc, yaw[i:i + 1])
         loop_d[i], loop_v[i] = di[0], vi[0]
-    t_loop = (time.perf_counter() - t0) * N / BASELINE_N
-    mismatches = int(np.sum((np.abs(loop_d - d[:BASELINE_N]) > 1e-12) | (np.abs(loop_v - v_n[:BASELINE_N]) > 1e-12)))
+    t_loop = (time.perf_counter() - t0) * N / baseline_n
+    mismatches = int(np.sum((np.abs(loop_d - d[:baseline_n]) > 1e-12) | (np.abs(loop_v - v_n[:baseline_n]) > 1e-12)))
     # and the public one-decision API agrees too (not timed)
     for i in range(100):
         foot, v, a, (hc, length, height, stop) = pairs[i]
@@ -91,9 +96,9 @@ def main(args) -> int:
     print(f"psp: {N} keyframe transitions with trajectories ({samples} CoM samples)")
     print(f"  vectorised            {t_vec:8.3f} s   ({N / t_vec:,.0f} transitions/s, {c_vec:.3f} s CPU)"
           f"   target < {TARGET_S} s")
-    print(f"  scalar loop baseline  {t_loop:8.3f} s   (measured on {BASELINE_N}, scaled to {N})")
+    print(f"  scalar loop baseline  {t_loop:8.3f} s   (measured on {baseline_n}, scaled to {N})")
     print(f"  speed-up              {t_loop / t_vec:8.1f} x")
-    print(f"  decisions that differ between the paths: {mismatches} of {BASELINE_N + 100}")
+    print(f"  decisions that differ between the paths: {mismatches} of {baseline_n + 100}")
     if mismatches:
         return 1
     if t_vec >= TARGET_S:
