@@ -477,7 +477,10 @@ def main(args) -> int:
               f"{_fmt(case.runs.get('omega')):>34} {ratio('slugs'):>11} {ratio('omega'):>11} "
               f"{'; '.join(flags)} {note}".rstrip(), flush=True)
     plot = OUT / "slugs_scaling.png"
-    _plot(cases, plot)
-    print(f"bench_slugs: plot written to {plot.relative_to(REPO)}")
+    if any(c.family != "corpus" for c in cases):
+        _plot(cases, plot)
+        print(f"bench_slugs: plot written to {plot.relative_to(REPO)}")
+    else:
+        print("bench_slugs: no generated family among the cases: no plot")
     print(f"bench_slugs: {bad} case(s) with a differing verdict or an error")
     return 1 if bad else 0
