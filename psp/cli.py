@@ -47,6 +47,10 @@ def policy_main(argv: list[str], prog: str) -> int:
         except OSError as exc:
             print(f"{path}: error: cannot read: {exc.strerror or exc}", file=sys.stderr)
             return 1
+        except UnicodeDecodeError as exc:  # a binary or mis-encoded file is user input, not a crash
+            print(f"{path}: error: not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset {exc.start})",
+                  file=sys.stderr)
+            return 1
         if old != text:
             print(f"{path}: error: differs from a fresh `gaitkeeper policy --emit` (regenerate it)",
                   file=sys.stderr)

@@ -114,6 +114,12 @@ def test_policy_cli_emit_and_check(tmp_path, capsys, text):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "error:" in err
     assert policy_main(["--check", str(tmp_path / "missing.ltl")], "gaitkeeper policy") == 1
+    assert "missing.ltl: error:" in capsys.readouterr().err
+    binary = tmp_path / "binary.ltl"
+    binary.write_bytes(b"define x = \x8e\xff\n")
+    assert policy_main(["--check", str(binary)], "gaitkeeper policy") == 1
+    err = capsys.readouterr().err
+    assert err.startswith(f"{binary}: error: not UTF-8") and err.count("\n") == 1
     assert policy_main([], "gaitkeeper policy") == 0
     assert "situation" in capsys.readouterr().out
 
