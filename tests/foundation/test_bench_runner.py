@@ -10,6 +10,7 @@ import json
 import os
 import stat
 import textwrap
+import time
 from pathlib import Path
 
 import pytest
@@ -131,3 +132,19 @@ def test_runner_does_not_leave_the_environment_changed(tmp_path, monkeypatch, ca
     before = dict(os.environ)
     main(["--package", pkg, "--quick", "--no-shared", "--report", str(tmp_path / "r.txt")])
     assert dict(os.environ) == before
+
+
+def test_nonzero_return_and_timeout_are_failures(tmp_path, monkeypatch, capsys):
+    sleeper = '"""Sleeps far longer than the timeout."""\nimport time\n\ndef main(args):\n    time.sleep(120)\n'
+    failing = '"""Returns 3."""\n\ndef main(args):\n    return 3\n'
+    pkg = make_package(tmp_path, monkeypatch, "gk_fake_bench_fail", {"bench_fail": failing, "bench_sleep": sleeper})
+    start = time.perf_counter()
+    code = main(["--package", pkg, "--timeout", "3", "--report", str(tmp_path / "r.txt")])
+    elapsed = time.perf_counter() - start
+    out = capsys.readouterr().out
+    assert code == 1
+    table = out[out.index("== summary"):].splitlines()
+    rows = {line.split()[0]: " ".join(line.split()[1:3]) for line in table[3:] if line.startswith("bench_")}
+    assert rows["bench_fail"].startswith("FAILED (3)")
+    assert rows["bench_sleep"].startswith("TIMEOUT")
+    assert elapsed < 60  # the sleeping child was stopped, not waited for
