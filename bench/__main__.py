@@ -302,7 +302,7 @@ def run_all(opts: argparse.Namespace) -> int:
     names = discover(opts.package)
     chosen = select(names, opts.only)
     if opts.list:
-        for n in names:
+        for n in chosen:
             print(f"{n:28} {summary_line(opts.package, n)}")
         return 0
     if not chosen:
