@@ -107,8 +107,9 @@ def _worker_init(terrain_dict, cassie_xml, size, backend, shadows=False):
     _R = mujoco.Renderer(_W.model, size[1], size[0])
     _D = mujoco.MjData(_W.model)
     _CAM = mujoco.MjvCamera()
-    global _OPT, _SHADOWS
+    global _OPT, _SHADOWS, _BASE_RGBA
     _SHADOWS = bool(shadows)
+    _BASE_RGBA = _W.model.geom_rgba.copy()
     _OPT = mujoco.MjvOption()
     _OPT.geomgroup[3] = 1  # Cassie's collision capsules (all the offline model has)
 
@@ -117,7 +118,8 @@ def _render_chunk(job):
     import mujoco
 
     out = []
-    for qpos, mocap, cam in zip(*job):
+    for qpos, mocap, cam, shade in zip(*job):
+        _tint_cells(shade)
         _D.qpos[:] = qpos
         _D.mocap_pos[_W.obstacle_mocap] = mocap
         mujoco.mj_forward(_W.model, _D)  # also places the lights (mj_camlight), not just the bodies
@@ -133,14 +135,59 @@ def _render_chunk(job):
     return out
 
 
+#: Cell shades of the video, as in the top-down figure: none (no coarse state yet), seen by the
+#: robot, believed to hold the obstacle, hidden.
+SHADE_NONE, SHADE_VISIBLE, SHADE_BELIEF, SHADE_HIDDEN = 0, 1, 2, 3
+
+
+def cell_shades(terrain, plan: MotionPlan, times: np.ndarray) -> np.ndarray:
+    """(len(times), rows*cols) int8 shades, row-major: each frame takes the last coarse state at
+    or before its time (paper Fig. 7 colours: visible, belief, hidden); static obstacle cells
+    keep SHADE_NONE."""
+    out = np.zeros((len(times), terrain.rows * terrain.cols), dtype=np.int8)
+    starts = np.array([c.time for c in plan.coarse])
+    for k, t in enumerate(times):
+        i = int(np.searchsorted(starts, t + 1e-9)) - 1 if len(starts) else -1
+        if i < 0:
+            continue
+        snap = plan.coarse[i]
+        for r in range(terrain.rows):
+            for c in range(terrain.cols):
+                if (r, c) in terrain.obstacles:
+                    continue
+                cell = (r, c)
+                out[k, r * terrain.cols + c] = (SHADE_VISIBLE if cell in snap.visible_cells else
+                                                SHADE_BELIEF if cell in snap.belief_cells else SHADE_HIDDEN)
+    return out
+
+
+def _tint_cells(shade) -> None:
+    """Colour the worker's floor boxes by ``shade`` (see :func:`cell_shades`)."""
+    cols = _W.terrain.cols
+    for (r, c), g in _W.cell_geoms.items():
+        base = _BASE_RGBA[g]
+        s = int(shade[r * cols + c])
+        rgb = base[:3]
+        if s == SHADE_VISIBLE:
+            rgb = 0.75 * rgb + 0.25
+        elif s == SHADE_BELIEF:
+            rgb = 0.4 * rgb + 0.6 * np.array([0.45, 0.45, 0.45])
+        elif s == SHADE_HIDDEN:
+            rgb = 0.45 * rgb
+        _W.model.geom_rgba[g, :3] = rgb
+
+
 def render_video(world, anim, path: Path, *, width: int = 640, height: int = 480, fps: float = 15.0,
                  max_frames: int = 450, workers: int = 2, backend: str | None = None,
-                 shadows: bool = False, progress: Callable[[int, int], None] | None = None) -> dict:
+                 shadows: bool = False, plan: MotionPlan | None = None,
+                 progress: Callable[[int, int], None] | None = None) -> dict:
     """Render the :class:`~sim.cassie.Animation` ``anim`` of ``world`` to an MP4 at ``path``.
 
     Frames are taken at ``fps`` per second of plan time, or sparser when that would exceed
     ``max_frames`` (then the video is a time-lapse).  ``workers`` processes render (each builds
     its own copy of the world); ``backend`` is the GL backend (default :func:`choose_gl_backend`);
+    ``plan``: when given, the floor of each cell is tinted by the plan's coarse states like the
+    top-down figure (light: seen, grey: believed obstacle cells, dark: hidden).
     ``shadows=True`` adds the spotlight's shadows at about twice the cost (0.44 against 0.21 s per
     frame per core measured here), so they are off by default.
     Returns {"path", "frames", "fps", "speedup", "backend", "seconds", "seconds_per_frame"}.
@@ -157,8 +204,12 @@ def render_video(world, anim, path: Path, *, width: int = 640, height: int = 480
     idx = np.clip(np.searchsorted(anim.times, sample_t - 1e-9), 0, len(anim.times) - 1)
     yaw = np.array([_yaw_of_quat(q[3:7]) for q in anim.qpos[idx]])
     cams = camera_track(anim.com[idx], yaw, fps)
+    if plan is not None and plan.coarse:
+        shades = cell_shades(world.terrain, plan, anim.times[idx])
+    else:
+        shades = np.zeros((frames, world.terrain.rows * world.terrain.cols), dtype=np.int8)
     chunk = 6
-    jobs = [(anim.qpos[idx[i:i + chunk]], anim.mocap[idx[i:i + chunk]], cams[i:i + chunk])
+    jobs = [(anim.qpos[idx[i:i + chunk]], anim.mocap[idx[i:i + chunk]], cams[i:i + chunk], shades[i:i + chunk])
             for i in range(0, frames, chunk)]
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -442,7 +493,7 @@ def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool
     if video and anim is not None:
         try:
             info = render_video(world, anim, out_dir / VIDEO_NAME, width=width, height=height, fps=fps,
-                                max_frames=max_frames, workers=workers, shadows=shadows,
+                                max_frames=max_frames, workers=workers, shadows=shadows, plan=plan,
                                 progress=bars("render"))
             result["video"] = info["path"]
             result["timing"].update({"render_s": info["seconds"], "render_frames": info["frames"],

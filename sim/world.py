@@ -53,7 +53,8 @@ class World:
     """A compiled world.  ``model`` is the MjModel; ``terrain`` the terrain it was built from;
     ``home_qpos`` Cassie's ``home`` keyframe (standing at the origin, feet flat on z = 0);
     the id sets name the geoms of each kind (used by the checks); ``obstacle_mocap`` is the
-    mocap index of the mobile robot, ``obstacle_height`` its body's height [m]."""
+    mocap index of the mobile robot, ``obstacle_height`` its body's height [m]; ``cell_geoms``
+    maps each cell (row, col) to the id of its floor box (the video tints them by visibility)."""
 
     model: mujoco.MjModel
     terrain: Terrain
@@ -67,6 +68,7 @@ class World:
     obstacle_mocap: int
     cassie_xml: Path
     obstacle_height: float = 0.6
+    cell_geoms: dict = field(default_factory=dict)
     info: dict = field(default_factory=dict)
 
     @staticmethod
@@ -258,4 +260,5 @@ def build_world(terrain: Terrain, cassie_xml: Path | None = None, *,
         obstacle_mocap=int(model.body_mocapid[model.body("obstacle").id]),
         cassie_xml=Path(path),
         obstacle_height=obstacle_height,
+        cell_geoms={(r, c): gid(f"cell_r{r}c{c}") for r in range(terrain.rows) for c in range(terrain.cols)},
     )

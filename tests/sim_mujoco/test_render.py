@@ -62,7 +62,7 @@ def test_tiny_video_is_deterministic(tmp_path, world, scenario):
     anim = animate(world, plan, IKOptions(rate=2.0))
     anim.times, anim.qpos, anim.mocap, anim.com = anim.times[:8], anim.qpos[:8], anim.mocap[:8], anim.com[:8]
     infos = [render_video(world, anim, tmp_path / f"v{i}.mp4", width=160, height=120, fps=2.0,
-                          workers=1 + i, backend=backend) for i in range(2)]
+                          workers=1 + i, backend=backend, plan=plan) for i in range(2)]
     assert infos[0]["frames"] == 8
     assert _sha(tmp_path / "v0.mp4") == _sha(tmp_path / "v1.mp4")
     import imageio_ffmpeg
@@ -100,3 +100,23 @@ def test_cli_bad_input_is_one_line(tmp_path, capsys):
     assert len(err) == 1 and err[0].startswith(f"{bad}:2:") and "error: not JSON" in err[0]
     assert main([str(tmp_path), "--plan", str(bad)]) == 2
     assert "go together" in capsys.readouterr().err
+
+
+def test_cell_shades_follow_the_coarse_states(scenario):
+    """Each video frame shades cells by the last coarse state at or before its time."""
+    from sim.render import SHADE_BELIEF, SHADE_HIDDEN, SHADE_NONE, SHADE_VISIBLE, cell_shades
+
+    terrain, plan = scenario
+    first, second = plan.coarse[0], plan.coarse[1]
+    times = np.array([first.time, (first.time + second.time) / 2, second.time, plan.times[-1]])
+    shades = cell_shades(terrain, plan, times)
+    idx = lambda cell: cell[0] * terrain.cols + cell[1]  # noqa: E731
+    for k, snap in ((0, first), (1, first), (2, second), (3, second)):
+        for r in range(terrain.rows):
+            for c in range(terrain.cols):
+                cell = (r, c)
+                want = (SHADE_NONE if cell in terrain.obstacles else SHADE_VISIBLE if cell in snap.visible_cells
+                        else SHADE_BELIEF if cell in snap.belief_cells else SHADE_HIDDEN)
+                assert shades[k, idx(cell)] == want
+    assert shades[0, idx((1, 2))] == SHADE_BELIEF and shades[2, idx((1, 2))] == SHADE_VISIBLE
+    assert not cell_shades(terrain, plan, np.array([first.time - 1.0])).any()
