@@ -23,11 +23,10 @@ import difflib
 import os
 import tempfile
 import time
-from collections import deque
 from pathlib import Path
 
 from bench.common import Skipped, shared_dir
-from compiler.automata.canonical import minimise, read_automaton, with_bits
+from compiler.automata.canonical import minimise, reachable, read_automaton, with_bits
 from compiler.automata.diff import diff
 from compiler.automata.loading import load_spec
 from compiler.automata.model import state_bits
@@ -73,15 +72,7 @@ def _baseline(spec, aut, budget: float) -> tuple[float, int, int]:
 
 def _bfs_text(a) -> list[str]:
     """The automaton's lines with plain breadth-first numbers as labels (the alternative)."""
-    order, seen, queue = [], set(a.initial), deque(a.initial)
-    order.extend(a.initial)
-    while queue:
-        s = queue.popleft()
-        for t in a.successors[s]:
-            if t not in seen:
-                seen.add(t)
-                order.append(t)
-                queue.append(t)
+    order = reachable(a)
     num = {s: i for i, s in enumerate(order)}
     return [f"{num[s]}: {a.valuation_text(a.values[s])} -> {' '.join(str(num[t]) for t in sorted(a.successors[s], key=num.get))}"
             for s in order]
