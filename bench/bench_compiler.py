@@ -175,6 +175,47 @@ def run_slugs_compiler(command: list[str], path: Path, timeout: float = 600) -> 
     return proc.stdout, time.perf_counter() - start
 
 
+def _own_specs(command: list[str]) -> int:
+    """Render each bundled .ltl spec to structuredslugs, compile that with SLUGS's compiler,
+    and compare with our lowering (so the rendered text means what our slugsin means)."""
+    from compiler.api import compile_spec
+    from compiler.diagnostics import SpecError
+    from compiler.lowering import lower
+    from compiler.structured import parse_structuredslugs, render_structuredslugs, slugs_compatibility
+
+    status = 0
+    for path in sorted(list((REPO / "specs").glob("*.ltl")) + list((REPO / "tests" / "specs").glob("*.ltl"))):
+        name = str(path.relative_to(REPO))
+        try:
+            compiled = compile_spec(path)
+        except SpecError as exc:
+            print(f"  {name}: does not compile ({exc.diagnostics[0].headline()})")
+            continue
+        text = render_structuredslugs(compiled.structured)  # the portable form
+        again = parse_structuredslugs(text, name)
+        if slugs_compatibility(again):
+            print(f"  {name}: the portable rendering still has non-portable parts (a bug)")
+            status = 1
+            continue
+        # With shifted (negative) ranges the bits are renamed: compare with the lowering of
+        # the rendered spec (whose meaning the property tests tie to the original).
+        shifted = slugs_compatibility(compiled.structured) != []
+        ours = lower(again)[0] if shifted else compiled.slugsin_text
+        with tempfile.TemporaryDirectory() as tmp:
+            rendered = Path(tmp) / (path.stem + ".structuredslugs")
+            rendered.write_text(text, encoding="utf-8")
+            ref = run_slugs_compiler(command, rendered)
+        if ref is None:
+            print(f"  {name}: SLUGS's compiler FAILED on our rendered structuredslugs")
+            status = 1
+            continue
+        compared, bad, notes = bdd_mismatches(ref[0], ours)
+        print(f"  {name}: {compared} formulas, {bad} differ" + (" (rewritten for SLUGS)" if shifted else "")
+              + "".join(f"\n    {n}" for n in notes[:5]))
+        status = status or (1 if bad else 0)
+    return status
+
+
 def main(args=None) -> int:
     if not CORPUS.is_dir():
         print("bench_compiler: ../shared/corpus is not present; skipped")
@@ -267,6 +308,12 @@ def main(args=None) -> int:
             print(f"  {COARSE}: {compared} formulas, {bad} differ from the authors' published .slugsin"
                   + "".join(f"\n    {n}" for n in notes[:10]))
             status = status or (1 if bad else 0)
+
+    print("-- 3b. our own .ltl specs: SLUGS's compiler on our rendered .structuredslugs vs our .slugsin")
+    if have_dd and command is not None:
+        status = _own_specs(command) or status
+    else:
+        print("  skipped (needs dd and SLUGS's compiler)")
 
     print("-- 4. speed: parse + lower of the paper's coarse spec (195 KB), best of 5")
     coarse = CORPUS / f"{COARSE}.structuredslugs"

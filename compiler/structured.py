@@ -718,13 +718,25 @@ def read_structuredslugs(path) -> StructuredSpec:
     return parse_structuredslugs(text, str(path))
 
 
-def render_structuredslugs(spec: StructuredSpec) -> str:
+def render_structuredslugs(spec: StructuredSpec, portable: bool = True) -> str:
     """The ``.structuredslugs`` text of ``spec``: declarations, then the six sections in
     the order of :data:`SECTIONS` (each written once, even when empty), one clause per
-    line, verbatim. Value names go into ``## values`` comments, which SLUGS ignores and
+    line. Value names go into ``## values`` comments, which SLUGS ignores and
     :func:`parse_structuredslugs` reads back. Deterministic; raises ValueError for a
-    clause that is not one line."""
+    clause that is not one line.
+
+    With ``portable`` (the default) the spec is first made readable by SLUGS's own
+    compiler (:func:`portable_spec`); clauses that need no change are written verbatim.
+    ``portable=False`` writes every clause verbatim, gaitkeeper's extensions included.
+    """
+    shifts: dict[str, int] = {}
+    if portable:
+        spec, shifts = portable_spec(spec)
     out = [f"# {spec.name}: structuredslugs (SLUGS's structured input format)", ""]
+    for name, lo in shifts.items():
+        out.append(f"# {name} is stored shifted: its value in the source is {name} - {-lo}")
+    if shifts:
+        out.append("")
     for header, group in (("INPUT", spec.inputs), ("OUTPUT", spec.outputs)):
         out.append(f"[{header}]")
         for v in group:
@@ -839,17 +851,148 @@ def slugs_compatibility(spec: StructuredSpec) -> list[Diagnostic]:
             prefix, _ = _parse_prefix(clause.text, scope, sec)
             if prefix is None and "^" in clause.text:
                 warn(clause.origin, "SLUGS's compiler parses infix '^' but cannot translate it")
+            minus = _MINUS.search(clause.text) is not None
             stack = [tree]
-            while stack:
+            while stack and not minus:
                 n = stack.pop()
                 tag = n[0]
-                if tag in ("-", "neg") or (tag == "n" and n[1] < 0):
-                    warn(clause.origin, "SLUGS's compiler does not support subtraction or negative numbers")
-                    break
+                minus = tag in ("-", "neg") or (tag == "n" and n[1] < 0)
                 if tag in ("&", "|", "^"):
                     stack.extend(n[1])
                 elif tag in ("!", "->", "<->", "+", "-", "neg"):
                     stack.extend(n[1:])
                 elif tag == "cmp":
                     stack.extend(n[2:])
+            if minus:
+                warn(clause.origin, "SLUGS's compiler does not support subtraction or negative numbers")
     return out
+
+
+# A minus sign that is not part of -> --> <-> <-->.
+_MINUS = re.compile(r"-(?!-?>)")
+
+
+def _needs_rewrite(tree, text: str, shifted: set[str]) -> bool:
+    """Whether a clause uses something SLUGS's compiler cannot translate (see
+    :func:`slugs_compatibility`) or a variable that :func:`portable_spec` shifts."""
+    if "#" in text or _MINUS.search(text):
+        return True  # (a '-' can remain in the text when the parser folded "- (- 6)" to 6)
+    stack = [tree]
+    while stack:
+        n = stack.pop()
+        tag = n[0]
+        if tag in ("-", "neg", "^") or (tag == "n" and n[1] < 0):
+            return True
+        if tag == "i" and n[1].name in shifted:
+            return True
+        if tag == "b" and n[1].split("@", 1)[0] in shifted and "@" in n[1]:
+            return True
+        if tag in ("&", "|"):
+            stack.extend(n[1])
+        elif tag in ("!", "->", "<->", "+"):
+            stack.extend(n[1:])
+        elif tag == "cmp":
+            stack.extend(n[2:])
+    return False
+
+
+def _print_portable(tree, new_vars: dict[str, Variable], old_scope: Scope) -> str:
+    """Infix text of ``tree`` in the fragment SLUGS's compiler translates: comparisons as
+    ``sum + k op sum + k'`` over the (possibly shifted) variables ``new_vars``, numerals
+    >= 0, no ``-``, ``^`` written as ``!(a <-> b)``; fully parenthesised."""
+
+    def wrap(node) -> str:
+        text = show(node)
+        return text if node[0] in ("b", "c") else f"({text})"
+
+    def show(node) -> str:
+        tag = node[0]
+        if tag == "b":
+            name = node[1]
+            if name in old_scope.bit_of:
+                var, index = old_scope.bit_of[name]
+                name = new_vars[var.name].bits[index]
+            return name + ("'" if node[2] else "")
+        if tag == "c":
+            return "TRUE" if node[1] else "FALSE"
+        if tag == "!":
+            return "! " + wrap(node[1])
+        if tag in ("&", "|"):
+            return f" {tag} ".join(wrap(p) for p in node[1])
+        if tag == "^":
+            text = wrap(node[1][0])
+            for part in node[1][1:]:
+                text = f"!({text} <-> {wrap(part)})"
+            return text
+        if tag in ("->", "<->"):
+            return f"{wrap(node[1])} {tag} {wrap(node[2])}"
+        # A comparison: move every term to the side where it is added, as the lowering does.
+        pos: list = []
+        neg: list = []
+        const = 0
+        stack = [(node[2], 1), (node[3], -1)]
+        while stack:
+            n, sign = stack.pop()
+            t = n[0]
+            if t == "n":
+                const += sign * n[1]
+            elif t == "i":
+                new = new_vars[n[1].name]
+                (pos if sign > 0 else neg).append(n[1].name + ("'" if n[2] else ""))
+                const += sign * (n[1].lo - new.lo)  # the source value is the printed one + this
+            elif t == "+":
+                stack.extend([(n[2], sign), (n[1], sign)])
+            elif t == "-":
+                stack.extend([(n[2], -sign), (n[1], sign)])
+            else:  # neg
+                stack.append((n[1], -sign))
+        left, right = list(pos), list(neg)
+        if const > 0:
+            left.append(str(const))
+        elif const < 0:
+            right.append(str(-const))
+        return f"{' + '.join(left) or '0'} {node[1]} {' + '.join(right) or '0'}"
+
+    return show(tree)
+
+
+def portable_spec(spec: StructuredSpec) -> tuple[StructuredSpec, dict[str, int]]:
+    """An equivalent spec that SLUGS's own structuredslugs compiler can translate.
+
+    Integer variables with a negative lower bound are shifted to start at 0 (their value
+    names move with them); clauses that use a shifted variable, ``-``, negative numbers,
+    infix ``^`` or a trailing ``#`` comment are rewritten (:func:`_print_portable`); all
+    other clauses are kept verbatim. Returns ``(spec, shifts)`` where ``shifts`` maps each
+    shifted variable to its original lower bound (``spec`` itself when nothing changes).
+    Raises :class:`SpecError` if a clause does not parse.
+    """
+    shifts = {v.name: v.lo for v in spec.inputs + spec.outputs if v.kind == "int" and v.lo < 0}
+
+    def moved(v: Variable) -> Variable:
+        if v.name not in shifts:
+            return v
+        return replace(v, lo=0, hi=v.hi - v.lo, value_names={k - v.lo: n for k, n in v.value_names.items()})
+
+    inputs = [moved(v) for v in spec.inputs]
+    outputs = [moved(v) for v in spec.outputs]
+    new_vars = {v.name: v for v in inputs + outputs}
+    scope = Scope(spec.inputs, spec.outputs)
+    out = StructuredSpec(name=spec.name, inputs=inputs, outputs=outputs)
+    changed = bool(shifts)
+    diags = []
+    for sec in SECTIONS:
+        for clause in spec.section(sec):
+            try:
+                tree = parse_formula(clause.text, scope, sec)
+            except FormulaError as err:
+                path, line, col = clause.origin or (f"<{spec.name}>", 1, 1)
+                diags.append(Diagnostic(path, line, col, f"{err.message} (in `{clause.text}`)"))
+                continue
+            if _needs_rewrite(tree, clause.text, set(shifts)):
+                out.section(sec).append(Clause(_print_portable(tree, new_vars, scope), clause.origin))
+                changed = True
+            else:
+                out.section(sec).append(clause)
+    if diags:
+        raise SpecError(diags)
+    return (out if changed else spec), shifts

@@ -158,12 +158,18 @@ def test_render_round_trip():
     spec.env_init.append(Clause("cell = 0"))
     spec.sys_trans.append(Clause("m' <= m + 1 & (a -> m' = m)"))
     spec.sys_liveness.append(Clause("m = 3"))
-    text = render_structuredslugs(spec)
+    text = render_structuredslugs(spec, portable=False)
     again = parse_structuredslugs(text, "trip.structuredslugs")
     assert again.inputs == spec.inputs and again.outputs == spec.outputs
     for sec in SECTIONS:
         assert [c.text for c in again.section(sec)] == [c.text for c in spec.section(sec)]
-    assert render_structuredslugs(again) == text  # deterministic, a fixed point
+    assert render_structuredslugs(again, portable=False) == text  # deterministic, a fixed point
+    # The portable form (the default) moves m:-2...3 to m:0...5 and rewrites what uses it.
+    portable = parse_structuredslugs(render_structuredslugs(spec), "trip.structuredslugs")
+    assert (portable.outputs[0].lo, portable.outputs[0].hi) == (0, 5)
+    assert portable.inputs == spec.inputs and [c.text for c in portable.env_init] == ["cell = 0"]
+    assert [c.text for c in portable.sys_trans] == ["(m' <= m + 1) & (a -> (m' = m))"]
+    assert [c.text for c in portable.sys_liveness] == ["m = 5"]
 
 
 def test_render_rejects_multi_line_clauses():

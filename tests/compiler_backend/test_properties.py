@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import itertools
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 from compiler.lowering import lower
@@ -224,8 +224,30 @@ def test_render_then_parse_lowers_identically(clauses):
                           outputs=[OUTPUTS[0], OUTPUTS[1], Variable("w", "int", 1, 5, {1: "low", 5: "high"})])
     for section, tree, minimal, alias in clauses:
         spec.section(section).append(Clause(render(tree, minimal, alias)[0]))
-    again = parse_structuredslugs(render_structuredslugs(spec), "trip.structuredslugs")
+    again = parse_structuredslugs(render_structuredslugs(spec, portable=False), "trip.structuredslugs")
     assert lower(again) == lower(spec)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(formulas(), st.booleans(), st.integers(0, 2))
+def test_portable_rendering_keeps_the_meaning(tree, minimal, alias):
+    """The default (portable) rendering shifts negative ranges to start at 0 and rewrites
+    clauses into SLUGS's fragment; read back, each clause holds exactly when the original
+    does, on the shifted values, and nothing non-portable is left."""
+    from compiler.structured import parse_structuredslugs, render_structuredslugs, slugs_compatibility
+
+    text = render(tree, minimal, alias)[0]
+    spec = spec_with(text)
+    again = parse_structuredslugs(render_structuredslugs(spec), "portable.structuredslugs")
+    assert slugs_compatibility(again) == []
+    assert [v.lo for v in again.inputs + again.outputs if v.kind == "int"] == [0, 0, 3, 1]
+    shift = {v.name: v.lo for v in INPUTS + OUTPUTS if v.kind == "int" and v.lo < 0}
+    new_tree = parse_formula(again.sys_trans[0].text, Scope(again.inputs, again.outputs), "SYS_TRANS")
+    occ = sorted(occurrences(tree, set()))
+    for combo in itertools.product(*(domain(n) for n, _ in occ)):
+        env = dict(zip(occ, combo))
+        moved = {n + ("'" if p else ""): v - shift.get(n, 0) for (n, p), v in env.items()}
+        assert bool(evaluate(new_tree, moved)) == bool(value(tree, env)), (text, again.sys_trans[0].text, env)
 
 
 # -- differential: our lowering vs SLUGS's own structuredslugs compiler -----------------
@@ -264,7 +286,8 @@ def _bench():
     return module
 
 
-@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow],
+          phases=[Phase.explicit, Phase.reuse, Phase.generate])  # no shrinking: each try runs SLUGS
 @given(st.lists(st.tuples(slugs_formulas(), st.booleans(), st.integers(0, 2)), min_size=20, max_size=30))
 def test_lowering_equals_slugs_compiler_on_random_specs(tmp_path_factory, items):
     """Random specs (many formulas per file, one SLUGS run each) lowered by us and by SLUGS's
@@ -286,4 +309,31 @@ def test_lowering_equals_slugs_compiler_on_random_specs(tmp_path_factory, items)
     ref = bench.run_slugs_compiler(command, path, timeout=120)
     assert ref is not None, path.read_text()
     compared, bad, notes = bench.bdd_mismatches(ref[0], lower(spec)[0])
+    assert compared >= len(items) and bad == 0, (notes[:5], path.read_text())
+
+
+@settings(max_examples=3, deadline=None, suppress_health_check=[HealthCheck.too_slow],
+          phases=[Phase.explicit, Phase.reuse, Phase.generate])  # no shrinking: each try runs SLUGS
+@given(st.lists(st.tuples(formulas(), st.booleans(), st.integers(0, 2)), min_size=20, max_size=30))
+def test_portable_rendering_is_read_by_slugs_compiler(tmp_path_factory, items):
+    """With our extensions (negative bounds, -, ^): SLUGS's compiler reads the portable
+    rendering and means what our lowering of it means. Skipped without that compiler."""
+    import pytest
+
+    pytest.importorskip("dd")
+    bench = _bench()
+    command = bench.slugs_compiler()
+    if command is None:
+        pytest.skip("no SLUGS structuredslugs compiler ($SLUGS_COMPILER or ../refslugs)")
+    from compiler.structured import parse_structuredslugs, render_structuredslugs
+
+    spec = StructuredSpec(name="ext", inputs=list(INPUTS), outputs=list(OUTPUTS))
+    for tree, minimal, alias in items:
+        spec.sys_trans.append(Clause(render(tree, minimal, alias)[0]))
+    path = tmp_path_factory.mktemp("portable") / "ext.structuredslugs"
+    path.write_text(render_structuredslugs(spec), encoding="utf-8")
+    ref = bench.run_slugs_compiler(command, path, timeout=120)
+    assert ref is not None, path.read_text()
+    ours = lower(parse_structuredslugs(path.read_text(), str(path)))[0]
+    compared, bad, notes = bench.bdd_mismatches(ref[0], ours)
     assert compared >= len(items) and bad == 0, (notes[:5], path.read_text())
