@@ -18,7 +18,6 @@ slugsin, the backend binary's hash, the options, and the automata tools' own sou
 
 from __future__ import annotations
 
-import argparse
 import hashlib
 import json
 import os
@@ -29,12 +28,13 @@ import time
 from pathlib import Path
 
 from compiler.automata.canonical import EXTENSION, canonicalize, minimise, write_text
+from compiler.automata.cli import UsageParser
 from compiler.automata.loading import LoadedSpec, load_spec
 from compiler.automata.model import AutomatonError
 from compiler.automata.strategy import decode_strategy, parse_counterstrategy, render_counterstrategy
 from compiler.automata.verify import verify
-from compiler.symbols import dumps as symbols_dumps
 from compiler.diagnostics import SpecError
+from compiler.symbols import dumps as symbols_dumps
 
 REPO = Path(__file__).resolve().parent.parent
 OUR_SLUGS = REPO / "slugs" / "build" / "slugs"
@@ -43,13 +43,6 @@ EXIT_UNREALIZABLE = 3
 
 class SynthError(Exception):
     """An error of the pipeline (not of the spec): one line for the user."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):
-        self.print_usage(sys.stderr)
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
-        raise SystemExit(2)
 
 
 class Progress:
@@ -191,7 +184,7 @@ def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path | 
 def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     """``gaitkeeper synth SPEC [-o AUTOMATON] [--backend gaitkeeper|slugs] [--slugs PATH]
     [--minimise] [--force] [--quiet]``. Exit 0 realizable, 3 unrealizable, 1 error, 2 usage."""
-    p = _Parser(prog=prog, description="Compile, synthesize, decode and verify a strategy automaton.")
+    p = UsageParser(prog=prog, description="Compile, synthesize, decode and verify a strategy automaton.")
     p.add_argument("spec", help="the spec (.ltl, .structuredslugs or .slugsin)")
     p.add_argument("-o", "--output", help=f"the automaton to write (default automata/<stem>{EXTENSION})")
     p.add_argument("--backend", choices=("gaitkeeper", "slugs"), default="gaitkeeper",

@@ -19,8 +19,11 @@ from .strategy import decode_strategy
 from .verify import verify
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # usage errors: one line, exit 2
+class UsageParser(argparse.ArgumentParser):
+    """argparse for verify, diff and synth: a usage error prints the usage and one
+    ``prog: error: message`` line and exits with status 2."""
+
+    def error(self, message):
         self.print_usage(sys.stderr)
         print(f"{self.prog}: error: {message}", file=sys.stderr)
         raise SystemExit(2)
@@ -38,7 +41,7 @@ def _report_error(prog: str, exc: Exception) -> None:
 def verify_main(argv: list[str], prog: str = "gaitkeeper verify") -> int:
     """``gaitkeeper verify SPEC AUTOMATON``: check independently that AUTOMATON (canonical
     format) is a winning strategy for SPEC (.ltl, .structuredslugs or .slugsin)."""
-    p = _Parser(prog=prog, description="Check that an automaton is a winning strategy of a spec "
+    p = UsageParser(prog=prog, description="Check that an automaton is a winning strategy of a spec "
                                        "(without the synthesizer's code).")
     p.add_argument("spec", help="the spec (.ltl, .structuredslugs, or .slugsin with its .symbols.json)")
     p.add_argument("automaton", help="the automaton in canonical form (.gka), or a SLUGS JSON strategy (.json)")
@@ -73,7 +76,7 @@ def verify_main(argv: list[str], prog: str = "gaitkeeper verify") -> int:
 
 def diff_main(argv: list[str], prog: str = "gaitkeeper diff") -> int:
     """``gaitkeeper diff OLD NEW``: what changed in behaviour between two automata."""
-    p = _Parser(prog=prog, description="Behavioural difference between two automata: reachable "
+    p = UsageParser(prog=prog, description="Behavioural difference between two automata: reachable "
                                        "valuations added or removed, decisions that changed.")
     p.add_argument("old")
     p.add_argument("new")
