@@ -305,6 +305,8 @@ def _synth(args, prog: str) -> int:
     out_path.parent.mkdir(parents=True, exist_ok=True)
     _write_if_changed(out_path, write_text(aut))
     summary = f"{sizes}; verified in {report.seconds:.2f} s"
+    if not aut.initial:  # realizable only because the environment cannot start (issue 3)
+        summary += "; no initial state: the environment's initial condition is unsatisfiable"
     stamp_path.write_text(json.dumps({"key": key, "verdict": verdict, "automaton": str(out_path),
                                       "automaton_sha256": _sha256_file(out_path), "summary": summary},
                                      sort_keys=True, indent=2) + "\n")

@@ -311,3 +311,15 @@ def test_binary_automaton_files_give_a_located_error_not_a_crash(tmp_path, capsy
     assert diff_main([str(junk), str(junk)], "gaitkeeper diff") == 2
     err = capsys.readouterr().err
     assert err.startswith(f"{junk}:2:3: error:") and err.count("\n") == 1
+
+
+@needs_slugs
+def test_unsatisfiable_env_init_is_said_not_silently_an_empty_automaton(tmp_path, capsys):
+    spec = write_spec(tmp_path, "noinit", "[INPUT]\na\n[OUTPUT]\nx\n[ENV_INIT]\n& a ! a\n")
+    out = tmp_path / "noinit.gka"
+    code, stdout, _ = run([spec, "-o", str(out), "--build-dir", str(tmp_path / "b")], capsys)
+    assert code == 0 and "0 states" in stdout
+    assert "no initial state: the environment's initial condition is unsatisfiable" in stdout
+    assert read_automaton(out).initial == ()
+    code, stdout, _ = run([spec, "-o", str(out), "--build-dir", str(tmp_path / "b")], capsys)
+    assert code == 0 and "up to date" in stdout and "no initial state" in stdout
