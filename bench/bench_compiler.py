@@ -191,7 +191,7 @@ def _own_specs(command: list[str]) -> int:
         except SpecError as exc:
             print(f"  {name}: does not compile ({exc.diagnostics[0].headline()})")
             continue
-        text = render_structuredslugs(compiled.structured)  # the portable form
+        text = render_structuredslugs(compiled.structured, portable=True)
         again = parse_structuredslugs(text, name)
         if slugs_compatibility(again):
             print(f"  {name}: the portable rendering still has non-portable parts (a bug)")

@@ -718,16 +718,16 @@ def read_structuredslugs(path) -> StructuredSpec:
     return parse_structuredslugs(text, str(path))
 
 
-def render_structuredslugs(spec: StructuredSpec, portable: bool = True) -> str:
+def render_structuredslugs(spec: StructuredSpec, portable: bool = False) -> str:
     """The ``.structuredslugs`` text of ``spec``: declarations, then the six sections in
     the order of :data:`SECTIONS` (each written once, even when empty), one clause per
     line. Value names go into ``## values`` comments, which SLUGS ignores and
     :func:`parse_structuredslugs` reads back. Deterministic; raises ValueError for a
     clause that is not one line.
 
-    With ``portable`` (the default) the spec is first made readable by SLUGS's own
-    compiler (:func:`portable_spec`); clauses that need no change are written verbatim.
-    ``portable=False`` writes every clause verbatim, gaitkeeper's extensions included.
+    By default every clause is written verbatim, gaitkeeper's extensions included. With
+    ``portable=True`` the spec is first made readable by SLUGS's own compiler
+    (:func:`portable_spec`); clauses that need no change are still written verbatim.
     """
     shifts: dict[str, int] = {}
     if portable:

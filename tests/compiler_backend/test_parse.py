@@ -164,8 +164,8 @@ def test_render_round_trip():
     for sec in SECTIONS:
         assert [c.text for c in again.section(sec)] == [c.text for c in spec.section(sec)]
     assert render_structuredslugs(again, portable=False) == text  # deterministic, a fixed point
-    # The portable form (the default) moves m:-2...3 to m:0...5 and rewrites what uses it.
-    portable = parse_structuredslugs(render_structuredslugs(spec), "trip.structuredslugs")
+    # The portable form moves m:-2...3 to m:0...5 and rewrites what uses it.
+    portable = parse_structuredslugs(render_structuredslugs(spec, portable=True), "trip.structuredslugs")
     assert (portable.outputs[0].lo, portable.outputs[0].hi) == (0, 5)
     assert portable.inputs == spec.inputs and [c.text for c in portable.env_init] == ["cell = 0"]
     assert [c.text for c in portable.sys_trans] == ["(m' <= m + 1) & (a -> (m' = m))"]

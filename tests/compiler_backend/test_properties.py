@@ -238,7 +238,7 @@ def test_portable_rendering_keeps_the_meaning(tree, minimal, alias):
 
     text = render(tree, minimal, alias)[0]
     spec = spec_with(text)
-    again = parse_structuredslugs(render_structuredslugs(spec), "portable.structuredslugs")
+    again = parse_structuredslugs(render_structuredslugs(spec, portable=True), "portable.structuredslugs")
     assert slugs_compatibility(again) == []
     assert [v.lo for v in again.inputs + again.outputs if v.kind == "int"] == [0, 0, 3, 1]
     shift = {v.name: v.lo for v in INPUTS + OUTPUTS if v.kind == "int" and v.lo < 0}
@@ -331,7 +331,7 @@ def test_portable_rendering_is_read_by_slugs_compiler(tmp_path_factory, items):
     for tree, minimal, alias in items:
         spec.sys_trans.append(Clause(render(tree, minimal, alias)[0]))
     path = tmp_path_factory.mktemp("portable") / "ext.structuredslugs"
-    path.write_text(render_structuredslugs(spec), encoding="utf-8")
+    path.write_text(render_structuredslugs(spec, portable=True), encoding="utf-8")
     ref = bench.run_slugs_compiler(command, path, timeout=120)
     assert ref is not None, path.read_text()
     ours = lower(parse_structuredslugs(path.read_text(), str(path)))[0]
