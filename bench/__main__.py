@@ -35,7 +35,7 @@ import traceback
 from dataclasses import dataclass
 from pathlib import Path
 
-from bench.common import REPO, SHARED_ENV, Skipped, format_table, shared_dir
+from bench.common import REPO, SHARED_ENV, Skipped, format_table, own_peak_mib, shared_dir
 
 DEFAULT_REPORT = REPO / "build" / "bench" / "report.txt"
 
@@ -288,8 +288,10 @@ def header_lines(opts: argparse.Namespace, names: list[str]) -> list[str]:
 
 def summary(outcomes: list[Outcome]) -> str:
     """The final table: module, status, wall/CPU seconds, peak memory, load at the start."""
+    floor = own_peak_mib()  # a child is charged at least the runner's peak (bench.common.ChildRun)
     rows = [(o.name, o.status, f"{o.wall:.1f}", "-" if o.cpu is None else f"{o.cpu:.1f}",
-             "-" if o.peak_mb is None else f"{o.peak_mb:.0f}", f"{o.load:.1f}") for o in outcomes]
+             "-" if o.peak_mb is None else f"{'<=' if o.peak_mb <= floor else ''}{o.peak_mb:.0f}", f"{o.load:.1f}")
+            for o in outcomes]
     total = sum(o.wall for o in outcomes)
     rows.append(("total", f"{sum(o.failed for o in outcomes)} failed", f"{total:.1f}", "", "", ""))
     table = format_table(("module", "status", "wall s", "CPU s", "peak MB", "load"), rows, "llrrrr")

@@ -17,9 +17,14 @@ wall time, CPU time and peak memory are the module's own.
 from __future__ import annotations
 
 import os
+import signal
+import subprocess
+import tempfile
+import threading
 import time
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Sequence
 
 REPO = Path(__file__).resolve().parent.parent
 SHARED_ENV = "GK_SHARED"
@@ -87,3 +92,76 @@ def format_table(header: tuple[str, ...], rows: list[tuple[str, ...]], align: st
         return "  ".join(c.ljust(w) if a == "l" else c.rjust(w) for c, w, a in zip(r, widths, align)).rstrip()
 
     return "\n".join([line(cells[0]), "  ".join("-" * w for w in widths)] + [line(r) for r in cells[1:]])
+
+
+@dataclass(frozen=True)
+class ChildRun:
+    """One measured child process: exit code (negative: killed by that signal), wall and CPU
+    seconds (user + system, the child and the processes it waited for), peak resident memory
+    in MiB, its output, and whether it was stopped by the timeout.
+
+    ``peak_is_floor``: Linux charges a child, at its ``exec``, the peak RSS of the process that
+    started it (the parent's address space is the one being replaced, ``fs/exec.c``), so a
+    peak no larger than the parent's own peak is only an upper bound of the child's (a
+    ``/bin/true`` started from a 100 MB Python reports 100 MB). Print such values as ``<= N``."""
+
+    returncode: int
+    wall: float
+    cpu: float
+    peak_mib: float
+    stdout: str
+    stderr: str
+    timed_out: bool
+    peak_is_floor: bool = False
+
+    @property
+    def peak_text(self) -> str:
+        """The peak as text: ``"45 MiB"``, or ``"<= 106 MiB"`` when it is only the floor."""
+        return f"{'<= ' if self.peak_is_floor else ''}{self.peak_mib:.0f} MiB"
+
+
+def run_measured(argv: Sequence[str], timeout: float | None = None, **popen) -> ChildRun:
+    """Run ``argv`` in its own process group and measure it with ``os.wait4`` (whose rusage
+    covers the child and its waited-for descendants; ``ru_maxrss`` is in KiB on Linux; see
+    :class:`ChildRun` for when the peak is only an upper bound).
+
+    After ``timeout`` seconds the whole group is killed (``timed_out`` is then True and the
+    CPU time is what the child had used). ``popen`` is passed to ``subprocess.Popen``
+    (``cwd``, ``env``, ...); stdout and stderr are captured as text (via temporary files, so
+    a chatty child cannot fill a pipe).
+    """
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+        start = time.perf_counter()
+        proc = subprocess.Popen(list(argv), stdout=out, stderr=err, start_new_session=True, **popen)
+        fired = threading.Event()
+
+        def stop() -> None:
+            fired.set()
+            try:
+                os.killpg(proc.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+
+        timer = threading.Timer(timeout, stop) if timeout else None
+        if timer:
+            timer.start()
+        try:
+            _, status, usage = os.wait4(proc.pid, 0)
+        finally:
+            if timer:
+                timer.cancel()
+        wall = time.perf_counter() - start
+        proc.returncode = os.waitstatus_to_exitcode(status)
+        out.seek(0)
+        err.seek(0)
+        peak = usage.ru_maxrss / 1024
+        return ChildRun(proc.returncode, wall, usage.ru_utime + usage.ru_stime, peak,
+                        out.read().decode("utf-8", "replace"), err.read().decode("utf-8", "replace"),
+                        fired.is_set(), peak <= own_peak_mib())
+
+
+def own_peak_mib() -> float:
+    """This process's peak resident memory in MiB (``getrusage``; KiB on Linux)."""
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024

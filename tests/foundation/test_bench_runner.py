@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import os
 import stat
+import sys
 import textwrap
 import time
 from pathlib import Path
@@ -148,3 +149,18 @@ def test_nonzero_return_and_timeout_are_failures(tmp_path, monkeypatch, capsys):
     assert rows["bench_fail"].startswith("FAILED (3)")
     assert rows["bench_sleep"].startswith("TIMEOUT")
     assert elapsed < 60  # the sleeping child was stopped, not waited for
+
+
+def test_run_measured_reports_memory_cpu_and_timeout():
+    from bench.common import own_peak_mib, run_measured
+
+    # touching 60 MB (b"x" * n writes every page) must show in the peak resident memory
+    grow = run_measured([sys.executable, "-c", "b = b'x' * 60_000_000; print(len(b))"])
+    assert grow.returncode == 0 and grow.stdout.strip() == "60000000" and not grow.timed_out
+    assert grow.peak_mib > 57 and grow.cpu > 0 and grow.wall >= grow.cpu / 2
+    assert not grow.peak_is_floor or grow.peak_mib >= own_peak_mib() - 1
+    # a tiny child is charged at least this process's peak (Linux, at exec): flagged as a floor
+    true = run_measured(["/bin/true"])
+    assert true.returncode == 0 and true.peak_is_floor and true.peak_text.startswith("<= ")
+    slow = run_measured([sys.executable, "-c", "import time; time.sleep(60)"], timeout=1)
+    assert slow.timed_out and slow.returncode < 0 and slow.wall < 30
