@@ -361,7 +361,7 @@ def animate(world: World, plan: MotionPlan, options: IKOptions = IKOptions(), *,
     if failures:
         anim.report["ok"] = False
         anim.report["first_violations"].append([round(float(times[failures[0]]), 4), "ik_failure",
-                                                "the IK QP had no solution"])
+                                                "the IK QP had no solution", 0.0])
     anim.report["ik_ms_per_solve"] = 1e3 * solve_time / max(solves, 1)
     anim.report["ik_frames_per_second"] = (n - 1) / tracking_time if n > 1 and tracking_time > 0 else 0.0
     return anim
@@ -374,32 +374,45 @@ def summarise(anim: Animation, checks: list[dict], tolerance: float) -> dict:
     ``tolerance``) and ``max_penetration`` [m]; ``obstacle_contact_frames``;
     ``leg_contact_frames``; ``joint_limit_frames`` and ``max_limit_excess`` [rad];
     ``max_loop_residual`` [m]; ``max_com_error`` [m]; ``max_stance_foot_error`` and
-    ``max_swing_foot_error`` [m]; ``first_violations`` (up to 10 (time, kind, detail));
+    ``max_swing_foot_error`` [m]; ``violation_episodes`` (runs of consecutive frames with the
+    same kind of violation) and ``first_violations``: the first 10 episodes as [start time [s],
+    kind, detail of the first frame, duration [s]];
     ``ok`` (no penetration, obstacle contact, leg contact or limit violation; :func:`animate`
     adds ``ik_failure_frames`` and clears ``ok`` when the QP had no solution)."""
-    first: list = []
+    episodes: list = []
+    open_episode: dict[str, list] = {}  # kind -> its running episode
+    dt = float(anim.times[1] - anim.times[0]) if len(anim.times) > 1 else 0.0
 
-    def note(k, kind, detail):
-        if len(first) < 10:
-            first.append([round(float(anim.times[k]), 4), kind, detail])
+    def note(k, kind, detail, seen):
+        seen.add(kind)
+        if kind in open_episode:
+            open_episode[kind][3] = round(float(anim.times[k] - open_episode[kind][0]) + dt, 4)
+            return
+        ep = [round(float(anim.times[k]), 4), kind, detail, round(dt, 4)]
+        open_episode[kind] = ep
+        episodes.append(ep)
 
     pen = obst = legs = lim = 0
     max_excess = 0.0
     for k, c in enumerate(checks):
+        seen: set[str] = set()
         if c["penetrating"]:
             pen += 1
-            note(k, "penetration", f"{c['penetration']:.4f} m {c['penetrating'][0]}")
+            note(k, "penetration", f"{c['penetration']:.4f} m {c['penetrating'][0]}", seen)
         if c["obstacle_contacts"]:
             obst += 1
-            note(k, "obstacle_contact", str(c["obstacle_contacts"][0]))
+            note(k, "obstacle_contact", str(c["obstacle_contacts"][0]), seen)
         if c["leg_contacts"]:
             legs += 1
-            note(k, "leg_contact", str(c["leg_contacts"][0]))
+            note(k, "leg_contact", str(c["leg_contacts"][0]), seen)
         if c["limit_violations"]:
             lim += 1
             name, excess = max(c["limit_violations"], key=lambda v: v[1])
             max_excess = max(max_excess, excess)
-            note(k, "joint_limit", f"{name} {excess:.4f} rad")
+            note(k, "joint_limit", f"{name} {excess:.4f} rad", seen)
+        for kind in [kind for kind in open_episode if kind not in seen]:
+            del open_episode[kind]
+    first = episodes[:10]
     ferr = np.linalg.norm(anim.feet - anim.foot_target, axis=2)
     stance_err = ferr[anim.stance]
     swing_err = ferr[~anim.stance]
@@ -416,6 +429,7 @@ def summarise(anim: Animation, checks: list[dict], tolerance: float) -> dict:
         "max_com_error": float(np.linalg.norm(anim.com - anim.com_target, axis=1).max()),
         "max_stance_foot_error": float(stance_err.max(initial=0.0)),
         "max_swing_foot_error": float(swing_err.max(initial=0.0)),
+        "violation_episodes": len(episodes),
         "first_violations": first,
     }
     report["ok"] = not (pen or obst or legs or lim)

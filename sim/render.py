@@ -4,9 +4,9 @@
 Video: headless MuJoCo rendering (``MUJOCO_GL=egl`` through Mesa; ``osmesa`` when EGL cannot
 make a context), frames rendered by ``workers`` processes in order and encoded to H.264 MP4 by
 imageio-ffmpeg with bit-exact flags, so the same inputs give the same bytes.  Rendering costs
-about 0.3-0.4 s per 640x480 frame per core here, so the video is capped at ``max_frames``
-frames: a plan longer than ``max_frames / fps`` seconds plays faster than real time (the
-speed-up is reported).
+about 0.2 s per 640x480 frame per core here (0.4 s with shadows), so the video is capped at
+``max_frames`` frames: a plan longer than ``max_frames / fps`` seconds plays faster than real
+time (the speed-up is reported).
 
 Figures: matplotlib (Agg), PNG without the software-version metadata.
 """
@@ -346,9 +346,8 @@ def topdown_figure(terrain: Terrain, plan: MotionPlan, path: Path, *,
     ax.plot(plan.com_pos[:, 0], plan.com_pos[:, 1], color="#1565c0", lw=0.8, alpha=0.6)
     title = "coarse grid"
     if snap is not None:
-        robot_xy = terrain.cell_center(snap.robot_cell)
         t = snap.time
-        com = plan.com_at(t)
+        com = plan.com_at(t)  # the robot where it really is, inside its coarse cell
         robot_xy = (com[0], com[1])
         ax.add_patch(Circle(robot_xy, 0.55, facecolor="#1e88e5", edgecolor="black", zorder=5))
         obst = plan.obstacle_at(t)
@@ -590,8 +589,8 @@ def main(argv: list[str] | None = None) -> int:
     for reason in res["skipped"]:
         print(f"skipped {reason}")
     if res["checks"] is not None and not res["ok"]:
-        for when, kind, detail in res["checks"]["first_violations"]:
-            print(f"violation at t={when} s: {kind}: {detail}")
+        for when, kind, detail, duration in res["checks"]["first_violations"]:
+            print(f"violation from t={when} s for {duration} s: {kind}: {detail}")
     print("timing: " + ", ".join(f"{k}={v:.3g}" if isinstance(v, float) else f"{k}={v}"
                                 for k, v in sorted(res["timing"].items())))
     return 0 if res["ok"] in (True, None) else 1

@@ -95,6 +95,10 @@ def test_penetration_check_catches_a_foothold_below_the_ground(world, scenario):
     assert "penetration" in kinds
     first_t = min(v[0] for v in rep["first_violations"] if v[1] == "penetration")
     assert first_t >= f.touchdown - 0.2  # caught where the bad foothold is used, not before
+    # one episode, lasting at least the bad foothold's stance (touchdown to liftoff)
+    episodes = [v for v in rep["first_violations"] if v[1] == "penetration"]
+    assert len(episodes) == 1 and rep["violation_episodes"] == 1
+    assert episodes[0][3] >= (f.liftoff - f.touchdown) - 0.05
 
 
 def test_obstacle_contact_is_caught(world, scenario):
