@@ -136,12 +136,13 @@ Game::Game(const Spec& s, const BddOptions& opts)
 void Game::checkpoint(bool force) {
     if (!reorder_) return;
     const double now = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-    // Sift when asked, when the live nodes have doubled, or periodically, spending at most
-    // about a tenth of the CPU time on reordering (the best order drifts as the fixpoint
+    // Sift when asked, or when the live nodes have doubled or some time has passed, but
+    // never spending more than about a tenth of the CPU time on reordering (the best order drifts as the fixpoint
     // iterates change: on basicEvasion a stale order makes each cpre 5-10x slower).
+    const double since = now - last_reorder_end_;
     const bool grown = g_live_after_gbc > reorder_threshold_;
-    const bool due = now - last_reorder_end_ > std::max(10.0 * last_reorder_cost_, 0.5);
-    if (!force && !grown && !due) return;
+    const bool due = since > std::max(10.0 * last_reorder_cost_, 0.5);
+    if (!force && (since < 10.0 * last_reorder_cost_ || (!grown && !due))) return;
     bdd_reorder(BDD_REORDER_SIFT);
     bdd_gbc();
     ++reorderings;
