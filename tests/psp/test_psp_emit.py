@@ -104,6 +104,48 @@ def test_fragment_compiles_with_the_compiler(tmp_path, text):
     assert any(v["name"] == "heading" for v in compiled.symbols["variables"])
 
 
+
+def test_compiled_fragment_allows_exactly_the_analysed_actions(tmp_path, analysis, text):
+    """Round trip through the compiler: the compiled ``keyframe_policy_ok``, evaluated in the
+    compiler's reference semantics (compiler.structured.evaluate), allows an action in a
+    situation exactly when the viability analysis allows it there (every situation, every
+    heading of its class, every discrete action)."""
+    if importlib.util.find_spec("compiler.api") is None:
+        pytest.skip("the compiler has not landed")
+    from compiler.api import compile_spec
+    from compiler.structured import Scope, evaluate, parse_formula
+
+    from psp.emit import _HEADINGS_OF_CLASS, ALL_COMBOS
+
+    (tmp_path / "generated").mkdir()
+    (tmp_path / "generated" / "keyframe_policy.ltl").write_text(text, encoding="utf-8")
+    spec = tmp_path / "harness.ltl"
+    spec.write_text('spec harness\nimport "generated/keyframe_policy.ltl"\n' + C7_VARIABLES
+                    + "guarantee always keyframe_policy_ok\n", encoding="utf-8")
+    st = compile_spec(spec).structured
+    variables = list(st.inputs) + list(st.outputs)
+    scope = Scope(list(st.inputs), list(st.outputs))
+    trees = [parse_formula(c.text, scope, "SYS_TRANS") for c in st.sys_trans]
+    code = {v.name: {name: k for k, name in v.value_names.items()} for v in variables}
+    verdicts = {True: 0, False: 0}
+    for sit in SITUATIONS:
+        hclass, stance, prev, standing = sit
+        allowed = set(analysis.allowed[sit]) if analysis.reachable[sit] else set()
+        for heading in _HEADINGS_OF_CLASS[hclass]:
+            for combo in ALL_COMBOS:
+                hc, length, height, stop = combo
+                values = {"heading": 0, "stance": 0, "heading_change": code["heading_change"][prev.value],
+                          "step_length": 1, "step_height": 2, "stop": standing,
+                          "heading'": heading, "stance'": code["stance"][stance.value],
+                          "heading_change'": code["heading_change"][hc.value],
+                          "step_length'": code["step_length"][length.value],
+                          "step_height'": code["step_height"][height.value], "stop'": stop}
+                got = all(evaluate(t, values, scope) for t in trees)
+                assert got == (combo in allowed), (sit, heading, combo)
+                verdicts[got] += 1
+    assert verdicts[True] > 100 and verdicts[False] > 100  # both kinds of answer were checked
+
+
 def test_policy_cli_emit_and_check(tmp_path, capsys, text):
     out = tmp_path / "sub" / "kp.ltl"
     assert policy_main(["--emit", str(out)], "gaitkeeper policy") == 0
