@@ -154,12 +154,16 @@ def run_one(opts: argparse.Namespace) -> int:
 
 # --------------------------------------------------------------------------- parent side
 class Output:
-    """Writes every line to stdout and to the report file."""
+    """Writes every line to stdout and to the report file.
+
+    The lines go to ``<report>.<pid>.part`` while the run lasts, which replaces the report at
+    :meth:`close`, so two runs at once (a shared machine) never interleave in one file."""
 
     def __init__(self, path: Path):
         path.parent.mkdir(parents=True, exist_ok=True)
         self.path = path
-        self.file = open(path, "w", encoding="utf-8")
+        self.part = path.with_name(f"{path.name}.{os.getpid()}.part")
+        self.file = open(self.part, "w", encoding="utf-8")
 
     def __call__(self, text: str = "") -> None:
         line = text if text.endswith("\n") else text + "\n"
@@ -170,6 +174,7 @@ class Output:
 
     def close(self) -> None:
         self.file.close()
+        os.replace(self.part, self.path)
 
 
 def child_command(opts: argparse.Namespace, name: str, result_file: str) -> list[str]:
@@ -320,21 +325,23 @@ def run_all(opts: argparse.Namespace) -> int:
     out = Output(Path(opts.report))
     outcomes: list[Outcome] = []
     try:
-        for line in header_lines(opts, chosen):
-            out(line)
-        for name in chosen:
-            out(f"\n== {name} (load {os.getloadavg()[0]:.1f})")
-            o = run_child(opts, name, out)
-            outcomes.append(o)
-            out(f"== {name}: {o.status}{': ' + o.message if o.message and o.status != 'ok' else ''} "
-                f"in {o.wall:.1f} s wall, {o.cpu or 0:.1f} s CPU")
-    except KeyboardInterrupt:
-        out("\nbench: interrupted")
-        outcomes.append(Outcome("(interrupted)", "INTERRUPTED"))
-    out("\n== summary")
-    out(summary(outcomes))
-    out(f"(this output is also in {_shown(Path(opts.report))})")
-    out.close()
+        try:
+            for line in header_lines(opts, chosen):
+                out(line)
+            for name in chosen:
+                out(f"\n== {name} (load {os.getloadavg()[0]:.1f})")
+                o = run_child(opts, name, out)
+                outcomes.append(o)
+                out(f"== {name}: {o.status}{': ' + o.message if o.message and o.status != 'ok' else ''} "
+                    f"in {o.wall:.1f} s wall, {o.cpu or 0:.1f} s CPU")
+        except KeyboardInterrupt:
+            out("\nbench: interrupted")
+            outcomes.append(Outcome("(interrupted)", "INTERRUPTED"))
+        out("\n== summary")
+        out(summary(outcomes))
+        out(f"(this output is also in {_shown(Path(opts.report))})")
+    finally:
+        out.close()
     return 1 if any(o.failed for o in outcomes) else 0
 
 

@@ -81,8 +81,9 @@ def test_raising_module_is_one_line_and_the_others_still_run(tmp_path, monkeypat
     assert rows == {"bench_a_raise": "ERROR", "bench_b_pass": "ok"}
     # the options reached the module, the SLUGS path made absolute
     assert json.loads(args_file.read_text()) == {"slugs": str(slugs.resolve()), "quick": True, "shared": True}
-    # the report file holds exactly what was printed
+    # the report file holds exactly what was printed, and no partial file is left beside it
     assert report.read_text() == out
+    assert sorted(p.name for p in report.parent.iterdir()) == ["report.txt"]
 
 
 def test_all_passing_exits_zero_and_no_shared_hides_the_corpus(tmp_path, monkeypatch, capsys):
