@@ -111,7 +111,8 @@ def _worker_init(terrain_dict, cassie_xml, size, backend, shadows=False):
     _SHADOWS = bool(shadows)
     _BASE_RGBA = _W.model.geom_rgba.copy()
     _OPT = mujoco.MjvOption()
-    _OPT.geomgroup[3] = 1  # Cassie's collision capsules (all the offline model has)
+    # Cassie's collision capsules (geom group 3) when the model has no visual meshes (offline)
+    _OPT.geomgroup[3] = 0 if _W.cassie_has_visuals else 1
 
 
 def _render_chunk(job):

@@ -54,7 +54,9 @@ class World:
     ``home_qpos`` Cassie's ``home`` keyframe (standing at the origin, feet flat on z = 0);
     the id sets name the geoms of each kind (used by the checks); ``obstacle_mocap`` is the
     mocap index of the mobile robot, ``obstacle_height`` its body's height [m]; ``cell_geoms``
-    maps each cell (row, col) to the id of its floor box (the video tints them by visibility)."""
+    maps each cell (row, col) to the id of its floor box (the video tints them by visibility);
+    ``cassie_has_visuals``: the model has Cassie's visual meshes (the full menagerie model; the
+    offline one has only its collision capsules, geom group 3, which the video then shows)."""
 
     model: mujoco.MjModel
     terrain: Terrain
@@ -69,6 +71,7 @@ class World:
     cassie_xml: Path
     obstacle_height: float = 0.6
     cell_geoms: dict = field(default_factory=dict)
+    cassie_has_visuals: bool = False
     info: dict = field(default_factory=dict)
 
     @staticmethod
@@ -261,4 +264,7 @@ def build_world(terrain: Terrain, cassie_xml: Path | None = None, *,
         cassie_xml=Path(path),
         obstacle_height=obstacle_height,
         cell_geoms={(r, c): gid(f"cell_r{r}c{c}") for r in range(terrain.rows) for c in range(terrain.cols)},
+        cassie_has_visuals=any(model.geom_bodyid[g] in cassie_body_ids and model.geom_contype[g] == 0
+                               and model.geom_conaffinity[g] == 0 and model.geom_group[g] == 2
+                               for g in range(model.ngeom)),
     )

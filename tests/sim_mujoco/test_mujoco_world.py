@@ -73,3 +73,16 @@ def test_home_feet_are_flat_on_the_ground(world):
 def test_missing_model_is_reported(tmp_path):
     with pytest.raises(ModelUnavailable):
         build_world(Terrain.flat(1, 1), tmp_path / "nothing.xml")
+
+
+def test_visual_meshes_are_detected(world, cassie_xml, tmp_path):
+    """The offline model has only collision capsules (so the video shows group 3); a model with a
+    visual geom of class "cassie" (group 2, no contacts) is recognised as having visuals."""
+    assert world.cassie_has_visuals is False
+    text = cassie_xml.read_text()
+    marker = '<body name="cassie-pelvis"'
+    head, tail = text.split(marker, 1)
+    body_open, rest = tail.split(">", 1)
+    patched = head + marker + body_open + '><geom type="sphere" size="0.05" class="cassie"/>' + rest
+    (tmp_path / "cassie.xml").write_text(patched)
+    assert build_world(Terrain.flat(1, 1), tmp_path / "cassie.xml").cassie_has_visuals is True
