@@ -21,6 +21,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import shutil
 import subprocess
 import sys
 import threading
@@ -218,7 +219,10 @@ def _backend(args) -> tuple[Path, str]:
     if args.backend == "slugs":
         if not args.slugs:
             raise SynthError("--backend slugs needs --slugs PATH (a real SLUGS binary)")
-        binary = Path(args.slugs)
+        # A bare name is looked up on PATH; anything else is a path, made absolute so that
+        # "./slugs" is not turned into "slugs" (which Popen would look up on PATH).
+        found = shutil.which(args.slugs) if os.sep not in args.slugs else None
+        binary = Path(found) if found else Path(args.slugs).absolute()
     else:
         if args.slugs:
             raise SynthError("--slugs is only for --backend slugs")

@@ -323,3 +323,15 @@ def test_unsatisfiable_env_init_is_said_not_silently_an_empty_automaton(tmp_path
     assert read_automaton(out).initial == ()
     code, stdout, _ = run([spec, "-o", str(out), "--build-dir", str(tmp_path / "b")], capsys)
     assert code == 0 and "up to date" in stdout and "no initial state" in stdout
+
+
+def test_a_relative_backend_path_is_run_as_a_path_not_looked_up_on_path(tmp_path, capsys, monkeypatch):
+    """`--slugs ./slugs` must run that file: Path("./x") prints as "x", which Popen would
+    search on PATH ("cannot run x: No such file or directory")."""
+    fake = Path(fake_backend(tmp_path))
+    monkeypatch.chdir(tmp_path)
+    spec = write_spec(tmp_path, "arbiter", ARBITER)
+    code, stdout, stderr = run([spec, "-o", "a.gka", "--build-dir", "b", "--backend", "slugs",
+                                "--slugs", f"./{fake.name}"], capsys)
+    assert code == 0, stderr
+    assert "realizable" in stdout and (tmp_path / "a.gka").is_file()
