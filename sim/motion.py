@@ -51,12 +51,37 @@ class ActionGameError(Exception):
 
 @dataclass(frozen=True)
 class Play:
-    """One play of the action game: ``actions`` (psp DiscreteAction per keyframe) and the fine
-    positions ``start`` and ``end`` (fx, fy) where the robot stands before and after it."""
+    """One play of the action game: ``actions`` (psp DiscreteAction per keyframe), the fine
+    positions ``positions`` (fx, fy) of every keyframe, and where it starts and ends."""
 
     actions: tuple
-    start: tuple[int, int]
-    end: tuple[int, int]
+    positions: tuple[tuple[int, int], ...]
+
+    @property
+    def start(self) -> tuple[int, int]:
+        return self.positions[0]
+
+    @property
+    def end(self) -> tuple[int, int]:
+        return self.positions[-1]
+
+    def concrete_actions(self, cell_size: float) -> list:
+        """The keyframe actions with the step length the play really walks: a moving step of
+        the fine game becomes a psp KeyframeAction whose d is the length of its fine
+        displacement (so psp's footholds follow the action planner's fine grid); a stop keeps
+        its discrete form (psp stops over the next foot, the fine game in place)."""
+        from psp.keyframe import KeyframeAction
+
+        fine = cell_size / FINE_PER_CELL
+        out = []
+        for act, a, b in zip(self.actions, self.positions, self.positions[1:]):
+            d = math.hypot(b[0] - a[0], b[1] - a[1]) * fine
+            if act.c_stop or d == 0.0:
+                out.append(act)
+            else:
+                out.append(KeyframeAction(d=d, dtheta=act.heading_change.radians, dz_foot=act.step_height.metres,
+                                          i_st=act.i_st, c_stop=False))
+        return out
 
 
 def lateral_offset(direction: str, dx: int, dy: int) -> int:
@@ -89,6 +114,7 @@ class ActionGame:
 
     structured: StructuredSpec
     automaton: Automaton
+    cell_size: float = 2.7
     _keyframes: dict = field(default_factory=dict)
     _local: dict = field(default_factory=dict)
 
@@ -142,7 +168,7 @@ class ActionGame:
         if state is None:
             raise ActionGameError(f"action automaton has no initial state for {inputs}")
         actions = []
-        start = self._fine(state)
+        positions = [self._fine(state)]
         for _ in range(MAX_KEYFRAMES):
             v = a.decoded(state)
             actions.append(DiscreteAction(str(v["stance"]), str(v["heading_change"]), str(v["step_length"]),
@@ -153,9 +179,10 @@ class ActionGame:
             if self._goal_holds(state, nxt):
                 break
             state = nxt
+            positions.append(self._fine(state))
         else:
             raise ActionGameError(f"action automaton did not arrive within {MAX_KEYFRAMES} keyframes for {inputs}")
-        play = Play(tuple(actions), start, self._fine(state))
+        play = Play(tuple(actions), tuple(positions))
         self._keyframes[key] = play
         return play
 
@@ -172,7 +199,7 @@ class ActionGame:
         if key not in self._local:
             play = self.keyframes(request, entered, terrain, offset)
             try:
-                traj = plan(list(play.actions), yaw=YAW_OF[entered])
+                traj = plan(play.concrete_actions(self.cell_size), yaw=YAW_OF[entered])
                 violations = tuple(check_transitions(traj))
             except InfeasibleStep as exc:
                 traj, violations = None, (f"{request} from {entered} on {terrain}: {exc}",)

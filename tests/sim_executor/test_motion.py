@@ -44,7 +44,7 @@ class _FixedGame:
 
     def local_plan(self, request, entered, terrain, offset=0):
         traj = plan(self.actions, yaw=YAW_OF[entered])
-        return traj, Play(tuple(self.actions), self.start, self.end), tuple(check_transitions(traj))
+        return traj, Play(tuple(self.actions), (self.start, self.end)), tuple(check_transitions(traj))
 
 
 def test_a_move_ends_exactly_where_the_action_game_arrives_and_reports_the_gap():
@@ -70,3 +70,12 @@ def test_an_off_centre_arrival_lands_off_centre_and_becomes_the_next_entry_offse
     # left of east is north; of north, west; the offset is measured from the next cell's centre
     assert lateral_offset("east", 0, 3) == 3 and lateral_offset("north", 0, 3) == 0
     assert lateral_offset("north", -2, 0) == 2 and lateral_offset("south", -2, 0) == -2
+
+
+def test_concrete_actions_walk_the_fine_displacements():
+    acts = _straight(3)
+    play = Play(tuple(acts), ((39, 39), (41, 39), (45, 41), (45, 41)))
+    concrete = play.concrete_actions(2.6)
+    assert isinstance(concrete[0], KeyframeAction) and concrete[0].d == pytest.approx(0.2)
+    assert concrete[1].d == pytest.approx(math.hypot(4, 2) * 0.1)
+    assert concrete[2] is acts[2]  # the stop keeps its discrete form
