@@ -94,7 +94,7 @@ def main(args) -> int:
     if backend is None:
         print("rendering skipped: no headless GL backend")
         return 0 if rep["ok"] else 1
-    n = 24
+    n = 48
     idx = np.linspace(0, len(anim.times) - 1, n).astype(int)
     from dataclasses import replace
 
@@ -107,7 +107,7 @@ def main(args) -> int:
         same = Path(tmp, "w1.mp4").read_bytes() == Path(tmp, "w2.mp4").read_bytes()
     print(f"render 640x480 ({backend}): 1 worker {r1['frames'] / r1['seconds']:.2f} frames/s, "
           f"2 workers {r2['frames'] / r2['seconds']:.2f} frames/s, speed-up {r1['seconds'] / r2['seconds']:.2f}x "
-          f"(incl. process start-up); identical bytes: {same}")
+          f"(incl. process start-up; llvmpipe itself already renders on all cores); identical bytes: {same}")
     per_frame = r2["seconds"] / r2["frames"]
     print(f"  => the default 450-frame video takes about {450 * per_frame / 60:.1f} min at this load")
     return 0 if rep["ok"] and same else 1
