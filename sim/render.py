@@ -499,7 +499,7 @@ def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool
             result["timing"].update({"render_s": info["seconds"], "render_frames": info["frames"],
                                      "render_frames_per_second": info["frames"] / info["seconds"],
                                      "video_speedup": info["speedup"], "gl_backend": info["backend"]})
-        except RuntimeError as exc:
+        except (RuntimeError, OSError) as exc:  # no GL backend, a dead renderer, no ffmpeg
             result["skipped"].append(f"video: {exc}")
     elif video:
         result["skipped"].append("video: no Cassie model")
