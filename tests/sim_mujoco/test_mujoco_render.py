@@ -120,3 +120,11 @@ def test_cell_shades_follow_the_coarse_states(scenario):
                 assert shades[k, idx(cell)] == want
     assert shades[0, idx((1, 2))] == SHADE_BELIEF and shades[2, idx((1, 2))] == SHADE_VISIBLE
     assert not cell_shades(terrain, plan, np.array([first.time - 1.0])).any()
+
+
+def test_gl_backend_falls_back_past_a_broken_one():
+    """A backend that cannot render is skipped for the next one (egl, then osmesa), never returned."""
+    from sim.render import choose_gl_backend
+
+    assert choose_gl_backend("no-such-gl") in ("egl", "osmesa", None)
+    assert choose_gl_backend("no-such-gl") == choose_gl_backend()
