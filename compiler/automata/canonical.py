@@ -353,21 +353,25 @@ def raw_col(text: str, lineno: int, token: str) -> int:
     return pos + 1 if pos >= 0 else 1
 
 
-def read_text_file(path) -> str:
+def read_text_file(path, what: str = "an automaton file") -> str:
     """The text of ``path`` as UTF-8. Raises :class:`SpecError` located at the first byte
-    that is not UTF-8 (binary or mis-encoded input is a user error, not a crash) and
-    ``OSError`` if the file cannot be read."""
+    that is not UTF-8 (binary or mis-encoded input is a user error, not a crash; the
+    message asks whether the file is ``what``) and ``OSError`` if it cannot be read.
+    Newlines are translated as by text-mode ``open`` (``\\r\\n`` and ``\\r`` become ``\\n``)."""
     with open(path, "rb") as fh:
         data = fh.read()
     try:
-        return data.decode("utf-8")
+        text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
         before = data[:exc.start]
         line = before.count(b"\n") + 1
         column = exc.start - (before.rfind(b"\n") + 1) + 1
         raise SpecError([Diagnostic(str(path), line, column,
                                     f"not UTF-8 text (byte 0x{data[exc.start]:02x}); "
-                                    "is this an automaton file?")]) from None
+                                    f"is this {what}?")]) from None
+    # newlines as text-mode open() reads them (universal newlines), so hashes and parses
+    # of CRLF files are what they were before this function existed
+    return text.replace("\r\n", "\n").replace("\r", "\n")
 
 
 def read_automaton(path) -> Automaton:

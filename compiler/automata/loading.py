@@ -14,6 +14,7 @@ from pathlib import Path
 from compiler.lowering import sha256_text  # the symbol table's slugsin_sha256 (C3), one definition
 from compiler.slugsin_reader import SlugsinSpec, parse_slugsin
 
+from .canonical import read_text_file
 from .model import AutomatonError, VarInfo, variables_from_bits, variables_from_symbols
 
 SLUGSIN_SUFFIXES = (".slugsin",)
@@ -52,7 +53,7 @@ def load_spec(path: str | Path) -> LoadedSpec:
     (unreadable) or :class:`AutomatonError` (bad symbol table)."""
     p = Path(path)
     if p.suffix in SLUGSIN_SUFFIXES:
-        text = p.read_text(encoding="utf-8", errors="replace")
+        text = read_text_file(p, "a .slugsin spec")  # a binary file is a located error
         sym_path = p.with_name(p.stem + ".symbols.json")
         symbols = None
         if sym_path.is_file():

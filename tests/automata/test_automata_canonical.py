@@ -159,3 +159,13 @@ def test_with_bits_rejects_other_variables():
 
     with pytest.raises(AutomatonError):
         with_bits(aut, other)
+
+
+def test_crlf_files_read_like_lf_files(tmp_path):
+    """A checked-out-on-Windows automaton (CRLF) is the same automaton (read as text-mode open would)."""
+    _spec, aut = good_automaton(ARBITER, "arbiter")
+    text = write_text(aut)
+    lf, crlf = tmp_path / "lf.gka", tmp_path / "crlf.gka"
+    lf.write_bytes(text.encode())
+    crlf.write_bytes(text.replace("\n", "\r\n").encode())
+    assert write_text(read_automaton(crlf)) == write_text(read_automaton(lf)) == text

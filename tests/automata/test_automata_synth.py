@@ -311,6 +311,11 @@ def test_binary_automaton_files_give_a_located_error_not_a_crash(tmp_path, capsy
     assert diff_main([str(junk), str(junk)], "gaitkeeper diff") == 2
     err = capsys.readouterr().err
     assert err.startswith(f"{junk}:2:3: error:") and err.count("\n") == 1
+    binary_spec = tmp_path / "junk.slugsin"
+    binary_spec.write_bytes(b"[INPUT]\n\xff\n")
+    assert verify_main([str(binary_spec), str(junk)], "gaitkeeper verify") == 1
+    err = capsys.readouterr().err
+    assert err.startswith(f"{binary_spec}:2:1: error: not UTF-8") and err.count("\n") == 1
 
 
 @needs_slugs
