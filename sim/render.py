@@ -311,7 +311,8 @@ def topdown_figure(terrain: Terrain, plan: MotionPlan, path: Path, *,
     White: cells the robot sees; grey: out-of-sight cells where the obstacle may be (the belief);
     dark: other out-of-sight cells; red: static obstacles; green: goals; blue circle: the
     robot; orange circle: the obstacle; pink circle: the closest believed obstacle position
-    (when out of sight); thin blue line: the CoM path; labels: cell names and ground heights.
+    (when out of sight); thin blue line: the CoM path; dotted orange: the obstacle's track so
+    far; labels: cell names and ground heights.
     ``snapshot`` defaults to :func:`pick_snapshot`.  Returns the path written."""
     plt = _pyplot()
     from matplotlib.patches import Circle, Rectangle
@@ -351,6 +352,10 @@ def topdown_figure(terrain: Terrain, plan: MotionPlan, path: Path, *,
         com = plan.com_at(t)  # the robot where it really is, inside its coarse cell
         robot_xy = (com[0], com[1])
         ax.add_patch(Circle(robot_xy, 0.55, facecolor="#1e88e5", edgecolor="black", zorder=5))
+        if plan.obstacle_times.size:  # the obstacle's track up to this moment
+            past = plan.obstacle_times <= t
+            track = np.vstack([plan.obstacle_xy[past], plan.obstacle_at(t)])
+            ax.plot(track[:, 0], track[:, 1], color="#fb8c00", lw=0.8, ls=":", alpha=0.8)
         obst = plan.obstacle_at(t)
         if obst is None and snap.obstacle_cell is not None:
             obst = terrain.cell_center(snap.obstacle_cell)
