@@ -31,23 +31,46 @@ long write_explicit_strategy(const Game& g, const Gr1Result& res, bool json, std
     const bdd& z = res.winning;
     const bdd z_primed = g.prime(z);
 
-    // Per goal j: strategy relation over (x, y, x', y'), the first offering layer per (state, input).
-    std::vector<bdd> strat(nj);
+    // Per goal j, the ordered targets of the memorised layers (k, i), over primed bits and,
+    // through the goals, possibly unprimed ones:
+    //   (J^s_j & Z') | Y_{k-1}' | (!J^e_i & X_{k,i}').
+    // The strategy for j from a state takes, for each next input, the first target that
+    // offers a move; it is computed per explicit state (restricting first keeps every
+    // operation on BDDs over the primed bits only), which is the same relation as
+    // building it symbolically for all states.
+    // Only the goals depend on unprimed bits: targets[j] holds the primed layer values
+    // (Y_{k-1}', X_{k,i}') and the goals are restricted to the state once.
+    struct Target { bdd y_below; bdd x; size_t i; };
+    std::vector<std::vector<Target>> targets(nj);
     for (size_t j = 0; j < nj; ++j) {
         const GoalLayers& L = res.layers[j];
-        const bdd goal_and_z = g.sys_goals[j] & z_primed;
-        bdd covered = bddfalse, s = bddfalse;
         for (size_t k = 0; k < L.x.size(); ++k) {
-            const bdd reach = goal_and_z | g.prime(L.y_below[k]);
-            for (size_t i = 0; i < ni; ++i) {
-                bdd target = reach | ((!g.env_goals[i]) & g.prime(L.x[k][i]));
-                bdd moves = g.sys_trans & target & !covered;
-                s |= moves;
-                covered |= bdd_exist(moves, g.cube_next_out);
-            }
+            const bdd y_below = g.prime(L.y_below[k]);
+            for (size_t i = 0; i < ni; ++i) targets[j].push_back({y_below, g.prime(L.x[k][i]), i});
         }
-        strat[j] = s;
     }
+    const std::vector<bdd> goal_and_z = [&] {
+        std::vector<bdd> v;
+        for (size_t j = 0; j < nj; ++j) v.push_back(g.sys_goals[j] & z_primed);
+        return v;
+    }();
+    // Moves of the strategy for goal `rank` from the state `here`, for the inputs rho_e allows.
+    auto strategy_moves = [&](const bdd& here, size_t rank) {
+        const bdd sys_here = bdd_restrict(g.sys_trans, here) & bdd_restrict(g.env_trans, here);
+        const bdd env_here = bdd_exist(sys_here, g.cube_next_out);
+        const bdd goal_here = bdd_restrict(goal_and_z[rank], here);
+        std::vector<bdd> not_env_goal(ni);
+        for (size_t i = 0; i < ni; ++i) not_env_goal[i] = bdd_restrict(!g.env_goals[i], here);
+        bdd covered = bddfalse, moves = bddfalse;
+        for (const Target& t : targets[rank]) {
+            bdd m = sys_here & !covered & (goal_here | t.y_below | (not_env_goal[t.i] & t.x));
+            if (m == bddfalse) continue;
+            moves |= m;
+            covered |= bdd_exist(m, g.cube_next_out);
+            if (covered == env_here) break;  // every allowed input has its move
+        }
+        return moves;
+    };
 
     std::vector<int> cur_vars(nbits), next_in_vars(g.n_in), next_out_vars(g.n_out);
     for (int b = 0; b < nbits; ++b) cur_vars[b] = cur_var(b);
@@ -99,7 +122,7 @@ long write_explicit_strategy(const Game& g, const Gr1Result& res, bool json, std
         }
 
         const bdd here = cube_of(cur_vars, bits);
-        const bdd moves = bdd_restrict(strat[rank], here) & bdd_restrict(g.env_trans, here);
+        const bdd moves = strategy_moves(here, rank);
         std::vector<bdd> goals_here(nj);
         for (size_t j = 0; j < nj; ++j) goals_here[j] = bdd_restrict(g.sys_goals[j], here);
         bool first = true;
