@@ -29,10 +29,11 @@ def _usage_exit(exc: SystemExit) -> int:
     return int(exc.code or 0)
 
 
-def _common(p: argparse.ArgumentParser) -> None:
+def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
     p.add_argument("--spec", default=DEFAULT_SPEC, help=f"navigation spec (default {DEFAULT_SPEC})")
+    skip = "; 'none' checks the navigation game only" if optional_motion else ""
     p.add_argument("--action-spec", default=DEFAULT_ACTION_SPEC,
-                   help=f"action planner spec (default {DEFAULT_ACTION_SPEC}; 'none' to skip the motion layer)")
+                   help=f"action planner spec (default {DEFAULT_ACTION_SPEC}{skip})")
     p.add_argument("--obstacle", choices=("random", "adversarial"), default="adversarial",
                    help="the dynamic obstacle's policy (default adversarial)")
 
@@ -86,7 +87,7 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
 
     p = _Parser(prog=prog, description="Run many seeded episodes and summarise collisions, "
                                         "safety-criterion violations, assumption breaks and goal visits.")
-    _common(p)
+    _common(p, optional_motion=True)
     p.add_argument("--episodes", type=int, default=100, help="number of episodes (default 100)")
     p.add_argument("--steps", type=int, default=EPISODE_STEPS,
                    help=f"navigation steps per episode (default {EPISODE_STEPS})")
@@ -133,7 +134,7 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     p = _Parser(prog=prog, description="Run the navigation and action automata, the keyframe policy and "
                                         "the phase-space planner on Cassie in MuJoCo; write a video, figures "
                                         "and the run's metrics.")
-    _common(p)
+    _common(p, optional_motion=False)
     p.add_argument("--seed", type=int, default=0, help="the obstacle's seed (default 0)")
     p.add_argument("--steps", type=int, default=SIM_STEPS, help=f"navigation steps (default {SIM_STEPS})")
     p.add_argument("--out", default="build/sim", help="output folder (default build/sim)")
@@ -143,10 +144,9 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
         p.error("--steps must be positive")
     out = Path(args.out)
     started = time.perf_counter()
+    if args.action_spec in ("none", "") or not Path(args.action_spec).is_file():
+        p.error(f"--action-spec {args.action_spec!r}: the simulation needs the action planner's spec")
     nav_path, action = _prepare(args)
-    if action is None:
-        print(f"{prog}: error: the motion layer needs the action spec ({args.action_spec})", file=sys.stderr)
-        return 1
     mission = load_mission(args.spec)
     nav = read_automaton(nav_path)
     from sim.automata_io import automaton_path

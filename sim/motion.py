@@ -122,8 +122,13 @@ class ActionGame:
     def load(cls, spec_path: str | Path, automaton: Automaton) -> "ActionGame":
         """The game of ``spec_path`` (compiled now) with its ``automaton``; checks the vocabulary."""
         from compiler.api import compile_spec
+        from compiler.lowering import sha256_text
 
-        structured = compile_spec(spec_path).structured
+        compiled = compile_spec(spec_path)
+        if automaton.slugsin_sha256 != sha256_text(compiled.slugsin_text):
+            raise ActionGameError(f"{spec_path}: the action automaton was synthesized from another version of "
+                                  f"the spec; run 'gaitkeeper synth {spec_path}'")
+        structured = compiled.structured
         names = {v.name: v for v in automaton.variables}
         missing = [n for n in (*C7_VARIABLES, REQUEST, FROM, TERRAIN, FINE_X, FINE_Y) if n not in names]
         if missing:
@@ -356,3 +361,31 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
                "min_obstacle_distance": float(gaps.min()), "max_tracking_error": tracking,
                "duration": float(t[-1] - t[0])}
     return plan, metrics
+
+
+@dataclass
+class MotionLayer:
+    """The action game and psp for campaigns: checks the motion of whole navigation runs."""
+
+    game: ActionGame
+    _terrain: dict = field(default_factory=dict)
+
+    @classmethod
+    def load(cls, action_spec: str | Path) -> "MotionLayer":
+        from compiler.automata import read_automaton
+        from sim.automata_io import automaton_path
+
+        return cls(ActionGame.load(action_spec, read_automaton(automaton_path(action_spec))))
+
+    def check_run(self, mission, run) -> dict:
+        """build_motion's metrics for ``run`` (plus ``details``: the first violations)."""
+        from sim.terrain import terrain_from_grid
+
+        key = mission.path
+        if key not in self._terrain:
+            self._terrain[key] = terrain_from_grid(mission.grid, goals=tuple(c for _, c in mission.goals))
+        try:
+            _, metrics = build_motion(mission, self.game, run, self._terrain[key])
+        except ActionGameError as exc:
+            return {"violations": 1, "keyframes": 0, "continuous_collisions": 0, "details": [str(exc)]}
+        return {**metrics, "details": metrics["violation_details"]}

@@ -1,0 +1,42 @@
+"""gaitkeeper campaign / sim on the command line: summary line, JSON, usage errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+SPEC = Path(__file__).parent / "specs" / "tiny_nav.ltl"
+
+
+def _run(args, cwd):
+    return subprocess.run([sys.executable, "-m", "gaitkeeper", *args], capture_output=True, text=True, cwd=cwd)
+
+
+def test_campaign_prints_totals_last_and_writes_the_summary(tmp_path):
+    out = tmp_path / "summary.json"
+    # run in a scratch folder: the automaton and intermediates go to its automata/ and build/
+    r = _run(["campaign", "--spec", str(SPEC), "--action-spec", "none", "--episodes", "6", "--steps", "60",
+              "--workers", "2", "--no-progress", "--out", str(out)], tmp_path)
+    assert r.returncode == 0, r.stderr
+    last = r.stdout.strip().splitlines()[-1]
+    summary = json.loads(out.read_text())
+    assert [e["seed"] for e in summary["episodes"]] == list(range(6))
+    s = summary["summary"]
+    assert last == (f"episodes=6 collisions={s['collisions']} violations={s['violations']} "
+                    f"assumption_breaks={s['assumption_breaks']} min_goal_visits={s['min_goal_visits']}")
+    assert s["collisions"] == 0 and s["min_goal_visits"] >= 1
+    assert (tmp_path / "automata" / "tiny_nav.gka").is_file()
+
+
+def test_bad_arguments_are_one_line_usage_errors(repo):
+    for args in (["campaign", "--episodes", "0"], ["sim", "--action-spec", "none"], ["sim", "--steps", "x"]):
+        r = _run(args, repo)
+        assert r.returncode == 2, (args, r.stderr)
+        assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+def test_a_missing_spec_is_a_located_error(repo, tmp_path):
+    r = _run(["campaign", "--spec", str(tmp_path / "nope.ltl"), "--action-spec", "none", "--episodes", "1"], repo)
+    assert r.returncode == 1 and "nope.ltl" in r.stderr and "Traceback" not in r.stderr
