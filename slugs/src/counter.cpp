@@ -30,8 +30,8 @@ EnvSolution solve_env(Game& g) {
             const bdd avoid = (!g.sys_goals[j]) | z_primed;
             bdd y = bddtrue;
             for (;;) {
-                // rho_e & forall y'. (rho_s -> (avoid & Y'))   (over x, y, x')
-                const bdd env_ok = g.env_trans & bdd_appall(g.sys_trans, avoid & g.prime(y), bddop_imp, g.cube_next_out);
+                // forall y'. (rho_s -> (avoid & Y'))   (over x, y, x'); rho_e is added by exists_env
+                const bdd env_ok = bdd_appall(g.sys_trans, avoid & g.prime(y), bddop_imp, g.cube_next_out);
                 bdd y_next = y;
                 std::vector<std::vector<bdd>> x_layers(ni);
                 for (size_t i = 0; i < ni; ++i) {
@@ -39,7 +39,7 @@ EnvSolution solve_env(Game& g) {
                     x_layers[i].push_back(x);
                     for (;;) {
                         bdd goal_or_x = bdd_appall(not_sys_or_goal[i], g.prime(x), bddop_or, g.cube_next_out);
-                        bdd x_new = bdd_appex(env_ok, goal_or_x, bddop_and, g.cube_next_in) | x;
+                        bdd x_new = g.exists_env(env_ok & goal_or_x) | x;
                         if (x_new == x) break;
                         x = x_new;
                         g.checkpoint();

@@ -224,6 +224,12 @@ bdd Game::forall_env(const bdd& m) const {
     return r;
 }
 
+bdd Game::exists_env(const bdd& m) const {
+    bdd r = m;
+    for (size_t k = env_parts_.size(); k-- > 0;) r = bdd_appex(env_parts_[k], r, bddop_and, env_part_cubes_[k]);
+    return r;
+}
+
 bdd Game::translate_section(const std::vector<bdd>& node_bdds, Section s) const {
     std::vector<bdd> parts;
     for (int r : spec.formulas[s]) parts.push_back(node_bdds[r]);

@@ -50,6 +50,9 @@ public:
     /// forall x'. (rho_e -> m), by early quantification over the clusters of ENV_TRANS
     /// (see partition_env_trans in game.cpp); equal to bdd_appall(env_trans, m, imp, x').
     bdd forall_env(const bdd& m) const;
+    /// exists x'. (rho_e & m), by early quantification over the same clusters
+    /// (exists Q_1. (C_1 & ... exists Q_n. (C_n & m))).
+    bdd exists_env(const bdd& m) const;
     size_t env_clusters() const { return env_parts_.size(); }
 
     /// The literal of the given BDD variable with value `v`.
