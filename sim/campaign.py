@@ -25,7 +25,9 @@ def summarise(episodes: list[dict]) -> dict:
             raise ValueError(f"episode {i} lacks {', '.join(missing)}")
     goals = sorted({g for e in episodes for g in e["goal_visits"]})
     min_visits = min((e["goal_visits"].get(g, 0) for e in episodes for g in goals), default=0)
+    distances = [e["min_obstacle_distance"] for e in episodes if "min_obstacle_distance" in e]
     return {
+        "min_obstacle_distance": min(distances) if distances else None,
         "episodes": len(episodes),
         "collisions": sum(e["collisions"] for e in episodes),
         "violations": sum(e["violations"] for e in episodes),

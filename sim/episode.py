@@ -45,4 +45,7 @@ def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: i
         result["keyframes"] = checked["keyframes"]
         result["collisions"] += checked["continuous_collisions"]
         result["violation_details"] = checked["details"][:5]
+        for key in ("min_obstacle_distance", "max_tracking_error", "duration"):
+            if key in checked:
+                result[key] = checked[key]
     return result
