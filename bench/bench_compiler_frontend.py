@@ -9,21 +9,11 @@ machine is shared. The ratio says what checking and expansion cost on top of rea
 from __future__ import annotations
 
 import os
-import time
 from pathlib import Path
 
+from bench.common import best_of
+
 REPO = Path(__file__).resolve().parent.parent
-
-
-def _best(fn, repeat: int = 3) -> tuple[float, float]:
-    """Best wall and best CPU seconds of ``fn()`` over ``repeat`` runs."""
-    wall = cpu = float("inf")
-    for _ in range(repeat):
-        w, c = time.perf_counter(), time.process_time()
-        fn()
-        wall = min(wall, time.perf_counter() - w)
-        cpu = min(cpu, time.process_time() - c)
-    return wall, cpu
 
 
 def main(args=None) -> int:
@@ -43,9 +33,9 @@ def main(args=None) -> int:
             print(f"{name}: does not compile ({len(exc.diagnostics)} errors)")
             continue
         texts = dict(checker.sources)          # the spec and every file it imports
-        parse_w, parse_c = _best(lambda: [parse_text(t, p) for p, t in texts.items()])
-        front_w, front_c = _best(lambda: check_file(spec))
-        low_w, low_c = _best(lambda: lower(structured))
+        parse_w, parse_c = best_of(lambda: [parse_text(t, p) for p, t in texts.items()])
+        front_w, front_c = best_of(lambda: check_file(spec))
+        low_w, low_c = best_of(lambda: lower(structured))
         target = "  (target: total under 0.5 s)" if spec.name == "pickup.ltl" else ""
         print(f"{name}: frontend {front_w:.3f} s wall / {front_c:.3f} s CPU, lowering {low_w:.3f} / {low_c:.3f}, "
               f"total CPU {front_c + low_c:.3f} s; parse-only baseline {parse_c:.4f} s CPU, "
