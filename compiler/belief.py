@@ -187,9 +187,19 @@ class BeliefModel:
         """V(r): the obstacle cells visible from robot cell ``r``."""
         return self._vis[r]
 
+    @cached_property
+    def _moves(self) -> dict[Cell, frozenset[Cell]]:
+        """M(o) for every obstacle cell, computed once (the emission asks for it ~10^5 times)."""
+        cells_o = self.cells_o
+        return {o: frozenset((o,) + tuple(n for n in self.grid.neighbours(o) if n in cells_o))
+                for o in cells_o}
+
     def moves(self, o: Cell) -> frozenset[Cell]:
         """M(o): ``o`` and its free edge neighbours in L_o."""
-        return frozenset((o,) + tuple(n for n in self.grid.neighbours(o) if n in self.cells_o))
+        found = self._moves.get(o)
+        if found is None:  # not an obstacle cell: computed the same way, not kept
+            found = frozenset((o,) + tuple(n for n in self.grid.neighbours(o) if n in self.cells_o))
+        return found
 
     def robot_moves(self, r: Cell) -> tuple[Cell, ...]:
         """The robot's possible next cells from ``r``: stay, or an edge neighbour in robot_cells."""
@@ -200,15 +210,28 @@ class BeliefModel:
         return dict(self.partition)
 
     def poss(self, b: Belief, r: Cell) -> frozenset[Cell]:
-        """poss(b, r): the cells the obstacle may be in under belief ``b`` with the robot at ``r``."""
-        if isinstance(b, tuple):
-            return frozenset((b,))
-        union = frozenset().union(*(self._region_cells[name] for name in b))
-        return union - self.seen_from(r)
+        """poss(b, r): the cells the obstacle may be in under belief ``b`` with the robot at ``r``.
+        Memoised per (b, r): the model is immutable and the emission's predicates ask again."""
+        cache = self.__dict__.setdefault("_poss", {})
+        key = (b, r)
+        found = cache.get(key)
+        if found is None:
+            if isinstance(b, tuple):
+                found = frozenset((b,))
+            else:
+                union = frozenset().union(*(self._region_cells[name] for name in b))
+                found = union - self.seen_from(r)
+            cache[key] = found
+        return found
 
     def next_cells(self, b: Belief, r: Cell, r_next: Cell) -> frozenset[Cell]:
-        """N(b, r, r'): where the obstacle may be after the step (assumption (a) when r' = r)."""
-        reach = frozenset().union(*(self.moves(o) for o in self.poss(b, r)))
+        """N(b, r, r'): where the obstacle may be after the step (assumption (a) when r' = r).
+        The reach set depends only on (b, r), so it is memoised on that pair."""
+        cache = self.__dict__.setdefault("_reach_of", {})
+        key = (b, r)
+        reach = cache.get(key)
+        if reach is None:
+            reach = cache[key] = frozenset().union(*(self.moves(o) for o in self.poss(b, r)))
         return reach - {r} if r_next == r else reach
 
     def hidden_belief(self, cells: Iterable[Cell]) -> frozenset:
@@ -372,15 +395,16 @@ class BeliefEmission:
     def _pairs_where(self, test: Callable[[Belief, Cell], bool], primed: bool) -> str:
         """Disjunction over reachable (b, r) pairs satisfying ``test``, grouped by belief."""
         by_belief: dict[Belief, list[Cell]] = {}
+        all_by_belief: dict[Belief, list[Cell]] = {}
         for b, r in self._reach.pairs:
+            all_by_belief.setdefault(b, []).append(r)
             if test(b, r):
                 by_belief.setdefault(b, []).append(r)
         index = self._reach.index
         terms = []
         for b in sorted(by_belief, key=lambda v: index[v]):
             cells = sorted(by_belief[b])
-            all_r = sorted(r for bb, r in self._reach.pairs if bb == b)
-            if cells == all_r:
+            if len(cells) == len(all_by_belief[b]):  # every reachable robot cell of b passes
                 terms.append(self._b(b, primed))
             else:
                 terms.append(f"({self._b(b, primed)} & {_disj([self._r(r, primed) for r in cells])})")
