@@ -30,6 +30,7 @@ from pathlib import Path
 
 from compiler.automata.canonical import EXTENSION, canonicalize, minimise, write_text
 from compiler.automata.cli import UsageParser
+from compiler.automata.counterplay import summary as counterplay_summary
 from compiler.automata.loading import LoadedSpec, load_spec
 from compiler.automata.model import AutomatonError
 from compiler.automata.strategy import decode_strategy, parse_counterstrategy, render_counterstrategy
@@ -251,6 +252,7 @@ def _synth(args, prog: str) -> int:
                          .encode()).hexdigest()
     stamp_path = build / f"{stem}.synth.json"
     counter_path = build / f"{stem}.counterstrategy.txt"
+    summary_path = build / f"{stem}.counterplay.txt"
     if not args.force and stamp_path.is_file():
         try:
             stamp = json.loads(stamp_path.read_text(encoding="utf-8"))
@@ -264,9 +266,8 @@ def _synth(args, prog: str) -> int:
                     _write_if_changed(out_path, done.read_text(encoding="utf-8"))
                 print(f"{spec_path}: realizable (up to date): {out_path}, {stamp['summary']}")
                 return 0
-            if stamp.get("verdict") == "unrealizable" and counter_path.is_file():
-                print(f"{spec_path}: unrealizable (up to date); the environment wins with:")
-                print(counter_path.read_text(encoding="utf-8"), end="")
+            if stamp.get("verdict") == "unrealizable" and counter_path.is_file() and summary_path.is_file():
+                print(f"{spec_path}: unrealizable (up to date); {summary_path.read_text(encoding='utf-8')}", end="")
                 return EXIT_UNREALIZABLE
 
     strategy_path = build / f"{stem}.strategy.json"
@@ -278,14 +279,18 @@ def _synth(args, prog: str) -> int:
                                "computing the counterstrategy")
         counter_raw.write_text(ctext, encoding="utf-8")
         try:
-            rendered = render_counterstrategy(parse_counterstrategy(ctext, spec.variables), spec.variables)
+            cstates = parse_counterstrategy(ctext, spec.variables)
+            rendered = render_counterstrategy(cstates, spec.variables, limit=None)
+            play = counterplay_summary(cstates, spec.slugsin, spec.variables, spec.sys_goal_origins)
+            about = (f"the environment wins with a counterstrategy of {len(cstates)} states "
+                     f"(in source terms, inputs | outputs, in {counter_path}).\n{play}\n")
         except AutomatonError as exc:
             rendered = f"  (could not decode the counterstrategy: {exc}; raw output in {counter_raw})"
+            about = f"the environment wins; {rendered.strip()}\n"
         _write_if_changed(counter_path, rendered + "\n")
+        _write_if_changed(summary_path, about)
         stamp_path.write_text(json.dumps({"key": key, "verdict": verdict}, sort_keys=True, indent=2) + "\n")
-        print(f"{spec_path}: unrealizable; the environment wins with (states in source terms, "
-              "inputs | outputs):")
-        print(rendered)
+        print(f"{spec_path}: unrealizable; {about}", end="")
         return EXIT_UNREALIZABLE
 
     progress.start("decoding the strategy")

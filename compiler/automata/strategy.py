@@ -8,7 +8,7 @@ SYS_INIT can start a run, and :func:`mark_initial` marks exactly those.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from compiler.slugsin_reader import SlugsinSpec, evaluate
 
@@ -41,6 +41,7 @@ class CounterState:
     rank: str
     values: dict[str, str | None]
     successors: list[str]
+    bits: dict[str, bool] = field(default_factory=dict)  # the slugsin bits the line gives
 
 
 _STATE = re.compile(r"^State\s+(\S+)\s+with rank\s+(.*?)\s*->\s*<(.*)>\s*$")
@@ -70,7 +71,7 @@ def parse_counterstrategy(text: str, variables: tuple[VarInfo, ...]) -> list[Cou
                         values[v.name] = "?"
                 else:
                     values[v.name] = None
-            states.append(CounterState(m.group(1), m.group(2), values, []))
+            states.append(CounterState(m.group(1), m.group(2), values, [], bits))
             continue
         m = _SUCC.match(line)
         if m and states:
@@ -80,15 +81,21 @@ def parse_counterstrategy(text: str, variables: tuple[VarInfo, ...]) -> list[Cou
     return states
 
 
-def render_counterstrategy(states: list[CounterState], variables: tuple[VarInfo, ...], limit: int = 200) -> str:
+def show_values(st: CounterState, variables: tuple[VarInfo, ...]) -> str:
+    """``st``'s known values in source terms: environment's variables, ``|``, system's."""
+    ins = [f"{v.name}={st.values[v.name]}" for v in variables if v.owner == "input" and st.values[v.name] is not None]
+    outs = [f"{v.name}={st.values[v.name]}" for v in variables if v.owner == "output" and st.values[v.name] is not None]
+    return f"{' '.join(ins)} | {' '.join(outs)}"
+
+
+def render_counterstrategy(states: list[CounterState], variables: tuple[VarInfo, ...],
+                           limit: int | None = 200) -> str:
     """The counterstrategy in source terms, one state per line (environment's variables,
-    ``|``, system's), at most ``limit`` states."""
-    lines = []
-    for st in states[:limit]:
-        ins = [f"{v.name}={st.values[v.name]}" for v in variables if v.owner == "input" and st.values[v.name] is not None]
-        outs = [f"{v.name}={st.values[v.name]}" for v in variables if v.owner == "output" and st.values[v.name] is not None]
-        lines.append(f"  state {st.ident} (rank {st.rank}): {' '.join(ins)} | {' '.join(outs)}"
-                     f" -> {', '.join(st.successors) if st.successors else 'no successors (the system is stuck)'}")
-    if len(states) > limit:
-        lines.append(f"  ... {len(states) - limit} more states")
+    ``|``, system's), at most ``limit`` states (all with None)."""
+    shown = states if limit is None else states[:limit]
+    lines = [f"  state {st.ident} (rank {st.rank}): {show_values(st, variables)}"
+             f" -> {', '.join(st.successors) if st.successors else 'no successors (the system is stuck)'}"
+             for st in shown]
+    if len(states) > len(shown):
+        lines.append(f"  ... {len(states) - len(shown)} more states")
     return "\n".join(lines)
