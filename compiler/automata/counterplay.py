@@ -142,9 +142,20 @@ def _goal_free_cycle(c: int, states: list[CounterState], succ: list[list[int]], 
     return None
 
 
-def lasso(states: list[CounterState], spec: SlugsinSpec) -> Play | None:
-    """The lasso with the shortest stem, then the shortest goal-free cycle (module doc)."""
+def lasso(states: list[CounterState], spec: SlugsinSpec, prefer: Sequence[int] = ()) -> Play | None:
+    """The lasso with the shortest stem, then the shortest goal-free cycle (module doc).
+    With ``prefer`` (a play from an initial state, e.g. :func:`frontier_deadlock`'s), the
+    lasso leaves it at its last state that lies on a goal-free cycle, when there is one."""
     _, succ = _index(states)
+    for k in range(len(prefer) - 1, -1, -1):
+        cyc = _goal_free_cycle(prefer[k], states, succ, spec)
+        if cyc is not None:
+            for p in range(k):  # the stem may already meet the cycle: start the cycle there
+                if prefer[p] in cyc:
+                    r = cyc.index(prefer[p])
+                    cyc, k = cyc[r:] + cyc[:r], p
+                    break
+            return Play(list(prefer[:k]) + cyc, k, rank_goal(states[prefer[k]]))
     order, parent, _ = _bfs(initial_states(states, spec), succ)
     for c in order:
         cyc = _goal_free_cycle(c, states, succ, spec)
@@ -213,11 +224,15 @@ def _answers_text(answers: list[int], states: list[CounterState], variables: tup
     return ", ".join(parts) or "its only answer"
 
 
-def _rows(play: Play, states: list[CounterState], variables: tuple[VarInfo, ...], cap: int) -> list[str]:
+def _rows(play: Play, states: list[CounterState], variables: tuple[VarInfo, ...], cap: int,
+          first: int = 0) -> list[str]:
+    """One line per step of ``play`` from step ``first``, at most ``cap`` lines."""
     rows = []
     trap = trap_step(play, states)
     _, succ = _index(states)
     for k, s in enumerate(play.path):
+        if k < first:
+            continue
         mark = "cycle>" if play.cycle_start == k else "      "
         rows.append(f"  {mark} {k:>2}. state {states[s].ident}: {show_values(states[s], variables)}")
         if k == trap:
@@ -236,18 +251,27 @@ def _rows(play: Play, states: list[CounterState], variables: tuple[VarInfo, ...]
 
 def summary(states: list[CounterState], spec: SlugsinSpec, variables: tuple[VarInfo, ...],
             origins: Sequence[str | None] = (), max_lines: int = 30) -> str:
-    """The summary play(s) of a counterstrategy in source terms, at most ``max_lines`` lines."""
+    """The summary play(s) of a counterstrategy in source terms, at most ``max_lines`` lines:
+    the lasso, anchored on the furthest deadlock play when it can be, then that deadlock
+    play from where it leaves the lasso's stem."""
     out: list[str] = []
-    loop = lasso(states, spec)
     dead = frontier_deadlock(states, spec, variables)
-    budget = max_lines - (4 if dead is not None and loop is not None else 2)
+    loop = lasso(states, spec, dead.path if dead is not None else ())
     if loop is not None:
         out.append(f"A play the environment forces forever (lasso; {goal_text(spec, loop.goal, origins)} "
                    "is never met on the cycle):")
-        out += _rows(loop, states, variables, budget if dead is None else budget // 2)
+        out += _rows(loop, states, variables, (max_lines - 2) // 2 if dead is not None else max_lines - 1)
     if dead is not None:
-        out.append("The furthest the system gets before the environment leaves it no legal move:")
-        out += _rows(dead, states, variables, budget - (len(out) - 1 if loop is not None else 0))
+        shared = 0
+        if loop is not None:
+            while (shared < min(len(dead.path), len(loop.path)) - 1
+                   and dead.path[shared + 1] == loop.path[shared + 1]):
+                shared += 1
+        head = (f"What the system cannot do: from step {shared} on, the furthest play before the environment "
+                "leaves it no legal move:" if shared else
+                "The furthest the system gets before the environment leaves it no legal move:")
+        out.append(head)
+        out += _rows(dead, states, variables, max_lines - len(out), first=shared)
     if not out:
         out.append("(no play found in the counterstrategy)")
     return "\n".join(out[:max_lines])

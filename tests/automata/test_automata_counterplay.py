@@ -86,7 +86,10 @@ def test_hand_written_counterstrategy_gives_the_hand_derived_lasso():
     assert trap_step(dead, states) == 4  # the answers at 4 (only 5) all end in a deadlock
     text = summary(states, spec.slugsin, spec.variables)
     assert "cycle>" in text and "back to step 1 (state 1), forever" in text
-    assert "SYS_LIVENESS line 2" in text and "no legal move" in text
+    assert "SYS_LIVENESS line 2" in text and "from step 2 on" in text and "no legal move" in text
+    # The lasso anchored on the deadlock play is the same play here (its stem meets the cycle).
+    anchored = lasso(states, spec.slugsin, dead.path)
+    assert anchored == play
     assert len(text.splitlines()) <= 30
 
 
