@@ -80,6 +80,9 @@ class Checker(MapBlocks, Builtins, Expansion):
         self.render_cache: dict[fm.Node, str] = {}
         self._handlers: dict[str, Callable | None] = {}
         self.call_memo: dict[tuple, Any] = {}
+        #: per define name, the argument positions (tuples of bools) left unknown in the
+        #: wildcard keys of call_memo
+        self.wild_masks: dict[str, set[tuple[bool, ...]]] = {}
 
     # ------------------------------------------------------------------ diagnostics
     def error(self, where, message: str):
@@ -1115,16 +1118,23 @@ class Checker(MapBlocks, Builtins, Expansion):
         if name in self.expanding:
             return self.error(sym.pos, f"cyclic define: '{name}' uses itself")
         key = _memo_key(name, args)
-        if key is not None and key in self.call_memo:
-            value, uses = self.call_memo[key]
+        hit = self._memo_lookup(name, args, key)
+        if hit is not None:
+            value, uses = hit
             for k, v in uses.items():
                 self.uses.setdefault(k, v)
             return value
+        # A call with unknown (ERR) arguments, as tried by `bindings` before the names are
+        # bound, is remembered under a wildcard key when it still gives a constant: see
+        # _memo_lookup.
+        wild = (_memo_key(name, args, unknown_ok=True)
+                if key is None and any(a is ERR for a in args) else None)
         self.expanding.append(name)
         saved, saved_uses = self.path, self.uses
         self.path = sym.path
-        if key is not None:
+        if key is not None or wild is not None:
             self.uses = {}
+        mark = len(self.diags)
         self.define_depth += 1
         value = self.ev(sym.node, dict(zip(sym.params, args)))
         self.define_depth -= 1
@@ -1132,18 +1142,55 @@ class Checker(MapBlocks, Builtins, Expansion):
             for k, v in self.uses.items():
                 saved_uses.setdefault(k, v)
             self.call_memo[key] = (value, self.uses)
+        elif wild is not None:
+            for k, v in self.uses.items():
+                saved_uses.setdefault(k, v)
+            if (value is fm.TRUE or value is fm.FALSE) and len(self.diags) == mark:
+                self.call_memo[wild] = (value, self.uses)
+                mask = tuple(a is ERR for a in args)
+                self.wild_masks.setdefault(name, set()).add(mask)
         self.path, self.uses = saved, saved_uses
         self.expanding.pop()
         return value
 
+    def _memo_lookup(self, name: str, args: list, key):
+        """The remembered ``(value, uses)`` of a define call, or None.
+
+        First the exact ``key``; then every wildcard key of ``name`` recorded so far: a call
+        whose arguments at some positions were unknown (ERR) and that still evaluated to
+        TRUE or FALSE without an error. ERR propagates through every operation (the same
+        fact :meth:`bindings` relies on to skip loops), so such a body never read those
+        arguments, and the constant holds for any values there. This is what makes
+        ``exists n in free where step(c, n, d)`` cheap once ``step(c, n, ?)`` is known false."""
+        memo = self.call_memo
+        if key is not None:
+            hit = memo.get(key)
+            if hit is not None:
+                return hit
+        masks = self.wild_masks.get(name)
+        if masks and key is not None:
+            for mask in masks:
+                wild = tuple(_UNKNOWN if m else part for m, part in zip((False,) + mask, key))
+                hit = memo.get(wild)
+                if hit is not None:
+                    return hit
+        return None
+
 # ---------------------------------------------------------------------- helpers
-def _memo_key(name: str, args: list) -> tuple | None:
+#: Stands for an unknown (ERR) argument in a wildcard memo key (see Checker._memo_lookup).
+_UNKNOWN = ("unknown",)
+
+
+def _memo_key(name: str, args: list, unknown_ok: bool = False) -> tuple | None:
     """A cache key for a define call, when every argument has a value-based identity: a
     compile-time value, a formula (hash-consed) or a variable reference. The call is then a
-    pure function of the key. Other terms (sums, conditional or expanded terms) give None."""
+    pure function of the key. Other terms (sums, conditional or expanded terms) give None.
+    With ``unknown_ok`` an ERR argument becomes :data:`_UNKNOWN` (a wildcard key)."""
     parts: list = [name]
     for a in args:
-        if isinstance(a, fm.Node):
+        if unknown_ok and a is ERR:
+            parts.append(_UNKNOWN)
+        elif isinstance(a, fm.Node):
             parts.append(a)
         elif isinstance(a, Const) and not isinstance(a.type, AmbiguousEnum):
             parts.append((id(a.type) if not isinstance(a.type, IntType) else "int", a.value))
