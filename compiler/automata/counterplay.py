@@ -31,6 +31,7 @@ from compiler.slugsin_reader import SlugsinSpec, evaluate
 from .model import VarInfo
 from .strategy import CounterState, show_values
 
+MAX_CANDIDATES = 2000  # states tried as the start of the lasso's cycle, in breadth-first order
 _RANK = re.compile(r"^\(\s*(\d+)\s*,\s*(\d+)\s*\)$")
 
 
@@ -157,7 +158,7 @@ def lasso(states: list[CounterState], spec: SlugsinSpec, prefer: Sequence[int] =
                     break
             return Play(list(prefer[:k]) + cyc, k, rank_goal(states[prefer[k]]))
     order, parent, _ = _bfs(initial_states(states, spec), succ)
-    for c in order:
+    for c in order[:MAX_CANDIDATES]:  # each try is a breadth-first search: bound the work
         cyc = _goal_free_cycle(c, states, succ, spec)
         if cyc is not None:
             stem = _path_to(parent, c)
@@ -205,7 +206,7 @@ def trap_step(play: Play, states: list[CounterState]) -> int | None:
     (the successors of step ``k-1``) from which every next input is a deadlock; None if none."""
     if play.cycle_start is not None:
         return None
-    ids, succ = _index(states)
+    _, succ = _index(states)
     for k in range(1, len(play.path)):
         answers = succ[play.path[k - 1]]
         if answers and all(succ[a] and all(not succ[t] for t in succ[a]) for a in answers):
