@@ -234,10 +234,11 @@ class Circuit:
         # How often each node would be printed, counting a shared parent once: every
         # edge from a distinct parent counts 1, and a negation is transparent (its edges
         # count for the negated node, since "! x" is never worth a buffer entry).
+        # The nodes reached are ``start`` and the keys of ``count`` (``start`` is nobody's
+        # child: children have smaller ids); the two children are unrolled for speed.
         count: dict[int, int] = {}
         start = a[root] if op[root] == "!" else root
         stack = [start]
-        seen = {start}
         units = []
         while stack:
             n = stack.pop()
@@ -246,18 +247,29 @@ class Circuit:
             if n in opaque:
                 units.append(n)
                 continue
-            for c in (a[n], b[n]):
-                if c < 2:
-                    continue
+            c = a[n]
+            if c > 1:
                 if op[c] == "!":
                     c = a[c]
-                count[c] = count.get(c, 0) + 1
-                if c not in seen:
-                    seen.add(c)
+                if c in count:
+                    count[c] += 1
+                else:
+                    count[c] = 1
+                    stack.append(c)
+            c = b[n]
+            if c > 1:
+                if op[c] == "!":
+                    c = a[c]
+                if c in count:
+                    count[c] += 1
+                else:
+                    count[c] = 1
                     stack.append(c)
         if units:
             # Inner nodes of the units must be disjoint from each other and from the rest.
-            taken = seen.difference(units)
+            taken = set(count)
+            taken.add(start)
+            taken.difference_update(units)
             for u in units:
                 inner = opaque[u]
                 if not taken.isdisjoint(inner.difference((u,))):
