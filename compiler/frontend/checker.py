@@ -627,7 +627,9 @@ class Checker(MapBlocks, Builtins, Expansion):
             out.append(fm.const(v) if elem is BOOL else Const(ty, v))
         return out
 
-    def ev_forall(self, t, env):
+    def _quantified(self, t, env, combine):
+        """Expand a bounded quantifier: the body once per binding, joined by ``combine``
+        (conjunction for ``forall``, disjunction for ``exists``); ERR on any error."""
         body = t.children[-1]
         parts = []
         status = [False]
@@ -636,18 +638,13 @@ class Checker(MapBlocks, Builtins, Expansion):
             if v is ERR:
                 return ERR
             parts.append(v)
-        return ERR if status[0] else fm.conj(parts)
+        return ERR if status[0] else combine(parts)
+
+    def ev_forall(self, t, env):
+        return self._quantified(t, env, fm.conj)
 
     def ev_exists(self, t, env):
-        body = t.children[-1]
-        parts = []
-        status = [False]
-        for env2 in self.bindings(t, env, status):
-            v = self.as_formula(self.ev(body, env2), body)
-            if v is ERR:
-                return ERR
-            parts.append(v)
-        return ERR if status[0] else fm.disj(parts)
+        return self._quantified(t, env, fm.disj)
 
     # ---- boolean connectives
     def as_formula(self, v, t):
