@@ -38,19 +38,21 @@ def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
                    help="the dynamic obstacle's policy (default adversarial)")
 
 
-def _prepare(args) -> tuple[str, str | None]:
-    """Up-to-date automata for the specs; returns (navigation automaton path, action spec or None)."""
+def _prepare(args):
+    """Up-to-date automata for the specs.  Returns (navigation automaton path, its automaton,
+    the action spec or None, its automaton or None)."""
     from sim.automata_io import automaton_path, ensure_automaton
 
-    ensure_automaton(args.spec)
+    nav = ensure_automaton(args.spec)
     action = None if args.action_spec in ("none", "") else args.action_spec
+    action_automaton = None
     if action is not None:
         if not Path(action).is_file():
             print(f"{action}: not found; running without the motion layer", file=sys.stderr)
             action = None
         else:
-            ensure_automaton(action)
-    return str(automaton_path(args.spec)), action
+            action_automaton = ensure_automaton(action)
+    return str(automaton_path(args.spec)), nav, action, action_automaton
 
 
 def _errors(fn):
@@ -98,7 +100,7 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     args = p.parse_args(argv)
     if args.episodes < 1 or args.steps < 1:
         p.error("--episodes and --steps must be positive")
-    nav_path, action = _prepare(args)
+    nav_path, _, action, _ = _prepare(args)
     episode = functools.partial(run_episode, spec=args.spec, automaton=nav_path, obstacle=args.obstacle,
                                 steps=args.steps, action_spec=action)
     seeds = list(range(args.seed, args.seed + args.episodes))
@@ -124,12 +126,10 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     """``gaitkeeper sim``: one seeded run of the whole hierarchy on Cassie in MuJoCo."""
     import time
 
-    from compiler.automata import read_automaton
     from sim.mission import load_mission
     from sim.motion import ActionGame, ActionGameError, build_motion
     from sim.navigation import NavigationExecutor
     from sim.obstacle import ObstaclePolicy
-    from sim.terrain import terrain_from_grid
 
     p = _Parser(prog=prog, description="Run the navigation and action automata, the keyframe policy and "
                                         "the phase-space planner on Cassie in MuJoCo; write a video, figures "
@@ -146,16 +146,12 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     started = time.perf_counter()
     if args.action_spec in ("none", "") or not Path(args.action_spec).is_file():
         p.error(f"--action-spec {args.action_spec!r}: the simulation needs the action planner's spec")
-    nav_path, action = _prepare(args)
+    _, nav, action, action_automaton = _prepare(args)
     mission = load_mission(args.spec)
-    nav = read_automaton(nav_path)
-    from sim.automata_io import automaton_path
-
-    game = ActionGame.load(action, read_automaton(automaton_path(action)))
+    game = ActionGame.load(action, action_automaton)
     policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed)
     run = NavigationExecutor(mission, nav, policy).run(args.steps)
-    terrain = terrain_from_grid(mission.grid, goals=tuple(c for _, c in mission.goals),
-                                names=dict(mission.grid.names))
+    terrain = mission.terrain()
     try:
         plan, motion = build_motion(mission, game, run, terrain)
     except ActionGameError as exc:

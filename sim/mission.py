@@ -54,6 +54,13 @@ class Mission:
     action_var: str
     goals: tuple[tuple[str, Cell], ...]
 
+    def terrain(self):
+        """The MuJoCo terrain of the mission's map (:func:`sim.terrain.terrain_from_grid`), with
+        the goal cells and the map's named cells."""
+        from sim.terrain import terrain_from_grid
+
+        return terrain_from_grid(self.grid, goals=tuple(c for _, c in self.goals), names=dict(self.grid.names))
+
     def next_cell(self, cell: Cell, action: str) -> Cell:
         """succ_r (Sec. IV-C): the cell the navigation action ``action`` leads to."""
         direction = NAV_ACTIONS[action]

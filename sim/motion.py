@@ -379,11 +379,9 @@ class MotionLayer:
 
     def check_run(self, mission, run) -> dict:
         """build_motion's metrics for ``run`` (plus ``details``: the first violations)."""
-        from sim.terrain import terrain_from_grid
-
         key = mission.path
         if key not in self._terrain:
-            self._terrain[key] = terrain_from_grid(mission.grid, goals=tuple(c for _, c in mission.goals))
+            self._terrain[key] = mission.terrain()
         try:
             _, metrics = build_motion(mission, self.game, run, self._terrain[key])
         except ActionGameError as exc:
