@@ -26,13 +26,13 @@ import time
 from pathlib import Path
 
 from bench.common import Skipped, shared_dir
-from compiler.automata.canonical import minimise, reachable, read_automaton, with_bits
-from compiler.automata.diff import diff
-from compiler.automata.loading import load_spec
-from compiler.automata.model import state_bits
-from compiler.automata.verify import verify
-from compiler.slugsin_reader import evaluate
-from compiler.synth import OUR_SLUGS, synth_main
+from synthesis.canonical import minimise, reachable, read_automaton, with_bits
+from synthesis.diff import diff
+from synthesis.loading import load_spec
+from synthesis.model import state_bits
+from synthesis.verify import verify
+from synthesis.slugsin_reader import evaluate
+from synthesis.synth import OUR_SLUGS, synth_main
 
 PAPER_SPEC = Path("paper") / "Belief_Evasion_coarse_cdc_map.slugsin"
 VERIFY_SPECS = ["firefighting.slugsin", "water_reservoir.structuredslugs",

@@ -86,7 +86,7 @@ def bdd_mismatches(reference_text: str, ours_text: str) -> tuple[int, int, list[
     """
     from dd.autoref import BDD
 
-    from compiler.slugsin_reader import parse_slugsin
+    from synthesis.slugsin_reader import parse_slugsin
 
     ref = parse_slugsin(reference_text, "reference.slugsin")
     ours = parse_slugsin(ours_text, "ours.slugsin")
@@ -223,7 +223,7 @@ def main(args=None) -> int:
     budget = float(getattr(args, "budget", None) or os.environ.get("BENCH_COMPILER_BUDGET") or 30.0)
     rows = expected_rows()
     status = 0
-    from compiler.slugsin_reader import parse_slugsin
+    from synthesis.slugsin_reader import parse_slugsin
 
     print("-- 1. parse + lower every structuredslugs file; bit counts against expected.tsv")
     lowered: dict[str, str] = {}

@@ -193,7 +193,7 @@ def omega_solve(path: str) -> str:
     from omega.games import gr1
     from omega.symbolic import temporal as trl
 
-    from compiler.slugsin_reader import read_slugsin
+    from synthesis.slugsin_reader import read_slugsin
 
     spec = read_slugsin(path)
     aut = trl.Automaton()
@@ -246,7 +246,7 @@ def omega_solve(path: str) -> str:
 
 def _omega_applicable(path: Path) -> str | None:
     """None when omega can run on ``path``, else the reason it is skipped."""
-    from compiler.slugsin_reader import read_slugsin, variables_of
+    from synthesis.slugsin_reader import read_slugsin, variables_of
 
     spec = read_slugsin(path)
     if len(spec.variables) > OMEGA_MAX_BITS:

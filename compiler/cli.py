@@ -14,17 +14,15 @@ import sys
 from pathlib import Path
 
 from compiler.diagnostics import SpecError
+from gaitkeeper.errors import UsageError
+from gaitkeeper import fileio
 
 OUTPUT_SUFFIXES = (".structuredslugs", ".slugsin")
 
 
-class _UsageError(Exception):
-    pass
-
-
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # argparse would exit; we return status 2 instead
-        raise _UsageError(message)
+        raise UsageError(message)
 
 
 def compile_main(argv: list[str], prog: str = "gaitkeeper compile") -> int:
@@ -35,7 +33,7 @@ def compile_main(argv: list[str], prog: str = "gaitkeeper compile") -> int:
                         help="output file: .structuredslugs, or .slugsin (+ <stem>.symbols.json)")
     try:
         args = parser.parse_args(argv)
-    except _UsageError as exc:
+    except UsageError as exc:
         print(parser.format_usage().rstrip(), file=sys.stderr)
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
@@ -78,8 +76,7 @@ def compile_main(argv: list[str], prog: str = "gaitkeeper compile") -> int:
     for warning in warnings:
         print(warning.render(compiled.sources.get(warning.path)), file=sys.stderr)
     try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(text, encoding="utf-8")
+        fileio.write_text(out, text)
         if out.suffix == ".slugsin":
             from compiler.symbols import symbols_path, write_symbols
 

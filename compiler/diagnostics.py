@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from gaitkeeper.errors import GaitkeeperError
+
 
 @dataclass(frozen=True, order=True)
 class Diagnostic:
@@ -40,14 +42,20 @@ class Diagnostic:
         return f"{text}\n    {shown}\n    {caret}"
 
 
-class SpecError(Exception):
-    """Raised with every diagnostic found in one input, never only the first."""
+class LocatedError(GaitkeeperError):
+    """An error in an input file, raised with every diagnostic found in it (never only the
+    first); each names ``file:line:col`` and is shown with its line and a caret."""
 
     def __init__(self, diagnostics: list[Diagnostic], sources: dict[str, str] | None = None):
         self.diagnostics = sorted(diagnostics)
         self.sources = sources or {}
         super().__init__(self.diagnostics[0].headline() if self.diagnostics else "error")
 
-    def render(self) -> str:
-        """All diagnostics, each with its line and caret, in file/line order."""
+    def render(self, prog: str | None = None) -> str:
+        """All diagnostics, each with its line and caret, in file/line order (``prog`` is
+        not needed: every line names its file)."""
         return "\n".join(d.render(self.sources.get(d.path)) for d in self.diagnostics)
+
+
+class SpecError(LocatedError):
+    """A bad spec (``.ltl``, ``.structuredslugs`` or ``.slugsin``): located diagnostics."""

@@ -22,9 +22,8 @@ buffer per line, so the text stays linear in the circuit size. Output is determi
 
 from __future__ import annotations
 
-import hashlib
-
 from compiler.diagnostics import Diagnostic, SpecError
+from compiler.symbols import make_symbols
 from compiler.structured import (
     SECTIONS,
     FormulaError,
@@ -456,12 +455,6 @@ def lower_formula(circuit: Circuit, node, cache: dict | None = None) -> int:
     raise AssertionError(f"not a formula: {node!r}")  # pragma: no cover
 
 
-def lower_text(node) -> str:
-    """The slugsin text of one parsed formula."""
-    circuit = Circuit()
-    return circuit.emit(lower_formula(circuit, node))
-
-
 def range_limit(var: Variable, primed: bool) -> str:
     """The slugsin text of ``value - lo <= hi - lo`` over ``var``'s bits."""
     circuit = Circuit()
@@ -486,8 +479,6 @@ def lower(spec: StructuredSpec) -> tuple[str, dict]:
     C3 (see :mod:`compiler.symbols`). Raises :class:`SpecError` (every bad clause, located
     at its origin) when a clause does not parse or type-check.
     """
-    from compiler.symbols import make_symbols
-
     diags: list[Diagnostic] = []
     seen: set[str] = set()
     for v in spec.inputs + spec.outputs:
@@ -533,8 +524,3 @@ def lower(spec: StructuredSpec) -> tuple[str, dict]:
         raise SpecError(diags)
     text = "\n".join(out)
     return text, make_symbols(spec, text)
-
-
-def sha256_text(text: str) -> str:
-    """Hex SHA-256 of ``text`` encoded as UTF-8 (the symbol table's ``slugsin_sha256``)."""
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()

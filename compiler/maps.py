@@ -38,7 +38,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from functools import cached_property
-from typing import Iterable, Mapping, Sequence
+from typing import Mapping, Sequence
 
 from compiler.diagnostics import Diagnostic, SpecError
 
@@ -318,10 +318,6 @@ class GridMap:
                 return False
         return True
 
-    def visible_set(self, from_cell: Cell, range: float) -> frozenset[Cell]:
-        """The free cells visible from ``from_cell``."""
-        return frozenset(c for c in self.free_cells if self.visible(from_cell, c, range))
-
 
 def _default_name_of(name: str) -> Cell | None:
     """``(r, c)`` when ``name`` has the form ``r<digits>c<digits>``, else None."""
@@ -351,8 +347,3 @@ def _segment_meets_square(a: Cell, b: Cell, square: Cell) -> bool:
         if t_lo > t_hi:
             return False
     return True
-
-
-def cells_in(grid: GridMap, cells: Iterable[Cell]) -> tuple[Cell, ...]:
-    """``cells`` sorted row-major and de-duplicated (deterministic order for emitted text)."""
-    return tuple(sorted(set(cells)))

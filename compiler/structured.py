@@ -18,6 +18,7 @@ import sys
 from dataclasses import dataclass, field, replace
 
 from compiler.diagnostics import Diagnostic, SpecError
+from gaitkeeper.errors import GaitkeeperError
 
 #: The eight formula sections, in the order SLUGS's slugsin lists them.
 SECTIONS: tuple[str, ...] = (
@@ -171,7 +172,7 @@ _DECL_RE = re.compile(r"^([A-Za-z_.][A-Za-z0-9_.]*)\s*(?::\s*([+-]?[0-9]+)\s*\.\
 _VALUES_RE = re.compile(r"^##\s*values\s+([A-Za-z_.][A-Za-z0-9_.]*)\s*:(.*)$")
 
 
-class FormulaError(Exception):
+class FormulaError(GaitkeeperError):
     """A problem in one formula line: ``offset`` is the 0-based character position."""
 
     def __init__(self, offset: int, message: str):

@@ -13,17 +13,22 @@ the variable (and ``lo = 0, hi = 1``); variables are in slugsin declaration orde
 
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 from typing import Mapping
+from gaitkeeper import fileio
 
 FORMAT = "gaitkeeper-symbols/1"
 
 
+def sha256_text(text: str) -> str:
+    """Hex SHA-256 of ``text`` encoded as UTF-8 (the symbol table's ``slugsin_sha256``)."""
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
 def make_symbols(spec, slugsin_text: str) -> dict:
     """The symbol table of ``spec`` (a StructuredSpec) lowered to ``slugsin_text``."""
-    from compiler.lowering import sha256_text
-
     variables = []
     for owner, v in spec.variables():
         variables.append({
@@ -56,7 +61,7 @@ def symbols_path(slugsin_path) -> Path:
 
 def write_symbols(path, symbols: dict) -> None:
     """Write ``symbols`` to ``path`` in the canonical form of :func:`dumps`."""
-    Path(path).write_text(dumps(symbols), encoding="utf-8")
+    fileio.write_text(path, dumps(symbols))
 
 
 def read_symbols(path) -> dict:

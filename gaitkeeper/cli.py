@@ -1,7 +1,7 @@
 """The ``gaitkeeper`` command: a dispatcher over the subcommands of each package.
 
 Each subcommand lives in the package that owns its work and is registered here as
-``name -> ("module:function", one-line help, issue)``. The function reads the
+``name -> ("module:function", one-line help)``. The function reads the
 remaining arguments ``argv`` and the program name ``prog`` and returns the exit
 status. Modules are imported only when their subcommand runs, so ``gaitkeeper
 --help`` stays fast and one package's import cost never burdens another's command.
@@ -14,23 +14,23 @@ import os
 import sys
 from typing import Callable
 
-# name -> (entry point "module:function", help, tracking issue)
-SUBCOMMANDS: dict[str, tuple[str, str, int]] = {
-    "compile": ("compiler.cli:compile_main", "check a spec and lower it to .structuredslugs or .slugsin", 4),
-    "synth": ("compiler.synth:synth_main", "compile, synthesize, decode and verify a strategy automaton", 4),
-    "verify": ("compiler.automata.cli:verify_main", "check independently that an automaton is a winning strategy", 7),
-    "diff": ("compiler.automata.cli:diff_main", "behavioural difference between two automata", 7),
-    "policy": ("psp.cli:policy_main", "keyframe policy; --emit writes the spec fragment for specs/action.ltl", 5),
-    "figures": ("psp.cli:figures_main", "phase portraits (Fig. 4) and viability surfaces (Fig. 5)", 5),
-    "sim": ("sim.cli:sim_main", "run the automata on Cassie in MuJoCo; video, figures and metrics", 8),
-    "campaign": ("sim.cli:campaign_main", "many seeded episodes against a (possibly adversarial) obstacle", 8),
+# name -> (entry point "module:function", help)
+SUBCOMMANDS: dict[str, tuple[str, str]] = {
+    "compile": ("compiler.cli:compile_main", "check a spec and lower it to .structuredslugs or .slugsin"),
+    "synth": ("synthesis.synth:synth_main", "compile, synthesize, decode and verify a strategy automaton"),
+    "verify": ("synthesis.cli:verify_main", "check independently that an automaton is a winning strategy"),
+    "diff": ("synthesis.cli:diff_main", "behavioural difference between two automata"),
+    "policy": ("psp.cli:policy_main", "keyframe policy; --emit writes the spec fragment for specs/action.ltl"),
+    "figures": ("psp.cli:figures_main", "phase portraits (Fig. 4) and viability surfaces (Fig. 5)"),
+    "sim": ("sim.cli:sim_main", "run the automata on Cassie in MuJoCo; video, figures and metrics"),
+    "campaign": ("sim.cli:campaign_main", "many seeded episodes against a (possibly adversarial) obstacle"),
 }
 
 
 def _usage() -> str:
     width = max(len(name) for name in SUBCOMMANDS)
     lines = ["usage: gaitkeeper COMMAND [ARGS...]", "", "commands:"]
-    for name, (_, text, _) in SUBCOMMANDS.items():
+    for name, (_, text) in SUBCOMMANDS.items():
         lines.append(f"  {name.ljust(width)}  {text}")
     lines.append("")
     lines.append("Run 'gaitkeeper COMMAND --help' for the arguments of one command.")
@@ -40,7 +40,7 @@ def _usage() -> str:
 def resolve(name: str) -> Callable[[list[str], str], int] | None:
     """Return the entry point of subcommand ``name``, or None when its module or
     function does not exist yet (the feature has not landed)."""
-    target, _, _ = SUBCOMMANDS[name]
+    target, _ = SUBCOMMANDS[name]
     module_name, _, function_name = target.partition(":")
     try:
         module = importlib.import_module(module_name)
@@ -68,16 +68,20 @@ def main(argv: list[str] | None = None) -> int:
     if name not in SUBCOMMANDS:
         print(f"gaitkeeper: unknown command '{name}' (commands: {', '.join(SUBCOMMANDS)})", file=sys.stderr)
         return 2
+    from gaitkeeper.errors import EXIT_INTERRUPTED, EXIT_USAGE, GaitkeeperError
+
     try:
         entry = resolve(name)
         if entry is None:
-            issue = SUBCOMMANDS[name][2]
-            print(f"gaitkeeper: '{name}' is not available yet (it arrives with issue {issue})", file=sys.stderr)
-            return 2
+            print(f"gaitkeeper: '{name}' is not part of this installation", file=sys.stderr)
+            return EXIT_USAGE
         return int(entry(rest, f"gaitkeeper {name}") or 0)
+    except GaitkeeperError as exc:  # the family: its own message and exit status (errors.py)
+        print(exc.render(f"gaitkeeper {name}"), file=sys.stderr)
+        return exc.exit_status
     except KeyboardInterrupt:
         print("gaitkeeper: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
     except BrokenPipeError:
         return 0
     except Exception as exc:  # noqa: BLE001 - last line of defence: never a traceback

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from gaitkeeper import fileio
 
 
 def _parser(prog: str, description: str) -> argparse.ArgumentParser:
@@ -33,8 +34,7 @@ def policy_main(argv: list[str], prog: str) -> int:
     if args.emit:
         path = Path(args.emit)
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_text(text, encoding="utf-8")
+            fileio.write_text(path, text)
         except OSError as exc:
             print(f"{path}: error: cannot write: {exc.strerror or exc}", file=sys.stderr)
             return 1

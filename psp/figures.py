@@ -23,6 +23,7 @@ from psp import constants as K
 from psp.keyframe import DiscreteAction, Foot
 from psp.trajectory import Trajectory, plan
 from psp.viability import ViabilityMap, fig5_maps
+from gaitkeeper import fileio
 
 _META = {"Software": None}
 
@@ -67,7 +68,7 @@ def fig4(out: Path) -> list[Path]:
     ax.set_title("Fig. 4a: steering walk, footholds and local frames (red)")
     ax.legend(loc="lower left")
     paths.append(out / "fig4a_steering_topview.png")
-    fig.savefig(paths[-1], dpi=110, metadata=_META)
+    _save(fig, paths[-1])
     plt.close(fig)
 
     # phase portraits of the previous, current and next step around the first turn step
@@ -99,7 +100,7 @@ def fig4(out: Path) -> list[Path]:
         ax.set_title(title)
         ax.legend(loc="upper left", fontsize=8)
         paths.append(out / name)
-        fig.savefig(paths[-1], dpi=110, metadata=_META)
+        _save(fig, paths[-1])
         plt.close(fig)
     return paths
 
@@ -127,7 +128,7 @@ def fig5(out: Path) -> list[Path]:
         ax.set_title(f"Fig. 5{panel}: viable right steering on the right foot")
         ax.legend(fontsize=8)
         paths.append(out / name)
-        fig.savefig(paths[-1], dpi=110, metadata=_META)
+        _save(fig, paths[-1])
         plt.close(fig)
     return paths
 
@@ -137,3 +138,9 @@ def write_all(out: Path | str) -> list[Path]:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     return fig4(out) + fig5(out)
+
+
+def _save(fig, path) -> None:
+    """Save ``fig`` to ``path`` atomically (``gaitkeeper.fileio``)."""
+    with fileio.replacing(path) as tmp:
+        fig.savefig(tmp, dpi=110, metadata=_META)

@@ -30,6 +30,7 @@ from psp.keyframe import ApexState, DiscreteAction, Foot, KeyframeAction
 from psp.pendulum import propagate
 from psp.policy import KeyframePolicy, standing_state
 from psp.transition import Transition, transition
+from gaitkeeper.errors import GaitkeeperError
 
 Array = NDArray[np.float64]
 
@@ -37,7 +38,7 @@ Array = NDArray[np.float64]
 STAND_HOLD_TIME = 0.5
 
 
-class InfeasibleStep(ValueError):
+class InfeasibleStep(GaitkeeperError, ValueError):
     """The keyframe policy found no viable transition for step ``index``; ``reason`` says why."""
 
     def __init__(self, index: int, reason: str):
@@ -128,10 +129,6 @@ class Trajectory:
     headings: Array
     states: tuple[ApexState, ...]
     actions: tuple[KeyframeAction, ...]
-
-
-def _rot(theta: Array) -> tuple[Array, Array]:
-    return np.cos(theta), np.sin(theta)
 
 
 def plan(actions: Sequence[DiscreteAction | KeyframeAction], start: ApexState | None = None,

@@ -2,7 +2,7 @@
 
 The committed automaton (``automata/<stem>.gka``, written by ``gaitkeeper synth``) is used when
 its header's hash equals the hash of the spec compiled now; otherwise the spec is synthesized
-again (``compiler.synth``), so the simulator never runs a stale strategy.
+again (``synthesis.synth``), so the simulator never runs a stale strategy.
 """
 
 from __future__ import annotations
@@ -12,10 +12,11 @@ import io
 import sys
 from pathlib import Path
 
-from compiler.automata import EXTENSION, Automaton, read_automaton
+from synthesis import EXTENSION, Automaton, read_automaton
+from gaitkeeper.errors import SimulationError
 
 
-class AutomatonUnavailable(Exception):
+class AutomatonUnavailable(SimulationError):
     """The spec could not be synthesized (error or unrealizable); the message says why."""
 
 
@@ -25,7 +26,7 @@ def automaton_path(spec: str | Path) -> Path:
 
 def current_hash(spec: str | Path) -> str:
     """sha256 of the spec's .slugsin as compiled now (the automaton header's ``slugsin-sha256``)."""
-    from compiler.automata.loading import load_spec
+    from synthesis.loading import load_spec
 
     return load_spec(Path(spec)).sha256
 
@@ -37,7 +38,7 @@ def ensure_automaton(spec: str | Path, quiet: bool = False) -> Automaton:
         automaton = read_automaton(path)
         if automaton.slugsin_sha256 == current_hash(spec):
             return automaton
-    from compiler.synth import synth_main
+    from synthesis.synth import synth_main
 
     err = io.StringIO()
     with contextlib.redirect_stderr(err if quiet else sys.stderr):

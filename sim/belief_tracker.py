@@ -21,9 +21,10 @@ from dataclasses import dataclass
 
 from compiler.belief import Belief, BeliefModel
 from compiler.maps import Cell
+from gaitkeeper.errors import GaitkeeperError
 
 
-class AssumptionBreak(Exception):
+class AssumptionBreak(GaitkeeperError):
     """The environment moved in a way the spec's assumptions forbid; ``assumption`` names it."""
 
     def __init__(self, assumption: str, detail: str):

@@ -13,6 +13,7 @@ import os
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from typing import Callable
+from gaitkeeper import fileio
 
 REQUIRED_KEYS = ("collisions", "violations", "assumption_breaks", "goal_visits")
 
@@ -77,6 +78,5 @@ def run_campaign(episode: Callable[[int], dict], seeds: list[int], workers: int 
 
 def write_summary(path, episodes: list[dict], summary: dict, config: dict) -> None:
     """Write the campaign JSON (config, summary, per-episode results), deterministic."""
-    with open(path, "w", encoding="utf-8") as fh:
-        json.dump({"config": config, "summary": summary, "episodes": episodes}, fh, indent=1, sort_keys=True)
-        fh.write("\n")
+    fileio.write_text(path, json.dumps({"config": config, "summary": summary, "episodes": episodes},
+                                       indent=1, sort_keys=True) + "\n")

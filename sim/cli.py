@@ -8,6 +8,7 @@ import json
 import os
 import sys
 from pathlib import Path
+from gaitkeeper import fileio
 
 DEFAULT_SPEC = "specs/pickup.ltl"
 DEFAULT_ACTION_SPEC = "specs/action.ltl"
@@ -139,6 +140,8 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     p.add_argument("--steps", type=int, default=SIM_STEPS, help=f"navigation steps (default {SIM_STEPS})")
     p.add_argument("--out", default="build/sim", help="output folder (default build/sim)")
     p.add_argument("--no-video", action="store_true", help="checks and figures only")
+    p.add_argument("--no-cassie", action="store_true",
+                   help="plan and figures only: no Cassie model, no MuJoCo checks, no video")
     args = p.parse_args(argv)
     if args.steps < 1:
         p.error("--steps must be positive")
@@ -162,7 +165,8 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
           f"{motion['duration']:.0f} s of walking in {planned:.1f} s", file=sys.stderr)
     from sim.render import render_run
 
-    rendered = render_run(plan, terrain, out, video=not args.no_video, progress=True)
+    rendered = render_run(plan, terrain, out, video=not (args.no_video or args.no_cassie), progress=True,
+                          cassie=not args.no_cassie)
     nav_summary = run.summary()
     metrics = {
         "spec": args.spec, "action_spec": action, "seed": args.seed, "obstacle": args.obstacle,
@@ -171,7 +175,7 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
         "files": {k: rendered.get(k) for k in ("video", "topdown", "trajectory", "checks_json")},
     }
     metrics_path = out / "metrics.json"
-    metrics_path.write_text(json.dumps(metrics, indent=1, sort_keys=True, default=str) + "\n")
+    fileio.write_text(metrics_path, json.dumps(metrics, indent=1, sort_keys=True, default=str) + "\n")
     for label, path in (("video", rendered.get("video")), ("top-down figure (Fig. 7)", rendered.get("topdown")),
                         ("3D figure (Fig. 8)", rendered.get("trajectory")), ("metrics", str(metrics_path))):
         if path:
@@ -183,4 +187,25 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     print(f"collisions={nav_summary['collisions'] + motion['continuous_collisions']} "
           f"violations={motion['violations']} assumption_breaks={nav_summary['assumption_breaks']} "
           f"goal_visits={nav_summary['goal_visits']} mujoco_ok={rendered['ok']}")
-    return 1 if bad or rendered["ok"] is False else 0
+    # The main job must not pass silently when it could not run: without Cassie (or without
+    # the video, when one was asked for) the run fails and names the fix, unless --no-cassie
+    # or --no-video said so on purpose.
+    missing = _missing_main_job(rendered["skipped"], args)
+    for line in missing:
+        print(f"{prog}: error: {line}", file=sys.stderr)
+    return 1 if bad or rendered["ok"] is False or missing else 0
+
+
+def _missing_main_job(skipped: list[str], args) -> list[str]:
+    """What the run was asked for but could not do, each with the fix (empty when all ran)."""
+    problems = []
+    for reason in skipped:
+        if reason.startswith("Cassie:") and not args.no_cassie:
+            problems.append(f"{reason}; point MENAGERIE_ROOT at a mujoco-menagerie checkout (or "
+                            "`pip install mujoco-menagerie`), or pass --no-cassie to skip Cassie")
+        elif reason.startswith("video:") and not (args.no_video or args.no_cassie) \
+                and "no Cassie model" not in reason:
+            problems.append(f"{reason}; headless rendering needs EGL or OSMesa (`apt-get install libegl1 "
+                            "libegl-mesa0 libgl1-mesa-dri libosmesa6`, MUJOCO_GL=egl or osmesa), or pass "
+                            "--no-video")
+    return problems

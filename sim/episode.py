@@ -18,7 +18,7 @@ from sim.obstacle import ObstaclePolicy
 
 @lru_cache(maxsize=4)
 def _loaded(spec: str, automaton: str):
-    from compiler.automata import read_automaton
+    from synthesis import read_automaton
 
     return load_mission(spec), read_automaton(automaton)
 

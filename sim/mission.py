@@ -20,6 +20,7 @@ from pathlib import Path
 from compiler.belief import BeliefModel
 from compiler.maps import CARDINAL, Cell, GridMap
 from compiler.structured import StructuredSpec
+from gaitkeeper.errors import GaitkeeperError
 
 #: Navigation actions by name -> the direction they move the robot (None: stop).  A spec may
 #: name the moves ``north`` ... or ``go_north`` ...
@@ -31,7 +32,7 @@ def _is_action_domain(names: set[str]) -> bool:
         and {NAV_ACTIONS[n] for n in names} == {None, *CARDINAL}
 
 
-class MissionError(Exception):
+class MissionError(GaitkeeperError):
     """The spec does not have the shape the simulator needs (one line, names the spec)."""
 
 

@@ -2,7 +2,7 @@
 
 When the navigation automaton has no successor for the environment's move, the move violates
 the environment's safety assumptions (the automaton covers every allowed move; the verifier of
-``compiler/automata`` checks that).  :class:`AssumptionMonitor` finds which ``assume always``
+``synthesis`` checks that).  :class:`AssumptionMonitor` finds which ``assume always``
 clause it is, by evaluating the spec's structured ``[ENV_TRANS]`` clauses in the integer
 semantics of ``compiler.structured.evaluate``, and reports the clause's source location.
 """

@@ -28,9 +28,10 @@ from pathlib import Path
 
 import numpy as np
 
-from compiler.automata import Automaton
+from synthesis import Automaton
 from compiler.maps import CARDINAL
 from compiler.structured import Scope, StructuredSpec, evaluate, parse_formula
+from gaitkeeper.errors import SimulationError
 
 #: The action spec's inputs held fixed during one play (documented at the top of specs/action.ltl).
 REQUEST, FROM, TERRAIN, OFFSET = "request", "from", "terrain", "offset"
@@ -45,7 +46,7 @@ YAW_OF = {d: h * math.pi / 8 for d, h in HEADING_OF.items()}
 MAX_KEYFRAMES = 80
 
 
-class ActionGameError(Exception):
+class ActionGameError(SimulationError):
     """The action automaton could not realise a navigation move (the message says which)."""
 
 
@@ -122,7 +123,7 @@ class ActionGame:
     def load(cls, spec_path: str | Path, automaton: Automaton) -> "ActionGame":
         """The game of ``spec_path`` (compiled now) with its ``automaton``; checks the vocabulary."""
         from compiler.api import compile_spec
-        from compiler.lowering import sha256_text
+        from compiler.symbols import sha256_text
 
         compiled = compile_spec(spec_path)
         if automaton.slugsin_sha256 != sha256_text(compiled.slugsin_text):
@@ -372,7 +373,7 @@ class MotionLayer:
 
     @classmethod
     def load(cls, action_spec: str | Path) -> "MotionLayer":
-        from compiler.automata import read_automaton
+        from synthesis import read_automaton
         from sim.automata_io import automaton_path
 
         return cls(ActionGame.load(action_spec, read_automaton(automaton_path(action_spec))))

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from compiler.automata import Automaton
+from synthesis import Automaton
 from compiler.maps import Cell
 from sim.belief_tracker import AssumptionBreak, BeliefTracker
 from sim.mission import NAV_ACTIONS, Mission

@@ -29,6 +29,7 @@ from typing import Callable
 import numpy as np
 
 from sim.plan import LEFT, CoarseState, MotionPlan, Terrain, plan_to_dict, terrain_to_dict
+from gaitkeeper import fileio
 
 VIDEO_NAME = "cassie.mp4"
 TOPDOWN_NAME = "topdown.png"
@@ -214,41 +215,42 @@ def render_video(world, anim, path: Path, *, width: int = 640, height: int = 480
             for i in range(0, frames, chunk)]
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    writer = imageio_ffmpeg.write_frames(
-        str(path), (width, height), fps=fps, codec="libx264", pix_fmt_out="yuv420p",
-        macro_block_size=8, ffmpeg_log_level="error",
-        output_params=["-threads", "1", "-preset", "veryfast", "-crf", "23",
-                       "-fflags", "+bitexact", "-flags:v", "+bitexact", "-map_metadata", "-1"])
-    writer.send(None)
-    start = time.perf_counter()
-    done = 0
-    init = (terrain_to_dict(world.terrain), str(world.cassie_xml), (width, height), backend, shadows)
-    ctx = mp.get_context("spawn")
-    # spawned children read MUJOCO_GL when they first import mujoco, which may happen before
-    # _worker_init runs (when they re-import the parent's main module), so set it in the
-    # environment they inherit
-    saved = {k: os.environ.get(k) for k in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
-    os.environ["MUJOCO_GL"] = os.environ["PYOPENGL_PLATFORM"] = backend
-    # ProcessPoolExecutor (not multiprocessing.Pool): a worker that dies raises
-    # BrokenProcessPool here instead of being respawned forever.
-    with ProcessPoolExecutor(max(1, workers), mp_context=ctx, initializer=_worker_init, initargs=init) as pool:
-        try:
-            for images in pool.map(_render_chunk, jobs):
-                for img in images:
-                    writer.send(img)
-                done += len(images)
-                if progress is not None:
-                    progress(done, frames)
-        except BrokenProcessPool as exc:
-            writer.close()
-            raise RuntimeError(f"a rendering process died ({exc})") from None
-        finally:
-            for k, v in saved.items():
-                if v is None:
-                    os.environ.pop(k, None)
-                else:
-                    os.environ[k] = v
-    writer.close()
+    with fileio.replacing(path) as tmp:  # a killed run leaves no half video
+        writer = imageio_ffmpeg.write_frames(
+            str(tmp), (width, height), fps=fps, codec="libx264", pix_fmt_out="yuv420p",
+            macro_block_size=8, ffmpeg_log_level="error",
+            output_params=["-threads", "1", "-preset", "veryfast", "-crf", "23",
+                           "-fflags", "+bitexact", "-flags:v", "+bitexact", "-map_metadata", "-1"])
+        writer.send(None)
+        start = time.perf_counter()
+        done = 0
+        init = (terrain_to_dict(world.terrain), str(world.cassie_xml), (width, height), backend, shadows)
+        ctx = mp.get_context("spawn")
+        # spawned children read MUJOCO_GL when they first import mujoco, which may happen before
+        # _worker_init runs (when they re-import the parent's main module), so set it in the
+        # environment they inherit
+        saved = {k: os.environ.get(k) for k in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
+        os.environ["MUJOCO_GL"] = os.environ["PYOPENGL_PLATFORM"] = backend
+        # ProcessPoolExecutor (not multiprocessing.Pool): a worker that dies raises
+        # BrokenProcessPool here instead of being respawned forever.
+        with ProcessPoolExecutor(max(1, workers), mp_context=ctx, initializer=_worker_init, initargs=init) as pool:
+            try:
+                for images in pool.map(_render_chunk, jobs):
+                    for img in images:
+                        writer.send(img)
+                    done += len(images)
+                    if progress is not None:
+                        progress(done, frames)
+            except BrokenProcessPool as exc:
+                writer.close()
+                raise RuntimeError(f"a rendering process died ({exc})") from None
+            finally:
+                for k, v in saved.items():
+                    if v is None:
+                        os.environ.pop(k, None)
+                    else:
+                        os.environ[k] = v
+        writer.close()
     seconds = time.perf_counter() - start
     return {"path": str(path), "frames": frames, "fps": fps, "speedup": speedup, "backend": backend,
             "size": [width, height], "seconds": seconds, "seconds_per_frame": seconds / frames}
@@ -276,7 +278,8 @@ def _pyplot():
 def _save(fig, path: Path) -> str:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120, metadata={"Software": None}, bbox_inches="tight")
+    with fileio.replacing(path) as tmp:
+        fig.savefig(tmp, dpi=120, metadata={"Software": None}, bbox_inches="tight")
     return str(path)
 
 
@@ -456,14 +459,16 @@ def trajectory_figure(terrain: Terrain, plan: MotionPlan, path: Path, *, anim=No
 def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool = True,
                ik_options=None, width: int = 640, height: int = 480, fps: float = 15.0,
                max_frames: int = 450, workers: int = 2, cassie_xml: Path | None = None,
-               snapshot: CoarseState | None = None, shadows: bool = False, progress: bool = False) -> dict:
+               snapshot: CoarseState | None = None, shadows: bool = False, progress: bool = False,
+               cassie: bool = True) -> dict:
     """Turn a plan into checks and pictures under ``out_dir`` (contract C6).
 
     Reads: ``plan`` and ``terrain`` (``sim/plan.py``); ``video``: also render the MP4 (the slow
     part); ``ik_options``: :class:`sim.cassie.IKOptions`; video size, ``fps``, ``max_frames``,
     ``workers`` and ``shadows`` as in :func:`render_video`; ``cassie_xml`` (default: from the menagerie);
     ``snapshot``: the coarse decision the top-down figure shows (default :func:`pick_snapshot`);
-    ``progress``: show tqdm bars on stderr.
+    ``progress``: show tqdm bars on stderr; ``cassie``: False skips the Cassie model (and so
+    the IK checks and the video) on purpose.
     Writes ``topdown.png`` (Fig. 7), ``trajectory3d.png`` (Fig. 8), ``mujoco_checks.json``
     (the IK checks, keys sorted; no timings, so the file is deterministic) and, when ``video`` and a GL backend exist,
     ``cassie.mp4``.
@@ -481,6 +486,8 @@ def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool
     anim = world = None
     bars = _progress_bars(progress)
     try:
+        if not cassie:
+            raise ModelUnavailable("not loaded (--no-cassie)")
         start = time.perf_counter()
         world = build_world(terrain, cassie_xml, offscreen=(width, height))
         result["timing"]["build_world_s"] = time.perf_counter() - start
@@ -513,7 +520,7 @@ def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool
     payload = {"checks": result["checks"], "ok": result["ok"], "skipped": result["skipped"],
                "com_offset": None if anim is None else anim.com_offset,
                "frames": None if anim is None else len(anim.times)}
-    checks_path.write_text(json.dumps(payload, indent=2, sort_keys=True) + "\n")
+    fileio.write_text(checks_path, json.dumps(payload, indent=2, sort_keys=True) + "\n")
     result["checks_json"] = str(checks_path)
     return result
 
@@ -587,8 +594,8 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     res = render_run(plan, terrain, out, video=not args.no_video, shadows=args.shadows, progress=True)
     if args.plan is None:
-        (out / "plan.json").write_text(json.dumps(plan_to_dict(plan), sort_keys=True) + "\n")
-        (out / "terrain.json").write_text(json.dumps(terrain_to_dict(terrain), sort_keys=True) + "\n")
+        fileio.write_text(out / "plan.json", json.dumps(plan_to_dict(plan), sort_keys=True) + "\n")
+        fileio.write_text(out / "terrain.json", json.dumps(terrain_to_dict(terrain), sort_keys=True) + "\n")
     for key in ("video", "topdown", "trajectory", "checks_json"):
         if res.get(key):
             print(f"{key}: {res[key]}")

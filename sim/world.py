@@ -35,6 +35,7 @@ import numpy as np
 
 from sim.menagerie import cassie_model_path
 from sim.plan import Terrain
+from gaitkeeper.errors import SimulationError
 
 PREFIX = "cassie/"
 FEET = ("left", "right")
@@ -44,7 +45,7 @@ FOOT_RADIUS = 0.02
 _TERRAIN_AFFINITY = 7  # collides with Cassie's contype bits 1 (pelvis), 2 (left), 4 (right)
 
 
-class ModelUnavailable(RuntimeError):
+class ModelUnavailable(SimulationError):
     """No Cassie model can be had (no ``MENAGERIE_ROOT``, no cache, no internet)."""
 
 

@@ -87,14 +87,6 @@ class CellType(Type):
         return f"cell of {self.map_name}"
 
 
-@dataclass(eq=False)
-class SetType(Type):
-    elem: Type
-
-    def describe(self) -> str:
-        return "set"
-
-
 def same_family(a: Type, b: Type) -> bool:
     """Can values of ``a`` and ``b`` be compared with ``=``?"""
     if isinstance(a, IntType) and isinstance(b, IntType):

@@ -19,11 +19,11 @@ from __future__ import annotations
 import itertools
 import json
 
-from compiler.automata import canonical as _canonical
-from compiler.automata.loading import from_slugsin_text
-from compiler.automata.model import from_slugs_json
-from compiler.automata.strategy import mark_initial
-from compiler.slugsin_reader import TRUE, SlugsinSpec, evaluate
+from synthesis import canonical as _canonical
+from synthesis.loading import from_slugsin_text
+from synthesis.model import from_slugs_json
+from synthesis.strategy import mark_initial
+from synthesis.slugsin_reader import TRUE, SlugsinSpec, evaluate
 
 
 def _all(clauses, env) -> bool:

@@ -9,13 +9,13 @@ import random
 import pytest
 from automata_support import ARBITER, COUNTER, REQ_GRANT, good_automaton, synthesize
 
-from compiler.automata.canonical import (canonicalize, minimise, parse_automaton, radix_number, read_automaton,
+from synthesis.canonical import (canonicalize, minimise, parse_automaton, radix_number, read_automaton,
                                          with_bits, write_automaton, write_text)
-from compiler.automata.loading import from_slugsin_text
-from compiler.automata.model import Automaton, VarInfo, variables_from_bits
-from compiler.automata.strategy import decode_strategy
-from compiler.automata.verify import verify
-from compiler.diagnostics import SpecError
+from synthesis.loading import from_slugsin_text
+from synthesis.model import Automaton, VarInfo, variables_from_bits
+from synthesis.strategy import decode_strategy
+from synthesis.verify import verify
+from synthesis.model import AutomatonSyntaxError
 
 
 def _renumber(strategy: str, seed: int) -> str:
@@ -105,7 +105,7 @@ def test_stepping_api_for_the_executor():
 def test_malformed_files_give_located_errors(bad, message):
     head = ("format gaitkeeper-automaton/1\nspec t\nslugsin-sha256 -\ninput r1 bool\ninput r2 bool\n"
             "output g1 bool\noutput g2 bool\nstates 1 transitions 1\ninitial 0\n")
-    with pytest.raises(SpecError) as err:
+    with pytest.raises(AutomatonSyntaxError) as err:
         parse_automaton(head + bad, "x.gka")
     hits = [d for d in err.value.diagnostics if message in d.message]
     assert hits and hits[0].path == "x.gka" and hits[0].line == 10 and hits[0].column >= 1
@@ -155,7 +155,7 @@ def test_variables_inferred_from_slugs_bit_names():
 def test_with_bits_rejects_other_variables():
     _, aut = good_automaton(ARBITER)
     other = variables_from_bits(["r1", "r3"], ["g1", "g2"])
-    from compiler.automata.model import AutomatonError
+    from synthesis.model import AutomatonError
 
     with pytest.raises(AutomatonError):
         with_bits(aut, other)

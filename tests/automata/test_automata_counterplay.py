@@ -1,4 +1,4 @@
-"""The summary play of a counterstrategy (compiler/automata/counterplay.py): a real play of
+"""The summary play of a counterstrategy (synthesis/counterplay.py): a real play of
 the counterstrategy (every step a listed transition), a cycle that repeats and never meets
 the goal of its rank, or a finite play into a deadlock; deterministic and short."""
 
@@ -9,11 +9,11 @@ from pathlib import Path
 
 import pytest
 
-from compiler.automata.counterplay import frontier_deadlock, lasso, summary, trap_step
-from compiler.automata.loading import from_slugsin_text
-from compiler.automata.strategy import parse_counterstrategy
-from compiler.slugsin_reader import evaluate
-from compiler.synth import OUR_SLUGS, synth_main
+from synthesis.counterplay import frontier_deadlock, lasso, summary, trap_step
+from synthesis.loading import from_slugsin_text
+from synthesis.strategy import parse_counterstrategy
+from synthesis.slugsin_reader import evaluate
+from synthesis.synth import OUR_SLUGS, synth_main
 
 HERE = Path(__file__).resolve().parent
 TOGGLE = HERE / "toggle_unrealizable.slugsin"  # a toggles, x' = a' & b', goals !x and x

@@ -6,9 +6,9 @@ import dataclasses
 
 from automata_support import ARBITER, REQ_GRANT, good_automaton
 
-from compiler.automata.canonical import canonicalize, minimise
-from compiler.automata.diff import diff
-from compiler.automata.model import Automaton, VarInfo
+from synthesis.canonical import canonicalize, minimise
+from synthesis.diff import diff
+from synthesis.model import Automaton, VarInfo
 
 
 def test_identical_and_renumbered_automata_have_no_difference():

@@ -8,9 +8,9 @@ import random
 
 import pytest
 
-from compiler.automata.residual import (count_models, evaluate_masks, residuals_by_state, restrict,
+from synthesis.residual import (count_models, evaluate_masks, residuals_by_state, restrict,
                                         restrict_all, uncovered_move)
-from compiler.slugsin_reader import FALSE, TRUE, conj, disj, evaluate, neg, var, xor
+from synthesis.slugsin_reader import FALSE, TRUE, conj, disj, evaluate, neg, var, xor
 
 BITS = ["a", "b", "c", "d", "e", "f"]
 

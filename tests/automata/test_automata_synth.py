@@ -12,9 +12,9 @@ from pathlib import Path
 import pytest
 from automata_support import ARBITER, COUNTER
 
-from compiler.automata.canonical import read_automaton
-from compiler.automata.cli import diff_main, verify_main
-from compiler.synth import OUR_SLUGS, synth_main
+from synthesis.canonical import read_automaton
+from synthesis.cli import diff_main, verify_main
+from synthesis.synth import OUR_SLUGS, synth_main
 
 HERE = Path(__file__).resolve().parent
 
@@ -33,7 +33,7 @@ import json, sys
 sys.path.insert(0, {here!r})
 sys.path.insert(0, {repo!r})
 from automata_support import synthesize
-from compiler.slugsin_reader import read_slugsin
+from synthesis.slugsin_reader import read_slugsin
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
 strategy = synthesize(read_slugsin(args[0]))
 if strategy is None:
@@ -116,7 +116,7 @@ def test_usage_and_input_errors(tmp_path, capsys):
     assert "invalid choice" in capsys.readouterr().err
     code, _, stderr = run([str(tmp_path / "missing.slugsin"), "--backend", "slugs", "--slugs",
                            fake_backend(tmp_path)], capsys)
-    assert code == 1 and stderr.count("\n") == 1 and "missing.slugsin" in stderr
+    assert code == 2 and stderr.count("\n") == 1 and "missing.slugsin" in stderr  # a missing input: 2
     code, _, stderr = run([write_spec(tmp_path, "x", ARBITER), "--backend", "slugs"], capsys)
     assert code == 1 and "--slugs PATH" in stderr
     bad = write_spec(tmp_path, "bad", "[INPUT]\na\n[SYS_TRANS]\n& a\n")
@@ -187,6 +187,18 @@ def test_diff_cli_reports_changed_decisions(tmp_path, capsys):
     assert diff_main([str(a), str(a)], "gaitkeeper diff") == 0
     assert "no behavioural difference" in capsys.readouterr().out
     assert diff_main([str(a), str(tmp_path / "nope.gka")], "gaitkeeper diff") == 2
+    capsys.readouterr()
+    # a real difference: the initial line keeps one initial state of two (or drops it)
+    lines = a.read_text().splitlines()
+    i = next(k for k, line in enumerate(lines) if line.startswith("initial"))
+    initial = lines[i].split()
+    lines[i] = " ".join(initial[:-1]) if len(initial) > 2 else "initial"
+    b = tmp_path / "b.gka"
+    b.write_text("\n".join(lines) + "\n")
+    assert diff_main([str(a), str(b)], "gaitkeeper diff") == 0  # computed: success (git's drivers need 0)
+    assert "no behavioural difference" not in capsys.readouterr().out
+    assert diff_main([str(a), str(b), "--exit-code"], "gaitkeeper diff") == 1
+    assert diff_main([str(a), str(a), "--exit-code"], "gaitkeeper diff") == 0
 
 
 REAL_SLUGS = os.environ.get("SLUGS")
@@ -264,7 +276,7 @@ def test_ltl_spec_through_the_compiler_with_cells_and_enums_by_name(tmp_path, ca
 def test_verify_cli_reads_a_raw_slugs_json_strategy(tmp_path, capsys):
     from automata_support import synthesize
 
-    from compiler.slugsin_reader import parse_slugsin
+    from synthesis.slugsin_reader import parse_slugsin
 
     spec = write_spec(tmp_path, "arbiter", ARBITER)
     strategy = tmp_path / "arbiter.json"
@@ -274,9 +286,9 @@ def test_verify_cli_reads_a_raw_slugs_json_strategy(tmp_path, capsys):
 
 
 def test_liveness_violations_cite_the_goal_in_the_source(tmp_path, capsys):
-    from compiler.automata.canonical import with_bits
-    from compiler.automata.loading import load_spec
-    from compiler.automata.verify import verify
+    from synthesis.canonical import with_bits
+    from synthesis.loading import load_spec
+    from synthesis.verify import verify
 
     spec_path = tmp_path / "corridor.ltl"
     spec_path.write_text(CORRIDOR)
@@ -308,7 +320,7 @@ def test_binary_automaton_files_give_a_located_error_not_a_crash(tmp_path, capsy
     assert verify_main([spec, str(raw)], "gaitkeeper verify") == 1
     err = capsys.readouterr().err
     assert err.startswith(f"{raw}:1:1: error: not UTF-8") and "internal error" not in err
-    assert diff_main([str(junk), str(junk)], "gaitkeeper diff") == 2
+    assert diff_main([str(junk), str(junk)], "gaitkeeper diff") == 1  # a bad automaton: 1, as everywhere
     err = capsys.readouterr().err
     assert err.startswith(f"{junk}:2:3: error:") and err.count("\n") == 1
     binary_spec = tmp_path / "junk.slugsin"

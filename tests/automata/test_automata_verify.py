@@ -9,9 +9,9 @@ import random
 import pytest
 from automata_support import ARBITER, COUNTER, REQ_GRANT, SPECS, good_automaton
 
-from compiler.automata.canonical import canonicalize, parse_automaton, with_bits, write_text
-from compiler.automata.model import Automaton
-from compiler.automata.verify import verify
+from synthesis.canonical import canonicalize, parse_automaton, with_bits, write_text
+from synthesis.model import Automaton
+from synthesis.verify import verify
 
 
 
@@ -119,7 +119,7 @@ def test_wide_inputs_are_not_enumerated_blindly():
     lines += [f"! ^ {x}' {x}" for x in ins[1:]]
     lines += ["[SYS_TRANS]", "! ^ y' x0'"]
     text = "\n".join(lines) + "\n"
-    from compiler.automata.loading import from_slugsin_text
+    from synthesis.loading import from_slugsin_text
 
     spec = from_slugsin_text(text, "wide.slugsin", "wide", None)
     vals = [tuple([False] * n + [False]), tuple([True] + [False] * (n - 1) + [True])]
@@ -149,8 +149,8 @@ def naive_safety_problems(spec, aut) -> set[tuple[str, str | None]]:
     reachable by allowed moves, every formula evaluated in full with the reader."""
     from itertools import product
 
-    from compiler.automata.model import state_bits
-    from compiler.slugsin_reader import evaluate
+    from synthesis.model import state_bits
+    from synthesis.slugsin_reader import evaluate
 
     s_spec = spec.slugsin
     ins = list(s_spec.inputs)
@@ -217,8 +217,8 @@ def naive_liveness_violated(spec, aut) -> bool:
     mutually reachable set avoiding goal j's transitions."""
     from itertools import product
 
-    from compiler.automata.model import state_bits
-    from compiler.slugsin_reader import TRUE, evaluate
+    from synthesis.model import state_bits
+    from synthesis.slugsin_reader import TRUE, evaluate
 
     s_spec = spec.slugsin
     env_g = list(s_spec.env_liveness) or [TRUE]

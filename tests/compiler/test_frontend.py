@@ -19,7 +19,7 @@ from compiler.cli import compile_main
 from compiler.diagnostics import SpecError
 from compiler.frontend import formula as fm
 from compiler.frontend.checker import check_file
-from compiler.slugsin_reader import evaluate, parse_slugsin
+from synthesis.slugsin_reader import evaluate, parse_slugsin
 
 REPO = Path(__file__).resolve().parents[2]
 FLAWED = sorted((REPO / "tests" / "flawed_specs").glob("*.ltl"))

@@ -2,7 +2,7 @@
 
 1. Random well-typed formulas over small domains: the source semantics (an evaluator built
    here alongside each generated formula, independent of the compiler) agrees with the lowered
-   .slugsin, evaluated with compiler/slugsin_reader.py, on every assignment of current and
+   .slugsin, evaluated with synthesis/slugsin_reader.py, on every assignment of current and
    next values.
 2. Fuzzing: random text and random mutations of a good spec never produce anything but a
    SpecError (no traceback, whatever the input).
@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, assume, given, settings, strategies as st
 
 from compiler.api import compile_spec
 from compiler.diagnostics import SpecError
-from compiler.slugsin_reader import evaluate, parse_slugsin
+from synthesis.slugsin_reader import evaluate, parse_slugsin
 from compiler.symbols import encode
 
 REPO = Path(__file__).resolve().parents[2]

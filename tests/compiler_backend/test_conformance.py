@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from compiler.slugsin_reader import parse_slugsin
+from synthesis.slugsin_reader import parse_slugsin
 
 # The corpus helpers live in the benchmark (bench/ is not a package on the test path).
 _BENCH = Path(__file__).resolve().parents[2] / "bench" / "bench_compiler.py"

@@ -15,9 +15,10 @@ from pathlib import Path
 
 import pytest
 
-from compiler.lowering import lower, sha256_text
-from compiler.slugsin_reader import evaluate as eval_slugsin
-from compiler.slugsin_reader import parse_slugsin
+from compiler.lowering import lower
+from compiler.symbols import sha256_text
+from synthesis.slugsin_reader import evaluate as eval_slugsin
+from synthesis.slugsin_reader import parse_slugsin
 from compiler.structured import SECTIONS, Scope, evaluate, parse_formula, read_structuredslugs
 from compiler.symbols import dumps, encode
 

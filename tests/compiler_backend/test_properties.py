@@ -4,7 +4,7 @@ Random well-typed formulas over small integer domains are generated here as tree
 as structuredslugs text (operator aliases, minimal or full parentheses), evaluated
 directly on the trees (the test's own evaluator: exact integers), and compared, for every
 assignment of the variables they mention, with the lowered slugsin evaluated by the
-independent C2 reader (compiler.slugsin_reader.evaluate) on the encoded bits.
+independent C2 reader (synthesis.slugsin_reader.evaluate) on the encoded bits.
 """
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 from compiler.lowering import lower
-from compiler.slugsin_reader import evaluate as eval_slugsin
-from compiler.slugsin_reader import parse_slugsin
+from synthesis.slugsin_reader import evaluate as eval_slugsin
+from synthesis.slugsin_reader import parse_slugsin
 from compiler.structured import Clause, Scope, StructuredSpec, Variable, evaluate, parse_formula
 from compiler.symbols import encode
 

@@ -6,7 +6,8 @@ import json
 
 import pytest
 
-from compiler.lowering import lower, sha256_text
+from compiler.lowering import lower
+from compiler.symbols import sha256_text
 from compiler.structured import Clause, StructuredSpec, Variable
 from compiler.symbols import decode, dumps, encode, read_symbols, symbols_path, write_symbols
 

@@ -22,10 +22,11 @@ def test_unknown_command_is_a_usage_error(capsys):
 
 
 def test_every_registered_entry_point_names_a_module_and_function():
-    for name, (target, text, issue) in cli.SUBCOMMANDS.items():
+    for name, (target, text) in cli.SUBCOMMANDS.items():
         module, sep, function = target.partition(":")
         assert sep == ":" and module and function.isidentifier(), name
-        assert text and issue > 0
+        assert text
+        assert callable(cli.resolve(name)), f"{name}: {target} does not exist"
 
 
 def test_console_script_runs_without_traceback():

@@ -36,9 +36,6 @@ class _FixedGame:
 
     terrain_values = ("flat",)
 
-    def __init__(self, actions):
-        self.actions = actions
-
     def __init__(self, actions, start=(39, 39), end=(65, 39)):
         self.actions, self.start, self.end = actions, start, end
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from compiler.automata import read_automaton
+from synthesis import read_automaton
 from sim.belief_tracker import AssumptionBreak
 from sim.mission import load_mission
 from sim.navigation import NavigationExecutor

@@ -6,7 +6,7 @@ what the synthesizer must read and decide: repeated sections in shuffled order, 
 and blank lines, empty or unsatisfiable initial conditions, safety clauses on both sides,
 liveness goals with primed bits, no goals at all, and memo buffers (``$``/``?``, nested).
 The generator builds formulas as small trees and writes them in SLUGS's prefix syntax;
-the meaning of the text is whatever compiler/slugsin_reader.py reads from it.
+the meaning of the text is whatever synthesis/slugsin_reader.py reads from it.
 
 ``mutate_to_error(rng, text)`` breaks one formula line of a game in one of the ways the
 format forbids, for the error-agreement test.

@@ -38,7 +38,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import cached_property
 
-from compiler.slugsin_reader import Formula, SlugsinSpec, TRUE
+from synthesis.slugsin_reader import Formula, SlugsinSpec, TRUE
 
 MAX_BITS = 12
 

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from compiler.slugsin_reader import parse_slugsin
+from synthesis.slugsin_reader import parse_slugsin
 
 from .games import random_game
 from .reference import ExplicitGame

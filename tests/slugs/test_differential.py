@@ -11,7 +11,7 @@ For every game (tests/slugs/games.py, seed ``SEED``, ``GAMES`` of them):
   the strategy written to a trailing OUTPUT file is the one printed on stdout;
 - an unrealizable game's ``--counterStrategy`` passes strategy_check.check_counterstrategy.
 Mutated games with one broken line must fail with exit status 1 and a one-line
-``file:line:`` error naming the line that compiler/slugsin_reader.py rejects.
+``file:line:`` error naming the line that synthesis/slugsin_reader.py rejects.
 
 The binary under test is ``slugs/build/slugs`` (``make test`` builds it first), or the one
 named by the environment variable ``SLUGS_UNDER_TEST`` (for running this harness against
@@ -30,7 +30,7 @@ from pathlib import Path
 import pytest
 
 from compiler.diagnostics import SpecError
-from compiler.slugsin_reader import parse_slugsin
+from synthesis.slugsin_reader import parse_slugsin
 
 from .games import mutate_to_error, random_game
 from .reference import ExplicitGame

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from compiler.slugsin_reader import parse_slugsin, read_slugsin
+from synthesis.slugsin_reader import parse_slugsin, read_slugsin
 
 from .reference import ExplicitGame, _var_table, solve
 

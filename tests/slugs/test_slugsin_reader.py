@@ -1,4 +1,4 @@
-"""Tests of compiler/slugsin_reader.py (contract C2) against hand-derived truth."""
+"""Tests of synthesis/slugsin_reader.py (contract C2) against hand-derived truth."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import random
 import pytest
 
 from compiler.diagnostics import SpecError
-from compiler.slugsin_reader import (
+from synthesis.slugsin_reader import (
     FALSE,
     TRUE,
     conj,

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
-from compiler.slugsin_reader import SlugsinSpec, evaluate
+from synthesis.slugsin_reader import SlugsinSpec, evaluate
 
 from .model import VarInfo
 from .strategy import CounterState, show_values

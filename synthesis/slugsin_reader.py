@@ -36,6 +36,7 @@ from dataclasses import dataclass
 from typing import Iterable, Mapping
 
 from compiler.diagnostics import Diagnostic, SpecError
+from gaitkeeper.errors import GaitkeeperError
 
 __all__ = [
     "Formula",
@@ -274,7 +275,7 @@ _SECTION_RULE = {
 }
 
 
-class _LineError(Exception):
+class _LineError(GaitkeeperError):
     def __init__(self, column: int, message: str):
         super().__init__(message)
         self.column = column

@@ -1,6 +1,6 @@
 """The independent verifier: is an automaton a winning strategy of a ``.slugsin`` spec?
 
-It reads the spec only through :mod:`compiler.slugsin_reader` (contract C2) and never
+It reads the spec only through :mod:`synthesis.slugsin_reader` (contract C2) and never
 uses the synthesizer's code. The conditions are those of GR(1) realizability with SLUGS's
 default semantics (Bloem, Jobstmann, Piterman, Pnueli and Sa'ar, "Synthesis of
 Reactive(1) designs", JCSS 2012, section 2; SLUGS README for the section rules):
@@ -19,7 +19,7 @@ Reactive(1) designs", JCSS 2012, section 2; SLUGS README for the section rules):
    exists inside a strongly connected component).
 
 Condition 2 never enumerates 2^n inputs: ENV_TRANS is restricted by ``u``'s bits (see
-:mod:`compiler.automata.residual`) and split over the primed inputs only as far as its
+:mod:`synthesis.residual`) and split over the primed inputs only as far as its
 constraints need.
 """
 
@@ -31,7 +31,7 @@ from typing import Callable, Sequence
 
 import networkx as nx
 
-from compiler.slugsin_reader import TRUE, Formula, SlugsinSpec, evaluate
+from synthesis.slugsin_reader import TRUE, Formula, SlugsinSpec, evaluate
 
 from .model import Automaton, VarInfo, state_bits
 from .residual import Restrictor, count_models, evaluate_masks, restrict_all, uncovered_move
@@ -96,7 +96,7 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
            progress: Callable[[str], None] | None = None,
            sys_goal_origins: Sequence[str | None] = ()) -> Report:
     """Check that ``automaton`` (its variables carrying the slugsin bit names, e.g. from
-    :func:`compiler.automata.canonical.with_bits`) is a winning strategy for ``spec``.
+    :func:`synthesis.canonical.with_bits`) is a winning strategy for ``spec``.
 
     Returns a :class:`Report`; each violation names the state (its canonical label) and
     what fails in source terms. Stops collecting after ``max_reports`` violations of one

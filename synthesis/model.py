@@ -18,12 +18,15 @@ import re
 from dataclasses import dataclass, field
 from typing import Iterable, Mapping, Sequence
 
+from compiler.diagnostics import LocatedError
+from gaitkeeper.errors import AutomatonError  # noqa: F401  (re-exported: the family's automaton error)
+
 Value = int | bool
 
 
-class AutomatonError(Exception):
-    """A malformed automaton, symbol table or strategy. ``str(err)`` is one line
-    (prefixed by ``path:line:`` when the problem has a place in a file)."""
+class AutomatonSyntaxError(LocatedError, AutomatonError):
+    """A malformed ``.gka`` file: located diagnostics, shown with the line and a caret
+    (an :class:`AutomatonError`, not a spec error)."""
 
 
 @dataclass(frozen=True)
@@ -156,7 +159,7 @@ class Automaton:
     ``variables``: inputs then outputs (:class:`VarInfo`). ``values[i]``: the raw values of
     state ``i`` in that order (bools, ints). ``successors[i]``: indices of the possible next
     states, sorted. ``initial``: indices of the initial states. ``labels[i]``: the state's
-    name in the canonical file (empty until :func:`compiler.automata.canonical.canonicalize`).
+    name in the canonical file (empty until :func:`synthesis.canonical.canonicalize`).
     ``spec``/``slugsin_sha256``: the header (name and hash of the compiled spec).
 
     The executor steps it with :meth:`initial_state` and :meth:`successor`.
@@ -223,8 +226,6 @@ class Automaton:
     def input_values(self, state: int) -> tuple[Value, ...]:
         return self.values[state][: self.n_inputs]
 
-    def output_values(self, state: int) -> tuple[Value, ...]:
-        return self.values[state][self.n_inputs:]
 
     def _inputs_key(self, inputs: Mapping[str, object]) -> tuple[Value, ...]:
         ins = [v for v in self.variables if v.owner == "input"]

@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
-from compiler.slugsin_reader import SlugsinSpec, evaluate
+from synthesis.slugsin_reader import SlugsinSpec, evaluate
 
 from .loading import LoadedSpec
 from .model import Automaton, AutomatonError, VarInfo, from_slugs_json, state_bits

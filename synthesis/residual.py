@@ -19,7 +19,7 @@ from __future__ import annotations
 import itertools
 from typing import Mapping, Sequence
 
-from compiler.slugsin_reader import FALSE, TRUE, Formula, conj, disj, neg, variables_of, xor
+from synthesis.slugsin_reader import FALSE, TRUE, Formula, conj, disj, neg, variables_of, xor
 
 
 def restrict(formula: Formula, fixed: Mapping[str, bool], memo: dict | None = None) -> Formula:

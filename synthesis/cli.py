@@ -1,7 +1,10 @@
 """``gaitkeeper verify`` and ``gaitkeeper diff``.
 
-Exit status: verify 0 = a winning strategy, 1 = not winning or an error, 2 = usage;
-diff 0 = no behavioural difference, 1 = different, 2 = usage or error (as diff(1)).
+Exit statuses follow the table of ``gaitkeeper.errors``: verify 0 = a winning strategy,
+1 = not winning or a bad spec or automaton, 2 = usage or a missing input file; diff 0 = the
+difference was computed (whether or not there is one: git's diff drivers need that), 1 = a bad
+automaton, 2 = usage or a missing input file; ``diff --exit-code`` exits 1 when the automata
+differ, as ``git diff --exit-code`` does.
 """
 
 from __future__ import annotations
@@ -9,12 +12,12 @@ from __future__ import annotations
 import argparse
 import sys
 
-from compiler.diagnostics import SpecError
+from gaitkeeper.errors import GaitkeeperError, require_input
 
 from .canonical import canonicalize, read_automaton, read_text_file, with_bits
 from .diff import diff
 from .loading import load_spec
-from .model import AutomatonError
+
 from .strategy import decode_strategy
 from .verify import verify
 
@@ -30,8 +33,8 @@ class UsageParser(argparse.ArgumentParser):
 
 
 def _report_error(prog: str, exc: Exception) -> None:
-    if isinstance(exc, SpecError):
-        print(exc.render(), file=sys.stderr)
+    if isinstance(exc, GaitkeeperError):
+        print(exc.render(prog), file=sys.stderr)
     elif isinstance(exc, OSError):
         print(f"{exc.filename or prog}: error: {exc.strerror or exc}", file=sys.stderr)
     else:
@@ -53,6 +56,12 @@ def verify_main(argv: list[str], prog: str = "gaitkeeper verify") -> int:
     except SystemExit as exc:
         return int(exc.code or 0)
     try:
+        require_input(args.spec, "spec file")
+        require_input(args.automaton, "automaton file")
+    except GaitkeeperError as exc:
+        _report_error(prog, exc)
+        return exc.exit_status
+    try:
         spec = load_spec(args.spec)
         if args.automaton.endswith(".json"):  # a synthesizer's raw strategy (contract C1)
             aut = canonicalize(decode_strategy(read_text_file(args.automaton), spec, args.automaton))
@@ -64,7 +73,7 @@ def verify_main(argv: list[str], prog: str = "gaitkeeper verify") -> int:
                   "re-synthesize or pass --ignore-hash", file=sys.stderr)
             return 1
         aut = with_bits(aut, spec.variables)
-    except (SpecError, OSError, AutomatonError) as exc:
+    except (GaitkeeperError, OSError) as exc:
         _report_error(prog, exc)
         return 1
     report = verify(spec.slugsin, aut, max_reports=args.max_reports, sys_goal_origins=spec.sys_goal_origins)
@@ -81,16 +90,20 @@ def diff_main(argv: list[str], prog: str = "gaitkeeper diff") -> int:
     p.add_argument("old")
     p.add_argument("new")
     p.add_argument("--all", action="store_true", help="list every difference (default: 20 per kind)")
+    p.add_argument("--exit-code", action="store_true",
+                   help="exit 1 when the automata differ (as git diff --exit-code); default 0")
     try:
         args = p.parse_args(argv)
     except SystemExit as exc:
         return int(exc.code or 0)
     try:
+        require_input(args.old, "automaton file")
+        require_input(args.new, "automaton file")
         old = read_automaton(args.old)
         new = read_automaton(args.new)
-    except (SpecError, OSError) as exc:
+    except (GaitkeeperError, OSError) as exc:
         _report_error(prog, exc)
-        return 2
+        return exc.exit_status if isinstance(exc, GaitkeeperError) else 2
     rep = diff(old, new)
     print(rep.render(None if args.all else 20))
-    return 0 if rep.same else 1
+    return 1 if args.exit_code and not rep.same else 0

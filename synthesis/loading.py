@@ -11,8 +11,9 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from compiler.lowering import sha256_text  # the symbol table's slugsin_sha256 (C3), one definition
-from compiler.slugsin_reader import SlugsinSpec, parse_slugsin
+from compiler.symbols import sha256_text  # the symbol table's slugsin_sha256 (C3), one definition
+from compiler.diagnostics import SpecError
+from synthesis.slugsin_reader import SlugsinSpec, parse_slugsin
 
 from .canonical import read_text_file
 from .model import AutomatonError, VarInfo, variables_from_bits, variables_from_symbols
@@ -53,7 +54,7 @@ def load_spec(path: str | Path) -> LoadedSpec:
     (unreadable) or :class:`AutomatonError` (bad symbol table)."""
     p = Path(path)
     if p.suffix in SLUGSIN_SUFFIXES:
-        text = read_text_file(p, "a .slugsin spec")  # a binary file is a located error
+        text = read_text_file(p, "a .slugsin spec", SpecError)  # a binary file is a located error
         sym_path = p.with_name(p.stem + ".symbols.json")
         symbols = None
         if sym_path.is_file():

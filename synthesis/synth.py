@@ -28,22 +28,22 @@ import threading
 import time
 from pathlib import Path
 
-from compiler.automata.canonical import EXTENSION, canonicalize, minimise, write_text
-from compiler.automata.cli import UsageParser
-from compiler.automata.counterplay import summary as counterplay_summary
-from compiler.automata.loading import LoadedSpec, load_spec
-from compiler.automata.model import AutomatonError
-from compiler.automata.strategy import decode_strategy, parse_counterstrategy, render_counterstrategy
-from compiler.automata.verify import verify
-from compiler.diagnostics import SpecError
+from synthesis.canonical import EXTENSION, canonicalize, minimise, write_text
+from synthesis.cli import UsageParser
+from synthesis.counterplay import summary as counterplay_summary
+from synthesis.loading import LoadedSpec, load_spec
+from synthesis.model import AutomatonError
+from synthesis.strategy import decode_strategy, parse_counterstrategy, render_counterstrategy
+from synthesis.verify import verify
 from compiler.symbols import dumps as symbols_dumps
+from gaitkeeper.errors import EXIT_UNREALIZABLE, BackendError, GaitkeeperError, require_input
+from gaitkeeper import fileio
 
 REPO = Path(__file__).resolve().parent.parent
 OUR_SLUGS = REPO / "slugs" / "build" / "slugs"
-EXIT_UNREALIZABLE = 3
 
 
-class SynthError(Exception):
+class SynthError(BackendError):
     """An error of the pipeline (not of the spec): one line for the user."""
 
 
@@ -105,20 +105,18 @@ def _sha256_file(path: Path) -> str:
 
 
 def _tools_hash() -> str:
-    """Hash of the code that turns a strategy into the written automaton (so a change of
-    the canonical form re-runs the work)."""
+    """Hash of the code that turns a strategy into the written automaton: every module of
+    this package, the slugsin reader and the verifier included (so a change of the canonical
+    form, the decoding or the checks re-runs the work)."""
     h = hashlib.sha256()
-    here = Path(__file__).resolve().parent
-    for p in sorted((here / "automata").glob("*.py")) + [Path(__file__).resolve()]:
+    for p in sorted(Path(__file__).resolve().parent.glob("*.py")):
         h.update(p.name.encode())
         h.update(p.read_bytes())
     return h.hexdigest()
 
 
 def _write_if_changed(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if not path.is_file() or path.read_text(encoding="utf-8") != text:
-        path.write_text(text, encoding="utf-8")
+    fileio.write_if_changed(path, text)
 
 
 def _symbols_json(spec: LoadedSpec) -> str:
@@ -202,17 +200,15 @@ def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     except SystemExit as exc:
         return int(exc.code or 0)
     try:
+        require_input(args.spec, "spec file")
         return _synth(args, prog)
-    except SpecError as exc:
-        print(exc.render(), file=sys.stderr)
-        return 1
+    except GaitkeeperError as exc:
+        print(exc.render(prog), file=sys.stderr)
+        return exc.exit_status
     except BrokenPipeError:
         raise  # the dispatcher ends quietly
     except OSError as exc:
         print(f"{exc.filename or args.spec}: error: {exc.strerror or exc}", file=sys.stderr)
-        return 1
-    except (SynthError, AutomatonError) as exc:
-        print(f"{prog}: error: {exc}", file=sys.stderr)
         return 1
 
 
@@ -277,7 +273,7 @@ def _synth(args, prog: str) -> int:
         counter_raw = build / f"{stem}.counterstrategy.raw"
         _, ctext = run_backend(binary, ["--counterStrategy"], slugsin_path, None, progress,
                                "computing the counterstrategy")
-        counter_raw.write_text(ctext, encoding="utf-8")
+        fileio.write_text(counter_raw, ctext)
         try:
             cstates = parse_counterstrategy(ctext, spec.variables)
             rendered = render_counterstrategy(cstates, spec.variables, limit=None)
@@ -289,7 +285,7 @@ def _synth(args, prog: str) -> int:
             about = f"the environment wins; {rendered.strip()}\n"
         _write_if_changed(counter_path, rendered + "\n")
         _write_if_changed(summary_path, about)
-        stamp_path.write_text(json.dumps({"key": key, "verdict": verdict}, sort_keys=True, indent=2) + "\n")
+        fileio.write_text(stamp_path, json.dumps({"key": key, "verdict": verdict}, sort_keys=True, indent=2) + "\n")
         print(f"{spec_path}: unrealizable; {about}", end="")
         return EXIT_UNREALIZABLE
 
@@ -316,8 +312,8 @@ def _synth(args, prog: str) -> int:
     summary = f"{sizes}; verified in {report.seconds:.2f} s"
     if not aut.initial:  # realizable only because the environment cannot start (issue 3)
         summary += "; no initial state: the environment's initial condition is unsatisfiable"
-    stamp_path.write_text(json.dumps({"key": key, "verdict": verdict, "automaton": str(out_path),
-                                      "automaton_sha256": _sha256_file(out_path), "summary": summary},
-                                     sort_keys=True, indent=2) + "\n")
+    fileio.write_text(stamp_path, json.dumps({"key": key, "verdict": verdict, "automaton": str(out_path),
+                                              "automaton_sha256": _sha256_file(out_path), "summary": summary},
+                                             sort_keys=True, indent=2) + "\n")
     print(f"{spec_path}: realizable: {out_path}, {summary}")
     return 0

@@ -22,9 +22,10 @@ import re
 from collections import deque
 from typing import Sequence
 
-from compiler.diagnostics import Diagnostic, SpecError
+from compiler.diagnostics import Diagnostic
 
-from .model import Automaton, AutomatonError, Value, VarInfo
+from .model import Automaton, AutomatonError, AutomatonSyntaxError, Value, VarInfo
+from gaitkeeper import fileio
 
 FORMAT = "gaitkeeper-automaton/1"
 EXTENSION = ".gka"
@@ -189,9 +190,8 @@ def write_text(a: Automaton) -> str:
 
 
 def write_automaton(a: Automaton, path) -> None:
-    """Write :func:`write_text` of ``a`` to ``path``."""
-    with open(path, "w", encoding="utf-8", newline="\n") as fh:
-        fh.write(write_text(a))
+    """Write :func:`write_text` of ``a`` to ``path`` atomically (``gaitkeeper.fileio``)."""
+    fileio.write_text(path, write_text(a))
 
 
 class _Reader:
@@ -205,12 +205,12 @@ class _Reader:
 
     def fail(self) -> None:
         if self.diags:
-            raise SpecError(self.diags[:50], {self.path: self.text})
+            raise AutomatonSyntaxError(self.diags[:50], {self.path: self.text})
 
 
 def parse_automaton(text: str, path: str = "<automaton>") -> Automaton:
     """Read the canonical text format (as written by :func:`write_text`). Raises
-    :class:`SpecError` with ``path:line:col`` diagnostics on malformed input; checks that
+    :class:`AutomatonSyntaxError` with ``path:line:col`` diagnostics on malformed input; checks that
     every label matches its state's valuation and every successor exists."""
     r = _Reader(path, text)
     header: dict[str, str] = {}
@@ -353,8 +353,9 @@ def raw_col(text: str, lineno: int, token: str) -> int:
     return pos + 1 if pos >= 0 else 1
 
 
-def read_text_file(path, what: str = "an automaton file") -> str:
-    """The text of ``path`` as UTF-8. Raises :class:`SpecError` located at the first byte
+def read_text_file(path, what: str = "an automaton file", error=AutomatonSyntaxError) -> str:
+    """The text of ``path`` as UTF-8. Raises ``error`` (a located error class, by default
+    :class:`AutomatonSyntaxError`) located at the first byte
     that is not UTF-8 (binary or mis-encoded input is a user error, not a crash; the
     message asks whether the file is ``what``) and ``OSError`` if it cannot be read.
     Newlines are translated as by text-mode ``open`` (``\\r\\n`` and ``\\r`` become ``\\n``)."""
@@ -366,7 +367,7 @@ def read_text_file(path, what: str = "an automaton file") -> str:
         before = data[:exc.start]
         line = before.count(b"\n") + 1
         column = exc.start - (before.rfind(b"\n") + 1) + 1
-        raise SpecError([Diagnostic(str(path), line, column,
+        raise error([Diagnostic(str(path), line, column,
                                     f"not UTF-8 text (byte 0x{data[exc.start]:02x}); "
                                     f"is this {what}?")]) from None
     # newlines as text-mode open() reads them (universal newlines), so hashes and parses
@@ -376,7 +377,7 @@ def read_text_file(path, what: str = "an automaton file") -> str:
 
 def read_automaton(path) -> Automaton:
     """Read a canonical automaton file (the executor's entry point). Raises
-    :class:`SpecError` (located diagnostics) on malformed files, ``OSError`` if unreadable."""
+    :class:`AutomatonSyntaxError` (located diagnostics) on malformed files, ``OSError`` if unreadable."""
     return parse_automaton(read_text_file(path), str(path))
 
 
