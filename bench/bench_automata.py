@@ -1,4 +1,4 @@
-"""Automata benchmarks (issue 7): verifier speed and diff size, with baselines from the same run.
+"""Automata benchmarks (docs/automata.md): verifier speed and diff size, with baselines from the same run.
 
 1. Verifier: on corpus specs and the paper's coarse navigation spec, the independent
    verifier (restriction + bit-parallel checks) against the obvious baseline that evaluates ENV_TRANS and SYS_TRANS in full with the C2

@@ -13,7 +13,7 @@
    authors' published compilation (``Belief_Evasion_coarse_cdc_map.slugsin``).
 4. Speed: parse+lower of the paper's coarse spec (195 KB), best of 5 (wall and CPU time),
    against SLUGS's compiler on the same file in the same run when present, else beside the
-   1 s target of issue 4; the pass/fail check uses CPU time (the wall clock depends on the
+   1 s target of docs/bench.md; the pass/fail check uses CPU time (the wall clock depends on the
    machine's load).
 """
 

@@ -1,4 +1,4 @@
-"""Compile speed of .ltl specs (issue 4 target: specs/pickup.ltl in under 0.5 s).
+"""Compile speed of .ltl specs (target, docs/language.md "Speed": specs/pickup.ltl in under 0.5 s).
 
 For every bundled spec (specs/*.ltl, tests/specs/*.ltl): the best-of-3 time to check and
 expand it (frontend), to lower the result to slugsin (backend) and, as the baseline measured

@@ -1,4 +1,4 @@
-"""Benchmark of the bundled mission specs (issue 6) and the paper authors' own specs.
+"""Benchmark of the bundled mission specs (docs/belief.md) and the paper authors' own specs.
 
 For specs/pickup.ltl, specs/pickup_nobelief.ltl and specs/action.ltl: the number of belief
 values, the slugsin size, the synthesis time (CPU seconds of the synthesizer process, which is
@@ -8,7 +8,7 @@ explicit strategy (number of states).  For the authors' coarse and fine specs
 Ratios are printed against the authors' coarse navigation spec measured in the same run, and
 against a real SLUGS (``--slugs``) on the same slugsin when one is given.
 
-Targets (issue 6, 2-core machine): pickup under 5 s, action under 30 s of synthesis.
+Targets (docs/bench.md, 2-core machine): pickup under 5 s, action under 30 s of synthesis.
 """
 
 from __future__ import annotations

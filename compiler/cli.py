@@ -1,4 +1,4 @@
-"""``gaitkeeper compile SPEC -o OUT`` (issue 4).
+"""``gaitkeeper compile SPEC -o OUT`` (docs/language.md).
 
 SPEC is ``.ltl`` or ``.structuredslugs``; OUT's extension picks the output: ``.structuredslugs``
 (SLUGS's readable format) or ``.slugsin`` (plus the symbol table ``<stem>.symbols.json`` beside

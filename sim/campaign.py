@@ -1,4 +1,4 @@
-"""Many seeded episodes, on both cores, with a progress bar and a JSON summary (issue 8).
+"""Many seeded episodes, on both cores, with a progress bar and a JSON summary (docs/sim.md).
 
 ``run_campaign`` maps an episode function over seeds with a process pool. Each episode
 returns a JSON-able dict with at least ``collisions``, ``violations``, ``assumption_breaks``

@@ -1,4 +1,4 @@
-"""``gaitkeeper sim`` and ``gaitkeeper campaign`` (issue 8)."""
+"""``gaitkeeper sim`` and ``gaitkeeper campaign`` (docs/sim.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The MuJoCo terrain of a navigation mission, read off the spec's map (issue 8).
+"""The MuJoCo terrain of a navigation mission, read off the spec's map (docs/sim-mujoco.md).
 
 Cell ground heights come from the map's ``heights`` layer, static obstacles from its walls,
 goals from its ``pickup``/``dropoff`` cells.  A stair cell (``^``) joins two free neighbours on

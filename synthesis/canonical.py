@@ -1,4 +1,4 @@
-"""Canonical form of strategy automata: stable names, order and text (issue 7).
+"""Canonical form of strategy automata: stable names, order and text (docs/automata.md).
 
 State names are *content addressed*: a state's label is the mixed-radix number of its
 valuation (every variable's domain position, declaration order, inputs first, most

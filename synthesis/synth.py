@@ -1,6 +1,6 @@
 """``gaitkeeper synth SPEC``: compile, synthesize, decode, verify, write the automaton.
 
-Steps (issue 4, ``make synth``; formats in docs/automata.md):
+Steps (``make synth``; formats in docs/automata.md):
 
 1. compile SPEC (``compiler.compile_spec``, contract C3; a ``.slugsin`` is taken as is) and
    write ``build/<stem>.slugsin`` and ``build/<stem>.symbols.json``;
@@ -310,7 +310,7 @@ def _synth(args, prog: str) -> int:
     out_path.parent.mkdir(parents=True, exist_ok=True)
     _write_if_changed(out_path, write_text(aut))
     summary = f"{sizes}; verified in {report.seconds:.2f} s"
-    if not aut.initial:  # realizable only because the environment cannot start (issue 3)
+    if not aut.initial:  # realizable only because the environment cannot start (docs/slugs.md)
         summary += "; no initial state: the environment's initial condition is unsatisfiable"
     fileio.write_text(stamp_path, json.dumps({"key": key, "verdict": verdict, "automaton": str(out_path),
                                               "automaton_sha256": _sha256_file(out_path), "summary": summary},

@@ -1,5 +1,5 @@
 """The independent verifier accepts synthesized strategies and rejects every corruption
-that matters (issue 7 mutation tests), naming the state concerned."""
+that matters (the mutation tests of docs/automata.md), naming the state concerned."""
 
 from __future__ import annotations
 

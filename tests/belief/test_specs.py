@@ -1,4 +1,4 @@
-"""The bundled specs of issue 6: they compile, their belief variables stay small, and (when
+"""The bundled specs (docs/belief.md): they compile, their belief variables stay small, and (when
 slugs/build/slugs is built) pickup.ltl is realizable, pickup_nobelief.ltl is not, and pickup's
 win is not vacuous (with an impossible goal added it becomes unrealizable, so the robot cannot
 win by making assumption (c) fail).  action.ltl's synthesis (~20 s) is measured by

@@ -1,4 +1,4 @@
-"""Golden tests of the C++ synthesizer (slugs/build/slugs), issue 3.
+"""Golden tests of the C++ synthesizer (slugs/build/slugs), docs/slugs-testing.md.
 
 - ``cases/*.slugsin``: small hand-made specifications, one or more per section and flag. The
   expected outputs in ``expected/`` were derived by hand (the reasoning is in each case's
