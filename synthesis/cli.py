@@ -84,26 +84,104 @@ def verify_main(argv: list[str], prog: str = "gaitkeeper verify") -> int:
 
 
 def diff_main(argv: list[str], prog: str = "gaitkeeper diff") -> int:
-    """``gaitkeeper diff OLD NEW``: what changed in behaviour between two automata."""
-    p = UsageParser(prog=prog, description="Behavioural difference between two automata: reachable "
-                                       "valuations added or removed, decisions that changed.")
-    p.add_argument("old")
-    p.add_argument("new")
-    p.add_argument("--all", action="store_true", help="list every difference (default: 20 per kind)")
+    """``gaitkeeper diff OLD NEW`` (or git's seven external-diff arguments, see
+    :mod:`synthesis.gitdriver`): what changed in behaviour between two automata, grouped in
+    spec terms (:mod:`synthesis.review`)."""
+    p = UsageParser(prog=prog, description="Behavioural difference between two automata, grouped per robot "
+                    "cell (or situation), goal and belief value. Also git's external diff driver: "
+                    "gaitkeeper diff PATH OLD-FILE OLD-HEX OLD-MODE NEW-FILE NEW-HEX NEW-MODE.")
+    p.add_argument("files", nargs="+", metavar="OLD NEW", help="the two automata (or git's 7 arguments)")
+    p.add_argument("--specs", nargs=2, metavar=("OLD_SPEC", "NEW_SPEC"),
+                   help="the specs of the two automata: name the spec lines that changed and the goals")
+    p.add_argument("--format", choices=("text", "markdown", "json"), default="text",
+                   help="text (default), markdown (a pull-request comment) or json")
+    p.add_argument("--examples", type=int, default=3, metavar="N", help="examples per cell or situation (3)")
+    p.add_argument("--all", action="store_true", help="every example of every group")
+    p.add_argument("--png", metavar="OUT", help="also draw old and new decision maps side by side, changed "
+                   "cells highlighted (needs --specs, or specs found by the git driver)")
     p.add_argument("--exit-code", action="store_true",
                    help="exit 1 when the automata differ (as git diff --exit-code); default 0")
     try:
         args = p.parse_args(argv)
     except SystemExit as exc:
         return int(exc.code or 0)
+    from .gitdriver import parse_external
+
+    ext = parse_external(args.files) if len(args.files) != 2 else None
+    if ext is None and len(args.files) != 2:
+        p.print_usage(sys.stderr)
+        print(f"{prog}: error: expected OLD NEW, or git's 7 (or 9) external-diff arguments; "
+              f"got {len(args.files)} argument(s)", file=sys.stderr)
+        return 2
+    if args.examples < 0:
+        print(f"{prog}: error: --examples must be at least 0", file=sys.stderr)
+        return 2
+    old_path, new_path = (ext.old_file, ext.new_file) if ext else args.files
     try:
-        require_input(args.old, "automaton file")
-        require_input(args.new, "automaton file")
-        old = read_automaton(args.old)
-        new = read_automaton(args.new)
+        old = None if ext and ext.added else (require_input(old_path, "automaton file"), read_automaton(old_path))[1]
+        new = None if ext and ext.removed else (require_input(new_path, "automaton file"), read_automaton(new_path))[1]
+        ctx_old = ctx_new = None
+        notes: list[str] = []
+        if args.specs:
+            from .review import load_context
+
+            for path in args.specs:
+                require_input(path, "spec file")
+            ctx_old, ctx_new = load_context(args.specs[0]), load_context(args.specs[1])
+        elif ext is not None:
+            from .gitdriver import specs_for
+
+            ctx_old, ctx_new, notes = specs_for(ext, old, new)
     except (GaitkeeperError, OSError) as exc:
+        if ext is not None and not isinstance(exc, OSError):
+            return _driver_fallback(ext, exc, prog)
         _report_error(prog, exc)
         return exc.exit_status if isinstance(exc, GaitkeeperError) else 2
+    if ext is not None and (old is None or new is None):
+        aut = new if old is None else old
+        verb = "added" if old is None else "removed"
+        print(f"{ext.path}: automaton {verb}: spec {aut.spec}, {len(aut)} states, {aut.n_transitions()} "
+              f"transitions, slugsin-sha256 {aut.slugsin_sha256[:12]}")
+        return 1 if args.exit_code else 0
+    from .review import render_markdown, render_text, review, to_json
+
     rep = diff(old, new)
-    print(rep.render(None if args.all else 20))
+    title = f"gaitkeeper diff a/{ext.path} b/{ext.new_path or ext.path}" if ext else f"{old_path} -> {new_path}"
+    rv = review(old, new, rep, ctx_old, ctx_new, title=title)
+    rv.notes.extend(notes)
+    examples = None if args.all else args.examples
+    if args.format == "json":
+        import json
+
+        print(json.dumps(to_json(rv, examples), indent=2, sort_keys=True))
+    elif args.format == "markdown":
+        print(render_markdown(rv, examples), end="")
+    else:
+        print(render_text(rv, examples, None if args.all else 30))
+    if args.png:
+        from .decisions import diff_figure
+
+        try:
+            data = diff_figure(old, new, rv, ctx_old, ctx_new, args.png)
+        except GaitkeeperError as exc:
+            _report_error(prog, exc)
+            return exc.exit_status
+        print(f"{prog}: wrote {args.png} ({len(data['changed_cells'])} changed cells highlighted)", file=sys.stderr)
     return 1 if args.exit_code and not rep.same else 0
+
+
+def _driver_fallback(ext, exc: Exception, prog: str) -> int:
+    """As git's driver, an automaton that cannot be read (e.g. one with conflict markers)
+    still gets a diff: the error, then the plain text diff (git stops the whole diff on a
+    non-zero exit)."""
+    import difflib
+
+    _report_error(prog, exc)
+    texts = []
+    for f in (ext.old_file, ext.new_file):
+        try:
+            texts.append([] if f == "/dev/null" else open(f, encoding="utf-8", errors="replace").read().splitlines(True))
+        except OSError:
+            texts.append([])
+    sys.stdout.writelines(difflib.unified_diff(texts[0], texts[1], f"a/{ext.path}", f"b/{ext.new_path or ext.path}"))
+    return 0

@@ -31,6 +31,12 @@ class Change:
     inputs: str
     old: str | None
     new: str | None
+    #: the same in source terms, as tuples of shown values (variable order of the report's
+    #: ``names``): the state's valuation (() at the start), the next inputs, the two answers
+    at_values: tuple[str, ...] = ()
+    on_values: tuple[str, ...] = ()
+    old_values: tuple[str, ...] | None = None
+    new_values: tuple[str, ...] | None = None
 
     def __str__(self) -> str:
         at = self.where if self.where else "the start"
@@ -49,6 +55,12 @@ class DiffReport:
     removed: list[str] = field(default_factory=list)
     changes: list[Change] = field(default_factory=list)
     comparable: bool = True
+    #: variable names (inputs first) and the number of inputs, for reading the tuples below
+    names: list[str] = field(default_factory=list)
+    n_inputs: int = 0
+    #: ``added``/``removed`` as tuples of shown values, in the same order
+    added_values: list[tuple[str, ...]] = field(default_factory=list)
+    removed_values: list[tuple[str, ...]] = field(default_factory=list)
 
     @property
     def same(self) -> bool:
@@ -133,8 +145,11 @@ def diff(old: Automaton, new: Automaton) -> DiffReport:
         return " ".join(parts)
 
     ov, nv = set(shown_o), set(shown_n)
-    rep.added = [text(v) for v in sorted(nv - ov, key=_sort_key)]
-    rep.removed = [text(v) for v in sorted(ov - nv, key=_sort_key)]
+    rep.names, rep.n_inputs = names, k
+    rep.added_values = sorted(nv - ov, key=_sort_key)
+    rep.removed_values = sorted(ov - nv, key=_sort_key)
+    rep.added = [text(v) for v in rep.added_values]
+    rep.removed = [text(v) for v in rep.removed_values]
 
     def first_by_input(shown, states) -> dict:
         table: dict = {}
@@ -153,7 +168,9 @@ def diff(old: Automaton, new: Automaton) -> DiffReport:
             None if o is None else old.label(o), None if n is None else new.label(n), where,
             text(x, 0, k) or "(no inputs)",
             None if old_s is None else (text(shown_o[old_s][k:], k) or "(no outputs)"),
-            None if new_s is None else (text(shown_n[new_s][k:], k) or "(no outputs)")))
+            None if new_s is None else (text(shown_n[new_s][k:], k) or "(no outputs)"),
+            () if o is None else shown_o[o], tuple(x),
+            None if old_s is None else shown_o[old_s][k:], None if new_s is None else shown_n[new_s][k:]))
 
     start_o = first_by_input(shown_o, old.initial)
     start_n = first_by_input(shown_n, new.initial)
