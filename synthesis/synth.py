@@ -183,7 +183,12 @@ def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path | 
 
 def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     """``gaitkeeper synth SPEC [-o AUTOMATON] [--backend gaitkeeper|slugs] [--slugs PATH]
-    [--minimise] [--force] [--quiet]``. Exit 0 realizable, 3 unrealizable, 1 error, 2 usage."""
+    [--minimise] [--force] [--quiet]``. Exit 0 realizable, 3 unrealizable, 1 error, 2 usage.
+    ``gaitkeeper synth --check [SPEC...]`` checks committed automata instead (synthesis/staleness.py)."""
+    if "--check" in argv:
+        from synthesis.staleness import check_main
+
+        return check_main([a for a in argv if a != "--check"], f"{prog} --check")
     p = UsageParser(prog=prog, description="Compile, synthesize, decode and verify a strategy automaton.")
     p.add_argument("spec", help="the spec (.ltl, .structuredslugs or .slugsin)")
     p.add_argument("-o", "--output", help=f"the automaton to write (default automata/<stem>{EXTENSION})")
@@ -195,6 +200,8 @@ def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     p.add_argument("--build-dir", default="build", help="where intermediates go (default build/)")
     p.add_argument("--force", action="store_true", help="redo the work even if nothing changed")
     p.add_argument("--quiet", action="store_true", help="no progress messages")
+    p.add_argument("--check", action="store_true", help="check that automata/*.gka (or those of the SPECs given) "
+                   "match their specs instead of synthesizing; see 'gaitkeeper synth --check --help'")
     try:
         args = p.parse_args(argv)
     except SystemExit as exc:
