@@ -252,7 +252,7 @@ def _draw_panel(ax, dm: DecisionMap, panel: Panel) -> None:
     ax.set_title(panel.title, fontsize=7)
 
 
-def _legend(fig, highlight: bool) -> None:
+def _legend(fig, highlight: bool, wide: bool = True) -> None:
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
@@ -262,7 +262,7 @@ def _legend(fig, highlight: bool) -> None:
                Patch(facecolor="#d7ccc8", edgecolor="#bdbdbd", label="stairs")]
     if highlight:
         handles.append(Patch(facecolor="none", edgecolor="#ff6f00", lw=2, label="changed"))
-    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=7, frameon=False)
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles) if wide else 3, fontsize=7, frameon=False)
 
 
 def decision_figure(dm: DecisionMap, path, columns: int = 4, title: str = "") -> dict:
@@ -279,10 +279,10 @@ def decision_figure(dm: DecisionMap, path, columns: int = 4, title: str = "") ->
             _draw_panel(ax, dm, dm.panels[i])
         else:
             ax.axis("off")
-    _legend(fig, any(p.highlight for p in dm.panels))
+    _legend(fig, any(p.highlight for p in dm.panels), wide=cols >= 3)
     if title:
         fig.suptitle(title, fontsize=9)
-    fig.tight_layout(rect=(0, 0.06, 1, 0.97 if title else 1))
+    fig.tight_layout(rect=(0, 0.06 if cols >= 3 else 0.14, 1, 0.97 if title else 1))
     _save(fig, path)
     plt.close(fig)
     return {"path": str(path), "panels": [_panel_data(dm, p) for p in dm.panels]}

@@ -188,12 +188,19 @@ def spec_hunks(old: SpecContext, new: SpecContext) -> list[Hunk]:
     """The changed lines between the sources of ``old`` and ``new`` (files matched by shown
     path; the root spec is matched to the root spec even when renamed), comment-only and
     blank-only changes left out, in path and line order."""
+    def keyed(ctx: SpecContext) -> dict:
+        root = Path(ctx.path).parent
+        out = {}
+        for p, text in ctx.sources.items():
+            key = "<root>" if p == ctx.path else _relative(Path(p), root)
+            out[key] = (p, text)
+        return out
+
+    ko, kn = keyed(old), keyed(new)
     pairs = {}
-    for p in sorted(set(old.sources) | set(new.sources)):
-        pairs[p] = (old.sources.get(p, ""), new.sources.get(p, ""))
-    if old.path != new.path and old.path in old.sources and new.path in new.sources:
-        pairs.pop(old.path, None)
-        pairs[new.path] = (old.sources[old.path], new.sources[new.path])
+    for key in sorted(set(ko) | set(kn)):
+        shown = (kn.get(key) or ko.get(key))[0]
+        pairs[shown] = ((ko.get(key) or ("", ""))[1], (kn.get(key) or ("", ""))[1], (ko.get(key) or ("", ""))[0])
     out: list[Hunk] = []
     for path in sorted(pairs):
         a, b = pairs[path][0].splitlines(), pairs[path][1].splitlines()
@@ -205,19 +212,20 @@ def spec_hunks(old: SpecContext, new: SpecContext) -> list[Hunk]:
                 continue
             h = Hunk(path, i1 + 1, i2 + 1, j1 + 1, j2 + 1, a[i1:i2], b[j1:j2])
             kinds = set()
-            for ctx, lo, hi in ((old, i1 + 1, i2 + 1), (new, j1 + 1, j2 + 1)):
+            for ctx, lo, hi, file in ((old, i1 + 1, i2 + 1, pairs[path][2]), (new, j1 + 1, j2 + 1, path)):
                 for kind, origin in ctx.clauses:
-                    if _same_file(origin[0], path, ctx, old, new) and lo <= origin[1] < max(hi, lo + 1):
+                    if origin[0] == file and lo <= origin[1] < max(hi, lo + 1):
                         kinds.add(kind)
             h.kinds = sorted(kinds, key=lambda k: (not k.startswith("goal"), k))
             out.append(h)
     return out
 
 
-def _same_file(origin_path: str, path: str, ctx: SpecContext, old: SpecContext, new: SpecContext) -> bool:
-    if origin_path == path:
-        return True
-    return origin_path == ctx.path and path == new.path and old.path != new.path
+def _relative(p: Path, root: Path) -> str:
+    try:
+        return str(p.relative_to(root))
+    except ValueError:
+        return str(p)
 
 
 def _goal_lines(ctx: SpecContext) -> list[tuple[str, str]]:
@@ -355,9 +363,19 @@ def review(old: Automaton, new: Automaton, report: DiffReport, old_ctx: SpecCont
         key = values[ci] if ci is not None else situation(values)
         return groups.setdefault(key, Group(key))
 
+    def decision_values(c: Change) -> tuple:
+        """A valuation whose cell is where the decision is taken: the next inputs when the
+        cell is an input (the environment moved the robot there), else the state's own
+        values (the system moves itself from there), or its answer at the start."""
+        if ci is None or ci < k:
+            return c.on_values
+        if c.at_values:
+            return c.at_values
+        return c.on_values + (c.new_values if c.new_values is not None else c.old_values)
+
     for c in report.changes:
-        group(c.on_values).decisions.append(c)
-        if bi is not None:
+        group(decision_values(c)).decisions.append(c)
+        if bi is not None and bi < k:
             rv.beliefs[c.on_values[bi]] += 1
     for text, values in zip(report.added, report.added_values):
         group(values).added.append(text)
