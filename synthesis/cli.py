@@ -108,6 +108,11 @@ def diff_main(argv: list[str], prog: str = "gaitkeeper diff") -> int:
     from .gitdriver import parse_external
 
     ext = parse_external(args.files) if len(args.files) != 2 else None
+    if ext is not None and "--format" not in argv:  # git passes no options: GAITKEEPER_DIFF_FORMAT does
+        import os
+
+        wanted = os.environ.get("GAITKEEPER_DIFF_FORMAT", "text")
+        args.format = wanted if wanted in ("text", "markdown", "json") else "text"
     if ext is None and len(args.files) != 2:
         p.print_usage(sys.stderr)
         print(f"{prog}: error: expected OLD NEW, or git's 7 (or 9) external-diff arguments; "
@@ -115,6 +120,9 @@ def diff_main(argv: list[str], prog: str = "gaitkeeper diff") -> int:
         return 2
     if args.examples < 0:
         print(f"{prog}: error: --examples must be at least 0", file=sys.stderr)
+        return 2
+    if args.png and not args.specs:
+        print(f"{prog}: error: --png needs --specs OLD_SPEC NEW_SPEC (the maps to draw on)", file=sys.stderr)
         return 2
     old_path, new_path = (ext.old_file, ext.new_file) if ext else args.files
     try:
@@ -146,7 +154,9 @@ def diff_main(argv: list[str], prog: str = "gaitkeeper diff") -> int:
     from .review import render_markdown, render_text, review, to_json
 
     rep = diff(old, new)
-    title = f"gaitkeeper diff a/{ext.path} b/{ext.new_path or ext.path}" if ext else f"{old_path} -> {new_path}"
+    title = f"{old_path} -> {new_path}"
+    if ext is not None:
+        title = ext.path if args.format != "text" else f"gaitkeeper diff a/{ext.path} b/{ext.new_path or ext.path}"
     rv = review(old, new, rep, ctx_old, ctx_new, title=title)
     rv.notes.extend(notes)
     examples = None if args.all else args.examples

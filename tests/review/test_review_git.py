@@ -4,6 +4,7 @@ and read ``git diff`` and ``git log -p`` (README, "Reviewing automata")."""
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 import sys
@@ -20,10 +21,11 @@ pytestmark = pytest.mark.skipif(shutil.which("git") is None, reason="git is not 
 DRIVER = f"{sys.executable} -m gaitkeeper diff"
 
 
-def git(repo: Path, *args: str) -> str:
+def git(repo: Path, *args: str, env: dict | None = None) -> str:
     proc = subprocess.run(["git", "-c", f"diff.gaitkeeper.command={DRIVER}", "-c", "user.name=t",
                            "-c", "user.email=t@example.org", "-c", "core.pager=cat", *args],
-                          cwd=repo, capture_output=True, text=True, timeout=300)
+                          cwd=repo, capture_output=True, text=True, timeout=300,
+                          env=None if env is None else {**os.environ, **env})
     assert proc.returncode == 0, proc.stderr
     return proc.stdout
 
@@ -84,6 +86,10 @@ def test_check_then_synth_then_git_diff_and_log_show_the_behavioural_diff(repo, 
 def test_markdown_and_an_added_automaton(repo):
     (repo / "specs" / "corridor.ltl").write_text(moved_goal())
     synth(Path("specs/corridor.ltl"), Path("automata/corridor.gka"), Path("build"))
+    md = git(repo, "diff", "--", "automata/", env={"GAITKEEPER_DIFF_FORMAT": "markdown"})
+    assert md.startswith("### automata/corridor.gka\n")
+    assert "| cell (`robot`) | decisions changed |" in md and "<details><summary>Details</summary>" in md
+    assert f"`specs/corridor.ltl:{GOAL_LINE}` (goal 1)" in md
     shutil.copy(repo / "automata" / "corridor.gka", repo / "automata" / "copy.gka")
     git(repo, "add", "automata/copy.gka")
     out = git(repo, "diff", "--cached")
