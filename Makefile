@@ -69,8 +69,10 @@ build: setup
 synth: build
 	@$(GK) synth $(SPEC) $(if $(SLUGS),--backend slugs --slugs $(SLUGS))
 
+# The default run also records its figures in docs/results.json (README quotes them).
 sim: build
 	@$(GK) sim --spec $(SPEC) --seed $(SEED)
+	@$(PY) -m bench.results --sim build/sim/metrics.json
 
 figures: setup
 	@$(GK) figures --out build/figures
