@@ -37,10 +37,12 @@ MOVE_NAMES = {(-1, 0): "north", (1, 0): "south", (0, 1): "east", (0, -1): "west"
 class Panel:
     """One small multiple: ``title``; ``moves``: cell -> sorted moves (d_row, d_col), (0, 0) a
     wait; ``states``: cell -> number of reachable states there; ``shaded``: cells shaded (where
-    a hidden obstacle may be); ``highlight``: cells outlined (changed in a diff)."""
+    a hidden obstacle may be); ``highlight``: cells outlined (changed in a diff); ``goals``:
+    cell -> the (1-based) system goals the strategy reaches there."""
 
     title: str
     moves: dict = field(default_factory=dict)
+    goals: dict = field(default_factory=dict)  # cell -> numbers of the system goals reached there
     states: dict = field(default_factory=dict)
     shaded: frozenset = frozenset()
     highlight: frozenset = frozenset()
@@ -118,6 +120,13 @@ def decision_map(aut: Automaton, ctx, by: str = "belief", highlight=frozenset())
             keys[title] = (lambda v: lambda s: aut.values[s][bi] == v)(x)
             shaded[title] = _hidden_cells(bvar.show(x), ctx, grid)
     marked = frozenset(grid.lookup(h) for h in highlight if grid.lookup(h) is not None)
+    from .review import goal_reach
+
+    goals: dict = {}
+    if ctx is not None and ctx.loaded.sha256 == aut.slugsin_sha256:
+        for j, where in enumerate(goal_reach(aut, ctx, cell_var)):
+            for name in sorted(where):
+                goals.setdefault(grid.lookup(name), []).append(j + 1)
     panels = []
     order = reachable(aut)
     for title, test in keys.items():
@@ -132,8 +141,8 @@ def decision_map(aut: Automaton, ctx, by: str = "belief", highlight=frozenset())
             for t in aut.successors[s]:
                 n = cell(t)
                 ms.add((n[0] - c[0], n[1] - c[1]))
-        panels.append(Panel(title, {c: sorted(m) for c, m in sorted(moves.items())}, dict(sorted(states.items())),
-                            shaded.get(title, frozenset()), marked))
+        panels.append(Panel(title, {c: sorted(m) for c, m in sorted(moves.items())}, goals,
+                            dict(sorted(states.items())), shaded.get(title, frozenset()), marked))
     labels = {cell: name for name, cell in grid.names.items()}
     return DecisionMap(grid.rows, grid.cols, frozenset(grid.obstacles), frozenset(grid.stairs), labels,
                        cell_var, belief_var, panels)
@@ -241,6 +250,10 @@ def _draw_panel(ax, dm: DecisionMap, panel: Panel) -> None:
         r, c = cell
         ax.add_patch(Rectangle((c + 0.04, dm.rows - 1 - r + 0.04), 0.92, 0.92, facecolor="none",
                                edgecolor="#ff6f00", lw=2.2))
+    for cell, numbers in sorted(panel.goals.items()):
+        r, c = cell
+        ax.text(c + 0.06, dm.rows - 1 - r + 0.08, "G" + ",".join(map(str, numbers)), fontsize=5,
+                color="#6a1b9a", weight="bold")
     for cell, name in sorted(dm.labels.items()):
         r, c = cell
         ax.text(c + 0.5, dm.rows - 1 - r + 0.86, name, ha="center", va="center", fontsize=5, color="#2e7d32")
@@ -259,7 +272,8 @@ def _legend(fig, highlight: bool, wide: bool = True) -> None:
     handles = [Line2D([], [], marker=">", ls="-", color="#1565c0", ms=6, label="move the strategy may take"),
                Patch(facecolor="#c62828", label="waits"), Patch(facecolor="#424242", label="wall"),
                Patch(facecolor="#ffe0b2", edgecolor="#bdbdbd", label="hidden obstacle may be here"),
-               Patch(facecolor="#d7ccc8", edgecolor="#bdbdbd", label="stairs")]
+               Patch(facecolor="#d7ccc8", edgecolor="#bdbdbd", label="stairs"),
+               Line2D([], [], ls="", marker="$G$", color="#6a1b9a", label="goal j reached (Gj)")]
     if highlight:
         handles.append(Patch(facecolor="none", edgecolor="#ff6f00", lw=2, label="changed"))
     fig.legend(handles=handles, loc="lower center", ncol=len(handles) if wide else 3, fontsize=7, frameon=False)
@@ -282,7 +296,7 @@ def decision_figure(dm: DecisionMap, path, columns: int = 4, title: str = "") ->
     _legend(fig, any(p.highlight for p in dm.panels), wide=cols >= 3)
     if title:
         fig.suptitle(title, fontsize=9)
-    fig.tight_layout(rect=(0, 0.06 if cols >= 3 else 0.14, 1, 0.97 if title else 1))
+    fig.tight_layout(rect=(0, 0.06 if cols >= 3 else 0.24, 1, 0.97 if title else 1))
     _save(fig, path)
     plt.close(fig)
     return {"path": str(path), "panels": [_panel_data(dm, p) for p in dm.panels]}
@@ -296,6 +310,7 @@ def _panel_data(dm: DecisionMap, p: Panel) -> dict:
     return {"title": p.title,
             "moves": {_name(dm, c): [MOVE_NAMES.get(m, str(m)) for m in ms] for c, ms in p.moves.items()},
             "highlight": sorted(_name(dm, c) for c in p.highlight),
+            "goals": {_name(dm, c): list(n) for c, n in sorted(p.goals.items())},
             "shaded": sorted(_name(dm, c) for c in p.shaded)}
 
 

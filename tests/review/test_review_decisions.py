@@ -84,6 +84,9 @@ def test_the_diff_figure_highlights_exactly_the_changed_cells(tmp_path):
     assert data["old"]["highlight"] == data["new"]["highlight"] == data["changed_cells"]
     # the new goal cell r1c4 is where the robot now turns back, so it changed; the wall never does
     assert "r1c4" in data["changed_cells"] and "r0c3" not in data["changed_cells"]
+    # the goals as the spec says: 'robot = far' then 'robot = r1c4'; 'robot = home' in both
+    assert data["old"]["goals"] == {"far": [1], "home": [2]}
+    assert data["new"]["goals"] == {"home": [2], "r1c4": [1]}
     # moves differ between the two panels exactly at some highlighted cells
     differ = {c for c in set(data["old"]["moves"]) | set(data["new"]["moves"])
               if data["old"]["moves"].get(c) != data["new"]["moves"].get(c)}
