@@ -85,6 +85,9 @@ def compile_spec(path: str | Path, display: str | None = None, *, lower_now: boo
     if str(path).endswith(STRUCTURED_SUFFIXES):
         structured = read_structured(path, display)
         sources = {}
+        from compiler.ranges import out_of_range_constants  # x = 9 for x: 0...5 (SLUGS: FALSE, silently)
+
+        warnings = out_of_range_constants(structured)
     else:
         from compiler.frontend.checker import check_file
 

@@ -18,6 +18,7 @@ from typing import Callable
 SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "compile": ("compiler.cli:compile_main", "check a spec and lower it to .structuredslugs or .slugsin"),
     "synth": ("synthesis.synth:synth_main", "compile, synthesize, decode and verify a strategy automaton"),
+    "explain": ("synthesis.explain:explain_main", "why a spec is unrealizable (a minimal core), or vacuous / not well-separated"),
     "verify": ("synthesis.cli:verify_main", "check independently that an automaton is a winning strategy"),
     "diff": ("synthesis.cli:diff_main", "behavioural difference between two automata"),
     "policy": ("psp.cli:policy_main", "keyframe policy; --emit writes the spec fragment for specs/action.ltl"),

@@ -31,6 +31,7 @@ from pathlib import Path
 from synthesis.canonical import EXTENSION, canonicalize, minimise, write_text
 from synthesis.cli import UsageParser
 from synthesis.counterplay import summary as counterplay_summary
+from synthesis.explain import synth_checks
 from synthesis.loading import LoadedSpec, load_spec
 from synthesis.model import AutomatonError
 from synthesis.strategy import decode_strategy, parse_counterstrategy, render_counterstrategy
@@ -261,6 +262,8 @@ def _synth(args, prog: str) -> int:
                 if done != out_path:  # the same automaton, asked for at another place
                     _write_if_changed(out_path, done.read_text(encoding="utf-8"))
                 print(f"{spec_path}: realizable (up to date): {out_path}, {stamp['summary']}")
+                for line in stamp.get("checks", []):
+                    print(f"{spec_path}: {line}")
                 return 0
             if stamp.get("verdict") == "unrealizable" and counter_path.is_file() and summary_path.is_file():
                 print(f"{spec_path}: unrealizable (up to date); {summary_path.read_text(encoding='utf-8')}", end="")
@@ -312,8 +315,13 @@ def _synth(args, prog: str) -> int:
     summary = f"{sizes}; verified in {report.seconds:.2f} s"
     if not aut.initial:  # realizable only because the environment cannot start (docs/slugs.md)
         summary += "; no initial state: the environment's initial condition is unsatisfiable"
+    progress.start("checking vacuity and well-separation")
+    checks = synth_checks(spec.slugsin_text)  # synthesis/explain.py: a vacuous spec never passes silently
+    progress.finish()
     fileio.write_text(stamp_path, json.dumps({"key": key, "verdict": verdict, "automaton": str(out_path),
-                                              "automaton_sha256": _sha256_file(out_path), "summary": summary},
-                                             sort_keys=True, indent=2) + "\n")
+                                              "automaton_sha256": _sha256_file(out_path), "summary": summary,
+                                              "checks": checks}, sort_keys=True, indent=2) + "\n")
     print(f"{spec_path}: realizable: {out_path}, {summary}")
+    for line in checks:
+        print(f"{spec_path}: {line}")
     return 0

@@ -1,10 +1,12 @@
 // slugs: a GR(1) synthesizer with SLUGS's command line and formats (contract C1).
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
+#include "core.hpp"
 #include "counter.hpp"
 #include "diagnostics.hpp"
 #include "game.hpp"
@@ -82,6 +84,7 @@ int run(const gk::Options& opts) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc > 1 && !std::strcmp(argv[1], "--explain")) return gk::explain_main(argc, argv);  // core.hpp
     gk::Options opts;
     int rc = gk::parse_options(argc, argv, opts);
     if (rc == 2) return 0;

@@ -1,0 +1,459 @@
+"""``gaitkeeper explain SPEC [--json] [--strict]``: why a spec is unrealizable, or why its
+realizability may be hollow (docs/language.md, "When a spec is unrealizable").
+
+The spec is compiled (``compiler.compile_spec``) and its clauses are grouped by source
+origin: every ``.slugsin`` formula line that a source clause produced -- one line per clause,
+or many when a quantifier, a define or a belief declaration expands -- belongs to the group of
+that clause's ``file:line:col`` and kind (assumption or guarantee). Generated lines with no
+clause of their own (the range limits of variables) are always in force. The groups go to
+``slugs --explain`` (slugs/src/core.cpp), which does the fixpoint work:
+
+- *unrealizable*: a minimal unrealizable core by QuickXplain over the guarantee groups with
+  cached, reused fixpoints and contained sets. With the assumptions fixed, dropping a
+  guarantee only helps the system and dropping an assumption only helps the environment, so
+  a set of clauses that is unrealizable on its own and turns realizable when any one clause
+  is dropped consists of guarantees (all assumptions in force). The assumptions that
+  constrain the variables the core reads are listed after it as the ones that take part.
+- *realizable*: vacuity (no play at all meets every assumption; then a minimal unsatisfiable
+  set of assumptions is printed) and well-separation (Maoz and Ringert, FSE 2016: the system,
+  keeping its initial condition and safety guarantees, cannot force the environment to break
+  an assumption from an initial state; otherwise the play that does it is printed).
+
+Exit statuses (gaitkeeper/errors.py): 3 unrealizable, 0 realizable, 4 realizable with a
+warning under ``--strict``, 1 a bad spec, 2 usage.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from synthesis.cli import UsageParser
+from synthesis.loading import LoadedSpec, from_slugsin_text, load_spec
+from synthesis.model import AutomatonError, VarInfo
+from synthesis.slugsin_reader import SECTIONS as _ALL_SECTIONS, variables_of
+from gaitkeeper.errors import EXIT_UNREALIZABLE, EXIT_WARNINGS, BackendError, GaitkeeperError, require_input
+
+REPO = Path(__file__).resolve().parent.parent
+OUR_SLUGS = REPO / "slugs" / "build" / "slugs"
+SECTIONS = _ALL_SECTIONS[2:]  # the formula sections
+_ENV_SECTIONS = ("ENV_INIT", "ENV_TRANS", "ENV_LIVENESS")
+
+
+class ExplainError(BackendError):
+    """``slugs --explain`` failed or said something we cannot read."""
+
+
+@dataclass
+class Group:
+    """The formula lines of one source clause: ``kind`` is ``assume`` or ``guarantee``;
+    ``lines`` are ``(section, index)`` pairs into the compiled spec."""
+
+    gid: int
+    kind: str
+    file: str
+    line: int
+    col: int
+    text: str
+    lines: list[tuple[str, int]] = field(default_factory=list)
+
+    def location(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}"
+
+    def as_json(self) -> dict:
+        return {"file": self.file, "line": self.line, "col": self.col, "kind": self.kind, "text": self.text}
+
+
+# ---- the text of a clause as written ---------------------------------------------------------
+
+def _strip_comment(line: str) -> str:
+    """``line`` without a trailing ``# comment`` (a ``#`` inside a string is kept)."""
+    quoted = False
+    for k, ch in enumerate(line):
+        if ch == '"':
+            quoted = not quoted
+        elif ch == "#" and not quoted:
+            return line[:k]
+    return line
+
+
+def clause_text(lines: list[str], line: int, col: int) -> str:
+    """The source clause starting at ``line``:``col`` (1-based) as one line: its first line
+    from the column on, then the continuation lines (indented, not blank, not a comment; a
+    ``{`` block up to its closing brace), comments dropped and blanks collapsed."""
+    if not 1 <= line <= len(lines):
+        return ""
+    parts = [_strip_comment(lines[line - 1][col - 1:])]
+    depth = parts[0].count("{") - parts[0].count("}")
+    k = line
+    while k < len(lines):
+        nxt = lines[k]
+        body = _strip_comment(nxt)
+        if depth > 0:
+            if body.strip():
+                parts.append(body)
+            depth += body.count("{") - body.count("}")
+            k += 1
+            continue
+        if not nxt[:1].isspace() or not body.strip():
+            break
+        parts.append(body)
+        k += 1
+    return " ".join(" ".join(p.split()) for p in parts if p.strip())
+
+
+class _Sources:
+    """Source files read once each (for clause texts)."""
+
+    def __init__(self, known: dict | None = None):
+        self.cache: dict[str, list[str]] = {k: v.splitlines() for k, v in (known or {}).items()}
+
+    def lines(self, path: str) -> list[str]:
+        if path not in self.cache:
+            try:
+                self.cache[path] = Path(path).read_text(encoding="utf-8").splitlines()
+            except (OSError, UnicodeDecodeError):
+                self.cache[path] = []
+        return self.cache[path]
+
+
+# ---- grouping ---------------------------------------------------------------------------------
+
+def _slugsin_line_numbers(text: str) -> dict[str, list[int]]:
+    """For a ``.slugsin`` text: the 1-based file line of every formula line, per section."""
+    out: dict[str, list[int]] = {s: [] for s in SECTIONS}
+    section = None
+    for k, raw in enumerate(text.splitlines(), start=1):
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        if line.startswith("["):
+            section = line[1:-1]
+            continue
+        if section in out:
+            out[section].append(k)
+    return out
+
+
+def group_clauses(path: str, loaded: LoadedSpec, structured, sources: dict | None = None) -> list[Group]:
+    """The clause groups of a compiled spec (module docstring), numbered in order of first
+    appearance (sections in slugsin order, clauses in order)."""
+    src = _Sources(sources)
+    groups: list[Group] = []
+    by_key: dict[tuple, Group] = {}
+
+    def add(key, kind, file, line, col, text, sec, idx):
+        g = by_key.get(key)
+        if g is None:
+            g = Group(len(groups), kind, file, line, col, text)
+            by_key[key] = g
+            groups.append(g)
+        g.lines.append((sec, idx))
+
+    slug = loaded.slugsin
+    if structured is None:  # a raw .slugsin: every formula line is a clause of its own
+        numbers = _slugsin_line_numbers(loaded.slugsin_text)
+        text_lines = loaded.slugsin_text.splitlines()
+        for sec in SECTIONS:
+            kind = "assume" if sec in _ENV_SECTIONS else "guarantee"
+            for idx, ln in enumerate(numbers[sec]):
+                add((sec, idx), kind, path, ln, 1, f"[{sec}] {text_lines[ln - 1].strip()}", sec, idx)
+        return groups
+    for sec in SECTIONS:
+        kind = "assume" if sec in _ENV_SECTIONS else "guarantee"
+        clauses = structured.section(sec)
+        n_lines = len(slug.section(sec))
+        for idx, clause in enumerate(clauses[:n_lines]):
+            if clause.origin is None:
+                add(("generated", sec, idx), kind, path, 1, 1, f"(generated) {clause.text}", sec, idx)
+                continue
+            file, line, col = clause.origin
+            add((kind, file, line, col), kind, file, line, col,
+                clause_text(src.lines(file), line, col) or clause.text, sec, idx)
+    return groups
+
+
+# ---- running slugs --explain ------------------------------------------------------------------
+
+@dataclass
+class Report:
+    """What ``slugs --explain`` found, with the groups it refers to."""
+
+    verdict: str
+    core: list[Group] = field(default_factory=list)
+    vacuous: bool = False
+    vacuity_core: list[Group] = field(default_factory=list)
+    well_separated: bool = True
+    play_bits: list[str] = field(default_factory=list)
+    play_end: str = ""
+    stats: str = ""
+    seconds: float = 0.0
+
+
+def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS,
+                checks_only: bool = False) -> Report:
+    """Run ``slugs --explain`` on ``slugsin_text`` with ``groups`` (with ``checks_only``, only
+    vacuity and well-separation, for a spec known to be realizable); raises
+    :class:`ExplainError` when it fails."""
+    if not binary.is_file():
+        raise ExplainError(f"the synthesizer {binary} does not exist (run 'make build')")
+    t0 = time.monotonic()
+    with tempfile.TemporaryDirectory(prefix="gk-explain-") as tmp:
+        spec_path = Path(tmp) / "spec.slugsin"
+        groups_path = Path(tmp) / "spec.groups"
+        spec_path.write_text(slugsin_text, encoding="utf-8")
+        rows = [f"{sec} {idx} {g.gid}" for g in groups for sec, idx in g.lines]
+        groups_path.write_text("# SECTION INDEX GROUP\n" + "\n".join(rows) + "\n", encoding="utf-8")
+        try:
+            proc = subprocess.run([str(binary), "--explain", "--groups", str(groups_path), str(spec_path)]
+                                  + (["--checksOnly"] if checks_only else []), capture_output=True, text=True)
+        except OSError as exc:
+            raise ExplainError(f"cannot run {binary}: {exc.strerror or exc}") from None
+    if proc.returncode != 0:
+        err = [ln for ln in proc.stderr.splitlines() if ln.strip()] or [f"exit status {proc.returncode}"]
+        raise ExplainError(f"{binary.name} --explain failed: " + "; ".join(err[:3]))
+    rep = Report(verdict="")
+    by_id = {g.gid: g for g in groups}
+
+    def ids(text: str) -> list[Group]:
+        return [by_id[int(t)] for t in text.split()]
+
+    for line in proc.stdout.splitlines():
+        key, _, value = line.partition(": ")
+        if key == "verdict":
+            rep.verdict = value.strip()
+        elif key == "core":
+            rep.core = ids(value)
+        elif key == "vacuous":
+            rep.vacuous = value.strip() == "1"
+        elif key == "vacuity_core":
+            rep.vacuity_core = ids(value)
+        elif key == "well_separated":
+            rep.well_separated = value.strip() == "1"
+        elif key == "play":
+            rep.play_bits.append(value.strip())
+        elif key == "play_end":
+            rep.play_end = value.strip()
+        elif key == "stats":
+            rep.stats = value.strip()
+    if checks_only:
+        rep.verdict = "realizable"
+    if rep.verdict not in ("realizable", "unrealizable"):
+        raise ExplainError(f"{binary.name} --explain gave no verdict")
+    rep.seconds = time.monotonic() - t0
+    return rep
+
+
+# ---- source terms -----------------------------------------------------------------------------
+
+def _values(bits_text: str, loaded: LoadedSpec) -> dict[str, str]:
+    names = list(loaded.slugsin.inputs) + list(loaded.slugsin.outputs)
+    bits = {n: c == "1" for n, c in zip(names, bits_text)}
+    out = {}
+    for v in loaded.variables:
+        try:
+            out[v.name] = v.show(v.decode(bits))
+        except (ValueError, KeyError):
+            out[v.name] = "?"
+    return out
+
+
+def _show(values: dict[str, str], variables: tuple[VarInfo, ...]) -> str:
+    ins = " ".join(f"{v.name}={values[v.name]}" for v in variables if v.owner == "input")
+    outs = " ".join(f"{v.name}={values[v.name]}" for v in variables if v.owner == "output")
+    return f"{ins} | {outs}"
+
+
+def forcing_play(rep: Report, loaded: LoadedSpec, groups: list[Group]) -> dict:
+    """The play of a non-well-separated spec in source terms: ``steps`` (values per step),
+    ``end`` and the rendered ``lines``."""
+    steps = [_values(b, loaded) for b in rep.play_bits]
+    end = rep.play_end
+    start = None
+    m = re.match(r"cycle (\d+) goal (\d+)", end)
+    if m:
+        start, goal = int(m.group(1)), int(m.group(2))
+    lines = [f"  {'cycle>' if k == start else '      '} {k:>3}. {_show(s, loaded.variables)}"
+             for k, s in enumerate(steps)]
+    env_goals = [g for g in groups for sec, _ in g.lines if sec == "ENV_LIVENESS"]
+    if end == "deadlock":
+        lines[-1] += "  <- the environment has no move its assumptions allow"
+        why = "the environment is left with no legal move"
+    elif m:
+        named = (f"{env_goals[goal].location()} ({env_goals[goal].text})" if goal < len(env_goals)
+                 else f"environment goal {goal}")
+        lines.append(f"         back to step {start}, forever: the assumption {named} never holds")
+        why = f"the assumption {named} never holds again"
+    else:
+        why = end or "unknown"
+    return {"kind": "forcing", "end": end, "why": why, "steps": steps, "lines": lines}
+
+
+def _variables_read(loaded: LoadedSpec, g: Group) -> set[str]:
+    """The source variables the formula lines of ``g`` read."""
+    bit_owner = {b: v.name for v in loaded.variables for b in v.bits}
+    names: set[str] = set()
+    for sec, idx in g.lines:
+        for bit in variables_of(loaded.slugsin.section(sec)[idx]):
+            name = bit_owner.get(bit.rstrip("'"))
+            if name:
+                names.add(name)
+    return names
+
+
+def related_assumptions(loaded: LoadedSpec, groups: list[Group], core: list[Group]) -> list[Group]:
+    """The assumption groups that constrain a variable some clause of ``core`` reads."""
+    read: set[str] = set()
+    for g in core:
+        read |= _variables_read(loaded, g)
+    return [g for g in groups if g.kind == "assume" and _variables_read(loaded, g) & read]
+
+
+# ---- the command ------------------------------------------------------------------------------
+
+@dataclass
+class Explanation:
+    """Everything ``explain`` prints, and the JSON object of ``--json``."""
+
+    verdict: str
+    core: list[Group]
+    related: list[Group]
+    vacuous: bool
+    vacuity_core: list[Group]
+    well_separated: bool
+    play: dict
+    warnings: list[str]
+    stats: str
+    seconds: float
+
+    def as_json(self) -> dict:
+        return {"verdict": self.verdict, "core": [g.as_json() for g in self.core],
+                "assumptions_in_play": [g.as_json() for g in self.related],
+                "vacuous": self.vacuous, "vacuity_core": [g.as_json() for g in self.vacuity_core],
+                "well_separated": self.well_separated, "play": self.play, "warnings": self.warnings}
+
+
+def _compile(path: Path):
+    """(LoadedSpec, StructuredSpec or None, sources, compiler warnings as text)."""
+    if path.suffix == ".slugsin":
+        return load_spec(path), None, {}, []
+    from compiler.api import compile_spec
+
+    compiled = compile_spec(str(path))
+    loaded = from_slugsin_text(compiled.slugsin_text, str(path), compiled.symbols.get("spec") or path.stem,
+                               compiled.symbols)
+    # compiler warnings, among them constants outside a variable's range (compiler/ranges.py)
+    warnings = [d.headline() for d in compiled.warnings]
+    return loaded, compiled.structured, dict(compiled.sources), warnings
+
+
+def explain(path: Path, counterplay: bool = True) -> Explanation:
+    """Explain the spec at ``path`` (module docstring)."""
+    loaded, structured, sources, warnings = _compile(path)
+    groups = group_clauses(str(path), loaded, structured, sources)
+    rep = run_explain(loaded.slugsin_text, groups)
+    play: dict = {}
+    related: list[Group] = []
+    if rep.verdict == "unrealizable":
+        related = related_assumptions(loaded, groups, rep.core)
+        if counterplay:
+            play = _counterplay(loaded)
+    elif not rep.well_separated and rep.play_bits:
+        play = forcing_play(rep, loaded, groups)
+    return Explanation(rep.verdict, rep.core, related, rep.vacuous, rep.vacuity_core, rep.well_separated,
+                       play, warnings, rep.stats, rep.seconds)
+
+
+def _counterplay(loaded: LoadedSpec) -> dict:
+    """The summary play of the counterstrategy (synthesis/counterplay.py) of the whole spec."""
+    from synthesis.counterplay import summary
+    from synthesis.strategy import parse_counterstrategy
+
+    with tempfile.TemporaryDirectory(prefix="gk-explain-") as tmp:
+        spec_path = Path(tmp) / "spec.slugsin"
+        spec_path.write_text(loaded.slugsin_text, encoding="utf-8")
+        proc = subprocess.run([str(OUR_SLUGS), "--counterStrategy", str(spec_path)], capture_output=True, text=True)
+    if proc.returncode != 0:
+        return {"kind": "counterplay", "lines": [f"(no counterstrategy: {proc.stderr.strip()[:200]})"]}
+    try:
+        states = parse_counterstrategy(proc.stdout, loaded.variables)
+        text = summary(states, loaded.slugsin, loaded.variables, loaded.sys_goal_origins)
+    except AutomatonError as exc:
+        text = f"(could not decode the counterstrategy: {exc})"
+    return {"kind": "counterplay", "lines": text.splitlines()}
+
+
+def render(path: Path, ex: Explanation) -> str:
+    """The text report (docs/language.md, "When a spec is unrealizable")."""
+    out = list(ex.warnings)
+    if ex.verdict == "unrealizable":
+        out.append(f"{path}: unrealizable; a minimal unrealizable core of {len(ex.core)} clause(s) "
+                   "(every assumption in force; dropping any one of these makes the spec realizable):")
+        out += [f"{g.location()}: core: {g.text}" for g in ex.core]
+        if not ex.core:
+            out.append(f"{path}: core: (no guarantee: the assumptions and the variables' ranges alone are unrealizable)")
+        if ex.related:
+            out.append("the assumptions that take part (they constrain what the core reads):")
+            out += [f"{g.location()}: assumption: {g.text}" for g in ex.related]
+        out += ex.play.get("lines", [])
+        return "\n".join(out) + "\n"
+    out.append(f"{path}: realizable")
+    if ex.vacuous:
+        out.append(f"{path}: warning: vacuous: no behaviour of the environment satisfies the assumptions, "
+                   "so every strategy wins; these assumptions contradict each other:")
+        out += [f"{g.location()}: vacuity core: {g.text}" for g in ex.vacuity_core]
+    if not ex.well_separated:
+        out.append(f"{path}: warning: not well-separated: the system can force the environment to violate "
+                   f"its assumptions ({ex.play.get('why', 'from the start')}); a play where it does, "
+                   "environment | system:")
+        out += ex.play.get("lines", [])
+    if not ex.vacuous and ex.well_separated:
+        out.append(f"{path}: the assumptions are satisfiable and well-separated")
+    return "\n".join(out) + "\n"
+
+
+def explain_main(argv: list[str], prog: str = "gaitkeeper explain") -> int:
+    """``gaitkeeper explain SPEC [--json] [--strict]`` (module docstring for the exit statuses)."""
+    p = UsageParser(prog=prog, description="Explain an unrealizable spec (a minimal core) or check a realizable "
+                                           "one for vacuity and well-separation.")
+    p.add_argument("spec", help="the spec (.ltl, .structuredslugs or .slugsin)")
+    p.add_argument("--json", action="store_true", help="one JSON object on standard output")
+    p.add_argument("--strict", action="store_true", help="exit 4 when a realizable spec has a warning")
+    try:
+        args = p.parse_args(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    try:
+        require_input(args.spec, "spec file")
+        path = Path(args.spec)
+        ex = explain(path)
+    except GaitkeeperError as exc:
+        print(exc.render(prog), file=sys.stderr)
+        return exc.exit_status
+    if args.json:
+        print(json.dumps(ex.as_json(), indent=2, sort_keys=True))
+    else:
+        print(render(path, ex), end="")
+    if ex.verdict == "unrealizable":
+        return EXIT_UNREALIZABLE
+    if args.strict and (ex.vacuous or not ex.well_separated or ex.warnings):
+        return EXIT_WARNINGS
+    return 0
+
+
+def synth_checks(slugsin_text: str) -> list[str]:
+    """For ``gaitkeeper synth`` on a realizable spec: one line for vacuity and one for
+    well-separation (``slugs --explain --checksOnly``: two fixpoints, no core search)."""
+    rep = run_explain(slugsin_text, [], checks_only=True)
+    hint = " (run 'gaitkeeper explain' for the evidence)"
+    vac = ("warning: vacuous: no behaviour of the environment satisfies the assumptions, so every strategy wins"
+           + hint) if rep.vacuous else "assumptions: satisfiable (not vacuous)"
+    sep = ("warning: not well-separated: the system can force the environment to violate its assumptions"
+           + hint) if not rep.well_separated else "assumptions: well-separated"
+    return [vac, sep]
