@@ -292,7 +292,8 @@ def forcing_play(rep: Report, loaded: LoadedSpec, groups: list[Group]) -> dict:
         why = f"the assumption {named} never holds again"
     else:
         why = end or "unknown"
-    return {"kind": "forcing", "end": end, "why": why, "steps": steps, "lines": lines}
+    return {"kind": "forcing", "end": end, "why": why, "steps": steps, "bits": list(rep.play_bits),
+            "lines": lines}
 
 
 def _variables_read(loaded: LoadedSpec, g: Group) -> set[str]:
