@@ -89,7 +89,11 @@ def clause_text(lines: list[str], line: int, col: int) -> str:
     ``{`` block up to its closing brace), comments dropped and blanks collapsed."""
     if not 1 <= line <= len(lines):
         return ""
-    parts = [_strip_comment(lines[line - 1][col - 1:])]
+    first = lines[line - 1]
+    head = first[:col - 1].strip()
+    # a declaration located at its name ("belief obstacle {" at "obstacle") keeps its keyword
+    start = col - 1 if not re.fullmatch(r"[A-Za-z_]+", head) else len(first) - len(first.lstrip())
+    parts = [_strip_comment(first[start:])]
     depth = parts[0].count("{") - parts[0].count("}")
     k = line
     while k < len(lines):
@@ -351,6 +355,10 @@ def _compile(path: Path):
                                compiled.symbols)
     # compiler warnings, among them constants outside a variable's range (compiler/ranges.py)
     warnings = [d.headline() for d in compiled.warnings]
+    goals = list(compiled.structured.sys_liveness)
+    if len(goals) == len(loaded.slugsin.sys_liveness):  # as synthesis/loading.py: the goals' origins
+        loaded.sys_goal_origins = tuple(f"{c.origin[0]}:{c.origin[1]}:{c.origin[2]}" if c.origin else None
+                                        for c in goals)
     return loaded, compiled.structured, dict(compiled.sources), warnings
 
 

@@ -187,3 +187,60 @@ def test_vacuity_and_well_separation_against_explicit_computations(tmp_path, see
         if not ex.vacuous and ex.well_separated:
             seen["clean"] += 1
     assert min(seen.values()) >= 1, seen  # every outcome occurred
+
+
+# ---- specs with a known flaw: exact reports (tests/explain_specs/README.md) ------------------
+
+REPO = Path(__file__).resolve().parents[2]
+EXPLAIN_SPECS = sorted(p for p in (REPO / "tests" / "explain_specs").iterdir()
+                       if p.suffix in (".ltl", ".structuredslugs"))
+
+
+def _run(*args: str):
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-m", "gaitkeeper", "explain", *args], cwd=REPO,
+                          capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("spec", EXPLAIN_SPECS, ids=lambda p: p.name)
+def test_explain_specs_print_exactly_the_expected_report(spec):
+    expected = spec.with_suffix(".expected").read_text(encoding="utf-8")
+    status, _, text = expected.partition("\n")
+    proc = _run(str(spec.relative_to(REPO)))
+    assert proc.stderr == ""
+    assert f"exit {proc.returncode}" == status
+    assert proc.stdout == text
+
+
+def test_json_names_the_core_and_strict_turns_warnings_into_exit_4():
+    import json
+
+    proc = _run("--json", "tests/explain_specs/conflict_import.ltl")
+    assert proc.returncode == 3
+    out = json.loads(proc.stdout)
+    assert out["verdict"] == "unrealizable"
+    assert [(c["file"], c["line"], c["kind"]) for c in out["core"]] == [
+        ("tests/explain_specs/conflict_import.ltl", 10, "guarantee"),
+        ("tests/explain_specs/conflict_import.ltl", 11, "guarantee"),
+        ("tests/explain_specs/conflict_import_helper.inc", 2, "guarantee")]
+    proc = _run("--json", "--strict", "tests/explain_specs/vacuous.ltl")
+    out = json.loads(proc.stdout)
+    assert proc.returncode == 4
+    assert (out["verdict"], out["vacuous"], out["well_separated"]) == ("realizable", True, False)
+    assert [c["line"] for c in out["vacuity_core"]] == [6, 7, 8]
+    assert out["play"]["kind"] == "forcing"
+    assert _run("--strict", "tests/explain_specs/separated.ltl").returncode == 0
+    assert _run("--strict", "tests/explain_specs/not_separated.ltl").returncode == 4
+    assert _run("tests/explain_specs/not_separated.ltl").returncode == 0
+
+
+def test_bad_input_is_a_located_error_not_a_traceback(tmp_path):
+    bad = tmp_path / "bad.ltl"
+    bad.write_text("spec bad\nsys x : bool\nguarantee always x' = y\n", encoding="utf-8")
+    proc = _run(str(bad))
+    assert proc.returncode == 1
+    assert f"{bad}:3:" in proc.stderr and "Traceback" not in proc.stderr
+    proc = _run(str(tmp_path / "missing.ltl"))
+    assert proc.returncode == 2 and "no such spec file" in proc.stderr

@@ -1,0 +1,2 @@
+# imported by conflict_import.ltl
+guarantee always eventually x = 3
