@@ -201,26 +201,42 @@ class Report:
 
 
 def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS,
-                checks_only: bool = False) -> Report:
+                checks_only: bool = False, on_verdict=None) -> Report:
     """Run ``slugs --explain`` on ``slugsin_text`` with ``groups`` (with ``checks_only``, only
-    vacuity and well-separation, for a spec known to be realizable); raises
-    :class:`ExplainError` when it fails."""
+    vacuity and well-separation, for a spec known to be realizable); ``on_verdict(verdict)``
+    is called as soon as the verdict is known (the core search may then run for a while).
+    Raises :class:`ExplainError` when it fails."""
     if not binary.is_file():
         raise ExplainError(f"the synthesizer {binary} does not exist (run 'make build')")
     t0 = time.monotonic()
+    out_lines: list[str] = []
     with tempfile.TemporaryDirectory(prefix="gk-explain-") as tmp:
         spec_path = Path(tmp) / "spec.slugsin"
         groups_path = Path(tmp) / "spec.groups"
         spec_path.write_text(slugsin_text, encoding="utf-8")
         rows = [f"{sec} {idx} {g.gid}" for g in groups for sec, idx in g.lines]
         groups_path.write_text("# SECTION INDEX GROUP\n" + "\n".join(rows) + "\n", encoding="utf-8")
-        try:
-            proc = subprocess.run([str(binary), "--explain", "--groups", str(groups_path), str(spec_path)]
-                                  + (["--checksOnly"] if checks_only else []), capture_output=True, text=True)
-        except OSError as exc:
-            raise ExplainError(f"cannot run {binary}: {exc.strerror or exc}") from None
+        cmd = [str(binary), "--explain", "--groups", str(groups_path), str(spec_path)]
+        with open(Path(tmp) / "stderr", "w+", encoding="utf-8") as err_file:
+            try:
+                proc = subprocess.Popen(cmd + (["--checksOnly"] if checks_only else []), stdout=subprocess.PIPE,
+                                        stderr=err_file, text=True)
+            except OSError as exc:
+                raise ExplainError(f"cannot run {binary}: {exc.strerror or exc}") from None
+            try:
+                for line in proc.stdout:  # type: ignore[union-attr]
+                    out_lines.append(line.rstrip("\n"))
+                    if line.startswith("verdict: ") and on_verdict is not None:
+                        on_verdict(line.split(": ", 1)[1].strip())
+                proc.wait()
+            except BaseException:
+                proc.kill()
+                proc.wait()
+                raise
+            err_file.seek(0)
+            stderr = err_file.read()
     if proc.returncode != 0:
-        err = [ln for ln in proc.stderr.splitlines() if ln.strip()] or [f"exit status {proc.returncode}"]
+        err = [ln for ln in stderr.splitlines() if ln.strip()] or [f"exit status {proc.returncode}"]
         raise ExplainError(f"{binary.name} --explain failed: " + "; ".join(err[:3]))
     rep = Report(verdict="")
     by_id = {g.gid: g for g in groups}
@@ -228,7 +244,7 @@ def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS
     def ids(text: str) -> list[Group]:
         return [by_id[int(t)] for t in text.split()]
 
-    for line in proc.stdout.splitlines():
+    for line in out_lines:
         key, _, value = line.partition(": ")
         if key == "verdict":
             rep.verdict = value.strip()
@@ -363,39 +379,61 @@ def _compile(path: Path):
 
 
 def explain(path: Path, counterplay: bool = True) -> Explanation:
-    """Explain the spec at ``path`` (module docstring)."""
+    """Explain the spec at ``path`` (module docstring). For an unrealizable spec the
+    counterstrategy (for the summary play) is computed while the core search runs."""
     loaded, structured, sources, warnings = _compile(path)
     groups = group_clauses(str(path), loaded, structured, sources)
-    rep = run_explain(loaded.slugsin_text, groups)
-    play: dict = {}
-    related: list[Group] = []
-    if rep.verdict == "unrealizable":
-        related = related_assumptions(loaded, groups, rep.core)
-        if counterplay:
-            play = _counterplay(loaded)
-    elif not rep.well_separated and rep.play_bits:
-        play = forcing_play(rep, loaded, groups)
+    with tempfile.TemporaryDirectory(prefix="gk-explain-") as tmp:
+        counter: list = []
+
+        def start_counterstrategy(verdict: str) -> None:
+            if verdict == "unrealizable" and counterplay:
+                spec_path = Path(tmp) / "counter.slugsin"
+                spec_path.write_text(loaded.slugsin_text, encoding="utf-8")
+                out = open(Path(tmp) / "counter.txt", "w+", encoding="utf-8")
+                err = open(Path(tmp) / "counter.err", "w+", encoding="utf-8")
+                counter.append((subprocess.Popen([str(OUR_SLUGS), "--counterStrategy", str(spec_path)],
+                                                 stdout=out, stderr=err, text=True), out, err))
+
+        try:
+            rep = run_explain(loaded.slugsin_text, groups, on_verdict=start_counterstrategy)
+        except BaseException:
+            for proc, out, err in counter:
+                proc.kill()
+                proc.wait()
+                out.close()
+                err.close()
+            raise
+        play: dict = {}
+        related: list[Group] = []
+        if rep.verdict == "unrealizable":
+            related = related_assumptions(loaded, groups, rep.core)
+            for proc, out, err in counter:
+                proc.wait()
+                out.seek(0)
+                err.seek(0)
+                play = _counterplay(loaded, proc.returncode, out.read(), err.read())
+                out.close()
+                err.close()
+        elif not rep.well_separated and rep.play_bits:
+            play = forcing_play(rep, loaded, groups)
     return Explanation(rep.verdict, rep.core, related, rep.vacuous, rep.vacuity_core, rep.well_separated,
                        play, warnings, rep.stats, rep.seconds)
 
 
-def _counterplay(loaded: LoadedSpec) -> dict:
-    """The summary play of the counterstrategy (synthesis/counterplay.py) of the whole spec."""
+def _counterplay(loaded: LoadedSpec, status: int, text: str, stderr: str) -> dict:
+    """The summary play (synthesis/counterplay.py) of the whole spec's counterstrategy ``text``."""
     from synthesis.counterplay import summary
     from synthesis.strategy import parse_counterstrategy
 
-    with tempfile.TemporaryDirectory(prefix="gk-explain-") as tmp:
-        spec_path = Path(tmp) / "spec.slugsin"
-        spec_path.write_text(loaded.slugsin_text, encoding="utf-8")
-        proc = subprocess.run([str(OUR_SLUGS), "--counterStrategy", str(spec_path)], capture_output=True, text=True)
-    if proc.returncode != 0:
-        return {"kind": "counterplay", "lines": [f"(no counterstrategy: {proc.stderr.strip()[:200]})"]}
+    if status != 0:
+        return {"kind": "counterplay", "lines": [f"(no counterstrategy: {stderr.strip()[:200]})"]}
     try:
-        states = parse_counterstrategy(proc.stdout, loaded.variables)
-        text = summary(states, loaded.slugsin, loaded.variables, loaded.sys_goal_origins)
+        states = parse_counterstrategy(text, loaded.variables)
+        shown = summary(states, loaded.slugsin, loaded.variables, loaded.sys_goal_origins)
     except AutomatonError as exc:
-        text = f"(could not decode the counterstrategy: {exc})"
-    return {"kind": "counterplay", "lines": text.splitlines()}
+        shown = f"(could not decode the counterstrategy: {exc})"
+    return {"kind": "counterplay", "lines": shown.splitlines()}
 
 
 def render(path: Path, ex: Explanation) -> str:

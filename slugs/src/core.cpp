@@ -30,6 +30,7 @@
 #include "diagnostics.hpp"
 #include "explicit_util.hpp"
 #include "game.hpp"
+#include "gr1.hpp"
 #include "parser.hpp"
 
 namespace gk {
@@ -140,6 +141,11 @@ class CoreSearch {
 public:
     CoreSearch(Game& g, const std::vector<std::vector<bdd>>& lines, const Grouping& gr)
         : g_(g), lines_(lines), gr_(gr) {}
+
+    /// Records a verdict computed elsewhere (the whole spec, by solve_gr1).
+    void seed(const Set& s, bool realizable, bool complete, const bdd& z) {
+        cache_.push_back(Check{s, realizable, complete, z});
+    }
 
     /// Is the spec with the guarantee groups `s` (and every assumption) unrealizable?
     bool unrealizable(const Set& s) { return !check(s).realizable; }
@@ -461,7 +467,9 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
     BddOptions bopts;
     bopts.verbose = false;
     Game game(spec, bopts);
+    if (g_verbose) std::fprintf(stderr, "[explain] %.2f s cpu: game built\n", cpu_seconds());
     const std::vector<std::vector<bdd>> lines = line_bdds(spec);
+    if (g_verbose) std::fprintf(stderr, "[explain] %.2f s cpu: %d nodes for the lines\n", cpu_seconds(), bdd_getnodenum());
     // Without a GROUPS file every formula line is a group of its own, numbered in section order.
     Grouping groups;
     if (!groups_path.empty()) {
@@ -492,17 +500,32 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
     CoreSearch search(game, lines, groups);
     Set all(groups.n_groups, false), none(groups.n_groups, false);
     for (int k : gs) all[k] = true;
-    const bool unrealizable = !checks_only && search.unrealizable(all);
-    if (!checks_only) std::printf("verdict: %s\n", unrealizable ? "unrealizable" : "realizable");
+    const double t_setup = cpu_seconds();
+    bool unrealizable = false;
+    if (!checks_only) {
+        // The whole spec is the Game itself: decide it with the synthesizer's own fixpoint
+        // (gr1.cpp) and seed the cache with its Z.
+        SolveOptions sopts;
+        sopts.recycling = true;
+        const Gr1Result whole = solve_gr1(game, sopts);
+        search.seed(all, whole.realizable, whole.complete, whole.winning);
+        unrealizable = !whole.realizable;
+        std::printf("verdict: %s\n", unrealizable ? "unrealizable" : "realizable");
+    }
+    std::fflush(stdout);  // the caller may start the counterstrategy while the core search runs
+    const double t_verdict = cpu_seconds();
     if (unrealizable) {
         Set core = search.unrealizable(none) ? none : search.quickxplain(none, gs, false);
         std::printf("core: %s\n", show(core).c_str());
         std::printf("stats: %ld checks solved, %ld by contained sets, %ld cpre, %.2f s cpu\n", search.solved,
                     search.shortcuts, search.cpre, cpu_seconds() - t0);
+        std::printf("timing: setup %.3f verdict %.3f core %.3f\n", t_setup - t0, t_verdict - t_setup,
+                    cpu_seconds() - t_verdict);
         std::fflush(stdout);
         return 0;
     }
     // Realizable: vacuity, then well-separation (with the play that shows a violation).
+    const double t_vac = cpu_seconds();
     Vacuity vac{game, lines, groups};
     Set all_a(groups.n_groups, false);
     for (int k : as) all_a[k] = true;
@@ -524,6 +547,8 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
     std::fputs(play.str().c_str(), stdout);
     std::printf("stats: vacuity %ld checks, well-separation %.2f s cpu, %.2f s cpu in all\n", vac.checks,
                 cpu_seconds() - t1, cpu_seconds() - t0);
+    std::printf("timing: setup %.3f verdict %.3f vacuity %.3f separation %.3f\n", t_setup - t0,
+                t_verdict - t_setup, t1 - t_vac, cpu_seconds() - t1);
     std::fflush(stdout);
     return 0;
 }
