@@ -378,15 +378,21 @@ def _compile(path: Path):
     return loaded, compiled.structured, dict(compiled.sources), warnings
 
 
-def explain(path: Path, counterplay: bool = True) -> Explanation:
+def explain(path: Path, counterplay: bool = True, progress=None) -> Explanation:
     """Explain the spec at ``path`` (module docstring). For an unrealizable spec the
-    counterstrategy (for the summary play) is computed while the core search runs."""
+    counterstrategy (for the summary play) is computed while the core search runs.
+    ``progress`` (a synthesis.synth.Progress, or None) shows the stages."""
+    stage = progress.start if progress is not None else (lambda text: None)
+    stage(f"compiling {path}")
     loaded, structured, sources, warnings = _compile(path)
     groups = group_clauses(str(path), loaded, structured, sources)
+    stage(f"deciding {path} ({len(groups)} clauses)")
     with tempfile.TemporaryDirectory(prefix="gk-explain-") as tmp:
         counter: list = []
 
         def start_counterstrategy(verdict: str) -> None:
+            stage("searching a minimal unrealizable core" if verdict == "unrealizable"
+                  else "checking vacuity and well-separation")
             if verdict == "unrealizable" and counterplay:
                 spec_path = Path(tmp) / "counter.slugsin"
                 spec_path.write_text(loaded.slugsin_text, encoding="utf-8")
@@ -417,6 +423,8 @@ def explain(path: Path, counterplay: bool = True) -> Explanation:
                 err.close()
         elif not rep.well_separated and rep.play_bits:
             play = forcing_play(rep, loaded, groups)
+    if progress is not None:
+        progress.finish()
     return Explanation(rep.verdict, rep.core, related, rep.vacuous, rep.vacuity_core, rep.well_separated,
                        play, warnings, rep.stats, rep.seconds)
 
@@ -479,7 +487,13 @@ def explain_main(argv: list[str], prog: str = "gaitkeeper explain") -> int:
     try:
         require_input(args.spec, "spec file")
         path = Path(args.spec)
-        ex = explain(path)
+        from synthesis.synth import Progress  # (synth imports this module)
+
+        progress = Progress(sys.stderr.isatty())  # elapsed time on a terminal only
+        try:
+            ex = explain(path, progress=progress)
+        finally:
+            progress.finish()
     except GaitkeeperError as exc:
         print(exc.render(prog), file=sys.stderr)
         return exc.exit_status
