@@ -186,8 +186,9 @@ def _is_comment_or_blank(line: str) -> bool:
 
 def spec_hunks(old: SpecContext, new: SpecContext) -> list[Hunk]:
     """The changed lines between the sources of ``old`` and ``new`` (files matched by shown
-    path; the root spec is matched to the root spec even when renamed), comment-only and
-    blank-only changes left out, in path and line order."""
+    path under the spec's folder; the root spec to the root spec even when renamed), comment-only
+    and blank-only changes left out and comment or blank lines trimmed from the ends of each
+    hunk, in path and line order."""
     def keyed(ctx: SpecContext) -> dict:
         root = Path(ctx.path).parent
         out = {}
@@ -210,6 +211,15 @@ def spec_hunks(old: SpecContext, new: SpecContext) -> list[Hunk]:
                 continue
             if all(_is_comment_or_blank(x) for x in a[i1:i2] + b[j1:j2]):
                 continue
+            # point at the first and last lines that say something (not a comment or blank)
+            while i1 < i2 and _is_comment_or_blank(a[i1]):
+                i1 += 1
+            while i2 > i1 and _is_comment_or_blank(a[i2 - 1]):
+                i2 -= 1
+            while j1 < j2 and _is_comment_or_blank(b[j1]):
+                j1 += 1
+            while j2 > j1 and _is_comment_or_blank(b[j2 - 1]):
+                j2 -= 1
             h = Hunk(path, i1 + 1, i2 + 1, j1 + 1, j2 + 1, a[i1:i2], b[j1:j2])
             kinds = set()
             for ctx, lo, hi, file in ((old, i1 + 1, i2 + 1, pairs[path][2]), (new, j1 + 1, j2 + 1, path)):
