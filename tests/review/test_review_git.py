@@ -49,6 +49,9 @@ def test_external_arguments_are_recognised():
     ext = parse_external(["automata/a.gka", "/tmp/x", "abc", "100644", "automata/a.gka", "def", "100644"])
     assert ext is not None and ext.path == "automata/a.gka" and not ext.added
     assert parse_external(["a.gka", "/dev/null", "0" * 40, ".", "b", "1" * 40, "100644"]).added
+    renamed = parse_external(["a.gka", "/tmp/o", "1" * 40, "100644", "/tmp/n", "2" * 40, "100644", "b.gka",
+                              "similarity index 90%"])
+    assert renamed is not None and renamed.new_path == "b.gka"
     assert parse_external(["a.gka", "b.gka"]) is None
     assert parse_external(["p", "o", "h", "mode", "n", "h", "100644"]) is None  # not a mode
 
