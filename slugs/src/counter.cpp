@@ -164,7 +164,7 @@ long write_counterstrategy(const Game& g, const EnvSolution& env, bool robotics,
         }
         out << ">\n\tWith successors : ";
         const bdd here = cube_of(cur_vars, node.bits);
-        const bdd env_here = bdd_restrict(g.env_trans, here);
+        const bdd env_here = g.env_trans_at(here);
         const bdd sys_here = bdd_restrict(g.sys_trans, here);
         // A next input that leaves the system no legal output ends the game at once.
         const bdd deadlocks = env_here & !bdd_exist(sys_here, g.cube_next_out);

@@ -12,6 +12,7 @@ namespace gk {
 namespace {
 
 bool g_verbose = false;
+
 long g_live_after_gbc = 0;  // live nodes after the last garbage collection
 
 /// BuDDy reports errors (e.g. out of memory) through this hook: one line, exit status 1.
@@ -97,6 +98,8 @@ Game::Game(const Spec& s, const BddOptions& opts)
     cube_cur = cube_cur_in & cube_cur_out;
     cube_next = cube_next_in & cube_next_out;
 
+    auto cpu_now = [] { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
+    const double t_start = cpu_now();
     // Translate the formula DAG node by node (children precede parents).
     std::vector<bdd> node_bdds(s.nodes.size());
     for (size_t k = 0; k < s.nodes.size(); ++k) {
@@ -111,9 +114,9 @@ Game::Game(const Spec& s, const BddOptions& opts)
             case FormulaNode::XOR: node_bdds[k] = node_bdds[n.a] ^ node_bdds[n.b]; break;
         }
     }
+    if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: formula DAG translated (%.2f s), %d live nodes\n", cpu_now(), cpu_now() - t_start, bdd_getnodenum());
     env_init = translate_section(node_bdds, ENV_INIT);
     sys_init = translate_section(node_bdds, SYS_INIT);
-    env_trans = translate_section(node_bdds, ENV_TRANS);
     partition_env_trans(node_bdds);
     sys_trans = translate_section(node_bdds, SYS_TRANS);
     for (int r : s.formulas[ENV_LIVENESS]) env_goals.push_back(node_bdds[r]);
@@ -124,9 +127,20 @@ Game::Game(const Spec& s, const BddOptions& opts)
     node_bdds.shrink_to_fit();
     // One sifting pass now that the transition relations exist: the declaration order is
     // often poor for them (on the paper's coarse spec it shrinks rho_s 15-fold).
+    if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: sections conjoined, %d live nodes\n", cpu_now(), bdd_getnodenum());
     if (opts.reorder) {
+        const double t_sift = cpu_now();
         bdd_reorder(BDD_REORDER_SIFT);
-        if (g_verbose) std::fprintf(stderr, "[bdd] after sifting: rho_e %d, rho_s %d nodes\n", bdd_nodecount(env_trans), bdd_nodecount(sys_trans));
+        // The fixpoint's first checkpoint knows this sifting just happened (without this
+        // it sifted the same order again at once: 21 s on the two-obstacle spec).
+        last_reorder_cost_ = cpu_now() - t_sift;
+        last_reorder_end_ = cpu_now();
+        if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: sifted in %.2f s\n", cpu_now(), last_reorder_cost_);
+        if (g_verbose) {
+            std::fprintf(stderr, "[bdd] after sifting: rho_e clusters");
+            for (const bdd& c : env_parts_) std::fprintf(stderr, " %d", bdd_nodecount(c));
+            std::fprintf(stderr, ", rho_s %d nodes\n", bdd_nodecount(sys_trans));
+        }
     }
     bdd_gbc();
     reorder_threshold_ = std::max(4 * g_live_after_gbc, 100000L);
@@ -155,7 +169,7 @@ void Game::checkpoint(bool force) {
 }
 
 Game::~Game() {
-    env_init = sys_init = env_trans = sys_trans = bddfalse;
+    env_init = sys_init = sys_trans = bddfalse;
     env_parts_.clear();
     env_part_cubes_.clear();
     env_goals.clear();
@@ -227,6 +241,21 @@ bdd Game::forall_env(const bdd& m) const {
 bdd Game::exists_env(const bdd& m) const {
     bdd r = m;
     for (size_t k = env_parts_.size(); k-- > 0;) r = bdd_appex(env_parts_[k], r, bddop_and, env_part_cubes_[k]);
+    return r;
+}
+
+bdd Game::env_trans_at(const bdd& here) const {
+    bdd r = bddtrue;
+    for (const bdd& c : env_parts_) {
+        r &= bdd_restrict(c, here);
+        if (r == bddfalse) break;
+    }
+    return r;
+}
+
+bdd Game::env_trans() const {
+    bdd r = bddtrue;
+    for (const bdd& c : env_parts_) r &= c;
     return r;
 }
 

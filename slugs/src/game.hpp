@@ -36,7 +36,14 @@ public:
 
     const Spec& spec;
     int n_in, n_out;
-    bdd env_init, sys_init, env_trans, sys_trans;
+    bdd env_init, sys_init, sys_trans;
+    /// rho_e restricted to one state `here` (a cube over unprimed bits): the conjunction of
+    /// the restricted clusters. rho_e itself is never built as one BDD: on the authors'
+    /// two-obstacle spec it is the largest BDD of the run, and every sifting would carry it.
+    bdd env_trans_at(const bdd& here) const;
+    /// rho_e as one BDD (the conjunction of the clusters); built on demand, for tests and
+    /// statistics only.
+    bdd env_trans() const;
     std::vector<bdd> env_goals, sys_goals;
 
     bdd cube_cur_in, cube_cur_out, cube_cur;        ///< x, y, x&y

@@ -41,8 +41,8 @@ int run(const gk::Options& opts) {
     bopts.verbose = opts.verbose;
     gk::Game game(spec, bopts);
     if (opts.verbose)
-        std::fprintf(stderr, "[slugs] parsed and translated in %.3f s: rho_e %d nodes in %zu clusters, rho_s %d nodes, %d bits\n",
-                     seconds_since(t0), bdd_nodecount(game.env_trans), game.env_clusters(), bdd_nodecount(game.sys_trans), spec.num_bits());
+        std::fprintf(stderr, "[slugs] parsed and translated in %.3f s: rho_e in %zu clusters, rho_s %d nodes, %d bits\n",
+                     seconds_since(t0), game.env_clusters(), bdd_nodecount(game.sys_trans), spec.num_bits());
 
     gk::SolveOptions sopts;
     sopts.robotics_semantics = opts.robotics;

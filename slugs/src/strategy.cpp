@@ -56,7 +56,7 @@ long write_explicit_strategy(const Game& g, const Gr1Result& res, bool json, std
     }();
     // Moves of the strategy for goal `rank` from the state `here`, for the inputs rho_e allows.
     auto strategy_moves = [&](const bdd& here, size_t rank) {
-        const bdd sys_here = bdd_restrict(g.sys_trans, here) & bdd_restrict(g.env_trans, here);
+        const bdd sys_here = bdd_restrict(g.sys_trans, here) & g.env_trans_at(here);
         const bdd env_here = bdd_exist(sys_here, g.cube_next_out);
         const bdd goal_here = bdd_restrict(goal_and_z[rank], here);
         std::vector<bdd> not_env_goal(ni);
