@@ -1,6 +1,8 @@
 // The symbolic game (see game.hpp).
 #include "game.hpp"
 
+#include "resources.hpp"
+
 #include <algorithm>
 #include <functional>
 #include <map>
@@ -15,20 +17,16 @@ bool g_verbose = false;
 
 long g_live_after_gbc = 0;  // live nodes after the last garbage collection
 
-/// BuDDy reports errors (e.g. out of memory) through this hook: one line, exit status 1.
-void bdd_error_handler(int code) {
-    std::fprintf(stderr, "slugs: error: BDD package: %s\n", bdd_errstring(code));
-    std::exit(1);
-}
-
 void gbc_handler(int pre, bddGbcStat* s) {
     if (!pre) g_live_after_gbc = static_cast<long>(s->nodes) - s->freenodes;
+    if (!pre) check_after_gc(s->nodes, s->freenodes);
     if (g_verbose && !pre)
         std::fprintf(stderr, "[bdd] garbage collection #%d: %d nodes, %d free, %ld ms\n", s->num, s->nodes,
                      s->freenodes, static_cast<long>(s->time * 1000 / CLOCKS_PER_SEC));
 }
 
 void resize_handler(int oldsize, int newsize) {
+    note_table_resize(oldsize, newsize);
     if (g_verbose) std::fprintf(stderr, "[bdd] node table %d -> %d\n", oldsize, newsize);
 }
 
@@ -57,15 +55,23 @@ Game::Game(const Spec& s, const BddOptions& opts)
     // Node table: BuDDy grows it on demand; start from a size proportional to the formula
     // text so that big specifications do not spend their first seconds resizing.
     long formula_nodes = static_cast<long>(s.nodes.size());
-    int init_nodes = static_cast<int>(std::min<long>(std::max<long>(1L << 16, formula_nodes * 4), 1L << 23));
-    bdd_init(init_nodes, init_nodes / 4);
-    bdd_error_hook(bdd_error_handler);
+    long init_nodes = std::min<long>(std::max<long>(1L << 16, formula_nodes * 4), 1L << 23);
+    const long max_nodes = opts.limit.max_nodes();
+    if (max_nodes > 0) init_nodes = std::min(init_nodes, max_nodes);
+    set_phase("allocating the BDD node table");
+    install_bdd_error_handler(opts.limit);
+    // bdd_init reports a failed allocation only through its result (no handler yet).
+    if (bdd_init(static_cast<int>(init_nodes), static_cast<int>(init_nodes / kCacheRatio)) < 0) out_of_memory(init_nodes, false);
+    install_bdd_error_handler(opts.limit);
+    // (BuDDy rounds the table up to a prime, possibly just above the bound, and wants the
+    // bound above the table.)
+    if (max_nodes > 0) bdd_setmaxnodenum(static_cast<int>(std::max<long>(max_nodes, bdd_getallocnum() + 1L)));
     bdd_gbc_hook(gbc_handler);
     bdd_resize_hook(resize_handler);
     bdd_reorder_hook(reorder_handler);
     bdd_setmaxincrease(1 << 22);
     bdd_setminfreenodes(30);
-    bdd_setcacheratio(4);
+    bdd_setcacheratio(kCacheRatio);
     int nbits = s.num_bits();
     bdd_setvarnum(std::max(2, 2 * nbits));
 
@@ -98,6 +104,7 @@ Game::Game(const Spec& s, const BddOptions& opts)
     cube_cur = cube_cur_in & cube_cur_out;
     cube_next = cube_next_in & cube_next_out;
 
+    set_phase("building the BDDs of the specification");
     auto cpu_now = [] { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
     const double t_start = cpu_now();
     // Translate the formula DAG node by node (children precede parents).
@@ -130,6 +137,7 @@ Game::Game(const Spec& s, const BddOptions& opts)
     if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: sections conjoined, %d live nodes\n", cpu_now(), bdd_getnodenum());
     if (opts.reorder) {
         const double t_sift = cpu_now();
+        set_phase("sifting the variable order");
         bdd_reorder(BDD_REORDER_SIFT);
         // The fixpoint's first checkpoint knows this sifting just happened (without this
         // it sifted the same order again at once: 21 s on the two-obstacle spec).
@@ -157,7 +165,10 @@ void Game::checkpoint(bool force) {
     const bool grown = g_live_after_gbc > reorder_threshold_;
     const bool due = since > std::max(10.0 * last_reorder_cost_, 0.5);
     if (!force && (since < 10.0 * last_reorder_cost_ || (!grown && !due))) return;
+    const std::string phase = current_phase();
+    set_phase("sifting the variable order (during " + phase + ")");
     bdd_reorder(BDD_REORDER_SIFT);
+    set_phase(phase);
     bdd_gbc();
     ++reorderings;
     const double end = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "resources.hpp"
 #include "spec.hpp"
 
 namespace gk {
@@ -20,6 +21,7 @@ inline int next_var(int bit) { return 2 * bit + 1; }
 struct BddOptions {
     bool reorder = true;   ///< dynamic variable reordering (sifting over the x/x' blocks)
     bool verbose = false;  ///< report reordering and garbage collections on stderr
+    MemoryLimit limit;     ///< bound on the node table (--max-memory); none by default
 };
 
 /// The game of a Spec (Bloem et al., JCSS 2012, Sec. 3): theta_e, theta_s, rho_e, rho_s as

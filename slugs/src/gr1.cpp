@@ -3,6 +3,9 @@
 
 #include <cstdio>
 #include <ctime>
+#include <string>
+
+#include "resources.hpp"
 
 namespace gk {
 
@@ -28,12 +31,14 @@ Gr1Result solve_gr1(Game& g, const SolveOptions& opts) {
 
     std::vector<GoalLayers> layers(opts.keep_layers ? nj : 0);
 
+    double t_moves = 0, t_stay = 0, t_forall = 0;  // CPU clock ticks, for --verbose
     bdd z = bddtrue;
     for (;;) {
         ++res.outer_iterations;
         bdd z_next = z;
         const bdd z_primed = g.prime(z);
         for (size_t j = 0; j < nj; ++j) {
+            set_phase("the realizability fixpoint (Z iteration " + std::to_string(res.outer_iterations) + ", system goal " + std::to_string(j) + ")");
             const bdd goal_and_z = g.sys_goals[j] & z_primed;
             std::vector<std::vector<bdd>> this_rec;
             bool this_final = false;
@@ -48,7 +53,9 @@ Gr1Result solve_gr1(Game& g, const SolveOptions& opts) {
                 // the states and next inputs from which the system can move there.
                 const bdd reach = goal_and_z | g.prime(y);
                 g.checkpoint();
+                double t0 = opts.verbose ? double(std::clock()) : 0;
                 const bdd reach_moves = bdd_appex(g.sys_trans, reach, bddop_and, g.cube_next_out);  // (x, y, x')
+                if (opts.verbose) t_moves += double(std::clock()) - t0;
                 std::vector<bdd> xs(ni);
                 bdd y_next = y;
                 for (size_t i = 0; i < ni; ++i) {
@@ -59,14 +66,19 @@ Gr1Result solve_gr1(Game& g, const SolveOptions& opts) {
                     }
                     if (sys_trans_not_goal[i] == bddfalse) {
                         ++res.cpre_calls;
+                        double t1 = opts.verbose ? double(std::clock()) : 0;
                         x &= g.forall_env(reach_moves);
+                        if (opts.verbose) t_forall += double(std::clock()) - t1;
                     } else {
                         for (;;) {
                             ++res.cpre_calls;
                             // cpre(reach | (!J^e_i & X')) =
                             //   forall x'. (rho_e -> (reach_moves | exists y'. rho_s & !J^e_i & X'))
+                            double t1 = opts.verbose ? double(std::clock()) : 0;
                             bdd stay = bdd_appex(sys_trans_not_goal[i], g.prime(x), bddop_and, g.cube_next_out);
+                            double t2 = opts.verbose ? double(std::clock()) : 0;
                             bdd x_new = g.forall_env(reach_moves | stay) & x;
+                            if (opts.verbose) t_stay += t2 - t1, t_forall += double(std::clock()) - t2;
                             if (x_new == x) break;
                             x = x_new;
                             g.checkpoint();
@@ -100,9 +112,10 @@ Gr1Result solve_gr1(Game& g, const SolveOptions& opts) {
             }
             z_next &= y;
             if (opts.verbose)
-                std::fprintf(stderr, "[gr1] %.2f s cpu: Z iteration %d, goal %zu: %zu Y layers, %ld cpre so far, |Z| = %d nodes, table %d nodes, %d reorderings\n",
+                std::fprintf(stderr, "[gr1] %.2f s cpu: Z iteration %d, goal %zu: %zu Y layers, %ld cpre so far, |Z| = %d nodes, table %d nodes, %d reorderings; cpu in moves %.1f s, stay %.1f s, forall %.1f s\n",
                              static_cast<double>(std::clock()) / CLOCKS_PER_SEC, res.outer_iterations, j, layers_count,
-                             res.cpre_calls, bdd_nodecount(z_next), bdd_getnodenum(), g.reorderings);
+                             res.cpre_calls, bdd_nodecount(z_next), bdd_getnodenum(), g.reorderings, t_moves / CLOCKS_PER_SEC,
+                             t_stay / CLOCKS_PER_SEC, t_forall / CLOCKS_PER_SEC);
             if (opts.early_exit && !initial_condition_holds(g, z_next, opts.robotics_semantics)) {
                 res.realizable = false;
                 res.complete = false;

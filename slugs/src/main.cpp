@@ -11,6 +11,7 @@
 #include "gr1.hpp"
 #include "options.hpp"
 #include "parser.hpp"
+#include "resources.hpp"
 #include "strategy.hpp"
 
 namespace {
@@ -35,10 +36,13 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 int run(const gk::Options& opts) {
     auto t0 = std::chrono::steady_clock::now();
+    gk::set_phase("reading the specification");
     gk::Spec spec = gk::read_slugsin(opts.input);
     gk::BddOptions bopts;
     bopts.reorder = !opts.no_reorder;
     bopts.verbose = opts.verbose;
+    bopts.limit.mb = opts.max_memory_mb;
+    bopts.limit.source = opts.max_memory_source;
     gk::Game game(spec, bopts);
     if (opts.verbose)
         std::fprintf(stderr, "[slugs] parsed and translated in %.3f s: rho_e in %zu clusters, rho_s %d nodes, %d bits\n",
@@ -62,12 +66,15 @@ int run(const gk::Options& opts) {
     bool write = false;
     if (opts.explicit_strategy && res.realizable) {
         game.freeze_order();
+        gk::set_phase("explicit strategy extraction");
         gk::write_explicit_strategy(game, res, opts.json, text);
         write = true;
     } else if (opts.counter_strategy && !res.realizable) {
         res = gk::Gr1Result();  // free the system's layers before the dual fixpoint
+        gk::set_phase("the environment's fixpoint (counterstrategy)");
         gk::EnvSolution env = gk::solve_env(game);
         game.freeze_order();
+        gk::set_phase("counterstrategy extraction");
         gk::write_counterstrategy(game, env, opts.robotics, text);
         write = true;
     }
@@ -92,8 +99,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "%s\n", e.what());
         return 1;
     } catch (const std::bad_alloc&) {
-        std::fprintf(stderr, "slugs: error: out of memory\n");
-        return 1;
+        gk::out_of_memory(gk::bdd_table_nodes(), false);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "slugs: internal error: %s\n", e.what());
         return 1;

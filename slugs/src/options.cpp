@@ -2,7 +2,10 @@
 #include "options.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+
+#include "resources.hpp"
 
 namespace gk {
 namespace {
@@ -20,10 +23,12 @@ const char* const kUnsupported[] = {
 void usage(FILE* out) {
     std::fputs(
         "usage: slugs [--explicitStrategy [--jsonOutput]] [--counterStrategy] [--fixedPointRecycling]\n"
-        "             [--sysInitRoboticsSemantics] INPUT.slugsin [OUTPUT]\n"
+        "             [--sysInitRoboticsSemantics] [--max-memory MB] INPUT.slugsin [OUTPUT]\n"
         "Decides GR(1) realizability of INPUT (verdict on stderr); --explicitStrategy writes a\n"
         "strategy for a realizable spec, --counterStrategy an environment strategy for an\n"
-        "unrealizable one, to OUTPUT or standard output. See docs/slugs.md.\n",
+        "unrealizable one, to OUTPUT or standard output. --max-memory MB (or the environment\n"
+        "variable GAITKEEPER_MAX_MEMORY) bounds the BDD node table and caches; running out of\n"
+        "memory ends with 'slugs: error: out of memory: ...' and exit status 1. See docs/slugs.md.\n",
         out);
 }
 
@@ -42,6 +47,15 @@ int parse_options(int argc, char** argv, Options& opts) {
             else if (!std::strcmp(a, "--noReordering")) opts.no_reorder = true;
             else if (!std::strcmp(a, "--noRecycling")) opts.recycling = false;
             else if (!std::strcmp(a, "--verbose")) opts.verbose = true;
+            else if (!std::strcmp(a, "--max-memory") || !std::strncmp(a, "--max-memory=", 13)) {
+                const char* v = a[12] == '=' ? a + 13 : (k + 1 < argc ? argv[++k] : nullptr);
+                opts.max_memory_mb = parse_megabytes(v);
+                opts.max_memory_source = "--max-memory";
+                if (opts.max_memory_mb <= 0) {
+                    std::fprintf(stderr, "slugs: error: --max-memory needs a positive whole number of megabytes (1 to 4194304), got '%s'\n", v ? v : "");
+                    return 1;
+                }
+            }
             else if (!std::strcmp(a, "--help") || !std::strcmp(a, "-h")) {
                 usage(stdout);
                 return 2;
@@ -63,6 +77,17 @@ int parse_options(int argc, char** argv, Options& opts) {
                 return 1;
             }
             ++positional;
+        }
+    }
+    if (opts.max_memory_mb == 0) {
+        const char* env = std::getenv("GAITKEEPER_MAX_MEMORY");
+        if (env != nullptr && *env != '\0') {
+            opts.max_memory_mb = parse_megabytes(env);
+            opts.max_memory_source = "GAITKEEPER_MAX_MEMORY";
+            if (opts.max_memory_mb <= 0) {
+                std::fprintf(stderr, "slugs: error: GAITKEEPER_MAX_MEMORY needs a positive whole number of megabytes (1 to 4194304), got '%s'\n", env);
+                return 1;
+            }
         }
     }
     if (opts.input.empty()) {

@@ -13,6 +13,8 @@ struct Options {
     bool robotics = false;            ///< --sysInitRoboticsSemantics
     bool no_reorder = false;          ///< --noReordering (ours: for measurements)
     bool verbose = false;             ///< --verbose (ours: BDD statistics on stderr)
+    long max_memory_mb = 0;           ///< --max-memory MB or GAITKEEPER_MAX_MEMORY (ours); 0: no bound
+    std::string max_memory_source;    ///< which of the two set it
     std::string input;
     std::string output;               ///< empty: standard output
 };

@@ -1,0 +1,152 @@
+"""Memory limits of the C++ synthesizer (issue 20): ``--max-memory MB``,
+``GAITKEEPER_MAX_MEMORY`` and the address-space limit of the process all end an exhausted
+run with one message and exit status 1, never a signal; a limit that suffices changes
+nothing in the output.
+
+The message (docs/slugs.md, "Memory limits"):
+
+    slugs: error: out of memory: N BDD nodes (M MB) at PHASE
+    slugs: note: the limit that hit: ...
+    slugs: hint: ...
+
+The specifications are the benchmark's evasion games on 32 x 32 and 64 x 64 grids (generated,
+so the tests need nothing from ../shared): the first needs far more than the 18,724 nodes that
+1 MB allows, the second more than 20 MB of address space.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import re
+import resource
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+SLUGS = REPO / "slugs" / "build" / "slugs"
+CORPUS = REPO.parent / "shared" / "corpus"
+
+# bench/ is not an installed package: load the module from its file (as tests/slugs does).
+_spec = importlib.util.spec_from_file_location("bench_slugs", REPO / "bench" / "bench_slugs.py")
+bench_slugs = sys.modules.setdefault("bench_slugs", importlib.util.module_from_spec(_spec))
+_spec.loader.exec_module(bench_slugs)
+
+OOM = re.compile(r"^slugs: error: out of memory: (\d+) BDD nodes \((\d+) MB\) at (.+)$")
+BYTES_PER_NODE = 20 + 6 * 24 / 4  # node + its share of six caches (resources.hpp)
+
+
+@pytest.fixture(scope="module")
+def evasion32(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("memory") / "evasion-32.slugsin"
+    path.write_text(bench_slugs.evasion_slugsin(32))
+    return path
+
+
+@pytest.fixture(scope="module", autouse=True)
+def built():
+    if not SLUGS.exists():
+        subprocess.run(["make", "-C", str(REPO / "slugs")], check=True, capture_output=True)
+
+
+def run(args, env_extra=None, address_space_kb=None):
+    env = {k: v for k, v in os.environ.items() if k != "GAITKEEPER_MAX_MEMORY"}
+    env.update(env_extra or {})
+
+    def limit():
+        if address_space_kb:
+            resource.setrlimit(resource.RLIMIT_AS, (address_space_kb * 1024, address_space_kb * 1024))
+
+    proc = subprocess.run([str(SLUGS), *map(str, args)], capture_output=True, timeout=120, env=env,
+                          preexec_fn=limit)
+    return proc.returncode, proc.stdout.decode(), proc.stderr.decode()
+
+
+def check_oom(rc, out, err, phase_start):
+    """Exit 1 (not a signal), no verdict, no output, and the three lines of the message."""
+    assert rc == 1, (rc, err)
+    assert out == ""
+    assert "RESULT:" not in err
+    lines = err.strip().splitlines()
+    assert len(lines) == 3, err
+    m = OOM.match(lines[0])
+    assert m, lines[0]
+    nodes, mb, phase = int(m.group(1)), int(m.group(2)), m.group(3)
+    assert nodes > 0
+    assert mb == round(nodes * BYTES_PER_NODE / 2**20)
+    assert phase.startswith(phase_start), phase
+    assert lines[1].startswith("slugs: note: the limit that hit: ")
+    assert lines[2].startswith("slugs: hint: ")
+    return nodes, lines
+
+
+def test_max_memory_flag(evasion32, tmp_path):
+    target = tmp_path / "strategy.txt"
+    rc, out, err = run(["--max-memory", "1", "--explicitStrategy", evasion32, target])
+    nodes, lines = check_oom(rc, out, err, "the realizability fixpoint (Z iteration 1, system goal 0)")
+    # 1 MB holds floor(2^20 / 56) = 18724 nodes; BuDDy rounds the table to a prime above it.
+    cap = 2**20 // 56
+    assert cap <= nodes <= cap + 100
+    assert lines[1] == f"slugs: note: the limit that hit: --max-memory 1 MB (a node table of at most {cap} nodes)"
+    assert "--max-memory" in lines[2]
+    assert not target.exists()  # nothing half-written
+
+
+def test_environment_variable(evasion32):
+    rc, out, err = run([evasion32], {"GAITKEEPER_MAX_MEMORY": "1"})
+    _, lines = check_oom(rc, out, err, "the realizability fixpoint")
+    assert "GAITKEEPER_MAX_MEMORY 1 MB" in lines[1]
+
+
+def test_flag_wins_over_environment(evasion32):
+    rc, out, err = run(["--max-memory", "200", evasion32], {"GAITKEEPER_MAX_MEMORY": "1"})
+    assert (rc, out, err) == (0, "", "RESULT: Specification is realizable.\n")
+
+
+def test_sufficient_limit_changes_nothing(tmp_path):
+    """A limit below the default initial table (65,536 nodes) is no error when the game fits
+    in it, and the strategy is byte-identical to the unbounded run's."""
+    path = tmp_path / "evasion-8.slugsin"
+    path.write_text(bench_slugs.evasion_slugsin(8))
+    rc0, out0, _ = run(["--explicitStrategy", path])
+    rc1, out1, err1 = run(["--max-memory", "1", "--explicitStrategy", path])
+    assert rc0 == rc1 == 0 and out1 == out0 and out0.startswith("State 0 with rank 0 -> <"), err1
+
+
+def test_address_space_limit(evasion32):
+    """ulimit -v: the operating system refuses the node table's growth (a failed realloc in
+    BuDDy, which used to end in SIGFPE)."""
+    big = evasion32.parent / "evasion-64.slugsin"
+    big.write_text(bench_slugs.evasion_slugsin(64))
+    rc, out, err = run([big], address_space_kb=20000)
+    _, lines = check_oom(rc, out, err, "")
+    assert lines[1] == "slugs: note: the limit that hit: the operating system refused more memory (ulimit -v 20000 KB)"
+
+
+@pytest.mark.parametrize("value", ["0", "-3", "abc", "1.5", "99999999"])
+def test_bad_values(evasion32, value):
+    rc, out, err = run(["--max-memory", value, evasion32])
+    assert rc == 1 and out == ""
+    assert err == (f"slugs: error: --max-memory needs a positive whole number of megabytes (1 to 4194304), "
+                   f"got '{value}'\n")
+    rc, out, err = run([evasion32], {"GAITKEEPER_MAX_MEMORY": value})
+    assert rc == 1
+    assert err.startswith("slugs: error: GAITKEEPER_MAX_MEMORY needs a positive whole number")
+
+
+def test_missing_value():
+    rc, _, err = run(["--max-memory"])
+    assert rc == 1 and "--max-memory needs a positive whole number of megabytes" in err
+
+
+@pytest.mark.skipif(not (CORPUS / "paper").is_dir(), reason="../shared/corpus is absent")
+def test_issue_case_authors_two_obstacle_spec():
+    """Issue 20's case: the authors' belief spec under ulimit -v 200000 died with SIGFPE;
+    now the initial node table (sized from the 3.6 MB formula) is refused at once."""
+    spec = CORPUS / "paper" / "Belief_Evasion_coarse_multi_obs_no_colis_spec.slugsin"
+    rc, out, err = run([spec], address_space_kb=200000)
+    _, lines = check_oom(rc, out, err, "allocating the BDD node table")
+    assert "(ulimit -v 200000 KB)" in lines[1]
