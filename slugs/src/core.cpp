@@ -300,12 +300,13 @@ private:
 /// when `cooperative` (some play of the whole game meets every assumption), and
 /// pre(T) = exists x'. rho_e & forall y'. (rho_s -> T) otherwise (the environment keeps its
 /// assumptions against every answer of the system that keeps its safety guarantees).
-/// The environment lines in force are `env_trans` (clustered or not) and `env_goals`.
-bdd assumption_region(const Game& g, const bdd& env_trans, const std::vector<bdd>& env_goals, bool cooperative) {
-    const bool whole = env_trans == g.env_trans;  // then the Game's clusters quantify early
+/// The environment lines in force are `env_trans` (nullptr: the Game's own rho_e, whose
+/// clusters quantify early; rho_e is never built as one BDD) and `env_goals`.
+bdd assumption_region(const Game& g, const bdd* env_trans, const std::vector<bdd>& env_goals, bool cooperative) {
+    const bool whole = env_trans == nullptr;
     auto pre = [&](const bdd& t) {
         bdd m = cooperative ? bdd_exist(t, g.cube_next_out) : bdd_appall(g.sys_trans, t, bddop_imp, g.cube_next_out);
-        return whole ? g.exists_env(m) : bdd_appex(env_trans, m, bddop_and, g.cube_next_in);
+        return whole ? g.exists_env(m) : bdd_appex(*env_trans, m, bddop_and, g.cube_next_in);
     };
     bdd z = bddtrue;
     for (;;) {
@@ -346,7 +347,7 @@ struct Vacuity {
             if (gr.of[ENV_LIVENESS][k] < 0 || s[gr.of[ENV_LIVENESS][k]]) goals.push_back(lines[ENV_LIVENESS][k]);
         if (goals.empty()) goals.push_back(bddtrue);
         if (init == bddfalse) return false;
-        return (init & assumption_region(g, trans, goals, true)) != bddfalse;
+        return (init & assumption_region(g, &trans, goals, true)) != bddfalse;
     }
 
     /// QuickXplain with "unsatisfiable" as the conflict.
@@ -445,7 +446,7 @@ void forcing_play(Game& g, std::ostream& out) {
             out << "play_end: truncated\n";
             return;
         }
-        const bdd inputs = bdd_exist(g.env_trans & here, g.cube_cur);
+        const bdd inputs = g.env_trans_at(here);  // `here` is a full state cube: the cofactor
         if (inputs == bddfalse) {
             out << "play_end: deadlock\n";
             return;
@@ -536,7 +537,7 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
         std::printf("vacuity_core: %s\n", show(core).c_str());
     }
     const double t1 = cpu_seconds();
-    const bdd keeps = assumption_region(game, game.env_trans, game.env_goals, false);
+    const bdd keeps = assumption_region(game, nullptr, game.env_goals, false);
     const bool separated = (game.env_init & game.sys_init & !keeps) == bddfalse;
     std::printf("well_separated: %d\n", separated ? 1 : 0);
     std::ostringstream play;
