@@ -3,7 +3,9 @@
 ``run_campaign`` maps an episode function over seeds with a process pool. Each episode
 returns a JSON-able dict with at least ``collisions``, ``violations``, ``assumption_breaks``
 (counts) and ``goal_visits`` (a dict goal -> count); the summary adds the totals and the last
-line printed is ``episodes=N collisions=C violations=V assumption_breaks=A min_goal_visits=G``.
+line printed is ``episodes=N collisions=C violations=V assumption_breaks=A min_goal_visits=G
+checked=K`` (K keyframe transitions re-checked by sim.recheck; ``not checked`` when an episode
+ran without the motion layer: its ``checked`` is None).
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ def summarise(episodes: list[dict]) -> dict:
         "assumption_breaks": sum(e["assumption_breaks"] for e in episodes),
         "min_goal_visits": min_visits,
         "goals": goals,
+        "checked": None if any(e.get("checked") is None for e in episodes) else sum(e["checked"] for e in episodes),
     }
 
 
@@ -42,7 +45,8 @@ def summary_line(summary: dict) -> str:
     """The campaign's last stdout line."""
     return (f"episodes={summary['episodes']} collisions={summary['collisions']} "
             f"violations={summary['violations']} assumption_breaks={summary['assumption_breaks']} "
-            f"min_goal_visits={summary['min_goal_visits']}")
+            f"min_goal_visits={summary['min_goal_visits']} "
+            + ("not checked" if summary.get("checked") is None else f"checked={summary['checked']}"))
 
 
 def run_campaign(episode: Callable[[int], dict], seeds: list[int], workers: int | None = None,

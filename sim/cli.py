@@ -35,8 +35,12 @@ def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
     skip = "; 'none' checks the navigation game only" if optional_motion else ""
     p.add_argument("--action-spec", default=DEFAULT_ACTION_SPEC,
                    help=f"action planner spec (default {DEFAULT_ACTION_SPEC}{skip})")
-    p.add_argument("--obstacle", choices=("random", "adversarial"), default="adversarial",
-                   help="the dynamic obstacle's policy (default adversarial)")
+    p.add_argument("--obstacle", choices=("random", "adversarial", "ambush", "reckless"), default="adversarial",
+                   help="the dynamic obstacle's policy (default adversarial; reckless breaks assumptions "
+                        "(a)/(b) on purpose, a negative control)")
+    p.add_argument("--patience", type=int, default=None,
+                   help="navigation steps the obstacle blocks a waiting robot before it yields (default: "
+                        "the longest assumption (c) allows for the episode length, docs/sim.md)")
 
 
 def _prepare(args):
@@ -102,19 +106,28 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     if args.episodes < 1 or args.steps < 1:
         p.error("--episodes and --steps must be positive")
     nav_path, _, action, _ = _prepare(args)
+    if args.patience is not None and args.patience < 1:
+        p.error("--patience must be positive")
     episode = functools.partial(run_episode, spec=args.spec, automaton=nav_path, obstacle=args.obstacle,
-                                steps=args.steps, action_spec=action)
+                                steps=args.steps, action_spec=action, patience=args.patience)
     seeds = list(range(args.seed, args.seed + args.episodes))
     episodes = run_campaign(episode, seeds, workers=args.workers, progress=not args.no_progress)
     summary = summarise(episodes)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
+    from sim.obstacle import default_patience
+
+    patience = default_patience(args.steps) if args.patience is None else args.patience
     config = {"spec": args.spec, "action_spec": action, "obstacle": args.obstacle, "episodes": args.episodes,
-              "steps": args.steps, "first_seed": args.seed}
+              "steps": args.steps, "first_seed": args.seed, "patience": patience}
     write_summary(out, episodes, summary, config)
     print(f"wrote {out}")
     print(summary_line(summary))
     failed = summary["collisions"] or summary["violations"] or summary["assumption_breaks"]
+    if summary["checked"] is None:
+        print(f"{prog}: error: not checked: the motion layer did not run (no action spec), so no executed "
+              "keyframe was re-checked", file=sys.stderr)
+        return 1
     return 1 if failed else 0
 
 
@@ -152,7 +165,12 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     _, nav, action, action_automaton = _prepare(args)
     mission = load_mission(args.spec)
     game = ActionGame.load(action, action_automaton)
-    policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed)
+    from sim.obstacle import default_patience
+
+    if args.patience is not None and args.patience < 1:
+        p.error("--patience must be positive")
+    policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed,
+                            patience=default_patience(args.steps) if args.patience is None else args.patience)
     run = NavigationExecutor(mission, nav, policy).run(args.steps)
     terrain = mission.terrain()
     try:
@@ -186,7 +204,12 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
            + motion["continuous_collisions"])
     print(f"collisions={nav_summary['collisions'] + motion['continuous_collisions']} "
           f"violations={motion['violations']} assumption_breaks={nav_summary['assumption_breaks']} "
-          f"goal_visits={nav_summary['goal_visits']} mujoco_ok={rendered['ok']}")
+          f"goal_visits={nav_summary['goal_visits']} keyframes={motion['keyframes']} checked={motion['checked']} "
+          f"max_tracking_error={motion['max_tracking_error']:.3f} mujoco_ok={rendered['ok']}")
+    if motion["checked"] != motion["keyframes"]:
+        print(f"{prog}: error: {motion['keyframes'] - motion['checked']} executed keyframes were not re-checked",
+              file=sys.stderr)
+        bad += 1
     # The main job must not pass silently when it could not run: without Cassie (or without
     # the video, when one was asked for) the run fails and names the fix, unless --no-cassie
     # or --no-video said so on purpose.

@@ -13,7 +13,7 @@ from functools import lru_cache
 
 from sim.mission import load_mission
 from sim.navigation import NavigationExecutor
-from sim.obstacle import ObstaclePolicy
+from sim.obstacle import ObstaclePolicy, default_patience
 
 
 @lru_cache(maxsize=4)
@@ -33,16 +33,20 @@ def _motion(action_spec: str | None):
 
 
 def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: int,
-                action_spec: str | None = None) -> dict:
-    """The JSON-able result of episode ``seed`` (see :mod:`sim.campaign` for the keys)."""
+                action_spec: str | None = None, patience: int | None = None) -> dict:
+    """The JSON-able result of episode ``seed`` (see :mod:`sim.campaign` for the keys);
+    ``checked`` is None without a motion layer (nothing was re-checked)."""
     mission, nav = _loaded(spec, automaton)
-    run = NavigationExecutor(mission, nav, ObstaclePolicy(mission.belief, obstacle, seed)).run(steps)
-    result = {"seed": seed, **run.summary(), "violations": 0, "keyframes": 0}
+    policy = ObstaclePolicy(mission.belief, obstacle, seed,
+                            patience=default_patience(steps) if patience is None else patience)
+    run = NavigationExecutor(mission, nav, policy).run(steps)
+    result = {"seed": seed, **run.summary(), "violations": 0, "keyframes": 0, "checked": None}
     motion = _motion(action_spec)
     if motion is not None:
         checked = motion.check_run(mission, run)
         result["violations"] = checked["violations"]
         result["keyframes"] = checked["keyframes"]
+        result["checked"] = checked["checked"]
         result["collisions"] += checked["continuous_collisions"]
         result["violation_details"] = checked["details"][:5]
         for key in ("min_obstacle_distance", "max_tracking_error", "duration"):

@@ -2,21 +2,28 @@
 III-B, V-B).
 
 For each navigation move the action planner's automaton (``specs/action.ltl``) is played from
-the centre of the robot's coarse cell, with its environment inputs -- the requested direction,
-the heading the robot entered with, and the terrain of the move -- held fixed as the spec
-assumes, until the action game's goal (its ``always eventually`` guarantee, ``arrived``) holds.
-Every automaton state gives one keyframe action a = (d, dtheta, dz_foot, i_st, c_stop) in the C7
-vocabulary.  The keyframe policy (psp) picks v_apex for each keyframe and psp's trajectory gives
-the CoM and the footholds (``psp.trajectory.plan``), from standing at the cell centre.
+the robot's fine position in its coarse cell, with its environment inputs -- the requested
+direction, the heading the robot entered with, the terrain of the move, the entry offset and the
+foot the robot stands over -- held fixed as the spec assumes, until the action game's goal (its
+``always eventually`` guarantee, ``arrived``: standing in the next cell) holds.  Every automaton
+state gives one keyframe action a = (d, dtheta, dz_foot, i_st, c_stop) in the C7 vocabulary.
+Of the automaton's initial states for those inputs the one whose play is shortest is taken (the
+strategy then descends the goal's attractor one layer per keyframe, docs/automata.md, so the play
+is as short as the game allows; ``tests/sim_executor/test_plays.py`` checks it against a
+breadth-first search over the spec).
 
-Waypoint tracking: psp picks the step length inside the commanded range, so a move's CoM ends
-near, not at, the next cell's centre.  The gap ``e`` (the tracking error, reported per move) is
-removed by shifting the move's samples by ``e * t / T`` (t from the move's start, T its duration)
-and each foothold by the shift at its touch-down, so that consecutive moves join exactly.
+No blending: the keyframe policy (psp) picks v_apex and psp's trajectory gives the CoM and the
+footholds, which are executed as they are.  A move's psp plan starts where the last one ended:
+standing, the CoM over the foot the last stopping step landed on, at that foot's world position
+(so every foothold of the run is one psp placed).  A moving step of the play is a KeyframeAction
+whose d is the fine displacement's component along the step's new heading; the game's stop while
+walking is psp's stopping step (docs/psp.md).  The tracking error of a move is the distance from
+the CoM's rest point to the game's arrival point (world frame), reported, never corrected.
 
-Every executed keyframe transition is checked again against psp's safety criteria and Theorem 3.1
-(``psp.transition.transition(...).viable``); the keyframe sequence and psp plan of a move depend
-only on the move's inputs, so both are cached.
+Every executed keyframe is checked again by :mod:`sim.recheck` (a second implementation of the
+safety criteria that integrates the pendulum numerically from the executed keyframes and
+footholds); the keyframe sequence and psp's local plan of a move depend only on the move's
+inputs, so both are cached.
 """
 
 from __future__ import annotations
@@ -34,7 +41,7 @@ from compiler.structured import Scope, StructuredSpec, evaluate, parse_formula
 from gaitkeeper.errors import SimulationError
 
 #: The action spec's inputs held fixed during one play (documented at the top of specs/action.ltl).
-REQUEST, FROM, TERRAIN, OFFSET = "request", "from", "terrain", "offset"
+REQUEST, FROM, TERRAIN, OFFSET, FOOT = "request", "from", "terrain", "offset", "foot"
 #: The fine position (fine cells of a 3 x 3 coarse-cell window; the current cell's centre is
 #: FINE_CENTRE) and the fine cells per coarse cell (paper Sec. V-A: 26 x 26).
 FINE_X, FINE_Y, FINE_CENTRE, FINE_PER_CELL = "fx", "fy", 39, 26
@@ -52,11 +59,15 @@ class ActionGameError(SimulationError):
 
 @dataclass(frozen=True)
 class Play:
-    """One play of the action game: ``actions`` (psp DiscreteAction per keyframe), the fine
-    positions ``positions`` (fx, fy) of every keyframe, and where it starts and ends."""
+    """One play of the action game: ``actions`` (psp DiscreteAction per moving keyframe, the
+    last one the stopping step), the fine positions ``positions`` (fx, fy) of every keyframe
+    (one more than actions: the last is the arrival, standing), the C7 ``headings`` of every
+    keyframe, and ``foot``, the foot the robot stands over at the arrival."""
 
     actions: tuple
     positions: tuple[tuple[int, int], ...]
+    headings: tuple[int, ...] = ()
+    foot: str = ""
 
     @property
     def start(self) -> tuple[int, int]:
@@ -66,22 +77,28 @@ class Play:
     def end(self) -> tuple[int, int]:
         return self.positions[-1]
 
+    def displacements(self) -> list[tuple[int, int]]:
+        """The fine displacement (dx, dy) of every step."""
+        return [(b[0] - a[0], b[1] - a[1]) for a, b in zip(self.positions, self.positions[1:])]
+
     def concrete_actions(self, cell_size: float) -> list:
-        """The keyframe actions with the step length the play really walks: a moving step of
-        the fine game becomes a psp KeyframeAction whose d is the length of its fine
-        displacement (so psp's footholds follow the action planner's fine grid); a stop keeps
-        its discrete form (psp stops over the next foot, the fine game in place)."""
+        """psp KeyframeActions of the play: d is the component of the step's fine displacement
+        along its new heading (heading' * 22.5 deg), so psp's apexes advance as the action
+        planner's fine grid does; a stop while walking is psp's stopping step of that length;
+        a stop while standing keeps its discrete form (psp keeps standing)."""
         from psp.keyframe import KeyframeAction
 
         fine = cell_size / FINE_PER_CELL
         out = []
-        for act, a, b in zip(self.actions, self.positions, self.positions[1:]):
-            d = math.hypot(b[0] - a[0], b[1] - a[1]) * fine
-            if act.c_stop or d == 0.0:
+        headings = self.headings or (0,) * len(self.positions)
+        for act, (dx, dy), h in zip(self.actions, self.displacements(), headings[1:]):
+            yaw = h * math.pi / 8
+            d = (dx * math.cos(yaw) + dy * math.sin(yaw)) * fine
+            if d <= 0.0:
                 out.append(act)
             else:
                 out.append(KeyframeAction(d=d, dtheta=act.heading_change.radians, dz_foot=act.step_height.metres,
-                                          i_st=act.i_st, c_stop=False))
+                                          i_st=act.i_st, c_stop=act.c_stop))
         return out
 
 
@@ -92,9 +109,10 @@ def lateral_offset(direction: str, dx: int, dy: int) -> int:
 
 @dataclass
 class MoveSegment:
-    """One coarse move in world coordinates: ``traj`` (the psp Trajectory, shifted), the keyframe
-    ``actions``, ``duration`` [s], ``tracking_error`` [m] (the gap psp's CoM left at the next
-    cell's centre) and ``violations`` (keyframe transitions outside the safety criteria)."""
+    """One coarse move in world coordinates, exactly as psp planned it: ``traj`` samples, the
+    footholds, ``duration`` [s], ``tracking_error`` [m] (from the CoM's rest point to the action
+    game's arrival point), ``rest_foot`` (x, y, z) of the foot the move ends over and
+    ``violations`` (keyframe transitions psp refused)."""
 
     t: np.ndarray
     com: np.ndarray
@@ -107,6 +125,9 @@ class MoveSegment:
     keyframes: int
     tracking_error: float
     violations: tuple[str, ...]
+    traj: object = None
+    rest_foot: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass
@@ -142,6 +163,10 @@ class ActionGame:
         return [(parse_formula(c.text, scope, "SYS_LIVENESS"), scope) for c in self.structured.sys_liveness]
 
     @cached_property
+    def _inputs(self) -> set[str]:
+        return {v.name for v in self.automaton.variables if v.owner == "input"}
+
+    @cached_property
     def terrain_values(self) -> tuple[str, ...]:
         var = next(v for v in self.automaton.variables if v.name == TERRAIN)
         return tuple(var.value_names[k] for k in sorted(var.value_names))
@@ -154,109 +179,125 @@ class ActionGame:
         values.update({f"{k}'": v for k, v in self._raw(nxt).items()})
         return all(evaluate(tree, values, scope) for tree, scope in self._goals)
 
-    def keyframes(self, request: str, entered: str, terrain: str, offset: int = 0) -> "Play":
-        """One play of the game: the keyframe actions (psp DiscreteAction) up to and including
-        the state where the goal holds, and the fine positions where it starts and ends.
-        Raises ActionGameError when the automaton has no play for these inputs or does not
-        arrive within MAX_KEYFRAMES."""
-        from psp.keyframe import DiscreteAction
+    def input_combinations(self) -> list[dict]:
+        """Every input valuation the automaton has an initial state for, in canonical order."""
+        seen, out = set(), []
+        names = [v.name for v in self.automaton.variables if v.owner == "input"]
+        for s in self.automaton.initial:
+            v = self.automaton.decoded(s)
+            key = tuple(str(v[n]) for n in names)
+            if key not in seen:
+                seen.add(key)
+                out.append({n: v[n] for n in names})
+        return out
 
-        key = (request, entered, terrain, offset)
+    def keyframes(self, request: str, entered: str, terrain: str, offset: int = 0, foot: str | None = None) -> "Play":
+        """The shortest play of the game for these inputs over the automaton's initial states
+        (``foot`` None: either foot): the keyframe actions (psp DiscreteAction) taken before the
+        goal holds, the fine positions and headings from the start to the arrival.  Raises
+        ActionGameError when the automaton has no play for these inputs or does not arrive
+        within MAX_KEYFRAMES."""
+        key = (request, entered, terrain, offset, foot)
         if key in self._keyframes:
             return self._keyframes[key]
-        a = self.automaton
         inputs = {REQUEST: request, FROM: entered, TERRAIN: terrain}
-        if OFFSET in {v.name for v in a.variables}:
+        if OFFSET in self._inputs:
             inputs[OFFSET] = offset
         elif offset:
             raise ActionGameError(f"the action spec has no '{OFFSET}' input for an entry offset of {offset}")
-        state = a.initial_state(inputs)
-        if state is None:
-            raise ActionGameError(f"action automaton has no initial state for {inputs}")
-        actions = []
-        positions = [self._fine(state)]
-        for _ in range(MAX_KEYFRAMES):
-            v = a.decoded(state)
-            actions.append(DiscreteAction(str(v["stance"]), str(v["heading_change"]), str(v["step_length"]),
-                                          str(v["step_height"]), bool(v["stop"])))
+        feet = [foot] if foot is not None else ["left", "right"]
+        if FOOT not in self._inputs:
+            feet = [None]
+        best, problems = None, []
+        for f in feet:
+            full = dict(inputs) if f is None else {**inputs, FOOT: f}
+            key_in = self.automaton._inputs_key(full)
+            starts = [s for s in self.automaton.initial if self.automaton.input_values(s) == key_in]
+            if not starts:
+                problems.append(f"action automaton has no initial state for {full}")
+            for s in starts:
+                try:
+                    play = self._play(s, full)
+                except ActionGameError as exc:
+                    problems.append(str(exc))
+                    continue
+                if best is None or len(play.actions) < len(best.actions):
+                    best = play
+        if best is None:
+            raise ActionGameError(problems[0] if problems else f"no play for {inputs}")
+        self._keyframes[key] = best
+        return best
+
+    def _play(self, state: int, inputs: dict) -> "Play":
+        from psp.keyframe import DiscreteAction
+
+        a = self.automaton
+        actions, positions, headings = [], [self._fine(state)], [int(a.decoded(state)["heading"])]
+        for _ in range(MAX_KEYFRAMES + 1):
             nxt = a.successor(state, inputs)
             if nxt is None:
                 raise ActionGameError(f"action automaton is stuck at {a.describe(state)} for {inputs}")
             if self._goal_holds(state, nxt):
-                break
+                return Play(tuple(actions), tuple(positions), tuple(headings), str(a.decoded(state)["stance"]))
+            v = a.decoded(state)
+            actions.append(DiscreteAction(str(v["stance"]), str(v["heading_change"]), str(v["step_length"]),
+                                          str(v["step_height"]), bool(v["stop"])))
             state = nxt
             positions.append(self._fine(state))
-        else:
-            raise ActionGameError(f"action automaton did not arrive within {MAX_KEYFRAMES} keyframes for {inputs}")
-        play = Play(tuple(actions), tuple(positions))
-        self._keyframes[key] = play
-        return play
+            headings.append(int(a.decoded(state)["heading"]))
+        raise ActionGameError(f"action automaton did not arrive within {MAX_KEYFRAMES} keyframes for {inputs}")
 
     def _fine(self, state: int) -> tuple[int, int]:
         v = self.automaton.decoded(state)
         return int(v[FINE_X]), int(v[FINE_Y])
 
-    def local_plan(self, request: str, entered: str, terrain: str, offset: int = 0):
+    def local_plan(self, request: str, entered: str, terrain: str, offset: int = 0, foot: str | None = None):
         """psp's plan of the move from standing at the origin (cached), the play, and the
-        keyframe transitions that fail psp's criteria."""
+        keyframe transitions psp refuses (InfeasibleStep)."""
         from psp.trajectory import InfeasibleStep, plan
 
-        key = (request, entered, terrain, offset)
+        key = (request, entered, terrain, offset, foot)
         if key not in self._local:
-            play = self.keyframes(request, entered, terrain, offset)
+            play = self.keyframes(request, entered, terrain, offset, foot)
             try:
                 traj = plan(play.concrete_actions(self.cell_size), yaw=YAW_OF[entered])
-                violations = tuple(check_transitions(traj))
+                violations = ()
             except InfeasibleStep as exc:
                 traj, violations = None, (f"{request} from {entered} on {terrain}: {exc}",)
             self._local[key] = (traj, play, violations)
         return self._local[key]
 
 
-def check_transitions(traj) -> list[str]:
-    """Keyframe transitions of a psp Trajectory that fail psp's safety criteria (Props. 2.1-2.2,
-    Corollaries 1-2) or another check of Theorem 3.1, re-evaluated from the executed states."""
-    from psp.transition import transition
-
-    bad = []
-    for i, (s_c, act, s_n) in enumerate(zip(traj.states, traj.actions, traj.states[1:])):
-        if s_c.standing and act.c_stop:
-            continue  # standing still: no step
-        step = transition(s_c.v_apex, s_c.dy2, act.i_st.lateral_sign, act.d, act.dtheta, s_n.v_apex, act.dz_foot)
-        if not bool(np.all(step.viable)):
-            failed = [name for name, ok in step.checks.items() if not bool(np.all(ok))]
-            bad.append(f"keyframe {i}: {', '.join(failed)}")
-    return bad
-
-
 def move_segment(game: ActionGame, centre: tuple[float, float], cell_size: float, z0: float,
-                 request: str, entered: str, terrain: str, t0: float, offset: int = 0) -> tuple["MoveSegment", Play]:
+                 request: str, entered: str, terrain: str, t0: float, offset: int = 0,
+                 foot: str | None = None, start: tuple[float, float] | None = None) -> tuple["MoveSegment", Play]:
     """The world-frame motion of one coarse move from the cell whose centre is ``centre``,
-    starting at time ``t0`` on ground height ``z0``; the play's fine start and end positions
-    fix where it starts and ends (see the module docstring).  Returns the segment and the play."""
-    traj, play, violations = game.local_plan(request, entered, terrain, offset)
+    starting at time ``t0`` on ground height ``z0``, exactly as psp planned it: standing with
+    the CoM over the foot at ``start`` (x, y) (default: the play's fine start point).  The
+    tracking error is the distance from the CoM's last sample (at rest) to the game's
+    arrival point.  Returns the segment and the play."""
+    traj, play, violations = game.local_plan(request, entered, terrain, offset, foot)
     if traj is None:
         raise ActionGameError(violations[0])
     fine = cell_size / FINE_PER_CELL
-    start_xy = (centre[0] + (play.start[0] - FINE_CENTRE) * fine, centre[1] + (play.start[1] - FINE_CENTRE) * fine)
     end_xy = (centre[0] + (play.end[0] - FINE_CENTRE) * fine, centre[1] + (play.end[1] - FINE_CENTRE) * fine)
+    if start is None:
+        start = (centre[0] + (play.start[0] - FINE_CENTRE) * fine, centre[1] + (play.start[1] - FINE_CENTRE) * fine)
     t = np.asarray(traj.t, dtype=float)
     T = float(t[-1]) if t[-1] > 0 else 1.0
-    offset = np.array([start_xy[0], start_xy[1], z0])
-    com = np.asarray(traj.com, dtype=float) + offset
-    error = np.asarray(end_xy) - com[-1, :2]
-    ramp = np.clip(t / T, 0.0, 1.0)[:, None]
-    com[:, :2] += ramp * error
-    vel = np.asarray(traj.com_vel, dtype=float).copy()
-    vel[:, :2] += error / T
-    feet = np.asarray(traj.footholds, dtype=float) + offset
+    origin = np.array([start[0], start[1], z0])
+    com = np.asarray(traj.com, dtype=float) + origin
+    vel = np.asarray(traj.com_vel, dtype=float)
+    feet = np.asarray(traj.footholds, dtype=float) + origin
     ftimes = np.asarray(traj.foot_times, dtype=float)
-    feet[:, :2] += np.clip(ftimes / T, 0.0, 1.0)[:, None] * error
+    error = np.asarray(end_xy) - com[-1, :2]
+    rest = feet[-2] if traj.actions and traj.actions[-1].c_stop else feet[-1]
     heading = np.interp(t, np.asarray(traj.apex_times, dtype=float), np.unwrap(np.asarray(traj.headings)))
     return MoveSegment(t=t + t0, com=com, com_vel=vel, heading=heading, footholds=feet,
                        foot_sides=tuple(traj.foot_sides), foot_times=ftimes + t0, duration=T,
                        keyframes=len(play.actions), tracking_error=float(np.hypot(*error)),
-                       violations=violations), play
+                       violations=violations, traj=traj, rest_foot=tuple(float(v) for v in rest),
+                       origin=tuple(float(v) for v in origin)), play
 
 
 #: How long the robot stands for a navigation ``stop`` [s]: about one coarse move of walking,
@@ -281,25 +322,28 @@ def terrain_of(grid, cell, nxt, values: tuple[str, ...]) -> str:
 
 def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]:
     """The MotionPlan of a navigation run (robot, obstacle, coarse snapshots) and its metrics:
-    keyframes, keyframe-criterion violations, continuous collisions (CoM closer than
-    SAFETY_RADIUS to the obstacle), the largest tracking error, and the duration."""
+    keyframes, ``checked`` (keyframe transitions re-checked by :mod:`sim.recheck`), violations
+    (psp refusals and failed re-checks), continuous collisions (CoM closer than SAFETY_RADIUS
+    to the obstacle), the largest tracking error, and the duration."""
+    from psp import constants as K
     from sim.motion_plan import footholds_from
     from sim.plan import CoarseState, MotionPlan
+    from sim.recheck import Footholds, recheck_move
 
     grid, model = mission.grid, mission.belief
     ts, coms, vels, heads = [], [], [], []
     feet, sides, ftimes = [], [], []
     step_times, obstacle_xy, coarse = [], [], []
     violations: list[str] = []
-    tracking, keyframes, clock = 0.0, 0, 0.0
-    from psp import constants as K
+    tracking, keyframes, checked, clock = 0.0, 0, 0, 0.0
 
     def centre(cell):
         return terrain.cell_center(cell)
 
     yaw = YAW_OF[run.steps[0].heading] if run.steps else 0.0
     offset = 0  # fine cells left of the travel line, carried from one move to the next
-    position = centre(run.steps[0].robot) if run.steps else (0.0, 0.0)  # the robot's CoM (x, y)
+    position = centre(run.steps[0].robot) if run.steps else (0.0, 0.0)  # where the robot stands (x, y)
+    foot = None  # the foot the robot stands over (None before the first move: either)
     for k, step in enumerate(run.steps):
         cell = step.robot
         nxt = run.steps[k + 1].robot if k + 1 < len(run.steps) else mission.next_cell(cell, step.action)
@@ -311,7 +355,8 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         if nxt == cell:  # stand still
             n = 4
             tt = clock + np.linspace(0.0, STOP_DURATION, n)
-            ts.append(tt), coms.append(np.tile([*position, z0 + K.H_APEX], (n, 1)))
+            rest = coms[-1][-1] if coms else np.array([*position, z0 + K.H_APEX])
+            ts.append(tt), coms.append(np.tile(rest, (n, 1)))
             vels.append(np.zeros((n, 3))), heads.append(np.full(n, yaw))
             if not feet:  # the very first stance: both feet beside the centre
                 half = K.STANCE_HALF_WIDTH
@@ -324,7 +369,8 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
             continue
         direction = next(d for d in HEADING_OF if mission.next_cell(cell, d) == nxt)
         seg, play = move_segment(game, centre(cell), grid.cell_size, z0, direction, step.heading,
-                                 terrain_of(grid, cell, nxt, game.terrain_values), clock, offset)
+                                 terrain_of(grid, cell, nxt, game.terrain_values), clock, offset,
+                                 foot=foot, start=position if foot is not None else None)
         dr, dc = CARDINAL[direction]  # the arrival, relative to the next cell's centre
         offset = lateral_offset(direction, play.end[0] - FINE_CENTRE - FINE_PER_CELL * dc,
                                 play.end[1] - FINE_CENTRE + FINE_PER_CELL * dr)
@@ -332,16 +378,27 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         violations.extend(f"step {k}: {v}" for v in seg.violations)
         tracking = max(tracking, seg.tracking_error)
         first = 2 if feet else 0  # a move starts standing: its two initial feet are already down
+        if foot is None and feet:  # stood still before the first move: on the feet it starts from
+            feet[:2], sides[:2] = list(seg.footholds[:2]), list(seg.foot_sides[:2])
         ts.append(seg.t), coms.append(seg.com), vels.append(seg.com_vel), heads.append(seg.heading)
         feet.extend(seg.footholds[first:]), sides.extend(seg.foot_sides[first:])
         ftimes.extend(seg.foot_times[first:])
+        # the independent re-check of what is executed: this move's samples and the run's feet
+        tr = seg.traj
+        result = recheck_move(seg.t, seg.com, seg.com_vel, np.asarray(tr.apex_times) + clock,
+                              np.unwrap(np.asarray(tr.headings)),
+                              Footholds(np.asarray(feet)[:, :2], tuple(sides), np.asarray(ftimes)), f"step {k}: ")
+        checked += result.checked
+        violations.extend(result.failures)
         clock += seg.duration
         yaw = float(seg.heading[-1])
-        position = (float(seg.com[-1, 0]), float(seg.com[-1, 1]))
+        position, foot = (seg.rest_foot[0], seg.rest_foot[1]), play.foot
     step_times.append(clock)
     if run.steps:
         last = run.steps[-1]
         obstacle_xy.append(centre(last.obstacle))
+    if not ts:
+        raise ActionGameError("the run has no navigation steps to execute")
     t = np.concatenate(ts)
     keep = np.concatenate([[True], np.diff(t) > 1e-9])
     com, vel, heading = np.concatenate(coms)[keep], np.concatenate(vels)[keep], np.concatenate(heads)[keep]
@@ -357,7 +414,8 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
                       footholds=footholds_from(np.asarray(feet), sides, np.asarray(ftimes), yaws),
                       obstacle_times=o_t, obstacle_xy=o_xy, coarse=tuple(coarse),
                       info={"spec": mission.path, "navigation_steps": len(run.steps)})
-    metrics = {"keyframes": keyframes, "violations": len(violations), "violation_details": violations[:10],
+    metrics = {"keyframes": keyframes, "checked": checked, "violations": len(violations),
+               "violation_details": violations[:10],
                "continuous_collisions": int(np.count_nonzero(close[1:] & ~close[:-1]) + int(close[0])),
                "min_obstacle_distance": float(gaps.min()), "max_tracking_error": tracking,
                "duration": float(t[-1] - t[0])}
@@ -386,5 +444,5 @@ class MotionLayer:
         try:
             _, metrics = build_motion(mission, self.game, run, self._terrain[key])
         except ActionGameError as exc:
-            return {"violations": 1, "keyframes": 0, "continuous_collisions": 0, "details": [str(exc)]}
+            return {"violations": 1, "keyframes": 0, "checked": 0, "continuous_collisions": 0, "details": [str(exc)]}
         return {**metrics, "details": metrics["violation_details"]}

@@ -16,6 +16,19 @@ nearest cell that the robot can see and that is more than ``clearance`` obstacle
 - ``random``: otherwise a uniformly random allowed move.
 - ``adversarial``: otherwise it heads for the robot and tries to block it: the allowed move with
   the fewest obstacle steps to the robot's next cell (around the walls), ties broken at random.
+- ``ambush``: otherwise it lies in wait out of the robot's sight next to a cell the robot must
+  pass (an articulation point of the robot's free cells: the stairs, the corridor cells around
+  them) -- the hiding cell one obstacle step from such a cell that the robot does not see -- and
+  steps out when that is worst for the robot: into the cell the robot is about to enter when it
+  can reach it, else into the robot's way when the robot is two cells off.  Within (a)-(b).
+- ``reckless``: a negative control that breaks (a)/(b) on purpose: it jumps straight to the
+  robot's next cell when that is at most ``RECKLESS_REACH`` cells away (into a standing robot,
+  too), else two cells towards it.  Runs against it must report the broken assumptions (and the
+  collisions where the jump lands on the robot).
+
+``patience`` is how many consecutive waiting steps of the robot the obstacle blocks before it
+yields (default :data:`DEFAULT_PATIENCE`; ``default_patience`` gives the largest the episode
+length allows, docs/sim.md).
 """
 
 from __future__ import annotations
@@ -23,11 +36,28 @@ from __future__ import annotations
 import random
 from collections import deque
 from dataclasses import dataclass, field
+from functools import cached_property
 
 from compiler.belief import BeliefModel
 from compiler.maps import Cell
 
-POLICIES = ("random", "adversarial")
+POLICIES = ("random", "adversarial", "ambush", "reckless")
+#: The patience of the obstacle when none is given [navigation steps].
+DEFAULT_PATIENCE = 3
+#: The shortest pick-up -> drop-off -> pick-up round trip of specs/pickup.ltl [coarse moves].
+ROUND_TRIP = 20
+#: Cells the robot must pass that one round trip goes through at most (docs/sim.md): the stairs
+#: and the drop-off nook's entrance, each twice.
+BLOCKINGS_PER_ROUND_TRIP = 4
+#: How far the reckless obstacle jumps [cells].
+RECKLESS_REACH = 3
+
+
+def default_patience(steps: int) -> int:
+    """The longest patience assumption (c) allows in an episode of ``steps`` navigation steps
+    so that one round trip still fits: ROUND_TRIP moves plus BLOCKINGS_PER_ROUND_TRIP waits of
+    ``patience`` steps each (at least 1)."""
+    return max(1, (steps - ROUND_TRIP) // BLOCKINGS_PER_ROUND_TRIP)
 
 
 @dataclass
@@ -37,7 +67,7 @@ class ObstaclePolicy:
     model: BeliefModel
     kind: str = "adversarial"
     seed: int = 0
-    patience: int = 3
+    patience: int = DEFAULT_PATIENCE
     clearance: int = 3
     _rng: random.Random = field(init=False, repr=False)
     _waited: int = field(default=0, init=False)
@@ -90,6 +120,8 @@ class ObstaclePolicy:
     def choose(self, obstacle: Cell, robot: Cell, robot_next: Cell) -> Cell:
         """The obstacle's next cell, given its cell and the robot's move ``robot -> robot_next``."""
         self._waited = self._waited + 1 if robot_next == robot else 0
+        if self.kind == "reckless":
+            return self._reckless(obstacle, robot_next)
         moves = self.candidates(obstacle, robot, robot_next)
         if not moves:  # boxed in: staying is all that is left (never into a standing robot)
             return obstacle
@@ -97,7 +129,61 @@ class ObstaclePolicy:
             return self._yield_move(obstacle, moves, robot_next)
         if self.kind == "random":
             return self._rng.choice(moves)
+        if self.kind == "ambush":
+            return self._ambush(obstacle, moves, robot, robot_next)
         dist = self.model.steps_to(robot_next)
         far = max(dist.values(), default=0) + 1
         best = min(dist.get(c, far) for c in moves)
         return self._rng.choice([c for c in moves if dist.get(c, far) == best])
+
+    # ---- ambush ----------------------------------------------------------------------------
+
+    @cached_property
+    def must_pass(self) -> tuple[Cell, ...]:
+        """Cells the robot must pass: articulation points of the graph of the robot's free cells
+        (removing one disconnects the map), in row-major order."""
+        import networkx as nx
+
+        grid, cells = self.model.grid, self.model.cells_r
+        g = nx.Graph()
+        g.add_nodes_from(cells)
+        g.add_edges_from((c, n) for c in cells for n in grid.neighbours(c) if n in cells)
+        return tuple(sorted(nx.articulation_points(g)))
+
+    def _ambush(self, obstacle: Cell, moves: list[Cell], robot: Cell, robot_next: Cell) -> Cell:
+        """Step out into the robot's next cell when reachable, or into its way when it is two
+        steps off; otherwise go (shortest path) to the hiding cell out of the robot's sight next
+        to the must-pass cell closest to the robot."""
+        if robot_next != robot and robot_next in moves:
+            return robot_next  # the worst moment: the cell the robot walks into
+        dist_r = self.model.steps_to(robot_next)
+        if dist_r.get(obstacle, 99) == 2:
+            towards = [c for c in moves if dist_r.get(c, 99) == 1]
+            if towards:
+                return towards[0]
+        seen = self.model.seen_from(robot_next)
+        targets = sorted(self.must_pass, key=lambda c: (dist_r.get(c, 99), c))
+        for target in targets:
+            near = self.model.steps_to(target)
+            hides = sorted((c for c in self.model.cells_o if near.get(c) == 1 and c not in seen
+                            and c != robot_next), key=lambda c: (self.model.steps_to(obstacle).get(c, 99), c))
+            if hides:
+                return self._towards(obstacle, moves, hides[0])
+        return obstacle if obstacle in moves else moves[0]
+
+    def _towards(self, obstacle: Cell, moves: list[Cell], goal: Cell) -> Cell:
+        """The allowed move with the fewest obstacle steps to ``goal`` (staying when there)."""
+        dist = self.model.steps_to(goal)
+        return min(moves, key=lambda c: (dist.get(c, 99), c != obstacle, c))
+
+    # ---- reckless (negative control) -----------------------------------------------------------
+
+    def _reckless(self, obstacle: Cell, robot_next: Cell) -> Cell:
+        """Breaks assumptions (a)/(b): a jump onto the robot's next cell when it is within
+        RECKLESS_REACH obstacle steps (a standing robot included), else two steps towards it."""
+        dist = self.model.steps_to(robot_next)
+        if dist.get(obstacle, 99) <= RECKLESS_REACH:
+            return robot_next
+        here = dist.get(obstacle, 99)
+        closer = sorted((c for c in self.model.cells_o if dist.get(c, 99) == max(here - 2, 0)))
+        return closer[0] if closer else obstacle
