@@ -169,7 +169,7 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
 
     if args.patience is not None and args.patience < 1:
         p.error("--patience must be positive")
-    policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed,
+    policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed, goals=tuple(c for _, c in mission.goals),
                             patience=default_patience(args.steps) if args.patience is None else args.patience)
     run = NavigationExecutor(mission, nav, policy).run(args.steps)
     terrain = mission.terrain()

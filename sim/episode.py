@@ -37,7 +37,7 @@ def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: i
     """The JSON-able result of episode ``seed`` (see :mod:`sim.campaign` for the keys);
     ``checked`` is None without a motion layer (nothing was re-checked)."""
     mission, nav = _loaded(spec, automaton)
-    policy = ObstaclePolicy(mission.belief, obstacle, seed,
+    policy = ObstaclePolicy(mission.belief, obstacle, seed, goals=tuple(c for _, c in mission.goals),
                             patience=default_patience(steps) if patience is None else patience)
     run = NavigationExecutor(mission, nav, policy).run(steps)
     result = {"seed": seed, **run.summary(), "violations": 0, "keyframes": 0, "checked": None}

@@ -328,14 +328,15 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     from psp import constants as K
     from sim.motion_plan import footholds_from
     from sim.plan import CoarseState, MotionPlan
-    from sim.recheck import Footholds, recheck_move
+    from sim.recheck import Footholds, Walk, recheck_walks
 
     grid, model = mission.grid, mission.belief
     ts, coms, vels, heads = [], [], [], []
     feet, sides, ftimes = [], [], []
     step_times, obstacle_xy, coarse = [], [], []
     violations: list[str] = []
-    tracking, keyframes, checked, clock = 0.0, 0, 0, 0.0
+    tracking, keyframes, clock = 0.0, 0, 0.0
+    walks = []
 
     def centre(cell):
         return terrain.cell_center(cell)
@@ -383,13 +384,9 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         ts.append(seg.t), coms.append(seg.com), vels.append(seg.com_vel), heads.append(seg.heading)
         feet.extend(seg.footholds[first:]), sides.extend(seg.foot_sides[first:])
         ftimes.extend(seg.foot_times[first:])
-        # the independent re-check of what is executed: this move's samples and the run's feet
-        tr = seg.traj
-        result = recheck_move(seg.t, seg.com, seg.com_vel, np.asarray(tr.apex_times) + clock,
-                              np.unwrap(np.asarray(tr.headings)),
-                              Footholds(np.asarray(feet)[:, :2], tuple(sides), np.asarray(ftimes)), f"step {k}: ")
-        checked += result.checked
-        violations.extend(result.failures)
+        # what is executed, for the independent re-check: this move's samples and keyframes
+        walks.append(Walk(seg.t, seg.com, seg.com_vel, np.asarray(seg.traj.apex_times) + clock,
+                          np.unwrap(np.asarray(seg.traj.headings)), f"step {k}: "))
         clock += seg.duration
         yaw = float(seg.heading[-1])
         position, foot = (seg.rest_foot[0], seg.rest_foot[1]), play.foot
@@ -399,6 +396,10 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         obstacle_xy.append(centre(last.obstacle))
     if not ts:
         raise ActionGameError("the run has no navigation steps to execute")
+    # the independent re-check of every executed keyframe against the executed footholds
+    result = recheck_walks(walks, Footholds(np.asarray(feet, dtype=float)[:, :2], tuple(sides), np.asarray(ftimes)))
+    checked = result.checked
+    violations.extend(result.failures)
     t = np.concatenate(ts)
     keep = np.concatenate([[True], np.diff(t) > 1e-9])
     com, vel, heading = np.concatenate(coms)[keep], np.concatenate(vels)[keep], np.concatenate(heads)[keep]

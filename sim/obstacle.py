@@ -46,9 +46,10 @@ POLICIES = ("random", "adversarial", "ambush", "reckless")
 DEFAULT_PATIENCE = 3
 #: The shortest pick-up -> drop-off -> pick-up round trip of specs/pickup.ltl [coarse moves].
 ROUND_TRIP = 20
-#: Cells the robot must pass that one round trip goes through at most (docs/sim.md): the stairs
-#: and the drop-off nook's entrance, each twice.
-BLOCKINGS_PER_ROUND_TRIP = 4
+#: How often an obstacle may block the robot on one round trip (docs/sim.md): on each of the two
+#: crossings of the passage between the rooms (the stairs and the cells either side of them) once
+#: before and once inside it, and as often at the drop-off nook's entrance.
+BLOCKINGS_PER_ROUND_TRIP = 8
 #: How far the reckless obstacle jumps [cells].
 RECKLESS_REACH = 3
 
@@ -69,8 +70,12 @@ class ObstaclePolicy:
     seed: int = 0
     patience: int = DEFAULT_PATIENCE
     clearance: int = 3
+    goals: tuple = ()
     _rng: random.Random = field(init=False, repr=False)
     _waited: int = field(default=0, init=False)
+    _spent: set = field(default_factory=set, init=False, repr=False)
+    _target: Cell | None = field(default=None, init=False, repr=False)
+    _hide: Cell | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.kind not in POLICIES:
@@ -126,6 +131,8 @@ class ObstaclePolicy:
         if not moves:  # boxed in: staying is all that is left (never into a standing robot)
             return obstacle
         if self.yielding:
+            if self.kind == "ambush":
+                self._give_way()
             return self._yield_move(obstacle, moves, robot_next)
         if self.kind == "random":
             return self._rng.choice(moves)
@@ -140,36 +147,57 @@ class ObstaclePolicy:
 
     @cached_property
     def must_pass(self) -> tuple[Cell, ...]:
-        """Cells the robot must pass: articulation points of the graph of the robot's free cells
-        (removing one disconnects the map), in row-major order."""
+        """Cells the robot must pass: the articulation points of the graph of the robot's free
+        cells that separate two of ``goals`` (all articulation points when no goals are given),
+        in row-major order."""
         import networkx as nx
 
         grid, cells = self.model.grid, self.model.cells_r
         g = nx.Graph()
         g.add_nodes_from(cells)
         g.add_edges_from((c, n) for c in cells for n in grid.neighbours(c) if n in cells)
-        return tuple(sorted(nx.articulation_points(g)))
+        points = sorted(nx.articulation_points(g))
+        if len(self.goals) < 2:
+            return tuple(points)
+        out = []
+        for c in points:
+            rest = g.subgraph(n for n in cells if n != c)
+            if any(not nx.has_path(rest, a, b) for a in self.goals for b in self.goals if a < b and c not in (a, b)):
+                out.append(c)
+        return tuple(out)
 
     def _ambush(self, obstacle: Cell, moves: list[Cell], robot: Cell, robot_next: Cell) -> Cell:
         """Step out into the robot's next cell when reachable, or into its way when it is two
-        steps off; otherwise go (shortest path) to the hiding cell out of the robot's sight next
-        to the must-pass cell closest to the robot."""
+        steps off; otherwise go (shortest path) to a hiding cell (seeded choice) out of the
+        robot's sight next to the must-pass cell closest to the robot.  A passage the obstacle
+        has given way at (assumption (c)) is left alone until the robot is 4 steps past it."""
+        dist_r = self.model.steps_to(robot_next)
+        self._spent = {c for c in self._spent if dist_r.get(c, 99) < 4}
         if robot_next != robot and robot_next in moves:
             return robot_next  # the worst moment: the cell the robot walks into
-        dist_r = self.model.steps_to(robot_next)
-        if dist_r.get(obstacle, 99) == 2:
+        guarding = self._target is not None and self.model.steps_to(self._target).get(robot_next, 99) <= 1
+        if guarding and dist_r.get(obstacle, 99) == 2:
             towards = [c for c in moves if dist_r.get(c, 99) == 1]
             if towards:
-                return towards[0]
+                return self._rng.choice(towards)
         seen = self.model.seen_from(robot_next)
-        targets = sorted(self.must_pass, key=lambda c: (dist_r.get(c, 99), c))
+        targets = sorted((c for c in self.must_pass if c not in self._spent), key=lambda c: (dist_r.get(c, 99), c))
         for target in targets:
             near = self.model.steps_to(target)
-            hides = sorted((c for c in self.model.cells_o if near.get(c) == 1 and c not in seen
-                            and c != robot_next), key=lambda c: (self.model.steps_to(obstacle).get(c, 99), c))
+            hides = sorted(c for c in self.model.cells_o if near.get(c) == 1 and c not in seen and c != robot_next)
             if hides:
-                return self._towards(obstacle, moves, hides[0])
+                self._target = target
+                if self._hide not in hides:
+                    self._hide = self._rng.choice(hides)
+                return self._towards(obstacle, moves, self._hide)
         return obstacle if obstacle in moves else moves[0]
+
+    def _give_way(self) -> None:
+        """Remember the passage the ambush gave way at (the must-pass cells within 2 steps)."""
+        if self._target is not None:
+            near = self.model.steps_to(self._target)
+            self._spent |= {c for c in self.must_pass if near.get(c, 99) <= 2}
+            self._target, self._hide = None, None
 
     def _towards(self, obstacle: Cell, moves: list[Cell], goal: Cell) -> Cell:
         """The allowed move with the fewest obstacle steps to ``goal`` (staying when there)."""

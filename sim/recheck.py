@@ -98,7 +98,7 @@ def _integrate(p0: np.ndarray, v0: np.ndarray, feet: np.ndarray, durations: np.n
 
     taus = np.linspace(0.0, 1.0, SAMPLES)
     sol = solve_ivp(rhs, (0.0, 1.0), np.concatenate([np.ravel(p0), np.ravel(v0)]), method="DOP853",
-                    rtol=1e-10, atol=1e-12, t_eval=taus)
+                    rtol=1e-9, atol=1e-11, t_eval=taus)
     y = sol.y  # (4n, S)
     pos = y[: 2 * n].reshape(n, 2, -1).transpose(0, 2, 1)
     vel = y[2 * n:].reshape(n, 2, -1).transpose(0, 2, 1)
@@ -113,33 +113,55 @@ def _normal(theta: float) -> np.ndarray:
     return np.array([-math.sin(theta), math.cos(theta)])
 
 
+@dataclass(frozen=True)
+class Walk:
+    """One executed walk from standing to standing (a coarse move): samples ``t`` (M,) [s],
+    ``com`` (M, 3) [m], ``vel`` (M, 3) [m/s]; ``keyframe_times`` (K+1,) [s] and ``headings``
+    (K+1,) [rad]; ``label`` prefixes its failures."""
+
+    t: np.ndarray
+    com: np.ndarray
+    vel: np.ndarray
+    keyframe_times: np.ndarray
+    headings: np.ndarray
+    label: str = ""
+
+
 def recheck_move(t: np.ndarray, com: np.ndarray, vel: np.ndarray, keyframe_times: np.ndarray,
                  headings: np.ndarray, feet: Footholds, label: str = "", h_apex: float = H_APEX) -> Recheck:
-    """Check every keyframe transition of one executed walk (see the module docstring).
-    Reads the executed samples ``t`` (M,), ``com`` (M, 3), ``vel`` (M, 3), the keyframe times
-    (K+1,) and headings (K+1,) [rad], and the footholds; returns the checked count and failures."""
+    """:func:`recheck_walks` of a single walk."""
+    return recheck_walks([Walk(np.asarray(t), np.asarray(com), np.asarray(vel), np.asarray(keyframe_times),
+                               np.asarray(headings), label)], feet, h_apex)
+
+
+def recheck_walks(walks: list[Walk], feet: Footholds, h_apex: float = H_APEX) -> Recheck:
+    """Check every keyframe transition of the executed walks (see the module docstring) against
+    the executed footholds; all steps are integrated in one batch.  Returns the checked count
+    and the failures."""
     omega = math.sqrt(GRAVITY / h_apex)
     out = Recheck()
-    t, com, vel = np.asarray(t, float), np.asarray(com, float), np.asarray(vel, float)
-    steps = []  # (k, t0, t1, ts, p0, v0, p1, v1, fc, fn, th_c, th_n)
-    for k in range(len(keyframe_times) - 1):
-        t0, t1 = float(keyframe_times[k]), float(keyframe_times[k + 1])
-        if t1 - t0 <= 1e-9:
-            continue  # standing still: no step
-        out.checked += 1
-        p0, v0 = _state_at(t, com, vel, t0, last=True)
-        p1, v1 = _state_at(t, com, vel, t1, last=False)
-        latest = {}
-        for i in np.flatnonzero(feet.times <= t0 + 1e-9):
-            latest[feet.sides[i]] = i
-        nxt = np.flatnonzero((feet.times > t0 + 1e-9) & (feet.times < t1 - 1e-9))
-        if not latest or nxt.size == 0:
-            out.failures.append(f"{label}keyframe {k}: {'no foot down' if not latest else 'no next foothold'}")
-            continue
-        stance = min(latest.values(), key=lambda i: float(np.hypot(*(feet.xy[i] - p0))))
-        n = int(nxt[np.argmin(feet.times[nxt])])
-        steps.append((k, t0, t1, float(feet.times[n]), p0, v0, p1, v1, feet.xy[stance], feet.xy[n],
-                      float(headings[k]), float(headings[k + 1])))
+    steps = []  # (k, t0, t1, ts, p0, v0, p1, v1, fc, fn, th_c, th_n, label)
+    for w in walks:
+        t, com, vel = np.asarray(w.t, float), np.asarray(w.com, float), np.asarray(w.vel, float)
+        label = w.label
+        for k in range(len(w.keyframe_times) - 1):
+            t0, t1 = float(w.keyframe_times[k]), float(w.keyframe_times[k + 1])
+            if t1 - t0 <= 1e-9:
+                continue  # standing still: no step
+            out.checked += 1
+            p0, v0 = _state_at(t, com, vel, t0, last=True)
+            p1, v1 = _state_at(t, com, vel, t1, last=False)
+            latest = {}
+            for i in np.flatnonzero(feet.times <= t0 + 1e-9):
+                latest[feet.sides[i]] = i
+            nxt = np.flatnonzero((feet.times > t0 + 1e-9) & (feet.times < t1 - 1e-9))
+            if not latest or nxt.size == 0:
+                out.failures.append(f"{label}keyframe {k}: {'no foot down' if not latest else 'no next foothold'}")
+                continue
+            stance = min(latest.values(), key=lambda i: float(np.hypot(*(feet.xy[i] - p0))))
+            n = int(nxt[np.argmin(feet.times[nxt])])
+            steps.append((k, t0, t1, float(feet.times[n]), p0, v0, p1, v1, feet.xy[stance], feet.xy[n],
+                          float(w.headings[k]), float(w.headings[k + 1]), label))
     if not steps:
         return out
     col = lambda j: np.array([s[j] for s in steps], dtype=float)  # noqa: E731
@@ -148,7 +170,7 @@ def recheck_move(t: np.ndarray, com: np.ndarray, vel: np.ndarray, keyframe_times
     pos_a, vel_a = _integrate(P0, V0, FC, tss - t0s, omega)
     pos_b, vel_b = _integrate(pos_a[:, -1], vel_a[:, -1], FN, t1s - tss, omega)
     for i, (k, *_rest) in enumerate(steps):
-        th_c, th_n = steps[i][10], steps[i][11]
+        th_c, th_n, label = steps[i][10], steps[i][11], steps[i][12]
         p0, v0, p1, v1, fc, fn = P0[i], V0[i], P1[i], V1[i], FC[i], FN[i]
         dth = math.atan2(math.sin(th_n - th_c), math.cos(th_n - th_c))
         failed = []
