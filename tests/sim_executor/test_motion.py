@@ -1,5 +1,6 @@
-"""The motion layer: keyframe re-checks against psp's criteria, waypoint tracking of a move,
-and the assembled MotionPlan of a navigation run (continuous collision distance, timing)."""
+"""The motion layer: psp's plan executed as it is (no blending), consecutive moves joined on
+the foot the last stop landed on, the tracking error, the independent re-check (sim.recheck) and
+the counters (criterion violation, collision, assumption break) firing on constructed input."""
 
 from __future__ import annotations
 
@@ -9,70 +10,136 @@ import math
 import numpy as np
 import pytest
 
-from psp.keyframe import ApexState, DiscreteAction, Foot, KeyframeAction
+from psp.keyframe import KeyframeAction
 from psp.trajectory import plan
-from sim.motion import YAW_OF, Play, check_transitions, lateral_offset, move_segment
+from sim.motion import ActionGame, Play, move_segment
+from sim.recheck import Footholds, recheck_move
+from synthesis import read_automaton
+
+FINE = 2.7 / 26
 
 
-def _straight(n=8):
-    return [DiscreteAction(Foot.LEFT if i % 2 == 0 else Foot.RIGHT, "none", "large", "flat", i == n - 1)
-            for i in range(n)]
+@pytest.fixture(scope="module")
+def game():
+    return ActionGame.load("specs/action.ltl", read_automaton("automata/action.gka"))
 
 
-def test_planned_walks_pass_the_recheck_and_a_forged_fast_step_does_not():
-    traj = plan(_straight(), yaw=0.0)
-    assert check_transitions(traj) == []
-    # forge the second step: the next apex velocity 1.5 m/s after 0.3 m/s over 0.4 m breaks
-    # Prop. 2.2 (v_n^2 - v_c^2 = 2.16 > omega^2 d^2 = 1.96)
-    states = list(traj.states)
-    states[2] = dataclasses.replace(states[2], v_apex=1.5)
-    forged = dataclasses.replace(traj, states=tuple(states))
-    bad = check_transitions(forged)
-    assert bad and bad[0].startswith("keyframe 1:") and "velocity" in bad[0]
+def _walk(n=6, d=0.4):
+    acts = [KeyframeAction(d=d, i_st="left" if i % 2 == 0 else "right", c_stop=i == n - 1) for i in range(n)]
+    return plan(acts, yaw=0.0)
 
 
-class _FixedGame:
-    """A stand-in for ActionGame: a fixed keyframe list whatever the inputs."""
-
-    terrain_values = ("flat",)
-
-    def __init__(self, actions, start=(39, 39), end=(65, 39)):
-        self.actions, self.start, self.end = actions, start, end
-
-    def local_plan(self, request, entered, terrain, offset=0):
-        traj = plan(self.actions, yaw=YAW_OF[entered])
-        return traj, Play(tuple(self.actions), (self.start, self.end)), tuple(check_transitions(traj))
+def _recheck(traj, shift=(0.0, 0.0)):
+    feet = np.asarray(traj.footholds)[:, :2] + np.asarray(shift)
+    com = np.asarray(traj.com).copy()
+    com[:, :2] += shift
+    return recheck_move(traj.t, com, traj.com_vel, traj.apex_times, traj.headings,
+                        Footholds(feet, tuple(traj.foot_sides), np.asarray(traj.foot_times)))
 
 
-def test_a_move_ends_exactly_where_the_action_game_arrives_and_reports_the_gap():
-    game = _FixedGame(_straight(8))
-    start, end = (1.35, 1.35), (4.05, 1.35)  # fine (39, 39) -> (65, 39): the east neighbour's centre
-    seg, play = move_segment(game, start, 2.7, 0.4, "east", "east", "flat", t0=10.0)
-    raw = plan(game.actions, yaw=0.0)
-    gap = math.dist((raw.com[-1, 0] + start[0], raw.com[-1, 1] + start[1]), end)
-    assert seg.tracking_error == pytest.approx(gap)
-    assert np.allclose(seg.com[-1, :2], end)
-    # a start from standing leaves the foot from psp.constants.STOP_OFFSET (1 cm) away
-    assert np.allclose(seg.com[0, :2], start, atol=0.02)
-    assert seg.t[0] == pytest.approx(10.0) and seg.duration == pytest.approx(raw.t[-1])
-    # the CoM height follows the start cell's ground plus psp's apex height
-    assert seg.com[0, 2] == pytest.approx(0.4 + raw.com[0, 2])
-    assert seg.violations == ()
+def test_concrete_actions_step_the_fine_displacement_along_the_new_heading():
+    from psp.keyframe import DiscreteAction
+
+    acts = (DiscreteAction("right", "none", "small"), DiscreteAction("left", "left", "small"))
+    play = Play(acts, ((39, 39), (41, 39), (43, 40)), headings=(0, 0, 1))
+    d = [a.d for a in play.concrete_actions(2.7)]
+    # (2, 0) along east; (2, 1) projected on 22.5 degrees: 2 cos + sin
+    assert d[0] == pytest.approx(2 * FINE)
+    assert d[1] == pytest.approx((2 * math.cos(math.pi / 8) + math.sin(math.pi / 8)) * FINE)
 
 
-def test_an_off_centre_arrival_lands_off_centre_and_becomes_the_next_entry_offset():
-    game = _FixedGame(_straight(8), start=(39, 39), end=(65, 42))  # 3 fine cells north of centre
-    seg, play = move_segment(game, (1.35, 1.35), 2.7, 0.0, "east", "east", "flat", t0=0.0)
-    assert np.allclose(seg.com[-1, :2], (4.05, 1.35 + 3 * 2.7 / 26))
-    # left of east is north; of north, west; the offset is measured from the next cell's centre
-    assert lateral_offset("east", 0, 3) == 3 and lateral_offset("north", 0, 3) == 0
-    assert lateral_offset("north", -2, 0) == 2 and lateral_offset("south", -2, 0) == -2
+def test_a_move_is_psps_plan_unchanged_and_its_tracking_error_is_reported(game):
+    seg, play = move_segment(game, (1.35, 1.35), 2.7, 0.4, "east", "east", "flat", 10.0, 0, "left")
+    traj, _, _ = game.local_plan("east", "east", "flat", 0, "left")
+    # no blending: CoM and footholds are psp's, translated to the start point (the fine start)
+    assert np.allclose(seg.com - np.asarray(traj.com), [1.35, 1.35, 0.4])
+    assert np.allclose(seg.footholds - np.asarray(traj.footholds), [1.35, 1.35, 0.4])
+    assert np.allclose(seg.com_vel, traj.com_vel)
+    arrival = (1.35 + (play.end[0] - 39) * FINE, 1.35 + (play.end[1] - 39) * FINE)
+    assert seg.tracking_error == pytest.approx(math.dist(seg.com[-1, :2], arrival))
+    # psp's CoM advances exactly the game's 26 fine cells along the travel line
+    assert seg.com[-1, 0] - seg.com[0, 0] == pytest.approx(26 * FINE, abs=0.02)
+    assert seg.tracking_error < 0.12
 
 
-def test_concrete_actions_walk_the_fine_displacements():
-    acts = _straight(3)
-    play = Play(tuple(acts), ((39, 39), (41, 39), (45, 41), (45, 41)))
-    concrete = play.concrete_actions(2.6)
-    assert isinstance(concrete[0], KeyframeAction) and concrete[0].d == pytest.approx(0.2)
-    assert concrete[1].d == pytest.approx(math.hypot(4, 2) * 0.1)
-    assert concrete[2] is acts[2]  # the stop keeps its discrete form
+def test_the_next_move_starts_on_the_foot_the_last_one_stopped_over(game):
+    seg, play = move_segment(game, (1.35, 1.35), 2.7, 0.0, "east", "east", "flat", 0.0, 0, "left")
+    nxt, _ = move_segment(game, (4.05, 1.35), 2.7, 0.0, "east", "east", "flat", seg.duration, 0, play.foot,
+                          start=seg.rest_foot[:2])
+    # the new move's stance foot (its first foothold) is exactly the previous move's rest foot,
+    # on the side it says, and the other foot is where the previous stop set it down
+    assert nxt.foot_sides[0] == play.foot
+    assert np.allclose(nxt.footholds[0, :2], seg.rest_foot[:2])
+    assert np.allclose(nxt.footholds[1, :2], seg.footholds[-1, :2], atol=1e-9)
+
+
+def test_recheck_accepts_psps_walks_and_every_keyframe_is_counted(game):
+    r = _recheck(_walk(6), shift=(3.0, -2.0))
+    assert r.checked == 6 and r.failures == []
+    traj, _, _ = game.local_plan("north", "east", "flat", 8, "right")  # a turn: Prop. 2.1, Corollaries 1-2
+    r = _recheck(traj)
+    assert r.checked == len(traj.actions) and r.failures == []
+
+
+def test_recheck_fires_on_a_forged_executed_motion():
+    traj = _walk(6)
+    # a violation of the dynamics: a foothold moved 5 cm sideways after the plan
+    feet = np.asarray(traj.footholds)[:, :2].copy()
+    feet[3, 1] += 0.05
+    r = recheck_move(traj.t, traj.com, traj.com_vel, traj.apex_times, traj.headings,
+                     Footholds(feet, tuple(traj.foot_sides), np.asarray(traj.foot_times)))
+    assert any("dynamics" in f for f in r.failures)
+    # Prop. 2.2 by hand: apex velocities 0.3 -> 1.5 m/s over 0.4 m: v_n^2 - v_c^2 = 2.16 >
+    # omega^2 d^2 = 12.26 * 0.16 = 1.96
+    vel = np.asarray(traj.com_vel).copy()
+    k = int(np.argmin(np.abs(traj.t - traj.apex_times[3])))
+    hits = np.flatnonzero(np.abs(traj.t - traj.apex_times[3]) < 1e-9)
+    vel[hits, 0] = 1.5
+    r = recheck_move(traj.t, traj.com, vel, traj.apex_times, traj.headings,
+                     Footholds(np.asarray(traj.footholds)[:, :2], tuple(traj.foot_sides), np.asarray(traj.foot_times)))
+    assert k in hits and any(f.startswith("keyframe 2:") and "velocity" in f for f in r.failures)
+
+
+def test_prop_2_1_fires_on_a_forged_heading_change():
+    traj = _walk(6)
+    heads = np.asarray(traj.headings).copy()
+    # a 60-degree heading change at keyframe 2: Eq. (2) needs |dy2| omega tan 60 <= v_c <=
+    # |dy2| omega / tan 60, an empty interval (tan 60 > 1) whatever dy2 and v_c are
+    heads[3:] += math.radians(60.0)
+    r = recheck_move(traj.t, traj.com, traj.com_vel, traj.apex_times, heads,
+                     Footholds(np.asarray(traj.footholds)[:, :2], tuple(traj.foot_sides), np.asarray(traj.foot_times)))
+    assert any(f.startswith("keyframe 2:") and "prop_2_1" in f for f in r.failures)
+
+
+def test_build_motion_counts_checked_keyframes_and_reports_a_collision():
+    from sim.episode import _loaded
+    from sim.motion import MotionLayer
+    from sim.navigation import NavigationExecutor, NavRun
+    from sim.obstacle import ObstaclePolicy
+
+    mission, nav = _loaded("specs/pickup.ltl", "automata/pickup.gka")
+    layer = MotionLayer.load("specs/action.ltl")
+    run = NavigationExecutor(mission, nav, ObstaclePolicy(mission.belief, "adversarial", 0, patience=3)).run(12)
+    m = layer.check_run(mission, run)
+    assert m["keyframes"] > 0 and m["checked"] == m["keyframes"] and m["violations"] == 0
+    assert m["continuous_collisions"] == 0
+    # the same run with the obstacle put on the robot's path: the continuous check fires
+    moving = next(i for i, s in enumerate(run.steps) if s.action != "stop")
+    steps = [dataclasses.replace(s, obstacle=run.steps[moving + 1].robot) if i >= moving else s
+             for i, s in enumerate(run.steps)]
+    m = layer.check_run(mission, NavRun(steps=steps))
+    assert m["continuous_collisions"] >= 1 and m["min_obstacle_distance"] < 1.0
+
+
+def test_the_reckless_obstacle_breaks_assumptions_and_collides():
+    from sim.episode import _loaded
+    from sim.navigation import NavigationExecutor
+    from sim.obstacle import ObstaclePolicy
+
+    mission, nav = _loaded("specs/pickup.ltl", "automata/pickup.gka")
+    breaks = collisions = 0
+    for seed in range(4):
+        run = NavigationExecutor(mission, nav, ObstaclePolicy(mission.belief, "reckless", seed)).run(60)
+        breaks += len(run.assumption_breaks)
+        collisions += len(run.collisions)
+    assert breaks > 0 and collisions > 0

@@ -1,0 +1,109 @@
+"""Plays of the action game (specs/action.ltl): monotone turns, none on straight moves, and as
+few keyframes as the game allows, checked against an independent breadth-first search over the
+spec (sim.action_bfs, which never reads the automaton)."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import pytest
+
+from sim.motion import ActionGame
+from synthesis import read_automaton
+
+SPEC = "specs/action.ltl"
+
+
+@pytest.fixture(scope="module")
+def game():
+    return ActionGame.load(SPEC, read_automaton("automata/action.gka"))
+
+
+@pytest.fixture(scope="module")
+def rows(game):
+    from sim.plays import plays_table
+
+    return plays_table(game)
+
+
+def test_every_turn_is_four_heading_changes_its_own_way_and_straight_moves_none(rows):
+    turns = {("north", "east"): "left", ("west", "north"): "left", ("south", "west"): "left",
+             ("east", "south"): "left", ("east", "north"): "right", ("north", "west"): "right",
+             ("west", "south"): "right", ("south", "east"): "right"}
+    assert len(rows) == 140  # 4 straight x 5 offsets x 2 feet + 2 stairs x 10 + 8 turns x 10
+    for r in rows:
+        changes = r["heading_changes"]
+        if r["request"] == r["from"]:
+            assert set(changes) == {"none"}, r
+        else:
+            way = turns[(r["request"], r["from"])]
+            assert changes.count(way) == 4 and changes.count("none") == len(changes) - 4, r
+        assert r["keyframes"] == len(changes) <= r["shortest"]
+        assert r["end_offset"] in (-10, -8, 0, 8, 10)
+
+
+def test_a_play_walks_exactly_its_fine_displacements_and_lands_standing(game):
+    """Hand-check of east from east, entry offset 0, standing on the left foot: a small start
+    (2 fine cells), six large steps (4 each) with the stop last: 2 + 6 * 4 = 26 = one cell."""
+    play = game.keyframes("east", "east", "flat", 0, "left")
+    assert [a.step_length.value for a in play.actions] == ["small"] + ["large"] * 6
+    assert [a.c_stop for a in play.actions] == [False] * 6 + [True]
+    assert play.displacements() == [(2, 0)] + [(4, 0)] * 6
+    assert play.start == (39, 39) and play.end == (65, 39)
+    # stances alternate from the entry foot; the stop lands on the seventh step's next foot
+    assert [a.i_st.value for a in play.actions] == ["left", "right"] * 3 + ["left"]
+    assert play.foot == "right"
+
+
+def test_a_left_turn_drifts_as_the_keyframe_policy_makes_it(game):
+    """North from east on the right foot: one small straight step, the turn small, large,
+    small, large (Eqs. 9-10) through headings 1-4, then straight: 2 + 6 = 8 fine cells east."""
+    play = game.keyframes("north", "east", "flat", 8, "right")
+    hc = [a.heading_change.value for a in play.actions]
+    assert hc[:5] == ["none", "left", "left", "left", "left"]
+    assert [a.step_length.value for a in play.actions[1:5]] == ["small", "large", "small", "large"]
+    assert play.displacements()[:5] == [(2, 0), (2, 1), (3, 3), (1, 2), (0, 4)]
+    assert play.end[0] - play.start[0] == 8 and play.end[1] == 65
+
+
+BFS_CASES = [("east", "east", "flat", 0, "left"), ("north", "east", "flat", 8, "right")]
+if os.environ.get("GAITKEEPER_FULL_BFS"):
+    BFS_CASES = None  # every play (about a minute each)
+
+
+@pytest.fixture(scope="module")
+def bfs():
+    from sim.action_bfs import ActionGameBFS
+
+    return ActionGameBFS(SPEC)
+
+
+def _cases(game):
+    if BFS_CASES is not None:
+        return BFS_CASES
+    return [(c["request"], c["from"], c["terrain"], c["offset"], c["foot"]) for c in game.input_combinations()]
+
+
+def test_plays_are_as_short_as_a_breadth_first_search_over_the_spec_allows(game, bfs):
+    for request, entered, terrain, offset, foot in _cases(game):
+        found = bfs.search({"request": request, "from": entered, "terrain": terrain, "offset": offset, "foot": foot})
+        assert found.witness_ok, "the search's shortest play breaks a SYS_TRANS clause"
+        play = game.keyframes(request, entered, terrain, offset, foot)
+        assert len(play.actions) == found.depth, (request, entered, terrain, offset, foot)
+
+
+def test_the_search_finds_nothing_shorter_when_the_goal_is_unreachable(bfs):
+    # entry offset 4 is not one the game assumes (offsets are -10, -8, 0, 8, 10): no initial state
+    assert bfs.search({"request": "east", "from": "east", "terrain": "flat", "offset": 4, "foot": "left"}).depth is None
+
+
+def test_plays_cli_json(capsys):
+    from sim.plays import plays_main
+
+    assert plays_main([SPEC, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    row = data["plays"][0]
+    assert {"request", "from", "terrain", "offset", "keyframes", "shortest", "heading_changes"} <= set(row)
+    assert set(row["heading_changes"]) <= {"left", "none", "right"}
+    assert plays_main(["no/such.ltl"]) != 0
