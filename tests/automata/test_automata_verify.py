@@ -190,7 +190,8 @@ def naive_safety_problems(spec, aut) -> set[tuple[str, str | None]]:
 @pytest.mark.parametrize("name", sorted(SPECS))
 def test_random_mutations_agree_with_brute_force_on_init_coverage_and_safety(name):
     spec, aut = good_automaton(SPECS[name], name)
-    rng = random.Random(hash(name) & 0xFFFF)
+    # a fixed seed per spec (str hashes change per process: PYTHONHASHSEED)
+    rng = random.Random(sorted(SPECS).index(name) + 11)
     for _ in range(60):
         bad = copy(aut)
         bad.initial = tuple(aut.initial)

@@ -61,17 +61,6 @@ def test_good_spec_compiles_and_lowers(path: Path):
     assert slugsin.inputs or slugsin.outputs
 
 
-def _lowering_fingerprint() -> str:
-    """Hash of the backend's lowering sources: the .slugsin golden is byte-exact only for the
-    lowering it was made with (the backend may legitimately change how it lowers)."""
-    import hashlib
-
-    h = hashlib.sha256()
-    for name in ("lowering.py", "structured.py"):
-        h.update((REPO / "compiler" / name).read_bytes())
-    return h.hexdigest()
-
-
 def _same_meaning(a_text: str, b_text: str, samples: int = 400) -> None:
     """Two slugsin texts declare the same bits and agree on every section for many random
     assignments (a seeded sample of current and next bit values)."""
@@ -92,12 +81,10 @@ def _same_meaning(a_text: str, b_text: str, samples: int = 400) -> None:
 
 @pytest.mark.parametrize("stem", GOLDEN_SPECS)
 def test_golden_outputs_are_byte_identical(stem: str, tmp_path: Path):
-    """Both back ends, through the CLI; regenerate with GAITKEEPER_UPDATE_GOLDEN=1 after
-    reviewing the diff. The .structuredslugs golden is always byte-exact; the .slugsin one is
-    byte-exact while the backend's lowering is the one it was made with, and must otherwise
-    still mean the same (sampled), until regenerated."""
+    """Both back ends, through the CLI, byte for byte; regenerate with GAITKEEPER_UPDATE_GOLDEN=1
+    after reviewing the diff.  A .slugsin that differs fails even when it means the same (the
+    failure says whether it does: a random-assignment comparison of every section)."""
     spec = REPO / "tests" / "specs" / f"{stem}.ltl"
-    fingerprint = GOLDEN / f"{stem}.slugsin.lowering-sha256"
     for suffix in (".structuredslugs", ".slugsin"):
         out = tmp_path / f"{stem}{suffix}"
         cwd = os.getcwd()
@@ -109,13 +96,16 @@ def test_golden_outputs_are_byte_identical(stem: str, tmp_path: Path):
         golden = GOLDEN / f"{stem}{suffix}"
         if os.environ.get("GAITKEEPER_UPDATE_GOLDEN"):
             golden.write_bytes(out.read_bytes())
-            if suffix == ".slugsin":
-                fingerprint.write_text(_lowering_fingerprint() + "\n")
         if out.read_bytes() == golden.read_bytes():
             continue
-        assert suffix == ".slugsin" and fingerprint.read_text().strip() != _lowering_fingerprint(), \
-            f"{golden} differs"
-        _same_meaning(out.read_text(), golden.read_text())
+        meaning = "the same meaning"
+        if suffix == ".slugsin":
+            try:
+                _same_meaning(out.read_text(), golden.read_text())
+            except AssertionError as exc:
+                meaning = f"a different meaning ({exc})"
+        pytest.fail(f"{golden} differs from the compiler's output ({meaning}); review the diff and "
+                    f"regenerate with GAITKEEPER_UPDATE_GOLDEN=1")
     # the symbol table lies beside the slugsin and names the slugsin it belongs to
     symbols = (tmp_path / f"{stem}.symbols.json").read_text()
     assert '"format": "gaitkeeper-symbols/1"' in symbols

@@ -19,13 +19,15 @@ def test_campaign_prints_totals_last_and_writes_the_summary(tmp_path):
     # run in a scratch folder: the automaton and intermediates go to its automata/ and build/
     r = _run(["campaign", "--spec", str(SPEC), "--action-spec", "none", "--episodes", "6", "--steps", "60",
               "--workers", "2", "--no-progress", "--out", str(out)], tmp_path)
-    assert r.returncode == 0, r.stderr
+    # without the motion layer nothing executed was re-checked: the campaign says so and fails
+    assert r.returncode == 1 and "not checked" in r.stderr, r.stderr
     last = r.stdout.strip().splitlines()[-1]
     summary = json.loads(out.read_text())
     assert [e["seed"] for e in summary["episodes"]] == list(range(6))
     s = summary["summary"]
     assert last == (f"episodes=6 collisions={s['collisions']} violations={s['violations']} "
-                    f"assumption_breaks={s['assumption_breaks']} min_goal_visits={s['min_goal_visits']}")
+                    f"assumption_breaks={s['assumption_breaks']} min_goal_visits={s['min_goal_visits']} not checked")
+    assert s["checked"] is None
     assert s["collisions"] == 0 and s["min_goal_visits"] >= 1
     assert (tmp_path / "automata" / "tiny_nav.gka").is_file()
 
