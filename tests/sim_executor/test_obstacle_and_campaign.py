@@ -51,7 +51,11 @@ def test_campaign_runs_in_seed_order_and_totals(tmp_path):
     assert [e["seed"] for e in episodes] == list(range(6))
     summary = summarise(episodes)
     assert summary["collisions"] == 3 and summary["min_goal_visits"] == 2
-    assert summary_line(summary) == "episodes=6 collisions=3 violations=0 assumption_breaks=0 min_goal_visits=2"
+    # the fake episodes have no "checked": nothing was re-checked, and the line says so
+    assert summary_line(summary) == ("episodes=6 collisions=3 violations=0 assumption_breaks=0 min_goal_visits=2 "
+                                     "not checked")
+    checked = [dict(e, checked=10 + e["seed"]) for e in episodes]
+    assert summary_line(summarise(checked)).endswith("min_goal_visits=2 checked=75")
     out = tmp_path / "c.json"
     write_summary(out, episodes, summary, {"episodes": 6})
     assert json.loads(out.read_text())["summary"]["episodes"] == 6
@@ -60,3 +64,43 @@ def test_campaign_runs_in_seed_order_and_totals(tmp_path):
 def test_goal_never_visited_counts_as_zero():
     eps = [_fake_episode(0), {**_fake_episode(1), "goal_visits": {"dropoff": 1}}]
     assert summarise(eps)["min_goal_visits"] == 0
+
+
+def test_patience_default_follows_the_episode_length():
+    from sim.obstacle import default_patience
+
+    # one round trip (20 moves) plus 8 blockings must fit: (200 - 20) // 8 = 22
+    assert default_patience(200) == 22 and default_patience(400) == 47 and default_patience(10) == 1
+
+
+def test_ambush_hides_out_of_sight_next_to_the_passage_and_steps_out_into_the_robot_way():
+    from sim.mission import load_mission
+
+    mission = load_mission("specs/pickup.ltl")
+    model = mission.belief
+    goals = tuple(c for _, c in mission.goals)
+    p = ObstaclePolicy(model, kind="ambush", seed=1, patience=50, goals=goals)
+    assert p.must_pass == ((2, 3), (2, 4), (2, 5))  # the stairs and the cells either side
+    robot, o = (1, 1), model.obstacle_start
+    for _ in range(30):  # the robot waits at the pick-up: the obstacle goes into hiding
+        o = p.choose(o, robot, robot)
+    # next to a passage cell (the stairs: (2, 3) is in the robot's sight from the pick-up) and unseen
+    assert any(model.steps_to(c).get(o) == 1 for c in p.must_pass) and o not in model.seen_from(robot)
+    # the robot about to enter a cell next to the obstacle: it steps into that cell
+    target = next(c for c in model.moves(o) if c != o and c in model.cells_r)
+    q = ObstaclePolicy(model, kind="ambush", seed=1, patience=50, goals=goals)
+    assert q.choose(o, next(c for c in model.cells_r if target in model.moves(c) and c != target), target) == target
+
+
+def test_ambush_and_adversarial_never_break_assumptions_a_b():
+    from sim.mission import load_mission
+
+    model = load_mission("specs/pickup.ltl").belief
+    for kind in ("ambush", "adversarial"):
+        p, o, robot = ObstaclePolicy(model, kind=kind, seed=2, patience=5), model.obstacle_start, (1, 1)
+        path = [(1, 1), (1, 2), (1, 3), (2, 3), (2, 4), (2, 5), (2, 6), (2, 6), (2, 6), (2, 7)]
+        for nxt in path:
+            o2 = p.choose(o, robot, nxt)
+            assert o2 in model.moves(o)  # (b): one cell or stay
+            assert not (nxt == robot and o2 == robot)  # (a): never into a standing robot
+            o, robot = o2, nxt
