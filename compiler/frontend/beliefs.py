@@ -22,6 +22,15 @@ KEYS = ("robot", "range", "robot_start", "obstacle_start", "partition", "obstacl
         "robot_cells", "track", "safe_moves_only")
 
 
+@dataclass(frozen=True)
+class BeliefRef:
+    """A belief declaration passed as an argument of a parameterised define (``define
+    clear_of(B) = ... may_reach(B, robot') ...``, applied as ``clear_of(obstacle)``): ``name`` is
+    the declaration's name. Only the belief predicates accept it."""
+
+    name: str
+
+
 @dataclass(eq=False)
 class BeliefType(Type):
     """The type of a belief variable: ``model`` (BeliefModel), ``emission`` (BeliefEmission),
@@ -181,8 +190,15 @@ def predicate(ck, name: str, args_nodes: list, t, env=None):
     if len(args_nodes) != arity:
         return ck.error(ck.pos(t), f"{name}() takes {arity} argument(s), {len(args_nodes)} given")
     first = args_nodes[0]
-    sym = ck.globals.get(str(first.children[0])) if getattr(first, "data", "") == "name" else None
-    if sym is None or sym.kind != "belief" or str(first.children[0]) in env:
+    sym = None
+    if getattr(first, "data", "") == "name":
+        fname = str(first.children[0])
+        bound = env.get(fname)
+        if isinstance(bound, BeliefRef):           # a define's parameter bound to a belief
+            sym = ck.globals.get(bound.name)
+        elif fname not in env:
+            sym = ck.globals.get(fname)
+    if sym is None or sym.kind != "belief":
         return ck.error(ck.pos(first), f"the first argument of {name}() must name a belief declaration")
     info = sym.value
     if not isinstance(info, VarInfo):

@@ -33,6 +33,7 @@ from lark import Token, Tree
 
 from compiler.diagnostics import Diagnostic, SpecError
 from compiler.frontend import formula as fm
+from compiler.frontend.beliefs import BeliefRef
 from compiler.frontend.builtins import BUILTINS, Builtins
 from compiler.frontend.common import CELL_NAME as _CELL_NAME, ClauseOut, MapInfo, Pos, Sym
 from compiler.frontend.common import describe as _describe, line_col as _line_col
@@ -423,7 +424,11 @@ class Checker(MapBlocks, Builtins, Expansion):
         tok = t.children[0] if isinstance(t, Tree) else t
         name = str(tok)
         if name in env:
-            return env[name]
+            value = env[name]
+            if isinstance(value, BeliefRef):
+                return self.error(self.pos(tok), f"'{name}' is a belief ('{value.name}'): use may_be_at({name}, c), "
+                                                 f"may_reach({name}, c), closest_within({name}, d) or seen({name})")
+            return value
         sym = self.globals.get(name)
         if sym is None:
             m = _CELL_NAME.match(name)
@@ -1086,6 +1091,17 @@ class Checker(MapBlocks, Builtins, Expansion):
         return value
 
     # ---- calls: built-ins and parameterised defines
+    def define_argument(self, a, env):
+        """The value of call argument ``a``; a bare belief name becomes a :class:`BeliefRef`, so a
+        define can state a rule once and be applied to each obstacle (``clear_of(obstacle)``):
+        inside the body the parameter is usable only as the first argument of a belief predicate."""
+        if isinstance(a, Tree) and a.data == "name":
+            name = str(a.children[0])
+            sym = self.globals.get(name)
+            if name not in env and sym is not None and sym.kind == "belief":
+                return BeliefRef(name)
+        return self.ev(a, env)
+
     def ev_call(self, t, env):
         name_tok = t.children[0]
         name = str(name_tok)
@@ -1093,7 +1109,7 @@ class Checker(MapBlocks, Builtins, Expansion):
             from compiler.frontend.beliefs import predicate
 
             return predicate(self, name, list(t.children[1:]), t, env)
-        args = [self.ev(a, env) for a in t.children[1:]]
+        args = [self.define_argument(a, env) for a in t.children[1:]]
         if name in env:
             return self.error(self.pos(name_tok), f"'{name}' is not a function")
         sym = self.globals.get(name)
@@ -1193,6 +1209,8 @@ def _memo_key(name: str, args: list, unknown_ok: bool = False) -> tuple | None:
             parts.append((id(a.type) if not isinstance(a.type, IntType) else "int", a.value))
         elif isinstance(a, VarT):
             parts.append(("var", a.var.name, a.primed))
+        elif isinstance(a, BeliefRef):
+            parts.append(("belief", a.name))
         else:
             return None
     return tuple(parts)
