@@ -116,10 +116,6 @@ def _tools_hash() -> str:
     return h.hexdigest()
 
 
-def _write_if_changed(path: Path, text: str) -> None:
-    fileio.write_if_changed(path, text)
-
-
 def _symbols_json(spec: LoadedSpec) -> str:
     """The symbol table (C3 format); inferred from bit names for a raw ``.slugsin``."""
     table = spec.symbols
@@ -248,8 +244,8 @@ def _synth(args, prog: str) -> int:
     spec = load_spec(spec_path)
     progress.finish()
     slugsin_path = build / f"{stem}.slugsin"
-    _write_if_changed(slugsin_path, spec.slugsin_text)
-    _write_if_changed(build / f"{stem}.symbols.json", _symbols_json(spec))
+    fileio.write_if_changed(slugsin_path, spec.slugsin_text)
+    fileio.write_if_changed(build / f"{stem}.symbols.json", _symbols_json(spec))
     binary, backend_id = _backend(args)
 
     key = hashlib.sha256(json.dumps([spec.sha256, backend_id, bool(args.minimise), _tools_hash()])
@@ -267,7 +263,7 @@ def _synth(args, prog: str) -> int:
             if stamp.get("verdict") == "realizable" and done.is_file() \
                     and _sha256_file(done) == stamp.get("automaton_sha256"):
                 if done != out_path:  # the same automaton, asked for at another place
-                    _write_if_changed(out_path, done.read_text(encoding="utf-8"))
+                    fileio.write_if_changed(out_path, done.read_text(encoding="utf-8"))
                 print(f"{spec_path}: realizable (up to date): {out_path}, {stamp['summary']}")
                 for line in stamp.get("checks", []):
                     print(f"{spec_path}: {line}")
@@ -293,8 +289,8 @@ def _synth(args, prog: str) -> int:
         except AutomatonError as exc:
             rendered = f"  (could not decode the counterstrategy: {exc}; raw output in {counter_raw})"
             about = f"the environment wins; {rendered.strip()}\n"
-        _write_if_changed(counter_path, rendered + "\n")
-        _write_if_changed(summary_path, about)
+        fileio.write_if_changed(counter_path, rendered + "\n")
+        fileio.write_if_changed(summary_path, about)
         fileio.write_text(stamp_path, json.dumps({"key": key, "verdict": verdict}, sort_keys=True, indent=2) + "\n")
         print(f"{spec_path}: unrealizable; {about}", end="")
         return EXIT_UNREALIZABLE
@@ -318,7 +314,7 @@ def _synth(args, prog: str) -> int:
         raise SynthError(f"the synthesized strategy failed verification ({len(report.violations)} problem(s)); "
                          f"not written. Strategy kept in {strategy_path}")
     out_path.parent.mkdir(parents=True, exist_ok=True)
-    _write_if_changed(out_path, write_text(aut))
+    fileio.write_if_changed(out_path, write_text(aut))
     summary = f"{sizes}; verified in {report.seconds:.2f} s"
     if not aut.initial:  # realizable only because the environment cannot start (docs/slugs.md)
         summary += "; no initial state: the environment's initial condition is unsatisfiable"
