@@ -67,7 +67,8 @@ def test_a_left_turn_drifts_as_the_keyframe_policy_makes_it(game):
     assert play.end[0] - play.start[0] == 8 and play.end[1] == 65
 
 
-BFS_CASES = [("east", "east", "flat", 0, "left"), ("north", "east", "flat", 8, "right")]
+# a turn (the straight plays are hand-checked above); about 1-2 minutes on the shared machine
+BFS_CASES = [("north", "east", "flat", 8, "right")]
 if os.environ.get("GAITKEEPER_FULL_BFS"):
     BFS_CASES = None  # every play (about a minute each)
 
