@@ -11,8 +11,9 @@ random games the tests have not seen (seeds from 1000 on) are decided by explain
 explicit reference computations of tests/slugs/test_explain.py: cores (exact when the minimal
 core is unique, minimal always), vacuity and well-separation must all agree.
 
-``GK_BENCH_EXPLAIN_TIMEOUT`` (default 600 s) bounds each run; ``--quick`` skips the paper's
-specs and checks 40 random games instead of 200.
+``GK_BENCH_EXPLAIN_TIMEOUT`` (default 600 s) bounds each run (wall time);
+``GK_BENCH_EXPLAIN_GAMES`` sets the number of random games; ``--quick`` skips the paper's
+specs and checks 40 random games instead of 200. Each row is printed as soon as it is measured.
 """
 
 from __future__ import annotations
@@ -118,7 +119,7 @@ def _table(jobs) -> int:
                      ratio(t["core"], base.cpu) if "core" in t else "-",
                      ratio(t["separation"], base.cpu) if "separation" in t else "-",
                      " ".join(flags) or ("-" if verdict == "unrealizable" else "ok")))
-        print(f"  {name}: {verdict}, explain {ex.cpu:.2f} s CPU ({ex.wall:.1f} s wall)", flush=True)
+        print("  | " + " | ".join(rows[-1]) + f" |  (explain {ex.cpu:.2f} s CPU, {ex.wall:.1f} s wall)", flush=True)
     print(format_table(("spec", "verdict", "realizability s", "explain verdict s", "core s", "core size",
                         "checks", "well-separation s", "core / realizability", "separation / realizability",
                         "warnings"), rows, "llrrrrrrrrl"))
@@ -220,5 +221,5 @@ def main(args) -> int:
           "measured in the same run)")
     status = _table(_specs(quick))
     status |= _targets()
-    status |= _random_games(40 if quick else 200)
+    status |= _random_games(int(os.environ.get("GK_BENCH_EXPLAIN_GAMES", "0")) or (40 if quick else 200))
     return status
