@@ -52,10 +52,12 @@ bdd conjoin(std::vector<bdd> parts) {
 Game::Game(const Spec& s, const BddOptions& opts)
     : spec(s), n_in(static_cast<int>(s.inputs.size())), n_out(static_cast<int>(s.outputs.size())) {
     g_verbose = opts.verbose;
-    // Node table: BuDDy grows it on demand; start from a size proportional to the formula
-    // text so that big specifications do not spend their first seconds resizing.
+    // Node table: BuDDy grows it on demand (when a garbage collection leaves less than 30%
+    // free). Start small: a table sized from the formula (4 nodes per formula node, up to
+    // 8M) only filled with garbage before the first collection, at the same speed: 276 MB
+    // peak on the authors' two-obstacle spec against 54 MB from 2^18 nodes (docs/slugs.md).
     long formula_nodes = static_cast<long>(s.nodes.size());
-    long init_nodes = std::min<long>(std::max<long>(1L << 16, formula_nodes * 4), 1L << 23);
+    long init_nodes = std::min<long>(std::max<long>(1L << 16, formula_nodes * 4), 1L << 18);
     const long max_nodes = opts.limit.max_nodes();
     if (max_nodes > 0) init_nodes = std::min(init_nodes, max_nodes);
     set_phase("allocating the BDD node table");

@@ -75,7 +75,6 @@ def check_oom(rc, out, err, phase_start):
     m = OOM.match(lines[0])
     assert m, lines[0]
     nodes, mb, phase = int(m.group(1)), int(m.group(2)), m.group(3)
-    assert nodes > 0
     assert mb == round(nodes * BYTES_PER_NODE / 2**20)
     assert phase.startswith(phase_start), phase
     assert lines[1].startswith("slugs: note: the limit that hit: ")
@@ -122,7 +121,8 @@ def test_address_space_limit(evasion32):
     big = evasion32.parent / "evasion-64.slugsin"
     big.write_text(bench_slugs.evasion_slugsin(64))
     rc, out, err = run([big], address_space_kb=20000)
-    _, lines = check_oom(rc, out, err, "")
+    nodes, lines = check_oom(rc, out, err, "")
+    assert nodes > 0
     assert lines[1] == "slugs: note: the limit that hit: the operating system refused more memory (ulimit -v 20000 KB)"
 
 
@@ -144,9 +144,13 @@ def test_missing_value():
 
 @pytest.mark.skipif(not (CORPUS / "paper").is_dir(), reason="../shared/corpus is absent")
 def test_issue_case_authors_two_obstacle_spec():
-    """Issue 20's case: the authors' belief spec under ulimit -v 200000 died with SIGFPE;
-    now the initial node table (sized from the 3.6 MB formula) is refused at once."""
+    """Issue 20's case, the authors' 3.6 MB belief spec, which used to die with SIGFPE under
+    ulimit -v 200000 (the refused first node table went unnoticed). The spec now needs only
+    about 54 MB resident, so the test squeezes harder: 60 MB of address space do not even
+    hold its parsed formula (a C++ allocation fails before any BDD exists)."""
     spec = CORPUS / "paper" / "Belief_Evasion_coarse_multi_obs_no_colis_spec.slugsin"
-    rc, out, err = run([spec], address_space_kb=200000)
-    _, lines = check_oom(rc, out, err, "allocating the BDD node table")
-    assert "(ulimit -v 200000 KB)" in lines[1]
+    rc, out, err = run([spec], address_space_kb=60000)
+    nodes, lines = check_oom(rc, out, err, "reading the specification")
+    assert nodes == 0
+    assert lines[1] == "slugs: note: the limit that hit: the operating system refused more memory (ulimit -v 60000 KB)"
+    assert lines[2].endswith("the specification did not fit before any BDD was built")
