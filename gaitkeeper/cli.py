@@ -18,12 +18,15 @@ from typing import Callable
 SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "compile": ("compiler.cli:compile_main", "check a spec and lower it to .structuredslugs or .slugsin"),
     "synth": ("synthesis.synth:synth_main", "compile, synthesize, decode and verify a strategy automaton"),
+    "explain": ("synthesis.explain:explain_main", "why a spec is unrealizable (a minimal core), or vacuous / not well-separated"),
     "verify": ("synthesis.cli:verify_main", "check independently that an automaton is a winning strategy"),
-    "diff": ("synthesis.cli:diff_main", "behavioural difference between two automata"),
+    "diff": ("synthesis.cli:diff_main", "behavioural difference between two automata (also git's diff driver)"),
+    "show": ("synthesis.decisions:show_main", "draw an automaton's decisions on its map (--png)"),
     "policy": ("psp.cli:policy_main", "keyframe policy; --emit writes the spec fragment for specs/action.ltl"),
     "figures": ("psp.cli:figures_main", "phase portraits (Fig. 4) and viability surfaces (Fig. 5)"),
     "sim": ("sim.cli:sim_main", "run the automata on Cassie in MuJoCo; video, figures and metrics"),
     "campaign": ("sim.cli:campaign_main", "many seeded episodes against a (possibly adversarial) obstacle"),
+    "plays": ("sim.plays:plays_main", "every play of the action game: keyframes, shortest, heading changes"),
 }
 
 
