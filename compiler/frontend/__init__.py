@@ -1,15 +1,24 @@
 """The ``.ltl`` frontend (language reference: docs/language.md).
 
 - :mod:`.parser`: Lark LALR over ``compiler/grammar.lark``, syntax errors with resynchronisation;
-- :mod:`.checker`: names, types, section rules, the GR(1) fragment, quantifier and macro
-  expansion, imports; with its mixins :mod:`.mapblocks` (map blocks -> GridMap),
-  :mod:`.builtins` (built-ins over cells), :mod:`.expansion` (finite-domain expansion) and
-  :mod:`.beliefs` (belief declarations -> compiler/belief.py);
+- :mod:`.checker`: runs the checking parts in order and builds the StructuredSpec. Each part
+  is handed the state it reads and writes explicitly (:mod:`.state`: a Reporter of
+  diagnostics, a Scope of symbols, an EvalState of the evaluator's bookkeeping):
+
+  - :mod:`.loading` (the spec and its imports -> statements), :mod:`.declarations` (global
+    names, types, variables), :mod:`.mapblocks` (map blocks -> GridMap), :mod:`.beliefs`
+    (belief declarations -> compiler/belief.py), :mod:`.clauses` (the GR(1) fragment and
+    section rules);
+  - :mod:`.evaluator` (the compile-time interpreter of expressions), with :mod:`.quantifiers`
+    (forall/exists), :mod:`.defines` (constants and macros, memoised calls), :mod:`.builtins`
+    (built-ins over cells), :mod:`.terms` (comparisons, arithmetic, next, membership) and
+    :mod:`.expansion` (finite-domain expansion);
 - :mod:`.formula` (hash-consed formulas and their rendering), :mod:`.types` (types and terms),
   :mod:`.common` (symbols, positions).
 
 :func:`compile_ltl` turns a ``.ltl`` file into a :class:`compiler.structured.StructuredSpec`
-(contract C3) or raises :class:`compiler.diagnostics.SpecError` with every error found.
+(docs/structuredslugs.md) or raises :class:`compiler.diagnostics.SpecError` with every error
+found.
 """
 
 from __future__ import annotations

@@ -7,6 +7,12 @@ the belief variable ``NAME`` (an environment variable whose values are the reach
 and adds the environment clauses that :func:`compiler.belief.emit_belief` writes. The
 predicates ``may_be_at(NAME, c)``, ``may_reach(NAME, c)``, ``closest_within(NAME, d)`` and
 ``seen(NAME)`` are built here over the same reachable (belief, robot cell) pairs.
+
+:func:`expand_beliefs` reads the statements, the :class:`.state.Scope` (it adds the belief
+variables and models) and the evaluator's ``evaluate(tree, env)``, reports to the
+:class:`.state.Reporter`, and returns the raw environment clauses. :func:`predicate` reads the
+belief symbols and the predicate's arguments and returns a formula built by the
+:class:`.expansion.Expander` it is given, recording the belief's first use in ``uses``.
 """
 
 from __future__ import annotations
@@ -44,23 +50,27 @@ class BeliefType(Type):
         return "belief"
 
 
-def expand_beliefs(ck) -> None:
-    """For every belief declaration in checker ``ck`` (in statement order): declare its
-    variable and add its clauses, reporting every problem."""
-    order = [item for _, item in ck.items if item.data == "belief_decl"]
+def expand_beliefs(items: list, scope, report, evaluate) -> list[tuple[str, str, tuple]]:
+    """For every belief declaration of ``items`` (``(path, tree)`` statements, in order):
+    declare its variable (appended to ``scope.variables``, model in ``scope.beliefs``),
+    reporting every problem to ``report``; returns its clauses as ``(section, structuredslugs
+    text, position)``."""
+    raw: list[tuple[str, str, tuple]] = []
+    order = [item for _, item in items if item.data == "belief_decl"]
     if not order:
-        return
+        return raw
     try:
         from compiler.belief import BeliefModel, emit_belief
     except ImportError:
         for item in order:
-            ck.error(ck.pos(item.children[0]), "belief declarations need compiler/belief.py, which is not available")
-        return
-    for path, item in ck.items:
+            report.error(report.pos(item.children[0]),
+                         "belief declarations need compiler/belief.py, which is not available")
+        return raw
+    for path, item in items:
         if item.data != "belief_decl":
             continue
-        ck.path = path
-        sym = ck.globals.get(str(item.children[0]))
+        report.path = path
+        sym = scope.globals.get(str(item.children[0]))
         if sym is None or sym.node is not item:
             continue
         values: dict[str, tuple] = {}
@@ -68,13 +78,13 @@ def expand_beliefs(ck) -> None:
             key_tok, *exprs = entry.children
             key = str(key_tok)
             if key not in KEYS:
-                ck.error(ck.pos(key_tok), f"unknown belief item '{key}' (known: {', '.join(KEYS)})")
+                report.error(report.pos(key_tok), f"unknown belief item '{key}' (known: {', '.join(KEYS)})")
                 continue
             if key in values:
-                ck.error(ck.pos(key_tok), f"belief item '{key}' is given twice")
+                report.error(report.pos(key_tok), f"belief item '{key}' is given twice")
                 continue
             values[key] = (key_tok, exprs)
-        model_args = _model_arguments(ck, sym, values)
+        model_args = _model_arguments(report, evaluate, sym, values)
         if model_args is None:
             continue
         robot = model_args.pop("robot_var")
@@ -83,41 +93,44 @@ def expand_beliefs(ck) -> None:
             emission = emit_belief(model, belief=sym.name, robot=robot.name,
                                    cell_value=lambda c, r=robot: r.encode(c))
         except SpecError as exc:
-            ck.diags.extend(exc.diagnostics)
+            report.diags.extend(exc.diagnostics)
             continue
         except (ValueError, KeyError, TypeError, IndexError) as exc:
             # compiler/belief.py reports inconsistent declarations as SpecError; anything else it
             # raises on an odd declaration still becomes a located error, never a traceback
-            ck.error(sym.pos, f"belief '{sym.name}' cannot be built: {exc}")
+            report.error(sym.pos, f"belief '{sym.name}' cannot be built: {exc}")
             continue
         var = emission.variable
         info = VarInfo(sym.name, "env", BeliefType(model, emission, robot),
                        tuple(_reachable(emission).values), 0, sym.pos, value_names=dict(var.value_names))
-        ck.variables.append(info)
-        ck.beliefs[sym.name] = (model, emission)
+        scope.variables.append(info)
+        scope.beliefs[sym.name] = (model, emission)
         sym.value = info
         for text in emission.env_init:
-            ck.raw_clauses.append(("ENV_INIT", text, sym.pos))
+            raw.append(("ENV_INIT", text, sym.pos))
         for text in emission.env_trans:
-            ck.raw_clauses.append(("ENV_TRANS", text, sym.pos))
+            raw.append(("ENV_TRANS", text, sym.pos))
+    return raw
 
 
-def _model_arguments(ck, sym, values) -> dict | None:
+def _model_arguments(report, evaluate, sym, values) -> dict | None:
+    """The BeliefModel arguments of belief ``sym`` from its items ``values`` (key -> (token,
+    expression trees)), each evaluated by ``evaluate``; None after reporting a bad item."""
     ok = True
 
     def one(key, required=True):
         nonlocal ok
         if key not in values:
             if required:
-                ck.error(sym.pos, f"belief '{sym.name}' needs an item '{key}:'")
+                report.error(sym.pos, f"belief '{sym.name}' needs an item '{key}:'")
                 ok = False
             return None
         tok, exprs = values[key]
         if len(exprs) != 1 and key != "partition":
-            ck.error(ck.pos(tok), f"belief item '{key}' takes one value")
+            report.error(report.pos(tok), f"belief item '{key}' takes one value")
             ok = False
             return None
-        value = ck.ev(exprs[0], {}) if key != "partition" else [ck.ev(e, {}) for e in exprs]
+        value = evaluate(exprs[0], {}) if key != "partition" else [evaluate(e, {}) for e in exprs]
         if value is ERR or (isinstance(value, list) and ERR in value):
             ok = False          # already reported
         return value
@@ -125,7 +138,7 @@ def _model_arguments(ck, sym, values) -> dict | None:
     robot = one("robot")
     if robot is not None and robot is not ERR:
         if not (isinstance(robot, VarT) and isinstance(robot.type, CellType) and not robot.primed):
-            ck.error(ck.pos(values["robot"][1][0]), "'robot:' must name a cell variable")
+            report.error(report.pos(values["robot"][1][0]), "'robot:' must name a cell variable")
             ok = False
     args: dict = {}
     if not ok or robot is None or robot is ERR:
@@ -140,14 +153,14 @@ def _model_arguments(ck, sym, values) -> dict | None:
     elif isinstance(rng, Const) and isinstance(rng.type, IntType):
         args["range"] = float(rng.value)
     elif rng is not ERR:
-        ck.error(ck.pos(values["range"][1][0]), "'range:' must be a number")
+        report.error(report.pos(values["range"][1][0]), "'range:' must be a number")
         ok = False
     for key in ("robot_start", "obstacle_start"):
         v = one(key)
         if isinstance(v, Const) and isinstance(v.type, CellType) and v.type.grid is mapinfo:
             args[key] = v.value
         elif v is not None and v is not ERR:
-            ck.error(ck.pos(values[key][1][0]), f"'{key}:' must be a cell of map '{mapinfo.name}'")
+            report.error(report.pos(values[key][1][0]), f"'{key}:' must be a cell of map '{mapinfo.name}'")
             ok = False
     if "partition" in values:
         regions = []
@@ -156,7 +169,7 @@ def _model_arguments(ck, sym, values) -> dict | None:
                 name = str(expr.children[0]) if getattr(expr, "data", "") == "name" else f"region{len(regions)}"
                 regions.append((name, frozenset(v.values)))
             elif v is not ERR:
-                ck.error(ck.pos(expr), "partition items must be regions of the robot's map")
+                report.error(report.pos(expr), "partition items must be regions of the robot's map")
                 ok = False
         args["regions"] = tuple(regions)
     for key in ("obstacle_cells", "robot_cells"):
@@ -164,14 +177,14 @@ def _model_arguments(ck, sym, values) -> dict | None:
         if isinstance(v, SetVal) and isinstance(v.elem, CellType):
             args[key] = frozenset(v.values)
         elif v is not None and v is not ERR:
-            ck.error(ck.pos(values[key][1][0]), f"'{key}:' must be a region")
+            report.error(report.pos(values[key][1][0]), f"'{key}:' must be a region")
             ok = False
     for key in ("track", "safe_moves_only"):
         v = one(key, required=False)
         if v is fm.TRUE or v is fm.FALSE:
             args[key] = v is fm.TRUE
         elif v is not None and v is not ERR:
-            ck.error(ck.pos(values[key][1][0]), f"'{key}:' must be true or false")
+            report.error(report.pos(values[key][1][0]), f"'{key}:' must be true or false")
             ok = False
     return args if ok else None
 
@@ -180,30 +193,32 @@ def _reachable(emission):
     return getattr(emission, "reachable", None) or emission._reach
 
 
-def predicate(ck, name: str, args_nodes: list, t, env=None):
+def predicate(name: str, args_nodes: list, t, env, globals_: dict, report, state, expander, evaluate):
     """``may_be_at(B, c)``, ``may_reach(B, c)``, ``closest_within(B, d)``, ``seen(B)``: formulas
     over belief variable B and its robot variable (and the variables of ``c``), true exactly on
     the reachable (belief, robot cell) pairs where the BeliefModel's relation holds. ``env``
-    holds the quantifier bindings of the call site."""
+    holds the quantifier bindings of the call site, ``globals_`` the spec's symbols; the
+    second argument is evaluated by ``evaluate``, the formula built by ``expander``; the
+    belief's first use is recorded in ``state.uses``."""
     env = env or {}
     arity = {"may_be_at": 2, "may_reach": 2, "closest_within": 2, "seen": 1}[name]
     if len(args_nodes) != arity:
-        return ck.error(ck.pos(t), f"{name}() takes {arity} argument(s), {len(args_nodes)} given")
+        return report.error(report.pos(t), f"{name}() takes {arity} argument(s), {len(args_nodes)} given")
     first = args_nodes[0]
     sym = None
     if getattr(first, "data", "") == "name":
         fname = str(first.children[0])
         bound = env.get(fname)
         if isinstance(bound, BeliefRef):           # a define's parameter bound to a belief
-            sym = ck.globals.get(bound.name)
+            sym = globals_.get(bound.name)
         elif fname not in env:
-            sym = ck.globals.get(fname)
+            sym = globals_.get(fname)
     if sym is None or sym.kind != "belief":
-        return ck.error(ck.pos(first), f"the first argument of {name}() must name a belief declaration")
+        return report.error(report.pos(first), f"the first argument of {name}() must name a belief declaration")
     info = sym.value
     if not isinstance(info, VarInfo):
         return ERR
-    ck.uses.setdefault(info.name, ck.pos(first))
+    state.uses.setdefault(info.name, report.pos(first))
     ty: BeliefType = info.type
     model, reach = ty.model, _reachable(ty.emission)
     pairs = reach.pairs
@@ -214,21 +229,22 @@ def predicate(ck, name: str, args_nodes: list, t, env=None):
         return i == 2 and (vals[0], vals[1]) not in pairs
 
     if name == "seen":
-        return ck.var_in(bvar, {b for b in reach.values if isinstance(b, tuple)})
-    arg = ck.ev(args_nodes[1], env)
+        return expander.var_in(bvar, {b for b in reach.values if isinstance(b, tuple)})
+    arg = evaluate(args_nodes[1], env)
     if arg is ERR:
         return ERR
     if name == "closest_within":
         if not (isinstance(arg, Const) and isinstance(arg.type, IntType)):
-            return ck.error(ck.pos(args_nodes[1]), "closest_within() needs a distance known at compile time")
+            return report.error(report.pos(args_nodes[1]), "closest_within() needs a distance known at compile time")
         d = arg.value
 
         def near(b, r):
             c = model.closest(b, r)
             return c is not None and c <= d
-        return ck.enumerate((bvar, rvar), lambda vals: (vals[0], vals[1]) in pairs and near(*vals), t, prune)
+        return expander.enumerate((bvar, rvar), lambda vals: (vals[0], vals[1]) in pairs and near(*vals), t,
+                                  prune)
     if not (hasattr(arg, "type") and isinstance(arg.type, CellType) and arg.type.grid.grid is model.grid):
-        return ck.error(ck.pos(args_nodes[1]), f"{name}() needs a cell of the belief's map as its second argument")
+        return report.error(report.pos(args_nodes[1]), f"{name}() needs a cell of the belief's map as its second argument")
     rel = model.poss if name == "may_be_at" else (lambda b, r: model.next_cells(b, r, None))
     memo: dict = {}
 
@@ -238,28 +254,28 @@ def predicate(ck, name: str, args_nodes: list, t, env=None):
             memo[key] = rel(b, r) if key in pairs else frozenset()
         return memo[key]
 
-    return _cell_predicate(ck, bvar, rvar, arg, cells_of, prune, t)
+    return _cell_predicate(expander, bvar, rvar, arg, cells_of, prune, t)
 
 
-def _cell_predicate(ck, bvar, rvar, arg, cells_of, prune, t):
+def _cell_predicate(expander, bvar, rvar, arg, cells_of, prune, t):
     """``arg in cells_of(belief, robot)`` as a formula, for a cell term ``arg``."""
     if isinstance(arg, CasesT):
         parts = []
         for guard, term in arg.cases:
-            sub = _cell_predicate(ck, bvar, rvar, term, cells_of, prune, t)
+            sub = _cell_predicate(expander, bvar, rvar, term, cells_of, prune, t)
             if sub is ERR:
                 return ERR
             parts.append(fm.conj((guard, sub)))
         return fm.disj(parts)
     if isinstance(arg, Const):
         cell = arg.value
-        return ck.enumerate((bvar, rvar), lambda vals: cell in cells_of(vals[0], vals[1]), t, prune)
+        return expander.enumerate((bvar, rvar), lambda vals: cell in cells_of(vals[0], vals[1]), t, prune)
     if isinstance(arg, VarT) and arg.key not in (bvar.key, rvar.key):
         # the common case may_reach(B, robot'): per (belief, robot) pair the set of cells at once
-        return ck.enumerate((bvar, rvar, arg), lambda vals: vals[2] in cells_of(vals[0], vals[1]), t, prune,
+        return expander.enumerate((bvar, rvar, arg), lambda vals: vals[2] in cells_of(vals[0], vals[1]), t, prune,
                             lambda vals: cells_of(vals[0], vals[1]))
     # any other cell term: the belief and robot variables first, then the term's own variables
-    others = tuple(v for v in ck.term_vars(arg) if v.key not in (bvar.key, rvar.key))
+    others = tuple(v for v in expander.term_vars(arg) if v.key not in (bvar.key, rvar.key))
     vars_ = (bvar, rvar) + others
-    f = ck.leaf(arg, vars_)
-    return ck.enumerate(vars_, lambda vals: f(vals) in cells_of(vals[0], vals[1]), t, prune)
+    f = expander.leaf(arg, vars_)
+    return expander.enumerate(vars_, lambda vals: f(vals) in cells_of(vals[0], vals[1]), t, prune)

@@ -3,7 +3,9 @@ defined by :class:`compiler.maps.GridMap`: adjacent, distance, row, col, height,
 region terms rows/cols/block/neighbours and the built-in regions cells/free/obstacles.
 
 A built-in applied to constants folds; applied to variables it becomes an expansion over their
-domains (:mod:`.expansion`). A mixin of :class:`compiler.frontend.checker.Checker`.
+domains (:mod:`.expansion`). :class:`Builtins` reads the map symbols of a :class:`.state.Scope`,
+reports to a :class:`.state.Reporter` and expands through an :class:`.expansion.Expander`;
+:meth:`Builtins.call` returns the value of one call (a formula, a term, a set, or ERR).
 """
 
 from __future__ import annotations
@@ -15,6 +17,9 @@ from lark import Tree
 
 from compiler.frontend import formula as fm
 from compiler.frontend.common import describe as _describe
+from compiler.frontend.expansion import Expander
+from compiler.frontend.mapblocks import builtin_region, the_map
+from compiler.frontend.state import Reporter, Scope
 from compiler.frontend.types import BOOL, ERR, CasesT, CellType, Const, IntType, OpaqueT, SetVal, Term, VarT
 
 #: name -> how to call it (for messages)
@@ -43,14 +48,19 @@ _CONSTANT_FAST = {
 
 
 class Builtins:
-    """Evaluating calls of built-ins (mixin of the checker)."""
+    """Evaluating calls of built-ins: ``scope`` (maps and their names), ``report``, ``expander``."""
+
+    def __init__(self, scope: Scope, report: Reporter, expander: Expander) -> None:
+        self.scope = scope
+        self.report = report
+        self.expander = expander
 
     def cell_arg(self, v, t, i):
         if isinstance(v, Term) and isinstance(v.type, CellType):
             return v
-        return self.error(self.pos(t.children[i + 1]), f"expected a cell, found {_describe(v)}")
+        return self.report.error(self.report.pos(t.children[i + 1]), f"expected a cell, found {_describe(v)}")
 
-    def builtin(self, name: str, args: list, t):
+    def call(self, name: str, args: list, t):
         """The value of built-in ``name`` applied to evaluated ``args`` (call tree ``t``)."""
         if name in _CONSTANT_FAST and len(args) == _CONSTANT_FAST[name][0]:
             # the common case inside quantifiers: a relation between two constant cells
@@ -61,16 +71,16 @@ class Builtins:
                 return fm.const(value) if isinstance(value, bool) else Const(IntType(value, value), value)
         arity = _ARITY[name]
         if len(args) not in arity:
-            return self.error(self.pos(t.children[0]), f"{BUILTINS[name]} takes {' or '.join(map(str, arity))} "
-                                                       f"argument(s), {len(args)} given")
+            return self.report.error(self.report.pos(t.children[0]), f"{BUILTINS[name]} takes "
+                                     f"{' or '.join(map(str, arity))} argument(s), {len(args)} given")
         if name in ("cells", "free", "obstacles"):
             tok = t.children[1]
-            sym = self.globals.get(str(tok)) if isinstance(tok, Tree) and tok.data == "name" else None
+            sym = self.scope.globals.get(str(tok)) if isinstance(tok, Tree) and tok.data == "name" else None
             if sym is None or sym.kind != "map":
-                return self.error(self.pos(tok), f"{name}() takes the name of a map")
-            return self.builtin_region(name, sym.value) if sym.value.grid is not None else ERR
+                return self.report.error(self.report.pos(tok), f"{name}() takes the name of a map")
+            return builtin_region(name, sym.value) if sym.value.grid is not None else ERR
         if name in ("rows", "cols"):
-            info = self.the_map(self.pos(t.children[0]))
+            info = the_map(self.scope.maps, self.report, self.report.pos(t.children[0]))
             lo, hi = (self.const_of(a, t, i, IntType) for i, a in enumerate(args))
             if info is None or lo is ERR or hi is ERR:
                 return ERR
@@ -91,12 +101,13 @@ class Builtins:
             r0, r1 = sorted((a[0], b[0]))
             c0, c1 = sorted((a[1], b[1]))
             return SetVal(info.ctype, tuple(c for c in info.grid.cells if r0 <= c[0] <= r1 and c0 <= c[1] <= c1))
-        cells = [self.cell_arg(a, t, i) for i, a in enumerate(args[:2] if name in ("adjacent", "distance", "visible") else args[:1])]
+        cells = [self.cell_arg(a, t, i)
+                 for i, a in enumerate(args[:2] if name in ("adjacent", "distance", "visible") else args[:1])]
         if ERR in cells:
             return ERR
         grids = {id(c.type.grid) for c in cells}
         if len(grids) > 1:
-            return self.error(self.pos(t), f"{name}() of cells of different maps")
+            return self.report.error(self.report.pos(t), f"{name}() of cells of different maps")
         info = cells[0].type.grid
         grid = info.grid
         if name == "adjacent":
@@ -125,8 +136,8 @@ class Builtins:
             else:
                 rng = info.visibility_range
                 if rng is None:
-                    return self.error(self.pos(t), f"visible() needs a range: visible(a, b, range), or set "
-                                                   f"visibility_range in map '{info.name}'")
+                    return self.report.error(self.report.pos(t), "visible() needs a range: visible(a, b, range), "
+                                             f"or set visibility_range in map '{info.name}'")
             memo: dict = {}
 
             def vis(a, b):
@@ -145,7 +156,7 @@ class Builtins:
             if pair is not None:
                 return pair
             return self.lift(cells, vis, BOOL, t)
-        return self.error(self.pos(t), f"unknown built-in {name}")
+        return self.report.error(self.report.pos(t), f"unknown built-in {name}")
 
     def _relation_of_two_variables(self, cells, related: Callable, test: Callable, t):
         """``R(x, y)`` for two different cell variables and a symmetric relation R given by
@@ -155,15 +166,16 @@ class Builtins:
         different variables."""
         if not (len(cells) == 2 and all(isinstance(c, VarT) for c in cells) and cells[0].key != cells[1].key):
             return None
-        vars_ = self.term_vars(*cells)
-        return self.enumerate(vars_, lambda vals: bool(test(vals[0], vals[1])), t,
+        vars_ = self.expander.term_vars(*cells)
+        return self.expander.enumerate(vars_, lambda vals: bool(test(vals[0], vals[1])), t,
                               last_set=lambda vals: set(related(vals[0])))
 
     def const_of(self, v, t, i, kind):
         if isinstance(v, Const) and isinstance(v.type, kind):
             return v.value
         what = "an integer" if kind is IntType else "a cell"
-        return self.error(self.pos(t.children[i + 1]), f"expected {what} known at compile time, found {_describe(v)}")
+        return self.report.error(self.report.pos(t.children[i + 1]),
+                                 f"expected {what} known at compile time, found {_describe(v)}")
 
     def lift(self, args: list, fn: Callable, result, t):
         """Apply compile-time function ``fn`` to terms: folded for constants, distributed over
@@ -181,10 +193,10 @@ class Builtins:
             if result is BOOL:
                 return fm.const(bool(v))
             return Const(IntType(v, v), v)
-        vars_ = self.term_vars(*args)
-        leaves = [self.leaf(a, vars_) for a in args]
+        vars_ = self.expander.term_vars(*args)
+        leaves = [self.expander.leaf(a, vars_) for a in args]
         opaque = OpaqueT(result, vars_, lambda *vals: fn(*(f(vals) for f in leaves)))
         if result is BOOL:
-            return self.enumerate(vars_, lambda vals: bool(opaque.fn(*vals)), t)
+            return self.expander.enumerate(vars_, lambda vals: bool(opaque.fn(*vals)), t)
         return opaque
 

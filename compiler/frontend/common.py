@@ -1,7 +1,7 @@
 """Small shared pieces of the ``.ltl`` checker: source positions, global symbols, map records.
 
-Used by :mod:`compiler.frontend.checker` and its mixins (:mod:`.mapblocks`, :mod:`.builtins`,
-:mod:`.expansion`).
+Used by every part of the checker (:mod:`compiler.frontend.checker`); the state those parts
+share is in :mod:`.state`.
 """
 
 from __future__ import annotations

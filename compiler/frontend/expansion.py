@@ -5,8 +5,11 @@ unprimed first, then declaration order), merging equal sub-trees (formulas are h
 so equality is identity) and writing each set of values as the shortest of: a list of
 equalities, the negated list of the other values, or interval bounds over the encoding
 (:meth:`Expansion.var_in`). This is how built-ins over variables, comparisons of differently
-encoded cells and non-linear arithmetic become structuredslugs formulas. A mixin of
-:class:`compiler.frontend.checker.Checker`.
+encoded cells and non-linear arithmetic become structuredslugs formulas.
+
+An :class:`Expander` reads the spec's variables (their declaration order is the expansion
+order) and reports an expansion that would be too large to a :class:`.state.Reporter`; it
+returns formulas (:mod:`.formula`) and never changes either.
 """
 
 from __future__ import annotations
@@ -14,17 +17,26 @@ from __future__ import annotations
 from typing import Callable
 
 from compiler.frontend import formula as fm
-from compiler.frontend.types import BOOL, Const, LinT, OpaqueT, VarT
+from compiler.frontend.state import Reporter
+from compiler.frontend.types import BOOL, Const, LinT, OpaqueT, VarInfo, VarT
 
 #: Largest number of variable-value combinations one expression may be expanded over
 #: (scaled by the last variable's domain when its values come as sets, ``last_set``).
 MAX_EXPANSION = 1_000_000
 
 
-class Expansion:
-    """Expanding terms over the domains of their variables (mixin of the checker)."""
+class Expander:
+    """Expanding terms over the domains of their variables.
+
+    ``variables``: the spec's variables (read at each call: beliefs are appended after the
+    first expansions); ``report``: where a too-large expansion is reported."""
+
+    def __init__(self, variables: list[VarInfo], report: Reporter) -> None:
+        self.variables = variables
+        self.report = report
 
     def term_vars(self, *terms) -> tuple[VarT, ...]:
+        """The variables of ``terms``, each once: unprimed first, then in declaration order."""
         seen: dict = {}
         for a in terms:
             if isinstance(a, VarT):
@@ -72,8 +84,8 @@ class Expansion:
             total *= len(v.var.values)
         limit = MAX_EXPANSION * (len(vars_[-1].var.values) if last_set is not None and vars_ else 1)
         if total > limit and prune is None:
-            return self.error(self.pos(t), f"expanding this expression needs {total} combinations of "
-                                           f"variable values (limit {limit}); simplify it")
+            return self.report.error(self.report.pos(t), f"expanding this expression needs {total} "
+                                     f"combinations of variable values (limit {limit}); simplify it")
         n = len(vars_)
         vals: list = [None] * n
 
