@@ -1,4 +1,4 @@
-"""Partial evaluation of slugsin formulas (contract C2 formulas) for the verifier.
+"""Partial evaluation of slugsin formulas (read by :mod:`synthesis.slugsin_reader`) for the verifier.
 
 The verifier asks, for every state ``u`` of an automaton, which next moves a formula such
 as ENV_TRANS allows. Evaluating the whole formula once per candidate move costs its full
@@ -20,6 +20,10 @@ import itertools
 from typing import Mapping, Sequence
 
 from synthesis.slugsin_reader import FALSE, TRUE, Formula, conj, disj, neg, variables_of, xor
+
+
+#: ``&`` and ``|`` are duals: per operator, its absorbing constant, its identity, its constructor.
+_AND_OR = {"and": (FALSE, TRUE, conj), "or": (TRUE, FALSE, disj)}
 
 
 def restrict(formula: Formula, fixed: Mapping[str, bool], memo: dict | None = None) -> Formula:
@@ -48,10 +52,16 @@ def restrict(formula: Formula, fixed: Mapping[str, bool], memo: dict | None = No
             memo[node] = node if value is None else (TRUE if value else FALSE)
             continue
         args = node.args
-        if stage == 0:
-            stack.append((node, 1))
-            if args[0] not in memo:
-                stack.append((args[0], 0))
+        if stage == 1 and op != "not":
+            a = memo[args[0]]
+            if a is _AND_OR.get(op, (None,))[0]:  # the left operand decides
+                memo[node] = a
+                continue
+        if stage < len(args):  # visit operand `stage` next, then come back at stage + 1
+            child = args[stage]
+            stack.append((node, stage + 1))
+            if child not in memo:
+                stack.append((child, 0))
             continue
         a = memo[args[0]]
         if op == "not":
@@ -67,33 +77,18 @@ def restrict(formula: Formula, fixed: Mapping[str, bool], memo: dict | None = No
                 out = neg(a)
             memo[node] = out
             continue
-        if stage == 1:
-            if (op == "and" and a is FALSE) or (op == "or" and a is TRUE):
-                memo[node] = a
-                continue
-            stack.append((node, 2))
-            if args[1] not in memo:
-                stack.append((args[1], 0))
-            continue
         b = memo[args[1]]
-        if op == "and":
-            if b is FALSE:
-                out = FALSE
-            elif a is TRUE:
+        dual = _AND_OR.get(op)
+        if dual is not None:
+            absorbing, identity, build = dual
+            if b is absorbing:
+                out = absorbing
+            elif a is identity:
                 out = b
-            elif b is TRUE or a is b:
+            elif b is identity or a is b:
                 out = a
             else:
-                out = node if (a is args[0] and b is args[1]) else conj(a, b)
-        elif op == "or":
-            if b is TRUE:
-                out = TRUE
-            elif a is FALSE:
-                out = b
-            elif b is FALSE or a is b:
-                out = a
-            else:
-                out = node if (a is args[0] and b is args[1]) else disj(a, b)
+                out = node if (a is args[0] and b is args[1]) else build(a, b)
         else:  # xor
             if a is b:
                 out = FALSE

@@ -109,6 +109,34 @@ Grouping read_groups(const std::string& path, const Spec& s) {
 
 using Set = std::vector<bool>;  // over group ids
 
+/// QuickXplain (Junker, AAAI 2004): a minimal subset D of the groups `c` such that
+/// `conflicts(base + D)`, for a monotone predicate `conflicts` on sets of `n_groups` groups.
+/// Preconditions: `c` is not empty, `conflicts(base + c)` holds. `delta_nonempty` says that
+/// `base` grew since the caller's last test, so `conflicts(base)` is tested first (when it
+/// holds, D is empty). Halves `c`, finds the part of the second half needed with the first
+/// half in the base, then the part of the first half needed with that.
+template <class Conflicts>
+Set quick_xplain(const Set& base, const std::vector<int>& c, bool delta_nonempty, int n_groups,
+                 const Conflicts& conflicts) {
+    if (delta_nonempty && conflicts(base)) return Set(n_groups, false);
+    if (c.size() == 1) {
+        Set one(n_groups, false);
+        one[c[0]] = true;
+        return one;
+    }
+    std::vector<int> c1(c.begin(), c.begin() + c.size() / 2), c2(c.begin() + c.size() / 2, c.end());
+    Set b1 = base;
+    for (int k : c1) b1[k] = true;
+    Set d2 = quick_xplain(b1, c2, !c1.empty(), n_groups, conflicts);
+    Set b2 = base;
+    bool d2_nonempty = false;
+    for (size_t k = 0; k < d2.size(); ++k)
+        if (d2[k]) b2[k] = true, d2_nonempty = true;
+    Set d1 = quick_xplain(b2, c1, d2_nonempty, n_groups, conflicts);
+    for (size_t k = 0; k < d1.size(); ++k) d1[k] = d1[k] || d2[k];
+    return d1;
+}
+
 bool subset(const Set& a, const Set& b) {
     for (size_t k = 0; k < a.size(); ++k)
         if (a[k] && !b[k]) return false;
@@ -155,23 +183,8 @@ public:
     /// QuickXplain: a minimal set of the guarantee groups `c` that is unrealizable together
     /// with `base` (which must be realizable on its own, and `base + c` unrealizable).
     Set quickxplain(const Set& base, const std::vector<int>& c, bool delta_nonempty) {
-        if (delta_nonempty && unrealizable(base)) return Set(gr_.n_groups, false);
-        if (c.size() == 1) {
-            Set one(gr_.n_groups, false);
-            one[c[0]] = true;
-            return one;
-        }
-        std::vector<int> c1(c.begin(), c.begin() + c.size() / 2), c2(c.begin() + c.size() / 2, c.end());
-        Set b1 = base;
-        for (int k : c1) b1[k] = true;
-        Set d2 = quickxplain(b1, c2, !c1.empty());
-        Set b2 = base;
-        bool d2_nonempty = false;
-        for (size_t k = 0; k < d2.size(); ++k)
-            if (d2[k]) b2[k] = true, d2_nonempty = true;
-        Set d1 = quickxplain(b2, c1, d2_nonempty);
-        for (size_t k = 0; k < d1.size(); ++k) d1[k] = d1[k] || d2[k];
-        return d1;
+        return quick_xplain(base, c, delta_nonempty, gr_.n_groups,
+                            [this](const Set& s) { return unrealizable(s); });
     }
 
 private:
@@ -352,23 +365,8 @@ struct Vacuity {
 
     /// QuickXplain with "unsatisfiable" as the conflict.
     Set quickxplain(const Set& base, const std::vector<int>& c, bool delta_nonempty) {
-        if (delta_nonempty && !satisfiable(base)) return Set(gr.n_groups, false);
-        if (c.size() == 1) {
-            Set one(gr.n_groups, false);
-            one[c[0]] = true;
-            return one;
-        }
-        std::vector<int> c1(c.begin(), c.begin() + c.size() / 2), c2(c.begin() + c.size() / 2, c.end());
-        Set b1 = base;
-        for (int k : c1) b1[k] = true;
-        Set d2 = quickxplain(b1, c2, true);
-        Set b2 = base;
-        bool d2_nonempty = false;
-        for (size_t k = 0; k < d2.size(); ++k)
-            if (d2[k]) b2[k] = true, d2_nonempty = true;
-        Set d1 = quickxplain(b2, c1, d2_nonempty);
-        for (size_t k = 0; k < d1.size(); ++k) d1[k] = d1[k] || d2[k];
-        return d1;
+        return quick_xplain(base, c, delta_nonempty, gr.n_groups,
+                            [this](const Set& s) { return !satisfiable(s); });
     }
 };
 
