@@ -1,7 +1,8 @@
 """Automata benchmarks (docs/automata.md): verifier speed and diff size, with baselines from the same run.
 
 1. Verifier: on corpus specs and the paper's coarse navigation spec, the independent
-   verifier (restriction + bit-parallel checks) against the obvious baseline that evaluates ENV_TRANS and SYS_TRANS in full with the C2
+   verifier (restriction + bit-parallel checks) against the obvious baseline that evaluates ENV_TRANS and SYS_TRANS in full with the
+   slugsin reader's
    reader's ``evaluate`` on every transition (the baseline checks less -- no coverage
    counting, no liveness -- and is still the slower one). The baseline gets a time budget
    and is extrapolated from the share of states it finished.

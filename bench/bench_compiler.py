@@ -1,7 +1,8 @@
 """Conformance and speed of the compiler backend on SLUGS's corpus (../shared/corpus).
 
 1. Every ``.structuredslugs`` (and the misspelled ``.structureslugs``) file parses and lowers,
-   and the C2 reader accepts the lowered text; input/output bit counts match ``expected.tsv``.
+   and the independent slugsin reader (synthesis.slugsin_reader) accepts the lowered text;
+   input/output bit counts match ``expected.tsv``.
 2. Each lowered file (and each corpus ``.slugsin``/``.txt``) goes through our synthesizer
    ``slugs/build/slugs`` (skipped with a note when it is not built) and the verdict is compared
    with ``expected.tsv`` (SLUGS's own). Files whose reference time exceeds ``--budget``
@@ -332,7 +333,7 @@ def main(args=None) -> int:
     else:
         print(f"  ours {ours:.3f} s wall, {ours_cpu:.3f} s CPU (target < 1 s: {'met' if ours_cpu < 1 else 'MISSED'}; "
               f"ratio to target {ours / 1.0:.2f}); no SLUGS compiler here for a baseline")
-    print(f"  for scale, reading our output back with the C2 reader takes {reader:.3f} s "
+    print(f"  for scale, reading our output back with the slugsin reader takes {reader:.3f} s "
           f"(ours/reader {ours / reader:.2f})")
     status = status or (0 if ours_cpu < 1 else 1)  # CPU time: the wall clock depends on the load
     return status

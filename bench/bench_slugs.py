@@ -4,7 +4,7 @@ Run by ``make bench`` (``python -m bench --only slugs``; ``--slugs PATH`` or ``S
 names a real SLUGS binary). Cases:
 
 - the ``.slugsin`` (and slugsin ``.txt``) files of ``../shared/corpus`` when present, and
-  its ``.structuredslugs`` files lowered by ``compiler.lowering`` (C3) when that module
+  its ``.structuredslugs`` files lowered by ``compiler.lowering`` when that module
   exists; verdicts are compared with ``expected.tsv``;
 - two scalable families generated here as ``.slugsin`` (written to ``build/bench/slugs/``):
   ``evasion-N``, an obstacle moving on an N x N grid (N = 4 ... 64) that the robot (moving

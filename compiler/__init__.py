@@ -11,6 +11,6 @@ abstraction of the paper's Sec. IV-E (:mod:`compiler.belief`); located diagnosti
 Knows nothing of ``synthesis``, ``sim`` or ``psp``: strategy automata live in ``synthesis``.
 """
 
-from compiler.api import CompiledSpec, compile_spec  # noqa: E402  (contract C3)
+from compiler.api import CompiledSpec, compile_spec  # noqa: E402  (docs/structuredslugs.md, *Python use*)
 
 __all__ = ["CompiledSpec", "compile_spec"]

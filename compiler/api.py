@@ -1,4 +1,5 @@
-"""The compiler's Python entry point (contract C3): ``compile_spec(path) -> CompiledSpec``.
+"""The compiler's Python entry point (docs/structuredslugs.md, *Python use*):
+``compile_spec(path) -> CompiledSpec``.
 
 ``.ltl`` files go through the frontend (:mod:`compiler.frontend`), ``.structuredslugs`` (and
 SLUGS's misspelt ``.structureslugs``) through the backend's reader
@@ -20,7 +21,7 @@ STRUCTURED_SUFFIXES = (".structuredslugs", ".structureslugs")
 @dataclass
 class CompiledSpec:
     """A compiled spec: ``structured`` (StructuredSpec); ``slugsin_text`` and ``symbols`` (the
-    C3 symbol table) are computed by the lowering on first use and then kept."""
+    symbol table) are computed by the lowering on first use and then kept."""
 
     structured: object
     path: str = ""

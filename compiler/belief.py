@@ -1,4 +1,4 @@
-"""The belief abstraction of a partly hidden dynamic obstacle (paper Sec. IV-E; contract C8).
+"""The belief abstraction of a partly hidden dynamic obstacle (paper Sec. IV-E; docs/belief.md).
 
 After Bharadwaj, Dimitrova and Topcu, "Synthesis of surveillance strategies via belief
 abstraction" (CDC 2018), as used by the paper for its navigation planner.

@@ -2,43 +2,32 @@
 
 SPEC is ``.ltl`` or ``.structuredslugs``; OUT's extension picks the output: ``.structuredslugs``
 (SLUGS's readable format) or ``.slugsin`` (plus the symbol table ``<stem>.symbols.json`` beside
-it, contract C3). Exit status: 0 success, 1 errors in the spec (every one on stderr, with its
-line and a caret), 2 usage errors.
+it, docs/language.md, *What the compiler produces*). Exit status: 0 success, 1 errors in the
+spec (every one on stderr, with its line and a caret), 2 usage errors.
 """
 
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 from pathlib import Path
 
 from compiler.diagnostics import SpecError
-from gaitkeeper.errors import UsageError
 from gaitkeeper import fileio
+from gaitkeeper.usage import UsageParser
 
 OUTPUT_SUFFIXES = (".structuredslugs", ".slugsin")
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # argparse would exit; we return status 2 instead
-        raise UsageError(message)
-
-
 def compile_main(argv: list[str], prog: str = "gaitkeeper compile") -> int:
     """Run the compile command on ``argv``; returns the exit status (0, 1 or 2)."""
-    parser = _Parser(prog=prog, description="Check a spec and lower it to .structuredslugs or .slugsin.")
+    parser = UsageParser(prog=prog, description="Check a spec and lower it to .structuredslugs or .slugsin.")
     parser.add_argument("spec", help="the spec: .ltl or .structuredslugs")
     parser.add_argument("-o", "--output", required=True,
                         help="output file: .structuredslugs, or .slugsin (+ <stem>.symbols.json)")
-    try:
-        args = parser.parse_args(argv)
-    except UsageError as exc:
-        print(parser.format_usage().rstrip(), file=sys.stderr)
-        print(f"{prog}: error: {exc}", file=sys.stderr)
-        return 2
-    except SystemExit as exc:        # --help
-        return int(exc.code or 0)
+    args = parser.parse(argv)
+    if isinstance(args, int):
+        return args
     out = Path(args.output)
     if out.suffix not in OUTPUT_SUFFIXES:
         print(f"{prog}: error: the output must end in .structuredslugs or .slugsin, not '{out.name}'",

@@ -1,4 +1,5 @@
-"""Lowering a :class:`~compiler.structured.StructuredSpec` to SLUGS's ``.slugsin`` (contract C3).
+"""Lowering a :class:`~compiler.structured.StructuredSpec` to SLUGS's ``.slugsin``
+(docs/structuredslugs.md, *The slugsin it writes*).
 
 Conventions (SLUGS's structuredslugs compiler, documented in its ``doc/input_formats.md``):
 
@@ -476,7 +477,7 @@ def lower(spec: StructuredSpec) -> tuple[str, dict]:
     """Translate ``spec`` to slugsin (rules in the module docstring).
 
     Returns ``(slugsin_text, symbols)`` where ``symbols`` is the symbol table of contract
-    C3 (see :mod:`compiler.symbols`). Raises :class:`SpecError` (every bad clause, located
+    the symbol table (see :mod:`compiler.symbols`). Raises :class:`SpecError` (every bad clause, located
     at its origin) when a clause does not parse or type-check.
     """
     diags: list[Diagnostic] = []

@@ -1,4 +1,4 @@
-"""Grid maps for navigation specs (contract C8).
+"""Grid maps for navigation specs (docs/belief.md, *Grid maps*).
 
 A :class:`GridMap` is a rectangular grid of square cells of side ``cell_size`` metres, built
 from the ASCII-art rows of a map block (paper Sec. IV-A: the coarse 11 x 5 grid of 2.7 m cells;

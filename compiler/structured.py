@@ -1,6 +1,6 @@
 """The structuredslugs level: a typed, in-memory SLUGS structuredslugs specification.
 
-Contract C3 (``/work/coord/CONTRACTS.md``): the frontend produces a :class:`StructuredSpec`
+docs/structuredslugs.md: the frontend produces a :class:`StructuredSpec`
 from a ``.ltl`` file; the backend lowers it to ``.slugsin`` (:mod:`compiler.lowering`).
 A ``StructuredSpec`` is also read directly from SLUGS's own ``.structuredslugs`` text
 (:func:`parse_structuredslugs`) and written back (:func:`render_structuredslugs`).
@@ -92,7 +92,7 @@ class Clause:
 
 @dataclass
 class StructuredSpec:
-    """A whole structuredslugs specification (C3).
+    """A whole structuredslugs specification (docs/structuredslugs.md).
 
     ``inputs`` are environment-owned variables, ``outputs`` system-owned, each in
     declaration order. The six clause lists are conjoined (init, trans) or are the list
@@ -141,7 +141,7 @@ _ARITH_OR_CMP = frozenset(COMPARATORS + ("+", "-", "*", "/"))
 #: Words SLUGS's structuredslugs tokenizer reserves (temporal operators and constants).
 RESERVED = frozenset({"TRUE", "FALSE", "X", "F", "G", "U", "W", "next"})
 
-# Which variables each section may mention (as in the slugsin rules of contract C2):
+# Which variables each section may mention (as in the slugsin rules, docs/slugs.md, *Input*):
 # (inputs, outputs, primed inputs, primed outputs).
 SECTION_RULES: dict[str, tuple[bool, bool, bool, bool]] = {
     "ENV_INIT": (True, False, False, False),

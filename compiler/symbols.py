@@ -1,4 +1,5 @@
-"""The symbol table of a lowered spec (contract C3): from slugsin bits back to variables.
+"""The symbol table of a lowered spec (docs/structuredslugs.md, *The slugsin it writes*): from
+slugsin bits back to variables.
 
 JSON, written beside the ``.slugsin`` as ``<stem>.symbols.json`` (keys sorted, 2-space
 indent, final newline)::

@@ -72,6 +72,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"gaitkeeper: unknown command '{name}' (commands: {', '.join(SUBCOMMANDS)})", file=sys.stderr)
         return 2
     from gaitkeeper.errors import EXIT_INTERRUPTED, EXIT_USAGE, GaitkeeperError
+    from gaitkeeper.usage import report_error
 
     try:
         entry = resolve(name)
@@ -80,8 +81,7 @@ def main(argv: list[str] | None = None) -> int:
             return EXIT_USAGE
         return int(entry(rest, f"gaitkeeper {name}") or 0)
     except GaitkeeperError as exc:  # the family: its own message and exit status (errors.py)
-        print(exc.render(f"gaitkeeper {name}"), file=sys.stderr)
-        return exc.exit_status
+        return report_error(exc, f"gaitkeeper {name}")
     except KeyboardInterrupt:
         print("gaitkeeper: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

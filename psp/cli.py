@@ -1,31 +1,35 @@
 """``gaitkeeper policy`` and ``gaitkeeper figures`` (psp's subcommands).
 
 ``gaitkeeper policy`` prints the keyframe policy's discrete safety table (what the viability
-analysis allows in each situation); ``--emit PATH`` writes it as the spec fragment of
-contract C7 (``specs/generated/keyframe_policy.ltl``); ``--check PATH`` exits 1 when PATH
+analysis allows in each situation); ``--emit PATH`` writes it as the spec fragment that
+``specs/action.ltl`` imports (``specs/generated/keyframe_policy.ltl``, docs/psp.md); ``--check PATH`` exits 1 when PATH
 differs from a fresh emit.  ``gaitkeeper figures --out DIR`` writes Fig. 4 and Fig. 5.
 Errors are one line on stderr, exit status 1 (2 for usage errors).
 """
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
+
 from gaitkeeper import fileio
+from gaitkeeper.usage import UsageParser
 
 
-def _parser(prog: str, description: str) -> argparse.ArgumentParser:
-    return argparse.ArgumentParser(prog=prog, description=description)
+def _parser(prog: str, description: str) -> UsageParser:
+    return UsageParser(prog=prog, description=description)
 
 
 def policy_main(argv: list[str], prog: str) -> int:
     """Entry point of ``gaitkeeper policy [--emit PATH | --check PATH]``."""
     p = _parser(prog, "keyframe policy: safe discrete actions derived from the viability analysis")
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--emit", metavar="PATH", help="write the spec fragment (C7) to PATH")
+    g.add_argument("--emit", metavar="PATH",
+                   help="write the spec fragment (specs/generated/keyframe_policy.ltl) to PATH")
     g.add_argument("--check", metavar="PATH", help="exit 1 if PATH differs from a fresh emit")
-    args = p.parse_args(argv)
+    args = p.parse(argv)
+    if isinstance(args, int):
+        return args
 
     from psp.emit import SITUATIONS, analyse, render
 
@@ -75,7 +79,9 @@ def figures_main(argv: list[str], prog: str) -> int:
     """Entry point of ``gaitkeeper figures [--out DIR]``."""
     p = _parser(prog, "phase portraits (Fig. 4) and viability surfaces (Fig. 5)")
     p.add_argument("--out", default="build/figures", metavar="DIR", help="output folder (default build/figures)")
-    args = p.parse_args(argv)
+    args = p.parse(argv)
+    if isinstance(args, int):
+        return args
     from psp.figures import write_all
 
     try:

@@ -47,7 +47,8 @@ FOOT_SEPARATION_MIN = 0.08
 #: 0.5 (a 26.6 degree CoM path) is the chosen limit.
 COM_SLOPE_MAX = 0.5
 
-#: Height of one stair level of the C7 vocabulary (step_height down2..up2 = -2..+2 levels) [m].
+#: Height of one stair level of the action planner's vocabulary (specs/action.ltl: step_height
+#: down2..up2 = -2..+2 levels) [m].
 STEP_RISE = 0.1
 
 #: How close (metres of remaining sagittal offset) the CoM gets to the stance foot before a

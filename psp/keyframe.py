@@ -1,5 +1,5 @@
 """Keyframe states, actions and apex states (paper Definition 2.1) and the discrete action
-vocabulary of the action planner (Sec. IV-B; contract C7).
+vocabulary of the action planner (Sec. IV-B; the variables of specs/action.ltl).
 
 Conventions (used in all of psp):
 
@@ -125,12 +125,12 @@ class KeyframeState:
 
 
 # --------------------------------------------------------------------------------------------
-# The discrete vocabulary of the action planner (contract C7; paper Sec. IV-B)
+# The discrete vocabulary of the action planner (the variables of specs/action.ltl; paper Sec. IV-B)
 # --------------------------------------------------------------------------------------------
 
 
 class HeadingChange(str, Enum):
-    """Delta theta in {left, none, right} = {+22.5, 0, -22.5} degrees (C7 order)."""
+    """Delta theta in {left, none, right} = {+22.5, 0, -22.5} degrees (specs/action.ltl's order)."""
 
     LEFT = "left"
     NONE = "none"
@@ -142,7 +142,7 @@ class HeadingChange(str, Enum):
 
     @property
     def heading_steps(self) -> int:
-        """Change of the C7 heading index (1 index = 22.5 degrees)."""
+        """Change of the heading index of specs/action.ltl (1 index = 22.5 degrees)."""
         return {"left": 1, "none": 0, "right": -1}[self.value]
 
 
@@ -155,7 +155,7 @@ class StepLength(str, Enum):
 
 
 class StepHeight(str, Enum):
-    """Delta z_foot in {down2, down1, flat, up1, up2} (C7 order), in stair levels of
+    """Delta z_foot in {down2, down1, flat, up1, up2} (specs/action.ltl's order), in stair levels of
     :data:`psp.constants.STEP_RISE`."""
 
     DOWN2 = "down2"
@@ -175,7 +175,7 @@ class StepHeight(str, Enum):
 
 @dataclass(frozen=True)
 class DiscreteAction:
-    """One action of the action planner (C7): stance foot, heading change, step length,
+    """One action of the action planner (specs/action.ltl): stance foot, heading change, step length,
     step height and stop."""
 
     i_st: Foot

@@ -19,7 +19,7 @@ Rules (Def. 3.2 with footnotes 2-4):
   (psp.emit relies on the regulation for its reachable set to close).
 * A stop (c_stop) has v_n = 0; from standing, a stop keeps standing, and a start needs
   dtheta = 0 and begins at the lowest velocity.
-* A discrete action (C7 vocabulary) names a step-length range; the policy tries the lengths
+* A discrete action (the vocabulary of specs/action.ltl) names a step-length range; the policy tries the lengths
   of that range (multiples of 0.1 m for straight walking, footnote 3; 0.05 m when steering)
   nearest the nominal one first: 0.4 m for straight walking (Def. 3.2), the middle of the
   range when steering.  The step-length rules of Def. 3.2 (large d when steering away from
@@ -160,7 +160,7 @@ class KeyframePolicy:
         return Decision(nxt, action, float(v_n[0]))
 
     def next_state(self, state: ApexState, action: KeyframeAction) -> ApexState | None:
-        """Contract C5: the next apex state, or None when no viable transition exists."""
+        """The keyframe policy (docs/psp.md, *Keyframe policy*): the next apex state, or None when no viable transition exists."""
         return self.decide(state, action).next_state
 
     def choose_discrete(self, v_c: ArrayLike, dy2_c: ArrayLike, stance_sign: ArrayLike,
@@ -202,7 +202,7 @@ class KeyframePolicy:
         return d, v_n, ok, step
 
     def decide_discrete(self, state: ApexState, action: DiscreteAction) -> Decision:
-        """P(s_c, a) for an action of the action planner (C7 vocabulary): tries the step
+        """P(s_c, a) for an action of the action planner (specs/action.ltl's vocabulary): tries the step
         lengths of the commanded range in the order of the module docstring and returns the
         first viable decision (or the rejection of the nominal length)."""
         dtheta = action.heading_change.radians

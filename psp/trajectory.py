@@ -6,7 +6,7 @@ heading) and mapped to the world frame; at every heading change the local frame 
 dtheta about the current apex (Fig. 4a's red dashed frame).
 
 Units: metres, seconds, radians; world frame x east, y north, z up; yaw counter-clockwise
-from +x (contract C7's heading * 22.5 deg).  Everything is numpy arrays and vectorised over
+from +x (specs/action.ltl's heading * 22.5 deg).  Everything is numpy arrays and vectorised over
 steps; only the chaining of world poses runs once per step (a cumulative sum).
 
 Stops and starts: a stop (v_apex,n = 0) brings the CoM to rest over the next foot along the
@@ -134,7 +134,7 @@ class Trajectory:
 def plan(actions: Sequence[DiscreteAction | KeyframeAction], start: ApexState | None = None,
          x: float = 0.0, y: float = 0.0, yaw: float = 0.0, z_foot: float = 0.0,
          policy: KeyframePolicy | None = None, per_phase: int = 20) -> Trajectory:
-    """Run the keyframe policy over ``actions`` (discrete C7 actions or concrete ones) from
+    """Run the keyframe policy over ``actions`` (discrete actions of specs/action.ltl or concrete ones) from
     ``start`` (default: standing) with the CoM apex at world (``x``, ``y``), heading ``yaw``
     [rad] and the stance foot at height ``z_foot`` [m]; sample every step.  The stance foot
     of each action must alternate as the steps do (standing still keeps it).

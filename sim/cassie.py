@@ -1,6 +1,6 @@
 """Cassie animated along a :class:`~sim.plan.MotionPlan` by inverse kinematics, with checks.
 
-Contract C6.  Each IK frame solves, with ``mink`` and the ``daqp`` QP solver (differential IK:
+Inputs: docs/sim-mujoco.md, *Inputs*.  Each IK frame solves, with ``mink`` and the ``daqp`` QP solver (differential IK:
 a few QP steps from the previous frame's configuration):
 
 * ``ComTask``: Cassie's whole-body CoM on the plan's CoM (psp's prismatic-inverted-pendulum CoM,

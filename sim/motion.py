@@ -6,7 +6,7 @@ the robot's fine position in its coarse cell, with its environment inputs -- the
 direction, the heading the robot entered with, the terrain of the move, the entry offset and the
 foot the robot stands over -- held fixed as the spec assumes, until the action game's goal (its
 ``always eventually`` guarantee, ``arrived``: standing in the next cell) holds.  Every automaton
-state gives one keyframe action a = (d, dtheta, dz_foot, i_st, c_stop) in the C7 vocabulary.
+state gives one keyframe action a = (d, dtheta, dz_foot, i_st, c_stop) in the vocabulary of specs/action.ltl.
 Of the automaton's initial states for those inputs the one whose play is shortest is taken (the
 strategy then descends the goal's attractor one layer per keyframe, docs/automata.md, so the play
 is as short as the game allows; ``tests/sim_executor/test_plays.py`` checks it against a
@@ -46,7 +46,7 @@ REQUEST, FROM, TERRAIN, OFFSET, FOOT = "request", "from", "terrain", "offset", "
 #: FINE_CENTRE) and the fine cells per coarse cell (paper Sec. V-A: 26 x 26).
 FINE_X, FINE_Y, FINE_CENTRE, FINE_PER_CELL = "fx", "fy", 39, 26
 C7_VARIABLES = ("heading", "stance", "heading_change", "step_length", "step_height", "stop")
-#: C7 heading index of each cardinal direction (heading * 22.5 deg counter-clockwise from east).
+#: Heading index (specs/action.ltl) of each cardinal direction (heading * 22.5 deg counter-clockwise from east).
 HEADING_OF = {"east": 0, "north": 4, "west": 8, "south": 12}
 YAW_OF = {d: h * math.pi / 8 for d, h in HEADING_OF.items()}
 #: Longest play of the action game accepted for one coarse move (keyframes).
@@ -61,7 +61,7 @@ class ActionGameError(SimulationError):
 class Play:
     """One play of the action game: ``actions`` (psp DiscreteAction per moving keyframe, the
     last one the stopping step), the fine positions ``positions`` (fx, fy) of every keyframe
-    (one more than actions: the last is the arrival, standing), the C7 ``headings`` of every
+    (one more than actions: the last is the arrival, standing), the ``headings`` (specs/action.ltl's index) of every
     keyframe, and ``foot``, the foot the robot stands over at the arrival."""
 
     actions: tuple

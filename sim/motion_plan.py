@@ -1,4 +1,4 @@
-"""From psp's trajectory to the simulator's MotionPlan (contracts C5 -> C6).
+"""From psp's trajectory to the simulator's MotionPlan (docs/psp.md, *Trajectories* -> docs/sim-mujoco.md, *Inputs*).
 
 psp (``psp.trajectory.plan``) gives the prismatic-inverted-pendulum CoM samples and the foot
 placements with their touch-down times; the pendulum switches stance instantly (Sec. II-A).

@@ -1,4 +1,4 @@
-"""Plain-data inputs of the MuJoCo world (contract C6): :class:`Terrain` and :class:`MotionPlan`.
+"""Plain-data inputs of the MuJoCo world (docs/sim-mujoco.md, *Inputs*): :class:`Terrain` and :class:`MotionPlan`.
 
 The executor (``sim/executor.py``) builds these from the map of the spec and from psp's
 trajectories; ``sim/world.py``, ``sim/cassie.py`` and ``sim/render.py`` read them.  They hold
@@ -7,13 +7,13 @@ round-trip through JSON (:func:`terrain_to_dict` / :func:`terrain_from_dict`,
 :func:`plan_to_dict` / :func:`plan_from_dict`).
 
 Units: metres, seconds, radians.  Yaw is measured counter-clockwise from world +x (east), the
-convention of contract C7 (``heading * 22.5 deg``).
+convention of specs/action.ltl (``heading * 22.5 deg``).
 
 World frame of the coarse grid (paper Sec. IV-A, Fig. 7: cells of 2.7 m):
 
 * cell ``(row, col)`` covers ``x in [col*s, (col+1)*s]`` and ``y in [(rows-1-row)*s, (rows-row)*s]``
   with ``s = cell_size``; row 0 is the *north* (top) row of the ASCII map, so heading "N"
-  (+y, C7 heading 4) goes from row r to row r-1 and heading "E" (+x, heading 0) from col c to c+1;
+  (+y, heading 4 of specs/action.ltl) goes from row r to row r-1 and heading "E" (+x, heading 0) from col c to c+1;
 * ``z`` is up; a cell's ground is flat at ``ground[row][col]``; stair steps are boxes standing on
   the ground, so the fine height at a point is the largest of the cell's ground and the tops of the
   steps covering it (:meth:`Terrain.height_at`).  Put a flight of stairs on the *lower* level,
@@ -238,7 +238,7 @@ class Foothold:
 @dataclass(frozen=True)
 class CoarseState:
     """The task planner's view at one coarse decision (paper Sec. IV, Fig. 7), for the
-    top-down figure and the metrics.  ``time`` [s]; ``robot_cell``; ``heading`` (C7 index
+    top-down figure and the metrics.  ``time`` [s]; ``robot_cell``; ``heading`` (specs/action.ltl's index
     0..15, or None); ``obstacle_cell``: where the obstacle really is; ``obstacle_visible``:
     whether the robot sees it; ``visible_cells``: cells the robot sees; ``belief_cells``: cells
     where the planner believes the obstacle may be (a single cell when visible)."""
@@ -261,7 +261,7 @@ class CoarseState:
 
 @dataclass(frozen=True, eq=False)
 class MotionPlan:
-    """A whole run as time series (what the executor produces, contract C6).
+    """A whole run as time series (what the executor produces, docs/sim-mujoco.md, *Inputs*).
 
     Fields (N samples, M obstacle samples; arrays are copied and made read-only):
       ``times`` (N,) [s], strictly increasing;

@@ -14,7 +14,6 @@ game itself allows, by the independent breadth-first search over the spec (:mod:
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 
@@ -85,20 +84,20 @@ def plays_main(argv: list[str], prog: str = "gaitkeeper plays") -> int:
     """Print every play of the action game (a Markdown table, or ``--json``)."""
     from compiler.diagnostics import SpecError
     from gaitkeeper.errors import GaitkeeperError
+    from gaitkeeper.usage import UsageParser
     from sim.automata_io import ensure_automaton
     from sim.motion import ActionGame
 
-    p = argparse.ArgumentParser(prog=prog, description="Every play of the action game, one row per input: "
+    p = UsageParser(prog=prog, description="Every play of the action game, one row per input: "
                                                        "keyframes, the shortest possible, heading changes, "
                                                        "step lengths, end offset.")
     p.add_argument("spec", nargs="?", default=DEFAULT_SPEC, help=f"the action spec (default {DEFAULT_SPEC})")
     p.add_argument("--json", action="store_true", help='JSON: {"spec": ..., "plays": [...]}')
     p.add_argument("--bfs", action="store_true",
                    help="shortest by a breadth-first search over the spec (independent of the automaton; slow)")
-    try:
-        args = p.parse_args(argv)
-    except SystemExit as exc:
-        return int(exc.code or 0) if not isinstance(exc.code, str) else 2
+    args = p.parse(argv)
+    if isinstance(args, int):
+        return args
     try:
         game = ActionGame.load(args.spec, ensure_automaton(args.spec))
         bfs = None

@@ -461,7 +461,7 @@ def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool
                max_frames: int = 450, workers: int = 2, cassie_xml: Path | None = None,
                snapshot: CoarseState | None = None, shadows: bool = False, progress: bool = False,
                cassie: bool = True) -> dict:
-    """Turn a plan into checks and pictures under ``out_dir`` (contract C6).
+    """Turn a plan into checks and pictures under ``out_dir`` (docs/sim-mujoco.md).
 
     Reads: ``plan`` and ``terrain`` (``sim/plan.py``); ``video``: also render the MP4 (the slow
     part); ``ik_options``: :class:`sim.cassie.IKOptions`; video size, ``fps``, ``max_frames``,

@@ -17,10 +17,10 @@ from sim.plan import StairStep, Terrain, stair_flight
 
 #: Fine cells per coarse cell side (paper Sec. V-A: a 26 x 26 fine grid).
 FINE_CELLS = 26
-#: Stair riser height [m], one level of the action planner's step_height (C7).
+#: Stair riser height [m], one level of the action planner's step_height (specs/action.ltl).
 RISE = 0.1
 
-# yaw of walking in each cardinal direction on the map (north = up = +y, contract C6/C8)
+# yaw of walking in each cardinal direction on the map (north = up = +y, docs/sim-mujoco.md, *Inputs*)
 _YAW = {"east": 0.0, "north": math.pi / 2, "west": math.pi, "south": -math.pi / 2}
 
 

@@ -1,6 +1,6 @@
 """The MuJoCo world of a run, built from a :class:`~sim.plan.Terrain` with ``mujoco.MjSpec``.
 
-Contract C6.  No XML is written by hand: the floor of every coarse cell, the stair steps, the
+Its inputs are docs/sim-mujoco.md, *Inputs*.  No XML is written by hand: the floor of every coarse cell, the stair steps, the
 static obstacles and the goal markers are geoms added to the world body of an ``MjSpec``; the
 mobile-robot obstacle is a mocap body (moved by setting ``data.mocap_pos``); Cassie is the
 menagerie model (``agility_cassie/cassie.xml``, via :func:`sim.menagerie.cassie_model_path`)

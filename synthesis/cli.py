@@ -9,10 +9,10 @@ differ, as ``git diff --exit-code`` does.
 
 from __future__ import annotations
 
-import argparse
 import sys
 
 from gaitkeeper.errors import GaitkeeperError, require_input
+from gaitkeeper.usage import UsageParser, report_error
 
 from .canonical import canonicalize, read_automaton, read_text_file, with_bits
 from .diff import diff
@@ -22,19 +22,9 @@ from .strategy import decode_strategy
 from .verify import verify
 
 
-class UsageParser(argparse.ArgumentParser):
-    """argparse for verify, diff and synth: a usage error prints the usage and one
-    ``prog: error: message`` line and exits with status 2."""
-
-    def error(self, message):
-        self.print_usage(sys.stderr)
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
-        raise SystemExit(2)
-
-
 def _report_error(prog: str, exc: Exception) -> None:
     if isinstance(exc, GaitkeeperError):
-        print(exc.render(prog), file=sys.stderr)
+        report_error(exc, prog)
     elif isinstance(exc, OSError):
         print(f"{exc.filename or prog}: error: {exc.strerror or exc}", file=sys.stderr)
     else:
@@ -51,19 +41,17 @@ def verify_main(argv: list[str], prog: str = "gaitkeeper verify") -> int:
     p.add_argument("--max-reports", type=int, default=20, metavar="N", help="violations shown per kind (20)")
     p.add_argument("--ignore-hash", action="store_true",
                    help="check even if the automaton was made for a differently compiled spec")
-    try:
-        args = p.parse_args(argv)
-    except SystemExit as exc:
-        return int(exc.code or 0)
+    args = p.parse(argv)
+    if isinstance(args, int):
+        return args
     try:
         require_input(args.spec, "spec file")
         require_input(args.automaton, "automaton file")
     except GaitkeeperError as exc:
-        _report_error(prog, exc)
-        return exc.exit_status
+        return report_error(exc, prog)
     try:
         spec = load_spec(args.spec)
-        if args.automaton.endswith(".json"):  # a synthesizer's raw strategy (contract C1)
+        if args.automaton.endswith(".json"):  # a synthesizer's raw JSON strategy (docs/slugs.md)
             aut = canonicalize(decode_strategy(read_text_file(args.automaton), spec, args.automaton))
         else:
             aut = read_automaton(args.automaton)
@@ -101,10 +89,9 @@ def diff_main(argv: list[str], prog: str = "gaitkeeper diff") -> int:
                    "cells highlighted (needs --specs, or specs found by the git driver)")
     p.add_argument("--exit-code", action="store_true",
                    help="exit 1 when the automata differ (as git diff --exit-code); default 0")
-    try:
-        args = p.parse_args(argv)
-    except SystemExit as exc:
-        return int(exc.code or 0)
+    args = p.parse(argv)
+    if isinstance(args, int):
+        return args
     from .gitdriver import parse_external
 
     ext = parse_external(args.files) if len(args.files) != 2 else None

@@ -1,6 +1,6 @@
 """A short, readable summary of an environment counterstrategy: one play of it.
 
-A counterstrategy (SLUGS's ``--counterStrategy``, contract C1; see slugs/src/counter.hpp)
+A counterstrategy (SLUGS's ``--counterStrategy``, docs/slugs.md; see slugs/src/counter.hpp)
 is a graph of states with rank ``(i,j)``: ``j`` is the system goal the environment
 prevents, ``i`` the environment goal it pursues. The environment wins a play either by
 keeping the system away from goal ``j`` forever (an infinite play, a *lasso*: a stem from

@@ -398,7 +398,9 @@ def show_main(argv: list[str], prog: str = "gaitkeeper show") -> int:
     from gaitkeeper.errors import GaitkeeperError, require_input
 
     from .canonical import read_automaton
-    from .cli import UsageParser, _report_error
+    from gaitkeeper.usage import UsageParser
+
+    from .cli import _report_error
     from .review import load_context
 
     p = UsageParser(prog=prog, description="Draw what a strategy decides where: a decision map on the spec's "
@@ -408,10 +410,9 @@ def show_main(argv: list[str], prog: str = "gaitkeeper show") -> int:
     p.add_argument("--png", required=True, metavar="OUT", help="the PNG to write")
     p.add_argument("--by", choices=("belief", "none"), default="belief",
                    help="panels per belief situation (default) or one aggregated panel")
-    try:
-        args = p.parse_args(argv)
-    except SystemExit as exc:
-        return int(exc.code or 0)
+    args = p.parse(argv)
+    if isinstance(args, int):
+        return args
     try:
         require_input(args.automaton, "automaton file")
         aut = read_automaton(args.automaton)

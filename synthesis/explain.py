@@ -34,7 +34,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from synthesis.cli import UsageParser
+from gaitkeeper.usage import UsageParser, report_error
 from synthesis.loading import LoadedSpec, from_slugsin_text, load_spec
 from synthesis.model import AutomatonError, VarInfo
 from synthesis.slugsin_reader import SECTIONS as _ALL_SECTIONS, variables_of
@@ -480,10 +480,9 @@ def explain_main(argv: list[str], prog: str = "gaitkeeper explain") -> int:
     p.add_argument("spec", help="the spec (.ltl, .structuredslugs or .slugsin)")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     p.add_argument("--strict", action="store_true", help="exit 4 when a realizable spec has a warning")
-    try:
-        args = p.parse_args(argv)
-    except SystemExit as exc:
-        return int(exc.code or 0)
+    args = p.parse(argv)
+    if isinstance(args, int):
+        return args
     try:
         require_input(args.spec, "spec file")
         path = Path(args.spec)
@@ -495,8 +494,7 @@ def explain_main(argv: list[str], prog: str = "gaitkeeper explain") -> int:
         finally:
             progress.finish()
     except GaitkeeperError as exc:
-        print(exc.render(prog), file=sys.stderr)
-        return exc.exit_status
+        return report_error(exc, prog)
     if args.json:
         print(json.dumps(ex.as_json(), indent=2, sort_keys=True))
     else:

@@ -2,7 +2,7 @@
 
 A ``.slugsin`` is read as is, with the symbol table ``<stem>.symbols.json`` beside it when
 present (else the variables are inferred from SLUGS's bit naming); any other spec
-(``.ltl``, ``.structuredslugs``) is compiled with ``compiler.compile_spec`` (contract C3).
+(``.ltl``, ``.structuredslugs``) is compiled with ``compiler.compile_spec`` (docs/structuredslugs.md, *Python use*).
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from compiler.symbols import sha256_text  # the symbol table's slugsin_sha256 (C3), one definition
+from compiler.symbols import sha256_text  # the symbol table's slugsin_sha256, one definition
 from compiler.diagnostics import SpecError
 from synthesis.slugsin_reader import SlugsinSpec, parse_slugsin
 
@@ -24,7 +24,7 @@ SLUGSIN_SUFFIXES = (".slugsin",)
 @dataclass
 class LoadedSpec:
     """``name``: the spec's name; ``slugsin_text``/``sha256``: the compiled spec and its
-    hash; ``slugsin``: it parsed (C2); ``variables``: source variables with their bits;
+    hash; ``slugsin``: it parsed (synthesis.slugsin_reader); ``variables``: source variables with their bits;
     ``symbols``: the symbol table (None when inferred from bit names)."""
 
     name: str

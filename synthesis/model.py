@@ -5,10 +5,10 @@ variable (inputs first, then outputs, in the spec's declaration order). The envi
 picks the next inputs, the system answers with the next outputs; a state's successors are
 its possible next states. This is the semantics of SLUGS's explicit strategies (Ehlers and
 Raman, "Slugs: Extensible GR(1) Synthesis", CAV 2016) with the bits decoded back to the
-variables of the source spec through the symbol table (contract C3).
+variables of the source spec through the symbol table (docs/structuredslugs.md, *The slugsin it writes*).
 
 This module is independent of the synthesizer: it reads symbol tables and SLUGS JSON
-strategies (contract C1), and nothing else.
+strategies (docs/slugs.md, *Explicit strategy*), and nothing else.
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ class AutomatonSyntaxError(LocatedError, AutomatonError):
 
 @dataclass(frozen=True)
 class VarInfo:
-    """One source variable as the automaton sees it (from the symbol table, C3).
+    """One source variable as the automaton sees it (from the symbol table).
 
     ``owner`` is ``"input"`` (environment) or ``"output"`` (system); ``kind`` is ``"bool"``
     or ``"int"`` (enums and cells are ints with ``value_names``); ``bits`` are the slugsin
@@ -109,7 +109,7 @@ class VarInfo:
 
 
 def variables_from_symbols(symbols: Mapping) -> tuple[VarInfo, ...]:
-    """The variables of a symbol table (the JSON object of contract C3)."""
+    """The variables of a symbol table (the JSON object of ``<stem>.symbols.json``)."""
     out = []
     try:
         for entry in symbols["variables"]:
@@ -275,7 +275,7 @@ def _check_bits(variables: Iterable[VarInfo], bit_names: Sequence[str], where: s
 
 
 def from_slugs_json(text: str, variables: Sequence[VarInfo], path: str = "<strategy>") -> Automaton:
-    """Decode a SLUGS JSON explicit strategy (contract C1: ``variables`` names the bits,
+    """Decode a SLUGS JSON explicit strategy (docs/slugs.md, *Explicit strategy*: ``variables`` names the bits,
     ``nodes[id].state`` their values in that order, ``trans`` the successor ids,
     ``rank`` the goal counter) into an :class:`Automaton` over ``variables``.
 

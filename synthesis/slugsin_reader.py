@@ -1,4 +1,4 @@
-"""Reading SLUGS's ``.slugsin`` format into Python (contract C2).
+"""Reading SLUGS's ``.slugsin`` format into Python (docs/slugs.md, *Input* and *Semantics*).
 
 The format (documented in SLUGS's ``doc/input_formats.md`` and its CAV 2016 tool paper,
 Ehlers and Raman, "Slugs: Extensible GR(1) Synthesis", appendix):
@@ -227,7 +227,7 @@ def variables_of(formula: Formula) -> frozenset[str]:
 
 @dataclass(frozen=True)
 class SlugsinSpec:
-    """A parsed ``.slugsin`` file (contract C2).
+    """A parsed ``.slugsin`` file (docs/slugs.md, *Input*).
 
     ``inputs``/``outputs``: bit names in declaration order. ``env_init``, ``sys_init``,
     ``env_trans``, ``sys_trans``: the lines of those sections, to be conjoined (empty means

@@ -32,7 +32,7 @@ from pathlib import Path
 from gaitkeeper.errors import EXIT_ERROR, EXIT_OK, GaitkeeperError
 
 from .canonical import EXTENSION, read_automaton, write_text
-from .cli import UsageParser
+from gaitkeeper.usage import UsageParser
 
 SPEC_SUFFIXES = (".ltl", ".structuredslugs", ".slugsin")
 
@@ -142,10 +142,9 @@ def check_main(argv: list[str], prog: str = "gaitkeeper synth --check") -> int:
     p.add_argument("--resynth", action="store_true",
                    help="also synthesize again and compare bytes (cached in --build-dir)")
     p.add_argument("--build-dir", default="build/check", help="intermediates of --resynth (build/check/)")
-    try:
-        args = p.parse_args(argv)
-    except SystemExit as exc:
-        return int(exc.code or 0)
+    args = p.parse(argv)
+    if isinstance(args, int):
+        return args
     missing = [s for s in args.specs if not Path(s).is_file()]
     if missing:
         for s in missing:

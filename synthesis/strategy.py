@@ -1,6 +1,6 @@
 """From a synthesizer's output to a decoded :class:`Automaton` (used by ``gaitkeeper synth``).
 
-SLUGS's JSON strategies (contract C1) do not say which nodes are initial; every node is a
+SLUGS's JSON strategies (docs/slugs.md, *Explicit strategy*) do not say which nodes are initial; every node is a
 winning position with its memory, so every node whose valuation satisfies ENV_INIT and
 SYS_INIT can start a run, and :func:`mark_initial` marks exactly those.
 """
@@ -17,7 +17,7 @@ from .model import Automaton, AutomatonError, VarInfo, from_slugs_json, state_bi
 
 
 def mark_initial(a: Automaton, spec: SlugsinSpec) -> None:
-    """Set ``a.initial`` to the states satisfying ENV_INIT and SYS_INIT (C2 evaluation)."""
+    """Set ``a.initial`` to the states satisfying ENV_INIT and SYS_INIT (evaluated by synthesis.slugsin_reader)."""
     init = spec.env_init + spec.sys_init
     a.initial = tuple(s for s in range(len(a))
                       if all(evaluate(f, state_bits(a.variables, a.values[s])) for f in init))
@@ -50,7 +50,7 @@ _SUCC = re.compile(r"^With successors\s*:\s*(.*)$")
 
 def parse_counterstrategy(text: str, variables: tuple[VarInfo, ...]) -> list[CounterState]:
     """Read SLUGS's explicit (counter)strategy text: ``State N with rank R -> <a:0, b:1>``
-    lines, each followed by ``With successors : 1, 2`` (contract C1), decoding the bits of
+    lines, each followed by ``With successors : 1, 2`` (docs/slugs.md, *Explicit strategy*), decoding the bits of
     every state to source values. Bits a line leaves out make that variable unknown."""
     states: list[CounterState] = []
     for raw in text.splitlines():

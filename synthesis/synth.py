@@ -2,10 +2,10 @@
 
 Steps (``make synth``; formats in docs/automata.md):
 
-1. compile SPEC (``compiler.compile_spec``, contract C3; a ``.slugsin`` is taken as is) and
+1. compile SPEC (``compiler.compile_spec``, docs/structuredslugs.md; a ``.slugsin`` is taken as is) and
    write ``build/<stem>.slugsin`` and ``build/<stem>.symbols.json``;
 2. run the backend -- our ``slugs/build/slugs`` or a real SLUGS (``--backend slugs
-   --slugs PATH``) -- with ``--explicitStrategy --jsonOutput`` (contract C1);
+   --slugs PATH``) -- with ``--explicitStrategy --jsonOutput`` (docs/slugs.md);
 3. realizable: decode the JSON strategy through the symbol table, optionally minimise it
    (bisimulation quotient), verify it with the independent verifier (a failure is an
    error, exit 1), write the canonical automaton to ``automata/<stem>.gka`` (or ``-o``);
@@ -29,7 +29,7 @@ import time
 from pathlib import Path
 
 from synthesis.canonical import EXTENSION, canonicalize, minimise, write_text
-from synthesis.cli import UsageParser
+from gaitkeeper.usage import UsageParser, report_error
 from synthesis.counterplay import summary as counterplay_summary
 from synthesis.explain import synth_checks
 from synthesis.loading import LoadedSpec, load_spec
@@ -117,7 +117,7 @@ def _tools_hash() -> str:
 
 
 def _symbols_json(spec: LoadedSpec) -> str:
-    """The symbol table (C3 format); inferred from bit names for a raw ``.slugsin``."""
+    """The symbol table (``<stem>.symbols.json``); inferred from bit names for a raw ``.slugsin``."""
     table = spec.symbols
     if table is None:
         table = {"format": "gaitkeeper-symbols/1", "spec": spec.name, "slugsin_sha256": spec.sha256,
@@ -130,7 +130,7 @@ def _symbols_json(spec: LoadedSpec) -> str:
 def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path | None,
                 progress: Progress, stage: str) -> tuple[str, str]:
     """Run the synthesizer; return (verdict, strategy text). The verdict is read from the
-    ``RESULT:`` line on stderr (C1); the strategy from OUTPUT or, if absent, stdout.
+    ``RESULT:`` line on stderr (docs/slugs.md); the strategy from OUTPUT or, if absent, stdout.
     With ``output`` None the strategy is read from stdout (SLUGS's ``--counterStrategy``
     takes no output file)."""
     if output is not None and output.exists():
@@ -199,16 +199,14 @@ def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     p.add_argument("--quiet", action="store_true", help="no progress messages")
     p.add_argument("--check", action="store_true", help="check that automata/*.gka (or those of the SPECs given) "
                    "match their specs instead of synthesizing; see 'gaitkeeper synth --check --help'")
-    try:
-        args = p.parse_args(argv)
-    except SystemExit as exc:
-        return int(exc.code or 0)
+    args = p.parse(argv)
+    if isinstance(args, int):
+        return args
     try:
         require_input(args.spec, "spec file")
         return _synth(args, prog)
     except GaitkeeperError as exc:
-        print(exc.render(prog), file=sys.stderr)
-        return exc.exit_status
+        return report_error(exc, prog)
     except BrokenPipeError:
         raise  # the dispatcher ends quietly
     except OSError as exc:

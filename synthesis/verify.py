@@ -1,6 +1,6 @@
 """The independent verifier: is an automaton a winning strategy of a ``.slugsin`` spec?
 
-It reads the spec only through :mod:`synthesis.slugsin_reader` (contract C2) and never
+It reads the spec only through :mod:`synthesis.slugsin_reader` (docs/slugs.md, *Input* and *Semantics*) and never
 uses the synthesizer's code. The conditions are those of GR(1) realizability with SLUGS's
 default semantics (Bloem, Jobstmann, Piterman, Pnueli and Sa'ar, "Synthesis of
 Reactive(1) designs", JCSS 2012, section 2; SLUGS README for the section rules):

@@ -1,7 +1,7 @@
 """Boolean formulas over structuredslugs atoms, hash-consed, simplified as they are built.
 
 The checker (:mod:`compiler.frontend.checker`) builds every clause as a :class:`Node` DAG and
-renders it with :func:`render` as one structuredslugs formula line (contract C3: infix
+renders it with :func:`render` as one structuredslugs formula line (docs/structuredslugs.md: infix
 ``! & | -> <-> ^ = != < <= > >= + -``, ``x'``, integer constants, parentheses).
 
 Node kinds (``Node.op``):

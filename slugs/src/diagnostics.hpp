@@ -1,4 +1,4 @@
-// Located errors for bad user input (contract C1: one line `file:line: error: message`).
+// Located errors for bad user input (one line `file:line: error: message`, docs/slugs.md).
 #pragma once
 
 #include <stdexcept>

@@ -1,4 +1,4 @@
-// slugs: a GR(1) synthesizer with SLUGS's command line and formats (contract C1).
+// slugs: a GR(1) synthesizer with SLUGS's command line and formats (docs/slugs.md).
 #include <chrono>
 #include <cstring>
 #include <cstdio>

@@ -1,4 +1,4 @@
-// Command line of the synthesizer (contract C1: SLUGS's spelling of flags).
+// Command line of the synthesizer (SLUGS's spelling of flags, docs/slugs.md, *Usage*).
 #pragma once
 
 #include <string>

@@ -10,7 +10,7 @@ Designs", JCSS 2012, sections 3-4):
 and extracts the standard strategy with memory j (the system goal pursued): from a state
 whose least ring is (r, i), answer each allowed input with the first output reaching
 (a) g_j and Z (then pursue j+1), else (b) the lower ring Y_{r-1}, else (c) !e_i inside
-X_{j,r,i}. The result is a SLUGS JSON strategy (contract C1) whose nodes are (state, j).
+X_{j,r,i}. The result is a SLUGS JSON strategy (docs/slugs.md, *Explicit strategy*) whose nodes are (state, j).
 Formulas are evaluated with the reader's ``evaluate`` on every pair of states.
 """
 

@@ -1,6 +1,6 @@
 """``gaitkeeper synth``, ``verify`` and ``diff`` end to end: with our slugs/ when it is built,
 and with stand-in backends (the explicit synthesizer of automata_support, possibly
-corrupted) that speak SLUGS's command line (contract C1)."""
+corrupted) that speak SLUGS's command line (docs/slugs.md, *Usage*)."""
 
 from __future__ import annotations
 

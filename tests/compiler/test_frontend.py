@@ -369,7 +369,7 @@ guarantee always adjacent(r, r')
 
 
 def test_psp_generated_fragment_compiles_with_the_c7_vocabulary(tmp_path: Path):
-    """Contract C7: the committed keyframe-policy fragment (written by psp, defines only) is
+    """specs/action.ltl's import: the committed keyframe-policy fragment (written by psp, defines only) is
     valid .ltl over the action vocabulary and defines both entry points."""
     fragment = REPO / "specs" / "generated" / "keyframe_policy.ltl"
     if not fragment.is_file():

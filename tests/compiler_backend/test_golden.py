@@ -2,7 +2,7 @@
 
 For each tests/compiler_backend/golden/NAME.structuredslugs: the lowering must reproduce
 NAME.slugsin and NAME.symbols.json exactly (determinism, and review of every change as a
-diff), and every formula of the golden .slugsin, read by the C2 reader, must agree with
+diff), and every formula of the golden .slugsin, read by the independent slugsin reader, must agree with
 the structured clause's integer semantics (compiler.structured.evaluate) on every
 in-range assignment of the variables the clause mentions.
 """

@@ -4,7 +4,7 @@ Random well-typed formulas over small integer domains are generated here as tree
 as structuredslugs text (operator aliases, minimal or full parentheses), evaluated
 directly on the trees (the test's own evaluator: exact integers), and compared, for every
 assignment of the variables they mention, with the lowered slugsin evaluated by the
-independent C2 reader (synthesis.slugsin_reader.evaluate) on the encoded bits.
+independent slugsin reader (synthesis.slugsin_reader.evaluate) on the encoded bits.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The symbol table (contract C3): format, encode/decode round trip, files."""
+"""The symbol table (docs/structuredslugs.md, *The slugsin it writes*): format, encode/decode round trip, files."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The generated keyframe-policy fragment (Sec. V, contract C7)."""
+"""The generated keyframe-policy fragment (Sec. V; imported by specs/action.ltl)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Cassie along psp's own trajectories (contract C5 -> C6 through sim/motion_plan.py): a
+"""Cassie along psp's own trajectories (docs/psp.md's trajectories -> docs/sim-mujoco.md's inputs, through sim/motion_plan.py): a
 steering walk and a walk down two 0.1 m stair treads pass every check."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Differential tests: the synthesizer (slugs/build/slugs, contract C1) against the
+"""Differential tests: the synthesizer (slugs/build/slugs, docs/slugs.md) against the
 explicit reference solver (tests/slugs/reference.py) on seeded random games.
 
 For every game (tests/slugs/games.py, seed ``SEED``, ``GAMES`` of them):

@@ -1,4 +1,4 @@
-"""Tests of synthesis/slugsin_reader.py (contract C2) against hand-derived truth."""
+"""Tests of synthesis/slugsin_reader.py (docs/slugs.md, *Input* and *Semantics*) against hand-derived truth."""
 
 from __future__ import annotations
 

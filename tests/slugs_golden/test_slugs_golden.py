@@ -88,7 +88,7 @@ def test_golden(case, flags, verdict, expected):
 
 
 def test_json_is_valid_and_matches_text():
-    """The JSON strategy parses and says the same as the text strategy (contract C1)."""
+    """The JSON strategy parses and says the same as the text strategy (docs/slugs.md, *Explicit strategy*)."""
     _, text, _ = run(["--explicitStrategy", CASES / "toggle.slugsin"])
     _, js, _ = run(["--explicitStrategy", "--jsonOutput", CASES / "toggle.slugsin"])
     data = json.loads(js)
