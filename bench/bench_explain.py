@@ -4,7 +4,7 @@ For every bundled spec (specs/*.ltl, tests/explain_specs/) and every corpus spec
 (../shared/corpus, skipped when absent): the CPU seconds of plain realizability
 (``slugs SPEC``, the baseline, measured in the same run), and of ``slugs --explain``'s phases:
 the verdict, the minimal core (unrealizable specs), vacuity and well-separation (realizable
-specs), with the ratios to the baseline. Then the two targets of issue 13 end to end:
+specs), with the ratios to the baseline. Then two end-to-end targets:
 ``gaitkeeper explain specs/pickup_nobelief.ltl`` (under 30 s) and the checks ``gaitkeeper
 synth`` runs on specs/pickup.ltl (``slugs --explain --checksOnly``, under 10 s). Last, fresh
 random games the tests have not seen (seeds from 1000 on) are decided by explain and by the

@@ -1,5 +1,6 @@
 // Memory of the BDD package: the node-table bound (--max-memory), the phase of the run, and
-// the one way a run ends when memory runs out (issue 20).
+// the one way a run ends when memory runs out (docs/slugs.md, "Memory limits and running out of
+// memory").
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-"""Several belief declarations in one spec (issue 14 item 1, docs/belief.md "Two obstacles"), and
+"""Several belief declarations in one spec (docs/belief.md "Two obstacles"), and
 a rule written once as a define over a belief parameter.  Independent truth: the define applied
 to each belief lowers to exactly the slugsin of the rule written out by hand per belief; a
 belief parameter used as a plain value is a located error; the bundled two-obstacle spec

@@ -1,4 +1,4 @@
-"""specs/warehouse.ltl (issue 14 item 2, docs/belief.md "A larger world") compiles, fast, to the
+"""specs/warehouse.ltl (docs/belief.md "A larger world") compiles, fast, to the
 documented world: 22 x 10 coarse cells, one stair cell, four rooms, corners hidden behind walls,
 and an obstacle confined to the east side whose belief has exactly one value per cell it may
 occupy plus one per non-empty set of its two regions (the size that keeps synthesis fast).

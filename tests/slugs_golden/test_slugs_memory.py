@@ -1,4 +1,4 @@
-"""Memory limits of the C++ synthesizer (issue 20): ``--max-memory MB``,
+"""Memory limits of the C++ synthesizer (docs/slugs.md, "Memory limits and running out of memory"): ``--max-memory MB``,
 ``GAITKEEPER_MAX_MEMORY`` and the address-space limit of the process all end an exhausted
 run with one message and exit status 1, never a signal; a limit that suffices changes
 nothing in the output.
