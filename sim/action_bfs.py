@@ -79,6 +79,9 @@ class ActionGameBFS:
             n["fx"], n["fy"] = st["fx"], st["fy"]
         else:
             dx, dy = _step(self.vars["step_length"].value_names[st["step_length"]], n["heading"])
+            if st["stop"]:  # the stopping step: the CoM rests over the foot it steps onto
+                sx, sy = _rest_shift(n["heading"], self.vars["stance"].value_names[st["stance"]])
+                dx, dy = dx + sx, dy + sy
             n["fx"], n["fy"] = st["fx"] + dx, st["fy"] + dy
         return n
 
@@ -216,6 +219,16 @@ def _entry_points(offset: int):
     """The entry points the spec's SYS_INIT may pick for an entry offset (one per entry heading:
     ``offset`` fine cells left of the travel line through the centre (39, 39)); SYS_INIT decides."""
     return [(39, 39 + offset), (39, 39 - offset), (39 - offset, 39), (39 + offset, 39)]
+
+
+def _rest_shift(h: int, stance: str) -> tuple[int, int]:
+    """Where a stop while walking at heading ``h`` with ``stance`` leaves the CoM, in fine cells
+    beside the line walked (specs/action.ltl): over the next foot, one cell to its side, i.e.
+    left of the heading when the stance is right; (0, 0) off the cardinal headings (where the
+    spec forbids such a stop)."""
+    left = {0: (0, 1), 4: (-1, 0), 8: (0, -1), 12: (1, 0)}.get(h % 16, (0, 0))
+    sign = 1 if stance == "right" else -1
+    return sign * left[0], sign * left[1]
 
 
 @lru_cache(maxsize=None)

@@ -16,8 +16,9 @@ No blending: the keyframe policy (psp) picks v_apex and psp's trajectory gives t
 footholds, which are executed as they are.  A move's psp plan starts where the last one ended:
 standing, the CoM over the foot the last stopping step landed on, at that foot's world position
 (so every foothold of the run is one psp placed).  A moving step of the play is a KeyframeAction
-whose d is the fine displacement's component along the step's new heading; the game's stop while
-walking is psp's stopping step (docs/psp.md).  The tracking error of a move is the distance from
+whose d lies in the step's commanded range, chosen by :mod:`sim.arrival` near the fine
+displacement's component along the new heading so that the stopping step (psp's, as in the game,
+docs/psp.md) lands on the game's arrival point.  The tracking error of a move is the distance from
 the CoM's rest point to the game's arrival point (world frame), reported, never corrected.
 
 Every executed keyframe is checked again by :mod:`sim.recheck` (a second implementation of the
@@ -84,8 +85,9 @@ class Play:
     def concrete_actions(self, cell_size: float) -> list:
         """psp KeyframeActions of the play: d is the component of the step's fine displacement
         along its new heading (heading' * 22.5 deg), so psp's apexes advance as the action
-        planner's fine grid does; a stop while walking is psp's stopping step of that length;
-        a stop while standing keeps its discrete form (psp keeps standing)."""
+        planner's fine grid does (sim.arrival starts from these); a stop while walking is psp's
+        stopping step of that length; a stop while standing keeps its discrete form (psp keeps
+        standing)."""
         from psp.keyframe import KeyframeAction
 
         fine = cell_size / FINE_PER_CELL
@@ -139,6 +141,7 @@ class ActionGame:
     cell_size: float = 2.7
     _keyframes: dict = field(default_factory=dict)
     _local: dict = field(default_factory=dict)
+    _realised: dict = field(default_factory=dict)
 
     @classmethod
     def load(cls, spec_path: str | Path, automaton: Automaton) -> "ActionGame":
@@ -254,18 +257,35 @@ class ActionGame:
     def local_plan(self, request: str, entered: str, terrain: str, offset: int = 0, foot: str | None = None):
         """psp's plan of the move from standing at the origin (cached), the play, and the
         keyframe transitions psp refuses (InfeasibleStep)."""
-        from psp.trajectory import InfeasibleStep, plan
+        from psp.trajectory import InfeasibleStep
 
         key = (request, entered, terrain, offset, foot)
         if key not in self._local:
             play = self.keyframes(request, entered, terrain, offset, foot)
             try:
-                traj = plan(play.concrete_actions(self.cell_size), yaw=YAW_OF[entered])
+                traj = self._realise(play, YAW_OF[entered])
                 violations = ()
             except InfeasibleStep as exc:
                 traj, violations = None, (f"{request} from {entered} on {terrain}: {exc}",)
             self._local[key] = (traj, play, violations)
         return self._local[key]
+
+    def _realise(self, play: "Play", yaw: float):
+        """psp's trajectory of ``play`` with the step lengths that put its stop foot on the
+        game's arrival point (:mod:`sim.arrival`), facing ``yaw`` at the start.  The solve is
+        done facing east and shared by every play with the same actions and (rotated) arrival."""
+        from psp.trajectory import plan
+        from sim.arrival import realise, rotate, step_ranges
+
+        fine = self.cell_size / FINE_PER_CELL
+        target = ((play.end[0] - play.start[0]) * fine, (play.end[1] - play.start[1]) * fine)
+        local = rotate(target, -yaw)
+        key = (play.actions, round(local[0], 9), round(local[1], 9))
+        if key not in self._realised:
+            concrete = play.concrete_actions(self.cell_size)
+            self._realised[key] = realise(concrete, step_ranges(play.actions), local, 0.0)
+        r = self._realised[key]
+        return plan(r.actions(play.concrete_actions(self.cell_size)), yaw=yaw)
 
 
 def move_segment(game: ActionGame, centre: tuple[float, float], cell_size: float, z0: float,

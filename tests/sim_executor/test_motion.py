@@ -57,9 +57,33 @@ def test_a_move_is_psps_plan_unchanged_and_its_tracking_error_is_reported(game):
     assert np.allclose(seg.com_vel, traj.com_vel)
     arrival = (1.35 + (play.end[0] - 39) * FINE, 1.35 + (play.end[1] - 39) * FINE)
     assert seg.tracking_error == pytest.approx(math.dist(seg.com[-1, :2], arrival))
-    # psp's CoM advances exactly the game's 26 fine cells along the travel line
-    assert seg.com[-1, 0] - seg.com[0, 0] == pytest.approx(26 * FINE, abs=0.02)
-    assert seg.tracking_error < 0.12
+    # psp's CoM advances exactly the game's 26 fine cells along the travel line and comes to
+    # rest over the stop foot, which is the game's arrival point (one cell right of the line);
+    # the stop is complete with the CoM within STOP_OFFSET (1 cm) of that foot in each direction
+    assert seg.rest_foot[0] - seg.footholds[0, 0] == pytest.approx(26 * FINE, abs=1e-4)
+    assert seg.com[-1, 0] - seg.footholds[0, 0] == pytest.approx(26 * FINE - 0.01, abs=1e-3)
+    assert np.allclose(seg.rest_foot[:2], arrival, atol=1e-4)
+    assert 0.0099 <= seg.tracking_error <= math.sqrt(2) * 0.01 + 1e-4
+
+
+def test_every_play_stops_on_its_arrival_point_with_lengths_in_their_ranges(game):
+    """sim.arrival: for the plays entering eastwards (straight, both turns, the stairs; the other
+    headings are these rotated), psp's stop foot is the game's arrival point (the fine positions
+    of the play, never the solver's own numbers) to 0.1 mm, and every concrete step length lies
+    in its commanded range and within half a fine cell of the game's fine displacement."""
+    from psp import constants as K
+    from sim.arrival import rest_foot
+
+    cases = [c for c in game.input_combinations() if c["from"] == "east" and c["offset"] in (-1, 0, 8, 9)]
+    assert {c["request"] for c in cases} == {"east", "north", "south"} and len(cases) >= 20
+    for c in cases:
+        traj, play, violations = game.local_plan(c["request"], "east", c["terrain"], c["offset"], c["foot"])
+        assert violations == ()
+        arrival = ((play.end[0] - play.start[0]) * FINE, (play.end[1] - play.start[1]) * FINE)
+        assert math.dist(rest_foot(traj), arrival) < 1e-4, c
+        for act, disc, fine in zip(traj.actions, play.actions, play.concrete_actions(2.7)):
+            lo, hi = K.STEP_LENGTH_RANGES[disc.step_length.value]
+            assert lo - 1e-12 <= act.d <= hi + 1e-12 and abs(act.d - fine.d) < FINE / 2, c
 
 
 def test_the_next_move_starts_on_the_foot_the_last_one_stopped_over(game):
@@ -122,6 +146,8 @@ def test_build_motion_counts_checked_keyframes_and_reports_a_collision():
     run = NavigationExecutor(mission, nav, ObstaclePolicy(mission.belief, "adversarial", 0, patience=3)).run(12)
     m = layer.check_run(mission, run)
     assert m["keyframes"] > 0 and m["checked"] == m["keyframes"] and m["violations"] == 0
+    # moves join on the stop foot, which is the game's arrival point: nothing accumulates
+    assert m["max_tracking_error"] <= 0.02
     assert m["continuous_collisions"] == 0
     # the same run with the obstacle put on the robot's path: the continuous check fires
     moving = next(i for i, s in enumerate(run.steps) if s.action != "stop")

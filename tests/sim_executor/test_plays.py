@@ -31,7 +31,7 @@ def test_every_turn_is_four_heading_changes_its_own_way_and_straight_moves_none(
     turns = {("north", "east"): "left", ("west", "north"): "left", ("south", "west"): "left",
              ("east", "south"): "left", ("east", "north"): "right", ("north", "west"): "right",
              ("west", "south"): "right", ("south", "east"): "right"}
-    assert len(rows) == 140  # 4 straight x 5 offsets x 2 feet + 2 stairs x 10 + 8 turns x 10
+    assert len(rows) == 364  # (4 straight + 2 stairs + 8 turns) x 13 offsets x 2 feet
     for r in rows:
         changes = r["heading_changes"]
         if r["request"] == r["from"]:
@@ -40,20 +40,29 @@ def test_every_turn_is_four_heading_changes_its_own_way_and_straight_moves_none(
             way = turns[(r["request"], r["from"])]
             assert changes.count(way) == 4 and changes.count("none") == len(changes) - 4, r
         assert r["keyframes"] == len(changes) <= r["shortest"]
-        assert r["end_offset"] in (-10, -8, 0, 8, 10)
+        assert r["end_offset"] in OFFSETS  # closed under chaining plays
+        assert r["end_offset"] - r["offset"] == (1 if r["end_foot"] == "left" else -1) or r["request"] != r["from"]
+
+
+#: The entry offsets the game assumes (specs/action.ltl): every play ends at one of them.
+OFFSETS = (-11, -10, -9, -8, -7, -1, 0, 1, 7, 8, 9, 10, 11)
 
 
 def test_a_play_walks_exactly_its_fine_displacements_and_lands_standing(game):
     """Hand-check of east from east, entry offset 0, standing on the left foot: a small start
-    (2 fine cells), six large steps (4 each) with the stop last: 2 + 6 * 4 = 26 = one cell."""
+    (2 fine cells), six large steps (4 each) with the stop last: 2 + 6 * 4 = 26 = one cell; the
+    stop steps onto the right foot, so the CoM comes to rest one fine cell right of the line."""
     play = game.keyframes("east", "east", "flat", 0, "left")
     assert [a.step_length.value for a in play.actions] == ["small"] + ["large"] * 6
     assert [a.c_stop for a in play.actions] == [False] * 6 + [True]
-    assert play.displacements() == [(2, 0)] + [(4, 0)] * 6
-    assert play.start == (39, 39) and play.end == (65, 39)
+    assert play.displacements() == [(2, 0)] + [(4, 0)] * 5 + [(4, -1)]
+    assert play.start == (39, 39) and play.end == (65, 38)
     # stances alternate from the entry foot; the stop lands on the seventh step's next foot
     assert [a.i_st.value for a in play.actions] == ["left", "right"] * 3 + ["left"]
     assert play.foot == "right"
+    # ... and the next straight move, standing over the right foot, comes back to the line
+    back = game.keyframes("east", "east", "flat", -1, "right")
+    assert back.displacements()[-1] == (4, 1) and back.end == (65, 39) and back.foot == "left"
 
 
 def test_a_left_turn_drifts_as_the_keyframe_policy_makes_it(game):
@@ -64,7 +73,9 @@ def test_a_left_turn_drifts_as_the_keyframe_policy_makes_it(game):
     assert hc[:5] == ["none", "left", "left", "left", "left"]
     assert [a.step_length.value for a in play.actions[1:5]] == ["small", "large", "small", "large"]
     assert play.displacements()[:5] == [(2, 0), (2, 1), (3, 3), (1, 2), (0, 4)]
-    assert play.end[0] - play.start[0] == 8 and play.end[1] == 65
+    # the walk ends 8 fine cells east of the start, the CoM at rest one cell to the stop foot's side
+    side = -1 if play.foot == "left" else 1  # left of north is west (-x)
+    assert play.end[0] - play.start[0] == 8 + side and play.end[1] == 65
 
 
 # a turn (the straight plays are hand-checked above); about 1-2 minutes on the shared machine
@@ -95,7 +106,7 @@ def test_plays_are_as_short_as_a_breadth_first_search_over_the_spec_allows(game,
 
 
 def test_the_search_finds_nothing_shorter_when_the_goal_is_unreachable(bfs):
-    # entry offset 4 is not one the game assumes (offsets are -10, -8, 0, 8, 10): no initial state
+    # entry offset 4 is not one the game assumes (OFFSETS): no initial state
     assert bfs.search({"request": "east", "from": "east", "terrain": "flat", "offset": 4, "foot": "left"}).depth is None
 
 
