@@ -52,9 +52,8 @@ RESOLUTION = 1e-6
 @dataclass(frozen=True)
 class Realisation:
     """``traj`` (psp's trajectory from standing at the origin), ``d`` the concrete step length
-    [m] of every action (None: left alone), ``d_fine`` the projections of the fine displacements
-    they started from, and ``residual`` the distance [m] from the stop foot to the game's arrival
-    point."""
+    [m] of every action, ``d_fine`` the projections of the fine displacements they started from,
+    and ``residual`` the distance [m] from the stop foot to the game's arrival point."""
 
     traj: object
     d: tuple
@@ -67,8 +66,7 @@ class Realisation:
 
 
 def _actions(template, d) -> list[KeyframeAction]:
-    return [a if dd is None else KeyframeAction(d=float(dd), dtheta=a.dtheta, dz_foot=a.dz_foot, i_st=a.i_st,
-                                                  c_stop=a.c_stop)
+    return [KeyframeAction(d=float(dd), dtheta=a.dtheta, dz_foot=a.dz_foot, i_st=a.i_st, c_stop=a.c_stop)
             for a, dd in zip(template, d)]
 
 
@@ -80,76 +78,98 @@ def rest_foot(traj) -> np.ndarray:
     return last[:2] - feet[0, :2]
 
 
+def stop_feet(concrete, lengths: np.ndarray, yaw: float, policy=None) -> np.ndarray:
+    """The stop foot (x, y) [m] of ``concrete`` (a play's KeyframeActions from standing, the last
+    one the stopping step) for each row of ``lengths`` (V, n) of step lengths, relative to the
+    start's stance foot, the robot facing ``yaw`` at the start; NaN where psp refuses a step.
+    The keyframe policy runs on all V variants at once (its vectorised ``choose``), and the feet
+    are chained as :func:`psp.trajectory.plan` chains them, so row by row this is ``plan``'s
+    stop foot (``tests/sim_executor/test_motion.py`` compares them)."""
+    from psp.policy import KeyframePolicy
+
+    policy = policy or KeyframePolicy(v_target=0.3)
+    lengths = np.atleast_2d(np.asarray(lengths, dtype=float))
+    rows = lengths.shape[0]
+    vc, dy2 = np.zeros(rows), np.zeros(rows)
+    ox, oy, th = np.zeros(rows), np.zeros(rows), float(yaw)
+    feet = {a: (np.zeros(rows), np.zeros(rows)) for a in ("left", "right")}
+    first = concrete[0].i_st
+    other = first.other
+    off = 2 * K.STANCE_HALF_WIDTH * (1 if other.value == "left" else -1)
+    feet[other.value] = (np.full(rows, -math.sin(th) * off), np.full(rows, math.cos(th) * off))
+    bad = np.zeros(rows, dtype=bool)
+    foot = (np.zeros(rows), np.zeros(rows))
+    for k, act in enumerate(concrete):
+        sgn = act.i_st.lateral_sign
+        v_n, ok, step = policy.choose(vc, dy2, sgn, lengths[:, k], act.dtheta, act.dz_foot, float(act.c_stop))
+        bad |= ~ok
+        standing = vc <= 0.0
+        c, s = math.cos(th), math.sin(th)
+        fxc, fyc = np.asarray(step.foot_c[0], dtype=float), np.asarray(step.foot_c[1], dtype=float)
+        cur = feet[act.i_st.value]
+        ox = np.where(standing, cur[0] - (c * fxc - s * fyc), ox)
+        oy = np.where(standing, cur[1] - (s * fxc + c * fyc), oy)
+        th += act.dtheta
+        c, s = math.cos(th), math.sin(th)
+        d, yfn, yan = lengths[:, k], np.asarray(step.foot_n[1], dtype=float), np.asarray(step.y_apex_n, dtype=float)
+        foot = (ox + c * d - s * yfn, oy + s * d + c * yfn)
+        feet[act.i_st.other.value] = foot
+        ox, oy = ox + c * d - s * yan, oy + s * d + c * yan
+        vc, dy2 = np.where(ok, v_n, 0.0), np.where(ok, np.asarray(step.dy2_n, dtype=float), 0.0)
+    out = np.stack(foot, axis=1)
+    out[bad] = np.nan
+    return out
+
+
 def realise(concrete, ranges, target, yaw: float) -> Realisation:
-    """Solve the step lengths of ``concrete`` (psp KeyframeActions of a play, d = the fine
-    projection; entries that are not KeyframeActions -- keep standing -- are left alone),
-    each within its ``ranges`` entry (lo, hi) [m] (None for those left alone), so that the stop
-    foot lands on ``target`` (x, y) [m] relative to the start foot, the robot facing ``yaw``
-    [rad] at the start.  Raises :class:`psp.trajectory.InfeasibleStep` when psp refuses the
-    projection itself; a correction psp refuses is shortened until it accepts it."""
+    """Solve the step lengths of ``concrete`` (psp KeyframeActions of a play from standing, d =
+    the fine projection, the last action the stopping step), each within its ``ranges`` entry
+    (lo, hi) [m], so that the stop foot lands on ``target`` (x, y) [m] relative to the start
+    foot, the robot facing ``yaw`` [rad] at the start.  Raises
+    :class:`psp.trajectory.InfeasibleStep` when psp refuses the projection itself; a correction
+    psp refuses is shortened until it accepts it."""
     target = np.asarray(target, dtype=float)
-    movable = [i for i, a in enumerate(concrete) if isinstance(a, KeyframeAction) and ranges[i] is not None]
-    d0 = np.array([concrete[i].d for i in movable])
-    lo = np.array([ranges[i][0] for i in movable])
-    hi = np.array([ranges[i][1] for i in movable])
-
-    def run(x):
-        full = [None] * len(concrete)
-        for i, v in zip(movable, x):
-            full[i] = v
-        traj = plan(_actions(concrete, full), yaw=yaw)
-        return traj, rest_foot(traj) - target
-
+    d0 = np.array([a.d for a in concrete])
+    lo = np.array([r[0] for r in ranges])
+    hi = np.array([r[1] for r in ranges])
+    n = len(d0)
     x = np.clip(d0, lo, hi)
-    traj, err = run(x)
-    best = (float(np.hypot(*err)), x, traj)
+
+    def errors(variants):
+        return stop_feet(concrete, variants, yaw) - target
+
+    err = errors(x)[0]
+    if not np.isfinite(err).all():
+        plan(concrete, yaw=yaw)  # psp refuses the projection: raise its InfeasibleStep and reason
     J = None
     for _ in range(MAX_ITERATIONS):
-        if best[0] <= TOLERANCE or not movable:
+        if not np.isfinite(err).all() or np.hypot(*err) <= TOLERANCE:
             break
-        if J is None:
-            J = np.empty((2, len(x)))
-            for j in range(len(x)):
-                h = FD_STEP if x[j] + FD_STEP <= hi[j] else -FD_STEP
-                xj = x.copy()
-                xj[j] += h
-                try:
-                    _, ej = run(xj)
-                except InfeasibleStep:
-                    ej = err
-                J[:, j] = (ej - err) / h
-        free = (x > lo + 1e-12) | (J.T @ err < 0)  # a length at its lower end may only grow ...
-        free &= (x < hi - 1e-12) | (J.T @ err > 0)  # ... and one at its upper end only shrink
+        if J is None:  # finite differences, all columns in one vectorised pass
+            h = np.where(x + FD_STEP <= hi, FD_STEP, -FD_STEP)
+            e = errors(x[None, :] + np.diag(h))
+            J = np.where(np.isfinite(e), (e - err[None, :]), 0.0).T / h[None, :]
+        g = J.T @ err
+        free = ((x > lo + 1e-12) | (g < 0)) & ((x < hi - 1e-12) | (g > 0))
         if not free.any():
             break
-        step = np.zeros_like(x)
+        step = np.zeros(n)
         step[free] = -np.linalg.lstsq(J[:, free], err, rcond=None)[0]
-        scale, moved = 1.0, False
-        while scale > 1e-3:
-            xn = np.clip(x + scale * step, lo, hi)
-            try:
-                tn, en = run(xn)
-            except InfeasibleStep:
-                scale *= 0.5
-                continue
-            if np.hypot(*en) < np.hypot(*err):
-                moved = True
-                break
-            scale *= 0.5
-        if not moved:
+        scales = 0.5 ** np.arange(10)
+        trials = np.clip(x[None, :] + scales[:, None] * step[None, :], lo, hi)
+        te = errors(trials)
+        norms = np.where(np.isfinite(te).all(axis=1), np.hypot(te[:, 0], te[:, 1]), np.inf)
+        better = np.flatnonzero(norms < np.hypot(*err))
+        if not better.size:
             break
-        # Broyden's rank-one update of the Jacobian
-        dx = xn - x
+        xn, en = trials[better[0]], te[better[0]]
+        dx = xn - x  # Broyden's rank-one update of the Jacobian
         J = J + np.outer(en - err - J @ dx, dx) / float(dx @ dx)
-        x, err, traj = xn, en, tn
-        if np.hypot(*err) < best[0]:
-            best = (float(np.hypot(*err)), x, traj)
-    x = np.clip(np.round(best[1] / RESOLUTION) * RESOLUTION, lo, hi)
-    traj, err = run(x)
-    d, d_fine = [None] * len(concrete), [None] * len(concrete)
-    for i, v, v0 in zip(movable, x, d0):
-        d[i], d_fine[i] = float(v), float(v0)
-    return Realisation(traj, tuple(d), tuple(d_fine), float(np.hypot(*err)))
+        x, err = xn, en
+    x = np.clip(np.round(x / RESOLUTION) * RESOLUTION, lo, hi)
+    traj = plan(_actions(concrete, x), yaw=yaw)
+    residual = float(np.hypot(*(rest_foot(traj) - target)))
+    return Realisation(traj, tuple(float(v) for v in x), tuple(float(v) for v in d0), residual)
 
 
 def step_ranges(actions) -> list[tuple[float, float]]:

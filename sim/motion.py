@@ -281,11 +281,12 @@ class ActionGame:
         target = ((play.end[0] - play.start[0]) * fine, (play.end[1] - play.start[1]) * fine)
         local = rotate(target, -yaw)
         key = (play.actions, round(local[0], 9), round(local[1], 9))
+        concrete = play.concrete_actions(self.cell_size)
+        if not play.actions or not play.actions[-1].c_stop or any(a.c_stop for a in play.actions[:-1]):
+            return plan(concrete, yaw=yaw)  # not a play of specs/action.ltl: nothing to land on
         if key not in self._realised:
-            concrete = play.concrete_actions(self.cell_size)
             self._realised[key] = realise(concrete, step_ranges(play.actions), local, 0.0)
-        r = self._realised[key]
-        return plan(r.actions(play.concrete_actions(self.cell_size)), yaw=yaw)
+        return plan(self._realised[key].actions(concrete), yaw=yaw)
 
 
 def move_segment(game: ActionGame, centre: tuple[float, float], cell_size: float, z0: float,

@@ -66,6 +66,23 @@ def test_a_move_is_psps_plan_unchanged_and_its_tracking_error_is_reported(game):
     assert 0.0099 <= seg.tracking_error <= math.sqrt(2) * 0.01 + 1e-4
 
 
+def test_the_solvers_vectorised_stop_feet_are_psps_own(game):
+    """sim.arrival.stop_feet runs the keyframe policy on many step-length variants at once; row
+    by row its stop foot is the one psp.trajectory.plan places (bit for bit)."""
+    from sim.arrival import _actions, rest_foot, stop_feet
+    from sim.motion import YAW_OF
+
+    for args in [("east", "east", "flat", 0, "left"), ("north", "east", "flat", 8, "right"),
+                 ("south", "west", "flat", -9, "left"), ("east", "east", "stairs", 1, "right")]:
+        concrete = game.keyframes(*args).concrete_actions(2.7)
+        d = np.array([a.d for a in concrete])
+        variants = np.stack([d, d + 0.01, d - 0.005])
+        feet = stop_feet(concrete, variants, YAW_OF[args[1]])
+        for row, lengths in zip(feet, variants):
+            traj = plan(_actions(concrete, lengths), yaw=YAW_OF[args[1]])
+            assert np.array_equal(row, rest_foot(traj)), args
+
+
 def test_every_play_stops_on_its_arrival_point_with_lengths_in_their_ranges(game):
     """sim.arrival: for the plays entering eastwards (straight, both turns, the stairs; the other
     headings are these rotated), psp's stop foot is the game's arrival point (the fine positions
