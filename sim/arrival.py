@@ -12,20 +12,22 @@ before this module):
 * straight moves: 1 cm along (the stop ends ``STOP_OFFSET`` short of its foot) and 10 cm across
   (the CoM comes to rest over a foot beside the line) -- the game now models the second
   (its stop rests one fine cell to the stop foot's side);
-* 90-degree turns: the turn's lateral sway rotated into the new heading, 6-18 cm along and
+* 90-degree turns: the turn's lateral sway rotated into the new heading, 8-18 cm along and
   5-19 cm across, which depends on the play's step count and velocity history.
 
 So each play is realised with the d_i (one per keyframe transition, each inside its range) that
 put psp's stop foot -- the foot the CoM comes to rest over, where the next move starts -- on the
 game's arrival point: a Newton iteration on the two coordinates of that foot with the
 minimum-norm correction of the d_i (finite-difference Jacobian, Broyden updates), started from the
-projection.  The corrections are small (at most 2.7 cm for every play of specs/action.ltl, under
-half a fine cell), so each psp step still advances as the game's step does to within its fine
+projection; the keyframe policy runs on all variants of an iteration at once (:func:`stop_feet`).
+The corrections are small (at most 5.0 cm for the 364 plays of specs/action.ltl, under half a fine
+cell of 5.2 cm), so each psp step still advances as the game's step does to within its fine
 cell, and the moves join exactly: no error carries over from one move to the next.  The result
 is rounded to 1e-6 m, so it is the same on every run.
 
-Reads a :class:`sim.motion.Play`; returns psp's :class:`psp.trajectory.Trajectory` and the
-remaining distance from the stop foot to the arrival point [m].
+:func:`realise` reads a play's concrete actions (:meth:`sim.motion.Play.concrete_actions`) and
+the arrival point; it returns psp's trajectory, the step lengths and the remaining distance from
+the stop foot to the arrival point [m].
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ import numpy as np
 
 from psp import constants as K
 from psp.keyframe import KeyframeAction
-from psp.trajectory import InfeasibleStep, plan
+from psp.trajectory import plan
 
 #: Distance [m] from the stop foot to the arrival point at which the iteration stops.
 TOLERANCE = 1e-5
