@@ -53,6 +53,15 @@ def resolve(name: str) -> Callable[[list[str], str], int] | None:
     return getattr(module, function_name, None)
 
 
+def _quiet_interrupts() -> None:
+    """After an interrupt: a second Ctrl-C or SIGTERM during the last cleanup (interpreter
+    shutdown, atexit handlers of libraries) must not print a traceback."""
+    import signal
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, signal.SIG_IGN)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Dispatch ``gaitkeeper COMMAND ARGS...``; returns the exit status."""
     args = sys.argv[1:] if argv is None else list(argv)
@@ -68,8 +77,10 @@ def main(argv: list[str] | None = None) -> int:
     if name not in SUBCOMMANDS:
         print(f"gaitkeeper: unknown command '{name}' (commands: {', '.join(SUBCOMMANDS)})", file=sys.stderr)
         return 2
+    from gaitkeeper import interrupt
     from gaitkeeper.errors import EXIT_INTERRUPTED, EXIT_USAGE, GaitkeeperError
 
+    interrupt.install()  # SIGTERM ends a run like Ctrl-C: cleanup, "interrupted", exit 130
     try:
         entry = resolve(name)
         if entry is None:
@@ -80,7 +91,8 @@ def main(argv: list[str] | None = None) -> int:
         print(exc.render(f"gaitkeeper {name}"), file=sys.stderr)
         return exc.exit_status
     except KeyboardInterrupt:
-        print("gaitkeeper: interrupted", file=sys.stderr)
+        _quiet_interrupts()
+        print(f"gaitkeeper {name}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except BrokenPipeError:
         return 0

@@ -73,6 +73,24 @@ class SimulationError(GaitkeeperError):
     """The simulator cannot run the mission: a missing companion, model or capability."""
 
 
+class OutputFileError(GaitkeeperError, OSError):
+    """An output file could not be written: a full disk, the file-size limit (``ulimit -f``),
+    a read-only or missing folder. It is also an :class:`OSError` (with ``errno`` and
+    ``filename``), so code that already catches write failures as ``OSError`` keeps working;
+    the atomic writer (``gaitkeeper.fileio``) has left no partial file behind."""
+
+    def __init__(self, path, errno_: int | None, reason: str):
+        OSError.__init__(self, errno_, reason, str(path))
+        self.path = str(path)
+        self.reason = reason
+
+    def __str__(self) -> str:
+        return f"{self.path}: cannot write: {self.reason}"
+
+    def render(self, prog: str = "gaitkeeper") -> str:
+        return f"{self.path}: error: cannot write: {self.reason}"
+
+
 def require_input(path, what: str = "file") -> None:
     """Raise :class:`InputFileError` unless ``path`` is a readable file."""
     import os

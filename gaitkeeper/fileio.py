@@ -12,16 +12,24 @@ concurrent writers of one target never share a temporary file; the last rename w
 version a reader can see is complete. The suffix of the target is kept, so tools that pick a
 format from the name (matplotlib, ffmpeg) write the right one.
 
-Like ``gaitkeeper.errors``, this module imports nothing of ours and every package may use it.
+A write that fails (``ENOSPC``, ``EFBIG`` under ``ulimit -f``, ``EDQUOT``, a read-only folder)
+raises :class:`gaitkeeper.errors.OutputFileError`, one of the error family and an ``OSError``,
+naming the target. A temporary file left by a killed writer (kill -9 runs no cleanup) is removed
+by the next write of the same target once its process is gone.
+
+This module imports only ``gaitkeeper.errors`` (a leaf too); every package may use it.
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import secrets
 from pathlib import Path
 from typing import Iterator
+
+from gaitkeeper.errors import OutputFileError
 
 TMP_MARK = ".tmp"
 
@@ -47,6 +55,49 @@ def is_temporary(path: Path) -> bool:
     return name.startswith(".") and TMP_MARK in name
 
 
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # someone else's process
+        return True
+    return True
+
+
+def remove_stale_temporaries(path) -> list[Path]:
+    """Remove the temporary files of ``path`` (see :func:`temporary_name`) whose writing
+    process no longer exists -- what a kill -9 leaves behind. Returns the files removed."""
+    target = Path(path)
+    removed = []
+    prefix = f".{target.name}."
+    try:
+        siblings = list(target.parent.iterdir()) if target.parent.is_dir() else []
+    except OSError:
+        return removed
+    for p in siblings:
+        rest = p.name[len(prefix):] if p.name.startswith(prefix) else ""
+        pid_text = rest.split(".", 1)[0]
+        if TMP_MARK in rest and pid_text.isdigit() and not _alive(int(pid_text)):
+            with contextlib.suppress(OSError):
+                p.unlink()
+                removed.append(p)
+    return removed
+
+
+#: errno values that mean "no room for this file" and the hint shown with them.
+_NO_ROOM = {errno.ENOSPC: "the disk is full", errno.EFBIG: "the file-size limit was reached (ulimit -f)",
+            errno.EDQUOT: "the disk quota is exhausted"}
+
+
+def _write_error(target: Path, exc: OSError) -> OutputFileError:
+    reason = exc.strerror or str(exc)
+    hint = _NO_ROOM.get(exc.errno)
+    if hint:
+        reason = f"{reason} ({hint}); nothing was written"
+    return OutputFileError(target, exc.errno, reason)
+
+
 @contextlib.contextmanager
 def replacing(path) -> Iterator[Path]:
     """Yield a temporary path to write ``path``'s new content to (by any means: a library
@@ -54,17 +105,31 @@ def replacing(path) -> Iterator[Path]:
     and renamed over ``path``; when it raises, the temporary file is removed and ``path`` is
     untouched. Creates the parent directory."""
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise _write_error(target, exc) from None
+    remove_stale_temporaries(target)
     tmp = temporary_name(target)
     try:
-        yield tmp
-        fd = os.open(tmp, os.O_RDONLY)
         try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-        os.chmod(tmp, _FILE_MODE)
-        os.replace(tmp, target)
+            yield tmp
+        except OutputFileError:
+            raise
+        except OSError as exc:  # the block's own write ran out of room: say so, naming the target
+            if exc.errno in _NO_ROOM:
+                raise _write_error(target, exc) from None
+            raise
+        try:
+            fd = os.open(tmp, os.O_RDONLY)
+            try:
+                os.fsync(fd)
+            finally:
+                os.close(fd)
+            os.chmod(tmp, _FILE_MODE)
+            os.replace(tmp, target)
+        except OSError as exc:
+            raise _write_error(target, exc) from None
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
@@ -73,11 +138,15 @@ def replacing(path) -> Iterator[Path]:
 
 def write_bytes(path, data: bytes) -> None:
     """Write ``data`` to ``path`` atomically (module docstring)."""
-    with replacing(path) as tmp:
-        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
+    target = Path(path)
+    with replacing(target) as tmp:
+        try:
+            fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(data)
+                fh.flush()
+        except OSError as exc:
+            raise _write_error(target, exc) from None
 
 
 def write_text(path, text: str, encoding: str = "utf-8") -> None:

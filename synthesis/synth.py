@@ -47,6 +47,18 @@ class SynthError(BackendError):
     """An error of the pipeline (not of the spec): one line for the user."""
 
 
+class BackendFailure(SynthError):
+    """The backend ended without a verdict: out of memory, timed out, killed, crashed. Shown
+    located at the spec, ``spec: error: message`` (one line; :func:`backend_failure`)."""
+
+    def __init__(self, source, message: str):
+        self.source, self.message = str(source), message
+        super().__init__(f"{self.source}: error: {message}")
+
+    def render(self, prog: str = "gaitkeeper") -> str:
+        return str(self)
+
+
 class Progress:
     """Elapsed-time progress on stderr for long stages: rewritten in place on a terminal,
     otherwise one line per stage and a reminder every ``every`` seconds. A daemon thread
@@ -130,18 +142,111 @@ def _symbols_json(spec: LoadedSpec) -> str:
     return symbols_dumps(table)
 
 
+#: Signals with which a synthesizer that ran out of memory typically dies: BuDDy divides by a
+#: table size of zero after a failed allocation (SIGFPE), the C++ runtime aborts on an uncaught
+#: std::bad_alloc (SIGABRT), the kernel's OOM killer sends SIGKILL, a NULL from malloc is
+#: dereferenced (SIGSEGV, SIGBUS).
+_MEMORY_SIGNALS = {"SIGFPE", "SIGABRT", "SIGKILL", "SIGSEGV", "SIGBUS"}
+_MEMORY_HINT = ("give it more memory (raise 'ulimit -v', close other jobs) or bound the BDD node table "
+                "with --max-memory MB to fail fast")
+
+
+def _signal_name(code: int) -> str:
+    import signal
+
+    try:
+        return signal.Signals(code).name
+    except ValueError:
+        return f"signal {code}"
+
+
+def _core_hint() -> str:
+    """Where a core dump of a crashed child went, or how to get one."""
+    import resource
+
+    soft, _hard = resource.getrlimit(resource.RLIMIT_CORE)
+    if soft == 0:
+        return "no core dump was written (enable one with 'ulimit -c unlimited')"
+    try:
+        pattern = Path("/proc/sys/kernel/core_pattern").read_text().strip()
+    except OSError:
+        pattern = "core"
+    where = f"handled by '{pattern[1:]}'" if pattern.startswith("|") else f"named by the pattern '{pattern}'"
+    return f"a core dump may have been written ({where})"
+
+
+def backend_failure(binary: Path, source: Path, returncode: int, stderr: str,
+                    timed_out: float | None = None) -> BackendFailure:
+    """The one-line error for a backend run that gave no verdict, located at the spec's
+    spec ``source`` (``path: error: ...``). Reads the exit status (negative: the signal
+    that ended it), the child's stderr and whether we stopped it at ``--timeout``:
+
+    * timeout -> ``synthesis timed out after S s``;
+    * ``slugs: error: out of memory: ...`` (our slugs' BuDDy handler) -> that message and a hint;
+    * ``std::bad_alloc`` in stderr, or death by SIGFPE/SIGABRT/SIGKILL/SIGSEGV/SIGBUS -> out of
+      memory or a crash, with the memory hint and where a core dump went;
+    * SIGXFSZ -> the file-size limit (``ulimit -f``) stopped the strategy file;
+    * any other signal -> killed by it; any other status -> the first lines of stderr."""
+    name = binary.name
+    lines = [ln.strip() for ln in stderr.splitlines() if ln.strip()]
+    oom = next((ln for ln in lines if "out of memory" in ln.lower()), None)
+    if timed_out is not None:
+        return BackendFailure(source, f"synthesis timed out after {timed_out:g} s (--timeout); {name} was stopped. "
+                          "Raise --timeout, or simplify the spec")
+    if oom is not None:
+        detail = oom.split("error:", 1)[1].strip() if "error:" in oom else oom
+        return BackendFailure(source, f"{name}: {detail}; {_MEMORY_HINT}")
+    if returncode < 0:
+        sig = _signal_name(-returncode)
+        if sig == "SIGXFSZ":
+            return BackendFailure(source, f"{name} was stopped by SIGXFSZ: the file-size limit ('ulimit -f') "
+                              "was reached while writing the strategy; nothing was kept")
+        if sig in ("SIGTERM", "SIGINT", "SIGHUP") and "bad_alloc" not in stderr:
+            return BackendFailure(source, f"{name} was killed by {sig}")
+        if sig in _MEMORY_SIGNALS or "bad_alloc" in stderr:
+            return BackendFailure(source, f"{name} ran out of memory or crashed (killed by {sig}); "
+                              f"{_MEMORY_HINT}; {_core_hint()}")
+        return BackendFailure(source, f"{name} crashed (killed by {sig}); {_core_hint()}")
+    if "bad_alloc" in stderr:
+        return BackendFailure(source, f"{name} ran out of memory (std::bad_alloc); {_MEMORY_HINT}")
+    shown = "; ".join(lines[:3]) or "no message"
+    return BackendFailure(source, f"{name} failed with exit status {returncode} and no verdict: {shown}")
+
+
 def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path | None,
-                progress: Progress, stage: str) -> tuple[str, str]:
+                progress: Progress, stage: str, *, timeout: float | None = None,
+                max_memory_mb: int | None = None, source: Path | None = None) -> tuple[str, str]:
     """Run the synthesizer; return (verdict, strategy text). The verdict is read from the
     ``RESULT:`` line on stderr (C1); the strategy from OUTPUT or, if absent, stdout.
     With ``output`` None the strategy is read from stdout (SLUGS's ``--counterStrategy``
-    takes no output file)."""
-    if output is not None and output.exists():
-        output.unlink()
+    takes no output file). The child writes OUTPUT under a temporary name that replaces OUTPUT
+    only after a verdict (``gaitkeeper.fileio``), so a killed run leaves no half strategy.
+
+    ``timeout``: seconds after which the child is stopped (SIGTERM, then SIGKILL) and the run
+    fails; ``max_memory_mb``: the child's address space is limited to it (``RLIMIT_AS``). The
+    child dies with us even when we are killed with SIGKILL (``gaitkeeper.interrupt``).
+    Every failure is a :class:`SynthError` from :func:`backend_failure`, located at ``source``
+    (the user's spec; default the slugsin)."""
+    source = source or slugsin
+    if output is None:
+        return _run_backend(binary, options, slugsin, None, progress, stage, timeout, max_memory_mb, source)
+    with fileio.replacing(output) as tmp:
+        verdict, text = _run_backend(binary, options, slugsin, tmp, progress, stage, timeout, max_memory_mb,
+                                     source)
+        if not tmp.exists():  # a backend that printed the strategy to stdout
+            fileio.write_text(tmp, text)
+    return verdict, text
+
+
+def _run_backend(binary, options, slugsin, output, progress, stage, timeout, max_memory_mb, source):
+    from gaitkeeper import interrupt
+
     cmd = [str(binary), *options, str(slugsin)] + ([str(output)] if output is not None else [])
     progress.start(stage)
+    limit = None if max_memory_mb is None else int(max_memory_mb) * (1 << 20)
     try:
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                errors="replace", preexec_fn=interrupt.child_preexec(limit))
     except OSError as exc:
         progress.finish()
         raise SynthError(f"cannot run {binary}: {exc.strerror or exc}") from None
@@ -156,34 +261,41 @@ def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path | 
                threading.Thread(target=pump, args=(proc.stderr, err_chunks), daemon=True)]
     for t in threads:
         t.start()
+    started = time.monotonic()
+    timed_out = None
     try:
         while proc.poll() is None:
-            time.sleep(0.2)
-    except KeyboardInterrupt:
-        proc.kill()
-        proc.wait()
+            if timeout is not None and time.monotonic() - started > timeout:
+                timed_out = timeout
+                interrupt.terminate(proc, grace=1.0)
+                break
+            time.sleep(0.05)
+    except BaseException:  # Ctrl-C, SIGTERM: the child goes with us
+        interrupt.terminate(proc, grace=0.3)
         progress.finish()
         raise
     for t in threads:
         t.join()
     progress.finish()
     stdout, stderr = "".join(out_chunks), "".join(err_chunks)
+    if timed_out is not None:
+        raise backend_failure(binary, source, proc.returncode, stderr, timed_out)
     if "Specification is unrealizable" in stderr or "Specification is unrealizable" in stdout:
         verdict = "unrealizable"
     elif "Specification is realizable" in stderr or "Specification is realizable" in stdout:
         verdict = "realizable"
     else:
-        lines = [ln for ln in stderr.splitlines() if ln.strip()] or [f"exit status {proc.returncode}, no verdict"]
-        raise SynthError(f"{binary.name} failed: " + "; ".join(lines[:3]))
+        raise backend_failure(binary, source, proc.returncode, stderr)
     if proc.returncode != 0:
-        raise SynthError(f"{binary.name} printed a verdict but exited with status {proc.returncode}")
+        raise BackendFailure(source, f"{binary.name} printed a verdict but exited with status {proc.returncode}")
     text = output.read_text(encoding="utf-8") if output is not None and output.is_file() else stdout
     return verdict, text
 
 
 def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     """``gaitkeeper synth SPEC [-o AUTOMATON] [--backend gaitkeeper|slugs] [--slugs PATH]
-    [--minimise] [--force] [--quiet]``. Exit 0 realizable, 3 unrealizable, 1 error, 2 usage."""
+    [--minimise] [--force] [--quiet] [--timeout S] [--max-memory MB]``. Exit 0 realizable,
+    3 unrealizable, 1 error (the backend's failures as one located line), 2 usage, 130 interrupted."""
     p = UsageParser(prog=prog, description="Compile, synthesize, decode and verify a strategy automaton.")
     p.add_argument("spec", help="the spec (.ltl, .structuredslugs or .slugsin)")
     p.add_argument("-o", "--output", help=f"the automaton to write (default automata/<stem>{EXTENSION})")
@@ -195,10 +307,28 @@ def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     p.add_argument("--build-dir", default="build", help="where intermediates go (default build/)")
     p.add_argument("--force", action="store_true", help="redo the work even if nothing changed")
     p.add_argument("--quiet", action="store_true", help="no progress messages")
+    p.add_argument("--timeout", type=float, metavar="S",
+                   help="stop the synthesizer after S seconds (an error, exit 1)")
+    p.add_argument("--max-memory", type=int, metavar="MB",
+                   help="bound the synthesizer's memory to MB megabytes (default $GAITKEEPER_MAX_MEMORY); "
+                        "running out is an error naming the BDD node count, exit 1")
     try:
         args = p.parse_args(argv)
     except SystemExit as exc:
         return int(exc.code or 0)
+    if args.timeout is not None and not args.timeout > 0:
+        print(f"{prog}: error: --timeout must be a positive number of seconds", file=sys.stderr)
+        return 2
+    if args.max_memory is None and os.environ.get("GAITKEEPER_MAX_MEMORY"):
+        value = os.environ["GAITKEEPER_MAX_MEMORY"]
+        if not value.isdigit():
+            print(f"{prog}: error: GAITKEEPER_MAX_MEMORY={value!r}: expected megabytes (a positive integer)",
+                  file=sys.stderr)
+            return 2
+        args.max_memory = int(value)
+    if args.max_memory is not None and args.max_memory < 1:
+        print(f"{prog}: error: --max-memory must be a positive number of megabytes", file=sys.stderr)
+        return 2
     try:
         require_input(args.spec, "spec file")
         return _synth(args, prog)
@@ -230,7 +360,94 @@ def _backend(args) -> tuple[Path, str]:
     return binary, f"{args.backend}:{_sha256_file(binary)}"
 
 
+def _entry_hash(entry: dict) -> str:
+    body = {k: v for k, v in entry.items() if k != "entry_sha256"}
+    return hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()
+
+
+def write_cache_entry(path: Path, entry: dict) -> None:
+    """Write the cache entry ``entry`` (JSON) with its own hash (``entry_sha256``), atomically."""
+    entry = dict(entry, entry_sha256=_entry_hash(entry))
+    fileio.write_text(path, json.dumps(entry, sort_keys=True, indent=2) + "\n")
+
+
+def read_cache_entry(path: Path, quiet: bool = False) -> dict | None:
+    """The cache entry at ``path``, or None when there is none or it is damaged (not JSON, or
+    its ``entry_sha256`` does not match its content): a damaged entry is reported on stderr
+    and recomputed, never trusted."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        return None
+    except (OSError, UnicodeDecodeError) as exc:
+        why = getattr(exc, "strerror", None) or str(exc)
+    else:
+        try:
+            entry = json.loads(text)
+        except ValueError as exc:
+            why = f"not JSON ({exc})"
+        else:
+            if isinstance(entry, dict) and entry.get("entry_sha256") == _entry_hash(entry):
+                return entry
+            why = "its hash does not match its content"
+    if not quiet:
+        print(f"{path}: warning: damaged cache entry ({why}); recomputing", file=sys.stderr)
+    return None
+
+
+class _SpecLock:
+    """An exclusive ``fcntl.flock`` on ``build/<stem>.lock`` for the whole run, so two
+    ``gaitkeeper synth`` of one spec (``make -j``, two CI jobs on one checkout) take turns: the
+    second waits, then finds the first one's result in the cache. Released by the kernel when
+    the process ends, however it ends."""
+
+    def __init__(self, path: Path, spec: Path, quiet: bool):
+        self.path, self.spec, self.quiet, self.fd = path, spec, quiet, None
+
+    def __enter__(self):
+        import fcntl
+
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            if not self.quiet:
+                print(f"  waiting for another gaitkeeper synth of {self.spec} (lock {self.path}) ...",
+                      file=sys.stderr, flush=True)
+            fcntl.flock(self.fd, fcntl.LOCK_EX)
+        return self
+
+    def __exit__(self, *exc):
+        os.close(self.fd)  # closing the descriptor releases the lock
+        return False
+
+
 def _synth(args, prog: str) -> int:
+    spec_path = Path(args.spec)
+    with _SpecLock(Path(args.build_dir) / f"{spec_path.stem}.lock", spec_path, args.quiet):
+        return _synth_locked(args, prog)
+
+
+def _max_memory_option(binary: Path, backend: str, mb: int | None) -> tuple[list[str], int | None]:
+    """How to bound the backend's memory to ``mb`` MB: our slugs' own ``--max-memory MB`` (it
+    bounds the BDD node table and reports the node count when it is reached) when the binary
+    has it, else an address-space limit on the child (a real SLUGS then dies of a failed
+    allocation, reported as out of memory or a crash). Returns (options, RLIMIT_AS in MB)."""
+    if mb is None:
+        return [], None
+    if backend == "gaitkeeper":
+        try:
+            helptext = subprocess.run([str(binary), "--help"], capture_output=True, text=True, timeout=10,
+                                      errors="replace")
+            if "--max-memory" in helptext.stdout + helptext.stderr:
+                return ["--max-memory", str(mb)], None
+        except (OSError, subprocess.TimeoutExpired):
+            pass
+    return [], mb
+
+
+def _synth_locked(args, prog: str) -> int:
     progress = Progress(not args.quiet)
     spec_path = Path(args.spec)
     stem = spec_path.stem
@@ -243,36 +460,36 @@ def _synth(args, prog: str) -> int:
     _write_if_changed(slugsin_path, spec.slugsin_text)
     _write_if_changed(build / f"{stem}.symbols.json", _symbols_json(spec))
     binary, backend_id = _backend(args)
+    memory_options, rlimit_mb = _max_memory_option(binary, args.backend, args.max_memory)
+    limits = {"timeout": args.timeout, "max_memory_mb": rlimit_mb, "source": spec_path}
 
     key = hashlib.sha256(json.dumps([spec.sha256, backend_id, bool(args.minimise), _tools_hash()])
                          .encode()).hexdigest()
     stamp_path = build / f"{stem}.synth.json"
     counter_path = build / f"{stem}.counterstrategy.txt"
     summary_path = build / f"{stem}.counterplay.txt"
-    if not args.force and stamp_path.is_file():
-        try:
-            stamp = json.loads(stamp_path.read_text(encoding="utf-8"))
-        except ValueError:
-            stamp = {}
-        if stamp.get("key") == key:
-            done = Path(stamp.get("automaton", out_path))
-            if stamp.get("verdict") == "realizable" and done.is_file() \
-                    and _sha256_file(done) == stamp.get("automaton_sha256"):
-                if done != out_path:  # the same automaton, asked for at another place
-                    _write_if_changed(out_path, done.read_text(encoding="utf-8"))
-                print(f"{spec_path}: realizable (up to date): {out_path}, {stamp['summary']}")
-                return 0
-            if stamp.get("verdict") == "unrealizable" and counter_path.is_file() and summary_path.is_file():
-                print(f"{spec_path}: unrealizable (up to date); {summary_path.read_text(encoding='utf-8')}", end="")
-                return EXIT_UNREALIZABLE
+    stamp = None if args.force else read_cache_entry(stamp_path)
+    if stamp is not None and stamp.get("key") == key:
+        done = Path(stamp.get("automaton", out_path))
+        if stamp.get("verdict") == "realizable" and done.is_file() \
+                and _sha256_file(done) == stamp.get("automaton_sha256"):
+            if done != out_path:  # the same automaton, asked for at another place
+                _write_if_changed(out_path, done.read_text(encoding="utf-8"))
+            print(f"{spec_path}: realizable (up to date): {out_path}, {stamp['summary']}")
+            return 0
+        if stamp.get("verdict") == "unrealizable" and counter_path.is_file() and summary_path.is_file() \
+                and _sha256_file(counter_path) == stamp.get("counterstrategy_sha256") \
+                and _sha256_file(summary_path) == stamp.get("counterplay_sha256"):
+            print(f"{spec_path}: unrealizable (up to date); {summary_path.read_text(encoding='utf-8')}", end="")
+            return EXIT_UNREALIZABLE
 
     strategy_path = build / f"{stem}.strategy.json"
-    verdict, text = run_backend(binary, ["--explicitStrategy", "--jsonOutput"], slugsin_path, strategy_path,
-                                progress, f"synthesizing with {binary}")
+    verdict, text = run_backend(binary, ["--explicitStrategy", "--jsonOutput", *memory_options], slugsin_path,
+                                strategy_path, progress, f"synthesizing with {binary}", **limits)
     if verdict == "unrealizable":
         counter_raw = build / f"{stem}.counterstrategy.raw"
-        _, ctext = run_backend(binary, ["--counterStrategy"], slugsin_path, None, progress,
-                               "computing the counterstrategy")
+        _, ctext = run_backend(binary, ["--counterStrategy", *memory_options], slugsin_path, None, progress,
+                               "computing the counterstrategy", **limits)
         fileio.write_text(counter_raw, ctext)
         try:
             cstates = parse_counterstrategy(ctext, spec.variables)
@@ -285,7 +502,9 @@ def _synth(args, prog: str) -> int:
             about = f"the environment wins; {rendered.strip()}\n"
         _write_if_changed(counter_path, rendered + "\n")
         _write_if_changed(summary_path, about)
-        fileio.write_text(stamp_path, json.dumps({"key": key, "verdict": verdict}, sort_keys=True, indent=2) + "\n")
+        write_cache_entry(stamp_path, {"key": key, "verdict": verdict,
+                                       "counterstrategy_sha256": _sha256_file(counter_path),
+                                       "counterplay_sha256": _sha256_file(summary_path)})
         print(f"{spec_path}: unrealizable; {about}", end="")
         return EXIT_UNREALIZABLE
 
@@ -312,8 +531,7 @@ def _synth(args, prog: str) -> int:
     summary = f"{sizes}; verified in {report.seconds:.2f} s"
     if not aut.initial:  # realizable only because the environment cannot start (docs/slugs.md)
         summary += "; no initial state: the environment's initial condition is unsatisfiable"
-    fileio.write_text(stamp_path, json.dumps({"key": key, "verdict": verdict, "automaton": str(out_path),
-                                              "automaton_sha256": _sha256_file(out_path), "summary": summary},
-                                             sort_keys=True, indent=2) + "\n")
+    write_cache_entry(stamp_path, {"key": key, "verdict": verdict, "automaton": str(out_path),
+                                   "automaton_sha256": _sha256_file(out_path), "summary": summary})
     print(f"{spec_path}: realizable: {out_path}, {summary}")
     return 0

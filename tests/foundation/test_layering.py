@@ -13,8 +13,8 @@ import networkx as nx
 
 REPO = Path(__file__).resolve().parents[2]
 PACKAGES = ("gaitkeeper", "compiler", "synthesis", "psp", "sim")
-#: Which of our packages each package may import; ``gaitkeeper.errors`` and ``gaitkeeper.fileio``
-#: are leaf modules everyone may use.
+#: Which of our packages each package may import; ``gaitkeeper.errors``, ``gaitkeeper.fileio`` and
+#: ``gaitkeeper.interrupt`` are leaf modules everyone may use.
 ALLOWED = {
     "compiler": set(),
     "synthesis": {"compiler"},
@@ -22,7 +22,7 @@ ALLOWED = {
     "sim": {"compiler", "synthesis", "psp"},
     "gaitkeeper": set(PACKAGES),
 }
-LEAVES = {"gaitkeeper.errors", "gaitkeeper.fileio"}
+LEAVES = {"gaitkeeper.errors", "gaitkeeper.fileio", "gaitkeeper.interrupt"}
 
 
 def _imports(path: Path) -> set[str]:

@@ -1,0 +1,116 @@
+"""Signals and child processes: a stopped run stops everything it started.
+
+The contract (README, "Exit statuses"; docs/bench.md, "Fault injection"):
+
+* SIGINT and SIGTERM both end a subcommand within a second: :func:`install` turns SIGTERM into
+  the ``KeyboardInterrupt`` Python already raises for SIGINT, so one code path (``finally``
+  blocks, :func:`gaitkeeper.fileio.replacing` removing its temporary file) cleans up after
+  both, and the dispatcher prints ``interrupted`` and exits 130.
+* Children die with their parent, even when the parent is killed with SIGKILL and runs no
+  cleanup at all: :func:`die_with_parent` asks the kernel (Linux ``prctl(PR_SET_PDEATHSIG)``)
+  to send the child SIGKILL when the process that started it ends. The synthesizer child and
+  every pool worker install it, so no orphan keeps a core busy.
+* Pool workers ignore SIGINT (a Ctrl-C reaches the whole foreground process group): the
+  parent alone decides, and :func:`stop_pool` terminates them. Without that, every worker
+  would print its own ``KeyboardInterrupt`` traceback.
+
+Like ``gaitkeeper.errors``, this module imports nothing of ours; every package may use it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import os
+import resource
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+_PR_SET_PDEATHSIG = 1
+
+
+def _raise_interrupt(signum, frame):  # noqa: ARG001 - the signal module's signature
+    raise KeyboardInterrupt(signal.Signals(signum).name)
+
+
+def install() -> None:
+    """In the main thread: SIGTERM raises ``KeyboardInterrupt`` like SIGINT does (SIGINT keeps
+    Python's own handler, or is restored to it when a parent left it ignored)."""
+    if threading.current_thread() is not threading.main_thread():
+        return
+    signal.signal(signal.SIGTERM, _raise_interrupt)
+    if signal.getsignal(signal.SIGINT) in (signal.SIG_IGN, signal.SIG_DFL):
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+def die_with_parent(sig: int = signal.SIGKILL) -> None:
+    """Ask the kernel to send ``sig`` to this process when its parent ends (Linux only; a
+    no-op elsewhere). When the parent is already gone, exit at once."""
+    if not sys.platform.startswith("linux"):
+        return
+    parent = os.getppid()
+    with contextlib.suppress(OSError, AttributeError):
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, int(sig), 0, 0, 0)
+    if os.getppid() != parent or parent == 1:  # it died before prctl took effect
+        os._exit(1)
+
+
+def child_preexec(max_memory_bytes: int | None = None):
+    """A ``preexec_fn`` for ``subprocess.Popen``: the child dies with its parent and, when
+    ``max_memory_bytes`` is given, its address space is limited to it (``RLIMIT_AS``, what
+    ``ulimit -v`` sets), so an allocation beyond it fails inside the child."""
+
+    def preexec():
+        if sys.platform.startswith("linux"):
+            with contextlib.suppress(OSError, AttributeError):
+                ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+        if max_memory_bytes is not None:
+            soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+            limit = max_memory_bytes if hard == resource.RLIM_INFINITY else min(max_memory_bytes, hard)
+            resource.setrlimit(resource.RLIMIT_AS, (limit, hard))
+
+    return preexec
+
+
+def worker_init() -> None:
+    """Initializer of pool workers: ignore SIGINT (the parent stops the pool), keep SIGTERM's
+    default action (so :func:`stop_pool` ends the worker at once), die with the parent."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    die_with_parent()
+
+
+def terminate(proc: subprocess.Popen, grace: float = 0.5) -> None:
+    """SIGTERM ``proc``, then SIGKILL it if it has not ended after ``grace`` seconds; reap it."""
+    if proc.poll() is not None:
+        return
+    with contextlib.suppress(ProcessLookupError):
+        proc.terminate()
+    try:
+        proc.wait(timeout=grace)
+    except subprocess.TimeoutExpired:
+        with contextlib.suppress(ProcessLookupError):
+            proc.kill()
+        proc.wait()
+
+
+def stop_pool(pool, grace: float = 0.5) -> None:
+    """Stop a ``concurrent.futures.ProcessPoolExecutor`` now: cancel what has not started,
+    SIGTERM every worker (SIGKILL after ``grace`` s) and reap them. Safe to call twice."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    for p in processes:
+        with contextlib.suppress(Exception):
+            p.terminate()
+    deadline = time.monotonic() + grace
+    for p in processes:
+        with contextlib.suppress(Exception):
+            p.join(max(0.0, deadline - time.monotonic()))
+            if p.is_alive():
+                p.kill()
+                p.join(1.0)
+    with contextlib.suppress(Exception):
+        pool.shutdown(wait=False, cancel_futures=True)
