@@ -84,6 +84,21 @@ def worker_init() -> None:
     die_with_parent()
 
 
+@contextlib.contextmanager
+def children_ignore_sigint():
+    """While the block runs SIGINT is ignored, so processes *started* in it (spawned pool
+    workers, which import for seconds before their initializer runs) inherit SIG_IGN across
+    ``exec`` and a Ctrl-C cannot print a traceback from inside their imports. Keep the block
+    short: a SIGINT arriving during it is lost (the workers are started in milliseconds)."""
+    in_main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if in_main else None
+    try:
+        yield
+    finally:
+        if in_main:
+            signal.signal(signal.SIGINT, previous)
+
+
 def terminate(proc: subprocess.Popen, grace: float = 0.5) -> None:
     """SIGTERM ``proc``, then SIGKILL it if it has not ended after ``grace`` seconds; reap it."""
     if proc.poll() is not None:
@@ -99,8 +114,10 @@ def terminate(proc: subprocess.Popen, grace: float = 0.5) -> None:
 
 
 def stop_pool(pool, grace: float = 0.5) -> None:
-    """Stop a ``concurrent.futures.ProcessPoolExecutor`` now: cancel what has not started,
-    SIGTERM every worker (SIGKILL after ``grace`` s) and reap them. Safe to call twice."""
+    """Stop a ``concurrent.futures.ProcessPoolExecutor`` now: SIGTERM every worker (SIGKILL
+    after ``grace`` s), reap them, and let the pool's manager thread see the broken pool and
+    fail what had not run (futures are not cancelled first: CPython 3.11's manager thread
+    then raises InvalidStateError on them). Safe to call twice."""
     processes = list((getattr(pool, "_processes", None) or {}).values())
     for p in processes:
         with contextlib.suppress(Exception):
@@ -113,4 +130,4 @@ def stop_pool(pool, grace: float = 0.5) -> None:
                 p.kill()
                 p.join(1.0)
     with contextlib.suppress(Exception):
-        pool.shutdown(wait=False, cancel_futures=True)
+        pool.shutdown(wait=True)

@@ -13,7 +13,7 @@ import os
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from typing import Callable
-from gaitkeeper import fileio
+from gaitkeeper import fileio, interrupt
 
 REQUIRED_KEYS = ("collisions", "violations", "assumption_breaks", "goal_visits")
 
@@ -64,12 +64,18 @@ def run_campaign(episode: Callable[[int], dict], seeds: list[int], workers: int 
                 if bar:
                     bar.update(1)
         else:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
+            # workers ignore Ctrl-C and die with this process; an interrupt terminates them
+            pool = ProcessPoolExecutor(max_workers=workers, initializer=interrupt.worker_init)
+            try:
                 chunk = max(1, len(seeds) // (workers * 8))
                 for r in pool.map(episode, seeds, chunksize=chunk):
                     results.append(r)
                     if bar:
                         bar.update(1)
+            except BaseException:
+                interrupt.stop_pool(pool)
+                raise
+            pool.shutdown()
     finally:
         if bar:
             bar.close()

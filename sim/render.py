@@ -13,15 +13,13 @@ Figures: matplotlib (Agg), PNG without the software-version metadata.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
-import multiprocessing as mp
 import os
 import subprocess
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
 from functools import lru_cache
 from pathlib import Path
 from typing import Callable
@@ -29,7 +27,8 @@ from typing import Callable
 import numpy as np
 
 from sim.plan import LEFT, CoarseState, MotionPlan, Terrain, plan_to_dict, terrain_to_dict
-from gaitkeeper import fileio
+from gaitkeeper import fileio, interrupt
+from sim.workers import WorkerPool, ordered
 
 VIDEO_NAME = "cassie.mp4"
 TOPDOWN_NAME = "topdown.png"
@@ -96,6 +95,7 @@ def camera_track(com: np.ndarray, yaw: np.ndarray, fps: float, smooth_seconds: f
 
 
 def _worker_init(terrain_dict, cassie_xml, size, backend, shadows=False):
+    interrupt.worker_init()  # ignore Ctrl-C (the parent stops the pool), die with the parent
     os.environ["MUJOCO_GL"] = backend
     os.environ["PYOPENGL_PLATFORM"] = backend
     import mujoco
@@ -225,31 +225,36 @@ def render_video(world, anim, path: Path, *, width: int = 640, height: int = 480
         start = time.perf_counter()
         done = 0
         init = (terrain_to_dict(world.terrain), str(world.cassie_xml), (width, height), backend, shadows)
-        ctx = mp.get_context("spawn")
         # spawned children read MUJOCO_GL when they first import mujoco, which may happen before
         # _worker_init runs (when they re-import the parent's main module), so set it in the
         # environment they inherit
         saved = {k: os.environ.get(k) for k in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
         os.environ["MUJOCO_GL"] = os.environ["PYOPENGL_PLATFORM"] = backend
-        # ProcessPoolExecutor (not multiprocessing.Pool): a worker that dies raises
-        # BrokenProcessPool here instead of being respawned forever.
-        with ProcessPoolExecutor(max(1, workers), mp_context=ctx, initializer=_worker_init, initargs=init) as pool:
-            try:
-                for images in pool.map(_render_chunk, jobs):
+        # sim.workers (not a ProcessPoolExecutor): a worker that dies is an error here, and an
+        # interrupt kills the workers at once (they ignore SIGINT and die with this process,
+        # see gaitkeeper.interrupt) and ffmpeg too; fileio removes the half video.
+        try:
+            with WorkerPool(_render_chunk, workers, context="spawn", initializer=_worker_init,
+                            initargs=init) as pool:
+                for images in ordered(pool.run([[job] for job in jobs]), [1] * len(jobs)):
                     for img in images:
                         writer.send(img)
                     done += len(images)
                     if progress is not None:
                         progress(done, frames)
-            except BrokenProcessPool as exc:
-                writer.close()
-                raise RuntimeError(f"a rendering process died ({exc})") from None
-            finally:
-                for k, v in saved.items():
-                    if v is None:
-                        os.environ.pop(k, None)
-                    else:
-                        os.environ[k] = v
+        except RuntimeError as exc:
+            writer.close()
+            raise RuntimeError(f"rendering failed: {exc}") from None
+        except BaseException:
+            with contextlib.suppress(BaseException):
+                writer.throw(KeyboardInterrupt())  # imageio-ffmpeg kills ffmpeg without waiting
+            raise
+        finally:
+            for k, v in saved.items():
+                if v is None:
+                    os.environ.pop(k, None)
+                else:
+                    os.environ[k] = v
         writer.close()
     seconds = time.perf_counter() - start
     return {"path": str(path), "frames": frames, "fps": fps, "speedup": speedup, "backend": backend,
