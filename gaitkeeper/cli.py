@@ -96,6 +96,10 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_INTERRUPTED
     except BrokenPipeError:
         return 0
+    except MemoryError:  # gaitkeeper itself (not a child) ran out: one line, not "internal error"
+        print(f"gaitkeeper {name}: error: out of memory in gaitkeeper itself (Python); give it more memory "
+              "(raise 'ulimit -v', close other jobs)", file=sys.stderr)
+        return 1
     except Exception as exc:  # noqa: BLE001 - last line of defence: never a traceback
         if os.environ.get("GAITKEEPER_DEBUG"):
             raise
