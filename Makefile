@@ -59,7 +59,7 @@ $(STAMP): pyproject.toml
 	  || { echo "setup: Python >= 3.11 is required ($(PYTHON) is $$($(PYTHON) --version 2>&1))" >&2; exit 1; }
 	@test -x $(PY) || { echo "setup: creating $(VENV)"; $(PYTHON) -m venv $(VENV); }
 	@echo "setup: installing gaitkeeper and its Python dependencies into $(VENV)"
-	@$(PY) -m pip install -q --disable-pip-version-check -e '.[dev]' > $(VENV)/pip.log 2>&1 \
+	@$(PY) -m pip install -q --disable-pip-version-check -e '.[dev,cluster]' > $(VENV)/pip.log 2>&1 \
 	  || { cat $(VENV)/pip.log >&2; echo "setup: pip install failed (log above, also in $(VENV)/pip.log)" >&2; exit 1; }
 	@touch $@
 

@@ -1,9 +1,13 @@
-"""Many seeded episodes, on both cores, with a progress bar and a JSON summary (docs/sim.md).
+"""Many seeded episodes, on both cores or a Ray cluster, with a progress bar, a results file
+that survives a kill, and a JSON summary (docs/sim.md).
 
-``run_campaign`` maps an episode function over seeds with a process pool. Each episode
-returns a JSON-able dict with at least ``collisions``, ``violations``, ``assumption_breaks``
-(counts) and ``goal_visits`` (a dict goal -> count); the summary adds the totals and the last
-line printed is ``episodes=N collisions=C violations=V assumption_breaks=A min_goal_visits=G``.
+``run_campaign`` maps an episode function over seeds with a process pool; ``run_recorded``
+does it through an executor (``sim/executors.py``: local processes or Ray), appending each
+finished episode to the results file (``sim/results.py``) and skipping seeds a resumed file
+already has. Each episode returns a JSON-able dict with at least ``collisions``,
+``violations``, ``assumption_breaks`` (counts) and ``goal_visits`` (a dict goal -> count); an
+episode that raised is ``{"seed", "error"}``. The summary adds the totals and the last line
+printed is ``episodes=N collisions=C violations=V assumption_breaks=A min_goal_visits=G errors=E``.
 """
 
 from __future__ import annotations
@@ -11,15 +15,17 @@ from __future__ import annotations
 import json
 import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from typing import Callable
-from gaitkeeper import fileio, interrupt
+from gaitkeeper import fileio
 
 REQUIRED_KEYS = ("collisions", "violations", "assumption_breaks", "goal_visits")
 
 
 def summarise(episodes: list[dict]) -> dict:
-    """Totals over episode dicts (see the module docstring)."""
+    """Totals over episode dicts (see the module docstring); episodes that raised count in
+    ``errors`` (and ``episodes``) and nowhere else."""
+    failed = [e for e in episodes if e.get("error")]
+    episodes_all, episodes = episodes, [e for e in episodes if not e.get("error")]
     for i, e in enumerate(episodes):
         missing = [k for k in REQUIRED_KEYS if k not in e]
         if missing:
@@ -29,7 +35,8 @@ def summarise(episodes: list[dict]) -> dict:
     distances = [e["min_obstacle_distance"] for e in episodes if "min_obstacle_distance" in e]
     return {
         "min_obstacle_distance": min(distances) if distances else None,
-        "episodes": len(episodes),
+        "episodes": len(episodes_all),
+        "errors": len(failed),
         "collisions": sum(e["collisions"] for e in episodes),
         "violations": sum(e["violations"] for e in episodes),
         "assumption_breaks": sum(e["assumption_breaks"] for e in episodes),
@@ -42,44 +49,71 @@ def summary_line(summary: dict) -> str:
     """The campaign's last stdout line."""
     return (f"episodes={summary['episodes']} collisions={summary['collisions']} "
             f"violations={summary['violations']} assumption_breaks={summary['assumption_breaks']} "
-            f"min_goal_visits={summary['min_goal_visits']}")
+            f"min_goal_visits={summary['min_goal_visits']} errors={summary.get('errors', 0)}")
 
 
 def run_campaign(episode: Callable[[int], dict], seeds: list[int], workers: int | None = None,
                  progress: bool = True) -> list[dict]:
     """``[episode(seed) for seed in seeds]``, in seed order, on ``workers`` processes (default:
-    the CPU count), with a progress bar on stderr. ``episode`` must be picklable (a module-level
-    function or a functools.partial of one)."""
+    the CPU count), with a progress bar on stderr; an episode that raised is
+    ``{"seed": seed, "error": "Type: message"}``. ``episode`` must be picklable (a module-level
+    function or a functools.partial of one). Workers ignore Ctrl-C and die with this process;
+    an interrupt stops them at once (``sim.workers``)."""
+    from sim.executors import run_local
+
     workers = workers or os.cpu_count() or 1
-    results: list[dict] = []
+    found: dict[int, dict] = {}
     bar = None
     if progress:
         from tqdm import tqdm
 
         bar = tqdm(total=len(seeds), unit="episode", file=sys.stderr, dynamic_ncols=True)
     try:
-        if workers == 1:
-            for s in seeds:
-                results.append(episode(s))
-                if bar:
-                    bar.update(1)
-        else:
-            # workers ignore Ctrl-C and die with this process; an interrupt terminates them
-            pool = ProcessPoolExecutor(max_workers=workers, initializer=interrupt.worker_init)
-            try:
-                chunk = max(1, len(seeds) // (workers * 8))
-                for r in pool.map(episode, seeds, chunksize=chunk):
-                    results.append(r)
-                    if bar:
-                        bar.update(1)
-            except BaseException:
-                interrupt.stop_pool(pool)
-                raise
-            pool.shutdown()
+        for seed, metrics, error, _wall in run_local(episode, list(seeds), workers):
+            found[seed] = {"seed": seed, "error": error} if error else metrics
+            if bar:
+                bar.update(1)
     finally:
         if bar:
             bar.close()
-    return results
+    return [found[s] for s in seeds]
+
+
+def run_recorded(episode: Callable[[int], dict], seeds: list[int], results, *, executor: str = "local",
+                 workers: int = 1, address: str | None = None, spec_hashes: dict | None = None,
+                 progress: bool = True, batch: int | None = None) -> list[dict]:
+    """Run the seeds of ``seeds`` that the :class:`sim.results.ResultsFile` ``results`` does
+    not have yet on ``executor`` (``local`` or ``ray``), appending each outcome to it the moment
+    it arrives; return the episode dicts of all of ``seeds`` in seed order, read back as the
+    file holds them (so a resumed campaign summarises exactly like an uninterrupted one).
+    A tqdm bar with the ETA counts the episodes (those already in the file included)."""
+    from sim.executors import run_local, run_ray
+    from sim.results import make_record
+
+    todo = [s for s in seeds if s not in results.done]
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(seeds), initial=len(seeds) - len(todo), unit="episode", file=sys.stderr,
+                   dynamic_ncols=True, desc=executor)
+    try:
+        if executor == "ray":
+            outcomes = run_ray(episode, todo, workers, address=address, batch=batch)
+        else:
+            outcomes = run_local(episode, todo, workers)
+        for seed, metrics, error, wall in outcomes:
+            results.append(make_record(seed, results.config, spec_hashes or {}, metrics, error, wall))
+            if bar:
+                bar.update(1)
+    finally:
+        if bar:
+            bar.close()
+    out = []
+    for s in seeds:
+        rec = results.done[s]
+        out.append({"seed": s, "error": rec["error"]} if rec.get("error") else rec["metrics"])
+    return out
 
 
 def write_summary(path, episodes: list[dict], summary: dict, config: dict) -> None:

@@ -62,6 +62,7 @@ def _errors(fn):
     @functools.wraps(fn)
     def wrapper(argv, prog):
         from compiler.diagnostics import SpecError
+        from gaitkeeper.errors import GaitkeeperError
         from sim.automata_io import AutomatonUnavailable
         from sim.mission import MissionError
 
@@ -75,6 +76,9 @@ def _errors(fn):
         except (MissionError, AutomatonUnavailable) as exc:
             print(f"{prog}: error: {exc}", file=sys.stderr)
             return 1
+        except GaitkeeperError as exc:  # usage (campaign options), results file, output files
+            print(exc.render(prog), file=sys.stderr)
+            return exc.exit_status
         except OSError as exc:
             print(f"{prog}: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
             return 1
@@ -84,9 +88,11 @@ def _errors(fn):
 
 @_errors
 def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
-    """``gaitkeeper campaign --episodes N --obstacle adversarial``: N seeded episodes on all cores."""
-    from sim.campaign import run_campaign, summarise, summary_line, write_summary
-    from sim.episode import run_episode
+    """``gaitkeeper campaign --episodes N --obstacle adversarial [--executor local|ray]``: N seeded
+    episodes on all cores or a Ray cluster; each one appended to ``--results`` as it finishes."""
+    from sim.campaign import run_recorded, summarise, summary_line, write_summary
+    from sim.campaign_setup import (add_campaign_options, campaign_config, check_options, episode_function,
+                                    open_results)
 
     p = _Parser(prog=prog, description="Run many seeded episodes and summarise collisions, "
                                         "safety-criterion violations, assumption breaks and goal visits.")
@@ -98,23 +104,29 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
     p.add_argument("--out", default="build/campaign/summary.json", help="the JSON summary to write")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_campaign_options(p)
     args = p.parse_args(argv)
     if args.episodes < 1 or args.steps < 1:
         p.error("--episodes and --steps must be positive")
-    nav_path, _, action, _ = _prepare(args)
-    episode = functools.partial(run_episode, spec=args.spec, automaton=nav_path, obstacle=args.obstacle,
-                                steps=args.steps, action_spec=action)
+    check_options(args)
+    nav_path, nav, action, action_automaton = _prepare(args)
+    config, spec_hashes = campaign_config(args, nav, action, action_automaton)
+    episode = episode_function(args, nav_path, action)
     seeds = list(range(args.seed, args.seed + args.episodes))
-    episodes = run_campaign(episode, seeds, workers=args.workers, progress=not args.no_progress)
+    with open_results(args, config) as results:
+        episodes = run_recorded(episode, seeds, results, executor=args.executor, workers=args.workers,
+                                address=args.address, spec_hashes=spec_hashes, progress=not args.no_progress,
+                                batch=args.batch)
     summary = summarise(episodes)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    config = {"spec": args.spec, "action_spec": action, "obstacle": args.obstacle, "episodes": args.episodes,
-              "steps": args.steps, "first_seed": args.seed}
-    write_summary(out, episodes, summary, config)
-    print(f"wrote {out}")
+    write_summary(out, episodes, summary, {**config, "episodes": args.episodes, "first_seed": args.seed})
+    print(f"wrote {out}; results: {args.results}")
+    for e in episodes:
+        if e.get("error"):
+            print(f"{prog}: episode {e['seed']} failed: {e['error']}", file=sys.stderr)
     print(summary_line(summary))
-    failed = summary["collisions"] or summary["violations"] or summary["assumption_breaks"]
+    failed = summary["collisions"] or summary["violations"] or summary["assumption_breaks"] or summary["errors"]
     return 1 if failed else 0
 
 

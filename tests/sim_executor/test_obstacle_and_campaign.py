@@ -51,7 +51,7 @@ def test_campaign_runs_in_seed_order_and_totals(tmp_path):
     assert [e["seed"] for e in episodes] == list(range(6))
     summary = summarise(episodes)
     assert summary["collisions"] == 3 and summary["min_goal_visits"] == 2
-    assert summary_line(summary) == "episodes=6 collisions=3 violations=0 assumption_breaks=0 min_goal_visits=2"
+    assert summary_line(summary) == "episodes=6 collisions=3 violations=0 assumption_breaks=0 min_goal_visits=2 errors=0"
     out = tmp_path / "c.json"
     write_summary(out, episodes, summary, {"episodes": 6})
     assert json.loads(out.read_text())["summary"]["episodes"] == 6

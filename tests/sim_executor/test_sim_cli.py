@@ -25,7 +25,7 @@ def test_campaign_prints_totals_last_and_writes_the_summary(tmp_path):
     assert [e["seed"] for e in summary["episodes"]] == list(range(6))
     s = summary["summary"]
     assert last == (f"episodes=6 collisions={s['collisions']} violations={s['violations']} "
-                    f"assumption_breaks={s['assumption_breaks']} min_goal_visits={s['min_goal_visits']}")
+                    f"assumption_breaks={s['assumption_breaks']} min_goal_visits={s['min_goal_visits']} errors=0")
     assert s["collisions"] == 0 and s["min_goal_visits"] >= 1
     assert (tmp_path / "automata" / "tiny_nav.gka").is_file()
 

@@ -1,0 +1,102 @@
+"""The campaign's options beyond the episode itself: executor, results file, resume, physics.
+
+Kept apart from ``sim/cli.py`` so the command's episode options (obstacle policies, patience,
+missions) and these options grow independently. ``gaitkeeper campaign`` calls, in order:
+:func:`add_campaign_options` (argparse), :func:`check_options` (before any work),
+:func:`campaign_config` (what the results of a seed depend on), :func:`episode_function` and
+:func:`open_results` (docs/sim.md, "Campaigns on a cluster" and "Results that survive").
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+from pathlib import Path
+
+from gaitkeeper.errors import UsageError
+from sim.results import DEFAULT_RESULTS, ResultsFile, check_resume_flags
+
+#: Options that say how or where a campaign runs, not what an episode does: they are left out
+#: of the configuration hash, so a campaign may be resumed with other workers or on a cluster.
+NOT_CONFIG = {"episodes", "seed", "workers", "out", "no_progress", "executor", "address", "results", "resume",
+              "batch"}
+
+#: The module and function of physics episodes (the MuJoCo physics controller): until it
+#: exists, ``--physics`` is refused. It takes the arguments of ``sim.episode.run_episode``.
+PHYSICS_EPISODE = ("sim.physics_episode", "run_physics_episode")
+
+
+def add_campaign_options(p) -> None:
+    p.add_argument("--executor", choices=("local", "ray"), default="local",
+                   help="local processes (default) or Ray tasks ('pip install gaitkeeper[cluster]')")
+    p.add_argument("--address", metavar="ADDR",
+                   help="with --executor ray: join this cluster ('auto', 'ray://host:port'); "
+                        "default: start a local one")
+    p.add_argument("--results", default=DEFAULT_RESULTS, metavar="FILE.jsonl",
+                   help=f"append each finished episode as one JSON line (default {DEFAULT_RESULTS})")
+    p.add_argument("--resume", action="store_true",
+                   help="skip the seeds already in --results (refused when the configuration changed)")
+    p.add_argument("--batch", type=int, metavar="K",
+                   help="with --executor ray: seeds per Ray task (default: about 8 tasks per CPU)")
+    p.add_argument("--physics", action="store_true",
+                   help="episodes under MuJoCo physics (refused until the physics controller is installed)")
+
+
+def physics_episode():
+    """The physics episode function, or None while it does not exist."""
+    import importlib
+
+    module, name = PHYSICS_EPISODE
+    try:
+        return getattr(importlib.import_module(module), name, None)
+    except ModuleNotFoundError as exc:
+        if exc.name == module:
+            return None
+        raise
+
+
+def check_options(args) -> None:
+    """Refuse, before any work, what cannot run: ``--physics`` without the physics episodes,
+    ``--executor ray`` without Ray, ``--address`` without Ray, ``--resume`` without a file."""
+    if args.physics and physics_episode() is None:
+        raise UsageError("--physics: physics episodes are not available yet (the MuJoCo physics controller "
+                         f"is not installed: no {PHYSICS_EPISODE[0]}.{PHYSICS_EPISODE[1]}); run kinematic "
+                         "episodes without --physics")
+    if args.address and args.executor != "ray":
+        raise UsageError("--address needs --executor ray")
+    if args.batch is not None and args.batch < 1:
+        raise UsageError("--batch must be positive")
+    if args.executor == "ray":
+        from sim.executors import ray_available
+
+        if not ray_available():
+            raise UsageError("--executor ray: Ray is not installed; install it with "
+                             "\"pip install 'gaitkeeper[cluster]'\" (make setup does)")
+    check_resume_flags(args.resume, args.results)
+
+
+def campaign_config(args, nav, action, action_automaton) -> tuple[dict, dict]:
+    """(configuration, spec hashes). The configuration is every option an episode's result
+    depends on (all but :data:`NOT_CONFIG`) and the hashes of the compiled specs the automata
+    were synthesized from, so an edited spec is a changed configuration too."""
+    spec_hashes = {"spec": nav.slugsin_sha256,
+                   "action_spec": None if action_automaton is None else action_automaton.slugsin_sha256}
+    config = {k: v for k, v in sorted(vars(args).items()) if k not in NOT_CONFIG}
+    config["action_spec"] = action
+    config["spec_hashes"] = spec_hashes
+    return config, spec_hashes
+
+
+def episode_function(args, nav_path: str, action: str | None):
+    """The picklable ``seed -> dict`` of this campaign. Paths are made absolute, so the episode
+    reads the same files whatever the worker's current folder (Ray workers run elsewhere)."""
+    from sim.episode import run_episode
+
+    fn = physics_episode() if args.physics else run_episode
+    absolute = lambda p: None if p is None else os.path.abspath(p)  # noqa: E731
+    return functools.partial(fn, spec=absolute(args.spec), automaton=absolute(nav_path), obstacle=args.obstacle,
+                             steps=args.steps, action_spec=absolute(action))
+
+
+def open_results(args, config: dict) -> ResultsFile:
+    return ResultsFile(Path(args.results), config, resume=args.resume)
