@@ -230,11 +230,18 @@ def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path | 
     source = source or slugsin
     if output is None:
         return _run_backend(binary, options, slugsin, None, progress, stage, timeout, max_memory_mb, source)
-    with fileio.replacing(output) as tmp:
+    output.parent.mkdir(parents=True, exist_ok=True)
+    fileio.remove_stale_temporaries(output)
+    tmp = fileio.temporary_name(output)
+    try:
         verdict, text = _run_backend(binary, options, slugsin, tmp, progress, stage, timeout, max_memory_mb,
                                      source)
-        if not tmp.exists():  # a backend that printed the strategy to stdout
-            fileio.write_text(tmp, text)
+        if tmp.exists():
+            fileio.write_bytes(output, tmp.read_bytes())  # fsync'ed and renamed into place
+        elif verdict == "realizable":  # a backend that printed the strategy to stdout
+            fileio.write_text(output, text)
+    finally:
+        tmp.unlink(missing_ok=True)
     return verdict, text
 
 

@@ -16,8 +16,8 @@ functions (``compiler.api.compile_spec`` and ``synthesis.loading.load_spec``, ke
 arguments; the specs do not change during a test) and psp's own ``analyse`` cache. Each trial
 is then a ``fork`` of the server that runs ``gaitkeeper.cli.main(argv)`` -- the real command,
 its signal handlers, its children (slugs, pool workers) and its writes -- and is sent SIGKILL
-after a delay drawn uniformly (seeded) from [0, 1.5 T], T being the duration of one forked
-clean run. Trials run ``parallel`` at a time. Last, the command runs once more (forked, not
+after a delay drawn uniformly (seeded) from [0, 1.5 T], T being the duration of forked clean
+runs started ``parallel`` at a time. Trials run ``parallel`` at a time. Last, the command runs once more (forked, not
 killed) in the folder of the latest kill, as that kill left it (``recovery``).
 """
 
@@ -98,15 +98,16 @@ def main(plan_path: str) -> int:
     if status != 0:
         print(json.dumps({"error": f"clean run exited {status}", "stderr": err.getvalue()[-2000:]}))
         return 1
-    # one forked clean run: the duration the kill delays are drawn against
-    folder = os.path.join(root, "clean-fork")
+    # forked clean runs, as many at once as the trials will run: the duration the kill delays
+    # are drawn against
     t0 = time.monotonic()
-    pid = _run_child(argv, folder, cwd)
-    _, st = os.waitpid(pid, 0)
+    pids = [_run_child(argv, os.path.join(root, f"clean-fork{i}"), cwd) for i in range(plan.get("parallel", 2))]
+    for pid in pids:
+        _, st = os.waitpid(pid, 0)
+        if os.waitstatus_to_exitcode(st) != 0:
+            print(json.dumps({"error": f"forked clean run exited {os.waitstatus_to_exitcode(st)}"}))
+            return 1
     forked = time.monotonic() - t0
-    if os.waitstatus_to_exitcode(st) != 0:
-        print(json.dumps({"error": f"forked clean run exited {os.waitstatus_to_exitcode(st)}"}))
-        return 1
     rng = random.Random(plan["seed"])
     trials = [{"dir": os.path.join(root, f"trial{i:03d}"), "delay": rng.uniform(0.0, 1.5 * forked)}
               for i in range(plan["trials"])]

@@ -2,7 +2,7 @@
 injection").
 
 50 seeded trials each of ``gaitkeeper synth``, ``gaitkeeper policy --emit`` and
-``gaitkeeper sim --no-cassie --no-video``, run two at a time from the fork server of
+``gaitkeeper sim --no-cassie --no-video`` (the tiny mission of tests/sim_executor), run two at a time from the fork server of
 ``forkserver.py`` and killed with SIGKILL after a delay drawn from [0, 1.5 T] (T: one clean
 run; two run at once, so some finish). Independent truth: the bytes of a clean run of the same command (figures, automata,
 generated specs, the strategy, the symbol table), parsed where a parser exists; the synth
@@ -33,9 +33,21 @@ COMMANDS = {
     "synth": ["synth", str(REPO / "tests/specs/features.ltl"), "-o", "{dir}/out.gka",
               "--build-dir", "{dir}/build", "--quiet"],
     "policy": ["policy", "--emit", "{dir}/keyframe_policy.ltl"],
-    "sim": ["sim", "--spec", "specs/pickup.ltl", "--no-cassie", "--no-video", "--steps", "3",
-            "--out", "{dir}"],
+    # the 3 x 4 tiny navigation mission (tests/sim_executor) with the real action game
+    "sim": ["sim", "--spec", str(REPO / "tests/sim_executor/specs/tiny_nav.ltl"), "--action-spec",
+            str(REPO / "specs/action.ltl"), "--no-cassie", "--no-video", "--steps", "3", "--out", "{dir}"],
 }
+
+
+def _workdir(name: str, root: Path) -> Path:
+    """The folder the commands run in: the repository, or for sim a scratch folder with the
+    committed action automaton (the tiny mission's own is synthesized there by the clean run)."""
+    if name != "sim":
+        return REPO
+    work = root / "work"
+    (work / "automata").mkdir(parents=True)
+    (work / "automata" / "action.gka").write_bytes((REPO / "automata" / "action.gka").read_bytes())
+    return work
 
 
 def _files(folder: Path) -> dict[str, Path]:
@@ -44,10 +56,10 @@ def _files(folder: Path) -> dict[str, Path]:
 
 
 def _run_server(name: str, root: Path, seed: int) -> dict:
-    plan = {"seed": seed, "parallel": 2, "trials": TRIALS, "argv": COMMANDS[name], "root": str(root),
-            "cwd": str(REPO)}
-    plan_path = root / "plan.json"
     root.mkdir(parents=True, exist_ok=True)
+    plan = {"seed": seed, "parallel": 2, "trials": TRIALS, "argv": COMMANDS[name], "root": str(root),
+            "cwd": str(_workdir(name, root))}
+    plan_path = root / "plan.json"
     plan_path.write_text(json.dumps(plan))
     proc = subprocess.run([sys.executable, str(SERVER), str(plan_path)], capture_output=True, text=True,
                           cwd=REPO, timeout=600)
