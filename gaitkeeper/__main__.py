@@ -1,7 +1,5 @@
 """Allow ``python -m gaitkeeper``."""
 
-import sys
+from gaitkeeper.cli import entry
 
-from gaitkeeper.cli import main
-
-sys.exit(main())
+entry()

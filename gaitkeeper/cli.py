@@ -108,5 +108,24 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
 
+def entry() -> None:
+    """The ``gaitkeeper`` program (console script and ``python -m gaitkeeper``): :func:`main`,
+    and after an interrupt an immediate exit. By then every ``finally`` block has run (children
+    stopped, temporary files removed); what remains is the interpreter's teardown of MuJoCo,
+    matplotlib and numpy, which on a loaded machine takes seconds and would break the promise
+    to stop within a second."""
+    from gaitkeeper.errors import EXIT_INTERRUPTED
+
+    status = main()
+    if status == EXIT_INTERRUPTED:
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):
+                pass
+        os._exit(EXIT_INTERRUPTED)
+    sys.exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

@@ -245,3 +245,16 @@ def test_physics_is_refused_until_it_lands(tiny):
     assert proc.returncode == 2
     assert "--physics: physics episodes are not available yet" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def dying_episode(seed: int) -> dict:
+    if seed == 2:
+        os._exit(3)  # the worker process dies mid-episode (as a segfault or the OOM killer would)
+    return fake_episode(seed)
+
+
+def test_a_local_worker_that_dies_ends_only_its_episode_as_an_error(tmp_path):
+    episodes = _run(dying_episode, list(range(9)), tmp_path / "d.jsonl", "local")
+    assert episodes[2] == {"seed": 2, "error": "WorkerDied: the worker process ended with status 3"}
+    assert [e for i, e in enumerate(episodes) if i != 2] == [fake_episode(s) for s in range(9) if s != 2]
+    assert summarise(episodes)["errors"] == 1
