@@ -4,7 +4,9 @@ Workload: ``N`` episodes (1,000; ``--quick``: 200) of the default campaign -- ``
 with the motion layer (``specs/action.ltl``), adversarial obstacle, 200 navigation steps --
 recorded through ``sim.campaign.run_recorded`` into a scratch results file, on 2 workers:
 
-* baseline, measured in the same run: ``--executor local`` (``sim.workers`` processes);
+* baseline, measured in the same run: ``--executor local`` (``sim.workers`` processes), run
+  before and after Ray (the machine is shared: the mean of the two is the baseline, and their
+  difference shows how much the load drifted);
 * ``--executor ray`` on a local Ray cluster of 2 CPUs started here; the cluster's start-up
   is timed apart and the campaign is timed from its first task to its last result, so the
   ratio is Ray's per-task overhead (batched seeds, ``sim.executors.batches``).
@@ -50,10 +52,13 @@ def main(args) -> int:
     config = {"bench": "campaign", "n": n}
     print(f"{n} episodes (pickup + action, adversarial, 200 steps), {WORKERS} workers; {load_text()}")
     with tempfile.TemporaryDirectory() as tmp:
-        t0 = time.perf_counter()
-        with ResultsFile(Path(tmp) / "local.jsonl", config, resume=False) as res:
-            local = run_recorded(episode, seeds, res, executor="local", workers=WORKERS, progress=False)
-        local_s = time.perf_counter() - t0
+        def local_run(name):
+            t0 = time.perf_counter()
+            with ResultsFile(Path(tmp) / f"{name}.jsonl", config, resume=False) as res:
+                episodes = run_recorded(episode, seeds, res, executor="local", workers=WORKERS, progress=False)
+            return episodes, time.perf_counter() - t0
+
+        local, before_s = local_run("local1")
         t0 = time.perf_counter()
         ray.init(num_cpus=WORKERS, include_dashboard=False, log_to_driver=False, configure_logging=False)
         startup_s = time.perf_counter() - t0
@@ -64,16 +69,19 @@ def main(args) -> int:
             ray_s = time.perf_counter() - t0
         finally:
             ray.shutdown()
-    same = local == on_ray
+        local_again, after_s = local_run("local2")
+    local_s = (before_s + after_s) / 2
+    same = local == on_ray == local_again
     overhead = ray_s / local_s - 1.0
-    print(f"| executor | wall s | episodes/s | vs local |")
-    print(f"| --- | --- | --- | --- |")
-    print(f"| local (baseline) | {local_s:.1f} | {n / local_s:.1f} | 1.00x |")
+    print("| executor | wall s | episodes/s | vs local |")
+    print("| --- | --- | --- | --- |")
+    print(f"| local, before Ray | {before_s:.1f} | {n / before_s:.1f} | {before_s / local_s:.2f}x |")
+    print(f"| local, after Ray | {after_s:.1f} | {n / after_s:.1f} | {after_s / local_s:.2f}x |")
     print(f"| ray, campaign | {ray_s:.1f} | {n / ray_s:.1f} | {ray_s / local_s:.2f}x |")
     print(f"| ray, with cluster start-up | {ray_s + startup_s:.1f} | {n / (ray_s + startup_s):.1f} | "
           f"{(ray_s + startup_s) / local_s:.2f}x |")
-    print(f"Ray cluster start-up {startup_s:.1f} s; Ray overhead {100 * overhead:+.1f}% (limit "
-          f"{100 * MAX_OVERHEAD:.0f}%); summaries identical: {same}")
+    print(f"Ray cluster start-up {startup_s:.1f} s; Ray overhead {100 * overhead:+.1f}% against the mean local run "
+          f"(limit {100 * MAX_OVERHEAD:.0f}%); summaries identical: {same}")
     print(f"summary: {summary_line(summarise(local))}")
     print(f"load after: {load_text()}")
     return 0 if same and overhead <= MAX_OVERHEAD else 1

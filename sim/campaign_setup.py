@@ -37,7 +37,7 @@ def add_campaign_options(p) -> None:
     p.add_argument("--resume", action="store_true",
                    help="skip the seeds already in --results (refused when the configuration changed)")
     p.add_argument("--batch", type=int, metavar="K",
-                   help="with --executor ray: seeds per Ray task (default: about 8 tasks per CPU)")
+                   help="with --executor ray: seeds per Ray task (default: about 50 tasks per CPU)")
     p.add_argument("--physics", action="store_true",
                    help="episodes under MuJoCo physics (refused until the physics controller is installed)")
 

@@ -38,7 +38,7 @@ def _one(episode: Callable[[int], dict], seed: int) -> tuple:
     return seed, metrics, None, time.perf_counter() - start
 
 
-def batches(seeds: list[int], workers: int, per_worker: int = 16, largest: int | None = None) -> list[list[int]]:
+def batches(seeds: list[int], workers: int, per_worker: int = 50, largest: int | None = None) -> list[list[int]]:
     """``seeds`` cut into about ``workers * per_worker`` consecutive batches (at most
     ``largest`` seeds each), so the last batches are short and every worker finishes at about
     the same time."""
@@ -94,7 +94,7 @@ def ray_available() -> bool:
 
 def run_ray(episode: Callable[[int], dict], seeds: list[int], workers: int, address: str | None = None,
             batch: int | None = None) -> Iterator[tuple]:
-    """The outcomes of ``seeds`` as Ray tasks of ``batch`` seeds (default: about 8 tasks per
+    """The outcomes of ``seeds`` as Ray tasks of ``batch`` seeds (default: about 50 tasks per
     CPU of the cluster). Uses the Ray session already initialised in this process if there is
     one; otherwise joins ``address`` or starts a local cluster of ``workers`` CPUs, and shuts
     down what it started when done or interrupted."""
@@ -108,7 +108,7 @@ def run_ray(episode: Callable[[int], dict], seeds: list[int], workers: int, addr
     pending = []
     try:
         cpus = int(ray.cluster_resources().get("CPU", workers) or workers)
-        jobs = [seeds[i:i + batch] for i in range(0, len(seeds), batch)] if batch else batches(seeds, cpus, 8)
+        jobs = [seeds[i:i + batch] for i in range(0, len(seeds), batch)] if batch else batches(seeds, cpus, 50)
         task = ray.remote(max_retries=RAY_TASK_RETRIES, retry_exceptions=False)(_ray_batch)
         episode_ref = ray.put(episode)
         owner = {}

@@ -149,5 +149,7 @@ def test_kill9_leaves_no_truncated_or_corrupt_artefact(name, tmp_path):
     assert set(after) >= set(reference)
     for rel, path in after.items():
         _check_complete(name, rel, path, victim, reference)
-    print(f"{name}: {TRIALS} trials, {len(killed)} killed, {len(finished)} finished; clean run "
-          f"{report['clean_seconds']:.2f} s; {present} artefacts checked, {leftovers} temporary files left by kills")
+    line = (f"{name}: {TRIALS} trials, {len(killed)} killed, {len(finished)} finished; clean runs "
+            f"{report['clean_seconds']:.2f} s; {present} artefacts checked, {leftovers} temporary files left by kills")
+    print(line)
+    fileio.write_text(REPO / "build" / "faults" / f"kill9_{name}.txt", line + "\n")  # for docs/bench.md
