@@ -31,6 +31,7 @@ from pathlib import Path
 from synthesis.canonical import EXTENSION, canonicalize, minimise, write_text
 from synthesis.cli import UsageParser
 from synthesis.counterplay import summary as counterplay_summary
+from synthesis.explain import synth_checks
 from synthesis.loading import LoadedSpec, load_spec
 from synthesis.model import AutomatonError
 from synthesis.strategy import decode_strategy, parse_counterstrategy, render_counterstrategy
@@ -302,7 +303,12 @@ def _run_backend(binary, options, slugsin, output, progress, stage, timeout, max
 def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     """``gaitkeeper synth SPEC [-o AUTOMATON] [--backend gaitkeeper|slugs] [--slugs PATH]
     [--minimise] [--force] [--quiet] [--timeout S] [--max-memory MB]``. Exit 0 realizable,
-    3 unrealizable, 1 error (the backend's failures as one located line), 2 usage, 130 interrupted."""
+    3 unrealizable, 1 error (the backend's failures as one located line), 2 usage, 130 interrupted.
+    ``gaitkeeper synth --check [SPEC...]`` checks committed automata instead (synthesis/staleness.py)."""
+    if "--check" in argv:
+        from synthesis.staleness import check_main
+
+        return check_main([a for a in argv if a != "--check"], f"{prog} --check")
     p = UsageParser(prog=prog, description="Compile, synthesize, decode and verify a strategy automaton.")
     p.add_argument("spec", help="the spec (.ltl, .structuredslugs or .slugsin)")
     p.add_argument("-o", "--output", help=f"the automaton to write (default automata/<stem>{EXTENSION})")
@@ -319,6 +325,8 @@ def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     p.add_argument("--max-memory", type=int, metavar="MB",
                    help="bound the synthesizer's memory to MB megabytes (default $GAITKEEPER_MAX_MEMORY); "
                         "running out is an error naming the BDD node count, exit 1")
+    p.add_argument("--check", action="store_true", help="check that automata/*.gka (or those of the SPECs given) "
+                   "match their specs instead of synthesizing; see 'gaitkeeper synth --check --help'")
     try:
         args = p.parse_args(argv)
     except SystemExit as exc:
@@ -483,6 +491,8 @@ def _synth_locked(args, prog: str) -> int:
             if done != out_path:  # the same automaton, asked for at another place
                 _write_if_changed(out_path, done.read_text(encoding="utf-8"))
             print(f"{spec_path}: realizable (up to date): {out_path}, {stamp['summary']}")
+            for line in stamp.get("checks", []):
+                print(f"{spec_path}: {line}")
             return 0
         if stamp.get("verdict") == "unrealizable" and counter_path.is_file() and summary_path.is_file() \
                 and _sha256_file(counter_path) == stamp.get("counterstrategy_sha256") \
@@ -538,7 +548,13 @@ def _synth_locked(args, prog: str) -> int:
     summary = f"{sizes}; verified in {report.seconds:.2f} s"
     if not aut.initial:  # realizable only because the environment cannot start (docs/slugs.md)
         summary += "; no initial state: the environment's initial condition is unsatisfiable"
+    progress.start("checking vacuity and well-separation")
+    checks = synth_checks(spec.slugsin_text)  # synthesis/explain.py: a vacuous spec never passes silently
+    progress.finish()
     write_cache_entry(stamp_path, {"key": key, "verdict": verdict, "automaton": str(out_path),
-                                   "automaton_sha256": _sha256_file(out_path), "summary": summary})
+                                   "automaton_sha256": _sha256_file(out_path), "summary": summary,
+                                   "checks": checks})
     print(f"{spec_path}: realizable: {out_path}, {summary}")
+    for line in checks:
+        print(f"{spec_path}: {line}")
     return 0

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "resources.hpp"
 #include "spec.hpp"
 
 namespace gk {
@@ -20,6 +21,7 @@ inline int next_var(int bit) { return 2 * bit + 1; }
 struct BddOptions {
     bool reorder = true;   ///< dynamic variable reordering (sifting over the x/x' blocks)
     bool verbose = false;  ///< report reordering and garbage collections on stderr
+    MemoryLimit limit;     ///< bound on the node table (--max-memory); none by default
 };
 
 /// The game of a Spec (Bloem et al., JCSS 2012, Sec. 3): theta_e, theta_s, rho_e, rho_s as
@@ -36,7 +38,14 @@ public:
 
     const Spec& spec;
     int n_in, n_out;
-    bdd env_init, sys_init, env_trans, sys_trans;
+    bdd env_init, sys_init, sys_trans;
+    /// rho_e restricted to one state `here` (a cube over unprimed bits): the conjunction of
+    /// the restricted clusters. rho_e itself is never built as one BDD: on the authors'
+    /// two-obstacle spec it is the largest BDD of the run, and every sifting would carry it.
+    bdd env_trans_at(const bdd& here) const;
+    /// rho_e as one BDD (the conjunction of the clusters); built on demand, for tests and
+    /// statistics only.
+    bdd env_trans() const;
     std::vector<bdd> env_goals, sys_goals;
 
     bdd cube_cur_in, cube_cur_out, cube_cur;        ///< x, y, x&y
