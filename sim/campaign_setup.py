@@ -14,6 +14,7 @@ import os
 from pathlib import Path
 
 from gaitkeeper.errors import UsageError
+from sim.obstacle import default_patience
 from sim.results import DEFAULT_RESULTS, ResultsFile, check_resume_flags
 
 #: Options that say how or where a campaign runs, not what an episode does: they are left out
@@ -83,6 +84,7 @@ def campaign_config(args, nav, action, action_automaton) -> tuple[dict, dict]:
                    "action_spec": None if action_automaton is None else action_automaton.slugsin_sha256}
     config = {k: v for k, v in sorted(vars(args).items()) if k not in NOT_CONFIG}
     config["action_spec"] = action
+    config["patience"] = default_patience(args.steps) if args.patience is None else args.patience
     config["spec_hashes"] = spec_hashes
     return config, spec_hashes
 
@@ -95,7 +97,7 @@ def episode_function(args, nav_path: str, action: str | None):
     fn = physics_episode() if args.physics else run_episode
     absolute = lambda p: None if p is None else os.path.abspath(p)  # noqa: E731
     return functools.partial(fn, spec=absolute(args.spec), automaton=absolute(nav_path), obstacle=args.obstacle,
-                             steps=args.steps, action_spec=absolute(action))
+                             steps=args.steps, action_spec=absolute(action), patience=args.patience)
 
 
 def open_results(args, config: dict) -> ResultsFile:

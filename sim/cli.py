@@ -35,8 +35,12 @@ def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
     skip = "; 'none' checks the navigation game only" if optional_motion else ""
     p.add_argument("--action-spec", default=DEFAULT_ACTION_SPEC,
                    help=f"action planner spec (default {DEFAULT_ACTION_SPEC}{skip})")
-    p.add_argument("--obstacle", choices=("random", "adversarial"), default="adversarial",
-                   help="the dynamic obstacle's policy (default adversarial)")
+    p.add_argument("--obstacle", choices=("random", "adversarial", "ambush", "reckless"), default="adversarial",
+                   help="the dynamic obstacle's policy (default adversarial; reckless breaks assumptions "
+                        "(a)/(b) on purpose, a negative control)")
+    p.add_argument("--patience", type=int, default=None,
+                   help="navigation steps the obstacle blocks a waiting robot before it yields (default: "
+                        "the longest assumption (c) allows for the episode length, docs/sim.md)")
 
 
 def _prepare(args):
@@ -108,6 +112,8 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     args = p.parse_args(argv)
     if args.episodes < 1 or args.steps < 1:
         p.error("--episodes and --steps must be positive")
+    if args.patience is not None and args.patience < 1:
+        p.error("--patience must be positive")
     check_options(args)
     nav_path, nav, action, action_automaton = _prepare(args)
     config, spec_hashes = campaign_config(args, nav, action, action_automaton)
@@ -127,6 +133,10 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
             print(f"{prog}: episode {e['seed']} failed: {e['error']}", file=sys.stderr)
     print(summary_line(summary))
     failed = summary["collisions"] or summary["violations"] or summary["assumption_breaks"] or summary["errors"]
+    if summary["checked"] is None:
+        print(f"{prog}: error: not checked: the motion layer did not run (no action spec), so no executed "
+              "keyframe was re-checked", file=sys.stderr)
+        return 1
     return 1 if failed else 0
 
 
@@ -164,7 +174,12 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     _, nav, action, action_automaton = _prepare(args)
     mission = load_mission(args.spec)
     game = ActionGame.load(action, action_automaton)
-    policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed)
+    from sim.obstacle import default_patience
+
+    if args.patience is not None and args.patience < 1:
+        p.error("--patience must be positive")
+    policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed, goals=tuple(c for _, c in mission.goals),
+                            patience=default_patience(args.steps) if args.patience is None else args.patience)
     run = NavigationExecutor(mission, nav, policy).run(args.steps)
     terrain = mission.terrain()
     try:
@@ -198,7 +213,12 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
            + motion["continuous_collisions"])
     print(f"collisions={nav_summary['collisions'] + motion['continuous_collisions']} "
           f"violations={motion['violations']} assumption_breaks={nav_summary['assumption_breaks']} "
-          f"goal_visits={nav_summary['goal_visits']} mujoco_ok={rendered['ok']}")
+          f"goal_visits={nav_summary['goal_visits']} keyframes={motion['keyframes']} checked={motion['checked']} "
+          f"max_tracking_error={motion['max_tracking_error']:.3f} mujoco_ok={rendered['ok']}")
+    if motion["checked"] != motion["keyframes"]:
+        print(f"{prog}: error: {motion['keyframes'] - motion['checked']} executed keyframes were not re-checked",
+              file=sys.stderr)
+        bad += 1
     # The main job must not pass silently when it could not run: without Cassie (or without
     # the video, when one was asked for) the run fails and names the fix, unless --no-cassie
     # or --no-video said so on purpose.

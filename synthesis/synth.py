@@ -128,10 +128,6 @@ def _tools_hash() -> str:
     return h.hexdigest()
 
 
-def _write_if_changed(path: Path, text: str) -> None:
-    fileio.write_if_changed(path, text)
-
-
 def _symbols_json(spec: LoadedSpec) -> str:
     """The symbol table (C3 format); inferred from bit names for a raw ``.slugsin``."""
     table = spec.symbols
@@ -472,8 +468,8 @@ def _synth_locked(args, prog: str) -> int:
     spec = load_spec(spec_path)
     progress.finish()
     slugsin_path = build / f"{stem}.slugsin"
-    _write_if_changed(slugsin_path, spec.slugsin_text)
-    _write_if_changed(build / f"{stem}.symbols.json", _symbols_json(spec))
+    fileio.write_if_changed(slugsin_path, spec.slugsin_text)
+    fileio.write_if_changed(build / f"{stem}.symbols.json", _symbols_json(spec))
     binary, backend_id = _backend(args)
     memory_options, rlimit_mb = _max_memory_option(binary, args.backend, args.max_memory)
     limits = {"timeout": args.timeout, "max_memory_mb": rlimit_mb, "source": spec_path}
@@ -489,7 +485,7 @@ def _synth_locked(args, prog: str) -> int:
         if stamp.get("verdict") == "realizable" and done.is_file() \
                 and _sha256_file(done) == stamp.get("automaton_sha256"):
             if done != out_path:  # the same automaton, asked for at another place
-                _write_if_changed(out_path, done.read_text(encoding="utf-8"))
+                fileio.write_if_changed(out_path, done.read_text(encoding="utf-8"))
             print(f"{spec_path}: realizable (up to date): {out_path}, {stamp['summary']}")
             for line in stamp.get("checks", []):
                 print(f"{spec_path}: {line}")
@@ -517,8 +513,8 @@ def _synth_locked(args, prog: str) -> int:
         except AutomatonError as exc:
             rendered = f"  (could not decode the counterstrategy: {exc}; raw output in {counter_raw})"
             about = f"the environment wins; {rendered.strip()}\n"
-        _write_if_changed(counter_path, rendered + "\n")
-        _write_if_changed(summary_path, about)
+        fileio.write_if_changed(counter_path, rendered + "\n")
+        fileio.write_if_changed(summary_path, about)
         write_cache_entry(stamp_path, {"key": key, "verdict": verdict,
                                        "counterstrategy_sha256": _sha256_file(counter_path),
                                        "counterplay_sha256": _sha256_file(summary_path)})
@@ -544,7 +540,7 @@ def _synth_locked(args, prog: str) -> int:
         raise SynthError(f"the synthesized strategy failed verification ({len(report.violations)} problem(s)); "
                          f"not written. Strategy kept in {strategy_path}")
     out_path.parent.mkdir(parents=True, exist_ok=True)
-    _write_if_changed(out_path, write_text(aut))
+    fileio.write_if_changed(out_path, write_text(aut))
     summary = f"{sizes}; verified in {report.seconds:.2f} s"
     if not aut.initial:  # realizable only because the environment cannot start (docs/slugs.md)
         summary += "; no initial state: the environment's initial condition is unsatisfiable"
