@@ -192,7 +192,11 @@ def backend_failure(binary: Path, source: Path, returncode: int, stderr: str,
                           "Raise --timeout, or simplify the spec")
     if oom is not None:
         detail = oom.split("error:", 1)[1].strip() if "error:" in oom else oom
-        return BackendFailure(source, f"{name}: {detail}; {_MEMORY_HINT}")
+        # our slugs names the limit that hit and its own hint on the lines after the error
+        limit = next((ln.split("the limit that hit:", 1)[1].strip() for ln in lines if "the limit that hit:" in ln), None)
+        hint = next((ln.split("hint:", 1)[1].strip() for ln in lines if ln.startswith(f"{name}: hint:")), None)
+        return BackendFailure(source, f"{name}: {detail}" + (f" (the limit that hit: {limit})" if limit else "")
+                              + f"; {hint or _MEMORY_HINT}")
     if returncode < 0:
         sig = _signal_name(-returncode)
         if sig == "SIGXFSZ":
