@@ -90,6 +90,7 @@ class WorkerPool:
             ready = wait([s[1] for s in busy] + [s[0].sentinel for s in busy])
             for slot in busy:
                 proc, conn, job_id = slot
+                drained = False  # every message the worker sent before it died has been read
                 if conn in ready:
                     try:
                         while conn.poll():
@@ -101,8 +102,10 @@ class WorkerPool:
                             remaining[msg[1]].discard(msg[2])
                             yield msg
                     except (EOFError, OSError):
-                        pass  # the worker died; its sentinel says so below
-                if slot[2] is not None and proc.sentinel in ready and not conn.poll():
+                        drained = True  # the worker died; its sentinel says so below
+                # A dead worker's pipe stays readable (at end of file), so poll() alone cannot
+                # say that nothing is left to read: the end of file read above can.
+                if slot[2] is not None and proc.sentinel in ready and (drained or not conn.poll()):
                     proc.join()
                     for k in sorted(remaining.get(slot[2], ())):
                         yield ("lost", slot[2], k, proc.exitcode)

@@ -190,9 +190,11 @@ def _wait_lines(path: Path, n: int, proc) -> None:
 
 
 def test_sigkill_then_resume_gives_the_uninterrupted_summary(tiny, tmp_path):
+    # navigation only (--action-spec none): nothing is re-checked, so every complete run exits 1
+    # and says "not checked" (docs/sim.md); the results file is what this test is about
     whole = _campaign(tiny, tmp_path / "whole.jsonl")
     out, err = whole.communicate(timeout=600)
-    assert whole.returncode == 0, err
+    assert whole.returncode == 1 and "not checked" in err, err
     results = tmp_path / "killed.jsonl"
     victim = _campaign(tiny, results)
     _wait_lines(results, 5, victim)
@@ -205,7 +207,7 @@ def test_sigkill_then_resume_gives_the_uninterrupted_summary(tiny, tmp_path):
         fh.write(b'{"seed": 17, "config_hash"')
     resumed = _campaign(tiny, results, "--resume")
     rout, rerr = resumed.communicate(timeout=600)
-    assert resumed.returncode == 0, rerr
+    assert resumed.returncode == 1 and "not checked" in rerr, rerr
     assert "ignoring a torn last line" in rerr
     assert rout.strip().splitlines()[-1] == out.strip().splitlines()[-1]
     seeds = [r["seed"] for r in _records(results)]
