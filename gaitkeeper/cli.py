@@ -56,6 +56,15 @@ def resolve(name: str) -> Callable[[list[str], str], int] | None:
     return getattr(module, function_name, None)
 
 
+def _quiet_interrupts() -> None:
+    """After an interrupt: a second Ctrl-C or SIGTERM during the last cleanup (interpreter
+    shutdown, atexit handlers of libraries) must not print a traceback."""
+    import signal
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, signal.SIG_IGN)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Dispatch ``gaitkeeper COMMAND ARGS...``; returns the exit status."""
     args = sys.argv[1:] if argv is None else list(argv)
@@ -71,9 +80,11 @@ def main(argv: list[str] | None = None) -> int:
     if name not in SUBCOMMANDS:
         print(f"gaitkeeper: unknown command '{name}' (commands: {', '.join(SUBCOMMANDS)})", file=sys.stderr)
         return 2
+    from gaitkeeper import interrupt
     from gaitkeeper.errors import EXIT_INTERRUPTED, EXIT_USAGE, GaitkeeperError
     from gaitkeeper.usage import report_error
 
+    interrupt.install()  # SIGTERM ends a run like Ctrl-C: cleanup, "interrupted", exit 130
     try:
         entry = resolve(name)
         if entry is None:
@@ -83,10 +94,15 @@ def main(argv: list[str] | None = None) -> int:
     except GaitkeeperError as exc:  # the family: its own message and exit status (errors.py)
         return report_error(exc, f"gaitkeeper {name}")
     except KeyboardInterrupt:
-        print("gaitkeeper: interrupted", file=sys.stderr)
+        _quiet_interrupts()
+        print(f"gaitkeeper {name}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except BrokenPipeError:
         return 0
+    except MemoryError:  # gaitkeeper itself (not a child) ran out: one line, not "internal error"
+        print(f"gaitkeeper {name}: error: out of memory in gaitkeeper itself (Python); give it more memory "
+              "(raise 'ulimit -v', close other jobs)", file=sys.stderr)
+        return 1
     except Exception as exc:  # noqa: BLE001 - last line of defence: never a traceback
         if os.environ.get("GAITKEEPER_DEBUG"):
             raise
@@ -95,5 +111,24 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
 
+def entry() -> None:
+    """The ``gaitkeeper`` program (console script and ``python -m gaitkeeper``): :func:`main`,
+    and after an interrupt an immediate exit. By then every ``finally`` block has run (children
+    stopped, temporary files removed); what remains is the interpreter's teardown of MuJoCo,
+    matplotlib and numpy, which on a loaded machine takes seconds and would break the promise
+    to stop within a second."""
+    from gaitkeeper.errors import EXIT_INTERRUPTED
+
+    status = main()
+    if status == EXIT_INTERRUPTED:
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):
+                pass
+        os._exit(EXIT_INTERRUPTED)
+    sys.exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

@@ -53,9 +53,9 @@ def test_campaign_runs_in_seed_order_and_totals(tmp_path):
     assert summary["collisions"] == 3 and summary["min_goal_visits"] == 2
     # the fake episodes have no "checked": nothing was re-checked, and the line says so
     assert summary_line(summary) == ("episodes=6 collisions=3 violations=0 assumption_breaks=0 min_goal_visits=2 "
-                                     "not checked")
+                                     "not checked errors=0")
     checked = [dict(e, checked=10 + e["seed"]) for e in episodes]
-    assert summary_line(summarise(checked)).endswith("min_goal_visits=2 checked=75")
+    assert summary_line(summarise(checked)).endswith("min_goal_visits=2 checked=75 errors=0")
     out = tmp_path / "c.json"
     write_summary(out, episodes, summary, {"episodes": 6})
     assert json.loads(out.read_text())["summary"]["episodes"] == 6
