@@ -1,0 +1,74 @@
+"""Every gain, weight and timing constant of the physics controller, in one place.
+
+What the operational-space QP (``sim/physics/osc.py``) tracks, one row group each, with the
+desired acceleration ``a* = a_ff + kp (y* - y) + kd (v* - v)``:
+
+=================  ======  ===========================================================  ==========
+task               rows    target                                                       weight
+=================  ======  ===========================================================  ==========
+CoM                3       psp's CoM (x, y, z, world frame) and its velocity            com_w
+pelvis             3       upright, yaw = the plan's torso heading, yaw rate            pelvis_w
+stance contact     3/point zero acceleration of the two ends of each stance foot        contact_w
+swing foot         3       sole point on the swing curve to the (corrected) foothold    swing_w
+swing toe/yaw      3       sole frame flat, yawed to the foothold's yaw                 swing_rot_w
+posture            10      the ``home`` keyframe's motor joints (regularisation)        posture_w
+=================  ======  ===========================================================  ==========
+
+The shin and heel springs are rigid in the controller's model and the four loop closures are
+exact there (constrained dynamics; MuJoCo itself keeps the springs and soft loops).  Contact
+forces lie in friction pyramids of coefficient ``mu`` (inside the scene's friction 1.0).
+
+The same structure (one QP over accelerations, torques and contact forces; CoM height, pelvis,
+swing foot and toe tracked; springs rigid) is the one DAIRLab published for Cassie (dairlib's
+OSC walking controller); the numbers below are ours, chosen for this model and psp's plans.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Gains:
+    # control
+    control_every: int = 2          # MuJoCo steps per QP (0.5 ms steps -> 1 kHz control)
+    mu: float = 0.6                 # friction pyramid coefficient of the controller
+    fz_max: float = 800.0           # [N] per contact point
+    fz_min: float = 5.0             # [N] per point of a loaded stance foot (keeps double support loaded)
+    press_acc: float = 2.0          # [m/s^2] a stance foot not touching is driven down
+    # CoM task
+    com_w: tuple = (20.0, 20.0, 40.0)
+    com_kp: tuple = (30.0, 30.0, 50.0)
+    com_kd: tuple = (8.0, 8.0, 10.0)
+    # pelvis orientation (roll, pitch, yaw about world axes)
+    pelvis_w: tuple = (10.0, 10.0, 5.0)
+    pelvis_kp: tuple = (80.0, 80.0, 40.0)
+    pelvis_kd: tuple = (12.0, 12.0, 8.0)
+    # stance contacts: zero point acceleration (soft, large weight), damping of slip
+    contact_w: float = 500.0
+    contact_kd: float = 20.0
+    # swing foot
+    swing_w: float = 20.0
+    swing_kp: float = 400.0
+    swing_kd: float = 40.0
+    swing_rot_w: float = 2.0
+    swing_rot_kp: float = 200.0
+    swing_rot_kd: float = 20.0
+    # posture of the motor joints
+    posture_w: float = 0.05
+    posture_kp: float = 50.0
+    posture_kd: float = 10.0
+    # regularisation of the QP's variables (motor ctrl, contact forces)
+    u_reg: float = 1e-3
+    f_reg: float = 1e-5
+    du_w: float = 1.0             # input smoothing |u - u_prev|^2
+    # gait timing
+    swing_time: float = 0.40        # [s] a foot lifts off at most this long before its planned touchdown
+    min_swing_time: float = 0.25    # [s] and at least this long (a planned shorter swing is kept)
+    unload_time: float = 0.04       # [s] the leaving foot's normal force ramps to 0 before lift-off
+    swing_clearance: float = 0.08   # [m] apex above the highest terrain under the swing path
+    late_touchdown: float = 0.12    # [s] a foot not yet down at its planned time keeps lowering this long
+    # foot placement (ALIP/DCM correction of the planned foothold, bounded)
+    placement: bool = True
+    placement_bound: float = 0.06   # [m] largest horizontal correction of a planned foothold
+    placement_freeze: float = 0.10  # [s] before touchdown the target stops moving

@@ -1,0 +1,273 @@
+"""The operational-space QP of the physics controller: one per control tick.
+
+Decision variables ``z = (u, f)``: the 10 motor commands ``u`` (the model's ``ctrl``, bounded by
+its ``ctrlrange``; joint torque = gear * u) and 3D forces ``f`` at the two ends of each foot's
+line contact (4 points, world frame).  The controller's model is MuJoCo's own at the current
+state (after ``mj_step1``): mass matrix (its factor ``qLD`` through ``mj_solveM``), bias and
+passive forces, and the rows of the four loop-closure equalities (``efc_J``); the shin and heel
+springs are rigid (``qdd = 0`` rows).  With ``J_l`` those 16 constraint rows, the constrained
+dynamics ``M qdd + h = S' u + J_f' f + J_l' lam``, ``J_l qdd + dJ_l qd = 0`` give
+
+    qdd = A z + c,   A = X_z - M^-1 J_l' L J_l X_z,   c = -X_h - M^-1 J_l' L (dJ_l qd - J_l X_h)
+
+with ``X_z = M^-1 [S' J_f']``, ``X_h = M^-1 h``, ``L = (J_l M^-1 J_l')^-1`` (lightly damped:
+each planar four-bar's out-of-plane row is redundant).  Every task row ``y'' = J qdd + dJ qd``
+is then affine in ``z``; the QP minimises the weighted squared task errors plus a small
+regularisation, subject to friction pyramids (``|fx|, |fy| <= mu fz``), ``0 <= fz <= fz_max``
+(0 for a foot not in stance) and the torque limits.  ``dJ qd`` terms come from the change of
+each Jacobian over the last tick (finite difference).  Solved with daqp.
+"""
+
+from __future__ import annotations
+
+import daqp
+import mujoco
+import numpy as np
+
+from sim.physics.gains import Gains
+from sim.world import FEET, PREFIX
+
+#: Ends of each foot's collision capsule in the foot body's frame (menagerie ``cassie.xml``).
+FOOT_ENDS = ((-0.052821, 0.092622, 0.0), (0.069746, -0.010224, 0.0))
+FOOT_CAPSULE_RADIUS = 0.02
+SPRINGS = ("left-shin", "left-heel-spring", "right-shin", "right-heel-spring")
+INF = 1e30
+
+
+def _vee_log(r: np.ndarray) -> np.ndarray:
+    """The rotation vector (axis * angle) of the rotation matrix ``r``."""
+    w = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    c = min(max((r[0, 0] + r[1, 1] + r[2, 2] - 1.0) * 0.5, -1.0), 1.0)
+    angle = np.arccos(c)
+    s = np.sin(angle)
+    return w * (0.5 if s < 1e-9 else 0.5 * angle / s)
+
+
+def rot_z(yaw: float) -> np.ndarray:
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+class OSC:
+    """The QP of one control tick.  Construct once per model; :meth:`solve` per tick.
+
+    Row layout of the task stack (fixed, weights zero for inactive rows): CoM 0-2, pelvis 3-5,
+    contact points 6-17 (left toe, left heel, right toe, right heel), swing position 18-20,
+    swing orientation 21-23, posture 24-33."""
+
+    N_TASK = 34
+
+    def __init__(self, model: mujoco.MjModel, home_qpos: np.ndarray, gains: Gains = Gains()):
+        self.m, self.g = model, gains
+        m = model
+        nv, nu = m.nv, m.nu
+        self.nv, self.nu = nv, nu
+        self.nz = nu + 12
+        self.pelvis = m.body(PREFIX + "cassie-pelvis").id
+        self.foot_body = {s: m.body(f"{PREFIX}{s}-foot").id for s in FEET}
+        self.foot_geom = {s: next(gg for gg in range(m.ngeom) if m.geom_bodyid[gg] == self.foot_body[s]
+                                  and m.geom_contype[gg] != 0) for s in FEET}
+        self.sole_site = {s: m.site(f"{PREFIX}{s}-sole").id for s in FEET}
+        self.spring_dofs = [int(m.jnt_dofadr[m.joint(PREFIX + n).id]) for n in SPRINGS]
+        self.act_dofs = np.array([int(m.jnt_dofadr[m.actuator_trnid[a, 0]]) for a in range(nu)])
+        self.act_qpos = np.array([int(m.jnt_qposadr[m.actuator_trnid[a, 0]]) for a in range(nu)])
+        self.act_side = ["left" if m.actuator(a).name.startswith(PREFIX + "left") else "right" for a in range(nu)]
+        self.q_nom = home_qpos[self.act_qpos].copy()
+        self.u_lo = m.actuator_ctrlrange[:, 0].copy()
+        self.u_hi = m.actuator_ctrlrange[:, 1].copy()
+        self.neq_rows = 3 * m.neq  # connect equalities: 3 rows each, first in efc
+        nl = self.neq_rows + len(self.spring_dofs)
+        self.nl = nl
+        self.Jl = np.zeros((nl, nv))
+        for k, dof in enumerate(self.spring_dofs):
+            self.Jl[self.neq_rows + k, dof] = 1.0
+        self.Jl_prev = None
+        # rows to push through M^-1: J_l' (nl), S' (nu), J_f' (12), h (1)
+        self.Y = np.zeros((nl + nu + 12 + 1, nv))
+        self.X = np.zeros_like(self.Y)
+        for a in range(nu):
+            self.Y[nl + a, self.act_dofs[a]] = m.actuator_gear[a, 0]
+        self.T = np.zeros((self.N_TASK, nv))
+        self.T_prev = np.zeros((self.N_TASK, nv))
+        self.have_prev = False
+        self.a_des = np.zeros(self.N_TASK)
+        self.w = np.zeros(self.N_TASK)
+        for k, a in enumerate(self.act_dofs):
+            self.T[24 + k, a] = 1.0
+        self.jacp = np.zeros((3, nv))
+        self.jacr = np.zeros((3, nv))
+        # friction pyramid rows (constant): for point k, +-fx - mu fz <= 0, +-fy - mu fz <= 0
+        A = np.zeros((16, self.nz))
+        for k in range(4):
+            base = nu + 3 * k
+            for r, (i, sgn) in enumerate(((0, 1), (0, -1), (1, 1), (1, -1))):
+                A[4 * k + r, base + i] = sgn
+                A[4 * k + r, base + 2] = -gains.mu
+        self.A_cone = A
+        self.bu = np.concatenate([np.zeros(self.nz), np.zeros(16)])
+        self.bl = np.concatenate([np.zeros(self.nz), np.full(16, -INF)])
+        self.bu_s = self.bu.copy()
+        self.bl_s = self.bl.copy()
+        self.R = np.diag(np.concatenate([np.full(nu, gains.u_reg), np.full(12, gains.f_reg)]))
+        self.sense = np.zeros(self.nz + 16, dtype=np.int32)
+        self.last_u = np.zeros(nu)
+        self.last_f = np.zeros(12)
+        self.last_qdd = np.zeros(nv)
+        self.failures = 0
+        self.dt = m.opt.timestep * gains.control_every
+
+    # ----------------------------------------------------------------------------------------
+
+    def foot_points(self, d: mujoco.MjData, side: str) -> list[np.ndarray]:
+        """World positions of the two contact points (capsule ends, at the capsule's bottom)."""
+        b = self.foot_body[side]
+        R = d.xmat[b].reshape(3, 3)
+        out = []
+        for e in FOOT_ENDS:
+            p = d.xpos[b] + R @ np.asarray(e)
+            p[2] -= FOOT_CAPSULE_RADIUS
+            out.append(p)
+        return out
+
+    def touching(self, d: mujoco.MjData) -> dict[str, bool]:
+        """Which feet MuJoCo reports in contact (with anything) now."""
+        out = {s: False for s in FEET}
+        n = d.ncon
+        if n:
+            g1 = d.contact.geom1[:n]
+            g2 = d.contact.geom2[:n]
+            for s in FEET:
+                fg = self.foot_geom[s]
+                if np.any(g1 == fg) or np.any(g2 == fg):
+                    out[s] = True
+        return out
+
+    def solve(self, d: mujoco.MjData, ref: dict) -> np.ndarray:
+        """Motor commands for the current state (``d`` after ``mj_step1``).
+
+        ``ref`` holds: ``com`` (3), ``com_vel`` (3), ``com_acc`` (3); ``yaw``, ``yaw_rate``;
+        ``stance`` {side: force scale in [0, 1] or 0 for swing}; ``swing`` None or (side,
+        pos (3), vel (3), acc (3), yaw).  Returns ``u`` (nu,), also kept as ``last_u``."""
+        m, g, nv = self.m, self.g, self.nv
+        qd = d.qvel
+        T, a_des, w = self.T, self.a_des, self.w
+        # --- CoM
+        mujoco.mj_jacSubtreeCom(m, d, self.jacp, self.pelvis)
+        T[0:3] = self.jacp
+        com = d.subtree_com[self.pelvis]
+        vcom = self.jacp @ qd
+        a_des[0:3] = ref["com_acc"] + np.multiply(g.com_kp, ref["com"] - com) + np.multiply(g.com_kd, ref["com_vel"] - vcom)
+        w[0:3] = g.com_w
+        # --- pelvis orientation
+        mujoco.mj_jacBody(m, d, None, self.jacr, self.pelvis)
+        T[3:6] = self.jacr
+        R = d.xmat[self.pelvis].reshape(3, 3)
+        err = _vee_log(rot_z(ref["yaw"]) @ R.T)
+        omega = self.jacr @ qd
+        a_des[3:6] = np.multiply(g.pelvis_kp, err) + np.multiply(g.pelvis_kd, np.array([0.0, 0.0, ref["yaw_rate"]]) - omega)
+        w[3:6] = g.pelvis_w
+        # --- contacts and force bounds
+        nu = self.nu
+        for i, side in enumerate(FEET):
+            scale = ref["stance"].get(side, 0.0)
+            touching = ref.get("touching", {}).get(side, True)
+            pts = self.foot_points(d, side)
+            for j in range(2):
+                row = 6 + 6 * i + 3 * j
+                mujoco.mj_jac(m, d, self.jacp, None, pts[j], self.foot_body[side])
+                T[row:row + 3] = self.jacp
+                base = nu + 6 * i + 3 * j
+                if scale > 0.0:
+                    a_des[row:row + 3] = -g.contact_kd * (self.jacp @ qd)
+                    if not touching:  # scheduled stance, not yet (or no longer) down: press down
+                        a_des[row + 2] = -g.press_acc - g.contact_kd * (self.jacp[2] @ qd)
+                    w[row:row + 3] = g.contact_w
+                if scale > 0.0 and touching:
+                    self.bl[base:base + 2] = -INF
+                    self.bu[base:base + 2] = INF
+                    self.bl[base + 2] = g.fz_min if scale >= 0.5 else 0.0
+                    self.bu[base + 2] = g.fz_max * scale
+                    self.sense[base:base + 3] = 0
+                else:
+                    if scale <= 0.0:
+                        a_des[row:row + 3] = 0.0
+                        w[row:row + 3] = 0.0
+                    self.bl[base:base + 3] = 0.0
+                    self.bu[base:base + 3] = 0.0
+                    self.sense[base:base + 3] = 5  # equality: no force off the ground
+                self.Y[self.nl + nu + 6 * i + 3 * j:self.nl + nu + 6 * i + 3 * j + 3] = self.jacp
+        # --- swing foot
+        sw = ref.get("swing")
+        if sw is not None:
+            side, p, v, a, yaw = sw
+            site = self.sole_site[side]
+            mujoco.mj_jacSite(m, d, self.jacp, self.jacr, site)
+            T[18:21] = self.jacp
+            T[21:24] = self.jacr
+            a_des[18:21] = a + g.swing_kp * (p - d.site_xpos[site]) + g.swing_kd * (v - self.jacp @ qd)
+            Rs = d.site_xmat[site].reshape(3, 3)
+            a_des[21:24] = g.swing_rot_kp * _vee_log(rot_z(yaw) @ Rs.T) - g.swing_rot_kd * (self.jacr @ qd)
+            w[18:21] = g.swing_w
+            w[21:24] = g.swing_rot_w
+        else:
+            w[18:24] = 0.0
+        # --- posture
+        q = d.qpos[self.act_qpos]
+        a_des[24:34] = g.posture_kp * (self.q_nom - q) - g.posture_kd * qd[self.act_dofs]
+        w[24:34] = g.posture_w
+        # --- constrained dynamics qdd = A z + c
+        nl = self.nl
+        efc = d.efc_J.reshape(-1, nv) if d.nefc else None
+        self.Jl[:self.neq_rows] = efc[:self.neq_rows]
+        self.Y[:nl] = self.Jl
+        self.Y[-1] = d.qfrc_bias - d.qfrc_passive
+        mujoco.mj_solveM(m, d, self.X, self.Y)
+        Xl = self.X[:nl]                     # (nl, nv) = (M^-1 J_l')'
+        Xz = self.X[nl:nl + self.nz].T       # (nv, nz)
+        Xh = self.X[-1]
+        if self.have_prev:
+            bl = (self.Jl - self.Jl_prev) @ qd / self.dt
+            bias = (T - self.T_prev) @ qd / self.dt
+        else:
+            bl = np.zeros(nl)
+            bias = np.zeros(self.N_TASK)
+        JMJ = self.Jl @ Xl.T
+        JMJ[np.diag_indices_from(JMJ)] += 1e-7
+        rhs = np.empty((nl, self.nz + 1))
+        rhs[:, :self.nz] = self.Jl @ Xz
+        rhs[:, self.nz] = bl - self.Jl @ Xh
+        sol = np.linalg.solve(JMJ, rhs)
+        A = Xz - Xl.T @ sol[:, :self.nz]
+        c = -Xh - Xl.T @ sol[:, self.nz]
+        TA = T @ A
+        r0 = T @ c + bias - a_des
+        WTA = TA * w[:, None]
+        H = TA.T @ WTA + self.R
+        f = WTA.T @ r0
+        # input smoothing: w_du |u - u_prev|^2 (the springs make fast torque changes ring)
+        H[np.arange(nu), np.arange(nu)] += self.g.du_w
+        f[:nu] -= self.g.du_w * self.last_u
+        # torque bounds
+        self.bl[:nu] = self.u_lo
+        self.bu[:nu] = self.u_hi
+        # Jacobi scaling z = D y (the foot motors and light links make H badly scaled)
+        dsc = 1.0 / np.sqrt(np.diag(H))
+        Hs = H * dsc[:, None] * dsc[None, :]
+        fs = f * dsc
+        nz = self.nz
+        bu, bl = self.bu_s, self.bl_s
+        bu[:nz] = self.bu[:nz] / dsc
+        bl[:nz] = self.bl[:nz] / dsc
+        As = self.A_cone * dsc[None, :]
+        y, _, flag, _ = daqp.solve(Hs, fs, As, bu, bl, self.sense)
+        x = y * dsc
+        np.copyto(self.T_prev, T)
+        self.Jl_prev = self.Jl.copy()
+        self.have_prev = True
+        if flag < 1:
+            self.failures += 1
+            return self.last_u
+        self.last_u = x[:nu]
+        self.last_f = x[nu:]
+        self.last_qdd = A @ x + c
+        return self.last_u

@@ -1,0 +1,110 @@
+"""The physics scenarios of issue 12, as (terrain, plan, push) built with psp's own planner.
+
+1. ``stand``: stand on the first footholds, then a 60 N lateral push on the pelvis for 0.2 s;
+2. ``straight``: walk straight on flat ground (10 m in the bench, shorter in the tests);
+3. ``turns``: 90-degree turns both ways (4 x 22.5-degree steps each);
+4. ``stop_restart``: walk, stop, stand, walk on;
+5. ``stairs``: down then up four 0.1 m risers (the stair cell of specs/pickup.ltl: 0.4 m
+   between the rooms).
+
+``short=True`` gives the short versions used by ``make test``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from psp.keyframe import DiscreteAction, Foot, HeadingChange, StepHeight, StepLength
+from psp.trajectory import plan as psp_plan
+from sim.motion_plan import motion_plan
+from sim.physics.walker import Push
+from sim.plan import Foothold, MotionPlan, StairStep, Terrain
+
+NAMES = ("stand", "straight", "turns", "stop_restart", "stairs")
+
+
+def _actions(rows):
+    out, foot = [], Foot.LEFT
+    for heading, length, height, stop in rows:
+        out.append(DiscreteAction(foot, HeadingChange(heading), StepLength(length), StepHeight(height), stop))
+        foot = foot.other
+    return out
+
+
+def _walk(n, length="large", height="flat"):
+    return [("none", length, height, False)] * n
+
+
+def _stop():
+    return [("none", "small", "flat", True)]
+
+
+def standing_plan(x: float, y: float, duration: float, z: float = 0.0, half_width: float = 0.12) -> MotionPlan:
+    """Both feet down for ``duration`` [s], the CoM 0.8 m above their mid-point."""
+    times = np.array([0.0, duration])
+    com = np.array([[x, y, z + 0.8]] * 2)
+    feet = (Foothold((x, y + half_width, z), 0.0, "left", 0.0, math.inf),
+            Foothold((x, y - half_width, z), 0.0, "right", 0.0, math.inf))
+    return MotionPlan(times=times, com_pos=com, com_vel=np.zeros((2, 3)), footholds=feet, heading=np.zeros(2))
+
+
+def build(name: str, short: bool = False):
+    """(terrain, plan, push or None) of scenario ``name``."""
+    if name == "stand":
+        stand = 3.0 if short else 10.0
+        terrain = Terrain.flat(2, 2, 0.0)
+        plan = standing_plan(2.7, 2.7, stand + 3.0)
+        return terrain, plan, Push(start=stand, duration=0.2, force=(0.0, 60.0, 0.0))
+    if name == "straight":
+        n = 6 if short else 22  # large steps ~0.5 m: 22 steps ~ 10 m
+        plan = motion_plan(psp_plan(_actions(_walk(n) + _stop()), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+        span = max(f.position[0] for f in plan.footholds) + 2.0
+        cols = max(2, int(math.ceil(span / 2.7)))
+        return Terrain.flat(1, cols, 0.0), plan, None
+    if name == "turns":
+        rows = _walk(2) + [("left", "large", "flat", False)] * 4 + _walk(2 if short else 3)
+        if not short:
+            rows += [("right", "large", "flat", False)] * 4 + _walk(3)
+        rows += _stop()
+        plan = motion_plan(psp_plan(_actions(rows), x=4.0, y=4.0, yaw=0.0, z_foot=0.0))
+        return Terrain.flat(4, 4, 0.0), plan, None
+    if name == "stop_restart":
+        rows = _walk(3) + _stop() + _walk(3 if short else 6) + _stop()
+        plan = motion_plan(psp_plan(_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+        span = max(f.position[0] for f in plan.footholds) + 2.0
+        return Terrain.flat(1, max(2, int(math.ceil(span / 2.7))), 0.0), plan, None
+    if name == "stairs":
+        down = _walk(2) + [("none", "large", "down1", False)] * 4 + _walk(2)
+        up = [("none", "large", "up1", False)] * 4 + _walk(2)
+        rows = down + (_stop() if short else up + _stop())
+        plan = motion_plan(psp_plan(_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.4))
+        feet = sorted(plan.footholds, key=lambda f: (f.touchdown, f.position[0]))
+        # treads: the height changes half-way between consecutive footholds of different heights
+        xs = sorted({round(f.position[0], 6): f.position[2] for f in feet}.items())
+        steps = []
+        for (xa, za), (xb, zb) in zip(xs, xs[1:]):
+            if abs(za - zb) > 1e-9:
+                steps.append(((xa + xb) / 2, za, zb))
+        return _stair_terrain(plan, steps), plan, None
+    raise ValueError(f"unknown scenario {name!r}; known: {', '.join(NAMES)}")
+
+
+def _stair_terrain(plan: MotionPlan, edges) -> Terrain:
+    """Flat ground at 0 with boxes raising each x-interval to its footholds' height."""
+    xs = [f.position[0] for f in plan.footholds]
+    x_end = max(xs) + 2.0
+    heights = {}
+    for f in plan.footholds:
+        heights.setdefault(round(f.position[0], 6), f.position[2])
+    # intervals between the edges take the height of the footholds inside them
+    bounds = [0.0] + [e[0] for e in edges] + [x_end]
+    stairs = []
+    for a, b in zip(bounds, bounds[1:]):
+        inside = [h for x, h in heights.items() if a <= x < b]
+        top = max(inside) if inside else 0.0
+        if top > 1e-9:
+            stairs.append(StairStep(a, b, 0.0, 2.7, top))
+    cols = max(2, int(math.ceil(x_end / 2.7)))
+    return Terrain.flat(1, cols, 0.0, stairs=tuple(stairs))

@@ -1,0 +1,398 @@
+"""Cassie walking a :class:`~sim.plan.MotionPlan` under MuJoCo physics (issue 12).
+
+``simulate(world, plan)`` steps MuJoCo at the model's own 0.5 ms with the model's actuators,
+loops and springs (no external force, weld or changed gravity; the mobile obstacle is a
+kinematic mocap body) and closes the loop with :class:`sim.physics.osc.OSC` every
+``Gains.control_every`` steps (``mj_step1`` -> QP -> ``mj_step2``, the same as ``mj_step``).
+
+Gait timing: the plan's touch-down times are kept; a foot stays down (double support) until at
+most ``Gains.swing_time`` before its next planned touch-down, so the single-support phases,
+where the line-footed robot has no lateral ankle torque, stay short.  Each swing ends on the
+planned foothold shifted by the bounded DCM (capture-point) correction of :func:`placement`
+(reported per step).  ``push`` (scenario 1 only) is the test disturbance: a force on the pelvis
+for a time window, the test input, not an assist.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from psp import constants as K
+from sim.cassie import swing_apex, swing_pose
+from sim.physics.gains import Gains
+from sim.physics.osc import OSC
+from sim.plan import Foothold, MotionPlan
+from sim.world import FEET, FOOT_RADIUS, World
+
+#: Fall: the pelvis lower than this above the terrain under it [m] (issue 12).
+FALL_PELVIS_HEIGHT = 0.55
+
+
+@dataclass
+class Push:
+    """A test disturbance: ``force`` (3,) [N] on the pelvis from ``start`` for ``duration`` [s]."""
+
+    start: float
+    duration: float
+    force: tuple[float, float, float]
+
+
+@dataclass
+class SwingState:
+    foot: str
+    k: int                  # index of the target foothold in the foot's sequence
+    lift: float
+    touchdown: float
+    start: Foothold         # where the swing began (actual sole, terrain-height z)
+    planned: Foothold
+    apex: float
+    correction: np.ndarray = field(default_factory=lambda: np.zeros(2))
+
+
+@dataclass
+class PhysicsRun:
+    """What :func:`simulate` measured.  ``frames_t`` / ``frames_qpos`` / ``frames_mocap``:
+    samples for the video; ``com`` / ``com_plan`` (F, 3) the physical and planned CoM at the
+    frames; ``touchdowns``: one dict per step (foot, planned and actual xy, correction)."""
+
+    metrics: dict
+    frames_t: np.ndarray
+    frames_qpos: np.ndarray
+    frames_mocap: np.ndarray
+    com: np.ndarray
+    com_plan: np.ndarray
+    touchdowns: list
+
+
+def gait_schedule(plan: MotionPlan, g: Gains) -> dict[str, list[tuple[float, float]]]:
+    """Per foot, the swing windows ``(lift, touchdown)`` into each foothold k >= 1 of the
+    foot's sequence: lift = max(planned lift-off, touchdown - swing_time), not before the
+    other foot's previous touchdown + 0.02 s."""
+    out = {}
+    for foot in FEET:
+        seq = plan.foot_sequence(foot)
+        wins = []
+        for a, b in zip(seq, seq[1:]):
+            lift = max(a.liftoff, b.touchdown - g.swing_time)
+            if b.touchdown - lift < g.min_swing_time:
+                lift = min(a.liftoff, b.touchdown - g.min_swing_time) if a.liftoff < b.touchdown - g.min_swing_time \
+                    else a.liftoff
+            wins.append((lift, b.touchdown))
+        out[foot] = wins
+    # no two swings at once: a later swing starts after the earlier one's touchdown
+    allw = sorted((w[0], w[1], f, i) for f, ws in out.items() for i, w in enumerate(ws))
+    busy_until = -math.inf
+    for lift, td, f, i in allw:
+        if lift < busy_until + 0.02:
+            out[f][i] = (min(busy_until + 0.02, td - 0.15), td)
+        busy_until = max(busy_until, td)
+    return out
+
+
+def placement(com, vel, stance_xy, plan_com, plan_vel, plan_stance_xy, dt_left, omega, bound):
+    """DCM foot-placement correction [m] (x, y): the predicted capture-point error at the
+    touch-down, ``e = (p - p*)(1 - E) + (xi - xi*) E`` with ``xi = c + v/omega`` and
+    ``E = exp(omega dt_left)`` (the linear inverted pendulum about the stance foot, Gong and
+    Grizzle's ALIP in its capture-point form), clipped to ``bound``."""
+    E = math.exp(omega * max(dt_left, 0.0))
+    xi = com[:2] + vel[:2] / omega
+    xi_p = plan_com[:2] + plan_vel[:2] / omega
+    e = (np.asarray(stance_xy) - np.asarray(plan_stance_xy)) * (1.0 - E) + (xi - xi_p) * E
+    n = float(np.hypot(e[0], e[1]))
+    if n > bound:
+        e = e * (bound / n)
+    return e
+
+
+def _yaw_of(R: np.ndarray) -> float:
+    return math.atan2(R[1, 0], R[0, 0])
+
+
+def initial_state(world: World, plan: MotionPlan, d: mujoco.MjData) -> None:
+    """Cassie's ``home`` pose placed on the plan's first footholds (mid-point, yaw)."""
+    from sim.cassie import initial_qpos
+
+    l0, r0 = plan.foot_sequence("left")[0], plan.foot_sequence("right")[0]
+    mid = (np.array(l0.position) + np.array(r0.position)) / 2
+    d.qpos[:] = initial_qpos(world, mid, plan.torso_yaw(float(plan.times[0])))
+    d.qvel[:] = 0.0
+
+
+def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Push | None = None,
+             fps: float = 30.0, progress=None, settle: float = 1.0) -> PhysicsRun:
+    """Run the plan under physics.  ``settle`` [s]: standing on the first footholds before
+    the plan's time starts (the CoM lowers from the home pose to the plan's).  Returns a
+    :class:`PhysicsRun`; stops early at a fall."""
+    m = world.model
+    d = mujoco.MjData(m)
+    initial_state(world, plan, d)
+    mujoco.mj_forward(m, d)
+    osc = OSC(m, world.home_qpos, gains)
+    g = gains
+    dt = m.opt.timestep
+    every = g.control_every
+    t0 = float(plan.times[0])
+    t_end = float(plan.times[-1])
+    times = plan.times
+    com_p = plan.com_pos
+    vel_p = plan.com_vel
+    acc_p = np.gradient(vel_p, times, axis=0) if len(times) > 2 else np.zeros_like(vel_p)
+    heading = np.unwrap(np.array([plan.torso_yaw(float(t)) for t in times]))
+    yaw_rate = np.gradient(heading, times) if len(times) > 2 else np.zeros_like(heading)
+    terrain = world.terrain
+    omega = K.OMEGA if hasattr(K, "OMEGA") else math.sqrt(9.81 / 0.8)
+    seqs = {f: plan.foot_sequence(f) for f in FEET}
+    windows = gait_schedule(plan, g)
+    stance_idx = {f: 0 for f in FEET}
+    swing: SwingState | None = None
+    touchdowns: list = []
+    pelvis = world.pelvis_body
+    foot_geoms = set(osc.foot_geom.values())
+    terrain_geoms = world.terrain_geoms
+    obstacle_geoms = world.static_obstacle_geoms | world.mobile_obstacle_geoms
+    cassie_geoms = world.cassie_geoms
+    have_obstacle = plan.obstacle_times.size > 0
+    com0 = d.subtree_com[pelvis].copy()
+
+    def interp(t):
+        i = int(np.searchsorted(times, t))
+        if i <= 0:
+            return com_p[0], vel_p[0] * 0, acc_p[0] * 0, heading[0], 0.0
+        if i >= len(times):
+            return com_p[-1], vel_p[-1] * 0, acc_p[-1] * 0, heading[-1], 0.0
+        s = (t - times[i - 1]) / (times[i] - times[i - 1])
+        return (com_p[i - 1] + s * (com_p[i] - com_p[i - 1]), vel_p[i - 1] + s * (vel_p[i] - vel_p[i - 1]),
+                acc_p[i - 1] + s * (acc_p[i] - acc_p[i - 1]), heading[i - 1] + s * (heading[i] - heading[i - 1]),
+                yaw_rate[i - 1] + s * (yaw_rate[i] - yaw_rate[i - 1]))
+
+    n_steps = int(math.ceil((t_end - t0 + settle + 1.0) / dt))
+    frame_dt = 1.0 / fps
+    next_frame = t0
+    fr_t, fr_q, fr_m, fr_c, fr_cp = [], [], [], [], []
+    sq_err = 0.0
+    n_err = 0
+    head_max = 0.0
+    sat = 0
+    ticks = 0
+    fall = None
+    collisions = []
+    non_foot_contacts = 0
+    apex: dict = {}
+    started = time.perf_counter()
+    sat_lim = np.maximum(np.abs(osc.u_lo), np.abs(osc.u_hi)) * 0.999
+    for step in range(n_steps):
+        t = t0 - settle + step * dt
+        if step % every:
+            mujoco.mj_step(m, d)
+            continue
+        mujoco.mj_step1(m, d)
+        if have_obstacle:
+            d.mocap_pos[world.obstacle_mocap, :2] = plan.obstacle_at(t)
+        if push is not None and push.start <= t < push.start + push.duration:
+            d.xfrc_applied[pelvis, :3] = push.force
+        else:
+            d.xfrc_applied[pelvis, :3] = 0.0
+        touching = osc.touching(d)
+        # --- gait phase
+        if swing is None:
+            for f in FEET:
+                k = stance_idx[f]
+                if k < len(windows[f]) and t >= windows[f][k][0]:
+                    other = "right" if f == "left" else "left"
+                    a_pos = d.site_xpos[world.sole_sites[f]].copy()
+                    yaw_now = _yaw_of(d.site_xmat[world.sole_sites[f]].reshape(3, 3))
+                    start = Foothold((a_pos[0], a_pos[1], a_pos[2] - FOOT_RADIUS), yaw_now, f, t, t)
+                    tgt = seqs[f][k + 1]
+                    swing = SwingState(f, k + 1, t, windows[f][k][1], start, tgt,
+                                       swing_apex(start, tgt, terrain, g.swing_clearance))
+                    del other
+                    break
+        if swing is not None:
+            f = swing.foot
+            other = "right" if f == "left" else "left"
+            T = max(swing.touchdown - swing.lift, 1e-3)
+            tau = (t - swing.lift) / T
+            if g.placement and t < swing.touchdown - g.placement_freeze:
+                st = seqs[other][stance_idx[other]]
+                c_ref, v_ref, _, _, _ = interp(t)
+                com = d.subtree_com[pelvis]
+                vel = (osc.T[0:3] @ d.qvel) if osc.have_prev else np.zeros(3)
+                st_xy = d.site_xpos[world.sole_sites[other]][:2]
+                swing.correction = placement(com, vel, st_xy, c_ref, v_ref, st.position[:2],
+                                             swing.touchdown - t, omega, g.placement_bound)
+            b = swing.planned
+            tgt = Foothold((b.position[0] + swing.correction[0], b.position[1] + swing.correction[1],
+                            b.position[2]), b.yaw, f, b.touchdown, b.liftoff)
+            h = 2e-3
+            p0, yaw_sw = swing_pose(swing.start, tgt, min(max(tau, 0.0), 1.0), swing.apex)
+            pa, _ = swing_pose(swing.start, tgt, min(max(tau + h / T, 0.0), 1.0), swing.apex)
+            pb, _ = swing_pose(swing.start, tgt, min(max(tau - h / T, 0.0), 1.0), swing.apex)
+            v_sw = (pa - pb) / (2 * h)
+            a_sw = (pa - 2 * p0 + pb) / (h * h)
+            p0 = p0 + np.array([0.0, 0.0, FOOT_RADIUS])
+            if tau > 1.0:
+                p0[2] -= 0.3 * (t - swing.touchdown)
+                v_sw = np.array([0.0, 0.0, -0.3])
+                a_sw = np.zeros(3)
+            landed = (tau >= 0.7 and touching[f]) or t >= swing.touchdown + g.late_touchdown
+            if landed:
+                sole = d.site_xpos[world.sole_sites[f]]
+                touchdowns.append({"foot": f, "time": round(t, 4), "planned": [round(v, 4) for v in b.position[:2]],
+                                   "actual": [round(float(v), 4) for v in sole[:2]],
+                                   "correction": [round(float(v), 4) for v in swing.correction],
+                                   "error": float(np.hypot(sole[0] - b.position[0], sole[1] - b.position[1])),
+                                   "late": bool(not touching[f])})
+                stance_idx[f] = swing.k
+                swing = None
+                sw_ref = None
+            else:
+                sw_ref = (f, p0, v_sw, a_sw, yaw_sw)
+        else:
+            sw_ref = None
+        # --- stance scales (unload the foot that lifts next)
+        stance = {}
+        for f in FEET:
+            if sw_ref is not None and sw_ref[0] == f:
+                stance[f] = 0.0
+                continue
+            k = stance_idx[f]
+            s = 1.0
+            if k < len(windows[f]):
+                lift = windows[f][k][0]
+                if lift - t < g.unload_time:
+                    s = max((lift - t) / g.unload_time, 0.05)
+            stance[f] = s
+        # --- references
+        if t < t0:
+            c_ref, v_ref, a_ref, yaw_ref, yr = interp(t0)
+            sgm = min(max((t - (t0 - settle)) / max(settle * 0.8, 1e-3), 0.0), 1.0)
+            c_ref = com0 + (c_ref - com0) * (3 * sgm * sgm - 2 * sgm ** 3)
+            v_ref = np.zeros(3)
+            a_ref = np.zeros(3)
+            yr = 0.0
+        else:
+            c_ref, v_ref, a_ref, yaw_ref, yr = interp(t)
+        ref = {"com": c_ref, "com_vel": v_ref, "com_acc": a_ref, "yaw": yaw_ref, "yaw_rate": yr,
+               "stance": stance, "swing": sw_ref, "touching": touching}
+        u = osc.solve(d, ref)
+        d.ctrl[:] = u
+        mujoco.mj_step2(m, d)
+        ticks += 1
+        if np.any(np.abs(u) >= sat_lim):
+            sat += 1
+        # --- measurements
+        com = d.subtree_com[pelvis]
+        if t >= t0:
+            e = com - c_ref
+            sq_err += float(e @ e)
+            n_err += 1
+            yaw_p = _yaw_of(d.xmat[pelvis].reshape(3, 3))
+            head_max = max(head_max, abs(math.remainder(yaw_p - yaw_ref, 2 * math.pi)))
+            # physical apex of each stance foothold: the CoM passing its foot along its yaw
+            for f in FEET:
+                if sw_ref is not None and sw_ref[0] == f:
+                    continue
+                fh = seqs[f][stance_idx[f]]
+                key = (f, stance_idx[f])
+                cy, sy = math.cos(fh.yaw), math.sin(fh.yaw)
+                rel = com[:2] - np.array(fh.position[:2])
+                sag = rel[0] * cy + rel[1] * sy
+                prev = apex.get(key)
+                if prev is None:
+                    apex[key] = {"sag": sag, "state": None}
+                elif prev["state"] is None and prev["sag"] < 0.0 <= sag:
+                    v = osc.T[0:3] @ d.qvel
+                    prev["state"] = (t, float(v[0] * cy + v[1] * sy), float(-rel[0] * sy + rel[1] * cy), fh)
+                else:
+                    prev["sag"] = sag
+        pz = d.xpos[pelvis][2] - terrain.height_at(d.xpos[pelvis][0], d.xpos[pelvis][1])
+        if pz < FALL_PELVIS_HEIGHT and fall is None:
+            fall = {"time": round(t, 3), "reason": f"pelvis {pz:.3f} m above the terrain"}
+        for i in range(d.ncon):
+            c = d.contact[i]
+            g1, g2 = int(c.geom1), int(c.geom2)
+            if (g1 in obstacle_geoms and g2 in cassie_geoms) or (g2 in obstacle_geoms and g1 in cassie_geoms):
+                collisions.append(round(t, 3))
+            elif ((g1 in terrain_geoms and g2 in cassie_geoms and g2 not in foot_geoms)
+                  or (g2 in terrain_geoms and g1 in cassie_geoms and g1 not in foot_geoms)):
+                non_foot_contacts += 1
+                if fall is None:
+                    fall = {"time": round(t, 3), "reason": f"non-foot geom {m.geom(g1 if g2 in terrain_geoms else g2).name} on the terrain"}
+        if t >= next_frame:
+            fr_t.append(t)
+            fr_q.append(d.qpos.copy())
+            fr_m.append(d.mocap_pos[world.obstacle_mocap].copy())
+            fr_c.append(com.copy())
+            fr_cp.append(np.asarray(c_ref).copy())
+            next_frame += frame_dt
+        if progress is not None and ticks % 2000 == 0:
+            progress(min(t - t0, t_end - t0), t_end - t0)
+        if fall is not None:
+            break
+        if t > t_end + 0.5 and swing is None:
+            break
+    wall = time.perf_counter() - started
+    sim_time = (step + 1) * dt
+    errs = [td["error"] for td in touchdowns]
+    checked, violations, details = physical_criteria(apex, seqs, omega)
+    all_planned = sum(len(s) - 1 for s in seqs.values())
+    metrics = {
+        "falls": 0 if fall is None else 1,
+        "fall": fall,
+        "completed": fall is None and len(touchdowns) == all_planned,
+        "steps_planned": all_planned,
+        "steps_taken": len(touchdowns),
+        "foothold_error_mean": float(np.mean(errs)) if errs else 0.0,
+        "foothold_error_max": float(np.max(errs)) if errs else 0.0,
+        "foothold_correction_max": float(max((np.hypot(*td["correction"]) for td in touchdowns), default=0.0)),
+        "foothold_correction_bound": g.placement_bound,
+        "late_touchdowns": sum(td["late"] for td in touchdowns),
+        "com_rms_error": math.sqrt(sq_err / n_err) if n_err else 0.0,
+        "heading_error_max": head_max,
+        "torque_saturation": sat / max(ticks, 1),
+        "realtime_factor": sim_time / wall if wall > 0 else 0.0,
+        "wall_s": wall,
+        "sim_time_s": sim_time,
+        "assist": "none",
+        "push": None if push is None else {"start": push.start, "duration": push.duration, "force": list(push.force)},
+        "collisions": len(set(collisions)),
+        "non_foot_contacts": non_foot_contacts,
+        "qp_failures": osc.failures,
+        "criteria_violations": violations,
+        "criteria_violation_details": details[:10],
+        "checked": checked,
+        "control_rate_hz": 1.0 / (dt * every),
+    }
+    return PhysicsRun(metrics, np.array(fr_t), np.array(fr_q), np.array(fr_m), np.array(fr_c), np.array(fr_cp),
+                      touchdowns)
+
+
+def physical_criteria(apex: dict, seqs: dict, omega: float) -> tuple[int, int, list[str]]:
+    """The paper's Props. 2.1-2.2 on the physical CoM apex states (psp/criteria.py): for each
+    pair of consecutive stance footholds both with a measured apex (the CoM passing over the
+    foot), Prop. 2.2 on (v_c, v_n, d) for a straight step, Prop. 2.1 on (v_c, dy2_c, dtheta)
+    for a steering step.  Returns (checked, violations, details)."""
+    from psp.criteria import proposition_2_1, proposition_2_2
+
+    states = sorted((s["state"] for s in apex.values() if s["state"] is not None), key=lambda x: x[0])
+    checked = violations = 0
+    details = []
+    for (tc, vc, dy2, fc), (tn, vn, _, fn) in zip(states, states[1:]):
+        dtheta = math.remainder(fn.yaw - fc.yaw, 2 * math.pi)
+        if abs(dtheta) > 1e-6:
+            ok, margin = proposition_2_1(vc, dy2, dtheta, omega)
+            name = "Prop. 2.1"
+        else:
+            d_step = float(np.hypot(fn.position[0] - fc.position[0], fn.position[1] - fc.position[1]))
+            ok, margin = proposition_2_2(vc, vn, d_step, omega)
+            name = "Prop. 2.2"
+        checked += 1
+        if not bool(ok):
+            violations += 1
+            details.append(f"t={tc:.2f} s {name}: margin {float(margin):.3f}")
+    return checked, violations, details
