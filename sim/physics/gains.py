@@ -35,13 +35,14 @@ class Gains:
     mu: float = 0.6                 # friction pyramid coefficient of the controller
     fz_max: float = 800.0           # [N] per contact point
     fz_min: float = 5.0             # [N] per point of a loaded stance foot (keeps double support loaded)
+    touch_gap: float = 0.004        # [m] a sole this close to the terrain counts as touching
     press_acc: float = 2.0          # [m/s^2] a stance foot not touching is driven down
     # CoM task
     com_w: tuple = (20.0, 20.0, 40.0)
     com_kp: tuple = (30.0, 30.0, 50.0)
     com_kd: tuple = (8.0, 8.0, 10.0)
     # pelvis orientation (roll, pitch, yaw about world axes)
-    pelvis_w: tuple = (10.0, 10.0, 5.0)
+    pelvis_w: tuple = (10.0, 10.0, 2.0)
     pelvis_kp: tuple = (80.0, 80.0, 40.0)
     pelvis_kd: tuple = (12.0, 12.0, 8.0)
     # stance contacts: zero point acceleration (soft, large weight), damping of slip
@@ -61,6 +62,7 @@ class Gains:
     # regularisation of the QP's variables (motor ctrl, contact forces)
     u_reg: float = 1e-3
     f_reg: float = 1e-5
+    use_bias: bool = False        # dJ/dt qd terms from the change of the Jacobians over a tick
     du_w: float = 1.0             # input smoothing |u - u_prev|^2
     # gait timing
     swing_time: float = 0.40        # [s] a foot lifts off at most this long before its planned touchdown

@@ -225,7 +225,7 @@ class OSC:
         Xl = self.X[:nl]                     # (nl, nv) = (M^-1 J_l')'
         Xz = self.X[nl:nl + self.nz].T       # (nv, nz)
         Xh = self.X[-1]
-        if self.have_prev:
+        if self.have_prev and self.g.use_bias:
             bl = (self.Jl - self.Jl_prev) @ qd / self.dt
             bias = (T - self.T_prev) @ qd / self.dt
         else:

@@ -131,6 +131,8 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
     m = world.model
     d = mujoco.MjData(m)
     initial_state(world, plan, d)
+    if plan.obstacle_times.size == 0:  # no mobile robot in this plan: park it far away
+        d.mocap_pos[world.obstacle_mocap] = [-100.0, -100.0, 0.0]
     mujoco.mj_forward(m, d)
     osc = OSC(m, world.home_qpos, gains)
     g = gains
@@ -158,6 +160,12 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
     cassie_geoms = world.cassie_geoms
     have_obstacle = plan.obstacle_times.size > 0
     com0 = d.subtree_com[pelvis].copy()
+    first = [seqs[f][0] for f in FEET]
+    mid = (np.array(first[0].position) + np.array(first[1].position)) / 2
+    start_ref = np.array([mid[0], mid[1], com_p[0][2]])
+    start_offset = start_ref - com_p[0]
+    first_lift = min((w[0][0] for w in windows.values() if w), default=t0)
+    blend_end = max(first_lift, t0 + 0.2)
 
     def interp(t):
         i = int(np.searchsorted(times, t))
@@ -198,6 +206,10 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
         else:
             d.xfrc_applied[pelvis, :3] = 0.0
         touching = osc.touching(d)
+        for f in FEET:  # a foot within a few mm of the ground counts as down (contact flickers)
+            if not touching[f]:
+                sp = d.site_xpos[world.sole_sites[f]]
+                touching[f] = sp[2] - FOOT_RADIUS - terrain.height_at(sp[0], sp[1]) < g.touch_gap
         # --- gait phase
         if swing is None:
             for f in FEET:
@@ -268,15 +280,18 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
                     s = max((lift - t) / g.unload_time, 0.05)
             stance[f] = s
         # --- references
-        if t < t0:
-            c_ref, v_ref, a_ref, yaw_ref, yr = interp(t0)
+        if t < t0:  # settle: from the home pose's CoM to the plan's height over the feet' mid-point
+            _, _, _, yaw_ref, _ = interp(t0)
             sgm = min(max((t - (t0 - settle)) / max(settle * 0.8, 1e-3), 0.0), 1.0)
-            c_ref = com0 + (c_ref - com0) * (3 * sgm * sgm - 2 * sgm ** 3)
+            c_ref = com0 + (start_ref - com0) * (3 * sgm * sgm - 2 * sgm ** 3)
             v_ref = np.zeros(3)
             a_ref = np.zeros(3)
             yr = 0.0
         else:
             c_ref, v_ref, a_ref, yaw_ref, yr = interp(t)
+            if t < blend_end:  # the plan may start with the CoM over one foot: blend into it
+                s_b = (t - t0) / (blend_end - t0)
+                c_ref = c_ref + start_offset * (1.0 - (3 * s_b * s_b - 2 * s_b ** 3))
         ref = {"com": c_ref, "com_vel": v_ref, "com_acc": a_ref, "yaw": yaw_ref, "yaw_rate": yr,
                "stance": stance, "swing": sw_ref, "touching": touching}
         u = osc.solve(d, ref)
@@ -322,7 +337,9 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
                   or (g2 in terrain_geoms and g1 in cassie_geoms and g1 not in foot_geoms)):
                 non_foot_contacts += 1
                 if fall is None:
-                    fall = {"time": round(t, 3), "reason": f"non-foot geom {m.geom(g1 if g2 in terrain_geoms else g2).name} on the terrain"}
+                    gg = g1 if g2 in terrain_geoms else g2
+                    fall = {"time": round(t, 3),
+                            "reason": f"non-foot geom {gg} of {m.body(m.geom_bodyid[gg]).name} on the terrain"}
         if t >= next_frame:
             fr_t.append(t)
             fr_q.append(d.qpos.copy())
