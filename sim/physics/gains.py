@@ -38,6 +38,8 @@ class Gains:
     touch_gap: float = 0.004        # [m] a sole this close to the terrain counts as touching
     press_acc: float = 2.0          # [m/s^2] a stance foot not touching is driven down
     # CoM task
+    com_inset: float = 0.0          # lateral CoM target moved this fraction towards the feet's mid-point
+    com_inset_tau: float = 0.10     # [s] its filter
     com_w: tuple = (20.0, 20.0, 40.0)
     com_kp: tuple = (30.0, 30.0, 50.0)
     com_kd: tuple = (8.0, 8.0, 10.0)
@@ -49,10 +51,10 @@ class Gains:
     contact_w: float = 500.0
     contact_kd: float = 20.0
     # swing foot
-    swing_w: float = 20.0
-    swing_kp: float = 400.0
-    swing_kd: float = 40.0
-    swing_rot_w: float = 2.0
+    swing_w: float = 30.0
+    swing_kp: float = 250.0
+    swing_kd: float = 25.0
+    swing_rot_w: float = 10.0
     swing_rot_kp: float = 200.0
     swing_rot_kd: float = 20.0
     # posture of the motor joints

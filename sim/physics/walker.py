@@ -124,7 +124,7 @@ def initial_state(world: World, plan: MotionPlan, d: mujoco.MjData) -> None:
 
 
 def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Push | None = None,
-             fps: float = 30.0, progress=None, settle: float = 1.0) -> PhysicsRun:
+             fps: float = 30.0, progress=None, settle: float = 1.5) -> PhysicsRun:
     """Run the plan under physics.  ``settle`` [s]: standing on the first footholds before
     the plan's time starts (the CoM lowers from the home pose to the plan's).  Returns a
     :class:`PhysicsRun`; stops early at a fall."""
@@ -160,12 +160,11 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
     cassie_geoms = world.cassie_geoms
     have_obstacle = plan.obstacle_times.size > 0
     com0 = d.subtree_com[pelvis].copy()
-    first = [seqs[f][0] for f in FEET]
-    mid = (np.array(first[0].position) + np.array(first[1].position)) / 2
-    start_ref = np.array([mid[0], mid[1], com_p[0][2]])
-    start_offset = start_ref - com_p[0]
-    first_lift = min((w[0][0] for w in windows.values() if w), default=t0)
-    blend_end = max(first_lift, t0 + 0.2)
+    # settle towards the plan's first CoM (psp may start with the CoM over one foot)
+    start_ref = np.array(com_p[0], dtype=float)
+    start_offset = np.zeros(3)
+    inset = 0.0
+    blend_end = t0
 
     def interp(t):
         i = int(np.searchsorted(times, t))
@@ -290,8 +289,22 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
         else:
             c_ref, v_ref, a_ref, yaw_ref, yr = interp(t)
             if t < blend_end:  # the plan may start with the CoM over one foot: blend into it
-                s_b = (t - t0) / (blend_end - t0)
+                tb = blend_end - t0
+                s_b = (t - t0) / tb
                 c_ref = c_ref + start_offset * (1.0 - (3 * s_b * s_b - 2 * s_b ** 3))
+                v_ref = v_ref - start_offset * (6 * s_b * (1 - s_b)) / tb
+                a_ref = a_ref - start_offset * (6 - 12 * s_b) / (tb * tb)
+        # lateral inset: psp's pendulum pivots on the stance foot's line, the edge of the support
+        # polygon, so the CoM target is moved a fraction of the way towards the feet's mid-point
+        # (heading frame, filtered): the centre of pressure then has margin (reported as error)
+        if g.com_inset > 0.0:
+            pa = seqs["left"][stance_idx["left"]].position
+            pb = seqs["right"][stance_idx["right"]].position
+            ny, nx = math.cos(yaw_ref), -math.sin(yaw_ref)  # lateral unit vector (-sin, cos)
+            lat = ((pa[0] + pb[0]) / 2 - c_ref[0]) * nx + ((pa[1] + pb[1]) / 2 - c_ref[1]) * ny
+            target = g.com_inset * lat if sw_ref is None else 0.0  # double support only
+            inset += (target - inset) * min(dt * every / g.com_inset_tau, 1.0)
+            c_ref = c_ref + np.array([nx * inset, ny * inset, 0.0])
         ref = {"com": c_ref, "com_vel": v_ref, "com_acc": a_ref, "yaw": yaw_ref, "yaw_rate": yr,
                "stance": stance, "swing": sw_ref, "touching": touching}
         u = osc.solve(d, ref)
