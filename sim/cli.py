@@ -142,6 +142,8 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     p.add_argument("--no-video", action="store_true", help="checks and figures only")
     p.add_argument("--no-cassie", action="store_true",
                    help="plan and figures only: no Cassie model, no MuJoCo checks, no video")
+    p.add_argument("--kinematic", action="store_true",
+                   help="play the plan back by inverse kinematics (no physics), as before issue 12")
     args = p.parse_args(argv)
     if args.steps < 1:
         p.error("--steps must be positive")
@@ -163,6 +165,10 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     planned = time.perf_counter() - started
     print(f"planned {len(run.steps)} navigation steps, {motion['keyframes']} keyframes, "
           f"{motion['duration']:.0f} s of walking in {planned:.1f} s", file=sys.stderr)
+    if not (args.kinematic or args.no_cassie):
+        from sim.physics.cli import physics_sim
+
+        return physics_sim(prog, args, plan, terrain, run, motion, action, out)
     from sim.render import render_run
 
     rendered = render_run(plan, terrain, out, video=not (args.no_video or args.no_cassie), progress=True,
