@@ -98,12 +98,24 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
     p.add_argument("--out", default="build/campaign/summary.json", help="the JSON summary to write")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--physics", action="store_true",
+                   help=f"walk each mission under MuJoCo physics (default --steps {SIM_STEPS}, as make sim)")
     args = p.parse_args(argv)
+    if args.physics and "--steps" not in argv:
+        args.steps = SIM_STEPS
     if args.episodes < 1 or args.steps < 1:
         p.error("--episodes and --steps must be positive")
     nav_path, _, action, _ = _prepare(args)
-    episode = functools.partial(run_episode, spec=args.spec, automaton=nav_path, obstacle=args.obstacle,
-                                steps=args.steps, action_spec=action)
+    if args.physics and action is None:
+        p.error("--physics needs the action planner's spec")
+    if args.physics:
+        from sim.physics.campaign import physics_episode
+
+        episode = functools.partial(physics_episode, spec=args.spec, action_spec=action, obstacle=args.obstacle,
+                                    steps=args.steps)
+    else:
+        episode = functools.partial(run_episode, spec=args.spec, automaton=nav_path, obstacle=args.obstacle,
+                                    steps=args.steps, action_spec=action)
     seeds = list(range(args.seed, args.seed + args.episodes))
     episodes = run_campaign(episode, seeds, workers=args.workers, progress=not args.no_progress)
     summary = summarise(episodes)
@@ -111,10 +123,19 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     config = {"spec": args.spec, "action_spec": action, "obstacle": args.obstacle, "episodes": args.episodes,
               "steps": args.steps, "first_seed": args.seed}
+    if args.physics:
+        summary["falls"] = sum(e["falls"] for e in episodes)
+        summary["completed"] = sum(bool(e["completed"]) for e in episodes)
+        summary["physics_wall_s"] = round(sum(e["wall_s"] for e in episodes), 1)
+        config["physics"] = True
     write_summary(out, episodes, summary, config)
     print(f"wrote {out}")
+    if args.physics:
+        print(f"physics: falls={summary['falls']} completed={summary['completed']}/{len(episodes)} "
+              f"physics wall time (all workers) {summary['physics_wall_s']} s")
     print(summary_line(summary))
-    failed = summary["collisions"] or summary["violations"] or summary["assumption_breaks"]
+    failed = (summary["collisions"] or summary["violations"] or summary["assumption_breaks"]
+              or summary.get("falls") or (args.physics and summary["completed"] < len(episodes)))
     return 1 if failed else 0
 
 
