@@ -418,7 +418,9 @@ def physical_criteria(apex: dict, seqs: dict, omega: float) -> tuple[int, int, l
             ok, margin = proposition_2_1(vc, dy2, dtheta, omega)
             name = "Prop. 2.1"
         else:
-            d_step = float(np.hypot(fn.position[0] - fc.position[0], fn.position[1] - fc.position[1]))
+            # the sagittal distance between the two feet (apexes over the feet), along the heading
+            d_step = abs((fn.position[0] - fc.position[0]) * math.cos(fc.yaw)
+                         + (fn.position[1] - fc.position[1]) * math.sin(fc.yaw))
             ok, margin = proposition_2_2(vc, vn, d_step, omega)
             name = "Prop. 2.2"
         checked += 1

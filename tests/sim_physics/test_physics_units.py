@@ -1,0 +1,74 @@
+"""Pieces of the physics controller against hand-derived values (no simulation)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from psp import constants as K
+from sim.physics.gains import Gains
+from sim.physics.walker import gait_schedule, physical_criteria, placement
+from sim.plan import Foothold, MotionPlan
+
+
+def test_placement_is_the_capture_point_error_at_touchdown():
+    # LIP about the stance foot: xi = c + v/omega evolves as xi(t) = p + (xi0 - p) e^{omega t}.
+    omega, dt = 3.5, 0.3
+    E = math.exp(omega * dt)
+    com, vel = np.array([0.02, 0.01, 0.8]), np.array([0.3, -0.1, 0.0])
+    plan_com, plan_vel = np.array([0.0, 0.0, 0.8]), np.array([0.3, 0.0, 0.0])
+    xi, xi_p = com[:2] + vel[:2] / omega, plan_com[:2] + plan_vel[:2] / omega
+    want = xi * E - xi_p * E  # same stance foot in plan and reality
+    got = placement(com, vel, (0.0, 0.0), plan_com, plan_vel, (0.0, 0.0), dt, omega, bound=1.0)
+    assert got == pytest.approx(want, abs=1e-12)
+    # a stance foot 1 cm off the plan shifts the prediction by (1 - E) * 1 cm
+    got2 = placement(com, vel, (0.01, 0.0), plan_com, plan_vel, (0.0, 0.0), dt, omega, bound=1.0)
+    assert got2[0] - got[0] == pytest.approx(0.01 * (1 - E))
+
+
+def test_placement_never_exceeds_its_bound():
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        e = placement(rng.normal(size=3), rng.normal(size=3), rng.normal(size=2), np.zeros(3), np.zeros(3),
+                      (0.0, 0.0), rng.uniform(0, 1), K.OMEGA, bound=0.06)
+        assert np.hypot(*e) <= 0.06 + 1e-12
+
+
+def _plan(td):
+    """Feet alternating with touch-downs ``td`` (1 s apart), lift-offs 0.05 s after the other foot lands."""
+    feet = [Foothold((0.0, 0.1, 0.0), 0.0, "left", 0.0, td[0] + 0.05),
+            Foothold((0.0, -0.1, 0.0), 0.0, "right", 0.0, 0.05)]
+    for k, t in enumerate(td):
+        side = "right" if k % 2 == 0 else "left"
+        nxt = td[k + 1] + 0.05 if k + 1 < len(td) else math.inf
+        feet.append(Foothold((0.4 * (k + 1), 0.1 if side == "left" else -0.1, 0.0), 0.0, side, t, nxt))
+    times = np.array([0.0, td[-1]])
+    return MotionPlan(times=times, com_pos=np.zeros((2, 3)), com_vel=np.zeros((2, 3)), footholds=tuple(feet))
+
+
+def test_gait_schedule_keeps_touchdowns_and_shortens_single_support():
+    g = Gains()
+    plan = _plan([1.0, 2.0, 3.0])
+    sched = gait_schedule(plan, g)
+    for foot in ("left", "right"):
+        seq = plan.foot_sequence(foot)
+        for (lift, td), nxt in zip(sched[foot], seq[1:]):
+            assert td == nxt.touchdown
+            assert td - lift == pytest.approx(g.swing_time)
+    swings = sorted(w for ws in sched.values() for w in ws)
+    for a, b in zip(swings, swings[1:]):
+        assert b[0] >= a[1]  # never two feet in the air
+
+
+def test_physical_criteria_flag_a_step_that_breaks_prop_2_2():
+    omega = K.OMEGA
+    a = Foothold((0.0, 0.0, 0.0), 0.0, "left", 0.0, 1.0)
+    b = Foothold((0.3, -0.2, 0.0), 0.0, "right", 1.0, 2.0)
+    ok_vn = 0.5
+    bad_vn = math.sqrt(0.5 ** 2 + omega ** 2 * 0.3 ** 2) + 0.05  # beyond |vn^2 - vc^2| <= omega^2 d^2
+    for vn, expect in ((ok_vn, 0), (bad_vn, 1)):
+        apex = {("left", 0): {"state": (0.5, 0.5, 0.1, a)}, ("right", 1): {"state": (1.5, vn, 0.1, b)}}
+        checked, violations, details = physical_criteria(apex, {}, omega)
+        assert checked == 1 and violations == expect, details
