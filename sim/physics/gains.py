@@ -41,6 +41,7 @@ class Gains:
     com_inset: float = 0.0          # lateral CoM target moved this fraction towards the feet's mid-point
     com_inset_tau: float = 0.10     # [s] its filter
     com_w: tuple = (20.0, 20.0, 40.0)
+    com_w_single: tuple = (2.0, 0.0, 40.0)
     com_kp: tuple = (30.0, 30.0, 50.0)
     com_kd: tuple = (8.0, 8.0, 10.0)
     # pelvis orientation (roll, pitch, yaw about world axes)
@@ -65,6 +66,7 @@ class Gains:
     u_reg: float = 1e-3
     f_reg: float = 1e-5
     use_bias: bool = False        # dJ/dt qd terms from the change of the Jacobians over a tick
+    df_w: float = 1e-3            # contact-force smoothing |f - f_prev|^2 [1/N^2]
     du_w: float = 1.0             # input smoothing |u - u_prev|^2
     # gait timing
     swing_time: float = 0.40        # [s] a foot lifts off at most this long before its planned touchdown

@@ -157,7 +157,9 @@ class OSC:
         com = d.subtree_com[self.pelvis]
         vcom = self.jacp @ qd
         a_des[0:3] = ref["com_acc"] + np.multiply(g.com_kp, ref["com"] - com) + np.multiply(g.com_kd, ref["com_vel"] - vcom)
-        w[0:3] = g.com_w
+        # in single support the line foot cannot push the CoM sideways: CoM height (and a little
+        # sagittal) only, foot placement does the rest
+        w[0:3] = g.com_w if ref.get("swing") is None else g.com_w_single
         # --- pelvis orientation
         mujoco.mj_jacBody(m, d, None, self.jacr, self.pelvis)
         T[3:6] = self.jacr
@@ -247,6 +249,10 @@ class OSC:
         # input smoothing: w_du |u - u_prev|^2 (the springs make fast torque changes ring)
         H[np.arange(nu), np.arange(nu)] += self.g.du_w
         f[:nu] -= self.g.du_w * self.last_u
+        # and of the contact forces: a leg unloaded in one tick lets its spring fling the foot
+        idx = np.arange(nu, self.nz)
+        H[idx, idx] += self.g.df_w
+        f[nu:] -= self.g.df_w * self.last_f
         # torque bounds
         self.bl[:nu] = self.u_lo
         self.bu[:nu] = self.u_hi
