@@ -35,8 +35,12 @@ def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
     skip = "; 'none' checks the navigation game only" if optional_motion else ""
     p.add_argument("--action-spec", default=DEFAULT_ACTION_SPEC,
                    help=f"action planner spec (default {DEFAULT_ACTION_SPEC}{skip})")
-    p.add_argument("--obstacle", choices=("random", "adversarial"), default="adversarial",
-                   help="the dynamic obstacle's policy (default adversarial)")
+    p.add_argument("--obstacle", choices=("random", "adversarial", "ambush", "reckless"), default="adversarial",
+                   help="the dynamic obstacle's policy (default adversarial; reckless breaks assumptions "
+                        "(a)/(b) on purpose, a negative control)")
+    p.add_argument("--patience", type=int, default=None,
+                   help="navigation steps the obstacle blocks a waiting robot before it yields (default: "
+                        "the longest assumption (c) allows for the episode length, docs/sim.md)")
 
 
 def _prepare(args):
@@ -106,23 +110,28 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     if args.episodes < 1 or args.steps < 1:
         p.error("--episodes and --steps must be positive")
     nav_path, _, action, _ = _prepare(args)
+    if args.patience is not None and args.patience < 1:
+        p.error("--patience must be positive")
     if args.physics and action is None:
         p.error("--physics needs the action planner's spec")
     if args.physics:
         from sim.physics.campaign import physics_episode
 
         episode = functools.partial(physics_episode, spec=args.spec, action_spec=action, obstacle=args.obstacle,
-                                    steps=args.steps)
+                                    steps=args.steps, patience=args.patience)
     else:
         episode = functools.partial(run_episode, spec=args.spec, automaton=nav_path, obstacle=args.obstacle,
-                                    steps=args.steps, action_spec=action)
+                                    steps=args.steps, action_spec=action, patience=args.patience)
     seeds = list(range(args.seed, args.seed + args.episodes))
     episodes = run_campaign(episode, seeds, workers=args.workers, progress=not args.no_progress)
     summary = summarise(episodes)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
+    from sim.obstacle import default_patience
+
+    patience = default_patience(args.steps) if args.patience is None else args.patience
     config = {"spec": args.spec, "action_spec": action, "obstacle": args.obstacle, "episodes": args.episodes,
-              "steps": args.steps, "first_seed": args.seed}
+              "steps": args.steps, "first_seed": args.seed, "patience": patience}
     if args.physics:
         summary["falls"] = sum(e["falls"] for e in episodes)
         summary["completed"] = sum(bool(e["completed"]) for e in episodes)
@@ -136,6 +145,10 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     print(summary_line(summary))
     failed = (summary["collisions"] or summary["violations"] or summary["assumption_breaks"]
               or summary.get("falls") or (args.physics and summary["completed"] < len(episodes)))
+    if summary["checked"] is None:
+        print(f"{prog}: error: not checked: the motion layer did not run (no action spec), so no executed "
+              "keyframe was re-checked", file=sys.stderr)
+        return 1
     return 1 if failed else 0
 
 
@@ -149,9 +162,7 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     import time
 
     from sim.mission import load_mission
-    from sim.motion import ActionGame, ActionGameError, build_motion
-    from sim.navigation import NavigationExecutor
-    from sim.obstacle import ObstaclePolicy
+    from sim.motion import ActionGame, ActionGameError
 
     p = _Parser(prog=prog, description="Run the navigation and action automata, the keyframe policy and "
                                         "the phase-space planner on Cassie in MuJoCo; write a video, figures "
@@ -163,11 +174,20 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     p.add_argument("--no-video", action="store_true", help="checks and figures only")
     p.add_argument("--no-cassie", action="store_true",
                    help="plan and figures only: no Cassie model, no MuJoCo checks, no video")
-    p.add_argument("--kinematic", action="store_true",
-                   help="play the plan back by inverse kinematics (no physics), as before issue 12")
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument("--kinematic", action="store_true",
+                      help="play the plan back by inverse kinematics (the default while Cassie cannot yet "
+                           "walk under physics, docs/sim-mujoco.md)")
+    mode.add_argument("--physics", action="store_true",
+                      help="walk the plan under MuJoCo physics with the torque controller (issue 12; "
+                           "fails the run when Cassie falls)")
     args = p.parse_args(argv)
     if args.steps < 1:
         p.error("--steps must be positive")
+    if args.patience is not None and args.patience < 1:
+        p.error("--patience must be positive")
+    if args.physics and args.no_cassie:
+        p.error("--physics needs the Cassie model; drop --no-cassie")
     out = Path(args.out)
     started = time.perf_counter()
     if args.action_spec in ("none", "") or not Path(args.action_spec).is_file():
@@ -175,18 +195,19 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     _, nav, action, action_automaton = _prepare(args)
     mission = load_mission(args.spec)
     game = ActionGame.load(action, action_automaton)
-    policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed)
-    run = NavigationExecutor(mission, nav, policy).run(args.steps)
-    terrain = mission.terrain()
+    from sim.mission_run import plan_mission
+
     try:
-        plan, motion = build_motion(mission, game, run, terrain)
+        planned_run = plan_mission(mission, nav, game, obstacle=args.obstacle, seed=args.seed, steps=args.steps,
+                                   patience=args.patience)
     except ActionGameError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 1
+    run, terrain, plan, motion = planned_run.run, planned_run.terrain, planned_run.plan, planned_run.motion
     planned = time.perf_counter() - started
     print(f"planned {len(run.steps)} navigation steps, {motion['keyframes']} keyframes, "
           f"{motion['duration']:.0f} s of walking in {planned:.1f} s", file=sys.stderr)
-    if not (args.kinematic or args.no_cassie):
+    if args.physics:
         from sim.physics.cli import physics_sim
 
         return physics_sim(prog, args, plan, terrain, run, motion, action, out)
@@ -213,7 +234,12 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
            + motion["continuous_collisions"])
     print(f"collisions={nav_summary['collisions'] + motion['continuous_collisions']} "
           f"violations={motion['violations']} assumption_breaks={nav_summary['assumption_breaks']} "
-          f"goal_visits={nav_summary['goal_visits']} mujoco_ok={rendered['ok']}")
+          f"goal_visits={nav_summary['goal_visits']} keyframes={motion['keyframes']} checked={motion['checked']} "
+          f"max_tracking_error={motion['max_tracking_error']:.3f} mujoco_ok={rendered['ok']}")
+    if motion["checked"] != motion["keyframes"]:
+        print(f"{prog}: error: {motion['keyframes'] - motion['checked']} executed keyframes were not re-checked",
+              file=sys.stderr)
+        bad += 1
     # The main job must not pass silently when it could not run: without Cassie (or without
     # the video, when one was asked for) the run fails and names the fix, unless --no-cassie
     # or --no-video said so on purpose.

@@ -22,25 +22,24 @@ def _loaded(spec: str, action_spec: str):
     return mission, ensure_automaton(spec), ActionGame.load(action_spec, ensure_automaton(action_spec))
 
 
-def physics_episode(seed: int, *, spec: str, action_spec: str, obstacle: str, steps: int) -> dict:
+def physics_episode(seed: int, *, spec: str, action_spec: str, obstacle: str, steps: int,
+                    patience: int | None = None) -> dict:
     """The JSON-able result of one physics mission (the campaign's keys plus ``falls``,
-    ``completed``, ``fall`` and the physics metrics)."""
-    from sim.motion import build_motion
-    from sim.navigation import NavigationExecutor
-    from sim.obstacle import ObstaclePolicy
+    ``completed``, ``fall`` and the physics metrics).  The mission is planned by
+    :func:`sim.mission_run.plan_mission`, exactly as ``gaitkeeper sim --physics`` plans it."""
+    from sim.mission_run import plan_mission
     from sim.physics.walker import simulate
     from sim.world import build_world
 
     mission, nav, game = _loaded(spec, action_spec)
-    run = NavigationExecutor(mission, nav, ObstaclePolicy(mission.belief, obstacle, seed)).run(steps)
-    terrain = mission.terrain()
-    plan, motion = build_motion(mission, game, run, terrain)
-    phys = simulate(build_world(terrain), plan, fps=1.0).metrics
-    nav_summary = run.summary()
+    planned = plan_mission(mission, nav, game, obstacle=obstacle, seed=seed, steps=steps, patience=patience)
+    motion = planned.motion
+    phys = simulate(build_world(planned.terrain), planned.plan, fps=1.0).metrics
+    nav_summary = planned.run.summary()
     return {"seed": seed, **nav_summary,
             "collisions": nav_summary["collisions"] + motion["continuous_collisions"] + phys["collisions"],
             "violations": motion["violations"] + phys["criteria_violations"],
-            "keyframes": motion["keyframes"], "falls": phys["falls"], "fall": phys["fall"],
-            "completed": phys["completed"], "steps_taken": phys["steps_taken"],
+            "keyframes": motion["keyframes"], "checked": motion["checked"], "falls": phys["falls"],
+            "fall": phys["fall"], "completed": phys["completed"], "steps_taken": phys["steps_taken"],
             "steps_planned": phys["steps_planned"], "sim_time_s": phys["sim_time_s"],
             "wall_s": phys["wall_s"], "assist": phys["assist"]}

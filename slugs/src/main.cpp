@@ -1,16 +1,19 @@
 // slugs: a GR(1) synthesizer with SLUGS's command line and formats (contract C1).
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
+#include "core.hpp"
 #include "counter.hpp"
 #include "diagnostics.hpp"
 #include "game.hpp"
 #include "gr1.hpp"
 #include "options.hpp"
 #include "parser.hpp"
+#include "resources.hpp"
 #include "strategy.hpp"
 
 namespace {
@@ -35,14 +38,17 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 int run(const gk::Options& opts) {
     auto t0 = std::chrono::steady_clock::now();
+    gk::set_phase("reading the specification");
     gk::Spec spec = gk::read_slugsin(opts.input);
     gk::BddOptions bopts;
     bopts.reorder = !opts.no_reorder;
     bopts.verbose = opts.verbose;
+    bopts.limit.mb = opts.max_memory_mb;
+    bopts.limit.source = opts.max_memory_source;
     gk::Game game(spec, bopts);
     if (opts.verbose)
-        std::fprintf(stderr, "[slugs] parsed and translated in %.3f s: rho_e %d nodes in %zu clusters, rho_s %d nodes, %d bits\n",
-                     seconds_since(t0), bdd_nodecount(game.env_trans), game.env_clusters(), bdd_nodecount(game.sys_trans), spec.num_bits());
+        std::fprintf(stderr, "[slugs] parsed and translated in %.3f s: rho_e in %zu clusters, rho_s %d nodes, %d bits\n",
+                     seconds_since(t0), game.env_clusters(), bdd_nodecount(game.sys_trans), spec.num_bits());
 
     gk::SolveOptions sopts;
     sopts.robotics_semantics = opts.robotics;
@@ -62,12 +68,15 @@ int run(const gk::Options& opts) {
     bool write = false;
     if (opts.explicit_strategy && res.realizable) {
         game.freeze_order();
+        gk::set_phase("explicit strategy extraction");
         gk::write_explicit_strategy(game, res, opts.json, text);
         write = true;
     } else if (opts.counter_strategy && !res.realizable) {
         res = gk::Gr1Result();  // free the system's layers before the dual fixpoint
+        gk::set_phase("the environment's fixpoint (counterstrategy)");
         gk::EnvSolution env = gk::solve_env(game);
         game.freeze_order();
+        gk::set_phase("counterstrategy extraction");
         gk::write_counterstrategy(game, env, opts.robotics, text);
         write = true;
     }
@@ -82,6 +91,7 @@ int run(const gk::Options& opts) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc > 1 && !std::strcmp(argv[1], "--explain")) return gk::explain_main(argc, argv);  // core.hpp
     gk::Options opts;
     int rc = gk::parse_options(argc, argv, opts);
     if (rc == 2) return 0;
@@ -92,8 +102,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "%s\n", e.what());
         return 1;
     } catch (const std::bad_alloc&) {
-        std::fprintf(stderr, "slugs: error: out of memory\n");
-        return 1;
+        gk::out_of_memory(gk::bdd_table_nodes(), false);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "slugs: internal error: %s\n", e.what());
         return 1;
