@@ -6,10 +6,11 @@ desired acceleration ``a* = a_ff + kp (y* - y) + kd (v* - v)``:
 =================  ======  ===========================================================  ==========
 task               rows    target                                                       weight
 =================  ======  ===========================================================  ==========
-CoM                3       psp's CoM (x, y, z, world frame) and its velocity            com_w
+CoM                3       reference.py's CoM (heading frame: sagittal, lateral, up)     com_w
 pelvis             3       upright, yaw = the plan's torso heading, yaw rate            pelvis_w
 stance contact     3/point zero acceleration of the two ends of each stance foot        contact_w
-swing foot         3       sole point on the swing curve to the (corrected) foothold    swing_w
+                           (a stance foot that lifted off: back where it stood down)
+swing foot         3       sole point on walker.swing_curve to the corrected foothold   swing_w
 swing toe/yaw      3       sole frame flat, yawed to the foothold's yaw                 swing_rot_w
 posture            10      the ``home`` keyframe's motor joints (regularisation)        posture_w
 =================  ======  ===========================================================  ==========
@@ -34,14 +35,16 @@ class Gains:
     control_every: int = 2          # MuJoCo steps per QP (0.5 ms steps -> 1 kHz control)
     mu: float = 0.6                 # friction pyramid coefficient of the controller
     fz_max: float = 800.0           # [N] per contact point
-    fz_min: float = 5.0             # [N] per point of a loaded stance foot (keeps double support loaded)
+    fz_min: float = 15.0            # [N] per point of a loaded stance foot (keeps double support loaded)
+    fz_rate: float = 4.0            # [N] per tick: the fastest a loaded contact point is unloaded
     touch_gap: float = 0.004        # [m] a sole this close to the terrain counts as touching
     press_acc: float = 2.0          # [m/s^2] a stance foot not touching is driven down
     # CoM task
-    com_inset: float = 0.0          # lateral CoM target moved this fraction towards the feet's mid-point
-    com_inset_tau: float = 0.10     # [s] its filter
+    com_margin: float = 0.035       # [m] the CoM reference stays this far inside the feet's lines
+    ds_margin: float = 0.06         # [m] in double support the CoM reference stays this far inside
+    com_blend: float = 0.8          # [s] its corrections decay within this in a long double support
     com_w: tuple = (20.0, 20.0, 40.0)
-    com_w_single: tuple = (2.0, 0.0, 40.0)
+    com_w_single: tuple = (100.0, 10.0, 100.0)   # (sagittal, lateral, up) in the heading frame
     com_kp: tuple = (30.0, 30.0, 50.0)
     com_kd: tuple = (8.0, 8.0, 10.0)
     # pelvis orientation (roll, pitch, yaw about world axes)
@@ -51,8 +54,9 @@ class Gains:
     # stance contacts: zero point acceleration (soft, large weight), damping of slip
     contact_w: float = 500.0
     contact_kd: float = 20.0
+    contact_kp: float = 100.0       # [1/s^2] a stance foot's contact points held where they stood down
     # swing foot
-    swing_w: float = 30.0
+    swing_w: float = 10.0
     swing_kp: float = 250.0
     swing_kd: float = 25.0
     swing_rot_w: float = 10.0
@@ -71,10 +75,19 @@ class Gains:
     # gait timing
     swing_time: float = 0.40        # [s] a foot lifts off at most this long before its planned touchdown
     min_swing_time: float = 0.25    # [s] and at least this long (a planned shorter swing is kept)
-    unload_time: float = 0.04       # [s] the leaving foot's normal force ramps to 0 before lift-off
+    unload_time: float = 0.08       # [s] the leaving foot's normal force ramps to 0 before lift-off
+    load_time: float = 0.06         # [s] a landed foot's normal-force bound ramps up over this...
+    load_floor: float = 0.2         # ...from this fraction (gradual weight transfer)
     swing_clearance: float = 0.08   # [m] apex above the highest terrain under the swing path
+    swing_rise: float = 0.35        # fraction of the swing spent rising (and lowering)
+    swing_travel: tuple = (0.15, 0.85)  # fractions of the swing between which the foot travels
     late_touchdown: float = 0.12    # [s] a foot not yet down at its planned time keeps lowering this long
     # foot placement (ALIP/DCM correction of the planned foothold, bounded)
     placement: bool = True
     placement_bound: float = 0.06   # [m] largest horizontal correction of a planned foothold
     placement_freeze: float = 0.10  # [s] before touchdown the target stops moving
+    placement_gain: tuple = (0.0, 0.5)  # (sagittal, lateral) gains of the capture-point correction
+    apex_next: float = 0.08         # [m] the CoM's least lateral distance from the next foot's line
+    step_widen: float = 0.03        # [m] each foothold moved this far outwards (wider steps)
+    step_lead: float = 0.04         # [m] and this far forwards (a step ahead of the other foot)
+    vel_filter: float = 0.03        # [s] time constant of the CoM velocity filter placement reads

@@ -96,6 +96,8 @@ class OSC:
             self.T[24 + k, a] = 1.0
         self.jacp = np.zeros((3, nv))
         self.jacr = np.zeros((3, nv))
+        self._Rh = np.eye(3)
+        self.anchor = {s: [None, None] for s in FEET}
         # friction pyramid rows (constant): for point k, +-fx - mu fz <= 0, +-fy - mu fz <= 0
         A = np.zeros((16, self.nz))
         for k in range(4):
@@ -152,13 +154,18 @@ class OSC:
         qd = d.qvel
         T, a_des, w = self.T, self.a_des, self.w
         # --- CoM
+        # rows in the heading frame (sagittal, lateral, up), so the weights mean the same in a turn
         mujoco.mj_jacSubtreeCom(m, d, self.jacp, self.pelvis)
-        T[0:3] = self.jacp
+        cy, sy = np.cos(ref["yaw"]), np.sin(ref["yaw"])
+        Rh = self._Rh
+        Rh[0, 0], Rh[0, 1], Rh[1, 0], Rh[1, 1] = cy, sy, -sy, cy
+        np.matmul(Rh, self.jacp, out=T[0:3])
         com = d.subtree_com[self.pelvis]
         vcom = self.jacp @ qd
-        a_des[0:3] = ref["com_acc"] + np.multiply(g.com_kp, ref["com"] - com) + np.multiply(g.com_kd, ref["com_vel"] - vcom)
-        # in single support the line foot cannot push the CoM sideways: CoM height (and a little
-        # sagittal) only, foot placement does the rest
+        a_des[0:3] = Rh @ (ref["com_acc"] + np.multiply(g.com_kp, ref["com"] - com)
+                           + np.multiply(g.com_kd, ref["com_vel"] - vcom))
+        # in single support the line foot cannot push the CoM sideways: the lateral reference is
+        # the pendulum about the stance foot's line, tracked lightly; foot placement does the rest
         w[0:3] = g.com_w if ref.get("swing") is None else g.com_w_single
         # --- pelvis orientation
         mujoco.mj_jacBody(m, d, None, self.jacr, self.pelvis)
@@ -180,15 +187,31 @@ class OSC:
                 T[row:row + 3] = self.jacp
                 base = nu + 6 * i + 3 * j
                 if scale > 0.0:
+                    # held where it stood down (a stance foot the QP unloads must not be flung
+                    # off the ground by the springs the controller's model treats as rigid)
+                    anc = self.anchor[side]
                     a_des[row:row + 3] = -g.contact_kd * (self.jacp @ qd)
-                    if not touching:  # scheduled stance, not yet (or no longer) down: press down
-                        a_des[row + 2] = -g.press_acc - g.contact_kd * (self.jacp[2] @ qd)
+                    if touching:
+                        anc[j] = pts[j].copy()
+                    elif anc[j] is not None:  # lifted off while in stance: back where it stood
+                        a_des[row:row + 3] += g.contact_kp * (anc[j] - pts[j])
+                        a_des[row + 2] -= g.press_acc
+                    else:  # scheduled stance, not yet down: press down
+                        a_des[row + 2] -= g.press_acc
                     w[row:row + 3] = g.contact_w
+                else:
+                    self.anchor[side][j] = None
                 if scale > 0.0 and touching:
                     self.bl[base:base + 2] = -INF
                     self.bu[base:base + 2] = INF
-                    self.bl[base + 2] = g.fz_min if scale >= 0.5 else 0.0
-                    self.bu[base + 2] = g.fz_max * scale
+                    lo = g.fz_min if scale >= 0.5 else 0.0
+                    hi = g.fz_max * scale
+                    # gradual weight transfer: a loaded foot's normal force falls at most
+                    # fz_rate per tick (unloaded at once, the leg's springs, rigid in this
+                    # model, fling the foot off the ground)
+                    lo = min(max(lo, self.last_f[6 * i + 3 * j + 2] - g.fz_rate), hi)
+                    self.bl[base + 2] = lo
+                    self.bu[base + 2] = hi
                     self.sense[base:base + 3] = 0
                 else:
                     if scale <= 0.0:

@@ -7,9 +7,11 @@ kinematic mocap body) and closes the loop with :class:`sim.physics.osc.OSC` ever
 
 Gait timing: the plan's touch-down times are kept; a foot stays down (double support) until at
 most ``Gains.swing_time`` before its next planned touch-down, so the single-support phases,
-where the line-footed robot has no lateral ankle torque, stay short.  Each swing ends on the
-planned foothold shifted by the bounded DCM (capture-point) correction of :func:`placement`
-(reported per step).  ``push`` (scenario 1 only) is the test disturbance: a force on the pelvis
+where the line-footed robot has no lateral ankle torque, stay short.  The CoM reference is
+psp's made reachable on line feet and recomputed at every touch-down on the real feet
+(:mod:`sim.physics.reference`).  Each swing follows :func:`swing_curve` to the planned foothold
+shifted by the lateral capture-point correction of :func:`placement` and a fixed outward and
+forward offset, all within ``Gains.placement_bound`` (reported per step).  ``push`` (scenario 1 only) is the test disturbance: a force on the pelvis
 for a time window, the test input, not an assist.
 """
 
@@ -23,7 +25,7 @@ import mujoco
 import numpy as np
 
 from psp import constants as K
-from sim.cassie import swing_apex, swing_pose
+from sim.cassie import swing_apex
 from sim.physics.gains import Gains
 from sim.physics.osc import OSC
 from sim.plan import Foothold, MotionPlan
@@ -52,6 +54,7 @@ class SwingState:
     planned: Foothold
     apex: float
     correction: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    widen: np.ndarray | None = None
 
 
 @dataclass
@@ -109,6 +112,49 @@ def placement(com, vel, stance_xy, plan_com, plan_vel, plan_stance_xy, dt_left, 
     return e
 
 
+def _mj(s: float) -> tuple[float, float, float]:
+    """Minimum-jerk blend ``10s^3 - 15s^4 + 6s^5`` of ``s`` clipped to [0, 1] and its first two
+    derivatives with respect to ``s`` (Flash and Hogan 1985)."""
+    if s <= 0.0:
+        return 0.0, 0.0, 0.0
+    if s >= 1.0:
+        return 1.0, 0.0, 0.0
+    return (s * s * s * (10.0 + s * (-15.0 + 6.0 * s)), 30.0 * s * s * (1.0 - s) ** 2,
+            60.0 * s * (1.0 - s) * (1.0 - 2.0 * s))
+
+
+def swing_curve(a: np.ndarray, b: np.ndarray, apex: float, tau: float, T: float, g: Gains):
+    """Sole position, velocity and acceleration [m, m/s, m/s^2] at phase ``tau`` in [0, 1] of a
+    swing of duration ``T`` [s] from ``a`` to ``b`` (sole points, terrain-height z): rise to
+    ``apex`` over ``[0, g.swing_rise]``, lower over ``[1 - g.swing_rise, 1]``, travel
+    horizontally (minimum jerk) over ``[g.swing_travel[0], g.swing_travel[1]]``.  The travel
+    starts later than the rise and ends after the lowering starts, so the foot clears the
+    terrain's edges, and spreads over most of the swing, so the leg's acceleration (and its
+    reaction on the body) stays moderate."""
+    h0, h1 = g.swing_travel
+    s, ds, dds = _mj((tau - h0) / (h1 - h0))
+    k = 1.0 / ((h1 - h0) * T)
+    p = np.empty(3)
+    v = np.empty(3)
+    acc = np.empty(3)
+    d = b[:2] - a[:2]
+    p[:2] = a[:2] + s * d
+    v[:2] = ds * k * d
+    acc[:2] = dds * k * k * d
+    r = g.swing_rise
+    if tau < 0.5:
+        z, dz, ddz = _mj(tau / r)
+        kz = 1.0 / (r * T)
+        h = apex - a[2]
+        p[2], v[2], acc[2] = a[2] + h * z, h * dz * kz, h * ddz * kz * kz
+    else:
+        z, dz, ddz = _mj((tau - (1.0 - r)) / r)
+        kz = 1.0 / (r * T)
+        h = b[2] - apex
+        p[2], v[2], acc[2] = apex + h * z, h * dz * kz, h * ddz * kz * kz
+    return p, v, acc, s
+
+
 def _yaw_of(R: np.ndarray) -> float:
     return math.atan2(R[1, 0], R[0, 0])
 
@@ -160,11 +206,30 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
     cassie_geoms = world.cassie_geoms
     have_obstacle = plan.obstacle_times.size > 0
     com0 = d.subtree_com[pelvis].copy()
-    # settle towards the plan's first CoM (psp may start with the CoM over one foot)
-    start_ref = np.array(com_p[0], dtype=float)
-    start_offset = np.zeros(3)
-    inset = 0.0
-    blend_end = t0
+    # the CoM reference: psp's, made reachable on line feet (sim/physics/reference.py)
+    from sim.physics.reference import CoMReference, single_supports
+
+    supports = single_supports(plan, windows)
+    com_ref = CoMReference(plan, supports, com0, t0 - settle, omega, margin=g.com_margin,
+                           blend=g.com_blend, settle_end=t0 - 0.2 * settle, late=g.late_touchdown + 0.03,
+                           apex_next=g.apex_next, widen=g.step_widen, ds_margin=g.ds_margin)
+    landed_at = {f: -math.inf for f in FEET}
+    vel_f = np.zeros(3)
+    jac_c = np.zeros((3, m.nv))
+
+    def replan_reference(t_now):
+        """The CoM reference from now to the end of the next single support, on the real feet."""
+        feet = {f: (d.site_xpos[world.sole_sites[f]][:2].copy(),
+                    _yaw_of(d.site_xmat[world.sole_sites[f]].reshape(3, 3))) for f in FEET}
+        nxt = next((ss for ss in supports if ss.lift > t_now + 1e-6), None)
+        side = 0.0
+        if nxt is not None:
+            sxy, syaw = feet[nxt.stance.foot]
+            nrm = np.array([-math.sin(syaw), math.cos(syaw)])
+            side = math.copysign(1.0, float(np.dot(np.asarray(nxt.swing_to.position[:2]) - sxy, nrm)) or 1.0)
+        com_ref.replan(t_now, feet, nxt, side)
+
+    replan_reference(t0 - settle)
 
     def interp(t):
         i = int(np.searchsorted(times, t))
@@ -205,6 +270,10 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
         else:
             d.xfrc_applied[pelvis, :3] = 0.0
         touching = osc.touching(d)
+        # the CoM velocity, low-pass filtered (the QP's forces make it ring): foot placement's input
+        if osc.have_prev:
+            mujoco.mj_jacSubtreeCom(m, d, jac_c, pelvis)
+            vel_f += (jac_c @ d.qvel - vel_f) * min(dt * every / g.vel_filter, 1.0)
         for f in FEET:  # a foot within a few mm of the ground counts as down (contact flickers)
             if not touching[f]:
                 sp = d.site_xpos[world.sole_sites[f]]
@@ -230,22 +299,42 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
             tau = (t - swing.lift) / T
             if g.placement and t < swing.touchdown - g.placement_freeze:
                 st = seqs[other][stance_idx[other]]
-                c_ref, v_ref, _, _, _ = interp(t)
+                c_ref, v_ref, _ = com_ref.at(t)
                 com = d.subtree_com[pelvis]
-                vel = (osc.T[0:3] @ d.qvel) if osc.have_prev else np.zeros(3)
+                vel = vel_f
                 st_xy = d.site_xpos[world.sole_sites[other]][:2]
-                swing.correction = placement(com, vel, st_xy, c_ref, v_ref, st.position[:2],
-                                             swing.touchdown - t, omega, g.placement_bound)
+                # the reference is built on the real stance foot (reference.py), so its error is
+                # the capture point's alone; sagittally the stance foot's centre of pressure
+                # also acts, so that direction is corrected with a smaller gain
+                e = placement(com, vel, st_xy, c_ref, v_ref, st_xy, swing.touchdown - t, omega, math.inf)
+                cy, sy = math.cos(st.yaw), math.sin(st.yaw)
+                e_s, e_l = e[0] * cy + e[1] * sy, -e[0] * sy + e[1] * cy
+                e_s *= g.placement_gain[0]
+                e_l *= g.placement_gain[1]
+                e = np.array([e_s * cy - e_l * sy, e_s * sy + e_l * cy])
+                nrm_e = float(np.hypot(e[0], e[1]))
+                if nrm_e > g.placement_bound:
+                    e *= g.placement_bound / nrm_e
+                swing.correction = e
             b = swing.planned
-            tgt = Foothold((b.position[0] + swing.correction[0], b.position[1] + swing.correction[1],
+            if (g.step_widen or g.step_lead) and swing.widen is None:
+                # outwards, away from the stance foot, and forwards along the target's yaw
+                st_f = seqs[other][stance_idx[other]]
+                nrm_w = np.array([-math.sin(st_f.yaw), math.cos(st_f.yaw)])
+                out_s = math.copysign(1.0, float(np.dot(np.asarray(b.position[:2]) - st_f.position[:2], nrm_w)) or 1.0)
+                fwd = np.array([math.cos(b.yaw), math.sin(b.yaw)])
+                moving = float(np.dot(np.asarray(b.position[:2]) - st_f.position[:2], fwd)) > 0.05
+                swing.widen = out_s * g.step_widen * nrm_w + (g.step_lead * fwd if moving else 0.0)
+            off = swing.correction if swing.widen is None else swing.correction + swing.widen
+            n_off = float(np.hypot(off[0], off[1]))
+            if n_off > g.placement_bound:  # the whole change of the foothold stays in the bound
+                off = off * (g.placement_bound / n_off)
+            tgt = Foothold((b.position[0] + off[0], b.position[1] + off[1],
                             b.position[2]), b.yaw, f, b.touchdown, b.liftoff)
-            h = 2e-3
-            p0, yaw_sw = swing_pose(swing.start, tgt, min(max(tau, 0.0), 1.0), swing.apex)
-            pa, _ = swing_pose(swing.start, tgt, min(max(tau + h / T, 0.0), 1.0), swing.apex)
-            pb, _ = swing_pose(swing.start, tgt, min(max(tau - h / T, 0.0), 1.0), swing.apex)
-            v_sw = (pa - pb) / (2 * h)
-            a_sw = (pa - 2 * p0 + pb) / (h * h)
-            p0 = p0 + np.array([0.0, 0.0, FOOT_RADIUS])
+            p0, v_sw, a_sw, s_h = swing_curve(np.asarray(swing.start.position), np.asarray(tgt.position), swing.apex,
+                                              min(max(tau, 0.0), 1.0), T, g)
+            yaw_sw = swing.start.yaw + s_h * math.remainder(tgt.yaw - swing.start.yaw, 2 * math.pi)
+            p0[2] += FOOT_RADIUS
             if tau > 1.0:
                 p0[2] -= 0.3 * (t - swing.touchdown)
                 v_sw = np.array([0.0, 0.0, -0.3])
@@ -255,11 +344,13 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
                 sole = d.site_xpos[world.sole_sites[f]]
                 touchdowns.append({"foot": f, "time": round(t, 4), "planned": [round(v, 4) for v in b.position[:2]],
                                    "actual": [round(float(v), 4) for v in sole[:2]],
-                                   "correction": [round(float(v), 4) for v in swing.correction],
+                                   "correction": [round(float(v), 4) for v in off],
                                    "error": float(np.hypot(sole[0] - b.position[0], sole[1] - b.position[1])),
                                    "late": bool(not touching[f])})
                 stance_idx[f] = swing.k
+                landed_at[f] = t
                 swing = None
+                replan_reference(t)
                 sw_ref = None
             else:
                 sw_ref = (f, p0, v_sw, a_sw, yaw_sw)
@@ -272,39 +363,17 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
                 stance[f] = 0.0
                 continue
             k = stance_idx[f]
-            s = 1.0
+            s = min(1.0, g.load_floor + (1.0 - g.load_floor) * (t - landed_at[f]) / g.load_time)
             if k < len(windows[f]):
                 lift = windows[f][k][0]
                 if lift - t < g.unload_time:
                     s = max((lift - t) / g.unload_time, 0.05)
             stance[f] = s
         # --- references
-        if t < t0:  # settle: from the home pose's CoM to the plan's height over the feet' mid-point
-            _, _, _, yaw_ref, _ = interp(t0)
-            sgm = min(max((t - (t0 - settle)) / max(settle * 0.8, 1e-3), 0.0), 1.0)
-            c_ref = com0 + (start_ref - com0) * (3 * sgm * sgm - 2 * sgm ** 3)
-            v_ref = np.zeros(3)
-            a_ref = np.zeros(3)
+        c_ref, v_ref, a_ref = com_ref.at(t)
+        _, _, _, yaw_ref, yr = interp(max(t, t0))
+        if t < t0:
             yr = 0.0
-        else:
-            c_ref, v_ref, a_ref, yaw_ref, yr = interp(t)
-            if t < blend_end:  # the plan may start with the CoM over one foot: blend into it
-                tb = blend_end - t0
-                s_b = (t - t0) / tb
-                c_ref = c_ref + start_offset * (1.0 - (3 * s_b * s_b - 2 * s_b ** 3))
-                v_ref = v_ref - start_offset * (6 * s_b * (1 - s_b)) / tb
-                a_ref = a_ref - start_offset * (6 - 12 * s_b) / (tb * tb)
-        # lateral inset: psp's pendulum pivots on the stance foot's line, the edge of the support
-        # polygon, so the CoM target is moved a fraction of the way towards the feet's mid-point
-        # (heading frame, filtered): the centre of pressure then has margin (reported as error)
-        if g.com_inset > 0.0:
-            pa = seqs["left"][stance_idx["left"]].position
-            pb = seqs["right"][stance_idx["right"]].position
-            ny, nx = math.cos(yaw_ref), -math.sin(yaw_ref)  # lateral unit vector (-sin, cos)
-            lat = ((pa[0] + pb[0]) / 2 - c_ref[0]) * nx + ((pa[1] + pb[1]) / 2 - c_ref[1]) * ny
-            target = g.com_inset * lat if sw_ref is None else 0.0  # double support only
-            inset += (target - inset) * min(dt * every / g.com_inset_tau, 1.0)
-            c_ref = c_ref + np.array([nx * inset, ny * inset, 0.0])
         ref = {"com": c_ref, "com_vel": v_ref, "com_acc": a_ref, "yaw": yaw_ref, "yaw_rate": yr,
                "stance": stance, "swing": sw_ref, "touching": touching}
         u = osc.solve(d, ref)
