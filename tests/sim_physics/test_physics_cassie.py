@@ -2,7 +2,8 @@
 
 The short scenario tests assert no fall and a completed plan.  Scenarios 2-5 are expected to
 fail today (strict xfail, so a fix shows up as XPASS): the controller stands and recovers from
-the 60 N push, but falls within the first steps of a psp walk (docs/sim-mujoco.md, "Physics")."""
+the 60 N push, but falls at the first or second touch-down of a psp walk (docs/sim-mujoco.md,
+"Physics")."""
 
 from __future__ import annotations
 
@@ -54,7 +55,8 @@ def test_stand_then_a_60_newton_push(cassie_xml):
     assert m["com_rms_error"] < 0.05
 
 
-@pytest.mark.xfail(strict=True, reason="the controller falls within the first steps of a psp walk")
+@pytest.mark.xfail(strict=True, reason="the controller falls at the first or second touch-down of a psp walk "
+                                        "(docs/sim-mujoco.md, Physics: status)")
 @pytest.mark.parametrize("name", ["straight", "turns", "stop_restart", "stairs"])
 def test_walking_scenarios_short(cassie_xml, name):
     terrain, plan, push = scenarios.build(name, short=True)
