@@ -22,12 +22,12 @@ from sim.results import DEFAULT_RESULTS, ResultsFile, check_resume_flags
 NOT_CONFIG = {"episodes", "seed", "workers", "out", "no_progress", "executor", "address", "results", "resume",
               "batch"}
 
-#: The module and function of physics episodes (the MuJoCo physics controller): until it
-#: exists, ``--physics`` is refused. It takes the arguments of ``sim.episode.run_episode``.
-PHYSICS_EPISODE = ("sim.physics_episode", "run_physics_episode")
+#: The module and function of physics episodes (the MuJoCo physics controller,
+#: docs/sim-mujoco.md); where it cannot be imported, ``--physics`` is refused.
+PHYSICS_EPISODE = ("sim.physics.campaign", "physics_episode")
 
 
-def add_campaign_options(p) -> None:
+def add_campaign_options(p, physics_steps: int) -> None:
     p.add_argument("--executor", choices=("local", "ray"), default="local",
                    help="local processes (default) or Ray tasks ('pip install gaitkeeper[cluster]')")
     p.add_argument("--address", metavar="ADDR",
@@ -40,7 +40,7 @@ def add_campaign_options(p) -> None:
     p.add_argument("--batch", type=int, metavar="K",
                    help="with --executor ray: seeds per Ray task (default: about 50 tasks per CPU)")
     p.add_argument("--physics", action="store_true",
-                   help="episodes under MuJoCo physics (refused until the physics controller is installed)")
+                   help=f"walk each mission under MuJoCo physics (default --steps {physics_steps}, as make sim)")
 
 
 def physics_episode():
@@ -60,9 +60,10 @@ def check_options(args) -> None:
     """Refuse, before any work, what cannot run: ``--physics`` without the physics episodes,
     ``--executor ray`` without Ray, ``--address`` without Ray, ``--resume`` without a file."""
     if args.physics and physics_episode() is None:
-        raise UsageError("--physics: physics episodes are not available yet (the MuJoCo physics controller "
-                         f"is not installed: no {PHYSICS_EPISODE[0]}.{PHYSICS_EPISODE[1]}); run kinematic "
-                         "episodes without --physics")
+        raise UsageError("--physics: physics episodes are not available in this installation (no "
+                         f"{PHYSICS_EPISODE[0]}.{PHYSICS_EPISODE[1]}); run kinematic episodes without --physics")
+    if args.physics and args.action_spec in ("none", ""):
+        raise UsageError("--physics needs the action planner's spec (not --action-spec none)")
     if args.address and args.executor != "ray":
         raise UsageError("--address needs --executor ray")
     if args.batch is not None and args.batch < 1:
@@ -94,10 +95,13 @@ def episode_function(args, nav_path: str, action: str | None):
     reads the same files whatever the worker's current folder (Ray workers run elsewhere)."""
     from sim.episode import run_episode
 
-    fn = physics_episode() if args.physics else run_episode
     absolute = lambda p: None if p is None else os.path.abspath(p)  # noqa: E731
-    return functools.partial(fn, spec=absolute(args.spec), automaton=absolute(nav_path), obstacle=args.obstacle,
-                             steps=args.steps, action_spec=absolute(action), patience=args.patience)
+    if args.physics:  # plans the mission itself, as gaitkeeper sim --physics does
+        return functools.partial(physics_episode(), spec=absolute(args.spec), action_spec=absolute(action),
+                                 obstacle=args.obstacle, steps=args.steps, patience=args.patience)
+    return functools.partial(run_episode, spec=absolute(args.spec), automaton=absolute(nav_path),
+                             obstacle=args.obstacle, steps=args.steps, action_spec=absolute(action),
+                             patience=args.patience)
 
 
 def open_results(args, config: dict) -> ResultsFile:

@@ -108,8 +108,10 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
     p.add_argument("--out", default="build/campaign/summary.json", help="the JSON summary to write")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    add_campaign_options(p)
+    add_campaign_options(p, physics_steps=SIM_STEPS)
     args = p.parse_args(argv)
+    if args.physics and "--steps" not in argv:
+        args.steps = SIM_STEPS
     if args.episodes < 1 or args.steps < 1:
         p.error("--episodes and --steps must be positive")
     if args.patience is not None and args.patience < 1:
@@ -124,6 +126,11 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
                                 address=args.address, spec_hashes=spec_hashes, progress=not args.no_progress,
                                 batch=args.batch)
     summary = summarise(episodes)
+    if args.physics:
+        walked = [e for e in episodes if not e.get("error")]
+        summary["falls"] = sum(e["falls"] for e in walked)
+        summary["completed"] = sum(bool(e["completed"]) for e in walked)
+        summary["physics_wall_s"] = round(sum(e["wall_s"] for e in walked), 1)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     write_summary(out, episodes, summary, {**config, "episodes": args.episodes, "first_seed": args.seed})
@@ -131,8 +138,12 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     for e in episodes:
         if e.get("error"):
             print(f"{prog}: episode {e['seed']} failed: {e['error']}", file=sys.stderr)
+    if args.physics:
+        print(f"physics: falls={summary['falls']} completed={summary['completed']}/{len(episodes)} "
+              f"physics wall time (all workers) {summary['physics_wall_s']} s")
     print(summary_line(summary))
-    failed = summary["collisions"] or summary["violations"] or summary["assumption_breaks"] or summary["errors"]
+    failed = (summary["collisions"] or summary["violations"] or summary["assumption_breaks"] or summary["errors"]
+              or summary.get("falls") or (args.physics and summary["completed"] < len(episodes)))
     if summary["checked"] is None:
         print(f"{prog}: error: not checked: the motion layer did not run (no action spec), so no executed "
               "keyframe was re-checked", file=sys.stderr)
@@ -150,9 +161,7 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     import time
 
     from sim.mission import load_mission
-    from sim.motion import ActionGame, ActionGameError, build_motion
-    from sim.navigation import NavigationExecutor
-    from sim.obstacle import ObstaclePolicy
+    from sim.motion import ActionGame, ActionGameError
 
     p = _Parser(prog=prog, description="Run the navigation and action automata, the keyframe policy and "
                                         "the phase-space planner on Cassie in MuJoCo; write a video, figures "
@@ -164,9 +173,20 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     p.add_argument("--no-video", action="store_true", help="checks and figures only")
     p.add_argument("--no-cassie", action="store_true",
                    help="plan and figures only: no Cassie model, no MuJoCo checks, no video")
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument("--kinematic", action="store_true",
+                      help="play the plan back by inverse kinematics (the default while Cassie cannot yet "
+                           "walk under physics, docs/sim-mujoco.md)")
+    mode.add_argument("--physics", action="store_true",
+                      help="walk the plan under MuJoCo physics with the torque controller (issue 12; "
+                           "fails the run when Cassie falls)")
     args = p.parse_args(argv)
     if args.steps < 1:
         p.error("--steps must be positive")
+    if args.patience is not None and args.patience < 1:
+        p.error("--patience must be positive")
+    if args.physics and args.no_cassie:
+        p.error("--physics needs the Cassie model; drop --no-cassie")
     out = Path(args.out)
     started = time.perf_counter()
     if args.action_spec in ("none", "") or not Path(args.action_spec).is_file():
@@ -174,22 +194,22 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     _, nav, action, action_automaton = _prepare(args)
     mission = load_mission(args.spec)
     game = ActionGame.load(action, action_automaton)
-    from sim.obstacle import default_patience
+    from sim.mission_run import plan_mission
 
-    if args.patience is not None and args.patience < 1:
-        p.error("--patience must be positive")
-    policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed, goals=tuple(c for _, c in mission.goals),
-                            patience=default_patience(args.steps) if args.patience is None else args.patience)
-    run = NavigationExecutor(mission, nav, policy).run(args.steps)
-    terrain = mission.terrain()
     try:
-        plan, motion = build_motion(mission, game, run, terrain)
+        planned_run = plan_mission(mission, nav, game, obstacle=args.obstacle, seed=args.seed, steps=args.steps,
+                                   patience=args.patience)
     except ActionGameError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 1
+    run, terrain, plan, motion = planned_run.run, planned_run.terrain, planned_run.plan, planned_run.motion
     planned = time.perf_counter() - started
     print(f"planned {len(run.steps)} navigation steps, {motion['keyframes']} keyframes, "
           f"{motion['duration']:.0f} s of walking in {planned:.1f} s", file=sys.stderr)
+    if args.physics:
+        from sim.physics.cli import physics_sim
+
+        return physics_sim(prog, args, plan, terrain, run, motion, action, out)
     from sim.render import render_run
 
     rendered = render_run(plan, terrain, out, video=not (args.no_video or args.no_cassie), progress=True,

@@ -241,12 +241,29 @@ def test_ctrl_c_stops_the_campaign_and_its_workers_with_whole_lines(tiny, tmp_pa
     assert children and not alive
 
 
-def test_physics_is_refused_until_it_lands(tiny):
-    proc = subprocess.run(GK + ["campaign", "--physics", "--spec", str(TINY), "--episodes", "2"], cwd=tiny,
-                          capture_output=True, text=True)
+def test_physics_without_the_action_planner_is_refused(tiny):
+    proc = subprocess.run(GK + ["campaign", "--physics", "--spec", str(TINY), "--action-spec", "none",
+                                "--episodes", "2"], cwd=tiny, capture_output=True, text=True)
     assert proc.returncode == 2
-    assert "--physics: physics episodes are not available yet" in proc.stderr
+    assert "--physics needs the action planner's spec" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_physics_episodes_go_through_the_campaign_path():
+    """``--physics`` reaches the physics controller's episode function (sim/physics/campaign.py),
+    with the arguments it takes, through the same executors and results file."""
+    import argparse
+    import inspect
+
+    from sim.campaign_setup import episode_function, physics_episode
+    from sim.physics.campaign import physics_episode as real
+
+    assert physics_episode() is real
+    args = argparse.Namespace(physics=True, spec="a.ltl", obstacle="ambush", steps=5, patience=3)
+    fn = episode_function(args, "a.gka", "action.ltl")
+    assert fn.func is real
+    assert set(fn.keywords) <= set(inspect.signature(real).parameters)
+    assert fn.keywords["obstacle"] == "ambush" and fn.keywords["action_spec"].endswith("action.ltl")
 
 
 def dying_episode(seed: int) -> dict:
