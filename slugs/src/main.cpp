@@ -7,6 +7,7 @@
 
 #include "counter.hpp"
 #include "diagnostics.hpp"
+#include "extensions.hpp"
 #include "game.hpp"
 #include "gr1.hpp"
 #include "options.hpp"
@@ -48,6 +49,7 @@ int run(const gk::Options& opts) {
     sopts.robotics_semantics = opts.robotics;
     sopts.recycling = opts.recycling;
     sopts.keep_layers = opts.explicit_strategy;
+    if (opts.uses_extension()) gk::adjust_solve_options(opts, sopts);
     sopts.verbose = opts.verbose;
     gk::Gr1Result res = gk::solve_gr1(game, sopts);
     if (opts.verbose)
@@ -60,7 +62,10 @@ int run(const gk::Options& opts) {
 
     std::ostringstream text;
     bool write = false;
-    if (opts.explicit_strategy && res.realizable) {
+    if (opts.uses_extension()) {
+        const int rc = gk::run_extension(game, res, opts, text, write);
+        if (rc != 0) return rc;
+    } else if (opts.explicit_strategy && res.realizable) {
         game.freeze_order();
         gk::write_explicit_strategy(game, res, opts.json, text);
         write = true;

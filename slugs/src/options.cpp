@@ -1,26 +1,48 @@
 // Command-line parsing (see options.hpp).
 #include "options.hpp"
 
+#include "combinations.hpp"
+
 #include <cstdio>
 #include <cstring>
 
 namespace gk {
 namespace {
 
-/// SLUGS flags this synthesizer does not implement: refused with a clear message.
-const char* const kUnsupported[] = {
-    "--symbolicStrategy", "--simpleSymbolicStrategy", "--computeWeakenedSafetyAssumptions", "--biasForAction",
-    "--computeCNFFormOfTheSpecification", "--simpleRecovery", "--interactiveStrategy", "--IROSfastslow",
-    "--analyzeInterleaving", "--analyzeInitialPositions", "--restrictToReachableStates", "--analyzeAssumptions",
-    "--analyzeSafetyLivenessInteraction", "--computeInterestingRunOfTheSystem", "--computeAbstractWinningTrace",
-    "--extractExplicitPermissiveStrategy", "--computeIncompleteInformationEstimator", "--nonDeterministicMotion",
-    "--twoDimensionalCost", "--cooperativeGR1Strategy",
+/// SLUGS flags that do not serve this project (other input formats or other games):
+/// refused by name, with the way to get them from a real SLUGS.
+const char* const kRefused[] = {
+    "--IROSfastslow", "--twoDimensionalCost", "--nonDeterministicMotion", "--analyzeInterleaving",
+    "--computeCNFFormOfTheSpecification", "--computeIncompleteInformationEstimator", "--cooperativeGR1Strategy",
+};
+
+/// SLUGS flags implemented by extensions.cpp, and the option each one sets.
+struct Flag { const char* name; bool Options::*field; };
+const Flag kExtensionFlags[] = {
+    {"--simpleRecovery", &Options::simple_recovery},
+    {"--biasForAction", &Options::bias_for_action},
+    {"--extractExplicitPermissiveStrategy", &Options::permissive},
+    {"--symbolicStrategy", &Options::symbolic_strategy},
+    {"--simpleSymbolicStrategy", &Options::simple_symbolic},
+    {"--interactiveStrategy", &Options::interactive},
+    {"--analyzeInitialPositions", &Options::analyze_initial},
+    {"--restrictToReachableStates", &Options::restrict_reachable},
+    {"--analyzeAssumptions", &Options::analyze_assumptions},
+    {"--computeWeakenedSafetyAssumptions", &Options::weakened_safety},
+    {"--analyzeSafetyLivenessInteraction", &Options::analyze_safety_liveness},
+    {"--computeInterestingRunOfTheSystem", &Options::interesting_run},
+    {"--computeAbstractWinningTrace", &Options::abstract_trace},
 };
 
 void usage(FILE* out) {
     std::fputs(
-        "usage: slugs [--explicitStrategy [--jsonOutput]] [--counterStrategy] [--fixedPointRecycling]\n"
+        "usage: slugs [--explicitStrategy [--jsonOutput] [--simpleRecovery]] [--counterStrategy]\n"
+        "             [--extractExplicitPermissiveStrategy] [--symbolicStrategy|--simpleSymbolicStrategy]\n"
+        "             [--interactiveStrategy] [--biasForAction] [--fixedPointRecycling]\n"
         "             [--sysInitRoboticsSemantics] INPUT.slugsin [OUTPUT]\n"
+        "       slugs --analyzeInitialPositions [--restrictToReachableStates] | --analyzeAssumptions |\n"
+        "             --computeWeakenedSafetyAssumptions | --analyzeSafetyLivenessInteraction |\n"
+        "             --computeInterestingRunOfTheSystem | --computeAbstractWinningTrace  INPUT.slugsin\n"
         "Decides GR(1) realizability of INPUT (verdict on stderr); --explicitStrategy writes a\n"
         "strategy for a realizable spec, --counterStrategy an environment strategy for an\n"
         "unrealizable one, to OUTPUT or standard output. See docs/slugs.md.\n",
@@ -46,9 +68,15 @@ int parse_options(int argc, char** argv, Options& opts) {
                 usage(stdout);
                 return 2;
             } else {
-                for (const char* u : kUnsupported) {
+                bool known = false;
+                for (const Flag& f : kExtensionFlags)
+                    if (!std::strcmp(a, f.name)) opts.*f.field = known = true;
+                if (known) continue;
+                for (const char* u : kRefused) {
                     if (!std::strcmp(a, u)) {
-                        std::fprintf(stderr, "slugs: error: option '%s' of SLUGS is not supported by this synthesizer (see docs/slugs.md)\n", a);
+                        std::fprintf(stderr, "slugs: error: option '%s' of SLUGS is not implemented by this synthesizer "
+                                             "(it does not serve gaitkeeper); use a real SLUGS for it: "
+                                             "gaitkeeper synth --backend slugs --slugs PATH (see docs/slugs.md)\n", a);
                         return 1;
                     }
                 }
@@ -70,12 +98,9 @@ int parse_options(int argc, char** argv, Options& opts) {
         usage(stderr);
         return 1;
     }
-    if (opts.json && !opts.explicit_strategy) {
-        std::fprintf(stderr, "slugs: error: --jsonOutput needs --explicitStrategy\n");
-        return 1;
-    }
-    if (opts.counter_strategy && (opts.explicit_strategy || opts.json)) {
-        std::fprintf(stderr, "slugs: error: --counterStrategy cannot be combined with --explicitStrategy or --jsonOutput\n");
+    const std::string why = combination_error(opts);
+    if (!why.empty()) {
+        std::fprintf(stderr, "slugs: error: %s (SLUGS does not permit this combination of options)\n", why.c_str());
         return 1;
     }
     return 0;

@@ -13,6 +13,26 @@ struct Options {
     bool robotics = false;            ///< --sysInitRoboticsSemantics
     bool no_reorder = false;          ///< --noReordering (ours: for measurements)
     bool verbose = false;             ///< --verbose (ours: BDD statistics on stderr)
+    // SLUGS's extensions implemented here (docs/slugs.md, "Coverage of SLUGS's options").
+    bool simple_recovery = false;     ///< --simpleRecovery
+    bool bias_for_action = false;     ///< --biasForAction
+    bool permissive = false;          ///< --extractExplicitPermissiveStrategy
+    bool symbolic_strategy = false;   ///< --symbolicStrategy
+    bool simple_symbolic = false;     ///< --simpleSymbolicStrategy
+    bool interactive = false;         ///< --interactiveStrategy
+    bool analyze_initial = false;     ///< --analyzeInitialPositions
+    bool restrict_reachable = false;  ///< --restrictToReachableStates
+    bool analyze_assumptions = false; ///< --analyzeAssumptions
+    bool weakened_safety = false;     ///< --computeWeakenedSafetyAssumptions
+    bool analyze_safety_liveness = false;  ///< --analyzeSafetyLivenessInteraction
+    bool interesting_run = false;     ///< --computeInterestingRunOfTheSystem
+    bool abstract_trace = false;      ///< --computeAbstractWinningTrace
+    /// Whether the run goes through extensions.cpp rather than the default paths.
+    bool uses_extension() const {
+        return simple_recovery || bias_for_action || permissive || symbolic_strategy || simple_symbolic ||
+               interactive || analyze_initial || analyze_assumptions || weakened_safety ||
+               analyze_safety_liveness || interesting_run || abstract_trace;
+    }
     std::string input;
     std::string output;               ///< empty: standard output
 };

@@ -124,7 +124,7 @@ def test_deterministic_on_corpus(shared):
 
 @pytest.mark.parametrize("flags,message", [
     (["--bogus"], "unknown option '--bogus'"),
-    (["--simpleRecovery"], "option '--simpleRecovery' of SLUGS is not supported"),
+    (["--IROSfastslow"], "option '--IROSfastslow' of SLUGS is not implemented"),
     (["--jsonOutput"], "--jsonOutput needs --explicitStrategy"),
     (["--counterStrategy", "--explicitStrategy"], "cannot be combined"),
     ([], "no input file given"),

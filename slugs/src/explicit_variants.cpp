@@ -1,0 +1,154 @@
+// Explicit strategies from preferred transition sets (see explicit_variants.hpp).
+#include "explicit_variants.hpp"
+
+#include <deque>
+#include <map>
+#include <string>
+
+#include "explicit_util.hpp"
+
+namespace gk {
+
+namespace {
+
+/// Goal pursued after a transition that fulfils the goals marked in `fulfilled`, from rank
+/// `j`: past every consecutive fulfilled goal, cyclically, at most one lap.
+size_t advance_rank(size_t j, const std::vector<bool>& fulfilled) {
+    const size_t n = fulfilled.size();
+    size_t r = j;
+    for (size_t steps = 0; steps < n && fulfilled[r]; ++steps) r = (r + 1) % n;
+    return r;
+}
+
+/// Breadth-first numbering of (state, rank) nodes.
+class NodeTable {
+public:
+    long intern(const std::vector<bool>& bits, size_t rank) {
+        std::string key(bits.size() + 1, '0');
+        for (size_t t = 0; t < bits.size(); ++t) key[t] = bits[t] ? '1' : '0';
+        key.back() = ' ';
+        key += std::to_string(rank);
+        auto it = index_.find(key);
+        if (it != index_.end()) return it->second;
+        const long id = static_cast<long>(nodes_.size());
+        index_.emplace(std::move(key), id);
+        nodes_.push_back({bits, rank});
+        todo_.push_back(id);
+        return id;
+    }
+    bool empty() const { return todo_.empty(); }
+    long pop() {
+        long id = todo_.front();
+        todo_.pop_front();
+        return id;
+    }
+    const std::pair<std::vector<bool>, size_t>& node(long id) const { return nodes_[id]; }
+    long size() const { return static_cast<long>(nodes_.size()); }
+
+private:
+    std::map<std::string, long> index_;
+    std::vector<std::pair<std::vector<bool>, size_t>> nodes_;
+    std::deque<long> todo_;
+};
+
+}  // namespace
+
+long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, const ExplicitMode& mode, std::ostream& out) {
+    const int nbits = g.spec.num_bits();
+    const size_t nj = g.sys_goals.size();
+    std::vector<int> cur_vars(nbits), next_in(g.n_in), next_out(g.n_out), next_all(nbits);
+    for (int b = 0; b < nbits; ++b) cur_vars[b] = cur_var(b), next_all[b] = next_var(b);
+    for (int b = 0; b < g.n_in; ++b) next_in[b] = next_var(b);
+    for (int b = 0; b < g.n_out; ++b) next_out[b] = next_var(g.n_in + b);
+
+    // Targets of the preferred sets without rho_s, per goal.
+    std::vector<std::vector<bdd>> targets(nj);
+    for (size_t j = 0; j < nj; ++j)
+        for (const PreferredSet& s : pm.sets[j]) targets[j].push_back(pm.target(g, j, s));
+
+    NodeTable table;
+    const bdd init = mode.permissive ? pm.winning
+                     : mode.recovery ? pm.winning & g.sys_init
+                                     : pm.winning & g.env_init & g.sys_init;
+    for_each_assignment(init, cur_vars, [&](const std::vector<bool>& bits) { table.intern(bits, 0); });
+
+    if (mode.json) {
+        out << "{\"version\": 0,\n \"slugs\": \"0.0.1\",\n\n \"variables\": [";
+        for (int b = 0; b < nbits; ++b) out << (b ? ", " : "") << '"' << json_escape(g.spec.bit_name(b)) << '"';
+        out << "],\n\n \"nodes\": {\n";
+    }
+
+    while (!table.empty()) {
+        const long id = table.pop();
+        const std::vector<bool> bits = table.node(id).first;
+        const size_t rank = table.node(id).second;
+        if (mode.json) {
+            out << '"' << id << "\": {\n\t\"rank\": " << rank << ",\n\t\"state\": [";
+            for (int b = 0; b < nbits; ++b) out << (b ? ", " : "") << (bits[b] ? 1 : 0);
+            out << "],\n\t\"trans\": [";
+        } else if (mode.permissive) {
+            out << "State " << id << " with rank " << rank << "\n";
+            for (int b = 0; b < nbits; ++b) out << (b ? ", " : "") << g.spec.bit_name(b) << ':' << (bits[b] ? 1 : 0);
+            out << "\n";
+        } else {
+            out << "State " << id << " with rank " << rank << " -> <";
+            for (int b = 0; b < nbits; ++b) out << (b ? ", " : "") << g.spec.bit_name(b) << ':' << (bits[b] ? 1 : 0);
+            out << ">\n\tWith successors : ";
+        }
+
+        const bdd here = cube_of(cur_vars, bits);
+        const bdd env_here = bdd_restrict(g.env_trans, here);                    // over x'
+        const bdd sys_here = bdd_restrict(g.sys_trans, here);                    // over x', y'
+        const bdd legal = mode.recovery ? sys_here : sys_here & env_here;      // moves considered
+        const bdd legal_inputs = bdd_exist(legal, g.cube_next_out);
+        bdd moves = bddfalse, covered = bddfalse;
+        for (const bdd& t : targets[rank]) {
+            if (mode.permissive) {
+                // Union of the sets up to the first that completes the allowed inputs.
+                const bdd m = sys_here & bdd_restrict(t, here);
+                moves |= m;
+                covered |= bdd_exist(m, g.cube_next_out);
+                if (bdd_imp(env_here, covered) == bddtrue) break;
+            } else {
+                // First set offering a move, input by input.
+                const bdd m = legal & !covered & bdd_restrict(t, here);
+                if (m == bddfalse) continue;
+                moves |= m;
+                covered |= bdd_exist(m, g.cube_next_out);
+                if (covered == legal_inputs) break;
+            }
+        }
+
+        std::vector<bdd> goals_here(nj);
+        for (size_t j = 0; j < nj; ++j) goals_here[j] = bdd_restrict(g.sys_goals[j], here);
+        auto successor = [&](const std::vector<bool>& in, const std::vector<bool>& outv) {
+            const bdd step = cube_of(next_in, in) & cube_of(next_out, outv);
+            std::vector<bool> fulfilled(nj);
+            for (size_t j = 0; j < nj; ++j) fulfilled[j] = bdd_restrict(goals_here[j], step) == bddtrue;
+            std::vector<bool> succ(in);
+            succ.insert(succ.end(), outv.begin(), outv.end());
+            return table.intern(succ, advance_rank(rank, fulfilled));
+        };
+
+        if (mode.permissive) {
+            for_each_assignment(moves & env_here, next_all, [&](const std::vector<bool>& step) {
+                std::vector<bool> in(step.begin(), step.begin() + g.n_in), outv(step.begin() + g.n_in, step.end());
+                out << successor(in, outv) << "\n";
+            });
+            out << "\n";
+            continue;
+        }
+        bool first = true;
+        for_each_assignment(bdd_exist(moves, g.cube_next_out), next_in, [&](const std::vector<bool>& in) {
+            const std::vector<bool> outv = smallest_assignment(bdd_restrict(moves, cube_of(next_in, in)), next_out);
+            out << (first ? "" : ", ") << successor(in, outv);
+            first = false;
+        });
+        if (mode.json) out << "]\n}" << (table.empty() ? "" : ",") << "\n\n";
+        else out << "\n";
+    }
+    if (mode.json) out << "}}\n";
+    return table.size();
+}
+
+}  // namespace gk

@@ -1,0 +1,22 @@
+// SLUGS's extensions beyond plain strategies and counterstrategies: --simpleRecovery,
+// --biasForAction, --extractExplicitPermissiveStrategy, the symbolic strategies, the
+// interactive strategy and the analyses (docs/slugs.md, "Coverage of SLUGS's options").
+#pragma once
+
+#include <sstream>
+
+#include "game.hpp"
+#include "gr1.hpp"
+#include "options.hpp"
+
+namespace gk {
+
+/// What the extension needs from solve_gr1 (kept layers, no early exit).
+void adjust_solve_options(const Options& opts, SolveOptions& sopts);
+
+/// Runs the extension `opts` selects after solve_gr1 gave `res` (the verdict line is already
+/// printed). Text for the output file (or standard output) goes to `text`, with `write` set;
+/// files the extension writes itself (a BDD dump) are written here. Returns the exit status.
+int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostringstream& text, bool& write);
+
+}  // namespace gk

@@ -1,0 +1,176 @@
+"""SLUGS's strategy extensions in slugs/build/slugs (issue 19) against independent truth.
+
+- Byte for byte against tests/slugs/extensions_model.py (an explicit-state transcription of
+  SLUGS's definitions, sharing no code with slugs/src) on seeded random games, for
+  --simpleRecovery, --biasForAction, --extractExplicitPermissiveStrategy, text and JSON.
+- Semantically against the reference solver: a recovery or bias strategy is winning
+  (tests/slugs/strategy_check.py), recovery answers more inputs, never fewer; every
+  permissive successor is a legal move into the winning region.
+- The option combinations SLUGS permits, and the refusals by name.
+
+The same outputs are compared with a real SLUGS's by tests/slugs/test_slugs_identity.py
+(when SLUGS=/path is set).
+"""
+
+from __future__ import annotations
+
+import json
+import random
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from compiler.slugsin_reader import parse_slugsin
+
+from .extensions_model import ExtensionModel
+from .games import random_game
+from .reference import ExplicitGame
+from .strategy_check import check_strategy
+
+REPO = Path(__file__).resolve().parents[2]
+OURS = REPO / "slugs" / "build" / "slugs"
+SEED = 1919
+GAMES = 120
+
+
+def run(flags, spec: Path):
+    proc = subprocess.run([str(OURS), *map(str, flags), str(spec)], capture_output=True, text=True, timeout=60)
+    return proc.returncode, proc.stdout, proc.stderr
+
+
+@pytest.fixture(scope="module")
+def games(tmp_path_factory):
+    if not OURS.is_file():
+        pytest.fail(f"{OURS} is missing: run `make build`", pytrace=False)
+    folder = tmp_path_factory.mktemp("ext_games")
+    rng = random.Random(SEED)
+    result = []
+    for k in range(GAMES):
+        text = random_game(rng)
+        path = folder / f"game{k:03d}.slugsin"
+        path.write_text(text)
+        game = ExplicitGame(parse_slugsin(text, str(path)))
+        result.append((path, game))
+    return result
+
+
+def _realizable(game: ExplicitGame, robotics=False) -> bool:
+    return game.realizable(robotics)
+
+
+@pytest.mark.parametrize("bias", [False, True], ids=["plain", "bias"])
+def test_byte_identical_to_the_model(games, bias):
+    bias_flag = ["--biasForAction"] if bias else []
+    checked = differs_from_plain = 0
+    problems = []
+    for path, game in games:
+        if not _realizable(game):
+            rc, out, _ = run([*bias_flag, "--explicitStrategy", "--simpleRecovery"], path)
+            assert rc == 0 and out == "", path
+            continue
+        model = ExtensionModel(game, bias=bias)
+        expected = {
+            ("--explicitStrategy",): model.text(),
+            ("--explicitStrategy", "--simpleRecovery"): model.text(recovery=True),
+            ("--explicitStrategy", "--jsonOutput"): model.json_text(),
+            ("--explicitStrategy", "--jsonOutput", "--simpleRecovery"): model.json_text(recovery=True),
+            ("--extractExplicitPermissiveStrategy",): model.permissive_text(),
+        }
+        for flags, want in expected.items():
+            rc, out, err = run([*bias_flag, *flags], path)
+            if rc != 0 or out != want:
+                problems.append(f"{path.name} {' '.join(bias_flag + list(flags))}: rc {rc} {err.strip()[:100]}")
+        if bias and model.text() != ExtensionModel(game).text():
+            differs_from_plain += 1
+        checked += 1
+    assert not problems, "\n".join(problems[:10])
+    assert checked >= GAMES // 3
+    if bias:
+        assert differs_from_plain >= 3, "the games do not exercise the bias"
+
+
+def test_recovery_and_bias_strategies_are_winning(games):
+    """Strategies walked against the reference game (strategy_check): recovery adds answers
+    to inputs ENV_TRANS forbids, so its allowed-input part must still be winning."""
+    problems = []
+    more = 0
+    for path, game in games:
+        if not _realizable(game):
+            continue
+        for flags in (["--simpleRecovery"], ["--biasForAction"], ["--biasForAction", "--simpleRecovery"]):
+            rc, out, _ = run(["--explicitStrategy", "--jsonOutput", *flags], path)
+            data = json.loads(out)
+            if "--simpleRecovery" in flags:
+                # Every node's state is winning; the successors for allowed inputs form a
+                # winning strategy from the nodes that satisfy ENV_INIT & SYS_INIT.
+                model = ExtensionModel(game)
+                for key, node in data["nodes"].items():
+                    s = game.state_number(node["state"])
+                    if not (model.z >> s) & 1:
+                        problems.append(f"{path.name}: recovery node {key} is not winning")
+                plain = json.loads(run(["--explicitStrategy", "--jsonOutput"], path)[1])
+                if len(data["nodes"]) > len(plain["nodes"]):
+                    more += 1
+                continue
+            problems += [f"{path.name} {flags}: {p}" for p in check_strategy(game, data)]
+    assert not problems, "\n".join(problems[:10])
+    assert more >= 3, "recovery never added a node: the games do not exercise it"
+
+
+def test_permissive_moves_are_legal_and_winning(games):
+    problems = []
+    for path, game in games[:40]:
+        if not _realizable(game):
+            continue
+        model = ExtensionModel(game)
+        rc, out, _ = run(["--extractExplicitPermissiveStrategy"], path)
+        blocks = [b for b in out.split("\n\n") if b.strip()]
+        states = {}
+        for b in blocks:
+            lines = b.splitlines()
+            number = int(lines[0].split()[1])
+            bits = [int(kv.split(":")[1]) for kv in lines[1].split(", ")]
+            states[number] = (game.state_number(bits), [int(t) for t in lines[2:]])
+        for number, (s, succ) in states.items():
+            if not (model.z >> s) & 1:
+                problems.append(f"{path.name}: state {number} not winning")
+            for t in succ:
+                u = states[t][0]
+                if not (game.holds(game.rho_s, s, u) and game.holds(game.rho_e, s, u)):
+                    problems.append(f"{path.name}: {number} -> {t} is not a legal move")
+    assert not problems, "\n".join(problems[:10])
+
+
+CASES = REPO / "tests" / "slugs_golden" / "cases"
+
+
+@pytest.mark.parametrize("flags", [
+    ["--biasForAction"], ["--biasForAction", "--sysInitRoboticsSemantics"],
+    ["--explicitStrategy", "--simpleRecovery", "--jsonOutput", "--biasForAction", "--sysInitRoboticsSemantics"],
+    ["--extractExplicitPermissiveStrategy", "--biasForAction", "--sysInitRoboticsSemantics"],
+])
+def test_combinations_slugs_permits(flags):
+    rc, _, err = run(flags, CASES / "copy.slugsin")
+    assert rc == 0 and "RESULT: Specification is realizable." in err, err
+
+
+@pytest.mark.parametrize("flags", [
+    ["--simpleRecovery"], ["--extractExplicitPermissiveStrategy", "--jsonOutput"],
+    ["--extractExplicitPermissiveStrategy", "--simpleRecovery"], ["--counterStrategy", "--biasForAction"],
+    ["--restrictToReachableStates"], ["--analyzeAssumptions", "--explicitStrategy"],
+    ["--interactiveStrategy", "--sysInitRoboticsSemantics"],
+    ["--explicitStrategy", "--extractExplicitPermissiveStrategy"],
+])
+def test_combinations_slugs_refuses(flags):
+    rc, out, err = run(flags, CASES / "copy.slugsin")
+    assert rc == 1 and out == "" and "SLUGS does not permit this combination" in err and "RESULT" not in err, err
+
+
+@pytest.mark.parametrize("flag", ["--IROSfastslow", "--twoDimensionalCost", "--nonDeterministicMotion",
+                                  "--analyzeInterleaving", "--computeCNFFormOfTheSpecification",
+                                  "--computeIncompleteInformationEstimator", "--cooperativeGR1Strategy"])
+def test_refused_by_name_with_the_hint(flag):
+    rc, out, err = run([flag], CASES / "copy.slugsin")
+    assert rc == 1 and out == ""
+    assert f"option '{flag}' of SLUGS is not implemented" in err and "--backend slugs" in err
