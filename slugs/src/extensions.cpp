@@ -3,8 +3,13 @@
 
 #include <cstdio>
 
+#include <iostream>
+
 #include "explicit_variants.hpp"
+#include "initial_positions.hpp"
+#include "interactive.hpp"
 #include "preferred.hpp"
+#include "symbolic.hpp"
 
 namespace gk {
 
@@ -14,6 +19,13 @@ void adjust_solve_options(const Options& opts, SolveOptions& sopts) {
     const bool strategy = opts.explicit_strategy || opts.permissive || opts.symbolic_strategy || opts.simple_symbolic ||
                           opts.interactive;
     sopts.keep_layers = strategy && !opts.bias_for_action;
+    // The analyses and the shell read the complete winning region, realizable or not.
+    if (!strategy || opts.interactive) sopts.early_exit = false;
+}
+
+bool prints_verdict(const Options& opts) {
+    return !(opts.analyze_initial || opts.analyze_assumptions || opts.weakened_safety || opts.analyze_safety_liveness ||
+             opts.interesting_run || opts.abstract_trace);
 }
 
 int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostringstream& text, bool& write) {
@@ -28,6 +40,36 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostringstre
         mode.recovery = opts.simple_recovery;
         mode.permissive = opts.permissive;
         write_explicit_from_preferred(g, pm, mode, text);
+        write = true;
+        return 0;
+    }
+    if (opts.symbolic_strategy || opts.simple_symbolic) {
+        if (!res.realizable) return 0;
+        PreferredMoves pm = opts.bias_for_action ? bias_preferred(g, res.winning) : standard_preferred(g, res);
+        res = Gr1Result();
+        g.freeze_order();
+        // --simpleRecovery changes only the initial states, which the dump does not contain.
+        if (!write_symbolic_strategy(g, pm, opts.simple_symbolic, opts.output)) {
+            std::fprintf(stderr, "%s: error: cannot write the output file\n", opts.output.c_str());
+            return 1;
+        }
+        return 0;
+    }
+    if (opts.interactive) {
+        if (!res.realizable) {
+            std::fprintf(stderr, "slugs: error: --interactiveStrategy is implemented for realizable specifications only "
+                                 "(SLUGS also explores counterstrategies: use a real SLUGS, --backend slugs)\n");
+            return 1;
+        }
+        PreferredMoves pm = opts.bias_for_action ? bias_preferred(g, res.winning) : standard_preferred(g, res);
+        res = Gr1Result();
+        g.freeze_order();
+        run_interactive(g, pm, std::cin, std::cout);
+        return 0;
+    }
+    if (opts.analyze_initial) {
+        g.freeze_order();
+        analyze_initial_positions(g, res.winning, opts.restrict_reachable, text);
         write = true;
         return 0;
     }

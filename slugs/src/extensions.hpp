@@ -14,6 +14,9 @@ namespace gk {
 /// What the extension needs from solve_gr1 (kept layers, no early exit).
 void adjust_solve_options(const Options& opts, SolveOptions& sopts);
 
+/// Whether the run prints SLUGS's verdict line (the analyses do not).
+bool prints_verdict(const Options& opts);
+
 /// Runs the extension `opts` selects after solve_gr1 gave `res` (the verdict line is already
 /// printed). Text for the output file (or standard output) goes to `text`, with `write` set;
 /// files the extension writes itself (a BDD dump) are written here. Returns the exit status.

@@ -55,7 +55,8 @@ int run(const gk::Options& opts) {
     if (opts.verbose)
         std::fprintf(stderr, "[slugs] solved in %.3f s (%d outer iterations)\n", seconds_since(t0), res.outer_iterations);
 
-    std::cerr << (res.realizable ? "RESULT: Specification is realizable.\n" : "RESULT: Specification is unrealizable.\n");
+    if (!opts.uses_extension() || gk::prints_verdict(opts))
+        std::cerr << (res.realizable ? "RESULT: Specification is realizable.\n" : "RESULT: Specification is unrealizable.\n");
     const bool env_init_empty = game.env_init == bddfalse;
     if (res.realizable && env_init_empty)
         std::cerr << "slugs: note: ENV_INIT is unsatisfiable, so the specification is realizable with no initial state\n";

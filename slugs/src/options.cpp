@@ -98,6 +98,11 @@ int parse_options(int argc, char** argv, Options& opts) {
         usage(stderr);
         return 1;
     }
+    if ((opts.symbolic_strategy || opts.simple_symbolic) && opts.output.empty()) {
+        std::fprintf(stderr, "slugs: error: %s needs an OUTPUT file name (the BDD is written there)\n",
+                     opts.symbolic_strategy ? "--symbolicStrategy" : "--simpleSymbolicStrategy");
+        return 1;
+    }
     const std::string why = combination_error(opts);
     if (!why.empty()) {
         std::fprintf(stderr, "slugs: error: %s (SLUGS does not permit this combination of options)\n", why.c_str());

@@ -76,14 +76,23 @@ public:
         std::string line;
         int lineno = 0;
         int section = -1;  // -1 none, 100 INPUT, 101 OUTPUT, else Section
+        bool limit_next = false;  // the next formula line is a "## Variable limits: " line
         while (std::getline(in, line)) {
             ++lineno;
             std::vector<std::string> toks = tokenize(line);
-            if (toks.empty() || toks[0][0] == '#') continue;
+            if (!toks.empty() && toks[0][0] == '#') {
+                // SLUGS's structured compiler marks the range constraint of an integer
+                // variable with this comment before its INIT line (--analyzeInitialPositions).
+                const size_t at = line.find_first_not_of(" \t");
+                if (line.compare(at, 20, "## Variable limits: ") == 0) limit_next = true;
+                continue;
+            }
+            if (toks.empty()) continue;
             if (toks[0][0] == '[') {
                 std::string header;
                 for (size_t k = 0; k < toks.size(); ++k) header += (k ? " " : "") + toks[k];
                 section = section_of(header);
+                limit_next = false;
                 if (section == -2)
                     throw located_error(path_, lineno, "unknown section '" + header +
                         "' (expected [INPUT], [OUTPUT], [ENV_INIT], [SYS_INIT], [ENV_TRANS], [SYS_TRANS], [ENV_LIVENESS] or [SYS_LIVENESS])");
@@ -95,7 +104,10 @@ public:
                 declare(toks, lineno, section == 100);
             } else {
                 spec_.formulas[section].push_back(parse_formula(toks, lineno, static_cast<Section>(section)));
+                if (limit_next && (section == ENV_INIT || section == SYS_INIT))
+                    spec_.variable_limits.push_back(spec_.formulas[section].back());
             }
+            limit_next = false;
         }
     }
 

@@ -28,6 +28,9 @@ struct Spec {
     std::vector<std::string> outputs;
     std::vector<FormulaNode> nodes;                          ///< shared node pool
     std::vector<int> formulas[NUM_FORMULA_SECTIONS];         ///< root node of each line
+    /// Roots of the INIT lines marked by a "## Variable limits: " comment (SLUGS's
+    /// structured compiler writes one before each integer variable's range constraint).
+    std::vector<int> variable_limits;
 
     int num_bits() const { return static_cast<int>(inputs.size() + outputs.size()); }
     const std::string& bit_name(int bit) const {

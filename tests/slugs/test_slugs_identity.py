@@ -27,7 +27,8 @@ import pytest
 from .games import random_game
 
 REPO = Path(__file__).resolve().parents[2]
-OURS = REPO / "slugs" / "build" / "slugs"
+# GK_SLUGS names another build of ours (e.g. a frozen copy while slugs/ is being rebuilt).
+OURS = Path(os.environ.get("GK_SLUGS", REPO / "slugs" / "build" / "slugs"))
 SEED = 19
 GAMES = 200
 LIGHT_SECONDS = 5.0
@@ -69,6 +70,8 @@ def _compare(real: Path, spec: Path, flags: list[str]) -> str | None:
     """None when both tools say the same and write the same bytes; else what differs."""
     v1, out1 = _run(real, flags, spec)
     v2, out2 = _run(OURS, flags, spec)
+    if v2 == "realizable":
+        spec.with_suffix(".realizable").touch()
     if v1 != v2:
         return f"{spec.name} {' '.join(flags)}: SLUGS says {v1}, ours {v2}"
     if out1 != out2:
@@ -122,8 +125,7 @@ def test_random_games_byte_identical(flags, tmp_path):
         problem = _compare(real, spec, flags)
         if problem:
             problems.append(problem)
-        elif "RESULT: Specification is realizable." in subprocess.run(
-                [str(OURS), str(spec)], capture_output=True, text=True).stderr:
+        elif spec.with_suffix(".realizable").exists():
             realizable += 1
     assert not problems, "\n".join(problems[:20])
     assert realizable >= GAMES // 4  # the comparison covers strategies, not only verdicts

@@ -1,0 +1,224 @@
+// --interactiveStrategy: a command shell over the strategy (see interactive.hpp).
+#include "interactive.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <iostream>
+#include <string>
+
+#include "explicit_util.hpp"
+#include "symbolic.hpp"
+
+namespace gk {
+
+namespace {
+
+class Shell {
+public:
+    Shell(const Game& g, const PreferredMoves& pm, std::istream& in, std::ostream& out)
+        : g_(g), pm_(pm), in_(in), out_(out), strategies_(positional_strategies(g, pm)) {
+        for (int b = 0; b < g.spec.num_bits(); ++b) cur_.push_back(cur_var(b));
+        for (int b = 0; b < g.spec.num_bits(); ++b) next_.push_back(next_var(b));
+        for (int b = g.n_in; b < g.spec.num_bits(); ++b) next_out_.push_back(next_var(b));
+    }
+
+    void run() {
+        for (;;) {
+            out_ << "> " << std::flush;
+            std::string command;
+            while (command.empty()) {
+                if (!std::getline(in_, command)) return;
+                command = trim(command);
+            }
+            std::transform(command.begin(), command.end(), command.begin(), [](unsigned char c) { return std::toupper(c); });
+            if (command == "QUIT" || command == "EXIT") return;
+            if (command == "STARTPOS") startpos();
+            else if (command == "SETPOS") position_ = read_bits("Position: \n", false, true, true);
+            else if (command == "CHECKTRANS") checktrans();
+            else if (command == "MOVE") move();
+            else if (command == "XMAKETRANS") xmaketrans();
+            else if (command == "XPRINTINPUTS") xprint(true);
+            else if (command == "XPRINTOUTPUTS") xprint(false);
+            else if (command == "XGETNOFLIVENESSPROPERTIES")
+                out_ << "\n" << g_.env_goals.size() << "\n" << g_.sys_goals.size() << std::endl;
+            else if (command == "XGETINIT") xgetinit();
+            // Unknown commands are ignored, as SLUGS does.
+        }
+    }
+
+private:
+    const Game& g_;
+    const PreferredMoves& pm_;
+    std::istream& in_;
+    std::ostream& out_;
+    std::vector<bdd> strategies_;
+    std::vector<int> cur_, next_, next_out_;
+    bdd position_ = bddfalse;  // over the unprimed bits
+    size_t goal_ = 0;          // for XMAKETRANS
+
+    static std::string trim(const std::string& s) {
+        const size_t a = s.find_first_not_of(" \t\r\n"), b = s.find_last_not_of(" \t\r\n");
+        return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+    }
+
+    bool value_of(const bdd& f, int var) const { return (f & bdd_ithvar(var)) != bddfalse; }
+
+    /// Asks for the bits of the given kinds (` - name: `) and returns their cube.
+    bdd read_bits(const char* title, bool primed, bool inputs, bool outputs) {
+        out_ << title;
+        bdd cube = bddtrue;
+        for (int b = 0; b < g_.spec.num_bits(); ++b) {
+            if (g_.spec.is_input(b) ? !inputs : !outputs) continue;
+            out_ << " - " << g_.spec.bit_name(b) << (primed ? "'" : "") << ": " << std::flush;
+            int value = 0;
+            if (!(in_ >> value)) {
+                out_ << "    -> Error reading value. Assuming 0.\n";
+                in_.clear();
+                std::string skip;
+                in_ >> skip;
+                value = 0;
+            } else if (value != 0 && value != 1) {
+                out_ << "    -> Value != 0 or 1. Assuming 1.\n";
+                value = 1;
+            }
+            const int var = primed ? next_var(b) : cur_var(b);
+            cube &= value ? bdd_ithvar(var) : bdd_nithvar(var);
+        }
+        return cube;
+    }
+
+    void startpos() {
+        const bdd init = pm_.winning & g_.env_init & g_.sys_init;
+        if (init == bddfalse) {
+            out_ << "Error: there is no winning initial position.\n";
+            return;
+        }
+        position_ = cube_of(cur_, smallest_assignment(init, cur_));
+        for (int b = 0; b < g_.spec.num_bits(); ++b)
+            out_ << " - " << g_.spec.bit_name(b) << ": " << (value_of(position_, cur_var(b)) ? 1 : 0) << "\n";
+    }
+
+    void goal_lists(const bdd& trans) {
+        auto list = [&](const char* what, const std::vector<bdd>& sets) {
+            out_ << "- The transition is " << what;
+            bool any = false;
+            for (size_t k = 0; k < sets.size(); ++k)
+                if ((sets[k] & trans) != bddfalse) out_ << (any ? ", " : "") << k, any = true;
+            if (!any) out_ << "none";
+            out_ << std::endl;
+        };
+        list("a goal transition for the following liveness assumptions: ", g_.env_goals);
+        list("a goal transition for the following liveness guarantees: ", g_.sys_goals);
+        list("a possible transition in a strategy for the following goals: ", strategies_);
+    }
+
+    void checktrans() {
+        const bdd from = read_bits("From: \n", false, true, true);
+        const bdd to = read_bits("To: \n", true, true, true);
+        out_ << "Result: \n";
+        out_ << ((from & pm_.winning) == bddfalse ? "- The pre-position is not winning.\n" : "- The pre-position is winning.\n");
+        out_ << ((from & to & g_.env_trans) == bddfalse ? "- The transition VIOLATES the SAFETY ASSUMPTIONS\n"
+                                                        : "- The transition SATISFIES the SAFETY ASSUMPTIONS\n");
+        out_ << ((from & to & g_.sys_trans) == bddfalse ? "- The transition VIOLATES the SAFETY GUARANTEES\n"
+                                                        : "- The transition SATISFIES the SAFETY GUARANTEES\n");
+        goal_lists(from & to);
+    }
+
+    void move() {
+        if (position_ == bddfalse) {
+            out_ << "Error: The current position is undefined. Use SETPOS prior to calling MOVE." << std::endl;
+            return;
+        }
+        out_ << "Guarantee No.: " << std::flush;
+        size_t goal = 0;
+        if (!(in_ >> goal)) {
+            in_.clear();
+            out_ << "    -> Error reading value. Aborting \n";
+            return;
+        }
+        if (goal >= g_.sys_goals.size()) {
+            out_ << "    -> Number too large. Aborting \n";
+            return;
+        }
+        if ((position_ & g_.env_trans) == bddfalse) {
+            out_ << "No move possible. There is no allowed next input!\n";
+            return;
+        }
+        const bdd to = read_bits("To: \n", true, true, false);
+        if ((position_ & to & g_.env_trans) == bddfalse) out_ << "Warning: that is an illegal next input!\n";
+        bdd trans = position_ & to & strategies_[goal];
+        if (trans == bddfalse) {
+            out_ << "    -> Error: Input not allowed here.\n";
+            return;
+        }
+        const std::vector<bool> outs = smallest_assignment(trans, next_out_);
+        trans &= cube_of(next_out_, outs);
+        for (size_t k = 0; k < next_out_.size(); ++k)
+            out_ << " - " << g_.spec.bit_name(g_.n_in + static_cast<int>(k)) << " = " << (outs[k] ? 1 : 0) << "\n";
+        goal_lists(trans);
+        position_ = g_.unprime(bdd_exist(trans, g_.cube_cur));
+    }
+
+    void print_position() {
+        for (int b = 0; b < g_.spec.num_bits(); ++b) out_ << (value_of(position_, cur_var(b)) ? "1" : "0");
+    }
+
+    void xmaketrans() {
+        out_ << "\n";
+        bdd input = bddtrue;
+        for (int b = 0; b < g_.n_in; ++b) {
+            char c = 0;
+            in_ >> c;
+            if (c == '0') input &= bdd_nithvar(next_var(b));
+            else if (c == '1') input &= bdd_ithvar(next_var(b));
+            else std::cerr << "Error: Illegal XMAKETRANS string given.\n";
+        }
+        bdd trans = position_ & input & g_.env_trans;
+        if (trans == bddfalse) {
+            out_ << "ERROR\n" << std::flush;
+            return;
+        }
+        trans &= strategies_[goal_];
+        if (trans == bddfalse) {
+            out_ << "ERROR\n" << std::flush;
+            return;
+        }
+        const std::vector<bool> step = smallest_assignment(trans, next_);
+        const bdd chosen = position_ & cube_of(next_, step);
+        const size_t n = g_.sys_goals.size();
+        size_t r = goal_;
+        for (size_t k = 0; k < n && (g_.sys_goals[r] & chosen) != bddfalse; ++k) r = (r + 1) % n;
+        goal_ = r;
+        position_ = g_.unprime(bdd_exist(chosen, g_.cube_cur));
+        print_position();
+        out_ << "," << goal_ << std::endl;
+    }
+
+    void xprint(bool inputs) {
+        out_ << "\n";
+        for (int b = 0; b < g_.spec.num_bits(); ++b)
+            if (g_.spec.is_input(b) == inputs) out_ << g_.spec.bit_name(b) << "\n";
+        out_ << std::endl;
+    }
+
+    void xgetinit() {
+        out_ << "\n";
+        const bdd init = pm_.winning & g_.env_init & g_.sys_init;
+        if (init == bddfalse) {
+            out_ << "ERROR\n" << std::flush;
+            return;
+        }
+        position_ = cube_of(cur_, smallest_assignment(init, cur_));
+        goal_ = 0;
+        print_position();
+        out_ << ",0" << std::endl;
+    }
+};
+
+}  // namespace
+
+void run_interactive(const Game& g, const PreferredMoves& pm, std::istream& in, std::ostream& out) {
+    Shell(g, pm, in, out).run();
+}
+
+}  // namespace gk

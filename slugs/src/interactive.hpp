@@ -1,0 +1,30 @@
+// --interactiveStrategy: SLUGS's command shell for exploring a strategy step by step.
+#pragma once
+
+#include <istream>
+#include <ostream>
+
+#include "game.hpp"
+#include "preferred.hpp"
+
+namespace gk {
+
+/// Reads commands (one per line, case-insensitive; prompt `> `) until QUIT, EXIT or the end
+/// of the input, for a realizable game with preferred sets `pm`. Values are read as
+/// whitespace-separated tokens after the command, as SLUGS reads them. Commands (SLUGS's):
+///  - STARTPOS: the smallest winning initial position (` - name: 0/1` per bit), made current;
+///  - SETPOS: asks for every unprimed bit, makes it current;
+///  - CHECKTRANS: asks for a position and a next position; says whether the position is
+///    winning, whether the step satisfies ENV_TRANS and SYS_TRANS, which goals it fulfils and
+///    for which goals it is a move of the strategy;
+///  - MOVE: asks for a goal number and the next inputs; answers with the strategy's smallest
+///    next outputs (` - name = v`) and moves on;
+///  - XMAKETRANS `bits`: for the next inputs (a 0/1 string), the strategy's step from the
+///    current position (for the goal pursued; `ERROR` if the inputs are not allowed); prints
+///    the new position as a 0/1 string (inputs, then outputs) and `,goal`;
+///  - XGETINIT: the smallest winning initial position as `bits,0`; XPRINTINPUTS,
+///    XPRINTOUTPUTS: the names; XGETNOFLIVENESSPROPERTIES: the numbers of environment and
+///    system goals.
+void run_interactive(const Game& g, const PreferredMoves& pm, std::istream& in, std::ostream& out);
+
+}  // namespace gk
