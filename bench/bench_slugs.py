@@ -21,6 +21,13 @@ reference measured in the same run. Any verdict that differs from SLUGS's or fro
 expected.tsv is flagged and makes ``main`` return 1. A plot of time against grid size is
 written to ``build/bench/slugs_scaling.png``.
 
+Options (issue 19; ``GK_BENCH_OPTIONS=0`` skips them): on the light corpus files (expected.tsv
+time under 5 s) and the families up to N = 16, each of SLUGS's options implemented here is
+timed for ours and for the real SLUGS with the same option, and our CPU time is given as a
+ratio of our default run (realizability only), of our ``--explicitStrategy`` run and of
+SLUGS's time with the option, all measured in the same run; a summary line per option gives
+the largest and the geometric mean of each ratio.
+
 Environment knobs: ``GK_BENCH_TIMEOUT`` (seconds per run, default 900),
 ``GK_BENCH_QUICK=1`` (grids up to 16 only, corpus files with a reference time under 10 s),
 ``GK_BENCH_CASES=a,b`` (only cases whose name contains one of these substrings).
@@ -415,6 +422,69 @@ def _plot(cases: list[Case], path: Path) -> None:
     plt.close(fig)
 
 
+OPTION_SETS = {
+    "explicit": ["--explicitStrategy"],
+    "recovery": ["--explicitStrategy", "--simpleRecovery"],
+    "bias": ["--biasForAction", "--explicitStrategy"],
+    "permissive": ["--extractExplicitPermissiveStrategy"],
+    "symbolic": ["--symbolicStrategy", "{out}"],
+    "simpleSymbolic": ["--simpleSymbolicStrategy", "{out}"],
+    "initialPositions": ["--analyzeInitialPositions"],
+    "reachable": ["--analyzeInitialPositions", "--restrictToReachableStates"],
+}
+OPTION_LIGHT_SECONDS = 5.0
+OPTION_MAX_N = 16
+
+
+def _options_bench(cases: list[Case], real: str | None, timeout: float) -> None:
+    """The per-option timings (module docstring), printed as a table and a summary."""
+    import math
+
+    chosen = [c for c in cases if c.runs.get("ours") and c.runs["ours"].verdict in ("realizable", "unrealizable")
+              and ((c.family == "corpus" and c.reference_seconds is not None
+                    and c.reference_seconds < OPTION_LIGHT_SECONDS) or (c.family != "corpus" and c.size <= OPTION_MAX_N))]
+    if not chosen:
+        return
+    dump = OUT / "slugs" / "option.dddmp"
+    print(f"\nbench_slugs: options on {len(chosen)} cases; CPU s ours (ratio to our default run / to our "
+          f"--explicitStrategy / to SLUGS with the option) and SLUGS")
+    ratios: dict[str, dict[str, list[float]]] = {k: {"default": [], "explicit": [], "slugs": []} for k in OPTION_SETS}
+    for case in chosen:
+        base = case.runs["ours"].cpu
+        explicit = None
+        cells = []
+        for name, flags in OPTION_SETS.items():
+            argv = [f.format(out=dump) for f in flags]
+            ours = _spawn_wait4([str(OURS), *argv, str(case.path)], timeout)
+            if name == "explicit":
+                explicit = ours.cpu
+            theirs = _spawn_wait4([real, *argv, str(case.path)], timeout) if real else None
+            r_def = ours.cpu / max(base, 1e-3)
+            r_exp = ours.cpu / max(explicit or base, 1e-3)
+            ratios[name]["default"].append(r_def)
+            ratios[name]["explicit"].append(r_exp)
+            cell = f"{name} {ours.cpu:.2f} ({r_def:.1f}/{r_exp:.1f}"
+            if theirs is not None:
+                if theirs.verdict == "timeout":
+                    cell += f"/<{ours.cpu / timeout:.2f}) slugs >{timeout:.0f}"
+                    ratios[name]["slugs"].append(ours.cpu / timeout)
+                else:
+                    r = ours.cpu / max(theirs.cpu, 1e-3)
+                    ratios[name]["slugs"].append(r)
+                    cell += f"/{r:.2f}) slugs {theirs.cpu:.2f}"
+            else:
+                cell += ")"
+            cells.append(cell)
+        print(f"  {case.name[:60]}: " + "; ".join(cells), flush=True)
+    for name, rs in ratios.items():
+        parts = []
+        for ref, values in rs.items():
+            if values:
+                gmean = math.exp(sum(math.log(max(v, 1e-6)) for v in values) / len(values))
+                parts.append(f"ours/{ref} max {max(values):.2f} gmean {gmean:.2f}")
+        print(f"bench_slugs: option {name:16} " + ", ".join(parts))
+
+
 def main(args) -> int:
     """Run every case (module docstring); return 1 when a verdict disagrees or our
     synthesizer is missing, else 0."""
@@ -476,6 +546,8 @@ def main(args) -> int:
         print(f"{case.name[:44]:44} {_fmt(ours):>34} {_fmt(case.runs.get('slugs')):>34} "
               f"{_fmt(case.runs.get('omega')):>34} {ratio('slugs'):>11} {ratio('omega'):>11} "
               f"{'; '.join(flags)} {note}".rstrip(), flush=True)
+    if os.environ.get("GK_BENCH_OPTIONS", "1") != "0":
+        _options_bench(cases, real, timeout)
     plot = OUT / "slugs_scaling.png"
     if any(c.family != "corpus" for c in cases):
         _plot(cases, plot)

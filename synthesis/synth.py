@@ -183,7 +183,7 @@ def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path | 
 
 def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     """``gaitkeeper synth SPEC [-o AUTOMATON] [--backend gaitkeeper|slugs] [--slugs PATH]
-    [--minimise] [--force] [--quiet]``. Exit 0 realizable, 3 unrealizable, 1 error, 2 usage."""
+    [--minimise] [--recovery] [--bias-for-action] [--force] [--quiet]``. Exit 0 realizable, 3 unrealizable, 1 error, 2 usage."""
     p = UsageParser(prog=prog, description="Compile, synthesize, decode and verify a strategy automaton.")
     p.add_argument("spec", help="the spec (.ltl, .structuredslugs or .slugsin)")
     p.add_argument("-o", "--output", help=f"the automaton to write (default automata/<stem>{EXTENSION})")
@@ -192,6 +192,12 @@ def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     p.add_argument("--slugs", metavar="PATH", help="the real SLUGS binary (with --backend slugs)")
     p.add_argument("--minimise", "--minimize", action="store_true",
                    help="merge behaviourally equivalent states (bisimulation quotient) before writing")
+    p.add_argument("--recovery", action="store_true",
+                   help="SLUGS's --simpleRecovery: the strategy also answers inputs that break the environment's "
+                        "safety assumptions, whenever it can stay winning (docs/slugs.md)")
+    p.add_argument("--bias-for-action", action="store_true",
+                   help="SLUGS's --biasForAction: prefer moves that reach a goal without waiting for the "
+                        "environment's liveness (docs/slugs.md)")
     p.add_argument("--build-dir", default="build", help="where intermediates go (default build/)")
     p.add_argument("--force", action="store_true", help="redo the work even if nothing changed")
     p.add_argument("--quiet", action="store_true", help="no progress messages")
@@ -244,7 +250,8 @@ def _synth(args, prog: str) -> int:
     _write_if_changed(build / f"{stem}.symbols.json", _symbols_json(spec))
     binary, backend_id = _backend(args)
 
-    key = hashlib.sha256(json.dumps([spec.sha256, backend_id, bool(args.minimise), _tools_hash()])
+    extra = (["--simpleRecovery"] if args.recovery else []) + (["--biasForAction"] if args.bias_for_action else [])
+    key = hashlib.sha256(json.dumps([spec.sha256, backend_id, bool(args.minimise), _tools_hash()] + extra)
                          .encode()).hexdigest()
     stamp_path = build / f"{stem}.synth.json"
     counter_path = build / f"{stem}.counterstrategy.txt"
@@ -267,7 +274,7 @@ def _synth(args, prog: str) -> int:
                 return EXIT_UNREALIZABLE
 
     strategy_path = build / f"{stem}.strategy.json"
-    verdict, text = run_backend(binary, ["--explicitStrategy", "--jsonOutput"], slugsin_path, strategy_path,
+    verdict, text = run_backend(binary, ["--explicitStrategy", "--jsonOutput", *extra], slugsin_path, strategy_path,
                                 progress, f"synthesizing with {binary}")
     if verdict == "unrealizable":
         counter_raw = build / f"{stem}.counterstrategy.raw"

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "explicit_util.hpp"
+#include "symbolic.hpp"
 
 namespace gk {
 
@@ -66,6 +67,12 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
     for (size_t j = 0; j < nj; ++j)
         for (const PreferredSet& s : pm.sets[j]) targets[j].push_back(pm.target(g, j, s));
 
+    // With recovery most nodes answer inputs that only the last sets cover, so the search
+    // through the sets state by state is replaced by the positional strategies computed
+    // once, symbolically (the same relation).
+    std::vector<bdd> positional;
+    if (mode.recovery && !mode.permissive) positional = positional_strategies(g, pm);
+
     NodeTable table;
     const bdd init = mode.permissive ? pm.winning
                      : mode.recovery ? pm.winning & g.sys_init
@@ -102,7 +109,8 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
         const bdd legal = mode.recovery ? sys_here : sys_here & env_here;      // moves considered
         const bdd legal_inputs = bdd_exist(legal, g.cube_next_out);
         bdd moves = bddfalse, covered = bddfalse;
-        for (const bdd& t : targets[rank]) {
+        if (!positional.empty()) moves = bdd_restrict(positional[rank], here);
+        else for (const bdd& t : targets[rank]) {
             if (mode.permissive) {
                 // Union of the sets up to the first that completes the allowed inputs.
                 const bdd m = sys_here & bdd_restrict(t, here);
