@@ -174,3 +174,15 @@ def test_refused_by_name_with_the_hint(flag):
     rc, out, err = run([flag], CASES / "copy.slugsin")
     assert rc == 1 and out == ""
     assert f"option '{flag}' of SLUGS is not implemented" in err and "--backend slugs" in err
+
+
+def test_interactive_shell_walks_the_toggle_strategy():
+    """--interactiveStrategy on toggle.slugsin (one output c, goals c and !c, read on the
+    state left): derived by hand, the smallest winning initial position is c=0 (goal 0);
+    the strategy moves to c=1 (goal 0 not yet met), then back to c=0 with goal 0 met on
+    leaving c=1, so the goal pursued becomes 1. (The same bytes as a real SLUGS's.)"""
+    commands = "XGETINIT\nXMAKETRANS\n\nXMAKETRANS\n\nXPRINTOUTPUTS\nXGETNOFLIVENESSPROPERTIES\nQUIT\n"
+    proc = subprocess.run([str(OURS), "--interactiveStrategy", str(CASES / "toggle.slugsin")], input=commands,
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0
+    assert proc.stdout == "> \n0,0\n> \n1,0\n> \n0,1\n> \nc\n\n> \n1\n2\n> "
