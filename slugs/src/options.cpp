@@ -16,6 +16,12 @@ const char* const kRefused[] = {
     "--computeCNFFormOfTheSpecification", "--computeIncompleteInformationEstimator", "--cooperativeGR1Strategy",
 };
 
+/// SLUGS analyses not implemented yet (docs/slugs.md, coverage table): refused by name.
+const char* const kPending[] = {
+    "--analyzeAssumptions", "--computeWeakenedSafetyAssumptions", "--analyzeSafetyLivenessInteraction",
+    "--computeInterestingRunOfTheSystem", "--computeAbstractWinningTrace",
+};
+
 /// SLUGS flags implemented by extensions.cpp, and the option each one sets.
 struct Flag { const char* name; bool Options::*field; };
 const Flag kExtensionFlags[] = {
@@ -27,11 +33,6 @@ const Flag kExtensionFlags[] = {
     {"--interactiveStrategy", &Options::interactive},
     {"--analyzeInitialPositions", &Options::analyze_initial},
     {"--restrictToReachableStates", &Options::restrict_reachable},
-    {"--analyzeAssumptions", &Options::analyze_assumptions},
-    {"--computeWeakenedSafetyAssumptions", &Options::weakened_safety},
-    {"--analyzeSafetyLivenessInteraction", &Options::analyze_safety_liveness},
-    {"--computeInterestingRunOfTheSystem", &Options::interesting_run},
-    {"--computeAbstractWinningTrace", &Options::abstract_trace},
 };
 
 void usage(FILE* out) {
@@ -72,6 +73,14 @@ int parse_options(int argc, char** argv, Options& opts) {
                 for (const Flag& f : kExtensionFlags)
                     if (!std::strcmp(a, f.name)) opts.*f.field = known = true;
                 if (known) continue;
+                for (const char* u : kPending) {
+                    if (!std::strcmp(a, u)) {
+                        std::fprintf(stderr, "slugs: error: option '%s' of SLUGS is not implemented by this synthesizer yet; "
+                                             "use a real SLUGS for it: gaitkeeper synth --backend slugs --slugs PATH "
+                                             "(see docs/slugs.md)\n", a);
+                        return 1;
+                    }
+                }
                 for (const char* u : kRefused) {
                     if (!std::strcmp(a, u)) {
                         std::fprintf(stderr, "slugs: error: option '%s' of SLUGS is not implemented by this synthesizer "

@@ -158,7 +158,7 @@ def test_combinations_slugs_permits(flags):
 @pytest.mark.parametrize("flags", [
     ["--simpleRecovery"], ["--extractExplicitPermissiveStrategy", "--jsonOutput"],
     ["--extractExplicitPermissiveStrategy", "--simpleRecovery"], ["--counterStrategy", "--biasForAction"],
-    ["--restrictToReachableStates"], ["--analyzeAssumptions", "--explicitStrategy"],
+    ["--restrictToReachableStates"], ["--analyzeInitialPositions", "--explicitStrategy"],
     ["--interactiveStrategy", "--sysInitRoboticsSemantics"],
     ["--explicitStrategy", "--extractExplicitPermissiveStrategy"],
 ])
@@ -174,6 +174,15 @@ def test_refused_by_name_with_the_hint(flag):
     rc, out, err = run([flag], CASES / "copy.slugsin")
     assert rc == 1 and out == ""
     assert f"option '{flag}' of SLUGS is not implemented" in err and "--backend slugs" in err
+
+
+@pytest.mark.parametrize("flag", ["--analyzeAssumptions", "--computeWeakenedSafetyAssumptions",
+                                  "--analyzeSafetyLivenessInteraction", "--computeInterestingRunOfTheSystem",
+                                  "--computeAbstractWinningTrace"])
+def test_pending_analyses_are_refused_by_name(flag):
+    rc, out, err = run([flag], CASES / "copy.slugsin")
+    assert rc == 1 and out == "" and "RESULT" not in err
+    assert f"option '{flag}' of SLUGS is not implemented by this synthesizer yet" in err and "--backend slugs" in err
 
 
 def test_interactive_shell_walks_the_toggle_strategy():
