@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pytest
 
-from compiler.slugsin_reader import parse_slugsin
+from synthesis.slugsin_reader import parse_slugsin
 
 from .extensions_model import ExtensionModel
 from .games import random_game
