@@ -31,6 +31,7 @@ from pathlib import Path
 from synthesis.canonical import EXTENSION, canonicalize, minimise, write_text
 from synthesis.cli import UsageParser
 from synthesis.counterplay import summary as counterplay_summary
+from synthesis.explain import synth_checks
 from synthesis.loading import LoadedSpec, load_spec
 from synthesis.model import AutomatonError
 from synthesis.strategy import decode_strategy, parse_counterstrategy, render_counterstrategy
@@ -115,10 +116,6 @@ def _tools_hash() -> str:
     return h.hexdigest()
 
 
-def _write_if_changed(path: Path, text: str) -> None:
-    fileio.write_if_changed(path, text)
-
-
 def _symbols_json(spec: LoadedSpec) -> str:
     """The symbol table (C3 format); inferred from bit names for a raw ``.slugsin``."""
     table = spec.symbols
@@ -183,7 +180,12 @@ def run_backend(binary: Path, options: list[str], slugsin: Path, output: Path | 
 
 def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     """``gaitkeeper synth SPEC [-o AUTOMATON] [--backend gaitkeeper|slugs] [--slugs PATH]
-    [--minimise] [--recovery] [--bias-for-action] [--force] [--quiet]``. Exit 0 realizable, 3 unrealizable, 1 error, 2 usage."""
+    [--minimise] [--recovery] [--bias-for-action] [--force] [--quiet]``. Exit 0 realizable, 3 unrealizable, 1 error, 2 usage.
+    ``gaitkeeper synth --check [SPEC...]`` checks committed automata instead (synthesis/staleness.py)."""
+    if "--check" in argv:
+        from synthesis.staleness import check_main
+
+        return check_main([a for a in argv if a != "--check"], f"{prog} --check")
     p = UsageParser(prog=prog, description="Compile, synthesize, decode and verify a strategy automaton.")
     p.add_argument("spec", help="the spec (.ltl, .structuredslugs or .slugsin)")
     p.add_argument("-o", "--output", help=f"the automaton to write (default automata/<stem>{EXTENSION})")
@@ -201,6 +203,8 @@ def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     p.add_argument("--build-dir", default="build", help="where intermediates go (default build/)")
     p.add_argument("--force", action="store_true", help="redo the work even if nothing changed")
     p.add_argument("--quiet", action="store_true", help="no progress messages")
+    p.add_argument("--check", action="store_true", help="check that automata/*.gka (or those of the SPECs given) "
+                   "match their specs instead of synthesizing; see 'gaitkeeper synth --check --help'")
     try:
         args = p.parse_args(argv)
     except SystemExit as exc:
@@ -246,8 +250,8 @@ def _synth(args, prog: str) -> int:
     spec = load_spec(spec_path)
     progress.finish()
     slugsin_path = build / f"{stem}.slugsin"
-    _write_if_changed(slugsin_path, spec.slugsin_text)
-    _write_if_changed(build / f"{stem}.symbols.json", _symbols_json(spec))
+    fileio.write_if_changed(slugsin_path, spec.slugsin_text)
+    fileio.write_if_changed(build / f"{stem}.symbols.json", _symbols_json(spec))
     binary, backend_id = _backend(args)
 
     extra = (["--simpleRecovery"] if args.recovery else []) + (["--biasForAction"] if args.bias_for_action else [])
@@ -266,8 +270,10 @@ def _synth(args, prog: str) -> int:
             if stamp.get("verdict") == "realizable" and done.is_file() \
                     and _sha256_file(done) == stamp.get("automaton_sha256"):
                 if done != out_path:  # the same automaton, asked for at another place
-                    _write_if_changed(out_path, done.read_text(encoding="utf-8"))
+                    fileio.write_if_changed(out_path, done.read_text(encoding="utf-8"))
                 print(f"{spec_path}: realizable (up to date): {out_path}, {stamp['summary']}")
+                for line in stamp.get("checks", []):
+                    print(f"{spec_path}: {line}")
                 return 0
             if stamp.get("verdict") == "unrealizable" and counter_path.is_file() and summary_path.is_file():
                 print(f"{spec_path}: unrealizable (up to date); {summary_path.read_text(encoding='utf-8')}", end="")
@@ -290,8 +296,8 @@ def _synth(args, prog: str) -> int:
         except AutomatonError as exc:
             rendered = f"  (could not decode the counterstrategy: {exc}; raw output in {counter_raw})"
             about = f"the environment wins; {rendered.strip()}\n"
-        _write_if_changed(counter_path, rendered + "\n")
-        _write_if_changed(summary_path, about)
+        fileio.write_if_changed(counter_path, rendered + "\n")
+        fileio.write_if_changed(summary_path, about)
         fileio.write_text(stamp_path, json.dumps({"key": key, "verdict": verdict}, sort_keys=True, indent=2) + "\n")
         print(f"{spec_path}: unrealizable; {about}", end="")
         return EXIT_UNREALIZABLE
@@ -315,12 +321,17 @@ def _synth(args, prog: str) -> int:
         raise SynthError(f"the synthesized strategy failed verification ({len(report.violations)} problem(s)); "
                          f"not written. Strategy kept in {strategy_path}")
     out_path.parent.mkdir(parents=True, exist_ok=True)
-    _write_if_changed(out_path, write_text(aut))
+    fileio.write_if_changed(out_path, write_text(aut))
     summary = f"{sizes}; verified in {report.seconds:.2f} s"
     if not aut.initial:  # realizable only because the environment cannot start (docs/slugs.md)
         summary += "; no initial state: the environment's initial condition is unsatisfiable"
+    progress.start("checking vacuity and well-separation")
+    checks = synth_checks(spec.slugsin_text)  # synthesis/explain.py: a vacuous spec never passes silently
+    progress.finish()
     fileio.write_text(stamp_path, json.dumps({"key": key, "verdict": verdict, "automaton": str(out_path),
-                                              "automaton_sha256": _sha256_file(out_path), "summary": summary},
-                                             sort_keys=True, indent=2) + "\n")
+                                              "automaton_sha256": _sha256_file(out_path), "summary": summary,
+                                              "checks": checks}, sort_keys=True, indent=2) + "\n")
     print(f"{spec_path}: realizable: {out_path}, {summary}")
+    for line in checks:
+        print(f"{spec_path}: {line}")
     return 0

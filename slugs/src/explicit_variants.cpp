@@ -104,7 +104,7 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
         }
 
         const bdd here = cube_of(cur_vars, bits);
-        const bdd env_here = bdd_restrict(g.env_trans, here);                    // over x'
+        const bdd env_here = g.env_trans_at(here);                                  // over x'
         const bdd sys_here = bdd_restrict(g.sys_trans, here);                    // over x', y'
         const bdd legal = mode.recovery ? sys_here : sys_here & env_here;      // moves considered
         const bdd legal_inputs = bdd_exist(legal, g.cube_next_out);

@@ -102,7 +102,7 @@ void analyze_initial_positions(const Game& g, const bdd& w, bool reachable, std:
     bdd limits = bddtrue;
     for (int root : g.spec.variable_limits) limits &= formula_bdd(g.spec, root);
     if (reachable) {
-        const bdd moves = g.env_trans & g.sys_trans;
+        const bdd moves = g.env_trans() & g.sys_trans;  // rho_e as one BDD: this analysis only
         bdd reach = g.env_init & g.sys_init, before = bddfalse;
         while (reach != before) {
             before = reach;
@@ -139,7 +139,7 @@ void analyze_initial_positions(const Game& g, const bdd& w, bool reachable, std:
         print_cubes(g, p.set, limits, out);
     }
     out << "\nSome positions from which the environment player cannot prevent to violate some safety assumptions:\n";
-    print_cubes(g, w & (!bdd_exist(g.env_trans, g.cube_next_in)), limits, out);
+    print_cubes(g, w & (!g.exists_env(bddtrue)), limits, out);
 }
 
 }  // namespace gk

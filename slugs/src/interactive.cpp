@@ -117,7 +117,7 @@ private:
         const bdd to = read_bits("To: \n", true, true, true);
         out_ << "Result: \n";
         out_ << ((from & pm_.winning) == bddfalse ? "- The pre-position is not winning.\n" : "- The pre-position is winning.\n");
-        out_ << ((from & to & g_.env_trans) == bddfalse ? "- The transition VIOLATES the SAFETY ASSUMPTIONS\n"
+        out_ << ((from & to & g_.env_trans_at(from)) == bddfalse ? "- The transition VIOLATES the SAFETY ASSUMPTIONS\n"
                                                         : "- The transition SATISFIES the SAFETY ASSUMPTIONS\n");
         out_ << ((from & to & g_.sys_trans) == bddfalse ? "- The transition VIOLATES the SAFETY GUARANTEES\n"
                                                         : "- The transition SATISFIES the SAFETY GUARANTEES\n");
@@ -140,12 +140,12 @@ private:
             out_ << "    -> Number too large. Aborting \n";
             return;
         }
-        if ((position_ & g_.env_trans) == bddfalse) {
+        if ((position_ & g_.env_trans_at(position_)) == bddfalse) {
             out_ << "No move possible. There is no allowed next input!\n";
             return;
         }
         const bdd to = read_bits("To: \n", true, true, false);
-        if ((position_ & to & g_.env_trans) == bddfalse) out_ << "Warning: that is an illegal next input!\n";
+        if ((position_ & to & g_.env_trans_at(position_)) == bddfalse) out_ << "Warning: that is an illegal next input!\n";
         bdd trans = position_ & to & strategies_[goal];
         if (trans == bddfalse) {
             out_ << "    -> Error: Input not allowed here.\n";
@@ -173,7 +173,7 @@ private:
             else if (c == '1') input &= bdd_ithvar(next_var(b));
             else std::cerr << "Error: Illegal XMAKETRANS string given.\n";
         }
-        bdd trans = position_ & input & g_.env_trans;
+        bdd trans = position_ & input & g_.env_trans_at(position_);
         if (trans == bddfalse) {
             out_ << "ERROR\n" << std::flush;
             return;

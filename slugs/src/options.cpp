@@ -4,7 +4,10 @@
 #include "combinations.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+
+#include "resources.hpp"
 
 namespace gk {
 namespace {
@@ -40,13 +43,15 @@ void usage(FILE* out) {
         "usage: slugs [--explicitStrategy [--jsonOutput] [--simpleRecovery]] [--counterStrategy]\n"
         "             [--extractExplicitPermissiveStrategy] [--symbolicStrategy|--simpleSymbolicStrategy]\n"
         "             [--interactiveStrategy] [--biasForAction] [--fixedPointRecycling]\n"
-        "             [--sysInitRoboticsSemantics] INPUT.slugsin [OUTPUT]\n"
+        "             [--sysInitRoboticsSemantics] [--max-memory MB] INPUT.slugsin [OUTPUT]\n"
         "       slugs --analyzeInitialPositions [--restrictToReachableStates] | --analyzeAssumptions |\n"
         "             --computeWeakenedSafetyAssumptions | --analyzeSafetyLivenessInteraction |\n"
         "             --computeInterestingRunOfTheSystem | --computeAbstractWinningTrace  INPUT.slugsin\n"
         "Decides GR(1) realizability of INPUT (verdict on stderr); --explicitStrategy writes a\n"
         "strategy for a realizable spec, --counterStrategy an environment strategy for an\n"
-        "unrealizable one, to OUTPUT or standard output. See docs/slugs.md.\n",
+        "unrealizable one, to OUTPUT or standard output. --max-memory MB (or the environment\n"
+        "variable GAITKEEPER_MAX_MEMORY) bounds the BDD node table and caches; running out of\n"
+        "memory ends with 'slugs: error: out of memory: ...' and exit status 1. See docs/slugs.md.\n",
         out);
 }
 
@@ -65,6 +70,15 @@ int parse_options(int argc, char** argv, Options& opts) {
             else if (!std::strcmp(a, "--noReordering")) opts.no_reorder = true;
             else if (!std::strcmp(a, "--noRecycling")) opts.recycling = false;
             else if (!std::strcmp(a, "--verbose")) opts.verbose = true;
+            else if (!std::strcmp(a, "--max-memory") || !std::strncmp(a, "--max-memory=", 13)) {
+                const char* v = a[12] == '=' ? a + 13 : (k + 1 < argc ? argv[++k] : nullptr);
+                opts.max_memory_mb = parse_megabytes(v);
+                opts.max_memory_source = "--max-memory";
+                if (opts.max_memory_mb <= 0) {
+                    std::fprintf(stderr, "slugs: error: --max-memory needs a positive whole number of megabytes (1 to 4194304), got '%s'\n", v ? v : "");
+                    return 1;
+                }
+            }
             else if (!std::strcmp(a, "--help") || !std::strcmp(a, "-h")) {
                 usage(stdout);
                 return 2;
@@ -100,6 +114,17 @@ int parse_options(int argc, char** argv, Options& opts) {
                 return 1;
             }
             ++positional;
+        }
+    }
+    if (opts.max_memory_mb == 0) {
+        const char* env = std::getenv("GAITKEEPER_MAX_MEMORY");
+        if (env != nullptr && *env != '\0') {
+            opts.max_memory_mb = parse_megabytes(env);
+            opts.max_memory_source = "GAITKEEPER_MAX_MEMORY";
+            if (opts.max_memory_mb <= 0) {
+                std::fprintf(stderr, "slugs: error: GAITKEEPER_MAX_MEMORY needs a positive whole number of megabytes (1 to 4194304), got '%s'\n", env);
+                return 1;
+            }
         }
     }
     if (opts.input.empty()) {

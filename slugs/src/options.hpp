@@ -33,6 +33,8 @@ struct Options {
                interactive || analyze_initial || analyze_assumptions || weakened_safety ||
                analyze_safety_liveness || interesting_run || abstract_trace;
     }
+    long max_memory_mb = 0;           ///< --max-memory MB or GAITKEEPER_MAX_MEMORY (ours); 0: no bound
+    std::string max_memory_source;    ///< which of the two set it
     std::string input;
     std::string output;               ///< empty: standard output
 };
