@@ -70,6 +70,16 @@ class BeliefTracker:
         self.belief = new
         return new
 
+    def observe(self, robot_next: Cell, obstacle_next: Cell) -> Belief:
+        """After an :class:`AssumptionBreak`: the belief from the observation alone (the
+        obstacle's cell when ``robot_next`` sees it, else every cell of L_o out of sight), which
+        holds the true cell whatever the obstacle did. Used when the executor recovers
+        (:mod:`sim.recovery`); returns the new belief."""
+        m = self.model
+        seen = m.seen_from(robot_next)
+        self.belief = obstacle_next if obstacle_next in seen else m.hidden_belief(m.cells_o - seen)
+        return self.belief
+
     def name(self) -> str:
         """The belief's value name, as in the symbol table."""
         return self.model.value_name(self.belief)

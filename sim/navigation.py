@@ -8,7 +8,12 @@ Each navigation step (the robot enters a coarse cell, or waits one step):
    robot's belief of it is updated from what it sees (:mod:`sim.belief_tracker`);
 3. the automaton takes the successor whose inputs are (robot', heading', belief').  None means
    the environment broke an assumption: the run stops and names the clause
-   (:mod:`sim.monitor`).
+   (:mod:`sim.monitor`).  With a recovery strategy (:mod:`sim.recovery`, ``gaitkeeper synth
+   --recovery``) the run goes on instead, on SLUGS's recovery relation from the belief the
+   robot observes, and counts the break as ``recovered``; it stops only where that relation has
+   no move either.  Collisions on steps where the environment kept its assumptions after a
+   recovery are ``collisions_recovering`` (the recovery's own; a collision on a break step is
+   the obstacle's illegal move landing on the robot).
 
 Collisions are checked on the true obstacle cell: the same cell after the step, or a swap.
 """
@@ -48,20 +53,32 @@ class NavRun:
     collisions: list[str] = field(default_factory=list)
     assumption_breaks: list[str] = field(default_factory=list)
     goal_visits: dict[str, int] = field(default_factory=dict)
+    recovery: bool = False  # whether the run followed a recovery strategy after breaks
+    recovered: int = 0      # assumption breaks the recovery strategy answered
+    collisions_recovering: list[str] = field(default_factory=list)
+    stopped: str | None = None  # why a recovering run stopped without an assumption break
 
     def summary(self) -> dict:
-        return {"steps": len(self.steps), "collisions": len(self.collisions),
-                "assumption_breaks": len(self.assumption_breaks), "goal_visits": dict(self.goal_visits),
-                "collision_details": self.collisions[:5], "assumption_details": self.assumption_breaks[:5]}
+        out = {"steps": len(self.steps), "collisions": len(self.collisions),
+               "assumption_breaks": len(self.assumption_breaks), "goal_visits": dict(self.goal_visits),
+               "collision_details": self.collisions[:5], "assumption_details": self.assumption_breaks[:5]}
+        if self.recovery:
+            out |= {"recovered": self.recovered, "collisions_recovering": len(self.collisions_recovering)}
+            if self.stopped:
+                out["stopped"] = self.stopped
+        return out
 
 
 class NavigationExecutor:
     """Runs ``automaton`` (the navigation strategy of ``mission``) against an obstacle policy."""
 
-    def __init__(self, mission: Mission, automaton: Automaton, policy: ObstaclePolicy):
+    def __init__(self, mission: Mission, automaton: Automaton, policy: ObstaclePolicy, recovery=None):
+        """``recovery``: a :class:`sim.recovery.RecoveryStrategy` of the same spec, followed
+        after an assumption break (None: the run stops at the first break)."""
         self.mission = mission
         self.automaton = automaton
         self.policy = policy
+        self.recovery = recovery
         self.monitor = AssumptionMonitor(mission.structured)
         self._var = {v.name: v for v in automaton.variables}
         for name in (mission.robot_var, mission.heading_var, mission.belief_var, mission.action_var):
@@ -98,35 +115,94 @@ class NavigationExecutor:
             return run
         for label, cell in m.goals:
             run.goal_visits[label] += robot == cell
+        rec = self.recovery
+        run.recovery = rec is not None
+        cur, goal, recovering = a.values[state], 0, False  # raw values; the goal pursued (recovery only)
         for k in range(n_steps):
             before = robot
-            values = a.decoded(state)
+            values = self._decoded(cur)
             action = str(values[m.action_var])
             run.steps.append(NavStep(k, robot, heading, action, obstacle, tracker.name(),
                                      obstacle in model.seen_from(robot), tracker.possible_cells(robot),
-                                     a.label(state)))
+                                     a.label(state) if state is not None else f"recovery(goal {goal})"))
             robot_next = m.next_cell(robot, action)
             heading_next = NAV_ACTIONS[action] or heading
             obstacle_next = self.policy.choose(obstacle, robot, robot_next)
+            collision = None
             if obstacle_next == robot_next or (obstacle_next == robot and obstacle == robot_next):
-                run.collisions.append(f"step {k}: robot {m.grid.value_name(robot)}->{m.grid.value_name(robot_next)}, "
-                                      f"obstacle {m.grid.value_name(obstacle)}->{m.grid.value_name(obstacle_next)}")
+                collision = (f"step {k}: robot {m.grid.value_name(robot)}->{m.grid.value_name(robot_next)}, "
+                             f"obstacle {m.grid.value_name(obstacle)}->{m.grid.value_name(obstacle_next)}")
+                run.collisions.append(collision)
+            broke = None
             try:
                 tracker.step(robot, robot_next, obstacle_next)
             except AssumptionBreak as exc:
-                run.assumption_breaks.append(f"step {k}: {exc}")
-                break
+                broke = f"step {k}: {exc}"
+                if rec is None:
+                    run.assumption_breaks.append(broke)
+                    break
+                tracker.observe(robot_next, obstacle_next)
+            if collision and recovering and broke is None:
+                run.collisions_recovering.append(collision)
             nxt = self._inputs(robot_next, heading_next, tracker)
-            succ = a.successor(state, nxt)
-            if succ is None:
-                current = {v.name: int(v.coerce(x)) for v, x in zip(a.variables, a.values[state])}
+            succ = a.successor(state, nxt) if state is not None and broke is None else None
+            if succ is None and state is not None and broke is None:
+                current = {v.name: int(v.coerce(x)) for v, x in zip(a.variables, cur)}
                 broken = self.monitor.broken(current, self._raw(nxt))
                 named = "; ".join(map(str, broken)) or "no clause fails (the automaton lacks an allowed move)"
-                run.assumption_breaks.append(f"step {k}: environment move {nxt} breaks {named}")
-                break
+                broke = f"step {k}: environment move {nxt} breaks {named}"
+                if rec is None:
+                    run.assumption_breaks.append(broke)
+                    break
+            if succ is not None:
+                nxt_values = a.values[succ]
+                if rec is not None:
+                    goal = self._next_goal(cur, goal, nxt_values)
+            else:  # on SLUGS's recovery relation (sim/recovery.py)
+                if broke:
+                    run.assumption_breaks.append(broke)
+                nxt_values, goal = self._recovery_move(cur, goal, nxt)
+                if nxt_values is None:
+                    why = "the recovery strategy has no move for it (the position is lost)"
+                    if broke:
+                        run.assumption_breaks[-1] += f"; {why}"
+                    else:  # no break: a relation that is not a winning strategy (tests make one)
+                        run.stopped = f"step {k}: {why}"
+                    break
+                if broke:
+                    run.recovered += 1
+                    recovering = True
             if self._var[m.heading_var].owner == "output":
-                heading_next = str(a.decoded(succ)[m.heading_var])
-            state, robot, heading, obstacle = succ, robot_next, heading_next, obstacle_next
+                heading_next = str(self._decoded(nxt_values)[m.heading_var])
+            state, cur, robot, heading, obstacle = succ, nxt_values, robot_next, heading_next, obstacle_next
             for label, cell in m.goals:  # visits are entries into the goal cell
                 run.goal_visits[label] += robot == cell and before != cell
         return run
+
+    # -- values and the recovery relation ---------------------------------------------------
+
+    def _decoded(self, raw) -> dict[str, object]:
+        """Raw values (automaton variable order) by name, in source terms (as Automaton.decoded)."""
+        out = {}
+        for v, x in zip(self.automaton.variables, raw):
+            out[v.name] = x if v.kind == "bool" or int(x) not in v.value_names else v.value_names[int(x)]
+        return out
+
+    def _next_goal(self, cur, goal: int, nxt_values) -> int:
+        """The goal pursued after the automaton's move cur -> nxt_values, read off the recovery
+        relation (which holds the explicit strategy's moves, sim/recovery.py)."""
+        rec = self.recovery
+        for j in ((goal + 1) % rec.goals, goal):
+            if rec.allows(cur, goal, nxt_values, j):
+                return j
+        from sim.recovery import RecoveryFileError
+
+        raise RecoveryFileError(f"{rec.dump.path}: the recovery strategy does not hold the automaton's move "
+                                f"{self.automaton.valuation_text(cur)} -> {self.automaton.valuation_text(nxt_values)} "
+                                "(made from another spec? run gaitkeeper synth --recovery again)")
+
+    def _recovery_move(self, cur, goal: int, nxt: dict[str, str]):
+        """(next raw values, next goal) of the recovery relation, or (None, goal)."""
+        ins = tuple(v.coerce(nxt[v.name]) for v in self.automaton.variables if v.owner == "input")
+        move = self.recovery.move(cur, goal, ins)
+        return (None, goal) if move is None else move

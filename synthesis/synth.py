@@ -195,8 +195,9 @@ def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     p.add_argument("--minimise", "--minimize", action="store_true",
                    help="merge behaviourally equivalent states (bisimulation quotient) before writing")
     p.add_argument("--recovery", action="store_true",
-                   help="SLUGS's --simpleRecovery: the strategy also answers inputs that break the environment's "
-                        "safety assumptions, whenever it can stay winning (docs/slugs.md)")
+                   help="also write SLUGS's recovery relation (--simpleRecovery: an answer to inputs that break the "
+                        "environment's safety assumptions, whenever it can stay winning) beside the automaton, as "
+                        "<automaton>.recovery.dddmp (a --simpleSymbolicStrategy BDD; docs/slugs.md)")
     p.add_argument("--bias-for-action", action="store_true",
                    help="SLUGS's --biasForAction: prefer moves that reach a goal without waiting for the "
                         "environment's liveness (docs/slugs.md)")
@@ -240,6 +241,25 @@ def _backend(args) -> tuple[Path, str]:
     return binary, f"{args.backend}:{_sha256_file(binary)}"
 
 
+def recovery_file(automaton: Path) -> Path:
+    """Where ``gaitkeeper synth --recovery`` writes the recovery relation of ``automaton``:
+    beside it, ``<stem>.recovery.dddmp`` (read by sim/recovery.py)."""
+    return automaton.with_name(automaton.stem + ".recovery.dddmp")
+
+
+def _write_recovery(binary: Path, slugsin: Path, path: Path, progress) -> str:
+    """SLUGS's recovery relation of ``slugsin`` as one BDD (``--simpleSymbolicStrategy``; its
+    positional strategies answer every next input, the relation ``--simpleRecovery`` extracts
+    explicitly) into ``path``; returns its description for the summary line."""
+    with fileio.replacing(path) as tmp:
+        run_backend(binary, ["--simpleSymbolicStrategy"], slugsin, tmp, progress, "writing the recovery relation")
+        if not tmp.is_file():
+            raise SynthError(f"{binary.name} wrote no recovery relation")
+    nodes = next((ln.split()[1] for ln in path.read_text(encoding="utf-8").splitlines()
+                  if ln.startswith(".nnodes")), "?")
+    return f"{path} ({nodes} BDD nodes)"
+
+
 def _synth(args, prog: str) -> int:
     progress = Progress(not args.quiet)
     spec_path = Path(args.spec)
@@ -254,9 +274,10 @@ def _synth(args, prog: str) -> int:
     fileio.write_if_changed(build / f"{stem}.symbols.json", _symbols_json(spec))
     binary, backend_id = _backend(args)
 
-    extra = (["--simpleRecovery"] if args.recovery else []) + (["--biasForAction"] if args.bias_for_action else [])
-    key = hashlib.sha256(json.dumps([spec.sha256, backend_id, bool(args.minimise), _tools_hash()] + extra)
-                         .encode()).hexdigest()
+    extra = ["--biasForAction"] if args.bias_for_action else []
+    key = hashlib.sha256(json.dumps([spec.sha256, backend_id, bool(args.minimise), _tools_hash()] + extra
+                                    + (["--recovery"] if args.recovery else [])).encode()).hexdigest()
+    recovery_path = recovery_file(out_path) if args.recovery else None
     stamp_path = build / f"{stem}.synth.json"
     counter_path = build / f"{stem}.counterstrategy.txt"
     summary_path = build / f"{stem}.counterplay.txt"
@@ -268,7 +289,8 @@ def _synth(args, prog: str) -> int:
         if stamp.get("key") == key:
             done = Path(stamp.get("automaton", out_path))
             if stamp.get("verdict") == "realizable" and done.is_file() \
-                    and _sha256_file(done) == stamp.get("automaton_sha256"):
+                    and _sha256_file(done) == stamp.get("automaton_sha256") \
+                    and (recovery_path is None or recovery_path.is_file()):
                 if done != out_path:  # the same automaton, asked for at another place
                     fileio.write_if_changed(out_path, done.read_text(encoding="utf-8"))
                 print(f"{spec_path}: realizable (up to date): {out_path}, {stamp['summary']}")
@@ -323,6 +345,8 @@ def _synth(args, prog: str) -> int:
     out_path.parent.mkdir(parents=True, exist_ok=True)
     fileio.write_if_changed(out_path, write_text(aut))
     summary = f"{sizes}; verified in {report.seconds:.2f} s"
+    if recovery_path is not None:
+        summary += f"; recovery relation {_write_recovery(binary, slugsin_path, recovery_path, progress)}"
     if not aut.initial:  # realizable only because the environment cannot start (docs/slugs.md)
         summary += "; no initial state: the environment's initial condition is unsatisfiable"
     progress.start("checking vacuity and well-separation")

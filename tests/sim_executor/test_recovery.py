@@ -1,0 +1,158 @@
+"""Recovery after assumption breaks (issue 19): ``gaitkeeper synth --recovery`` writes SLUGS's
+recovery relation, and the executor follows it (sim/recovery.py, sim/navigation.py).
+
+Independent truths: the explicit automaton (SLUGS's JSON strategy, decoded and canonicalised
+by synthesis/) against the BDD relation (a DDDMP dump read by sim/recovery.py; no shared code
+but the bit names): on every move the assumptions allow, the relation must choose what the
+automaton chose. The recovery counters are made to fire by an obstacle that teleports and by
+a careless recovery that walks into the obstacle.
+"""
+
+from __future__ import annotations
+
+import random
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from synthesis import read_automaton
+from sim.mission import load_mission
+from sim.navigation import NavigationExecutor
+from sim.obstacle import ObstaclePolicy
+from sim.recovery import RecoveryFileError, RecoveryStrategy
+
+SPEC = Path(__file__).parent / "specs" / "tiny_nav.ltl"
+
+
+@pytest.fixture(scope="module")
+def game(tmp_path_factory, repo):
+    out = tmp_path_factory.mktemp("recovery")
+    automaton = out / "tiny_nav.gka"
+    result = subprocess.run([sys.executable, "-m", "gaitkeeper", "synth", str(SPEC), "-o", str(automaton),
+                             "--build-dir", str(out), "--quiet", "--recovery"], capture_output=True, text=True, cwd=repo)
+    assert result.returncode == 0, result.stderr
+    assert "recovery relation" in result.stdout
+    a = read_automaton(automaton)
+    rec = RecoveryStrategy.load(out / "tiny_nav.recovery.dddmp", a.variables)
+    return load_mission(SPEC), a, rec
+
+
+def test_the_relation_makes_the_automatons_choices_on_allowed_moves(game):
+    _, a, rec = game
+    rng = random.Random(19)
+    compared = 0
+    for walk in range(30):
+        state, goal = a.initial[walk % len(a.initial)], 0
+        for _ in range(40):
+            succ = rng.choice(a.successors[state])  # an input the assumptions allow
+            move = rec.move(a.values[state], goal, a.input_values(succ))
+            assert move is not None
+            nxt, goal = move
+            assert nxt == a.values[succ], (a.describe(state), a.describe(succ))
+            state = succ
+            compared += 1
+    assert compared == 1200
+
+
+def test_the_relation_answers_inputs_the_assumptions_forbid(game):
+    # inputs the automaton never offers from a state (assumption breaks: the robot's cell
+    # changed against its action, or the obstacle where it cannot be) that the relation answers
+    _, a, rec = game
+    answered = asked = 0
+    robot = next(i for i, v in enumerate(a.variables) if v.name == "robot")
+    for s in range(len(a)):
+        offered = {a.input_values(t) for t in a.successors[s]}
+        for r in range(a.variables[robot].lo, a.variables[robot].hi + 1):
+            ins = tuple(r if i == robot else x for i, x in enumerate(a.input_values(s)))
+            if ins not in offered:
+                asked += 1
+                answered += rec.move(a.values[s], 0, ins) is not None
+    assert asked > 0 and 0 < answered < asked
+
+
+class _Teleporting(ObstaclePolicy):
+    """Legal moves, except a jump across the map (assumption (b)) every 15th step."""
+
+    def choose(self, obstacle, robot, robot_next):
+        self.calls = getattr(self, "calls", 0) + 1
+        if self.calls % 15 == 0:
+            far = max(self.model.cells_o, key=lambda c: (abs(c[0] - robot_next[0]) + abs(c[1] - robot_next[1]), c))
+            return far
+        return super().choose(obstacle, robot, robot_next)
+
+
+def test_the_executor_recovers_from_teleports_and_walks_on(game):
+    mission, a, rec = game
+    totals = {"recovered": 0, "breaks": 0, "visits": 0}
+    for seed in range(6):
+        policy = _Teleporting(mission.belief, "random", seed, clearance=2)
+        stopped = NavigationExecutor(mission, a, _Teleporting(mission.belief, "random", seed, clearance=2)).run(90)
+        assert len(stopped.assumption_breaks) == 1 and len(stopped.steps) < 90  # without recovery: stops
+        run = NavigationExecutor(mission, a, policy, recovery=rec).run(90)
+        s = run.summary()
+        assert len(run.steps) == 90 and s["recovered"] == s["assumption_breaks"] >= 3
+        assert s["collisions"] == 0 and s["collisions_recovering"] == 0
+        totals["recovered"] += s["recovered"]
+        totals["visits"] += min(s["goal_visits"].values())
+    assert totals["visits"] >= 6 * 2  # both goals visited again and again after the breaks
+    assert "recovered" not in NavigationExecutor(mission, a, ObstaclePolicy(mission.belief, "random", 0)).run(5).summary()
+
+
+class _Careless(RecoveryStrategy):
+    """A wrong recovery: the relation's answer, but the robot then steps to the first free
+    neighbour cell, whatever it believes about the obstacle."""
+
+    def __init__(self, inner, mission):
+        self.__dict__.update(inner.__dict__)
+        self.mission = mission
+
+    def move(self, current, goal, next_inputs):
+        move = super().move(current, goal, next_inputs)
+        if move is None:
+            return None
+        nxt, goal = move
+        names = [v.name for v in self.variables]
+        robot = self.variables[names.index("robot")]
+        cell = self.mission.grid.lookup(robot.value_names[nxt[names.index("robot")]])
+        for d in ("north", "east", "south", "west"):
+            if self.mission.next_cell(cell, d) in self.mission.belief.cells_r:
+                nxt = tuple(self.variables[i].parse(d) if n in ("nav", "heading") else x
+                            for i, (n, x) in enumerate(zip(names, nxt)))
+                break
+        return nxt, goal
+
+
+class _Hunting(_Teleporting):
+    """Jumps next to the robot once, then legally steps into the robot's next cell whenever it can."""
+
+    def choose(self, obstacle, robot, robot_next):
+        self.calls = getattr(self, "calls", 0) + 1
+        if self.calls == 1:  # a jump next to the robot, as far from where it was as can be
+            near = [n for n in self.model.grid.neighbours(robot_next) if n in self.model.cells_o and n != robot]
+            return max(near, key=lambda c: (self.model.steps_to(obstacle).get(c, 99), c))
+        moves = self.candidates(obstacle, robot, robot_next)
+        return robot_next if robot_next in moves else min(moves, key=lambda c: self.model.steps_to(robot_next).get(c, 99))
+
+
+def test_a_collision_of_the_recovery_itself_is_counted(game):
+    mission, a, rec = game
+    careless = _Careless(rec, mission)
+    fired = 0
+    for seed in range(6):
+        run = NavigationExecutor(mission, a, _Hunting(mission.belief, "random", seed), recovery=careless).run(40)
+        fired += run.summary()["collisions_recovering"]
+        good = NavigationExecutor(mission, a, _Hunting(mission.belief, "random", seed), recovery=rec).run(40)
+        assert good.summary()["collisions_recovering"] == 0
+    assert fired > 0
+
+
+def test_a_recovery_file_of_another_spec_is_refused(game, tmp_path):
+    _, a, _ = game
+    bad = tmp_path / "x.dddmp"
+    bad.write_text("not a dump\n")
+    with pytest.raises(RecoveryFileError):
+        RecoveryStrategy.load(bad, a.variables)
+    with pytest.raises(RecoveryFileError, match="not the automaton's"):
+        RecoveryStrategy.load(Path(game[2].dump.path), a.variables[:2])
