@@ -27,6 +27,7 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "sim": ("sim.cli:sim_main", "run the automata on Cassie in MuJoCo; video, figures and metrics"),
     "campaign": ("sim.cli:campaign_main", "many seeded episodes against a (possibly adversarial) obstacle"),
     "plays": ("sim.plays:plays_main", "every play of the action game: keyframes, shortest, heading changes"),
+    "explore": ("synthesis.explore:explore_main", "step through a strategy in the spec's terms (cells, beliefs, actions)"),
 }
 
 

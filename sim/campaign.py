@@ -38,14 +38,26 @@ def summarise(episodes: list[dict]) -> dict:
         "min_goal_visits": min_visits,
         "goals": goals,
         "checked": None if any(e.get("checked") is None for e in episodes) else sum(e["checked"] for e in episodes),
+        **_recovery_totals(episodes),
     }
+
+
+def _recovery_totals(episodes: list[dict]) -> dict:
+    """``recovered`` and ``collisions_recovering`` totals, when the episodes followed a
+    recovery strategy (sim/recovery.py); nothing otherwise."""
+    if not any("recovered" in e for e in episodes):
+        return {}
+    return {"recovered": sum(e.get("recovered", 0) for e in episodes),
+            "collisions_recovering": sum(e.get("collisions_recovering", 0) for e in episodes)}
 
 
 def summary_line(summary: dict) -> str:
     """The campaign's last stdout line."""
     return (f"episodes={summary['episodes']} collisions={summary['collisions']} "
             f"violations={summary['violations']} assumption_breaks={summary['assumption_breaks']} "
-            f"min_goal_visits={summary['min_goal_visits']} "
+            + (f"recovered={summary['recovered']} collisions_recovering={summary['collisions_recovering']} "
+               if "recovered" in summary else "")
+            + f"min_goal_visits={summary['min_goal_visits']} "
             + ("not checked" if summary.get("checked") is None else f"checked={summary['checked']}"))
 
 

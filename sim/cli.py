@@ -35,7 +35,7 @@ def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
     skip = "; 'none' checks the navigation game only" if optional_motion else ""
     p.add_argument("--action-spec", default=DEFAULT_ACTION_SPEC,
                    help=f"action planner spec (default {DEFAULT_ACTION_SPEC}{skip})")
-    p.add_argument("--obstacle", choices=("random", "adversarial", "ambush", "reckless"), default="adversarial",
+    p.add_argument("--obstacle", choices=("random", "adversarial", "ambush", "reckless", "sparse"), default="adversarial",
                    help="the dynamic obstacle's policy (default adversarial; reckless breaks assumptions "
                         "(a)/(b) on purpose, a negative control)")
     p.add_argument("--patience", type=int, default=None,
@@ -66,6 +66,7 @@ def _errors(fn):
     @functools.wraps(fn)
     def wrapper(argv, prog):
         from compiler.diagnostics import SpecError
+        from gaitkeeper.errors import SimulationError
         from sim.automata_io import AutomatonUnavailable
         from sim.mission import MissionError
 
@@ -76,7 +77,7 @@ def _errors(fn):
         except SpecError as exc:
             print(exc.render(), file=sys.stderr)
             return 1
-        except (MissionError, AutomatonUnavailable) as exc:
+        except (MissionError, AutomatonUnavailable, SimulationError) as exc:
             print(f"{prog}: error: {exc}", file=sys.stderr)
             return 1
         except OSError as exc:
@@ -102,14 +103,21 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
     p.add_argument("--out", default="build/campaign/summary.json", help="the JSON summary to write")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--strategy", choices=("default", "recovery", "bias-for-action", "permissive"), default="default",
+                   help="the navigation strategy (sim/strategies.py): recovery follows SLUGS's recovery relation "
+                        "after assumption breaks; permissive takes the move with the most clearance")
     args = p.parse_args(argv)
     if args.episodes < 1 or args.steps < 1:
         p.error("--episodes and --steps must be positive")
-    nav_path, _, action, _ = _prepare(args)
+    _, _, action, _ = _prepare(args)
+    from sim.strategies import prepare
+
+    files = prepare(args.spec, args.strategy)
     if args.patience is not None and args.patience < 1:
         p.error("--patience must be positive")
-    episode = functools.partial(run_episode, spec=args.spec, automaton=nav_path, obstacle=args.obstacle,
-                                steps=args.steps, action_spec=action, patience=args.patience)
+    episode = functools.partial(run_episode, spec=args.spec, automaton=files["automaton"], obstacle=args.obstacle,
+                                steps=args.steps, action_spec=action, patience=args.patience,
+                                recovery=files["recovery"], choose="clearance" if args.strategy == "permissive" else None)
     seeds = list(range(args.seed, args.seed + args.episodes))
     episodes = run_campaign(episode, seeds, workers=args.workers, progress=not args.no_progress)
     summary = summarise(episodes)
@@ -119,7 +127,7 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
 
     patience = default_patience(args.steps) if args.patience is None else args.patience
     config = {"spec": args.spec, "action_spec": action, "obstacle": args.obstacle, "episodes": args.episodes,
-              "steps": args.steps, "first_seed": args.seed, "patience": patience}
+              "steps": args.steps, "first_seed": args.seed, "patience": patience, "strategy": args.strategy}
     write_summary(out, episodes, summary, config)
     print(f"wrote {out}")
     print(summary_line(summary))

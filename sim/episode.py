@@ -32,14 +32,33 @@ def _motion(action_spec: str | None):
     return MotionLayer.load(action_spec)
 
 
+@lru_cache(maxsize=2)
+def _recovery(path: str, automaton: str):
+    from sim.recovery import RecoveryStrategy
+
+    return RecoveryStrategy.load(path, _loaded_automaton(automaton).variables)
+
+
+def _loaded_automaton(automaton: str):
+    from synthesis import read_automaton
+
+    return read_automaton(automaton)
+
+
 def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: int,
-                action_spec: str | None = None, patience: int | None = None) -> dict:
+                action_spec: str | None = None, patience: int | None = None,
+                recovery: str | None = None, choose: str | None = None) -> dict:
     """The JSON-able result of episode ``seed`` (see :mod:`sim.campaign` for the keys);
-    ``checked`` is None without a motion layer (nothing was re-checked)."""
+    ``checked`` is None without a motion layer (nothing was re-checked). ``recovery``: the
+    recovery relation to follow after assumption breaks; ``choose="clearance"``: pick the
+    permissive automaton's move with the most clearance (sim/strategies.py)."""
     mission, nav = _loaded(spec, automaton)
     policy = ObstaclePolicy(mission.belief, obstacle, seed, goals=tuple(c for _, c in mission.goals),
                             patience=default_patience(steps) if patience is None else patience)
-    run = NavigationExecutor(mission, nav, policy).run(steps)
+    from sim.strategies import most_clearance
+
+    run = NavigationExecutor(mission, nav, policy, recovery=_recovery(recovery, automaton) if recovery else None,
+                             choose=most_clearance if choose == "clearance" else None).run(steps)
     result = {"seed": seed, **run.summary(), "violations": 0, "keyframes": 0, "checked": None}
     motion = _motion(action_spec)
     if motion is not None:

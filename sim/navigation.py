@@ -20,6 +20,7 @@ Collisions are checked on the true obstacle cell: the same cell after the step, 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from synthesis import Automaton
@@ -57,11 +58,20 @@ class NavRun:
     recovered: int = 0      # assumption breaks the recovery strategy answered
     collisions_recovering: list[str] = field(default_factory=list)
     stopped: str | None = None  # why a recovering run stopped without an assumption break
+    round_trip_step: int | None = None  # steps until every goal was entered after the start
+
+    def closest_approach(self) -> float | None:
+        """The least distance between the robot's and the true obstacle's cell centres over
+        the run's steps [cells] (None for a run without steps)."""
+        if not self.steps:
+            return None
+        return round(min(math.hypot(s.robot[0] - s.obstacle[0], s.robot[1] - s.obstacle[1]) for s in self.steps), 3)
 
     def summary(self) -> dict:
         out = {"steps": len(self.steps), "collisions": len(self.collisions),
                "assumption_breaks": len(self.assumption_breaks), "goal_visits": dict(self.goal_visits),
-               "collision_details": self.collisions[:5], "assumption_details": self.assumption_breaks[:5]}
+               "collision_details": self.collisions[:5], "assumption_details": self.assumption_breaks[:5],
+               "steps_to_goals": self.round_trip_step, "closest_approach_cells": self.closest_approach()}
         if self.recovery:
             out |= {"recovered": self.recovered, "collisions_recovering": len(self.collisions_recovering)}
             if self.stopped:
@@ -72,9 +82,12 @@ class NavRun:
 class NavigationExecutor:
     """Runs ``automaton`` (the navigation strategy of ``mission``) against an obstacle policy."""
 
-    def __init__(self, mission: Mission, automaton: Automaton, policy: ObstaclePolicy, recovery=None):
+    def __init__(self, mission: Mission, automaton: Automaton, policy: ObstaclePolicy, recovery=None, choose=None):
         """``recovery``: a :class:`sim.recovery.RecoveryStrategy` of the same spec, followed
-        after an assumption break (None: the run stops at the first break)."""
+        after an assumption break (None: the run stops at the first break). ``choose``: for a
+        permissive automaton (several successors for one input), ``choose(executor,
+        candidates, robot_next, tracker)`` picks one (sim/strategies.py); None: the first."""
+        self.choose = choose
         self.mission = mission
         self.automaton = automaton
         self.policy = policy
@@ -118,6 +131,7 @@ class NavigationExecutor:
         rec = self.recovery
         run.recovery = rec is not None
         cur, goal, recovering = a.values[state], 0, False  # raw values; the goal pursued (recovery only)
+        entered: set[str] = set()  # goals entered since the start
         for k in range(n_steps):
             before = robot
             values = self._decoded(cur)
@@ -145,7 +159,7 @@ class NavigationExecutor:
             if collision and recovering and broke is None:
                 run.collisions_recovering.append(collision)
             nxt = self._inputs(robot_next, heading_next, tracker)
-            succ = a.successor(state, nxt) if state is not None and broke is None else None
+            succ = self._successor(state, nxt, robot_next, tracker) if state is not None and broke is None else None
             if succ is None and state is not None and broke is None:
                 current = {v.name: int(v.coerce(x)) for v, x in zip(a.variables, cur)}
                 broken = self.monitor.broken(current, self._raw(nxt))
@@ -163,7 +177,8 @@ class NavigationExecutor:
                     run.assumption_breaks.append(broke)
                 nxt_values, goal = self._recovery_move(cur, goal, nxt)
                 if nxt_values is None:
-                    why = "the recovery strategy has no move for it (the position is lost)"
+                    why = (f"the recovery strategy has no move for it: no winning position of the spec has the "
+                           f"inputs {nxt} (from {self.automaton.valuation_text(cur)})")
                     if broke:
                         run.assumption_breaks[-1] += f"; {why}"
                     else:  # no break: a relation that is not a winning strategy (tests make one)
@@ -176,8 +191,20 @@ class NavigationExecutor:
                 heading_next = str(self._decoded(nxt_values)[m.heading_var])
             state, cur, robot, heading, obstacle = succ, nxt_values, robot_next, heading_next, obstacle_next
             for label, cell in m.goals:  # visits are entries into the goal cell
-                run.goal_visits[label] += robot == cell and before != cell
+                if robot == cell and before != cell:
+                    run.goal_visits[label] += 1
+                    entered.add(label)
+            if run.round_trip_step is None and len(entered) == len(m.goals):
+                run.round_trip_step = k + 1
         return run
+
+    def _successor(self, state: int, nxt: dict[str, str], robot_next: Cell, tracker: BeliefTracker) -> int | None:
+        a = self.automaton
+        if self.choose is None:
+            return a.successor(state, nxt)
+        key = a._inputs_key(nxt)
+        candidates = [t for t in a.successors[state] if a.input_values(t) == key]
+        return self.choose(self, candidates, robot_next, tracker) if candidates else None
 
     # -- values and the recovery relation ---------------------------------------------------
 

@@ -21,6 +21,10 @@ nearest cell that the robot can see and that is more than ``clearance`` obstacle
   them) -- the hiding cell one obstacle step from such a cell that the robot does not see -- and
   steps out when that is worst for the robot: into the cell the robot is about to enter when it
   can reach it, else into the robot's way when the robot is two cells off.  Within (a)-(b).
+- ``sparse``: the random policy with a sparse break of assumption (b) (what SLUGS's recovery is
+  for, docs/slugs.md): every ``SPARSE_PERIOD``-th step it jumps to a random cell the robot
+  sees, at least ``SPARSE_GAP`` obstacle steps from where it was and from the robot's next
+  cell (never onto the robot); otherwise within (a)-(c).
 - ``reckless``: a negative control that breaks (a)/(b) on purpose: it jumps straight to the
   robot's next cell when that is at most ``RECKLESS_REACH`` cells away (into a standing robot,
   too), else two cells towards it.  Runs against it must report the broken assumptions (and the
@@ -41,7 +45,7 @@ from functools import cached_property
 from compiler.belief import BeliefModel
 from compiler.maps import Cell
 
-POLICIES = ("random", "adversarial", "ambush", "reckless")
+POLICIES = ("random", "adversarial", "ambush", "reckless", "sparse")
 #: The patience of the obstacle when none is given [navigation steps].
 DEFAULT_PATIENCE = 3
 #: The shortest pick-up -> drop-off -> pick-up round trip of specs/pickup.ltl [coarse moves].
@@ -52,6 +56,9 @@ ROUND_TRIP = 20
 BLOCKINGS_PER_ROUND_TRIP = 8
 #: How far the reckless obstacle jumps [cells].
 RECKLESS_REACH = 3
+#: Steps between two jumps of the sparse obstacle, and the least length of a jump [obstacle steps].
+SPARSE_PERIOD = 25
+SPARSE_GAP = 3
 
 
 def default_patience(steps: int) -> int:
@@ -127,6 +134,11 @@ class ObstaclePolicy:
         self._waited = self._waited + 1 if robot_next == robot else 0
         if self.kind == "reckless":
             return self._reckless(obstacle, robot_next)
+        self._steps = getattr(self, "_steps", 0) + 1
+        if self.kind == "sparse" and self._steps % SPARSE_PERIOD == 0:
+            jump = self._sparse_jump(obstacle, robot_next)
+            if jump is not None:
+                return jump
         moves = self.candidates(obstacle, robot, robot_next)
         if not moves:  # boxed in: staying is all that is left (never into a standing robot)
             return obstacle
@@ -134,7 +146,7 @@ class ObstaclePolicy:
             if self.kind == "ambush":
                 self._give_way()
             return self._yield_move(obstacle, moves, robot_next)
-        if self.kind == "random":
+        if self.kind in ("random", "sparse"):
             return self._rng.choice(moves)
         if self.kind == "ambush":
             return self._ambush(obstacle, moves, robot, robot_next)
@@ -203,6 +215,14 @@ class ObstaclePolicy:
         """The allowed move with the fewest obstacle steps to ``goal`` (staying when there)."""
         dist = self.model.steps_to(goal)
         return min(moves, key=lambda c: (dist.get(c, 99), c != obstacle, c))
+
+    def _sparse_jump(self, obstacle: Cell, robot_next: Cell) -> Cell | None:
+        """A seeded jump breaking (b): a cell seen from ``robot_next``, at least SPARSE_GAP
+        obstacle steps from ``obstacle`` and from ``robot_next`` (None when there is none)."""
+        from_o, from_r = self.model.steps_to(obstacle), self.model.steps_to(robot_next)
+        cells = sorted(c for c in self.model.seen_from(robot_next) if c in self.model.cells_o
+                       and from_o.get(c, 99) >= SPARSE_GAP and from_r.get(c, 99) >= SPARSE_GAP)
+        return self._rng.choice(cells) if cells else None
 
     # ---- reckless (negative control) -----------------------------------------------------------
 

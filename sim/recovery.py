@@ -30,10 +30,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping, Sequence
 
-from gaitkeeper.errors import GaitkeeperError
+from gaitkeeper.errors import SimulationError
 
 
-class RecoveryFileError(GaitkeeperError):
+class RecoveryFileError(SimulationError):
     """The recovery file is missing or not a DDDMP dump of a simple symbolic strategy."""
 
 

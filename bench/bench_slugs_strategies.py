@@ -1,0 +1,105 @@
+"""Campaigns of the navigation strategies made from SLUGS's options (issue 19, sim/strategies.py).
+
+Run by ``make bench`` (``python -m bench --only slugs_strategies``). On ``specs/pickup.ltl``,
+navigation layer only, the same seeds for every strategy of a comparison, all in this run:
+
+- ``--biasForAction`` against the default strategy: steps until both goals were entered after
+  the start (``steps_to_goals``; episodes that never get there are counted apart) and goal
+  visits per episode, against the random and the adversarial obstacle;
+- the permissive strategy with the most-clearance choice against the default: the closest
+  approach of robot and obstacle (cell centres, in cells of 2.7 m), per episode and overall;
+- recovery against the default, against the sparse obstacle (a jump breaking assumption (b)
+  every 25 steps) and the reckless one: breaks, ``recovered``, collisions (all, and
+  ``collisions_recovering``: on steps where the environment kept its assumptions after a
+  recovery), steps played and goal visits.
+
+Writes ``build/bench/slugs_strategies.json`` and prints one table per comparison.
+``GK_BENCH_QUICK=1``: 8 episodes per campaign instead of 40.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import os
+import statistics
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+SPEC = "specs/pickup.ltl"
+STEPS = 200
+
+
+def _campaign(kind: str, obstacle: str, episodes: int, files: dict) -> list[dict]:
+    from sim.campaign import run_campaign
+    from sim.episode import run_episode
+
+    episode = functools.partial(run_episode, spec=SPEC, automaton=files[kind]["automaton"], obstacle=obstacle,
+                                steps=STEPS, recovery=files[kind]["recovery"],
+                                choose="clearance" if kind == "permissive" else None)
+    return run_campaign(episode, list(range(episodes)), workers=2, progress=False)
+
+
+def _mean(xs):
+    return round(statistics.fmean(xs), 2) if xs else None
+
+
+def _row(kind: str, obstacle: str, eps: list[dict]) -> dict:
+    reached = [e["steps_to_goals"] for e in eps if e["steps_to_goals"] is not None]
+    approach = [e["closest_approach_cells"] for e in eps if e["closest_approach_cells"] is not None]
+    return {
+        "strategy": kind, "obstacle": obstacle, "episodes": len(eps),
+        "steps_to_goals_mean": _mean(reached), "steps_to_goals_median": statistics.median(reached) if reached else None,
+        "never_both_goals": len(eps) - len(reached),
+        "goal_visits_mean": _mean([min(e["goal_visits"].values()) for e in eps]),
+        "closest_approach_min": min(approach) if approach else None,
+        "closest_approach_mean": _mean(approach),
+        "steps_played_mean": _mean([e["steps"] for e in eps]),
+        "collisions": sum(e["collisions"] for e in eps),
+        "assumption_breaks": sum(e["assumption_breaks"] for e in eps),
+        "recovered": sum(e.get("recovered", 0) for e in eps) if any("recovered" in e for e in eps) else None,
+        "collisions_recovering": sum(e.get("collisions_recovering", 0) for e in eps)
+        if any("recovered" in e for e in eps) else None,
+    }
+
+
+COMPARISONS = {
+    "bias-for-action: steps to both goals": (("default", "bias-for-action"), ("random", "adversarial"),
+                                             ("steps_to_goals_mean", "steps_to_goals_median", "never_both_goals",
+                                              "goal_visits_mean", "collisions")),
+    "permissive, most clearance: closest approach [cells]": (("default", "permissive"), ("random", "adversarial"),
+                                                             ("closest_approach_min", "closest_approach_mean",
+                                                              "goal_visits_mean", "collisions")),
+    "recovery after assumption breaks": (("default", "recovery"), ("sparse", "reckless"),
+                                         ("steps_played_mean", "assumption_breaks", "recovered", "collisions",
+                                          "collisions_recovering", "goal_visits_mean")),
+}
+
+
+def main(args=None) -> int:
+    os.chdir(REPO)
+    from bench.common import format_table
+    from sim.strategies import prepare
+
+    quick = bool(getattr(args, "quick", False)) or os.environ.get("GK_BENCH_QUICK") == "1"
+    episodes = 8 if quick else 40
+    files = {k: prepare(SPEC, k) for k in ("default", "bias-for-action", "permissive", "recovery")}
+    out: dict[str, list[dict]] = {}
+    for title, (kinds, obstacles, columns) in COMPARISONS.items():
+        rows = [_row(k, o, _campaign(k, o, episodes, files)) for o in obstacles for k in kinds]
+        out[title] = rows
+        print(f"\nbench_slugs_strategies: {title} ({SPEC}, {episodes} episodes x {STEPS} steps, seeds 0..{episodes - 1})")
+        print(format_table(["obstacle", "strategy", *columns], [[r["obstacle"], r["strategy"], *(r[c] for c in columns)]
+                                                               for r in rows]))
+        sys.stdout.flush()
+    path = REPO / "build" / "bench" / "slugs_strategies.json"
+    from gaitkeeper import fileio
+
+    fileio.write_text(path, json.dumps(out, indent=1, sort_keys=True) + "\n")
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
