@@ -7,14 +7,16 @@ navigation layer only, the same seeds for every strategy of a comparison, all in
   the start (``steps_to_goals``; episodes that never get there are counted apart) and goal
   visits per episode, against the random and the adversarial obstacle;
 - the permissive strategy with the most-clearance choice against the default: the closest
-  approach of robot and obstacle (cell centres, in cells of 2.7 m), per episode and overall;
+  approach of robot and obstacle (cell centres, in cells of 2.7 m), the mean distance, and
+  how often the obstacle is on a cell next to the robot (per 100 steps);
 - recovery against the default, against the sparse obstacle (a jump breaking assumption (b)
   every 25 steps) and the reckless one: breaks, ``recovered``, collisions (all, and
   ``collisions_recovering``: on steps where the environment kept its assumptions after a
   recovery), steps played and goal visits.
 
 Writes ``build/bench/slugs_strategies.json`` and prints one table per comparison.
-``GK_BENCH_QUICK=1``: 8 episodes per campaign instead of 40.
+``GK_BENCH_QUICK=1``: 8 episodes per campaign instead of 40; ``GK_BENCH_COMPARE=permissive``
+runs only the comparisons whose title contains that text.
 """
 
 from __future__ import annotations
@@ -56,6 +58,8 @@ def _row(kind: str, obstacle: str, eps: list[dict]) -> dict:
         "closest_approach_min": min(approach) if approach else None,
         "closest_approach_mean": _mean(approach),
         "steps_played_mean": _mean([e["steps"] for e in eps]),
+        "mean_distance": _mean([e["mean_distance_cells"] for e in eps if e["mean_distance_cells"] is not None]),
+        "adjacent_steps_per_100": round(100 * sum(e["adjacent_steps"] for e in eps) / max(1, sum(e["steps"] for e in eps)), 2),
         "collisions": sum(e["collisions"] for e in eps),
         "assumption_breaks": sum(e["assumption_breaks"] for e in eps),
         "recovered": sum(e.get("recovered", 0) for e in eps) if any("recovered" in e for e in eps) else None,
@@ -69,8 +73,9 @@ COMPARISONS = {
                                              ("steps_to_goals_mean", "steps_to_goals_median", "never_both_goals",
                                               "goal_visits_mean", "collisions")),
     "permissive, most clearance: closest approach [cells]": (("default", "permissive"), ("random", "adversarial"),
-                                                             ("closest_approach_min", "closest_approach_mean",
-                                                              "goal_visits_mean", "collisions")),
+                                                             ("closest_approach_min", "mean_distance",
+                                                              "adjacent_steps_per_100", "goal_visits_mean",
+                                                              "collisions")),
     "recovery after assumption breaks": (("default", "recovery"), ("sparse", "reckless"),
                                          ("steps_played_mean", "assumption_breaks", "recovered", "collisions",
                                           "collisions_recovering", "goal_visits_mean")),
@@ -86,7 +91,10 @@ def main(args=None) -> int:
     episodes = 8 if quick else 40
     files = {k: prepare(SPEC, k) for k in ("default", "bias-for-action", "permissive", "recovery")}
     out: dict[str, list[dict]] = {}
+    only = os.environ.get("GK_BENCH_COMPARE", "")  # a substring of the comparisons' titles
     for title, (kinds, obstacles, columns) in COMPARISONS.items():
+        if only and only not in title:
+            continue
         rows = [_row(k, o, _campaign(k, o, episodes, files)) for o in obstacles for k in kinds]
         out[title] = rows
         print(f"\nbench_slugs_strategies: {title} ({SPEC}, {episodes} episodes x {STEPS} steps, seeds 0..{episodes - 1})")

@@ -67,11 +67,24 @@ class NavRun:
             return None
         return round(min(math.hypot(s.robot[0] - s.obstacle[0], s.robot[1] - s.obstacle[1]) for s in self.steps), 3)
 
+    def _distances(self) -> list[float]:
+        return [math.hypot(s.robot[0] - s.obstacle[0], s.robot[1] - s.obstacle[1]) for s in self.steps]
+
+    def mean_distance(self) -> float | None:
+        """The mean distance between the robot's and the true obstacle's cells [cells]."""
+        d = self._distances()
+        return round(sum(d) / len(d), 3) if d else None
+
+    def adjacent_steps(self) -> int:
+        """Steps on which the obstacle was on a cell next to the robot's (distance 1)."""
+        return sum(1 for x in self._distances() if x <= 1.0)
+
     def summary(self) -> dict:
         out = {"steps": len(self.steps), "collisions": len(self.collisions),
                "assumption_breaks": len(self.assumption_breaks), "goal_visits": dict(self.goal_visits),
                "collision_details": self.collisions[:5], "assumption_details": self.assumption_breaks[:5],
-               "steps_to_goals": self.round_trip_step, "closest_approach_cells": self.closest_approach()}
+               "steps_to_goals": self.round_trip_step, "closest_approach_cells": self.closest_approach(),
+               "mean_distance_cells": self.mean_distance(), "adjacent_steps": self.adjacent_steps()}
         if self.recovery:
             out |= {"recovered": self.recovered, "collisions_recovering": len(self.collisions_recovering)}
             if self.stopped:

@@ -49,6 +49,9 @@ PreferredMoves bias_preferred(Game& g, const bdd& z) {
     pm.goal_and_z = goals_in(g, z_primed);
     const size_t nj = g.sys_goals.size(), ni = g.env_goals.size();
     pm.sets.resize(nj);
+    // Moves that falsify environment goal i: the same in every iteration, built once.
+    std::vector<bdd> stay_moves_of(ni);
+    for (size_t i = 0; i < ni; ++i) stay_moves_of[i] = g.sys_trans & !g.env_goals[i];
     for (size_t j = 0; j < nj; ++j) {
         bdd y = bddfalse;
         for (;;) {
@@ -65,10 +68,11 @@ PreferredMoves bias_preferred(Game& g, const bdd& z) {
                 b = b_next;
             }
             bdd y_next = b;
+            // exists y'. rho_s & (goal_j & Z' | Y'): the same for every environment goal i.
+            const bdd live_moves = ni > 0 ? bdd_appex(g.sys_trans, live, bddop_and, g.cube_next_out) : bddfalse;
             for (size_t i = 0; i < ni; ++i) {
                 // nu X. cpre(live | (!J^e_i & X')), from Z (every such X lies inside Z).
-                const bdd stay_moves = g.sys_trans & !g.env_goals[i];
-                const bdd live_moves = bdd_appex(g.sys_trans, live, bddop_and, g.cube_next_out);
+                const bdd& stay_moves = stay_moves_of[i];
                 bdd x = z;
                 for (;;) {
                     const bdd stay = bdd_appex(stay_moves, g.prime(x), bddop_and, g.cube_next_out);
