@@ -156,3 +156,22 @@ def test_a_recovery_file_of_another_spec_is_refused(game, tmp_path):
         RecoveryStrategy.load(bad, a.variables)
     with pytest.raises(RecoveryFileError, match="not the automaton's"):
         RecoveryStrategy.load(Path(game[2].dump.path), a.variables[:2])
+
+
+def test_the_sparse_obstacle_breaks_assumption_b_now_and_then_and_recovery_walks_on(game, monkeypatch):
+    import sim.obstacle
+    from sim.obstacle import SPARSE_PERIOD
+
+    monkeypatch.setattr(sim.obstacle, "SPARSE_GAP", 2)  # the tiny map is 3 x 4 cells, the robot sees 2
+    mission, a, rec = game
+    breaks = recovered = 0
+    for seed in range(4):
+        run = NavigationExecutor(mission, a, ObstaclePolicy(mission.belief, "sparse", seed, clearance=2),
+                                 recovery=rec).run(4 * SPARSE_PERIOD)
+        s = run.summary()
+        assert all("assumption (b)" in b for b in run.assumption_breaks)  # only its jumps break anything
+        assert len(run.assumption_breaks) <= 4  # at most one per period
+        assert s["collisions"] == 0 and s["collisions_recovering"] == 0
+        breaks += s["assumption_breaks"]
+        recovered += s["recovered"]
+    assert breaks > 0 and recovered == breaks
