@@ -89,9 +89,10 @@ def main(args=None) -> int:
 
     quick = bool(getattr(args, "quick", False)) or os.environ.get("GK_BENCH_QUICK") == "1"
     episodes = 8 if quick else 40
-    files = {k: prepare(SPEC, k) for k in ("default", "bias-for-action", "permissive", "recovery")}
-    out: dict[str, list[dict]] = {}
     only = os.environ.get("GK_BENCH_COMPARE", "")  # a substring of the comparisons' titles
+    wanted = {k for title, (kinds, _, _) in COMPARISONS.items() if only in title for k in kinds}
+    files = {k: prepare(SPEC, k) for k in sorted(wanted)}
+    out: dict[str, list[dict]] = {}
     for title, (kinds, obstacles, columns) in COMPARISONS.items():
         if only and only not in title:
             continue
@@ -104,7 +105,8 @@ def main(args=None) -> int:
     path = REPO / "build" / "bench" / "slugs_strategies.json"
     from gaitkeeper import fileio
 
-    fileio.write_text(path, json.dumps(out, indent=1, sort_keys=True) + "\n")
+    old = json.loads(path.read_text()) if path.is_file() else {}
+    fileio.write_text(path, json.dumps({**old, **out}, indent=1, sort_keys=True) + "\n")
     print(f"wrote {path}")
     return 0
 
