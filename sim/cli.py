@@ -38,6 +38,9 @@ def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
     p.add_argument("--obstacle", choices=("random", "adversarial", "ambush", "reckless", "sparse"), default="adversarial",
                    help="the dynamic obstacle's policy (default adversarial; reckless breaks assumptions "
                         "(a)/(b) on purpose, a negative control)")
+    p.add_argument("--strategy", choices=("default", "recovery", "bias-for-action", "permissive"), default="default",
+                   help="the navigation strategy (sim/strategies.py): recovery follows SLUGS's recovery relation "
+                        "after assumption breaks; permissive takes the move with the most clearance")
     p.add_argument("--patience", type=int, default=None,
                    help="navigation steps the obstacle blocks a waiting robot before it yields (default: "
                         "the longest assumption (c) allows for the episode length, docs/sim.md)")
@@ -103,9 +106,6 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
     p.add_argument("--out", default="build/campaign/summary.json", help="the JSON summary to write")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.add_argument("--strategy", choices=("default", "recovery", "bias-for-action", "permissive"), default="default",
-                   help="the navigation strategy (sim/strategies.py): recovery follows SLUGS's recovery relation "
-                        "after assumption breaks; permissive takes the move with the most clearance")
     args = p.parse_args(argv)
     if args.episodes < 1 or args.steps < 1:
         p.error("--episodes and --steps must be positive")
@@ -179,7 +179,17 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
         p.error("--patience must be positive")
     policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed, goals=tuple(c for _, c in mission.goals),
                             patience=default_patience(args.steps) if args.patience is None else args.patience)
-    run = NavigationExecutor(mission, nav, policy).run(args.steps)
+    from sim.episode import _recovery
+    from sim.strategies import most_clearance, prepare
+
+    files = prepare(args.spec, args.strategy)
+    if args.strategy != "default":
+        from synthesis import read_automaton
+
+        nav = read_automaton(files["automaton"])
+    run = NavigationExecutor(mission, nav, policy,
+                             recovery=_recovery(files["recovery"], files["automaton"]) if files["recovery"] else None,
+                             choose=most_clearance if args.strategy == "permissive" else None).run(args.steps)
     terrain = mission.terrain()
     try:
         plan, motion = build_motion(mission, game, run, terrain)
@@ -196,6 +206,7 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     nav_summary = run.summary()
     metrics = {
         "spec": args.spec, "action_spec": action, "seed": args.seed, "obstacle": args.obstacle,
+        **({"strategy": args.strategy} if args.strategy != "default" else {}),
         "navigation": nav_summary, "motion": motion,
         "mujoco": {"ok": rendered["ok"], "checks": rendered["checks"], "skipped": rendered["skipped"]},
         "files": {k: rendered.get(k) for k in ("video", "topdown", "trajectory", "checks_json")},
@@ -212,6 +223,7 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
            + motion["continuous_collisions"])
     print(f"collisions={nav_summary['collisions'] + motion['continuous_collisions']} "
           f"violations={motion['violations']} assumption_breaks={nav_summary['assumption_breaks']} "
+          + (f"recovered={nav_summary['recovered']} " if "recovered" in nav_summary else "") +
           f"goal_visits={nav_summary['goal_visits']} keyframes={motion['keyframes']} checked={motion['checked']} "
           f"max_tracking_error={motion['max_tracking_error']:.3f} mujoco_ok={rendered['ok']}")
     if motion["checked"] != motion["keyframes"]:
