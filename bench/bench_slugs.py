@@ -454,11 +454,13 @@ def _options_bench(cases: list[Case], real: str | None, timeout: float) -> None:
         explicit = None
         cells = []
         for name, flags in OPTION_SETS.items():
-            argv = [f.format(out=dump) for f in flags]
-            ours = _spawn_wait4([str(OURS), *argv, str(case.path)], timeout)
+            # SLUGS's command line is OPTIONS INPUT [OUTPUT]: the dump's name goes after the input
+            argv = [f for f in flags if f != "{out}"]
+            tail = [str(dump)] if "{out}" in flags else []
+            ours = _spawn_wait4([str(OURS), *argv, str(case.path), *tail], timeout)
             if name == "explicit":
                 explicit = ours.cpu
-            theirs = _spawn_wait4([real, *argv, str(case.path)], timeout) if real else None
+            theirs = _spawn_wait4([real, *argv, str(case.path), *tail], timeout) if real else None
             r_def = ours.cpu / max(base, 1e-3)
             r_exp = ours.cpu / max(explicit or base, 1e-3)
             ratios[name]["default"].append(r_def)
