@@ -186,6 +186,22 @@ class ExploreShell(cmd.Cmd):
         return True
 
 
+def _up_to_date(spec: Path) -> Automaton | None:
+    """The committed automaton of ``spec`` (automata/<stem>.gka) when it was made from the spec
+    as compiled now, else a fresh one from ``gaitkeeper synth`` (None when that fails: it has
+    said why)."""
+    from synthesis import EXTENSION, read_automaton
+    from synthesis.loading import load_spec
+    from synthesis.synth import synth_main
+
+    path = Path("automata") / f"{spec.stem}{EXTENSION}"
+    if path.is_file() and read_automaton(path).slugsin_sha256 == load_spec(spec).sha256:
+        return read_automaton(path)
+    if synth_main([str(spec), "-o", str(path), "--quiet"]) != 0:
+        return None
+    return read_automaton(path)
+
+
 def explore_main(argv: list[str], prog: str = "gaitkeeper explore") -> int:
     """``gaitkeeper explore SPEC [--automaton PATH]``: the shell of the module docstring."""
     p = argparse.ArgumentParser(prog=prog, description="Step through a strategy automaton in the spec's terms.")
@@ -200,9 +216,9 @@ def explore_main(argv: list[str], prog: str = "gaitkeeper explore") -> int:
     if args.automaton:
         automaton = read_automaton(Path(args.automaton))
     else:
-        from sim.automata_io import ensure_automaton
-
-        automaton = ensure_automaton(args.spec, quiet=True)
+        automaton = _up_to_date(Path(args.spec))
+        if automaton is None:
+            return 1
     try:
         ExploreShell(automaton).cmdloop()
     except KeyboardInterrupt:
