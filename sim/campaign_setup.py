@@ -90,7 +90,7 @@ def campaign_config(args, nav, action, action_automaton) -> tuple[dict, dict]:
     return config, spec_hashes
 
 
-def episode_function(args, nav_path: str, action: str | None):
+def episode_function(args, nav_path: str, action: str | None, recovery: str | None = None):
     """The picklable ``seed -> dict`` of this campaign. Paths are made absolute, so the episode
     reads the same files whatever the worker's current folder (Ray workers run elsewhere)."""
     from sim.episode import run_episode
@@ -99,9 +99,11 @@ def episode_function(args, nav_path: str, action: str | None):
     if args.physics:  # plans the mission itself, as gaitkeeper sim --physics does
         return functools.partial(physics_episode(), spec=absolute(args.spec), action_spec=absolute(action),
                                  obstacle=args.obstacle, steps=args.steps, patience=args.patience)
+    strategy = getattr(args, "strategy", "default")
     return functools.partial(run_episode, spec=absolute(args.spec), automaton=absolute(nav_path),
                              obstacle=args.obstacle, steps=args.steps, action_spec=absolute(action),
-                             patience=args.patience)
+                             patience=args.patience, recovery=absolute(recovery),
+                             choose="clearance" if strategy == "permissive" else None)
 
 
 def open_results(args, config: dict) -> ResultsFile:

@@ -35,9 +35,12 @@ def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
     skip = "; 'none' checks the navigation game only" if optional_motion else ""
     p.add_argument("--action-spec", default=DEFAULT_ACTION_SPEC,
                    help=f"action planner spec (default {DEFAULT_ACTION_SPEC}{skip})")
-    p.add_argument("--obstacle", choices=("random", "adversarial", "ambush", "reckless"), default="adversarial",
+    p.add_argument("--obstacle", choices=("random", "adversarial", "ambush", "reckless", "sparse"), default="adversarial",
                    help="the dynamic obstacle's policy (default adversarial; reckless breaks assumptions "
                         "(a)/(b) on purpose, a negative control)")
+    p.add_argument("--strategy", choices=("default", "recovery", "bias-for-action", "permissive"), default="default",
+                   help="the navigation strategy (sim/strategies.py): recovery follows SLUGS's recovery relation "
+                        "after assumption breaks; permissive takes the move with the most clearance")
     p.add_argument("--patience", type=int, default=None,
                    help="navigation steps the obstacle blocks a waiting robot before it yields (default: "
                         "the longest assumption (c) allows for the episode length, docs/sim.md)")
@@ -66,7 +69,7 @@ def _errors(fn):
     @functools.wraps(fn)
     def wrapper(argv, prog):
         from compiler.diagnostics import SpecError
-        from gaitkeeper.errors import GaitkeeperError
+        from gaitkeeper.errors import GaitkeeperError, SimulationError
         from sim.automata_io import AutomatonUnavailable
         from sim.mission import MissionError
 
@@ -77,7 +80,7 @@ def _errors(fn):
         except SpecError as exc:
             print(exc.render(), file=sys.stderr)
             return 1
-        except (MissionError, AutomatonUnavailable) as exc:
+        except (MissionError, AutomatonUnavailable, SimulationError) as exc:
             print(f"{prog}: error: {exc}", file=sys.stderr)
             return 1
         except GaitkeeperError as exc:  # usage (campaign options), results file, output files
@@ -119,7 +122,10 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     check_options(args)
     nav_path, nav, action, action_automaton = _prepare(args)
     config, spec_hashes = campaign_config(args, nav, action, action_automaton)
-    episode = episode_function(args, nav_path, action)
+    from sim.strategies import prepare
+
+    files = prepare(args.spec, args.strategy)  # the automaton of --strategy, and its recovery relation
+    episode = episode_function(args, files["automaton"], action, recovery=files["recovery"])
     seeds = list(range(args.seed, args.seed + args.episodes))
     with open_results(args, config) as results:
         episodes = run_recorded(episode, seeds, results, executor=args.executor, workers=args.workers,
@@ -196,9 +202,18 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     game = ActionGame.load(action, action_automaton)
     from sim.mission_run import plan_mission
 
+    from sim.strategies import prepare
+
+    files = prepare(args.spec, args.strategy)
+    if args.strategy != "default":
+        from synthesis import read_automaton
+
+        nav = read_automaton(files["automaton"])
     try:
         planned_run = plan_mission(mission, nav, game, obstacle=args.obstacle, seed=args.seed, steps=args.steps,
-                                   patience=args.patience)
+                                   patience=args.patience, recovery=files["recovery"],
+                                   recovery_automaton=files["automaton"],
+                                   choose="clearance" if args.strategy == "permissive" else None)
     except ActionGameError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 1
@@ -217,6 +232,7 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     nav_summary = run.summary()
     metrics = {
         "spec": args.spec, "action_spec": action, "seed": args.seed, "obstacle": args.obstacle,
+        **({"strategy": args.strategy} if args.strategy != "default" else {}),
         "navigation": nav_summary, "motion": motion,
         "mujoco": {"ok": rendered["ok"], "checks": rendered["checks"], "skipped": rendered["skipped"]},
         "files": {k: rendered.get(k) for k in ("video", "topdown", "trajectory", "checks_json")},
@@ -233,6 +249,7 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
            + motion["continuous_collisions"])
     print(f"collisions={nav_summary['collisions'] + motion['continuous_collisions']} "
           f"violations={motion['violations']} assumption_breaks={nav_summary['assumption_breaks']} "
+          + (f"recovered={nav_summary['recovered']} " if "recovered" in nav_summary else "") +
           f"goal_visits={nav_summary['goal_visits']} keyframes={motion['keyframes']} checked={motion['checked']} "
           f"max_tracking_error={motion['max_tracking_error']:.3f} mujoco_ok={rendered['ok']}")
     if motion["checked"] != motion["keyframes"]:

@@ -19,7 +19,8 @@ class PlannedMission:
 
 
 def plan_mission(mission, nav_automaton, game, *, obstacle: str, seed: int, steps: int,
-                 patience: int | None) -> PlannedMission:
+                 patience: int | None, recovery: str | None = None, recovery_automaton: str | None = None,
+                 choose: str | None = None) -> PlannedMission:
     """Reads a loaded mission, its navigation automaton and the action game; plays ``steps``
     navigation steps against the seeded obstacle (assumption (c)'s patience, default
     :func:`sim.obstacle.default_patience`) and runs the action game, the keyframe policy and psp
@@ -30,7 +31,17 @@ def plan_mission(mission, nav_automaton, game, *, obstacle: str, seed: int, step
 
     policy = ObstaclePolicy(mission.belief, obstacle, seed, goals=tuple(c for _, c in mission.goals),
                             patience=default_patience(steps) if patience is None else patience)
-    run = NavigationExecutor(mission, nav_automaton, policy).run(steps)
+    rec = None
+    if recovery:  # the recovery relation beside the automaton (synth --recovery, sim/recovery.py)
+        from sim.episode import _recovery
+
+        rec = _recovery(recovery, recovery_automaton)
+    chooser = None
+    if choose == "clearance":  # a permissive strategy: the move with the most clearance
+        from sim.strategies import most_clearance
+
+        chooser = most_clearance
+    run = NavigationExecutor(mission, nav_automaton, policy, recovery=rec, choose=chooser).run(steps)
     terrain = mission.terrain()
     plan, motion = build_motion(mission, game, run, terrain)
     return PlannedMission(mission, run, terrain, plan, motion)

@@ -302,8 +302,8 @@ def _run_backend(binary, options, slugsin, output, progress, stage, timeout, max
 
 def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     """``gaitkeeper synth SPEC [-o AUTOMATON] [--backend gaitkeeper|slugs] [--slugs PATH]
-    [--minimise] [--force] [--quiet] [--timeout S] [--max-memory MB]``. Exit 0 realizable,
-    3 unrealizable, 1 error (the backend's failures as one located line), 2 usage, 130 interrupted.
+    [--minimise] [--recovery] [--bias-for-action] [--force] [--quiet] [--timeout S] [--max-memory MB]``. Exit 0
+    realizable, 3 unrealizable, 1 error (the backend's failures as one located line), 2 usage, 130 interrupted.
     ``gaitkeeper synth --check [SPEC...]`` checks committed automata instead (synthesis/staleness.py)."""
     if "--check" in argv:
         from synthesis.staleness import check_main
@@ -317,6 +317,13 @@ def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     p.add_argument("--slugs", metavar="PATH", help="the real SLUGS binary (with --backend slugs)")
     p.add_argument("--minimise", "--minimize", action="store_true",
                    help="merge behaviourally equivalent states (bisimulation quotient) before writing")
+    p.add_argument("--recovery", action="store_true",
+                   help="also write SLUGS's recovery relation (--simpleRecovery: an answer to inputs that break the "
+                        "environment's safety assumptions, whenever it can stay winning) beside the automaton, as "
+                        "<automaton>.recovery.dddmp (a --simpleSymbolicStrategy BDD; docs/slugs.md)")
+    p.add_argument("--bias-for-action", action="store_true",
+                   help="SLUGS's --biasForAction: prefer moves that reach a goal without waiting for the "
+                        "environment's liveness (docs/slugs.md)")
     p.add_argument("--build-dir", default="build", help="where intermediates go (default build/)")
     p.add_argument("--force", action="store_true", help="redo the work even if nothing changed")
     p.add_argument("--quiet", action="store_true", help="no progress messages")
@@ -436,6 +443,25 @@ class _SpecLock:
         return False
 
 
+def recovery_file(automaton: Path) -> Path:
+    """Where ``gaitkeeper synth --recovery`` writes the recovery relation of ``automaton``:
+    beside it, ``<stem>.recovery.dddmp`` (read by sim/recovery.py)."""
+    return automaton.with_name(automaton.stem + ".recovery.dddmp")
+
+
+def _write_recovery(binary: Path, slugsin: Path, path: Path, progress) -> str:
+    """SLUGS's recovery relation of ``slugsin`` as one BDD (``--simpleSymbolicStrategy``; its
+    positional strategies answer every next input, the relation ``--simpleRecovery`` extracts
+    explicitly) into ``path``; returns its description for the summary line."""
+    with fileio.replacing(path) as tmp:
+        run_backend(binary, ["--simpleSymbolicStrategy"], slugsin, tmp, progress, "writing the recovery relation")
+        if not tmp.is_file():
+            raise SynthError(f"{binary.name} wrote no recovery relation")
+    nodes = next((ln.split()[1] for ln in path.read_text(encoding="utf-8").splitlines()
+                  if ln.startswith(".nnodes")), "?")
+    return f"{path} ({nodes} BDD nodes)"
+
+
 def _synth(args, prog: str) -> int:
     spec_path = Path(args.spec)
     with _SpecLock(Path(args.build_dir) / f"{spec_path.stem}.lock", spec_path, args.quiet):
@@ -476,8 +502,10 @@ def _synth_locked(args, prog: str) -> int:
     memory_options, rlimit_mb = _max_memory_option(binary, args.backend, args.max_memory)
     limits = {"timeout": args.timeout, "max_memory_mb": rlimit_mb, "source": spec_path}
 
-    key = hashlib.sha256(json.dumps([spec.sha256, backend_id, bool(args.minimise), _tools_hash()])
-                         .encode()).hexdigest()
+    extra = ["--biasForAction"] if args.bias_for_action else []
+    key = hashlib.sha256(json.dumps([spec.sha256, backend_id, bool(args.minimise), _tools_hash()] + extra
+                                    + (["--recovery"] if args.recovery else [])).encode()).hexdigest()
+    recovery_path = recovery_file(out_path) if args.recovery else None
     stamp_path = build / f"{stem}.synth.json"
     counter_path = build / f"{stem}.counterstrategy.txt"
     summary_path = build / f"{stem}.counterplay.txt"
@@ -485,7 +513,8 @@ def _synth_locked(args, prog: str) -> int:
     if stamp is not None and stamp.get("key") == key:
         done = Path(stamp.get("automaton", out_path))
         if stamp.get("verdict") == "realizable" and done.is_file() \
-                and _sha256_file(done) == stamp.get("automaton_sha256"):
+                and _sha256_file(done) == stamp.get("automaton_sha256") \
+                and (recovery_path is None or recovery_path.is_file()):
             if done != out_path:  # the same automaton, asked for at another place
                 fileio.write_if_changed(out_path, done.read_text(encoding="utf-8"))
             print(f"{spec_path}: realizable (up to date): {out_path}, {stamp['summary']}")
@@ -499,7 +528,7 @@ def _synth_locked(args, prog: str) -> int:
             return EXIT_UNREALIZABLE
 
     strategy_path = build / f"{stem}.strategy.json"
-    verdict, text = run_backend(binary, ["--explicitStrategy", "--jsonOutput", *memory_options], slugsin_path,
+    verdict, text = run_backend(binary, ["--explicitStrategy", "--jsonOutput", *extra, *memory_options], slugsin_path,
                                 strategy_path, progress, f"synthesizing with {binary}", **limits)
     if verdict == "unrealizable":
         counter_raw = build / f"{stem}.counterstrategy.raw"
@@ -544,6 +573,8 @@ def _synth_locked(args, prog: str) -> int:
     out_path.parent.mkdir(parents=True, exist_ok=True)
     fileio.write_if_changed(out_path, write_text(aut))
     summary = f"{sizes}; verified in {report.seconds:.2f} s"
+    if recovery_path is not None:
+        summary += f"; recovery relation {_write_recovery(binary, slugsin_path, recovery_path, progress)}"
     if not aut.initial:  # realizable only because the environment cannot start (docs/slugs.md)
         summary += "; no initial state: the environment's initial condition is unsatisfiable"
     progress.start("checking vacuity and well-separation")

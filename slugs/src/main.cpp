@@ -9,6 +9,7 @@
 #include "core.hpp"
 #include "counter.hpp"
 #include "diagnostics.hpp"
+#include "extensions.hpp"
 #include "game.hpp"
 #include "gr1.hpp"
 #include "options.hpp"
@@ -54,19 +55,24 @@ int run(const gk::Options& opts) {
     sopts.robotics_semantics = opts.robotics;
     sopts.recycling = opts.recycling;
     sopts.keep_layers = opts.explicit_strategy;
+    if (opts.uses_extension()) gk::adjust_solve_options(opts, sopts);
     sopts.verbose = opts.verbose;
     gk::Gr1Result res = gk::solve_gr1(game, sopts);
     if (opts.verbose)
         std::fprintf(stderr, "[slugs] solved in %.3f s (%d outer iterations)\n", seconds_since(t0), res.outer_iterations);
 
-    std::cerr << (res.realizable ? "RESULT: Specification is realizable.\n" : "RESULT: Specification is unrealizable.\n");
+    if (!opts.uses_extension() || gk::prints_verdict(opts))
+        std::cerr << (res.realizable ? "RESULT: Specification is realizable.\n" : "RESULT: Specification is unrealizable.\n");
     const bool env_init_empty = game.env_init == bddfalse;
     if (res.realizable && env_init_empty)
         std::cerr << "slugs: note: ENV_INIT is unsatisfiable, so the specification is realizable with no initial state\n";
 
     std::ostringstream text;
     bool write = false;
-    if (opts.explicit_strategy && res.realizable) {
+    if (opts.uses_extension()) {
+        const int rc = gk::run_extension(game, res, opts, text, write);
+        if (rc != 0) return rc;
+    } else if (opts.explicit_strategy && res.realizable) {
         game.freeze_order();
         gk::set_phase("explicit strategy extraction");
         gk::write_explicit_strategy(game, res, opts.json, text);
