@@ -36,7 +36,8 @@ def recorded(monkeypatch, repo):
     with the plan each was handed."""
     calls = []
 
-    def fake_plan(mission, nav, game, *, obstacle, seed, steps, patience):
+    def fake_plan(mission, nav, game, *, obstacle, seed, steps, patience, recovery=None, recovery_automaton=None,
+                  choose=None):
         return sim.mission_run.PlannedMission(mission, _Run(), None, PLAN, dict(MOTION))
 
     def fake_render(plan, terrain, out, **kw):
