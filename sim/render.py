@@ -406,6 +406,23 @@ def trajectory_figure(terrain: Terrain, plan: MotionPlan, path: Path, *, anim=No
     stair treads, static obstacles), the planned CoM trajectory (and Cassie's IK CoM when
     ``anim`` is given), the footholds (blue left, red right) and the obstacle trajectory
     (orange).  Returns the path written."""
+    plt, fig, ax = terrain_axes_3d(terrain)
+    ax.plot(plan.com_pos[:, 0], plan.com_pos[:, 1], plan.com_pos[:, 2], color="black", lw=1.2, label="CoM (plan)")
+    if anim is not None:
+        ax.plot(anim.com[:, 0], anim.com[:, 1], anim.com[:, 2], color="#6a1b9a", lw=0.8, ls="--",
+                label="CoM (Cassie IK)")
+    for foot, color in ((LEFT, "#1e88e5"), ("right", "#e53935")):
+        pts = np.array([f.position for f in plan.foot_sequence(foot)])
+        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=8, color=color, depthshade=False, label=f"{foot} foothold")
+    if plan.obstacle_times.size:
+        oz = terrain.heights_at(plan.obstacle_xy) + 0.3
+        ax.plot(plan.obstacle_xy[:, 0], plan.obstacle_xy[:, 1], oz, color="#fb8c00", lw=1.5, label="obstacle")
+    return finish_axes_3d(plt, fig, ax, terrain, plan, path)
+
+
+def terrain_axes_3d(terrain: Terrain):
+    """(pyplot, figure, 3D axes) with the terrain of Fig. 8 drawn: the cell plateaus, the stair
+    treads and the static obstacles."""
     plt = _pyplot()
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
@@ -428,16 +445,12 @@ def trajectory_figure(terrain: Terrain, plan: MotionPlan, path: Path, *, anim=No
         m = 0.05 * terrain.cell_size
         ax.bar3d(x0 + m, y0 + m, terrain.ground[r][c], x1 - x0 - 2 * m, y1 - y0 - 2 * m,
                  terrain.obstacle_height, color="#e53935", alpha=0.35, shade=True)
-    ax.plot(plan.com_pos[:, 0], plan.com_pos[:, 1], plan.com_pos[:, 2], color="black", lw=1.2, label="CoM (plan)")
-    if anim is not None:
-        ax.plot(anim.com[:, 0], anim.com[:, 1], anim.com[:, 2], color="#6a1b9a", lw=0.8, ls="--",
-                label="CoM (Cassie IK)")
-    for foot, color in ((LEFT, "#1e88e5"), ("right", "#e53935")):
-        pts = np.array([f.position for f in plan.foot_sequence(foot)])
-        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=8, color=color, depthshade=False, label=f"{foot} foothold")
-    if plan.obstacle_times.size:
-        oz = terrain.heights_at(plan.obstacle_xy) + 0.3
-        ax.plot(plan.obstacle_xy[:, 0], plan.obstacle_xy[:, 1], oz, color="#fb8c00", lw=1.5, label="obstacle")
+    return plt, fig, ax
+
+
+def finish_axes_3d(plt, fig, ax, terrain: Terrain, plan: MotionPlan, path: Path) -> str:
+    """Limits (the map, the ground and the CoM's heights), labels, view and legend of a Fig. 8
+    figure; saves it to ``path`` and returns the path written."""
     w, h = terrain.extent
     zs = [v for row in terrain.ground for v in row] + list(plan.com_pos[:, 2])
     z0, z1 = min(zs) - 0.1, max(max(zs), terrain.obstacle_height) + 0.1

@@ -33,25 +33,9 @@ def physics_figure(terrain: Terrain, plan: MotionPlan, run, path: Path) -> str:
     """Fig. 8 for a physics run: terrain, planned CoM (black) and the physical CoM (purple),
     planned footholds (blue left, red right) and the physical touch-downs (crosses), the
     obstacle's path; the fall, if any, marked.  Returns the path written."""
-    from sim.render import _pyplot, _save
+    from sim.render import finish_axes_3d, terrain_axes_3d
 
-    plt = _pyplot()
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-
-    fig = plt.figure(figsize=(9, 6))
-    ax = fig.add_subplot(projection="3d")
-    polys, colors = [], []
-    for r in range(terrain.rows):
-        for c in range(terrain.cols):
-            x0, x1, y0, y1 = terrain.cell_bounds((r, c))
-            z = terrain.ground[r][c]
-            polys.append([(x0, y0, z), (x1, y0, z), (x1, y1, z), (x0, y1, z)])
-            colors.append("#b0bec5" if (r + c) % 2 else "#cfd8dc")
-    for st in terrain.stairs:
-        polys.append([(st.x_min, st.y_min, st.top), (st.x_max, st.y_min, st.top),
-                      (st.x_max, st.y_max, st.top), (st.x_min, st.y_max, st.top)])
-        colors.append("#a1887f")
-    ax.add_collection3d(Poly3DCollection(polys, facecolors=colors, edgecolors="#78909c", linewidths=0.3, alpha=0.5))
+    plt, fig, ax = terrain_axes_3d(terrain)
     ax.plot(plan.com_pos[:, 0], plan.com_pos[:, 1], plan.com_pos[:, 2], color="black", lw=1.0, label="CoM (plan)")
     if len(run.com):
         ax.plot(run.com[:, 0], run.com[:, 1], run.com[:, 2], color="#6a1b9a", lw=1.4,
@@ -71,22 +55,7 @@ def physics_figure(terrain: Terrain, plan: MotionPlan, run, path: Path) -> str:
     if fall is not None and len(run.com):
         c = run.com[-1]
         ax.scatter([c[0]], [c[1]], [c[2]], s=60, marker="*", color="#d50000", label=f"fall at {fall['time']} s")
-    w, h = terrain.extent
-    zs = [v for row in terrain.ground for v in row] + list(plan.com_pos[:, 2])
-    z0, z1 = min(zs) - 0.1, max(max(zs), terrain.obstacle_height) + 0.1
-    ax.set_xlim(0, w)
-    ax.set_ylim(0, h)
-    ax.set_zlim(z0, z1)
-    ax.set_box_aspect((w, h, max(1.5 * (z1 - z0), 0.15 * max(w, h))))
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
-    ax.view_init(elev=35, azim=-60)
-    ax.legend(loc="upper left", fontsize=7)
-    fig.tight_layout()
-    out = _save(fig, path)
-    plt.close(fig)
-    return out
+    return finish_axes_3d(plt, fig, ax, terrain, plan, path)
 
 
 def run_physics(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool = True,
