@@ -99,11 +99,10 @@ def episode_function(args, nav_path: str, action: str | None, recovery: str | No
     if args.physics:  # plans the mission itself, as gaitkeeper sim --physics does
         return functools.partial(physics_episode(), spec=absolute(args.spec), action_spec=absolute(action),
                                  obstacle=args.obstacle, steps=args.steps, patience=args.patience)
-    strategy = getattr(args, "strategy", "default")
     return functools.partial(run_episode, spec=absolute(args.spec), automaton=absolute(nav_path),
                              obstacle=args.obstacle, steps=args.steps, action_spec=absolute(action),
                              patience=args.patience, recovery=absolute(recovery),
-                             choose="clearance" if strategy == "permissive" else None)
+                             choose="clearance" if args.strategy == "permissive" else None)
 
 
 def open_results(args, config: dict) -> ResultsFile:

@@ -12,8 +12,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 from sim.mission import load_mission
-from sim.navigation import NavigationExecutor
-from sim.obstacle import ObstaclePolicy, default_patience
+from sim.mission_run import play_navigation
 
 
 @lru_cache(maxsize=4)
@@ -32,19 +31,6 @@ def _motion(action_spec: str | None):
     return MotionLayer.load(action_spec)
 
 
-@lru_cache(maxsize=2)
-def _recovery(path: str, automaton: str):
-    from sim.recovery import RecoveryStrategy
-
-    return RecoveryStrategy.load(path, _loaded_automaton(automaton).variables)
-
-
-def _loaded_automaton(automaton: str):
-    from synthesis import read_automaton
-
-    return read_automaton(automaton)
-
-
 def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: int,
                 action_spec: str | None = None, patience: int | None = None,
                 recovery: str | None = None, choose: str | None = None) -> dict:
@@ -53,12 +39,8 @@ def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: i
     recovery relation to follow after assumption breaks; ``choose="clearance"``: pick the
     permissive automaton's move with the most clearance (sim/strategies.py)."""
     mission, nav = _loaded(spec, automaton)
-    policy = ObstaclePolicy(mission.belief, obstacle, seed, goals=tuple(c for _, c in mission.goals),
-                            patience=default_patience(steps) if patience is None else patience)
-    from sim.strategies import most_clearance
-
-    run = NavigationExecutor(mission, nav, policy, recovery=_recovery(recovery, automaton) if recovery else None,
-                             choose=most_clearance if choose == "clearance" else None).run(steps)
+    run = play_navigation(mission, nav, obstacle=obstacle, seed=seed, steps=steps, patience=patience,
+                          recovery=recovery, recovery_automaton=automaton, choose=choose)
     result = {"seed": seed, **run.summary(), "violations": 0, "keyframes": 0, "checked": None}
     motion = _motion(action_spec)
     if motion is not None:

@@ -5,6 +5,7 @@ same plan for the same seed."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 
 @dataclass(frozen=True)
@@ -18,30 +19,46 @@ class PlannedMission:
     motion: dict
 
 
-def plan_mission(mission, nav_automaton, game, *, obstacle: str, seed: int, steps: int,
-                 patience: int | None, recovery: str | None = None, recovery_automaton: str | None = None,
-                 choose: str | None = None) -> PlannedMission:
-    """Reads a loaded mission, its navigation automaton and the action game; plays ``steps``
-    navigation steps against the seeded obstacle (assumption (c)'s patience, default
-    :func:`sim.obstacle.default_patience`) and runs the action game, the keyframe policy and psp
-    on every move (:func:`sim.motion.build_motion`, which may raise ``ActionGameError``)."""
-    from sim.motion import build_motion
+def play_navigation(mission, nav_automaton, *, obstacle: str, seed: int, steps: int, patience: int | None,
+                    recovery: str | None = None, recovery_automaton: str | None = None,
+                    choose: str | None = None):
+    """The navigation run (:class:`sim.navigation.NavigationExecutor`) of ``steps`` steps against
+    the seeded obstacle (assumption (c)'s patience, default :func:`sim.obstacle.default_patience`).
+    ``recovery``: the recovery relation beside ``recovery_automaton`` (``synth --recovery``,
+    sim/recovery.py) followed after assumption breaks; ``choose="clearance"``: the permissive
+    automaton's move with the most clearance (sim/strategies.py)."""
     from sim.navigation import NavigationExecutor
     from sim.obstacle import ObstaclePolicy, default_patience
 
     policy = ObstaclePolicy(mission.belief, obstacle, seed, goals=tuple(c for _, c in mission.goals),
                             patience=default_patience(steps) if patience is None else patience)
-    rec = None
-    if recovery:  # the recovery relation beside the automaton (synth --recovery, sim/recovery.py)
-        from sim.episode import _recovery
-
-        rec = _recovery(recovery, recovery_automaton)
     chooser = None
-    if choose == "clearance":  # a permissive strategy: the move with the most clearance
+    if choose == "clearance":
         from sim.strategies import most_clearance
 
         chooser = most_clearance
-    run = NavigationExecutor(mission, nav_automaton, policy, recovery=rec, choose=chooser).run(steps)
+    rec = _recovery(recovery, recovery_automaton) if recovery else None
+    return NavigationExecutor(mission, nav_automaton, policy, recovery=rec, choose=chooser).run(steps)
+
+
+@lru_cache(maxsize=2)
+def _recovery(path: str, automaton: str):
+    from sim.recovery import RecoveryStrategy
+    from synthesis import read_automaton
+
+    return RecoveryStrategy.load(path, read_automaton(automaton).variables)
+
+
+def plan_mission(mission, nav_automaton, game, *, obstacle: str, seed: int, steps: int,
+                 patience: int | None, recovery: str | None = None, recovery_automaton: str | None = None,
+                 choose: str | None = None) -> PlannedMission:
+    """Reads a loaded mission, its navigation automaton and the action game; plays the
+    navigation game (:func:`play_navigation`) and runs the action game, the keyframe policy and
+    psp on every move (:func:`sim.motion.build_motion`, which may raise ``ActionGameError``)."""
+    from sim.motion import build_motion
+
+    run = play_navigation(mission, nav_automaton, obstacle=obstacle, seed=seed, steps=steps, patience=patience,
+                          recovery=recovery, recovery_automaton=recovery_automaton, choose=choose)
     terrain = mission.terrain()
     plan, motion = build_motion(mission, game, run, terrain)
     return PlannedMission(mission, run, terrain, plan, motion)

@@ -30,3 +30,14 @@ def shared() -> Path:
     if SHARED is None:
         pytest.skip("../shared is not present on this machine")
     return SHARED
+
+
+@pytest.fixture(scope="session")
+def cassie_xml():
+    """The Cassie model of the MuJoCo and physics tests (skip with a message when none can be had)."""
+    from sim.menagerie import cassie_model_path
+
+    path = cassie_model_path(download=False)
+    if path is None:
+        pytest.skip("no Cassie model: set MENAGERIE_ROOT (e.g. ../shared/menagerie) or fetch it with mujoco-menagerie")
+    return path

@@ -25,7 +25,8 @@ from sim.plan import Foothold, MotionPlan, StairStep, Terrain
 NAMES = ("stand", "straight", "turns", "stop_restart", "stairs")
 
 
-def _actions(rows):
+def alternating_actions(rows):
+    """DiscreteActions from (heading, length, height, stop) rows, the stance foot alternating from the left."""
     out, foot = [], Foot.LEFT
     for heading, length, height, stop in rows:
         out.append(DiscreteAction(foot, HeadingChange(heading), StepLength(length), StepHeight(height), stop))
@@ -59,7 +60,7 @@ def build(name: str, short: bool = False):
         return terrain, plan, Push(start=stand, duration=0.2, force=(0.0, 60.0, 0.0))
     if name == "straight":
         n = 6 if short else 22  # large steps ~0.5 m: 22 steps ~ 10 m
-        plan = motion_plan(psp_plan(_actions(_walk(n) + _stop()), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+        plan = motion_plan(psp_plan(alternating_actions(_walk(n) + _stop()), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
         span = max(f.position[0] for f in plan.footholds) + 2.0
         cols = max(2, int(math.ceil(span / 2.7)))
         return Terrain.flat(1, cols, 0.0), plan, None
@@ -68,18 +69,18 @@ def build(name: str, short: bool = False):
         if not short:
             rows += [("right", "large", "flat", False)] * 4 + _walk(3)
         rows += _stop()
-        plan = motion_plan(psp_plan(_actions(rows), x=4.0, y=4.0, yaw=0.0, z_foot=0.0))
+        plan = motion_plan(psp_plan(alternating_actions(rows), x=4.0, y=4.0, yaw=0.0, z_foot=0.0))
         return Terrain.flat(4, 4, 0.0), plan, None
     if name == "stop_restart":
         rows = _walk(3) + _stop() + _walk(3 if short else 6) + _stop()
-        plan = motion_plan(psp_plan(_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+        plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
         span = max(f.position[0] for f in plan.footholds) + 2.0
         return Terrain.flat(1, max(2, int(math.ceil(span / 2.7))), 0.0), plan, None
     if name == "stairs":
         down = _walk(2) + [("none", "large", "down1", False)] * 4 + _walk(2)
         up = [("none", "large", "up1", False)] * 4 + _walk(2)
         rows = down + (_stop() if short else up + _stop())
-        plan = motion_plan(psp_plan(_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.4))
+        plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.4))
         feet = sorted(plan.footholds, key=lambda f: (f.touchdown, f.position[0]))
         # treads: the height changes half-way between consecutive footholds of different heights
         xs = sorted({round(f.position[0], 6): f.position[2] for f in feet}.items())

@@ -1,20 +1,11 @@
-"""Fixtures of the MuJoCo tests: the Cassie model (skip with a message when none can be had)
-and the synthetic scenario of sim/plan.py."""
+"""Fixtures of the MuJoCo tests: the synthetic scenario of sim/plan.py, its world and animation
+(the Cassie model, ``cassie_xml``, comes from tests/conftest.py)."""
 
 from __future__ import annotations
 
 import pytest
 
-from sim.menagerie import cassie_model_path
 from sim.plan import synthetic_scenario
-
-
-@pytest.fixture(scope="session")
-def cassie_xml():
-    path = cassie_model_path(download=False)
-    if path is None:
-        pytest.skip("no Cassie model: set MENAGERIE_ROOT (e.g. ../shared/menagerie) or fetch it with mujoco-menagerie")
-    return path
 
 
 @pytest.fixture(scope="session")

@@ -5,26 +5,18 @@ from __future__ import annotations
 
 import pytest
 
-from psp.keyframe import DiscreteAction, Foot, HeadingChange, StepHeight, StepLength
 from psp.trajectory import plan as psp_plan
 from sim.cassie import animate
 from sim.motion_plan import motion_plan
+from sim.physics.scenarios import alternating_actions
 from sim.plan import StairStep, Terrain
 from sim.world import build_world
-
-
-def _actions(rows):
-    out, foot = [], Foot.LEFT
-    for heading, length, height, stop in rows:
-        out.append(DiscreteAction(foot, HeadingChange(heading), StepLength(length), StepHeight(height), stop))
-        foot = foot.other
-    return out
 
 
 def test_psp_steering_walk(cassie_xml):
     rows = ([("none", "large", "flat", False)] * 5 + [("right", "large", "flat", False)] * 4
             + [("none", "large", "flat", False)] * 3 + [("none", "small", "flat", True)])
-    plan = motion_plan(psp_plan(_actions(rows), x=1.35, y=4.05, yaw=0.0, z_foot=0.0))
+    plan = motion_plan(psp_plan(alternating_actions(rows), x=1.35, y=4.05, yaw=0.0, z_foot=0.0))
     world = build_world(Terrain.flat(2, 3, 0.0), cassie_xml)
     rep = animate(world, plan).report
     assert rep["ok"], rep["first_violations"]
@@ -35,7 +27,7 @@ def test_psp_steering_walk(cassie_xml):
 def test_psp_walk_down_stairs(cassie_xml):
     rows = ([("none", "large", "flat", False)] * 4 + [("none", "large", "down1", False)] * 2
             + [("none", "large", "flat", False)] * 3 + [("none", "small", "flat", True)])
-    plan = motion_plan(psp_plan(_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.2))
+    plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.2))
     # treads under the footholds: the height changes half-way between footholds of different
     # heights (the walk is straight east, so x orders the footholds)
     feet = sorted(plan.footholds, key=lambda f: f.position[0])
