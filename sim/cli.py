@@ -63,6 +63,16 @@ def _prepare(args):
     return str(automaton_path(args.spec)), nav, action, action_automaton
 
 
+def _strategy_files(args, nav_path: str) -> dict:
+    """``{"automaton", "recovery"}`` of ``--strategy``: the default is the automaton
+    :func:`_prepare` made up to date; the others are made by :func:`sim.strategies.prepare`."""
+    if args.strategy == "default":
+        return {"automaton": nav_path, "recovery": None}
+    from sim.strategies import prepare
+
+    return prepare(args.spec, args.strategy)
+
+
 def _errors(fn):
     """Report spec, mission and automaton errors in one line (or with carets), never a traceback."""
 
@@ -122,9 +132,7 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     check_options(args)
     nav_path, nav, action, action_automaton = _prepare(args)
     config, spec_hashes = campaign_config(args, nav, action, action_automaton)
-    from sim.strategies import prepare
-
-    files = prepare(args.spec, args.strategy)  # the automaton of --strategy, and its recovery relation
+    files = _strategy_files(args, nav_path)
     episode = episode_function(args, files["automaton"], action, recovery=files["recovery"])
     seeds = list(range(args.seed, args.seed + args.episodes))
     with open_results(args, config) as results:
@@ -197,14 +205,12 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     started = time.perf_counter()
     if args.action_spec in ("none", "") or not Path(args.action_spec).is_file():
         p.error(f"--action-spec {args.action_spec!r}: the simulation needs the action planner's spec")
-    _, nav, action, action_automaton = _prepare(args)
+    nav_path, nav, action, action_automaton = _prepare(args)
     mission = load_mission(args.spec)
     game = ActionGame.load(action, action_automaton)
     from sim.mission_run import plan_mission
 
-    from sim.strategies import prepare
-
-    files = prepare(args.spec, args.strategy)
+    files = _strategy_files(args, nav_path)
     if args.strategy != "default":
         from synthesis import read_automaton
 
