@@ -65,6 +65,8 @@ def _row(kind: str, obstacle: str, eps: list[dict]) -> dict:
         "recovered": sum(e.get("recovered", 0) for e in eps) if any("recovered" in e for e in eps) else None,
         "collisions_recovering": sum(e.get("collisions_recovering", 0) for e in eps)
         if any("recovered" in e for e in eps) else None,
+        "retreat_steps": sum(e.get("retreat_steps", 0) for e in eps) if any("recovered" in e for e in eps) else None,
+        "cannot_recover": sum(1 for e in eps if e.get("cannot_recover")) if any("recovered" in e for e in eps) else None,
     }
 
 
@@ -78,7 +80,8 @@ COMPARISONS = {
                                                               "collisions")),
     "recovery after assumption breaks": (("default", "recovery"), ("sparse", "reckless"),
                                          ("steps_played_mean", "assumption_breaks", "recovered", "collisions",
-                                          "collisions_recovering", "goal_visits_mean")),
+                                          "collisions_recovering", "retreat_steps", "cannot_recover",
+                                          "goal_visits_mean")),
 }
 
 

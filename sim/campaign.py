@@ -55,7 +55,8 @@ def _recovery_totals(episodes: list[dict]) -> dict:
     if not any("recovered" in e for e in episodes):
         return {}
     return {"recovered": sum(e.get("recovered", 0) for e in episodes),
-            "collisions_recovering": sum(e.get("collisions_recovering", 0) for e in episodes)}
+            "collisions_recovering": sum(e.get("collisions_recovering", 0) for e in episodes),
+            "cannot_recover": sum(1 for e in episodes if e.get("cannot_recover"))}
 
 
 def summary_line(summary: dict) -> str:
@@ -63,7 +64,7 @@ def summary_line(summary: dict) -> str:
     return (f"episodes={summary['episodes']} collisions={summary['collisions']} "
             f"violations={summary['violations']} assumption_breaks={summary['assumption_breaks']} "
             + (f"recovered={summary['recovered']} collisions_recovering={summary['collisions_recovering']} "
-               if "recovered" in summary else "")
+               f"cannot_recover={summary.get('cannot_recover', 0)} " if "recovered" in summary else "")
             + f"min_goal_visits={summary['min_goal_visits']} "
             + ("not checked" if summary.get("checked") is None else f"checked={summary['checked']}")
             + f" errors={summary.get('errors', 0)}")

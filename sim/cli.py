@@ -255,7 +255,9 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
            + motion["continuous_collisions"])
     print(f"collisions={nav_summary['collisions'] + motion['continuous_collisions']} "
           f"violations={motion['violations']} assumption_breaks={nav_summary['assumption_breaks']} "
-          + (f"recovered={nav_summary['recovered']} " if "recovered" in nav_summary else "") +
+          + (f"recovered={nav_summary['recovered']} collisions_recovering="
+             f"{nav_summary['collisions_recovering'] + run.recovering_collisions(motion['continuous_collision_steps'])} "
+             if "recovered" in nav_summary else "") +
           f"goal_visits={nav_summary['goal_visits']} keyframes={motion['keyframes']} checked={motion['checked']} "
           f"max_tracking_error={motion['max_tracking_error']:.3f} mujoco_ok={rendered['ok']}")
     if motion["checked"] != motion["keyframes"]:

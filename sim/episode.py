@@ -49,6 +49,8 @@ def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: i
         result["keyframes"] = checked["keyframes"]
         result["checked"] = checked["checked"]
         result["collisions"] += checked["continuous_collisions"]
+        if run.recovery:
+            result["collisions_recovering"] += run.recovering_collisions(checked.get("continuous_collision_steps", ()))
         result["violation_details"] = checked["details"][:5]
         for key in ("min_obstacle_distance", "max_tracking_error", "duration"):
             if key in checked:

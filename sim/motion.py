@@ -341,6 +341,25 @@ def terrain_of(grid, cell, nxt, values: tuple[str, ...]) -> str:
     return "stairs" if cell in stairs and "stairs" in values else "flat"
 
 
+def obstacle_track(model, cells, step_times, centres) -> tuple[np.ndarray, np.ndarray]:
+    """The obstacle's track (times [s], centres (x, y) [m]) for the continuous check: from the
+    obstacle's cell ``cells[k]`` at ``step_times[k]`` (centre ``centres[k]``) a straight line to
+    the next cell's centre when that is one move of M(o) (assumption (b)); a *jump* (a move
+    that breaks (b), e.g. the sparse obstacle's) stays on its cell through the step and is on
+    the new cell at the step's end, when the robot sees it. The navigation layer gives a jump
+    no path, and a straight line across the map would run through walls at several cells per
+    step (tests/sim_executor/test_recovery_motion.py)."""
+    times, xy = [float(t) for t in step_times], [tuple(map(float, c)) for c in centres]
+    out_t, out_xy = [times[0]], [xy[0]]
+    for k in range(1, len(times)):
+        if k < len(cells) and cells[k] not in model.moves(cells[k - 1]):
+            out_t.append(times[k] - min(1e-3, (times[k] - times[k - 1]) / 2))
+            out_xy.append(xy[k - 1])
+        out_t.append(times[k])
+        out_xy.append(xy[k])
+    return np.asarray(out_t), np.asarray(out_xy, dtype=float)
+
+
 def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]:
     """The MotionPlan of a navigation run (robot, obstacle, coarse snapshots) and its metrics:
     keyframes, ``checked`` (keyframe transitions re-checked by :mod:`sim.recheck`), violations
@@ -425,12 +444,13 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     keep = np.concatenate([[True], np.diff(t) > 1e-9])
     com, vel, heading = np.concatenate(coms)[keep], np.concatenate(vels)[keep], np.concatenate(heads)[keep]
     t = t[keep]
-    o_t = np.asarray(step_times)
-    o_xy = np.asarray(obstacle_xy, dtype=float)
+    o_t, o_xy = obstacle_track(model, [s.obstacle for s in run.steps], step_times, obstacle_xy)
     ox = np.interp(t, o_t, o_xy[:, 0])
     oy = np.interp(t, o_t, o_xy[:, 1])
     gaps = np.hypot(com[:, 0] - ox, com[:, 1] - oy)
     close = gaps < SAFETY_RADIUS
+    entered = close & ~np.concatenate([[False], close[:-1]])  # the first sample of each approach
+    o_t_steps = np.asarray(step_times)
     yaws = np.interp(np.asarray(ftimes), t, heading)
     plan = MotionPlan(times=t, com_pos=com, com_vel=vel, heading=heading,
                       footholds=footholds_from(np.asarray(feet), sides, np.asarray(ftimes), yaws),
@@ -438,7 +458,8 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
                       info={"spec": mission.path, "navigation_steps": len(run.steps)})
     metrics = {"keyframes": keyframes, "checked": checked, "violations": len(violations),
                "violation_details": violations[:10],
-               "continuous_collisions": int(np.count_nonzero(close[1:] & ~close[:-1]) + int(close[0])),
+               "continuous_collisions": int(np.count_nonzero(entered)),
+               "continuous_collision_steps": [int(k) for k in np.searchsorted(o_t_steps, t[entered], side="right") - 1],
                "min_obstacle_distance": float(gaps.min()), "max_tracking_error": tracking,
                "duration": float(t[-1] - t[0])}
     return plan, metrics

@@ -10,10 +10,12 @@ Each navigation step (the robot enters a coarse cell, or waits one step):
    the environment broke an assumption: the run stops and names the clause
    (:mod:`sim.monitor`).  With a recovery strategy (:mod:`sim.recovery`, ``gaitkeeper synth
    --recovery``) the run goes on instead, on SLUGS's recovery relation from the belief the
-   robot observes, and counts the break as ``recovered``; it stops only where that relation has
-   no move either.  Collisions on steps where the environment kept its assumptions after a
-   recovery are ``collisions_recovering`` (the recovery's own; a collision on a break step is
-   the obstacle's illegal move landing on the robot).
+   robot observes; where that relation has no move either, :class:`sim.recovery.Retreat` gets
+   back onto the automaton or retreats one safe step, and the run stops only when the robot is
+   cornered (``cannot_recover`` says why).  A break is ``recovered`` once the play is back in
+   the winning region with no collision since.  Collisions on steps where the environment kept
+   its assumptions after a break are ``collisions_recovering`` (the recovery's own; a
+   collision on a break step is the obstacle's illegal move landing on the robot).
 
 Collisions are checked on the true obstacle cell: the same cell after the step, or a swap.
 """
@@ -58,6 +60,10 @@ class NavRun:
     recovered: int = 0      # assumption breaks the recovery strategy answered
     collisions_recovering: list[str] = field(default_factory=list)
     stopped: str | None = None  # why a recovering run stopped without an assumption break
+    cannot: str | None = None   # why the run could not recover (cornered: sim.recovery.Retreat)
+    retreat_steps: int = 0      # steps on the retreat, outside the winning region
+    unresolved: int = 0         # breaks not back in the winning region when the run ended
+    recovering_steps: list[int] = field(default_factory=list)  # steps after a break, within the assumptions
     round_trip_step: int | None = None  # steps until every goal was entered after the start
 
     def closest_approach(self) -> float | None:
@@ -79,6 +85,14 @@ class NavRun:
         """Steps on which the obstacle was on a cell next to the robot's (distance 1)."""
         return sum(1 for x in self._distances() if x <= 1.0)
 
+    def recovering_collisions(self, steps) -> int:
+        """How many of the continuous check's collisions, given by their step indices
+        (``continuous_collision_steps`` of :func:`sim.motion.build_motion`), are on steps
+        after a break on which the environment kept its assumptions (``collisions_recovering``
+        that the cell-level check does not see)."""
+        recovering = set(self.recovering_steps)
+        return sum(1 for k in steps if k in recovering)
+
     def summary(self) -> dict:
         out = {"steps": len(self.steps), "collisions": len(self.collisions),
                "assumption_breaks": len(self.assumption_breaks), "goal_visits": dict(self.goal_visits),
@@ -86,25 +100,36 @@ class NavRun:
                "steps_to_goals": self.round_trip_step, "closest_approach_cells": self.closest_approach(),
                "mean_distance_cells": self.mean_distance(), "adjacent_steps": self.adjacent_steps()}
         if self.recovery:
-            out |= {"recovered": self.recovered, "collisions_recovering": len(self.collisions_recovering)}
+            out |= {"recovered": self.recovered, "collisions_recovering": len(self.collisions_recovering),
+                    "retreat_steps": self.retreat_steps, "breaks_unresolved": self.unresolved}
             if self.stopped:
                 out["stopped"] = self.stopped
+            if self.cannot:
+                out["cannot_recover"] = self.cannot
         return out
 
 
 class NavigationExecutor:
     """Runs ``automaton`` (the navigation strategy of ``mission``) against an obstacle policy."""
 
-    def __init__(self, mission: Mission, automaton: Automaton, policy: ObstaclePolicy, recovery=None, choose=None):
+    def __init__(self, mission: Mission, automaton: Automaton, policy: ObstaclePolicy, recovery=None, choose=None,
+                 retreat: bool = True):
         """``recovery``: a :class:`sim.recovery.RecoveryStrategy` of the same spec, followed
         after an assumption break (None: the run stops at the first break). ``choose``: for a
         permissive automaton (several successors for one input), ``choose(executor,
-        candidates, robot_next, tracker)`` picks one (sim/strategies.py); None: the first."""
+        candidates, robot_next, tracker)`` picks one (sim/strategies.py); None: the first.
+        ``retreat``: where the relation has no move either, resynchronise or retreat
+        (:class:`sim.recovery.Retreat`); False: stop there (SLUGS's relation alone)."""
         self.choose = choose
         self.mission = mission
         self.automaton = automaton
         self.policy = policy
         self.recovery = recovery
+        self.retreat = None
+        if recovery is not None and retreat:
+            from sim.recovery import Retreat
+
+            self.retreat = Retreat(mission, automaton)
         self.monitor = AssumptionMonitor(mission.structured)
         self._var = {v.name: v for v in automaton.variables}
         for name in (mission.robot_var, mission.heading_var, mission.belief_var, mission.action_var):
@@ -143,7 +168,9 @@ class NavigationExecutor:
             run.goal_visits[label] += robot == cell
         rec = self.recovery
         run.recovery = rec is not None
+        self._resynced = False
         cur, goal, recovering = a.values[state], 0, False  # raw values; the goal pursued (recovery only)
+        pending, collided = 0, False  # breaks not yet back in the winning region; a collision since
         entered: set[str] = set()  # goals entered since the start
         for k in range(n_steps):
             before = robot
@@ -171,6 +198,8 @@ class NavigationExecutor:
                 tracker.observe(robot_next, obstacle_next)
             if collision and recovering and broke is None:
                 run.collisions_recovering.append(collision)
+            if recovering and broke is None:
+                run.recovering_steps.append(k)
             nxt = self._inputs(robot_next, heading_next, tracker)
             succ = self._successor(state, nxt, robot_next, tracker) if state is not None and broke is None else None
             if succ is None and state is not None and broke is None:
@@ -185,21 +214,37 @@ class NavigationExecutor:
                 nxt_values = a.values[succ]
                 if rec is not None:
                     goal = self._next_goal(cur, goal, nxt_values)
-            else:  # on SLUGS's recovery relation (sim/recovery.py)
+            else:  # on SLUGS's recovery relation, else the retreat (sim/recovery.py)
                 if broke:
                     run.assumption_breaks.append(broke)
+                    pending += 1
+                collided = collided or (pending > 0 and collision is not None)
                 nxt_values, goal = self._recovery_move(cur, goal, nxt)
+                back = nxt_values is not None  # the relation answers: in the winning region
+                why = (f"the recovery strategy has no move for it: no winning position of the spec has the "
+                       f"inputs {nxt} (from {self.automaton.valuation_text(cur)})")
+                if nxt_values is None and self.retreat is not None:
+                    found = self.retreat.step(cur, self._input_raw(nxt), robot_next, tracker)
+                    if isinstance(found, str):
+                        why += f"; {found}"
+                        run.cannot = f"step {k}: {found}"
+                    else:
+                        succ, nxt_values = found
+                        back = succ is not None
+                        run.retreat_steps += succ is None
+                        if back:  # on the automaton again; its goal counter is read off its next move
+                            goal, self._resynced = None, True
                 if nxt_values is None:
-                    why = (f"the recovery strategy has no move for it: no winning position of the spec has the "
-                           f"inputs {nxt} (from {self.automaton.valuation_text(cur)})")
                     if broke:
                         run.assumption_breaks[-1] += f"; {why}"
                     else:  # no break: a relation that is not a winning strategy (tests make one)
                         run.stopped = f"step {k}: {why}"
                     break
-                if broke:
-                    run.recovered += 1
-                    recovering = True
+                if back and pending:
+                    run.recovered += 0 if collided else pending
+                    pending, collided = 0, False
+                run.unresolved = pending
+                recovering = recovering or broke is not None
             if self._var[m.heading_var].owner == "output":
                 heading_next = str(self._decoded(nxt_values)[m.heading_var])
             state, cur, robot, heading, obstacle = succ, nxt_values, robot_next, heading_next, obstacle_next
@@ -228,21 +273,35 @@ class NavigationExecutor:
             out[v.name] = x if v.kind == "bool" or int(x) not in v.value_names else v.value_names[int(x)]
         return out
 
-    def _next_goal(self, cur, goal: int, nxt_values) -> int:
+    def _next_goal(self, cur, goal: int | None, nxt_values) -> int:
         """The goal pursued after the automaton's move cur -> nxt_values, read off the recovery
         relation (which holds the explicit strategy's moves, sim/recovery.py)."""
         rec = self.recovery
-        for j in ((goal + 1) % rec.goals, goal):
-            if rec.allows(cur, goal, nxt_values, j):
-                return j
+        # None: unknown, after a resynchronisation onto the automaton (Retreat), whose states
+        # need not carry the relation's goal counter: read off each move, never a mismatch
+        goals = (goal,) if goal is not None else range(rec.goals)
+        for tries in ((goals, range(rec.goals)) if self._resynced else (goals,)):
+            for g in tries:
+                for j in ((g + 1) % rec.goals, g):
+                    if rec.allows(cur, g, nxt_values, j):
+                        return j
+        if self._resynced:
+            return None
         from sim.recovery import RecoveryFileError
 
         raise RecoveryFileError(f"{rec.dump.path}: the recovery strategy does not hold the automaton's move "
                                 f"{self.automaton.valuation_text(cur)} -> {self.automaton.valuation_text(nxt_values)} "
                                 "(made from another spec? run gaitkeeper synth --recovery again)")
 
+    def _input_raw(self, nxt: dict[str, str]) -> tuple:
+        return tuple(v.coerce(nxt[v.name]) for v in self.automaton.variables if v.owner == "input")
+
     def _recovery_move(self, cur, goal: int, nxt: dict[str, str]):
         """(next raw values, next goal) of the recovery relation, or (None, goal)."""
-        ins = tuple(v.coerce(nxt[v.name]) for v in self.automaton.variables if v.owner == "input")
-        move = self.recovery.move(cur, goal, ins)
+        ins = self._input_raw(nxt)
+        move = None
+        for g in (range(self.recovery.goals) if goal is None else (goal,)):  # None: unknown (resynchronised)
+            move = self.recovery.move(cur, g, ins)
+            if move is not None:
+                break
         return (None, goal) if move is None else move

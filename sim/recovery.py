@@ -18,12 +18,16 @@ moves the assumptions allow it therefore makes the explicit automaton's choices
 (tests/sim_executor/test_recovery.py checks that on whole runs).
 
 The executor (:mod:`sim.navigation`) follows the explicit automaton until the first break, then
-this relation: each break it answers is one ``recovered``.
+this relation. Where the relation has no move (the play left the winning region), the
+:class:`Retreat` gets back onto the automaton, or makes a one-step-safe move, or says why no
+move is safe (cornered). A break is ``recovered`` once the play is back in the winning region
+(the relation answers, or the automaton again) with no collision since the break.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 import itertools
 import re
 from dataclasses import dataclass
@@ -188,3 +192,111 @@ class RecoveryStrategy:
                         return None  # SLUGS's smallest choice is no value of the spec
                     return tuple(next_inputs) + outs, j
         return None
+
+
+class Retreat:
+    """What the executor does after a break where SLUGS's relation has no move (the play left
+    the winning region Z, e.g. the obstacle's belief is now next to or on the robot).
+
+    Each step, in this order (:meth:`step`):
+
+    1. *back in Z*: a state of the explicit automaton (all its states are winning) whose
+       inputs are the observed ones and whose move from the current state the system's own
+       safety guarantees (``[SYS_TRANS]``, evaluated by :class:`sim.monitor.AssumptionMonitor`)
+       allow; the first in canonical order. The executor goes on on the automaton from there.
+    2. *retreat*: a move ``[SYS_TRANS]`` allows that is *one-step safe*: the robot's next cell
+       ``d`` (stay, or the cell its action leads to) is no cell the obstacle can be on after
+       any move assumptions (a)-(b) allow from any cell the belief leaves possible (``M(p)``,
+       without the robot's cell when it stays), and no swap. Among those the one with the most
+       clearance (obstacle steps from ``d`` to the nearest possible cell), ties to the first
+       output in domain order. This is a greedy choice, not an attractor to Z: it keeps the
+       robot safe against every legal obstacle move and waits for the belief to return to Z.
+    3. *cornered*: no such move (the obstacle is on the robot's cell, so staying is a
+       collision and every neighbour is one legal step away for it; or every neighbour and
+       the robot's cell are in reach). :meth:`step` returns the reason and the run stops.
+    """
+
+    #: The most output valuations a retreat enumerates (the navigation game has 5 x 4).
+    MAX_OUTPUTS = 4096
+
+    def __init__(self, mission, automaton):
+        from sim.monitor import AssumptionMonitor
+
+        self.mission, self.automaton = mission, automaton
+        self.sys_monitor = AssumptionMonitor(mission.structured, "SYS_TRANS")
+        self._by_inputs: dict[tuple, list[int]] = {}
+        for s in range(len(automaton)):
+            self._by_inputs.setdefault(automaton.input_values(s), []).append(s)
+        self._outs = [v for v in automaton.variables if v.owner == "output"]
+
+    def _named(self, raw) -> dict[str, int]:
+        return {v.name: int(x) for v, x in zip(self.automaton.variables, raw)}
+
+    def _allowed(self, cur, nxt) -> bool:
+        return not self.sys_monitor.broken(self._named(cur), self._named(nxt))
+
+    def resync(self, cur, inputs: tuple) -> int | None:
+        """The automaton state of case 1, or None."""
+        for s in self._by_inputs.get(tuple(inputs), ()):
+            if self._allowed(cur, self.automaton.values[s]):
+                return s
+        return None
+
+    def one_step_safe(self, robot, dest, possible) -> bool:
+        """Whether the robot's move ``robot -> dest`` meets no legal obstacle move from any
+        cell of ``possible`` (same cell after the step, or a swap)."""
+        model = self.mission.belief
+        for p in possible:
+            for o in model.moves(p):
+                if dest == robot and o == robot:
+                    continue  # assumption (a): never into a robot that stands still
+                if o == dest or (o == robot and p == dest):
+                    return False
+        return dest != robot or robot not in possible
+
+    def step(self, cur, inputs: tuple, robot, tracker) -> tuple[int | None, tuple] | str:
+        """``(automaton state, raw values)`` of case 1 (state set) or 2 (state None) for the
+        observed ``inputs`` (raw input values) with the robot on ``robot``; or the reason of
+        case 3."""
+        m, a = self.mission, self.automaton
+        state = self.resync(cur, inputs)
+        if state is not None:
+            return state, a.values[state]
+        sizes = [v.size for v in self._outs]
+        if math.prod(sizes) > self.MAX_OUTPUTS:
+            return f"no retreat searched: {math.prod(sizes)} output valuations (more than {self.MAX_OUTPUTS})"
+        possible = tracker.possible_cells(robot)
+        dist_cache: dict = {}
+        best, best_key = None, None
+        names = [v.name for v in a.variables]
+        action_at = names.index(m.action_var)
+        unsafe: set[str] = set()
+        for combo in itertools.product(*(range(n) for n in sizes)):
+            outs = tuple(bool(i) if v.kind == "bool" else v.lo + i for v, i in zip(self._outs, combo))
+            nxt = tuple(inputs) + outs
+            action = a.variables[action_at].show(nxt[action_at])
+            try:
+                dest = m.next_cell(robot, action)
+            except Exception:  # noqa: BLE001 - an action that is no move of the robot here
+                continue
+            if dest not in m.belief.cells_r or not self._allowed(cur, nxt):
+                continue
+            if not self.one_step_safe(robot, dest, possible):
+                unsafe.add(action)
+                continue
+            if dest not in dist_cache:
+                steps = m.belief.steps_to(dest)
+                dist_cache[dest] = min((steps.get(p, 99) for p in possible), default=99)
+            key = -dist_cache[dest]
+            if best_key is None or key < best_key:
+                best, best_key = nxt, key
+        if best is not None:
+            return None, best
+        where = m.grid.value_name(robot)
+        seen = ", ".join(sorted(m.grid.value_name(c) for c in possible)[:6])
+        if robot in possible:
+            return (f"cornered: the obstacle may be on the robot's cell {where}, so staying is a collision and "
+                    f"it can step onto every cell the robot can move to (legal moves from {seen})")
+        return (f"cornered: every move of the robot from {where} meets a legal move of the obstacle "
+                f"(possible cells {seen}; unsafe: {', '.join(sorted(unsafe)) or 'none the guarantees allow'})")
+

@@ -175,3 +175,97 @@ def test_the_sparse_obstacle_breaks_assumption_b_now_and_then_and_recovery_walks
         breaks += s["assumption_breaks"]
         recovered += s["recovered"]
     assert breaks > 0 and recovered == breaks
+
+
+# -- outside the winning region: resynchronise, retreat, or say why not (sim.recovery.Retreat) --
+
+
+class _NoRelation(RecoveryStrategy):
+    """A relation with no move anywhere: after a break only the Retreat can go on."""
+
+    def __init__(self, inner):
+        self.__dict__.update(inner.__dict__)
+
+    def move(self, current, goal, next_inputs):
+        return None
+
+
+class _SlowResync:
+    """sim.recovery.Retreat that finds no automaton state for the first ``hold`` steps after
+    each break, so the robot retreats on those steps first."""
+
+    def __init__(self, inner, hold=2):
+        self.inner, self.hold, self.left = inner, hold, 0
+
+    def step(self, cur, inputs, robot, tracker):
+        if self.left == 0:
+            self.left = self.hold + 1
+        self.left -= 1
+        if self.left > 0:
+            saved, self.inner.resync = self.inner.resync, lambda cur, inputs: None
+            try:
+                return self.inner.step(cur, inputs, robot, tracker)
+            finally:
+                self.inner.resync = saved
+        self.left = 0
+        return self.inner.step(cur, inputs, robot, tracker)
+
+
+def test_without_the_relation_the_retreat_gets_back_into_the_winning_region(game):
+    mission, a, rec = game
+    none = _NoRelation(rec)
+    totals = {"recovered": 0, "retreat_steps": 0}
+    for seed in range(4):
+        stuck = NavigationExecutor(mission, a, _Teleporting(mission.belief, "random", seed, clearance=2),
+                                   recovery=none, retreat=False).run(90)
+        assert stuck.summary()["recovered"] == 0 and len(stuck.steps) < 90  # the relation alone: stops
+        for slow in (False, True):
+            ex = NavigationExecutor(mission, a, _Teleporting(mission.belief, "random", seed, clearance=2), recovery=none)
+            if slow:
+                ex.retreat = _SlowResync(ex.retreat)
+            run = ex.run(90)
+            s = run.summary()
+            assert len(run.steps) == 90 and s["assumption_breaks"] >= 1, s
+            assert s["recovered"] + s["breaks_unresolved"] == s["assumption_breaks"], s
+            assert s["breaks_unresolved"] <= 1 and s["collisions"] == 0 == s["collisions_recovering"], s
+            assert (s["retreat_steps"] > 0) == slow and "cannot_recover" not in s
+            totals["recovered"] += s["recovered"]
+            totals["retreat_steps"] += s["retreat_steps"]
+    assert totals["recovered"] >= 8 and totals["retreat_steps"] > 0
+
+
+def test_a_retreat_move_is_one_step_safe_by_hand(game):
+    from sim.recovery import Retreat
+
+    mission, a, _ = game
+    r = Retreat(mission, a)
+    robot = (1, 1)
+    beside = {(1, 2)}  # the obstacle seen on the east neighbour
+    assert r.one_step_safe(robot, robot, beside)  # assumption (a): it never enters a standing robot
+    assert not r.one_step_safe(robot, (1, 2), beside)  # its cell
+    assert not r.one_step_safe(robot, (0, 1), {(0, 2)})  # (0, 2) -> (0, 1) is a legal move
+    assert r.one_step_safe(robot, (1, 0), beside)  # two steps from it
+    assert not any(r.one_step_safe(robot, d, {robot}) for d in [robot, *mission.belief.robot_moves(robot)])
+
+
+def test_against_the_reckless_obstacle_nothing_is_recovered_and_the_run_says_why(game):
+    # the reckless obstacle (sim/obstacle.py) jumps onto the robot's next cell, then follows it
+    # onto every next cell (one legal step each time the robot moves). On tiny_nav SLUGS's
+    # relation still answers with the obstacle on the robot's cell: the robot walks on, every
+    # break is a collision (none is recovered), and the obstacle's legal steps into the moving
+    # robot are collisions while recovering.
+    mission, a, rec = game
+    run = NavigationExecutor(mission, a, ObstaclePolicy(mission.belief, "reckless", 0), recovery=rec).run(40)
+    s = run.summary()
+    assert s["assumption_breaks"] > 0 and s["recovered"] == 0 and s["collisions_recovering"] > 0, s
+    # where nothing answers (no relation, no automaton state): the obstacle on the robot's cell
+    # leaves no safe move, and the run stops and says so
+    ex = NavigationExecutor(mission, a, ObstaclePolicy(mission.belief, "reckless", 0), recovery=_NoRelation(rec))
+    ex.retreat = _SlowResync(ex.retreat, hold=10 ** 6)
+    s = ex.run(40).summary()
+    assert s["recovered"] == 0 and s["steps"] < 40
+    assert "cornered: the obstacle may be on the robot's cell" in s["cannot_recover"], s
+    assert "cornered" in s["assumption_details"][-1]
+    bare = NavigationExecutor(mission, a, ObstaclePolicy(mission.belief, "reckless", 0), recovery=_NoRelation(rec),
+                              retreat=False).run(40).summary()
+    assert "cannot_recover" not in bare and bare["steps"] == s["steps"]
