@@ -85,10 +85,83 @@ COMPARISONS = {
 }
 
 
+#: The option sets of the speed table: SLUGS's command-line flags.
+SPEED_OPTIONS = {
+    "recovery": ["--explicitStrategy", "--simpleRecovery"],
+    "bias": ["--biasForAction", "--explicitStrategy"],
+    "permissive": ["--extractExplicitPermissiveStrategy"],
+}
+
+
+def _cpu(argv: list[str], timeout: float) -> float | None:
+    """CPU seconds (user + system, from wait4) of the child ``argv``; None when it ran over
+    ``timeout`` seconds of wall time (it is killed)."""
+    import subprocess
+    import time
+
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + timeout
+    while True:
+        pid, _status, used = os.wait4(proc.pid, os.WNOHANG)
+        if pid:
+            proc.returncode = 0  # reaped here; keeps Popen from waiting again
+            return used.ru_utime + used.ru_stime
+        if time.monotonic() > deadline:
+            proc.kill()
+            os.wait4(proc.pid, 0)
+            proc.returncode = -9
+            return None
+        time.sleep(0.005)
+
+
+def speed(real: str | None, timeout: float = 60.0) -> list[dict]:
+    """Issue 19's speed target on the light corpus (tests/slugs/test_slugs_identity.py's
+    files): per option set, CPU of our run with the option against our default run and
+    against SLUGS with the option (when ``real`` names one), measured in this run. Prints the
+    table (geometric mean and largest ratio per option) and returns the rows."""
+    import math
+    import tempfile
+
+    from bench.common import format_table
+    from tests.slugs.test_slugs_identity import OURS, light_corpus
+
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        files = light_corpus(Path(tmp))
+        for f in files:
+            base = _cpu([str(OURS), str(f)], timeout)
+            for name, flags in SPEED_OPTIONS.items():
+                ours = _cpu([str(OURS), *flags, str(f)], timeout)
+                theirs = _cpu([real, *flags, str(f)], timeout) if real else None
+                rows.append({"file": f.name, "option": name, "default": base, "ours": ours, "slugs": theirs})
+    table = []
+    for name in SPEED_OPTIONS:
+        mine = [r for r in rows if r["option"] == name and r["ours"] is not None and r["default"] is not None]
+        vs_default = [r["ours"] / max(r["default"], 0.01) for r in mine]
+        vs_slugs = [r["ours"] / max(r["slugs"], 0.01) for r in mine if r["slugs"] is not None]
+        slugs_timeouts = sum(1 for r in rows if r["option"] == name and real and r["slugs"] is None)
+
+        def gm(xs):
+            return round(math.exp(sum(math.log(max(x, 1e-6)) for x in xs) / len(xs)), 2) if xs else None
+
+        table.append([name, len(mine), gm(vs_default), round(max(vs_default), 1) if vs_default else None,
+                      sum(1 for x in vs_default if x <= 2.0), gm(vs_slugs),
+                      round(max(vs_slugs), 2) if vs_slugs else None, slugs_timeouts])
+    print(f"\nbench_slugs_strategies: speed of the options on {len(files)} light corpus files "
+          f"(CPU s, ratios ours-with-option / ours-default and / SLUGS-with-option; ratios below 0.01 s floored)")
+    print(format_table(["option", "files", "vs default gmean", "vs default max", "files within 2x",
+                        "vs SLUGS gmean", "vs SLUGS max", f"SLUGS over {timeout:.0f} s"], table))
+    return rows
+
+
 def main(args=None) -> int:
     os.chdir(REPO)
     from bench.common import format_table
     from sim.strategies import prepare
+
+    if os.environ.get("GK_BENCH_COMPARE") == "speed":
+        speed(os.environ.get("SLUGS") or None)
+        return 0
 
     quick = bool(getattr(args, "quick", False)) or os.environ.get("GK_BENCH_QUICK") == "1"
     episodes = 8 if quick else 40

@@ -2,8 +2,9 @@
 #include "explicit_variants.hpp"
 
 #include <deque>
-#include <map>
-#include <string>
+#include <functional>
+#include <unordered_map>
+#include <vector>
 
 #include "explicit_util.hpp"
 #include "symbolic.hpp"
@@ -21,18 +22,17 @@ size_t advance_rank(size_t j, const std::vector<bool>& fulfilled) {
     return r;
 }
 
-/// Breadth-first numbering of (state, rank) nodes.
+/// Breadth-first numbering of (state, rank) nodes: a node's number is the order in which it
+/// was first met (so the lookup structure does not change the output). Looked up in a hash
+/// table on (bits, rank); the ordered map of strings it replaces cost a string build and
+/// O(log n) string compares per successor.
 class NodeTable {
 public:
     long intern(const std::vector<bool>& bits, size_t rank) {
-        std::string key(bits.size() + 1, '0');
-        for (size_t t = 0; t < bits.size(); ++t) key[t] = bits[t] ? '1' : '0';
-        key.back() = ' ';
-        key += std::to_string(rank);
-        auto it = index_.find(key);
+        auto it = index_.find(Key{bits, rank});
         if (it != index_.end()) return it->second;
         const long id = static_cast<long>(nodes_.size());
-        index_.emplace(std::move(key), id);
+        index_.emplace(Key{bits, rank}, id);
         nodes_.push_back({bits, rank});
         todo_.push_back(id);
         return id;
@@ -47,7 +47,17 @@ public:
     long size() const { return static_cast<long>(nodes_.size()); }
 
 private:
-    std::map<std::string, long> index_;
+    struct Key {
+        std::vector<bool> bits;
+        size_t rank;
+        bool operator==(const Key& o) const { return rank == o.rank && bits == o.bits; }
+    };
+    struct KeyHash {
+        size_t operator()(const Key& k) const {
+            return std::hash<std::vector<bool>>()(k.bits) * 1000003u ^ std::hash<size_t>()(k.rank);
+        }
+    };
+    std::unordered_map<Key, long, KeyHash> index_;
     std::vector<std::pair<std::vector<bool>, size_t>> nodes_;
     std::deque<long> todo_;
 };
