@@ -43,28 +43,6 @@ bool g_verbose = false;
 
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-/// The BDD of every formula line, section by section (the node pool translated once more;
-/// Game keeps only the conjunctions).
-std::vector<std::vector<bdd>> line_bdds(const Spec& s) {
-    std::vector<bdd> node(s.nodes.size());
-    for (size_t k = 0; k < s.nodes.size(); ++k) {
-        const FormulaNode& n = s.nodes[k];
-        switch (n.op) {
-            case FormulaNode::FALSE_: node[k] = bddfalse; break;
-            case FormulaNode::TRUE_: node[k] = bddtrue; break;
-            case FormulaNode::VAR: node[k] = bdd_ithvar(n.primed ? next_var(n.a) : cur_var(n.a)); break;
-            case FormulaNode::NOT: node[k] = !node[n.a]; break;
-            case FormulaNode::AND: node[k] = node[n.a] & node[n.b]; break;
-            case FormulaNode::OR: node[k] = node[n.a] | node[n.b]; break;
-            case FormulaNode::XOR: node[k] = node[n.a] ^ node[n.b]; break;
-        }
-    }
-    std::vector<std::vector<bdd>> out(NUM_FORMULA_SECTIONS);
-    for (int sec = 0; sec < NUM_FORMULA_SECTIONS; ++sec)
-        for (int r : s.formulas[sec]) out[sec].push_back(node[r]);
-    return out;
-}
-
 /// The group of each formula line (-1: always in force), read from a GROUPS file.
 struct Grouping {
     std::vector<std::vector<int>> of;  ///< of[section][line]
@@ -150,13 +128,6 @@ std::string show(const Set& s) {
     return out;
 }
 
-/// The system's side of a sub-specification: the guarantees of a set of groups plus the
-/// ungrouped lines; the assumptions are the Game's (all of them).
-struct SysPart {
-    bdd init = bddtrue, trans = bddtrue;
-    std::vector<bdd> goals;  ///< never empty (TRUE when no goal is in force)
-};
-
 /// Result of one realizability check of a sub-specification.
 struct Check {
     Set groups;
@@ -193,8 +164,9 @@ private:
     const Grouping& gr_;
     std::vector<Check> cache_;
 
-    SysPart sys_part(const Set& s) const {
-        SysPart p;
+    /// The guarantees of the groups `s` plus the ungrouped SYS lines.
+    Guarantees guarantees(const Set& s) const {
+        Guarantees p{bddtrue, bddtrue, {}};
         for (size_t k = 0; k < lines_[SYS_INIT].size(); ++k) {
             int grp = gr_.of[SYS_INIT][k];
             if (grp < 0 || s[grp]) p.init &= lines_[SYS_INIT][k];
@@ -211,11 +183,6 @@ private:
         return p;
     }
 
-    bool init_ok(const bdd& sys_init, const bdd& w) const {
-        bdd some_output = bdd_appex(sys_init, w, bddop_and, g_.cube_cur_out);
-        return bdd_appall(g_.env_init, some_output, bddop_imp, g_.cube_cur_in) == bddtrue;
-    }
-
     const Check& check(const Set& s) {
         bdd z = bddtrue, floor = bddfalse;
         for (const Check& c : cache_) {
@@ -226,9 +193,23 @@ private:
             if (below) z &= c.z;
             if (above && c.complete) floor |= c.z;
         }
-        const SysPart p = sys_part(s);
         ++solved;
-        return solve(s, p, z, floor);
+        // The synthesizer's own fixpoint (gr1.cpp), on the sub-specification, with nu Z
+        // started from `z` (>= W) and every mu Y from `floor` (<= W). The order was tuned
+        // by the whole-spec verdict: no forced sifting per check.
+        SolveOptions opts;
+        opts.recycling = true;
+        opts.sift_first_layer = false;
+        FixpointBounds bounds;
+        bounds.z_start = z;
+        bounds.y_floor = floor;
+        const Gr1Result r = solve_gr1(g_, guarantees(s), opts, bounds);
+        cpre += r.cpre_calls;
+        cache_.push_back(Check{s, r.realizable, r.complete, r.winning});
+        if (g_verbose)
+            std::fprintf(stderr, "[explain] %.2f s cpu: {%s}: %s\n", cpu_seconds(), show(s).c_str(),
+                         r.realizable ? "realizable" : "unrealizable");
+        return cache_.back();
     }
 
     /// A verdict from a contained set; `z` must be an upper bound of W(s).
@@ -237,89 +218,22 @@ private:
         cache_.push_back(Check{s, realizable, false, z});
         return cache_.back();
     }
-
-    /// The realizability fixpoint of docs/slugs.md ("Algorithm") for the sub-spec `p`, with
-    /// nu Z started from `z` (>= W) and every mu Y from `floor` (<= W); stops early when the
-    /// initial condition fails (Z only shrinks).
-    const Check& solve(const Set& s, const SysPart& p, bdd z, const bdd& floor) {
-        const size_t ni = g_.env_goals.size();
-        std::vector<bdd> stay_trans(ni);
-        for (size_t i = 0; i < ni; ++i) stay_trans[i] = p.trans & !g_.env_goals[i];
-        auto done = [&](bool realizable, bool complete, const bdd& zz) -> const Check& {
-            cache_.push_back(Check{s, realizable, complete, zz});
-            if (g_verbose)
-                std::fprintf(stderr, "[explain] %.2f s cpu: {%s}: %s\n", cpu_seconds(), show(s).c_str(),
-                             realizable ? "realizable" : "unrealizable");
-            return cache_.back();
-        };
-        if (!init_ok(p.init, z)) return done(false, false, z);
-        // Recycling: nu X at (goal j, layer k, i) starts from its value in the previous Z
-        // iteration, an upper bound because Z and (by induction) every Y layer only shrink;
-        // `final_[j]` says whether that iteration's last layer was the Y fixpoint (then its
-        // values bound every later layer too).
-        std::vector<std::vector<std::vector<bdd>>> recycled(p.goals.size());
-        std::vector<bool> final_(p.goals.size(), false);
-        for (;;) {
-            bdd z_next = z;
-            const bdd z_primed = g_.prime(z);
-            for (size_t j = 0; j < p.goals.size(); ++j) {
-                const bdd goal_and_z = p.goals[j] & z_primed;
-                std::vector<std::vector<bdd>> this_rec;
-                bool this_final = false;
-                bdd y = floor & z;
-                for (size_t k = 0;; ++k) {
-                    g_.checkpoint();
-                    const bdd reach_moves = bdd_appex(p.trans, goal_and_z | g_.prime(y), bddop_and, g_.cube_next_out);
-                    bdd y_next = y;
-                    std::vector<bdd> xs(ni);
-                    for (size_t i = 0; i < ni; ++i) {
-                        bdd x = z;
-                        if (k < recycled[j].size()) x &= recycled[j][k][i];
-                        else if (final_[j] && !recycled[j].empty()) x &= recycled[j].back()[i];
-                        for (;;) {
-                            ++cpre;
-                            bdd stay = stay_trans[i] == bddfalse
-                                           ? bddfalse
-                                           : bdd_appex(stay_trans[i], g_.prime(x), bddop_and, g_.cube_next_out);
-                            bdd x_new = g_.forall_env(reach_moves | stay) & x;
-                            if (x_new == x) break;
-                            x = x_new;
-                            g_.checkpoint();
-                        }
-                        xs[i] = x;
-                        y_next |= x;
-                    }
-                    this_rec.push_back(xs);
-                    if (y_next == y) {
-                        this_final = true;
-                        break;
-                    }
-                    y = y_next;
-                    if (y == z) break;
-                }
-                recycled[j].swap(this_rec);
-                final_[j] = this_final;
-                z_next &= y;
-                if (!init_ok(p.init, z_next)) return done(false, false, z_next);
-            }
-            if (z_next == z) break;
-            z = z_next;
-        }
-        return done(init_ok(p.init, z), true, z);
-    }
 };
 
-/// nu Z. /\_i mu Y. pre((J^e_i & Z') | Y') where pre(T) = exists x'. rho_e & exists y'. T
-/// when `cooperative` (some play of the whole game meets every assumption), and
-/// pre(T) = exists x'. rho_e & forall y'. (rho_s -> T) otherwise (the environment keeps its
-/// assumptions against every answer of the system that keeps its safety guarantees).
-/// The environment lines in force are `env_trans` (nullptr: the Game's own rho_e, whose
-/// clusters quantify early; rho_e is never built as one BDD) and `env_goals`.
-bdd assumption_region(const Game& g, const bdd* env_trans, const std::vector<bdd>& env_goals, bool cooperative) {
-    const bool whole = env_trans == nullptr;
+/// nu Z. /\_i mu Y. pre((J^e_i & Z') | Y') over the environment lines `env` (clustered
+/// rho_e or a part of it) and goals `env_goals`, where
+///   - `cooperative`: pre(T) = exists x'. rho_e & exists y'. T (some play of the whole game
+///     meets every assumption; the system's moves are unconstrained);
+///   - otherwise pre(T) = exists x'. rho_e & forall y'. (rho_s -> T) (the environment keeps
+///     its assumptions against every answer of the system that keeps its safety guarantees).
+/// In the cooperative case pre distributes over disjunction, so each mu Y is a backward
+/// reachability from pre(J^e_i & Z') whose steps take the preimage of the last frontier only
+/// (y' is projected out first: the preimage of a set of states is the environment's part
+/// alone, exists x'. rho_e & exists y'. F'). Sifts at the Game's checkpoints.
+bdd assumption_region(Game& g, const EnvClusters& env, const std::vector<bdd>& env_goals, bool cooperative) {
     auto pre = [&](const bdd& t) {
         bdd m = cooperative ? bdd_exist(t, g.cube_next_out) : bdd_appall(g.sys_trans, t, bddop_imp, g.cube_next_out);
-        return whole ? g.exists_env(m) : bdd_appex(*env_trans, m, bddop_and, g.cube_next_in);
+        return env.exists(m);
     };
     bdd z = bddtrue;
     for (;;) {
@@ -328,10 +242,20 @@ bdd assumption_region(const Game& g, const bdd* env_trans, const std::vector<bdd
         for (const bdd& goal : env_goals) {
             const bdd goal_z = goal & z_primed;
             bdd y = bddfalse;
-            for (;;) {
-                bdd y_next = (pre(goal_z | g.prime(y)) & z) | y;
-                if (y_next == y) break;
-                y = y_next;
+            if (cooperative) {
+                bdd frontier = pre(goal_z) & z;
+                while (frontier != bddfalse) {
+                    g.checkpoint();
+                    y |= frontier;
+                    frontier = pre(g.prime(frontier)) & z & !y;
+                }
+            } else {
+                for (;;) {
+                    g.checkpoint();
+                    bdd y_next = (pre(goal_z | g.prime(y)) & z) | y;
+                    if (y_next == y) break;
+                    y = y_next;
+                }
             }
             z_next &= y;
         }
@@ -343,24 +267,32 @@ bdd assumption_region(const Game& g, const bdd* env_trans, const std::vector<bdd
 /// Vacuity oracle over assumption groups: does some play satisfy the assumptions in `s`
 /// (plus the ungrouped ENV lines), whatever the system does?
 struct Vacuity {
-    const Game& g;
-    const std::vector<std::vector<bdd>>& lines;
+    Game& g;
+    const std::vector<std::vector<bdd>>* lines;  ///< the line BDDs (for proper subsets only)
     const Grouping& gr;
     long checks = 0;
 
+    /// With every assumption in force: the Game's own theta_e, rho_e (clustered) and J^e.
+    bool satisfiable_all() {
+        ++checks;
+        if (g.env_init == bddfalse) return false;
+        return (g.env_init & assumption_region(g, g.env_clusters_of(), g.env_goals, true)) != bddfalse;
+    }
+
     bool satisfiable(const Set& s) {
         ++checks;
-        bdd init = bddtrue, trans = bddtrue;
-        std::vector<bdd> goals;
-        for (size_t k = 0; k < lines[ENV_INIT].size(); ++k)
-            if (gr.of[ENV_INIT][k] < 0 || s[gr.of[ENV_INIT][k]]) init &= lines[ENV_INIT][k];
-        for (size_t k = 0; k < lines[ENV_TRANS].size(); ++k)
-            if (gr.of[ENV_TRANS][k] < 0 || s[gr.of[ENV_TRANS][k]]) trans &= lines[ENV_TRANS][k];
-        for (size_t k = 0; k < lines[ENV_LIVENESS].size(); ++k)
-            if (gr.of[ENV_LIVENESS][k] < 0 || s[gr.of[ENV_LIVENESS][k]]) goals.push_back(lines[ENV_LIVENESS][k]);
+        const std::vector<std::vector<bdd>>& l = *lines;
+        bdd init = bddtrue;
+        std::vector<bdd> trans, goals;
+        for (size_t k = 0; k < l[ENV_INIT].size(); ++k)
+            if (gr.of[ENV_INIT][k] < 0 || s[gr.of[ENV_INIT][k]]) init &= l[ENV_INIT][k];
+        for (size_t k = 0; k < l[ENV_TRANS].size(); ++k)
+            if (gr.of[ENV_TRANS][k] < 0 || s[gr.of[ENV_TRANS][k]]) trans.push_back(l[ENV_TRANS][k]);
+        for (size_t k = 0; k < l[ENV_LIVENESS].size(); ++k)
+            if (gr.of[ENV_LIVENESS][k] < 0 || s[gr.of[ENV_LIVENESS][k]]) goals.push_back(l[ENV_LIVENESS][k]);
         if (goals.empty()) goals.push_back(bddtrue);
         if (init == bddfalse) return false;
-        return (init & assumption_region(g, &trans, goals, true)) != bddfalse;
+        return (init & assumption_region(g, EnvClusters(trans, g.n_in), goals, true)) != bddfalse;
     }
 
     /// QuickXplain with "unsatisfiable" as the conflict.
@@ -467,8 +399,14 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
     bopts.verbose = false;
     Game game(spec, bopts);
     if (g_verbose) std::fprintf(stderr, "[explain] %.2f s cpu: game built\n", cpu_seconds());
-    const std::vector<std::vector<bdd>> lines = line_bdds(spec);
-    if (g_verbose) std::fprintf(stderr, "[explain] %.2f s cpu: %d nodes for the lines\n", cpu_seconds(), bdd_getnodenum());
+    // The BDD of each formula line, built only when a sub-specification needs it (after the
+    // verdict): alive during the verdict they would slow every sifting and skew the order.
+    std::vector<std::vector<bdd>> lines;
+    auto need_lines = [&] {
+        if (!lines.empty()) return;
+        lines = translate_lines(spec);
+        if (g_verbose) std::fprintf(stderr, "[explain] %.2f s cpu: %d nodes with the lines\n", cpu_seconds(), bdd_getnodenum());
+    };
     // Without a GROUPS file every formula line is a group of its own, numbered in section order.
     Grouping groups;
     if (!groups_path.empty()) {
@@ -514,6 +452,7 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
     std::fflush(stdout);  // the caller may start the counterstrategy while the core search runs
     const double t_verdict = cpu_seconds();
     if (unrealizable) {
+        need_lines();
         Set core = search.unrealizable(none) ? none : search.quickxplain(none, gs, false);
         std::printf("core: %s\n", show(core).c_str());
         std::printf("stats: %ld checks solved, %ld by contained sets, %ld cpre, %.2f s cpu\n", search.solved,
@@ -525,17 +464,16 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
     }
     // Realizable: vacuity, then well-separation (with the play that shows a violation).
     const double t_vac = cpu_seconds();
-    Vacuity vac{game, lines, groups};
-    Set all_a(groups.n_groups, false);
-    for (int k : as) all_a[k] = true;
-    const bool vacuous = !vac.satisfiable(all_a);
+    Vacuity vac{game, &lines, groups};
+    const bool vacuous = !vac.satisfiable_all();  // every assumption line is in force
     std::printf("vacuous: %d\n", vacuous ? 1 : 0);
     if (vacuous) {
+        need_lines();
         Set core = !vac.satisfiable(none) ? none : vac.quickxplain(none, as, false);
         std::printf("vacuity_core: %s\n", show(core).c_str());
     }
     const double t1 = cpu_seconds();
-    const bdd keeps = assumption_region(game, nullptr, game.env_goals, false);
+    const bdd keeps = assumption_region(game, game.env_clusters_of(), game.env_goals, false);
     const bool separated = (game.env_init & game.sys_init & !keeps) == bddfalse;
     std::printf("well_separated: %d\n", separated ? 1 : 0);
     std::ostringstream play;

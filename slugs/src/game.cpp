@@ -109,31 +109,18 @@ Game::Game(const Spec& s, const BddOptions& opts)
     set_phase("building the BDDs of the specification");
     auto cpu_now = [] { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
     const double t_start = cpu_now();
-    // Translate the formula DAG node by node (children precede parents).
-    std::vector<bdd> node_bdds(s.nodes.size());
-    for (size_t k = 0; k < s.nodes.size(); ++k) {
-        const FormulaNode& n = s.nodes[k];
-        switch (n.op) {
-            case FormulaNode::FALSE_: node_bdds[k] = bddfalse; break;
-            case FormulaNode::TRUE_: node_bdds[k] = bddtrue; break;
-            case FormulaNode::VAR: node_bdds[k] = bdd_ithvar(n.primed ? next_var(n.a) : cur_var(n.a)); break;
-            case FormulaNode::NOT: node_bdds[k] = !node_bdds[n.a]; break;
-            case FormulaNode::AND: node_bdds[k] = node_bdds[n.a] & node_bdds[n.b]; break;
-            case FormulaNode::OR: node_bdds[k] = node_bdds[n.a] | node_bdds[n.b]; break;
-            case FormulaNode::XOR: node_bdds[k] = node_bdds[n.a] ^ node_bdds[n.b]; break;
-        }
-    }
-    if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: formula DAG translated (%.2f s), %d live nodes\n", cpu_now(), cpu_now() - t_start, bdd_getnodenum());
-    env_init = translate_section(node_bdds, ENV_INIT);
-    sys_init = translate_section(node_bdds, SYS_INIT);
-    partition_env_trans(node_bdds);
-    sys_trans = translate_section(node_bdds, SYS_TRANS);
-    for (int r : s.formulas[ENV_LIVENESS]) env_goals.push_back(node_bdds[r]);
-    for (int r : s.formulas[SYS_LIVENESS]) sys_goals.push_back(node_bdds[r]);
-    if (env_goals.empty()) env_goals.push_back(bddtrue);
-    if (sys_goals.empty()) sys_goals.push_back(bddtrue);
-    node_bdds.clear();
-    node_bdds.shrink_to_fit();
+    {
+        std::vector<std::vector<bdd>> lines = translate_lines(s);
+        if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: formula DAG translated (%.2f s), %d live nodes\n", cpu_now(), cpu_now() - t_start, bdd_getnodenum());
+        env_init = conjoin(lines[ENV_INIT]);
+        sys_init = conjoin(lines[SYS_INIT]);
+        env_ = EnvClusters(lines[ENV_TRANS], n_in);
+        sys_trans = conjoin(lines[SYS_TRANS]);
+        env_goals = lines[ENV_LIVENESS];
+        sys_goals = lines[SYS_LIVENESS];
+        if (env_goals.empty()) env_goals.push_back(bddtrue);
+        if (sys_goals.empty()) sys_goals.push_back(bddtrue);
+    }  // the line BDDs die here: only the conjunctions are kept
     // One sifting pass now that the transition relations exist: the declaration order is
     // often poor for them (on the paper's coarse spec it shrinks rho_s 15-fold).
     if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: sections conjoined, %d live nodes\n", cpu_now(), bdd_getnodenum());
@@ -148,7 +135,7 @@ Game::Game(const Spec& s, const BddOptions& opts)
         if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: sifted in %.2f s\n", cpu_now(), last_reorder_cost_);
         if (g_verbose) {
             std::fprintf(stderr, "[bdd] after sifting: rho_e clusters");
-            for (const bdd& c : env_parts_) std::fprintf(stderr, " %d", bdd_nodecount(c));
+            for (int n : env_.node_counts()) std::fprintf(stderr, " %d", n);
             std::fprintf(stderr, ", rho_s %d nodes\n", bdd_nodecount(sys_trans));
         }
     }
@@ -183,8 +170,7 @@ void Game::checkpoint(bool force) {
 
 Game::~Game() {
     env_init = sys_init = sys_trans = bddfalse;
-    env_parts_.clear();
-    env_part_cubes_.clear();
+    env_.clear();
     env_goals.clear();
     sys_goals.clear();
     cube_cur_in = cube_cur_out = cube_cur = cube_next_in = cube_next_out = cube_next = bddfalse;
@@ -193,22 +179,38 @@ Game::~Game() {
     bdd_done();
 }
 
-/// Groups the lines of ENV_TRANS into clusters with pairwise disjoint sets of primed
-/// inputs (connected components of "shares a primed bit"), so that the universal
-/// quantification in cpre can be done cluster by cluster (early quantification):
-///   forall x'. (C_1 & ... & C_n -> M) = forall Q_1. (C_1 -> ... forall Q_n. (C_n -> M) ...)
-/// where Q_k are the primed inputs of C_k (valid because C_k mentions no Q_l, l != k).
-/// Primed inputs that no line mentions are quantified innermost. Clusters are ordered by
-/// size, the largest outermost, so the big relation meets an M that has already lost most
-/// of its primed inputs.
-void Game::partition_env_trans(const std::vector<bdd>& node_bdds) {
-    const std::vector<int>& lines = spec.formulas[ENV_TRANS];
+std::vector<bdd> translate_nodes(const Spec& s, size_t count) {
+    std::vector<bdd> node(count);
+    for (size_t k = 0; k < count; ++k) {
+        const FormulaNode& n = s.nodes[k];
+        switch (n.op) {
+            case FormulaNode::FALSE_: node[k] = bddfalse; break;
+            case FormulaNode::TRUE_: node[k] = bddtrue; break;
+            case FormulaNode::VAR: node[k] = bdd_ithvar(n.primed ? next_var(n.a) : cur_var(n.a)); break;
+            case FormulaNode::NOT: node[k] = !node[n.a]; break;
+            case FormulaNode::AND: node[k] = node[n.a] & node[n.b]; break;
+            case FormulaNode::OR: node[k] = node[n.a] | node[n.b]; break;
+            case FormulaNode::XOR: node[k] = node[n.a] ^ node[n.b]; break;
+        }
+    }
+    return node;
+}
+
+std::vector<std::vector<bdd>> translate_lines(const Spec& s) {
+    const std::vector<bdd> node = translate_nodes(s, s.nodes.size());
+    std::vector<std::vector<bdd>> out(NUM_FORMULA_SECTIONS);
+    for (int sec = 0; sec < NUM_FORMULA_SECTIONS; ++sec)
+        for (int r : s.formulas[sec]) out[sec].push_back(node[r]);
+    return out;
+}
+
+EnvClusters::EnvClusters(const std::vector<bdd>& lines, int n_in) {
     std::vector<int> parent(n_in);
     for (int b = 0; b < n_in; ++b) parent[b] = b;
     std::function<int(int)> find = [&](int b) { return parent[b] == b ? b : parent[b] = find(parent[b]); };
     std::vector<std::vector<int>> primed_of(lines.size());
     for (size_t l = 0; l < lines.size(); ++l) {
-        for (bdd c = bdd_support(node_bdds[lines[l]]); c != bddtrue && c != bddfalse; c = bdd_high(c)) {
+        for (bdd c = bdd_support(lines[l]); c != bddtrue && c != bddfalse; c = bdd_high(c)) {
             int v = bdd_var(c);
             if (v % 2 == 1 && v / 2 < n_in) primed_of[l].push_back(v / 2);
         }
@@ -216,8 +218,7 @@ void Game::partition_env_trans(const std::vector<bdd>& node_bdds) {
     }
     // Cluster per component root, plus one (index -1) for lines without primed inputs.
     std::map<int, std::vector<bdd>> parts;
-    for (size_t l = 0; l < lines.size(); ++l)
-        parts[primed_of[l].empty() ? -1 : find(primed_of[l][0])].push_back(node_bdds[lines[l]]);
+    for (size_t l = 0; l < lines.size(); ++l) parts[primed_of[l].empty() ? -1 : find(primed_of[l][0])].push_back(lines[l]);
     std::vector<std::pair<bdd, std::vector<int>>> clusters;
     std::vector<bool> used(n_in, false);
     for (auto& kv : parts) {
@@ -237,45 +238,43 @@ void Game::partition_env_trans(const std::vector<bdd>& node_bdds) {
     });
     clusters.front().first &= current_only;
     clusters.back().second.insert(clusters.back().second.end(), free_vars.begin(), free_vars.end());
-    env_parts_.clear();
-    env_part_cubes_.clear();
     for (auto& c : clusters) {
-        env_parts_.push_back(c.first);
-        env_part_cubes_.push_back(bdd_makeset(c.second.data(), static_cast<int>(c.second.size())));
+        parts_.push_back(c.first);
+        cubes_.push_back(bdd_makeset(c.second.data(), static_cast<int>(c.second.size())));
     }
 }
 
-bdd Game::forall_env(const bdd& m) const {
+bdd EnvClusters::forall(const bdd& m) const {
     bdd r = m;
-    for (size_t k = env_parts_.size(); k-- > 0;) r = bdd_appall(env_parts_[k], r, bddop_imp, env_part_cubes_[k]);
+    for (size_t k = parts_.size(); k-- > 0;) r = bdd_appall(parts_[k], r, bddop_imp, cubes_[k]);
     return r;
 }
 
-bdd Game::exists_env(const bdd& m) const {
+bdd EnvClusters::exists(const bdd& m) const {
     bdd r = m;
-    for (size_t k = env_parts_.size(); k-- > 0;) r = bdd_appex(env_parts_[k], r, bddop_and, env_part_cubes_[k]);
+    for (size_t k = parts_.size(); k-- > 0;) r = bdd_appex(parts_[k], r, bddop_and, cubes_[k]);
     return r;
 }
 
-bdd Game::env_trans_at(const bdd& here) const {
+bdd EnvClusters::at(const bdd& here) const {
     bdd r = bddtrue;
-    for (const bdd& c : env_parts_) {
+    for (const bdd& c : parts_) {
         r &= bdd_restrict(c, here);
         if (r == bddfalse) break;
     }
     return r;
 }
 
-bdd Game::env_trans() const {
+bdd EnvClusters::conjunction() const {
     bdd r = bddtrue;
-    for (const bdd& c : env_parts_) r &= c;
+    for (const bdd& c : parts_) r &= c;
     return r;
 }
 
-bdd Game::translate_section(const std::vector<bdd>& node_bdds, Section s) const {
-    std::vector<bdd> parts;
-    for (int r : spec.formulas[s]) parts.push_back(node_bdds[r]);
-    return conjoin(parts);
+std::vector<int> EnvClusters::node_counts() const {
+    std::vector<int> out;
+    for (const bdd& c : parts_) out.push_back(bdd_nodecount(c));
+    return out;
 }
 
 }  // namespace gk

@@ -24,6 +24,47 @@ struct BddOptions {
     MemoryLimit limit;     ///< bound on the node table (--max-memory); none by default
 };
 
+/// The BDDs of the first `count` nodes of the formula pool of `spec` (children precede
+/// parents, so one pass translates them). BuDDy must be set up (a Game exists).
+std::vector<bdd> translate_nodes(const Spec& spec, size_t count);
+
+/// The BDD of every formula line of `spec`, section by section (out[section][line]), over
+/// the variable layout above (translate_nodes over the whole pool).
+std::vector<std::vector<bdd>> translate_lines(const Spec& spec);
+
+/// A conjunction of ENV_TRANS lines (rho_e, or the part of it a sub-specification keeps),
+/// kept as clusters with pairwise disjoint sets of primed inputs (connected components of
+/// "shares a primed bit"), so that quantifying x' can be done cluster by cluster (early
+/// quantification):
+///   forall x'. (C_1 & ... & C_n -> M) = forall Q_1. (C_1 -> ... forall Q_n. (C_n -> M) ...)
+/// where Q_k are the primed inputs of C_k (valid because C_k mentions no Q_l, l != k).
+/// Primed inputs that no line mentions are quantified innermost. Clusters are ordered by
+/// size, the largest outermost, so the big relation meets an M that has already lost most
+/// of its primed inputs. The conjunction itself is never built as one BDD: on the authors'
+/// two-obstacle spec it is the largest BDD of the run, and every sifting would carry it.
+class EnvClusters {
+public:
+    EnvClusters() = default;
+    /// Clusters of the conjunction of `lines` (BDDs over x, y, x'), for `n_in` input bits.
+    EnvClusters(const std::vector<bdd>& lines, int n_in);
+    /// forall x'. (C_1 & ... & C_n -> m).
+    bdd forall(const bdd& m) const;
+    /// exists x'. (C_1 & ... & C_n & m).
+    bdd exists(const bdd& m) const;
+    /// The conjunction restricted to one state `here` (a cube over unprimed bits).
+    bdd at(const bdd& here) const;
+    /// The conjunction as one BDD (for tests and statistics only).
+    bdd conjunction() const;
+    size_t size() const { return parts_.size(); }
+    /// Drops the BDDs (before bdd_done).
+    void clear() { parts_.clear(), cubes_.clear(); }
+    /// Node count of each cluster, outermost first.
+    std::vector<int> node_counts() const;
+
+private:
+    std::vector<bdd> parts_, cubes_;  ///< clusters of rho_e and their primed inputs, outermost first
+};
+
 /// The game of a Spec (Bloem et al., JCSS 2012, Sec. 3): theta_e, theta_s, rho_e, rho_s as
 /// BDDs, the liveness goals (never empty: an empty section is the single goal TRUE), and
 /// the cubes and renamings the fixpoint algorithms need.
@@ -40,12 +81,13 @@ public:
     int n_in, n_out;
     bdd env_init, sys_init, sys_trans;
     /// rho_e restricted to one state `here` (a cube over unprimed bits): the conjunction of
-    /// the restricted clusters. rho_e itself is never built as one BDD: on the authors'
-    /// two-obstacle spec it is the largest BDD of the run, and every sifting would carry it.
-    bdd env_trans_at(const bdd& here) const;
+    /// the restricted clusters (rho_e is kept as EnvClusters, never as one BDD).
+    bdd env_trans_at(const bdd& here) const { return env_.at(here); }
     /// rho_e as one BDD (the conjunction of the clusters); built on demand, for tests and
     /// statistics only.
-    bdd env_trans() const;
+    bdd env_trans() const { return env_.conjunction(); }
+    /// rho_e, clustered.
+    const EnvClusters& env_clusters_of() const { return env_; }
     std::vector<bdd> env_goals, sys_goals;
 
     bdd cube_cur_in, cube_cur_out, cube_cur;        ///< x, y, x&y
@@ -57,12 +99,12 @@ public:
     bdd unprime(const bdd& f) const { return bdd_replace(f, to_cur_); }
 
     /// forall x'. (rho_e -> m), by early quantification over the clusters of ENV_TRANS
-    /// (see partition_env_trans in game.cpp); equal to bdd_appall(env_trans, m, imp, x').
-    bdd forall_env(const bdd& m) const;
+    /// (EnvClusters); equal to bdd_appall(env_trans, m, imp, x').
+    bdd forall_env(const bdd& m) const { return env_.forall(m); }
     /// exists x'. (rho_e & m), by early quantification over the same clusters
     /// (exists Q_1. (C_1 & ... exists Q_n. (C_n & m))).
-    bdd exists_env(const bdd& m) const;
-    size_t env_clusters() const { return env_parts_.size(); }
+    bdd exists_env(const bdd& m) const { return env_.exists(m); }
+    size_t env_clusters() const { return env_.size(); }
 
     /// The literal of the given BDD variable with value `v`.
     static bdd literal(int var, bool v) { return v ? bdd_ithvar(var) : bdd_nithvar(var); }
@@ -83,9 +125,8 @@ private:
     double last_reorder_end_ = 0, last_reorder_cost_ = 0;
     bddPair* to_next_ = nullptr;
     bddPair* to_cur_ = nullptr;
-    std::vector<bdd> env_parts_, env_part_cubes_;  ///< clusters of rho_e, outermost first
-    bdd translate_section(const std::vector<bdd>& node_bdds, Section s) const;
-    void partition_env_trans(const std::vector<bdd>& node_bdds);
+    EnvClusters env_;  ///< rho_e
+
 };
 
 }  // namespace gk

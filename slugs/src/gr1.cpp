@@ -9,19 +9,32 @@
 
 namespace gk {
 
-bool initial_condition_holds(const Game& g, const bdd& w, bool robotics) {
-    if (robotics) return bdd_imp(g.env_init & g.sys_init, w) == bddtrue;
-    bdd some_output = bdd_appex(g.sys_init, w, bddop_and, g.cube_cur_out);
+bool initial_condition_holds(const Game& g, const bdd& sys_init, const bdd& w, bool robotics) {
+    if (robotics) return bdd_imp(g.env_init & sys_init, w) == bddtrue;
+    bdd some_output = bdd_appex(sys_init, w, bddop_and, g.cube_cur_out);
     return bdd_appall(g.env_init, some_output, bddop_imp, g.cube_cur_in) == bddtrue;
 }
 
+bool initial_condition_holds(const Game& g, const bdd& w, bool robotics) {
+    return initial_condition_holds(g, g.sys_init, w, robotics);
+}
+
 Gr1Result solve_gr1(Game& g, const SolveOptions& opts) {
+    return solve_gr1(g, Guarantees::of(g), opts, FixpointBounds());
+}
+
+Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, const FixpointBounds& bounds) {
     Gr1Result res;
-    const size_t nj = g.sys_goals.size(), ni = g.env_goals.size();
+    const size_t nj = sys.goals.size(), ni = g.env_goals.size();
+    if (opts.early_exit && bounds.z_start != bddtrue &&
+        !initial_condition_holds(g, sys.init, bounds.z_start, opts.robotics_semantics)) {
+        res.winning = bounds.z_start;
+        return res;
+    }
 
     // rho_s & !J^e_i, the transitions that stay in X without the environment goal.
     std::vector<bdd> sys_trans_not_goal(ni);
-    for (size_t i = 0; i < ni; ++i) sys_trans_not_goal[i] = g.sys_trans & !g.env_goals[i];
+    for (size_t i = 0; i < ni; ++i) sys_trans_not_goal[i] = sys.trans & !g.env_goals[i];
 
     // Recycled inner fixpoints: recycled[j][k][i] from the previous Z iteration;
     // recycled_final[j] says whether its last layer confirmed the Y fixpoint (then it bounds
@@ -32,21 +45,21 @@ Gr1Result solve_gr1(Game& g, const SolveOptions& opts) {
     std::vector<GoalLayers> layers(opts.keep_layers ? nj : 0);
 
     double t_moves = 0, t_stay = 0, t_forall = 0;  // CPU clock ticks, for --verbose
-    bdd z = bddtrue;
+    bdd z = bounds.z_start;
     for (;;) {
         ++res.outer_iterations;
         bdd z_next = z;
         const bdd z_primed = g.prime(z);
         for (size_t j = 0; j < nj; ++j) {
             set_phase("the realizability fixpoint (Z iteration " + std::to_string(res.outer_iterations) + ", system goal " + std::to_string(j) + ")");
-            const bdd goal_and_z = g.sys_goals[j] & z_primed;
+            const bdd goal_and_z = sys.goals[j] & z_primed;
             std::vector<std::vector<bdd>> this_rec;
             bool this_final = false;
             if (opts.keep_layers) {
                 layers[j].y_below.clear();
                 layers[j].x.clear();
             }
-            bdd y = bddfalse;
+            bdd y = bounds.y_floor & z;
             size_t layers_count = 0;
             for (size_t k = 0;; ++k, ++layers_count) {
                 // Targets that do not depend on X: the goal inside Z, or a lower Y layer;
@@ -54,7 +67,7 @@ Gr1Result solve_gr1(Game& g, const SolveOptions& opts) {
                 const bdd reach = goal_and_z | g.prime(y);
                 g.checkpoint();
                 double t0 = opts.verbose ? double(std::clock()) : 0;
-                const bdd reach_moves = bdd_appex(g.sys_trans, reach, bddop_and, g.cube_next_out);  // (x, y, x')
+                const bdd reach_moves = bdd_appex(sys.trans, reach, bddop_and, g.cube_next_out);  // (x, y, x')
                 if (opts.verbose) t_moves += double(std::clock()) - t0;
                 std::vector<bdd> xs(ni);
                 bdd y_next = y;
@@ -93,7 +106,7 @@ Gr1Result solve_gr1(Game& g, const SolveOptions& opts) {
                 // The order chosen for the transition relations alone can be poor for the
                 // fixpoint iterates (10x slower cpre on basicEvasion): sift again once the
                 // first layer exists.
-                if (res.outer_iterations == 1 && j == 0 && k == 0) g.checkpoint(true);
+                if (opts.sift_first_layer && res.outer_iterations == 1 && j == 0 && k == 0) g.checkpoint(true);
                 if (opts.recycling) this_rec.push_back(xs);
                 if (y_next == y) {
                     this_final = true;
@@ -116,7 +129,7 @@ Gr1Result solve_gr1(Game& g, const SolveOptions& opts) {
                              static_cast<double>(std::clock()) / CLOCKS_PER_SEC, res.outer_iterations, j, layers_count,
                              res.cpre_calls, bdd_nodecount(z_next), bdd_getnodenum(), g.reorderings, t_moves / CLOCKS_PER_SEC,
                              t_stay / CLOCKS_PER_SEC, t_forall / CLOCKS_PER_SEC);
-            if (opts.early_exit && !initial_condition_holds(g, z_next, opts.robotics_semantics)) {
+            if (opts.early_exit && !initial_condition_holds(g, sys.init, z_next, opts.robotics_semantics)) {
                 res.realizable = false;
                 res.complete = false;
                 res.winning = z_next;
@@ -128,7 +141,7 @@ Gr1Result solve_gr1(Game& g, const SolveOptions& opts) {
     }
     res.complete = true;
     res.winning = z;
-    res.realizable = initial_condition_holds(g, z, opts.robotics_semantics);
+    res.realizable = initial_condition_holds(g, sys.init, z, opts.robotics_semantics);
     res.layers.swap(layers);
     return res;
 }

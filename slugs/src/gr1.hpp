@@ -13,6 +13,26 @@ struct SolveOptions {
     bool keep_layers = false;         ///< memorise the Y/X layers for strategy extraction
     bool early_exit = true;           ///< stop as soon as the initial condition fails
     bool verbose = false;             ///< progress on stderr
+    bool sift_first_layer = true;     ///< sift the order once the first Y layer exists
+};
+
+/// The system's side of a game: theta_s, rho_s and the goals J^s_j (never empty). The
+/// Game's own, or those of a sub-specification (the core search of core.cpp keeps the
+/// assumptions and drops guarantees).
+struct Guarantees {
+    bdd init, trans;
+    std::vector<bdd> goals;
+    /// The Game's own theta_s, rho_s and J^s.
+    static Guarantees of(const Game& g) { return Guarantees{g.sys_init, g.sys_trans, g.sys_goals}; }
+};
+
+/// Known bounds on the winning region W of the game being solved: `z_start` >= W (nu Z
+/// starts there instead of TRUE) and `y_floor` <= W, a set from which the system wins
+/// (every mu Y starts there instead of FALSE). Sound for any bounds, since the iterates
+/// stay between the fixpoints (core.cpp derives them from sub- and super-specifications).
+struct FixpointBounds {
+    bdd z_start = bddtrue;
+    bdd y_floor = bddfalse;
 };
 
 /// The memorised layers of the middle (mu Y) fixpoint for one system goal j, in the last
@@ -45,8 +65,15 @@ struct Gr1Result {
 /// the previous Z iteration (an upper bound, since Z only shrinks).
 Gr1Result solve_gr1(Game& g, const SolveOptions& opts);
 
+/// The same fixpoint with the system's side `sys` in place of the Game's (the assumptions
+/// are the Game's), started from `bounds`. When `bounds.z_start` already fails the initial
+/// condition (with early_exit), returns at once: unrealizable, not complete, Z = z_start.
+Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, const FixpointBounds& bounds);
+
 /// Whether the winning region `w` satisfies the initial condition: standard semantics
 /// forall x. theta_e -> exists y. theta_s & w; robotics semantics theta_e & theta_s -> w.
 bool initial_condition_holds(const Game& g, const bdd& w, bool robotics);
+/// The same with `sys_init` in place of the Game's theta_s.
+bool initial_condition_holds(const Game& g, const bdd& sys_init, const bdd& w, bool robotics);
 
 }  // namespace gk

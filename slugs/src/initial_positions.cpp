@@ -10,22 +10,7 @@
 
 namespace gk {
 
-bdd formula_bdd(const Spec& spec, int root) {
-    std::vector<bdd> v(static_cast<size_t>(root) + 1);
-    for (int k = 0; k <= root; ++k) {
-        const FormulaNode& n = spec.nodes[k];
-        switch (n.op) {
-            case FormulaNode::FALSE_: v[k] = bddfalse; break;
-            case FormulaNode::TRUE_: v[k] = bddtrue; break;
-            case FormulaNode::VAR: v[k] = bdd_ithvar(n.primed ? next_var(n.a) : cur_var(n.a)); break;
-            case FormulaNode::NOT: v[k] = !v[n.a]; break;
-            case FormulaNode::AND: v[k] = v[n.a] & v[n.b]; break;
-            case FormulaNode::OR: v[k] = v[n.a] | v[n.b]; break;
-            case FormulaNode::XOR: v[k] = v[n.a] ^ v[n.b]; break;
-        }
-    }
-    return v[root];
-}
+bdd formula_bdd(const Spec& spec, int root) { return translate_nodes(spec, static_cast<size_t>(root) + 1)[root]; }
 
 namespace {
 
