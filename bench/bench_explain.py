@@ -91,7 +91,7 @@ def _table(jobs) -> int:
         try:
             slugsin, groups = _prepare(path, safe)
         except Exception as exc:  # noqa: BLE001 - a spec our compiler rejects is reported, not fatal
-            rows.append((name, "compile error: " + str(exc).splitlines()[0][:50]) + ("-",) * 10)
+            rows.append((name, "compile error: " + str(exc).splitlines()[0][:50]) + ("-",) * 11)
             continue
         base = run_measured([str(OURS), str(slugsin)], timeout=TIMEOUT)
         ex = run_measured([str(OURS), "--explain", "--groups", str(groups), str(slugsin)], timeout=TIMEOUT)
@@ -110,19 +110,23 @@ def _table(jobs) -> int:
         if _field(ex.stdout, "well_separated") == "0":
             flags.append("NOT-SEPARATED")
         checks = re.search(r"stats: (\d+) checks solved", ex.stdout)
+        # synth's checks (slugs --explain --checksOnly) are the set-up, vacuity and separation
+        synth_checks = t["setup"] + t["vacuity"] + t["separation"] if "separation" in t else None
         rows.append((name, verdict, f"{base.cpu:.2f}" + (" (timeout)" if base.timed_out else ""),
                      f"{t['verdict']:.2f}" if "verdict" in t else "-",
+                     ratio(t["verdict"], base.cpu) if "verdict" in t and not base.timed_out else "-",
                      f"{t['core']:.2f}" if "core" in t else "-",
                      str(len(core.split())) if core is not None else "-",
                      checks.group(1) if checks else "-",
+                     f"{t['vacuity']:.3f}" if "vacuity" in t else "-",
                      f"{t['separation']:.3f}" if "separation" in t else "-",
                      ratio(t["core"], base.cpu) if "core" in t else "-",
-                     ratio(t["separation"], base.cpu) if "separation" in t else "-",
+                     ratio(synth_checks, base.cpu) if synth_checks is not None else "-",
                      " ".join(flags) or ("-" if verdict == "unrealizable" else "ok")))
         print("  | " + " | ".join(rows[-1]) + f" |  (explain {ex.cpu:.2f} s CPU, {ex.wall:.1f} s wall)", flush=True)
-    print(format_table(("spec", "verdict", "realizability s", "explain verdict s", "core s", "core size",
-                        "checks", "well-separation s", "core / realizability", "separation / realizability",
-                        "warnings"), rows, "llrrrrrrrrl"))
+    print(format_table(("spec", "verdict", "realizability s", "explain verdict s", "verdict / realizability",
+                        "core s", "core size", "checks", "vacuity s", "well-separation s", "core / realizability",
+                        "synth checks / realizability", "warnings"), rows, "llrrrrrrrrrrl"))
     return status
 
 
@@ -211,6 +215,91 @@ def _random_games(count: int) -> int:
     return 1 if bad else 0
 
 
+UNSEEN = REPO / "bench" / "explain_unseen"
+
+
+def _marked_core(path: Path, seen: set | None = None) -> set[tuple[str, int]]:
+    """The (file, line) of the clauses marked ``# core`` in ``path`` and the files it imports
+    (bench/explain_unseen/README.md)."""
+    seen = set() if seen is None else seen
+    if path in seen:
+        return set()
+    seen.add(path)
+    out = set()
+    for k, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+        if re.search(r"#\s*core\s*$", line):
+            out.add((_rel(str(path)), k))
+        m = re.match(r'\s*import\s+"([^"]+)"', line)
+        if m:
+            out |= _marked_core(path.parent / m.group(1), seen)
+    return out
+
+
+def _rel(file: str) -> str:
+    """A source file named relative to the repository (the compiler may name it absolute)."""
+    p = Path(file) if Path(file).is_absolute() else REPO / file
+    try:
+        return str(p.resolve().relative_to(REPO))
+    except ValueError:
+        return file
+
+
+def _unseen_specs() -> int:
+    """#13's "Done when" on specs the tests have not seen (bench/explain_unseen/README.md):
+    ``explain --json`` against the expectation written in each spec, and the expectation
+    against the explicit computations of tests/ (shared with no code of slugs/src)."""
+    import json
+    import subprocess
+
+    sys.path.insert(0, str(REPO))
+    from synthesis.explain import _compile, group_clauses
+    from synthesis.slugsin_reader import parse_slugsin
+    from tests.slugs.reference import ExplicitGame
+    from tests.slugs.test_explain import ENV_SECTIONS, GUARANTEE_SECTIONS, _forces_violation, _restrict, _vacuous
+
+    bad = 0
+    for path in sorted(UNSEEN.glob("*.ltl")):
+        rel = str(path.relative_to(REPO))
+        run = subprocess.run([sys.executable, "-m", "gaitkeeper", "explain", "--json", rel], cwd=REPO,
+                             capture_output=True, text=True, timeout=TIMEOUT)
+        got = json.loads(run.stdout)
+        loaded, structured, sources, _ = _compile(path)
+        groups = [g for g in group_clauses(rel, loaded, structured, sources)]
+        spec = parse_slugsin(loaded.slugsin_text)
+        every = {(sec, k) for sec in ENV_SECTIONS + GUARANTEE_SECTIONS for k in range(len(spec.section(sec)))}
+
+        def realizable(drop) -> bool:
+            """The spec without the lines of the groups ``drop`` (explicit-state solver)."""
+            gone = {ln for g in drop for ln in g.lines}
+            return ExplicitGame(_restrict(spec, every - gone, ENV_SECTIONS + GUARANTEE_SECTIONS)).realizable()
+
+        m = re.search(r"^# expect: realizable vacuous=(\d) separated=(\d)", path.read_text(encoding="utf-8"), re.M)
+        if m:
+            want = (True, m.group(1) == "1", m.group(2) == "1")
+            truth = (ExplicitGame(spec).realizable(), _vacuous(spec), not _forces_violation(spec))
+            answer = (got["verdict"] == "realizable", got["vacuous"], got["well_separated"])
+            shown = f"realizable={answer[0]} vacuous={answer[1]} well_separated={answer[2]}"
+        else:
+            want_core = _marked_core(path)
+            core = [g for g in groups if (_rel(g.file), g.line) in want_core]
+            others = [g for g in groups if g.kind == "guarantee" and not g.text.startswith("(generated)")
+                      and g not in core]
+            # unrealizable; the marked core alone is unrealizable and minimal; dropping any core
+            # clause from the whole spec makes it realizable (so no other minimal core exists)
+            truth_ok = (not realizable([]) and len(core) == len(want_core) and not realizable(others)
+                        and all(realizable(others + [c]) for c in core) and all(realizable([c]) for c in core))
+            names = {(_rel(c["file"]), c["line"]) for c in got["core"]}
+            want, truth = (False, want_core), (False, want_core if truth_ok else "not the unique minimal core")
+            answer = (got["verdict"] == "realizable", names)
+            shown = "core " + " ".join(sorted(f"{f}:{ln}" for f, ln in names))
+        ok = answer == want and truth == want
+        bad += not ok
+        print(f"  unseen {rel}: explain --json: {shown} (exit {run.returncode}); "
+              f"{'as expected and as the explicit computation says' if ok else 'MISMATCH: expected %s, truth %s' % (want, truth)}")
+    print(f"specs the tests have not seen (bench/explain_unseen): {bad} disagreements")
+    return 1 if bad else 0
+
+
 def main(args) -> int:
     if not OURS.exists():
         print("bench_explain: slugs/build/slugs is not built (make build); skipped")
@@ -219,7 +308,9 @@ def main(args) -> int:
     quick = bool(getattr(args, "quick", False))
     print(f"bench_explain ({load_text()}; CPU seconds of each slugs process; realizability is the baseline "
           "measured in the same run)")
-    status = _table(_specs(quick))
+    # the short checks first, the table (whose last rows, the paper's specs, are long) after
+    status = _unseen_specs()
     status |= _targets()
     status |= _random_games(int(os.environ.get("GK_BENCH_EXPLAIN_GAMES", "0")) or (40 if quick else 200))
+    status |= _table(_specs(quick))
     return status

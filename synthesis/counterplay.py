@@ -192,10 +192,12 @@ def goal_text(spec: SlugsinSpec, j: int, origins: Sequence[str | None]) -> str:
     origin = origins[j] if j < len(origins) else None
     if not origin:
         return f"system goal {j} (SYS_LIVENESS line {j + 1} of the compiled spec)"
+    from synthesis.explain import clause_text  # (explain imports this module)
+
     text = ""
     parts = origin.rsplit(":", 2)
-    try:
-        text = Path(parts[0]).read_text(encoding="utf-8").splitlines()[int(parts[1]) - 1].strip()
+    try:  # the clause as written, without its comment (as explain names the core)
+        text = clause_text(Path(parts[0]).read_text(encoding="utf-8").splitlines(), int(parts[1]), int(parts[2]))
     except (OSError, ValueError, IndexError, UnicodeDecodeError):
         text = ""
     return f"the goal at {origin}" + (f" ({text})" if text else "")

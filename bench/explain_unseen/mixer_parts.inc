@@ -1,0 +1,2 @@
+# imported by mixer.ltl: the valves may never be open together
+guarantee always !(hot & cold)  # core
