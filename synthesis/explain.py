@@ -356,6 +356,7 @@ class Explanation:
     def as_json(self) -> dict:
         return {"verdict": self.verdict, "core": [g.as_json() for g in self.core],
                 "assumptions_in_play": [g.as_json() for g in self.related],
+                "notes": untracked_belief_notes(self.related),
                 "vacuous": self.vacuous, "vacuity_core": [g.as_json() for g in self.vacuity_core],
                 "well_separated": self.well_separated, "play": self.play, "warnings": self.warnings}
 
@@ -444,6 +445,16 @@ def _counterplay(loaded: LoadedSpec, status: int, text: str, stderr: str) -> dic
     return {"kind": "counterplay", "lines": shown.splitlines()}
 
 
+def untracked_belief_notes(related: list[Group]) -> list[str]:
+    """A note for each belief declaration among ``related`` that is not tracked
+    (``track: false``, docs/belief.md): the paper's Sec. V-A explanation of why such a spec
+    can be unrealizable."""
+    return [f"{g.location()}: note: this belief is not tracked (track: false): while the obstacle is out of "
+            "sight it may be in any cell the robot cannot see, right next to it included (the paper's Sec. V-A); "
+            "with track: true the belief keeps only the cells it can have reached"
+            for g in related if re.match(r"belief\b", g.text) and re.search(r"\btrack:\s*false\b", g.text)]
+
+
 def render(path: Path, ex: Explanation) -> str:
     """The text report (docs/language.md, "When a spec is unrealizable")."""
     out = list(ex.warnings)
@@ -456,6 +467,7 @@ def render(path: Path, ex: Explanation) -> str:
         if ex.related:
             out.append("the assumptions that take part (they constrain what the core reads):")
             out += [f"{g.location()}: assumption: {g.text}" for g in ex.related]
+            out += untracked_belief_notes(ex.related)
         out += ex.play.get("lines", [])
         return "\n".join(out) + "\n"
     out.append(f"{path}: realizable")

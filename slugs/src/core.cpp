@@ -149,7 +149,7 @@ public:
     /// Is the spec with the guarantee groups `s` (and every assumption) unrealizable?
     bool unrealizable(const Set& s) { return !check(s).realizable; }
 
-    long solved = 0, shortcuts = 0, cpre = 0;
+    long solved = 0, bounded = 0, shortcuts = 0, cpre = 0;  ///< bounded: solves started from a known Z or Y bound
 
     /// QuickXplain: a minimal set of the guarantee groups `c` that is unrealizable together
     /// with `base` (which must be realizable on its own, and `base + c` unrealizable).
@@ -194,6 +194,7 @@ private:
             if (above && c.complete) floor |= c.z;
         }
         ++solved;
+        if (z != bddtrue || floor != bddfalse) ++bounded;
         // The synthesizer's own fixpoint (gr1.cpp), on the sub-specification, with nu Z
         // started from `z` (>= W) and every mu Y from `floor` (<= W). The order was tuned
         // by the whole-spec verdict: no forced sifting per check.
@@ -455,8 +456,8 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
         need_lines();
         Set core = search.unrealizable(none) ? none : search.quickxplain(none, gs, false);
         std::printf("core: %s\n", show(core).c_str());
-        std::printf("stats: %ld checks solved, %ld by contained sets, %ld cpre, %.2f s cpu\n", search.solved,
-                    search.shortcuts, search.cpre, cpu_seconds() - t0);
+        std::printf("stats: %ld checks solved (%ld from known bounds), %ld by contained sets, %ld cpre, %.2f s cpu\n",
+                    search.solved, search.bounded, search.shortcuts, search.cpre, cpu_seconds() - t0);
         std::printf("timing: setup %.3f verdict %.3f core %.3f\n", t_setup - t0, t_verdict - t_setup,
                     cpu_seconds() - t_verdict);
         std::fflush(stdout);

@@ -75,7 +75,7 @@ def _explain(tmp_path: Path, text: str, name: str):
 
 @pytest.mark.parametrize("seed", [11, 12])
 def test_core_is_minimal_and_unique_when_the_minimal_core_is(tmp_path, seed):
-    unique_seen = 0
+    unique_seen = bounded = 0
     for n, (text, spec) in enumerate(_games(seed, 25, want=False)):
         ex = _explain(tmp_path, text, f"u{seed}_{n}")
         assert ex.verdict == "unrealizable", text
@@ -99,7 +99,13 @@ def test_core_is_minimal_and_unique_when_the_minimal_core_is(tmp_path, seed):
         if len(minimal) == 1:
             unique_seen += 1
             assert core == minimal[0]
+        m = re.match(r"(\d+) checks solved \((\d+) from known bounds\), (\d+) by contained sets", ex.stats)
+        assert m, ex.stats
+        bounded += int(m.group(2))
     assert unique_seen >= 5  # the uniqueness check did run
+    # the fixpoint reuse of core.cpp (checks started from the Z / Y bounds of earlier checks)
+    # took part in the cores checked above
+    assert bounded > 0
 
 
 def _vacuous(spec) -> bool:
@@ -244,3 +250,13 @@ def test_bad_input_is_a_located_error_not_a_traceback(tmp_path):
     assert f"{bad}:3:" in proc.stderr and "Traceback" not in proc.stderr
     proc = _run(str(tmp_path / "missing.ltl"))
     assert proc.returncode == 2 and "no such spec file" in proc.stderr
+
+
+def test_an_untracked_belief_among_the_assumptions_gets_the_papers_note():
+    from synthesis.explain import Group, untracked_belief_notes
+
+    untracked = Group(0, "assume", "a.ltl", 3, 8, "belief obstacle { robot: robot partition: hall track: false }")
+    tracked = Group(1, "assume", "a.ltl", 4, 8, "belief other { robot: robot partition: hall track: true }")
+    plain = Group(2, "assume", "a.ltl", 5, 1, "assume always track = false")
+    notes = untracked_belief_notes([untracked, tracked, plain])
+    assert len(notes) == 1 and notes[0].startswith("a.ltl:3:8: note: this belief is not tracked (track: false)")
