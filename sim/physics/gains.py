@@ -42,6 +42,8 @@ class Gains:
     # CoM task
     com_margin: float = 0.035       # [m] the CoM reference stays this far inside the feet's lines
     ds_margin: float = 0.06         # [m] in double support the CoM reference stays this far inside
+    apex_orbit: bool = False        # single support: the LIP orbit with its apex at mid-swing (not psp's touch-down state)
+    ds_direct: bool = False         # double support: one quintic between the single supports (not psp + correction)
     com_blend: float = 0.8          # [s] its corrections decay within this in a long double support
     com_w: tuple = (20.0, 20.0, 40.0)
     com_w_single: tuple = (100.0, 10.0, 100.0)   # (sagittal, lateral, up) in the heading frame
@@ -84,6 +86,7 @@ class Gains:
     late_touchdown: float = 0.12    # [s] a foot not yet down at its planned time keeps lowering this long
     # foot placement (ALIP/DCM correction of the planned foothold, bounded)
     placement: bool = True
+    placement_model: str = "dcm"    # "dcm": capture point (walker.placement); "alip": sim/physics/alip.py
     placement_bound: float = 0.06   # [m] largest horizontal correction of a planned foothold
     placement_freeze: float = 0.10  # [s] before touchdown the target stops moving
     placement_gain: tuple = (0.0, 0.5)  # (sagittal, lateral) gains of the capture-point correction

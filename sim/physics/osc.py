@@ -116,6 +116,8 @@ class OSC:
         self.last_f = np.zeros(12)
         self.last_qdd = np.zeros(nv)
         self.failures = 0
+        self.last_flag = 1
+        self.last_TA = self.last_r0 = None
         self.dt = m.opt.timestep * gains.control_every
 
     # ----------------------------------------------------------------------------------------
@@ -290,6 +292,8 @@ class OSC:
         As = self.A_cone * dsc[None, :]
         y, _, flag, _ = daqp.solve(Hs, fs, As, bu, bl, self.sense)
         x = y * dsc
+        self.last_flag = flag
+        self.last_TA, self.last_r0 = TA, r0  # task residual TA x + r0 (diagnostics)
         np.copyto(self.T_prev, T)
         self.Jl_prev = self.Jl.copy()
         self.have_prev = True

@@ -95,7 +95,7 @@ class CoMReference:
     def __init__(self, plan: MotionPlan, supports: list[SingleSupport], start_com: np.ndarray, t_start: float,
                  omega: float, margin: float = 0.035, blend: float = 0.8, settle_end: float | None = None,
                  min_inset: float = 0.015, late: float = 0.15, apex_next: float = 0.04, widen: float = 0.0,
-                 ds_margin: float | None = None):
+                 ds_margin: float | None = None, apex_orbit: bool = False, ds_direct: bool = False):
         self.omega, self.margin = omega, margin
         t_end = float(plan.times[-1]) + 2.0
         n = int(math.ceil((t_end - t_start) / GRID)) + 1
@@ -197,6 +197,8 @@ class CoMReference:
         self.apex_next = apex_next
         self.widen = widen
         self.ds_margin = margin if ds_margin is None else ds_margin
+        self.apex_orbit, self.ds_direct = apex_orbit, ds_direct
+        self.supports = list(supports)
         self._out = np.zeros((3, 3))
 
     def replan(self, t_now: float, feet: dict, ss: SingleSupport | None, side: float = 0.0) -> None:
@@ -235,7 +237,7 @@ class CoMReference:
                 v_td = math.copysign(w * math.sqrt(gap * gap - self.apex_next ** 2), v_td)
             tau = tg[sl] - tg[i_td]
             s_t = s_td * np.cosh(w * tau) + (v_td / w) * np.sinh(w * tau)
-            if float(np.min(s_t)) >= self.min_inset:
+            if not self.apex_orbit and float(np.min(s_t)) >= self.min_inset:
                 lat = foot_l + side * s_t
                 dlat = side * (s_td * w * np.sinh(w * tau) + v_td * np.cosh(w * tau))
                 ddlat = side * w * w * s_t
@@ -249,9 +251,64 @@ class CoMReference:
                 xy = src[sl, :2].copy()
                 xy += (new - xy @ nrm)[:, None] * nrm[None, :]
                 arr[sl, :2] = xy
+            if self.apex_orbit:
+                # sagittally too: the pendulum over the real stance foot, apex at mid-swing, at
+                # the apex velocity v_a that covers the plan's step in the time between this
+                # single support's middle and the next one's (psp's own sagittal speed swings
+                # 0.1-0.7 m/s within a step; braking that at a touch-down needs the whole weight
+                # on the new foot's toe at once, which flings the trailing foot)
+                fwd = np.array([math.cos(syaw), math.sin(syaw)])
+                x_f = float(np.dot(sxy, fwd))
+                t_mid = 0.5 * (ss.lift + ss.touchdown)
+                nxt = next((q for q in self.supports if q.lift > ss.lift + 1e-6), None)
+                if nxt is not None:
+                    d_step = float(np.dot(np.asarray(nxt.stance.position[:2]) - ss.stance.position[:2], fwd))
+                    v_a = max(d_step, 0.0) / max(0.5 * (nxt.lift + nxt.touchdown) - t_mid, 0.2)
+                else:
+                    v_a = 0.0
+                # the CoM must be ahead of the foot it lifts (from standing, beside the stance
+                # foot): then the apex comes earlier, at the lift-off at the latest
+                x_trail = float(np.dot(feet[ss.swing_to.foot][0], fwd))
+                s_lift = x_f - (v_a / w) * math.sinh(w * (t_mid - ss.lift))
+                want = min(x_trail + 0.03, x_f)
+                t_apex = t_mid
+                if s_lift < want and v_a > 1e-6:
+                    v_a *= 0.6 if x_trail > x_f - 0.1 else 1.0  # the first step from standing: slower
+                    t_apex = ss.lift - math.asinh((want - x_f) * w / v_a) / w
+                tau = tg[sl] - t_apex
+                sag = x_f + (v_a / w) * np.sinh(w * tau)
+                dsag = v_a * np.cosh(w * tau)
+                ddsag = v_a * w * np.sinh(w * tau)
+                for arr, new in ((self.pos, sag), (self.vel, dsag), (self.acc, ddsag)):
+                    xy = arr[sl, :2]
+                    xy += (new - xy @ fwd)[:, None] * fwd[None, :]
         # double support [t_now, lift): psp clamped into the two real feet's lines + quintic
         j0, j1 = i_now, i_lo - 1 if ss is not None else n - 1
         if j1 < j0:
+            return
+        if self.ds_direct and ss is not None:
+            # quintics from the reference's state now to the next single support's start:
+            # psp's pivot switch at the touch-down (a jump of its acceleration) is not copied,
+            # so the weight moves to the new foot gradually (docs/sim-mujoco.md, Physics); a
+            # long double support comes to rest between the feet and starts again
+            ta, tb = tg[j0], tg[j1 + 1]
+            end = (self.pos[j1 + 1, :2].copy(), self.vel[j1 + 1, :2].copy(), self.acc[j1 + 1, :2].copy())
+            if tb - ta <= 2 * self.blend + 0.2:
+                pieces = [(ta, tb, (p0, v0, a0), end)]
+            else:
+                (axy, _), (bxy, _) = feet["left"], feet["right"]
+                mid = 0.5 * (np.asarray(axy) + np.asarray(bxy))
+                hold = (mid, np.zeros(2), np.zeros(2))
+                pieces = [(ta, ta + self.blend, (p0, v0, a0), hold), (ta + self.blend, tb - self.blend, hold, hold),
+                          (tb - self.blend, tb, hold, end)]
+            for pa, pb, y0, y1 in pieces:
+                c = _quintic(pa, pb, y0, y1)
+                k0 = max(j0, int(math.ceil((pa - self.t_start) / GRID - 1e-9)))
+                k1 = min(j1, int(math.floor((pb - self.t_start) / GRID + 1e-9)))
+                if k1 < k0:
+                    continue
+                dp, dv, da = _eval_quintic(c, tg[k0:k1 + 1] - pa)
+                self.pos[k0:k1 + 1, :2], self.vel[k0:k1 + 1, :2], self.acc[k0:k1 + 1, :2] = dp, dv, da
             return
         (axy, ayaw), (bxy, byaw) = feet["left"], feet["right"]
         yaw = math.atan2(math.sin(ayaw) + math.sin(byaw), math.cos(ayaw) + math.cos(byaw))
@@ -296,6 +353,11 @@ class CoMReference:
             self.pos[k0:k1 + 1, :2] += dp
             self.vel[k0:k1 + 1, :2] += dv
             self.acc[k0:k1 + 1, :2] += da
+
+    def psp_at(self, t: float) -> np.ndarray:
+        """psp's own CoM position (3,) at ``t`` (nearest grid point; for the measurements)."""
+        i = min(max(int(round((t - self.t_start) / GRID)), 0), self.n - 1)
+        return self.psp_pos[i]
 
     def at(self, t: float):
         """(pos, vel, acc) at time ``t`` (clamped to the grid)."""

@@ -112,6 +112,28 @@ def placement(com, vel, stance_xy, plan_com, plan_vel, plan_stance_xy, dt_left, 
     return e
 
 
+def _alip_correction(m, d, world, pelvis, stance_foot, swing, windows, com_ref, t, b_planned) -> np.ndarray:
+    """The ALIP foot placement's change of the planned foothold [m] (x, y) (``sim/physics/alip.py``):
+    the angular momentum about the real stance sole now (MuJoCo's ``subtree_angmom`` and
+    ``subtree_linvel`` of the pelvis subtree), predicted to the planned touch-down, and the next
+    step (to the stance foot's next planned touch-down) ending with the reference CoM's momentum
+    ``m H v_ref`` there.  Unbounded; the caller scales and bounds it."""
+    from sim.physics.alip import G, alip_foothold, angular_momentum_about
+
+    mujoco.mj_subtreeVel(m, d)
+    st = d.site_xpos[world.sole_sites[stance_foot]]
+    com = d.subtree_com[pelvis]
+    mass = float(m.body_subtreemass[pelvis])
+    height = max(float(com[2] - st[2]), 0.3)
+    w = math.sqrt(G / height)
+    L = angular_momentum_about(st, com, d.subtree_linvel[pelvis], d.subtree_angmom[pelvis], mass)
+    nxt = [td for (lift, td) in windows[stance_foot] if td > swing.touchdown + 1e-6]
+    t_next = min(max((nxt[0] - swing.touchdown) if nxt else 0.4, 0.2), 1.5)
+    v_des = com_ref.at(swing.touchdown + t_next)[1][:2].copy()
+    p_rel = alip_foothold(com[:2] - st[:2], L, swing.touchdown - t, t_next, mass * height * v_des, w, mass, height)
+    return st[:2] + p_rel - np.asarray(b_planned.position[:2])
+
+
 def _mj(s: float) -> tuple[float, float, float]:
     """Minimum-jerk blend ``10s^3 - 15s^4 + 6s^5`` of ``s`` clipped to [0, 1] and its first two
     derivatives with respect to ``s`` (Flash and Hogan 1985)."""
@@ -170,9 +192,11 @@ def initial_state(world: World, plan: MotionPlan, d: mujoco.MjData) -> None:
 
 
 def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Push | None = None,
-             fps: float = 30.0, progress=None, settle: float = 1.5) -> PhysicsRun:
+             fps: float = 30.0, progress=None, settle: float = 1.5, trace=None) -> PhysicsRun:
     """Run the plan under physics.  ``settle`` [s]: standing on the first footholds before
-    the plan's time starts (the CoM lowers from the home pose to the plan's).  Returns a
+    the plan's time starts (the CoM lowers from the home pose to the plan's).  ``trace``: None,
+    or a callable ``trace(t, d, osc, ref, u)`` called after each control tick's QP (before
+    ``mj_step2``), for diagnostics (``bench/trace_physics.py``).  Returns a
     :class:`PhysicsRun`; stops early at a fall."""
     m = world.model
     d = mujoco.MjData(m)
@@ -212,7 +236,8 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
     supports = single_supports(plan, windows)
     com_ref = CoMReference(plan, supports, com0, t0 - settle, omega, margin=g.com_margin,
                            blend=g.com_blend, settle_end=t0 - 0.2 * settle, late=g.late_touchdown + 0.03,
-                           apex_next=g.apex_next, widen=g.step_widen, ds_margin=g.ds_margin)
+                           apex_next=g.apex_next, widen=g.step_widen, ds_margin=g.ds_margin,
+                           apex_orbit=g.apex_orbit, ds_direct=g.ds_direct)
     landed_at = {f: -math.inf for f in FEET}
     vel_f = np.zeros(3)
     jac_c = np.zeros((3, m.nv))
@@ -247,6 +272,7 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
     next_frame = t0
     fr_t, fr_q, fr_m, fr_c, fr_cp = [], [], [], [], []
     sq_err = 0.0
+    sq_track = 0.0
     n_err = 0
     head_max = 0.0
     sat = 0
@@ -306,7 +332,10 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
                 # the reference is built on the real stance foot (reference.py), so its error is
                 # the capture point's alone; sagittally the stance foot's centre of pressure
                 # also acts, so that direction is corrected with a smaller gain
-                e = placement(com, vel, st_xy, c_ref, v_ref, st_xy, swing.touchdown - t, omega, math.inf)
+                if g.placement_model == "alip":
+                    e = _alip_correction(m, d, world, pelvis, other, swing, windows, com_ref, t, b_planned=swing.planned)
+                else:
+                    e = placement(com, vel, st_xy, c_ref, v_ref, st_xy, swing.touchdown - t, omega, math.inf)
                 cy, sy = math.cos(st.yaw), math.sin(st.yaw)
                 e_s, e_l = e[0] * cy + e[1] * sy, -e[0] * sy + e[1] * cy
                 e_s *= g.placement_gain[0]
@@ -317,7 +346,7 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
                     e *= g.placement_bound / nrm_e
                 swing.correction = e
             b = swing.planned
-            if (g.step_widen or g.step_lead) and swing.widen is None:
+            if (g.step_widen or g.step_lead) and swing.widen is None and g.placement_model != "alip":
                 # outwards, away from the stance foot, and forwards along the target's yaw
                 st_f = seqs[other][stance_idx[other]]
                 nrm_w = np.array([-math.sin(st_f.yaw), math.cos(st_f.yaw)])
@@ -377,6 +406,8 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
         ref = {"com": c_ref, "com_vel": v_ref, "com_acc": a_ref, "yaw": yaw_ref, "yaw_rate": yr,
                "stance": stance, "swing": sw_ref, "touching": touching}
         u = osc.solve(d, ref)
+        if trace is not None:
+            trace(t, d, osc, ref, u)
         d.ctrl[:] = u
         mujoco.mj_step2(m, d)
         ticks += 1
@@ -385,8 +416,12 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
         # --- measurements
         com = d.subtree_com[pelvis]
         if t >= t0:
-            e = com - c_ref
+            # issue 12's com_rms_error is against psp's CoM; the tracking error against the
+            # reference the controller really follows (reference.py) is reported beside it
+            e = com - com_ref.psp_at(t)
             sq_err += float(e @ e)
+            e = com - c_ref
+            sq_track += float(e @ e)
             n_err += 1
             yaw_p = _yaw_of(d.xmat[pelvis].reshape(3, 3))
             head_max = max(head_max, abs(math.remainder(yaw_p - yaw_ref, 2 * math.pi)))
@@ -452,6 +487,7 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
         "foothold_correction_bound": g.placement_bound,
         "late_touchdowns": sum(td["late"] for td in touchdowns),
         "com_rms_error": math.sqrt(sq_err / n_err) if n_err else 0.0,
+        "com_tracking_rms_error": math.sqrt(sq_track / n_err) if n_err else 0.0,
         "heading_error_max": head_max,
         "torque_saturation": sat / max(ticks, 1),
         "realtime_factor": sim_time / wall if wall > 0 else 0.0,
