@@ -6,6 +6,8 @@ Per scenario: falls, steps taken of planned, foothold error, CoM RMS error, head
 torque saturation and the real-time factor.  Baseline measured in the same run: a bare
 ``mj_step`` loop on the same world (the controller's cost is the ratio).  Exits 1 when any
 scenario falls or does not complete (a fall fails the run); skips without a Cassie model.
+``GK_PHYSICS_GAIT=cadence`` walks scenarios 2-5 with the cadence walker (sim/physics/cadence.py)
+instead of psp's step timing.
 """
 
 from __future__ import annotations
@@ -32,9 +34,12 @@ def main(args) -> int:
     from sim.physics.walker import simulate
     from sim.world import ModelUnavailable, build_world
 
+    import os
+
     quick = getattr(args, "quick", False)
+    gait = os.environ.get("GK_PHYSICS_GAIT", "psp")  # "cadence": sim/physics/cadence.py
     rows, bad = [], []
-    print(f"physics scenarios ({'short' if quick else 'full'}), {load_text()}")
+    print(f"physics scenarios ({'short' if quick else 'full'}, gait {gait}), {load_text()}")
     for name in scenarios.NAMES:
         terrain, plan, push = scenarios.build(name, short=quick)
         try:
@@ -42,7 +47,7 @@ def main(args) -> int:
         except ModelUnavailable as exc:
             raise Skipped(f"no Cassie model: {exc}")
         bare = _bare_steps_per_second(world) * world.model.opt.timestep  # real-time factor of bare stepping
-        m = simulate(world, plan, push=push, fps=5).metrics
+        m = simulate(world, plan, push=push, fps=5, gait="psp" if name == "stand" else gait).metrics
         status = "ok" if m["falls"] == 0 and m["completed"] else \
             (f"FELL at {m['fall']['time']} s" if m["fall"] else "incomplete")
         if status != "ok":

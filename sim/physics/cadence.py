@@ -13,7 +13,7 @@ walked.  The published Cassie gaits step every 0.4 s: 0.3 s single and 0.1 s dou
   until ``freeze`` before its end, from the angular momentum about the real stance contact,
   predicted to the pivot switch (touch-down plus half the double support, where the weight
   moves) and chosen so the next step ends with the wanted momentum
-  ``m H (v_des + k_pos (c_psp - c))`` plus the periodic lateral term of a gait of width ``W``
+  ``m H (v_des + k_pos (c_goal - c))`` (per heading axis) plus the periodic lateral term of a gait of width ``W``
   (``m H W omega sinh(omega T) / (2 (1 + cosh(omega T)))``, sign by the stance foot);
   ``v_des`` is psp's CoM velocity averaged over ``v_window``, ``c_psp`` psp's CoM: the robot
   follows psp's CoM path and speed, and psp's footholds are its safety envelope (the touch-downs
@@ -53,7 +53,7 @@ class Cadence:
     T_ds: float = 0.1            # [s] double support
     H: float = 0.8               # [m] CoM height above the stance foot's ground (psp's pendulum)
     W: float = 0.24              # [m] nominal step width of the periodic lateral term
-    k_pos: float = 1.0           # [1/s] psp's CoM position error -> wanted velocity
+    k_pos: tuple = (1.0, 1.0)    # [1/s] psp's CoM position error -> wanted velocity (sagittal, lateral)
     v_window: float = 1.2        # [s] psp's CoM velocity is averaged over this window
     ds_shift: float = 0.5        # the pivot switch, as a fraction of the double support
     ds_unload: float = 0.5       # the leaving foot is unloaded over this fraction of it
@@ -83,12 +83,13 @@ def _quintic01(s: float) -> tuple[float, float]:
     return s * s * s * (10.0 + s * (-15.0 + 6.0 * s)), 30.0 * s * s * (1.0 - s) ** 2
 
 
-def smoothed_velocity(plan: MotionPlan, grid: np.ndarray, window: float) -> np.ndarray:
+def smoothed_velocity(times: np.ndarray, com_pos: np.ndarray, grid: np.ndarray, window: float) -> np.ndarray:
     """psp's CoM velocity (xy) averaged over ``window`` [s] centred at each ``grid`` time:
-    (position(t + window/2) - position(t - window/2)) / window, with positions clamped to the
-    plan's ends.  Returns (len(grid), 2)."""
-    t = np.asarray(plan.times, float)
-    p = np.asarray(plan.com_pos, float)[:, :2]
+    (position(t + window/2) - position(t - window/2)) / window, from the CoM samples
+    ``com_pos`` (n, 3) at ``times`` (n,), positions clamped to the plan's ends.  Returns
+    (len(grid), 2)."""
+    t = np.asarray(times, float)
+    p = np.asarray(com_pos, float)[:, :2]
     lo = np.clip(grid - window / 2, t[0], t[-1])
     hi = np.clip(grid + window / 2, t[0], t[-1])
     pa = np.stack([np.interp(lo, t, p[:, k]) for k in range(2)], axis=1)
@@ -129,7 +130,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     step_grid = 0.01
     grid = np.arange(t0, t_end + 2.0, step_grid)
     psp_xy = np.stack([np.interp(grid, times, plan.com_pos[:, k]) for k in range(3)], axis=1)
-    v_des_grid = smoothed_velocity(plan, grid, cad.v_window)
+    v_des_grid = smoothed_velocity(times, plan.com_pos, grid, cad.v_window)
     # the goal the foot placement steers to: psp's CoM averaged over the same window (its
     # lateral sway over each foot, +-8 cm, is psp's pendulum, not a path to follow)
     k_box = max(int(round(cad.v_window / step_grid)), 1)
@@ -234,7 +235,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 lat = 0.5 * mass * h * cad.W * w * math.sinh(w * tn) / (1.0 + math.cosh(w * tn))
                 nl = np.array([-math.sin(yaw_ref), math.cos(yaw_ref)])
                 sgn = 1.0 if swing_foot == "right" else -1.0  # next stance right: it ends moving left
-                L_des = mass * h * (v_des + cad.k_pos * (goal - com[:2])) + sgn * lat * nl
+                fw0 = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                err = goal - com[:2]
+                v_fb = cad.k_pos[0] * float(err @ fw0) * fw0 + cad.k_pos[1] * float(err @ nl) * nl
+                L_des = mass * h * (v_des + v_fb) + sgn * lat * nl
                 shift_t = cad.T_ds * cad.ds_shift
                 p_rel = alip_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, tn - shift_t, L_des,
                                       w, mass, h)

@@ -192,12 +192,20 @@ def initial_state(world: World, plan: MotionPlan, d: mujoco.MjData) -> None:
 
 
 def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Push | None = None,
-             fps: float = 30.0, progress=None, settle: float = 1.5, trace=None) -> PhysicsRun:
+             fps: float = 30.0, progress=None, settle: float = 1.5, trace=None, gait: str = "psp") -> PhysicsRun:
     """Run the plan under physics.  ``settle`` [s]: standing on the first footholds before
     the plan's time starts (the CoM lowers from the home pose to the plan's).  ``trace``: None,
     or a callable ``trace(t, d, osc, ref, u)`` called after each control tick's QP (before
     ``mj_step2``), for diagnostics (``bench/trace_physics.py``).  Returns a
-    :class:`PhysicsRun`; stops early at a fall."""
+    :class:`PhysicsRun`; stops early at a fall.  ``gait="cadence"``: Cassie's own cadence with
+    ALIP foot placement instead of psp's step timing (:mod:`sim.physics.cadence`; ``gains`` and
+    ``settle`` are then that walker's own)."""
+    if gait == "cadence":
+        from sim.physics.cadence import simulate_cadence
+
+        return simulate_cadence(world, plan, push=push, fps=fps, progress=progress, trace=trace)
+    if gait != "psp":
+        raise ValueError(f"unknown gait {gait!r}; known: psp, cadence")
     m = world.model
     d = mujoco.MjData(m)
     initial_state(world, plan, d)
