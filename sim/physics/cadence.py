@@ -138,10 +138,11 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                           np.repeat(psp_xy[-1:, :2], k_box - k_box // 2 - 1, axis=0)])
     goal_grid = np.stack([np.convolve(pad[:, k], np.ones(k_box) / k_box, mode="valid") for k in range(2)], axis=1)
     yaw_grid = np.interp(grid, times, heading)
+    yaw_rate_grid = np.gradient(yaw_grid, step_grid) if len(grid) > 1 else np.zeros_like(yaw_grid)
 
     def lookup(t):
         i = min(max(int((t - t0) / step_grid), 0), len(grid) - 1)
-        return psp_xy[i], v_des_grid[i], float(yaw_grid[i]), goal_grid[i]
+        return psp_xy[i], v_des_grid[i], float(yaw_grid[i]), goal_grid[i], float(yaw_rate_grid[i])
 
     # the first stance foot: the one psp does not move first
     first = min((seqs[f][1].touchdown if len(seqs[f]) > 1 else math.inf, f) for f in FEET)[1]
@@ -192,7 +193,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 sp = d.site_xpos[sole_site[f]]
                 touching[f] = sp[2] - FOOT_RADIUS - terrain.height_at(sp[0], sp[1]) < g.touch_gap
         com = d.subtree_com[pelvis]
-        psp_c, v_des, yaw_ref, goal = lookup(t)
+        psp_c, v_des, yaw_ref, goal, yaw_rate = lookup(t)
         st = {"left": 1.0, "right": 1.0}
         sw = None
         sp_st = d.site_xpos[sole_site[stance]]
@@ -283,7 +284,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 sw_target = None
                 st = {stance: 1.0, swing_foot: 0.0}
         ref = {"com": ref_com, "com_vel": ref_vel, "com_acc": zero3, "yaw": yaw_ref,
-               "yaw_rate": 0.0, "stance": st, "swing": sw, "touching": touching}
+               "yaw_rate": yaw_rate if phase != "settle" else 0.0, "stance": st, "swing": sw, "touching": touching}
         u = osc.solve(d, ref)
         if trace is not None:
             trace(t, d, osc, ref, u)
