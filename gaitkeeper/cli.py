@@ -24,6 +24,7 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "figures": ("psp.cli:figures_main", "phase portraits (Fig. 4) and viability surfaces (Fig. 5)"),
     "sim": ("sim.cli:sim_main", "run the automata on Cassie in MuJoCo; video, figures and metrics"),
     "campaign": ("sim.cli:campaign_main", "many seeded episodes against a (possibly adversarial) obstacle"),
+    "doctor": ("sim.doctor:doctor_main", "check this installation: synthesizer, BuDDy, MuJoCo GL, Cassie model"),
 }
 
 

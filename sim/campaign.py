@@ -27,7 +27,14 @@ def summarise(episodes: list[dict]) -> dict:
     goals = sorted({g for e in episodes for g in e["goal_visits"]})
     min_visits = min((e["goal_visits"].get(g, 0) for e in episodes for g in goals), default=0)
     distances = [e["min_obstacle_distance"] for e in episodes if "min_obstacle_distance" in e]
+    clearances = [e["min_static_clearance"] for e in episodes if "min_static_clearance" in e]
     return {
+        # per goal (its source text and line, sim/goals.py): the fewest visits in an episode
+        # and in how many episodes it was reached
+        "goal_min_visits": {g: min(e["goal_visits"].get(g, 0) for e in episodes) for g in goals},
+        "goal_reached_episodes": {g: sum(e["goal_visits"].get(g, 0) > 0 for e in episodes) for g in goals},
+        "static_contacts": sum(e.get("static_contacts", 0) for e in episodes),
+        "min_static_clearance": min(clearances) if clearances else None,
         "min_obstacle_distance": min(distances) if distances else None,
         "episodes": len(episodes),
         "collisions": sum(e["collisions"] for e in episodes),

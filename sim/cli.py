@@ -10,6 +10,8 @@ import sys
 from pathlib import Path
 from gaitkeeper import fileio
 
+#: The bundled mission and the action planner's spec, found from the checkout or the installed
+#: package data (gaitkeeper/resources.py), never from the working directory.
 DEFAULT_SPEC = "specs/pickup.ltl"
 DEFAULT_ACTION_SPEC = "specs/action.ltl"
 #: Navigation steps per campaign episode.  The shortest pick-up -> drop-off -> pick-up round trip
@@ -31,29 +33,68 @@ def _usage_exit(exc: SystemExit) -> int:
 
 
 def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
-    p.add_argument("--spec", default=DEFAULT_SPEC, help=f"navigation spec (default {DEFAULT_SPEC})")
-    skip = "; 'none' checks the navigation game only" if optional_motion else ""
-    p.add_argument("--action-spec", default=DEFAULT_ACTION_SPEC,
-                   help=f"action planner spec (default {DEFAULT_ACTION_SPEC}{skip})")
+    p.add_argument("--spec", help=f"navigation spec (default: the bundled {DEFAULT_SPEC})")
+    skip = "; 'none' = --navigation-only" if optional_motion else ""
+    p.add_argument("--action-spec", help="action planner spec (default: specs/action.ltl of the spec's project, "
+                                         f"else action.ltl beside the spec, else the bundled one{skip})")
+    if optional_motion:
+        p.add_argument("--navigation-only", action="store_true",
+                       help="check the navigation game only, without the motion layer (said in the summary)")
+    p.add_argument("--build-dir", help="where re-synthesized automata and intermediates go "
+                                       "(default: build/ of each spec's project)")
     p.add_argument("--obstacle", choices=("random", "adversarial"), default="adversarial",
                    help="the dynamic obstacle's policy (default adversarial)")
 
 
-def _prepare(args):
-    """Up-to-date automata for the specs.  Returns (navigation automaton path, its automaton,
-    the action spec or None, its automaton or None)."""
-    from sim.automata_io import automaton_path, ensure_automaton
+def _spec_of(args) -> str:
+    """The navigation spec: as given (relative to the working directory) or the bundled one."""
+    from gaitkeeper import resources
 
-    nav = ensure_automaton(args.spec)
-    action = None if args.action_spec in ("none", "") else args.action_spec
-    action_automaton = None
+    return args.spec if args.spec else str(resources.bundled(DEFAULT_SPEC))
+
+
+def _action_spec_of(args, p, spec: str) -> str | None:
+    """The action planner's spec, or None for a navigation-only run (asked for explicitly)."""
+    from gaitkeeper import resources
+
+    if getattr(args, "navigation_only", False) or args.action_spec in ("none", ""):
+        return None
+    if args.action_spec:
+        if not Path(args.action_spec).is_file():
+            p.error(f"--action-spec {args.action_spec!r}: no such file")
+        return args.action_spec
+    found = resources.companion(spec, DEFAULT_ACTION_SPEC)
+    if found is None:
+        project = resources.project_of(spec)
+        p.error(f"no action planner spec for {spec}: none at {project / DEFAULT_ACTION_SPEC}, beside the spec, "
+                "or bundled; pass --action-spec PATH"
+                + (" or --navigation-only" if hasattr(args, "navigation_only") else ""))
+    return str(found)
+
+
+def _prepare(args, p):
+    """Up-to-date automata for the specs.  Returns (spec, navigation automaton path, its
+    automaton, the action spec or None, its automaton path or None, its automaton or None)."""
+    from sim.automata_io import locate_automaton
+    from sim.mission import load_mission
+
+    spec = _spec_of(args)
+    action = _action_spec_of(args, p, spec)
+    load_mission(spec)  # the contract first: a spec the simulator cannot run is not synthesized
+    nav_path, nav = locate_automaton(spec, build_dir=args.build_dir)
+    action_path = action_automaton = None
     if action is not None:
-        if not Path(action).is_file():
-            print(f"{action}: not found; running without the motion layer", file=sys.stderr)
-            action = None
-        else:
-            action_automaton = ensure_automaton(action)
-    return str(automaton_path(args.spec)), nav, action, action_automaton
+        action_path, action_automaton = locate_automaton(action, build_dir=args.build_dir)
+    return spec, str(nav_path), nav, action, None if action_path is None else str(action_path), action_automaton
+
+
+def _goal_lines(goal_visits: dict, reached: dict | None = None, episodes: int | None = None) -> list[str]:
+    """One line per goal: its label (source text and line) and its count."""
+    out = []
+    for label, n in goal_visits.items():
+        tail = f", reached in {reached[label]}/{episodes} episodes" if reached is not None else ""
+        out.append(f"goal {label}: {'min ' if reached is not None else ''}{n} visit(s){tail}")
+    return out
 
 
 def _errors(fn):
@@ -72,7 +113,10 @@ def _errors(fn):
         except SpecError as exc:
             print(exc.render(), file=sys.stderr)
             return 1
-        except (MissionError, AutomatonUnavailable) as exc:
+        except MissionError as exc:
+            print(exc.render(), file=sys.stderr)
+            return 1
+        except AutomatonUnavailable as exc:
             print(f"{prog}: error: {exc}", file=sys.stderr)
             return 1
         except OSError as exc:
@@ -96,23 +140,34 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
                    help=f"navigation steps per episode (default {EPISODE_STEPS})")
     p.add_argument("--seed", type=int, default=0, help="first seed (episodes use seed, seed+1, ...)")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
-    p.add_argument("--out", default="build/campaign/summary.json", help="the JSON summary to write")
+    p.add_argument("--out", default="build/campaign/summary.json",
+                   help="the JSON summary to write (relative to the working directory)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     args = p.parse_args(argv)
     if args.episodes < 1 or args.steps < 1:
         p.error("--episodes and --steps must be positive")
-    nav_path, _, action, _ = _prepare(args)
-    episode = functools.partial(run_episode, spec=args.spec, automaton=nav_path, obstacle=args.obstacle,
-                                steps=args.steps, action_spec=action)
+    spec, nav_path, _, action, action_automaton, _ = _prepare(args, p)
+    episode = functools.partial(run_episode, spec=spec, automaton=nav_path, obstacle=args.obstacle,
+                                steps=args.steps, action_spec=action, action_automaton=action_automaton)
     seeds = list(range(args.seed, args.seed + args.episodes))
     episodes = run_campaign(episode, seeds, workers=args.workers, progress=not args.no_progress)
     summary = summarise(episodes)
+    summary["motion_layer"] = action is not None
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    config = {"spec": args.spec, "action_spec": action, "obstacle": args.obstacle, "episodes": args.episodes,
-              "steps": args.steps, "first_seed": args.seed}
+    config = {"spec": spec, "action_spec": action, "obstacle": args.obstacle, "episodes": args.episodes,
+              "steps": args.steps, "first_seed": args.seed, "navigation_only": action is None}
     write_summary(out, episodes, summary, config)
     print(f"wrote {out}")
+    for line in _goal_lines(summary["goal_min_visits"], summary["goal_reached_episodes"], summary["episodes"]):
+        print(line)
+    if action is None:
+        print("motion layer: not checked (--navigation-only): no keyframe criteria, no clearance to walls")
+    else:
+        clearance = summary.get("min_static_clearance")
+        print(f"motion layer: {action}: keyframe criteria and clearance checked; static contacts "
+              f"{summary['static_contacts']}, closest footprint-wall clearance "
+              + ("n/a" if clearance is None else f"{clearance:.2f} m"))
     print(summary_line(summary))
     failed = summary["collisions"] or summary["violations"] or summary["assumption_breaks"]
     return 1 if failed else 0
@@ -138,55 +193,81 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     _common(p, optional_motion=False)
     p.add_argument("--seed", type=int, default=0, help="the obstacle's seed (default 0)")
     p.add_argument("--steps", type=int, default=SIM_STEPS, help=f"navigation steps (default {SIM_STEPS})")
-    p.add_argument("--out", default="build/sim", help="output folder (default build/sim)")
+    p.add_argument("--out", default="build/sim", help="output folder (default build/sim of the working directory)")
     p.add_argument("--no-video", action="store_true", help="checks and figures only")
     p.add_argument("--no-cassie", action="store_true",
-                   help="plan and figures only: no Cassie model, no MuJoCo checks, no video")
+                   help="plan and figures only: no Cassie model, no MuJoCo checks, no video (said in the summary)")
+    p.add_argument("--snapshot", type=float, action="append", default=[], metavar="T",
+                   help="also draw the top-down figure at plan time T seconds (repeatable): topdown_t<T>.png")
+    p.add_argument("--no-animation", action="store_true",
+                   help="no animated top-down view (topdown.gif) of the whole run")
     args = p.parse_args(argv)
     if args.steps < 1:
         p.error("--steps must be positive")
+    if any(t < 0 for t in args.snapshot):
+        p.error("--snapshot times must be >= 0")
+    if args.action_spec in ("none", ""):
+        p.error(f"--action-spec {args.action_spec!r}: the simulation needs the action planner's spec")
     out = Path(args.out)
     started = time.perf_counter()
-    if args.action_spec in ("none", "") or not Path(args.action_spec).is_file():
-        p.error(f"--action-spec {args.action_spec!r}: the simulation needs the action planner's spec")
-    _, nav, action, action_automaton = _prepare(args)
-    mission = load_mission(args.spec)
+    spec, _, nav, action, _, action_automaton = _prepare(args, p)
+    mission = load_mission(spec)
     game = ActionGame.load(action, action_automaton)
-    policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed)
+    policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed, clearance=mission.yield_distance)
     run = NavigationExecutor(mission, nav, policy).run(args.steps)
-    terrain = mission.terrain()
+    from sim.goals import goal_cells
+
+    cells = goal_cells(mission, nav)
+    terrain = mission.terrain(tuple(sorted({c for cs in cells.values() for c in cs})))
     try:
         plan, motion = build_motion(mission, game, run, terrain)
     except ActionGameError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 1
+    from sim.clearance import check_clearance
+
+    motion.update(check_clearance(plan, terrain))
     planned = time.perf_counter() - started
     print(f"planned {len(run.steps)} navigation steps, {motion['keyframes']} keyframes, "
           f"{motion['duration']:.0f} s of walking in {planned:.1f} s", file=sys.stderr)
     from sim.render import render_run
 
+    goals = [(label, sorted(cells.get(label, ()))) for label in mission.goal_labels]
     rendered = render_run(plan, terrain, out, video=not (args.no_video or args.no_cassie), progress=True,
-                          cassie=not args.no_cassie)
+                          cassie=not args.no_cassie, snapshots=tuple(args.snapshot),
+                          animation=not args.no_animation, goals=goals)
     nav_summary = run.summary()
     metrics = {
-        "spec": args.spec, "action_spec": action, "seed": args.seed, "obstacle": args.obstacle,
+        "spec": spec, "action_spec": action, "seed": args.seed, "obstacle": args.obstacle,
         "navigation": nav_summary, "motion": motion,
+        "goals": [{"goal": label, "visits": nav_summary["goal_visits"][label],
+                   "cells": [mission.grid.value_name(c) for c in cs]} for label, cs in goals],
         "mujoco": {"ok": rendered["ok"], "checks": rendered["checks"], "skipped": rendered["skipped"]},
-        "files": {k: rendered.get(k) for k in ("video", "topdown", "trajectory", "checks_json")},
+        "files": {k: rendered.get(k) for k in ("video", "topdown", "trajectory", "checks_json", "animation",
+                                               "snapshots")},
     }
     metrics_path = out / "metrics.json"
     fileio.write_text(metrics_path, json.dumps(metrics, indent=1, sort_keys=True, default=str) + "\n")
     for label, path in (("video", rendered.get("video")), ("top-down figure (Fig. 7)", rendered.get("topdown")),
-                        ("3D figure (Fig. 8)", rendered.get("trajectory")), ("metrics", str(metrics_path))):
+                        ("3D figure (Fig. 8)", rendered.get("trajectory")),
+                        ("animated top-down view", rendered.get("animation")), ("metrics", str(metrics_path))):
         if path:
             print(f"{label}: {path}")
+    for path in rendered.get("snapshots") or ():
+        print(f"snapshot: {path}")
     for reason in rendered["skipped"]:
         print(f"skipped: {reason}")
-    bad = (nav_summary["collisions"] + nav_summary["assumption_breaks"] + motion["violations"]
-           + motion["continuous_collisions"])
-    print(f"collisions={nav_summary['collisions'] + motion['continuous_collisions']} "
+    for line in _goal_lines(nav_summary["goal_visits"]):
+        print(line)
+    for detail in motion.get("static_contact_details", [])[:5]:
+        print(f"static contact: {detail}", file=sys.stderr)
+    collisions = nav_summary["collisions"] + motion["continuous_collisions"] + motion["static_contacts"]
+    bad = collisions + nav_summary["assumption_breaks"] + motion["violations"]
+    mujoco = "skipped (--no-cassie)" if args.no_cassie else ("ok" if rendered["ok"] else
+                                                            "skipped (no Cassie)" if rendered["ok"] is None else "FAILED")
+    print(f"collisions={collisions} static_contacts={motion['static_contacts']} "
           f"violations={motion['violations']} assumption_breaks={nav_summary['assumption_breaks']} "
-          f"goal_visits={nav_summary['goal_visits']} mujoco_ok={rendered['ok']}")
+          f"goal_visits={nav_summary['goal_visits']} mujoco_ok={rendered['ok']} mujoco={mujoco}")
     # The main job must not pass silently when it could not run: without Cassie (or without
     # the video, when one was asked for) the run fails and names the fix, unless --no-cassie
     # or --no-video said so on purpose.

@@ -24,28 +24,38 @@ def _loaded(spec: str, automaton: str):
 
 
 @lru_cache(maxsize=2)
-def _motion(action_spec: str | None):
+def _motion(action_spec: str | None, action_automaton: str | None):
     if action_spec is None:
         return None
-    from sim.motion import MotionLayer
+    from synthesis import read_automaton
+    from sim.motion import ActionGame, MotionLayer
 
-    return MotionLayer.load(action_spec)
+    return MotionLayer(ActionGame.load(action_spec, read_automaton(action_automaton)))
 
 
 def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: int,
-                action_spec: str | None = None) -> dict:
-    """The JSON-able result of episode ``seed`` (see :mod:`sim.campaign` for the keys)."""
+                action_spec: str | None = None, action_automaton: str | None = None) -> dict:
+    """The JSON-able result of episode ``seed`` (see :mod:`sim.campaign` for the keys).
+    ``action_automaton``: the action spec's automaton (default: its committed one)."""
     mission, nav = _loaded(spec, automaton)
-    run = NavigationExecutor(mission, nav, ObstaclePolicy(mission.belief, obstacle, seed)).run(steps)
+    run = NavigationExecutor(mission, nav, ObstaclePolicy(mission.belief, obstacle, seed, clearance=mission.yield_distance)).run(steps)
     result = {"seed": seed, **run.summary(), "violations": 0, "keyframes": 0}
-    motion = _motion(action_spec)
+    if action_spec is not None and action_automaton is None:
+        from sim.automata_io import automaton_path
+
+        action_automaton = str(automaton_path(action_spec))
+    motion = _motion(action_spec, action_automaton)
     if motion is not None:
         checked = motion.check_run(mission, run)
         result["violations"] = checked["violations"]
         result["keyframes"] = checked["keyframes"]
-        result["collisions"] += checked["continuous_collisions"]
+        # every contact of the footprint with a wall is a collision (sim/clearance.py)
+        result["static_contacts"] = checked.get("static_contacts", 0)
+        result["collisions"] += checked["continuous_collisions"] + result["static_contacts"]
         result["violation_details"] = checked["details"][:5]
-        for key in ("min_obstacle_distance", "max_tracking_error", "duration"):
+        if checked.get("static_contact_details"):
+            result["static_contact_details"] = checked["static_contact_details"][:5]
+        for key in ("min_obstacle_distance", "max_tracking_error", "duration", "min_static_clearance"):
             if key in checked:
                 result[key] = checked[key]
     return result

@@ -4,7 +4,7 @@ variables' roles, and the terrain the MuJoCo world is built from.
 Everything is read from the compiled spec (``compiler.compile_spec``), never from hand-written
 tables: the map (``compiler.maps.GridMap``), the belief declaration's model
 (``compiler.belief.BeliefModel``), the structured clauses (to name a broken assumption), and
-the goals (the system's liveness clauses).
+the goals (the system's liveness clauses, any number, any names: :mod:`sim.goals`).
 
 Vocabulary of the navigation spec (documented in ``specs/common/navigation.ltl``): the robot's
 cell (an environment input set by the last navigation action), its cardinal heading (a variable
@@ -14,13 +14,14 @@ direction, spelt ``north`` or ``go_north``), and the belief variable.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from compiler.belief import BeliefModel
 from compiler.maps import CARDINAL, Cell, GridMap
 from compiler.structured import StructuredSpec
-from gaitkeeper.errors import GaitkeeperError
+from compiler.diagnostics import LocatedError
+from sim.goals import Goal
 
 #: Navigation actions by name -> the direction they move the robot (None: stop).  A spec may
 #: name the moves ``north`` ... or ``go_north`` ...
@@ -32,8 +33,28 @@ def _is_action_domain(names: set[str]) -> bool:
         and {NAV_ACTIONS[n] for n in names} == {None, *CARDINAL}
 
 
-class MissionError(GaitkeeperError):
-    """The spec does not have the shape the simulator needs (one line, names the spec)."""
+class MissionError(LocatedError):
+    """The spec lacks what the simulator needs (docs/sim.md, "The simulator's contract with a
+    spec"): located diagnostics, each naming the missing piece, shown with the line and a caret."""
+
+
+def _locate(sources: dict[str, str], path: str, pattern: str | None) -> tuple[str, int, int]:
+    """(path, line, column) of the first match of the regex ``pattern`` in the spec's sources
+    (the main file first), else of its ``spec NAME`` line, else 1:1 of ``path``."""
+    import re
+
+    order = [path] + [p for p in sources if p != path]
+    for pat in ([pattern] if pattern else []) + [r"^\s*spec\s+\w+"]:
+        rx = re.compile(pat, re.M)
+        for p in order:
+            text = sources.get(p)
+            m = rx.search(text) if text is not None else None
+            if m:
+                line = text.count("\n", 0, m.start()) + 1
+                col = m.start() - (text.rfind("\n", 0, m.start()) + 1) + 1
+                lead = len(m.group(0)) - len(m.group(0).lstrip())
+                return p, line, col + lead
+    return path, 1, 1
 
 
 @dataclass(frozen=True)
@@ -42,8 +63,9 @@ class Mission:
 
     ``path``: the spec; ``structured``: its StructuredSpec; ``grid``: its map;
     ``belief``: the BeliefModel of its belief declaration; ``belief_var``, ``robot_var``,
-    ``heading_var``, ``action_var``: variable names; ``goals``: (label, cell) of the named goal
-    cells the system must visit infinitely often, in liveness order."""
+    ``heading_var``, ``action_var``: variable names; ``goals``: the spec's ``always
+    eventually`` guarantees (:class:`sim.goals.Goal`, labelled by source text and line), in
+    liveness order; ``sources``: the spec's source texts by displayed path."""
 
     path: str
     structured: StructuredSpec
@@ -53,14 +75,23 @@ class Mission:
     robot_var: str
     heading_var: str
     action_var: str
-    goals: tuple[tuple[str, Cell], ...]
+    goals: tuple[Goal, ...]
+    sources: dict = field(default_factory=dict, compare=False, hash=False)
+    #: the distance of assumption (c) (``closest_within(belief, K)`` in an assumption): how far
+    #: the obstacle must get for the waiting robot (the obstacle policies' ``clearance``)
+    yield_distance: int = 3
 
-    def terrain(self):
+    @property
+    def goal_labels(self) -> tuple[str, ...]:
+        return tuple(g.label for g in self.goals)
+
+    def terrain(self, goal_cells: tuple[Cell, ...] = ()):
         """The MuJoCo terrain of the mission's map (:func:`sim.terrain.terrain_from_grid`), with
-        the goal cells and the map's named cells."""
+        ``goal_cells`` (the cells the goals frame, :func:`sim.goals.goal_cells`) and the map's
+        named cells."""
         from sim.terrain import terrain_from_grid
 
-        return terrain_from_grid(self.grid, goals=tuple(c for _, c in self.goals), names=dict(self.grid.names))
+        return terrain_from_grid(self.grid, goals=tuple(goal_cells), names=dict(self.grid.names))
 
     def next_cell(self, cell: Cell, action: str) -> Cell:
         """succ_r (Sec. IV-C): the cell the navigation action ``action`` leads to."""
@@ -71,38 +102,71 @@ class Mission:
         return (cell[0] + dr, cell[1] + dc)
 
 
+CONTRACT = "docs/sim.md, 'The simulator's contract with a spec'"
+
+
 def load_mission(path: str | Path) -> Mission:
-    """Check the ``.ltl`` navigation spec at ``path`` and collect what the simulator needs.
+    """Check the ``.ltl`` navigation spec at ``path`` against the simulator's contract and
+    collect what the simulator needs: one map, one belief declaration (which names the robot's
+    cell variable), a system variable over the navigation actions, a variable over the four
+    headings, and at least one ``always eventually`` guarantee (the goals).
 
     Raises :class:`compiler.diagnostics.SpecError` for errors in the spec and
-    :class:`MissionError` when it lacks a map, a belief declaration or the navigation vocabulary."""
+    :class:`MissionError` (every missing piece at once, located) when it breaks the contract."""
     from compiler.api import compile_spec
+    from compiler.diagnostics import Diagnostic
+    from sim.goals import goals_of
 
+    display = str(path)
     compiled = compile_spec(path, lower_now=False)
     structured = compiled.structured
+    sources = dict(compiled.sources)
+    problems: list[Diagnostic] = []
+
+    def missing(pattern: str | None, message: str) -> None:
+        where = _locate(sources, display, pattern)
+        problems.append(Diagnostic(*where, f"{message} ({CONTRACT})"))
+
     grids = list(compiled.maps.values())
     if len(grids) != 1:
-        raise MissionError(f"{path}: the simulator needs exactly one map, the spec has {len(grids)}")
+        missing(r"^\s*map\s+\w+" if grids else None,
+                f"the simulator needs exactly one map (a 'map NAME {{ ... }}' block), the spec has {len(grids)}")
+    robot_var = belief_var = model = None
     if len(compiled.beliefs) != 1:
-        raise MissionError(f"{path}: the simulator needs exactly one belief declaration, "
-                           f"the spec has {len(compiled.beliefs)}")
-    (belief_var, (model, emission)), = compiled.beliefs.items()
-    robot_var = emission.robot
+        missing(r"^\s*belief\s+\w+" if compiled.beliefs else None,
+                "the simulator needs exactly one belief declaration ('belief NAME { robot: ... }', "
+                f"the hidden obstacle), the spec has {len(compiled.beliefs)}")
+    else:
+        (belief_var, (model, emission)), = compiled.beliefs.items()
+        robot_var = emission.robot
     outputs = [v for v in structured.outputs if _is_action_domain(set(v.value_names.values()))]
     if len(outputs) != 1:
-        raise MissionError(f"{path}: no system variable whose values are the navigation actions "
-                           "(stop and the four directions)")
+        missing(r"^\s*sys\s+\w+" if outputs else None,
+                "the simulator needs one system variable over the navigation actions "
+                f"{{stop, north, east, south, west}} (e.g. 'sys nav : {{stop, north, east, south, west}}'), "
+                f"the spec has {len(outputs)}")
     headings = [v for v in structured.inputs + structured.outputs
                 if set(v.value_names.values()) == set(CARDINAL)]
     if len(headings) != 1:
-        raise MissionError(f"{path}: no variable whose values are the headings {', '.join(CARDINAL)}")
-    grid = grids[0]
-    goals = []
-    for i, name in enumerate(("pickup", "dropoff")):
-        cell = grid.lookup(name)
-        if cell is None:
-            raise MissionError(f"{path}: the map names no '{name}' cell")
-        goals.append((f"GT{i + 1}", cell))
-    return Mission(path=str(path), structured=structured, grid=grid, belief=model,
+        missing(None, "the simulator needs one variable over the headings {north, east, south, west} "
+                      f"(e.g. 'sys heading : Dir'), the spec has {len(headings)}")
+    goals = goals_of(structured, sources)
+    if not goals:
+        missing(None, "the simulator needs at least one goal, an 'always eventually' guarantee "
+                      "(e.g. 'guarantee always eventually robot = home')")
+    if problems:
+        raise MissionError(problems, sources)
+    return Mission(path=display, structured=structured, grid=grids[0], belief=model,
                    belief_var=belief_var, robot_var=robot_var, heading_var=headings[0].name,
-                   action_var=outputs[0].name, goals=tuple(goals))
+                   action_var=outputs[0].name, goals=goals, sources=sources,
+                   yield_distance=_yield_distance(sources, belief_var))
+
+
+def _yield_distance(sources: dict[str, str], belief_var: str, default: int = 3) -> int:
+    """K of assumption (c), ``assume always eventually ... closest_within(<belief>, K)`` (the
+    smallest K written in an assumption; ``default`` when the spec has none)."""
+    import re
+
+    rx = re.compile(rf"^\s*assume\b.*closest_within\(\s*{re.escape(belief_var)}\s*,\s*(\d+)\s*\)", re.M)
+    found = [int(m.group(1)) for text in sources.values() for m in rx.finditer(text)]
+    return min(found) if found else default

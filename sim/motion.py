@@ -384,7 +384,9 @@ class MotionLayer:
         if key not in self._terrain:
             self._terrain[key] = mission.terrain()
         try:
-            _, metrics = build_motion(mission, self.game, run, self._terrain[key])
+            plan, metrics = build_motion(mission, self.game, run, self._terrain[key])
         except ActionGameError as exc:
             return {"violations": 1, "keyframes": 0, "continuous_collisions": 0, "details": [str(exc)]}
-        return {**metrics, "details": metrics["violation_details"]}
+        from sim.clearance import check_clearance  # the footprint against the walls
+
+        return {**metrics, **check_clearance(plan, self._terrain[key]), "details": metrics["violation_details"]}

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 
 from synthesis import Automaton
 from compiler.maps import Cell
+from sim.goals import GoalMonitor
 from sim.belief_tracker import AssumptionBreak, BeliefTracker
 from sim.mission import NAV_ACTIONS, Mission
 from sim.monitor import AssumptionMonitor
@@ -75,6 +76,9 @@ class NavigationExecutor:
         values = {m.robot_var: m.grid.value_name(robot), m.heading_var: heading, m.belief_var: tracker.name()}
         return {k: v for k, v in values.items() if self._var[k].owner == "input"}
 
+    def _state_raw(self, state: int) -> dict[str, int]:
+        return {v.name: int(v.coerce(x)) for v, x in zip(self.automaton.variables, self.automaton.values[state])}
+
     def _raw(self, values: dict[str, object]) -> dict[str, int]:
         return {k: int(self._var[k].coerce(v)) for k, v in values.items()}
 
@@ -84,7 +88,8 @@ class NavigationExecutor:
         model = m.belief
         tracker = BeliefTracker(model)
         robot, obstacle = model.robot_start, model.obstacle_start
-        run = NavRun(goal_visits={label: 0 for label, _ in m.goals})
+        run = NavRun(goal_visits={g.label: 0 for g in m.goals})
+        goals = GoalMonitor(m.structured, m.goals)
         state = None
         headings = [initial_heading] if initial_heading else list(self._var[m.heading_var].value_names.values())
         for heading in headings:  # the initial heading the environment's initial condition allows
@@ -96,10 +101,10 @@ class NavigationExecutor:
         if state is None:
             run.assumption_breaks.append("initial state: no initial state of the automaton matches the start")
             return run
-        for label, cell in m.goals:
-            run.goal_visits[label] += robot == cell
+        held = goals.holding(self._state_raw(state))
+        for g, h in zip(m.goals, held):
+            run.goal_visits[g.label] += h
         for k in range(n_steps):
-            before = robot
             values = a.decoded(state)
             action = str(values[m.action_var])
             run.steps.append(NavStep(k, robot, heading, action, obstacle, tracker.name(),
@@ -127,6 +132,8 @@ class NavigationExecutor:
             if self._var[m.heading_var].owner == "output":
                 heading_next = str(a.decoded(succ)[m.heading_var])
             state, robot, heading, obstacle = succ, robot_next, heading_next, obstacle_next
-            for label, cell in m.goals:  # visits are entries into the goal cell
-                run.goal_visits[label] += robot == cell and before != cell
+            now = goals.holding(self._state_raw(state))  # a visit: the goal starts to hold
+            for g, h, was in zip(m.goals, now, held):
+                run.goal_visits[g.label] += h and not was
+            held = now
         return run

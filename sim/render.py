@@ -35,6 +35,7 @@ VIDEO_NAME = "cassie.mp4"
 TOPDOWN_NAME = "topdown.png"
 TRAJECTORY_NAME = "trajectory3d.png"
 CHECKS_NAME = "mujoco_checks.json"
+ANIMATION_NAME = "topdown.gif"
 
 
 # --------------------------------------------------------------------------------------------
@@ -284,11 +285,15 @@ def _save(fig, path: Path) -> str:
 
 
 def pick_snapshot(plan: MotionPlan) -> CoarseState | None:
-    """The coarse snapshot the top-down figure shows by default: the first one in which the
-    obstacle is out of sight and believed in more than one cell (the belief case of Fig. 7a),
+    """The coarse snapshot the top-down figure shows by default: the first one after the start
+    in which the obstacle is out of sight and believed in more than one cell (the belief case
+    of Fig. 7a; at the start if only then),
     else the first with the obstacle visible, else the last, else None."""
     if not plan.coarse:
         return None
+    for c in plan.coarse:  # after the start: at t = 0 nothing has happened yet
+        if c.time > 0 and not c.obstacle_visible and len(c.belief_cells) > 1:
+            return c
     for c in plan.coarse:
         if not c.obstacle_visible and len(c.belief_cells) > 1:
             return c
@@ -307,93 +312,189 @@ def closest_belief_point(terrain: Terrain, robot_xy, cells) -> tuple[float, floa
     return terrain.cell_center(best)
 
 
-def topdown_figure(terrain: Terrain, plan: MotionPlan, path: Path, *,
-                   snapshot: CoarseState | None = None) -> str:
-    """Draw the coarse grid at one coarse decision, like paper Fig. 7, to ``path`` (PNG).
+def snapshot_at(plan: MotionPlan, t: float) -> CoarseState | None:
+    """The coarse decision in force at plan time ``t``: the last one at or before ``t``."""
+    best = None
+    for c in plan.coarse:
+        if c.time <= t + 1e-9:
+            best = c
+    return best if best is not None else (plan.coarse[0] if plan.coarse else None)
 
-    White: cells the robot sees; grey: out-of-sight cells where the obstacle may be (the belief);
-    dark: other out-of-sight cells; red: static obstacles; green: goals; blue circle: the
-    robot; orange circle: the obstacle; pink circle: the closest believed obstacle position
-    (when out of sight); thin blue line: the CoM path; dotted orange: the obstacle's track so
-    far; labels: cell names and ground heights.
-    ``snapshot`` defaults to :func:`pick_snapshot`.  Returns the path written."""
-    plt = _pyplot()
-    from matplotlib.patches import Circle, Rectangle
 
-    snap = snapshot if snapshot is not None else pick_snapshot(plan)
-    w, h = terrain.extent
-    fig, ax = plt.subplots(figsize=(max(6.0, 2.0 + 1.1 * terrain.cols), 2.0 + 1.1 * terrain.rows))
-    for r in range(terrain.rows):
-        for c in range(terrain.cols):
-            cell = (r, c)
-            x0, x1, y0, y1 = terrain.cell_bounds(cell)
-            if cell in terrain.obstacles:
-                color = "#c62828"
-            elif snap is None or cell in snap.visible_cells:
-                color = "white"
-            elif cell in snap.belief_cells:
-                color = "#9e9e9e"
-            else:
-                color = "#303030"
-            ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, facecolor=color, edgecolor="black", lw=1.0))
-            if cell in terrain.goals:
+_VISIBLE, _BELIEF, _HIDDEN, _WALL = "white", "#9e9e9e", "#303030", "#c62828"
+
+
+class _TopDown:
+    """The top-down figure of paper Fig. 7, drawn once and updated per moment (so the animation
+    redraws only what moves).  Reads the terrain, the plan and the goals [(label, cells)]."""
+
+    def __init__(self, terrain: Terrain, plan: MotionPlan, goals=None):
+        plt = _pyplot()
+        from matplotlib.lines import Line2D
+        from matplotlib.patches import Circle, Patch, Rectangle
+
+        self.plt, self.terrain, self.plan = plt, terrain, plan
+        w, h = terrain.extent
+        goals = list(goals) if goals is not None else [("", [g]) for g in terrain.goals]
+        extra = 0.25 * len(goals)
+        self.fig, ax = plt.subplots(figsize=(max(6.0, 2.0 + 1.1 * terrain.cols), 2.0 + 1.1 * terrain.rows + extra))
+        self.ax = ax
+        self.cells, self.labels = {}, {}
+        for r in range(terrain.rows):
+            for c in range(terrain.cols):
+                cell = (r, c)
+                x0, x1, y0, y1 = terrain.cell_bounds(cell)
+                wall = cell in terrain.obstacles
+                self.cells[cell] = ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, facecolor=_WALL if wall else _VISIBLE,
+                                                          edgecolor="black", lw=1.0))
+                self.labels[cell] = ax.text(x0 + 0.1, y0 + 0.1, f"r{r}c{c}  z={terrain.ground[r][c]:+.2f}", fontsize=6,
+                                            color="white" if wall else "black")
+        for i, (label, cells) in enumerate(goals):
+            for cell in cells:
+                x0, x1, y0, y1 = terrain.cell_bounds(cell)
                 ax.add_patch(Rectangle((x0 + 0.15, y0 + 0.15), x1 - x0 - 0.3, y1 - y0 - 0.3,
                                        facecolor="none", edgecolor="#2e7d32", lw=4))
-            dark = color in ("#303030", "#c62828")
-            ax.text(x0 + 0.1, y0 + 0.1, f"r{r}c{c}  z={terrain.ground[r][c]:+.2f}", fontsize=6,
-                    color="white" if dark else "black")
-    for name, cell in sorted(terrain.names.items()):
-        x, y = terrain.cell_center(cell)
-        ax.text(x, y + 0.9, name, ha="center", fontsize=7, color="#2e7d32", weight="bold")
-    for st in terrain.stairs:
-        ax.add_patch(Rectangle((st.x_min, st.y_min), st.x_max - st.x_min, st.y_max - st.y_min,
-                               facecolor="none", edgecolor="#8d6e63", hatch="///", lw=0.6))
-    ax.plot(plan.com_pos[:, 0], plan.com_pos[:, 1], color="#1565c0", lw=0.8, alpha=0.6)
-    title = "coarse grid"
-    if snap is not None:
-        t = snap.time
+                ax.text(x1 - 0.2, y1 - 0.25, f"G{i + 1}", ha="right", va="top", fontsize=8, color="#2e7d32",
+                        weight="bold", zorder=7)
+        for name, cell in sorted(terrain.names.items()):
+            x, y = terrain.cell_center(cell)
+            ax.text(x, y + 0.9, name, ha="center", fontsize=7, color="#2e7d32", weight="bold")
+        for st in terrain.stairs:
+            ax.add_patch(Rectangle((st.x_min, st.y_min), st.x_max - st.x_min, st.y_max - st.y_min,
+                                   facecolor="none", edgecolor="#8d6e63", hatch="///", lw=0.6))
+        self.com_line, = ax.plot([], [], color="#1565c0", lw=0.8, alpha=0.6)
+        self.track, = ax.plot([], [], color="#fb8c00", lw=0.8, ls=":", alpha=0.8)
+        self.robot = ax.add_patch(Circle((0, 0), 0.55, facecolor="#1e88e5", edgecolor="black", zorder=5, visible=False))
+        self.obstacle = ax.add_patch(Circle((0, 0), 0.5, facecolor="#fb8c00", edgecolor="black", zorder=5,
+                                            visible=False))
+        self.pink = ax.add_patch(Circle((0, 0), 0.6, facecolor="none", edgecolor="#ec407a", lw=3, zorder=6,
+                                        visible=False))
+        handles = [Patch(facecolor=_VISIBLE, edgecolor="black", label="visible"),
+                   Patch(facecolor=_BELIEF, edgecolor="black", label="believed obstacle cells"),
+                   Patch(facecolor=_HIDDEN, edgecolor="black", label="hidden"),
+                   Patch(facecolor=_WALL, edgecolor="black", label="static obstacle"),
+                   Patch(facecolor="none", edgecolor="#2e7d32", lw=3, label="goal"),
+                   Line2D([], [], marker="o", ls="", color="#1e88e5", markeredgecolor="black", ms=9, label="robot"),
+                   Line2D([], [], marker="o", ls="", color="#fb8c00", markeredgecolor="black", ms=9, label="obstacle"),
+                   Line2D([], [], marker="o", ls="", color="none", markeredgecolor="#ec407a", mew=2, ms=10,
+                          label="closest believed obstacle")]
+        ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=4, fontsize=7, frameon=False)
+        if any(label for label, _ in goals):
+            text = "\n".join(f"G{i + 1}: {label}" for i, (label, _) in enumerate(goals))
+            ax.text(0.0, -0.30 - 0.02 * terrain.rows, text, transform=ax.transAxes, fontsize=7, va="top",
+                    color="#2e7d32")
+        ax.set_xlim(0, w)
+        ax.set_ylim(0, h)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        self.title = ax.set_title("coarse grid", fontsize=9)
+        self.fig.tight_layout()
+
+    def update(self, t: float | None, snap: CoarseState | None) -> None:
+        """Show the moment ``t`` [s] of the plan under the coarse decision ``snap`` (None: the
+        bare grid and the whole CoM path)."""
+        terrain, plan = self.terrain, self.plan
+        for cell, patch in self.cells.items():
+            if cell in terrain.obstacles:
+                continue
+            color = (_VISIBLE if snap is None or cell in snap.visible_cells else
+                     _BELIEF if cell in snap.belief_cells else _HIDDEN)
+            patch.set_facecolor(color)
+            self.labels[cell].set_color("white" if color == _HIDDEN else "black")
+        if t is None or snap is None:
+            self.com_line.set_data(plan.com_pos[:, 0], plan.com_pos[:, 1])
+            for artist in (self.robot, self.obstacle, self.pink):
+                artist.set_visible(False)
+            self.track.set_data([], [])
+            self.title.set_text("coarse grid")
+            return
+        self.com_line.set_data(plan.com_pos[:, 0], plan.com_pos[:, 1])
         com = plan.com_at(t)  # the robot where it really is, inside its coarse cell
-        robot_xy = (com[0], com[1])
-        ax.add_patch(Circle(robot_xy, 0.55, facecolor="#1e88e5", edgecolor="black", zorder=5))
+        robot_xy = (float(com[0]), float(com[1]))
+        self.robot.set_center(robot_xy)
+        self.robot.set_visible(True)
+        obst = plan.obstacle_at(t)
         if plan.obstacle_times.size:  # the obstacle's track up to this moment
             past = plan.obstacle_times <= t
             track = np.vstack([plan.obstacle_xy[past], plan.obstacle_at(t)])
-            ax.plot(track[:, 0], track[:, 1], color="#fb8c00", lw=0.8, ls=":", alpha=0.8)
-        obst = plan.obstacle_at(t)
+            self.track.set_data(track[:, 0], track[:, 1])
         if obst is None and snap.obstacle_cell is not None:
             obst = terrain.cell_center(snap.obstacle_cell)
+        self.obstacle.set_visible(obst is not None)
         if obst is not None:
-            ax.add_patch(Circle(tuple(obst), 0.5, facecolor="#fb8c00", edgecolor="black", zorder=5,
-                                alpha=1.0 if snap.obstacle_visible else 0.45))
-        if not snap.obstacle_visible:
-            pink = closest_belief_point(terrain, robot_xy, snap.belief_cells)
-            if pink is not None:
-                ax.add_patch(Circle(pink, 0.6, facecolor="none", edgecolor="#ec407a", lw=3, zorder=6))
-        title = (f"t = {t:.1f} s, robot {snap.robot_cell}, obstacle "
-                 f"{'seen' if snap.obstacle_visible else 'out of sight'}")
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch
+            self.obstacle.set_center(tuple(obst))
+            self.obstacle.set_alpha(1.0 if snap.obstacle_visible else 0.45)
+        pink = None if snap.obstacle_visible else closest_belief_point(terrain, robot_xy, snap.belief_cells)
+        self.pink.set_visible(pink is not None)
+        if pink is not None:
+            self.pink.set_center(pink)
+        self.title.set_text(f"t = {t:.1f} s, robot {snap.robot_cell}, obstacle "
+                            f"{'seen' if snap.obstacle_visible else 'out of sight'}")
 
-    handles = [Patch(facecolor="white", edgecolor="black", label="visible"),
-               Patch(facecolor="#9e9e9e", edgecolor="black", label="believed obstacle cells"),
-               Patch(facecolor="#303030", edgecolor="black", label="hidden"),
-               Patch(facecolor="#c62828", edgecolor="black", label="static obstacle"),
-               Patch(facecolor="none", edgecolor="#2e7d32", lw=3, label="goal"),
-               Line2D([], [], marker="o", ls="", color="#1e88e5", markeredgecolor="black", ms=9, label="robot"),
-               Line2D([], [], marker="o", ls="", color="#fb8c00", markeredgecolor="black", ms=9, label="obstacle"),
-               Line2D([], [], marker="o", ls="", color="none", markeredgecolor="#ec407a", mew=2, ms=10,
-                      label="closest believed obstacle")]
-    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=4, fontsize=7, frameon=False)
-    ax.set_xlim(0, w)
-    ax.set_ylim(0, h)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_title(title, fontsize=9)
-    fig.tight_layout()
-    out = _save(fig, path)
-    plt.close(fig)
-    return out
+    def save(self, path: Path) -> str:
+        return _save(self.fig, path)
+
+    def rgb(self) -> np.ndarray:
+        """The current figure as an RGB array (for the animation)."""
+        self.fig.canvas.draw()
+        return np.asarray(self.fig.canvas.buffer_rgba())[:, :, :3].copy()
+
+    def close(self) -> None:
+        self.plt.close(self.fig)
+
+
+def topdown_figure(terrain: Terrain, plan: MotionPlan, path: Path, *,
+                   snapshot: CoarseState | None = None, at: float | None = None, goals=None) -> str:
+    """Draw the coarse grid at one moment, like paper Fig. 7, to ``path`` (PNG).
+
+    White: cells the robot sees; grey: out-of-sight cells where the obstacle may be (the belief);
+    dark: other out-of-sight cells; red: static obstacles; green: goals (numbered G1.., their
+    source text listed below); blue circle: the robot; orange circle: the obstacle; pink
+    circle: the closest believed obstacle position (when out of sight); thin blue line: the CoM
+    path; dotted orange: the obstacle's track so far; labels: cell names and ground heights.
+    ``at``: the plan time shown (the coarse decision in force then, :func:`snapshot_at`);
+    otherwise ``snapshot`` (default :func:`pick_snapshot`) at its own time.  ``goals``:
+    [(label, cells)] (default: the terrain's goal cells, unlabelled).  Returns the path written."""
+    if at is not None:
+        snap = snapshot_at(plan, at)
+        t = at
+    else:
+        snap = snapshot if snapshot is not None else pick_snapshot(plan)
+        t = None if snap is None else snap.time
+    view = _TopDown(terrain, plan, goals)
+    try:
+        view.update(t, snap)
+        return view.save(path)
+    finally:
+        view.close()
+
+
+def topdown_animation(terrain: Terrain, plan: MotionPlan, path: Path, *, frames: int = 60,
+                      seconds: float = 12.0, goals=None) -> str:
+    """The top-down view of the whole run as an animated GIF at ``path`` (Fig. 7 in motion):
+    ``frames`` moments evenly spread over the plan, played in ``seconds``.  Written with
+    Pillow (matplotlib's own dependency), so the same plan gives the same bytes."""
+    from PIL import Image
+
+    t0, t1 = float(plan.times[0]), float(plan.times[-1])
+    n = max(1, int(frames))
+    times = [t0 + (t1 - t0) * k / max(n - 1, 1) for k in range(n)]
+    view = _TopDown(terrain, plan, goals)
+    images = []
+    try:
+        for t in times:
+            view.update(t, snapshot_at(plan, t))
+            images.append(Image.fromarray(view.rgb()).quantize(colors=64, method=Image.Quantize.MEDIANCUT,
+                                                                dither=Image.Dither.NONE))
+    finally:
+        view.close()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with fileio.replacing(path) as tmp:
+        images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:],
+                       duration=max(20, int(1000 * seconds / n)), loop=0, optimize=False)
+    return str(path)
 
 
 def trajectory_figure(terrain: Terrain, plan: MotionPlan, path: Path, *, anim=None) -> str:
@@ -460,7 +561,8 @@ def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool
                ik_options=None, width: int = 640, height: int = 480, fps: float = 15.0,
                max_frames: int = 450, workers: int = 2, cassie_xml: Path | None = None,
                snapshot: CoarseState | None = None, shadows: bool = False, progress: bool = False,
-               cassie: bool = True) -> dict:
+               cassie: bool = True, snapshots: tuple[float, ...] = (), animation: bool = False,
+               goals=None) -> dict:
     """Turn a plan into checks and pictures under ``out_dir`` (contract C6).
 
     Reads: ``plan`` and ``terrain`` (``sim/plan.py``); ``video``: also render the MP4 (the slow
@@ -468,7 +570,9 @@ def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool
     ``workers`` and ``shadows`` as in :func:`render_video`; ``cassie_xml`` (default: from the menagerie);
     ``snapshot``: the coarse decision the top-down figure shows (default :func:`pick_snapshot`);
     ``progress``: show tqdm bars on stderr; ``cassie``: False skips the Cassie model (and so
-    the IK checks and the video) on purpose.
+    the IK checks and the video) on purpose; ``snapshots``: plan times [s] of extra top-down
+    figures ``topdown_t<T>.png``; ``animation``: also write ``topdown.gif`` (the whole run);
+    ``goals``: [(label, cells)] drawn and listed in the top-down figures.
     Writes ``topdown.png`` (Fig. 7), ``trajectory3d.png`` (Fig. 8), ``mujoco_checks.json``
     (the IK checks, keys sorted; no timings, so the file is deterministic) and, when ``video`` and a GL backend exist,
     ``cassie.mp4``.
@@ -500,7 +604,11 @@ def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool
         result["ok"] = bool(anim.report["ok"])
     except ModelUnavailable as exc:
         result["skipped"].append(f"Cassie: {exc}")
-    result["topdown"] = topdown_figure(terrain, plan, out_dir / TOPDOWN_NAME, snapshot=snapshot)
+    result["topdown"] = topdown_figure(terrain, plan, out_dir / TOPDOWN_NAME, snapshot=snapshot, goals=goals)
+    result["snapshots"] = [topdown_figure(terrain, plan, out_dir / f"topdown_t{t:g}.png", at=t, goals=goals)
+                           for t in snapshots]
+    result["animation"] = (topdown_animation(terrain, plan, out_dir / ANIMATION_NAME, goals=goals)
+                           if animation else None)
     result["trajectory"] = trajectory_figure(terrain, plan, out_dir / TRAJECTORY_NAME, anim=anim)
     if video and anim is not None:
         try:

@@ -34,6 +34,7 @@ class LoadedSpec:
     variables: tuple[VarInfo, ...]
     symbols: dict | None
     sys_goal_origins: tuple[str | None, ...] = ()  # "path:line:col" of each system goal, when known
+    warnings: tuple[str, ...] = ()  # the compiler's warnings, rendered with their line and caret
 
 
 def from_slugsin_text(text: str, path: str, name: str, symbols: dict | None) -> LoadedSpec:
@@ -74,6 +75,7 @@ def load_spec(path: str | Path) -> LoadedSpec:
     compiled = compile_spec(str(p))
     name = compiled.symbols.get("spec") or getattr(compiled.structured, "name", None) or p.stem
     loaded = from_slugsin_text(compiled.slugsin_text, str(p), name, compiled.symbols)
+    loaded.warnings = tuple(w.render(compiled.sources.get(w.path)) for w in getattr(compiled, "warnings", []))
     clauses = list(getattr(compiled.structured, "sys_liveness", []) or [])
     if len(clauses) == len(loaded.slugsin.sys_liveness):  # one slugsin goal per source goal
         loaded.sys_goal_origins = tuple(f"{c.origin[0]}:{c.origin[1]}:{c.origin[2]}" if c.origin else None

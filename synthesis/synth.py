@@ -37,10 +37,12 @@ from synthesis.strategy import decode_strategy, parse_counterstrategy, render_co
 from synthesis.verify import verify
 from compiler.symbols import dumps as symbols_dumps
 from gaitkeeper.errors import EXIT_UNREALIZABLE, BackendError, GaitkeeperError, require_input
-from gaitkeeper import fileio
+from gaitkeeper import fileio, resources
 
 REPO = Path(__file__).resolve().parent.parent
-OUR_SLUGS = REPO / "slugs" / "build" / "slugs"
+#: Our synthesizer: slugs/build/slugs of a checkout, or the one the package build compiled
+#: (gaitkeeper/resources.py).
+OUR_SLUGS = resources.synthesizer()
 
 
 class SynthError(BackendError):
@@ -186,13 +188,14 @@ def synth_main(argv: list[str], prog: str = "gaitkeeper synth") -> int:
     [--minimise] [--force] [--quiet]``. Exit 0 realizable, 3 unrealizable, 1 error, 2 usage."""
     p = UsageParser(prog=prog, description="Compile, synthesize, decode and verify a strategy automaton.")
     p.add_argument("spec", help="the spec (.ltl, .structuredslugs or .slugsin)")
-    p.add_argument("-o", "--output", help=f"the automaton to write (default automata/<stem>{EXTENSION})")
+    p.add_argument("-o", "--output", help=f"the automaton to write (default: automata/<stem>{EXTENSION} "
+                                          "of the spec's project, see docs/sim.md 'Paths')")
     p.add_argument("--backend", choices=("gaitkeeper", "slugs"), default="gaitkeeper",
                    help="our slugs/build/slugs (default) or a real SLUGS given by --slugs")
     p.add_argument("--slugs", metavar="PATH", help="the real SLUGS binary (with --backend slugs)")
     p.add_argument("--minimise", "--minimize", action="store_true",
                    help="merge behaviourally equivalent states (bisimulation quotient) before writing")
-    p.add_argument("--build-dir", default="build", help="where intermediates go (default build/)")
+    p.add_argument("--build-dir", help="where intermediates go (default: build/ of the spec's project)")
     p.add_argument("--force", action="store_true", help="redo the work even if nothing changed")
     p.add_argument("--quiet", action="store_true", help="no progress messages")
     try:
@@ -225,7 +228,7 @@ def _backend(args) -> tuple[Path, str]:
             raise SynthError("--slugs is only for --backend slugs")
         binary = OUR_SLUGS
     if not binary.is_file() or not os.access(binary, os.X_OK):
-        hint = " (run 'make build')" if args.backend == "gaitkeeper" else ""
+        hint = f" ({resources.synthesizer_fix()})" if args.backend == "gaitkeeper" else ""
         raise SynthError(f"the synthesizer {binary} is not an executable file{hint}")
     return binary, f"{args.backend}:{_sha256_file(binary)}"
 
@@ -234,11 +237,13 @@ def _synth(args, prog: str) -> int:
     progress = Progress(not args.quiet)
     spec_path = Path(args.spec)
     stem = spec_path.stem
-    build = Path(args.build_dir)
-    out_path = Path(args.output) if args.output else Path("automata") / f"{stem}{EXTENSION}"
+    build = Path(args.build_dir) if args.build_dir else resources.build_dir_of(spec_path)
+    out_path = Path(args.output) if args.output else resources.automaton_of(spec_path, EXTENSION)
     progress.start(f"compiling {spec_path}")
     spec = load_spec(spec_path)
     progress.finish()
+    for warning in spec.warnings:  # the compiler's warnings, as `gaitkeeper compile` shows them
+        print(warning, file=sys.stderr)
     slugsin_path = build / f"{stem}.slugsin"
     _write_if_changed(slugsin_path, spec.slugsin_text)
     _write_if_changed(build / f"{stem}.symbols.json", _symbols_json(spec))

@@ -322,8 +322,12 @@ class Checker(MapBlocks, Builtins, Expansion):
                     continue
                 section = ("ENV_" if role == "assume" else "SYS_") + kind
                 if node is fm.FALSE:
-                    consequence = ("every play violates it: the spec is unrealizable" if role == "guarantee"
-                                   else "the environment can never satisfy it: the spec is trivially realizable")
+                    # A false guarantee is not proof of unrealizability: the environment may be
+                    # unable to satisfy its own assumptions, or the false guarantee may sit under
+                    # a condition (an implication's premise) the environment can make false.
+                    consequence = ("the environment can make it vacuous by breaking its assumptions; "
+                                   "otherwise no play satisfies it" if role == "guarantee"
+                                   else "the environment can never satisfy it: every guarantee holds vacuously")
                     noun = "assumption" if role == "assume" else "guarantee"
                     self.warnings.append(Diagnostic(where[0], where[1], where[2],
                                                     f"this {noun} is always false ({consequence})", "warning"))
@@ -897,6 +901,8 @@ class Checker(MapBlocks, Builtins, Expansion):
         if a is ERR or b is ERR:
             return ERR
         ta, tb = a.type, b.type
+        if isinstance(ta, EnumType) and isinstance(tb, EnumType) and ta is not tb:
+            return self.compare_enums(op, a, b, t)
         if not self.compatible(ta, tb):
             return self.error(self.pos(t), f"cannot compare {ta.describe()} with {tb.describe()}")
         if op not in ("=", "!=") and not isinstance(ta, IntType):
@@ -935,6 +941,31 @@ class Checker(MapBlocks, Builtins, Expansion):
         vars_ = self.term_vars(a, b)
         fa, fb = self.leaf(a, vars_), self.leaf(b, vars_)
         return self.enumerate(vars_, lambda vals: _cmp_values(op, fa(vals), fb(vals)), t)
+
+    def compare_enums(self, op: str, a, b, t):
+        """``a op b`` for values of two different enumerations (docs/language.md, "Comparing
+        enumerations"): they are compared by value name, so ``nav = d`` with ``nav : {stop,
+        north, ...}`` and ``d : Dir = {north, ...}`` holds when both are ``north``; a name only
+        one of them has equals nothing of the other.  Only ``=`` and ``!=``, and only when
+        the two share at least one name (else the comparison is surely a mistake)."""
+        ta, tb = a.type, b.type
+        if not set(ta.values) & set(tb.values):
+            return self.error(self.pos(t), f"cannot compare {ta.describe()} with {tb.describe()}: "
+                                           "they share no value name")
+        if op not in ("=", "!="):
+            return self.error(self.pos(t), f"'{op}' needs integers; enumeration values only have = and !=")
+        if isinstance(a, Const) and isinstance(b, Const):
+            return fm.const(_cmp_values(op, ta.values[a.value], tb.values[b.value]))
+        for x, y in ((a, b), (b, a)):
+            if isinstance(y, Const):  # the constant's name in the other enumeration
+                name = y.type.values[y.value]
+                if name not in x.type.values:
+                    return fm.const(op == "!=")
+                return self.compare(op, x, Const(x.type, x.type.values.index(name), literal=y.literal), t)
+        vars_ = self.term_vars(a, b)
+        fa, fb = self.leaf(a, vars_), self.leaf(b, vars_)
+        na, nb = ta.values, tb.values
+        return self.enumerate(vars_, lambda vals: _cmp_values(op, na[fa(vals)], nb[fb(vals)]), t)
 
     def resolve_enums(self, a, b, t):
         """Resolve an enum value name shared by several enumerations from the other operand."""

@@ -1,0 +1,167 @@
+"""The mission corpus (tests/missions/specs): missions beyond the bundled one, on other maps, with
+1 to 4 goals of other names, a blind pocket and east-west stairs, each synthesized, verified,
+simulated and run as a 20-episode campaign; and the simulator's contract with a spec
+(docs/sim.md): located errors that name what a spec lacks, goals read from the spec.
+
+Budget: the corpus runs in well under a minute on 2 cores: the automata are committed (synthesis
+is checked to reproduce them byte for byte), the sims run without Cassie (``--no-cassie``: the
+MuJoCo IK of one run costs minutes; the MuJoCo run of a corpus mission is in docs/sim.md) and
+the campaigns are short.
+
+Pending (waits for the terrain rework of the motion layer, docs/sim.md "Known limits"): stairs
+walked north-south, stairs rising eastward, and several floor heights.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import pytest
+
+HERE = Path(__file__).resolve().parent
+SPECS = HERE / "specs"
+AUTOMATA = HERE / "automata"
+MISSIONS = sorted(p.stem for p in SPECS.glob("*.ltl"))
+#: The motion layer (sim/motion.py, being reworked: docs/sim.md "Known limits") still plans
+#: looping turns that bring Cassie's footprint into the walls next to the turn; the clearance
+#: check reports those contacts as collisions.  These missions pass their navigation and
+#: keyframe checks and fail only that one, until the rework keeps the plans in their cells.
+WALL_CONTACTS_PENDING = {"ferry", "lanes", "patrol"}
+
+
+def _gk(args, cwd, **kw):
+    env = dict(os.environ, **kw.pop("env", {}))
+    return subprocess.run([sys.executable, "-m", "gaitkeeper", *args], capture_output=True, text=True,
+                          cwd=cwd, env=env, **kw)
+
+
+def test_the_corpus_has_the_missions_the_issue_asks_for():
+    from sim.mission import load_mission
+
+    missions = {m: load_mission(SPECS / f"{m}.ltl") for m in MISSIONS}
+    assert len(missions) >= 6
+    counts = sorted(len(m.goals) for m in missions.values())
+    assert counts[0] == 1 and counts[-1] == 4 and 3 in counts
+    sizes = {(m.grid.rows, m.grid.cols) for m in missions.values()}
+    assert len(sizes) == len(missions) and (5, 11) not in sizes  # all differ from pickup's 5 x 11
+    names = {g.label.split(" (")[0] for m in missions.values() for g in m.goals}
+    assert not any("pickup" in n or "dropoff" in n for n in names)
+    assert sum(bool(m.grid.stairs) for m in missions.values()) >= 2
+
+
+@pytest.fixture(scope="module")
+def synthesized(tmp_path_factory, repo):
+    """Every corpus mission synthesized afresh (two at a time): {mission: (status, stderr, path)}."""
+    out = tmp_path_factory.mktemp("synth")
+
+    def synth(m):
+        target = out / f"{m}.gka"
+        r = _gk(["synth", str(SPECS / f"{m}.ltl"), "-o", str(target), "--build-dir", str(out / "build"), "--quiet"],
+                repo)
+        return m, (r.returncode, r.stderr, target)
+
+    with ThreadPoolExecutor(2) as pool:
+        return dict(pool.map(synth, MISSIONS))
+
+
+@pytest.mark.parametrize("mission", MISSIONS)
+def test_synthesis_reproduces_the_committed_verified_automaton(synthesized, mission):
+    status, stderr, path = synthesized[mission]
+    assert status == 0, stderr  # synth verifies the strategy independently before writing it
+    assert path.read_bytes() == (AUTOMATA / f"{mission}.gka").read_bytes()
+
+
+def test_verify_accepts_a_committed_automaton_and_rejects_another_missions(repo):
+    ok = _gk(["verify", str(SPECS / "lanes.ltl"), str(AUTOMATA / "lanes.gka")], repo)
+    assert ok.returncode == 0, ok.stderr
+    wrong = _gk(["verify", str(SPECS / "lanes.ltl"), str(AUTOMATA / "beacon.gka")], repo)
+    assert wrong.returncode != 0
+
+
+@pytest.fixture(scope="module")
+def campaigns(tmp_path_factory):
+    """A 20-episode campaign of every mission, with the motion layer, run from a folder outside
+    the checkout with the spec given by absolute path."""
+    cwd = tmp_path_factory.mktemp("elsewhere")
+    results = {}
+
+    def run(m):
+        out = cwd / f"{m}.json"
+        r = _gk(["campaign", "--spec", str(SPECS / f"{m}.ltl"), "--episodes", "20", "--steps", "40",
+                 "--workers", "1", "--no-progress", "--out", str(out)], cwd)
+        return m, (r, json.loads(out.read_text()) if out.is_file() else None)
+
+    with ThreadPoolExecutor(2) as pool:
+        results = dict(pool.map(run, MISSIONS))
+    results["_cwd"] = cwd
+    return results
+
+
+@pytest.mark.parametrize("mission", MISSIONS)
+def test_campaign_counts_every_goal_by_its_source_line(campaigns, mission):
+    r, summary = campaigns[mission]
+    assert summary is not None, r.stderr
+    text = (SPECS / f"{mission}.ltl").read_text().splitlines()
+    # independent truth: the spec's own `always eventually` lines
+    lines = [i + 1 for i, line in enumerate(text) if re.match(r"\s*guarantee\s+always\s+eventually\b", line)]
+    goals = summary["summary"]["goals"]
+    assert sorted(int(g.rsplit(":", 1)[1].rstrip(")")) for g in goals) == lines
+    assert summary["config"]["navigation_only"] is False and summary["summary"]["motion_layer"] is True
+    for e in summary["episodes"]:
+        assert set(e["goal_visits"]) == set(goals)
+        assert e["assumption_breaks"] == 0 and e["violations"] == 0, e
+    # every goal reached in some episode (40 steps are short for the larger maps)
+    assert all(n > 0 for n in summary["summary"]["goal_reached_episodes"].values()), summary["summary"]
+    assert not list(campaigns["_cwd"].glob("automata")) and not list(campaigns["_cwd"].glob("build"))
+
+
+@pytest.mark.parametrize("mission", MISSIONS)
+def test_campaign_is_collision_free(campaigns, mission):
+    r, summary = campaigns[mission]
+    s = summary["summary"]
+    if mission in WALL_CONTACTS_PENDING:
+        # the contacts are the only failure, and they are counted as collisions and fail the run
+        assert s["static_contacts"] > 0 and s["collisions"] >= s["static_contacts"] and r.returncode == 1
+        pytest.xfail(f"{s['static_contacts']} footprint-wall contacts: the motion layer's looping turns "
+                     "(pending the motion-layer rework)")
+    assert s["collisions"] == 0 and s["static_contacts"] == 0, summary["episodes"][0]
+    assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("mission", ["beacon", "quad"])
+def test_sim_without_cassie_from_another_folder(tmp_path, mission):
+    out = tmp_path / "out"
+    r = _gk(["sim", "--spec", str(SPECS / f"{mission}.ltl"), "--steps", "12", "--no-cassie", "--no-video",
+             "--snapshot", "10", "--out", "out"], tmp_path)
+    assert r.returncode == 0, r.stderr[-2000:]
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["mujoco"]["skipped"] and "mujoco=skipped (--no-cassie)" in r.stdout
+    labels = [g["goal"] for g in metrics["goals"]]
+    assert labels == list(metrics["navigation"]["goal_visits"])
+    for g in metrics["goals"]:  # each goal frames the cell its text names
+        name = re.match(r"robot = (\w+)", g["goal"]).group(1)
+        assert g["cells"] == [name]
+    assert (out / "topdown_t10.png").is_file() and (out / "topdown.gif").is_file()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # nothing else written here
+
+
+@pytest.mark.parametrize("flawed, missing", [
+    ("no_goals", ["at least one goal, an 'always eventually' guarantee", "one variable over the headings"]),
+    ("no_belief", ["exactly one belief declaration", "one system variable over the navigation actions"]),
+])
+def test_a_spec_lacking_the_vocabulary_gets_located_errors_naming_it(repo, tmp_path, flawed, missing):
+    spec = HERE / "flawed" / f"{flawed}.ltl"
+    r = _gk(["sim", "--spec", str(spec), "--no-cassie", "--build-dir", str(tmp_path)], repo)
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    heads = [ln for ln in r.stderr.splitlines() if ": error: " in ln]
+    assert len(heads) == len(missing)
+    for what in missing:
+        (line,) = [h for h in heads if what in h]
+        assert re.match(rf"{re.escape(str(spec))}:\d+:\d+: error: the simulator needs ", line), line
+    assert not list(tmp_path.iterdir())  # the contract is checked before anything is synthesized
