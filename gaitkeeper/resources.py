@@ -5,7 +5,7 @@ Rules, like any command-line tool:
 - a path given on the command line is relative to the working directory (nothing here
   touches those);
 - a spec's *project* is the nearest directory, from the spec's own directory upwards, that
-  holds an ``automata/`` folder, a ``pyproject.toml`` or a ``.git``; a spec lying alone is its
+  holds an ``automata/`` folder of ``.gka`` files, a ``pyproject.toml`` or a ``.git``; a spec lying alone is its
   own project (its directory).  The project's ``automata/`` holds its committed automata and
   its ``build/`` the synthesis cache;
 - the bundled files (``specs/action.ltl``, ``specs/generated/keyframe_policy.ltl``, the
@@ -28,7 +28,6 @@ CHECKOUT = PACKAGE.parent if (PACKAGE.parent / "slugs" / "src").is_dir() \
     and (PACKAGE.parent / "specs").is_dir() else None
 #: Package data of a wheel (written by setup.py's build step).
 SHARE = PACKAGE / "share"
-PROJECT_MARKERS = ("automata", "pyproject.toml", ".git")
 
 
 def data_root() -> Path:
@@ -62,13 +61,20 @@ def synthesizer_fix() -> str:
             "(apt-get install g++ make libbdd-dev; pip install --force-reinstall --no-binary gaitkeeper gaitkeeper)")
 
 
+def _is_project(d: Path) -> bool:
+    automata = d / "automata"
+    return (d / "pyproject.toml").is_file() or (d / ".git").exists() \
+        or (automata.is_dir() and any(automata.glob("*.gka")))
+
+
 def project_of(spec: str | os.PathLike) -> Path:
-    """The project of ``spec`` (module docstring): an absolute directory."""
+    """The project of ``spec`` (module docstring: the nearest folder from the spec's own
+    upwards with an ``automata/`` of ``.gka`` files, a ``pyproject.toml`` or a ``.git``; else
+    the spec's folder): an absolute directory."""
     here = Path(spec).absolute().parent
     for d in (here, *here.parents):
-        if any((d / m).exists() for m in PROJECT_MARKERS):
-            if (d / "automata").is_dir() or d == here or (d / "specs").is_dir():
-                return d
+        if _is_project(d):
+            return d
     return here
 
 

@@ -51,14 +51,29 @@ def source_text(origin, sources: dict[str, str]) -> str | None:
     return " ".join(shown.split()) or None
 
 
-def goals_of(structured: StructuredSpec, sources: dict[str, str]) -> tuple[Goal, ...]:
-    """The goals of ``structured`` in liveness order, labelled by source text and line.  Goals
-    written once but expanded into several clauses (``forall ... : always eventually``) are
-    told apart by their compiled text."""
+def _shown(path: str, base) -> str:
+    """``path`` relative to the folder ``base`` when inside it (labels do not depend on how
+    the spec was named on the command line), else as given."""
+    import os
+
+    if base is None:
+        return path
+    try:
+        rel = os.path.relpath(os.path.abspath(path), os.fspath(base))
+    except ValueError:
+        return path
+    return path if rel.startswith("..") else rel
+
+
+def goals_of(structured: StructuredSpec, sources: dict[str, str], base=None) -> tuple[Goal, ...]:
+    """The goals of ``structured`` in liveness order, labelled by source text and line (the
+    file shown relative to ``base``, the spec's project, when inside it).  Goals written once
+    but expanded into several clauses (``forall ... : always eventually``) are told apart by
+    their compiled text."""
     raw = []
     for clause in structured.sys_liveness:
         text = source_text(clause.origin, sources) or clause.text
-        where = f"{clause.origin[0]}:{clause.origin[1]}" if clause.origin else "generated"
+        where = f"{_shown(clause.origin[0], base)}:{clause.origin[1]}" if clause.origin else "generated"
         raw.append((f"{text} ({where})", clause))
     counts: dict[str, int] = {}
     for label, _ in raw:

@@ -150,7 +150,9 @@ def load_mission(path: str | Path) -> Mission:
     if len(headings) != 1:
         missing(None, "the simulator needs one variable over the headings {north, east, south, west} "
                       f"(e.g. 'sys heading : Dir'), the spec has {len(headings)}")
-    goals = goals_of(structured, sources)
+    from gaitkeeper.resources import project_of
+
+    goals = goals_of(structured, sources, project_of(path))
     if not goals:
         missing(None, "the simulator needs at least one goal, an 'always eventually' guarantee "
                       "(e.g. 'guarantee always eventually robot = home')")

@@ -32,8 +32,27 @@ def test_mission_vocabulary_is_read_from_the_spec(game):
     mission, _ = game
     assert (mission.robot_var, mission.heading_var, mission.action_var, mission.belief_var) == \
         ("robot", "heading", "nav", "obstacle")
-    assert mission.goals == (("GT1", (0, 0)), ("GT2", (0, 3)))
+    # the goals are the spec's own `always eventually` lines, labelled by text and line
+    lines = [i + 1 for i, text in enumerate(SPEC.read_text().splitlines()) if "always eventually robot" in text]
+    assert mission.goal_labels == (f"robot = pickup (tests/sim_executor/specs/tiny_nav.ltl:{lines[0]})",
+                                   f"robot = dropoff (tests/sim_executor/specs/tiny_nav.ltl:{lines[1]})")
     assert mission.next_cell((0, 1), "east") == (0, 2) and mission.next_cell((0, 1), "stop") == (0, 1)
+
+
+def test_goal_cells_are_where_the_automaton_meets_each_goal(game):
+    from sim.goals import goal_cells
+
+    mission, automaton = game
+    assert goal_cells(mission, automaton) == {mission.goal_labels[0]: {(0, 0)}, mission.goal_labels[1]: {(0, 3)}}
+
+
+def test_goal_visits_are_the_entries_into_the_goal_cells(game):
+    mission, automaton = game
+    run = NavigationExecutor(mission, automaton, ObstaclePolicy(mission.belief, "random", 3, clearance=2)).run(80)
+    cells = [s.robot for s in run.steps] + [mission.next_cell(run.steps[-1].robot, run.steps[-1].action)]
+    for label, goal in zip(mission.goal_labels, ((0, 0), (0, 3))):  # counted here from the cells walked
+        entries = (cells[0] == goal) + sum(b == goal and a != goal for a, b in zip(cells, cells[1:]))
+        assert run.goal_visits[label] == entries
 
 
 @pytest.mark.parametrize("kind", ["random", "adversarial"])

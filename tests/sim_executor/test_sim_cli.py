@@ -16,9 +16,11 @@ def _run(args, cwd):
 
 def test_campaign_prints_totals_last_and_writes_the_summary(tmp_path):
     out = tmp_path / "summary.json"
-    # run in a scratch folder: the automaton and intermediates go to its automata/ and build/
-    r = _run(["campaign", "--spec", str(SPEC), "--action-spec", "none", "--episodes", "6", "--steps", "60",
-              "--workers", "2", "--no-progress", "--out", str(out)], tmp_path)
+    # run in a scratch folder: the automaton and intermediates go to --build-dir, nothing to the
+    # working directory
+    r = _run(["campaign", "--spec", str(SPEC), "--navigation-only", "--episodes", "6", "--steps", "60",
+              "--workers", "2", "--no-progress", "--out", str(out), "--build-dir", str(tmp_path / "cache")],
+             tmp_path)
     assert r.returncode == 0, r.stderr
     last = r.stdout.strip().splitlines()[-1]
     summary = json.loads(out.read_text())
@@ -27,7 +29,17 @@ def test_campaign_prints_totals_last_and_writes_the_summary(tmp_path):
     assert last == (f"episodes=6 collisions={s['collisions']} violations={s['violations']} "
                     f"assumption_breaks={s['assumption_breaks']} min_goal_visits={s['min_goal_visits']}")
     assert s["collisions"] == 0 and s["min_goal_visits"] >= 1
-    assert (tmp_path / "automata" / "tiny_nav.gka").is_file()
+    assert (tmp_path / "cache" / "automata" / "tiny_nav.gka").is_file()
+    assert not (tmp_path / "automata").exists()
+    assert "motion layer: not checked (--navigation-only)" in r.stdout and summary["config"]["navigation_only"]
+
+
+def test_a_campaign_without_its_motion_layer_fails_unless_asked(tmp_path):
+    lonely = tmp_path / "lonely.ltl"  # a spec alone: no action.ltl in its project or beside it
+    lonely.write_text(SPEC.read_text())
+    r = _run(["campaign", "--spec", str(lonely), "--action-spec", str(tmp_path / "missing.ltl"),
+              "--episodes", "1"], tmp_path)
+    assert r.returncode == 2 and "missing.ltl" in r.stderr and "Traceback" not in r.stderr
 
 
 def test_bad_arguments_are_one_line_usage_errors(repo):
