@@ -19,9 +19,11 @@ motion layer) and measures, in the ground plane, the robot's footprint against t
   yaw turning linearly from one foothold's to the next.
 
 A static obstacle is the box MuJoCo builds for a wall cell (``sim/world.py``): centred in the
-cell, ``WALL_HALF_FRACTION`` of the cell size either side; a foot beyond the map's edge (off the
-floor MuJoCo builds) counts as a contact with the edge.  A *contact* is a time interval in which some part of the footprint overlaps a
-box (clearance < 0) or a foot leaves the map's floor; every contact is a collision.  Returns the smallest clearance too, so a
+cell, ``WALL_HALF_FRACTION`` of the cell size either side; a foot whose centre is beyond the map's
+edge (off the floor of the map's cells) counts as a contact with the edge.  Walls count at any
+height: MuJoCo's wall boxes are 1 m tall from the lower floor, so a hip can pass above one next
+to the upper floor unnoticed there; the navigation abstraction promises the robot its free cells.  A *contact* is a time interval in which some part of the footprint overlaps a
+box (clearance < 0) or a foot stands beyond the map's edge; every contact is a collision.  Returns the smallest clearance too, so a
 near miss is visible before it becomes a contact.
 """
 
@@ -139,10 +141,9 @@ def check_clearance(plan, terrain) -> dict:
         if len(px) == 0:
             mins[part] = math.inf
             continue
-        # the map's edge: a foot beyond it steps off the floor; the body may lean over it
-        reach = np.abs(ax) * half + radius, np.abs(ay) * half + radius
-        edge = (np.minimum(np.minimum(px - reach[0], width - px - reach[0]),
-                           np.minimum(py - reach[1], height - py - reach[1]))
+        # the map's edge is the floor's: a foot whose centre is beyond it steps off the floor (a
+        # toe may overhang it, the body may lean over it)
+        edge = (np.minimum(np.minimum(px, width - px), np.minimum(py, height - py))
                 if part != "body" else np.full(len(px), math.inf))
         if len(boxes):
             wall, nearest = _capsule_clearance(px, py, ax, ay, half, radius, boxes)

@@ -8,8 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from sim.clearance import BODY_HALF_WIDTH, BODY_RADIUS, FOOT_HALF_LENGTH, FOOT_RADIUS, WALL_HALF_FRACTION, \
-    check_clearance
+from sim.clearance import BODY_HALF_WIDTH, BODY_RADIUS, FOOT_RADIUS, WALL_HALF_FRACTION, check_clearance
 from sim.plan import Foothold, MotionPlan, Terrain
 
 S = 2.7
@@ -60,11 +59,10 @@ def test_a_swing_foot_brushing_the_wall_is_a_contact():
 
 
 def test_a_foot_off_the_map_is_a_contact_with_its_edge():
-    # the right foot at x = 0.02 facing north: its footprint reaches FOOT_RADIUS west, off the floor
+    # the right foot's centre at x = -0.02: off the floor; at x = +0.02 its toe only overhangs
+    r = check_clearance(_walk_north(0.9, (0.5, -0.02)), TERRAIN)
+    assert r["min_foot_clearance"] == pytest.approx(-0.02, abs=1e-9)
+    assert r["static_contacts"] == 1 and "right foot" in r["static_contact_details"][0]
+    assert "the map's edge" in r["static_contact_details"][0]
     r = check_clearance(_walk_north(0.9, (0.5, 0.02)), TERRAIN)
-    assert r["min_foot_clearance"] == pytest.approx(0.02 - FOOT_RADIUS, abs=1e-9)
-    assert any("the map's edge" in d for d in r["static_contact_details"])
-    # facing east, the foot is long along x
-    r = check_clearance(_walk_north(0.9, (0.5, 0.1), heading=0.0), TERRAIN)
-    assert r["min_foot_clearance"] == pytest.approx(0.1 - FOOT_HALF_LENGTH - FOOT_RADIUS, abs=1e-9)
-    assert r["static_contacts"] == 1  # the right foot stands and swings along x = 0.1 throughout
+    assert r["min_foot_clearance"] == pytest.approx(0.02, abs=1e-9) and r["static_contacts"] == 0
