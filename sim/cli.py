@@ -199,8 +199,8 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
                    help="plan and figures only: no Cassie model, no MuJoCo checks, no video (said in the summary)")
     p.add_argument("--snapshot", type=float, action="append", default=[], metavar="T",
                    help="also draw the top-down figure at plan time T seconds (repeatable): topdown_t<T>.png")
-    p.add_argument("--no-animation", action="store_true",
-                   help="no animated top-down view (topdown.gif) of the whole run")
+    p.add_argument("--animation", action="store_true",
+                   help="also write an animated top-down view of the whole run (topdown.gif)")
     args = p.parse_args(argv)
     if args.steps < 1:
         p.error("--steps must be positive")
@@ -235,7 +235,7 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     goals = [(label, sorted(cells.get(label, ()))) for label in mission.goal_labels]
     rendered = render_run(plan, terrain, out, video=not (args.no_video or args.no_cassie), progress=True,
                           cassie=not args.no_cassie, snapshots=tuple(args.snapshot),
-                          animation=not args.no_animation, goals=goals)
+                          animation=args.animation, goals=goals)
     nav_summary = run.summary()
     metrics = {
         "spec": spec, "action_spec": action, "seed": args.seed, "obstacle": args.obstacle,

@@ -112,9 +112,11 @@ def goal_cells(mission, automaton) -> dict[str, frozenset]:
     mentions = [re.search(rf"\b{re.escape(mission.robot_var)}\b", g.clause.text) is not None
                 for g in mission.goals]
     cells: list[set] = [set() for _ in mission.goals]
+    robot_var = next(v for v in automaton.variables if v.name == mission.robot_var)
     for state in range(len(automaton)):
         raw = {v.name: int(v.coerce(x)) for v, x in zip(automaton.variables, automaton.values[state])}
-        robot = mission.grid.cell_of(raw[mission.robot_var])  # a cell's value is its row-major index
+        # a cell variable's value is its position among the cells it ranges over: its name says which
+        robot = mission.grid.lookup(robot_var.value_names[raw[mission.robot_var]])
         for i, h in enumerate(monitor.holding(raw)):
             if h and mentions[i]:
                 cells[i].add(robot)

@@ -381,7 +381,7 @@ class _TopDown:
         ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=4, fontsize=7, frameon=False)
         if any(label for label, _ in goals):
             text = "\n".join(f"G{i + 1}: {label}" for i, (label, _) in enumerate(goals))
-            ax.text(0.0, -0.30 - 0.02 * terrain.rows, text, transform=ax.transAxes, fontsize=7, va="top",
+            ax.text(0.0, -0.24, text, transform=ax.transAxes, fontsize=7, va="top",
                     color="#2e7d32")
         ax.set_xlim(0, w)
         ax.set_ylim(0, h)
@@ -470,10 +470,10 @@ def topdown_figure(terrain: Terrain, plan: MotionPlan, path: Path, *,
         view.close()
 
 
-def topdown_animation(terrain: Terrain, plan: MotionPlan, path: Path, *, frames: int = 60,
-                      seconds: float = 12.0, goals=None) -> str:
+def topdown_animation(terrain: Terrain, plan: MotionPlan, path: Path, *, frames: int = 40,
+                      seconds: float = 10.0, goals=None, dpi: float = 60.0) -> str:
     """The top-down view of the whole run as an animated GIF at ``path`` (Fig. 7 in motion):
-    ``frames`` moments evenly spread over the plan, played in ``seconds``.  Written with
+    ``frames`` moments evenly spread over the plan, played in ``seconds``, drawn at ``dpi``.  Written with
     Pillow (matplotlib's own dependency), so the same plan gives the same bytes."""
     from PIL import Image
 
@@ -481,11 +481,12 @@ def topdown_animation(terrain: Terrain, plan: MotionPlan, path: Path, *, frames:
     n = max(1, int(frames))
     times = [t0 + (t1 - t0) * k / max(n - 1, 1) for k in range(n)]
     view = _TopDown(terrain, plan, goals)
+    view.fig.set_dpi(dpi)  # frames at a screen resolution: drawing them is the cost
     images = []
     try:
         for t in times:
             view.update(t, snapshot_at(plan, t))
-            images.append(Image.fromarray(view.rgb()).quantize(colors=64, method=Image.Quantize.MEDIANCUT,
+            images.append(Image.fromarray(view.rgb()).quantize(colors=32, method=Image.Quantize.FASTOCTREE,
                                                                 dither=Image.Dither.NONE))
     finally:
         view.close()

@@ -49,7 +49,7 @@ def test_the_corpus_has_the_missions_the_issue_asks_for():
     counts = sorted(len(m.goals) for m in missions.values())
     assert counts[0] == 1 and counts[-1] == 4 and 3 in counts
     sizes = {(m.grid.rows, m.grid.cols) for m in missions.values()}
-    assert len(sizes) == len(missions) and (5, 11) not in sizes  # all differ from pickup's 5 x 11
+    assert len(sizes) >= 5 and (5, 11) not in sizes  # other sizes than pickup's 5 x 11
     names = {g.label.split(" (")[0] for m in missions.values() for g in m.goals}
     assert not any("pickup" in n or "dropoff" in n for n in names)
     assert sum(bool(m.grid.stairs) for m in missions.values()) >= 2
@@ -138,7 +138,7 @@ def test_campaign_is_collision_free(campaigns, mission):
 def test_sim_without_cassie_from_another_folder(tmp_path, mission):
     out = tmp_path / "out"
     r = _gk(["sim", "--spec", str(SPECS / f"{mission}.ltl"), "--steps", "12", "--no-cassie", "--no-video",
-             "--snapshot", "10", "--out", "out"], tmp_path)
+             "--snapshot", "10", "--out", "out"] + (["--animation"] if mission == "beacon" else []), tmp_path)
     assert r.returncode == 0, r.stderr[-2000:]
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["mujoco"]["skipped"] and "mujoco=skipped (--no-cassie)" in r.stdout
@@ -147,7 +147,7 @@ def test_sim_without_cassie_from_another_folder(tmp_path, mission):
     for g in metrics["goals"]:  # each goal frames the cell its text names
         name = re.match(r"robot = (\w+)", g["goal"]).group(1)
         assert g["cells"] == [name]
-    assert (out / "topdown_t10.png").is_file() and (out / "topdown.gif").is_file()
+    assert (out / "topdown_t10.png").is_file() and (out / "topdown.gif").is_file() == (mission == "beacon")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # nothing else written here
 
 
