@@ -42,7 +42,12 @@ def sim_figures(metrics: dict) -> dict:
         "navigation_steps": nav.get("steps"),
         "keyframes": motion.get("keyframes"),
         "walking_s": None if motion.get("duration") is None else round(float(motion["duration"]), 1),
-        "collisions": (nav.get("collisions") or 0) + (motion.get("continuous_collisions") or 0),
+        # every footprint contact with a wall is a collision too (sim/clearance.py)
+        "collisions": (nav.get("collisions") or 0) + (motion.get("continuous_collisions") or 0)
+        + (motion.get("static_contacts") or 0),
+        "static_contacts": motion.get("static_contacts"),
+        "min_static_clearance_m": None if motion.get("min_static_clearance") is None
+        else round(float(motion["min_static_clearance"]), 3),
         "violations": motion.get("violations"),
         "assumption_breaks": nav.get("assumption_breaks"),
         "goal_visits": nav.get("goal_visits"),
@@ -80,6 +85,8 @@ def render_sim_block(sim: dict) -> str:
         ("keyframes planned", sim.get("keyframes")),
         ("walking planned [s]", sim.get("walking_s")),
         ("collisions", sim.get("collisions")),
+        ("of which footprint-wall contacts", sim.get("static_contacts")),
+        ("closest footprint-wall clearance [m]", sim.get("min_static_clearance_m")),
         ("safety-criterion violations", sim.get("violations")),
         ("assumption breaks", sim.get("assumption_breaks")),
         ("goal visits", sim.get("goal_visits")),

@@ -51,9 +51,11 @@ def _sim(tmp_path, *extra, env=None):
 def test_a_rerun_of_the_default_mission_plans_the_committed_figures(tmp_path):
     committed = results.load()["sim"]
     run = _sim(tmp_path, "--no-cassie", "--steps", str(committed["navigation_steps"]))
-    assert run.returncode == 0, run.stderr
+    # a run with collisions (footprint-wall contacts included) fails, and the figures say so
+    assert run.returncode == (1 if committed["collisions"] else 0), run.stderr
     fresh = results.sim_figures(json.loads((tmp_path / "metrics.json").read_text()))
-    for key in ("navigation_steps", "keyframes", "walking_s", "collisions", "violations", "assumption_breaks",
+    for key in ("navigation_steps", "keyframes", "walking_s", "collisions", "static_contacts",
+                "min_static_clearance_m", "violations", "assumption_breaks",
                 "goal_visits", "max_tracking_error_m", "min_obstacle_distance_m"):
         assert fresh[key] == committed[key], f"{key}: docs/results.json says {committed[key]}, a rerun " \
                                              f"plans {fresh[key]} (run make sim to regenerate)"
