@@ -13,7 +13,8 @@ import networkx as nx
 
 REPO = Path(__file__).resolve().parents[2]
 PACKAGES = ("gaitkeeper", "compiler", "synthesis", "psp", "sim")
-#: Which of our packages each package may import; ``gaitkeeper.errors`` and ``gaitkeeper.fileio``
+#: Which of our packages each package may import; ``gaitkeeper.errors``, ``gaitkeeper.fileio`` and
+#: ``gaitkeeper.resources``
 #: are leaf modules everyone may use.
 ALLOWED = {
     "compiler": set(),
@@ -22,7 +23,7 @@ ALLOWED = {
     "sim": {"compiler", "synthesis", "psp"},
     "gaitkeeper": set(PACKAGES),
 }
-LEAVES = {"gaitkeeper.errors", "gaitkeeper.fileio"}
+LEAVES = {"gaitkeeper.errors", "gaitkeeper.fileio", "gaitkeeper.resources"}
 
 
 def _imports(path: Path) -> set[str]:
