@@ -356,7 +356,8 @@ def test_always_false_clauses_are_warned_about(tmp_path: Path, capsys):
     spec.write_text("sys x : 0..3\nguarantee always x > 5\nassume always eventually false\n")
     compiled = compile_spec(spec, "w.ltl")
     assert [(w.line, w.severity) for w in compiled.warnings] == [(2, "warning"), (3, "warning")]
-    assert "unrealizable" in compiled.warnings[0].message
+    # a false guarantee is not proof of unrealizability: the environment can make it vacuous
+    assert "vacuous" in compiled.warnings[0].message and "unrealizable" not in compiled.warnings[0].message
     assert compile_main([str(spec), "-o", str(tmp_path / "w.slugsin")], "gk") == 0
     assert capsys.readouterr().err.count(": warning: ") == 2
 
