@@ -169,7 +169,7 @@ def test_sim_without_cassie_from_another_folder(tmp_path, mission):
     assert r.returncode == (1 if contacts else 0), r.stderr[-2000:]  # contacts are collisions
     assert metrics["mujoco"]["skipped"] and "mujoco=skipped (--no-cassie)" in r.stdout
     labels = [g["goal"] for g in metrics["goals"]]
-    assert labels == list(metrics["navigation"]["goal_visits"])
+    assert sorted(labels) == sorted(metrics["navigation"]["goal_visits"])  # metrics.json sorts its keys
     for g in metrics["goals"]:  # each goal frames the cell its text names
         name = re.match(r"robot = (\w+)", g["goal"]).group(1)
         assert g["cells"] == [name]
