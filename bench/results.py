@@ -35,8 +35,14 @@ def sim_figures(metrics: dict) -> dict:
     nav, motion = metrics.get("navigation", {}), metrics.get("motion", {})
     mujoco = metrics.get("mujoco", {}) or {}
     checks = mujoco.get("checks") or {}
+    spec = metrics.get("spec")
+    if spec and Path(spec).is_absolute():  # the bundled spec is found by absolute path: record it as in the repo
+        try:
+            spec = Path(spec).resolve().relative_to(REPO).as_posix()
+        except ValueError:
+            pass
     out = {
-        "spec": metrics.get("spec"),
+        "spec": spec,
         "seed": metrics.get("seed"),
         "obstacle": metrics.get("obstacle"),
         "navigation_steps": nav.get("steps"),

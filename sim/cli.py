@@ -34,7 +34,7 @@ def _usage_exit(exc: SystemExit) -> int:
 
 def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
     p.add_argument("--spec", help=f"navigation spec (default: the bundled {DEFAULT_SPEC})")
-    skip = "; 'none' = --navigation-only" if optional_motion else ""
+    skip = "; 'none' runs without it, which fails unless --navigation-only" if optional_motion else ""
     p.add_argument("--action-spec", help="action planner spec (default: specs/action.ltl of the spec's project, "
                                          f"else action.ltl beside the spec, else the bundled one{skip})")
     if optional_motion:
@@ -42,8 +42,12 @@ def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
                        help="check the navigation game only, without the motion layer (said in the summary)")
     p.add_argument("--build-dir", help="where re-synthesized automata and intermediates go "
                                        "(default: build/ of each spec's project)")
-    p.add_argument("--obstacle", choices=("random", "adversarial"), default="adversarial",
-                   help="the dynamic obstacle's policy (default adversarial)")
+    p.add_argument("--obstacle", choices=("random", "adversarial", "ambush", "reckless"), default="adversarial",
+                   help="the dynamic obstacle's policy (default adversarial; reckless breaks assumptions "
+                        "(a)/(b) on purpose, a negative control)")
+    p.add_argument("--patience", type=int, default=None,
+                   help="navigation steps the obstacle blocks a waiting robot before it yields (default: "
+                        "the longest assumption (c) allows for the episode length, docs/sim.md)")
 
 
 def _spec_of(args) -> str:
@@ -146,23 +150,31 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     args = p.parse_args(argv)
     if args.episodes < 1 or args.steps < 1:
         p.error("--episodes and --steps must be positive")
+    if args.patience is not None and args.patience < 1:
+        p.error("--patience must be positive")
     spec, nav_path, _, action, action_automaton, _ = _prepare(args, p)
     episode = functools.partial(run_episode, spec=spec, automaton=nav_path, obstacle=args.obstacle,
-                                steps=args.steps, action_spec=action, action_automaton=action_automaton)
+                                steps=args.steps, action_spec=action, action_automaton=action_automaton,
+                                patience=args.patience)
     seeds = list(range(args.seed, args.seed + args.episodes))
     episodes = run_campaign(episode, seeds, workers=args.workers, progress=not args.no_progress)
     summary = summarise(episodes)
     summary["motion_layer"] = action is not None
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
+    from sim.obstacle import default_patience
+
+    patience = default_patience(args.steps) if args.patience is None else args.patience
     config = {"spec": spec, "action_spec": action, "obstacle": args.obstacle, "episodes": args.episodes,
-              "steps": args.steps, "first_seed": args.seed, "navigation_only": action is None}
+              "steps": args.steps, "first_seed": args.seed, "navigation_only": args.navigation_only,
+              "patience": patience}
     write_summary(out, episodes, summary, config)
     print(f"wrote {out}")
     for line in _goal_lines(summary["goal_min_visits"], summary["goal_reached_episodes"], summary["episodes"]):
         print(line)
     if action is None:
-        print("motion layer: not checked (--navigation-only): no keyframe criteria, no clearance to walls")
+        why = "--navigation-only" if args.navigation_only else "no action spec"
+        print(f"motion layer: not checked ({why}): no keyframe criteria, no clearance to walls")
     else:
         clearance = summary.get("min_static_clearance")
         print(f"motion layer: {action}: keyframe criteria and clearance checked; static contacts "
@@ -170,6 +182,10 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
               + ("n/a" if clearance is None else f"{clearance:.2f} m"))
     print(summary_line(summary))
     failed = summary["collisions"] or summary["violations"] or summary["assumption_breaks"]
+    if summary["checked"] is None and not args.navigation_only:
+        print(f"{prog}: error: not checked: the motion layer did not run (no action spec), so no executed "
+              "keyframe was re-checked; pass --navigation-only to check the navigation game alone", file=sys.stderr)
+        return 1
     return 1 if failed else 0
 
 
@@ -206,6 +222,8 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
         p.error("--steps must be positive")
     if any(t < 0 for t in args.snapshot):
         p.error("--snapshot times must be >= 0")
+    if args.patience is not None and args.patience < 1:
+        p.error("--patience must be positive")
     if args.action_spec in ("none", ""):
         p.error(f"--action-spec {args.action_spec!r}: the simulation needs the action planner's spec")
     out = Path(args.out)
@@ -213,12 +231,16 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     spec, _, nav, action, _, action_automaton = _prepare(args, p)
     mission = load_mission(spec)
     game = ActionGame.load(action, action_automaton)
-    policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed, clearance=mission.yield_distance)
-    run = NavigationExecutor(mission, nav, policy).run(args.steps)
     from sim.goals import goal_cells
+    from sim.obstacle import default_patience
 
     cells = goal_cells(mission, nav)
-    terrain = mission.terrain(tuple(sorted({c for cs in cells.values() for c in cs})))
+    goal_cell_set = tuple(sorted({c for cs in cells.values() for c in cs}))
+    policy = ObstaclePolicy(mission.belief, args.obstacle, args.seed, goals=goal_cell_set,
+                            clearance=mission.yield_distance,
+                            patience=default_patience(args.steps) if args.patience is None else args.patience)
+    run = NavigationExecutor(mission, nav, policy).run(args.steps)
+    terrain = mission.terrain(goal_cell_set)
     try:
         plan, motion = build_motion(mission, game, run, terrain)
     except ActionGameError as exc:
@@ -267,7 +289,12 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
                                                             "skipped (no Cassie)" if rendered["ok"] is None else "FAILED")
     print(f"collisions={collisions} static_contacts={motion['static_contacts']} "
           f"violations={motion['violations']} assumption_breaks={nav_summary['assumption_breaks']} "
-          f"goal_visits={nav_summary['goal_visits']} mujoco_ok={rendered['ok']} mujoco={mujoco}")
+          f"goal_visits={nav_summary['goal_visits']} keyframes={motion['keyframes']} checked={motion['checked']} "
+          f"max_tracking_error={motion['max_tracking_error']:.3f} mujoco_ok={rendered['ok']} mujoco={mujoco}")
+    if motion["checked"] != motion["keyframes"]:
+        print(f"{prog}: error: {motion['keyframes'] - motion['checked']} executed keyframes were not re-checked",
+              file=sys.stderr)
+        bad += 1
     # The main job must not pass silently when it could not run: without Cassie (or without
     # the video, when one was asked for) the run fails and names the fix, unless --no-cassie
     # or --no-video said so on purpose.

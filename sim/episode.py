@@ -13,7 +13,7 @@ from functools import lru_cache
 
 from sim.mission import load_mission
 from sim.navigation import NavigationExecutor
-from sim.obstacle import ObstaclePolicy
+from sim.obstacle import ObstaclePolicy, default_patience
 
 
 @lru_cache(maxsize=4)
@@ -23,32 +23,43 @@ def _loaded(spec: str, automaton: str):
     return load_mission(spec), read_automaton(automaton)
 
 
+@lru_cache(maxsize=4)
+def _goal_cells(spec: str, automaton: str) -> tuple:
+    """Every cell in which one of the mission's goals holds (sim.goals.goal_cells), row-major:
+    what the ambush obstacle must separate."""
+    from sim.goals import goal_cells
+
+    mission, nav = _loaded(spec, automaton)
+    return tuple(sorted({c for cs in goal_cells(mission, nav).values() for c in cs}))
+
+
 @lru_cache(maxsize=2)
 def _motion(action_spec: str | None, action_automaton: str | None):
     if action_spec is None:
         return None
-    from synthesis import read_automaton
-    from sim.motion import ActionGame, MotionLayer
+    from sim.motion import MotionLayer
 
-    return MotionLayer(ActionGame.load(action_spec, read_automaton(action_automaton)))
+    return MotionLayer.load(action_spec, action_automaton)
 
 
 def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: int,
-                action_spec: str | None = None, action_automaton: str | None = None) -> dict:
-    """The JSON-able result of episode ``seed`` (see :mod:`sim.campaign` for the keys).
+                action_spec: str | None = None, action_automaton: str | None = None,
+                patience: int | None = None) -> dict:
+    """The JSON-able result of episode ``seed`` (see :mod:`sim.campaign` for the keys);
+    ``checked`` is None without a motion layer (nothing was re-checked).
     ``action_automaton``: the action spec's automaton (default: its committed one)."""
     mission, nav = _loaded(spec, automaton)
-    run = NavigationExecutor(mission, nav, ObstaclePolicy(mission.belief, obstacle, seed, clearance=mission.yield_distance)).run(steps)
-    result = {"seed": seed, **run.summary(), "violations": 0, "keyframes": 0}
-    if action_spec is not None and action_automaton is None:
-        from sim.automata_io import automaton_path
-
-        action_automaton = str(automaton_path(action_spec))
+    policy = ObstaclePolicy(mission.belief, obstacle, seed, goals=_goal_cells(spec, automaton),
+                            clearance=mission.yield_distance,
+                            patience=default_patience(steps) if patience is None else patience)
+    run = NavigationExecutor(mission, nav, policy).run(steps)
+    result = {"seed": seed, **run.summary(), "violations": 0, "keyframes": 0, "checked": None}
     motion = _motion(action_spec, action_automaton)
     if motion is not None:
         checked = motion.check_run(mission, run)
         result["violations"] = checked["violations"]
         result["keyframes"] = checked["keyframes"]
+        result["checked"] = checked["checked"]
         # every contact of the footprint with a wall is a collision (sim/clearance.py)
         result["static_contacts"] = checked.get("static_contacts", 0)
         result["collisions"] += checked["continuous_collisions"] + result["static_contacts"]

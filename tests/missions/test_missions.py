@@ -33,7 +33,7 @@ MISSIONS = sorted(p.stem for p in SPECS.glob("*.ltl"))
 #: the map's edge; the clearance check reports those contacts as collisions.  These missions
 #: pass their navigation and keyframe checks and fail only that one, until the rework keeps the
 #: plans in their cells (a pending mission without contacts fails: take it off this list).
-WALL_CONTACTS_PENDING = {"beacon", "ferry", "lanes", "patrol", "quad"}
+WALL_CONTACTS_PENDING = {"lanes", "quad"}
 #: Synthesized afresh in make test (the smallest); every mission's automaton is checked current,
 #: and bench/bench_missions.py re-synthesizes the whole corpus.
 SYNTH_IN_TEST = ("beacon", "lanes")

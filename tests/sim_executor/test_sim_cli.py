@@ -27,7 +27,8 @@ def test_campaign_prints_totals_last_and_writes_the_summary(tmp_path):
     assert [e["seed"] for e in summary["episodes"]] == list(range(6))
     s = summary["summary"]
     assert last == (f"episodes=6 collisions={s['collisions']} violations={s['violations']} "
-                    f"assumption_breaks={s['assumption_breaks']} min_goal_visits={s['min_goal_visits']}")
+                    f"assumption_breaks={s['assumption_breaks']} min_goal_visits={s['min_goal_visits']} not checked")
+    assert s["checked"] is None
     assert s["collisions"] == 0 and s["min_goal_visits"] >= 1
     assert (tmp_path / "cache" / "automata" / "tiny_nav.gka").is_file()
     assert not (tmp_path / "automata").exists()
@@ -35,6 +36,12 @@ def test_campaign_prints_totals_last_and_writes_the_summary(tmp_path):
 
 
 def test_a_campaign_without_its_motion_layer_fails_unless_asked(tmp_path):
+    # without the motion layer nothing executed was re-checked: the campaign says so and fails
+    r = _run(["campaign", "--spec", str(SPEC), "--action-spec", "none", "--episodes", "1", "--steps", "20",
+              "--workers", "1", "--no-progress", "--out", str(tmp_path / "s.json"),
+              "--build-dir", str(tmp_path / "cache")], tmp_path)
+    assert r.returncode == 1 and "not checked" in r.stderr and "--navigation-only" in r.stderr, r.stderr
+    assert r.stdout.strip().splitlines()[-1].endswith(" not checked")
     lonely = tmp_path / "lonely.ltl"  # a spec alone: no action.ltl in its project or beside it
     lonely.write_text(SPEC.read_text())
     r = _run(["campaign", "--spec", str(lonely), "--action-spec", str(tmp_path / "missing.ltl"),
