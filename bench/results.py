@@ -35,14 +35,25 @@ def sim_figures(metrics: dict) -> dict:
     nav, motion = metrics.get("navigation", {}), metrics.get("motion", {})
     mujoco = metrics.get("mujoco", {}) or {}
     checks = mujoco.get("checks") or {}
+    spec = metrics.get("spec")
+    if spec and Path(spec).is_absolute():  # the bundled spec is found by absolute path: record it as in the repo
+        try:
+            spec = Path(spec).resolve().relative_to(REPO).as_posix()
+        except ValueError:
+            pass
     out = {
-        "spec": metrics.get("spec"),
+        "spec": spec,
         "seed": metrics.get("seed"),
         "obstacle": metrics.get("obstacle"),
         "navigation_steps": nav.get("steps"),
         "keyframes": motion.get("keyframes"),
         "walking_s": None if motion.get("duration") is None else round(float(motion["duration"]), 1),
-        "collisions": (nav.get("collisions") or 0) + (motion.get("continuous_collisions") or 0),
+        # every footprint contact with a wall is a collision too (sim/clearance.py)
+        "collisions": (nav.get("collisions") or 0) + (motion.get("continuous_collisions") or 0)
+        + (motion.get("static_contacts") or 0),
+        "static_contacts": motion.get("static_contacts"),
+        "min_static_clearance_m": None if motion.get("min_static_clearance") is None
+        else round(float(motion["min_static_clearance"]), 3),
         "violations": motion.get("violations"),
         "assumption_breaks": nav.get("assumption_breaks"),
         "goal_visits": nav.get("goal_visits"),
@@ -80,6 +91,8 @@ def render_sim_block(sim: dict) -> str:
         ("keyframes planned", sim.get("keyframes")),
         ("walking planned [s]", sim.get("walking_s")),
         ("collisions", sim.get("collisions")),
+        ("of which footprint-wall contacts", sim.get("static_contacts")),
+        ("closest footprint-wall clearance [m]", sim.get("min_static_clearance_m")),
         ("safety-criterion violations", sim.get("violations")),
         ("assumption breaks", sim.get("assumption_breaks")),
         ("goal visits", sim.get("goal_visits")),

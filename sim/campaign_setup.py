@@ -20,7 +20,7 @@ from sim.results import DEFAULT_RESULTS, ResultsFile, check_resume_flags
 #: Options that say how or where a campaign runs, not what an episode does: they are left out
 #: of the configuration hash, so a campaign may be resumed with other workers or on a cluster.
 NOT_CONFIG = {"episodes", "seed", "workers", "out", "no_progress", "executor", "address", "results", "resume",
-              "batch"}
+              "batch", "build_dir"}
 
 #: The module and function of physics episodes (the MuJoCo physics controller,
 #: docs/sim-mujoco.md); where it cannot be imported, ``--physics`` is refused.
@@ -90,7 +90,8 @@ def campaign_config(args, nav, action, action_automaton) -> tuple[dict, dict]:
     return config, spec_hashes
 
 
-def episode_function(args, nav_path: str, action: str | None, recovery: str | None = None):
+def episode_function(args, nav_path: str, action: str | None, recovery: str | None = None,
+                     action_automaton: str | None = None):
     """The picklable ``seed -> dict`` of this campaign. Paths are made absolute, so the episode
     reads the same files whatever the worker's current folder (Ray workers run elsewhere)."""
     from sim.episode import run_episode
@@ -101,7 +102,7 @@ def episode_function(args, nav_path: str, action: str | None, recovery: str | No
                                  obstacle=args.obstacle, steps=args.steps, patience=args.patience)
     return functools.partial(run_episode, spec=absolute(args.spec), automaton=absolute(nav_path),
                              obstacle=args.obstacle, steps=args.steps, action_spec=absolute(action),
-                             patience=args.patience, recovery=absolute(recovery),
+                             action_automaton=absolute(action_automaton), patience=args.patience, recovery=absolute(recovery),
                              choose="clearance" if args.strategy == "permissive" else None)
 
 

@@ -22,35 +22,50 @@ def _loaded(spec: str, automaton: str):
     return load_mission(spec), read_automaton(automaton)
 
 
+@lru_cache(maxsize=4)
+def _goal_cells(spec: str, automaton: str) -> tuple:
+    """Every cell in which one of the mission's goals holds (sim.goals.goal_cells), row-major:
+    what the ambush obstacle must separate."""
+    from sim.goals import all_goal_cells
+
+    return all_goal_cells(*_loaded(spec, automaton))
+
+
 @lru_cache(maxsize=2)
-def _motion(action_spec: str | None):
+def _motion(action_spec: str | None, action_automaton: str | None):
     if action_spec is None:
         return None
     from sim.motion import MotionLayer
 
-    return MotionLayer.load(action_spec)
+    return MotionLayer.load(action_spec, action_automaton)
 
 
 def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: int,
-                action_spec: str | None = None, patience: int | None = None,
-                recovery: str | None = None, choose: str | None = None) -> dict:
+                action_spec: str | None = None, action_automaton: str | None = None,
+                patience: int | None = None, recovery: str | None = None, choose: str | None = None) -> dict:
     """The JSON-able result of episode ``seed`` (see :mod:`sim.campaign` for the keys);
-    ``checked`` is None without a motion layer (nothing was re-checked). ``recovery``: the
-    recovery relation to follow after assumption breaks; ``choose="clearance"``: pick the
+    ``checked`` is None without a motion layer (nothing was re-checked).
+    ``action_automaton``: the action spec's automaton (default: its committed one). ``recovery``:
+    the recovery relation to follow after assumption breaks; ``choose="clearance"``: pick the
     permissive automaton's move with the most clearance (sim/strategies.py)."""
     mission, nav = _loaded(spec, automaton)
     run = play_navigation(mission, nav, obstacle=obstacle, seed=seed, steps=steps, patience=patience,
-                          recovery=recovery, recovery_automaton=automaton, choose=choose)
+                          recovery=recovery, recovery_automaton=automaton, choose=choose,
+                          goal_cells=_goal_cells(spec, automaton))
     result = {"seed": seed, **run.summary(), "violations": 0, "keyframes": 0, "checked": None}
-    motion = _motion(action_spec)
+    motion = _motion(action_spec, action_automaton)
     if motion is not None:
         checked = motion.check_run(mission, run)
         result["violations"] = checked["violations"]
         result["keyframes"] = checked["keyframes"]
         result["checked"] = checked["checked"]
-        result["collisions"] += checked["continuous_collisions"]
+        # every contact of the footprint with a wall is a collision (sim/clearance.py)
+        result["static_contacts"] = checked.get("static_contacts", 0)
+        result["collisions"] += checked["continuous_collisions"] + result["static_contacts"]
         result["violation_details"] = checked["details"][:5]
-        for key in ("min_obstacle_distance", "max_tracking_error", "duration"):
+        if checked.get("static_contact_details"):
+            result["static_contact_details"] = checked["static_contact_details"][:5]
+        for key in ("min_obstacle_distance", "max_tracking_error", "duration", "min_static_clearance"):
             if key in checked:
                 result[key] = checked[key]
     return result

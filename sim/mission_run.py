@@ -10,27 +10,34 @@ from functools import lru_cache
 
 @dataclass(frozen=True)
 class PlannedMission:
-    """The navigation run, the terrain, the motion plan and the motion layer's checks."""
+    """The navigation run, the terrain, the motion plan, the motion layer's checks, and per
+    goal label the cells it holds in (:func:`sim.goals.goal_cells`, what the figures frame)."""
 
     mission: object
     run: object
     terrain: object
     plan: object
     motion: dict
+    goal_cells: dict
 
 
 def play_navigation(mission, nav_automaton, *, obstacle: str, seed: int, steps: int, patience: int | None,
                     recovery: str | None = None, recovery_automaton: str | None = None,
-                    choose: str | None = None):
+                    choose: str | None = None, goal_cells: tuple | None = None):
     """The navigation run (:class:`sim.navigation.NavigationExecutor`) of ``steps`` steps against
-    the seeded obstacle (assumption (c)'s patience, default :func:`sim.obstacle.default_patience`).
+    the seeded obstacle (assumption (c)'s patience, default :func:`sim.obstacle.default_patience`;
+    it yields to the distance of the spec's assumption (c), ``mission.yield_distance``), which
+    knows the cells where the spec's goals hold (``goal_cells``, default
+    :func:`sim.goals.all_goal_cells` of the automaton).
     ``recovery``: the recovery relation beside ``recovery_automaton`` (``synth --recovery``,
     sim/recovery.py) followed after assumption breaks; ``choose="clearance"``: the permissive
     automaton's move with the most clearance (sim/strategies.py)."""
+    from sim.goals import all_goal_cells
     from sim.navigation import NavigationExecutor
     from sim.obstacle import ObstaclePolicy, default_patience
 
-    policy = ObstaclePolicy(mission.belief, obstacle, seed, goals=tuple(c for _, c in mission.goals),
+    cells = all_goal_cells(mission, nav_automaton) if goal_cells is None else goal_cells
+    policy = ObstaclePolicy(mission.belief, obstacle, seed, goals=cells, clearance=mission.yield_distance,
                             patience=default_patience(steps) if patience is None else patience)
     chooser = None
     if choose == "clearance":
@@ -55,10 +62,13 @@ def plan_mission(mission, nav_automaton, game, *, obstacle: str, seed: int, step
     """Reads a loaded mission, its navigation automaton and the action game; plays the
     navigation game (:func:`play_navigation`) and runs the action game, the keyframe policy and
     psp on every move (:func:`sim.motion.build_motion`, which may raise ``ActionGameError``)."""
+    from sim.goals import goal_cells, union_of
     from sim.motion import build_motion
 
+    per_goal = goal_cells(mission, nav_automaton)
+    cells = union_of(per_goal)
     run = play_navigation(mission, nav_automaton, obstacle=obstacle, seed=seed, steps=steps, patience=patience,
-                          recovery=recovery, recovery_automaton=recovery_automaton, choose=choose)
-    terrain = mission.terrain()
+                          recovery=recovery, recovery_automaton=recovery_automaton, choose=choose, goal_cells=cells)
+    terrain = mission.terrain(cells)
     plan, motion = build_motion(mission, game, run, terrain)
-    return PlannedMission(mission, run, terrain, plan, motion)
+    return PlannedMission(mission, run, terrain, plan, motion, per_goal)

@@ -345,7 +345,8 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     """The MotionPlan of a navigation run (robot, obstacle, coarse snapshots) and its metrics:
     keyframes, ``checked`` (keyframe transitions re-checked by :mod:`sim.recheck`), violations
     (psp refusals and failed re-checks), continuous collisions (CoM closer than SAFETY_RADIUS
-    to the obstacle), the largest tracking error, and the duration."""
+    to the obstacle), the largest tracking error, the duration, and the footprint's clearance
+    to the walls (:func:`sim.clearance.check_clearance`: static contacts, which are collisions)."""
     from psp import constants as K
     from sim.motion_plan import footholds_from
     from sim.plan import CoarseState, MotionPlan
@@ -441,6 +442,9 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
                "continuous_collisions": int(np.count_nonzero(close[1:] & ~close[:-1]) + int(close[0])),
                "min_obstacle_distance": float(gaps.min()), "max_tracking_error": tracking,
                "duration": float(t[-1] - t[0])}
+    from sim.clearance import check_clearance  # the footprint against the walls, in every motion check
+
+    metrics.update(check_clearance(plan, terrain))
     return plan, metrics
 
 
@@ -452,11 +456,14 @@ class MotionLayer:
     _terrain: dict = field(default_factory=dict)
 
     @classmethod
-    def load(cls, action_spec: str | Path) -> "MotionLayer":
+    def load(cls, action_spec: str | Path, action_automaton: str | Path | None = None) -> "MotionLayer":
+        """The layer of ``action_spec`` with the automaton at ``action_automaton`` (default: the
+        spec's committed one)."""
         from synthesis import read_automaton
         from sim.automata_io import automaton_path
 
-        return cls(ActionGame.load(action_spec, read_automaton(automaton_path(action_spec))))
+        path = automaton_path(action_spec) if action_automaton is None else action_automaton
+        return cls(ActionGame.load(action_spec, read_automaton(path)))
 
     def check_run(self, mission, run) -> dict:
         """build_motion's metrics for ``run`` (plus ``details``: the first violations)."""

@@ -37,7 +37,8 @@ def physics_episode(seed: int, *, spec: str, action_spec: str, obstacle: str, st
     phys = simulate(build_world(planned.terrain), planned.plan, fps=1.0).metrics
     nav_summary = planned.run.summary()
     return {"seed": seed, **nav_summary,
-            "collisions": nav_summary["collisions"] + motion["continuous_collisions"] + phys["collisions"],
+            "collisions": nav_summary["collisions"] + motion["continuous_collisions"] + motion["static_contacts"]
+            + phys["collisions"], "static_contacts": motion["static_contacts"],
             "violations": motion["violations"] + phys["criteria_violations"],
             "keyframes": motion["keyframes"], "checked": motion["checked"], "falls": phys["falls"],
             "fall": phys["fall"], "completed": phys["completed"], "steps_taken": phys["steps_taken"],

@@ -21,13 +21,16 @@ from sim.cli import sim_main
 class _Run:
     steps = [0, 1]
 
+    def __init__(self, goals=()):
+        self.goals = goals
+
     def summary(self):
-        return {"collisions": 0, "assumption_breaks": 0, "goal_visits": {}}
+        return {"collisions": 0, "assumption_breaks": 0, "goal_visits": {g: 1 for g in self.goals}}
 
 
 PLAN = SimpleNamespace(com_pos=np.zeros((7, 3)))
 MOTION = {"keyframes": 0, "checked": 0, "violations": 0, "continuous_collisions": 0, "max_tracking_error": 0.0,
-          "duration": 1.0}
+          "duration": 1.0, "static_contacts": 0}
 
 
 @pytest.fixture
@@ -38,7 +41,7 @@ def recorded(monkeypatch, repo):
 
     def fake_plan(mission, nav, game, *, obstacle, seed, steps, patience, recovery=None, recovery_automaton=None,
                   choose=None):
-        return sim.mission_run.PlannedMission(mission, _Run(), None, PLAN, dict(MOTION))
+        return sim.mission_run.PlannedMission(mission, _Run(mission.goal_labels), None, PLAN, dict(MOTION), {})
 
     def fake_render(plan, terrain, out, **kw):
         calls.append(("kinematic", plan))
@@ -48,7 +51,9 @@ def recorded(monkeypatch, repo):
         calls.append(("physics", plan))
         return 0
 
-    monkeypatch.setattr(sim.cli, "_prepare", lambda args: (None, None, args.action_spec, None))
+    monkeypatch.setattr(sim.cli, "_prepare", lambda args, p: (args.spec or sim.cli.DEFAULT_SPEC, None, None,
+                                                              args.action_spec or sim.cli.DEFAULT_ACTION_SPEC,
+                                                              None, None))
     monkeypatch.setattr(sim.motion.ActionGame, "load", classmethod(lambda cls, *a: None))
     monkeypatch.setattr(sim.mission_run, "plan_mission", fake_plan)
     monkeypatch.setattr(sim.render, "render_run", fake_render)
