@@ -68,7 +68,10 @@ def ray_cluster():
 def tiny(tmp_path_factory):
     """A folder with the tiny navigation spec's automaton synthesized (``automata/``)."""
     folder = tmp_path_factory.mktemp("tiny")
-    proc = subprocess.run(GK + ["synth", str(TINY), "--quiet"], cwd=folder, capture_output=True, text=True)
+    # the automaton goes where -o says (without it, synth writes to the spec's project: the checkout)
+    proc = subprocess.run(GK + ["synth", str(TINY), "-o", str(folder / "automata" / "tiny_nav.gka"),
+                                "--build-dir", str(folder / "build"), "--quiet"],
+                          cwd=folder, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     return folder
 
