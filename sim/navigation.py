@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 
 from synthesis import Automaton
 from compiler.maps import Cell
+from sim.goals import GoalMonitor
 from sim.belief_tracker import AssumptionBreak, BeliefTracker
 from sim.mission import NAV_ACTIONS, Mission
 from sim.monitor import AssumptionMonitor
@@ -143,6 +144,10 @@ class NavigationExecutor:
         values = {m.robot_var: m.grid.value_name(robot), m.heading_var: heading, m.belief_var: tracker.name()}
         return {k: v for k, v in values.items() if self._var[k].owner == "input"}
 
+    def _named(self, raw) -> dict[str, int]:
+        """Raw values (automaton variable order) by name, as ints."""
+        return {v.name: int(v.coerce(x)) for v, x in zip(self.automaton.variables, raw)}
+
     def _raw(self, values: dict[str, object]) -> dict[str, int]:
         return {k: int(self._var[k].coerce(v)) for k, v in values.items()}
 
@@ -152,7 +157,8 @@ class NavigationExecutor:
         model = m.belief
         tracker = BeliefTracker(model)
         robot, obstacle = model.robot_start, model.obstacle_start
-        run = NavRun(goal_visits={label: 0 for label, _ in m.goals})
+        run = NavRun(goal_visits={g.label: 0 for g in m.goals})
+        goals = GoalMonitor(m.structured, m.goals)
         state = None
         headings = [initial_heading] if initial_heading else list(self._var[m.heading_var].value_names.values())
         for heading in headings:  # the initial heading the environment's initial condition allows
@@ -164,16 +170,16 @@ class NavigationExecutor:
         if state is None:
             run.assumption_breaks.append("initial state: no initial state of the automaton matches the start")
             return run
-        for label, cell in m.goals:
-            run.goal_visits[label] += robot == cell
         rec = self.recovery
         run.recovery = rec is not None
         self._resynced = False
         cur, goal, recovering = a.values[state], 0, False  # raw values; the goal pursued (recovery only)
         pending, collided = 0, False  # breaks not yet back in the winning region; a collision since
-        entered: set[str] = set()  # goals entered since the start
+        held = goals.holding(self._named(cur))
+        for g, h in zip(m.goals, held):
+            run.goal_visits[g.label] += h
+        entered: set[str] = set()  # goals that started to hold after the start
         for k in range(n_steps):
-            before = robot
             values = self._decoded(cur)
             action = str(values[m.action_var])
             run.steps.append(NavStep(k, robot, heading, action, obstacle, tracker.name(),
@@ -203,8 +209,7 @@ class NavigationExecutor:
             nxt = self._inputs(robot_next, heading_next, tracker)
             succ = self._successor(state, nxt, robot_next, tracker) if state is not None and broke is None else None
             if succ is None and state is not None and broke is None:
-                current = {v.name: int(v.coerce(x)) for v, x in zip(a.variables, cur)}
-                broken = self.monitor.broken(current, self._raw(nxt))
+                broken = self.monitor.broken(self._named(cur), self._raw(nxt))
                 named = "; ".join(map(str, broken)) or "no clause fails (the automaton lacks an allowed move)"
                 broke = f"step {k}: environment move {nxt} breaks {named}"
                 if rec is None:
@@ -248,10 +253,12 @@ class NavigationExecutor:
             if self._var[m.heading_var].owner == "output":
                 heading_next = str(self._decoded(nxt_values)[m.heading_var])
             state, cur, robot, heading, obstacle = succ, nxt_values, robot_next, heading_next, obstacle_next
-            for label, cell in m.goals:  # visits are entries into the goal cell
-                if robot == cell and before != cell:
-                    run.goal_visits[label] += 1
-                    entered.add(label)
+            now = goals.holding(self._named(cur))  # a visit: the goal starts to hold
+            for g, h, was in zip(m.goals, now, held):
+                if h and not was:
+                    run.goal_visits[g.label] += 1
+                    entered.add(g.label)
+            held = now
             if run.round_trip_step is None and len(entered) == len(m.goals):
                 run.round_trip_step = k + 1
         return run

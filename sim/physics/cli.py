@@ -49,7 +49,7 @@ def physics_sim(prog: str, args, plan, terrain, run, motion, action, out: Path) 
         print(f"{prog}: error: Cassie fell at t={phys['fall']['time']} s ({phys['fall']['reason']})",
               file=sys.stderr)
     bad = (nav_summary["collisions"] + nav_summary["assumption_breaks"] + motion["violations"]
-           + motion["continuous_collisions"] + phys["falls"] + phys["collisions"] + phys["criteria_violations"])
+           + motion["continuous_collisions"] + motion["static_contacts"] + phys["falls"] + phys["collisions"] + phys["criteria_violations"])
     missing = [r for r in res["skipped"] if not args.no_video]
     for line in missing:
         print(f"{prog}: error: {line}", file=sys.stderr)
