@@ -63,12 +63,13 @@ def test_a_missing_spec_is_a_located_error(repo, tmp_path):
 
 
 def test_campaign_strategy_recovery_prints_the_recovery_counters(tmp_path):
-    # --strategy recovery makes the recovery relation under build/strategies/ and the summary
+    # --strategy recovery makes the recovery relation under <build>/strategies/ and the summary
     # line carries recovered, collisions_recovering and cannot_recover (sim/campaign.py); the
     # reckless obstacle makes the run collide and recover nothing (tests/sim_executor/test_recovery.py)
     out = tmp_path / "summary.json"
     r = _run(["campaign", "--spec", str(SPEC), "--action-spec", "none", "--episodes", "2", "--steps", "30",
-              "--workers", "1", "--no-progress", "--out", str(out), "--strategy", "recovery", "--obstacle", "reckless"],
+              "--workers", "1", "--no-progress", "--out", str(out), "--strategy", "recovery", "--obstacle", "reckless",
+              "--build-dir", str(tmp_path / "build")],
              tmp_path)
     assert r.returncode == 1, r.stderr
     s = json.loads(out.read_text())["summary"]
