@@ -11,6 +11,9 @@ STAMP      := $(VENV)/.gaitkeeper-installed
 SPEC       ?= specs/pickup.ltl
 SEED       ?= 0
 SLUGS_BIN  := slugs/build/slugs
+# `make test` spreads the test files over every CPU (pytest-xdist; a file stays on one
+# worker, so its fixtures are built once); TEST_JOBS=0 runs them all in this process.
+TEST_JOBS  ?= auto
 
 # Debian packages: the native build (g++, make, BuDDy) and headless rendering
 # with MuJoCo (EGL through Mesa; OSMesa as the fallback).
@@ -83,7 +86,8 @@ bench: build
 test: build
 	@mkdir -p build
 	@$(MAKE) --no-print-directory -C slugs test
-	@$(PY) -m pytest -q --junitxml=build/test-report.xml $(PYTEST_ARGS)
+	@$(PY) -m pytest -q $(if $(filter 0,$(TEST_JOBS)),,-n $(TEST_JOBS) --dist loadfile) \
+	  --junitxml=build/test-report.xml $(PYTEST_ARGS)
 
 clean:
 	rm -rf build
