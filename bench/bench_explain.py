@@ -6,10 +6,13 @@ For every bundled spec (specs/*.ltl, tests/explain_specs/) and every corpus spec
 the verdict, the minimal core (unrealizable specs), vacuity and well-separation (realizable
 specs), with the ratios to the baseline. Then two end-to-end targets:
 ``gaitkeeper explain specs/pickup_nobelief.ltl`` (under 30 s) and the checks ``gaitkeeper
-synth`` runs on specs/pickup.ltl (``slugs --explain --checksOnly``, under 10 s). Last, fresh
+synth`` runs on specs/pickup.ltl (``slugs --explain --checksOnly``, under 10 s). Before them, the
+specs of bench/explain_unseen (never seen by the tests) against their hand-derived cores and
+flags and the explicit solver (bench/explain_unseen/README.md). Then fresh
 random games the tests have not seen (seeds from 1000 on) are decided by explain and by the
 explicit reference computations of tests/slugs/test_explain.py: cores (exact when the minimal
-core is unique, minimal always), vacuity and well-separation must all agree.
+core is unique, minimal always), vacuity and well-separation must all agree. The table (whose
+last rows, the paper's specs, are long) comes last.
 
 ``GK_BENCH_EXPLAIN_TIMEOUT`` (default 600 s) bounds each run (wall time);
 ``GK_BENCH_EXPLAIN_GAMES`` sets the number of random games; ``--quick`` skips the paper's
