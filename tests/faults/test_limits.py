@@ -130,9 +130,11 @@ def test_max_memory_on_a_heavy_spec_is_out_of_memory_not_a_signal(tmp_path):
     if not HEAVY.is_file():
         pytest.skip("../shared/corpus is not present")
     argv = GK + ["synth", str(HEAVY), "-o", str(tmp_path / "out.gka"), "--build-dir", str(tmp_path / "build"),
-                 "--quiet", "--max-memory", "8"]
-    # 8 MB: since the node table starts small (docs/slugs.md), this spec fits in about 29 MB, so
-    # 40 MB no longer runs out; 8 MB (about 150,000 nodes) does, within seconds.
+                 "--quiet", "--max-memory", "6"]
+    # 6 MB (about 112,000 nodes): since the node table starts small (docs/slugs.md), this spec fits
+    # in about 29 MB, so 40 MB no longer runs out. Its fixpoint's peak now sits near 8 MB and
+    # depends on when reordering runs, so 8 MB ran out on some runs only; 6 MB runs out every time,
+    # while the specification's BDDs are built, within seconds.
     proc = subprocess.run(argv, capture_output=True, text=True, cwd=tmp_path, timeout=600)
     assert proc.returncode == 1, proc.stderr
     line = proc.stderr.strip().splitlines()[-1]
