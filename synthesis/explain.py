@@ -39,9 +39,11 @@ from synthesis.loading import LoadedSpec, from_slugsin_text, load_spec
 from synthesis.model import AutomatonError, VarInfo
 from synthesis.slugsin_reader import SECTIONS as _ALL_SECTIONS, variables_of
 from gaitkeeper.errors import EXIT_UNREALIZABLE, EXIT_WARNINGS, BackendError, GaitkeeperError, require_input
+from gaitkeeper import resources
 
-REPO = Path(__file__).resolve().parent.parent
-OUR_SLUGS = REPO / "slugs" / "build" / "slugs"
+#: Our synthesizer: slugs/build/slugs of a checkout, or the one an installed package carries
+#: (gaitkeeper/resources.py), as for synth.
+OUR_SLUGS = resources.synthesizer()
 SECTIONS = _ALL_SECTIONS[2:]  # the formula sections
 _ENV_SECTIONS = ("ENV_INIT", "ENV_TRANS", "ENV_LIVENESS")
 
@@ -207,7 +209,8 @@ def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS
     is called as soon as the verdict is known (the core search may then run for a while).
     Raises :class:`ExplainError` when it fails."""
     if not binary.is_file():
-        raise ExplainError(f"the synthesizer {binary} does not exist (run 'make build')")
+        fix = resources.synthesizer_fix() if binary == OUR_SLUGS else "name a built slugs binary"
+        raise ExplainError(f"the synthesizer {binary} does not exist ({fix})")
     t0 = time.monotonic()
     out_lines: list[str] = []
     with tempfile.TemporaryDirectory(prefix="gk-explain-") as tmp:
