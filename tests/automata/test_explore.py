@@ -20,13 +20,8 @@ SPEC = Path(__file__).resolve().parents[1] / "sim_executor" / "specs" / "tiny_na
 
 
 @pytest.fixture(scope="module")
-def automaton(tmp_path_factory, repo):
-    out = tmp_path_factory.mktemp("explore")
-    path = out / "tiny_nav.gka"
-    r = subprocess.run([sys.executable, "-m", "gaitkeeper", "synth", str(SPEC), "-o", str(path), "--build-dir",
-                        str(out), "--quiet"], capture_output=True, text=True, cwd=repo)
-    assert r.returncode == 0, r.stderr
-    return path
+def automaton(synthesize):
+    return synthesize(SPEC) / "tiny_nav.gka"
 
 
 class Terminal:

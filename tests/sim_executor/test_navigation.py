@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -19,13 +16,8 @@ SPEC = Path(__file__).parent / "specs" / "tiny_nav.ltl"
 
 
 @pytest.fixture(scope="module")
-def game(tmp_path_factory, repo):
-    out = tmp_path_factory.mktemp("nav")
-    automaton = out / "tiny_nav.gka"
-    result = subprocess.run([sys.executable, "-m", "gaitkeeper", "synth", str(SPEC), "-o", str(automaton),
-                             "--build-dir", str(out), "--quiet"], capture_output=True, text=True, cwd=repo)
-    assert result.returncode == 0, result.stderr
-    return load_mission(SPEC), read_automaton(automaton)
+def game(synthesize):
+    return load_mission(SPEC), read_automaton(synthesize(SPEC) / "tiny_nav.gka")
 
 
 def test_mission_vocabulary_is_read_from_the_spec(game):

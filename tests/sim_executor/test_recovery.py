@@ -11,8 +11,6 @@ a careless recovery that walks into the obstacle.
 from __future__ import annotations
 
 import random
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -27,14 +25,10 @@ SPEC = Path(__file__).parent / "specs" / "tiny_nav.ltl"
 
 
 @pytest.fixture(scope="module")
-def game(tmp_path_factory, repo):
-    out = tmp_path_factory.mktemp("recovery")
-    automaton = out / "tiny_nav.gka"
-    result = subprocess.run([sys.executable, "-m", "gaitkeeper", "synth", str(SPEC), "-o", str(automaton),
-                             "--build-dir", str(out), "--quiet", "--recovery"], capture_output=True, text=True, cwd=repo)
-    assert result.returncode == 0, result.stderr
-    assert "recovery relation" in result.stdout
-    a = read_automaton(automaton)
+def game(synthesize):
+    out = synthesize(SPEC, "--recovery")
+    assert "recovery relation" in (out / "synth.stdout").read_text()
+    a = read_automaton(out / "tiny_nav.gka")
     rec = RecoveryStrategy.load(out / "tiny_nav.recovery.dddmp", a.variables)
     return load_mission(SPEC), a, rec
 
