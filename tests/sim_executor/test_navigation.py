@@ -7,7 +7,6 @@ from pathlib import Path
 import pytest
 
 from synthesis import read_automaton
-from sim.belief_tracker import AssumptionBreak
 from sim.mission import load_mission
 from sim.navigation import NavigationExecutor
 from sim.obstacle import ObstaclePolicy
