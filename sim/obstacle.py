@@ -12,6 +12,9 @@ obstacle far away.  Both policies therefore *yield* once the robot has waited ``
 consecutive steps: the obstacle heads (shortest path through L_o, around the robot) for the
 nearest cell that the robot can see and that is more than ``clearance`` obstacle steps from it
 (else merely that far, else as far as it can get), and stays there until the robot moves on.
+It avoids such cells in a dead end that one move of the robot can shut (a blind pocket): a
+robot that then waits in the pocket's mouth makes assumption (c) impossible to keep, and the
+robot's strategy may do exactly that.
 
 - ``random``: otherwise a uniformly random allowed move.
 - ``adversarial``: otherwise it heads for the robot and tries to block it: the allowed move with
@@ -103,8 +106,9 @@ class ObstaclePolicy:
 
     def _yield_move(self, obstacle: Cell, moves: list[Cell], robot: Cell) -> Cell:
         """The first move of a shortest path (through L_o, around the robot) to the nearest cell of
-        the best tier: seen by the robot and more than ``clearance`` steps from it; else merely
-        more than ``clearance`` steps away; else as far as the obstacle can get."""
+        the best tier: seen by the robot, more than ``clearance`` steps from it and not a dead end
+        the robot can shut (:meth:`_trappable`); else seen and that far; else merely that far;
+        else as far as the obstacle can get."""
         grid, cells = self.model.grid, self.model.cells_o
         first: dict[Cell, Cell | None] = {obstacle: None}  # cell -> first move on the way there
         order = [obstacle]
@@ -119,7 +123,8 @@ class ObstaclePolicy:
         dist = self.model.steps_to(robot)
         seen = self.model.seen_from(robot)
         far = [c for c in order if dist.get(c, 0) > self.clearance]
-        tier = [c for c in far if c in seen] or far
+        tier = [c for c in far if c in seen]
+        tier = [c for c in tier if not self._trappable(c, robot)] or tier or far
         if not tier:
             best = max(dist.get(c, 0) for c in order)
             tier = [c for c in order if dist.get(c, 0) == best]
@@ -128,6 +133,33 @@ class ObstaclePolicy:
         if step is None or step not in moves:
             return obstacle if obstacle in moves else moves[0]
         return step
+
+    def _trappable(self, c: Cell, robot: Cell) -> bool:
+        """Whether one move of the robot from ``robot`` (to ``r2``) can shut an obstacle at ``c``
+        away from every cell seen from ``r2`` and more than ``clearance`` steps from it: a dead
+        end such as a blind pocket, where a robot that steps into its mouth and waits would make
+        assumption (c) impossible to keep (the robot's strategy may do exactly that: it then wins
+        by the environment's violation)."""
+        cache = self.__dict__.setdefault("_trappable_at", {})
+        key = (c, robot)
+        if key not in cache:
+            m = self.model
+            cache[key] = False
+            for r2 in m.robot_moves(robot):
+                if r2 == c:
+                    continue
+                dist, seen = m.steps_to(r2), m.seen_from(r2)
+                reach, queue = {c}, deque([c])
+                while queue:
+                    x = queue.popleft()
+                    for n in m.grid.neighbours(x):
+                        if n in m.cells_o and n != r2 and n not in reach:
+                            reach.add(n)
+                            queue.append(n)
+                if not any(x in seen and dist.get(x, 0) > self.clearance for x in reach):
+                    cache[key] = True
+                    break
+        return cache[key]
 
     def choose(self, obstacle: Cell, robot: Cell, robot_next: Cell) -> Cell:
         """The obstacle's next cell, given its cell and the robot's move ``robot -> robot_next``."""

@@ -38,12 +38,12 @@ WALL_CONTACTS_PENDING: set[str] = set()  # lanes and quad no longer touch with t
 #: and bench/bench_missions.py re-synthesizes the whole corpus.
 SYNTH_IN_TEST = ("beacon", "lanes")
 STEPS = 60
-#: Missions where the obstacle policies cannot meet assumption (c) from where the robot waits:
-#: the obstacle stops out of the robot's sight (behind the divider of lanes, in the pocket of
-#: pocket), so the belief never shrinks, the environment's liveness fails and the robot waits
-#: (winning vacuously).  Every goal is counted; the far goals are not reached.  Pending a policy
-#: that yields into sight when no cell in sight is far enough (sim/obstacle.py).
-UNREACHED_PENDING = {"lanes", "pocket"}
+#: Missions whose far goals are not reached because the spec is not well-separated: the robot's
+#: strategy can stop where no obstacle behaviour meets assumption (c) (lanes: under the end of
+#: the divider, r1c1, every cell it sees is within 2 steps and the hidden belief never shrinks),
+#: and wins by the environment's violation.  ``gaitkeeper explain`` prints that play (checked by
+#: test_lanes_is_not_well_separated); no obstacle policy can help, the spec must change.
+UNREACHED_PENDING = {"lanes"}
 
 
 def _gk(args, cwd, **kw):
@@ -68,14 +68,15 @@ def test_the_corpus_has_the_missions_the_issue_asks_for():
 
 @pytest.fixture(scope="module")
 def synthesized(tmp_path_factory, repo):
-    """The SYNTH_IN_TEST missions synthesized afresh (two at a time): {mission: (status, stderr, path)}."""
+    """The SYNTH_IN_TEST missions synthesized afresh (two at a time): {mission: (status, stderr, path,
+    stdout)}."""
     out = tmp_path_factory.mktemp("synth")
 
     def synth(m):
         target = out / f"{m}.gka"
         r = _gk(["synth", str(SPECS / f"{m}.ltl"), "-o", str(target), "--build-dir", str(out / "build"), "--quiet"],
                 repo)
-        return m, (r.returncode, r.stderr, target)
+        return m, (r.returncode, r.stderr, target, r.stdout)
 
     with ThreadPoolExecutor(2) as pool:
         return dict(pool.map(synth, SYNTH_IN_TEST))
@@ -93,9 +94,18 @@ def test_every_committed_automaton_is_current(mission):
 
 @pytest.mark.parametrize("mission", SYNTH_IN_TEST)
 def test_synthesis_reproduces_the_committed_verified_automaton(synthesized, mission):
-    status, stderr, path = synthesized[mission]
+    status, stderr, path, _ = synthesized[mission]
     assert status == 0, stderr  # synth verifies the strategy independently before writing it
     assert path.read_bytes() == (AUTOMATA / f"{mission}.gka").read_bytes()
+
+
+def test_lanes_is_not_well_separated(synthesized):
+    """Why lanes is in UNREACHED_PENDING: synth's well-separation check warns (an exit-0 warning),
+    and beacon, whose goals are all reached, gets no such warning."""
+    assert "lanes" in UNREACHED_PENDING and "beacon" not in UNREACHED_PENDING
+    lanes, beacon = synthesized["lanes"][3], synthesized["beacon"][3]
+    assert "warning: not well-separated: the system can force the environment to violate" in lanes
+    assert "assumptions: well-separated" in beacon and "not well-separated" not in beacon
 
 
 def test_verify_accepts_a_committed_automaton_and_rejects_another_missions(repo):
@@ -140,7 +150,8 @@ def test_campaign_counts_every_goal_by_its_source_line(campaigns, mission):
     reached = summary["summary"]["goal_reached_episodes"]
     if mission in UNREACHED_PENDING:
         assert not all(n > 0 for n in reached.values()), f"{mission} reaches every goal now: take it off the list"
-        pytest.xfail(f"goals not reached: {reached} (the obstacle yields out of sight; assumption (c) fails)")
+        pytest.xfail(f"goals not reached: {reached} (the spec is not well-separated: the robot stops where "
+                     "assumption (c) cannot hold)")
     assert all(n > 0 for n in reached.values()), summary["summary"]
     assert not list(campaigns["_cwd"].glob("automata")) and not list(campaigns["_cwd"].glob("build"))
 

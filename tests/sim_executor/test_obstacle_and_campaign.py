@@ -104,3 +104,25 @@ def test_ambush_and_adversarial_never_break_assumptions_a_b():
             assert o2 in model.moves(o)  # (b): one cell or stay
             assert not (nxt == robot and o2 == robot)  # (a): never into a standing robot
             o, robot = o2, nxt
+
+
+def test_a_yielding_obstacle_keeps_out_of_a_pocket_the_robot_can_shut():
+    """tests/missions/specs/pocket.ltl: the pocket r0c5-r0c6 has one way out, through r0c4.
+    With the robot waiting at r0c3, r0c6 is seen and 3 steps away (far enough for assumption (c),
+    distance 2), but one robot move to r0c4 shuts the obstacle in, where no cell is 3 steps away:
+    the policy yields elsewhere.  Checked by hand on the map, and through the whole yield."""
+    from pathlib import Path
+
+    from sim.mission import load_mission
+
+    m = load_mission(Path(__file__).resolve().parents[1] / "missions" / "specs" / "pocket.ltl")
+    model = m.belief
+    robot = (0, 3)
+    p = ObstaclePolicy(model, "adversarial", seed=0, patience=0, clearance=m.yield_distance)
+    assert p._trappable((0, 6), robot) and p._trappable((0, 5), robot)
+    assert not p._trappable((3, 6), robot)  # the open yard: no single move shuts it
+    o = (0, 4)
+    for _ in range(6):  # the robot waits: the obstacle yields, never into the pocket
+        o = p.choose(o, robot, robot)
+        assert o not in ((0, 5), (0, 6)), m.grid.value_name(o)
+    assert model.steps_to(robot)[o] > m.yield_distance and o in model.seen_from(robot)
