@@ -103,7 +103,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     :class:`sim.physics.walker.PhysicsRun` with issue 12's metrics (``gait`` "cadence").
     ``push``, ``fps``, ``progress`` and ``trace`` as in :func:`sim.physics.walker.simulate`."""
     from sim.cassie import initial_qpos
-    from sim.physics.walker import FALL_PELVIS_HEIGHT, PhysicsRun, physical_criteria, swing_curve
+    from sim.physics.walker import PhysicsRun, TickLog, physical_criteria, safety_tick, swing_curve
     from sim.plan import Foothold
 
     m = world.model
@@ -157,23 +157,21 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     n_steps = int(math.ceil((t_end - t0 + cad.settle + 1.5) / dt))
     jv = np.zeros((3, m.nv))
     touchdowns: list = []
-    fall = None
-    collisions, non_foot = [], 0
-    foot_geoms = set(osc.foot_geom.values())
-    obstacle_geoms = world.static_obstacle_geoms | world.mobile_obstacle_geoms
-    cassie_geoms, terrain_geoms = world.cassie_geoms, world.terrain_geoms
+    log = TickLog(world, frozenset(osc.foot_geom.values()), 1.0 / fps, t0)
     have_obstacle = plan.obstacle_times.size > 0
     sat_lim = np.maximum(np.abs(osc.u_lo), np.abs(osc.u_hi)) * 0.999
     sat = ticks = n_err = 0
     sq_err = head_max = 0.0
-    apex_states: dict = {}
-    fr_t, fr_q, fr_m, fr_c, fr_cp = [], [], [], [], []
-    next_frame = t0
     ref_com = np.zeros(3)
     ref_vel = np.zeros(3)
     zero3 = np.zeros(3)
     started = time.perf_counter()
     stance_fh = None
+
+    def com_velocity():
+        """The CoM velocity (3,) now (the apex states' input)."""
+        mujoco.mj_jacSubtreeCom(m, d, jv, pelvis)
+        return jv @ d.qvel
     for step in range(n_steps):
         t = t_start_sim + step * dt
         if step % every:
@@ -300,45 +298,12 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             n_err += 1
             yaw_p = math.atan2(d.xmat[pelvis][3], d.xmat[pelvis][0])
             head_max = max(head_max, abs(math.remainder(yaw_p - yaw_ref, 2 * math.pi)))
-            if phase == "ss" and stance_fh is not None:
-                key = (stance_fh.foot, stance_fh.touchdown)
-                cy, sy = math.cos(stance_fh.yaw), math.sin(stance_fh.yaw)
-                rel = com[:2] - np.array(stance_fh.position[:2])
-                sag = rel[0] * cy + rel[1] * sy
-                prev = apex_states.get(key)
-                if prev is None:
-                    apex_states[key] = {"sag": sag, "state": None}
-                elif prev["state"] is None and prev["sag"] < 0.0 <= sag:
-                    mujoco.mj_jacSubtreeCom(m, d, jv, pelvis)
-                    vc = jv @ d.qvel
-                    prev["state"] = (t, float(vc[0] * cy + vc[1] * sy), float(-rel[0] * sy + rel[1] * cy), stance_fh)
-                else:
-                    prev["sag"] = sag
-        pz = d.xpos[pelvis][2] - terrain.height_at(d.xpos[pelvis][0], d.xpos[pelvis][1])
-        if pz < FALL_PELVIS_HEIGHT and fall is None:
-            fall = {"time": round(t, 3), "reason": f"pelvis {pz:.3f} m above the terrain"}
-        for i in range(d.ncon):
-            c = d.contact[i]
-            g1, g2 = int(c.geom1), int(c.geom2)
-            if (g1 in obstacle_geoms and g2 in cassie_geoms) or (g2 in obstacle_geoms and g1 in cassie_geoms):
-                collisions.append(round(t, 3))
-            elif ((g1 in terrain_geoms and g2 in cassie_geoms and g2 not in foot_geoms)
-                  or (g2 in terrain_geoms and g1 in cassie_geoms and g1 not in foot_geoms)):
-                non_foot += 1
-                if fall is None:
-                    gg = g1 if g2 in terrain_geoms else g2
-                    fall = {"time": round(t, 3),
-                            "reason": f"non-foot geom {gg} of {m.body(m.geom_bodyid[gg]).name} on the terrain"}
-        if t >= next_frame:
-            fr_t.append(t)
-            fr_q.append(d.qpos.copy())
-            fr_m.append(d.mocap_pos[world.obstacle_mocap].copy())
-            fr_c.append(com.copy())
-            fr_cp.append(np.asarray(psp_c).copy())
-            next_frame += 1.0 / fps
+        apex_of = (((stance_fh.foot, stance_fh.touchdown), stance_fh),) \
+            if t >= t0 and phase == "ss" and stance_fh is not None else ()
+        safety_tick(log, d, t, com, psp_c, apex_of, com_velocity)
         if progress is not None and ticks % 2000 == 0:
             progress(min(max(t - t0, 0.0), t_end - t0), t_end - t0)
-        if fall is not None:
+        if log.fall is not None:
             break
     wall = time.perf_counter() - started
     sim_time = (step + 1) * dt
@@ -354,12 +319,12 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             else:
                 errs.append(math.inf)
     finite = [e for e in errs if math.isfinite(e)]
-    checked, violations, details = physical_criteria(apex_states, seqs, math.sqrt(G / cad.H))
-    walked = fall is None and t >= t_end
+    checked, violations, details = physical_criteria(log.apex, seqs, math.sqrt(G / cad.H))
+    walked = log.fall is None and t >= t_end
     metrics = {
         "gait": "cadence",
-        "falls": 0 if fall is None else 1,
-        "fall": fall,
+        "falls": 0 if log.fall is None else 1,
+        "fall": log.fall,
         "completed": bool(walked and len(finite) == len(errs)),
         "steps_planned": len(errs),
         "steps_taken": len(touchdowns),
@@ -377,13 +342,12 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
         "sim_time_s": sim_time,
         "assist": "none",
         "push": None if push is None else {"start": push.start, "duration": push.duration, "force": list(push.force)},
-        "collisions": len(set(collisions)),
-        "non_foot_contacts": non_foot,
+        "collisions": len(set(log.collisions)),
+        "non_foot_contacts": log.non_foot,
         "qp_failures": osc.failures,
         "criteria_violations": violations,
         "criteria_violation_details": details[:10],
         "checked": checked,
         "control_rate_hz": 1.0 / (dt * every),
     }
-    return PhysicsRun(metrics, np.array(fr_t), np.array(fr_q), np.array(fr_m), np.array(fr_c), np.array(fr_cp),
-                      touchdowns)
+    return PhysicsRun(metrics, *log.frames(), touchdowns)

@@ -88,6 +88,23 @@ def _eval_quintic(c, tau):
     return p, v, a
 
 
+def _quintic_pieces(pieces, tg: np.ndarray, t_start: float, lo: int, hi: int, eps: float = 1e-9):
+    """Each quintic piece ``(pa, pb, y0, y1)`` of ``pieces`` (:func:`_quintic`'s boundary
+    states at its times ``pa`` < ``pb``) evaluated on the control grid ``tg`` (spacing
+    :data:`GRID` from ``t_start``): yields ``(k0, k1, dp, dv, da)``, the grid indices
+    ``k0..k1`` (inclusive, within ``[lo, hi]``) inside ``[pa, pb]`` (``eps`` grid steps of
+    rounding slack at both ends) and the piece's position, velocity and acceleration there
+    (each ``(k1 - k0 + 1, d)``).  Pieces with no grid point are skipped.  The callers assign or
+    add the values."""
+    for pa, pb, y0, y1 in pieces:
+        k0 = max(lo, int(math.ceil((pa - t_start) / GRID - eps)))
+        k1 = min(hi, int(math.floor((pb - t_start) / GRID + eps)))
+        if k1 < k0:
+            continue
+        dp, dv, da = _eval_quintic(_quintic(pa, pb, y0, y1), tg[k0:k1 + 1] - pa)
+        yield k0, k1, dp, dv, da
+
+
 class CoMReference:
     """psp's CoM made reachable on line feet (module docstring).  ``at(t)`` returns views of
     (position (3,), velocity (3,), acceleration (3,)) [m, m/s, m/s^2]."""
@@ -172,13 +189,7 @@ class CoMReference:
                 pieces = [(ta, ta + blend, d0, (np.zeros(2),) * 3), (tb - blend, tb, (np.zeros(2),) * 3, d1)]
             else:
                 pieces = [(ta, tb, d0, d1)]
-            for pa, pb, y0, y1 in pieces:
-                c = _quintic(pa, pb, y0, y1)
-                k0 = max(i0, int(math.ceil((pa - t_start) / GRID)))
-                k1 = min(i1, int(math.floor((pb - t_start) / GRID)))
-                if k1 < k0:
-                    continue
-                dp, dv, da = _eval_quintic(c, tg[k0:k1 + 1] - pa)
+            for k0, k1, dp, dv, da in _quintic_pieces(pieces, tg, t_start, i0, i1, eps=0.0):
                 ref_p[k0:k1 + 1, :2] += dp
                 ref_v[k0:k1 + 1, :2] += dv
                 ref_a[k0:k1 + 1, :2] += da
@@ -301,13 +312,7 @@ class CoMReference:
                 hold = (mid, np.zeros(2), np.zeros(2))
                 pieces = [(ta, ta + self.blend, (p0, v0, a0), hold), (ta + self.blend, tb - self.blend, hold, hold),
                           (tb - self.blend, tb, hold, end)]
-            for pa, pb, y0, y1 in pieces:
-                c = _quintic(pa, pb, y0, y1)
-                k0 = max(j0, int(math.ceil((pa - self.t_start) / GRID - 1e-9)))
-                k1 = min(j1, int(math.floor((pb - self.t_start) / GRID + 1e-9)))
-                if k1 < k0:
-                    continue
-                dp, dv, da = _eval_quintic(c, tg[k0:k1 + 1] - pa)
+            for k0, k1, dp, dv, da in _quintic_pieces(pieces, tg, self.t_start, j0, j1):
                 self.pos[k0:k1 + 1, :2], self.vel[k0:k1 + 1, :2], self.acc[k0:k1 + 1, :2] = dp, dv, da
             return
         (axy, ayaw), (bxy, byaw) = feet["left"], feet["right"]
@@ -343,13 +348,7 @@ class CoMReference:
                 pieces.append((tb - self.blend, tb, (np.zeros(2),) * 3, d1))
         else:
             pieces = [(ta, tb, d0, d1)]
-        for pa, pb, y0, y1 in pieces:
-            c = _quintic(pa, pb, y0, y1)
-            k0 = max(j0, int(math.ceil((pa - self.t_start) / GRID - 1e-9)))
-            k1 = min(j1, int(math.floor((pb - self.t_start) / GRID + 1e-9)))
-            if k1 < k0:
-                continue
-            dp, dv, da = _eval_quintic(c, tg[k0:k1 + 1] - pa)
+        for k0, k1, dp, dv, da in _quintic_pieces(pieces, tg, self.t_start, j0, j1):
             self.pos[k0:k1 + 1, :2] += dp
             self.vel[k0:k1 + 1, :2] += dv
             self.acc[k0:k1 + 1, :2] += da

@@ -72,6 +72,94 @@ class PhysicsRun:
     touchdowns: list
 
 
+@dataclass
+class TickLog:
+    """What :func:`safety_tick` records over a run, shared by both walkers (this module's and
+    :mod:`sim.physics.cadence`): ``fall`` (None, or ``{"time", "reason"}`` of the first fall),
+    ``collisions`` (times of Cassie-obstacle contacts), ``non_foot`` (ticks x contacts of a
+    non-foot Cassie geom with the terrain), ``apex`` (per stance key, the CoM's sagittal
+    offset and, once it has crossed the foot, its apex state ``(t, v_sagittal, d_lateral,
+    foothold)`` for :func:`physical_criteria`) and the video's frames (``fr_*``)."""
+
+    world: World
+    foot_geoms: frozenset
+    frame_dt: float
+    next_frame: float
+    fall: dict | None = None
+    collisions: list = field(default_factory=list)
+    non_foot: int = 0
+    apex: dict = field(default_factory=dict)
+    fr_t: list = field(default_factory=list)
+    fr_q: list = field(default_factory=list)
+    fr_m: list = field(default_factory=list)
+    fr_c: list = field(default_factory=list)
+    fr_cp: list = field(default_factory=list)
+    obstacle_geoms: frozenset = frozenset()
+
+    def __post_init__(self):
+        self.obstacle_geoms = self.world.static_obstacle_geoms | self.world.mobile_obstacle_geoms
+
+    def frames(self):
+        """The recorded frames as arrays: (times, qpos, mocap, CoM, planned CoM)."""
+        return (np.array(self.fr_t), np.array(self.fr_q), np.array(self.fr_m), np.array(self.fr_c),
+                np.array(self.fr_cp))
+
+
+def safety_tick(log: TickLog, d: mujoco.MjData, t: float, com: np.ndarray, com_plan, stance=(), com_vel=None):
+    """The per-tick safety checks and records of both walkers, after ``mj_step2`` at time ``t``:
+
+    * apex states: for each ``(key, foothold)`` of ``stance`` (the stance footholds whose apex
+      is measured), the CoM ``com`` crossing the foot along its yaw (sagittal offset from < 0
+      to >= 0) records ``(t, v_sagittal, d_lateral, foothold)`` with the velocity from
+      ``com_vel()`` (called only then);
+    * the fall check (issue 12): the pelvis below :data:`FALL_PELVIS_HEIGHT` above the terrain
+      under it, or any contact of a non-foot Cassie geom with the terrain;
+    * contacts: Cassie with a static or the mobile obstacle is a collision;
+    * a video frame (qpos, obstacle, ``com``, ``com_plan``) every ``log.frame_dt``.
+
+    Returns ``log.fall`` (None while standing)."""
+    world = log.world
+    m = world.model
+    for key, fh in stance:
+        cy, sy = math.cos(fh.yaw), math.sin(fh.yaw)
+        rel = com[:2] - np.array(fh.position[:2])
+        sag = rel[0] * cy + rel[1] * sy
+        prev = log.apex.get(key)
+        if prev is None:
+            log.apex[key] = {"sag": sag, "state": None}
+        elif prev["state"] is None and prev["sag"] < 0.0 <= sag:
+            v = com_vel()
+            prev["state"] = (t, float(v[0] * cy + v[1] * sy), float(-rel[0] * sy + rel[1] * cy), fh)
+        else:
+            prev["sag"] = sag
+    pelvis = world.pelvis_body
+    pz = d.xpos[pelvis][2] - world.terrain.height_at(d.xpos[pelvis][0], d.xpos[pelvis][1])
+    if pz < FALL_PELVIS_HEIGHT and log.fall is None:
+        log.fall = {"time": round(t, 3), "reason": f"pelvis {pz:.3f} m above the terrain"}
+    obstacle_geoms = log.obstacle_geoms
+    cassie_geoms, terrain_geoms, foot_geoms = world.cassie_geoms, world.terrain_geoms, log.foot_geoms
+    for i in range(d.ncon):
+        c = d.contact[i]
+        g1, g2 = int(c.geom1), int(c.geom2)
+        if (g1 in obstacle_geoms and g2 in cassie_geoms) or (g2 in obstacle_geoms and g1 in cassie_geoms):
+            log.collisions.append(round(t, 3))
+        elif ((g1 in terrain_geoms and g2 in cassie_geoms and g2 not in foot_geoms)
+              or (g2 in terrain_geoms and g1 in cassie_geoms and g1 not in foot_geoms)):
+            log.non_foot += 1
+            if log.fall is None:
+                gg = g1 if g2 in terrain_geoms else g2
+                log.fall = {"time": round(t, 3),
+                            "reason": f"non-foot geom {gg} of {m.body(m.geom_bodyid[gg]).name} on the terrain"}
+    if t >= log.next_frame:
+        log.fr_t.append(t)
+        log.fr_q.append(d.qpos.copy())
+        log.fr_m.append(d.mocap_pos[world.obstacle_mocap].copy())
+        log.fr_c.append(np.array(com, copy=True))
+        log.fr_cp.append(np.array(com_plan, copy=True))
+        log.next_frame += log.frame_dt
+    return log.fall
+
+
 def gait_schedule(plan: MotionPlan, g: Gains) -> dict[str, list[tuple[float, float]]]:
     """Per foot, the swing windows ``(lift, touchdown)`` into each foothold k >= 1 of the
     foot's sequence: lift = max(planned lift-off, touchdown - swing_time), not before the
@@ -232,10 +320,6 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
     swing: SwingState | None = None
     touchdowns: list = []
     pelvis = world.pelvis_body
-    foot_geoms = set(osc.foot_geom.values())
-    terrain_geoms = world.terrain_geoms
-    obstacle_geoms = world.static_obstacle_geoms | world.mobile_obstacle_geoms
-    cassie_geoms = world.cassie_geoms
     have_obstacle = plan.obstacle_times.size > 0
     com0 = d.subtree_com[pelvis].copy()
     # the CoM reference: psp's, made reachable on line feet (sim/physics/reference.py)
@@ -276,19 +360,13 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
                 yaw_rate[i - 1] + s * (yaw_rate[i] - yaw_rate[i - 1]))
 
     n_steps = int(math.ceil((t_end - t0 + settle + 1.0) / dt))
-    frame_dt = 1.0 / fps
-    next_frame = t0
-    fr_t, fr_q, fr_m, fr_c, fr_cp = [], [], [], [], []
+    log = TickLog(world, frozenset(osc.foot_geom.values()), 1.0 / fps, t0)
     sq_err = 0.0
     sq_track = 0.0
     n_err = 0
     head_max = 0.0
     sat = 0
     ticks = 0
-    fall = None
-    collisions = []
-    non_foot_contacts = 0
-    apex: dict = {}
     started = time.perf_counter()
     sat_lim = np.maximum(np.abs(osc.u_lo), np.abs(osc.u_hi)) * 0.999
     for step in range(n_steps):
@@ -434,59 +512,26 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
             yaw_p = _yaw_of(d.xmat[pelvis].reshape(3, 3))
             head_max = max(head_max, abs(math.remainder(yaw_p - yaw_ref, 2 * math.pi)))
             # physical apex of each stance foothold: the CoM passing its foot along its yaw
-            for f in FEET:
-                if sw_ref is not None and sw_ref[0] == f:
-                    continue
-                fh = seqs[f][stance_idx[f]]
-                key = (f, stance_idx[f])
-                cy, sy = math.cos(fh.yaw), math.sin(fh.yaw)
-                rel = com[:2] - np.array(fh.position[:2])
-                sag = rel[0] * cy + rel[1] * sy
-                prev = apex.get(key)
-                if prev is None:
-                    apex[key] = {"sag": sag, "state": None}
-                elif prev["state"] is None and prev["sag"] < 0.0 <= sag:
-                    v = osc.T[0:3] @ d.qvel
-                    prev["state"] = (t, float(v[0] * cy + v[1] * sy), float(-rel[0] * sy + rel[1] * cy), fh)
-                else:
-                    prev["sag"] = sag
-        pz = d.xpos[pelvis][2] - terrain.height_at(d.xpos[pelvis][0], d.xpos[pelvis][1])
-        if pz < FALL_PELVIS_HEIGHT and fall is None:
-            fall = {"time": round(t, 3), "reason": f"pelvis {pz:.3f} m above the terrain"}
-        for i in range(d.ncon):
-            c = d.contact[i]
-            g1, g2 = int(c.geom1), int(c.geom2)
-            if (g1 in obstacle_geoms and g2 in cassie_geoms) or (g2 in obstacle_geoms and g1 in cassie_geoms):
-                collisions.append(round(t, 3))
-            elif ((g1 in terrain_geoms and g2 in cassie_geoms and g2 not in foot_geoms)
-                  or (g2 in terrain_geoms and g1 in cassie_geoms and g1 not in foot_geoms)):
-                non_foot_contacts += 1
-                if fall is None:
-                    gg = g1 if g2 in terrain_geoms else g2
-                    fall = {"time": round(t, 3),
-                            "reason": f"non-foot geom {gg} of {m.body(m.geom_bodyid[gg]).name} on the terrain"}
-        if t >= next_frame:
-            fr_t.append(t)
-            fr_q.append(d.qpos.copy())
-            fr_m.append(d.mocap_pos[world.obstacle_mocap].copy())
-            fr_c.append(com.copy())
-            fr_cp.append(np.asarray(c_ref).copy())
-            next_frame += frame_dt
+            apex_of = [((f, stance_idx[f]), seqs[f][stance_idx[f]]) for f in FEET
+                       if sw_ref is None or sw_ref[0] != f]
+        else:
+            apex_of = ()
+        safety_tick(log, d, t, com, c_ref, apex_of, lambda: osc.T[0:3] @ d.qvel)
         if progress is not None and ticks % 2000 == 0:
             progress(min(t - t0, t_end - t0), t_end - t0)
-        if fall is not None:
+        if log.fall is not None:
             break
         if t > t_end + 0.5 and swing is None:
             break
     wall = time.perf_counter() - started
     sim_time = (step + 1) * dt
     errs = [td["error"] for td in touchdowns]
-    checked, violations, details = physical_criteria(apex, seqs, omega)
+    checked, violations, details = physical_criteria(log.apex, seqs, omega)
     all_planned = sum(len(s) - 1 for s in seqs.values())
     metrics = {
-        "falls": 0 if fall is None else 1,
-        "fall": fall,
-        "completed": fall is None and len(touchdowns) == all_planned,
+        "falls": 0 if log.fall is None else 1,
+        "fall": log.fall,
+        "completed": log.fall is None and len(touchdowns) == all_planned,
         "steps_planned": all_planned,
         "steps_taken": len(touchdowns),
         "foothold_error_mean": float(np.mean(errs)) if errs else 0.0,
@@ -503,16 +548,15 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
         "sim_time_s": sim_time,
         "assist": "none",
         "push": None if push is None else {"start": push.start, "duration": push.duration, "force": list(push.force)},
-        "collisions": len(set(collisions)),
-        "non_foot_contacts": non_foot_contacts,
+        "collisions": len(set(log.collisions)),
+        "non_foot_contacts": log.non_foot,
         "qp_failures": osc.failures,
         "criteria_violations": violations,
         "criteria_violation_details": details[:10],
         "checked": checked,
         "control_rate_hz": 1.0 / (dt * every),
     }
-    return PhysicsRun(metrics, np.array(fr_t), np.array(fr_q), np.array(fr_m), np.array(fr_c), np.array(fr_cp),
-                      touchdowns)
+    return PhysicsRun(metrics, *log.frames(), touchdowns)
 
 
 def physical_criteria(apex: dict, seqs: dict, omega: float) -> tuple[int, int, list[str]]:

@@ -7,6 +7,8 @@ the 60 N push, but falls at the first or second touch-down of a psp walk (docs/s
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -29,15 +31,57 @@ def test_the_world_is_the_model_as_shipped(cassie_xml):
     assert {m.jnt_stiffness[m.joint("cassie/" + n).id] for n in ("left-shin", "right-shin")} == {1500.0}
 
 
-def test_fall_detector_fires_without_control(cassie_xml, monkeypatch):
-    """With zero motor commands Cassie collapses; the run reports the fall (a zero that can fire)."""
+@pytest.mark.parametrize("gait", ["psp", "cadence"])
+def test_fall_detector_fires_without_control(cassie_xml, monkeypatch, gait):
+    """With zero motor commands Cassie collapses; either walker reports the fall (a zero that
+    can fire; both loops share walker.safety_tick)."""
     import sim.physics.walker as walker
 
     monkeypatch.setattr(walker.OSC, "solve", lambda self, d, ref: np.zeros(self.nu))
     terrain = Terrain.flat(2, 2, 0.0)
-    r = simulate(build_world(terrain, cassie_xml), scenarios.standing_plan(2.7, 2.7, 2.0), fps=5)
+    r = simulate(build_world(terrain, cassie_xml), scenarios.standing_plan(2.7, 2.7, 2.0), fps=5, gait=gait)
     assert r.metrics["falls"] == 1 and not r.metrics["completed"]
     assert r.metrics["fall"]["time"] < 2.0
+    assert "pelvis" in r.metrics["fall"]["reason"] or "non-foot" in r.metrics["fall"]["reason"]
+
+
+def test_safety_tick_classifies_contacts(cassie_xml):
+    """Cassie laid on its side: the non-foot geoms on the ground are a fall and counted; the
+    mobile obstacle moved onto the pelvis is a collision; standing, neither fires."""
+    import mujoco
+
+    from sim.cassie import initial_qpos
+    from sim.physics.osc import OSC
+    from sim.physics.walker import TickLog, safety_tick
+
+    world = build_world(Terrain.flat(2, 2, 0.0), cassie_xml)
+    m = world.model
+    d = mujoco.MjData(m)
+    feet = frozenset(OSC(m, world.home_qpos, Gains()).foot_geom.values())
+    # standing in the home pose: no fall, no collision
+    d.qpos[:] = initial_qpos(world, np.array([2.7, 2.7, 0.0]), 0.0)
+    d.mocap_pos[world.obstacle_mocap] = [-100.0, -100.0, 0.0]
+    mujoco.mj_forward(m, d)
+    log = TickLog(world, feet, 0.1, 0.0)
+    assert safety_tick(log, d, 0.0, d.subtree_com[world.pelvis_body], np.zeros(3)) is None
+    assert log.non_foot == 0 and not log.collisions and len(log.fr_t) == 1
+    # on its side, the pelvis 0.2 m up: a fall, with non-foot contacts counted
+    q = d.qpos.copy()
+    q[2] = 0.2
+    q[3:7] = [math.cos(math.pi / 4), math.sin(math.pi / 4), 0.0, 0.0]
+    d.qpos[:] = q
+    mujoco.mj_forward(m, d)
+    log = TickLog(world, feet, 0.1, 0.0)
+    fall = safety_tick(log, d, 1.25, d.subtree_com[world.pelvis_body], np.zeros(3))
+    assert fall is not None and fall["time"] == 1.25 and log.non_foot > 0
+    # the mobile obstacle on the standing robot's pelvis: a collision
+    d.qpos[:] = initial_qpos(world, np.array([2.7, 2.7, 0.0]), 0.0)
+    mujoco.mj_forward(m, d)
+    d.mocap_pos[world.obstacle_mocap] = [d.xpos[world.pelvis_body][0], d.xpos[world.pelvis_body][1], 0.0]
+    mujoco.mj_forward(m, d)
+    log = TickLog(world, feet, 0.1, 0.0)
+    safety_tick(log, d, 2.0, d.subtree_com[world.pelvis_body], np.zeros(3))
+    assert log.collisions and set(log.collisions) == {2.0} and log.non_foot == 0  # one entry per contact
 
 
 def test_stand_then_a_60_newton_push(cassie_xml):
