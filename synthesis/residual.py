@@ -169,6 +169,74 @@ class Restrictor:
         return each
 
 
+def _unprimed_guard(formula: Formula) -> Formula | None:
+    """G when ``formula`` is the implication ``| ! G B`` (how the compiler writes ``G -> B``)
+    and G reads unprimed bits only; else None."""
+    if formula.op != "or" or formula.args[0].op != "not":
+        return None
+    guard = formula.args[0].args[0]
+    if any(b.endswith("'") for b in support([guard])):
+        return None
+    return guard
+
+
+def conjunction_by_state(formulas: Sequence[Formula], states: Sequence[Mapping[str, bool]]) -> list[Clauses]:
+    """The :data:`Clauses` of the conjunction ``formulas`` restricted by each of ``states`` (which
+    fix every unprimed bit the formulas read): what ``Restrictor(formulas, conjoin=True)`` gives
+    per state, as a set of residuals.
+
+    Faster when most formulas are implications ``G -> B`` whose guard G reads unprimed bits only
+    (the belief's transitions: one per pair (belief, robot cell)): the guards are evaluated
+    bit-parallel over all states at once (:func:`evaluate_masks`, state k as bit k), and a
+    formula is restricted only at the states where its guard holds, where it equals B (elsewhere
+    it is TRUE). The other formulas go through :class:`Restrictor`."""
+    guarded: list[tuple[int, Formula]] = []
+    plain: list[Formula] = []
+    for i, f in enumerate(formulas):
+        g = _unprimed_guard(f)
+        if g is None:
+            plain.append(f)
+        else:
+            guarded.append((i, g))
+    active: list[list[int]] = [[] for _ in states]
+    if guarded and states:
+        n = len(states)
+        bits = sorted(support([g for _, g in guarded]))
+        masks = {b: int("".join("1" if states[k][b] else "0" for k in range(n - 1, -1, -1)), 2) for b in bits}
+        for (i, _), m in zip(guarded, evaluate_masks([g for _, g in guarded], masks, (1 << n) - 1)):
+            while m:
+                low = m & -m
+                active[low.bit_length() - 1].append(i)
+                m ^= low
+    rest = Restrictor(plain, conjoin=True)
+    body_bits = {i: tuple(sorted(b for b in support([formulas[i].args[1]]) if not b.endswith("'")))
+                 for i, _ in guarded}
+    # states that agree on the active formulas and on the bits their bodies read share them
+    cache: dict[tuple, list[Formula] | None] = {}
+    out: list[Clauses] = []
+    for st, here in zip(states, active):
+        acc = rest(st)
+        if acc is not None and here:
+            bits = sorted({b for i in here for b in body_bits[i]})
+            key = (tuple(here), tuple(st[b] for b in bits))
+            if key not in cache:
+                fixed = {b: st[b] for b in bits}
+                memo: dict = {}
+                got: list[Formula] | None = []
+                for i in here:
+                    r = restrict(formulas[i].args[1], fixed, memo)
+                    if r is FALSE:
+                        got = None
+                        break
+                    if r is not TRUE:
+                        got.append(r)
+                cache[key] = got
+            got = cache[key]
+            acc = None if got is None else tuple(dict.fromkeys(acc + tuple(got)))
+        out.append(acc)
+    return out
+
+
 def residuals_by_state(formulas: Sequence[Formula], states: Sequence[Mapping[str, bool]],
                        conjoin: bool) -> list:
     """:class:`Restrictor` applied to each of ``states`` (a list of results)."""

@@ -34,7 +34,7 @@ import networkx as nx
 from synthesis.slugsin_reader import TRUE, Formula, SlugsinSpec, evaluate
 
 from .model import Automaton, VarInfo, state_bits
-from .residual import Restrictor, count_models, evaluate_masks, restrict_all, uncovered_move
+from .residual import conjunction_by_state, count_models, evaluate_masks, restrict_all, uncovered_move
 
 
 @dataclass(frozen=True)
@@ -141,60 +141,53 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
     if missing is not None:
         add("initial", None, f"no initial state for the allowed initial inputs {_show_move(in_vars, in_bits, missing)}")
 
-    # Residuals of every transition formula and goal, per state (see residual.py). States
-    # are explored breadth-first from the good initial states along *allowed* moves only:
-    # a successor for a move the assumptions exclude can never be taken.
+    # Every transition formula and goal is evaluated on every edge (s, t) of the automaton at
+    # once, bit-parallel (residual.evaluate_masks: edge k is bit k of each mask, its unprimed
+    # bits from s and its primed bits from t): one pass over each formula's DAG in all.
+    # States are then explored breadth-first from the good initial states along *allowed*
+    # moves only: a successor for a move the assumptions exclude can never be taken. The
+    # environment's moves are counted per state on ENV_TRANS restricted by the state's bits
+    # (residual.py), to find moves that no successor covers.
     say("successors")
     env_live = list(spec.env_liveness) or [TRUE]
     sys_live = list(spec.sys_liveness) or [TRUE]
-    env_restrict = Restrictor(spec.env_trans, conjoin=True)
-    sys_restrict = Restrictor(spec.sys_trans, conjoin=True)
-    goal_restrict = Restrictor(env_live + sys_live, conjoin=False)
+    env_at = conjunction_by_state(spec.env_trans, [bits_of[s] for s in range(len(a))])
+    edges = [(s, t) for s in range(len(a)) for t in a.successors[s]]
+    first_edge = [0] * (len(a) + 1)
+    for s in range(len(a)):
+        first_edge[s + 1] = first_edge[s] + len(a.successors[s])
+    env_ok, sys_ok, goal_ok = _edge_masks(spec, env_live + sys_live, variables, edges, bits_of, primed_of)
+    n_env = len(env_live)
     edge_goals: dict[tuple[int, int], tuple[list[bool], list[bool]]] = {}
-    primed_names = [b + "'" for v in variables for b in v.bits]
     count_memo: dict[tuple, int] = {}
     live = list(dict.fromkeys(good_initial))
     seen = set(live)
     for s in live:  # grows while we iterate: breadth-first
-        env_r = env_restrict(bits_of[s])
+        env_r = env_at[s]
         if env_r is None:
             continue  # the environment has no legal move: nothing to check
-        succ = a.successors[s]
-        full = (1 << len(succ)) - 1
-        masks = {b: sum(1 << i for i, t in enumerate(succ) if primed_of[t][b]) for b in primed_names}
-        env_mask = full
-        for m in evaluate_masks(env_r, masks, full):
-            env_mask &= m
-        allowed = [t for i, t in enumerate(succ) if env_mask >> i & 1]
+        allowed = [k for k in range(first_edge[s], first_edge[s + 1]) if env_ok >> k & 1]
         report.transitions += len(allowed)
-        for t in allowed:
+        for k in allowed:
+            t = edges[k][1]
             if t not in seen:
                 seen.add(t)
                 live.append(t)
-        moves = {tuple(primed_of[t][b] for b in in_bits_primed) for t in allowed}
+        moves = {tuple(primed_of[edges[k][1]][b] for b in in_bits_primed) for k in allowed}
         if env_r not in count_memo:
             count_memo[env_r] = count_models(env_r, in_bits_primed)
         if len(moves) != count_memo[env_r]:
             missing = uncovered_move(env_r, in_bits_primed, list(moves))
             add("coverage", s, f"no successor of {a.describe(s)} for the allowed environment move "
                                f"{_show_move(in_vars, in_bits, missing) if missing else '(not found)'}")
-        sys_r = sys_restrict(bits_of[s])
-        sys_mask = 0
-        if sys_r is not None:
-            sys_mask = full
-            for m in evaluate_masks(sys_r, masks, full):
-                sys_mask &= m
-        goal_masks = evaluate_masks(goal_restrict(bits_of[s]), masks, full)
-        n_env = len(env_live)
-        for i, t in enumerate(succ):
-            if not env_mask >> i & 1:
-                continue
-            if not sys_mask >> i & 1:
+        for k in allowed:
+            t = edges[k][1]
+            if not sys_ok >> k & 1:
                 add("safety", s, f"the transition from {a.describe(s)} to {a.describe(t)} violates the system's "
                                  "safety guarantees")
                 continue
-            bits_i = [bool(g >> i & 1) for g in goal_masks]
-            edge_goals[(s, t)] = (bits_i[:n_env], bits_i[n_env:])
+            bits_k = [bool(g >> k & 1) for g in goal_ok]
+            edge_goals[(s, t)] = (bits_k[:n_env], bits_k[n_env:])
 
     report.states = len(live)
 
@@ -232,6 +225,39 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
                                        f"(from {a.describe(first)}; {len(comp)} states in the component)")
     report.seconds = time.perf_counter() - t0
     return report
+
+
+#: Edges evaluated per pass of :func:`_edge_masks` (bounds the masks' memory: one mask of this many
+#: bits per formula node).
+EDGE_CHUNK = 1 << 15
+
+
+def _edge_masks(spec: SlugsinSpec, goals: Sequence[Formula], variables: Sequence[VarInfo],
+                edges: Sequence[tuple[int, int]], bits_of: dict, primed_of: dict) -> tuple[int, int, list[int]]:
+    """For the automaton's ``edges`` (s, t): masks (bit k for edge k) of the edges that satisfy
+    ENV_TRANS (every conjunct), SYS_TRANS, and each of ``goals``, read on the valuation of s's
+    bits and t's primed bits. Evaluated bit-parallel (:func:`residual.evaluate_masks`) in chunks
+    of :data:`EDGE_CHUNK` edges."""
+    names = [b for v in variables for b in v.bits]
+    env_ok = sys_ok = 0
+    goal_ok = [0] * len(goals)
+    for lo in range(0, len(edges), EDGE_CHUNK):
+        chunk = edges[lo:lo + EDGE_CHUNK]
+        full = (1 << len(chunk)) - 1
+        masks: dict[str, int] = {}
+        for b in names:  # bit k of a mask is edge k's value; int() reads the string MSB first
+            masks[b] = int("".join("1" if bits_of[s][b] else "0" for s, _ in reversed(chunk)) or "0", 2)
+            masks[b + "'"] = int("".join("1" if primed_of[t][b + "'"] else "0" for _, t in reversed(chunk)) or "0", 2)
+        env = sys_ = full
+        for m in evaluate_masks(list(spec.env_trans), masks, full):
+            env &= m
+        for m in evaluate_masks(list(spec.sys_trans), masks, full):
+            sys_ &= m
+        env_ok |= env << lo
+        sys_ok |= sys_ << lo
+        for j, m in enumerate(evaluate_masks(list(goals), masks, full)):
+            goal_ok[j] |= m << lo
+    return env_ok, sys_ok, goal_ok
 
 
 def _cycle_through(graph: nx.DiGraph, stops: list[int]) -> list[int]:

@@ -8,8 +8,8 @@ import random
 
 import pytest
 
-from synthesis.residual import (count_models, evaluate_masks, residuals_by_state, restrict,
-                                        restrict_all, uncovered_move)
+from synthesis.residual import (conjunction_by_state, count_models, evaluate_masks, residuals_by_state,
+                                restrict, restrict_all, uncovered_move)
 from synthesis.slugsin_reader import FALSE, TRUE, conj, disj, evaluate, neg, var, xor
 
 BITS = ["a", "b", "c", "d", "e", "f"]
@@ -76,5 +76,30 @@ def test_residuals_by_state_restricts_every_formula_to_each_state():
             env = {**st, **nxt}
             for f, r in zip(formulas, rs):
                 assert evaluate(r, nxt) == evaluate(f, env)
+            want = all(evaluate(f, env) for f in formulas)
+            assert (cl is not None and all(evaluate(c, nxt) for c in cl)) == want
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_conjunction_by_state_agrees_with_evaluation_on_guarded_and_plain_formulas(seed):
+    """Implications ``G -> B`` with unprimed guards (restricted only where G holds) mixed with
+    plain formulas and implications whose guard reads a primed bit (the general path)."""
+    rng = random.Random(300 + seed)
+    nxt_bits = ["a'", "b'"]
+    formulas = []
+    for _ in range(rng.randint(1, 8)):
+        kind = rng.random()
+        body = random_formula(rng, 3, BITS[:3] + nxt_bits)
+        if kind < 0.6:
+            formulas.append(disj(neg(random_formula(rng, 3, BITS)), body))  # G -> B, G unprimed
+        elif kind < 0.8:
+            formulas.append(disj(neg(random_formula(rng, 2, BITS + nxt_bits)), body))
+        else:
+            formulas.append(body)
+    states = [dict(zip(BITS, vals)) for vals in itertools.product((False, True), repeat=6)][seed % 3::3]
+    got = conjunction_by_state(formulas, states)
+    for st, cl in zip(states, got):
+        for nxt in assignments(nxt_bits):
+            env = {**st, **nxt}
             want = all(evaluate(f, env) for f in formulas)
             assert (cl is not None and all(evaluate(c, nxt) for c in cl)) == want
