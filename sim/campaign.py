@@ -21,6 +21,8 @@ from typing import Callable
 from gaitkeeper import fileio
 
 REQUIRED_KEYS = ("collisions", "violations", "assumption_breaks", "goal_visits")
+#: Static contacts the summary names (the records of each episode have its own first five).
+STATIC_CONTACT_LINES = 10
 
 
 def summarise(episodes: list[dict]) -> dict:
@@ -42,6 +44,9 @@ def summarise(episodes: list[dict]) -> dict:
         "goal_min_visits": {g: min(e["goal_visits"].get(g, 0) for e in episodes) for g in goals},
         "goal_reached_episodes": {g: sum(e["goal_visits"].get(g, 0) > 0 for e in episodes) for g in goals},
         "static_contacts": sum(e.get("static_contacts", 0) for e in episodes),
+        # where the first ones are (sim/clearance.py: time, part, wall, depth, step and play)
+        "static_contact_details": [f"seed {e.get('seed')}: {d}" for e in episodes
+                                   for d in e.get("static_contact_details", [])][:STATIC_CONTACT_LINES],
         "min_static_clearance": min(clearances) if clearances else None,
         "min_obstacle_distance": min(distances) if distances else None,
         "episodes": len(episodes_all),

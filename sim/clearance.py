@@ -80,16 +80,17 @@ def _intervals(times: np.ndarray, touching: np.ndarray) -> list[tuple[float, flo
     return out
 
 
-def _swing_samples(plan, step: float = 0.05) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:
-    """Points along every foot's path (standing footholds and swing segments), with the time
-    at which the foot is there and which foot it is."""
-    xs, ys, ts, who, yaws = [], [], [], [], []
+def _swing_samples(plan, step: float = 0.05):
+    """Points along every foot's path (standing footholds and swing segments), sorted by time:
+    x, y, the time at which the foot is there, which foot it is, its yaw, and whether it is
+    swinging there (False: standing on a foothold)."""
+    xs, ys, ts, who, yaws, swing = [], [], [], [], [], []
     for foot in ("left", "right"):
         seq = plan.foot_sequence(foot)
         for k, f in enumerate(seq):
             t_on = max(f.touchdown, float(plan.times[0]))
             xs.append(f.position[0]), ys.append(f.position[1]), ts.append(t_on), who.append(foot)
-            yaws.append(f.yaw)
+            yaws.append(f.yaw), swing.append(False)
             if k + 1 < len(seq):
                 g = seq[k + 1]
                 a, b = np.asarray(f.position[:2]), np.asarray(g.position[:2])
@@ -98,10 +99,11 @@ def _swing_samples(plan, step: float = 0.05) -> tuple[np.ndarray, np.ndarray, np
                 for s in np.linspace(0.0, 1.0, n)[1:-1]:
                     p = a + s * (b - a)
                     xs.append(p[0]), ys.append(p[1]), ts.append(t0 + s * (g.touchdown - t0)), who.append(foot)
-                    yaws.append(f.yaw + s * (g.yaw - f.yaw))
+                    yaws.append(f.yaw + s * (g.yaw - f.yaw)), swing.append(True)
     order = np.argsort(np.asarray(ts, dtype=float), kind="stable")
     return (np.asarray(xs, dtype=float)[order], np.asarray(ys, dtype=float)[order],
-            np.asarray(ts, dtype=float)[order], [who[i] for i in order], np.asarray(yaws, dtype=float)[order])
+            np.asarray(ts, dtype=float)[order], [who[i] for i in order], np.asarray(yaws, dtype=float)[order],
+            np.asarray(swing, dtype=bool)[order])
 
 
 def _capsule_clearance(px, py, ax, ay, half: float, radius: float, boxes: np.ndarray):
@@ -116,28 +118,49 @@ def _capsule_clearance(px, py, ax, ay, half: float, radius: float, boxes: np.nda
     return d[np.arange(len(px)), nearest] - radius, nearest
 
 
-def check_clearance(plan, terrain) -> dict:
+def _move_at(moves, t: float) -> str:
+    """The entry of ``moves`` ((start time, text) in time order) under way at time ``t``."""
+    if not moves:
+        return ""
+    k = int(np.searchsorted(np.asarray([m[0] for m in moves], dtype=float), t, side="right")) - 1
+    return moves[max(k, 0)][1]
+
+
+def _cell_name(terrain, x: float, y: float) -> str:
+    cell = terrain.cell_of(x, y)
+    return "off the map" if cell is None else f"r{cell[0]}c{cell[1]}"
+
+
+def check_clearance(plan, terrain, moves=()) -> dict:
     """Measure the footprint of ``plan`` (a MotionPlan) against ``terrain``'s static obstacles
-    and the map's border (module docstring).
+    and the map's border (module docstring).  ``moves``: (start time [s], text) of each
+    navigation step in time order (:func:`sim.motion.build_motion` names the step and the play
+    of the action game), so that a contact says what the robot was doing.
 
     Returns ``{"static_contacts": n, "min_static_clearance": metres (body or foot, whichever
     is closer; negative = overlap), "min_body_clearance", "min_foot_clearance",
-    "static_contact_details": up to 10 lines naming the time, the part and the cell}``."""
+    "static_contact_details": up to 10 lines, "static_contact_records": the same contacts as
+    dicts}``.  A contact names its time interval, the part (the body's capsule of half-width
+    BODY_HALF_WIDTH, or a foot standing or swinging), the wall cell (or the map's edge) it
+    touches, its depth (the largest overlap in the interval [m]) and where that is: the point,
+    the cell the part is in, and the entry of ``moves`` under way then."""
     boxes = _boxes(terrain)
+    walls = sorted(terrain.obstacles)
     width, height = terrain.extent
     details: list[str] = []
+    records: list[dict] = []
     contacts = 0
     mins = {}
     cx, cy = np.asarray(plan.com_pos[:, 0], dtype=float), np.asarray(plan.com_pos[:, 1], dtype=float)
     heading = np.asarray(plan.heading, dtype=float)
-    fx, fy, ft, fwho, fyaw = _swing_samples(plan)
+    fx, fy, ft, fwho, fyaw, fswing = _swing_samples(plan)
     parts = [("body", cx, cy, np.asarray(plan.times, dtype=float), -np.sin(heading), np.cos(heading),
-              BODY_HALF_WIDTH - BODY_RADIUS, BODY_RADIUS)]
+              BODY_HALF_WIDTH - BODY_RADIUS, BODY_RADIUS, None)]
     for foot in ("left", "right"):  # each foot's own time line: its contacts are its own intervals
         mine = np.asarray([w == foot for w in fwho], dtype=bool)
         parts.append((f"{foot} foot", fx[mine], fy[mine], ft[mine], np.cos(fyaw[mine]), np.sin(fyaw[mine]),
-                      FOOT_HALF_LENGTH, FOOT_RADIUS))
-    for part, px, py, times, ax, ay, half, radius in parts:
+                      FOOT_HALF_LENGTH, FOOT_RADIUS, fswing[mine]))
+    for part, px, py, times, ax, ay, half, radius, swinging in parts:
         if len(px) == 0:
             mins[part] = math.inf
             continue
@@ -155,14 +178,23 @@ def check_clearance(plan, terrain) -> dict:
         touching = clearance < 0.0
         for start, end in _intervals(times, touching):
             contacts += 1
-            i = int(np.searchsorted(times, start))
-            if wall[i] <= edge[i]:
-                what = "wall r{}c{}".format(*sorted(terrain.obstacles)[int(nearest[i])])
+            lo = int(np.searchsorted(times, start, side="left"))
+            hi = int(np.searchsorted(times, end, side="right"))
+            i = lo + int(np.argmin(np.where(touching[lo:hi], clearance[lo:hi], np.inf)))  # the deepest sample
+            what = "wall r{}c{}".format(*walls[int(nearest[i])]) if wall[i] <= edge[i] else "the map's edge"
+            if part == "body":
+                which = f"body (half-width {BODY_HALF_WIDTH:.2f} m)"
             else:
-                what = "the map's edge"
+                which = f"{part} ({'swinging' if swinging[i] else 'standing'})"
+            record = {"t_start": round(float(start), 3), "t_end": round(float(end), 3), "part": which,
+                      "touches": what, "depth": round(float(-clearance[i]), 4),
+                      "at": [round(float(px[i]), 3), round(float(py[i]), 3)],
+                      "cell": _cell_name(terrain, float(px[i]), float(py[i])), "move": _move_at(moves, float(times[i]))}
             if len(details) < 10:
-                details.append(f"t={start:.2f}-{end:.2f} s: {part} {-clearance[i]:.3f} m into {what} "
-                               f"at ({px[i]:.2f}, {py[i]:.2f})")
+                records.append(record)
+                details.append(f"t={start:.2f}-{end:.2f} s: {which} {record['depth']:.3f} m into {what} "
+                               f"at ({px[i]:.2f}, {py[i]:.2f}) in {record['cell']}"
+                               + (f"; {record['move']}" if record["move"] else ""))
     return {"static_contacts": contacts, "min_static_clearance": min(mins.values()),
             "min_body_clearance": mins["body"], "min_foot_clearance": min(mins["left foot"], mins["right foot"]),
-            "static_contact_details": details}
+            "static_contact_details": details, "static_contact_records": records}

@@ -211,6 +211,8 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
         print(f"motion layer: {action}: keyframe criteria and clearance checked; static contacts "
               f"{summary['static_contacts']}, closest footprint-wall clearance "
               + ("n/a" if clearance is None else f"{clearance:.2f} m"))
+        for detail in summary.get("static_contact_details", [])[:5]:
+            print(f"static contact: {detail}")
     if args.physics:
         print(f"physics: falls={summary['falls']} completed={summary['completed']}/{len(episodes)} "
               f"physics wall time (all workers) {summary['physics_wall_s']} s")

@@ -65,8 +65,17 @@ def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: i
         if run.recovery:
             result["collisions_recovering"] += run.recovering_collisions(checked.get("continuous_collision_steps", ()))
         result["violation_details"] = checked["details"][:5]
+        # every collision says where: the cell-level ones (sim.navigation), then the continuous
+        # check's approaches and the footprint's wall contacts (time, step, play, part, wall, depth)
+        from sim.motion import SAFETY_RADIUS
+
+        steps = checked.get("continuous_collision_steps", ())
+        result["collision_details"] = (list(result.get("collision_details", []))
+                                       + [f"step {k}: CoM within {SAFETY_RADIUS} m of the obstacle" for k in steps]
+                                       + [f"static contact {d}" for d in checked.get("static_contact_details", [])])[:5]
         if checked.get("static_contact_details"):
             result["static_contact_details"] = checked["static_contact_details"][:5]
+            result["static_contact_records"] = checked.get("static_contact_records", [])[:5]
         for key in ("min_obstacle_distance", "max_tracking_error", "duration", "min_static_clearance"):
             if key in checked:
                 result[key] = checked[key]

@@ -142,6 +142,7 @@ class ActionGame:
     _keyframes: dict = field(default_factory=dict)
     _local: dict = field(default_factory=dict)
     _realised: dict = field(default_factory=dict)
+    _chosen: dict = field(default_factory=dict)
 
     @classmethod
     def load(cls, spec_path: str | Path, automaton: Automaton) -> "ActionGame":
@@ -201,6 +202,17 @@ class ActionGame:
         ActionGameError when the automaton has no play for these inputs or does not arrive
         within MAX_KEYFRAMES."""
         key = (request, entered, terrain, offset, foot)
+        if key not in self._keyframes:
+            self._keyframes[key] = self.plays(request, entered, terrain, offset, foot)[0]
+        return self._keyframes[key]
+
+    def plays(self, request: str, entered: str, terrain: str, offset: int = 0,
+              foot: str | None = None) -> tuple["Play", ...]:
+        """Every distinct play the automaton has for these inputs (one per initial state, the
+        same play once), shortest first; among equally long ones in the order of the feet
+        (left, right) and of the automaton's initial states, so the first is :meth:`keyframes`'s.
+        Raises ActionGameError as :meth:`keyframes` does."""
+        key = ("plays", request, entered, terrain, offset, foot)
         if key in self._keyframes:
             return self._keyframes[key]
         inputs = {REQUEST: request, FROM: entered, TERRAIN: terrain}
@@ -211,7 +223,7 @@ class ActionGame:
         feet = [foot] if foot is not None else ["left", "right"]
         if FOOT not in self._inputs:
             feet = [None]
-        best, problems = None, []
+        found, problems = [], []
         for f in feet:
             full = dict(inputs) if f is None else {**inputs, FOOT: f}
             key_in = self.automaton._inputs_key(full)
@@ -224,12 +236,13 @@ class ActionGame:
                 except ActionGameError as exc:
                     problems.append(str(exc))
                     continue
-                if best is None or len(play.actions) < len(best.actions):
-                    best = play
-        if best is None:
+                if play not in found:
+                    found.append(play)
+        if not found:
             raise ActionGameError(problems[0] if problems else f"no play for {inputs}")
-        self._keyframes[key] = best
-        return best
+        out = tuple(sorted(found, key=lambda p: len(p.actions)))  # stable: ties keep their order
+        self._keyframes[key] = out
+        return out
 
     def _play(self, state: int, inputs: dict) -> "Play":
         from psp.keyframe import DiscreteAction
@@ -254,14 +267,17 @@ class ActionGame:
         v = self.automaton.decoded(state)
         return int(v[FINE_X]), int(v[FINE_Y])
 
-    def local_plan(self, request: str, entered: str, terrain: str, offset: int = 0, foot: str | None = None):
+    def local_plan(self, request: str, entered: str, terrain: str, offset: int = 0, foot: str | None = None,
+                   play: "Play | None" = None):
         """psp's plan of the move from standing at the origin (cached), the play, and the
-        keyframe transitions psp refuses (InfeasibleStep)."""
+        keyframe transitions psp refuses (InfeasibleStep).  ``play``: one of :meth:`plays` for
+        these inputs (default: :meth:`keyframes`'s)."""
         from psp.trajectory import InfeasibleStep
 
-        key = (request, entered, terrain, offset, foot)
-        if key not in self._local:
+        if play is None:
             play = self.keyframes(request, entered, terrain, offset, foot)
+        key = (request, entered, terrain, offset, foot, play)
+        if key not in self._local:
             try:
                 traj = self._realise(play, YAW_OF[entered])
                 violations = ()
@@ -291,13 +307,15 @@ class ActionGame:
 
 def move_segment(game: ActionGame, centre: tuple[float, float], cell_size: float, z0: float,
                  request: str, entered: str, terrain: str, t0: float, offset: int = 0,
-                 foot: str | None = None, start: tuple[float, float] | None = None) -> tuple["MoveSegment", Play]:
+                 foot: str | None = None, start: tuple[float, float] | None = None,
+                 play: Play | None = None) -> tuple["MoveSegment", Play]:
     """The world-frame motion of one coarse move from the cell whose centre is ``centre``,
     starting at time ``t0`` on ground height ``z0``, exactly as psp planned it: standing with
     the CoM over the foot at ``start`` (x, y) (default: the play's fine start point).  The
     tracking error is the distance from the CoM's last sample (at rest) to the game's
-    arrival point.  Returns the segment and the play."""
-    traj, play, violations = game.local_plan(request, entered, terrain, offset, foot)
+    arrival point.  ``play``: one of ``game.plays(...)`` for the inputs (default: the
+    shortest, ``game.keyframes``).  Returns the segment and the play."""
+    traj, play, violations = game.local_plan(request, entered, terrain, offset, foot, play)
     if traj is None:
         raise ActionGameError(violations[0])
     fine = cell_size / FINE_PER_CELL
@@ -319,6 +337,56 @@ def move_segment(game: ActionGame, centre: tuple[float, float], cell_size: float
                        keyframes=len(play.actions), tracking_error=float(np.hypot(*error)),
                        violations=violations, traj=traj, rest_foot=tuple(float(v) for v in rest),
                        origin=tuple(float(v) for v in origin)), play
+
+
+def segment_plan(seg: "MoveSegment"):
+    """One move's segment as a MotionPlan of its own (CoM samples, heading, footholds with
+    their touch-down and lift-off times), for :func:`sim.clearance.check_clearance`."""
+    from sim.motion_plan import footholds_from
+    from sim.plan import MotionPlan
+
+    keep = np.concatenate([[True], np.diff(seg.t) > 1e-9])
+    yaws = np.interp(seg.foot_times, seg.t, seg.heading)
+    return MotionPlan(times=seg.t[keep], com_pos=seg.com[keep], com_vel=seg.com_vel[keep],
+                      heading=seg.heading[keep],
+                      footholds=footholds_from(seg.footholds, seg.foot_sides, seg.foot_times, yaws))
+
+
+def choose_play(game: ActionGame, terrain, centre: tuple[float, float], cell_size: float, z0: float,
+                request: str, entered: str, move_terrain: str, t0: float, offset: int = 0,
+                foot: str | None = None, start: tuple[float, float] | None = None) -> tuple["MoveSegment", Play]:
+    """The move of :func:`move_segment` with the play the executor takes: of the automaton's
+    plays for the move's inputs (``game.plays``, shortest first; each is a play of the verified
+    action game), the first whose footprint stays clear of ``terrain``'s walls and the map's
+    edge (:func:`sim.clearance.check_clearance` on the move alone: the body's half-width and
+    every foot, standing and swinging).  The action game keeps the CoM inside the current and
+    the requested cell but treats the robot as a point, and its arrival lets a play end up to
+    11 fine cells (1.14 m) off the travel line, which Cassie's 0.30 m half-width and the
+    pendulum's sway do not fit beside a wall; its plays for one input differ in their first
+    action, hence in sway and in where they arrive, so there is often a clear one.  When none
+    is clear the shortest is taken and its contacts are reported (build_motion), never hidden.
+    The choice depends only on the inputs, the start and the walls, so it is cached."""
+    from sim.clearance import check_clearance
+
+    candidates = game.plays(request, entered, move_terrain, offset, foot)
+    key = (request, entered, move_terrain, offset, foot, tuple(round(v, 6) for v in centre),
+           None if start is None else tuple(round(v, 6) for v in start), terrain.obstacles, terrain.extent,
+           cell_size, round(z0, 6))
+    index = game._chosen.get(key)
+    if index is None:
+        index = 0
+        for i, play in enumerate(candidates):
+            traj, _, violations = game.local_plan(request, entered, move_terrain, offset, foot, play)
+            if traj is None:
+                continue
+            seg, _ = move_segment(game, centre, cell_size, z0, request, entered, move_terrain, 0.0, offset,
+                                  foot, start, play)
+            if check_clearance(segment_plan(seg), terrain)["static_contacts"] == 0:
+                index = i
+                break
+        game._chosen[key] = index
+    return move_segment(game, centre, cell_size, z0, request, entered, move_terrain, t0, offset, foot, start,
+                        candidates[index])
 
 
 #: How long the robot stands for a navigation ``stop`` [s]: about one coarse move of walking,
@@ -378,6 +446,7 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     violations: list[str] = []
     tracking, keyframes, clock = 0.0, 0, 0.0
     walks = []
+    moves: list[tuple[float, str]] = []  # (start time, what the robot does): names a contact's step and play
 
     def centre(cell):
         return terrain.cell_center(cell)
@@ -395,6 +464,7 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
                                   model.seen_from(cell), step.possible))
         z0 = terrain.ground_height(cell) if cell not in grid.stairs else terrain.height_at(*centre(cell))
         if nxt == cell:  # stand still
+            moves.append((clock, f"step {k}: stop in r{cell[0]}c{cell[1]}"))
             n = 4
             tt = clock + np.linspace(0.0, STOP_DURATION, n)
             rest = coms[-1][-1] if coms else np.array([*position, z0 + K.H_APEX])
@@ -410,9 +480,12 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
             clock += STOP_DURATION
             continue
         direction = next(d for d in HEADING_OF if mission.next_cell(cell, d) == nxt)
-        seg, play = move_segment(game, centre(cell), grid.cell_size, z0, direction, step.heading,
-                                 terrain_of(grid, cell, nxt, game.terrain_values), clock, offset,
-                                 foot=foot, start=position if foot is not None else None)
+        move_terrain = terrain_of(grid, cell, nxt, game.terrain_values)
+        moves.append((clock, f"step {k}: r{cell[0]}c{cell[1]} -> r{nxt[0]}c{nxt[1]}, play request={direction} "
+                             f"from={step.heading} terrain={move_terrain} offset={offset} foot={foot or 'either'}"))
+        seg, play = choose_play(game, terrain, centre(cell), grid.cell_size, z0, direction, step.heading,
+                                move_terrain, clock, offset, foot=foot,
+                                start=position if foot is not None else None)
         dr, dc = CARDINAL[direction]  # the arrival, relative to the next cell's centre
         offset = lateral_offset(direction, play.end[0] - FINE_CENTRE - FINE_PER_CELL * dc,
                                 play.end[1] - FINE_CENTRE + FINE_PER_CELL * dr)
@@ -465,7 +538,7 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
                "duration": float(t[-1] - t[0])}
     from sim.clearance import check_clearance  # the footprint against the walls, in every motion check
 
-    metrics.update(check_clearance(plan, terrain))
+    metrics.update(check_clearance(plan, terrain, moves))
     return plan, metrics
 
 

@@ -1,0 +1,176 @@
+"""Footprint-wall contacts of the motion layer: every static contact says where (time, step,
+play, cell, wall, part, depth); the executor takes, of the action automaton's plays for a move,
+one whose footprint stays clear of the walls; the default campaign's seeds that touched the
+wall r3c4 on main (1, 2, 3, 5: the straight plays past the stair cell at entry offset 11) are
+clean; and the counter fires on a plan driven into a wall."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from sim.clearance import BODY_HALF_WIDTH, WALL_HALF_FRACTION, check_clearance
+from sim.plan import Foothold, MotionPlan, Terrain
+from synthesis import read_automaton
+
+S = 2.7
+SPEC = "specs/pickup.ltl"
+
+
+@pytest.fixture(scope="module")
+def game():
+    from sim.motion import ActionGame
+
+    return ActionGame.load("specs/action.ltl", read_automaton("automata/action.gka"))
+
+
+def _closing_walk(gap0: float, gap1: float) -> MotionPlan:
+    """The CoM walks north alongside the west face of the wall r1c1 of a 3 x 3 floor (y from
+    1.1 S to 1.9 S, within the wall's box), ``gap0`` m from it at the start and ``gap1`` at
+    the end (a straight line); the feet stand far off."""
+    face = 1.5 * S - WALL_HALF_FRACTION * S
+    t = np.linspace(0.0, 10.0, 201)
+    x = face - (gap0 + (gap1 - gap0) * t / 10.0)
+    com = np.column_stack([x, 1.1 * S + 0.8 * S * t / 10.0, np.full_like(t, 0.9)])
+    feet = [Foothold((0.5, 0.5 * S, 0.0), math.pi / 2, "left", 0.0, 4.0),
+            Foothold((0.5, 2.5 * S, 0.0), math.pi / 2, "left", 6.0, math.inf),
+            Foothold((0.3, 0.5 * S, 0.0), math.pi / 2, "right", 0.0, math.inf)]
+    return MotionPlan(times=t, com_pos=com, com_vel=np.zeros_like(com), footholds=tuple(feet),
+                      heading=np.full_like(t, math.pi / 2))
+
+
+def test_a_contact_names_its_step_play_part_wall_cell_and_deepest_depth():
+    terrain = Terrain.flat(3, 3, cell_size=S, obstacles=frozenset({(1, 1)}))
+    moves = [(0.0, "step 0: stop in r2c0"), (5.0, "step 1: r2c0 -> r1c0, play request=north from=north")]
+    # the gap closes from 0.35 m to 0.20 m: the body (half-width 0.30 m) touches from gap 0.30
+    # (t = 10/3 s) on, deepest at the end: 0.30 - 0.20 = 0.10 m, at t = 10 s, in step 1
+    r = check_clearance(_closing_walk(0.35, 0.20), terrain, moves)
+    assert r["static_contacts"] == 1
+    (rec,) = r["static_contact_records"]
+    assert rec["depth"] == pytest.approx(BODY_HALF_WIDTH - 0.20, abs=1e-4)
+    assert rec["t_start"] == pytest.approx(10.0 / 3.0, abs=0.05) and rec["t_end"] == pytest.approx(10.0)
+    assert rec["touches"] == "wall r1c1" and rec["part"].startswith("body (half-width 0.30 m)")
+    assert rec["cell"] == "r1c0"  # at the end x = face - 0.2 = 2.64 m, y = 1.9 S: west of the wall
+    assert rec["move"] == moves[1][1]
+    line = r["static_contact_details"][0]
+    for part in ("0.100 m into wall r1c1", "in r1c0", "step 1: r2c0 -> r1c0", "t=3.3"):
+        assert part in line, line
+
+
+def test_a_swinging_foot_and_a_standing_foot_are_told_apart():
+    terrain = Terrain.flat(3, 3, cell_size=S, obstacles=frozenset({(1, 1)}))
+    face = 1.5 * S - WALL_HALF_FRACTION * S
+    t = np.linspace(0.0, 10.0, 201)
+    com = np.column_stack([np.full_like(t, 0.9), 0.5 * S + 2.0 * S * t / 10.0, np.full_like(t, 0.9)])
+    # the left foot stands 0.01 m from the wall's face (its radius is 0.03 m) and swings away
+    feet = [Foothold((face - 0.01, 1.5 * S, 0.0), math.pi / 2, "left", 0.0, 4.0),
+            Foothold((0.5, 2.5 * S, 0.0), math.pi / 2, "left", 6.0, math.inf),
+            Foothold((0.3, 0.5 * S, 0.0), math.pi / 2, "right", 0.0, math.inf)]
+    plan = MotionPlan(times=t, com_pos=com, com_vel=np.zeros_like(com), footholds=tuple(feet),
+                      heading=np.full_like(t, math.pi / 2))
+    r = check_clearance(plan, terrain)
+    assert r["static_contacts"] == 1
+    assert r["static_contact_records"][0]["part"] == "left foot (standing)"
+    assert r["static_contact_records"][0]["depth"] == pytest.approx(0.02, abs=1e-6)
+    # the same foot standing well off and swinging through the wall's face
+    feet = [Foothold((0.5, 0.5 * S, 0.0), math.pi / 2, "left", 0.0, 4.0),
+            Foothold((face + 0.5, 2.0 * S, 0.0), math.pi / 2, "left", 6.0, math.inf), feet[2]]
+    plan = dataclasses.replace(plan, footholds=tuple(feet))
+    parts = [rec["part"] for rec in check_clearance(plan, terrain)["static_contact_records"]]
+    assert "left foot (swinging)" in parts
+
+
+def _corridor(request: str) -> Terrain:
+    """A 5 x 5 floor on which only the cell (2, 2) and its neighbour ``request`` are free."""
+    from compiler.maps import CARDINAL
+
+    dr, dc = CARDINAL[request]
+    free = {(2, 2), (2 + dr, 2 + dc)}
+    return Terrain.flat(5, 5, cell_size=S, obstacles=frozenset(
+        (r, c) for r in range(5) for c in range(5) if (r, c) not in free))
+
+
+def test_the_executor_takes_a_clear_play_where_the_shortest_touches(game):
+    from sim.motion import choose_play, move_segment, segment_plan
+
+    # a straight move west between walls, entered 11 fine cells (1.14 m) left of the travel
+    # line on the left foot: main's play (the automaton's first shortest one) puts the body
+    # into the wall south of the line; another of the automaton's plays for these inputs, as
+    # short, sways less and stays clear
+    terrain = _corridor("west")
+    centre = terrain.cell_center((2, 2))
+    args = (game, centre, S, 0.0, "west", "west", "flat", 0.0, 11, "left")
+    shortest, first = move_segment(*args)
+    assert first == game.keyframes("west", "west", "flat", 11, "left")
+    touching = check_clearance(segment_plan(shortest), terrain)
+    assert touching["static_contacts"] > 0 and "into wall r3c" in touching["static_contact_details"][0]
+    seg, play = choose_play(game, terrain, *args[1:])
+    assert play in game.plays("west", "west", "flat", 11, "left") and play != first
+    assert len(play.actions) == len(first.actions) and play.end == first.end
+    clear = check_clearance(segment_plan(seg), terrain)
+    assert clear["static_contacts"] == 0 and clear["min_static_clearance"] > 0.0
+    # with no wall about, the shortest play is kept
+    open_floor = Terrain.flat(5, 5, cell_size=S)
+    assert choose_play(game, open_floor, *args[1:])[1] == first
+
+
+def test_when_no_play_is_clear_the_shortest_is_taken_and_its_contact_counted(game):
+    from sim.motion import choose_play, segment_plan
+
+    # entered on the right foot at offset 11, every play of the automaton touches the corridor's
+    # wall: the executor does not hide it
+    terrain = _corridor("west")
+    seg, play = choose_play(game, terrain, terrain.cell_center((2, 2)), S, 0.0, "west", "west", "flat", 0.0,
+                            11, "right")
+    assert play == game.keyframes("west", "west", "flat", 11, "right")
+    assert check_clearance(segment_plan(seg), terrain)["static_contacts"] > 0
+
+
+def _episode(seed: int, steps: int) -> dict:
+    from sim.automata_io import automaton_path
+    from sim.episode import run_episode
+
+    return run_episode(seed, spec=SPEC, automaton=str(automaton_path(SPEC)), obstacle="adversarial",
+                       steps=steps, action_spec="specs/action.ltl")
+
+
+def test_the_default_campaigns_seeds_that_touched_r3c4_are_clean():
+    # on main these seeds' robots walked the stair cell r2c4 at 11 fine cells south of its
+    # centre line (a turn south -> west ended there; straight plays keep the offset) and the
+    # body touched the wall r3c4 twice (2.6-3.6 cm deep) at steps 141, 185, 165 and 139
+    for seed, steps in ((1, 146), (2, 190), (3, 170), (5, 144)):
+        e = _episode(seed, steps)
+        assert e["static_contacts"] == 0, e.get("static_contact_details")
+        assert e["collisions"] == 0 and e["violations"] == 0, e
+        assert e["min_static_clearance"] > 0.0
+
+
+def test_a_plan_driven_into_a_wall_fires_the_counter_and_says_where():
+    from sim.automata_io import automaton_path
+    from sim.campaign import summarise
+    from sim.episode import _loaded, _motion
+
+    mission = _loaded(SPEC, str(automaton_path(SPEC)))[0]
+    layer = _motion("specs/action.ltl", None)
+    terrain = mission.terrain()
+    # the first move of seed 0 goes east from the pick-up cell r1c1 into r1c2: make r1c2 a wall
+    # the navigation game does not know of
+    walled = dataclasses.replace(terrain, obstacles=terrain.obstacles | {(1, 2)})
+    layer._terrain[mission.path] = walled
+    try:
+        e = _episode(0, 3)
+    finally:
+        layer._terrain.pop(mission.path)
+    assert e["static_contacts"] > 0 and e["collisions"] >= e["static_contacts"]
+    assert e["collision_details"] and all(d.startswith("static contact t=") for d in e["collision_details"])
+    rec = e["static_contact_records"][0]
+    assert rec["touches"] == "wall r1c2" and rec["depth"] > 0.0
+    assert rec["move"].startswith("step ") and "play request=east" in rec["move"]
+    summary = summarise([e])
+    assert summary["static_contacts"] == e["static_contacts"]
+    assert summary["static_contact_details"][0].startswith("seed 0: t=")
+    # and without the extra wall the same episode is clean
+    assert _episode(0, 3)["static_contacts"] == 0
