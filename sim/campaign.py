@@ -53,7 +53,27 @@ def summarise(episodes: list[dict]) -> dict:
         "goals": goals,
         "checked": None if any(e.get("checked") is None for e in episodes) else sum(e["checked"] for e in episodes),
         **_recovery_totals(episodes),
+        **_obstacle_totals(episodes),
     }
+
+
+def _obstacle_totals(episodes: list[dict]) -> dict:
+    """Per obstacle (episodes with several, ``obstacles`` of sim.navigation.NavRun.summary):
+    its collisions, its closest approach [cells] and the CoM's least distance to it [m] over
+    the campaign; nothing for one-obstacle episodes."""
+    per = [e["obstacles"] for e in episodes if "obstacles" in e]
+    if not per:
+        return {}
+    names = list(per[0])
+    out = {}
+    for n in names:
+        rows = [p[n] for p in per if n in p]
+        close = [r["closest_approach_cells"] for r in rows if r.get("closest_approach_cells") is not None]
+        dist = [r["min_obstacle_distance"] for r in rows if r.get("min_obstacle_distance") is not None]
+        out[n] = {"collisions": sum(r["collisions"] for r in rows),
+                  "closest_approach_cells": min(close) if close else None,
+                  "min_obstacle_distance": min(dist) if dist else None}
+    return {"obstacles": out}
 
 
 def _recovery_totals(episodes: list[dict]) -> dict:

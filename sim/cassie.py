@@ -86,6 +86,8 @@ class Animation:
     feet: np.ndarray
     com_offset: float
     report: dict = field(default_factory=dict)
+    #: (F, K, 3) the second and further mobile robots' positions (None: one obstacle)
+    other_mocap: np.ndarray | None = None
 
 
 # --------------------------------------------------------------------------------------------
@@ -303,6 +305,8 @@ def animate(world: World, plan: MotionPlan, options: IKOptions = IKOptions(), *,
 
     qpos = np.zeros((n, model.nq))
     mocap = np.zeros((n, 3))
+    others = world.other_obstacle_mocaps
+    other_mocap = np.zeros((n, len(others), 3))
     com_t = np.zeros((n, 3))
     foot_t = np.zeros((n, 2, 3))
     com_real = np.zeros((n, 3))
@@ -347,6 +351,11 @@ def animate(world: World, plan: MotionPlan, options: IKOptions = IKOptions(), *,
         mocap[k] = hidden if ob is None else [ob[0], ob[1], terrain.height_at(ob[0], ob[1])]
         data.qpos[:] = conf.q
         data.mocap_pos[world.obstacle_mocap] = mocap[k]
+        more = plan.obstacles_at(t)[1:]
+        for j, m_id in enumerate(others):
+            ob = more[j] if j < len(more) else None
+            other_mocap[k, j] = hidden if ob is None else [ob[0], ob[1], terrain.height_at(ob[0], ob[1])]
+            data.mocap_pos[m_id] = other_mocap[k, j]
         mujoco.mj_forward(model, data)
         com_real[k] = data.subtree_com[world.pelvis_body]
         for i, side in enumerate(FEET):
@@ -355,7 +364,8 @@ def animate(world: World, plan: MotionPlan, options: IKOptions = IKOptions(), *,
         if progress is not None:
             progress(k + 1, n)
     anim = Animation(times=times, qpos=qpos, mocap=mocap, com_target=com_t, foot_target=foot_t,
-                     stance=stance, com=com_real, feet=feet_real, com_offset=dz)
+                     stance=stance, com=com_real, feet=feet_real, com_offset=dz,
+                     other_mocap=other_mocap if others else None)
     anim.report = summarise(anim, checks, options.tolerance)
     anim.report["ik_failure_frames"] = len(set(failures))
     if failures:

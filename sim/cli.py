@@ -42,15 +42,41 @@ def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
                        help="check the navigation game only, without the motion layer (said in the summary)")
     p.add_argument("--build-dir", help="where re-synthesized automata and intermediates go "
                                        "(default: build/ of each spec's project)")
-    p.add_argument("--obstacle", choices=("random", "adversarial", "ambush", "reckless", "sparse"), default="adversarial",
-                   help="the dynamic obstacle's policy (default adversarial; reckless breaks assumptions "
-                        "(a)/(b) on purpose, a negative control)")
+    p.add_argument("--obstacle", type=_obstacle_policies, default="adversarial", metavar="POLICY[,POLICY...]",
+                   help="the dynamic obstacles' policy: random, adversarial, ambush, reckless or sparse "
+                        "(default adversarial; reckless breaks assumptions (a)/(b) on purpose, a negative "
+                        "control). One name applies to every obstacle (one per 'belief' of the spec); a "
+                        "comma-separated list gives one per obstacle in the spec's declaration order, e.g. "
+                        "adversarial,random. Adversarial obstacles coordinate (pinch from two sides)")
     p.add_argument("--strategy", choices=("default", "recovery", "bias-for-action", "permissive"), default="default",
                    help="the navigation strategy (sim/strategies.py): recovery follows SLUGS's recovery relation "
                         "after assumption breaks; permissive takes the move with the most clearance")
     p.add_argument("--patience", type=int, default=None,
                    help="navigation steps the obstacle blocks a waiting robot before it yields (default: "
                         "the longest assumption (c) allows for the episode length, docs/sim.md)")
+
+
+def _obstacle_policies(text: str) -> str:
+    """argparse type of --obstacle: the text itself, once every name in it is a policy."""
+    import argparse
+
+    from sim.obstacles import PolicyListError, parse_policies
+
+    try:
+        parse_policies(text)
+    except PolicyListError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return ",".join(n.strip() for n in text.split(","))
+
+
+def _check_policies(args) -> None:
+    """Refuse, before any synthesis or episode, an --obstacle list whose length is neither 1
+    nor the spec's number of obstacles (belief declarations): PolicyListError, a usage error."""
+    from sim.mission import load_mission
+    from sim.obstacles import policies_for
+
+    if "," in args.obstacle:
+        policies_for(args.obstacle, load_mission(_spec_of(args)).obstacle_names)
 
 
 def _spec_of(args) -> str:
@@ -176,6 +202,7 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     if args.patience is not None and args.patience < 1:
         p.error("--patience must be positive")
     check_options(args)
+    _check_policies(args)
     spec, nav_path, nav, action, action_path, action_automaton = _prepare(args, p)
     args.spec = spec  # resolved (the bundled one by default): what the episodes and the config read
     config, spec_hashes = campaign_config(args, nav, action, action_automaton)
@@ -270,6 +297,7 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
         p.error(f"--action-spec {args.action_spec!r}: the simulation needs the action planner's spec")
     out = Path(args.out)
     started = time.perf_counter()
+    _check_policies(args)
     spec, nav_path, nav, action, _, action_automaton = _prepare(args, p)
     args.spec = spec  # resolved (the bundled one by default)
     mission = load_mission(spec)

@@ -70,4 +70,8 @@ def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: i
         for key in ("min_obstacle_distance", "max_tracking_error", "duration", "min_static_clearance"):
             if key in checked:
                 result[key] = checked[key]
+        for name, per in checked.get("obstacles", {}).items():  # several obstacles: each one's approaches
+            if name in result.get("obstacles", {}):
+                result["obstacles"][name]["collisions"] += per["continuous_collisions"]
+                result["obstacles"][name]["min_obstacle_distance"] = per["min_obstacle_distance"]
     return result

@@ -58,12 +58,25 @@ def _locate(sources: dict[str, str], path: str, pattern: str | None) -> tuple[st
 
 
 @dataclass(frozen=True)
+class ObstacleBelief:
+    """One hidden obstacle of a mission: its belief variable ``var``, the BeliefModel of its
+    ``belief`` declaration (paper Sec. IV-E, built per obstacle by compiler/frontend/beliefs.py)
+    and K of its assumption (c), ``yield_distance`` (``closest_within(var, K)``)."""
+
+    var: str
+    model: BeliefModel
+    yield_distance: int = 3
+
+
+@dataclass(frozen=True)
 class Mission:
     """What the executor reads from a navigation spec.
 
     ``path``: the spec; ``structured``: its StructuredSpec; ``grid``: its map;
-    ``belief``: the BeliefModel of its belief declaration; ``belief_var``, ``robot_var``,
-    ``heading_var``, ``action_var``: variable names; ``goals``: the spec's ``always
+    ``belief``: the BeliefModel of its first belief declaration; ``belief_var``, ``robot_var``,
+    ``heading_var``, ``action_var``: variable names; ``obstacles``: one :class:`ObstacleBelief`
+    per ``belief`` declaration (the hidden obstacles), in declaration order, the first being
+    ``belief_var``/``belief``; ``goals``: the spec's ``always
     eventually`` guarantees (:class:`sim.goals.Goal`, labelled by source text and line), in
     liveness order; ``sources``: the spec's source texts by displayed path."""
 
@@ -80,6 +93,16 @@ class Mission:
     #: the distance of assumption (c) (``closest_within(belief, K)`` in an assumption): how far
     #: the obstacle must get for the waiting robot (the obstacle policies' ``clearance``)
     yield_distance: int = 3
+    obstacles: tuple = ()
+
+    def __post_init__(self) -> None:
+        if not self.obstacles:  # built by hand with one belief: that one obstacle
+            object.__setattr__(self, "obstacles", (ObstacleBelief(self.belief_var, self.belief, self.yield_distance),))
+
+    @property
+    def obstacle_names(self) -> tuple[str, ...]:
+        """The belief variables, one per obstacle, in declaration order."""
+        return tuple(o.var for o in self.obstacles)
 
     @property
     def goal_labels(self) -> tuple[str, ...]:
@@ -107,8 +130,8 @@ CONTRACT = "docs/sim.md, 'The simulator's contract with a spec'"
 
 def load_mission(path: str | Path) -> Mission:
     """Check the ``.ltl`` navigation spec at ``path`` against the simulator's contract and
-    collect what the simulator needs: one map, one belief declaration (which names the robot's
-    cell variable), a system variable over the navigation actions, a variable over the four
+    collect what the simulator needs: one map, at least one belief declaration (one per hidden
+    obstacle, all naming the same robot cell variable), a system variable over the navigation actions, a variable over the four
     headings, and at least one ``always eventually`` guarantee (the goals).
 
     Raises :class:`compiler.diagnostics.SpecError` for errors in the spec and
@@ -132,13 +155,17 @@ def load_mission(path: str | Path) -> Mission:
         missing(r"^\s*map\s+\w+" if grids else None,
                 f"the simulator needs exactly one map (a 'map NAME {{ ... }}' block), the spec has {len(grids)}")
     robot_var = belief_var = model = None
-    if len(compiled.beliefs) != 1:
-        missing(r"^\s*belief\s+\w+" if compiled.beliefs else None,
-                "the simulator needs exactly one belief declaration ('belief NAME { robot: ... }', "
-                f"the hidden obstacle), the spec has {len(compiled.beliefs)}")
+    if not compiled.beliefs:
+        missing(None, "the simulator needs at least one belief declaration ('belief NAME { robot: ... }', "
+                      "one per hidden obstacle), the spec has none")
     else:
-        (belief_var, (model, emission)), = compiled.beliefs.items()
+        robots = {name: emission.robot for name, (_, emission) in compiled.beliefs.items()}
+        (belief_var, (model, emission)), *_ = compiled.beliefs.items()
         robot_var = emission.robot
+        for name, robot in robots.items():
+            if robot != robot_var:
+                missing(rf"^\s*belief\s+{name}\b", f"belief {name!r} tracks the obstacle against {robot!r}, "
+                        f"belief {belief_var!r} against {robot_var!r}: every belief needs the same robot cell variable")
     outputs = [v for v in structured.outputs if _is_action_domain(set(v.value_names.values()))]
     if len(outputs) != 1:
         missing(r"^\s*sys\s+\w+" if outputs else None,
@@ -158,17 +185,30 @@ def load_mission(path: str | Path) -> Mission:
                       "(e.g. 'guarantee always eventually robot = home')")
     if problems:
         raise MissionError(problems, sources)
+    obstacles = tuple(ObstacleBelief(name, m, _yield_distance(sources, name))
+                      for name, (m, _) in compiled.beliefs.items())
     return Mission(path=display, structured=structured, grid=grids[0], belief=model,
                    belief_var=belief_var, robot_var=robot_var, heading_var=headings[0].name,
                    action_var=outputs[0].name, goals=goals, sources=sources,
-                   yield_distance=_yield_distance(sources, belief_var))
+                   yield_distance=obstacles[0].yield_distance, obstacles=obstacles)
 
 
 def _yield_distance(sources: dict[str, str], belief_var: str, default: int = 3) -> int:
     """K of assumption (c), ``assume always eventually ... closest_within(<belief>, K)`` (the
-    smallest K written in an assumption; ``default`` when the spec has none)."""
+    smallest K written in an assumption; ``default`` when the spec has none).  The assumption
+    may also name the belief through a define over a belief argument (``define gets_away(B) =
+    ... closest_within(B, K)`` and ``assume always eventually gets_away(<belief>)``,
+    specs/common/two_obstacles.ltl): then K is the define's."""
     import re
 
     rx = re.compile(rf"^\s*assume\b.*closest_within\(\s*{re.escape(belief_var)}\s*,\s*(\d+)\s*\)", re.M)
     found = [int(m.group(1)) for text in sources.values() for m in rx.finditer(text)]
+    defs = re.compile(r"^\s*define\s+(\w+)\s*\(\s*(\w+)\s*\)\s*=.*closest_within\(\s*(\w+)\s*,\s*(\d+)\s*\)", re.M)
+    for text in sources.values():
+        for m in defs.finditer(text):
+            if m.group(2) != m.group(3):
+                continue
+            call = re.compile(rf"^\s*assume\b.*\b{m.group(1)}\(\s*{re.escape(belief_var)}\s*\)", re.M)
+            if any(call.search(t) for t in sources.values()):
+                found.append(int(m.group(4)))
     return min(found) if found else default

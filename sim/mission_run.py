@@ -27,18 +27,20 @@ def play_navigation(mission, nav_automaton, *, obstacle: str, seed: int, steps: 
     """The navigation run (:class:`sim.navigation.NavigationExecutor`) of ``steps`` steps against
     the seeded obstacle (assumption (c)'s patience, default :func:`sim.obstacle.default_patience`;
     it yields to the distance of the spec's assumption (c), ``mission.yield_distance``), which
-    knows the cells where the spec's goals hold (``goal_cells``, default
+    knows the cells where the spec's goals hold; ``obstacle``: one policy for every obstacle
+    of the spec (one per ``belief``) or a comma-separated list, one each (:mod:`sim.obstacles`) (``goal_cells``, default
     :func:`sim.goals.all_goal_cells` of the automaton).
     ``recovery``: the recovery relation beside ``recovery_automaton`` (``synth --recovery``,
     sim/recovery.py) followed after assumption breaks; ``choose="clearance"``: the permissive
     automaton's move with the most clearance (sim/strategies.py)."""
     from sim.goals import all_goal_cells
     from sim.navigation import NavigationExecutor
-    from sim.obstacle import ObstaclePolicy, default_patience
+    from sim.obstacle import default_patience
+    from sim.obstacles import make_team
 
     cells = all_goal_cells(mission, nav_automaton) if goal_cells is None else goal_cells
-    policy = ObstaclePolicy(mission.belief, obstacle, seed, goals=cells, clearance=mission.yield_distance,
-                            patience=default_patience(steps) if patience is None else patience)
+    policy = make_team(mission, obstacle, seed, goals=cells,
+                       patience=default_patience(steps) if patience is None else patience)
     chooser = None
     if choose == "clearance":
         from sim.strategies import most_clearance

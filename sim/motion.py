@@ -391,8 +391,9 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         nxt = run.steps[k + 1].robot if k + 1 < len(run.steps) else mission.next_cell(cell, step.action)
         step_times.append(clock)
         obstacle_xy.append(centre(step.obstacle))
+        others = tuple(zip(step.all_obstacles[1:], step.all_visible[1:], step.all_possible[1:]))
         coarse.append(CoarseState(clock, cell, HEADING_OF[step.heading], step.obstacle, step.visible,
-                                  model.seen_from(cell), step.possible))
+                                  model.seen_from(cell), step.possible, others=others))
         z0 = terrain.ground_height(cell) if cell not in grid.stairs else terrain.height_at(*centre(cell))
         if nxt == cell:  # stand still
             n = 4
@@ -445,24 +446,39 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     keep = np.concatenate([[True], np.diff(t) > 1e-9])
     com, vel, heading = np.concatenate(coms)[keep], np.concatenate(vels)[keep], np.concatenate(heads)[keep]
     t = t[keep]
-    o_t, o_xy = obstacle_track(model, [s.obstacle for s in run.steps], step_times, obstacle_xy)
-    ox = np.interp(t, o_t, o_xy[:, 0])
-    oy = np.interp(t, o_t, o_xy[:, 1])
-    gaps = np.hypot(com[:, 0] - ox, com[:, 1] - oy)
-    close = gaps < SAFETY_RADIUS
-    entered = close & ~np.concatenate([[False], close[:-1]])  # the first sample of each approach
+    # every obstacle's track (one per belief of the spec), and the CoM's approaches to each
+    tracks, per_gaps, per_entered = [], [], []
+    n_obstacles = len(run.steps[0].all_obstacles)
+    for j in range(n_obstacles):
+        cells_j = [s.all_obstacles[j] for s in run.steps]
+        xy_j = obstacle_xy if j == 0 else [centre(c) for c in cells_j] + [centre(cells_j[-1])]
+        o_t, o_xy = obstacle_track(mission.obstacles[j].model if j < len(mission.obstacles) else model,
+                                   cells_j, step_times, xy_j)
+        tracks.append((o_t, o_xy))
+        g = np.hypot(com[:, 0] - np.interp(t, o_t, o_xy[:, 0]), com[:, 1] - np.interp(t, o_t, o_xy[:, 1]))
+        c_j = g < SAFETY_RADIUS
+        per_gaps.append(g)
+        per_entered.append(c_j & ~np.concatenate([[False], c_j[:-1]]))  # the first sample of each approach
+    o_t, o_xy = tracks[0]
+    gaps = np.min(per_gaps, axis=0)
+    entered = np.any(per_entered, axis=0)
     o_t_steps = np.asarray(step_times)
     yaws = np.interp(np.asarray(ftimes), t, heading)
     plan = MotionPlan(times=t, com_pos=com, com_vel=vel, heading=heading,
                       footholds=footholds_from(np.asarray(feet), sides, np.asarray(ftimes), yaws),
                       obstacle_times=o_t, obstacle_xy=o_xy, coarse=tuple(coarse),
-                      info={"spec": mission.path, "navigation_steps": len(run.steps)})
+                      info={"spec": mission.path, "navigation_steps": len(run.steps),
+                            **({"obstacle_names": list(mission.obstacle_names)} if n_obstacles > 1 else {})},
+                      other_obstacles=tuple(tracks[1:]))
     metrics = {"keyframes": keyframes, "checked": checked, "violations": len(violations),
                "violation_details": violations[:10],
-               "continuous_collisions": int(np.count_nonzero(entered)),
+               "continuous_collisions": int(sum(np.count_nonzero(e) for e in per_entered)),
                "continuous_collision_steps": [int(k) for k in np.searchsorted(o_t_steps, t[entered], side="right") - 1],
                "min_obstacle_distance": float(gaps.min()), "max_tracking_error": tracking,
                "duration": float(t[-1] - t[0])}
+    if n_obstacles > 1:  # per obstacle (by belief name): the CoM's approaches and least distance
+        metrics["obstacles"] = {name: {"continuous_collisions": int(np.count_nonzero(e)), "min_obstacle_distance": float(g.min())}
+                                for name, g, e in zip(mission.obstacle_names, per_gaps, per_entered)}
     from sim.clearance import check_clearance  # the footprint against the walls, in every motion check
 
     metrics.update(check_clearance(plan, terrain))

@@ -18,6 +18,11 @@ Each navigation step (the robot enters a coarse cell, or waits one step):
    collision on a break step is the obstacle's illegal move landing on the robot).
 
 Collisions are checked on the true obstacle cell: the same cell after the step, or a swap.
+
+Several obstacles (one per ``belief`` declaration of the spec, :mod:`sim.obstacles`): one
+belief tracker and one policy each; the automaton reads every belief variable; a collision
+with any obstacle is a collision (named after its belief), and the run's metrics are also
+given per obstacle (``obstacles`` of :meth:`NavRun.summary`).
 """
 
 from __future__ import annotations
@@ -32,6 +37,7 @@ from sim.belief_tracker import AssumptionBreak, BeliefTracker
 from sim.mission import NAV_ACTIONS, Mission
 from sim.monitor import AssumptionMonitor
 from sim.obstacle import ObstaclePolicy
+from gaitkeeper.errors import SimulationError
 
 
 @dataclass(frozen=True)
@@ -47,6 +53,26 @@ class NavStep:
     visible: bool
     possible: frozenset[Cell]
     automaton_state: str
+    #: every obstacle's cell, belief name, visibility and possible cells, in the spec's
+    #: declaration order (the single fields above are the first obstacle's); () means one
+    obstacles: tuple = ()
+    beliefs: tuple = ()
+    visibles: tuple = ()
+    possibles: tuple = ()
+
+    @property
+    def all_obstacles(self) -> tuple:
+        """Every obstacle's true cell (the first alone for a step made with one obstacle)."""
+        return self.obstacles or (self.obstacle,)
+
+    @property
+    def all_possible(self) -> tuple:
+        """Every obstacle's possible cells poss(b, r)."""
+        return self.possibles or (self.possible,)
+
+    @property
+    def all_visible(self) -> tuple:
+        return self.visibles or (self.visible,)
 
 
 @dataclass
@@ -66,25 +92,42 @@ class NavRun:
     unresolved: int = 0         # breaks not back in the winning region when the run ended
     recovering_steps: list[int] = field(default_factory=list)  # steps after a break, within the assumptions
     round_trip_step: int | None = None  # steps until every goal was entered after the start
+    obstacle_names: tuple = ("obstacle",)  # the belief variables, one per obstacle
+    collisions_with: list[int] = field(default_factory=list)  # per collision: the obstacle's index
 
-    def closest_approach(self) -> float | None:
-        """The least distance between the robot's and the true obstacle's cell centres over
-        the run's steps [cells] (None for a run without steps)."""
+    def closest_approach(self, k: int | None = None) -> float | None:
+        """The least distance between the robot's and the true cell centre of obstacle ``k``
+        (None: of any obstacle) over the run's steps [cells] (None for a run without steps)."""
         if not self.steps:
             return None
-        return round(min(math.hypot(s.robot[0] - s.obstacle[0], s.robot[1] - s.obstacle[1]) for s in self.steps), 3)
+        return round(min(self._distances(k)), 3)
 
-    def _distances(self) -> list[float]:
-        return [math.hypot(s.robot[0] - s.obstacle[0], s.robot[1] - s.obstacle[1]) for s in self.steps]
+    def _distances(self, k: int | None = None) -> list[float]:
+        """Per step, the distance to obstacle ``k`` (None: to the nearest obstacle) [cells]."""
+        def dist(s, o):
+            return math.hypot(s.robot[0] - o[0], s.robot[1] - o[1])
 
-    def mean_distance(self) -> float | None:
-        """The mean distance between the robot's and the true obstacle's cells [cells]."""
-        d = self._distances()
+        if k is None:
+            return [min(dist(s, o) for o in s.all_obstacles) for s in self.steps]
+        return [dist(s, s.all_obstacles[k]) for s in self.steps]
+
+    def mean_distance(self, k: int | None = None) -> float | None:
+        """The mean distance between the robot's cell and obstacle ``k``'s (None: the nearest
+        obstacle's) [cells]."""
+        d = self._distances(k)
         return round(sum(d) / len(d), 3) if d else None
 
-    def adjacent_steps(self) -> int:
-        """Steps on which the obstacle was on a cell next to the robot's (distance 1)."""
-        return sum(1 for x in self._distances() if x <= 1.0)
+    def adjacent_steps(self, k: int | None = None) -> int:
+        """Steps on which obstacle ``k`` (None: any obstacle) was on a cell next to the robot's."""
+        return sum(1 for x in self._distances(k) if x <= 1.0)
+
+    def per_obstacle(self) -> dict:
+        """Per obstacle (by belief name): its collisions, closest approach, mean distance and
+        steps next to the robot [cells]."""
+        return {name: {"collisions": sum(1 for j in self.collisions_with if j == k),
+                       "closest_approach_cells": self.closest_approach(k) if self.steps else None,
+                       "mean_distance_cells": self.mean_distance(k), "adjacent_steps": self.adjacent_steps(k)}
+                for k, name in enumerate(self.obstacle_names)}
 
     def recovering_collisions(self, steps) -> int:
         """How many of the continuous check's collisions, given by their step indices
@@ -100,6 +143,8 @@ class NavRun:
                "collision_details": self.collisions[:5], "assumption_details": self.assumption_breaks[:5],
                "steps_to_goals": self.round_trip_step, "closest_approach_cells": self.closest_approach(),
                "mean_distance_cells": self.mean_distance(), "adjacent_steps": self.adjacent_steps()}
+        if len(self.obstacle_names) > 1:
+            out["obstacles"] = self.per_obstacle()
         if self.recovery:
             out |= {"recovered": self.recovered, "collisions_recovering": len(self.collisions_recovering),
                     "retreat_steps": self.retreat_steps, "breaks_unresolved": self.unresolved}
@@ -111,16 +156,31 @@ class NavRun:
 
 
 class NavigationExecutor:
-    """Runs ``automaton`` (the navigation strategy of ``mission``) against an obstacle policy."""
+    """Runs ``automaton`` (the navigation strategy of ``mission``) against the obstacles' policies."""
 
-    def __init__(self, mission: Mission, automaton: Automaton, policy: ObstaclePolicy, recovery=None, choose=None,
+    def __init__(self, mission: Mission, automaton: Automaton, policy, recovery=None, choose=None,
                  retreat: bool = True):
-        """``recovery``: a :class:`sim.recovery.RecoveryStrategy` of the same spec, followed
+        """``policy``: an :class:`ObstaclePolicy` (a mission with one obstacle), a list of them
+        (one per belief of the mission, in declaration order) or a
+        :class:`sim.obstacles.ObstacleTeam`. ``recovery``: a :class:`sim.recovery.RecoveryStrategy` of the same spec, followed
         after an assumption break (None: the run stops at the first break). ``choose``: for a
         permissive automaton (several successors for one input), ``choose(executor,
         candidates, robot_next, tracker)`` picks one (sim/strategies.py); None: the first.
         ``retreat``: where the relation has no move either, resynchronise or retreat
         (:class:`sim.recovery.Retreat`); False: stop there (SLUGS's relation alone)."""
+        from sim.obstacles import ObstacleTeam
+
+        team = policy if isinstance(policy, ObstacleTeam) else \
+            ObstacleTeam([policy] if isinstance(policy, ObstaclePolicy) else list(policy))
+        if len(team) != len(mission.obstacles):
+            raise SimulationError(f"{mission.path}: {len(team)} obstacle policies for {len(mission.obstacles)} "
+                                  f"obstacle(s) ({', '.join(mission.obstacle_names)})")
+        if recovery is not None and len(team) > 1:
+            raise SimulationError(f"{mission.path}: the recovery strategy follows one obstacle's belief; "
+                                  f"with {len(team)} obstacles ({', '.join(mission.obstacle_names)}) it is not "
+                                  "supported (run the default strategy)")
+        self.team = team
+        self.policy = team.policies[0]
         self.choose = choose
         self.mission = mission
         self.automaton = automaton
@@ -133,15 +193,17 @@ class NavigationExecutor:
             self.retreat = Retreat(mission, automaton)
         self.monitor = AssumptionMonitor(mission.structured)
         self._var = {v.name: v for v in automaton.variables}
-        for name in (mission.robot_var, mission.heading_var, mission.belief_var, mission.action_var):
+        for name in (mission.robot_var, mission.heading_var, mission.action_var, *mission.obstacle_names):
             if name not in self._var:
                 raise ValueError(f"automaton of {automaton.spec!r} has no variable {name!r}")
 
-    def _inputs(self, robot: Cell, heading: str, tracker: BeliefTracker) -> dict[str, str]:
+    def _inputs(self, robot: Cell, heading: str, tracker) -> dict[str, str]:
         """The automaton's input values for this situation (the heading only when the
-        environment owns it)."""
+        environment owns it); ``tracker``: the obstacles' belief trackers (or the one)."""
         m = self.mission
-        values = {m.robot_var: m.grid.value_name(robot), m.heading_var: heading, m.belief_var: tracker.name()}
+        trackers = tracker if isinstance(tracker, (list, tuple)) else [tracker]
+        values = {m.robot_var: m.grid.value_name(robot), m.heading_var: heading}
+        values |= {name: t.name() for name, t in zip(m.obstacle_names, trackers)}
         return {k: v for k, v in values.items() if self._var[k].owner == "input"}
 
     def _named(self, raw) -> dict[str, int]:
@@ -155,14 +217,19 @@ class NavigationExecutor:
         """Play ``n_steps`` navigation steps from the spec's initial state; returns the run."""
         m, a = self.mission, self.automaton
         model = m.belief
-        tracker = BeliefTracker(model)
-        robot, obstacle = model.robot_start, model.obstacle_start
-        run = NavRun(goal_visits={g.label: 0 for g in m.goals})
+        trackers = [BeliefTracker(o.model) for o in m.obstacles]
+        self.trackers = trackers
+        tracker = trackers[0]
+        several = len(trackers) > 1
+        robot = model.robot_start
+        obstacles = tuple(o.model.obstacle_start for o in m.obstacles)
+        obstacle = obstacles[0]
+        run = NavRun(goal_visits={g.label: 0 for g in m.goals}, obstacle_names=m.obstacle_names)
         goals = GoalMonitor(m.structured, m.goals)
         state = None
         headings = [initial_heading] if initial_heading else list(self._var[m.heading_var].value_names.values())
         for heading in headings:  # the initial heading the environment's initial condition allows
-            state = a.initial_state(self._inputs(robot, heading, tracker))
+            state = a.initial_state(self._inputs(robot, heading, trackers))
             if state is not None:
                 break
         if state is not None and self._var[m.heading_var].owner == "output":
@@ -182,31 +249,43 @@ class NavigationExecutor:
         for k in range(n_steps):
             values = self._decoded(cur)
             action = str(values[m.action_var])
+            seen_now = [o.model.seen_from(robot) for o in m.obstacles]
+            extra = {}
+            if several:
+                extra = dict(obstacles=obstacles, beliefs=tuple(t.name() for t in trackers),
+                             visibles=tuple(o in v for o, v in zip(obstacles, seen_now)),
+                             possibles=tuple(t.possible_cells(robot) for t in trackers))
             run.steps.append(NavStep(k, robot, heading, action, obstacle, tracker.name(),
-                                     obstacle in model.seen_from(robot), tracker.possible_cells(robot),
-                                     a.label(state) if state is not None else f"recovery(goal {goal})"))
+                                     obstacle in seen_now[0], tracker.possible_cells(robot),
+                                     a.label(state) if state is not None else f"recovery(goal {goal})", **extra))
             robot_next = m.next_cell(robot, action)
             heading_next = NAV_ACTIONS[action] or heading
-            obstacle_next = self.policy.choose(obstacle, robot, robot_next)
+            obstacles_next = self.team.choose(obstacles, robot, robot_next)
+            obstacle_next = obstacles_next[0]
             collision = None
-            if obstacle_next == robot_next or (obstacle_next == robot and obstacle == robot_next):
-                collision = (f"step {k}: robot {m.grid.value_name(robot)}->{m.grid.value_name(robot_next)}, "
-                             f"obstacle {m.grid.value_name(obstacle)}->{m.grid.value_name(obstacle_next)}")
-                run.collisions.append(collision)
+            for j, (o, o_next) in enumerate(zip(obstacles, obstacles_next)):
+                if o_next == robot_next or (o_next == robot and o == robot_next):
+                    collision = (f"step {k}: robot {m.grid.value_name(robot)}->{m.grid.value_name(robot_next)}, "
+                                 f"{m.obstacle_names[j] if several else 'obstacle'} "
+                                 f"{m.grid.value_name(o)}->{m.grid.value_name(o_next)}")
+                    run.collisions.append(collision)
+                    run.collisions_with.append(j)
             broke = None
-            try:
-                tracker.step(robot, robot_next, obstacle_next)
-            except AssumptionBreak as exc:
-                broke = f"step {k}: {exc}"
-                if rec is None:
-                    run.assumption_breaks.append(broke)
-                    break
-                tracker.observe(robot_next, obstacle_next)
+            for j, (t, o_next) in enumerate(zip(trackers, obstacles_next)):
+                try:
+                    t.step(robot, robot_next, o_next)
+                except AssumptionBreak as exc:
+                    if broke is None:
+                        broke = f"step {k}: {m.obstacle_names[j] + ': ' if several else ''}{exc}"
+                    t.observe(robot_next, o_next)
+            if broke is not None and rec is None:
+                run.assumption_breaks.append(broke)
+                break
             if collision and recovering and broke is None:
                 run.collisions_recovering.append(collision)
             if recovering and broke is None:
                 run.recovering_steps.append(k)
-            nxt = self._inputs(robot_next, heading_next, tracker)
+            nxt = self._inputs(robot_next, heading_next, trackers)
             succ = self._successor(state, nxt, robot_next, tracker) if state is not None and broke is None else None
             if succ is None and state is not None and broke is None:
                 broken = self.monitor.broken(self._named(cur), self._raw(nxt))
@@ -253,6 +332,7 @@ class NavigationExecutor:
             if self._var[m.heading_var].owner == "output":
                 heading_next = str(self._decoded(nxt_values)[m.heading_var])
             state, cur, robot, heading, obstacle = succ, nxt_values, robot_next, heading_next, obstacle_next
+            obstacles = obstacles_next
             now = goals.holding(self._named(cur))  # a visit: the goal starts to hold
             for g, h, was in zip(m.goals, now, held):
                 if h and not was:

@@ -68,6 +68,20 @@ def default_patience(steps: int) -> int:
     return max(1, (steps - ROUND_TRIP) // BLOCKINGS_PER_ROUND_TRIP)
 
 
+def steps_around(model: BeliefModel, goal: Cell, avoid: Cell) -> dict[Cell, int]:
+    """Obstacle steps (through L_o) from every cell to ``goal`` on paths that do not pass
+    ``avoid`` (the robot's cell: another obstacle cannot walk through it); ``goal`` itself 0."""
+    dist = {goal: 0}
+    queue = deque([goal])
+    while queue:
+        c = queue.popleft()
+        for n in model.grid.neighbours(c):
+            if n in model.cells_o and n != avoid and n not in dist:
+                dist[n] = dist[c] + 1
+                queue.append(n)
+    return dist
+
+
 @dataclass
 class ObstaclePolicy:
     """A seeded obstacle mover over ``model``'s motion model."""
@@ -94,17 +108,19 @@ class ObstaclePolicy:
         """Whether the obstacle is currently giving way (assumption (c))."""
         return self._waited >= self.patience
 
-    def candidates(self, obstacle: Cell, robot: Cell, robot_next: Cell) -> list[Cell]:
-        """The moves assumptions (a)-(b) allow, in row-major order."""
+    def candidates(self, obstacle: Cell, robot: Cell, robot_next: Cell, blocked: frozenset = frozenset()) -> list[Cell]:
+        """The moves assumptions (a)-(b) allow, in row-major order, without the ``blocked``
+        cells (other obstacles', :mod:`sim.obstacles`); staying is never blocked."""
         moves = sorted(self.model.moves(obstacle))
         if robot_next == robot:
             moves = [c for c in moves if c != robot]
-        return moves
+        return [c for c in moves if c == obstacle or c not in blocked]
 
-    def _yield_move(self, obstacle: Cell, moves: list[Cell], robot: Cell) -> Cell:
-        """The first move of a shortest path (through L_o, around the robot) to the nearest cell of
-        the best tier: seen by the robot and more than ``clearance`` steps from it; else merely
-        more than ``clearance`` steps away; else as far as the obstacle can get."""
+    def _yield_move(self, obstacle: Cell, moves: list[Cell], robot: Cell, blocked: frozenset = frozenset()) -> Cell:
+        """The first move of a shortest path (through L_o, around the robot and the ``blocked``
+        cells of other obstacles) to the nearest cell of the best tier: seen by the robot and
+        more than ``clearance`` steps from it; else merely more than ``clearance`` steps away;
+        else as far as the obstacle can get."""
         grid, cells = self.model.grid, self.model.cells_o
         first: dict[Cell, Cell | None] = {obstacle: None}  # cell -> first move on the way there
         order = [obstacle]
@@ -112,7 +128,7 @@ class ObstaclePolicy:
         while queue:
             c = queue.popleft()
             for n in grid.neighbours(c):
-                if n in cells and n != robot and n not in first:
+                if n in cells and n != robot and n not in blocked and n not in first:
                     first[n] = n if c == obstacle else first[c]
                     order.append(n)
                     queue.append(n)
@@ -129,8 +145,12 @@ class ObstaclePolicy:
             return obstacle if obstacle in moves else moves[0]
         return step
 
-    def choose(self, obstacle: Cell, robot: Cell, robot_next: Cell) -> Cell:
-        """The obstacle's next cell, given its cell and the robot's move ``robot -> robot_next``."""
+    def choose(self, obstacle: Cell, robot: Cell, robot_next: Cell, *, target: Cell | None = None,
+               blocked: frozenset = frozenset()) -> Cell:
+        """The obstacle's next cell, given its cell and the robot's move ``robot -> robot_next``.
+        With several obstacles (:class:`sim.obstacles.ObstacleTeam`): ``target`` is the cell an
+        adversarial one heads for instead of ``robot_next`` (the pinch), ``blocked`` the cells
+        it must not enter (where the other obstacles are or go)."""
         self._waited = self._waited + 1 if robot_next == robot else 0
         if self.kind == "reckless":
             return self._reckless(obstacle, robot_next)
@@ -139,18 +159,18 @@ class ObstaclePolicy:
             jump = self._sparse_jump(obstacle, robot_next)
             if jump is not None:
                 return jump
-        moves = self.candidates(obstacle, robot, robot_next)
+        moves = self.candidates(obstacle, robot, robot_next, blocked)
         if not moves:  # boxed in: staying is all that is left (never into a standing robot)
             return obstacle
         if self.yielding:
             if self.kind == "ambush":
                 self._give_way()
-            return self._yield_move(obstacle, moves, robot_next)
+            return self._yield_move(obstacle, moves, robot_next, blocked)
         if self.kind in ("random", "sparse"):
             return self._rng.choice(moves)
         if self.kind == "ambush":
             return self._ambush(obstacle, moves, robot, robot_next)
-        dist = self.model.steps_to(robot_next)
+        dist = self.model.steps_to(robot_next) if target is None else steps_around(self.model, target, robot_next)
         far = max(dist.values(), default=0) + 1
         best = min(dist.get(c, far) for c in moves)
         return self._rng.choice([c for c in moves if dist.get(c, far) == best])

@@ -241,7 +241,9 @@ class CoarseState:
     top-down figure and the metrics.  ``time`` [s]; ``robot_cell``; ``heading`` (specs/action.ltl's index
     0..15, or None); ``obstacle_cell``: where the obstacle really is; ``obstacle_visible``:
     whether the robot sees it; ``visible_cells``: cells the robot sees; ``belief_cells``: cells
-    where the planner believes the obstacle may be (a single cell when visible)."""
+    where the planner believes the obstacle may be (a single cell when visible); ``others``:
+    with several obstacles, the second and further ones as ``(obstacle_cell, obstacle_visible,
+    belief_cells)``, in the spec's declaration order."""
 
     time: float
     robot_cell: Cell
@@ -250,6 +252,12 @@ class CoarseState:
     obstacle_visible: bool = False
     visible_cells: frozenset[Cell] = frozenset()
     belief_cells: frozenset[Cell] = frozenset()
+    others: tuple = ()
+
+    @property
+    def obstacles(self) -> tuple:
+        """Every obstacle as ``(cell, visible, belief_cells)``, the first one first."""
+        return ((self.obstacle_cell, self.obstacle_visible, self.belief_cells), *self.others)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "robot_cell", _cell(self.robot_cell))
@@ -257,6 +265,8 @@ class CoarseState:
             object.__setattr__(self, "obstacle_cell", _cell(self.obstacle_cell))
         object.__setattr__(self, "visible_cells", frozenset(map(_cell, self.visible_cells)))
         object.__setattr__(self, "belief_cells", frozenset(map(_cell, self.belief_cells)))
+        object.__setattr__(self, "others", tuple((None if c is None else _cell(c), bool(v), frozenset(map(_cell, b)))
+                                                 for c, v, b in self.others))
 
 
 @dataclass(frozen=True, eq=False)
@@ -272,6 +282,8 @@ class MotionPlan:
       stance footholds' yaw (:meth:`torso_yaw`);
       ``obstacle_times`` (M,) [s] and ``obstacle_xy`` (M, 2) [m]: the mobile robot's centre
       (M may be 0: no obstacle);
+      ``other_obstacles``: with several obstacles, the tracks ``(times (M_k,), xy (M_k, 2))`` of
+      the second and further ones, in the spec's declaration order;
       ``coarse``: :class:`CoarseState` snapshots, one per coarse decision;
       ``info``: free-form JSON-able metadata (spec name, seed, ...).
     """
@@ -285,6 +297,7 @@ class MotionPlan:
     obstacle_xy: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     coarse: tuple[CoarseState, ...] = ()
     info: Mapping[str, object] = field(default_factory=dict)
+    other_obstacles: tuple = ()
 
     def __post_init__(self) -> None:
         def arr(name, shape_tail):
@@ -311,6 +324,14 @@ class MotionPlan:
             raise ValueError("obstacle_xy needs one row per obstacle time")
         if np.any(np.diff(ot) <= 0):
             raise ValueError("obstacle_times must be strictly increasing")
+        others = []
+        for k, (times, xy) in enumerate(self.other_obstacles):
+            times, xy = np.array(times, dtype=float).reshape(-1), np.array(xy, dtype=float).reshape(-1, 2)
+            if times.size != xy.shape[0] or np.any(np.diff(times) <= 0):
+                raise ValueError(f"other_obstacles[{k}] needs strictly increasing times, one xy row each")
+            times.setflags(write=False), xy.setflags(write=False)
+            others.append((times, xy))
+        object.__setattr__(self, "other_obstacles", tuple(others))
         object.__setattr__(self, "footholds", tuple(self.footholds))
         object.__setattr__(self, "coarse", tuple(self.coarse))
         object.__setattr__(self, "info", dict(self.info))
@@ -344,6 +365,15 @@ class MotionPlan:
         if self.obstacle_times.size == 0:
             return None
         return np.array([np.interp(t, self.obstacle_times, self.obstacle_xy[:, k]) for k in range(2)])
+
+    def obstacle_tracks(self) -> tuple:
+        """Every obstacle's track ``(times, xy)``, the first one first (none without obstacles)."""
+        first = ((self.obstacle_times, self.obstacle_xy),) if self.obstacle_times.size else ()
+        return first + self.other_obstacles
+
+    def obstacles_at(self, t: float) -> list:
+        """Every obstacle's centre (x, y) [m] at ``t`` (interpolated, clamped), the first first."""
+        return [np.array([np.interp(t, times, xy[:, k]) for k in range(2)]) for times, xy in self.obstacle_tracks()]
 
     def torso_yaw(self, t: float) -> float:
         """Torso yaw [rad] at ``t``: ``heading`` interpolated on the unwrapped angle when given;
@@ -430,10 +460,14 @@ def plan_to_dict(p: MotionPlan) -> dict:
              "obstacle_cell": None if c.obstacle_cell is None else list(c.obstacle_cell),
              "obstacle_visible": c.obstacle_visible,
              "visible_cells": sorted(map(list, c.visible_cells)),
-             "belief_cells": sorted(map(list, c.belief_cells))}
+             "belief_cells": sorted(map(list, c.belief_cells)),
+             **({"others": [{"obstacle_cell": None if o is None else list(o), "obstacle_visible": v,
+                             "belief_cells": sorted(map(list, b))} for o, v, b in c.others]} if c.others else {})}
             for c in p.coarse
         ],
         "info": dict(p.info),
+        **({"other_obstacles": [{"times": t.tolist(), "xy": xy.tolist()} for t, xy in p.other_obstacles]}
+           if p.other_obstacles else {}),
     }
 
 
@@ -456,10 +490,15 @@ def plan_from_dict(d: Mapping) -> MotionPlan:
                         obstacle_cell=None if c["obstacle_cell"] is None else _cell(c["obstacle_cell"]),
                         obstacle_visible=bool(c["obstacle_visible"]),
                         visible_cells=frozenset(map(_cell, c["visible_cells"])),
-                        belief_cells=frozenset(map(_cell, c["belief_cells"])))
+                        belief_cells=frozenset(map(_cell, c["belief_cells"])),
+                        others=tuple((None if o["obstacle_cell"] is None else _cell(o["obstacle_cell"]),
+                                      bool(o["obstacle_visible"]), frozenset(map(_cell, o["belief_cells"])))
+                                     for o in c.get("others", ())))
             for c in d.get("coarse", [])
         ),
         info=dict(d.get("info", {})),
+        other_obstacles=tuple((np.array(o["times"], dtype=float), np.array(o["xy"], dtype=float).reshape(-1, 2))
+                              for o in d.get("other_obstacles", ())),
     )
 
 

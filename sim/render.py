@@ -95,7 +95,7 @@ def camera_track(com: np.ndarray, yaw: np.ndarray, fps: float, smooth_seconds: f
     return out
 
 
-def _worker_init(terrain_dict, cassie_xml, size, backend, shadows=False):
+def _worker_init(terrain_dict, cassie_xml, size, backend, shadows=False, obstacles=1):
     interrupt.worker_init()  # ignore Ctrl-C (the parent stops the pool), die with the parent
     os.environ["MUJOCO_GL"] = backend
     os.environ["PYOPENGL_PLATFORM"] = backend
@@ -105,7 +105,7 @@ def _worker_init(terrain_dict, cassie_xml, size, backend, shadows=False):
     from sim.world import build_world
 
     global _W, _R, _D, _CAM, _OPT
-    _W = build_world(terrain_from_dict(terrain_dict), Path(cassie_xml), offscreen=size)
+    _W = build_world(terrain_from_dict(terrain_dict), Path(cassie_xml), offscreen=size, obstacles=obstacles)
     _R = mujoco.Renderer(_W.model, size[1], size[0])
     _D = mujoco.MjData(_W.model)
     _CAM = mujoco.MjvCamera()
@@ -121,10 +121,12 @@ def _render_chunk(job):
     import mujoco
 
     out = []
-    for qpos, mocap, cam, shade in zip(*job):
+    for qpos, mocap, cam, shade, more in zip(*job):
         _tint_cells(shade)
         _D.qpos[:] = qpos
         _D.mocap_pos[_W.obstacle_mocap] = mocap
+        for m_id, pos in zip(_W.other_obstacle_mocaps, more):
+            _D.mocap_pos[m_id] = pos
         mujoco.mj_forward(_W.model, _D)  # also places the lights (mj_camlight), not just the bodies
         _CAM.lookat[:] = cam[:3]
         _CAM.distance, _CAM.azimuth, _CAM.elevation = cam[3], cam[4], cam[5]
@@ -159,8 +161,9 @@ def cell_shades(terrain, plan: MotionPlan, times: np.ndarray) -> np.ndarray:
                 if (r, c) in terrain.obstacles:
                     continue
                 cell = (r, c)
+                believed = cell in snap.belief_cells or any(cell in b for _, _, b in snap.others)
                 out[k, r * terrain.cols + c] = (SHADE_VISIBLE if cell in snap.visible_cells else
-                                                SHADE_BELIEF if cell in snap.belief_cells else SHADE_HIDDEN)
+                                                SHADE_BELIEF if believed else SHADE_HIDDEN)
     return out
 
 
@@ -212,8 +215,9 @@ def render_video(world, anim, path: Path, *, width: int = 640, height: int = 480
     else:
         shades = np.zeros((frames, world.terrain.rows * world.terrain.cols), dtype=np.int8)
     chunk = 6
-    jobs = [(anim.qpos[idx[i:i + chunk]], anim.mocap[idx[i:i + chunk]], cams[i:i + chunk], shades[i:i + chunk])
-            for i in range(0, frames, chunk)]
+    more = anim.other_mocap if anim.other_mocap is not None else np.zeros((len(anim.times), 0, 3))
+    jobs = [(anim.qpos[idx[i:i + chunk]], anim.mocap[idx[i:i + chunk]], cams[i:i + chunk], shades[i:i + chunk],
+             more[idx[i:i + chunk]]) for i in range(0, frames, chunk)]
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with fileio.replacing(path) as tmp:  # a killed run leaves no half video
@@ -225,7 +229,8 @@ def render_video(world, anim, path: Path, *, width: int = 640, height: int = 480
         writer.send(None)
         start = time.perf_counter()
         done = 0
-        init = (terrain_to_dict(world.terrain), str(world.cassie_xml), (width, height), backend, shadows)
+        init = (terrain_to_dict(world.terrain), str(world.cassie_xml), (width, height), backend, shadows,
+                1 + len(world.other_obstacle_mocaps))
         # spawned children read MUJOCO_GL when they first import mujoco, which may happen before
         # _worker_init runs (when they re-import the parent's main module), so set it in the
         # environment they inherit
@@ -329,6 +334,10 @@ def snapshot_at(plan: MotionPlan, t: float) -> CoarseState | None:
 _VISIBLE, _BELIEF, _HIDDEN, _WALL = "white", "#9e9e9e", "#303030", "#c62828"
 
 
+#: Colours of the second and further obstacles (the first is orange) in the top-down figure.
+OTHER_OBSTACLE_COLOURS = ("#00897b", "#8e24aa", "#6d4c41", "#546e7a")
+
+
 class _TopDown:
     """The top-down figure of paper Fig. 7, drawn once and updated per moment (so the animation
     redraws only what moves).  Reads the terrain, the plan and the goals [(label, cells)]."""
@@ -374,15 +383,33 @@ class _TopDown:
                                             visible=False))
         self.pink = ax.add_patch(Circle((0, 0), 0.6, facecolor="none", edgecolor="#ec407a", lw=3, zorder=6,
                                         visible=False))
+        names = list(plan.info.get("obstacle_names", ())) or ["obstacle"] + [
+            f"obstacle {k + 2}" for k in range(len(plan.other_obstacles))]
+        self.others = []  # per further obstacle: (circle, track, closest believed, believed-cell dots)
+        for k in range(max(len(plan.other_obstacles), max((len(c.others) for c in plan.coarse), default=0))):
+            colour = OTHER_OBSTACLE_COLOURS[k % len(OTHER_OBSTACLE_COLOURS)]
+            track, = ax.plot([], [], color=colour, lw=0.8, ls=":", alpha=0.8)
+            dots, = ax.plot([], [], ls="", marker="x", color=colour, ms=6, mew=1.5, zorder=4)
+            self.others.append((ax.add_patch(Circle((0, 0), 0.5, facecolor=colour, edgecolor="black", zorder=5,
+                                                    visible=False)), track,
+                                ax.add_patch(Circle((0, 0), 0.7, facecolor="none", edgecolor=colour, lw=3, ls="--",
+                                                    zorder=6, visible=False)), dots))
         handles = [Patch(facecolor=_VISIBLE, edgecolor="black", label="visible"),
                    Patch(facecolor=_BELIEF, edgecolor="black", label="believed obstacle cells"),
                    Patch(facecolor=_HIDDEN, edgecolor="black", label="hidden"),
                    Patch(facecolor=_WALL, edgecolor="black", label="static obstacle"),
                    Patch(facecolor="none", edgecolor="#2e7d32", lw=3, label="goal"),
                    Line2D([], [], marker="o", ls="", color="#1e88e5", markeredgecolor="black", ms=9, label="robot"),
-                   Line2D([], [], marker="o", ls="", color="#fb8c00", markeredgecolor="black", ms=9, label="obstacle"),
+                   Line2D([], [], marker="o", ls="", color="#fb8c00", markeredgecolor="black", ms=9,
+                          label=names[0] if self.others else "obstacle"),
                    Line2D([], [], marker="o", ls="", color="none", markeredgecolor="#ec407a", mew=2, ms=10,
-                          label="closest believed obstacle")]
+                          label="closest believed obstacle" + (f" ({names[0]})" if self.others else ""))]
+        for k in range(len(self.others)):
+            colour = OTHER_OBSTACLE_COLOURS[k % len(OTHER_OBSTACLE_COLOURS)]
+            name = names[k + 1] if k + 1 < len(names) else f"obstacle {k + 2}"
+            handles += [Line2D([], [], marker="o", ls="", color=colour, markeredgecolor="black", ms=9, label=name),
+                        Line2D([], [], marker="x", ls="--", color=colour, mew=1.5, ms=6,
+                               label=f"{name}: believed cells, closest")]
         ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=4, fontsize=7, frameon=False)
         if any(label for label, _ in goals):
             text = "\n".join(f"G{i + 1}: {label}" for i, (label, _) in enumerate(goals))
@@ -403,15 +430,17 @@ class _TopDown:
         for cell, patch in self.cells.items():
             if cell in terrain.obstacles:
                 continue
+            believed = snap is not None and (cell in snap.belief_cells or any(cell in b for _, _, b in snap.others))
             color = (_VISIBLE if snap is None or cell in snap.visible_cells else
-                     _BELIEF if cell in snap.belief_cells else _HIDDEN)
+                     _BELIEF if believed else _HIDDEN)
             patch.set_facecolor(color)
             self.labels[cell].set_color("white" if color == _HIDDEN else "black")
         if t is None or snap is None:
             self.com_line.set_data(plan.com_pos[:, 0], plan.com_pos[:, 1])
-            for artist in (self.robot, self.obstacle, self.pink):
+            for artist in (self.robot, self.obstacle, self.pink, *(o[0] for o in self.others), *(o[2] for o in self.others)):
                 artist.set_visible(False)
-            self.track.set_data([], [])
+            for line in (self.track, *(o[1] for o in self.others), *(o[3] for o in self.others)):
+                line.set_data([], [])
             self.title.set_text("coarse grid")
             return
         self.com_line.set_data(plan.com_pos[:, 0], plan.com_pos[:, 1])
@@ -434,6 +463,33 @@ class _TopDown:
         self.pink.set_visible(pink is not None)
         if pink is not None:
             self.pink.set_center(pink)
+        seen = [snap.obstacle_visible]
+        for k, (circle, line, closest, dots) in enumerate(self.others):
+            times, xy = plan.other_obstacles[k] if k < len(plan.other_obstacles) else (np.zeros(0), np.zeros((0, 2)))
+            cell, visible, believed = snap.others[k] if k < len(snap.others) else (None, False, frozenset())
+            seen.append(visible)
+            at = None
+            if times.size:
+                at = np.array([np.interp(t, times, xy[:, i]) for i in range(2)])
+                past = times <= t
+                trail = np.vstack([xy[past], at])
+                line.set_data(trail[:, 0], trail[:, 1])
+            elif cell is not None:
+                at = np.asarray(terrain.cell_center(cell))
+            circle.set_visible(at is not None)
+            if at is not None:
+                circle.set_center(tuple(at))
+                circle.set_alpha(1.0 if visible else 0.45)
+            near = None if visible else closest_belief_point(terrain, robot_xy, believed)
+            closest.set_visible(near is not None)
+            if near is not None:
+                closest.set_center(near)
+            centres = [terrain.cell_center(c) for c in sorted(believed)] if not visible else []
+            dots.set_data([x for x, _ in centres], [y for _, y in centres])
+        if self.others:
+            self.title.set_text(f"t = {t:.1f} s, robot {snap.robot_cell}, obstacles seen "
+                                f"{sum(seen)} of {len(seen)}")
+            return
         self.title.set_text(f"t = {t:.1f} s, robot {snap.robot_cell}, obstacle "
                             f"{'seen' if snap.obstacle_visible else 'out of sight'}")
 
@@ -519,6 +575,11 @@ def trajectory_figure(terrain: Terrain, plan: MotionPlan, path: Path, *, anim=No
     if plan.obstacle_times.size:
         oz = terrain.heights_at(plan.obstacle_xy) + 0.3
         ax.plot(plan.obstacle_xy[:, 0], plan.obstacle_xy[:, 1], oz, color="#fb8c00", lw=1.5, label="obstacle")
+    names = list(plan.info.get("obstacle_names", ()))
+    for k, (_, xy) in enumerate(plan.other_obstacles):  # the second and further obstacles
+        name = names[k + 1] if k + 1 < len(names) else f"obstacle {k + 2}"
+        ax.plot(xy[:, 0], xy[:, 1], terrain.heights_at(xy) + 0.3, color=OTHER_OBSTACLE_COLOURS[k % len(OTHER_OBSTACLE_COLOURS)],
+                lw=1.5, label=name)
     return finish_axes_3d(plt, fig, ax, terrain, plan, path)
 
 
@@ -612,7 +673,7 @@ def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool
         if not cassie:
             raise ModelUnavailable("not loaded (--no-cassie)")
         start = time.perf_counter()
-        world = build_world(terrain, cassie_xml, offscreen=(width, height))
+        world = build_world(terrain, cassie_xml, offscreen=(width, height), obstacles=1 + len(plan.other_obstacles))
         result["timing"]["build_world_s"] = time.perf_counter() - start
         start = time.perf_counter()
         anim = animate(world, plan, ik_options or IKOptions(), progress=bars("IK"))

@@ -154,13 +154,15 @@ def _permissive(spec: str, out: Path) -> None:
 def most_clearance(executor, candidates: list[int], robot_next, tracker) -> int:
     """The candidate successor whose navigation action leads (from ``robot_next``) to the cell
     farthest, in obstacle steps, from every cell where the obstacle may be (the belief after
-    this step, poss(b, r')); ties go to the first candidate (canonical order)."""
+    this step, poss(b, r')); ties go to the first candidate (canonical order).  With several
+    obstacles (``executor.trackers``), the clearance is to the nearest cell any of them may be
+    on, each counted in its own obstacle steps."""
     m, a = executor.mission, executor.automaton
-    possible = tracker.possible_cells(robot_next)
+    trackers = getattr(executor, "trackers", None) or [tracker]
+    possible = [(o.model, t.possible_cells(robot_next)) for o, t in zip(m.obstacles, trackers)]
 
     def clearance(t: int) -> int:
         dest = m.next_cell(robot_next, str(a.decoded(t)[m.action_var]))
-        dist = m.belief.steps_to(dest)
-        return min((dist.get(p, 99) for p in possible), default=99)
+        return min((model.steps_to(dest).get(p, 99) for model, cells in possible for p in cells), default=99)
 
     return max(candidates, key=lambda t: (clearance(t), -candidates.index(t)))

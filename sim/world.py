@@ -42,6 +42,8 @@ FEET = ("left", "right")
 #: Radius of Cassie's foot collision capsule in the menagerie model [m].
 FOOT_RADIUS = 0.02
 
+#: Colours of the second and further mobile robots (the first is orange), as the top-down figure's.
+_OTHER_RGBA = ((0.0, 0.54, 0.48, 1.0), (0.56, 0.14, 0.67, 1.0), (0.43, 0.3, 0.25, 1.0), (0.33, 0.43, 0.48, 1.0))
 _TERRAIN_AFFINITY = 7  # collides with Cassie's contype bits 1 (pelvis), 2 (left), 4 (right)
 
 
@@ -71,6 +73,7 @@ class World:
     obstacle_mocap: int
     cassie_xml: Path
     obstacle_height: float = 0.6
+    other_obstacle_mocaps: tuple = ()  # the mocap indices of the second and further mobile robots
     cell_geoms: dict = field(default_factory=dict)
     cassie_has_visuals: bool = False
     info: dict = field(default_factory=dict)
@@ -120,12 +123,13 @@ def _box(body, name, center, half, rgba, *, collide=True):
 
 
 def build_world(terrain: Terrain, cassie_xml: Path | None = None, *,
-                offscreen: tuple[int, int] = (640, 480)) -> World:
+                offscreen: tuple[int, int] = (640, 480), obstacles: int = 1) -> World:
     """Build and compile the world of ``terrain`` with Cassie in it.
 
     Reads: ``terrain`` (:class:`~sim.plan.Terrain`); ``cassie_xml``, the menagerie's
     ``cassie.xml`` (default: :func:`~sim.menagerie.cassie_model_path`); ``offscreen``, the
-    largest (width, height) the renderer will ask for.
+    largest (width, height) the renderer will ask for; ``obstacles``: how many mobile robots
+    (one per belief of the spec; the second and further are ``obstacle2``, ... in other colours).
     Returns a :class:`World`.  Raises :class:`ModelUnavailable` when no Cassie model is found.
     The result depends only on the arguments (deterministic)."""
     path = Path(cassie_xml) if cassie_xml is not None else cassie_model_path()
@@ -235,6 +239,19 @@ def build_world(terrain: Terrain, cassie_xml: Path | None = None, *,
     cap.rgba = [0.2, 0.2, 0.2, 1.0]
     cap.contype, cap.conaffinity = 0, 0
     names["mobile"].append("obstacle_body")
+    for k in range(2, max(1, int(obstacles)) + 1):  # further mobile robots, parked until placed
+        body = world.add_body()
+        body.name = f"obstacle{k}"
+        body.mocap = True
+        body.pos = [cx, cy, terrain.ground[0][0]]
+        g = body.add_geom()
+        g.name = f"obstacle{k}_body"
+        g.type = mujoco.mjtGeom.mjGEOM_CYLINDER
+        g.size = [terrain.obstacle_radius, obstacle_height / 2, 0.0]
+        g.pos = [0.0, 0.0, obstacle_height / 2 + 0.05]
+        g.rgba = list(_OTHER_RGBA[(k - 2) % len(_OTHER_RGBA)])
+        g.contype, g.conaffinity = 0, _TERRAIN_AFFINITY
+        names["mobile"].append(g.name)
 
     top = world.add_light()
     top.name = "sun"
@@ -264,6 +281,8 @@ def build_world(terrain: Terrain, cassie_xml: Path | None = None, *,
         obstacle_mocap=int(model.body_mocapid[model.body("obstacle").id]),
         cassie_xml=Path(path),
         obstacle_height=obstacle_height,
+        other_obstacle_mocaps=tuple(int(model.body_mocapid[model.body(f"obstacle{k}").id])
+                                    for k in range(2, max(1, int(obstacles)) + 1)),
         cell_geoms={(r, c): gid(f"cell_r{r}c{c}") for r in range(terrain.rows) for c in range(terrain.cols)},
         cassie_has_visuals=any(model.geom_bodyid[g] in cassie_body_ids and model.geom_contype[g] == 0
                                and model.geom_conaffinity[g] == 0 and model.geom_group[g] == 2

@@ -179,7 +179,7 @@ def test_sim_without_cassie_from_another_folder(tmp_path, mission):
 
 @pytest.mark.parametrize("flawed, missing", [
     ("no_goals", ["at least one goal, an 'always eventually' guarantee", "one variable over the headings"]),
-    ("no_belief", ["exactly one belief declaration", "one system variable over the navigation actions"]),
+    ("no_belief", ["at least one belief declaration", "one system variable over the navigation actions"]),
 ])
 def test_a_spec_lacking_the_vocabulary_gets_located_errors_naming_it(repo, tmp_path, flawed, missing):
     spec = HERE / "flawed" / f"{flawed}.ltl"

@@ -1,0 +1,181 @@
+"""Several dynamic obstacles in the executor (issue 14 item 4): one belief tracker and one
+policy per ``belief`` declaration, collisions with any of them, metrics per obstacle, and the
+adversarial ones pinching the robot from two sides.  The game is tests/sim_executor/specs/
+tiny_two.ltl (two beliefs, the joint assumption (c)), synthesized by our slugs/."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from compiler.belief import BeliefModel
+from compiler.maps import GridMap
+from gaitkeeper.errors import SimulationError
+from sim.mission import load_mission
+from sim.mission_run import play_navigation
+from sim.navigation import NavigationExecutor
+from sim.obstacle import ObstaclePolicy
+from sim.obstacles import ObstacleTeam, PolicyListError, parse_policies, policies_for
+
+SPEC = Path(__file__).parent / "specs" / "tiny_two.ltl"
+
+
+@pytest.fixture(scope="module")
+def game(tmp_path_factory, repo):
+    from synthesis import read_automaton
+
+    out = tmp_path_factory.mktemp("two")
+    automaton = out / "tiny_two.gka"
+    result = subprocess.run([sys.executable, "-m", "gaitkeeper", "synth", str(SPEC), "-o", str(automaton),
+                             "--build-dir", str(out), "--quiet"], capture_output=True, text=True, cwd=repo)
+    assert result.returncode == 0, result.stderr
+    return load_mission(SPEC), read_automaton(automaton), automaton
+
+
+def test_the_mission_has_one_obstacle_per_belief_declaration(game):
+    mission, automaton, _ = game
+    assert mission.obstacle_names == ("obstacle", "forklift")
+    assert [o.model.obstacle_start for o in mission.obstacles] == [(2, 4), (2, 0)]
+    # K of assumption (c) is read through the define over a belief argument, gets_away(B)
+    assert [o.yield_distance for o in mission.obstacles] == [2, 2]
+    assert {"obstacle", "forklift"} <= {v.name for v in automaton.variables if v.owner == "input"}
+
+
+@pytest.mark.parametrize("policy", ["adversarial", "adversarial,random", "random,adversarial", "ambush", "random"])
+def test_two_obstacle_runs_are_safe_and_reach_every_goal(game, policy):
+    mission, automaton, _ = game
+    for seed in range(4):
+        run = play_navigation(mission, automaton, obstacle=policy, seed=seed, steps=80, patience=3)
+        summary = run.summary()
+        assert summary["steps"] == 80 and summary["assumption_breaks"] == 0, summary["assumption_details"]
+        assert summary["collisions"] == 0 and all(v["collisions"] == 0 for v in summary["obstacles"].values())
+        assert min(summary["goal_visits"].values()) >= 1, (policy, seed, summary["goal_visits"])
+        for step in run.steps:  # every obstacle is tracked, and never two on one cell
+            assert len(step.obstacles) == 2 and len(set(step.obstacles)) == 2
+            for cell, possible in zip(step.obstacles, step.possibles):
+                assert cell in possible  # each belief holds its obstacle's true cell
+
+
+def test_per_obstacle_metrics_are_those_of_the_steps(game):
+    mission, automaton, _ = game
+    run = play_navigation(mission, automaton, obstacle="adversarial,random", seed=2, steps=60, patience=3)
+    per = run.summary()["obstacles"]
+    for k, name in enumerate(("obstacle", "forklift")):
+        d = [math.dist(s.robot, s.obstacles[k]) for s in run.steps]  # recomputed from the cells
+        assert per[name]["closest_approach_cells"] == round(min(d), 3)
+        assert per[name]["adjacent_steps"] == sum(x <= 1.0 for x in d)
+    assert run.summary()["closest_approach_cells"] == min(v["closest_approach_cells"] for v in per.values())
+
+
+def test_a_collision_with_the_second_obstacle_is_counted_and_named(game):
+    mission, automaton, _ = game
+    # the forklift (the second belief) is the reckless negative control: it jumps onto the robot
+    run = play_navigation(mission, automaton, obstacle="random,reckless", seed=0, steps=40, patience=3)
+    summary = run.summary()
+    assert summary["collisions"] == 1 and run.collisions_with == [1]
+    assert summary["obstacles"]["forklift"]["collisions"] == 1 and summary["obstacles"]["obstacle"]["collisions"] == 0
+    assert "forklift r2c0->pickup" in summary["collision_details"][0]
+    assert summary["assumption_breaks"] == 1 and summary["assumption_details"][0].startswith("step 0: forklift: assumption")
+    # the first obstacle reckless instead: its jump (two cells, breaking (b), on the second step: the first has it wait) is its own break
+    first = play_navigation(mission, automaton, obstacle="reckless,random", seed=0, steps=40, patience=3)
+    assert first.summary()["assumption_details"][0].startswith("step 1: obstacle: assumption (b)")
+    assert 1 not in first.collisions_with
+
+
+def test_runs_are_deterministic(game):
+    mission, automaton, _ = game
+    a = play_navigation(mission, automaton, obstacle="adversarial", seed=5, steps=50, patience=3)
+    b = play_navigation(mission, automaton, obstacle="adversarial", seed=5, steps=50, patience=3)
+    assert a.steps == b.steps and a.summary() == b.summary()
+
+
+def test_policy_lists_are_checked(game):
+    mission, automaton, _ = game
+    assert parse_policies("adversarial, random") == ("adversarial", "random")
+    assert policies_for("ambush", ("a", "b", "c")) == ("ambush",) * 3
+    with pytest.raises(PolicyListError, match="2 policies for 3 obstacle"):
+        policies_for("random,ambush", ("a", "b", "c"))
+    with pytest.raises(PolicyListError, match="unknown obstacle policy 'chase'"):
+        parse_policies("random,chase")
+    with pytest.raises(SimulationError, match="1 obstacle policies for 2"):
+        NavigationExecutor(mission, automaton, ObstaclePolicy(mission.belief, "random"))
+
+
+def test_cli_refuses_a_policy_list_of_the_wrong_length(repo, tmp_path):
+    def campaign(policy):
+        args = [sys.executable, "-m", "gaitkeeper", "campaign", "--spec", str(SPEC), "--navigation-only",
+                "--episodes", "1", "--steps", "5", "--obstacle", policy, "--workers", "1", "--build-dir",
+                str(tmp_path), "--results", str(tmp_path / "r.jsonl"), "--out", str(tmp_path / "s.json")]
+        return subprocess.run(args, capture_output=True, text=True, cwd=repo)
+
+    result = campaign("random,random,random")  # refused before any synthesis or episode
+    assert result.returncode != 0 and "3 policies for 2 obstacle(s) (obstacle, forklift" in result.stderr
+    assert "Traceback" not in result.stderr and not (tmp_path / "r.jsonl").exists()
+    bad = campaign("random,nope")
+    assert bad.returncode == 2 and "unknown obstacle policy 'nope'" in bad.stderr and "Traceback" not in bad.stderr
+
+
+# ---- the pinch: adversarial obstacles approach a waiting robot from two sides -------------------
+
+RING = GridMap.from_ascii([".....", ".###.", "....."]).with_regions(["aaaaa", "a...a", "aaaaa"])
+
+
+def test_two_adversaries_pinch_a_waiting_robot_from_both_sides():
+    robot = (0, 2)  # top middle of a ring around the block r1c1-r1c3
+    model = BeliefModel(grid=RING, range=1.0, robot_start=robot, obstacle_start=(2, 0))
+    team = ObstacleTeam([ObstaclePolicy(model, "adversarial", seed=1, patience=100),
+                         ObstaclePolicy(model, "adversarial", seed=2, patience=100)])
+    cells = ((2, 0), (2, 1))  # both start on the left of the bottom row
+    for _ in range(10):
+        nxt = team.choose(cells, robot, robot)
+        for o, n in zip(cells, nxt):
+            assert n in model.moves(o) and n != robot  # (a), (b) for each
+        assert len(set(nxt)) == 2
+        cells = nxt
+    # the lead came the short way (left), the second went round the ring to the right side
+    assert set(cells) == {(0, 1), (0, 3)}
+    # a lone adversary heads for the robot itself (no pinch target)
+    assert team.targets(((2, 0),) * 1 + ((2, 1),), robot) == [robot, (0, 3)]
+    assert ObstacleTeam([team.policies[0]]).targets(((2, 0),), robot) == [None]
+
+
+# ---- the motion layer and the figures with two obstacles -----------------------------------------
+
+def _standing_two(robot, obstacle_cells, forklift_cells):
+    """A robot standing on ``robot`` while the obstacles are on the given cells at step k."""
+    from sim.navigation import NavRun, NavStep
+
+    steps = [NavStep(k, robot, "east", "stop", o, "x", True, frozenset({o}), "s", obstacles=(o, f),
+                     beliefs=("x", "y"), visibles=(True, False), possibles=(frozenset({o}), frozenset({f, (0, 0)})))
+             for k, (o, f) in enumerate(zip(obstacle_cells, forklift_cells))]
+    return NavRun(steps=steps, obstacle_names=("obstacle", "forklift"))
+
+
+def test_the_continuous_check_sees_a_collision_with_the_second_obstacle(tmp_path):
+    from sim.motion import build_motion
+    from sim.plan import plan_from_dict, plan_to_dict
+    from sim.render import topdown_figure
+
+    mission = load_mission(SPEC)
+    run = _standing_two((1, 2), [(2, 4)] * 4, [(1, 0), (1, 1), (1, 2), (1, 2)])  # the forklift walks into it
+    plan, metrics = build_motion(mission, None, run, mission.terrain())  # standing only: no psp needed
+    per = metrics["obstacles"]
+    assert per["forklift"]["continuous_collisions"] == 1 and per["obstacle"]["continuous_collisions"] == 0
+    assert metrics["continuous_collisions"] == 1
+    assert per["forklift"]["min_obstacle_distance"] == pytest.approx(0.0)
+    # the obstacle's distance: r2c4 from r1c2 is sqrt(1 + 4) cells of 2.7 m
+    assert per["obstacle"]["min_obstacle_distance"] == pytest.approx(2.7 * 5 ** 0.5, abs=1e-6)
+    # the same with the forklift two cells off: no collision with either
+    _, calm = build_motion(mission, None, _standing_two((1, 2), [(2, 4)] * 4, [(1, 0)] * 4), mission.terrain())
+    assert calm["continuous_collisions"] == 0 and calm["obstacles"]["forklift"]["continuous_collisions"] == 0
+    # the plan carries both tracks and both beliefs, through its JSON form unchanged
+    assert len(plan.other_obstacles) == 1 and plan.coarse[0].others[0][0] == (1, 0)
+    again = plan_from_dict(plan_to_dict(plan))
+    assert plan_to_dict(again) == plan_to_dict(plan)
+    assert [tuple(p) for p in again.obstacles_at(0.0)] == [mission.terrain().cell_center(c) for c in ((2, 4), (1, 0))]
+    out = topdown_figure(mission.terrain(), plan, tmp_path / "top.png", at=0.5)
+    assert (tmp_path / "top.png").stat().st_size > 0 and out.endswith("top.png")
