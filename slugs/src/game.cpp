@@ -115,6 +115,7 @@ Game::Game(const Spec& s, const BddOptions& opts)
         env_init = conjoin(lines[ENV_INIT]);
         sys_init = conjoin(lines[SYS_INIT]);
         env_ = EnvClusters(lines[ENV_TRANS], n_in);
+        env_range = unprime(env_.image(cube_cur & cube_next_out));
         sys_trans = conjoin(lines[SYS_TRANS]);
         env_goals = lines[ENV_LIVENESS];
         sys_goals = lines[SYS_LIVENESS];
@@ -169,7 +170,7 @@ void Game::checkpoint(bool force) {
 }
 
 Game::~Game() {
-    env_init = sys_init = sys_trans = bddfalse;
+    env_init = sys_init = sys_trans = env_range = bddfalse;
     env_.clear();
     env_goals.clear();
     sys_goals.clear();
@@ -262,6 +263,12 @@ bdd EnvClusters::at(const bdd& here) const {
         r &= bdd_restrict(c, here);
         if (r == bddfalse) break;
     }
+    return r;
+}
+
+bdd EnvClusters::image(const bdd& unprimed) const {
+    bdd r = bddtrue;
+    for (const bdd& c : parts_) r &= bdd_exist(c, unprimed);
     return r;
 }
 

@@ -53,6 +53,9 @@ public:
     bdd exists(const bdd& m) const;
     /// The conjunction restricted to one state `here` (a cube over unprimed bits).
     bdd at(const bdd& here) const;
+    /// AND_k exists v. C_k, v a cube (of the current bits: a superset of the primed
+    /// inputs the conjunction can take).
+    bdd image(const bdd& v) const;
     /// The conjunction as one BDD (for tests and statistics only).
     bdd conjunction() const;
     size_t size() const { return parts_.size(); }
@@ -105,6 +108,20 @@ public:
     /// (exists Q_1. (C_1 & ... exists Q_n. (C_n & m))).
     bdd exists_env(const bdd& m) const { return env_.exists(m); }
     size_t env_clusters() const { return env_.size(); }
+
+    /// The inputs the environment can ever move to, over unprimed input bits:
+    /// unprime(AND_k exists x, y. C_k) for the clusters C_k of rho_e (a superset of the
+    /// image exists x, y. rho_e, equal to it when the clusters share no current bit).
+    /// Values outside it are never an environment's next input (on the belief specs:
+    /// the 7-bit encodings above a cell index's range, the cells no obstacle can enter).
+    bdd env_range;
+    /// prime(f) for f over unprimed bits, with f first simplified (Coudert-Madre restrict,
+    /// bdd_simplify) to env_range: the result agrees with prime(f) wherever x' lies in the
+    /// range, and is free elsewhere. Exact as a target of the controllable predecessor:
+    /// in forall x'. (rho_e -> exists y'. (rho_s & T)) only the x' that rho_e allows
+    /// matter, and those lie in the range. The simplified BDD is usually smaller, and
+    /// forall_env pays for its size (docs/slugs.md, third round).
+    bdd prime_target(const bdd& f) const { return prime(bdd_simplify(f, env_range)); }
 
     /// The literal of the given BDD variable with value `v`.
     static bdd literal(int var, bool v) { return v ? bdd_ithvar(var) : bdd_nithvar(var); }

@@ -49,7 +49,10 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
     for (;;) {
         ++res.outer_iterations;
         bdd z_next = z;
-        const bdd z_primed = g.prime(z);
+        // Targets are primed through prime_target: simplified to the inputs rho_e can move
+        // to, which changes no cpre (see Game::prime_target) and shrinks what forall_env
+        // works on.
+        const bdd z_primed = g.prime_target(z);
         for (size_t j = 0; j < nj; ++j) {
             set_phase("the realizability fixpoint (Z iteration " + std::to_string(res.outer_iterations) + ", system goal " + std::to_string(j) + ")");
             const bdd goal_and_z = sys.goals[j] & z_primed;
@@ -64,7 +67,7 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
             for (size_t k = 0;; ++k, ++layers_count) {
                 // Targets that do not depend on X: the goal inside Z, or a lower Y layer;
                 // the states and next inputs from which the system can move there.
-                const bdd reach = goal_and_z | g.prime(y);
+                const bdd reach = goal_and_z | g.prime_target(y);
                 g.checkpoint();
                 double t0 = opts.verbose ? double(std::clock()) : 0;
                 const bdd reach_moves = bdd_appex(sys.trans, reach, bddop_and, g.cube_next_out);  // (x, y, x')
@@ -88,7 +91,7 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
                             // cpre(reach | (!J^e_i & X')) =
                             //   forall x'. (rho_e -> (reach_moves | exists y'. rho_s & !J^e_i & X'))
                             double t1 = opts.verbose ? double(std::clock()) : 0;
-                            bdd stay = bdd_appex(sys_trans_not_goal[i], g.prime(x), bddop_and, g.cube_next_out);
+                            bdd stay = bdd_appex(sys_trans_not_goal[i], g.prime_target(x), bddop_and, g.cube_next_out);
                             double t2 = opts.verbose ? double(std::clock()) : 0;
                             bdd x_new = g.forall_env(reach_moves | stay) & x;
                             if (opts.verbose) t_stay += t2 - t1, t_forall += double(std::clock()) - t2;
