@@ -7,7 +7,8 @@ torque saturation and the real-time factor.  Baseline measured in the same run: 
 ``mj_step`` loop on the same world (the controller's cost is the ratio).  Exits 1 when any
 scenario falls or does not complete (a fall fails the run); skips without a Cassie model.
 ``GK_PHYSICS_GAIT=cadence`` walks scenarios 2-5 with the cadence walker (sim/physics/cadence.py)
-instead of psp's step timing.
+instead of psp's step timing; ``GK_PHYSICS_GAIT=keyframe`` with the cadence walker aimed at psp's
+footholds (``Cadence(keyframes=True)``).
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ def main(args) -> int:
     import os
 
     quick = getattr(args, "quick", False)
-    gait = os.environ.get("GK_PHYSICS_GAIT", "psp")  # "cadence": sim/physics/cadence.py
+    gait = os.environ.get("GK_PHYSICS_GAIT", "psp")  # "cadence", "keyframe": sim/physics/cadence.py
     rows, bad = [], []
     print(f"physics scenarios ({'short' if quick else 'full'}, gait {gait}), {load_text()}")
     for name in scenarios.NAMES:

@@ -58,3 +58,23 @@ def angular_momentum_about(point, com, com_vel, L_com, mass: float) -> np.ndarra
     r = np.asarray(com, float) - np.asarray(point, float)
     Lp = np.asarray(L_com, float) + mass * np.cross(r, np.asarray(com_vel, float))
     return np.array([Lp[1], -Lp[0]])
+
+
+def alip_foothold_preview(x_rel, L, t_left: float, t_one: float, t_two: float, target_two, L_des,
+                          omega: float, mass: float, height: float):
+    """Two-step preview: the next contact point's offset [m] from the current stance contact (per
+    axis) such that, after a step of ``t_one`` [s] on it, :func:`alip_foothold` (aiming the step
+    after at ``L_des``, lasting ``t_two``) places the foot after it exactly at ``target_two``
+    (offset from the current stance contact).  Linear in the first foothold ``p1``: with
+    ``(x_td, L_td)`` the state at the touch-down, ``x1 = x_td - p1``, the second foothold is
+    ``p1 + a x1 + b`` with ``a = cosh(w t1) + cosh(w t2) sinh(w t1) / sinh(w t2)`` and
+    ``b = L_td/(m H w) (sinh(w t1) + cosh(w t1) cosh(w t2) / sinh(w t2)) - L_des / (m H w sinh(w t2))``,
+    so ``p1 = (target_two - a x_td - b) / (1 - a)`` (``a > 1``)."""
+    x_td, L_td = alip_flow(x_rel, L, max(t_left, 0.0), omega, mass, height)
+    k = mass * height * omega
+    c1, s1 = math.cosh(omega * t_one), math.sinh(omega * t_one)
+    c2, s2 = math.cosh(omega * t_two), math.sinh(omega * max(t_two, 1e-3))
+    a = c1 + c2 * s1 / s2
+    b = (L_td / k) * (s1 + c1 * c2 / s2) - np.asarray(L_des, float) / (k * s2)
+    return (np.asarray(target_two, float) - a * x_td - b) / (1.0 - a)
+

@@ -26,6 +26,13 @@ walked.  The published Cassie gaits step every 0.4 s: 0.3 s single and 0.1 s dou
 
 Before the plan's time Cassie settles (``settle``): the CoM lowers to ``H`` and moves to
 ``prewidth`` inside the first stance foot, so the first single support starts near balance.
+
+Keyframe mode (``Cadence(keyframes=True)``, gait "keyframe"): the own step of a foot nearest in
+time to each of psp's touch-downs (:class:`PspFootholds`) lands on psp's foothold, ALIP's change
+of it bounded by ``psp_bound`` and reported per step; the step before it is placed by
+:func:`sim.physics.alip.alip_foothold_preview` so that ALIP's next foothold is psp's; after psp's
+last foothold Cassie stands.  Measured: it falls at 2.7 s in every short scenario (laterally;
+docs/sim-mujoco.md, Physics, session 5).
 """
 
 from __future__ import annotations
@@ -38,7 +45,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from sim.physics.alip import G, alip_foothold, angular_momentum_about
+from sim.physics.alip import G, alip_foothold, alip_foothold_preview, angular_momentum_about
 from sim.physics.gains import Gains
 from sim.physics.osc import OSC
 from sim.plan import MotionPlan
@@ -68,6 +75,63 @@ class Cadence:
     max_behind: float = 0.4
     settle: float = 2.5          # [s] standing before the plan's time
     prewidth: float = 0.07       # [m] the CoM ends the settle this far inside the first stance foot
+    # keyframe mode (gait "keyframe", :class:`PspFootholds`): the own step of a foot nearest in
+    # time to each of psp's touch-downs is aimed at psp's foothold, the step before it placed so
+    # that ALIP's foothold then is psp's (two-step preview); after psp's last foothold, stand
+    keyframes: bool = False
+    psp_bound: float = 0.08      # [m] ALIP's change of a psp foothold, at most (reported per step)
+    stand_blend: float = 1.0     # [s] after the last step the CoM moves between the feet over this
+    preview: bool = True
+
+
+@dataclass(frozen=True)
+class OwnStep:
+    """psp's foothold an own step is aimed at (keyframe mode): ``foot`` should land at about
+    ``time`` [s] on ``position`` (x, y, z) with ``yaw``; ``psp`` is ``(foot, k)``, psp's k-th
+    foothold of that foot."""
+
+    foot: str
+    time: float
+    position: tuple
+    yaw: float
+    psp: tuple
+
+
+class PspFootholds:
+    """psp's footholds (k >= 1 of each foot) handed out to the own steps (keyframe mode).
+
+    At the cadence walker's period each foot steps every ``2 (T_ss + T_ds)`` = 0.8 s, so each of
+    psp's touch-downs (1.1-1.5 s apart per foot) has one own step of the same foot within half
+    that of it: :meth:`claim` gives a step expected to land at ``t_td`` the foot's next psp
+    foothold when ``t_td`` is at least ``window`` before its time at the latest; a foothold
+    whose time has passed by more than ``window`` is skipped (it stays unmatched, reported)."""
+
+    def __init__(self, plan: MotionPlan, window: float):
+        self.window = window
+        self.pending = {f: [OwnStep(f, float(fh.touchdown), tuple(float(x) for x in fh.position), float(fh.yaw), (f, k))
+                            for k, fh in enumerate(plan.foot_sequence(f)) if k >= 1] for f in FEET}
+
+    def peek(self, foot: str, t_td: float) -> OwnStep | None:
+        """The psp foothold a step of ``foot`` landing at ``t_td`` [s] would be aimed at, or None."""
+        for st in self.pending[foot]:
+            if t_td > st.time + self.window:
+                continue  # missed
+            return st if t_td >= st.time - self.window else None
+        return None
+
+    def claim(self, foot: str, t_td: float) -> OwnStep | None:
+        """:meth:`peek`, and the foothold (with any missed before it) is no longer pending."""
+        st = self.peek(foot, t_td)
+        q = self.pending[foot]
+        while q and t_td > q[0].time + self.window:
+            q.pop(0)
+        if st is not None:
+            q.pop(0)
+        return st
+
+    def done(self) -> bool:
+        """No psp foothold is left to step on."""
+        return not any(self.pending.values())
 
 
 #: The QP's gains for this gait: CoM height only, a firmer swing, the swing travelling over
@@ -81,6 +145,12 @@ def _quintic01(s: float) -> tuple[float, float]:
     """Minimum-jerk blend of ``s`` clipped to [0, 1] and its derivative."""
     s = min(max(s, 0.0), 1.0)
     return s * s * s * (10.0 + s * (-15.0 + 6.0 * s)), 30.0 * s * s * (1.0 - s) ** 2
+
+
+def _site_yaw(d: mujoco.MjData, site: int) -> float:
+    """The yaw [rad] of site ``site``'s frame."""
+    R = d.site_xmat[site]
+    return math.atan2(R[3], R[0])
 
 
 def smoothed_velocity(times: np.ndarray, com_pos: np.ndarray, grid: np.ndarray, window: float) -> np.ndarray:
@@ -149,12 +219,29 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     stance = "right" if first == "left" else "left"
     swing_foot = first
     phase = "settle"
+    # keyframe mode: psp's footholds, each aimed at by one own step (nominal: this step's,
+    # upcoming: the next step's, or None)
+    psp_feet = PspFootholds(plan, cad.T_ss + cad.T_ds) if cad.keyframes else None
+    nominal = upcoming = None
+    sw_yaw0 = 0.0
+    stand_from = None
     t_phase = -cad.settle
     com0 = d.subtree_com[pelvis].copy()
     sw_start = sw_target = None
     sw_apex = 0.0
     t_start_sim = t0 - cad.settle
     n_steps = int(math.ceil((t_end - t0 + cad.settle + 1.5) / dt))
+
+    def begin_step(t_now, foot):
+        """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
+        and psp's foothold of the step after it (or None)."""
+        nonlocal nominal, upcoming
+        if psp_feet is None:
+            return
+        t_td = t_now + cad.T_ss
+        nominal = psp_feet.claim(foot, t_td)
+        upcoming = psp_feet.peek("right" if foot == "left" else "left", t_td + cad.T_ds + cad.T_ss)
+
     jv = np.zeros((3, m.nv))
     touchdowns: list = []
     log = TickLog(world, frozenset(osc.foot_geom.values()), 1.0 / fps, t0)
@@ -214,9 +301,19 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 phase, t_phase = "ss", t
                 osc.g = g
                 sw_start = d.site_xpos[sole_site[swing_foot]].copy()
+                sw_yaw0 = _site_yaw(d, sole_site[swing_foot])
                 sw_target = None
+                begin_step(t, swing_foot)
                 stance_fh = Foothold((float(sp_st[0]), float(sp_st[1]), ground), yaw_ref, stance, t, math.inf)
-        if phase != "settle":
+        if phase == "stand":
+            # after the last step: both feet down, the CoM moved between them and held there
+            ls, rs = d.site_xpos[sole_site["left"]], d.site_xpos[sole_site["right"]]
+            mid = 0.5 * (ls + rs)
+            s1, ds1 = _quintic01((t - t_phase) / cad.stand_blend)
+            tgt = np.array([mid[0], mid[1], ground + cad.H])
+            ref_com[:] = stand_from + (tgt - stand_from) * s1
+            ref_vel[:] = (tgt - stand_from) * ds1 / cad.stand_blend
+        elif phase != "settle":
             ref_com[0], ref_com[1], ref_com[2] = com[0], com[1], ground + cad.H
             mujoco.mj_jacSubtreeCom(m, d, jv, pelvis)
             v = jv @ d.qvel
@@ -239,14 +336,37 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 v_fb = cad.k_pos[0] * float(err @ fw0) * fw0 + cad.k_pos[1] * float(err @ nl) * nl
                 L_des = mass * h * (v_des + v_fb) + sgn * lat * nl
                 shift_t = cad.T_ds * cad.ds_shift
-                p_rel = alip_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, tn - shift_t, L_des,
-                                      w, mass, h)
+                if cad.preview and nominal is None and upcoming is not None:
+                    # the step before one of psp's footholds: placed so that ALIP's next foothold
+                    # is psp's (two-step preview; the step after it aims at the opposite sway)
+                    nxt, t_two = upcoming, tn
+                    lat2 = 0.5 * mass * h * cad.W * w * math.sinh(w * t_two) / (1.0 + math.cosh(w * t_two))
+                    L_des2 = mass * h * (v_des + v_fb) - sgn * lat2 * nl
+                    p_rel = alip_foothold_preview(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, tn,
+                                                  t_two - shift_t, np.asarray(nxt.position[:2]) - contact[:2],
+                                                  L_des2, w, mass, h)
+                else:
+                    p_rel = alip_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, tn - shift_t, L_des,
+                                          w, mass, h)
                 # within reach, no crossing (heading frame)
                 fw = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 side = 1.0 if swing_foot == "left" else -1.0
                 s_sag = float(np.clip(p_rel @ fw, -cad.max_behind, cad.max_ahead))
                 s_lat = float(np.clip(side * (p_rel @ nl), cad.min_width, cad.max_width))
                 xy = contact[:2] + s_sag * fw + side * s_lat * nl
+                if nominal is not None:
+                    # keyframe mode, a step onto psp's foothold: ALIP changes it within the
+                    # bound, reported per step
+                    bound = cad.psp_bound
+                    corr = xy - np.asarray(nominal.position[:2])
+                    n_c = float(np.hypot(*corr))
+                    if n_c > bound:
+                        corr *= bound / n_c
+                    xy = np.asarray(nominal.position[:2]) + corr
+                    # still no crossing: at least min_width from the stance foot
+                    lat_now = side * float((xy - contact[:2]) @ nl)
+                    if lat_now < cad.min_width:
+                        xy = xy + side * (cad.min_width - lat_now) * nl
                 z = terrain.height_at(xy[0], xy[1])
                 if sw_target is None:
                     sw_apex = max(z, ground, terrain.height_at(*(0.5 * (xy + sw_start[:2])))) + cad.apex
@@ -254,32 +374,48 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             a = np.array([sw_start[0], sw_start[1], sw_start[2] - FOOT_RADIUS])
             b = sw_target.copy()
             b[2] -= cad.land_depth
-            p, vv, acc, _ = swing_curve(a, b, sw_apex, min(max(tau, 0.0), 1.0), cad.T_ss, g)
+            p, vv, acc, s_h = swing_curve(a, b, sw_apex, min(max(tau, 0.0), 1.0), cad.T_ss, g)
             p[2] += FOOT_RADIUS
             if tau > 1.0:
                 p[2] -= 0.3 * (t - t_phase - cad.T_ss)
                 vv, acc = np.array([0.0, 0.0, -0.3]), zero3
             st = {stance: 1.0, swing_foot: 0.0}
-            sw = (swing_foot, p, vv, acc, yaw_ref)
+            # the sole's yaw: psp's heading, or in keyframe mode turned from where the swing
+            # began to the nominal foothold's yaw along the travel (heading_change split over steps)
+            yaw_sw = yaw_ref if nominal is None else sw_yaw0 + s_h * math.remainder(nominal.yaw - sw_yaw0, 2 * math.pi)
+            sw = (swing_foot, p, vv, acc, yaw_sw)
             if (tau >= 0.6 and real[swing_foot]) or t - t_phase > cad.T_ss + cad.late:
                 sole = d.site_xpos[sole_site[swing_foot]]
-                touchdowns.append({"foot": swing_foot, "time": round(t, 4),
-                                   "actual": [round(float(x), 4) for x in sole[:2]],
-                                   "target": [round(float(x), 4) for x in sw_target[:2]],
-                                   "late": bool(not real[swing_foot])})
+                td = {"foot": swing_foot, "time": round(t, 4),
+                      "actual": [round(float(x), 4) for x in sole[:2]],
+                      "target": [round(float(x), 4) for x in sw_target[:2]],
+                      "late": bool(not real[swing_foot])}
+                if nominal is not None:
+                    td["planned"] = [round(float(x), 4) for x in nominal.position[:2]]
+                    td["planned_time"] = round(nominal.time, 4)
+                    td["psp"] = [nominal.psp[0], int(nominal.psp[1])]
+                    td["correction"] = [round(float(sw_target[k] - nominal.position[k]), 4) for k in range(2)]
+                    td["bound"] = cad.psp_bound
+                touchdowns.append(td)
                 phase, t_phase, sw = "ds", t, None
         if phase == "ds":
             s = (t - t_phase) / cad.T_ds
             st = {swing_foot: min(1.0, cad.ds_floor + (1.0 - cad.ds_floor) * s / 0.3),
                   stance: max(1.0 - s / cad.ds_unload, 0.05)}
-            if s >= 1.0:
+            if s >= 1.0 and psp_feet is not None and psp_feet.done():
+                phase, t_phase, stand_from = "stand", t, com.copy()
+                osc.g = SETTLE_GAINS
+                st = {"left": 1.0, "right": 1.0}
+            elif s >= 1.0:
                 stance, swing_foot = swing_foot, stance
                 sp_st = d.site_xpos[sole_site[stance]]
                 stance_fh = Foothold((float(sp_st[0]), float(sp_st[1]), terrain.height_at(sp_st[0], sp_st[1])),
                                      yaw_ref, stance, t, math.inf)
                 phase, t_phase = "ss", t
                 sw_start = d.site_xpos[sole_site[swing_foot]].copy()
+                sw_yaw0 = _site_yaw(d, sole_site[swing_foot])
                 sw_target = None
+                begin_step(t, swing_foot)
                 st = {stance: 1.0, swing_foot: 0.0}
         ref = {"com": ref_com, "com_vel": ref_vel, "com_acc": zero3, "yaw": yaw_ref,
                "yaw_rate": yaw_rate if phase != "settle" else 0.0, "stance": st, "swing": sw, "touching": touching}
@@ -311,8 +447,13 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     # step of its planned time (the cadence walker takes about three steps per psp step)
     errs = []
     for f in FEET:
-        for fh in seqs[f][1:]:
-            cands = [td for td in touchdowns if td["foot"] == f and abs(td["time"] - fh.touchdown) <= 1.5]
+        for k, fh in enumerate(seqs[f]):
+            if k == 0:
+                continue
+            if cad.keyframes:  # the own step scheduled onto this foothold
+                cands = [td for td in touchdowns if td.get("psp") == [f, k]]
+            else:
+                cands = [td for td in touchdowns if td["foot"] == f and abs(td["time"] - fh.touchdown) <= 1.5]
             if cands:
                 errs.append(min(math.hypot(td["actual"][0] - fh.position[0], td["actual"][1] - fh.position[1])
                                 for td in cands))
@@ -322,7 +463,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     checked, violations, details = physical_criteria(log.apex, seqs, math.sqrt(G / cad.H))
     walked = log.fall is None and t >= t_end
     metrics = {
-        "gait": "cadence",
+        "gait": "keyframe" if cad.keyframes else "cadence",
         "falls": 0 if log.fall is None else 1,
         "fall": log.fall,
         "completed": bool(walked and len(finite) == len(errs)),
@@ -331,8 +472,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
         "foothold_error_mean": float(np.mean(finite)) if finite else 0.0,
         "foothold_error_max": float(np.max(finite)) if finite else 0.0,
         "footholds_unmatched": len(errs) - len(finite),
-        "foothold_correction_max": None,
-        "foothold_correction_bound": None,
+        "foothold_correction_max": (max((math.hypot(*td["correction"]) for td in touchdowns if td.get("psp")),
+                                        default=0.0) if cad.keyframes else None),
+        "foothold_correction_bound": cad.psp_bound if cad.keyframes else None,
         "late_touchdowns": sum(td["late"] for td in touchdowns),
         "com_rms_error": math.sqrt(sq_err / n_err) if n_err else 0.0,
         "heading_error_max": head_max,

@@ -287,13 +287,15 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
     ``mj_step2``), for diagnostics (``bench/trace_physics.py``).  Returns a
     :class:`PhysicsRun`; stops early at a fall.  ``gait="cadence"``: Cassie's own cadence with
     ALIP foot placement instead of psp's step timing (:mod:`sim.physics.cadence`; ``gains`` and
-    ``settle`` are then that walker's own)."""
-    if gait == "cadence":
-        from sim.physics.cadence import simulate_cadence
+    ``settle`` are then that walker's own); ``gait="keyframe"``: the same, its steps aimed at
+    psp's footholds (``Cadence(keyframes=True)``)."""
+    if gait in ("cadence", "keyframe"):
+        from sim.physics.cadence import Cadence, simulate_cadence
 
-        return simulate_cadence(world, plan, push=push, fps=fps, progress=progress, trace=trace)
+        return simulate_cadence(world, plan, Cadence(keyframes=gait == "keyframe"), push=push, fps=fps,
+                                progress=progress, trace=trace)
     if gait != "psp":
-        raise ValueError(f"unknown gait {gait!r}; known: psp, cadence")
+        raise ValueError(f"unknown gait {gait!r}; known: psp, cadence, keyframe")
     m = world.model
     d = mujoco.MjData(m)
     initial_state(world, plan, d)

@@ -48,3 +48,19 @@ def test_momentum_of_a_point_mass():
     # a point mass 0.8 m above the contact moving forward at 0.5 m/s and left at 0.2 m/s
     L = angular_momentum_about((0, 0, 0), (0.1, 0.0, 0.8), (0.5, 0.2, 0.0), np.zeros(3), M)
     assert L == pytest.approx([M * H * 0.5, M * H * 0.2])
+
+
+def test_preview_places_the_step_after_next_on_its_target():
+    """alip_foothold_preview's first foothold, walked by the RK4 pendulum, makes alip_foothold's
+    next foothold (the step after aiming at L_des) land on the target."""
+    from sim.physics.alip import alip_foothold_preview
+
+    x_rel, L, t_left, t_one, t_two = np.array([0.03, -0.06]), np.array([9.0, 3.0]), 0.12, 0.4, 0.35
+    target, L_des = np.array([0.55, 0.05]), np.array([8.0, -4.0])
+    p1 = alip_foothold_preview(x_rel, L, t_left, t_one, t_two, target, L_des, W, M, H)
+    for k in range(2):
+        x_td, L_td = _integrate(x_rel[k], L[k], t_left)
+        x1, L1 = _integrate(x_td - p1[k], L_td, t_one)  # the step on p1, to its end
+        # the next foothold from that state (no time left), relative to p1, plus p1
+        q = alip_foothold(np.array([x1]), np.array([L1]), 0.0, t_two, np.array([L_des[k]]), W, M, H)
+        assert p1[k] + float(q[0]) == pytest.approx(target[k], abs=1e-6)
