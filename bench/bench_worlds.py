@@ -24,10 +24,10 @@ ours/SLUGS is printed in the same run.  Without a SLUGS its columns are skipped 
 from __future__ import annotations
 
 import os
-import resource
-import subprocess
 import time
 from pathlib import Path
+
+from bench.common import run_measured
 
 REPO = Path(__file__).resolve().parent.parent
 OURS = REPO / "slugs" / "build" / "slugs"
@@ -114,25 +114,20 @@ def world_spec(cols: int, rows: int, obstacles: int) -> str:
 
 def run_synthesizer(binary: str, slugsin: Path, timeout: float = TIMEOUT) -> dict:
     """``binary --explicitStrategy --jsonOutput slugsin`` under ``nice``: verdict, CPU and wall
-    seconds and peak memory [MB] of the child (``timeout`` seconds at most: then the verdict
-    says so and the CPU is None)."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    start = time.perf_counter()
-    try:
-        proc = subprocess.run(["nice", "-n", "5", binary, "--explicitStrategy", "--jsonOutput", str(slugsin)],
-                              capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return {"verdict": f"> {timeout:.0f} s", "cpu": None, "wall": timeout, "mb": None}
-    wall = time.perf_counter() - start
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    if "RESULT: Specification is realizable." in proc.stderr:
+    seconds and this run's own peak memory as text (:func:`bench.common.run_measured`,
+    ``wait4``: ``"<= N MiB"`` when it is only the floor that this process's own peak sets),
+    ``timeout`` seconds at most (then the verdict says so and the CPU is None)."""
+    run = run_measured(["nice", "-n", "5", binary, "--explicitStrategy", "--jsonOutput", str(slugsin)],
+                       timeout=timeout)
+    if run.timed_out:
+        return {"verdict": f"> {timeout:.0f} s", "cpu": None, "wall": run.wall, "mb": None}
+    if "RESULT: Specification is realizable." in run.stderr:
         verdict = "realizable"
-    elif "RESULT: Specification is unrealizable." in proc.stderr:
+    elif "RESULT: Specification is unrealizable." in run.stderr:
         verdict = "unrealizable"
     else:
-        verdict = "error: " + (proc.stderr.strip().splitlines() or ["no output"])[-1][:60]
-    return {"verdict": verdict, "cpu": cpu, "wall": wall, "mb": after.ru_maxrss / 1024.0}
+        verdict = "error: " + (run.stderr.strip().splitlines() or ["no output"])[-1][:60]
+    return {"verdict": verdict, "cpu": run.cpu, "wall": run.wall, "mb": run.peak_text}
 
 
 def _rows(quick: bool) -> list[tuple[int, int, int]]:
@@ -168,7 +163,7 @@ def main(args) -> int:
     print(f"bench_worlds: {len(rows)} rows, cap {TIMEOUT:.0f} s per synthesizer run"
           + ("" if slugs else "; no SLUGS given (SLUGS=/path): its columns are skipped"))
     header = (f"{'world':>7} {'obst':>4} {'cells':>5} {'beliefs':>12} {'slugsin':>9} {'compile':>8} "
-              f"{'ours CPU':>9} {'ours MB':>8} {'verdict':>12} {'SLUGS CPU':>10} {'SLUGS MB':>9} {'ours/SLUGS':>10}")
+              f"{'ours CPU':>9} {'ours peak':>10} {'verdict':>12} {'SLUGS CPU':>10} {'SLUGS peak':>10} {'ours/SLUGS':>10}")
     print(header)
     failed = 0
     for cols, nrows, n in rows:
@@ -193,6 +188,6 @@ def main(args) -> int:
         elif ref and ours["cpu"] is not None and ref["cpu"] is None:
             ratio = f"< {ours['cpu'] / TIMEOUT:.3f}"
         print(f"{cols:>3}x{nrows:<3} {n:>4} {cells:>5} {beliefs:>12} {slugsin.stat().st_size / 1e6:>7.2f}MB "
-              f"{compile_cpu:>7.1f}s {_fmt(ours['cpu']):>9} {_fmt(ours['mb'], ''):>8} {ours['verdict']:>12} "
-              f"{_fmt(ref['cpu']) if ref else '-':>10} {_fmt(ref['mb'], '') if ref else '-':>9} {ratio:>10}", flush=True)
+              f"{compile_cpu:>7.1f}s {_fmt(ours['cpu']):>9} {ours['mb'] or '-':>10} {ours['verdict']:>12} "
+              f"{_fmt(ref['cpu']) if ref else '-':>10} {(ref['mb'] or '-') if ref else '-':>10} {ratio:>10}", flush=True)
     return 1 if failed else 0
