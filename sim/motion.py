@@ -364,7 +364,8 @@ def choose_play(game: ActionGame, terrain, centre: tuple[float, float], cell_siz
     11 fine cells (1.14 m) off the travel line, which Cassie's 0.30 m half-width and the
     pendulum's sway do not fit beside a wall; its plays for one input differ in their first
     action, hence in sway and in where they arrive, so there is often a clear one.  When none
-    is clear the shortest is taken and its contacts are reported (build_motion), never hidden.
+    is clear the shortest that psp can plan is taken and its contacts are reported (build_motion),
+    never hidden.
     The choice depends only on the inputs, the start and the walls, so it is cached."""
     from sim.clearance import check_clearance
 
@@ -374,16 +375,21 @@ def choose_play(game: ActionGame, terrain, centre: tuple[float, float], cell_siz
            cell_size, round(z0, 6))
     index = game._chosen.get(key)
     if index is None:
-        index = 0
+        index = None  # a clear play; else the first psp can plan; else the shortest (which then raises)
+        feasible = None
         for i, play in enumerate(candidates):
             traj, _, violations = game.local_plan(request, entered, move_terrain, offset, foot, play)
             if traj is None:
                 continue
+            if feasible is None:
+                feasible = i
             seg, _ = move_segment(game, centre, cell_size, z0, request, entered, move_terrain, 0.0, offset,
                                   foot, start, play)
             if check_clearance(segment_plan(seg), terrain)["static_contacts"] == 0:
                 index = i
                 break
+        if index is None:
+            index = feasible if feasible is not None else 0
         game._chosen[key] = index
     return move_segment(game, centre, cell_size, z0, request, entered, move_terrain, t0, offset, foot, start,
                         candidates[index])

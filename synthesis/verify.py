@@ -166,7 +166,7 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
         env_r = env_at[s]
         if env_r is None:
             continue  # the environment has no legal move: nothing to check
-        allowed = [k for k in range(first_edge[s], first_edge[s + 1]) if env_ok >> k & 1]
+        allowed = [k for k in range(first_edge[s], first_edge[s + 1]) if env_ok[k] == "1"]
         report.transitions += len(allowed)
         for k in allowed:
             t = edges[k][1]
@@ -182,11 +182,11 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
                                f"{_show_move(in_vars, in_bits, missing) if missing else '(not found)'}")
         for k in allowed:
             t = edges[k][1]
-            if not sys_ok >> k & 1:
+            if sys_ok[k] != "1":
                 add("safety", s, f"the transition from {a.describe(s)} to {a.describe(t)} violates the system's "
                                  "safety guarantees")
                 continue
-            bits_k = [bool(g >> k & 1) for g in goal_ok]
+            bits_k = [g[k] == "1" for g in goal_ok]
             edge_goals[(s, t)] = (bits_k[:n_env], bits_k[n_env:])
 
     report.states = len(live)
@@ -233,17 +233,23 @@ EDGE_CHUNK = 1 << 15
 
 
 def _edge_masks(spec: SlugsinSpec, goals: Sequence[Formula], variables: Sequence[VarInfo],
-                edges: Sequence[tuple[int, int]], bits_of: dict, primed_of: dict) -> tuple[int, int, list[int]]:
-    """For the automaton's ``edges`` (s, t): masks (bit k for edge k) of the edges that satisfy
-    ENV_TRANS (every conjunct), SYS_TRANS, and each of ``goals``, read on the valuation of s's
-    bits and t's primed bits. Evaluated bit-parallel (:func:`residual.evaluate_masks`) in chunks
-    of :data:`EDGE_CHUNK` edges."""
+                edges: Sequence[tuple[int, int]], bits_of: dict, primed_of: dict) -> tuple[str, str, list[str]]:
+    """For the automaton's ``edges`` (s, t): which edges satisfy ENV_TRANS (every conjunct),
+    SYS_TRANS, and each of ``goals``, read on the valuation of s's bits and t's primed bits, as
+    strings with character k ``"1"`` or ``"0"`` for edge k (indexing a string is O(1), shifting
+    a mask of one bit per edge is O(edges)). Evaluated bit-parallel
+    (:func:`residual.evaluate_masks`) in chunks of :data:`EDGE_CHUNK` edges."""
     names = [b for v in variables for b in v.bits]
-    env_ok = sys_ok = 0
-    goal_ok = [0] * len(goals)
+    env_ok, sys_ok = [], []
+    goal_ok: list[list[str]] = [[] for _ in goals]
+
+    def flags(mask: int, n: int) -> str:  # bit k of mask -> character k
+        return format(mask, f"0{n}b")[::-1]
+
     for lo in range(0, len(edges), EDGE_CHUNK):
         chunk = edges[lo:lo + EDGE_CHUNK]
-        full = (1 << len(chunk)) - 1
+        n = len(chunk)
+        full = (1 << n) - 1
         masks: dict[str, int] = {}
         for b in names:  # bit k of a mask is edge k's value; int() reads the string MSB first
             masks[b] = int("".join("1" if bits_of[s][b] else "0" for s, _ in reversed(chunk)) or "0", 2)
@@ -253,11 +259,11 @@ def _edge_masks(spec: SlugsinSpec, goals: Sequence[Formula], variables: Sequence
             env &= m
         for m in evaluate_masks(list(spec.sys_trans), masks, full):
             sys_ &= m
-        env_ok |= env << lo
-        sys_ok |= sys_ << lo
+        env_ok.append(flags(env, n))
+        sys_ok.append(flags(sys_, n))
         for j, m in enumerate(evaluate_masks(list(goals), masks, full)):
-            goal_ok[j] |= m << lo
-    return env_ok, sys_ok, goal_ok
+            goal_ok[j].append(flags(m, n))
+    return "".join(env_ok), "".join(sys_ok), ["".join(g) for g in goal_ok]
 
 
 def _cycle_through(graph: nx.DiGraph, stops: list[int]) -> list[int]:

@@ -279,3 +279,16 @@ def test_random_mutations_agree_with_brute_force_on_liveness(name):
         assert mine == naive_liveness_violated(spec, bad)
         seen_violation |= mine
     assert seen_violation or name == "counter"
+
+
+@pytest.mark.parametrize("name", sorted(SPECS))
+def test_the_same_verdicts_with_edges_evaluated_three_at_a_time(name, monkeypatch):
+    """verify evaluates the edges in chunks of EDGE_CHUNK (32,768); the corpus automata here have
+    fewer edges, so with chunks of 3 the brute-force comparisons above cover joining chunks."""
+    import importlib
+
+    module = importlib.import_module("synthesis.verify")  # the package's `verify` is the function
+    monkeypatch.setattr(module, "EDGE_CHUNK", 3)
+    assert module.EDGE_CHUNK == 3
+    test_random_mutations_agree_with_brute_force_on_init_coverage_and_safety(name)
+    test_random_mutations_agree_with_brute_force_on_liveness(name)

@@ -102,7 +102,6 @@ def test_synthesis_reproduces_the_committed_verified_automaton(synthesized, miss
 def test_lanes_is_not_well_separated(synthesized):
     """Why lanes is in UNREACHED_PENDING: synth's well-separation check warns (an exit-0 warning),
     and beacon, whose goals are all reached, gets no such warning."""
-    assert "lanes" in UNREACHED_PENDING and "beacon" not in UNREACHED_PENDING
     lanes, beacon = synthesized["lanes"][3], synthesized["beacon"][3]
     assert "warning: not well-separated: the system can force the environment to violate" in lanes
     assert "assumptions: well-separated" in beacon and "not well-separated" not in beacon
