@@ -185,11 +185,12 @@ class ObstaclePolicy:
         it must not enter (where the other obstacles are or go)."""
         self._waited = self._waited + 1 if robot_next == robot else 0
         if self.kind == "reckless":
-            return self._reckless(obstacle, robot_next)
+            jump = self._reckless(obstacle, robot_next)
+            return obstacle if jump in blocked else jump  # another obstacle took that cell
         self._steps = getattr(self, "_steps", 0) + 1
         if self.kind == "sparse" and self._steps % SPARSE_PERIOD == 0:
             jump = self._sparse_jump(obstacle, robot_next)
-            if jump is not None:
+            if jump is not None and jump not in blocked:
                 return jump
         moves = self.candidates(obstacle, robot, robot_next, blocked)
         if not moves:  # boxed in: staying is all that is left (never into a standing robot)

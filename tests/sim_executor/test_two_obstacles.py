@@ -179,3 +179,16 @@ def test_the_continuous_check_sees_a_collision_with_the_second_obstacle(tmp_path
     assert [tuple(p) for p in again.obstacles_at(0.0)] == [mission.terrain().cell_center(c) for c in ((2, 4), (1, 0))]
     out = topdown_figure(mission.terrain(), plan, tmp_path / "top.png", at=0.5)
     assert (tmp_path / "top.png").stat().st_size > 0 and out.endswith("top.png")
+
+
+def test_two_reckless_obstacles_never_jump_onto_one_cell(game):
+    """The reckless jump (a negative control breaking (b)) goes onto the robot's next cell; with
+    two of them within reach, the second finds that cell taken and stays (ObstacleTeam's
+    promise: no two obstacles end a step on one cell)."""
+    from sim.obstacles import make_team
+
+    mission, _, _ = game
+    team = make_team(mission, "reckless,reckless", 0, patience=3)
+    robot = robot_next = (1, 2)  # within 3 obstacle steps of both starts, (2, 4) and (2, 0)
+    out = team.choose(((2, 4), (2, 0)), robot, robot_next)
+    assert out[0] == robot_next and out[1] == (2, 0)
