@@ -20,6 +20,8 @@ import subprocess
 import time
 from pathlib import Path
 
+from bench.common import slugs_verdict
+
 REPO = Path(__file__).resolve().parent.parent
 OURS = REPO / "slugs" / "build" / "slugs"
 BUILD = REPO / "build" / "bench_specs"
@@ -41,12 +43,7 @@ def run_slugs(binary: str, slugsin: Path) -> dict:
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    if "RESULT: Specification is realizable." in proc.stderr:
-        verdict = "realizable"
-    elif "RESULT: Specification is unrealizable." in proc.stderr:
-        verdict = "unrealizable"
-    else:
-        verdict = "error: " + (proc.stderr.strip().splitlines() or ["no output"])[-1][:80]
+    verdict = slugs_verdict(proc.stderr)
     states = None
     if verdict == "realizable":
         try:

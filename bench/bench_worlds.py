@@ -27,7 +27,7 @@ import os
 import time
 from pathlib import Path
 
-from bench.common import run_measured
+from bench.common import run_measured, slugs_verdict
 
 REPO = Path(__file__).resolve().parent.parent
 OURS = REPO / "slugs" / "build" / "slugs"
@@ -121,13 +121,7 @@ def run_synthesizer(binary: str, slugsin: Path, timeout: float = TIMEOUT) -> dic
                        timeout=timeout)
     if run.timed_out:
         return {"verdict": f"> {timeout:.0f} s", "cpu": None, "wall": run.wall, "mb": None}
-    if "RESULT: Specification is realizable." in run.stderr:
-        verdict = "realizable"
-    elif "RESULT: Specification is unrealizable." in run.stderr:
-        verdict = "unrealizable"
-    else:
-        verdict = "error: " + (run.stderr.strip().splitlines() or ["no output"])[-1][:60]
-    return {"verdict": verdict, "cpu": run.cpu, "wall": run.wall, "mb": run.peak_text}
+    return {"verdict": slugs_verdict(run.stderr, 60), "cpu": run.cpu, "wall": run.wall, "mb": run.peak_text}
 
 
 def _rows(quick: bool) -> list[tuple[int, int, int]]:

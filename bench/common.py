@@ -120,6 +120,17 @@ class ChildRun:
         return f"{'<= ' if self.peak_is_floor else ''}{self.peak_mib:.0f} MiB"
 
 
+def slugs_verdict(stderr: str, width: int = 80) -> str:
+    """The verdict a SLUGS-compatible synthesizer printed on ``stderr`` ("RESULT: Specification is
+    realizable." / "... unrealizable."), else ``error: `` and the last line (at most ``width``
+    characters)."""
+    if "RESULT: Specification is realizable." in stderr:
+        return "realizable"
+    if "RESULT: Specification is unrealizable." in stderr:
+        return "unrealizable"
+    return "error: " + (stderr.strip().splitlines() or ["no output"])[-1][:width]
+
+
 def run_measured(argv: Sequence[str], timeout: float | None = None, **popen) -> ChildRun:
     """Run ``argv`` in its own process group and measure it with ``os.wait4`` (whose rusage
     covers the child and its waited-for descendants; ``ru_maxrss`` is in KiB on Linux; see

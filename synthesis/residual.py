@@ -7,9 +7,10 @@ small residual formula over the primed bits only (the cofactor of Shannon's expa
 Boole/Shannon; the same operation BDD packages call ``restrict``). Residuals are built
 with the reader's hash-consing constructors, so equal residuals are the same object.
 
-:func:`residuals_by_state` shares work between states through a trie over the variables:
-states that agree on a prefix of the valuation share the restriction of that prefix. The
-branching in :func:`uncovered_move` is the Davis-Putnam-Logemann-Loveland splitting rule
+:class:`Restrictor` shares work between states: formulas are grouped by the unprimed bits
+they read, and states that agree on those bits share one restriction. The verifier uses
+:func:`conjunction_by_state`, which also finds bit-parallel, over all states at once, where the
+guard of an implication holds, and restricts it only there. The branching in :func:`uncovered_move` is the Davis-Putnam-Logemann-Loveland splitting rule
 (Davis, Logemann and Loveland, CACM 1962) over the primed bits, pruned by constant
 propagation; it enumerates only moves the formula allows, never all 2^n valuations.
 """
