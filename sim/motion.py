@@ -378,7 +378,7 @@ def choose_play(game: ActionGame, terrain, centre: tuple[float, float], cell_siz
         index = None  # a clear play; else the first psp can plan; else the shortest (which then raises)
         feasible = None
         for i, play in enumerate(candidates):
-            traj, _, violations = game.local_plan(request, entered, move_terrain, offset, foot, play)
+            traj, _, _ = game.local_plan(request, entered, move_terrain, offset, foot, play)
             if traj is None:
                 continue
             if feasible is None:
