@@ -108,8 +108,20 @@ class ObstaclePolicy:
 
     @property
     def yielding(self) -> bool:
-        """Whether the obstacle is currently giving way (assumption (c))."""
+        """Whether the obstacle gave way on its last step (assumption (c)): the robot had then
+        waited ``patience`` consecutive steps."""
         return self._waited >= self.patience
+
+    def yields_on(self, robot: Cell, robot_next: Cell) -> bool:
+        """Whether the obstacle gives way on the step of the robot's move ``robot ->
+        robot_next`` (what :meth:`choose` will do with it): the waiting count *after* that
+        move, not the last step's (:attr:`yielding`), so a robot that moves again ends the yield
+        on that very step and one that waits its ``patience``-th step starts it."""
+        return self._waits_after(robot, robot_next) >= self.patience
+
+    def _waits_after(self, robot: Cell, robot_next: Cell) -> int:
+        """The robot's consecutive waiting steps once it has made the move ``robot -> robot_next``."""
+        return self._waited + 1 if robot_next == robot else 0
 
     def candidates(self, obstacle: Cell, robot: Cell, robot_next: Cell, blocked: frozenset = frozenset()) -> list[Cell]:
         """The moves assumptions (a)-(b) allow, in row-major order, without the ``blocked``
@@ -183,7 +195,7 @@ class ObstaclePolicy:
         With several obstacles (:class:`sim.obstacles.ObstacleTeam`): ``target`` is the cell an
         adversarial one heads for instead of ``robot_next`` (the pinch), ``blocked`` the cells
         it must not enter (where the other obstacles are or go)."""
-        self._waited = self._waited + 1 if robot_next == robot else 0
+        self._waited = self._waits_after(robot, robot_next)
         if self.kind == "reckless":
             jump = self._reckless(obstacle, robot_next)
             return obstacle if jump in blocked else jump  # another obstacle took that cell

@@ -75,10 +75,13 @@ class ObstacleTeam:
     def __len__(self) -> int:
         return len(self.policies)
 
-    def targets(self, obstacles: tuple[Cell, ...], robot_next: Cell) -> list[Cell | None]:
-        """The pinch: per obstacle, the cell an adversarial one heads for (None for the others,
-        and for a lone adversary, which heads for ``robot_next`` as in :mod:`sim.obstacle`)."""
-        adv = [k for k, p in enumerate(self.policies) if p.kind == "adversarial" and not p.yielding]
+    def targets(self, obstacles: tuple[Cell, ...], robot: Cell, robot_next: Cell) -> list[Cell | None]:
+        """The pinch on the robot's move ``robot -> robot_next``: per obstacle, the cell an
+        adversarial one heads for (None for the others, for the ones that give way on this step,
+        and for a lone adversary, which heads for ``robot_next`` as in :mod:`sim.obstacle`).
+        Whether one gives way is decided by this step's waiting count
+        (:meth:`ObstaclePolicy.yields_on`), as its ``choose`` decides it."""
+        adv = [k for k, p in enumerate(self.policies) if p.kind == "adversarial" and not p.yields_on(robot, robot_next)]
         out: list[Cell | None] = [None] * len(self.policies)
         if len(adv) < 2:
             return out
@@ -108,7 +111,7 @@ class ObstacleTeam:
         ends on (an obstacle that cannot avoid it stays where it is)."""
         if len(self.policies) == 1:
             return (self.policies[0].choose(obstacles[0], robot, robot_next),)
-        targets = self.targets(obstacles, robot_next)
+        targets = self.targets(obstacles, robot, robot_next)
         out: list[Cell] = []
         for k, policy in enumerate(self.policies):
             blocked = frozenset(out) | frozenset(obstacles[k + 1:])

@@ -139,8 +139,38 @@ def test_two_adversaries_pinch_a_waiting_robot_from_both_sides():
     # the lead came the short way (left), the second went round the ring to the right side
     assert set(cells) == {(0, 1), (0, 3)}
     # a lone adversary heads for the robot itself (no pinch target)
-    assert team.targets(((2, 0),) * 1 + ((2, 1),), robot) == [robot, (0, 3)]
-    assert ObstacleTeam([team.policies[0]]).targets(((2, 0),), robot) == [None]
+    assert team.targets(((2, 0),) * 1 + ((2, 1),), robot, robot) == [robot, (0, 3)]
+    assert ObstacleTeam([team.policies[0]]).targets(((2, 0),), robot, robot) == [None]
+
+
+def test_the_pinch_follows_this_steps_waiting_count_not_the_last_ones():
+    """Whether an adversary gives way is decided by the robot's waiting *after* its move (as
+    ObstaclePolicy.choose decides it): on the step the robot moves again the yield is over and
+    the pinch is back (with the last step's flag the adversaries got no targets then), and on
+    the step the robot waits its patience-th step they yield and get none."""
+    robot = (0, 2)
+    model = BeliefModel(grid=RING, range=1.0, robot_start=robot, obstacle_start=(2, 0))
+    team = ObstacleTeam([ObstaclePolicy(model, "adversarial", seed=1, patience=2),
+                         ObstaclePolicy(model, "adversarial", seed=2, patience=2)])
+    given = []  # the pinch target each policy's choose receives, per step
+    for p in team.policies:
+        def spy(*args, _choose=p.choose, **kw):
+            given.append(kw.get("target"))
+            return _choose(*args, **kw)
+        p.choose = spy
+    cells = ((2, 0), (2, 4))
+    plan = [robot, robot, robot, (0, 1)]  # wait, wait (the patience), wait, then move west
+    got = []
+    for nxt in plan:
+        given.clear()
+        cells = team.choose(cells, robot, nxt)
+        got.append(list(given))
+        robot = nxt
+    assert got[0][0] is not None and got[0][1] is not None  # first wait: pinching
+    assert got[1] == [None, None] and got[2] == [None, None]  # the patience-th wait and after: yielding
+    assert all(p.yielding for p in team.policies) is False  # the robot moved: no longer yielding
+    assert got[3][0] is not None and got[3][1] is not None and got[3][0] != got[3][1]  # pinching again at once
+    assert (0, 1) in got[3]  # the lead heads for the robot's next cell
 
 
 # ---- the motion layer and the figures with two obstacles -----------------------------------------
