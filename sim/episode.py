@@ -70,8 +70,11 @@ def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: i
         from sim.motion import SAFETY_RADIUS
 
         steps = checked.get("continuous_collision_steps", ())
+        whom = checked.get("continuous_collision_obstacles", [0] * len(steps))
+        names = mission.obstacle_names
         result["collision_details"] = (list(result.get("collision_details", []))
-                                       + [f"step {k}: CoM within {SAFETY_RADIUS} m of the obstacle" for k in steps]
+                                       + [f"step {k}: CoM within {SAFETY_RADIUS} m of "
+                                          + ("the obstacle" if len(names) < 2 else names[j]) for k, j in zip(steps, whom)]
                                        + [f"static contact {d}" for d in checked.get("static_contact_details", [])])[:5]
         if checked.get("static_contact_details"):
             result["static_contact_details"] = checked["static_contact_details"][:5]

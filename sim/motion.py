@@ -366,13 +366,14 @@ def choose_play(game: ActionGame, terrain, centre: tuple[float, float], cell_siz
     action, hence in sway and in where they arrive, so there is often a clear one.  When none
     is clear the shortest that psp can plan is taken and its contacts are reported (build_motion),
     never hidden.
-    The choice depends only on the inputs, the start and the walls, so it is cached."""
+    The choice depends only on the inputs, the start and the walls, so it is cached, keyed on
+    their exact values (two starts a hair apart may differ in clearance)."""
     from sim.clearance import check_clearance
 
     candidates = game.plays(request, entered, move_terrain, offset, foot)
-    key = (request, entered, move_terrain, offset, foot, tuple(round(v, 6) for v in centre),
-           None if start is None else tuple(round(v, 6) for v in start), terrain.obstacles, terrain.extent,
-           cell_size, round(z0, 6))
+    key = (request, entered, move_terrain, offset, foot, tuple(float(v) for v in centre),
+           None if start is None else tuple(float(v) for v in start), terrain.obstacles, terrain.extent,
+           float(cell_size), float(z0))
     index = game._chosen.get(key)
     if index is None:
         index = None  # a clear play; else the first psp can plan; else the shortest (which then raises)
@@ -540,8 +541,12 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         per_entered.append(c_j & ~np.concatenate([[False], c_j[:-1]]))  # the first sample of each approach
     o_t, o_xy = tracks[0]
     gaps = np.min(per_gaps, axis=0)
-    entered = np.any(per_entered, axis=0)
     o_t_steps = np.asarray(step_times)
+    # one record per approach (the CoM coming within SAFETY_RADIUS of one obstacle): its
+    # navigation step and obstacle index, in time order; two obstacles approached at one
+    # sample are two collisions and two records, so the counts agree
+    approaches = sorted((int(k), j) for j, e in enumerate(per_entered)
+                        for k in np.searchsorted(o_t_steps, t[e], side="right") - 1)
     yaws = np.interp(np.asarray(ftimes), t, heading)
     plan = MotionPlan(times=t, com_pos=com, com_vel=vel, heading=heading,
                       footholds=footholds_from(np.asarray(feet), sides, np.asarray(ftimes), yaws),
@@ -551,8 +556,9 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
                       other_obstacles=tuple(tracks[1:]))
     metrics = {"keyframes": keyframes, "checked": checked, "violations": len(violations),
                "violation_details": violations[:10],
-               "continuous_collisions": int(sum(np.count_nonzero(e) for e in per_entered)),
-               "continuous_collision_steps": [int(k) for k in np.searchsorted(o_t_steps, t[entered], side="right") - 1],
+               "continuous_collisions": len(approaches),
+               "continuous_collision_steps": [k for k, _ in approaches],
+               "continuous_collision_obstacles": [j for _, j in approaches],
                "min_obstacle_distance": float(gaps.min()), "max_tracking_error": tracking,
                "duration": float(t[-1] - t[0])}
     if n_obstacles > 1:  # per obstacle (by belief name): the CoM's approaches and least distance

@@ -152,7 +152,7 @@ class ObstaclePolicy:
         seen = self.model.seen_from(robot)
         far = [c for c in order if dist.get(c, 0) > self.clearance]
         tier = [c for c in far if c in seen]
-        tier = [c for c in tier if not self._trappable(c, robot)] or tier or far
+        tier = [c for c in tier if not self._trappable(c, robot, blocked)] or tier or far
         if not tier:
             best = max(dist.get(c, 0) for c in order)
             tier = [c for c in order if dist.get(c, 0) == best]
@@ -162,14 +162,16 @@ class ObstaclePolicy:
             return obstacle if obstacle in moves else moves[0]
         return step
 
-    def _trappable(self, c: Cell, robot: Cell) -> bool:
+    def _trappable(self, c: Cell, robot: Cell, blocked: frozenset = frozenset()) -> bool:
         """Whether one move of the robot from ``robot`` (to ``r2``) can shut an obstacle at ``c``
         away from every cell seen from ``r2`` and more than ``clearance`` steps from it: a dead
         end such as a blind pocket, where a robot that steps into its mouth and waits would make
         assumption (c) impossible to keep (the robot's strategy may do exactly that: it then wins
-        by the environment's violation)."""
+        by the environment's violation).  ``blocked``: the other obstacles' cells
+        (:mod:`sim.obstacles`), which shut a way as the robot does (a pocket whose other exit
+        another obstacle holds is a dead end too)."""
         cache = self.__dict__.setdefault("_trappable_at", {})
-        key = (c, robot)
+        key = (c, robot, blocked)
         if key not in cache:
             m = self.model
             cache[key] = False
@@ -181,7 +183,7 @@ class ObstaclePolicy:
                 while queue:
                     x = queue.popleft()
                     for n in m.grid.neighbours(x):
-                        if n in m.cells_o and n != r2 and n not in reach:
+                        if n in m.cells_o and n != r2 and n not in blocked and n not in reach:
                             reach.add(n)
                             queue.append(n)
                 if not any(x in seen and dist.get(x, 0) > self.clearance for x in reach):

@@ -211,6 +211,40 @@ def test_the_continuous_check_sees_a_collision_with_the_second_obstacle(tmp_path
     assert (tmp_path / "top.png").stat().st_size > 0 and out.endswith("top.png")
 
 
+def test_two_obstacles_approached_at_one_sample_are_two_collisions_and_two_steps():
+    """continuous_collisions counts approaches per obstacle; continuous_collision_steps has one
+    record per approach (with continuous_collision_obstacles naming whose), so the two agree:
+    the forklift from the west and the obstacle from the east reach the standing robot at the
+    same samples (mirror images about its column)."""
+    from sim.motion import build_motion
+
+    mission = load_mission(SPEC)
+    run = _standing_two((1, 2), [(1, 4), (1, 3), (1, 2), (1, 2)], [(1, 0), (1, 1), (1, 2), (1, 2)])
+    _, metrics = build_motion(mission, None, run, mission.terrain())
+    assert metrics["obstacles"]["obstacle"]["continuous_collisions"] == 1
+    assert metrics["obstacles"]["forklift"]["continuous_collisions"] == 1
+    assert metrics["continuous_collisions"] == 2
+    assert len(metrics["continuous_collision_steps"]) == 2  # one record per collision
+    assert sorted(metrics["continuous_collision_obstacles"]) == [0, 1]
+    assert metrics["continuous_collision_steps"][0] == metrics["continuous_collision_steps"][1]
+
+
+LINE = GridMap.from_ascii(["........."]).with_regions(["aaaaaaaaa"])
+
+
+def test_a_pocket_whose_other_exit_another_obstacle_holds_is_trappable():
+    """_trappable with two obstacles: on a one-row corridor, with the robot at c2 and clearance
+    3, an obstacle at c6 can be shut away by the robot's step to c3 exactly when the other
+    obstacle holds c7: then the cells it can reach (c4-c6) are all within 3 steps of c3, while
+    without it c7 (4 steps from c3, in sight) stays reachable (checked by hand)."""
+    model = BeliefModel(grid=LINE, range=4.0, robot_start=(0, 2), obstacle_start=(0, 6))
+    p = ObstaclePolicy(model, "adversarial", seed=0, patience=0, clearance=3)
+    assert (0, 7) in model.seen_from((0, 3)) and model.steps_to((0, 3))[(0, 7)] == 4
+    assert not p._trappable((0, 6), (0, 2))
+    assert p._trappable((0, 6), (0, 2), frozenset({(0, 7)}))
+    assert not p._trappable((0, 6), (0, 2))  # the verdicts are cached apart
+
+
 def test_two_reckless_obstacles_never_jump_onto_one_cell(game):
     """The reckless jump (a negative control breaking (b)) goes onto the robot's next cell; with
     two of them within reach, the second finds that cell taken and stays (ObstacleTeam's
