@@ -85,7 +85,12 @@ def campaign_config(args, nav, action, action_automaton) -> tuple[dict, dict]:
                    "action_spec": None if action_automaton is None else action_automaton.slugsin_sha256}
     config = {k: v for k, v in sorted(vars(args).items()) if k not in NOT_CONFIG}
     config["action_spec"] = action
-    config["patience"] = default_patience(args.steps) if args.patience is None else args.patience
+    if args.patience is None:  # the mission's own (sim/patience.py), as every episode derives it
+        from sim.mission import load_mission
+
+        config["patience"] = default_patience(args.steps, load_mission(args.spec), nav)
+    else:
+        config["patience"] = args.patience
     config["spec_hashes"] = spec_hashes
     return config, spec_hashes
 

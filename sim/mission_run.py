@@ -40,7 +40,7 @@ def play_navigation(mission, nav_automaton, *, obstacle: str, seed: int, steps: 
 
     cells = all_goal_cells(mission, nav_automaton) if goal_cells is None else goal_cells
     policy = make_team(mission, obstacle, seed, goals=cells,
-                       patience=default_patience(steps) if patience is None else patience)
+                       patience=default_patience(steps, mission, nav_automaton) if patience is None else patience)
     chooser = None
     if choose == "clearance":
         from sim.strategies import most_clearance

@@ -35,7 +35,7 @@ robot's strategy may do exactly that.
 
 ``patience`` is how many consecutive waiting steps of the robot the obstacle blocks before it
 yields (default :data:`DEFAULT_PATIENCE`; ``default_patience`` gives the largest the episode
-length allows, docs/sim.md).
+length allows on the mission's map, derived by :mod:`sim.patience`, docs/sim.md).
 """
 
 from __future__ import annotations
@@ -47,16 +47,19 @@ from functools import cached_property
 
 from compiler.belief import BeliefModel
 from compiler.maps import Cell
+from sim.patience import PICKUP_BLOCKINGS, PICKUP_ROUND_TRIP
 
 POLICIES = ("random", "adversarial", "ambush", "reckless", "sparse")
 #: The patience of the obstacle when none is given [navigation steps].
 DEFAULT_PATIENCE = 3
-#: The shortest pick-up -> drop-off -> pick-up round trip of specs/pickup.ltl [coarse moves].
-ROUND_TRIP = 20
-#: How often an obstacle may block the robot on one round trip (docs/sim.md): on each of the two
-#: crossings of the passage between the rooms (the stairs and the cells either side of them) once
-#: before and once inside it, and as often at the drop-off nook's entrance.
-BLOCKINGS_PER_ROUND_TRIP = 8
+#: The shortest pick-up -> drop-off -> pick-up round trip of specs/pickup.ltl [coarse moves]
+#: (what :mod:`sim.patience` derives from that map; a mission's own is derived from its map).
+ROUND_TRIP = PICKUP_ROUND_TRIP
+#: How often an obstacle may block the robot on one round trip of specs/pickup.ltl (docs/sim.md,
+#: derived by :mod:`sim.patience`): on each of the two crossings of the passage between the rooms
+#: (the stairs and the cells either side of them) once before and once inside it, and as often
+#: at the drop-off nook's entrance.
+BLOCKINGS_PER_ROUND_TRIP = PICKUP_BLOCKINGS
 #: How far the reckless obstacle jumps [cells].
 RECKLESS_REACH = 3
 #: Steps between two jumps of the sparse obstacle, and the least length of a jump [obstacle steps].
@@ -64,10 +67,16 @@ SPARSE_PERIOD = 25
 SPARSE_GAP = 3
 
 
-def default_patience(steps: int) -> int:
+def default_patience(steps: int, mission=None, automaton=None) -> int:
     """The longest patience assumption (c) allows in an episode of ``steps`` navigation steps
-    so that one round trip still fits: ROUND_TRIP moves plus BLOCKINGS_PER_ROUND_TRIP waits of
-    ``patience`` steps each (at least 1)."""
+    so that one round trip still fits: the round trip's moves plus its blockings' waits of
+    ``patience`` steps each (at least 1).  Both are derived from ``mission``'s map, goals (their
+    cells read from ``automaton``) and obstacles (:func:`sim.patience.mission_patience`);
+    without a mission, specs/pickup.ltl's ROUND_TRIP and BLOCKINGS_PER_ROUND_TRIP."""
+    if mission is not None and automaton is not None:
+        from sim.patience import mission_patience
+
+        return mission_patience(mission, automaton, steps)
     return max(1, (steps - ROUND_TRIP) // BLOCKINGS_PER_ROUND_TRIP)
 
 

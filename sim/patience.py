@@ -1,0 +1,224 @@
+"""The obstacles' default patience, derived from the mission's own map (docs/sim.md, "Patience").
+
+Assumption (c) only says that a blocking obstacle *eventually* gets out of the way; the
+simulator's obstacles give way once the robot has waited ``patience`` consecutive steps
+(:mod:`sim.obstacle`).  The default is the largest patience for which one round trip through
+the goals still fits into an episode of ``steps`` navigation steps:
+
+    patience = (steps - round_trip) // blockings          (at least 1)
+
+where both numbers come from the map, the goals' cells and the obstacles:
+
+- ``round_trip``: the shortest closed tour of the robot (Sec. IV-C moves, through its free
+  cells) that visits one cell of every goal (:func:`shortest_tour`);
+- ``blockings``: how often the obstacles may make the robot wait on that tour
+  (:func:`blockings`), per obstacle (they return one after the other):
+
+  * every crossing of a *blockable passage* counts ``BLOCKINGS_PER_CROSSING`` = 2 (once before
+    it and once inside it).  A passage is a connected group of doorway cells between two
+    consecutive goals of the tour: cells of the robot's minimal cuts that are a straight run
+    of at most three cells (:func:`passage_cells`).  The robot may not step into a cell the
+    obstacle may reach (the collision rule, paper Sec. IV-A), and one obstacle in the middle
+    of such a run reaches all of it, so one obstacle shuts the way.
+  * every move of an open stretch of the tour (the moves between passages and goals) beyond
+    the first ``K + 1`` counts 1: a yielding obstacle stands more than ``K`` obstacle steps
+    off (``K`` of assumption (c), ``closest_within(B, K)``), so a stretch that short is walked
+    in one go after a yield; on a longer one, an adversary that comes back meets the robot
+    head-on and blocks it again after every move (warehouse's hall, measured: blocked on each
+    of its cells at patience 22).
+
+On the paper's map (specs/pickup.ltl, one obstacle, K = 3) this gives the values the
+simulator used before it derived them (:data:`PICKUP_ROUND_TRIP` = 20 coarse moves,
+:data:`PICKUP_BLOCKINGS` = 8: two passages, the stairs with the cells either side of them and
+the drop-off nook's entrance, each crossed twice; no open stretch longer than 4); a test
+checks that they are reproduced.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections import deque
+from dataclasses import dataclass
+
+from compiler.maps import Cell
+
+#: Blockings per crossing of a blockable passage: once before it, once inside it.
+BLOCKINGS_PER_CROSSING = 2
+#: The values of specs/pickup.ltl the derivation reproduces (tests/sim_executor/test_patience.py).
+PICKUP_ROUND_TRIP = 20
+PICKUP_BLOCKINGS = 8
+
+
+@dataclass(frozen=True)
+class TourPlan:
+    """What the default patience is derived from (see the module's docstring)."""
+
+    tour: tuple[Cell, ...]          # the goals' cells in tour order (closed: back to the first)
+    path: tuple[Cell, ...]          # the robot's cells along the whole closed tour
+    round_trip: int                 # moves of the closed tour
+    passages: tuple[frozenset, ...]  # the blockable passages (cells), in row-major order
+    crossings: int                  # passage crossings on the tour
+    open_moves: int                 # moves of open stretches beyond the first K + 1 each
+    obstacles: int
+    blockings: int
+
+    def patience(self, steps: int) -> int:
+        """The largest patience for which the round trip fits into ``steps`` steps (>= 1)."""
+        return max(1, (steps - self.round_trip) // max(1, self.blockings))
+
+
+def _bfs(cells: frozenset, grid, start: Cell, removed=frozenset()) -> dict[Cell, Cell | None]:
+    """Breadth-first parents over ``cells`` (neighbours in row-major order) from ``start``."""
+    parent: dict[Cell, Cell | None] = {start: None}
+    queue = deque([start])
+    while queue:
+        c = queue.popleft()
+        for n in sorted(grid.neighbours(c)):
+            if n in cells and n not in removed and n not in parent:
+                parent[n] = c
+                queue.append(n)
+    return parent
+
+
+def _path(cells, grid, a: Cell, b: Cell) -> tuple[Cell, ...]:
+    parent = _bfs(cells, grid, a)
+    if b not in parent:
+        raise ValueError(f"goal cell {b} cannot be reached from {a}")
+    out = [b]
+    while out[-1] != a:
+        out.append(parent[out[-1]])
+    return tuple(reversed(out))
+
+
+def shortest_tour(cells, grid, goal_cells: list[frozenset]) -> tuple[tuple[Cell, ...], tuple[Cell, ...]]:
+    """The shortest closed tour through one cell of every goal (``goal_cells``: per goal its
+    cells): (the chosen cells in tour order, the robot's path, closed).  Exhaustive over the
+    goals' orders and cells (missions have a handful of goals); ties: the first in row-major
+    order of the choices."""
+    goals = [sorted(g & cells) for g in goal_cells if g & cells]
+    if not goals:
+        return (), ()
+    dist: dict[Cell, dict[Cell, int]] = {}
+    for c in {c for g in goals for c in g}:
+        parent = _bfs(cells, grid, c)
+        depth = {c: 0}
+        for n in parent:  # parents come before children in BFS order
+            if parent[n] is not None:
+                depth[n] = depth[parent[n]] + 1
+        dist[c] = depth
+    best = None
+    first, rest = goals[0], goals[1:]
+    for order in itertools.permutations(range(len(rest))):
+        for choice in itertools.product(first, *(rest[i] for i in order)):
+            legs = list(zip(choice, choice[1:] + choice[:1]))
+            if any(b not in dist[a] for a, b in legs):
+                continue
+            length = sum(dist[a][b] for a, b in legs)
+            if best is None or length < best[0]:
+                best = (length, choice)
+    if best is None:
+        raise ValueError("the goals' cells are not all reachable from one another")
+    choice = best[1]
+    path = [choice[0]]
+    for a, b in zip(choice, choice[1:] + choice[:1]):
+        if a != b:
+            path.extend(_path(cells, grid, a, b)[1:])
+    return tuple(choice), tuple(path)
+
+
+def _separates(cells, grid, a: Cell, b: Cell, cut: frozenset) -> bool:
+    return b not in _bfs(cells, grid, a, cut)
+
+
+def passage_cells(model, a: Cell, b: Cell, goals: frozenset) -> set[Cell]:
+    """The cells of the robot's *doorways* between ``a`` and ``b``: the minimal cuts of the
+    robot's free cells (no goal cell in them) that are a straight run of one, two or three
+    edge-adjacent cells.  An obstacle in the middle of such a run may reach all of it in one
+    step (``model.moves``, assumption (b)), and the robot may not step into a cell the
+    obstacle may reach, so one obstacle shuts it."""
+    cells, grid = model.cells_r, model.grid
+    out: set[Cell] = set()
+    for c in sorted(cells):
+        for dr, dc in ((0, 1), (1, 0)):
+            for k in (1, 2, 3):
+                run = frozenset((c[0] + i * dr, c[1] + i * dc) for i in range(k))
+                if not run <= cells or run & goals:
+                    continue
+                if not _separates(cells, grid, a, b, run):
+                    continue
+                if any(_separates(cells, grid, a, b, run - {x}) for x in run if len(run) > 1):
+                    continue  # not minimal
+                out |= run
+    return out
+
+
+def _groups(cells: set[Cell], grid) -> list[frozenset]:
+    """Connected groups (edge neighbours) of ``cells``, in row-major order."""
+    left, out = set(cells), []
+    for c in sorted(cells):
+        if c not in left:
+            continue
+        group, queue = {c}, deque([c])
+        left.discard(c)
+        while queue:
+            x = queue.popleft()
+            for n in grid.neighbours(x):
+                if n in left:
+                    left.discard(n)
+                    group.add(n)
+                    queue.append(n)
+        out.append(frozenset(group))
+    return out
+
+
+def tour_plan(model, goal_cells: list[frozenset], *, obstacles: int = 1, yield_distance: int = 3) -> TourPlan:
+    """The derivation of the module's docstring on ``model``'s map (a
+    :class:`compiler.belief.BeliefModel`: the robot's and the obstacle's cells and moves) for
+    the goals' cells ``goal_cells``, ``obstacles`` obstacles yielding to ``yield_distance``."""
+    cells, grid = model.cells_r, model.grid
+    tour, path = shortest_tour(cells, grid, goal_cells)
+    goals = frozenset(tour)
+    legs = list(zip(tour, tour[1:] + tour[:1])) if len(tour) > 1 else []
+    per_leg = [passage_cells(model, a, b, goals) for a, b in legs]
+    passages = tuple(_groups(set().union(*per_leg), grid)) if per_leg else ()
+    crossings = sum(1 for leg in per_leg for p in passages if p & leg)
+    # open stretches: runs of moves along the path between passage cells and goals
+    stops = set().union(*passages) | goals if passages else set(goals)
+    open_moves, run = 0, 0
+    for c in path[1:]:
+        run += 1
+        if c in stops:
+            open_moves += max(0, run - (yield_distance + 1))
+            run = 0
+    open_moves += max(0, run - (yield_distance + 1))
+    round_trip = len(path) - 1
+    blockings = obstacles * (BLOCKINGS_PER_CROSSING * crossings + open_moves)
+    return TourPlan(tour=tour, path=path, round_trip=round_trip, passages=passages, crossings=crossings,
+                    open_moves=open_moves, obstacles=obstacles, blockings=blockings)
+
+
+def mission_tour_plan(mission, goal_cells: dict | None = None, automaton=None) -> TourPlan:
+    """:func:`tour_plan` for ``mission``: its first obstacle's model (all obstacles share the
+    map), its goals' cells (``goal_cells``: label -> cells, default
+    :func:`sim.goals.goal_cells` of ``automaton``),
+    its number of obstacles and the largest yield distance of its assumptions (c)."""
+    if goal_cells is None:
+        from sim.goals import goal_cells as cells_of
+
+        goal_cells = cells_of(mission, automaton)
+    model = mission.obstacles[0].model
+    return tour_plan(model, [frozenset(c) for c in goal_cells.values()], obstacles=len(mission.obstacles),
+                     yield_distance=max(o.yield_distance for o in mission.obstacles))
+
+
+_PLANS: dict = {}
+
+
+def mission_patience(mission, automaton, steps: int) -> int:
+    """The default patience of ``mission`` (whose goals' cells are read from ``automaton``) in
+    an episode of ``steps`` steps: ``mission_tour_plan(mission, automaton=automaton).patience``,
+    the plan kept per mission file and automaton (campaign workers run many episodes)."""
+    key = (mission.path, id(automaton))
+    if key not in _PLANS:
+        _PLANS[key] = (automaton, mission_tour_plan(mission, automaton=automaton))  # the automaton kept alive: its id stays its own
+    return _PLANS[key][1].patience(steps)

@@ -1,0 +1,76 @@
+"""The default patience derived from the mission's map (sim/patience.py): the shortest tour
+through the goals' cells and the blockable passages on it.  On the paper's map the derivation
+reproduces the values the simulator used before (20 moves, 8 blockings: checked by hand on
+specs/common/navigation.ltl's layout), and on the warehouse the tour and passages are the ones
+read off its layout by hand."""
+
+from __future__ import annotations
+
+import pytest
+
+from compiler.belief import BeliefModel
+from compiler.maps import GridMap
+from sim.mission import load_mission
+from sim.obstacle import BLOCKINGS_PER_ROUND_TRIP, ROUND_TRIP, default_patience
+from sim.patience import PICKUP_BLOCKINGS, PICKUP_ROUND_TRIP, mission_tour_plan, tour_plan
+
+
+def _goals(mission):
+    names = mission.grid.names
+    return {"GT1": {names["pickup"]}, "GT2": {names["dropoff"]}}
+
+
+def test_the_paper_maps_values_are_derived_from_it():
+    plan = mission_tour_plan(load_mission("specs/pickup.ltl"), goal_cells=_goals(load_mission("specs/pickup.ltl")))
+    assert (plan.round_trip, plan.blockings) == (PICKUP_ROUND_TRIP, PICKUP_BLOCKINGS) == (ROUND_TRIP, BLOCKINGS_PER_ROUND_TRIP) == (20, 8)
+    # two passages, each crossed on both legs: the stairs with the cells either side, the nook's entrance
+    assert plan.crossings == 4 and plan.open_moves == 0 and len(plan.passages) == 2
+    assert {(2, 3), (2, 4), (2, 5)} <= plan.passages[0] and {(2, 9), (2, 10)} <= plan.passages[1]
+    assert plan.path[0] == plan.path[-1] == (1, 1) and (1, 9) in plan.path
+    assert plan.patience(200) == default_patience(200) == 22
+
+
+def test_two_obstacles_block_twice_as_often():
+    mission = load_mission("specs/pickup_two_obstacles_joint.ltl")
+    plan = mission_tour_plan(mission, goal_cells=_goals(mission))
+    assert (plan.obstacles, plan.round_trip, plan.blockings) == (2, 20, 16)
+    assert plan.patience(200) == (200 - 20) // 16 == 11
+
+
+def test_the_warehouse_tour_and_its_hall():
+    """A (r1c1) to B (r1c20): 25 moves each way; passages: the stairs r4c5-r4c7 and the doors in
+    column 12 (rows 3-5, three wide); open stretches A -> r4c5 (7 moves) and the doors -> B (past
+    the hall), each move beyond the first K + 1 = 4 a blocking."""
+    mission = load_mission("specs/warehouse.ltl")
+    plan = mission_tour_plan(mission, goal_cells=_goals(mission))
+    assert plan.round_trip == 50 and plan.crossings == 4 and len(plan.passages) == 2
+    assert any({(4, 5), (4, 6), (4, 7)} <= p for p in plan.passages)
+    assert any({(3, 12), (4, 12), (5, 12)} <= p for p in plan.passages)
+    assert plan.open_moves > 0 and plan.blockings == 2 * 4 + plan.open_moves
+    assert plan.patience(200) == (200 - 50) // plan.blockings < default_patience(200)
+
+
+def test_an_open_corridor_has_no_passage_but_its_long_stretch_counts():
+    """A 5 x 12 open floor, goals at the two ends of the middle row: no cut one obstacle can shut
+    (five wide); the 11 moves each way are one open stretch, 11 - 4 = 7 blockings each way (K = 3).
+    Three wide, every column would be a passage (one obstacle in its middle reaches all three)."""
+    grid = GridMap.from_ascii(["." * 12] * 5).with_regions(["a" * 12] * 5)
+    model = BeliefModel(grid=grid, range=4.0, robot_start=(2, 0), obstacle_start=(0, 11))
+    plan = tour_plan(model, [frozenset({(2, 0)}), frozenset({(2, 11)})], yield_distance=3)
+    assert plan.round_trip == 22 and plan.passages == () and plan.open_moves == 14 and plan.blockings == 14
+    three = GridMap.from_ascii(["." * 12] * 3).with_regions(["a" * 12] * 3)
+    wide3 = tour_plan(BeliefModel(grid=three, range=4.0, robot_start=(1, 0), obstacle_start=(0, 11)),
+                      [frozenset({(1, 0)}), frozenset({(1, 11)})], yield_distance=3)
+    assert len(wide3.passages) == 1 and {(r, c) for r in range(3) for c in range(1, 11)} == wide3.passages[0]
+    # a one-cell-wide corridor: every inner cell is a cut, one passage crossed on both legs
+    line = GridMap.from_ascii(["." * 6]).with_regions(["a" * 6])
+    narrow = tour_plan(BeliefModel(grid=line, range=4.0, robot_start=(0, 0), obstacle_start=(0, 5)),
+                       [frozenset({(0, 0)}), frozenset({(0, 5)})], yield_distance=3)
+    assert narrow.passages == (frozenset((0, c) for c in range(1, 5)),) and narrow.blockings == 4
+
+
+def test_unreachable_goals_are_refused():
+    grid = GridMap.from_ascii(["..#.."]).with_regions(["aa#bb"])
+    model = BeliefModel(grid=grid, range=4.0, robot_start=(0, 0), obstacle_start=(0, 4))
+    with pytest.raises(ValueError, match="not all reachable"):
+        tour_plan(model, [frozenset({(0, 0)}), frozenset({(0, 4)})])
