@@ -10,6 +10,10 @@ upper room (L_o = upper, one region), and assumption (c) is stated jointly (both
 at once, as specs/pickup_two_obstacles_joint.ltl), with the collision rule once per belief.
 Confining each obstacle to its room keeps the belief near one value per cell of its L_o
 (docs/belief.md, "A larger world"); the robot still crosses both rooms on every round trip.
+The confinement is also why every generated world is unrealizable: assumption (c)'s
+``closest_within`` counts the obstacle's moves through L_o, so while the robot waits outside
+L_o the obstacle counts as away wherever it is, and it may guard the stair's exit forever
+(docs/bench.md, "Worlds against size and obstacle count").
 
 Rows: 11x5, 22x10 and 44x20 with 1 and 2 obstacles.  Each row compiles the world with our
 compiler (once), then runs our slugs/build/slugs and, when ``SLUGS`` / ``--slugs`` names a real
