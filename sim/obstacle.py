@@ -28,10 +28,15 @@ robot's strategy may do exactly that.
   for, docs/slugs.md): every ``SPARSE_PERIOD``-th step it jumps to a random cell the robot
   sees, at least ``SPARSE_GAP`` obstacle steps from where it was and from the robot's next
   cell (never onto the robot); otherwise within (a)-(c).
-- ``reckless``: a negative control that breaks (a)/(b) on purpose: it jumps straight to the
-  robot's next cell when that is at most ``RECKLESS_REACH`` cells away (into a standing robot,
-  too), else two cells towards it.  Runs against it must report the broken assumptions (and the
-  collisions where the jump lands on the robot).
+- ``reckless``: a seeded negative control that breaks (a)/(b) on purpose.  Each episode draws
+  its reach (2 to ``RECKLESS_REACH`` obstacle steps) and whether it aims at the robot (one
+  episode in two).  When the robot's next cell is within reach it jumps, every step, to a
+  seeded one of the cells one obstacle step from that cell (a break of (b), in the robot's
+  sight, that misses it) or, when it aims, of those cells and the robot's next cell itself (a
+  collision; into a standing robot, too: a break of (a)); else two obstacle steps towards it
+  (a seeded one of those cells, through walls).  Runs against it must report the broken
+  assumptions and the collisions where a jump lands on the robot; the jumps that miss are
+  what a recovery strategy must answer (docs/sim.md).
 
 ``patience`` is how many consecutive waiting steps of the robot the obstacle blocks before it
 yields (default :data:`DEFAULT_PATIENCE`; ``default_patience`` gives the largest the episode
@@ -57,7 +62,8 @@ ROUND_TRIP = 20
 #: crossings of the passage between the rooms (the stairs and the cells either side of them) once
 #: before and once inside it, and as often at the drop-off nook's entrance.
 BLOCKINGS_PER_ROUND_TRIP = 8
-#: How far the reckless obstacle jumps [cells].
+#: The longest reach of the reckless obstacle [obstacle steps]: each episode draws its reach from
+#: 2..RECKLESS_REACH.
 RECKLESS_REACH = 3
 #: Steps between two jumps of the sparse obstacle, and the least length of a jump [obstacle steps].
 SPARSE_PERIOD = 25
@@ -100,11 +106,16 @@ class ObstaclePolicy:
     _spent: set = field(default_factory=set, init=False, repr=False)
     _target: Cell | None = field(default=None, init=False, repr=False)
     _hide: Cell | None = field(default=None, init=False, repr=False)
+    _reach: int = field(default=0, init=False, repr=False)
+    _aims: bool = field(default=False, init=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.kind not in POLICIES:
             raise ValueError(f"unknown obstacle policy {self.kind!r} (choose from {', '.join(POLICIES)})")
         self._rng = random.Random(self.seed)
+        if self.kind == "reckless":
+            self._reach = self._rng.randint(2, RECKLESS_REACH)
+            self._aims = self._rng.random() < 0.5
 
     @property
     def yielding(self) -> bool:
@@ -280,11 +291,16 @@ class ObstaclePolicy:
     # ---- reckless (negative control) -----------------------------------------------------------
 
     def _reckless(self, obstacle: Cell, robot_next: Cell) -> Cell:
-        """Breaks assumptions (a)/(b): a jump onto the robot's next cell when it is within
-        RECKLESS_REACH obstacle steps (a standing robot included), else two steps towards it."""
+        """Breaks assumptions (a)/(b): when the robot's next cell is within the episode's reach
+        (obstacle steps), a seeded one of the cells one obstacle step from it, and of that cell
+        itself (a standing robot's cell included) when the episode aims at the robot; else a
+        seeded one of the cells two obstacle steps closer to it (through walls: a jump, not a
+        path)."""
         dist = self.model.steps_to(robot_next)
-        if dist.get(obstacle, 99) <= RECKLESS_REACH:
-            return robot_next
         here = dist.get(obstacle, 99)
+        if here <= self._reach:
+            near = sorted(c for c in self.model.cells_o if dist.get(c, 99) == 1)
+            cells = ([robot_next] if self._aims else []) + near
+            return self._rng.choice(cells) if cells else obstacle
         closer = sorted((c for c in self.model.cells_o if dist.get(c, 99) == max(here - 2, 0)))
-        return closer[0] if closer else obstacle
+        return self._rng.choice(closer) if closer else obstacle

@@ -180,9 +180,12 @@ def test_the_reckless_obstacle_breaks_assumptions_and_collides():
     from sim.obstacle import ObstaclePolicy
 
     mission, nav = _loaded("specs/pickup.ltl", "automata/pickup.gka")
-    breaks = collisions = 0
-    for seed in range(4):
+    collisions = 0
+    # seeded (sim/obstacle.py): every run stops at its first detected break, which is mostly a
+    # jump next to the robot; one in two obstacles aims at the robot, and in 40 episodes one
+    # such jump lands on it (seed 36) before any other is seen
+    for seed in range(40):
         run = NavigationExecutor(mission, nav, ObstaclePolicy(mission.belief, "reckless", seed)).run(60)
-        breaks += len(run.assumption_breaks)
+        assert len(run.assumption_breaks) == 1 and len(run.steps) < 60
         collisions += len(run.collisions)
-    assert breaks > 0 and collisions > 0
+    assert collisions > 0

@@ -242,24 +242,62 @@ def test_a_retreat_move_is_one_step_safe_by_hand(game):
     assert not any(r.one_step_safe(robot, d, {robot}) for d in [robot, *mission.belief.robot_moves(robot)])
 
 
-def test_against_the_reckless_obstacle_nothing_is_recovered_and_the_run_says_why(game):
-    # the reckless obstacle (sim/obstacle.py) jumps onto the robot's next cell, then follows it
-    # onto every next cell (one legal step each time the robot moves). On tiny_nav SLUGS's
-    # relation still answers with the obstacle on the robot's cell: the robot walks on, every
-    # break is a collision (none is recovered), and the obstacle's legal steps into the moving
-    # robot are collisions while recovering.
+def _reckless(mission, seed):
+    policy = ObstaclePolicy(mission.belief, "reckless", seed)
+    return policy, policy._aims
+
+
+def _break_steps(run) -> set[int]:
+    return {int(d.split(":")[0].split()[1]) for d in run.assumption_breaks}
+
+
+def test_the_reckless_obstacles_jumps_that_miss_the_robot_are_recovered(game):
+    # seed 0 draws a reckless obstacle that does not aim at the robot (sim/obstacle.py): every
+    # step it is within reach it jumps next to the robot's next cell, breaking (b) in the
+    # robot's sight. Without recovery the run stops at the first break; with SLUGS's relation
+    # every break is answered, back in the winning region with no collision.
     mission, a, rec = game
+    policy, aims = _reckless(mission, 0)
+    assert not aims
+    bare = NavigationExecutor(mission, a, policy).run(40)
+    assert len(bare.assumption_breaks) == 1 and len(bare.steps) < 40 and not bare.collisions
     run = NavigationExecutor(mission, a, ObstaclePolicy(mission.belief, "reckless", 0), recovery=rec).run(40)
     s = run.summary()
-    assert s["assumption_breaks"] > 0 and s["recovered"] == 0 and s["collisions_recovering"] > 0, s
+    assert len(run.steps) == 40 and s["assumption_breaks"] >= 10, s
+    assert s["recovered"] + s["breaks_unresolved"] == s["assumption_breaks"] and s["recovered"] > 0, s
+    assert s["collisions"] == 0 == s["collisions_recovering"] and "cannot_recover" not in s, s
+    assert all("assumption (b)" in d for d in run.assumption_breaks)
+    # the jumps are seen: the belief after each break is the obstacle's true cell
+    later = {k + 1 for k in _break_steps(run)} & {st.index for st in run.steps}
+    assert later and all(run.steps[k].belief == mission.grid.value_name(run.steps[k].obstacle) for k in later)
+
+
+def test_the_reckless_obstacles_jumps_onto_the_robot_are_collisions_at_the_break(game):
+    # seed 2 aims at the robot: some jumps land on the robot's next cell. Each is a collision on
+    # a break step, never recovered; on tiny_nav SLUGS's relation still answers with the
+    # obstacle on the robot's cell, so the robot walks on and the obstacle's legal steps into it
+    # are collisions while recovering (counted apart).
+    mission, a, rec = game
+    _, aims = _reckless(mission, 2)
+    assert aims
+    run = NavigationExecutor(mission, a, ObstaclePolicy(mission.belief, "reckless", 2), recovery=rec).run(40)
+    s = run.summary()
+    assert s["collisions"] > s["collisions_recovering"] > 0, s
+    assert s["recovered"] + len(run.collisions) - s["collisions_recovering"] <= s["assumption_breaks"], s
+    at = {int(c.split(":")[0].split()[1]) for c in run.collisions if c not in run.collisions_recovering}
+    assert at and at <= _break_steps(run), (at, run.assumption_breaks)
     # where nothing answers (no relation, no automaton state): the obstacle on the robot's cell
     # leaves no safe move, and the run stops and says so
-    ex = NavigationExecutor(mission, a, ObstaclePolicy(mission.belief, "reckless", 0), recovery=_NoRelation(rec))
+    ex = NavigationExecutor(mission, a, ObstaclePolicy(mission.belief, "reckless", 2), recovery=_NoRelation(rec))
     ex.retreat = _SlowResync(ex.retreat, hold=10 ** 6)
-    s = ex.run(40).summary()
-    assert s["recovered"] == 0 and s["steps"] < 40
+    cornered = ex.run(40)
+    s = cornered.summary()
+    assert s["steps"] < 40 and s["collisions"] == 1 and s["collisions_recovering"] == 0, s
+    assert s["recovered"] == 0 and s["retreat_steps"] > 0, s  # retreating is not back in the winning region
     assert "cornered: the obstacle may be on the robot's cell" in s["cannot_recover"], s
     assert "cornered" in s["assumption_details"][-1]
-    bare = NavigationExecutor(mission, a, ObstaclePolicy(mission.belief, "reckless", 0), recovery=_NoRelation(rec),
-                              retreat=False).run(40).summary()
-    assert "cannot_recover" not in bare and bare["steps"] == s["steps"]
+    # without the retreat the run stops at its first break
+    bare = NavigationExecutor(mission, a, ObstaclePolicy(mission.belief, "reckless", 2), recovery=_NoRelation(rec),
+                              retreat=False).run(40)
+    first = min(_break_steps(cornered))
+    assert "cannot_recover" not in bare.summary() and len(bare.steps) == first + 1 and len(bare.assumption_breaks) == 1

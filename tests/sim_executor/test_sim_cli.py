@@ -65,17 +65,19 @@ def test_a_missing_spec_is_a_located_error(repo, tmp_path):
 def test_campaign_strategy_recovery_prints_the_recovery_counters(tmp_path):
     # --strategy recovery makes the recovery relation under <build>/strategies/ and the summary
     # line carries recovered, collisions_recovering and cannot_recover (sim/campaign.py); the
-    # reckless obstacle makes the run collide and recover nothing (tests/sim_executor/test_recovery.py)
+    # reckless obstacle of seeds 0-1 jumps next to the robot (recovered), that of seed 2 onto it
+    # (a collision; tests/sim_executor/test_recovery.py)
     out = tmp_path / "summary.json"
-    r = _run(["campaign", "--spec", str(SPEC), "--action-spec", "none", "--episodes", "2", "--steps", "30",
+    r = _run(["campaign", "--spec", str(SPEC), "--action-spec", "none", "--episodes", "3", "--steps", "30",
               "--workers", "1", "--no-progress", "--out", str(out), "--strategy", "recovery", "--obstacle", "reckless",
               "--build-dir", str(tmp_path / "build")],
              tmp_path)
     assert r.returncode == 1, r.stderr
     s = json.loads(out.read_text())["summary"]
     assert (tmp_path / "build" / "strategies" / "recovery" / "tiny_nav.recovery.dddmp").is_file()
-    assert s["recovered"] == 0 and s["collisions"] > 0 and s["collisions_recovering"] > 0
-    assert (f"assumption_breaks={s['assumption_breaks']} recovered=0 collisions_recovering={s['collisions_recovering']} "
+    assert s["recovered"] > 0 and s["collisions"] > 0 and s["collisions_recovering"] > 0
+    assert (f"assumption_breaks={s['assumption_breaks']} recovered={s['recovered']} "
+            f"collisions_recovering={s['collisions_recovering']} "
             f"cannot_recover={s['cannot_recover']} ") in r.stdout.strip().splitlines()[-1]
     bad = _run(["campaign", "--spec", str(SPEC), "--action-spec", "none", "--strategy", "cautious"], tmp_path)
     assert bad.returncode == 2 and "invalid choice: 'cautious'" in bad.stderr and "Traceback" not in bad.stderr

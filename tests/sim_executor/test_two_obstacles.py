@@ -73,8 +73,8 @@ def test_per_obstacle_metrics_are_those_of_the_steps(game):
 
 def test_a_collision_with_the_second_obstacle_is_counted_and_named(game):
     mission, automaton, _ = game
-    # the forklift (the second belief) is the reckless negative control: it jumps onto the robot
-    run = play_navigation(mission, automaton, obstacle="random,reckless", seed=0, steps=40, patience=3)
+    # the forklift (the second belief) is the reckless negative control: with seed 5 it jumps onto the robot
+    run = play_navigation(mission, automaton, obstacle="random,reckless", seed=5, steps=40, patience=3)
     summary = run.summary()
     assert summary["collisions"] == 1 and run.collisions_with == [1]
     assert summary["obstacles"]["forklift"]["collisions"] == 1 and summary["obstacles"]["obstacle"]["collisions"] == 0
@@ -182,13 +182,19 @@ def test_the_continuous_check_sees_a_collision_with_the_second_obstacle(tmp_path
 
 
 def test_two_reckless_obstacles_never_jump_onto_one_cell(game):
-    """The reckless jump (a negative control breaking (b)) goes onto the robot's next cell; with
-    two of them within reach, the second finds that cell taken and stays (ObstacleTeam's
-    promise: no two obstacles end a step on one cell)."""
+    """The reckless jump (a negative control breaking (b)) goes onto or next to the robot's next
+    cell; when two of them, alone, would jump onto one cell (seed 2: both onto (1, 3)), the
+    second finds that cell taken and stays (ObstacleTeam's promise: no two obstacles end a step
+    on one cell)."""
+    import copy
+
     from sim.obstacles import make_team
 
     mission, _, _ = game
-    team = make_team(mission, "reckless,reckless", 0, patience=3)
+    team = make_team(mission, "reckless,reckless", 2, patience=3)
     robot = robot_next = (1, 2)  # within 3 obstacle steps of both starts, (2, 4) and (2, 0)
-    out = team.choose(((2, 4), (2, 0)), robot, robot_next)
-    assert out[0] == robot_next and out[1] == (2, 0)
+    starts = ((2, 4), (2, 0))
+    alone = [copy.deepcopy(p).choose(o, robot, robot_next) for p, o in zip(team.policies, starts)]
+    assert alone[0] == alone[1] != starts[1]
+    out = team.choose(starts, robot, robot_next)
+    assert out[0] == alone[0] and out[1] == (2, 0)
