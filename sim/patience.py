@@ -10,7 +10,7 @@ the goals still fits into an episode of ``steps`` navigation steps:
 where both numbers come from the map, the goals' cells and the obstacles:
 
 - ``round_trip``: the shortest closed tour of the robot (Sec. IV-C moves, through its free
-  cells) that visits one cell of every goal (:func:`shortest_tour`);
+  cells) from its start cell through one cell of every goal and back (:func:`shortest_tour`);
 - ``blockings``: how often the obstacles may make the robot wait on that tour
   (:func:`blockings`), per obstacle (they return one after the other):
 
@@ -26,6 +26,7 @@ where both numbers come from the map, the goals' cells and the obstacles:
     in one go after a yield; on a longer one, an adversary that comes back meets the robot
     head-on and blocks it again after every move (warehouse's hall, measured: blocked on each
     of its cells at patience 22).
+  * at least one blocking per leg of the tour (an obstacle can always wait by the next goal).
 
 On the paper's map (specs/pickup.ltl, one obstacle, K = 3) this gives the values the
 simulator used before it derived them (:data:`PICKUP_ROUND_TRIP` = 20 coarse moves,
@@ -63,7 +64,11 @@ class TourPlan:
     blockings: int
 
     def patience(self, steps: int) -> int:
-        """The largest patience for which the round trip fits into ``steps`` steps (>= 1)."""
+        """The largest patience for which the round trip fits into ``steps`` steps (>= 1).  A
+        tour without a move (no goal the automaton shows at a robot cell away from the start)
+        says nothing: then specs/pickup.ltl's values."""
+        if self.round_trip == 0:
+            return max(1, (steps - PICKUP_ROUND_TRIP) // PICKUP_BLOCKINGS)
         return max(1, (steps - self.round_trip) // max(1, self.blockings))
 
 
@@ -173,12 +178,13 @@ def _groups(cells: set[Cell], grid) -> list[frozenset]:
 
 def tour_plan(model, goal_cells: list[frozenset], *, obstacles: int = 1, yield_distance: int = 3) -> TourPlan:
     """The derivation of the module's docstring on ``model``'s map (a
-    :class:`compiler.belief.BeliefModel`: the robot's and the obstacle's cells and moves) for
-    the goals' cells ``goal_cells``, ``obstacles`` obstacles yielding to ``yield_distance``."""
+    :class:`compiler.belief.BeliefModel`: the robot's and the obstacle's cells and moves, its
+    start) for the goals' cells ``goal_cells``, ``obstacles`` obstacles yielding to
+    ``yield_distance``.  The tour starts and ends on the robot's start cell."""
     cells, grid = model.cells_r, model.grid
-    tour, path = shortest_tour(cells, grid, goal_cells)
+    tour, path = shortest_tour(cells, grid, [frozenset({model.robot_start})] + list(goal_cells))
     goals = frozenset(tour)
-    legs = list(zip(tour, tour[1:] + tour[:1])) if len(tour) > 1 else []
+    legs = [(a, b) for a, b in zip(tour, tour[1:] + tour[:1]) if a != b]
     per_leg = [passage_cells(model, a, b, goals) for a, b in legs]
     passages = tuple(_groups(set().union(*per_leg), grid)) if per_leg else ()
     crossings = sum(1 for leg in per_leg for p in passages if p & leg)
@@ -192,7 +198,8 @@ def tour_plan(model, goal_cells: list[frozenset], *, obstacles: int = 1, yield_d
             run = 0
     open_moves += max(0, run - (yield_distance + 1))
     round_trip = len(path) - 1
-    blockings = obstacles * (BLOCKINGS_PER_CROSSING * crossings + open_moves)
+    # at least once before every goal of the tour: an obstacle can always stand by a goal
+    blockings = obstacles * max(BLOCKINGS_PER_CROSSING * crossings + open_moves, len(legs))
     return TourPlan(tour=tour, path=path, round_trip=round_trip, passages=passages, crossings=crossings,
                     open_moves=open_moves, obstacles=obstacles, blockings=blockings)
 

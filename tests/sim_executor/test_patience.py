@@ -74,3 +74,19 @@ def test_unreachable_goals_are_refused():
     model = BeliefModel(grid=grid, range=4.0, robot_start=(0, 0), obstacle_start=(0, 4))
     with pytest.raises(ValueError, match="not all reachable"):
         tour_plan(model, [frozenset({(0, 0)}), frozenset({(0, 4)})])
+
+
+def test_the_tour_starts_at_the_robots_start_and_every_goal_may_be_guarded():
+    """One goal 5 moves from the start on an open 5 x 8 floor: the tour is there and back (10
+    moves), no passage, no stretch beyond K + 1 = 4 ... except the one 5 long each way (1 each);
+    and at least one blocking per leg.  With no goal away from the start, pickup's values."""
+    grid = GridMap.from_ascii(["." * 8] * 5).with_regions(["a" * 8] * 5)
+    model = BeliefModel(grid=grid, range=4.0, robot_start=(2, 1), obstacle_start=(0, 7))
+    plan = tour_plan(model, [frozenset({(2, 6)})], yield_distance=3)
+    assert plan.tour == ((2, 1), (2, 6)) and plan.round_trip == 10
+    assert plan.passages == () and plan.open_moves == 2 and plan.blockings == 2
+    near = tour_plan(model, [frozenset({(2, 3)})], yield_distance=3)  # 2 moves each way: no stretch counts
+    assert near.open_moves == 0 and near.blockings == 2  # one per leg
+    assert tour_plan(model, [frozenset({(2, 3)})], obstacles=2, yield_distance=3).blockings == 4
+    nowhere = tour_plan(model, [frozenset({(2, 1)})], yield_distance=3)
+    assert nowhere.round_trip == 0 and nowhere.patience(200) == default_patience(200) == 22
