@@ -61,7 +61,9 @@ class Cadence:
     H: float = 0.8               # [m] CoM height above the stance foot's ground (psp's pendulum)
     W: float = 0.24              # [m] nominal step width of the periodic lateral term
     k_pos: tuple = (1.0, 1.0)    # [1/s] psp's CoM position error -> wanted velocity (sagittal, lateral)
-    v_window: float = 1.2        # [s] psp's CoM velocity is averaged over this window
+    v_window: float = 1.2        # [s] psp's CoM velocity and position are averaged over this window
+    v_window_lat: float = 2.4    # [s] ... and laterally over this one (about a psp stride)
+    v_preview: bool = True       # psp's velocity read at the end of the next step (where ALIP aims)
     ds_shift: float = 0.5        # the pivot switch, as a fraction of the double support
     ds_unload: float = 0.5       # the leaving foot is unloaded over this fraction of it
     ds_floor: float = 0.6        # the landed foot's force bound starts at this fraction
@@ -135,9 +137,11 @@ class PspFootholds:
 
 
 #: The QP's gains for this gait: CoM height only, a firmer swing, the swing travelling over
-#: most of its time; while settling, the CoM tracked in all three axes.
+#: most of its time, the centre of pressure kept mid-foot (ALIP's pivot: without it the stance
+#: toe added 0.2-0.45 m/s of forward momentum per step that the foot placement did not predict,
+#: and Cassie did not stop where psp stops); while settling, the CoM tracked in all three axes.
 WALK_GAINS = Gains(com_w=(0.0, 0.0, 100.0), com_w_single=(0.0, 0.0, 100.0), swing_w=20.0,
-                   swing_travel=(0.05, 0.9))
+                   swing_travel=(0.05, 0.9), cop_w=1e-3)
 SETTLE_GAINS = dataclasses.replace(WALK_GAINS, com_w=(60.0, 60.0, 60.0))
 
 
@@ -145,6 +149,14 @@ def _quintic01(s: float) -> tuple[float, float]:
     """Minimum-jerk blend of ``s`` clipped to [0, 1] and its derivative."""
     s = min(max(s, 0.0), 1.0)
     return s * s * s * (10.0 + s * (-15.0 + 6.0 * s)), 30.0 * s * s * (1.0 - s) ** 2
+
+
+def _clip_name(raw: tuple, cad: Cadence) -> str:
+    """Which of ``cad``'s step limits the heading-frame foothold ``raw`` = (ahead, outwards) [m]
+    of the stance foot exceeds: "", or "+"-joined of "ahead", "behind", "wide", "narrow"."""
+    names = [n for n, hit in (("ahead", raw[0] > cad.max_ahead), ("behind", raw[0] < -cad.max_behind),
+                              ("wide", raw[1] > cad.max_width), ("narrow", raw[1] < cad.min_width)) if hit]
+    return "+".join(names)
 
 
 def _site_yaw(d: mujoco.MjData, site: int) -> float:
@@ -165,6 +177,35 @@ def smoothed_velocity(times: np.ndarray, com_pos: np.ndarray, grid: np.ndarray, 
     pa = np.stack([np.interp(lo, t, p[:, k]) for k in range(2)], axis=1)
     pb = np.stack([np.interp(hi, t, p[:, k]) for k in range(2)], axis=1)
     return (pb - pa) / window
+
+
+def psp_goal(times: np.ndarray, com_pos: np.ndarray, yaw: np.ndarray, grid: np.ndarray, window: float,
+             window_lat: float) -> tuple[np.ndarray, np.ndarray]:
+    """What the foot placement steers to at each ``grid`` time (``yaw`` [rad] psp's heading
+    there): psp's CoM velocity (:func:`smoothed_velocity`) and position, both averaged over a
+    centred window, ``window`` [s] along the heading and ``window_lat`` across it.  psp's lateral
+    sway over each foot (+-8 cm, with a period of two psp steps) is psp's pendulum, not a path to
+    follow: a box of length T passes a sine of period P at sinc(T/P), so the 1.2 s window of
+    session 5 kept 64 % of a 2.4 s stride's sway, which the walker, stepping at its own cadence,
+    chased into a growing lateral oscillation (docs/sim-mujoco.md, Physics, session 6); a window
+    of one stride removes it.  ``com_pos`` (n, 3) at ``times`` (n,); returns (velocity, position),
+    each (len(grid), 2), positions clamped to the plan's ends."""
+    t = np.asarray(times, float)
+    p = np.asarray(com_pos, float)[:, :2]
+    fw = np.stack([np.cos(yaw), np.sin(yaw)], axis=1)
+    nl = np.stack([-np.sin(yaw), np.cos(yaw)], axis=1)
+
+    def average(w):
+        """psp's CoM averaged over [g - w/2, g + w/2] for each grid time g (trapezoid rule)."""
+        wt = np.full(121, 1.0 / 120)
+        wt[[0, -1]] *= 0.5
+        tt = np.clip(grid[:, None] + np.linspace(-w / 2, w / 2, 121)[None, :], t[0], t[-1])
+        return np.stack([np.interp(tt, t, p[:, k]) @ wt for k in range(2)], axis=1)
+
+    def sag_lat(a, b):
+        return fw * np.sum(a * fw, axis=1, keepdims=True) + nl * np.sum(b * nl, axis=1, keepdims=True)
+    return (sag_lat(smoothed_velocity(t, com_pos, grid, window), smoothed_velocity(t, com_pos, grid, window_lat)),
+            sag_lat(average(window), average(window_lat)))
 
 
 def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *, push=None, fps: float = 30.0,
@@ -200,14 +241,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     step_grid = 0.01
     grid = np.arange(t0, t_end + 2.0, step_grid)
     psp_xy = np.stack([np.interp(grid, times, plan.com_pos[:, k]) for k in range(3)], axis=1)
-    v_des_grid = smoothed_velocity(times, plan.com_pos, grid, cad.v_window)
-    # the goal the foot placement steers to: psp's CoM averaged over the same window (its
-    # lateral sway over each foot, +-8 cm, is psp's pendulum, not a path to follow)
-    k_box = max(int(round(cad.v_window / step_grid)), 1)
-    pad = np.concatenate([np.repeat(psp_xy[:1, :2], k_box // 2, axis=0), psp_xy[:, :2],
-                          np.repeat(psp_xy[-1:, :2], k_box - k_box // 2 - 1, axis=0)])
-    goal_grid = np.stack([np.convolve(pad[:, k], np.ones(k_box) / k_box, mode="valid") for k in range(2)], axis=1)
     yaw_grid = np.interp(grid, times, heading)
+    v_des_grid, goal_grid = psp_goal(times, plan.com_pos, yaw_grid, grid, cad.v_window, cad.v_window_lat)
     yaw_rate_grid = np.gradient(yaw_grid, step_grid) if len(grid) > 1 else np.zeros_like(yaw_grid)
 
     def lookup(t):
@@ -228,6 +263,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     t_phase = -cad.settle
     com0 = d.subtree_com[pelvis].copy()
     sw_start = sw_target = None
+    sw_raw = (0.0, 0.0)
     sw_apex = 0.0
     t_start_sim = t0 - cad.settle
     n_steps = int(math.ceil((t_end - t0 + cad.settle + 1.5) / dt))
@@ -334,14 +370,17 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 fw0 = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 err = goal - com[:2]
                 v_fb = cad.k_pos[0] * float(err @ fw0) * fw0 + cad.k_pos[1] * float(err @ nl) * nl
-                L_des = mass * h * (v_des + v_fb) + sgn * lat * nl
+                # psp's velocity where the momentum is wanted, at the end of the next step (in a
+                # turn the velocity read now lags the rotation by ~0.6 s: Cassie drifted outwards)
+                v_end = lookup(t + max(t_left, 0.0) + tn)[1] if cad.v_preview else v_des
+                L_des = mass * h * (v_end + v_fb) + sgn * lat * nl
                 shift_t = cad.T_ds * cad.ds_shift
                 if cad.preview and nominal is None and upcoming is not None:
                     # the step before one of psp's footholds: placed so that ALIP's next foothold
                     # is psp's (two-step preview; the step after it aims at the opposite sway)
                     nxt, t_two = upcoming, tn
                     lat2 = 0.5 * mass * h * cad.W * w * math.sinh(w * t_two) / (1.0 + math.cosh(w * t_two))
-                    L_des2 = mass * h * (v_des + v_fb) - sgn * lat2 * nl
+                    L_des2 = mass * h * (v_end + v_fb) - sgn * lat2 * nl
                     p_rel = alip_foothold_preview(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, tn,
                                                   t_two - shift_t, np.asarray(nxt.position[:2]) - contact[:2],
                                                   L_des2, w, mass, h)
@@ -351,8 +390,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 # within reach, no crossing (heading frame)
                 fw = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 side = 1.0 if swing_foot == "left" else -1.0
-                s_sag = float(np.clip(p_rel @ fw, -cad.max_behind, cad.max_ahead))
-                s_lat = float(np.clip(side * (p_rel @ nl), cad.min_width, cad.max_width))
+                raw = (float(p_rel @ fw), side * float(p_rel @ nl))
+                s_sag = float(np.clip(raw[0], -cad.max_behind, cad.max_ahead))
+                s_lat = float(np.clip(raw[1], cad.min_width, cad.max_width))
+                sw_raw = raw
                 xy = contact[:2] + s_sag * fw + side * s_lat * nl
                 if nominal is not None:
                     # keyframe mode, a step onto psp's foothold: ALIP changes it within the
@@ -389,7 +430,12 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 td = {"foot": swing_foot, "time": round(t, 4),
                       "actual": [round(float(x), 4) for x in sole[:2]],
                       "target": [round(float(x), 4) for x in sw_target[:2]],
-                      "late": bool(not real[swing_foot])}
+                      "late": bool(not real[swing_foot]),
+                      # ALIP's foothold in the heading frame before the reach and width limits
+                      # (sagittal ahead of the stance foot, lateral outwards), and which limit
+                      # clipped it at the target's last update ("" when none did)
+                      "raw": [round(sw_raw[0], 4), round(sw_raw[1], 4)],
+                      "clip": _clip_name(sw_raw, cad)}
                 if nominal is not None:
                     td["planned"] = [round(float(x), 4) for x in nominal.position[:2]]
                     td["planned_time"] = round(nominal.time, 4)
@@ -476,6 +522,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                                         default=0.0) if cad.keyframes else None),
         "foothold_correction_bound": cad.psp_bound if cad.keyframes else None,
         "late_touchdowns": sum(td["late"] for td in touchdowns),
+        # steps whose ALIP foothold the step-width limits clipped (min_width, max_width), and
+        # the reach limits (max_ahead, max_behind): in steady walking neither should be active
+        "width_clips": sum(("wide" in td["clip"]) or ("narrow" in td["clip"]) for td in touchdowns),
+        "reach_clips": sum(("ahead" in td["clip"]) or ("behind" in td["clip"]) for td in touchdowns),
         "com_rms_error": math.sqrt(sq_err / n_err) if n_err else 0.0,
         "heading_error_max": head_max,
         "torque_saturation": sat / max(ticks, 1),

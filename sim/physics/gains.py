@@ -71,6 +71,7 @@ class Gains:
     # regularisation of the QP's variables (motor ctrl, contact forces)
     u_reg: float = 1e-3
     f_reg: float = 1e-5
+    cop_w: float = 0.0            # (fz_toe - fz_heel)^2 per foot [1/N^2]: the CoP kept mid-foot
     use_bias: bool = False        # dJ/dt qd terms from the change of the Jacobians over a tick
     df_w: float = 1e-3            # contact-force smoothing |f - f_prev|^2 [1/N^2]
     du_w: float = 1.0             # input smoothing |u - u_prev|^2

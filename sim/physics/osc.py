@@ -111,6 +111,13 @@ class OSC:
         self.bu_s = self.bu.copy()
         self.bl_s = self.bl.copy()
         self.R = np.diag(np.concatenate([np.full(nu, gains.u_reg), np.full(12, gains.f_reg)]))
+        # centre-of-pressure regularisation cop_w (fz_toe - fz_heel)^2 per foot: keeps the CoP
+        # near the middle of each line foot, the pivot the ALIP foot placement assumes (a stance
+        # ankle torque that ALIP does not model is m g times the CoP's offset from it)
+        for toe, heel in ((0, 1), (2, 3)):
+            a = np.zeros(self.nz)
+            a[nu + 3 * toe + 2], a[nu + 3 * heel + 2] = 1.0, -1.0
+            self.R += gains.cop_w * np.outer(a, a)
         self.sense = np.zeros(self.nz + 16, dtype=np.int32)
         self.last_u = np.zeros(nu)
         self.last_f = np.zeros(12)

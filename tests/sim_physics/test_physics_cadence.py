@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -34,6 +36,9 @@ def test_cadence_walks_two_psp_steps_without_a_fall(cassie_xml):
     t_plan = float(plan.times[-1] - plan.times[0])
     assert m["steps_taken"] >= int(t_plan / (Cadence().T_ss + Cadence().T_ds + 0.1))
     assert m["late_touchdowns"] == 0
+    # in steady walking no step limit is the active constraint (the counters fire in
+    # test_step_limit_counters_fire_and_name_the_limit)
+    assert m["width_clips"] == 0 and m["reach_clips"] == 0
     # it went where psp's CoM went (measured, not a threshold of the issue: see docs)
     assert abs(r.com[-1][0] - plan.com_pos[-1][0]) < 0.3
 
@@ -61,3 +66,45 @@ def test_psp_footholds_go_to_the_own_step_nearest_in_time():
         while pf.pending[f]:
             assert pf.claim(f, pf.pending[f][0].time) is not None
     assert pf.done()
+
+
+def test_psp_goal_drops_psp_sway_across_the_heading_only():
+    """A CoM walking at 0.3 m/s along a heading of 30 degrees while swaying +-8 cm across it
+    with a 2.4 s period: averaged over one period across the heading (the integral of a sine
+    over its period is 0), the goal is the straight line and the velocity the walking speed;
+    along the heading a 1.2 s window leaves the uniform motion unchanged."""
+    from sim.physics.cadence import psp_goal
+
+    yaw = math.radians(30.0)
+    fw, nl = np.array([math.cos(yaw), math.sin(yaw)]), np.array([-math.sin(yaw), math.cos(yaw)])
+    times = np.linspace(0.0, 12.0, 1201)
+    s, y = 0.3 * times, 0.08 * np.sin(2 * math.pi * times / 2.4)
+    com = np.column_stack([s * fw[0] + y * nl[0], s * fw[1] + y * nl[1], np.full_like(times, 0.8)])
+    grid = np.array([3.0, 4.1, 6.55, 8.0])
+    v, goal = psp_goal(times, com, np.full(grid.size, yaw), grid, 1.2, 2.4)
+    assert v @ fw == pytest.approx(np.full(grid.size, 0.3), abs=1e-6)
+    assert v @ nl == pytest.approx(np.zeros(grid.size), abs=1e-3)
+    assert goal @ fw == pytest.approx(0.3 * grid, abs=1e-6)
+    assert goal @ nl == pytest.approx(np.zeros(grid.size), abs=1e-3)
+    # session 5's window (1.2 s across as well) kept the sway: sinc(1/2) = 2/pi of it
+    _, goal_old = psp_goal(times, com, np.full(grid.size, yaw), grid, 1.2, 1.2)
+    sway = 0.08 * np.sin(2 * math.pi * grid / 2.4)
+    assert goal_old @ nl == pytest.approx(2 / math.pi * sway, abs=2e-3)
+
+
+def test_step_limit_counters_fire_and_name_the_limit(cassie_xml):
+    """``width_clips`` counts the steps whose ALIP foothold the width limits clipped: with a
+    0.2 m ``max_width`` (ALIP asks for 0.3-0.4 m at this cadence) it fires, every counted step's
+    raw lateral foothold is beyond the limit it names, and every other step's within both."""
+    from sim.physics.cadence import simulate_cadence
+
+    rows = [("none", "large", "flat", False)] * 2 + [("none", "small", "flat", True)]
+    plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+    r = simulate_cadence(build_world(Terrain.flat(1, 2, 0.0), cassie_xml), plan, Cadence(max_width=0.2), fps=5)
+    m = r.metrics
+    wide = [td for td in r.touchdowns if "wide" in td["clip"]]
+    narrow = [td for td in r.touchdowns if "narrow" in td["clip"]]
+    assert len(wide) >= 1 and m["width_clips"] == len(wide) + len(narrow)
+    assert all(td["raw"][1] > 0.2 for td in wide)
+    assert all(td["raw"][1] < Cadence().min_width for td in narrow)
+    assert all(Cadence().min_width <= td["raw"][1] <= 0.2 for td in r.touchdowns if not td["clip"])
