@@ -108,3 +108,17 @@ def test_step_limit_counters_fire_and_name_the_limit(cassie_xml):
     assert all(td["raw"][1] > 0.2 for td in wide)
     assert all(td["raw"][1] < Cadence().min_width for td in narrow)
     assert all(Cadence().min_width <= td["raw"][1] <= 0.2 for td in r.touchdowns if not td["clip"])
+
+
+def test_cadence_walks_stop_and_restart_short(cassie_xml):
+    """Scenario 4 short (three psp steps, a stop, three more, a stop) under honest physics: the
+    cadence walker's lateral loop held (until session 6 its CoM ran away sideways from 9.5 s and
+    it fell at 10.86 s; docs/sim-mujoco.md, Physics, session 6), no step-width limit active."""
+    from sim.physics import scenarios
+
+    terrain, plan, push = scenarios.build("stop_restart", short=True)
+    r = simulate(build_world(terrain, cassie_xml), plan, push=push, fps=5, gait="cadence")
+    m = r.metrics
+    assert m["falls"] == 0 and m["completed"], m["fall"]
+    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    assert m["width_clips"] == 0 and m["late_touchdowns"] == 0
