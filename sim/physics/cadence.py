@@ -15,14 +15,18 @@ walked.  The published Cassie gaits step every 0.4 s: 0.3 s single and 0.1 s dou
   moves) and chosen so the next step ends with the wanted momentum
   ``m H (v_des + k_pos (c_goal - c))`` (per heading axis) plus the periodic lateral term of a gait of width ``W``
   (``m H W omega sinh(omega T) / (2 (1 + cosh(omega T)))``, sign by the stance foot);
-  ``v_des`` is psp's CoM velocity averaged over ``v_window``, ``c_psp`` psp's CoM: the robot
-  follows psp's CoM path and speed, and psp's footholds are its safety envelope (the touch-downs
-  are reported against them);
+  ``v_des`` is psp's CoM velocity read at the end of the next step (``v_preview``) and
+  ``c_goal`` psp's CoM, both averaged over ``v_window`` along the heading and over one psp
+  stride ``v_window_lat`` across it (:func:`psp_goal`: psp's lateral sway is its pendulum, not a
+  path): the robot follows psp's CoM path and speed, and psp's footholds are its safety
+  envelope (the touch-downs are reported against them); each step records ALIP's foothold
+  before the reach and width limits and which one clipped it (``width_clips``, ``reach_clips``);
 * **the QP** (:class:`sim.physics.osc.OSC`) tracks the CoM height only (its horizontal motion is
   the foot placement's job), the pelvis (upright, psp's heading), the swing sole on
   :func:`sim.physics.walker.swing_curve` to the ALIP target ``land_depth`` below the ground (so
-  the foot meets it late in the curve, slowly) and the stance contacts; the leaving foot is
-  unloaded over the first half of the double support.
+  the foot meets it late in the curve, slowly) and the stance contacts, with the centre of
+  pressure kept mid-foot (``Gains.cop_w``: ALIP's pivot); the leaving foot is unloaded over
+  the first half of the double support.
 
 Before the plan's time Cassie settles (``settle``): the CoM lowers to ``H`` and moves to
 ``prewidth`` inside the first stance foot, so the first single support starts near balance.
@@ -31,8 +35,9 @@ Keyframe mode (``Cadence(keyframes=True)``, gait "keyframe"): the own step of a 
 time to each of psp's touch-downs (:class:`PspFootholds`) lands on psp's foothold, ALIP's change
 of it bounded by ``psp_bound`` and reported per step; the step before it is placed by
 :func:`sim.physics.alip.alip_foothold_preview` so that ALIP's next foothold is psp's; after psp's
-last foothold Cassie stands.  Measured: it falls at 2.7 s in every short scenario (laterally;
-docs/sim-mujoco.md, Physics, session 5).
+last foothold Cassie stands.  Measured: it falls at 3.8 s in every short scenario (laterally;
+docs/sim-mujoco.md, Physics, sessions 5 and 6), where the cadence walker itself walks
+scenarios 2-4 short.
 """
 
 from __future__ import annotations

@@ -18,6 +18,9 @@ posture            10      the ``home`` keyframe's motor joints (regularisation)
 The shin and heel springs are rigid in the controller's model and the four loop closures are
 exact there (constrained dynamics; MuJoCo itself keeps the springs and soft loops).  Contact
 forces lie in friction pyramids of coefficient ``mu`` (inside the scene's friction 1.0).
+Besides the tasks, the QP's cost regularises the motor commands and contact forces (``u_reg``,
+``f_reg``, their changes ``du_w``, ``df_w``) and, with ``cop_w``, each foot's toe-heel normal
+force difference: the centre of pressure mid-foot, the pivot ALIP foot placement assumes.
 
 The same structure (one QP over accelerations, torques and contact forces; CoM height, pelvis,
 swing foot and toe tracked; springs rigid) is the one DAIRLab published for Cassie (dairlib's

@@ -10,7 +10,7 @@ import pytest
 from psp import constants as K
 from sim.physics.gains import Gains
 from sim.physics.walker import gait_schedule, physical_criteria, placement
-from sim.plan import Foothold, MotionPlan
+from sim.plan import Foothold, MotionPlan, Terrain
 
 
 def test_placement_is_the_capture_point_error_at_touchdown():
@@ -72,3 +72,35 @@ def test_physical_criteria_flag_a_step_that_breaks_prop_2_2():
         apex = {("left", 0): {"state": (0.5, 0.5, 0.1, a)}, ("right", 1): {"state": (1.5, vn, 0.1, b)}}
         checked, violations, details = physical_criteria(apex, {}, omega)
         assert checked == 1 and violations == expect, details
+
+
+def test_cop_regularisation_centres_the_stance_feet_pressure(cassie_xml):
+    """``Gains.cop_w`` penalises each foot's toe-heel normal-force difference: asked to move the
+    CoM forwards while standing (the QP then pushes on the toes), the QP with it keeps the
+    pressure nearer mid-foot than without, and with it 0 the cost is the one it always was."""
+    import mujoco
+
+    from sim.cassie import initial_qpos
+    from sim.physics.osc import OSC
+    from sim.world import build_world
+
+    world = build_world(Terrain.flat(1, 2, 0.0), cassie_xml)
+    m = world.model
+    diffs = {}
+    for w in (0.0, 1e-2):
+        d = mujoco.MjData(m)
+        d.qpos[:] = initial_qpos(world, np.array([1.0, 1.0, 0.0]), 0.0)
+        mujoco.mj_forward(m, d)
+        osc = OSC(m, world.home_qpos, Gains(cop_w=w))
+        com = d.subtree_com[world.pelvis_body].copy()
+        ref = {"com": com + np.array([0.05, 0.0, 0.0]), "com_vel": np.zeros(3), "com_acc": np.zeros(3), "yaw": 0.0,
+               "yaw_rate": 0.0, "stance": {"left": 1.0, "right": 1.0}, "swing": None,
+               "touching": {"left": True, "right": True}}
+        mujoco.mj_step1(m, d)
+        osc.solve(d, ref)
+        f = osc.last_f.reshape(4, 3)[:, 2]  # left toe, left heel, right toe, right heel
+        diffs[w] = abs(f[0] - f[1]) + abs(f[2] - f[3])
+        if w == 0.0:
+            assert np.allclose(osc.R, np.diag(np.diag(osc.R)))  # no coupling term without it
+    assert diffs[0.0] > 5.0  # the forward CoM acceleration really loads the toes...
+    assert diffs[1e-2] < 0.5 * diffs[0.0]  # ...and the regularisation halves the imbalance at least
