@@ -16,7 +16,10 @@ last rows, the paper's specs, are long) comes last.
 
 ``GK_BENCH_EXPLAIN_TIMEOUT`` (default 600 s) bounds each run (wall time);
 ``GK_BENCH_EXPLAIN_GAMES`` sets the number of random games; ``--quick`` skips the paper's
-specs and checks 40 random games instead of 200. Each row is printed as soon as it is measured.
+specs and checks 40 random games instead of 200. ``GK_BENCH_EXPLAIN_ROWS`` (comma-separated
+row names, e.g. ``pickup_two_obstacles,paper/Belief_Evasion_fine_abstraction.structuredslugs``)
+measures only those rows of the table and skips the other parts, to re-measure long rows one
+at a time. Each row is printed as soon as it is measured.
 """
 
 from __future__ import annotations
@@ -311,6 +314,15 @@ def main(args) -> int:
     quick = bool(getattr(args, "quick", False))
     print(f"bench_explain ({load_text()}; CPU seconds of each slugs process; realizability is the baseline "
           "measured in the same run)")
+    rows = [r for r in os.environ.get("GK_BENCH_EXPLAIN_ROWS", "").split(",") if r]
+    if rows:
+        jobs = [j for j in _specs(quick) if j[1] in rows]
+        missing = sorted(set(rows) - {j[1] for j in jobs})
+        if missing:
+            print("bench_explain: GK_BENCH_EXPLAIN_ROWS names no such row: " + ", ".join(missing))
+            return 1
+        print("bench_explain: GK_BENCH_EXPLAIN_ROWS: only the rows " + ", ".join(rows) + "; the other parts skipped")
+        return _table(jobs)
     # the short checks first, the table (whose last rows, the paper's specs, are long) after
     status = _unseen_specs()
     status |= _targets()

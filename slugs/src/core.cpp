@@ -139,7 +139,10 @@ struct Check {
 class CoreSearch {
 public:
     CoreSearch(Game& g, const std::vector<std::vector<bdd>>& lines, const Grouping& gr)
-        : g_(g), lines_(lines), gr_(gr) {}
+        : g_(g), lines_(lines), gr_(gr), liveness_(gr.n_groups, false) {
+        for (int grp : gr.of[SYS_LIVENESS])
+            if (grp >= 0) liveness_[grp] = true;
+    }
 
     /// Records a verdict computed elsewhere (the whole spec, by solve_gr1).
     void seed(const Set& s, bool realizable, bool complete, const bdd& z) {
@@ -150,6 +153,10 @@ public:
     bool unrealizable(const Set& s) { return !check(s).realizable; }
 
     long solved = 0, bounded = 0, shortcuts = 0, cpre = 0;  ///< bounded: solves started from a known Z or Y bound
+    long completed = 0, floored = 0;  ///< unrealizable checks run on to their fixpoint; solves started from a Y floor
+    /// Run an unrealizable superset's check on to its fixpoint when that gives a later check
+    /// its Y floor (off: `--baselineCore`, for measuring what it saves).
+    bool complete_for_floors = true;
 
     /// QuickXplain: a minimal set of the guarantee groups `c` that is unrealizable together
     /// with `base` (which must be realizable on its own, and `base + c` unrealizable).
@@ -162,7 +169,15 @@ private:
     Game& g_;
     const std::vector<std::vector<bdd>>& lines_;
     const Grouping& gr_;
+    Set liveness_;  ///< the groups with a SYS_LIVENESS line
     std::vector<Check> cache_;
+
+    /// Do `a` and `b` have the same system goals?
+    bool same_goals(const Set& a, const Set& b) const {
+        for (size_t k = 0; k < a.size(); ++k)
+            if (liveness_[k] && a[k] != b[k]) return false;
+        return true;
+    }
 
     /// The guarantees of the groups `s` plus the ungrouped SYS lines.
     Guarantees guarantees(const Set& s) const {
@@ -183,18 +198,35 @@ private:
         return p;
     }
 
+    static size_t count(const Set& s) { return static_cast<size_t>(std::count(s.begin(), s.end(), true)); }
+
     const Check& check(const Set& s) {
         bdd z = bddtrue, floor = bddfalse;
-        for (const Check& c : cache_) {
+        long closest = -1;  // the unrealizable superset with the fewest groups
+        for (size_t k = 0; k < cache_.size(); ++k) {
+            const Check& c = cache_[k];
             if (c.groups == s) return c;
             const bool below = subset(c.groups, s), above = subset(s, c.groups);
             if (below && !c.realizable) return remember(s, false, c.z);  // W(s) <= W(c) <= c.z
             if (above && c.realizable) return remember(s, true, bddtrue);
             if (below) z &= c.z;
             if (above && c.complete) floor |= c.z;
+            if (above && (closest < 0 || count(c.groups) < count(cache_[closest].groups))) closest = static_cast<long>(k);
+        }
+        // Both monotone directions: the winning region of an unrealizable U >= s is a floor
+        // of W(s) (W(U) <= W(s)). QuickXplain's checks after an unrealizable U are subsets
+        // of U, so one completion of U floors all of them; the early exit left only an
+        // upper bound, so run U's fixpoint on from it (nu Z from U's last Z iterate). Only
+        // for a U with the same system goals as s: then completing U costs about what
+        // solving s does (a goal-free safety check is cheap, and completing a U with goals
+        // for it would cost more than it saves).
+        if (complete_for_floors && closest >= 0 && !cache_[closest].complete && same_goals(s, cache_[closest].groups)) {
+            complete(static_cast<size_t>(closest));
+            floor |= cache_[closest].z;
         }
         ++solved;
         if (z != bddtrue || floor != bddfalse) ++bounded;
+        if (floor != bddfalse) ++floored;
         // The synthesizer's own fixpoint (gr1.cpp), on the sub-specification, with nu Z
         // started from `z` (>= W) and every mu Y from `floor` (<= W). The order was tuned
         // by the whole-spec verdict: no forced sifting per check.
@@ -208,9 +240,34 @@ private:
         cpre += r.cpre_calls;
         cache_.push_back(Check{s, r.realizable, r.complete, r.winning});
         if (g_verbose)
-            std::fprintf(stderr, "[explain] %.2f s cpu: {%s}: %s\n", cpu_seconds(), show(s).c_str(),
-                         r.realizable ? "realizable" : "unrealizable");
+            std::fprintf(stderr, "[explain] %.2f s cpu: {%s}: %s (%s, %d Z iterations, %ld cpre, bounds z %d y %d nodes)\n",
+                         cpu_seconds(), show(s).c_str(), r.realizable ? "realizable" : "unrealizable",
+                         r.complete ? "complete" : "stopped early", r.outer_iterations, r.cpre_calls,
+                         bdd_nodecount(z), bdd_nodecount(floor));
         return cache_.back();
+    }
+
+    /// Runs the unrealizable check `k`, stopped early, on to its fixpoint: nu Z from its last Z
+    /// iterate (>= W), every mu Y from the winning regions of its completed supersets (<= W).
+    void complete(size_t k) {
+        const Set u = cache_[k].groups;
+        FixpointBounds bounds;
+        bounds.z_start = cache_[k].z;
+        for (const Check& c : cache_)
+            if (c.complete && c.groups != u && subset(u, c.groups)) bounds.y_floor |= c.z;
+        SolveOptions opts;
+        opts.recycling = true;
+        opts.sift_first_layer = false;
+        opts.early_exit = false;
+        const Gr1Result r = solve_gr1(g_, guarantees(u), opts, bounds);
+        if (r.realizable) throw std::runtime_error("a sub-specification decided unrealizable is realizable at its fixpoint (internal inconsistency)");
+        cpre += r.cpre_calls;
+        ++completed;
+        cache_[k].complete = true;
+        cache_[k].z = r.winning;
+        if (g_verbose)
+            std::fprintf(stderr, "[explain] %.2f s cpu: {%s}: completed for a floor (%d Z iterations, %ld cpre)\n",
+                         cpu_seconds(), show(u).c_str(), r.outer_iterations, r.cpre_calls);
     }
 
     /// A verdict from a contained set; `z` must be an upper bound of W(s).
@@ -303,6 +360,41 @@ struct Vacuity {
     }
 };
 
+/// The BDD of every formula line of the sections `wanted` (out[section][line]; the other
+/// sections stay empty), translating only the pool nodes those lines reach. The core search
+/// needs the guarantee lines only: the 2,048 ENV_TRANS lines of the two-obstacle spec, alive
+/// as single BDDs, would be carried by every garbage collection and sifting of every check.
+std::vector<std::vector<bdd>> translate_sections(const Spec& s, const std::vector<int>& wanted) {
+    std::vector<char> reach(s.nodes.size(), 0);
+    for (int sec : wanted)
+        for (int r : s.formulas[sec]) reach[r] = 1;
+    for (size_t k = s.nodes.size(); k-- > 0;) {  // children precede parents
+        if (!reach[k]) continue;
+        const FormulaNode& n = s.nodes[k];
+        if (n.op == FormulaNode::NOT || n.op == FormulaNode::AND || n.op == FormulaNode::OR || n.op == FormulaNode::XOR)
+            reach[n.a] = 1;
+        if (n.op == FormulaNode::AND || n.op == FormulaNode::OR || n.op == FormulaNode::XOR) reach[n.b] = 1;
+    }
+    std::vector<bdd> node(s.nodes.size());
+    for (size_t k = 0; k < s.nodes.size(); ++k) {
+        if (!reach[k]) continue;
+        const FormulaNode& n = s.nodes[k];
+        switch (n.op) {
+            case FormulaNode::FALSE_: node[k] = bddfalse; break;
+            case FormulaNode::TRUE_: node[k] = bddtrue; break;
+            case FormulaNode::VAR: node[k] = bdd_ithvar(n.primed ? next_var(n.a) : cur_var(n.a)); break;
+            case FormulaNode::NOT: node[k] = !node[n.a]; break;
+            case FormulaNode::AND: node[k] = node[n.a] & node[n.b]; break;
+            case FormulaNode::OR: node[k] = node[n.a] | node[n.b]; break;
+            case FormulaNode::XOR: node[k] = node[n.a] ^ node[n.b]; break;
+        }
+    }
+    std::vector<std::vector<bdd>> out(NUM_FORMULA_SECTIONS);
+    for (int sec : wanted)
+        for (int r : s.formulas[sec]) out[sec].push_back(node[r]);
+    return out;
+}
+
 std::string bits_text(const std::vector<bool>& v) {
     std::string s;
     for (bool b : v) s += b ? '1' : '0';
@@ -393,7 +485,7 @@ void forcing_play(Game& g, std::ostream& out) {
     }
 }
 
-int run(const std::string& groups_path, const std::string& input, bool checks_only) {
+int run(const std::string& groups_path, const std::string& input, bool checks_only, bool baseline_core) {
     const double t0 = cpu_seconds();
     Spec spec = read_slugsin(input);
     BddOptions bopts;
@@ -402,10 +494,11 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
     if (g_verbose) std::fprintf(stderr, "[explain] %.2f s cpu: game built\n", cpu_seconds());
     // The BDD of each formula line, built only when a sub-specification needs it (after the
     // verdict): alive during the verdict they would slow every sifting and skew the order.
+    // The core search needs the guarantee lines, the vacuity core the assumption lines.
     std::vector<std::vector<bdd>> lines;
-    auto need_lines = [&] {
-        if (!lines.empty()) return;
-        lines = translate_lines(spec);
+    auto need_lines = [&](bool assumptions) {
+        lines = translate_sections(spec, assumptions ? std::vector<int>{ENV_INIT, ENV_TRANS, ENV_LIVENESS}
+                                                     : std::vector<int>{SYS_INIT, SYS_TRANS, SYS_LIVENESS});
         if (g_verbose) std::fprintf(stderr, "[explain] %.2f s cpu: %d nodes with the lines\n", cpu_seconds(), bdd_getnodenum());
     };
     // Without a GROUPS file every formula line is a group of its own, numbered in section order.
@@ -440,6 +533,7 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
     for (int k : gs) all[k] = true;
     const double t_setup = cpu_seconds();
     bool unrealizable = false;
+    int failed_goal = -1;  // the system goal whose mu Y failed the initial condition in the verdict
     if (!checks_only) {
         // The whole spec is the Game itself: decide it with the synthesizer's own fixpoint
         // (gr1.cpp) and seed the cache with its Z.
@@ -448,16 +542,44 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
         const Gr1Result whole = solve_gr1(game, sopts);
         search.seed(all, whole.realizable, whole.complete, whole.winning);
         unrealizable = !whole.realizable;
+        failed_goal = whole.failed_goal;
         std::printf("verdict: %s\n", unrealizable ? "unrealizable" : "realizable");
     }
     std::fflush(stdout);  // the caller may start the counterstrategy while the core search runs
     const double t_verdict = cpu_seconds();
     if (unrealizable) {
-        need_lines();
-        Set core = search.unrealizable(none) ? none : search.quickxplain(none, gs, false);
+        need_lines(false);
+        // QuickXplain keeps the first half of its candidates in force while it searches the
+        // second, so the front of the list is what it tries first, and the checks of the
+        // first candidates alone come first. Order: the groups without a system goal (their
+        // sets are safety games, cheap to decide), then the group of the goal whose mu Y
+        // failed the initial condition in the verdict (the goal the conflict surely needs),
+        // then the other goals. Any order gives a minimal core; when the minimal core is
+        // unique, this one.
+        std::vector<int> order;
+        auto has_line = [&](int grp, int sec, int only) {
+            for (size_t k = 0; k < groups.of[sec].size(); ++k)
+                if (groups.of[sec][k] == grp && (only < 0 || static_cast<int>(k) == only)) return true;
+            return false;
+        };
+        if (baseline_core) {
+            order = gs;
+        } else {
+            for (int k : gs)
+                if (!has_line(k, SYS_LIVENESS, -1)) order.push_back(k);
+            for (int k : gs)
+                if (failed_goal >= 0 && has_line(k, SYS_LIVENESS, failed_goal)) order.push_back(k);
+            for (int k : gs)
+                if (has_line(k, SYS_LIVENESS, -1) && !(failed_goal >= 0 && has_line(k, SYS_LIVENESS, failed_goal)))
+                    order.push_back(k);
+        }
+        search.complete_for_floors = !baseline_core;
+        Set core = search.unrealizable(none) ? none : search.quickxplain(none, order, false);
         std::printf("core: %s\n", show(core).c_str());
-        std::printf("stats: %ld checks solved (%ld from known bounds), %ld by contained sets, %ld cpre, %.2f s cpu\n",
-                    search.solved, search.bounded, search.shortcuts, search.cpre, cpu_seconds() - t0);
+        std::printf("stats: %ld checks solved (%ld from known bounds), %ld by contained sets, %ld completed for floors "
+                    "(%ld solved from a floor), %ld cpre, %.2f s cpu\n",
+                    search.solved, search.bounded, search.shortcuts, search.completed, search.floored, search.cpre,
+                    cpu_seconds() - t0);
         std::printf("timing: setup %.3f verdict %.3f core %.3f\n", t_setup - t0, t_verdict - t_setup,
                     cpu_seconds() - t_verdict);
         std::fflush(stdout);
@@ -469,7 +591,7 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
     const bool vacuous = !vac.satisfiable_all();  // every assumption line is in force
     std::printf("vacuous: %d\n", vacuous ? 1 : 0);
     if (vacuous) {
-        need_lines();
+        need_lines(true);
         Set core = !vac.satisfiable(none) ? none : vac.quickxplain(none, as, false);
         std::printf("vacuity_core: %s\n", show(core).c_str());
     }
@@ -495,9 +617,10 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
 
 int explain_main(int argc, char** argv) {
     std::string groups, input;
-    bool checks_only = false;
+    bool checks_only = false, baseline_core = false;
     for (int k = 2; k < argc; ++k) {
         if (!std::strcmp(argv[k], "--verbose")) g_verbose = true;
+        else if (!std::strcmp(argv[k], "--baselineCore")) baseline_core = true;
         else if (!std::strcmp(argv[k], "--groups") && k + 1 < argc) groups = argv[++k];
         else if (!std::strcmp(argv[k], "--checksOnly")) checks_only = true;
         else if (argv[k][0] == '-' && argv[k][1] != '\0') {
@@ -510,11 +633,11 @@ int explain_main(int argc, char** argv) {
         }
     }
     if (input.empty()) {
-        std::fprintf(stderr, "usage: slugs --explain [--groups GROUPS] [--checksOnly] [--verbose] INPUT.slugsin\n");
+        std::fprintf(stderr, "usage: slugs --explain [--groups GROUPS] [--checksOnly] [--baselineCore] [--verbose] INPUT.slugsin\n");
         return 1;
     }
     try {
-        return run(groups, input, checks_only);
+        return run(groups, input, checks_only, baseline_core);
     } catch (const SpecError& e) {
         std::fprintf(stderr, "%s\n", e.what());
         return 1;

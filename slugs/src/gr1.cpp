@@ -136,6 +136,7 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
                 res.realizable = false;
                 res.complete = false;
                 res.winning = z_next;
+                res.failed_goal = static_cast<int>(j);
                 return res;
             }
         }

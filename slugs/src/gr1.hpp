@@ -52,6 +52,7 @@ struct Gr1Result {
     std::vector<GoalLayers> layers;    ///< per system goal (keep_layers only)
     int outer_iterations = 0;
     long cpre_calls = 0;               ///< inner (nu X) iterations, for profiling
+    int failed_goal = -1;              ///< with early_exit: the system goal j after whose mu Y the initial condition failed
 };
 
 /// Solves the game (Piterman, Pnueli, Sa'ar, VMCAI 2006; Bloem et al., JCSS 2012, eq. (6)):

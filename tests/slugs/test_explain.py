@@ -75,7 +75,7 @@ def _explain(tmp_path: Path, text: str, name: str):
 
 @pytest.mark.parametrize("seed", [11, 12])
 def test_core_is_minimal_and_unique_when_the_minimal_core_is(tmp_path, seed):
-    unique_seen = bounded = 0
+    unique_seen = bounded = floored = 0
     for n, (text, spec) in enumerate(_games(seed, 25, want=False)):
         ex = _explain(tmp_path, text, f"u{seed}_{n}")
         assert ex.verdict == "unrealizable", text
@@ -99,13 +99,18 @@ def test_core_is_minimal_and_unique_when_the_minimal_core_is(tmp_path, seed):
         if len(minimal) == 1:
             unique_seen += 1
             assert core == minimal[0]
-        m = re.match(r"(\d+) checks solved \((\d+) from known bounds\), (\d+) by contained sets", ex.stats)
+        m = re.match(r"(\d+) checks solved \((\d+) from known bounds\), (\d+) by contained sets, "
+                     r"(\d+) completed for floors \((\d+) solved from a floor\)", ex.stats)
         assert m, ex.stats
         bounded += int(m.group(2))
+        floored += int(m.group(5))
     assert unique_seen >= 5  # the uniqueness check did run
     # the fixpoint reuse of core.cpp (checks started from the Z / Y bounds of earlier checks)
     # took part in the cores checked above
     assert bounded > 0
+    # and so did the Y floors: checks whose mu Y started from the winning region of an
+    # unrealizable superset run on to its fixpoint (a floor above W would drop core lines)
+    assert floored > 0
 
 
 def _vacuous(spec) -> bool:
