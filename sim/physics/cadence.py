@@ -33,7 +33,9 @@ Before the plan's time Cassie settles (``settle``): the CoM lowers to ``H`` and 
 
 Keyframe mode (``Cadence(keyframes=True)``, gait "keyframe"): the own step of a foot nearest in
 time to each of psp's touch-downs (:class:`PspFootholds`) lands on psp's foothold, ALIP's change
-of it bounded by ``psp_bound`` and reported per step; the step before it is placed by
+of it bounded by ``psp_bound`` together with the no-crossing limit (:func:`keyframe_foothold`;
+the change applied is the one reported, never above the bound; a step for which both cannot
+hold is released to ALIP and its psp foothold stays unmatched); the step before it is placed by
 :func:`sim.physics.alip.alip_foothold_preview` so that ALIP's next foothold is psp's; after psp's
 last foothold Cassie stands.  Measured: it falls at 3.8 s in every short scenario (laterally;
 docs/sim-mujoco.md, Physics, sessions 5 and 6), where the cadence walker itself walks
@@ -164,6 +166,40 @@ def _clip_name(raw: tuple, cad: Cadence) -> str:
     return "+".join(names)
 
 
+def keyframe_foothold(alip_xy, nominal_xy, contact_xy, outward, bound: float, min_width: float):
+    """Where a keyframe step lands (keyframe mode): the point nearest ALIP's foothold ``alip_xy``
+    (after the reach and width limits) that is within ``bound`` [m] of psp's foothold
+    ``nominal_xy`` and at least ``min_width`` [m] outwards of the stance contact ``contact_xy``
+    (``outward``: the unit vector from the stance foot towards the swing foot's side).
+
+    Both limits hold together, so the correction applied is the one reported and never exceeds
+    the bound the safety checks know (``foothold_correction_bound``).  Returns ``(xy, True)``,
+    or ``(None, False)`` when no such point exists (psp's foothold lies more than ``bound``
+    inside the no-crossing line): then the step cannot be psp's and the caller releases it.
+
+    The nearest point of the disc |p - n| <= b and the half-plane l(p) >= w, l(p) =
+    (p - c) . e: the projection of q onto the disc if it is in the half-plane; otherwise the
+    projection of q onto the chord l = w of the disc (the chord's centre n + (w - l(n)) e,
+    half-length sqrt(b^2 - (w - l(n))^2)), which is empty when w - l(n) > b."""
+    q = np.asarray(alip_xy, dtype=float)
+    n = np.asarray(nominal_xy, dtype=float)
+    c = np.asarray(contact_xy, dtype=float)
+    e = np.asarray(outward, dtype=float)
+    gap = min_width - float((n - c) @ e)  # how far psp's foothold lies inside the no-crossing line
+    if gap > bound:
+        return None, False
+    corr = q - n
+    n_c = float(np.hypot(*corr))
+    p = n + (corr * (bound / n_c) if n_c > bound else corr)
+    if float((p - c) @ e) >= min_width:
+        return p, True
+    mid = n + gap * e
+    half = math.sqrt(max(bound * bound - gap * gap, 0.0))
+    tang = np.array([-e[1], e[0]])
+    along = float(np.clip((q - mid) @ tang, -half, half))
+    return mid + along * tang, True
+
+
 def _site_yaw(d: mujoco.MjData, site: int) -> float:
     """The yaw [rad] of site ``site``'s frame."""
     R = d.site_xmat[site]
@@ -269,6 +305,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     com0 = d.subtree_com[pelvis].copy()
     sw_start = sw_target = None
     sw_raw = (0.0, 0.0)
+    sw_released = False
     sw_apex = 0.0
     t_start_sim = t0 - cad.settle
     n_steps = int(math.ceil((t_end - t0 + cad.settle + 1.5) / dt))
@@ -400,19 +437,18 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 s_lat = float(np.clip(raw[1], cad.min_width, cad.max_width))
                 sw_raw = raw
                 xy = contact[:2] + s_sag * fw + side * s_lat * nl
+                sw_released = False
                 if nominal is not None:
                     # keyframe mode, a step onto psp's foothold: ALIP changes it within the
-                    # bound, reported per step
-                    bound = cad.psp_bound
-                    corr = xy - np.asarray(nominal.position[:2])
-                    n_c = float(np.hypot(*corr))
-                    if n_c > bound:
-                        corr *= bound / n_c
-                    xy = np.asarray(nominal.position[:2]) + corr
-                    # still no crossing: at least min_width from the stance foot
-                    lat_now = side * float((xy - contact[:2]) @ nl)
-                    if lat_now < cad.min_width:
-                        xy = xy + side * (cad.min_width - lat_now) * nl
+                    # bound and without crossing, both at once (the applied change is the one
+                    # reported); if psp's foothold is too far inside for that, the step is not
+                    # psp's (released, reported) and lands on ALIP's own foothold
+                    kf_xy, ok = keyframe_foothold(xy, nominal.position[:2], contact[:2], side * nl,
+                                                  cad.psp_bound, cad.min_width)
+                    if ok:
+                        xy = kf_xy
+                    else:
+                        sw_released = True
                 z = terrain.height_at(xy[0], xy[1])
                 if sw_target is None:
                     sw_apex = max(z, ground, terrain.height_at(*(0.5 * (xy + sw_start[:2])))) + cad.apex
@@ -441,11 +477,19 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                       # clipped it at the target's last update ("" when none did)
                       "raw": [round(sw_raw[0], 4), round(sw_raw[1], 4)],
                       "clip": _clip_name(sw_raw, cad)}
-                if nominal is not None:
+                if nominal is not None and sw_released:
+                    # psp's foothold was not reachable within the bound without crossing: this
+                    # step is ALIP's own, psp's foothold stays unmatched
+                    td["planned"] = [round(float(x), 4) for x in nominal.position[:2]]
+                    td["released"] = [nominal.psp[0], int(nominal.psp[1])]
+                elif nominal is not None:
                     td["planned"] = [round(float(x), 4) for x in nominal.position[:2]]
                     td["planned_time"] = round(nominal.time, 4)
                     td["psp"] = [nominal.psp[0], int(nominal.psp[1])]
-                    td["correction"] = [round(float(sw_target[k] - nominal.position[k]), 4) for k in range(2)]
+                    corr_xy = [float(sw_target[k] - nominal.position[k]) for k in range(2)]
+                    td["correction"] = [round(v, 4) for v in corr_xy]
+                    # its length from the applied values (the rounded components' can exceed it)
+                    td["correction_norm"] = round(math.hypot(*corr_xy), 4)
                     td["bound"] = cad.psp_bound
                 touchdowns.append(td)
                 phase, t_phase, sw = "ds", t, None
@@ -523,9 +567,11 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
         "foothold_error_mean": float(np.mean(finite)) if finite else 0.0,
         "foothold_error_max": float(np.max(finite)) if finite else 0.0,
         "footholds_unmatched": len(errs) - len(finite),
-        "foothold_correction_max": (max((math.hypot(*td["correction"]) for td in touchdowns if td.get("psp")),
+        "foothold_correction_max": (max((td["correction_norm"] for td in touchdowns if td.get("psp")),
                                         default=0.0) if cad.keyframes else None),
         "foothold_correction_bound": cad.psp_bound if cad.keyframes else None,
+        # keyframe steps whose psp foothold lay more than the bound inside the no-crossing line
+        "keyframes_released": sum("released" in td for td in touchdowns) if cad.keyframes else None,
         "late_touchdowns": sum(td["late"] for td in touchdowns),
         # steps whose ALIP foothold the step-width limits clipped (min_width, max_width), and
         # the reach limits (max_ahead, max_behind): in steady walking neither should be active

@@ -122,3 +122,72 @@ def test_cadence_walks_stop_and_restart_short(cassie_xml):
     assert m["falls"] == 0 and m["completed"], m["fall"]
     assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
     assert m["width_clips"] == 0 and m["late_touchdowns"] == 0
+
+
+def _nearest_feasible_by_grid(q, n, c, e, bound, min_width):
+    """Reference for keyframe_foothold sharing no code with it: the nearest of ~60 000 points of
+    a polar grid of the disc |p - n| <= bound that keep (p - c) . e >= min_width, or None."""
+    r = np.linspace(0.0, bound, 121)
+    a = np.linspace(-math.pi, math.pi, 500, endpoint=False)
+    R, A = np.meshgrid(r, a)
+    P = np.stack([n[0] + R * np.cos(A), n[1] + R * np.sin(A)], axis=-1).reshape(-1, 2)
+    P = P[(P - c) @ e >= min_width]
+    if len(P) == 0:
+        return None
+    return P[np.argmin(np.hypot(*(P - q).T))]
+
+
+def test_keyframe_foothold_keeps_the_bound_and_the_no_crossing_line_together():
+    """The session-5/6 defect: the no-crossing push came after the bound, so a step was reported
+    (and applied) up to 0.347 m from psp's foothold with a 0.08 m bound.  By hand: stance at the
+    origin, outwards +y, psp's foothold (0, 0.05) is 0.05 m inside the 0.10 m line; ALIP wants
+    (0.3, 0.10).  The old order gave (0.0789, 0.10), 0.093 m from psp's; the nearest point within
+    both limits is on the chord y = 0.10 at x = sqrt(0.08^2 - 0.05^2) = 0.06245, 0.08 m away."""
+    from sim.physics.cadence import keyframe_foothold
+
+    c, e = np.zeros(2), np.array([0.0, 1.0])
+    xy, ok = keyframe_foothold((0.3, 0.10), (0.0, 0.05), c, e, 0.08, 0.10)
+    assert ok
+    assert xy == pytest.approx([math.sqrt(0.08 ** 2 - 0.05 ** 2), 0.10], abs=1e-9)
+    assert math.hypot(xy[0], xy[1] - 0.05) == pytest.approx(0.08, abs=1e-9)
+    # within the bound and outside the line: unchanged
+    xy, ok = keyframe_foothold((0.02, 0.27), (0.0, 0.24), c, e, 0.08, 0.10)
+    assert ok and xy == pytest.approx([0.02, 0.27], abs=1e-12)
+    # far off and well outside the line: the bound's circle, towards ALIP's foothold
+    xy, ok = keyframe_foothold((0.0, 0.44), (0.0, 0.24), c, e, 0.08, 0.10)
+    assert ok and xy == pytest.approx([0.0, 0.32], abs=1e-12)
+    # psp's foothold 0.10 m inside the line (on the stance foot): no step within 0.08 m of it
+    # keeps the feet apart, the step is released rather than reported within a bound it broke
+    xy, ok = keyframe_foothold((0.1, 0.2), (0.0, 0.0), c, e, 0.08, 0.10)
+    assert not ok and xy is None
+
+
+def test_keyframe_foothold_is_the_nearest_feasible_point_of_a_grid_search():
+    """Against a brute-force grid (1 mm radial, 0.72 degree), over random headings, stance
+    contacts, psp footholds and ALIP footholds around them (seeded)."""
+    from sim.physics.cadence import keyframe_foothold
+
+    rng = np.random.default_rng(12)
+    bound, min_width = 0.08, 0.10
+    released = 0
+    for _ in range(40):
+        yaw = rng.uniform(-math.pi, math.pi)
+        e = np.array([-math.sin(yaw), math.cos(yaw)])
+        c = rng.uniform(-1.0, 1.0, 2)
+        n = c + rng.uniform(-0.1, 0.3) * e + rng.uniform(-0.2, 0.2) * np.array([e[1], -e[0]])
+        q = n + rng.uniform(-0.3, 0.3, 2)
+        if (q - c) @ e < min_width:  # ALIP's foothold comes after the width limit
+            q = q + (min_width - (q - c) @ e) * e
+        xy, ok = keyframe_foothold(q, n, c, e, bound, min_width)
+        ref = _nearest_feasible_by_grid(q, n, c, e, bound, min_width)
+        if ref is None:
+            assert not ok
+            released += 1
+            continue
+        assert ok
+        assert np.hypot(*(xy - n)) <= bound + 1e-9
+        assert (xy - c) @ e >= min_width - 1e-9
+        # no grid point is nearer ALIP's foothold (up to the grid's resolution)
+        assert np.hypot(*(xy - q)) <= np.hypot(*(ref - q)) + 1e-9
+        assert np.hypot(*(xy - ref)) < 0.01
+    assert 0 < released < 40  # both branches exercised
