@@ -191,3 +191,33 @@ def test_keyframe_foothold_is_the_nearest_feasible_point_of_a_grid_search():
         assert np.hypot(*(xy - q)) <= np.hypot(*(ref - q)) + 1e-9
         assert np.hypot(*(xy - ref)) < 0.01
     assert 0 < released < 40  # both branches exercised
+
+
+def test_keyframe_mode_reports_the_correction_it_applied_and_releases_the_rest(cassie_xml):
+    """In the walking loop (keyframe mode): every step pinned to psp's foothold is reported
+    within the 0.08 m bound (session 6 reported 0.347 m: the no-crossing push came after the
+    bound), and the release counter fires.  To make it fire, ``min_width`` 0.35 m: psp's
+    footholds are ~0.24 m apart, so with the stance foot near psp's one of them lies more than the
+    bound inside the no-crossing line.  (This run falls at 2.9 s; its subject is the report.)"""
+    from sim.physics.cadence import simulate_cadence
+
+    rows = [("none", "large", "flat", False)] * 2 + [("none", "small", "flat", True)]
+    plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+    cad = Cadence(keyframes=True, min_width=0.35)
+    r = simulate_cadence(build_world(Terrain.flat(1, 2, 0.0), cassie_xml), plan, cad, fps=5)
+    m = r.metrics
+    pinned = [td for td in r.touchdowns if "psp" in td]
+    released = [td for td in r.touchdowns if "released" in td]
+    assert pinned and released
+    assert m["keyframes_released"] == len(released)
+    assert m["foothold_correction_bound"] == cad.psp_bound
+    assert m["foothold_correction_max"] <= cad.psp_bound
+    for td in pinned:
+        # the reported correction is where the swing was sent, less psp's foothold
+        assert [td["target"][k] - td["planned"][k] for k in range(2)] == pytest.approx(td["correction"], abs=2e-4)
+        assert td["correction_norm"] <= cad.psp_bound
+        assert math.hypot(*td["correction"]) == pytest.approx(td["correction_norm"], abs=1e-4)
+    # a released step is not counted as psp's: its foothold stays unmatched
+    claimed = {tuple(td["psp"]) for td in pinned}
+    assert all(tuple(td["released"]) not in claimed for td in released)
+    assert m["footholds_unmatched"] >= len(released) and not m["completed"]
