@@ -2,6 +2,7 @@
 #include "explicit_util.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 
 namespace gk {
 
@@ -27,7 +28,131 @@ void enumerate(const bdd& f, const std::vector<int>& vars, size_t depth, std::ve
     }
 }
 
+void enumerate_cofactors(const bdd& f, const std::vector<int>& vars, size_t depth, std::vector<bool>& cur,
+                         const std::function<void(const std::vector<bool>&, const bdd&)>& visit) {
+    if (f == bddfalse) return;
+    if (depth == vars.size()) {
+        visit(cur, f);
+        return;
+    }
+    for (int v = 0; v < 2; ++v) {
+        cur[depth] = v != 0;
+        enumerate_cofactors(bdd_restrict(f, v ? bdd_ithvar(vars[depth]) : bdd_nithvar(vars[depth])), vars, depth + 1,
+                            cur, visit);
+    }
+}
+
 }  // namespace
+
+void for_each_cofactor(const bdd& f, const std::vector<int>& vars,
+                       const std::function<void(const std::vector<bool>&, const bdd&)>& visit) {
+    std::vector<bool> cur(vars.size(), false);
+    enumerate_cofactors(f, vars, 0, cur, visit);
+}
+
+NodeWalker::NodeWalker() : value_(static_cast<size_t>(bdd_varnum()), -1) {}
+
+bool NodeWalker::holds(const bdd& f, bool& known) const {
+    // BuDDy's node 0 is FALSE and node 1 TRUE; every other node has a variable and two arcs.
+    BDD r = f.id();
+    known = true;
+    while (r > 1) {
+        const signed char v = value_[static_cast<size_t>(bdd_var(r))];
+        if (v < 0) {
+            known = false;
+            return false;
+        }
+        r = v ? bdd_high(r) : bdd_low(r);
+    }
+    return r == 1;
+}
+
+bool NodeWalker::smallest(const bdd& f, const std::vector<int>& vars, std::vector<bool>& out) const {
+    for (size_t k = 1; k < vars.size(); ++k)
+        if (bdd_var2level(vars[k - 1]) >= bdd_var2level(vars[k])) return false;
+    out.assign(vars.size(), false);
+    BDD r = f.id();
+    size_t k = 0;  // vars[0..k) are decided (those skipped by the path are free: 0)
+    while (r > 1) {
+        const int var = bdd_var(r);
+        while (k < vars.size() && vars[k] != var) ++k;
+        if (k == vars.size()) return false;  // f reads a variable outside `vars`
+        const BDD low = bdd_low(r);
+        if (low != 0) {
+            r = low;
+        } else {
+            out[k] = true;
+            r = bdd_high(r);
+        }
+        ++k;
+    }
+    return r == 1;
+}
+
+namespace {
+
+/// The walk of walk_assignments from node `r` with vars[0..k) decided.
+struct AssignmentWalk {
+    const std::vector<int>& pos;  // per BDD variable: its index in vars
+    size_t n, n_all;
+    std::vector<bool>& cur;
+    const std::function<void(const std::vector<bool>&)>& visit;
+
+    int at(BDD r) const { return r > 1 ? pos[static_cast<size_t>(bdd_var(r))] : static_cast<int>(n); }
+
+    void run(BDD r, size_t k) {
+        if (r == 0) return;
+        if (k == n_all) {
+            // the smallest completion: the else-branch whenever it is not FALSE, free bits 0
+            for (size_t t = k; t < n; ++t) cur[t] = false;
+            while (r > 1) {
+                const size_t p = static_cast<size_t>(at(r));
+                const BDD low = bdd_low(r);
+                if (low != 0) r = low;
+                else {
+                    cur[p] = true;
+                    r = bdd_high(r);
+                }
+            }
+            visit(cur);
+            return;
+        }
+        if (static_cast<size_t>(at(r)) > k) {  // vars[k] is free in this branch
+            cur[k] = false;
+            run(r, k + 1);
+            cur[k] = true;
+            run(r, k + 1);
+        } else {
+            const BDD high = bdd_high(r);
+            cur[k] = false;
+            run(bdd_low(r), k + 1);
+            cur[k] = true;
+            run(high, k + 1);
+        }
+    }
+};
+
+}  // namespace
+
+bool walk_assignments(const bdd& f, const std::vector<int>& vars, size_t n_all,
+                      const std::function<void(const std::vector<bool>&)>& visit) {
+    for (size_t k = 1; k < vars.size(); ++k)
+        if (bdd_var2level(vars[k - 1]) >= bdd_var2level(vars[k])) return false;
+    std::vector<int> pos(static_cast<size_t>(bdd_varnum()), -1);
+    for (size_t k = 0; k < vars.size(); ++k) pos[static_cast<size_t>(vars[k])] = static_cast<int>(k);
+    const bdd support = bdd_support(f);
+    int* support_vars = nullptr;
+    int n_support = 0;
+    bdd_scanset(support, support_vars, n_support);
+    bool inside = true;
+    for (int t = 0; t < n_support; ++t) inside = inside && pos[static_cast<size_t>(support_vars[t])] >= 0;
+    free(support_vars);
+    if (!inside) return false;
+    std::vector<bool> cur(vars.size(), false);
+    AssignmentWalk walk{pos, vars.size(), n_all, cur, visit};
+    walk.run(f.id(), 0);
+    return true;
+}
 
 void for_each_assignment(const bdd& f, const std::vector<int>& vars,
                          const std::function<void(const std::vector<bool>&)>& visit) {

@@ -84,6 +84,7 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
     if (mode.recovery && !mode.permissive) positional = positional_strategies(g, pm);
 
     NodeTable table;
+    NodeWalker walker;
     const bdd init = mode.permissive ? pm.winning
                      : mode.recovery ? pm.winning & g.sys_init
                                      : pm.winning & g.env_init & g.sys_init;
@@ -114,13 +115,14 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
         }
 
         const bdd here = cube_of(cur_vars, bits);
-        const bdd env_here = g.env_trans_at(here);                                  // over x'
-        const bdd sys_here = bdd_restrict(g.sys_trans, here);                    // over x', y'
-        const bdd legal = mode.recovery ? sys_here : sys_here & env_here;      // moves considered
-        const bdd legal_inputs = bdd_exist(legal, g.cube_next_out);
-        bdd moves = bddfalse, covered = bddfalse;
-        if (!positional.empty()) moves = bdd_restrict(positional[rank], here);
-        else for (const bdd& t : targets[rank]) {
+        bdd moves = bddfalse, covered = bddfalse, env_here = bddfalse;
+        if (!positional.empty()) moves = bdd_restrict(positional[rank], here);  // rho_e plays no part
+        else {
+            env_here = g.env_trans_at(here);                                    // over x'
+            const bdd sys_here = bdd_restrict(g.sys_trans, here);               // over x', y'
+            const bdd legal = mode.recovery ? sys_here : sys_here & env_here;   // moves considered
+            const bdd legal_inputs = bdd_exist(legal, g.cube_next_out);
+            for (const bdd& t : targets[rank]) {
             if (mode.permissive) {
                 // Union of the sets up to the first that completes the allowed inputs.
                 const bdd m = sys_here & bdd_restrict(t, here);
@@ -135,32 +137,54 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
                 covered |= bdd_exist(m, g.cube_next_out);
                 if (covered == legal_inputs) break;
             }
+            }
         }
 
         std::vector<bdd> goals_here(nj);
         for (size_t j = 0; j < nj; ++j) goals_here[j] = bdd_restrict(g.sys_goals[j], here);
+        // Goal j is fulfilled by the step (x', y') iff goals_here[j], a BDD over the primed
+        // bits only (the unprimed ones are fixed by `here`), is TRUE there: read off its nodes
+        // by the walker, with the restriction by the step's cube as the fallback.
         auto successor = [&](const std::vector<bool>& in, const std::vector<bool>& outv) {
-            const bdd step = cube_of(next_in, in) & cube_of(next_out, outv);
+            for (int b = 0; b < g.n_in; ++b) walker.set(next_in[b], in[b]);
+            for (int b = 0; b < g.n_out; ++b) walker.set(next_out[b], outv[b]);
             std::vector<bool> fulfilled(nj);
-            for (size_t j = 0; j < nj; ++j) fulfilled[j] = bdd_restrict(goals_here[j], step) == bddtrue;
+            for (size_t j = 0; j < nj; ++j) {
+                bool known = false;
+                fulfilled[j] = walker.holds(goals_here[j], known);
+                if (!known)
+                    fulfilled[j] = bdd_restrict(goals_here[j], cube_of(next_in, in) & cube_of(next_out, outv)) == bddtrue;
+            }
             std::vector<bool> succ(in);
             succ.insert(succ.end(), outv.begin(), outv.end());
             return table.intern(succ, advance_rank(rank, fulfilled));
         };
 
         if (mode.permissive) {
-            for_each_assignment(moves & env_here, next_all, [&](const std::vector<bool>& step) {
+            // Every allowed move, in lexicographic order of (x', y').
+            const bdd allowed = moves & env_here;
+            auto each = [&](const std::vector<bool>& step) {
                 std::vector<bool> in(step.begin(), step.begin() + g.n_in), outv(step.begin() + g.n_in, step.end());
                 out << successor(in, outv) << "\n";
-            });
+            };
+            if (!walk_assignments(allowed, next_all, next_all.size(), each)) for_each_assignment(allowed, next_all, each);
             out << "\n";
             continue;
         }
         bool first = true;
-        for_each_assignment(bdd_exist(moves, g.cube_next_out), next_in, [&](const std::vector<bool>& in) {
-            const std::vector<bool> outv = smallest_assignment(bdd_restrict(moves, cube_of(next_in, in)), next_out);
+        // The inputs with a move, in order, each with its smallest output: by a walk over the
+        // nodes when the variable order allows it, else by cofactors (the same choice).
+        auto emit = [&](const std::vector<bool>& in, const std::vector<bool>& outv) {
             out << (first ? "" : ", ") << successor(in, outv);
             first = false;
+        };
+        const bool walked = walk_assignments(moves, next_all, static_cast<size_t>(g.n_in), [&](const std::vector<bool>& step) {
+            emit(std::vector<bool>(step.begin(), step.begin() + g.n_in), std::vector<bool>(step.begin() + g.n_in, step.end()));
+        });
+        std::vector<bool> outv;
+        if (!walked) for_each_cofactor(moves, next_in, [&](const std::vector<bool>& in, const bdd& answers) {
+            if (!walker.smallest(answers, next_out, outv)) outv = smallest_assignment(answers, next_out);
+            emit(in, outv);
         });
         if (mode.json) out << "]\n}" << (table.empty() ? "" : ",") << "\n\n";
         else out << "\n";
