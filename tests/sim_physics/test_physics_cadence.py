@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -34,6 +36,9 @@ def test_cadence_walks_two_psp_steps_without_a_fall(cassie_xml):
     t_plan = float(plan.times[-1] - plan.times[0])
     assert m["steps_taken"] >= int(t_plan / (Cadence().T_ss + Cadence().T_ds + 0.1))
     assert m["late_touchdowns"] == 0
+    # in steady walking no step limit is the active constraint (the counters fire in
+    # test_step_limit_counters_fire_and_name_the_limit)
+    assert m["width_clips"] == 0 and m["reach_clips"] == 0
     # it went where psp's CoM went (measured, not a threshold of the issue: see docs)
     assert abs(r.com[-1][0] - plan.com_pos[-1][0]) < 0.3
 
@@ -61,3 +66,158 @@ def test_psp_footholds_go_to_the_own_step_nearest_in_time():
         while pf.pending[f]:
             assert pf.claim(f, pf.pending[f][0].time) is not None
     assert pf.done()
+
+
+def test_psp_goal_drops_psp_sway_across_the_heading_only():
+    """A CoM walking at 0.3 m/s along a heading of 30 degrees while swaying +-8 cm across it
+    with a 2.4 s period: averaged over one period across the heading (the integral of a sine
+    over its period is 0), the goal is the straight line and the velocity the walking speed;
+    along the heading a 1.2 s window leaves the uniform motion unchanged."""
+    from sim.physics.cadence import psp_goal
+
+    yaw = math.radians(30.0)
+    fw, nl = np.array([math.cos(yaw), math.sin(yaw)]), np.array([-math.sin(yaw), math.cos(yaw)])
+    times = np.linspace(0.0, 12.0, 1201)
+    s, y = 0.3 * times, 0.08 * np.sin(2 * math.pi * times / 2.4)
+    com = np.column_stack([s * fw[0] + y * nl[0], s * fw[1] + y * nl[1], np.full_like(times, 0.8)])
+    grid = np.array([3.0, 4.1, 6.55, 8.0])
+    v, goal = psp_goal(times, com, np.full(grid.size, yaw), grid, 1.2, 2.4)
+    assert v @ fw == pytest.approx(np.full(grid.size, 0.3), abs=1e-6)
+    assert v @ nl == pytest.approx(np.zeros(grid.size), abs=1e-3)
+    assert goal @ fw == pytest.approx(0.3 * grid, abs=1e-6)
+    assert goal @ nl == pytest.approx(np.zeros(grid.size), abs=1e-3)
+    # session 5's window (1.2 s across as well) kept the sway: sinc(1/2) = 2/pi of it
+    _, goal_old = psp_goal(times, com, np.full(grid.size, yaw), grid, 1.2, 1.2)
+    sway = 0.08 * np.sin(2 * math.pi * grid / 2.4)
+    assert goal_old @ nl == pytest.approx(2 / math.pi * sway, abs=2e-3)
+
+
+def test_step_limit_counters_fire_and_name_the_limit(cassie_xml):
+    """``width_clips`` counts the steps whose ALIP foothold the width limits clipped: with a
+    0.2 m ``max_width`` (ALIP asks for 0.3-0.4 m at this cadence) it fires, every counted step's
+    raw lateral foothold is beyond the limit it names, and every other step's within both."""
+    from sim.physics.cadence import simulate_cadence
+
+    rows = [("none", "large", "flat", False)] * 2 + [("none", "small", "flat", True)]
+    plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+    r = simulate_cadence(build_world(Terrain.flat(1, 2, 0.0), cassie_xml), plan, Cadence(max_width=0.2), fps=5)
+    m = r.metrics
+    wide = [td for td in r.touchdowns if "wide" in td["clip"]]
+    narrow = [td for td in r.touchdowns if "narrow" in td["clip"]]
+    assert len(wide) >= 1 and m["width_clips"] == len(wide) + len(narrow)
+    assert all(td["raw"][1] > 0.2 for td in wide)
+    assert all(td["raw"][1] < Cadence().min_width for td in narrow)
+    assert all(Cadence().min_width <= td["raw"][1] <= 0.2 for td in r.touchdowns if not td["clip"])
+
+
+def test_cadence_walks_stop_and_restart_short(cassie_xml):
+    """Scenario 4 short (three psp steps, a stop, three more, a stop) under honest physics: the
+    cadence walker's lateral loop held (until session 6 its CoM ran away sideways from 9.5 s and
+    it fell at 10.86 s; docs/sim-mujoco.md, Physics, session 6), no step-width limit active."""
+    from sim.physics import scenarios
+
+    terrain, plan, push = scenarios.build("stop_restart", short=True)
+    r = simulate(build_world(terrain, cassie_xml), plan, push=push, fps=5, gait="cadence")
+    m = r.metrics
+    assert m["falls"] == 0 and m["completed"], m["fall"]
+    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    assert m["width_clips"] == 0 and m["late_touchdowns"] == 0
+
+
+def _nearest_feasible_by_grid(q, n, c, e, bound, min_width):
+    """Reference for keyframe_foothold sharing no code with it: the nearest of ~60 000 points of
+    a polar grid of the disc |p - n| <= bound that keep (p - c) . e >= min_width, or None."""
+    r = np.linspace(0.0, bound, 121)
+    a = np.linspace(-math.pi, math.pi, 500, endpoint=False)
+    R, A = np.meshgrid(r, a)
+    P = np.stack([n[0] + R * np.cos(A), n[1] + R * np.sin(A)], axis=-1).reshape(-1, 2)
+    P = P[(P - c) @ e >= min_width]
+    if len(P) == 0:
+        return None
+    return P[np.argmin(np.hypot(*(P - q).T))]
+
+
+def test_keyframe_foothold_keeps_the_bound_and_the_no_crossing_line_together():
+    """The session-5/6 defect: the no-crossing push came after the bound, so a step was reported
+    (and applied) up to 0.347 m from psp's foothold with a 0.08 m bound.  By hand: stance at the
+    origin, outwards +y, psp's foothold (0, 0.05) is 0.05 m inside the 0.10 m line; ALIP wants
+    (0.3, 0.10).  The old order gave (0.0789, 0.10), 0.093 m from psp's; the nearest point within
+    both limits is on the chord y = 0.10 at x = sqrt(0.08^2 - 0.05^2) = 0.06245, 0.08 m away."""
+    from sim.physics.cadence import keyframe_foothold
+
+    c, e = np.zeros(2), np.array([0.0, 1.0])
+    xy, ok = keyframe_foothold((0.3, 0.10), (0.0, 0.05), c, e, 0.08, 0.10)
+    assert ok
+    assert xy == pytest.approx([math.sqrt(0.08 ** 2 - 0.05 ** 2), 0.10], abs=1e-9)
+    assert math.hypot(xy[0], xy[1] - 0.05) == pytest.approx(0.08, abs=1e-9)
+    # within the bound and outside the line: unchanged
+    xy, ok = keyframe_foothold((0.02, 0.27), (0.0, 0.24), c, e, 0.08, 0.10)
+    assert ok and xy == pytest.approx([0.02, 0.27], abs=1e-12)
+    # far off and well outside the line: the bound's circle, towards ALIP's foothold
+    xy, ok = keyframe_foothold((0.0, 0.44), (0.0, 0.24), c, e, 0.08, 0.10)
+    assert ok and xy == pytest.approx([0.0, 0.32], abs=1e-12)
+    # psp's foothold 0.10 m inside the line (on the stance foot): no step within 0.08 m of it
+    # keeps the feet apart, the step is released rather than reported within a bound it broke
+    xy, ok = keyframe_foothold((0.1, 0.2), (0.0, 0.0), c, e, 0.08, 0.10)
+    assert not ok and xy is None
+
+
+def test_keyframe_foothold_is_the_nearest_feasible_point_of_a_grid_search():
+    """Against a brute-force grid (1 mm radial, 0.72 degree), over random headings, stance
+    contacts, psp footholds and ALIP footholds around them (seeded)."""
+    from sim.physics.cadence import keyframe_foothold
+
+    rng = np.random.default_rng(12)
+    bound, min_width = 0.08, 0.10
+    released = 0
+    for _ in range(40):
+        yaw = rng.uniform(-math.pi, math.pi)
+        e = np.array([-math.sin(yaw), math.cos(yaw)])
+        c = rng.uniform(-1.0, 1.0, 2)
+        n = c + rng.uniform(-0.1, 0.3) * e + rng.uniform(-0.2, 0.2) * np.array([e[1], -e[0]])
+        q = n + rng.uniform(-0.3, 0.3, 2)
+        if (q - c) @ e < min_width:  # ALIP's foothold comes after the width limit
+            q = q + (min_width - (q - c) @ e) * e
+        xy, ok = keyframe_foothold(q, n, c, e, bound, min_width)
+        ref = _nearest_feasible_by_grid(q, n, c, e, bound, min_width)
+        if ref is None:
+            assert not ok
+            released += 1
+            continue
+        assert ok
+        assert np.hypot(*(xy - n)) <= bound + 1e-9
+        assert (xy - c) @ e >= min_width - 1e-9
+        # no grid point is nearer ALIP's foothold (up to the grid's resolution)
+        assert np.hypot(*(xy - q)) <= np.hypot(*(ref - q)) + 1e-9
+        assert np.hypot(*(xy - ref)) < 0.01
+    assert 0 < released < 40  # both branches exercised
+
+
+def test_keyframe_mode_reports_the_correction_it_applied_and_releases_the_rest(cassie_xml):
+    """In the walking loop (keyframe mode): every step pinned to psp's foothold is reported
+    within the 0.08 m bound (session 6 reported 0.347 m: the no-crossing push came after the
+    bound), and the release counter fires.  To make it fire, ``min_width`` 0.35 m: psp's
+    footholds are ~0.24 m apart, so with the stance foot near psp's one of them lies more than the
+    bound inside the no-crossing line.  (This run falls at 2.9 s; its subject is the report.)"""
+    from sim.physics.cadence import simulate_cadence
+
+    rows = [("none", "large", "flat", False)] * 2 + [("none", "small", "flat", True)]
+    plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+    cad = Cadence(keyframes=True, min_width=0.35)
+    r = simulate_cadence(build_world(Terrain.flat(1, 2, 0.0), cassie_xml), plan, cad, fps=5)
+    m = r.metrics
+    pinned = [td for td in r.touchdowns if "psp" in td]
+    released = [td for td in r.touchdowns if "released" in td]
+    assert pinned and released
+    assert m["keyframes_released"] == len(released)
+    assert m["foothold_correction_bound"] == cad.psp_bound
+    assert m["foothold_correction_max"] <= cad.psp_bound
+    for td in pinned:
+        # the reported correction is where the swing was sent, less psp's foothold
+        assert [td["target"][k] - td["planned"][k] for k in range(2)] == pytest.approx(td["correction"], abs=2e-4)
+        assert td["correction_norm"] <= cad.psp_bound
+        assert math.hypot(*td["correction"]) == pytest.approx(td["correction_norm"], abs=1e-4)
+    # a released step is not counted as psp's: its foothold stays unmatched
+    claimed = {tuple(td["psp"]) for td in pinned}
+    assert all(tuple(td["released"]) not in claimed for td in released)
+    assert m["footholds_unmatched"] >= len(released) and not m["completed"]
