@@ -116,9 +116,11 @@ def _cpu(argv: list[str], timeout: float) -> float | None:
 
 def speed(real: str | None, timeout: float = 60.0) -> list[dict]:
     """Issue 19's speed target on the light corpus (tests/slugs/test_slugs_identity.py's
-    files): per option set, CPU of our run with the option against our default run and
-    against SLUGS with the option (when ``real`` names one), measured in this run. Prints the
-    table (geometric mean and largest ratio per option) and returns the rows."""
+    files): per option set, CPU of our run with the option against our default run
+    (realizability only), our ``--explicitStrategy`` run (what ``gaitkeeper synth`` runs) and
+    SLUGS with the option (when ``real`` names one), measured in this run. Prints the table
+    (geometric mean and largest ratio per option), then the files outside 2x of the default,
+    and returns the rows."""
     import math
     import tempfile
 
@@ -130,10 +132,12 @@ def speed(real: str | None, timeout: float = 60.0) -> list[dict]:
         files = light_corpus(Path(tmp))
         for f in files:
             base = _cpu([str(OURS), str(f)], timeout)
+            explicit = _cpu([str(OURS), "--explicitStrategy", str(f)], timeout)
             for name, flags in SPEED_OPTIONS.items():
                 ours = _cpu([str(OURS), *flags, str(f)], timeout)
                 theirs = _cpu([real, *flags, str(f)], timeout) if real else None
-                rows.append({"file": f.name, "option": name, "default": base, "ours": ours, "slugs": theirs})
+                rows.append({"file": f.name, "option": name, "default": base, "explicit": explicit, "ours": ours,
+                             "slugs": theirs})
     table = []
     for name in SPEED_OPTIONS:
         mine = [r for r in rows if r["option"] == name and r["ours"] is not None and r["default"] is not None]
@@ -144,13 +148,22 @@ def speed(real: str | None, timeout: float = 60.0) -> list[dict]:
         def gm(xs):
             return round(math.exp(sum(math.log(max(x, 1e-6)) for x in xs) / len(xs)), 2) if xs else None
 
+        vs_explicit = [r["ours"] / max(r["explicit"], 0.01) for r in mine if r["explicit"] is not None]
+        ours_timeouts = sum(1 for r in rows if r["option"] == name and r["ours"] is None)
         table.append([name, len(mine), gm(vs_default), round(max(vs_default), 1) if vs_default else None,
-                      sum(1 for x in vs_default if x <= 2.0), gm(vs_slugs),
-                      round(max(vs_slugs), 2) if vs_slugs else None, slugs_timeouts])
+                      sum(1 for x in vs_default if x <= 2.0), gm(vs_explicit), sum(1 for x in vs_explicit if x <= 2.0),
+                      gm(vs_slugs), round(max(vs_slugs), 2) if vs_slugs else None, slugs_timeouts, ours_timeouts])
     print(f"\nbench_slugs_strategies: speed of the options on {len(files)} light corpus files "
-          f"(CPU s, ratios ours-with-option / ours-default and / SLUGS-with-option; ratios below 0.01 s floored)")
+          f"(CPU s, ratios ours-with-option / ours-default (realizability only), / ours --explicitStrategy and / "
+          f"SLUGS-with-option; times below 0.01 s floored)")
     print(format_table(["option", "files", "vs default gmean", "vs default max", "files within 2x",
-                        "vs SLUGS gmean", "vs SLUGS max", f"SLUGS over {timeout:.0f} s"], table))
+                        "vs --explicitStrategy gmean", "within 2x of it", "vs SLUGS gmean", "vs SLUGS max",
+                        f"SLUGS over {timeout:.0f} s", f"ours over {timeout:.0f} s"], table))
+    for r in rows:  # the files outside 2x of the default, for the record
+        if r["ours"] is not None and r["default"] is not None and r["ours"] > 2.0 * max(r["default"], 0.01):
+            print(f"  {r['option']:10s} {r['file'][:60]:60s} default {r['default']:.2f} s, --explicitStrategy "
+                  f"{r['explicit'] if r['explicit'] is None else round(r['explicit'], 2)} s, with the option {r['ours']:.2f} s"
+                  f", SLUGS {r['slugs'] if r['slugs'] is None else round(r['slugs'], 2)} s")
     return rows
 
 
