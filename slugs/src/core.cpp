@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -163,6 +164,32 @@ public:
     Set quickxplain(const Set& base, const std::vector<int>& c, bool delta_nonempty) {
         return quick_xplain(base, c, delta_nonempty, gr_.n_groups,
                             [this](const Set& s) { return unrealizable(s); });
+    }
+
+    /// The minimal core from a guess `guess` of it (the groups of a known core of a similar
+    /// spec): one check of the guess; when it is unrealizable, deletion (Junker's linear
+    /// variant of QuickXplain): for each group c of the guess in the order `order`, drop c
+    /// while the rest stays unrealizable. Minimal by monotonicity: when c was kept, the set
+    /// then in force without c was realizable, and the final set without c is a subset of it.
+    /// A right guess costs 1 + |guess| checks. When the guess is realizable, the cache holds it
+    /// (every subset of it is then decided at once) and QuickXplain runs over `order`.
+    /// `outcome` says which case it was: "hit" (the guess was the core), "shrunk" (an
+    /// unrealizable guess with groups to spare) or "missed" (the guess was realizable).
+    Set from_guess(const Set& guess, const std::vector<int>& order, std::string& outcome) {
+        Set none(gr_.n_groups, false);
+        if (!unrealizable(guess)) {
+            outcome = "missed";
+            return quickxplain(none, order, false);
+        }
+        Set s = guess;
+        outcome = "hit";
+        for (int c : order) {
+            if (!s[c]) continue;
+            Set t = s;
+            t[c] = false;
+            if (unrealizable(t)) s = t, outcome = "shrunk";
+        }
+        return s;
     }
 
 private:
@@ -485,7 +512,8 @@ void forcing_play(Game& g, std::ostream& out) {
     }
 }
 
-int run(const std::string& groups_path, const std::string& input, bool checks_only, bool baseline_core) {
+int run(const std::string& groups_path, const std::string& input, bool checks_only, bool baseline_core,
+        const std::string& guess_text) {
     const double t0 = cpu_seconds();
     Spec spec = read_slugsin(input);
     BddOptions bopts;
@@ -531,6 +559,22 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
     CoreSearch search(game, lines, groups);
     Set all(groups.n_groups, false), none(groups.n_groups, false);
     for (int k : gs) all[k] = true;
+    // --coreGuess G,G,...: guarantee groups (precondition checked: each one is a group
+    // of the search with a line).
+    Set guess(groups.n_groups, false);
+    bool guessed = false;
+    if (!guess_text.empty()) {
+        std::stringstream gs_text(guess_text);
+        std::string item;
+        while (std::getline(gs_text, item, ',')) {
+            char* end = nullptr;
+            const long grp = std::strtol(item.c_str(), &end, 10);
+            if (item.empty() || *end != '\0' || grp < 0 || grp >= groups.n_groups || !all[grp])
+                throw SpecError("slugs: error: --coreGuess: '" + item + "' is not a guarantee group of this spec");
+            guess[grp] = true;
+            guessed = true;
+        }
+    }
     const double t_setup = cpu_seconds();
     bool unrealizable = false;
     int failed_goal = -1;  // the system goal whose mu Y failed the initial condition in the verdict
@@ -574,8 +618,12 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
                     order.push_back(k);
         }
         search.complete_for_floors = !baseline_core;
-        Set core = search.unrealizable(none) ? none : search.quickxplain(none, order, false);
+        std::string outcome;
+        Set core = search.unrealizable(none) ? none
+                   : guessed                 ? search.from_guess(guess, order, outcome)
+                                             : search.quickxplain(none, order, false);
         std::printf("core: %s\n", show(core).c_str());
+        if (!outcome.empty()) std::printf("core_guess: %s\n", outcome.c_str());
         std::printf("stats: %ld checks solved (%ld from known bounds), %ld by contained sets, %ld completed for floors "
                     "(%ld solved from a floor), %ld cpre, %.2f s cpu\n",
                     search.solved, search.bounded, search.shortcuts, search.completed, search.floored, search.cpre,
@@ -617,12 +665,14 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
 
 int explain_main(int argc, char** argv) {
     std::string groups, input;
+    std::string guess;
     bool checks_only = false, baseline_core = false;
     for (int k = 2; k < argc; ++k) {
         if (!std::strcmp(argv[k], "--verbose")) g_verbose = true;
         else if (!std::strcmp(argv[k], "--baselineCore")) baseline_core = true;
         else if (!std::strcmp(argv[k], "--groups") && k + 1 < argc) groups = argv[++k];
         else if (!std::strcmp(argv[k], "--checksOnly")) checks_only = true;
+        else if (!std::strcmp(argv[k], "--coreGuess") && k + 1 < argc) guess = argv[++k];
         else if (argv[k][0] == '-' && argv[k][1] != '\0') {
             std::fprintf(stderr, "slugs: error: unknown option '%s' for --explain\n", argv[k]);
             return 1;
@@ -633,11 +683,11 @@ int explain_main(int argc, char** argv) {
         }
     }
     if (input.empty()) {
-        std::fprintf(stderr, "usage: slugs --explain [--groups GROUPS] [--checksOnly] [--baselineCore] [--verbose] INPUT.slugsin\n");
+        std::fprintf(stderr, "usage: slugs --explain [--groups GROUPS] [--checksOnly] [--baselineCore] [--coreGuess G,G,...] [--verbose] INPUT.slugsin\n");
         return 1;
     }
     try {
-        return run(groups, input, checks_only, baseline_core);
+        return run(groups, input, checks_only, baseline_core, guess);
     } catch (const SpecError& e) {
         std::fprintf(stderr, "%s\n", e.what());
         return 1;

@@ -1,0 +1,90 @@
+"""``slugs --explain --coreGuess G,...`` (slugs/src/core.cpp, ``CoreSearch::from_guess``): the
+core search that starts from a guess of the core (for example the core of a similar spec)
+must give a minimal core whatever the guess, decided exactly by the explicit reference solver
+(tests/slugs/reference.py) on every subset of the guarantee lines of small random games:
+
+- the right guess (a minimal core) comes back unchanged, ``core_guess: hit``;
+- every guarantee as the guess (unrealizable, usually with lines to spare) is shrunk to a
+  minimal core (the unique one when there is one);
+- a realizable guess (a minimal core without one line) falls back to QuickXplain.
+"""
+
+from __future__ import annotations
+
+import itertools
+import subprocess
+from pathlib import Path
+
+from synthesis.explain import OUR_SLUGS
+
+from .reference import ExplicitGame
+from .test_explain import GUARANTEE_SECTIONS, _games, _lines, _restrict
+
+# Without --groups every formula line is its own group, numbered in this section order
+# (slugs/src/spec.hpp, enum Section).
+SECTION_ORDER = ("ENV_INIT", "SYS_INIT", "ENV_TRANS", "SYS_TRANS", "ENV_LIVENESS", "SYS_LIVENESS")
+
+
+def _group_ids(spec) -> dict[tuple[str, int], int]:
+    ids, n = {}, 0
+    for sec in SECTION_ORDER:
+        for k in range(len(spec.section(sec))):
+            ids[(sec, k)] = n
+            n += 1
+    return ids
+
+
+def _run(path: Path, guess: list[int]) -> tuple[set[int], str]:
+    proc = subprocess.run([str(OUR_SLUGS), "--explain", "--coreGuess", ",".join(map(str, guess)), str(path)],
+                          capture_output=True, text=True, timeout=60, check=False)
+    assert proc.returncode == 0, proc.stderr
+    out = dict(line.partition(": ")[::2] for line in proc.stdout.splitlines() if ": " in line)
+    assert out["verdict"] == "unrealizable"
+    return {int(t) for t in out["core"].split()}, out.get("core_guess", "")
+
+
+def test_a_guessed_core_gives_a_minimal_core_whatever_the_guess(tmp_path):
+    outcomes = {"hit": 0, "shrunk": 0, "missed": 0}
+    unique_seen = 0
+    for n, (text, spec) in enumerate(_games(21, 12, want=False)):
+        path = tmp_path / f"g{n}.slugsin"
+        path.write_text(text, encoding="utf-8")
+        ids = _group_ids(spec)
+        guarantees = _lines(spec, GUARANTEE_SECTIONS)
+
+        def unrealizable(subset) -> bool:
+            return not ExplicitGame(_restrict(spec, set(subset), GUARANTEE_SECTIONS)).realizable()
+
+        if unrealizable(()):
+            continue  # the assumptions alone lose: the core is empty before any guess
+        minimal = [set(s) for r in range(1, len(guarantees) + 1) for s in itertools.combinations(guarantees, r)
+                   if unrealizable(s) and all(not unrealizable(set(s) - {c}) for c in s)]
+        first = sorted(minimal[0], key=ids.get)
+        guesses = [first, list(guarantees)]
+        if len(first) > 1:
+            guesses.append(first[1:])  # realizable: a minimal core without one line
+        for guess in guesses:
+            core_ids, outcome = _run(path, [ids[g] for g in guess])
+            outcomes[outcome] += 1
+            core = {g for g in guarantees if ids[g] in core_ids}
+            assert core in minimal, f"guess {guess}: {core} is not a minimal core:\n{text}"
+            if guess is first:
+                assert outcome == "hit" and core == set(first)
+            if len(minimal) == 1:
+                unique_seen += 1
+                assert core == minimal[0]
+    # every branch of from_guess ran
+    assert outcomes["hit"] > 0 and outcomes["shrunk"] > 0 and outcomes["missed"] > 0, outcomes
+    assert unique_seen >= 5
+
+
+def test_a_guess_that_is_not_a_guarantee_group_is_refused(tmp_path):
+    path = tmp_path / "g.slugsin"
+    path.write_text("[INPUT]\nx\n[OUTPUT]\ny\n[ENV_INIT]\nx\n[SYS_TRANS]\n! y'\n[SYS_LIVENESS]\ny\n",
+                    encoding="utf-8")
+    for bad in ("0", "7", "a", "1,,2"):
+        proc = subprocess.run([str(OUR_SLUGS), "--explain", "--coreGuess", bad, str(path)],
+                              capture_output=True, text=True, timeout=60, check=False)
+        assert proc.returncode == 1
+        assert proc.stderr.startswith("slugs: error: --coreGuess: '"), proc.stderr
+        assert "is not a guarantee group of this spec" in proc.stderr
