@@ -617,6 +617,51 @@ int run(const std::string& groups_path, const std::string& input, bool checks_on
                 if (has_line(k, SYS_LIVENESS, -1) && !(failed_goal >= 0 && has_line(k, SYS_LIVENESS, failed_goal)))
                     order.push_back(k);
         }
+        // Groups with the same lines (as BDDs: the same SYS_INIT and SYS_TRANS conjunctions
+        // and the same goals, in order) are interchangeable in every check: a set with one
+        // of them has the operator of the set with the other. So only the first of each kind
+        // (in `order`) is a candidate; a minimal core without the others is a minimal core
+        // of the whole, and every core naming the first has the others as alternatives
+        // (`same_lines: FIRST OTHER ...`). Off with --baselineCore.
+        std::vector<int> same_as(groups.n_groups, -1);
+        if (!baseline_core) {
+            struct Lines {
+                bdd init = bddtrue, trans = bddtrue;
+                std::vector<bdd> goals;
+                bool operator==(const Lines& o) const { return init == o.init && trans == o.trans && goals == o.goals; }
+            };
+            auto lines_of = [&](int grp) {
+                Lines l;
+                for (size_t k = 0; k < groups.of[SYS_INIT].size(); ++k)
+                    if (groups.of[SYS_INIT][k] == grp) l.init &= lines[SYS_INIT][k];
+                for (size_t k = 0; k < groups.of[SYS_TRANS].size(); ++k)
+                    if (groups.of[SYS_TRANS][k] == grp) l.trans &= lines[SYS_TRANS][k];
+                for (size_t k = 0; k < groups.of[SYS_LIVENESS].size(); ++k)
+                    if (groups.of[SYS_LIVENESS][k] == grp) l.goals.push_back(lines[SYS_LIVENESS][k]);
+                return l;
+            };
+            std::vector<int> kept;
+            std::vector<Lines> kept_lines;
+            for (int k : order) {
+                Lines l = lines_of(k);
+                size_t j = 0;
+                while (j < kept.size() && !(kept_lines[j] == l)) ++j;
+                if (j < kept.size()) {
+                    same_as[k] = kept[j];
+                    if (guess[k]) guess[k] = false, guess[kept[j]] = true;
+                } else {
+                    kept.push_back(k);
+                    kept_lines.push_back(l);
+                }
+            }
+            order = kept;
+            for (int k : kept) {
+                std::string others;
+                for (int o = 0; o < groups.n_groups; ++o)
+                    if (same_as[o] == k) others += " " + std::to_string(o);
+                if (!others.empty()) std::printf("same_lines: %d%s\n", k, others.c_str());
+            }
+        }
         search.complete_for_floors = !baseline_core;
         std::string outcome;
         Set core = search.unrealizable(none) ? none

@@ -16,6 +16,7 @@ import subprocess
 from pathlib import Path
 
 from synthesis.explain import OUR_SLUGS
+from synthesis.slugsin_reader import parse_slugsin
 
 from .reference import ExplicitGame
 from .test_explain import GUARANTEE_SECTIONS, _games, _lines, _restrict
@@ -88,3 +89,57 @@ def test_a_guess_that_is_not_a_guarantee_group_is_refused(tmp_path):
         assert proc.returncode == 1
         assert proc.stderr.startswith("slugs: error: --coreGuess: '"), proc.stderr
         assert "is not a guarantee group of this spec" in proc.stderr
+
+
+def _with_a_copy(text: str, section: str) -> tuple[str, int] | None:
+    """``text`` with its first ``section`` formula line written twice (the copy right after
+    it), and the index of the copy in that section; None when the section has no line."""
+    lines = text.splitlines()
+    try:
+        start = lines.index(f"[{section}]")
+    except ValueError:
+        return None
+    k = start + 1
+    while k < len(lines) and (not lines[k].strip() or lines[k].startswith("#")):
+        k += 1
+    if k >= len(lines) or lines[k].startswith("["):
+        return None
+    return "\n".join(lines[:k + 1] + [lines[k]] + lines[k + 1:]) + "\n", 1
+
+
+def test_groups_with_the_same_lines_are_one_candidate_and_the_core_stays_minimal(tmp_path):
+    merged = in_core = 0
+    for n, (text, _) in enumerate(_games(31, 14, want=False)):
+        section = ("SYS_TRANS", "SYS_LIVENESS")[n % 2]
+        copied = _with_a_copy(text, section)
+        if copied is None:
+            continue
+        text2, _ = copied
+        spec = parse_slugsin(text2)
+        path = tmp_path / f"d{n}.slugsin"
+        path.write_text(text2, encoding="utf-8")
+        ids = _group_ids(spec)
+        first, copy = ids[(section, 0)], ids[(section, 1)]
+        guarantees = _lines(spec, GUARANTEE_SECTIONS)
+
+        def unrealizable(subset) -> bool:
+            return not ExplicitGame(_restrict(spec, set(subset), GUARANTEE_SECTIONS)).realizable()
+
+        proc = subprocess.run([str(OUR_SLUGS), "--explain", str(path)], capture_output=True, text=True,
+                              timeout=60, check=False)
+        assert proc.returncode == 0, proc.stderr
+        out = dict(line.partition(": ")[::2] for line in proc.stdout.splitlines() if ": " in line)
+        assert out["verdict"] == "unrealizable"
+        # the copy is merged into its first line (other lines of the game may also be equal)
+        classes = [[int(t) for t in line.split()[1:]] for line in proc.stdout.splitlines()
+                   if line.startswith("same_lines: ")]
+        assert any(c[0] == first and copy in c[1:] for c in classes), proc.stdout
+        merged += 1
+        core = {g for g in guarantees if ids[g] in {int(t) for t in out["core"].split()}}
+        assert (section, 1) not in core  # the copy is no candidate
+        in_core += (section, 0) in core
+        assert unrealizable(core), text2
+        for c in core:
+            assert not unrealizable(core - {c}), f"dropping {c} keeps it unrealizable:\n{text2}"
+    assert merged >= 8
+    assert in_core > 0  # some cores needed the merged line
