@@ -200,6 +200,9 @@ class Report:
     play_end: str = ""
     stats: str = ""
     seconds: float = 0.0
+    #: groups with the same compiled lines as a group the search kept (``same_lines:``):
+    #: the kept group's id -> the others
+    same_lines: dict[int, list[Group]] = field(default_factory=dict)
 
 
 def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS,
@@ -265,6 +268,9 @@ def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS
             rep.play_end = value.strip()
         elif key == "stats":
             rep.stats = value.strip()
+        elif key == "same_lines":
+            first, *others = value.split()
+            rep.same_lines[int(first)] = ids(" ".join(others))
     if checks_only:
         rep.verdict = "realizable"
     if rep.verdict not in ("realizable", "unrealizable"):
@@ -355,9 +361,14 @@ class Explanation:
     warnings: list[str]
     stats: str
     seconds: float
+    #: per core clause with the same compiled lines as other clauses: (it, the others); a
+    #: core with one of the others in its place is minimal too
+    alternatives: list[tuple[Group, list[Group]]] = field(default_factory=list)
 
     def as_json(self) -> dict:
         return {"verdict": self.verdict, "core": [g.as_json() for g in self.core],
+                "core_alternatives": [{"clause": g.as_json(), "same_lines": [o.as_json() for o in others]}
+                                      for g, others in self.alternatives],
                 "assumptions_in_play": [g.as_json() for g in self.related],
                 "notes": untracked_belief_notes(self.related),
                 "vacuous": self.vacuous, "vacuity_core": [g.as_json() for g in self.vacuity_core],
@@ -429,8 +440,9 @@ def explain(path: Path, counterplay: bool = True, progress=None) -> Explanation:
             play = forcing_play(rep, loaded, groups)
     if progress is not None:
         progress.finish()
+    alternatives = [(g, rep.same_lines[g.gid]) for g in rep.core if g.gid in rep.same_lines]
     return Explanation(rep.verdict, rep.core, related, rep.vacuous, rep.vacuity_core, rep.well_separated,
-                       play, warnings, rep.stats, rep.seconds)
+                       play, warnings, rep.stats, rep.seconds, alternatives)
 
 
 def _counterplay(loaded: LoadedSpec, status: int, text: str, stderr: str) -> dict:
@@ -465,6 +477,9 @@ def render(path: Path, ex: Explanation) -> str:
         out.append(f"{path}: unrealizable; a minimal unrealizable core of {len(ex.core)} clause(s) "
                    "(every assumption in force; dropping any one of these makes the spec realizable):")
         out += [f"{g.location()}: core: {g.text}" for g in ex.core]
+        out += [f"{o.location()}: note: compiles to the same line(s) as the core clause at {g.location()}, so the "
+                f"core with it in that clause's place is minimal too (the minimal core is not unique): {o.text}"
+                for g, others in ex.alternatives for o in others]
         if not ex.core:
             out.append(f"{path}: core: (no guarantee: the assumptions and the variables' ranges alone are unrealizable)")
         if ex.related:

@@ -15,7 +15,7 @@ import itertools
 import subprocess
 from pathlib import Path
 
-from synthesis.explain import OUR_SLUGS
+from synthesis.explain import OUR_SLUGS, explain, render
 from synthesis.slugsin_reader import parse_slugsin
 
 from .reference import ExplicitGame
@@ -137,7 +137,14 @@ def test_groups_with_the_same_lines_are_one_candidate_and_the_core_stays_minimal
         merged += 1
         core = {g for g in guarantees if ids[g] in {int(t) for t in out["core"].split()}}
         assert (section, 1) not in core  # the copy is no candidate
-        in_core += (section, 0) in core
+        if (section, 0) in core:
+            in_core += 1
+            # gaitkeeper explain names the copy as the alternative of that core clause
+            ex = explain(path, counterplay=False)
+            alt = [(g.lines, [o.lines for o in others]) for g, others in ex.alternatives]
+            assert ([(section, 0)], [[(section, 1)]]) in alt, alt
+            assert ex.as_json()["core_alternatives"]
+            assert "(the minimal core is not unique)" in render(path, ex)
         assert unrealizable(core), text2
         for c in core:
             assert not unrealizable(core - {c}), f"dropping {c} keeps it unrealizable:\n{text2}"
