@@ -38,6 +38,16 @@ OURS = REPO / "slugs" / "build" / "slugs"
 BUILD = REPO / "build" / "bench_explain"
 TIMEOUT = float(os.environ.get("GK_BENCH_EXPLAIN_TIMEOUT", "600"))
 SLUGSIN_SUFFIXES = (".slugsin", ".txt")
+# Rows whose core search starts from a guess (``slugs --explain --coreGuess``, docs/slugs.md,
+# "Explain mode"): the clauses, by source file and line, of the one-obstacle core
+# (specs/pickup_nobelief.ltl: the stair rule, the collision rule, GT2) and the second
+# obstacle's collision rule. The result is minimal whatever the guess; the row's core_guess
+# says whether the guess was the core (hit), had clauses to spare (shrunk) or missed.
+CORE_GUESSES = {
+    "pickup_two_obstacles": (("specs/common/navigation.ltl", 79), ("specs/common/navigation.ltl", 89),
+                             ("specs/common/two_obstacles.ltl", 33), ("specs/common/navigation.ltl", 101)),
+}
+_GROUP_AT: dict[str, dict[tuple[str, int], int]] = {}  # row name -> (file, line) -> group id
 
 
 def _prepare(path: Path, name: str) -> tuple[Path, Path]:
@@ -50,6 +60,7 @@ def _prepare(path: Path, name: str) -> tuple[Path, Path]:
         src.write_text(path.read_text(encoding="utf-8"), encoding="utf-8")
     loaded, structured, sources, _ = _compile(src)
     groups = group_clauses(str(path), loaded, structured, sources)
+    _GROUP_AT[name] = {(_rel(g.file), g.line): g.gid for g in groups if g.kind == "guarantee"}
     slugsin = BUILD / (name + ".slugsin")
     slugsin.write_text(loaded.slugsin_text, encoding="utf-8")
     gpath = BUILD / (name + ".groups")
@@ -100,7 +111,12 @@ def _table(jobs) -> int:
             rows.append((name, "compile error: " + str(exc).splitlines()[0][:50]) + ("-",) * 11)
             continue
         base = run_measured([str(OURS), str(slugsin)], timeout=TIMEOUT)
-        ex = run_measured([str(OURS), "--explain", "--groups", str(groups), str(slugsin)], timeout=TIMEOUT)
+        guess = [str(_GROUP_AT[safe][loc]) for loc in CORE_GUESSES.get(name, ()) if loc in _GROUP_AT[safe]]
+        ex = run_measured([str(OURS), "--explain", "--groups", str(groups)]
+                          + (["--coreGuess", ",".join(guess)] if guess else []) + [str(slugsin)], timeout=TIMEOUT)
+        if guess:
+            print(f"  {name}: core search from the guess {{{' '.join(guess)}}}: "
+                  f"{_field(ex.stdout, 'core_guess') or '-'}", flush=True)
         t = _timing(ex.stdout)
         verdict = _field(ex.stdout, "verdict") or ("timeout" if ex.timed_out else "error")
         base_verdict = "realizable" if "is realizable" in base.stderr else \
