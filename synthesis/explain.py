@@ -203,14 +203,16 @@ class Report:
     #: groups with the same compiled lines as a group the search kept (``same_lines:``):
     #: the kept group's id -> the others
     same_lines: dict[int, list[Group]] = field(default_factory=dict)
+    core_guess: str = ""  #: with a guess: hit (it was the core), shrunk (clauses to spare) or missed
 
 
 def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS,
-                checks_only: bool = False, on_verdict=None) -> Report:
+                checks_only: bool = False, on_verdict=None, core_guess: list[Group] | None = None) -> Report:
     """Run ``slugs --explain`` on ``slugsin_text`` with ``groups`` (with ``checks_only``, only
     vacuity and well-separation, for a spec known to be realizable); ``on_verdict(verdict)``
     is called as soon as the verdict is known (the core search may then run for a while).
-    Raises :class:`ExplainError` when it fails."""
+    ``core_guess``: guarantee groups the core search starts from (``--coreGuess``, docs/slugs.md,
+    "Explain mode"; the core is minimal whatever the guess). Raises :class:`ExplainError` when it fails."""
     if not binary.is_file():
         fix = resources.synthesizer_fix() if binary == OUR_SLUGS else "name a built slugs binary"
         raise ExplainError(f"the synthesizer {binary} does not exist ({fix})")
@@ -223,6 +225,8 @@ def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS
         rows = [f"{sec} {idx} {g.gid}" for g in groups for sec, idx in g.lines]
         groups_path.write_text("# SECTION INDEX GROUP\n" + "\n".join(rows) + "\n", encoding="utf-8")
         cmd = [str(binary), "--explain", "--groups", str(groups_path), str(spec_path)]
+        if core_guess:
+            cmd[2:2] = ["--coreGuess", ",".join(str(g.gid) for g in core_guess)]
         with open(Path(tmp) / "stderr", "w+", encoding="utf-8") as err_file:
             try:
                 proc = subprocess.Popen(cmd + (["--checksOnly"] if checks_only else []), stdout=subprocess.PIPE,
@@ -268,6 +272,8 @@ def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS
             rep.play_end = value.strip()
         elif key == "stats":
             rep.stats = value.strip()
+        elif key == "core_guess":
+            rep.core_guess = value.strip()
         elif key == "same_lines":
             first, *others = value.split()
             rep.same_lines[int(first)] = ids(" ".join(others))
@@ -364,6 +370,7 @@ class Explanation:
     #: per core clause with the same compiled lines as other clauses: (it, the others); a
     #: core with one of the others in its place is minimal too
     alternatives: list[tuple[Group, list[Group]]] = field(default_factory=list)
+    core_guess: str = ""  #: with ``core_guess``: hit, shrunk or missed (Report.core_guess)
 
     def as_json(self) -> dict:
         return {"verdict": self.verdict, "core": [g.as_json() for g in self.core],
@@ -393,14 +400,32 @@ def _compile(path: Path):
     return loaded, compiled.structured, dict(compiled.sources), warnings
 
 
-def explain(path: Path, counterplay: bool = True, progress=None) -> Explanation:
+def guess_groups(groups: list[Group], locations: list[str]) -> list[Group]:
+    """The guarantee clauses of ``groups`` at ``locations`` (``FILE:LINE``, the file as the
+    report names it or any path to it). Raises :class:`ExplainError` for a location with no
+    guarantee clause."""
+    out = []
+    for loc in locations:
+        file, _, line = loc.rpartition(":")
+        hits = [g for g in groups if g.kind == "guarantee" and line.isdigit() and g.line == int(line)
+                and (g.file == file or Path(g.file).resolve() == Path(file).resolve())]
+        if not file or not hits:
+            raise ExplainError(f"--core-guess: no guarantee clause at '{loc}' (give FILE:LINE of a guarantee "
+                               "as the core lines name it)")
+        out += hits
+    return out
+
+
+def explain(path: Path, counterplay: bool = True, progress=None, core_guess: list[str] | None = None) -> Explanation:
     """Explain the spec at ``path`` (module docstring). For an unrealizable spec the
     counterstrategy (for the summary play) is computed while the core search runs.
-    ``progress`` (a synthesis.synth.Progress, or None) shows the stages."""
+    ``progress`` (a synthesis.synth.Progress, or None) shows the stages. ``core_guess``:
+    ``FILE:LINE`` of guarantee clauses the core search starts from (:func:`guess_groups`)."""
     stage = progress.start if progress is not None else (lambda text: None)
     stage(f"compiling {path}")
     loaded, structured, sources, warnings = _compile(path)
     groups = group_clauses(str(path), loaded, structured, sources)
+    guess = guess_groups(groups, core_guess) if core_guess else None
     stage(f"deciding {path} ({len(groups)} clauses)")
     with tempfile.TemporaryDirectory(prefix="gk-explain-") as tmp:
         counter: list = []
@@ -417,7 +442,7 @@ def explain(path: Path, counterplay: bool = True, progress=None) -> Explanation:
                                                  stdout=out, stderr=err, text=True), out, err))
 
         try:
-            rep = run_explain(loaded.slugsin_text, groups, on_verdict=start_counterstrategy)
+            rep = run_explain(loaded.slugsin_text, groups, on_verdict=start_counterstrategy, core_guess=guess)
         except BaseException:
             for proc, out, err in counter:
                 proc.kill()
@@ -442,7 +467,7 @@ def explain(path: Path, counterplay: bool = True, progress=None) -> Explanation:
         progress.finish()
     alternatives = [(g, rep.same_lines[g.gid]) for g in rep.core if g.gid in rep.same_lines]
     return Explanation(rep.verdict, rep.core, related, rep.vacuous, rep.vacuity_core, rep.well_separated,
-                       play, warnings, rep.stats, rep.seconds, alternatives)
+                       play, warnings, rep.stats, rep.seconds, alternatives, rep.core_guess)
 
 
 def _counterplay(loaded: LoadedSpec, status: int, text: str, stderr: str) -> dict:
@@ -504,12 +529,15 @@ def render(path: Path, ex: Explanation) -> str:
 
 
 def explain_main(argv: list[str], prog: str = "gaitkeeper explain") -> int:
-    """``gaitkeeper explain SPEC [--json] [--strict]`` (module docstring for the exit statuses)."""
+    """``gaitkeeper explain SPEC [--json] [--strict] [--core-guess FILE:LINE,...]`` (module docstring for the exit statuses)."""
     p = UsageParser(prog=prog, description="Explain an unrealizable spec (a minimal core) or check a realizable "
                                            "one for vacuity and well-separation.")
     p.add_argument("spec", help="the spec (.ltl, .structuredslugs or .slugsin)")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     p.add_argument("--strict", action="store_true", help="exit 4 when a realizable spec has a warning")
+    p.add_argument("--core-guess", metavar="FILE:LINE,...", default="",
+                   help="start the core search from these guarantee clauses (e.g. the core of a similar spec); "
+                        "the core is minimal whatever the guess")
     args = p.parse(argv)
     if isinstance(args, int):
         return args
@@ -520,7 +548,8 @@ def explain_main(argv: list[str], prog: str = "gaitkeeper explain") -> int:
 
         progress = Progress(sys.stderr.isatty())  # elapsed time on a terminal only
         try:
-            ex = explain(path, progress=progress)
+            ex = explain(path, progress=progress,
+                         core_guess=[loc for loc in args.core_guess.split(",") if loc] or None)
         finally:
             progress.finish()
     except GaitkeeperError as exc:

@@ -150,3 +150,26 @@ def test_groups_with_the_same_lines_are_one_candidate_and_the_core_stays_minimal
             assert not unrealizable(core - {c}), f"dropping {c} keeps it unrealizable:\n{text2}"
     assert merged >= 8
     assert in_core > 0  # some cores needed the merged line
+
+
+def test_gaitkeeper_explain_core_guess_gives_the_same_report_and_refuses_a_wrong_location():
+    from .test_explain import REPO, _run
+
+    spec = REPO / "tests" / "explain_specs" / "conflict_import.ltl"
+    expected = spec.with_suffix(".expected").read_text(encoding="utf-8").partition("\n")[2]
+    core = ["tests/explain_specs/conflict_import.ltl:10", "tests/explain_specs/conflict_import.ltl:11",
+            "tests/explain_specs/conflict_import_helper.inc:2"]
+    # the core itself (hit), the core and a clause to spare (shrunk), two of it (missed)
+    guesses = [core, core + ["tests/explain_specs/conflict_import.ltl:12"], core[1:]]
+    for guess, outcome in zip(guesses, ("hit", "shrunk", "missed")):
+        ex = explain(spec, counterplay=False, core_guess=guess)
+        assert ex.core_guess == outcome
+        assert [g.location() for g in ex.core] == [f"{REPO / c}:1" for c in core]
+    for guess in map(",".join, guesses):
+        proc = _run("--core-guess", guess, "tests/explain_specs/conflict_import.ltl")
+        assert proc.stderr == ""
+        assert proc.returncode == 3
+        assert proc.stdout == expected  # the unique minimal core, whatever the guess
+    proc = _run("--core-guess", "tests/explain_specs/conflict_import.ltl:2", "tests/explain_specs/conflict_import.ltl")
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr
+    assert "--core-guess: no guarantee clause at 'tests/explain_specs/conflict_import.ltl:2'" in proc.stderr
