@@ -31,8 +31,10 @@ robot's strategy may do exactly that.
 - ``reckless``: a seeded negative control that breaks (a)/(b) on purpose.  Each episode draws
   its reach (2 to ``RECKLESS_REACH`` obstacle steps) and whether it aims at the robot (one
   episode in two).  When the robot's next cell is within reach it jumps, every step, to a
-  seeded one of the cells one obstacle step from that cell (a break of (b), in the robot's
-  sight, that misses it) or, when it aims, of those cells and the robot's next cell itself (a
+  seeded one of the cells one obstacle step from that cell (one that misses the robot: mostly a
+  break of (b) in the robot's sight; the cell is not filtered by sight, so on bigger maps a few
+  such jumps land out of sight, breaks the robot cannot detect, and from one or two steps off the
+  cell may be a legal obstacle move, no break at all) or, when it aims, of those cells and the robot's next cell itself (a
   collision; into a standing robot, too: a break of (a)); else two obstacle steps towards it
   (a seeded one of those cells, through walls).  Runs against it must report the broken
   assumptions and the collisions where a jump lands on the robot; the jumps that miss are

@@ -42,6 +42,7 @@ from collections import deque
 from dataclasses import dataclass
 
 from compiler.maps import Cell
+from gaitkeeper.errors import SimulationError
 
 #: Blockings per crossing of a blockable passage: once before it, once inside it.
 BLOCKINGS_PER_CROSSING = 2
@@ -88,7 +89,8 @@ def _bfs(cells: frozenset, grid, start: Cell, removed=frozenset()) -> dict[Cell,
 def _path(cells, grid, a: Cell, b: Cell) -> tuple[Cell, ...]:
     parent = _bfs(cells, grid, a)
     if b not in parent:
-        raise ValueError(f"goal cell {b} cannot be reached from {a}")
+        raise SimulationError(f"goal cell {grid.value_name(b)} cannot be reached from {grid.value_name(a)}: the default "
+                              "patience cannot be derived (give --patience N)")
     out = [b]
     while out[-1] != a:
         out.append(parent[out[-1]])
@@ -122,7 +124,8 @@ def shortest_tour(cells, grid, goal_cells: list[frozenset]) -> tuple[tuple[Cell,
             if best is None or length < best[0]:
                 best = (length, choice)
     if best is None:
-        raise ValueError("the goals' cells are not all reachable from one another")
+        raise SimulationError("the goals' cells are not all reachable from one another: the default "
+                              "patience cannot be derived (give --patience N)")
     choice = best[1]
     path = [choice[0]]
     for a, b in zip(choice, choice[1:] + choice[:1]):

@@ -10,6 +10,7 @@ import pytest
 
 from compiler.belief import BeliefModel
 from compiler.maps import GridMap
+from gaitkeeper.errors import SimulationError
 from sim.mission import load_mission
 from sim.obstacle import BLOCKINGS_PER_ROUND_TRIP, ROUND_TRIP, default_patience
 from sim.patience import PICKUP_BLOCKINGS, PICKUP_ROUND_TRIP, mission_tour_plan, tour_plan
@@ -70,9 +71,10 @@ def test_an_open_corridor_has_no_passage_but_its_long_stretch_counts():
 
 
 def test_unreachable_goals_are_refused():
+    """A user's error, not a crash: the CLIs print a GaitkeeperError in one line (sim/cli.py)."""
     grid = GridMap.from_ascii(["..#.."]).with_regions(["aa#bb"])
     model = BeliefModel(grid=grid, range=4.0, robot_start=(0, 0), obstacle_start=(0, 4))
-    with pytest.raises(ValueError, match="not all reachable"):
+    with pytest.raises(SimulationError, match="not all reachable.*give --patience N"):
         tour_plan(model, [frozenset({(0, 0)}), frozenset({(0, 4)})])
 
 
