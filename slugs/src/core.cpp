@@ -402,20 +402,7 @@ std::vector<std::vector<bdd>> translate_sections(const Spec& s, const std::vecto
             reach[n.a] = 1;
         if (n.op == FormulaNode::AND || n.op == FormulaNode::OR || n.op == FormulaNode::XOR) reach[n.b] = 1;
     }
-    std::vector<bdd> node(s.nodes.size());
-    for (size_t k = 0; k < s.nodes.size(); ++k) {
-        if (!reach[k]) continue;
-        const FormulaNode& n = s.nodes[k];
-        switch (n.op) {
-            case FormulaNode::FALSE_: node[k] = bddfalse; break;
-            case FormulaNode::TRUE_: node[k] = bddtrue; break;
-            case FormulaNode::VAR: node[k] = bdd_ithvar(n.primed ? next_var(n.a) : cur_var(n.a)); break;
-            case FormulaNode::NOT: node[k] = !node[n.a]; break;
-            case FormulaNode::AND: node[k] = node[n.a] & node[n.b]; break;
-            case FormulaNode::OR: node[k] = node[n.a] | node[n.b]; break;
-            case FormulaNode::XOR: node[k] = node[n.a] ^ node[n.b]; break;
-        }
-    }
+    const std::vector<bdd> node = translate_nodes(s, s.nodes.size(), &reach);
     std::vector<std::vector<bdd>> out(NUM_FORMULA_SECTIONS);
     for (int sec : wanted)
         for (int r : s.formulas[sec]) out[sec].push_back(node[r]);

@@ -180,9 +180,10 @@ Game::~Game() {
     bdd_done();
 }
 
-std::vector<bdd> translate_nodes(const Spec& s, size_t count) {
+std::vector<bdd> translate_nodes(const Spec& s, size_t count, const std::vector<char>* only) {
     std::vector<bdd> node(count);
     for (size_t k = 0; k < count; ++k) {
+        if (only && !(*only)[k]) continue;
         const FormulaNode& n = s.nodes[k];
         switch (n.op) {
             case FormulaNode::FALSE_: node[k] = bddfalse; break;

@@ -25,8 +25,10 @@ struct BddOptions {
 };
 
 /// The BDDs of the first `count` nodes of the formula pool of `spec` (children precede
-/// parents, so one pass translates them). BuDDy must be set up (a Game exists).
-std::vector<bdd> translate_nodes(const Spec& spec, size_t count);
+/// parents, so one pass translates them). With `only`, just the nodes k with (*only)[k] set
+/// (the set must be closed under children); the others stay bddfalse. BuDDy must be set up
+/// (a Game exists).
+std::vector<bdd> translate_nodes(const Spec& spec, size_t count, const std::vector<char>* only = nullptr);
 
 /// The BDD of every formula line of `spec`, section by section (out[section][line]), over
 /// the variable layout above (translate_nodes over the whole pool).
