@@ -78,3 +78,114 @@ def alip_foothold_preview(x_rel, L, t_left: float, t_one: float, t_two: float, t
     b = (L_td / k) * (s1 + c1 * c2 / s2) - np.asarray(L_des, float) / (k * s2)
     return (np.asarray(target_two, float) - a * x_td - b) / (1.0 - a)
 
+
+
+def alip_step_map(T: float, omega: float, mass: float, height: float):
+    """ALIP's linear step-to-step map of one axis for a step of ``T`` [s] on a contact ``p``
+    (:func:`alip_multistep_preview`): with ``c`` the CoM and ``L`` the angular momentum about
+    the contact at the step's start, and ``k = m H omega``,
+
+        c_end = p + cosh(w T) (c - p) + sinh(w T) L / k,
+        L_end = k sinh(w T) (c - p) + cosh(w T) L,
+
+    i.e. ``(c_end, L_end) = A (c, L) + B p`` with ``A = [[C, S/k], [k S, C]]`` and
+    ``B = (1 - C, -k S)``.  Returns ``(A (2, 2), B (2,))``."""
+    C, S = math.cosh(omega * T), math.sinh(omega * T)
+    k = mass * height * omega
+    return np.array([[C, S / k], [k * S, C]]), np.array([1.0 - C, -k * S])
+
+
+def alip_multistep_preview(x_rel: float, L: float, t_left: float, durations, L_des, target: float,
+                           omega: float, mass: float, height: float, step_lo=None, step_hi=None,
+                           terminal_weight: float = 1e4):
+    """The footholds of the next ``n - 1`` steps (one axis), planned so that psp's foothold
+    ``target`` is ALIP's own (natural) foothold of step ``n``, each step moving part of the way.
+
+    Reads (one horizontal axis, offsets from the *current* stance contact, which is ``p_0 = 0``):
+    ``x_rel`` the CoM and ``L`` [kg m^2/s] the angular momentum about that contact now;
+    ``t_left`` [s] to the pivot switch onto step 1; ``durations`` (n,) the steps' durations,
+    ``durations[-1]`` the one the natural foothold of step ``n`` aims over; ``L_des`` (n,) the
+    momentum each step should end with; ``target`` step n's contact (psp's foothold);
+    ``step_lo``/``step_hi`` (n,) bounds on each step ``u_i = p_i - p_(i-1)`` (``u_n = target -
+    p_(n-1)``; None: unbounded; when no plan keeps them all, step n's is dropped).  Returns ``(p (n-1,), natural_n)``: the contacts of steps
+    1..n-1 and ALIP's natural foothold of step n after them (``target`` when the bounds allow).
+
+    Derivation.  ALIP's step-to-step map (:func:`alip_step_map`; Gong and Grizzle's flow,
+    module docstring, with ``L`` continuous across a pivot switch on level ground) is linear:
+    ``s_(i+1) = A_i s_i + B_i p_i`` for the state ``s = (c, L)`` at the switch onto step i and
+    its contact ``p_i``.  The natural foothold of step i, the one :func:`alip_foothold` would
+    choose from ``s_i`` so that the step ends with ``L_des_i``, solves ``L_end = L_des_i`` in the
+    map's second row:
+
+        nat_i(s_i) = c_i - (L_des_i - C_i L_i) / (k S_i)          (linear in s_i).
+
+    So with ``z = (p_1 .. p_(n-1))`` every ``s_i``, hence every deviation ``d_i = p_i - nat_i``
+    and ``nat_n``, is affine in ``z``.  The plan is the least-squares problem
+
+        min_z  sum_(i<n) d_i(z)^2 + rho (nat_n(z) - target)^2
+        s.t.   step_lo_i <= p_i - p_(i-1) <= step_hi_i   (i = 1..n, p_n = target),
+
+    a QP in n - 1 variables (daqp).  ``d_i`` is the change step i makes to its own foothold
+    (equivalently ``-k S_i d_i`` its momentum error), so the correction that moves ``nat_n`` onto
+    ``target`` is spread over the steps, smallest in the sum of squares; ``rho`` =
+    ``terminal_weight`` makes the terminal condition hold to ``|d|^2 / rho`` when the bounds
+    allow it.  For n = 2 there is one step and one condition: the solution is
+    :func:`alip_foothold_preview`'s.  A deviation of step i moves every later natural foothold
+    (step i + 1's by ``1 - C_i - C_(i+1) S_i / S_(i+1)``, about -3.3 at Cassie's 0.4 s steps):
+    a few centimetres spread over two steps move step n's natural foothold by the 7-8 cm the
+    single preview step had to give at once."""
+    import daqp
+
+    T = np.asarray(durations, float)
+    Ld = np.asarray(L_des, float)
+    n = len(T)
+    if n < 2 or len(Ld) != n:
+        raise ValueError("alip_multistep_preview needs n >= 2 steps and one L_des per step")
+    k = mass * height * omega
+    nz = n - 1
+    # state at the switch onto step 1, then affine in z: c = c0 + gc z, L = l0 + gl z
+    c0, l0 = (float(v) for v in alip_flow(x_rel, L, max(t_left, 0.0), omega, mass, height))
+    gc, gl = np.zeros(nz), np.zeros(nz)
+    rows, rhs = [], []  # residual rows: r = R z - q
+    for i in range(n):
+        A, B = alip_step_map(max(T[i], 1e-3), omega, mass, height)
+        C, S = A[0, 0], A[1, 0] / k
+        # nat_i = c - (L_des - C L) / (k S)
+        nat_g = gc + (C / (k * S)) * gl
+        nat_0 = c0 - (Ld[i] - C * l0) / (k * S)
+        if i < nz:
+            e = np.zeros(nz)
+            e[i] = 1.0
+            rows.append(e - nat_g)          # d_i = p_i - nat_i
+            rhs.append(nat_0)
+            pg, p0 = e, 0.0
+        else:
+            sq = math.sqrt(terminal_weight)
+            rows.append(sq * nat_g)         # sqrt(rho) (nat_n - target)
+            rhs.append(sq * (float(target) - nat_0))
+            nat_n = (nat_g, nat_0)
+            break
+        c0, l0, gc, gl = (A[0, 0] * c0 + A[0, 1] * l0 + B[0] * p0, A[1, 0] * c0 + A[1, 1] * l0 + B[1] * p0,
+                          A[0, 0] * gc + A[0, 1] * gl + B[0] * pg, A[1, 0] * gc + A[1, 1] * gl + B[1] * pg)
+    R, q = np.array(rows), np.array(rhs)
+    H = R.T @ R
+    f = -R.T @ q
+    # step bounds: u_i = p_i - p_(i-1) for i < n, and u_n = target - p_(n-1)
+    D = np.zeros((n, nz))
+    for i in range(nz):
+        D[i, i] = 1.0
+        if i > 0:
+            D[i, i - 1] = -1.0
+    D[n - 1, nz - 1] = -1.0
+    off = np.zeros(n)
+    off[n - 1] = float(target)   # D z + off = u
+    lo = np.full(n, -1e9) if step_lo is None else np.asarray(step_lo, float)
+    hi = np.full(n, 1e9) if step_hi is None else np.asarray(step_hi, float)
+    sense = np.zeros(n, dtype=np.int32)
+    z, _, flag, _ = daqp.solve(H, f, D, hi - off, lo - off, sense)
+    if flag < 1:
+        # no plan keeps every bound (the target cannot be stepped onto from any p_(n-1) the
+        # steps before can reach): keep the bounds of the steps taken now, 1..n-1 (always
+        # feasible), and let step n's be the caller's (keyframe_foothold)
+        z, _, flag, _ = daqp.solve(H, f, D[:nz], (hi - off)[:nz], (lo - off)[:nz], sense[:nz])
+    return np.asarray(z, float), float(nat_n[0] @ z + nat_n[1])

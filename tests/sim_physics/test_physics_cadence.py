@@ -104,7 +104,11 @@ def test_step_limit_counters_fire_and_name_the_limit(cassie_xml):
     m = r.metrics
     wide = [td for td in r.touchdowns if "wide" in td["clip"]]
     narrow = [td for td in r.touchdowns if "narrow" in td["clip"]]
-    assert len(wide) >= 1 and m["width_clips"] == len(wide) + len(narrow)
+    assert len(wide) >= 1
+    # the counter against the raw footholds and the limits themselves (not the clip names it
+    # is computed from): a step is clipped when its raw width lies outside [min_width, 0.2]
+    outside = [td for td in r.touchdowns if not Cadence().min_width <= td["raw"][1] <= 0.2]
+    assert m["width_clips"] == len(outside)
     assert all(td["raw"][1] > 0.2 for td in wide)
     assert all(td["raw"][1] < Cadence().min_width for td in narrow)
     assert all(Cadence().min_width <= td["raw"][1] <= 0.2 for td in r.touchdowns if not td["clip"])
@@ -210,7 +214,11 @@ def test_keyframe_mode_reports_the_correction_it_applied_and_releases_the_rest(c
     released = [td for td in r.touchdowns if "released" in td]
     assert pinned and released
     assert m["keyframes_released"] == len(released)
-    assert m["foothold_correction_bound"] == cad.psp_bound
+    # the reported maximum is the largest distance between a pinned step's swing target and
+    # psp's foothold, recomputed here from the touch-downs' own coordinates
+    largest = max(math.hypot(td["target"][0] - td["planned"][0], td["target"][1] - td["planned"][1])
+                  for td in pinned)
+    assert m["foothold_correction_max"] == pytest.approx(largest, abs=2e-4)
     assert m["foothold_correction_max"] <= cad.psp_bound
     for td in pinned:
         # the reported correction is where the swing was sent, less psp's foothold
