@@ -97,7 +97,7 @@ def alip_step_map(T: float, omega: float, mass: float, height: float):
 
 def alip_multistep_preview(x_rel: float, L: float, t_left: float, durations, L_des, target: float,
                            omega: float, mass: float, height: float, step_lo=None, step_hi=None,
-                           terminal_weight: float = 1e4):
+                           terminal_weight: float = 1e4, max_dev: float | None = None):
     """The footholds of the next ``n - 1`` steps (one axis), planned so that psp's foothold
     ``target`` is ALIP's own (natural) foothold of step ``n``, each step moving part of the way.
 
@@ -107,7 +107,10 @@ def alip_multistep_preview(x_rel: float, L: float, t_left: float, durations, L_d
     ``durations[-1]`` the one the natural foothold of step ``n`` aims over; ``L_des`` (n,) the
     momentum each step should end with; ``target`` step n's contact (psp's foothold);
     ``step_lo``/``step_hi`` (n,) bounds on each step ``u_i = p_i - p_(i-1)`` (``u_n = target -
-    p_(n-1)``; None: unbounded; when no plan keeps them all, step n's is dropped).  Returns ``(p (n-1,), natural_n)``: the contacts of steps
+    p_(n-1)``; None: unbounded); ``max_dev`` [m] (or None) bounds each step's change of its own
+    ALIP foothold, ``|d_i|`` below (a trust region: the model's prediction over several steps is
+    only as good as the robot follows ALIP).  When no plan keeps every bound, step n's width is
+    dropped first, then ``max_dev`` (the bounds of the steps 1..n-1 always hold).  Returns ``(p (n-1,), natural_n)``: the contacts of steps
     1..n-1 and ALIP's natural foothold of step n after them (``target`` when the bounds allow).
 
     Derivation.  ALIP's step-to-step map (:func:`alip_step_map`; Gong and Grizzle's flow,
@@ -181,11 +184,17 @@ def alip_multistep_preview(x_rel: float, L: float, t_left: float, durations, L_d
     off[n - 1] = float(target)   # D z + off = u
     lo = np.full(n, -1e9) if step_lo is None else np.asarray(step_lo, float)
     hi = np.full(n, 1e9) if step_hi is None else np.asarray(step_hi, float)
-    sense = np.zeros(n, dtype=np.int32)
-    z, _, flag, _ = daqp.solve(H, f, D, hi - off, lo - off, sense)
-    if flag < 1:
-        # no plan keeps every bound (the target cannot be stepped onto from any p_(n-1) the
-        # steps before can reach): keep the bounds of the steps taken now, 1..n-1 (always
-        # feasible), and let step n's be the caller's (keyframe_foothold)
-        z, _, flag, _ = daqp.solve(H, f, D[:nz], (hi - off)[:nz], (lo - off)[:nz], sense[:nz])
+    # constraint blocks (matrix, upper, lower) on z
+    blocks = {"steps": (D[:nz], (hi - off)[:nz], (lo - off)[:nz]),          # steps 1..n-1
+              "last": (D[nz:], (hi - off)[nz:], (lo - off)[nz:])}          # step n onto target
+    if max_dev is not None:  # -max_dev <= d_i = R_i z - q_i <= max_dev, steps i < n
+        blocks["dev"] = (R[:nz], q[:nz] + max_dev, q[:nz] - max_dev)
+    tries = [("steps", "dev", "last"), ("steps", "dev"), ("steps",)] if max_dev is not None \
+        else [("steps", "last"), ("steps",)]
+    for names in tries:  # the last, the steps' own bounds, is always feasible
+        Ak = np.vstack([blocks[b][0] for b in names])
+        z, _, flag, _ = daqp.solve(H, f, Ak, np.concatenate([blocks[b][1] for b in names]),
+                                   np.concatenate([blocks[b][2] for b in names]), np.zeros(len(Ak), dtype=np.int32))
+        if flag >= 1:
+            break
     return np.asarray(z, float), float(nat_n[0] @ z + nat_n[1])

@@ -40,6 +40,18 @@ hold is released to ALIP and its psp foothold stays unmatched); the step before 
 last foothold Cassie stands.  Measured: it falls at 3.8 s in every short scenario (laterally;
 docs/sim-mujoco.md, Physics, sessions 5 and 6), where the cadence walker itself walks
 scenarios 2-4 short.
+
+Spread preview (``Cadence(keyframes=True, spread=True)``; session 7): every free step within
+``horizon`` own steps of psp's next foothold is placed by
+:func:`sim.physics.alip.alip_multistep_preview` (per heading axis: the least-squares change of
+each step's own ALIP foothold, at most ``spread_dev``, that makes psp's foothold the natural ALIP
+foothold of its step, with the reach and width limits as constraints), so each step moves part
+of the way.  Every touch-down records ``predicted_next``, the next step's ALIP foothold as the
+model predicts it at this step's last update, and the next one ``model_miss``, its own ALIP
+foothold less that prediction (sagittal, outwards); ``observer`` low-passes the miss per foot
+(from ``observer_init``) and the spread preview aims psp's foothold less it.  Measured: it
+falls later (7.1 s in scenario 2 short, with the seed measured on the free walker) but falls;
+off by default (docs/sim-mujoco.md, Physics, session 7).
 """
 
 from __future__ import annotations
@@ -52,7 +64,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from sim.physics.alip import G, alip_foothold, alip_foothold_preview, angular_momentum_about
+from sim.physics.alip import G, alip_flow, alip_foothold, alip_foothold_preview, alip_multistep_preview, angular_momentum_about
 from sim.physics.gains import Gains
 from sim.physics.osc import OSC
 from sim.plan import MotionPlan
@@ -91,6 +103,18 @@ class Cadence:
     psp_bound: float = 0.08      # [m] ALIP's change of a psp foothold, at most (reported per step)
     stand_blend: float = 1.0     # [s] after the last step the CoM moves between the feet over this
     preview: bool = True
+    # the correction spread over the steps before a pinned one (:func:`sim.physics.alip.
+    # alip_multistep_preview`): every free step within ``horizon`` own steps of psp's next
+    # foothold (that step included) is planned so that psp's foothold is ALIP's natural one
+    spread: bool = False
+    horizon: int = 4
+    spread_dev: float | None = 0.04  # [m] each step changes its own ALIP foothold by at most this
+    spread_weight: float = 1e4       # the terminal condition's weight against the changes'
+    # the model's miss, observed: each step's ALIP foothold against the one predicted for it at
+    # the step before (sagittal, outwards), low-passed per foot with this gain per step; the
+    # spread preview aims psp's foothold less the pinned foot's (0: off)
+    observer: float = 0.0
+    observer_init: tuple = (0.0, 0.0)  # [m] its value before the first step (sagittal, outwards)
 
 
 @dataclass(frozen=True)
@@ -299,6 +323,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     # upcoming: the next step's, or None)
     psp_feet = PspFootholds(plan, cad.T_ss + cad.T_ds) if cad.keyframes else None
     nominal = upcoming = None
+    upcoming_in = 0  # upcoming is the step this many own steps after the current one
     sw_yaw0 = 0.0
     stand_from = None
     t_phase = -cad.settle
@@ -306,6 +331,11 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_start = sw_target = None
     sw_raw = (0.0, 0.0)
     sw_released = False
+    sw_preview = 0
+    sw_pv_miss = np.zeros(2)
+    sw_pred = (0.0, 0.0)
+    prev_td = None
+    bias = {f: np.array(cad.observer_init, float) for f in FEET}  # the observed model miss per foot (sagittal, outwards), Cadence.observer
     sw_apex = 0.0
     t_start_sim = t0 - cad.settle
     n_steps = int(math.ceil((t_end - t0 + cad.settle + 1.5) / dt))
@@ -313,12 +343,23 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
         and psp's foothold of the step after it (or None)."""
-        nonlocal nominal, upcoming
+        nonlocal nominal, upcoming, upcoming_in
         if psp_feet is None:
             return
         t_td = t_now + cad.T_ss
         nominal = psp_feet.claim(foot, t_td)
         upcoming = psp_feet.peek("right" if foot == "left" else "left", t_td + cad.T_ds + cad.T_ss)
+        upcoming_in = 1 if upcoming is not None else 0
+        if cad.spread and nominal is None and upcoming is None:
+            # psp's next foothold within the horizon: the j-th own step after this one
+            other = {"left": "right", "right": "left"}
+            f_j = foot
+            for j in range(1, cad.horizon):
+                f_j = other[f_j]
+                st_j = psp_feet.peek(f_j, t_td + j * (cad.T_ds + cad.T_ss))
+                if st_j is not None:
+                    upcoming, upcoming_in = st_j, j
+                    break
 
     jv = np.zeros((3, m.nv))
     touchdowns: list = []
@@ -417,7 +458,40 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 v_end = lookup(t + max(t_left, 0.0) + tn)[1] if cad.v_preview else v_des
                 L_des = mass * h * (v_end + v_fb) + sgn * lat * nl
                 shift_t = cad.T_ds * cad.ds_shift
-                if cad.preview and nominal is None and upcoming is not None:
+                sw_preview = 0
+                if cad.spread and nominal is None and upcoming is not None:
+                    # the steps up to psp's next foothold planned together (spread preview): per
+                    # heading axis, the least-squares change of each step's ALIP foothold that
+                    # makes psp's foothold the natural one of its step, within the step limits
+                    n_pv = upcoming_in + 1
+                    fwp = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                    side0 = 1.0 if swing_foot == "left" else -1.0
+                    Ts = [tn] * (n_pv - 1) + [tn - shift_t]
+                    Ls = []
+                    for i in range(n_pv):
+                        v_i = lookup(t + max(t_left, 0.0) + (i + 1) * tn)[1] if cad.v_preview else v_des
+                        sg = sgn if i % 2 == 0 else -sgn
+                        Ls.append(mass * h * (v_i + v_fb) + sg * lat * nl)
+                    Ls = np.array(Ls)
+                    sides = np.array([side0 if i % 2 == 0 else -side0 for i in range(n_pv)])
+                    w_lo = np.where(sides > 0, cad.min_width, -cad.max_width)
+                    w_hi = np.where(sides > 0, cad.max_width, -cad.min_width)
+                    rel = com[:2] - contact[:2]
+                    tgt = np.asarray(upcoming.position[:2]) - contact[:2]
+                    # the robot's natural foothold is the model's plus the observed miss
+                    b = bias[upcoming.foot]
+                    tgt = tgt - b[0] * fwp - sides[-1] * b[1] * nl
+                    p_rel = np.zeros(2)
+                    for ax, (e_ax, lo_ax, hi_ax) in enumerate(((fwp, np.full(n_pv, -cad.max_behind),
+                                                                np.full(n_pv, cad.max_ahead)), (nl, w_lo, w_hi))):
+                        z, nat = alip_multistep_preview(float(rel @ e_ax), float(L @ e_ax), max(t_left, 0.0) + shift_t,
+                                                        Ts, Ls @ e_ax, float(tgt @ e_ax), w, mass, h, lo_ax, hi_ax,
+                                                        cad.spread_weight, cad.spread_dev)
+                        p_rel += z[0] * e_ax
+                        # how far the plan leaves psp's foothold from the natural one (0: met)
+                        sw_pv_miss[ax] = nat - float(tgt @ e_ax)
+                    sw_preview = n_pv
+                elif cad.preview and nominal is None and upcoming is not None:
                     # the step before one of psp's footholds: placed so that ALIP's next foothold
                     # is psp's (two-step preview; the step after it aims at the opposite sway)
                     nxt, t_two = upcoming, tn
@@ -449,6 +523,13 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         xy = kf_xy
                     else:
                         sw_released = True
+                # the next step's ALIP foothold as the model predicts it from now (heading frame,
+                # from this step's target: sagittal, outwards of it), to measure the model's miss
+                x_sw, L_sw = alip_flow(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, w, mass, h)
+                v_n = lookup(t + max(t_left, 0.0) + 2 * tn)[1] if cad.v_preview else v_des
+                q_n = alip_foothold(x_sw - (xy - contact[:2]), L_sw, tn, tn - shift_t,
+                                    mass * h * (v_n + v_fb) - sgn * lat * nl, w, mass, h)
+                sw_pred = (float(q_n @ fw), -side * float(q_n @ nl))
                 z = terrain.height_at(xy[0], xy[1])
                 if sw_target is None:
                     sw_apex = max(z, ground, terrain.height_at(*(0.5 * (xy + sw_start[:2])))) + cad.apex
@@ -477,6 +558,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                       # clipped it at the target's last update ("" when none did)
                       "raw": [round(sw_raw[0], 4), round(sw_raw[1], 4)],
                       "clip": _clip_name(sw_raw, cad)}
+                if sw_preview:
+                    td["preview_steps"] = sw_preview  # planned with psp's foothold this many steps on
+                    # the planned natural foothold of psp's step less psp's (heading frame)
+                    td["preview_miss"] = [round(float(v), 4) for v in sw_pv_miss]
                 if nominal is not None and sw_released:
                     # psp's foothold was not reachable within the bound without crossing: this
                     # step is ALIP's own, psp's foothold stays unmatched
@@ -491,6 +576,21 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     # its length from the applied values (the rounded components' can exceed it)
                     td["correction_norm"] = round(math.hypot(*corr_xy), 4)
                     td["bound"] = cad.psp_bound
+                td["predicted_next"] = [round(sw_pred[0], 4), round(sw_pred[1], 4)]
+                if prev_td is not None and "predicted_next" in prev_td:
+                    # this step's ALIP foothold less the one the step before predicted for it,
+                    # both absolute (the step before's landing error included)
+                    fwm = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                    nlm = np.array([-fwm[1], fwm[0]])
+                    side_m = 1.0 if swing_foot == "left" else -1.0
+                    land = np.array(prev_td["actual"]) - np.array(prev_td["target"])
+                    miss = (float(land @ fwm) + sw_raw[0] - prev_td["predicted_next"][0],
+                            side_m * float(land @ nlm) + sw_raw[1] - prev_td["predicted_next"][1])
+                    td["model_miss"] = [round(miss[0], 4), round(miss[1], 4)]
+                    if not td["clip"]:  # a clipped step's raw foothold is not the robot's state
+                        b = bias[swing_foot]
+                        b += cad.observer * (np.array(miss) - b)
+                prev_td = td
                 touchdowns.append(td)
                 phase, t_phase, sw = "ds", t, None
         if phase == "ds":
