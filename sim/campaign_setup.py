@@ -77,10 +77,12 @@ def check_options(args) -> None:
     check_resume_flags(args.resume, args.results)
 
 
-def campaign_config(args, nav, action, action_automaton) -> tuple[dict, dict]:
+def campaign_config(args, nav, action, action_automaton, episode_automaton=None) -> tuple[dict, dict]:
     """(configuration, spec hashes). The configuration is every option an episode's result
     depends on (all but :data:`NOT_CONFIG`) and the hashes of the compiled specs the automata
-    were synthesized from, so an edited spec is a changed configuration too."""
+    were synthesized from, so an edited spec is a changed configuration too.
+    ``episode_automaton``: the navigation automaton the episodes play (``--strategy``'s; default
+    ``nav``), from which the default patience is derived exactly as each episode derives it."""
     spec_hashes = {"spec": nav.slugsin_sha256,
                    "action_spec": None if action_automaton is None else action_automaton.slugsin_sha256}
     config = {k: v for k, v in sorted(vars(args).items()) if k not in NOT_CONFIG}
@@ -88,7 +90,8 @@ def campaign_config(args, nav, action, action_automaton) -> tuple[dict, dict]:
     if args.patience is None:  # the mission's own (sim/patience.py), as every episode derives it
         from sim.mission import load_mission
 
-        config["patience"] = default_patience(args.steps, load_mission(args.spec), nav)
+        played = nav if episode_automaton is None else episode_automaton
+        config["patience"] = default_patience(args.steps, load_mission(args.spec), played)
     else:
         config["patience"] = args.patience
     config["spec_hashes"] = spec_hashes

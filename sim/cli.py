@@ -205,8 +205,13 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     _check_policies(args)
     spec, nav_path, nav, action, action_path, action_automaton = _prepare(args, p)
     args.spec = spec  # resolved (the bundled one by default): what the episodes and the config read
-    config, spec_hashes = campaign_config(args, nav, action, action_automaton)
     files = _strategy_files(args, nav_path)
+    played = None
+    if files["automaton"] != nav_path:  # --strategy's automaton: the episodes derive patience from it
+        from synthesis import read_automaton
+
+        played = read_automaton(files["automaton"])
+    config, spec_hashes = campaign_config(args, nav, action, action_automaton, episode_automaton=played)
     episode = episode_function(args, files["automaton"], action, recovery=files["recovery"],
                                action_automaton=action_path)
     seeds = list(range(args.seed, args.seed + args.episodes))
