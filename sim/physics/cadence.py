@@ -334,6 +334,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_preview = 0
     sw_pv_miss = np.zeros(2)
     sw_pred = (0.0, 0.0)
+    sw_own = (0.0, 0.0)
     prev_td = None
     bias = {f: np.array(cad.observer_init, float) for f in FEET}  # the observed model miss per foot (sagittal, outwards), Cadence.observer
     sw_apex = 0.0
@@ -507,6 +508,13 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 fw = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 side = 1.0 if swing_foot == "left" else -1.0
                 raw = (float(p_rel @ fw), side * float(p_rel @ nl))
+                if sw_preview or (nominal is None and upcoming is not None and cad.preview):
+                    # this step's own ALIP foothold (the one a free step would take), heading frame
+                    q_own = alip_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, tn - shift_t,
+                                          L_des, w, mass, h)
+                    sw_own = (float(q_own @ fw), side * float(q_own @ nl))
+                else:
+                    sw_own = raw
                 s_sag = float(np.clip(raw[0], -cad.max_behind, cad.max_ahead))
                 s_lat = float(np.clip(raw[1], cad.min_width, cad.max_width))
                 sw_raw = raw
@@ -577,6 +585,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     td["correction_norm"] = round(math.hypot(*corr_xy), 4)
                     td["bound"] = cad.psp_bound
                 td["predicted_next"] = [round(sw_pred[0], 4), round(sw_pred[1], 4)]
+                td["alip_own"] = [round(sw_own[0], 4), round(sw_own[1], 4)]  # as raw, ALIP's own
                 if prev_td is not None and "predicted_next" in prev_td:
                     # this step's ALIP foothold less the one the step before predicted for it,
                     # both absolute (the step before's landing error included)
