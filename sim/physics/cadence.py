@@ -115,6 +115,9 @@ class Cadence:
     # spread preview aims psp's foothold less the pinned foot's (0: off)
     observer: float = 0.0
     observer_init: tuple = (0.0, 0.0)  # [m] its value before the first step (sagittal, outwards)
+    # diagnostic: every third step of the free walker is moved this far outwards of its ALIP
+    # foothold, then inwards, alternately (the robot's response, against ``model_miss``; 0: off)
+    probe: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -504,11 +507,14 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 else:
                     p_rel = alip_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, tn - shift_t, L_des,
                                           w, mass, h)
+                    if cad.probe and nominal is None and len(touchdowns) % 3 == 2:
+                        out = (1.0 if swing_foot == "left" else -1.0) * nl
+                        p_rel = p_rel + (cad.probe if (len(touchdowns) // 3) % 2 == 0 else -cad.probe) * out
                 # within reach, no crossing (heading frame)
                 fw = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 side = 1.0 if swing_foot == "left" else -1.0
                 raw = (float(p_rel @ fw), side * float(p_rel @ nl))
-                if sw_preview or (nominal is None and upcoming is not None and cad.preview):
+                if sw_preview or cad.probe or (nominal is None and upcoming is not None and cad.preview):
                     # this step's own ALIP foothold (the one a free step would take), heading frame
                     q_own = alip_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, tn - shift_t,
                                           L_des, w, mass, h)
