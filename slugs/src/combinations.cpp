@@ -14,6 +14,8 @@ std::string combination_error(const Options& o) {
     if (analyses > 0) {
         if (analyses > 1 || outputs > 0 || o.robotics || o.bias_for_action || o.simple_recovery || o.json)
             return "an analysis (--analyze..., --compute...) cannot be combined with other SLUGS options";
+        if (!o.output.empty() && (o.analyze_assumptions || o.weakened_safety || o.analyze_safety_liveness))
+            return "the assumption analyses write their report to standard output and take no OUTPUT file";
         return "";
     }
     if (o.json && !o.explicit_strategy) return "--jsonOutput needs --explicitStrategy";

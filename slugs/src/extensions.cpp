@@ -9,6 +9,7 @@
 #include "initial_positions.hpp"
 #include "interactive.hpp"
 #include "preferred.hpp"
+#include "safety_liveness.hpp"
 #include "symbolic.hpp"
 
 namespace gk {
@@ -70,6 +71,12 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostringstre
     if (opts.analyze_initial) {
         g.freeze_order();
         analyze_initial_positions(g, res.winning, opts.restrict_reachable, text);
+        write = true;
+        return 0;
+    }
+    if (opts.analyze_safety_liveness) {
+        g.freeze_order();
+        analyze_safety_liveness(g, text);
         write = true;
         return 0;
     }

@@ -21,7 +21,7 @@ const char* const kRefused[] = {
 
 /// SLUGS analyses not implemented yet (docs/slugs.md, coverage table): refused by name.
 const char* const kPending[] = {
-    "--analyzeAssumptions", "--computeWeakenedSafetyAssumptions", "--analyzeSafetyLivenessInteraction",
+    "--analyzeAssumptions", "--computeWeakenedSafetyAssumptions",
     "--computeInterestingRunOfTheSystem", "--computeAbstractWinningTrace",
 };
 
@@ -36,6 +36,7 @@ const Flag kExtensionFlags[] = {
     {"--interactiveStrategy", &Options::interactive},
     {"--analyzeInitialPositions", &Options::analyze_initial},
     {"--restrictToReachableStates", &Options::restrict_reachable},
+    {"--analyzeSafetyLivenessInteraction", &Options::analyze_safety_liveness},
 };
 
 void usage(FILE* out) {

@@ -14,6 +14,14 @@ struct Token {
     std::string text;
 };
 
+/// `s` without leading and trailing white space (C's isspace: blank, tab, CR, LF, VT, FF).
+std::string trimmed(const std::string& s) {
+    const char* ws = " \t\r\n\v\f";
+    const size_t a = s.find_first_not_of(ws);
+    if (a == std::string::npos) return "";
+    return s.substr(a, s.find_last_not_of(ws) - a + 1);
+}
+
 /// Splits one line into blank-separated tokens.
 std::vector<std::string> tokenize(const std::string& line) {
     std::vector<std::string> out;
@@ -77,6 +85,7 @@ public:
         int lineno = 0;
         int section = -1;  // -1 none, 100 INPUT, 101 OUTPUT, else Section
         bool limit_next = false;  // the next formula line is a "## Variable limits: " line
+        std::string property_name;  // of the last "## name" comment, until a declaration or formula line
         while (std::getline(in, line)) {
             ++lineno;
             std::vector<std::string> toks = tokenize(line);
@@ -85,6 +94,7 @@ public:
                 // variable with this comment before its INIT line (--analyzeInitialPositions).
                 const size_t at = line.find_first_not_of(" \t");
                 if (line.compare(at, 20, "## Variable limits: ") == 0) limit_next = true;
+                if (line.compare(at, 2, "##") == 0) property_name = trimmed(line.substr(at + 2));
                 continue;
             }
             if (toks.empty()) continue;
@@ -104,10 +114,13 @@ public:
                 declare(toks, lineno, section == 100);
             } else {
                 spec_.formulas[section].push_back(parse_formula(toks, lineno, static_cast<Section>(section)));
+                spec_.line_numbers[section].push_back(lineno);
+                spec_.property_names[section].push_back(property_name);
                 if (limit_next && (section == ENV_INIT || section == SYS_INIT))
                     spec_.variable_limits.push_back(spec_.formulas[section].back());
             }
             limit_next = false;
+            property_name.clear();
         }
     }
 
@@ -149,6 +162,7 @@ public:
         int ni = 0, no = 0, n_in = static_cast<int>(spec_.inputs.size());
         for (size_t k = 0; k < decl_order_.size(); ++k)
             final_index[k] = decl_order_[k].second ? ni++ : n_in + no++;
+        spec_.declaration_order = final_index;
         for (FormulaNode& node : spec_.nodes)
             if (node.op == FormulaNode::VAR) node.a = final_index[node.a];
     }

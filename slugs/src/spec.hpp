@@ -31,6 +31,15 @@ struct Spec {
     /// Roots of the INIT lines marked by a "## Variable limits: " comment (SLUGS's
     /// structured compiler writes one before each integer variable's range constraint).
     std::vector<int> variable_limits;
+    /// Of each formula line (same indices as `formulas`): its line number in the file, and
+    /// the property name of a "## name" comment before it (trimmed; empty when none, or
+    /// when a declaration or formula line came between), as SLUGS's --analyzeAssumptions
+    /// names assumptions.
+    std::vector<int> line_numbers[NUM_FORMULA_SECTIONS];
+    std::vector<std::string> property_names[NUM_FORMULA_SECTIONS];
+    /// The bits in the order the file declares them (SLUGS's variable order, in which an
+    /// output may come before an input).
+    std::vector<int> declaration_order;
 
     int num_bits() const { return static_cast<int>(inputs.size() + outputs.size()); }
     const std::string& bit_name(int bit) const {

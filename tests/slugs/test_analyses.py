@@ -1,0 +1,90 @@
+"""SLUGS's assumption analyses in slugs/build/slugs (issue 19) against independent truth.
+
+Byte for byte against tests/slugs/analyses_model.py (an explicit-state transcription of
+the analyses' definitions, sharing no code with slugs/src) on seeded random games, and the
+option rules SLUGS applies to them. A real SLUGS's bytes are compared by
+tests/slugs/test_analyses_identity.py (when SLUGS=/path is set).
+"""
+
+from __future__ import annotations
+
+import random
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from synthesis.slugsin_reader import parse_slugsin
+
+from .analyses_model import arena_of, safety_liveness_report
+from .games import random_game
+from .reference import ExplicitGame
+
+REPO = Path(__file__).resolve().parents[2]
+OURS = REPO / "slugs" / "build" / "slugs"
+SEED = 1907
+GAMES = 60
+
+
+def run(flags, spec: Path):
+    proc = subprocess.run([str(OURS), *map(str, flags), str(spec)], capture_output=True, text=True, timeout=60)
+    return proc.returncode, proc.stdout, proc.stderr
+
+
+@pytest.fixture(scope="module")
+def games(tmp_path_factory):
+    if not OURS.is_file():
+        pytest.fail(f"{OURS} is missing: run `make build`", pytrace=False)
+    folder = tmp_path_factory.mktemp("analysis_games")
+    rng = random.Random(SEED)
+    result = []
+    for k in range(GAMES):
+        text = random_game(rng)
+        path = folder / f"game{k:03d}.slugsin"
+        path.write_text(text)
+        result.append((path, text, ExplicitGame(parse_slugsin(text, str(path)))))
+    return result
+
+
+def test_safety_liveness_interaction_matches_the_model(games):
+    seen = set()
+    for path, _, game in games:
+        want = safety_liveness_report(arena_of(game))
+        rc, out, err = run(["--analyzeSafetyLivenessInteraction"], path)
+        assert rc == 0, err
+        assert out == want, path
+        assert "RESULT:" not in err  # the analysis replaces the verdict, as in SLUGS
+        seen |= {line.split(" within ")[0] for line in want.splitlines() if line.startswith(("Note", "- ", "However"))}
+    # The games reach every branch of the report but one: "the environment can't falsify"
+    # needs a spec unrealizable with safety only whose losing positions never meet the
+    # initial condition, which the standard semantics rules out.
+    assert len(seen) == 8, seen
+
+
+def test_safety_liveness_rounds_derived_by_hand(tmp_path):
+    # The environment has no legal next input once y = 1 (ENV_TRANS: y -> !x' and y -> x').
+    # From the initial state (x = 0, y = 0) the system needs 2 steps to leave it stuck:
+    # A_1 = {y = 1}, A_2 = every state (set y' = 1). Every part of the spec is realizable.
+    spec = tmp_path / "g.slugsin"
+    spec.write_text("[INPUT]\nx\n[OUTPUT]\ny\n[ENV_INIT]\n! x\n[SYS_INIT]\n! y\n"
+                    "[ENV_TRANS]\n| ! y ! x'\n| ! y x'\n")
+    rc, out, _ = run(["--analyzeSafetyLivenessInteraction"], spec)
+    assert rc == 0
+    rows = [line for line in out.splitlines() if line.startswith("|    ")]
+    assert len(rows) == 16 and all(line.count("yes") == 2 for line in rows)
+    assert "With a non-strict implication" not in out
+    assert out.endswith("Note that with only the safety assumptions and guarantees, the system can falsify the "
+                        "environment's specification within 2 steps.\n")
+
+
+@pytest.mark.parametrize("flag", ["--analyzeSafetyLivenessInteraction"])
+def test_analyses_take_no_output_file_and_no_other_option(flag, tmp_path):
+    spec = tmp_path / "g.slugsin"
+    spec.write_text("[INPUT]\nx\n[OUTPUT]\ny\n[SYS_TRANS]\n| y' x'\n")
+    rc, out, err = run([flag], spec)
+    assert rc == 0 and out
+    rc, out, err = run([flag, spec], tmp_path / "out.txt")
+    assert rc == 1 and "take no OUTPUT file" in err and not (tmp_path / "out.txt").exists()
+    for other in ("--sysInitRoboticsSemantics", "--explicitStrategy", "--analyzeInitialPositions"):
+        rc, out, err = run([flag, other], spec)
+        assert rc == 1 and "cannot be combined" in err, other
