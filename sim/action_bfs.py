@@ -7,7 +7,8 @@ generated from the spec's succ_a (one candidate per next action: the heading, st
 and fine position it implies).  A candidate must satisfy every SYS_TRANS clause that does not
 read the fine position, evaluated by the compiler's reference semantics
 (``compiler.structured.evaluate``, memoised) and the spec's position rules (stay in the current
-or the requested cell; on the stairs the step height is the ground's level change), restated
+or the requested cell; on a stair flight the step height is the ground's level change and no
+keyframe stands next to a riser), restated
 here; the goal is the spec's SYS_LIVENESS clause.  The shortest path found is then checked
 transition by transition against *all* SYS_TRANS clauses (``witness_ok``), so a position rule
 restated wrongly cannot make the search shorter unnoticed.
@@ -87,7 +88,8 @@ class ActionGameBFS:
 
     def _allowed(self, ins: dict, st: dict, n: dict) -> bool:
         """The spec's position rules, restated: the next position lies in the current cell or
-        the requested one; on the stairs the step height is the ground's level change."""
+        the requested one; on a stair flight the step height is the ground's level change and
+        no keyframe stands next to a riser."""
         x, y = n["fx"], n["fy"]
         request = self.vars["request"].value_names[ins["request"]]
         cell = (x // 26, y // 26)
@@ -95,11 +97,14 @@ class ActionGameBFS:
             return False
         if cell != (1, 1) and cell != {"east": (2, 1), "west": (0, 1), "north": (1, 2), "south": (1, 0)}[request]:
             return False
-        flat = self.vars["step_height"].value_names
-        if self.vars["terrain"].value_names[ins["terrain"]] == "flat":
-            return flat[st["step_height"]] == "flat"
-        rise = _level(x) - _level(st["fx"])
-        return flat[st["step_height"]] == {-2: "down2", -1: "down1", 0: "flat", 1: "up1", 2: "up2"}.get(rise)
+        names = self.vars["step_height"].value_names
+        terrain = self.vars["terrain"].value_names[ins["terrain"]]
+        if terrain == "flat":
+            return names[st["step_height"]] == "flat"
+        if _near_riser(terrain, request, x, y):
+            return False
+        rise = _level(terrain, request, x, y) - _level(terrain, request, st["fx"], st["fy"])
+        return names[st["step_height"]] == {-2: "down2", -1: "down1", 0: "flat", 1: "up1", 2: "up2"}.get(rise)
 
     def search(self, inputs: dict, max_depth: int = 40) -> "Search":
         """The fewest keyframe actions from an initial state of ``inputs`` to the goal, with a
@@ -202,17 +207,31 @@ def _reads(tree) -> set[str]:
     return out
 
 
-def _level(x: int) -> int:
-    """Ground level (0.1 m) of fine column ``x`` on the stair cell and its floors (specs/action.ltl)."""
-    if x <= 31:
-        return 4
-    if x <= 36:
-        return 3
-    if x <= 41:
-        return 2
-    if x <= 46:
-        return 1
-    return 0
+#: u of the last fine position before each riser (the riser stands at u + 1/2), u being the fine
+#: position along the move from the current cell's back edge (specs/action.ltl, "terrain").
+_RISERS = {"here": (9, 16), "ahead": (35, 42)}
+
+
+def _along(request: str, x: int, y: int) -> int:
+    """u: fine position (x, y) along a move towards ``request`` from the current cell's back edge."""
+    return {"east": x - 26, "west": 52 - x, "north": y - 26, "south": 52 - y}[request]
+
+
+def _level(terrain: str, request: str, x: int, y: int) -> int:
+    """Ground level (0.1 m above the flight's lower floor) at fine position (x, y) of a move
+    towards ``request`` over ``terrain`` (specs/action.ltl, restated from the treads' geometry,
+    not from its formulas): two levels per riser behind the point, counted down from 4 on a
+    descending flight, up from 0 on a rising one."""
+    u = _along(request, x, y)
+    passed = sum(u > r for r in _RISERS[terrain.split("_")[1]])
+    return 4 - 2 * passed if terrain.startswith("down") else 2 * passed
+
+
+def _near_riser(terrain: str, request: str, x: int, y: int) -> bool:
+    """Whether fine position (x, y) is within one fine position of a riser of ``terrain``'s
+    flight (a 0.10 m sole there would reach the other tread: specs/action.ltl forbids it)."""
+    u = _along(request, x, y)
+    return any(u in (r, r + 1) for r in _RISERS[terrain.split("_")[1]])
 
 
 def _entry_points(offset: int):

@@ -175,8 +175,19 @@ def realise(concrete, ranges, target, yaw: float) -> Realisation:
 
 
 def step_ranges(actions) -> list[tuple[float, float]]:
-    """The concrete range [m] of each discrete action's step length (footnote 4)."""
-    return [K.STEP_LENGTH_RANGES[a.step_length.value] for a in actions]
+    """The concrete range [m] of each discrete action's step length (footnote 4), cut to the
+    lengths psp can walk with the action's step height: its CoM surface is at most
+    COM_SLOPE_MAX steep (psp.transition's ``slope`` check), so a step of height dz is at least
+    |dz| / COM_SLOPE_MAX long (a 0.2 m riser: 0.4 m, a medium step only at its top end)."""
+    out = []
+    for a in actions:
+        lo, hi = K.STEP_LENGTH_RANGES[a.step_length.value]
+        lo = max(lo, abs(a.step_height.metres) / K.COM_SLOPE_MAX)
+        if lo > hi + 1e-12:
+            raise ValueError(f"a {a.step_length.value} step of {a.step_height.metres:+.1f} m is steeper than "
+                             f"psp's CoM slope limit {K.COM_SLOPE_MAX}")
+        out.append((min(lo, hi), hi))
+    return out
 
 
 def rotate(v, yaw: float) -> tuple[float, float]:

@@ -330,25 +330,29 @@ SAFETY_RADIUS = 1.0
 
 
 def terrain_of(grid, cell, nxt, values: tuple[str, ...]) -> str:
-    """The action game's terrain input for the move ``cell -> nxt`` (see specs/action.ltl)."""
-    stairs = grid.stairs
-    if "stair_here" in values:
-        if cell in stairs:
-            return "stair_here"
-        if nxt in stairs:
-            return "stair_ahead"
-        return "flat"
-    return "stairs" if cell in stairs and "stairs" in values else "flat"
+    """The action game's terrain input for the move ``cell -> nxt`` (see specs/action.ltl and
+    :func:`sim.terrain.stair_terrain`); raises ActionGameError for an action spec whose terrain
+    input does not know that ground (never a move planned as flat over a stair)."""
+    from sim.terrain import stair_terrain
+
+    terrain = stair_terrain(grid, cell, nxt)
+    if terrain not in values:
+        raise ActionGameError(f"the action spec's terrain input has no value {terrain!r} for the move "
+                              f"{grid.value_name(cell)} -> {grid.value_name(nxt)} (it knows {', '.join(values)})")
+    return terrain
 
 
 def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]:
     """The MotionPlan of a navigation run (robot, obstacle, coarse snapshots) and its metrics:
     keyframes, ``checked`` (keyframe transitions re-checked by :mod:`sim.recheck`), violations
     (psp refusals and failed re-checks), continuous collisions (CoM closer than SAFETY_RADIUS
-    to the obstacle), the largest tracking error, and the duration."""
+    to the obstacle), the largest tracking error, the duration, ``terrain_moves`` (moves per
+    terrain input and direction, e.g. ``"up_ahead north": 2``) and the footing check of every
+    foothold against ``terrain`` (:func:`sim.footing.check_footing`; its errors are violations)."""
     from psp import constants as K
     from sim.motion_plan import footholds_from
     from sim.plan import CoarseState, MotionPlan
+    from sim.footing import check_footing
     from sim.recheck import Footholds, Walk, recheck_walks
 
     grid, model = mission.grid, mission.belief
@@ -358,6 +362,7 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     violations: list[str] = []
     tracking, keyframes, clock = 0.0, 0, 0.0
     walks = []
+    moves_on: dict[str, int] = {}  # "<terrain input> <direction>" -> moves
 
     def centre(cell):
         return terrain.cell_center(cell)
@@ -390,8 +395,10 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
             clock += STOP_DURATION
             continue
         direction = next(d for d in HEADING_OF if mission.next_cell(cell, d) == nxt)
+        ground = terrain_of(grid, cell, nxt, game.terrain_values)
+        moves_on[f"{ground} {direction}"] = moves_on.get(f"{ground} {direction}", 0) + 1
         seg, play = move_segment(game, centre(cell), grid.cell_size, z0, direction, step.heading,
-                                 terrain_of(grid, cell, nxt, game.terrain_values), clock, offset,
+                                 ground, clock, offset,
                                  foot=foot, start=position if foot is not None else None)
         dr, dc = CARDINAL[direction]  # the arrival, relative to the next cell's centre
         offset = lateral_offset(direction, play.end[0] - FINE_CENTRE - FINE_PER_CELL * dc,
@@ -436,8 +443,12 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
                       footholds=footholds_from(np.asarray(feet), sides, np.asarray(ftimes), yaws),
                       obstacle_times=o_t, obstacle_xy=o_xy, coarse=tuple(coarse),
                       info={"spec": mission.path, "navigation_steps": len(run.steps)})
-    metrics = {"keyframes": keyframes, "checked": checked, "violations": len(violations),
-               "violation_details": violations[:10],
+    footing = check_footing(plan, terrain)  # every footing error is a violation
+    metrics = {"keyframes": keyframes, "checked": checked,
+               "violations": len(violations) + footing["footing_errors"],
+               "violation_details": (violations + footing["footing_details"])[:10],
+               "footing_errors": footing["footing_errors"], "footing_details": footing["footing_details"],
+               "terrain_moves": dict(sorted(moves_on.items())),
                "continuous_collisions": int(np.count_nonzero(close[1:] & ~close[:-1]) + int(close[0])),
                "min_obstacle_distance": float(gaps.min()), "max_tracking_error": tracking,
                "duration": float(t[-1] - t[0])}

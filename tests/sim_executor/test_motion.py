@@ -73,7 +73,8 @@ def test_the_solvers_vectorised_stop_feet_are_psps_own(game):
     from sim.motion import YAW_OF
 
     for args in [("east", "east", "flat", 0, "left"), ("north", "east", "flat", 8, "right"),
-                 ("south", "west", "flat", -9, "left"), ("east", "east", "stairs", 1, "right")]:
+                 ("south", "west", "flat", -9, "left"), ("east", "east", "down_here", 1, "right"),
+                 ("north", "east", "up_ahead", 8, "left")]:
         concrete = game.keyframes(*args).concrete_actions(2.7)
         d = np.array([a.d for a in concrete])
         variants = np.stack([d, d + 0.01, d - 0.005])
@@ -87,11 +88,15 @@ def test_every_play_stops_on_its_arrival_point_with_lengths_in_their_ranges(game
     """sim.arrival: for the plays entering eastwards (straight, both turns, the stairs; the other
     headings are these rotated), psp's stop foot is the game's arrival point (the fine positions
     of the play, never the solver's own numbers) to 0.1 mm, and every concrete step length lies
-    in its commanded range and within half a fine cell of the game's fine displacement."""
+    in its commanded range and within half a fine cell of the game's fine displacement -- except
+    a step over a 0.2 m riser, which psp walks at least 0.4 m long (its CoM slope limit, 0.5):
+    a medium one is exactly 0.4 m, up to 0.9 fine cells beyond the game's 3 (docs/sim.md,
+    "Stairs and floors"; the footing check measures where those feet land)."""
     from psp import constants as K
     from sim.arrival import rest_foot
 
     cases = [c for c in game.input_combinations() if c["from"] == "east" and c["offset"] in (-1, 0, 8, 9)]
+    riser_steps = set()
     assert {c["request"] for c in cases} == {"east", "north", "south"} and len(cases) >= 20
     for c in cases:
         traj, play, violations = game.local_plan(c["request"], "east", c["terrain"], c["offset"], c["foot"])
@@ -100,7 +105,14 @@ def test_every_play_stops_on_its_arrival_point_with_lengths_in_their_ranges(game
         assert math.dist(rest_foot(traj), arrival) < 1e-4, c
         for act, disc, fine in zip(traj.actions, play.actions, play.concrete_actions(2.7)):
             lo, hi = K.STEP_LENGTH_RANGES[disc.step_length.value]
-            assert lo - 1e-12 <= act.d <= hi + 1e-12 and abs(act.d - fine.d) < FINE / 2, c
+            steep = abs(act.dz_foot) / K.COM_SLOPE_MAX  # the shortest step psp walks at this height
+            assert max(lo, steep) - 1e-12 <= act.d <= hi + 1e-12, c
+            if steep > lo:  # cut by the slope limit: as close to the game's step as psp can walk
+                riser_steps.add(disc.step_length.value)
+                assert abs(act.d - max(fine.d, steep)) < FINE / 2, c
+            else:
+                assert abs(act.d - fine.d) < FINE / 2, c
+    assert riser_steps == {"medium"}  # the plays onto a flight after a turn (large riser steps are not cut)
 
 
 def test_the_next_move_starts_on_the_foot_the_last_one_stopped_over(game):

@@ -31,7 +31,10 @@ def test_every_turn_is_four_heading_changes_its_own_way_and_straight_moves_none(
     turns = {("north", "east"): "left", ("west", "north"): "left", ("south", "west"): "left",
              ("east", "south"): "left", ("east", "north"): "right", ("north", "west"): "right",
              ("west", "south"): "right", ("south", "east"): "right"}
-    assert len(rows) == 364  # (4 straight + 2 stairs + 8 turns) x 13 offsets x 2 feet
+    # x 13 offsets x 2 feet: flat (4 straight + 8 turns); on a stair cell 4 straight x (down, up);
+    # onto one (4 straight + 8 turns) x (down, up)
+    assert len(rows) == (12 + 8 + 24) * 13 * 2
+    assert all(r["keyframes"] is not None for r in rows), [r for r in rows if r["keyframes"] is None][:3]
     for r in rows:
         changes = r["heading_changes"]
         if r["request"] == r["from"]:
@@ -78,8 +81,9 @@ def test_a_left_turn_drifts_as_the_keyframe_policy_makes_it(game):
     assert play.end[0] - play.start[0] == 8 + side and play.end[1] == 65
 
 
-# a turn (the straight plays are hand-checked above); about 1-2 minutes on the shared machine
-BFS_CASES = [("north", "east", "flat", 8, "right")]
+# a turn (the straight plays are hand-checked above) and a straight move onto a rising flight;
+# about 1-2 minutes each on the shared machine
+BFS_CASES = [("north", "east", "flat", 8, "right"), ("south", "south", "up_ahead", 1, "left")]
 if os.environ.get("GAITKEEPER_FULL_BFS"):
     BFS_CASES = None  # every play (about a minute each)
 

@@ -11,8 +11,12 @@ GRID = (GridMap.from_ascii(["..#..", "..^..", "..#.."], cell_size=2.6)
 
 
 def test_tread_widths_cover_the_cell():
-    assert tread_widths(4) == [6, 5, 5, 5, 5] and sum(tread_widths(4)) == FINE_CELLS
+    # the action planner's stair: two risers 3.5 fine cells either side of the centre
+    assert tread_widths(2) == [9.5, 7, 9.5] and sum(tread_widths(2)) == FINE_CELLS
+    # otherwise equal treads, the first and the last sharing the remainder (a symmetric flight)
+    assert tread_widths(4) == [5.5, 5, 5, 5, 5.5] and sum(tread_widths(4)) == FINE_CELLS
     assert tread_widths(1, fine=10) == [5, 5]
+    assert tread_widths(2, fine=10) == [3.5, 3, 3.5]
 
 
 def test_stair_descends_in_risers_from_the_high_side():
@@ -20,9 +24,10 @@ def test_stair_descends_in_risers_from_the_high_side():
     fine = 2.6 / FINE_CELLS
     y = t.cell_center((1, 2))[1]
     x0 = 2 * 2.6
-    # sample the middle of each fine cell across the stair cell, west to east
-    heights = [round(t.height_at(x0 + (i + 0.5) * fine, y), 6) for i in range(FINE_CELLS)]
-    expected = [0.4] * 6 + [0.3] * 5 + [0.2] * 5 + [0.1] * 5 + [0.0] * 5
+    # sample a quarter into each fine cell across the stair cell, west to east (the risers stand
+    # half-way through the fine cells 9 and 16)
+    heights = [round(t.height_at(x0 + (i + 0.25) * fine, y), 6) for i in range(FINE_CELLS)]
+    expected = [0.4] * 10 + [0.2] * 7 + [0.0] * 9
     assert heights == expected
     assert t.ground[1][0] == 0.4 and t.ground[1][4] == 0.0
     assert (0, 2) in t.obstacles and (1, 2) not in t.obstacles
