@@ -35,7 +35,14 @@ def summarise(episodes: list[dict]) -> dict:
     goals = sorted({g for e in episodes for g in e["goal_visits"]})
     min_visits = min((e["goal_visits"].get(g, 0) for e in episodes for g in goals), default=0)
     distances = [e["min_obstacle_distance"] for e in episodes if "min_obstacle_distance" in e]
+    clearances = [e["min_static_clearance"] for e in episodes if "min_static_clearance" in e]
     return {
+        # per goal (its source text and line, sim/goals.py): the fewest visits in an episode
+        # and in how many episodes it was reached
+        "goal_min_visits": {g: min(e["goal_visits"].get(g, 0) for e in episodes) for g in goals},
+        "goal_reached_episodes": {g: sum(e["goal_visits"].get(g, 0) > 0 for e in episodes) for g in goals},
+        "static_contacts": sum(e.get("static_contacts", 0) for e in episodes),
+        "min_static_clearance": min(clearances) if clearances else None,
         "min_obstacle_distance": min(distances) if distances else None,
         "episodes": len(episodes_all),
         "errors": len(failed),
@@ -55,7 +62,8 @@ def _recovery_totals(episodes: list[dict]) -> dict:
     if not any("recovered" in e for e in episodes):
         return {}
     return {"recovered": sum(e.get("recovered", 0) for e in episodes),
-            "collisions_recovering": sum(e.get("collisions_recovering", 0) for e in episodes)}
+            "collisions_recovering": sum(e.get("collisions_recovering", 0) for e in episodes),
+            "cannot_recover": sum(1 for e in episodes if e.get("cannot_recover"))}
 
 
 def summary_line(summary: dict) -> str:
@@ -63,7 +71,7 @@ def summary_line(summary: dict) -> str:
     return (f"episodes={summary['episodes']} collisions={summary['collisions']} "
             f"violations={summary['violations']} assumption_breaks={summary['assumption_breaks']} "
             + (f"recovered={summary['recovered']} collisions_recovering={summary['collisions_recovering']} "
-               if "recovered" in summary else "")
+               f"cannot_recover={summary.get('cannot_recover', 0)} " if "recovered" in summary else "")
             + f"min_goal_visits={summary['min_goal_visits']} "
             + ("not checked" if summary.get("checked") is None else f"checked={summary['checked']}")
             + f" errors={summary.get('errors', 0)}")

@@ -10,6 +10,8 @@ import sys
 from pathlib import Path
 from gaitkeeper import fileio
 
+#: The bundled mission and the action planner's spec, found from the checkout or the installed
+#: package data (gaitkeeper/resources.py), never from the working directory.
 DEFAULT_SPEC = "specs/pickup.ltl"
 DEFAULT_ACTION_SPEC = "specs/action.ltl"
 #: Navigation steps per campaign episode.  The shortest pick-up -> drop-off -> pick-up round trip
@@ -31,10 +33,15 @@ def _usage_exit(exc: SystemExit) -> int:
 
 
 def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
-    p.add_argument("--spec", default=DEFAULT_SPEC, help=f"navigation spec (default {DEFAULT_SPEC})")
-    skip = "; 'none' checks the navigation game only" if optional_motion else ""
-    p.add_argument("--action-spec", default=DEFAULT_ACTION_SPEC,
-                   help=f"action planner spec (default {DEFAULT_ACTION_SPEC}{skip})")
+    p.add_argument("--spec", help=f"navigation spec (default: the bundled {DEFAULT_SPEC})")
+    skip = "; 'none' runs without it, which fails unless --navigation-only" if optional_motion else ""
+    p.add_argument("--action-spec", help="action planner spec (default: specs/action.ltl of the spec's project, "
+                                         f"else action.ltl beside the spec, else the bundled one{skip})")
+    if optional_motion:
+        p.add_argument("--navigation-only", action="store_true",
+                       help="check the navigation game only, without the motion layer (said in the summary)")
+    p.add_argument("--build-dir", help="where re-synthesized automata and intermediates go "
+                                       "(default: build/ of each spec's project)")
     p.add_argument("--obstacle", choices=("random", "adversarial", "ambush", "reckless", "sparse"), default="adversarial",
                    help="the dynamic obstacle's policy (default adversarial; reckless breaks assumptions "
                         "(a)/(b) on purpose, a negative control)")
@@ -46,21 +53,55 @@ def _common(p: argparse.ArgumentParser, optional_motion: bool) -> None:
                         "the longest assumption (c) allows for the episode length, docs/sim.md)")
 
 
-def _prepare(args):
-    """Up-to-date automata for the specs.  Returns (navigation automaton path, its automaton,
-    the action spec or None, its automaton or None)."""
-    from sim.automata_io import automaton_path, ensure_automaton
+def _spec_of(args) -> str:
+    """The navigation spec: as given (relative to the working directory) or the bundled one."""
+    from gaitkeeper import resources
 
-    nav = ensure_automaton(args.spec)
-    action = None if args.action_spec in ("none", "") else args.action_spec
-    action_automaton = None
+    return args.spec if args.spec else str(resources.bundled(DEFAULT_SPEC))
+
+
+def _action_spec_of(args, p, spec: str) -> str | None:
+    """The action planner's spec, or None for a navigation-only run (asked for explicitly)."""
+    from gaitkeeper import resources
+
+    if getattr(args, "navigation_only", False) or args.action_spec in ("none", ""):
+        return None
+    if args.action_spec:
+        if not Path(args.action_spec).is_file():
+            p.error(f"--action-spec {args.action_spec!r}: no such file")
+        return args.action_spec
+    found = resources.companion(spec, DEFAULT_ACTION_SPEC)
+    if found is None:
+        project = resources.project_of(spec)
+        p.error(f"no action planner spec for {spec}: none at {project / DEFAULT_ACTION_SPEC}, beside the spec, "
+                "or bundled; pass --action-spec PATH"
+                + (" or --navigation-only" if hasattr(args, "navigation_only") else ""))
+    return str(found)
+
+
+def _prepare(args, p):
+    """Up-to-date automata for the specs.  Returns (spec, navigation automaton path, its
+    automaton, the action spec or None, its automaton path or None, its automaton or None)."""
+    from sim.automata_io import locate_automaton
+    from sim.mission import load_mission
+
+    spec = _spec_of(args)
+    action = _action_spec_of(args, p, spec)
+    load_mission(spec)  # the contract first: a spec the simulator cannot run is not synthesized
+    nav_path, nav = locate_automaton(spec, build_dir=args.build_dir)
+    action_path = action_automaton = None
     if action is not None:
-        if not Path(action).is_file():
-            print(f"{action}: not found; running without the motion layer", file=sys.stderr)
-            action = None
-        else:
-            action_automaton = ensure_automaton(action)
-    return str(automaton_path(args.spec)), nav, action, action_automaton
+        action_path, action_automaton = locate_automaton(action, build_dir=args.build_dir)
+    return spec, str(nav_path), nav, action, None if action_path is None else str(action_path), action_automaton
+
+
+def _goal_lines(goal_visits: dict, reached: dict | None = None, episodes: int | None = None) -> list[str]:
+    """One line per goal: its label (source text and line) and its count."""
+    out = []
+    for label, n in goal_visits.items():
+        tail = f", reached in {reached[label]}/{episodes} episodes" if reached is not None else ""
+        out.append(f"goal {label}: {'min ' if reached is not None else ''}{n} visit(s){tail}")
+    return out
 
 
 def _strategy_files(args, nav_path: str) -> dict:
@@ -68,9 +109,10 @@ def _strategy_files(args, nav_path: str) -> dict:
     :func:`_prepare` made up to date; the others are made by :func:`sim.strategies.prepare`."""
     if args.strategy == "default":
         return {"automaton": nav_path, "recovery": None}
+    from sim.automata_io import cache_dir
     from sim.strategies import prepare
 
-    return prepare(args.spec, args.strategy)
+    return prepare(args.spec, args.strategy, cache_dir(args.spec, args.build_dir))
 
 
 def _errors(fn):
@@ -90,7 +132,10 @@ def _errors(fn):
         except SpecError as exc:
             print(exc.render(), file=sys.stderr)
             return 1
-        except (MissionError, AutomatonUnavailable, SimulationError) as exc:
+        except MissionError as exc:
+            print(exc.render(), file=sys.stderr)
+            return 1
+        except (AutomatonUnavailable, SimulationError) as exc:
             print(f"{prog}: error: {exc}", file=sys.stderr)
             return 1
         except GaitkeeperError as exc:  # usage (campaign options), results file, output files
@@ -119,7 +164,8 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
                    help=f"navigation steps per episode (default {EPISODE_STEPS})")
     p.add_argument("--seed", type=int, default=0, help="first seed (episodes use seed, seed+1, ...)")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
-    p.add_argument("--out", default="build/campaign/summary.json", help="the JSON summary to write")
+    p.add_argument("--out", default="build/campaign/summary.json",
+                   help="the JSON summary to write (relative to the working directory)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     add_campaign_options(p, physics_steps=SIM_STEPS)
     args = p.parse_args(argv)
@@ -130,16 +176,19 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     if args.patience is not None and args.patience < 1:
         p.error("--patience must be positive")
     check_options(args)
-    nav_path, nav, action, action_automaton = _prepare(args)
+    spec, nav_path, nav, action, action_path, action_automaton = _prepare(args, p)
+    args.spec = spec  # resolved (the bundled one by default): what the episodes and the config read
     config, spec_hashes = campaign_config(args, nav, action, action_automaton)
     files = _strategy_files(args, nav_path)
-    episode = episode_function(args, files["automaton"], action, recovery=files["recovery"])
+    episode = episode_function(args, files["automaton"], action, recovery=files["recovery"],
+                               action_automaton=action_path)
     seeds = list(range(args.seed, args.seed + args.episodes))
     with open_results(args, config) as results:
         episodes = run_recorded(episode, seeds, results, executor=args.executor, workers=args.workers,
                                 address=args.address, spec_hashes=spec_hashes, progress=not args.no_progress,
                                 batch=args.batch)
     summary = summarise(episodes)
+    summary["motion_layer"] = action is not None
     if args.physics:
         walked = [e for e in episodes if not e.get("error")]
         summary["falls"] = sum(e["falls"] for e in walked)
@@ -152,15 +201,25 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
     for e in episodes:
         if e.get("error"):
             print(f"{prog}: episode {e['seed']} failed: {e['error']}", file=sys.stderr)
+    for line in _goal_lines(summary["goal_min_visits"], summary["goal_reached_episodes"], summary["episodes"]):
+        print(line)
+    if action is None:
+        why = "--navigation-only" if args.navigation_only else "no action spec"
+        print(f"motion layer: not checked ({why}): no keyframe criteria, no clearance to walls")
+    else:
+        clearance = summary.get("min_static_clearance")
+        print(f"motion layer: {action}: keyframe criteria and clearance checked; static contacts "
+              f"{summary['static_contacts']}, closest footprint-wall clearance "
+              + ("n/a" if clearance is None else f"{clearance:.2f} m"))
     if args.physics:
         print(f"physics: falls={summary['falls']} completed={summary['completed']}/{len(episodes)} "
               f"physics wall time (all workers) {summary['physics_wall_s']} s")
     print(summary_line(summary))
     failed = (summary["collisions"] or summary["violations"] or summary["assumption_breaks"] or summary["errors"]
               or summary.get("falls") or (args.physics and summary["completed"] < len(episodes)))
-    if summary["checked"] is None:
+    if summary["checked"] is None and not args.navigation_only:
         print(f"{prog}: error: not checked: the motion layer did not run (no action spec), so no executed "
-              "keyframe was re-checked", file=sys.stderr)
+              "keyframe was re-checked; pass --navigation-only to check the navigation game alone", file=sys.stderr)
         return 1
     return 1 if failed else 0
 
@@ -183,10 +242,14 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     _common(p, optional_motion=False)
     p.add_argument("--seed", type=int, default=0, help="the obstacle's seed (default 0)")
     p.add_argument("--steps", type=int, default=SIM_STEPS, help=f"navigation steps (default {SIM_STEPS})")
-    p.add_argument("--out", default="build/sim", help="output folder (default build/sim)")
+    p.add_argument("--out", default="build/sim", help="output folder (default build/sim of the working directory)")
     p.add_argument("--no-video", action="store_true", help="checks and figures only")
     p.add_argument("--no-cassie", action="store_true",
-                   help="plan and figures only: no Cassie model, no MuJoCo checks, no video")
+                   help="plan and figures only: no Cassie model, no MuJoCo checks, no video (said in the summary)")
+    p.add_argument("--snapshot", type=float, action="append", default=[], metavar="T",
+                   help="also draw the top-down figure at plan time T seconds (repeatable): topdown_t<T>.png")
+    p.add_argument("--animation", action="store_true",
+                   help="also write an animated top-down view of the whole run (topdown.gif)")
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--kinematic", action="store_true",
                       help="play the plan back by inverse kinematics (the default while Cassie cannot yet "
@@ -197,16 +260,19 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     args = p.parse_args(argv)
     if args.steps < 1:
         p.error("--steps must be positive")
+    if any(t < 0 for t in args.snapshot):
+        p.error("--snapshot times must be >= 0")
     if args.patience is not None and args.patience < 1:
         p.error("--patience must be positive")
     if args.physics and args.no_cassie:
         p.error("--physics needs the Cassie model; drop --no-cassie")
+    if args.action_spec in ("none", ""):
+        p.error(f"--action-spec {args.action_spec!r}: the simulation needs the action planner's spec")
     out = Path(args.out)
     started = time.perf_counter()
-    if args.action_spec in ("none", "") or not Path(args.action_spec).is_file():
-        p.error(f"--action-spec {args.action_spec!r}: the simulation needs the action planner's spec")
-    nav_path, nav, action, action_automaton = _prepare(args)
-    mission = load_mission(args.spec)
+    spec, nav_path, nav, action, _, action_automaton = _prepare(args, p)
+    args.spec = spec  # resolved (the bundled one by default)
+    mission = load_mission(spec)
     game = ActionGame.load(action, action_automaton)
     from sim.mission_run import plan_mission
 
@@ -224,6 +290,7 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 1
     run, terrain, plan, motion = planned_run.run, planned_run.terrain, planned_run.plan, planned_run.motion
+    cells = planned_run.goal_cells
     planned = time.perf_counter() - started
     print(f"planned {len(run.steps)} navigation steps, {motion['keyframes']} keyframes, "
           f"{motion['duration']:.0f} s of walking in {planned:.1f} s", file=sys.stderr)
@@ -233,31 +300,47 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
         return physics_sim(prog, args, plan, terrain, run, motion, action, out)
     from sim.render import render_run
 
+    goals = [(label, sorted(cells.get(label, ()))) for label in mission.goal_labels]
     rendered = render_run(plan, terrain, out, video=not (args.no_video or args.no_cassie), progress=True,
-                          cassie=not args.no_cassie)
+                          cassie=not args.no_cassie, snapshots=tuple(args.snapshot),
+                          animation=args.animation, goals=goals)
     nav_summary = run.summary()
     metrics = {
-        "spec": args.spec, "action_spec": action, "seed": args.seed, "obstacle": args.obstacle,
+        "spec": spec, "action_spec": action, "seed": args.seed, "obstacle": args.obstacle,
         **({"strategy": args.strategy} if args.strategy != "default" else {}),
         "navigation": nav_summary, "motion": motion,
+        "goals": [{"goal": label, "visits": nav_summary["goal_visits"][label],
+                   "cells": [mission.grid.value_name(c) for c in cs]} for label, cs in goals],
         "mujoco": {"ok": rendered["ok"], "checks": rendered["checks"], "skipped": rendered["skipped"]},
-        "files": {k: rendered.get(k) for k in ("video", "topdown", "trajectory", "checks_json")},
+        "files": {k: rendered.get(k) for k in ("video", "topdown", "trajectory", "checks_json", "animation",
+                                               "snapshots")},
     }
     metrics_path = out / "metrics.json"
     fileio.write_text(metrics_path, json.dumps(metrics, indent=1, sort_keys=True, default=str) + "\n")
     for label, path in (("video", rendered.get("video")), ("top-down figure (Fig. 7)", rendered.get("topdown")),
-                        ("3D figure (Fig. 8)", rendered.get("trajectory")), ("metrics", str(metrics_path))):
+                        ("3D figure (Fig. 8)", rendered.get("trajectory")),
+                        ("animated top-down view", rendered.get("animation")), ("metrics", str(metrics_path))):
         if path:
             print(f"{label}: {path}")
+    for path in rendered.get("snapshots") or ():
+        print(f"snapshot: {path}")
     for reason in rendered["skipped"]:
         print(f"skipped: {reason}")
-    bad = (nav_summary["collisions"] + nav_summary["assumption_breaks"] + motion["violations"]
-           + motion["continuous_collisions"])
-    print(f"collisions={nav_summary['collisions'] + motion['continuous_collisions']} "
+    for line in _goal_lines(nav_summary["goal_visits"]):
+        print(line)
+    for detail in motion.get("static_contact_details", [])[:5]:
+        print(f"static contact: {detail}", file=sys.stderr)
+    collisions = nav_summary["collisions"] + motion["continuous_collisions"] + motion["static_contacts"]
+    bad = collisions + nav_summary["assumption_breaks"] + motion["violations"]
+    mujoco = "skipped (--no-cassie)" if args.no_cassie else ("ok" if rendered["ok"] else
+                                                            "skipped (no Cassie)" if rendered["ok"] is None else "FAILED")
+    print(f"collisions={collisions} static_contacts={motion['static_contacts']} "
           f"violations={motion['violations']} assumption_breaks={nav_summary['assumption_breaks']} "
-          + (f"recovered={nav_summary['recovered']} " if "recovered" in nav_summary else "") +
+          + (f"recovered={nav_summary['recovered']} collisions_recovering="
+             f"{nav_summary['collisions_recovering'] + run.recovering_collisions(motion['continuous_collision_steps'])} "
+             if "recovered" in nav_summary else "") +
           f"goal_visits={nav_summary['goal_visits']} keyframes={motion['keyframes']} checked={motion['checked']} "
-          f"max_tracking_error={motion['max_tracking_error']:.3f} mujoco_ok={rendered['ok']}")
+          f"max_tracking_error={motion['max_tracking_error']:.3f} mujoco_ok={rendered['ok']} mujoco={mujoco}")
     if motion["checked"] != motion["keyframes"]:
         print(f"{prog}: error: {motion['keyframes'] - motion['checked']} executed keyframes were not re-checked",
               file=sys.stderr)

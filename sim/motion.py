@@ -342,13 +342,34 @@ def terrain_of(grid, cell, nxt, values: tuple[str, ...]) -> str:
     return terrain
 
 
+def obstacle_track(model, cells, step_times, centres) -> tuple[np.ndarray, np.ndarray]:
+    """The obstacle's track (times [s], centres (x, y) [m]) for the continuous check: from the
+    obstacle's cell ``cells[k]`` at ``step_times[k]`` (centre ``centres[k]``) a straight line to
+    the next cell's centre when that is one move of M(o) (assumption (b)); a *jump* (a move
+    that breaks (b), e.g. the sparse obstacle's) stays on its cell through the step and is on
+    the new cell at the step's end, when the robot sees it. The navigation layer gives a jump
+    no path, and a straight line across the map would run through walls at several cells per
+    step (tests/sim_executor/test_recovery_motion.py)."""
+    times, xy = [float(t) for t in step_times], [tuple(map(float, c)) for c in centres]
+    out_t, out_xy = [times[0]], [xy[0]]
+    for k in range(1, len(times)):
+        if k < len(cells) and cells[k] not in model.moves(cells[k - 1]):
+            out_t.append(times[k] - min(1e-3, (times[k] - times[k - 1]) / 2))
+            out_xy.append(xy[k - 1])
+        out_t.append(times[k])
+        out_xy.append(xy[k])
+    return np.asarray(out_t), np.asarray(out_xy, dtype=float)
+
+
 def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]:
     """The MotionPlan of a navigation run (robot, obstacle, coarse snapshots) and its metrics:
     keyframes, ``checked`` (keyframe transitions re-checked by :mod:`sim.recheck`), violations
     (psp refusals and failed re-checks), continuous collisions (CoM closer than SAFETY_RADIUS
     to the obstacle), the largest tracking error, the duration, ``terrain_moves`` (moves per
-    terrain input and direction, e.g. ``"up_ahead north": 2``) and the footing check of every
-    foothold against ``terrain`` (:func:`sim.footing.check_footing`; its errors are violations)."""
+    terrain input and direction, e.g. ``"up_ahead north": 2``), the footing check of every
+    foothold against ``terrain`` (:func:`sim.footing.check_footing`; its errors are violations)
+    and the footprint's clearance to the walls (:func:`sim.clearance.check_clearance`: static
+    contacts, which are collisions)."""
     from psp import constants as K
     from sim.motion_plan import footholds_from
     from sim.plan import CoarseState, MotionPlan
@@ -432,12 +453,13 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     keep = np.concatenate([[True], np.diff(t) > 1e-9])
     com, vel, heading = np.concatenate(coms)[keep], np.concatenate(vels)[keep], np.concatenate(heads)[keep]
     t = t[keep]
-    o_t = np.asarray(step_times)
-    o_xy = np.asarray(obstacle_xy, dtype=float)
+    o_t, o_xy = obstacle_track(model, [s.obstacle for s in run.steps], step_times, obstacle_xy)
     ox = np.interp(t, o_t, o_xy[:, 0])
     oy = np.interp(t, o_t, o_xy[:, 1])
     gaps = np.hypot(com[:, 0] - ox, com[:, 1] - oy)
     close = gaps < SAFETY_RADIUS
+    entered = close & ~np.concatenate([[False], close[:-1]])  # the first sample of each approach
+    o_t_steps = np.asarray(step_times)
     yaws = np.interp(np.asarray(ftimes), t, heading)
     plan = MotionPlan(times=t, com_pos=com, com_vel=vel, heading=heading,
                       footholds=footholds_from(np.asarray(feet), sides, np.asarray(ftimes), yaws),
@@ -449,9 +471,13 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
                "violation_details": (violations + footing["footing_details"])[:10],
                "footing_errors": footing["footing_errors"], "footing_details": footing["footing_details"],
                "terrain_moves": dict(sorted(moves_on.items())),
-               "continuous_collisions": int(np.count_nonzero(close[1:] & ~close[:-1]) + int(close[0])),
+               "continuous_collisions": int(np.count_nonzero(entered)),
+               "continuous_collision_steps": [int(k) for k in np.searchsorted(o_t_steps, t[entered], side="right") - 1],
                "min_obstacle_distance": float(gaps.min()), "max_tracking_error": tracking,
                "duration": float(t[-1] - t[0])}
+    from sim.clearance import check_clearance  # the footprint against the walls, in every motion check
+
+    metrics.update(check_clearance(plan, terrain))
     return plan, metrics
 
 
@@ -463,11 +489,14 @@ class MotionLayer:
     _terrain: dict = field(default_factory=dict)
 
     @classmethod
-    def load(cls, action_spec: str | Path) -> "MotionLayer":
+    def load(cls, action_spec: str | Path, action_automaton: str | Path | None = None) -> "MotionLayer":
+        """The layer of ``action_spec`` with the automaton at ``action_automaton`` (default: the
+        spec's committed one)."""
         from synthesis import read_automaton
         from sim.automata_io import automaton_path
 
-        return cls(ActionGame.load(action_spec, read_automaton(automaton_path(action_spec))))
+        path = automaton_path(action_spec) if action_automaton is None else action_automaton
+        return cls(ActionGame.load(action_spec, read_automaton(path)))
 
     def check_run(self, mission, run) -> dict:
         """build_motion's metrics for ``run`` (plus ``details``: the first violations)."""

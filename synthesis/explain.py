@@ -39,9 +39,11 @@ from synthesis.loading import LoadedSpec, from_slugsin_text, load_spec
 from synthesis.model import AutomatonError, VarInfo
 from synthesis.slugsin_reader import SECTIONS as _ALL_SECTIONS, variables_of
 from gaitkeeper.errors import EXIT_UNREALIZABLE, EXIT_WARNINGS, BackendError, GaitkeeperError, require_input
+from gaitkeeper import resources
 
-REPO = Path(__file__).resolve().parent.parent
-OUR_SLUGS = REPO / "slugs" / "build" / "slugs"
+#: Our synthesizer: slugs/build/slugs of a checkout, or the one an installed package carries
+#: (gaitkeeper/resources.py), as for synth.
+OUR_SLUGS = resources.synthesizer()
 SECTIONS = _ALL_SECTIONS[2:]  # the formula sections
 _ENV_SECTIONS = ("ENV_INIT", "ENV_TRANS", "ENV_LIVENESS")
 
@@ -207,7 +209,8 @@ def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS
     is called as soon as the verdict is known (the core search may then run for a while).
     Raises :class:`ExplainError` when it fails."""
     if not binary.is_file():
-        raise ExplainError(f"the synthesizer {binary} does not exist (run 'make build')")
+        fix = resources.synthesizer_fix() if binary == OUR_SLUGS else "name a built slugs binary"
+        raise ExplainError(f"the synthesizer {binary} does not exist ({fix})")
     t0 = time.monotonic()
     out_lines: list[str] = []
     with tempfile.TemporaryDirectory(prefix="gk-explain-") as tmp:
@@ -356,6 +359,7 @@ class Explanation:
     def as_json(self) -> dict:
         return {"verdict": self.verdict, "core": [g.as_json() for g in self.core],
                 "assumptions_in_play": [g.as_json() for g in self.related],
+                "notes": untracked_belief_notes(self.related),
                 "vacuous": self.vacuous, "vacuity_core": [g.as_json() for g in self.vacuity_core],
                 "well_separated": self.well_separated, "play": self.play, "warnings": self.warnings}
 
@@ -444,6 +448,16 @@ def _counterplay(loaded: LoadedSpec, status: int, text: str, stderr: str) -> dic
     return {"kind": "counterplay", "lines": shown.splitlines()}
 
 
+def untracked_belief_notes(related: list[Group]) -> list[str]:
+    """A note for each belief declaration among ``related`` that is not tracked
+    (``track: false``, docs/belief.md): the paper's Sec. V-A explanation of why such a spec
+    can be unrealizable."""
+    return [f"{g.location()}: note: this belief is not tracked (track: false): while the obstacle is out of "
+            "sight it may be in any cell the robot cannot see, right next to it included (the paper's Sec. V-A); "
+            "with track: true the belief keeps only the cells it can have reached"
+            for g in related if re.match(r"belief\b", g.text) and re.search(r"\btrack:\s*false\b", g.text)]
+
+
 def render(path: Path, ex: Explanation) -> str:
     """The text report (docs/language.md, "When a spec is unrealizable")."""
     out = list(ex.warnings)
@@ -456,6 +470,7 @@ def render(path: Path, ex: Explanation) -> str:
         if ex.related:
             out.append("the assumptions that take part (they constrain what the core reads):")
             out += [f"{g.location()}: assumption: {g.text}" for g in ex.related]
+            out += untracked_belief_notes(ex.related)
         out += ex.play.get("lines", [])
         return "\n".join(out) + "\n"
     out.append(f"{path}: realizable")

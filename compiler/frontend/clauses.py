@@ -51,8 +51,12 @@ class ClauseChecker:
                     continue
                 section = ("ENV_" if role == "assume" else "SYS_") + kind
                 if node is fm.FALSE:
-                    consequence = ("every play violates it: the spec is unrealizable" if role == "guarantee"
-                                   else "the environment can never satisfy it: the spec is trivially realizable")
+                    # A false guarantee is not proof of unrealizability: the environment may be
+                    # unable to satisfy its own assumptions, or the false guarantee may sit under
+                    # a condition (an implication's premise) the environment can make false.
+                    consequence = ("the environment can make it vacuous by breaking its assumptions; "
+                                   "otherwise no play satisfies it" if role == "guarantee"
+                                   else "the environment can never satisfy it: every guarantee holds vacuously")
                     noun = "assumption" if role == "assume" else "guarantee"
                     self.warnings.append(Diagnostic(where[0], where[1], where[2],
                                                     f"this {noun} is always false ({consequence})", "warning"))

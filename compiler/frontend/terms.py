@@ -150,6 +150,8 @@ class Terms:
         if a is ERR or b is ERR:
             return ERR
         ta, tb = a.type, b.type
+        if isinstance(ta, EnumType) and isinstance(tb, EnumType) and ta is not tb:
+            return self.compare_enums(op, a, b, t)
         if not self.compatible(ta, tb):
             return self.report.error(self.report.pos(t), f"cannot compare {ta.describe()} with {tb.describe()}")
         if op not in ("=", "!=") and not isinstance(ta, IntType):
@@ -188,6 +190,32 @@ class Terms:
         vars_ = self.expander.term_vars(a, b)
         fa, fb = self.expander.leaf(a, vars_), self.expander.leaf(b, vars_)
         return self.expander.enumerate(vars_, lambda vals: _cmp_values(op, fa(vals), fb(vals)), t)
+
+    def compare_enums(self, op: str, a, b, t):
+        """``a op b`` for values of two different enumerations (docs/language.md, "Comparing
+        enumerations"): they are compared by value name, so ``nav = d`` with ``nav : {stop,
+        north, ...}`` and ``d : Dir = {north, ...}`` holds when both are ``north``; a name only
+        one of them has equals nothing of the other.  Only ``=`` and ``!=``, and only when
+        the two share at least one name (else the comparison is surely a mistake).  Reads two
+        resolved operands; returns a formula or ERR (reported)."""
+        ta, tb = a.type, b.type
+        if not set(ta.values) & set(tb.values):
+            return self.report.error(self.report.pos(t), f"cannot compare {ta.describe()} with {tb.describe()}: "
+                                                         "they share no value name")
+        if op not in ("=", "!="):
+            return self.report.error(self.report.pos(t), f"'{op}' needs integers; enumeration values only have = and !=")
+        if isinstance(a, Const) and isinstance(b, Const):
+            return fm.const(_cmp_values(op, ta.values[a.value], tb.values[b.value]))
+        for x, y in ((a, b), (b, a)):
+            if isinstance(y, Const):  # the constant's name in the other enumeration
+                name = y.type.values[y.value]
+                if name not in x.type.values:
+                    return fm.const(op == "!=")
+                return self.compare(op, x, Const(x.type, x.type.values.index(name), literal=y.literal), t)
+        vars_ = self.expander.term_vars(a, b)
+        fa, fb = self.expander.leaf(a, vars_), self.expander.leaf(b, vars_)
+        na, nb = ta.values, tb.values
+        return self.expander.enumerate(vars_, lambda vals: _cmp_values(op, na[fa(vals)], nb[fb(vals)]), t)
 
     def resolve_enums(self, a, b, t):
         """Resolve an enum value name shared by several enumerations from the other operand."""

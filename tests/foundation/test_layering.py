@@ -14,7 +14,8 @@ import networkx as nx
 REPO = Path(__file__).resolve().parents[2]
 PACKAGES = ("gaitkeeper", "compiler", "synthesis", "psp", "sim")
 #: Which of our packages each package may import; ``gaitkeeper.errors``, ``gaitkeeper.fileio``,
-#: ``gaitkeeper.interrupt`` and ``gaitkeeper.usage`` are leaf modules everyone may use.
+#: ``gaitkeeper.interrupt``, ``gaitkeeper.usage`` and ``gaitkeeper.resources`` are leaf modules
+#: everyone may use.
 ALLOWED = {
     "compiler": set(),
     "synthesis": {"compiler"},
@@ -22,7 +23,8 @@ ALLOWED = {
     "sim": {"compiler", "synthesis", "psp"},
     "gaitkeeper": set(PACKAGES),
 }
-LEAVES = {"gaitkeeper.errors", "gaitkeeper.fileio", "gaitkeeper.interrupt", "gaitkeeper.usage"}
+LEAVES = {"gaitkeeper.errors", "gaitkeeper.fileio", "gaitkeeper.interrupt", "gaitkeeper.usage",
+          "gaitkeeper.resources"}
 
 
 def _imports(path: Path) -> set[str]:

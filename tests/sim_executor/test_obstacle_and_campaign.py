@@ -78,7 +78,7 @@ def test_ambush_hides_out_of_sight_next_to_the_passage_and_steps_out_into_the_ro
 
     mission = load_mission("specs/pickup.ltl")
     model = mission.belief
-    goals = tuple(c for _, c in mission.goals)
+    goals = (mission.grid.names["pickup"], mission.grid.names["dropoff"])  # the cells GT1 and GT2 name
     p = ObstaclePolicy(model, kind="ambush", seed=1, patience=50, goals=goals)
     assert p.must_pass == ((2, 3), (2, 4), (2, 5))  # the stairs and the cells either side
     robot, o = (1, 1), model.obstacle_start
