@@ -42,6 +42,7 @@ def summarise(episodes: list[dict]) -> dict:
         "goal_min_visits": {g: min(e["goal_visits"].get(g, 0) for e in episodes) for g in goals},
         "goal_reached_episodes": {g: sum(e["goal_visits"].get(g, 0) > 0 for e in episodes) for g in goals},
         "static_contacts": sum(e.get("static_contacts", 0) for e in episodes),
+        "footing_errors": sum(e.get("footing_errors", 0) for e in episodes),
         "min_static_clearance": min(clearances) if clearances else None,
         "min_obstacle_distance": min(distances) if distances else None,
         "episodes": len(episodes_all),

@@ -205,12 +205,13 @@ def campaign_main(argv: list[str], prog: str = "gaitkeeper campaign") -> int:
         print(line)
     if action is None:
         why = "--navigation-only" if args.navigation_only else "no action spec"
-        print(f"motion layer: not checked ({why}): no keyframe criteria, no clearance to walls")
+        print(f"motion layer: not checked ({why}): no keyframe criteria, no clearance to walls, no footing")
     else:
         clearance = summary.get("min_static_clearance")
-        print(f"motion layer: {action}: keyframe criteria and clearance checked; static contacts "
+        print(f"motion layer: {action}: keyframe criteria, clearance and footing checked; static contacts "
               f"{summary['static_contacts']}, closest footprint-wall clearance "
-              + ("n/a" if clearance is None else f"{clearance:.2f} m"))
+              + ("n/a" if clearance is None else f"{clearance:.2f} m")
+              + f", footing errors {summary.get('footing_errors', 0)} (counted as violations)")
     if args.physics:
         print(f"physics: falls={summary['falls']} completed={summary['completed']}/{len(episodes)} "
               f"physics wall time (all workers) {summary['physics_wall_s']} s")
@@ -330,6 +331,8 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
         print(line)
     for detail in motion.get("static_contact_details", [])[:5]:
         print(f"static contact: {detail}", file=sys.stderr)
+    for detail in motion.get("footing_details", [])[:5]:
+        print(f"footing: {detail}", file=sys.stderr)
     collisions = nav_summary["collisions"] + motion["continuous_collisions"] + motion["static_contacts"]
     bad = collisions + nav_summary["assumption_breaks"] + motion["violations"]
     mujoco = "skipped (--no-cassie)" if args.no_cassie else ("ok" if rendered["ok"] else

@@ -61,6 +61,9 @@ def run_episode(seed: int, *, spec: str, automaton: str, obstacle: str, steps: i
         result["checked"] = checked["checked"]
         # every contact of the footprint with a wall is a collision (sim/clearance.py)
         result["static_contacts"] = checked.get("static_contacts", 0)
+        # every foothold on the ground the map builds (sim/footing.py); counted in violations too
+        result["footing_errors"] = checked.get("footing_errors", 0)
+        result["terrain_moves"] = checked.get("terrain_moves", {})
         result["collisions"] += checked["continuous_collisions"] + result["static_contacts"]
         if run.recovery:
             result["collisions_recovering"] += run.recovering_collisions(checked.get("continuous_collision_steps", ()))

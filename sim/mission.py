@@ -57,6 +57,25 @@ def _locate(sources: dict[str, str], path: str, pattern: str | None) -> tuple[st
     return path, 1, 1
 
 
+def _locate_cell(sources: dict[str, str], path: str, cell) -> tuple[str, int, int]:
+    """(path, line, column) of ``cell``'s character (row, col) in the map's ``layout`` rows
+    (in the file that holds the layout), else of the map block (see :func:`_locate`)."""
+    import re
+
+    order = [path] + [p for p in sources if p != path]
+    for p in order:
+        text = sources.get(p) or ""
+        m = re.search(r"\blayout\s*=", text)
+        if not m:
+            continue
+        rows = list(re.finditer(r'"([^"\n]*)"', text[m.end():]))
+        if cell[0] < len(rows):
+            start = m.end() + rows[cell[0]].start(1) + cell[1]
+            line = text.count("\n", 0, start) + 1
+            return p, line, start - (text.rfind("\n", 0, start) + 1) + 1
+    return _locate(sources, path, r"^\s*map\s+\w+")
+
+
 @dataclass(frozen=True)
 class Mission:
     """What the executor reads from a navigation spec.
@@ -131,6 +150,11 @@ def load_mission(path: str | Path) -> Mission:
     if len(grids) != 1:
         missing(r"^\s*map\s+\w+" if grids else None,
                 f"the simulator needs exactly one map (a 'map NAME {{ ... }}' block), the spec has {len(grids)}")
+    else:  # the stair rules: what the action game can walk (sim.terrain.stair_problems)
+        from sim.terrain import stair_problems
+
+        for cell, message in stair_problems(grids[0]):
+            problems.append(Diagnostic(*_locate_cell(sources, display, cell), f"{message} ({CONTRACT})"))
     robot_var = belief_var = model = None
     if len(compiled.beliefs) != 1:
         missing(r"^\s*belief\s+\w+" if compiled.beliefs else None,

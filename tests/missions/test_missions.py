@@ -1,15 +1,14 @@
 """The mission corpus (tests/missions/specs): missions beyond the bundled one, on other maps, with
-1 to 4 goals of other names, a blind pocket and east-west stairs, each synthesized, verified,
-simulated and run as a 20-episode campaign; and the simulator's contract with a spec
-(docs/sim.md): located errors that name what a spec lacks, goals read from the spec.
+1 to 4 goals of other names, a blind pocket, three floor heights and stairs in all four
+directions, up and down (terrace: two flights descending south; quay: flights rising east and
+south), each synthesized, verified, simulated and run as a 20-episode campaign; and the
+simulator's contract with a spec (docs/sim.md): located errors that name what a spec lacks
+(also a stair the action game cannot walk), goals read from the spec.
 
 Budget: the corpus runs in well under a minute on 2 cores: the automata are committed (synthesis
 is checked to reproduce them byte for byte), the sims run without Cassie (``--no-cassie``: the
 MuJoCo IK of one run costs minutes; the MuJoCo run of a corpus mission is in docs/sim.md) and
 the campaigns are short.
-
-Pending (waits for the terrain rework of the motion layer, docs/sim.md "Known limits"): stairs
-walked north-south, stairs rising eastward, and several floor heights.
 """
 
 from __future__ import annotations
@@ -63,7 +62,10 @@ def test_the_corpus_has_the_missions_the_issue_asks_for():
     assert len(sizes) >= 5 and (5, 11) not in sizes  # other sizes than pickup's 5 x 11
     names = {g.label.split(" (")[0] for m in missions.values() for g in m.goals}
     assert not any("pickup" in n or "dropoff" in n for n in names)
-    assert sum(bool(m.grid.stairs) for m in missions.values()) >= 2
+    assert sum(bool(m.grid.stairs) for m in missions.values()) >= 3
+    floors = {round(m.grid.height(c), 3) for m in missions.values() for c in m.grid.cells
+              if m.grid.is_free(c) and c not in m.grid.stairs}
+    assert len(floors) >= 3  # several floor heights
 
 
 @pytest.fixture(scope="module")
@@ -159,6 +161,23 @@ def test_campaign_is_collision_free(campaigns, mission):
     assert r.returncode == 0, r.stderr
 
 
+def test_campaigns_walk_every_stair_every_way_with_every_foot_on_a_tread(campaigns):
+    """Between them, the stair missions walk stairs in all four directions, up and down, both
+    onto a stair cell and off it (the action game's terrain input of each move, counted by the
+    motion layer), and the footing check (every foothold on the ground MuJoCo builds,
+    sim/footing.py) finds nothing; tests/sim_executor/test_stairs.py makes that check fire."""
+    walked = set()
+    for mission in MISSIONS:
+        _, summary = campaigns[mission]
+        assert summary["summary"]["footing_errors"] == 0, mission
+        for e in summary["episodes"]:
+            walked |= {k for k, n in e["terrain_moves"].items() if n and not k.startswith("flat")}
+            assert e["footing_errors"] == 0, (mission, e["violation_details"])
+    every = {f"{way}_{where} {d}" for way in ("down", "up") for where in ("here", "ahead")
+             for d in ("north", "east", "south", "west")}
+    assert walked == every, sorted(every - walked)
+
+
 @pytest.mark.parametrize("mission", ["beacon", "pocket"])
 def test_sim_without_cassie_from_another_folder(tmp_path, mission):
     out = tmp_path / "out"
@@ -191,3 +210,20 @@ def test_a_spec_lacking_the_vocabulary_gets_located_errors_naming_it(repo, tmp_p
         (line,) = [h for h in heads if what in h]
         assert re.match(rf"{re.escape(str(spec))}:\d+:\d+: error: the simulator needs ", line), line
     assert not list(tmp_path.iterdir())  # the contract is checked before anything is synthesized
+
+
+def test_a_stair_the_action_game_cannot_walk_gets_located_errors(repo, tmp_path):
+    """The stair rules of the contract (sim.terrain.stair_problems): a stair cell open at its
+    side and joining floors 0.8 m apart is refused before anything is synthesized, each error at
+    the stair's character in the layout."""
+    spec = HERE / "flawed" / "open_stair.ltl"
+    r = _gk(["sim", "--spec", str(spec), "--no-cassie", "--build-dir", str(tmp_path)], repo)
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    heads = [ln for ln in r.stderr.splitlines() if ": error: " in ln]
+    assert len(heads) == 2, r.stderr
+    row = next(i for i, ln in enumerate(spec.read_text().splitlines(), 1) if '"..^.B"' in ln)
+    col = spec.read_text().splitlines()[row - 1].index("^") + 1
+    for what in ("stair r1c2 can be entered from the side (r0c2)", "stair r1c2 joins floors 0.80 m apart"):
+        (line,) = [h for h in heads if what in h]
+        assert line.startswith(f"{spec}:{row}:{col}: error: "), line
+    assert not list(tmp_path.iterdir())
