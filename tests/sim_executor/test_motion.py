@@ -115,6 +115,41 @@ def test_every_play_stops_on_its_arrival_point_with_lengths_in_their_ranges(game
     assert riser_steps == {"medium"}  # the plays onto a flight after a turn (large riser steps are not cut)
 
 
+#: Turns onto a flight whose stop foot misses the game's arrival point (entering east; the other
+#: headings are these rotated), with the miss [m] measured at the commit that added this list.
+#: Their step over the riser is medium, which psp's CoM slope limit pins at 0.4 m (the top of the
+#: medium range), and their other steps sit at their range ends, so the solve has nothing left to
+#: steer with.  Pending a game change (the walls branch's offset-11 change was tried with it and is
+#: unrealizable as written); each must still miss, by no more than recorded, else take it off.
+TURN_MISSES_PENDING = {("north", 11, "right"): 0.0397, ("south", -11, "left"): 0.0397,
+                       ("north", 7, "right"): 0.0027, ("south", -7, "left"): 0.0027}
+
+
+def test_turns_onto_a_flight_stop_on_their_arrival_point_except_the_pending_ones(game):
+    """The turns onto a descending or rising flight at the entry offsets where the turn ends
+    nearest the first riser (+-7, +-11): psp's stop foot on the game's arrival point to 0.1 mm,
+    except TURN_MISSES_PENDING (tests/sim_executor/test_motion.py; docs/sim.md, "Known limits")."""
+    from sim.arrival import rest_foot
+
+    cases = [c for c in game.input_combinations() if c["from"] == "east" and c["request"] != "east"
+             and c["terrain"] in ("down_ahead", "up_ahead") and abs(c["offset"]) in (7, 11)]
+    assert len(cases) == 2 * 2 * 4 * 2
+    missed = {}
+    for c in cases:
+        traj, play, violations = game.local_plan(c["request"], "east", c["terrain"], c["offset"], c["foot"])
+        assert violations == ()
+        arrival = ((play.end[0] - play.start[0]) * FINE, (play.end[1] - play.start[1]) * FINE)
+        miss = math.dist(rest_foot(traj), arrival)
+        key = (c["request"], c["offset"], c["foot"])
+        if key in TURN_MISSES_PENDING:
+            assert 1e-4 < miss <= TURN_MISSES_PENDING[key] + 1e-4, (c, miss)
+            missed[(*key, c["terrain"])] = round(miss, 4)
+        else:
+            assert miss < 1e-4, (c, miss)
+    assert len(missed) == 2 * len(TURN_MISSES_PENDING)
+    pytest.xfail(f"turns onto a flight with a pinned medium riser step miss their arrival point: {missed}")
+
+
 def test_the_next_move_starts_on_the_foot_the_last_one_stopped_over(game):
     seg, play = move_segment(game, (1.35, 1.35), 2.7, 0.0, "east", "east", "flat", 0.0, 0, "left")
     nxt, _ = move_segment(game, (4.05, 1.35), 2.7, 0.0, "east", "east", "flat", seg.duration, 0, play.foot,
