@@ -12,6 +12,9 @@ obstacle far away.  Both policies therefore *yield* once the robot has waited ``
 consecutive steps: the obstacle heads (shortest path through L_o, around the robot) for the
 nearest cell that the robot can see and that is more than ``clearance`` obstacle steps from it
 (else merely that far, else as far as it can get), and stays there until the robot moves on.
+It avoids such cells in a dead end that one move of the robot can shut (a blind pocket): a
+robot that then waits in the pocket's mouth makes assumption (c) impossible to keep, and the
+robot's strategy may do exactly that.
 
 - ``random``: otherwise a uniformly random allowed move.
 - ``adversarial``: otherwise it heads for the robot and tries to block it: the allowed move with
@@ -68,6 +71,20 @@ def default_patience(steps: int) -> int:
     return max(1, (steps - ROUND_TRIP) // BLOCKINGS_PER_ROUND_TRIP)
 
 
+def steps_around(model: BeliefModel, goal: Cell, avoid: Cell) -> dict[Cell, int]:
+    """Obstacle steps (through L_o) from every cell to ``goal`` on paths that do not pass
+    ``avoid`` (the robot's cell: another obstacle cannot walk through it); ``goal`` itself 0."""
+    dist = {goal: 0}
+    queue = deque([goal])
+    while queue:
+        c = queue.popleft()
+        for n in model.grid.neighbours(c):
+            if n in model.cells_o and n != avoid and n not in dist:
+                dist[n] = dist[c] + 1
+                queue.append(n)
+    return dist
+
+
 @dataclass
 class ObstaclePolicy:
     """A seeded obstacle mover over ``model``'s motion model."""
@@ -94,17 +111,20 @@ class ObstaclePolicy:
         """Whether the obstacle is currently giving way (assumption (c))."""
         return self._waited >= self.patience
 
-    def candidates(self, obstacle: Cell, robot: Cell, robot_next: Cell) -> list[Cell]:
-        """The moves assumptions (a)-(b) allow, in row-major order."""
+    def candidates(self, obstacle: Cell, robot: Cell, robot_next: Cell, blocked: frozenset = frozenset()) -> list[Cell]:
+        """The moves assumptions (a)-(b) allow, in row-major order, without the ``blocked``
+        cells (other obstacles', :mod:`sim.obstacles`); staying is never blocked."""
         moves = sorted(self.model.moves(obstacle))
         if robot_next == robot:
             moves = [c for c in moves if c != robot]
-        return moves
+        return [c for c in moves if c == obstacle or c not in blocked]
 
-    def _yield_move(self, obstacle: Cell, moves: list[Cell], robot: Cell) -> Cell:
-        """The first move of a shortest path (through L_o, around the robot) to the nearest cell of
-        the best tier: seen by the robot and more than ``clearance`` steps from it; else merely
-        more than ``clearance`` steps away; else as far as the obstacle can get."""
+    def _yield_move(self, obstacle: Cell, moves: list[Cell], robot: Cell, blocked: frozenset = frozenset()) -> Cell:
+        """The first move of a shortest path (through L_o, around the robot and the ``blocked``
+        cells of other obstacles) to the nearest cell of the best tier: seen by the robot, more
+        than ``clearance`` steps from it and not a dead end the robot can shut
+        (:meth:`_trappable`); else seen and that far; else merely that far;
+        else as far as the obstacle can get."""
         grid, cells = self.model.grid, self.model.cells_o
         first: dict[Cell, Cell | None] = {obstacle: None}  # cell -> first move on the way there
         order = [obstacle]
@@ -112,14 +132,15 @@ class ObstaclePolicy:
         while queue:
             c = queue.popleft()
             for n in grid.neighbours(c):
-                if n in cells and n != robot and n not in first:
+                if n in cells and n != robot and n not in blocked and n not in first:
                     first[n] = n if c == obstacle else first[c]
                     order.append(n)
                     queue.append(n)
         dist = self.model.steps_to(robot)
         seen = self.model.seen_from(robot)
         far = [c for c in order if dist.get(c, 0) > self.clearance]
-        tier = [c for c in far if c in seen] or far
+        tier = [c for c in far if c in seen]
+        tier = [c for c in tier if not self._trappable(c, robot)] or tier or far
         if not tier:
             best = max(dist.get(c, 0) for c in order)
             tier = [c for c in order if dist.get(c, 0) == best]
@@ -129,28 +150,60 @@ class ObstaclePolicy:
             return obstacle if obstacle in moves else moves[0]
         return step
 
-    def choose(self, obstacle: Cell, robot: Cell, robot_next: Cell) -> Cell:
-        """The obstacle's next cell, given its cell and the robot's move ``robot -> robot_next``."""
+    def _trappable(self, c: Cell, robot: Cell) -> bool:
+        """Whether one move of the robot from ``robot`` (to ``r2``) can shut an obstacle at ``c``
+        away from every cell seen from ``r2`` and more than ``clearance`` steps from it: a dead
+        end such as a blind pocket, where a robot that steps into its mouth and waits would make
+        assumption (c) impossible to keep (the robot's strategy may do exactly that: it then wins
+        by the environment's violation)."""
+        cache = self.__dict__.setdefault("_trappable_at", {})
+        key = (c, robot)
+        if key not in cache:
+            m = self.model
+            cache[key] = False
+            for r2 in m.robot_moves(robot):
+                if r2 == c:
+                    continue
+                dist, seen = m.steps_to(r2), m.seen_from(r2)
+                reach, queue = {c}, deque([c])
+                while queue:
+                    x = queue.popleft()
+                    for n in m.grid.neighbours(x):
+                        if n in m.cells_o and n != r2 and n not in reach:
+                            reach.add(n)
+                            queue.append(n)
+                if not any(x in seen and dist.get(x, 0) > self.clearance for x in reach):
+                    cache[key] = True
+                    break
+        return cache[key]
+
+    def choose(self, obstacle: Cell, robot: Cell, robot_next: Cell, *, target: Cell | None = None,
+               blocked: frozenset = frozenset()) -> Cell:
+        """The obstacle's next cell, given its cell and the robot's move ``robot -> robot_next``.
+        With several obstacles (:class:`sim.obstacles.ObstacleTeam`): ``target`` is the cell an
+        adversarial one heads for instead of ``robot_next`` (the pinch), ``blocked`` the cells
+        it must not enter (where the other obstacles are or go)."""
         self._waited = self._waited + 1 if robot_next == robot else 0
         if self.kind == "reckless":
-            return self._reckless(obstacle, robot_next)
+            jump = self._reckless(obstacle, robot_next)
+            return obstacle if jump in blocked else jump  # another obstacle took that cell
         self._steps = getattr(self, "_steps", 0) + 1
         if self.kind == "sparse" and self._steps % SPARSE_PERIOD == 0:
             jump = self._sparse_jump(obstacle, robot_next)
-            if jump is not None:
+            if jump is not None and jump not in blocked:
                 return jump
-        moves = self.candidates(obstacle, robot, robot_next)
+        moves = self.candidates(obstacle, robot, robot_next, blocked)
         if not moves:  # boxed in: staying is all that is left (never into a standing robot)
             return obstacle
         if self.yielding:
             if self.kind == "ambush":
                 self._give_way()
-            return self._yield_move(obstacle, moves, robot_next)
+            return self._yield_move(obstacle, moves, robot_next, blocked)
         if self.kind in ("random", "sparse"):
             return self._rng.choice(moves)
         if self.kind == "ambush":
             return self._ambush(obstacle, moves, robot, robot_next)
-        dist = self.model.steps_to(robot_next)
+        dist = self.model.steps_to(robot_next) if target is None else steps_around(self.model, target, robot_next)
         far = max(dist.values(), default=0) + 1
         best = min(dist.get(c, far) for c in moves)
         return self._rng.choice([c for c in moves if dist.get(c, far) == best])
