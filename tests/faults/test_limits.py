@@ -171,20 +171,22 @@ def test_a_damaged_cache_entry_is_recomputed_not_trusted(tmp_path):
     assert "up to date" in fourth.stdout and fourth.stderr == ""
 
 
-def test_two_concurrent_synths_of_action_ltl_agree_byte_for_byte(tmp_path):
-    """The issue's check: two ``gaitkeeper synth specs/action.ltl`` at once into one build
-    folder both exit 0, and the automaton equals the committed one (a single run's)."""
-    spec = REPO / "specs/action.ltl"
-    out = tmp_path / "action.gka"
+def test_two_concurrent_synths_agree_byte_for_byte(tmp_path):
+    """The issue's check: two ``gaitkeeper synth`` of one spec at once into one build folder
+    both exit 0, and the automaton equals the committed one (a single run's).  On the bundled
+    navigation spec, a mid-size game; the same check on specs/action.ltl (about 6 min of CPU per
+    synthesis since the four-direction stairs) is bench/bench_concurrent_synth.py."""
+    spec = REPO / "specs/pickup.ltl"
+    out = tmp_path / "pickup.gka"
     argv = GK + ["synth", str(spec), "-o", str(out), "--build-dir", str(tmp_path / "build"), "--quiet"]
     procs = [subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=REPO)
              for _ in range(2)]
     results = [p.communicate(timeout=900) for p in procs]
     assert [p.returncode for p in procs] == [0, 0], results
-    assert out.read_bytes() == (REPO / "automata/action.gka").read_bytes()
+    assert out.read_bytes() == (REPO / "automata/pickup.gka").read_bytes()
     from synthesis.synth import read_cache_entry
 
-    assert read_cache_entry(tmp_path / "build" / "action.synth.json", quiet=True) is not None
+    assert read_cache_entry(tmp_path / "build" / "pickup.synth.json", quiet=True) is not None
     _no_partial(tmp_path)
 
 
