@@ -48,7 +48,8 @@ STEPS = 60
 #: test_lanes_is_not_well_separated); no obstacle policy can help, the spec must change.
 #: terrace: cafe and garage (the middle and bottom floors) are not reached in 60 steps (not
 #: investigated yet; the 200-step bench runs are the measurement to make).
-UNREACHED_PENDING = {"lanes", "terrace"}
+UNREACHED_PENDING = {"lanes": "the spec is not well-separated: the robot stops where assumption (c) cannot hold",
+                     "terrace": "not investigated yet"}
 
 
 def _gk(args, cwd, **kw):
@@ -157,8 +158,7 @@ def test_campaign_counts_every_goal_by_its_source_line(campaigns, mission):
     reached = summary["summary"]["goal_reached_episodes"]
     if mission in UNREACHED_PENDING:
         assert not all(n > 0 for n in reached.values()), f"{mission} reaches every goal now: take it off the list"
-        pytest.xfail(f"goals not reached: {reached} (the spec is not well-separated: the robot stops where "
-                     "assumption (c) cannot hold)")
+        pytest.xfail(f"goals not reached: {reached} ({UNREACHED_PENDING[mission]})")
     assert all(n > 0 for n in reached.values()), summary["summary"]
     assert not list(campaigns["_cwd"].glob("automata")) and not list(campaigns["_cwd"].glob("build"))
 
