@@ -28,14 +28,19 @@ robot's strategy may do exactly that.
   for, docs/slugs.md): every ``SPARSE_PERIOD``-th step it jumps to a random cell the robot
   sees, at least ``SPARSE_GAP`` obstacle steps from where it was and from the robot's next
   cell (never onto the robot); otherwise within (a)-(c).
-- ``reckless``: a negative control that breaks (a)/(b) on purpose: it jumps straight to the
-  robot's next cell when that is at most ``RECKLESS_REACH`` cells away (into a standing robot,
-  too), else two cells towards it.  Runs against it must report the broken assumptions (and the
-  collisions where the jump lands on the robot).
+- ``reckless``: a seeded negative control that breaks (a)/(b) on purpose.  Each episode draws
+  its reach (2 to ``RECKLESS_REACH`` obstacle steps) and whether it aims at the robot (one
+  episode in two).  When the robot's next cell is within reach it jumps, every step, to a
+  seeded one of the cells one obstacle step from that cell (a break of (b), in the robot's
+  sight, that misses it) or, when it aims, of those cells and the robot's next cell itself (a
+  collision; into a standing robot, too: a break of (a)); else two obstacle steps towards it
+  (a seeded one of those cells, through walls).  Runs against it must report the broken
+  assumptions and the collisions where a jump lands on the robot; the jumps that miss are
+  what a recovery strategy must answer (docs/sim.md).
 
 ``patience`` is how many consecutive waiting steps of the robot the obstacle blocks before it
 yields (default :data:`DEFAULT_PATIENCE`; ``default_patience`` gives the largest the episode
-length allows, docs/sim.md).
+length allows on the mission's map, derived by :mod:`sim.patience`, docs/sim.md).
 """
 
 from __future__ import annotations
@@ -47,27 +52,37 @@ from functools import cached_property
 
 from compiler.belief import BeliefModel
 from compiler.maps import Cell
+from sim.patience import PICKUP_BLOCKINGS, PICKUP_ROUND_TRIP
 
 POLICIES = ("random", "adversarial", "ambush", "reckless", "sparse")
 #: The patience of the obstacle when none is given [navigation steps].
 DEFAULT_PATIENCE = 3
-#: The shortest pick-up -> drop-off -> pick-up round trip of specs/pickup.ltl [coarse moves].
-ROUND_TRIP = 20
-#: How often an obstacle may block the robot on one round trip (docs/sim.md): on each of the two
-#: crossings of the passage between the rooms (the stairs and the cells either side of them) once
-#: before and once inside it, and as often at the drop-off nook's entrance.
-BLOCKINGS_PER_ROUND_TRIP = 8
-#: How far the reckless obstacle jumps [cells].
+#: The shortest pick-up -> drop-off -> pick-up round trip of specs/pickup.ltl [coarse moves]
+#: (what :mod:`sim.patience` derives from that map; a mission's own is derived from its map).
+ROUND_TRIP = PICKUP_ROUND_TRIP
+#: How often an obstacle may block the robot on one round trip of specs/pickup.ltl (docs/sim.md,
+#: derived by :mod:`sim.patience`): on each of the two crossings of the passage between the rooms
+#: (the stairs and the cells either side of them) once before and once inside it, and as often
+#: at the drop-off nook's entrance.
+BLOCKINGS_PER_ROUND_TRIP = PICKUP_BLOCKINGS
+#: The longest reach of the reckless obstacle [obstacle steps]: each episode draws its reach from
+#: 2..RECKLESS_REACH.
 RECKLESS_REACH = 3
 #: Steps between two jumps of the sparse obstacle, and the least length of a jump [obstacle steps].
 SPARSE_PERIOD = 25
 SPARSE_GAP = 3
 
 
-def default_patience(steps: int) -> int:
+def default_patience(steps: int, mission=None, automaton=None) -> int:
     """The longest patience assumption (c) allows in an episode of ``steps`` navigation steps
-    so that one round trip still fits: ROUND_TRIP moves plus BLOCKINGS_PER_ROUND_TRIP waits of
-    ``patience`` steps each (at least 1)."""
+    so that one round trip still fits: the round trip's moves plus its blockings' waits of
+    ``patience`` steps each (at least 1).  Both are derived from ``mission``'s map, goals (their
+    cells read from ``automaton``) and obstacles (:func:`sim.patience.mission_patience`);
+    without a mission, specs/pickup.ltl's ROUND_TRIP and BLOCKINGS_PER_ROUND_TRIP."""
+    if mission is not None and automaton is not None:
+        from sim.patience import mission_patience
+
+        return mission_patience(mission, automaton, steps)
     return max(1, (steps - ROUND_TRIP) // BLOCKINGS_PER_ROUND_TRIP)
 
 
@@ -100,16 +115,33 @@ class ObstaclePolicy:
     _spent: set = field(default_factory=set, init=False, repr=False)
     _target: Cell | None = field(default=None, init=False, repr=False)
     _hide: Cell | None = field(default=None, init=False, repr=False)
+    _reach: int = field(default=0, init=False, repr=False)
+    _aims: bool = field(default=False, init=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.kind not in POLICIES:
             raise ValueError(f"unknown obstacle policy {self.kind!r} (choose from {', '.join(POLICIES)})")
         self._rng = random.Random(self.seed)
+        if self.kind == "reckless":
+            self._reach = self._rng.randint(2, RECKLESS_REACH)
+            self._aims = self._rng.random() < 0.5
 
     @property
     def yielding(self) -> bool:
-        """Whether the obstacle is currently giving way (assumption (c))."""
+        """Whether the obstacle gave way on its last step (assumption (c)): the robot had then
+        waited ``patience`` consecutive steps."""
         return self._waited >= self.patience
+
+    def yields_on(self, robot: Cell, robot_next: Cell) -> bool:
+        """Whether the obstacle gives way on the step of the robot's move ``robot ->
+        robot_next`` (what :meth:`choose` will do with it): the waiting count *after* that
+        move, not the last step's (:attr:`yielding`), so a robot that moves again ends the yield
+        on that very step and one that waits its ``patience``-th step starts it."""
+        return self._waits_after(robot, robot_next) >= self.patience
+
+    def _waits_after(self, robot: Cell, robot_next: Cell) -> int:
+        """The robot's consecutive waiting steps once it has made the move ``robot -> robot_next``."""
+        return self._waited + 1 if robot_next == robot else 0
 
     def candidates(self, obstacle: Cell, robot: Cell, robot_next: Cell, blocked: frozenset = frozenset()) -> list[Cell]:
         """The moves assumptions (a)-(b) allow, in row-major order, without the ``blocked``
@@ -140,7 +172,7 @@ class ObstaclePolicy:
         seen = self.model.seen_from(robot)
         far = [c for c in order if dist.get(c, 0) > self.clearance]
         tier = [c for c in far if c in seen]
-        tier = [c for c in tier if not self._trappable(c, robot)] or tier or far
+        tier = [c for c in tier if not self._trappable(c, robot, blocked)] or tier or far
         if not tier:
             best = max(dist.get(c, 0) for c in order)
             tier = [c for c in order if dist.get(c, 0) == best]
@@ -150,14 +182,16 @@ class ObstaclePolicy:
             return obstacle if obstacle in moves else moves[0]
         return step
 
-    def _trappable(self, c: Cell, robot: Cell) -> bool:
+    def _trappable(self, c: Cell, robot: Cell, blocked: frozenset = frozenset()) -> bool:
         """Whether one move of the robot from ``robot`` (to ``r2``) can shut an obstacle at ``c``
         away from every cell seen from ``r2`` and more than ``clearance`` steps from it: a dead
         end such as a blind pocket, where a robot that steps into its mouth and waits would make
         assumption (c) impossible to keep (the robot's strategy may do exactly that: it then wins
-        by the environment's violation)."""
+        by the environment's violation).  ``blocked``: the other obstacles' cells
+        (:mod:`sim.obstacles`), which shut a way as the robot does (a pocket whose other exit
+        another obstacle holds is a dead end too)."""
         cache = self.__dict__.setdefault("_trappable_at", {})
-        key = (c, robot)
+        key = (c, robot, blocked)
         if key not in cache:
             m = self.model
             cache[key] = False
@@ -169,7 +203,7 @@ class ObstaclePolicy:
                 while queue:
                     x = queue.popleft()
                     for n in m.grid.neighbours(x):
-                        if n in m.cells_o and n != r2 and n not in reach:
+                        if n in m.cells_o and n != r2 and n not in blocked and n not in reach:
                             reach.add(n)
                             queue.append(n)
                 if not any(x in seen and dist.get(x, 0) > self.clearance for x in reach):
@@ -183,7 +217,7 @@ class ObstaclePolicy:
         With several obstacles (:class:`sim.obstacles.ObstacleTeam`): ``target`` is the cell an
         adversarial one heads for instead of ``robot_next`` (the pinch), ``blocked`` the cells
         it must not enter (where the other obstacles are or go)."""
-        self._waited = self._waited + 1 if robot_next == robot else 0
+        self._waited = self._waits_after(robot, robot_next)
         if self.kind == "reckless":
             jump = self._reckless(obstacle, robot_next)
             return obstacle if jump in blocked else jump  # another obstacle took that cell
@@ -280,11 +314,16 @@ class ObstaclePolicy:
     # ---- reckless (negative control) -----------------------------------------------------------
 
     def _reckless(self, obstacle: Cell, robot_next: Cell) -> Cell:
-        """Breaks assumptions (a)/(b): a jump onto the robot's next cell when it is within
-        RECKLESS_REACH obstacle steps (a standing robot included), else two steps towards it."""
+        """Breaks assumptions (a)/(b): when the robot's next cell is within the episode's reach
+        (obstacle steps), a seeded one of the cells one obstacle step from it, and of that cell
+        itself (a standing robot's cell included) when the episode aims at the robot; else a
+        seeded one of the cells two obstacle steps closer to it (through walls: a jump, not a
+        path)."""
         dist = self.model.steps_to(robot_next)
-        if dist.get(obstacle, 99) <= RECKLESS_REACH:
-            return robot_next
         here = dist.get(obstacle, 99)
+        if here <= self._reach:
+            near = sorted(c for c in self.model.cells_o if dist.get(c, 99) == 1)
+            cells = ([robot_next] if self._aims else []) + near
+            return self._rng.choice(cells) if cells else obstacle
         closer = sorted((c for c in self.model.cells_o if dist.get(c, 99) == max(here - 2, 0)))
-        return closer[0] if closer else obstacle
+        return self._rng.choice(closer) if closer else obstacle

@@ -73,8 +73,8 @@ def test_per_obstacle_metrics_are_those_of_the_steps(game):
 
 def test_a_collision_with_the_second_obstacle_is_counted_and_named(game):
     mission, automaton, _ = game
-    # the forklift (the second belief) is the reckless negative control: it jumps onto the robot
-    run = play_navigation(mission, automaton, obstacle="random,reckless", seed=0, steps=40, patience=3)
+    # the forklift (the second belief) is the reckless negative control: with seed 5 it jumps onto the robot
+    run = play_navigation(mission, automaton, obstacle="random,reckless", seed=5, steps=40, patience=3)
     summary = run.summary()
     assert summary["collisions"] == 1 and run.collisions_with == [1]
     assert summary["obstacles"]["forklift"]["collisions"] == 1 and summary["obstacles"]["obstacle"]["collisions"] == 0
@@ -139,8 +139,38 @@ def test_two_adversaries_pinch_a_waiting_robot_from_both_sides():
     # the lead came the short way (left), the second went round the ring to the right side
     assert set(cells) == {(0, 1), (0, 3)}
     # a lone adversary heads for the robot itself (no pinch target)
-    assert team.targets(((2, 0),) * 1 + ((2, 1),), robot) == [robot, (0, 3)]
-    assert ObstacleTeam([team.policies[0]]).targets(((2, 0),), robot) == [None]
+    assert team.targets(((2, 0),) * 1 + ((2, 1),), robot, robot) == [robot, (0, 3)]
+    assert ObstacleTeam([team.policies[0]]).targets(((2, 0),), robot, robot) == [None]
+
+
+def test_the_pinch_follows_this_steps_waiting_count_not_the_last_ones():
+    """Whether an adversary gives way is decided by the robot's waiting *after* its move (as
+    ObstaclePolicy.choose decides it): on the step the robot moves again the yield is over and
+    the pinch is back (with the last step's flag the adversaries got no targets then), and on
+    the step the robot waits its patience-th step they yield and get none."""
+    robot = (0, 2)
+    model = BeliefModel(grid=RING, range=1.0, robot_start=robot, obstacle_start=(2, 0))
+    team = ObstacleTeam([ObstaclePolicy(model, "adversarial", seed=1, patience=2),
+                         ObstaclePolicy(model, "adversarial", seed=2, patience=2)])
+    given = []  # the pinch target each policy's choose receives, per step
+    for p in team.policies:
+        def spy(*args, _choose=p.choose, **kw):
+            given.append(kw.get("target"))
+            return _choose(*args, **kw)
+        p.choose = spy
+    cells = ((2, 0), (2, 4))
+    plan = [robot, robot, robot, (0, 1)]  # wait, wait (the patience), wait, then move west
+    got = []
+    for nxt in plan:
+        given.clear()
+        cells = team.choose(cells, robot, nxt)
+        got.append(list(given))
+        robot = nxt
+    assert got[0][0] is not None and got[0][1] is not None  # first wait: pinching
+    assert got[1] == [None, None] and got[2] == [None, None]  # the patience-th wait and after: yielding
+    assert all(p.yielding for p in team.policies) is False  # the robot moved: no longer yielding
+    assert got[3][0] is not None and got[3][1] is not None and got[3][0] != got[3][1]  # pinching again at once
+    assert (0, 1) in got[3]  # the lead heads for the robot's next cell
 
 
 # ---- the motion layer and the figures with two obstacles -----------------------------------------
@@ -181,14 +211,54 @@ def test_the_continuous_check_sees_a_collision_with_the_second_obstacle(tmp_path
     assert (tmp_path / "top.png").stat().st_size > 0 and out.endswith("top.png")
 
 
+def test_two_obstacles_approached_at_one_sample_are_two_collisions_and_two_steps():
+    """continuous_collisions counts approaches per obstacle; continuous_collision_steps has one
+    record per approach (with continuous_collision_obstacles naming whose), so the two agree:
+    the forklift from the west and the obstacle from the east reach the standing robot at the
+    same samples (mirror images about its column)."""
+    from sim.motion import build_motion
+
+    mission = load_mission(SPEC)
+    run = _standing_two((1, 2), [(1, 4), (1, 3), (1, 2), (1, 2)], [(1, 0), (1, 1), (1, 2), (1, 2)])
+    _, metrics = build_motion(mission, None, run, mission.terrain())
+    assert metrics["obstacles"]["obstacle"]["continuous_collisions"] == 1
+    assert metrics["obstacles"]["forklift"]["continuous_collisions"] == 1
+    assert metrics["continuous_collisions"] == 2
+    assert len(metrics["continuous_collision_steps"]) == 2  # one record per collision
+    assert sorted(metrics["continuous_collision_obstacles"]) == [0, 1]
+    assert metrics["continuous_collision_steps"][0] == metrics["continuous_collision_steps"][1]
+
+
+LINE = GridMap.from_ascii(["........."]).with_regions(["aaaaaaaaa"])
+
+
+def test_a_pocket_whose_other_exit_another_obstacle_holds_is_trappable():
+    """_trappable with two obstacles: on a one-row corridor, with the robot at c2 and clearance
+    3, an obstacle at c6 can be shut away by the robot's step to c3 exactly when the other
+    obstacle holds c7: then the cells it can reach (c4-c6) are all within 3 steps of c3, while
+    without it c7 (4 steps from c3, in sight) stays reachable (checked by hand)."""
+    model = BeliefModel(grid=LINE, range=4.0, robot_start=(0, 2), obstacle_start=(0, 6))
+    p = ObstaclePolicy(model, "adversarial", seed=0, patience=0, clearance=3)
+    assert (0, 7) in model.seen_from((0, 3)) and model.steps_to((0, 3))[(0, 7)] == 4
+    assert not p._trappable((0, 6), (0, 2))
+    assert p._trappable((0, 6), (0, 2), frozenset({(0, 7)}))
+    assert not p._trappable((0, 6), (0, 2))  # the verdicts are cached apart
+
+
 def test_two_reckless_obstacles_never_jump_onto_one_cell(game):
-    """The reckless jump (a negative control breaking (b)) goes onto the robot's next cell; with
-    two of them within reach, the second finds that cell taken and stays (ObstacleTeam's
-    promise: no two obstacles end a step on one cell)."""
+    """The reckless jump (a negative control breaking (b)) goes onto or next to the robot's next
+    cell; when two of them, alone, would jump onto one cell (seed 2: both onto (1, 3)), the
+    second finds that cell taken and stays (ObstacleTeam's promise: no two obstacles end a step
+    on one cell)."""
+    import copy
+
     from sim.obstacles import make_team
 
     mission, _, _ = game
-    team = make_team(mission, "reckless,reckless", 0, patience=3)
+    team = make_team(mission, "reckless,reckless", 2, patience=3)
     robot = robot_next = (1, 2)  # within 3 obstacle steps of both starts, (2, 4) and (2, 0)
-    out = team.choose(((2, 4), (2, 0)), robot, robot_next)
-    assert out[0] == robot_next and out[1] == (2, 0)
+    starts = ((2, 4), (2, 0))
+    alone = [copy.deepcopy(p).choose(o, robot, robot_next) for p, o in zip(team.policies, starts)]
+    assert alone[0] == alone[1] != starts[1]
+    out = team.choose(starts, robot, robot_next)
+    assert out[0] == alone[0] and out[1] == (2, 0)
