@@ -220,11 +220,11 @@ def _along(request: str, x: int, y: int) -> int:
 def _level(terrain: str, request: str, x: int, y: int) -> int:
     """Ground level (0.1 m above the flight's lower floor) at fine position (x, y) of a move
     towards ``request`` over ``terrain`` (specs/action.ltl, restated from the treads' geometry,
-    not from its formulas): two levels per riser behind the point, counted down from 4 on a
+    not from its formulas): one level per riser behind the point, counted down from 2 on a
     descending flight, up from 0 on a rising one."""
     u = _along(request, x, y)
     passed = sum(u > r for r in _RISERS[terrain.split("_")[1]])
-    return 4 - 2 * passed if terrain.startswith("down") else 2 * passed
+    return 2 - passed if terrain.startswith("down") else passed
 
 
 def _near_riser(terrain: str, request: str, x: int, y: int) -> bool:

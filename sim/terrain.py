@@ -6,7 +6,7 @@ opposite sides at different heights; it is built as a straight flight descending
 side to the low side in risers of ``rise`` metres (the action planner's step height, paper
 Sec. IV-B), its treads splitting the cell's ``fine`` cells (the 26 x 26 fine grid of
 Sec. IV-B / V-A) symmetrically, so the risers are where specs/action.ltl puts them walking either
-way (its stair: two risers of 0.2 m, treads 9.5, 7 and 9.5 fine cells deep, the risers half-way
+way (its stair: two risers of 0.1 m, treads 9.5, 7 and 9.5 fine cells deep, the risers half-way
 between fine positions, see :data:`GAME_TREADS`).
 
 :func:`stair_problems` is the contract's stair rules (what the action game can walk) and
@@ -22,9 +22,12 @@ from sim.plan import StairStep, Terrain, stair_flight
 
 #: Fine cells per coarse cell side (paper Sec. V-A: a 26 x 26 fine grid).
 FINE_CELLS = 26
-#: Stair riser height [m]: two levels of the action planner's step_height (specs/action.ltl).
-RISE = 0.2
-#: The action planner's stair (specs/action.ltl): two risers of RISE between floors 0.4 m apart,
+#: Stair riser height [m]: one level of the action planner's step_height (specs/action.ltl).
+#: Not 0.2 m: a foot that stepped down a 0.2 m riser and landed 0.16 m past it has Cassie's
+#: tarsus, which runs up and back from the sole at about 45 degrees, 0.05 m into the upper
+#: tread's edge (docs/sim.md, "Known limits").
+RISE = 0.1
+#: The action planner's stair (specs/action.ltl): two risers of RISE between floors 0.2 m apart,
 #: 3.5 fine cells either side of the cell's centre (treads 9.5, 7 and 9.5 fine cells deep).
 GAME_RISERS = 2
 GAME_TREADS = (9.5, 7.0, 9.5)

@@ -13,14 +13,14 @@ from compiler.maps import GridMap
 from sim.terrain import FINE_CELLS, stair_problems, stair_terrain, terrain_from_grid
 
 SIZE = 2.7
-HEIGHTS = {"h": 0.4, "l": 0.0, "^": 0.2, "#": 0.0}
+HEIGHTS = {"h": 0.2, "l": 0.0, "^": 0.1, "#": 0.0}
 #: Half the length of Cassie's sole in fine cells (sim.footing.SOLE_HALF_LENGTH = 0.10 m).
 SOLE = 0.10 / (SIZE / FINE_CELLS)
 
 
 def _grid(high: str) -> GridMap:
     """A 3 x 3 map whose centre (1, 1) is a stair cell walled in on two sides, its ``high``
-    neighbour 0.4 m above the opposite one."""
+    neighbour 0.2 m above the opposite one."""
     if high in ("west", "east"):
         layout = [".#.", ".^.", ".#."]
         side = "h#l" if high == "west" else "l#h"
@@ -142,16 +142,16 @@ def test_the_spec_height_model_is_the_geometry_mujoco_builds(high):
 
 
 def test_the_treads_are_where_the_game_puts_the_risers_from_either_end():
-    """Two risers of 0.2 m, half-way between fine positions, 3.5 fine cells either side of the
+    """Two risers of 0.1 m, half-way between fine positions, 3.5 fine cells either side of the
     cell's centre, the same walked either way: u = 9.5 and 16.5 fine cells from the back edge
     (specs/action.ltl)."""
     grid = _grid("west")
     terrain = terrain_from_grid(grid)
     fine = SIZE / FINE_CELLS
     x0, y = SIZE, terrain.cell_center((1, 1))[1]
-    for u, expected in ((0.1, 0.4), (9.4, 0.4), (9.6, 0.2), (16.4, 0.2), (16.6, 0.0), (25.9, 0.0)):
+    for u, expected in ((0.1, 0.2), (9.4, 0.2), (9.6, 0.1), (16.4, 0.1), (16.6, 0.0), (25.9, 0.0)):
         assert terrain.height_at(x0 + u * fine, y) == pytest.approx(expected), u
-        assert terrain.height_at(x0 + (FINE_CELLS - u) * fine, y) == pytest.approx(0.4 - expected), u
+        assert terrain.height_at(x0 + (FINE_CELLS - u) * fine, y) == pytest.approx(0.2 - expected), u
 
 
 def test_stair_problems_name_what_the_action_game_cannot_walk():
@@ -160,12 +160,12 @@ def test_stair_problems_name_what_the_action_game_cannot_walk():
     (cell, _), *_ = stair_problems(open_side)
     assert cell == (1, 1)
     assert "entered from the side" in " ".join(m for _, m in stair_problems(open_side))
-    tall = _grid("west").with_heights(["h#l", "h^l", "h#l"], {**HEIGHTS, "h": 0.8})
-    assert any("0.80 m apart" in m for _, m in stair_problems(tall))
+    tall = _grid("west").with_heights(["h#l", "h^l", "h#l"], {**HEIGHTS, "h": 0.4})
+    assert any("0.40 m apart" in m for _, m in stair_problems(tall))
     level = _grid("west").with_heights(["l#l", "l^l", "l#l"], HEIGHTS)
     assert any("joins no two" in m for _, m in stair_problems(level))
     double = GridMap.from_ascii([".##.", ".^^.", ".##."], cell_size=SIZE).with_heights(
-        ["h##l", "h^^l", "h##l"], {**HEIGHTS, "h": 0.8})
+        ["h##l", "h^^l", "h##l"], {**HEIGHTS, "h": 0.4})
     assert any("another stair cell" in m for _, m in stair_problems(double))
 
 

@@ -5,9 +5,9 @@ import pytest
 from compiler.maps import GridMap
 from sim.terrain import FINE_CELLS, stair_steps, terrain_from_grid, tread_widths
 
-# two rooms (0.4 m west, 0.0 m east) joined by a stair cell '^' in a wall
+# two rooms (0.2 m west, 0.0 m east) joined by a stair cell '^' in a wall
 GRID = (GridMap.from_ascii(["..#..", "..^..", "..#.."], cell_size=2.6)
-        .with_heights(["hh#ll", "hh^ll", "hh#ll"], {"h": 0.4, "l": 0.0, "^": 0.2, "#": 0.0}))
+        .with_heights(["hh#ll", "hh^ll", "hh#ll"], {"h": 0.2, "l": 0.0, "^": 0.1, "#": 0.0}))
 
 
 def test_tread_widths_cover_the_cell():
@@ -27,13 +27,13 @@ def test_stair_descends_in_risers_from_the_high_side():
     # sample a quarter into each fine cell across the stair cell, west to east (the risers stand
     # half-way through the fine cells 9 and 16)
     heights = [round(t.height_at(x0 + (i + 0.25) * fine, y), 6) for i in range(FINE_CELLS)]
-    expected = [0.4] * 10 + [0.2] * 7 + [0.0] * 9
+    expected = [0.2] * 10 + [0.1] * 7 + [0.0] * 9
     assert heights == expected
-    assert t.ground[1][0] == 0.4 and t.ground[1][4] == 0.0
+    assert t.ground[1][0] == 0.2 and t.ground[1][4] == 0.0
     assert (0, 2) in t.obstacles and (1, 2) not in t.obstacles
 
 
 def test_uneven_height_difference_is_rejected():
-    bad = GRID.with_heights(["hh#ll", "hh^ll", "hh#ll"], {"h": 0.35, "l": 0.0, "^": 0.2, "#": 0.0})
+    bad = GRID.with_heights(["hh#ll", "hh^ll", "hh#ll"], {"h": 0.15, "l": 0.0, "^": 0.1, "#": 0.0})
     with pytest.raises(ValueError, match="whole number"):
         stair_steps(bad, (1, 2))
