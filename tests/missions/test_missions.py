@@ -36,7 +36,7 @@ MISSIONS = sorted(p.stem for p in SPECS.glob("*.ltl"))
 #: through or beside a stair cell walks a line 10-11 fine cells (1.04-1.14 m) off the centre, and
 #: Cassie's body touches the walls beside the flight by 0-8 mm (the walls branch's diagnosis,
 #: docs/sim.md "Known limits"; main's east-west-only game happened not to arrive there).
-WALL_CONTACTS_PENDING = {"ferry", "quay", "terrace"}
+WALL_CONTACTS_PENDING = {"quay", "terrace"}
 #: Synthesized afresh in make test (the smallest); every mission's automaton is checked current,
 #: and bench/bench_missions.py re-synthesizes the whole corpus.
 SYNTH_IN_TEST = ("beacon", "lanes")
