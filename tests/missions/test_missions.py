@@ -32,7 +32,7 @@ MISSIONS = sorted(p.stem for p in SPECS.glob("*.ltl"))
 #: the map's edge; the clearance check reports those contacts as collisions.  These missions
 #: pass their navigation and keyframe checks and fail only that one, until the rework keeps the
 #: plans in their cells (a pending mission without contacts fails: take it off this list).
-#: ferry, quay and terrace: with the stair game (specs/action.ltl, four directions) a straight play
+#: quay and terrace (ferry too until the 0.1 m risers): with the stair game (specs/action.ltl, four directions) a straight play
 #: through or beside a stair cell walks a line 10-11 fine cells (1.04-1.14 m) off the centre, and
 #: Cassie's body touches the walls beside the flight by 0-8 mm (the walls branch's diagnosis,
 #: docs/sim.md "Known limits"; main's east-west-only game happened not to arrive there).
