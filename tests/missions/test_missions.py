@@ -32,11 +32,22 @@ MISSIONS = sorted(p.stem for p in SPECS.glob("*.ltl"))
 #: the map's edge; the clearance check reports those contacts as collisions.  These missions
 #: pass their navigation and keyframe checks and fail only that one, until the rework keeps the
 #: plans in their cells (a pending mission without contacts fails: take it off this list).
-#: quay and terrace (ferry too until the 0.1 m risers): with the stair game (specs/action.ltl, four directions) a straight play
+#: ferry, quay and terrace: with the stair game (specs/action.ltl, four directions) a straight play
 #: through or beside a stair cell walks a line 10-11 fine cells (1.04-1.14 m) off the centre, and
 #: Cassie's body touches the walls beside the flight by 0-8 mm (the walls branch's diagnosis,
 #: docs/sim.md "Known limits"; main's east-west-only game happened not to arrive there).
-WALL_CONTACTS_PENDING = {"quay", "terrace"}
+#: ferry: 16 contacts with the 0.1 m risers, all on the climb back west (step 51 r2c4 -> r2c3,
+#: play west from=south up_ahead offset=-9, 0.074 m into wall r3c3; step 52 up_here offset=11,
+#: 0.044 m).  Taking it off the list (81d113d) measured a campaign that never climbed back:
+#: under the derived patience of 11 (see PATIENCE) no episode returned west in 60 steps.
+WALL_CONTACTS_PENDING = {"ferry", "quay", "terrace"}
+#: Patience given to a mission's campaign instead of the derived default (sim/patience.py).
+#: ferry: the derivation gives 11 at 60 steps (a 16-move round trip, 4 blockings: the stair
+#: crossed twice), but the adversary yields for one step and blocks again after each of the
+#: robot's moves on the lower floor (r2c7, r1c7, r1c6, r1c5, r1c4: 8 or more blockings), so no
+#: episode got back to the stair in 60 steps and nothing walked up west.  At 5, the default the
+#: corpus was written with, 8 of 20 episodes climb back (up_here/up_ahead west).
+PATIENCE = {"ferry": 5}
 #: Synthesized afresh in make test (the smallest); every mission's automaton is checked current,
 #: and bench/bench_missions.py re-synthesizes the whole corpus.
 SYNTH_IN_TEST = ("beacon", "lanes")
@@ -125,15 +136,17 @@ def test_verify_accepts_a_committed_automaton_and_rejects_another_missions(repo)
 
 @pytest.fixture(scope="module")
 def campaigns(tmp_path_factory):
-    """A 20-episode campaign of every mission, with the motion layer, run from a folder outside
-    the checkout with the spec given by absolute path."""
+    """A 20-episode campaign of every mission, with the motion layer and the derived default
+    patience (except PATIENCE's), run from a folder outside the checkout with the spec given by
+    absolute path."""
     cwd = tmp_path_factory.mktemp("elsewhere")
     results = {}
 
     def run(m):
         out = cwd / f"{m}.json"
         r = _gk(["campaign", "--spec", str(SPECS / f"{m}.ltl"), "--episodes", "20", "--steps", str(STEPS),
-                 "--workers", "2", "--no-progress", "--out", str(out), "--results", str(cwd / f"{m}.jsonl")], cwd)
+                 "--workers", "2", "--no-progress", "--out", str(out), "--results", str(cwd / f"{m}.jsonl")]
+                + (["--patience", str(PATIENCE[m])] if m in PATIENCE else []), cwd)
         return m, (r, json.loads(out.read_text()) if out.is_file() else None)
 
     results = dict(map(run, MISSIONS))
