@@ -5,8 +5,10 @@
 
 #include <iostream>
 
+#include "abstract_trace.hpp"
 #include "explicit_variants.hpp"
 #include "initial_positions.hpp"
+#include "interesting_run.hpp"
 #include "interactive.hpp"
 #include "preferred.hpp"
 #include "symbolic.hpp"
@@ -18,7 +20,7 @@ void adjust_solve_options(const Options& opts, SolveOptions& sopts) {
     // own sets from the winning region.
     const bool strategy = opts.explicit_strategy || opts.permissive || opts.symbolic_strategy || opts.simple_symbolic ||
                           opts.interactive;
-    sopts.keep_layers = strategy && !opts.bias_for_action;
+    sopts.keep_layers = (strategy && !opts.bias_for_action) || opts.interesting_run;
     // The analyses and the shell read the complete winning region, realizable or not.
     if (!strategy || opts.interactive) sopts.early_exit = false;
 }
@@ -70,6 +72,20 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostringstre
     if (opts.analyze_initial) {
         g.freeze_order();
         analyze_initial_positions(g, res.winning, opts.restrict_reachable, text);
+        write = true;
+        return 0;
+    }
+    if (opts.interesting_run) {
+        PreferredMoves pm = standard_preferred(g, res);
+        res = Gr1Result();
+        g.freeze_order();
+        write_interesting_run(g, pm, text);
+        write = true;
+        return 0;
+    }
+    if (opts.abstract_trace) {
+        g.freeze_order();
+        write_abstract_traces(g, text);
         write = true;
         return 0;
     }

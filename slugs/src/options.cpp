@@ -22,7 +22,6 @@ const char* const kRefused[] = {
 /// SLUGS analyses not implemented yet (docs/slugs.md, coverage table): refused by name.
 const char* const kPending[] = {
     "--analyzeAssumptions", "--computeWeakenedSafetyAssumptions", "--analyzeSafetyLivenessInteraction",
-    "--computeInterestingRunOfTheSystem", "--computeAbstractWinningTrace",
 };
 
 /// SLUGS flags implemented by extensions.cpp, and the option each one sets.
@@ -36,6 +35,8 @@ const Flag kExtensionFlags[] = {
     {"--interactiveStrategy", &Options::interactive},
     {"--analyzeInitialPositions", &Options::analyze_initial},
     {"--restrictToReachableStates", &Options::restrict_reachable},
+    {"--computeInterestingRunOfTheSystem", &Options::interesting_run},
+    {"--computeAbstractWinningTrace", &Options::abstract_trace},
 };
 
 void usage(FILE* out) {

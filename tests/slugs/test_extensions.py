@@ -177,8 +177,7 @@ def test_refused_by_name_with_the_hint(flag):
 
 
 @pytest.mark.parametrize("flag", ["--analyzeAssumptions", "--computeWeakenedSafetyAssumptions",
-                                  "--analyzeSafetyLivenessInteraction", "--computeInterestingRunOfTheSystem",
-                                  "--computeAbstractWinningTrace"])
+                                  "--analyzeSafetyLivenessInteraction"])
 def test_pending_analyses_are_refused_by_name(flag):
     rc, out, err = run([flag], CASES / "copy.slugsin")
     assert rc == 1 and out == "" and "RESULT" not in err
