@@ -11,6 +11,7 @@
 #include "interesting_run.hpp"
 #include "interactive.hpp"
 #include "preferred.hpp"
+#include "safety_liveness.hpp"
 #include "symbolic.hpp"
 
 namespace gk {
@@ -72,6 +73,12 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostringstre
     if (opts.analyze_initial) {
         g.freeze_order();
         analyze_initial_positions(g, res.winning, opts.restrict_reachable, text);
+        write = true;
+        return 0;
+    }
+    if (opts.analyze_safety_liveness) {
+        g.freeze_order();
+        analyze_safety_liveness(g, text);
         write = true;
         return 0;
     }

@@ -21,7 +21,7 @@ const char* const kRefused[] = {
 
 /// SLUGS analyses not implemented yet (docs/slugs.md, coverage table): refused by name.
 const char* const kPending[] = {
-    "--analyzeAssumptions", "--computeWeakenedSafetyAssumptions", "--analyzeSafetyLivenessInteraction",
+    "--analyzeAssumptions", "--computeWeakenedSafetyAssumptions",
 };
 
 /// SLUGS flags implemented by extensions.cpp, and the option each one sets.
@@ -35,6 +35,7 @@ const Flag kExtensionFlags[] = {
     {"--interactiveStrategy", &Options::interactive},
     {"--analyzeInitialPositions", &Options::analyze_initial},
     {"--restrictToReachableStates", &Options::restrict_reachable},
+    {"--analyzeSafetyLivenessInteraction", &Options::analyze_safety_liveness},
     {"--computeInterestingRunOfTheSystem", &Options::interesting_run},
     {"--computeAbstractWinningTrace", &Options::abstract_trace},
 };
