@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <cstdio>
 #include <cstdlib>
@@ -207,6 +208,7 @@ std::vector<std::vector<bdd>> translate_lines(const Spec& s) {
 }
 
 EnvClusters::EnvClusters(const std::vector<bdd>& lines, int n_in) {
+    // Primed inputs of each line, and the components of "shares a primed input".
     std::vector<int> parent(n_in);
     for (int b = 0; b < n_in; ++b) parent[b] = b;
     std::function<int(int)> find = [&](int b) { return parent[b] == b ? b : parent[b] = find(parent[b]); };
@@ -216,33 +218,107 @@ EnvClusters::EnvClusters(const std::vector<bdd>& lines, int n_in) {
             int v = bdd_var(c);
             if (v % 2 == 1 && v / 2 < n_in) primed_of[l].push_back(v / 2);
         }
+        std::sort(primed_of[l].begin(), primed_of[l].end());
         for (size_t t = 1; t < primed_of[l].size(); ++t) parent[find(primed_of[l][t])] = find(primed_of[l][0]);
     }
-    // Cluster per component root, plus one (index -1) for lines without primed inputs.
-    std::map<int, std::vector<bdd>> parts;
-    for (size_t l = 0; l < lines.size(); ++l) parts[primed_of[l].empty() ? -1 : find(primed_of[l][0])].push_back(lines[l]);
-    std::vector<std::pair<bdd, std::vector<int>>> clusters;
-    std::vector<bool> used(n_in, false);
-    for (auto& kv : parts) {
-        if (kv.first < 0) continue;
-        std::vector<int> vars;
-        for (int b = 0; b < n_in; ++b)
-            if (find(b) == kv.first) vars.push_back(next_var(b)), used[b] = true;
-        clusters.push_back({conjoin(kv.second), vars});
+    auto subset = [](const std::vector<int>& a, const std::vector<int>& b) {
+        return std::includes(b.begin(), b.end(), a.begin(), a.end());
+    };
+    // Within a component, the maximal primed supports (no strict subset of another line's).
+    // A component with one maximal support is one cluster. With several (on our two-obstacle
+    // specs: {obstacle', robot'} and {forklift', robot'}, joined only through the robot's
+    // next cell), each maximal support is a cluster of its own with the lines it contains,
+    // and the lines contained in several (the robot's move, over robot' alone) form one
+    // more cluster; the schedule below then quantifies each obstacle's primed bits at its
+    // own cluster and the shared ones at the outermost cluster that mentions them.
+    std::map<int, std::vector<size_t>> comp_lines;  // component root -> lines
+    std::vector<size_t> current_lines;
+    for (size_t l = 0; l < lines.size(); ++l)
+        (primed_of[l].empty() ? current_lines : comp_lines[find(primed_of[l][0])]).push_back(l);
+    static const bool no_split = std::getenv("GK_SLUGS_NOSPLIT") != nullptr;  // TEMPORARY (measurement)
+    struct Cluster {
+        bdd f;
+        std::vector<int> bits;  // primed input bits (input indices) the lines mention
+        int comp;
+    };
+    std::vector<Cluster> clusters;
+    int comp_index = 0;
+    for (auto& kv : comp_lines) {
+        const std::vector<size_t>& ls = kv.second;
+        std::vector<std::vector<int>> maximal;
+        for (size_t l : ls) {
+            bool is_max = true;
+            for (size_t m : ls)
+                if (primed_of[m] != primed_of[l] && subset(primed_of[l], primed_of[m])) { is_max = false; break; }
+            if (is_max && std::find(maximal.begin(), maximal.end(), primed_of[l]) == maximal.end()) maximal.push_back(primed_of[l]);
+        }
+        if (no_split || maximal.size() < 2) maximal.clear();
+        // group g < maximal.size(): lines inside maximal[g] only; group maximal.size(): the rest
+        std::vector<std::vector<bdd>> parts(maximal.size() + 1);
+        std::vector<std::vector<int>> bits(maximal.size() + 1);
+        for (size_t l : ls) {
+            size_t g = maximal.size(), hits = 0;
+            for (size_t m = 0; m < maximal.size(); ++m)
+                if (subset(primed_of[l], maximal[m])) g = m, ++hits;
+            if (hits != 1) g = maximal.size();
+            parts[g].push_back(lines[l]);
+            std::vector<int> u;
+            std::set_union(bits[g].begin(), bits[g].end(), primed_of[l].begin(), primed_of[l].end(), std::back_inserter(u));
+            bits[g].swap(u);
+        }
+        for (size_t g = 0; g < parts.size(); ++g)
+            if (!parts[g].empty()) clusters.push_back({conjoin(parts[g]), bits[g], comp_index});
+        ++comp_index;
     }
+    std::vector<bool> used(n_in, false);
+    for (const Cluster& c : clusters)
+        for (int b : c.bits) used[b] = true;
     std::vector<int> free_vars;
     for (int b = 0; b < n_in; ++b)
         if (!used[b]) free_vars.push_back(next_var(b));
-    bdd current_only = parts.count(-1) ? conjoin(parts[-1]) : bddtrue;
-    if (clusters.empty()) clusters.push_back({bddtrue, {}});
-    std::stable_sort(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) {
-        return bdd_nodecount(a.first) > bdd_nodecount(b.first);
-    });
-    clusters.front().first &= current_only;
-    clusters.back().second.insert(clusters.back().second.end(), free_vars.begin(), free_vars.end());
-    for (auto& c : clusters) {
-        parts_.push_back(c.first);
-        cubes_.push_back(bdd_makeset(c.second.data(), static_cast<int>(c.second.size())));
+    bdd current_only = conjoin([&] {
+        std::vector<bdd> v;
+        for (size_t l : current_lines) v.push_back(lines[l]);
+        return v;
+    }());
+    if (clusters.empty()) clusters.push_back({bddtrue, {}, 0});
+    // Quantification schedule (innermost first): forall x'. (C_1 & ... & C_n -> M) =
+    // forall Q_1. (C_1 -> ... forall Q_n. (C_n -> M)) when Q_k holds the primed bits that
+    // C_k mentions and no outer C_l (l < k) does. Greedy: the next innermost cluster is the
+    // smallest of those that can quantify some bit of their own (mentioned by no other
+    // remaining cluster), else the smallest; ties go to the later cluster. With disjoint
+    // clusters this is "largest outermost", as before.
+    std::vector<int> count(clusters.size());
+    for (size_t c = 0; c < clusters.size(); ++c) count[c] = bdd_nodecount(clusters[c].f);
+    std::vector<size_t> inner_first;
+    std::vector<std::vector<int>> inner_cubes;
+    std::vector<bool> placed(clusters.size(), false);
+    for (size_t step = 0; step < clusters.size(); ++step) {
+        std::vector<int> mentioned(n_in, 0);  // by remaining clusters
+        for (size_t c = 0; c < clusters.size(); ++c)
+            if (!placed[c])
+                for (int b : clusters[c].bits) ++mentioned[b];
+        long best = -1;
+        bool best_own = false;
+        for (size_t c = 0; c < clusters.size(); ++c) {
+            if (placed[c]) continue;
+            bool own = false;
+            for (int b : clusters[c].bits) own = own || mentioned[b] == 1;
+            if (best < 0 || (own && !best_own) || (own == best_own && count[c] <= count[best])) best = static_cast<long>(c), best_own = own;
+        }
+        placed[best] = true;
+        std::vector<int> q;
+        for (int b : clusters[best].bits)
+            if (mentioned[b] == 1) q.push_back(next_var(b));
+        inner_first.push_back(static_cast<size_t>(best));
+        inner_cubes.push_back(q);
+    }
+    inner_cubes.front().insert(inner_cubes.front().end(), free_vars.begin(), free_vars.end());
+    for (size_t k = inner_first.size(); k-- > 0;) {
+        Cluster& c = clusters[inner_first[k]];
+        parts_.push_back(k + 1 == inner_first.size() ? c.f & current_only : c.f);
+        cubes_.push_back(bdd_makeset(inner_cubes[k].data(), static_cast<int>(inner_cubes[k].size())));
+        comps_.push_back(c.comp);
     }
 }
 
@@ -268,8 +344,16 @@ bdd EnvClusters::at(const bdd& here) const {
 }
 
 bdd EnvClusters::image(const bdd& unprimed) const {
+    // Clusters of one component share primed bits: conjoin them before quantifying, so
+    // that the image is what it was before the split.
+    std::map<int, bdd> comp;
+    for (size_t k = 0; k < parts_.size(); ++k) {
+        auto it = comp.find(comps_[k]);
+        if (it == comp.end()) comp.emplace(comps_[k], parts_[k]);
+        else it->second &= parts_[k];
+    }
     bdd r = bddtrue;
-    for (const bdd& c : parts_) r &= bdd_exist(c, unprimed);
+    for (const auto& kv : comp) r &= bdd_exist(kv.second, unprimed);
     return r;
 }
 

@@ -62,12 +62,13 @@ public:
     bdd conjunction() const;
     size_t size() const { return parts_.size(); }
     /// Drops the BDDs (before bdd_done).
-    void clear() { parts_.clear(), cubes_.clear(); }
+    void clear() { parts_.clear(), cubes_.clear(), comps_.clear(); }
     /// Node count of each cluster, outermost first.
     std::vector<int> node_counts() const;
 
 private:
-    std::vector<bdd> parts_, cubes_;  ///< clusters of rho_e and their primed inputs, outermost first
+    std::vector<bdd> parts_, cubes_;  ///< clusters of rho_e and the primed inputs quantified at each, outermost first
+    std::vector<int> comps_;          ///< component (of "shares a primed input") of each cluster
 };
 
 /// The game of a Spec (Bloem et al., JCSS 2012, Sec. 3): theta_e, theta_s, rho_e, rho_s as

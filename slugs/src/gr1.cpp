@@ -2,6 +2,7 @@
 #include "gr1.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <string>
 
@@ -32,9 +33,30 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
         return res;
     }
 
-    // rho_s & !J^e_i, the transitions that stay in X without the environment goal.
+    // rho_s = A & B with A = exists y'. rho_s (the part that constrains no primed output:
+    // on the belief specs the collision rules, over x, y, x') and B = rho_s restricted to A
+    // (bdd_simplify: B agrees with rho_s wherever A holds). Since A does not mention y',
+    //   exists y'. (rho_s & T) = A & exists y'. (B & T),
+    // and since forall x' distributes over the conjunction,
+    //   cpre(T) = forall x'. (rho_e -> A) & forall x'. (rho_e -> exists y'. (B & T)).
+    // The first factor, safe_a, is computed once; every nu X starts inside it, so each
+    // step needs only the second, whose operand no longer carries A.
+    static const bool no_factor = std::getenv("GK_SLUGS_NOFACTOR") != nullptr;  // TEMPORARY (measurement)
+    bdd trans_b = sys.trans, safe_a = bddtrue;
+    if (!no_factor) {
+        const bdd a = bdd_exist(sys.trans, g.cube_next_out);
+        if (a != bddtrue) {
+            trans_b = bdd_simplify(sys.trans, a);
+            safe_a = g.forall_env(a);
+        }
+    }
+    // rho_s & !J^e_i, the transitions that stay in X without the environment goal (its B part).
     std::vector<bdd> sys_trans_not_goal(ni);
-    for (size_t i = 0; i < ni; ++i) sys_trans_not_goal[i] = sys.trans & !g.env_goals[i];
+    std::vector<bool> never_stays(ni);
+    for (size_t i = 0; i < ni; ++i) {
+        never_stays[i] = (sys.trans & !g.env_goals[i]) == bddfalse;
+        sys_trans_not_goal[i] = trans_b & !g.env_goals[i];
+    }
 
     // Recycled inner fixpoints: recycled[j][k][i] from the previous Z iteration;
     // recycled_final[j] says whether its last layer confirmed the Y fixpoint (then it bounds
@@ -70,17 +92,17 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
                 const bdd reach = goal_and_z | g.prime_target(y);
                 g.checkpoint();
                 double t0 = opts.verbose ? double(std::clock()) : 0;
-                const bdd reach_moves = bdd_appex(sys.trans, reach, bddop_and, g.cube_next_out);  // (x, y, x')
+                const bdd reach_moves = bdd_appex(trans_b, reach, bddop_and, g.cube_next_out);  // (x, y, x'), without A
                 if (opts.verbose) t_moves += double(std::clock()) - t0;
                 std::vector<bdd> xs(ni);
                 bdd y_next = y;
                 for (size_t i = 0; i < ni; ++i) {
-                    bdd x = z;
+                    bdd x = z & safe_a;
                     if (opts.recycling && !recycled[j].empty()) {
                         if (k < recycled[j].size()) x &= recycled[j][k][i];
                         else if (recycled_final[j]) x &= recycled[j].back()[i];
                     }
-                    if (sys_trans_not_goal[i] == bddfalse) {
+                    if (never_stays[i]) {
                         ++res.cpre_calls;
                         double t1 = opts.verbose ? double(std::clock()) : 0;
                         x &= g.forall_env(reach_moves);
