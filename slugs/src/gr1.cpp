@@ -57,6 +57,15 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
         never_stays[i] = (sys.trans & !g.env_goals[i]) == bddfalse;
         sys_trans_not_goal[i] = trans_b & !g.env_goals[i];
     }
+    // A goal J^e_i over unprimed bits only (our belief specs: "the robot moves or the
+    // obstacle is away", read in the current state) leaves the universal step:
+    //   cpre(reach | (!J^e_i & X')) = J^e_i ? forall x'. (rho_e -> M)
+    //                                       : forall x'. (rho_e -> M | exists y'. (B & X'))
+    // with M = reach_moves, because J^e_i depends on neither x' nor y'. The first branch is
+    // the same for every i and every X step of a Y layer, so it is computed once per layer.
+    static const bool no_goal_split = std::getenv("GK_SLUGS_NOGOALSPLIT") != nullptr;  // TEMPORARY (measurement)
+    std::vector<bool> goal_current(ni, false);
+    for (size_t i = 0; i < ni; ++i) goal_current[i] = !no_goal_split && bdd_exist(g.env_goals[i], g.cube_next) == g.env_goals[i];
 
     // Recycled inner fixpoints: recycled[j][k][i] from the previous Z iteration;
     // recycled_final[j] says whether its last layer confirmed the Y fixpoint (then it bounds
@@ -96,6 +105,8 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
                 if (opts.verbose) t_moves += double(std::clock()) - t0;
                 std::vector<bdd> xs(ni);
                 bdd y_next = y;
+                bdd moves_only;  // forall x'. (rho_e -> reach_moves), once per layer (goal_current)
+                bool have_moves_only = false;
                 for (size_t i = 0; i < ni; ++i) {
                     bdd x = z & safe_a;
                     if (opts.recycling && !recycled[j].empty()) {
@@ -113,10 +124,19 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
                             // cpre(reach | (!J^e_i & X')) =
                             //   forall x'. (rho_e -> (reach_moves | exists y'. rho_s & !J^e_i & X'))
                             double t1 = opts.verbose ? double(std::clock()) : 0;
-                            bdd stay = bdd_appex(sys_trans_not_goal[i], g.prime_target(x), bddop_and, g.cube_next_out);
-                            double t2 = opts.verbose ? double(std::clock()) : 0;
-                            bdd x_new = g.forall_env(reach_moves | stay) & x;
-                            if (opts.verbose) t_stay += t2 - t1, t_forall += double(std::clock()) - t2;
+                            bdd x_new;
+                            if (goal_current[i]) {
+                                if (!have_moves_only) moves_only = g.forall_env(reach_moves), have_moves_only = true;
+                                bdd stay = bdd_appex(trans_b, g.prime_target(x), bddop_and, g.cube_next_out);
+                                double t2 = opts.verbose ? double(std::clock()) : 0;
+                                x_new = bdd_ite(g.env_goals[i], moves_only, g.forall_env(reach_moves | stay)) & x;
+                                if (opts.verbose) t_stay += t2 - t1, t_forall += double(std::clock()) - t2;
+                            } else {
+                                bdd stay = bdd_appex(sys_trans_not_goal[i], g.prime_target(x), bddop_and, g.cube_next_out);
+                                double t2 = opts.verbose ? double(std::clock()) : 0;
+                                x_new = g.forall_env(reach_moves | stay) & x;
+                                if (opts.verbose) t_stay += t2 - t1, t_forall += double(std::clock()) - t2;
+                            }
                             if (x_new == x) break;
                             x = x_new;
                             g.checkpoint();
