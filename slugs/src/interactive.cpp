@@ -7,6 +7,7 @@
 #include <string>
 
 #include "explicit_util.hpp"
+#include "seeded_random.hpp"
 #include "symbolic.hpp"
 
 namespace gk {
@@ -36,7 +37,8 @@ public:
             else if (command == "SETPOS") position_ = read_bits("Position: \n", false, true, true);
             else if (command == "CHECKTRANS") checktrans();
             else if (command == "MOVE") move();
-            else if (command == "XMAKETRANS") xmaketrans();
+            else if (command == "XMAKETRANS") xmaketrans(false);
+            else if (command == "XMAKETRANSRANDOM") xmaketrans(true);
             else if (command == "XPRINTINPUTS") xprint(true);
             else if (command == "XPRINTOUTPUTS") xprint(false);
             else if (command == "XGETNOFLIVENESSPROPERTIES")
@@ -55,6 +57,7 @@ private:
     std::vector<int> cur_, next_, next_out_;
     bdd position_ = bddfalse;  // over the unprimed bits
     size_t goal_ = 0;          // for XMAKETRANS
+    GlibcRandom rng_;          // XMAKETRANSRANDOM's coins: glibc's rand() never seeded, as SLUGS's
 
     static std::string trim(const std::string& s) {
         const size_t a = s.find_first_not_of(" \t\r\n"), b = s.find_last_not_of(" \t\r\n");
@@ -163,7 +166,10 @@ private:
         for (int b = 0; b < g_.spec.num_bits(); ++b) out_ << (value_of(position_, cur_var(b)) ? "1" : "0");
     }
 
-    void xmaketrans() {
+    /// XMAKETRANS (the smallest next outputs) and XMAKETRANSRANDOM (`random`: the next
+    /// state of the strategy's moves chosen bit by bit, inputs then outputs, each bit by a
+    /// coin rng() % 2, odd trying 0 first; the inputs are given, so only outputs vary).
+    void xmaketrans(bool random) {
         out_ << "\n";
         bdd input = bddtrue;
         for (int b = 0; b < g_.n_in; ++b) {
@@ -179,12 +185,24 @@ private:
             return;
         }
         trans &= strategies_[goal_];
-        if (trans == bddfalse) {
+        if (trans == bddfalse && !random) {
             out_ << "ERROR\n" << std::flush;
             return;
         }
-        const std::vector<bool> step = smallest_assignment(trans, next_);
-        const bdd chosen = position_ & cube_of(next_, step);
+        // (XMAKETRANSRANDOM, as SLUGS's, goes on when the strategy has no move here, i.e.
+        // off the winning region: the coins are drawn and the position becomes empty,
+        // printed as all zeros.)
+        bdd chosen;
+        if (random) {
+            chosen = trans;
+            for (int v : next_) {
+                const bool try_zero = rng_.next() % 2 != 0;
+                const bdd first = chosen & Game::literal(v, !try_zero);
+                chosen = first == bddfalse ? chosen & Game::literal(v, try_zero) : first;
+            }
+        } else {
+            chosen = position_ & cube_of(next_, smallest_assignment(trans, next_));
+        }
         const size_t n = g_.sys_goals.size();
         size_t r = goal_;
         for (size_t k = 0; k < n && (g_.sys_goals[r] & chosen) != bddfalse; ++k) r = (r + 1) % n;

@@ -22,6 +22,8 @@ namespace gk {
 ///  - XMAKETRANS `bits`: for the next inputs (a 0/1 string), the strategy's step from the
 ///    current position (for the goal pursued; `ERROR` if the inputs are not allowed); prints
 ///    the new position as a 0/1 string (inputs, then outputs) and `,goal`;
+///  - XMAKETRANSRANDOM `bits`: as XMAKETRANS, with the next outputs chosen among the
+///    strategy's moves by glibc's unseeded rand() (bit by bit, as SLUGS; seeded_random.hpp);
 ///  - XGETINIT: the smallest winning initial position as `bits,0`; XPRINTINPUTS,
 ///    XPRINTOUTPUTS: the names; XGETNOFLIVENESSPROPERTIES: the numbers of environment and
 ///    system goals.

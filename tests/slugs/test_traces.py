@@ -259,3 +259,54 @@ def test_abstract_traces_are_winning_for_the_side_they_claim(games):
 def test_abstract_trace_stands_alone(flags):
     rc, out, err = run(flags, CASES / "copy.slugsin")
     assert rc == 1 and out == "" and "SLUGS does not permit this combination" in err, err
+
+
+# --- --interactiveStrategy: XMAKETRANSRANDOM --------------------------------------------------
+
+def _shell_model(game: ExplicitGame, inputs: list[int]) -> str:
+    """The expected session of XGETINIT then XMAKETRANSRANDOM for each next input of
+    ``inputs``: the explicit positional strategy, the next state picked bit by bit with
+    glibc's coins (interesting_run_model.InterestingRunModel.pick), the goal moved past
+    every goal the step fulfils, at most one lap; ERROR for an input ENV_TRANS forbids."""
+    model = ExtensionModel(game)
+    runner = InterestingRunModel(model)
+    rand = GlibcRand()
+    n, n_in = game.n, game.n_in
+    init = [s for s in game.states if (model.z >> s) & 1 and game.init_ok(s, "ENV_INIT") and game.init_ok(s, "SYS_INIT")]
+    s = min(init, key=lambda v: model._key(v, n))
+    bits = lambda v: "".join(str((v >> k) & 1) for k in range(n))
+    out = [f"> \n{bits(s)},0\n"]
+    j = 0
+    for x in inputs:
+        if x not in model.allowed[s]:
+            out.append("> \nERROR\n")
+            continue
+        t = runner.pick(runner.sys_successors(j, s, x), rand)
+        r = j
+        for _ in range(len(game.sys_goals)):
+            if not game.holds(game.sys_goals[r], s, t):
+                break
+            r = (r + 1) % len(game.sys_goals)
+        j, s = r, t
+        out.append(f"> \n{bits(s)},{j}\n")
+    return "".join(out) + "> "
+
+
+def test_xmaketransrandom_byte_identical_to_the_model(games):
+    problems, checked = [], 0
+    for path, game in games:
+        if not game.realizable():
+            continue
+        model = ExtensionModel(game)
+        if not any((model.z >> s) & 1 and game.init_ok(s, "ENV_INIT") and game.init_ok(s, "SYS_INIT") for s in game.states):
+            continue
+        rng = random.Random(path.name)
+        inputs = [rng.randrange(1 << game.n_in) for _ in range(12)]
+        commands = "XGETINIT\n" + "".join(
+            "XMAKETRANSRANDOM\n" + "".join(str((x >> k) & 1) for k in range(game.n_in)) + "\n" for x in inputs) + "QUIT\n"
+        rc, out, err = run(["--interactiveStrategy"], path, stdin=commands)
+        if rc != 0 or out != _shell_model(game, inputs):
+            problems.append(f"{path.name}: rc {rc} {err.strip()[-120:]}")
+        checked += 1
+    assert not problems, "\n".join(problems[:10])
+    assert checked >= 10

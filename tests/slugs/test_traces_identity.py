@@ -76,3 +76,33 @@ def test_abstract_trace_byte_identical(tmp_path):
     differ = [s.name for s in specs if out(real, s) != out(OURS, s)]
     assert not differ, differ[:10]
     assert sum("trace:" in out(OURS, s) for s in specs[:60]) >= 10  # not only empty outputs
+
+
+def test_xmaketransrandom_byte_identical(tmp_path):
+    """XGETINIT then 30 XMAKETRANSRANDOM steps on every realizable light corpus file and game
+    with a winning initial state: the same session bytes (the coins are glibc's unseeded
+    rand() on both sides)."""
+    real = _real_slugs()
+    specs = light_corpus(tmp_path)
+    rng = random.Random(SEED)
+    for k in range(GAMES // 2):
+        spec = tmp_path / f"game{k:03d}.slugsin"
+        spec.write_text(random_game(rng))
+        specs.append(spec)
+    differ, compared = [], 0
+    for spec in specs:
+        names = subprocess.run([str(OURS), "--interactiveStrategy", str(spec)], input="XPRINTINPUTS\nXGETINIT\nQUIT\n",
+                               capture_output=True, text=True, timeout=300)
+        if names.returncode != 0 or "ERROR" in names.stdout:
+            continue  # unrealizable (not ours yet) or no winning initial state
+        n_in = names.stdout.split("> ")[1].strip("\n").count("\n") + 1 if names.stdout.split("> ")[1].strip() else 0
+        pick = random.Random(spec.name)
+        commands = "XGETINIT\n" + "".join(
+            "XMAKETRANSRANDOM\n" + "".join(pick.choice("01") for _ in range(n_in)) + "\n" for _ in range(30)) + "QUIT\n"
+        outs = [subprocess.run([str(b), "--interactiveStrategy", str(spec)], input=commands, capture_output=True,
+                               text=True, timeout=300).stdout for b in (real, OURS)]
+        compared += 1
+        if outs[0] != outs[1]:
+            differ.append(spec.name)
+    assert not differ, differ[:10]
+    assert compared >= 30
