@@ -405,15 +405,16 @@ SAFETY_RADIUS = 1.0
 
 
 def terrain_of(grid, cell, nxt, values: tuple[str, ...]) -> str:
-    """The action game's terrain input for the move ``cell -> nxt`` (see specs/action.ltl)."""
-    stairs = grid.stairs
-    if "stair_here" in values:
-        if cell in stairs:
-            return "stair_here"
-        if nxt in stairs:
-            return "stair_ahead"
-        return "flat"
-    return "stairs" if cell in stairs and "stairs" in values else "flat"
+    """The action game's terrain input for the move ``cell -> nxt`` (see specs/action.ltl and
+    :func:`sim.terrain.stair_terrain`); raises ActionGameError for an action spec whose terrain
+    input does not know that ground (never a move planned as flat over a stair)."""
+    from sim.terrain import stair_terrain
+
+    terrain = stair_terrain(grid, cell, nxt)
+    if terrain not in values:
+        raise ActionGameError(f"the action spec's terrain input has no value {terrain!r} for the move "
+                              f"{grid.value_name(cell)} -> {grid.value_name(nxt)} (it knows {', '.join(values)})")
+    return terrain
 
 
 def obstacle_track(model, cells, step_times, centres) -> tuple[np.ndarray, np.ndarray]:
@@ -439,11 +440,15 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     """The MotionPlan of a navigation run (robot, obstacle, coarse snapshots) and its metrics:
     keyframes, ``checked`` (keyframe transitions re-checked by :mod:`sim.recheck`), violations
     (psp refusals and failed re-checks), continuous collisions (CoM closer than SAFETY_RADIUS
-    to the obstacle), the largest tracking error, the duration, and the footprint's clearance
-    to the walls (:func:`sim.clearance.check_clearance`: static contacts, which are collisions)."""
+    to the obstacle), the largest tracking error, the duration, ``terrain_moves`` (moves per
+    terrain input and direction, e.g. ``"up_ahead north": 2``), the footing check of every
+    foothold against ``terrain`` (:func:`sim.footing.check_footing`; its errors are violations)
+    and the footprint's clearance to the walls (:func:`sim.clearance.check_clearance`: static
+    contacts, which are collisions)."""
     from psp import constants as K
     from sim.motion_plan import footholds_from
     from sim.plan import CoarseState, MotionPlan
+    from sim.footing import check_footing
     from sim.recheck import Footholds, Walk, recheck_walks
 
     grid, model = mission.grid, mission.belief
@@ -453,6 +458,7 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     violations: list[str] = []
     tracking, keyframes, clock = 0.0, 0, 0.0
     walks = []
+    moves_on: dict[str, int] = {}  # "<terrain input> <direction>" -> moves
     moves: list[tuple[float, str]] = []  # (start time, what the robot does): names a contact's step and play
 
     def centre(cell):
@@ -489,6 +495,7 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
             continue
         direction = next(d for d in HEADING_OF if mission.next_cell(cell, d) == nxt)
         move_terrain = terrain_of(grid, cell, nxt, game.terrain_values)
+        moves_on[f"{move_terrain} {direction}"] = moves_on.get(f"{move_terrain} {direction}", 0) + 1
         moves.append((clock, f"step {k}: r{cell[0]}c{cell[1]} -> r{nxt[0]}c{nxt[1]}, play request={direction} "
                              f"from={step.heading} terrain={move_terrain} offset={offset} foot={foot or 'either'}"))
         seg, play = choose_play(game, terrain, centre(cell), grid.cell_size, z0, direction, step.heading,
@@ -554,8 +561,12 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
                       info={"spec": mission.path, "navigation_steps": len(run.steps),
                             **({"obstacle_names": list(mission.obstacle_names)} if n_obstacles > 1 else {})},
                       other_obstacles=tuple(tracks[1:]))
-    metrics = {"keyframes": keyframes, "checked": checked, "violations": len(violations),
-               "violation_details": violations[:10],
+    footing = check_footing(plan, terrain)  # every footing error is a violation
+    metrics = {"keyframes": keyframes, "checked": checked,
+               "violations": len(violations) + footing["footing_errors"],
+               "violation_details": (violations + footing["footing_details"])[:10],
+               "footing_errors": footing["footing_errors"], "footing_details": footing["footing_details"],
+               "terrain_moves": dict(sorted(moves_on.items())),
                "continuous_collisions": len(approaches),
                "continuous_collision_steps": [k for k, _ in approaches],
                "continuous_collision_obstacles": [j for _, j in approaches],

@@ -174,8 +174,8 @@ def test_a_damaged_cache_entry_is_recomputed_not_trusted(tmp_path):
 def test_two_concurrent_synths_agree_byte_for_byte(tmp_path):
     """The issue's check: two ``gaitkeeper synth`` of one spec at once into one build folder
     both exit 0, and the automaton equals the committed one (a single run's).  On the bundled
-    navigation spec, a mid-size game; the same check on specs/action.ltl (about 1 min of CPU per
-    synthesis, 6 min with the four-direction stairs game) is bench/bench_concurrent_synth.py."""
+    navigation spec, a mid-size game; the same check on specs/action.ltl (about 6 min of CPU per
+    synthesis since the four-direction stairs) is bench/bench_concurrent_synth.py."""
     spec = REPO / "specs/pickup.ltl"
     out = tmp_path / "pickup.gka"
     argv = GK + ["synth", str(spec), "-o", str(out), "--build-dir", str(tmp_path / "build"), "--quiet"]

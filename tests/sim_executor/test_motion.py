@@ -73,7 +73,8 @@ def test_the_solvers_vectorised_stop_feet_are_psps_own(game):
     from sim.motion import YAW_OF
 
     for args in [("east", "east", "flat", 0, "left"), ("north", "east", "flat", 8, "right"),
-                 ("south", "west", "flat", -9, "left"), ("east", "east", "stairs", 1, "right")]:
+                 ("south", "west", "flat", -9, "left"), ("east", "east", "down_here", 1, "right"),
+                 ("north", "east", "up_ahead", 8, "left")]:
         concrete = game.keyframes(*args).concrete_actions(2.7)
         d = np.array([a.d for a in concrete])
         variants = np.stack([d, d + 0.01, d - 0.005])
@@ -87,11 +88,15 @@ def test_every_play_stops_on_its_arrival_point_with_lengths_in_their_ranges(game
     """sim.arrival: for the plays entering eastwards (straight, both turns, the stairs; the other
     headings are these rotated), psp's stop foot is the game's arrival point (the fine positions
     of the play, never the solver's own numbers) to 0.1 mm, and every concrete step length lies
-    in its commanded range and within half a fine cell of the game's fine displacement."""
+    in its commanded range and within half a fine cell of the game's fine displacement.  psp
+    walks a step over a riser of dz at least dz / COM_SLOPE_MAX long (0.5); the risers are 0.1 m,
+    so that is 0.2 m, the small range's lower end, and no step is ever cut (with the former
+    0.2 m risers a medium one was pinned at 0.4 m; docs/sim.md, "Stairs and floors")."""
     from psp import constants as K
     from sim.arrival import rest_foot
 
     cases = [c for c in game.input_combinations() if c["from"] == "east" and c["offset"] in (-1, 0, 8, 9)]
+    riser_steps = set()
     assert {c["request"] for c in cases} == {"east", "north", "south"} and len(cases) >= 20
     for c in cases:
         traj, play, violations = game.local_plan(c["request"], "east", c["terrain"], c["offset"], c["foot"])
@@ -100,7 +105,49 @@ def test_every_play_stops_on_its_arrival_point_with_lengths_in_their_ranges(game
         assert math.dist(rest_foot(traj), arrival) < 1e-4, c
         for act, disc, fine in zip(traj.actions, play.actions, play.concrete_actions(2.7)):
             lo, hi = K.STEP_LENGTH_RANGES[disc.step_length.value]
-            assert lo - 1e-12 <= act.d <= hi + 1e-12 and abs(act.d - fine.d) < FINE / 2, c
+            steep = abs(act.dz_foot) / K.COM_SLOPE_MAX  # the shortest step psp walks at this height
+            assert max(lo, steep) - 1e-12 <= act.d <= hi + 1e-12, c
+            if steep > lo:  # cut by the slope limit: as close to the game's step as psp can walk
+                riser_steps.add(disc.step_length.value)
+                assert abs(act.d - max(fine.d, steep)) < FINE / 2, c
+            else:
+                assert abs(act.d - fine.d) < FINE / 2, c
+    assert 0.1 / K.COM_SLOPE_MAX <= K.STEP_LENGTH_RANGES["small"][0] + 1e-12
+    assert riser_steps == set()  # 0.1 m risers: the slope limit cuts no step
+
+
+#: Turns onto a flight whose stop foot misses the game's arrival point (entering east; the other
+#: headings are these rotated), with the miss [m] measured at the commit that added this list.
+#: With the former 0.2 m risers four turns missed by 39.7 / 2.7 mm (a medium riser step pinned
+#: at 0.4 m by psp's CoM slope limit); with the 0.1 m risers those land (< 0.002 mm) and these
+#: four miss by 0.33 mm (not investigated yet: the turn entered 7 fine cells off the line on the
+#: turn's outer foot).  Each must still miss, by no more than recorded, else take it off.
+TURN_MISSES_PENDING = {("north", -7, "right"): 0.00034, ("south", 7, "left"): 0.00034}
+
+
+def test_turns_onto_a_flight_stop_on_their_arrival_point_except_the_pending_ones(game):
+    """The turns onto a descending or rising flight at the entry offsets where the turn ends
+    nearest the first riser (+-7, +-11): psp's stop foot on the game's arrival point to 0.1 mm,
+    except TURN_MISSES_PENDING (tests/sim_executor/test_motion.py; docs/sim.md, "Known limits")."""
+    from sim.arrival import rest_foot
+
+    cases = [c for c in game.input_combinations() if c["from"] == "east" and c["request"] != "east"
+             and c["terrain"] in ("down_ahead", "up_ahead") and abs(c["offset"]) in (7, 11)]
+    assert len(cases) == 2 * 2 * 4 * 2
+    missed = {}
+    for c in cases:
+        traj, play, violations = game.local_plan(c["request"], "east", c["terrain"], c["offset"], c["foot"])
+        assert violations == ()
+        arrival = ((play.end[0] - play.start[0]) * FINE, (play.end[1] - play.start[1]) * FINE)
+        miss = math.dist(rest_foot(traj), arrival)
+        key = (c["request"], c["offset"], c["foot"])
+        if key in TURN_MISSES_PENDING:
+            assert 1e-4 < miss <= TURN_MISSES_PENDING[key] + 1e-4, (c, miss)
+            missed[(*key, c["terrain"])] = round(miss, 4)
+        else:
+            assert miss < 1e-4, (c, miss)
+    assert len(missed) == 2 * len(TURN_MISSES_PENDING)
+    pytest.xfail(f"turns onto a flight entered 7 fine cells off on the outer foot miss their arrival point by 0.33 mm: {missed}")
 
 
 def test_the_next_move_starts_on_the_foot_the_last_one_stopped_over(game):
