@@ -20,6 +20,9 @@ put psp's stop foot -- the foot the CoM comes to rest over, where the next move 
 game's arrival point: a Newton iteration on the two coordinates of that foot with the
 minimum-norm correction of the d_i (finite-difference Jacobian, Broyden updates), started from the
 projection; the keyframe policy runs on all variants of an iteration at once (:func:`stop_feet`).
+The stop foot is only piecewise smooth in the d_i (the policy picks each apex velocity from a
+finite set, and a switch moves the foot by millimetres); an iteration that stalls next to such a
+jump retries once with a fresh Jacobian and the steps across the jump held fixed (``JUMP_RATIO``).
 The corrections are small (at most 5.0 cm for the 364 plays of specs/action.ltl, under half a fine
 cell of 5.2 cm), so each psp step still advances as the game's step does to within its fine
 cell, and the moves join exactly: no error carries over from one move to the next.  The result
@@ -47,6 +50,10 @@ TOLERANCE = 1e-5
 MAX_ITERATIONS = 12
 #: Finite-difference step for the Jacobian [m].
 FD_STEP = 1e-4
+#: A Jacobian column this many times longer than the median column is a jump, not a slope: the
+#: keyframe policy picks each apex velocity from a finite set (psp.policy), so the stop foot is
+#: piecewise smooth in the d_i and jumps by millimetres where a choice switches.
+JUMP_RATIO = 4.0
 #: Resolution the solved step lengths are rounded to [m].
 RESOLUTION = 1e-6
 
@@ -144,6 +151,8 @@ def realise(concrete, ranges, target, yaw: float) -> Realisation:
     if not np.isfinite(err).all():
         plan(concrete, yaw=yaw)  # psp refuses the projection: raise its InfeasibleStep and reason
     J = None
+    jumps = None  # after a stall: the d_i whose finite difference crossed a jump, held fixed
+    stalled = None  # where the iteration stalled the first time
     for _ in range(MAX_ITERATIONS):
         if not np.isfinite(err).all() or np.hypot(*err) <= TOLERANCE:
             break
@@ -151,8 +160,13 @@ def realise(concrete, ranges, target, yaw: float) -> Realisation:
             h = np.where(x + FD_STEP <= hi, FD_STEP, -FD_STEP)
             e = errors(x[None, :] + np.diag(h))
             J = np.where(np.isfinite(e), (e - err[None, :]), 0.0).T / h[None, :]
+            if jumps is not None:
+                norms = np.hypot(J[0], J[1])
+                jumps = norms > JUMP_RATIO * np.median(norms)
         g = J.T @ err
         free = ((x > lo + 1e-12) | (g < 0)) & ((x < hi - 1e-12) | (g > 0))
+        if jumps is not None:
+            free &= ~jumps
         if not free.any():
             break
         step = np.zeros(n)
@@ -163,15 +177,28 @@ def realise(concrete, ranges, target, yaw: float) -> Realisation:
         norms = np.where(np.isfinite(te).all(axis=1), np.hypot(te[:, 0], te[:, 1]), np.inf)
         better = np.flatnonzero(norms < np.hypot(*err))
         if not better.size:
-            break
+            if jumps is not None:
+                break
+            # stalled, typically on a jump of the stop foot (JUMP_RATIO): once, a fresh
+            # Jacobian, and the steps across a jump held fixed (the others reach the target)
+            J, jumps, stalled = None, np.zeros(n, dtype=bool), x.copy()
+            continue
         xn, en = trials[better[0]], te[better[0]]
         dx = xn - x  # Broyden's rank-one update of the Jacobian
         J = J + np.outer(en - err - J @ dx, dx) / float(dx @ dx)
         x, err = xn, en
+    x, traj, residual = _rounded(concrete, x, lo, hi, target, yaw)
+    if stalled is not None and residual > TOLERANCE:  # the retry did not land: the stall's result
+        x, traj, residual = _rounded(concrete, stalled, lo, hi, target, yaw)
+    return Realisation(traj, tuple(float(v) for v in x), tuple(float(v) for v in d0), residual)
+
+
+def _rounded(concrete, x, lo, hi, target, yaw: float):
+    """``x`` rounded to RESOLUTION within [lo, hi], psp's trajectory with those step lengths and
+    the distance [m] from its stop foot to ``target``."""
     x = np.clip(np.round(x / RESOLUTION) * RESOLUTION, lo, hi)
     traj = plan(_actions(concrete, x), yaw=yaw)
-    residual = float(np.hypot(*(rest_foot(traj) - target)))
-    return Realisation(traj, tuple(float(v) for v in x), tuple(float(v) for v in d0), residual)
+    return x, traj, float(np.hypot(*(rest_foot(traj) - target)))
 
 
 def step_ranges(actions) -> list[tuple[float, float]]:

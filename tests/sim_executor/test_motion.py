@@ -119,10 +119,12 @@ def test_every_play_stops_on_its_arrival_point_with_lengths_in_their_ranges(game
 #: Turns onto a flight whose stop foot misses the game's arrival point (entering east; the other
 #: headings are these rotated), with the miss [m] measured at the commit that added this list.
 #: With the former 0.2 m risers four turns missed by 39.7 / 2.7 mm (a medium riser step pinned
-#: at 0.4 m by psp's CoM slope limit); with the 0.1 m risers those land (< 0.002 mm) and these
-#: four miss by 0.33 mm (not investigated yet: the turn entered 7 fine cells off the line on the
-#: turn's outer foot).  Each must still miss, by no more than recorded, else take it off.
-TURN_MISSES_PENDING = {("north", -7, "right"): 0.00034, ("south", 7, "left"): 0.00034}
+#: at 0.4 m by psp's CoM slope limit).  With the 0.1 m risers those landed and four others
+#: (north -7 right, south +7 left, down and up) missed by 0.332 mm: sim.arrival's iteration
+#: stalled on a jump of the stop foot (the keyframe policy's apex velocity switching choice at
+#: d_0, d_1 = 0.2226, 0.2458 m, a 2.9 mm jump) and now holds such steps fixed (JUMP_RATIO):
+#: they land to 0.002 mm.  Each entry must still miss, by no more than recorded, else take it off.
+TURN_MISSES_PENDING: dict = {}
 
 
 def test_turns_onto_a_flight_stop_on_their_arrival_point_except_the_pending_ones(game):
@@ -147,7 +149,8 @@ def test_turns_onto_a_flight_stop_on_their_arrival_point_except_the_pending_ones
         else:
             assert miss < 1e-4, (c, miss)
     assert len(missed) == 2 * len(TURN_MISSES_PENDING)
-    pytest.xfail(f"turns onto a flight entered 7 fine cells off on the outer foot miss their arrival point by 0.33 mm: {missed}")
+    if TURN_MISSES_PENDING:
+        pytest.xfail(f"turns onto a flight miss their arrival point: {missed}")
 
 
 def test_the_next_move_starts_on_the_foot_the_last_one_stopped_over(game):
