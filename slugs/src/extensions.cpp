@@ -5,12 +5,14 @@
 
 #include <iostream>
 
+#include "analyze_assumptions.hpp"
 #include "explicit_variants.hpp"
 #include "initial_positions.hpp"
 #include "interactive.hpp"
 #include "preferred.hpp"
 #include "safety_liveness.hpp"
 #include "symbolic.hpp"
+#include "weakened_safety.hpp"
 
 namespace gk {
 
@@ -71,6 +73,18 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostringstre
     if (opts.analyze_initial) {
         g.freeze_order();
         analyze_initial_positions(g, res.winning, opts.restrict_reachable, text);
+        write = true;
+        return 0;
+    }
+    if (opts.analyze_assumptions) {
+        g.freeze_order();
+        analyze_assumptions(g, text);
+        write = true;
+        return 0;
+    }
+    if (opts.weakened_safety) {
+        g.freeze_order();
+        compute_weakened_safety(g, text);
         write = true;
         return 0;
     }

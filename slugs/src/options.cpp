@@ -21,7 +21,6 @@ const char* const kRefused[] = {
 
 /// SLUGS analyses not implemented yet (docs/slugs.md, coverage table): refused by name.
 const char* const kPending[] = {
-    "--analyzeAssumptions", "--computeWeakenedSafetyAssumptions",
     "--computeInterestingRunOfTheSystem", "--computeAbstractWinningTrace",
 };
 
@@ -37,6 +36,8 @@ const Flag kExtensionFlags[] = {
     {"--analyzeInitialPositions", &Options::analyze_initial},
     {"--restrictToReachableStates", &Options::restrict_reachable},
     {"--analyzeSafetyLivenessInteraction", &Options::analyze_safety_liveness},
+    {"--computeWeakenedSafetyAssumptions", &Options::weakened_safety},
+    {"--analyzeAssumptions", &Options::analyze_assumptions},
 };
 
 void usage(FILE* out) {

@@ -216,3 +216,241 @@ def safety_liveness_report(arena: Arena) -> str:
         out.append(note + (f"the system can falsify the environment's specification within {found} steps.\n"
                            if found > -1 else "the system can't falsify the environment's specification.\n"))
     return "".join(out)
+
+
+# --- --computeWeakenedSafetyAssumptions ----------------------------------------------------
+
+def declared_names(text: str) -> list[str]:
+    """The bit names in the order the .slugsin text declares them (SLUGS's variable order)."""
+    names, section = [], None
+    for raw in text.splitlines():
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        if line.startswith("["):
+            section = line
+        elif section in ("[INPUT]", "[OUTPUT]"):
+            names.append(line)
+    return names
+
+
+class Tables:
+    """Boolean functions of SLUGS's variables (every bit, unprimed and primed) as the truth
+    tables of :class:`ExplicitGame` (one bit per pair (s, t))."""
+
+    def __init__(self, game: ExplicitGame, text: str):
+        self.game = game
+        self.full = game.full
+        self.vars = []  # (name as SLUGS prints it, position of its bit in a pair's index)
+        for name in declared_names(text):
+            self.vars.append((name, game.position[name]))
+            self.vars.append((name + "'", game.position[name + "'"]))
+        self.masks = [self.var(p) for _, p in self.vars]
+
+    def var(self, position: int) -> int:
+        return sum(1 << i for i in range(1 << self.game.width) if i >> position & 1)
+
+    def exists(self, table: int, k: int) -> int:
+        """exists v_k. table."""
+        shift, mask = 1 << self.vars[k][1], self.masks[k]
+        low = (table & ~mask & self.full) | ((table & mask) >> shift)
+        return low | (low << shift)
+
+    def literal(self, k: int, sign: int) -> int:
+        return self.masks[k] if sign > 0 else self.full & ~self.masks[k]
+
+    def is_input(self, k: int) -> bool:
+        return self.vars[k][0].rstrip("'") in self.game.spec.inputs
+
+    def primed(self, k: int) -> bool:
+        return self.vars[k][0].endswith("'")
+
+
+def weakened_safety_report(game: ExplicitGame, text: str) -> str:
+    """SLUGS's --computeWeakenedSafetyAssumptions report (slugs/src/weakened_safety.hpp
+    lists the five steps; they are transcribed here over truth tables)."""
+    tab = Tables(game, text)
+    base = arena_of(game)
+    full = tab.full
+
+    def realizable(a: int) -> bool:
+        arena = replace(base, rho_e=tuple(game.rows(a)))
+        return arena.standard_initial(arena.winning())
+
+    a = game.rho_e
+    nv = len(tab.vars)
+    for input_, primed in ((True, True), (False, False), (True, False)):
+        for k in range(nv):
+            if tab.is_input(k) == input_ and tab.primed(k) == primed:
+                weaker = tab.exists(a, k)
+                if realizable(weaker):
+                    a = weaker
+    by_length: dict[int, list[tuple[tuple[int, ...], int]]] = {}
+    while a != full:
+        c = full & ~a
+        for k in range(nv):
+            zero = c & ~tab.masks[k]
+            c = c & tab.masks[k] if zero == 0 else zero
+        lits = []
+        for k in range(nv):
+            wider = tab.exists(c, k)
+            if wider & a == 0:
+                lits.append(0)
+                c = wider
+            else:
+                lits.append(1 if c & tab.masks[k] == 0 else -1)
+        by_length.setdefault(sum(1 for x in lits if x), []).append((tuple(lits), full & ~c))
+        a |= c
+    kept, kept_lits = full, set()
+    lengths = sorted(by_length, reverse=True)
+    for li, length in enumerate(lengths):
+        group = by_length[length]
+        for k, (lits, clause) in enumerate(group):
+            rest = full
+            for _, later in group[k + 1:]:
+                rest &= later
+            for shorter in lengths[li + 1:]:
+                for _, later in by_length[shorter]:
+                    rest &= later
+            if not realizable(rest & kept):
+                kept &= clause
+                kept_lits.add(lits)
+
+    def clause_table(lits) -> int:
+        t = 0
+        for k, sign in enumerate(lits):
+            if sign:
+                t |= tab.literal(k, sign)
+        return t
+
+    shortened, before = set(), full
+    pending = sorted(kept_lits)
+    while pending:
+        clause = pending.pop(0)
+        others = clause_table(clause) if pending else full
+        result, committed = [], 0
+        for i in range(nv):
+            rest = committed | clause_table([0] * (i + 1) + list(clause[i + 1:]))
+            literal = tab.literal(i, 1 if clause[i] > 0 else -1)
+            context = before & others
+            if context & rest == context & (rest | literal):
+                result.append(0)
+            else:
+                committed |= literal
+                result.append(clause[i])
+        before &= committed
+        shortened.add(tuple(result))
+    lines = ["# Simplified safety assumption CNF clauses:\n"]
+    for clause in sorted(shortened):
+        lines.append("".join(("!" if sign < 0 else "") + tab.vars[k][0] + " " for k, sign in enumerate(clause) if sign)
+                     + "\n")
+    lines.append("# End of list\n")
+    return "".join(lines)
+
+
+# --- --analyzeAssumptions --------------------------------------------------------------------
+
+def assumption_names(text: str) -> tuple[list[str], list[str]]:
+    """SLUGS's names of the ENV_TRANS and ENV_LIVENESS lines: the text of a "## name" comment
+    (trimmed) that comes before the line with no declaration or formula line in between,
+    else "Safety Assumption k" / "Liveness Assumption k"."""
+    safety, liveness, section, pending = [], [], None, ""
+    for raw in text.splitlines():
+        line = raw.strip()
+        if line.startswith("##"):
+            pending = line[2:].strip()
+            continue
+        if not line or line.startswith("#"):
+            continue
+        if line.startswith("["):
+            section = line
+            continue
+        if section == "[ENV_TRANS]":
+            safety.append(pending or f"Safety Assumption {len(safety) + 1}")
+        elif section == "[ENV_LIVENESS]":
+            liveness.append(pending or f"Liveness Assumption {len(liveness) + 1}")
+        pending = ""
+    if not liveness:
+        liveness.append("Automatically added TRUE liveness assumption")
+    return safety, liveness
+
+
+def _most_general_reachable(arena: Arena, paths) -> int:
+    """Positions reachable from theta_e & theta_s when goal j's strategy takes, from each
+    position and next input, the transitions of the first mu Y round that has any for them,
+    and the goal switches after a J^s_j transition."""
+    blocks = arena.blocks()
+    strategy = []
+    for rounds in paths:
+        rows, covered = [0] * len(arena.states), set()  # covered: (s, x') pairs
+        for found in rounds:
+            for s in arena.states:
+                for x, b in enumerate(blocks):
+                    if found[s] & b and (s, x) not in covered:
+                        rows[s] |= found[s] & b
+                        covered.add((s, x))
+        strategy.append(rows)
+    switch = arena.env_init & arena.sys_init
+    reached = switch
+    while True:
+        every = reached
+        for j, rows in enumerate(strategy):
+            inner = switch
+            while True:
+                wider = inner
+                for s in arena.states:
+                    if inner >> s & 1:
+                        switch |= rows[s] & arena.sys_goals[j][s]
+                        wider |= rows[s]
+                if wider == inner:
+                    break
+                inner = wider
+            every |= inner
+        if every == reached:
+            return reached
+        reached = every
+
+
+def assumptions_report(game: ExplicitGame, text: str) -> str:
+    """SLUGS's --analyzeAssumptions report (slugs/src/analyze_assumptions.hpp states it)."""
+    arena = arena_of(game)
+    z, ref_distance, ref_paths = arena.distances()
+    if not arena.standard_initial(z):
+        return "Starting with an unrealizable specification --> Analyzing the assumptions does not make sense.\n"
+    out = ["Starting with a realizable specification (in the standard GR(1) semantics).\n\n"]
+    reachable = _most_general_reachable(arena, ref_paths)
+    safety_names, liveness_names = assumption_names(text)
+
+    def judge(part: Arena, redundant: bool) -> str:
+        w, distance, _ = part.distances()
+        if not part.standard_initial(w):
+            return "is crucially needed.\n"
+        if w != z and w & ~z == 0:
+            e = arena.env_init
+            if w & e != z & e and w & e & ~(z & e) == 0:
+                return "makes more positions winning, which helps for satisfying the GR(1) robotics semantics.\n"
+            return "makes more positions winning, but without any effect of the GR(1) robotics semantics.\n"
+        if redundant:
+            return "is redundant and implied by the other safety assumptions.\n"
+        needs = []
+        for j, rounds in enumerate(distance):
+            ref = ref_distance[j]
+            differing = [ref[min(len(ref) - 1, k)] & ~y for k, y in enumerate(rounds) if ref[min(len(ref) - 1, k)] != y]
+            if differing:
+                needs.append(str(j) + ("" if any(d & reachable for d in differing)
+                                       else " (but not in most general stategy)"))
+        return f"makes reaching the system goals {', '.join(needs)} easier for the system.\n" if needs \
+            else "is superfluous.\n"
+
+    lines = [game.table(f) for f in game.spec.env_trans]
+    for i, name in enumerate(safety_names):
+        rest = game.full
+        for k, t in enumerate(lines):
+            if k != i:
+                rest &= t
+        out.append(f'"{name}" ' + judge(replace(arena, rho_e=tuple(game.rows(rest))), rest == game.rho_e))
+    true_rows = arena.true_rows()
+    for i, name in enumerate(liveness_names):
+        goals = arena.env_goals[:i] + arena.env_goals[i + 1:]
+        out.append(f'"{name}" ' + judge(replace(arena, rho_e=true_rows, env_goals=goals), False))
+    return "".join(out)

@@ -16,7 +16,7 @@ import pytest
 
 from synthesis.slugsin_reader import parse_slugsin
 
-from .analyses_model import arena_of, safety_liveness_report
+from .analyses_model import arena_of, assumptions_report, safety_liveness_report, weakened_safety_report
 from .games import random_game
 from .reference import ExplicitGame
 
@@ -77,7 +77,8 @@ def test_safety_liveness_rounds_derived_by_hand(tmp_path):
                         "environment's specification within 2 steps.\n")
 
 
-@pytest.mark.parametrize("flag", ["--analyzeSafetyLivenessInteraction"])
+@pytest.mark.parametrize("flag", ["--analyzeSafetyLivenessInteraction", "--computeWeakenedSafetyAssumptions",
+                                  "--analyzeAssumptions"])
 def test_analyses_take_no_output_file_and_no_other_option(flag, tmp_path):
     spec = tmp_path / "g.slugsin"
     spec.write_text("[INPUT]\nx\n[OUTPUT]\ny\n[SYS_TRANS]\n| y' x'\n")
@@ -88,3 +89,66 @@ def test_analyses_take_no_output_file_and_no_other_option(flag, tmp_path):
     for other in ("--sysInitRoboticsSemantics", "--explicitStrategy", "--analyzeInitialPositions"):
         rc, out, err = run([flag, other], spec)
         assert rc == 1 and "cannot be combined" in err, other
+
+
+def test_weakened_safety_assumptions_match_the_model(games):
+    nonempty = 0
+    for path, text, game in games:
+        want = weakened_safety_report(game, text)
+        rc, out, err = run(["--computeWeakenedSafetyAssumptions"], path)
+        assert rc == 0, err
+        assert out == want, path
+        nonempty += want.count("\n") > 2
+    assert nonempty >= 5  # the comparison covers clauses, not only empty lists
+
+
+def test_weakened_safety_derived_by_hand(tmp_path):
+    # ENV_TRANS x' & (y | !x') = x' & y; the system keeps y = 1 (SYS_INIT y, SYS_TRANS y')
+    # and needs x infinitely often. Step 1 tries exists x'. A = y (the environment then picks
+    # any x': unrealizable, rejected), exists y. A = x' (realizable: accepted), exists x. x'
+    # = x'. The CNF of x' is the one clause "x'". Without SYS_INIT/SYS_TRANS the system could
+    # set y = 0 and leave the environment without a legal move, so the answer is "y" then.
+    # The output y is declared first: SLUGS's variable order is y, y', x, x'.
+    spec = tmp_path / "g.slugsin"
+    spec.write_text("[OUTPUT]\ny\n[INPUT]\nx\n[SYS_INIT]\ny\n[SYS_TRANS]\ny'\n[ENV_TRANS]\nx'\n| y ! x'\n"
+                    "[SYS_LIVENESS]\nx\n")
+    rc, out, _ = run(["--computeWeakenedSafetyAssumptions"], spec)
+    assert rc == 0
+    assert out == "# Simplified safety assumption CNF clauses:\nx' \n# End of list\n"
+    spec.write_text("[OUTPUT]\ny\n[INPUT]\nx\n[ENV_TRANS]\nx'\n| y ! x'\n[SYS_LIVENESS]\nx\n")
+    rc, out, _ = run(["--computeWeakenedSafetyAssumptions"], spec)
+    assert rc == 0
+    assert out == "# Simplified safety assumption CNF clauses:\ny \n# End of list\n"
+
+
+def test_analyze_assumptions_matches_the_model(games):
+    verdicts, unreachable_only = set(), 0
+    for path, text, game in games:
+        want = assumptions_report(game, text)
+        unreachable_only += want.count("(but not in most general stategy)")
+        rc, out, err = run(["--analyzeAssumptions"], path)
+        assert rc == 0, err
+        assert out == want, path
+        verdicts |= {line.split('" ', 1)[1].split(" 0")[0] for line in want.splitlines() if line.startswith('"')}
+    assert len(verdicts) >= 5, verdicts  # the games reach every kind of verdict,
+    assert unreachable_only >= 1  # and a goal helped only off the most general strategy
+
+
+def test_analyze_assumptions_derived_by_hand(tmp_path):
+    # The environment keeps x = 1 ("keep x"); the second assumption is a tautology; the
+    # system's goal is x. Without "keep x" the environment can hold x = 0: unrealizable.
+    # Without the tautology rho_e is unchanged: redundant. Without the only (automatic)
+    # liveness assumption no environment goal is left, so nu Z is empty: crucially needed.
+    spec = tmp_path / "g.slugsin"
+    spec.write_text("[INPUT]\nx\n[OUTPUT]\ny\n[ENV_TRANS]\n## keep x \nx'\n# a comment keeps the name pending\n"
+                    "| y ! y\n[SYS_LIVENESS]\nx\n")
+    rc, out, _ = run(["--analyzeAssumptions"], spec)
+    assert rc == 0
+    assert out == ('Starting with a realizable specification (in the standard GR(1) semantics).\n\n'
+                   '"keep x" is crucially needed.\n'
+                   '"Safety Assumption 2" is redundant and implied by the other safety assumptions.\n'
+                   '"Automatically added TRUE liveness assumption" is crucially needed.\n')
+    spec.write_text("[INPUT]\nx\n[OUTPUT]\ny\n[SYS_INIT]\ny\n[SYS_TRANS]\ny'\n[SYS_LIVENESS]\n! y\n")
+    rc, out, _ = run(["--analyzeAssumptions"], spec)
+    assert rc == 0
+    assert out == "Starting with an unrealizable specification --> Analyzing the assumptions does not make sense.\n"

@@ -176,8 +176,7 @@ def test_refused_by_name_with_the_hint(flag):
     assert f"option '{flag}' of SLUGS is not implemented" in err and "--backend slugs" in err
 
 
-@pytest.mark.parametrize("flag", ["--analyzeAssumptions", "--computeWeakenedSafetyAssumptions",
-                                  "--computeInterestingRunOfTheSystem",
+@pytest.mark.parametrize("flag", ["--computeInterestingRunOfTheSystem",
                                   "--computeAbstractWinningTrace"])
 def test_pending_analyses_are_refused_by_name(flag):
     rc, out, err = run([flag], CASES / "copy.slugsin")
