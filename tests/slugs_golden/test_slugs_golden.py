@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import re
@@ -166,7 +167,13 @@ def test_flawed(name):
 
 @pytest.fixture(scope="session")
 def asan_binary():
-    proc = subprocess.run(["make", "-C", str(REPO / "slugs"), "asan"], capture_output=True, text=True)
+    # Each pytest-xdist worker runs this fixture: one make at a time (an flock on a file in
+    # slugs/build), or a worker runs the binary while another one is still linking it.
+    lock_path = REPO / "slugs" / "build" / ".asan-build.lock"
+    lock_path.parent.mkdir(parents=True, exist_ok=True)
+    with open(lock_path, "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        proc = subprocess.run(["make", "-C", str(REPO / "slugs"), "asan"], capture_output=True, text=True)
     if proc.returncode != 0:
         pytest.fail("make -C slugs asan failed:\n" + proc.stdout + proc.stderr)
     return SLUGS_ASAN
