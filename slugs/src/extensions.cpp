@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "abstract_trace.hpp"
+#include "analyze_assumptions.hpp"
 #include "explicit_variants.hpp"
 #include "initial_positions.hpp"
 #include "interesting_run.hpp"
@@ -13,6 +14,7 @@
 #include "preferred.hpp"
 #include "safety_liveness.hpp"
 #include "symbolic.hpp"
+#include "weakened_safety.hpp"
 
 namespace gk {
 
@@ -73,6 +75,18 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostringstre
     if (opts.analyze_initial) {
         g.freeze_order();
         analyze_initial_positions(g, res.winning, opts.restrict_reachable, text);
+        write = true;
+        return 0;
+    }
+    if (opts.analyze_assumptions) {
+        g.freeze_order();
+        analyze_assumptions(g, text);
+        write = true;
+        return 0;
+    }
+    if (opts.weakened_safety) {
+        g.freeze_order();
+        compute_weakened_safety(g, text);
         write = true;
         return 0;
     }

@@ -19,11 +19,6 @@ const char* const kRefused[] = {
     "--computeCNFFormOfTheSpecification", "--computeIncompleteInformationEstimator", "--cooperativeGR1Strategy",
 };
 
-/// SLUGS analyses not implemented yet (docs/slugs.md, coverage table): refused by name.
-const char* const kPending[] = {
-    "--analyzeAssumptions", "--computeWeakenedSafetyAssumptions",
-};
-
 /// SLUGS flags implemented by extensions.cpp, and the option each one sets.
 struct Flag { const char* name; bool Options::*field; };
 const Flag kExtensionFlags[] = {
@@ -36,6 +31,8 @@ const Flag kExtensionFlags[] = {
     {"--analyzeInitialPositions", &Options::analyze_initial},
     {"--restrictToReachableStates", &Options::restrict_reachable},
     {"--analyzeSafetyLivenessInteraction", &Options::analyze_safety_liveness},
+    {"--computeWeakenedSafetyAssumptions", &Options::weakened_safety},
+    {"--analyzeAssumptions", &Options::analyze_assumptions},
     {"--computeInterestingRunOfTheSystem", &Options::interesting_run},
     {"--computeAbstractWinningTrace", &Options::abstract_trace},
 };
@@ -89,14 +86,6 @@ int parse_options(int argc, char** argv, Options& opts) {
                 for (const Flag& f : kExtensionFlags)
                     if (!std::strcmp(a, f.name)) opts.*f.field = known = true;
                 if (known) continue;
-                for (const char* u : kPending) {
-                    if (!std::strcmp(a, u)) {
-                        std::fprintf(stderr, "slugs: error: option '%s' of SLUGS is not implemented by this synthesizer yet; "
-                                             "use a real SLUGS for it: gaitkeeper synth --backend slugs --slugs PATH "
-                                             "(see docs/slugs.md)\n", a);
-                        return 1;
-                    }
-                }
                 for (const char* u : kRefused) {
                     if (!std::strcmp(a, u)) {
                         std::fprintf(stderr, "slugs: error: option '%s' of SLUGS is not implemented by this synthesizer "

@@ -176,11 +176,12 @@ def test_refused_by_name_with_the_hint(flag):
     assert f"option '{flag}' of SLUGS is not implemented" in err and "--backend slugs" in err
 
 
-@pytest.mark.parametrize("flag", ["--analyzeAssumptions", "--computeWeakenedSafetyAssumptions"])
-def test_pending_analyses_are_refused_by_name(flag):
-    rc, out, err = run([flag], CASES / "copy.slugsin")
-    assert rc == 1 and out == "" and "RESULT" not in err
-    assert f"option '{flag}' of SLUGS is not implemented by this synthesizer yet" in err and "--backend slugs" in err
+def test_every_analysis_of_slugs_is_accepted(tmp_path):
+    # All of SLUGS's analyses are implemented now: none is refused as pending.
+    for flag in ("--analyzeAssumptions", "--computeWeakenedSafetyAssumptions", "--analyzeSafetyLivenessInteraction",
+                 "--computeInterestingRunOfTheSystem", "--computeAbstractWinningTrace", "--analyzeInitialPositions"):
+        rc, out, err = run([flag], CASES / "copy.slugsin")
+        assert "not implemented" not in err, flag
 
 
 def test_interactive_shell_walks_the_toggle_strategy():
