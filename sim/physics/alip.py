@@ -97,7 +97,7 @@ def alip_step_map(T: float, omega: float, mass: float, height: float):
 
 def alip_multistep_preview(x_rel: float, L: float, t_left: float, durations, L_des, target: float,
                            omega: float, mass: float, height: float, step_lo=None, step_hi=None,
-                           terminal_weight: float = 1e4, max_dev: float | None = None):
+                           terminal_weight: float = 1e4, max_dev: float | None = None, step_map=None):
     """The footholds of the next ``n - 1`` steps (one axis), planned so that psp's foothold
     ``target`` is ALIP's own (natural) foothold of step ``n``, each step moving part of the way.
 
@@ -136,7 +136,16 @@ def alip_multistep_preview(x_rel: float, L: float, t_left: float, durations, L_d
     :func:`alip_foothold_preview`'s.  A deviation of step i moves every later natural foothold
     (step i + 1's by ``1 - C_i - C_(i+1) S_i / S_(i+1)``, about -3.3 at Cassie's 0.4 s steps):
     a few centimetres spread over two steps move step n's natural foothold by the 7-8 cm the
-    single preview step had to give at once."""
+    single preview step had to give at once.
+
+    ``step_map`` (None: ALIP's, above) replaces ALIP's step-to-step map by a given affine one,
+    e.g. the walker's own, identified (:mod:`sim.physics.stepmap`): ``n - 1`` triples ``(M (2, 2),
+    G (2,), e (2,))``, one per step 1..n-1, in the coordinates of that fit, the state at the
+    switch onto step i relative to the contact before it, ``s_i = (c_i - p_(i-1), L_i / (m H))``,
+    and the step ``u_i = p_i - p_(i-1)``: ``s_(i+1) = M s_i + G u_i + e``.  ALIP's own map is
+    ``M = [[C, S/w], [w S, C]]``, ``G = -(C, w S)``, ``e = 0``.  The natural footholds are still
+    ALIP's rule applied to the predicted states (the rule the walker applies to its own), so the
+    returned ``natural_n`` is step n's natural foothold in the given map."""
     import daqp
 
     T = np.asarray(durations, float)
@@ -149,6 +158,10 @@ def alip_multistep_preview(x_rel: float, L: float, t_left: float, durations, L_d
     # state at the switch onto step 1, then affine in z: c = c0 + gc z, L = l0 + gl z
     c0, l0 = (float(v) for v in alip_flow(x_rel, L, max(t_left, 0.0), omega, mass, height))
     gc, gl = np.zeros(nz), np.zeros(nz)
+    if step_map is not None and len(step_map) < nz:
+        raise ValueError("alip_multistep_preview: step_map needs one (M, G, e) per step 1..n-1")
+    mh = mass * height
+    qg, q0 = np.zeros(nz), 0.0  # the contact before the current step (p_0 = 0), affine in z
     rows, rhs = [], []  # residual rows: r = R z - q
     for i in range(n):
         A, B = alip_step_map(max(T[i], 1e-3), omega, mass, height)
@@ -168,8 +181,20 @@ def alip_multistep_preview(x_rel: float, L: float, t_left: float, durations, L_d
             rhs.append(sq * (float(target) - nat_0))
             nat_n = (nat_g, nat_0)
             break
-        c0, l0, gc, gl = (A[0, 0] * c0 + A[0, 1] * l0 + B[0] * p0, A[1, 0] * c0 + A[1, 1] * l0 + B[1] * p0,
-                          A[0, 0] * gc + A[0, 1] * gl + B[0] * pg, A[1, 0] * gc + A[1, 1] * gl + B[1] * pg)
+        if step_map is None:
+            c0, l0, gc, gl = (A[0, 0] * c0 + A[0, 1] * l0 + B[0] * p0, A[1, 0] * c0 + A[1, 1] * l0 + B[1] * p0,
+                              A[0, 0] * gc + A[0, 1] * gl + B[0] * pg, A[1, 0] * gc + A[1, 1] * gl + B[1] * pg)
+        else:
+            # s = (c - p_(i-1), L/(m H)), u = p_i - p_(i-1); the next state relative to p_i
+            Mi, Gi, ei = (np.asarray(v, float) for v in step_map[i])
+            x0, xg, v0, vg = c0 - q0, gc - qg, l0 / mh, gl / mh
+            u0, ug = p0 - q0, pg - qg
+            xn0 = Mi[0, 0] * x0 + Mi[0, 1] * v0 + Gi[0] * u0 + ei[0]
+            xng = Mi[0, 0] * xg + Mi[0, 1] * vg + Gi[0] * ug
+            vn0 = Mi[1, 0] * x0 + Mi[1, 1] * v0 + Gi[1] * u0 + ei[1]
+            vng = Mi[1, 0] * xg + Mi[1, 1] * vg + Gi[1] * ug
+            c0, gc, l0, gl = p0 + xn0, pg + xng, mh * vn0, mh * vng
+        q0, qg = p0, pg
     R, q = np.array(rows), np.array(rhs)
     H = R.T @ R
     f = -R.T @ q

@@ -118,6 +118,10 @@ class Cadence:
     # diagnostic: every third step of the free walker is moved this far outwards of its ALIP
     # foothold, then inwards, alternately (the robot's response, against ``model_miss``; 0: off)
     probe: float = 0.0
+    # the spread preview plans with this map (a :class:`sim.physics.stepmap.StepMap`, the
+    # walker's own, identified) instead of ALIP's (None)
+    step_map: object = None
+    step_map_axes: tuple = (True, True)  # ... on these heading axes (sagittal, lateral); ALIP's on the rest
 
 
 @dataclass(frozen=True)
@@ -338,6 +342,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_pv_miss = np.zeros(2)
     sw_pred = (0.0, 0.0)
     sw_own = (0.0, 0.0)
+    sw_state, sw_step = (0.0,) * 4, (0.0, 0.0)
     prev_td = None
     bias = {f: np.array(cad.observer_init, float) for f in FEET}  # the observed model miss per foot (sagittal, outwards), Cadence.observer
     sw_apex = 0.0
@@ -486,11 +491,14 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     b = bias[upcoming.foot]
                     tgt = tgt - b[0] * fwp - sides[-1] * b[1] * nl
                     p_rel = np.zeros(2)
+                    feet_pv = [swing_foot if i % 2 == 0 else stance for i in range(n_pv - 1)]
                     for ax, (e_ax, lo_ax, hi_ax) in enumerate(((fwp, np.full(n_pv, -cad.max_behind),
                                                                 np.full(n_pv, cad.max_ahead)), (nl, w_lo, w_hi))):
                         z, nat = alip_multistep_preview(float(rel @ e_ax), float(L @ e_ax), max(t_left, 0.0) + shift_t,
                                                         Ts, Ls @ e_ax, float(tgt @ e_ax), w, mass, h, lo_ax, hi_ax,
-                                                        cad.spread_weight, cad.spread_dev)
+                                                        cad.spread_weight, cad.spread_dev,
+                                                        None if cad.step_map is None or not cad.step_map_axes[ax]
+                                                        else cad.step_map.axis_maps(ax, feet_pv))
                         p_rel += z[0] * e_ax
                         # how far the plan leaves psp's foothold from the natural one (0: met)
                         sw_pv_miss[ax] = nat - float(tgt @ e_ax)
@@ -544,6 +552,11 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 q_n = alip_foothold(x_sw - (xy - contact[:2]), L_sw, tn, tn - shift_t,
                                     mass * h * (v_n + v_fb) - sgn * lat * nl, w, mass, h)
                 sw_pred = (float(q_n @ fw), -side * float(q_n @ nl))
+                # the state this foot placement sees (predicted to the switch) and the step it
+                # chose, heading frame, lateral towards the swing side (sim.physics.stepmap)
+                sw_state = (float(x_sw @ fw), float(L_sw @ fw) / (mass * h),
+                            side * float(x_sw @ nl), side * float(L_sw @ nl) / (mass * h))
+                sw_step = (float((xy - contact[:2]) @ fw), side * float((xy - contact[:2]) @ nl))
                 z = terrain.height_at(xy[0], xy[1])
                 if sw_target is None:
                     sw_apex = max(z, ground, terrain.height_at(*(0.5 * (xy + sw_start[:2])))) + cad.apex
@@ -592,6 +605,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     td["bound"] = cad.psp_bound
                 td["predicted_next"] = [round(sw_pred[0], 4), round(sw_pred[1], 4)]
                 td["alip_own"] = [round(sw_own[0], 4), round(sw_own[1], 4)]  # as raw, ALIP's own
+                td["switch_state"] = [round(v, 5) for v in sw_state]  # x, v sagittal; x, v lateral
+                td["step"] = [round(v, 5) for v in sw_step]
                 if prev_td is not None and "predicted_next" in prev_td:
                     # this step's ALIP foothold less the one the step before predicted for it,
                     # both absolute (the step before's landing error included)
