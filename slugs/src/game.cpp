@@ -235,7 +235,7 @@ EnvClusters::EnvClusters(const std::vector<bdd>& lines, int n_in) {
     std::vector<size_t> current_lines;
     for (size_t l = 0; l < lines.size(); ++l)
         (primed_of[l].empty() ? current_lines : comp_lines[find(primed_of[l][0])]).push_back(l);
-    static const bool no_split = std::getenv("GK_SLUGS_NOSPLIT") != nullptr;  // TEMPORARY (measurement)
+    static const bool no_split = std::getenv("GK_SLUGS_NOSPLIT") != nullptr;  // measurement switch (docs/slugs.md, fourth round)
     struct Cluster {
         bdd f;
         std::vector<int> bits;  // primed input bits (input indices) the lines mention

@@ -41,14 +41,20 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
     //   cpre(T) = forall x'. (rho_e -> A) & forall x'. (rho_e -> exists y'. (B & T)).
     // The first factor, safe_a, is computed once; every nu X starts inside it, so each
     // step needs only the second, whose operand no longer carries A.
-    static const bool no_factor = std::getenv("GK_SLUGS_NOFACTOR") != nullptr;  // TEMPORARY (measurement)
+    static const bool no_factor = std::getenv("GK_SLUGS_NOFACTOR") != nullptr;  // measurement switch (docs/slugs.md, fourth round)
     bdd trans_b = sys.trans, safe_a = bddtrue;
     if (!no_factor) {
         const bdd a = bdd_exist(sys.trans, g.cube_next_out);
-        if (a != bddtrue) {
-            trans_b = bdd_simplify(sys.trans, a);
+        const bdd b = a != bddtrue ? bdd_simplify(sys.trans, a) : sys.trans;
+        // Only when B is smaller than rho_s: on the paper's fine spec the restrict grows it
+        // (8,785 nodes from 8,065; A 5,312) and the factored fixpoint was slower.
+        if (a != bddtrue && bdd_nodecount(b) < bdd_nodecount(sys.trans)) {
+            trans_b = b;
             safe_a = g.forall_env(a);
         }
+        if (opts.verbose)
+            std::fprintf(stderr, "[gr1] rho_s %d nodes = A %d nodes & B %d nodes (%s); forall x'. (rho_e -> A) %d nodes\n", bdd_nodecount(sys.trans),
+                         bdd_nodecount(a), bdd_nodecount(b), trans_b == sys.trans ? "not factored" : "factored", bdd_nodecount(safe_a));
     }
     // rho_s & !J^e_i, the transitions that stay in X without the environment goal (its B part).
     std::vector<bdd> sys_trans_not_goal(ni);
@@ -63,7 +69,7 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
     //                                       : forall x'. (rho_e -> M | exists y'. (B & X'))
     // with M = reach_moves, because J^e_i depends on neither x' nor y'. The first branch is
     // the same for every i and every X step of a Y layer, so it is computed once per layer.
-    static const bool no_goal_split = std::getenv("GK_SLUGS_NOGOALSPLIT") != nullptr;  // TEMPORARY (measurement)
+    static const bool no_goal_split = std::getenv("GK_SLUGS_NOGOALSPLIT") != nullptr;  // measurement switch (docs/slugs.md, fourth round)
     std::vector<bool> goal_current(ni, false);
     for (size_t i = 0; i < ni; ++i) goal_current[i] = !no_goal_split && bdd_exist(g.env_goals[i], g.cube_next) == g.env_goals[i];
 
