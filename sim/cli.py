@@ -113,8 +113,14 @@ def _prepare(args, p):
 
     spec = _spec_of(args)
     action = _action_spec_of(args, p, spec)
-    load_mission(spec)  # the contract first: a spec the simulator cannot run is not synthesized
+    mission = load_mission(spec)  # the contract first: a spec the simulator cannot run is not synthesized
     nav_path, nav = locate_automaton(spec, build_dir=args.build_dir)
+    from sim.goals import unreached_goals
+
+    for label in unreached_goals(mission, nav):
+        print(f"{p.prog}: warning: goal {label} holds in no state of {nav_path}: no play reaches it "
+              "(the strategy wins by making the environment break its assumptions; run 'gaitkeeper "
+              "explain' on the spec)", file=sys.stderr)
     action_path = action_automaton = None
     if action is not None:
         action_path, action_automaton = locate_automaton(action, build_dir=args.build_dir)

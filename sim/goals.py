@@ -123,6 +123,16 @@ def goal_cells(mission, automaton) -> dict[str, frozenset]:
     return {g.label: frozenset(c) for g, c in zip(mission.goals, cells)}
 
 
+def unreached_goals(mission, automaton) -> list[str]:
+    """The labels of the goals that mention the robot but hold in no state of ``automaton``:
+    no play of the strategy ever reaches them.  A winning strategy can do that only by forcing
+    the environment to break its assumptions forever (the spec is not well-separated, paper
+    Sec. IV-E; ``gaitkeeper synth`` warns, ``gaitkeeper explain`` shows the evidence)."""
+    cells = goal_cells(mission, automaton)
+    return [g.label for g in mission.goals
+            if re.search(rf"\b{re.escape(mission.robot_var)}\b", g.clause.text) and not cells[g.label]]
+
+
 def union_of(cells: dict) -> tuple:
     """Every cell of :func:`goal_cells`' answer, row-major (what the ambush obstacle must
     separate, and what the terrain marks as goals)."""

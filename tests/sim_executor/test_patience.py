@@ -92,3 +92,17 @@ def test_the_tour_starts_at_the_robots_start_and_every_goal_may_be_guarded():
     assert tour_plan(model, [frozenset({(2, 3)})], obstacles=2, yield_distance=3).blockings == 4
     nowhere = tour_plan(model, [frozenset({(2, 1)})], yield_distance=3)
     assert nowhere.round_trip == 0 and nowhere.patience(200) == default_patience(200) == 22
+
+
+def test_goals_no_state_of_the_automaton_reaches_are_named():
+    """terrace's strategy is winning only because it forces the environment to break
+    assumption (c) (synth warns: not well-separated): it never visits the cafe or the garage.
+    pickup's strategy visits both of its goals."""
+    from sim.goals import unreached_goals
+    from synthesis import read_automaton
+
+    terrace = load_mission("tests/missions/specs/terrace.ltl")
+    names = unreached_goals(terrace, read_automaton("tests/missions/automata/terrace.gka"))
+    assert [n.split(" (")[0] for n in names] == ["robot = cafe", "robot = garage"]
+    pickup = load_mission("specs/pickup.ltl")
+    assert unreached_goals(pickup, read_automaton("automata/pickup.gka")) == []
