@@ -2,7 +2,7 @@
 
 The heavy variant of tests/faults/test_limits.py's concurrency check (make test runs the same
 check on a mid-size spec, ``specs/pickup.ltl``): the action game is the largest synthesis the
-project commits (about 1 min of CPU each, about 6 min with the four-direction stairs game), too heavy for make
+project commits (about 6 min of CPU each since the four-direction stairs), too heavy for make
 test's budget.  Printed: each run's exit code, wall and CPU seconds, whether the automaton
 equals ``automata/action.gka``, whether the build folder holds a valid cache entry and no
 temporary file.  A count and equality checks only: no timing is asserted.  ``--quick``: skipped

@@ -44,6 +44,7 @@ def summarise(episodes: list[dict]) -> dict:
         "goal_min_visits": {g: min(e["goal_visits"].get(g, 0) for e in episodes) for g in goals},
         "goal_reached_episodes": {g: sum(e["goal_visits"].get(g, 0) > 0 for e in episodes) for g in goals},
         "static_contacts": sum(e.get("static_contacts", 0) for e in episodes),
+        "footing_errors": sum(e.get("footing_errors", 0) for e in episodes),
         # where the first ones are (sim/clearance.py: time, part, wall, depth, step and play)
         "static_contact_details": [f"seed {e.get('seed')}: {d}" for e in episodes
                                    for d in e.get("static_contact_details", [])][:STATIC_CONTACT_LINES],

@@ -22,7 +22,6 @@ const char* const kRefused[] = {
 /// SLUGS analyses not implemented yet (docs/slugs.md, coverage table): refused by name.
 const char* const kPending[] = {
     "--analyzeAssumptions", "--computeWeakenedSafetyAssumptions",
-    "--computeInterestingRunOfTheSystem", "--computeAbstractWinningTrace",
 };
 
 /// SLUGS flags implemented by extensions.cpp, and the option each one sets.
@@ -37,6 +36,8 @@ const Flag kExtensionFlags[] = {
     {"--analyzeInitialPositions", &Options::analyze_initial},
     {"--restrictToReachableStates", &Options::restrict_reachable},
     {"--analyzeSafetyLivenessInteraction", &Options::analyze_safety_liveness},
+    {"--computeInterestingRunOfTheSystem", &Options::interesting_run},
+    {"--computeAbstractWinningTrace", &Options::abstract_trace},
 };
 
 void usage(FILE* out) {
