@@ -52,6 +52,12 @@ foothold less that prediction (sagittal, outwards); ``observer`` low-passes the 
 (from ``observer_init``) and the spread preview aims psp's foothold less it.  Measured: it
 falls later (7.1 s in scenario 2 short, with the seed measured on the free walker) but falls;
 off by default (docs/sim-mujoco.md, Physics, session 7).
+
+Identified map (``Cadence(..., spread=True, step_map=...)``, session 7 second round): the spread
+preview plans with the walker's own step-to-step map (:mod:`sim.physics.stepmap`, fitted over
+the touch-downs' ``switch_state`` and ``step``) instead of ALIP's.  Measured: later falls than with
+ALIP's map under the same settings (scenario 2 short: 7.3 s against 3.4 s), scenario 4 short
+steps on all of psp's footholds and falls 0.5 s after the plan's end; off by default.
 """
 
 from __future__ import annotations
