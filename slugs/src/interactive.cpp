@@ -44,6 +44,7 @@ public:
             else if (command == "XGETNOFLIVENESSPROPERTIES")
                 out_ << "\n" << g_.env_goals.size() << "\n" << g_.sys_goals.size() << std::endl;
             else if (command == "XGETINIT") xgetinit();
+            else if (command == "XCOMPLETEINIT") xcompleteinit();
             // Unknown commands are ignored, as SLUGS does.
         }
     }
@@ -230,6 +231,65 @@ private:
         goal_ = 0;
         print_position();
         out_ << ",0" << std::endl;
+    }
+
+    /// XCOMPLETEINIT `forced` (one of 0, 1, . per bit, inputs then outputs): completes the
+    /// forced values to a winning initial state and says, per bit, why it has its value.
+    /// With I = theta_e & forced: FAILASSUMPTIONS if I is empty. Else each free bit that I
+    /// fixes is 'a' (0) or 'A' (1); then with I & theta_s empty, FAILGUARANTEES and the
+    /// smallest completion within I; else the free bits that theta_s fixes are 'g'/'G', and
+    /// with W = I & theta_s & Z empty, FORCEDNONWINNING; else the free bits that Z fixes are
+    /// 's'/'S' and the rest the smallest completion within W (SLUGS's letters).
+    void xcompleteinit() {
+        out_ << "\n";
+        const int n = g_.spec.num_bits();
+        bdd forced = bddtrue;
+        for (int b = 0; b < n; ++b) {
+            char c = 0;
+            in_ >> c;
+            if (c == '0') forced &= bdd_nithvar(cur_var(b));
+            else if (c == '1') forced &= bdd_ithvar(cur_var(b));
+            else if (c != '.') std::cerr << "Error: Illegal XCOMPLETEINIT string given.\n";
+        }
+        bdd allowed = g_.env_init & forced;
+        std::string result(n, '.');
+        // Marks the free bits that `set` fixes: `zero` when it must be 0, `one` when 1.
+        auto mark = [&](const bdd& set, char zero, char one) {
+            for (int b = 0; b < n; ++b) {
+                if (result[b] != '.') continue;
+                if ((set & bdd_ithvar(cur_var(b))) == bddfalse) result[b] = zero;
+                else if ((set & bdd_nithvar(cur_var(b))) == bddfalse) result[b] = one;
+            }
+        };
+        // The smallest completion of the free bits within `set` (not empty).
+        auto complete = [&](bdd set) {
+            for (int b = 0; b < n; ++b) {
+                if (result[b] != '.') continue;
+                const bdd zero = set & bdd_nithvar(cur_var(b));
+                result[b] = zero == bddfalse ? '1' : '0';
+                set = zero == bddfalse ? set & bdd_ithvar(cur_var(b)) : zero;
+            }
+            out_ << result << std::endl;
+        };
+        mark(allowed, 'a', 'A');
+        if (allowed == bddfalse) {
+            out_ << "FAILASSUMPTIONS" << std::endl;
+            return;
+        }
+        const bdd guaranteed = allowed & g_.sys_init;
+        if (guaranteed == bddfalse) {
+            out_ << "FAILGUARANTEES" << std::endl;
+            complete(allowed);
+            return;
+        }
+        mark(guaranteed, 'g', 'G');
+        const bdd winning = guaranteed & pm_.winning;
+        if (winning == bddfalse) {
+            out_ << "FORCEDNONWINNING" << std::endl;
+            return;
+        }
+        mark(winning, 's', 'S');
+        complete(winning);
     }
 };
 

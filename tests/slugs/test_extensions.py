@@ -194,3 +194,46 @@ def test_interactive_shell_walks_the_toggle_strategy():
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0
     assert proc.stdout == "> \n0,0\n> \n1,0\n> \n0,1\n> \nc\n\n> \n1\n2\n> "
+
+
+XCOMPLETEINIT_SPEC = """[INPUT]
+x
+
+[OUTPUT]
+y
+z
+w
+
+[ENV_INIT]
+! x
+
+[SYS_INIT]
+y
+
+[SYS_TRANS]
+| ! z ! x'
+"""
+
+
+@pytest.mark.parametrize("forced, answer", [
+    # Derived by hand: theta_e fixes x=0 ('a'); theta_s fixes y=1 ('G'); a state with z=1 is
+    # losing (the environment may pick x'=1, which z=1 forbids), so the winning region fixes
+    # z=0 ('s'); w is free everywhere and completed with its smallest value.
+    ("....", "aGs0"),
+    ("1...", "FAILASSUMPTIONS"),        # x=1 contradicts theta_e
+    (".0..", "FAILGUARANTEES\naa00"),   # y=0 contradicts theta_s: a completion within theta_e
+    ("..1.", "FORCEDNONWINNING"),       # z=1 is never winning
+    ("0.0.", "aGa0"),                   # forced bits are fixed by theta_e & forced: 'a'/'A'
+    ("...1", "aGsA"),
+    (".1.1", "aAsA"),
+])
+def test_interactive_xcompleteinit_derived_by_hand(tmp_path, forced, answer):
+    """XCOMPLETEINIT (one of 0/1/. per bit, inputs then outputs) on a hand-made spec whose
+    initial constraints and winning region each fix one bit; the letters say which layer
+    fixed a bit (a/A theta_e with the forced values, g/G theta_s, s/S the winning region)."""
+    spec = tmp_path / "complete_init.slugsin"
+    spec.write_text(XCOMPLETEINIT_SPEC)
+    proc = subprocess.run([str(OURS), "--interactiveStrategy", str(spec)], input=f"XCOMPLETEINIT\n{forced}\nQUIT\n",
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == f"> \n{answer}\n> "

@@ -106,3 +106,41 @@ def test_xmaketransrandom_byte_identical(tmp_path):
             differ.append(spec.name)
     assert not differ, differ[:10]
     assert compared >= 30
+
+
+def test_xcompleteinit_byte_identical(tmp_path):
+    """XCOMPLETEINIT with four forced strings (each bit 0, 1 or . at random, seeded by the
+    file name) on every realizable light corpus file and some random games: the same
+    session bytes as a real SLUGS's, all four answers (FAILASSUMPTIONS, FAILGUARANTEES,
+    FORCEDNONWINNING, a completion) among them."""
+    real = _real_slugs()
+    specs = light_corpus(tmp_path)
+    rng = random.Random(SEED + 1)
+    for k in range(GAMES // 4):
+        spec = tmp_path / f"game{k:03d}.slugsin"
+        spec.write_text(random_game(rng))
+        specs.append(spec)
+    differ, compared, answers = [], 0, set()
+    for spec in specs:
+        names = subprocess.run([str(OURS), "--interactiveStrategy", str(spec)],
+                               input="XPRINTINPUTS\nXPRINTOUTPUTS\nQUIT\n", capture_output=True, text=True,
+                               timeout=300)
+        if names.returncode != 0:
+            continue  # unrealizable: SLUGS's counterstrategy shell is not ours yet
+        n_bits = sum(len(part.strip("\n").split("\n")) for part in names.stdout.split("> ")[1:3] if part.strip())
+        pick = random.Random(spec.name)
+        forced = ["".join(pick.choice("01..") for _ in range(n_bits)) for _ in range(4)]
+        commands = "".join(f"XCOMPLETEINIT\n{f}\n" for f in forced) + "QUIT\n"
+        outs = [subprocess.run([str(b), "--interactiveStrategy", str(spec)], input=commands, capture_output=True,
+                               text=True, timeout=300).stdout for b in (real, OURS)]
+        compared += 1
+        for line in outs[1].split("\n"):
+            if line.startswith(("FAIL", "FORCED")):
+                answers.add(line)
+            elif line and line != "> " and set(line) <= set("01aAgGsS."):
+                answers.add("completion")
+        if outs[0] != outs[1]:
+            differ.append(spec.name)
+    assert not differ, differ[:10]
+    assert compared >= 20
+    assert answers == {"FAILASSUMPTIONS", "FAILGUARANTEES", "FORCEDNONWINNING", "completion"}, answers
