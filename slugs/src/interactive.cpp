@@ -45,6 +45,7 @@ public:
                 out_ << "\n" << g_.env_goals.size() << "\n" << g_.sys_goals.size() << std::endl;
             else if (command == "XGETINIT") xgetinit();
             else if (command == "XCOMPLETEINIT") xcompleteinit();
+            else if (command == "XSTRATEGYTRANSITION") xstrategytransition();
             // Unknown commands are ignored, as SLUGS does.
         }
     }
@@ -58,6 +59,7 @@ private:
     std::vector<int> cur_, next_, next_out_;
     bdd position_ = bddfalse;  // over the unprimed bits
     size_t goal_ = 0;          // for XMAKETRANS
+    bdd safe_next_ = bddfalse; // XSTRATEGYTRANSITION's look-ahead, computed on first use
     GlibcRandom rng_;          // XMAKETRANSRANDOM's coins: glibc's rand() never seeded, as SLUGS's
 
     static std::string trim(const std::string& s) {
@@ -290,6 +292,94 @@ private:
         }
         mark(winning, 's', 'S');
         complete(winning);
+    }
+
+    /// Marks the free ('.') letters of `result` whose bit (BDD variable vars[b]) the
+    /// non-empty `set` fixes: `zero` where it must be 0, `one` where it must be 1.
+    static void mark_fixed(std::string& result, const std::vector<int>& vars, const bdd& set, char zero, char one) {
+        for (size_t b = 0; b < vars.size(); ++b) {
+            if (result[b] != '.') continue;
+            if ((set & bdd_ithvar(vars[b])) == bddfalse) result[b] = zero;
+            else if ((set & bdd_nithvar(vars[b])) == bddfalse) result[b] = one;
+        }
+    }
+
+    /// Fills the free letters of `result` with the smallest completion within the non-empty
+    /// `set` (bit by bit in order, 0 when possible); returns `set` so restricted.
+    static bdd complete_free(std::string& result, const std::vector<int>& vars, bdd set) {
+        for (size_t b = 0; b < vars.size(); ++b) {
+            if (result[b] != '.') continue;
+            const bdd zero = set & bdd_nithvar(vars[b]);
+            result[b] = zero == bddfalse ? '1' : '0';
+            set = zero == bddfalse ? set & bdd_ithvar(vars[b]) : zero;
+        }
+        return set;
+    }
+
+    /// XSTRATEGYTRANSITION `state` `forced` `a` `g`: `state` gives every current bit (0/1,
+    /// inputs then outputs), `forced` the next bits (0, 1 or .), a and g the liveness
+    /// assumption and guarantee pursued. With T = state & rho_e & forced: FAILASSUMPTIONS if
+    /// T is empty; else the free next bits T fixes are 'a'/'A'. With T & rho_s empty:
+    /// FAILGUARANTEES, the smallest completion within T, a and g. Else the bits rho_s fixes
+    /// are 'g'/'G'; with S = T & rho_s & (strategy for guarantee g) empty: FORCEDNONWINNING.
+    /// Else the bits S fixes are 's'/'S'; the rest is the smallest completion within S,
+    /// preferring a next state from which some move satisfies rho_e & rho_s; then a (g)
+    /// advances by one (modulo the count) when the transition chosen satisfies assumption a
+    /// (guarantee g). (SLUGS's letters and order; for realizable specs only.)
+    void xstrategytransition() {
+        out_ << "\n";
+        const int n = g_.spec.num_bits();
+        bdd state = bddtrue, forced = bddtrue;
+        for (int b = 0; b < n; ++b) {
+            char c = 0;
+            in_ >> c;
+            if (c == '0' || c == '1') state &= Game::literal(cur_var(b), c == '1');
+            else std::cerr << "Error: Illegal XSTRATEGYTRANSITION string given.\n";
+        }
+        for (int b = 0; b < n; ++b) {
+            char c = 0;
+            in_ >> c;
+            if (c == '0' || c == '1') forced &= Game::literal(next_var(b), c == '1');
+            else if (c != '.') std::cerr << "Error: Illegal XSTRATEGYTRANSITION string given.\n";
+        }
+        size_t assumption = 0, guarantee = 0;
+        if (!(in_ >> assumption >> guarantee) || assumption >= g_.env_goals.size() || guarantee >= g_.sys_goals.size()) {
+            // (SLUGS reads past its goal lists here; we refuse.)
+            in_.clear();
+            std::cerr << "Error: XSTRATEGYTRANSITION needs a liveness assumption number below " << g_.env_goals.size()
+                      << " and a liveness guarantee number below " << g_.sys_goals.size() << ".\n";
+            out_ << "ERROR\n" << std::flush;
+            return;
+        }
+        const bdd allowed = state & forced & g_.env_trans_at(state);
+        if (allowed == bddfalse) {
+            out_ << "FAILASSUMPTIONS" << std::endl;
+            return;
+        }
+        std::string result(n, '.');
+        mark_fixed(result, next_, allowed, 'a', 'A');
+        const bdd guaranteed = allowed & g_.sys_trans;
+        if (guaranteed == bddfalse) {
+            complete_free(result, next_, allowed);
+            out_ << "FAILGUARANTEES\n" << result << "\n" << assumption << "\n" << guarantee << std::endl;
+            return;
+        }
+        mark_fixed(result, next_, guaranteed, 'g', 'G');
+        bdd moves = guaranteed & strategies_[guarantee];
+        if (moves == bddfalse) {
+            out_ << "FORCEDNONWINNING" << std::endl;
+            return;
+        }
+        mark_fixed(result, next_, moves, 's', 'S');
+        // Prefer a next state from which a move satisfying both safety conditions exists.
+        if (safe_next_ == bddfalse) safe_next_ = g_.prime(bdd_exist(g_.sys_trans & g_.env_trans(), g_.cube_next));
+        const bdd lookahead = moves & safe_next_;
+        if (lookahead != bddfalse) moves = lookahead;
+        const bdd chosen = complete_free(result, next_, moves);
+        // A goal counts as reached when the transition chosen lies inside it.
+        if ((chosen & !g_.env_goals[assumption]) == bddfalse) assumption = (assumption + 1) % g_.env_goals.size();
+        if ((chosen & !g_.sys_goals[guarantee]) == bddfalse) guarantee = (guarantee + 1) % g_.sys_goals.size();
+        out_ << result << "\n" << assumption << "\n" << guarantee << std::endl;
     }
 };
 

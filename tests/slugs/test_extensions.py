@@ -237,3 +237,54 @@ def test_interactive_xcompleteinit_derived_by_hand(tmp_path, forced, answer):
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == f"> \n{answer}\n> "
+
+
+XSTRATEGYTRANSITION_SPEC = """[INPUT]
+x
+
+[OUTPUT]
+y
+
+[ENV_INIT]
+! x
+
+[ENV_TRANS]
+! x'
+
+[SYS_TRANS]
+| ! y y'
+
+[ENV_LIVENESS]
+! x
+
+[SYS_LIVENESS]
+y
+! x
+"""
+
+
+@pytest.mark.parametrize("command, answer", [
+    # Derived by hand (bits x y, goals read on the state left): rho_e fixes x'=0 ('a');
+    # rho_s keeps y once set ('G'); from y=0 the strategy for guarantee 0 (y) must move to
+    # y'=1 ('S'); guarantee 1 (!x) holds where x=0, so there any winning move is allowed
+    # and y' is completed with 0. The counter of a goal the transition satisfies advances.
+    ("01 1. 0 0", "FAILASSUMPTIONS"),          # x'=1 violates rho_e
+    ("01 .0 0 0", "FAILGUARANTEES\naa\n0\n0"),  # y=1, y'=0 violates rho_s
+    ("00 .. 0 0", "aS\n0\n0"),
+    ("10 .. 0 0", "aS\n0\n0"),
+    ("01 .. 0 0", "aG\n0\n1"),                 # y=1 meets guarantee 0
+    ("01 .. 0 1", "aG\n0\n0"),                 # x=0 meets guarantee 1: back to 0
+    ("00 .. 0 1", "a0\n0\n0"),
+    ("00 .. 0 2", "ERROR"),                    # no guarantee 2 (SLUGS reads past its list)
+])
+def test_interactive_xstrategytransition_derived_by_hand(tmp_path, command, answer):
+    """XSTRATEGYTRANSITION (the current state, the forced next bits, the liveness
+    assumption and guarantee pursued) on a hand-made spec; letters as in XCOMPLETEINIT
+    (a/A rho_e with the forced values, g/G rho_s, s/S the strategy), then the two
+    counters."""
+    spec = tmp_path / "strategy_transition.slugsin"
+    spec.write_text(XSTRATEGYTRANSITION_SPEC)
+    proc = subprocess.run([str(OURS), "--interactiveStrategy", str(spec)],
+                          input=f"XSTRATEGYTRANSITION\n{command}\nQUIT\n", capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == f"> \n{answer}\n> "

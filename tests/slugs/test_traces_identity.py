@@ -144,3 +144,42 @@ def test_xcompleteinit_byte_identical(tmp_path):
     assert not differ, differ[:10]
     assert compared >= 20
     assert answers == {"FAILASSUMPTIONS", "FAILGUARANTEES", "FORCEDNONWINNING", "completion"}, answers
+
+
+def test_xstrategytransition_byte_identical(tmp_path):
+    """XSTRATEGYTRANSITION from XGETINIT's position and from two random states, with random
+    forced next bits and goal numbers (seeded by the file name), on every realizable light
+    corpus file and some random games: the same session bytes as a real SLUGS's."""
+    real = _real_slugs()
+    specs = light_corpus(tmp_path)
+    rng = random.Random(SEED + 2)
+    for k in range(GAMES // 4):
+        spec = tmp_path / f"game{k:03d}.slugsin"
+        spec.write_text(random_game(rng))
+        specs.append(spec)
+    differ, compared, answers = [], 0, set()
+    for spec in specs:
+        info = subprocess.run([str(OURS), "--interactiveStrategy", str(spec)],
+                              input="XGETINIT\nXGETNOFLIVENESSPROPERTIES\nQUIT\n", capture_output=True, text=True,
+                              timeout=300)
+        if info.returncode != 0 or "ERROR" in info.stdout:
+            continue  # unrealizable (not ours yet) or no winning initial state
+        parts = info.stdout.split("> ")
+        init = parts[1].strip().split(",")[0]
+        n_env, n_sys = (int(v) for v in parts[2].split())
+        pick = random.Random(spec.name)
+        states = [init, init] + ["".join(pick.choice("01") for _ in init) for _ in range(2)]
+        commands = "".join(
+            f"XSTRATEGYTRANSITION\n{state}\n{''.join(pick.choice('01..') for _ in init)}\n"
+            f"{pick.randrange(n_env)} {pick.randrange(n_sys)}\n" for state in states) + "QUIT\n"
+        outs = [subprocess.run([str(b), "--interactiveStrategy", str(spec)], input=commands, capture_output=True,
+                               text=True, timeout=300).stdout for b in (real, OURS)]
+        compared += 1
+        lines = outs[1].split("\n")
+        answers.update(line if line.startswith(("FAIL", "FORCED")) else "move"
+                       for prompt, line in zip(lines, lines[1:]) if prompt == "> ")
+        if outs[0] != outs[1]:
+            differ.append(spec.name)
+    assert not differ, differ[:10]
+    assert compared >= 20
+    assert answers == {"FAILASSUMPTIONS", "FAILGUARANTEES", "FORCEDNONWINNING", "move"}, answers
