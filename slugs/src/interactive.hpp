@@ -26,7 +26,12 @@ namespace gk {
 ///    strategy's moves by glibc's unseeded rand() (bit by bit, as SLUGS; seeded_random.hpp);
 ///  - XGETINIT: the smallest winning initial position as `bits,0`; XPRINTINPUTS,
 ///    XPRINTOUTPUTS: the names; XGETNOFLIVENESSPROPERTIES: the numbers of environment and
-///    system goals.
+///    system goals;
+///  - XCOMPLETEINIT `bits` (0/1/. per bit): completes the forced bits to a winning initial
+///    state, a letter per bit saying what fixed it (or FAILASSUMPTIONS, FAILGUARANTEES and a
+///    completion, FORCEDNONWINNING); it does not change the current position;
+///  - XSTRATEGYTRANSITION `state` `bits` `a` `g`: the same for the strategy's move from
+///    `state` for guarantee g, then the assumption and guarantee numbers moved on.
 void run_interactive(const Game& g, const PreferredMoves& pm, std::istream& in, std::ostream& out);
 
 }  // namespace gk
