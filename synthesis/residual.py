@@ -17,6 +17,7 @@ propagation; it enumerates only moves the formula allows, never all 2^n valuatio
 
 from __future__ import annotations
 
+import functools
 import itertools
 from typing import Mapping, Sequence
 
@@ -386,6 +387,7 @@ def _walk(formulas: Sequence[Formula], masks: Mapping[str, int], full: int) -> l
     return [memo[f] for f in formulas]
 
 
+@functools.lru_cache(maxsize=512)
 def _pattern(i: int, m: int) -> int:
     """The mask over the 2^m assignments of m bits in which bit i is true (assignment k
     gives bit i the value of bit i of k)."""
@@ -423,6 +425,24 @@ def count_models(clauses: Clauses, bits: Sequence[str], direct: int = 14) -> int
         return 0
     if not clauses:
         return 1 << len(bits)
+    key = (clauses, tuple(bits), direct)
+    got = _COUNTS.get(key)
+    if got is None:
+        if len(_COUNTS) >= _COUNTS_LIMIT:
+            _COUNTS.clear()
+        got = _COUNTS[key] = _count_models(clauses, bits, direct)
+    return got
+
+
+#: count_models's results by (clauses, bits, direct). The residuals are hash-consed, so states
+#: whose restricted ENV_TRANS share a component (or a DPLL sub-problem) count it once. The
+#: key holds the formulas, so their identities stay valid while cached.
+_COUNTS: dict[tuple, int] = {}
+_COUNTS_LIMIT = 200000
+
+
+def _count_models(clauses: tuple[Formula, ...], bits: Sequence[str], direct: int) -> int:
+    """:func:`count_models` without the cache (``clauses`` not None, not empty)."""
     position = {b: i for i, b in enumerate(bits)}
     parent: dict[str, str] = {}
 
@@ -461,6 +481,18 @@ def count_models(clauses: Clauses, bits: Sequence[str], direct: int = 14) -> int
 
 
 def _count_component(clauses: tuple[Formula, ...], bits: list[str], direct: int) -> int:
+    """The models over ``bits`` of one connected component ``clauses`` (cached like
+    :func:`count_models`: many states' residuals share a component)."""
+    key = ("component", clauses, tuple(bits), direct)
+    got = _COUNTS.get(key)
+    if got is None:
+        if len(_COUNTS) >= _COUNTS_LIMIT:
+            _COUNTS.clear()
+        got = _COUNTS[key] = _count_component_uncached(clauses, bits, direct)
+    return got
+
+
+def _count_component_uncached(clauses: tuple[Formula, ...], bits: list[str], direct: int) -> int:
     if len(bits) <= direct:
         m = len(bits)
         full = (1 << (1 << m)) - 1
