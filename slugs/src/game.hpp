@@ -35,14 +35,13 @@ std::vector<bdd> translate_nodes(const Spec& spec, size_t count, const std::vect
 std::vector<std::vector<bdd>> translate_lines(const Spec& spec);
 
 /// A conjunction of ENV_TRANS lines (rho_e, or the part of it a sub-specification keeps),
-/// kept as clusters with pairwise disjoint sets of primed inputs (connected components of
-/// "shares a primed bit"), so that quantifying x' can be done cluster by cluster (early
+/// kept as clusters so that quantifying x' can be done cluster by cluster (early
 /// quantification):
 ///   forall x'. (C_1 & ... & C_n -> M) = forall Q_1. (C_1 -> ... forall Q_n. (C_n -> M) ...)
-/// where Q_k are the primed inputs of C_k (valid because C_k mentions no Q_l, l != k).
-/// Primed inputs that no line mentions are quantified innermost. Clusters are ordered by
-/// size, the largest outermost, so the big relation meets an M that has already lost most
-/// of its primed inputs. The conjunction itself is never built as one BDD: on the authors'
+/// where Q_k, the primed inputs quantified at C_k, are mentioned by no outer cluster C_l,
+/// l < k (inner ones may share them: a bit is quantified once, at the outermost cluster that
+/// mentions it; the schedule is computed from the lines' supports, game.cpp). Primed inputs
+/// that no line mentions are quantified innermost. The conjunction itself is never built as one BDD: on the authors'
 /// two-obstacle spec it is the largest BDD of the run, and every sifting would carry it.
 class EnvClusters {
 public:
@@ -55,8 +54,9 @@ public:
     bdd exists(const bdd& m) const;
     /// The conjunction restricted to one state `here` (a cube over unprimed bits).
     bdd at(const bdd& here) const;
-    /// AND_k exists v. C_k, v a cube (of the current bits: a superset of the primed
-    /// inputs the conjunction can take).
+    /// AND over the connected components K (clusters sharing primed inputs) of
+    /// exists v. AND_{k in K} C_k, v a cube (of the current bits): a superset of the primed
+    /// inputs the conjunction can take.
     bdd image(const bdd& v) const;
     /// The conjunction as one BDD (for tests and statistics only).
     bdd conjunction() const;
