@@ -48,7 +48,8 @@ def test_map_is_the_documented_world(pickup):
     grid = pickup.maps["floor"]
     assert (grid.rows, grid.cols, grid.cell_size) == (5, 11, 2.7)
     assert grid.stairs == {(2, 4)}
-    assert {grid.height(c) for c in grid.free_cells if c[1] < 4} == {0.4}
+    # the upper floor is one flight up: two 0.1 m risers, 0.2 m (docs/sim.md, "Stairs and floors")
+    assert {grid.height(c) for c in grid.free_cells if c[1] < 4} == {0.2}
     assert {grid.height(c) for c in grid.free_cells if c[1] > 4} == {0.0}
     assert grid.names["pickup"] == (1, 1) and grid.names["dropoff"] == (1, 9)
     # the drop-off nook is hidden from the foot of the stairs by the wall r0c8-r1c8

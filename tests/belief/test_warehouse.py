@@ -27,7 +27,8 @@ def test_world_is_large_with_stairs_rooms_and_hidden_corners(warehouse):
     assert grid.stairs == {(4, 6)}
     # the stair cell is the only way between the floors: column 6 is wall elsewhere
     assert all((r, 6) not in grid.free_cells for r in range(10) if r != 4)
-    assert {grid.height(c) for c in grid.free_cells if c[1] < 6} == {0.4}
+    # the upper floor is one flight up: two 0.1 m risers, 0.2 m (docs/sim.md, "Stairs and floors")
+    assert {grid.height(c) for c in grid.free_cells if c[1] < 6} == {0.2}
     assert {grid.height(c) for c in grid.free_cells if c[1] > 6} == {0.0}
     # hidden corners, within the 4-cell range but behind the wall r3c17-r6c17
     assert grid.names["dropoff"] == (1, 20)
