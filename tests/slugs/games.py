@@ -8,6 +8,9 @@ liveness goals with primed bits, no goals at all, and memo buffers (``$``/``?``,
 The generator builds formulas as small trees and writes them in SLUGS's prefix syntax;
 the meaning of the text is whatever synthesis/slugsin_reader.py reads from it.
 
+``write_games(folder, seed, count)`` writes the first ``count`` games of one seed to files and
+reads each back as an explicit game (the fixtures of the extension, analysis and trace tests).
+
 ``mutate_to_error(rng, text)`` breaks one formula line of a game in one of the ways the
 format forbids, for the error-agreement test.
 """
@@ -194,3 +197,20 @@ def mutate_to_error(rng: random.Random, text: str) -> str:
         else:
             lines[k] = "& nosuchbit' " + lines[k]
     return "\n".join(lines) + "\n"
+
+
+def write_games(folder, seed: int, count: int) -> list:
+    """The first ``count`` games of ``random.Random(seed)``, written to
+    ``folder/gameNNN.slugsin``: a list of (path, text, the explicit game read from it)."""
+    from synthesis.slugsin_reader import parse_slugsin
+
+    from .reference import ExplicitGame
+
+    rng = random.Random(seed)
+    out = []
+    for k in range(count):
+        text = random_game(rng)
+        path = folder / f"game{k:03d}.slugsin"
+        path.write_text(text)
+        out.append((path, text, ExplicitGame(parse_slugsin(text, str(path)))))
+    return out

@@ -8,17 +8,14 @@ tests/slugs/test_analyses_identity.py (when SLUGS=/path is set).
 
 from __future__ import annotations
 
-import random
 import subprocess
 from pathlib import Path
 
 import pytest
 
-from synthesis.slugsin_reader import parse_slugsin
 
 from .analyses_model import arena_of, assumptions_report, safety_liveness_report, weakened_safety_report
-from .games import random_game
-from .reference import ExplicitGame
+from .games import write_games
 
 REPO = Path(__file__).resolve().parents[2]
 OURS = REPO / "slugs" / "build" / "slugs"
@@ -35,15 +32,7 @@ def run(flags, spec: Path):
 def games(tmp_path_factory):
     if not OURS.is_file():
         pytest.fail(f"{OURS} is missing: run `make build`", pytrace=False)
-    folder = tmp_path_factory.mktemp("analysis_games")
-    rng = random.Random(SEED)
-    result = []
-    for k in range(GAMES):
-        text = random_game(rng)
-        path = folder / f"game{k:03d}.slugsin"
-        path.write_text(text)
-        result.append((path, text, ExplicitGame(parse_slugsin(text, str(path)))))
-    return result
+    return write_games(tmp_path_factory.mktemp("analysis_games"), SEED, GAMES)
 
 
 def test_safety_liveness_interaction_matches_the_model(games):

@@ -15,16 +15,14 @@ The same outputs are compared with a real SLUGS's by tests/slugs/test_slugs_iden
 from __future__ import annotations
 
 import json
-import random
 import subprocess
 from pathlib import Path
 
 import pytest
 
-from synthesis.slugsin_reader import parse_slugsin
 
 from .extensions_model import ExtensionModel
-from .games import random_game
+from .games import write_games
 from .reference import ExplicitGame
 from .strategy_check import check_strategy
 
@@ -43,16 +41,7 @@ def run(flags, spec: Path):
 def games(tmp_path_factory):
     if not OURS.is_file():
         pytest.fail(f"{OURS} is missing: run `make build`", pytrace=False)
-    folder = tmp_path_factory.mktemp("ext_games")
-    rng = random.Random(SEED)
-    result = []
-    for k in range(GAMES):
-        text = random_game(rng)
-        path = folder / f"game{k:03d}.slugsin"
-        path.write_text(text)
-        game = ExplicitGame(parse_slugsin(text, str(path)))
-        result.append((path, game))
-    return result
+    return [(path, game) for path, _, game in write_games(tmp_path_factory.mktemp("ext_games"), SEED, GAMES)]
 
 
 def _realizable(game: ExplicitGame, robotics=False) -> bool:

@@ -21,10 +21,9 @@ from pathlib import Path
 
 import pytest
 
-from synthesis.slugsin_reader import parse_slugsin
 
 from .extensions_model import ExtensionModel
-from .games import random_game
+from .games import write_games
 from .interesting_run_model import NO_INITIAL, GlibcRand, InterestingRunModel
 from .reference import ExplicitGame
 
@@ -46,15 +45,7 @@ def run(flags, spec: Path, stdin: str | None = None):
 def games(tmp_path_factory):
     if not OURS.is_file():
         pytest.fail(f"{OURS} is missing: run `make build`", pytrace=False)
-    folder = tmp_path_factory.mktemp("trace_games")
-    rng = random.Random(SEED)
-    result = []
-    for k in range(GAMES):
-        text = random_game(rng)
-        path = folder / f"game{k:03d}.slugsin"
-        path.write_text(text)
-        result.append((path, ExplicitGame(parse_slugsin(text, str(path)))))
-    return result
+    return [(path, game) for path, _, game in write_games(tmp_path_factory.mktemp("trace_games"), SEED, GAMES)]
 
 
 def test_glibc_sequence_matches_the_c_library():
@@ -271,7 +262,7 @@ def _shell_model(game: ExplicitGame, inputs: list[int]) -> str:
     model = ExtensionModel(game)
     runner = InterestingRunModel(model)
     rand = GlibcRand()
-    n, n_in = game.n, game.n_in
+    n = game.n
     init = [s for s in game.states if (model.z >> s) & 1 and game.init_ok(s, "ENV_INIT") and game.init_ok(s, "SYS_INIT")]
     s = min(init, key=lambda v: model._key(v, n))
     bits = lambda v: "".join(str((v >> k) & 1) for k in range(n))
