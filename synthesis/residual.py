@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import functools
 import itertools
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
 
 from synthesis.slugsin_reader import FALSE, TRUE, Formula, conj, disj, neg, variables_of, xor
 
@@ -367,6 +369,19 @@ def evaluate_masks(formulas: Sequence[Formula], masks: Mapping[str, int], full: 
     return fn(masks, full)  # type: ignore[operator]
 
 
+def pack_mask(flags: np.ndarray) -> int:
+    """The mask with bit k set when ``flags[k]`` (a boolean array) is true: the input of
+    :func:`evaluate_masks` for one bit over many assignments."""
+    return int.from_bytes(np.packbits(flags, bitorder="little").tobytes(), "little")
+
+
+def unpack_mask(mask: int, n: int) -> np.ndarray:
+    """The boolean array of the low ``n`` bits of ``mask`` (element k is bit k): the inverse
+    of :func:`pack_mask`."""
+    raw = np.frombuffer(mask.to_bytes((n + 7) // 8, "little"), dtype=np.uint8)
+    return np.unpackbits(raw, bitorder="little", count=n).astype(bool)
+
+
 def _walk(formulas: Sequence[Formula], masks: Mapping[str, int], full: int) -> list[int]:
     """:func:`evaluate_masks` by walking the DAG (no compilation)."""
     memo: dict[Formula, int] = {}
@@ -412,26 +427,34 @@ def support(clauses: Sequence[Formula]) -> frozenset[str]:
     return frozenset(out)
 
 
+def _cached(key: tuple, compute: Callable[[], int]) -> int:
+    """``_COUNTS[key]``, computed by ``compute()`` and stored on a miss (the cache is emptied
+    when it reaches :data:`_COUNTS_LIMIT` entries)."""
+    got = _COUNTS.get(key)
+    if got is None:
+        if len(_COUNTS) >= _COUNTS_LIMIT:
+            _COUNTS.clear()
+        got = _COUNTS[key] = compute()
+    return got
+
+
 def count_models(clauses: Clauses, bits: Sequence[str], direct: int = 14) -> int:
     """The number of valuations of ``bits`` satisfying the conjunction ``clauses`` (which
     mentions no other bits).
 
-    The clauses are first split into components that share no bits (union-find over each
-    clause's bits); the count is the product of the components' counts, times 2 for each
-    unmentioned bit. A component with at most ``direct`` bits is counted bit-parallel over
-    its 2^direct valuations; a larger one is split (DPLL) on its first bit.
+    Unit propagation first: conjunctions among the clauses are split into their conjuncts,
+    and a conjunct that is a literal (``b`` or ``! b``) fixes its bit, which is restricted
+    away from the rest (a bit fixed both ways gives 0). The clauses left are split into
+    components that share no bits (union-find over each clause's bits); the count is the
+    product of the components' counts, times 2 for each unmentioned bit. A component with at
+    most ``direct`` bits is counted bit-parallel over its 2^direct valuations; a larger one is
+    split (DPLL) on its first bit.
     """
     if clauses is None:
         return 0
     if not clauses:
         return 1 << len(bits)
-    key = (clauses, tuple(bits), direct)
-    got = _COUNTS.get(key)
-    if got is None:
-        if len(_COUNTS) >= _COUNTS_LIMIT:
-            _COUNTS.clear()
-        got = _COUNTS[key] = _count_models(clauses, bits, direct)
-    return got
+    return _cached((clauses, tuple(bits), direct), lambda: _count_models(clauses, bits, direct))
 
 
 #: count_models's results by (clauses, bits, direct). The residuals are hash-consed, so states
@@ -441,8 +464,39 @@ _COUNTS: dict[tuple, int] = {}
 _COUNTS_LIMIT = 200000
 
 
+def _units(clauses: tuple[Formula, ...]) -> tuple[dict[str, bool] | None, tuple[Formula, ...]]:
+    """The literals among the conjuncts of ``clauses`` (top-level ``&`` split) as bit ->
+    value, or None if some bit is required both ways; and the conjuncts that are not
+    literals."""
+    fixed: dict[str, bool] = {}
+    others: list[Formula] = []
+    stack = list(reversed(clauses))
+    while stack:
+        c = stack.pop()
+        if c.op == "and":
+            stack.extend(reversed(c.args))
+            continue
+        if c.op == "var":
+            name, value = c.name, True
+        elif c.op == "not" and c.args[0].op == "var":
+            name, value = c.args[0].name, False
+        else:
+            others.append(c)
+            continue
+        if fixed.setdefault(name, value) != value:  # type: ignore[arg-type]
+            return None, ()
+    return fixed, tuple(others)
+
+
 def _count_models(clauses: tuple[Formula, ...], bits: Sequence[str], direct: int) -> int:
     """:func:`count_models` without the cache (``clauses`` not None, not empty)."""
+    fixed, others = _units(clauses)
+    if fixed is None:
+        return 0
+    if fixed:
+        if not fixed.keys() <= set(bits):
+            raise ValueError(f"formula mentions bits outside the moves: {sorted(fixed.keys() - set(bits))[:5]}")
+        return count_models(restrict_all(others, fixed), [b for b in bits if b not in fixed], direct)
     position = {b: i for i, b in enumerate(bits)}
     parent: dict[str, str] = {}
 
@@ -483,13 +537,8 @@ def _count_models(clauses: tuple[Formula, ...], bits: Sequence[str], direct: int
 def _count_component(clauses: tuple[Formula, ...], bits: list[str], direct: int) -> int:
     """The models over ``bits`` of one connected component ``clauses`` (cached like
     :func:`count_models`: many states' residuals share a component)."""
-    key = ("component", clauses, tuple(bits), direct)
-    got = _COUNTS.get(key)
-    if got is None:
-        if len(_COUNTS) >= _COUNTS_LIMIT:
-            _COUNTS.clear()
-        got = _COUNTS[key] = _count_component_uncached(clauses, bits, direct)
-    return got
+    return _cached(("component", clauses, tuple(bits), direct),
+                   lambda: _count_component_uncached(clauses, bits, direct))
 
 
 def _count_component_uncached(clauses: tuple[Formula, ...], bits: list[str], direct: int) -> int:

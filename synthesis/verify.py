@@ -25,16 +25,19 @@ constraints need.
 
 from __future__ import annotations
 
+import itertools
 import time
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
+from typing import Callable, Mapping, Sequence
 
 import networkx as nx
+import numpy as np
 
 from synthesis.slugsin_reader import TRUE, Formula, SlugsinSpec, evaluate
 
 from .model import Automaton, VarInfo, state_bits
-from .residual import conjunction_by_state, count_models, evaluate_masks, restrict_all, uncovered_move
+from .residual import (conjunction_by_state, count_models, evaluate_masks, pack_mask, restrict_all, uncovered_move,
+                       unpack_mask)
 
 
 @dataclass(frozen=True)
@@ -123,8 +126,7 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
             return True
         return False
 
-    bits_of = {s: state_bits(variables, a.values[s]) for s in range(len(a))}
-    primed_of = {s: state_bits(variables, a.values[s], prime=True) for s in range(len(a))}
+    bits_of = [state_bits(variables, a.values[s]) for s in range(len(a))]
 
     # 1. initial states
     say("initial states")
@@ -151,14 +153,27 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
     say("successors")
     env_live = list(spec.env_liveness) or [TRUE]
     sys_live = list(spec.sys_liveness) or [TRUE]
-    env_at = conjunction_by_state(spec.env_trans, [bits_of[s] for s in range(len(a))])
-    edges = [(s, t) for s in range(len(a)) for t in a.successors[s]]
-    first_edge = [0] * (len(a) + 1)
-    for s in range(len(a)):
-        first_edge[s + 1] = first_edge[s] + len(a.successors[s])
-    env_ok, sys_ok, goal_ok = _edge_masks(spec, env_live + sys_live, variables, edges, bits_of, primed_of)
+    env_at = conjunction_by_state(spec.env_trans, bits_of)
+    names = [b for v in variables for b in v.bits]
+    table = _bit_table(bits_of, names)
+    n_out = np.fromiter((len(x) for x in a.successors), dtype=np.int64, count=len(a))
+    first_edge = np.zeros(len(a) + 1, dtype=np.int64)
+    np.cumsum(n_out, out=first_edge[1:])
+    src = np.repeat(np.arange(len(a), dtype=np.int64), n_out)
+    dst = np.fromiter(itertools.chain.from_iterable(a.successors), dtype=np.int64, count=int(first_edge[-1]))
+    env_ok, sys_ok, goal_ok = _edge_masks(spec, env_live + sys_live, names, table, src, dst)
     n_env = len(env_live)
-    edge_goals: dict[tuple[int, int], tuple[list[bool], list[bool]]] = {}
+    # the edges ENV_TRANS allows, per state: allowed_edges[allowed_from[s]:allowed_from[s + 1]]
+    allowed_all = np.flatnonzero(env_ok)
+    allowed_from = np.searchsorted(allowed_all, first_edge).tolist()
+    allowed_edges = allowed_all.tolist()
+    dst_of = dst.tolist()
+    safe = sys_ok.tolist()
+    # one hashable key per state for its input bits (equal keys iff equal inputs)
+    in_columns = [names.index(b) for b in in_bits]
+    move_key = [row.tobytes() for row in np.packbits(table[:, in_columns], axis=1)] if in_columns \
+        else [b""] * len(a)
+    checked: list[int] = []  # the allowed, safe edges out of reachable states (for liveness)
     count_memo: dict[tuple, int] = {}
     live = list(dict.fromkeys(good_initial))
     seen = set(live)
@@ -166,51 +181,52 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
         env_r = env_at[s]
         if env_r is None:
             continue  # the environment has no legal move: nothing to check
-        allowed = [k for k in range(first_edge[s], first_edge[s + 1]) if env_ok[k] == "1"]
+        allowed = allowed_edges[allowed_from[s]:allowed_from[s + 1]]
         report.transitions += len(allowed)
         for k in allowed:
-            t = edges[k][1]
+            t = dst_of[k]
             if t not in seen:
                 seen.add(t)
                 live.append(t)
-        moves = {tuple(primed_of[edges[k][1]][b] for b in in_bits_primed) for k in allowed}
+        n_moves = len({move_key[dst_of[k]] for k in allowed})
         if env_r not in count_memo:
             count_memo[env_r] = count_models(env_r, in_bits_primed)
-        if len(moves) != count_memo[env_r]:
-            missing = uncovered_move(env_r, in_bits_primed, list(moves))
+        if n_moves != count_memo[env_r]:
+            moves = [tuple(bits_of[dst_of[k]][b] for b in in_bits) for k in allowed]
+            missing = uncovered_move(env_r, in_bits_primed, moves)
             add("coverage", s, f"no successor of {a.describe(s)} for the allowed environment move "
                                f"{_show_move(in_vars, in_bits, missing) if missing else '(not found)'}")
         for k in allowed:
-            t = edges[k][1]
-            if sys_ok[k] != "1":
-                add("safety", s, f"the transition from {a.describe(s)} to {a.describe(t)} violates the system's "
-                                 "safety guarantees")
+            if not safe[k]:
+                add("safety", s, f"the transition from {a.describe(s)} to {a.describe(dst_of[k])} violates the "
+                                 "system's safety guarantees")
                 continue
-            bits_k = [g[k] == "1" for g in goal_ok]
-            edge_goals[(s, t)] = (bits_k[:n_env], bits_k[n_env:])
+            checked.append(k)
 
     report.states = len(live)
 
     # 4. liveness
     say("liveness cycles")
     order = {s: i for i, s in enumerate(live)}
+    checked_arr = np.array(checked, dtype=np.int64)
     for j in range(len(sys_live)):
-        keep = [e for e, (_, sg) in edge_goals.items() if not sg[j]]
-        if not keep:
+        keep_idx = checked_arr[~goal_ok[n_env + j][checked_arr]]
+        if not len(keep_idx):
             continue
+        keep = list(zip(src[keep_idx].tolist(), dst[keep_idx].tolist()))
         sub = nx.DiGraph()
         sub.add_edges_from(keep)
         comps = list(nx.strongly_connected_components(sub))
         comp_of = {x: c for c, members in enumerate(comps) for x in members}
-        inside: dict[int, list[tuple[int, int]]] = {}
-        for e in keep:
+        inside: dict[int, list[int]] = {}  # component -> positions in keep of its internal edges
+        for p, e in enumerate(keep):
             if comp_of[e[0]] == comp_of[e[1]]:
-                inside.setdefault(comp_of[e[0]], []).append(e)
+                inside.setdefault(comp_of[e[0]], []).append(p)
         for c, internal in sorted(inside.items()):
             comp = comps[c]
             witness = []
             for i in range(len(env_live)):
-                hit = next((e for e in internal if edge_goals[e][0][i]), None)
+                hit = next((keep[p] for p in internal if goal_ok[i][keep_idx[p]]), None)
                 if hit is None:
                     break
                 witness.append(hit)
@@ -232,38 +248,43 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
 EDGE_CHUNK = 1 << 15
 
 
-def _edge_masks(spec: SlugsinSpec, goals: Sequence[Formula], variables: Sequence[VarInfo],
-                edges: Sequence[tuple[int, int]], bits_of: dict, primed_of: dict) -> tuple[str, str, list[str]]:
-    """For the automaton's ``edges`` (s, t): which edges satisfy ENV_TRANS (every conjunct),
-    SYS_TRANS, and each of ``goals``, read on the valuation of s's bits and t's primed bits, as
-    strings with character k ``"1"`` or ``"0"`` for edge k (indexing a string is O(1), shifting
-    a mask of one bit per edge is O(edges)). Evaluated bit-parallel
-    (:func:`residual.evaluate_masks`) in chunks of :data:`EDGE_CHUNK` edges."""
-    names = [b for v in variables for b in v.bits]
-    env_ok, sys_ok = [], []
-    goal_ok: list[list[str]] = [[] for _ in goals]
+def _bit_table(bits_of: Sequence[Mapping[str, bool]], names: Sequence[str]) -> np.ndarray:
+    """The states' bits as a boolean array: row s, column j is bit ``names[j]`` of state s."""
+    flat = np.fromiter((st[b] for st in bits_of for b in names), dtype=bool, count=len(bits_of) * len(names))
+    return flat.reshape(len(bits_of), len(names))
 
-    def flags(mask: int, n: int) -> str:  # bit k of mask -> character k
-        return format(mask, f"0{n}b")[::-1]
 
-    for lo in range(0, len(edges), EDGE_CHUNK):
-        chunk = edges[lo:lo + EDGE_CHUNK]
-        n = len(chunk)
+def _edge_masks(spec: SlugsinSpec, goals: Sequence[Formula], names: Sequence[str], table: np.ndarray,
+                src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For the automaton's edges k = (``src[k]``, ``dst[k]``): which satisfy ENV_TRANS (every
+    conjunct), SYS_TRANS, and each of ``goals``, read on the valuation of the source's bits
+    and the target's bits primed (``table``, from :func:`_bit_table`, gives each state's
+    ``names``). Returns boolean arrays over the edges (the goals' one row per goal). Evaluated
+    bit-parallel (:func:`residual.evaluate_masks`, edge k as bit k of each bit's mask) in
+    chunks of :data:`EDGE_CHUNK` edges."""
+    n_edges = len(src)
+    env_ok = np.zeros(n_edges, dtype=bool)
+    sys_ok = np.zeros(n_edges, dtype=bool)
+    goal_ok = np.zeros((len(goals), n_edges), dtype=bool)
+    for lo in range(0, n_edges, EDGE_CHUNK):
+        hi = min(lo + EDGE_CHUNK, n_edges)
+        n = hi - lo
         full = (1 << n) - 1
+        before, after = table[src[lo:hi]], table[dst[lo:hi]]
         masks: dict[str, int] = {}
-        for b in names:  # bit k of a mask is edge k's value; int() reads the string MSB first
-            masks[b] = int("".join("1" if bits_of[s][b] else "0" for s, _ in reversed(chunk)) or "0", 2)
-            masks[b + "'"] = int("".join("1" if primed_of[t][b + "'"] else "0" for _, t in reversed(chunk)) or "0", 2)
+        for j, b in enumerate(names):
+            masks[b] = pack_mask(before[:, j])
+            masks[b + "'"] = pack_mask(after[:, j])
         env = sys_ = full
         for m in evaluate_masks(list(spec.env_trans), masks, full):
             env &= m
         for m in evaluate_masks(list(spec.sys_trans), masks, full):
             sys_ &= m
-        env_ok.append(flags(env, n))
-        sys_ok.append(flags(sys_, n))
+        env_ok[lo:hi] = unpack_mask(env, n)
+        sys_ok[lo:hi] = unpack_mask(sys_, n)
         for j, m in enumerate(evaluate_masks(list(goals), masks, full)):
-            goal_ok[j].append(flags(m, n))
-    return "".join(env_ok), "".join(sys_ok), ["".join(g) for g in goal_ok]
+            goal_ok[j, lo:hi] = unpack_mask(m, n)
+    return env_ok, sys_ok, goal_ok
 
 
 def _cycle_through(graph: nx.DiGraph, stops: list[int]) -> list[int]:
