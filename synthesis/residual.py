@@ -206,37 +206,32 @@ def conjunction_by_state(formulas: Sequence[Formula], states: Sequence[Mapping[s
     if guarded and states:
         n = len(states)
         bits = sorted(support([g for _, g in guarded]))
-        masks = {b: int("".join("1" if states[k][b] else "0" for k in range(n - 1, -1, -1)), 2) for b in bits}
+        masks = {b: pack_mask(np.fromiter((st[b] for st in states), dtype=bool, count=n)) for b in bits}
         for (i, _), m in zip(guarded, evaluate_masks([g for _, g in guarded], masks, (1 << n) - 1)):
-            while m:
-                low = m & -m
-                active[low.bit_length() - 1].append(i)
-                m ^= low
+            for k in np.flatnonzero(unpack_mask(m, n)).tolist():
+                active[k].append(i)
     rest = Restrictor(plain, conjoin=True)
     body_bits = {i: tuple(sorted(b for b in support([formulas[i].args[1]]) if not b.endswith("'")))
                  for i, _ in guarded}
-    # states that agree on the active formulas and on the bits their bodies read share them
-    cache: dict[tuple, list[Formula] | None] = {}
+    # states that agree on the bits a body reads share its restriction (a belief transition's
+    # body is restricted once per value of those bits, not once per state)
+    cache: dict[tuple, Formula] = {}
     out: list[Clauses] = []
     for st, here in zip(states, active):
         acc = rest(st)
         if acc is not None and here:
-            bits = sorted({b for i in here for b in body_bits[i]})
-            key = (tuple(here), tuple(st[b] for b in bits))
-            if key not in cache:
-                fixed = {b: st[b] for b in bits}
-                memo: dict = {}
-                got: list[Formula] | None = []
-                for i in here:
-                    r = restrict(formulas[i].args[1], fixed, memo)
-                    if r is FALSE:
-                        got = None
-                        break
-                    if r is not TRUE:
-                        got.append(r)
-                cache[key] = got
-            got = cache[key]
-            acc = None if got is None else tuple(dict.fromkeys(acc + tuple(got)))
+            got: list[Formula] = list(acc)
+            for i in here:
+                key = (i, tuple(st[b] for b in body_bits[i]))
+                r = cache.get(key)
+                if r is None:
+                    r = cache[key] = restrict(formulas[i].args[1], dict(zip(body_bits[i], key[1])))
+                if r is FALSE:
+                    got = None  # type: ignore[assignment]
+                    break
+                if r is not TRUE:
+                    got.append(r)
+            acc = None if got is None else tuple(dict.fromkeys(got))
         out.append(acc)
     return out
 
