@@ -32,6 +32,8 @@ from typing import Callable, Mapping, Sequence
 
 import networkx as nx
 import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import connected_components
 
 from synthesis.slugsin_reader import TRUE, Formula, SlugsinSpec, evaluate
 
@@ -207,38 +209,40 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
 
     # 4. liveness
     say("liveness cycles")
-    order = {s: i for i, s in enumerate(live)}
+    order = np.full(len(a), len(a), dtype=np.int64)  # breadth-first position of each reachable state
+    order[live] = np.arange(len(live))
     checked_arr = np.array(checked, dtype=np.int64)
     for j in range(len(sys_live)):
-        keep_idx = checked_arr[~goal_ok[n_env + j][checked_arr]]
+        keep_idx = checked_arr[~goal_ok[n_env + j][checked_arr]]  # the edges that miss goal j
         if not len(keep_idx):
             continue
-        keep = list(zip(src[keep_idx].tolist(), dst[keep_idx].tolist()))
-        sub = nx.DiGraph()
-        sub.add_edges_from(keep)
-        comps = list(nx.strongly_connected_components(sub))
-        comp_of = {x: c for c, members in enumerate(comps) for x in members}
-        inside: dict[int, list[int]] = {}  # component -> positions in keep of its internal edges
-        for p, e in enumerate(keep):
-            if comp_of[e[0]] == comp_of[e[1]]:
-                inside.setdefault(comp_of[e[0]], []).append(p)
-        for c, internal in sorted(inside.items()):
-            comp = comps[c]
-            witness = []
-            for i in range(len(env_live)):
-                hit = next((keep[p] for p in internal if goal_ok[i][keep_idx[p]]), None)
-                if hit is None:
-                    break
-                witness.append(hit)
-            else:
-                first = min(comp, key=order.__getitem__)
-                cycle = _cycle_through(sub.subgraph(comp), [first] + [x for e in witness for x in e])
-                shown = " -> ".join(a.label(x) for x in cycle[:12]) + (" ..." if len(cycle) > 12 else "")
-                goal = f"system goal {j + 1} of {len(sys_live)}"
-                if j < len(sys_goal_origins) and sys_goal_origins[j]:
-                    goal += f" ({sys_goal_origins[j]})"
-                add("liveness", first, f"the cycle {shown} visits every environment goal but never {goal} "
-                                       f"(from {a.describe(first)}; {len(comp)} states in the component)")
+        ks, kd = src[keep_idx], dst[keep_idx]
+        graph = csr_matrix((np.ones(len(keep_idx), dtype=np.int8), (ks, kd)), shape=(len(a), len(a)))
+        _, comp_of = connected_components(graph, directed=True, connection="strong")
+        inner = comp_of[ks] == comp_of[kd]  # the edges inside a strongly connected component
+        bad = np.unique(comp_of[ks[inner]])  # components that visit every environment goal
+        for i in range(n_env):
+            bad = np.intersect1d(bad, comp_of[ks[inner & goal_ok[i][keep_idx]]])
+        if not len(bad):
+            continue
+        first_of = np.full(len(a), len(a), dtype=np.int64)  # per component, its earliest state
+        np.minimum.at(first_of, comp_of, order)
+        for c in sorted(bad.tolist(), key=lambda c: first_of[c]):
+            at = np.flatnonzero(inner & (comp_of[ks] == c))  # positions in keep_idx, in edge order
+            internal = list(zip(ks[at].tolist(), kd[at].tolist()))
+            witness = [internal[int(np.flatnonzero(goal_ok[i][keep_idx[at]])[0])] for i in range(n_env)]
+            first = int(live[first_of[c]])
+            sub = nx.DiGraph()
+            sub.add_edges_from(internal)
+            cycle = _cycle_through(sub, [first] + [x for e in witness for x in e])
+            shown = " -> ".join(a.label(x) for x in cycle[:12]) + (" ..." if len(cycle) > 12 else "")
+            goal = f"system goal {j + 1} of {len(sys_live)}"
+            if j < len(sys_goal_origins) and sys_goal_origins[j]:
+                goal += f" ({sys_goal_origins[j]})"
+            if not add("liveness", first, f"the cycle {shown} visits every environment goal but never {goal} "
+                                          f"(from {a.describe(first)}; {sub.number_of_nodes()} states in the "
+                                          "component)"):
+                break
     report.seconds = time.perf_counter() - t0
     return report
 
