@@ -22,12 +22,12 @@ import tempfile
 import time
 from pathlib import Path
 
+from bench.common import light_corpus
 from gaitkeeper.fileio import write_text
 
 REPO = Path(__file__).resolve().parent.parent
 OURS = REPO / "slugs" / "build" / "slugs"
 FLAGS = ["--analyzeSafetyLivenessInteraction", "--computeWeakenedSafetyAssumptions", "--analyzeAssumptions"]
-LIGHT_SECONDS = 5.0
 
 
 def _cpu_run(argv: list[str], timeout: float) -> tuple[float, bytes, bool]:
@@ -51,27 +51,6 @@ def _cpu_run(argv: list[str], timeout: float) -> tuple[float, bytes, bool]:
         return (timeout if timed_out else cpu), out.read(), timed_out
 
 
-def _light_corpus(tmp: Path) -> list[Path]:
-    corpus = REPO.parent / "shared" / "corpus"
-    if not (corpus / "expected.tsv").is_file():
-        return []
-    from compiler.lowering import lower
-    from compiler.structured import parse_structuredslugs
-
-    files = []
-    for row in (corpus / "expected.tsv").read_text().splitlines()[1:]:
-        cols = row.split("\t")
-        if len(cols) < 5 or not cols[4] or float(cols[4]) >= LIGHT_SECONDS:
-            continue
-        path = corpus / cols[0]
-        if path.suffix in (".structuredslugs", ".structureslugs"):
-            text, _ = lower(parse_structuredslugs(path.read_text(), str(path)))
-            path = tmp / (path.name + ".slugsin")
-            path.write_text(text)
-        files.append(path)
-    return files
-
-
 def main(args) -> int:
     if not OURS.exists():
         print(f"bench_analyses: {OURS} is missing (run `make build`)")
@@ -82,7 +61,7 @@ def main(args) -> int:
         real = None
     timeout = float(os.environ.get("GK_BENCH_ANALYSES_TIMEOUT", "60"))
     with tempfile.TemporaryDirectory() as tmp:
-        files = _light_corpus(Path(tmp))
+        files = light_corpus(Path(tmp))
         if not files:
             print("bench_analyses: ../shared/corpus is not present: skipped")
             return 0

@@ -12,8 +12,6 @@ from __future__ import annotations
 import collections
 import time
 
-import numpy as np
-
 CELL = 2.7
 
 

@@ -54,6 +54,37 @@ def shared_dir() -> Path | None:
     return path if path.is_dir() else None
 
 
+LIGHT_SECONDS = 5.0
+"""A corpus file is light when SLUGS's time in ``expected.tsv`` is under this (seconds)."""
+
+
+def light_corpus(tmp: Path) -> list[Path]:
+    """The light files of the shared corpus (``expected.tsv`` time under LIGHT_SECONDS), as
+    ``.slugsin`` paths: a ``.structuredslugs`` file is lowered by our compiler into ``tmp``.
+
+    Reads ``shared_dir() / "corpus"``; returns [] when the corpus is absent.
+    """
+    shared = shared_dir()
+    table = shared / "corpus" / "expected.tsv" if shared else None
+    if table is None or not table.is_file():
+        return []
+    from compiler.lowering import lower
+    from compiler.structured import parse_structuredslugs
+
+    files = []
+    for row in table.read_text().splitlines()[1:]:
+        cols = row.split("\t")
+        if len(cols) < 5 or not cols[4] or float(cols[4]) >= LIGHT_SECONDS:
+            continue
+        path = table.parent / cols[0]
+        if path.suffix in (".structuredslugs", ".structureslugs"):
+            text, _ = lower(parse_structuredslugs(path.read_text(), str(path)))
+            path = tmp / (path.name + ".slugsin")
+            path.write_text(text)
+        files.append(path)
+    return files
+
+
 def best_of(fn: Callable[[], object], repeat: int = 3) -> tuple[float, float]:
     """Run ``fn()`` ``repeat`` times; return its best wall and best CPU seconds.
 

@@ -17,7 +17,6 @@ TRUE, a list of goals can be empty) is a field of the arena.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, replace
 
 from .reference import ExplicitGame

@@ -11,6 +11,9 @@ the meaning of the text is whatever synthesis/slugsin_reader.py reads from it.
 ``write_games(folder, seed, count)`` writes the first ``count`` games of one seed to files and
 reads each back as an explicit game (the fixtures of the extension, analysis and trace tests).
 
+``run_ours(flags, spec)`` runs our synthesizer once; ``games_of(tmp_path_factory, name, seed,
+count)`` is the body of the test modules' seeded-games fixtures.
+
 ``mutate_to_error(rng, text)`` breaks one formula line of a game in one of the ways the
 format forbids, for the error-agreement test.
 """
@@ -18,6 +21,11 @@ format forbids, for the error-agreement test.
 from __future__ import annotations
 
 import random
+import subprocess
+from pathlib import Path
+
+#: Our synthesizer, as ``make build`` leaves it.
+OURS = Path(__file__).resolve().parents[2] / "slugs" / "build" / "slugs"
 
 # A formula tree: ("v", name) | ("c", "0"/"1") | ("!", a) | (op, a, b) with op in "&|^".
 
@@ -199,18 +207,44 @@ def mutate_to_error(rng: random.Random, text: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_games(folder, seed: int, count: int) -> list:
+def write_game_files(folder, seed: int, count: int) -> list:
     """The first ``count`` games of ``random.Random(seed)``, written to
-    ``folder/gameNNN.slugsin``: a list of (path, text, the explicit game read from it)."""
+    ``folder/gameNNN.slugsin``: their paths."""
+    rng = random.Random(seed)
+    paths = []
+    for k in range(count):
+        path = folder / f"game{k:03d}.slugsin"
+        path.write_text(random_game(rng))
+        paths.append(path)
+    return paths
+
+
+def write_games(folder, seed: int, count: int) -> list:
+    """write_game_files, each game also read back: a list of (path, text, the explicit game
+    read from it)."""
     from synthesis.slugsin_reader import parse_slugsin
 
     from .reference import ExplicitGame
 
-    rng = random.Random(seed)
     out = []
-    for k in range(count):
-        text = random_game(rng)
-        path = folder / f"game{k:03d}.slugsin"
-        path.write_text(text)
+    for path in write_game_files(folder, seed, count):
+        text = path.read_text()
         out.append((path, text, ExplicitGame(parse_slugsin(text, str(path)))))
     return out
+
+
+def run_ours(flags, spec, stdin: str | None = None) -> tuple[int, str, str]:
+    """(exit status, stdout, stderr) of one run of OURS with ``flags`` on ``spec`` (60 s at most)."""
+    proc = subprocess.run([str(OURS), *map(str, flags), str(spec)], capture_output=True, text=True, timeout=60,
+                          input=stdin)
+    return proc.returncode, proc.stdout, proc.stderr
+
+
+def games_of(tmp_path_factory, name: str, seed: int, count: int) -> list:
+    """write_games into a fresh temporary folder ``name``; fails the test, without a traceback,
+    when OURS has not been built."""
+    import pytest
+
+    if not OURS.is_file():
+        pytest.fail(f"{OURS} is missing: run `make build`", pytrace=False)
+    return write_games(tmp_path_factory.mktemp(name), seed, count)

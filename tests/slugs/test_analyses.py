@@ -8,41 +8,44 @@ tests/slugs/test_analyses_identity.py (when SLUGS=/path is set).
 
 from __future__ import annotations
 
-import subprocess
 from pathlib import Path
 
 import pytest
 
 
 from .analyses_model import arena_of, assumptions_report, safety_liveness_report, weakened_safety_report
-from .games import write_games
+from .games import games_of
+from .games import run_ours as run
 
 REPO = Path(__file__).resolve().parents[2]
-OURS = REPO / "slugs" / "build" / "slugs"
 SEED = 1907
 GAMES = 60
 
 
-def run(flags, spec: Path):
-    proc = subprocess.run([str(OURS), *map(str, flags), str(spec)], capture_output=True, text=True, timeout=60)
-    return proc.returncode, proc.stdout, proc.stderr
-
-
 @pytest.fixture(scope="module")
 def games(tmp_path_factory):
-    if not OURS.is_file():
-        pytest.fail(f"{OURS} is missing: run `make build`", pytrace=False)
-    return write_games(tmp_path_factory.mktemp("analysis_games"), SEED, GAMES)
+    return games_of(tmp_path_factory, "analysis_games", SEED, GAMES)
+
+
+def _matches_the_model(games, flag: str, model) -> list[str]:
+    """Runs OURS with ``flag`` on every game and checks its stdout is ``model(text, game)``,
+    byte for byte, with no verdict line (the analysis replaces it, as in SLUGS); returns the
+    model's reports."""
+    reports = []
+    for path, text, game in games:
+        want = model(text, game)
+        rc, out, err = run([flag], path)
+        assert rc == 0, err
+        assert out == want, path
+        assert "RESULT:" not in err
+        reports.append(want)
+    return reports
 
 
 def test_safety_liveness_interaction_matches_the_model(games):
     seen = set()
-    for path, _, game in games:
-        want = safety_liveness_report(arena_of(game))
-        rc, out, err = run(["--analyzeSafetyLivenessInteraction"], path)
-        assert rc == 0, err
-        assert out == want, path
-        assert "RESULT:" not in err  # the analysis replaces the verdict, as in SLUGS
+    for want in _matches_the_model(games, "--analyzeSafetyLivenessInteraction",
+                                   lambda text, game: safety_liveness_report(arena_of(game))):
         seen |= {line.split(" within ")[0] for line in want.splitlines() if line.startswith(("Note", "- ", "However"))}
     # The games reach every branch of the report but one: "the environment can't falsify"
     # needs a spec unrealizable with safety only whose losing positions never meet the
@@ -81,13 +84,9 @@ def test_analyses_take_no_output_file_and_no_other_option(flag, tmp_path):
 
 
 def test_weakened_safety_assumptions_match_the_model(games):
-    nonempty = 0
-    for path, text, game in games:
-        want = weakened_safety_report(game, text)
-        rc, out, err = run(["--computeWeakenedSafetyAssumptions"], path)
-        assert rc == 0, err
-        assert out == want, path
-        nonempty += want.count("\n") > 2
+    reports = _matches_the_model(games, "--computeWeakenedSafetyAssumptions",
+                                 lambda text, game: weakened_safety_report(game, text))
+    nonempty = sum(want.count("\n") > 2 for want in reports)
     assert nonempty >= 5  # the comparison covers clauses, not only empty lists
 
 
@@ -112,12 +111,8 @@ def test_weakened_safety_derived_by_hand(tmp_path):
 
 def test_analyze_assumptions_matches_the_model(games):
     verdicts, unreachable_only = set(), 0
-    for path, text, game in games:
-        want = assumptions_report(game, text)
+    for want in _matches_the_model(games, "--analyzeAssumptions", lambda text, game: assumptions_report(game, text)):
         unreachable_only += want.count("(but not in most general stategy)")
-        rc, out, err = run(["--analyzeAssumptions"], path)
-        assert rc == 0, err
-        assert out == want, path
         verdicts |= {line.split('" ', 1)[1].split(" 0")[0] for line in want.splitlines() if line.startswith('"')}
     assert len(verdicts) >= 5, verdicts  # the games reach every kind of verdict,
     assert unreachable_only >= 1  # and a goal helped only off the most general strategy

@@ -22,26 +22,19 @@ import pytest
 
 
 from .extensions_model import ExtensionModel
-from .games import write_games
+from .games import OURS, games_of
+from .games import run_ours as run
 from .reference import ExplicitGame
 from .strategy_check import check_strategy
 
 REPO = Path(__file__).resolve().parents[2]
-OURS = REPO / "slugs" / "build" / "slugs"
 SEED = 1919
 GAMES = 120
 
 
-def run(flags, spec: Path):
-    proc = subprocess.run([str(OURS), *map(str, flags), str(spec)], capture_output=True, text=True, timeout=60)
-    return proc.returncode, proc.stdout, proc.stderr
-
-
 @pytest.fixture(scope="module")
 def games(tmp_path_factory):
-    if not OURS.is_file():
-        pytest.fail(f"{OURS} is missing: run `make build`", pytrace=False)
-    return [(path, game) for path, _, game in write_games(tmp_path_factory.mktemp("ext_games"), SEED, GAMES)]
+    return [(path, game) for path, _, game in games_of(tmp_path_factory, "ext_games", SEED, GAMES)]
 
 
 def _realizable(game: ExplicitGame, robotics=False) -> bool:

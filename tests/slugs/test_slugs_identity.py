@@ -24,6 +24,8 @@ from pathlib import Path
 
 import pytest
 
+from bench.common import light_corpus as bench_light_corpus
+
 from .games import random_game
 
 REPO = Path(__file__).resolve().parents[2]
@@ -31,7 +33,6 @@ REPO = Path(__file__).resolve().parents[2]
 OURS = Path(os.environ.get("GK_SLUGS", REPO / "slugs" / "build" / "slugs"))
 SEED = 19
 GAMES = 200
-LIGHT_SECONDS = 5.0
 KEEP = REPO / "build" / "slugs-identity"
 
 FLAG_SETS = [
@@ -84,24 +85,11 @@ def _compare(real: Path, spec: Path, flags: list[str]) -> str | None:
 
 
 def light_corpus(tmp: Path) -> list[Path]:
-    """The light corpus files as .slugsin paths (structuredslugs lowered into ``tmp``)."""
-    corpus = REPO.parent / "shared" / "corpus"
-    if not corpus.is_dir():
+    """The light corpus files as .slugsin paths (bench.common.light_corpus); skips the test when
+    ../shared/corpus is absent."""
+    files = bench_light_corpus(tmp)
+    if not files:
         pytest.skip("../shared/corpus is not present")
-    from compiler.lowering import lower
-    from compiler.structured import parse_structuredslugs
-
-    files = []
-    for row in (corpus / "expected.tsv").read_text().splitlines()[1:]:
-        cols = row.split("\t")
-        if len(cols) < 5 or not cols[4] or float(cols[4]) >= LIGHT_SECONDS:
-            continue
-        path = corpus / cols[0]
-        if path.suffix in (".structuredslugs", ".structureslugs"):
-            text, _ = lower(parse_structuredslugs(path.read_text(), str(path)))
-            path = tmp / (path.name + ".slugsin")
-            path.write_text(text)
-        files.append(path)
     return files
 
 

@@ -16,36 +16,27 @@ import ctypes
 import ctypes.util
 import platform
 import random
-import subprocess
 from pathlib import Path
 
 import pytest
 
 
 from .extensions_model import ExtensionModel
-from .games import write_games
+from .games import games_of
+from .games import run_ours as run
 from .interesting_run_model import NO_INITIAL, GlibcRand, InterestingRunModel
 from .reference import ExplicitGame
 
 REPO = Path(__file__).resolve().parents[2]
-OURS = REPO / "slugs" / "build" / "slugs"
 CASES = REPO / "tests" / "slugs_golden" / "cases"
 SEED = 2019
 GAMES = 70
 RUN = "--computeInterestingRunOfTheSystem"
 
 
-def run(flags, spec: Path, stdin: str | None = None):
-    proc = subprocess.run([str(OURS), *map(str, flags), str(spec)], capture_output=True, text=True, timeout=60,
-                          input=stdin)
-    return proc.returncode, proc.stdout, proc.stderr
-
-
 @pytest.fixture(scope="module")
 def games(tmp_path_factory):
-    if not OURS.is_file():
-        pytest.fail(f"{OURS} is missing: run `make build`", pytrace=False)
-    return [(path, game) for path, _, game in write_games(tmp_path_factory.mktemp("trace_games"), SEED, GAMES)]
+    return [(path, game) for path, _, game in games_of(tmp_path_factory, "trace_games", SEED, GAMES)]
 
 
 def test_glibc_sequence_matches_the_c_library():

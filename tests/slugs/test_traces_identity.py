@@ -15,9 +15,7 @@ from __future__ import annotations
 import random
 import subprocess
 
-import pytest
-
-from .games import random_game
+from .games import write_game_files
 from .test_slugs_identity import OURS, _real_slugs, light_corpus
 
 SEED = 19
@@ -41,6 +39,12 @@ def _differences(real, specs) -> list[str]:
     return [spec.name for spec in specs if comparable(_stdout(real, spec)) != comparable(_stdout(OURS, spec))]
 
 
+def _session(binary, spec, commands: str) -> subprocess.CompletedProcess:
+    """One --interactiveStrategy session of ``binary`` on ``spec`` fed ``commands``."""
+    return subprocess.run([str(binary), "--interactiveStrategy", str(spec)], input=commands, capture_output=True,
+                          text=True, timeout=300)
+
+
 def test_interesting_run_light_corpus(tmp_path):
     real = _real_slugs()
     files = light_corpus(tmp_path)
@@ -50,24 +54,14 @@ def test_interesting_run_light_corpus(tmp_path):
 
 def test_interesting_run_random_games(tmp_path):
     real = _real_slugs()
-    rng = random.Random(SEED)
-    specs = []
-    for k in range(GAMES):
-        spec = tmp_path / f"game{k:03d}.slugsin"
-        spec.write_text(random_game(rng))
-        specs.append(spec)
-    assert not _differences(real, specs)
+    assert not _differences(real, write_game_files(tmp_path, SEED, GAMES))
 
 
 def test_abstract_trace_byte_identical(tmp_path):
     """--computeAbstractWinningTrace is deterministic: byte for byte, light corpus and games."""
     real = _real_slugs()
     specs = light_corpus(tmp_path)
-    rng = random.Random(SEED)
-    for k in range(GAMES):
-        spec = tmp_path / f"game{k:03d}.slugsin"
-        spec.write_text(random_game(rng))
-        specs.append(spec)
+    specs += write_game_files(tmp_path, SEED, GAMES)
 
     def out(binary, spec):
         return subprocess.run([str(binary), "--computeAbstractWinningTrace", str(spec)], capture_output=True,
@@ -84,23 +78,17 @@ def test_xmaketransrandom_byte_identical(tmp_path):
     rand() on both sides)."""
     real = _real_slugs()
     specs = light_corpus(tmp_path)
-    rng = random.Random(SEED)
-    for k in range(GAMES // 2):
-        spec = tmp_path / f"game{k:03d}.slugsin"
-        spec.write_text(random_game(rng))
-        specs.append(spec)
+    specs += write_game_files(tmp_path, SEED, GAMES // 2)
     differ, compared = [], 0
     for spec in specs:
-        names = subprocess.run([str(OURS), "--interactiveStrategy", str(spec)], input="XPRINTINPUTS\nXGETINIT\nQUIT\n",
-                               capture_output=True, text=True, timeout=300)
+        names = _session(OURS, spec, "XPRINTINPUTS\nXGETINIT\nQUIT\n")
         if names.returncode != 0 or "ERROR" in names.stdout:
             continue  # unrealizable (not ours yet) or no winning initial state
         n_in = names.stdout.split("> ")[1].strip("\n").count("\n") + 1 if names.stdout.split("> ")[1].strip() else 0
         pick = random.Random(spec.name)
         commands = "XGETINIT\n" + "".join(
             "XMAKETRANSRANDOM\n" + "".join(pick.choice("01") for _ in range(n_in)) + "\n" for _ in range(30)) + "QUIT\n"
-        outs = [subprocess.run([str(b), "--interactiveStrategy", str(spec)], input=commands, capture_output=True,
-                               text=True, timeout=300).stdout for b in (real, OURS)]
+        outs = [_session(b, spec, commands).stdout for b in (real, OURS)]
         compared += 1
         if outs[0] != outs[1]:
             differ.append(spec.name)
@@ -115,24 +103,17 @@ def test_xcompleteinit_byte_identical(tmp_path):
     FORCEDNONWINNING, a completion) among them."""
     real = _real_slugs()
     specs = light_corpus(tmp_path)
-    rng = random.Random(SEED + 1)
-    for k in range(GAMES // 4):
-        spec = tmp_path / f"game{k:03d}.slugsin"
-        spec.write_text(random_game(rng))
-        specs.append(spec)
+    specs += write_game_files(tmp_path, SEED + 1, GAMES // 4)
     differ, compared, answers = [], 0, set()
     for spec in specs:
-        names = subprocess.run([str(OURS), "--interactiveStrategy", str(spec)],
-                               input="XPRINTINPUTS\nXPRINTOUTPUTS\nQUIT\n", capture_output=True, text=True,
-                               timeout=300)
+        names = _session(OURS, spec, "XPRINTINPUTS\nXPRINTOUTPUTS\nQUIT\n")
         if names.returncode != 0:
             continue  # unrealizable: SLUGS's counterstrategy shell is not ours yet
         n_bits = sum(len(part.strip("\n").split("\n")) for part in names.stdout.split("> ")[1:3] if part.strip())
         pick = random.Random(spec.name)
         forced = ["".join(pick.choice("01..") for _ in range(n_bits)) for _ in range(4)]
         commands = "".join(f"XCOMPLETEINIT\n{f}\n" for f in forced) + "QUIT\n"
-        outs = [subprocess.run([str(b), "--interactiveStrategy", str(spec)], input=commands, capture_output=True,
-                               text=True, timeout=300).stdout for b in (real, OURS)]
+        outs = [_session(b, spec, commands).stdout for b in (real, OURS)]
         compared += 1
         for line in outs[1].split("\n"):
             if line.startswith(("FAIL", "FORCED")):
@@ -152,16 +133,10 @@ def test_xstrategytransition_byte_identical(tmp_path):
     corpus file and some random games: the same session bytes as a real SLUGS's."""
     real = _real_slugs()
     specs = light_corpus(tmp_path)
-    rng = random.Random(SEED + 2)
-    for k in range(GAMES // 4):
-        spec = tmp_path / f"game{k:03d}.slugsin"
-        spec.write_text(random_game(rng))
-        specs.append(spec)
+    specs += write_game_files(tmp_path, SEED + 2, GAMES // 4)
     differ, compared, answers = [], 0, set()
     for spec in specs:
-        info = subprocess.run([str(OURS), "--interactiveStrategy", str(spec)],
-                              input="XGETINIT\nXGETNOFLIVENESSPROPERTIES\nQUIT\n", capture_output=True, text=True,
-                              timeout=300)
+        info = _session(OURS, spec, "XGETINIT\nXGETNOFLIVENESSPROPERTIES\nQUIT\n")
         if info.returncode != 0 or "ERROR" in info.stdout:
             continue  # unrealizable (not ours yet) or no winning initial state
         parts = info.stdout.split("> ")
@@ -172,8 +147,7 @@ def test_xstrategytransition_byte_identical(tmp_path):
         commands = "".join(
             f"XSTRATEGYTRANSITION\n{state}\n{''.join(pick.choice('01..') for _ in init)}\n"
             f"{pick.randrange(n_env)} {pick.randrange(n_sys)}\n" for state in states) + "QUIT\n"
-        outs = [subprocess.run([str(b), "--interactiveStrategy", str(spec)], input=commands, capture_output=True,
-                               text=True, timeout=300).stdout for b in (real, OURS)]
+        outs = [_session(b, spec, commands).stdout for b in (real, OURS)]
         compared += 1
         lines = outs[1].split("\n")
         answers.update(line if line.startswith(("FAIL", "FORCED")) else "move"
