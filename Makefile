@@ -14,6 +14,8 @@ SLUGS_BIN  := slugs/build/slugs
 # `make test` spreads the test files over every CPU (pytest-xdist; a file stays on one
 # worker, so its fixtures are built once); TEST_JOBS=0 runs them all in this process.
 TEST_JOBS  ?= auto
+# The C++ synthesizer compiles on every CPU.
+BUILD_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
 # Debian packages: the native build (g++, make, BuDDy) and headless rendering
 # with MuJoCo (EGL through Mesa; OSMesa as the fallback).
@@ -67,7 +69,7 @@ $(STAMP): pyproject.toml
 	@touch $@
 
 build: setup
-	@$(MAKE) --no-print-directory -C slugs
+	@$(MAKE) --no-print-directory -C slugs -j$(BUILD_JOBS)
 
 synth: build
 	@$(GK) synth $(SPEC) $(if $(SLUGS),--backend slugs --slugs $(SLUGS))

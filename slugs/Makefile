@@ -13,7 +13,9 @@ SRC      := $(wildcard src/*.cpp)
 HDR      := $(wildcard src/*.hpp)
 OBJ      := $(patsubst src/%.cpp,build/obj/%.o,$(SRC))
 AOBJ     := $(patsubst src/%.cpp,build/asan-obj/%.o,$(SRC))
-ASANFL   := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
+# -O0: the sanitized build only runs the small cases of tests/slugs_golden, and compiles in half
+# the CPU time of -O1 (62 s against 130 s on the 2-core machine, 2026-12-18).
+ASANFL   := -O0 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
 
 .PHONY: all asan test clean
 
