@@ -208,10 +208,141 @@ class _Reader:
             raise AutomatonSyntaxError(self.diags[:50], {self.path: self.text})
 
 
+class _RowDecoder:
+    """The values and successors of well-formed state rows, fast: a row is decoded only when
+    every token is ``NAME=VALUE`` in the declared order, every successor is a state and the
+    label matches the valuation (else it returns None and :func:`_check_row` says what is
+    wrong). Each distinct token is parsed once (:meth:`VarInfo.parse`) and remembered with its
+    column and its domain position times the column's radix weight, so the label's mixed-radix
+    number (:func:`radix_number`) is the sum of the row's weighted positions."""
+
+    def __init__(self, variables: Sequence[VarInfo], n_in: int, index: dict[str, int]):
+        self.variables = list(variables)
+        self.prefixes = [v.name + "=" for v in variables]
+        self.weights = [1] * len(self.variables)
+        for i in range(len(self.variables) - 2, -1, -1):
+            self.weights[i] = self.weights[i + 1] * self.variables[i + 1].size
+        self.order = tuple(range(len(self.variables)))
+        self.n_in = n_in
+        self.n_tokens = len(variables) + (1 if n_in else 0)
+        self.index = index
+        self.memo: dict[str, tuple[Value, int, int]] = {}  # token -> (value, column, weighted position)
+        # a name with '=' in it would make "name=" prefixes ambiguous: such files take the checks
+        self.usable = all("=" not in v.name for v in variables)
+
+    def _learn(self, toks: list[str], hits: list) -> bool:
+        """Parse the tokens of ``toks`` not yet in the memo (each for the column it stands in);
+        False when one is not ``NAME=VALUE`` with a value of that column's variable."""
+        for i, (tok, hit) in enumerate(zip(toks, hits)):
+            if hit is None:
+                v, prefix = self.variables[i], self.prefixes[i]
+                if not tok.startswith(prefix):
+                    return False
+                try:
+                    x = v.parse(tok[len(prefix):])
+                except ValueError:
+                    return False
+                hits[i] = self.memo[tok] = (x, i, v.index(x) * self.weights[i])
+        return True
+
+    def __call__(self, label: str, vals: str, succ: str) -> tuple[tuple[Value, ...], tuple[int, ...]] | None:
+        toks = vals.split()
+        if not self.usable or len(toks) != self.n_tokens:
+            return None
+        if self.n_in:
+            if toks[self.n_in] != "|":
+                return None
+            del toks[self.n_in]
+        hits = list(map(self.memo.get, toks))
+        if None in hits and not self._learn(toks, hits):
+            return None
+        state, columns, weighted = zip(*hits) if hits else ((), (), ())
+        if columns != self.order:
+            return None
+        succ_idx = list(map(self.index.get, succ.split()))
+        if None in succ_idx:
+            return None
+        head, _, copy = label.partition(".")
+        if head != str(sum(weighted)) or (copy and not (copy.isdigit() and int(copy) >= 1)):
+            return None
+        return state, tuple(sorted(set(succ_idx)))
+
+
+def _check_row(r: _Reader, text: str, lineno: int, label: str, vals: str, succ: str,
+               variables: Sequence[VarInfo], want: list[str], by_name: dict[str, VarInfo],
+               index: dict[str, int]) -> tuple[tuple[Value, ...], tuple[int, ...]]:
+    """The values and successors of one state row, recording in ``r`` every problem of the row
+    (``want``: the variable names in row order, ``|`` between inputs and outputs)."""
+    toks = vals.split()
+    if len(toks) != len(want):
+        r.error(lineno, len(label) + 3, f"expected {len(variables)} values in the order {' '.join(want)}")
+        return (), ()
+    state: list[Value] = []
+    ok = True
+    for tok, name in zip(toks, want):
+        if name == "|":
+            if tok != "|":
+                r.error(lineno, raw_col(text, lineno, tok), "expected '|' between inputs and outputs")
+                ok = False
+            continue
+        vname, eq, vtext = tok.partition("=")
+        v = by_name[name]
+        if vname != name or not eq:
+            r.error(lineno, raw_col(text, lineno, tok), f"expected '{name}=VALUE', found '{tok}'")
+            ok = False
+            continue
+        try:
+            state.append(v.parse(vtext))
+        except ValueError as exc:
+            r.error(lineno, raw_col(text, lineno, tok), str(exc))
+            ok = False
+    succ_idx = []
+    for t in succ.split():
+        if t not in index:
+            r.error(lineno, raw_col(text, lineno, t), f"successor {t} is not a state")
+            ok = False
+        else:
+            succ_idx.append(index[t])
+    if ok:
+        number, _, copy = label.partition(".")
+        if number != str(radix_number(variables, state)) or (copy and not (copy.isdigit() and int(copy) >= 1)):
+            r.error(lineno, 1, f"label {label} does not match the state's values "
+                               f"(expected {radix_number(variables, state)} or {radix_number(variables, state)}.k)")
+    return tuple(state), tuple(sorted(set(succ_idx)))
+
+
+#: Automata parsed in this process, by their text (the last few): a simulator run, a campaign and
+#: a test module read the same large automaton more than once (the action game's is 28,416 states).
+_PARSED: dict[str, Automaton] = {}
+_PARSED_KEEP = 4
+
+
+def _copy(a: Automaton) -> Automaton:
+    """A new :class:`Automaton` equal to ``a`` whose lists are its own (values and successors are
+    tuples, variables frozen), so a caller that changes its automaton changes no other's."""
+    return Automaton(a.variables, list(a.values), list(a.successors), a.initial, a.spec, a.slugsin_sha256,
+                     list(a.labels), None if a.ranks is None else list(a.ranks))
+
+
 def parse_automaton(text: str, path: str = "<automaton>") -> Automaton:
     """Read the canonical text format (as written by :func:`write_text`). Raises
     :class:`AutomatonSyntaxError` with ``path:line:col`` diagnostics on malformed input; checks that
-    every label matches its state's valuation and every successor exists."""
+    every label matches its state's valuation and every successor exists.
+
+    The result depends on ``text`` alone, so a text parsed before in this process (one of the
+    last few) is not parsed again: the caller gets a copy of that automaton (:func:`_copy`).
+    Malformed texts are never remembered; their errors are raised every time."""
+    found = _PARSED.pop(text, None)
+    if found is None:
+        found = _parse(text, path)
+    _PARSED[text] = found  # the most recent last
+    while len(_PARSED) > _PARSED_KEEP:
+        del _PARSED[next(iter(_PARSED))]
+    return _copy(found)
+
+
+def _parse(text: str, path: str) -> Automaton:
+    """:func:`parse_automaton` without the memo."""
     r = _Reader(path, text)
     header: dict[str, str] = {}
     variables: list[VarInfo] = []
@@ -277,49 +408,16 @@ def parse_automaton(text: str, path: str = "<automaton>") -> Automaton:
     if len(by_name) != len(variables):
         r.error(1, 1, "a variable is declared twice")
         r.fail()
+    want = [v.name for v in variables]
+    if n_in:
+        want = want[:n_in] + ["|"] + want[n_in:]
+    decode = _RowDecoder(variables, n_in, index)
     for lineno, label, vals, succ in rows:
-        toks = vals.split()
-        want = [v.name for v in variables]
-        if n_in:
-            want = want[:n_in] + ["|"] + want[n_in:]
-        if len(toks) != len(want):
-            r.error(lineno, len(label) + 3, f"expected {len(variables)} values in the order {' '.join(want)}")
-            values.append(())
-            successors.append(())
-            continue
-        state: list[Value] = []
-        ok = True
-        for tok, name in zip(toks, want):
-            if name == "|":
-                if tok != "|":
-                    r.error(lineno, raw_col(text, lineno, tok), "expected '|' between inputs and outputs")
-                    ok = False
-                continue
-            vname, eq, vtext = tok.partition("=")
-            v = by_name[name]
-            if vname != name or not eq:
-                r.error(lineno, raw_col(text, lineno, tok), f"expected '{name}=VALUE', found '{tok}'")
-                ok = False
-                continue
-            try:
-                state.append(v.parse(vtext))
-            except ValueError as exc:
-                r.error(lineno, raw_col(text, lineno, tok), str(exc))
-                ok = False
-        succ_idx = []
-        for t in succ.split():
-            if t not in index:
-                r.error(lineno, raw_col(text, lineno, t), f"successor {t} is not a state")
-                ok = False
-            else:
-                succ_idx.append(index[t])
-        if ok:
-            number, _, copy = label.partition(".")
-            if number != str(radix_number(variables, state)) or (copy and not (copy.isdigit() and int(copy) >= 1)):
-                r.error(lineno, 1, f"label {label} does not match the state's values "
-                                   f"(expected {radix_number(variables, state)} or {radix_number(variables, state)}.k)")
-        values.append(tuple(state))
-        successors.append(tuple(sorted(set(succ_idx))))
+        row = decode(label, vals, succ)
+        if row is None:  # something is wrong with the row: the checks below say what
+            row = _check_row(r, text, lineno, label, vals, succ, variables, want, by_name, index)
+        values.append(row[0])
+        successors.append(row[1])
     initial: list[int] = []
     if initial_line is None:
         r.error(1, 1, "missing 'initial' line")

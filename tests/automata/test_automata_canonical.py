@@ -169,3 +169,44 @@ def test_crlf_files_read_like_lf_files(tmp_path):
     lf.write_bytes(text.encode())
     crlf.write_bytes(text.replace("\n", "\r\n").encode())
     assert write_text(read_automaton(crlf)) == write_text(read_automaton(lf)) == text
+
+
+def test_a_text_read_twice_gives_equal_automata_of_their_own():
+    """The reader remembers the last texts it parsed (a simulator run reads the action game's
+    automaton more than once): the second read equals a fresh parse, and changing one result
+    changes no other."""
+    _, aut = good_automaton(ARBITER)
+    text = write_text(aut)
+    first, second = parse_automaton(text, "a.gka"), parse_automaton(text, "b.gka")
+    assert first is not second and write_text(first) == write_text(second) == text
+    first.values[0] = first.values[1]
+    first.successors.append(())
+    first.labels[0] = "changed"
+    first.initial = ()
+    third = parse_automaton(text)
+    assert write_text(third) == text and third.values == aut.values and third.initial == aut.initial
+    # a malformed text is never remembered: each read raises, located in its own file
+    bad = text.replace("r2=false", "r2=maybe", 1)
+    for name in ("x.gka", "y.gka"):
+        with pytest.raises(AutomatonSyntaxError) as err:
+            parse_automaton(bad, name)
+        assert err.value.diagnostics[0].path == name and "'maybe' is not true or false" in str(err.value)
+
+
+@pytest.mark.parametrize("row, message", [
+    ("0: r2=false r1=false | g1=false g2=false -> 0\n", "expected 'r1=VALUE', found 'r2=false'"),
+    ("0: r1=false r2=false g1=false | g2=false -> 0\n", "expected '|' between inputs and outputs"),
+    ("0: r1=false r2=false | g1=false g2=0 -> 0\n", "'0' is not true or false"),
+    ("0.0: r1=false r2=false | g1=false g2=false -> 0.0\n", "label 0.0 does not match"),
+])
+def test_rows_with_known_tokens_in_the_wrong_place_are_errors(row, message):
+    """Every token of these rows is one the reader has seen in a good row before (tokens are
+    remembered while reading): each is still checked where it stands."""
+    head = ("format gaitkeeper-automaton/1\nspec t\nslugsin-sha256 -\ninput r1 bool\ninput r2 bool\n"
+            "output g1 bool\noutput g2 bool\nstates 2 transitions 2\ninitial 0\n"
+            "0: r1=false r2=false | g1=false g2=false -> 0\n")
+    parse_automaton(head.replace("states 2 transitions 2", "states 1 transitions 1"))
+    with pytest.raises(AutomatonSyntaxError) as err:
+        parse_automaton(head + row, "x.gka")
+    hits = [d for d in err.value.diagnostics if message in d.message]
+    assert hits and hits[0].line == 11, [d.message for d in err.value.diagnostics]
