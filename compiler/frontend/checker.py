@@ -32,7 +32,7 @@ expressions inside are evaluated by :mod:`.evaluator` (Scope, Reporter, EvalStat
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from compiler.diagnostics import Diagnostic, SpecError
@@ -58,7 +58,7 @@ class Checked:
     """What a check found besides the StructuredSpec: ``sources`` (display path -> text, the
     spec and its imports), ``maps`` (the map blocks), ``beliefs`` (name -> (BeliefModel,
     BeliefEmission)), ``variables`` (declaration order), ``clauses`` (the checked formulas),
-    ``warnings`` (always-false clauses)."""
+    ``warnings`` (always-false clauses), ``files`` (absolute path -> text of every file read)."""
 
     sources: dict[str, str]
     maps: list[MapInfo]
@@ -66,6 +66,7 @@ class Checked:
     variables: list[VarInfo]
     clauses: list[ClauseOut]
     warnings: list[Diagnostic]
+    files: dict[str, str] = field(default_factory=dict)
 
 
 def check_file(path: str | Path, display: str | None = None):
@@ -118,5 +119,5 @@ def _check_file(path, display: str):
             continue
         spec.section(out.section).append(Clause(fm.render(out.node, render_cache), out.origin))
     checked = Checked(loaded.sources, scope.maps, scope.beliefs, scope.variables, clauses.clauses,
-                      clauses.warnings)
+                      clauses.warnings, loaded.files)
     return checked, spec

@@ -9,6 +9,7 @@ syntax error was found. Unreadable files, cycles and syntax errors go to the
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -23,10 +24,12 @@ from compiler.frontend.state import Reporter
 @dataclass
 class Loaded:
     """``items``: ``(display path, statement tree)`` in order; ``sources``: display path ->
-    text; ``syntax_failed``: some file did not parse."""
+    text; ``files``: absolute path -> text of every file read (what the result depends on);
+    ``syntax_failed``: some file did not parse."""
 
     items: list[tuple[str, Tree]] = field(default_factory=list)
     sources: dict[str, str] = field(default_factory=dict)
+    files: dict[str, str] = field(default_factory=dict)
     syntax_failed: bool = False
 
 
@@ -60,6 +63,7 @@ def _load(path: str, display: str, stack: tuple[str, ...], site: Pos | None, rep
             report.error(site, f"cannot import {display!r}: {reason}")
         return
     out.sources[display] = text
+    out.files[os.path.abspath(path)] = text
     try:
         tree = parse_text(text, display)
     except SpecError as exc:
