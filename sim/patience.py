@@ -66,8 +66,9 @@ class TourPlan:
 
     def patience(self, steps: int) -> int:
         """The largest patience for which the round trip fits into ``steps`` steps (>= 1).  A
-        tour without a move (no goal the automaton shows at a robot cell away from the start)
-        says nothing: then specs/pickup.ltl's values."""
+        tour without a move (every goal's cell is the start, or no goal names a cell: neither
+        the automaton nor the map, :func:`map_goal_cells`, puts one elsewhere) says nothing:
+        then specs/pickup.ltl's values."""
         if self.round_trip == 0:
             return max(1, (steps - PICKUP_ROUND_TRIP) // PICKUP_BLOCKINGS)
         return max(1, (steps - self.round_trip) // max(1, self.blockings))
@@ -207,15 +208,48 @@ def tour_plan(model, goal_cells: list[frozenset], *, obstacles: int = 1, yield_d
                     open_moves=open_moves, obstacles=obstacles, blockings=blockings)
 
 
+def map_goal_cells(mission, automaton, labels) -> dict[str, frozenset]:
+    """Per goal label of ``labels``, the robot cells of the map in which that goal holds, read
+    from the goal's own formula with the robot's cell the only value given (so for a goal
+    that reads the robot alone, e.g. ``robot = cafe``; a goal that reads another variable
+    gets no cells).  For the goals no state of ``automaton`` reaches
+    (:func:`sim.goals.unreached_goals`): the tour still goes where the spec asks."""
+    from compiler.structured import Scope, evaluate, parse_formula
+
+    goals = [g for g in mission.goals if g.label in set(labels)]
+    robot_var = next((v for v in automaton.variables if v.name == mission.robot_var), None)
+    if not goals or robot_var is None:
+        return {}
+    scope = Scope(mission.structured.inputs, mission.structured.outputs)
+    out = {}
+    for g in goals:
+        tree = parse_formula(g.clause.text, scope, "SYS_LIVENESS")
+        cells = set()
+        for value, name in sorted(robot_var.value_names.items()):
+            values = {mission.robot_var: value, f"{mission.robot_var}'": value}
+            try:
+                holds = bool(evaluate(tree, values, scope))
+            except (KeyError, LookupError, TypeError, ValueError):
+                cells = set()  # the goal reads more than the robot's cell: no cells from the map
+                break
+            if holds:
+                cells.add(mission.grid.lookup(name))
+        out[g.label] = frozenset(cells)
+    return out
+
+
 def mission_tour_plan(mission, goal_cells: dict | None = None, automaton=None) -> TourPlan:
     """:func:`tour_plan` for ``mission``: its first obstacle's model (all obstacles share the
     map), its goals' cells (``goal_cells``: label -> cells, default
-    :func:`sim.goals.goal_cells` of ``automaton``),
+    :func:`sim.goals.goal_cells` of ``automaton``, and for a goal that holds in no state of
+    the automaton its cells on the map, :func:`map_goal_cells`),
     its number of obstacles and the largest yield distance of its assumptions (c)."""
     if goal_cells is None:
         from sim.goals import goal_cells as cells_of
 
         goal_cells = cells_of(mission, automaton)
+        unreached = map_goal_cells(mission, automaton, [label for label, cells in goal_cells.items() if not cells])
+        goal_cells = {label: cells or unreached.get(label, frozenset()) for label, cells in goal_cells.items()}
     model = mission.obstacles[0].model
     return tour_plan(model, [frozenset(c) for c in goal_cells.values()], obstacles=len(mission.obstacles),
                      yield_distance=max(o.yield_distance for o in mission.obstacles))

@@ -57,10 +57,12 @@ STEPS = 60
 #: the divider, r1c1, every cell it sees is within 2 steps and the hidden belief never shrinks),
 #: and wins by the environment's violation.  ``gaitkeeper explain`` prints that play (checked by
 #: test_lanes_is_not_well_separated); no obstacle policy can help, the spec must change.
-#: terrace: cafe and garage (the middle and bottom floors) are not reached in 60 steps (not
-#: investigated yet; the 200-step bench runs are the measurement to make).
+#: terrace: the same defect (``gaitkeeper explain``): its strategy never visits the cafe or the
+#: garage; it stops in r1c1, from which the upper flight r2c2, 2 obstacle moves away, is hidden
+#: behind the corner of the wall r2c1, so a belief with the obstacle there never clears (docs/sim.md
+#: "Known limits": the map must change).
 UNREACHED_PENDING = {"lanes": "the spec is not well-separated: the robot stops where assumption (c) cannot hold",
-                     "terrace": "not investigated yet"}
+                     "terrace": "not well-separated: the robot stops in r1c1, which cannot see the flight r2c2"}
 
 
 def _gk(args, cwd, **kw):

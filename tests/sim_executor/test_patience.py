@@ -106,3 +106,24 @@ def test_goals_no_state_of_the_automaton_reaches_are_named():
     assert [n.split(" (")[0] for n in names] == ["robot = cafe", "robot = garage"]
     pickup = load_mission("specs/pickup.ltl")
     assert unreached_goals(pickup, read_automaton("automata/pickup.gka")) == []
+
+
+def test_goals_the_automaton_never_reaches_are_toured_where_the_map_puts_them():
+    """terrace's automaton never visits the cafe or the garage (not well-separated), so their
+    cells come from the map (sim.patience.map_goal_cells), not specs/pickup.ltl's fallback.  By
+    hand on its layout: lookout r0c0 -> cafe r3c0 down the upper flight r2c2 (7 moves), -> garage
+    r6c0 along the middle floor and down r4c4 (4 + 2 + 5 = 11), -> back up both flights (14)."""
+    from sim.patience import map_goal_cells
+    from synthesis import read_automaton
+
+    terrace = load_mission("tests/missions/specs/terrace.ltl")
+    automaton = read_automaton("tests/missions/automata/terrace.gka")
+    plan = mission_tour_plan(terrace, automaton=automaton)
+    assert plan.tour[1:] == ((0, 0), (3, 0), (6, 0)) and plan.round_trip == 7 + 11 + 14
+    assert plan.patience(60) == (60 - 32) // plan.blockings != (60 - PICKUP_ROUND_TRIP) // PICKUP_BLOCKINGS
+    # a goal that is a formula on the robot's row and column gets the cell it names
+    lanes = load_mission("tests/missions/specs/lanes.ltl")
+    cells = map_goal_cells(lanes, read_automaton("tests/missions/automata/lanes.gka"),
+                           [g.label for g in lanes.goals])
+    assert sorted(cells.values(), key=sorted) == sorted([frozenset({lanes.grid.names[n]}) for n in ("x_mark", "y_mark")]
+                                                        + [frozenset({(0, 9)})], key=sorted)
