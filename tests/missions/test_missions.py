@@ -40,6 +40,10 @@ MISSIONS = sorted(p.stem for p in SPECS.glob("*.ltl"))
 #: play west from=south up_ahead offset=-9, 0.074 m into wall r3c3; step 52 up_here offset=11,
 #: 0.044 m).  Taking it off the list (81d113d) measured a campaign that never climbed back:
 #: under the derived patience of 11 (see PATIENCE) no episode returned west in 60 steps.
+#: The cause of every contact of the three (missions6, docs/sim.md "Known limits"): a turn
+#: entered on the turn's own foot walks 10 fine cells along the old heading and arrives 9-11
+#: off, into a wall ahead or beside a flight; the executor cannot choose the entry foot (the
+#: automaton's straight plays end on one foot), so the fix is an end-foot input in the game.
 WALL_CONTACTS_PENDING = {"ferry", "quay", "terrace"}
 #: Patience given to a mission's campaign instead of the derived default (sim/patience.py).
 #: ferry: the derivation gives 11 at 60 steps (a 16-move round trip, 4 blockings: the stair
