@@ -40,6 +40,10 @@ MISSIONS = sorted(p.stem for p in SPECS.glob("*.ltl"))
 #: play west from=south up_ahead offset=-9, 0.074 m into wall r3c3; step 52 up_here offset=11,
 #: 0.044 m).  Taking it off the list (81d113d) measured a campaign that never climbed back:
 #: under the derived patience of 11 (see PATIENCE) no episode returned west in 60 steps.
+#: The cause of every contact of the three (missions6, docs/sim.md "Known limits"): a turn
+#: entered on the turn's own foot walks 10 fine cells along the old heading and arrives 9-11
+#: off, into a wall ahead or beside a flight; the executor cannot choose the entry foot (the
+#: automaton's straight plays end on one foot), so the fix is an end-foot input in the game.
 WALL_CONTACTS_PENDING = {"ferry", "quay", "terrace"}
 #: Patience given to a mission's campaign instead of the derived default (sim/patience.py).
 #: ferry: the derivation gives 11 at 60 steps (a 16-move round trip, 4 blockings: the stair
@@ -57,10 +61,12 @@ STEPS = 60
 #: the divider, r1c1, every cell it sees is within 2 steps and the hidden belief never shrinks),
 #: and wins by the environment's violation.  ``gaitkeeper explain`` prints that play (checked by
 #: test_lanes_is_not_well_separated); no obstacle policy can help, the spec must change.
-#: terrace: cafe and garage (the middle and bottom floors) are not reached in 60 steps (not
-#: investigated yet; the 200-step bench runs are the measurement to make).
+#: terrace: the same defect (``gaitkeeper explain``): its strategy never visits the cafe or the
+#: garage; it stops in r1c1, from which the upper flight r2c2, 2 obstacle moves away, is hidden
+#: behind the corner of the wall r2c1, so a belief with the obstacle there never clears (docs/sim.md
+#: "Known limits": the map must change).
 UNREACHED_PENDING = {"lanes": "the spec is not well-separated: the robot stops where assumption (c) cannot hold",
-                     "terrace": "not investigated yet"}
+                     "terrace": "not well-separated: the robot stops in r1c1, which cannot see the flight r2c2"}
 
 
 def _gk(args, cwd, **kw):
