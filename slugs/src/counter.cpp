@@ -8,21 +8,45 @@
 #include <string>
 
 #include "explicit_util.hpp"
+#include "gr1.hpp"
 
 namespace gk {
 
 EnvSolution solve_env(Game& g) {
     EnvSolution sol;
     const size_t nj = g.sys_goals.size(), ni = g.env_goals.size();
-    // forall y'. (rho_s -> T) splits over the conjuncts of T: precompute !rho_s | J^e_i.
-    std::vector<bdd> not_sys_or_goal(ni);
-    const bdd not_sys = !g.sys_trans;
-    for (size_t i = 0; i < ni; ++i) not_sys_or_goal[i] = not_sys | g.env_goals[i];
+    // The same partitioned machinery as the system's fixpoint (gr1.cpp), dualised; every
+    // epre below is computed exactly, so the iterates (and the layers write_counterstrategy
+    // reads) are the sets of the plain formula.
+    //  - rho_s = A & B (factor_sys_trans): forall y'. (rho_s -> T) = !A | forall y'. (B -> T),
+    //    so epre(T) = D | exists x'. (rho_e & forall y'. (B -> T)) with D = exists x'.
+    //    (rho_e & !A), the states where the environment can leave the system no legal
+    //    move; D is computed once.
+    //  - forall y'. (B -> T) splits over the conjuncts of T: env_ok = forall y'. (B -> avoid
+    //    & Y') once per Y iteration, and the goal part per X step.
+    //  - a goal J^e_i over unprimed bits leaves the step: forall y'. (B -> (J | X')) =
+    //    J | forall y'. (B -> X'), and exists x' distributes over the disjunction, so
+    //    epre(avoid & Y' & (J | X')) = D | (J & exists x'. (rho_e & env_ok))
+    //                                    | exists x'. (rho_e & env_ok & forall y'. (B -> X')),
+    //    the middle term once per Y iteration (shared by every i and X step).
+    //  - primed targets go through prime_target (simplified to env_range): only x' that
+    //    rho_e allows reach the exists x'. (rho_e & ...), and those lie in the range.
+    //  - exists x'. (rho_e & m) is EnvClusters' early quantification (exists_env).
+    const TransFactors f = factor_sys_trans(g, g.sys_trans);
+    const bdd& trans_b = f.b;
+    const bdd dead = f.factored ? g.exists_env(!f.a) : bddfalse;
+    std::vector<bool> goal_current(ni);
+    std::vector<bdd> not_b_or_goal(ni);  // !B | J^e_i, for goals that read primed bits
+    const bdd not_b = !trans_b;
+    for (size_t i = 0; i < ni; ++i) {
+        goal_current[i] = bdd_exist(g.env_goals[i], g.cube_next) == g.env_goals[i];
+        if (!goal_current[i]) not_b_or_goal[i] = not_b | g.env_goals[i];
+    }
 
     bdd z = bddfalse;
     sol.z.push_back(z);
     for (;;) {
-        const bdd z_primed = g.prime(z);
+        const bdd z_primed = g.prime_target(z);
         bdd z_next = z;
         std::vector<bdd> ys(nj);
         std::vector<std::vector<std::vector<bdd>>> xs(nj);
@@ -30,16 +54,27 @@ EnvSolution solve_env(Game& g) {
             const bdd avoid = (!g.sys_goals[j]) | z_primed;
             bdd y = bddtrue;
             for (;;) {
-                // forall y'. (rho_s -> (avoid & Y'))   (over x, y, x'); rho_e is added by exists_env
-                const bdd env_ok = bdd_appall(g.sys_trans, avoid & g.prime(y), bddop_imp, g.cube_next_out);
+                // forall y'. (B -> (avoid & Y'))   (over x, y, x'); rho_e is added by exists_env
+                const bdd env_ok = bdd_appall(trans_b, avoid & g.prime_target(y), bddop_imp, g.cube_next_out);
+                bdd ok_moves;  // exists x'. (rho_e & env_ok), for the goals over unprimed bits
+                bool have_ok_moves = false;
                 bdd y_next = y;
                 std::vector<std::vector<bdd>> x_layers(ni);
                 for (size_t i = 0; i < ni; ++i) {
                     bdd x = bddfalse;
                     x_layers[i].push_back(x);
+                    bdd fixed = dead;  // the part of epre that does not depend on X
+                    if (goal_current[i]) {
+                        if (!have_ok_moves) ok_moves = g.exists_env(env_ok), have_ok_moves = true;
+                        fixed |= g.env_goals[i] & ok_moves;
+                    }
                     for (;;) {
-                        bdd goal_or_x = bdd_appall(not_sys_or_goal[i], g.prime(x), bddop_or, g.cube_next_out);
-                        bdd x_new = g.exists_env(env_ok & goal_or_x) | x;
+                        bdd step;
+                        if (goal_current[i])
+                            step = g.exists_env(env_ok & bdd_appall(trans_b, g.prime_target(x), bddop_imp, g.cube_next_out));
+                        else
+                            step = g.exists_env(env_ok & bdd_appall(not_b_or_goal[i], g.prime_target(x), bddop_or, g.cube_next_out));
+                        bdd x_new = fixed | step | x;
                         if (x_new == x) break;
                         x = x_new;
                         g.checkpoint();
@@ -112,6 +147,15 @@ long write_counterstrategy(const Game& g, const EnvSolution& env, bool robotics,
         return j;
     };
 
+    // prime() of the memorised layers, each made once (keyed by the BDD's root node; the
+    // layers stay alive in `env`, and the order is frozen).
+    std::map<int, bdd> primed;
+    auto primed_of = [&](const bdd& f) -> const bdd& {
+        auto it = primed.find(f.id());
+        if (it == primed.end()) it = primed.emplace(f.id(), g.prime(f)).first;
+        return it->second;
+    };
+
     std::map<std::tuple<std::string, bool, size_t, size_t>, long> index;
     std::vector<Node> nodes;
     std::deque<long> todo;
@@ -178,8 +222,14 @@ long write_counterstrategy(const Game& g, const EnvSolution& env, bool robotics,
         const std::vector<bdd>& xl = env.x[l][j][i];
         size_t m = 1;
         while (m < xl.size() && bdd_restrict(xl[m], here) != bddtrue) ++m;
-        const bdd target = ((!g.sys_goals[j]) | g.prime(env.z[l])) & g.prime(env.y[l][j]) & (g.env_goals[i] | g.prime(xl[m - 1]));
-        const bdd good = env_here & bdd_appall(sys_here, bdd_restrict(target, here), bddop_imp, g.cube_next_out);
+        // target = ((!J^s_j | Z_l') & Y_lj' & (J^e_i | X_m-1')) restricted to `here`. The
+        // cofactor by a cube distributes over the Boolean operators and leaves the primed
+        // layers alone, so only the goals are restricted and the primed layers are made
+        // once (primed_of): building the whole target per state was most of the time
+        // (docs/slugs.md, Counterstrategy).
+        const bdd target = ((!bdd_restrict(g.sys_goals[j], here)) | primed_of(env.z[l])) & primed_of(env.y[l][j]) &
+                           (bdd_restrict(g.env_goals[i], here) | primed_of(xl[m - 1]));
+        const bdd good = env_here & bdd_appall(sys_here, target, bddop_imp, g.cube_next_out);
         std::vector<bool> in = smallest_assignment(good, next_in_vars);
         const bdd in_cube = cube_of(next_in_vars, in);
         const bdd answers = bdd_restrict(sys_here, in_cube);

@@ -20,6 +20,22 @@ bool initial_condition_holds(const Game& g, const bdd& w, bool robotics) {
     return initial_condition_holds(g, g.sys_init, w, robotics);
 }
 
+TransFactors factor_sys_trans(const Game& g, const bdd& trans) {
+    TransFactors f;
+    f.b = trans;
+    const bdd a = bdd_exist(trans, g.cube_next_out);
+    if (a == bddtrue) {
+        f.a_nodes = 0, f.b_nodes = bdd_nodecount(trans);
+        return f;
+    }
+    const bdd b = bdd_simplify(trans, a);
+    f.a_nodes = bdd_nodecount(a), f.b_nodes = bdd_nodecount(b);
+    // Only when B is smaller than rho_s: on the paper's fine spec the restrict grows it
+    // (8,785 nodes from 8,065; A 5,312) and the factored fixpoint was slower.
+    if (f.b_nodes < bdd_nodecount(trans)) f.a = a, f.b = b, f.factored = true;
+    return f;
+}
+
 Gr1Result solve_gr1(Game& g, const SolveOptions& opts) {
     return solve_gr1(g, Guarantees::of(g), opts, FixpointBounds());
 }
@@ -44,17 +60,14 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
     static const bool no_factor = std::getenv("GK_SLUGS_NOFACTOR") != nullptr;  // measurement switch (docs/slugs.md, fourth round)
     bdd trans_b = sys.trans, safe_a = bddtrue;
     if (!no_factor) {
-        const bdd a = bdd_exist(sys.trans, g.cube_next_out);
-        const bdd b = a != bddtrue ? bdd_simplify(sys.trans, a) : sys.trans;
-        // Only when B is smaller than rho_s: on the paper's fine spec the restrict grows it
-        // (8,785 nodes from 8,065; A 5,312) and the factored fixpoint was slower.
-        if (a != bddtrue && bdd_nodecount(b) < bdd_nodecount(sys.trans)) {
-            trans_b = b;
-            safe_a = g.forall_env(a);
+        const TransFactors f = factor_sys_trans(g, sys.trans);
+        if (f.factored) {
+            trans_b = f.b;
+            safe_a = g.forall_env(f.a);
         }
         if (opts.verbose)
             std::fprintf(stderr, "[gr1] rho_s %d nodes = A %d nodes & B %d nodes (%s); forall x'. (rho_e -> A) %d nodes\n", bdd_nodecount(sys.trans),
-                         bdd_nodecount(a), bdd_nodecount(b), trans_b == sys.trans ? "not factored" : "factored", bdd_nodecount(safe_a));
+                         f.a_nodes, f.b_nodes, f.factored ? "factored" : "not factored", bdd_nodecount(safe_a));
     }
     // rho_s & !J^e_i, the transitions that stay in X without the environment goal (its B part).
     std::vector<bdd> sys_trans_not_goal(ni);

@@ -55,6 +55,19 @@ struct Gr1Result {
     int failed_goal = -1;              ///< with early_exit: the system goal j after whose mu Y the initial condition failed
 };
 
+/// rho_s = A & B with A = exists y'. rho_s (the part that constrains no primed output: on
+/// the belief specs the collision rules, over x, y, x') and B = rho_s restricted to A
+/// (bdd_simplify: B agrees with rho_s wherever A holds), used only when B is smaller than
+/// rho_s; otherwise A = TRUE and B = rho_s. Since A does not mention y',
+///   exists y'. (rho_s & T) = A & exists y'. (B & T),  forall y'. (rho_s -> T) = !A | forall y'. (B -> T).
+struct TransFactors {
+    bdd a = bddtrue, b;
+    bool factored = false;
+    int a_nodes = 0, b_nodes = 0;  ///< node counts of the candidate A and B (for --verbose)
+};
+/// The factors of `trans` (a rho_s over x, y, x', y'), see TransFactors.
+TransFactors factor_sys_trans(const Game& g, const bdd& trans);
+
 /// Solves the game (Piterman, Pnueli, Sa'ar, VMCAI 2006; Bloem et al., JCSS 2012, eq. (6)):
 ///
 ///   W = nu Z. /\_j mu Y. \/_i nu X. cpre( (J^s_j & Z') | Y' | (!J^e_i & X') )
