@@ -53,9 +53,13 @@ bdd most_general_reachable(const PlainGame& p, const ReactiveDistances& d) {
 }
 
 /// The verdict on one dropped assumption (its name is already written).
-void judge(const PlainGame& p, const ReactiveDistances& ref, const bdd& reachable, bool redundant, std::ostream& out) {
-    const ReactiveDistances now = reactive_distances(p);
-    if (!p.standard_initial(now.winning)) {
+/// Each judged game is harder than the reference (rho_e weaker, or TRUE with an environment
+/// goal fewer), so it starts from the reference's limits (`start`, plain_game.cpp) and stops
+/// as soon as it is lost.
+void judge(const PlainGame& p, const ReactiveDistances& ref, const WarmStart& start, const bdd& reachable,
+           bool redundant, std::ostream& out) {
+    const ReactiveDistances now = reactive_distances(p, start, false, true);
+    if (!now.complete || !p.standard_initial(now.winning)) {
         out << "is crucially needed.\n";
         return;
     }
@@ -99,7 +103,7 @@ std::vector<std::string> liveness_assumption_names(const Spec& spec) {
     return out;
 }
 
-void analyze_assumptions(const Game& g, std::ostream& out) {
+void analyze_assumptions(Game& g, std::ostream& out) {
     PlainGame p(g);
     const ReactiveDistances ref = reactive_distances(p);
     if (!p.standard_initial(ref.winning)) {
@@ -111,6 +115,9 @@ void analyze_assumptions(const Game& g, std::ostream& out) {
 
     const std::vector<bdd> parts = translate_lines(g.spec)[ENV_TRANS];
     const bdd env_trans = p.env_trans;
+    WarmStart from_ref;
+    from_ref.z = ref.winning;
+    from_ref.x = &ref.x;
     const std::vector<std::string> safety_names = safety_assumption_names(g.spec);
     for (size_t i = 0; i < parts.size(); ++i) {
         bdd rest = bddtrue;
@@ -118,7 +125,7 @@ void analyze_assumptions(const Game& g, std::ostream& out) {
             if (k != i) rest &= parts[k];
         p.env_trans = rest;
         out << "\"" << safety_names[i] << "\" ";
-        judge(p, ref, reachable, rest == env_trans, out);
+        judge(p, ref, from_ref, reachable, rest == env_trans, out);
     }
 
     // SLUGS a188d83 drops rho_e altogether while it judges the liveness assumptions.
@@ -127,10 +134,11 @@ void analyze_assumptions(const Game& g, std::ostream& out) {
     p.env_trans = bddtrue;
     for (size_t i = 0; i < goals.size(); ++i) {
         p.env_goals.clear();
+        WarmStart fewer_goals = from_ref;
         for (size_t k = 0; k < goals.size(); ++k)
-            if (k != i) p.env_goals.push_back(goals[k]);
+            if (k != i) p.env_goals.push_back(goals[k]), fewer_goals.env_goal.push_back(static_cast<int>(k));
         out << "\"" << liveness_names[i] << "\" ";
-        judge(p, ref, reachable, false, out);
+        judge(p, ref, fewer_goals, reachable, false, out);
     }
 }
 

@@ -34,6 +34,6 @@ std::vector<std::string> liveness_assumption_names(const Spec& spec);
 /// transitions of the first mu Y round that has any for them (union over the environment goals of
 /// rho_s & (live | (!J^e_i & X_i'))); its reachable positions are the least fixpoint from
 /// theta_e & theta_s under all goals' strategies, switching goal j after a J^s_j step.
-void analyze_assumptions(const Game& g, std::ostream& out);
+void analyze_assumptions(Game& g, std::ostream& out);
 
 }  // namespace gk

@@ -33,6 +33,10 @@ bool prints_verdict(const Options& opts) {
              opts.interesting_run || opts.abstract_trace);
 }
 
+bool replaces_synthesis(const Options& opts) {
+    return opts.analyze_assumptions || opts.weakened_safety || opts.analyze_safety_liveness || opts.abstract_trace;
+}
+
 int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostringstream& text, bool& write) {
     const bool strategy = opts.explicit_strategy || opts.permissive;
     if (strategy) {
@@ -78,20 +82,19 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostringstre
         write = true;
         return 0;
     }
+    // The assumption analyses keep reordering on: they sift at their own solves' checkpoints
+    // (their results never depend on the order).
     if (opts.analyze_assumptions) {
-        g.freeze_order();
         analyze_assumptions(g, text);
         write = true;
         return 0;
     }
     if (opts.weakened_safety) {
-        g.freeze_order();
         compute_weakened_safety(g, text);
         write = true;
         return 0;
     }
     if (opts.analyze_safety_liveness) {
-        g.freeze_order();
         analyze_safety_liveness(g, text);
         write = true;
         return 0;

@@ -57,9 +57,18 @@ int run(const gk::Options& opts) {
     sopts.keep_layers = opts.explicit_strategy;
     if (opts.uses_extension()) gk::adjust_solve_options(opts, sopts);
     sopts.verbose = opts.verbose;
-    gk::Gr1Result res = gk::solve_gr1(game, sopts);
-    if (opts.verbose)
-        std::fprintf(stderr, "[slugs] solved in %.3f s (%d outer iterations)\n", seconds_since(t0), res.outer_iterations);
+    // The analyses that solve their own games skip the main synthesis (their output does not
+    // read it). res.realizable is then only known where ENV_INIT is unsatisfiable (every game
+    // is realizable in both semantics), which keeps the note below; nothing else reads it.
+    const bool own_games = opts.uses_extension() && gk::replaces_synthesis(opts);
+    gk::Gr1Result res;
+    if (own_games) {
+        res.realizable = game.env_init == bddfalse;
+    } else {
+        res = gk::solve_gr1(game, sopts);
+        if (opts.verbose)
+            std::fprintf(stderr, "[slugs] solved in %.3f s (%d outer iterations)\n", seconds_since(t0), res.outer_iterations);
+    }
 
     if (!opts.uses_extension() || gk::prints_verdict(opts))
         std::cerr << (res.realizable ? "RESULT: Specification is realizable.\n" : "RESULT: Specification is unrealizable.\n");

@@ -20,7 +20,9 @@ public:
     /// The parts of `g` (rho_e as one BDD); `extra_outputs` more output bits are appended
     /// after the spec's (BDD variables cur_var(n), next_var(n), ... for n = num_bits),
     /// unconstrained by every part.
-    PlainGame(const Game& g, int extra_outputs = 0);
+    /// Reordering: the solves sift the variable order at g's checkpoints (g must not be
+    /// frozen for that; the results never depend on the order).
+    PlainGame(Game& g, int extra_outputs = 0);
     ~PlainGame();
     PlainGame(const PlainGame&) = delete;
     PlainGame& operator=(const PlainGame&) = delete;
@@ -49,27 +51,59 @@ public:
     /// --sysInitRoboticsSemantics's: forall x, y. theta_e & theta_s -> W.
     bool robotics_initial(const bdd& w) const;
 
+    /// A safe point for g's dynamic reordering (Game::checkpoint); `force` sifts now.
+    void checkpoint(bool force = false) const { game_->checkpoint(force); }
+    /// Whether the one forced sifting after the first layer of the first solve is done.
+    mutable bool sifted_first_layer = false;
+
 private:
+    Game* game_;
     bddPair* to_next_ = nullptr;
     bddPair* to_cur_ = nullptr;
 };
 
+/// The nu X fixpoints of one iteration of nu Z: x[j][k][i] is X of system goal j, round k
+/// of its mu Y, environment goal i.
+using XTable = std::vector<std::vector<std::vector<bdd>>>;
+
 /// The iterates of mu Y of every system goal in the last (fixpoint) iteration of nu Z, as
 /// --analyzeAssumptions reads them (reactive distances), with the transitions found there.
 struct ReactiveDistances {
-    bdd winning;  ///< Z
+    bdd winning;  ///< Z (with stop_if_lost and complete == false: an iterate above it)
+    /// false when stop_if_lost stopped the nu Z early (the spec is unrealizable); then
+    /// distance, paths and x are empty.
+    bool complete = true;
     /// distance[j][k]: Y of goal j after round k+1 of its mu Y (the last round, which finds
     /// the fixpoint, repeats the previous value): the positions from which the system can
     /// force a J^s_j transition (into Z) within k+1 "reactive steps".
     std::vector<std::vector<bdd>> distance;
-    /// paths[j][k]: in that round, the union over i of rho_s & (live | (!J^e_i & X_i')),
-    /// with live = (J^s_j & Z') | Y_k' and X_i the nu X fixpoint of environment goal i.
+    /// paths[j][k] (keep_paths only): in that round, the union over i of
+    /// rho_s & (live | (!J^e_i & X_i')), with live = (J^s_j & Z') | Y_k' and X_i the nu X
+    /// fixpoint of environment goal i.
     std::vector<std::vector<bdd>> paths;
+    /// The nu X fixpoints of the last iteration of nu Z (a warm start for a harder game).
+    XTable x;
 };
 
-/// W as PlainGame::winning computes it, keeping ReactiveDistances. Every nu X starts from
-/// TRUE and every mu Y from FALSE in every iteration of nu Z (no recycling), so each
-/// iterate is the one the fixpoint equation defines.
-ReactiveDistances reactive_distances(const PlainGame& p);
+/// Where a solve may start: sets known to contain the fixpoints it computes (see
+/// plain_game.cpp for why each start gives the same limits).
+struct WarmStart {
+    bdd z = bddtrue;                ///< a superset of W
+    const XTable* x = nullptr;      ///< supersets of the X fixpoints of W's last nu Z iteration
+    /// env_goal[i]: the index in x's third dimension of this game's environment goal i
+    /// (empty: the same index).
+    std::vector<int> env_goal;
+};
+
+/// W as PlainGame::winning computes it, keeping ReactiveDistances. Every mu Y starts from
+/// FALSE in every iteration of nu Z, so each Y iterate is the one the fixpoint equation
+/// defines. nu Z starts from start.z and each nu X from the X of the same round in the
+/// previous iteration of nu Z (the first iteration: start.x, else TRUE): the limits are the
+/// same as from TRUE when the start holds supersets of them, which is the caller's
+/// precondition (a game whose rho_e and goal list are weaker than the start's, or equal).
+/// keep_paths fills ReactiveDistances::paths; stop_if_lost stops as soon as an iterate of
+/// nu Z fails SLUGS's standard initial condition (W is below it, so the spec is unrealizable).
+ReactiveDistances reactive_distances(const PlainGame& p, const WarmStart& start = WarmStart(), bool keep_paths = true,
+                                     bool stop_if_lost = false);
 
 }  // namespace gk

@@ -20,7 +20,7 @@ const char* cell(bool on, int kind) {
 
 }  // namespace
 
-void analyze_safety_liveness(const Game& g, std::ostream& out) {
+void analyze_safety_liveness(Game& g, std::ostream& out) {
     PlainGame p(g);
     const bdd env_trans = p.env_trans, sys_trans = p.sys_trans;
     const std::vector<bdd> env_goals = p.env_goals, sys_goals = p.sys_goals;

@@ -26,6 +26,6 @@ namespace gk {
 ///     the dual for the environment, E_{k+1} = E_k | exists x'. rho_e & forall y'.
 ///     (!rho_s | E_k'), stopping at the first round with exists x. forall y. !theta_s |
 ///     (theta_e & E_k), and whether E meets theta_e & theta_s at all.
-void analyze_safety_liveness(const Game& g, std::ostream& out);
+void analyze_safety_liveness(Game& g, std::ostream& out);
 
 }  // namespace gk

@@ -31,14 +31,26 @@ bdd clause_bdd(const Literals& c, const std::vector<Var>& vars) {
 
 }  // namespace
 
-void compute_weakened_safety(const Game& g, std::ostream& out) {
+void compute_weakened_safety(Game& g, std::ostream& out) {
     PlainGame p(g);
     const Spec& spec = g.spec;
     std::vector<Var> vars;
     for (int bit : spec.declaration_order) vars.push_back({bit, false}), vars.push_back({bit, true});
-    auto realizable = [&p](const bdd& env_trans) {
+    // Every candidate rho_e the steps below test is weaker than (implied by) the last one
+    // found realizable, `known` (step 1: exists v. A >= A; step 3: the clauses kept so far
+    // and all later ones, with one clause fewer than `known`), or than rho_e itself. So its
+    // W lies within known's, and its nu Z and nu X start from known's limits (WarmStart,
+    // plain_game.cpp: same limits, same verdicts); an unrealizable one stops early.
+    ReactiveDistances known = reactive_distances(p, WarmStart(), false);  // rho_e's, realizable or not
+    auto realizable = [&p, &known](const bdd& env_trans) {
         p.env_trans = env_trans;
-        return p.standard_initial(p.winning());
+        WarmStart start;
+        start.z = known.winning;
+        start.x = &known.x;
+        ReactiveDistances now = reactive_distances(p, start, false, true);
+        if (!now.complete || !p.standard_initial(now.winning)) return false;
+        known = std::move(now);
+        return true;
     };
 
     // 1. Quantify away whatever variables realizability does not need.
@@ -75,19 +87,21 @@ void compute_weakened_safety(const Game& g, std::ostream& out) {
         a |= c;
     }
 
-    // 3. Drop clauses, longest first, while the rest keeps the spec realizable.
+    // 3. Drop clauses, longest first, while the rest keeps the spec realizable: clause k
+    // (in this order) goes when the clauses kept so far & all after k are realizable.
+    std::vector<const std::pair<Literals, bdd>*> order;
+    for (auto group = by_length.rbegin(); group != by_length.rend(); ++group)
+        for (const auto& clause : group->second) order.push_back(&clause);
+    std::vector<bdd> after(order.size() + 1, bddtrue);  // after[k]: the clauses after k
+    for (size_t k = order.size(); k-- > 1;) after[k - 1] = after[k] & order[k]->second;
     bdd kept = bddtrue;
     std::set<Literals> kept_lits;
-    for (auto group = by_length.rbegin(); group != by_length.rend(); ++group) {
-        for (size_t k = 0; k < group->second.size(); ++k) {
-            bdd rest = bddtrue;
-            for (size_t l = k + 1; l < group->second.size(); ++l) rest &= group->second[l].second;
-            for (auto later = std::next(group); later != by_length.rend(); ++later)
-                for (const auto& clause : later->second) rest &= clause.second;
-            if (!realizable(rest & kept)) {
-                kept &= group->second[k].second;
-                kept_lits.insert(group->second[k].first);
-            }
+    for (size_t k = 0; k < order.size(); ++k) {
+        const bdd candidate = after[k] & kept;
+        after[k] = bddfalse;  // each suffix is read once
+        if (!realizable(candidate)) {
+            kept &= order[k]->second;
+            kept_lits.insert(order[k]->first);
         }
     }
 
