@@ -10,7 +10,9 @@ SLUGS's run with the same option (``--slugs``/``SLUGS=``, else left out) and of 
 synthesis on the same file, all measured in this run; prints the totals per option and the
 ratios ours/SLUGS and ours/default, and whether the two tools' reports are the same bytes.
 A run over ``GK_BENCH_ANALYSES_TIMEOUT`` seconds (default 60) counts as that many seconds and
-is flagged. Writes ``build/bench/analyses.json``.
+is flagged. ``GK_BENCH_ANALYSES_BASELINE=/path/to/slugs`` times an earlier build of ours
+with each option in the same run as well (column ``before``, for before/after ratios).
+Writes ``build/bench/analyses.json``.
 """
 
 from __future__ import annotations
@@ -81,6 +83,10 @@ def main(args) -> int:
         print(f"bench_analyses: the real SLUGS {real} does not exist; running without it")
         real = None
     timeout = float(os.environ.get("GK_BENCH_ANALYSES_TIMEOUT", "60"))
+    baseline = os.environ.get("GK_BENCH_ANALYSES_BASELINE")
+    if baseline and not Path(baseline).exists():
+        print(f"bench_analyses: the baseline binary {baseline} does not exist; running without it")
+        baseline = None
     with tempfile.TemporaryDirectory() as tmp:
         files = _light_corpus(Path(tmp))
         if not files:
@@ -93,6 +99,10 @@ def main(args) -> int:
                 ours, out1, late1 = _cpu_run([str(OURS), flag, str(f)], timeout)
                 row = {"flag": flag, "file": f.name, "ours_cpu": round(ours, 3), "ours_timeout": late1,
                        "default_cpu": round(default[f], 3)}
+                if baseline:
+                    before, out0, late0 = _cpu_run([baseline, flag, str(f)], timeout)
+                    row.update(before_cpu=round(before, 3), before_timeout=late0,
+                               same_as_before=None if late0 or late1 else out0 == out1)
                 if real:
                     theirs, out2, late2 = _cpu_run([real, flag, str(f)], timeout)
                     row.update(slugs_cpu=round(theirs, 3), slugs_timeout=late2,
@@ -112,6 +122,21 @@ def main(args) -> int:
               f"{(ours / theirs) if theirs else float('nan'):10.2f} {ours / base if base else float('nan'):12.2f} "
               f"{sum(r['ours_timeout'] for r in mine):>5}/{sum(r.get('slugs_timeout', 0) for r in mine):<6} "
               f"{f'{same}/{compared}' if real else '-':>10}")
+    if baseline:
+        print(f"against the baseline {baseline} (same run):")
+        print(f"{'option':38} {'before':>9} {'after':>9} {'after/before':>12} {'before/default':>14} "
+              f"{'after/default':>13} {'timeouts b/a':>12} {'same bytes':>10}")
+        for flag in FLAGS:
+            mine = [r for r in rows if r["flag"] == flag]
+            before = sum(r["before_cpu"] for r in mine)
+            ours = sum(r["ours_cpu"] for r in mine)
+            base = sum(r["default_cpu"] for r in mine)
+            same = sum(1 for r in mine if r["same_as_before"])
+            compared = sum(1 for r in mine if r["same_as_before"] is not None)
+            print(f"{flag:38} {before:9.2f} {ours:9.2f} {ours / before if before else float('nan'):12.2f} "
+                  f"{before / base if base else float('nan'):14.2f} {ours / base if base else float('nan'):13.2f} "
+                  f"{sum(r['before_timeout'] for r in mine):>5}/{sum(r['ours_timeout'] for r in mine):<6} "
+                  f"{f'{same}/{compared}':>10}")
     out = REPO / "build" / "bench" / "analyses.json"
     out.parent.mkdir(parents=True, exist_ok=True)
     write_text(out, json.dumps({"timeout_s": timeout, "rows": rows}, indent=1) + "\n")

@@ -42,7 +42,11 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
     // W lies within known's, and its nu Z and nu X start from known's limits (WarmStart,
     // plain_game.cpp: same limits, same verdicts); an unrealizable one stops early.
     ReactiveDistances known = reactive_distances(p, WarmStart(), false);  // rho_e's, realizable or not
-    auto realizable = [&p, &known](const bdd& env_trans) {
+    // If rho_e itself is lost, so is every candidate (its W lies within rho_e's, and the
+    // initial condition is monotone in W): no game to solve.
+    const bool spec_realizable = p.standard_initial(known.winning);
+    auto realizable = [&p, &known, spec_realizable](const bdd& env_trans) {
+        if (!spec_realizable) return false;
         p.env_trans = env_trans;
         WarmStart start;
         start.z = known.winning;
