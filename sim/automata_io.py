@@ -45,10 +45,18 @@ def cache_dir(spec: str | Path, build_dir: str | Path | None = None) -> Path:
 
 
 def current_hash(spec: str | Path) -> str:
-    """sha256 of the spec's .slugsin as compiled now (the automaton header's ``slugsin-sha256``)."""
-    from synthesis.loading import load_spec
+    """sha256 of the spec's .slugsin as compiled now (the automaton header's ``slugsin-sha256``).
+    A ``.slugsin`` spec is loaded (and so checked) as ``gaitkeeper synth`` loads it; any other
+    spec is compiled (``compiler.compile_spec``, remembered per process) and its lowered text
+    hashed, without parsing that text again: the simulator only reads the automaton."""
+    from synthesis.loading import SLUGSIN_SUFFIXES, load_spec
 
-    return load_spec(Path(spec)).sha256
+    if Path(spec).suffix in SLUGSIN_SUFFIXES:
+        return load_spec(Path(spec)).sha256
+    from compiler.api import compile_spec
+    from compiler.symbols import sha256_text
+
+    return sha256_text(compile_spec(str(Path(spec))).slugsin_text)
 
 
 def _current(path: Path, sha: str) -> Automaton | None:

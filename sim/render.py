@@ -661,29 +661,31 @@ def render_run(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool
     when no Cassie model could be had), ``ok`` (checks passed; None without a model),
     ``skipped`` (list of reasons for what was not done), ``timing`` (seconds, frames per
     second of IK and rendering)."""
-    from sim.cassie import IKOptions, animate
-    from sim.world import ModelUnavailable, build_world
-
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     result: dict = {"video": None, "checks": None, "ok": None, "skipped": [], "timing": {}}
     anim = world = None
     bars = _progress_bars(progress)
-    try:
-        if not cassie:
-            raise ModelUnavailable("not loaded (--no-cassie)")
-        start = time.perf_counter()
-        world = build_world(terrain, cassie_xml, offscreen=(width, height), obstacles=1 + len(plan.other_obstacles))
-        result["timing"]["build_world_s"] = time.perf_counter() - start
-        start = time.perf_counter()
-        anim = animate(world, plan, ik_options or IKOptions(), progress=bars("IK"))
-        result["timing"]["ik_s"] = time.perf_counter() - start
-        result["timing"]["ik_frames_per_second"] = anim.report["ik_frames_per_second"]
-        result["timing"]["ik_ms_per_solve"] = anim.report["ik_ms_per_solve"]
-        result["checks"] = {k: v for k, v in anim.report.items() if not k.startswith("ik_")}
-        result["ok"] = bool(anim.report["ok"])
-    except ModelUnavailable as exc:
-        result["skipped"].append(f"Cassie: {exc}")
+    if not cassie:  # skipped on purpose: MuJoCo and mink are not even imported
+        result["skipped"].append("Cassie: not loaded (--no-cassie)")
+    else:
+        from sim.cassie import IKOptions, animate
+        from sim.world import ModelUnavailable, build_world
+
+        try:
+            start = time.perf_counter()
+            world = build_world(terrain, cassie_xml, offscreen=(width, height),
+                                obstacles=1 + len(plan.other_obstacles))
+            result["timing"]["build_world_s"] = time.perf_counter() - start
+            start = time.perf_counter()
+            anim = animate(world, plan, ik_options or IKOptions(), progress=bars("IK"))
+            result["timing"]["ik_s"] = time.perf_counter() - start
+            result["timing"]["ik_frames_per_second"] = anim.report["ik_frames_per_second"]
+            result["timing"]["ik_ms_per_solve"] = anim.report["ik_ms_per_solve"]
+            result["checks"] = {k: v for k, v in anim.report.items() if not k.startswith("ik_")}
+            result["ok"] = bool(anim.report["ok"])
+        except ModelUnavailable as exc:
+            result["skipped"].append(f"Cassie: {exc}")
     result["topdown"] = topdown_figure(terrain, plan, out_dir / TOPDOWN_NAME, snapshot=snapshot, goals=goals)
     result["snapshots"] = [topdown_figure(terrain, plan, out_dir / f"topdown_t{t:g}.png", at=t, goals=goals)
                            for t in snapshots]
