@@ -8,7 +8,6 @@
 #include <iterator>
 #include <map>
 #include <cstdio>
-#include <cstdlib>
 #include <ctime>
 
 namespace gk {
@@ -235,7 +234,6 @@ EnvClusters::EnvClusters(const std::vector<bdd>& lines, int n_in) {
     std::vector<size_t> current_lines;
     for (size_t l = 0; l < lines.size(); ++l)
         (primed_of[l].empty() ? current_lines : comp_lines[find(primed_of[l][0])]).push_back(l);
-    static const bool no_split = std::getenv("GK_SLUGS_NOSPLIT") != nullptr;  // measurement switch (docs/slugs.md, fourth round)
     struct Cluster {
         bdd f;
         std::vector<int> bits;  // primed input bits (input indices) the lines mention
@@ -252,7 +250,7 @@ EnvClusters::EnvClusters(const std::vector<bdd>& lines, int n_in) {
                 if (primed_of[m] != primed_of[l] && subset(primed_of[l], primed_of[m])) { is_max = false; break; }
             if (is_max && std::find(maximal.begin(), maximal.end(), primed_of[l]) == maximal.end()) maximal.push_back(primed_of[l]);
         }
-        if (no_split || maximal.size() < 2) maximal.clear();
+        if (maximal.size() < 2) maximal.clear();
         // group g < maximal.size(): lines inside maximal[g] only; group maximal.size(): the rest
         std::vector<std::vector<bdd>> parts(maximal.size() + 1);
         std::vector<std::vector<int>> bits(maximal.size() + 1);

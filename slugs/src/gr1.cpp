@@ -2,7 +2,6 @@
 #include "gr1.hpp"
 
 #include <cstdio>
-#include <cstdlib>
 #include <ctime>
 #include <string>
 
@@ -41,9 +40,8 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
     //   cpre(T) = forall x'. (rho_e -> A) & forall x'. (rho_e -> exists y'. (B & T)).
     // The first factor, safe_a, is computed once; every nu X starts inside it, so each
     // step needs only the second, whose operand no longer carries A.
-    static const bool no_factor = std::getenv("GK_SLUGS_NOFACTOR") != nullptr;  // measurement switch (docs/slugs.md, fourth round)
     bdd trans_b = sys.trans, safe_a = bddtrue;
-    if (!no_factor) {
+    {
         const bdd a = bdd_exist(sys.trans, g.cube_next_out);
         const bdd b = a != bddtrue ? bdd_simplify(sys.trans, a) : sys.trans;
         // Only when B is smaller than rho_s: on the paper's fine spec the restrict grows it
@@ -69,10 +67,20 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
     //                                       : forall x'. (rho_e -> M | exists y'. (B & X'))
     // with M = reach_moves, because J^e_i depends on neither x' nor y'. The first branch is
     // the same for every i and every X step of a Y layer, so it is computed once per layer.
-    static const bool no_goal_split = std::getenv("GK_SLUGS_NOGOALSPLIT") != nullptr;  // measurement switch (docs/slugs.md, fourth round)
     std::vector<bool> goal_current(ni, false);
-    for (size_t i = 0; i < ni; ++i) goal_current[i] = !no_goal_split && bdd_exist(g.env_goals[i], g.cube_next) == g.env_goals[i];
+    for (size_t i = 0; i < ni; ++i) goal_current[i] = bdd_exist(g.env_goals[i], g.cube_next) == g.env_goals[i];
 
+    // Recycling bounds a nu X by its value in the previous Z iteration, which saves inner
+    // iterations. When no environment goal can be stayed in (every J^e_i is TRUE under
+    // rho_s, as on the paper's fine spec, which has no ENV_LIVENESS), each nu X is one cpre
+    // with no iteration to save, and intersecting with the bound gives the same BDD, so the
+    // layers are not kept: on the fine spec they were most of the live nodes when the
+    // variable order was sifted (a 22 s sifting of 290K nodes; docs/slugs.md, fifth round).
+    // Only with one system goal: on evasion-64 (two goals) the sifting in goal 0, without
+    // the stored layers in view, found an order that made the rest 1.45x slower.
+    bool stays_possible = false;
+    for (size_t i = 0; i < ni; ++i) stays_possible = stays_possible || !never_stays[i];
+    const bool recycle = opts.recycling && (stays_possible || nj > 1);
     // Recycled inner fixpoints: recycled[j][k][i] from the previous Z iteration;
     // recycled_final[j] says whether its last layer confirmed the Y fixpoint (then it bounds
     // every later layer too).
@@ -115,7 +123,7 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
                 bool have_moves_only = false;
                 for (size_t i = 0; i < ni; ++i) {
                     bdd x = z & safe_a;
-                    if (opts.recycling && !recycled[j].empty()) {
+                    if (recycle && !recycled[j].empty()) {
                         if (k < recycled[j].size()) x &= recycled[j][k][i];
                         else if (recycled_final[j]) x &= recycled[j].back()[i];
                     }
@@ -158,7 +166,7 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
                 // fixpoint iterates (10x slower cpre on basicEvasion): sift again once the
                 // first layer exists.
                 if (opts.sift_first_layer && res.outer_iterations == 1 && j == 0 && k == 0) g.checkpoint(true);
-                if (opts.recycling) this_rec.push_back(xs);
+                if (recycle) this_rec.push_back(xs);
                 if (y_next == y) {
                     this_final = true;
                     break;
@@ -170,7 +178,7 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
                 y = y_next;
                 if (y == z) break;  // Y is bounded by Z: no further layer can add states
             }
-            if (opts.recycling) {
+            if (recycle) {
                 recycled[j].swap(this_rec);
                 recycled_final[j] = this_final;
             }
