@@ -11,7 +11,7 @@
 
 namespace gk {
 
-EnvSolution solve_env(Game& g) {
+EnvSolution solve_env(Game& g, bool keep_final_layer) {
     EnvSolution sol;
     const size_t nj = g.sys_goals.size(), ni = g.env_goals.size();
     // forall y'. (rho_s -> T) splits over the conjuncts of T: precompute !rho_s | J^e_i.
@@ -58,9 +58,11 @@ EnvSolution solve_env(Game& g) {
         sol.x.push_back(xs);
         if (z_next == z) {
             // The last layer added nothing: drop it so that z.back() is the fixpoint and
-            // every y[l] / x[l] belongs to a layer that exists.
-            sol.y.pop_back();
-            sol.x.pop_back();
+            // every y[l] / x[l] belongs to a layer that exists (unless asked to keep it).
+            if (!keep_final_layer) {
+                sol.y.pop_back();
+                sol.x.pop_back();
+            }
             break;
         }
         z = z_next;

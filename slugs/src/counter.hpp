@@ -16,14 +16,16 @@ namespace gk {
 ///
 /// `z[l]` is the l-th Z iterate (z[0] = FALSE, z.back() = E); `y[l][j]` the nu Y value
 /// computed from z[l]; `x[l][j][i]` the increasing mu X iterates (x[..][0] = FALSE) of the
-/// last nu Y iteration.
+/// last nu Y iteration. With `keep_final_layer`, y and x also hold the layer computed from
+/// z.back() itself (the iteration that finds the fixpoint), so y.size() == z.size(): SLUGS's
+/// counterstrategy shell reads the moves memorised there too.
 struct EnvSolution {
     std::vector<bdd> z;
     std::vector<std::vector<bdd>> y;
     std::vector<std::vector<std::vector<std::vector<bdd>>>> x;
 };
 
-EnvSolution solve_env(Game& g);
+EnvSolution solve_env(Game& g, bool keep_final_layer = false);
 
 /// Writes an explicit environment strategy in SLUGS's counterstrategy text format:
 /// `State N with rank (i,j) -> <a:0, b:1, c:0>` then `\tWith successors : 3, 4`, where i is

@@ -62,15 +62,13 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostringstre
     }
     if (opts.interactive) {
         if (!res.realizable) {
-            std::fprintf(stderr, "slugs: error: --interactiveStrategy is implemented for realizable specifications only "
-                                 "(SLUGS also explores counterstrategies: use a real SLUGS, --backend slugs)\n");
-            return 1;
+            res = Gr1Result();  // the environment's counterstrategy shell solves its own fixpoint
+            return run_counter_interactive(g, std::cin, std::cout);
         }
         PreferredMoves pm = opts.bias_for_action ? bias_preferred(g, res.winning) : standard_preferred(g, res);
         res = Gr1Result();
         g.freeze_order();
-        run_interactive(g, pm, std::cin, std::cout);
-        return 0;
+        return run_interactive(g, pm, std::cin, std::cout);
     }
     if (opts.analyze_initial) {
         g.freeze_order();

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "counter.hpp"
 #include "explicit_util.hpp"
 #include "seeded_random.hpp"
 #include "symbolic.hpp"
@@ -14,30 +15,77 @@ namespace gk {
 
 namespace {
 
+/// The environment's positional strategies for an unrealizable game, one for each liveness
+/// assumption i, over (x, y, x'): the moves memorised by the dual fixpoint (counter.hpp),
+/// taken in the order they were found (Z layer l, then system goal j, then the X iterate k
+/// of the last nu Y iteration, the layer that finds the fixpoint included). Move k is
+///   M = rho_e & forall y'. (rho_s -> (!J^s_j | Z_l') & Y_lj' & (J^e_i | X_k')),
+/// and each state takes every move of the first M that has one there.
+std::vector<bdd> env_positional_strategies(Game& g, const EnvSolution& env) {
+    const bdd rho_e = g.env_trans();
+    std::vector<bdd> strategies;
+    for (size_t i = 0; i < g.env_goals.size(); ++i) {
+        bdd covered = bddfalse, strategy = bddfalse;
+        for (size_t l = 0; l < env.x.size(); ++l)
+            for (size_t j = 0; j < g.sys_goals.size(); ++j) {
+                const bdd live = ((!g.sys_goals[j]) | g.prime(env.z[l])) & g.prime(env.y[l][j]);
+                for (const bdd& x : env.x[l][j][i]) {
+                    const bdd moves =
+                        rho_e & bdd_appall(g.sys_trans, live & (g.env_goals[i] | g.prime(x)), bddop_imp, g.cube_next_out);
+                    const bdd fresh = bdd_exist(moves, g.cube_next) & !covered;
+                    strategy |= fresh & moves;
+                    covered |= fresh;
+                    g.checkpoint();
+                }
+            }
+        strategies.push_back(strategy);
+    }
+    return strategies;
+}
+
 class Shell {
 public:
-    Shell(const Game& g, const PreferredMoves& pm, std::istream& in, std::ostream& out)
-        : g_(g), pm_(pm), in_(in), out_(out), strategies_(positional_strategies(g, pm)) {
+    /// `winning`: the region of the player who wins (the system's when `realizable`, else the
+    /// environment's); `strategies`: that player's positional strategies, one per liveness
+    /// guarantee (realizable) or assumption (not).
+    Shell(const Game& g, bool realizable, const bdd& winning, std::vector<bdd> strategies, std::istream& in,
+          std::ostream& out)
+        : g_(g), realizable_(realizable), winning_(winning), in_(in), out_(out), strategies_(std::move(strategies)) {
         for (int b = 0; b < g.spec.num_bits(); ++b) cur_.push_back(cur_var(b));
         for (int b = 0; b < g.spec.num_bits(); ++b) next_.push_back(next_var(b));
+        declared_ = g.spec.declaration_order;
+        if (static_cast<int>(declared_.size()) != g.spec.num_bits()) {
+            declared_.clear();
+            for (int b = 0; b < g.spec.num_bits(); ++b) declared_.push_back(b);
+        }
+        for (int b : declared_) declared_cur_.push_back(cur_var(b)), declared_next_.push_back(next_var(b));
         for (int b = g.n_in; b < g.spec.num_bits(); ++b) next_out_.push_back(next_var(b));
     }
 
-    void run() {
+    /// Returns 0 at QUIT, EXIT or the end of the input; 1 after XMAKETRANS on an
+    /// unrealizable game (SLUGS stops there with an error).
+    int run() {
         for (;;) {
             out_ << "> " << std::flush;
             std::string command;
             while (command.empty()) {
-                if (!std::getline(in_, command)) return;
+                if (!std::getline(in_, command)) return 0;
                 command = trim(command);
             }
             std::transform(command.begin(), command.end(), command.begin(), [](unsigned char c) { return std::toupper(c); });
-            if (command == "QUIT" || command == "EXIT") return;
+            if (command == "QUIT" || command == "EXIT") return 0;
             if (command == "STARTPOS") startpos();
             else if (command == "SETPOS") position_ = read_bits("Position: \n", false, true, true);
             else if (command == "CHECKTRANS") checktrans();
             else if (command == "MOVE") move();
-            else if (command == "XMAKETRANS") xmaketrans(false);
+            else if (command == "XMAKETRANS") {
+                if (!realizable_) {
+                    out_ << "\n" << std::flush;
+                    std::cerr << "Error: XMAKETRANS is only supported for realizable specifications" << std::endl;
+                    return 1;
+                }
+                xmaketrans(false);
+            }
             else if (command == "XMAKETRANSRANDOM") xmaketrans(true);
             else if (command == "XPRINTINPUTS") xprint(true);
             else if (command == "XPRINTOUTPUTS") xprint(false);
@@ -46,17 +94,21 @@ public:
             else if (command == "XGETINIT") xgetinit();
             else if (command == "XCOMPLETEINIT") xcompleteinit();
             else if (command == "XSTRATEGYTRANSITION") xstrategytransition();
-            // Unknown commands are ignored, as SLUGS does.
+            else out_ << "Error: Did not understand command '" << command << "'" << std::endl;
         }
     }
 
 private:
     const Game& g_;
-    const PreferredMoves& pm_;
+    const bool realizable_;
+    const bdd winning_;
     std::istream& in_;
     std::ostream& out_;
     std::vector<bdd> strategies_;
     std::vector<int> cur_, next_, next_out_;
+    // SLUGS's variable order (the file's; an output may come before an input): the order in
+    // which it asks for and lists whole positions, takes the smallest one and draws coins.
+    std::vector<int> declared_, declared_cur_, declared_next_;
     bdd position_ = bddfalse;  // over the unprimed bits
     size_t goal_ = 0;          // for XMAKETRANS
     bdd safe_next_ = bddfalse; // XSTRATEGYTRANSITION's look-ahead, computed on first use
@@ -73,7 +125,7 @@ private:
     bdd read_bits(const char* title, bool primed, bool inputs, bool outputs) {
         out_ << title;
         bdd cube = bddtrue;
-        for (int b = 0; b < g_.spec.num_bits(); ++b) {
+        for (int b : declared_) {
             if (g_.spec.is_input(b) ? !inputs : !outputs) continue;
             out_ << " - " << g_.spec.bit_name(b) << (primed ? "'" : "") << ": " << std::flush;
             int value = 0;
@@ -94,35 +146,39 @@ private:
     }
 
     void startpos() {
-        const bdd init = pm_.winning & g_.env_init & g_.sys_init;
+        const bdd init = winning_ & g_.env_init & g_.sys_init;
         if (init == bddfalse) {
             out_ << "Error: there is no winning initial position.\n";
             return;
         }
-        position_ = cube_of(cur_, smallest_assignment(init, cur_));
-        for (int b = 0; b < g_.spec.num_bits(); ++b)
+        position_ = cube_of(declared_cur_, smallest_assignment(init, declared_cur_));
+        for (int b : declared_)
             out_ << " - " << g_.spec.bit_name(b) << ": " << (value_of(position_, cur_var(b)) ? 1 : 0) << "\n";
     }
 
+    /// The three goal lists of CHECKTRANS and MOVE. The last one numbers the strategies by
+    /// liveness guarantee, as SLUGS does also when they are the environment's (one per
+    /// assumption); where there are fewer assumptions than guarantees SLUGS reads past its
+    /// list, and we stop at its end.
     void goal_lists(const bdd& trans) {
-        auto list = [&](const char* what, const std::vector<bdd>& sets) {
+        auto list = [&](const char* what, const std::vector<bdd>& sets, size_t count) {
             out_ << "- The transition is " << what;
             bool any = false;
-            for (size_t k = 0; k < sets.size(); ++k)
+            for (size_t k = 0; k < count && k < sets.size(); ++k)
                 if ((sets[k] & trans) != bddfalse) out_ << (any ? ", " : "") << k, any = true;
             if (!any) out_ << "none";
             out_ << std::endl;
         };
-        list("a goal transition for the following liveness assumptions: ", g_.env_goals);
-        list("a goal transition for the following liveness guarantees: ", g_.sys_goals);
-        list("a possible transition in a strategy for the following goals: ", strategies_);
+        list("a goal transition for the following liveness assumptions: ", g_.env_goals, g_.env_goals.size());
+        list("a goal transition for the following liveness guarantees: ", g_.sys_goals, g_.sys_goals.size());
+        list("a possible transition in a strategy for the following goals: ", strategies_, g_.sys_goals.size());
     }
 
     void checktrans() {
         const bdd from = read_bits("From: \n", false, true, true);
         const bdd to = read_bits("To: \n", true, true, true);
         out_ << "Result: \n";
-        out_ << ((from & pm_.winning) == bddfalse ? "- The pre-position is not winning.\n" : "- The pre-position is winning.\n");
+        out_ << ((from & winning_) == bddfalse ? "- The pre-position is not winning.\n" : "- The pre-position is winning.\n");
         out_ << ((from & to & g_.env_trans_at(from)) == bddfalse ? "- The transition VIOLATES the SAFETY ASSUMPTIONS\n"
                                                         : "- The transition SATISFIES the SAFETY ASSUMPTIONS\n");
         out_ << ((from & to & g_.sys_trans) == bddfalse ? "- The transition VIOLATES the SAFETY GUARANTEES\n"
@@ -146,6 +202,12 @@ private:
             out_ << "    -> Number too large. Aborting \n";
             return;
         }
+        if (goal >= strategies_.size()) {
+            // (An environment strategy numbered past the assumptions: SLUGS reads past its list.)
+            out_ << "    -> Error: there is no strategy number " << goal << " (the environment pursues "
+                 << strategies_.size() << " liveness assumptions). Aborting \n";
+            return;
+        }
         if ((position_ & g_.env_trans_at(position_)) == bddfalse) {
             out_ << "No move possible. There is no allowed next input!\n";
             return;
@@ -155,12 +217,13 @@ private:
         bdd trans = position_ & to & strategies_[goal];
         if (trans == bddfalse) {
             out_ << "    -> Error: Input not allowed here.\n";
+            if ((position_ & to & g_.env_trans_at(position_)) != bddfalse) out_ << "       -> Actually, that's an internal error!\n";
             return;
         }
         const std::vector<bool> outs = smallest_assignment(trans, next_out_);
         trans &= cube_of(next_out_, outs);
         for (size_t k = 0; k < next_out_.size(); ++k)
-            out_ << " - " << g_.spec.bit_name(g_.n_in + static_cast<int>(k)) << " = " << (outs[k] ? 1 : 0) << "\n";
+            out_ << " - " << g_.spec.bit_name(g_.n_in + static_cast<int>(k)) << "' = " << (outs[k] ? 1 : 0) << "\n";
         goal_lists(trans);
         position_ = g_.unprime(bdd_exist(trans, g_.cube_cur));
     }
@@ -170,7 +233,7 @@ private:
     }
 
     /// XMAKETRANS (the smallest next outputs) and XMAKETRANSRANDOM (`random`: the next
-    /// state of the strategy's moves chosen bit by bit, inputs then outputs, each bit by a
+    /// state of the strategy's moves chosen bit by bit in the file's order, each bit by a
     /// coin rng() % 2, odd trying 0 first; the inputs are given, so only outputs vary).
     void xmaketrans(bool random) {
         out_ << "\n";
@@ -187,6 +250,13 @@ private:
             out_ << "ERROR\n" << std::flush;
             return;
         }
+        if (goal_ >= strategies_.size()) {
+            // (The guarantee counter past the environment's strategies, one per assumption:
+            // SLUGS reads past its list here; we answer ERROR.)
+            std::cerr << "Error: there is no environment strategy number " << goal_ << ".\n";
+            out_ << "ERROR\n" << std::flush;
+            return;
+        }
         trans &= strategies_[goal_];
         if (trans == bddfalse && !random) {
             out_ << "ERROR\n" << std::flush;
@@ -198,13 +268,13 @@ private:
         bdd chosen;
         if (random) {
             chosen = trans;
-            for (int v : next_) {
+            for (int v : declared_next_) {
                 const bool try_zero = rng_.next() % 2 != 0;
                 const bdd first = chosen & Game::literal(v, !try_zero);
                 chosen = first == bddfalse ? chosen & Game::literal(v, try_zero) : first;
             }
         } else {
-            chosen = position_ & cube_of(next_, smallest_assignment(trans, next_));
+            chosen = position_ & cube_of(declared_next_, smallest_assignment(trans, declared_next_));
         }
         const size_t n = g_.sys_goals.size();
         size_t r = goal_;
@@ -224,12 +294,14 @@ private:
 
     void xgetinit() {
         out_ << "\n";
-        const bdd init = pm_.winning & g_.env_init & g_.sys_init;
-        if (init == bddfalse) {
+        const bdd init = winning_ & g_.env_init & g_.sys_init;
+        if (init == bddfalse && realizable_) {
             out_ << "ERROR\n" << std::flush;
             return;
         }
-        position_ = cube_of(cur_, smallest_assignment(init, cur_));
+        // (Unrealizable and no initial state in the environment's region: SLUGS prints the
+        // empty position, all zeros, and so do we.)
+        position_ = init == bddfalse ? bddfalse : cube_of(declared_cur_, smallest_assignment(init, declared_cur_));
         goal_ = 0;
         print_position();
         out_ << ",0" << std::endl;
@@ -278,6 +350,31 @@ private:
             out_ << "FAILASSUMPTIONS" << std::endl;
             return;
         }
+        if (!realizable_) {
+            // The environment's completion: its winning region before theta_s ('s'/'S'),
+            // then theta_s ('g'/'G'). Without winning states: FAILGUARANTEES and a
+            // completion within I when nothing was forced, else FORCEDNONWINNING.
+            const bdd winning = allowed & winning_;
+            if (winning == bddfalse) {
+                if (forced == bddtrue) {
+                    out_ << "FAILGUARANTEES" << std::endl;
+                    complete(allowed);
+                } else {
+                    out_ << "FORCEDNONWINNING" << std::endl;
+                }
+                return;
+            }
+            mark(winning, 's', 'S');
+            const bdd guaranteed = winning & g_.sys_init;
+            if (guaranteed == bddfalse) {
+                out_ << "FAILGUARANTEES" << std::endl;
+                complete(winning);
+                return;
+            }
+            mark(guaranteed, 'g', 'G');
+            complete(guaranteed);
+            return;
+        }
         const bdd guaranteed = allowed & g_.sys_init;
         if (guaranteed == bddfalse) {
             out_ << "FAILGUARANTEES" << std::endl;
@@ -285,7 +382,7 @@ private:
             return;
         }
         mark(guaranteed, 'g', 'G');
-        const bdd winning = guaranteed & pm_.winning;
+        const bdd winning = guaranteed & winning_;
         if (winning == bddfalse) {
             out_ << "FORCEDNONWINNING" << std::endl;
             return;
@@ -325,7 +422,44 @@ private:
     /// Else the bits S fixes are 's'/'S'; the rest is the smallest completion within S,
     /// preferring a next state from which some move satisfies rho_e & rho_s; then a (g)
     /// advances by one (modulo the count) when the transition chosen satisfies assumption a
-    /// (guarantee g). (SLUGS's letters and order; for realizable specs only.)
+    /// (guarantee g). (SLUGS's letters and order; unrealizable games: counter_transition.)
+    /// XSTRATEGYTRANSITION's unrealizable branch: the environment's strategy for assumption
+    /// `assumption` comes before rho_s, so that a move forcing the system out of rho_s is
+    /// found. With S = T & (strategy for a) empty: FORCEDNONWINNING; else the bits S fixes are
+    /// 's'/'S'. With S & rho_s empty: FAILGUARANTEES, the smallest completion within S, a and
+    /// g. Else the bits rho_s fixes are 'g'/'G' and the rest is as for realizable games.
+    void counter_transition(const bdd& allowed, std::string& result, size_t assumption, size_t guarantee) {
+        const bdd moves = allowed & strategies_[assumption];
+        if (moves == bddfalse) {
+            out_ << "FORCEDNONWINNING" << std::endl;
+            return;
+        }
+        mark_fixed(result, next_, moves, 's', 'S');
+        bdd safe = moves & g_.sys_trans;
+        if (safe == bddfalse) {
+            complete_free(result, next_, moves);
+            out_ << "FAILGUARANTEES\n" << result << "\n" << assumption << "\n" << guarantee << std::endl;
+            return;
+        }
+        mark_fixed(result, next_, safe, 'g', 'G');
+        finish_transition(safe, result, assumption, guarantee);
+    }
+
+    /// Completes the free letters of `result` within the non-empty `moves`, preferring a next
+    /// state from which some move satisfies rho_e & rho_s, prints it and the goal numbers:
+    /// a (g) advances by one (modulo the count) when the transition chosen satisfies
+    /// assumption a (guarantee g).
+    void finish_transition(bdd moves, std::string& result, size_t assumption, size_t guarantee) {
+        if (safe_next_ == bddfalse) safe_next_ = g_.prime(bdd_exist(g_.sys_trans & g_.env_trans(), g_.cube_next));
+        const bdd lookahead = moves & safe_next_;
+        if (lookahead != bddfalse) moves = lookahead;
+        const bdd chosen = complete_free(result, next_, moves);
+        // A goal counts as reached when the transition chosen lies inside it.
+        if ((chosen & !g_.env_goals[assumption]) == bddfalse) assumption = (assumption + 1) % g_.env_goals.size();
+        if ((chosen & !g_.sys_goals[guarantee]) == bddfalse) guarantee = (guarantee + 1) % g_.sys_goals.size();
+        out_ << result << "\n" << assumption << "\n" << guarantee << std::endl;
+    }
+
     void xstrategytransition() {
         out_ << "\n";
         const int n = g_.spec.num_bits();
@@ -358,6 +492,10 @@ private:
         }
         std::string result(n, '.');
         mark_fixed(result, next_, allowed, 'a', 'A');
+        if (!realizable_) {
+            counter_transition(allowed, result, assumption, guarantee);
+            return;
+        }
         const bdd guaranteed = allowed & g_.sys_trans;
         if (guaranteed == bddfalse) {
             complete_free(result, next_, allowed);
@@ -371,22 +509,22 @@ private:
             return;
         }
         mark_fixed(result, next_, moves, 's', 'S');
-        // Prefer a next state from which a move satisfying both safety conditions exists.
-        if (safe_next_ == bddfalse) safe_next_ = g_.prime(bdd_exist(g_.sys_trans & g_.env_trans(), g_.cube_next));
-        const bdd lookahead = moves & safe_next_;
-        if (lookahead != bddfalse) moves = lookahead;
-        const bdd chosen = complete_free(result, next_, moves);
-        // A goal counts as reached when the transition chosen lies inside it.
-        if ((chosen & !g_.env_goals[assumption]) == bddfalse) assumption = (assumption + 1) % g_.env_goals.size();
-        if ((chosen & !g_.sys_goals[guarantee]) == bddfalse) guarantee = (guarantee + 1) % g_.sys_goals.size();
-        out_ << result << "\n" << assumption << "\n" << guarantee << std::endl;
+        finish_transition(moves, result, assumption, guarantee);
     }
 };
 
 }  // namespace
 
-void run_interactive(const Game& g, const PreferredMoves& pm, std::istream& in, std::ostream& out) {
-    Shell(g, pm, in, out).run();
+int run_interactive(const Game& g, const PreferredMoves& pm, std::istream& in, std::ostream& out) {
+    return Shell(g, true, pm.winning, positional_strategies(g, pm), in, out).run();
+}
+
+int run_counter_interactive(Game& g, std::istream& in, std::ostream& out) {
+    const EnvSolution env = solve_env(g, true);
+    std::vector<bdd> strategies = env_positional_strategies(g, env);
+    const bdd winning = env.z.back();
+    g.freeze_order();
+    return Shell(g, false, winning, std::move(strategies), in, out).run();
 }
 
 }  // namespace gk

@@ -32,6 +32,21 @@ namespace gk {
 ///    completion, FORCEDNONWINNING); it does not change the current position;
 ///  - XSTRATEGYTRANSITION `state` `bits` `a` `g`: the same for the strategy's move from
 ///    `state` for guarantee g, then the assumption and guarantee numbers moved on.
-void run_interactive(const Game& g, const PreferredMoves& pm, std::istream& in, std::ostream& out);
+/// Returns 0 (the exit status).
+int run_interactive(const Game& g, const PreferredMoves& pm, std::istream& in, std::ostream& out);
+
+/// The same shell for an unrealizable game, over the ENVIRONMENT's counterstrategy, as
+/// SLUGS opens it: the winning region is the environment's (counter.hpp's fixpoint), and
+/// the positional strategies are the environment's, one for each liveness assumption (the
+/// moves over x, y, x' memorised by that fixpoint; see interactive.cpp), indexed by the
+/// guarantee numbers where SLUGS does so (CHECKTRANS, MOVE, XMAKETRANSRANDOM) and by the
+/// assumption number in XSTRATEGYTRANSITION. MOVE's outputs are the smallest (the
+/// environment's moves leave them free); XMAKETRANSRANDOM draws them from the coins.
+/// XMAKETRANS is refused (exit status 1, as SLUGS). XCOMPLETEINIT and XSTRATEGYTRANSITION
+/// apply the environment's winning region (strategy) before theta_s (rho_s), so their
+/// letters 's'/'S' and 'g'/'G' come in the other order; an XCOMPLETEINIT without winning
+/// states is FAILGUARANTEES (and a completion within theta_e) when nothing was forced.
+/// XGETINIT without a winning initial state prints the empty position (all zeros) as SLUGS.
+int run_counter_interactive(Game& g, std::istream& in, std::ostream& out);
 
 }  // namespace gk

@@ -72,43 +72,61 @@ def test_abstract_trace_byte_identical(tmp_path):
     assert sum("trace:" in out(OURS, s) for s in specs[:60]) >= 10  # not only empty outputs
 
 
+def _unrealizable(session: subprocess.CompletedProcess) -> bool:
+    return "RESULT: Specification is unrealizable." in session.stderr
+
+
+def _same_session(real: subprocess.CompletedProcess, ours: subprocess.CompletedProcess) -> bool:
+    """Byte-identical stdout. Where the real SLUGS dies of a signal (its counterstrategy
+    shell indexes the environment's strategies, one per liveness assumption, by a guarantee
+    number: past their end it reads outside the vector and may crash), what it wrote before
+    dying (perhaps cut short by its unflushed buffer) must begin ours."""
+    if real.returncode < 0:
+        return ours.stdout.startswith(real.stdout)
+    return real.stdout == ours.stdout
+
+
 def test_xmaketransrandom_byte_identical(tmp_path):
-    """XGETINIT then 30 XMAKETRANSRANDOM steps on every realizable light corpus file and game
-    with a winning initial state: the same session bytes (the coins are glibc's unseeded
+    """XGETINIT then 30 XMAKETRANSRANDOM steps on every light corpus file and game with a
+    winning initial state (the system's, or on unrealizable ones the environment's, whose
+    counterstrategy then plays): the same session bytes (the coins are glibc's unseeded
     rand() on both sides)."""
     real = _real_slugs()
     specs = light_corpus(tmp_path)
     specs += write_game_files(tmp_path, SEED, GAMES // 2)
-    differ, compared = [], 0
+    differ, compared, unrealizable = [], 0, 0
     for spec in specs:
         names = _session(OURS, spec, "XPRINTINPUTS\nXGETINIT\nQUIT\n")
         if names.returncode != 0 or "ERROR" in names.stdout:
-            continue  # unrealizable (not ours yet) or no winning initial state
+            continue  # no winning initial state
         n_in = names.stdout.split("> ")[1].strip("\n").count("\n") + 1 if names.stdout.split("> ")[1].strip() else 0
         pick = random.Random(spec.name)
         commands = "XGETINIT\n" + "".join(
             "XMAKETRANSRANDOM\n" + "".join(pick.choice("01") for _ in range(n_in)) + "\n" for _ in range(30)) + "QUIT\n"
-        outs = [_session(b, spec, commands).stdout for b in (real, OURS)]
+        runs = [_session(b, spec, commands) for b in (real, OURS)]
         compared += 1
-        if outs[0] != outs[1]:
+        unrealizable += _unrealizable(names)
+        if not _same_session(*runs):
             differ.append(spec.name)
     assert not differ, differ[:10]
     assert compared >= 30
+    assert unrealizable >= 5, unrealizable
 
 
 def test_xcompleteinit_byte_identical(tmp_path):
     """XCOMPLETEINIT with four forced strings (each bit 0, 1 or . at random, seeded by the
-    file name) on every realizable light corpus file and some random games: the same
+    file name) on every light corpus file and some random games, unrealizable ones (the
+    environment's completion) included: the same
     session bytes as a real SLUGS's, all four answers (FAILASSUMPTIONS, FAILGUARANTEES,
     FORCEDNONWINNING, a completion) among them."""
     real = _real_slugs()
     specs = light_corpus(tmp_path)
     specs += write_game_files(tmp_path, SEED + 1, GAMES // 4)
-    differ, compared, answers = [], 0, set()
+    differ, compared, answers, unrealizable = [], 0, set(), 0
     for spec in specs:
         names = _session(OURS, spec, "XPRINTINPUTS\nXPRINTOUTPUTS\nQUIT\n")
-        if names.returncode != 0:
-            continue  # unrealizable: SLUGS's counterstrategy shell is not ours yet
+        assert names.returncode == 0, (spec.name, names.stderr)
+        unrealizable += _unrealizable(names)
         n_bits = sum(len(part.strip("\n").split("\n")) for part in names.stdout.split("> ")[1:3] if part.strip())
         pick = random.Random(spec.name)
         forced = ["".join(pick.choice("01..") for _ in range(n_bits)) for _ in range(4)]
@@ -124,21 +142,24 @@ def test_xcompleteinit_byte_identical(tmp_path):
             differ.append(spec.name)
     assert not differ, differ[:10]
     assert compared >= 20
+    assert unrealizable >= 5, unrealizable
     assert answers == {"FAILASSUMPTIONS", "FAILGUARANTEES", "FORCEDNONWINNING", "completion"}, answers
 
 
 def test_xstrategytransition_byte_identical(tmp_path):
     """XSTRATEGYTRANSITION from XGETINIT's position and from two random states, with random
-    forced next bits and goal numbers (seeded by the file name), on every realizable light
-    corpus file and some random games: the same session bytes as a real SLUGS's."""
+    forced next bits and goal numbers (seeded by the file name), on every light corpus file
+    and some random games with a winning initial state, unrealizable ones (the environment's
+    counterstrategy) included: the same session bytes as a real SLUGS's."""
     real = _real_slugs()
     specs = light_corpus(tmp_path)
     specs += write_game_files(tmp_path, SEED + 2, GAMES // 4)
-    differ, compared, answers = [], 0, set()
+    differ, compared, answers, unrealizable = [], 0, set(), 0
     for spec in specs:
         info = _session(OURS, spec, "XGETINIT\nXGETNOFLIVENESSPROPERTIES\nQUIT\n")
         if info.returncode != 0 or "ERROR" in info.stdout:
-            continue  # unrealizable (not ours yet) or no winning initial state
+            continue  # no winning initial state
+        unrealizable += _unrealizable(info)
         parts = info.stdout.split("> ")
         init = parts[1].strip().split(",")[0]
         n_env, n_sys = (int(v) for v in parts[2].split())
@@ -156,4 +177,5 @@ def test_xstrategytransition_byte_identical(tmp_path):
             differ.append(spec.name)
     assert not differ, differ[:10]
     assert compared >= 20
+    assert unrealizable >= 5, unrealizable
     assert answers == {"FAILASSUMPTIONS", "FAILGUARANTEES", "FORCEDNONWINNING", "move"}, answers
