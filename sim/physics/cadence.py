@@ -58,6 +58,11 @@ preview plans with the walker's own step-to-step map (:mod:`sim.physics.stepmap`
 the touch-downs' ``switch_state`` and ``step``) instead of ALIP's.  Measured: later falls than with
 ALIP's map under the same settings (scenario 2 short: 7.3 s against 3.4 s), scenario 4 short
 steps on all of psp's footholds and falls 0.5 s after the plan's end; off by default.
+
+The plan's end (keyframe mode, session 8): ``stop_steps`` free steps after psp's last foothold
+until the CoM is slow, ``stand_match`` (the stand's reference starts at the CoM's velocity) and
+``stand_cop_w``; all off by default.  Measured: scenario 4 short still falls (11.9 s): the last
+pinned steps leave a state no stand or step recovers (docs/sim-mujoco.md, Physics, session 8).
 """
 
 from __future__ import annotations
@@ -128,6 +133,15 @@ class Cadence:
     # walker's own, identified) instead of ALIP's (None)
     step_map: object = None
     step_map_axes: tuple = (True, True)  # ... on these heading axes (sagittal, lateral); ALIP's on the rest
+    # the plan's end (keyframe mode, session 8): after psp's last foothold up to ``stop_steps``
+    # more own (free ALIP) steps towards psp's final CoM, until the CoM's horizontal speed at a
+    # double support's end is at most ``stop_speed`` (0: stand at once, as before)
+    stop_steps: int = 0
+    stop_speed: float = 0.3      # [m/s]
+    # the stand's CoM reference starts at the CoM's measured velocity (a cubic Hermite blend to
+    # the feet's midpoint) instead of at rest (False: the quintic from rest, as before)
+    stand_match: bool = False
+    stand_cop_w: float | None = None  # the stand's Gains.cop_w (None: SETTLE_GAINS', as before)
 
 
 @dataclass(frozen=True)
@@ -193,6 +207,15 @@ def _quintic01(s: float) -> tuple[float, float]:
     """Minimum-jerk blend of ``s`` clipped to [0, 1] and its derivative."""
     s = min(max(s, 0.0), 1.0)
     return s * s * s * (10.0 + s * (-15.0 + 6.0 * s)), 30.0 * s * s * (1.0 - s) ** 2
+
+
+def _hermite01(s: float) -> tuple:
+    """Cubic Hermite basis at ``s`` clipped to [0, 1]: (h00, h10, h01) and their derivatives in
+    ``s`` (start value, start slope, end value; end slope 0)."""
+    s = min(max(s, 0.0), 1.0)
+    s2, s3 = s * s, s * s * s
+    return ((2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s, -2 * s3 + 3 * s2),
+            (6 * s2 - 6 * s, 3 * s2 - 4 * s + 1, -6 * s2 + 6 * s))
 
 
 def _clip_name(raw: tuple, cad: Cadence) -> str:
@@ -353,7 +376,11 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     bias = {f: np.array(cad.observer_init, float) for f in FEET}  # the observed model miss per foot (sagittal, outwards), Cadence.observer
     sw_apex = 0.0
     t_start_sim = t0 - cad.settle
-    n_steps = int(math.ceil((t_end - t0 + cad.settle + 1.5) / dt))
+    # keyframe mode's stop steps lengthen the run after the plan by their time (0 by default)
+    extra = cad.stop_steps * (cad.T_ss + cad.T_ds) if cad.keyframes else 0.0
+    n_steps = int(math.ceil((t_end - t0 + cad.settle + 1.5 + extra) / dt))
+    stopped = 0  # own steps taken after psp's last foothold (Cadence.stop_steps)
+    stand_v = np.zeros(3)
 
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
@@ -443,10 +470,15 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             # after the last step: both feet down, the CoM moved between them and held there
             ls, rs = d.site_xpos[sole_site["left"]], d.site_xpos[sole_site["right"]]
             mid = 0.5 * (ls + rs)
-            s1, ds1 = _quintic01((t - t_phase) / cad.stand_blend)
             tgt = np.array([mid[0], mid[1], ground + cad.H])
-            ref_com[:] = stand_from + (tgt - stand_from) * s1
-            ref_vel[:] = (tgt - stand_from) * ds1 / cad.stand_blend
+            if cad.stand_match:
+                (h00, h10, h01), (d00, d10, d01) = _hermite01((t - t_phase) / cad.stand_blend)
+                ref_com[:] = h00 * stand_from + h10 * cad.stand_blend * stand_v + h01 * tgt
+                ref_vel[:] = (d00 * stand_from + d10 * cad.stand_blend * stand_v + d01 * tgt) / cad.stand_blend
+            else:
+                s1, ds1 = _quintic01((t - t_phase) / cad.stand_blend)
+                ref_com[:] = stand_from + (tgt - stand_from) * s1
+                ref_vel[:] = (tgt - stand_from) * ds1 / cad.stand_blend
         elif phase != "settle":
             ref_com[0], ref_com[1], ref_com[2] = com[0], com[1], ground + cad.H
             mujoco.mj_jacSubtreeCom(m, d, jv, pelvis)
@@ -633,9 +665,19 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             s = (t - t_phase) / cad.T_ds
             st = {swing_foot: min(1.0, cad.ds_floor + (1.0 - cad.ds_floor) * s / 0.3),
                   stance: max(1.0 - s / cad.ds_unload, 0.05)}
-            if s >= 1.0 and psp_feet is not None and psp_feet.done():
+            at_end = s >= 1.0 and psp_feet is not None and psp_feet.done()
+            if at_end and stopped < cad.stop_steps:
+                v_now = com_velocity()
+                if math.hypot(v_now[0], v_now[1]) > cad.stop_speed:
+                    stopped += 1  # not at rest yet: one more own step (Cadence.stop_steps)
+                    at_end = False
+            if at_end:
                 phase, t_phase, stand_from = "stand", t, com.copy()
+                stand_v[:] = com_velocity()
+                stand_v[2] = 0.0
                 osc.g = SETTLE_GAINS
+                if cad.stand_cop_w is not None:
+                    osc.set_cop_w(cad.stand_cop_w)
                 st = {"left": 1.0, "right": 1.0}
             elif s >= 1.0:
                 stance, swing_foot = swing_foot, stance

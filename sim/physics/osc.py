@@ -114,10 +114,8 @@ class OSC:
         # centre-of-pressure regularisation cop_w (fz_toe - fz_heel)^2 per foot: keeps the CoP
         # near the middle of each line foot, the pivot the ALIP foot placement assumes (a stance
         # ankle torque that ALIP does not model is m g times the CoP's offset from it)
-        for toe, heel in ((0, 1), (2, 3)):
-            a = np.zeros(self.nz)
-            a[nu + 3 * toe + 2], a[nu + 3 * heel + 2] = 1.0, -1.0
-            self.R += gains.cop_w * np.outer(a, a)
+        self._cop_w = 0.0
+        self.set_cop_w(gains.cop_w)
         self.sense = np.zeros(self.nz + 16, dtype=np.int32)
         self.last_u = np.zeros(nu)
         self.last_f = np.zeros(12)
@@ -152,6 +150,17 @@ class OSC:
                 if np.any(g1 == fg) or np.any(g2 == fg):
                     out[s] = True
         return out
+
+    def set_cop_w(self, cop_w: float) -> None:
+        """Set the centre-of-pressure regularisation weight (``Gains.cop_w``, [1/N^2]) in the
+        QP's cost: ``cop_w (fz_toe - fz_heel)^2`` per foot (it is built into ``R``, so changing
+        ``self.g`` alone does not change it)."""
+        nu = self.nu
+        for toe, heel in ((0, 1), (2, 3)):
+            a = np.zeros(self.nz)
+            a[nu + 3 * toe + 2], a[nu + 3 * heel + 2] = 1.0, -1.0
+            self.R += (cop_w - self._cop_w) * np.outer(a, a)
+        self._cop_w = cop_w
 
     def solve(self, d: mujoco.MjData, ref: dict) -> np.ndarray:
         """Motor commands for the current state (``d`` after ``mj_step1``).

@@ -104,3 +104,26 @@ def test_cop_regularisation_centres_the_stance_feet_pressure(cassie_xml):
             assert np.allclose(osc.R, np.diag(np.diag(osc.R)))  # no coupling term without it
     assert diffs[0.0] > 5.0  # the forward CoM acceleration really loads the toes...
     assert diffs[1e-2] < 0.5 * diffs[0.0]  # ...and the regularisation halves the imbalance at least
+
+
+def test_stand_blend_starts_at_the_measured_velocity_and_ends_at_rest():
+    # the stand's Hermite blend (Cadence.stand_match): p(s) = h00 p0 + h10 T v0 + h01 p1, end
+    # slope 0; checked at the ends and against central differences of its own values
+    from sim.physics.cadence import _hermite01
+
+    T, p0, v0, p1 = 1.0, 0.2, -0.8, 0.05
+
+    def pos(s):
+        (h00, h10, h01), _ = _hermite01(s)
+        return h00 * p0 + h10 * T * v0 + h01 * p1
+
+    def vel(s):
+        _, (d00, d10, d01) = _hermite01(s)
+        return (d00 * p0 + d10 * T * v0 + d01 * p1) / T
+
+    assert pos(0.0) == pytest.approx(p0) and vel(0.0) == pytest.approx(v0)
+    assert pos(1.0) == pytest.approx(p1) and vel(1.0) == pytest.approx(0.0, abs=1e-12)
+    assert pos(2.0) == pytest.approx(p1) and vel(-1.0) == pytest.approx(v0)  # clipped to [0, 1]
+    for s in (0.1, 0.37, 0.5, 0.81):
+        h = 1e-6
+        assert vel(s) == pytest.approx((pos(s + h) - pos(s - h)) / (2 * h * T), abs=1e-6)
