@@ -15,6 +15,11 @@ missing or stale; ``--automaton`` names another) and keeps a path of states:
 
 Tab completion (readline, when the terminal has it) completes commands, ``VAR=`` and, after
 ``VAR=``, the values that variable takes in the moves allowed from here.
+
+An unrealizable spec has no system strategy: after synth's report (the environment's
+counterstrategy in source terms and a play it forces), explore exits 1 naming the
+counterstrategy file and the ``slugs --interactiveStrategy`` command that steps through it in
+bits (SLUGS's counterstrategy shell). It does not yet step through it in source terms.
 """
 
 from __future__ import annotations
@@ -202,6 +207,31 @@ def _up_to_date(spec: Path) -> Automaton | None:
     return read_automaton(path)
 
 
+def _counterstrategy_hint(spec: Path) -> str | None:
+    """Reads ``spec`` (compiled now) and build/<stem>.synth.json and .slugsin (the last
+    synthesis, run from this directory). Returns, when that synthesis found this very spec
+    unrealizable, the lines saying where its counterstrategy can be stepped through (there is
+    no system strategy to explore); else None."""
+    import json
+
+    from compiler.symbols import sha256_text
+    from synthesis.loading import load_spec
+
+    build = Path("build")
+    try:
+        loaded = load_spec(spec)
+        stamp = json.loads((build / f"{spec.stem}.synth.json").read_text(encoding="utf-8"))
+        slugsin = (build / f"{spec.stem}.slugsin").read_text(encoding="utf-8")
+    except (GaitkeeperError, OSError, ValueError):
+        return None
+    if not isinstance(stamp, dict) or stamp.get("verdict") != "unrealizable" or sha256_text(slugsin) != loaded.sha256:
+        return None
+    return (f"{spec}: unrealizable: there is no strategy of the system to explore. The environment's "
+            f"counterstrategy is in {build / (spec.stem + '.counterstrategy.txt')} (source terms); to step "
+            f"through it, SLUGS's counterstrategy shell (in bits): "
+            f"slugs/build/slugs --interactiveStrategy {build / (spec.stem + '.slugsin')}")
+
+
 def explore_main(argv: list[str], prog: str = "gaitkeeper explore") -> int:
     """``gaitkeeper explore SPEC [--automaton PATH]``: the shell of the module docstring."""
     p = argparse.ArgumentParser(prog=prog, description="Step through a strategy automaton in the spec's terms.")
@@ -218,6 +248,9 @@ def explore_main(argv: list[str], prog: str = "gaitkeeper explore") -> int:
     else:
         automaton = _up_to_date(Path(args.spec))
         if automaton is None:
+            hint = _counterstrategy_hint(Path(args.spec))
+            if hint:
+                print(f"{prog}: {hint}", file=sys.stderr)
             return 1
     try:
         ExploreShell(automaton).cmdloop()

@@ -98,3 +98,34 @@ def test_explore_completes_and_answers_in_source_terms(automaton, repo):
     finally:
         if term.proc.poll() is None:
             term.proc.kill()
+
+
+UNREALIZABLE = """# The environment keeps the door busy forever: the system can never open it.
+spec busy_door
+
+env busy : bool
+sys door_open : bool
+guarantee always busy' -> !door_open'
+guarantee always eventually door_open
+"""
+
+
+def test_explore_on_an_unrealizable_spec_points_at_the_counterstrategy(tmp_path):
+    """No system strategy exists: explore says so (exit 1) after synth's counterstrategy
+    report, names the counterstrategy file, and the slugs command line it gives opens
+    SLUGS's counterstrategy shell on the spec (whose XGETINIT answers a position)."""
+    spec = tmp_path / "busy_door.ltl"
+    spec.write_text(UNREALIZABLE)
+    proc = subprocess.run([sys.executable, "-m", "gaitkeeper", "explore", spec.name], input="quit\n", cwd=tmp_path,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 1
+    err = proc.stderr + proc.stdout
+    assert "busy_door.ltl: unrealizable: there is no strategy of the system to explore" in err
+    assert (tmp_path / "build" / "busy_door.counterstrategy.txt").is_file()
+    command = err.split("(in bits): ")[1].split("\n")[0].split()
+    assert command[1:] == ["--interactiveStrategy", "build/busy_door.slugsin"]
+    slugs = Path(__file__).resolve().parents[2] / command[0]
+    shell = subprocess.run([str(slugs), *command[1:]], input="XGETINIT\nQUIT\n", cwd=tmp_path, capture_output=True,
+                           text=True, timeout=60)
+    assert shell.returncode == 0 and "unrealizable" in shell.stderr
+    assert shell.stdout == "> \n00,0\n> "  # E & theta_e & theta_s is everything: the smallest state
