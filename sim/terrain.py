@@ -113,38 +113,31 @@ def stair_terrain(grid: GridMap, cell: Cell, nxt: Cell) -> str:
 def stair_steps(grid: GridMap, cell: Cell, rise: float = RISE, fine: int = FINE_CELLS) -> tuple[StairStep, ...]:
     """The treads of the stair cell ``cell`` (see the module docstring); () if it joins no two
     levels.  Raises ValueError when the height difference is not a whole number of risers."""
-    r, c = cell
-    for direction in ("east", "south"):
-        dr, dc = CARDINAL[direction]
-        a, b = (r - dr, c - dc), (r + dr, c + dc)
-        if not (grid.in_bounds(a) and grid.in_bounds(b) and grid.is_free(a) and grid.is_free(b)):
-            continue
-        ha, hb = grid.height(a), grid.height(b)
-        if math.isclose(ha, hb):
-            continue
-        high, low = (a, b) if ha > hb else (b, a)
-        h_high, h_low = max(ha, hb), min(ha, hb)
-        risers = round((h_high - h_low) / rise)
-        if not math.isclose(risers * rise, h_high - h_low, abs_tol=1e-9):
-            raise ValueError(f"stair {grid.value_name(cell)}: {h_high - h_low:.3f} m is not a whole number "
-                             f"of {rise} m risers")
-        towards = next(d for d, (ddr, ddc) in CARDINAL.items() if (high[0] + ddr, high[1] + ddc) == cell)
-        yaw = _YAW[towards]  # walking down: from the high neighbour through the cell
-        s = grid.cell_size
-        cx, cy = grid.centre(cell)
-        # the cell's edge, rounded to 1 nm so that the first tread starts exactly where the floor ends
-        start = (round(cx - math.cos(yaw) * s / 2, 9), round(cy - math.sin(yaw) * s / 2, 9))
-        widths = tread_widths(risers, fine)
-        tops = [h_high - k * rise for k in range(risers)]  # the last tread is the low floor itself
-        steps: list[StairStep] = []
-        offset = 0.0
-        for width, top in zip(widths, tops):
-            depth = width * s / fine
-            p0 = (round(start[0] + math.cos(yaw) * offset, 9), round(start[1] + math.sin(yaw) * offset, 9))
-            steps.extend(stair_flight(p0, yaw, width=s, depth=depth, tops=(top,)))
-            offset += depth
-        return tuple(steps)
-    return ()
+    flight = stair_flight_of(grid, cell)
+    if flight is None:
+        return ()
+    high, low = flight
+    h_high, h_low = grid.height(high), grid.height(low)
+    risers = round((h_high - h_low) / rise)
+    if not math.isclose(risers * rise, h_high - h_low, abs_tol=1e-9):
+        raise ValueError(f"stair {grid.value_name(cell)}: {h_high - h_low:.3f} m is not a whole number "
+                         f"of {rise} m risers")
+    towards = next(d for d, (ddr, ddc) in CARDINAL.items() if (high[0] + ddr, high[1] + ddc) == cell)
+    yaw = _YAW[towards]  # walking down: from the high neighbour through the cell
+    s = grid.cell_size
+    cx, cy = grid.centre(cell)
+    # the cell's edge, rounded to 1 nm so that the first tread starts exactly where the floor ends
+    start = (round(cx - math.cos(yaw) * s / 2, 9), round(cy - math.sin(yaw) * s / 2, 9))
+    widths = tread_widths(risers, fine)
+    tops = [h_high - k * rise for k in range(risers)]  # the last tread is the low floor itself
+    steps: list[StairStep] = []
+    offset = 0.0
+    for width, top in zip(widths, tops):
+        depth = width * s / fine
+        p0 = (round(start[0] + math.cos(yaw) * offset, 9), round(start[1] + math.sin(yaw) * offset, 9))
+        steps.extend(stair_flight(p0, yaw, width=s, depth=depth, tops=(top,)))
+        offset += depth
+    return tuple(steps)
 
 
 def terrain_from_grid(grid: GridMap, goals: tuple[Cell, ...] = (), names: dict[str, Cell] | None = None,
