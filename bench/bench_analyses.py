@@ -24,7 +24,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from bench.common import light_corpus
+from bench.common import format_table, light_corpus
 from gaitkeeper.fileio import write_text
 
 REPO = Path(__file__).resolve().parent.parent
@@ -51,6 +51,25 @@ def _cpu_run(argv: list[str], timeout: float) -> tuple[float, bytes, bool]:
         out.seek(0)
         cpu = usage.ru_utime + usage.ru_stime
         return (timeout if timed_out else cpu), out.read(), timed_out
+
+
+def _ratio(value: float, base: float) -> str:
+    return f"{value / base:.2f}" if base else "nan"
+
+
+def _totals(rows: list[dict]) -> dict:
+    """Sums over one option's rows: CPU seconds (ours, the default run, SLUGS, the baseline),
+    timeouts, and how many outputs were compared and byte-identical (with SLUGS, with the
+    baseline); a column no row has sums to 0."""
+    return {"ours": sum(r["ours_cpu"] for r in rows), "default": sum(r["default_cpu"] for r in rows),
+            "slugs": sum(r.get("slugs_cpu", 0) for r in rows), "before": sum(r.get("before_cpu", 0) for r in rows),
+            "ours_timeouts": sum(r["ours_timeout"] for r in rows),
+            "slugs_timeouts": sum(r.get("slugs_timeout", 0) for r in rows),
+            "before_timeouts": sum(r.get("before_timeout", 0) for r in rows),
+            "same_bytes": sum(1 for r in rows if r.get("same_bytes")),
+            "compared": sum(1 for r in rows if r.get("same_bytes") is not None),
+            "same_as_before": sum(1 for r in rows if r.get("same_as_before")),
+            "compared_before": sum(1 for r in rows if r.get("same_as_before") is not None)}
 
 
 def main(args) -> int:
@@ -88,34 +107,25 @@ def main(args) -> int:
                                same_bytes=None if late1 or late2 else out1 == out2)
                 rows.append(row)
     print(f"bench_analyses: {len(files)} light corpus files, CPU seconds, timeout {timeout:.0f} s per run")
-    print(f"{'option':38} {'ours':>9} {'slugs':>9} {'default':>9} {'ours/slugs':>10} {'ours/default':>12} "
-          f"{'timeouts o/s':>12} {'same bytes':>10}")
+    table = []
     for flag in FLAGS:
-        mine = [r for r in rows if r["flag"] == flag]
-        ours = sum(r["ours_cpu"] for r in mine)
-        base = sum(r["default_cpu"] for r in mine)
-        theirs = sum(r.get("slugs_cpu", 0) for r in mine) if real else None
-        same = sum(1 for r in mine if r.get("same_bytes")) if real else None
-        compared = sum(1 for r in mine if r.get("same_bytes") is not None) if real else None
-        print(f"{flag:38} {ours:9.2f} {theirs if theirs is not None else float('nan'):9.2f} {base:9.2f} "
-              f"{(ours / theirs) if theirs else float('nan'):10.2f} {ours / base if base else float('nan'):12.2f} "
-              f"{sum(r['ours_timeout'] for r in mine):>5}/{sum(r.get('slugs_timeout', 0) for r in mine):<6} "
-              f"{f'{same}/{compared}' if real else '-':>10}")
+        t = _totals([r for r in rows if r["flag"] == flag])
+        table.append((flag, f"{t['ours']:.2f}", f"{t['slugs']:.2f}" if real else "nan", f"{t['default']:.2f}",
+                      _ratio(t["ours"], t["slugs"]) if real else "nan", _ratio(t["ours"], t["default"]),
+                      f"{t['ours_timeouts']}/{t['slugs_timeouts']}",
+                      f"{t['same_bytes']}/{t['compared']}" if real else "-"))
+    print(format_table(("option", "ours", "slugs", "default", "ours/slugs", "ours/default", "timeouts o/s",
+                        "same bytes"), table))
     if baseline:
         print(f"against the baseline {baseline} (same run):")
-        print(f"{'option':38} {'before':>9} {'after':>9} {'after/before':>12} {'before/default':>14} "
-              f"{'after/default':>13} {'timeouts b/a':>12} {'same bytes':>10}")
+        table = []
         for flag in FLAGS:
-            mine = [r for r in rows if r["flag"] == flag]
-            before = sum(r["before_cpu"] for r in mine)
-            ours = sum(r["ours_cpu"] for r in mine)
-            base = sum(r["default_cpu"] for r in mine)
-            same = sum(1 for r in mine if r["same_as_before"])
-            compared = sum(1 for r in mine if r["same_as_before"] is not None)
-            print(f"{flag:38} {before:9.2f} {ours:9.2f} {ours / before if before else float('nan'):12.2f} "
-                  f"{before / base if base else float('nan'):14.2f} {ours / base if base else float('nan'):13.2f} "
-                  f"{sum(r['before_timeout'] for r in mine):>5}/{sum(r['ours_timeout'] for r in mine):<6} "
-                  f"{f'{same}/{compared}':>10}")
+            t = _totals([r for r in rows if r["flag"] == flag])
+            table.append((flag, f"{t['before']:.2f}", f"{t['ours']:.2f}", _ratio(t["ours"], t["before"]),
+                          _ratio(t["before"], t["default"]), _ratio(t["ours"], t["default"]),
+                          f"{t['before_timeouts']}/{t['ours_timeouts']}", f"{t['same_as_before']}/{t['compared_before']}"))
+        print(format_table(("option", "before", "after", "after/before", "before/default", "after/default",
+                            "timeouts b/a", "same bytes"), table))
     out = REPO / "build" / "bench" / "analyses.json"
     out.parent.mkdir(parents=True, exist_ok=True)
     write_text(out, json.dumps({"timeout_s": timeout, "rows": rows}, indent=1) + "\n")
