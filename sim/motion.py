@@ -417,6 +417,30 @@ def terrain_of(grid, cell, nxt, values: tuple[str, ...]) -> str:
     return terrain
 
 
+def obstacle_centres(terrain, steps) -> list[list[tuple[float, float]]]:
+    """Per obstacle (in the spec's declaration order), where the motion layer places it at the
+    start of each navigation step of ``steps`` (:class:`sim.navigation.NavStep`), and once more
+    at the run's end: its cell's centre [m].  Obstacles that share a cell (yielding ones may,
+    :mod:`sim.obstacles`) are set apart inside it, the i-th of m of them on a circle of radius
+    a quarter cell around the centre at angle 2 pi i / m (two: a quarter cell west and east of
+    it), so that the MuJoCo world, the figures and the continuous collision check see two
+    machines side by side (a 2.7 m cell: 1.35 m apart, each 0.35 m in radius, 0.33 m inside
+    the cell).  A lone obstacle is always on its cell's centre."""
+    r = terrain.cell_size / 4.0
+    n = len(steps[0].all_obstacles) if steps else 0
+    out: list[list[tuple[float, float]]] = [[] for _ in range(n)]
+    for step in list(steps) + list(steps[-1:]):
+        cells = step.all_obstacles
+        for j, cell in enumerate(cells):
+            x, y = terrain.cell_center(cell)
+            sharing = [i for i, c in enumerate(cells) if c == cell]
+            if len(sharing) > 1:
+                a = 2.0 * math.pi * sharing.index(j) / len(sharing)
+                x, y = x - r * math.cos(a), y + r * math.sin(a)
+            out[j].append((x, y))
+    return out
+
+
 def obstacle_track(model, cells, step_times, centres) -> tuple[np.ndarray, np.ndarray]:
     """The obstacle's track (times [s], centres (x, y) [m]) for the continuous check: from the
     obstacle's cell ``cells[k]`` at ``step_times[k]`` (centre ``centres[k]``) a straight line to
@@ -454,7 +478,7 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     grid, model = mission.grid, mission.belief
     ts, coms, vels, heads = [], [], [], []
     feet, sides, ftimes = [], [], []
-    step_times, obstacle_xy, coarse = [], [], []
+    step_times, coarse = [], []
     violations: list[str] = []
     tracking, keyframes, clock = 0.0, 0, 0.0
     walks = []
@@ -472,7 +496,6 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         cell = step.robot
         nxt = run.steps[k + 1].robot if k + 1 < len(run.steps) else mission.next_cell(cell, step.action)
         step_times.append(clock)
-        obstacle_xy.append(centre(step.obstacle))
         others = tuple(zip(step.all_obstacles[1:], step.all_visible[1:], step.all_possible[1:]))
         coarse.append(CoarseState(clock, cell, HEADING_OF[step.heading], step.obstacle, step.visible,
                                   model.seen_from(cell), step.possible, others=others))
@@ -520,9 +543,6 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         yaw = float(seg.heading[-1])
         position, foot = (seg.rest_foot[0], seg.rest_foot[1]), play.foot
     step_times.append(clock)
-    if run.steps:
-        last = run.steps[-1]
-        obstacle_xy.append(centre(last.obstacle))
     if not ts:
         raise ActionGameError("the run has no navigation steps to execute")
     # the independent re-check of every executed keyframe against the executed footholds
@@ -536,9 +556,10 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     # every obstacle's track (one per belief of the spec), and the CoM's approaches to each
     tracks, per_gaps, per_entered = [], [], []
     n_obstacles = len(run.steps[0].all_obstacles)
+    centres = obstacle_centres(terrain, run.steps)  # cell centres, set apart where obstacles share a cell
     for j in range(n_obstacles):
         cells_j = [s.all_obstacles[j] for s in run.steps]
-        xy_j = obstacle_xy if j == 0 else [centre(c) for c in cells_j] + [centre(cells_j[-1])]
+        xy_j = centres[j]
         o_t, o_xy = obstacle_track(mission.obstacles[j].model if j < len(mission.obstacles) else model,
                                    cells_j, step_times, xy_j)
         tracks.append((o_t, o_xy))

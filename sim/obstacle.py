@@ -141,6 +141,15 @@ class ObstaclePolicy:
         on that very step and one that waits its ``patience``-th step starts it."""
         return self._waits_after(robot, robot_next) >= self.patience
 
+    def gives_way_on(self, robot: Cell, robot_next: Cell) -> bool:
+        """Whether :meth:`choose` makes its yield move on the step of the robot's move ``robot ->
+        robot_next``: it yields (:meth:`yields_on`) and is neither the reckless negative control
+        (which never gives way) nor a sparse obstacle on a step it jumps.  Only obstacles that
+        give way on a step may come to share a cell on it (:mod:`sim.obstacles`)."""
+        if self.kind == "reckless" or not self.yields_on(robot, robot_next):
+            return False
+        return not (self.kind == "sparse" and (getattr(self, "_steps", 0) + 1) % SPARSE_PERIOD == 0)
+
     def _waits_after(self, robot: Cell, robot_next: Cell) -> int:
         """The robot's consecutive waiting steps once it has made the move ``robot -> robot_next``."""
         return self._waited + 1 if robot_next == robot else 0

@@ -5,9 +5,17 @@ obstacles") has N real obstacles in the simulator, in declaration order.  Each h
 policy of :mod:`sim.obstacle` (``random``, ``adversarial``, ``ambush``, ...), chosen on the
 command line as one name for all (``--obstacle adversarial``) or a comma-separated list, one
 per obstacle (``--obstacle adversarial,random``).  Each keeps assumptions (a)-(c) of Sec.
-IV-A on its own, against the robot, as each belief of the spec assumes; in addition two
-obstacles never end a step on the same cell (two machines cannot; the spec, whose beliefs
-do not see each other, allows it, so this only restricts the environment).
+IV-A on its own, against the robot, as each belief of the spec assumes.  In addition an
+obstacle moves onto a cell another one holds (or moves onto in the same step) only when both
+are *yielding* on that step (assumption (c): giving way to a waiting robot); once they share
+it, either may stay (staying is never blocked) until it moves off.  The spec's beliefs do not
+see each other, so its environment may put every obstacle on one cell; a simulator stricter
+than that can make the joint assumption (c) impossible to keep: a robot waiting where a single
+cell is both in its sight and far enough away waits for ever (the campaign's seed 477,
+docs/belief.md).  Two machines parked side by side fit one 2.7 m cell (0.35 m radius each);
+the motion layer sets the obstacles that share a cell apart inside it
+(``sim.motion.obstacle_centres``), so the MuJoCo world and the figures show them side by
+side.  Obstacles that block or chase the robot never come to share a cell.
 
 The adversarial obstacles coordinate: they *pinch*.  The adversarial obstacle closest (in
 its own obstacle steps) to the robot's next cell heads for that cell, as a lone adversary
@@ -107,14 +115,20 @@ class ObstacleTeam:
 
     def choose(self, obstacles: tuple[Cell, ...], robot: Cell, robot_next: Cell) -> tuple[Cell, ...]:
         """Every obstacle's next cell, given their cells and the robot's move ``robot ->
-        robot_next``; obstacles move in declaration order and none ends on a cell another one
-        ends on (an obstacle that cannot avoid it stays where it is)."""
+        robot_next``; obstacles move in declaration order.  An obstacle never moves onto a cell
+        another one holds or ends on (one that cannot avoid it stays where it is; staying is
+        never blocked), except that two obstacles that both give way on this step
+        (:meth:`ObstaclePolicy.gives_way_on`) may come to share a cell (module docstring): for a
+        yielding obstacle only the others that do not yield block the way."""
         if len(self.policies) == 1:
             return (self.policies[0].choose(obstacles[0], robot, robot_next),)
         targets = self.targets(obstacles, robot, robot_next)
+        yielding = [p.gives_way_on(robot, robot_next) for p in self.policies]
         out: list[Cell] = []
         for k, policy in enumerate(self.policies):
-            blocked = frozenset(out) | frozenset(obstacles[k + 1:])
+            # the others: where the earlier ones went, where the later ones still are
+            others = [(j, out[j]) for j in range(k)] + [(j, obstacles[j]) for j in range(k + 1, len(obstacles))]
+            blocked = frozenset(c for j, c in others if not (yielding[k] and yielding[j]))
             out.append(policy.choose(obstacles[k], robot, robot_next, target=targets[k], blocked=blocked))
         return tuple(out)
 

@@ -10,6 +10,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from compiler.belief import BeliefModel
@@ -54,8 +55,14 @@ def test_two_obstacle_runs_are_safe_and_reach_every_goal(game, policy):
         assert summary["steps"] == 80 and summary["assumption_breaks"] == 0, summary["assumption_details"]
         assert summary["collisions"] == 0 and all(v["collisions"] == 0 for v in summary["obstacles"].values())
         assert min(summary["goal_visits"].values()) >= 1, (policy, seed, summary["goal_visits"])
-        for step in run.steps:  # every obstacle is tracked, and never two on one cell
-            assert len(step.obstacles) == 2 and len(set(step.obstacles)) == 2
+        for k, step in enumerate(run.steps):  # every obstacle is tracked
+            assert len(step.obstacles) == 2
+            if len(set(step.obstacles)) < 2:  # two on one cell: they came there yielding (the robot had
+                # waited its patience, 3, up to this step: both policies gave way on the move that led
+                # here), or they shared it already and both stayed (staying is never blocked)
+                came_yielding = k >= 3 and len({s.robot for s in run.steps[k - 3:k + 1]}) == 1
+                stayed = k >= 1 and run.steps[k - 1].obstacles == step.obstacles
+                assert came_yielding or stayed, (policy, seed, k)
             for cell, possible in zip(step.obstacles, step.possibles):
                 assert cell in possible  # each belief holds its obstacle's true cell
 
@@ -229,7 +236,84 @@ def test_two_obstacles_approached_at_one_sample_are_two_collisions_and_two_steps
     assert metrics["continuous_collision_steps"][0] == metrics["continuous_collision_steps"][1]
 
 
+def test_obstacles_sharing_a_cell_are_set_apart_in_it():
+    """Yielding obstacles may share a cell (sim/obstacles.py); the motion layer (the MuJoCo world,
+    the figures and the continuous check all read its tracks) places them a quarter cell west
+    and east of its centre (2.7 m cells: 1.35 m apart), and a lone obstacle on the centre."""
+    from sim.motion import build_motion
+
+    mission = load_mission(SPEC)
+    terrain = mission.terrain()
+    assert terrain.cell_size == pytest.approx(2.7)
+    run = _standing_two((1, 2), [(2, 4), (2, 4), (2, 4)], [(2, 3), (2, 4), (2, 4)])  # the forklift joins at step 1
+    plan, metrics = build_motion(mission, None, run, terrain)
+    assert metrics["continuous_collisions"] == 0
+    centre = np.array(terrain.cell_center((2, 4)))
+    alone = plan.obstacles_at(plan.coarse[0].time)
+    assert np.allclose(alone[0], centre) and np.allclose(alone[1], terrain.cell_center((2, 3)))
+    shared = plan.obstacles_at(plan.coarse[2].time)
+    assert np.allclose(shared[0], centre + [-0.675, 0.0]) and np.allclose(shared[1], centre + [0.675, 0.0])
+    # the continuous check measures to the machines where they stand: with both on r2c4 all the
+    # time, the robot standing on r1c2 is 2 cells - 0.675 m (west one) or 2 cells + 0.675 m (east
+    # one) away across and one cell along (by hand)
+    _, apart = build_motion(mission, None, _standing_two((1, 2), [(2, 4)] * 3, [(2, 4)] * 3), terrain)
+    per = apart["obstacles"]
+    assert per["obstacle"]["min_obstacle_distance"] == pytest.approx(math.hypot(5.4 - 0.675, 2.7), abs=1e-6)
+    assert per["forklift"]["min_obstacle_distance"] == pytest.approx(math.hypot(5.4 + 0.675, 2.7), abs=1e-6)
+
+
 LINE = GridMap.from_ascii(["........."]).with_regions(["aaaaaaaaa"])
+
+
+def test_yielding_obstacles_share_the_one_cell_that_meets_the_joint_assumption_c():
+    """The campaign's seed 477 in small (docs/belief.md): the robot waits on c0 of a one-row
+    corridor, sight range 4, clearance 3.  The only cell that is both in its sight and more than
+    3 obstacle steps away is c4 (checked below), so the joint assumption (c) of
+    specs/pickup_two_obstacles_joint.ltl, *both* obstacles seen more than 3 steps away at once,
+    can only be met with both on c4, which the spec's environment may do (its beliefs do not
+    see each other).  Once they yield (the robot has waited its patience), both obstacles end on
+    c4 and stay there; obstacles that block never share a cell."""
+    robot = (0, 0)
+    model = BeliefModel(grid=LINE, range=4.0, robot_start=robot, obstacle_start=(0, 8))
+    seen, dist = model.seen_from(robot), model.steps_to(robot)
+    assert [c for c in sorted(seen) if dist[c] > 3] == [(0, 4)]
+    team = ObstacleTeam([ObstaclePolicy(model, "adversarial", seed=1, patience=2, clearance=3),
+                         ObstaclePolicy(model, "adversarial", seed=2, patience=2, clearance=3)])
+    cells, joint = ((0, 7), (0, 8)), []
+    for k in range(14):
+        nxt = team.choose(cells, robot, robot)
+        for o, n in zip(cells, nxt):
+            assert n in model.moves(o) and n != robot  # (a), (b) for each
+        if nxt[0] == nxt[1]:
+            assert all(p.yielding for p in team.policies)
+        cells = nxt
+        joint.append(all(c in seen and dist[c] > 3 for c in cells))
+    assert cells == ((0, 4), (0, 4)) and joint[-1] and all(joint[joint.index(True):])
+    # while they block (before the patience is used up, and again once the robot moves) they never share
+    fresh = ObstacleTeam([ObstaclePolicy(model, "adversarial", seed=1, patience=100, clearance=3),
+                          ObstaclePolicy(model, "adversarial", seed=2, patience=100, clearance=3)])
+    cells = ((0, 7), (0, 8))
+    for _ in range(14):
+        cells = fresh.choose(cells, robot, robot)
+        assert cells[0] != cells[1]
+
+
+def test_a_yielding_obstacle_does_not_share_with_one_that_blocks():
+    """Sharing needs both to yield.  The robot waits on c0 of the corridor (sight 4, clearance
+    3); the first obstacle never yields (patience out of reach) and holds c4, the second yields
+    at once (patience 1) from c3, and c4 is the one cell it would yield to (in sight, 4 steps
+    away).  The blocker stays on c4 (c3 is taken, c5 is farther from the robot), and the
+    yielding one may not join it there: it keeps c3, the farthest cell it can reach."""
+    robot = (0, 0)
+    model = BeliefModel(grid=LINE, range=4.0, robot_start=robot, obstacle_start=(0, 8))
+    team = ObstacleTeam([ObstaclePolicy(model, "adversarial", seed=1, patience=1000, clearance=3),
+                         ObstaclePolicy(model, "adversarial", seed=2, patience=1, clearance=3)])
+    assert team.choose(((0, 4), (0, 3)), robot, robot) == ((0, 4), (0, 3))
+    assert team.policies[1].yielding and not team.policies[0].yielding
+    # both yielding (the same patience), the second joins the first on c4
+    both = ObstacleTeam([ObstaclePolicy(model, "adversarial", seed=1, patience=1, clearance=3),
+                         ObstaclePolicy(model, "adversarial", seed=2, patience=1, clearance=3)])
+    assert both.choose(((0, 4), (0, 3)), robot, robot) == ((0, 4), (0, 4))
 
 
 def test_a_pocket_whose_other_exit_another_obstacle_holds_is_trappable():
@@ -245,17 +329,19 @@ def test_a_pocket_whose_other_exit_another_obstacle_holds_is_trappable():
     assert not p._trappable((0, 6), (0, 2))  # the verdicts are cached apart
 
 
-def test_two_reckless_obstacles_never_jump_onto_one_cell(game):
+@pytest.mark.parametrize("patience", [3, 1])
+def test_two_reckless_obstacles_never_jump_onto_one_cell(game, patience):
     """The reckless jump (a negative control breaking (b)) goes onto or next to the robot's next
     cell; when two of them, alone, would jump onto one cell (seed 2: both onto (1, 3)), the
     second finds that cell taken and stays (ObstacleTeam's promise: no two obstacles end a step
-    on one cell)."""
+    on one cell).  With patience 1 the robot's wait has used it up, but the reckless control never
+    gives way (ObstaclePolicy.gives_way_on), so it does not get the yielding ones' leave to share."""
     import copy
 
     from sim.obstacles import make_team
 
     mission, _, _ = game
-    team = make_team(mission, "reckless,reckless", 2, patience=3)
+    team = make_team(mission, "reckless,reckless", 2, patience=patience)
     robot = robot_next = (1, 2)  # within 3 obstacle steps of both starts, (2, 4) and (2, 0)
     starts = ((2, 4), (2, 0))
     alone = [copy.deepcopy(p).choose(o, robot, robot_next) for p, o in zip(team.policies, starts)]
