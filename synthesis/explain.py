@@ -39,7 +39,7 @@ from synthesis.loading import LoadedSpec, from_slugsin_text, load_spec
 from synthesis.model import AutomatonError, VarInfo
 from synthesis.slugsin_reader import SECTIONS as _ALL_SECTIONS, variables_of
 from gaitkeeper.errors import EXIT_UNREALIZABLE, EXIT_WARNINGS, BackendError, GaitkeeperError, require_input
-from gaitkeeper import resources
+from gaitkeeper import interrupt, resources
 
 #: Our synthesizer: slugs/build/slugs of a checkout, or the one an installed package carries
 #: (gaitkeeper/resources.py), as for synth.
@@ -206,31 +206,43 @@ class Report:
     core_guess: str = ""  #: with a guess: hit (it was the core), shrunk (clauses to spare) or missed
 
 
+def _explain_files(tmp: Path, slugsin_text: str, groups: list[Group]) -> tuple[Path, Path]:
+    """Write the spec and its groups file (``SECTION INDEX GROUP`` rows, docs/slugs.md, "Explain
+    mode") into the folder ``tmp``; returns their paths."""
+    spec_path = Path(tmp) / "spec.slugsin"
+    groups_path = Path(tmp) / "spec.groups"
+    spec_path.write_text(slugsin_text, encoding="utf-8")
+    rows = [f"{sec} {idx} {g.gid}" for g in groups for sec, idx in g.lines]
+    groups_path.write_text("# SECTION INDEX GROUP\n" + "\n".join(rows) + "\n", encoding="utf-8")
+    return spec_path, groups_path
+
+
+def _missing_binary(binary: Path) -> ExplainError:
+    fix = resources.synthesizer_fix() if binary == OUR_SLUGS else "name a built slugs binary"
+    return ExplainError(f"the synthesizer {binary} does not exist ({fix})")
+
+
 def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS,
                 checks_only: bool = False, on_verdict=None, core_guess: list[Group] | None = None) -> Report:
     """Run ``slugs --explain`` on ``slugsin_text`` with ``groups`` (with ``checks_only``, only
     vacuity and well-separation, for a spec known to be realizable); ``on_verdict(verdict)``
     is called as soon as the verdict is known (the core search may then run for a while).
     ``core_guess``: guarantee groups the core search starts from (``--coreGuess``, docs/slugs.md,
-    "Explain mode"; the core is minimal whatever the guess). Raises :class:`ExplainError` when it fails."""
+    "Explain mode"; the core is minimal whatever the guess). The child dies with us
+    (``gaitkeeper.interrupt``). Raises :class:`ExplainError` when it fails."""
     if not binary.is_file():
-        fix = resources.synthesizer_fix() if binary == OUR_SLUGS else "name a built slugs binary"
-        raise ExplainError(f"the synthesizer {binary} does not exist ({fix})")
+        raise _missing_binary(binary)
     t0 = time.monotonic()
     out_lines: list[str] = []
     with tempfile.TemporaryDirectory(prefix="gk-explain-") as tmp:
-        spec_path = Path(tmp) / "spec.slugsin"
-        groups_path = Path(tmp) / "spec.groups"
-        spec_path.write_text(slugsin_text, encoding="utf-8")
-        rows = [f"{sec} {idx} {g.gid}" for g in groups for sec, idx in g.lines]
-        groups_path.write_text("# SECTION INDEX GROUP\n" + "\n".join(rows) + "\n", encoding="utf-8")
+        spec_path, groups_path = _explain_files(Path(tmp), slugsin_text, groups)
         cmd = [str(binary), "--explain", "--groups", str(groups_path), str(spec_path)]
         if core_guess:
             cmd[2:2] = ["--coreGuess", ",".join(str(g.gid) for g in core_guess)]
         with open(Path(tmp) / "stderr", "w+", encoding="utf-8") as err_file:
             try:
                 proc = subprocess.Popen(cmd + (["--checksOnly"] if checks_only else []), stdout=subprocess.PIPE,
-                                        stderr=err_file, text=True)
+                                        stderr=err_file, text=True, preexec_fn=interrupt.child_preexec())
             except OSError as exc:
                 raise ExplainError(f"cannot run {binary}: {exc.strerror or exc}") from None
             try:
@@ -245,8 +257,18 @@ def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS
                 raise
             err_file.seek(0)
             stderr = err_file.read()
-    if proc.returncode != 0:
-        err = [ln for ln in stderr.splitlines() if ln.strip()] or [f"exit status {proc.returncode}"]
+    rep = _read_report(binary, proc.returncode, out_lines, stderr, groups, checks_only)
+    rep.seconds = time.monotonic() - t0
+    return rep
+
+
+def _read_report(binary: Path, returncode: int, out_lines: list[str], stderr: str, groups: list[Group],
+                 checks_only: bool) -> Report:
+    """The :class:`Report` of one ``slugs --explain`` run from its exit status, its stdout's
+    ``key: value`` lines (docs/slugs.md, "Explain mode") and its stderr; raises
+    :class:`ExplainError` when the run failed or gave no verdict."""
+    if returncode != 0:
+        err = [ln for ln in stderr.splitlines() if ln.strip()] or [f"exit status {returncode}"]
         raise ExplainError(f"{binary.name} --explain failed: " + "; ".join(err[:3]))
     rep = Report(verdict="")
     by_id = {g.gid: g for g in groups}
@@ -281,7 +303,6 @@ def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS
         rep.verdict = "realizable"
     if rep.verdict not in ("realizable", "unrealizable"):
         raise ExplainError(f"{binary.name} --explain gave no verdict")
-    rep.seconds = time.monotonic() - t0
     return rep
 
 
@@ -439,7 +460,8 @@ def explain(path: Path, counterplay: bool = True, progress=None, core_guess: lis
                 out = open(Path(tmp) / "counter.txt", "w+", encoding="utf-8")
                 err = open(Path(tmp) / "counter.err", "w+", encoding="utf-8")
                 counter.append((subprocess.Popen([str(OUR_SLUGS), "--counterStrategy", str(spec_path)],
-                                                 stdout=out, stderr=err, text=True), out, err))
+                                                 stdout=out, stderr=err, text=True,
+                                                 preexec_fn=interrupt.child_preexec()), out, err))
 
         try:
             rep = run_explain(loaded.slugsin_text, groups, on_verdict=start_counterstrategy, core_guess=guess)
@@ -565,13 +587,87 @@ def explain_main(argv: list[str], prog: str = "gaitkeeper explain") -> int:
     return 0
 
 
+class SynthChecks:
+    """``gaitkeeper synth``'s vacuity and well-separation checks of a realizable spec
+    (``slugs --explain --checksOnly``: two fixpoints, no core search) as a child process that
+    runs *while* the caller goes on (decoding and verifying the strategy, on the other core).
+
+    ``with SynthChecks(slugsin_text) as checks: ...; lines = checks.lines()``: the child starts
+    on entry; :meth:`lines` waits for it and returns the two summary lines; leaving the block
+    in any other way (an interrupt, a failed verification, any exception) stops the child
+    (SIGTERM, then SIGKILL; :func:`gaitkeeper.interrupt.terminate`) and removes its files. The
+    child also dies with us when we are killed outright (``gaitkeeper.interrupt.child_preexec``).
+    ``binary``: the synthesizer (default our slugs, looked up when the checks start)."""
+
+    def __init__(self, slugsin_text: str, binary: Path | None = None):
+        self.slugsin_text = slugsin_text
+        self.binary = binary
+        self.proc: subprocess.Popen | None = None
+        self._tmp: tempfile.TemporaryDirectory | None = None
+        self._files: list = []
+        self._lines: list[str] | None = None
+        self._error: ExplainError | None = None  # a child that could not be started, raised by lines()
+
+    def __enter__(self) -> "SynthChecks":
+        binary = self.binary = self.binary or OUR_SLUGS
+        if not binary.is_file():  # reported by lines(), after the work that does not need it
+            self._error = _missing_binary(binary)
+            return self
+        self._tmp = tempfile.TemporaryDirectory(prefix="gk-checks-")
+        try:
+            spec_path, groups_path = _explain_files(Path(self._tmp.name), self.slugsin_text, [])
+            self._files = [open(Path(self._tmp.name) / name, "w+", encoding="utf-8") for name in ("stdout", "stderr")]
+            self.proc = subprocess.Popen([str(binary), "--explain", "--groups", str(groups_path), str(spec_path),
+                                          "--checksOnly"], stdout=self._files[0], stderr=self._files[1],
+                                         text=True, preexec_fn=interrupt.child_preexec())
+        except OSError as exc:
+            self.stop()
+            self._error = ExplainError(f"cannot run {binary}: {exc.strerror or exc}")
+        except BaseException:
+            self.stop()
+            raise
+        return self
+
+    def lines(self) -> list[str]:
+        """Wait for the checks and return their two lines (vacuity, well-separation) in the
+        words ``gaitkeeper synth`` prints; raises :class:`ExplainError` when the child failed."""
+        if self._lines is None:
+            if self._error is not None:
+                raise self._error
+            if self.proc is None:
+                raise ExplainError("the vacuity and well-separation checks were not started")
+            self.proc.wait()
+            for f in self._files:
+                f.seek(0)
+            out, err = (f.read() for f in self._files)
+            rep = _read_report(self.binary, self.proc.returncode, out.splitlines(), err, [], checks_only=True)
+            hint = " (run 'gaitkeeper explain' for the evidence)"
+            vac = ("warning: vacuous: no behaviour of the environment satisfies the assumptions, so every strategy "
+                   "wins" + hint) if rep.vacuous else "assumptions: satisfiable (not vacuous)"
+            sep = ("warning: not well-separated: the system can force the environment to violate its assumptions"
+                   + hint) if not rep.well_separated else "assumptions: well-separated"
+            self._lines = [vac, sep]
+        return self._lines
+
+    def stop(self) -> None:
+        """End the child if it still runs and remove its files (safe to call twice)."""
+        if self.proc is not None:
+            interrupt.terminate(self.proc, grace=0.3)
+        for f in self._files:
+            f.close()
+        self._files = []
+        if self._tmp is not None:
+            self._tmp.cleanup()
+            self._tmp = None
+
+    def __exit__(self, *exc) -> bool:
+        self.stop()
+        return False
+
+
 def synth_checks(slugsin_text: str) -> list[str]:
     """For ``gaitkeeper synth`` on a realizable spec: one line for vacuity and one for
-    well-separation (``slugs --explain --checksOnly``: two fixpoints, no core search)."""
-    rep = run_explain(slugsin_text, [], checks_only=True)
-    hint = " (run 'gaitkeeper explain' for the evidence)"
-    vac = ("warning: vacuous: no behaviour of the environment satisfies the assumptions, so every strategy wins"
-           + hint) if rep.vacuous else "assumptions: satisfiable (not vacuous)"
-    sep = ("warning: not well-separated: the system can force the environment to violate its assumptions"
-           + hint) if not rep.well_separated else "assumptions: well-separated"
-    return [vac, sep]
+    well-separation (``slugs --explain --checksOnly``: two fixpoints, no core search), waited
+    for at once (:class:`SynthChecks` runs them beside other work)."""
+    with SynthChecks(slugsin_text) as checks:
+        return checks.lines()

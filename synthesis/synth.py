@@ -31,7 +31,7 @@ from pathlib import Path
 from synthesis.canonical import EXTENSION, canonicalize, minimise, write_text
 from gaitkeeper.usage import UsageParser, report_error
 from synthesis.counterplay import summary as counterplay_summary
-from synthesis.explain import synth_checks
+from synthesis.explain import SynthChecks
 from synthesis.loading import LoadedSpec, load_spec
 from synthesis.model import AutomatonError
 from synthesis.strategy import decode_strategy, parse_counterstrategy, render_counterstrategy
@@ -559,6 +559,31 @@ def _synth_locked(args, prog: str) -> int:
         print(f"{spec_path}: unrealizable; {about}", end="")
         return EXIT_UNREALIZABLE
 
+    # the vacuity and well-separation checks (synthesis/explain.py: a vacuous spec never passes
+    # silently) run in a child on the other core while the strategy is decoded and verified;
+    # a failed verification or an interrupt stops them (SynthChecks leaves no child behind)
+    with SynthChecks(spec.slugsin_text) as analysis:
+        summary = _decode_verify_write(args, spec, text, strategy_path, out_path, recovery_path, binary,
+                                       slugsin_path, progress)
+        progress.start("checking vacuity and well-separation")
+        checks = analysis.lines()
+        progress.finish()
+    write_cache_entry(stamp_path, {"key": key, "verdict": verdict, "automaton": str(out_path),
+                                   "automaton_sha256": _sha256_file(out_path), "summary": summary,
+                                   "checks": checks})
+    print(f"{spec_path}: realizable: {out_path}, {summary}")
+    for line in checks:
+        print(f"{spec_path}: {line}")
+    return 0
+
+
+def _decode_verify_write(args, spec: LoadedSpec, text: str, strategy_path: Path, out_path: Path,
+                         recovery_path: Path | None, binary: Path, slugsin_path: Path, progress) -> str:
+    """Step 3 of the module docstring for the strategy ``text`` of a realizable ``spec``:
+    decode it, put it in canonical form (minimised with ``--minimise``), verify it with the
+    independent verifier, write the automaton to ``out_path`` (and the recovery relation to
+    ``recovery_path`` with ``--recovery``). Returns the summary line's sizes and times; a
+    failed verification raises :class:`SynthError` and writes nothing."""
     progress.start("decoding the strategy")
     raw = decode_strategy(text, spec, str(strategy_path))
     aut = canonicalize(raw)
@@ -584,13 +609,4 @@ def _synth_locked(args, prog: str) -> int:
         summary += f"; recovery relation {_write_recovery(binary, slugsin_path, recovery_path, progress)}"
     if not aut.initial:  # realizable only because the environment cannot start (docs/slugs.md)
         summary += "; no initial state: the environment's initial condition is unsatisfiable"
-    progress.start("checking vacuity and well-separation")
-    checks = synth_checks(spec.slugsin_text)  # synthesis/explain.py: a vacuous spec never passes silently
-    progress.finish()
-    write_cache_entry(stamp_path, {"key": key, "verdict": verdict, "automaton": str(out_path),
-                                   "automaton_sha256": _sha256_file(out_path), "summary": summary,
-                                   "checks": checks})
-    print(f"{spec_path}: realizable: {out_path}, {summary}")
-    for line in checks:
-        print(f"{spec_path}: {line}")
-    return 0
+    return summary
