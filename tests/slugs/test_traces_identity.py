@@ -76,14 +76,43 @@ def _unrealizable(session: subprocess.CompletedProcess) -> bool:
     return "RESULT: Specification is unrealizable." in session.stderr
 
 
-def _same_session(real: subprocess.CompletedProcess, ours: subprocess.CompletedProcess) -> bool:
+def exact(real: subprocess.CompletedProcess, ours: subprocess.CompletedProcess) -> bool:
+    """Byte-identical stdout."""
+    return real.stdout == ours.stdout
+
+
+def exact_or_prefix_on_crash(real: subprocess.CompletedProcess, ours: subprocess.CompletedProcess) -> bool:
     """Byte-identical stdout. Where the real SLUGS dies of a signal (its counterstrategy
     shell indexes the environment's strategies, one per liveness assumption, by a guarantee
     number: past their end it reads outside the vector and may crash), what it wrote before
     dying (perhaps cut short by its unflushed buffer) must begin ours."""
     if real.returncode < 0:
         return ours.stdout.startswith(real.stdout)
-    return real.stdout == ours.stdout
+    return exact(real, ours)
+
+
+def _compare_sessions(real, specs, probe: str, commands_for, same=exact, need_init=True):
+    """Play one shell session per spec on both binaries and compare them with ``same``.
+
+    ``probe`` is a first session of ours whose stdout ``commands_for(probe_stdout, coins)``
+    reads to build the compared session's commands (``coins`` seeded by the file name).
+    With ``need_init`` a spec whose probe prints ERROR (no winning initial state) or fails
+    is left out; without it every probe must succeed. Returns the names that differ, the
+    number compared, how many were unrealizable, and our compared sessions' stdouts."""
+    differ, compared, unrealizable, ours_out = [], 0, 0, []
+    for spec in specs:
+        first = _session(OURS, spec, probe)
+        if need_init and (first.returncode != 0 or "ERROR" in first.stdout):
+            continue
+        assert first.returncode == 0, (spec.name, first.stderr)
+        commands = commands_for(first.stdout, random.Random(spec.name))
+        runs = [_session(b, spec, commands) for b in (real, OURS)]
+        compared += 1
+        unrealizable += _unrealizable(first)
+        ours_out.append(runs[1].stdout)
+        if not same(*runs):
+            differ.append(spec.name)
+    return differ, compared, unrealizable, ours_out
 
 
 def test_xmaketransrandom_byte_identical(tmp_path):
@@ -94,20 +123,15 @@ def test_xmaketransrandom_byte_identical(tmp_path):
     real = _real_slugs()
     specs = light_corpus(tmp_path)
     specs += write_game_files(tmp_path, SEED, GAMES // 2)
-    differ, compared, unrealizable = [], 0, 0
-    for spec in specs:
-        names = _session(OURS, spec, "XPRINTINPUTS\nXGETINIT\nQUIT\n")
-        if names.returncode != 0 or "ERROR" in names.stdout:
-            continue  # no winning initial state
-        n_in = names.stdout.split("> ")[1].strip("\n").count("\n") + 1 if names.stdout.split("> ")[1].strip() else 0
-        pick = random.Random(spec.name)
-        commands = "XGETINIT\n" + "".join(
+
+    def commands_for(names: str, pick: random.Random) -> str:
+        inputs = names.split("> ")[1]
+        n_in = inputs.strip("\n").count("\n") + 1 if inputs.strip() else 0
+        return "XGETINIT\n" + "".join(
             "XMAKETRANSRANDOM\n" + "".join(pick.choice("01") for _ in range(n_in)) + "\n" for _ in range(30)) + "QUIT\n"
-        runs = [_session(b, spec, commands) for b in (real, OURS)]
-        compared += 1
-        unrealizable += _unrealizable(names)
-        if not _same_session(*runs):
-            differ.append(spec.name)
+
+    differ, compared, unrealizable, _ = _compare_sessions(real, specs, "XPRINTINPUTS\nXGETINIT\nQUIT\n", commands_for,
+                                                          same=exact_or_prefix_on_crash)
     assert not differ, differ[:10]
     assert compared >= 30
     assert unrealizable >= 5, unrealizable
@@ -122,24 +146,20 @@ def test_xcompleteinit_byte_identical(tmp_path):
     real = _real_slugs()
     specs = light_corpus(tmp_path)
     specs += write_game_files(tmp_path, SEED + 1, GAMES // 4)
-    differ, compared, answers, unrealizable = [], 0, set(), 0
-    for spec in specs:
-        names = _session(OURS, spec, "XPRINTINPUTS\nXPRINTOUTPUTS\nQUIT\n")
-        assert names.returncode == 0, (spec.name, names.stderr)
-        unrealizable += _unrealizable(names)
-        n_bits = sum(len(part.strip("\n").split("\n")) for part in names.stdout.split("> ")[1:3] if part.strip())
-        pick = random.Random(spec.name)
+
+    def commands_for(names: str, pick: random.Random) -> str:
+        n_bits = sum(len(part.strip("\n").split("\n")) for part in names.split("> ")[1:3] if part.strip())
         forced = ["".join(pick.choice("01..") for _ in range(n_bits)) for _ in range(4)]
-        commands = "".join(f"XCOMPLETEINIT\n{f}\n" for f in forced) + "QUIT\n"
-        outs = [_session(b, spec, commands).stdout for b in (real, OURS)]
-        compared += 1
-        for line in outs[1].split("\n"):
-            if line.startswith(("FAIL", "FORCED")):
-                answers.add(line)
-            elif line and line != "> " and set(line) <= set("01aAgGsS."):
-                answers.add("completion")
-        if outs[0] != outs[1]:
-            differ.append(spec.name)
+        return "".join(f"XCOMPLETEINIT\n{f}\n" for f in forced) + "QUIT\n"
+
+    differ, compared, unrealizable, outs = _compare_sessions(real, specs, "XPRINTINPUTS\nXPRINTOUTPUTS\nQUIT\n",
+                                                             commands_for, need_init=False)
+    answers = set()
+    for line in "\n".join(outs).split("\n"):
+        if line.startswith(("FAIL", "FORCED")):
+            answers.add(line)
+        elif line and line != "> " and set(line) <= set("01aAgGsS."):
+            answers.add("completion")
     assert not differ, differ[:10]
     assert compared >= 20
     assert unrealizable >= 5, unrealizable
@@ -154,27 +174,23 @@ def test_xstrategytransition_byte_identical(tmp_path):
     real = _real_slugs()
     specs = light_corpus(tmp_path)
     specs += write_game_files(tmp_path, SEED + 2, GAMES // 4)
-    differ, compared, answers, unrealizable = [], 0, set(), 0
-    for spec in specs:
-        info = _session(OURS, spec, "XGETINIT\nXGETNOFLIVENESSPROPERTIES\nQUIT\n")
-        if info.returncode != 0 or "ERROR" in info.stdout:
-            continue  # no winning initial state
-        unrealizable += _unrealizable(info)
-        parts = info.stdout.split("> ")
+
+    def commands_for(info: str, pick: random.Random) -> str:
+        parts = info.split("> ")
         init = parts[1].strip().split(",")[0]
         n_env, n_sys = (int(v) for v in parts[2].split())
-        pick = random.Random(spec.name)
         states = [init, init] + ["".join(pick.choice("01") for _ in init) for _ in range(2)]
-        commands = "".join(
+        return "".join(
             f"XSTRATEGYTRANSITION\n{state}\n{''.join(pick.choice('01..') for _ in init)}\n"
             f"{pick.randrange(n_env)} {pick.randrange(n_sys)}\n" for state in states) + "QUIT\n"
-        outs = [_session(b, spec, commands).stdout for b in (real, OURS)]
-        compared += 1
-        lines = outs[1].split("\n")
+
+    differ, compared, unrealizable, outs = _compare_sessions(real, specs, "XGETINIT\nXGETNOFLIVENESSPROPERTIES\nQUIT\n",
+                                                             commands_for)
+    answers = set()
+    for out in outs:
+        lines = out.split("\n")
         answers.update(line if line.startswith(("FAIL", "FORCED")) else "move"
                        for prompt, line in zip(lines, lines[1:]) if prompt == "> ")
-        if outs[0] != outs[1]:
-            differ.append(spec.name)
     assert not differ, differ[:10]
     assert compared >= 20
     assert unrealizable >= 5, unrealizable
