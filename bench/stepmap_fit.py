@@ -45,7 +45,7 @@ def run(args) -> int:
     m = res.metrics
     keys = ("falls", "fall", "completed", "steps_taken", "footholds_unmatched", "foothold_error_mean",
             "foothold_error_max", "com_rms_error", "heading_error_max", "width_clips", "reach_clips",
-            "foothold_correction_max", "keyframes_released", "criteria_violations", "checked",
+            "foothold_correction_max", "keyframes_released", "keyframes_released_next", "criteria_violations", "checked",
             "torque_saturation", "realtime_factor", "qp_failures", "collisions")
     print(json.dumps({k: m.get(k) for k in keys}, default=str))
     if args.out:

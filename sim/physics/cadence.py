@@ -63,6 +63,13 @@ The plan's end (keyframe mode, session 8): ``stop_steps`` free steps after psp's
 until the CoM is slow, ``stand_match`` (the stand's reference starts at the CoM's velocity) and
 ``stand_cop_w``; all off by default.  Measured: scenario 4 short still falls (11.9 s): the last
 pinned steps leave a state no stand or step recovers (docs/sim-mujoco.md, Physics, session 8).
+
+Session 9: ``release_next`` releases a pinned step when the next own foothold, predicted from its
+landing (:func:`next_foothold`), lies more than ``release_margin`` outside the step limits
+(reported, the foothold stays unmatched); ``retime`` moves a pinned step's touch-down towards
+psp's time.  Both off by default.  Measured: scenario 4 short walks without a fall with the
+identified map, session 8's plan end and ``release_next`` 0.1 m (one foothold released, so not
+completed); scenarios 2 and 3 still trip (docs/sim-mujoco.md, Physics, session 9).
 """
 
 from __future__ import annotations
@@ -142,6 +149,17 @@ class Cadence:
     # the feet's midpoint) instead of at rest (False: the quintic from rest, as before)
     stand_match: bool = False
     stand_cop_w: float | None = None  # the stand's Gains.cop_w (None: SETTLE_GAINS', as before)
+    # session 9: a step onto psp's foothold is released (to ALIP's own foothold, reported as
+    # ``released`` with ``release_reason`` "next") when the next step's own ALIP foothold,
+    # predicted from the pinned landing (:func:`next_foothold`: through ``step_map`` when given,
+    # else ALIP's flow), lies more than ``release_margin`` [m] outside the step limits
+    release_next: bool = False
+    release_margin: float = 0.0
+    # session 9: the single supports of a step aimed at psp's foothold and of the step before it
+    # are shortened by at most ``retime[0]`` and lengthened by at most ``retime[1]`` [s] each, so
+    # that the pinned step lands nearer psp's touch-down time ((0, 0): every single support is
+    # T_ss, as before; a 0.2 s single support tripped at once, session 9)
+    retime: tuple = (0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -218,11 +236,14 @@ def _hermite01(s: float) -> tuple:
             (6 * s2 - 6 * s, 3 * s2 - 4 * s + 1, -6 * s2 + 6 * s))
 
 
-def _clip_name(raw: tuple, cad: Cadence) -> str:
+def _clip_name(raw: tuple, cad: Cadence, margin: float = 0.0) -> str:
     """Which of ``cad``'s step limits the heading-frame foothold ``raw`` = (ahead, outwards) [m]
-    of the stance foot exceeds: "", or "+"-joined of "ahead", "behind", "wide", "narrow"."""
-    names = [n for n, hit in (("ahead", raw[0] > cad.max_ahead), ("behind", raw[0] < -cad.max_behind),
-                              ("wide", raw[1] > cad.max_width), ("narrow", raw[1] < cad.min_width)) if hit]
+    of the stance foot exceeds by more than ``margin`` [m]: "", or "+"-joined of "ahead",
+    "behind", "wide", "narrow"."""
+    names = [n for n, hit in (("ahead", raw[0] > cad.max_ahead + margin),
+                              ("behind", raw[0] < -cad.max_behind - margin),
+                              ("wide", raw[1] > cad.max_width + margin),
+                              ("narrow", raw[1] < cad.min_width - margin)) if hit]
     return "+".join(names)
 
 
@@ -258,6 +279,35 @@ def keyframe_foothold(alip_xy, nominal_xy, contact_xy, outward, bound: float, mi
     tang = np.array([-e[1], e[0]])
     along = float(np.clip((q - mid) @ tang, -half, half))
     return mid + along * tang, True
+
+
+def next_foothold(x_sw, L_sw, u, L_des_next, t_step: float, t_aim: float, fw, nl, side: float,
+                  omega: float, mass: float, height: float, step_map=None, swing_foot: str = "left"):
+    """The next step's own ALIP foothold, predicted when this step lands at ``u`` (heading frame:
+    ``(ahead, outwards)`` of this step's foothold, outwards towards the next swing foot's side).
+
+    Reads: ``x_sw``, ``L_sw`` (2,) the CoM offset from the stance contact and the momentum about it
+    at the pivot switch onto this step (:func:`sim.physics.alip.alip_flow`); ``u`` (2,) this
+    step's foothold less the stance contact; ``L_des_next`` (2,) the momentum the next step aims
+    at; ``t_step`` [s] from this switch to the next; ``t_aim`` the duration the next foothold
+    aims over (the walker's ``T_ss + T_ds - shift``); ``fw``, ``nl`` the heading's unit vectors
+    (forward, left); ``side`` +1 when this step swings the left foot.  The state at the next
+    switch is ALIP's flow over ``t_step`` about the new contact (``step_map`` None), or the
+    identified map's (:class:`sim.physics.stepmap.StepMap`, per heading axis, for a step of
+    ``swing_foot``); the foothold from it is ALIP's rule (:func:`sim.physics.alip.alip_foothold`),
+    the rule the walker applies to its own steps."""
+    x_sw, L_sw, u = (np.asarray(a, float) for a in (x_sw, L_sw, u))
+    if step_map is None:
+        q = alip_foothold(x_sw - u, L_sw, t_step, t_aim, np.asarray(L_des_next, float), omega, mass, height)
+    else:
+        mh = mass * height
+        q = np.zeros(2)
+        for ax, e_ax in enumerate((np.asarray(fw, float), np.asarray(nl, float))):
+            M, Gm, e = (np.asarray(v, float) for v in step_map.axis_maps(ax, [swing_foot])[0])
+            sn = M @ np.array([float(x_sw @ e_ax), float(L_sw @ e_ax) / mh]) + Gm * float(u @ e_ax) + e
+            q = q + float(alip_foothold(sn[0], mh * sn[1], 0.0, t_aim, float(np.asarray(L_des_next) @ e_ax),
+                                        omega, mass, height)) * e_ax
+    return float(q @ fw), -side * float(q @ nl)
 
 
 def _site_yaw(d: mujoco.MjData, site: int) -> float:
@@ -367,6 +417,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_start = sw_target = None
     sw_raw = (0.0, 0.0)
     sw_released = False
+    sw_release_next, sw_release_pred = False, None  # Cadence.release_next: this step released, and why
+    T_sw = cad.T_ss  # this step's single support [s] (Cadence.retime)
     sw_preview = 0
     sw_pv_miss = np.zeros(2)
     sw_pred = (0.0, 0.0)
@@ -385,13 +437,23 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
         and psp's foothold of the step after it (or None)."""
-        nonlocal nominal, upcoming, upcoming_in
+        nonlocal nominal, upcoming, upcoming_in, T_sw
+        T_sw = cad.T_ss
         if psp_feet is None:
             return
         t_td = t_now + cad.T_ss
         nominal = psp_feet.claim(foot, t_td)
         upcoming = psp_feet.peek("right" if foot == "left" else "left", t_td + cad.T_ds + cad.T_ss)
         upcoming_in = 1 if upcoming is not None else 0
+        if any(cad.retime):
+            # Cadence.retime: the pinned step lands at psp's time as far as the bounds allow;
+            # the step before it takes half the shift it needs, the pinned step the rest
+            lo, hi = cad.T_ss - cad.retime[0], cad.T_ss + cad.retime[1]
+            if nominal is not None:
+                T_sw = float(np.clip(nominal.time - t_now, lo, hi))
+            elif upcoming is not None and upcoming_in == 1:
+                need = upcoming.time - (t_now + 2 * cad.T_ss + cad.T_ds)
+                T_sw = float(np.clip(cad.T_ss + 0.5 * need, lo, hi))
         if cad.spread and nominal is None and upcoming is None:
             # psp's next foothold within the horizon: the j-th own step after this one
             other = {"left": "right", "right": "left"}
@@ -464,6 +526,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 sw_start = d.site_xpos[sole_site[swing_foot]].copy()
                 sw_yaw0 = _site_yaw(d, sole_site[swing_foot])
                 sw_target = None
+                sw_release_next, sw_release_pred = False, None
                 begin_step(t, swing_foot)
                 stance_fh = Foothold((float(sp_st[0]), float(sp_st[1]), ground), yaw_ref, stance, t, math.inf)
         if phase == "stand":
@@ -485,8 +548,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             v = jv @ d.qvel
             ref_vel[0], ref_vel[1], ref_vel[2] = v[0], v[1], 0.0
         if phase == "ss":
-            tau = (t - t_phase) / cad.T_ss
-            t_left = cad.T_ss - (t - t_phase)
+            tau = (t - t_phase) / T_sw
+            t_left = T_sw - (t - t_phase)
             if sw_target is None or t_left > cad.freeze:
                 mujoco.mj_subtreeVel(m, d)
                 contact = np.array([sp_st[0], sp_st[1], sp_st[2] - FOOT_RADIUS])
@@ -572,6 +635,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 sw_raw = raw
                 xy = contact[:2] + s_sag * fw + side * s_lat * nl
                 sw_released = False
+                x_sw, L_sw = alip_flow(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, w, mass, h)
+                v_n = lookup(t + max(t_left, 0.0) + 2 * tn)[1] if cad.v_preview else v_des
+                L_des_n = mass * h * (v_n + v_fb) - sgn * lat * nl
                 if nominal is not None:
                     # keyframe mode, a step onto psp's foothold: ALIP changes it within the
                     # bound and without crossing, both at once (the applied change is the one
@@ -579,16 +645,22 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     # psp's (released, reported) and lands on ALIP's own foothold
                     kf_xy, ok = keyframe_foothold(xy, nominal.position[:2], contact[:2], side * nl,
                                                   cad.psp_bound, cad.min_width)
-                    if ok:
+                    if ok and cad.release_next and not sw_release_next:
+                        # ... and released too when the next step's own foothold, predicted from
+                        # the pinned landing, lies outside the step limits (Cadence.release_next;
+                        # once released, the step stays released)
+                        pr = next_foothold(x_sw, L_sw, kf_xy - contact[:2], L_des_n, tn, tn - shift_t, fw, nl,
+                                           side, w, mass, h, cad.step_map, swing_foot)
+                        sw_release_pred = pr
+                        if _clip_name(pr, cad, cad.release_margin):
+                            sw_release_next = True
+                    if ok and not sw_release_next:
                         xy = kf_xy
                     else:
                         sw_released = True
                 # the next step's ALIP foothold as the model predicts it from now (heading frame,
                 # from this step's target: sagittal, outwards of it), to measure the model's miss
-                x_sw, L_sw = alip_flow(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, w, mass, h)
-                v_n = lookup(t + max(t_left, 0.0) + 2 * tn)[1] if cad.v_preview else v_des
-                q_n = alip_foothold(x_sw - (xy - contact[:2]), L_sw, tn, tn - shift_t,
-                                    mass * h * (v_n + v_fb) - sgn * lat * nl, w, mass, h)
+                q_n = alip_foothold(x_sw - (xy - contact[:2]), L_sw, tn, tn - shift_t, L_des_n, w, mass, h)
                 sw_pred = (float(q_n @ fw), -side * float(q_n @ nl))
                 # the state this foot placement sees (predicted to the switch) and the step it
                 # chose, heading frame, lateral towards the swing side (sim.physics.stepmap)
@@ -602,17 +674,17 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             a = np.array([sw_start[0], sw_start[1], sw_start[2] - FOOT_RADIUS])
             b = sw_target.copy()
             b[2] -= cad.land_depth
-            p, vv, acc, s_h = swing_curve(a, b, sw_apex, min(max(tau, 0.0), 1.0), cad.T_ss, g)
+            p, vv, acc, s_h = swing_curve(a, b, sw_apex, min(max(tau, 0.0), 1.0), T_sw, g)
             p[2] += FOOT_RADIUS
             if tau > 1.0:
-                p[2] -= 0.3 * (t - t_phase - cad.T_ss)
+                p[2] -= 0.3 * (t - t_phase - T_sw)
                 vv, acc = np.array([0.0, 0.0, -0.3]), zero3
             st = {stance: 1.0, swing_foot: 0.0}
             # the sole's yaw: psp's heading, or in keyframe mode turned from where the swing
             # began to the nominal foothold's yaw along the travel (heading_change split over steps)
             yaw_sw = yaw_ref if nominal is None else sw_yaw0 + s_h * math.remainder(nominal.yaw - sw_yaw0, 2 * math.pi)
             sw = (swing_foot, p, vv, acc, yaw_sw)
-            if (tau >= 0.6 and real[swing_foot]) or t - t_phase > cad.T_ss + cad.late:
+            if (tau >= 0.6 and real[swing_foot]) or t - t_phase > T_sw + cad.late:
                 sole = d.site_xpos[sole_site[swing_foot]]
                 td = {"foot": swing_foot, "time": round(t, 4),
                       "actual": [round(float(x), 4) for x in sole[:2]],
@@ -623,6 +695,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                       # clipped it at the target's last update ("" when none did)
                       "raw": [round(sw_raw[0], 4), round(sw_raw[1], 4)],
                       "clip": _clip_name(sw_raw, cad)}
+                if any(cad.retime):
+                    td["single_support"] = round(T_sw, 4)  # this step's, retimed (Cadence.retime)
+                    td["swing_start"] = round(t_phase, 4)
                 if sw_preview:
                     td["preview_steps"] = sw_preview  # planned with psp's foothold this many steps on
                     # the planned natural foothold of psp's step less psp's (heading frame)
@@ -632,6 +707,11 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     # step is ALIP's own, psp's foothold stays unmatched
                     td["planned"] = [round(float(x), 4) for x in nominal.position[:2]]
                     td["released"] = [nominal.psp[0], int(nominal.psp[1])]
+                    # why: psp's foothold too far inside ("crossing"), or the next step's own
+                    # foothold predicted out of the step limits ("next", with that prediction)
+                    td["release_reason"] = "next" if sw_release_next else "crossing"
+                    if sw_release_next:
+                        td["release_pred"] = [round(float(v), 4) for v in sw_release_pred]
                 elif nominal is not None:
                     td["planned"] = [round(float(x), 4) for x in nominal.position[:2]]
                     td["planned_time"] = round(nominal.time, 4)
@@ -688,6 +768,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 sw_start = d.site_xpos[sole_site[swing_foot]].copy()
                 sw_yaw0 = _site_yaw(d, sole_site[swing_foot])
                 sw_target = None
+                sw_release_next, sw_release_pred = False, None
                 begin_step(t, swing_foot)
                 st = {stance: 1.0, swing_foot: 0.0}
         ref = {"com": ref_com, "com_vel": ref_vel, "com_acc": zero3, "yaw": yaw_ref,
@@ -750,6 +831,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
         "foothold_correction_bound": cad.psp_bound if cad.keyframes else None,
         # keyframe steps whose psp foothold lay more than the bound inside the no-crossing line
         "keyframes_released": sum("released" in td for td in touchdowns) if cad.keyframes else None,
+        # ... of which released because the next step's own foothold was predicted out of the
+        # step limits (Cadence.release_next)
+        "keyframes_released_next": (sum(td.get("release_reason") == "next" for td in touchdowns)
+                                    if cad.keyframes else None),
         "late_touchdowns": sum(td["late"] for td in touchdowns),
         # steps whose ALIP foothold the step-width limits clipped (min_width, max_width), and
         # the reach limits (max_ahead, max_behind): in steady walking neither should be active

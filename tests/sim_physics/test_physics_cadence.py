@@ -229,3 +229,117 @@ def test_keyframe_mode_reports_the_correction_it_applied_and_releases_the_rest(c
     claimed = {tuple(td["psp"]) for td in pinned}
     assert all(tuple(td["released"]) not in claimed for td in released)
     assert m["footholds_unmatched"] >= len(released) and not m["completed"]
+
+
+def _alip_as_step_map(T: float, omega: float):
+    """ALIP's step-to-step map written as an identified one (sim.physics.stepmap's coordinates:
+    lateral mirrored, so both its rows change sign there; no intercepts)."""
+    from sim.physics.stepmap import AxisFit, StepMap, alip_axis_map
+
+    M, G, _ = alip_axis_map(T, omega)
+    sag = tuple(tuple(float(v) for v in (M[r, 0], M[r, 1], G[r], 0.0, 0.0)) for r in range(2))
+    lat = tuple(tuple(-v for v in row[:3]) + (0.0, 0.0) for row in sag)
+    zero = ((0.0,) * 5,) * 2
+    return StepMap(AxisFit(sag, zero, (0.0, 0.0), (1.0, 1.0), 10), AxisFit(lat, zero, (0.0, 0.0), (1.0, 1.0), 10))
+
+
+def test_next_foothold_through_alip_written_as_a_map_is_alips_flow():
+    """:func:`next_foothold` has two paths, ALIP's flow and an identified step map; with ALIP's
+    own map as the identified one they must agree (a round trip through stepmap's mirrored
+    coordinates), for both swing feet and a turned heading; and a CoM at rest over the new
+    contact that should leave the next step with momentum k S d steps back by d (hand-derived
+    from L_end = C L + k S (c - p))."""
+    from sim.physics.cadence import next_foothold
+
+    mass, h = 31.0, 0.8
+    w = math.sqrt(9.81 / h)
+    T, T_aim = 0.4, 0.35
+    sm = _alip_as_step_map(T, w)
+    rng = np.random.default_rng(3)
+    for yaw in (0.0, 0.7, -2.0):
+        fw = np.array([math.cos(yaw), math.sin(yaw)])
+        nl = np.array([-fw[1], fw[0]])
+        for foot, side in (("left", 1.0), ("right", -1.0)):
+            for _ in range(5):
+                x_sw, u = rng.normal(0, 0.15, 2), rng.normal(0, 0.3, 2)
+                L_sw, L_des = rng.normal(0, 10.0, 2), rng.normal(0, 10.0, 2)
+                a = next_foothold(x_sw, L_sw, u, L_des, T, T_aim, fw, nl, side, w, mass, h)
+                b = next_foothold(x_sw, L_sw, u, L_des, T, T_aim, fw, nl, side, w, mass, h, sm, foot)
+                assert a == pytest.approx(b, abs=1e-9)
+    # at rest over the new contact (x_sw = u, L = 0), aiming at momentum k S d along the heading
+    k, S = mass * h * w, math.sinh(w * T_aim)
+    fw, nl = np.array([1.0, 0.0]), np.array([0.0, 1.0])
+    d = 0.12
+    ahead, out = next_foothold([0.3, 0.2], [0.0, 0.0], [0.3, 0.2], [k * S * d, 0.0], T, T_aim, fw, nl, 1.0, w, mass, h)
+    assert ahead == pytest.approx(-d) and out == pytest.approx(0.0)
+
+
+def test_release_next_fires_and_leaves_the_released_footholds_unmatched(cassie_xml):
+    """``Cadence.release_next`` in the walking loop: with a margin of -1 m every prediction lies
+    "outside" the limits, so every step aimed at a psp foothold is released with reason "next",
+    is counted in ``keyframes_released_next``, and its foothold stays unmatched (the counter
+    can fire; with margin 0 it fires only on a real out-of-range prediction)."""
+    from sim.physics.cadence import simulate_cadence
+
+    rows = [("none", "large", "flat", False)] * 2 + [("none", "small", "flat", True)]
+    plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+    cad = Cadence(keyframes=True, release_next=True, release_margin=-1.0)
+    r = simulate_cadence(build_world(Terrain.flat(1, 2, 0.0), cassie_xml), plan, cad, fps=5)
+    m = r.metrics
+    released = [td for td in r.touchdowns if "released" in td]
+    assert released and not any("psp" in td for td in r.touchdowns)
+    assert all(td["release_reason"] == "next" and len(td["release_pred"]) == 2 for td in released)
+    assert m["keyframes_released_next"] == m["keyframes_released"] == len(released)
+    assert m["footholds_unmatched"] == m["steps_planned"] and not m["completed"]
+
+
+def test_retime_moves_a_pinned_step_towards_psps_time_within_its_bound(cassie_xml):
+    """``Cadence.retime``: every single support stays within its bounds; a step aimed at
+    psp's foothold takes the single support that lands it at psp's touch-down time, clipped to
+    that bound (hand-derived from its recorded start), and at least one step is really retimed
+    (the option can act)."""
+    from sim.physics.cadence import simulate_cadence
+
+    rows = [("none", "large", "flat", False)] * 2 + [("none", "small", "flat", True)]
+    plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+    cad = Cadence(keyframes=True, retime=(0.04, 0.08))
+    lo, hi = cad.T_ss - cad.retime[0], cad.T_ss + cad.retime[1]
+    r = simulate_cadence(build_world(Terrain.flat(1, 2, 0.0), cassie_xml), plan, cad, fps=5)
+    tds = r.touchdowns
+    assert tds and all(lo - 1e-9 <= td["single_support"] <= hi + 1e-9 for td in tds)
+    pinned = [td for td in tds if "psp" in td]
+    assert pinned
+    for td in pinned:
+        want = float(np.clip(td["planned_time"] - td["swing_start"], lo, hi))
+        assert td["single_support"] == pytest.approx(want, abs=1e-3)
+    assert any(abs(td["single_support"] - cad.T_ss) > 0.01 for td in tds)
+
+
+def test_keyframe_mode_walks_stop_and_restart_short_without_a_fall(cassie_xml):
+    """Session 9's first keyframe run without a fall (docs/sim-mujoco.md, Physics, session 9):
+    scenario 4 short, psp's footholds through the spread preview planned with the walker's
+    identified step-to-step map (``data/stepmap_probe.json``: ``python -m bench.stepmap_fit fit``
+    over the four probe runs of session 7, reproduced in session 9), steps up to 0.7 m wide, free
+    stop steps after psp's last foothold, and a pinned step released when the next own foothold
+    is predicted more than 0.1 m out of the step limits.  It is not *completed*: a released
+    foothold stays unmatched, and this test says so rather than counting it as walked."""
+    import json
+    from pathlib import Path
+
+    from sim.physics import scenarios
+    from sim.physics.cadence import simulate_cadence
+    from sim.physics.stepmap import from_json
+
+    step_map = from_json(json.loads((Path(__file__).parent / "data" / "stepmap_probe.json").read_text()))
+    cad = Cadence(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=step_map, max_width=0.7,
+                  stop_steps=4, stand_match=True, release_next=True, release_margin=0.1)
+    terrain, plan, _ = scenarios.build("stop_restart", short=True)
+    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+    m = r.metrics
+    assert m["falls"] == 0, m["fall"]
+    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    assert r.touchdowns[-1]["time"] > float(plan.times[-1])  # it walked past the plan's last touch-down
+    # every psp foothold is stepped on within the bound or released, reported; none missed silently
+    assert m["footholds_unmatched"] == m["keyframes_released"] == m["keyframes_released_next"]
+    assert m["foothold_correction_max"] <= cad.psp_bound
+    assert m["completed"] == (m["footholds_unmatched"] == 0)
