@@ -295,12 +295,9 @@ private:
     void xgetinit() {
         out_ << "\n";
         const bdd init = winning_ & g_.env_init & g_.sys_init;
-        if (init == bddfalse && realizable_) {
-            out_ << "ERROR\n" << std::flush;
-            return;
-        }
-        // (Unrealizable and no initial state in the environment's region: SLUGS prints the
-        // empty position, all zeros, and so do we.)
+        // No initial state in the winning region (an unrealizable spec, or a realizable one
+        // whose theta_e, or theta_e & theta_s under the robotics semantics, is empty): SLUGS
+        // a188d83 prints the empty position, all zeros, with goal 0, and so do we.
         position_ = init == bddfalse ? bddfalse : cube_of(declared_cur_, smallest_assignment(init, declared_cur_));
         goal_ = 0;
         print_position();

@@ -178,6 +178,40 @@ def test_interactive_shell_walks_the_toggle_strategy():
     assert proc.stdout == "> \n0,0\n> \n1,0\n> \n0,1\n> \nc\n\n> \n1\n2\n> "
 
 
+NO_INITIAL_STATE_SPEC = """[INPUT]
+a
+b
+
+[OUTPUT]
+c
+d
+
+[ENV_INIT]
+& a ! a
+
+[SYS_TRANS]
+^ c' a'
+
+[SYS_LIVENESS]
+c
+"""
+
+
+def test_interactive_xgetinit_without_initial_state_prints_zeros(tmp_path):
+    """A realizable spec with no initial state at all (theta_e is FALSE, so "every initial
+    input has a winning answer" holds vacuously): XGETINIT has no winning initial position to
+    give. A real SLUGS (a188d83, checked by hand on this spec) then prints the empty position,
+    a 0 per bit in file order, and goal 0 -- "0000,0" -- each time it is asked (it printed
+    ERROR here before session 9)."""
+    spec = tmp_path / "no_initial_state.slugsin"
+    spec.write_text(NO_INITIAL_STATE_SPEC)
+    proc = subprocess.run([str(OURS), "--interactiveStrategy", str(spec)], input="XGETINIT\nXGETINIT\nQUIT\n",
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert "RESULT: Specification is realizable." in proc.stderr
+    assert proc.stdout == "> \n0000,0\n> \n0000,0\n> "
+
+
 XCOMPLETEINIT_SPEC = """[INPUT]
 x
 

@@ -11,6 +11,10 @@ without ``--jsonOutput``, also together and with ``--sysInitRoboticsSemantics``)
 
 The real SLUGS is named by the environment variable ``SLUGS`` (it is never part of the
 project: docs/slugs-testing.md says how it was built); without it these tests are skipped.
+Each run may take ``GK_IDENTITY_TIMEOUT`` seconds (default 300; ``0`` means no limit, which the
+slowest light files need with the real SLUGS: docs/slugs.md "Identity and speed of the options");
+a run over the limit fails the test, it is never skipped. tests/slugs/identity_sweep.py runs the
+whole light-corpus comparison with no limit, two at a time, and records every run's time.
 ``make test`` runs tests/slugs/test_extensions.py instead, which checks the same outputs
 against the independent Python model in tests/slugs/extensions_model.py.
 """
@@ -34,6 +38,12 @@ OURS = Path(os.environ.get("GK_SLUGS", REPO / "slugs" / "build" / "slugs"))
 SEED = 19
 GAMES = 200
 KEEP = REPO / "build" / "slugs-identity"
+
+
+def _timeout() -> float | None:
+    """Seconds each run may take, from ``GK_IDENTITY_TIMEOUT`` (default 300); None for ``0``."""
+    seconds = float(os.environ.get("GK_IDENTITY_TIMEOUT", "300"))
+    return seconds if seconds > 0 else None
 
 FLAG_SETS = [
     ["--explicitStrategy", "--simpleRecovery"],
@@ -59,12 +69,17 @@ def _real_slugs() -> Path:
     return path
 
 
+def verdict_of(returncode: int, stderr: str) -> str:
+    """``realizable`` or ``unrealizable`` from a run's standard error (SLUGS's RESULT line), else
+    its exit status and the end of its standard error."""
+    return ("unrealizable" if "RESULT: Specification is unrealizable." in stderr else
+            "realizable" if "RESULT: Specification is realizable." in stderr else
+            f"exit {returncode}: {stderr.strip()[-200:]}")
+
+
 def _run(binary: Path, flags: list[str], spec: Path) -> tuple[str, str]:
-    proc = subprocess.run([str(binary), *flags, str(spec)], capture_output=True, text=True, timeout=300)
-    verdict = ("unrealizable" if "RESULT: Specification is unrealizable." in proc.stderr else
-               "realizable" if "RESULT: Specification is realizable." in proc.stderr else
-               f"exit {proc.returncode}: {proc.stderr.strip()[-200:]}")
-    return verdict, proc.stdout
+    proc = subprocess.run([str(binary), *flags, str(spec)], capture_output=True, text=True, timeout=_timeout())
+    return verdict_of(proc.returncode, proc.stderr), proc.stdout
 
 
 def _compare(real: Path, spec: Path, flags: list[str]) -> str | None:
