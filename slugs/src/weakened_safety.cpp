@@ -1,6 +1,7 @@
 // --computeWeakenedSafetyAssumptions (see weakened_safety.hpp).
 #include "weakened_safety.hpp"
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <string>
@@ -21,6 +22,47 @@ struct Var {
 
 /// A clause over the variables: +1 the literal v, -1 the literal !v, 0 absent.
 using Literals = std::vector<int>;
+
+/// A partial assignment of BDD variables and the question "does f reach a terminal under it?",
+/// answered by walking f's nodes (no BDD is built, so nothing is allocated or collected):
+/// f has a path to `terminal` that follows every assigned variable's value (the others free)
+/// iff f & cube is not FALSE (terminal TRUE), or !f & cube is not FALSE (terminal FALSE),
+/// with cube the conjunction of the assigned literals. BuDDy has no complement arcs: node 0 is
+/// FALSE, node 1 TRUE. Nodes found not to reach the terminal are marked (an epoch stamp per
+/// node) so that each is walked at most once per question.
+class PartialAssignment {
+public:
+    PartialAssignment() : value_(static_cast<size_t>(bdd_varnum()), -1) {}
+    void set(int var, int value) { value_[static_cast<size_t>(var)] = static_cast<signed char>(value); }
+    void clear(int var) { value_[static_cast<size_t>(var)] = -1; }
+    bool reaches(const bdd& f, int terminal) {
+        const size_t nodes = static_cast<size_t>(bdd_getallocnum());
+        if (stamp_.size() < nodes) stamp_.resize(nodes, 0);
+        if (++epoch_ == 0) {  // the stamps wrapped around: forget them all
+            std::fill(stamp_.begin(), stamp_.end(), 0);
+            epoch_ = 1;
+        }
+        return walk(f.id(), terminal);
+    }
+
+private:
+    bool walk(int r, int terminal) {
+        if (r <= 1) return r == terminal;
+        if (stamp_[static_cast<size_t>(r)] == epoch_) return false;
+        const signed char v = value_[static_cast<size_t>(bdd_var(r))];
+        const bool found = v == 0   ? walk(bdd_low(r), terminal)
+                           : v == 1 ? walk(bdd_high(r), terminal)
+                                    : walk(bdd_low(r), terminal) || walk(bdd_high(r), terminal);
+        if (!found) stamp_[static_cast<size_t>(r)] = epoch_;
+        return found;
+    }
+    std::vector<signed char> value_;  // per BDD variable: 0, 1, or -1 (free)
+    std::vector<unsigned> stamp_;
+    unsigned epoch_ = 0;
+};
+
+/// The BDD variable of vars[i].
+int var_of(const Var& v) { return v.primed ? next_var(v.bit) : cur_var(v.bit); }
 
 bdd clause_bdd(const Literals& c, const std::vector<Var>& vars) {
     bdd f = bddfalse;
@@ -68,25 +110,36 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
             }
 
     // 2. A CNF of A, by widened smallest counterexamples; clauses grouped by length.
+    // The smallest assignment of !A fixes v_0, v_1, ... in turn, each to 0 when some state
+    // of !A agrees with the values so far and v = 0 (A reaches FALSE under them), else to 1;
+    // a literal is dropped when the cube without it still misses A (A does not reach TRUE).
+    // Both are walks over A's nodes (PartialAssignment), the same sets as the BDD
+    // operations c & !v and (exists v. c) & A.
     std::map<int, std::vector<std::pair<Literals, bdd>>> by_length;
+    PartialAssignment cube;
     while (a != bddtrue) {
-        bdd c = !a;
-        for (const Var& v : vars) {
-            const bdd zero = c & !v.literal();
-            c = zero == bddfalse ? c & v.literal() : zero;
+        std::vector<int> value(vars.size());
+        for (size_t i = 0; i < vars.size(); ++i) {
+            cube.set(var_of(vars[i]), 0);
+            value[i] = cube.reaches(a, 0) ? 0 : 1;
+            cube.set(var_of(vars[i]), value[i]);
         }
         Literals lits;
         int length = 0;
-        for (const Var& v : vars) {
-            const bdd wider = bdd_exist(c, v.literal());
-            if ((wider & a) == bddfalse) {
+        bdd c = bddtrue;  // the widened cube, a subset of !A
+        for (size_t i = 0; i < vars.size(); ++i) {
+            cube.clear(var_of(vars[i]));
+            if (!cube.reaches(a, 1)) {
                 lits.push_back(0);
-                c = wider;
             } else {
-                lits.push_back((c & v.literal()) == bddfalse ? 1 : -1);
+                cube.set(var_of(vars[i]), value[i]);
+                lits.push_back(value[i] ? -1 : 1);  // the clause !c has the literal that c negates
                 ++length;
             }
         }
+        for (size_t i = vars.size(); i-- > 0;)
+            if (lits[i] != 0) c &= lits[i] > 0 ? !vars[i].literal() : vars[i].literal();
+        for (const Var& v : vars) cube.clear(var_of(v));
         by_length[length].push_back({lits, !c});
         a |= c;
     }
@@ -96,11 +149,15 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
     std::vector<const std::pair<Literals, bdd>*> order;
     for (auto group = by_length.rbegin(); group != by_length.rend(); ++group)
         for (const auto& clause : group->second) order.push_back(&clause);
-    std::vector<bdd> after(order.size() + 1, bddtrue);  // after[k]: the clauses after k
-    for (size_t k = order.size(); k-- > 1;) after[k - 1] = after[k] & order[k]->second;
-    bdd kept = bddtrue;
+    // When rho_e itself is lost every candidate is, so every clause is kept: no conjunction
+    // is built (5,331 of them on example_outermost_fixed_point_unrealizability).
     std::set<Literals> kept_lits;
-    for (size_t k = 0; k < order.size(); ++k) {
+    if (!spec_realizable)
+        for (const auto* clause : order) kept_lits.insert(clause->first);
+    std::vector<bdd> after(spec_realizable ? order.size() + 1 : 0, bddtrue);  // after[k]: the clauses after k
+    for (size_t k = after.empty() ? 0 : order.size(); k-- > 1;) after[k - 1] = after[k] & order[k]->second;
+    bdd kept = bddtrue;
+    for (size_t k = 0; k < after.size() - (after.empty() ? 0 : 1); ++k) {
         const bdd candidate = after[k] & kept;
         after[k] = bddfalse;  // each suffix is read once
         if (!realizable(candidate)) {
@@ -110,27 +167,38 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
     }
 
     // 4. Shorten each kept clause (SLUGS's rule, including its N and its absent literals).
+    // context & rest == context & (rest | literal) iff context & literal & !rest is FALSE:
+    // !rest is the cube that falsifies every literal of rest, so the test is whether context
+    // reaches TRUE under that cube and the literal (a walk, PartialAssignment).
     std::set<Literals> shortened;
     bdd before = bddtrue;
+    PartialAssignment at;
     while (!kept_lits.empty()) {
         const Literals clause = *kept_lits.begin();
         kept_lits.erase(kept_lits.begin());
         const bdd others = kept_lits.empty() ? bddtrue : clause_bdd(clause, vars);
+        const bdd context = before & others;
+        // The value of vars[i] that makes its literal true (an absent one counts as !v).
+        auto satisfying = [&clause](size_t i) { return clause[i] > 0 ? 1 : 0; };
+        for (size_t j = 0; j < vars.size(); ++j)
+            if (clause[j] != 0) at.set(var_of(vars[j]), 1 - satisfying(j));  // rest: literals after i
         Literals result;
         bdd committed = bddfalse;
         for (size_t i = 0; i < vars.size(); ++i) {
-            bdd rest = committed;
-            for (size_t j = i + 1; j < vars.size(); ++j)
-                if (clause[j] != 0) rest |= clause[j] > 0 ? vars[j].literal() : !vars[j].literal();
-            const bdd literal = clause[i] > 0 ? vars[i].literal() : !vars[i].literal();
-            const bdd context = before & others;
-            if ((context & rest) == (context & (rest | literal))) {
+            // rest = the committed literals (before i) and the clause's literals after i
+            at.set(var_of(vars[i]), satisfying(i));
+            const bool changes = at.reaches(context, 1);
+            if (!changes) {
                 result.push_back(0);
+                at.clear(var_of(vars[i]));
             } else {
+                const bdd literal = clause[i] > 0 ? vars[i].literal() : !vars[i].literal();
                 committed |= literal;
                 result.push_back(clause[i]);
+                at.set(var_of(vars[i]), 1 - satisfying(i));  // committed: falsified in !rest
             }
         }
+        for (const Var& v : vars) at.clear(var_of(v));
         before &= committed;
         shortened.insert(result);
     }
