@@ -7,8 +7,9 @@ tests/slugs/test_slugs_identity.py (or the ones whose indices ``--flags`` names)
 ``slugs/build/slugs`` (``GK_SLUGS`` names another build) and the real SLUGS on the same
 ``.slugsin``, each as long as it needs, and compares their verdicts and their standard output
 byte for byte (by SHA-256; both outputs are kept in build/slugs-identity/sweep/ when they
-differ). Each pair runs the real SLUGS, then ours, ``--jobs`` pairs at a time; the pairs on the
-files where SLUGS is slowest (SLOW) start first, so the long runs do not end up alone at the end.
+differ). Each pair runs the real SLUGS, then ours, ``--jobs`` pairs at a time: first the flag
+sets of issue 19's "Done when", then the others; within each, the files where SLUGS is slowest
+(SLOW) first, so that the long runs do not end up alone at the end.
 
 Writes build/slugs-identity/sweep.tsv, one row per pair: file, flags, both verdicts, whether
 the outputs are identical, output bytes, and the CPU seconds (user+sys, from ``wait4``) and
@@ -67,15 +68,16 @@ def run_timed(binary: Path, flags: list[str], spec: Path, out: Path) -> dict:
 # by the number of flag sets that went over: they start first, so that two long runs overlap.
 SLOW = ["two_customer_waiter", "fastslow_fastslow_ICRA", "error_resilience_exampleB",
         "error_resilience_exampleA", "fastslow_fastslow_orig", "networks"]
-# The three flag sets of issue 19's "Done when" come first within a file.
+# The three flag sets of issue 19's "Done when" come first.
 DONE_WHEN = [["--explicitStrategy", "--simpleRecovery"], ["--biasForAction", "--explicitStrategy"],
              ["--extractExplicitPermissiveStrategy"]]
 
 
 def _priority(spec: Path, flags: list[str]) -> tuple[int, int]:
-    """Sort key of a pair: the slow files first (SLOW order), the Done-when flag sets first."""
+    """Sort key of a pair: the Done-when flag sets first, and within each half the slow files
+    first (SLOW order), then the others in corpus order."""
     slow = next((k for k, name in enumerate(SLOW) if name in spec.name), len(SLOW))
-    return (0 if flags in DONE_WHEN else 1) if slow < len(SLOW) else 2, slow
+    return 0 if flags in DONE_WHEN else 1, slow
 
 
 def _key(spec: Path, flags: list[str]) -> tuple[str, str]:
@@ -100,6 +102,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--jobs", type=int, default=2, help="real SLUGS runs at a time (default 2)")
     p.add_argument("--flags", type=int, nargs="*", help="indices into FLAG_SETS (default: all)")
     p.add_argument("--table", type=Path, default=TABLE)
+    p.add_argument("--fast-only", action="store_true",
+                   help="leave out the SLOW files (a second sweep beside one busy with them, into another --table)")
     args = p.parse_args(argv)
     flag_sets = [FLAG_SETS[k] for k in args.flags] if args.flags is not None else FLAG_SETS
     (WORK / "corpus").mkdir(parents=True, exist_ok=True)
@@ -109,6 +113,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     rows = _load(args.table)
     lock = threading.Lock()
+    if args.fast_only:
+        specs = [s for s in specs if not any(name in s.name for name in SLOW)]
     pending = [(s, f) for s in specs for f in flag_sets if _key(s, f) not in rows]
     pending.sort(key=lambda sf: _priority(*sf))
 
