@@ -67,9 +67,12 @@ pinned steps leave a state no stand or step recovers (docs/sim-mujoco.md, Physic
 Session 9: ``release_next`` releases a pinned step when the next own foothold, predicted from its
 landing (:func:`next_foothold`), lies more than ``release_margin`` outside the step limits
 (reported, the foothold stays unmatched); ``retime`` moves a pinned step's touch-down towards
-psp's time.  Both off by default.  Measured: scenario 4 short walks without a fall with the
-identified map, session 8's plan end and ``release_next`` 0.1 m (one foothold released, so not
-completed); scenarios 2 and 3 still trip (docs/sim-mujoco.md, Physics, session 9).
+psp's time; ``release_alip`` makes the release predict by ALIP's flow even with a map;
+``swing_w`` sets the swing sole's QP weight (:func:`walk_gains`).  All off by default.  Measured:
+scenario 4 short walks without a fall with the identified map, session 8's plan end and
+``release_next`` 0.1 m, scenario 2 short with the same, ``release_alip`` and ``swing_w`` 50 (one
+foothold released in each, so neither is completed); ``retime`` does not help; scenarios 3 and 5
+still fall (docs/sim-mujoco.md, Physics, session 9).
 """
 
 from __future__ import annotations
@@ -155,11 +158,14 @@ class Cadence:
     # else ALIP's flow), lies more than ``release_margin`` [m] outside the step limits
     release_next: bool = False
     release_margin: float = 0.0
+    release_alip: bool = False   # predict with ALIP's flow even when ``step_map`` is given
     # session 9: the single supports of a step aimed at psp's foothold and of the step before it
     # are shortened by at most ``retime[0]`` and lengthened by at most ``retime[1]`` [s] each, so
     # that the pinned step lands nearer psp's touch-down time ((0, 0): every single support is
     # T_ss, as before; a 0.2 s single support tripped at once, session 9)
     retime: tuple = (0.0, 0.0)
+    # session 9: the swing sole's QP weight while walking (None: WALK_GAINS', 20)
+    swing_w: float | None = None
 
 
 @dataclass(frozen=True)
@@ -219,6 +225,13 @@ class PspFootholds:
 WALK_GAINS = Gains(com_w=(0.0, 0.0, 100.0), com_w_single=(0.0, 0.0, 100.0), swing_w=20.0,
                    swing_travel=(0.05, 0.9), cop_w=1e-3)
 SETTLE_GAINS = dataclasses.replace(WALK_GAINS, com_w=(60.0, 60.0, 60.0))
+
+
+def walk_gains(cad: Cadence) -> Gains:
+    """The QP's gains while walking: :data:`WALK_GAINS`, with ``cad.swing_w`` as the swing sole's
+    weight when it is set (session 9: 50 instead of 20 kept scenario 2's swing tarsus off the
+    ground, docs/sim-mujoco.md, Physics, session 9)."""
+    return WALK_GAINS if cad.swing_w is None else dataclasses.replace(WALK_GAINS, swing_w=cad.swing_w)
 
 
 def _quintic01(s: float) -> tuple[float, float]:
@@ -381,7 +394,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
         d.mocap_pos[world.obstacle_mocap] = [-100.0, -100.0, 0.0]
     mujoco.mj_forward(m, d)
     osc = OSC(m, world.home_qpos, SETTLE_GAINS)
-    g = WALK_GAINS
+    g = walk_gains(cad)
     dt = m.opt.timestep
     every = g.control_every
     pelvis = world.pelvis_body
@@ -650,7 +663,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         # the pinned landing, lies outside the step limits (Cadence.release_next;
                         # once released, the step stays released)
                         pr = next_foothold(x_sw, L_sw, kf_xy - contact[:2], L_des_n, tn, tn - shift_t, fw, nl,
-                                           side, w, mass, h, cad.step_map, swing_foot)
+                                           side, w, mass, h, None if cad.release_alip else cad.step_map,
+                                           swing_foot)
                         sw_release_pred = pr
                         if _clip_name(pr, cad, cad.release_margin):
                             sw_release_next = True

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -321,7 +322,8 @@ def test_keyframe_mode_walks_stop_and_restart_short_without_a_fall(cassie_xml):
     identified step-to-step map (``data/stepmap_probe.json``: ``python -m bench.stepmap_fit fit``
     over the four probe runs of session 7, reproduced in session 9), steps up to 0.7 m wide, free
     stop steps after psp's last foothold, and a pinned step released when the next own foothold
-    is predicted more than 0.1 m out of the step limits.  It is not *completed*: a released
+    is predicted (by ALIP's flow; through the map the run is the same) more than 0.1 m out of the
+    step limits.  It is not *completed*: a released
     foothold stays unmatched, and this test says so rather than counting it as walked."""
     import json
     from pathlib import Path
@@ -332,7 +334,7 @@ def test_keyframe_mode_walks_stop_and_restart_short_without_a_fall(cassie_xml):
 
     step_map = from_json(json.loads((Path(__file__).parent / "data" / "stepmap_probe.json").read_text()))
     cad = Cadence(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=step_map, max_width=0.7,
-                  stop_steps=4, stand_match=True, release_next=True, release_margin=0.1)
+                  stop_steps=4, stand_match=True, release_next=True, release_margin=0.1, release_alip=True)
     terrain, plan, _ = scenarios.build("stop_restart", short=True)
     r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
     m = r.metrics
@@ -340,6 +342,43 @@ def test_keyframe_mode_walks_stop_and_restart_short_without_a_fall(cassie_xml):
     assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
     assert r.touchdowns[-1]["time"] > float(plan.times[-1])  # it walked past the plan's last touch-down
     # every psp foothold is stepped on within the bound or released, reported; none missed silently
+    assert m["footholds_unmatched"] == m["keyframes_released"] == m["keyframes_released_next"]
+    assert m["foothold_correction_max"] <= cad.psp_bound
+    assert m["completed"] == (m["footholds_unmatched"] == 0)
+
+
+def test_walk_gains_take_the_swing_weight_and_nothing_else():
+    from sim.physics.cadence import WALK_GAINS, walk_gains
+
+    assert walk_gains(Cadence()) is WALK_GAINS
+    g = walk_gains(Cadence(swing_w=50.0))
+    assert g.swing_w == 50.0 and WALK_GAINS.swing_w == 20.0
+    assert dataclasses.replace(g, swing_w=WALK_GAINS.swing_w) == WALK_GAINS
+
+
+def test_keyframe_mode_walks_straight_short_without_a_fall(cassie_xml):
+    """Session 9's second keyframe run without a fall (docs/sim-mujoco.md, Physics, session 9):
+    scenario 2 short with scenario 4's setting (above) but the swing sole's weight 50 (with 20 the
+    swing tarsus touches the ground at 5.2 s) and the release predicted by ALIP's flow (the map's
+    prediction let psp's right foothold 4 be pinned and the walk diverge after it).  Not
+    *completed*: one foothold is released, and this test says so."""
+    import json
+    from pathlib import Path
+
+    from sim.physics import scenarios
+    from sim.physics.cadence import simulate_cadence
+    from sim.physics.stepmap import from_json
+
+    step_map = from_json(json.loads((Path(__file__).parent / "data" / "stepmap_probe.json").read_text()))
+    cad = Cadence(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=step_map, max_width=0.7,
+                  stop_steps=4, stand_match=True, release_next=True, release_margin=0.1, release_alip=True,
+                  swing_w=50.0)
+    terrain, plan, _ = scenarios.build("straight", short=True)
+    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+    m = r.metrics
+    assert m["falls"] == 0, m["fall"]
+    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    assert r.touchdowns[-1]["time"] >= float(plan.times[-1])
     assert m["footholds_unmatched"] == m["keyframes_released"] == m["keyframes_released_next"]
     assert m["foothold_correction_max"] <= cad.psp_bound
     assert m["completed"] == (m["footholds_unmatched"] == 0)
