@@ -10,7 +10,11 @@ Steps (``make synth``; formats in docs/automata.md):
    (bisimulation quotient), verify it with the independent verifier (a failure is an
    error, exit 1), write the canonical automaton to ``automata/<stem>.gka`` (or ``-o``);
 4. unrealizable: run the backend again with ``--counterStrategy``, print the environment's
-   winning strategy in source terms, exit 3.
+   winning strategy in source terms, exit 3;
+5. realizable: one line each for vacuity and well-separation (our ``slugs --explain
+   --checksOnly``, synthesis/explain.py ``SynthChecks``), computed in a child process that
+   starts with step 3 and runs beside it (it does not need the strategy), stopped when step 3
+   fails or the run is interrupted.
 
 Work is skipped when its inputs have not changed: the key is the hash of the compiled
 slugsin, the backend binary's hash, the options, and the automata tools' own source.
