@@ -2,7 +2,8 @@
 explicit reference solver (tests/slugs/reference.py) on seeded random games.
 
 For every game (tests/slugs/games.py, seed ``SEED``, ``GAMES`` of them):
-- the verdict of the default semantics equals the reference's, and so (for every second
+- the verdict of the default semantics equals the reference's, with a strategy and without
+  (realizability alone takes other paths in gr1.cpp), and so (for every second
   game) does that of ``--sysInitRoboticsSemantics`` (with its strategy checked too) and
   (for every eighth game) that of ``--fixedPointRecycling``;
 - a realizable game's ``--explicitStrategy --jsonOutput`` strategy passes
@@ -141,6 +142,13 @@ def test_game(index: int, binary: Path, game_dir: Path):
             problems += [f"robotics strategy: {p}" for p in check_strategy(game, json.loads(out), robotics=True)]
         except ValueError as err:
             problems.append(f"robotics strategy is not JSON: {err}")
+
+    # Realizability alone (no strategy, so no layers are kept): the fixpoint may then compute
+    # each cpre only on the states a layer can still gain (gr1.cpp), which no strategy mode
+    # exercises.
+    verdict, _, _ = run(binary, [], path)
+    if verdict != expected:
+        problems.append(f"realizability only (no options): binary says {verdict}, reference says {expected}")
 
     if index % 8 == 0:
         verdict, _, _ = run(binary, ["--fixedPointRecycling"], path)
