@@ -95,35 +95,37 @@ def test_the_tour_starts_at_the_robots_start_and_every_goal_may_be_guarded():
 
 
 def test_goals_no_state_of_the_automaton_reaches_are_named():
-    """terrace's strategy is winning only because it forces the environment to break
-    assumption (c) (synth warns: not well-separated): it never visits the cafe or the garage.
-    pickup's strategy visits both of its goals."""
+    """lanes's strategy is winning only because it forces the environment to break assumption
+    (c) (synth warns: not well-separated): it never visits y_mark or the cell (0, 9).  pickup's
+    strategy visits both of its goals, and so does terrace's every one of its three since its
+    map was made well-separated (before, it never visited the cafe or the garage)."""
     from sim.goals import unreached_goals
     from synthesis import read_automaton
 
-    terrace = load_mission("tests/missions/specs/terrace.ltl")
-    names = unreached_goals(terrace, read_automaton("tests/missions/automata/terrace.gka"))
-    assert [n.split(" (")[0] for n in names] == ["robot = cafe", "robot = garage"]
+    lanes = load_mission("tests/missions/specs/lanes.ltl")
+    names = unreached_goals(lanes, read_automaton("tests/missions/automata/lanes.gka"))
+    assert [n.split(" (")[0] for n in names] == ["robot = y_mark", "row(robot) = 0 & col(robot) = 9"]
     pickup = load_mission("specs/pickup.ltl")
     assert unreached_goals(pickup, read_automaton("automata/pickup.gka")) == []
+    terrace = load_mission("tests/missions/specs/terrace.ltl")
+    assert unreached_goals(terrace, read_automaton("tests/missions/automata/terrace.gka")) == []
 
 
 def test_goals_the_automaton_never_reaches_are_toured_where_the_map_puts_them():
-    """terrace's automaton never visits the cafe or the garage (not well-separated), so their
-    cells come from the map (sim.patience.map_goal_cells), not specs/pickup.ltl's fallback.  By
-    hand on its layout: lookout r0c0 -> cafe r3c0 down the upper flight r2c2 (7 moves), -> garage
-    r6c0 along the middle floor and down r4c4 (4 + 2 + 5 = 11), -> back up both flights (14)."""
+    """lanes's automaton never visits y_mark or (0, 9) (not well-separated), so their cells
+    come from the map (sim.patience.map_goal_cells), not specs/pickup.ltl's fallback.  By hand
+    on its 3 x 10 corridor: x_mark r0c0 -> y_mark r2c9 (2 down, 9 east: 11 moves), -> r0c9 (2
+    north), -> back west along row 0 (9): 22 moves."""
     from sim.patience import map_goal_cells
     from synthesis import read_automaton
 
-    terrace = load_mission("tests/missions/specs/terrace.ltl")
-    automaton = read_automaton("tests/missions/automata/terrace.gka")
-    plan = mission_tour_plan(terrace, automaton=automaton)
-    assert plan.tour[1:] == ((0, 0), (3, 0), (6, 0)) and plan.round_trip == 7 + 11 + 14
-    assert plan.patience(60) == (60 - 32) // plan.blockings != (60 - PICKUP_ROUND_TRIP) // PICKUP_BLOCKINGS
-    # a goal that is a formula on the robot's row and column gets the cell it names
     lanes = load_mission("tests/missions/specs/lanes.ltl")
-    cells = map_goal_cells(lanes, read_automaton("tests/missions/automata/lanes.gka"),
+    automaton = read_automaton("tests/missions/automata/lanes.gka")
+    plan = mission_tour_plan(lanes, automaton=automaton)
+    assert plan.tour[1:] == ((0, 0), (2, 9), (0, 9)) and plan.round_trip == 11 + 2 + 9
+    assert plan.patience(60) == (60 - 22) // plan.blockings != (60 - PICKUP_ROUND_TRIP) // PICKUP_BLOCKINGS
+    # a goal that is a formula on the robot's row and column gets the cell it names
+    cells = map_goal_cells(lanes, automaton,
                            [g.label for g in lanes.goals])
     assert sorted(cells.values(), key=sorted) == sorted([frozenset({lanes.grid.names[n]}) for n in ("x_mark", "y_mark")]
                                                         + [frozenset({(0, 9)})], key=sorted)
