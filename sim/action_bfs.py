@@ -9,7 +9,9 @@ read the fine position, evaluated by the compiler's reference semantics
 (``compiler.structured.evaluate``, memoised) and the spec's position rules (stay in the current
 or the requested cell; on a stair flight the step height is the ground's level change and no
 keyframe stands next to a riser), restated
-here; the goal is the spec's SYS_LIVENESS clause.  The shortest path found is then checked
+here; the goal is the spec's SYS_LIVENESS clause at a state where keeping standing satisfies
+every SYS_TRANS clause.  A system variable the spec keeps through the play (``end_foot``, the
+foot the play ends on) is part of the node, free at the start unless the inputs fix it.  The shortest path found is then checked
 transition by transition against *all* SYS_TRANS clauses (``witness_ok``), so a position rule
 restated wrongly cannot make the search shorter unnoticed.
 """
@@ -24,6 +26,9 @@ from compiler.api import compile_spec
 from compiler.structured import Scope, evaluate, parse_formula
 
 NAMES = ("heading", "step_length", "heading_change", "stop", "standing", "stance", "step_height", "fx", "fy")
+#: A system variable the spec keeps constant through a play (``end_foot' = end_foot``), chosen with
+#: the first keyframe: the foot the play ends on.  Searched over both values unless given.
+KEPT = ("end_foot",)
 ACTION = ("heading_change", "step_length", "step_height", "stop")
 
 
@@ -45,6 +50,7 @@ class ActionGameBFS:
                 self.local.append(t)
             except KeyError:
                 self.positional.append(t)
+        self.names = NAMES + tuple(k for k in KEPT if k in self.vars)
         self._memo: dict = {}
         # each local clause memoised on the (current, next) values of exactly the variables it reads
         positional = lambda t: any(r.rstrip("'") in ("fx", "fy") for r in _reads(t))  # noqa: E731
@@ -73,6 +79,8 @@ class ActionGameBFS:
         h = st["heading"]
         hc = self.vars["heading_change"].value_names[st["heading_change"]]
         n["heading"] = (h + {"left": 1, "none": 0, "right": -1}[hc]) % 16
+        for k in self.names[len(NAMES):]:  # kept through the play (the spec's `x' = x`)
+            n[k] = st[k]
         keep = st["stop"] and st["standing"]
         n["standing"] = st["stop"]
         n["stance"] = st["stance"] if keep else 1 - st["stance"]
@@ -108,9 +116,12 @@ class ActionGameBFS:
 
     def search(self, inputs: dict, max_depth: int = 40) -> "Search":
         """The fewest keyframe actions from an initial state of ``inputs`` to the goal, with a
-        shortest play (the states) and whether it satisfies every SYS_TRANS clause."""
+        shortest play (the states) and whether it satisfies every SYS_TRANS clause.  ``inputs``
+        may also fix a kept system variable (``end_foot``: the plays that end on that foot)."""
         self._memo = {}
-        ins = {k: self.raw(k, v) for k, v in inputs.items()}
+        fixed = {k: self.raw(k, v) for k, v in inputs.items() if k in self.names}
+        ins = {k: self.raw(k, v) for k, v in inputs.items() if k not in self.names}
+        kept = self.names[len(NAMES):]
         primed_ins = {f"{k}'": v for k, v in ins.items()}
         starts = []
         off = ins.get("offset", 0)
@@ -118,18 +129,22 @@ class ActionGameBFS:
                                        (0,), (1,), *(self._domain(n) for n in ("stance", "step_height"))):
             st = dict(zip(NAMES[:7], combo))
             for fx, fy in _entry_points(off):
-                st2 = dict(st, fx=fx, fy=fy)
-                if self._holds(self.init, {**ins, **st2}):
-                    starts.append(tuple(st2[n] for n in NAMES))
+                for more in itertools.product(*((fixed[k],) if k in fixed else self._domain(k) for k in kept)):
+                    st2 = dict(st, fx=fx, fy=fy, **dict(zip(kept, more)))
+                    if self._holds(self.init, {**ins, **st2}):
+                        starts.append(tuple(st2[n] for n in self.names))
         parent = {s: None for s in starts}
         frontier = list(dict.fromkeys(starts))
         actions = list(itertools.product(*(self._domain(n) for n in ACTION)))
         for depth in range(max_depth + 1):
             nxt = []
             for key in frontier:
-                st = dict(zip(NAMES, key))
+                st = dict(zip(self.names, key))
                 values = {**ins, **st, **primed_ins}
-                if self._holds(self.goal, {**values, **{f"{k}'": v for k, v in st.items()}}):
+                stay = {**values, **{f"{k}'": v for k, v in st.items()}}  # keep standing there
+                # the goal, where the play may stay (every SYS_TRANS clause holds on keeping
+                # standing: e.g. `arrived -> stance = end_foot` is read there, not on the way in)
+                if self._holds(self.goal, stay) and self._holds(self.trans, stay):
                     path = [key]
                     while parent[path[-1]] is not None:
                         path.append(parent[path[-1]])
@@ -137,7 +152,7 @@ class ActionGameBFS:
                     return Search(depth, tuple(path), self._witness_ok(ins, path))
                 for combo in actions:
                     n = self._succ_a(st, dict(zip(ACTION, combo)))
-                    nk = tuple(n[k] for k in NAMES)
+                    nk = tuple(n[k] for k in self.names)
                     if nk in parent or not self._allowed(ins, st, n):
                         continue
                     both = None
@@ -166,10 +181,10 @@ class ActionGameBFS:
     def _witness_ok(self, ins: dict, path) -> bool:
         primed_ins = {f"{k}'": v for k, v in ins.items()}
         for a, b in zip(path, path[1:]):
-            values = {**ins, **dict(zip(NAMES, a)), **primed_ins, **{f"{k}'": v for k, v in zip(NAMES, b)}}
+            values = {**ins, **dict(zip(self.names, a)), **primed_ins, **{f"{k}'": v for k, v in zip(self.names, b)}}
             if not self._holds(self.trans, values):
                 return False
-        return bool(path) and self._holds(self.init, {**ins, **dict(zip(NAMES, path[0]))})
+        return bool(path) and self._holds(self.init, {**ins, **dict(zip(self.names, path[0]))})
 
     def shortest(self, inputs: dict, max_depth: int = 40) -> int | None:
         """:meth:`search`'s depth (None when no play arrives or its witness breaks a clause)."""
@@ -179,8 +194,8 @@ class ActionGameBFS:
 
 @dataclass(frozen=True)
 class Search:
-    """A search result: ``depth`` (keyframes; None: no play), ``path`` (valuations in NAMES
-    order), ``witness_ok`` (every transition satisfies all SYS_TRANS clauses)."""
+    """A search result: ``depth`` (keyframes; None: no play), ``path`` (valuations in the
+    search's ``names`` order), ``witness_ok`` (every transition satisfies all SYS_TRANS clauses)."""
 
     depth: int | None
     path: tuple

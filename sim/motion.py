@@ -143,6 +143,7 @@ class ActionGame:
     _local: dict = field(default_factory=dict)
     _realised: dict = field(default_factory=dict)
     _chosen: dict = field(default_factory=dict)
+    _clear: dict = field(default_factory=dict)
 
     @classmethod
     def load(cls, spec_path: str | Path, automaton: Automaton) -> "ActionGame":
@@ -354,46 +355,96 @@ def segment_plan(seg: "MoveSegment"):
 
 def choose_play(game: ActionGame, terrain, centre: tuple[float, float], cell_size: float, z0: float,
                 request: str, entered: str, move_terrain: str, t0: float, offset: int = 0,
-                foot: str | None = None, start: tuple[float, float] | None = None) -> tuple["MoveSegment", Play]:
+                foot: str | None = None, start: tuple[float, float] | None = None,
+                then: tuple | None = None) -> tuple["MoveSegment", Play]:
     """The move of :func:`move_segment` with the play the executor takes: of the automaton's
     plays for the move's inputs (``game.plays``, shortest first; each is a play of the verified
     action game), the first whose footprint stays clear of ``terrain``'s walls and the map's
     edge (:func:`sim.clearance.check_clearance` on the move alone: the body's half-width and
-    every foot, standing and swinging).  The action game keeps the CoM inside the current and
-    the requested cell but treats the robot as a point, and its arrival lets a play end up to
-    11 fine cells (1.14 m) off the travel line, which Cassie's 0.30 m half-width and the
-    pendulum's sway do not fit beside a wall; its plays for one input differ in their first
-    action, hence in sway and in where they arrive, so there is often a clear one.  When none
-    is clear the shortest that psp can plan is taken and its contacts are reported (build_motion),
-    never hidden.
-    The choice depends only on the inputs, the start and the walls, so it is cached, keyed on
-    their exact values (two starts a hair apart may differ in clearance)."""
-    from sim.clearance import check_clearance
+    every foot, standing and swinging) and after which the next move ``then`` has a clear play.
+    The action game keeps the CoM inside the current and the requested cell but treats the robot
+    as a point, and its arrival lets a play end up to 11 fine cells (1.14 m) off the travel line,
+    which Cassie's 0.30 m half-width and the pendulum's sway do not fit beside a wall; its plays
+    for one input differ in their first action, hence in sway and in where they arrive, and in
+    the foot they end on (specs/action.ltl's ``end_foot``), which is the next move's entry foot:
+    a 90-degree turn entered on its own side's foot walks 10 fine cells along the old heading
+    before it has turned, on the other foot 8, and where the old heading runs into a wall only
+    the second is clear (docs/sim.md, "Clearance to static obstacles").
 
+    ``then``: the next move's ``(centre, z0, request, entered, terrain)`` (None: none, or not
+    looked at); its offset, foot and start follow from this move's play.  Preference: clear
+    with a clear next move, else the first clear one, else the first psp can plan, else the
+    shortest (which then raises); contacts of the play taken are reported (build_motion), never
+    hidden.  The choice depends only on the inputs, the start, ``then`` and the walls, so it is
+    cached, keyed on their exact values (two starts a hair apart may differ in clearance)."""
     candidates = game.plays(request, entered, move_terrain, offset, foot)
-    key = (request, entered, move_terrain, offset, foot, tuple(float(v) for v in centre),
-           None if start is None else tuple(float(v) for v in start), terrain.obstacles, terrain.extent,
-           float(cell_size), float(z0))
+    base = (request, entered, move_terrain, offset, foot, tuple(float(v) for v in centre),
+            None if start is None else tuple(float(v) for v in start), terrain.obstacles, terrain.extent,
+            float(cell_size), float(z0))
+    key = base + (then,)
     index = game._chosen.get(key)
     if index is None:
-        index = None  # a clear play; else the first psp can plan; else the shortest (which then raises)
-        feasible = None
-        for i, play in enumerate(candidates):
-            traj, _, _ = game.local_plan(request, entered, move_terrain, offset, foot, play)
-            if traj is None:
+        feasible = clear = None
+        for i in range(len(candidates)):
+            ok = _play_clear(game, terrain, base, i)
+            if ok is None:  # psp cannot plan it
                 continue
             if feasible is None:
                 feasible = i
-            seg, _ = move_segment(game, centre, cell_size, z0, request, entered, move_terrain, 0.0, offset,
-                                  foot, start, play)
-            if check_clearance(segment_plan(seg), terrain)["static_contacts"] == 0:
+            if not ok:
+                continue
+            if clear is None:
+                clear = i
+            if then is None or _next_move_clear(game, terrain, base, i, then):
                 index = i
                 break
         if index is None:
-            index = feasible if feasible is not None else 0
+            index = clear if clear is not None else feasible if feasible is not None else 0
         game._chosen[key] = index
     return move_segment(game, centre, cell_size, z0, request, entered, move_terrain, t0, offset, foot, start,
                         candidates[index])
+
+
+def _play_clear(game: ActionGame, terrain, base: tuple, i: int) -> bool | None:
+    """Whether play ``i`` of ``game.plays`` for the move ``base`` (choose_play's key: inputs,
+    centre, start, walls, cell size, ground height) keeps its footprint clear of the walls;
+    None when psp cannot plan it.  Cached on ``game``."""
+    from sim.clearance import check_clearance
+
+    key = (*base, i)
+    if key not in game._clear:
+        request, entered, move_terrain, offset, foot, centre, start, _, _, cell_size, z0 = base
+        play = game.plays(request, entered, move_terrain, offset, foot)[i]
+        traj, _, _ = game.local_plan(request, entered, move_terrain, offset, foot, play)
+        if traj is None:
+            game._clear[key] = None
+        else:
+            seg, _ = move_segment(game, centre, cell_size, z0, request, entered, move_terrain, 0.0, offset,
+                                  foot, start, play)
+            game._clear[key] = check_clearance(segment_plan(seg), terrain)["static_contacts"] == 0
+    return game._clear[key]
+
+
+def _next_move_clear(game: ActionGame, terrain, base: tuple, i: int, then: tuple) -> bool:
+    """Whether, after play ``i`` of the move ``base``, the next move ``then`` (centre, z0,
+    request, entered, terrain) has a play whose footprint is clear: it starts where play ``i``
+    rests (its offset, its end foot, the rest foot's position)."""
+    request, entered, move_terrain, offset, foot, centre, start, _, _, cell_size, z0 = base
+    play = game.plays(request, entered, move_terrain, offset, foot)[i]
+    seg, _ = move_segment(game, centre, cell_size, z0, request, entered, move_terrain, 0.0, offset, foot, start,
+                          play)
+    dr, dc = CARDINAL[request]
+    next_offset = lateral_offset(request, play.end[0] - FINE_CENTRE - FINE_PER_CELL * dc,
+                                 play.end[1] - FINE_CENTRE + FINE_PER_CELL * dr)
+    n_centre, n_z0, n_request, n_entered, n_terrain = then
+    try:
+        n_plays = game.plays(n_request, n_entered, n_terrain, next_offset, play.foot)
+    except ActionGameError:
+        return False
+    n_base = (n_request, n_entered, n_terrain, next_offset, play.foot, tuple(float(v) for v in n_centre),
+              (float(seg.rest_foot[0]), float(seg.rest_foot[1])), terrain.obstacles, terrain.extent,
+              float(cell_size), float(n_z0))
+    return any(_play_clear(game, terrain, n_base, j) for j in range(len(n_plays)))
 
 
 #: How long the robot stands for a navigation ``stop`` [s]: about one coarse move of walking,
@@ -464,13 +515,32 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     def centre(cell):
         return terrain.cell_center(cell)
 
+    def move_of(j):  # the cells of navigation step j: where the robot is and where it goes
+        cell = run.steps[j].robot
+        return cell, run.steps[j + 1].robot if j + 1 < len(run.steps) else mission.next_cell(cell, run.steps[j].action)
+
+    def next_move(k):
+        """The first move after step k (stops skipped: they keep the foot and the offset) as
+        choose_play's ``then``: (centre, ground height, request, entered heading, terrain)."""
+        for j in range(k + 1, len(run.steps)):
+            cell, nxt = move_of(j)
+            if nxt == cell:
+                continue
+            try:
+                move_terrain = terrain_of(grid, cell, nxt, game.terrain_values)
+            except ActionGameError:
+                return None  # reported when that move is executed
+            request = next(d for d in HEADING_OF if mission.next_cell(cell, d) == nxt)
+            z = terrain.ground_height(cell) if cell not in grid.stairs else terrain.height_at(*centre(cell))
+            return (tuple(float(v) for v in centre(cell)), float(z), request, run.steps[j].heading, move_terrain)
+        return None
+
     yaw = YAW_OF[run.steps[0].heading] if run.steps else 0.0
     offset = 0  # fine cells left of the travel line, carried from one move to the next
     position = centre(run.steps[0].robot) if run.steps else (0.0, 0.0)  # where the robot stands (x, y)
     foot = None  # the foot the robot stands over (None before the first move: either)
     for k, step in enumerate(run.steps):
-        cell = step.robot
-        nxt = run.steps[k + 1].robot if k + 1 < len(run.steps) else mission.next_cell(cell, step.action)
+        cell, nxt = move_of(k)
         step_times.append(clock)
         obstacle_xy.append(centre(step.obstacle))
         others = tuple(zip(step.all_obstacles[1:], step.all_visible[1:], step.all_possible[1:]))
@@ -500,7 +570,7 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
                              f"from={step.heading} terrain={move_terrain} offset={offset} foot={foot or 'either'}"))
         seg, play = choose_play(game, terrain, centre(cell), grid.cell_size, z0, direction, step.heading,
                                 move_terrain, clock, offset, foot=foot,
-                                start=position if foot is not None else None)
+                                start=position if foot is not None else None, then=next_move(k))
         dr, dc = CARDINAL[direction]  # the arrival, relative to the next cell's centre
         offset = lateral_offset(direction, play.end[0] - FINE_CENTRE - FINE_PER_CELL * dc,
                                 play.end[1] - FINE_CENTRE + FINE_PER_CELL * dr)

@@ -27,24 +27,14 @@ HERE = Path(__file__).resolve().parent
 SPECS = HERE / "specs"
 AUTOMATA = HERE / "automata"
 MISSIONS = sorted(p.stem for p in SPECS.glob("*.ltl"))
-#: The motion layer (sim/motion.py, being reworked: docs/sim.md "Known limits") still plans
-#: looping turns that bring Cassie's footprint into the walls next to the turn, or a foot past
-#: the map's edge; the clearance check reports those contacts as collisions.  These missions
-#: pass their navigation and keyframe checks and fail only that one, until the rework keeps the
-#: plans in their cells (a pending mission without contacts fails: take it off this list).
-#: ferry, quay and terrace: with the stair game (specs/action.ltl, four directions) a straight play
-#: through or beside a stair cell walks a line 10-11 fine cells (1.04-1.14 m) off the centre, and
-#: Cassie's body touches the walls beside the flight by 0-8 mm (the walls branch's diagnosis,
-#: docs/sim.md "Known limits"; main's east-west-only game happened not to arrive there).
-#: ferry: 16 contacts with the 0.1 m risers, all on the climb back west (step 51 r2c4 -> r2c3,
-#: play west from=south up_ahead offset=-9, 0.074 m into wall r3c3; step 52 up_here offset=11,
-#: 0.044 m).  Taking it off the list (81d113d) measured a campaign that never climbed back:
-#: under the derived patience of 11 (see PATIENCE) no episode returned west in 60 steps.
-#: The cause of every contact of the three (missions6, docs/sim.md "Known limits"): a turn
-#: entered on the turn's own foot walks 10 fine cells along the old heading and arrives 9-11
-#: off, into a wall ahead or beside a flight; the executor cannot choose the entry foot (the
-#: automaton's straight plays end on one foot), so the fix is an end-foot input in the game.
-WALL_CONTACTS_PENDING = {"ferry", "quay", "terrace"}
+#: Missions whose motion layer still brings Cassie's footprint into a wall (the clearance check
+#: counts every contact as a collision); a pending mission without contacts fails: take it off.
+#: Empty since the end foot (specs/action.ltl's end_foot, docs/sim.md "The play the executor
+#: takes"): ferry (16 contacts at patience 5), quay (40) and terrace (120 on its old map) were all
+#: turns entered on the turn's own foot, which walk 10 fine cells along the old heading into a
+#: wall ahead or beside a flight; the executor now ends the move before such a turn on the other
+#: foot.  Measured then: 0 contacts in each of the three 20 x 60-step campaigns.
+WALL_CONTACTS_PENDING: set = set()
 #: Patience given to a mission's campaign instead of the derived default (sim/patience.py).
 #: ferry: the derivation gives 11 at 60 steps (a 16-move round trip, 4 blockings: the stair
 #: crossed twice), but the adversary yields for one step and blocks again after each of the
@@ -52,21 +42,19 @@ WALL_CONTACTS_PENDING = {"ferry", "quay", "terrace"}
 #: episode got back to the stair in 60 steps and nothing walked up west.  At 5, the default the
 #: corpus was written with, 8 of 20 episodes climb back (up_here/up_ahead west).
 PATIENCE = {"ferry": 5}
-#: Synthesized afresh in make test (the smallest); every mission's automaton is checked current,
-#: and bench/bench_missions.py re-synthesizes the whole corpus.
-SYNTH_IN_TEST = ("beacon", "lanes")
+#: Synthesized afresh in make test (the smallest, and terrace, whose map was changed to make it
+#: well-separated: about 3 s of CPU); every mission's automaton is checked current, and
+#: bench/bench_missions.py re-synthesizes the whole corpus.
+SYNTH_IN_TEST = ("beacon", "lanes", "terrace")
 STEPS = 60
 #: Missions whose far goals are not reached because the spec is not well-separated: the robot's
 #: strategy can stop where no obstacle behaviour meets assumption (c) (lanes: under the end of
 #: the divider, r1c1, every cell it sees is within 2 steps and the hidden belief never shrinks),
 #: and wins by the environment's violation.  ``gaitkeeper explain`` prints that play (checked by
 #: test_lanes_is_not_well_separated); no obstacle policy can help, the spec must change.
-#: terrace: the same defect (``gaitkeeper explain``): its strategy never visits the cafe or the
-#: garage; it stops in r1c1, from which the upper flight r2c2, 2 obstacle moves away, is hidden
-#: behind the corner of the wall r2c1, so a belief with the obstacle there never clears (docs/sim.md
-#: "Known limits": the map must change).
-UNREACHED_PENDING = {"lanes": "the spec is not well-separated: the robot stops where assumption (c) cannot hold",
-                     "terrace": "not well-separated: the robot stops in r1c1, which cannot see the flight r2c2"}
+#: (terrace had the same defect on its 7 x 6 map, stopping in r1c1 beside the upper flight; its
+#: map now has a middle floor two rows deep and is well-separated: tests/missions/specs/terrace.ltl.)
+UNREACHED_PENDING = {"lanes": "the spec is not well-separated: the robot stops where assumption (c) cannot hold"}
 
 
 def _gk(args, cwd, **kw):
@@ -131,6 +119,9 @@ def test_lanes_is_not_well_separated(synthesized):
     lanes, beacon = synthesized["lanes"][3], synthesized["beacon"][3]
     assert "warning: not well-separated: the system can force the environment to violate" in lanes
     assert "assumptions: well-separated" in beacon and "not well-separated" not in beacon
+    # terrace, once in UNREACHED_PENDING for the same warning, on its new map
+    terrace = synthesized["terrace"][3]
+    assert "assumptions: well-separated" in terrace and "not well-separated" not in terrace
 
 
 def test_verify_accepts_a_committed_automaton_and_rejects_another_missions(repo):

@@ -109,6 +109,29 @@ def test_plays_are_as_short_as_a_breadth_first_search_over_the_spec_allows(game,
         assert len(play.actions) == found.depth, (request, entered, terrain, offset, foot)
 
 
+#: Moves whose plays end on either foot (specs/action.ltl's end_foot; the executor's choice before a
+#: turn, docs/sim.md): a straight move (7 or 8 steps) and a turn.
+END_FOOT_CASES = [("south", "south", "flat", 10, "left"), ("north", "east", "flat", 8, "right")]
+
+
+def test_plays_ending_on_each_foot_are_as_short_as_the_search_allows_for_that_foot(game, bfs):
+    """For each end foot the automaton's shortest play ending on it has as many keyframes as
+    the breadth-first search with that end foot fixed finds (the search never reads the
+    automaton), and the two feet differ by one keyframe (one more step flips the stance)."""
+    for request, entered, terrain, offset, foot in END_FOOT_CASES:
+        plays = game.plays(request, entered, terrain, offset, foot)
+        depth = {}
+        for end in ("left", "right"):
+            ours = [p for p in plays if p.foot == end]
+            found = bfs.search({"request": request, "from": entered, "terrain": terrain, "offset": offset,
+                                "foot": foot, "end_foot": end})
+            assert ours and found.witness_ok, (request, entered, offset, foot, end)
+            assert min(len(p.actions) for p in ours) == found.depth, (request, entered, offset, foot, end)
+            depth[end] = found.depth
+        assert abs(depth["left"] - depth["right"]) == 1
+        assert min(depth.values()) == len(game.keyframes(request, entered, terrain, offset, foot).actions)
+
+
 def test_the_search_finds_nothing_shorter_when_the_goal_is_unreachable(bfs):
     # entry offset 4 is not one the game assumes (OFFSETS): no initial state
     assert bfs.search({"request": "east", "from": "east", "terrain": "flat", "offset": 4, "foot": "left"}).depth is None

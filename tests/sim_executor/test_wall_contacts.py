@@ -129,6 +129,49 @@ def test_when_no_play_is_clear_the_shortest_is_taken_and_its_contact_counted(gam
     assert check_clearance(segment_plan(seg), terrain)["static_contacts"] > 0
 
 
+def _corner() -> Terrain:
+    """A 5 x 5 floor on which only a corridor south down column 2 and then west along row 2 is
+    free: the corner cell (2, 2) has walls south and east of it."""
+    free = {(0, 2), (1, 2), (2, 2), (2, 1), (2, 0)}
+    return Terrain.flat(5, 5, cell_size=S, obstacles=frozenset(
+        (r, c) for r in range(5) for c in range(5) if (r, c) not in free))
+
+
+def test_before_a_turn_towards_a_wall_the_executor_ends_the_move_on_the_other_foot(game):
+    """South from (1, 2) to the corner (2, 2), entered 10 fine cells left of the line on the left
+    foot, then west: a right turn.  The shortest plays of the first move end on the right foot,
+    the turn's own side, so the turn first takes two straight steps south towards the wall
+    south of the corner, and every play of the automaton for it touches that wall.  The
+    automaton also has plays of the first move, one keyframe longer, that end on the left foot
+    (specs/action.ltl's end_foot); after one of those the turn has a clear play.  Told the next
+    move, the executor takes such a play; not told, the shortest."""
+    from sim.motion import choose_play, lateral_offset, move_segment, segment_plan
+
+    terrain = _corner()
+    args = (terrain.cell_center((1, 2)), S, 0.0, "south", "south", "flat", 0.0, 10, "left")
+    turn_at = (terrain.cell_center((2, 2)), 0.0, "west", "south", "flat")
+
+    def turn_plays(seg, play):
+        offset = lateral_offset("south", play.end[0] - 39, play.end[1] - 39 + 26)
+        for q in game.plays("west", "south", "flat", offset, play.foot):
+            yield move_segment(game, turn_at[0], S, 0.0, "west", "south", "flat", 0.0, offset, play.foot,
+                               seg.rest_foot[:2], q)[0]
+
+    shortest = game.keyframes("south", "south", "flat", 10, "left")
+    assert shortest.foot == "right"
+    seg, play = choose_play(game, terrain, *args)  # the next move not told: the shortest
+    assert play == shortest and check_clearance(segment_plan(seg), terrain)["static_contacts"] == 0
+    assert all(check_clearance(segment_plan(t), terrain)["static_contacts"] > 0 for t in turn_plays(seg, play))
+    seg, play = choose_play(game, terrain, *args, then=turn_at)
+    assert play in game.plays("south", "south", "flat", 10, "left")
+    assert play.foot == "left" and len(play.actions) == len(shortest.actions) + 1
+    assert check_clearance(segment_plan(seg), terrain)["static_contacts"] == 0
+    assert any(check_clearance(segment_plan(t), terrain)["static_contacts"] == 0 for t in turn_plays(seg, play))
+    # with no wall about, the shortest play is kept even when the next move is told
+    open_floor = Terrain.flat(5, 5, cell_size=S)
+    assert choose_play(game, open_floor, *args, then=turn_at)[1] == shortest
+
+
 def _episode(seed: int, steps: int) -> dict:
     from sim.automata_io import automaton_path
     from sim.episode import run_episode
