@@ -122,6 +122,10 @@ class ActionGameBFS:
         fixed = {k: self.raw(k, v) for k, v in inputs.items() if k in self.names}
         ins = {k: self.raw(k, v) for k, v in inputs.items() if k not in self.names}
         kept = self.names[len(NAMES):]
+        values = {k: (fixed[k],) if k in fixed else tuple(self._domain(k)) for k in kept}
+        init_reads = {r.rstrip("'") for t in self.init for r in _reads(t)}
+        read = [k for k in kept if k in init_reads]  # kept variables SYS_INIT constrains
+        unread = [k for k in kept if k not in init_reads]
         primed_ins = {f"{k}'": v for k, v in ins.items()}
         starts = []
         off = ins.get("offset", 0)
@@ -129,10 +133,12 @@ class ActionGameBFS:
                                        (0,), (1,), *(self._domain(n) for n in ("stance", "step_height"))):
             st = dict(zip(NAMES[:7], combo))
             for fx, fy in _entry_points(off):
-                for more in itertools.product(*((fixed[k],) if k in fixed else self._domain(k) for k in kept)):
-                    st2 = dict(st, fx=fx, fy=fy, **dict(zip(kept, more)))
-                    if self._holds(self.init, {**ins, **st2}):
-                        starts.append(tuple(st2[n] for n in self.names))
+                for more in itertools.product(*(values[k] for k in read)):
+                    st2 = dict(st, fx=fx, fy=fy, **dict(zip(read, more)))
+                    if self._holds(self.init, {**ins, **st2}):  # SYS_INIT decides; then every unread kept value
+                        for rest in itertools.product(*(values[k] for k in unread)):
+                            st3 = dict(st2, **dict(zip(unread, rest)))
+                            starts.append(tuple(st3[n] for n in self.names))
         parent = {s: None for s in starts}
         frontier = list(dict.fromkeys(starts))
         actions = list(itertools.product(*(self._domain(n) for n in ACTION)))

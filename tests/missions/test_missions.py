@@ -204,12 +204,18 @@ def test_campaigns_walk_every_stair_every_way_with_every_foot_on_a_tread(campaig
     assert walked <= every and WAYS_NOT_WALKED_PENDING <= every
     assert walked == every - WAYS_NOT_WALKED_PENDING, sorted(walked & WAYS_NOT_WALKED_PENDING)
     # every direction and way is walked by the action game's own plays in test_stairs.py and
-    # test_plays.py; in 60-step campaigns quay's flights are not yet walked down (north, west)
+    # test_plays.py; in 60-step campaigns quay's flights are not yet walked down (north, west) nor
+    # terrace's up (north)
     pytest.xfail(f"not walked in the corpus campaigns: {sorted(WAYS_NOT_WALKED_PENDING)}")
 
 
-#: Stair moves no corpus campaign walks in 60 steps (quay returns from its upper floors later).
-WAYS_NOT_WALKED_PENDING = {"down_ahead north", "down_here north", "down_ahead west", "down_here west"}
+#: Stair moves no corpus campaign walks in 60 steps (quay returns from its upper floors later;
+#: terrace, well-separated on its new map, now walks lookout -> cafe -> garage, down both flights,
+#: in every episode and climbs back north only after 60 steps; its old strategy, which never went
+#: on to the garage, climbed back within them.  Starting it on the cafe or the garage instead,
+#: tried, left a goal unreached in 60 steps.)
+WAYS_NOT_WALKED_PENDING = {"down_ahead north", "down_here north", "down_ahead west", "down_here west",
+                           "up_ahead north", "up_here north"}
 
 
 @pytest.mark.parametrize("mission", ["beacon", "pocket"])
