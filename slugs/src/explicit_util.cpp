@@ -1,6 +1,7 @@
 // Order-independent enumeration of assignments (see explicit_util.hpp).
 #include "explicit_util.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 
@@ -152,6 +153,30 @@ bool walk_assignments(const bdd& f, const std::vector<int>& vars, size_t n_all,
     AssignmentWalk walk{pos, vars.size(), n_all, cur, visit};
     walk.run(f.id(), 0);
     return true;
+}
+
+PartialAssignment::PartialAssignment() : value_(static_cast<size_t>(bdd_varnum()), -1) {}
+
+bool PartialAssignment::reaches(const bdd& f, int terminal) {
+    const size_t nodes = static_cast<size_t>(bdd_getallocnum());
+    if (stamp_.size() < nodes) stamp_.resize(nodes, 0);
+    if (++epoch_ == 0) {  // the stamps wrapped around: forget them all
+        std::fill(stamp_.begin(), stamp_.end(), 0);
+        epoch_ = 1;
+    }
+    return walk(f.id(), terminal);
+}
+
+bool PartialAssignment::walk(int r, int terminal) {
+    // BuDDy has no complement arcs: node 0 is FALSE, node 1 TRUE.
+    if (r <= 1) return r == terminal;
+    if (stamp_[static_cast<size_t>(r)] == epoch_) return false;
+    const signed char v = value_[static_cast<size_t>(bdd_var(r))];
+    const bool found = v == 0   ? walk(bdd_low(r), terminal)
+                       : v == 1 ? walk(bdd_high(r), terminal)
+                                : walk(bdd_low(r), terminal) || walk(bdd_high(r), terminal);
+    if (!found) stamp_[static_cast<size_t>(r)] = epoch_;
+    return found;
 }
 
 void for_each_assignment(const bdd& f, const std::vector<int>& vars,

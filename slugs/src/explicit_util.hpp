@@ -58,6 +58,26 @@ private:
 bool walk_assignments(const bdd& f, const std::vector<int>& vars, size_t n_all,
                       const std::function<void(const std::vector<bool>&)>& visit);
 
+/// A partial assignment of BDD variables and the question "does f reach a terminal under it?",
+/// answered by walking f's nodes (no BDD is built, so nothing is allocated or collected):
+/// f has a path to `terminal` that follows every assigned variable's value (the others free)
+/// iff f & cube is not FALSE (terminal 1, TRUE), or !f & cube is not FALSE (terminal 0,
+/// FALSE), with cube the conjunction of the assigned literals. Nodes found not to reach the
+/// terminal are marked (an epoch stamp per node), so each is walked at most once per question.
+class PartialAssignment {
+public:
+    PartialAssignment();
+    void set(int var, int value) { value_[static_cast<size_t>(var)] = static_cast<signed char>(value); }
+    void clear(int var) { value_[static_cast<size_t>(var)] = -1; }
+    bool reaches(const bdd& f, int terminal);
+
+private:
+    bool walk(int r, int terminal);
+    std::vector<signed char> value_;  // per BDD variable: 0, 1, or -1 (free)
+    std::vector<unsigned> stamp_;
+    unsigned epoch_ = 0;
+};
+
 /// `s` with JSON string escapes.
 std::string json_escape(const std::string& s);
 

@@ -1,7 +1,9 @@
 // Explicit strategies from preferred transition sets (see explicit_variants.hpp).
 #include "explicit_variants.hpp"
 
+#include <charconv>
 #include <deque>
+#include <string>
 #include <functional>
 #include <unordered_map>
 #include <vector>
@@ -29,10 +31,12 @@ size_t advance_rank(size_t j, const std::vector<bool>& fulfilled) {
 class NodeTable {
 public:
     long intern(const std::vector<bool>& bits, size_t rank) {
-        auto it = index_.find(Key{bits, rank});
+        probe_.bits = bits;  // reuses probe_'s storage: no allocation for a node already met
+        probe_.rank = rank;
+        auto it = index_.find(probe_);
         if (it != index_.end()) return it->second;
         const long id = static_cast<long>(nodes_.size());
-        index_.emplace(Key{bits, rank}, id);
+        index_.emplace(probe_, id);
         nodes_.push_back({bits, rank});
         todo_.push_back(id);
         return id;
@@ -58,6 +62,7 @@ private:
         }
     };
     std::unordered_map<Key, long, KeyHash> index_;
+    Key probe_;
     std::vector<std::pair<std::vector<bool>, size_t>> nodes_;
     std::deque<long> todo_;
 };
@@ -83,6 +88,21 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
     std::vector<bdd> positional;
     if (mode.recovery && !mode.permissive) positional = positional_strategies(g, pm);
 
+    // Each bit's "name:0" and "name:1" of the text forms, made once (the permissive strategy
+    // of networks.slugsin writes 230,000 states of 19 bits each).
+    std::vector<std::string> label0(nbits), label1(nbits);
+    for (int b = 0; b < nbits; ++b) {
+        const std::string sep = b ? ", " : "";
+        label0[b] = sep + g.spec.bit_name(b) + ":0";
+        label1[b] = sep + g.spec.bit_name(b) + ":1";
+    }
+    std::string line;  // one state's text, written with one call
+    auto append_number = [&line](long v) {
+        char digits[24];
+        const auto end = std::to_chars(digits, digits + sizeof digits, v).ptr;
+        line.append(digits, end);
+    };
+
     NodeTable table;
     NodeWalker walker;
     const bdd init = mode.permissive ? pm.winning
@@ -105,9 +125,13 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
             for (int b = 0; b < nbits; ++b) out << (b ? ", " : "") << (bits[b] ? 1 : 0);
             out << "],\n\t\"trans\": [";
         } else if (mode.permissive) {
-            out << "State " << id << " with rank " << rank << "\n";
-            for (int b = 0; b < nbits; ++b) out << (b ? ", " : "") << g.spec.bit_name(b) << ':' << (bits[b] ? 1 : 0);
-            out << "\n";
+            line.assign("State ");
+            append_number(id);
+            line += " with rank ";
+            append_number(static_cast<long>(rank));
+            line += '\n';
+            for (int b = 0; b < nbits; ++b) line += bits[b] ? label1[b] : label0[b];
+            line += '\n';
         } else {
             out << "State " << id << " with rank " << rank << " -> <";
             for (int b = 0; b < nbits; ++b) out << (b ? ", " : "") << g.spec.bit_name(b) << ':' << (bits[b] ? 1 : 0);
@@ -120,8 +144,9 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
         else {
             env_here = g.env_trans_at(here);                                    // over x'
             const bdd sys_here = bdd_restrict(g.sys_trans, here);               // over x', y'
-            const bdd legal = mode.recovery ? sys_here : sys_here & env_here;   // moves considered
-            const bdd legal_inputs = bdd_exist(legal, g.cube_next_out);
+            // moves considered, and their inputs (the permissive union does not read them)
+            const bdd legal = mode.permissive ? bddfalse : mode.recovery ? sys_here : sys_here & env_here;
+            const bdd legal_inputs = mode.permissive ? bddfalse : bdd_exist(legal, g.cube_next_out);
             for (const bdd& t : targets[rank]) {
             if (mode.permissive) {
                 // Union of the sets up to the first that completes the allowed inputs.
@@ -140,51 +165,54 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
             }
         }
 
-        std::vector<bdd> goals_here(nj);
-        for (size_t j = 0; j < nj; ++j) goals_here[j] = bdd_restrict(g.sys_goals[j], here);
-        // Goal j is fulfilled by the step (x', y') iff goals_here[j], a BDD over the primed
-        // bits only (the unprimed ones are fixed by `here`), is TRUE there: read off its nodes
-        // by the walker, with the restriction by the step's cube as the fallback.
-        auto successor = [&](const std::vector<bool>& in, const std::vector<bool>& outv) {
-            for (int b = 0; b < g.n_in; ++b) walker.set(next_in[b], in[b]);
-            for (int b = 0; b < g.n_out; ++b) walker.set(next_out[b], outv[b]);
+        // Goal j is fulfilled by the step (x', y') from this state iff sys_goals[j] is TRUE
+        // under the state's bits and the step's: read off its nodes by the walker (both sets
+        // of bits assigned), with restrictions as the fallback when a goal reads a variable
+        // the walker lacks (goals_here: the goals restricted to the state, made on first use).
+        // `step`: the successor's bits, x' then y' (the order of a state's bits).
+        for (int b = 0; b < nbits; ++b) walker.set(cur_vars[b], bits[b]);
+        std::vector<bdd> goals_here;
+        auto successor = [&](const std::vector<bool>& step) {
+            for (int b = 0; b < nbits; ++b) walker.set(next_all[b], step[b]);
             std::vector<bool> fulfilled(nj);
             for (size_t j = 0; j < nj; ++j) {
                 bool known = false;
-                fulfilled[j] = walker.holds(goals_here[j], known);
-                if (!known)
-                    fulfilled[j] = bdd_restrict(goals_here[j], cube_of(next_in, in) & cube_of(next_out, outv)) == bddtrue;
+                fulfilled[j] = walker.holds(g.sys_goals[j], known);
+                if (!known) {
+                    if (goals_here.empty())
+                        for (size_t k = 0; k < nj; ++k) goals_here.push_back(bdd_restrict(g.sys_goals[k], here));
+                    fulfilled[j] = bdd_restrict(goals_here[j], cube_of(next_all, step)) == bddtrue;
+                }
             }
-            std::vector<bool> succ(in);
-            succ.insert(succ.end(), outv.begin(), outv.end());
-            return table.intern(succ, advance_rank(rank, fulfilled));
+            return table.intern(step, advance_rank(rank, fulfilled));
         };
 
         if (mode.permissive) {
             // Every allowed move, in lexicographic order of (x', y').
             const bdd allowed = moves & env_here;
             auto each = [&](const std::vector<bool>& step) {
-                std::vector<bool> in(step.begin(), step.begin() + g.n_in), outv(step.begin() + g.n_in, step.end());
-                out << successor(in, outv) << "\n";
+                append_number(successor(step));
+                line += '\n';
             };
             if (!walk_assignments(allowed, next_all, next_all.size(), each)) for_each_assignment(allowed, next_all, each);
-            out << "\n";
+            line += '\n';
+            out.write(line.data(), static_cast<std::streamsize>(line.size()));
             continue;
         }
         bool first = true;
         // The inputs with a move, in order, each with its smallest output: by a walk over the
         // nodes when the variable order allows it, else by cofactors (the same choice).
-        auto emit = [&](const std::vector<bool>& in, const std::vector<bool>& outv) {
-            out << (first ? "" : ", ") << successor(in, outv);
+        auto emit = [&](const std::vector<bool>& step) {
+            out << (first ? "" : ", ") << successor(step);
             first = false;
         };
-        const bool walked = walk_assignments(moves, next_all, static_cast<size_t>(g.n_in), [&](const std::vector<bool>& step) {
-            emit(std::vector<bool>(step.begin(), step.begin() + g.n_in), std::vector<bool>(step.begin() + g.n_in, step.end()));
-        });
+        const bool walked = walk_assignments(moves, next_all, static_cast<size_t>(g.n_in), emit);
         std::vector<bool> outv;
         if (!walked) for_each_cofactor(moves, next_in, [&](const std::vector<bool>& in, const bdd& answers) {
             if (!walker.smallest(answers, next_out, outv)) outv = smallest_assignment(answers, next_out);
-            emit(in, outv);
+            std::vector<bool> step(in);
+            step.insert(step.end(), outv.begin(), outv.end());
+            emit(step);
         });
         if (mode.json) out << "]\n}" << (table.empty() ? "" : ",") << "\n\n";
         else out << "\n";

@@ -1,13 +1,13 @@
 // --computeWeakenedSafetyAssumptions (see weakened_safety.hpp).
 #include "weakened_safety.hpp"
 
-#include <algorithm>
 #include <map>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "explicit_util.hpp"
 #include "plain_game.hpp"
 
 namespace gk {
@@ -22,44 +22,6 @@ struct Var {
 
 /// A clause over the variables: +1 the literal v, -1 the literal !v, 0 absent.
 using Literals = std::vector<int>;
-
-/// A partial assignment of BDD variables and the question "does f reach a terminal under it?",
-/// answered by walking f's nodes (no BDD is built, so nothing is allocated or collected):
-/// f has a path to `terminal` that follows every assigned variable's value (the others free)
-/// iff f & cube is not FALSE (terminal TRUE), or !f & cube is not FALSE (terminal FALSE),
-/// with cube the conjunction of the assigned literals. BuDDy has no complement arcs: node 0 is
-/// FALSE, node 1 TRUE. Nodes found not to reach the terminal are marked (an epoch stamp per
-/// node) so that each is walked at most once per question.
-class PartialAssignment {
-public:
-    PartialAssignment() : value_(static_cast<size_t>(bdd_varnum()), -1) {}
-    void set(int var, int value) { value_[static_cast<size_t>(var)] = static_cast<signed char>(value); }
-    void clear(int var) { value_[static_cast<size_t>(var)] = -1; }
-    bool reaches(const bdd& f, int terminal) {
-        const size_t nodes = static_cast<size_t>(bdd_getallocnum());
-        if (stamp_.size() < nodes) stamp_.resize(nodes, 0);
-        if (++epoch_ == 0) {  // the stamps wrapped around: forget them all
-            std::fill(stamp_.begin(), stamp_.end(), 0);
-            epoch_ = 1;
-        }
-        return walk(f.id(), terminal);
-    }
-
-private:
-    bool walk(int r, int terminal) {
-        if (r <= 1) return r == terminal;
-        if (stamp_[static_cast<size_t>(r)] == epoch_) return false;
-        const signed char v = value_[static_cast<size_t>(bdd_var(r))];
-        const bool found = v == 0   ? walk(bdd_low(r), terminal)
-                           : v == 1 ? walk(bdd_high(r), terminal)
-                                    : walk(bdd_low(r), terminal) || walk(bdd_high(r), terminal);
-        if (!found) stamp_[static_cast<size_t>(r)] = epoch_;
-        return found;
-    }
-    std::vector<signed char> value_;  // per BDD variable: 0, 1, or -1 (free)
-    std::vector<unsigned> stamp_;
-    unsigned epoch_ = 0;
-};
 
 /// The BDD variable of vars[i].
 int var_of(const Var& v) { return v.primed ? next_var(v.bit) : cur_var(v.bit); }
@@ -156,10 +118,22 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
         for (const auto* clause : order) kept_lits.insert(clause->first);
     std::vector<bdd> after(spec_realizable ? order.size() + 1 : 0, bddtrue);  // after[k]: the clauses after k
     for (size_t k = after.empty() ? 0 : order.size(); k-- > 1;) after[k - 1] = after[k] & order[k]->second;
+    // The conjunction of every clause not yet dropped, S = kept & clause k & after[k], is
+    // realizable (it is A at first, and then the last candidate found realizable), and
+    // `known` holds its game. So when the others imply clause k (candidate & !clause k is
+    // FALSE: candidate misses the cube that falsifies the clause, a walk), candidate = S is
+    // realizable with no game to solve, and clause k goes.
     bdd kept = bddtrue;
+    PartialAssignment outside;  // the cube !clause k
     for (size_t k = 0; k < after.size() - (after.empty() ? 0 : 1); ++k) {
         const bdd candidate = after[k] & kept;
         after[k] = bddfalse;  // each suffix is read once
+        const Literals& lits = order[k]->first;
+        for (size_t i = 0; i < vars.size(); ++i)
+            if (lits[i] != 0) outside.set(var_of(vars[i]), lits[i] > 0 ? 0 : 1);
+        const bool implied = !outside.reaches(candidate, 1);
+        for (const Var& v : vars) outside.clear(var_of(v));
+        if (implied) continue;
         if (!realizable(candidate)) {
             kept &= order[k]->second;
             kept_lits.insert(order[k]->first);

@@ -1,6 +1,7 @@
 """The whole light-corpus identity comparison with a real SLUGS, with no time cap (issue 19).
 
 ``python -m tests.slugs.identity_sweep --slugs /path/to/slugs [--jobs 2] [--flags K ...]``
+``python -m tests.slugs.identity_sweep --report TABLE ...`` (the tables as one Markdown table)
 
 For every light corpus file (bench.common.light_corpus) and every flag set of
 tests/slugs/test_slugs_identity.py (or the ones whose indices ``--flags`` names), runs our
@@ -96,9 +97,28 @@ def _save(table: Path, rows: dict) -> None:
     fileio.write_text(table, "\n".join(lines) + "\n")
 
 
+def report(rows: dict, flag_sets: list[list[str]] = FLAG_SETS) -> str:
+    """A Markdown table of sweep rows: one line per file, one column per flag set present (in
+    FLAG_SETS order); a cell is ``=`` (same verdict and bytes) or ``DIFFERENT``, then our CPU
+    seconds and SLUGS's (``= 0.12 / 2.52``); ``-`` where the pair was not run."""
+    flags = [" ".join(f) for f in flag_sets if any(r["flags"] == " ".join(f) for r in rows.values())]
+    files = sorted({r["file"] for r in rows.values()})
+    lines = ["| file | " + " | ".join(f"`{f}`" for f in flags) + " |", "| --- |" + " --- |" * len(flags)]
+    for name in files:
+        cells = []
+        for f in flags:
+            r = rows.get((name, f))
+            cells.append("-" if r is None else
+                         f"{'=' if r['identical'] == 'yes' else 'DIFFERENT'} {r['ours_cpu']} / {r['slugs_cpu']}")
+        lines.append(f"| {name.replace('specification_debugging_examples_', 'sde_')} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tests.slugs.identity_sweep", description=__doc__.splitlines()[0])
-    p.add_argument("--slugs", required=True, type=Path, help="a real SLUGS binary")
+    p.add_argument("--slugs", type=Path, help="a real SLUGS binary (required unless --report)")
+    p.add_argument("--report", type=Path, nargs="+", metavar="TABLE",
+                   help="print the rows of these tables as one Markdown table (file x flag set) and exit")
     p.add_argument("--jobs", type=int, default=2, help="real SLUGS runs at a time (default 2)")
     p.add_argument("--flags", type=int, nargs="*", help="indices into FLAG_SETS (default: all)")
     p.add_argument("--table", type=Path, default=TABLE)
@@ -106,6 +126,11 @@ def main(argv: list[str] | None = None) -> int:
                    help="leave out the SLOW files (a second sweep beside one busy with them, into another --table)")
     args = p.parse_args(argv)
     flag_sets = [FLAG_SETS[k] for k in args.flags] if args.flags is not None else FLAG_SETS
+    if args.report:
+        print(report({k: r for t in args.report for k, r in _load(t).items()}, flag_sets))
+        return 0
+    if args.slugs is None:
+        p.error("--slugs is required")
     (WORK / "corpus").mkdir(parents=True, exist_ok=True)
     specs = light_corpus(WORK / "corpus")
     if not specs:
