@@ -109,6 +109,14 @@ def lateral_offset(direction: str, dx: int, dy: int) -> int:
     return {"east": dy, "west": -dy, "north": -dx, "south": dx}[direction]
 
 
+def end_offset(play, request: str) -> int:
+    """Fine cells left of the travel line at which ``play`` (a move towards ``request``) ends,
+    measured from the next cell's centre: the offset the next move starts at."""
+    dr, dc = CARDINAL[request]
+    return lateral_offset(request, play.end[0] - FINE_CENTRE - FINE_PER_CELL * dc,
+                          play.end[1] - FINE_CENTRE + FINE_PER_CELL * dr)
+
+
 @dataclass
 class MoveSegment:
     """One coarse move in world coordinates, exactly as psp planned it: ``traj`` samples, the
@@ -433,9 +441,7 @@ def _next_move_clear(game: ActionGame, terrain, base: tuple, i: int, then: tuple
     play = game.plays(request, entered, move_terrain, offset, foot)[i]
     seg, _ = move_segment(game, centre, cell_size, z0, request, entered, move_terrain, 0.0, offset, foot, start,
                           play)
-    dr, dc = CARDINAL[request]
-    next_offset = lateral_offset(request, play.end[0] - FINE_CENTRE - FINE_PER_CELL * dc,
-                                 play.end[1] - FINE_CENTRE + FINE_PER_CELL * dr)
+    next_offset = end_offset(play, request)
     n_centre, n_z0, n_request, n_entered, n_terrain = then
     try:
         n_plays = game.plays(n_request, n_entered, n_terrain, next_offset, play.foot)
@@ -539,6 +545,9 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     def centre(cell):
         return terrain.cell_center(cell)
 
+    def ground(cell):  # the height a move from ``cell`` starts at (a stair cell's: at its centre)
+        return terrain.ground_height(cell) if cell not in grid.stairs else terrain.height_at(*centre(cell))
+
     def move_of(j):  # the cells of navigation step j: where the robot is and where it goes
         cell = run.steps[j].robot
         return cell, run.steps[j + 1].robot if j + 1 < len(run.steps) else mission.next_cell(cell, run.steps[j].action)
@@ -555,8 +564,8 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
             except ActionGameError:
                 return None  # reported when that move is executed
             request = next(d for d in HEADING_OF if mission.next_cell(cell, d) == nxt)
-            z = terrain.ground_height(cell) if cell not in grid.stairs else terrain.height_at(*centre(cell))
-            return (tuple(float(v) for v in centre(cell)), float(z), request, run.steps[j].heading, move_terrain)
+            return (tuple(float(v) for v in centre(cell)), float(ground(cell)), request, run.steps[j].heading,
+                    move_terrain)
         return None
 
     yaw = YAW_OF[run.steps[0].heading] if run.steps else 0.0
@@ -569,7 +578,7 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         others = tuple(zip(step.all_obstacles[1:], step.all_visible[1:], step.all_possible[1:]))
         coarse.append(CoarseState(clock, cell, HEADING_OF[step.heading], step.obstacle, step.visible,
                                   model.seen_from(cell), step.possible, others=others))
-        z0 = terrain.ground_height(cell) if cell not in grid.stairs else terrain.height_at(*centre(cell))
+        z0 = ground(cell)
         if nxt == cell:  # stand still
             moves.append((clock, f"step {k}: stop in r{cell[0]}c{cell[1]}"))
             n = 4
@@ -594,9 +603,7 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         seg, play = choose_play(game, terrain, centre(cell), grid.cell_size, z0, direction, step.heading,
                                 move_terrain, clock, offset, foot=foot,
                                 start=position if foot is not None else None, then=next_move(k))
-        dr, dc = CARDINAL[direction]  # the arrival, relative to the next cell's centre
-        offset = lateral_offset(direction, play.end[0] - FINE_CENTRE - FINE_PER_CELL * dc,
-                                play.end[1] - FINE_CENTRE + FINE_PER_CELL * dr)
+        offset = end_offset(play, direction)
         keyframes += seg.keyframes
         violations.extend(f"step {k}: {v}" for v in seg.violations)
         tracking = max(tracking, seg.tracking_error)

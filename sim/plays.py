@@ -17,23 +17,14 @@ from __future__ import annotations
 import json
 import sys
 
-from compiler.maps import CARDINAL
 
 DEFAULT_SPEC = "specs/action.ltl"
-
-
-def _end_offset(play, request: str) -> int:
-    from sim.motion import FINE_CENTRE, FINE_PER_CELL, lateral_offset
-
-    dr, dc = CARDINAL[request]
-    return lateral_offset(request, play.end[0] - FINE_CENTRE - FINE_PER_CELL * dc,
-                          play.end[1] - FINE_CENTRE + FINE_PER_CELL * dr)
 
 
 def plays_table(game, bfs=None) -> list[dict]:
     """Every play of ``game`` (a :class:`sim.motion.ActionGame`) as a JSON-able row; ``bfs`` (an
     :class:`sim.action_bfs.ActionGameBFS`) gives ``shortest`` independently of the automaton."""
-    from sim.motion import FOOT, ActionGameError
+    from sim.motion import FOOT, ActionGameError, end_offset
 
     rows = []
     for inputs in game.input_combinations():
@@ -56,7 +47,7 @@ def plays_table(game, bfs=None) -> list[dict]:
             "shortest_by": "bfs" if bfs is not None else "strategy",
             "heading_changes": [a.heading_change.value for a in play.actions],
             "step_lengths": [a.step_length.value for a in play.actions],
-            "end_offset": _end_offset(play, request),
+            "end_offset": end_offset(play, request),
             "end_foot": play.foot,
         })
         rows.append(row)
