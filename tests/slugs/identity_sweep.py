@@ -122,6 +122,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--jobs", type=int, default=2, help="real SLUGS runs at a time (default 2)")
     p.add_argument("--flags", type=int, nargs="*", help="indices into FLAG_SETS (default: all)")
     p.add_argument("--table", type=Path, default=TABLE)
+    p.add_argument("--only", nargs="+", metavar="NAME", help="only the files whose names contain one of these")
     p.add_argument("--fast-only", action="store_true",
                    help="leave out the SLOW files (a second sweep beside one busy with them, into another --table)")
     args = p.parse_args(argv)
@@ -138,6 +139,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     rows = _load(args.table)
     lock = threading.Lock()
+    if args.only:
+        specs = [s for s in specs if any(name in s.name for name in args.only)]
     if args.fast_only:
         specs = [s for s in specs if not any(name in s.name for name in SLOW)]
     pending = [(s, f) for s in specs for f in flag_sets if _key(s, f) not in rows]
