@@ -91,19 +91,16 @@ def exact_or_prefix_on_crash(real: subprocess.CompletedProcess, ours: subprocess
     return exact(real, ours)
 
 
-def _compare_sessions(real, specs, probe: str, commands_for, same=exact, need_init=True):
+def _compare_sessions(real, specs, probe: str, commands_for, same=exact):
     """Play one shell session per spec on both binaries and compare them with ``same``.
 
-    ``probe`` is a first session of ours whose stdout ``commands_for(probe_stdout, coins)``
-    reads to build the compared session's commands (``coins`` seeded by the file name).
-    With ``need_init`` a spec whose probe prints ERROR (no winning initial state) or fails
-    is left out; without it every probe must succeed. Returns the names that differ, the
-    number compared, how many were unrealizable, and our compared sessions' stdouts."""
+    ``probe`` is a first session of ours, which must succeed, whose stdout
+    ``commands_for(probe_stdout, coins)`` reads to build the compared session's commands
+    (``coins`` seeded by the file name). Returns the names that differ, the number compared,
+    how many were unrealizable, and our compared sessions' stdouts."""
     differ, compared, unrealizable, ours_out = [], 0, 0, []
     for spec in specs:
         first = _session(OURS, spec, probe)
-        if need_init and (first.returncode != 0 or "ERROR" in first.stdout):
-            continue
         assert first.returncode == 0, (spec.name, first.stderr)
         commands = commands_for(first.stdout, random.Random(spec.name))
         runs = [_session(b, spec, commands) for b in (real, OURS)]
@@ -116,10 +113,10 @@ def _compare_sessions(real, specs, probe: str, commands_for, same=exact, need_in
 
 
 def test_xmaketransrandom_byte_identical(tmp_path):
-    """XGETINIT then 30 XMAKETRANSRANDOM steps on every light corpus file and game with a
+    """XGETINIT then 30 XMAKETRANSRANDOM steps on every light corpus file and game: from a
     winning initial state (the system's, or on unrealizable ones the environment's, whose
-    counterstrategy then plays): the same session bytes (the coins are glibc's unseeded
-    rand() on both sides)."""
+    counterstrategy then plays), or from the empty position SLUGS prints where there is none:
+    the same session bytes (the coins are glibc's unseeded rand() on both sides)."""
     real = _real_slugs()
     specs = light_corpus(tmp_path)
     specs += write_game_files(tmp_path, SEED, GAMES // 2)
@@ -153,7 +150,7 @@ def test_xcompleteinit_byte_identical(tmp_path):
         return "".join(f"XCOMPLETEINIT\n{f}\n" for f in forced) + "QUIT\n"
 
     differ, compared, unrealizable, outs = _compare_sessions(real, specs, "XPRINTINPUTS\nXPRINTOUTPUTS\nQUIT\n",
-                                                             commands_for, need_init=False)
+                                                             commands_for)
     answers = set()
     for line in "\n".join(outs).split("\n"):
         if line.startswith(("FAIL", "FORCED")):
@@ -169,8 +166,9 @@ def test_xcompleteinit_byte_identical(tmp_path):
 def test_xstrategytransition_byte_identical(tmp_path):
     """XSTRATEGYTRANSITION from XGETINIT's position and from two random states, with random
     forced next bits and goal numbers (seeded by the file name), on every light corpus file
-    and some random games with a winning initial state, unrealizable ones (the environment's
-    counterstrategy) included: the same session bytes as a real SLUGS's."""
+    and some random games, unrealizable ones (the environment's counterstrategy) and ones with
+    no winning initial state (XGETINIT's empty position) included: the same session bytes as a
+    real SLUGS's."""
     real = _real_slugs()
     specs = light_corpus(tmp_path)
     specs += write_game_files(tmp_path, SEED + 2, GAMES // 4)
