@@ -223,13 +223,14 @@ def _missing_binary(binary: Path) -> ExplainError:
 
 
 def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS,
-                checks_only: bool = False, on_verdict=None, core_guess: list[Group] | None = None) -> Report:
-    """Run ``slugs --explain`` on ``slugsin_text`` with ``groups`` (with ``checks_only``, only
-    vacuity and well-separation, for a spec known to be realizable); ``on_verdict(verdict)``
-    is called as soon as the verdict is known (the core search may then run for a while).
-    ``core_guess``: guarantee groups the core search starts from (``--coreGuess``, docs/slugs.md,
-    "Explain mode"; the core is minimal whatever the guess). The child dies with us
-    (``gaitkeeper.interrupt``). Raises :class:`ExplainError` when it fails."""
+                on_verdict=None, core_guess: list[Group] | None = None) -> Report:
+    """Run ``slugs --explain`` on ``slugsin_text`` with ``groups`` (the checks alone, for a
+    spec known to be realizable, run beside synth's verification: :class:`SynthChecks`);
+    ``on_verdict(verdict)`` is called as soon as the verdict is known (the core search may
+    then run for a while). ``core_guess``: guarantee groups the core search starts from
+    (``--coreGuess``, docs/slugs.md, "Explain mode"; the core is minimal whatever the guess).
+    The child dies with us (``gaitkeeper.interrupt``). Raises :class:`ExplainError` when it
+    fails."""
     if not binary.is_file():
         raise _missing_binary(binary)
     t0 = time.monotonic()
@@ -241,7 +242,7 @@ def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS
             cmd[2:2] = ["--coreGuess", ",".join(str(g.gid) for g in core_guess)]
         with open(Path(tmp) / "stderr", "w+", encoding="utf-8") as err_file:
             try:
-                proc = subprocess.Popen(cmd + (["--checksOnly"] if checks_only else []), stdout=subprocess.PIPE,
+                proc = subprocess.Popen(cmd, stdout=subprocess.PIPE,
                                         stderr=err_file, text=True, preexec_fn=interrupt.child_preexec())
             except OSError as exc:
                 raise ExplainError(f"cannot run {binary}: {exc.strerror or exc}") from None
@@ -257,7 +258,7 @@ def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS
                 raise
             err_file.seek(0)
             stderr = err_file.read()
-    rep = _read_report(binary, proc.returncode, out_lines, stderr, groups, checks_only)
+    rep = _read_report(binary, proc.returncode, out_lines, stderr, groups, checks_only=False)
     rep.seconds = time.monotonic() - t0
     return rep
 
