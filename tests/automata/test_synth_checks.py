@@ -133,9 +133,10 @@ def test_a_stopped_synth_leaves_no_checks_child(sig, tmp_path):
     assert not list(Path(tmp_path / "b").glob("*.synth.json"))  # no cache entry for a stopped run
 
 
-def test_a_missing_checks_binary_is_reported_after_the_automaton_is_written(tmp_path):
+def test_a_missing_checks_binary_is_reported_when_the_lines_are_collected(tmp_path):
     """As before the checks ran beside the verification: without our slugs the checks fail with
-    one error, raised by ``lines()`` (the work before it is not held up)."""
+    one error, raised by ``lines()`` (which synth calls after writing the automaton), not when
+    they start, so the work before it is not held up."""
     with explain.SynthChecks("", binary=tmp_path / "no-such-slugs") as checks:
         with pytest.raises(explain.ExplainError, match="no-such-slugs does not exist"):
             checks.lines()
