@@ -107,8 +107,9 @@ _RUNNER = ("import sys; from pathlib import Path; import synthesis.explain as e;
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
 def test_a_stopped_synth_leaves_no_checks_child(sig, tmp_path):
     """Stopped while the checks run (beside the decoding and verification, or while synth waits
-    for them), synth ends and the checks' child with it: within a second for SIGINT and SIGTERM (exit 130, "interrupted", no
-    traceback); for SIGKILL, which runs no cleanup, the kernel's parent-death signal ends it."""
+    for them), synth ends and the checks' child with it: for SIGINT and SIGTERM without waiting
+    for the checks (exit 130, "interrupted", no traceback); for SIGKILL, which runs no cleanup,
+    the kernel's parent-death signal ends it."""
     fake, pidfile = _fake_checks(tmp_path, "exec sleep 60\n")
     argv = [sys.executable, "-c", _RUNNER, str(fake), "synth", str(SPEC), "-o", str(tmp_path / "c.gka"),
             "--quiet", "--build-dir", str(tmp_path / "b")]
@@ -127,7 +128,9 @@ def test_a_stopped_synth_leaves_no_checks_child(sig, tmp_path):
     else:
         assert proc.returncode == 130, err
         assert "interrupted" in err and "Traceback" not in err
-        assert time.monotonic() - sent < 1.0 + 1.0  # within a second (+1 s for a loaded machine)
+        # it does not wait for the checks (the fake's 60 s); how soon it ends otherwise is the
+        # interpreter's teardown, seconds on a loaded machine, so no tighter wall-clock bound
+        assert time.monotonic() - sent < 20.0
     assert _gone_within(child, 2.0), subprocess.run(["ps", "-o", "pid,ppid,stat,cmd", "-p", str(child)],
                                                     capture_output=True, text=True).stdout
     assert not list(Path(tmp_path / "b").glob("*.synth.json"))  # no cache entry for a stopped run
