@@ -449,9 +449,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
 
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
-        and psp's foothold of the step after it (or None)."""
-        nonlocal nominal, upcoming, upcoming_in, T_sw
+        and psp's foothold of the step after it (or None); the step's release state is reset."""
+        nonlocal nominal, upcoming, upcoming_in, T_sw, sw_release_next, sw_release_pred
         T_sw = cad.T_ss
+        sw_release_next, sw_release_pred = False, None
         if psp_feet is None:
             return
         t_td = t_now + cad.T_ss
@@ -464,7 +465,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             lo, hi = cad.T_ss - cad.retime[0], cad.T_ss + cad.retime[1]
             if nominal is not None:
                 T_sw = float(np.clip(nominal.time - t_now, lo, hi))
-            elif upcoming is not None and upcoming_in == 1:
+            elif upcoming is not None:
                 need = upcoming.time - (t_now + 2 * cad.T_ss + cad.T_ds)
                 T_sw = float(np.clip(cad.T_ss + 0.5 * need, lo, hi))
         if cad.spread and nominal is None and upcoming is None:
@@ -539,7 +540,6 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 sw_start = d.site_xpos[sole_site[swing_foot]].copy()
                 sw_yaw0 = _site_yaw(d, sole_site[swing_foot])
                 sw_target = None
-                sw_release_next, sw_release_pred = False, None
                 begin_step(t, swing_foot)
                 stance_fh = Foothold((float(sp_st[0]), float(sp_st[1]), ground), yaw_ref, stance, t, math.inf)
         if phase == "stand":
@@ -674,8 +674,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         sw_released = True
                 # the next step's ALIP foothold as the model predicts it from now (heading frame,
                 # from this step's target: sagittal, outwards of it), to measure the model's miss
-                q_n = alip_foothold(x_sw - (xy - contact[:2]), L_sw, tn, tn - shift_t, L_des_n, w, mass, h)
-                sw_pred = (float(q_n @ fw), -side * float(q_n @ nl))
+                sw_pred = next_foothold(x_sw, L_sw, xy - contact[:2], L_des_n, tn, tn - shift_t, fw, nl, side,
+                                        w, mass, h)
                 # the state this foot placement sees (predicted to the switch) and the step it
                 # chose, heading frame, lateral towards the swing side (sim.physics.stepmap)
                 sw_state = (float(x_sw @ fw), float(L_sw @ fw) / (mass * h),
@@ -782,7 +782,6 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 sw_start = d.site_xpos[sole_site[swing_foot]].copy()
                 sw_yaw0 = _site_yaw(d, sole_site[swing_foot])
                 sw_target = None
-                sw_release_next, sw_release_pred = False, None
                 begin_step(t, swing_foot)
                 st = {stance: 1.0, swing_foot: 0.0}
         ref = {"com": ref_com, "com_vel": ref_vel, "com_acc": zero3, "yaw": yaw_ref,

@@ -323,8 +323,8 @@ def test_keyframe_mode_walks_stop_and_restart_short_without_a_fall(cassie_xml):
     over the four probe runs of session 7, reproduced in session 9), steps up to 0.7 m wide, free
     stop steps after psp's last foothold, and a pinned step released when the next own foothold
     is predicted (by ALIP's flow; through the map the run is the same) more than 0.1 m out of the
-    step limits.  It is not *completed*: a released
-    foothold stays unmatched, and this test says so rather than counting it as walked."""
+    step limits.  It is not *completed*: a released foothold stays unmatched (one, measured;
+    the test allows no more), and this test says so rather than counting it as walked."""
     import json
     from pathlib import Path
 
@@ -344,7 +344,7 @@ def test_keyframe_mode_walks_stop_and_restart_short_without_a_fall(cassie_xml):
     # every psp foothold is stepped on within the bound or released, reported; none missed silently
     assert m["footholds_unmatched"] == m["keyframes_released"] == m["keyframes_released_next"]
     assert m["foothold_correction_max"] <= cad.psp_bound
-    assert m["completed"] == (m["footholds_unmatched"] == 0)
+    assert m["footholds_unmatched"] <= 1  # measured: one released (docs/sim-mujoco.md); more is a regression
 
 
 def test_walk_gains_take_the_swing_weight_and_nothing_else():
@@ -361,7 +361,7 @@ def test_keyframe_mode_walks_straight_short_without_a_fall(cassie_xml):
     scenario 2 short with scenario 4's setting (above) but the swing sole's weight 50 (with 20 the
     swing tarsus touches the ground at 5.2 s) and the release predicted by ALIP's flow (the map's
     prediction let psp's right foothold 4 be pinned and the walk diverge after it).  Not
-    *completed*: one foothold is released, and this test says so."""
+    *completed*: one foothold is released (the test allows no more), and this test says so."""
     import json
     from pathlib import Path
 
@@ -381,4 +381,4 @@ def test_keyframe_mode_walks_straight_short_without_a_fall(cassie_xml):
     assert r.touchdowns[-1]["time"] >= float(plan.times[-1])
     assert m["footholds_unmatched"] == m["keyframes_released"] == m["keyframes_released_next"]
     assert m["foothold_correction_max"] <= cad.psp_bound
-    assert m["completed"] == (m["footholds_unmatched"] == 0)
+    assert m["footholds_unmatched"] <= 1  # measured: one released (docs/sim-mujoco.md); more is a regression
