@@ -119,6 +119,7 @@ class ObstaclePolicy:
     _hide: Cell | None = field(default=None, init=False, repr=False)
     _reach: int = field(default=0, init=False, repr=False)
     _aims: bool = field(default=False, init=False, repr=False)
+    _steps: int = field(default=0, init=False, repr=False, compare=False)  # calls of choose() so far
 
     def __post_init__(self) -> None:
         if self.kind not in POLICIES:
@@ -148,7 +149,12 @@ class ObstaclePolicy:
         give way on a step may come to share a cell on it (:mod:`sim.obstacles`)."""
         if self.kind == "reckless" or not self.yields_on(robot, robot_next):
             return False
-        return not (self.kind == "sparse" and (getattr(self, "_steps", 0) + 1) % SPARSE_PERIOD == 0)
+        return not self._sparse_jump_due()
+
+    def _sparse_jump_due(self) -> bool:
+        """Whether the next :meth:`choose` is a sparse obstacle's jump step (every
+        ``SPARSE_PERIOD``-th)."""
+        return self.kind == "sparse" and (self._steps + 1) % SPARSE_PERIOD == 0
 
     def _waits_after(self, robot: Cell, robot_next: Cell) -> int:
         """The robot's consecutive waiting steps once it has made the move ``robot -> robot_next``."""
@@ -232,8 +238,9 @@ class ObstaclePolicy:
         if self.kind == "reckless":
             jump = self._reckless(obstacle, robot_next)
             return obstacle if jump in blocked else jump  # another obstacle took that cell
-        self._steps = getattr(self, "_steps", 0) + 1
-        if self.kind == "sparse" and self._steps % SPARSE_PERIOD == 0:
+        jump_due = self._sparse_jump_due()
+        self._steps += 1
+        if jump_due:
             jump = self._sparse_jump(obstacle, robot_next)
             if jump is not None and jump not in blocked:
                 return jump
