@@ -22,6 +22,7 @@ Prints the summary (pairs, identical, different) and exits 1 when any pair diffe
 from __future__ import annotations
 
 import argparse
+import contextlib
 import hashlib
 import os
 import subprocess
@@ -39,6 +40,12 @@ from .test_slugs_identity import FLAG_SETS, OURS, REPO, verdict_of
 
 WORK = REPO / "build" / "slugs-identity" / "sweep"
 TABLE = REPO / "build" / "slugs-identity" / "sweep.tsv"
+#: The runs under way (run_timed), so that an interrupt can stop them: they have no time cap.
+LIVE: set[subprocess.Popen] = set()
+_LIVE_LOCK = threading.Lock()
+#: Set on an interrupt: the runs it killed are not recorded (the sweep resumes them).
+STOPPING = threading.Event()
+
 COLUMNS = ["file", "flags", "slugs_verdict", "ours_verdict", "identical", "bytes",
            "slugs_cpu", "ours_cpu", "slugs_wall", "ours_wall"]
 
@@ -51,11 +58,17 @@ def run_timed(binary: Path, flags: list[str], spec: Path, out: Path) -> dict:
     with fileio.replacing(out) as tmp, open(tmp, "wb") as fh:
         proc = subprocess.Popen([str(binary), *flags, str(spec)], stdout=fh, stderr=subprocess.PIPE,
                                 preexec_fn=child_preexec())
-        # stderr is small (the verdict and diagnostics), so it is read to the end before the wait
-        err = proc.stderr.read().decode(errors="replace")
-        proc.stderr.close()
-        _, status, usage = os.wait4(proc.pid, 0)
-        proc.returncode = os.waitstatus_to_exitcode(status)
+        with _LIVE_LOCK:
+            LIVE.add(proc)
+        try:
+            # stderr is small (the verdict and diagnostics), so it is read to the end before the wait
+            err = proc.stderr.read().decode(errors="replace")
+            proc.stderr.close()
+            _, status, usage = os.wait4(proc.pid, 0)
+            proc.returncode = os.waitstatus_to_exitcode(status)
+        finally:
+            with _LIVE_LOCK:
+                LIVE.discard(proc)
     wall = time.perf_counter() - start
     digest = hashlib.sha256()
     with open(out, "rb") as fh:
@@ -151,6 +164,8 @@ def main(argv: list[str] | None = None) -> int:
         stem = spec.name + "".join(x.replace("--", "_") for x in flags)
         real = run_timed(args.slugs, flags, spec, WORK / f"{stem}.slugs.out")
         mine = run_timed(OURS, flags, spec, WORK / f"{stem}.ours.out")
+        if STOPPING.is_set():
+            return
         same = real["verdict"] == mine["verdict"] and real["sha"] == mine["sha"]
         if same:
             for suffix in (".ours.out", ".slugs.out"):
@@ -164,8 +179,20 @@ def main(argv: list[str] | None = None) -> int:
             _save(args.table, rows)
             print("\t".join(str(row[c]) for c in COLUMNS), flush=True)
 
-    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+    pool = ThreadPoolExecutor(max_workers=max(1, args.jobs))
+    try:
         list(pool.map(compare, pending))
+    except KeyboardInterrupt:
+        # the pairs under way have no time cap: kill their runs (each worker thread reaps its
+        # own child and ends) instead of waiting for them; the finished rows are saved
+        STOPPING.set()
+        pool.shutdown(wait=False, cancel_futures=True)
+        with _LIVE_LOCK:
+            for proc in LIVE:
+                with contextlib.suppress(ProcessLookupError):
+                    proc.kill()
+        raise
+    pool.shutdown()
     different = [k for k, r in rows.items() if r["identical"] != "yes"]
     print(f"{len(rows)} pairs: {len(rows) - len(different)} identical, {len(different)} different")
     for k in different:
@@ -174,4 +201,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except KeyboardInterrupt:
+        print("identity_sweep: interrupted; the pairs finished are in the table, a rerun resumes", file=sys.stderr)
+        sys.exit(130)
