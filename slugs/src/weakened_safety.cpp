@@ -49,8 +49,21 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
     // If rho_e itself is lost, so is every candidate (its W lies within rho_e's, and the
     // initial condition is monotone in W): no game to solve.
     const bool spec_realizable = p.standard_initial(known.winning);
-    auto realizable = [&p, &known, spec_realizable](const bdd& env_trans) {
+    // The rho_e of the last candidate found realizable (at first rho_e): its W is known.winning.
+    bdd known_env = p.env_trans;
+    auto realizable = [&p, &known, &known_env, spec_realizable](const bdd& env_trans) {
         if (!spec_realizable) return false;
+        // No game when the candidate adds no transition from a position of W (it agrees with
+        // known_env on W): then W' = W. W' <= W as above; and from every position of W a
+        // winning strategy of known's game stays in W (a position it reaches is winning, the
+        // condition being prefix-independent), where the two games give the environment the
+        // same moves, so it wins the candidate's game too: W <= W'. The initial condition
+        // holds on W, so the candidate is realizable; known.x stays a valid warm start (the
+        // candidate's X lie below known's: cpre' <= cpre), and known_env becomes the candidate.
+        if ((bdd_apply(env_trans, known_env, bddop_diff) & known.winning) == bddfalse) {
+            known_env = env_trans;
+            return true;
+        }
         p.env_trans = env_trans;
         WarmStart start;
         start.z = known.winning;
@@ -58,6 +71,7 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
         ReactiveDistances now = reactive_distances(p, start, false, true);
         if (!now.complete || !p.standard_initial(now.winning)) return false;
         known = std::move(now);
+        known_env = env_trans;
         return true;
     };
 
