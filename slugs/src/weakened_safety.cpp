@@ -17,14 +17,12 @@ namespace {
 struct Var {
     int bit;
     bool primed;
-    bdd literal() const { return bdd_ithvar(primed ? next_var(bit) : cur_var(bit)); }
+    int var() const { return primed ? next_var(bit) : cur_var(bit); }  ///< its BDD variable
+    bdd literal() const { return bdd_ithvar(var()); }
 };
 
 /// A clause over the variables: +1 the literal v, -1 the literal !v, 0 absent.
 using Literals = std::vector<int>;
-
-/// The BDD variable of vars[i].
-int var_of(const Var& v) { return v.primed ? next_var(v.bit) : cur_var(v.bit); }
 
 bdd clause_bdd(const Literals& c, const std::vector<Var>& vars) {
     bdd f = bddfalse;
@@ -96,28 +94,26 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
     while (a != bddtrue) {
         std::vector<int> value(vars.size());
         for (size_t i = 0; i < vars.size(); ++i) {
-            cube.set(var_of(vars[i]), 0);
+            cube.set(vars[i].var(), 0);
             value[i] = cube.reaches(a, 0) ? 0 : 1;
-            cube.set(var_of(vars[i]), value[i]);
+            cube.set(vars[i].var(), value[i]);
         }
-        Literals lits;
+        Literals lits;  // the clause that excludes the widened cube (a subset of !A)
         int length = 0;
-        bdd c = bddtrue;  // the widened cube, a subset of !A
         for (size_t i = 0; i < vars.size(); ++i) {
-            cube.clear(var_of(vars[i]));
+            cube.clear(vars[i].var());
             if (!cube.reaches(a, 1)) {
                 lits.push_back(0);
             } else {
-                cube.set(var_of(vars[i]), value[i]);
+                cube.set(vars[i].var(), value[i]);
                 lits.push_back(value[i] ? -1 : 1);  // the clause !c has the literal that c negates
                 ++length;
             }
         }
-        for (size_t i = vars.size(); i-- > 0;)
-            if (lits[i] != 0) c &= lits[i] > 0 ? !vars[i].literal() : vars[i].literal();
-        for (const Var& v : vars) cube.clear(var_of(v));
-        by_length[length].push_back({lits, !c});
-        a |= c;
+        for (const Var& v : vars) cube.clear(v.var());
+        const bdd clause = clause_bdd(lits, vars);
+        by_length[length].push_back({lits, clause});
+        a |= !clause;  // the widened cube
     }
 
     // 3. Drop clauses, longest first, while the rest keeps the spec realizable: clause k
@@ -144,9 +140,9 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
         after[k] = bddfalse;  // each suffix is read once
         const Literals& lits = order[k]->first;
         for (size_t i = 0; i < vars.size(); ++i)
-            if (lits[i] != 0) outside.set(var_of(vars[i]), lits[i] > 0 ? 0 : 1);
+            if (lits[i] != 0) outside.set(vars[i].var(), lits[i] > 0 ? 0 : 1);
         const bool implied = !outside.reaches(candidate, 1);
-        for (const Var& v : vars) outside.clear(var_of(v));
+        for (const Var& v : vars) outside.clear(v.var());
         if (implied) continue;
         if (!realizable(candidate)) {
             kept &= order[k]->second;
@@ -169,24 +165,24 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
         // The value of vars[i] that makes its literal true (an absent one counts as !v).
         auto satisfying = [&clause](size_t i) { return clause[i] > 0 ? 1 : 0; };
         for (size_t j = 0; j < vars.size(); ++j)
-            if (clause[j] != 0) at.set(var_of(vars[j]), 1 - satisfying(j));  // rest: literals after i
+            if (clause[j] != 0) at.set(vars[j].var(), 1 - satisfying(j));  // rest: literals after i
         Literals result;
         bdd committed = bddfalse;
         for (size_t i = 0; i < vars.size(); ++i) {
             // rest = the committed literals (before i) and the clause's literals after i
-            at.set(var_of(vars[i]), satisfying(i));
+            at.set(vars[i].var(), satisfying(i));
             const bool changes = at.reaches(context, 1);
             if (!changes) {
                 result.push_back(0);
-                at.clear(var_of(vars[i]));
+                at.clear(vars[i].var());
             } else {
                 const bdd literal = clause[i] > 0 ? vars[i].literal() : !vars[i].literal();
                 committed |= literal;
                 result.push_back(clause[i]);
-                at.set(var_of(vars[i]), 1 - satisfying(i));  // committed: falsified in !rest
+                at.set(vars[i].var(), 1 - satisfying(i));  // committed: falsified in !rest
             }
         }
-        for (const Var& v : vars) at.clear(var_of(v));
+        for (const Var& v : vars) at.clear(v.var());
         before &= committed;
         shortened.insert(result);
     }
