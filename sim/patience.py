@@ -20,19 +20,32 @@ where both numbers come from the map, the goals' cells and the obstacles:
     of at most three cells (:func:`passage_cells`).  The robot may not step into a cell the
     obstacle may reach (the collision rule, paper Sec. IV-A), and one obstacle in the middle
     of such a run reaches all of it, so one obstacle shuts the way.
-  * every move of an open stretch of the tour (the moves between passages and goals) beyond
-    the first ``K + 1`` counts 1: a yielding obstacle stands more than ``K`` obstacle steps
-    off (``K`` of assumption (c), ``closest_within(B, K)``), so a stretch that short is walked
-    in one go after a yield; on a longer one, an adversary that comes back meets the robot
-    head-on and blocks it again after every move (warehouse's hall, measured: blocked on each
-    of its cells at patience 22).
+  * after a yield the obstacle stands more than ``K`` obstacle steps off (``K`` of assumption
+    (c), ``closest_within(B, K)``), and the adversary comes back: when it yielded *ahead* of
+    the robot they walk towards each other, the gap closes by 2 per step, and the robot may
+    not step into a cell the obstacle may reach, so it is sure of only ``F = max(1, K // 2)``
+    moves per yield (:func:`head_on_moves`; one for K = 2 or 3).  So along each leg
+    (:func:`_leg_open_moves`): a crossing's span (its first to last cell in the passage) and
+    a stretch between two spans walk their first ``K + 1`` moves on the crossing's two
+    blockings (the earlier argument's allowance, not the head-on bound: pickup's runs bear it
+    out, and with ``F`` there pickup's 8 would be 18) and count 1 per ``F`` moves after that;
+    a stretch from or to a goal, where no crossing's blockings come first, counts 1 per ``F``
+    moves after its first ``F``.  Both
+    failures of the earlier count came from forgetting the head-on return: ferry's 3-move
+    stretch to its goal on the lower floor was "walked in one go" (K + 1 = 3) but is blocked
+    after every move (8+ blockings traced on a tour counted 4, derived patience 11 at 60
+    steps); terrace's doorways on its two-row floors form one 19-cell passage, counted 2 per
+    leg although a leg walks up to 12 moves through it (6 blockings counted, patience 27 at
+    200 steps: the garage never reached).  warehouse's hall, measured blocked on each of its
+    cells at patience 22, is the same head-on return.
   * at least one blocking per leg of the tour (an obstacle can always wait by the next goal).
 
 On the paper's map (specs/pickup.ltl, one obstacle, K = 3) this gives the values the
 simulator used before it derived them (:data:`PICKUP_ROUND_TRIP` = 20 coarse moves,
 :data:`PICKUP_BLOCKINGS` = 8: two passages, the stairs with the cells either side of them and
-the drop-off nook's entrance, each crossed twice; no open stretch longer than 4); a test
-checks that they are reproduced.
+the drop-off nook's entrance, each crossed twice; their spans and the stretch between them at
+most K + 1 = 4 moves, the stretches to the goals one move); a test checks that they are
+reproduced.
 """
 
 from __future__ import annotations
@@ -60,7 +73,7 @@ class TourPlan:
     round_trip: int                 # moves of the closed tour
     passages: tuple[frozenset, ...]  # the blockable passages (cells), in row-major order
     crossings: int                  # passage crossings on the tour
-    open_moves: int                 # moves of open stretches beyond the first K + 1 each
+    open_moves: int                 # blockings beyond two per crossing (:func:`_leg_open_moves`)
     obstacles: int
     blockings: int
 
@@ -180,6 +193,45 @@ def _groups(cells: set[Cell], grid) -> list[frozenset]:
     return out
 
 
+def head_on_moves(yield_distance: int) -> int:
+    """The moves the robot is sure of after a yield when the obstacle comes back head-on: it
+    stands more than K = ``yield_distance`` steps off (at K + 1), the gap closes by 2 per step
+    (one move each), and the robot may not step into a cell the obstacle may reach (a cell 1
+    off, paper Sec. IV-A), so it moves while the gap is at least 3: ``K // 2`` moves (K = 2 or
+    3: one move per yield; at least 1)."""
+    return max(1, yield_distance // 2)
+
+
+def _beyond(moves: int, covered: int, free: int) -> int:
+    """Blockings of ``moves`` moves whose first ``covered`` are walked without one and the rest
+    ``free`` at a time: ceil(max(0, moves - covered) / free)."""
+    return -(-max(0, moves - covered) // free)
+
+
+def _leg_open_moves(leg: tuple[Cell, ...], passages: list[frozenset], yield_distance: int, free: int) -> int:
+    """The blockings of one leg's path ``leg`` (goal to goal) beyond its passages' two per
+    crossing (the module's docstring), with K = ``yield_distance`` and ``free`` =
+    :func:`head_on_moves`:
+
+    - a crossing's span (the leg's first to last cell in the passage) walks its first K + 1
+      moves on the crossing's two blockings, then ``free`` moves per blocking;
+    - so does a stretch between two crossings' spans;
+    - a stretch from or to a goal (no crossing before it) walks ``free`` moves per blocking,
+      the first of them counted by the leg's own (at least one per leg)."""
+    spans = sorted((min(at), max(at)) for p in passages for at in [[i for i, c in enumerate(leg) if c in p]] if at)
+    out = sum(_beyond(j - i, yield_distance + 1, free) for i, j in spans)
+    merged: list[list[int]] = []
+    for i, j in spans:
+        if merged and i <= merged[-1][1]:
+            merged[-1][1] = max(merged[-1][1], j)
+        else:
+            merged.append([i, j])
+    if not merged:
+        return out + _beyond(len(leg) - 1, free, free)
+    out += _beyond(merged[0][0], free, free) + _beyond(len(leg) - 1 - merged[-1][1], free, free)
+    out += sum(_beyond(b[0] - a[1], yield_distance + 1, free) for a, b in zip(merged, merged[1:]))
+    return out
+
 def tour_plan(model, goal_cells: list[frozenset], *, obstacles: int = 1, yield_distance: int = 3) -> TourPlan:
     """The derivation of the module's docstring on ``model``'s map (a
     :class:`compiler.belief.BeliefModel`: the robot's and the obstacle's cells and moves, its
@@ -192,15 +244,10 @@ def tour_plan(model, goal_cells: list[frozenset], *, obstacles: int = 1, yield_d
     per_leg = [passage_cells(model, a, b, goals) for a, b in legs]
     passages = tuple(_groups(set().union(*per_leg), grid)) if per_leg else ()
     crossings = sum(1 for leg in per_leg for p in passages if p & leg)
-    # open stretches: runs of moves along the path between passage cells and goals
-    stops = set().union(*passages) | goals if passages else set(goals)
-    open_moves, run = 0, 0
-    for c in path[1:]:
-        run += 1
-        if c in stops:
-            open_moves += max(0, run - (yield_distance + 1))
-            run = 0
-    open_moves += max(0, run - (yield_distance + 1))
+    free = head_on_moves(yield_distance)
+    open_moves = 0
+    for (a, b), leg in zip(legs, per_leg):
+        open_moves += _leg_open_moves(_path(cells, grid, a, b), [p for p in passages if p & leg], yield_distance, free)
     round_trip = len(path) - 1
     # at least once before every goal of the tour: an obstacle can always stand by a goal
     blockings = obstacles * max(BLOCKINGS_PER_CROSSING * crossings + open_moves, len(legs))
