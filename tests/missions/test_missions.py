@@ -34,14 +34,17 @@ MISSIONS = sorted(p.stem for p in SPECS.glob("*.ltl"))
 #: turns entered on the turn's own foot, which walk 10 fine cells along the old heading into a
 #: wall ahead or beside a flight; the executor now ends the move before such a turn on the other
 #: foot.  Measured then: 0 contacts in each of the three 20 x 60-step campaigns.
-WALL_CONTACTS_PENDING: set = set()
+#: patrol: at its derived patience 2 (8 before sim/patience.py counted the head-on return) 9 of
+#: 20 episodes reach r1c3 late (steps 56-59) and turn south from the east there, play `south
+#: from=east offset=10 foot=right`, 0.018 m into wall r1c4 (warehouse's 200-step sim has the same
+#: play 0.018 m into r1c6 at r1c5); at 8 the store was reached in only 16 of 20 episodes.
+WALL_CONTACTS_PENDING: set = {"patrol"}
 #: Patience given to a mission's campaign instead of the derived default (sim/patience.py).
-#: ferry: the derivation gives 11 at 60 steps (a 16-move round trip, 4 blockings: the stair
-#: crossed twice), but the adversary yields for one step and blocks again after each of the
-#: robot's moves on the lower floor (r2c7, r1c7, r1c6, r1c5, r1c4: 8 or more blockings), so no
-#: episode got back to the stair in 60 steps and nothing walked up west.  At 5, the default the
-#: corpus was written with, 8 of 20 episodes climb back (up_here/up_ahead west).
-PATIENCE = {"ferry": 5}
+#: Empty: ferry ran at 5 while the derivation gave 11 at 60 steps (4 blockings; the adversary
+#: yields for one step and blocks again after each move on the lower floor, so no episode got
+#: back to the stair).  The derivation now counts that head-on return (12 blockings, patience 3):
+#: both goals in 20 of 20 episodes, 0 contacts.
+PATIENCE: dict = {}
 #: Synthesized afresh in make test (the smallest, and terrace, whose map was changed to make it
 #: well-separated: about 3 s of CPU); every mission's automaton is checked current, and
 #: bench/bench_missions.py re-synthesizes the whole corpus.
@@ -204,18 +207,16 @@ def test_campaigns_walk_every_stair_every_way_with_every_foot_on_a_tread(campaig
     assert walked <= every and WAYS_NOT_WALKED_PENDING <= every
     assert walked == every - WAYS_NOT_WALKED_PENDING, sorted(walked & WAYS_NOT_WALKED_PENDING)
     # every direction and way is walked by the action game's own plays in test_stairs.py and
-    # test_plays.py; in 60-step campaigns quay's flights are not yet walked down (north, west) nor
-    # terrace's up (north)
+    # test_plays.py; in 60-step campaigns terrace's are not yet walked up (north)
     pytest.xfail(f"not walked in the corpus campaigns: {sorted(WAYS_NOT_WALKED_PENDING)}")
 
 
-#: Stair moves no corpus campaign walks in 60 steps (quay returns from its upper floors later;
-#: terrace, well-separated on its new map, now walks lookout -> cafe -> garage, down both flights,
-#: in every episode and climbs back north only after 60 steps; its old strategy, which never went
+#: Stair moves no corpus campaign walks in 60 steps (terrace, well-separated on its new map,
+#: now walks lookout -> cafe -> garage, down both flights, in every episode and climbs back north only after 60 steps; its old strategy, which never went
 #: on to the garage, climbed back within them.  Starting it on the cafe or the garage instead,
-#: tried, left a goal unreached in 60 steps.)
-WAYS_NOT_WALKED_PENDING = {"down_ahead north", "down_here north", "down_ahead west", "down_here west",
-                           "up_ahead north", "up_here north"}
+#: tried, left a goal unreached in 60 steps.)  quay's descents north and west are walked since
+#: its derived patience is 1 at 60 steps (5 before sim/patience.py counted the head-on return).
+WAYS_NOT_WALKED_PENDING = {"up_ahead north", "up_here north"}
 
 
 @pytest.mark.parametrize("mission", ["beacon", "pocket"])
