@@ -160,21 +160,39 @@ PartialAssignment::PartialAssignment() : value_(static_cast<size_t>(bdd_varnum()
 bool PartialAssignment::reaches(const bdd& f, int terminal) {
     const size_t nodes = static_cast<size_t>(bdd_getallocnum());
     if (stamp_.size() < nodes) stamp_.resize(nodes, 0);
+    if (nodes_.size() < nodes) nodes_.resize(nodes, Node{0, 0, 0, 0});
     if (++epoch_ == 0) {  // the stamps wrapped around: forget them all
         std::fill(stamp_.begin(), stamp_.end(), 0);
         epoch_ = 1;
     }
+    bddStat stat;
+    bdd_stats(&stat);
+    if (stat.gbcnum != collections_) {  // a collection since the entries were read: forget them
+        collections_ = stat.gbcnum;
+        if (++generation_ == 0) {
+            for (Node& n : nodes_) n.generation = 0;
+            generation_ = 1;
+        }
+    }
     return walk(f.id(), terminal);
+}
+
+const PartialAssignment::Node& PartialAssignment::node(int r) {
+    Node& n = nodes_[static_cast<size_t>(r)];
+    if (n.generation != generation_) n = Node{bdd_var(r), bdd_low(r), bdd_high(r), generation_};
+    return n;
 }
 
 bool PartialAssignment::walk(int r, int terminal) {
     // BuDDy has no complement arcs: node 0 is FALSE, node 1 TRUE.
     if (r <= 1) return r == terminal;
     if (stamp_[static_cast<size_t>(r)] == epoch_) return false;
-    const signed char v = value_[static_cast<size_t>(bdd_var(r))];
-    const bool found = v == 0   ? walk(bdd_low(r), terminal)
-                       : v == 1 ? walk(bdd_high(r), terminal)
-                                : walk(bdd_low(r), terminal) || walk(bdd_high(r), terminal);
+    const Node& n = node(r);
+    const signed char v = value_[static_cast<size_t>(n.var)];
+    const int low = n.low, high = n.high;  // (nodes_ does not grow during a walk)
+    const bool found = v == 0   ? walk(low, terminal)
+                       : v == 1 ? walk(high, terminal)
+                                : walk(low, terminal) || walk(high, terminal);
     if (!found) stamp_[static_cast<size_t>(r)] = epoch_;
     return found;
 }

@@ -72,10 +72,24 @@ public:
     bool reaches(const bdd& f, int terminal);
 
 private:
+    /// A node as BuDDy's public calls give it: bdd_var, bdd_low, bdd_high.
+    struct Node {
+        int var, low, high;
+        unsigned generation;  // the entry holds node r iff this is generation_
+    };
+    const Node& node(int r);
     bool walk(int r, int terminal);
     std::vector<signed char> value_;  // per BDD variable: 0, 1, or -1 (free)
     std::vector<unsigned> stamp_;
     unsigned epoch_ = 0;
+    // The nodes read so far, until the next garbage collection. A node's variable and arcs
+    // never change while it is in BuDDy's table: new nodes only take slots a collection has
+    // freed, and a reordering (which rewrites nodes in place) ends with a collection
+    // (bdd_reorder calls bdd_gbc). So the entries stay valid while bdd_stats' gbcnum, the
+    // count of collections, is the one they were read under.
+    std::vector<Node> nodes_;
+    unsigned generation_ = 0;
+    int collections_ = -1;  // gbcnum when generation_ began
 };
 
 /// `s` with JSON string escapes.
