@@ -2,14 +2,23 @@
 #include "explicit_util.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 
 namespace gk {
 
 bdd cube_of(const std::vector<int>& vars, const std::vector<bool>& values) {
+    // Conjoined from the deepest level up, each literal's conjunction only puts one node on
+    // top of the cube so far; in another order each one rebuilds the part of the cube below
+    // its variable (up to n^2/2 new nodes; on networks.slugsin's permissive strategy, one
+    // cube per state, that was most of the extraction's time once sifting had changed the
+    // order). The same BDD either way.
+    std::vector<std::pair<int, size_t>> by_level(vars.size());
+    for (size_t k = 0; k < vars.size(); ++k) by_level[k] = {bdd_var2level(vars[k]), k};
+    std::sort(by_level.begin(), by_level.end(), std::greater<>());
     bdd c = bddtrue;
-    for (size_t k = vars.size(); k-- > 0;) c &= values[k] ? bdd_ithvar(vars[k]) : bdd_nithvar(vars[k]);
+    for (const auto& [level, k] : by_level) c &= values[k] ? bdd_ithvar(vars[k]) : bdd_nithvar(vars[k]);
     return c;
 }
 
@@ -152,6 +161,61 @@ bool walk_assignments(const bdd& f, const std::vector<int>& vars, size_t n_all,
     std::vector<bool> cur(vars.size(), false);
     AssignmentWalk walk{pos, vars.size(), n_all, cur, visit};
     walk.run(f.id(), 0);
+    return true;
+}
+
+namespace {
+
+/// The paths of a BDD to TRUE as 64-bit keys: bit (n-1-k) holds vars[k], so that the keys'
+/// numeric order is the lexicographic order of the assignments.
+struct PathCollector {
+    const std::vector<int>& pos;  // per BDD variable: its index k in vars, or -1
+    size_t n;
+    std::vector<uint64_t>& keys;
+    bool inside = true;           // false once a node reads a variable outside vars
+
+    void run(int r, uint64_t key, uint64_t assigned) {
+        if (!inside || r == 0) return;
+        if (r == 1) {
+            // every way of filling in the variables this path skips
+            const uint64_t all = n == 64 ? ~uint64_t{0} : (uint64_t{1} << n) - 1;
+            const uint64_t free = all & ~assigned;
+            for (uint64_t sub = free;; sub = (sub - 1) & free) {
+                keys.push_back(key | sub);
+                if (sub == 0) break;
+            }
+            return;
+        }
+        const int var = bdd_var(r);
+        const int k = var < static_cast<int>(pos.size()) ? pos[static_cast<size_t>(var)] : -1;
+        if (k < 0) {
+            inside = false;
+            return;
+        }
+        const uint64_t bit = uint64_t{1} << (n - 1 - static_cast<size_t>(k));
+        run(bdd_low(r), key, assigned | bit);
+        run(bdd_high(r), key | bit, assigned | bit);
+    }
+};
+
+}  // namespace
+
+bool sorted_assignments(const bdd& f, const std::vector<int>& vars,
+                        const std::function<void(const std::vector<bool>&)>& visit) {
+    const size_t n = vars.size();
+    if (n == 0 || n > 64) return false;
+    std::vector<int> pos(static_cast<size_t>(bdd_varnum()), -1);
+    for (size_t k = 0; k < n; ++k) pos[static_cast<size_t>(vars[k])] = static_cast<int>(k);
+    std::vector<uint64_t> keys;
+    PathCollector paths{pos, n, keys};
+    paths.run(f.id(), 0, 0);
+    if (!paths.inside) return false;
+    std::sort(keys.begin(), keys.end());
+    std::vector<bool> cur(n);
+    for (uint64_t key : keys) {
+        for (size_t k = 0; k < n; ++k) cur[k] = (key >> (n - 1 - k)) & 1;
+        visit(cur);
+    }
     return true;
 }
 

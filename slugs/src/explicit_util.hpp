@@ -58,6 +58,15 @@ private:
 bool walk_assignments(const bdd& f, const std::vector<int>& vars, size_t n_all,
                       const std::function<void(const std::vector<bool>&)>& visit);
 
+/// Without BDD operations, under any variable order: calls `visit` for every assignment of
+/// `vars` under which `f` is TRUE, in lexicographic order (vars[0] most significant), as
+/// for_each_assignment does when `f` reads only `vars`. The assignments are collected from
+/// f's paths to TRUE (disjoint; each with the variables it skips filled in every way), then
+/// sorted. Returns false, visiting nothing, when `f` reads a variable outside `vars` or
+/// `vars` has more than 64 entries (the caller then uses for_each_assignment).
+bool sorted_assignments(const bdd& f, const std::vector<int>& vars,
+                        const std::function<void(const std::vector<bool>&)>& visit);
+
 /// A partial assignment of BDD variables and the question "does f reach a terminal under it?",
 /// answered by walking f's nodes (no BDD is built, so nothing is allocated or collected):
 /// f has a path to `terminal` that follows every assigned variable's value (the others free)

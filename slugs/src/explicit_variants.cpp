@@ -88,8 +88,9 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
     std::vector<bdd> positional;
     if (mode.recovery && !mode.permissive) positional = positional_strategies(g, pm);
 
-    // Each bit's "name:0" and "name:1" of the text forms, made once (the permissive strategy
-    // of networks.slugsin writes 230,000 states of 19 bits each).
+    // Each bit's "name:0" and "name:1" of both text forms (after ", " but for the first
+    // bit), made once: the permissive strategy of networks.slugsin writes 230,000 states of
+    // 19 bits each.
     std::vector<std::string> label0(nbits), label1(nbits);
     for (int b = 0; b < nbits; ++b) {
         const std::string sep = b ? ", " : "";
@@ -133,9 +134,14 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
             for (int b = 0; b < nbits; ++b) line += bits[b] ? label1[b] : label0[b];
             line += '\n';
         } else {
-            out << "State " << id << " with rank " << rank << " -> <";
-            for (int b = 0; b < nbits; ++b) out << (b ? ", " : "") << g.spec.bit_name(b) << ':' << (bits[b] ? 1 : 0);
-            out << ">\n\tWith successors : ";
+            line.assign("State ");
+            append_number(id);
+            line += " with rank ";
+            append_number(static_cast<long>(rank));
+            line += " -> <";
+            for (int b = 0; b < nbits; ++b) line += bits[b] ? label1[b] : label0[b];
+            line += ">\n\tWith successors : ";
+            out.write(line.data(), static_cast<std::streamsize>(line.size()));
         }
 
         const bdd here = cube_of(cur_vars, bits);
@@ -194,7 +200,8 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
                 append_number(successor(step));
                 line += '\n';
             };
-            if (!walk_assignments(allowed, next_all, next_all.size(), each)) for_each_assignment(allowed, next_all, each);
+            if (!walk_assignments(allowed, next_all, next_all.size(), each) && !sorted_assignments(allowed, next_all, each))
+                for_each_assignment(allowed, next_all, each);
             line += '\n';
             out.write(line.data(), static_cast<std::streamsize>(line.size()));
             continue;

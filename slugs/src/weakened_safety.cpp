@@ -121,32 +121,36 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
     std::vector<const std::pair<Literals, bdd>*> order;
     for (auto group = by_length.rbegin(); group != by_length.rend(); ++group)
         for (const auto& clause : group->second) order.push_back(&clause);
-    // When rho_e itself is lost every candidate is, so every clause is kept: no conjunction
-    // is built (5,331 of them on example_outermost_fixed_point_unrealizability).
     std::set<Literals> kept_lits;
-    if (!spec_realizable)
+    if (!spec_realizable) {
+        // rho_e itself is lost, so every candidate is and every clause is kept: no game and
+        // no conjunction (5,331 clauses on example_outermost_fixed_point_unrealizability).
         for (const auto* clause : order) kept_lits.insert(clause->first);
-    std::vector<bdd> after(spec_realizable ? order.size() + 1 : 0, bddtrue);  // after[k]: the clauses after k
-    for (size_t k = after.empty() ? 0 : order.size(); k-- > 1;) after[k - 1] = after[k] & order[k]->second;
-    // The conjunction of every clause not yet dropped, S = kept & clause k & after[k], is
-    // realizable (it is A at first, and then the last candidate found realizable), and
-    // `known` holds its game. So when the others imply clause k (candidate & !clause k is
-    // FALSE: candidate misses the cube that falsifies the clause, a walk), candidate = S is
-    // realizable with no game to solve, and clause k goes.
-    bdd kept = bddtrue;
-    PartialAssignment outside;  // the cube !clause k
-    for (size_t k = 0; k < after.size() - (after.empty() ? 0 : 1); ++k) {
-        const bdd candidate = after[k] & kept;
-        after[k] = bddfalse;  // each suffix is read once
-        const Literals& lits = order[k]->first;
-        for (size_t i = 0; i < vars.size(); ++i)
-            if (lits[i] != 0) outside.set(vars[i].var(), lits[i] > 0 ? 0 : 1);
-        const bool implied = !outside.reaches(candidate, 1);
-        for (const Var& v : vars) outside.clear(v.var());
-        if (implied) continue;
-        if (!realizable(candidate)) {
-            kept &= order[k]->second;
-            kept_lits.insert(order[k]->first);
+    } else {
+        // after[k]: the conjunction of the clauses after k, built once, back to front (no
+        // clause at all when step 1 left A = TRUE).
+        std::vector<bdd> after(order.size(), bddtrue);
+        for (size_t k = order.size(); k-- > 1;) after[k - 1] = after[k] & order[k]->second;
+        // The conjunction of every clause not yet dropped, S = kept & clause k & after[k], is
+        // realizable (it is A at first, and then the last candidate found realizable), and
+        // `known` holds its game. So when the others imply clause k (candidate & !clause k
+        // is FALSE: candidate misses the cube that falsifies the clause, a walk), candidate
+        // = S is realizable with no game to solve, and clause k goes.
+        bdd kept = bddtrue;
+        PartialAssignment outside;  // the cube !clause k
+        for (size_t k = 0; k < order.size(); ++k) {
+            const bdd candidate = after[k] & kept;
+            after[k] = bddfalse;  // each suffix is read once
+            const Literals& lits = order[k]->first;
+            for (size_t i = 0; i < vars.size(); ++i)
+                if (lits[i] != 0) outside.set(vars[i].var(), lits[i] > 0 ? 0 : 1);
+            const bool implied = !outside.reaches(candidate, 1);
+            for (const Var& v : vars) outside.clear(v.var());
+            if (implied) continue;
+            if (!realizable(candidate)) {
+                kept &= order[k]->second;
+                kept_lits.insert(order[k]->first);
+            }
         }
     }
 
