@@ -2,6 +2,7 @@
 #include "explicit_variants.hpp"
 
 #include <charconv>
+#include <cstdint>
 #include <deque>
 #include <string>
 #include <functional>
@@ -26,20 +27,26 @@ size_t advance_rank(size_t j, const std::vector<bool>& fulfilled) {
 
 /// Breadth-first numbering of (state, rank) nodes: a node's number is the order in which it
 /// was first met (so the lookup structure does not change the output). Looked up in a hash
-/// table on (bits, rank); the ordered map of strings it replaces cost a string build and
-/// O(log n) string compares per successor.
+/// table on (bits, rank), the bits packed into one word when there are at most 64 of them
+/// (hashing and comparing a std::vector<bool> was a tenth of the permissive extraction on
+/// fastslow_orig); the ordered map of strings it replaces cost a string build and O(log n)
+/// string compares per successor.
 class NodeTable {
 public:
     long intern(const std::vector<bool>& bits, size_t rank) {
+        if (bits.size() <= 64) {
+            uint64_t word = 0;
+            for (bool b : bits) word = word << 1 | (b ? 1u : 0u);
+            const auto [it, added] = packed_.try_emplace(Packed{word, rank}, static_cast<long>(nodes_.size()));
+            if (added) add(bits, rank);
+            return it->second;
+        }
         probe_.bits = bits;  // reuses probe_'s storage: no allocation for a node already met
         probe_.rank = rank;
         auto it = index_.find(probe_);
         if (it != index_.end()) return it->second;
-        const long id = static_cast<long>(nodes_.size());
-        index_.emplace(probe_, id);
-        nodes_.push_back({bits, rank});
-        todo_.push_back(id);
-        return id;
+        index_.emplace(probe_, static_cast<long>(nodes_.size()));
+        return add(bits, rank);
     }
     bool empty() const { return todo_.empty(); }
     long pop() {
@@ -51,6 +58,26 @@ public:
     long size() const { return static_cast<long>(nodes_.size()); }
 
 private:
+    long add(const std::vector<bool>& bits, size_t rank) {
+        const long id = static_cast<long>(nodes_.size());
+        nodes_.push_back({bits, rank});
+        todo_.push_back(id);
+        return id;
+    }
+    struct Packed {
+        uint64_t word;  // bit b of the state is bit (n-1-b) of the word
+        size_t rank;
+        bool operator==(const Packed& o) const { return word == o.word && rank == o.rank; }
+    };
+    struct PackedHash {
+        size_t operator()(const Packed& k) const {  // a 64-bit mix (splitmix64's finaliser)
+            uint64_t z = k.word + 0x9e3779b97f4a7c15ULL * (k.rank + 1);
+            z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+            z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+            return static_cast<size_t>(z ^ (z >> 31));
+        }
+    };
+    std::unordered_map<Packed, long, PackedHash> packed_;
     struct Key {
         std::vector<bool> bits;
         size_t rank;
@@ -106,6 +133,7 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
 
     NodeTable table;
     NodeWalker walker;
+    std::vector<bool> fulfilled(nj);  // per successor: the goals its step fulfils
     const bdd init = mode.permissive ? pm.winning
                      : mode.recovery ? pm.winning & g.sys_init
                                      : pm.winning & g.env_init & g.sys_init;
@@ -180,7 +208,6 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
         std::vector<bdd> goals_here;
         auto successor = [&](const std::vector<bool>& step) {
             for (int b = 0; b < nbits; ++b) walker.set(next_all[b], step[b]);
-            std::vector<bool> fulfilled(nj);
             for (size_t j = 0; j < nj; ++j) {
                 bool known = false;
                 fulfilled[j] = walker.holds(g.sys_goals[j], known);
