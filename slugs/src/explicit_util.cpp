@@ -225,6 +225,8 @@ bool PartialAssignment::reaches(const bdd& f, int terminal) {
     const size_t nodes = static_cast<size_t>(bdd_getallocnum());
     if (stamp_.size() < nodes) stamp_.resize(nodes, 0);
     if (nodes_.size() < nodes) nodes_.resize(nodes, Node{0, 0, 0, 0});
+    if (kept_.size() < nodes) kept_.resize(nodes, 0);
+    marked_.clear();
     if (++epoch_ == 0) {  // the stamps wrapped around: forget them all
         std::fill(stamp_.begin(), stamp_.end(), 0);
         epoch_ = 1;
@@ -237,8 +239,28 @@ bool PartialAssignment::reaches(const bdd& f, int terminal) {
             for (Node& n : nodes_) n.generation = 0;
             generation_ = 1;
         }
+        if (in_sequence_) new_sequence_number();  // and the kept marks (the contract excludes this anyway)
     }
     return walk(f.id(), terminal);
+}
+
+void PartialAssignment::new_sequence_number() {
+    if (++sequence_ == 0) {  // wrapped around: forget every kept mark
+        std::fill(kept_.begin(), kept_.end(), 0);
+        sequence_ = 1;
+    }
+}
+
+void PartialAssignment::begin_sequence() {
+    new_sequence_number();
+    in_sequence_ = true;
+    marked_.clear();
+}
+
+void PartialAssignment::keep_marks() {
+    if (!in_sequence_) return;
+    for (int r : marked_) kept_[static_cast<size_t>(r)] = sequence_;
+    marked_.clear();
 }
 
 const PartialAssignment::Node& PartialAssignment::node(int r) {
@@ -250,14 +272,17 @@ const PartialAssignment::Node& PartialAssignment::node(int r) {
 bool PartialAssignment::walk(int r, int terminal) {
     // BuDDy has no complement arcs: node 0 is FALSE, node 1 TRUE.
     if (r <= 1) return r == terminal;
-    if (stamp_[static_cast<size_t>(r)] == epoch_) return false;
+    if (stamp_[static_cast<size_t>(r)] == epoch_ || (in_sequence_ && kept_[static_cast<size_t>(r)] == sequence_)) return false;
     const Node& n = node(r);
     const signed char v = value_[static_cast<size_t>(n.var)];
     const int low = n.low, high = n.high;  // (nodes_ does not grow during a walk)
     const bool found = v == 0   ? walk(low, terminal)
                        : v == 1 ? walk(high, terminal)
                                 : walk(low, terminal) || walk(high, terminal);
-    if (!found) stamp_[static_cast<size_t>(r)] = epoch_;
+    if (!found) {
+        stamp_[static_cast<size_t>(r)] = epoch_;
+        if (in_sequence_) marked_.push_back(r);
+    }
     return found;
 }
 

@@ -79,6 +79,14 @@ public:
     void set(int var, int value) { value_[static_cast<size_t>(var)] = static_cast<signed char>(value); }
     void clear(int var) { value_[static_cast<size_t>(var)] = -1; }
     bool reaches(const bdd& f, int terminal);
+    /// Begins a sequence of questions about one f and one terminal in which each assignment
+    /// only ever extends the one of a question whose marks were kept (keep_marks).
+    void begin_sequence();
+    /// Keeps the nodes the last question found not to reach the terminal for the rest of the
+    /// sequence: under an extension of its assignment they still cannot (fewer paths).
+    void keep_marks();
+    /// Ends the sequence (later questions keep no marks).
+    void end_sequence() { in_sequence_ = false; }
 
 private:
     /// A node as BuDDy's public calls give it: bdd_var, bdd_low, bdd_high.
@@ -91,6 +99,11 @@ private:
     std::vector<signed char> value_;  // per BDD variable: 0, 1, or -1 (free)
     std::vector<unsigned> stamp_;
     unsigned epoch_ = 0;
+    void new_sequence_number();
+    std::vector<unsigned> kept_;  // per node: the sequence in which a kept mark holds
+    unsigned sequence_ = 0;       // never reused while kept_ may hold it
+    bool in_sequence_ = false;
+    std::vector<int> marked_;     // the nodes the last question marked
     // The nodes read so far, until the next garbage collection. A node's variable and arcs
     // never change while it is in BuDDy's table: new nodes only take slots a collection has
     // freed, and a reordering (which rewrites nodes in place) ends with a collection

@@ -93,11 +93,17 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
     PartialAssignment cube;
     while (a != bddtrue) {
         std::vector<int> value(vars.size());
+        // Each question extends the assignment of the last one answered "yes" (v = 0 stays)
+        // or of the one before it (v = 1 instead), so the nodes found unable to reach FALSE
+        // under an accepted assignment are skipped for the rest of the search.
+        cube.begin_sequence();
         for (size_t i = 0; i < vars.size(); ++i) {
             cube.set(vars[i].var(), 0);
             value[i] = cube.reaches(a, 0) ? 0 : 1;
+            if (value[i] == 0) cube.keep_marks();
             cube.set(vars[i].var(), value[i]);
         }
+        cube.end_sequence();
         Literals lits;  // the clause that excludes the widened cube (a subset of !A)
         int length = 0;
         for (size_t i = 0; i < vars.size(); ++i) {
