@@ -67,6 +67,10 @@ class Gains:
     swing_rot_w: float = 10.0
     swing_rot_kp: float = 200.0
     swing_rot_kd: float = 20.0
+    # the swing feedback on the rigid model's sole: the springs' deflection and rates removed to
+    # first order (their Jacobian columns), as the controller's model has them rigid (False: the
+    # measured sole, springs included, as before)
+    swing_rigid: bool = False
     # posture of the motor joints
     posture_w: float = 0.05
     posture_kp: float = 50.0

@@ -69,6 +69,7 @@ class OSC:
                                   and m.geom_contype[gg] != 0) for s in FEET}
         self.sole_site = {s: m.site(f"{PREFIX}{s}-sole").id for s in FEET}
         self.spring_dofs = [int(m.jnt_dofadr[m.joint(PREFIX + n).id]) for n in SPRINGS]
+        self.spring_qpos = [int(m.jnt_qposadr[m.joint(PREFIX + n).id]) for n in SPRINGS]
         self.act_dofs = np.array([int(m.jnt_dofadr[m.actuator_trnid[a, 0]]) for a in range(nu)])
         self.act_qpos = np.array([int(m.jnt_qposadr[m.actuator_trnid[a, 0]]) for a in range(nu)])
         self.act_side = ["left" if m.actuator(a).name.startswith(PREFIX + "left") else "right" for a in range(nu)]
@@ -150,6 +151,23 @@ class OSC:
                 if np.any(g1 == fg) or np.any(g2 == fg):
                     out[s] = True
         return out
+
+    def rigid_sole(self, d: mujoco.MjData, side: str, jac_done: bool = False):
+        """The sole of ``side`` on the controller's rigid model (``Gains.swing_rigid``): its
+        position, linear and angular velocity [m, m/s, rad/s] with the four springs' deflection
+        from their rest (``qpos_spring``) and their rates taken out to first order through
+        their Jacobian columns, so the springs' ringing in the light swing leg is not fed back
+        through the motors.  ``jac_done``: ``self.jacp``/``jacr`` already hold the sole's
+        Jacobians at ``d`` (else they are computed here)."""
+        site = self.sole_site[side]
+        if not jac_done:
+            mujoco.mj_jacSite(self.m, d, self.jacp, self.jacr, site)
+        sd, qd = self.spring_dofs, d.qvel
+        dq = d.qpos[self.spring_qpos] - self.m.qpos_spring[self.spring_qpos]
+        p = d.site_xpos[site] - self.jacp[:, sd] @ dq
+        v = self.jacp @ qd - self.jacp[:, sd] @ qd[sd]
+        w = self.jacr @ qd - self.jacr[:, sd] @ qd[sd]
+        return p, v, w
 
     def set_cop_w(self, cop_w: float) -> None:
         """Set the centre-of-pressure regularisation weight (``Gains.cop_w``, [1/N^2]) in the
@@ -247,9 +265,13 @@ class OSC:
             mujoco.mj_jacSite(m, d, self.jacp, self.jacr, site)
             T[18:21] = self.jacp
             T[21:24] = self.jacr
-            a_des[18:21] = a + g.swing_kp * (p - d.site_xpos[site]) + g.swing_kd * (v - self.jacp @ qd)
+            if g.swing_rigid:
+                p_sw, v_sw, w_sw = self.rigid_sole(d, side, jac_done=True)
+            else:
+                p_sw, v_sw, w_sw = d.site_xpos[site], self.jacp @ qd, self.jacr @ qd
+            a_des[18:21] = a + g.swing_kp * (p - p_sw) + g.swing_kd * (v - v_sw)
             Rs = d.site_xmat[site].reshape(3, 3)
-            a_des[21:24] = g.swing_rot_kp * _vee_log(rot_z(yaw) @ Rs.T) - g.swing_rot_kd * (self.jacr @ qd)
+            a_des[21:24] = g.swing_rot_kp * _vee_log(rot_z(yaw) @ Rs.T) - g.swing_rot_kd * w_sw
             w[18:21] = g.swing_w
             w[21:24] = g.swing_rot_w
         else:
