@@ -8,7 +8,7 @@ torque saturation and the real-time factor.  Baseline measured in the same run: 
 scenario falls or does not complete (a fall fails the run); skips without a Cassie model.
 ``GK_PHYSICS_GAIT=cadence`` walks scenarios 2-5 with the cadence walker (sim/physics/cadence.py)
 instead of psp's step timing; ``GK_PHYSICS_GAIT=keyframe`` with the cadence walker aimed at psp's
-footholds (``Cadence(keyframes=True)``).
+footholds with keyframe mode's one setting (``sim.physics.cadence.keyframe_cadence``).
 """
 
 from __future__ import annotations

@@ -73,6 +73,14 @@ scenario 4 short walks without a fall with the identified map, session 8's plan 
 ``release_next`` 0.1 m, scenario 2 short with the same, ``release_alip`` and ``swing_w`` 50 (one
 foothold released in each, so neither is completed); ``retime`` does not help; scenarios 3 and 5
 still fall (docs/sim-mujoco.md, Physics, session 9).
+
+Session 10: :func:`keyframe_cadence` is keyframe mode's one setting (gait "keyframe"): session 9's
+scenario-4 setting with ``T_ss`` 0.35 s and ``psp_delay`` 0.2 s walks scenarios 2 and 4 short
+without a fall (not completed: footholds released).  Also opt-in: ``swing_replan`` (the swing's
+horizontal reference replanned each tick from its own state, :func:`replan_quintic`),
+``swing_rigid`` (the swing feedback on the rigid model's sole), ``phase_lock`` (every own step
+shares the time to psp's next foothold) and ``psp_delay``; measured in docs/sim-mujoco.md, Physics,
+session 10.
 """
 
 from __future__ import annotations
@@ -164,8 +172,29 @@ class Cadence:
     # that the pinned step lands nearer psp's touch-down time ((0, 0): every single support is
     # T_ss, as before; a 0.2 s single support tripped at once, session 9)
     retime: tuple = (0.0, 0.0)
+    # session 10: with ``retime``, every own step (not only the pinned one and the one before)
+    # takes an equal share of the time to psp's next foothold within ``phase_lock_steps`` own
+    # steps, so the cadence stays in phase with psp's touch-downs by small changes per step
+    phase_lock: bool = False
+    phase_lock_steps: int = 4
+    # session 10: psp's footholds are stepped on this long [s] after psp's touch-down times (the
+    # own steps they go to, and the phase lock's aim): psp's pendulum lands each foot ~0.2 m
+    # ahead of its CoM, which a 0.4 s ALIP step reaches only later; the CoM still follows psp's
+    # in time (com_rms_error unchanged in its definition), the footholds are psp's (0: as before)
+    psp_delay: float = 0.0
     # session 9: the swing sole's QP weight while walking (None: WALK_GAINS', 20)
     swing_w: float | None = None
+    # session 10: the swing's horizontal reference replanned every control tick from its own
+    # current state (position, velocity, acceleration) to the current target, a quintic over the
+    # travel's remaining time but at least ``replan_floor`` [s] (:func:`replan_quintic`), so a
+    # target that ALIP moves within the swing bends the reference without a jump (False: the
+    # reference is the start-to-target blend of walker.swing_curve, whose position jumps by the
+    # travelled fraction of every change of the target, as before)
+    swing_replan: bool = False
+    replan_floor: float = 0.08
+    # session 10: the swing's feedback on the rigid model's sole (Gains.swing_rigid; False: the
+    # measured sole, springs included, as before)
+    swing_rigid: bool = False
 
 
 @dataclass(frozen=True)
@@ -190,9 +219,11 @@ class PspFootholds:
     foothold when ``t_td`` is at least ``window`` before its time at the latest; a foothold
     whose time has passed by more than ``window`` is skipped (it stays unmatched, reported)."""
 
-    def __init__(self, plan: MotionPlan, window: float):
+    def __init__(self, plan: MotionPlan, window: float, delay: float = 0.0):
         self.window = window
-        self.pending = {f: [OwnStep(f, float(fh.touchdown), tuple(float(x) for x in fh.position), float(fh.yaw), (f, k))
+        # Cadence.psp_delay: each foothold is aimed at this long [s] after psp's touch-down
+        self.pending = {f: [OwnStep(f, float(fh.touchdown) + delay, tuple(float(x) for x in fh.position), float(fh.yaw),
+                                    (f, k))
                             for k, fh in enumerate(plan.foot_sequence(f)) if k >= 1] for f in FEET}
 
     def peek(self, foot: str, t_td: float) -> OwnStep | None:
@@ -230,8 +261,41 @@ SETTLE_GAINS = dataclasses.replace(WALK_GAINS, com_w=(60.0, 60.0, 60.0))
 def walk_gains(cad: Cadence) -> Gains:
     """The QP's gains while walking: :data:`WALK_GAINS`, with ``cad.swing_w`` as the swing sole's
     weight when it is set (session 9: 50 instead of 20 kept scenario 2's swing tarsus off the
-    ground, docs/sim-mujoco.md, Physics, session 9)."""
-    return WALK_GAINS if cad.swing_w is None else dataclasses.replace(WALK_GAINS, swing_w=cad.swing_w)
+    ground, docs/sim-mujoco.md, Physics, session 9) and ``Gains.swing_rigid`` when
+    ``cad.swing_rigid`` (session 10)."""
+    g = WALK_GAINS if cad.swing_w is None else dataclasses.replace(WALK_GAINS, swing_w=cad.swing_w)
+    return dataclasses.replace(g, swing_rigid=True) if cad.swing_rigid else g
+
+
+def probe_step_map():
+    """The walker's own step-to-step map, identified over session 7's four probe runs and refitted
+    to the last digit in session 9 (``sim/physics/data/stepmap_probe.json``, written by ``python -m
+    bench.stepmap_fit fit``; docs/sim-mujoco.md, Physics, sessions 7 and 9): a
+    :class:`sim.physics.stepmap.StepMap`."""
+    import json
+    from pathlib import Path
+
+    from sim.physics.stepmap import from_json
+
+    return from_json(json.loads((Path(__file__).parent / "data" / "stepmap_probe.json").read_text()))
+
+
+def keyframe_cadence(**changes) -> Cadence:
+    """Keyframe mode's one setting (gait "keyframe"; session 10), ``changes`` applied on top: psp's
+    footholds through the spread preview over two own steps planned with :func:`probe_step_map`,
+    steps up to 0.7 m wide, up to four free stop steps and a stand starting at the CoM's velocity
+    after psp's last foothold (session 8), a pinned step released when its next own foothold is
+    predicted by ALIP's flow more than 0.1 m out of the step limits (session 9), a 0.35 s single
+    support and psp's footholds aimed at 0.2 s after psp's touch-downs (``psp_delay``).  Measured
+    (docs/sim-mujoco.md, Physics, session 10): scenarios 2 and 4 short walk without a fall (neither
+    completed: one and three footholds released), and so they do with ``psp_delay`` 0 and 0.1;
+    0.3 falls in scenario 4.  Along ``T_ss`` it is one point: 0.3 trips in scenario 2, and 0.33,
+    0.34, 0.36, 0.37 s fall in one or both (mostly standing after the plan)."""
+    kw = dict(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=probe_step_map(), max_width=0.7,
+              stop_steps=4, stand_match=True, release_next=True, release_margin=0.1, release_alip=True, T_ss=0.35,
+              psp_delay=0.2)
+    kw.update(changes)
+    return Cadence(**kw)
 
 
 def _quintic01(s: float) -> tuple[float, float]:
@@ -321,6 +385,29 @@ def next_foothold(x_sw, L_sw, u, L_des_next, t_step: float, t_aim: float, fw, nl
             q = q + float(alip_foothold(sn[0], mh * sn[1], 0.0, t_aim, float(np.asarray(L_des_next) @ e_ax),
                                         omega, mass, height)) * e_ax
     return float(q @ fw), -side * float(q @ nl)
+
+
+def replan_quintic(p, v, a, goal, T: float, dt: float):
+    """The quintic from the state ``p``, ``v``, ``a`` (arrays, any shape) to rest at ``goal``
+    (zero velocity and acceleration) after ``T`` [s], evaluated ``dt`` [s] on (0 <= dt <= T).
+
+    Returns (position, velocity, acceleration) there.  With the residuals D = goal - p - v T -
+    a T^2/2, E = -v - a T, F = -a at T, the coefficients of s^3, s^4, s^5 are (20 D - 8 E T +
+    F T^2) / (2 T^3), (-30 D + 14 E T - 2 F T^2) / (2 T^4), (12 D - 6 E T + F T^2) / (2 T^5)
+    (the three end conditions solved by hand).  A minimum-jerk curve to ``goal`` is such a
+    quintic, so replanning from a state on it to the same goal stays on it (the swing's test)."""
+    p, v, a, goal = (np.asarray(x, float) for x in (p, v, a, goal))
+    D = goal - p - v * T - 0.5 * a * T * T
+    E = -v - a * T
+    F = -a
+    c3 = (20 * D - 8 * E * T + F * T * T) / (2 * T ** 3)
+    c4 = (-30 * D + 14 * E * T - 2 * F * T * T) / (2 * T ** 4)
+    c5 = (12 * D - 6 * E * T + F * T * T) / (2 * T ** 5)
+    s = dt
+    pos = p + v * s + 0.5 * a * s * s + c3 * s ** 3 + c4 * s ** 4 + c5 * s ** 5
+    vel = v + a * s + 3 * c3 * s * s + 4 * c4 * s ** 3 + 5 * c5 * s ** 4
+    acc = a + 6 * c3 * s + 12 * c4 * s * s + 20 * c5 * s ** 3
+    return pos, vel, acc
 
 
 def _site_yaw(d: mujoco.MjData, site: int) -> float:
@@ -420,7 +507,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     phase = "settle"
     # keyframe mode: psp's footholds, each aimed at by one own step (nominal: this step's,
     # upcoming: the next step's, or None)
-    psp_feet = PspFootholds(plan, cad.T_ss + cad.T_ds) if cad.keyframes else None
+    psp_feet = PspFootholds(plan, cad.T_ss + cad.T_ds, cad.psp_delay) if cad.keyframes else None
     nominal = upcoming = None
     upcoming_in = 0  # upcoming is the step this many own steps after the current one
     sw_yaw0 = 0.0
@@ -428,6 +515,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     t_phase = -cad.settle
     com0 = d.subtree_com[pelvis].copy()
     sw_start = sw_target = None
+    sw_h = None  # the replanned swing's horizontal reference [p, v, a, t] (Cadence.swing_replan)
     sw_raw = (0.0, 0.0)
     sw_released = False
     sw_release_next, sw_release_pred = False, None  # Cadence.release_next: this step released, and why
@@ -442,7 +530,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_apex = 0.0
     t_start_sim = t0 - cad.settle
     # keyframe mode's stop steps lengthen the run after the plan by their time (0 by default)
-    extra = cad.stop_steps * (cad.T_ss + cad.T_ds) if cad.keyframes else 0.0
+    extra = cad.stop_steps * (cad.T_ss + cad.T_ds) + max(cad.psp_delay, 0.0) if cad.keyframes else 0.0
     n_steps = int(math.ceil((t_end - t0 + cad.settle + 1.5 + extra) / dt))
     stopped = 0  # own steps taken after psp's last foothold (Cadence.stop_steps)
     stand_v = np.zeros(3)
@@ -459,7 +547,18 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
         nominal = psp_feet.claim(foot, t_td)
         upcoming = psp_feet.peek("right" if foot == "left" else "left", t_td + cad.T_ds + cad.T_ss)
         upcoming_in = 1 if upcoming is not None else 0
-        if any(cad.retime):
+        if any(cad.retime) and cad.phase_lock:
+            # Cadence.phase_lock: this step and every own step up to psp's next foothold share
+            # the time to it, so that one lands at psp's time (within the retime bounds)
+            lo, hi = cad.T_ss - cad.retime[0], cad.T_ss + cad.retime[1]
+            j, f_j, st_j = 0, foot, nominal
+            while st_j is None and j < cad.phase_lock_steps:
+                j += 1
+                f_j = "right" if f_j == "left" else "left"
+                st_j = psp_feet.peek(f_j, t_td + j * (cad.T_ds + cad.T_ss))
+            if st_j is not None:
+                T_sw = float(np.clip((st_j.time - t_now - j * cad.T_ds) / (j + 1), lo, hi))
+        elif any(cad.retime):
             # Cadence.retime: the pinned step lands at psp's time as far as the bounds allow;
             # the step before it takes half the shift it needs, the pinned step the rest
             lo, hi = cad.T_ss - cad.retime[0], cad.T_ss + cad.retime[1]
@@ -539,7 +638,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 osc.g = g
                 sw_start = d.site_xpos[sole_site[swing_foot]].copy()
                 sw_yaw0 = _site_yaw(d, sole_site[swing_foot])
-                sw_target = None
+                sw_target = sw_h = None
                 begin_step(t, swing_foot)
                 stance_fh = Foothold((float(sp_st[0]), float(sp_st[1]), ground), yaw_ref, stance, t, math.inf)
         if phase == "stand":
@@ -689,6 +788,17 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             b = sw_target.copy()
             b[2] -= cad.land_depth
             p, vv, acc, s_h = swing_curve(a, b, sw_apex, min(max(tau, 0.0), 1.0), T_sw, g)
+            if cad.swing_replan:
+                # Cadence.swing_replan: the horizontal reference from its own state at the
+                # last tick to the current target (before the travel starts: at the start)
+                t_go = t_phase + g.swing_travel[0] * T_sw
+                if sw_h is None or t <= t_go:
+                    sw_h = [a[:2].copy(), np.zeros(2), np.zeros(2), t]
+                else:
+                    T_r = max(t_phase + g.swing_travel[1] * T_sw - sw_h[3], cad.replan_floor)
+                    hp, hv, ha = replan_quintic(sw_h[0], sw_h[1], sw_h[2], b[:2], T_r, t - sw_h[3])
+                    sw_h = [hp, hv, ha, t]
+                p[:2], vv[:2], acc[:2] = sw_h[0], sw_h[1], sw_h[2]
             p[2] += FOOT_RADIUS
             if tau > 1.0:
                 p[2] -= 0.3 * (t - t_phase - T_sw)
@@ -781,7 +891,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 phase, t_phase = "ss", t
                 sw_start = d.site_xpos[sole_site[swing_foot]].copy()
                 sw_yaw0 = _site_yaw(d, sole_site[swing_foot])
-                sw_target = None
+                sw_target = sw_h = None
                 begin_step(t, swing_foot)
                 st = {stance: 1.0, swing_foot: 0.0}
         ref = {"com": ref_com, "com_vel": ref_vel, "com_acc": zero3, "yaw": yaw_ref,

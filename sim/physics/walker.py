@@ -288,12 +288,12 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
     :class:`PhysicsRun`; stops early at a fall.  ``gait="cadence"``: Cassie's own cadence with
     ALIP foot placement instead of psp's step timing (:mod:`sim.physics.cadence`; ``gains`` and
     ``settle`` are then that walker's own); ``gait="keyframe"``: the same, its steps aimed at
-    psp's footholds (``Cadence(keyframes=True)``)."""
+    psp's footholds with keyframe mode's one setting (:func:`sim.physics.cadence.keyframe_cadence`)."""
     if gait in ("cadence", "keyframe"):
-        from sim.physics.cadence import Cadence, simulate_cadence
+        from sim.physics.cadence import Cadence, keyframe_cadence, simulate_cadence
 
-        return simulate_cadence(world, plan, Cadence(keyframes=gait == "keyframe"), push=push, fps=fps,
-                                progress=progress, trace=trace)
+        cad = keyframe_cadence() if gait == "keyframe" else Cadence()
+        return simulate_cadence(world, plan, cad, push=push, fps=fps, progress=progress, trace=trace)
     if gait != "psp":
         raise ValueError(f"unknown gait {gait!r}; known: psp, cadence, keyframe")
     m = world.model

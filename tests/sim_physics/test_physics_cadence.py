@@ -316,35 +316,33 @@ def test_retime_moves_a_pinned_step_towards_psps_time_within_its_bound(cassie_xm
     assert any(abs(td["single_support"] - cad.T_ss) > 0.01 for td in tds)
 
 
-def test_keyframe_mode_walks_stop_and_restart_short_without_a_fall(cassie_xml):
-    """Session 9's first keyframe run without a fall (docs/sim-mujoco.md, Physics, session 9):
-    scenario 4 short, psp's footholds through the spread preview planned with the walker's
-    identified step-to-step map (``data/stepmap_probe.json``: ``python -m bench.stepmap_fit fit``
-    over the four probe runs of session 7, reproduced in session 9), steps up to 0.7 m wide, free
-    stop steps after psp's last foothold, and a pinned step released when the next own foothold
-    is predicted (by ALIP's flow; through the map the run is the same) more than 0.1 m out of the
-    step limits.  It is not *completed*: a released foothold stays unmatched (one, measured;
-    the test allows no more), and this test says so rather than counting it as walked."""
-    import json
-    from pathlib import Path
-
+@pytest.mark.parametrize("name, released", [("straight", 1), ("stop_restart", 3)])
+def test_keyframe_setting_walks_straight_and_stop_restart_short_without_a_fall(cassie_xml, name, released):
+    """Keyframe mode's one setting (``keyframe_cadence``, session 10: session 9's scenario-4
+    setting with a 0.35 s single support and psp's footholds aimed at 0.2 s after psp's times) walks scenarios 2 and 4 short without a fall, where
+    session 9 needed a different swing weight for each (docs/sim-mujoco.md, Physics, session 10).
+    It is not *completed*: the released footholds stay unmatched (``released`` of them, measured;
+    more is a regression), and every unmatched foothold is a reported release."""
     from sim.physics import scenarios
-    from sim.physics.cadence import simulate_cadence
-    from sim.physics.stepmap import from_json
+    from sim.physics.cadence import keyframe_cadence, simulate_cadence
 
-    step_map = from_json(json.loads((Path(__file__).parent / "data" / "stepmap_probe.json").read_text()))
-    cad = Cadence(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=step_map, max_width=0.7,
-                  stop_steps=4, stand_match=True, release_next=True, release_margin=0.1, release_alip=True)
-    terrain, plan, _ = scenarios.build("stop_restart", short=True)
+    cad = keyframe_cadence()
+    terrain, plan, _ = scenarios.build(name, short=True)
     r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
     m = r.metrics
     assert m["falls"] == 0, m["fall"]
     assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
-    assert r.touchdowns[-1]["time"] > float(plan.times[-1])  # it walked past the plan's last touch-down
-    # every psp foothold is stepped on within the bound or released, reported; none missed silently
+    # it walked the whole plan: every psp foothold was stepped on (within the bound) or released
+    # (reported), each once, and none missed silently
+    seqs = {f: plan.foot_sequence(f) for f in ("left", "right")}
+    every = sorted([f, k] for f in seqs for k in range(1, len(seqs[f])))
+    handled = sorted(td["psp"] for td in r.touchdowns if "psp" in td) + \
+        sorted(td["released"] for td in r.touchdowns if "released" in td)
+    assert sorted(handled) == every
+    assert m["sim_time_s"] >= float(plan.times[-1] - plan.times[0]) + cad.settle
     assert m["footholds_unmatched"] == m["keyframes_released"] == m["keyframes_released_next"]
     assert m["foothold_correction_max"] <= cad.psp_bound
-    assert m["footholds_unmatched"] <= 1  # measured: one released (docs/sim-mujoco.md); more is a regression
+    assert m["footholds_unmatched"] <= released
 
 
 def test_walk_gains_take_the_swing_weight_and_nothing_else():
@@ -354,31 +352,108 @@ def test_walk_gains_take_the_swing_weight_and_nothing_else():
     g = walk_gains(Cadence(swing_w=50.0))
     assert g.swing_w == 50.0 and WALK_GAINS.swing_w == 20.0
     assert dataclasses.replace(g, swing_w=WALK_GAINS.swing_w) == WALK_GAINS
+    g = walk_gains(Cadence(swing_rigid=True))
+    assert g.swing_rigid and not WALK_GAINS.swing_rigid
+    assert dataclasses.replace(g, swing_rigid=False) == WALK_GAINS
 
 
-def test_keyframe_mode_walks_straight_short_without_a_fall(cassie_xml):
-    """Session 9's second keyframe run without a fall (docs/sim-mujoco.md, Physics, session 9):
-    scenario 2 short with scenario 4's setting (above) but the swing sole's weight 50 (with 20 the
-    swing tarsus touches the ground at 5.2 s) and the release predicted by ALIP's flow (the map's
-    prediction let psp's right foothold 4 be pinned and the walk diverge after it).  Not
-    *completed*: one foothold is released (the test allows no more), and this test says so."""
-    import json
-    from pathlib import Path
+def test_replan_quintic_meets_its_end_conditions_and_keeps_a_minimum_jerk_curve():
+    """:func:`replan_quintic` (Cadence.swing_replan): from any state it ends at rest on the goal
+    after T (checked by evaluating at T), its derivatives are those of its own position (finite
+    differences), and replanning every tick from a point of walker.swing_curve's minimum-jerk
+    travel to the same target stays on that curve (the min-jerk blend is such a quintic)."""
+    from sim.physics.cadence import replan_quintic
+    from sim.physics.gains import Gains
+    from sim.physics.walker import swing_curve
 
-    from sim.physics import scenarios
+    p0, v0, a0, goal = np.array([0.1, -0.2]), np.array([1.5, -0.4]), np.array([-20.0, 7.0]), np.array([0.6, 0.3])
+    T = 0.17
+    pe, ve, ae = replan_quintic(p0, v0, a0, goal, T, T)
+    assert np.allclose(pe, goal, atol=1e-12) and np.allclose(ve, 0, atol=1e-10) and np.allclose(ae, 0, atol=1e-8)
+    p00, v00, a00 = replan_quintic(p0, v0, a0, goal, T, 0.0)
+    assert np.allclose(p00, p0) and np.allclose(v00, v0) and np.allclose(a00, a0)
+    h = 1e-6
+    for s in (0.03, 0.09, 0.15):
+        pm, vm, _ = replan_quintic(p0, v0, a0, goal, T, s - h)
+        pp, vp, _ = replan_quintic(p0, v0, a0, goal, T, s + h)
+        _, v, a = replan_quintic(p0, v0, a0, goal, T, s)
+        assert np.allclose((pp - pm) / (2 * h), v, atol=1e-5) and np.allclose((vp - vm) / (2 * h), a, atol=1e-3)
+    # the walker's travel (Gains.swing_travel of WALK_GAINS) replanned each 1 ms tick, constant target
+    g = Gains(swing_travel=(0.05, 0.9))
+    Tsw, dt = 0.3, 1e-3
+    a_pt, b_pt = np.array([0.0, 0.1, 0.0]), np.array([0.45, 0.35, 0.0])
+    state, t_prev = None, 0.0
+    worst = 0.0
+    for i in range(int(0.9 * Tsw / dt) + 1):
+        t = i * dt
+        p, v, _, _ = swing_curve(a_pt, b_pt, 0.08, t / Tsw, Tsw, g)
+        if state is None or t <= g.swing_travel[0] * Tsw:
+            state = (a_pt[:2].copy(), np.zeros(2), np.zeros(2))
+        else:
+            state = replan_quintic(*state, b_pt[:2], max(g.swing_travel[1] * Tsw - t_prev, 1e-9), t - t_prev)
+        t_prev = t
+        worst = max(worst, float(np.max(np.abs(state[0] - p[:2]))), float(np.max(np.abs(state[1] - v[:2]))) * 1e-2)
+    assert worst < 1e-6
+
+
+def test_rigid_sole_is_the_sole_with_the_springs_at_rest_to_first_order(cassie_xml):
+    """``OSC.rigid_sole`` (Gains.swing_rigid) against MuJoCo's own kinematics with the four
+    springs set to their rest (``qpos_spring``): the same sole to second order in the
+    deflection, where the measured sole is off by the deflection's first-order effect; spring
+    rates alone give a zero rigid velocity."""
+    import mujoco
+
+    from sim.physics.osc import OSC
+    from sim.world import FEET
+
+    world = build_world(Terrain.flat(1, 2, 0.0), cassie_xml)
+    m = world.model
+    osc = OSC(m, world.home_qpos)
+    d = mujoco.MjData(m)
+    d.qpos[:] = world.home_qpos
+    for k, qa in enumerate(osc.spring_qpos):
+        d.qpos[qa] = m.qpos_spring[qa] + (0.02 if k % 2 == 0 else -0.015)
+    d.qvel[:] = 0.0
+    for dof in osc.spring_dofs:
+        d.qvel[dof] = 1.0
+    mujoco.mj_forward(m, d)
+    rest = mujoco.MjData(m)
+    rest.qpos[:] = d.qpos
+    rest.qpos[osc.spring_qpos] = m.qpos_spring[osc.spring_qpos]
+    mujoco.mj_kinematics(m, rest)
+    for side in FEET:
+        p, v, w = osc.rigid_sole(d, side)
+        truth = rest.site_xpos[osc.sole_site[side]]
+        measured = d.site_xpos[osc.sole_site[side]]
+        assert np.linalg.norm(measured - truth) > 5e-3  # the deflection moves the sole
+        assert np.linalg.norm(p - truth) < 5e-4
+        assert np.allclose(v, 0.0, atol=1e-12) and np.allclose(w, 0.0, atol=1e-12)
+
+
+def test_phase_lock_shares_the_time_to_psps_next_foothold_within_the_bounds(cassie_xml):
+    """``Cadence.phase_lock``: every single support stays within the retime bounds; a pinned
+    step takes the one that lands it at psp's time (clipped), and the step before it half of
+    the time to that touch-down less one double support (hand-derived from the recorded
+    starts), so the cadence is shifted by small changes over several steps."""
     from sim.physics.cadence import simulate_cadence
-    from sim.physics.stepmap import from_json
 
-    step_map = from_json(json.loads((Path(__file__).parent / "data" / "stepmap_probe.json").read_text()))
-    cad = Cadence(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=step_map, max_width=0.7,
-                  stop_steps=4, stand_match=True, release_next=True, release_margin=0.1, release_alip=True,
-                  swing_w=50.0)
-    terrain, plan, _ = scenarios.build("straight", short=True)
-    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
-    m = r.metrics
-    assert m["falls"] == 0, m["fall"]
-    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
-    assert r.touchdowns[-1]["time"] >= float(plan.times[-1])
-    assert m["footholds_unmatched"] == m["keyframes_released"] == m["keyframes_released_next"]
-    assert m["foothold_correction_max"] <= cad.psp_bound
-    assert m["footholds_unmatched"] <= 1  # measured: one released (docs/sim-mujoco.md); more is a regression
+    rows = [("none", "large", "flat", False)] * 2 + [("none", "small", "flat", True)]
+    plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+    cad = Cadence(keyframes=True, retime=(0.04, 0.08), phase_lock=True)
+    lo, hi = cad.T_ss - cad.retime[0], cad.T_ss + cad.retime[1]
+    r = simulate_cadence(build_world(Terrain.flat(1, 2, 0.0), cassie_xml), plan, cad, fps=5)
+    tds = r.touchdowns
+    assert tds and all(lo - 1e-9 <= td["single_support"] <= hi + 1e-9 for td in tds)
+    pinned = [i for i, td in enumerate(tds) if "psp" in td]
+    assert pinned
+    checked = 0
+    for i in pinned:
+        td = tds[i]
+        assert td["single_support"] == pytest.approx(float(np.clip(td["planned_time"] - td["swing_start"], lo, hi)),
+                                                     abs=1e-3)
+        if i > 0 and "psp" not in tds[i - 1]:
+            prev = tds[i - 1]
+            want = float(np.clip((td["planned_time"] - prev["swing_start"] - cad.T_ds) / 2, lo, hi))
+            assert prev["single_support"] == pytest.approx(want, abs=1e-3)
+            checked += 1
+    assert checked
