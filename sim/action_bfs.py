@@ -50,7 +50,9 @@ class ActionGameBFS:
                 self.local.append(t)
             except KeyError:
                 self.positional.append(t)
-        self.names = NAMES + tuple(k for k in KEPT if k in self.vars)
+        #: the spec's kept variables (KEPT) that it declares, searched or given per play
+        self.kept = tuple(k for k in KEPT if k in self.vars)
+        self.names = NAMES + self.kept
         self._memo: dict = {}
         # each local clause memoised on the (current, next) values of exactly the variables it reads
         positional = lambda t: any(r.rstrip("'") in ("fx", "fy") for r in _reads(t))  # noqa: E731
@@ -79,7 +81,7 @@ class ActionGameBFS:
         h = st["heading"]
         hc = self.vars["heading_change"].value_names[st["heading_change"]]
         n["heading"] = (h + {"left": 1, "none": 0, "right": -1}[hc]) % 16
-        for k in self.names[len(NAMES):]:  # kept through the play (the spec's `x' = x`)
+        for k in self.kept:  # kept through the play (the spec's `x' = x`)
             n[k] = st[k]
         keep = st["stop"] and st["standing"]
         n["standing"] = st["stop"]
@@ -121,7 +123,7 @@ class ActionGameBFS:
         self._memo = {}
         fixed = {k: self.raw(k, v) for k, v in inputs.items() if k in self.names}
         ins = {k: self.raw(k, v) for k, v in inputs.items() if k not in self.names}
-        kept = self.names[len(NAMES):]
+        kept = self.kept
         values = {k: (fixed[k],) if k in fixed else tuple(self._domain(k)) for k in kept}
         init_reads = {r.rstrip("'") for t in self.init for r in _reads(t)}
         read = [k for k in kept if k in init_reads]  # kept variables SYS_INIT constrains
