@@ -210,11 +210,16 @@ def _explain_files(tmp: Path, slugsin_text: str, groups: list[Group]) -> tuple[P
     """Write the spec and its groups file (``SECTION INDEX GROUP`` rows, docs/slugs.md, "Explain
     mode") into the folder ``tmp``; returns their paths."""
     spec_path = Path(tmp) / "spec.slugsin"
-    groups_path = Path(tmp) / "spec.groups"
     spec_path.write_text(slugsin_text, encoding="utf-8")
+    return spec_path, _groups_file(tmp, groups)
+
+
+def _groups_file(tmp: Path, groups: list[Group]) -> Path:
+    """Write the groups file (``SECTION INDEX GROUP`` rows) into the folder ``tmp``; returns its path."""
+    groups_path = Path(tmp) / "spec.groups"
     rows = [f"{sec} {idx} {g.gid}" for g in groups for sec, idx in g.lines]
     groups_path.write_text("# SECTION INDEX GROUP\n" + "\n".join(rows) + "\n", encoding="utf-8")
-    return spec_path, groups_path
+    return groups_path
 
 
 def _missing_binary(binary: Path) -> ExplainError:
@@ -598,11 +603,14 @@ class SynthChecks:
     in any other way (an interrupt, a failed verification, any exception) stops the child
     (SIGTERM, then SIGKILL; :func:`gaitkeeper.interrupt.terminate`) and removes its files. The
     child also dies with us when we are killed outright (``gaitkeeper.interrupt.child_preexec``).
-    ``binary``: the synthesizer (default our slugs, looked up when the checks start)."""
+    ``binary``: the synthesizer (default our slugs, looked up when the checks start).
+    ``slugsin_path``: a file that already holds ``slugsin_text`` (synth's build copy), read by the
+    child in place of a second copy written here."""
 
-    def __init__(self, slugsin_text: str, binary: Path | None = None):
+    def __init__(self, slugsin_text: str, binary: Path | None = None, slugsin_path: Path | None = None):
         self.slugsin_text = slugsin_text
         self.binary = binary
+        self.slugsin_path = slugsin_path
         self.proc: subprocess.Popen | None = None
         self._tmp: tempfile.TemporaryDirectory | None = None
         self._files: list = []
@@ -616,7 +624,10 @@ class SynthChecks:
             return self
         self._tmp = tempfile.TemporaryDirectory(prefix="gk-checks-")
         try:
-            spec_path, groups_path = _explain_files(Path(self._tmp.name), self.slugsin_text, [])
+            if self.slugsin_path is not None:
+                spec_path, groups_path = self.slugsin_path, _groups_file(Path(self._tmp.name), [])
+            else:
+                spec_path, groups_path = _explain_files(Path(self._tmp.name), self.slugsin_text, [])
             self._files = [open(Path(self._tmp.name) / name, "w+", encoding="utf-8") for name in ("stdout", "stderr")]
             self.proc = subprocess.Popen([str(binary), "--explain", "--groups", str(groups_path), str(spec_path),
                                           "--checksOnly"], stdout=self._files[0], stderr=self._files[1],

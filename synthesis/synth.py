@@ -566,7 +566,7 @@ def _synth_locked(args, prog: str) -> int:
     # the vacuity and well-separation checks (synthesis/explain.py: a vacuous spec never passes
     # silently) run in a child on the other core while the strategy is decoded and verified;
     # a failed verification or an interrupt stops them (SynthChecks leaves no child behind)
-    with SynthChecks(spec.slugsin_text) as analysis:
+    with SynthChecks(spec.slugsin_text, slugsin_path=slugsin_path) as analysis:
         summary = _decode_verify_write(args, spec, text, strategy_path, out_path, recovery_path, binary,
                                        slugsin_path, progress)
         progress.start("checking vacuity and well-separation")
