@@ -152,6 +152,7 @@ class ActionGame:
     _realised: dict = field(default_factory=dict)
     _chosen: dict = field(default_factory=dict)
     _clear: dict = field(default_factory=dict)
+    _depth: dict = field(default_factory=dict)
 
     @classmethod
     def load(cls, spec_path: str | Path, automaton: Automaton) -> "ActionGame":
@@ -361,15 +362,25 @@ def segment_plan(seg: "MoveSegment"):
                       footholds=footholds_from(seg.footholds, seg.foot_sides, seg.foot_times, yaws))
 
 
+#: How many of the moves after this one (stops skipped) :func:`choose_play` looks through: a
+#: play is taken only if the next LOOKAHEAD moves can follow it with clear plays, when some play
+#: allows that.  2, not 1: a straight move entered 11 fine cells off its line has no play ending
+#: on the other foot (docs/sim.md, "Known limits"), so a turn after it is entered on whichever
+#: foot the move before the straight one left the robot on (patrol: r1c1 -> r1c2 -> r1c3 and
+#: south towards the wall r1c4; tests/sim_executor/test_wall_contacts.py builds that corner).
+LOOKAHEAD = 2
+
+
 def choose_play(game: ActionGame, terrain, centre: tuple[float, float], cell_size: float, z0: float,
                 request: str, entered: str, move_terrain: str, t0: float, offset: int = 0,
                 foot: str | None = None, start: tuple[float, float] | None = None,
-                then: tuple | None = None) -> tuple["MoveSegment", Play]:
+                then: tuple = ()) -> tuple["MoveSegment", Play]:
     """The move of :func:`move_segment` with the play the executor takes: of the automaton's
     plays for the move's inputs (``game.plays``, shortest first; each is a play of the verified
-    action game), the first whose footprint stays clear of ``terrain``'s walls and the map's
-    edge (:func:`sim.clearance.check_clearance` on the move alone: the body's half-width and
-    every foot, standing and swinging) and after which the next move ``then`` has a clear play.
+    action game), the first that is *clear* -- its footprint clear of ``terrain``'s walls and
+    the map's edge (:func:`sim.clearance.check_clearance` on the move alone: the body's
+    half-width and every foot, standing and swinging) and every foothold on the ground
+    (:func:`sim.footing.check_footing`) -- and after which the next moves ``then`` have clear plays.
     The action game keeps the CoM inside the current and the requested cell but treats the robot
     as a point, and its arrival lets a play end up to 11 fine cells (1.14 m) off the travel line,
     which Cassie's 0.30 m half-width and the pendulum's sway do not fit beside a wall; its plays
@@ -379,20 +390,25 @@ def choose_play(game: ActionGame, terrain, centre: tuple[float, float], cell_siz
     before it has turned, on the other foot 8, and where the old heading runs into a wall only
     the second is clear (docs/sim.md, "Clearance to static obstacles").
 
-    ``then``: the next move's ``(centre, z0, request, entered, terrain)`` (None: none, or not
-    looked at); its offset, foot and start follow from this move's play.  Preference: clear
-    with a clear next move, else the first clear one, else the first psp can plan, else the
-    shortest (which then raises); contacts of the play taken are reported (build_motion), never
-    hidden.  The choice depends only on the inputs, the start, ``then`` and the walls, so it is
-    cached, keyed on their exact values (two starts a hair apart may differ in clearance)."""
+    ``then``: the next moves, each ``(centre, z0, request, entered, terrain)``, in order (empty:
+    none, or not looked at; the executor passes up to LOOKAHEAD); each one's offset, foot and
+    start follow from the play before it.  A play's *depth* is 0 when it is not clear, else 1 +
+    the most of the moves ``then`` that can follow it, one after another, with clear
+    plays (:func:`_clear_depth`).  Preference: the first play of the greatest depth (so a clear
+    play after which all of ``then`` can be walked clear, else the first clear one, ...), else
+    the first psp can plan, else the shortest (which then raises); contacts of the play taken are
+    reported (build_motion), never hidden.  The choice depends only on the inputs, the start,
+    ``then`` and the walls, so it is cached, keyed on their exact values (two starts a hair apart
+    may differ in clearance)."""
     candidates = game.plays(request, entered, move_terrain, offset, foot)
+    then = tuple(then or ())
     base = (request, entered, move_terrain, offset, foot, tuple(float(v) for v in centre),
-            None if start is None else tuple(float(v) for v in start), terrain.obstacles, terrain.extent,
+            None if start is None else tuple(float(v) for v in start), _ground_key(terrain),
             float(cell_size), float(z0))
     key = base + (then,)
     index = game._chosen.get(key)
     if index is None:
-        feasible = clear = None
+        feasible, best, best_depth = None, None, 0
         for i in range(len(candidates)):
             ok = _play_clear(game, terrain, base, i)
             if ok is None:  # psp cannot plan it
@@ -401,27 +417,38 @@ def choose_play(game: ActionGame, terrain, centre: tuple[float, float], cell_siz
                 feasible = i
             if not ok:
                 continue
-            if clear is None:
-                clear = i
-            if then is None or _next_move_clear(game, terrain, base, i, then):
-                index = i
-                break
-        if index is None:
-            index = clear if clear is not None else feasible if feasible is not None else 0
+            depth = 1 + _clear_depth(game, terrain, base, i, then)
+            if depth > best_depth:
+                best, best_depth = i, depth
+                if depth == 1 + len(then):
+                    break
+        index = best if best is not None else feasible if feasible is not None else 0
         game._chosen[key] = index
     return move_segment(game, centre, cell_size, z0, request, entered, move_terrain, t0, offset, foot, start,
                         candidates[index])
 
 
+def _ground_key(terrain) -> tuple:
+    """What of ``terrain`` a play's soundness depends on (the walls, the map's extent, the floor
+    heights and the stair boxes): part of choose_play's cache keys, so two maps never share a
+    verdict."""
+    return (terrain.obstacles, terrain.extent, terrain.ground, terrain.stairs)
+
+
 def _play_clear(game: ActionGame, terrain, base: tuple, i: int) -> bool | None:
     """Whether play ``i`` of ``game.plays`` for the move ``base`` (choose_play's key: inputs,
-    centre, start, walls, cell size, ground height) keeps its footprint clear of the walls;
-    None when psp cannot plan it.  Cached on ``game``."""
+    centre, start, ground, cell size, ground height) is sound on ``terrain``: its footprint
+    clear of the walls and the map's edge (:func:`sim.clearance.check_clearance`) and every
+    foothold on the ground the map builds (:func:`sim.footing.check_footing`: the action game
+    places keyframes on the CoM's line, psp the feet beside it, so on a turn onto a flight a
+    foot can land across a riser or beside the stair cell; docs/sim.md, "Known limits").  None
+    when psp cannot plan it.  Cached on ``game``."""
     from sim.clearance import check_clearance
+    from sim.footing import check_footing
 
     key = (*base, i)
     if key not in game._clear:
-        request, entered, move_terrain, offset, foot, centre, start, _, _, cell_size, z0 = base
+        request, entered, move_terrain, offset, foot, centre, start, _, cell_size, z0 = base
         play = game.plays(request, entered, move_terrain, offset, foot)[i]
         traj, _, _ = game.local_plan(request, entered, move_terrain, offset, foot, play)
         if traj is None:
@@ -429,28 +456,44 @@ def _play_clear(game: ActionGame, terrain, base: tuple, i: int) -> bool | None:
         else:
             seg, _ = move_segment(game, centre, cell_size, z0, request, entered, move_terrain, 0.0, offset,
                                   foot, start, play)
-            game._clear[key] = check_clearance(segment_plan(seg), terrain)["static_contacts"] == 0
+            plan = segment_plan(seg)
+            game._clear[key] = (check_clearance(plan, terrain)["static_contacts"] == 0
+                                and check_footing(plan, terrain)["footing_errors"] == 0)
     return game._clear[key]
 
 
-def _next_move_clear(game: ActionGame, terrain, base: tuple, i: int, then: tuple) -> bool:
-    """Whether, after play ``i`` of the move ``base``, the next move ``then`` (centre, z0,
-    request, entered, terrain) has a play whose footprint is clear: it starts where play ``i``
-    rests (its offset, its end foot, the rest foot's position)."""
-    request, entered, move_terrain, offset, foot, centre, start, _, _, cell_size, z0 = base
+def _clear_depth(game: ActionGame, terrain, base: tuple, i: int, then: tuple) -> int:
+    """How many of the moves ``then`` (each (centre, z0, request, entered, terrain)), in order,
+    can follow play ``i`` of the move ``base`` with clear plays (:func:`_play_clear`), at best:
+    the first of them starts where play ``i`` rests (its end offset, its end foot, the rest
+    foot's position), and so on.  0 when ``then`` is empty or no play of its first move is
+    clear.  A depth-first search over the automaton's plays, cached on ``game``."""
+    if not then:
+        return 0
+    key = (*base, i, then)
+    if key in game._depth:
+        return game._depth[key]
+    request, entered, move_terrain, offset, foot, centre, start, _, cell_size, z0 = base
     play = game.plays(request, entered, move_terrain, offset, foot)[i]
     seg, _ = move_segment(game, centre, cell_size, z0, request, entered, move_terrain, 0.0, offset, foot, start,
                           play)
     next_offset = end_offset(play, request)
-    n_centre, n_z0, n_request, n_entered, n_terrain = then
+    n_centre, n_z0, n_request, n_entered, n_terrain = then[0]
     try:
         n_plays = game.plays(n_request, n_entered, n_terrain, next_offset, play.foot)
     except ActionGameError:
-        return False
+        n_plays = ()
     n_base = (n_request, n_entered, n_terrain, next_offset, play.foot, tuple(float(v) for v in n_centre),
-              (float(seg.rest_foot[0]), float(seg.rest_foot[1])), terrain.obstacles, terrain.extent,
+              (float(seg.rest_foot[0]), float(seg.rest_foot[1])), _ground_key(terrain),
               float(cell_size), float(n_z0))
-    return any(_play_clear(game, terrain, n_base, j) for j in range(len(n_plays)))
+    best = 0
+    for j in range(len(n_plays)):
+        if _play_clear(game, terrain, n_base, j):
+            best = max(best, 1 + _clear_depth(game, terrain, n_base, j, then[1:]))
+            if best == len(then):
+                break
+    game._depth[key] = best
+    return best
 
 
 #: How long the robot stands for a navigation ``stop`` [s]: about one coarse move of walking,
@@ -552,21 +595,26 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         cell = run.steps[j].robot
         return cell, run.steps[j + 1].robot if j + 1 < len(run.steps) else mission.next_cell(cell, run.steps[j].action)
 
-    def next_move(k):
-        """The first move after step k (stops skipped: they keep the foot and the offset) as
-        choose_play's ``then``: (centre, ground height, request, entered heading, terrain)."""
+    def next_moves(k):
+        """The first LOOKAHEAD moves after step k (stops skipped: they keep the foot and the
+        offset) as choose_play's ``then``: (centre, ground height, request, entered heading,
+        terrain) each; it ends early at the run's end or at a move the action game's terrain
+        input does not know (reported when that move is executed)."""
+        out = []
         for j in range(k + 1, len(run.steps)):
+            if len(out) == LOOKAHEAD:
+                break
             cell, nxt = move_of(j)
             if nxt == cell:
                 continue
             try:
                 move_terrain = terrain_of(grid, cell, nxt, game.terrain_values)
             except ActionGameError:
-                return None  # reported when that move is executed
+                break
             request = next(d for d in HEADING_OF if mission.next_cell(cell, d) == nxt)
-            return (tuple(float(v) for v in centre(cell)), float(ground(cell)), request, run.steps[j].heading,
-                    move_terrain)
-        return None
+            out.append((tuple(float(v) for v in centre(cell)), float(ground(cell)), request, run.steps[j].heading,
+                        move_terrain))
+        return tuple(out)
 
     yaw = YAW_OF[run.steps[0].heading] if run.steps else 0.0
     offset = 0  # fine cells left of the travel line, carried from one move to the next
@@ -602,7 +650,7 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
                              f"from={step.heading} terrain={move_terrain} offset={offset} foot={foot or 'either'}"))
         seg, play = choose_play(game, terrain, centre(cell), grid.cell_size, z0, direction, step.heading,
                                 move_terrain, clock, offset, foot=foot,
-                                start=position if foot is not None else None, then=next_move(k))
+                                start=position if foot is not None else None, then=next_moves(k))
         offset = end_offset(play, direction)
         keyframes += seg.keyframes
         violations.extend(f"step {k}: {v}" for v in seg.violations)

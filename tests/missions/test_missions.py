@@ -1,7 +1,7 @@
 """The mission corpus (tests/missions/specs): missions beyond the bundled one, on other maps, with
 1 to 4 goals of other names, a blind pocket, three floor heights and stairs in all four
 directions, up and down (terrace: two flights descending south; quay: flights rising east and
-south), each synthesized, verified, simulated and run as a 20-episode campaign; and the
+south; ascent: a flight descending south climbed first), each synthesized, verified, simulated and run as a 20-episode campaign; and the
 simulator's contract with a spec (docs/sim.md): located errors that name what a spec lacks
 (also a stair the action game cannot walk), goals read from the spec.
 
@@ -34,11 +34,13 @@ MISSIONS = sorted(p.stem for p in SPECS.glob("*.ltl"))
 #: turns entered on the turn's own foot, which walk 10 fine cells along the old heading into a
 #: wall ahead or beside a flight; the executor now ends the move before such a turn on the other
 #: foot.  Measured then: 0 contacts in each of the three 20 x 60-step campaigns.
-#: patrol: at its derived patience 2 (8 before sim/patience.py counted the head-on return) 9 of
-#: 20 episodes reach r1c3 late (steps 56-59) and turn south from the east there, play `south
-#: from=east offset=10 foot=right`, 0.018 m into wall r1c4 (warehouse's 200-step sim has the same
-#: play 0.018 m into r1c6 at r1c5); at 8 the store was reached in only 16 of 20 episodes.
-WALL_CONTACTS_PENDING: set = {"patrol"}
+#: patrol was here from session 9 to 10: at its derived patience 2, 9 of 20 episodes turned south
+#: from the east at r1c3 on the turn's own foot, 0.018 m into wall r1c4, because the straight
+#: move before it, entered 11 off its line, has no play ending on the other foot; the executor
+#: now looks two moves ahead (sim.motion.LOOKAHEAD) and takes a play of the turn into r1c2 that
+#: ends 9 off on the right foot, after which the straight move ends on the left one
+#: (tests/sim_executor/test_wall_contacts.py builds that corner).  Measured: 0 contacts in 20.
+WALL_CONTACTS_PENDING: set = set()
 #: Patience given to a mission's campaign instead of the derived default (sim/patience.py).
 #: Empty: ferry ran at 5 while the derivation gave 11 at 60 steps (4 blockings; the adversary
 #: yields for one step and blocks again after each move on the lower floor, so no episode got
@@ -207,16 +209,19 @@ def test_campaigns_walk_every_stair_every_way_with_every_foot_on_a_tread(campaig
     assert walked <= every and WAYS_NOT_WALKED_PENDING <= every
     assert walked == every - WAYS_NOT_WALKED_PENDING, sorted(walked & WAYS_NOT_WALKED_PENDING)
     # every direction and way is walked by the action game's own plays in test_stairs.py and
-    # test_plays.py; in 60-step campaigns terrace's are not yet walked up (north)
-    pytest.xfail(f"not walked in the corpus campaigns: {sorted(WAYS_NOT_WALKED_PENDING)}")
+    # test_plays.py; a pending way is one the 60-step campaigns do not walk yet
+    if WAYS_NOT_WALKED_PENDING:
+        pytest.xfail(f"not walked in the corpus campaigns: {sorted(WAYS_NOT_WALKED_PENDING)}")
 
 
-#: Stair moves no corpus campaign walks in 60 steps (terrace, well-separated on its new map,
-#: now walks lookout -> cafe -> garage, down both flights, in every episode and climbs back north only after 60 steps; its old strategy, which never went
-#: on to the garage, climbed back within them.  Starting it on the cafe or the garage instead,
-#: tried, left a goal unreached in 60 steps.)  quay's descents north and west are walked since
-#: its derived patience is 1 at 60 steps (5 before sim/patience.py counted the head-on return).
-WAYS_NOT_WALKED_PENDING = {"up_ahead north", "up_here north"}
+#: Stair moves no corpus campaign walks in 60 steps: empty.  terrace walks lookout -> cafe ->
+#: garage, down both flights, in every episode and climbs back north only after 60 steps
+#: (starting it on the cafe or the garage instead, tried, left a goal unreached in 60 steps), so
+#: the climbs north ("up_ahead north", "up_here north") were pending until ascent (session 10),
+#: whose robot starts below a flight descending south and climbs it on its first leg, in every
+#: episode.  quay's descents north and west are walked since its derived patience is 1 at 60
+#: steps (5 before sim/patience.py counted the head-on return).
+WAYS_NOT_WALKED_PENDING: set = set()
 
 
 @pytest.mark.parametrize("mission", ["beacon", "pocket"])

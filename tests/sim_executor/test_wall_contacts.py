@@ -1,6 +1,7 @@
 """Footprint-wall contacts of the motion layer: every static contact says where (time, step,
 play, cell, wall, part, depth); the executor takes, of the action automaton's plays for a move,
-one whose footprint stays clear of the walls; the default campaign's seeds that touched the
+one whose footprint stays clear of the walls and whose feet stand on the ground, looking two
+moves ahead; the default campaign's seeds that touched the
 wall r3c4 on main (1, 2, 3, 5: the straight plays past the stair cell at entry offset 11) are
 clean; and the counter fires on a plan driven into a wall."""
 
@@ -162,14 +163,108 @@ def test_before_a_turn_towards_a_wall_the_executor_ends_the_move_on_the_other_fo
     seg, play = choose_play(game, terrain, *args)  # the next move not told: the shortest
     assert play == shortest and check_clearance(segment_plan(seg), terrain)["static_contacts"] == 0
     assert all(check_clearance(segment_plan(t), terrain)["static_contacts"] > 0 for t in turn_plays(seg, play))
-    seg, play = choose_play(game, terrain, *args, then=turn_at)
+    seg, play = choose_play(game, terrain, *args, then=(turn_at,))
     assert play in game.plays("south", "south", "flat", 10, "left")
     assert play.foot == "left" and len(play.actions) == len(shortest.actions) + 1
     assert check_clearance(segment_plan(seg), terrain)["static_contacts"] == 0
     assert any(check_clearance(segment_plan(t), terrain)["static_contacts"] == 0 for t in turn_plays(seg, play))
     # with no wall about, the shortest play is kept even when the next move is told
     open_floor = Terrain.flat(5, 5, cell_size=S)
-    assert choose_play(game, open_floor, *args, then=turn_at)[1] == shortest
+    assert choose_play(game, open_floor, *args, then=(turn_at,))[1] == shortest
+
+
+def _patrol_corner() -> Terrain:
+    """patrol's north-west room by its wall (tests/missions/specs/patrol.ltl), flat: a 4 x 5
+    floor whose column 4 is a wall but for (2, 4) (patrol's stair, a free cell here)."""
+    return Terrain.flat(4, 5, cell_size=S, obstacles=frozenset({(0, 4), (1, 4), (3, 4)}))
+
+
+def _walk(game, terrain, moves, lookahead: int, offset: int = 9, foot: str = "right"):
+    """The moves ``moves`` ((cell, request, entered[, terrain input]) each, the first entered at
+    ``offset`` on ``foot``; by default 9 on the right foot, as patrol's robot reached r1c1)
+    chosen one after another as build_motion chooses them, each told the next ``lookahead``
+    moves: [(play, segment)]."""
+    from sim.motion import choose_play, end_offset
+
+    moves = [(*m, "flat")[:4] for m in moves]
+    then = [(terrain.cell_center(cell), terrain.ground_height(cell), request, entered, ground)
+            for cell, request, entered, ground in moves]
+    start, out = None, []
+    for k, (cell, request, entered, ground) in enumerate(moves):
+        seg, play = choose_play(game, terrain, terrain.cell_center(cell), S, terrain.ground_height(cell), request,
+                                entered, ground, 0.0, offset, foot, start, then=tuple(then[k + 1:k + 1 + lookahead]))
+        out.append((play, seg))
+        offset, foot, start = end_offset(play, request), play.foot, seg.rest_foot[:2]
+    return out
+
+
+def test_a_turn_two_moves_ahead_is_looked_at(game):
+    """patrol's contact, in small: r1c1 -> r1c2 (a left turn east, entered heading north), r1c2
+    -> r1c3 (straight) and south to r2c3 (a right turn towards the wall r1c4).  The shortest
+    play of the first move ends 11 fine cells off the line, and the straight move from there has
+    plays ending only on the right foot: the turn's own side, so the turn walks two straight
+    steps east first and every play of it touches r1c4 (0.018 m in patrol's campaign).  Told
+    only the next move (the look-ahead before this test), the executor walks into the wall;
+    told the next two (sim.motion.LOOKAHEAD), it takes a first play one keyframe longer that
+    ends on the right foot 9 off, the straight move then ends on the left foot and the turn is
+    clear."""
+    from sim.motion import LOOKAHEAD, segment_plan
+
+    terrain = _patrol_corner()
+    moves = [((1, 1), "east", "north"), ((1, 2), "east", "east"), ((1, 3), "south", "east")]
+    shortest = game.keyframes("east", "north", "flat", 9, "right")
+    near = _walk(game, terrain, moves, 1)
+    assert near[0][0] == shortest and near[1][0].foot == "right"
+    contacts = [check_clearance(segment_plan(seg), terrain)["static_contacts"] for _, seg in near]
+    assert contacts[:2] == [0, 0] and contacts[2] > 0
+    assert "into wall r1c4" in check_clearance(segment_plan(near[2][1]), terrain)["static_contact_details"][0]
+    assert LOOKAHEAD >= 2
+    far = _walk(game, terrain, moves, LOOKAHEAD)
+    assert all(check_clearance(segment_plan(seg), terrain)["static_contacts"] == 0 for _, seg in far)
+    first = far[0][0]
+    assert first in game.plays("east", "north", "flat", 9, "right") and first != shortest
+    assert len(first.actions) == len(shortest.actions) + 1
+    assert far[1][0].foot == "left"  # the turn south, a right turn, is entered on the other foot
+    # on an open floor the shortest plays are kept
+    open_floor = Terrain.flat(4, 5, cell_size=S)
+    assert _walk(game, open_floor, moves, LOOKAHEAD)[0][0] == shortest
+
+
+def test_the_executor_takes_plays_whose_feet_stand_on_the_treads(game):
+    """The footing check is part of a clear play.  patrol's seed 4, once the executor looked two
+    moves ahead for walls alone: south from r1c3 into r2c3 (a right turn, entered heading east
+    10 fine cells left of the line on the left foot), then east onto the stair r2c4, which
+    descends east (a left turn onto a flight).  The action game places keyframes on the CoM's
+    line, psp the feet beside it: in the automaton's first three plays of the turn onto the
+    flight entered 10 off on the left foot the right foot lands 0.08 m past the first riser, its
+    heel on the upper tread (sim/footing.py fires: a violation).  After the shortest plays of the
+    turn south (12 keyframes, ending on the left foot 9 or 10 off) no play of the turn onto the
+    flight is clear; after one a keyframe longer, ending on the right foot 7 off, every one is.
+    Told the next move, the executor takes it, and both moves are clear; not told, the shortest,
+    and the move onto the flight is not."""
+    from sim.footing import check_footing
+    from sim.mission import load_mission
+    from sim.motion import move_segment, segment_plan
+
+    terrain = load_mission("tests/missions/specs/patrol.ltl").terrain()
+    centre, z0 = terrain.cell_center((2, 3)), terrain.ground_height((2, 3))
+    onto = ("east", "south", "down_ahead", 10, "left")
+    for q in game.plays(*onto)[:3]:
+        plan = segment_plan(move_segment(game, centre, S, z0, *onto[:3], 0.0, *onto[3:], None, q)[0])
+        f = check_footing(plan, terrain)
+        assert f["footing_errors"] > 0 and "into the ground (ground 0.20/0.10/0.10" in f["footing_details"][0]
+
+    def unsound(seg):
+        plan = segment_plan(seg)
+        return check_footing(plan, terrain)["footing_errors"] + check_clearance(plan, terrain)["static_contacts"]
+
+    moves = [((1, 3), "south", "east"), ((2, 3), "east", "south", "down_ahead")]
+    shortest = game.keyframes("south", "east", "flat", 10, "left")
+    near = _walk(game, terrain, moves, 0, offset=10, foot="left")
+    assert near[0][0] == shortest and unsound(near[0][1]) == 0 and unsound(near[1][1]) > 0
+    far = _walk(game, terrain, moves, 1, offset=10, foot="left")
+    assert [unsound(seg) for _, seg in far] == [0, 0]
+    assert far[0][0].foot == "right" and len(far[0][0].actions) == len(shortest.actions) + 1
 
 
 def _episode(seed: int, steps: int) -> dict:
