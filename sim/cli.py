@@ -291,6 +291,9 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
                    help="also draw the top-down figure at plan time T seconds (repeatable): topdown_t<T>.png")
     p.add_argument("--animation", action="store_true",
                    help="also write an animated top-down view of the whole run (topdown.gif)")
+    p.add_argument("--allow-unreached", action="store_true",
+                   help="a goal the run does not reach is a warning, not a failure (a run shorter than "
+                        "the mission, on purpose)")
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--kinematic", action="store_true",
                       help="play the plan back by inverse kinematics (the default while Cassie cannot yet "
@@ -336,10 +339,14 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     planned = time.perf_counter() - started
     print(f"planned {len(run.steps)} navigation steps, {motion['keyframes']} keyframes, "
           f"{motion['duration']:.0f} s of walking in {planned:.1f} s", file=sys.stderr)
+    unreached = unreached_line(run.summary()["goal_visits"], len(run.steps))
     if args.physics:
         from sim.physics.cli import physics_sim
 
-        return physics_sim(prog, args, plan, terrain, run, motion, action, out)
+        status = physics_sim(prog, args, plan, terrain, run, motion, action, out)
+        if unreached:
+            print(f"{prog}: {'warning' if args.allow_unreached else 'error'}: {unreached}", file=sys.stderr)
+        return status or (1 if unreached and not args.allow_unreached else 0)
     from sim.render import render_run
 
     goals = [(label, sorted(cells.get(label, ()))) for label in mission.goal_labels]
@@ -353,6 +360,7 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
         "navigation": nav_summary, "motion": motion,
         "goals": [{"goal": label, "visits": nav_summary["goal_visits"][label],
                    "cells": [mission.grid.value_name(c) for c in cs]} for label, cs in goals],
+        "unreached_goals": [label for label, n in nav_summary["goal_visits"].items() if n == 0],
         "mujoco": {"ok": rendered["ok"], "checks": rendered["checks"], "skipped": rendered["skipped"]},
         "files": {k: rendered.get(k) for k in ("video", "topdown", "trajectory", "checks_json", "animation",
                                                "snapshots")},
@@ -395,7 +403,24 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     missing = _missing_main_job(rendered["skipped"], args)
     for line in missing:
         print(f"{prog}: error: {line}", file=sys.stderr)
-    return 1 if bad or rendered["ok"] is False or missing else 0
+    # A goal the run never reached is the mission not done: said in one line, and a failure
+    # unless --allow-unreached (docs/sim.md, "Nothing silent").
+    if unreached:
+        print(f"{prog}: {'warning' if args.allow_unreached else 'error'}: {unreached}", file=sys.stderr)
+    failed_goals = bool(unreached) and not args.allow_unreached
+    return 1 if bad or rendered["ok"] is False or missing or failed_goals else 0
+
+
+def unreached_line(goal_visits: dict, steps: int) -> str:
+    """The one line that names the goals of a run's ``goal_visits`` (label -> visits, the start
+    counting as a visit) with no visit in its ``steps`` navigation steps; empty when every goal
+    was reached."""
+    missed = [label for label, n in goal_visits.items() if n == 0]
+    if not missed:
+        return ""
+    return (f"{len(missed)} of {len(goal_visits)} goal(s) not reached in {steps} navigation steps: "
+            + "; ".join(missed) + " (the environment may keep a goal from being reached in a finite run: "
+            "more --steps, a lower --patience, or --allow-unreached to accept it)")
 
 
 def _missing_main_job(skipped: list[str], args) -> list[str]:

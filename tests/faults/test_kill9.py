@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import subprocess
 import sys
 import time
@@ -35,7 +34,8 @@ COMMANDS = {
     "policy": ["policy", "--emit", "{dir}/keyframe_policy.ltl"],
     # the 3 x 4 tiny navigation mission (tests/sim_executor) with the real action game
     "sim": ["sim", "--spec", str(REPO / "tests/sim_executor/specs/tiny_nav.ltl"), "--action-spec",
-            str(REPO / "specs/action.ltl"), "--no-cassie", "--no-video", "--steps", "3", "--out", "{dir}"],
+            str(REPO / "specs/action.ltl"), "--no-cassie", "--no-video", "--steps", "3", "--allow-unreached",
+            "--out", "{dir}"],  # 3 steps reach no goal on purpose
 }
 
 

@@ -231,7 +231,12 @@ def test_sim_without_cassie_from_another_folder(tmp_path, mission):
              "--snapshot", "10", "--out", "out"] + (["--animation"] if mission == "beacon" else []), tmp_path)
     metrics = json.loads((out / "metrics.json").read_text())
     contacts = metrics["motion"]["static_contacts"]
-    assert r.returncode == (1 if contacts else 0), r.stderr[-2000:]  # contacts are collisions
+    # contacts are collisions; a goal with no visit in the 12 steps fails the run too, named in one line
+    unreached = [g for g, n in metrics["navigation"]["goal_visits"].items() if n == 0]
+    assert r.returncode == (1 if contacts or unreached else 0), r.stderr[-2000:]
+    assert metrics["unreached_goals"] == unreached
+    named = [ln for ln in r.stderr.splitlines() if "not reached in 12 navigation steps" in ln]
+    assert len(named) == (1 if unreached else 0) and all(g in named[0] for g in unreached), r.stderr[-2000:]
     assert metrics["mujoco"]["skipped"] and "mujoco=skipped (--no-cassie)" in r.stdout
     labels = [g["goal"] for g in metrics["goals"]]
     assert sorted(labels) == sorted(metrics["navigation"]["goal_visits"])  # metrics.json sorts its keys

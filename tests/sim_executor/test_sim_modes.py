@@ -20,12 +20,15 @@ from sim.cli import sim_main
 
 class _Run:
     steps = [0, 1]
+    #: goal label -> visits to report instead of 1 (test_an_unreached_goal_...)
+    visits: dict = {}
 
     def __init__(self, goals=()):
         self.goals = goals
 
     def summary(self):
-        return {"collisions": 0, "assumption_breaks": 0, "goal_visits": {g: 1 for g in self.goals}}
+        return {"collisions": 0, "assumption_breaks": 0,
+                "goal_visits": {g: self.visits.get(g, 1) for g in self.goals}}
 
 
 PLAN = SimpleNamespace(com_pos=np.zeros((7, 3)))
@@ -75,3 +78,32 @@ def test_contradictory_modes_are_usage_errors(recorded, capsys, flags):
     err = capsys.readouterr().err
     assert "error:" in err and len(err.strip().splitlines()) == 1
     assert recorded == []
+
+
+@pytest.mark.parametrize("flags", [[], ["--physics"]])
+def test_an_unreached_goal_is_named_in_one_line_and_fails_the_run(recorded, capsys, monkeypatch, tmp_path, flags):
+    """A goal with no visit in the run (the environment kept the robot from it, or the run was
+    too short) is the mission not done: one line names every such goal by its label and the run
+    exits 1; --allow-unreached makes the line a warning and the run exit 0 (README, "Exit
+    statuses")."""
+    from sim.mission import load_mission
+
+    labels = load_mission(sim.cli.DEFAULT_SPEC).goal_labels  # the fixture runs in the checkout
+    assert len(labels) == 2
+    monkeypatch.setattr(_Run, "visits", {labels[1]: 0})
+    assert sim_main(["--no-video", "--out", str(tmp_path), *flags], "gaitkeeper sim") == 1
+    err = capsys.readouterr().err.splitlines()
+    (line,) = [ln for ln in err if "not reached" in ln]
+    assert line.startswith("gaitkeeper sim: error: 1 of 2 goal(s) not reached in 2 navigation steps: ")
+    assert labels[1] in line and labels[0] not in line
+    assert sim_main(["--no-video", "--out", str(tmp_path), "--allow-unreached", *flags], "gaitkeeper sim") == 0
+    (line,) = [ln for ln in capsys.readouterr().err.splitlines() if "not reached" in ln]
+    assert line.startswith("gaitkeeper sim: warning: 1 of 2 goal(s) not reached") and labels[1] in line
+    if not flags:  # metrics.json names them too
+        import json
+
+        assert json.loads((tmp_path / "metrics.json").read_text())["unreached_goals"] == [labels[1]]
+    # every goal reached: no such line, exit 0
+    monkeypatch.setattr(_Run, "visits", {})
+    assert sim_main(["--no-video", "--out", str(tmp_path), *flags], "gaitkeeper sim") == 0
+    assert "not reached" not in capsys.readouterr().err
