@@ -152,6 +152,29 @@ class Cadence:
     # the feet's midpoint) instead of at rest (False: the quintic from rest, as before)
     stand_match: bool = False
     stand_cop_w: float | None = None  # the stand's Gains.cop_w (None: SETTLE_GAINS', as before)
+    # session 10: the stand entered with both feet loaded (``stand_hold``): whether the double
+    # support that starts at a touch-down is the last one is decided at that touch-down (the
+    # stop-speed test moves there), and then its leaving foot is not unloaded; while standing
+    # every contact point of a foot on the ground carries at least ``stand_fz_min`` [N] and a
+    # foot off the ground is pressed down at ``stand_press`` [m/s^2] (:func:`stand_gains`).
+    # Without it the last double support unloads the leaving foot as in walking, its spring
+    # flings it up ~1 cm, and the stand then shifts the whole weight from foot to foot: each
+    # unloaded foot is flung 10-15 cm and Cassie stands on one line foot (session 10, scenario 3)
+    stand_hold: bool = False
+    stand_fz_min: float = 40.0
+    stand_press: float = 5.0
+    # session 10: the stop by the capture point (``stand_capture``, with ``stand_hold``): every
+    # free step after psp's last foothold lands where the capture point, predicted to its pivot
+    # switch, is the middle of the two feet (:func:`capture_stop_foothold`), within the step
+    # limits, and Cassie stands at the first touch-down whose capture point lies at least
+    # ``stand_margin`` [m] inside the support polygon of the four contact points
+    # (:func:`support_margin`), else steps again (at most ``stop_steps``, then stands anyway).
+    # Without it a stop step is ALIP's walking step and the stand can begin with the capture
+    # point on the stance foot's line (scenario 3 short: 0.5 cm inside it; it fell standing)
+    stand_capture: bool = False
+    stand_margin: float = 0.03
+    # more of the stand's Gains, as (field, value) pairs (with ``stand_hold``; () : none)
+    stand_set: tuple = ()
     # session 9: a step onto psp's foothold is released (to ALIP's own foothold, reported as
     # ``released`` with ``release_reason`` "next") when the next step's own ALIP foothold,
     # predicted from the pinned landing (:func:`next_foothold`: through ``step_map`` when given,
@@ -227,6 +250,17 @@ WALK_GAINS = Gains(com_w=(0.0, 0.0, 100.0), com_w_single=(0.0, 0.0, 100.0), swin
 SETTLE_GAINS = dataclasses.replace(WALK_GAINS, com_w=(60.0, 60.0, 60.0))
 
 
+def stand_gains(cad: Cadence) -> Gains:
+    """The QP's gains while standing after the plan: :data:`SETTLE_GAINS`, and with
+    ``cad.stand_hold`` a floor of ``cad.stand_fz_min`` [N] on every loaded contact point (so
+    neither foot is unloaded: the centre of pressure stays inside the support polygon shrunk
+    by that share of the weight, and no foot's spring flings it off the ground) and a foot off
+    the ground pressed down at ``cad.stand_press`` [m/s^2]."""
+    if not cad.stand_hold:
+        return SETTLE_GAINS
+    return dataclasses.replace(SETTLE_GAINS, fz_min=cad.stand_fz_min, press_acc=cad.stand_press, **dict(cad.stand_set))
+
+
 def walk_gains(cad: Cadence) -> Gains:
     """The QP's gains while walking: :data:`WALK_GAINS`, with ``cad.swing_w`` as the swing sole's
     weight when it is set (session 9: 50 instead of 20 kept scenario 2's swing tarsus off the
@@ -292,6 +326,61 @@ def keyframe_foothold(alip_xy, nominal_xy, contact_xy, outward, bound: float, mi
     tang = np.array([-e[1], e[0]])
     along = float(np.clip((q - mid) @ tang, -half, half))
     return mid + along * tang, True
+
+
+def support_margin(point, contacts) -> float:
+    """How far [m] the horizontal ``point`` lies inside the convex hull of the horizontal
+    ``contacts`` (k, 2+) (the support polygon of the feet's contact points): the least distance
+    to the hull's edge lines, negative outside.  A hull of fewer than three distinct points has
+    no inside: then minus the distance to the nearest point of it (a segment or a point)."""
+    pts = np.asarray(contacts, float)[:, :2]
+    q = np.asarray(point, float)[:2]
+    # the hull (Andrew's monotone chain), counter-clockwise
+    order = sorted({(round(float(x), 12), round(float(y), 12)) for x, y in pts})
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    lower, upper = [], []
+    for pt in order:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], pt) <= 1e-15:
+            lower.pop()
+        lower.append(pt)
+    for pt in reversed(order):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], pt) <= 1e-15:
+            upper.pop()
+        upper.append(pt)
+    hull = np.array(lower[:-1] + upper[:-1] if len(order) > 1 else order)
+    if len(hull) < 3:
+        if len(hull) == 1:
+            return -float(np.hypot(*(q - hull[0])))
+        a, b = hull[0], hull[1]
+        s = float(np.clip((q - a) @ (b - a) / ((b - a) @ (b - a)), 0.0, 1.0))
+        return -float(np.hypot(*(q - a - s * (b - a))))
+    margin = math.inf
+    for a, b in zip(hull, np.roll(hull, -1, axis=0)):
+        e = b - a
+        margin = min(margin, float(e[0] * (q[1] - a[1]) - e[1] * (q[0] - a[0])) / float(np.hypot(*e)))
+    if margin < 0.0:  # outside: the distance to the polygon, not to the nearest edge's line
+        dist = math.inf
+        for a, b in zip(hull, np.roll(hull, -1, axis=0)):
+            e = b - a
+            s = float(np.clip((q - a) @ e / (e @ e), 0.0, 1.0))
+            dist = min(dist, float(np.hypot(*(q - a - s * e))))
+        margin = -dist
+    return margin
+
+
+def capture_stop_foothold(x_rel, L, t_switch: float, omega: float, mass: float, height: float):
+    """The stop step (``Cadence.stand_capture``): the next foothold's offset [m] from the stance
+    contact (per horizontal axis) that puts the feet's middle on the capture point predicted at
+    the pivot switch.  ``x_rel``, ``L``: the CoM's offset from the stance contact and the angular
+    momentum about it now; ``t_switch`` [s] to the switch.  ALIP's flow
+    (:func:`sim.physics.alip.alip_flow`) gives the state there, the capture point (instantaneous,
+    Pratt et al. 2006; ALIP's ``x + L / (m H omega)``) follows, and the foothold is twice it: with
+    the centre of pressure then between the feet, at the capture point, the CoM comes to rest
+    over it."""
+    x_s, L_s = alip_flow(np.asarray(x_rel, float), np.asarray(L, float), max(t_switch, 0.0), omega, mass, height)
+    return 2.0 * (x_s + L_s / (mass * height * omega))
 
 
 def next_foothold(x_sw, L_sw, u, L_des_next, t_step: float, t_aim: float, fw, nl, side: float,
@@ -446,6 +535,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     n_steps = int(math.ceil((t_end - t0 + cad.settle + 1.5 + extra) / dt))
     stopped = 0  # own steps taken after psp's last foothold (Cadence.stop_steps)
     stand_v = np.zeros(3)
+    final_ds = None  # Cadence.stand_hold: whether the current double support is the last
+    ds_both = None
 
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
@@ -632,6 +723,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     if cad.probe and nominal is None and len(touchdowns) % 3 == 2:
                         out = (1.0 if swing_foot == "left" else -1.0) * nl
                         p_rel = p_rel + (cad.probe if (len(touchdowns) // 3) % 2 == 0 else -cad.probe) * out
+                if cad.stand_capture and nominal is None and psp_feet is not None and psp_feet.done():
+                    # a stop step after psp's last foothold: the feet's middle on the capture point
+                    p_rel = capture_stop_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, w, mass, h)
                 # within reach, no crossing (heading frame)
                 fw = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 side = 1.0 if swing_foot == "left" else -1.0
@@ -755,21 +849,51 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 prev_td = td
                 touchdowns.append(td)
                 phase, t_phase, sw = "ds", t, None
+                final_ds = None  # Cadence.stand_hold: decided early in this double support
+                ds_both = None  # since when both feet are on the ground in it
         if phase == "ds":
             s = (t - t_phase) / cad.T_ds
+            both_down = real["left"] and real["right"]
+            ds_both = (ds_both if ds_both is not None else t) if both_down else None
+            if cad.stand_hold and final_ds is None and (ds_both is not None and t - ds_both >= 0.02 or s >= 1.0):
+                # Cadence.stand_hold: decided early in the double support, once both feet have
+                # been on the ground for 20 ms (a landing foot that grazed the ground and bounced
+                # off is not a stance), whether it is the last: psp's footholds done and, after
+                # the stop steps, the CoM slow (or its capture point inside the feet)
+                final_ds = psp_feet is not None and psp_feet.done() and both_down
+                if final_ds and stopped < cad.stop_steps:
+                    v_now = com_velocity()
+                    if cad.stand_capture:
+                        # the capture point, predicted to the pivot switch with the centre of
+                        # pressure still on the leaving foot (it diverges from it as exp(omega t)),
+                        # inside the support polygon by the margin
+                        w0 = math.sqrt(G / cad.H)
+                        p_leave = d.site_xpos[sole_site[stance]][:2]
+                        grow = math.exp(w0 * max(cad.T_ds * cad.ds_shift - (t - t_phase), 0.0))
+                        xi = p_leave + (com[:2] + v_now[:2] / w0 - p_leave) * grow
+                        far = support_margin(xi, osc.foot_points(d, "left") + osc.foot_points(d, "right")) \
+                            < cad.stand_margin
+                    else:
+                        far = math.hypot(v_now[0], v_now[1]) > cad.stop_speed
+                    if far:
+                        stopped += 1  # one more own step (Cadence.stop_steps)
+                        final_ds = False
             st = {swing_foot: min(1.0, cad.ds_floor + (1.0 - cad.ds_floor) * s / 0.3),
-                  stance: max(1.0 - s / cad.ds_unload, 0.05)}
-            at_end = s >= 1.0 and psp_feet is not None and psp_feet.done()
-            if at_end and stopped < cad.stop_steps:
-                v_now = com_velocity()
-                if math.hypot(v_now[0], v_now[1]) > cad.stop_speed:
-                    stopped += 1  # not at rest yet: one more own step (Cadence.stop_steps)
-                    at_end = False
+                  stance: 1.0 if final_ds else max(1.0 - s / cad.ds_unload, 0.05)}
+            if cad.stand_hold:
+                at_end = s >= 1.0 and bool(final_ds)
+            else:
+                at_end = s >= 1.0 and psp_feet is not None and psp_feet.done()
+                if at_end and stopped < cad.stop_steps:
+                    v_now = com_velocity()
+                    if math.hypot(v_now[0], v_now[1]) > cad.stop_speed:
+                        stopped += 1  # not at rest yet: one more own step (Cadence.stop_steps)
+                        at_end = False
             if at_end:
                 phase, t_phase, stand_from = "stand", t, com.copy()
                 stand_v[:] = com_velocity()
                 stand_v[2] = 0.0
-                osc.g = SETTLE_GAINS
+                osc.g = stand_gains(cad)
                 if cad.stand_cop_w is not None:
                     osc.set_cop_w(cad.stand_cop_w)
                 st = {"left": 1.0, "right": 1.0}

@@ -1,0 +1,90 @@
+"""Standing after a walk and the stairs (session 10, docs/sim-mujoco.md "Physics, session 10"):
+the support polygon's margin, the capture-point stop step, and the stand's gains."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from sim.physics.alip import G
+from sim.physics.cadence import SETTLE_GAINS, Cadence, capture_stop_foothold, stand_gains, support_margin
+
+
+def test_support_margin_of_a_square_against_hand_values():
+    sq = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+    assert support_margin((0.0, 0.0), sq) == pytest.approx(1.0)
+    assert support_margin((0.5, 0.9), sq + [(0.0, 0.0)]) == pytest.approx(0.1)  # an inner point changes nothing
+    assert support_margin((2.0, 0.0), sq) == pytest.approx(-1.0)
+    # outside a corner: the distance to the corner, not to the nearer edge's line
+    assert support_margin((2.0, 3.0), sq) == pytest.approx(-math.hypot(1.0, 2.0))
+    # the order of the points does not matter
+    assert support_margin((0.3, -0.2), sq[::-1]) == pytest.approx(support_margin((0.3, -0.2), sq))
+
+
+def test_support_margin_of_two_staggered_line_feet_by_brute_force():
+    """Two parallel line feet 0.2 m apart, 8 cm staggered (scenario 3's stand): the margin is
+    the distance to the hull's boundary, checked against a dense sampling of that boundary."""
+    feet = np.array([(0.0, 0.05), (0.0, -0.07), (0.2, 0.13), (0.2, 0.01)])
+    hull = [feet[0], feet[1], feet[3], feet[2]]  # counter-clockwise by hand
+    border = np.concatenate([np.linspace(a, b, 4001) for a, b in zip(hull, hull[1:] + hull[:1])])
+    rng = np.random.default_rng(3)
+    for q in rng.uniform((-0.1, -0.15), (0.3, 0.2), size=(200, 2)):
+        dist = float(np.min(np.hypot(*(border - q).T)))
+        # inside iff on the inner side of every counter-clockwise edge
+        inside = all((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]) > 0
+                     for a, b in zip(hull, hull[1:] + hull[:1]))
+        assert support_margin(q, feet) == pytest.approx(dist if inside else -dist, abs=1e-4)
+
+
+def test_support_margin_of_a_degenerate_hull_is_never_inside():
+    assert support_margin((0.0, 0.0), [(-1.0, 0.0), (1.0, 0.0)]) == pytest.approx(0.0)
+    assert support_margin((0.0, 0.5), [(-1.0, 0.0), (1.0, 0.0), (0.0, 0.0)]) == pytest.approx(-0.5)
+    assert support_margin((3.0, 4.0), [(0.0, 0.0)]) == pytest.approx(-5.0)
+
+
+def _lip_rk4(x, v, p, t, omega, n=4000):
+    """A linear inverted pendulum x'' = omega^2 (x - p) integrated by RK4 over ``t`` (per axis)."""
+    x, v = np.array(x, float), np.array(v, float)
+    h = t / n
+    for _ in range(n):
+        k1x, k1v = v, omega ** 2 * (x - p)
+        k2x, k2v = v + 0.5 * h * k1v, omega ** 2 * (x + 0.5 * h * k1x - p)
+        k3x, k3v = v + 0.5 * h * k2v, omega ** 2 * (x + 0.5 * h * k2x - p)
+        k4x, k4v = v + h * k3v, omega ** 2 * (x + h * k3x - p)
+        x = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
+        v = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+    return x, v
+
+
+def test_capture_stop_foothold_brings_the_pendulum_to_rest_between_the_feet():
+    """Walked by a separate RK4 pendulum: on the stance contact until the switch, then with the
+    centre of pressure at the feet's middle, the CoM comes to rest there (the capture point is
+    the only rest point; any other middle diverges)."""
+    mass, H = 31.0, 0.8
+    omega = math.sqrt(G / H)
+    x0, v0 = np.array([0.03, 0.06]), np.array([0.35, -0.25])  # sagittal ahead, lateral inwards
+    t_sw = 0.25
+    p = capture_stop_foothold(x0, mass * H * v0, t_sw, omega, mass, H)
+    xs, vs = _lip_rk4(x0, v0, 0.0, t_sw, omega)
+    mid = 0.5 * p
+    np.testing.assert_allclose(mid, xs + vs / omega, atol=1e-6)  # the middle is the capture point
+    xe, ve = _lip_rk4(xs, vs, mid, 3.0, omega)
+    np.testing.assert_allclose(xe, mid, atol=1e-4)
+    np.testing.assert_allclose(ve, 0.0, atol=1e-3)
+    # a middle 1 cm off it does not come to rest: the pendulum diverges from it
+    xf, _ = _lip_rk4(xs, vs, mid + 0.01, 3.0, omega)
+    assert np.all(np.abs(xf - (mid + 0.01)) > 1.0)
+
+
+def test_capture_stop_foothold_at_rest_is_twice_the_com_offset():
+    assert capture_stop_foothold(np.array([0.02, -0.11]), np.zeros(2), 0.0, 3.5, 31.0, 0.8) == pytest.approx([0.04, -0.22])
+
+
+def test_stand_gains_change_only_the_force_floor_and_the_press():
+    assert stand_gains(Cadence()) is SETTLE_GAINS
+    g = stand_gains(Cadence(stand_hold=True, stand_fz_min=40.0, stand_press=5.0))
+    assert (g.fz_min, g.press_acc) == (40.0, 5.0)
+    assert dataclasses.replace(g, fz_min=SETTLE_GAINS.fz_min, press_acc=SETTLE_GAINS.press_acc) == SETTLE_GAINS
