@@ -173,8 +173,28 @@ class Cadence:
     # point on the stance foot's line (scenario 3 short: 0.5 cm inside it; it fell standing)
     stand_capture: bool = False
     stand_margin: float = 0.03
+    # ... and only to a square stance (``stand_square`` [m] > 0): a stop step takes the capture
+    # point's foothold only when it lands at most this far ahead or behind the stance foot
+    # (else ALIP's walking step, which slows the CoM), and Cassie stands only on feet at most this
+    # far apart along the heading: on staggered line feet the sagittal and lateral corrections
+    # need the centre of pressure on opposite feet (session 4), and a stand there fell (session 10)
+    stand_square: float = 0.0
     # more of the stand's Gains, as (field, value) pairs (with ``stand_hold``; () : none)
     stand_set: tuple = ()
+    # session 10, stairs (all off by default): every step's foothold moved along the heading, by
+    # the least shift, to where the whole foot (``foot_half`` [m] each way of its centre) stands
+    # on one tread, no higher ground lies within ``tread_back`` [m] behind the foot's centre (the
+    # stance tarsus slopes back over the riser's nose: scenario 5 tripped on it with the foot
+    # 3 cm ahead of the riser) or ``tread_front`` ahead of it (:func:`tread_foothold`; a step
+    # onto psp's foothold stays within ``psp_bound`` of it); the swing's apex above the highest
+    # ground along its whole path, the foot's length included (``terrain_apex``; else the
+    # target's, the stance's and the midpoint's); the CoM height ``H`` above the mean of the two
+    # feet's ground, moving with the swing's travel (``height_blend``; else above the stance's)
+    tread_back: float = 0.0
+    tread_front: float = 0.0
+    foot_half: float = 0.10
+    terrain_apex: bool = False
+    height_blend: bool = False
     # session 9: a step onto psp's foothold is released (to ALIP's own foothold, reported as
     # ``released`` with ``release_reason`` "next") when the next step's own ALIP foothold,
     # predicted from the pinned landing (:func:`next_foothold`: through ``step_map`` when given,
@@ -326,6 +346,48 @@ def keyframe_foothold(alip_xy, nominal_xy, contact_xy, outward, bound: float, mi
     tang = np.array([-e[1], e[0]])
     along = float(np.clip((q - mid) @ tang, -half, half))
     return mid + along * tang, True
+
+
+def tread_foothold(xy, fw, terrain, back: float, front: float, half: float, reach: float = 0.25,
+                   step: float = 0.005, within=None):
+    """A foothold moved along the heading onto one tread (``Cadence.tread_back``): the point
+    ``xy + k step fw`` with the least ``|k|`` (ahead first on a tie), at most ``reach`` [m]
+    away, where ``terrain.height_at`` is the foothold's own height over the whole foot
+    (``half`` [m] each way along ``fw``) and not higher anywhere within ``back`` [m] behind
+    or ``front`` ahead of it; ``within`` (centre (2,), radius) keeps the point in a disc too
+    (a step onto psp's foothold, its bound).  Returns (xy, shift along fw [m]), or (``xy``, 0.0)
+    unchanged when no such point is found (reported by the caller as an unmoved step)."""
+    xy = np.asarray(xy, float)
+    fw = np.asarray(fw, float)
+    us = np.arange(-max(back, half), max(front, half) + 1e-9, 0.01)
+
+    def ok(p):
+        h = terrain.height_at(p[0], p[1])
+        for u in us:
+            q = p + u * fw
+            hq = terrain.height_at(q[0], q[1])
+            if hq > h + 1e-6 and (-back <= u <= front or abs(u) <= half):
+                return False
+            if abs(u) <= half and hq < h - 1e-6:
+                return False
+        return within is None or float(np.hypot(*(p - within[0]))) <= within[1] + 1e-9
+    for k in range(int(round(reach / step)) + 1):
+        for sgn in ((1,) if k == 0 else (1, -1)):
+            p = xy + sgn * k * step * fw
+            if ok(p):
+                return p, sgn * k * step
+    return xy, 0.0
+
+
+def path_apex(a, b, terrain, half: float, spacing: float = 0.01) -> float:
+    """The highest ground [m] under a swing from ``a`` to ``b`` (horizontal), the foot's length
+    (``half`` [m] beyond each end along the path) included (``Cadence.terrain_apex``)."""
+    a, b = np.asarray(a, float)[:2], np.asarray(b, float)[:2]
+    d = b - a
+    n = float(np.hypot(*d))
+    e = d / n if n > 1e-9 else np.zeros(2)
+    ts = np.arange(-half, n + half + 1e-9, spacing)
+    return max(terrain.height_at(*(a + t * e)) for t in ts)
 
 
 def support_margin(point, contacts) -> float:
@@ -529,6 +591,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     prev_td = None
     bias = {f: np.array(cad.observer_init, float) for f in FEET}  # the observed model miss per foot (sagittal, outwards), Cadence.observer
     sw_apex = 0.0
+    sw_tread = 0.0  # Cadence.tread_back: this step's shift along the heading onto a tread [m]
+    sw_ground0 = 0.0  # the ground under the swing foot where it lifted off (Cadence.height_blend)
     t_start_sim = t0 - cad.settle
     # keyframe mode's stop steps lengthen the run after the plan by their time (0 by default)
     extra = cad.stop_steps * (cad.T_ss + cad.T_ds) if cad.keyframes else 0.0
@@ -648,6 +712,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 ref_vel[:] = (tgt - stand_from) * ds1 / cad.stand_blend
         elif phase != "settle":
             ref_com[0], ref_com[1], ref_com[2] = com[0], com[1], ground + cad.H
+            if cad.height_blend and phase == "ds":  # above the mean of both feet's ground
+                sp_sw = d.site_xpos[sole_site[swing_foot]]
+                ref_com[2] = cad.H + 0.5 * (ground + terrain.height_at(sp_sw[0], sp_sw[1]))
             mujoco.mj_jacSubtreeCom(m, d, jv, pelvis)
             v = jv @ d.qvel
             ref_vel[0], ref_vel[1], ref_vel[2] = v[0], v[1], 0.0
@@ -725,7 +792,11 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         p_rel = p_rel + (cad.probe if (len(touchdowns) // 3) % 2 == 0 else -cad.probe) * out
                 if cad.stand_capture and nominal is None and psp_feet is not None and psp_feet.done():
                     # a stop step after psp's last foothold: the feet's middle on the capture point
-                    p_rel = capture_stop_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, w, mass, h)
+                    # (Cadence.stand_square: only when that stance is square)
+                    p_cap = capture_stop_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, w, mass, h)
+                    fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                    if not cad.stand_square or abs(float(p_cap @ fw_c)) <= cad.stand_square:
+                        p_rel = p_cap
                 # within reach, no crossing (heading frame)
                 fw = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 side = 1.0 if swing_foot == "left" else -1.0
@@ -766,6 +837,12 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         xy = kf_xy
                     else:
                         sw_released = True
+                if cad.tread_back or cad.tread_front:
+                    # stairs: the whole foot on one tread, the riser's nose clear of the tarsus
+                    pinned = nominal is not None and not sw_released
+                    xy, sw_tread = tread_foothold(xy, fw, terrain, cad.tread_back, cad.tread_front, cad.foot_half,
+                                                  within=(np.asarray(nominal.position[:2]), cad.psp_bound)
+                                                  if pinned else None)
                 # the next step's ALIP foothold as the model predicts it from now (heading frame,
                 # from this step's target: sagittal, outwards of it), to measure the model's miss
                 sw_pred = next_foothold(x_sw, L_sw, xy - contact[:2], L_des_n, tn, tn - shift_t, fw, nl, side,
@@ -778,11 +855,18 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 z = terrain.height_at(xy[0], xy[1])
                 if sw_target is None:
                     sw_apex = max(z, ground, terrain.height_at(*(0.5 * (xy + sw_start[:2])))) + cad.apex
+                    if cad.terrain_apex:
+                        sw_apex = max(sw_apex, path_apex(sw_start, xy, terrain, cad.foot_half) + cad.apex)
+                    sw_ground0 = terrain.height_at(sw_start[0], sw_start[1])
                 sw_target = np.array([xy[0], xy[1], z])
             a = np.array([sw_start[0], sw_start[1], sw_start[2] - FOOT_RADIUS])
             b = sw_target.copy()
             b[2] -= cad.land_depth
             p, vv, acc, s_h = swing_curve(a, b, sw_apex, min(max(tau, 0.0), 1.0), T_sw, g)
+            if cad.height_blend:
+                # the CoM height above the mean of the stance's ground and the swing foot's,
+                # that one moving from where it lifted off to the target with the travel
+                ref_com[2] = cad.H + 0.5 * (ground + sw_ground0 + (sw_target[2] - sw_ground0) * s_h)
             p[2] += FOOT_RADIUS
             if tau > 1.0:
                 p[2] -= 0.3 * (t - t_phase - T_sw)
@@ -803,6 +887,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                       # clipped it at the target's last update ("" when none did)
                       "raw": [round(sw_raw[0], 4), round(sw_raw[1], 4)],
                       "clip": _clip_name(sw_raw, cad)}
+                if cad.tread_back or cad.tread_front:
+                    td["tread_shift"] = round(sw_tread, 4)  # moved along the heading onto a tread
                 if any(cad.retime):
                     td["single_support"] = round(T_sw, 4)  # this step's, retimed (Cadence.retime)
                     td["swing_start"] = round(t_phase, 4)
@@ -873,6 +959,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         xi = p_leave + (com[:2] + v_now[:2] / w0 - p_leave) * grow
                         far = support_margin(xi, osc.foot_points(d, "left") + osc.foot_points(d, "right")) \
                             < cad.stand_margin
+                        if cad.stand_square:  # and the feet side by side along the heading
+                            fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                            stagger = (d.site_xpos[sole_site["left"]][:2] - d.site_xpos[sole_site["right"]][:2]) @ fw_c
+                            far = far or abs(float(stagger)) > cad.stand_square
                     else:
                         far = math.hypot(v_now[0], v_now[1]) > cad.stop_speed
                     if far:
