@@ -179,6 +179,10 @@ class Cadence:
     # far apart along the heading: on staggered line feet the sagittal and lateral corrections
     # need the centre of pressure on opposite feet (session 4), and a stand there fell (session 10)
     stand_square: float = 0.0
+    # ... and a capture stop step lands at least ``stand_width`` [m] outwards of the stance foot,
+    # and Cassie stands only on feet at least this far apart across the heading (0: off; line
+    # feet 13 cm apart fell standing, scenario 4, session 10)
+    stand_width: float = 0.0
     # more of the stand's Gains, as (field, value) pairs (with ``stand_hold``; () : none)
     stand_set: tuple = ()
     # session 10, stairs (all off by default): every step's foothold moved along the heading, by
@@ -797,6 +801,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                     if not cad.stand_square or abs(float(p_cap @ fw_c)) <= cad.stand_square:
                         p_rel = p_cap
+                        out_c = (1.0 if swing_foot == "left" else -1.0) * np.array([-fw_c[1], fw_c[0]])
+                        p_rel = p_rel + max(cad.stand_width - float(p_rel @ out_c), 0.0) * out_c
                 # within reach, no crossing (heading frame)
                 fw = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 side = 1.0 if swing_foot == "left" else -1.0
@@ -963,6 +969,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                             fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                             stagger = (d.site_xpos[sole_site["left"]][:2] - d.site_xpos[sole_site["right"]][:2]) @ fw_c
                             far = far or abs(float(stagger)) > cad.stand_square
+                        if cad.stand_width:  # and not narrow across it
+                            nl_c = np.array([-math.sin(yaw_ref), math.cos(yaw_ref)])
+                            across = (d.site_xpos[sole_site["left"]][:2] - d.site_xpos[sole_site["right"]][:2]) @ nl_c
+                            far = far or float(across) < cad.stand_width
                     else:
                         far = math.hypot(v_now[0], v_now[1]) > cad.stop_speed
                     if far:

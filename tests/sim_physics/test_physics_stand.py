@@ -88,3 +88,43 @@ def test_stand_gains_change_only_the_force_floor_and_the_press():
     g = stand_gains(Cadence(stand_hold=True, stand_fz_min=40.0, stand_press=5.0))
     assert (g.fz_min, g.press_acc) == (40.0, 5.0)
     assert dataclasses.replace(g, fz_min=SETTLE_GAINS.fz_min, press_acc=SETTLE_GAINS.press_acc) == SETTLE_GAINS
+
+
+def test_keyframe_mode_walks_the_turns_short_and_stands_after_the_plan(cassie_xml):
+    """Scenario 3 short (left turn, 4 x 22.5 degrees) with session 9's setting for it (the
+    identified map, the release by ALIP's flow, ``swing_w`` 35: it walked the whole plan and fell
+    standing 1.6 s after its end) and session 10's stand: the last double support keeps both
+    feet loaded, stop steps after psp's last foothold until the capture point lies 3 cm inside
+    the support polygon of a square stance (docs/sim-mujoco.md, Physics, session 10).  Measured:
+    no fall, and Cassie stands to the run's end; not *completed* (two of psp's footholds
+    released, reported, the test allows no more)."""
+    import json
+    from pathlib import Path
+
+    from sim.physics import scenarios
+    from sim.physics.cadence import simulate_cadence
+    from sim.physics.stepmap import from_json
+    from sim.world import build_world
+
+    step_map = from_json(json.loads((Path(__file__).parent / "data" / "stepmap_probe.json").read_text()))
+    cad = Cadence(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=step_map, max_width=0.7,
+                  stop_steps=8, stand_match=True, release_next=True, release_margin=0.1, release_alip=True,
+                  swing_w=35.0, stand_hold=True, stand_capture=True, stand_square=0.08)
+    terrain, plan, _ = scenarios.build("turns", short=True)
+    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+    m = r.metrics
+    assert m["falls"] == 0, m["fall"]
+    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    t_end = float(plan.times[-1])
+    last = r.touchdowns[-1]
+    assert last["time"] >= t_end - 0.5  # it walked the plan to its end...
+    assert r.frames_t[-1] - last["time"] >= 2.0  # ...then stood (no step) for 2 s or more...
+    # ...at rest, between its feet (the last touch-down of each foot)
+    feet = {td["foot"]: np.array(td["actual"]) for td in r.touchdowns}
+    mid = 0.5 * (feet["left"] + feet["right"])
+    tail = r.frames_t >= r.frames_t[-1] - 1.0
+    assert np.max(np.ptp(r.com[tail, :2], axis=0)) < 0.01
+    assert float(np.hypot(*(r.com[-1, :2] - mid))) < 0.05
+    assert m["footholds_unmatched"] == m["keyframes_released"]
+    assert m["foothold_correction_max"] <= cad.psp_bound
+    assert m["footholds_unmatched"] <= 2  # measured: two released (docs/sim-mujoco.md); more is a regression
