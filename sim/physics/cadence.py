@@ -73,6 +73,17 @@ scenario 4 short walks without a fall with the identified map, session 8's plan 
 ``release_next`` 0.1 m, scenario 2 short with the same, ``release_alip`` and ``swing_w`` 50 (one
 foothold released in each, so neither is completed); ``retime`` does not help; scenarios 3 and 5
 still fall (docs/sim-mujoco.md, Physics, session 9).
+
+Session 10 (all off by default): the stand after the plan, ``stand_hold`` (the last double
+support keeps both feet loaded, a force floor while standing), ``stand_capture`` (stop steps
+placed by the capture point, :func:`capture_stop_foothold`, until it lies inside the support
+polygon, :func:`support_margin`), ``stand_square``, ``stand_width``; on stairs ``tread_back``,
+``tread_front``, ``tread_ahead`` (:func:`tread_foothold`), ``terrain_apex`` (:func:`path_apex`)
+and ``height_blend``.  Measured: scenario 3 short walks the plan and stands to the run's end
+with ``stand_hold``, ``stand_capture`` and ``stand_square`` 0.08 (two footholds released, so not
+completed; the same stand makes scenario 4 fall); scenario 5's first trip was the stance
+tarsus on the riser's nose, moving the footholds off it delays the fall to 4.0 s
+(docs/sim-mujoco.md, Physics, session 10).
 """
 
 from __future__ import annotations
@@ -192,10 +203,12 @@ class Cadence:
     # 3 cm ahead of the riser) or ``tread_front`` ahead of it (:func:`tread_foothold`; a step
     # onto psp's foothold stays within ``psp_bound`` of it); the swing's apex above the highest
     # ground along its whole path, the foot's length included (``terrain_apex``; else the
-    # target's, the stance's and the midpoint's); the CoM height ``H`` above the mean of the two
-    # feet's ground, moving with the swing's travel (``height_blend``; else above the stance's)
+    # target's, the stance's and the midpoint's); the CoM height ``H`` above the lower of the two
+    # feet's ground, the swing foot's moving with its travel (``height_blend``: a step down lowers
+    # the CoM before the landing, so the leg reaches the lower tread; else above the stance's)
     tread_back: float = 0.0
     tread_front: float = 0.0
+    tread_ahead: bool = False    # a foothold moved ahead onto a tread before behind (walking on)
     foot_half: float = 0.10
     terrain_apex: bool = False
     height_blend: bool = False
@@ -353,17 +366,18 @@ def keyframe_foothold(alip_xy, nominal_xy, contact_xy, outward, bound: float, mi
 
 
 def tread_foothold(xy, fw, terrain, back: float, front: float, half: float, reach: float = 0.25,
-                   step: float = 0.005, within=None):
+                   step: float = 0.005, within=None, ahead_first: bool = False):
     """A foothold moved along the heading onto one tread (``Cadence.tread_back``): the point
     ``xy + k step fw`` with the least ``|k|`` (ahead first on a tie), at most ``reach`` [m]
     away, where ``terrain.height_at`` is the foothold's own height over the whole foot
     (``half`` [m] each way along ``fw``) and not higher anywhere within ``back`` [m] behind
     or ``front`` ahead of it; ``within`` (centre (2,), radius) keeps the point in a disc too
-    (a step onto psp's foothold, its bound).  Returns (xy, shift along fw [m]), or (``xy``, 0.0)
+    (a step onto psp's foothold, its bound); ``ahead_first``: any such point ahead (the least
+    shift) before any behind.  Returns (xy, shift along fw [m]), or (``xy``, 0.0)
     unchanged when no such point is found (reported by the caller as an unmoved step)."""
     xy = np.asarray(xy, float)
     fw = np.asarray(fw, float)
-    us = np.arange(-max(back, half), max(front, half) + 1e-9, 0.01)
+    us = np.union1d(np.arange(-max(back, half), max(front, half) + 1e-9, 0.01), [-back, -half, half, front])
 
     def ok(p):
         h = terrain.height_at(p[0], p[1])
@@ -375,11 +389,15 @@ def tread_foothold(xy, fw, terrain, back: float, front: float, half: float, reac
             if abs(u) <= half and hq < h - 1e-6:
                 return False
         return within is None or float(np.hypot(*(p - within[0]))) <= within[1] + 1e-9
-    for k in range(int(round(reach / step)) + 1):
-        for sgn in ((1,) if k == 0 else (1, -1)):
-            p = xy + sgn * k * step * fw
-            if ok(p):
-                return p, sgn * k * step
+    n = int(round(reach / step))
+    if ahead_first:
+        order = [(1, k) for k in range(n + 1)] + [(-1, k) for k in range(1, n + 1)]
+    else:
+        order = [(1, 0)] + [(sgn, k) for k in range(1, n + 1) for sgn in (1, -1)]
+    for sgn, k in order:
+        p = xy + sgn * k * step * fw
+        if ok(p):
+            return p, sgn * k * step
     return xy, 0.0
 
 
@@ -716,9 +734,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 ref_vel[:] = (tgt - stand_from) * ds1 / cad.stand_blend
         elif phase != "settle":
             ref_com[0], ref_com[1], ref_com[2] = com[0], com[1], ground + cad.H
-            if cad.height_blend and phase == "ds":  # above the mean of both feet's ground
+            if cad.height_blend and phase == "ds":  # above the lower of both feet's ground
                 sp_sw = d.site_xpos[sole_site[swing_foot]]
-                ref_com[2] = cad.H + 0.5 * (ground + terrain.height_at(sp_sw[0], sp_sw[1]))
+                ref_com[2] = cad.H + min(ground, terrain.height_at(sp_sw[0], sp_sw[1]))
             mujoco.mj_jacSubtreeCom(m, d, jv, pelvis)
             v = jv @ d.qvel
             ref_vel[0], ref_vel[1], ref_vel[2] = v[0], v[1], 0.0
@@ -848,7 +866,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     pinned = nominal is not None and not sw_released
                     xy, sw_tread = tread_foothold(xy, fw, terrain, cad.tread_back, cad.tread_front, cad.foot_half,
                                                   within=(np.asarray(nominal.position[:2]), cad.psp_bound)
-                                                  if pinned else None)
+                                                  if pinned else None, ahead_first=cad.tread_ahead)
                 # the next step's ALIP foothold as the model predicts it from now (heading frame,
                 # from this step's target: sagittal, outwards of it), to measure the model's miss
                 sw_pred = next_foothold(x_sw, L_sw, xy - contact[:2], L_des_n, tn, tn - shift_t, fw, nl, side,
@@ -870,9 +888,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             b[2] -= cad.land_depth
             p, vv, acc, s_h = swing_curve(a, b, sw_apex, min(max(tau, 0.0), 1.0), T_sw, g)
             if cad.height_blend:
-                # the CoM height above the mean of the stance's ground and the swing foot's,
-                # that one moving from where it lifted off to the target with the travel
-                ref_com[2] = cad.H + 0.5 * (ground + sw_ground0 + (sw_target[2] - sw_ground0) * s_h)
+                # the CoM height above the lower of the stance's ground and the swing foot's,
+                # that one moving from where it lifted off to the target with the travel (a
+                # step down lowers the CoM before the landing, so the leg reaches the tread)
+                ref_com[2] = cad.H + min(ground, sw_ground0 + (sw_target[2] - sw_ground0) * s_h)
             p[2] += FOOT_RADIUS
             if tau > 1.0:
                 p[2] -= 0.3 * (t - t_phase - T_sw)

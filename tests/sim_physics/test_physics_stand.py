@@ -128,3 +128,67 @@ def test_keyframe_mode_walks_the_turns_short_and_stands_after_the_plan(cassie_xm
     assert m["footholds_unmatched"] == m["keyframes_released"]
     assert m["foothold_correction_max"] <= cad.psp_bound
     assert m["footholds_unmatched"] <= 2  # measured: two released (docs/sim-mujoco.md); more is a regression
+
+
+def _two_treads():
+    """An upper tread 0.4 m high for x in [0, 1), a lower one 0.3 m for [1, 1.4), ground beyond."""
+    from sim.plan import StairStep, Terrain
+
+    return Terrain.flat(1, 2, 0.0, stairs=(StairStep(0.0, 1.0, 0.0, 2.7, 0.4), StairStep(1.0, 1.4, 0.0, 2.7, 0.3)))
+
+
+def test_tread_foothold_keeps_the_riser_nose_behind_the_foot_clear():
+    from sim.physics.cadence import tread_foothold
+
+    terrain = _two_treads()
+    fw = np.array([1.0, 0.0])  # walking down
+    # 5 cm ahead of the nose: moved forwards to 0.16 m ahead of it (the least shift; 5 mm grid)
+    xy, shift = tread_foothold((1.05, 0.5), fw, terrain, 0.16, 0.12, 0.10)
+    assert 1.16 - 1e-9 <= xy[0] <= 1.165 + 1e-9 and xy[1] == 0.5 and shift == pytest.approx(xy[0] - 1.05)
+    # already clear: unchanged
+    xy, shift = tread_foothold((1.2, 0.5), fw, terrain, 0.16, 0.12, 0.10)
+    assert tuple(xy) == (1.2, 0.5) and shift == 0.0
+    # the foot's front end over the lower edge (1.4): moved back until the whole foot is on the tread
+    xy, _ = tread_foothold((1.34, 0.5), fw, terrain, 0.16, 0.12, 0.10)
+    assert 1.295 - 1e-9 <= xy[0] < 1.30
+    # walking up (heading -x on the ground beyond x 1.4, the 0.3 m tread ahead): the foot's
+    # centre kept 12 cm before that riser
+    xy, _ = tread_foothold((1.45, 0.5), -fw, terrain, 0.16, 0.12, 0.10)
+    assert 1.52 - 1e-9 <= xy[0] <= 1.525 + 1e-9
+
+
+def test_tread_foothold_stays_in_the_bound_or_leaves_the_foothold_unmoved():
+    from sim.physics.cadence import tread_foothold
+
+    terrain = _two_treads()
+    fw = np.array([1.0, 0.0])
+    # a step onto psp's foothold (1.2, 0.5) within 0.08 m: the least shift inside the disc too
+    xy, _ = tread_foothold((1.13, 0.56), fw, terrain, 0.16, 0.12, 0.10, within=(np.array([1.2, 0.5]), 0.08))
+    assert xy[0] >= 1.16 - 1e-9 and float(np.hypot(*(xy - (1.2, 0.5)))) <= 0.08 + 1e-9
+    # no point of the tread is clear within reach: unmoved, shift 0
+    xy, shift = tread_foothold((1.05, 0.5), fw, terrain, 0.16, 0.12, 0.10, reach=0.05)
+    assert tuple(xy) == (1.05, 0.5) and shift == 0.0
+
+
+def test_path_apex_is_the_highest_ground_under_the_foot_along_the_swing():
+    from sim.physics.cadence import path_apex
+
+    terrain = _two_treads()
+    assert path_apex((0.5, 0.5), (1.2, 0.5), terrain, 0.10) == pytest.approx(0.4)
+    assert path_apex((1.15, 0.5), (1.28, 0.5), terrain, 0.10) == pytest.approx(0.3)
+    # a swing on the lower tread whose foot (0.1 m beyond its start) reaches back over the nose
+    assert path_apex((1.08, 0.5), (1.28, 0.5), terrain, 0.10) == pytest.approx(0.4)
+    assert path_apex((1.5, 0.5), (1.9, 0.5), terrain, 0.05) == pytest.approx(0.0)
+
+
+def test_tread_foothold_ahead_first_walks_on_rather_than_back():
+    from sim.physics.cadence import tread_foothold
+
+    terrain = _two_treads()
+    fw = np.array([1.0, 0.0])
+    # 3 cm behind the nose, on the upper tread: the least shift is back (the whole foot on it,
+    # centre <= 0.90), ahead first it is onto the lower tread, 0.16 m past the nose
+    xy, _ = tread_foothold((0.97, 0.5), fw, terrain, 0.16, 0.12, 0.10)
+    assert 0.895 - 1e-9 <= xy[0] < 0.90
+    xy, _ = tread_foothold((0.97, 0.5), fw, terrain, 0.16, 0.12, 0.10, ahead_first=True)
+    assert 1.16 - 1e-9 <= xy[0] <= 1.165 + 1e-9
