@@ -81,7 +81,7 @@ polygon, :func:`support_margin`), ``stand_square``, ``stand_width``; on stairs `
 ``tread_front``, ``tread_ahead`` (:func:`tread_foothold`), ``terrain_apex`` (:func:`path_apex`)
 and ``height_blend``.  Measured: scenario 3 short walks the plan and stands to the run's end
 with ``stand_hold``, ``stand_capture`` and ``stand_square`` 0.08 (two footholds released, so not
-completed; the same stand makes scenario 4 fall); scenario 5's first trip was the stance
+completed; the same stand makes scenarios 2 and 4 fall); scenario 5's first trip was the stance
 tarsus on the riser's nose, moving the footholds off it delays the fall to 4.0 s
 (docs/sim-mujoco.md, Physics, session 10).
 """
