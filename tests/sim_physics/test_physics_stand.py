@@ -98,16 +98,11 @@ def test_keyframe_mode_walks_the_turns_short_and_stands_after_the_plan(cassie_xm
     the support polygon of a square stance (docs/sim-mujoco.md, Physics, session 10).  Measured:
     no fall, and Cassie stands to the run's end; not *completed* (two of psp's footholds
     released, reported, the test allows no more)."""
-    import json
-    from pathlib import Path
-
     from sim.physics import scenarios
-    from sim.physics.cadence import simulate_cadence
-    from sim.physics.stepmap import from_json
+    from sim.physics.cadence import probe_step_map, simulate_cadence
     from sim.world import build_world
 
-    step_map = from_json(json.loads((Path(__file__).parent / "data" / "stepmap_probe.json").read_text()))
-    cad = Cadence(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=step_map, max_width=0.7,
+    cad = Cadence(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=probe_step_map(), max_width=0.7,
                   stop_steps=8, stand_match=True, release_next=True, release_margin=0.1, release_alip=True,
                   swing_w=35.0, stand_hold=True, stand_capture=True, stand_square=0.08)
     terrain, plan, _ = scenarios.build("turns", short=True)
