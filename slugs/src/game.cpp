@@ -30,6 +30,14 @@ void resize_handler(int oldsize, int newsize) {
     if (g_verbose) std::fprintf(stderr, "[bdd] node table %d -> %d\n", oldsize, newsize);
 }
 
+/// BuDDy's count of nodes ever produced (operations and reordering): the work measure of
+/// Game::checkpoint.
+long produced_now() {
+    bddStat st;
+    bdd_stats(&st);
+    return st.produced;
+}
+
 void reorder_handler(int pre) {
     if (g_verbose) std::fprintf(stderr, "[bdd] reordering %s (%d nodes)\n", pre ? "starts" : "done", bdd_getnodenum());
 }
@@ -127,13 +135,14 @@ Game::Game(const Spec& s, const BddOptions& opts)
     if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: sections conjoined, %d live nodes\n", cpu_now(), bdd_getnodenum());
     if (opts.reorder) {
         const double t_sift = cpu_now();
+        const long p_sift = produced_now();
         set_phase("sifting the variable order");
         bdd_reorder(BDD_REORDER_SIFT);
         // The fixpoint's first checkpoint knows this sifting just happened (without this
         // it sifted the same order again at once: 21 s on the two-obstacle spec).
-        last_reorder_cost_ = cpu_now() - t_sift;
-        last_reorder_end_ = cpu_now();
-        if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: sifted in %.2f s\n", cpu_now(), last_reorder_cost_);
+        last_work_end_ = produced_now();
+        last_sift_work_ = last_work_end_ - p_sift;
+        if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: sifted in %.2f s (%ld nodes produced)\n", cpu_now(), cpu_now() - t_sift, last_sift_work_);
         if (g_verbose) {
             std::fprintf(stderr, "[bdd] after sifting: rho_e clusters");
             for (int n : env_.node_counts()) std::fprintf(stderr, " %d", n);
@@ -147,26 +156,37 @@ Game::Game(const Spec& s, const BddOptions& opts)
 
 void Game::checkpoint(bool force) {
     if (!reorder_) return;
-    const double now = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-    // Sift when asked, or when the live nodes have doubled or some time has passed, but
-    // never spending more than about a tenth of the CPU time on reordering (the best order drifts as the fixpoint
-    // iterates change: on basicEvasion a stale order makes each cpre 5-10x slower).
-    const double since = now - last_reorder_end_;
+    // Work is counted in BDD nodes produced (bddStat.produced: every node BuDDy creates,
+    // by an operation or by a sifting), not in CPU seconds, so that when the order is
+    // sifted, and with it every later BDD size and the run time, is the same on every run
+    // and machine (with a CPU-time trigger the fine spec spread 90-123 s CPU at one load).
+    // Sift when asked, or when the live nodes have doubled or kSiftFloor nodes of work
+    // have passed, but only after kSiftRatio times the nodes the last sifting produced:
+    // a sifting produces a node in about a third of the CPU time an operation does
+    // (measured on evasion-32 and the fine spec: 0.36-0.46 against 0.9-1.4 us), so this
+    // keeps reordering near a tenth of the CPU time, as the time trigger did. The best
+    // order drifts as the fixpoint iterates change: on basicEvasion a stale order makes
+    // each cpre 5-10x slower.
+    const long p_now = produced_now();
+    const long work = p_now - last_work_end_;
+    const double budget = kSiftRatio * static_cast<double>(last_sift_work_);
     const bool grown = g_live_after_gbc > reorder_threshold_;
-    const bool due = since > std::max(10.0 * last_reorder_cost_, 0.5);
-    if (!force && (since < 10.0 * last_reorder_cost_ || (!grown && !due))) return;
+    const bool due = static_cast<double>(work) > std::max(budget, static_cast<double>(kSiftFloor));
+    if (!force && (static_cast<double>(work) < budget || (!grown && !due))) return;
+    const double t0 = g_verbose ? static_cast<double>(std::clock()) / CLOCKS_PER_SEC : 0;
     const std::string phase = current_phase();
     set_phase("sifting the variable order (during " + phase + ")");
     bdd_reorder(BDD_REORDER_SIFT);
     set_phase(phase);
     bdd_gbc();
     ++reorderings;
-    const double end = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-    last_reorder_cost_ = end - now;
-    last_reorder_end_ = end;
+    last_work_end_ = produced_now();
+    last_sift_work_ = last_work_end_ - p_now;
     reorder_threshold_ = std::max({2 * g_live_after_gbc, reorder_threshold_, 100000L});
     if (g_verbose)
-        std::fprintf(stderr, "[bdd] %.2f s cpu: reordered in %.3f s: %ld live nodes\n", end, last_reorder_cost_, g_live_after_gbc);
+        std::fprintf(stderr, "[bdd] %.2f s cpu: reordered in %.3f s (%ld nodes produced, %ld since the last sifting): %ld live nodes\n",
+                     static_cast<double>(std::clock()) / CLOCKS_PER_SEC, static_cast<double>(std::clock()) / CLOCKS_PER_SEC - t0,
+                     last_sift_work_, work, g_live_after_gbc);
 }
 
 Game::~Game() {

@@ -133,16 +133,21 @@ public:
     void freeze_order() { reorder_ = false; }
 
     /// A safe point between BDD operations: sifts the variable order (x/x' blocks) when
-    /// `force`, when the live nodes after the last garbage collection have doubled, or when
-    /// ten times the cost of the last sifting has passed. Reordering changes only speed,
-    /// never a result.
+    /// `force`, or, once four times the nodes the last sifting produced have been produced
+    /// since, when the live nodes after the last garbage collection have doubled or 500K
+    /// nodes have been produced. Work is counted in nodes, not time, so the schedule is
+    /// deterministic. Reordering changes only speed, never a result.
     void checkpoint(bool force = false);
     int reorderings = 0;
 
 private:
     bool reorder_ = true;
     long reorder_threshold_ = 0;
-    double last_reorder_end_ = 0, last_reorder_cost_ = 0;
+    /// Work between siftings, in BDD nodes produced (checkpoint): the count at the end of
+    /// the last sifting, and what that sifting produced.
+    long last_work_end_ = 0, last_sift_work_ = 0;
+    static constexpr double kSiftRatio = 4.0;
+    static constexpr long kSiftFloor = 500000;
     bddPair* to_next_ = nullptr;
     bddPair* to_cur_ = nullptr;
     EnvClusters env_;  ///< rho_e
