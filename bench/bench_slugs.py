@@ -6,6 +6,9 @@ names a real SLUGS binary). Cases:
 - the ``.slugsin`` (and slugsin ``.txt``) files of ``../shared/corpus`` when present, and
   its ``.structuredslugs`` files lowered by ``compiler.lowering`` when that module
   exists; verdicts are compared with ``expected.tsv``;
+- our own heavy specs (``PROJECT_SPECS``: the two-obstacle and warehouse missions of
+  ``specs/``, issue 14), compiled by ``compiler.api.compile_spec`` to ``build/bench/slugs/specs/``
+  (what ``gaitkeeper compile`` writes), with the verdict the README states;
 - two scalable families generated here as ``.slugsin`` (written to ``build/bench/slugs/``):
   ``evasion-N``, an obstacle moving on an N x N grid (N = 4 ... 64) that the robot (moving
   like a chess king) must evade while visiting two opposite corners forever, and ``pickup-N``, a pickup/delivery
@@ -51,6 +54,9 @@ CORPUS = REPO.parent / "shared" / "corpus"
 OMEGA_MAX_BITS = 20
 OMEGA_TIMEOUT = 120.0
 EVASION_SIZES = (4, 8, 16, 32, 64)
+# Our own missions that issue 14 counts as heavy, with the verdict the README states.
+PROJECT_SPECS = (("pickup_two_obstacles_joint", "realizable"), ("pickup_two_obstacles", "unrealizable"),
+                 ("warehouse", "realizable"))
 PICKUP_SIZES = (4, 8, 16, 32, 64)
 
 
@@ -370,6 +376,30 @@ def _corpus_cases(quick: bool) -> list[Case]:
     return cases
 
 
+def _project_cases(quick: bool) -> list[Case]:
+    """Our specs/ missions of PROJECT_SPECS, compiled to .slugsin (skipped with a note when
+    the compiler fails); none under GK_BENCH_QUICK (each takes SLUGS minutes)."""
+    if quick:
+        return []
+    from compiler.api import compile_spec
+    from gaitkeeper.fileio import write_text
+
+    folder = OUT / "slugs" / "specs"
+    folder.mkdir(parents=True, exist_ok=True)
+    cases = []
+    for name, verdict in PROJECT_SPECS:
+        spec = REPO / "specs" / f"{name}.ltl"
+        try:
+            text = compile_spec(str(spec), lower_now=True).slugsin_text
+        except Exception as err:  # a compile failure is reported, not fatal
+            print(f"bench_slugs: specs/{name}.ltl: skipped (compile failed: {str(err).splitlines()[0][:120]})")
+            continue
+        target = folder / f"{name}.slugsin"
+        write_text(target, text)
+        cases.append(Case(f"specs/{name}.ltl", target, family="project", expected=verdict, note="compiled"))
+    return cases
+
+
 def _family_cases(quick: bool) -> list[Case]:
     folder = OUT / "slugs"
     folder.mkdir(parents=True, exist_ok=True)
@@ -442,7 +472,7 @@ def _options_bench(cases: list[Case], real: str | None, timeout: float) -> None:
 
     chosen = [c for c in cases if c.runs.get("ours") and c.runs["ours"].verdict in ("realizable", "unrealizable")
               and ((c.family == "corpus" and c.reference_seconds is not None
-                    and c.reference_seconds < OPTION_LIGHT_SECONDS) or (c.family != "corpus" and c.size <= OPTION_MAX_N))]
+                    and c.reference_seconds < OPTION_LIGHT_SECONDS) or (c.family not in ("corpus", "project") and c.size <= OPTION_MAX_N))]
     if not chosen:
         return
     dump = OUT / "slugs" / "option.dddmp"
@@ -501,7 +531,7 @@ def main(args) -> int:
         real = None
     if not real:
         print("bench_slugs: no real SLUGS given (--slugs/SLUGS=): ratios against it are left out")
-    cases = _corpus_cases(quick) + _family_cases(quick)
+    cases = _corpus_cases(quick) + _project_cases(quick) + _family_cases(quick)
     wanted = [w for w in os.environ.get("GK_BENCH_CASES", "").split(",") if w]
     if wanted:
         cases = [c for c in cases if any(w in c.name for w in wanted)]
@@ -551,7 +581,7 @@ def main(args) -> int:
     if os.environ.get("GK_BENCH_OPTIONS", "1") != "0":
         _options_bench(cases, real, timeout)
     plot = OUT / "slugs_scaling.png"
-    if any(c.family != "corpus" for c in cases):
+    if any(c.family in ("evasion", "pickup") for c in cases):
         _plot(cases, plot)
         print(f"bench_slugs: plot written to {plot.relative_to(REPO)}")
     else:
