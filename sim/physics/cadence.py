@@ -73,6 +73,25 @@ scenario 4 short walks without a fall with the identified map, session 8's plan 
 ``release_next`` 0.1 m, scenario 2 short with the same, ``release_alip`` and ``swing_w`` 50 (one
 foothold released in each, so neither is completed); ``retime`` does not help; scenarios 3 and 5
 still fall (docs/sim-mujoco.md, Physics, session 9).
+
+Session 10 (all off by default): the stand after the plan, ``stand_hold`` (the last double
+support keeps both feet loaded, a force floor while standing), ``stand_capture`` (stop steps
+placed by the capture point, :func:`capture_stop_foothold`, until it lies inside the support
+polygon, :func:`support_margin`), ``stand_square``, ``stand_width``; on stairs ``tread_back``,
+``tread_front``, ``tread_ahead`` (:func:`tread_foothold`), ``terrain_apex`` (:func:`path_apex`)
+and ``height_blend``.  Measured: scenario 3 short walks the plan and stands to the run's end
+with ``stand_hold``, ``stand_capture`` and ``stand_square`` 0.08 (two footholds released, so not
+completed; the same stand makes scenarios 2 and 4 fall); scenario 5's first trip was the stance
+tarsus on the riser's nose, moving the footholds off it delays the fall to 4.0 s
+(docs/sim-mujoco.md, Physics, session 10).
+
+Session 10: :func:`keyframe_cadence` is keyframe mode's one setting (gait "keyframe"): session 9's
+scenario-4 setting with ``T_ss`` 0.35 s and ``psp_delay`` 0.2 s walks scenarios 2 and 4 short
+without a fall (not completed: footholds released).  Also opt-in: ``swing_replan`` (the swing's
+horizontal reference replanned each tick from its own state, :func:`replan_quintic`),
+``swing_rigid`` (the swing feedback on the rigid model's sole), ``phase_lock`` (every own step
+shares the time to psp's next foothold) and ``psp_delay``; measured in docs/sim-mujoco.md, Physics,
+session 10.
 """
 
 from __future__ import annotations
@@ -152,6 +171,55 @@ class Cadence:
     # the feet's midpoint) instead of at rest (False: the quintic from rest, as before)
     stand_match: bool = False
     stand_cop_w: float | None = None  # the stand's Gains.cop_w (None: SETTLE_GAINS', as before)
+    # session 10: the stand entered with both feet loaded (``stand_hold``): whether the double
+    # support that starts at a touch-down is the last one is decided at that touch-down (the
+    # stop-speed test moves there), and then its leaving foot is not unloaded; while standing
+    # every contact point of a foot on the ground carries at least ``stand_fz_min`` [N] and a
+    # foot off the ground is pressed down at ``stand_press`` [m/s^2] (:func:`stand_gains`).
+    # Without it the last double support unloads the leaving foot as in walking, its spring
+    # flings it up ~1 cm, and the stand then shifts the whole weight from foot to foot: each
+    # unloaded foot is flung 10-15 cm and Cassie stands on one line foot (session 10, scenario 3)
+    stand_hold: bool = False
+    stand_fz_min: float = 40.0
+    stand_press: float = 5.0
+    # session 10: the stop by the capture point (``stand_capture``, with ``stand_hold``): every
+    # free step after psp's last foothold lands where the capture point, predicted to its pivot
+    # switch, is the middle of the two feet (:func:`capture_stop_foothold`), within the step
+    # limits, and Cassie stands at the first touch-down whose capture point lies at least
+    # ``stand_margin`` [m] inside the support polygon of the four contact points
+    # (:func:`support_margin`), else steps again (at most ``stop_steps``, then stands anyway).
+    # Without it a stop step is ALIP's walking step and the stand can begin with the capture
+    # point on the stance foot's line (scenario 3 short: 0.5 cm inside it; it fell standing)
+    stand_capture: bool = False
+    stand_margin: float = 0.03
+    # ... and only to a square stance (``stand_square`` [m] > 0): a stop step takes the capture
+    # point's foothold only when it lands at most this far ahead or behind the stance foot
+    # (else ALIP's walking step, which slows the CoM), and Cassie stands only on feet at most this
+    # far apart along the heading: on staggered line feet the sagittal and lateral corrections
+    # need the centre of pressure on opposite feet (session 4), and a stand there fell (session 10)
+    stand_square: float = 0.0
+    # ... and a capture stop step lands at least ``stand_width`` [m] outwards of the stance foot,
+    # and Cassie stands only on feet at least this far apart across the heading (0: off; line
+    # feet 13 cm apart fell standing, scenario 4, session 10)
+    stand_width: float = 0.0
+    # more of the stand's Gains, as (field, value) pairs (with ``stand_hold``; () : none)
+    stand_set: tuple = ()
+    # session 10, stairs (all off by default): every step's foothold moved along the heading, by
+    # the least shift, to where the whole foot (``foot_half`` [m] each way of its centre) stands
+    # on one tread, no higher ground lies within ``tread_back`` [m] behind the foot's centre (the
+    # stance tarsus slopes back over the riser's nose: scenario 5 tripped on it with the foot
+    # 3 cm ahead of the riser) or ``tread_front`` ahead of it (:func:`tread_foothold`; a step
+    # onto psp's foothold stays within ``psp_bound`` of it); the swing's apex above the highest
+    # ground along its whole path, the foot's length included (``terrain_apex``; else the
+    # target's, the stance's and the midpoint's); the CoM height ``H`` above the lower of the two
+    # feet's ground, the swing foot's moving with its travel (``height_blend``: a step down lowers
+    # the CoM before the landing, so the leg reaches the lower tread; else above the stance's)
+    tread_back: float = 0.0
+    tread_front: float = 0.0
+    tread_ahead: bool = False    # a foothold moved ahead onto a tread before behind (walking on)
+    foot_half: float = 0.10
+    terrain_apex: bool = False
+    height_blend: bool = False
     # session 9: a step onto psp's foothold is released (to ALIP's own foothold, reported as
     # ``released`` with ``release_reason`` "next") when the next step's own ALIP foothold,
     # predicted from the pinned landing (:func:`next_foothold`: through ``step_map`` when given,
@@ -164,8 +232,29 @@ class Cadence:
     # that the pinned step lands nearer psp's touch-down time ((0, 0): every single support is
     # T_ss, as before; a 0.2 s single support tripped at once, session 9)
     retime: tuple = (0.0, 0.0)
+    # session 10: with ``retime``, every own step (not only the pinned one and the one before)
+    # takes an equal share of the time to psp's next foothold within ``phase_lock_steps`` own
+    # steps, so the cadence stays in phase with psp's touch-downs by small changes per step
+    phase_lock: bool = False
+    phase_lock_steps: int = 4
+    # session 10: psp's footholds are stepped on this long [s] after psp's touch-down times (the
+    # own steps they go to, and the phase lock's aim): psp's pendulum lands each foot ~0.2 m
+    # ahead of its CoM, which a 0.4 s ALIP step reaches only later; the CoM still follows psp's
+    # in time (com_rms_error unchanged in its definition), the footholds are psp's (0: as before)
+    psp_delay: float = 0.0
     # session 9: the swing sole's QP weight while walking (None: WALK_GAINS', 20)
     swing_w: float | None = None
+    # session 10: the swing's horizontal reference replanned every control tick from its own
+    # current state (position, velocity, acceleration) to the current target, a quintic over the
+    # travel's remaining time but at least ``replan_floor`` [s] (:func:`replan_quintic`), so a
+    # target that ALIP moves within the swing bends the reference without a jump (False: the
+    # reference is the start-to-target blend of walker.swing_curve, whose position jumps by the
+    # travelled fraction of every change of the target, as before)
+    swing_replan: bool = False
+    replan_floor: float = 0.08
+    # session 10: the swing's feedback on the rigid model's sole (Gains.swing_rigid; False: the
+    # measured sole, springs included, as before)
+    swing_rigid: bool = False
 
 
 @dataclass(frozen=True)
@@ -190,9 +279,11 @@ class PspFootholds:
     foothold when ``t_td`` is at least ``window`` before its time at the latest; a foothold
     whose time has passed by more than ``window`` is skipped (it stays unmatched, reported)."""
 
-    def __init__(self, plan: MotionPlan, window: float):
+    def __init__(self, plan: MotionPlan, window: float, delay: float = 0.0):
         self.window = window
-        self.pending = {f: [OwnStep(f, float(fh.touchdown), tuple(float(x) for x in fh.position), float(fh.yaw), (f, k))
+        # Cadence.psp_delay: each foothold is aimed at this long [s] after psp's touch-down
+        self.pending = {f: [OwnStep(f, float(fh.touchdown) + delay, tuple(float(x) for x in fh.position), float(fh.yaw),
+                                    (f, k))
                             for k, fh in enumerate(plan.foot_sequence(f)) if k >= 1] for f in FEET}
 
     def peek(self, foot: str, t_td: float) -> OwnStep | None:
@@ -227,11 +318,55 @@ WALK_GAINS = Gains(com_w=(0.0, 0.0, 100.0), com_w_single=(0.0, 0.0, 100.0), swin
 SETTLE_GAINS = dataclasses.replace(WALK_GAINS, com_w=(60.0, 60.0, 60.0))
 
 
+def stand_gains(cad: Cadence) -> Gains:
+    """The QP's gains while standing after the plan: :data:`SETTLE_GAINS`, and with
+    ``cad.stand_hold`` a floor of ``cad.stand_fz_min`` [N] on every loaded contact point (so
+    neither foot is unloaded: the centre of pressure stays inside the support polygon shrunk
+    by that share of the weight, and no foot's spring flings it off the ground) and a foot off
+    the ground pressed down at ``cad.stand_press`` [m/s^2]."""
+    if not cad.stand_hold:
+        return SETTLE_GAINS
+    return dataclasses.replace(SETTLE_GAINS, fz_min=cad.stand_fz_min, press_acc=cad.stand_press, **dict(cad.stand_set))
+
+
 def walk_gains(cad: Cadence) -> Gains:
     """The QP's gains while walking: :data:`WALK_GAINS`, with ``cad.swing_w`` as the swing sole's
     weight when it is set (session 9: 50 instead of 20 kept scenario 2's swing tarsus off the
-    ground, docs/sim-mujoco.md, Physics, session 9)."""
-    return WALK_GAINS if cad.swing_w is None else dataclasses.replace(WALK_GAINS, swing_w=cad.swing_w)
+    ground, docs/sim-mujoco.md, Physics, session 9) and ``Gains.swing_rigid`` when
+    ``cad.swing_rigid`` (session 10)."""
+    g = WALK_GAINS if cad.swing_w is None else dataclasses.replace(WALK_GAINS, swing_w=cad.swing_w)
+    return dataclasses.replace(g, swing_rigid=True) if cad.swing_rigid else g
+
+
+def probe_step_map():
+    """The walker's own step-to-step map, identified over session 7's four probe runs and refitted
+    to the last digit in session 9 (``sim/physics/data/stepmap_probe.json``, written by ``python -m
+    bench.stepmap_fit fit``; docs/sim-mujoco.md, Physics, sessions 7 and 9): a
+    :class:`sim.physics.stepmap.StepMap`."""
+    import json
+    from pathlib import Path
+
+    from sim.physics.stepmap import from_json
+
+    return from_json(json.loads((Path(__file__).parent / "data" / "stepmap_probe.json").read_text()))
+
+
+def keyframe_cadence(**changes) -> Cadence:
+    """Keyframe mode's one setting (gait "keyframe"; session 10), ``changes`` applied on top: psp's
+    footholds through the spread preview over two own steps planned with :func:`probe_step_map`,
+    steps up to 0.7 m wide, up to four free stop steps and a stand starting at the CoM's velocity
+    after psp's last foothold (session 8), a pinned step released when its next own foothold is
+    predicted by ALIP's flow more than 0.1 m out of the step limits (session 9), a 0.35 s single
+    support and psp's footholds aimed at 0.2 s after psp's touch-downs (``psp_delay``).  Measured
+    (docs/sim-mujoco.md, Physics, session 10): scenarios 2 and 4 short walk without a fall (neither
+    completed: one and three footholds released), and so they do with ``psp_delay`` 0 and 0.1;
+    0.3 falls in scenario 4.  Along ``T_ss`` it is one point: 0.3 trips in scenario 2, and 0.33,
+    0.34, 0.36, 0.37 s fall in one or both (mostly standing after the plan)."""
+    kw = dict(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=probe_step_map(), max_width=0.7,
+              stop_steps=4, stand_match=True, release_next=True, release_margin=0.1, release_alip=True, T_ss=0.35,
+              psp_delay=0.2)
+    kw.update(changes)
+    return Cadence(**kw)
 
 
 def _quintic01(s: float) -> tuple[float, float]:
@@ -294,6 +429,108 @@ def keyframe_foothold(alip_xy, nominal_xy, contact_xy, outward, bound: float, mi
     return mid + along * tang, True
 
 
+def tread_foothold(xy, fw, terrain, back: float, front: float, half: float, reach: float = 0.25,
+                   step: float = 0.005, within=None, ahead_first: bool = False):
+    """A foothold moved along the heading onto one tread (``Cadence.tread_back``): the point
+    ``xy + k step fw`` with the least ``|k|`` (ahead first on a tie), at most ``reach`` [m]
+    away, where ``terrain.height_at`` is the foothold's own height over the whole foot
+    (``half`` [m] each way along ``fw``) and not higher anywhere within ``back`` [m] behind
+    or ``front`` ahead of it; ``within`` (centre (2,), radius) keeps the point in a disc too
+    (a step onto psp's foothold, its bound); ``ahead_first``: any such point ahead (the least
+    shift) before any behind.  Returns (xy, shift along fw [m]), or (``xy``, 0.0)
+    unchanged when no such point is found (reported by the caller as an unmoved step)."""
+    xy = np.asarray(xy, float)
+    fw = np.asarray(fw, float)
+    us = np.union1d(np.arange(-max(back, half), max(front, half) + 1e-9, 0.01), [-back, -half, half, front])
+
+    def ok(p):
+        h = terrain.height_at(p[0], p[1])
+        for u in us:
+            q = p + u * fw
+            hq = terrain.height_at(q[0], q[1])
+            if hq > h + 1e-6 and (-back <= u <= front or abs(u) <= half):
+                return False
+            if abs(u) <= half and hq < h - 1e-6:
+                return False
+        return within is None or float(np.hypot(*(p - within[0]))) <= within[1] + 1e-9
+    n = int(round(reach / step))
+    if ahead_first:
+        order = [(1, k) for k in range(n + 1)] + [(-1, k) for k in range(1, n + 1)]
+    else:
+        order = [(1, 0)] + [(sgn, k) for k in range(1, n + 1) for sgn in (1, -1)]
+    for sgn, k in order:
+        p = xy + sgn * k * step * fw
+        if ok(p):
+            return p, sgn * k * step
+    return xy, 0.0
+
+
+def path_apex(a, b, terrain, half: float, spacing: float = 0.01) -> float:
+    """The highest ground [m] under a swing from ``a`` to ``b`` (horizontal), the foot's length
+    (``half`` [m] beyond each end along the path) included (``Cadence.terrain_apex``)."""
+    a, b = np.asarray(a, float)[:2], np.asarray(b, float)[:2]
+    d = b - a
+    n = float(np.hypot(*d))
+    e = d / n if n > 1e-9 else np.zeros(2)
+    ts = np.arange(-half, n + half + 1e-9, spacing)
+    return max(terrain.height_at(*(a + t * e)) for t in ts)
+
+
+def support_margin(point, contacts) -> float:
+    """How far [m] the horizontal ``point`` lies inside the convex hull of the horizontal
+    ``contacts`` (k, 2+) (the support polygon of the feet's contact points): the least distance
+    to the hull's edge lines, negative outside.  A hull of fewer than three distinct points has
+    no inside: then minus the distance to the nearest point of it (a segment or a point)."""
+    pts = np.asarray(contacts, float)[:, :2]
+    q = np.asarray(point, float)[:2]
+    # the hull (Andrew's monotone chain), counter-clockwise
+    order = sorted({(round(float(x), 12), round(float(y), 12)) for x, y in pts})
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    lower, upper = [], []
+    for pt in order:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], pt) <= 1e-15:
+            lower.pop()
+        lower.append(pt)
+    for pt in reversed(order):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], pt) <= 1e-15:
+            upper.pop()
+        upper.append(pt)
+    hull = np.array(lower[:-1] + upper[:-1] if len(order) > 1 else order)
+    if len(hull) < 3:
+        if len(hull) == 1:
+            return -float(np.hypot(*(q - hull[0])))
+        a, b = hull[0], hull[1]
+        s = float(np.clip((q - a) @ (b - a) / ((b - a) @ (b - a)), 0.0, 1.0))
+        return -float(np.hypot(*(q - a - s * (b - a))))
+    margin = math.inf
+    for a, b in zip(hull, np.roll(hull, -1, axis=0)):
+        e = b - a
+        margin = min(margin, float(e[0] * (q[1] - a[1]) - e[1] * (q[0] - a[0])) / float(np.hypot(*e)))
+    if margin < 0.0:  # outside: the distance to the polygon, not to the nearest edge's line
+        dist = math.inf
+        for a, b in zip(hull, np.roll(hull, -1, axis=0)):
+            e = b - a
+            s = float(np.clip((q - a) @ e / (e @ e), 0.0, 1.0))
+            dist = min(dist, float(np.hypot(*(q - a - s * e))))
+        margin = -dist
+    return margin
+
+
+def capture_stop_foothold(x_rel, L, t_switch: float, omega: float, mass: float, height: float):
+    """The stop step (``Cadence.stand_capture``): the next foothold's offset [m] from the stance
+    contact (per horizontal axis) that puts the feet's middle on the capture point predicted at
+    the pivot switch.  ``x_rel``, ``L``: the CoM's offset from the stance contact and the angular
+    momentum about it now; ``t_switch`` [s] to the switch.  ALIP's flow
+    (:func:`sim.physics.alip.alip_flow`) gives the state there, the capture point (instantaneous,
+    Pratt et al. 2006; ALIP's ``x + L / (m H omega)``) follows, and the foothold is twice it: with
+    the centre of pressure then between the feet, at the capture point, the CoM comes to rest
+    over it."""
+    x_s, L_s = alip_flow(np.asarray(x_rel, float), np.asarray(L, float), max(t_switch, 0.0), omega, mass, height)
+    return 2.0 * (x_s + L_s / (mass * height * omega))
+
+
 def next_foothold(x_sw, L_sw, u, L_des_next, t_step: float, t_aim: float, fw, nl, side: float,
                   omega: float, mass: float, height: float, step_map=None, swing_foot: str = "left"):
     """The next step's own ALIP foothold, predicted when this step lands at ``u`` (heading frame:
@@ -321,6 +558,29 @@ def next_foothold(x_sw, L_sw, u, L_des_next, t_step: float, t_aim: float, fw, nl
             q = q + float(alip_foothold(sn[0], mh * sn[1], 0.0, t_aim, float(np.asarray(L_des_next) @ e_ax),
                                         omega, mass, height)) * e_ax
     return float(q @ fw), -side * float(q @ nl)
+
+
+def replan_quintic(p, v, a, goal, T: float, dt: float):
+    """The quintic from the state ``p``, ``v``, ``a`` (arrays, any shape) to rest at ``goal``
+    (zero velocity and acceleration) after ``T`` [s], evaluated ``dt`` [s] on (0 <= dt <= T).
+
+    Returns (position, velocity, acceleration) there.  With the residuals D = goal - p - v T -
+    a T^2/2, E = -v - a T, F = -a at T, the coefficients of s^3, s^4, s^5 are (20 D - 8 E T +
+    F T^2) / (2 T^3), (-30 D + 14 E T - 2 F T^2) / (2 T^4), (12 D - 6 E T + F T^2) / (2 T^5)
+    (the three end conditions solved by hand).  A minimum-jerk curve to ``goal`` is such a
+    quintic, so replanning from a state on it to the same goal stays on it (the swing's test)."""
+    p, v, a, goal = (np.asarray(x, float) for x in (p, v, a, goal))
+    D = goal - p - v * T - 0.5 * a * T * T
+    E = -v - a * T
+    F = -a
+    c3 = (20 * D - 8 * E * T + F * T * T) / (2 * T ** 3)
+    c4 = (-30 * D + 14 * E * T - 2 * F * T * T) / (2 * T ** 4)
+    c5 = (12 * D - 6 * E * T + F * T * T) / (2 * T ** 5)
+    s = dt
+    pos = p + v * s + 0.5 * a * s * s + c3 * s ** 3 + c4 * s ** 4 + c5 * s ** 5
+    vel = v + a * s + 3 * c3 * s * s + 4 * c4 * s ** 3 + 5 * c5 * s ** 4
+    acc = a + 6 * c3 * s + 12 * c4 * s * s + 20 * c5 * s ** 3
+    return pos, vel, acc
 
 
 def _site_yaw(d: mujoco.MjData, site: int) -> float:
@@ -420,7 +680,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     phase = "settle"
     # keyframe mode: psp's footholds, each aimed at by one own step (nominal: this step's,
     # upcoming: the next step's, or None)
-    psp_feet = PspFootholds(plan, cad.T_ss + cad.T_ds) if cad.keyframes else None
+    psp_feet = PspFootholds(plan, cad.T_ss + cad.T_ds, cad.psp_delay) if cad.keyframes else None
     nominal = upcoming = None
     upcoming_in = 0  # upcoming is the step this many own steps after the current one
     sw_yaw0 = 0.0
@@ -428,6 +688,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     t_phase = -cad.settle
     com0 = d.subtree_com[pelvis].copy()
     sw_start = sw_target = None
+    sw_h = None  # the replanned swing's horizontal reference [p, v, a, t] (Cadence.swing_replan)
     sw_raw = (0.0, 0.0)
     sw_released = False
     sw_release_next, sw_release_pred = False, None  # Cadence.release_next: this step released, and why
@@ -440,12 +701,16 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     prev_td = None
     bias = {f: np.array(cad.observer_init, float) for f in FEET}  # the observed model miss per foot (sagittal, outwards), Cadence.observer
     sw_apex = 0.0
+    sw_tread = 0.0  # Cadence.tread_back: this step's shift along the heading onto a tread [m]
+    sw_ground0 = 0.0  # the ground under the swing foot where it lifted off (Cadence.height_blend)
     t_start_sim = t0 - cad.settle
     # keyframe mode's stop steps lengthen the run after the plan by their time (0 by default)
-    extra = cad.stop_steps * (cad.T_ss + cad.T_ds) if cad.keyframes else 0.0
+    extra = cad.stop_steps * (cad.T_ss + cad.T_ds) + max(cad.psp_delay, 0.0) if cad.keyframes else 0.0
     n_steps = int(math.ceil((t_end - t0 + cad.settle + 1.5 + extra) / dt))
     stopped = 0  # own steps taken after psp's last foothold (Cadence.stop_steps)
     stand_v = np.zeros(3)
+    final_ds = None  # Cadence.stand_hold: whether the current double support is the last
+    ds_both = None
 
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
@@ -459,7 +724,18 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
         nominal = psp_feet.claim(foot, t_td)
         upcoming = psp_feet.peek("right" if foot == "left" else "left", t_td + cad.T_ds + cad.T_ss)
         upcoming_in = 1 if upcoming is not None else 0
-        if any(cad.retime):
+        if any(cad.retime) and cad.phase_lock:
+            # Cadence.phase_lock: this step and every own step up to psp's next foothold share
+            # the time to it, so that one lands at psp's time (within the retime bounds)
+            lo, hi = cad.T_ss - cad.retime[0], cad.T_ss + cad.retime[1]
+            j, f_j, st_j = 0, foot, nominal
+            while st_j is None and j < cad.phase_lock_steps:
+                j += 1
+                f_j = "right" if f_j == "left" else "left"
+                st_j = psp_feet.peek(f_j, t_td + j * (cad.T_ds + cad.T_ss))
+            if st_j is not None:
+                T_sw = float(np.clip((st_j.time - t_now - j * cad.T_ds) / (j + 1), lo, hi))
+        elif any(cad.retime):
             # Cadence.retime: the pinned step lands at psp's time as far as the bounds allow;
             # the step before it takes half the shift it needs, the pinned step the rest
             lo, hi = cad.T_ss - cad.retime[0], cad.T_ss + cad.retime[1]
@@ -539,7 +815,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 osc.g = g
                 sw_start = d.site_xpos[sole_site[swing_foot]].copy()
                 sw_yaw0 = _site_yaw(d, sole_site[swing_foot])
-                sw_target = None
+                sw_target = sw_h = None
                 begin_step(t, swing_foot)
                 stance_fh = Foothold((float(sp_st[0]), float(sp_st[1]), ground), yaw_ref, stance, t, math.inf)
         if phase == "stand":
@@ -557,6 +833,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 ref_vel[:] = (tgt - stand_from) * ds1 / cad.stand_blend
         elif phase != "settle":
             ref_com[0], ref_com[1], ref_com[2] = com[0], com[1], ground + cad.H
+            if cad.height_blend and phase == "ds":  # above the lower of both feet's ground
+                sp_sw = d.site_xpos[sole_site[swing_foot]]
+                ref_com[2] = cad.H + min(ground, terrain.height_at(sp_sw[0], sp_sw[1]))
             mujoco.mj_jacSubtreeCom(m, d, jv, pelvis)
             v = jv @ d.qvel
             ref_vel[0], ref_vel[1], ref_vel[2] = v[0], v[1], 0.0
@@ -632,6 +911,15 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     if cad.probe and nominal is None and len(touchdowns) % 3 == 2:
                         out = (1.0 if swing_foot == "left" else -1.0) * nl
                         p_rel = p_rel + (cad.probe if (len(touchdowns) // 3) % 2 == 0 else -cad.probe) * out
+                if cad.stand_capture and nominal is None and psp_feet is not None and psp_feet.done():
+                    # a stop step after psp's last foothold: the feet's middle on the capture point
+                    # (Cadence.stand_square: only when that stance is square)
+                    p_cap = capture_stop_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, w, mass, h)
+                    fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                    if not cad.stand_square or abs(float(p_cap @ fw_c)) <= cad.stand_square:
+                        p_rel = p_cap
+                        out_c = (1.0 if swing_foot == "left" else -1.0) * np.array([-fw_c[1], fw_c[0]])
+                        p_rel = p_rel + max(cad.stand_width - float(p_rel @ out_c), 0.0) * out_c
                 # within reach, no crossing (heading frame)
                 fw = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 side = 1.0 if swing_foot == "left" else -1.0
@@ -672,6 +960,12 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         xy = kf_xy
                     else:
                         sw_released = True
+                if cad.tread_back or cad.tread_front:
+                    # stairs: the whole foot on one tread, the riser's nose clear of the tarsus
+                    pinned = nominal is not None and not sw_released
+                    xy, sw_tread = tread_foothold(xy, fw, terrain, cad.tread_back, cad.tread_front, cad.foot_half,
+                                                  within=(np.asarray(nominal.position[:2]), cad.psp_bound)
+                                                  if pinned else None, ahead_first=cad.tread_ahead)
                 # the next step's ALIP foothold as the model predicts it from now (heading frame,
                 # from this step's target: sagittal, outwards of it), to measure the model's miss
                 sw_pred = next_foothold(x_sw, L_sw, xy - contact[:2], L_des_n, tn, tn - shift_t, fw, nl, side,
@@ -684,11 +978,30 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 z = terrain.height_at(xy[0], xy[1])
                 if sw_target is None:
                     sw_apex = max(z, ground, terrain.height_at(*(0.5 * (xy + sw_start[:2])))) + cad.apex
+                    if cad.terrain_apex:
+                        sw_apex = max(sw_apex, path_apex(sw_start, xy, terrain, cad.foot_half) + cad.apex)
+                    sw_ground0 = terrain.height_at(sw_start[0], sw_start[1])
                 sw_target = np.array([xy[0], xy[1], z])
             a = np.array([sw_start[0], sw_start[1], sw_start[2] - FOOT_RADIUS])
             b = sw_target.copy()
             b[2] -= cad.land_depth
             p, vv, acc, s_h = swing_curve(a, b, sw_apex, min(max(tau, 0.0), 1.0), T_sw, g)
+            if cad.height_blend:
+                # the CoM height above the lower of the stance's ground and the swing foot's,
+                # that one moving from where it lifted off to the target with the travel (a
+                # step down lowers the CoM before the landing, so the leg reaches the tread)
+                ref_com[2] = cad.H + min(ground, sw_ground0 + (sw_target[2] - sw_ground0) * s_h)
+            if cad.swing_replan:
+                # Cadence.swing_replan: the horizontal reference from its own state at the
+                # last tick to the current target (before the travel starts: at the start)
+                t_go = t_phase + g.swing_travel[0] * T_sw
+                if sw_h is None or t <= t_go:
+                    sw_h = [a[:2].copy(), np.zeros(2), np.zeros(2), t]
+                else:
+                    T_r = max(t_phase + g.swing_travel[1] * T_sw - sw_h[3], cad.replan_floor)
+                    hp, hv, ha = replan_quintic(sw_h[0], sw_h[1], sw_h[2], b[:2], T_r, t - sw_h[3])
+                    sw_h = [hp, hv, ha, t]
+                p[:2], vv[:2], acc[:2] = sw_h[0], sw_h[1], sw_h[2]
             p[2] += FOOT_RADIUS
             if tau > 1.0:
                 p[2] -= 0.3 * (t - t_phase - T_sw)
@@ -709,6 +1022,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                       # clipped it at the target's last update ("" when none did)
                       "raw": [round(sw_raw[0], 4), round(sw_raw[1], 4)],
                       "clip": _clip_name(sw_raw, cad)}
+                if cad.tread_back or cad.tread_front:
+                    td["tread_shift"] = round(sw_tread, 4)  # moved along the heading onto a tread
                 if any(cad.retime):
                     td["single_support"] = round(T_sw, 4)  # this step's, retimed (Cadence.retime)
                     td["swing_start"] = round(t_phase, 4)
@@ -755,21 +1070,59 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 prev_td = td
                 touchdowns.append(td)
                 phase, t_phase, sw = "ds", t, None
+                final_ds = None  # Cadence.stand_hold: decided early in this double support
+                ds_both = None  # since when both feet are on the ground in it
         if phase == "ds":
             s = (t - t_phase) / cad.T_ds
+            both_down = real["left"] and real["right"]
+            ds_both = (ds_both if ds_both is not None else t) if both_down else None
+            if cad.stand_hold and final_ds is None and (ds_both is not None and t - ds_both >= 0.02 or s >= 1.0):
+                # Cadence.stand_hold: decided early in the double support, once both feet have
+                # been on the ground for 20 ms (a landing foot that grazed the ground and bounced
+                # off is not a stance), whether it is the last: psp's footholds done and, after
+                # the stop steps, the CoM slow (or its capture point inside the feet)
+                final_ds = psp_feet is not None and psp_feet.done() and both_down
+                if final_ds and stopped < cad.stop_steps:
+                    v_now = com_velocity()
+                    if cad.stand_capture:
+                        # the capture point, predicted to the pivot switch with the centre of
+                        # pressure still on the leaving foot (it diverges from it as exp(omega t)),
+                        # inside the support polygon by the margin
+                        w0 = math.sqrt(G / cad.H)
+                        p_leave = d.site_xpos[sole_site[stance]][:2]
+                        grow = math.exp(w0 * max(cad.T_ds * cad.ds_shift - (t - t_phase), 0.0))
+                        xi = p_leave + (com[:2] + v_now[:2] / w0 - p_leave) * grow
+                        far = support_margin(xi, osc.foot_points(d, "left") + osc.foot_points(d, "right")) \
+                            < cad.stand_margin
+                        if cad.stand_square:  # and the feet side by side along the heading
+                            fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                            stagger = (d.site_xpos[sole_site["left"]][:2] - d.site_xpos[sole_site["right"]][:2]) @ fw_c
+                            far = far or abs(float(stagger)) > cad.stand_square
+                        if cad.stand_width:  # and not narrow across it
+                            nl_c = np.array([-math.sin(yaw_ref), math.cos(yaw_ref)])
+                            across = (d.site_xpos[sole_site["left"]][:2] - d.site_xpos[sole_site["right"]][:2]) @ nl_c
+                            far = far or float(across) < cad.stand_width
+                    else:
+                        far = math.hypot(v_now[0], v_now[1]) > cad.stop_speed
+                    if far:
+                        stopped += 1  # one more own step (Cadence.stop_steps)
+                        final_ds = False
             st = {swing_foot: min(1.0, cad.ds_floor + (1.0 - cad.ds_floor) * s / 0.3),
-                  stance: max(1.0 - s / cad.ds_unload, 0.05)}
-            at_end = s >= 1.0 and psp_feet is not None and psp_feet.done()
-            if at_end and stopped < cad.stop_steps:
-                v_now = com_velocity()
-                if math.hypot(v_now[0], v_now[1]) > cad.stop_speed:
-                    stopped += 1  # not at rest yet: one more own step (Cadence.stop_steps)
-                    at_end = False
+                  stance: 1.0 if final_ds else max(1.0 - s / cad.ds_unload, 0.05)}
+            if cad.stand_hold:
+                at_end = s >= 1.0 and bool(final_ds)
+            else:
+                at_end = s >= 1.0 and psp_feet is not None and psp_feet.done()
+                if at_end and stopped < cad.stop_steps:
+                    v_now = com_velocity()
+                    if math.hypot(v_now[0], v_now[1]) > cad.stop_speed:
+                        stopped += 1  # not at rest yet: one more own step (Cadence.stop_steps)
+                        at_end = False
             if at_end:
                 phase, t_phase, stand_from = "stand", t, com.copy()
                 stand_v[:] = com_velocity()
                 stand_v[2] = 0.0
-                osc.g = SETTLE_GAINS
+                osc.g = stand_gains(cad)
                 if cad.stand_cop_w is not None:
                     osc.set_cop_w(cad.stand_cop_w)
                 st = {"left": 1.0, "right": 1.0}
@@ -781,7 +1134,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 phase, t_phase = "ss", t
                 sw_start = d.site_xpos[sole_site[swing_foot]].copy()
                 sw_yaw0 = _site_yaw(d, sole_site[swing_foot])
-                sw_target = None
+                sw_target = sw_h = None
                 begin_step(t, swing_foot)
                 st = {stance: 1.0, swing_foot: 0.0}
         ref = {"com": ref_com, "com_vel": ref_vel, "com_acc": zero3, "yaw": yaw_ref,

@@ -1,0 +1,189 @@
+"""Standing after a walk and the stairs (session 10, docs/sim-mujoco.md "Physics, session 10"):
+the support polygon's margin, the capture-point stop step, and the stand's gains."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from sim.physics.alip import G
+from sim.physics.cadence import SETTLE_GAINS, Cadence, capture_stop_foothold, stand_gains, support_margin
+
+
+def test_support_margin_of_a_square_against_hand_values():
+    sq = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+    assert support_margin((0.0, 0.0), sq) == pytest.approx(1.0)
+    assert support_margin((0.5, 0.9), sq + [(0.0, 0.0)]) == pytest.approx(0.1)  # an inner point changes nothing
+    assert support_margin((2.0, 0.0), sq) == pytest.approx(-1.0)
+    # outside a corner: the distance to the corner, not to the nearer edge's line
+    assert support_margin((2.0, 3.0), sq) == pytest.approx(-math.hypot(1.0, 2.0))
+    # the order of the points does not matter
+    assert support_margin((0.3, -0.2), sq[::-1]) == pytest.approx(support_margin((0.3, -0.2), sq))
+
+
+def test_support_margin_of_two_staggered_line_feet_by_brute_force():
+    """Two parallel line feet 0.2 m apart, 8 cm staggered (scenario 3's stand): the margin is
+    the distance to the hull's boundary, checked against a dense sampling of that boundary."""
+    feet = np.array([(0.0, 0.05), (0.0, -0.07), (0.2, 0.13), (0.2, 0.01)])
+    hull = [feet[0], feet[1], feet[3], feet[2]]  # counter-clockwise by hand
+    border = np.concatenate([np.linspace(a, b, 4001) for a, b in zip(hull, hull[1:] + hull[:1])])
+    rng = np.random.default_rng(3)
+    for q in rng.uniform((-0.1, -0.15), (0.3, 0.2), size=(200, 2)):
+        dist = float(np.min(np.hypot(*(border - q).T)))
+        # inside iff on the inner side of every counter-clockwise edge
+        inside = all((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]) > 0
+                     for a, b in zip(hull, hull[1:] + hull[:1]))
+        assert support_margin(q, feet) == pytest.approx(dist if inside else -dist, abs=1e-4)
+
+
+def test_support_margin_of_a_degenerate_hull_is_never_inside():
+    assert support_margin((0.0, 0.0), [(-1.0, 0.0), (1.0, 0.0)]) == pytest.approx(0.0)
+    assert support_margin((0.0, 0.5), [(-1.0, 0.0), (1.0, 0.0), (0.0, 0.0)]) == pytest.approx(-0.5)
+    assert support_margin((3.0, 4.0), [(0.0, 0.0)]) == pytest.approx(-5.0)
+
+
+def _lip_rk4(x, v, p, t, omega, n=4000):
+    """A linear inverted pendulum x'' = omega^2 (x - p) integrated by RK4 over ``t`` (per axis)."""
+    x, v = np.array(x, float), np.array(v, float)
+    h = t / n
+    for _ in range(n):
+        k1x, k1v = v, omega ** 2 * (x - p)
+        k2x, k2v = v + 0.5 * h * k1v, omega ** 2 * (x + 0.5 * h * k1x - p)
+        k3x, k3v = v + 0.5 * h * k2v, omega ** 2 * (x + 0.5 * h * k2x - p)
+        k4x, k4v = v + h * k3v, omega ** 2 * (x + h * k3x - p)
+        x = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
+        v = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+    return x, v
+
+
+def test_capture_stop_foothold_brings_the_pendulum_to_rest_between_the_feet():
+    """Walked by a separate RK4 pendulum: on the stance contact until the switch, then with the
+    centre of pressure at the feet's middle, the CoM comes to rest there (the capture point is
+    the only rest point; any other middle diverges)."""
+    mass, H = 31.0, 0.8
+    omega = math.sqrt(G / H)
+    x0, v0 = np.array([0.03, 0.06]), np.array([0.35, -0.25])  # sagittal ahead, lateral inwards
+    t_sw = 0.25
+    p = capture_stop_foothold(x0, mass * H * v0, t_sw, omega, mass, H)
+    xs, vs = _lip_rk4(x0, v0, 0.0, t_sw, omega)
+    mid = 0.5 * p
+    np.testing.assert_allclose(mid, xs + vs / omega, atol=1e-6)  # the middle is the capture point
+    xe, ve = _lip_rk4(xs, vs, mid, 3.0, omega)
+    np.testing.assert_allclose(xe, mid, atol=1e-4)
+    np.testing.assert_allclose(ve, 0.0, atol=1e-3)
+    # a middle 1 cm off it does not come to rest: the pendulum diverges from it
+    xf, _ = _lip_rk4(xs, vs, mid + 0.01, 3.0, omega)
+    assert np.all(np.abs(xf - (mid + 0.01)) > 1.0)
+
+
+def test_capture_stop_foothold_at_rest_is_twice_the_com_offset():
+    assert capture_stop_foothold(np.array([0.02, -0.11]), np.zeros(2), 0.0, 3.5, 31.0, 0.8) == pytest.approx([0.04, -0.22])
+
+
+def test_stand_gains_change_only_the_force_floor_and_the_press():
+    assert stand_gains(Cadence()) is SETTLE_GAINS
+    g = stand_gains(Cadence(stand_hold=True, stand_fz_min=40.0, stand_press=5.0))
+    assert (g.fz_min, g.press_acc) == (40.0, 5.0)
+    assert dataclasses.replace(g, fz_min=SETTLE_GAINS.fz_min, press_acc=SETTLE_GAINS.press_acc) == SETTLE_GAINS
+
+
+def test_keyframe_mode_walks_the_turns_short_and_stands_after_the_plan(cassie_xml):
+    """Scenario 3 short (left turn, 4 x 22.5 degrees) with session 9's setting for it (the
+    identified map, the release by ALIP's flow, ``swing_w`` 35: it walked the whole plan and fell
+    standing 1.6 s after its end) and session 10's stand: the last double support keeps both
+    feet loaded, stop steps after psp's last foothold until the capture point lies 3 cm inside
+    the support polygon of a square stance (docs/sim-mujoco.md, Physics, session 10).  Measured:
+    no fall, and Cassie stands to the run's end; not *completed* (two of psp's footholds
+    released, reported, the test allows no more)."""
+    from sim.physics import scenarios
+    from sim.physics.cadence import probe_step_map, simulate_cadence
+    from sim.world import build_world
+
+    cad = Cadence(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=probe_step_map(), max_width=0.7,
+                  stop_steps=8, stand_match=True, release_next=True, release_margin=0.1, release_alip=True,
+                  swing_w=35.0, stand_hold=True, stand_capture=True, stand_square=0.08)
+    terrain, plan, _ = scenarios.build("turns", short=True)
+    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+    m = r.metrics
+    assert m["falls"] == 0, m["fall"]
+    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    t_end = float(plan.times[-1])
+    last = r.touchdowns[-1]
+    assert last["time"] >= t_end - 0.5  # it walked the plan to its end...
+    assert r.frames_t[-1] - last["time"] >= 2.0  # ...then stood (no step) for 2 s or more...
+    # ...at rest, between its feet (the last touch-down of each foot)
+    feet = {td["foot"]: np.array(td["actual"]) for td in r.touchdowns}
+    mid = 0.5 * (feet["left"] + feet["right"])
+    tail = r.frames_t >= r.frames_t[-1] - 1.0
+    assert np.max(np.ptp(r.com[tail, :2], axis=0)) < 0.01
+    assert float(np.hypot(*(r.com[-1, :2] - mid))) < 0.05
+    assert m["footholds_unmatched"] == m["keyframes_released"]
+    assert m["foothold_correction_max"] <= cad.psp_bound
+    assert m["footholds_unmatched"] <= 2  # measured: two released (docs/sim-mujoco.md); more is a regression
+
+
+def _two_treads():
+    """An upper tread 0.4 m high for x in [0, 1), a lower one 0.3 m for [1, 1.4), ground beyond."""
+    from sim.plan import StairStep, Terrain
+
+    return Terrain.flat(1, 2, 0.0, stairs=(StairStep(0.0, 1.0, 0.0, 2.7, 0.4), StairStep(1.0, 1.4, 0.0, 2.7, 0.3)))
+
+
+def test_tread_foothold_keeps_the_riser_nose_behind_the_foot_clear():
+    from sim.physics.cadence import tread_foothold
+
+    terrain = _two_treads()
+    fw = np.array([1.0, 0.0])  # walking down
+    # 5 cm ahead of the nose: moved forwards to 0.16 m ahead of it (the least shift; 5 mm grid)
+    xy, shift = tread_foothold((1.05, 0.5), fw, terrain, 0.16, 0.12, 0.10)
+    assert 1.16 - 1e-9 <= xy[0] <= 1.165 + 1e-9 and xy[1] == 0.5 and shift == pytest.approx(xy[0] - 1.05)
+    # already clear: unchanged
+    xy, shift = tread_foothold((1.2, 0.5), fw, terrain, 0.16, 0.12, 0.10)
+    assert tuple(xy) == (1.2, 0.5) and shift == 0.0
+    # the foot's front end over the lower edge (1.4): moved back until the whole foot is on the tread
+    xy, _ = tread_foothold((1.34, 0.5), fw, terrain, 0.16, 0.12, 0.10)
+    assert 1.295 - 1e-9 <= xy[0] < 1.30
+    # walking up (heading -x on the ground beyond x 1.4, the 0.3 m tread ahead): the foot's
+    # centre kept 12 cm before that riser
+    xy, _ = tread_foothold((1.45, 0.5), -fw, terrain, 0.16, 0.12, 0.10)
+    assert 1.52 - 1e-9 <= xy[0] <= 1.525 + 1e-9
+
+
+def test_tread_foothold_stays_in_the_bound_or_leaves_the_foothold_unmoved():
+    from sim.physics.cadence import tread_foothold
+
+    terrain = _two_treads()
+    fw = np.array([1.0, 0.0])
+    # a step onto psp's foothold (1.2, 0.5) within 0.08 m: the least shift inside the disc too
+    xy, _ = tread_foothold((1.13, 0.56), fw, terrain, 0.16, 0.12, 0.10, within=(np.array([1.2, 0.5]), 0.08))
+    assert xy[0] >= 1.16 - 1e-9 and float(np.hypot(*(xy - (1.2, 0.5)))) <= 0.08 + 1e-9
+    # no point of the tread is clear within reach: unmoved, shift 0
+    xy, shift = tread_foothold((1.05, 0.5), fw, terrain, 0.16, 0.12, 0.10, reach=0.05)
+    assert tuple(xy) == (1.05, 0.5) and shift == 0.0
+
+
+def test_path_apex_is_the_highest_ground_under_the_foot_along_the_swing():
+    from sim.physics.cadence import path_apex
+
+    terrain = _two_treads()
+    assert path_apex((0.5, 0.5), (1.2, 0.5), terrain, 0.10) == pytest.approx(0.4)
+    assert path_apex((1.15, 0.5), (1.28, 0.5), terrain, 0.10) == pytest.approx(0.3)
+    # a swing on the lower tread whose foot (0.1 m beyond its start) reaches back over the nose
+    assert path_apex((1.08, 0.5), (1.28, 0.5), terrain, 0.10) == pytest.approx(0.4)
+    assert path_apex((1.5, 0.5), (1.9, 0.5), terrain, 0.05) == pytest.approx(0.0)
+
+
+def test_tread_foothold_ahead_first_walks_on_rather_than_back():
+    from sim.physics.cadence import tread_foothold
+
+    terrain = _two_treads()
+    fw = np.array([1.0, 0.0])
+    # 3 cm behind the nose, on the upper tread: the least shift is back (the whole foot on it,
+    # centre <= 0.90), ahead first it is onto the lower tread, 0.16 m past the nose
+    xy, _ = tread_foothold((0.97, 0.5), fw, terrain, 0.16, 0.12, 0.10)
+    assert 0.895 - 1e-9 <= xy[0] < 0.90
+    xy, _ = tread_foothold((0.97, 0.5), fw, terrain, 0.16, 0.12, 0.10, ahead_first=True)
+    assert 1.16 - 1e-9 <= xy[0] <= 1.165 + 1e-9
