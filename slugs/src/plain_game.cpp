@@ -2,7 +2,6 @@
 #include "plain_game.hpp"
 
 #include <algorithm>
-#include <ctime>
 #include <stdexcept>
 #include <utility>
 
@@ -49,24 +48,6 @@ PlainGame::PlainGame(Game& g, int extra_outputs) : game_(&g) {
 PlainGame::~PlainGame() {
     bdd_freepair(to_next_);
     bdd_freepair(to_cur_);
-}
-
-void PlainGame::checkpoint(bool force) const {
-    // Game::checkpoint reads the process's CPU clock, a system call, on every call; the
-    // analyses' fixpoints call it once per iteration, and their iterations take microseconds
-    // (on error_resilience_exampleB the weakening spent 11% of its time in that clock). It
-    // sifts only once enough CPU time has passed since the last sifting (or the table has
-    // grown), and CPU time runs no faster than wall time, so asking it at most once per
-    // millisecond of wall time (a monotonic clock, read without a system call) delays a
-    // sifting by at most that millisecond. The results never depend on the variable order.
-    if (!force) {
-        timespec now;
-        clock_gettime(CLOCK_MONOTONIC, &now);
-        const long long ns = static_cast<long long>(now.tv_sec) * 1000000000LL + now.tv_nsec;
-        if (last_asked_ns_ >= 0 && ns - last_asked_ns_ < 1000000LL) return;
-        last_asked_ns_ = ns;
-    }
-    game_->checkpoint(force);
 }
 
 bdd PlainGame::cpre(const bdd& transitions) const {

@@ -52,14 +52,12 @@ public:
     bool robotics_initial(const bdd& w) const;
 
     /// A safe point for g's dynamic reordering (Game::checkpoint); `force` sifts now.
-    /// Unforced, it asks g at most once per millisecond of wall time (see plain_game.cpp).
-    void checkpoint(bool force = false) const;
+    void checkpoint(bool force = false) const { game_->checkpoint(force); }
     /// Whether the one forced sifting after the first layer of the first solve is done.
     mutable bool sifted_first_layer = false;
 
 private:
     Game* game_;
-    mutable long long last_asked_ns_ = -1;  ///< monotonic time of the last unforced Game::checkpoint
     bddPair* to_next_ = nullptr;
     bddPair* to_cur_ = nullptr;
 };
