@@ -30,7 +30,8 @@ inputs, so both are cached.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from collections import OrderedDict
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
 
@@ -56,6 +57,37 @@ MAX_KEYFRAMES = 80
 
 class ActionGameError(SimulationError):
     """The action automaton could not realise a navigation move (the message says which)."""
+
+
+#: Entries each of choose_play's caches (``ActionGame._chosen``, ``_clear``, ``_depth``) keeps,
+#: the least recently used dropped first.  Their keys hold the exact start, which differs from
+#: episode to episode, so unbounded they grow with the campaign; a dropped entry is computed
+#: again, the same (the choice is a function of its key), so the bound changes no result.
+CHOICE_CACHE = 50_000
+MISSING = object()  # a cache lookup's default where None is a value
+
+
+class BoundedCache(OrderedDict):
+    """A memo of at most ``maxsize`` entries, the least recently used dropped first; read it
+    through :meth:`lookup` and write through :meth:`store` (a plain ``[]`` does not count as a use)."""
+
+    def __init__(self, maxsize: int = CHOICE_CACHE):
+        super().__init__()
+        self.maxsize = maxsize
+
+    def lookup(self, key, default=None):
+        """The value stored for ``key`` (now the most recently used), else ``default``."""
+        if key not in self:
+            return default
+        self.move_to_end(key)
+        return self[key]
+
+    def store(self, key, value) -> None:
+        """Keep ``value`` for ``key``, dropping the least recently used beyond ``maxsize``."""
+        self[key] = value
+        self.move_to_end(key)
+        while len(self) > self.maxsize:
+            self.popitem(last=False)
 
 
 @dataclass(frozen=True)
@@ -150,9 +182,9 @@ class ActionGame:
     _keyframes: dict = field(default_factory=dict)
     _local: dict = field(default_factory=dict)
     _realised: dict = field(default_factory=dict)
-    _chosen: dict = field(default_factory=dict)
-    _clear: dict = field(default_factory=dict)
-    _depth: dict = field(default_factory=dict)
+    _chosen: BoundedCache = field(default_factory=lambda: BoundedCache(CHOICE_CACHE))
+    _clear: BoundedCache = field(default_factory=lambda: BoundedCache(CHOICE_CACHE))
+    _depth: BoundedCache = field(default_factory=lambda: BoundedCache(CHOICE_CACHE))
 
     @classmethod
     def load(cls, spec_path: str | Path, automaton: Automaton) -> "ActionGame":
@@ -399,33 +431,39 @@ def choose_play(game: ActionGame, terrain, centre: tuple[float, float], cell_siz
     the first psp can plan, else the shortest (which then raises); contacts of the play taken are
     reported (build_motion), never hidden.  The choice depends only on the inputs, the start,
     ``then`` and the walls, so it is cached, keyed on their exact values (two starts a hair apart
-    may differ in clearance)."""
+    may differ in clearance), in bounded caches (:data:`CHOICE_CACHE`).  Each candidate's
+    segment is built once per call (:func:`_segment`) and the one taken is returned, shifted to
+    ``t0``."""
     candidates = game.plays(request, entered, move_terrain, offset, foot)
     then = tuple(then or ())
     base = (request, entered, move_terrain, offset, foot, tuple(float(v) for v in centre),
             None if start is None else tuple(float(v) for v in start), _ground_key(terrain),
             float(cell_size), float(z0))
     key = base + (then,)
-    index = game._chosen.get(key)
+    built: dict = {}  # (base, i) -> the segment of play i at rest at t = 0 (None: psp cannot plan it)
+    index = game._chosen.lookup(key)
     if index is None:
         feasible, best, best_depth = None, None, 0
         for i in range(len(candidates)):
-            ok = _play_clear(game, terrain, base, i)
+            ok = _play_clear(game, terrain, base, i, built)
             if ok is None:  # psp cannot plan it
                 continue
             if feasible is None:
                 feasible = i
             if not ok:
                 continue
-            depth = 1 + _clear_depth(game, terrain, base, i, then)
+            depth = 1 + _clear_depth(game, terrain, base, i, then, built)
             if depth > best_depth:
                 best, best_depth = i, depth
                 if depth == 1 + len(then):
                     break
         index = best if best is not None else feasible if feasible is not None else 0
-        game._chosen[key] = index
-    return move_segment(game, centre, cell_size, z0, request, entered, move_terrain, t0, offset, foot, start,
-                        candidates[index])
+        game._chosen.store(key, index)
+    seg = _segment(game, base, index, built)
+    if seg is None:  # psp cannot plan even the shortest: move_segment raises its refusal
+        return move_segment(game, centre, cell_size, z0, request, entered, move_terrain, t0, offset, foot, start,
+                            candidates[index])
+    return replace(seg, t=seg.t + t0, foot_times=seg.foot_times + t0), candidates[index]
 
 
 def _ground_key(terrain) -> tuple:
@@ -435,48 +473,60 @@ def _ground_key(terrain) -> tuple:
     return (terrain.obstacles, terrain.extent, terrain.ground, terrain.stairs)
 
 
-def _play_clear(game: ActionGame, terrain, base: tuple, i: int) -> bool | None:
-    """Whether play ``i`` of ``game.plays`` for the move ``base`` (choose_play's key: inputs,
-    centre, start, ground, cell size, ground height) is sound on ``terrain``: its footprint
-    clear of the walls and the map's edge (:func:`sim.clearance.check_clearance`) and every
-    foothold on the ground the map builds (:func:`sim.footing.check_footing`: the action game
-    places keyframes on the CoM's line, psp the feet beside it, so on a turn onto a flight a
-    foot can land across a riser or beside the stair cell; docs/sim.md, "Known limits").  None
-    when psp cannot plan it.  Cached on ``game``."""
+def _segment(game: ActionGame, base: tuple, i: int, built: dict) -> "MoveSegment | None":
+    """The segment (:func:`move_segment`, at ``t0`` = 0) of play ``i`` of ``game.plays`` for the
+    move ``base`` (choose_play's key: inputs, centre, start, ground, cell size, ground height),
+    or None when psp cannot plan it; built once per choose_play call and kept in ``built``."""
+    key = (base, i)
+    if key not in built:
+        request, entered, move_terrain, offset, foot, centre, start, _, cell_size, z0 = base
+        play = game.plays(request, entered, move_terrain, offset, foot)[i]
+        traj, _, _ = game.local_plan(request, entered, move_terrain, offset, foot, play)
+        built[key] = None if traj is None else move_segment(game, centre, cell_size, z0, request, entered,
+                                                            move_terrain, 0.0, offset, foot, start, play)[0]
+    return built[key]
+
+
+def _play_clear(game: ActionGame, terrain, base: tuple, i: int, built: dict) -> bool | None:
+    """Whether play ``i`` of ``game.plays`` for the move ``base`` (choose_play's key) is sound
+    on ``terrain``: its footprint clear of the walls and the map's edge
+    (:func:`sim.clearance.check_clearance`) and every foothold on the ground the map builds
+    (:func:`sim.footing.check_footing`: the action game places keyframes on the CoM's line, psp
+    the feet beside it, so on a turn onto a flight a foot can land across a riser or beside the
+    stair cell; docs/sim.md, "Known limits").  None when psp cannot plan it.  Cached on
+    ``game`` (``_clear``); the segment comes from :func:`_segment`."""
     from sim.clearance import check_clearance
     from sim.footing import check_footing
 
     key = (*base, i)
-    if key not in game._clear:
-        request, entered, move_terrain, offset, foot, centre, start, _, cell_size, z0 = base
-        play = game.plays(request, entered, move_terrain, offset, foot)[i]
-        traj, _, _ = game.local_plan(request, entered, move_terrain, offset, foot, play)
-        if traj is None:
-            game._clear[key] = None
+    verdict = game._clear.lookup(key, MISSING)
+    if verdict is MISSING:
+        seg = _segment(game, base, i, built)
+        if seg is None:
+            verdict = None
         else:
-            seg, _ = move_segment(game, centre, cell_size, z0, request, entered, move_terrain, 0.0, offset,
-                                  foot, start, play)
             plan = segment_plan(seg)
-            game._clear[key] = (check_clearance(plan, terrain)["static_contacts"] == 0
-                                and check_footing(plan, terrain)["footing_errors"] == 0)
-    return game._clear[key]
+            verdict = (check_clearance(plan, terrain)["static_contacts"] == 0
+                       and check_footing(plan, terrain)["footing_errors"] == 0)
+        game._clear.store(key, verdict)
+    return verdict
 
 
-def _clear_depth(game: ActionGame, terrain, base: tuple, i: int, then: tuple) -> int:
+def _clear_depth(game: ActionGame, terrain, base: tuple, i: int, then: tuple, built: dict) -> int:
     """How many of the moves ``then`` (each (centre, z0, request, entered, terrain)), in order,
     can follow play ``i`` of the move ``base`` with clear plays (:func:`_play_clear`), at best:
     the first of them starts where play ``i`` rests (its end offset, its end foot, the rest
     foot's position), and so on.  0 when ``then`` is empty or no play of its first move is
-    clear.  A depth-first search over the automaton's plays, cached on ``game``."""
+    clear.  A depth-first search over the automaton's plays, cached on ``game`` (``_depth``)."""
     if not then:
         return 0
     key = (*base, i, then)
-    if key in game._depth:
-        return game._depth[key]
-    request, entered, move_terrain, offset, foot, centre, start, _, cell_size, z0 = base
+    best = game._depth.lookup(key)
+    if best is not None:
+        return best
+    request, entered, move_terrain, offset, foot, centre, start, ground_key, cell_size, z0 = base
     play = game.plays(request, entered, move_terrain, offset, foot)[i]
-    seg, _ = move_segment(game, centre, cell_size, z0, request, entered, move_terrain, 0.0, offset, foot, start,
-                          play)
+    rest = _segment(game, base, i, built).rest_foot
     next_offset = end_offset(play, request)
     n_centre, n_z0, n_request, n_entered, n_terrain = then[0]
     try:
@@ -484,15 +534,14 @@ def _clear_depth(game: ActionGame, terrain, base: tuple, i: int, then: tuple) ->
     except ActionGameError:
         n_plays = ()
     n_base = (n_request, n_entered, n_terrain, next_offset, play.foot, tuple(float(v) for v in n_centre),
-              (float(seg.rest_foot[0]), float(seg.rest_foot[1])), _ground_key(terrain),
-              float(cell_size), float(n_z0))
+              (float(rest[0]), float(rest[1])), ground_key, float(cell_size), float(n_z0))
     best = 0
     for j in range(len(n_plays)):
-        if _play_clear(game, terrain, n_base, j):
-            best = max(best, 1 + _clear_depth(game, terrain, n_base, j, then[1:]))
+        if _play_clear(game, terrain, n_base, j, built):
+            best = max(best, 1 + _clear_depth(game, terrain, n_base, j, then[1:], built))
             if best == len(then):
                 break
-    game._depth[key] = best
+    game._depth.store(key, best)
     return best
 
 
@@ -595,6 +644,23 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         cell = run.steps[j].robot
         return cell, run.steps[j + 1].robot if j + 1 < len(run.steps) else mission.next_cell(cell, run.steps[j].action)
 
+    def move_inputs(j):
+        """Navigation step j's move, computed once for the main loop and the look-ahead: its cells
+        (cell, nxt), the cell's centre and start height, and for a move (nxt != cell) the request
+        and the action game's terrain input, or the ActionGameError of a terrain the game does
+        not know (raised when the move is executed)."""
+        cell, nxt = move_of(j)
+        if nxt == cell:
+            return cell, nxt, centre(cell), ground(cell), None, None
+        request = next(d for d in HEADING_OF if mission.next_cell(cell, d) == nxt)
+        try:
+            move_terrain = terrain_of(grid, cell, nxt, game.terrain_values)
+        except ActionGameError as exc:
+            move_terrain = exc
+        return cell, nxt, centre(cell), ground(cell), request, move_terrain
+
+    inputs = [move_inputs(j) for j in range(len(run.steps))]
+
     def next_moves(k):
         """The first LOOKAHEAD moves after step k (stops skipped: they keep the foot and the
         offset) as choose_play's ``then``: (centre, ground height, request, entered heading,
@@ -604,16 +670,12 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
         for j in range(k + 1, len(run.steps)):
             if len(out) == LOOKAHEAD:
                 break
-            cell, nxt = move_of(j)
+            cell, nxt, at, z0, request, move_terrain = inputs[j]
             if nxt == cell:
                 continue
-            try:
-                move_terrain = terrain_of(grid, cell, nxt, game.terrain_values)
-            except ActionGameError:
+            if isinstance(move_terrain, ActionGameError):
                 break
-            request = next(d for d in HEADING_OF if mission.next_cell(cell, d) == nxt)
-            out.append((tuple(float(v) for v in centre(cell)), float(ground(cell)), request, run.steps[j].heading,
-                        move_terrain))
+            out.append((tuple(float(v) for v in at), float(z0), request, run.steps[j].heading, move_terrain))
         return tuple(out)
 
     yaw = YAW_OF[run.steps[0].heading] if run.steps else 0.0
@@ -621,12 +683,11 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
     position = centre(run.steps[0].robot) if run.steps else (0.0, 0.0)  # where the robot stands (x, y)
     foot = None  # the foot the robot stands over (None before the first move: either)
     for k, step in enumerate(run.steps):
-        cell, nxt = move_of(k)
+        cell, nxt, at, z0, direction, move_terrain = inputs[k]
         step_times.append(clock)
         others = tuple(zip(step.all_obstacles[1:], step.all_visible[1:], step.all_possible[1:]))
         coarse.append(CoarseState(clock, cell, HEADING_OF[step.heading], step.obstacle, step.visible,
                                   model.seen_from(cell), step.possible, others=others))
-        z0 = ground(cell)
         if nxt == cell:  # stand still
             moves.append((clock, f"step {k}: stop in r{cell[0]}c{cell[1]}"))
             n = 4
@@ -643,12 +704,12 @@ def build_motion(mission, game: ActionGame, run, terrain) -> tuple[object, dict]
                     sides.append(side), ftimes.append(clock)
             clock += STOP_DURATION
             continue
-        direction = next(d for d in HEADING_OF if mission.next_cell(cell, d) == nxt)
-        move_terrain = terrain_of(grid, cell, nxt, game.terrain_values)
+        if isinstance(move_terrain, ActionGameError):
+            raise move_terrain
         moves_on[f"{move_terrain} {direction}"] = moves_on.get(f"{move_terrain} {direction}", 0) + 1
         moves.append((clock, f"step {k}: r{cell[0]}c{cell[1]} -> r{nxt[0]}c{nxt[1]}, play request={direction} "
                              f"from={step.heading} terrain={move_terrain} offset={offset} foot={foot or 'either'}"))
-        seg, play = choose_play(game, terrain, centre(cell), grid.cell_size, z0, direction, step.heading,
+        seg, play = choose_play(game, terrain, at, grid.cell_size, z0, direction, step.heading,
                                 move_terrain, clock, offset, foot=foot,
                                 start=position if foot is not None else None, then=next_moves(k))
         offset = end_offset(play, direction)
