@@ -60,9 +60,11 @@ class ActionGameError(SimulationError):
 
 
 #: Entries each of choose_play's caches (``ActionGame._chosen``, ``_clear``, ``_depth``) keeps,
-#: the least recently used dropped first.  Their keys hold the exact start, which differs from
-#: episode to episode, so unbounded they grow with the campaign; a dropped entry is computed
-#: again, the same (the choice is a function of its key), so the bound changes no result.
+#: the least recently used dropped first.  Their keys hold the exact start, so nothing but this
+#: bound stops them growing over a long campaign on a map whose starts keep changing (patrol's
+#: repeat: 41, 56 and 70 entries after 10 episodes, none added in the next 30; docs/sim.md); a
+#: dropped entry is computed again, the same (the choice is a function of its key), so the
+#: bound changes no result.
 CHOICE_CACHE = 50_000
 MISSING = object()  # a cache lookup's default where None is a value
 
