@@ -3,7 +3,6 @@
 
 #include <charconv>
 #include <cstdint>
-#include <deque>
 #include <string>
 #include <functional>
 #include <unordered_map>
@@ -26,44 +25,55 @@ size_t advance_rank(size_t j, const std::vector<bool>& fulfilled) {
 }
 
 /// Breadth-first numbering of (state, rank) nodes: a node's number is the order in which it
-/// was first met (so the lookup structure does not change the output). Looked up in a hash
+/// was first met (so the lookup structure does not change the output), and nodes are
+/// expanded in that order (the next to expand is a counter, no queue). Looked up in a hash
 /// table on (bits, rank), the bits packed into one word when there are at most 64 of them
 /// (hashing and comparing a std::vector<bool> was a tenth of the permissive extraction on
 /// fastslow_orig); the ordered map of strings it replaces cost a string build and O(log n)
-/// string compares per successor.
+/// string compares per successor. Packed nodes are kept as their words only (16 bytes a node
+/// besides the hash table, not a std::vector<bool> each with its own heap block): the
+/// permissive strategy of fastslow_fastslow_ICRA has so many nodes that this table was a
+/// large part of its memory.
 class NodeTable {
 public:
+    explicit NodeTable(size_t nbits) : nbits_(nbits), packed_mode_(nbits <= 64) {}
+
     long intern(const std::vector<bool>& bits, size_t rank) {
-        if (bits.size() <= 64) {
+        if (packed_mode_) {
             uint64_t word = 0;
             for (bool b : bits) word = word << 1 | (b ? 1u : 0u);
-            const auto [it, added] = packed_.try_emplace(Packed{word, rank}, static_cast<long>(nodes_.size()));
-            if (added) add(bits, rank);
+            const Packed key{word, rank};
+            const auto [it, added] = packed_.try_emplace(key, static_cast<long>(packed_nodes_.size()));
+            if (added) packed_nodes_.push_back(key);
             return it->second;
         }
         probe_.bits = bits;  // reuses probe_'s storage: no allocation for a node already met
         probe_.rank = rank;
         auto it = index_.find(probe_);
         if (it != index_.end()) return it->second;
-        index_.emplace(probe_, static_cast<long>(nodes_.size()));
-        return add(bits, rank);
-    }
-    bool empty() const { return todo_.empty(); }
-    long pop() {
-        long id = todo_.front();
-        todo_.pop_front();
+        const long id = static_cast<long>(nodes_.size());
+        index_.emplace(probe_, id);
+        nodes_.push_back({bits, rank});
         return id;
     }
-    const std::pair<std::vector<bool>, size_t>& node(long id) const { return nodes_[id]; }
-    long size() const { return static_cast<long>(nodes_.size()); }
+    bool empty() const { return next_ == size(); }
+    /// The next node to expand (its number), its bits into `bits` and its rank into `rank`.
+    long pop(std::vector<bool>& bits, size_t& rank) {
+        const long id = next_++;
+        if (packed_mode_) {
+            const Packed& p = packed_nodes_[id];
+            bits.resize(nbits_);
+            for (size_t b = 0; b < nbits_; ++b) bits[b] = (p.word >> (nbits_ - 1 - b)) & 1u;
+            rank = p.rank;
+        } else {
+            bits = nodes_[id].first;
+            rank = nodes_[id].second;
+        }
+        return id;
+    }
+    long size() const { return static_cast<long>(packed_mode_ ? packed_nodes_.size() : nodes_.size()); }
 
 private:
-    long add(const std::vector<bool>& bits, size_t rank) {
-        const long id = static_cast<long>(nodes_.size());
-        nodes_.push_back({bits, rank});
-        todo_.push_back(id);
-        return id;
-    }
     struct Packed {
         uint64_t word;  // bit b of the state is bit (n-1-b) of the word
         size_t rank;
@@ -77,7 +87,6 @@ private:
             return static_cast<size_t>(z ^ (z >> 31));
         }
     };
-    std::unordered_map<Packed, long, PackedHash> packed_;
     struct Key {
         std::vector<bool> bits;
         size_t rank;
@@ -88,10 +97,14 @@ private:
             return std::hash<std::vector<bool>>()(k.bits) * 1000003u ^ std::hash<size_t>()(k.rank);
         }
     };
+    size_t nbits_;
+    bool packed_mode_;
+    long next_ = 0;
+    std::unordered_map<Packed, long, PackedHash> packed_;
+    std::vector<Packed> packed_nodes_;
     std::unordered_map<Key, long, KeyHash> index_;
     Key probe_;
     std::vector<std::pair<std::vector<bool>, size_t>> nodes_;
-    std::deque<long> todo_;
 };
 
 }  // namespace
@@ -131,7 +144,7 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
         line.append(digits, end);
     };
 
-    NodeTable table;
+    NodeTable table(static_cast<size_t>(nbits));
     NodeWalker walker;
     std::vector<bool> fulfilled(nj);  // per successor: the goals its step fulfils
     const bdd init = mode.permissive ? pm.winning
@@ -145,10 +158,10 @@ long write_explicit_from_preferred(const Game& g, const PreferredMoves& pm, cons
         out << "],\n\n \"nodes\": {\n";
     }
 
+    std::vector<bool> bits;  // the node being expanded
+    size_t rank = 0;
     while (!table.empty()) {
-        const long id = table.pop();
-        const std::vector<bool> bits = table.node(id).first;
-        const size_t rank = table.node(id).second;
+        const long id = table.pop(bits, rank);
         if (mode.json) {
             out << '"' << id << "\": {\n\t\"rank\": " << rank << ",\n\t\"state\": [";
             for (int b = 0; b < nbits; ++b) out << (b ? ", " : "") << (bits[b] ? 1 : 0);

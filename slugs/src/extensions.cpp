@@ -12,6 +12,7 @@
 #include "interesting_run.hpp"
 #include "interactive.hpp"
 #include "preferred.hpp"
+#include "resources.hpp"
 #include "safety_liveness.hpp"
 #include "symbolic.hpp"
 #include "weakened_safety.hpp"
@@ -37,13 +38,14 @@ bool replaces_synthesis(const Options& opts) {
     return opts.analyze_assumptions || opts.weakened_safety || opts.analyze_safety_liveness || opts.abstract_trace;
 }
 
-int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostringstream& text, bool& write) {
+int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostream& text, bool& write) {
     const bool strategy = opts.explicit_strategy || opts.permissive;
     if (strategy) {
         if (!res.realizable) return 0;
         PreferredMoves pm = opts.bias_for_action ? bias_preferred(g, res.winning) : standard_preferred(g, res);
         res = Gr1Result();  // the layers are in pm now
         g.freeze_order();
+        set_phase("explicit strategy extraction");
         ExplicitMode mode;
         mode.json = opts.json;
         mode.recovery = opts.simple_recovery;

@@ -3,7 +3,7 @@
 // interactive strategy and the analyses (docs/slugs.md, "Coverage of SLUGS's options").
 #pragma once
 
-#include <sstream>
+#include <ostream>
 
 #include "game.hpp"
 #include "gr1.hpp"
@@ -26,6 +26,6 @@ bool replaces_synthesis(const Options& opts);
 /// Runs the extension `opts` selects after solve_gr1 gave `res` (the verdict line is already
 /// printed). Text for the output file (or standard output) goes to `text`, with `write` set;
 /// files the extension writes itself (a BDD dump) are written here. Returns the exit status.
-int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostringstream& text, bool& write);
+int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostream& text, bool& write);
 
 }  // namespace gk

@@ -19,16 +19,20 @@
 
 namespace {
 
-/// Writes `text` to the output file (or standard output when `path` is empty).
-bool emit(const std::string& path, const std::string& text) {
+/// Writes the text gathered in `text` to the output file (or standard output when `path` is
+/// empty), straight from its buffer: not through text.str(), a second copy of the whole
+/// output at its peak (the permissive strategies are tens of MB on the light corpus, and
+/// fastslow_fastslow_ICRA's would be hundreds of GB).
+bool emit(const std::string& path, std::stringstream& text) {
+    const bool empty = text.tellp() == std::streampos(0);  // `<< rdbuf()` fails on no characters
     if (path.empty()) {
-        std::cout << text;
+        if (!empty) std::cout << text.rdbuf();
         std::cout.flush();
         return static_cast<bool>(std::cout);
     }
     std::ofstream f(path, std::ios::binary);
     if (!f) return false;
-    f << text;
+    if (!empty) f << text.rdbuf();
     f.close();
     return static_cast<bool>(f);
 }
@@ -36,6 +40,8 @@ bool emit(const std::string& path, const std::string& text) {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+int run_game(const gk::Options& opts, gk::Game& game, std::chrono::steady_clock::time_point t0);
 
 int run(const gk::Options& opts) {
     auto t0 = std::chrono::steady_clock::now();
@@ -51,6 +57,20 @@ int run(const gk::Options& opts) {
         std::fprintf(stderr, "[slugs] parsed and translated in %.3f s: rho_e in %zu clusters, rho_s %d nodes, %d bits\n",
                      seconds_since(t0), game.env_clusters(), bdd_nodecount(game.sys_trans), spec.num_bits());
 
+    // Out of memory from here on is reported with the BDD table as it is now. main's handler
+    // runs after unwinding has destroyed `game` and the table with it, and said "0 BDD nodes
+    // ... did not fit before any BDD was built" (the permissive strategy of
+    // fastslow_fastslow_ICRA under a ulimit).
+    try {
+        return run_game(opts, game, t0);
+    } catch (const std::bad_alloc&) {
+        gk::out_of_memory(gk::bdd_table_nodes(), false);
+    }
+    return 1;  // not reached: out_of_memory exits
+}
+
+/// The synthesis and the output of run() on the game built from the specification.
+int run_game(const gk::Options& opts, gk::Game& game, std::chrono::steady_clock::time_point t0) {
     gk::SolveOptions sopts;
     sopts.robotics_semantics = opts.robotics;
     sopts.recycling = opts.recycling;
@@ -76,7 +96,7 @@ int run(const gk::Options& opts) {
     if (res.realizable && env_init_empty)
         std::cerr << "slugs: note: ENV_INIT is unsatisfiable, so the specification is realizable with no initial state\n";
 
-    std::ostringstream text;
+    std::stringstream text;  // read back by emit()
     bool write = false;
     if (opts.uses_extension()) {
         const int rc = gk::run_extension(game, res, opts, text, write);
@@ -95,7 +115,7 @@ int run(const gk::Options& opts) {
         gk::write_counterstrategy(game, env, opts.robotics, text);
         write = true;
     }
-    if (write && !emit(opts.output, text.str())) {
+    if (write && !emit(opts.output, text)) {
         std::fprintf(stderr, "%s: error: cannot write the output file\n", opts.output.empty() ? "<stdout>" : opts.output.c_str());
         return 1;
     }
