@@ -134,7 +134,7 @@ public:
 
     /// A safe point between BDD operations: sifts the variable order (x/x' blocks) when
     /// `force`, or, once four times the nodes the last sifting produced have been produced
-    /// since, when the live nodes after the last garbage collection have doubled or 500K
+    /// since, when the live nodes after the last garbage collection have doubled or 300K
     /// nodes have been produced. Work is counted in nodes, not time, so the schedule is
     /// deterministic. Reordering changes only speed, never a result.
     void checkpoint(bool force = false);
@@ -147,7 +147,7 @@ private:
     /// the last sifting, and what that sifting produced.
     long last_work_end_ = 0, last_sift_work_ = 0;
     static constexpr double kSiftRatio = 4.0;
-    static constexpr long kSiftFloor = 500000;
+    static constexpr long kSiftFloor = 300000;
     bddPair* to_next_ = nullptr;
     bddPair* to_cur_ = nullptr;
     EnvClusters env_;  ///< rho_e
