@@ -11,7 +11,8 @@ The message (docs/slugs.md, "Memory limits"):
 
 The specifications are the benchmark's evasion games on 32 x 32 and 64 x 64 grids (generated,
 so the tests need nothing from ../shared): the first needs far more than the 18,724 nodes that
-1 MB allows, the second more than 20 MB of address space.
+1 MB allows, the second, without reordering (`--noReordering`), more than 20 MB of address space
+(with reordering it fits in 11 MB since the sifting floor of docs/slugs.md's seventh round).
 """
 
 from __future__ import annotations
@@ -120,7 +121,7 @@ def test_address_space_limit(evasion32):
     BuDDy, which used to end in SIGFPE)."""
     big = evasion32.parent / "evasion-64.slugsin"
     big.write_text(bench_slugs.evasion_slugsin(64))
-    rc, out, err = run([big], address_space_kb=20000)
+    rc, out, err = run(["--noReordering", big], address_space_kb=20000)
     nodes, lines = check_oom(rc, out, err, "")
     assert nodes > 0
     assert lines[1] == "slugs: note: the limit that hit: the operating system refused more memory (ulimit -v 20000 KB)"
