@@ -74,6 +74,17 @@ scenario 4 short walks without a fall with the identified map, session 8's plan 
 foothold released in each, so neither is completed); ``retime`` does not help; scenarios 3 and 5
 still fall (docs/sim-mujoco.md, Physics, session 9).
 
+Session 10 (all off by default): the stand after the plan, ``stand_hold`` (the last double
+support keeps both feet loaded, a force floor while standing), ``stand_capture`` (stop steps
+placed by the capture point, :func:`capture_stop_foothold`, until it lies inside the support
+polygon, :func:`support_margin`), ``stand_square``, ``stand_width``; on stairs ``tread_back``,
+``tread_front``, ``tread_ahead`` (:func:`tread_foothold`), ``terrain_apex`` (:func:`path_apex`)
+and ``height_blend``.  Measured: scenario 3 short walks the plan and stands to the run's end
+with ``stand_hold``, ``stand_capture`` and ``stand_square`` 0.08 (two footholds released, so not
+completed; the same stand makes scenarios 2 and 4 fall); scenario 5's first trip was the stance
+tarsus on the riser's nose, moving the footholds off it delays the fall to 4.0 s
+(docs/sim-mujoco.md, Physics, session 10).
+
 Session 10: :func:`keyframe_cadence` is keyframe mode's one setting (gait "keyframe"): session 9's
 scenario-4 setting with ``T_ss`` 0.35 s and ``psp_delay`` 0.2 s walks scenarios 2 and 4 short
 without a fall (not completed: footholds released).  Also opt-in: ``swing_replan`` (the swing's
@@ -160,6 +171,55 @@ class Cadence:
     # the feet's midpoint) instead of at rest (False: the quintic from rest, as before)
     stand_match: bool = False
     stand_cop_w: float | None = None  # the stand's Gains.cop_w (None: SETTLE_GAINS', as before)
+    # session 10: the stand entered with both feet loaded (``stand_hold``): whether the double
+    # support that starts at a touch-down is the last one is decided at that touch-down (the
+    # stop-speed test moves there), and then its leaving foot is not unloaded; while standing
+    # every contact point of a foot on the ground carries at least ``stand_fz_min`` [N] and a
+    # foot off the ground is pressed down at ``stand_press`` [m/s^2] (:func:`stand_gains`).
+    # Without it the last double support unloads the leaving foot as in walking, its spring
+    # flings it up ~1 cm, and the stand then shifts the whole weight from foot to foot: each
+    # unloaded foot is flung 10-15 cm and Cassie stands on one line foot (session 10, scenario 3)
+    stand_hold: bool = False
+    stand_fz_min: float = 40.0
+    stand_press: float = 5.0
+    # session 10: the stop by the capture point (``stand_capture``, with ``stand_hold``): every
+    # free step after psp's last foothold lands where the capture point, predicted to its pivot
+    # switch, is the middle of the two feet (:func:`capture_stop_foothold`), within the step
+    # limits, and Cassie stands at the first touch-down whose capture point lies at least
+    # ``stand_margin`` [m] inside the support polygon of the four contact points
+    # (:func:`support_margin`), else steps again (at most ``stop_steps``, then stands anyway).
+    # Without it a stop step is ALIP's walking step and the stand can begin with the capture
+    # point on the stance foot's line (scenario 3 short: 0.5 cm inside it; it fell standing)
+    stand_capture: bool = False
+    stand_margin: float = 0.03
+    # ... and only to a square stance (``stand_square`` [m] > 0): a stop step takes the capture
+    # point's foothold only when it lands at most this far ahead or behind the stance foot
+    # (else ALIP's walking step, which slows the CoM), and Cassie stands only on feet at most this
+    # far apart along the heading: on staggered line feet the sagittal and lateral corrections
+    # need the centre of pressure on opposite feet (session 4), and a stand there fell (session 10)
+    stand_square: float = 0.0
+    # ... and a capture stop step lands at least ``stand_width`` [m] outwards of the stance foot,
+    # and Cassie stands only on feet at least this far apart across the heading (0: off; line
+    # feet 13 cm apart fell standing, scenario 4, session 10)
+    stand_width: float = 0.0
+    # more of the stand's Gains, as (field, value) pairs (with ``stand_hold``; () : none)
+    stand_set: tuple = ()
+    # session 10, stairs (all off by default): every step's foothold moved along the heading, by
+    # the least shift, to where the whole foot (``foot_half`` [m] each way of its centre) stands
+    # on one tread, no higher ground lies within ``tread_back`` [m] behind the foot's centre (the
+    # stance tarsus slopes back over the riser's nose: scenario 5 tripped on it with the foot
+    # 3 cm ahead of the riser) or ``tread_front`` ahead of it (:func:`tread_foothold`; a step
+    # onto psp's foothold stays within ``psp_bound`` of it); the swing's apex above the highest
+    # ground along its whole path, the foot's length included (``terrain_apex``; else the
+    # target's, the stance's and the midpoint's); the CoM height ``H`` above the lower of the two
+    # feet's ground, the swing foot's moving with its travel (``height_blend``: a step down lowers
+    # the CoM before the landing, so the leg reaches the lower tread; else above the stance's)
+    tread_back: float = 0.0
+    tread_front: float = 0.0
+    tread_ahead: bool = False    # a foothold moved ahead onto a tread before behind (walking on)
+    foot_half: float = 0.10
+    terrain_apex: bool = False
+    height_blend: bool = False
     # session 9: a step onto psp's foothold is released (to ALIP's own foothold, reported as
     # ``released`` with ``release_reason`` "next") when the next step's own ALIP foothold,
     # predicted from the pinned landing (:func:`next_foothold`: through ``step_map`` when given,
@@ -256,6 +316,17 @@ class PspFootholds:
 WALK_GAINS = Gains(com_w=(0.0, 0.0, 100.0), com_w_single=(0.0, 0.0, 100.0), swing_w=20.0,
                    swing_travel=(0.05, 0.9), cop_w=1e-3)
 SETTLE_GAINS = dataclasses.replace(WALK_GAINS, com_w=(60.0, 60.0, 60.0))
+
+
+def stand_gains(cad: Cadence) -> Gains:
+    """The QP's gains while standing after the plan: :data:`SETTLE_GAINS`, and with
+    ``cad.stand_hold`` a floor of ``cad.stand_fz_min`` [N] on every loaded contact point (so
+    neither foot is unloaded: the centre of pressure stays inside the support polygon shrunk
+    by that share of the weight, and no foot's spring flings it off the ground) and a foot off
+    the ground pressed down at ``cad.stand_press`` [m/s^2]."""
+    if not cad.stand_hold:
+        return SETTLE_GAINS
+    return dataclasses.replace(SETTLE_GAINS, fz_min=cad.stand_fz_min, press_acc=cad.stand_press, **dict(cad.stand_set))
 
 
 def walk_gains(cad: Cadence) -> Gains:
@@ -356,6 +427,108 @@ def keyframe_foothold(alip_xy, nominal_xy, contact_xy, outward, bound: float, mi
     tang = np.array([-e[1], e[0]])
     along = float(np.clip((q - mid) @ tang, -half, half))
     return mid + along * tang, True
+
+
+def tread_foothold(xy, fw, terrain, back: float, front: float, half: float, reach: float = 0.25,
+                   step: float = 0.005, within=None, ahead_first: bool = False):
+    """A foothold moved along the heading onto one tread (``Cadence.tread_back``): the point
+    ``xy + k step fw`` with the least ``|k|`` (ahead first on a tie), at most ``reach`` [m]
+    away, where ``terrain.height_at`` is the foothold's own height over the whole foot
+    (``half`` [m] each way along ``fw``) and not higher anywhere within ``back`` [m] behind
+    or ``front`` ahead of it; ``within`` (centre (2,), radius) keeps the point in a disc too
+    (a step onto psp's foothold, its bound); ``ahead_first``: any such point ahead (the least
+    shift) before any behind.  Returns (xy, shift along fw [m]), or (``xy``, 0.0)
+    unchanged when no such point is found (reported by the caller as an unmoved step)."""
+    xy = np.asarray(xy, float)
+    fw = np.asarray(fw, float)
+    us = np.union1d(np.arange(-max(back, half), max(front, half) + 1e-9, 0.01), [-back, -half, half, front])
+
+    def ok(p):
+        h = terrain.height_at(p[0], p[1])
+        for u in us:
+            q = p + u * fw
+            hq = terrain.height_at(q[0], q[1])
+            if hq > h + 1e-6 and (-back <= u <= front or abs(u) <= half):
+                return False
+            if abs(u) <= half and hq < h - 1e-6:
+                return False
+        return within is None or float(np.hypot(*(p - within[0]))) <= within[1] + 1e-9
+    n = int(round(reach / step))
+    if ahead_first:
+        order = [(1, k) for k in range(n + 1)] + [(-1, k) for k in range(1, n + 1)]
+    else:
+        order = [(1, 0)] + [(sgn, k) for k in range(1, n + 1) for sgn in (1, -1)]
+    for sgn, k in order:
+        p = xy + sgn * k * step * fw
+        if ok(p):
+            return p, sgn * k * step
+    return xy, 0.0
+
+
+def path_apex(a, b, terrain, half: float, spacing: float = 0.01) -> float:
+    """The highest ground [m] under a swing from ``a`` to ``b`` (horizontal), the foot's length
+    (``half`` [m] beyond each end along the path) included (``Cadence.terrain_apex``)."""
+    a, b = np.asarray(a, float)[:2], np.asarray(b, float)[:2]
+    d = b - a
+    n = float(np.hypot(*d))
+    e = d / n if n > 1e-9 else np.zeros(2)
+    ts = np.arange(-half, n + half + 1e-9, spacing)
+    return max(terrain.height_at(*(a + t * e)) for t in ts)
+
+
+def support_margin(point, contacts) -> float:
+    """How far [m] the horizontal ``point`` lies inside the convex hull of the horizontal
+    ``contacts`` (k, 2+) (the support polygon of the feet's contact points): the least distance
+    to the hull's edge lines, negative outside.  A hull of fewer than three distinct points has
+    no inside: then minus the distance to the nearest point of it (a segment or a point)."""
+    pts = np.asarray(contacts, float)[:, :2]
+    q = np.asarray(point, float)[:2]
+    # the hull (Andrew's monotone chain), counter-clockwise
+    order = sorted({(round(float(x), 12), round(float(y), 12)) for x, y in pts})
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    lower, upper = [], []
+    for pt in order:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], pt) <= 1e-15:
+            lower.pop()
+        lower.append(pt)
+    for pt in reversed(order):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], pt) <= 1e-15:
+            upper.pop()
+        upper.append(pt)
+    hull = np.array(lower[:-1] + upper[:-1] if len(order) > 1 else order)
+    if len(hull) < 3:
+        if len(hull) == 1:
+            return -float(np.hypot(*(q - hull[0])))
+        a, b = hull[0], hull[1]
+        s = float(np.clip((q - a) @ (b - a) / ((b - a) @ (b - a)), 0.0, 1.0))
+        return -float(np.hypot(*(q - a - s * (b - a))))
+    margin = math.inf
+    for a, b in zip(hull, np.roll(hull, -1, axis=0)):
+        e = b - a
+        margin = min(margin, float(e[0] * (q[1] - a[1]) - e[1] * (q[0] - a[0])) / float(np.hypot(*e)))
+    if margin < 0.0:  # outside: the distance to the polygon, not to the nearest edge's line
+        dist = math.inf
+        for a, b in zip(hull, np.roll(hull, -1, axis=0)):
+            e = b - a
+            s = float(np.clip((q - a) @ e / (e @ e), 0.0, 1.0))
+            dist = min(dist, float(np.hypot(*(q - a - s * e))))
+        margin = -dist
+    return margin
+
+
+def capture_stop_foothold(x_rel, L, t_switch: float, omega: float, mass: float, height: float):
+    """The stop step (``Cadence.stand_capture``): the next foothold's offset [m] from the stance
+    contact (per horizontal axis) that puts the feet's middle on the capture point predicted at
+    the pivot switch.  ``x_rel``, ``L``: the CoM's offset from the stance contact and the angular
+    momentum about it now; ``t_switch`` [s] to the switch.  ALIP's flow
+    (:func:`sim.physics.alip.alip_flow`) gives the state there, the capture point (instantaneous,
+    Pratt et al. 2006; ALIP's ``x + L / (m H omega)``) follows, and the foothold is twice it: with
+    the centre of pressure then between the feet, at the capture point, the CoM comes to rest
+    over it."""
+    x_s, L_s = alip_flow(np.asarray(x_rel, float), np.asarray(L, float), max(t_switch, 0.0), omega, mass, height)
+    return 2.0 * (x_s + L_s / (mass * height * omega))
 
 
 def next_foothold(x_sw, L_sw, u, L_des_next, t_step: float, t_aim: float, fw, nl, side: float,
@@ -528,12 +701,16 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     prev_td = None
     bias = {f: np.array(cad.observer_init, float) for f in FEET}  # the observed model miss per foot (sagittal, outwards), Cadence.observer
     sw_apex = 0.0
+    sw_tread = 0.0  # Cadence.tread_back: this step's shift along the heading onto a tread [m]
+    sw_ground0 = 0.0  # the ground under the swing foot where it lifted off (Cadence.height_blend)
     t_start_sim = t0 - cad.settle
     # keyframe mode's stop steps lengthen the run after the plan by their time (0 by default)
     extra = cad.stop_steps * (cad.T_ss + cad.T_ds) + max(cad.psp_delay, 0.0) if cad.keyframes else 0.0
     n_steps = int(math.ceil((t_end - t0 + cad.settle + 1.5 + extra) / dt))
     stopped = 0  # own steps taken after psp's last foothold (Cadence.stop_steps)
     stand_v = np.zeros(3)
+    final_ds = None  # Cadence.stand_hold: whether the current double support is the last
+    ds_both = None
 
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
@@ -656,6 +833,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 ref_vel[:] = (tgt - stand_from) * ds1 / cad.stand_blend
         elif phase != "settle":
             ref_com[0], ref_com[1], ref_com[2] = com[0], com[1], ground + cad.H
+            if cad.height_blend and phase == "ds":  # above the lower of both feet's ground
+                sp_sw = d.site_xpos[sole_site[swing_foot]]
+                ref_com[2] = cad.H + min(ground, terrain.height_at(sp_sw[0], sp_sw[1]))
             mujoco.mj_jacSubtreeCom(m, d, jv, pelvis)
             v = jv @ d.qvel
             ref_vel[0], ref_vel[1], ref_vel[2] = v[0], v[1], 0.0
@@ -731,6 +911,15 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     if cad.probe and nominal is None and len(touchdowns) % 3 == 2:
                         out = (1.0 if swing_foot == "left" else -1.0) * nl
                         p_rel = p_rel + (cad.probe if (len(touchdowns) // 3) % 2 == 0 else -cad.probe) * out
+                if cad.stand_capture and nominal is None and psp_feet is not None and psp_feet.done():
+                    # a stop step after psp's last foothold: the feet's middle on the capture point
+                    # (Cadence.stand_square: only when that stance is square)
+                    p_cap = capture_stop_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, w, mass, h)
+                    fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                    if not cad.stand_square or abs(float(p_cap @ fw_c)) <= cad.stand_square:
+                        p_rel = p_cap
+                        out_c = (1.0 if swing_foot == "left" else -1.0) * np.array([-fw_c[1], fw_c[0]])
+                        p_rel = p_rel + max(cad.stand_width - float(p_rel @ out_c), 0.0) * out_c
                 # within reach, no crossing (heading frame)
                 fw = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 side = 1.0 if swing_foot == "left" else -1.0
@@ -771,6 +960,12 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         xy = kf_xy
                     else:
                         sw_released = True
+                if cad.tread_back or cad.tread_front:
+                    # stairs: the whole foot on one tread, the riser's nose clear of the tarsus
+                    pinned = nominal is not None and not sw_released
+                    xy, sw_tread = tread_foothold(xy, fw, terrain, cad.tread_back, cad.tread_front, cad.foot_half,
+                                                  within=(np.asarray(nominal.position[:2]), cad.psp_bound)
+                                                  if pinned else None, ahead_first=cad.tread_ahead)
                 # the next step's ALIP foothold as the model predicts it from now (heading frame,
                 # from this step's target: sagittal, outwards of it), to measure the model's miss
                 sw_pred = next_foothold(x_sw, L_sw, xy - contact[:2], L_des_n, tn, tn - shift_t, fw, nl, side,
@@ -783,11 +978,19 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 z = terrain.height_at(xy[0], xy[1])
                 if sw_target is None:
                     sw_apex = max(z, ground, terrain.height_at(*(0.5 * (xy + sw_start[:2])))) + cad.apex
+                    if cad.terrain_apex:
+                        sw_apex = max(sw_apex, path_apex(sw_start, xy, terrain, cad.foot_half) + cad.apex)
+                    sw_ground0 = terrain.height_at(sw_start[0], sw_start[1])
                 sw_target = np.array([xy[0], xy[1], z])
             a = np.array([sw_start[0], sw_start[1], sw_start[2] - FOOT_RADIUS])
             b = sw_target.copy()
             b[2] -= cad.land_depth
             p, vv, acc, s_h = swing_curve(a, b, sw_apex, min(max(tau, 0.0), 1.0), T_sw, g)
+            if cad.height_blend:
+                # the CoM height above the lower of the stance's ground and the swing foot's,
+                # that one moving from where it lifted off to the target with the travel (a
+                # step down lowers the CoM before the landing, so the leg reaches the tread)
+                ref_com[2] = cad.H + min(ground, sw_ground0 + (sw_target[2] - sw_ground0) * s_h)
             if cad.swing_replan:
                 # Cadence.swing_replan: the horizontal reference from its own state at the
                 # last tick to the current target (before the travel starts: at the start)
@@ -819,6 +1022,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                       # clipped it at the target's last update ("" when none did)
                       "raw": [round(sw_raw[0], 4), round(sw_raw[1], 4)],
                       "clip": _clip_name(sw_raw, cad)}
+                if cad.tread_back or cad.tread_front:
+                    td["tread_shift"] = round(sw_tread, 4)  # moved along the heading onto a tread
                 if any(cad.retime):
                     td["single_support"] = round(T_sw, 4)  # this step's, retimed (Cadence.retime)
                     td["swing_start"] = round(t_phase, 4)
@@ -865,21 +1070,59 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 prev_td = td
                 touchdowns.append(td)
                 phase, t_phase, sw = "ds", t, None
+                final_ds = None  # Cadence.stand_hold: decided early in this double support
+                ds_both = None  # since when both feet are on the ground in it
         if phase == "ds":
             s = (t - t_phase) / cad.T_ds
+            both_down = real["left"] and real["right"]
+            ds_both = (ds_both if ds_both is not None else t) if both_down else None
+            if cad.stand_hold and final_ds is None and (ds_both is not None and t - ds_both >= 0.02 or s >= 1.0):
+                # Cadence.stand_hold: decided early in the double support, once both feet have
+                # been on the ground for 20 ms (a landing foot that grazed the ground and bounced
+                # off is not a stance), whether it is the last: psp's footholds done and, after
+                # the stop steps, the CoM slow (or its capture point inside the feet)
+                final_ds = psp_feet is not None and psp_feet.done() and both_down
+                if final_ds and stopped < cad.stop_steps:
+                    v_now = com_velocity()
+                    if cad.stand_capture:
+                        # the capture point, predicted to the pivot switch with the centre of
+                        # pressure still on the leaving foot (it diverges from it as exp(omega t)),
+                        # inside the support polygon by the margin
+                        w0 = math.sqrt(G / cad.H)
+                        p_leave = d.site_xpos[sole_site[stance]][:2]
+                        grow = math.exp(w0 * max(cad.T_ds * cad.ds_shift - (t - t_phase), 0.0))
+                        xi = p_leave + (com[:2] + v_now[:2] / w0 - p_leave) * grow
+                        far = support_margin(xi, osc.foot_points(d, "left") + osc.foot_points(d, "right")) \
+                            < cad.stand_margin
+                        if cad.stand_square:  # and the feet side by side along the heading
+                            fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                            stagger = (d.site_xpos[sole_site["left"]][:2] - d.site_xpos[sole_site["right"]][:2]) @ fw_c
+                            far = far or abs(float(stagger)) > cad.stand_square
+                        if cad.stand_width:  # and not narrow across it
+                            nl_c = np.array([-math.sin(yaw_ref), math.cos(yaw_ref)])
+                            across = (d.site_xpos[sole_site["left"]][:2] - d.site_xpos[sole_site["right"]][:2]) @ nl_c
+                            far = far or float(across) < cad.stand_width
+                    else:
+                        far = math.hypot(v_now[0], v_now[1]) > cad.stop_speed
+                    if far:
+                        stopped += 1  # one more own step (Cadence.stop_steps)
+                        final_ds = False
             st = {swing_foot: min(1.0, cad.ds_floor + (1.0 - cad.ds_floor) * s / 0.3),
-                  stance: max(1.0 - s / cad.ds_unload, 0.05)}
-            at_end = s >= 1.0 and psp_feet is not None and psp_feet.done()
-            if at_end and stopped < cad.stop_steps:
-                v_now = com_velocity()
-                if math.hypot(v_now[0], v_now[1]) > cad.stop_speed:
-                    stopped += 1  # not at rest yet: one more own step (Cadence.stop_steps)
-                    at_end = False
+                  stance: 1.0 if final_ds else max(1.0 - s / cad.ds_unload, 0.05)}
+            if cad.stand_hold:
+                at_end = s >= 1.0 and bool(final_ds)
+            else:
+                at_end = s >= 1.0 and psp_feet is not None and psp_feet.done()
+                if at_end and stopped < cad.stop_steps:
+                    v_now = com_velocity()
+                    if math.hypot(v_now[0], v_now[1]) > cad.stop_speed:
+                        stopped += 1  # not at rest yet: one more own step (Cadence.stop_steps)
+                        at_end = False
             if at_end:
                 phase, t_phase, stand_from = "stand", t, com.copy()
                 stand_v[:] = com_velocity()
                 stand_v[2] = 0.0
-                osc.g = SETTLE_GAINS
+                osc.g = stand_gains(cad)
                 if cad.stand_cop_w is not None:
                     osc.set_cop_w(cad.stand_cop_w)
                 st = {"left": 1.0, "right": 1.0}

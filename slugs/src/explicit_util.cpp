@@ -2,14 +2,23 @@
 #include "explicit_util.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 
 namespace gk {
 
 bdd cube_of(const std::vector<int>& vars, const std::vector<bool>& values) {
+    // Conjoined from the deepest level up, each literal's conjunction only puts one node on
+    // top of the cube so far; in another order each one rebuilds the part of the cube below
+    // its variable (up to n^2/2 new nodes; on networks.slugsin's permissive strategy, one
+    // cube per state, that was most of the extraction's time once sifting had changed the
+    // order). The same BDD either way.
+    std::vector<std::pair<int, size_t>> by_level(vars.size());
+    for (size_t k = 0; k < vars.size(); ++k) by_level[k] = {bdd_var2level(vars[k]), k};
+    std::sort(by_level.begin(), by_level.end(), std::greater<>());
     bdd c = bddtrue;
-    for (size_t k = vars.size(); k-- > 0;) c &= values[k] ? bdd_ithvar(vars[k]) : bdd_nithvar(vars[k]);
+    for (const auto& [level, k] : by_level) c &= values[k] ? bdd_ithvar(vars[k]) : bdd_nithvar(vars[k]);
     return c;
 }
 
@@ -155,27 +164,125 @@ bool walk_assignments(const bdd& f, const std::vector<int>& vars, size_t n_all,
     return true;
 }
 
+namespace {
+
+/// The paths of a BDD to TRUE as 64-bit keys: bit (n-1-k) holds vars[k], so that the keys'
+/// numeric order is the lexicographic order of the assignments.
+struct PathCollector {
+    const std::vector<int>& pos;  // per BDD variable: its index k in vars, or -1
+    size_t n;
+    std::vector<uint64_t>& keys;
+    bool inside = true;           // false once a node reads a variable outside vars
+
+    void run(int r, uint64_t key, uint64_t assigned) {
+        if (!inside || r == 0) return;
+        if (r == 1) {
+            // every way of filling in the variables this path skips
+            const uint64_t all = n == 64 ? ~uint64_t{0} : (uint64_t{1} << n) - 1;
+            const uint64_t free = all & ~assigned;
+            for (uint64_t sub = free;; sub = (sub - 1) & free) {
+                keys.push_back(key | sub);
+                if (sub == 0) break;
+            }
+            return;
+        }
+        const int var = bdd_var(r);
+        const int k = var < static_cast<int>(pos.size()) ? pos[static_cast<size_t>(var)] : -1;
+        if (k < 0) {
+            inside = false;
+            return;
+        }
+        const uint64_t bit = uint64_t{1} << (n - 1 - static_cast<size_t>(k));
+        run(bdd_low(r), key, assigned | bit);
+        run(bdd_high(r), key | bit, assigned | bit);
+    }
+};
+
+}  // namespace
+
+bool sorted_assignments(const bdd& f, const std::vector<int>& vars,
+                        const std::function<void(const std::vector<bool>&)>& visit) {
+    const size_t n = vars.size();
+    if (n == 0 || n > 64) return false;
+    std::vector<int> pos(static_cast<size_t>(bdd_varnum()), -1);
+    for (size_t k = 0; k < n; ++k) pos[static_cast<size_t>(vars[k])] = static_cast<int>(k);
+    std::vector<uint64_t> keys;
+    PathCollector paths{pos, n, keys};
+    paths.run(f.id(), 0, 0);
+    if (!paths.inside) return false;
+    std::sort(keys.begin(), keys.end());
+    std::vector<bool> cur(n);
+    for (uint64_t key : keys) {
+        for (size_t k = 0; k < n; ++k) cur[k] = (key >> (n - 1 - k)) & 1;
+        visit(cur);
+    }
+    return true;
+}
+
 PartialAssignment::PartialAssignment() : value_(static_cast<size_t>(bdd_varnum()), -1) {}
 
 bool PartialAssignment::reaches(const bdd& f, int terminal) {
     const size_t nodes = static_cast<size_t>(bdd_getallocnum());
     if (stamp_.size() < nodes) stamp_.resize(nodes, 0);
+    if (nodes_.size() < nodes) nodes_.resize(nodes, Node{0, 0, 0, 0});
+    if (kept_.size() < nodes) kept_.resize(nodes, 0);
+    marked_.clear();
     if (++epoch_ == 0) {  // the stamps wrapped around: forget them all
         std::fill(stamp_.begin(), stamp_.end(), 0);
         epoch_ = 1;
     }
+    bddStat stat;
+    bdd_stats(&stat);
+    if (stat.gbcnum != collections_) {  // a collection since the entries were read: forget them
+        collections_ = stat.gbcnum;
+        if (++generation_ == 0) {
+            for (Node& n : nodes_) n.generation = 0;
+            generation_ = 1;
+        }
+        if (in_sequence_) new_sequence_number();  // and the kept marks (the contract excludes this anyway)
+    }
     return walk(f.id(), terminal);
+}
+
+void PartialAssignment::new_sequence_number() {
+    if (++sequence_ == 0) {  // wrapped around: forget every kept mark
+        std::fill(kept_.begin(), kept_.end(), 0);
+        sequence_ = 1;
+    }
+}
+
+void PartialAssignment::begin_sequence() {
+    new_sequence_number();
+    in_sequence_ = true;
+    marked_.clear();
+}
+
+void PartialAssignment::keep_marks() {
+    if (!in_sequence_) return;
+    for (int r : marked_) kept_[static_cast<size_t>(r)] = sequence_;
+    marked_.clear();
+}
+
+const PartialAssignment::Node& PartialAssignment::node(int r) {
+    Node& n = nodes_[static_cast<size_t>(r)];
+    if (n.generation != generation_) n = Node{bdd_var(r), bdd_low(r), bdd_high(r), generation_};
+    return n;
 }
 
 bool PartialAssignment::walk(int r, int terminal) {
     // BuDDy has no complement arcs: node 0 is FALSE, node 1 TRUE.
     if (r <= 1) return r == terminal;
-    if (stamp_[static_cast<size_t>(r)] == epoch_) return false;
-    const signed char v = value_[static_cast<size_t>(bdd_var(r))];
-    const bool found = v == 0   ? walk(bdd_low(r), terminal)
-                       : v == 1 ? walk(bdd_high(r), terminal)
-                                : walk(bdd_low(r), terminal) || walk(bdd_high(r), terminal);
-    if (!found) stamp_[static_cast<size_t>(r)] = epoch_;
+    if (stamp_[static_cast<size_t>(r)] == epoch_ || (in_sequence_ && kept_[static_cast<size_t>(r)] == sequence_)) return false;
+    const Node& n = node(r);
+    const signed char v = value_[static_cast<size_t>(n.var)];
+    const int low = n.low, high = n.high;  // (nodes_ does not grow during a walk)
+    const bool found = v == 0   ? walk(low, terminal)
+                       : v == 1 ? walk(high, terminal)
+                                : walk(low, terminal) || walk(high, terminal);
+    if (!found) {
+        stamp_[static_cast<size_t>(r)] = epoch_;
+        if (in_sequence_) marked_.push_back(r);
+    }
     return found;
 }
 
