@@ -58,6 +58,15 @@ private:
 bool walk_assignments(const bdd& f, const std::vector<int>& vars, size_t n_all,
                       const std::function<void(const std::vector<bool>&)>& visit);
 
+/// Without BDD operations, under any variable order: calls `visit` for every assignment of
+/// `vars` under which `f` is TRUE, in lexicographic order (vars[0] most significant), as
+/// for_each_assignment does when `f` reads only `vars`. The assignments are collected from
+/// f's paths to TRUE (disjoint; each with the variables it skips filled in every way), then
+/// sorted. Returns false, visiting nothing, when `f` reads a variable outside `vars` or
+/// `vars` has more than 64 entries (the caller then uses for_each_assignment).
+bool sorted_assignments(const bdd& f, const std::vector<int>& vars,
+                        const std::function<void(const std::vector<bool>&)>& visit);
+
 /// A partial assignment of BDD variables and the question "does f reach a terminal under it?",
 /// answered by walking f's nodes (no BDD is built, so nothing is allocated or collected):
 /// f has a path to `terminal` that follows every assigned variable's value (the others free)
@@ -70,12 +79,39 @@ public:
     void set(int var, int value) { value_[static_cast<size_t>(var)] = static_cast<signed char>(value); }
     void clear(int var) { value_[static_cast<size_t>(var)] = -1; }
     bool reaches(const bdd& f, int terminal);
+    /// Begins a sequence of questions about one f and one terminal in which each assignment
+    /// only ever extends the one of a question whose marks were kept (keep_marks).
+    void begin_sequence();
+    /// Keeps the nodes the last question found not to reach the terminal for the rest of the
+    /// sequence: under an extension of its assignment they still cannot (fewer paths).
+    void keep_marks();
+    /// Ends the sequence (later questions keep no marks).
+    void end_sequence() { in_sequence_ = false; }
 
 private:
+    /// A node as BuDDy's public calls give it: bdd_var, bdd_low, bdd_high.
+    struct Node {
+        int var, low, high;
+        unsigned generation;  // the entry holds node r iff this is generation_
+    };
+    const Node& node(int r);
     bool walk(int r, int terminal);
     std::vector<signed char> value_;  // per BDD variable: 0, 1, or -1 (free)
     std::vector<unsigned> stamp_;
     unsigned epoch_ = 0;
+    void new_sequence_number();
+    std::vector<unsigned> kept_;  // per node: the sequence in which a kept mark holds
+    unsigned sequence_ = 0;       // never reused while kept_ may hold it
+    bool in_sequence_ = false;
+    std::vector<int> marked_;     // the nodes the last question marked
+    // The nodes read so far, until the next garbage collection. A node's variable and arcs
+    // never change while it is in BuDDy's table: new nodes only take slots a collection has
+    // freed, and a reordering (which rewrites nodes in place) ends with a collection
+    // (bdd_reorder calls bdd_gbc). So the entries stay valid while bdd_stats' gbcnum, the
+    // count of collections, is the one they were read under.
+    std::vector<Node> nodes_;
+    unsigned generation_ = 0;
+    int collections_ = -1;  // gbcnum when generation_ began
 };
 
 /// `s` with JSON string escapes.
