@@ -45,7 +45,9 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostream& te
         PreferredMoves pm = opts.bias_for_action ? bias_preferred(g, res.winning) : standard_preferred(g, res);
         res = Gr1Result();  // the layers are in pm now
         g.freeze_order();
-        set_phase("explicit strategy extraction");
+        set_phase(opts.permissive ? "permissive strategy extraction"
+                                  : opts.simple_recovery ? "explicit strategy extraction (with recovery)"
+                                                         : "explicit strategy extraction");
         ExplicitMode mode;
         mode.json = opts.json;
         mode.recovery = opts.simple_recovery;
@@ -56,6 +58,7 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostream& te
     }
     if (opts.symbolic_strategy || opts.simple_symbolic) {
         if (!res.realizable) return 0;
+        set_phase("symbolic strategy extraction");
         PreferredMoves pm = opts.bias_for_action ? bias_preferred(g, res.winning) : standard_preferred(g, res);
         res = Gr1Result();
         g.freeze_order();
@@ -67,6 +70,7 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostream& te
         return 0;
     }
     if (opts.interactive) {
+        set_phase("the interactive strategy");
         if (!res.realizable) {
             res = Gr1Result();  // the environment's counterstrategy shell solves its own fixpoint
             return run_counter_interactive(g, std::cin, std::cout);
@@ -77,6 +81,7 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostream& te
         return run_interactive(g, pm, std::cin, std::cout);
     }
     if (opts.analyze_initial) {
+        set_phase("the analysis of the initial positions");
         g.freeze_order();
         analyze_initial_positions(g, res.winning, opts.restrict_reachable, text);
         write = true;
@@ -85,21 +90,25 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostream& te
     // The assumption analyses keep reordering on: they sift at their own solves' checkpoints
     // (their results never depend on the order).
     if (opts.analyze_assumptions) {
+        set_phase("the analysis of the assumptions");
         analyze_assumptions(g, text);
         write = true;
         return 0;
     }
     if (opts.weakened_safety) {
+        set_phase("the weakened safety assumptions");
         compute_weakened_safety(g, text);
         write = true;
         return 0;
     }
     if (opts.analyze_safety_liveness) {
+        set_phase("the analysis of safety and liveness");
         analyze_safety_liveness(g, text);
         write = true;
         return 0;
     }
     if (opts.interesting_run) {
+        set_phase("the interesting run");
         PreferredMoves pm = standard_preferred(g, res);
         res = Gr1Result();
         g.freeze_order();
@@ -108,6 +117,7 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostream& te
         return 0;
     }
     if (opts.abstract_trace) {
+        set_phase("the abstract winning trace");
         g.freeze_order();
         write_abstract_traces(g, text);
         write = true;

@@ -92,8 +92,10 @@ void out_of_memory(long nodes, bool by_limit) {
         const bool limited = rlimit_text(RLIMIT_AS, "-v", os, sizeof os) || rlimit_text(RLIMIT_DATA, "-d", os, sizeof os);
         std::fprintf(stderr, "slugs: note: the limit that hit: the operating system refused more memory (%s)\n",
                      limited ? os : "no ulimit is set: the machine's memory is exhausted");
+        // The refused allocation need not be a BDD's (an explicit strategy's states, say), so
+        // the hint says what the BDDs held, not that they needed more.
         if (nodes > 0)
-            std::fprintf(stderr, "slugs: hint: allow the process more memory (ulimit -v, a larger machine); this specification needs more than %.0f MB of BDDs\n", mb);
+            std::fprintf(stderr, "slugs: hint: allow the process more memory (ulimit -v, a larger machine); the BDD node table held %.0f MB when it ran out\n", mb);
         else
             std::fprintf(stderr, "slugs: hint: allow the process more memory (ulimit -v, a larger machine); the specification did not fit before any BDD was built\n");
     }

@@ -155,3 +155,39 @@ def test_issue_case_authors_two_obstacle_spec():
     assert nodes == 0
     assert lines[1] == "slugs: note: the limit that hit: the operating system refused more memory (ulimit -v 60000 KB)"
     assert lines[2].endswith("the specification did not fit before any BDD was built")
+
+
+def _standstill_slugsin(bits: int) -> str:
+    """A realizable game whose every state is initial and winning and keeps its values
+    (x' = x, y' = y): the explicit strategies with every winning state initial (permissive,
+    recovery) have 2^(2 bits) states, one move each, while its BDDs stay a few nodes."""
+    ins = [f"a{i}" for i in range(bits)]
+    outs = [f"b{i}" for i in range(bits)]
+    return ("[INPUT]\n" + "\n".join(ins) + "\n\n[OUTPUT]\n" + "\n".join(outs) + "\n\n[ENV_TRANS]\n"
+            + "\n".join(f"! ^ {a} {a}'" for a in ins) + "\n\n[SYS_TRANS]\n"
+            + "\n".join(f"! ^ {b} {b}'" for b in outs) + "\n\n[SYS_LIVENESS]\n1\n")
+
+
+@pytest.mark.parametrize("flags, phase", [
+    (["--extractExplicitPermissiveStrategy"], "permissive strategy extraction"),
+    (["--explicitStrategy", "--simpleRecovery"], "explicit strategy extraction (with recovery)"),
+])
+def test_out_of_memory_in_an_explicit_strategy_names_its_phase(tmp_path, flags, phase):
+    """Memory that runs out after the fixpoint, in an explicit strategy's state table (4M
+    states of about 72 bytes under 150 MB of address space): the verdict was printed, the
+    message names the extraction (it used to name the fixpoint, set last) and the BDD table
+    as it was then (it used to say 0 nodes, read after unwinding had freed the table), and the
+    hint does not blame the BDDs."""
+    spec = tmp_path / "standstill.slugsin"
+    spec.write_text(_standstill_slugsin(11))
+    rc, out, err = run([*flags, spec], address_space_kb=150000)
+    assert rc == 1, (rc, err)
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert lines[0] == "RESULT: Specification is realizable.", err
+    m = OOM.match(lines[1])
+    assert m and m.group(3) == phase, err
+    assert int(m.group(1)) > 0
+    assert lines[2] == "slugs: note: the limit that hit: the operating system refused more memory (ulimit -v 150000 KB)"
+    assert lines[3].endswith(f"the BDD node table held {m.group(2)} MB when it ran out"), lines[3]
+    assert len(lines) == 4, err
