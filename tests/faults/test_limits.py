@@ -71,10 +71,19 @@ OUTCOMES = {
 }
 
 
+def _default_signals() -> None:
+    """In the child, before exec: the signals the fakes send themselves back to their default
+    action. A shell cannot undo a signal ignored when it started, and a test run under
+    ``nohup`` or as a background job inherits SIGHUP (or SIGINT, SIGQUIT) ignored, so the fake's
+    ``kill -HUP $$`` would do nothing."""
+    for sig in (signal.SIGHUP, signal.SIGINT, signal.SIGQUIT, signal.SIGTERM):
+        signal.signal(sig, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize("outcome", sorted(OUTCOMES))
 def test_each_backend_outcome_is_one_located_line(outcome, tmp_path):
     body, expected = OUTCOMES[outcome]
-    proc = _synth(tmp_path, backend=_fake(tmp_path, body))
+    proc = _synth(tmp_path, backend=_fake(tmp_path, body), preexec=_default_signals)
     assert proc.returncode == 1, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1, proc.stderr
