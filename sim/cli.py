@@ -339,28 +339,28 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     planned = time.perf_counter() - started
     print(f"planned {len(run.steps)} navigation steps, {motion['keyframes']} keyframes, "
           f"{motion['duration']:.0f} s of walking in {planned:.1f} s", file=sys.stderr)
-    unreached = unreached_line(run.summary()["goal_visits"], len(run.steps))
+    nav_summary = run.summary()
+    goal_visits = nav_summary["goal_visits"]
+    missed = [label for label, n in goal_visits.items() if n == 0]
     if args.physics:
         from sim.physics.cli import physics_sim
 
         status = physics_sim(prog, args, plan, terrain, run, motion, action, out)
-        if unreached:
-            print(f"{prog}: {'warning' if args.allow_unreached else 'error'}: {unreached}", file=sys.stderr)
-        return status or (1 if unreached and not args.allow_unreached else 0)
+        failed_goals = _report_unreached(prog, args, missed, len(goal_visits), len(run.steps))
+        return status or (1 if failed_goals else 0)
     from sim.render import render_run
 
     goals = [(label, sorted(cells.get(label, ()))) for label in mission.goal_labels]
     rendered = render_run(plan, terrain, out, video=not (args.no_video or args.no_cassie), progress=True,
                           cassie=not args.no_cassie, snapshots=tuple(args.snapshot),
                           animation=args.animation, goals=goals)
-    nav_summary = run.summary()
     metrics = {
         "spec": spec, "action_spec": action, "seed": args.seed, "obstacle": args.obstacle,
         **({"strategy": args.strategy} if args.strategy != "default" else {}),
         "navigation": nav_summary, "motion": motion,
         "goals": [{"goal": label, "visits": nav_summary["goal_visits"][label],
                    "cells": [mission.grid.value_name(c) for c in cs]} for label, cs in goals],
-        "unreached_goals": [label for label, n in nav_summary["goal_visits"].items() if n == 0],
+        "unreached_goals": missed,
         "mujoco": {"ok": rendered["ok"], "checks": rendered["checks"], "skipped": rendered["skipped"]},
         "files": {k: rendered.get(k) for k in ("video", "topdown", "trajectory", "checks_json", "animation",
                                                "snapshots")},
@@ -403,24 +403,22 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     missing = _missing_main_job(rendered["skipped"], args)
     for line in missing:
         print(f"{prog}: error: {line}", file=sys.stderr)
-    # A goal the run never reached is the mission not done: said in one line, and a failure
-    # unless --allow-unreached (docs/sim.md, "Nothing silent").
-    if unreached:
-        print(f"{prog}: {'warning' if args.allow_unreached else 'error'}: {unreached}", file=sys.stderr)
-    failed_goals = bool(unreached) and not args.allow_unreached
+    failed_goals = _report_unreached(prog, args, missed, len(goal_visits), len(run.steps))
     return 1 if bad or rendered["ok"] is False or missing or failed_goals else 0
 
 
-def unreached_line(goal_visits: dict, steps: int) -> str:
-    """The one line that names the goals of a run's ``goal_visits`` (label -> visits, the start
-    counting as a visit) with no visit in its ``steps`` navigation steps; empty when every goal
-    was reached."""
-    missed = [label for label, n in goal_visits.items() if n == 0]
+def _report_unreached(prog: str, args, missed: list[str], goals: int, steps: int) -> bool:
+    """A goal the run never reached is the mission not done (docs/sim.md, "Nothing silent"):
+    one line naming the ``missed`` goal labels of the ``goals``, reached in none of the run's
+    ``steps`` navigation steps, an error unless ``--allow-unreached`` made it a warning.
+    Returns whether it fails the run; prints nothing when every goal was reached."""
     if not missed:
-        return ""
-    return (f"{len(missed)} of {len(goal_visits)} goal(s) not reached in {steps} navigation steps: "
+        return False
+    line = (f"{len(missed)} of {goals} goal(s) not reached in {steps} navigation steps: "
             + "; ".join(missed) + " (the environment may keep a goal from being reached in a finite run: "
             "more --steps, a lower --patience, or --allow-unreached to accept it)")
+    print(f"{prog}: {'warning' if args.allow_unreached else 'error'}: {line}", file=sys.stderr)
+    return not args.allow_unreached
 
 
 def _missing_main_job(skipped: list[str], args) -> list[str]:
