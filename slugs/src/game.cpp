@@ -30,6 +30,9 @@ void resize_handler(int oldsize, int newsize) {
     if (g_verbose) std::fprintf(stderr, "[bdd] node table %d -> %d\n", oldsize, newsize);
 }
 
+/// The process's CPU time [s], for the verbose timings.
+double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 /// BuDDy's count of nodes ever produced (operations and reordering): the work measure of
 /// Game::checkpoint.
 long produced_now() {
@@ -115,7 +118,6 @@ Game::Game(const Spec& s, const BddOptions& opts)
     cube_next = cube_next_in & cube_next_out;
 
     set_phase("building the BDDs of the specification");
-    auto cpu_now = [] { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
     const double t_start = cpu_now();
     {
         std::vector<std::vector<bdd>> lines = translate_lines(s);
@@ -173,7 +175,7 @@ void Game::checkpoint(bool force) {
     const bool grown = g_live_after_gbc > reorder_threshold_;
     const bool due = static_cast<double>(work) > std::max(budget, static_cast<double>(kSiftFloor));
     if (!force && (static_cast<double>(work) < budget || (!grown && !due))) return;
-    const double t0 = g_verbose ? static_cast<double>(std::clock()) / CLOCKS_PER_SEC : 0;
+    const double t0 = g_verbose ? cpu_now() : 0;
     const std::string phase = current_phase();
     set_phase("sifting the variable order (during " + phase + ")");
     bdd_reorder(BDD_REORDER_SIFT);
@@ -185,7 +187,7 @@ void Game::checkpoint(bool force) {
     reorder_threshold_ = std::max({2 * g_live_after_gbc, reorder_threshold_, 100000L});
     if (g_verbose)
         std::fprintf(stderr, "[bdd] %.2f s cpu: reordered in %.3f s (%ld nodes produced, %ld since the last sifting): %ld live nodes\n",
-                     static_cast<double>(std::clock()) / CLOCKS_PER_SEC, static_cast<double>(std::clock()) / CLOCKS_PER_SEC - t0,
+                     cpu_now(), cpu_now() - t0,
                      last_sift_work_, work, g_live_after_gbc);
 }
 
