@@ -220,6 +220,13 @@ class Cadence:
     foot_half: float = 0.10
     terrain_apex: bool = False
     height_blend: bool = False
+    # session 11, stairs (off by default): every step's sagittal foothold planned with the next
+    # ``stair_plan`` - 1 own steps on the treads (:func:`stair_preview` over :func:`tread_windows`,
+    # the margins ``tread_back``, ``tread_front``, ``foot_half``), each as near its own ALIP
+    # foothold as the treads allow, replanned every ``stair_every`` [s] of the swing; a step onto
+    # psp's foothold stays within ``psp_bound`` (reported per touch-down as ``stair_shift``)
+    stair_plan: int = 0
+    stair_every: float = 0.01
     # session 9: a step onto psp's foothold is released (to ALIP's own foothold, reported as
     # ``released`` with ``release_reason`` "next") when the next step's own ALIP foothold,
     # predicted from the pinned landing (:func:`next_foothold`: through ``step_map`` when given,
@@ -429,6 +436,130 @@ def keyframe_foothold(alip_xy, nominal_xy, contact_xy, outward, bound: float, mi
     return mid + along * tang, True
 
 
+def _tread_samples(back: float, front: float, half: float) -> np.ndarray:
+    """The offsets [m] along the heading at which :func:`_on_tread` samples the ground: every
+    1 cm over the foot and its margins, and their exact ends."""
+    return np.union1d(np.arange(-max(back, half), max(front, half) + 1e-9, 0.01), [-back, -half, half, front])
+
+
+def _on_tread(p, fw, terrain, back: float, front: float, half: float, us) -> bool:
+    """Whether a foot centred at ``p`` (heading ``fw``) stands on one tread: the ground at the
+    samples ``us`` (:func:`_tread_samples`) is ``p``'s own height over the whole foot (``half``
+    each way) and not higher within ``back`` behind or ``front`` ahead (:func:`tread_foothold`)."""
+    h = terrain.height_at(p[0], p[1])
+    for u in us:
+        q = p + u * fw
+        hq = terrain.height_at(q[0], q[1])
+        if hq > h + 1e-6 and (-back <= u <= front or abs(u) <= half):
+            return False
+        if abs(u) <= half and hq < h - 1e-6:
+            return False
+    return True
+
+
+def _clip_windows(windows, lo: float, hi: float) -> list:
+    """``windows`` (a list of ``(a, b)``) intersected with ``[lo, hi]``, the empty ones dropped."""
+    return [(max(a, lo), min(b, hi)) for a, b in windows if max(a, lo) <= min(b, hi)]
+
+
+def tread_windows(origin, fw, terrain, back: float, front: float, half: float, lo: float, hi: float,
+                  step: float = 0.005) -> list:
+    """The stretches of the line ``origin + s fw`` (``lo <= s <= hi`` [m], sampled every ``step``)
+    where a foot stands on one tread with the margins of :func:`tread_foothold`
+    (``Cadence.stair_plan``): a list of ``(s_lo, s_hi)``, in order along ``fw``.  On flat ground
+    one stretch, ``(lo, hi)``."""
+    origin = np.asarray(origin, float)[:2]
+    fw = np.asarray(fw, float)
+    us = _tread_samples(back, front, half)
+    out, start, prev = [], None, None
+    for s in np.arange(lo, hi + 1e-9, step):
+        if _on_tread(origin + s * fw, fw, terrain, back, front, half, us):
+            if start is None:
+                start = s
+            prev = s
+        elif start is not None:
+            out.append((float(start), float(prev)))
+            start = None
+    if start is not None:
+        out.append((float(start), float(prev)))
+    return out
+
+
+def stair_preview(x_rel: float, L: float, t_switch: float, T_step: float, T_aim: float, L_des, windows,
+                  omega: float, mass: float, height: float, reach=(0.4, 0.5), first: float | None = None):
+    """The next ``n = len(L_des)`` sagittal footholds on the treads (``Cadence.stair_plan``), one
+    heading axis, offsets from the current stance contact.
+
+    Reads: ``x_rel`` the CoM and ``L`` the angular momentum about the stance contact now;
+    ``t_switch`` [s] to the pivot switch onto step 1; ``T_step`` [s] from one switch to the next;
+    ``T_aim`` the duration each step's own ALIP foothold aims over (the walker's ``T_ss + T_ds -
+    shift``); ``L_des`` (n,) the momentum each step's own foothold aims at; ``windows`` (n lists of
+    ``(lo, hi)``) where step i may land (:func:`tread_windows`, a pinned step's bound intersected);
+    ``reach`` (behind, ahead) bounds on each step from the one before; ``first`` (or None) the
+    foothold step 1 would take without the treads (a pinned or previewed step's, which is not its
+    own ALIP foothold): step 1's change is then measured from it.
+
+    ALIP's step-to-step map (:func:`sim.physics.alip.alip_step_map`; ``L`` continuous across the
+    switch, level ground) makes each step's own foothold ``nat_i = c_i - (L_des_i - C L_i) / (k S)``
+    (the rule :func:`sim.physics.alip.alip_foothold` applies at the switch, ``C, S`` over
+    ``T_aim``) affine in the footholds before it, so for one choice of window per step the plan
+    ``min sum_i (p_i - nat_i)^2`` over ``lo_i <= p_i <= hi_i`` and the reach is a QP in n variables
+    (daqp); every choice is solved and the least cost wins.  A step forced off its own foothold
+    by a tread (a foot short of the riser's nose) then moves the later ones to where the pendulum
+    goes, instead of each step seeing only its own tread (session 10: the CoM ran ahead of a step
+    pulled 0.1 m back and the steps after it ran away).  Returns ``(p (n,), cost)``, or ``None``
+    when no choice is feasible."""
+    import itertools
+
+    import daqp
+
+    from sim.physics.alip import alip_flow, alip_step_map
+
+    n = len(L_des)
+    k = mass * height * omega
+    A, B = alip_step_map(T_step, omega, mass, height)
+    Ca, Sa = math.cosh(omega * T_aim), math.sinh(omega * max(T_aim, 1e-3))
+    c0, l0 = (float(v) for v in alip_flow(x_rel, L, max(t_switch, 0.0), omega, mass, height))
+    gc, gl = np.zeros(n), np.zeros(n)  # the state at the switch onto step i, affine in p
+    R, q = np.zeros((n, n)), np.zeros(n)  # d = R p - q
+    for i in range(n):
+        nat_g = gc + (Ca / (k * Sa)) * gl
+        nat_0 = c0 - (float(L_des[i]) - Ca * l0) / (k * Sa)
+        R[i] = -nat_g
+        R[i, i] += 1.0
+        q[i] = nat_0
+        if i == 0 and first is not None:
+            R[i] = 0.0
+            R[i, i] = 1.0
+            q[i] = float(first)
+        e = np.zeros(n)
+        e[i] = 1.0
+        c0, l0, gc, gl = (A[0, 0] * c0 + A[0, 1] * l0, A[1, 0] * c0 + A[1, 1] * l0,
+                          A[0, 0] * gc + A[0, 1] * gl + B[0] * e, A[1, 0] * gc + A[1, 1] * gl + B[1] * e)
+    H = R.T @ R + 1e-9 * np.eye(n)
+    f = -R.T @ q
+    D = np.eye(n) - np.eye(n, k=-1)  # u_i = p_i - p_(i-1), p_0 = 0
+    best = None
+    for choice in itertools.product(*windows):
+        lo = np.array([w[0] for w in choice])
+        hi = np.array([w[1] for w in choice])
+        if lo[0] > reach[1] or hi[0] < -reach[0] or np.any(lo[1:] - hi[:-1] > reach[1]) \
+                or np.any(hi[1:] - lo[:-1] < -reach[0]):
+            continue  # out of reach whatever the plan
+        Ak = np.vstack([np.eye(n), D])
+        bu = np.concatenate([hi, np.full(n, reach[1])])
+        bl = np.concatenate([lo, np.full(n, -reach[0])])
+        z, _, flag, _ = daqp.solve(H, f, Ak, bu, bl, np.zeros(2 * n, dtype=np.int32))
+        if flag < 1:
+            continue
+        z = np.asarray(z, float)
+        d = R @ z - q
+        cost = float(d @ d)
+        if best is None or cost < best[1]:
+            best = (z, cost)
+    return best
+
+
 def tread_foothold(xy, fw, terrain, back: float, front: float, half: float, reach: float = 0.25,
                    step: float = 0.005, within=None, ahead_first: bool = False):
     """A foothold moved along the heading onto one tread (``Cadence.tread_back``): the point
@@ -441,18 +572,11 @@ def tread_foothold(xy, fw, terrain, back: float, front: float, half: float, reac
     unchanged when no such point is found (reported by the caller as an unmoved step)."""
     xy = np.asarray(xy, float)
     fw = np.asarray(fw, float)
-    us = np.union1d(np.arange(-max(back, half), max(front, half) + 1e-9, 0.01), [-back, -half, half, front])
+    us = _tread_samples(back, front, half)
 
     def ok(p):
-        h = terrain.height_at(p[0], p[1])
-        for u in us:
-            q = p + u * fw
-            hq = terrain.height_at(q[0], q[1])
-            if hq > h + 1e-6 and (-back <= u <= front or abs(u) <= half):
-                return False
-            if abs(u) <= half and hq < h - 1e-6:
-                return False
-        return within is None or float(np.hypot(*(p - within[0]))) <= within[1] + 1e-9
+        return _on_tread(p, fw, terrain, back, front, half, us) and (
+            within is None or float(np.hypot(*(p - within[0]))) <= within[1] + 1e-9)
     n = int(round(reach / step))
     if ahead_first:
         order = [(1, k) for k in range(n + 1)] + [(-1, k) for k in range(1, n + 1)]
@@ -703,6 +827,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_apex = 0.0
     sw_tread = 0.0  # Cadence.tread_back: this step's shift along the heading onto a tread [m]
     sw_ground0 = 0.0  # the ground under the swing foot where it lifted off (Cadence.height_blend)
+    sw_windows = None  # Cadence.stair_plan: (the step's start, its tread windows along the heading)
+    sw_stair, sw_stair_t = None, -math.inf  # ... the plan's shift of this step's foothold [m], when planned
     t_start_sim = t0 - cad.settle
     # keyframe mode's stop steps lengthen the run after the plan by their time (0 by default)
     extra = cad.stop_steps * (cad.T_ss + cad.T_ds) + max(cad.psp_delay, 0.0) if cad.keyframes else 0.0
@@ -960,7 +1086,40 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         xy = kf_xy
                     else:
                         sw_released = True
-                if cad.tread_back or cad.tread_front:
+                planned_stair = False
+                if cad.stair_plan and terrain.stairs:
+                    # Cadence.stair_plan: this step and the next ones planned together on the
+                    # treads (sagittally), each as near its own ALIP foothold as the treads allow
+                    pinned = nominal is not None and not sw_released
+                    if sw_windows is None or sw_windows[0] != t_phase:
+                        o_w = contact[:2] + float((xy - contact[:2]) @ nl) * nl
+                        sw_windows = (t_phase, tread_windows(o_w, fw, terrain, cad.tread_back, cad.tread_front,
+                                                             cad.foot_half, -cad.max_behind,
+                                                             cad.stair_plan * cad.max_ahead))
+                        sw_stair, sw_stair_t = None, -math.inf
+                    wins = sw_windows[1]
+                    if len(wins) > 1 and t - sw_stair_t >= cad.stair_every:
+                        sw_stair_t = t
+                        s_cur = float((xy - contact[:2]) @ fw)
+                        per = [list(wins) for _ in range(cad.stair_plan)]
+                        if pinned:  # within psp's bound along the heading, its lateral change kept
+                            r = math.sqrt(max(cad.psp_bound ** 2 - float((xy - nominal.position[:2]) @ nl) ** 2, 0.0))
+                            s_n = float((np.asarray(nominal.position[:2]) - contact[:2]) @ fw)
+                            per[0] = _clip_windows(wins, s_n - r, s_n + r)
+                        if upcoming is not None and 1 <= upcoming_in < cad.stair_plan:
+                            s_u = float((np.asarray(upcoming.position[:2]) - contact[:2]) @ fw)
+                            per[upcoming_in] = _clip_windows(wins, s_u - cad.psp_bound, s_u + cad.psp_bound) \
+                                or per[upcoming_in]
+                        L_st = [mass * h * float((lookup(t + max(t_left, 0.0) + (i + 1) * tn)[1] + v_fb) @ fw)
+                                for i in range(cad.stair_plan)]
+                        plan_st = stair_preview(float((com[:2] - contact[:2]) @ fw), float(L @ fw),
+                                                max(t_left, 0.0) + shift_t, tn, tn - shift_t, L_st, per, w, mass, h,
+                                                (cad.max_behind, cad.max_ahead), s_cur) if per[0] else None
+                        sw_stair = None if plan_st is None else float(plan_st[0][0]) - s_cur
+                    if len(wins) > 1 and sw_stair is not None:
+                        xy = xy + sw_stair * fw
+                        planned_stair = True
+                if (cad.tread_back or cad.tread_front) and not planned_stair:
                     # stairs: the whole foot on one tread, the riser's nose clear of the tarsus
                     pinned = nominal is not None and not sw_released
                     xy, sw_tread = tread_foothold(xy, fw, terrain, cad.tread_back, cad.tread_front, cad.foot_half,
@@ -1024,6 +1183,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                       "clip": _clip_name(sw_raw, cad)}
                 if cad.tread_back or cad.tread_front:
                     td["tread_shift"] = round(sw_tread, 4)  # moved along the heading onto a tread
+                if cad.stair_plan and sw_stair is not None:
+                    td["stair_shift"] = round(sw_stair, 4)  # moved by the plan over the treads
                 if any(cad.retime):
                     td["single_support"] = round(T_sw, 4)  # this step's, retimed (Cadence.retime)
                     td["swing_start"] = round(t_phase, 4)

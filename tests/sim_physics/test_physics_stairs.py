@@ -1,0 +1,92 @@
+"""The stairs (session 11, docs/sim-mujoco.md "Physics, session 11 (stairs)"): the tread windows
+along the heading and the foothold plan over them, against hand values and a brute-force search
+walked by ALIP's own flow."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from sim.physics.alip import G, alip_flow, alip_foothold
+from sim.physics.cadence import stair_preview, tread_windows
+
+MASS, HEIGHT = 31.0, 0.8
+OMEGA = math.sqrt(G / HEIGHT)
+
+
+def _two_treads():
+    """An upper tread 0.4 m high for x in [0, 1), a lower one 0.3 m for [1, 1.4), ground beyond."""
+    from sim.plan import StairStep, Terrain
+
+    return Terrain.flat(1, 2, 0.0, stairs=(StairStep(0.0, 1.0, 0.0, 2.7, 0.4), StairStep(1.0, 1.4, 0.0, 2.7, 0.3)))
+
+
+def test_tread_windows_are_the_treads_less_the_foot_and_the_nose_margin():
+    terrain = _two_treads()
+    # walking down from (0.5, 0.5): the upper tread with the whole 0.2 m foot on it (centre 0.1-0.9
+    # m), the lower one from 0.16 m past its nose to 0.1 m before its edge (1.16-1.30 m), the
+    # ground from 0.16 m past the last nose (1.56 m) on; 5 mm samples
+    wins = tread_windows((0.5, 0.5), (1.0, 0.0), terrain, 0.16, 0.12, 0.10, -0.45, 1.5)
+    assert len(wins) == 3
+    for (a, b), (lo, hi) in zip(wins, [(-0.4, 0.4), (0.66, 0.80), (1.06, 1.5)]):
+        assert lo - 1e-9 <= a <= lo + 0.005 + 1e-9 and hi - 0.005 - 1e-9 <= b <= hi + 1e-9
+    # flat ground: one stretch, the whole range
+    from sim.plan import Terrain
+
+    assert tread_windows((0.5, 0.5), (1.0, 0.0), Terrain.flat(1, 2, 0.0), 0.16, 0.12, 0.10, -0.4, 0.6) == \
+        [(-0.4, pytest.approx(0.6))]
+
+
+def _natural_cost(p, x_rel, L, t_switch, T_step, T_aim, L_des, first=None):
+    """The plan's cost walked step by step through ALIP's flow (independent of the QP's algebra):
+    each step's own ALIP foothold from the state at its pivot switch (alip_foothold), then the
+    flow over the step about the contact it took."""
+    x_s, L_s = alip_flow(x_rel, L, t_switch, OMEGA, MASS, HEIGHT)  # at the switch onto step 1, from p_0 = 0
+    prev, cost = 0.0, 0.0
+    for i, p_i in enumerate(p):
+        nat = prev + float(alip_foothold(x_s, L_s, 0.0, T_aim, L_des[i], OMEGA, MASS, HEIGHT))
+        ref = first if (i == 0 and first is not None) else nat
+        cost += (p_i - ref) ** 2
+        # the state at the next switch, about the new contact p_i
+        x_s, L_s = alip_flow(x_s - (p_i - prev), L_s, T_step, OMEGA, MASS, HEIGHT)
+        prev = p_i
+    return cost
+
+
+@pytest.mark.parametrize("first", [None, 0.27])
+def test_stair_preview_is_the_least_cost_of_a_brute_force_grid(first):
+    T_step, T_aim, t_sw = 0.45, 0.40, 0.2
+    x_rel, L = -0.03, MASS * HEIGHT * 0.45
+    L_des = [MASS * HEIGHT * 0.35] * 2
+    windows = [[(-0.2, 0.0), (0.20, 0.30)], [(0.20, 0.30), (0.60, 0.70)]]
+    reach = (0.4, 0.5)
+    z, cost = stair_preview(x_rel, L, t_sw, T_step, T_aim, L_des, windows, OMEGA, MASS, HEIGHT, reach, first)
+    assert cost == pytest.approx(_natural_cost(z, x_rel, L, t_sw, T_step, T_aim, L_des, first), rel=1e-6, abs=1e-9)
+    assert any(a - 1e-9 <= z[0] <= b + 1e-9 for a, b in windows[0])
+    assert any(a - 1e-9 <= z[1] <= b + 1e-9 for a, b in windows[1])
+    assert -reach[0] - 1e-9 <= z[0] <= reach[1] + 1e-9 and -reach[0] - 1e-9 <= z[1] - z[0] <= reach[1] + 1e-9
+    best = math.inf
+    grid = [np.arange(a, b + 1e-9, 0.002) for a, b in windows[0]], [np.arange(a, b + 1e-9, 0.002) for a, b in windows[1]]
+    for p1 in np.concatenate(grid[0]):
+        for p2 in np.concatenate(grid[1]):
+            if -reach[0] <= p1 <= reach[1] and -reach[0] <= p2 - p1 <= reach[1]:
+                best = min(best, _natural_cost((p1, p2), x_rel, L, t_sw, T_step, T_aim, L_des, first))
+    assert cost <= best + 1e-9  # no grid point costs less...
+    assert best - cost < 1e-3  # ...and the grid's best is within its resolution of the plan's
+    # the treads matter: with one free window the plan is the natural footholds, cost 0
+    free = [[(-1.0, 2.0)], [(-1.0, 2.0)]]
+    z_free, c_free = stair_preview(x_rel, L, t_sw, T_step, T_aim, L_des, free, OMEGA, MASS, HEIGHT, (5.0, 5.0), first)
+    assert c_free == pytest.approx(0.0, abs=1e-10) and cost > 1e-4
+    if first is not None:
+        assert z_free[0] == pytest.approx(first, abs=1e-6)
+
+
+def test_stair_preview_without_a_reachable_tread_is_none():
+    windows = [[(0.9, 1.0)], [(1.2, 1.3)]]  # step 1 beyond the 0.5 m reach
+    assert stair_preview(0.0, 0.0, 0.1, 0.45, 0.4, [0.0, 0.0], windows, OMEGA, MASS, HEIGHT, (0.4, 0.5)) is None
+    # every choice of windows is tried: the reachable one is taken
+    z, _ = stair_preview(0.0, 0.0, 0.1, 0.45, 0.4, [0.0, 0.0], [[(0.9, 1.0), (0.1, 0.2)], [(0.3, 0.4)]], OMEGA,
+                         MASS, HEIGHT, (0.4, 0.5))
+    assert 0.1 - 1e-9 <= z[0] <= 0.2 + 1e-9 and 0.3 - 1e-9 <= z[1] <= 0.4 + 1e-9
