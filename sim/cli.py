@@ -414,9 +414,9 @@ def _report_unreached(prog: str, args, missed: list[str], goals: int, steps: int
     Returns whether it fails the run; prints nothing when every goal was reached."""
     if not missed:
         return False
+    remedies = "more --steps or a lower --patience" + ("" if args.allow_unreached else ", or --allow-unreached to accept it")
     line = (f"{len(missed)} of {goals} goal(s) not reached in {steps} navigation steps: "
-            + "; ".join(missed) + " (the environment may keep a goal from being reached in a finite run: "
-            "more --steps, a lower --patience, or --allow-unreached to accept it)")
+            + "; ".join(missed) + f" (the environment may keep a goal from being reached in a finite run: {remedies})")
     print(f"{prog}: {'warning' if args.allow_unreached else 'error'}: {line}", file=sys.stderr)
     return not args.allow_unreached
 

@@ -96,9 +96,12 @@ def test_an_unreached_goal_is_named_in_one_line_and_fails_the_run(recorded, caps
     (line,) = [ln for ln in err if "not reached" in ln]
     assert line.startswith("gaitkeeper sim: error: 1 of 2 goal(s) not reached in 2 navigation steps: ")
     assert labels[1] in line and labels[0] not in line
+    assert line.endswith("more --steps or a lower --patience, or --allow-unreached to accept it)")
     assert sim_main(["--no-video", "--out", str(tmp_path), "--allow-unreached", *flags], "gaitkeeper sim") == 0
     (line,) = [ln for ln in capsys.readouterr().err.splitlines() if "not reached" in ln]
     assert line.startswith("gaitkeeper sim: warning: 1 of 2 goal(s) not reached") and labels[1] in line
+    # the flag given is not suggested again
+    assert line.endswith("more --steps or a lower --patience)") and "--allow-unreached" not in line
     if not flags:  # metrics.json names them too
         import json
 
