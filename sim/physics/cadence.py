@@ -227,6 +227,22 @@ class Cadence:
     # psp's foothold stays within ``psp_bound`` (reported per touch-down as ``stair_shift``)
     stair_plan: int = 0
     stair_every: float = 0.01
+    # session 11: with ``height_blend``, the CoM height reaches the lower ground by this fraction
+    # of the single support (minimum jerk from its start) instead of with the swing's travel (0):
+    # the CoM still descending at the pivot switch changes the angular momentum about the new,
+    # lower contact by m (dz v_h + d_h v_z) (the contact moves by d_h and dz while the CoM moves
+    # down), which ALIP's continuity across the switch does not hold for (session 11: a step down
+    # landing at v_z -0.28 m/s, the lateral momentum about the new foot 0.07 m/s off, the CoM
+    # drifted away from it); its rate is then the reference's vertical velocity
+    blend_by: float = 0.0
+    # session 11: a step onto other ground (more than 1 cm up or down) is placed with the
+    # momentum about the new contact, the CoM's vertical motion included (:func:`alip_foothold_drop`)
+    alip_drop: bool = False
+    # session 11: on stairs the CoM height ``H`` above the ground averaged over ``com_ramp[0]``
+    # [m] along the heading, centred ``com_ramp[1]`` [m] ahead of the CoM, its slope times the
+    # CoM's speed as the reference's vertical velocity (:func:`ground_ramp`; () : off, the
+    # stance foot's ground or ``height_blend``)
+    com_ramp: tuple = ()
     # session 9: a step onto psp's foothold is released (to ALIP's own foothold, reported as
     # ``released`` with ``release_reason`` "next") when the next step's own ALIP foothold,
     # predicted from the pinned landing (:func:`next_foothold`: through ``step_map`` when given,
@@ -642,6 +658,52 @@ def support_margin(point, contacts) -> float:
     return margin
 
 
+def ground_ramp(xy, fw, terrain, window: float, ahead: float, n: int = 21):
+    """The ground [m] averaged along the heading ``fw`` over ``window`` [m] centred ``ahead`` [m]
+    of ``xy`` (``Cadence.com_ramp``: the CoM's height reference on stairs), and its slope along
+    ``fw``.  A box average of a staircase is a ramp: over treads of depth ``window`` it falls
+    linearly by one riser per tread, so a CoM walking at v along it descends at ``slope v``, with
+    no acceleration but at the ramp's corners, where a CoM kept ``H`` above the stance foot's
+    ground drops a riser within one step (a minimum-jerk drop of 0.1 m in 0.21 s asks 13 m/s^2
+    downwards, more than gravity: session 11, the stance foot left the ground).  The slope is the
+    box average's exact derivative, (ground at the window's front - at its back) / ``window``;
+    the average is the trapezoid rule over ``n`` samples."""
+    xy = np.asarray(xy, float)[:2]
+    fw = np.asarray(fw, float)
+    us = ahead + np.linspace(-window / 2, window / 2, n)
+    hs = np.array([terrain.height_at(*(xy + u * fw)) for u in us])
+    wt = np.full(n, 1.0 / (n - 1))
+    wt[[0, -1]] *= 0.5
+    return float(hs @ wt), float(hs[-1] - hs[0]) / window
+
+
+def alip_foothold_drop(x_rel, L, t_left: float, t_next: float, L_des, omega: float, mass: float, height: float,
+                       dz: float, vz: float):
+    """:func:`sim.physics.alip.alip_foothold` onto other ground (``Cadence.alip_drop``): the next
+    contact's offset [m] from the current stance contact (per horizontal axis) when the new
+    contact lies ``dz`` [m] below the current one (negative: above) and the CoM moves vertically
+    at ``vz`` [m/s] at the pivot switch.
+
+    The angular momentum about a point moves with the point: for the contact moved by ``p``
+    horizontally and ``dz`` down, ``L_new = L + m (dz v + p vz)`` (per axis, ``L = m (z v - x
+    vz)`` about a contact, the module convention of :mod:`sim.physics.alip`), with ``v`` the
+    CoM's horizontal velocity at the switch, ``(L_td / m + x_td vz) / H`` by the same formula
+    about the old contact; ALIP's rule assumes ``L`` continuous (level ground, ``vz`` 0).  The
+    step of ``t_next`` on the new contact then ends with ``L_end = k S (x_td - p) + C L_new``;
+    ``L_end = L_des`` is linear in ``p``:
+
+        p = (k S x_td + C (L_td + m dz v) - L_des) / (k S - C m vz),
+
+    ``k = m H omega``, ``C, S = cosh, sinh(omega t_next)``: ALIP's foothold when ``dz = vz =
+    0``.  On a step down the CoM still descending (``vz < 0``) carries it away from the new foot,
+    so the foot goes nearer the CoM."""
+    x_td, L_td = alip_flow(np.asarray(x_rel, float), np.asarray(L, float), max(t_left, 0.0), omega, mass, height)
+    k = mass * height * omega
+    C, S = math.cosh(omega * t_next), math.sinh(omega * max(t_next, 1e-3))
+    v_td = (L_td / mass + x_td * vz) / height
+    return (k * S * x_td + C * (L_td + mass * dz * v_td) - np.asarray(L_des, float)) / (k * S - C * mass * vz)
+
+
 def capture_stop_foothold(x_rel, L, t_switch: float, omega: float, mass: float, height: float):
     """The stop step (``Cadence.stand_capture``): the next foothold's offset [m] from the stance
     contact (per horizontal axis) that puts the feet's middle on the capture point predicted at
@@ -816,6 +878,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_raw = (0.0, 0.0)
     sw_released = False
     sw_release_next, sw_release_pred = False, None  # Cadence.release_next: this step released, and why
+    sw_release_tread = False  # Cadence.stair_plan: this step released, its psp foothold off the treads' plan
     T_sw = cad.T_ss  # this step's single support [s] (Cadence.retime)
     sw_preview = 0
     sw_pv_miss = np.zeros(2)
@@ -841,9 +904,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
         and psp's foothold of the step after it (or None); the step's release state is reset."""
-        nonlocal nominal, upcoming, upcoming_in, T_sw, sw_release_next, sw_release_pred
+        nonlocal nominal, upcoming, upcoming_in, T_sw, sw_release_next, sw_release_pred, sw_release_tread
         T_sw = cad.T_ss
         sw_release_next, sw_release_pred = False, None
+        sw_release_tread = False
         if psp_feet is None:
             return
         t_td = t_now + cad.T_ss
@@ -959,12 +1023,18 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 ref_vel[:] = (tgt - stand_from) * ds1 / cad.stand_blend
         elif phase != "settle":
             ref_com[0], ref_com[1], ref_com[2] = com[0], com[1], ground + cad.H
-            if cad.height_blend and phase == "ds":  # above the lower of both feet's ground
+            if cad.height_blend and phase == "ds" and not cad.com_ramp:  # above the lower of both feet's ground
                 sp_sw = d.site_xpos[sole_site[swing_foot]]
                 ref_com[2] = cad.H + min(ground, terrain.height_at(sp_sw[0], sp_sw[1]))
             mujoco.mj_jacSubtreeCom(m, d, jv, pelvis)
             v = jv @ d.qvel
             ref_vel[0], ref_vel[1], ref_vel[2] = v[0], v[1], 0.0
+            if cad.com_ramp and terrain.stairs:
+                # Cadence.com_ramp: H above the ground averaged along the heading ahead of the CoM
+                fw_r = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                z_r, slope_r = ground_ramp(com[:2], fw_r, terrain, *cad.com_ramp)
+                ref_com[2] = cad.H + z_r
+                ref_vel[2] = slope_r * float(v[:2] @ fw_r)
         if phase == "ss":
             tau = (t - t_phase) / T_sw
             t_left = T_sw - (t - t_phase)
@@ -1046,6 +1116,17 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         p_rel = p_cap
                         out_c = (1.0 if swing_foot == "left" else -1.0) * np.array([-fw_c[1], fw_c[0]])
                         p_rel = p_rel + max(cad.stand_width - float(p_rel @ out_c), 0.0) * out_c
+                if cad.alip_drop:
+                    # Cadence.alip_drop: onto other ground, the momentum about the new contact
+                    # with the transfer term of the CoM's vertical motion, the step's own
+                    # foothold's change applied to whichever foothold was chosen above
+                    q_pl = alip_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, tn - shift_t, L_des,
+                                         w, mass, h)
+                    dz = float(contact[2] - terrain.height_at(*(contact[:2] + q_pl)))
+                    if abs(dz) > 0.01:
+                        q_dr = alip_foothold_drop(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t,
+                                                  tn - shift_t, L_des, w, mass, h, dz, float(com_velocity()[2]))
+                        p_rel = p_rel + (q_dr - q_pl)
                 # within reach, no crossing (heading frame)
                 fw = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 side = 1.0 if swing_foot == "left" else -1.0
@@ -1072,7 +1153,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     # psp's (released, reported) and lands on ALIP's own foothold
                     kf_xy, ok = keyframe_foothold(xy, nominal.position[:2], contact[:2], side * nl,
                                                   cad.psp_bound, cad.min_width)
-                    if ok and cad.release_next and not sw_release_next:
+                    if ok and cad.release_next and not sw_release_next and not sw_release_tread:
                         # ... and released too when the next step's own foothold, predicted from
                         # the pinned landing, lies outside the step limits (Cadence.release_next;
                         # once released, the step stays released)
@@ -1082,7 +1163,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         sw_release_pred = pr
                         if _clip_name(pr, cad, cad.release_margin):
                             sw_release_next = True
-                    if ok and not sw_release_next:
+                    if ok and not sw_release_next and not sw_release_tread:
                         xy = kf_xy
                     else:
                         sw_released = True
@@ -1102,10 +1183,6 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         sw_stair_t = t
                         s_cur = float((xy - contact[:2]) @ fw)
                         per = [list(wins) for _ in range(cad.stair_plan)]
-                        if pinned:  # within psp's bound along the heading, its lateral change kept
-                            r = math.sqrt(max(cad.psp_bound ** 2 - float((xy - nominal.position[:2]) @ nl) ** 2, 0.0))
-                            s_n = float((np.asarray(nominal.position[:2]) - contact[:2]) @ fw)
-                            per[0] = _clip_windows(wins, s_n - r, s_n + r)
                         if upcoming is not None and 1 <= upcoming_in < cad.stair_plan:
                             s_u = float((np.asarray(upcoming.position[:2]) - contact[:2]) @ fw)
                             per[upcoming_in] = _clip_windows(wins, s_u - cad.psp_bound, s_u + cad.psp_bound) \
@@ -1119,6 +1196,12 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     if len(wins) > 1 and sw_stair is not None:
                         xy = xy + sw_stair * fw
                         planned_stair = True
+                        if pinned and float(np.hypot(*(xy - np.asarray(nominal.position[:2])))) > cad.psp_bound + 1e-9:
+                            # the plan takes a step onto psp's foothold out of the bound: the step
+                            # is released (reported, psp's foothold unmatched; once released it
+                            # stays released), rather than a bound broken or a tread missed
+                            sw_release_tread = True
+                            sw_released = True
                 if (cad.tread_back or cad.tread_front) and not planned_stair:
                     # stairs: the whole foot on one tread, the riser's nose clear of the tarsus
                     pinned = nominal is not None and not sw_released
@@ -1145,11 +1228,18 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             b = sw_target.copy()
             b[2] -= cad.land_depth
             p, vv, acc, s_h = swing_curve(a, b, sw_apex, min(max(tau, 0.0), 1.0), T_sw, g)
-            if cad.height_blend:
+            if cad.height_blend and not (cad.com_ramp and terrain.stairs):
                 # the CoM height above the lower of the stance's ground and the swing foot's,
                 # that one moving from where it lifted off to the target with the travel (a
                 # step down lowers the CoM before the landing, so the leg reaches the tread)
-                ref_com[2] = cad.H + min(ground, sw_ground0 + (sw_target[2] - sw_ground0) * s_h)
+                s_b, ds_b = (s_h, 0.0) if not cad.blend_by else _quintic01(tau / cad.blend_by)
+                z_sw = sw_ground0 + (sw_target[2] - sw_ground0) * s_b
+                ref_com[2] = cad.H + min(ground, z_sw)
+                if cad.blend_by and z_sw < ground:
+                    # Cadence.blend_by: the height's own rate as the reference velocity (else the
+                    # QP's damping towards zero vertical velocity holds the CoM back: it was
+                    # still descending at 0.3 m/s at the landing, and into the next stance)
+                    ref_vel[2] = (sw_target[2] - sw_ground0) * ds_b / (cad.blend_by * T_sw)
             if cad.swing_replan:
                 # Cadence.swing_replan: the horizontal reference from its own state at the
                 # last tick to the current target (before the travel starts: at the start)
@@ -1199,7 +1289,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     td["released"] = [nominal.psp[0], int(nominal.psp[1])]
                     # why: psp's foothold too far inside ("crossing"), or the next step's own
                     # foothold predicted out of the step limits ("next", with that prediction)
-                    td["release_reason"] = "next" if sw_release_next else "crossing"
+                    # ... or the treads' plan taking it out of the bound ("tread")
+                    td["release_reason"] = "tread" if sw_release_tread else "next" if sw_release_next else "crossing"
                     if sw_release_next:
                         td["release_pred"] = [round(float(v), 4) for v in sw_release_pred]
                 elif nominal is not None:

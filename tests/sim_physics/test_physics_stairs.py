@@ -90,3 +90,38 @@ def test_stair_preview_without_a_reachable_tread_is_none():
     z, _ = stair_preview(0.0, 0.0, 0.1, 0.45, 0.4, [0.0, 0.0], [[(0.9, 1.0), (0.1, 0.2)], [(0.3, 0.4)]], OMEGA,
                          MASS, HEIGHT, (0.4, 0.5))
     assert 0.1 - 1e-9 <= z[0] <= 0.2 + 1e-9 and 0.3 - 1e-9 <= z[1] <= 0.4 + 1e-9
+
+
+@pytest.mark.parametrize("dz, vz", [(0.1, -0.3), (-0.1, 0.25), (0.1, 0.0), (0.0, -0.3)])
+def test_alip_foothold_drop_ends_the_step_with_the_wanted_momentum(dz, vz):
+    from sim.physics.cadence import alip_foothold_drop
+
+    # at the switch (t_left 0): the CoM 0.08 m ahead of the old contact at height H, moving 0.4 m/s
+    x, v, T, L_des = 0.08, 0.4, 0.4, MASS * HEIGHT * 0.3
+    L = MASS * (HEIGHT * v - x * vz)  # a point mass's, about the old contact
+    p = float(alip_foothold_drop(x, L, 0.0, T, L_des, OMEGA, MASS, HEIGHT, dz, vz))
+    # independently: the point mass's momentum about the new contact (p ahead, dz lower), from its
+    # position and velocity (L = m (z v - x vz) about a point), then ALIP's flow over the step
+    L_new = MASS * ((HEIGHT + dz) * v - (x - p) * vz)
+    _, L_end = alip_flow(x - p, L_new, T, OMEGA, MASS, HEIGHT)
+    assert float(L_end) == pytest.approx(L_des, rel=1e-9)
+    plain = float(alip_foothold(x, L, 0.0, T, L_des, OMEGA, MASS, HEIGHT))
+    if dz == 0.0 and vz == 0.0:
+        assert p == pytest.approx(plain)
+    if dz == 0.0:  # a CoM still descending carries it away from the new foot: the foot goes nearer
+        assert abs(p - x) < abs(plain - x)
+
+
+def test_ground_ramp_is_the_box_average_of_the_treads_and_its_slope():
+    from sim.physics.cadence import ground_ramp
+
+    terrain = _two_treads()
+    fw = np.array([1.0, 0.0])
+    assert ground_ramp((0.5, 0.5), fw, terrain, 0.4, 0.2) == (pytest.approx(0.4), pytest.approx(0.0))
+    # over the nose at x 1.0: half the window on each tread; the trapezoid rule's error on a step
+    # is at most riser x spacing / (2 window) = 0.0025 m (reached with a sample on the nose)
+    z, slope = ground_ramp((0.8, 0.5), fw, terrain, 0.4, 0.2)
+    assert z == pytest.approx(0.35, abs=0.0025 + 1e-9) and slope == pytest.approx(-0.25)
+    # the slope is the ramp's own: finite differences across the nose (one riser over one window)
+    (za, _), (zb, _) = ground_ramp((0.85, 0.5), fw, terrain, 0.4, 0.0), ground_ramp((1.15, 0.5), fw, terrain, 0.4, 0.0)
+    assert (zb - za) / 0.3 == pytest.approx(-0.1 / 0.4, abs=0.01)
