@@ -92,6 +92,14 @@ horizontal reference replanned each tick from its own state, :func:`replan_quint
 ``swing_rigid`` (the swing feedback on the rigid model's sole), ``phase_lock`` (every own step
 shares the time to psp's next foothold) and ``psp_delay``; measured in docs/sim-mujoco.md, Physics,
 session 10.
+
+Session 11, stairs (all off by default): ``stair_plan`` (each step's sagittal foothold planned
+with the next ones on the treads, :func:`stair_preview` over :func:`tread_windows`; a pinned step
+it takes out of the bound is released, reason "tread"), ``alip_drop`` (a step onto other ground
+placed with the momentum about the new contact, :func:`alip_foothold_drop`), ``blend_by`` and
+``com_ramp`` (the CoM's descent, :func:`ground_ramp`).  Measured: scenario 5 short walks down to
+the third tread and still falls (6.6-7.0 s, against 5.2 s for :func:`keyframe_cadence` alone;
+docs/sim-mujoco.md, Physics, session 11 (stairs)).
 """
 
 from __future__ import annotations
