@@ -97,7 +97,7 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostream& te
     }
     if (opts.weakened_safety) {
         set_phase("the weakened safety assumptions");
-        compute_weakened_safety(g, text);
+        compute_weakened_safety(g, text, opts.verbose);
         write = true;
         return 0;
     }

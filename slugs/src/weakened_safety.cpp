@@ -1,6 +1,8 @@
 // --computeWeakenedSafetyAssumptions (see weakened_safety.hpp).
 #include "weakened_safety.hpp"
 
+#include <cstdio>
+#include <ctime>
 #include <map>
 #include <set>
 #include <string>
@@ -31,9 +33,22 @@ bdd clause_bdd(const Literals& c, const std::vector<Var>& vars) {
     return f;
 }
 
+/// The process's CPU seconds (for the --verbose per-step report).
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 }  // namespace
 
-void compute_weakened_safety(Game& g, std::ostream& out) {
+void compute_weakened_safety(Game& g, std::ostream& out, bool verbose) {
+    // --verbose: each step's CPU seconds and its counts on stderr (the report is unchanged).
+    double t_step = cpu_seconds();
+    int games = 0, shortcuts = 0;
+    auto step_done = [&](const char* what, size_t items) {
+        if (!verbose) return;
+        const double now = cpu_seconds();
+        std::fprintf(stderr, "[weaken] %s: %.3f s cpu, %zu items, %d games, %d without a game, %d live nodes\n", what,
+                     now - t_step, items, games, shortcuts, bdd_getnodenum());
+        t_step = now, games = 0, shortcuts = 0;
+    };
     PlainGame p(g);
     const Spec& spec = g.spec;
     std::vector<Var> vars;
@@ -49,7 +64,8 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
     const bool spec_realizable = p.standard_initial(known.winning);
     // The rho_e of the last candidate found realizable (at first rho_e): its W is known.winning.
     bdd known_env = p.env_trans;
-    auto realizable = [&p, &known, &known_env, spec_realizable](const bdd& env_trans) {
+    step_done("rho_e's game", 1);
+    auto realizable = [&p, &known, &known_env, spec_realizable, &games, &shortcuts](const bdd& env_trans) {
         if (!spec_realizable) return false;
         // No game when the candidate adds no transition from a position of W (it agrees with
         // known_env on W): then W' = W. W' <= W as above; and from every position of W a
@@ -60,8 +76,10 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
         // candidate's X lie below known's: cpre' <= cpre), and known_env becomes the candidate.
         if ((bdd_apply(env_trans, known_env, bddop_diff) & known.winning) == bddfalse) {
             known_env = env_trans;
+            ++shortcuts;
             return true;
         }
+        ++games;
         p.env_trans = env_trans;
         WarmStart start;
         start.z = known.winning;
@@ -82,6 +100,7 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
                 const bdd weaker = bdd_exist(a, v.literal());
                 if (realizable(weaker)) a = weaker;
             }
+    step_done("step 1 (quantify)", vars.size());
 
     // 2. A CNF of A, by widened smallest counterexamples; clauses grouped by length.
     // The smallest assignment of !A fixes v_0, v_1, ... in turn, each to 0 when some state
@@ -121,6 +140,9 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
         by_length[length].push_back({lits, clause});
         a |= !clause;  // the widened cube
     }
+    size_t clauses = 0;
+    for (const auto& group : by_length) clauses += group.second.size();
+    step_done("step 2 (CNF)", clauses);
 
     // 3. Drop clauses, longest first, while the rest keeps the spec realizable: clause k
     // (in this order) goes when the clauses kept so far & all after k are realizable.
@@ -160,6 +182,8 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
         }
     }
 
+    step_done("step 3 (drop clauses)", kept_lits.size());
+
     // 4. Shorten each kept clause (SLUGS's rule, including its N and its absent literals).
     // context & rest == context & (rest | literal) iff context & literal & !rest is FALSE:
     // !rest is the cube that falsifies every literal of rest, so the test is whether context
@@ -196,6 +220,8 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
         before &= committed;
         shortened.insert(result);
     }
+
+    step_done("step 4 (shorten)", shortened.size());
 
     // 5. The report.
     out << "# Simplified safety assumption CNF clauses:\n";

@@ -27,6 +27,7 @@ namespace gk {
 ///  5. The distinct shortened clauses, in that order: one line each, literals in variable
 ///     order written `v ` or `!v ` (primed names end in '), between
 ///     "# Simplified safety assumption CNF clauses:" and "# End of list".
-void compute_weakened_safety(Game& g, std::ostream& out);
+/// `verbose`: each step's CPU seconds, games solved and live nodes on stderr.
+void compute_weakened_safety(Game& g, std::ostream& out, bool verbose = false);
 
 }  // namespace gk
