@@ -8,8 +8,9 @@ k rounds (``GK_BENCH_ANALYSES_REPEAT``, default 5; 1 with ``--quick``), each rou
 back to back on the same file: our default synthesis, then for each option
 (``--analyzeSafetyLivenessInteraction``, ``--computeWeakenedSafetyAssumptions``,
 ``--analyzeAssumptions``; ``GK_BENCH_ANALYSES_FLAGS=weak,...`` keeps the options whose name
-contains one of the words) our run and, with ``GK_BENCH_ANALYSES_BASELINE=/path/to/slugs`` (an
-earlier build of ours), the baseline's run, the two in alternating order from round to round.
+contains one of the words, ``GK_BENCH_ANALYSES_FILES=exampleB,...`` the files whose name does)
+our run and, with ``GK_BENCH_ANALYSES_BASELINE=/path/to/slugs`` (an earlier build of ours),
+the baseline's run, the two in alternating order from round to round.
 So the default, the option and the baseline are measured A B C A B C ... on the same file
 within seconds of each other, and a change of the machine's load reaches all of them alike.
 
@@ -27,7 +28,8 @@ A real SLUGS (``--slugs``/``SLUGS=``) runs once per file and option, after the r
 outputs of one file and option must be the same bytes (determinism; a difference is counted
 and printed). A run over ``GK_BENCH_ANALYSES_TIMEOUT`` seconds of wall time (default 60) is
 stopped, counts as that many seconds and is flagged. Prints the load average before and after.
-Writes ``build/bench/analyses.json`` (every round's CPU seconds).
+Writes ``build/bench/analyses.json`` (every round's CPU seconds). ``GK_SLUGS=/path/to/slugs``
+times another build of ours in place of slugs/build/slugs.
 """
 
 from __future__ import annotations
@@ -47,7 +49,8 @@ from bench.common import format_table, light_corpus, load_text
 from gaitkeeper.fileio import write_text
 
 REPO = Path(__file__).resolve().parent.parent
-OURS = REPO / "slugs" / "build" / "slugs"
+OURS = Path(os.environ.get("GK_SLUGS") or REPO / "slugs" / "build" / "slugs")
+"""Our binary: slugs/build/slugs, or another build of ours named by ``GK_SLUGS`` (as in tests/slugs)."""
 FLAGS = ["--analyzeSafetyLivenessInteraction", "--computeWeakenedSafetyAssumptions", "--analyzeAssumptions"]
 FLOOR = 1e-3
 """CPU seconds below which a time counts as this much in a ratio (a run is never 0 s)."""
@@ -174,6 +177,8 @@ def main(args) -> int:
     rows: list[dict] = []
     with tempfile.TemporaryDirectory() as tmp:
         files = light_corpus(Path(tmp))
+        only = [w for w in os.environ.get("GK_BENCH_ANALYSES_FILES", "").split(",") if w]
+        files = [f for f in files if not only or any(w in f.name for w in only)]
         if not files:
             print("bench_analyses: ../shared/corpus is not present: skipped")
             return 0
@@ -226,9 +231,13 @@ def _report(rows: list[dict], flags: list[str], real: bool, baseline: str | None
         mine = sorted((r for r in rows if r["flag"] == flag), key=lambda r: -r["ours"])
         total = sum(r["ours"] for r in mine) or 1.0
         print(f"\n{flag}, per file (most CPU first; share of the option's total):")
-        print(format_table(("file", "ours", "default", "ratio", "paired", "share") + (("slugs",) if real else ()),
+        has_before = baseline is not None and all("before" in r for r in mine)
+        print(format_table(("file", "ours", "default", "ratio", "paired", "share")
+                           + (("before", "after/before", "paired") if has_before else ()) + (("slugs",) if real else ()),
                            [(r["file"][:60], f"{r['ours']:.3f}", f"{r['default']:.3f}", f"{r['ours'] / r['default']:.2f}",
                              f"{r['paired']:.2f}", f"{100 * r['ours'] / total:.0f}%")
+                            + ((f"{r['before']:.3f}", f"{r['ours'] / r['before']:.3f}", f"{r['before_paired']:.3f}")
+                               if has_before else ())
                             + ((f"{r['slugs']:.2f}{'+' if r['slugs_timeout'] else ''}",) if real else ())
                             for r in mine]))
     if baseline:

@@ -1,8 +1,10 @@
 // --computeWeakenedSafetyAssumptions (see weakened_safety.hpp).
 #include "weakened_safety.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <ctime>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -26,10 +28,17 @@ struct Var {
 /// A clause over the variables: +1 the literal v, -1 the literal !v, 0 absent.
 using Literals = std::vector<int>;
 
+/// The disjunction of c's literals, built from the deepest BDD level up: each literal is
+/// then above every variable of the disjunction so far and adds one node. (In variable
+/// order, after sifting, each one rebuilt the part below its level; cube_of does the same
+/// for conjunctions.) The same BDD either way.
 bdd clause_bdd(const Literals& c, const std::vector<Var>& vars) {
-    bdd f = bddfalse;
+    std::vector<std::pair<int, size_t>> by_level;
     for (size_t i = 0; i < vars.size(); ++i)
-        if (c[i] != 0) f |= c[i] > 0 ? vars[i].literal() : !vars[i].literal();
+        if (c[i] != 0) by_level.push_back({bdd_var2level(vars[i].var()), i});
+    std::sort(by_level.begin(), by_level.end(), std::greater<>());
+    bdd f = bddfalse;
+    for (const auto& [level, i] : by_level) f |= c[i] > 0 ? bdd_ithvar(vars[i].var()) : bdd_nithvar(vars[i].var());
     return f;
 }
 
@@ -187,37 +196,51 @@ void compute_weakened_safety(Game& g, std::ostream& out, bool verbose) {
     // 4. Shorten each kept clause (SLUGS's rule, including its N and its absent literals).
     // context & rest == context & (rest | literal) iff context & literal & !rest is FALSE:
     // !rest is the cube that falsifies every literal of rest, so the test is whether context
-    // reaches TRUE under that cube and the literal (a walk, PartialAssignment).
+    // reaches TRUE under that cube and the literal (a walk, PartialAssignment). context is
+    // P & N, P = `before`, and it is not built: under that partial assignment `at`, N (the
+    // clause itself while other clauses remain, else TRUE) is TRUE when literal i is one of
+    // the clause's (`at` makes it true) or N is TRUE; otherwise N's only literals that can
+    // hold are the ones dropped so far (free in `at`; the committed ones and those after i
+    // are falsified), so context reaches TRUE iff P does under `at` and one of them.
     std::set<Literals> shortened;
     bdd before = bddtrue;
     PartialAssignment at;
     while (!kept_lits.empty()) {
         const Literals clause = *kept_lits.begin();
         kept_lits.erase(kept_lits.begin());
-        const bdd others = kept_lits.empty() ? bddtrue : clause_bdd(clause, vars);
-        const bdd context = before & others;
+        const bool n_true = kept_lits.empty();
         // The value of vars[i] that makes its literal true (an absent one counts as !v).
         auto satisfying = [&clause](size_t i) { return clause[i] > 0 ? 1 : 0; };
         for (size_t j = 0; j < vars.size(); ++j)
             if (clause[j] != 0) at.set(vars[j].var(), 1 - satisfying(j));  // rest: literals after i
-        Literals result;
-        bdd committed = bddfalse;
+        Literals result, committed(vars.size(), 0);
+        std::vector<size_t> dropped;  // the clause's literals dropped so far
         for (size_t i = 0; i < vars.size(); ++i) {
             // rest = the committed literals (before i) and the clause's literals after i
             at.set(vars[i].var(), satisfying(i));
-            const bool changes = at.reaches(context, 1);
+            bool changes = false;
+            if (n_true || clause[i] != 0) {
+                changes = at.reaches(before, 1);
+            } else {
+                for (size_t j : dropped) {
+                    at.set(vars[j].var(), satisfying(j));
+                    changes = at.reaches(before, 1);
+                    at.clear(vars[j].var());
+                    if (changes) break;
+                }
+            }
             if (!changes) {
                 result.push_back(0);
                 at.clear(vars[i].var());
+                if (clause[i] != 0) dropped.push_back(i);
             } else {
-                const bdd literal = clause[i] > 0 ? vars[i].literal() : !vars[i].literal();
-                committed |= literal;
+                committed[i] = clause[i] != 0 ? clause[i] : -1;  // an absent variable commits !v
                 result.push_back(clause[i]);
                 at.set(vars[i].var(), 1 - satisfying(i));  // committed: falsified in !rest
             }
         }
         for (const Var& v : vars) at.clear(v.var());
-        before &= committed;
+        before &= clause_bdd(committed, vars);
         shortened.insert(result);
     }
 
