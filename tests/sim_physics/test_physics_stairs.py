@@ -125,3 +125,36 @@ def test_ground_ramp_is_the_box_average_of_the_treads_and_its_slope():
     # the slope is the ramp's own: finite differences across the nose (one riser over one window)
     (za, _), (zb, _) = ground_ramp((0.85, 0.5), fw, terrain, 0.4, 0.0), ground_ramp((1.15, 0.5), fw, terrain, 0.4, 0.0)
     assert (zb - za) / 0.3 == pytest.approx(-0.1 / 0.4, abs=0.01)
+
+
+def test_stair_plan_puts_every_planned_step_on_a_tread_down_to_the_third(cassie_xml):
+    """Scenario 5 short with keyframe mode's setting, session 10's stairs fields and the treads'
+    plan over two steps with ``alip_drop`` (docs/sim-mujoco.md, Physics, session 11 (stairs)):
+    every step the plan placed has its target on one tread, the whole foot on it and the riser's
+    nose 0.16 m behind clear (checked here on the terrain itself, 1 cm samples), the plan really
+    moves steps, and Cassie steps down to the third tread (measured: 6.8 s, then it falls; the
+    scenario's strict xfail stays).  Pinned steps keep psp's bound."""
+    from sim.physics import scenarios
+    from sim.physics.cadence import keyframe_cadence, simulate_cadence
+    from sim.world import build_world
+
+    cad = keyframe_cadence(tread_back=0.16, tread_front=0.12, terrain_apex=True, height_blend=True, stair_plan=2,
+                           alip_drop=True)
+    terrain, plan, _ = scenarios.build("stairs", short=True)
+    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+    m = r.metrics
+    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    planned = [td for td in r.touchdowns if "stair_shift" in td]
+    assert len(planned) >= 8 and max(abs(td["stair_shift"]) for td in planned) > 0.05
+
+    def on_one_tread(x, y):  # heading +x: the foot 0.1 m each way, no higher ground 0.16 behind / 0.12 ahead
+        h = terrain.height_at(x, y)
+        for u in np.arange(-0.16, 0.12 + 1e-9, 0.01):
+            hu = terrain.height_at(x + u, y)
+            if hu > h + 1e-6 or (abs(u) <= 0.1 and hu < h - 1e-6):
+                return False
+        return True
+    for td in planned:
+        assert on_one_tread(*td["target"]), td
+    assert max(td["target"][0] for td in planned) > 2.81  # the third tread (2.81-3.21 m)
+    assert m["foothold_correction_max"] <= cad.psp_bound
