@@ -2,9 +2,7 @@
 #include <chrono>
 #include <cstring>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "core.hpp"
 #include "counter.hpp"
@@ -13,29 +11,12 @@
 #include "game.hpp"
 #include "gr1.hpp"
 #include "options.hpp"
+#include "output.hpp"
 #include "parser.hpp"
 #include "resources.hpp"
 #include "strategy.hpp"
 
 namespace {
-
-/// Writes the text gathered in `text` to the output file (or standard output when `path` is
-/// empty), straight from its buffer: not through text.str(), a second copy of the whole
-/// output at its peak (the permissive strategies are tens of MB on the light corpus, and
-/// fastslow_fastslow_ICRA's would be hundreds of GB).
-bool emit(const std::string& path, std::stringstream& text) {
-    const bool empty = text.tellp() == std::streampos(0);  // `<< rdbuf()` fails on no characters
-    if (path.empty()) {
-        if (!empty) std::cout << text.rdbuf();
-        std::cout.flush();
-        return static_cast<bool>(std::cout);
-    }
-    std::ofstream f(path, std::ios::binary);
-    if (!f) return false;
-    if (!empty) f << text.rdbuf();
-    f.close();
-    return static_cast<bool>(f);
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -96,27 +77,42 @@ int run_game(const gk::Options& opts, gk::Game& game, std::chrono::steady_clock:
     if (res.realizable && env_init_empty)
         std::cerr << "slugs: note: ENV_INIT is unsatisfiable, so the specification is realizable with no initial state\n";
 
-    std::stringstream text;  // read back by emit()
+    // The output goes to OUTPUT (through a temporary file renamed at the end) or standard
+    // output as it is written: memory does not grow with it (docs/slugs.md, "The output file").
+    // A failed write stops the writer at once (badbit throws): a full disk does not wait for
+    // the rest of a many-GB strategy.
+    gk::OutputBuffer sink(opts.output);
+    std::ostream text(&sink);
+    text.exceptions(std::ios::badbit);
     bool write = false;
-    if (opts.uses_extension()) {
-        const int rc = gk::run_extension(game, res, opts, text, write);
-        if (rc != 0) return rc;
-    } else if (opts.explicit_strategy && res.realizable) {
-        game.freeze_order();
-        gk::set_phase("explicit strategy extraction");
-        gk::write_explicit_strategy(game, res, opts.json, text);
-        write = true;
-    } else if (opts.counter_strategy && !res.realizable) {
-        res = gk::Gr1Result();  // free the system's layers before the dual fixpoint
-        gk::set_phase("the environment's fixpoint (counterstrategy)");
-        gk::EnvSolution env = gk::solve_env(game);
-        game.freeze_order();
-        gk::set_phase("counterstrategy extraction");
-        gk::write_counterstrategy(game, env, opts.robotics, text);
-        write = true;
+    try {
+        if (opts.uses_extension()) {
+            const int rc = gk::run_extension(game, res, opts, text, write);
+            if (rc != 0) return rc;  // ~OutputBuffer removes a temporary file
+        } else if (opts.explicit_strategy && res.realizable) {
+            game.freeze_order();
+            gk::set_phase("explicit strategy extraction");
+            gk::write_explicit_strategy(game, res, opts.json, text);
+            write = true;
+        } else if (opts.counter_strategy && !res.realizable) {
+            res = gk::Gr1Result();  // free the system's layers before the dual fixpoint
+            gk::set_phase("the environment's fixpoint (counterstrategy)");
+            gk::EnvSolution env = gk::solve_env(game);
+            game.freeze_order();
+            gk::set_phase("counterstrategy extraction");
+            gk::write_counterstrategy(game, env, opts.robotics, text);
+            write = true;
+        }
+    } catch (const std::ios_base::failure&) {
+        if (!sink.error()) throw;  // not the output's
+        write = true;              // reported below
     }
-    if (write && !emit(opts.output, text)) {
-        std::fprintf(stderr, "%s: error: cannot write the output file\n", opts.output.empty() ? "<stdout>" : opts.output.c_str());
+    if (!write) {
+        sink.discard();  // nothing to write: an existing OUTPUT stays as it was
+    } else if (sink.error() || !sink.commit()) {
+        sink.discard();
+        std::fprintf(stderr, "%s: error: cannot write the output file: %s\n",
+                     opts.output.empty() ? "<stdout>" : opts.output.c_str(), std::strerror(sink.error()));
         return 1;
     }
     if (opts.verbose) std::fprintf(stderr, "[slugs] done in %.3f s\n", seconds_since(t0));

@@ -1,6 +1,8 @@
 // Memory limits and the out-of-memory exit (see resources.hpp).
 #include "resources.hpp"
 
+#include "output.hpp"
+
 #include <bdd.h>
 #include <sys/resource.h>
 
@@ -28,6 +30,7 @@ void bdd_error_handler(int code) {
     }
     std::fprintf(stderr, "slugs: error: BDD package: %s (at %s)\n", bdd_errstring(code), g_phase.c_str());
     std::fflush(stderr);
+    discard_partial_output();  // _Exit runs no destructor: no half-written OUTPUT.part-PID is left
     std::_Exit(1);
 }
 
@@ -100,6 +103,7 @@ void out_of_memory(long nodes, bool by_limit) {
             std::fprintf(stderr, "slugs: hint: allow the process more memory (ulimit -v, a larger machine); the specification did not fit before any BDD was built\n");
     }
     std::fflush(stderr);
+    discard_partial_output();  // _Exit runs no destructor: no half-written OUTPUT.part-PID is left
     std::_Exit(1);
 }
 
