@@ -227,6 +227,23 @@ class Cadence:
     release_next: bool = False
     release_margin: float = 0.0
     release_alip: bool = False   # predict with ALIP's flow even when ``step_map`` is given
+    # session 11 (track11): with ``release_next``, a pinned step is released too when that
+    # prediction lies more than ``release_back`` [m] *behind* the pinned foothold (sagittal): the
+    # pinned landing would stop the CoM and turn it back.  The full scenario 2 fell so at 11.14 s
+    # (psp's left foothold 4, pinned 0.21 m ahead of a CoM at 0.44 m/s, predicted next step 0.36 m
+    # behind, within the limits; docs/sim-mujoco.md, Physics, session 11).  None: off
+    release_back: float | None = None
+    # session 11 (track11): with ``spread``, a pinned step whose next own step is pinned too
+    # (psp's next foothold is the next own step's: no free step between to prepare it) aims at
+    # the landing that makes that foothold the next step's natural ALIP foothold (the spread
+    # preview over these two steps, without ``spread_dev``), moved into ``psp_bound`` of its own
+    # psp foothold as any pinned step (:func:`keyframe_foothold`); False: it aims at its own
+    # ALIP foothold, as before.  Why: in the full scenario 2 psp's steps shorten to 0.9 s, two of
+    # the walker's 0.45 s steps, so psp's right and left footholds 4 went to consecutive own
+    # steps, and the second landed 0.21 m ahead of a CoM too slow to pass it (docs/sim-mujoco.md,
+    # Physics, session 11)
+    pin_preview: bool = False
+    pin_preview_axes: tuple = (True, True)  # ... on these heading axes (sagittal, lateral); ALIP's own on the rest
     # session 9: the single supports of a step aimed at psp's foothold and of the step before it
     # are shortened by at most ``retime[0]`` and lengthened by at most ``retime[1]`` [s] each, so
     # that the pinned step lands nearer psp's touch-down time ((0, 0): every single support is
@@ -393,6 +410,18 @@ def _clip_name(raw: tuple, cad: Cadence, margin: float = 0.0) -> str:
                               ("wide", raw[1] > cad.max_width + margin),
                               ("narrow", raw[1] < cad.min_width - margin)) if hit]
     return "+".join(names)
+
+
+def release_limit(pred, cad: Cadence) -> str:
+    """Why a pinned step is released (``Cadence.release_next``), from ``pred`` = (ahead, outwards)
+    [m], the next step's own ALIP foothold predicted from the pinned landing (:func:`next_foothold`,
+    heading frame of the pinned foothold): the step limits it exceeds by more than
+    ``release_margin`` (:func:`_clip_name`), else "back" when ``release_back`` is set and it lies
+    more than that far behind the pinned foothold (the CoM would turn back), else "" (kept)."""
+    lim = _clip_name(pred, cad, cad.release_margin)
+    if not lim and cad.release_back is not None and pred[0] < -cad.release_back:
+        lim = "back"
+    return lim
 
 
 def keyframe_foothold(alip_xy, nominal_xy, contact_xy, outward, bound: float, min_width: float):
@@ -692,6 +721,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_raw = (0.0, 0.0)
     sw_released = False
     sw_release_next, sw_release_pred = False, None  # Cadence.release_next: this step released, and why
+    sw_release_limit = ""  # ... the limit the prediction broke (a _clip_name, or "back")
     T_sw = cad.T_ss  # this step's single support [s] (Cadence.retime)
     sw_preview = 0
     sw_pv_miss = np.zeros(2)
@@ -715,9 +745,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
         and psp's foothold of the step after it (or None); the step's release state is reset."""
-        nonlocal nominal, upcoming, upcoming_in, T_sw, sw_release_next, sw_release_pred
+        nonlocal nominal, upcoming, upcoming_in, T_sw, sw_release_next, sw_release_pred, sw_release_limit
         T_sw = cad.T_ss
-        sw_release_next, sw_release_pred = False, None
+        sw_release_next, sw_release_pred, sw_release_limit = False, None, ""
         if psp_feet is None:
             return
         t_td = t_now + cad.T_ss
@@ -861,10 +891,12 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 L_des = mass * h * (v_end + v_fb) + sgn * lat * nl
                 shift_t = cad.T_ds * cad.ds_shift
                 sw_preview = 0
-                if cad.spread and nominal is None and upcoming is not None:
+                if cad.spread and upcoming is not None and (nominal is None or cad.pin_preview):
                     # the steps up to psp's next foothold planned together (spread preview): per
                     # heading axis, the least-squares change of each step's ALIP foothold that
-                    # makes psp's foothold the natural one of its step, within the step limits
+                    # makes psp's foothold the natural one of its step, within the step limits.
+                    # Cadence.pin_preview: a pinned step whose next own step is pinned too aims
+                    # (within psp_bound, below) at the landing that makes that one natural
                     n_pv = upcoming_in + 1
                     fwp = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                     side0 = 1.0 if swing_foot == "left" else -1.0
@@ -889,9 +921,13 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                                                                 np.full(n_pv, cad.max_ahead)), (nl, w_lo, w_hi))):
                         z, nat = alip_multistep_preview(float(rel @ e_ax), float(L @ e_ax), max(t_left, 0.0) + shift_t,
                                                         Ts, Ls @ e_ax, float(tgt @ e_ax), w, mass, h, lo_ax, hi_ax,
-                                                        cad.spread_weight, cad.spread_dev,
+                                                        cad.spread_weight, cad.spread_dev if nominal is None else None,
                                                         None if cad.step_map is None or not cad.step_map_axes[ax]
                                                         else cad.step_map.axis_maps(ax, feet_pv))
+                        if nominal is not None and not cad.pin_preview_axes[ax]:
+                            # Cadence.pin_preview_axes: this axis keeps the pinned step's own foothold
+                            z = [float(alip_foothold(float(rel @ e_ax), float(L @ e_ax), max(t_left, 0.0) + shift_t,
+                                                     tn - shift_t, float(L_des @ e_ax), w, mass, h))]
                         p_rel += z[0] * e_ax
                         # how far the plan leaves psp's foothold from the natural one (0: met)
                         sw_pv_miss[ax] = nat - float(tgt @ e_ax)
@@ -954,8 +990,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                                            side, w, mass, h, None if cad.release_alip else cad.step_map,
                                            swing_foot)
                         sw_release_pred = pr
-                        if _clip_name(pr, cad, cad.release_margin):
-                            sw_release_next = True
+                        lim = release_limit(pr, cad)
+                        if lim:
+                            sw_release_next, sw_release_limit = True, lim
                     if ok and not sw_release_next:
                         xy = kf_xy
                     else:
@@ -1041,6 +1078,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     td["release_reason"] = "next" if sw_release_next else "crossing"
                     if sw_release_next:
                         td["release_pred"] = [round(float(v), 4) for v in sw_release_pred]
+                        td["release_limit"] = sw_release_limit
                 elif nominal is not None:
                     td["planned"] = [round(float(x), 4) for x in nominal.position[:2]]
                     td["planned_time"] = round(nominal.time, 4)

@@ -294,6 +294,46 @@ def test_release_next_fires_and_leaves_the_released_footholds_unmatched(cassie_x
     assert m["footholds_unmatched"] == m["steps_planned"] and not m["completed"]
 
 
+def test_release_limit_names_the_broken_limit_and_the_turn_back_against_hand_values():
+    """``release_limit`` (session 11): a predicted next foothold (ahead, outwards) beyond a step
+    limit by more than ``release_margin`` names that limit (``_clip_name``), whatever
+    ``release_back``; inside the limits it is "back" exactly when ``release_back`` is set and the
+    prediction lies more than that far behind the pinned foothold, else ""."""
+    from sim.physics.cadence import release_limit
+
+    cad = Cadence(release_margin=0.1)  # max_ahead 0.5, max_behind 0.4, widths 0.10-0.45
+    assert release_limit((0.2, 0.25), cad) == ""
+    assert release_limit((-0.36, 0.25), cad) == ""          # behind, but within max_behind + margin
+    assert release_limit((-0.51, 0.25), cad) == "behind"
+    assert release_limit((0.2, -0.01), cad) == "narrow"     # 0.10 - 0.1 = 0.0 is the edge
+    back = dataclasses.replace(cad, release_back=0.2)
+    assert release_limit((-0.36, 0.25), back) == "back"
+    assert release_limit((-0.19, 0.25), back) == ""
+    assert release_limit((-0.21, 0.25), back) == "back"
+    assert release_limit((-0.51, 0.25), back) == "behind"   # a step limit is named first
+    assert release_limit((0.61, 0.25), back) == "ahead"
+    assert release_limit((-0.01, 0.25), dataclasses.replace(cad, release_back=0.0)) == "back"
+
+
+def test_release_back_fires_in_the_walking_loop_and_reports_the_turn_back(cassie_xml):
+    """``Cadence.release_back`` in the walking loop: with the step limits' margin at 10 m none
+    fires, and with ``release_back`` -10 m every prediction lies "behind" (less than 10 m
+    ahead), so every step aimed at a psp foothold is released with reason "next" and limit
+    "back", its prediction recorded, and its foothold stays unmatched."""
+    from sim.physics.cadence import simulate_cadence
+
+    rows = [("none", "large", "flat", False)] * 2 + [("none", "small", "flat", True)]
+    plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+    cad = Cadence(keyframes=True, release_next=True, release_margin=10.0, release_back=-10.0)
+    r = simulate_cadence(build_world(Terrain.flat(1, 2, 0.0), cassie_xml), plan, cad, fps=5)
+    released = [td for td in r.touchdowns if "released" in td]
+    assert released and not any("psp" in td for td in r.touchdowns)
+    assert all(td["release_reason"] == "next" and td["release_limit"] == "back" and td["release_pred"][0] < 10.0
+               for td in released)
+    assert r.metrics["keyframes_released_next"] == len(released)
+    assert r.metrics["footholds_unmatched"] == r.metrics["steps_planned"]
+
+
 def test_retime_moves_a_pinned_step_towards_psps_time_within_its_bound(cassie_xml):
     """``Cadence.retime``: every single support stays within its bounds; a step aimed at
     psp's foothold takes the single support that lands it at psp's touch-down time, clipped to
