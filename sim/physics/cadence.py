@@ -92,6 +92,14 @@ horizontal reference replanned each tick from its own state, :func:`replan_quint
 ``swing_rigid`` (the swing feedback on the rigid model's sole), ``phase_lock`` (every own step
 shares the time to psp's next foothold) and ``psp_delay``; measured in docs/sim-mujoco.md, Physics,
 session 10.
+
+Session 11: ``release_back`` (in :func:`keyframe_cadence`, 0.3 m) also releases a pinned step whose
+next own step is predicted that far behind it (:func:`release_limit`).  Why: from psp's fifth
+step on psp steps every 0.905 s, two of the walker's ~0.43 s steps, while psp's consecutive
+footholds belong to opposite feet, so between them lie an odd number of own steps: they
+alternate three and one, and the one is a 0.4 m step in 0.43 s that a pinned landing cannot take
+from a CoM walking at psp's 0.44 m/s (the full scenario 2 fell so at 11.14 s: the CoM stopped and
+turned back over psp's left foothold 4).  Measured in docs/sim-mujoco.md, Physics, session 11.
 """
 
 from __future__ import annotations
@@ -233,17 +241,6 @@ class Cadence:
     # (psp's left foothold 4, pinned 0.21 m ahead of a CoM at 0.44 m/s, predicted next step 0.36 m
     # behind, within the limits; docs/sim-mujoco.md, Physics, session 11).  None: off
     release_back: float | None = None
-    # session 11 (track11): with ``spread``, a pinned step whose next own step is pinned too
-    # (psp's next foothold is the next own step's: no free step between to prepare it) aims at
-    # the landing that makes that foothold the next step's natural ALIP foothold (the spread
-    # preview over these two steps, without ``spread_dev``), moved into ``psp_bound`` of its own
-    # psp foothold as any pinned step (:func:`keyframe_foothold`); False: it aims at its own
-    # ALIP foothold, as before.  Why: in the full scenario 2 psp's steps shorten to 0.9 s, two of
-    # the walker's 0.45 s steps, so psp's right and left footholds 4 went to consecutive own
-    # steps, and the second landed 0.21 m ahead of a CoM too slow to pass it (docs/sim-mujoco.md,
-    # Physics, session 11)
-    pin_preview: bool = False
-    pin_preview_axes: tuple = (True, True)  # ... on these heading axes (sagittal, lateral); ALIP's own on the rest
     # session 9: the single supports of a step aimed at psp's foothold and of the step before it
     # are shortened by at most ``retime[0]`` and lengthened by at most ``retime[1]`` [s] each, so
     # that the pinned step lands nearer psp's touch-down time ((0, 0): every single support is
@@ -378,10 +375,14 @@ def keyframe_cadence(**changes) -> Cadence:
     (docs/sim-mujoco.md, Physics, session 10): scenarios 2 and 4 short walk without a fall (neither
     completed: one and three footholds released), and so they do with ``psp_delay`` 0 and 0.1;
     0.3 falls in scenario 4.  Along ``T_ss`` it is one point: 0.3 trips in scenario 2, and 0.33,
-    0.34, 0.36, 0.37 s fall in one or both (mostly standing after the plan)."""
+    0.34, 0.36, 0.37 s fall in one or both (mostly standing after the plan).  Session 11: and a
+    pinned step released when its next own step is predicted more than 0.3 m behind it
+    (``release_back``): scenarios 2 and 4 short give the same runs as without it, and the full
+    scenario 2 walks its whole plan (it fell at 11.14 s, walking) and falls standing 1.8 s after
+    the last step (docs/sim-mujoco.md, Physics, session 11)."""
     kw = dict(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=probe_step_map(), max_width=0.7,
               stop_steps=4, stand_match=True, release_next=True, release_margin=0.1, release_alip=True, T_ss=0.35,
-              psp_delay=0.2)
+              psp_delay=0.2, release_back=0.3)
     kw.update(changes)
     return Cadence(**kw)
 
@@ -891,12 +892,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 L_des = mass * h * (v_end + v_fb) + sgn * lat * nl
                 shift_t = cad.T_ds * cad.ds_shift
                 sw_preview = 0
-                if cad.spread and upcoming is not None and (nominal is None or cad.pin_preview):
+                if cad.spread and nominal is None and upcoming is not None:
                     # the steps up to psp's next foothold planned together (spread preview): per
                     # heading axis, the least-squares change of each step's ALIP foothold that
-                    # makes psp's foothold the natural one of its step, within the step limits.
-                    # Cadence.pin_preview: a pinned step whose next own step is pinned too aims
-                    # (within psp_bound, below) at the landing that makes that one natural
+                    # makes psp's foothold the natural one of its step, within the step limits
                     n_pv = upcoming_in + 1
                     fwp = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                     side0 = 1.0 if swing_foot == "left" else -1.0
@@ -921,13 +920,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                                                                 np.full(n_pv, cad.max_ahead)), (nl, w_lo, w_hi))):
                         z, nat = alip_multistep_preview(float(rel @ e_ax), float(L @ e_ax), max(t_left, 0.0) + shift_t,
                                                         Ts, Ls @ e_ax, float(tgt @ e_ax), w, mass, h, lo_ax, hi_ax,
-                                                        cad.spread_weight, cad.spread_dev if nominal is None else None,
+                                                        cad.spread_weight, cad.spread_dev,
                                                         None if cad.step_map is None or not cad.step_map_axes[ax]
                                                         else cad.step_map.axis_maps(ax, feet_pv))
-                        if nominal is not None and not cad.pin_preview_axes[ax]:
-                            # Cadence.pin_preview_axes: this axis keeps the pinned step's own foothold
-                            z = [float(alip_foothold(float(rel @ e_ax), float(L @ e_ax), max(t_left, 0.0) + shift_t,
-                                                     tn - shift_t, float(L_des @ e_ax), w, mass, h))]
                         p_rel += z[0] * e_ax
                         # how far the plan leaves psp's foothold from the natural one (0: met)
                         sw_pv_miss[ax] = nat - float(tgt @ e_ax)
