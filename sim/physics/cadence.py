@@ -93,7 +93,7 @@ horizontal reference replanned each tick from its own state, :func:`replan_quint
 shares the time to psp's next foothold) and ``psp_delay``; measured in docs/sim-mujoco.md, Physics,
 session 10.
 
-Session 11: ``release_back`` (in :func:`keyframe_cadence`, 0.3 m) also releases a pinned step whose
+Session 11: ``release_back`` (in :func:`keyframe_cadence`, 0.28 m) also releases a pinned step whose
 next own step is predicted that far behind it (:func:`release_limit`).  Why: from psp's fifth
 step on psp steps every 0.905 s, two of the walker's ~0.43 s steps, while psp's consecutive
 footholds belong to opposite feet, so between them lie an odd number of own steps: they
@@ -376,13 +376,14 @@ def keyframe_cadence(**changes) -> Cadence:
     completed: one and three footholds released), and so they do with ``psp_delay`` 0 and 0.1;
     0.3 falls in scenario 4.  Along ``T_ss`` it is one point: 0.3 trips in scenario 2, and 0.33,
     0.34, 0.36, 0.37 s fall in one or both (mostly standing after the plan).  Session 11: and a
-    pinned step released when its next own step is predicted more than 0.3 m behind it
+    pinned step released when its next own step is predicted more than 0.28 m behind it
     (``release_back``): scenarios 2 and 4 short give the same runs as without it, and the full
     scenario 2 walks its whole plan (it fell at 11.14 s, walking) and falls standing 1.8 s after
-    the last step (docs/sim-mujoco.md, Physics, session 11)."""
+    the last step; the same with 0.0-0.3, while 0.4 falls walking in the full scenario 2 and 0.2
+    releases one more foothold in scenario 4 short (docs/sim-mujoco.md, Physics, session 11)."""
     kw = dict(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=probe_step_map(), max_width=0.7,
               stop_steps=4, stand_match=True, release_next=True, release_margin=0.1, release_alip=True, T_ss=0.35,
-              psp_delay=0.2, release_back=0.3)
+              psp_delay=0.2, release_back=0.28)
     kw.update(changes)
     return Cadence(**kw)
 

@@ -385,6 +385,32 @@ def test_keyframe_setting_walks_straight_and_stop_restart_short_without_a_fall(c
     assert m["footholds_unmatched"] <= released
 
 
+def test_keyframe_setting_walks_the_turns_short_and_stands_without_a_fall(cassie_xml):
+    """Keyframe mode's one setting since session 11 (``release_back`` 0.28 m) walks scenario 3
+    short and stands to the run's end without a fall, where session 10's setting tripped at
+    8.44 s (docs/sim-mujoco.md, Physics, session 11: two of its releases are "back").  Not
+    completed: 5 of psp's 10 footholds are released (measured; more is a regression), one of
+    them for crossing, so here the releases are not all "next"; every one is reported and every
+    psp foothold is stepped on or released exactly once."""
+    from sim.physics import scenarios
+    from sim.physics.cadence import keyframe_cadence, simulate_cadence
+
+    cad = keyframe_cadence()
+    terrain, plan, _ = scenarios.build("turns", short=True)
+    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+    m = r.metrics
+    assert m["falls"] == 0, m["fall"]
+    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    seqs = {f: plan.foot_sequence(f) for f in ("left", "right")}
+    every = sorted([f, k] for f in seqs for k in range(1, len(seqs[f])))
+    handled = sorted(td["psp"] for td in r.touchdowns if "psp" in td) + \
+        sorted(td["released"] for td in r.touchdowns if "released" in td)
+    assert sorted(handled) == every
+    assert m["sim_time_s"] >= float(plan.times[-1] - plan.times[0]) + cad.settle
+    assert m["footholds_unmatched"] == m["keyframes_released"] <= 5
+    assert m["foothold_correction_max"] <= cad.psp_bound
+
+
 def test_walk_gains_take_the_swing_weight_and_nothing_else():
     from sim.physics.cadence import WALK_GAINS, walk_gains
 
