@@ -119,19 +119,30 @@ void compute_weakened_safety(Game& g, std::ostream& out, bool verbose) {
     // operations c & !v and (exists v. c) & A.
     std::map<int, std::vector<std::pair<Literals, bdd>>> by_length;
     PartialAssignment cube;
+    // The previous smallest assignment. A only grows, so while the new one agrees with it on
+    // v_0 .. v_{i-1}, a v_i that was 1 there is 1 again with no walk: no state of the smaller
+    // !A has that prefix and v_i = 0 when none of the larger one had.
+    std::vector<int> previous;
     while (a != bddtrue) {
         std::vector<int> value(vars.size());
+        bool same_prefix = !previous.empty();
         // Each question extends the assignment of the last one answered "yes" (v = 0 stays)
         // or of the one before it (v = 1 instead), so the nodes found unable to reach FALSE
         // under an accepted assignment are skipped for the rest of the search.
         cube.begin_sequence();
         for (size_t i = 0; i < vars.size(); ++i) {
-            cube.set(vars[i].var(), 0);
-            value[i] = cube.reaches(a, 0) ? 0 : 1;
-            if (value[i] == 0) cube.keep_marks();
+            if (same_prefix && previous[i] == 1) {
+                value[i] = 1;
+            } else {
+                cube.set(vars[i].var(), 0);
+                value[i] = cube.reaches(a, 0) ? 0 : 1;
+                if (value[i] == 0) cube.keep_marks();
+                same_prefix = same_prefix && value[i] == previous[i];
+            }
             cube.set(vars[i].var(), value[i]);
         }
         cube.end_sequence();
+        previous = value;
         Literals lits;  // the clause that excludes the widened cube (a subset of !A)
         int length = 0;
         for (size_t i = 0; i < vars.size(); ++i) {
