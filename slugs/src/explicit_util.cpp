@@ -223,12 +223,10 @@ PartialAssignment::PartialAssignment() : value_(static_cast<size_t>(bdd_varnum()
 
 bool PartialAssignment::reaches(const bdd& f, int terminal) {
     const size_t nodes = static_cast<size_t>(bdd_getallocnum());
-    if (stamp_.size() < nodes) stamp_.resize(nodes, 0);
-    if (nodes_.size() < nodes) nodes_.resize(nodes, Node{0, 0, 0, 0});
-    if (kept_.size() < nodes) kept_.resize(nodes, 0);
+    if (nodes_.size() < nodes) nodes_.resize(nodes, Node{0, 0, 0, 0, 0, 0});
     marked_.clear();
     if (++epoch_ == 0) {  // the stamps wrapped around: forget them all
-        std::fill(stamp_.begin(), stamp_.end(), 0);
+        for (Node& n : nodes_) n.stamp = 0;
         epoch_ = 1;
     }
     bddStat stat;
@@ -246,7 +244,7 @@ bool PartialAssignment::reaches(const bdd& f, int terminal) {
 
 void PartialAssignment::new_sequence_number() {
     if (++sequence_ == 0) {  // wrapped around: forget every kept mark
-        std::fill(kept_.begin(), kept_.end(), 0);
+        for (Node& n : nodes_) n.kept = 0;
         sequence_ = 1;
     }
 }
@@ -259,28 +257,26 @@ void PartialAssignment::begin_sequence() {
 
 void PartialAssignment::keep_marks() {
     if (!in_sequence_) return;
-    for (int r : marked_) kept_[static_cast<size_t>(r)] = sequence_;
+    for (int r : marked_) nodes_[static_cast<size_t>(r)].kept = sequence_;
     marked_.clear();
-}
-
-const PartialAssignment::Node& PartialAssignment::node(int r) {
-    Node& n = nodes_[static_cast<size_t>(r)];
-    if (n.generation != generation_) n = Node{bdd_var(r), bdd_low(r), bdd_high(r), generation_};
-    return n;
 }
 
 bool PartialAssignment::walk(int r, int terminal) {
     // BuDDy has no complement arcs: node 0 is FALSE, node 1 TRUE.
     if (r <= 1) return r == terminal;
-    if (stamp_[static_cast<size_t>(r)] == epoch_ || (in_sequence_ && kept_[static_cast<size_t>(r)] == sequence_)) return false;
-    const Node& n = node(r);
+    Node& n = nodes_[static_cast<size_t>(r)];  // (nodes_ does not grow during a walk)
+    if (n.stamp == epoch_ || (in_sequence_ && n.kept == sequence_)) return false;
+    if (n.generation != generation_) {
+        n.var = bdd_var(r), n.low = bdd_low(r), n.high = bdd_high(r);
+        n.generation = generation_;
+    }
     const signed char v = value_[static_cast<size_t>(n.var)];
-    const int low = n.low, high = n.high;  // (nodes_ does not grow during a walk)
+    const int low = n.low, high = n.high;
     const bool found = v == 0   ? walk(low, terminal)
                        : v == 1 ? walk(high, terminal)
                                 : walk(low, terminal) || walk(high, terminal);
     if (!found) {
-        stamp_[static_cast<size_t>(r)] = epoch_;
+        n.stamp = epoch_;
         if (in_sequence_) marked_.push_back(r);
     }
     return found;

@@ -89,19 +89,21 @@ public:
     void end_sequence() { in_sequence_ = false; }
 
 private:
-    /// A node as BuDDy's public calls give it: bdd_var, bdd_low, bdd_high.
+    /// What a walk reads of one BDD node, in one place (one cache line per node visited):
+    /// the node as BuDDy's public calls give it (bdd_var, bdd_low, bdd_high), valid iff
+    /// `generation` is generation_, and its marks: "does not reach the terminal" in the
+    /// question `stamp` and, kept for the rest of a sequence, in the sequence `kept`.
     struct Node {
         int var, low, high;
-        unsigned generation;  // the entry holds node r iff this is generation_
+        unsigned generation;
+        unsigned stamp;
+        unsigned kept;
     };
-    const Node& node(int r);
     bool walk(int r, int terminal);
     std::vector<signed char> value_;  // per BDD variable: 0, 1, or -1 (free)
-    std::vector<unsigned> stamp_;
-    unsigned epoch_ = 0;
+    unsigned epoch_ = 0;              // the current question's stamp
     void new_sequence_number();
-    std::vector<unsigned> kept_;  // per node: the sequence in which a kept mark holds
-    unsigned sequence_ = 0;       // never reused while kept_ may hold it
+    unsigned sequence_ = 0;       // never reused while a kept mark may hold it
     bool in_sequence_ = false;
     std::vector<int> marked_;     // the nodes the last question marked
     // The nodes read so far, until the next garbage collection. A node's variable and arcs
