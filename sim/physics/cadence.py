@@ -92,6 +92,14 @@ horizontal reference replanned each tick from its own state, :func:`replan_quint
 ``swing_rigid`` (the swing feedback on the rigid model's sole), ``phase_lock`` (every own step
 shares the time to psp's next foothold) and ``psp_delay``; measured in docs/sim-mujoco.md, Physics,
 session 10.
+
+Session 11, stairs (all off by default): ``stair_plan`` (each step's sagittal foothold planned
+with the next ones on the treads, :func:`stair_preview` over :func:`tread_windows`; a pinned step
+it takes out of the bound is released, reason "tread"), ``alip_drop`` (a step onto other ground
+placed with the momentum about the new contact, :func:`alip_foothold_drop`), ``blend_by`` and
+``com_ramp`` (the CoM's descent, :func:`ground_ramp`).  Measured: scenario 5 short walks down to
+the third tread and still falls (6.6-7.0 s, against 5.2 s for :func:`keyframe_cadence` alone;
+docs/sim-mujoco.md, Physics, session 11 (stairs)).
 """
 
 from __future__ import annotations
@@ -220,6 +228,29 @@ class Cadence:
     foot_half: float = 0.10
     terrain_apex: bool = False
     height_blend: bool = False
+    # session 11, stairs (off by default): every step's sagittal foothold planned with the next
+    # ``stair_plan`` - 1 own steps on the treads (:func:`stair_preview` over :func:`tread_windows`,
+    # the margins ``tread_back``, ``tread_front``, ``foot_half``), each as near its own ALIP
+    # foothold as the treads allow, replanned every ``stair_every`` [s] of the swing; a step onto
+    # psp's foothold stays within ``psp_bound`` (reported per touch-down as ``stair_shift``)
+    stair_plan: int = 0
+    stair_every: float = 0.01
+    # session 11: with ``height_blend``, the CoM height reaches the lower ground by this fraction
+    # of the single support (minimum jerk from its start) instead of with the swing's travel (0):
+    # the CoM still descending at the pivot switch changes the angular momentum about the new,
+    # lower contact by m (dz v_h + d_h v_z) (the contact moves by d_h and dz while the CoM moves
+    # down), which ALIP's continuity across the switch does not hold for (session 11: a step down
+    # landing at v_z -0.28 m/s, the lateral momentum about the new foot 0.07 m/s off, the CoM
+    # drifted away from it); its rate is then the reference's vertical velocity
+    blend_by: float = 0.0
+    # session 11: a step onto other ground (more than 1 cm up or down) is placed with the
+    # momentum about the new contact, the CoM's vertical motion included (:func:`alip_foothold_drop`)
+    alip_drop: bool = False
+    # session 11: on stairs the CoM height ``H`` above the ground averaged over ``com_ramp[0]``
+    # [m] along the heading, centred ``com_ramp[1]`` [m] ahead of the CoM, its slope times the
+    # CoM's speed as the reference's vertical velocity (:func:`ground_ramp`; () : off, the
+    # stance foot's ground or ``height_blend``)
+    com_ramp: tuple = ()
     # session 9: a step onto psp's foothold is released (to ALIP's own foothold, reported as
     # ``released`` with ``release_reason`` "next") when the next step's own ALIP foothold,
     # predicted from the pinned landing (:func:`next_foothold`: through ``step_map`` when given,
@@ -429,6 +460,130 @@ def keyframe_foothold(alip_xy, nominal_xy, contact_xy, outward, bound: float, mi
     return mid + along * tang, True
 
 
+def _tread_samples(back: float, front: float, half: float) -> np.ndarray:
+    """The offsets [m] along the heading at which :func:`_on_tread` samples the ground: every
+    1 cm over the foot and its margins, and their exact ends."""
+    return np.union1d(np.arange(-max(back, half), max(front, half) + 1e-9, 0.01), [-back, -half, half, front])
+
+
+def _on_tread(p, fw, terrain, back: float, front: float, half: float, us) -> bool:
+    """Whether a foot centred at ``p`` (heading ``fw``) stands on one tread: the ground at the
+    samples ``us`` (:func:`_tread_samples`) is ``p``'s own height over the whole foot (``half``
+    each way) and not higher within ``back`` behind or ``front`` ahead (:func:`tread_foothold`)."""
+    h = terrain.height_at(p[0], p[1])
+    for u in us:
+        q = p + u * fw
+        hq = terrain.height_at(q[0], q[1])
+        if hq > h + 1e-6 and (-back <= u <= front or abs(u) <= half):
+            return False
+        if abs(u) <= half and hq < h - 1e-6:
+            return False
+    return True
+
+
+def _clip_windows(windows, lo: float, hi: float) -> list:
+    """``windows`` (a list of ``(a, b)``) intersected with ``[lo, hi]``, the empty ones dropped."""
+    return [(max(a, lo), min(b, hi)) for a, b in windows if max(a, lo) <= min(b, hi)]
+
+
+def tread_windows(origin, fw, terrain, back: float, front: float, half: float, lo: float, hi: float,
+                  step: float = 0.005) -> list:
+    """The stretches of the line ``origin + s fw`` (``lo <= s <= hi`` [m], sampled every ``step``)
+    where a foot stands on one tread with the margins of :func:`tread_foothold`
+    (``Cadence.stair_plan``): a list of ``(s_lo, s_hi)``, in order along ``fw``.  On flat ground
+    one stretch, ``(lo, hi)``."""
+    origin = np.asarray(origin, float)[:2]
+    fw = np.asarray(fw, float)
+    us = _tread_samples(back, front, half)
+    out, start, prev = [], None, None
+    for s in np.arange(lo, hi + 1e-9, step):
+        if _on_tread(origin + s * fw, fw, terrain, back, front, half, us):
+            if start is None:
+                start = s
+            prev = s
+        elif start is not None:
+            out.append((float(start), float(prev)))
+            start = None
+    if start is not None:
+        out.append((float(start), float(prev)))
+    return out
+
+
+def stair_preview(x_rel: float, L: float, t_switch: float, T_step: float, T_aim: float, L_des, windows,
+                  omega: float, mass: float, height: float, reach=(0.4, 0.5), first: float | None = None):
+    """The next ``n = len(L_des)`` sagittal footholds on the treads (``Cadence.stair_plan``), one
+    heading axis, offsets from the current stance contact.
+
+    Reads: ``x_rel`` the CoM and ``L`` the angular momentum about the stance contact now;
+    ``t_switch`` [s] to the pivot switch onto step 1; ``T_step`` [s] from one switch to the next;
+    ``T_aim`` the duration each step's own ALIP foothold aims over (the walker's ``T_ss + T_ds -
+    shift``); ``L_des`` (n,) the momentum each step's own foothold aims at; ``windows`` (n lists of
+    ``(lo, hi)``) where step i may land (:func:`tread_windows`, a pinned step's bound intersected);
+    ``reach`` (behind, ahead) bounds on each step from the one before; ``first`` (or None) the
+    foothold step 1 would take without the treads (a pinned or previewed step's, which is not its
+    own ALIP foothold): step 1's change is then measured from it.
+
+    ALIP's step-to-step map (:func:`sim.physics.alip.alip_step_map`; ``L`` continuous across the
+    switch, level ground) makes each step's own foothold ``nat_i = c_i - (L_des_i - C L_i) / (k S)``
+    (the rule :func:`sim.physics.alip.alip_foothold` applies at the switch, ``C, S`` over
+    ``T_aim``) affine in the footholds before it, so for one choice of window per step the plan
+    ``min sum_i (p_i - nat_i)^2`` over ``lo_i <= p_i <= hi_i`` and the reach is a QP in n variables
+    (daqp); every choice is solved and the least cost wins.  A step forced off its own foothold
+    by a tread (a foot short of the riser's nose) then moves the later ones to where the pendulum
+    goes, instead of each step seeing only its own tread (session 10: the CoM ran ahead of a step
+    pulled 0.1 m back and the steps after it ran away).  Returns ``(p (n,), cost)``, or ``None``
+    when no choice is feasible."""
+    import itertools
+
+    import daqp
+
+    from sim.physics.alip import alip_flow, alip_step_map
+
+    n = len(L_des)
+    k = mass * height * omega
+    A, B = alip_step_map(T_step, omega, mass, height)
+    Ca, Sa = math.cosh(omega * T_aim), math.sinh(omega * max(T_aim, 1e-3))
+    c0, l0 = (float(v) for v in alip_flow(x_rel, L, max(t_switch, 0.0), omega, mass, height))
+    gc, gl = np.zeros(n), np.zeros(n)  # the state at the switch onto step i, affine in p
+    R, q = np.zeros((n, n)), np.zeros(n)  # d = R p - q
+    for i in range(n):
+        nat_g = gc + (Ca / (k * Sa)) * gl
+        nat_0 = c0 - (float(L_des[i]) - Ca * l0) / (k * Sa)
+        R[i] = -nat_g
+        R[i, i] += 1.0
+        q[i] = nat_0
+        if i == 0 and first is not None:
+            R[i] = 0.0
+            R[i, i] = 1.0
+            q[i] = float(first)
+        e = np.zeros(n)
+        e[i] = 1.0
+        c0, l0, gc, gl = (A[0, 0] * c0 + A[0, 1] * l0, A[1, 0] * c0 + A[1, 1] * l0,
+                          A[0, 0] * gc + A[0, 1] * gl + B[0] * e, A[1, 0] * gc + A[1, 1] * gl + B[1] * e)
+    H = R.T @ R + 1e-9 * np.eye(n)
+    f = -R.T @ q
+    D = np.eye(n) - np.eye(n, k=-1)  # u_i = p_i - p_(i-1), p_0 = 0
+    best = None
+    for choice in itertools.product(*windows):
+        lo = np.array([w[0] for w in choice])
+        hi = np.array([w[1] for w in choice])
+        if lo[0] > reach[1] or hi[0] < -reach[0] or np.any(lo[1:] - hi[:-1] > reach[1]) \
+                or np.any(hi[1:] - lo[:-1] < -reach[0]):
+            continue  # out of reach whatever the plan
+        Ak = np.vstack([np.eye(n), D])
+        bu = np.concatenate([hi, np.full(n, reach[1])])
+        bl = np.concatenate([lo, np.full(n, -reach[0])])
+        z, _, flag, _ = daqp.solve(H, f, Ak, bu, bl, np.zeros(2 * n, dtype=np.int32))
+        if flag < 1:
+            continue
+        z = np.asarray(z, float)
+        d = R @ z - q
+        cost = float(d @ d)
+        if best is None or cost < best[1]:
+            best = (z, cost)
+    return best
+
+
 def tread_foothold(xy, fw, terrain, back: float, front: float, half: float, reach: float = 0.25,
                    step: float = 0.005, within=None, ahead_first: bool = False):
     """A foothold moved along the heading onto one tread (``Cadence.tread_back``): the point
@@ -441,18 +596,11 @@ def tread_foothold(xy, fw, terrain, back: float, front: float, half: float, reac
     unchanged when no such point is found (reported by the caller as an unmoved step)."""
     xy = np.asarray(xy, float)
     fw = np.asarray(fw, float)
-    us = np.union1d(np.arange(-max(back, half), max(front, half) + 1e-9, 0.01), [-back, -half, half, front])
+    us = _tread_samples(back, front, half)
 
     def ok(p):
-        h = terrain.height_at(p[0], p[1])
-        for u in us:
-            q = p + u * fw
-            hq = terrain.height_at(q[0], q[1])
-            if hq > h + 1e-6 and (-back <= u <= front or abs(u) <= half):
-                return False
-            if abs(u) <= half and hq < h - 1e-6:
-                return False
-        return within is None or float(np.hypot(*(p - within[0]))) <= within[1] + 1e-9
+        return _on_tread(p, fw, terrain, back, front, half, us) and (
+            within is None or float(np.hypot(*(p - within[0]))) <= within[1] + 1e-9)
     n = int(round(reach / step))
     if ahead_first:
         order = [(1, k) for k in range(n + 1)] + [(-1, k) for k in range(1, n + 1)]
@@ -516,6 +664,52 @@ def support_margin(point, contacts) -> float:
             dist = min(dist, float(np.hypot(*(q - a - s * e))))
         margin = -dist
     return margin
+
+
+def ground_ramp(xy, fw, terrain, window: float, ahead: float, n: int = 21):
+    """The ground [m] averaged along the heading ``fw`` over ``window`` [m] centred ``ahead`` [m]
+    of ``xy`` (``Cadence.com_ramp``: the CoM's height reference on stairs), and its slope along
+    ``fw``.  A box average of a staircase is a ramp: over treads of depth ``window`` it falls
+    linearly by one riser per tread, so a CoM walking at v along it descends at ``slope v``, with
+    no acceleration but at the ramp's corners, where a CoM kept ``H`` above the stance foot's
+    ground drops a riser within one step (a minimum-jerk drop of 0.1 m in 0.21 s asks 13 m/s^2
+    downwards, more than gravity: session 11, the stance foot left the ground).  The slope is the
+    box average's exact derivative, (ground at the window's front - at its back) / ``window``;
+    the average is the trapezoid rule over ``n`` samples."""
+    xy = np.asarray(xy, float)[:2]
+    fw = np.asarray(fw, float)
+    us = ahead + np.linspace(-window / 2, window / 2, n)
+    hs = np.array([terrain.height_at(*(xy + u * fw)) for u in us])
+    wt = np.full(n, 1.0 / (n - 1))
+    wt[[0, -1]] *= 0.5
+    return float(hs @ wt), float(hs[-1] - hs[0]) / window
+
+
+def alip_foothold_drop(x_rel, L, t_left: float, t_next: float, L_des, omega: float, mass: float, height: float,
+                       dz: float, vz: float):
+    """:func:`sim.physics.alip.alip_foothold` onto other ground (``Cadence.alip_drop``): the next
+    contact's offset [m] from the current stance contact (per horizontal axis) when the new
+    contact lies ``dz`` [m] below the current one (negative: above) and the CoM moves vertically
+    at ``vz`` [m/s] at the pivot switch.
+
+    The angular momentum about a point moves with the point: for the contact moved by ``p``
+    horizontally and ``dz`` down, ``L_new = L + m (dz v + p vz)`` (per axis, ``L = m (z v - x
+    vz)`` about a contact, the module convention of :mod:`sim.physics.alip`), with ``v`` the
+    CoM's horizontal velocity at the switch, ``(L_td / m + x_td vz) / H`` by the same formula
+    about the old contact; ALIP's rule assumes ``L`` continuous (level ground, ``vz`` 0).  The
+    step of ``t_next`` on the new contact then ends with ``L_end = k S (x_td - p) + C L_new``;
+    ``L_end = L_des`` is linear in ``p``:
+
+        p = (k S x_td + C (L_td + m dz v) - L_des) / (k S - C m vz),
+
+    ``k = m H omega``, ``C, S = cosh, sinh(omega t_next)``: ALIP's foothold when ``dz = vz =
+    0``.  On a step down the CoM still descending (``vz < 0``) carries it away from the new foot,
+    so the foot goes nearer the CoM."""
+    x_td, L_td = alip_flow(np.asarray(x_rel, float), np.asarray(L, float), max(t_left, 0.0), omega, mass, height)
+    k = mass * height * omega
+    C, S = math.cosh(omega * t_next), math.sinh(omega * max(t_next, 1e-3))
+    v_td = (L_td / mass + x_td * vz) / height
+    return (k * S * x_td + C * (L_td + mass * dz * v_td) - np.asarray(L_des, float)) / (k * S - C * mass * vz)
 
 
 def capture_stop_foothold(x_rel, L, t_switch: float, omega: float, mass: float, height: float):
@@ -692,6 +886,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_raw = (0.0, 0.0)
     sw_released = False
     sw_release_next, sw_release_pred = False, None  # Cadence.release_next: this step released, and why
+    sw_release_tread = False  # Cadence.stair_plan: this step released, its psp foothold off the treads' plan
     T_sw = cad.T_ss  # this step's single support [s] (Cadence.retime)
     sw_preview = 0
     sw_pv_miss = np.zeros(2)
@@ -703,6 +898,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_apex = 0.0
     sw_tread = 0.0  # Cadence.tread_back: this step's shift along the heading onto a tread [m]
     sw_ground0 = 0.0  # the ground under the swing foot where it lifted off (Cadence.height_blend)
+    sw_windows = None  # Cadence.stair_plan: (the step's start, its tread windows along the heading)
+    sw_stair, sw_stair_t = None, -math.inf  # ... the plan's shift of this step's foothold [m], when planned
     t_start_sim = t0 - cad.settle
     # keyframe mode's stop steps lengthen the run after the plan by their time (0 by default)
     extra = cad.stop_steps * (cad.T_ss + cad.T_ds) + max(cad.psp_delay, 0.0) if cad.keyframes else 0.0
@@ -715,9 +912,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
         and psp's foothold of the step after it (or None); the step's release state is reset."""
-        nonlocal nominal, upcoming, upcoming_in, T_sw, sw_release_next, sw_release_pred
+        nonlocal nominal, upcoming, upcoming_in, T_sw, sw_release_next, sw_release_pred, sw_release_tread
         T_sw = cad.T_ss
         sw_release_next, sw_release_pred = False, None
+        sw_release_tread = False
         if psp_feet is None:
             return
         t_td = t_now + cad.T_ss
@@ -833,12 +1031,18 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 ref_vel[:] = (tgt - stand_from) * ds1 / cad.stand_blend
         elif phase != "settle":
             ref_com[0], ref_com[1], ref_com[2] = com[0], com[1], ground + cad.H
-            if cad.height_blend and phase == "ds":  # above the lower of both feet's ground
+            if cad.height_blend and phase == "ds" and not cad.com_ramp:  # above the lower of both feet's ground
                 sp_sw = d.site_xpos[sole_site[swing_foot]]
                 ref_com[2] = cad.H + min(ground, terrain.height_at(sp_sw[0], sp_sw[1]))
             mujoco.mj_jacSubtreeCom(m, d, jv, pelvis)
             v = jv @ d.qvel
             ref_vel[0], ref_vel[1], ref_vel[2] = v[0], v[1], 0.0
+            if cad.com_ramp and terrain.stairs:
+                # Cadence.com_ramp: H above the ground averaged along the heading ahead of the CoM
+                fw_r = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                z_r, slope_r = ground_ramp(com[:2], fw_r, terrain, *cad.com_ramp)
+                ref_com[2] = cad.H + z_r
+                ref_vel[2] = slope_r * float(v[:2] @ fw_r)
         if phase == "ss":
             tau = (t - t_phase) / T_sw
             t_left = T_sw - (t - t_phase)
@@ -920,6 +1124,17 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         p_rel = p_cap
                         out_c = (1.0 if swing_foot == "left" else -1.0) * np.array([-fw_c[1], fw_c[0]])
                         p_rel = p_rel + max(cad.stand_width - float(p_rel @ out_c), 0.0) * out_c
+                if cad.alip_drop:
+                    # Cadence.alip_drop: onto other ground, the momentum about the new contact
+                    # with the transfer term of the CoM's vertical motion, the step's own
+                    # foothold's change applied to whichever foothold was chosen above
+                    q_pl = alip_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, tn - shift_t, L_des,
+                                         w, mass, h)
+                    dz = float(contact[2] - terrain.height_at(*(contact[:2] + q_pl)))
+                    if abs(dz) > 0.01:
+                        q_dr = alip_foothold_drop(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t,
+                                                  tn - shift_t, L_des, w, mass, h, dz, float(com_velocity()[2]))
+                        p_rel = p_rel + (q_dr - q_pl)
                 # within reach, no crossing (heading frame)
                 fw = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 side = 1.0 if swing_foot == "left" else -1.0
@@ -946,7 +1161,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     # psp's (released, reported) and lands on ALIP's own foothold
                     kf_xy, ok = keyframe_foothold(xy, nominal.position[:2], contact[:2], side * nl,
                                                   cad.psp_bound, cad.min_width)
-                    if ok and cad.release_next and not sw_release_next:
+                    if ok and cad.release_next and not sw_release_next and not sw_release_tread:
                         # ... and released too when the next step's own foothold, predicted from
                         # the pinned landing, lies outside the step limits (Cadence.release_next;
                         # once released, the step stays released)
@@ -956,11 +1171,46 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         sw_release_pred = pr
                         if _clip_name(pr, cad, cad.release_margin):
                             sw_release_next = True
-                    if ok and not sw_release_next:
+                    if ok and not sw_release_next and not sw_release_tread:
                         xy = kf_xy
                     else:
                         sw_released = True
-                if cad.tread_back or cad.tread_front:
+                planned_stair = False
+                if cad.stair_plan and terrain.stairs:
+                    # Cadence.stair_plan: this step and the next ones planned together on the
+                    # treads (sagittally), each as near its own ALIP foothold as the treads allow
+                    pinned = nominal is not None and not sw_released
+                    if sw_windows is None or sw_windows[0] != t_phase:
+                        o_w = contact[:2] + float((xy - contact[:2]) @ nl) * nl
+                        sw_windows = (t_phase, tread_windows(o_w, fw, terrain, cad.tread_back, cad.tread_front,
+                                                             cad.foot_half, -cad.max_behind,
+                                                             cad.stair_plan * cad.max_ahead))
+                        sw_stair, sw_stair_t = None, -math.inf
+                    wins = sw_windows[1]
+                    if len(wins) > 1 and t - sw_stair_t >= cad.stair_every:
+                        sw_stair_t = t
+                        s_cur = float((xy - contact[:2]) @ fw)
+                        per = [list(wins) for _ in range(cad.stair_plan)]
+                        if upcoming is not None and 1 <= upcoming_in < cad.stair_plan:
+                            s_u = float((np.asarray(upcoming.position[:2]) - contact[:2]) @ fw)
+                            per[upcoming_in] = _clip_windows(wins, s_u - cad.psp_bound, s_u + cad.psp_bound) \
+                                or per[upcoming_in]
+                        L_st = [mass * h * float((lookup(t + max(t_left, 0.0) + (i + 1) * tn)[1] + v_fb) @ fw)
+                                for i in range(cad.stair_plan)]
+                        plan_st = stair_preview(float((com[:2] - contact[:2]) @ fw), float(L @ fw),
+                                                max(t_left, 0.0) + shift_t, tn, tn - shift_t, L_st, per, w, mass, h,
+                                                (cad.max_behind, cad.max_ahead), s_cur) if per[0] else None
+                        sw_stair = None if plan_st is None else float(plan_st[0][0]) - s_cur
+                    if len(wins) > 1 and sw_stair is not None:
+                        xy = xy + sw_stair * fw
+                        planned_stair = True
+                        if pinned and float(np.hypot(*(xy - np.asarray(nominal.position[:2])))) > cad.psp_bound + 1e-9:
+                            # the plan takes a step onto psp's foothold out of the bound: the step
+                            # is released (reported, psp's foothold unmatched; once released it
+                            # stays released), rather than a bound broken or a tread missed
+                            sw_release_tread = True
+                            sw_released = True
+                if (cad.tread_back or cad.tread_front) and not planned_stair:
                     # stairs: the whole foot on one tread, the riser's nose clear of the tarsus
                     pinned = nominal is not None and not sw_released
                     xy, sw_tread = tread_foothold(xy, fw, terrain, cad.tread_back, cad.tread_front, cad.foot_half,
@@ -986,11 +1236,18 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             b = sw_target.copy()
             b[2] -= cad.land_depth
             p, vv, acc, s_h = swing_curve(a, b, sw_apex, min(max(tau, 0.0), 1.0), T_sw, g)
-            if cad.height_blend:
+            if cad.height_blend and not (cad.com_ramp and terrain.stairs):
                 # the CoM height above the lower of the stance's ground and the swing foot's,
                 # that one moving from where it lifted off to the target with the travel (a
                 # step down lowers the CoM before the landing, so the leg reaches the tread)
-                ref_com[2] = cad.H + min(ground, sw_ground0 + (sw_target[2] - sw_ground0) * s_h)
+                s_b, ds_b = (s_h, 0.0) if not cad.blend_by else _quintic01(tau / cad.blend_by)
+                z_sw = sw_ground0 + (sw_target[2] - sw_ground0) * s_b
+                ref_com[2] = cad.H + min(ground, z_sw)
+                if cad.blend_by and z_sw < ground:
+                    # Cadence.blend_by: the height's own rate as the reference velocity (else the
+                    # QP's damping towards zero vertical velocity holds the CoM back: it was
+                    # still descending at 0.3 m/s at the landing, and into the next stance)
+                    ref_vel[2] = (sw_target[2] - sw_ground0) * ds_b / (cad.blend_by * T_sw)
             if cad.swing_replan:
                 # Cadence.swing_replan: the horizontal reference from its own state at the
                 # last tick to the current target (before the travel starts: at the start)
@@ -1024,6 +1281,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                       "clip": _clip_name(sw_raw, cad)}
                 if cad.tread_back or cad.tread_front:
                     td["tread_shift"] = round(sw_tread, 4)  # moved along the heading onto a tread
+                if cad.stair_plan and sw_stair is not None:
+                    td["stair_shift"] = round(sw_stair, 4)  # moved by the plan over the treads
                 if any(cad.retime):
                     td["single_support"] = round(T_sw, 4)  # this step's, retimed (Cadence.retime)
                     td["swing_start"] = round(t_phase, 4)
@@ -1038,7 +1297,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     td["released"] = [nominal.psp[0], int(nominal.psp[1])]
                     # why: psp's foothold too far inside ("crossing"), or the next step's own
                     # foothold predicted out of the step limits ("next", with that prediction)
-                    td["release_reason"] = "next" if sw_release_next else "crossing"
+                    # ... or the treads' plan taking it out of the bound ("tread")
+                    td["release_reason"] = "tread" if sw_release_tread else "next" if sw_release_next else "crossing"
                     if sw_release_next:
                         td["release_pred"] = [round(float(v), 4) for v in sw_release_pred]
                 elif nominal is not None:
