@@ -156,9 +156,13 @@ void compute_weakened_safety(Game& g, std::ostream& out, bool verbose) {
             }
         }
         for (const Var& v : vars) cube.clear(v.var());
-        const bdd clause = clause_bdd(lits, vars);
-        by_length[length].push_back({lits, clause});
-        a |= !clause;  // the widened cube
+        std::vector<int> cube_vars;
+        std::vector<bool> cube_values;
+        for (size_t i = 0; i < vars.size(); ++i)
+            if (lits[i] != 0) cube_vars.push_back(vars[i].var()), cube_values.push_back(value[i] != 0);
+        // Only step 3 reads the clause's BDD, and only when the spec is realizable.
+        by_length[length].push_back({lits, spec_realizable ? clause_bdd(lits, vars) : bddfalse});
+        a |= cube_of(cube_vars, cube_values);  // the widened cube, !clause
     }
     size_t clauses = 0;
     for (const auto& group : by_length) clauses += group.second.size();
