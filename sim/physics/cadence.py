@@ -93,6 +93,14 @@ horizontal reference replanned each tick from its own state, :func:`replan_quint
 shares the time to psp's next foothold) and ``psp_delay``; measured in docs/sim-mujoco.md, Physics,
 session 10.
 
+Session 11: ``release_back`` (in :func:`keyframe_cadence`, 0.28 m) also releases a pinned step whose
+next own step is predicted that far behind it (:func:`release_limit`).  Why: from psp's fifth
+step on psp steps every 0.905 s, two of the walker's ~0.43 s steps, while psp's consecutive
+footholds belong to opposite feet, so between them lie an odd number of own steps: they
+alternate three and one, and the one is a 0.4 m step in 0.43 s that a pinned landing cannot take
+from a CoM walking at psp's 0.44 m/s (the full scenario 2 fell so at 11.14 s: the CoM stopped and
+turned back over psp's left foothold 4).  Measured in docs/sim-mujoco.md, Physics, session 11.
+
 Session 11, stairs (all off by default): ``stair_plan`` (each step's sagittal foothold planned
 with the next ones on the treads, :func:`stair_preview` over :func:`tread_windows`; a pinned step
 it takes out of the bound is released, reason "tread"), ``alip_drop`` (a step onto other ground
@@ -258,6 +266,12 @@ class Cadence:
     release_next: bool = False
     release_margin: float = 0.0
     release_alip: bool = False   # predict with ALIP's flow even when ``step_map`` is given
+    # session 11 (track11): with ``release_next``, a pinned step is released too when that
+    # prediction lies more than ``release_back`` [m] *behind* the pinned foothold (sagittal): the
+    # pinned landing would stop the CoM and turn it back.  The full scenario 2 fell so at 11.14 s
+    # (psp's left foothold 4, pinned 0.21 m ahead of a CoM at 0.44 m/s, predicted next step 0.36 m
+    # behind, within the limits; docs/sim-mujoco.md, Physics, session 11).  None: off
+    release_back: float | None = None
     # session 9: the single supports of a step aimed at psp's foothold and of the step before it
     # are shortened by at most ``retime[0]`` and lengthened by at most ``retime[1]`` [s] each, so
     # that the pinned step lands nearer psp's touch-down time ((0, 0): every single support is
@@ -392,10 +406,15 @@ def keyframe_cadence(**changes) -> Cadence:
     (docs/sim-mujoco.md, Physics, session 10): scenarios 2 and 4 short walk without a fall (neither
     completed: one and three footholds released), and so they do with ``psp_delay`` 0 and 0.1;
     0.3 falls in scenario 4.  Along ``T_ss`` it is one point: 0.3 trips in scenario 2, and 0.33,
-    0.34, 0.36, 0.37 s fall in one or both (mostly standing after the plan)."""
+    0.34, 0.36, 0.37 s fall in one or both (mostly standing after the plan).  Session 11: and a
+    pinned step released when its next own step is predicted more than 0.28 m behind it
+    (``release_back``): scenarios 2 and 4 short give the same runs as without it, and the full
+    scenario 2 walks its whole plan (it fell at 11.14 s, walking) and falls standing 1.8 s after
+    the last step; the same with 0.0-0.3, while 0.4 falls walking in the full scenario 2 and 0.2
+    releases one more foothold in scenario 4 short (docs/sim-mujoco.md, Physics, session 11)."""
     kw = dict(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=probe_step_map(), max_width=0.7,
               stop_steps=4, stand_match=True, release_next=True, release_margin=0.1, release_alip=True, T_ss=0.35,
-              psp_delay=0.2)
+              psp_delay=0.2, release_back=0.28)
     kw.update(changes)
     return Cadence(**kw)
 
@@ -424,6 +443,18 @@ def _clip_name(raw: tuple, cad: Cadence, margin: float = 0.0) -> str:
                               ("wide", raw[1] > cad.max_width + margin),
                               ("narrow", raw[1] < cad.min_width - margin)) if hit]
     return "+".join(names)
+
+
+def release_limit(pred, cad: Cadence) -> str:
+    """Why a pinned step is released (``Cadence.release_next``), from ``pred`` = (ahead, outwards)
+    [m], the next step's own ALIP foothold predicted from the pinned landing (:func:`next_foothold`,
+    heading frame of the pinned foothold): the step limits it exceeds by more than
+    ``release_margin`` (:func:`_clip_name`), else "back" when ``release_back`` is set and it lies
+    more than that far behind the pinned foothold (the CoM would turn back), else "" (kept)."""
+    lim = _clip_name(pred, cad, cad.release_margin)
+    if not lim and cad.release_back is not None and pred[0] < -cad.release_back:
+        lim = "back"
+    return lim
 
 
 def keyframe_foothold(alip_xy, nominal_xy, contact_xy, outward, bound: float, min_width: float):
@@ -886,6 +917,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_raw = (0.0, 0.0)
     sw_released = False
     sw_release_next, sw_release_pred = False, None  # Cadence.release_next: this step released, and why
+    sw_release_limit = ""  # ... the limit the prediction broke (a _clip_name, or "back")
     sw_release_tread = False  # Cadence.stair_plan: this step released, its psp foothold off the treads' plan
     T_sw = cad.T_ss  # this step's single support [s] (Cadence.retime)
     sw_preview = 0
@@ -912,9 +944,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
         and psp's foothold of the step after it (or None); the step's release state is reset."""
-        nonlocal nominal, upcoming, upcoming_in, T_sw, sw_release_next, sw_release_pred, sw_release_tread
+        nonlocal nominal, upcoming, upcoming_in, T_sw, sw_release_next, sw_release_pred, sw_release_limit
+        nonlocal sw_release_tread
         T_sw = cad.T_ss
-        sw_release_next, sw_release_pred = False, None
+        sw_release_next, sw_release_pred, sw_release_limit = False, None, ""
         sw_release_tread = False
         if psp_feet is None:
             return
@@ -1169,8 +1202,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                                            side, w, mass, h, None if cad.release_alip else cad.step_map,
                                            swing_foot)
                         sw_release_pred = pr
-                        if _clip_name(pr, cad, cad.release_margin):
-                            sw_release_next = True
+                        lim = release_limit(pr, cad)
+                        if lim:
+                            sw_release_next, sw_release_limit = True, lim
                     if ok and not sw_release_next and not sw_release_tread:
                         xy = kf_xy
                     else:
@@ -1301,6 +1335,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     td["release_reason"] = "tread" if sw_release_tread else "next" if sw_release_next else "crossing"
                     if sw_release_next:
                         td["release_pred"] = [round(float(v), 4) for v in sw_release_pred]
+                        td["release_limit"] = sw_release_limit
                 elif nominal is not None:
                     td["planned"] = [round(float(x), 4) for x in nominal.position[:2]]
                     td["planned_time"] = round(nominal.time, 4)
