@@ -202,6 +202,20 @@ class Cadence:
     # and Cassie stands only on feet at least this far apart across the heading (0: off; line
     # feet 13 cm apart fell standing, scenario 4, session 10)
     stand_width: float = 0.0
+    # session 11: ... and at most ``stand_max_width`` [m] across it (0: off): a stop step after
+    # psp's last foothold (the capture step or ALIP's) lands at most this far outwards of the
+    # stance foot, but never so narrow that the capture point predicted to its switch lies less
+    # than ``stand_margin`` inside the new foot's line (:func:`stop_step_inwards`), and Cassie
+    # stands only on feet at most this far apart across the heading, else steps again: every
+    # stand that fell in session 10 began on feet 0.36-0.59 m across, the one that held 0.20 m
+    stand_max_width: float = 0.0
+    # session 11: the stand's capture-point test on the polygon the centre of pressure can still
+    # reach with every contact point at the stand's force floor (``stand_cop_floor``,
+    # :func:`cop_floor_polygon`; False: the feet's whole polygon, as before).  With 40 N on each
+    # of the four points of a ~31 kg Cassie the centre of pressure keeps 26 % of the stance's
+    # width away from either foot's line: a stand begun with the capture point 0.12 m from the
+    # right foot on feet 0.45 m across could not stop the CoM (scenario 2, traced, session 11)
+    stand_cop_floor: bool = False
     # more of the stand's Gains, as (field, value) pairs (with ``stand_hold``; () : none)
     stand_set: tuple = ()
     # session 10, stairs (all off by default): every step's foothold moved along the heading, by
@@ -529,6 +543,35 @@ def capture_stop_foothold(x_rel, L, t_switch: float, omega: float, mass: float, 
     over it."""
     x_s, L_s = alip_flow(np.asarray(x_rel, float), np.asarray(L, float), max(t_switch, 0.0), omega, mass, height)
     return 2.0 * (x_s + L_s / (mass * height * omega))
+
+
+def cop_floor_polygon(points, fz_min: float, weight: float):
+    """The corners of the region the centre of pressure can reach when each of the contact
+    ``points`` (k, 2+) carries at least ``fz_min`` [N] of the total normal force ``weight`` [N]
+    (``Cadence.stand_cop_floor``): with the forces ``fz_min + (weight - k fz_min) l_i``, l_i >= 0
+    summing to 1, the centre of pressure is ``c + s (q - c)``, ``c`` the points' mean, ``q`` any
+    point of their hull and ``s = 1 - k fz_min / weight``; so the hull shrunk about ``c`` by
+    ``s`` (all at ``c`` when the floor takes the whole weight).  Returns (k, 2)."""
+    pts = np.asarray(points, float)[:, :2]
+    c = pts.mean(axis=0)
+    s = max(1.0 - len(pts) * fz_min / weight, 0.0)
+    return c + s * (pts - c)
+
+
+def stop_step_inwards(p_rel, xi_rel, outward, max_width: float, margin: float):
+    """A stop step brought inwards (``Cadence.stand_max_width``): the foothold offset ``p_rel``
+    (2,) [m] from the stance contact with its component along ``outward`` (the unit vector from
+    the stance foot towards the swing foot's side) at most ``max_width``, but at least the
+    capture point's ``xi_rel`` (2,) (predicted to the pivot switch, from the stance contact) plus
+    ``margin``: with line feet the support polygon spans the feet's lines across the heading, so
+    a step narrower than that would leave the capture point outside the new stance and the CoM
+    could not be stopped over it (Pratt et al. 2006).  A step already at most that wide, and its
+    component along the heading, are unchanged.  Returns the offset (2,)."""
+    p = np.asarray(p_rel, float)
+    e = np.asarray(outward, float)
+    out = float(p @ e)
+    cap = max(max_width, float(np.asarray(xi_rel, float) @ e) + margin)
+    return p + (min(out, cap) - out) * e
 
 
 def next_foothold(x_sw, L_sw, u, L_des_next, t_step: float, t_aim: float, fw, nl, side: float,
@@ -916,10 +959,14 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     # (Cadence.stand_square: only when that stance is square)
                     p_cap = capture_stop_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, w, mass, h)
                     fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                    out_c = (1.0 if swing_foot == "left" else -1.0) * np.array([-fw_c[1], fw_c[0]])
                     if not cad.stand_square or abs(float(p_cap @ fw_c)) <= cad.stand_square:
                         p_rel = p_cap
-                        out_c = (1.0 if swing_foot == "left" else -1.0) * np.array([-fw_c[1], fw_c[0]])
                         p_rel = p_rel + max(cad.stand_width - float(p_rel @ out_c), 0.0) * out_c
+                    if cad.stand_max_width:
+                        # Cadence.stand_max_width: a wide stop step comes inwards, the capture
+                        # point (half the capture foothold) kept inside the new stance
+                        p_rel = stop_step_inwards(p_rel, 0.5 * p_cap, out_c, cad.stand_max_width, cad.stand_margin)
                 # within reach, no crossing (heading frame)
                 fw = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 side = 1.0 if swing_foot == "left" else -1.0
@@ -1092,16 +1139,20 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         p_leave = d.site_xpos[sole_site[stance]][:2]
                         grow = math.exp(w0 * max(cad.T_ds * cad.ds_shift - (t - t_phase), 0.0))
                         xi = p_leave + (com[:2] + v_now[:2] / w0 - p_leave) * grow
-                        far = support_margin(xi, osc.foot_points(d, "left") + osc.foot_points(d, "right")) \
-                            < cad.stand_margin
+                        pts_c = osc.foot_points(d, "left") + osc.foot_points(d, "right")
+                        if cad.stand_cop_floor:  # where the centre of pressure can go with the floor
+                            pts_c = cop_floor_polygon(pts_c, cad.stand_fz_min, mass * G)
+                        far = support_margin(xi, pts_c) < cad.stand_margin
                         if cad.stand_square:  # and the feet side by side along the heading
                             fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                             stagger = (d.site_xpos[sole_site["left"]][:2] - d.site_xpos[sole_site["right"]][:2]) @ fw_c
                             far = far or abs(float(stagger)) > cad.stand_square
+                        nl_c = np.array([-math.sin(yaw_ref), math.cos(yaw_ref)])
+                        across = float((d.site_xpos[sole_site["left"]][:2] - d.site_xpos[sole_site["right"]][:2]) @ nl_c)
                         if cad.stand_width:  # and not narrow across it
-                            nl_c = np.array([-math.sin(yaw_ref), math.cos(yaw_ref)])
-                            across = (d.site_xpos[sole_site["left"]][:2] - d.site_xpos[sole_site["right"]][:2]) @ nl_c
-                            far = far or float(across) < cad.stand_width
+                            far = far or across < cad.stand_width
+                        if cad.stand_max_width:  # nor wide (Cadence.stand_max_width)
+                            far = far or across > cad.stand_max_width
                     else:
                         far = math.hypot(v_now[0], v_now[1]) > cad.stop_speed
                     if far:

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from sim.physics.alip import G
-from sim.physics.cadence import SETTLE_GAINS, Cadence, capture_stop_foothold, stand_gains, support_margin
+from sim.physics.cadence import (SETTLE_GAINS, Cadence, capture_stop_foothold, cop_floor_polygon, stand_gains,
+                                 stop_step_inwards, support_margin)
 
 
 def test_support_margin_of_a_square_against_hand_values():
@@ -81,6 +82,68 @@ def test_capture_stop_foothold_brings_the_pendulum_to_rest_between_the_feet():
 
 def test_capture_stop_foothold_at_rest_is_twice_the_com_offset():
     assert capture_stop_foothold(np.array([0.02, -0.11]), np.zeros(2), 0.0, 3.5, 31.0, 0.8) == pytest.approx([0.04, -0.22])
+
+
+def test_stop_step_inwards_against_hand_values():
+    """``Cadence.stand_max_width``: the right foot swings (outwards is -y, heading +x)."""
+    e = np.array([0.0, -1.0])
+    # a 0.5 m wide step with the capture point 0.2 m out: in to 0.25 m, its sagittal part kept
+    np.testing.assert_allclose(stop_step_inwards([0.05, -0.5], [0.02, -0.2], e, 0.25, 0.03), [0.05, -0.25])
+    # the capture point 0.3 m out: only in to 0.33 m (it stays 3 cm inside the new foot's line)
+    np.testing.assert_allclose(stop_step_inwards([0.05, -0.5], [0.02, -0.3], e, 0.25, 0.03), [0.05, -0.33])
+    # a step already narrower is unchanged, even with the capture point outside it
+    np.testing.assert_allclose(stop_step_inwards([0.05, -0.15], [0.02, -0.3], e, 0.25, 0.03), [0.05, -0.15])
+    # a turned heading (outwards +x-ish for the left foot)
+    c, s_ = math.cos(0.4), math.sin(0.4)
+    fw, out = np.array([c, s_]), np.array([-s_, c])
+    p = stop_step_inwards(0.1 * fw + 0.45 * out, 0.05 * fw + 0.1 * out, out, 0.3, 0.03)
+    np.testing.assert_allclose([p @ fw, p @ out], [0.1, 0.3], atol=1e-12)
+
+
+def test_stop_step_inwards_keeps_the_capture_point_inside_the_line_feet():
+    """Checked by the independent hull margin (:func:`support_margin`): stance and new foot as
+    line feet 0.2 m long along the heading, the capture point between their toes and heels; after
+    the step it lies at least the margin inside their support polygon whenever it lay at least
+    that far outwards of the stance foot's line."""
+    rng = np.random.default_rng(11)
+    fw, out = np.array([1.0, 0.0]), np.array([0.0, -1.0])
+    ends = np.array([-0.1, 0.1])
+    checked = 0
+    for _ in range(300):
+        xi = np.array([rng.uniform(-0.03, 0.03), -rng.uniform(0.0, 0.5)])
+        p = np.array([rng.uniform(-0.02, 0.02), -rng.uniform(0.1, 0.8)])
+        q = stop_step_inwards(p, xi, out, 0.25, 0.03)
+        assert q @ fw == p @ fw and q @ out <= max(0.25, xi @ out + 0.03) + 1e-12
+        if q @ out <= xi @ out + 0.03 - 1e-9 or xi @ out < 0.03:
+            continue  # a step already too narrow (left unchanged), or the capture point inside the stance foot
+        feet = [(x, 0.0) for x in ends] + [(q[0] + x, q[1]) for x in ends]
+        assert support_margin(xi, feet) >= 0.03 - 1e-6
+        checked += 1
+    assert checked > 100
+
+
+def test_cop_floor_polygon_is_where_floored_forces_put_the_centre_of_pressure():
+    """Against the centre of pressure of sampled forces (each point at least the floor, the
+    total the weight): every one lies inside the shrunk polygon, and the extremes (all the
+    force above the floor on one point) are its corners; two line feet 0.45 m across with 40 N
+    on each of four points of 304 N keep it 0.118 m off each foot's line (hand value)."""
+    rng = np.random.default_rng(12)
+    feet = np.array([[-0.1, 0.0], [0.1, 0.0], [-0.05, 0.45], [0.15, 0.45]])
+    fz_min, weight = 40.0, 304.0
+    poly = cop_floor_polygon(feet, fz_min, weight)
+    for _ in range(500):
+        f = fz_min + (weight - 4 * fz_min) * rng.dirichlet(np.ones(4) * 0.3)
+        cop = f @ feet / f.sum()
+        assert support_margin(cop, poly) >= -1e-9
+    for i in range(4):
+        f = np.full(4, fz_min)
+        f[i] += weight - 4 * fz_min
+        np.testing.assert_allclose(f @ feet / weight, poly[i], atol=1e-12)
+    # laterally: from 0.45 * 80 / 304 to 0.45 * (1 - 80 / 304)
+    assert poly[:, 1].min() == pytest.approx(0.45 * 80 / 304) and poly[:, 1].max() == pytest.approx(0.45 * 224 / 304)
+    # no floor: the feet's own polygon; a floor that takes the whole weight: one point
+    np.testing.assert_allclose(cop_floor_polygon(feet, 0.0, weight), feet)
+    assert np.ptp(cop_floor_polygon(feet, 100.0, weight), axis=0) == pytest.approx([0.0, 0.0])
 
 
 def test_stand_gains_change_only_the_force_floor_and_the_press():
