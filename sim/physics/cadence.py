@@ -216,6 +216,11 @@ class Cadence:
     # width away from either foot's line: a stand begun with the capture point 0.12 m from the
     # right foot on feet 0.45 m across could not stop the CoM (scenario 2, traced, session 11)
     stand_cop_floor: bool = False
+    # ... but not after a capture stop step (``stand_trust_capture``): it aimed the feet's middle
+    # at the capture point, and a stance refused after one steps again from a capture point in
+    # the middle of the feet, which then diverges from the new stance foot (the stop steps grew
+    # 0.44 -> 0.76 m wide and Cassie fell, scenario 2, session 11)
+    stand_trust_capture: bool = False
     # more of the stand's Gains, as (field, value) pairs (with ``stand_hold``; () : none)
     stand_set: tuple = ()
     # session 10, stairs (all off by default): every step's foothold moved along the heading, by
@@ -745,6 +750,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     bias = {f: np.array(cad.observer_init, float) for f in FEET}  # the observed model miss per foot (sagittal, outwards), Cadence.observer
     sw_apex = 0.0
     sw_tread = 0.0  # Cadence.tread_back: this step's shift along the heading onto a tread [m]
+    sw_stop = None  # Cadence.stand_capture: this stop step's kind ("capture" or "alip"), else None
+    landed_stop = None  # ... and the kind of the step that landed last
     sw_ground0 = 0.0  # the ground under the swing foot where it lifted off (Cadence.height_blend)
     t_start_sim = t0 - cad.settle
     # keyframe mode's stop steps lengthen the run after the plan by their time (0 by default)
@@ -960,8 +967,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     p_cap = capture_stop_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, w, mass, h)
                     fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                     out_c = (1.0 if swing_foot == "left" else -1.0) * np.array([-fw_c[1], fw_c[0]])
+                    sw_stop = "alip"
                     if not cad.stand_square or abs(float(p_cap @ fw_c)) <= cad.stand_square:
                         p_rel = p_cap
+                        sw_stop = "capture"
                         p_rel = p_rel + max(cad.stand_width - float(p_rel @ out_c), 0.0) * out_c
                     if cad.stand_max_width:
                         # Cadence.stand_max_width: a wide stop step comes inwards, the capture
@@ -1071,6 +1080,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                       "clip": _clip_name(sw_raw, cad)}
                 if cad.tread_back or cad.tread_front:
                     td["tread_shift"] = round(sw_tread, 4)  # moved along the heading onto a tread
+                landed_stop = sw_stop
+                if sw_stop is not None:
+                    td["stop"] = sw_stop  # a stop step after psp's last foothold: the capture step or ALIP's
+                    sw_stop = None
                 if any(cad.retime):
                     td["single_support"] = round(T_sw, 4)  # this step's, retimed (Cadence.retime)
                     td["swing_start"] = round(t_phase, 4)
@@ -1140,7 +1153,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         grow = math.exp(w0 * max(cad.T_ds * cad.ds_shift - (t - t_phase), 0.0))
                         xi = p_leave + (com[:2] + v_now[:2] / w0 - p_leave) * grow
                         pts_c = osc.foot_points(d, "left") + osc.foot_points(d, "right")
-                        if cad.stand_cop_floor:  # where the centre of pressure can go with the floor
+                        if cad.stand_cop_floor and not (cad.stand_trust_capture and landed_stop == "capture"):
+                            # where the centre of pressure can go with the floor
                             pts_c = cop_floor_polygon(pts_c, cad.stand_fz_min, mass * G)
                         far = support_margin(xi, pts_c) < cad.stand_margin
                         if cad.stand_square:  # and the feet side by side along the heading
