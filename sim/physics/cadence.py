@@ -92,6 +92,15 @@ horizontal reference replanned each tick from its own state, :func:`replan_quint
 ``swing_rigid`` (the swing feedback on the rigid model's sole), ``phase_lock`` (every own step
 shares the time to psp's next foothold) and ``psp_delay``; measured in docs/sim-mujoco.md, Physics,
 session 10.
+
+Session 11 (the stop and the stand): ``stand_cop_floor`` tests the stand's capture point on the
+polygon the centre of pressure can reach with the stand's force floor (:func:`cop_floor_polygon`),
+``stand_trust_capture`` exempts a stance a capture stop step made, and ``stand_max_width``
+(:func:`stop_step_inwards`) brings wide stop steps in.  :func:`keyframe_cadence` now adds session
+10's stand with the first two, ``stand_square`` 0.25 and ``swing_w`` 35: scenarios 2, 3 and 4 short
+walk and stand after the plan without a fall (footholds released, so not completed); a point along
+``swing_w`` (30 and 40 fall standing in one scenario each); ``stand_max_width`` did not help
+(docs/sim-mujoco.md, Physics, session 11).
 """
 
 from __future__ import annotations
@@ -212,7 +221,7 @@ class Cadence:
     # session 11: the stand's capture-point test on the polygon the centre of pressure can still
     # reach with every contact point at the stand's force floor (``stand_cop_floor``,
     # :func:`cop_floor_polygon`; False: the feet's whole polygon, as before).  With 40 N on each
-    # of the four points of a ~31 kg Cassie the centre of pressure keeps 26 % of the stance's
+    # of the four points of Cassie's 327 N the centre of pressure keeps 24 % of the stance's
     # width away from either foot's line: a stand begun with the capture point 0.12 m from the
     # right foot on feet 0.45 m across could not stop the CoM (scenario 2, traced, session 11)
     stand_cop_floor: bool = False
@@ -371,21 +380,34 @@ def probe_step_map():
 
 
 def keyframe_cadence(**changes) -> Cadence:
-    """Keyframe mode's one setting (gait "keyframe"; session 10), ``changes`` applied on top: psp's
-    footholds through the spread preview over two own steps planned with :func:`probe_step_map`,
-    steps up to 0.7 m wide, up to four free stop steps and a stand starting at the CoM's velocity
-    after psp's last foothold (session 8), a pinned step released when its next own foothold is
-    predicted by ALIP's flow more than 0.1 m out of the step limits (session 9), a 0.35 s single
-    support and psp's footholds aimed at 0.2 s after psp's touch-downs (``psp_delay``).  Measured
-    (docs/sim-mujoco.md, Physics, session 10): scenarios 2 and 4 short walk without a fall (neither
-    completed: one and three footholds released), and so they do with ``psp_delay`` 0 and 0.1;
-    0.3 falls in scenario 4.  Along ``T_ss`` it is one point: 0.3 trips in scenario 2, and 0.33,
-    0.34, 0.36, 0.37 s fall in one or both (mostly standing after the plan)."""
+    """Keyframe mode's one setting (gait "keyframe"; sessions 10 and 11), ``changes`` applied on
+    top: psp's footholds through the spread preview over two own steps planned with
+    :func:`probe_step_map`, steps up to 0.7 m wide, a stand starting at the CoM's velocity after
+    psp's last foothold (session 8), a pinned step released when its next own foothold is predicted
+    by ALIP's flow more than 0.1 m out of the step limits (session 9), a 0.35 s single support and
+    psp's footholds aimed at 0.2 s after psp's touch-downs (``psp_delay``, session 10), the swing
+    sole's weight 35 (session 9's for scenario 3), and session 10's stand (both feet kept loaded,
+    up to eight capture-point stop steps) with session 11's stop rule: the stand begins only with
+    the capture point inside the polygon the centre of pressure can reach with the stand's force
+    floor (``stand_cop_floor``) unless a capture stop step made the stance
+    (``stand_trust_capture``), on feet at most 0.25 m apart along the heading (``stand_square``).
+    Measured (docs/sim-mujoco.md, Physics, session 11): scenarios 2, 3 and 4 short walk and stand
+    after the plan without a fall (none completed: three, five and four footholds released), and
+    so they do with ``stand_square`` 0.2 and 0.3; session 10's setting (``stop_steps`` 4, session
+    8's stand, ``swing_w`` 20) tripped in scenario 3, and each part of the stop rule left out falls
+    standing in one of the three."""
     kw = dict(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=probe_step_map(), max_width=0.7,
-              stop_steps=4, stand_match=True, release_next=True, release_margin=0.1, release_alip=True, T_ss=0.35,
-              psp_delay=0.2)
+              stop_steps=8, stand_match=True, release_next=True, release_margin=0.1, release_alip=True, T_ss=0.35,
+              psp_delay=0.2, swing_w=35.0, stand_hold=True, stand_capture=True, stand_square=0.25,
+              stand_cop_floor=True, stand_trust_capture=True)
     kw.update(changes)
     return Cadence(**kw)
+
+
+#: keyframe_cadence()'s fields that session 11 changed, at session 10's values (its setting is
+#: ``keyframe_cadence(**SESSION10_KEYFRAME)``; tests/sim_physics keeps walking it)
+SESSION10_KEYFRAME = dict(stop_steps=4, swing_w=None, stand_hold=False, stand_capture=False, stand_square=0.0,
+                          stand_cop_floor=False, stand_trust_capture=False)
 
 
 def _quintic01(s: float) -> tuple[float, float]:

@@ -316,13 +316,49 @@ def test_retime_moves_a_pinned_step_towards_psps_time_within_its_bound(cassie_xm
     assert any(abs(td["single_support"] - cad.T_ss) > 0.01 for td in tds)
 
 
+def _walked_every_psp_foothold(plan, r):
+    """Every psp foothold was stepped on (within the bound) or released (reported), each once,
+    and none missed silently."""
+    seqs = {f: plan.foot_sequence(f) for f in ("left", "right")}
+    every = sorted([f, k] for f in seqs for k in range(1, len(seqs[f])))
+    handled = sorted(td["psp"] for td in r.touchdowns if "psp" in td) + \
+        sorted(td["released"] for td in r.touchdowns if "released" in td)
+    return sorted(handled) == every
+
+
 @pytest.mark.parametrize("name, released", [("straight", 1), ("stop_restart", 3)])
-def test_keyframe_setting_walks_straight_and_stop_restart_short_without_a_fall(cassie_xml, name, released):
-    """Keyframe mode's one setting (``keyframe_cadence``, session 10: session 9's scenario-4
-    setting with a 0.35 s single support and psp's footholds aimed at 0.2 s after psp's times) walks scenarios 2 and 4 short without a fall, where
+def test_session10_keyframe_setting_walks_straight_and_stop_restart_short_without_a_fall(cassie_xml, name, released):
+    """Session 10's keyframe setting (``keyframe_cadence(**SESSION10_KEYFRAME)``: session 9's
+    scenario-4 setting with a 0.35 s single support and psp's footholds aimed at 0.2 s after psp's times) walks scenarios 2 and 4 short without a fall, where
     session 9 needed a different swing weight for each (docs/sim-mujoco.md, Physics, session 10).
     It is not *completed*: the released footholds stay unmatched (``released`` of them, measured;
     more is a regression), and every unmatched foothold is a reported release."""
+    from sim.physics import scenarios
+    from sim.physics.cadence import SESSION10_KEYFRAME, keyframe_cadence, simulate_cadence
+
+    cad = keyframe_cadence(**SESSION10_KEYFRAME)
+    terrain, plan, _ = scenarios.build(name, short=True)
+    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+    m = r.metrics
+    assert m["falls"] == 0, m["fall"]
+    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    # it walked the whole plan: every psp foothold was stepped on (within the bound) or released
+    # (reported), each once, and none missed silently
+    assert _walked_every_psp_foothold(plan, r)
+    assert m["sim_time_s"] >= float(plan.times[-1] - plan.times[0]) + cad.settle
+    assert m["footholds_unmatched"] == m["keyframes_released"] == m["keyframes_released_next"]
+    assert m["foothold_correction_max"] <= cad.psp_bound
+    assert m["footholds_unmatched"] <= released
+
+
+@pytest.mark.parametrize("name, released", [("straight", 3), ("turns", 5), ("stop_restart", 4)])
+def test_keyframe_setting_walks_and_stands_in_scenarios_2_3_4_short_without_a_fall(cassie_xml, name, released):
+    """Keyframe mode's one setting (``keyframe_cadence``, session 11: session 10's with the swing
+    weight 35 and session 10's stand under session 11's stop rule, the capture point inside the
+    polygon the floored centre of pressure can reach) walks scenarios 2, 3 and 4 short without a
+    fall and stands after each to the run's end (docs/sim-mujoco.md, Physics, session 11).  Not
+    *completed*: ``released`` footholds released (measured; more is a regression; session 10's
+    setting released one and three in scenarios 2 and 4 and tripped in scenario 3)."""
     from sim.physics import scenarios
     from sim.physics.cadence import keyframe_cadence, simulate_cadence
 
@@ -332,17 +368,21 @@ def test_keyframe_setting_walks_straight_and_stop_restart_short_without_a_fall(c
     m = r.metrics
     assert m["falls"] == 0, m["fall"]
     assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
-    # it walked the whole plan: every psp foothold was stepped on (within the bound) or released
-    # (reported), each once, and none missed silently
-    seqs = {f: plan.foot_sequence(f) for f in ("left", "right")}
-    every = sorted([f, k] for f in seqs for k in range(1, len(seqs[f])))
-    handled = sorted(td["psp"] for td in r.touchdowns if "psp" in td) + \
-        sorted(td["released"] for td in r.touchdowns if "released" in td)
-    assert sorted(handled) == every
+    assert _walked_every_psp_foothold(plan, r)
     assert m["sim_time_s"] >= float(plan.times[-1] - plan.times[0]) + cad.settle
-    assert m["footholds_unmatched"] == m["keyframes_released"] == m["keyframes_released_next"]
+    assert m["footholds_unmatched"] == m["keyframes_released"]
     assert m["foothold_correction_max"] <= cad.psp_bound
     assert m["footholds_unmatched"] <= released
+    # ...then it stood: no step for 2 s or more to the run's end, at rest, between its feet (the
+    # last touch-down of each foot)
+    last = r.touchdowns[-1]
+    assert last["time"] >= float(plan.times[-1]) - 0.5
+    assert r.frames_t[-1] - last["time"] >= 2.0
+    feet = {td["foot"]: np.array(td["actual"]) for td in r.touchdowns}
+    mid = 0.5 * (feet["left"] + feet["right"])
+    tail = r.frames_t >= r.frames_t[-1] - 1.0
+    assert np.max(np.ptp(r.com[tail, :2], axis=0)) < 0.01
+    assert float(np.hypot(*(r.com[-1, :2] - mid))) < 0.05
 
 
 def test_walk_gains_take_the_swing_weight_and_nothing_else():

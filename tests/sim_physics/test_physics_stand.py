@@ -126,10 +126,10 @@ def test_cop_floor_polygon_is_where_floored_forces_put_the_centre_of_pressure():
     """Against the centre of pressure of sampled forces (each point at least the floor, the
     total the weight): every one lies inside the shrunk polygon, and the extremes (all the
     force above the floor on one point) are its corners; two line feet 0.45 m across with 40 N
-    on each of four points of 304 N keep it 0.118 m off each foot's line (hand value)."""
+    on each of four points of 327 N (Cassie's weight) keep it 0.110 m off each foot's line (hand value)."""
     rng = np.random.default_rng(12)
     feet = np.array([[-0.1, 0.0], [0.1, 0.0], [-0.05, 0.45], [0.15, 0.45]])
-    fz_min, weight = 40.0, 304.0
+    fz_min, weight = 40.0, 327.0
     poly = cop_floor_polygon(feet, fz_min, weight)
     for _ in range(500):
         f = fz_min + (weight - 4 * fz_min) * rng.dirichlet(np.ones(4) * 0.3)
@@ -139,8 +139,8 @@ def test_cop_floor_polygon_is_where_floored_forces_put_the_centre_of_pressure():
         f = np.full(4, fz_min)
         f[i] += weight - 4 * fz_min
         np.testing.assert_allclose(f @ feet / weight, poly[i], atol=1e-12)
-    # laterally: from 0.45 * 80 / 304 to 0.45 * (1 - 80 / 304)
-    assert poly[:, 1].min() == pytest.approx(0.45 * 80 / 304) and poly[:, 1].max() == pytest.approx(0.45 * 224 / 304)
+    # laterally: from 0.45 * 80 / 327 to 0.45 * (1 - 80 / 327)
+    assert poly[:, 1].min() == pytest.approx(0.1101, abs=1e-4) and poly[:, 1].max() == pytest.approx(0.45 - 0.1101, abs=1e-4)
     # no floor: the feet's own polygon; a floor that takes the whole weight: one point
     np.testing.assert_allclose(cop_floor_polygon(feet, 0.0, weight), feet)
     assert np.ptp(cop_floor_polygon(feet, 100.0, weight), axis=0) == pytest.approx([0.0, 0.0])
