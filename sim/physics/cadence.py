@@ -99,7 +99,8 @@ polygon the centre of pressure can reach with the stand's force floor (:func:`co
 (:func:`stop_step_inwards`) brings wide stop steps in.  :func:`keyframe_cadence` now adds session
 10's stand with the first two, ``stand_square`` 0.25 and ``swing_w`` 35: scenarios 2, 3 and 4 short
 walk and stand after the plan without a fall (footholds released, so not completed); a point along
-``swing_w`` (30 and 40 fall standing in one scenario each); ``stand_max_width`` did not help
+``swing_w`` (30 and 40 fall standing in one scenario each) and ``stand_margin`` (0.05 falls in
+scenario 2); ``stand_max_width`` did not help
 (docs/sim-mujoco.md, Physics, session 11).
 """
 
@@ -393,9 +394,10 @@ def keyframe_cadence(**changes) -> Cadence:
     (``stand_trust_capture``), on feet at most 0.25 m apart along the heading (``stand_square``).
     Measured (docs/sim-mujoco.md, Physics, session 11): scenarios 2, 3 and 4 short walk and stand
     after the plan without a fall (none completed: three, five and four footholds released), and
-    so they do with ``stand_square`` 0.2 and 0.3; session 10's setting (``stop_steps`` 4, session
-    8's stand, ``swing_w`` 20) tripped in scenario 3, and each part of the stop rule left out falls
-    standing in one of the three."""
+    so they do with ``stand_square`` 0.2 and 0.3; ``swing_w`` 30 and 40 and ``stand_margin`` 0.05
+    fall in one of the three each.  Session 10's setting (``stop_steps`` 4, session 8's stand,
+    ``swing_w`` 20) tripped in scenario 3; at ``stand_square`` 0.15 without ``stand_cop_floor``
+    scenarios 3 and 4 fall standing, without ``stand_trust_capture`` scenario 2."""
     kw = dict(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=probe_step_map(), max_width=0.7,
               stop_steps=8, stand_match=True, release_next=True, release_margin=0.1, release_alip=True, T_ss=0.35,
               psp_delay=0.2, swing_w=35.0, stand_hold=True, stand_capture=True, stand_square=0.25,
