@@ -1,6 +1,10 @@
 // --computeWeakenedSafetyAssumptions (see weakened_safety.hpp).
 #include "weakened_safety.hpp"
 
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -24,16 +28,36 @@ struct Var {
 /// A clause over the variables: +1 the literal v, -1 the literal !v, 0 absent.
 using Literals = std::vector<int>;
 
+/// The disjunction of c's literals, built from the deepest BDD level up: each literal is
+/// then above every variable of the disjunction so far and adds one node. (In variable
+/// order, after sifting, each one rebuilt the part below its level; cube_of does the same
+/// for conjunctions.) The same BDD either way.
 bdd clause_bdd(const Literals& c, const std::vector<Var>& vars) {
-    bdd f = bddfalse;
+    std::vector<std::pair<int, size_t>> by_level;
     for (size_t i = 0; i < vars.size(); ++i)
-        if (c[i] != 0) f |= c[i] > 0 ? vars[i].literal() : !vars[i].literal();
+        if (c[i] != 0) by_level.push_back({bdd_var2level(vars[i].var()), i});
+    std::sort(by_level.begin(), by_level.end(), std::greater<>());
+    bdd f = bddfalse;
+    for (const auto& [level, i] : by_level) f |= c[i] > 0 ? bdd_ithvar(vars[i].var()) : bdd_nithvar(vars[i].var());
     return f;
 }
 
+/// The process's CPU seconds (for the --verbose per-step report).
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 }  // namespace
 
-void compute_weakened_safety(Game& g, std::ostream& out) {
+void compute_weakened_safety(Game& g, std::ostream& out, bool verbose) {
+    // --verbose: each step's CPU seconds and its counts on stderr (the report is unchanged).
+    double t_step = cpu_seconds();
+    int games = 0, shortcuts = 0;
+    auto step_done = [&](const char* what, size_t items) {
+        if (!verbose) return;
+        const double now = cpu_seconds();
+        std::fprintf(stderr, "[weaken] %s: %.3f s cpu, %zu items, %d games, %d without a game, %d live nodes\n", what,
+                     now - t_step, items, games, shortcuts, bdd_getnodenum());
+        t_step = now, games = 0, shortcuts = 0;
+    };
     PlainGame p(g);
     const Spec& spec = g.spec;
     std::vector<Var> vars;
@@ -49,7 +73,8 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
     const bool spec_realizable = p.standard_initial(known.winning);
     // The rho_e of the last candidate found realizable (at first rho_e): its W is known.winning.
     bdd known_env = p.env_trans;
-    auto realizable = [&p, &known, &known_env, spec_realizable](const bdd& env_trans) {
+    step_done("rho_e's game", 1);
+    auto realizable = [&p, &known, &known_env, spec_realizable, &games, &shortcuts](const bdd& env_trans) {
         if (!spec_realizable) return false;
         // No game when the candidate adds no transition from a position of W (it agrees with
         // known_env on W): then W' = W. W' <= W as above; and from every position of W a
@@ -60,8 +85,10 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
         // candidate's X lie below known's: cpre' <= cpre), and known_env becomes the candidate.
         if ((bdd_apply(env_trans, known_env, bddop_diff) & known.winning) == bddfalse) {
             known_env = env_trans;
+            ++shortcuts;
             return true;
         }
+        ++games;
         p.env_trans = env_trans;
         WarmStart start;
         start.z = known.winning;
@@ -82,6 +109,7 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
                 const bdd weaker = bdd_exist(a, v.literal());
                 if (realizable(weaker)) a = weaker;
             }
+    step_done("step 1 (quantify)", vars.size());
 
     // 2. A CNF of A, by widened smallest counterexamples; clauses grouped by length.
     // The smallest assignment of !A fixes v_0, v_1, ... in turn, each to 0 when some state
@@ -121,6 +149,9 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
         by_length[length].push_back({lits, clause});
         a |= !clause;  // the widened cube
     }
+    size_t clauses = 0;
+    for (const auto& group : by_length) clauses += group.second.size();
+    step_done("step 2 (CNF)", clauses);
 
     // 3. Drop clauses, longest first, while the rest keeps the spec realizable: clause k
     // (in this order) goes when the clauses kept so far & all after k are realizable.
@@ -160,42 +191,60 @@ void compute_weakened_safety(Game& g, std::ostream& out) {
         }
     }
 
+    step_done("step 3 (drop clauses)", kept_lits.size());
+
     // 4. Shorten each kept clause (SLUGS's rule, including its N and its absent literals).
     // context & rest == context & (rest | literal) iff context & literal & !rest is FALSE:
     // !rest is the cube that falsifies every literal of rest, so the test is whether context
-    // reaches TRUE under that cube and the literal (a walk, PartialAssignment).
+    // reaches TRUE under that cube and the literal (a walk, PartialAssignment). context is
+    // P & N, P = `before`, and it is not built: under that partial assignment `at`, N (the
+    // clause itself while other clauses remain, else TRUE) is TRUE when literal i is one of
+    // the clause's (`at` makes it true) or N is TRUE; otherwise N's only literals that can
+    // hold are the ones dropped so far (free in `at`; the committed ones and those after i
+    // are falsified), so context reaches TRUE iff P does under `at` and one of them.
     std::set<Literals> shortened;
     bdd before = bddtrue;
     PartialAssignment at;
     while (!kept_lits.empty()) {
         const Literals clause = *kept_lits.begin();
         kept_lits.erase(kept_lits.begin());
-        const bdd others = kept_lits.empty() ? bddtrue : clause_bdd(clause, vars);
-        const bdd context = before & others;
+        const bool n_true = kept_lits.empty();
         // The value of vars[i] that makes its literal true (an absent one counts as !v).
         auto satisfying = [&clause](size_t i) { return clause[i] > 0 ? 1 : 0; };
         for (size_t j = 0; j < vars.size(); ++j)
             if (clause[j] != 0) at.set(vars[j].var(), 1 - satisfying(j));  // rest: literals after i
-        Literals result;
-        bdd committed = bddfalse;
+        Literals result, committed(vars.size(), 0);
+        std::vector<size_t> dropped;  // the clause's literals dropped so far
         for (size_t i = 0; i < vars.size(); ++i) {
             // rest = the committed literals (before i) and the clause's literals after i
             at.set(vars[i].var(), satisfying(i));
-            const bool changes = at.reaches(context, 1);
+            bool changes = false;
+            if (n_true || clause[i] != 0) {
+                changes = at.reaches(before, 1);
+            } else {
+                for (size_t j : dropped) {
+                    at.set(vars[j].var(), satisfying(j));
+                    changes = at.reaches(before, 1);
+                    at.clear(vars[j].var());
+                    if (changes) break;
+                }
+            }
             if (!changes) {
                 result.push_back(0);
                 at.clear(vars[i].var());
+                if (clause[i] != 0) dropped.push_back(i);
             } else {
-                const bdd literal = clause[i] > 0 ? vars[i].literal() : !vars[i].literal();
-                committed |= literal;
+                committed[i] = clause[i] != 0 ? clause[i] : -1;  // an absent variable commits !v
                 result.push_back(clause[i]);
                 at.set(vars[i].var(), 1 - satisfying(i));  // committed: falsified in !rest
             }
         }
         for (const Var& v : vars) at.clear(v.var());
-        before &= committed;
+        before &= clause_bdd(committed, vars);
         shortened.insert(result);
     }
+
+    step_done("step 4 (shorten)", shortened.size());
 
     // 5. The report.
     out << "# Simplified safety assumption CNF clauses:\n";
