@@ -128,20 +128,18 @@ def test_ground_ramp_is_the_box_average_of_the_treads_and_its_slope():
 
 
 def test_stair_plan_puts_every_planned_step_on_a_tread_down_to_the_third(cassie_xml):
-    """Scenario 5 short with session 10's keyframe setting, session 10's stairs fields and the treads'
+    """Scenario 5 short with keyframe mode's setting, session 10's stairs fields and the treads'
     plan over two steps with ``alip_drop`` (docs/sim-mujoco.md, Physics, session 11 (stairs)):
     every step the plan placed has its target on one tread, the whole foot on it and the riser's
     nose 0.16 m behind clear (checked here on the terrain itself, 1 cm samples), the plan really
     moves steps, and Cassie steps down to the third tread (measured: 6.8 s, then it falls; the
     scenario's strict xfail stays).  Pinned steps keep psp's bound."""
     from sim.physics import scenarios
-    from sim.physics.cadence import SESSION10_KEYFRAME, keyframe_cadence, simulate_cadence
+    from sim.physics.cadence import keyframe_cadence, simulate_cadence
     from sim.world import build_world
 
-    # measured with session 10's keyframe setting (session 11 changed the default's stand and
-    # swing weight: SESSION10_KEYFRAME restores them)
-    cad = keyframe_cadence(**SESSION10_KEYFRAME, tread_back=0.16, tread_front=0.12, terrain_apex=True, height_blend=True,
-                           stair_plan=2, alip_drop=True)
+    cad = keyframe_cadence(tread_back=0.16, tread_front=0.12, terrain_apex=True, height_blend=True, stair_plan=2,
+                           alip_drop=True)
     terrain, plan, _ = scenarios.build("stairs", short=True)
     r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
     m = r.metrics
