@@ -25,8 +25,27 @@ void gbc_handler(int pre, bddGbcStat* s) {
                      s->freenodes, static_cast<long>(s->time * 1000 / CLOCKS_PER_SEC));
 }
 
+/// BuDDy grows the node table when a garbage collection leaves less than this share free
+/// (percent).
+constexpr int kMinFreeNodes = 30;
+/// Eager growth of a large table: once BuDDy has grown the node table to kEagerFrom nodes,
+/// every later collection grows it again, whatever it frees, until it holds kEagerTo nodes;
+/// from there on the 30% rule again. Why: every garbage collection empties BuDDy's operator
+/// caches (bdd_gbc resets them), and a table of 1M nodes that a collection leaves 75-90%
+/// free is collected every million nodes produced, several times per cpre on the paper's
+/// fine spec, so no cached result outlived one cluster of the universal step. With the
+/// table at 4M nodes the fine spec takes 0.64 of the CPU time for 224 MB of peak memory
+/// (SLUGS: 298 MB; 2M nodes: 0.69-0.72, 120 MB); docs/slugs.md, eighth round. Games that
+/// never need kEagerFrom nodes (every other heavy corpus spec) keep the 30% rule and their
+/// memory. (BuDDy rounds each size to a prime: 1,048,573 doubles twice to about 4.19M.)
+constexpr long kEagerFrom = 1000000;
+constexpr long kEagerTo = 4000000;
+
 void resize_handler(int oldsize, int newsize) {
     note_table_resize(oldsize, newsize);
+    // (At a --max-memory bound BuDDy "grows" the table to its own size: back to the 30% rule.)
+    const bool eager = newsize >= kEagerFrom && newsize < kEagerTo && newsize > oldsize;
+    bdd_setminfreenodes(eager ? 100 : kMinFreeNodes);
     if (g_verbose) std::fprintf(stderr, "[bdd] node table %d -> %d\n", oldsize, newsize);
 }
 
@@ -83,7 +102,7 @@ Game::Game(const Spec& s, const BddOptions& opts)
     bdd_resize_hook(resize_handler);
     bdd_reorder_hook(reorder_handler);
     bdd_setmaxincrease(1 << 22);
-    bdd_setminfreenodes(30);
+    bdd_setminfreenodes(kMinFreeNodes);
     bdd_setcacheratio(kCacheRatio);
     int nbits = s.num_bits();
     bdd_setvarnum(std::max(2, 2 * nbits));
