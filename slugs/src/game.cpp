@@ -34,8 +34,8 @@ constexpr int kMinFreeNodes = 30;
 /// caches (bdd_gbc resets them), and a table of 1M nodes that a collection leaves 75-90%
 /// free is collected every million nodes produced, several times per cpre on the paper's
 /// fine spec, so no cached result outlived one cluster of the universal step. With the
-/// table at 4M nodes the fine spec takes 0.64 of the CPU time for 224 MB of peak memory
-/// (SLUGS: 298 MB; 2M nodes: 0.69-0.72, 120 MB); docs/slugs.md, eighth round. Games that
+/// table at 4M nodes the fine spec takes 0.58 of the CPU time for 235 MB of peak memory
+/// (SLUGS: 298 MB; 2M nodes: 0.70, 120 MB); docs/slugs.md, eighth round. Games that
 /// never need kEagerFrom nodes (every other heavy corpus spec) keep the 30% rule and their
 /// memory. (BuDDy rounds each size to a prime: 1,048,573 doubles twice to about 4.19M.)
 constexpr long kEagerFrom = 1000000;
