@@ -106,8 +106,18 @@ with the next ones on the treads, :func:`stair_preview` over :func:`tread_window
 it takes out of the bound is released, reason "tread"), ``alip_drop`` (a step onto other ground
 placed with the momentum about the new contact, :func:`alip_foothold_drop`), ``blend_by`` and
 ``com_ramp`` (the CoM's descent, :func:`ground_ramp`).  Measured: scenario 5 short walks down to
-the third tread and still falls (6.6-7.0 s, against 5.2 s for :func:`keyframe_cadence` alone;
+the third tread and still falls (6.6-7.0 s, against 5.2 s for session 10's :func:`keyframe_cadence` alone;
 docs/sim-mujoco.md, Physics, session 11 (stairs)).
+
+Session 11 (the stop and the stand): ``stand_cop_floor`` tests the stand's capture point on the
+polygon the centre of pressure can reach with the stand's force floor (:func:`cop_floor_polygon`),
+``stand_trust_capture`` exempts a stance a capture stop step made, and ``stand_max_width``
+(:func:`stop_step_inwards`) brings wide stop steps in.  :data:`STAND11` (opt-in) adds session 10's
+stand with the first two, ``stand_square`` 0.25 and ``swing_w`` 35 to session 10's keyframe setting:
+scenarios 2, 3 and 4 short walk and stand after the plan without a fall (footholds released, so not completed); a point along
+``swing_w`` (30 and 40 fall standing in one scenario each) and ``stand_margin`` (0.05 falls in
+scenario 2); ``stand_max_width`` did not help
+(docs/sim-mujoco.md, Physics, session 11).
 """
 
 from __future__ import annotations
@@ -218,6 +228,25 @@ class Cadence:
     # and Cassie stands only on feet at least this far apart across the heading (0: off; line
     # feet 13 cm apart fell standing, scenario 4, session 10)
     stand_width: float = 0.0
+    # session 11: ... and at most ``stand_max_width`` [m] across it (0: off): a stop step after
+    # psp's last foothold (the capture step or ALIP's) lands at most this far outwards of the
+    # stance foot, but never so narrow that the capture point predicted to its switch lies less
+    # than ``stand_margin`` inside the new foot's line (:func:`stop_step_inwards`), and Cassie
+    # stands only on feet at most this far apart across the heading, else steps again: every
+    # stand that fell in session 10 began on feet 0.36-0.59 m across, the one that held 0.20 m
+    stand_max_width: float = 0.0
+    # session 11: the stand's capture-point test on the polygon the centre of pressure can still
+    # reach with every contact point at the stand's force floor (``stand_cop_floor``,
+    # :func:`cop_floor_polygon`; False: the feet's whole polygon, as before).  With 40 N on each
+    # of the four points of Cassie's 327 N the centre of pressure keeps 24 % of the stance's
+    # width away from either foot's line: a stand begun with the capture point 0.12 m from the
+    # right foot on feet 0.45 m across could not stop the CoM (scenario 2, traced, session 11)
+    stand_cop_floor: bool = False
+    # ... but not after a capture stop step (``stand_trust_capture``): it aimed the feet's middle
+    # at the capture point, and a stance refused after one steps again from a capture point in
+    # the middle of the feet, which then diverges from the new stance foot (the stop steps grew
+    # 0.44 -> 0.76 m wide and Cassie fell, scenario 2, session 11)
+    stand_trust_capture: bool = False
     # more of the stand's Gains, as (field, value) pairs (with ``stand_hold``; () : none)
     stand_set: tuple = ()
     # session 10, stairs (all off by default): every step's foothold moved along the heading, by
@@ -417,6 +446,24 @@ def keyframe_cadence(**changes) -> Cadence:
               psp_delay=0.2, release_back=0.28)
     kw.update(changes)
     return Cadence(**kw)
+
+
+#: keyframe_cadence()'s fields that session 11 changed, at session 10's values (its setting is
+#: ``keyframe_cadence(**SESSION10_KEYFRAME)``)
+SESSION10_KEYFRAME = dict(release_back=None)
+
+#: The stop and the stand of session 11 (standw11; docs/sim-mujoco.md, Physics, session 11 (the stop
+#: and the stand)): session 10's stand (both feet kept loaded, up to eight capture-point stop steps)
+#: with the stand begun only with the capture point inside the polygon the centre of pressure can
+#: reach with the stand's force floor (``stand_cop_floor``) unless a capture stop step made the
+#: stance (``stand_trust_capture``), on feet at most 0.25 m apart along the heading, and the swing
+#: sole's weight 35.  Measured on session 10's setting (``keyframe_cadence(**SESSION10_KEYFRAME,
+#: **STAND11)``): scenarios 2, 3 and 4 short walk and stand after the plan without a fall (3, 5 and
+#: 4 footholds released), and so with ``stand_square`` 0.2 and 0.3; ``swing_w`` 30 and 40 and
+#: ``stand_margin`` 0.05 fall in one of the three each; at ``stand_square`` 0.15 without
+#: ``stand_cop_floor`` scenarios 3 and 4 fall standing, without ``stand_trust_capture`` scenario 2.
+STAND11 = dict(stop_steps=8, swing_w=35.0, stand_hold=True, stand_capture=True, stand_square=0.25,
+               stand_cop_floor=True, stand_trust_capture=True)
 
 
 def _quintic01(s: float) -> tuple[float, float]:
@@ -756,6 +803,35 @@ def capture_stop_foothold(x_rel, L, t_switch: float, omega: float, mass: float, 
     return 2.0 * (x_s + L_s / (mass * height * omega))
 
 
+def cop_floor_polygon(points, fz_min: float, weight: float):
+    """The corners of the region the centre of pressure can reach when each of the contact
+    ``points`` (k, 2+) carries at least ``fz_min`` [N] of the total normal force ``weight`` [N]
+    (``Cadence.stand_cop_floor``): with the forces ``fz_min + (weight - k fz_min) l_i``, l_i >= 0
+    summing to 1, the centre of pressure is ``c + s (q - c)``, ``c`` the points' mean, ``q`` any
+    point of their hull and ``s = 1 - k fz_min / weight``; so the hull shrunk about ``c`` by
+    ``s`` (all at ``c`` when the floor takes the whole weight).  Returns (k, 2)."""
+    pts = np.asarray(points, float)[:, :2]
+    c = pts.mean(axis=0)
+    s = max(1.0 - len(pts) * fz_min / weight, 0.0)
+    return c + s * (pts - c)
+
+
+def stop_step_inwards(p_rel, xi_rel, outward, max_width: float, margin: float):
+    """A stop step brought inwards (``Cadence.stand_max_width``): the foothold offset ``p_rel``
+    (2,) [m] from the stance contact with its component along ``outward`` (the unit vector from
+    the stance foot towards the swing foot's side) at most ``max_width``, but at least the
+    capture point's ``xi_rel`` (2,) (predicted to the pivot switch, from the stance contact) plus
+    ``margin``: with line feet the support polygon spans the feet's lines across the heading, so
+    a step narrower than that would leave the capture point outside the new stance and the CoM
+    could not be stopped over it (Pratt et al. 2006).  A step already at most that wide, and its
+    component along the heading, are unchanged.  Returns the offset (2,)."""
+    p = np.asarray(p_rel, float)
+    e = np.asarray(outward, float)
+    out = float(p @ e)
+    cap = max(max_width, float(np.asarray(xi_rel, float) @ e) + margin)
+    return p + (min(out, cap) - out) * e
+
+
 def next_foothold(x_sw, L_sw, u, L_des_next, t_step: float, t_aim: float, fw, nl, side: float,
                   omega: float, mass: float, height: float, step_map=None, swing_foot: str = "left"):
     """The next step's own ALIP foothold, predicted when this step lands at ``u`` (heading frame:
@@ -929,6 +1005,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     bias = {f: np.array(cad.observer_init, float) for f in FEET}  # the observed model miss per foot (sagittal, outwards), Cadence.observer
     sw_apex = 0.0
     sw_tread = 0.0  # Cadence.tread_back: this step's shift along the heading onto a tread [m]
+    sw_stop = None  # Cadence.stand_capture: this stop step's kind ("capture" or "alip"), else None
+    landed_stop = None  # ... and the kind of the step that landed last
     sw_ground0 = 0.0  # the ground under the swing foot where it lifted off (Cadence.height_blend)
     sw_windows = None  # Cadence.stair_plan: (the step's start, its tread windows along the heading)
     sw_stair, sw_stair_t = None, -math.inf  # ... the plan's shift of this step's foothold [m], when planned
@@ -1153,10 +1231,16 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     # (Cadence.stand_square: only when that stance is square)
                     p_cap = capture_stop_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t, w, mass, h)
                     fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                    out_c = (1.0 if swing_foot == "left" else -1.0) * np.array([-fw_c[1], fw_c[0]])
+                    sw_stop = "alip"
                     if not cad.stand_square or abs(float(p_cap @ fw_c)) <= cad.stand_square:
                         p_rel = p_cap
-                        out_c = (1.0 if swing_foot == "left" else -1.0) * np.array([-fw_c[1], fw_c[0]])
+                        sw_stop = "capture"
                         p_rel = p_rel + max(cad.stand_width - float(p_rel @ out_c), 0.0) * out_c
+                    if cad.stand_max_width:
+                        # Cadence.stand_max_width: a wide stop step comes inwards, the capture
+                        # point (half the capture foothold) kept inside the new stance
+                        p_rel = stop_step_inwards(p_rel, 0.5 * p_cap, out_c, cad.stand_max_width, cad.stand_margin)
                 if cad.alip_drop:
                     # Cadence.alip_drop: onto other ground, the momentum about the new contact
                     # with the transfer term of the CoM's vertical motion, the step's own
@@ -1315,6 +1399,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                       "clip": _clip_name(sw_raw, cad)}
                 if cad.tread_back or cad.tread_front:
                     td["tread_shift"] = round(sw_tread, 4)  # moved along the heading onto a tread
+                landed_stop = sw_stop
+                if sw_stop is not None:
+                    td["stop"] = sw_stop  # a stop step after psp's last foothold: the capture step or ALIP's
+                    sw_stop = None
                 if cad.stair_plan and sw_stair is not None:
                     td["stair_shift"] = round(sw_stair, 4)  # moved by the plan over the treads
                 if any(cad.retime):
@@ -1387,16 +1475,21 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         p_leave = d.site_xpos[sole_site[stance]][:2]
                         grow = math.exp(w0 * max(cad.T_ds * cad.ds_shift - (t - t_phase), 0.0))
                         xi = p_leave + (com[:2] + v_now[:2] / w0 - p_leave) * grow
-                        far = support_margin(xi, osc.foot_points(d, "left") + osc.foot_points(d, "right")) \
-                            < cad.stand_margin
+                        pts_c = osc.foot_points(d, "left") + osc.foot_points(d, "right")
+                        if cad.stand_cop_floor and not (cad.stand_trust_capture and landed_stop == "capture"):
+                            # where the centre of pressure can go with the floor
+                            pts_c = cop_floor_polygon(pts_c, cad.stand_fz_min, mass * G)
+                        far = support_margin(xi, pts_c) < cad.stand_margin
                         if cad.stand_square:  # and the feet side by side along the heading
                             fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                             stagger = (d.site_xpos[sole_site["left"]][:2] - d.site_xpos[sole_site["right"]][:2]) @ fw_c
                             far = far or abs(float(stagger)) > cad.stand_square
+                        nl_c = np.array([-math.sin(yaw_ref), math.cos(yaw_ref)])
+                        across = float((d.site_xpos[sole_site["left"]][:2] - d.site_xpos[sole_site["right"]][:2]) @ nl_c)
                         if cad.stand_width:  # and not narrow across it
-                            nl_c = np.array([-math.sin(yaw_ref), math.cos(yaw_ref)])
-                            across = (d.site_xpos[sole_site["left"]][:2] - d.site_xpos[sole_site["right"]][:2]) @ nl_c
-                            far = far or float(across) < cad.stand_width
+                            far = far or across < cad.stand_width
+                        if cad.stand_max_width:  # nor wide (Cadence.stand_max_width)
+                            far = far or across > cad.stand_max_width
                     else:
                         far = math.hypot(v_now[0], v_now[1]) > cad.stop_speed
                     if far:
