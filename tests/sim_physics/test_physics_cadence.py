@@ -384,11 +384,7 @@ def test_keyframe_setting_walks_straight_and_stop_restart_short_without_a_fall(c
     assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
     # it walked the whole plan: every psp foothold was stepped on (within the bound) or released
     # (reported), each once, and none missed silently
-    seqs = {f: plan.foot_sequence(f) for f in ("left", "right")}
-    every = sorted([f, k] for f in seqs for k in range(1, len(seqs[f])))
-    handled = sorted(td["psp"] for td in r.touchdowns if "psp" in td) + \
-        sorted(td["released"] for td in r.touchdowns if "released" in td)
-    assert sorted(handled) == every
+    assert _walked_every_psp_foothold(plan, r)
     assert m["sim_time_s"] >= float(plan.times[-1] - plan.times[0]) + cad.settle
     assert m["footholds_unmatched"] == m["keyframes_released"] == m["keyframes_released_next"]
     assert m["foothold_correction_max"] <= cad.psp_bound
@@ -445,11 +441,7 @@ def test_keyframe_setting_walks_the_turns_short_and_stands_without_a_fall(cassie
     m = r.metrics
     assert m["falls"] == 0, m["fall"]
     assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
-    seqs = {f: plan.foot_sequence(f) for f in ("left", "right")}
-    every = sorted([f, k] for f in seqs for k in range(1, len(seqs[f])))
-    handled = sorted(td["psp"] for td in r.touchdowns if "psp" in td) + \
-        sorted(td["released"] for td in r.touchdowns if "released" in td)
-    assert sorted(handled) == every
+    assert _walked_every_psp_foothold(plan, r)
     assert m["sim_time_s"] >= float(plan.times[-1] - plan.times[0]) + cad.settle
     assert m["footholds_unmatched"] == m["keyframes_released"] <= 5
     assert m["foothold_correction_max"] <= cad.psp_bound
