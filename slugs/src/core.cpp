@@ -19,7 +19,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -33,6 +32,7 @@
 #include "game.hpp"
 #include "gr1.hpp"
 #include "parser.hpp"
+#include "resources.hpp"
 
 namespace gk {
 namespace {
@@ -41,8 +41,6 @@ const char* const kSectionNames[NUM_FORMULA_SECTIONS] = {"ENV_INIT", "SYS_INIT",
                                                          "SYS_TRANS", "ENV_LIVENESS", "SYS_LIVENESS"};
 
 bool g_verbose = false;
-
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 /// The group of each formula line (-1: always in force), read from a GROUPS file.
 struct Grouping {

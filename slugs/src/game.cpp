@@ -49,9 +49,6 @@ void resize_handler(int oldsize, int newsize) {
     if (g_verbose) std::fprintf(stderr, "[bdd] node table %d -> %d\n", oldsize, newsize);
 }
 
-/// The process's CPU time [s], for the verbose timings.
-double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
-
 /// BuDDy's count of nodes ever produced (operations and reordering): the work measure of
 /// Game::checkpoint.
 long produced_now() {
@@ -137,10 +134,10 @@ Game::Game(const Spec& s, const BddOptions& opts)
     cube_next = cube_next_in & cube_next_out;
 
     set_phase("building the BDDs of the specification");
-    const double t_start = cpu_now();
+    const double t_start = cpu_seconds();
     {
         std::vector<std::vector<bdd>> lines = translate_lines(s);
-        if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: formula DAG translated (%.2f s), %d live nodes\n", cpu_now(), cpu_now() - t_start, bdd_getnodenum());
+        if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: formula DAG translated (%.2f s), %d live nodes\n", cpu_seconds(), cpu_seconds() - t_start, bdd_getnodenum());
         env_init = conjoin(lines[ENV_INIT]);
         sys_init = conjoin(lines[SYS_INIT]);
         env_ = EnvClusters(lines[ENV_TRANS], n_in);
@@ -153,9 +150,9 @@ Game::Game(const Spec& s, const BddOptions& opts)
     }  // the line BDDs die here: only the conjunctions are kept
     // One sifting pass now that the transition relations exist: the declaration order is
     // often poor for them (on the paper's coarse spec it shrinks rho_s 15-fold).
-    if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: sections conjoined, %d live nodes\n", cpu_now(), bdd_getnodenum());
+    if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: sections conjoined, %d live nodes\n", cpu_seconds(), bdd_getnodenum());
     if (opts.reorder) {
-        const double t_sift = cpu_now();
+        const double t_sift = cpu_seconds();
         const long p_sift = produced_now();
         set_phase("sifting the variable order");
         bdd_reorder(BDD_REORDER_SIFT);
@@ -163,7 +160,7 @@ Game::Game(const Spec& s, const BddOptions& opts)
         // it sifted the same order again at once: 21 s on the two-obstacle spec).
         last_work_end_ = produced_now();
         last_sift_work_ = last_work_end_ - p_sift;
-        if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: sifted in %.2f s (%ld nodes produced)\n", cpu_now(), cpu_now() - t_sift, last_sift_work_);
+        if (g_verbose) std::fprintf(stderr, "[bdd] %.2f s cpu: sifted in %.2f s (%ld nodes produced)\n", cpu_seconds(), cpu_seconds() - t_sift, last_sift_work_);
         if (g_verbose) {
             std::fprintf(stderr, "[bdd] after sifting: rho_e clusters");
             for (int n : env_.node_counts()) std::fprintf(stderr, " %d", n);
@@ -194,7 +191,7 @@ void Game::checkpoint(bool force) {
     const bool grown = g_live_after_gbc > reorder_threshold_;
     const bool due = static_cast<double>(work) > std::max(budget, static_cast<double>(kSiftFloor));
     if (!force && (static_cast<double>(work) < budget || (!grown && !due))) return;
-    const double t0 = g_verbose ? cpu_now() : 0;
+    const double t0 = g_verbose ? cpu_seconds() : 0;
     const std::string phase = current_phase();
     set_phase("sifting the variable order (during " + phase + ")");
     bdd_reorder(BDD_REORDER_SIFT);
@@ -206,7 +203,7 @@ void Game::checkpoint(bool force) {
     reorder_threshold_ = std::max({2 * g_live_after_gbc, reorder_threshold_, 100000L});
     if (g_verbose)
         std::fprintf(stderr, "[bdd] %.2f s cpu: reordered in %.3f s (%ld nodes produced, %ld since the last sifting): %ld live nodes\n",
-                     cpu_now(), cpu_now() - t0,
+                     cpu_seconds(), cpu_seconds() - t0,
                      last_sift_work_, work, g_live_after_gbc);
 }
 

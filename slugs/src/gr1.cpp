@@ -173,7 +173,7 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
                     y_next |= x;
                 }
                 if (opts.verbose && res.outer_iterations == 1 && (k % 5 == 0))
-                    std::fprintf(stderr, "[gr1]   %.2f s cpu: layer %zu, %ld cpre, |Y| %d, |X0| %d, |moves| %d, live %d\n", double(std::clock()) / CLOCKS_PER_SEC, k,
+                    std::fprintf(stderr, "[gr1]   %.2f s cpu: layer %zu, %ld cpre, |Y| %d, |X0| %d, |moves| %d, live %d\n", cpu_seconds(), k,
                                  res.cpre_calls, bdd_nodecount(y_next), bdd_nodecount(xs[0]), bdd_nodecount(reach_moves), bdd_getnodenum());
                 // The order chosen for the transition relations alone can be poor for the
                 // fixpoint iterates (10x slower cpre on basicEvasion): sift again once the
@@ -198,7 +198,7 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
             z_next &= y;
             if (opts.verbose)
                 std::fprintf(stderr, "[gr1] %.2f s cpu: Z iteration %d, goal %zu: %zu Y layers, %ld cpre so far, |Z| = %d nodes, table %d nodes, %d reorderings; cpu in moves %.1f s, stay %.1f s, forall %.1f s\n",
-                             static_cast<double>(std::clock()) / CLOCKS_PER_SEC, res.outer_iterations, j, layers_count,
+                             cpu_seconds(), res.outer_iterations, j, layers_count,
                              res.cpre_calls, bdd_nodecount(z_next), bdd_getnodenum(), g.reorderings, t_moves / CLOCKS_PER_SEC,
                              t_stay / CLOCKS_PER_SEC, t_forall / CLOCKS_PER_SEC);
             if (opts.early_exit && !initial_condition_holds(g, sys.init, z_next, opts.robotics_semantics)) {

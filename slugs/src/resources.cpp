@@ -7,6 +7,7 @@
 #include <sys/resource.h>
 
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 
 namespace gk {
@@ -81,6 +82,8 @@ void check_after_gc(long table_nodes, long free_nodes) {
 }
 
 long bdd_table_nodes() { return bdd_isrunning() ? bdd_getallocnum() : 0; }
+
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 void out_of_memory(long nodes, bool by_limit) {
     const double mb = static_cast<double>(nodes) * kBytesPerNode / 1048576.0;

@@ -56,4 +56,7 @@ void check_after_gc(long table_nodes, long free_nodes);
 /// The node table currently allocated by BuDDy (0 before bdd_init).
 long bdd_table_nodes();
 
+/// The process's CPU time [s] (std::clock), for the --verbose timings.
+double cpu_seconds();
+
 }  // namespace gk

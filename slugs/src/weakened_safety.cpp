@@ -1,10 +1,7 @@
 // --computeWeakenedSafetyAssumptions (see weakened_safety.hpp).
 #include "weakened_safety.hpp"
 
-#include <algorithm>
 #include <cstdio>
-#include <ctime>
-#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -13,6 +10,7 @@
 
 #include "explicit_util.hpp"
 #include "plain_game.hpp"
+#include "resources.hpp"
 
 namespace gk {
 namespace {
@@ -28,22 +26,15 @@ struct Var {
 /// A clause over the variables: +1 the literal v, -1 the literal !v, 0 absent.
 using Literals = std::vector<int>;
 
-/// The disjunction of c's literals, built from the deepest BDD level up: each literal is
-/// then above every variable of the disjunction so far and adds one node. (In variable
-/// order, after sifting, each one rebuilt the part below its level; cube_of does the same
-/// for conjunctions.) The same BDD either way.
+/// The disjunction of c's literals: the negation of the cube that falsifies each of them
+/// (De Morgan), so cube_of's bottom-up build serves it (each literal then adds one node).
 bdd clause_bdd(const Literals& c, const std::vector<Var>& vars) {
-    std::vector<std::pair<int, size_t>> by_level;
+    std::vector<int> falsify_vars;
+    std::vector<bool> falsify_values;
     for (size_t i = 0; i < vars.size(); ++i)
-        if (c[i] != 0) by_level.push_back({bdd_var2level(vars[i].var()), i});
-    std::sort(by_level.begin(), by_level.end(), std::greater<>());
-    bdd f = bddfalse;
-    for (const auto& [level, i] : by_level) f |= c[i] > 0 ? bdd_ithvar(vars[i].var()) : bdd_nithvar(vars[i].var());
-    return f;
+        if (c[i] != 0) falsify_vars.push_back(vars[i].var()), falsify_values.push_back(c[i] < 0);
+    return !cube_of(falsify_vars, falsify_values);
 }
-
-/// The process's CPU seconds (for the --verbose per-step report).
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 }  // namespace
 
