@@ -405,4 +405,126 @@ std::vector<int> EnvClusters::node_counts() const {
     return out;
 }
 
+FusedCpre::FusedCpre(const Game& g, const bdd& trans, bool verbose) {
+    constexpr int kMaxDepth = 100;
+    const std::vector<bdd>& parts = g.env_clusters_of().parts();
+    const std::vector<bdd>& cubes = g.env_clusters_of().cubes();
+    const size_t n = parts.size();
+    // The primed inputs each cluster mentions, and how many clusters mention each.
+    std::vector<std::vector<int>> primed(n);
+    std::vector<int> users(g.n_in, 0);
+    for (size_t k = 0; k < n; ++k)
+        for (bdd c = bdd_support(parts[k]); c != bddtrue && c != bddfalse; c = bdd_high(c)) {
+            const int v = bdd_var(c);
+            if (v % 2 == 1 && v / 2 < g.n_in) primed[k].push_back(v), ++users[v / 2];
+        }
+    std::vector<int> unused;
+    for (int b = 0; b < g.n_in; ++b)
+        if (!users[b]) unused.push_back(next_var(b));
+    const bdd has_move = bdd_exist(trans, g.cube_next);  // (x, y): B has some move
+    // Candidates: clusters that are components of their own. Per candidate, the states where
+    // it allows exactly one value (single), several (multi) or none.
+    std::vector<bool> candidate(n, false), fused(n, false);
+    std::vector<bdd> single(n), multi(n), none(n), own(n);
+    for (size_t k = 0; k < n; ++k) {
+        bool alone = !primed[k].empty();
+        for (int v : primed[k]) alone = alone && users[v / 2] == 1;
+        if (!alone) continue;
+        candidate[k] = true;
+        own[k] = bdd_makeset(primed[k].data(), static_cast<int>(primed[k].size()));
+        const bdd some = bdd_exist(parts[k], own[k]);
+        bdd several = bddfalse;  // two values differ in some bit: both values of that bit are allowed
+        for (int v : primed[k])
+            several |= bdd_exist(parts[k] & bdd_ithvar(v), own[k]) & bdd_exist(parts[k] & bdd_nithvar(v), own[k]);
+        none[k] = !some;
+        multi[k] = several;
+        single[k] = some & !several;
+        candidate[k] = (single[k] & has_move) != bddfalse;  // (nondeterministic clusters: nothing to fuse)
+    }
+    if (std::find(candidate.begin(), candidate.end(), true) == candidate.end()) return;
+    // N, the reachable states: the least set that holds the initial states and the successors
+    // of its states, by a breadth-first search under an over-approximation of rho_e & B (the
+    // candidates conjoined with B, the other clusters' images taken one by one); none (no
+    // fusion) if that takes more than kMaxDepth steps.
+    bdd succ_rel = trans;
+    for (size_t k = 0; k < n; ++k)
+        if (candidate[k]) succ_rel &= parts[k];
+    auto image = [&](const bdd& from) {
+        bdd img = g.unprime(bdd_appex(from, succ_rel, bddop_and, g.cube_cur));
+        for (size_t k = 0; k < n; ++k)
+            if (!candidate[k]) img &= g.unprime(bdd_appex(from, parts[k], bddop_and, g.cube_cur));
+        return img;
+    };
+    const bdd init = g.env_init & g.sys_init;
+    bdd needed = init, frontier = init;
+    int depth = 0;
+    for (; frontier != bddfalse && depth < kMaxDepth; ++depth) {
+        frontier = image(frontier) & !needed;
+        needed |= frontier;
+    }
+    const bool converged = frontier == bddfalse;
+    succ_rel = frontier = bddfalse;
+    if (verbose) std::fprintf(stderr, "[gr1] fused cpre: %s after %d steps, %.4g states, %d nodes\n", converged ? "reachable states" : "no reachable set", depth, bdd_satcount(needed), bdd_nodecount(needed));
+    if (!converged) return;
+    reachable_ = needed;
+    const bdd no_output = !bdd_exist(trans, g.cube_next_out);  // (x, y, x'): B has no move
+    for (size_t k = 0; k < n; ++k) {
+        if (!candidate[k]) continue;
+        // (Multi-valued states where some value leaves B without a move need no old form.)
+        const bdd lost = bdd_appex(parts[k], no_output, bddop_and, own[k]);
+        const double s_single = bdd_satcount(single[k] & has_move & needed), s_multi = bdd_satcount(multi[k] & has_move & needed & !lost);
+        fused[k] = 16 * s_multi < s_single;
+        if (verbose)
+            std::fprintf(stderr, "[gr1] rho_e cluster %zu (%d nodes): single-valued on %.4g, multi-valued on %.4g reachable states with moves: %s\n", k,
+                         bdd_nodecount(parts[k]), s_single, s_multi, fused[k] ? "fused into the relational product" : "not fused");
+        active_ = active_ || fused[k];
+    }
+    if (!active_) return;
+
+    bdd all_single = bddtrue, c_f = bddtrue, q_f = bddtrue;
+    no_value_ = bddfalse;
+    for (size_t k = 0; k < n; ++k)
+        if (fused[k]) all_single &= single[k], no_value_ |= none[k], c_f &= parts[k], q_f &= own[k];
+    // Multi-valued states where some value of Q_F leaves B without a move are lost for the
+    // system whatever the target (forall Q_F. (C_F -> FALSE) there): cpre() is FALSE there
+    // without the old form. The rest of the multi-valued states: exact on N, TRUE elsewhere.
+    const bdd lost = bdd_appex(c_f, no_output, bddop_and, q_f);  // (x, y, other x')
+    const bdd multi_states = has_move & !lost & !(all_single | no_value_);
+    multi_ = multi_states & needed;
+    unread_ = multi_states & !needed;
+    rel_ = trans & all_single & c_f;
+    rel_cube_ = g.cube_next_out & q_f;
+    multi_rel_ = trans & multi_;
+    cube_next_out_ = g.cube_next_out;
+    free_ = bdd_makeset(unused.data(), static_cast<int>(unused.size()));
+    for (size_t k = 0; k < n; ++k) {
+        if (fused[k]) {
+            multi_parts_.push_back(parts[k] & multi_);
+            multi_cubes_.push_back(own[k]);
+        } else {
+            rest_parts_.push_back(parts[k]);
+            rest_cubes_.push_back(cubes[k]);
+        }
+    }
+    if (verbose)
+        std::fprintf(stderr, "[gr1] fused cpre: B & C_F %d nodes (B %d); multi-valued reachable states %.4g (%d nodes), unreachable %.4g (%d nodes)\n",
+                     bdd_nodecount(rel_), bdd_nodecount(trans), bdd_satcount(multi_), bdd_nodecount(multi_), bdd_satcount(unread_),
+                     bdd_nodecount(unread_));
+}
+
+bdd FusedCpre::cpre(const bdd& t) const {
+    // Inside: forall Q_F. (C_F -> exists y'. (B & T')), over x, y and the other primed inputs.
+    bdd inner = bdd_appex(rel_, t, bddop_and, rel_cube_) | no_value_ | unread_;
+    if (multi_ != bddfalse) {
+        // The old form on the multi-valued read states (TRUE elsewhere, since C_k & multi_ is
+        // FALSE there).
+        bdd m = bdd_appex(multi_rel_, t, bddop_and, cube_next_out_);
+        for (size_t k = multi_parts_.size(); k-- > 0;) m = bdd_appall(multi_parts_[k], m, bddop_imp, multi_cubes_[k]);
+        inner = (inner | multi_) & m;
+    }
+    if (free_ != bddtrue) inner = bdd_forall(inner, free_);
+    for (size_t k = rest_parts_.size(); k-- > 0;) inner = bdd_appall(rest_parts_[k], inner, bddop_imp, rest_cubes_[k]);
+    return inner;
+}
+
 }  // namespace gk

@@ -65,10 +65,61 @@ public:
     void clear() { parts_.clear(), cubes_.clear(), comps_.clear(); }
     /// Node count of each cluster, outermost first.
     std::vector<int> node_counts() const;
+    /// The clusters, outermost first, and the primed inputs quantified at each.
+    const std::vector<bdd>& parts() const { return parts_; }
+    const std::vector<bdd>& cubes() const { return cubes_; }
 
 private:
     std::vector<bdd> parts_, cubes_;  ///< clusters of rho_e and the primed inputs quantified at each, outermost first
     std::vector<int> comps_;          ///< component (of "shares a primed input") of each cluster
+};
+
+class Game;
+
+/// The controllable predecessor of a game whose every nu X is one step,
+///   cpre(T) = forall x'. (rho_e -> exists y'. (B & T'))    (B: rho_s, or its factor B)
+/// with the single-valued clusters of rho_e quantified inside the relational product, exact
+/// on the reachable states only: for the realizability verdict (docs/slugs.md, "Levers,
+/// ninth round").
+///
+/// A cluster C_k that is a component of its own (no other cluster mentions its primed inputs
+/// Q_k, so it reads only current bits besides them) is single-valued at a state where it allows
+/// exactly one value phi(x, y) of Q_k. There forall Q_k. (C_k -> M) = exists Q_k. (C_k & M) =
+/// M[Q_k := phi], a substitution, which commutes with the other clusters' forall; so the fused
+/// clusters F join exists y' in one bdd_appex of (B & C_F) with T'. Where a fused cluster allows
+/// no value the environment has no move (cpre TRUE). Where one allows several, the old form is
+/// needed; it is used on the reachable such states only (N, computed once). A reachable
+/// state's cpre reads its target at successors, which are reachable, and the initial
+/// condition reads initial states, so every iterate of the fixpoint is exact on N whatever
+/// cpre() gives elsewhere (TRUE on the unreachable multi-valued states), and so is the verdict.
+class FusedCpre {
+public:
+    FusedCpre() = default;
+    /// For `trans` (rho_s's factor B) and the Game's clusters of rho_e. Fuses the clusters
+    /// whose multi-valued reachable states are under 1/16 of their single-valued ones; active()
+    /// is false when none qualifies or the reachable states take more than 100 image steps
+    /// (then cpre() must not be called).
+    FusedCpre(const Game& g, const bdd& trans, bool verbose);
+    bool active() const { return active_; }
+    /// cpre(T) for T' = `target_primed`: exact on the reachable states.
+    bdd cpre(const bdd& target_primed) const;
+    /// N (over unprimed bits; an over-approximation of the reachable states, closed under
+    /// successors).
+    const bdd& reachable() const { return reachable_; }
+
+private:
+    bool active_ = false;
+    bdd reachable_;
+    bdd rel_;        ///< B & C_F where every fused cluster is single-valued (over x, y, x', y')
+    bdd rel_cube_;   ///< y' and the fused clusters' primed inputs
+    bdd no_value_;   ///< the states where some fused cluster allows no value (over x, y)
+    bdd unread_;     ///< the unreachable multi-valued states (over x, y, x'): cpre() is TRUE there
+    bdd multi_;      ///< the reachable multi-valued states (over x, y, x')
+    bdd multi_rel_;  ///< B & multi_
+    bdd cube_next_out_;
+    std::vector<bdd> multi_parts_, multi_cubes_;  ///< C_k & multi_ and Q_k, per fused cluster
+    std::vector<bdd> rest_parts_, rest_cubes_;    ///< the other clusters, outermost first, and their schedule's cubes
+    bdd free_;       ///< primed inputs that no cluster mentions (quantified universally)
 };
 
 /// The game of a Spec (Bloem et al., JCSS 2012, Sec. 3): theta_e, theta_s, rho_e, rho_s as

@@ -102,15 +102,26 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
 
     std::vector<GoalLayers> layers(opts.keep_layers ? nj : 0);
 
+    // When every nu X is one cpre and only the verdict is read, the single-valued clusters of
+    // rho_e are quantified inside the relational product (game.hpp, FusedCpre): the iterates
+    // are then exact on the reachable states only.
+    FusedCpre fused;
+    if (opts.verdict_only && !stays_possible && !opts.keep_layers && bounds.z_start == bddtrue && bounds.y_floor == bddfalse)
+        fused = FusedCpre(g, trans_b, opts.verbose);
+    // Targets are primed through prime_target: simplified to the inputs rho_e can move to,
+    // which changes no cpre (see Game::prime_target) and shrinks what forall_env works on.
+    // With the fused cpre only reachable successors are read, so the targets are simplified
+    // to the reachable states within that range (on the fine spec the iterates then stay
+    // several times smaller: 34 MB peak against 235 MB).
+    const bdd care = fused.active() ? fused.reachable() & g.env_range : bddfalse;
+    auto target = [&](const bdd& f) { return fused.active() ? g.prime(bdd_simplify(f, care)) : g.prime_target(f); };
+
     double t_moves = 0, t_stay = 0, t_forall = 0;  // CPU clock ticks, for --verbose
     bdd z = bounds.z_start;
     for (;;) {
         ++res.outer_iterations;
         bdd z_next = z;
-        // Targets are primed through prime_target: simplified to the inputs rho_e can move
-        // to, which changes no cpre (see Game::prime_target) and shrinks what forall_env
-        // works on.
-        const bdd z_primed = g.prime_target(z);
+        const bdd z_primed = target(z);
         for (size_t j = 0; j < nj; ++j) {
             set_phase("the realizability fixpoint (Z iteration " + std::to_string(res.outer_iterations) + ", system goal " + std::to_string(j) + ")");
             const bdd goal_and_z = sys.goals[j] & z_primed;
@@ -125,10 +136,10 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
             for (size_t k = 0;; ++k, ++layers_count) {
                 // Targets that do not depend on X: the goal inside Z, or a lower Y layer;
                 // the states and next inputs from which the system can move there.
-                const bdd reach = goal_and_z | g.prime_target(y);
+                const bdd reach = goal_and_z | target(y);
                 g.checkpoint();
                 double t0 = opts.verbose ? double(std::clock()) : 0;
-                const bdd reach_moves = bdd_appex(trans_b, reach, bddop_and, g.cube_next_out);  // (x, y, x'), without A
+                const bdd reach_moves = fused.active() ? bddfalse : bdd_appex(trans_b, reach, bddop_and, g.cube_next_out);  // (x, y, x'), without A
                 if (opts.verbose) t_moves += double(std::clock()) - t0;
                 std::vector<bdd> xs(ni);
                 bdd y_next = y;
@@ -143,7 +154,7 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
                     if (never_stays[i]) {
                         ++res.cpre_calls;
                         double t1 = opts.verbose ? double(std::clock()) : 0;
-                        x &= g.forall_env(reach_moves);
+                        x &= fused.active() ? fused.cpre(reach) : g.forall_env(reach_moves);
                         if (opts.verbose) t_forall += double(std::clock()) - t1;
                     } else {
                         for (;;) {
