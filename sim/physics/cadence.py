@@ -329,6 +329,35 @@ class Cadence:
     # session 10: the swing's feedback on the rigid model's sole (Gains.swing_rigid; False: the
     # measured sole, springs included, as before)
     swing_rigid: bool = False
+    # session 12 (pace12): one own step per psp step (keyframe mode, for psp's plans at Cassie's
+    # pace, sim.physics.scenarios.CASSIE_PACE): each own step of a foot is aimed at that foot's
+    # next psp foothold in order (:meth:`PspFootholds.claim_next`, not the one nearest in time)
+    # and starts its swing ``T_ss`` before psp's touch-down (plus ``psp_delay``): the double
+    # support before it, and the settle before the first step, are held until then (never
+    # shorter than ``T_ds``), both feet loaded, the CoM tracked horizontally to psp's (position
+    # and velocity, weight ``hold_com_w`` per heading axis in the QP) while held.  Why: psp's
+    # consecutive footholds belong to opposite feet, so claims by time alternate three own steps
+    # and one on psp's 0.905 s steps (session 11); at Cassie's pace psp steps every 0.451 s in
+    # steady walking, the walker's own period, but 0.5-1.14 s while it speeds up from rest
+    one_to_one: bool = False
+    hold_com_w: float = 20.0
+    # ... and the QP's centre-of-pressure weight (``Gains.cop_w``) while held (None: the walk's,
+    # which keeps each foot's centre of pressure mid-foot: a held CoM ahead of psp's could then
+    # not be braked on the front foot's toe)
+    hold_cop_w: float | None = None
+    # ... and a step whose double support will be held more than ``hold_pin`` [s] lands on psp's
+    # foothold itself (no ALIP correction: the held double support, not the pendulum, brings
+    # the CoM to psp's; None: every step corrected by ALIP within ``psp_bound``)
+    hold_pin: float | None = None
+    # ... while held the CoM stays across the heading at the feet's middle and is launched over
+    # the hold's last ``hold_launch`` [s] towards the new stance foot, as the pendulum about a
+    # centre of pressure between the feet, so that the next touch-down lands with the capture
+    # point half-way to psp's next foothold (:func:`hold_lateral`); the walk then begins with a
+    # held double support too.  Why: psp's lateral CoM in its slow steps passes 1.5-5 cm inside
+    # the stance foot's line, which a double support of line feet cannot hold (it takes all the
+    # weight off the other foot) and from which the single support diverges (0: psp's lateral
+    # CoM tracked while held)
+    hold_launch: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -377,6 +406,15 @@ class PspFootholds:
         if st is not None:
             q.pop(0)
         return st
+
+    def next(self, foot: str) -> OwnStep | None:
+        """``foot``'s next pending psp foothold, or None (``Cadence.one_to_one``)."""
+        return self.pending[foot][0] if self.pending[foot] else None
+
+    def claim_next(self, foot: str) -> OwnStep | None:
+        """:meth:`next`, and it is no longer pending: the own steps of a foot take that foot's
+        psp footholds in order, one each, whatever their times (``Cadence.one_to_one``)."""
+        return self.pending[foot].pop(0) if self.pending[foot] else None
 
     def done(self) -> bool:
         """No psp foothold is left to step on."""
@@ -884,6 +922,44 @@ def replan_quintic(p, v, a, goal, T: float, dt: float):
     return pos, vel, acc
 
 
+def hold_lateral(ref_xy, ref_v, new_xy, old_xy, yaw: float, t_launch: float, launch: float, omega: float,
+                 t_touch: float, next_across: float):
+    """The CoM reference (position, velocity (2,) each) of a held double support
+    (``Cadence.hold_launch``): ``ref_xy``, ``ref_v`` (psp's) along the heading ``yaw``; across it
+    the middle of the feet (the new stance foot at ``new_xy``, the leaving one at ``old_xy``) until
+    ``launch`` [s] before the hold's end (``t_launch`` [s] from now), then launched towards the
+    new stance foot as the linear inverted pendulum about a centre of pressure ``D`` behind the
+    middle: ``c = D (cosh(omega s) - 1)``, ``c' = D omega sinh(omega s)`` after ``s`` of the launch
+    (it leaves the middle at rest; the centre of pressure lies between the feet when ``D`` is
+    less than half their distance).
+
+    ``D`` makes the next touch-down (``t_touch`` [s] after the hold's end, on the pendulum about
+    the new stance foot's line) land with the capture point (Pratt et al. 2006) half-way to the
+    next foot, ``next_across`` [m] across the heading from the new stance foot: with the feet
+    ``W`` apart the CoM ends the launch at u = W/2 - D (cosh(omega launch) - 1) from the new
+    foot's line moving towards it at D omega sinh(omega launch), and its capture point
+    (u - u'/omega) exp(omega t_touch) = next_across/2 gives
+    ``D = (W/2 - next_across/2 exp(-omega t_touch)) / (exp(omega launch) - 1)`` (at least 0).  The
+    double support after that landing then holds the CoM in the middle again: each slow psp step
+    is a lateral start and stop."""
+    fw = np.array([math.cos(yaw), math.sin(yaw)])
+    nl = np.array([-fw[1], fw[0]])
+    new_xy, old_xy = np.asarray(new_xy, float), np.asarray(old_xy, float)
+    across = float((new_xy - old_xy) @ nl)
+    e = nl if across >= 0.0 else -nl  # towards the new stance foot
+    W = abs(across)
+    D = max((0.5 * W - 0.5 * abs(next_across) * math.exp(-omega * t_touch)) / math.expm1(omega * launch), 0.0) \
+        if launch > 0.0 else 0.0
+    mid = 0.5 * (new_xy + old_xy)
+    sl = min(max(launch - t_launch, 0.0), launch)  # time into the launch
+    c, dc = D * (math.cosh(omega * sl) - 1.0), D * omega * math.sinh(omega * sl)
+    ref_xy = np.asarray(ref_xy, float)
+    ref_v = np.asarray(ref_v, float)
+    pos = fw * float(ref_xy @ fw) + nl * float(mid @ nl) + c * e
+    vel = fw * float(ref_v @ fw) + dc * e
+    return pos, vel
+
+
 def _site_yaw(d: mujoco.MjData, site: int) -> float:
     """The yaw [rad] of site ``site``'s frame."""
     R = d.site_xmat[site]
@@ -1017,17 +1093,34 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     stopped = 0  # own steps taken after psp's last foothold (Cadence.stop_steps)
     stand_v = np.zeros(3)
     final_ds = None  # Cadence.stand_hold: whether the current double support is the last
+    sw_hold_next = 0.0  # Cadence.one_to_one: how long the double support after this step will be held (psp's times)
+    hold_len = 0.0  # Cadence.hold_launch: this hold's launch [s]
+    ds_hold = 0.0  # Cadence.one_to_one: how long [s] this double support is held before its own T_ds
+    g_hold = dataclasses.replace(g, com_w=(cad.hold_com_w, cad.hold_com_w, g.com_w[2]))
+    psp_vel = np.stack([np.interp(grid, times, plan.com_vel[:, k]) for k in range(2)], axis=1)
+    t_go = t0  # the first swing starts then (Cadence.one_to_one: T_ss before psp's first touch-down)
+    if psp_feet is not None and cad.one_to_one and psp_feet.next(swing_foot) is not None:
+        t_go = max(t0, psp_feet.next(swing_foot).time - cad.T_ss)
     ds_both = None
 
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
         and psp's foothold of the step after it (or None); the step's release state is reset."""
         nonlocal nominal, upcoming, upcoming_in, T_sw, sw_release_next, sw_release_pred, sw_release_limit
-        nonlocal sw_release_tread
+        nonlocal sw_release_tread, sw_hold_next
         T_sw = cad.T_ss
+        sw_hold_next = 0.0
         sw_release_next, sw_release_pred, sw_release_limit = False, None, ""
         sw_release_tread = False
         if psp_feet is None:
+            return
+        if cad.one_to_one:
+            # Cadence.one_to_one: this foot's next psp foothold, and the other foot's after it
+            nominal = psp_feet.claim_next(foot)
+            upcoming = psp_feet.next("right" if foot == "left" else "left")
+            upcoming_in = 1 if upcoming is not None else 0
+            sw_hold_next = (upcoming.time - cad.T_ss - (nominal.time + cad.T_ds)
+                            if nominal is not None and upcoming is not None else 0.0)
             return
         t_td = t_now + cad.T_ss
         nominal = psp_feet.claim(foot, t_td)
@@ -1119,7 +1212,28 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             shift = (sp_st[:2] + cad.prewidth * inward) - mid[:2]
             ref_com[:2] += shift * s2
             ref_vel[:2] += shift * ds2 / (cad.settle - 1.2)
-            if t >= t0:
+            if cad.one_to_one and cad.hold_launch:
+                ref_com[:2] -= shift * s2  # Cadence.hold_launch: the settle stays at the feet's middle
+                ref_vel[:2] -= shift * ds2 / (cad.settle - 1.2)
+            if cad.one_to_one and t >= t0:
+                # Cadence.one_to_one: until the first swing the CoM follows psp's along the
+                # heading (across it, it stays ``prewidth`` inside the first stance foot: psp's
+                # starts over that foot, which on line feet would take all the weight off the other)
+                fw_s = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                ref_com[:2] += fw_s * float((psp_c[:2] - ref_com[:2]) @ fw_s)
+                ref_vel[:2] = fw_s * float(psp_vel[min(max(int((t - t0) / step_grid), 0), len(grid) - 1)] @ fw_s)
+            if cad.one_to_one and cad.hold_launch and t >= t0 and psp_feet.next(swing_foot) is not None:
+                # Cadence.hold_launch: the walk begins with a held double support on the feet as
+                # they stand, the first stance foot as the landed one, launched towards it and
+                # unloading the first swing foot over its own T_ds (a swing begun from the
+                # settle lifted a foot that carried the launch's push: the spring flung it)
+                stance, swing_foot = swing_foot, stance
+                phase, t_phase = "ds", t
+                osc.g = g
+                ds_hold = max(psp_feet.next(stance).time - cad.T_ss - cad.T_ds - t, 0.0)
+                hold_len = min(cad.hold_launch, ds_hold)
+                final_ds = ds_both = None
+            elif t >= t_go:
                 phase, t_phase = "ss", t
                 osc.g = g
                 sw_start = d.site_xpos[sole_site[swing_foot]].copy()
@@ -1278,7 +1392,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     # psp's (released, reported) and lands on ALIP's own foothold
                     kf_xy, ok = keyframe_foothold(xy, nominal.position[:2], contact[:2], side * nl,
                                                   cad.psp_bound, cad.min_width)
-                    if ok and cad.release_next and not sw_release_next and not sw_release_tread:
+                    pin_psp = cad.one_to_one and cad.hold_pin is not None and sw_hold_next > cad.hold_pin
+                    if pin_psp:  # Cadence.hold_pin: psp's foothold itself, the held double support follows
+                        kf_xy, ok = np.asarray(nominal.position[:2], float), True
+                    if ok and cad.release_next and not sw_release_next and not sw_release_tread and not pin_psp:
                         # ... and released too when the next step's own foothold, predicted from
                         # the pinned landing, lies outside the step limits (Cadence.release_next;
                         # once released, the step stays released)
@@ -1453,10 +1570,41 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 prev_td = td
                 touchdowns.append(td)
                 phase, t_phase, sw = "ds", t, None
+                ds_hold = 0.0
+                if cad.one_to_one and psp_feet is not None and psp_feet.next(stance) is not None:
+                    # the next swing (the leaving foot's) starts T_ss before its psp foothold's time
+                    ds_hold = max(psp_feet.next(stance).time - cad.T_ss - (t + cad.T_ds), 0.0)
+                    td["hold"] = round(ds_hold, 4)
+                hold_len = min(cad.hold_launch, ds_hold)  # the launch within the hold
                 final_ds = None  # Cadence.stand_hold: decided early in this double support
                 ds_both = None  # since when both feet are on the ground in it
         if phase == "ds":
-            s = (t - t_phase) / cad.T_ds
+            s_land = (t - t_phase) / cad.T_ds
+            s = (t - t_phase - ds_hold) / cad.T_ds  # the double support's own T_ds follows the hold
+            holding = s < 0.0
+            if cad.one_to_one:
+                osc.g = g_hold if holding else g
+                if cad.hold_cop_w is not None:
+                    want = cad.hold_cop_w if holding else g.cop_w
+                    if osc._cop_w != want:
+                        osc.set_cop_w(want)
+                if holding:  # Cadence.one_to_one: held, the CoM to psp's
+                    ref_com[:2] = psp_c[:2]
+                    ref_vel[:2] = psp_vel[min(max(int((t - t0) / step_grid), 0), len(grid) - 1)]
+                    if nominal is not None:
+                        # ... relative to the landed foot: psp's CoM moved by the landing's miss
+                        # of psp's foothold (the pendulum after the hold swings about the real foot)
+                        ref_com[:2] += d.site_xpos[sole_site[swing_foot]][:2] - np.asarray(nominal.position[:2])
+                    if cad.hold_launch:
+                        # Cadence.hold_launch: across the heading at the feet's middle, then
+                        # launched towards the new stance foot (the landed one)
+                        new_xy = d.site_xpos[sole_site[swing_foot]][:2]
+                        nl_h = np.array([-math.sin(yaw_ref), math.cos(yaw_ref)])
+                        nxt_h = psp_feet.next(stance)
+                        ref_com[:2], ref_vel[:2] = hold_lateral(
+                            ref_com[:2], ref_vel[:2], new_xy, d.site_xpos[sole_site[stance]][:2], yaw_ref,
+                            t_phase + ds_hold - t, hold_len, math.sqrt(G / cad.H), cad.T_ss + cad.T_ds,
+                            float((np.asarray(nxt_h.position[:2]) - new_xy) @ nl_h) if nxt_h is not None else 0.0)
             both_down = real["left"] and real["right"]
             ds_both = (ds_both if ds_both is not None else t) if both_down else None
             if cad.stand_hold and final_ds is None and (ds_both is not None and t - ds_both >= 0.02 or s >= 1.0):
@@ -1495,8 +1643,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     if far:
                         stopped += 1  # one more own step (Cadence.stop_steps)
                         final_ds = False
-            st = {swing_foot: min(1.0, cad.ds_floor + (1.0 - cad.ds_floor) * s / 0.3),
-                  stance: 1.0 if final_ds else max(1.0 - s / cad.ds_unload, 0.05)}
+            st = {swing_foot: min(1.0, cad.ds_floor + (1.0 - cad.ds_floor) * s_land / 0.3),
+                  stance: 1.0 if final_ds else min(max(1.0 - s / cad.ds_unload, 0.05), 1.0)}
             if cad.stand_hold:
                 at_end = s >= 1.0 and bool(final_ds)
             else:

@@ -8,6 +8,15 @@
    between the rooms).
 
 ``short=True`` gives the short versions used by ``make test``.
+
+``pace="cassie"`` (scenarios 2 and 4; session 12) plans the same walk with psp at Cassie's own
+pace (:data:`CASSIE_PACE`): psp's step time follows from its apex velocity and step length
+(the pendulum, psp.transition), and straight steps of 0.2 m (the lower end of the vocabulary's
+"small" range) at the cruising apex velocity 0.4 m/s (``KeyframePolicy(v_target=0.4)``) last
+0.451 s, the cadence walker's ``T_ss + T_ds`` = 0.35 + 0.1 s, where psp's default straight walk
+(0.4 m at 0.3 m/s) steps every 0.905 s, two of the walker's steps.  The plan is psp's own
+(every transition passes psp's checks, :func:`psp.trajectory.plan`), only planned at that pace;
+docs/sim-mujoco.md, Physics, session 12.
 """
 
 from __future__ import annotations
@@ -16,13 +25,23 @@ import math
 
 import numpy as np
 
-from psp.keyframe import DiscreteAction, Foot, HeadingChange, StepHeight, StepLength
+from psp.keyframe import DiscreteAction, Foot, HeadingChange, KeyframeAction, StepHeight, StepLength
+from psp.policy import KeyframePolicy
 from psp.trajectory import plan as psp_plan
 from sim.motion_plan import motion_plan
 from sim.physics.walker import Push
 from sim.plan import Foothold, MotionPlan, StairStep, Terrain
 
 NAMES = ("stand", "straight", "turns", "stop_restart", "stairs")
+
+#: psp's plan at Cassie's pace (``build(..., pace="cassie")``): straight steps of ``d`` [m] and
+#: the policy's cruising apex velocity ``v_target`` [m/s].  Periodic straight walking switches
+#: feet half-way, so a step lasts 2 asinh(omega d / (2 v)) / omega (psp.transition,
+#: steady_indicators): 0.45 s for d 0.2 m, v 0.4 m/s, omega 3.5/s (psp measures 0.451 s), the
+#: walker's 0.45 s; d 0.25 gives 0.54 s, d 0.3 0.62 s, v 0.45 with d 0.2 0.41 s (docs/sim-mujoco.md,
+#: Physics, session 12, the table of psp's step times)
+CASSIE_PACE = dict(d=0.2, v_target=0.4)
+PACES = (None, "cassie")
 
 
 def alternating_actions(rows):
@@ -51,8 +70,34 @@ def standing_plan(x: float, y: float, duration: float, z: float = 0.0, half_widt
     return MotionPlan(times=times, com_pos=com, com_vel=np.zeros((2, 3)), footholds=feet, heading=np.zeros(2))
 
 
-def build(name: str, short: bool = False):
-    """(terrain, plan, push or None) of scenario ``name``."""
+def paced_actions(rows, d: float):
+    """KeyframeActions from (length, stop) rows for straight walking on flat ground at the step
+    length ``d`` [m] (``length`` is ignored: every step, the stop's included, is ``d`` long), the
+    stance foot alternating from the left."""
+    out, foot = [], Foot.LEFT
+    for _heading, _length, _height, stop in rows:
+        out.append(KeyframeAction(d=d, i_st=foot, c_stop=stop))
+        foot = foot.other
+    return out
+
+
+def _paced(rows, pace):
+    """psp's trajectory of the straight ``rows`` at ``pace`` (None: the vocabulary's discrete
+    actions with psp's default policy; "cassie": :data:`CASSIE_PACE`)."""
+    if pace is None:
+        return psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0)
+    if pace != "cassie":
+        raise ValueError(f"unknown pace {pace!r}; known: cassie")
+    return psp_plan(paced_actions(rows, CASSIE_PACE["d"]), x=1.0, y=1.35, yaw=0.0, z_foot=0.0,
+                    policy=KeyframePolicy(v_target=CASSIE_PACE["v_target"]))
+
+
+def build(name: str, short: bool = False, pace: str | None = None):
+    """(terrain, plan, push or None) of scenario ``name``; ``pace`` (scenarios 2 and 4 only):
+    None, or "cassie" for psp's plan at :data:`CASSIE_PACE` (the same distance in twice the
+    steps: 12 short and 50 full for scenario 2, 6 + 6 short and 6 + 12 full for scenario 4)."""
+    if pace is not None and name not in ("straight", "stop_restart"):
+        raise ValueError(f"scenario {name!r} has no pace {pace!r} (only straight and stop_restart)")
     if name == "stand":
         stand = 3.0 if short else 10.0
         terrain = Terrain.flat(2, 2, 0.0)
@@ -60,7 +105,9 @@ def build(name: str, short: bool = False):
         return terrain, plan, Push(start=stand, duration=0.2, force=(0.0, 60.0, 0.0))
     if name == "straight":
         n = 6 if short else 22  # large steps ~0.5 m: 22 steps ~ 10 m
-        plan = motion_plan(psp_plan(alternating_actions(_walk(n) + _stop()), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+        if pace is not None:
+            n = 12 if short else 50  # 0.2 m steps
+        plan = motion_plan(_paced(_walk(n) + _stop(), pace))
         span = max(f.position[0] for f in plan.footholds) + 2.0
         cols = max(2, int(math.ceil(span / 2.7)))
         return Terrain.flat(1, cols, 0.0), plan, None
@@ -73,7 +120,9 @@ def build(name: str, short: bool = False):
         return Terrain.flat(4, 4, 0.0), plan, None
     if name == "stop_restart":
         rows = _walk(3) + _stop() + _walk(3 if short else 6) + _stop()
-        plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0))
+        if pace is not None:
+            rows = _walk(6) + _stop() + _walk(6 if short else 12) + _stop()
+        plan = motion_plan(_paced(rows, pace))
         span = max(f.position[0] for f in plan.footholds) + 2.0
         return Terrain.flat(1, max(2, int(math.ceil(span / 2.7))), 0.0), plan, None
     if name == "stairs":

@@ -1,0 +1,171 @@
+"""psp's plans at Cassie's pace and the one-to-one keyframe claims (docs/sim-mujoco.md, Physics,
+session 12)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from psp import constants as K
+from psp.transition import transition
+from sim.physics import scenarios
+from sim.physics.cadence import PspFootholds, hold_lateral
+
+
+def _touchdowns(plan):
+    """psp's touch-down times after the start, in order (the two initial feet left out)."""
+    return np.array(sorted(f.touchdown for f in plan.footholds if f.touchdown > 0.0))
+
+
+@pytest.mark.parametrize("name,short", [("straight", True), ("straight", False), ("stop_restart", True)])
+def test_cassie_pace_plan_is_psps_own_and_passes_its_checks(name, short):
+    """Every step of the paced plan, recomputed by psp's transition map from the apex states and
+    the executed actions, is viable (Theorem 3.1's checks), uses the pace's step length, and lands
+    each foot where the plan has it (a round trip through psp.transition)."""
+    from psp.policy import KeyframePolicy
+    from psp.trajectory import plan as psp_plan
+
+    _, plan, _ = scenarios.build(name, short=short, pace="cassie")
+    rows = [("none", "large", "flat", False)] * (12 if short else 50) + [("none", "small", "flat", True)]
+    if name == "stop_restart":
+        rows = ([("none", "large", "flat", False)] * 6 + [("none", "small", "flat", True)]) * 2
+    traj = psp_plan(scenarios.paced_actions(rows, scenarios.CASSIE_PACE["d"]), x=1.0, y=1.35,
+                    policy=KeyframePolicy(v_target=scenarios.CASSIE_PACE["v_target"]))
+    assert np.allclose(sorted(f.touchdown for f in plan.footholds), sorted(traj.foot_times))
+    # the step lengths and every transition's viability, from psp's own map
+    moving = [(s, a, n) for s, a, n in zip(traj.states, traj.actions, traj.states[1:]) if not (s.standing and a.c_stop)]
+    assert moving
+    for s, a, n in moving:
+        assert a.d == scenarios.CASSIE_PACE["d"]
+        step = transition(s.v_apex, s.dy2, a.i_st.lateral_sign, a.d, a.dtheta, n.v_apex, a.dz_foot)
+        assert bool(np.all(step.viable)), step.failed()
+
+
+def test_cassie_pace_steady_step_time_is_the_pendulums_and_the_walkers():
+    """In steady straight walking psp switches feet half-way between apexes over the feet, so a
+    step lasts 2 asinh(omega d / (2 v)) / omega (hand-derived from x(t) = (v / omega) sinh(omega t)
+    about the foot); at the pace's d 0.2 m and v 0.4 m/s that is 0.451 s, the cadence walker's
+    T_ss + T_ds = 0.35 + 0.1 s within 2 ms, where psp's default walk (0.4 m at 0.3 m/s) takes
+    0.905 s."""
+    d, v = scenarios.CASSIE_PACE["d"], scenarios.CASSIE_PACE["v_target"]
+    hand = 2.0 * math.asinh(K.OMEGA * d / (2.0 * v)) / K.OMEGA
+    _, plan, _ = scenarios.build("straight", pace="cassie")
+    gaps = np.diff(_touchdowns(plan))
+    steady = gaps[10:-3]  # after the speed-up, before the stop
+    assert np.allclose(steady, hand, atol=2e-3), (steady, hand)
+    assert abs(hand - 0.45) < 2e-3
+    assert abs(2.0 * math.asinh(K.OMEGA * 0.4 / 0.6) / K.OMEGA - 0.905) < 3e-3
+    # the speed-up from rest is psp's policy: one 0.05 m/s increment per step from 0.1 m/s
+    assert gaps[0] > 1.0 and np.all(np.diff(gaps[:7]) < 0.0)
+
+
+def test_cassie_pace_is_offered_for_the_straight_scenarios_only():
+    with pytest.raises(ValueError):
+        scenarios.build("turns", short=True, pace="cassie")
+    with pytest.raises(ValueError):
+        scenarios.build("straight", short=True, pace="trot")
+    _, default, _ = scenarios.build("straight", short=True)
+    _, paced, _ = scenarios.build("straight", short=True, pace="cassie")
+    span = lambda p: max(f.position[0] for f in p.footholds) - min(f.position[0] for f in p.footholds)  # noqa: E731
+    assert abs(span(paced) - span(default)) < 0.25  # about the same walk, in twice the steps
+    assert len(paced.footholds) > len(default.footholds) + 5
+
+
+def test_claim_next_hands_each_foots_footholds_out_in_order_whatever_the_time():
+    _, plan, _ = scenarios.build("straight", short=True, pace="cassie")
+    feet = PspFootholds(plan, window=0.45)
+    order = {f: [fh.position for k, fh in enumerate(plan.foot_sequence(f)) if k >= 1] for f in ("left", "right")}
+    got = {"left": [], "right": []}
+    for foot in ["right", "left"] * 20:
+        nxt = feet.next(foot)
+        st = feet.claim_next(foot)
+        assert (nxt is None) == (st is None)
+        if st is not None:
+            assert st is nxt
+            got[foot].append(st.position)
+    for f in ("left", "right"):
+        assert np.allclose(got[f], order[f])
+    assert feet.done()
+    assert feet.claim_next("left") is None
+
+
+def test_hold_launch_lands_the_capture_point_half_way_to_the_next_foot():
+    """hold_lateral's launch, integrated as the linear inverted pendulum it is (a centre of
+    pressure D behind the middle, then the new stance foot's line for ``t_touch``), ends with the
+    capture point half-way between the new stance foot and the next foot; it starts at the feet's
+    middle at rest, and along the heading it is psp's reference unchanged."""
+    omega, launch, t_touch = K.OMEGA, 0.3, 0.45
+    new, old = np.array([1.2, 1.24]), np.array([1.0, 1.365])
+    nxt_across = 0.13  # the next foot lies 0.13 m across from the new stance foot, on the old one's side
+    yaw = 0.0
+    ref_xy, ref_v = np.array([1.11, 9.0]), np.array([0.2, 9.0])
+    p0, v0 = hold_lateral(ref_xy, ref_v, new, old, yaw, launch + 0.2, launch, omega, t_touch, nxt_across)
+    assert abs(p0[1] - 0.5 * (new[1] + old[1])) < 1e-12 and abs(v0[1]) < 1e-12
+    assert abs(p0[0] - 1.11) < 1e-12 and abs(v0[0] - 0.2) < 1e-12
+    # the reference over the launch, against a fine Euler integration of y'' = omega^2 (y - cop)
+    ts = np.linspace(launch, 0.0, 3001)
+    ys = [hold_lateral(ref_xy, ref_v, new, old, yaw, t, launch, omega, t_touch, nxt_across) for t in ts]
+    y = np.array([p[1] for p, _ in ys])
+    vy = np.array([v[1] for _, v in ys])
+    dt = ts[0] - ts[1]
+    acc = np.diff(vy) / dt
+    cop = y[:-1] - acc / omega ** 2
+    assert np.ptp(cop) < 1e-3  # one centre of pressure throughout: a pendulum
+    assert min(new[1], old[1]) < cop.mean() < max(new[1], old[1])  # between the feet
+    # then the pendulum about the new foot's line: its capture point at the touch-down
+    u, du = y[-1] - new[1], vy[-1]
+    c, s = math.cosh(omega * t_touch), math.sinh(omega * t_touch)
+    u_td, du_td = u * c + du / omega * s, u * omega * s + du * c
+    xi = u_td + du_td / omega
+    assert abs(xi - nxt_across / 2) < 1e-3  # half-way to the next foot (on the old foot's side)
+
+
+#: the one-to-one setting measured best in session 12 (docs/sim-mujoco.md, Physics, session 12)
+ONE_TO_ONE = dict(one_to_one=True, psp_delay=0.0, release_next=False, hold_pin=0.05, hold_launch=0.4,
+                  hold_com_w=200.0, hold_cop_w=0.0)
+
+
+@pytest.fixture(scope="module")
+def paced_run(cassie_xml):
+    """Scenario 2 short planned at Cassie's pace, walked in the :data:`ONE_TO_ONE` setting (one run
+    for the tests below): (plan, cadence, run)."""
+    from sim.physics.cadence import keyframe_cadence, simulate_cadence
+    from sim.world import build_world
+
+    terrain, plan, _ = scenarios.build("straight", short=True, pace="cassie")
+    cad = keyframe_cadence(**ONE_TO_ONE)
+    return plan, cad, simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+
+
+def test_one_to_one_steps_on_psps_footholds_in_order_at_psps_times(paced_run):
+    """Each own step takes its foot's next psp foothold (no free step between, none skipped), lands
+    near psp's touch-down time, and holds the double support after it until psp's next foothold is
+    T_ss + T_ds away (the recorded ``hold`` against the recorded times, by hand); a step followed by
+    a hold lands on psp's foothold uncorrected (``hold_pin``), within the swing's own miss."""
+    plan, cad, r = paced_run
+    tds = r.touchdowns
+    assert len(tds) >= 3
+    psp_order = sorted(((fh.touchdown, f, k) for f in ("left", "right") for k, fh in enumerate(plan.foot_sequence(f))
+                        if k >= 1))
+    for td, (t_psp, f, k) in zip(tds, psp_order):
+        assert td["psp"] == [f, k] and td["foot"] == f
+        assert abs(td["time"] - t_psp) < 0.05, (td["time"], t_psp)
+    for td, (t_next, _, _) in zip(tds, psp_order[1:]):
+        hand = max(t_next - cad.T_ss - (td["time"] + cad.T_ds), 0.0)
+        assert abs(td["hold"] - hand) < 1e-3
+        assert td["hold"] > cad.hold_pin and td["correction_norm"] == 0.0
+    for td in tds[:2]:
+        assert math.hypot(td["actual"][0] - td["planned"][0], td["actual"][1] - td["planned"][1]) < 0.05
+
+
+@pytest.mark.xfail(strict=True, reason="session 12: psp's slow, narrow first steps at Cassie's pace fall "
+                                       "(2.99 s); docs/sim-mujoco.md, Physics, session 12")
+def test_one_to_one_walks_scenario_2_short_at_cassies_pace_completed(paced_run):
+    """Issue 12's aim for scenario 2 short, planned at Cassie's pace: every psp foothold stepped on,
+    no fall, foothold error within 0.03 m mean and 0.08 m max."""
+    plan, cad, r = paced_run
+    m = r.metrics
+    assert m["falls"] == 0 and m["completed"]
+    assert m["foothold_error_mean"] <= 0.03 and m["foothold_error_max"] <= 0.08
