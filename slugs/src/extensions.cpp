@@ -63,10 +63,8 @@ int run_extension(Game& g, Gr1Result& res, const Options& opts, std::ostream& te
         res = Gr1Result();
         g.freeze_order();
         // --simpleRecovery changes only the initial states, which the dump does not contain.
-        if (!write_symbolic_strategy(g, pm, opts.simple_symbolic, opts.output)) {
-            std::fprintf(stderr, "%s: error: cannot write the output file\n", opts.output.c_str());
-            return 1;
-        }
+        write = true;  // a failed write throws (main.cpp reports it and removes the temporary file)
+        write_symbolic_strategy(g, pm, opts.simple_symbolic, text);
         return 0;
     }
     if (opts.interactive) {

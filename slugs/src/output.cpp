@@ -167,6 +167,9 @@ bool OutputBuffer::commit() {
         return ok;
     }
     if (fd_ >= 0) {
+        // On disk before the rename: after a power cut OUTPUT is the old file or the whole new
+        // one, never a renamed file whose blocks were not written yet.
+        if (ok && ::fsync(fd_) != 0) ok = false, error_ = errno;
         if (::close(fd_) != 0 && ok) ok = false, error_ = errno;  // NFS, quotas: errors show at close
         fd_ = -1;
     }

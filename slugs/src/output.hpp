@@ -1,4 +1,5 @@
-// The output of a run (an explicit strategy, a counterstrategy, an analysis), written as it is
+// The output of a run (an explicit strategy, a counterstrategy, an analysis, a symbolic
+// strategy's DDDMP dump), written as it is
 // produced: memory does not grow with its size (docs/slugs.md, "The output file").
 #pragma once
 
@@ -12,7 +13,7 @@ namespace gk {
 /// A stream buffer over a file descriptor that fills a fixed buffer and writes it out with
 /// write(2) whenever it is full. For a named OUTPUT it writes a temporary file next to it,
 /// OUTPUT.part-PID (created on the first flush, or by commit() for an empty output), which
-/// commit() renames onto OUTPUT; until then an existing OUTPUT is untouched. A buffer that
+/// commit() fsyncs and renames onto OUTPUT; until then an existing OUTPUT is untouched. A buffer that
 /// is destroyed without commit() removes its temporary file, and so do the out-of-memory exit
 /// and SIGINT/SIGTERM/SIGHUP (discard_partial_output()). With an empty path it writes to
 /// standard output; an OUTPUT that is a device or a FIFO (/dev/stdout) is written in place,
@@ -26,7 +27,7 @@ public:
     OutputBuffer(const OutputBuffer&) = delete;
     OutputBuffer& operator=(const OutputBuffer&) = delete;
 
-    /// Flushes what is buffered, closes the temporary file and renames it onto OUTPUT (for
+    /// Flushes what is buffered, fsyncs and closes the temporary file and renames it onto OUTPUT (for
     /// standard output: flushes). Returns false, with error() set, if any step failed; the
     /// temporary file is then removed.
     bool commit();

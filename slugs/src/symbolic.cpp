@@ -2,8 +2,8 @@
 #include "symbolic.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <map>
+#include <ostream>
 #include <tuple>
 
 namespace gk {
@@ -65,7 +65,7 @@ private:
 
 }  // namespace
 
-void write_dddmp(const bdd& f, const std::vector<std::string>& names, std::string& out) {
+void write_dddmp(const bdd& f, const std::vector<std::string>& names, std::ostream& out) {
     ComplementForm cf;
     const Arc root = cf.convert(f);
     const int nvars = bdd_varnum();
@@ -78,9 +78,9 @@ void write_dddmp(const bdd& f, const std::vector<std::string>& names, std::strin
     for (size_t k = 0; k < by_level.size(); ++k) position[by_level[k]] = static_cast<int>(k);
 
     auto line = [&](const std::string& key, const std::vector<std::string>& items) {
-        out += key;
-        for (const std::string& s : items) out += " " + s;
-        out += "\n";
+        out << key;
+        for (const std::string& s : items) out << ' ' << s;
+        out << '\n';
     };
     std::vector<std::string> s_names, o_names, ids, permids;
     for (int v : support) s_names.push_back(names[v]), ids.push_back(std::to_string(v)),
@@ -89,27 +89,27 @@ void write_dddmp(const bdd& f, const std::vector<std::string>& names, std::strin
     for (int v = 0; v < nvars; ++v) order[bdd_var2level(v)] = v;
     for (int v : order) o_names.push_back(names[v]);
 
-    out += ".ver DDDMP-2.0\n.mode A\n.varinfo 0\n";
-    out += ".nnodes " + std::to_string(cf.nodes.size() - 1) + "\n";
-    out += ".nvars " + std::to_string(nvars) + "\n";
-    out += ".nsuppvars " + std::to_string(support.size()) + "\n";
+    out << ".ver DDDMP-2.0\n.mode A\n.varinfo 0\n";
+    out << ".nnodes " << cf.nodes.size() - 1 << '\n';
+    out << ".nvars " << nvars << '\n';
+    out << ".nsuppvars " << support.size() << '\n';
     line(".suppvarnames", s_names);
     line(".orderedvarnames", o_names);
     line(".ids", ids);
     line(".permids", permids);
     line(".auxids", ids);
-    out += ".nroots 1\n";
-    out += ".rootids " + std::string(root.neg ? "-" : "") + std::to_string(root.id) + "\n";
-    out += ".nodes\n1 T 1 0 0\n";
+    out << ".nroots 1\n";
+    out << ".rootids " << (root.neg ? "-" : "") << root.id << '\n';
+    out << ".nodes\n1 T 1 0 0\n";
     for (size_t id = 2; id < cf.nodes.size(); ++id) {
         const auto& n = cf.nodes[id];
-        out += std::to_string(id) + " " + std::to_string(n.var) + " " + std::to_string(position[n.var]) + " " +
-               std::to_string(n.then_id) + " " + (n.else_neg ? "-" : "") + std::to_string(n.else_id) + "\n";
+        out << id << ' ' << n.var << ' ' << position[n.var] << ' ' << n.then_id << ' ' << (n.else_neg ? "-" : "")
+            << n.else_id << '\n';
     }
-    out += ".end\n";
+    out << ".end\n";
 }
 
-bool write_symbolic_strategy(Game& g, const PreferredMoves& pm, bool simple, const std::string& path) {
+void write_symbolic_strategy(Game& g, const PreferredMoves& pm, bool simple, std::ostream& out) {
     const std::vector<bdd> strategies = positional_strategies(g, pm);
     const int n_goals = static_cast<int>(g.sys_goals.size());
     const int base = bdd_varnum();
@@ -153,23 +153,17 @@ bool write_symbolic_strategy(Game& g, const PreferredMoves& pm, bool simple, con
         }
     }
 
-    std::string text =
-        "# A symbolic GR(1) strategy written by gaitkeeper's slugs (docs/slugs.md): one BDD,\n"
+    out << "# A symbolic GR(1) strategy written by gaitkeeper's slugs (docs/slugs.md): one BDD,\n"
         "# a relation over the variables below, in the DDDMP text format of CUDD's dddmp library.\n"
         "#\n"
         "# `_jx_b*` are the bits (b0 least significant) of the index of the system goal pursued.\n";
     if (!simple)
-        text += "# `strat_type` is 0 on a move towards the current goal, 1 on a move that reaches it\n"
-                "# (the goal index may then advance).\n";
-    text += "#\n# Num goals: " + std::to_string(n_goals) + "\n# Variable names:\n";
-    for (size_t v = 0; v < names.size(); ++v) text += "#\t" + std::to_string(v) + ": " + names[v] + "\n";
-    text += "#\n";
-    write_dddmp(combined, names, text);
-    std::ofstream f(path, std::ios::binary);
-    if (!f) return false;
-    f << text;
-    f.close();
-    return static_cast<bool>(f);
+        out << "# `strat_type` is 0 on a move towards the current goal, 1 on a move that reaches it\n"
+               "# (the goal index may then advance).\n";
+    out << "#\n# Num goals: " << n_goals << "\n# Variable names:\n";
+    for (size_t v = 0; v < names.size(); ++v) out << "#\t" << v << ": " << names[v] << '\n';
+    out << "#\n";
+    write_dddmp(combined, names, out);
 }
 
 }  // namespace gk

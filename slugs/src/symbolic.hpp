@@ -2,6 +2,7 @@
 // DDDMP text files (the format of CUDD's dddmp library, which SLUGS uses).
 #pragma once
 
+#include <ostream>
 #include <string>
 
 #include "game.hpp"
@@ -14,7 +15,8 @@ namespace gk {
 /// moves of the first set of j that has a move for them (SLUGS's construction).
 std::vector<bdd> positional_strategies(const Game& g, const PreferredMoves& pm);
 
-/// Writes the symbolic strategy to `path`. The goal pursued is a binary counter over new
+/// Writes the symbolic strategy to `out` (main.cpp's output stream: OUTPUT through its
+/// temporary file, docs/slugs.md "The output file"). The goal pursued is a binary counter over new
 /// variables `_jx_b0, _jx_b1, ...` (b0 least significant; one bit for each power of two up
 /// to the number of goals, as SLUGS counts them), appended after the game's variables.
 ///  - `simple` (--simpleSymbolicStrategy): the counter has next-step copies `_jx_bk'`; the
@@ -24,11 +26,11 @@ std::vector<bdd> positional_strategies(const Game& g, const PreferredMoves& pm);
 ///    goal j and may switch to the next goal).
 /// The header lists the number of goals and the variable numbers with their names (inputs
 /// prefixed `in_` in the simple form), as LTLMoP's BDD strategy reader expects.
-/// Returns false when the file cannot be written.
-bool write_symbolic_strategy(Game& g, const PreferredMoves& pm, bool simple, const std::string& path);
+/// A failed write sets the stream's badbit (which main.cpp's stream throws on).
+void write_symbolic_strategy(Game& g, const PreferredMoves& pm, bool simple, std::ostream& out);
 
 /// Writes `f` as a DDDMP-2.0 text dump (mode A, variable ids, CUDD's complement-edge form:
 /// only the 1 terminal, else-arcs possibly complemented) with `names[v]` for BDD variable v.
-void write_dddmp(const bdd& f, const std::vector<std::string>& names, std::string& out);
+void write_dddmp(const bdd& f, const std::vector<std::string>& names, std::ostream& out);
 
 }  // namespace gk
