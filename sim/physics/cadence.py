@@ -101,6 +101,15 @@ alternate three and one, and the one is a 0.4 m step in 0.43 s that a pinned lan
 from a CoM walking at psp's 0.44 m/s (the full scenario 2 fell so at 11.14 s: the CoM stopped and
 turned back over psp's left foothold 4).  Measured in docs/sim-mujoco.md, Physics, session 11.
 
+Session 12 (pace12; all off by default): ``one_to_one`` takes psp's footholds one own step each,
+in order (:meth:`PspFootholds.claim_next`), each swing starting ``T_ss`` before psp's
+touch-down, the double support before it held (``hold_com_w``, ``hold_cop_w``, ``hold_pin``) and
+the CoM launched across the heading from the feet's middle (``hold_launch``,
+:func:`hold_lateral`), for psp's plans at Cassie's pace (``sim.physics.scenarios.build(...,
+pace="cassie")``: 0.2 m steps every 0.451 s once psp has sped up).  Measured: psp's slow, narrow
+first steps from rest still fall (2.99 s in scenario 2 short; docs/sim-mujoco.md, Physics,
+session 12).
+
 Session 11, stairs (all off by default): ``stair_plan`` (each step's sagittal foothold planned
 with the next ones on the treads, :func:`stair_preview` over :func:`tread_windows`; a pinned step
 it takes out of the bound is released, reason "tread"), ``alip_drop`` (a step onto other ground
@@ -118,15 +127,6 @@ scenarios 2, 3 and 4 short walk and stand after the plan without a fall (foothol
 ``swing_w`` (30 and 40 fall standing in one scenario each) and ``stand_margin`` (0.05 falls in
 scenario 2); ``stand_max_width`` did not help
 (docs/sim-mujoco.md, Physics, session 11).
-
-Session 12 (pace12; all off by default): ``one_to_one`` takes psp's footholds one own step each,
-in order (:meth:`PspFootholds.claim_next`), each swing starting ``T_ss`` before psp's
-touch-down, the double support before it held (``hold_com_w``, ``hold_cop_w``, ``hold_pin``) and
-the CoM launched across the heading from the feet's middle (``hold_launch``,
-:func:`hold_lateral`), for psp's plans at Cassie's pace (``sim.physics.scenarios.build(...,
-pace="cassie")``: 0.2 m steps every 0.451 s once psp has sped up).  Measured: psp's slow, narrow
-first steps from rest still fall (2.99 s in scenario 2 short; docs/sim-mujoco.md, Physics,
-session 12).
 """
 
 from __future__ import annotations
