@@ -123,6 +123,7 @@ scenario 2); ``stand_max_width`` did not help
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 import time
 from dataclasses import dataclass
@@ -247,6 +248,22 @@ class Cadence:
     # the middle of the feet, which then diverges from the new stance foot (the stop steps grew
     # 0.44 -> 0.76 m wide and Cassie fell, scenario 2, session 11)
     stand_trust_capture: bool = False
+    # session 12 (stand12): ... and only a capture step that its step limits did not clip
+    # (``stand_trust_within``): a capture step clipped at ``max_width`` (it asked 0.98-1.06 m)
+    # does not put the feet's middle on the capture point, and the stands on such stances fell
+    # (scenario 2 full at 26.06 s, scenario 3 short at 12.11 s, session 12)
+    stand_trust_within: bool = False
+    # session 12: the first ``stop_settle`` stop steps after psp's last foothold are ALIP's
+    # walking steps towards psp's final CoM (at rest), the capture steps only after them: at the
+    # end of the walk the CoM sways 0.5-0.8 m/s across the heading at each switch, so a capture
+    # step at once asks a stance about 1 m wide (0: capture steps at once, as before)
+    stop_settle: int = 0
+    # session 12: while standing each foot's two contact points together carry at least
+    # ``stand_fz_foot`` [N] (``Gains.fz_min_foot``; 0: off), and each point ``stand_fz_min``: with
+    # the 40 N per point the centre of pressure keeps 24 % of the foot's length from either end as
+    # well as of the stance's width from either foot, and a stand whose capture point ran 6 cm
+    # behind the feet's middle (the feet span +-7.9 cm) fell backwards (scenario 3 short, 12.11 s)
+    stand_fz_foot: float = 0.0
     # more of the stand's Gains, as (field, value) pairs (with ``stand_hold``; () : none)
     stand_set: tuple = ()
     # session 10, stairs (all off by default): every step's foothold moved along the heading, by
@@ -396,11 +413,13 @@ def stand_gains(cad: Cadence) -> Gains:
     """The QP's gains while standing after the plan: :data:`SETTLE_GAINS`, and with
     ``cad.stand_hold`` a floor of ``cad.stand_fz_min`` [N] on every loaded contact point (so
     neither foot is unloaded: the centre of pressure stays inside the support polygon shrunk
-    by that share of the weight, and no foot's spring flings it off the ground) and a foot off
-    the ground pressed down at ``cad.stand_press`` [m/s^2]."""
+    by that share of the weight, and no foot's spring flings it off the ground), with
+    ``cad.stand_fz_foot`` a floor on each foot's two points together (``Gains.fz_min_foot``), and a
+    foot off the ground pressed down at ``cad.stand_press`` [m/s^2]."""
     if not cad.stand_hold:
         return SETTLE_GAINS
-    return dataclasses.replace(SETTLE_GAINS, fz_min=cad.stand_fz_min, press_acc=cad.stand_press, **dict(cad.stand_set))
+    return dataclasses.replace(SETTLE_GAINS, fz_min=cad.stand_fz_min, press_acc=cad.stand_press,
+                               fz_min_foot=cad.stand_fz_foot, **dict(cad.stand_set))
 
 
 def walk_gains(cad: Cadence) -> Gains:
@@ -440,17 +459,40 @@ def keyframe_cadence(**changes) -> Cadence:
     (``release_back``): scenarios 2 and 4 short give the same runs as without it, and the full
     scenario 2 walks its whole plan (it fell at 11.14 s, walking) and falls standing 1.8 s after
     the last step; the same with 0.0-0.3, while 0.4 falls walking in the full scenario 2 and 0.2
-    releases one more foothold in scenario 4 short (docs/sim-mujoco.md, Physics, session 11)."""
+    releases one more foothold in scenario 4 short (docs/sim-mujoco.md, Physics, session 11).
+    Session 12: and :data:`STAND12`, the stop and the stand after psp's last foothold: the full
+    scenario 2 fell standing at 25.36 s (the leaving foot of the last double support unloaded and
+    flung off the ground by its spring, the stand then on one foot); with it scenarios 2, 3 and 4
+    short and the full scenarios 2 and 4 walk and stand to the run's end without a fall
+    (docs/sim-mujoco.md, Physics, session 12)."""
     kw = dict(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=probe_step_map(), max_width=0.7,
               stop_steps=4, stand_match=True, release_next=True, release_margin=0.1, release_alip=True, T_ss=0.35,
               psp_delay=0.2, release_back=0.28)
+    kw.update(STAND12)
     kw.update(changes)
     return Cadence(**kw)
 
 
-#: keyframe_cadence()'s fields that session 11 changed, at session 10's values (its setting is
-#: ``keyframe_cadence(**SESSION10_KEYFRAME)``)
+#: The stop and the stand of session 12 (stand12; docs/sim-mujoco.md, Physics, session 12), in
+#: :func:`keyframe_cadence`: session 11's (:data:`STAND11`'s) stand without its swing weight, the
+#: first two stop steps ALIP's walking steps towards psp's final CoM (``stop_settle``), a capture
+#: stance trusted only when its step was not clipped (``stand_trust_within``), and while standing
+#: each foot's two points together at least 80 N, each point at least 5 N (``stand_fz_foot``,
+#: ``stand_fz_min``), so the centre of pressure reaches the feet's ends (+-7.4 cm of the +-7.9 cm
+#: along the feet, against +-4.0 cm with 40 N per point).
+STAND12 = dict(stop_steps=8, stand_hold=True, stand_capture=True, stand_square=0.25, stand_cop_floor=True,
+               stand_trust_capture=True, stand_trust_within=True, stop_settle=2, stand_fz_min=5.0, stand_fz_foot=80.0)
+
+#: keyframe_cadence()'s walking fields that session 11 changed, at session 10's values (its walk
+#: is ``keyframe_cadence(**SESSION10_KEYFRAME)``; with :data:`SESSION11_STAND` its stand too)
 SESSION10_KEYFRAME = dict(release_back=None)
+
+#: keyframe_cadence()'s stop and stand before session 12 (session 8's: up to four ALIP stop steps
+#: until the CoM is slower than 0.3 m/s, the leaving foot unloaded as in walking): main's default
+#: of session 11 is ``keyframe_cadence(**SESSION11_STAND)``
+SESSION11_STAND = dict(stop_steps=4, stand_hold=False, stand_capture=False, stand_square=0.0, stand_cop_floor=False,
+                       stand_trust_capture=False, stand_trust_within=False, stop_settle=0, stand_fz_min=40.0,
+                       stand_fz_foot=0.0)
 
 #: The stop and the stand of session 11 (standw11; docs/sim-mujoco.md, Physics, session 11 (the stop
 #: and the stand)): session 10's stand (both feet kept loaded, up to eight capture-point stop steps)
@@ -463,7 +505,9 @@ SESSION10_KEYFRAME = dict(release_back=None)
 #: ``stand_margin`` 0.05 fall in one of the three each; at ``stand_square`` 0.15 without
 #: ``stand_cop_floor`` scenarios 3 and 4 fall standing, without ``stand_trust_capture`` scenario 2.
 STAND11 = dict(stop_steps=8, swing_w=35.0, stand_hold=True, stand_capture=True, stand_square=0.25,
-               stand_cop_floor=True, stand_trust_capture=True)
+               stand_cop_floor=True, stand_trust_capture=True,
+               # session 12's stand fields at their values before it (STAND12 is in the default now)
+               stand_trust_within=False, stop_settle=0, stand_fz_min=40.0, stand_fz_foot=0.0)
 
 
 def _quintic01(s: float) -> tuple[float, float]:
@@ -814,6 +858,32 @@ def cop_floor_polygon(points, fz_min: float, weight: float):
     c = pts.mean(axis=0)
     s = max(1.0 - len(pts) * fz_min / weight, 0.0)
     return c + s * (pts - c)
+
+
+def cop_reach_polygon(left, right, fz_point: float, fz_foot: float, weight: float):
+    """The corners of the region the centre of pressure can reach when each of the four contact
+    points (``left``, ``right``: each foot's two, (2, 2+)) carries at least ``fz_point`` [N] and
+    each foot's two together at least ``fz_foot`` [N] of the total normal force ``weight`` [N]
+    (``Cadence.stand_fz_foot``; with ``fz_foot <= 2 fz_point`` it is :func:`cop_floor_polygon`).
+
+    The forces ``f`` (4,) with ``f_i >= fz_point``, ``f_1 + f_2 >= fz_foot``, ``f_3 + f_4 >= fz_foot``
+    and ``sum f = weight`` form a polytope; the centre of pressure ``sum f_i p_i / weight`` is
+    linear in ``f``, so the region is the hull of its vertices' images.  Each vertex has three of
+    the six inequalities active (with the sum, four equations in four unknowns): all twenty
+    choices are solved and the feasible ones kept.  Returns (k, 2); the points' mean when the
+    floors exceed the weight (no such forces)."""
+    pts = np.vstack([np.asarray(left, float)[:, :2], np.asarray(right, float)[:, :2]])
+    rows = [np.eye(4)[i] for i in range(4)] + [np.array([1.0, 1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0, 1.0])]
+    rhs = [fz_point] * 4 + [fz_foot] * 2
+    out = []
+    for combo in itertools.combinations(range(6), 3):
+        A = np.vstack([rows[i] for i in combo] + [np.ones(4)])
+        if abs(np.linalg.det(A)) < 1e-12:
+            continue
+        f = np.linalg.solve(A, np.array([rhs[i] for i in combo] + [weight]))
+        if all(float(r @ f) >= b - 1e-9 for r, b in zip(rows, rhs)):
+            out.append(f @ pts / weight)
+    return np.array(out) if out else pts.mean(axis=0, keepdims=True)
 
 
 def stop_step_inwards(p_rel, xi_rel, outward, max_width: float, margin: float):
@@ -1233,7 +1303,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                     out_c = (1.0 if swing_foot == "left" else -1.0) * np.array([-fw_c[1], fw_c[0]])
                     sw_stop = "alip"
-                    if not cad.stand_square or abs(float(p_cap @ fw_c)) <= cad.stand_square:
+                    # (Cadence.stop_settle: the first stop steps ALIP's walking steps)
+                    if stopped > cad.stop_settle and (not cad.stand_square or
+                                                      abs(float(p_cap @ fw_c)) <= cad.stand_square):
                         p_rel = p_cap
                         sw_stop = "capture"
                         p_rel = p_rel + max(cad.stand_width - float(p_rel @ out_c), 0.0) * out_c
@@ -1476,9 +1548,15 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         grow = math.exp(w0 * max(cad.T_ds * cad.ds_shift - (t - t_phase), 0.0))
                         xi = p_leave + (com[:2] + v_now[:2] / w0 - p_leave) * grow
                         pts_c = osc.foot_points(d, "left") + osc.foot_points(d, "right")
-                        if cad.stand_cop_floor and not (cad.stand_trust_capture and landed_stop == "capture"):
+                        trusted = cad.stand_trust_capture and landed_stop == "capture" and not (
+                            cad.stand_trust_within and touchdowns[-1]["clip"])
+                        if cad.stand_cop_floor and not trusted:
                             # where the centre of pressure can go with the floor
-                            pts_c = cop_floor_polygon(pts_c, cad.stand_fz_min, mass * G)
+                            if cad.stand_fz_foot:
+                                pts_c = cop_reach_polygon(pts_c[:2], pts_c[2:], cad.stand_fz_min, cad.stand_fz_foot,
+                                                          mass * G)
+                            else:
+                                pts_c = cop_floor_polygon(pts_c, cad.stand_fz_min, mass * G)
                         far = support_margin(xi, pts_c) < cad.stand_margin
                         if cad.stand_square:  # and the feet side by side along the heading
                             fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])

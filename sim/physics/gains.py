@@ -39,6 +39,9 @@ class Gains:
     mu: float = 0.6                 # friction pyramid coefficient of the controller
     fz_max: float = 800.0           # [N] per contact point
     fz_min: float = 15.0            # [N] per point of a loaded stance foot (keeps double support loaded)
+    # [N] per loaded stance foot, its two points together (0: off): a floor that keeps a foot
+    # loaded without holding the centre of pressure off either end of it (session 12, the stand)
+    fz_min_foot: float = 0.0
     fz_rate: float = 4.0            # [N] per tick: the fastest a loaded contact point is unloaded
     touch_gap: float = 0.004        # [m] a sole this close to the terrain counts as touching
     press_acc: float = 2.0          # [m/s^2] a stance foot not touching is driven down

@@ -14,7 +14,8 @@ with ``X_z = M^-1 [S' J_f']``, ``X_h = M^-1 h``, ``L = (J_l M^-1 J_l')^-1`` (lig
 each planar four-bar's out-of-plane row is redundant).  Every task row ``y'' = J qdd + dJ qd``
 is then affine in ``z``; the QP minimises the weighted squared task errors plus a small
 regularisation, subject to friction pyramids (``|fx|, |fy| <= mu fz``), ``0 <= fz <= fz_max``
-(0 for a foot not in stance) and the torque limits.  ``dJ qd`` terms come from the change of
+(0 for a foot not in stance), with ``Gains.fz_min_foot`` each loaded foot's two normal forces
+together at least that, and the torque limits.  ``dJ qd`` terms come from the change of
 each Jacobian over the last tick (finite difference).  Solved with daqp.
 """
 
@@ -107,8 +108,13 @@ class OSC:
                 A[4 * k + r, base + i] = sgn
                 A[4 * k + r, base + 2] = -gains.mu
         self.A_cone = A
-        self.bu = np.concatenate([np.zeros(self.nz), np.zeros(16)])
-        self.bl = np.concatenate([np.zeros(self.nz), np.full(16, -INF)])
+        # and each foot's two normal forces together (Gains.fz_min_foot; rows 16-17, used only then)
+        Af = np.zeros((2, self.nz))
+        for i in range(2):
+            Af[i, nu + 6 * i + 2] = Af[i, nu + 6 * i + 5] = 1.0
+        self.A_foot = np.vstack([A, Af])
+        self.bu = np.concatenate([np.zeros(self.nz), np.zeros(16), np.full(2, INF)])
+        self.bl = np.concatenate([np.zeros(self.nz), np.full(16, -INF), np.full(2, -INF)])
         self.bu_s = self.bu.copy()
         self.bl_s = self.bl.copy()
         self.R = np.diag(np.concatenate([np.full(nu, gains.u_reg), np.full(12, gains.f_reg)]))
@@ -117,7 +123,7 @@ class OSC:
         # ankle torque that ALIP does not model is m g times the CoP's offset from it)
         self._cop_w = 0.0
         self.set_cop_w(gains.cop_w)
-        self.sense = np.zeros(self.nz + 16, dtype=np.int32)
+        self.sense = np.zeros(self.nz + 18, dtype=np.int32)
         self.last_u = np.zeros(nu)
         self.last_f = np.zeros(12)
         self.last_qdd = np.zeros(nv)
@@ -216,6 +222,8 @@ class OSC:
         for i, side in enumerate(FEET):
             scale = ref["stance"].get(side, 0.0)
             touching = ref.get("touching", {}).get(side, True)
+            # Gains.fz_min_foot: the foot's two points together, on a loaded stance foot
+            self.bl_s[self.nz + 16 + i] = g.fz_min_foot if scale >= 0.5 and touching else -INF
             pts = self.foot_points(d, side)
             for j in range(2):
                 row = 6 + 6 * i + 3 * j
@@ -327,8 +335,13 @@ class OSC:
         bu, bl = self.bu_s, self.bl_s
         bu[:nz] = self.bu[:nz] / dsc
         bl[:nz] = self.bl[:nz] / dsc
-        As = self.A_cone * dsc[None, :]
-        y, _, flag, _ = daqp.solve(Hs, fs, As, bu, bl, self.sense)
+        if g.fz_min_foot > 0.0:
+            As = self.A_foot * dsc[None, :]
+            y, _, flag, _ = daqp.solve(Hs, fs, As, bu, bl, self.sense)
+        else:  # without the foot rows (the runs before session 12, unchanged)
+            As = self.A_cone * dsc[None, :]
+            k = nz + 16
+            y, _, flag, _ = daqp.solve(Hs, fs, As, bu[:k], bl[:k], self.sense[:k])
         x = y * dsc
         self.last_flag = flag
         self.last_TA, self.last_r0 = TA, r0  # task residual TA x + r0 (diagnostics)

@@ -428,7 +428,8 @@ def test_stand11_walks_and_stands_in_scenarios_2_3_4_short_without_a_fall(cassie
 def test_keyframe_setting_walks_the_turns_short_and_stands_without_a_fall(cassie_xml):
     """Keyframe mode's one setting since session 11 (``release_back`` 0.28 m) walks scenario 3
     short and stands to the run's end without a fall, where session 10's setting tripped at
-    8.44 s (docs/sim-mujoco.md, Physics, session 11: two of its releases are "back").  Not
+    8.44 s (docs/sim-mujoco.md, Physics, session 11: two of its releases are "back"); since
+    session 12 with :data:`sim.physics.cadence.STAND12`'s stop and stand (Physics, session 12).  Not
     completed: 5 of psp's 10 footholds are released (measured; more is a regression), one of
     them for crossing, so here the releases are not all "next"; every one is reported and every
     psp foothold is stepped on or released exactly once."""
@@ -445,6 +446,18 @@ def test_keyframe_setting_walks_the_turns_short_and_stands_without_a_fall(cassie
     assert m["sim_time_s"] >= float(plan.times[-1] - plan.times[0]) + cad.settle
     assert m["footholds_unmatched"] == m["keyframes_released"] <= 5
     assert m["foothold_correction_max"] <= cad.psp_bound
+    # session 12 (STAND12 in the default): the first stop steps after psp's last foothold are
+    # ALIP's walking steps (``stop_settle``), then Cassie stands 2 s or more to the run's end, at
+    # rest between its feet (measured: two stop steps, feet 0.24 m apart)
+    stops = [td["stop"] for td in r.touchdowns if "stop" in td]
+    assert len(stops) >= cad.stop_settle == 2 and stops[:2] == ["alip", "alip"]
+    last = r.touchdowns[-1]
+    assert r.frames_t[-1] - last["time"] >= 2.0
+    feet = {td["foot"]: np.array(td["actual"]) for td in r.touchdowns}
+    mid = 0.5 * (feet["left"] + feet["right"])
+    tail = r.frames_t >= r.frames_t[-1] - 1.0
+    assert np.max(np.ptp(r.com[tail, :2], axis=0)) < 0.01
+    assert float(np.hypot(*(r.com[-1, :2] - mid))) < 0.05
 
 
 def test_walk_gains_take_the_swing_weight_and_nothing_else():

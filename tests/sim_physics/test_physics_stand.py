@@ -1,5 +1,6 @@
 """Standing after a walk and the stairs (session 10, docs/sim-mujoco.md "Physics, session 10"):
-the support polygon's margin, the capture-point stop step, and the stand's gains."""
+the support polygon's margin, the capture-point stop step, and the stand's gains; session 12: the
+centre of pressure's reach under a per-foot force floor and that floor in the QP."""
 
 from __future__ import annotations
 
@@ -10,8 +11,8 @@ import numpy as np
 import pytest
 
 from sim.physics.alip import G
-from sim.physics.cadence import (SETTLE_GAINS, Cadence, capture_stop_foothold, cop_floor_polygon, stand_gains,
-                                 stop_step_inwards, support_margin)
+from sim.physics.cadence import (SETTLE_GAINS, Cadence, capture_stop_foothold, cop_floor_polygon, cop_reach_polygon,
+                                 stand_gains, stop_step_inwards, support_margin)
 
 
 def test_support_margin_of_a_square_against_hand_values():
@@ -151,41 +152,90 @@ def test_stand_gains_change_only_the_force_floor_and_the_press():
     g = stand_gains(Cadence(stand_hold=True, stand_fz_min=40.0, stand_press=5.0))
     assert (g.fz_min, g.press_acc) == (40.0, 5.0)
     assert dataclasses.replace(g, fz_min=SETTLE_GAINS.fz_min, press_acc=SETTLE_GAINS.press_acc) == SETTLE_GAINS
+    # session 12: and the floor on each foot's two points together
+    g = stand_gains(Cadence(stand_hold=True, stand_fz_min=5.0, stand_fz_foot=80.0))
+    assert (g.fz_min, g.fz_min_foot) == (5.0, 80.0) and SETTLE_GAINS.fz_min_foot == 0.0
+    assert dataclasses.replace(g, fz_min=SETTLE_GAINS.fz_min, fz_min_foot=0.0, press_acc=SETTLE_GAINS.press_acc) \
+        == SETTLE_GAINS
 
 
-def test_keyframe_mode_walks_the_turns_short_and_stands_after_the_plan(cassie_xml):
-    """Scenario 3 short (left turn, 4 x 22.5 degrees) with session 9's setting for it (the
-    identified map, the release by ALIP's flow, ``swing_w`` 35: it walked the whole plan and fell
-    standing 1.6 s after its end) and session 10's stand: the last double support keeps both
-    feet loaded, stop steps after psp's last foothold until the capture point lies 3 cm inside
-    the support polygon of a square stance (docs/sim-mujoco.md, Physics, session 10).  Measured:
-    no fall, and Cassie stands to the run's end; not *completed* (two of psp's footholds
-    released, reported, the test allows no more)."""
-    from sim.physics import scenarios
-    from sim.physics.cadence import probe_step_map, simulate_cadence
+def test_cop_reach_polygon_is_where_point_and_foot_floors_put_the_centre_of_pressure():
+    """Against an LP (scipy's linprog over the four normal forces: each point at least
+    ``fz_point``, each foot's two at least ``fz_foot``, the total the weight): in 16 directions the
+    polygon reaches exactly as far as the optimal forces put the centre of pressure, and sampled
+    feasible forces all land inside it; without an active foot floor it is
+    :func:`cop_floor_polygon`; hand values of Cassie's line feet (+-0.079 m long, 0.45 m apart,
+    327 N) under session 12's floors (5 N per point, 80 N per foot): along the feet
+    0.079 (1 - 4 x 5 / 327) = 0.0742 m from the middle (both heels at 5 N, the toes the rest), and
+    across them 80 / 327 of the width from either foot's line."""
+    from scipy.optimize import linprog
+
+    rng = np.random.default_rng(12)
+    left = np.array([[0.079, 0.45], [-0.079, 0.45]])
+    right = np.array([[0.079, 0.0], [-0.079, 0.0]])
+    pts = np.vstack([left, right])
+    weight = 327.0
+    for a, F in ((5.0, 80.0), (40.0, 0.0), (0.0, 150.0), (20.0, 100.0)):
+        poly = cop_reach_polygon(left, right, a, F, weight)
+        A_ub = -np.array([[1.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0]])
+        for ang in np.linspace(0.0, 2 * math.pi, 16, endpoint=False):
+            dvec = np.array([math.cos(ang), math.sin(ang)])
+            lp = linprog(-(pts @ dvec) / weight, A_ub=A_ub, b_ub=[-F, -F], A_eq=np.ones((1, 4)), b_eq=[weight],
+                         bounds=[(a, None)] * 4)
+            assert lp.status == 0
+            assert float(np.max(poly @ dvec)) == pytest.approx(-lp.fun, abs=1e-9)
+        inside = []
+        for _ in range(2000):
+            f = a + (weight - 4 * a) * rng.dirichlet(np.ones(4) * 0.3)
+            if f[0] + f[1] >= F and f[2] + f[3] >= F:
+                inside.append(support_margin(f @ pts / weight, poly))
+        assert len(inside) > 50 and min(inside) >= -1e-9
+    # no active foot floor (80 <= 2 x 40): the shrunk polygon of cop_floor_polygon
+    a40 = cop_reach_polygon(left, right, 40.0, 80.0, weight)
+    assert set(map(tuple, np.round(a40, 9))) == set(map(tuple, np.round(cop_floor_polygon(pts, 40.0, weight), 9)))
+    poly = cop_reach_polygon(left, right, 5.0, 80.0, weight)
+    assert poly[:, 0].max() == pytest.approx(0.079 * (1 - 4 * 5.0 / weight), abs=1e-12)
+    assert poly[:, 0].max() == pytest.approx(0.0742, abs=1e-4)
+    assert poly[:, 1].min() == pytest.approx(0.45 * 80.0 / weight, abs=1e-12)
+    assert poly[:, 1].max() == pytest.approx(0.45 * (1 - 80.0 / weight), abs=1e-12)
+    # floors heavier than the weight: no such forces, the points' mean
+    np.testing.assert_allclose(cop_reach_polygon(left, right, 0.0, 200.0, weight), [pts.mean(axis=0)])
+
+
+def test_the_qp_keeps_each_foot_at_its_floor_but_frees_the_points(cassie_xml):
+    """``Gains.fz_min_foot`` in the QP (one solve, standing in the home pose, asked to move the
+    CoM 10 cm backwards: the QP pushes the centre of pressure ahead of it, onto the toes): with
+    40 N per point the heels are held at 40 N; with 5 N per point and 80 N per foot each foot
+    still carries at least 80 N, but the heels go down to their 5 N and the toes take more."""
+    import mujoco
+
+    from sim.cassie import initial_qpos
+    from sim.physics.osc import OSC
+    from sim.plan import Terrain
     from sim.world import build_world
 
-    cad = Cadence(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=probe_step_map(), max_width=0.7,
-                  stop_steps=8, stand_match=True, release_next=True, release_margin=0.1, release_alip=True,
-                  swing_w=35.0, stand_hold=True, stand_capture=True, stand_square=0.08)
-    terrain, plan, _ = scenarios.build("turns", short=True)
-    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
-    m = r.metrics
-    assert m["falls"] == 0, m["fall"]
-    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
-    t_end = float(plan.times[-1])
-    last = r.touchdowns[-1]
-    assert last["time"] >= t_end - 0.5  # it walked the plan to its end...
-    assert r.frames_t[-1] - last["time"] >= 2.0  # ...then stood (no step) for 2 s or more...
-    # ...at rest, between its feet (the last touch-down of each foot)
-    feet = {td["foot"]: np.array(td["actual"]) for td in r.touchdowns}
-    mid = 0.5 * (feet["left"] + feet["right"])
-    tail = r.frames_t >= r.frames_t[-1] - 1.0
-    assert np.max(np.ptp(r.com[tail, :2], axis=0)) < 0.01
-    assert float(np.hypot(*(r.com[-1, :2] - mid))) < 0.05
-    assert m["footholds_unmatched"] == m["keyframes_released"]
-    assert m["foothold_correction_max"] <= cad.psp_bound
-    assert m["footholds_unmatched"] <= 2  # measured: two released (docs/sim-mujoco.md); more is a regression
+    world = build_world(Terrain.flat(1, 2, 0.0), cassie_xml)
+    m = world.model
+    forces = {}
+    for a, F in ((40.0, 0.0), (5.0, 80.0)):
+        d = mujoco.MjData(m)
+        d.qpos[:] = initial_qpos(world, np.array([1.0, 1.0, 0.0]), 0.0)
+        mujoco.mj_forward(m, d)
+        osc = OSC(m, world.home_qpos, dataclasses.replace(SETTLE_GAINS, fz_min=a, fz_min_foot=F))
+        com = d.subtree_com[world.pelvis_body].copy()
+        ref = {"com": com + np.array([-0.1, 0.0, 0.0]), "com_vel": np.zeros(3), "com_acc": np.zeros(3), "yaw": 0.0,
+               "yaw_rate": 0.0, "stance": {"left": 1.0, "right": 1.0}, "swing": None,
+               "touching": {"left": True, "right": True}}
+        mujoco.mj_step1(m, d)
+        osc.solve(d, ref)
+        assert osc.last_flag >= 1
+        forces[F] = osc.last_f.reshape(4, 3)[:, 2]  # left toe, left heel, right toe, right heel
+    pt = forces[0.0]
+    assert pt[[1, 3]] == pytest.approx([40.0, 40.0], abs=1e-6)  # the heels held at the point floor
+    f = forces[80.0]
+    assert f[0] + f[1] >= 80.0 - 1e-6 and f[2] + f[3] >= 80.0 - 1e-6  # each foot at its floor or above...
+    assert f[[1, 3]] == pytest.approx([5.0, 5.0], abs=1e-6)  # ...its heel down to the point's 5 N...
+    assert f[0] + f[2] > pt[0] + pt[2] + 50.0  # ...and the toes take the rest
 
 
 def _two_treads():
