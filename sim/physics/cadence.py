@@ -118,6 +118,14 @@ scenarios 2, 3 and 4 short walk and stand after the plan without a fall (foothol
 ``swing_w`` (30 and 40 fall standing in one scenario each) and ``stand_margin`` (0.05 falls in
 scenario 2); ``stand_max_width`` did not help
 (docs/sim-mujoco.md, Physics, session 11).
+
+Session 12 (stand12), in :func:`keyframe_cadence`: :data:`STAND12`, the stop and the stand
+(``stand_hold``, the capture steps after ``stop_settle`` ALIP stop steps, the stand's test on the
+region the centre of pressure can reach, :func:`cop_reach_polygon`, a capture stance trusted only
+unclipped, ``stand_trust_within``, and a floor per foot while standing, ``stand_fz_foot`` with
+``Gains.fz_min_foot``), and ``max_ahead`` 0.6 m.  Measured: scenarios 2, 3 and 4, short and full,
+walk the whole plan and stand to the run's end without a fall (footholds released, so not
+completed; docs/sim-mujoco.md, Physics, session 12).
 """
 
 from __future__ import annotations
@@ -463,11 +471,16 @@ def keyframe_cadence(**changes) -> Cadence:
     Session 12: and :data:`STAND12`, the stop and the stand after psp's last foothold: the full
     scenario 2 fell standing at 25.36 s (the leaving foot of the last double support unloaded and
     flung off the ground by its spring, the stand then on one foot); with it scenarios 2, 3 and 4
-    short and the full scenarios 2 and 4 walk and stand to the run's end without a fall
-    (docs/sim-mujoco.md, Physics, session 12)."""
+    short and the full scenarios 2 and 4 walk and stand to the run's end without a fall.  And a
+    step's reach 0.6 m ahead of the stance foot (``max_ahead``; 0.5 before): the full scenario 3
+    fell walking at 13.64 s after a braking step in the right turns (psp's right foothold 6, ALIP
+    asking 0.61 m ahead at 1.15 m/s) was clipped at 0.5 m and released, and the CoM's excess speed
+    turned into a drift out of the turn; with 0.6 it walks the whole plan and stands, and
+    scenarios 2 and 4 (short and full) give the same runs or one more release (docs/sim-mujoco.md,
+    Physics, session 12)."""
     kw = dict(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=probe_step_map(), max_width=0.7,
               stop_steps=4, stand_match=True, release_next=True, release_margin=0.1, release_alip=True, T_ss=0.35,
-              psp_delay=0.2, release_back=0.28)
+              psp_delay=0.2, release_back=0.28, max_ahead=0.6)
     kw.update(STAND12)
     kw.update(changes)
     return Cadence(**kw)
@@ -483,16 +496,17 @@ def keyframe_cadence(**changes) -> Cadence:
 STAND12 = dict(stop_steps=8, stand_hold=True, stand_capture=True, stand_square=0.25, stand_cop_floor=True,
                stand_trust_capture=True, stand_trust_within=True, stop_settle=2, stand_fz_min=5.0, stand_fz_foot=80.0)
 
-#: keyframe_cadence()'s walking fields that session 11 changed, at session 10's values (its walk
-#: is ``keyframe_cadence(**SESSION10_KEYFRAME)``; with :data:`SESSION11_STAND` its stand too)
-SESSION10_KEYFRAME = dict(release_back=None)
+#: keyframe_cadence()'s walking fields that sessions 11 and 12 changed, at session 10's values (its
+#: walk is ``keyframe_cadence(**SESSION10_KEYFRAME)``; its stop and stand are SESSION11_KEYFRAME's)
+SESSION10_KEYFRAME = dict(release_back=None, max_ahead=0.5)
 
-#: keyframe_cadence()'s stop and stand before session 12 (session 8's: up to four ALIP stop steps
-#: until the CoM is slower than 0.3 m/s, the leaving foot unloaded as in walking): main's default
-#: of session 11 is ``keyframe_cadence(**SESSION11_STAND)``
-SESSION11_STAND = dict(stop_steps=4, stand_hold=False, stand_capture=False, stand_square=0.0, stand_cop_floor=False,
-                       stand_trust_capture=False, stand_trust_within=False, stop_settle=0, stand_fz_min=40.0,
-                       stand_fz_foot=0.0)
+#: keyframe_cadence()'s fields that session 12 changed, at session 11's values: the reach 0.5 m
+#: and session 8's stop and stand (up to four ALIP stop steps until the CoM is slower than
+#: 0.3 m/s, the leaving foot unloaded as in walking); session 11's setting is
+#: ``keyframe_cadence(**SESSION11_KEYFRAME)``
+SESSION11_KEYFRAME = dict(max_ahead=0.5, stop_steps=4, stand_hold=False, stand_capture=False, stand_square=0.0,
+                          stand_cop_floor=False, stand_trust_capture=False, stand_trust_within=False, stop_settle=0,
+                          stand_fz_min=40.0, stand_fz_foot=0.0)
 
 #: The stop and the stand of session 11 (standw11; docs/sim-mujoco.md, Physics, session 11 (the stop
 #: and the stand)): session 10's stand (both feet kept loaded, up to eight capture-point stop steps)

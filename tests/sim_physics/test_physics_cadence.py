@@ -448,7 +448,7 @@ def test_keyframe_setting_walks_the_turns_short_and_stands_without_a_fall(cassie
     assert m["foothold_correction_max"] <= cad.psp_bound
     # session 12 (STAND12 in the default): the first stop steps after psp's last foothold are
     # ALIP's walking steps (``stop_settle``), then Cassie stands 2 s or more to the run's end, at
-    # rest between its feet (measured: two stop steps, feet 0.24 m apart)
+    # rest between its feet (measured: two ALIP stop steps, then a capture step, feet 0.56 m apart)
     stops = [td["stop"] for td in r.touchdowns if "stop" in td]
     assert len(stops) >= cad.stop_settle == 2 and stops[:2] == ["alip", "alip"]
     last = r.touchdowns[-1]
