@@ -38,14 +38,12 @@ import json
 import math
 import os
 import statistics
-import subprocess
 import tempfile
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from bench.common import format_table, light_corpus, load_text
+from bench.common import format_table, light_corpus, load_text, run_measured
 from gaitkeeper.fileio import write_text
 
 REPO = Path(__file__).resolve().parent.parent
@@ -66,26 +64,12 @@ class Run:
 
 
 def cpu_run(argv: list[str], timeout: float) -> Run:
-    """Run argv (its own session, so that a timeout kills it and what it started) and return
-    its CPU seconds from ``os.wait4`` (the child and its waited-for descendants), its stdout
-    as bytes, and whether it ran over ``timeout`` seconds of wall time (it then counts as
-    ``timeout`` seconds)."""
-    with tempfile.TemporaryFile() as out:
-        proc = subprocess.Popen(argv, stdout=out, stderr=subprocess.DEVNULL, start_new_session=True)
-        start, timed_out = time.monotonic(), False
-        while True:
-            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-            if pid:
-                break
-            if time.monotonic() - start > timeout:
-                proc.kill()
-                pid, status, usage = os.wait4(proc.pid, 0)
-                timed_out = True
-                break
-            time.sleep(0.002)
-        proc.returncode = 0  # reaped by wait4
-        out.seek(0)
-        return Run(timeout if timed_out else usage.ru_utime + usage.ru_stime, out.read(), timed_out)
+    """Run argv through :func:`bench.common.run_measured` (its own process group, so that a
+    timeout kills it and what it started) and return its CPU seconds from ``os.wait4`` (the
+    child and its waited-for descendants), its stdout as bytes, and whether it ran over
+    ``timeout`` seconds of wall time (it then counts as ``timeout`` seconds)."""
+    run = run_measured(argv, timeout)
+    return Run(timeout if run.timed_out else run.cpu, run.out, run.timed_out)
 
 
 @dataclass

@@ -41,9 +41,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
-import subprocess
 import sys
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -279,35 +277,17 @@ class Run:
 
 
 def _spawn_wait4(argv: list[str], timeout: float) -> Run:
-    """Run ``argv`` with a timeout; verdict from SLUGS's RESULT line (or the child's last
-    stdout line), wall time, and the child's own peak resident set from ``os.wait4``
-    (``ru_maxrss``, KiB on Linux)."""
-    import signal
-    import tempfile
+    """Run ``argv`` (from the repository, with it on PYTHONPATH) through
+    :func:`bench.common.run_measured`; verdict from SLUGS's RESULT line (or the child's last
+    stdout line), wall time, CPU time and the child's own peak resident set from ``os.wait4``
+    (``ru_maxrss``). A run over ``timeout`` seconds of wall time is killed with its process
+    group and reported as ``Run("timeout", timeout, nan)``."""
+    from bench.common import run_measured
 
-    with tempfile.TemporaryFile("w+") as fout, tempfile.TemporaryFile("w+") as ferr:
-        start = time.perf_counter()
-        proc = subprocess.Popen(argv, stdout=fout, stderr=ferr, cwd=REPO,
-                                env={**os.environ, "PYTHONPATH": str(REPO)})
-        deadline = start + timeout
-        status = None
-        usage = None
-        while True:
-            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-            if pid == proc.pid:
-                break
-            if time.perf_counter() > deadline:
-                os.kill(proc.pid, signal.SIGKILL)
-                os.wait4(proc.pid, 0)
-                proc.returncode = -9
-                return Run("timeout", timeout, float("nan"))
-            time.sleep(0.002 if time.perf_counter() - start < 1 else 0.05)
-        seconds = time.perf_counter() - start
-        proc.returncode = os.waitstatus_to_exitcode(status)
-        fout.seek(0)
-        ferr.seek(0)
-        verdict = _verdict(fout.read(), ferr.read(), proc.returncode)
-        return Run(verdict, seconds, usage.ru_maxrss / 1024.0, usage.ru_utime + usage.ru_stime)
+    run = run_measured(argv, timeout, cwd=REPO, env={**os.environ, "PYTHONPATH": str(REPO)})
+    if run.timed_out:
+        return Run("timeout", timeout, float("nan"))
+    return Run(_verdict(run.stdout, run.stderr, run.returncode), run.wall, run.peak_mib, run.cpu)
 
 
 def _verdict(out: str, err: str, code: int) -> str:

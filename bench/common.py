@@ -129,7 +129,8 @@ def format_table(header: tuple[str, ...], rows: list[tuple[str, ...]], align: st
 class ChildRun:
     """One measured child process: exit code (negative: killed by that signal), wall and CPU
     seconds (user + system, the child and the processes it waited for), peak resident memory
-    in MiB, its output, and whether it was stopped by the timeout.
+    in MiB, its output as bytes (``out``, ``err``; as text: :attr:`stdout`, :attr:`stderr`), and
+    whether it was stopped by the timeout.
 
     ``peak_is_floor``: Linux charges a child, at its ``exec``, the peak RSS of the process that
     started it (the parent's address space is the one being replaced, ``fs/exec.c``), so a
@@ -140,10 +141,20 @@ class ChildRun:
     wall: float
     cpu: float
     peak_mib: float
-    stdout: str
-    stderr: str
+    out: bytes
+    err: bytes
     timed_out: bool
     peak_is_floor: bool = False
+
+    @property
+    def stdout(self) -> str:
+        """The standard output as text (UTF-8; an undecodable byte becomes U+FFFD)."""
+        return self.out.decode("utf-8", "replace")
+
+    @property
+    def stderr(self) -> str:
+        """The standard error as text (UTF-8; an undecodable byte becomes U+FFFD)."""
+        return self.err.decode("utf-8", "replace")
 
     @property
     def peak_text(self) -> str:
@@ -165,30 +176,45 @@ def slugs_verdict(stderr: str, width: int = 80) -> str:
 def run_measured(argv: Sequence[str], timeout: float | None = None, **popen) -> ChildRun:
     """Run ``argv`` in its own process group and measure it with ``os.wait4`` (whose rusage
     covers the child and its waited-for descendants; ``ru_maxrss`` is in KiB on Linux; see
-    :class:`ChildRun` for when the peak is only an upper bound).
+    :class:`ChildRun` for when the peak is only an upper bound). The one way the benchmarks
+    time a child (bench_slugs, bench_analyses, bench_explain, bench_worlds): the parent blocks
+    in ``wait4`` instead of polling, so it takes no CPU from the child it measures.
 
-    After ``timeout`` seconds the whole group is killed (``timed_out`` is then True and the
-    CPU time is what the child had used). ``popen`` is passed to ``subprocess.Popen``
-    (``cwd``, ``env``, ...); stdout and stderr are captured as text (via temporary files, so
-    a chatty child cannot fill a pipe).
+    After ``timeout`` seconds of wall time the whole group is killed (``timed_out`` is then
+    True and the CPU time is what the child had used). The child dies with this process
+    (``gaitkeeper.interrupt.child_preexec``), and an interrupt (Ctrl-C, SIGTERM) while it runs
+    kills its group before it propagates. ``popen`` is passed to ``subprocess.Popen`` (``cwd``,
+    ``env``, ...); stdout and stderr are captured as bytes (via temporary files, so a chatty
+    child cannot fill a pipe).
     """
+    from gaitkeeper.interrupt import child_preexec
+
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         start = time.perf_counter()
-        proc = subprocess.Popen(list(argv), stdout=out, stderr=err, start_new_session=True, **popen)
+        proc = subprocess.Popen(list(argv), stdout=out, stderr=err, start_new_session=True,
+                                preexec_fn=child_preexec(), **popen)
         fired = threading.Event()
 
         def stop() -> None:
-            fired.set()
             try:
                 os.killpg(proc.pid, signal.SIGKILL)
             except ProcessLookupError:
                 pass
 
-        timer = threading.Timer(timeout, stop) if timeout else None
+        def stop_by_timer() -> None:
+            fired.set()
+            stop()
+
+        timer = threading.Timer(timeout, stop_by_timer) if timeout else None
         if timer:
             timer.start()
         try:
             _, status, usage = os.wait4(proc.pid, 0)
+        except BaseException:
+            stop()
+            os.wait4(proc.pid, 0)
+            proc.returncode = -signal.SIGKILL  # reaped here; keeps Popen from waiting again
+            raise
         finally:
             if timer:
                 timer.cancel()
@@ -197,8 +223,7 @@ def run_measured(argv: Sequence[str], timeout: float | None = None, **popen) -> 
         out.seek(0)
         err.seek(0)
         peak = usage.ru_maxrss / 1024
-        return ChildRun(proc.returncode, wall, usage.ru_utime + usage.ru_stime, peak,
-                        out.read().decode("utf-8", "replace"), err.read().decode("utf-8", "replace"),
+        return ChildRun(proc.returncode, wall, usage.ru_utime + usage.ru_stime, peak, out.read(), err.read(),
                         fired.is_set(), peak <= own_peak_mib())
 
 

@@ -165,3 +165,77 @@ def test_run_measured_reports_memory_cpu_and_timeout():
     assert true.returncode == 0 and true.peak_is_floor and true.peak_text.startswith("<= ")
     slow = run_measured([sys.executable, "-c", "import time; time.sleep(60)"], timeout=1)
     assert slow.timed_out and slow.returncode < 0 and slow.wall < 30
+
+
+def _gone(pid: int, within: float = 5.0) -> bool:
+    """True once ``pid`` is no process or a zombie (polled for up to ``within`` seconds)."""
+    deadline = time.monotonic() + within
+    while time.monotonic() < deadline:
+        try:
+            stat_line = Path(f"/proc/{pid}/stat").read_text()
+        except OSError:
+            return True
+        if stat_line[stat_line.rindex(")") + 2] == "Z":
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def _pid_from(path: Path, within: float = 30.0) -> int:
+    deadline = time.monotonic() + within
+    while time.monotonic() < deadline:
+        if path.is_file() and path.read_text().strip():
+            return int(path.read_text())
+        time.sleep(0.02)
+    raise AssertionError(f"{path} was not written")
+
+
+#: Burns 0.3 s of CPU, then prints SLUGS's verdict line on the stream named by argv[1].
+BURN = ("import sys, time\nt = time.process_time()\nwhile time.process_time() - t < 0.3: pass\n"
+        "getattr(sys, sys.argv[1]).write('RESULT: Specification is realizable.\\n')")
+
+
+def test_the_slugs_and_analyses_benchmarks_time_their_children_with_run_measured(tmp_path):
+    """bench_slugs._spawn_wait4 and bench_analyses.cpu_run are run_measured with their own
+    reports: the CPU of the child (not the parent's), the verdict, the output bytes exactly (the
+    analyses compare outputs byte for byte), and a timeout that kills the child's whole group and
+    counts as the timeout."""
+    from bench.bench_analyses import cpu_run
+    from bench.bench_slugs import _spawn_wait4
+    from bench.common import run_measured
+
+    raw = run_measured([sys.executable, "-c", "import sys; sys.stdout.buffer.write(b'\\xff\\x00ok\\n'); "
+                        "sys.stderr.write('e')"])
+    assert raw.out == b"\xff\x00ok\n" and raw.stdout == "\ufffd\x00ok\n" and raw.err == b"e" and raw.stderr == "e"
+    slugs = _spawn_wait4([sys.executable, "-c", BURN, "stderr"], 60)
+    assert slugs.verdict == "realizable" and slugs.cpu >= 0.3 and slugs.seconds >= 0.3 and slugs.peak_mib > 0
+    analyses = cpu_run([sys.executable, "-c", BURN, "stdout"], 60)
+    assert analyses.cpu >= 0.3 and not analyses.timed_out
+    assert analyses.stdout == b"RESULT: Specification is realizable.\n"
+    for i, measure in enumerate((lambda argv: _spawn_wait4(argv, 0.5), lambda argv: cpu_run(argv, 0.5))):
+        pid_file = tmp_path / f"grandchild{i}"
+        run = measure(["sh", "-c", f"sleep 60 & echo $! > {pid_file}; wait"])
+        assert _gone(_pid_from(pid_file)), "the timeout left the child's own child running"
+        if i == 0:
+            assert run.verdict == "timeout" and run.seconds == 0.5 and run.peak_mib != run.peak_mib
+        else:
+            assert run.timed_out and run.cpu == 0.5
+
+
+@pytest.mark.parametrize("how", ["SIGKILL", "SIGINT"])
+def test_a_measured_child_dies_with_the_benchmark(tmp_path, how):
+    """A benchmark killed outright (SIGKILL: no cleanup runs; the kernel ends the child) or
+    interrupted (Ctrl-C: run_measured kills the child's group, then the interrupt goes on) takes
+    the child it was timing with it."""
+    import signal
+    import subprocess
+
+    pid_file = tmp_path / "child"
+    bench = subprocess.Popen([sys.executable, "-c", "import sys\nfrom bench.common import run_measured\n"
+                              "run_measured(['sh', '-c', 'echo $$ > " + str(pid_file) + "; exec sleep 60'])"],
+                             cwd=Path(__file__).resolve().parents[2], stderr=subprocess.PIPE)
+    child = _pid_from(pid_file)
+    bench.send_signal(getattr(signal, how))
+    _, err = bench.communicate(timeout=30)
+    assert _gone(child), f"the measured child outlived the benchmark ({how})"
+    assert bench.returncode != 0 and (how == "SIGKILL" or b"KeyboardInterrupt" in err)
