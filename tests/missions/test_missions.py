@@ -140,18 +140,25 @@ def test_verify_accepts_a_committed_automaton_and_rejects_another_missions(repo)
 def campaigns(tmp_path_factory):
     """A 20-episode campaign of every mission, with the motion layer and the derived default
     patience (except PATIENCE's), run from a folder outside the checkout with the spec given by
-    absolute path."""
+    absolute path.
+
+    Each campaign runs on one worker process (``--workers 1``), two missions at a time: the
+    summary does not depend on the workers (they are not part of the campaign's configuration,
+    sim/campaign_setup.py), but every worker starts with cold play caches and plans the motion
+    layer's plays again, so two workers per campaign cost 1.7 times the CPU (ascent: 10.6 against
+    6.2 s, the same summary). tests/campaigns and tests/sim_executor/test_sim_cli.py run the
+    worker pool."""
     cwd = tmp_path_factory.mktemp("elsewhere")
-    results = {}
 
     def run(m):
         out = cwd / f"{m}.json"
         r = _gk(["campaign", "--spec", str(SPECS / f"{m}.ltl"), "--episodes", "20", "--steps", str(STEPS),
-                 "--workers", "2", "--no-progress", "--out", str(out), "--results", str(cwd / f"{m}.jsonl")]
+                 "--workers", "1", "--no-progress", "--out", str(out), "--results", str(cwd / f"{m}.jsonl")]
                 + (["--patience", str(PATIENCE[m])] if m in PATIENCE else []), cwd)
         return m, (r, json.loads(out.read_text()) if out.is_file() else None)
 
-    results = dict(map(run, MISSIONS))
+    with ThreadPoolExecutor(2) as pool:
+        results = dict(pool.map(run, MISSIONS))
     results["_cwd"] = cwd
     return results
 
