@@ -4,6 +4,8 @@ spec (sim.action_bfs, which never reads the automaton)."""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import os
 
@@ -21,10 +23,24 @@ def game():
 
 
 @pytest.fixture(scope="module")
-def rows(game):
-    from sim.plays import plays_table
+def plays_json():
+    """``gaitkeeper plays specs/action.ltl --json`` (sim.plays.plays_main), run once for the
+    module: its exit status and standard output. Its rows are sim.plays.plays_table of the
+    committed automaton, which takes a fresh game about 8 s of CPU to fill."""
+    from sim.plays import plays_main
 
-    return plays_table(game)
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        status = plays_main([SPEC, "--json"])
+    return status, out.getvalue()
+
+
+@pytest.fixture(scope="module")
+def rows(plays_json):
+    """Every play of the action game, one row per input valuation (the JSON rows of plays_table)."""
+    status, text = plays_json
+    assert status == 0
+    return json.loads(text)["plays"]
 
 
 def test_every_turn_is_four_heading_changes_its_own_way_and_straight_moves_none(rows):
@@ -137,11 +153,12 @@ def test_the_search_finds_nothing_shorter_when_the_goal_is_unreachable(bfs):
     assert bfs.search({"request": "east", "from": "east", "terrain": "flat", "offset": 4, "foot": "left"}).depth is None
 
 
-def test_plays_cli_json(capsys):
+def test_plays_cli_json(plays_json):
     from sim.plays import plays_main
 
-    assert plays_main([SPEC, "--json"]) == 0
-    data = json.loads(capsys.readouterr().out)
+    status, text = plays_json
+    assert status == 0
+    data = json.loads(text)
     row = data["plays"][0]
     assert {"request", "from", "terrain", "offset", "keyframes", "shortest", "heading_changes"} <= set(row)
     assert set(row["heading_changes"]) <= {"left", "none", "right"}
