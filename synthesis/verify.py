@@ -28,18 +28,23 @@ from __future__ import annotations
 import itertools
 import time
 from dataclasses import dataclass, field
-from typing import Callable, Mapping, Sequence
+from typing import TYPE_CHECKING, Callable, Mapping, Sequence
 
-import networkx as nx
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import connected_components
 
 from synthesis.slugsin_reader import TRUE, Formula, SlugsinSpec, evaluate
 
 from .model import Automaton, VarInfo, state_bits
 from .residual import (conjunction_by_state, count_models, evaluate_masks, pack_mask, restrict_all, uncovered_move,
                        unpack_mask)
+
+if TYPE_CHECKING:
+    from networkx import DiGraph
+
+# scipy's strongly connected components and networkx (the witness cycle) are imported where they
+# are used: together they are most of this package's import time (0.5 s of CPU), which every
+# command that only reads automata (sim, campaign, a stand-in backend reading a .slugsin) would
+# otherwise pay.
 
 
 @dataclass(frozen=True)
@@ -209,6 +214,9 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
 
     # 4. liveness
     say("liveness cycles")
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import connected_components
+
     order = np.full(len(a), len(a), dtype=np.int64)  # breadth-first position of each reachable state
     order[live] = np.arange(len(live))
     checked_arr = np.array(checked, dtype=np.int64)
@@ -232,6 +240,8 @@ def verify(spec: SlugsinSpec, automaton: Automaton, *, max_reports: int = 20,
             internal = list(zip(ks[at].tolist(), kd[at].tolist()))
             witness = [internal[int(np.flatnonzero(goal_ok[i][keep_idx[at]])[0])] for i in range(n_env)]
             first = int(live[first_of[c]])
+            import networkx as nx
+
             sub = nx.DiGraph()
             sub.add_edges_from(internal)
             cycle = _cycle_through(sub, [first] + [x for e in witness for x in e])
@@ -291,10 +301,12 @@ def _edge_masks(spec: SlugsinSpec, goals: Sequence[Formula], names: Sequence[str
     return env_ok, sys_ok, goal_ok
 
 
-def _cycle_through(graph: nx.DiGraph, stops: list[int]) -> list[int]:
+def _cycle_through(graph: DiGraph, stops: list[int]) -> list[int]:
     """A closed walk in the strongly connected ``graph`` visiting ``stops`` in order and
     returning to the first: concatenated shortest paths (the witness for a liveness
     violation). The result lists states, the first repeated at the end."""
+    import networkx as nx
+
     walk = [stops[0]]
     for target in stops[1:] + [stops[0]]:
         path = nx.shortest_path(graph, walk[-1], target) if walk[-1] != target else [target]
