@@ -12,7 +12,8 @@ SPEC       ?= specs/pickup.ltl
 SEED       ?= 0
 SLUGS_BIN  := slugs/build/slugs
 # `make test` spreads the test files over every CPU (pytest-xdist; a file stays on one
-# worker, so its fixtures are built once); TEST_JOBS=0 runs them all in this process.
+# worker, so its fixtures are built once), in collection order, which starts with the slowest
+# files (tests/conftest.py, SLOWEST_FIRST); TEST_JOBS=0 runs them all in this process.
 TEST_JOBS  ?= auto
 # The C++ synthesizer compiles on every CPU.
 BUILD_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
@@ -88,7 +89,7 @@ bench: build
 test: build
 	@mkdir -p build
 	@$(MAKE) --no-print-directory -C slugs test
-	@$(PY) -m pytest -q $(if $(filter 0,$(TEST_JOBS)),,-n $(TEST_JOBS) --dist loadfile) \
+	@$(PY) -m pytest -q $(if $(filter 0,$(TEST_JOBS)),,-n $(TEST_JOBS) --dist loadfile --no-loadscope-reorder) \
 	  --junitxml=build/test-report.xml $(PYTEST_ARGS)
 
 clean:

@@ -4,6 +4,7 @@
   offline menagerie), else None. Tests that need it skip cleanly without it.
 - ``synthesize``: ``gaitkeeper synth`` of a spec into a fresh folder, as a user runs it.
 - ``MENAGERIE_ROOT`` defaults to ``../shared/menagerie`` when that folder exists.
+- The files in ``SLOWEST_FIRST`` are collected first (see there).
 """
 
 from __future__ import annotations
@@ -21,6 +22,35 @@ SHARED: Path | None = _shared if _shared.is_dir() else None
 
 if SHARED is not None and (SHARED / "menagerie").is_dir():
     os.environ.setdefault("MENAGERIE_ROOT", str(SHARED / "menagerie"))
+
+
+#: The test files that take the longest (seconds of one xdist worker in the CI junit report,
+#: build/test-report.xml, session 12), collected first and in this order; the others follow in
+#: the usual order. ``make test`` runs the files on two workers, a file on one worker
+#: (``--dist loadfile``) in collection order (``--no-loadscope-reorder``: xdist would otherwise
+#: order the files by their number of tests, which put tests/faults/test_kill9.py's 3 tests and
+#: 39 s at the end), so the last files to finish are short ones and the two workers end
+#: together (measured: 9 s of wall time of 360). tests/foundation/test_test_order.py checks that
+#: every file listed exists.
+SLOWEST_FIRST = (
+    "tests/sim_physics/test_physics_cadence.py",  # 137 s
+    "tests/missions/test_missions.py",  # 68
+    "tests/slugs_golden/test_slugs_golden.py",  # 44: builds the sanitizer binary
+    "tests/sim_executor/test_plays.py",  # 41
+    "tests/faults/test_kill9.py",  # 39
+    "tests/slugs/test_differential.py",  # 28
+    "tests/faults/test_limits.py",  # 27
+    "tests/slugs/test_explain.py",  # 19
+    "tests/sim_physics/test_physics_cassie.py",  # 17
+    "tests/slugs/test_extensions.py",  # 17
+)
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """Put the tests of ``SLOWEST_FIRST``'s files first, in its order (a stable sort: the
+    order within a file and of the other files is kept)."""
+    rank = {name: i for i, name in enumerate(SLOWEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.nodeid.split("::", 1)[0], len(rank)))
 
 
 @pytest.fixture(scope="session")
