@@ -278,13 +278,14 @@ class Run:
 
 def _spawn_wait4(argv: list[str], timeout: float) -> Run:
     """Run ``argv`` (from the repository, with it on PYTHONPATH) through
-    :func:`bench.common.run_measured`; verdict from SLUGS's RESULT line (or the child's last
-    stdout line), wall time, CPU time and the child's own peak resident set from ``os.wait4``
-    (``ru_maxrss``). A run over ``timeout`` seconds of wall time is killed with its process
-    group and reported as ``Run("timeout", timeout, nan)``."""
+    :func:`bench.common.run_measured`, in this process's group (so that the bench runner's
+    timeout or Ctrl-C, which kill this module's group, stop a minutes-long SLUGS run too);
+    verdict from SLUGS's RESULT line (or the child's last stdout line), wall time, CPU time and
+    the child's own peak resident set from ``os.wait4`` (``ru_maxrss``). A run over ``timeout``
+    seconds of wall time is killed and reported as ``Run("timeout", timeout, nan)``."""
     from bench.common import run_measured
 
-    run = run_measured(argv, timeout, cwd=REPO, env={**os.environ, "PYTHONPATH": str(REPO)})
+    run = run_measured(argv, timeout, own_group=False, cwd=REPO, env={**os.environ, "PYTHONPATH": str(REPO)})
     if run.timed_out:
         return Run("timeout", timeout, float("nan"))
     return Run(_verdict(run.stdout, run.stderr, run.returncode), run.wall, run.peak_mib, run.cpu)

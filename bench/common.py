@@ -173,31 +173,34 @@ def slugs_verdict(stderr: str, width: int = 80) -> str:
     return "error: " + (stderr.strip().splitlines() or ["no output"])[-1][:width]
 
 
-def run_measured(argv: Sequence[str], timeout: float | None = None, **popen) -> ChildRun:
-    """Run ``argv`` in its own process group and measure it with ``os.wait4`` (whose rusage
-    covers the child and its waited-for descendants; ``ru_maxrss`` is in KiB on Linux; see
-    :class:`ChildRun` for when the peak is only an upper bound). The one way the benchmarks
-    time a child (bench_slugs, bench_analyses, bench_explain, bench_worlds): the parent blocks
-    in ``wait4`` instead of polling, so it takes no CPU from the child it measures.
+def run_measured(argv: Sequence[str], timeout: float | None = None, *, own_group: bool = True,
+                 **popen) -> ChildRun:
+    """Run ``argv`` and measure it with ``os.wait4`` (whose rusage covers the child and its
+    waited-for descendants; ``ru_maxrss`` is in KiB on Linux; see :class:`ChildRun` for when the
+    peak is only an upper bound). The one way the benchmarks time a child (bench_slugs,
+    bench_analyses, bench_explain, bench_worlds): the parent blocks in ``wait4`` instead of
+    polling, so it takes no CPU from the child it measures.
 
-    After ``timeout`` seconds of wall time the whole group is killed (``timed_out`` is then
-    True and the CPU time is what the child had used). The child dies with this process
-    (``gaitkeeper.interrupt.child_preexec``), and an interrupt (Ctrl-C, SIGTERM) while it runs
-    kills its group before it propagates. ``popen`` is passed to ``subprocess.Popen`` (``cwd``,
-    ``env``, ...); stdout and stderr are captured as bytes (via temporary files, so a chatty
-    child cannot fill a pipe).
+    ``own_group``: the child runs in its own process group (a new session), and after
+    ``timeout`` seconds of wall time the whole group is killed, whatever the child started;
+    False keeps the child in this process's group, so that whoever kills this process's group
+    (``python -m bench`` at a module's timeout or Ctrl-C) kills the child too, and the timeout
+    kills the child alone. ``timed_out`` is then True and the CPU time is what the child had
+    used. An interrupt (Ctrl-C, SIGTERM) while the child runs kills it (its group) before it
+    propagates. ``popen`` is passed to ``subprocess.Popen`` (``cwd``, ``env``, ...); stdout and
+    stderr are captured as bytes (via temporary files, so a chatty child cannot fill a pipe).
     """
-    from gaitkeeper.interrupt import child_preexec
-
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         start = time.perf_counter()
-        proc = subprocess.Popen(list(argv), stdout=out, stderr=err, start_new_session=True,
-                                preexec_fn=child_preexec(), **popen)
+        proc = subprocess.Popen(list(argv), stdout=out, stderr=err, start_new_session=own_group, **popen)
         fired = threading.Event()
 
         def stop() -> None:
             try:
-                os.killpg(proc.pid, signal.SIGKILL)
+                if own_group:
+                    os.killpg(proc.pid, signal.SIGKILL)
+                else:
+                    os.kill(proc.pid, signal.SIGKILL)
             except ProcessLookupError:
                 pass
 

@@ -198,8 +198,8 @@ BURN = ("import sys, time\nt = time.process_time()\nwhile time.process_time() - 
 def test_the_slugs_and_analyses_benchmarks_time_their_children_with_run_measured(tmp_path):
     """bench_slugs._spawn_wait4 and bench_analyses.cpu_run are run_measured with their own
     reports: the CPU of the child (not the parent's), the verdict, the output bytes exactly (the
-    analyses compare outputs byte for byte), and a timeout that kills the child's whole group and
-    counts as the timeout."""
+    analyses compare outputs byte for byte), and a timeout that stops the child and counts as the
+    timeout."""
     from bench.bench_analyses import cpu_run
     from bench.bench_slugs import _spawn_wait4
     from bench.common import run_measured
@@ -212,30 +212,38 @@ def test_the_slugs_and_analyses_benchmarks_time_their_children_with_run_measured
     analyses = cpu_run([sys.executable, "-c", BURN, "stdout"], 60)
     assert analyses.cpu >= 0.3 and not analyses.timed_out
     assert analyses.stdout == b"RESULT: Specification is realizable.\n"
-    for i, measure in enumerate((lambda argv: _spawn_wait4(argv, 0.5), lambda argv: cpu_run(argv, 0.5))):
-        pid_file = tmp_path / f"grandchild{i}"
-        run = measure(["sh", "-c", f"sleep 60 & echo $! > {pid_file}; wait"])
-        assert _gone(_pid_from(pid_file)), "the timeout left the child's own child running"
-        if i == 0:
-            assert run.verdict == "timeout" and run.seconds == 0.5 and run.peak_mib != run.peak_mib
-        else:
-            assert run.timed_out and run.cpu == 0.5
+    # the slugs benchmark's child stays in the benchmark's process group (the runner kills that
+    # group); its timeout kills the child
+    pid_file = tmp_path / "child"
+    run = _spawn_wait4(["sh", "-c", f"echo $$ > {pid_file}; exec sleep 60"], 0.5)
+    assert _gone(_pid_from(pid_file)), "the timeout left the child running"
+    assert run.verdict == "timeout" and run.seconds == 0.5 and run.peak_mib != run.peak_mib
+    # the analyses' child has its own group: the timeout kills what it started too
+    pid_file = tmp_path / "grandchild"
+    run = cpu_run(["sh", "-c", f"sleep 60 & echo $! > {pid_file}; wait"], 0.5)
+    assert _gone(_pid_from(pid_file)), "the timeout left the child's own child running"
+    assert run.timed_out and run.cpu == 0.5
 
 
-@pytest.mark.parametrize("how", ["SIGKILL", "SIGINT"])
-def test_a_measured_child_dies_with_the_benchmark(tmp_path, how):
-    """A benchmark killed outright (SIGKILL: no cleanup runs; the kernel ends the child) or
-    interrupted (Ctrl-C: run_measured kills the child's group, then the interrupt goes on) takes
-    the child it was timing with it."""
+@pytest.mark.parametrize("own_group, how", [(True, "SIGINT"), (False, "SIGINT"), (False, "group SIGKILL")])
+def test_a_measured_child_dies_with_the_benchmark(tmp_path, own_group, how):
+    """A benchmark interrupted while it times a child (Ctrl-C) kills the child before the
+    interrupt goes on; a child kept in the benchmark's process group (bench_slugs) also dies when
+    the bench runner kills that group outright (SIGKILL: no cleanup runs), as at a module's
+    timeout or Ctrl-C."""
     import signal
     import subprocess
 
     pid_file = tmp_path / "child"
-    bench = subprocess.Popen([sys.executable, "-c", "import sys\nfrom bench.common import run_measured\n"
-                              "run_measured(['sh', '-c', 'echo $$ > " + str(pid_file) + "; exec sleep 60'])"],
-                             cwd=Path(__file__).resolve().parents[2], stderr=subprocess.PIPE)
+    script = ("from bench.common import run_measured\n"
+              f"run_measured(['sh', '-c', 'echo $$ > {pid_file}; exec sleep 60'], own_group={own_group})")
+    bench = subprocess.Popen([sys.executable, "-c", script], cwd=Path(__file__).resolve().parents[2],
+                             stderr=subprocess.PIPE, start_new_session=True)
     child = _pid_from(pid_file)
-    bench.send_signal(getattr(signal, how))
+    if how == "SIGINT":
+        bench.send_signal(signal.SIGINT)
+    else:
+        os.killpg(bench.pid, signal.SIGKILL)
     _, err = bench.communicate(timeout=30)
     assert _gone(child), f"the measured child outlived the benchmark ({how})"
-    assert bench.returncode != 0 and (how == "SIGKILL" or b"KeyboardInterrupt" in err)
+    assert bench.returncode != 0 and (how != "SIGINT" or b"KeyboardInterrupt" in err)
