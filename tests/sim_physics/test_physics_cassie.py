@@ -14,7 +14,7 @@ import pytest
 
 from sim.physics import scenarios
 from sim.physics.gains import Gains
-from sim.physics.walker import Push, simulate
+from sim.physics.walker import simulate
 from sim.plan import Terrain
 from sim.world import build_world
 
