@@ -169,3 +169,30 @@ def test_one_to_one_walks_scenario_2_short_at_cassies_pace_completed(paced_run):
     m = r.metrics
     assert m["falls"] == 0 and m["completed"]
     assert m["foothold_error_mean"] <= 0.03 and m["foothold_error_max"] <= 0.08
+
+
+def test_keyframe_setting_walks_scenario_2_short_at_cassies_pace_without_a_fall(cassie_xml):
+    """``keyframe_cadence()`` (session 12's stop and stand, stand12) with psp's footholds aimed
+    at psp's own times (``psp_delay`` 0: the default 0.2 s is 44 % of a step at this pace) walks
+    scenario 2 short planned at Cassie's pace and stands to the run's end without a fall
+    (docs/sim-mujoco.md, Physics, session 12). Not *completed*: 9 of its 14 footholds are
+    released (measured; more is a regression), each one reported, every other one stepped on
+    within the bound."""
+    from sim.physics.cadence import keyframe_cadence, simulate_cadence
+    from sim.world import build_world
+
+    terrain, plan, _ = scenarios.build("straight", short=True, pace="cassie")
+    cad = keyframe_cadence(psp_delay=0.0)
+    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+    m = r.metrics
+    assert m["falls"] == 0, m["fall"]
+    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    assert m["sim_time_s"] >= float(plan.times[-1] - plan.times[0]) + cad.settle
+    seqs = {f: plan.foot_sequence(f) for f in ("left", "right")}
+    every = sorted([f, k] for f in seqs for k in range(1, len(seqs[f])))
+    handled = sorted([td["psp"] for td in r.touchdowns if "psp" in td]
+                     + [td["released"] for td in r.touchdowns if "released" in td])
+    assert handled == every  # each psp foothold stepped on or released, once
+    assert m["footholds_unmatched"] == m["keyframes_released"] <= 9
+    assert m["foothold_correction_max"] <= cad.psp_bound
+    assert m["criteria_violations"] == 0 and m["checked"] > 0
