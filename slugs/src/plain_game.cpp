@@ -99,6 +99,11 @@ ReactiveDistances reactive_distances(const PlainGame& p, const WarmStart& start,
     std::vector<bdd> not_env_goal;
     for (const bdd& e : p.env_goals) not_env_goal.push_back(!e);
     const size_t ns = p.sys_goals.size(), ni = not_env_goal.size();
+    // The order of the system goals in each iteration of nu Z: start.first_goal first.
+    std::vector<size_t> goal_order(ns);
+    for (size_t j = 0; j < ns; ++j) goal_order[j] = j;
+    if (stop_if_lost && start.first_goal > 0 && static_cast<size_t>(start.first_goal) < ns)
+        std::rotate(goal_order.begin(), goal_order.begin() + start.first_goal, goal_order.begin() + start.first_goal + 1);
     if (start.x && !start.env_goal.empty() && start.env_goal.size() != ni)
         throw std::invalid_argument("reactive_distances: env_goal must map every environment goal");
     bdd z = start.z;
@@ -111,7 +116,7 @@ ReactiveDistances reactive_distances(const PlainGame& p, const WarmStart& start,
         XTable current(ns);
         bdd next_z = z;
         const bdd z_next = p.prime(z);
-        for (size_t j = 0; j < ns; ++j) {
+        for (const size_t j : goal_order) {
             // live: the transitions that fulfil goal j into Z, or step into the current Y.
             bdd live = p.sys_goals[j] & z_next;
             bdd y = bddfalse;
@@ -161,6 +166,7 @@ ReactiveDistances reactive_distances(const PlainGame& p, const WarmStart& start,
             if (stop_if_lost && !p.standard_initial(next_z)) {
                 out.winning = next_z;
                 out.complete = false;
+                out.lost_at_goal = static_cast<int>(j);
                 out.distance.clear();
                 out.paths.clear();
                 return out;

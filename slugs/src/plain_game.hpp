@@ -73,6 +73,8 @@ struct ReactiveDistances {
     /// false when stop_if_lost stopped the nu Z early (the spec is unrealizable); then
     /// distance, paths and x are empty.
     bool complete = true;
+    /// With complete == false: the system goal after whose mu Y the initial condition failed.
+    int lost_at_goal = -1;
     /// distance[j][k]: Y of goal j after round k+1 of its mu Y (the last round, which finds
     /// the fixpoint, repeats the previous value): the positions from which the system can
     /// force a J^s_j transition (into Z) within k+1 "reactive steps".
@@ -93,6 +95,11 @@ struct WarmStart {
     /// env_goal[i]: the index in x's third dimension of this game's environment goal i
     /// (empty: the same index).
     std::vector<int> env_goal;
+    /// With stop_if_lost: the system goal whose mu Y each iteration of nu Z computes first (-1:
+    /// goal order). Z's next iterate is the intersection of the goals' Y, each computed from
+    /// the same Z, so the order changes no complete result, only where an unrealizable game
+    /// is found lost: after the first goal whose Y makes the initial condition fail.
+    int first_goal = -1;
 };
 
 /// W as PlainGame::winning computes it, keeping ReactiveDistances. Every mu Y starts from
@@ -103,6 +110,7 @@ struct WarmStart {
 /// precondition (a game whose rho_e and goal list are weaker than the start's, or equal).
 /// keep_paths fills ReactiveDistances::paths; stop_if_lost stops as soon as an iterate of
 /// nu Z fails SLUGS's standard initial condition (W is below it, so the spec is unrealizable).
+/// It then says after which goal's mu Y (lost_at_goal); start.first_goal is computed first.
 ReactiveDistances reactive_distances(const PlainGame& p, const WarmStart& start = WarmStart(), bool keep_paths = true,
                                      bool stop_if_lost = false);
 

@@ -65,7 +65,8 @@ void compute_weakened_safety(Game& g, std::ostream& out, bool verbose) {
     // The rho_e of the last candidate found realizable (at first rho_e): its W is known.winning.
     bdd known_env = p.env_trans;
     step_done("rho_e's game", 1);
-    auto realizable = [&p, &known, &known_env, spec_realizable, &games, &shortcuts](const bdd& env_trans) {
+    int last_lost = -1;
+    auto realizable = [&p, &known, &known_env, &last_lost, spec_realizable, &games, &shortcuts](const bdd& env_trans) {
         if (!spec_realizable) return false;
         // No game when the candidate adds no transition from a position of W (it agrees with
         // known_env on W): then W' = W. W' <= W as above; and from every position of W a
@@ -84,7 +85,12 @@ void compute_weakened_safety(Game& g, std::ostream& out, bool verbose) {
         WarmStart start;
         start.z = known.winning;
         start.x = &known.x;
+        // The goal after which the last lost game was found lost goes first: an unrealizable
+        // candidate is then mostly found lost with one goal's mu Y fewer (the verdict and
+        // every complete game are the same in any goal order).
+        start.first_goal = last_lost;
         ReactiveDistances now = reactive_distances(p, start, false, true);
+        if (!now.complete) last_lost = now.lost_at_goal;
         if (!now.complete || !p.standard_initial(now.winning)) return false;
         known = std::move(now);
         known_env = env_trans;
