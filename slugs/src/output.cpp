@@ -28,13 +28,18 @@ void on_signal(int sig) {
 }
 
 /// Stores `path` (shorter than g_partial) for discard_partial_output() and installs the signal
-/// handlers (once per process).
+/// handlers (once per process). A signal the process inherited as ignored stays ignored
+/// (nohup's SIGHUP; SIGXFSZ ignored, so that a write past the size limit fails with EFBIG
+/// and is reported as a write error): the handler would end the process where it went on.
 void arm(const std::string& path) {
     std::memcpy(g_partial, path.c_str(), path.size() + 1);
     g_partial_armed = 1;
     static bool installed = false;
     if (!installed) {
-        for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+        // SIGXFSZ: a write past the file size limit (ulimit -f) ends the process by default.
+        for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGXFSZ}) {
+            struct sigaction old;
+            if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
             struct sigaction sa;
             std::memset(&sa, 0, sizeof sa);
             sa.sa_handler = on_signal;

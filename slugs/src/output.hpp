@@ -15,7 +15,7 @@ namespace gk {
 /// OUTPUT.part-PID (created on the first flush, or by commit() for an empty output), which
 /// commit() fsyncs and renames onto OUTPUT; until then an existing OUTPUT is untouched. A buffer that
 /// is destroyed without commit() removes its temporary file, and so do the out-of-memory exit
-/// and SIGINT/SIGTERM/SIGHUP (discard_partial_output()). With an empty path it writes to
+/// and SIGINT/SIGTERM/SIGHUP/SIGXFSZ (discard_partial_output()). With an empty path it writes to
 /// standard output; an OUTPUT that is a device or a FIFO (/dev/stdout) is written in place,
 /// and a symbolic link's target is replaced (the link stays).
 ///

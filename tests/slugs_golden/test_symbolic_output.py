@@ -96,12 +96,13 @@ def leftovers(directory: Path) -> list[str]:
     return sorted(p.name for p in directory.iterdir() if ".part-" in p.name)
 
 
-def run(args, limits=None, **kw):
+def run(args, limits=None, xfsz=signal.SIG_IGN, **kw):
     def preexec():
         for which, value in (limits or {}).items():
             resource.setrlimit(which, (value, value))
-        # Beyond RLIMIT_FSIZE a write fails with EFBIG instead of killing the process.
-        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        # Ignored (the default here), a write beyond RLIMIT_FSIZE fails with EFBIG; with
+        # SIG_DFL the kernel's SIGXFSZ ends the process.
+        signal.signal(signal.SIGXFSZ, xfsz)
 
     return subprocess.run([str(SLUGS), *map(str, args)], capture_output=True, timeout=300, preexec_fn=preexec, **kw)
 
@@ -169,6 +170,45 @@ def test_write_error_part_way_keeps_an_existing_output(tmp_path):
     assert proc.returncode == 1
     assert proc.stderr.decode().splitlines()[-1] == f"{target}: error: cannot write the output file: File too large"
     assert target.read_bytes() == OLD and leftovers(tmp_path) == []
+
+
+def test_file_size_signal_leaves_nothing(tmp_path):
+    """The same limit with SIGXFSZ at its default action (a shell's `ulimit -f`): the signal
+    ends the process (it used to leave OUTPUT.part-PID behind), OUTPUT keeps its contents."""
+    spec = tmp_path / "mult11.slugsin"
+    spec.write_text(multiplier_spec(11))
+    target = tmp_path / "out.dddmp"
+    target.write_bytes(OLD)
+    proc = run(["--symbolicStrategy", spec, target], limits={resource.RLIMIT_FSIZE: 100_000}, xfsz=signal.SIG_DFL)
+    assert proc.returncode == -signal.SIGXFSZ
+    assert target.read_bytes() == OLD and leftovers(tmp_path) == []
+
+
+def test_an_ignored_hangup_stays_ignored(tmp_path):
+    """SIGHUP inherited as ignored (nohup) stays ignored once the temporary file exists: a
+    hangup while the 2.3 MB dump of k = 13 is written does not stop the run (the handler that
+    removes the temporary file used to replace SIG_IGN and end the process), and OUTPUT is
+    the whole dump."""
+    spec = tmp_path / "mult13.slugsin"
+    spec.write_text(multiplier_spec(13))
+    target = tmp_path / "out.dddmp"
+    for _attempt in range(3):
+        proc = subprocess.Popen([str(SLUGS), "--symbolicStrategy", str(spec), str(target)],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                preexec_fn=lambda: signal.signal(signal.SIGHUP, signal.SIG_IGN))
+        partial = tmp_path / f"out.dddmp.part-{proc.pid}"
+        caught = False
+        while proc.poll() is None:
+            if partial.exists() and partial.stat().st_size > 0:
+                proc.send_signal(signal.SIGHUP)
+                caught = True
+                break
+            time.sleep(0.002)
+        assert proc.wait(timeout=300) == 0
+        if caught:
+            break
+    assert caught, "the run was never caught while it wrote"
+    assert target.stat().st_size == 2_322_253 and leftovers(tmp_path) == []
 
 
 def test_sigterm_while_the_dump_is_written_leaves_nothing(tmp_path):
