@@ -32,18 +32,44 @@ import time
 _PR_SET_PDEATHSIG = 1
 
 
+#: The signal that asked this process to stop, once one has arrived (see :func:`check`).
+_pending: int | None = None
+
+
 def _raise_interrupt(signum, frame):  # noqa: ARG001 - the signal module's signature
+    global _pending
+    _pending = signum
     raise KeyboardInterrupt(signal.Signals(signum).name)
 
 
 def install() -> None:
-    """In the main thread: SIGTERM raises ``KeyboardInterrupt`` like SIGINT does (SIGINT keeps
-    Python's own handler, or is restored to it when a parent left it ignored)."""
+    """In the main thread: SIGINT and SIGTERM raise ``KeyboardInterrupt`` (SIGINT's handler is
+    ours where it was Python's own, or where a parent left it ignored) and remember the signal
+    for :func:`check`."""
     if threading.current_thread() is not threading.main_thread():
         return
     signal.signal(signal.SIGTERM, _raise_interrupt)
-    if signal.getsignal(signal.SIGINT) in (signal.SIG_IGN, signal.SIG_DFL):
-        signal.signal(signal.SIGINT, signal.default_int_handler)
+    if signal.getsignal(signal.SIGINT) in (signal.SIG_IGN, signal.SIG_DFL, signal.default_int_handler):
+        signal.signal(signal.SIGINT, _raise_interrupt)
+
+
+def check() -> None:
+    """Raise ``KeyboardInterrupt`` if a SIGINT or SIGTERM has arrived. The handler's own
+    exception can be lost: Python ignores (and only prints) an exception raised inside an
+    at-fork hook, such as the one ``logging`` registers, so a signal that lands while
+    ``subprocess`` forks would otherwise be forgotten and the run would wait for its child."""
+    if _pending is not None:
+        raise KeyboardInterrupt(signal.Signals(_pending).name)
+
+
+def spawn(args, **kwargs) -> subprocess.Popen:
+    """``subprocess.Popen(args, **kwargs)``, then :func:`check`: a signal whose exception was
+    lost during the fork stops the new child and raises here."""
+    proc = subprocess.Popen(args, **kwargs)
+    if _pending is not None:
+        terminate(proc, grace=0.3)
+        check()
+    return proc
 
 
 def die_with_parent(sig: int = signal.SIGKILL) -> None:

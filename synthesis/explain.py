@@ -247,8 +247,8 @@ def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS
             cmd[2:2] = ["--coreGuess", ",".join(str(g.gid) for g in core_guess)]
         with open(Path(tmp) / "stderr", "w+", encoding="utf-8") as err_file:
             try:
-                proc = subprocess.Popen(cmd, stdout=subprocess.PIPE,
-                                        stderr=err_file, text=True, preexec_fn=interrupt.child_preexec())
+                proc = interrupt.spawn(cmd, stdout=subprocess.PIPE,
+                                       stderr=err_file, text=True, preexec_fn=interrupt.child_preexec())
             except OSError as exc:
                 raise ExplainError(f"cannot run {binary}: {exc.strerror or exc}") from None
             try:
@@ -465,9 +465,9 @@ def explain(path: Path, counterplay: bool = True, progress=None, core_guess: lis
                 spec_path.write_text(loaded.slugsin_text, encoding="utf-8")
                 out = open(Path(tmp) / "counter.txt", "w+", encoding="utf-8")
                 err = open(Path(tmp) / "counter.err", "w+", encoding="utf-8")
-                counter.append((subprocess.Popen([str(OUR_SLUGS), "--counterStrategy", str(spec_path)],
-                                                 stdout=out, stderr=err, text=True,
-                                                 preexec_fn=interrupt.child_preexec()), out, err))
+                counter.append((interrupt.spawn([str(OUR_SLUGS), "--counterStrategy", str(spec_path)],
+                                                stdout=out, stderr=err, text=True,
+                                                preexec_fn=interrupt.child_preexec()), out, err))
 
         try:
             rep = run_explain(loaded.slugsin_text, groups, on_verdict=start_counterstrategy, core_guess=guess)
@@ -629,9 +629,9 @@ class SynthChecks:
             else:
                 spec_path, groups_path = _explain_files(Path(self._tmp.name), self.slugsin_text, [])
             self._files = [open(Path(self._tmp.name) / name, "w+", encoding="utf-8") for name in ("stdout", "stderr")]
-            self.proc = subprocess.Popen([str(binary), "--explain", "--groups", str(groups_path), str(spec_path),
-                                          "--checksOnly"], stdout=self._files[0], stderr=self._files[1],
-                                         text=True, preexec_fn=interrupt.child_preexec())
+            self.proc = interrupt.spawn([str(binary), "--explain", "--groups", str(groups_path), str(spec_path),
+                                         "--checksOnly"], stdout=self._files[0], stderr=self._files[1],
+                                        text=True, preexec_fn=interrupt.child_preexec())
         except OSError as exc:
             self.stop()
             self._error = ExplainError(f"cannot run {binary}: {exc.strerror or exc}")

@@ -259,8 +259,8 @@ def _run_backend(binary, options, slugsin, output, progress, stage, timeout, max
     progress.start(stage)
     limit = None if max_memory_mb is None else int(max_memory_mb) * (1 << 20)
     try:
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                errors="replace", preexec_fn=interrupt.child_preexec(limit))
+        proc = interrupt.spawn(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               errors="replace", preexec_fn=interrupt.child_preexec(limit))
     except OSError as exc:
         progress.finish()
         raise SynthError(f"cannot run {binary}: {exc.strerror or exc}") from None
@@ -284,6 +284,7 @@ def _run_backend(binary, options, slugsin, output, progress, stage, timeout, max
                 interrupt.terminate(proc, grace=1.0)
                 break
             time.sleep(0.05)
+            interrupt.check()
     except BaseException:  # Ctrl-C, SIGTERM: the child goes with us
         interrupt.terminate(proc, grace=0.3)
         progress.finish()
