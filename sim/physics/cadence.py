@@ -490,11 +490,12 @@ def keyframe_cadence(**changes) -> Cadence:
 #: :func:`keyframe_cadence`: session 11's (:data:`STAND11`'s) stand without its swing weight, the
 #: first two stop steps ALIP's walking steps towards psp's final CoM (``stop_settle``), a capture
 #: stance trusted only when its step was not clipped (``stand_trust_within``), and while standing
-#: each foot's two points together at least 80 N, each point at least 5 N (``stand_fz_foot``,
+#: each foot's two points together at least 70 N, each point at least 5 N (``stand_fz_foot``,
 #: ``stand_fz_min``), so the centre of pressure reaches the feet's ends (+-7.4 cm of the +-7.9 cm
-#: along the feet, against +-4.0 cm with 40 N per point).
+#: along the feet, against +-4.0 cm with 40 N per point).  Measured along ``stand_fz_foot``: 50-80 N
+#: stand in the full scenario 2, 90 and 100 fall there; 60-100 stand in the full scenario 3.
 STAND12 = dict(stop_steps=8, stand_hold=True, stand_capture=True, stand_square=0.25, stand_cop_floor=True,
-               stand_trust_capture=True, stand_trust_within=True, stop_settle=2, stand_fz_min=5.0, stand_fz_foot=80.0)
+               stand_trust_capture=True, stand_trust_within=True, stop_settle=2, stand_fz_min=5.0, stand_fz_foot=70.0)
 
 #: keyframe_cadence()'s walking fields that sessions 11 and 12 changed, at session 10's values (its
 #: walk is ``keyframe_cadence(**SESSION10_KEYFRAME)``; its stop and stand are SESSION11_KEYFRAME's)
