@@ -186,7 +186,8 @@ def run_measured(argv: Sequence[str], timeout: float | None = None, *, own_group
     False keeps the child in this process's group, so that whoever kills this process's group
     (``python -m bench`` at a module's timeout or Ctrl-C) kills the child too, and the timeout
     kills the child alone. ``timed_out`` is then True and the CPU time is what the child had
-    used. An interrupt (Ctrl-C, SIGTERM) while the child runs kills it (its group) before it
+    used. An exception while waiting (Ctrl-C's KeyboardInterrupt; SIGTERM too where
+    ``gaitkeeper.interrupt.install`` made it one) kills the child (its group) before it
     propagates. ``popen`` is passed to ``subprocess.Popen`` (``cwd``, ``env``, ...); stdout and
     stderr are captured as bytes (via temporary files, so a chatty child cannot fill a pipe).
     """
