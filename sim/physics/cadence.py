@@ -101,6 +101,15 @@ alternate three and one, and the one is a 0.4 m step in 0.43 s that a pinned lan
 from a CoM walking at psp's 0.44 m/s (the full scenario 2 fell so at 11.14 s: the CoM stopped and
 turned back over psp's left foothold 4).  Measured in docs/sim-mujoco.md, Physics, session 11.
 
+Session 12 (pace12; all off by default): ``one_to_one`` takes psp's footholds one own step each,
+in order (:meth:`PspFootholds.claim_next`), each swing starting ``T_ss`` before psp's
+touch-down, the double support before it held (``hold_com_w``, ``hold_cop_w``, ``hold_pin``) and
+the CoM launched across the heading from the feet's middle (``hold_launch``,
+:func:`hold_lateral`), for psp's plans at Cassie's pace (``sim.physics.scenarios.build(...,
+pace="cassie")``: 0.2 m steps every 0.451 s once psp has sped up).  Measured: psp's slow, narrow
+first steps from rest still fall (2.99 s in scenario 2 short; docs/sim-mujoco.md, Physics,
+session 12).
+
 Session 11, stairs (all off by default): ``stair_plan`` (each step's sagittal foothold planned
 with the next ones on the treads, :func:`stair_preview` over :func:`tread_windows`; a pinned step
 it takes out of the bound is released, reason "tread"), ``alip_drop`` (a step onto other ground
@@ -118,11 +127,20 @@ scenarios 2, 3 and 4 short walk and stand after the plan without a fall (foothol
 ``swing_w`` (30 and 40 fall standing in one scenario each) and ``stand_margin`` (0.05 falls in
 scenario 2); ``stand_max_width`` did not help
 (docs/sim-mujoco.md, Physics, session 11).
+
+Session 12 (stand12), in :func:`keyframe_cadence`: :data:`STAND12`, the stop and the stand
+(``stand_hold``, the capture steps after ``stop_settle`` ALIP stop steps, the stand's test on the
+region the centre of pressure can reach, :func:`cop_reach_polygon`, a capture stance trusted only
+unclipped, ``stand_trust_within``, and a floor per foot while standing, ``stand_fz_foot`` with
+``Gains.fz_min_foot``), and ``max_ahead`` 0.6 m.  Measured: scenarios 2, 3 and 4, short and full,
+walk the whole plan and stand to the run's end without a fall (footholds released, so not
+completed; docs/sim-mujoco.md, Physics, session 12).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 import time
 from dataclasses import dataclass
@@ -247,6 +265,22 @@ class Cadence:
     # the middle of the feet, which then diverges from the new stance foot (the stop steps grew
     # 0.44 -> 0.76 m wide and Cassie fell, scenario 2, session 11)
     stand_trust_capture: bool = False
+    # session 12 (stand12): ... and only a capture step that its step limits did not clip
+    # (``stand_trust_within``): a capture step clipped at ``max_width`` (it asked 0.98-1.06 m)
+    # does not put the feet's middle on the capture point, and the stands on such stances fell
+    # (scenario 2 full at 26.06 s, scenario 3 short at 12.11 s, session 12)
+    stand_trust_within: bool = False
+    # session 12: the first ``stop_settle`` stop steps after psp's last foothold are ALIP's
+    # walking steps towards psp's final CoM (at rest), the capture steps only after them: at the
+    # end of the walk the CoM sways 0.5-0.8 m/s across the heading at each switch, so a capture
+    # step at once asks a stance about 1 m wide (0: capture steps at once, as before)
+    stop_settle: int = 0
+    # session 12: while standing each foot's two contact points together carry at least
+    # ``stand_fz_foot`` [N] (``Gains.fz_min_foot``; 0: off), and each point ``stand_fz_min``: with
+    # the 40 N per point the centre of pressure keeps 24 % of the foot's length from either end as
+    # well as of the stance's width from either foot, and a stand whose capture point ran 6 cm
+    # behind the feet's middle (the feet span +-7.9 cm) fell backwards (scenario 3 short, 12.11 s)
+    stand_fz_foot: float = 0.0
     # more of the stand's Gains, as (field, value) pairs (with ``stand_hold``; () : none)
     stand_set: tuple = ()
     # session 10, stairs (all off by default): every step's foothold moved along the heading, by
@@ -329,6 +363,35 @@ class Cadence:
     # session 10: the swing's feedback on the rigid model's sole (Gains.swing_rigid; False: the
     # measured sole, springs included, as before)
     swing_rigid: bool = False
+    # session 12 (pace12): one own step per psp step (keyframe mode, for psp's plans at Cassie's
+    # pace, sim.physics.scenarios.CASSIE_PACE): each own step of a foot is aimed at that foot's
+    # next psp foothold in order (:meth:`PspFootholds.claim_next`, not the one nearest in time)
+    # and starts its swing ``T_ss`` before psp's touch-down (plus ``psp_delay``): the double
+    # support before it, and the settle before the first step, are held until then (never
+    # shorter than ``T_ds``), both feet loaded, the CoM tracked horizontally to psp's (position
+    # and velocity, weight ``hold_com_w`` per heading axis in the QP) while held.  Why: psp's
+    # consecutive footholds belong to opposite feet, so claims by time alternate three own steps
+    # and one on psp's 0.905 s steps (session 11); at Cassie's pace psp steps every 0.451 s in
+    # steady walking, the walker's own period, but 0.5-1.14 s while it speeds up from rest
+    one_to_one: bool = False
+    hold_com_w: float = 20.0
+    # ... and the QP's centre-of-pressure weight (``Gains.cop_w``) while held (None: the walk's,
+    # which keeps each foot's centre of pressure mid-foot: a held CoM ahead of psp's could then
+    # not be braked on the front foot's toe)
+    hold_cop_w: float | None = None
+    # ... and a step whose double support will be held more than ``hold_pin`` [s] lands on psp's
+    # foothold itself (no ALIP correction: the held double support, not the pendulum, brings
+    # the CoM to psp's; None: every step corrected by ALIP within ``psp_bound``)
+    hold_pin: float | None = None
+    # ... while held the CoM stays across the heading at the feet's middle and is launched over
+    # the hold's last ``hold_launch`` [s] towards the new stance foot, as the pendulum about a
+    # centre of pressure between the feet, so that the next touch-down lands with the capture
+    # point half-way to psp's next foothold (:func:`hold_lateral`); the walk then begins with a
+    # held double support too.  Why: psp's lateral CoM in its slow steps passes 1.5-5 cm inside
+    # the stance foot's line, which a double support of line feet cannot hold (it takes all the
+    # weight off the other foot) and from which the single support diverges (0: psp's lateral
+    # CoM tracked while held)
+    hold_launch: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -378,6 +441,15 @@ class PspFootholds:
             q.pop(0)
         return st
 
+    def next(self, foot: str) -> OwnStep | None:
+        """``foot``'s next pending psp foothold, or None (``Cadence.one_to_one``)."""
+        return self.pending[foot][0] if self.pending[foot] else None
+
+    def claim_next(self, foot: str) -> OwnStep | None:
+        """:meth:`next`, and it is no longer pending: the own steps of a foot take that foot's
+        psp footholds in order, one each, whatever their times (``Cadence.one_to_one``)."""
+        return self.pending[foot].pop(0) if self.pending[foot] else None
+
     def done(self) -> bool:
         """No psp foothold is left to step on."""
         return not any(self.pending.values())
@@ -396,11 +468,13 @@ def stand_gains(cad: Cadence) -> Gains:
     """The QP's gains while standing after the plan: :data:`SETTLE_GAINS`, and with
     ``cad.stand_hold`` a floor of ``cad.stand_fz_min`` [N] on every loaded contact point (so
     neither foot is unloaded: the centre of pressure stays inside the support polygon shrunk
-    by that share of the weight, and no foot's spring flings it off the ground) and a foot off
-    the ground pressed down at ``cad.stand_press`` [m/s^2]."""
+    by that share of the weight, and no foot's spring flings it off the ground), with
+    ``cad.stand_fz_foot`` a floor on each foot's two points together (``Gains.fz_min_foot``), and a
+    foot off the ground pressed down at ``cad.stand_press`` [m/s^2]."""
     if not cad.stand_hold:
         return SETTLE_GAINS
-    return dataclasses.replace(SETTLE_GAINS, fz_min=cad.stand_fz_min, press_acc=cad.stand_press, **dict(cad.stand_set))
+    return dataclasses.replace(SETTLE_GAINS, fz_min=cad.stand_fz_min, press_acc=cad.stand_press,
+                               fz_min_foot=cad.stand_fz_foot, **dict(cad.stand_set))
 
 
 def walk_gains(cad: Cadence) -> Gains:
@@ -440,17 +514,47 @@ def keyframe_cadence(**changes) -> Cadence:
     (``release_back``): scenarios 2 and 4 short give the same runs as without it, and the full
     scenario 2 walks its whole plan (it fell at 11.14 s, walking) and falls standing 1.8 s after
     the last step; the same with 0.0-0.3, while 0.4 falls walking in the full scenario 2 and 0.2
-    releases one more foothold in scenario 4 short (docs/sim-mujoco.md, Physics, session 11)."""
+    releases one more foothold in scenario 4 short (docs/sim-mujoco.md, Physics, session 11).
+    Session 12: and :data:`STAND12`, the stop and the stand after psp's last foothold: the full
+    scenario 2 fell standing at 25.36 s (the leaving foot of the last double support unloaded and
+    flung off the ground by its spring, the stand then on one foot); with it scenarios 2, 3 and 4
+    short and the full scenarios 2 and 4 walk and stand to the run's end without a fall.  And a
+    step's reach 0.6 m ahead of the stance foot (``max_ahead``; 0.5 before): the full scenario 3
+    fell walking at 13.64 s after a braking step in the right turns (psp's right foothold 6, ALIP
+    asking 0.61 m ahead at 1.15 m/s) was clipped at 0.5 m and released, and the CoM's excess speed
+    turned into a drift out of the turn; with 0.6 it walks the whole plan and stands, and
+    scenarios 2 and 4 (short and full) give the same runs or one more release (docs/sim-mujoco.md,
+    Physics, session 12)."""
     kw = dict(keyframes=True, spread=True, horizon=2, spread_dev=0.04, step_map=probe_step_map(), max_width=0.7,
               stop_steps=4, stand_match=True, release_next=True, release_margin=0.1, release_alip=True, T_ss=0.35,
-              psp_delay=0.2, release_back=0.28)
+              psp_delay=0.2, release_back=0.28, max_ahead=0.6)
+    kw.update(STAND12)
     kw.update(changes)
     return Cadence(**kw)
 
 
-#: keyframe_cadence()'s fields that session 11 changed, at session 10's values (its setting is
-#: ``keyframe_cadence(**SESSION10_KEYFRAME)``)
-SESSION10_KEYFRAME = dict(release_back=None)
+#: The stop and the stand of session 12 (stand12; docs/sim-mujoco.md, Physics, session 12), in
+#: :func:`keyframe_cadence`: session 11's (:data:`STAND11`'s) stand without its swing weight, the
+#: first two stop steps ALIP's walking steps towards psp's final CoM (``stop_settle``), a capture
+#: stance trusted only when its step was not clipped (``stand_trust_within``), and while standing
+#: each foot's two points together at least 70 N, each point at least 5 N (``stand_fz_foot``,
+#: ``stand_fz_min``), so the centre of pressure reaches the feet's ends (+-7.4 cm of the +-7.9 cm
+#: along the feet, against +-4.0 cm with 40 N per point).  Measured along ``stand_fz_foot``: 50-80 N
+#: stand in the full scenario 2, 90 and 100 fall there; 60-100 stand in the full scenario 3.
+STAND12 = dict(stop_steps=8, stand_hold=True, stand_capture=True, stand_square=0.25, stand_cop_floor=True,
+               stand_trust_capture=True, stand_trust_within=True, stop_settle=2, stand_fz_min=5.0, stand_fz_foot=70.0)
+
+#: keyframe_cadence()'s walking fields that sessions 11 and 12 changed, at session 10's values (its
+#: walk is ``keyframe_cadence(**SESSION10_KEYFRAME)``; its stop and stand are SESSION11_KEYFRAME's)
+SESSION10_KEYFRAME = dict(release_back=None, max_ahead=0.5)
+
+#: keyframe_cadence()'s fields that session 12 changed, at session 11's values: the reach 0.5 m
+#: and session 8's stop and stand (up to four ALIP stop steps until the CoM is slower than
+#: 0.3 m/s, the leaving foot unloaded as in walking); session 11's setting is
+#: ``keyframe_cadence(**SESSION11_KEYFRAME)``
+SESSION11_KEYFRAME = dict(max_ahead=0.5, stop_steps=4, stand_hold=False, stand_capture=False, stand_square=0.0,
+                          stand_cop_floor=False, stand_trust_capture=False, stand_trust_within=False, stop_settle=0,
+                          stand_fz_min=40.0, stand_fz_foot=0.0)
 
 #: The stop and the stand of session 11 (standw11; docs/sim-mujoco.md, Physics, session 11 (the stop
 #: and the stand)): session 10's stand (both feet kept loaded, up to eight capture-point stop steps)
@@ -463,7 +567,9 @@ SESSION10_KEYFRAME = dict(release_back=None)
 #: ``stand_margin`` 0.05 fall in one of the three each; at ``stand_square`` 0.15 without
 #: ``stand_cop_floor`` scenarios 3 and 4 fall standing, without ``stand_trust_capture`` scenario 2.
 STAND11 = dict(stop_steps=8, swing_w=35.0, stand_hold=True, stand_capture=True, stand_square=0.25,
-               stand_cop_floor=True, stand_trust_capture=True)
+               stand_cop_floor=True, stand_trust_capture=True,
+               # session 12's stand fields at their values before it (STAND12 is in the default now)
+               stand_trust_within=False, stop_settle=0, stand_fz_min=40.0, stand_fz_foot=0.0)
 
 
 def _quintic01(s: float) -> tuple[float, float]:
@@ -816,6 +922,32 @@ def cop_floor_polygon(points, fz_min: float, weight: float):
     return c + s * (pts - c)
 
 
+def cop_reach_polygon(left, right, fz_point: float, fz_foot: float, weight: float):
+    """The corners of the region the centre of pressure can reach when each of the four contact
+    points (``left``, ``right``: each foot's two, (2, 2+)) carries at least ``fz_point`` [N] and
+    each foot's two together at least ``fz_foot`` [N] of the total normal force ``weight`` [N]
+    (``Cadence.stand_fz_foot``; with ``fz_foot <= 2 fz_point`` it is :func:`cop_floor_polygon`).
+
+    The forces ``f`` (4,) with ``f_i >= fz_point``, ``f_1 + f_2 >= fz_foot``, ``f_3 + f_4 >= fz_foot``
+    and ``sum f = weight`` form a polytope; the centre of pressure ``sum f_i p_i / weight`` is
+    linear in ``f``, so the region is the hull of its vertices' images.  Each vertex has three of
+    the six inequalities active (with the sum, four equations in four unknowns): all twenty
+    choices are solved and the feasible ones kept.  Returns (k, 2); the points' mean when the
+    floors exceed the weight (no such forces)."""
+    pts = np.vstack([np.asarray(left, float)[:, :2], np.asarray(right, float)[:, :2]])
+    rows = [np.eye(4)[i] for i in range(4)] + [np.array([1.0, 1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0, 1.0])]
+    rhs = [fz_point] * 4 + [fz_foot] * 2
+    out = []
+    for combo in itertools.combinations(range(6), 3):
+        A = np.vstack([rows[i] for i in combo] + [np.ones(4)])
+        if abs(np.linalg.det(A)) < 1e-12:
+            continue
+        f = np.linalg.solve(A, np.array([rhs[i] for i in combo] + [weight]))
+        if all(float(r @ f) >= b - 1e-9 for r, b in zip(rows, rhs)):
+            out.append(f @ pts / weight)
+    return np.array(out) if out else pts.mean(axis=0, keepdims=True)
+
+
 def stop_step_inwards(p_rel, xi_rel, outward, max_width: float, margin: float):
     """A stop step brought inwards (``Cadence.stand_max_width``): the foothold offset ``p_rel``
     (2,) [m] from the stance contact with its component along ``outward`` (the unit vector from
@@ -882,6 +1014,44 @@ def replan_quintic(p, v, a, goal, T: float, dt: float):
     vel = v + a * s + 3 * c3 * s * s + 4 * c4 * s ** 3 + 5 * c5 * s ** 4
     acc = a + 6 * c3 * s + 12 * c4 * s * s + 20 * c5 * s ** 3
     return pos, vel, acc
+
+
+def hold_lateral(ref_xy, ref_v, new_xy, old_xy, yaw: float, t_launch: float, launch: float, omega: float,
+                 t_touch: float, next_across: float):
+    """The CoM reference (position, velocity (2,) each) of a held double support
+    (``Cadence.hold_launch``): ``ref_xy``, ``ref_v`` (psp's) along the heading ``yaw``; across it
+    the middle of the feet (the new stance foot at ``new_xy``, the leaving one at ``old_xy``) until
+    ``launch`` [s] before the hold's end (``t_launch`` [s] from now), then launched towards the
+    new stance foot as the linear inverted pendulum about a centre of pressure ``D`` behind the
+    middle: ``c = D (cosh(omega s) - 1)``, ``c' = D omega sinh(omega s)`` after ``s`` of the launch
+    (it leaves the middle at rest; the centre of pressure lies between the feet when ``D`` is
+    less than half their distance).
+
+    ``D`` makes the next touch-down (``t_touch`` [s] after the hold's end, on the pendulum about
+    the new stance foot's line) land with the capture point (Pratt et al. 2006) half-way to the
+    next foot, ``next_across`` [m] across the heading from the new stance foot: with the feet
+    ``W`` apart the CoM ends the launch at u = W/2 - D (cosh(omega launch) - 1) from the new
+    foot's line moving towards it at D omega sinh(omega launch), and its capture point
+    (u - u'/omega) exp(omega t_touch) = next_across/2 gives
+    ``D = (W/2 - next_across/2 exp(-omega t_touch)) / (exp(omega launch) - 1)`` (at least 0).  The
+    double support after that landing then holds the CoM in the middle again: each slow psp step
+    is a lateral start and stop."""
+    fw = np.array([math.cos(yaw), math.sin(yaw)])
+    nl = np.array([-fw[1], fw[0]])
+    new_xy, old_xy = np.asarray(new_xy, float), np.asarray(old_xy, float)
+    across = float((new_xy - old_xy) @ nl)
+    e = nl if across >= 0.0 else -nl  # towards the new stance foot
+    W = abs(across)
+    D = max((0.5 * W - 0.5 * abs(next_across) * math.exp(-omega * t_touch)) / math.expm1(omega * launch), 0.0) \
+        if launch > 0.0 else 0.0
+    mid = 0.5 * (new_xy + old_xy)
+    sl = min(max(launch - t_launch, 0.0), launch)  # time into the launch
+    c, dc = D * (math.cosh(omega * sl) - 1.0), D * omega * math.sinh(omega * sl)
+    ref_xy = np.asarray(ref_xy, float)
+    ref_v = np.asarray(ref_v, float)
+    pos = fw * float(ref_xy @ fw) + nl * float(mid @ nl) + c * e
+    vel = fw * float(ref_v @ fw) + dc * e
+    return pos, vel
 
 
 def _site_yaw(d: mujoco.MjData, site: int) -> float:
@@ -1017,17 +1187,34 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     stopped = 0  # own steps taken after psp's last foothold (Cadence.stop_steps)
     stand_v = np.zeros(3)
     final_ds = None  # Cadence.stand_hold: whether the current double support is the last
+    sw_hold_next = 0.0  # Cadence.one_to_one: how long the double support after this step will be held (psp's times)
+    hold_len = 0.0  # Cadence.hold_launch: this hold's launch [s]
+    ds_hold = 0.0  # Cadence.one_to_one: how long [s] this double support is held before its own T_ds
+    g_hold = dataclasses.replace(g, com_w=(cad.hold_com_w, cad.hold_com_w, g.com_w[2]))
+    psp_vel = np.stack([np.interp(grid, times, plan.com_vel[:, k]) for k in range(2)], axis=1)
+    t_go = t0  # the first swing starts then (Cadence.one_to_one: T_ss before psp's first touch-down)
+    if psp_feet is not None and cad.one_to_one and psp_feet.next(swing_foot) is not None:
+        t_go = max(t0, psp_feet.next(swing_foot).time - cad.T_ss)
     ds_both = None
 
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
         and psp's foothold of the step after it (or None); the step's release state is reset."""
         nonlocal nominal, upcoming, upcoming_in, T_sw, sw_release_next, sw_release_pred, sw_release_limit
-        nonlocal sw_release_tread
+        nonlocal sw_release_tread, sw_hold_next
         T_sw = cad.T_ss
+        sw_hold_next = 0.0
         sw_release_next, sw_release_pred, sw_release_limit = False, None, ""
         sw_release_tread = False
         if psp_feet is None:
+            return
+        if cad.one_to_one:
+            # Cadence.one_to_one: this foot's next psp foothold, and the other foot's after it
+            nominal = psp_feet.claim_next(foot)
+            upcoming = psp_feet.next("right" if foot == "left" else "left")
+            upcoming_in = 1 if upcoming is not None else 0
+            sw_hold_next = (upcoming.time - cad.T_ss - (nominal.time + cad.T_ds)
+                            if nominal is not None and upcoming is not None else 0.0)
             return
         t_td = t_now + cad.T_ss
         nominal = psp_feet.claim(foot, t_td)
@@ -1119,7 +1306,28 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             shift = (sp_st[:2] + cad.prewidth * inward) - mid[:2]
             ref_com[:2] += shift * s2
             ref_vel[:2] += shift * ds2 / (cad.settle - 1.2)
-            if t >= t0:
+            if cad.one_to_one and cad.hold_launch:
+                ref_com[:2] -= shift * s2  # Cadence.hold_launch: the settle stays at the feet's middle
+                ref_vel[:2] -= shift * ds2 / (cad.settle - 1.2)
+            if cad.one_to_one and t >= t0:
+                # Cadence.one_to_one: until the first swing the CoM follows psp's along the
+                # heading (across it, it stays ``prewidth`` inside the first stance foot: psp's
+                # starts over that foot, which on line feet would take all the weight off the other)
+                fw_s = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
+                ref_com[:2] += fw_s * float((psp_c[:2] - ref_com[:2]) @ fw_s)
+                ref_vel[:2] = fw_s * float(psp_vel[min(max(int((t - t0) / step_grid), 0), len(grid) - 1)] @ fw_s)
+            if cad.one_to_one and cad.hold_launch and t >= t0 and psp_feet.next(swing_foot) is not None:
+                # Cadence.hold_launch: the walk begins with a held double support on the feet as
+                # they stand, the first stance foot as the landed one, launched towards it and
+                # unloading the first swing foot over its own T_ds (a swing begun from the
+                # settle lifted a foot that carried the launch's push: the spring flung it)
+                stance, swing_foot = swing_foot, stance
+                phase, t_phase = "ds", t
+                osc.g = g
+                ds_hold = max(psp_feet.next(stance).time - cad.T_ss - cad.T_ds - t, 0.0)
+                hold_len = min(cad.hold_launch, ds_hold)
+                final_ds = ds_both = None
+            elif t >= t_go:
                 phase, t_phase = "ss", t
                 osc.g = g
                 sw_start = d.site_xpos[sole_site[swing_foot]].copy()
@@ -1233,7 +1441,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                     out_c = (1.0 if swing_foot == "left" else -1.0) * np.array([-fw_c[1], fw_c[0]])
                     sw_stop = "alip"
-                    if not cad.stand_square or abs(float(p_cap @ fw_c)) <= cad.stand_square:
+                    # (Cadence.stop_settle: the first stop steps ALIP's walking steps)
+                    if stopped > cad.stop_settle and (not cad.stand_square or
+                                                      abs(float(p_cap @ fw_c)) <= cad.stand_square):
                         p_rel = p_cap
                         sw_stop = "capture"
                         p_rel = p_rel + max(cad.stand_width - float(p_rel @ out_c), 0.0) * out_c
@@ -1278,7 +1488,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     # psp's (released, reported) and lands on ALIP's own foothold
                     kf_xy, ok = keyframe_foothold(xy, nominal.position[:2], contact[:2], side * nl,
                                                   cad.psp_bound, cad.min_width)
-                    if ok and cad.release_next and not sw_release_next and not sw_release_tread:
+                    pin_psp = cad.one_to_one and cad.hold_pin is not None and sw_hold_next > cad.hold_pin
+                    if pin_psp:  # Cadence.hold_pin: psp's foothold itself, the held double support follows
+                        kf_xy, ok = np.asarray(nominal.position[:2], float), True
+                    if ok and cad.release_next and not sw_release_next and not sw_release_tread and not pin_psp:
                         # ... and released too when the next step's own foothold, predicted from
                         # the pinned landing, lies outside the step limits (Cadence.release_next;
                         # once released, the step stays released)
@@ -1453,10 +1666,41 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 prev_td = td
                 touchdowns.append(td)
                 phase, t_phase, sw = "ds", t, None
+                ds_hold = 0.0
+                if cad.one_to_one and psp_feet is not None and psp_feet.next(stance) is not None:
+                    # the next swing (the leaving foot's) starts T_ss before its psp foothold's time
+                    ds_hold = max(psp_feet.next(stance).time - cad.T_ss - (t + cad.T_ds), 0.0)
+                    td["hold"] = round(ds_hold, 4)
+                hold_len = min(cad.hold_launch, ds_hold)  # the launch within the hold
                 final_ds = None  # Cadence.stand_hold: decided early in this double support
                 ds_both = None  # since when both feet are on the ground in it
         if phase == "ds":
-            s = (t - t_phase) / cad.T_ds
+            s_land = (t - t_phase) / cad.T_ds
+            s = (t - t_phase - ds_hold) / cad.T_ds  # the double support's own T_ds follows the hold
+            holding = s < 0.0
+            if cad.one_to_one:
+                osc.g = g_hold if holding else g
+                if cad.hold_cop_w is not None:
+                    want = cad.hold_cop_w if holding else g.cop_w
+                    if osc._cop_w != want:
+                        osc.set_cop_w(want)
+                if holding:  # Cadence.one_to_one: held, the CoM to psp's
+                    ref_com[:2] = psp_c[:2]
+                    ref_vel[:2] = psp_vel[min(max(int((t - t0) / step_grid), 0), len(grid) - 1)]
+                    if nominal is not None:
+                        # ... relative to the landed foot: psp's CoM moved by the landing's miss
+                        # of psp's foothold (the pendulum after the hold swings about the real foot)
+                        ref_com[:2] += d.site_xpos[sole_site[swing_foot]][:2] - np.asarray(nominal.position[:2])
+                    if cad.hold_launch:
+                        # Cadence.hold_launch: across the heading at the feet's middle, then
+                        # launched towards the new stance foot (the landed one)
+                        new_xy = d.site_xpos[sole_site[swing_foot]][:2]
+                        nl_h = np.array([-math.sin(yaw_ref), math.cos(yaw_ref)])
+                        nxt_h = psp_feet.next(stance)
+                        ref_com[:2], ref_vel[:2] = hold_lateral(
+                            ref_com[:2], ref_vel[:2], new_xy, d.site_xpos[sole_site[stance]][:2], yaw_ref,
+                            t_phase + ds_hold - t, hold_len, math.sqrt(G / cad.H), cad.T_ss + cad.T_ds,
+                            float((np.asarray(nxt_h.position[:2]) - new_xy) @ nl_h) if nxt_h is not None else 0.0)
             both_down = real["left"] and real["right"]
             ds_both = (ds_both if ds_both is not None else t) if both_down else None
             if cad.stand_hold and final_ds is None and (ds_both is not None and t - ds_both >= 0.02 or s >= 1.0):
@@ -1476,9 +1720,15 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         grow = math.exp(w0 * max(cad.T_ds * cad.ds_shift - (t - t_phase), 0.0))
                         xi = p_leave + (com[:2] + v_now[:2] / w0 - p_leave) * grow
                         pts_c = osc.foot_points(d, "left") + osc.foot_points(d, "right")
-                        if cad.stand_cop_floor and not (cad.stand_trust_capture and landed_stop == "capture"):
+                        trusted = cad.stand_trust_capture and landed_stop == "capture" and not (
+                            cad.stand_trust_within and touchdowns[-1]["clip"])
+                        if cad.stand_cop_floor and not trusted:
                             # where the centre of pressure can go with the floor
-                            pts_c = cop_floor_polygon(pts_c, cad.stand_fz_min, mass * G)
+                            if cad.stand_fz_foot:
+                                pts_c = cop_reach_polygon(pts_c[:2], pts_c[2:], cad.stand_fz_min, cad.stand_fz_foot,
+                                                          mass * G)
+                            else:
+                                pts_c = cop_floor_polygon(pts_c, cad.stand_fz_min, mass * G)
                         far = support_margin(xi, pts_c) < cad.stand_margin
                         if cad.stand_square:  # and the feet side by side along the heading
                             fw_c = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
@@ -1495,8 +1745,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     if far:
                         stopped += 1  # one more own step (Cadence.stop_steps)
                         final_ds = False
-            st = {swing_foot: min(1.0, cad.ds_floor + (1.0 - cad.ds_floor) * s / 0.3),
-                  stance: 1.0 if final_ds else max(1.0 - s / cad.ds_unload, 0.05)}
+            st = {swing_foot: min(1.0, cad.ds_floor + (1.0 - cad.ds_floor) * s_land / 0.3),
+                  stance: 1.0 if final_ds else min(max(1.0 - s / cad.ds_unload, 0.05), 1.0)}
             if cad.stand_hold:
                 at_end = s >= 1.0 and bool(final_ds)
             else:
