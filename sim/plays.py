@@ -5,11 +5,15 @@ One row per input valuation the automaton has an initial state for (request, fro
 offset and, when the spec has it, foot): the play :class:`sim.motion.ActionGame` executes, its
 number of keyframes, the fewest the strategy's initial states for those inputs allow
 (``shortest``), its heading changes, step lengths and the entry offset of the next move
-(``end_offset``).  ``shortest`` is the fewest keyframes of any play the strategy has for those
-inputs (over all its initial states; ``shortest_by: strategy``), or with ``--bfs`` the fewest the
-game itself allows, by the independent breadth-first search over the spec (:mod:`sim.action_bfs`,
-``shortest_by: bfs``; slow: about a minute per play on the development machine).
-``tests/sim_executor/test_plays.py`` checks the two agree.
+(``end_offset``).  ``shortest`` is, by default (``shortest_by: strategy``), the fewest keyframes
+of any play the strategy has for those inputs over all its initial states; the row's play is that
+one (:meth:`sim.motion.ActionGame.keyframes`), so this ``shortest`` equals ``keyframes`` by
+construction and checks nothing.  With ``--bfs`` (``shortest_by: bfs``) it is the fewest the game
+itself allows, by the breadth-first search over the spec's clauses that never reads the automaton
+(:mod:`sim.action_bfs`; about 4-8 s of CPU per play, over an hour for the table): the only
+``shortest`` that can show a play too long.  ``tests/sim_executor/test_plays.py`` compares the
+table's plays with that search on a turn and a stair move (every play with
+``GAITKEEPER_FULL_BFS=1``).
 """
 
 from __future__ import annotations
@@ -22,8 +26,11 @@ DEFAULT_SPEC = "specs/action.ltl"
 
 
 def plays_table(game, bfs=None) -> list[dict]:
-    """Every play of ``game`` (a :class:`sim.motion.ActionGame`) as a JSON-able row; ``bfs`` (an
-    :class:`sim.action_bfs.ActionGameBFS`) gives ``shortest`` independently of the automaton."""
+    """Every play of ``game`` (a :class:`sim.motion.ActionGame`: its ``input_combinations`` and
+    ``keyframes``) as a JSON-able row.  ``shortest``: with ``bfs`` (anything with
+    :meth:`sim.action_bfs.ActionGameBFS.shortest`) the fewest keyframes the spec's game allows,
+    independently of the automaton; without, the strategy's shortest play, i.e. the row's own
+    ``keyframes`` (see the module docstring)."""
     from sim.motion import FOOT, ActionGameError, end_offset
 
     rows = []
@@ -42,8 +49,8 @@ def plays_table(game, bfs=None) -> list[dict]:
             continue
         row.update({
             "keyframes": len(play.actions),
-            "shortest": (bfs.shortest(inputs) if bfs is not None
-                         else len(game.keyframes(request, entered, terrain, offset, foot).actions)),
+            # without bfs: keyframes is already the strategy's shortest play over its initial states
+            "shortest": bfs.shortest(inputs) if bfs is not None else len(play.actions),
             "shortest_by": "bfs" if bfs is not None else "strategy",
             "heading_changes": [a.heading_change.value for a in play.actions],
             "step_lengths": [a.step_length.value for a in play.actions],

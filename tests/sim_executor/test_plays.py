@@ -58,7 +58,9 @@ def test_every_turn_is_four_heading_changes_its_own_way_and_straight_moves_none(
         else:
             way = turns[(r["request"], r["from"])]
             assert changes.count(way) == 4 and changes.count("none") == len(changes) - 4, r
-        assert r["keyframes"] == len(changes) <= r["shortest"]
+        # the row's shape; whether its play is as short as the game allows is checked against
+        # the breadth-first search below (without --bfs, "shortest" is the row's own keyframes)
+        assert r["keyframes"] == len(changes) == len(r["step_lengths"]) and r["shortest_by"] == "strategy"
         assert r["end_offset"] in OFFSETS  # closed under chaining plays
         assert r["end_offset"] - r["offset"] == (1 if r["end_foot"] == "left" else -1) or r["request"] != r["from"]
 
@@ -117,12 +119,57 @@ def _cases(game):
     return [(c["request"], c["from"], c["terrain"], c["offset"], c["foot"]) for c in game.input_combinations()]
 
 
-def test_plays_are_as_short_as_a_breadth_first_search_over_the_spec_allows(game, bfs):
+class _Only:
+    """``game`` restricted to the input valuations ``cases`` (the part of an ActionGame that
+    sim.plays.plays_table reads), so that its --bfs path runs on a few plays only."""
+
+    def __init__(self, game, cases):
+        self.game, self.cases = game, set(cases)
+
+    def input_combinations(self):
+        return [c for c in self.game.input_combinations() if _key(c) in self.cases]
+
+    def keyframes(self, *args):
+        return self.game.keyframes(*args)
+
+
+class _Searched:
+    """The search's depths found by the test itself, served as ActionGameBFS.shortest (so that
+    plays_table's --bfs path is checked without searching every play twice)."""
+
+    def __init__(self, depths):
+        self.depths = depths
+
+    def shortest(self, inputs):
+        return self.depths[_key(inputs)]
+
+
+def _key(inputs):
+    return (str(inputs["request"]), str(inputs["from"]), str(inputs["terrain"]), int(inputs["offset"]),
+            str(inputs["foot"]))
+
+
+def test_plays_are_as_short_as_a_breadth_first_search_over_the_spec_allows(game, bfs, rows):
+    """The table's plays (``gaitkeeper plays --json``, the module's rows) have as many keyframes
+    as the breadth-first search over the spec finds (it never reads the automaton), and
+    plays_table's --bfs path puts that search's depth in ``shortest``."""
+    table = {_key(r): r for r in rows}
+    depths = {}
     for request, entered, terrain, offset, foot in _cases(game):
+        case = (request, entered, terrain, offset, foot)
         found = bfs.search({"request": request, "from": entered, "terrain": terrain, "offset": offset, "foot": foot})
         assert found.witness_ok, "the search's shortest play breaks a SYS_TRANS clause"
-        play = game.keyframes(request, entered, terrain, offset, foot)
-        assert len(play.actions) == found.depth, (request, entered, terrain, offset, foot)
+        assert table[case]["keyframes"] == found.depth, case
+        depths[case] = found.depth
+    from sim.plays import plays_table
+
+    checked = plays_table(_Only(game, depths), _Searched(depths))
+    assert len(checked) == len(depths)
+    for r in checked:
+        assert r["shortest_by"] == "bfs" and r["keyframes"] == r["shortest"] == depths[_key(r)], r
+    # negative control: a search that allowed one keyframe fewer shows every play as too long
+    fewer = plays_table(_Only(game, depths), _Searched({k: d - 1 for k, d in depths.items()}))
+    assert all(r["keyframes"] == r["shortest"] + 1 for r in fewer), fewer
 
 
 #: Moves whose plays end on either foot (specs/action.ltl's end_foot; the executor's choice before a
