@@ -10,7 +10,6 @@
 from __future__ import annotations
 
 import os
-import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -52,19 +51,6 @@ def pytest_collection_modifyitems(session, config, items):
     order within a file and of the other files is kept)."""
     rank = {name: i for i, name in enumerate(SLOWEST_FIRST)}
     items.sort(key=lambda item: rank.get(item.nodeid.split("::", 1)[0], len(rank)))
-
-
-@pytest.fixture(autouse=True)
-def _signal_dispositions_restored():
-    """Each test ends with SIGINT's and SIGTERM's handlers as it found them. A test that runs a
-    command in-process (``gaitkeeper.cli.main``) may leave them ignored (the dispatcher ignores
-    a second Ctrl-C after an interrupt), and every process a later test starts in the same
-    worker would then inherit SIGINT ignored."""
-    saved = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
-    yield
-    for sig, handler in saved.items():
-        if handler is not None:
-            signal.signal(sig, handler)
 
 
 @pytest.fixture(scope="session")

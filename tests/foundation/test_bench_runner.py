@@ -235,7 +235,10 @@ def test_a_measured_child_dies_with_the_benchmark(tmp_path, own_group, how):
     import subprocess
 
     pid_file = tmp_path / "child"
-    script = ("from bench.common import run_measured\n"
+    # Ctrl-C reaches a benchmark started from a terminal; a launcher that started the tests in
+    # the background (SIGINT ignored, inherited) must not change what is tested here
+    script = ("import signal\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
+              "from bench.common import run_measured\n"
               f"run_measured(['sh', '-c', 'echo $$ > {pid_file}; exec sleep 60'], own_group={own_group})")
     bench = subprocess.Popen([sys.executable, "-c", script], cwd=Path(__file__).resolve().parents[2],
                              stderr=subprocess.PIPE, start_new_session=True)
