@@ -15,6 +15,7 @@ from sim.physics.scenarios import alternating_actions
 from sim.physics.walker import simulate
 from sim.plan import Terrain
 from sim.world import build_world
+from tests.sim_physics.walking import keyframe_walk, stood_at_rest
 
 
 def test_smoothed_velocity_of_a_uniform_motion_is_its_speed():
@@ -356,16 +357,6 @@ def test_retime_moves_a_pinned_step_towards_psps_time_within_its_bound(cassie_xm
     assert any(abs(td["single_support"] - cad.T_ss) > 0.01 for td in tds)
 
 
-def _walked_every_psp_foothold(plan, r):
-    """Every psp foothold was stepped on (within the bound) or released (reported), each once,
-    and none missed silently."""
-    seqs = {f: plan.foot_sequence(f) for f in ("left", "right")}
-    every = sorted([f, k] for f in seqs for k in range(1, len(seqs[f])))
-    handled = sorted(td["psp"] for td in r.touchdowns if "psp" in td) + \
-        sorted(td["released"] for td in r.touchdowns if "released" in td)
-    return sorted(handled) == every
-
-
 @pytest.mark.parametrize("name, released", [("straight", 1), ("stop_restart", 3)])
 def test_keyframe_setting_walks_straight_and_stop_restart_short_without_a_fall(cassie_xml, name, released):
     """Keyframe mode's one setting (``keyframe_cadence``, session 10: session 9's scenario-4
@@ -374,20 +365,12 @@ def test_keyframe_setting_walks_straight_and_stop_restart_short_without_a_fall(c
     It is not *completed*: the released footholds stay unmatched (``released`` of them, measured;
     more is a regression), and every unmatched foothold is a reported release."""
     from sim.physics import scenarios
-    from sim.physics.cadence import keyframe_cadence, simulate_cadence
+    from sim.physics.cadence import keyframe_cadence
 
     cad = keyframe_cadence()
     terrain, plan, _ = scenarios.build(name, short=True)
-    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
-    m = r.metrics
-    assert m["falls"] == 0, m["fall"]
-    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
-    # it walked the whole plan: every psp foothold was stepped on (within the bound) or released
-    # (reported), each once, and none missed silently
-    assert _walked_every_psp_foothold(plan, r)
-    assert m["sim_time_s"] >= float(plan.times[-1] - plan.times[0]) + cad.settle
+    _r, m = keyframe_walk(cassie_xml, terrain, plan, cad)  # the whole plan walked, no fall
     assert m["footholds_unmatched"] == m["keyframes_released"] == m["keyframes_released_next"]
-    assert m["foothold_correction_max"] <= cad.psp_bound
     assert m["footholds_unmatched"] <= released
 
 
@@ -400,29 +383,17 @@ def test_stand11_walks_and_stands_in_scenarios_2_3_4_short_without_a_fall(cassie
     and the stand)).  Not *completed*: ``released`` footholds released (measured; more is a
     regression)."""
     from sim.physics import scenarios
-    from sim.physics.cadence import SESSION10_KEYFRAME, STAND11, keyframe_cadence, simulate_cadence
+    from sim.physics.cadence import SESSION10_KEYFRAME, STAND11, keyframe_cadence
 
     cad = keyframe_cadence(**SESSION10_KEYFRAME, **STAND11)
     terrain, plan, _ = scenarios.build(name, short=True)
-    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
-    m = r.metrics
-    assert m["falls"] == 0, m["fall"]
-    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
-    assert _walked_every_psp_foothold(plan, r)
-    assert m["sim_time_s"] >= float(plan.times[-1] - plan.times[0]) + cad.settle
+    r, m = keyframe_walk(cassie_xml, terrain, plan, cad)
     assert m["footholds_unmatched"] == m["keyframes_released"]
-    assert m["foothold_correction_max"] <= cad.psp_bound
     assert m["footholds_unmatched"] <= released
     # ...then it stood: no step for 2 s or more to the run's end, at rest, between its feet (the
     # last touch-down of each foot)
-    last = r.touchdowns[-1]
-    assert last["time"] >= float(plan.times[-1]) - 0.5
-    assert r.frames_t[-1] - last["time"] >= 2.0
-    feet = {td["foot"]: np.array(td["actual"]) for td in r.touchdowns}
-    mid = 0.5 * (feet["left"] + feet["right"])
-    tail = r.frames_t >= r.frames_t[-1] - 1.0
-    assert np.max(np.ptp(r.com[tail, :2], axis=0)) < 0.01
-    assert float(np.hypot(*(r.com[-1, :2] - mid))) < 0.05
+    assert r.touchdowns[-1]["time"] >= float(plan.times[-1]) - 0.5
+    stood_at_rest(r)
 
 
 def test_keyframe_setting_walks_the_turns_short_and_stands_without_a_fall(cassie_xml):
@@ -434,30 +405,18 @@ def test_keyframe_setting_walks_the_turns_short_and_stands_without_a_fall(cassie
     them for crossing, so here the releases are not all "next"; every one is reported and every
     psp foothold is stepped on or released exactly once."""
     from sim.physics import scenarios
-    from sim.physics.cadence import keyframe_cadence, simulate_cadence
+    from sim.physics.cadence import keyframe_cadence
 
     cad = keyframe_cadence()
     terrain, plan, _ = scenarios.build("turns", short=True)
-    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
-    m = r.metrics
-    assert m["falls"] == 0, m["fall"]
-    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
-    assert _walked_every_psp_foothold(plan, r)
-    assert m["sim_time_s"] >= float(plan.times[-1] - plan.times[0]) + cad.settle
+    r, m = keyframe_walk(cassie_xml, terrain, plan, cad)
     assert m["footholds_unmatched"] == m["keyframes_released"] <= 5
-    assert m["foothold_correction_max"] <= cad.psp_bound
     # session 12 (STAND12 in the default): the first stop steps after psp's last foothold are
     # ALIP's walking steps (``stop_settle``), then Cassie stands 2 s or more to the run's end, at
     # rest between its feet (measured: two ALIP stop steps, then a capture step, feet 0.56 m apart)
     stops = [td["stop"] for td in r.touchdowns if "stop" in td]
     assert len(stops) >= cad.stop_settle == 2 and stops[:2] == ["alip", "alip"]
-    last = r.touchdowns[-1]
-    assert r.frames_t[-1] - last["time"] >= 2.0
-    feet = {td["foot"]: np.array(td["actual"]) for td in r.touchdowns}
-    mid = 0.5 * (feet["left"] + feet["right"])
-    tail = r.frames_t >= r.frames_t[-1] - 1.0
-    assert np.max(np.ptp(r.com[tail, :2], axis=0)) < 0.01
-    assert float(np.hypot(*(r.com[-1, :2] - mid))) < 0.05
+    stood_at_rest(r)
 
 
 def test_walk_gains_take_the_swing_weight_and_nothing_else():

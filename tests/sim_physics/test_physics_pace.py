@@ -12,6 +12,7 @@ from psp import constants as K
 from psp.transition import transition
 from sim.physics import scenarios
 from sim.physics.cadence import PspFootholds, hold_lateral
+from tests.sim_physics.walking import keyframe_walk
 
 
 def _touchdowns(plan):
@@ -178,21 +179,10 @@ def test_keyframe_setting_walks_scenario_2_short_at_cassies_pace_without_a_fall(
     (docs/sim-mujoco.md, Physics, session 12). Not *completed*: 9 of its 14 footholds are
     released (measured; more is a regression), each one reported, every other one stepped on
     within the bound."""
-    from sim.physics.cadence import keyframe_cadence, simulate_cadence
-    from sim.world import build_world
+    from sim.physics.cadence import keyframe_cadence
 
     terrain, plan, _ = scenarios.build("straight", short=True, pace="cassie")
     cad = keyframe_cadence(psp_delay=0.0)
-    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
-    m = r.metrics
-    assert m["falls"] == 0, m["fall"]
-    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
-    assert m["sim_time_s"] >= float(plan.times[-1] - plan.times[0]) + cad.settle
-    seqs = {f: plan.foot_sequence(f) for f in ("left", "right")}
-    every = sorted([f, k] for f in seqs for k in range(1, len(seqs[f])))
-    handled = sorted([td["psp"] for td in r.touchdowns if "psp" in td]
-                     + [td["released"] for td in r.touchdowns if "released" in td])
-    assert handled == every  # each psp foothold stepped on or released, once
+    _r, m = keyframe_walk(cassie_xml, terrain, plan, cad)  # each psp foothold stepped on or released, once
     assert m["footholds_unmatched"] == m["keyframes_released"] <= 9
-    assert m["foothold_correction_max"] <= cad.psp_bound
     assert m["criteria_violations"] == 0 and m["checked"] > 0
