@@ -1140,8 +1140,12 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     v_des_grid, goal_grid = psp_goal(times, plan.com_pos, yaw_grid, grid, cad.v_window, cad.v_window_lat)
     yaw_rate_grid = np.gradient(yaw_grid, step_grid) if len(grid) > 1 else np.zeros_like(yaw_grid)
 
+    def grid_index(t):
+        """The grid row of time ``t`` (clamped to the grid)."""
+        return min(max(int((t - t0) / step_grid), 0), len(grid) - 1)
+
     def lookup(t):
-        i = min(max(int((t - t0) / step_grid), 0), len(grid) - 1)
+        i = grid_index(t)
         return psp_xy[i], v_des_grid[i], float(yaw_grid[i]), goal_grid[i], float(yaw_rate_grid[i])
 
     # the first stance foot: the one psp does not move first
@@ -1315,7 +1319,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 # starts over that foot, which on line feet would take all the weight off the other)
                 fw_s = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 ref_com[:2] += fw_s * float((psp_c[:2] - ref_com[:2]) @ fw_s)
-                ref_vel[:2] = fw_s * float(psp_vel[min(max(int((t - t0) / step_grid), 0), len(grid) - 1)] @ fw_s)
+                ref_vel[:2] = fw_s * float(psp_vel[grid_index(t)] @ fw_s)
             if cad.one_to_one and cad.hold_launch and t >= t0 and psp_feet.next(swing_foot) is not None:
                 # Cadence.hold_launch: the walk begins with a held double support on the feet as
                 # they stand, the first stance foot as the landed one, launched towards it and
@@ -1686,7 +1690,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         osc.set_cop_w(want)
                 if holding:  # Cadence.one_to_one: held, the CoM to psp's
                     ref_com[:2] = psp_c[:2]
-                    ref_vel[:2] = psp_vel[min(max(int((t - t0) / step_grid), 0), len(grid) - 1)]
+                    ref_vel[:2] = psp_vel[grid_index(t)]
                     if nominal is not None:
                         # ... relative to the landed foot: psp's CoM moved by the landing's miss
                         # of psp's foothold (the pendulum after the hold swings about the real foot)
