@@ -55,9 +55,13 @@ def angular_momentum_about(point, com, com_vel, L_com, mass: float) -> np.ndarra
     ``subtree_angmom`` of the root after ``mj_subtreeVel``).  The world vector is
     ``L_p = L_com + m (c - p) x v``; axis x's pendulum turns about world y (``L_p[1]``), axis
     y's about world -x (``-L_p[0]``)."""
-    r = np.asarray(com, float) - np.asarray(point, float)
-    Lp = np.asarray(L_com, float) + mass * np.cross(r, np.asarray(com_vel, float))
-    return np.array([Lp[1], -Lp[0]])
+    # plain floats, the operations of np.cross and the sums in the same order (speed13)
+    cx, cy, cz = np.asarray(com, float).tolist()
+    px, py, pz = np.asarray(point, float).tolist()
+    rx, ry, rz = cx - px, cy - py, cz - pz
+    vx, vy, vz = np.asarray(com_vel, float).tolist()
+    lx, ly, _ = np.asarray(L_com, float).tolist()
+    return np.array([ly + mass * (rz * vx - rx * vz), -(lx + mass * (ry * vz - rz * vy))])
 
 
 def alip_foothold_preview(x_rel, L, t_left: float, t_one: float, t_two: float, target_two, L_des,

@@ -37,8 +37,9 @@ INF = 1e30
 
 def _vee_log(r: np.ndarray) -> np.ndarray:
     """The rotation vector (axis * angle) of the rotation matrix ``r``."""
-    w = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
-    c = min(max((r[0, 0] + r[1, 1] + r[2, 2] - 1.0) * 0.5, -1.0), 1.0)
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = r.tolist()  # plain floats: the same sums
+    w = np.array([r21 - r12, r02 - r20, r10 - r01])
+    c = min(max((r00 + r11 + r22 - 1.0) * 0.5, -1.0), 1.0)
     angle = np.arccos(c)
     s = np.sin(angle)
     return w * (0.5 if s < 1e-9 else 0.5 * angle / s)
@@ -131,32 +132,65 @@ class OSC:
         self.last_flag = 1
         self.last_TA = self.last_r0 = None
         self.dt = m.opt.timestep * gains.control_every
+        # -- the per-tick work's buffers and constants, built once (speed13: the solve does the
+        # same floating-point operations as before, in the same order, with fewer Python-level
+        # allocations and calls; tests/sim_physics/test_physics_speed.py)
+        self._ends = [np.array(e) for e in FOOT_ENDS]
+        self._Rz = np.eye(3)
+        self._yr3 = np.zeros(3)
+        self._zl = np.zeros(nl)                  # the dJ_l qd term without Gains.use_bias
+        self._zt = np.zeros(self.N_TASK)         # ... and the tasks' dJ qd
+        self._diag_l = np.diag_indices(nl)
+        self._diag_u = (np.arange(nu), np.arange(nu))
+        self._diag_f = (np.arange(nu, self.nz), np.arange(nu, self.nz))
+        self._rhs = np.empty((nl, self.nz + 1))
+        self._Jl_prev = np.zeros((nl, nv))
+        self._gains_arrays: dict = {}
+        self._d = None
+        self.bl[:nu] = self.u_lo                 # the torque bounds (constant)
+        self.bu[:nu] = self.u_hi
 
     # ----------------------------------------------------------------------------------------
+
+    def _bind(self, d: mujoco.MjData) -> None:
+        """Keep ``d``'s fixed-address arrays (state, kinematics: MuJoCo allocates them once per
+        ``MjData``) as attributes, so a tick does not look each up through the bindings.  The
+        arena's arrays (``efc_J``, ``contact``) move with the constraints and are read per tick."""
+        self._d = d
+        self._qpos, self._qvel = d.qpos, d.qvel
+        self._xpos, self._xmat = d.xpos, d.xmat
+        self._site_xpos, self._site_xmat = d.site_xpos, d.site_xmat
+        self._com = d.subtree_com[self.pelvis]
+        self._qfrc_bias, self._qfrc_passive = d.qfrc_bias, d.qfrc_passive
+
+    def _gain_arrays(self, g: Gains) -> dict:
+        """``g``'s tuple-valued gains as float arrays (converted once per ``Gains`` object; the
+        walkers switch ``self.g`` between a few)."""
+        ent = self._gains_arrays.get(id(g))
+        if ent is None or ent[0] is not g:
+            arr = {k: np.array(getattr(g, k), dtype=float) for k in
+                   ("com_kp", "com_kd", "com_w", "com_w_single", "pelvis_kp", "pelvis_kd", "pelvis_w")}
+            ent = self._gains_arrays[id(g)] = (g, arr)
+        return ent[1]
 
     def foot_points(self, d: mujoco.MjData, side: str) -> list[np.ndarray]:
         """World positions of the two contact points (capsule ends, at the capsule's bottom)."""
         b = self.foot_body[side]
         R = d.xmat[b].reshape(3, 3)
         out = []
-        for e in FOOT_ENDS:
-            p = d.xpos[b] + R @ np.asarray(e)
+        for e in self._ends:
+            p = d.xpos[b] + R @ e
             p[2] -= FOOT_CAPSULE_RADIUS
             out.append(p)
         return out
 
     def touching(self, d: mujoco.MjData) -> dict[str, bool]:
         """Which feet MuJoCo reports in contact (with anything) now."""
-        out = {s: False for s in FEET}
         n = d.ncon
-        if n:
-            g1 = d.contact.geom1[:n]
-            g2 = d.contact.geom2[:n]
-            for s in FEET:
-                fg = self.foot_geom[s]
-                if np.any(g1 == fg) or np.any(g2 == fg):
-                    out[s] = True
-        return out
+        if not n:
+            return {s: False for s in FEET}
+        geoms = set(d.contact.geom[:n].ravel().tolist())
+        return {s: self.foot_geom[s] in geoms for s in FEET}
 
     def rigid_sole(self, d: mujoco.MjData, side: str, jac_done: bool = False):
         """The sole of ``side`` on the controller's rigid model (``Gains.swing_rigid``): its
@@ -193,82 +227,98 @@ class OSC:
         ``stance`` {side: force scale in [0, 1] or 0 for swing}; ``swing`` None or (side,
         pos (3), vel (3), acc (3), yaw).  Returns ``u`` (nu,), also kept as ``last_u``."""
         m, g, nv = self.m, self.g, self.nv
-        qd = d.qvel
+        if d is not self._d:
+            self._bind(d)
+        ga = self._gain_arrays(g)
+        qd = self._qvel
         T, a_des, w = self.T, self.a_des, self.w
         # --- CoM
         # rows in the heading frame (sagittal, lateral, up), so the weights mean the same in a turn
         mujoco.mj_jacSubtreeCom(m, d, self.jacp, self.pelvis)
-        cy, sy = np.cos(ref["yaw"]), np.sin(ref["yaw"])
+        yaw = ref["yaw"]
+        cy, sy = np.cos(yaw), np.sin(yaw)
         Rh = self._Rh
         Rh[0, 0], Rh[0, 1], Rh[1, 0], Rh[1, 1] = cy, sy, -sy, cy
         np.matmul(Rh, self.jacp, out=T[0:3])
-        com = d.subtree_com[self.pelvis]
+        com = self._com
         vcom = self.jacp @ qd
-        a_des[0:3] = Rh @ (ref["com_acc"] + np.multiply(g.com_kp, ref["com"] - com)
-                           + np.multiply(g.com_kd, ref["com_vel"] - vcom))
+        a_des[0:3] = Rh @ (ref["com_acc"] + np.multiply(ga["com_kp"], ref["com"] - com)
+                           + np.multiply(ga["com_kd"], ref["com_vel"] - vcom))
         # in single support the line foot cannot push the CoM sideways: the lateral reference is
         # the pendulum about the stance foot's line, tracked lightly; foot placement does the rest
-        w[0:3] = g.com_w if ref.get("swing") is None else g.com_w_single
+        sw = ref.get("swing")
+        w[0:3] = ga["com_w"] if sw is None else ga["com_w_single"]
         # --- pelvis orientation
         mujoco.mj_jacBody(m, d, None, self.jacr, self.pelvis)
         T[3:6] = self.jacr
-        R = d.xmat[self.pelvis].reshape(3, 3)
-        err = _vee_log(rot_z(ref["yaw"]) @ R.T)
+        R = self._xmat[self.pelvis].reshape(3, 3)
+        Rz = self._Rz  # rot_z(yaw)
+        Rz[0, 0], Rz[0, 1], Rz[1, 0], Rz[1, 1] = cy, -sy, sy, cy
+        err = _vee_log(Rz @ R.T)
         omega = self.jacr @ qd
-        a_des[3:6] = np.multiply(g.pelvis_kp, err) + np.multiply(g.pelvis_kd, np.array([0.0, 0.0, ref["yaw_rate"]]) - omega)
-        w[3:6] = g.pelvis_w
+        yr3 = self._yr3
+        yr3[2] = ref["yaw_rate"]
+        a_des[3:6] = np.multiply(ga["pelvis_kp"], err) + np.multiply(ga["pelvis_kd"], yr3 - omega)
+        w[3:6] = ga["pelvis_w"]
         # --- contacts and force bounds
-        nu = self.nu
+        nu, nz, nl = self.nu, self.nz, self.nl
+        bl_, bu_, sense, Y = self.bl, self.bu, self.sense, self.Y
+        stance = ref["stance"]
+        touch = ref.get("touching", {})
+        last_f = self.last_f.tolist()
+        xpos, xmat = self._xpos, self._xmat
         for i, side in enumerate(FEET):
-            scale = ref["stance"].get(side, 0.0)
-            touching = ref.get("touching", {}).get(side, True)
+            scale = stance.get(side, 0.0)
+            touching = touch.get(side, True)
             # Gains.fz_min_foot: the foot's two points together, on a loaded stance foot
-            self.bl_s[self.nz + 16 + i] = g.fz_min_foot if scale >= 0.5 and touching else -INF
-            pts = self.foot_points(d, side)
+            self.bl_s[nz + 16 + i] = g.fz_min_foot if scale >= 0.5 and touching else -INF
+            b = self.foot_body[side]
+            Rf = xmat[b].reshape(3, 3)
+            anc = self.anchor[side]
             for j in range(2):
+                pt = xpos[b] + Rf @ self._ends[j]  # the contact point (foot_points)
+                pt[2] -= FOOT_CAPSULE_RADIUS
                 row = 6 + 6 * i + 3 * j
-                mujoco.mj_jac(m, d, self.jacp, None, pts[j], self.foot_body[side])
-                T[row:row + 3] = self.jacp
+                Tj = T[row:row + 3]
+                mujoco.mj_jac(m, d, Tj, None, pt, b)
                 base = nu + 6 * i + 3 * j
                 if scale > 0.0:
                     # held where it stood down (a stance foot the QP unloads must not be flung
                     # off the ground by the springs the controller's model treats as rigid)
-                    anc = self.anchor[side]
-                    a_des[row:row + 3] = -g.contact_kd * (self.jacp @ qd)
+                    a_des[row:row + 3] = -g.contact_kd * (Tj @ qd)
                     if touching:
-                        anc[j] = pts[j].copy()
+                        anc[j] = pt
                     elif anc[j] is not None:  # lifted off while in stance: back where it stood
-                        a_des[row:row + 3] += g.contact_kp * (anc[j] - pts[j])
+                        a_des[row:row + 3] += g.contact_kp * (anc[j] - pt)
                         a_des[row + 2] -= g.press_acc
                     else:  # scheduled stance, not yet down: press down
                         a_des[row + 2] -= g.press_acc
                     w[row:row + 3] = g.contact_w
                 else:
-                    self.anchor[side][j] = None
+                    anc[j] = None
                 if scale > 0.0 and touching:
-                    self.bl[base:base + 2] = -INF
-                    self.bu[base:base + 2] = INF
+                    bl_[base] = bl_[base + 1] = -INF
+                    bu_[base] = bu_[base + 1] = INF
                     lo = g.fz_min if scale >= 0.5 else 0.0
                     hi = g.fz_max * scale
                     # gradual weight transfer: a loaded foot's normal force falls at most
                     # fz_rate per tick (unloaded at once, the leg's springs, rigid in this
                     # model, fling the foot off the ground)
-                    lo = min(max(lo, self.last_f[6 * i + 3 * j + 2] - g.fz_rate), hi)
-                    self.bl[base + 2] = lo
-                    self.bu[base + 2] = hi
-                    self.sense[base:base + 3] = 0
+                    lo = min(max(lo, last_f[6 * i + 3 * j + 2] - g.fz_rate), hi)
+                    bl_[base + 2] = lo
+                    bu_[base + 2] = hi
+                    sense[base] = sense[base + 1] = sense[base + 2] = 0
                 else:
                     if scale <= 0.0:
                         a_des[row:row + 3] = 0.0
                         w[row:row + 3] = 0.0
-                    self.bl[base:base + 3] = 0.0
-                    self.bu[base:base + 3] = 0.0
-                    self.sense[base:base + 3] = 5  # equality: no force off the ground
-                self.Y[self.nl + nu + 6 * i + 3 * j:self.nl + nu + 6 * i + 3 * j + 3] = self.jacp
+                    bl_[base:base + 3] = 0.0
+                    bu_[base:base + 3] = 0.0
+                    sense[base] = sense[base + 1] = sense[base + 2] = 5  # equality: no force off the ground
+                Y[nl + base:nl + base + 3] = Tj
         # --- swing foot
-        sw = ref.get("swing")
         if sw is not None:
-            side, p, v, a, yaw = sw
+            side, p, v, a, yaw_sw = sw
             site = self.sole_site[side]
             mujoco.mj_jacSite(m, d, self.jacp, self.jacr, site)
             T[18:21] = self.jacp
@@ -276,77 +326,73 @@ class OSC:
             if g.swing_rigid:
                 p_sw, v_sw, w_sw = self.rigid_sole(d, side, jac_done=True)
             else:
-                p_sw, v_sw, w_sw = d.site_xpos[site], self.jacp @ qd, self.jacr @ qd
+                p_sw, v_sw, w_sw = self._site_xpos[site], self.jacp @ qd, self.jacr @ qd
             a_des[18:21] = a + g.swing_kp * (p - p_sw) + g.swing_kd * (v - v_sw)
-            Rs = d.site_xmat[site].reshape(3, 3)
-            a_des[21:24] = g.swing_rot_kp * _vee_log(rot_z(yaw) @ Rs.T) - g.swing_rot_kd * w_sw
+            Rs = self._site_xmat[site].reshape(3, 3)
+            c_sw, s_sw = np.cos(yaw_sw), np.sin(yaw_sw)
+            Rz[0, 0], Rz[0, 1], Rz[1, 0], Rz[1, 1] = c_sw, -s_sw, s_sw, c_sw
+            a_des[21:24] = g.swing_rot_kp * _vee_log(Rz @ Rs.T) - g.swing_rot_kd * w_sw
             w[18:21] = g.swing_w
             w[21:24] = g.swing_rot_w
         else:
             w[18:24] = 0.0
         # --- posture
-        q = d.qpos[self.act_qpos]
+        q = self._qpos[self.act_qpos]
         a_des[24:34] = g.posture_kp * (self.q_nom - q) - g.posture_kd * qd[self.act_dofs]
         w[24:34] = g.posture_w
         # --- constrained dynamics qdd = A z + c
-        nl = self.nl
-        efc = d.efc_J.reshape(-1, nv) if d.nefc else None
-        self.Jl[:self.neq_rows] = efc[:self.neq_rows]
-        self.Y[:nl] = self.Jl
-        self.Y[-1] = d.qfrc_bias - d.qfrc_passive
-        mujoco.mj_solveM(m, d, self.X, self.Y)
+        Jl = self.Jl
+        Jl[:self.neq_rows] = d.efc_J.reshape(-1, nv)[:self.neq_rows]
+        Y[:nl] = Jl
+        np.subtract(self._qfrc_bias, self._qfrc_passive, out=Y[-1])
+        mujoco.mj_solveM(m, d, self.X, Y)
         Xl = self.X[:nl]                     # (nl, nv) = (M^-1 J_l')'
-        Xz = self.X[nl:nl + self.nz].T       # (nv, nz)
+        Xz = self.X[nl:nl + nz].T            # (nv, nz)
         Xh = self.X[-1]
-        if self.have_prev and self.g.use_bias:
-            bl = (self.Jl - self.Jl_prev) @ qd / self.dt
+        if self.have_prev and g.use_bias:
+            bl = (Jl - self.Jl_prev) @ qd / self.dt
             bias = (T - self.T_prev) @ qd / self.dt
         else:
-            bl = np.zeros(nl)
-            bias = np.zeros(self.N_TASK)
-        JMJ = self.Jl @ Xl.T
-        JMJ[np.diag_indices_from(JMJ)] += 1e-7
-        rhs = np.empty((nl, self.nz + 1))
-        rhs[:, :self.nz] = self.Jl @ Xz
-        rhs[:, self.nz] = bl - self.Jl @ Xh
-        sol = np.linalg.solve(JMJ, rhs)
-        A = Xz - Xl.T @ sol[:, :self.nz]
-        c = -Xh - Xl.T @ sol[:, self.nz]
+            bl, bias = self._zl, self._zt
+        JMJ = Jl @ Xl.T
+        JMJ[self._diag_l] += 1e-7
+        rhs = self._rhs
+        rhs[:, :nz] = Jl @ Xz
+        rhs[:, nz] = bl - Jl @ Xh
+        sol = _solve(JMJ, rhs)
+        A = Xz - Xl.T @ sol[:, :nz]
+        c = -Xh - Xl.T @ sol[:, nz]
         TA = T @ A
         r0 = T @ c + bias - a_des
         WTA = TA * w[:, None]
         H = TA.T @ WTA + self.R
         f = WTA.T @ r0
         # input smoothing: w_du |u - u_prev|^2 (the springs make fast torque changes ring)
-        H[np.arange(nu), np.arange(nu)] += self.g.du_w
-        f[:nu] -= self.g.du_w * self.last_u
+        H[self._diag_u] += g.du_w
+        f[:nu] -= g.du_w * self.last_u
         # and of the contact forces: a leg unloaded in one tick lets its spring fling the foot
-        idx = np.arange(nu, self.nz)
-        H[idx, idx] += self.g.df_w
-        f[nu:] -= self.g.df_w * self.last_f
-        # torque bounds
-        self.bl[:nu] = self.u_lo
-        self.bu[:nu] = self.u_hi
+        H[self._diag_f] += g.df_w
+        f[nu:] -= g.df_w * self.last_f
         # Jacobi scaling z = D y (the foot motors and light links make H badly scaled)
         dsc = 1.0 / np.sqrt(np.diag(H))
         Hs = H * dsc[:, None] * dsc[None, :]
         fs = f * dsc
-        nz = self.nz
         bu, bl = self.bu_s, self.bl_s
-        bu[:nz] = self.bu[:nz] / dsc
-        bl[:nz] = self.bl[:nz] / dsc
+        np.divide(bu_[:nz], dsc, out=bu[:nz])
+        np.divide(bl_[:nz], dsc, out=bl[:nz])
         if g.fz_min_foot > 0.0:
             As = self.A_foot * dsc[None, :]
-            y, _, flag, _ = daqp.solve(Hs, fs, As, bu, bl, self.sense)
+            y, _, flag, _ = daqp.solve(Hs, fs, As, bu, bl, sense)
         else:  # without the foot rows (the runs before session 12, unchanged)
             As = self.A_cone * dsc[None, :]
             k = nz + 16
-            y, _, flag, _ = daqp.solve(Hs, fs, As, bu[:k], bl[:k], self.sense[:k])
+            y, _, flag, _ = daqp.solve(Hs, fs, As, bu[:k], bl[:k], sense[:k])
         x = y * dsc
         self.last_flag = flag
         self.last_TA, self.last_r0 = TA, r0  # task residual TA x + r0 (diagnostics)
         np.copyto(self.T_prev, T)
-        self.Jl_prev = self.Jl.copy()
+        np.copyto(self._Jl_prev, Jl)
+        self.Jl_prev = self._Jl_prev
         self.have_prev = True
         if flag < 1:
             self.failures += 1
@@ -355,3 +401,13 @@ class OSC:
         self.last_f = x[nu:]
         self.last_qdd = A @ x + c
         return self.last_u
+
+
+try:  # numpy's own LAPACK solve (gesv) without np.linalg.solve's Python checks: the same result
+    from numpy.linalg import _umath_linalg
+
+    def _solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """``np.linalg.solve(a, b)`` for a square non-singular ``a`` and a matrix ``b``."""
+        return _umath_linalg.solve(a, b, signature="dd->d")
+except ImportError:  # pragma: no cover (a numpy without the private module)
+    _solve = np.linalg.solve

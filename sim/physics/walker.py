@@ -132,15 +132,13 @@ def safety_tick(log: TickLog, d: mujoco.MjData, t: float, com: np.ndarray, com_p
             prev["state"] = (t, float(v[0] * cy + v[1] * sy), float(-rel[0] * sy + rel[1] * cy), fh)
         else:
             prev["sag"] = sag
-    pelvis = world.pelvis_body
-    pz = d.xpos[pelvis][2] - world.terrain.height_at(d.xpos[pelvis][0], d.xpos[pelvis][1])
+    px, py, pz = d.xpos[world.pelvis_body].tolist()
+    pz -= world.terrain.height_at(px, py)
     if pz < FALL_PELVIS_HEIGHT and log.fall is None:
         log.fall = {"time": round(t, 3), "reason": f"pelvis {pz:.3f} m above the terrain"}
     obstacle_geoms = log.obstacle_geoms
     cassie_geoms, terrain_geoms, foot_geoms = world.cassie_geoms, world.terrain_geoms, log.foot_geoms
-    for i in range(d.ncon):
-        c = d.contact[i]
-        g1, g2 = int(c.geom1), int(c.geom2)
+    for g1, g2 in (d.contact.geom[:d.ncon].tolist() if d.ncon else ()):
         if (g1 in obstacle_geoms and g2 in cassie_geoms) or (g2 in obstacle_geoms and g1 in cassie_geoms):
             log.collisions.append(round(t, 3))
         elif ((g1 in terrain_geoms and g2 in cassie_geoms and g2 not in foot_geoms)
