@@ -127,7 +127,6 @@ class OSC:
         self.sense = np.zeros(self.nz + 18, dtype=np.int32)
         self.last_u = np.zeros(nu)
         self.last_f = np.zeros(12)
-        self.last_qdd = np.zeros(nv)
         self.failures = 0
         self.last_flag = 1
         self.last_TA = self.last_r0 = None
@@ -140,10 +139,12 @@ class OSC:
         self._yr3 = np.zeros(3)
         self._zl = np.zeros(nl)                  # the dJ_l qd term without Gains.use_bias
         self._zt = np.zeros(self.N_TASK)         # ... and the tasks' dJ qd
-        self._diag_l = np.diag_indices(nl)
-        self._diag_u = (np.arange(nu), np.arange(nu))
-        self._diag_f = (np.arange(nu, self.nz), np.arange(nu, self.nz))
         self._rhs = np.empty((nl, self.nz + 1))
+        self._JMJ = np.empty((nl, nl))
+        self._JMJ_diag = np.einsum("ii->i", self._JMJ)   # writeable views of the diagonals
+        self._H = np.empty((self.nz, self.nz))
+        self._H_diag = np.einsum("ii->i", self._H)
+        self._qdd_parts = None
         self._Jl_prev = np.zeros((nl, nv))
         self._gains_arrays: dict = {}
         self._d = None
@@ -270,18 +271,19 @@ class OSC:
         for i, side in enumerate(FEET):
             scale = stance.get(side, 0.0)
             touching = touch.get(side, True)
+            loaded = scale > 0.0 and touching
             # Gains.fz_min_foot: the foot's two points together, on a loaded stance foot
             self.bl_s[nz + 16 + i] = g.fz_min_foot if scale >= 0.5 and touching else -INF
             b = self.foot_body[side]
             Rf = xmat[b].reshape(3, 3)
             anc = self.anchor[side]
+            r6, b6 = 6 + 6 * i, nu + 6 * i  # the foot's task rows and force variables
             for j in range(2):
                 pt = xpos[b] + Rf @ self._ends[j]  # the contact point (foot_points)
                 pt[2] -= FOOT_CAPSULE_RADIUS
-                row = 6 + 6 * i + 3 * j
+                row = r6 + 3 * j
                 Tj = T[row:row + 3]
                 mujoco.mj_jac(m, d, Tj, None, pt, b)
-                base = nu + 6 * i + 3 * j
                 if scale > 0.0:
                     # held where it stood down (a stance foot the QP unloads must not be flung
                     # off the ground by the springs the controller's model treats as rigid)
@@ -293,29 +295,32 @@ class OSC:
                         a_des[row + 2] -= g.press_acc
                     else:  # scheduled stance, not yet down: press down
                         a_des[row + 2] -= g.press_acc
-                    w[row:row + 3] = g.contact_w
                 else:
                     anc[j] = None
-                if scale > 0.0 and touching:
-                    bl_[base] = bl_[base + 1] = -INF
-                    bu_[base] = bu_[base + 1] = INF
+                if loaded:
+                    base = b6 + 3 * j
                     lo = g.fz_min if scale >= 0.5 else 0.0
                     hi = g.fz_max * scale
                     # gradual weight transfer: a loaded foot's normal force falls at most
                     # fz_rate per tick (unloaded at once, the leg's springs, rigid in this
                     # model, fling the foot off the ground)
                     lo = min(max(lo, last_f[6 * i + 3 * j + 2] - g.fz_rate), hi)
+                    bl_[base] = bl_[base + 1] = -INF
+                    bu_[base] = bu_[base + 1] = INF
                     bl_[base + 2] = lo
                     bu_[base + 2] = hi
-                    sense[base] = sense[base + 1] = sense[base + 2] = 0
-                else:
-                    if scale <= 0.0:
-                        a_des[row:row + 3] = 0.0
-                        w[row:row + 3] = 0.0
-                    bl_[base:base + 3] = 0.0
-                    bu_[base:base + 3] = 0.0
-                    sense[base] = sense[base + 1] = sense[base + 2] = 5  # equality: no force off the ground
-                Y[nl + base:nl + base + 3] = Tj
+            if scale > 0.0:
+                w[r6:r6 + 6] = g.contact_w
+            else:
+                a_des[r6:r6 + 6] = 0.0
+                w[r6:r6 + 6] = 0.0
+            if loaded:
+                sense[b6:b6 + 6] = 0
+            else:
+                bl_[b6:b6 + 6] = 0.0
+                bu_[b6:b6 + 6] = 0.0
+                sense[b6:b6 + 6] = 5  # equality: no force off the ground
+            Y[nl + b6:nl + b6 + 6] = T[r6:r6 + 6]
         # --- swing foot
         if sw is not None:
             side, p, v, a, yaw_sw = sw
@@ -354,8 +359,8 @@ class OSC:
             bias = (T - self.T_prev) @ qd / self.dt
         else:
             bl, bias = self._zl, self._zt
-        JMJ = Jl @ Xl.T
-        JMJ[self._diag_l] += 1e-7
+        JMJ = np.matmul(Jl, Xl.T, out=self._JMJ)
+        self._JMJ_diag += 1e-7
         rhs = self._rhs
         rhs[:, :nz] = Jl @ Xz
         rhs[:, nz] = bl - Jl @ Xh
@@ -365,16 +370,18 @@ class OSC:
         TA = T @ A
         r0 = T @ c + bias - a_des
         WTA = TA * w[:, None]
-        H = TA.T @ WTA + self.R
+        H = np.matmul(TA.T, WTA, out=self._H)
+        H += self.R
         f = WTA.T @ r0
         # input smoothing: w_du |u - u_prev|^2 (the springs make fast torque changes ring)
-        H[self._diag_u] += g.du_w
+        Hd = self._H_diag
+        Hd[:nu] += g.du_w
         f[:nu] -= g.du_w * self.last_u
         # and of the contact forces: a leg unloaded in one tick lets its spring fling the foot
-        H[self._diag_f] += g.df_w
+        Hd[nu:] += g.df_w
         f[nu:] -= g.df_w * self.last_f
         # Jacobi scaling z = D y (the foot motors and light links make H badly scaled)
-        dsc = 1.0 / np.sqrt(np.diag(H))
+        dsc = 1.0 / np.sqrt(Hd)
         Hs = H * dsc[:, None] * dsc[None, :]
         fs = f * dsc
         bu, bl = self.bu_s, self.bl_s
@@ -399,8 +406,16 @@ class OSC:
             return self.last_u
         self.last_u = x[:nu]
         self.last_f = x[nu:]
-        self.last_qdd = A @ x + c
+        self._qdd_parts = (A, x, c)
         return self.last_u
+
+    @property
+    def last_qdd(self) -> np.ndarray:
+        """The accelerations (nv,) the last solved QP planned, ``A z + c`` (computed on demand)."""
+        if self._qdd_parts is None:
+            return np.zeros(self.nv)
+        A, x, c = self._qdd_parts
+        return A @ x + c
 
 
 try:  # numpy's own LAPACK solve (gesv) without np.linalg.solve's Python checks: the same result
