@@ -72,6 +72,19 @@ def spawn(args, **kwargs) -> subprocess.Popen:
     return proc
 
 
+def wait(proc: subprocess.Popen, poll: float = 0.1) -> int:
+    """``proc.wait()`` that still stops for a signal whose exception was lost: it waits in
+    ``poll``-second slices and calls :func:`check` between them. Besides an at-fork hook, Python
+    also ignores an exception raised in a ``__del__`` method, a weakref callback or the garbage
+    collector, any of which may run when a signal lands; a plain ``wait()`` would then block until
+    the child ends on its own. Returns the child's exit status."""
+    while True:
+        try:
+            return proc.wait(timeout=poll)
+        except subprocess.TimeoutExpired:
+            check()
+
+
 def die_with_parent(sig: int = signal.SIGKILL) -> None:
     """Ask the kernel to send ``sig`` to this process when its parent ends (Linux only; a
     no-op elsewhere). When the parent is already gone, exit at once."""

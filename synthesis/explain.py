@@ -256,7 +256,7 @@ def run_explain(slugsin_text: str, groups: list[Group], binary: Path = OUR_SLUGS
                     out_lines.append(line.rstrip("\n"))
                     if line.startswith("verdict: ") and on_verdict is not None:
                         on_verdict(line.split(": ", 1)[1].strip())
-                proc.wait()
+                interrupt.wait(proc)
             except BaseException:
                 proc.kill()
                 proc.wait()
@@ -483,7 +483,7 @@ def explain(path: Path, counterplay: bool = True, progress=None, core_guess: lis
         if rep.verdict == "unrealizable":
             related = related_assumptions(loaded, groups, rep.core)
             for proc, out, err in counter:
-                proc.wait()
+                interrupt.wait(proc)
                 out.seek(0)
                 err.seek(0)
                 play = _counterplay(loaded, proc.returncode, out.read(), err.read())
@@ -648,7 +648,7 @@ class SynthChecks:
                 raise self._error
             if self.proc is None:
                 raise ExplainError("the vacuity and well-separation checks were not started")
-            self.proc.wait()
+            interrupt.wait(self.proc)
             for f in self._files:
                 f.seek(0)
             out, err = (f.read() for f in self._files)

@@ -122,7 +122,12 @@ def test_a_stopped_synth_leaves_no_checks_child(sig, tmp_path):
     assert _running(child)
     sent = time.monotonic()
     proc.send_signal(sig)
-    _out, err = proc.communicate(timeout=30)
+    try:
+        _out, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:  # show where it hung: its stderr (an ignored exception?)
+        proc.kill()
+        _out, err = proc.communicate()
+        pytest.fail(f"synth did not end within 30 s of {sig.name}; its stderr: {err!r}")
     if sig == signal.SIGKILL:
         assert proc.returncode == -signal.SIGKILL
     else:

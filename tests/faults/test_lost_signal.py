@@ -4,7 +4,9 @@ Python ignores (prints "Exception ignored in ...") an exception raised inside an
 such as the one ``logging`` registers. A signal handled there used to be lost: ``gaitkeeper
 synth`` then waited for its child (the CI run of session 12 saw it once, at load 13).
 ``gaitkeeper.interrupt.spawn`` checks after the fork. The hook below delivers the signal at
-exactly that moment, so the test is deterministic."""
+exactly that moment, so the test is deterministic. The same holds for a signal handled inside a
+finaliser (``__del__``, a weakref callback, the garbage collector): ``gaitkeeper.interrupt.wait``
+checks while it waits for a child, where a plain ``wait()`` would block until the child ends."""
 
 from __future__ import annotations
 
@@ -44,4 +46,45 @@ def test_the_hook_does_lose_the_exception_of_a_plain_popen():
     code = CHILD.format(sig="SIGINT", spawn="subprocess.Popen")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0 and proc.stdout.startswith("not interrupted"), (proc.stdout, proc.stderr)
+    assert "KeyboardInterrupt" in proc.stderr  # printed as "Exception ignored in ..."
+
+
+# A signal handled inside a __del__ method (as the garbage collector may run one at any
+# allocation): Python ignores the handler's exception there too, so only a wait that checks
+# for the remembered signal stops. The object's __del__ delivers the signal at that moment.
+WAITER = r"""
+import os, signal, subprocess, sys, time
+from gaitkeeper import interrupt
+interrupt.install()
+proc = subprocess.Popen(["sleep", "{sleep}"])
+class Finalised:
+    def __del__(self):
+        os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(0.05)  # the handler runs here, inside __del__, and its exception is ignored
+Finalised()  # dropped at once: __del__ runs now
+started = time.monotonic()
+try:
+    {wait}
+except KeyboardInterrupt:
+    print("interrupted after %.1f s" % (time.monotonic() - started))
+    proc.kill()
+    sys.exit(130)
+print("not interrupted, waited %.1f s" % (time.monotonic() - started))
+"""
+
+
+def test_a_signal_lost_in_a_finaliser_still_stops_the_wait():
+    code = WAITER.format(sleep=30, wait="interrupt.wait(proc)")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 130 and proc.stdout.startswith("interrupted"), (proc.stdout, proc.stderr)
+    assert float(proc.stdout.split()[2]) < 5.0  # not the child's 30 s
+
+
+def test_a_plain_wait_does_lose_the_signal_of_a_finaliser():
+    """The negative control: the same finaliser makes a plain ``wait()`` block until the child
+    ends on its own (2 s here)."""
+    code = WAITER.format(sleep=2, wait="proc.wait()")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0 and proc.stdout.startswith("not interrupted"), (proc.stdout, proc.stderr)
+    assert float(proc.stdout.split()[3]) >= 1.5
     assert "KeyboardInterrupt" in proc.stderr  # printed as "Exception ignored in ..."
