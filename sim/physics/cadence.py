@@ -1787,7 +1787,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
         d.ctrl[:] = u
         mujoco.mj_step2(m, d)
         ticks += 1
-        if np.any(np.abs(u) >= sat_lim):
+        if (np.abs(u) >= sat_lim).any():
             sat += 1
         com = d.subtree_com[pelvis]
         if t >= t0:

@@ -200,7 +200,10 @@ class CoMReference:
             c = _quintic(t_start, tg[k], ([start_com[2]], [0.0], [0.0]), ([pos[k, 2]], [vel[k, 2]], [0.0]))
             dp, dv, da = _eval_quintic(c, tg[:k + 1] - t_start)
             ref_p[:k + 1, 2], ref_v[:k + 1, 2], ref_a[:k + 1, 2] = dp[:, 0], dv[:, 0], da[:, 0]
-        self.pos, self.vel, self.acc = ref_p, ref_v, ref_a
+        # one (n, 3, 3) array [grid row, pos/vel/acc, axis] behind the three, so that at() blends
+        # all of them in one operation (element by element the same arithmetic; speed13)
+        self._pva = np.stack([ref_p, ref_v, ref_a], axis=1)
+        self.pos, self.vel, self.acc = self._pva[:, 0], self._pva[:, 1], self._pva[:, 2]
         self.psp_pos, self.psp_vel, self.psp_acc = pos, vel, acc
         self.blend = blend
         self.min_inset = min_inset
@@ -369,9 +372,8 @@ class CoMReference:
         else:
             s = x - i
         o = self._out
-        for k, arr in enumerate((self.pos, self.vel, self.acc)):
-            np.multiply(arr[i], 1.0 - s, out=o[k])
-            o[k] += s * arr[i + 1]
+        np.multiply(self._pva[i], 1.0 - s, out=o)
+        o += s * self._pva[i + 1]
         return o[0], o[1], o[2]
 
 

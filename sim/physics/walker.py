@@ -307,9 +307,6 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
     t0 = float(plan.times[0])
     t_end = float(plan.times[-1])
     times = plan.times
-    com_p = plan.com_pos
-    vel_p = plan.com_vel
-    acc_p = np.gradient(vel_p, times, axis=0) if len(times) > 2 else np.zeros_like(vel_p)
     heading = np.unwrap(np.array([plan.torso_yaw(float(t)) for t in times]))
     yaw_rate = np.gradient(heading, times) if len(times) > 2 else np.zeros_like(heading)
     terrain = world.terrain
@@ -348,16 +345,15 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
 
     replan_reference(t0 - settle)
 
-    def interp(t):
+    def heading_at(t):
+        """The plan's torso heading and yaw rate at ``t``, linearly interpolated (0 rate outside)."""
         i = int(np.searchsorted(times, t))
         if i <= 0:
-            return com_p[0], vel_p[0] * 0, acc_p[0] * 0, heading[0], 0.0
+            return heading[0], 0.0
         if i >= len(times):
-            return com_p[-1], vel_p[-1] * 0, acc_p[-1] * 0, heading[-1], 0.0
+            return heading[-1], 0.0
         s = (t - times[i - 1]) / (times[i] - times[i - 1])
-        return (com_p[i - 1] + s * (com_p[i] - com_p[i - 1]), vel_p[i - 1] + s * (vel_p[i] - vel_p[i - 1]),
-                acc_p[i - 1] + s * (acc_p[i] - acc_p[i - 1]), heading[i - 1] + s * (heading[i] - heading[i - 1]),
-                yaw_rate[i - 1] + s * (yaw_rate[i] - yaw_rate[i - 1]))
+        return heading[i - 1] + s * (heading[i] - heading[i - 1]), yaw_rate[i - 1] + s * (yaw_rate[i] - yaw_rate[i - 1])
 
     n_steps = int(math.ceil((t_end - t0 + settle + 1.0) / dt))
     log = TickLog(world, frozenset(osc.foot_geom.values()), 1.0 / fps, t0)
@@ -486,7 +482,7 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
             stance[f] = s
         # --- references
         c_ref, v_ref, a_ref = com_ref.at(t)
-        _, _, _, yaw_ref, yr = interp(max(t, t0))
+        yaw_ref, yr = heading_at(max(t, t0))
         if t < t0:
             yr = 0.0
         ref = {"com": c_ref, "com_vel": v_ref, "com_acc": a_ref, "yaw": yaw_ref, "yaw_rate": yr,
@@ -497,7 +493,7 @@ def simulate(world: World, plan: MotionPlan, gains: Gains = Gains(), *, push: Pu
         d.ctrl[:] = u
         mujoco.mj_step2(m, d)
         ticks += 1
-        if np.any(np.abs(u) >= sat_lim):
+        if (np.abs(u) >= sat_lim).any():
             sat += 1
         # --- measurements
         com = d.subtree_com[pelvis]
