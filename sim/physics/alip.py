@@ -152,8 +152,10 @@ def alip_multistep_preview(x_rel: float, L: float, t_left: float, durations, L_d
     returned ``natural_n`` is step n's natural foothold in the given map."""
     import daqp
 
-    T = np.asarray(durations, float)
-    Ld = np.asarray(L_des, float)
+    # the affine coefficients (length n - 1) are plain float lists: element by element the same
+    # arithmetic as numpy's on arrays of that length, without its per-call cost (speed13)
+    T = np.asarray(durations, float).tolist()
+    Ld = np.asarray(L_des, float).tolist()
     n = len(T)
     if n < 2 or len(Ld) != n:
         raise ValueError("alip_multistep_preview needs n >= 2 steps and one L_des per step")
@@ -161,43 +163,51 @@ def alip_multistep_preview(x_rel: float, L: float, t_left: float, durations, L_d
     nz = n - 1
     # state at the switch onto step 1, then affine in z: c = c0 + gc z, L = l0 + gl z
     c0, l0 = (float(v) for v in alip_flow(x_rel, L, max(t_left, 0.0), omega, mass, height))
-    gc, gl = np.zeros(nz), np.zeros(nz)
+    gc, gl = [0.0] * nz, [0.0] * nz
     if step_map is not None and len(step_map) < nz:
         raise ValueError("alip_multistep_preview: step_map needs one (M, G, e) per step 1..n-1")
     mh = mass * height
-    qg, q0 = np.zeros(nz), 0.0  # the contact before the current step (p_0 = 0), affine in z
+    qg, q0 = [0.0] * nz, 0.0  # the contact before the current step (p_0 = 0), affine in z
     rows, rhs = [], []  # residual rows: r = R z - q
     for i in range(n):
-        A, B = alip_step_map(max(T[i], 1e-3), omega, mass, height)
-        C, S = A[0, 0], A[1, 0] / k
+        # alip_step_map(max(T[i], 1e-3), ...)'s entries: A = [[a00, a01], [a10, a11]], B = (b0, b1)
+        Ci, Si = math.cosh(omega * max(T[i], 1e-3)), math.sinh(omega * max(T[i], 1e-3))
+        a00, a01, a10, a11, b0, b1 = Ci, Si / k, k * Si, Ci, 1.0 - Ci, -k * Si
+        C, S = a00, a10 / k
         # nat_i = c - (L_des - C L) / (k S)
-        nat_g = gc + (C / (k * S)) * gl
+        cg = C / (k * S)
+        nat_g = [x + cg * y for x, y in zip(gc, gl)]
         nat_0 = c0 - (Ld[i] - C * l0) / (k * S)
         if i < nz:
-            e = np.zeros(nz)
+            e = [0.0] * nz
             e[i] = 1.0
-            rows.append(e - nat_g)          # d_i = p_i - nat_i
+            rows.append([x - y for x, y in zip(e, nat_g)])   # d_i = p_i - nat_i
             rhs.append(nat_0)
             pg, p0 = e, 0.0
         else:
             sq = math.sqrt(terminal_weight)
-            rows.append(sq * nat_g)         # sqrt(rho) (nat_n - target)
+            rows.append([sq * x for x in nat_g])            # sqrt(rho) (nat_n - target)
             rhs.append(sq * (float(target) - nat_0))
-            nat_n = (nat_g, nat_0)
+            nat_n = (np.array(nat_g), nat_0)
             break
         if step_map is None:
-            c0, l0, gc, gl = (A[0, 0] * c0 + A[0, 1] * l0 + B[0] * p0, A[1, 0] * c0 + A[1, 1] * l0 + B[1] * p0,
-                              A[0, 0] * gc + A[0, 1] * gl + B[0] * pg, A[1, 0] * gc + A[1, 1] * gl + B[1] * pg)
+            c0, l0, gc, gl = (a00 * c0 + a01 * l0 + b0 * p0, a10 * c0 + a11 * l0 + b1 * p0,
+                              [a00 * x + a01 * y + b0 * z for x, y, z in zip(gc, gl, pg)],
+                              [a10 * x + a11 * y + b1 * z for x, y, z in zip(gc, gl, pg)])
         else:
             # s = (c - p_(i-1), L/(m H)), u = p_i - p_(i-1); the next state relative to p_i
-            Mi, Gi, ei = (np.asarray(v, float) for v in step_map[i])
-            x0, xg, v0, vg = c0 - q0, gc - qg, l0 / mh, gl / mh
-            u0, ug = p0 - q0, pg - qg
-            xn0 = Mi[0, 0] * x0 + Mi[0, 1] * v0 + Gi[0] * u0 + ei[0]
-            xng = Mi[0, 0] * xg + Mi[0, 1] * vg + Gi[0] * ug
-            vn0 = Mi[1, 0] * x0 + Mi[1, 1] * v0 + Gi[1] * u0 + ei[1]
-            vng = Mi[1, 0] * xg + Mi[1, 1] * vg + Gi[1] * ug
-            c0, gc, l0, gl = p0 + xn0, pg + xng, mh * vn0, mh * vng
+            (m00, m01), (m10, m11) = np.asarray(step_map[i][0], float).tolist()
+            g0, g1 = np.asarray(step_map[i][1], float).tolist()
+            e0, e1 = np.asarray(step_map[i][2], float).tolist()
+            x0, v0, u0 = c0 - q0, l0 / mh, p0 - q0
+            xg = [x - y for x, y in zip(gc, qg)]
+            vg = [y / mh for y in gl]
+            ug = [x - y for x, y in zip(pg, qg)]
+            xn0 = m00 * x0 + m01 * v0 + g0 * u0 + e0
+            xng = [m00 * x + m01 * v + g0 * u for x, v, u in zip(xg, vg, ug)]
+            vn0 = m10 * x0 + m11 * v0 + g1 * u0 + e1
+            vng = [m10 * x + m11 * v + g1 * u for x, v, u in zip(xg, vg, ug)]
+            c0, gc, l0, gl = p0 + xn0, [x + y for x, y in zip(pg, xng)], mh * vn0, [mh * v for v in vng]
         q0, qg = p0, pg
     R, q = np.array(rows), np.array(rhs)
     H = R.T @ R
@@ -213,17 +223,19 @@ def alip_multistep_preview(x_rel: float, L: float, t_left: float, durations, L_d
     off[n - 1] = float(target)   # D z + off = u
     lo = np.full(n, -1e9) if step_lo is None else np.asarray(step_lo, float)
     hi = np.full(n, 1e9) if step_hi is None else np.asarray(step_hi, float)
+    hi_u, lo_u = hi - off, lo - off
     # constraint blocks (matrix, upper, lower) on z
-    blocks = {"steps": (D[:nz], (hi - off)[:nz], (lo - off)[:nz]),          # steps 1..n-1
-              "last": (D[nz:], (hi - off)[nz:], (lo - off)[nz:])}          # step n onto target
+    blocks = {"steps": (D[:nz], hi_u[:nz], lo_u[:nz]),          # steps 1..n-1
+              "last": (D[nz:], hi_u[nz:], lo_u[nz:])}          # step n onto target
     if max_dev is not None:  # -max_dev <= d_i = R_i z - q_i <= max_dev, steps i < n
         blocks["dev"] = (R[:nz], q[:nz] + max_dev, q[:nz] - max_dev)
     tries = [("steps", "dev", "last"), ("steps", "dev"), ("steps",)] if max_dev is not None \
         else [("steps", "last"), ("steps",)]
     for names in tries:  # the last, the steps' own bounds, is always feasible
-        Ak = np.vstack([blocks[b][0] for b in names])
-        z, _, flag, _ = daqp.solve(H, f, Ak, np.concatenate([blocks[b][1] for b in names]),
-                                   np.concatenate([blocks[b][2] for b in names]), np.zeros(len(Ak), dtype=np.int32))
+        parts = [blocks[b] for b in names]
+        Ak = np.concatenate([p[0] for p in parts])
+        z, _, flag, _ = daqp.solve(H, f, Ak, np.concatenate([p[1] for p in parts]),
+                                   np.concatenate([p[2] for p in parts]), np.zeros(len(Ak), dtype=np.int32))
         if flag >= 1:
             break
     return np.asarray(z, float), float(nat_n[0] @ z + nat_n[1])
