@@ -87,12 +87,7 @@ print(json.dumps({"digest": h.hexdigest(), "cpu": cpu, "rtf": rtf, "bare": 0.5 *
 def _walk(tree: Path, name: str) -> dict:
     """One scenario walked by the sources in ``tree`` (a child process): the JSON it printed."""
     env = dict(os.environ, PYTHONPATH=str(tree))
-    with tempfile.NamedTemporaryFile("w", suffix=".py", delete=False) as f:
-        f.write(_CHILD)
-    try:
-        res = run_measured([sys.executable, f.name, name], own_group=False, cwd=str(tree), env=env)
-    finally:
-        os.unlink(f.name)
+    res = run_measured([sys.executable, "-c", _CHILD, name], own_group=False, cwd=str(tree), env=env)
     if res.returncode != 0:
         raise RuntimeError(f"{name} in {tree}: exit {res.returncode}: {res.stderr[-400:]}")
     return json.loads(res.stdout.strip().splitlines()[-1])
