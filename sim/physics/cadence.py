@@ -392,6 +392,16 @@ class Cadence:
     # weight off the other foot) and from which the single support diverges (0: psp's lateral
     # CoM tracked while held)
     hold_launch: float = 0.0
+    # session 13 (release13): the foot placement's wanted velocity also gets the integral of
+    # psp's CoM error (goal less CoM, per heading axis: sagittal, lateral), times ``k_int``
+    # [1/s^2], that contribution clipped to ``k_int_max`` [m/s] per axis; integrated over the walk
+    # (single and double supports from psp's start, not the settle or the stand).  Why: the
+    # walker's steps end 0.1-0.2 m/s slower than ALIP aims them (``model_miss``), so with
+    # ``k_pos`` alone the CoM settles 0.17 m behind psp's (the free walker on psp's plan at
+    # Cassie's pace, 5-25 s), and psp's footholds then lie where the walker's own do only if it
+    # steps 0.4 s after psp ((0, 0): off)
+    k_int: tuple = (0.0, 0.0)
+    k_int_max: float = 0.2
 
 
 @dataclass(frozen=True)
@@ -1200,6 +1210,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     if psp_feet is not None and cad.one_to_one and psp_feet.next(swing_foot) is not None:
         t_go = max(t0, psp_feet.next(swing_foot).time - cad.T_ss)
     ds_both = None
+    use_int = any(cad.k_int)
+    e_int = np.zeros(2)  # Cadence.k_int: psp's CoM error integrated (sagittal, lateral) [m s]
+    dt_ctrl = dt * every
 
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
@@ -1292,6 +1305,14 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 touching[f] = sp[2] - FOOT_RADIUS - terrain.height_at(sp[0], sp[1]) < g.touch_gap
         com = d.subtree_com[pelvis]
         psp_c, v_des, yaw_ref, goal, yaw_rate = lookup(t)
+        if use_int and t >= t0 and phase in ("ss", "ds"):
+            # Cadence.k_int: psp's CoM error integrated per heading axis (sagittal, lateral)
+            e_now = goal - com[:2]
+            e_int[0] += float(e_now[0] * math.cos(yaw_ref) + e_now[1] * math.sin(yaw_ref)) * dt_ctrl
+            e_int[1] += float(-e_now[0] * math.sin(yaw_ref) + e_now[1] * math.cos(yaw_ref)) * dt_ctrl
+            for ax in (0, 1):  # no wind-up past the clip
+                if cad.k_int[ax]:
+                    e_int[ax] = min(max(e_int[ax], -cad.k_int_max / cad.k_int[ax]), cad.k_int_max / cad.k_int[ax])
         st = {"left": 1.0, "right": 1.0}
         sw = None
         sp_st = d.site_xpos[sole_site[stance]]
@@ -1382,6 +1403,9 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 fw0 = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 err = goal - com[:2]
                 v_fb = cad.k_pos[0] * float(err @ fw0) * fw0 + cad.k_pos[1] * float(err @ nl) * nl
+                if use_int:  # Cadence.k_int: and the error's integral, clipped per axis
+                    v_fb = v_fb + (float(np.clip(cad.k_int[0] * e_int[0], -cad.k_int_max, cad.k_int_max)) * fw0
+                                   + float(np.clip(cad.k_int[1] * e_int[1], -cad.k_int_max, cad.k_int_max)) * nl)
                 # psp's velocity where the momentum is wanted, at the end of the next step (in a
                 # turn the velocity read now lags the rotation by ~0.6 s: Cassie drifted outwards)
                 v_end = lookup(t + max(t_left, 0.0) + tn)[1] if cad.v_preview else v_des
