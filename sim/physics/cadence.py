@@ -395,7 +395,8 @@ class Cadence:
     # session 13 (release13): the foot placement's wanted velocity also gets the integral of
     # psp's CoM error (goal less CoM, per heading axis: sagittal, lateral), times ``k_int``
     # [1/s^2], that contribution clipped to ``k_int_max`` [m/s] per axis; integrated over the walk
-    # (single and double supports from psp's start, not the settle or the stand).  Why: the
+    # (single and double supports from psp's start, not the settle or the stand; not applied in
+    # keyframe mode's stop steps after psp's last foothold).  Why: the
     # walker's steps end 0.1-0.2 m/s slower than ALIP aims them (``model_miss``), so with
     # ``k_pos`` alone the CoM settles 0.17 m behind psp's (the free walker on psp's plan at
     # Cassie's pace, 5-25 s), and psp's footholds then lie where the walker's own do only if it
@@ -1064,6 +1065,32 @@ def hold_lateral(ref_xy, ref_v, new_xy, old_xy, yaw: float, t_launch: float, lau
     return pos, vel
 
 
+def integrate_goal_error(e_int, err_xy, yaw: float, dt: float, k_int, k_max: float) -> None:
+    """One control tick of ``Cadence.k_int``'s integral, in place: ``e_int`` (2,) [m s], psp's CoM
+    error integrated per heading axis (sagittal, lateral), grows by ``err_xy`` (2,) [m] (world
+    x, y: the goal less the CoM) turned into the heading frame of ``yaw`` [rad], times ``dt`` [s];
+    on an axis with gain ``k_int[ax]`` > 0 it stays within ``k_max / k_int[ax]``, where its
+    contribution (:func:`goal_integral_velocity`) reaches the clip, so it never winds up past it
+    (an error of the other sign then acts at once)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    e_int[0] += float(err_xy[0] * c + err_xy[1] * s) * dt
+    e_int[1] += float(-err_xy[0] * s + err_xy[1] * c) * dt
+    for ax in (0, 1):
+        if k_int[ax]:
+            lim = k_max / k_int[ax]
+            e_int[ax] = min(max(e_int[ax], -lim), lim)
+
+
+def goal_integral_velocity(e_int, yaw: float, k_int, k_max: float) -> np.ndarray:
+    """``Cadence.k_int``'s part of the foot placement's wanted velocity (world x, y) [m/s]: per
+    heading axis ``k_int[ax] e_int[ax]`` clipped to +-``k_max``, turned back into the world by
+    ``yaw`` [rad] (``e_int`` from :func:`integrate_goal_error`)."""
+    fw = np.array([math.cos(yaw), math.sin(yaw)])
+    nl = np.array([-fw[1], fw[0]])
+    return (float(np.clip(k_int[0] * e_int[0], -k_max, k_max)) * fw
+            + float(np.clip(k_int[1] * e_int[1], -k_max, k_max)) * nl)
+
+
 def _site_yaw(d: mujoco.MjData, site: int) -> float:
     """The yaw [rad] of site ``site``'s frame."""
     R = d.site_xmat[site]
@@ -1306,13 +1333,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
         com = d.subtree_com[pelvis]
         psp_c, v_des, yaw_ref, goal, yaw_rate = lookup(t)
         if use_int and t >= t0 and phase in ("ss", "ds"):
-            # Cadence.k_int: psp's CoM error integrated per heading axis (sagittal, lateral)
-            e_now = goal - com[:2]
-            e_int[0] += float(e_now[0] * math.cos(yaw_ref) + e_now[1] * math.sin(yaw_ref)) * dt_ctrl
-            e_int[1] += float(-e_now[0] * math.sin(yaw_ref) + e_now[1] * math.cos(yaw_ref)) * dt_ctrl
-            for ax in (0, 1):  # no wind-up past the clip
-                if cad.k_int[ax]:
-                    e_int[ax] = min(max(e_int[ax], -cad.k_int_max / cad.k_int[ax]), cad.k_int_max / cad.k_int[ax])
+            integrate_goal_error(e_int, goal - com[:2], yaw_ref, dt_ctrl, cad.k_int, cad.k_int_max)
         st = {"left": 1.0, "right": 1.0}
         sw = None
         sp_st = d.site_xpos[sole_site[stance]]
@@ -1403,9 +1424,11 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 fw0 = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 err = goal - com[:2]
                 v_fb = cad.k_pos[0] * float(err @ fw0) * fw0 + cad.k_pos[1] * float(err @ nl) * nl
-                if use_int:  # Cadence.k_int: and the error's integral, clipped per axis
-                    v_fb = v_fb + (float(np.clip(cad.k_int[0] * e_int[0], -cad.k_int_max, cad.k_int_max)) * fw0
-                                   + float(np.clip(cad.k_int[1] * e_int[1], -cad.k_int_max, cad.k_int_max)) * nl)
+                if use_int and not (psp_feet is not None and psp_feet.done()):
+                    # Cadence.k_int: and the error's integral, clipped per axis (not in the stop
+                    # steps after psp's last foothold: the lag it made up would carry Cassie past
+                    # psp's final CoM)
+                    v_fb = v_fb + goal_integral_velocity(e_int, yaw_ref, cad.k_int, cad.k_int_max)
                 # psp's velocity where the momentum is wanted, at the end of the next step (in a
                 # turn the velocity read now lags the rotation by ~0.6 s: Cassie drifted outwards)
                 v_end = lookup(t + max(t_left, 0.0) + tn)[1] if cad.v_preview else v_des
