@@ -135,6 +135,16 @@ unclipped, ``stand_trust_within``, and a floor per foot while standing, ``stand_
 ``Gains.fz_min_foot``), and ``max_ahead`` 0.6 m.  Measured: scenarios 2, 3 and 4, short and full,
 walk the whole plan and stand to the run's end without a fall (footholds released, so not
 completed; docs/sim-mujoco.md, Physics, session 12).
+
+Session 13 (release13; opt-in): ``k_int``, the integral of psp's CoM error in the foot placement's
+wanted velocity (:func:`integrate_goal_error`, :func:`goal_integral_velocity`).  At Cassie's pace the
+keyframe walker limps because three things pull its own footholds off psp's: its touch-downs drift
+0.018 s per step through psp's (0.433 s steps against psp's 0.451 s), its CoM lags psp's by
+0.14-0.34 m (0.17 m in the free walker: its steps end slower than ALIP aims them) and its own steps
+are 0.36 m wide where psp's are 0.29 m; every pin against its own foothold then swings the next one
+the other way.  ``k_int`` closes the lag and ``W`` 0.16 the width: scenario 2 short at that pace
+releases 3 of 14 footholds (9 before), all in psp's start from rest; the phase is not fixed
+(docs/sim-mujoco.md, Physics, session 13).
 """
 
 from __future__ import annotations
@@ -397,10 +407,11 @@ class Cadence:
     # [1/s^2], that contribution clipped to ``k_int_max`` [m/s] per axis; integrated over the walk
     # (single and double supports from psp's start, not the settle or the stand; not applied in
     # keyframe mode's stop steps after psp's last foothold).  Why: the
-    # walker's steps end 0.1-0.2 m/s slower than ALIP aims them (``model_miss``), so with
-    # ``k_pos`` alone the CoM settles 0.17 m behind psp's (the free walker on psp's plan at
-    # Cassie's pace, 5-25 s), and psp's footholds then lie where the walker's own do only if it
-    # steps 0.4 s after psp ((0, 0): off)
+    # walker's steps end slower than ALIP aims them (each step's own ALIP foothold lies 0.06-0.12 m
+    # behind the one the step before predicted for it, ``model_miss``), so with ``k_pos`` alone
+    # the CoM settles 0.17 m behind psp's (the free walker on psp's plan at Cassie's pace, 6-25 s),
+    # and psp's footholds then lie where the walker's own do only if it steps 0.4 s after psp
+    # ((0, 0): off; docs/sim-mujoco.md, Physics, session 13)
     k_int: tuple = (0.0, 0.0)
     k_int_max: float = 0.2
 
