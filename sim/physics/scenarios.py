@@ -17,6 +17,14 @@ pace (:data:`CASSIE_PACE`): psp's step time follows from its apex velocity and s
 (0.4 m at 0.3 m/s) steps every 0.905 s, two of the walker's steps.  The plan is psp's own
 (every transition passes psp's checks, :func:`psp.trajectory.plan`), only planned at that pace;
 docs/sim-mujoco.md, Physics, session 12.
+
+``build("stairs", pace="cassie")`` (session 13, stairs13) plans the same stair cell (the
+terrain of the default plan: four 0.1 m risers, 0.4 m treads) with psp at Cassie's pace
+(:func:`paced_stair_footholds`): two footholds on every tread, 0.1 m apart, so each tread is
+crossed by a 0.3 m step and walked by a 0.1 m one (both feet on each tread, a step-to pattern
+planned by psp), 0.2 m steps on the level parts, each a ``KeyframeAction`` (``d`` and
+``dz_foot``, Definition 2.1) that psp's own checks accept at ``v_target`` 0.4 m/s
+(``psp.trajectory.plan`` raises otherwise); docs/sim-mujoco.md, Physics, session 13 (stairs).
 """
 
 from __future__ import annotations
@@ -42,6 +50,16 @@ NAMES = ("stand", "straight", "turns", "stop_restart", "stairs")
 #: Physics, session 12, the table of psp's step times)
 CASSIE_PACE = dict(d=0.2, v_target=0.4)
 PACES = (None, "cassie")
+
+#: psp's stairs at Cassie's pace (:func:`paced_stair_footholds`): where the two footholds of a
+#: tread lie, from the tread's edge behind [m].  Going down, 0.17 and 0.27 m past the nose behind,
+#: inside the cadence walker's tread window there (its ``tread_back`` 0.16 m past the nose to the
+#: foot's half-length 0.1 m short of the next nose, session 11): the heel 0.07 m past the nose, the
+#: toe 0.03 m short of the next one; going up the mirror image, 0.13 and 0.23 m past the riser
+#: behind (the heel 0.03 m past it, the toe 0.07 m short of the riser ahead)
+STAIR_OFFSETS = {"down": (0.17, 0.27), "up": (0.13, 0.23)}
+#: the level steps of psp's stairs at Cassie's pace [m] (:data:`CASSIE_PACE`'s ``d``)
+STAIR_LEVEL_STEP = CASSIE_PACE["d"]
 
 
 def alternating_actions(rows):
@@ -92,12 +110,67 @@ def _paced(rows, pace):
                     policy=KeyframePolicy(v_target=CASSIE_PACE["v_target"]))
 
 
+def paced_stair_footholds(levels, x_first: float, step: float = STAIR_LEVEL_STEP, walk_on: float = 0.6):
+    """The sagittal footholds [m] along the heading and their heights, in order, of psp's stairs
+    at Cassie's pace (``build("stairs", pace="cassie")``).  ``levels`` are (x_min, x_max, height)
+    of the ground's levels along the heading, in order, the first one stood on.  On the first
+    level the footholds are ``step`` apart from ``x_first`` while the foot (0.1 m each way) stays
+    0.1 m clear of its edge; on a tread (a level shorter than 2 ``step`` + 0.1 m, not the last)
+    two footholds at :data:`STAIR_OFFSETS` from its edge behind ("down" or "up" by its height
+    against the level before); on a landing ``step`` apart from the first offset as on the first
+    level; on the last level ``step`` apart from the first offset for ``walk_on`` [m]."""
+    xs, zs = [], []
+    for i, (a, b, z) in enumerate(levels):
+        last = i == len(levels) - 1
+        if i == 0:
+            x, end = x_first, b - 0.2
+        else:
+            offsets = STAIR_OFFSETS["down" if z < levels[i - 1][2] else "up"]
+            if not last and b - a < 2 * step + 0.1:
+                xs += [a + off for off in offsets]
+                zs += [z] * len(offsets)
+                continue
+            x, end = a + offsets[0], (a + walk_on if last else b - 0.2)
+        while x <= end + 1e-9:
+            xs.append(x)
+            zs.append(z)
+            x += step
+    return xs, zs
+
+
+def paced_stairs_trajectory(terrain: Terrain, short: bool):
+    """psp's plan of the stair cell ``terrain`` at Cassie's pace (:func:`paced_stair_footholds`
+    turned into ``KeyframeAction``s, Definition 2.1: ``d`` the foothold's advance along the
+    heading, ``dz_foot`` its height change; then a 0.2 m stop) from the default plan's start (the
+    CoM's apex over (1.0, 1.35), the stance foot 0.4 m up, psp's footholds 0.01 m ahead of the
+    apexes).  Short: down to the ground; full: down, across, up and 0.6 m on."""
+    levels, x = [], 0.0
+    for st in sorted(terrain.stairs, key=lambda st: st.x_min):
+        if st.x_min > x + 1e-9:
+            levels.append((x, st.x_min, 0.0))
+        levels.append((st.x_min, st.x_max, st.top))
+        x = st.x_max
+    if short:
+        levels = levels[:4] + [(x if len(levels) == 4 else levels[4][0], math.inf, 0.0)]
+    xs, zs = paced_stair_footholds(levels, 1.01 + STAIR_LEVEL_STEP)
+    acts, foot, x_prev, z_prev = [], Foot.LEFT, 1.01, levels[0][2]
+    for xk, zk in zip(xs, zs):
+        acts.append(KeyframeAction(d=xk - x_prev, dz_foot=zk - z_prev, i_st=foot))
+        foot, x_prev, z_prev = foot.other, xk, zk
+    acts.append(KeyframeAction(d=STAIR_LEVEL_STEP, i_st=foot, c_stop=True))
+    return psp_plan(acts, x=1.0, y=1.35, yaw=0.0, z_foot=levels[0][2],
+                    policy=KeyframePolicy(v_target=CASSIE_PACE["v_target"]))
+
+
 def build(name: str, short: bool = False, pace: str | None = None):
-    """(terrain, plan, push or None) of scenario ``name``; ``pace`` (scenarios 2 and 4 only):
+    """(terrain, plan, push or None) of scenario ``name``; ``pace`` (scenarios 2, 4 and 5 only):
     None, or "cassie" for psp's plan at :data:`CASSIE_PACE` (the same distance in twice the
-    steps: 12 short and 50 full for scenario 2, 6 + 6 short and 6 + 12 full for scenario 4)."""
-    if pace is not None and name not in ("straight", "stop_restart"):
-        raise ValueError(f"scenario {name!r} has no pace {pace!r} (only straight and stop_restart)")
+    steps: 12 short and 50 full for scenario 2, 6 + 6 short and 6 + 12 full for scenario 4; the
+    stairs: the same stair cell, two footholds on each tread, :func:`paced_stair_footholds`)."""
+    if pace is not None and name not in ("straight", "stop_restart", "stairs"):
+        raise ValueError(f"scenario {name!r} has no pace {pace!r} (only straight, stop_restart and stairs)")
+    if pace is not None and pace != "cassie":
+        raise ValueError(f"unknown pace {pace!r}; known: cassie")
     if name == "stand":
         stand = 3.0 if short else 10.0
         terrain = Terrain.flat(2, 2, 0.0)
@@ -130,6 +203,9 @@ def build(name: str, short: bool = False, pace: str | None = None):
         up = [("none", "large", "up1", False)] * 4 + _walk(2)
         rows = down + (_stop() if short else up + _stop())
         plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.4))
+        if pace is not None:  # the same stair cell (the default plan's terrain), psp's plan at Cassie's pace
+            terrain, _, _ = build("stairs", short=short)
+            return terrain, motion_plan(paced_stairs_trajectory(terrain, short)), None
         feet = sorted(plan.footholds, key=lambda f: (f.touchdown, f.position[0]))
         # treads: the height changes half-way between consecutive footholds of different heights
         xs = sorted({round(f.position[0], 6): f.position[2] for f in feet}.items())

@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 
+from sim.physics import scenarios
 from sim.physics.alip import G, alip_flow, alip_foothold
 from sim.physics.cadence import stair_preview, tread_windows
 
@@ -158,3 +159,49 @@ def test_stair_plan_puts_every_planned_step_on_a_tread_down_to_the_third(cassie_
         assert on_one_tread(*td["target"]), td
     assert max(td["target"][0] for td in planned) > 2.81  # the third tread (2.81-3.21 m)
     assert m["foothold_correction_max"] <= cad.psp_bound
+
+
+# -- session 13 (stairs13): psp's plan of the stair cell at Cassie's pace ---------------------------
+
+#: the short plan's sagittal footholds by hand (treads 2.01-2.41, 2.41-2.81, 2.81-3.21 m at 0.3,
+#: 0.2, 0.1 m; the ground from 3.21 m): 0.2 m steps on top from 1.21 m while the toe stays 0.1 m
+#: short of the nose (1.81 + 0.1 <= 1.91), two footholds 0.17 and 0.27 m past each nose, 0.2 m
+#: steps on the ground for 0.6 m, then psp's 0.2 m stop (both feet together)
+_PACED_SHORT = [(1.21, 0.4), (1.41, 0.4), (1.61, 0.4), (1.81, 0.4), (2.18, 0.3), (2.28, 0.3), (2.58, 0.2),
+                (2.68, 0.2), (2.98, 0.1), (3.08, 0.1), (3.38, 0.0), (3.58, 0.0), (3.78, 0.0), (3.98, 0.0), (3.98, 0.0)]
+
+
+@pytest.mark.parametrize("short", [True, False])
+def test_paced_stairs_are_psps_own_plan_of_the_same_cell_two_footholds_a_tread(short):
+    """``build("stairs", pace="cassie")``: the default plan's stair cell (the same boxes), psp's
+    plan on it (every transition recomputed by psp's transition map is viable, Theorem 3.1's
+    checks, and the plan's touch-downs are the trajectory's), every foothold with the whole 0.2 m
+    foot on one level at the foothold's own height (the terrain sampled every 1 cm), two footholds
+    on each tread of the cell, and the short plan's footholds the hand-derived ones."""
+    from psp.transition import transition
+
+    terrain, plan, push = scenarios.build("stairs", short=short, pace="cassie")
+    default_terrain, default_plan, _ = scenarios.build("stairs", short=short)
+    assert push is None and terrain.stairs == default_terrain.stairs
+    traj = scenarios.paced_stairs_trajectory(terrain, short)
+    assert np.allclose(sorted(f.touchdown for f in plan.footholds), sorted(traj.foot_times))
+    moving = [(s, a, n) for s, a, n in zip(traj.states, traj.actions, traj.states[1:]) if not (s.standing and a.c_stop)]
+    assert len(moving) >= 13
+    for s, a, n in moving:
+        step = transition(s.v_apex, s.dy2, a.i_st.lateral_sign, a.d, a.dtheta, n.v_apex, a.dz_foot)
+        assert bool(np.all(step.viable)), step.failed()
+    feet = sorted((f for f in plan.footholds if f.touchdown > 0.0), key=lambda f: f.touchdown)
+    for f in feet:
+        x, y, z = f.position
+        for u in np.arange(-0.1, 0.1 + 1e-9, 0.01):
+            assert terrain.height_at(x + u, y) == pytest.approx(z, abs=1e-9), (f, u)
+    for st in terrain.stairs:
+        if st.x_max - st.x_min < 0.5:  # a tread
+            on = [f.position[0] for f in feet if st.x_min <= f.position[0] < st.x_max]
+            assert len(on) == 2 and on[1] - on[0] == pytest.approx(0.1)
+    if short:
+        assert [(round(f.position[0], 6), round(f.position[2], 6)) for f in feet] == _PACED_SHORT
+        assert len(feet) > len([f for f in default_plan.footholds if f.touchdown > 0.0]) + 4
+    else:  # down and up: the same cell's eight treads walked, ending 0.4 m up
+        assert max(f.position[0] for f in feet) > 5.61 and feet[-1].position[2] == pytest.approx(0.4)
+
