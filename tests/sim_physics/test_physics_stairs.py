@@ -205,3 +205,56 @@ def test_paced_stairs_are_psps_own_plan_of_the_same_cell_two_footholds_a_tread(s
     else:  # down and up: the same cell's eight treads walked, ending 0.4 m up
         assert max(f.position[0] for f in feet) > 5.61 and feet[-1].position[2] == pytest.approx(0.4)
 
+
+
+#: session 13's best setting on psp's stairs at Cassie's pace (docs/sim-mujoco.md, Physics, session
+#: 13 (stairs at Cassie's pace)): keyframe mode, session 10's stairs fields, psp's footholds aimed at
+#: psp's own times
+PACED_STAIRS = dict(tread_back=0.16, tread_front=0.12, terrain_apex=True, height_blend=True, psp_delay=0.0)
+
+
+@pytest.fixture(scope="module")
+def paced_stairs_run(cassie_xml):
+    """Scenario 5 short planned by psp at Cassie's pace, walked in :data:`PACED_STAIRS` (one run for
+    the two tests below): (terrain, plan, cadence, run)."""
+    from sim.physics.cadence import keyframe_cadence, simulate_cadence
+    from sim.world import build_world
+
+    terrain, plan, _ = scenarios.build("stairs", short=True, pace="cassie")
+    cad = keyframe_cadence(**PACED_STAIRS)
+    return terrain, plan, cad, simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+
+
+def test_paced_stairs_are_walked_down_all_four_risers(paced_stairs_run):
+    """On psp's stairs at Cassie's pace the keyframe walker steps down all four risers: a foot
+    touches down on the ground past the last nose (3.21 m; the default plan's best setting never
+    passes the third tread, docs: 6.8 s), each psp foothold handled at most once, every claimed one
+    within psp's bound and every other reported as released; no assistance, QP failure or
+    collision.  Measured: it then falls on the ground at 7.70 s (the xfail below)."""
+    terrain, plan, cad, r = paced_stairs_run
+    m = r.metrics
+    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    nose = max(st.x_max for st in terrain.stairs)
+    down = [td for td in r.touchdowns if td["actual"][0] > nose + 0.1]
+    assert down and all(terrain.height_at(*td["actual"]) == 0.0 for td in down)
+    handled = [tuple(td["psp"]) for td in r.touchdowns if "psp" in td] + \
+        [tuple(td["released"]) for td in r.touchdowns if "released" in td]
+    assert len(handled) == len(set(handled)) and len(handled) >= 8
+    for td in r.touchdowns:
+        if "psp" in td:
+            assert td["correction_norm"] <= cad.psp_bound + 1e-9, td
+    assert m["foothold_correction_max"] <= cad.psp_bound
+
+
+@pytest.mark.xfail(strict=True, reason="session 13: psp's stairs at Cassie's pace are walked down all four "
+                                       "risers, then Cassie runs away on the ground and falls (7.70 s); "
+                                       "docs/sim-mujoco.md, Physics, session 13 (stairs at Cassie's pace)")
+def test_paced_stairs_walked_without_a_fall(paced_stairs_run):
+    """Issue 12's aim for scenario 5 short on psp's plan at Cassie's pace: no fall, every psp
+    foothold stepped on within the bound or released (each reported once)."""
+    from tests.sim_physics.walking import walked_every_psp_foothold
+
+    _terrain, plan, cad, r = paced_stairs_run
+    assert r.metrics["falls"] == 0, r.metrics["fall"]
+    assert walked_every_psp_foothold(plan, r)
+    assert r.metrics["foothold_correction_max"] <= cad.psp_bound
