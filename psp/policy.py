@@ -18,7 +18,17 @@ Rules (Def. 3.2 with footnotes 2-4):
   steered; without this, r drifts up by ~12 % per 90-degree turn until a turn fails Prop. 2.1
   (psp.emit relies on the regulation for its reachable set to close).
 * A stop (c_stop) has v_n = 0; from standing, a stop keeps standing, and a start needs
-  dtheta = 0 and begins at the lowest velocity.
+  dtheta = 0 and begins at the lowest velocity (0.1 m/s), or at the policy's ``v_start``.
+
+``v_start`` (opt-in, None by default) is a departure from the paper: its footnote 2 gives the
+apex velocities a 0.05 m/s granularity between consecutive keyframes, which this policy reads
+as a start at the lowest velocity and one increment per step.  At a short step length that
+start is slow: 0.2 m steps towards 0.4 m/s take 1.14, 0.91, 0.76, ... s from 0.1 m/s, and the
+walk reaches its 0.45 s period only after eight steps.  With ``v_start`` the first apex after
+standing is that grid velocity instead (every transition still passes Theorem 3.1's checks; a
+start the checks reject falls back to the nearest viable velocity, as any preference does);
+sim.physics.scenarios uses it for physics plans at Cassie's pace only (docs/sim-mujoco.md,
+Physics, session 13).
 * A discrete action (the vocabulary of specs/action.ltl) names a step-length range; the policy tries the lengths
   of that range (multiples of 0.1 m for straight walking, footnote 3; 0.05 m when steering)
   nearest the nominal one first: 0.4 m for straight walking (Def. 3.2), the middle of the
@@ -66,8 +76,10 @@ class Decision:
         return self.next_state is not None
 
 
-def _preferences(v_c: NDArray, steering: NDArray, stop: NDArray, v_target: float | None) -> NDArray:
-    """Rank (lower is better, inf = not allowed) of each candidate velocity, shape (N, C)."""
+def _preferences(v_c: NDArray, steering: NDArray, stop: NDArray, v_target: float | None,
+                 v_start: float | None = None) -> NDArray:
+    """Rank (lower is better, inf = not allowed) of each candidate velocity, shape (N, C);
+    ``v_start``: the preferred first apex velocity after standing (None: the lowest)."""
     v_c = v_c[:, None]
     cand = _CANDIDATES[None, :]
     step = K.V_APEX_STEP
@@ -75,6 +87,8 @@ def _preferences(v_c: NDArray, steering: NDArray, stop: NDArray, v_target: float
         goal = np.where(v_c > 0.0, v_c, _V_GRID[0])
     else:
         goal = np.clip(v_target, v_c - step, v_c + step)
+    if v_start is not None:
+        goal = np.where(v_c > 0.0, goal, v_start)
     goal = np.where(steering[:, None], np.minimum(goal, _SMALL_HI), goal)
     rank = np.abs(cand - goal) + 1e-6 * cand  # ties towards the smaller velocity
     allowed = np.where(stop[:, None], cand == 0.0, cand > 0.0)
@@ -87,13 +101,21 @@ class KeyframePolicy:
 
     ``v_target`` [m/s] (optional): the cruising apex velocity straight walking moves towards
     by one 0.05 m/s increment per step; without it straight walking keeps its velocity.
+    ``v_start`` [m/s] (optional, a grid velocity): the preferred first apex velocity of a start
+    from standing, instead of the lowest (a departure from the paper's footnote 2, module
+    docstring).
     ``omega`` [1/s], ``h_apex`` [m]: the pendulum (defaults in psp.constants).
     """
 
-    def __init__(self, v_target: float | None = None, omega: float = K.OMEGA, h_apex: float = K.H_APEX):
+    def __init__(self, v_target: float | None = None, omega: float = K.OMEGA, h_apex: float = K.H_APEX,
+                 v_start: float | None = None):
         if v_target is not None and not (_V_GRID[0] <= v_target <= _V_GRID[-1]):
             raise ValueError(f"v_target must lie in [{_V_GRID[0]}, {_V_GRID[-1]}] m/s, got {v_target!r}")
+        if v_start is not None and not np.any(np.abs(_V_GRID - v_start) < 1e-9):
+            raise ValueError(f"v_start must be one of the grid velocities {', '.join(f'{v:g}' for v in _V_GRID)} m/s, "
+                             f"got {v_start!r}")
         self.v_target = v_target
+        self.v_start = v_start
         self.omega = omega
         self.h_apex = h_apex
 
@@ -119,7 +141,7 @@ class KeyframePolicy:
         transition is not viable."""
         stop = stop.astype(bool)
         steering = np.abs(dth) > 1e-12
-        rank = _preferences(vc, steering, stop, self.v_target)
+        rank = _preferences(vc, steering, stop, self.v_target, self.v_start)
         col = lambda a: a[:, None]  # noqa: E731
         res = transition(col(vc), col(dy2), col(sgn), col(dd), col(dth), _CANDIDATES[None, :],
                          col(dz), self.omega, self.h_apex)

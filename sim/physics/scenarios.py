@@ -41,7 +41,14 @@ NAMES = ("stand", "straight", "turns", "stop_restart", "stairs")
 #: walker's 0.45 s; d 0.25 gives 0.54 s, d 0.3 0.62 s, v 0.45 with d 0.2 0.41 s (docs/sim-mujoco.md,
 #: Physics, session 12, the table of psp's step times)
 CASSIE_PACE = dict(d=0.2, v_target=0.4)
-PACES = (None, "cassie")
+
+#: ``pace="cassie_quick"`` (session 13): :data:`CASSIE_PACE` with psp's start from standing at
+#: ``v_start`` [m/s] (``KeyframePolicy(v_start=...)``, a departure from the paper's footnote 2,
+#: psp.policy) instead of 0.1 m/s and one 0.05 m/s increment per step: the first steps then
+#: last 0.48 and 0.44 s, the walker's own step from the first one, where from 0.1 m/s they last
+#: 1.14, 0.91, 0.76, 0.65, 0.57, 0.51 s (docs/sim-mujoco.md, Physics, session 13)
+CASSIE_QUICK = dict(CASSIE_PACE, v_start=0.35)
+PACES = (None, "cassie", "cassie_quick")
 
 
 def alternating_actions(rows):
@@ -86,10 +93,17 @@ def _paced(rows, pace):
     actions with psp's default policy; "cassie": :data:`CASSIE_PACE`)."""
     if pace is None:
         return psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0)
-    if pace != "cassie":
-        raise ValueError(f"unknown pace {pace!r}; known: cassie")
-    return psp_plan(paced_actions(rows, CASSIE_PACE["d"]), x=1.0, y=1.35, yaw=0.0, z_foot=0.0,
-                    policy=KeyframePolicy(v_target=CASSIE_PACE["v_target"]))
+    if pace not in PACES:
+        raise ValueError(f"unknown pace {pace!r}; known: {', '.join(p for p in PACES if p)}")
+    return psp_plan(paced_actions(rows, CASSIE_PACE["d"]), x=1.0, y=1.35, yaw=0.0, z_foot=0.0, policy=pace_policy(pace))
+
+
+def pace_policy(pace: str) -> KeyframePolicy:
+    """psp's keyframe policy for a paced plan: "cassie" (:data:`CASSIE_PACE`) or "cassie_quick"
+    (:data:`CASSIE_QUICK`, the same with its quick start from standing)."""
+    if pace == "cassie_quick":
+        return KeyframePolicy(v_target=CASSIE_QUICK["v_target"], v_start=CASSIE_QUICK["v_start"])
+    return KeyframePolicy(v_target=CASSIE_PACE["v_target"])
 
 
 def build(name: str, short: bool = False, pace: str | None = None):

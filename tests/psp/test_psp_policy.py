@@ -137,3 +137,61 @@ def test_policy_never_returns_an_unsafe_transition(v, a, foot, hc, length, heigh
     assert np.sign(nxt.dy2) == np.sign(nxt.dy1) == foot.other.lateral_sign
     if act.dtheta:
         assert abs(state.dy2) * W * math.tan(abs(act.dtheta)) <= state.v_apex <= abs(state.dy2) * W / math.tan(abs(act.dtheta))
+
+
+def _viable_velocities(state, act):
+    """The grid velocities whose transition from ``state`` under ``act`` passes every check of
+    Theorem 3.1, straight from psp.transition (independent of the policy's ranking)."""
+    grid = np.asarray(velocity_grid())
+    res = transition(np.full(grid.shape, state.v_apex), state.dy2, act.i_st.lateral_sign, act.d, act.dtheta, grid,
+                     act.dz_foot)
+    return grid[res.viable]
+
+
+def test_v_start_sets_the_first_apex_velocity_after_standing_then_one_increment_per_step():
+    """``v_start`` (session 13, a departure from footnote 2's start at the lowest velocity): the
+    first apex after standing is v_start, the next ones one 0.05 m/s increment each towards
+    v_target, every chosen step viable and, integrated, arriving at its apex with that velocity;
+    without v_start the start is still 0.1 m/s."""
+    act = KeyframeAction(d=0.2, i_st=Foot.LEFT)
+    assert KeyframePolicy(v_target=0.4).decide(standing_state(), act).v_n == pytest.approx(0.1)
+    policy = KeyframePolicy(v_target=0.4, v_start=0.3)
+    state, foot, got = standing_state(), Foot.LEFT, []
+    for _ in range(4):
+        act = KeyframeAction(d=0.2, i_st=foot)
+        dec = policy.decide(state, act)
+        assert dec.ok, dec.reason
+        res = transition(np.array([state.v_apex]), state.dy2, foot.lateral_sign, act.d, 0.0, np.array([dec.v_n]))
+        assert bool(res.viable[0])
+        assert _simulate(res, 0)[2] == pytest.approx(dec.v_n, rel=1e-5)
+        got.append(dec.v_n)
+        state, foot = dec.next_state, foot.other
+    assert got == pytest.approx([0.3, 0.35, 0.4, 0.4])
+    # a stop and a restart start at v_start again
+    stop = policy.decide(state, KeyframeAction(d=0.2, i_st=foot, c_stop=True))
+    assert stop.ok and stop.next_state.standing
+    assert policy.decide(stop.next_state, KeyframeAction(d=0.2, i_st=foot.other)).v_n == pytest.approx(0.3)
+
+
+@pytest.mark.parametrize("v_start", velocity_grid())
+@pytest.mark.parametrize("d", [0.2, 0.3, 0.4])
+def test_v_start_takes_the_viable_velocity_nearest_it(v_start, d):
+    """A start whose preferred v_start fails a check takes, as any preference, the viable grid
+    velocity nearest it (ties towards the smaller), found here by scanning psp.transition over
+    the grid; e.g. 0.4 m/s from standing over a 0.2 m step fails the sign check."""
+    act = KeyframeAction(d=d, i_st=Foot.RIGHT)
+    viable = _viable_velocities(standing_state(), act)
+    dec = KeyframePolicy(v_target=0.45, v_start=v_start).decide(standing_state(), act)
+    if viable.size == 0:
+        assert not dec.ok
+        return
+    want = viable[np.lexsort((viable, np.round(np.abs(viable - v_start), 9)))[0]]
+    assert dec.ok and dec.v_n == pytest.approx(want)
+    if d == 0.2 and v_start == pytest.approx(0.4):
+        assert 0.4 not in np.round(viable, 9) and dec.v_n == pytest.approx(0.35)
+
+
+def test_v_start_off_the_grid_is_refused():
+    for bad in (0.0, 0.12, 0.5):
+        with pytest.raises(ValueError, match="v_start"):
+            KeyframePolicy(v_target=0.4, v_start=bad)

@@ -20,20 +20,25 @@ def _touchdowns(plan):
     return np.array(sorted(f.touchdown for f in plan.footholds if f.touchdown > 0.0))
 
 
+@pytest.mark.parametrize("pace", ["cassie", "cassie_quick"])
 @pytest.mark.parametrize("name,short", [("straight", True), ("straight", False), ("stop_restart", True)])
-def test_cassie_pace_plan_is_psps_own_and_passes_its_checks(name, short):
+def test_cassie_pace_plan_is_psps_own_and_passes_its_checks(name, short, pace):
     """Every step of the paced plan, recomputed by psp's transition map from the apex states and
     the executed actions, is viable (Theorem 3.1's checks), uses the pace's step length, and lands
-    each foot where the plan has it (a round trip through psp.transition)."""
+    each foot where the plan has it (a round trip through psp.transition); the quick start's plan
+    too (session 13)."""
     from psp.policy import KeyframePolicy
     from psp.trajectory import plan as psp_plan
 
-    _, plan, _ = scenarios.build(name, short=short, pace="cassie")
+    _, plan, _ = scenarios.build(name, short=short, pace=pace)
     rows = [("none", "large", "flat", False)] * (12 if short else 50) + [("none", "small", "flat", True)]
     if name == "stop_restart":
         rows = ([("none", "large", "flat", False)] * 6 + [("none", "small", "flat", True)]) * 2
-    traj = psp_plan(scenarios.paced_actions(rows, scenarios.CASSIE_PACE["d"]), x=1.0, y=1.35,
-                    policy=KeyframePolicy(v_target=scenarios.CASSIE_PACE["v_target"]))
+    policy = KeyframePolicy(v_target=scenarios.CASSIE_PACE["v_target"],
+                            v_start=scenarios.CASSIE_QUICK["v_start"] if pace == "cassie_quick" else None)
+    traj = psp_plan(scenarios.paced_actions(rows, scenarios.CASSIE_PACE["d"]), x=1.0, y=1.35, policy=policy)
+    starts = [n.v_apex for s, n in zip(traj.states, traj.states[1:]) if s.standing and n.v_apex > 0.0]
+    assert starts and np.allclose(starts, 0.35 if pace == "cassie_quick" else 0.1)
     assert np.allclose(sorted(f.touchdown for f in plan.footholds), sorted(traj.foot_times))
     # the step lengths and every transition's viability, from psp's own map
     moving = [(s, a, n) for s, a, n in zip(traj.states, traj.actions, traj.states[1:]) if not (s.standing and a.c_stop)]
@@ -62,11 +67,44 @@ def test_cassie_pace_steady_step_time_is_the_pendulums_and_the_walkers():
     assert gaps[0] > 1.0 and np.all(np.diff(gaps[:7]) < 0.0)
 
 
+def test_quick_start_steps_fit_the_walkers_step_from_the_first_one():
+    """psp's quick start (``pace="cassie_quick"``, ``KeyframePolicy(v_start=0.35)``): every
+    touch-down interval of scenario 2's plan up to the stop lies within 0.03 s of the walker's
+    T_ss + T_ds = 0.45 s, where from rest at 0.1 m/s (``pace="cassie"``) the first lasts 1.14 s.
+    The first two intervals against the pendulum by hand (x(t) = (v / omega) sinh(omega t) from an
+    apex at v; the switch where both feet's orbital energies agree, v_a^2 + (omega x)^2 =
+    v_b^2 + (omega (D - x))^2 for feet D apart, x from the first; the start leaves on the
+    asymptote, v_a = 0, from STOP_OFFSET ahead of its foot, so its feet are d + STOP_OFFSET apart):
+    interval k is the rest of one step after its switch plus the next step up to its switch."""
+    d, w, eps = scenarios.CASSIE_PACE["d"], K.OMEGA, K.STOP_OFFSET
+    _, slow, _ = scenarios.build("straight", short=True, pace="cassie")
+    assert np.diff(_touchdowns(slow))[0] > 1.1
+    _, plan, _ = scenarios.build("straight", short=True, pace="cassie_quick")
+    gaps = np.diff(_touchdowns(plan))[:-2]  # up to the stop
+    assert np.all(np.abs(gaps - 0.45) < 0.03), gaps
+
+    def switch(v_a, v_b, D):
+        return (v_b ** 2 - v_a ** 2 + (w * D) ** 2) / (2 * w ** 2 * D)
+
+    def t_to(x, v):  # from the apex at v to x ahead of the foot, or from -x behind it to the apex
+        return math.asinh(w * x / v) / w
+
+    v1, v2 = scenarios.CASSIE_QUICK["v_start"], scenarios.CASSIE_QUICK["v_target"]
+    D1 = d + eps
+    x1 = switch(0.0, v1, D1)  # the start, from the standing foot
+    x2 = switch(v1, v2, d)
+    x3 = switch(v2, v2, d)
+    hand = (t_to(D1 - x1, v1) + t_to(x2, v1), t_to(d - x2, v2) + t_to(x3, v2))
+    assert np.allclose(gaps[:2], hand, atol=2e-3), (gaps[:2], hand)
+
+
 def test_cassie_pace_is_offered_for_the_straight_scenarios_only():
     with pytest.raises(ValueError):
         scenarios.build("turns", short=True, pace="cassie")
     with pytest.raises(ValueError):
         scenarios.build("straight", short=True, pace="trot")
+    with pytest.raises(ValueError):
+        scenarios.build("stairs", short=True, pace="cassie_quick")
     _, default, _ = scenarios.build("straight", short=True)
     _, paced, _ = scenarios.build("straight", short=True, pace="cassie")
     span = lambda p: max(f.position[0] for f in p.footholds) - min(f.position[0] for f in p.footholds)  # noqa: E731
