@@ -392,6 +392,12 @@ class Cadence:
     # weight off the other foot) and from which the single support diverges (0: psp's lateral
     # CoM tracked while held)
     hold_launch: float = 0.0
+    # session 13 (pace13; None: off): with ``one_to_one``, a hold after a touch-down lasts at most
+    # ``hold_max`` [s]; the next own step then lands before psp's time (the holds after it wait
+    # for psp's times again).  Why: psp's stop brings its CoM to rest over the stop foot for
+    # 0.74 s before the other foot is set down beside it, and the walker held on line feet there
+    # (0.26 s) could not keep its CoM inside them (docs/sim-mujoco.md, Physics, session 13)
+    hold_max: float | None = None
 
 
 @dataclass(frozen=True)
@@ -1219,6 +1225,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
             upcoming_in = 1 if upcoming is not None else 0
             sw_hold_next = (upcoming.time - cad.T_ss - (nominal.time + cad.T_ds)
                             if nominal is not None and upcoming is not None else 0.0)
+            if cad.hold_max is not None:
+                sw_hold_next = min(sw_hold_next, cad.hold_max)  # Cadence.hold_max
             return
         t_td = t_now + cad.T_ss
         nominal = psp_feet.claim(foot, t_td)
@@ -1674,6 +1682,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 if cad.one_to_one and psp_feet is not None and psp_feet.next(stance) is not None:
                     # the next swing (the leaving foot's) starts T_ss before its psp foothold's time
                     ds_hold = max(psp_feet.next(stance).time - cad.T_ss - (t + cad.T_ds), 0.0)
+                    if cad.hold_max is not None:
+                        ds_hold = min(ds_hold, cad.hold_max)  # Cadence.hold_max
                     td["hold"] = round(ds_hold, 4)
                 hold_len = min(cad.hold_launch, ds_hold)  # the launch within the hold
                 final_ds = None  # Cadence.stand_hold: decided early in this double support

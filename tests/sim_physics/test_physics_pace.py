@@ -199,15 +199,56 @@ def test_one_to_one_steps_on_psps_footholds_in_order_at_psps_times(paced_run):
         assert math.hypot(td["actual"][0] - td["planned"][0], td["actual"][1] - td["planned"][1]) < 0.05
 
 
-@pytest.mark.xfail(strict=True, reason="session 12: psp's slow, narrow first steps at Cassie's pace fall "
-                                       "(2.99 s); docs/sim-mujoco.md, Physics, session 12")
-def test_one_to_one_walks_scenario_2_short_at_cassies_pace_completed(paced_run):
-    """Issue 12's aim for scenario 2 short, planned at Cassie's pace: every psp foothold stepped on,
-    no fall, foothold error within 0.03 m mean and 0.08 m max."""
-    plan, cad, r = paced_run
+#: the one-to-one setting on psp's quick start (session 13; docs/sim-mujoco.md, Physics, session 13):
+#: session 12's holds, psp's unaveraged CoM as the foot placement's goal, each step landing 25 ms
+#: before psp's touch-down and no hold after a touch-down longer than 0.05 s
+QUICK = dict(ONE_TO_ONE, v_window=0.02, v_window_lat=0.02, W=0.0, psp_delay=-0.025, hold_max=0.05)
+
+
+@pytest.fixture(scope="module")
+def quick_run(cassie_xml):
+    """Scenario 2 short planned at Cassie's pace with psp's quick start (``pace="cassie_quick"``),
+    walked in the :data:`QUICK` setting: (plan, cadence, run)."""
+    from sim.physics.cadence import keyframe_cadence, simulate_cadence
+    from sim.world import build_world
+
+    terrain, plan, _ = scenarios.build("straight", short=True, pace="cassie_quick")
+    cad = keyframe_cadence(**QUICK)
+    return plan, cad, simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+
+
+def test_one_to_one_walks_scenario_2_short_with_psps_quick_start_completed(quick_run):
+    """Issue 12's `completed` for scenario 2 short, planned by psp at Cassie's pace with its quick
+    start: no fall, no assistance, the whole run walked and stood, and every psp foothold stepped
+    on by one own step each, in psp's order, none released, every correction within psp's bound;
+    the holds are psp's times (by hand, against the recorded times) capped at ``hold_max``; the
+    paper's criteria hold on the physical CoM at every checked step."""
+    plan, cad, r = quick_run
     m = r.metrics
-    assert m["falls"] == 0 and m["completed"]
+    assert m["falls"] == 0, m["fall"]
+    assert m["completed"] and m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    assert m["footholds_unmatched"] == 0 and m["keyframes_released"] == 0
+    assert m["foothold_correction_max"] <= cad.psp_bound
+    assert m["criteria_violations"] == 0 and m["checked"] > 0
+    psp_order = sorted(((fh.touchdown, f, k) for f in ("left", "right") for k, fh in enumerate(plan.foot_sequence(f))
+                        if k >= 1))
+    tds = r.touchdowns
+    assert [td.get("psp") for td in tds[:len(psp_order)]] == [[f, k] for _, f, k in psp_order]
+    assert all("psp" not in td and "released" not in td for td in tds[len(psp_order):])  # the stop steps
+    for td, (t_next, _, _) in zip(tds, psp_order[1:]):
+        hand = min(max(t_next + cad.psp_delay - cad.T_ss - (td["time"] + cad.T_ds), 0.0), cad.hold_max)
+        assert abs(td["hold"] - hand) < 1e-3
+
+
+@pytest.mark.xfail(strict=True, reason="session 13: completed, but foothold error 0.037 m mean, 0.086 m max and "
+                                       "CoM RMS 0.23 m; docs/sim-mujoco.md, Physics, session 13")
+def test_one_to_one_quick_start_meets_issue_12s_foothold_and_com_bounds(quick_run):
+    """Issue 12's bounds on the same run: foothold error within 0.03 m mean and 0.08 m max, CoM
+    RMS error within 0.05 m."""
+    _plan, _cad, r = quick_run
+    m = r.metrics
     assert m["foothold_error_mean"] <= 0.03 and m["foothold_error_max"] <= 0.08
+    assert m["com_rms_error"] <= 0.05
 
 
 def test_keyframe_setting_walks_scenario_2_short_at_cassies_pace_without_a_fall(cassie_xml):
