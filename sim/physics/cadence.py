@@ -393,7 +393,8 @@ class Cadence:
     # CoM tracked while held)
     hold_launch: float = 0.0
     # session 13 (pace13; None: off): with ``one_to_one``, a hold after a touch-down lasts at most
-    # ``hold_max`` [s]; the next own step then lands before psp's time (the holds after it wait
+    # ``hold_max`` [s], except before psp's restart on the landed foot (held and launched as at the
+    # walk's start); the next own step then lands before psp's time (the holds after it wait
     # for psp's times again).  Why: psp's stop brings its CoM to rest over the stop foot for
     # 0.74 s before the other foot is set down beside it, and the walker held on line feet there
     # (0.26 s) could not keep its CoM inside them (docs/sim-mujoco.md, Physics, session 13)
@@ -450,6 +451,13 @@ class PspFootholds:
     def next(self, foot: str) -> OwnStep | None:
         """``foot``'s next pending psp foothold, or None (``Cadence.one_to_one``)."""
         return self.pending[foot][0] if self.pending[foot] else None
+
+    def earliest(self) -> OwnStep | None:
+        """The pending psp foothold with the earliest time, of either foot, or None: the next one
+        psp steps on (``Cadence.one_to_one``; after a stop psp may restart on the foot it set down
+        last)."""
+        heads = [q[0] for q in self.pending.values() if q]
+        return min(heads, key=lambda st: st.time) if heads else None
 
     def claim_next(self, foot: str) -> OwnStep | None:
         """:meth:`next`, and it is no longer pending: the own steps of a foot take that foot's
@@ -1200,6 +1208,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_hold_next = 0.0  # Cadence.one_to_one: how long the double support after this step will be held (psp's times)
     hold_len = 0.0  # Cadence.hold_launch: this hold's launch [s]
     ds_hold = 0.0  # Cadence.one_to_one: how long [s] this double support is held before its own T_ds
+    ds_landed = None  # the foot that landed at this double support's start
     g_hold = dataclasses.replace(g, com_w=(cad.hold_com_w, cad.hold_com_w, g.com_w[2]))
     psp_vel = np.stack([np.interp(grid, times, plan.com_vel[:, k]) for k in range(2)], axis=1)
     t_go = t0  # the first swing starts then (Cadence.one_to_one: T_ss before psp's first touch-down)
@@ -1221,12 +1230,12 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
         if cad.one_to_one:
             # Cadence.one_to_one: this foot's next psp foothold, and the other foot's after it
             nominal = psp_feet.claim_next(foot)
-            upcoming = psp_feet.next("right" if foot == "left" else "left")
+            upcoming = psp_feet.earliest()  # psp's next foothold, of either foot
             upcoming_in = 1 if upcoming is not None else 0
             sw_hold_next = (upcoming.time - cad.T_ss - (nominal.time + cad.T_ds)
                             if nominal is not None and upcoming is not None else 0.0)
-            if cad.hold_max is not None:
-                sw_hold_next = min(sw_hold_next, cad.hold_max)  # Cadence.hold_max
+            if cad.hold_max is not None and (upcoming is None or upcoming.foot != foot):
+                sw_hold_next = min(sw_hold_next, cad.hold_max)  # Cadence.hold_max (not before a restart)
             return
         t_td = t_now + cad.T_ss
         nominal = psp_feet.claim(foot, t_td)
@@ -1679,11 +1688,19 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 touchdowns.append(td)
                 phase, t_phase, sw = "ds", t, None
                 ds_hold = 0.0
+                ds_landed = swing_foot
+                restart = cad.one_to_one and psp_feet is not None and psp_feet.earliest() is not None \
+                    and psp_feet.earliest().foot == swing_foot
+                if restart:
+                    # psp's next foothold is the landed foot's again (psp's restart after a stop, on
+                    # the foot it set down beside the stop foot): the other foot is the new stance
+                    # and the landed one leaves in this double support
+                    stance, swing_foot = swing_foot, stance
                 if cad.one_to_one and psp_feet is not None and psp_feet.next(stance) is not None:
                     # the next swing (the leaving foot's) starts T_ss before its psp foothold's time
                     ds_hold = max(psp_feet.next(stance).time - cad.T_ss - (t + cad.T_ds), 0.0)
-                    if cad.hold_max is not None:
-                        ds_hold = min(ds_hold, cad.hold_max)  # Cadence.hold_max
+                    if cad.hold_max is not None and not restart:
+                        ds_hold = min(ds_hold, cad.hold_max)  # Cadence.hold_max (a restart is held)
                     td["hold"] = round(ds_hold, 4)
                 hold_len = min(cad.hold_launch, ds_hold)  # the launch within the hold
                 final_ds = None  # Cadence.stand_hold: decided early in this double support
@@ -1704,7 +1721,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     if nominal is not None:
                         # ... relative to the landed foot: psp's CoM moved by the landing's miss
                         # of psp's foothold (the pendulum after the hold swings about the real foot)
-                        ref_com[:2] += d.site_xpos[sole_site[swing_foot]][:2] - np.asarray(nominal.position[:2])
+                        ref_com[:2] += d.site_xpos[sole_site[ds_landed]][:2] - np.asarray(nominal.position[:2])
                     if cad.hold_launch:
                         # Cadence.hold_launch: across the heading at the feet's middle, then
                         # launched towards the new stance foot (the landed one)
