@@ -110,6 +110,15 @@ pace="cassie")``: 0.2 m steps every 0.451 s once psp has sped up).  Measured: ps
 first steps from rest still fall (2.99 s in scenario 2 short; docs/sim-mujoco.md, Physics,
 session 12).
 
+Session 13 (pace13; all off by default): ``hold_max`` caps a one-to-one hold after a touch-down
+(not the hold before psp's restart), and one to one follows psp's order of feet
+(:meth:`PspFootholds.earliest`: psp restarts on the foot it set down beside its stop foot).
+Measured on psp's quick start (``scenarios.build(..., pace="cassie_quick")``, psp's start from
+rest at 0.35 m/s, every step at the walker's period): scenario 2 short is walked one own step per
+psp step and completed without a fall; the full scenario 2 takes all 52 psp footholds one to one
+and falls in the stop steps after them; scenario 4 short falls in the restarted walk
+(docs/sim-mujoco.md, Physics, session 13).
+
 Session 11, stairs (all off by default): ``stair_plan`` (each step's sagittal foothold planned
 with the next ones on the treads, :func:`stair_preview` over :func:`tread_windows`; a pinned step
 it takes out of the bound is released, reason "tread"), ``alip_drop`` (a step onto other ground
@@ -1208,7 +1217,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_hold_next = 0.0  # Cadence.one_to_one: how long the double support after this step will be held (psp's times)
     hold_len = 0.0  # Cadence.hold_launch: this hold's launch [s]
     ds_hold = 0.0  # Cadence.one_to_one: how long [s] this double support is held before its own T_ds
-    ds_landed = None  # the foot that landed at this double support's start
+    last_psp = {}  # Cadence.one_to_one: each foot's last psp foothold (x, y) stepped on
     g_hold = dataclasses.replace(g, com_w=(cad.hold_com_w, cad.hold_com_w, g.com_w[2]))
     psp_vel = np.stack([np.interp(grid, times, plan.com_vel[:, k]) for k in range(2)], axis=1)
     t_go = t0  # the first swing starts then (Cadence.one_to_one: T_ss before psp's first touch-down)
@@ -1688,7 +1697,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 touchdowns.append(td)
                 phase, t_phase, sw = "ds", t, None
                 ds_hold = 0.0
-                ds_landed = swing_foot
+                if nominal is not None and not sw_released:
+                    last_psp[swing_foot] = np.asarray(nominal.position[:2], float)
                 restart = cad.one_to_one and psp_feet is not None and psp_feet.earliest() is not None \
                     and psp_feet.earliest().foot == swing_foot
                 if restart:
@@ -1718,10 +1728,11 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 if holding:  # Cadence.one_to_one: held, the CoM to psp's
                     ref_com[:2] = psp_c[:2]
                     ref_vel[:2] = psp_vel[grid_index(t)]
-                    if nominal is not None:
-                        # ... relative to the landed foot: psp's CoM moved by the landing's miss
-                        # of psp's foothold (the pendulum after the hold swings about the real foot)
-                        ref_com[:2] += d.site_xpos[sole_site[ds_landed]][:2] - np.asarray(nominal.position[:2])
+                    if swing_foot in last_psp:
+                        # ... relative to the new stance foot: psp's CoM moved by its landing's miss
+                        # of psp's foothold (the pendulum after the hold swings about the real foot;
+                        # the landed foot, or before psp's restart the other one)
+                        ref_com[:2] += d.site_xpos[sole_site[swing_foot]][:2] - last_psp[swing_foot]
                     if cad.hold_launch:
                         # Cadence.hold_launch: across the heading at the feet's middle, then
                         # launched towards the new stance foot (the landed one)
