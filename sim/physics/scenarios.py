@@ -152,12 +152,13 @@ def paced_stair_footholds(levels, x_first: float, step: float = STAIR_LEVEL_STEP
     return xs, zs
 
 
-def paced_stairs_trajectory(terrain: Terrain, short: bool):
+def paced_stairs_trajectory(terrain: Terrain, short: bool, pace: str = "cassie"):
     """psp's plan of the stair cell ``terrain`` at Cassie's pace (:func:`paced_stair_footholds`
     turned into ``KeyframeAction``s, Definition 2.1: ``d`` the foothold's advance along the
     heading, ``dz_foot`` its height change; then a 0.2 m stop) from the default plan's start (the
     CoM's apex over (1.0, 1.35), the stance foot 0.4 m up, psp's footholds 0.01 m ahead of the
-    apexes).  Short: down to the ground; full: down, across, up and 0.6 m on."""
+    apexes), with :func:`pace_policy`'s policy of ``pace``.  Short: down to the ground; full: down,
+    across, up and 0.6 m on."""
     levels, x = [], 0.0
     for st in sorted(terrain.stairs, key=lambda st: st.x_min):
         if st.x_min > x + 1e-9:
@@ -172,19 +173,19 @@ def paced_stairs_trajectory(terrain: Terrain, short: bool):
         acts.append(KeyframeAction(d=xk - x_prev, dz_foot=zk - z_prev, i_st=foot))
         foot, x_prev, z_prev = foot.other, xk, zk
     acts.append(KeyframeAction(d=STAIR_LEVEL_STEP, i_st=foot, c_stop=True))
-    return psp_plan(acts, x=1.0, y=1.35, yaw=0.0, z_foot=levels[0][2],
-                    policy=KeyframePolicy(v_target=CASSIE_PACE["v_target"]))
+    return psp_plan(acts, x=1.0, y=1.35, yaw=0.0, z_foot=levels[0][2], policy=pace_policy(pace))
 
 
 def build(name: str, short: bool = False, pace: str | None = None):
     """(terrain, plan, push or None) of scenario ``name``; ``pace`` (scenarios 2, 4 and 5 only):
     None, or "cassie" for psp's plan at :data:`CASSIE_PACE` (the same distance in twice the
     steps: 12 short and 50 full for scenario 2, 6 + 6 short and 6 + 12 full for scenario 4; the
-    stairs: the same stair cell, two footholds on each tread, :func:`paced_stair_footholds`)."""
+    stairs: the same stair cell, two footholds on each tread, :func:`paced_stair_footholds`), or
+    "cassie_quick" for the same with psp's quick start (:data:`CASSIE_QUICK`)."""
     if pace is not None and name not in ("straight", "stop_restart", "stairs"):
         raise ValueError(f"scenario {name!r} has no pace {pace!r} (only straight, stop_restart and stairs)")
-    if pace is not None and pace != "cassie":
-        raise ValueError(f"unknown pace {pace!r}; known: cassie")
+    if pace not in PACES:
+        raise ValueError(f"unknown pace {pace!r}; known: {', '.join(p for p in PACES if p)}")
     if name == "stand":
         stand = 3.0 if short else 10.0
         terrain = Terrain.flat(2, 2, 0.0)
@@ -219,7 +220,7 @@ def build(name: str, short: bool = False, pace: str | None = None):
         plan = motion_plan(psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.4))
         if pace is not None:  # the same stair cell (the default plan's terrain), psp's plan at Cassie's pace
             terrain, _, _ = build("stairs", short=short)
-            return terrain, motion_plan(paced_stairs_trajectory(terrain, short)), None
+            return terrain, motion_plan(paced_stairs_trajectory(terrain, short, pace)), None
         feet = sorted(plan.footholds, key=lambda f: (f.touchdown, f.position[0]))
         # treads: the height changes half-way between consecutive footholds of different heights
         xs = sorted({round(f.position[0], 6): f.position[2] for f in feet}.items())

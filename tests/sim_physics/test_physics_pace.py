@@ -103,8 +103,8 @@ def test_cassie_pace_is_offered_for_the_straight_scenarios_only():
         scenarios.build("turns", short=True, pace="cassie")
     with pytest.raises(ValueError):
         scenarios.build("straight", short=True, pace="trot")
-    with pytest.raises(ValueError):
-        scenarios.build("stairs", short=True, pace="cassie_quick")
+    with pytest.raises(ValueError):  # the stairs take both paces since session 13 (stairs13): test_physics_stairs.py
+        scenarios.build("turns", short=True, pace="cassie_quick")
     _, default, _ = scenarios.build("straight", short=True)
     _, paced, _ = scenarios.build("straight", short=True, pace="cassie")
     span = lambda p: max(f.position[0] for f in p.footholds) - min(f.position[0] for f in p.footholds)  # noqa: E731

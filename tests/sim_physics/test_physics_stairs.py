@@ -171,8 +171,8 @@ _PACED_SHORT = [(1.21, 0.4), (1.41, 0.4), (1.61, 0.4), (1.81, 0.4), (2.18, 0.3),
                 (2.68, 0.2), (2.98, 0.1), (3.08, 0.1), (3.38, 0.0), (3.58, 0.0), (3.78, 0.0), (3.98, 0.0), (3.98, 0.0)]
 
 
-@pytest.mark.parametrize("short", [True, False])
-def test_paced_stairs_are_psps_own_plan_of_the_same_cell_two_footholds_a_tread(short):
+@pytest.mark.parametrize("short,pace", [(True, "cassie"), (False, "cassie"), (True, "cassie_quick")])
+def test_paced_stairs_are_psps_own_plan_of_the_same_cell_two_footholds_a_tread(short, pace):
     """``build("stairs", pace="cassie")``: the default plan's stair cell (the same boxes), psp's
     plan on it (every transition recomputed by psp's transition map is viable, Theorem 3.1's
     checks, and the plan's touch-downs are the trajectory's), every foothold with the whole 0.2 m
@@ -180,10 +180,10 @@ def test_paced_stairs_are_psps_own_plan_of_the_same_cell_two_footholds_a_tread(s
     on each tread of the cell, and the short plan's footholds the hand-derived ones."""
     from psp.transition import transition
 
-    terrain, plan, push = scenarios.build("stairs", short=short, pace="cassie")
+    terrain, plan, push = scenarios.build("stairs", short=short, pace=pace)
     default_terrain, default_plan, _ = scenarios.build("stairs", short=short)
     assert push is None and terrain.stairs == default_terrain.stairs
-    traj = scenarios.paced_stairs_trajectory(terrain, short)
+    traj = scenarios.paced_stairs_trajectory(terrain, short, pace)
     assert np.allclose(sorted(f.touchdown for f in plan.footholds), sorted(traj.foot_times))
     moving = [(s, a, n) for s, a, n in zip(traj.states, traj.actions, traj.states[1:]) if not (s.standing and a.c_stop)]
     assert len(moving) >= 13
