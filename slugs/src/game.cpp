@@ -1,6 +1,7 @@
 // The symbolic game (see game.hpp).
 #include "game.hpp"
 
+#include "order.hpp"
 #include "resources.hpp"
 
 #include <algorithm>
@@ -11,6 +12,15 @@
 #include <ctime>
 
 namespace gk {
+
+VariableLayout g_layout;
+
+void set_variable_layout(const std::vector<int>& bit_order) {
+    g_layout.bit_of_block = bit_order;
+    g_layout.block_of_bit.assign(bit_order.size(), 0);
+    for (size_t p = 0; p < bit_order.size(); ++p) g_layout.block_of_bit[static_cast<size_t>(bit_order[p])] = static_cast<int>(p);
+}
+
 namespace {
 
 bool g_verbose = false;
@@ -102,6 +112,7 @@ Game::Game(const Spec& s, const BddOptions& opts)
     bdd_setminfreenodes(kMinFreeNodes);
     bdd_setcacheratio(kCacheRatio);
     int nbits = s.num_bits();
+    set_variable_layout(initial_bit_order(s));
     bdd_setvarnum(std::max(2, 2 * nbits));
 
     // Dynamic reordering: sifting over blocks {x, x'}; inside a block the order is fixed,
@@ -253,7 +264,7 @@ EnvClusters::EnvClusters(const std::vector<bdd>& lines, int n_in) {
     for (size_t l = 0; l < lines.size(); ++l) {
         for (bdd c = bdd_support(lines[l]); c != bddtrue && c != bddfalse; c = bdd_high(c)) {
             int v = bdd_var(c);
-            if (v % 2 == 1 && v / 2 < n_in) primed_of[l].push_back(v / 2);
+            if (is_next_var(v) && bit_of_var(v) < n_in) primed_of[l].push_back(bit_of_var(v));
         }
         std::sort(primed_of[l].begin(), primed_of[l].end());
         for (size_t t = 1; t < primed_of[l].size(); ++t) parent[find(primed_of[l][t])] = find(primed_of[l][0]);
@@ -416,7 +427,7 @@ FusedCpre::FusedCpre(const Game& g, const bdd& trans, bool verbose) {
     for (size_t k = 0; k < n; ++k)
         for (bdd c = bdd_support(parts[k]); c != bddtrue && c != bddfalse; c = bdd_high(c)) {
             const int v = bdd_var(c);
-            if (v % 2 == 1 && v / 2 < g.n_in) primed[k].push_back(v), ++users[v / 2];
+            if (is_next_var(v) && bit_of_var(v) < g.n_in) primed[k].push_back(v), ++users[bit_of_var(v)];
         }
     std::vector<int> unused;
     for (int b = 0; b < g.n_in; ++b)
@@ -428,7 +439,7 @@ FusedCpre::FusedCpre(const Game& g, const bdd& trans, bool verbose) {
     std::vector<bdd> single(n), multi(n), none(n), own(n);
     for (size_t k = 0; k < n; ++k) {
         bool alone = !primed[k].empty();
-        for (int v : primed[k]) alone = alone && users[v / 2] == 1;
+        for (int v : primed[k]) alone = alone && users[bit_of_var(v)] == 1;
         if (!alone) continue;
         candidate[k] = true;
         own[k] = bdd_makeset(primed[k].data(), static_cast<int>(primed[k].size()));

@@ -11,11 +11,30 @@
 
 namespace gk {
 
-/// BDD variable of the current (unprimed) copy of bit k, and of its next (primed) copy.
-/// The two are adjacent in the initial order and kept together by a reordering block,
-/// so renaming between them (bdd_replace) never has to move nodes across levels.
-inline int cur_var(int bit) { return 2 * bit; }
-inline int next_var(int bit) { return 2 * bit + 1; }
+/// The variable layout: bit k owns BDD variables 2p (its current, unprimed copy) and 2p + 1
+/// (its next, primed copy), p = block_of_bit[k], its block's place in the initial order
+/// (initial_bit_order, order.hpp; set by the Game's constructor, one Game at a time as BuDDy
+/// itself). The two are adjacent and kept together by a reordering block, so renaming between
+/// them (bdd_replace) never has to move nodes across levels. Bits past the layout (extra
+/// outputs of an analysis) own 2k and 2k + 1.
+struct VariableLayout {
+    std::vector<int> block_of_bit, bit_of_block;
+};
+extern VariableLayout g_layout;
+/// Makes `bit_order` (every bit once, top first) the layout.
+void set_variable_layout(const std::vector<int>& bit_order);
+inline int block_of_bit(int bit) {
+    return bit < static_cast<int>(g_layout.block_of_bit.size()) ? g_layout.block_of_bit[static_cast<size_t>(bit)] : bit;
+}
+/// BDD variable of the current copy of bit k, and of its next copy.
+inline int cur_var(int bit) { return 2 * block_of_bit(bit); }
+inline int next_var(int bit) { return 2 * block_of_bit(bit) + 1; }
+/// The bit that owns BDD variable `var`, and whether `var` is its next copy.
+inline int bit_of_var(int var) {
+    const int block = var / 2;
+    return block < static_cast<int>(g_layout.bit_of_block.size()) ? g_layout.bit_of_block[static_cast<size_t>(block)] : block;
+}
+inline bool is_next_var(int var) { return var % 2 == 1; }
 
 /// Options of the BDD package.
 struct BddOptions {

@@ -113,11 +113,11 @@ void write_symbolic_strategy(Game& g, const PreferredMoves& pm, bool simple, std
     const std::vector<bdd> strategies = positional_strategies(g, pm);
     const int n_goals = static_cast<int>(g.sys_goals.size());
     const int base = bdd_varnum();
-    std::vector<std::string> names;
+    std::vector<std::string> names(static_cast<size_t>(base));  // by BDD variable
     for (int b = 0; b < g.spec.num_bits(); ++b) {
         const std::string prefix = simple && g.spec.is_input(b) ? "in_" : "";
-        names.push_back(prefix + g.spec.bit_name(b));
-        names.push_back(prefix + g.spec.bit_name(b) + "'");
+        names[static_cast<size_t>(cur_var(b))] = prefix + g.spec.bit_name(b);
+        names[static_cast<size_t>(next_var(b))] = prefix + g.spec.bit_name(b) + "'";
     }
     // Counter bits: one for each power of two 1, 2, 4, ... not above the number of goals.
     std::vector<int> counter, counter_next;
