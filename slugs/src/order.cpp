@@ -3,6 +3,7 @@
 
 #include <cctype>
 #include <cstdlib>
+#include <iterator>
 #include <map>
 #include <string>
 
@@ -85,10 +86,12 @@ std::vector<int> initial_bit_order(const Spec& s) {
         const int x = literal_bit(n.a), y = literal_bit(n.b);
         if ((x >= 0) != (y >= 0)) vars[var_of[x >= 0 ? x : y]].added = true;
     }
-    // Coordinates by width, in the order of their first bits.
+    // Coordinates by width, in the order of their first bits; a class needs two of them (a lone
+    // coordinate, such as the fine spec's orientation, keeps its place).
     std::map<int, std::vector<int>> class_of_width;
     for (size_t k = 0; k < vars.size(); ++k)
         if (vars[k].width >= 2 && vars[k].full_range && vars[k].added) class_of_width[vars[k].width].push_back(static_cast<int>(k));
+    for (auto it = class_of_width.begin(); it != class_of_width.end();) it = it->second.size() < 2 ? class_of_width.erase(it) : std::next(it);
     std::vector<int> order;
     order.reserve(nbits);
     for (size_t k = 0; k < vars.size(); ++k) {

@@ -15,9 +15,9 @@ namespace gk {
 /// first) or `name0`, `name1`, ...; it is a binary coordinate when it has at least two bits,
 /// its range is the full binary range (0 to 2^w - 1, or none given) and the formula adds to
 /// it: some XOR joins one of its bits (a literal) with a compound formula, the sum bit of a
-/// successor or an adder. Coordinates of the same width form one class, placed where its
-/// first variable would be: bit w-1 of each, then bit w-2 of each, and so on. Every other
-/// bit keeps its place. Why: a set of grid cells is then ordered as a quadtree (the high
+/// successor or an adder. Two or more coordinates of the same width form a class, placed
+/// where its first variable would be: bit w-1 of each, then bit w-2 of each, and so on.
+/// Every other bit keeps its place (a lone coordinate too). Why: a set of grid cells is then ordered as a quadtree (the high
 /// bits of every coordinate split the grid first), which keeps the fixpoint's regions small
 /// (evasion-32: 0.09 s against 0.34 s); cell numbers of a compiled map (a range that is not
 /// a power of two) are not coordinates, and interleaving them made the paper's belief specs

@@ -9,10 +9,12 @@ The message (docs/slugs.md, "Memory limits"):
     slugs: note: the limit that hit: ...
     slugs: hint: ...
 
-The specifications are the benchmark's evasion games on 32 x 32 and 64 x 64 grids (generated,
-so the tests need nothing from ../shared): the first needs far more than the 18,724 nodes that
-1 MB allows, the second, without reordering (`--noReordering`), more than 20 MB of address space
-(with reordering it fits in 11 MB since the sifting floor of docs/slugs.md's seventh round).
+The specifications are the benchmark's evasion games on 128 x 128 and 256 x 256 grids
+(generated, so the tests need nothing from ../shared): the first needs more than the 18,724
+nodes that 1 MB allows, the second, without reordering (`--noReordering`), more than 20 MB of
+address space. (They were the 32 x 32 and 64 x 64 games until the grid coordinates started
+interleaved, docs/slugs.md's tenth round: those now fit, evasion-32's fixpoint in 1 MB and
+evasion-64 in 11 MB without reordering.)
 """
 
 from __future__ import annotations
@@ -41,9 +43,9 @@ BYTES_PER_NODE = 20 + 6 * 24 / 4  # node + its share of six caches (resources.hp
 
 
 @pytest.fixture(scope="module")
-def evasion32(tmp_path_factory) -> Path:
-    path = tmp_path_factory.mktemp("memory") / "evasion-32.slugsin"
-    path.write_text(bench_slugs.evasion_slugsin(32))
+def evasion128(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("memory") / "evasion-128.slugsin"
+    path.write_text(bench_slugs.evasion_slugsin(128))
     return path
 
 
@@ -83,9 +85,9 @@ def check_oom(rc, out, err, phase_start):
     return nodes, lines
 
 
-def test_max_memory_flag(evasion32, tmp_path):
+def test_max_memory_flag(evasion128, tmp_path):
     target = tmp_path / "strategy.txt"
-    rc, out, err = run(["--max-memory", "1", "--explicitStrategy", evasion32, target])
+    rc, out, err = run(["--max-memory", "1", "--explicitStrategy", evasion128, target])
     nodes, lines = check_oom(rc, out, err, "the realizability fixpoint (Z iteration 1, system goal 0)")
     # 1 MB holds floor(2^20 / 56) = 18724 nodes; BuDDy rounds the table to a prime above it.
     cap = 2**20 // 56
@@ -95,14 +97,14 @@ def test_max_memory_flag(evasion32, tmp_path):
     assert not target.exists()  # nothing half-written
 
 
-def test_environment_variable(evasion32):
-    rc, out, err = run([evasion32], {"GAITKEEPER_MAX_MEMORY": "1"})
+def test_environment_variable(evasion128):
+    rc, out, err = run([evasion128], {"GAITKEEPER_MAX_MEMORY": "1"})
     _, lines = check_oom(rc, out, err, "the realizability fixpoint")
     assert "GAITKEEPER_MAX_MEMORY 1 MB" in lines[1]
 
 
-def test_flag_wins_over_environment(evasion32):
-    rc, out, err = run(["--max-memory", "200", evasion32], {"GAITKEEPER_MAX_MEMORY": "1"})
+def test_flag_wins_over_environment(evasion128):
+    rc, out, err = run(["--max-memory", "200", evasion128], {"GAITKEEPER_MAX_MEMORY": "1"})
     assert (rc, out, err) == (0, "", "RESULT: Specification is realizable.\n")
 
 
@@ -116,11 +118,11 @@ def test_sufficient_limit_changes_nothing(tmp_path):
     assert rc0 == rc1 == 0 and out1 == out0 and out0.startswith("State 0 with rank 0 -> <"), err1
 
 
-def test_address_space_limit(evasion32):
+def test_address_space_limit(evasion128):
     """ulimit -v: the operating system refuses the node table's growth (a failed realloc in
     BuDDy, which used to end in SIGFPE)."""
-    big = evasion32.parent / "evasion-64.slugsin"
-    big.write_text(bench_slugs.evasion_slugsin(64))
+    big = evasion128.parent / "evasion-256.slugsin"
+    big.write_text(bench_slugs.evasion_slugsin(256))
     rc, out, err = run(["--noReordering", big], address_space_kb=20000)
     nodes, lines = check_oom(rc, out, err, "")
     assert nodes > 0
@@ -128,12 +130,12 @@ def test_address_space_limit(evasion32):
 
 
 @pytest.mark.parametrize("value", ["0", "-3", "abc", "1.5", "99999999"])
-def test_bad_values(evasion32, value):
-    rc, out, err = run(["--max-memory", value, evasion32])
+def test_bad_values(evasion128, value):
+    rc, out, err = run(["--max-memory", value, evasion128])
     assert rc == 1 and out == ""
     assert err == (f"slugs: error: --max-memory needs a positive whole number of megabytes (1 to 4194304), "
                    f"got '{value}'\n")
-    rc, out, err = run([evasion32], {"GAITKEEPER_MAX_MEMORY": value})
+    rc, out, err = run([evasion128], {"GAITKEEPER_MAX_MEMORY": value})
     assert rc == 1
     assert err.startswith("slugs: error: GAITKEEPER_MAX_MEMORY needs a positive whole number")
 
