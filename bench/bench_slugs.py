@@ -19,8 +19,11 @@ Each case runs in its own child process: our synthesizer, the real SLUGS when gi
 the BDD-based GR(1) solver of the PyPI package ``omega`` (``omega.games.gr1``, fed by a
 direct translation of the parsed .slugsin; only on specs with at most ``OMEGA_MAX_BITS``
 bits and unprimed goals, which is what that solver reads). Per case: verdict, wall time,
-peak resident memory of the child (``os.wait4``), and our time as a ratio of each
-reference measured in the same run. Any verdict that differs from SLUGS's or from
+peak resident memory of the child (``os.wait4``; printed ``<=N`` when it is no larger than
+this process's own peak, which Linux charges a child at its exec, so that it is only an upper
+bound: then ``/usr/bin/time -f %M`` measures it), and our time as a ratio of each
+reference measured in the same run, with our peak memory as a ratio of SLUGS's where both
+peaks are real. Any verdict that differs from SLUGS's or from
 expected.tsv is flagged and makes ``main`` return 1. A plot of time against grid size is
 written to ``build/bench/slugs_scaling.png``.
 
@@ -274,6 +277,9 @@ class Run:
     seconds: float  # wall time
     peak_mib: float
     cpu: float = float("nan")  # user + system CPU seconds of the child
+    # the peak is only an upper bound: no larger than this process's own, which Linux charges
+    # the child at its exec (bench.common.ChildRun.peak_is_floor)
+    peak_is_floor: bool = False
 
 
 def _spawn_wait4(argv: list[str], timeout: float) -> Run:
@@ -288,7 +294,7 @@ def _spawn_wait4(argv: list[str], timeout: float) -> Run:
     run = run_measured(argv, timeout, own_group=False, cwd=REPO, env={**os.environ, "PYTHONPATH": str(REPO)})
     if run.timed_out:
         return Run("timeout", timeout, float("nan"))
-    return Run(_verdict(run.stdout, run.stderr, run.returncode), run.wall, run.peak_mib, run.cpu)
+    return Run(_verdict(run.stdout, run.stderr, run.returncode), run.wall, run.peak_mib, run.cpu, run.peak_is_floor)
 
 
 def _verdict(out: str, err: str, code: int) -> str:
@@ -398,7 +404,7 @@ def _family_cases(quick: bool) -> list[Case]:
 def _fmt(run: Run | None) -> str:
     if run is None:
         return "-"
-    mem = "" if run.peak_mib != run.peak_mib else f" {run.peak_mib:.0f}MiB"
+    mem = "" if run.peak_mib != run.peak_mib else f" {'<=' if run.peak_is_floor else ''}{run.peak_mib:.0f}MiB"
     cpu = "" if run.cpu != run.cpu else f" cpu {run.cpu:.2f}"
     return f"{run.verdict[:12]} {run.seconds:.2f}s{cpu}{mem}"
 
@@ -519,7 +525,8 @@ def main(args) -> int:
     print(f"bench_slugs: {len(cases)} cases, timeout {timeout:.0f} s per run, omega up to {OMEGA_MAX_BITS} bits")
     print("bench_slugs: per tool: verdict, wall s, CPU s, peak RSS; ratios ours/reference as "
           "wall/CPU (on a shared machine the CPU ratio is the steadier one)")
-    header = f"{'case':44} {'ours':>34} {'slugs':>34} {'omega':>34} {'ours/slugs':>11} {'ours/omega':>11} flag"
+    header = (f"{'case':44} {'ours':>34} {'slugs':>34} {'omega':>34} {'ours/slugs':>11} {'ours/omega':>11} "
+              f"{'mem o/s':>7} flag")
     print(header)
     bad = 0
     for case in cases:
@@ -552,12 +559,19 @@ def main(args) -> int:
                 return "-"
             return f"{ours.seconds / max(r.seconds, 1e-9):.2f}/{ours.cpu / max(r.cpu, 1e-3):.2f}"
 
+        theirs = case.runs.get("slugs")
+        mem_ratio = "-"
+        if theirs and ours.verdict in decided and theirs.verdict in decided and not (ours.peak_is_floor or theirs.peak_is_floor):
+            mem_ratio = f"{ours.peak_mib / max(theirs.peak_mib, 1e-3):.2f}"
+            if ours.peak_mib > theirs.peak_mib:
+                flags.append("more memory than SLUGS")
+
         note = " ".join(filter(None, [case.note, f"omega skipped: {why_not}" if why_not else ""]))
         if case.reference_seconds and case.reference_seconds == case.reference_seconds and ours.verdict in decided:
             note += (f" ours/expected.tsv-time {ours.seconds / case.reference_seconds:.3f}"
                      f"/{ours.cpu / case.reference_seconds:.3f}")
         print(f"{case.name[:44]:44} {_fmt(ours):>34} {_fmt(case.runs.get('slugs')):>34} "
-              f"{_fmt(case.runs.get('omega')):>34} {ratio('slugs'):>11} {ratio('omega'):>11} "
+              f"{_fmt(case.runs.get('omega')):>34} {ratio('slugs'):>11} {ratio('omega'):>11} {mem_ratio:>7} "
               f"{'; '.join(flags)} {note}".rstrip(), flush=True)
     if os.environ.get("GK_BENCH_OPTIONS", "1") != "0":
         _options_bench(cases, real, timeout)
