@@ -113,6 +113,13 @@ Game::Game(const Spec& s, const BddOptions& opts)
     bdd_setcacheratio(kCacheRatio);
     int nbits = s.num_bits();
     set_variable_layout(initial_bit_order(s));
+    if (g_verbose) {
+        // The bits whose place the initial order moved (order.hpp), top first.
+        std::string moved;
+        for (int p = 0; p < nbits; ++p)
+            if (g_layout.bit_of_block[static_cast<size_t>(p)] != p) moved += " " + s.bit_name(g_layout.bit_of_block[static_cast<size_t>(p)]);
+        std::fprintf(stderr, "[bdd] initial order: %s\n", moved.empty() ? "the bits' numbering" : ("coordinates interleaved, moved:" + moved).c_str());
+    }
     bdd_setvarnum(std::max(2, 2 * nbits));
 
     // Dynamic reordering: sifting over blocks {x, x'}; inside a block the order is fixed,
