@@ -1,14 +1,14 @@
 // --computeWeakenedSafetyAssumptions (see weakened_safety.hpp).
 #include "weakened_safety.hpp"
 
+#include <algorithm>
 #include <cstdio>
-#include <map>
-#include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "explicit_util.hpp"
+#include "lex_bdd.hpp"
 #include "plain_game.hpp"
 #include "resources.hpp"
 
@@ -23,8 +23,9 @@ struct Var {
     bdd literal() const { return bdd_ithvar(var()); }
 };
 
-/// A clause over the variables: +1 the literal v, -1 the literal !v, 0 absent.
-using Literals = std::vector<int>;
+/// A clause over the variables: +1 the literal v, -1 the literal !v, 0 absent. Compared as
+/// vectors, clauses are in SLUGS's order of step 4 (-1 < 0 < 1 per variable).
+using Literals = std::vector<signed char>;
 
 /// The disjunction of c's literals: the negation of the cube that falsifies each of them
 /// (De Morgan), so cube_of's bottom-up build serves it (each literal then adds one node).
@@ -108,78 +109,50 @@ void compute_weakened_safety(Game& g, std::ostream& out, bool verbose) {
             }
     step_done("step 1 (quantify)", vars.size());
 
-    // 2. A CNF of A, by widened smallest counterexamples; clauses grouped by length.
-    // The smallest assignment of !A fixes v_0, v_1, ... in turn, each to 0 when some state
-    // of !A agrees with the values so far and v = 0 (A reaches FALSE under them), else to 1;
-    // a literal is dropped when the cube without it still misses A (A does not reach TRUE).
-    // Both are walks over A's nodes (PartialAssignment), the same sets as the BDD
-    // operations c & !v and (exists v. c) & A.
-    std::map<int, std::vector<std::pair<Literals, bdd>>> by_length;
-    PartialAssignment cube;
-    // The previous smallest assignment. A only grows, so while the new one agrees with it on
-    // v_0 .. v_{i-1}, a v_i that was 1 there is 1 again with no walk: no state of the smaller
-    // !A has that prefix and v_i = 0 when none of the larger one had.
-    std::vector<int> previous;
-    while (a != bddtrue) {
-        std::vector<int> value(vars.size());
-        bool same_prefix = !previous.empty();
-        // Each question extends the assignment of the last one answered "yes" (v = 0 stays)
-        // or of the one before it (v = 1 instead), so the nodes found unable to reach FALSE
-        // under an accepted assignment are skipped for the rest of the search.
-        cube.begin_sequence();
-        for (size_t i = 0; i < vars.size(); ++i) {
-            if (same_prefix && previous[i] == 1) {
-                value[i] = 1;
-            } else {
-                cube.set(vars[i].var(), 0);
-                value[i] = cube.reaches(a, 0) ? 0 : 1;
-                if (value[i] == 0) cube.keep_marks();
-                same_prefix = same_prefix && value[i] == previous[i];
-            }
-            cube.set(vars[i].var(), value[i]);
-        }
-        cube.end_sequence();
-        previous = value;
-        Literals lits;  // the clause that excludes the widened cube (a subset of !A)
+    // 2. A CNF of A, by widened smallest counterexamples; clauses grouped by length. A is
+    // copied into a LexBdd, whose order is vars' (SLUGS's v_0, v_1, ...): there the smallest
+    // assignment of !A is one path, its widening one pass over the levels, and A | cube one
+    // recursion (lex_bdd.hpp). The widening drops a literal when the cube without it still
+    // misses A, in variable order.
+    std::vector<Literals> found;       // in order of finding
+    std::vector<int> length_of;        // each one's number of literals
+    std::vector<bdd> clause_bdds;      // each one's BDD, for step 3 (only when the spec is realizable)
+    LexBdd lex(static_cast<int>(vars.size()));
+    std::vector<int> index(static_cast<size_t>(bdd_varnum()), -1);  // BuDDy variable -> v_i
+    for (size_t i = 0; i < vars.size(); ++i) index[static_cast<size_t>(vars[i].var())] = static_cast<int>(i);
+    int a_lex = lex.from_buddy(a, index);
+    while (a_lex != LexBdd::kTrue) {
+        const std::vector<signed char> point = lex.smallest_falsifying(a_lex);
+        const std::vector<signed char> cube = lex.widen(a_lex, point);  // a subset of !A
+        Literals lits(vars.size());  // the clause that excludes the cube: the literal that each value negates
         int length = 0;
         for (size_t i = 0; i < vars.size(); ++i) {
-            cube.clear(vars[i].var());
-            if (!cube.reaches(a, 1)) {
-                lits.push_back(0);
-            } else {
-                cube.set(vars[i].var(), value[i]);
-                lits.push_back(value[i] ? -1 : 1);  // the clause !c has the literal that c negates
-                ++length;
-            }
+            lits[i] = static_cast<signed char>(cube[i] < 0 ? 0 : cube[i] ? -1 : 1);
+            length += cube[i] >= 0;
         }
-        for (const Var& v : vars) cube.clear(v.var());
-        std::vector<int> cube_vars;
-        std::vector<bool> cube_values;
-        for (size_t i = 0; i < vars.size(); ++i)
-            if (lits[i] != 0) cube_vars.push_back(vars[i].var()), cube_values.push_back(value[i] != 0);
-        // Only step 3 reads the clause's BDD, and only when the spec is realizable.
-        by_length[length].push_back({lits, spec_realizable ? clause_bdd(lits, vars) : bddfalse});
-        a |= cube_of(cube_vars, cube_values);  // the widened cube, !clause
+        if (spec_realizable) clause_bdds.push_back(clause_bdd(lits, vars));
+        found.push_back(std::move(lits));
+        length_of.push_back(length);
+        a_lex = lex.set_on_cube(a_lex, cube, LexBdd::kTrue);  // A |= cube
+        lex.collect_if_large({&a_lex});
     }
-    size_t clauses = 0;
-    for (const auto& group : by_length) clauses += group.second.size();
-    step_done("step 2 (CNF)", clauses);
+    step_done("step 2 (CNF)", found.size());
 
     // 3. Drop clauses, longest first, while the rest keeps the spec realizable: clause k
     // (in this order) goes when the clauses kept so far & all after k are realizable.
-    std::vector<const std::pair<Literals, bdd>*> order;
-    for (auto group = by_length.rbegin(); group != by_length.rend(); ++group)
-        for (const auto& clause : group->second) order.push_back(&clause);
-    std::set<Literals> kept_lits;
+    std::vector<Literals> kept_lits;
     if (!spec_realizable) {
         // rho_e itself is lost, so every candidate is and every clause is kept: no game and
         // no conjunction (5,331 clauses on example_outermost_fixed_point_unrealizability).
-        for (const auto* clause : order) kept_lits.insert(clause->first);
+        kept_lits = std::move(found);
     } else {
+        std::vector<size_t> order(found.size());  // longest first, in order of finding within a length
+        for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+        std::stable_sort(order.begin(), order.end(), [&length_of](size_t x, size_t y) { return length_of[x] > length_of[y]; });
         // after[k]: the conjunction of the clauses after k, built once, back to front (no
         // clause at all when step 1 left A = TRUE).
         std::vector<bdd> after(order.size(), bddtrue);
-        for (size_t k = order.size(); k-- > 1;) after[k - 1] = after[k] & order[k]->second;
+        for (size_t k = order.size(); k-- > 1;) after[k - 1] = after[k] & clause_bdds[order[k]];
         // The conjunction of every clause not yet dropped, S = kept & clause k & after[k], is
         // realizable (it is A at first, and then the last candidate found realizable), and
         // `known` holds its game. So when the others imply clause k (candidate & !clause k
@@ -190,15 +163,15 @@ void compute_weakened_safety(Game& g, std::ostream& out, bool verbose) {
         for (size_t k = 0; k < order.size(); ++k) {
             const bdd candidate = after[k] & kept;
             after[k] = bddfalse;  // each suffix is read once
-            const Literals& lits = order[k]->first;
+            const Literals& lits = found[order[k]];
             for (size_t i = 0; i < vars.size(); ++i)
                 if (lits[i] != 0) outside.set(vars[i].var(), lits[i] > 0 ? 0 : 1);
             const bool implied = !outside.reaches(candidate, 1);
             for (const Var& v : vars) outside.clear(v.var());
             if (implied) continue;
             if (!realizable(candidate)) {
-                kept &= order[k]->second;
-                kept_lits.insert(order[k]->first);
+                kept &= clause_bdds[order[k]];
+                kept_lits.push_back(lits);
             }
         }
     }
@@ -208,65 +181,75 @@ void compute_weakened_safety(Game& g, std::ostream& out, bool verbose) {
     // 4. Shorten each kept clause (SLUGS's rule, including its N and its absent literals).
     // context & rest == context & (rest | literal) iff context & literal & !rest is FALSE:
     // !rest is the cube that falsifies every literal of rest, so the test is whether context
-    // reaches TRUE under that cube and the literal (a walk, PartialAssignment). context is
-    // P & N, P = `before`, and it is not built: under that partial assignment `at`, N (the
-    // clause itself while other clauses remain, else TRUE) is TRUE when literal i is one of
-    // the clause's (`at` makes it true) or N is TRUE; otherwise N's only literals that can
-    // hold are the ones dropped so far (free in `at`; the committed ones and those after i
-    // are falsified), so context reaches TRUE iff P does under `at` and one of them.
-    std::set<Literals> shortened;
-    bdd before = bddtrue;
-    PartialAssignment at;
-    while (!kept_lits.empty()) {
-        const Literals clause = *kept_lits.begin();
-        kept_lits.erase(kept_lits.begin());
-        const bool n_true = kept_lits.empty();
-        // The value of vars[i] that makes its literal true (an absent one counts as !v).
-        auto satisfying = [&clause](size_t i) { return clause[i] > 0 ? 1 : 0; };
+    // has a point under that cube and the literal (LexBdd::satisfiable, a walk). context is
+    // P & N, P = `before` (a LexBdd: each committed clause goes in with one recursion), and
+    // it is not built: under that partial assignment `at`, N (the clause itself while other
+    // clauses remain, else TRUE) is TRUE when literal i is one of the clause's (`at` makes it
+    // true) or N is TRUE; otherwise N's only literals that can hold are the ones dropped so
+    // far (free in `at`; the committed ones and those after i are falsified), so context has
+    // a point iff P has one under `at` and one of them.
+    std::sort(kept_lits.begin(), kept_lits.end());
+    kept_lits.erase(std::unique(kept_lits.begin(), kept_lits.end()), kept_lits.end());
+    std::vector<Literals> shortened;
+    int before = LexBdd::kTrue;
+    std::vector<signed char> at(vars.size(), -1);
+    for (size_t k = 0; k < kept_lits.size(); ++k) {
+        const Literals& clause = kept_lits[k];
+        const bool n_true = k + 1 == kept_lits.size();
+        // The value of v_i that makes its literal true (an absent one counts as !v).
+        auto satisfying = [&clause](size_t i) -> signed char { return clause[i] > 0 ? 1 : 0; };
         for (size_t j = 0; j < vars.size(); ++j)
-            if (clause[j] != 0) at.set(vars[j].var(), 1 - satisfying(j));  // rest: literals after i
-        Literals result, committed(vars.size(), 0);
+            if (clause[j] != 0) at[j] = static_cast<signed char>(1 - satisfying(j));  // rest: literals after i
+        Literals result(vars.size(), 0);
+        std::vector<signed char> falsified(vars.size(), -1);  // the cube that falsifies the committed clause
         std::vector<size_t> dropped;  // the clause's literals dropped so far
         for (size_t i = 0; i < vars.size(); ++i) {
             // rest = the committed literals (before i) and the clause's literals after i
-            at.set(vars[i].var(), satisfying(i));
+            at[i] = satisfying(i);
             bool changes = false;
             if (n_true || clause[i] != 0) {
-                changes = at.reaches(before, 1);
+                changes = lex.satisfiable(before, at);
             } else {
                 for (size_t j : dropped) {
-                    at.set(vars[j].var(), satisfying(j));
-                    changes = at.reaches(before, 1);
-                    at.clear(vars[j].var());
+                    at[j] = satisfying(j);
+                    changes = lex.satisfiable(before, at);
+                    at[j] = -1;
                     if (changes) break;
                 }
             }
             if (!changes) {
-                result.push_back(0);
-                at.clear(vars[i].var());
+                at[i] = -1;
                 if (clause[i] != 0) dropped.push_back(i);
             } else {
-                committed[i] = clause[i] != 0 ? clause[i] : -1;  // an absent variable commits !v
-                result.push_back(clause[i]);
-                at.set(vars[i].var(), 1 - satisfying(i));  // committed: falsified in !rest
+                // committed (an absent variable commits !v): falsified in !rest
+                at[i] = falsified[i] = static_cast<signed char>(1 - satisfying(i));
+                result[i] = clause[i];
             }
         }
-        for (const Var& v : vars) at.clear(v.var());
-        before &= clause_bdd(committed, vars);
-        shortened.insert(result);
+        std::fill(at.begin(), at.end(), -1);
+        before = lex.set_on_cube(before, falsified, LexBdd::kFalse);  // P &= the committed clause
+        lex.collect_if_large({&before});
+        shortened.push_back(std::move(result));
     }
+    std::sort(shortened.begin(), shortened.end());
+    shortened.erase(std::unique(shortened.begin(), shortened.end()), shortened.end());
 
     step_done("step 4 (shorten)", shortened.size());
 
-    // 5. The report.
+    // 5. The report, each line built whole before it is written.
+    std::vector<std::string> positive, negative;  // each variable's literal as written
+    for (const Var& v : vars) {
+        positive.push_back(spec.bit_name(v.bit) + (v.primed ? "' " : " "));
+        negative.push_back("!" + positive.back());
+    }
     out << "# Simplified safety assumption CNF clauses:\n";
+    std::string line;
     for (const Literals& clause : shortened) {
-        for (size_t i = 0; i < vars.size(); ++i) {
-            if (clause[i] == 0) continue;
-            if (clause[i] < 0) out << "!";
-            out << spec.bit_name(vars[i].bit) << (vars[i].primed ? "' " : " ");
-        }
-        out << "\n";
+        line.clear();
+        for (size_t i = 0; i < vars.size(); ++i)
+            if (clause[i] != 0) line += clause[i] < 0 ? negative[i] : positive[i];
+        line += '\n';
+        out << line;
     }
     out << "# End of list\n";
 }
