@@ -219,69 +219,6 @@ bool sorted_assignments(const bdd& f, const std::vector<int>& vars,
     return true;
 }
 
-PartialAssignment::PartialAssignment() : value_(static_cast<size_t>(bdd_varnum()), -1) {}
-
-bool PartialAssignment::reaches(const bdd& f, int terminal) {
-    const size_t nodes = static_cast<size_t>(bdd_getallocnum());
-    if (nodes_.size() < nodes) nodes_.resize(nodes, Node{0, 0, 0, 0, 0, 0});
-    marked_.clear();
-    if (++epoch_ == 0) {  // the stamps wrapped around: forget them all
-        for (Node& n : nodes_) n.stamp = 0;
-        epoch_ = 1;
-    }
-    bddStat stat;
-    bdd_stats(&stat);
-    if (stat.gbcnum != collections_) {  // a collection since the entries were read: forget them
-        collections_ = stat.gbcnum;
-        if (++generation_ == 0) {
-            for (Node& n : nodes_) n.generation = 0;
-            generation_ = 1;
-        }
-        if (in_sequence_) new_sequence_number();  // and the kept marks (the contract excludes this anyway)
-    }
-    return walk(f.id(), terminal);
-}
-
-void PartialAssignment::new_sequence_number() {
-    if (++sequence_ == 0) {  // wrapped around: forget every kept mark
-        for (Node& n : nodes_) n.kept = 0;
-        sequence_ = 1;
-    }
-}
-
-void PartialAssignment::begin_sequence() {
-    new_sequence_number();
-    in_sequence_ = true;
-    marked_.clear();
-}
-
-void PartialAssignment::keep_marks() {
-    if (!in_sequence_) return;
-    for (int r : marked_) nodes_[static_cast<size_t>(r)].kept = sequence_;
-    marked_.clear();
-}
-
-bool PartialAssignment::walk(int r, int terminal) {
-    // BuDDy has no complement arcs: node 0 is FALSE, node 1 TRUE.
-    if (r <= 1) return r == terminal;
-    Node& n = nodes_[static_cast<size_t>(r)];  // (nodes_ does not grow during a walk)
-    if (n.stamp == epoch_ || (in_sequence_ && n.kept == sequence_)) return false;
-    if (n.generation != generation_) {
-        n.var = bdd_var(r), n.low = bdd_low(r), n.high = bdd_high(r);
-        n.generation = generation_;
-    }
-    const signed char v = value_[static_cast<size_t>(n.var)];
-    const int low = n.low, high = n.high;
-    const bool found = v == 0   ? walk(low, terminal)
-                       : v == 1 ? walk(high, terminal)
-                                : walk(low, terminal) || walk(high, terminal);
-    if (!found) {
-        n.stamp = epoch_;
-        if (in_sequence_) marked_.push_back(r);
-    }
-    return found;
-}
-
 void for_each_assignment(const bdd& f, const std::vector<int>& vars,
                          const std::function<void(const std::vector<bool>&)>& visit) {
     std::vector<bool> cur(vars.size(), false);

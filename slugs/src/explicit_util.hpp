@@ -67,55 +67,6 @@ bool walk_assignments(const bdd& f, const std::vector<int>& vars, size_t n_all,
 bool sorted_assignments(const bdd& f, const std::vector<int>& vars,
                         const std::function<void(const std::vector<bool>&)>& visit);
 
-/// A partial assignment of BDD variables and the question "does f reach a terminal under it?",
-/// answered by walking f's nodes (no BDD is built, so nothing is allocated or collected):
-/// f has a path to `terminal` that follows every assigned variable's value (the others free)
-/// iff f & cube is not FALSE (terminal 1, TRUE), or !f & cube is not FALSE (terminal 0,
-/// FALSE), with cube the conjunction of the assigned literals. Nodes found not to reach the
-/// terminal are marked (an epoch stamp per node), so each is walked at most once per question.
-class PartialAssignment {
-public:
-    PartialAssignment();
-    void set(int var, int value) { value_[static_cast<size_t>(var)] = static_cast<signed char>(value); }
-    void clear(int var) { value_[static_cast<size_t>(var)] = -1; }
-    bool reaches(const bdd& f, int terminal);
-    /// Begins a sequence of questions about one f and one terminal in which each assignment
-    /// only ever extends the one of a question whose marks were kept (keep_marks).
-    void begin_sequence();
-    /// Keeps the nodes the last question found not to reach the terminal for the rest of the
-    /// sequence: under an extension of its assignment they still cannot (fewer paths).
-    void keep_marks();
-    /// Ends the sequence (later questions keep no marks).
-    void end_sequence() { in_sequence_ = false; }
-
-private:
-    /// What a walk reads of one BDD node, in one place (one cache line per node visited):
-    /// the node as BuDDy's public calls give it (bdd_var, bdd_low, bdd_high), valid iff
-    /// `generation` is generation_, and its marks: "does not reach the terminal" in the
-    /// question `stamp` and, kept for the rest of a sequence, in the sequence `kept`.
-    struct Node {
-        int var, low, high;
-        unsigned generation;
-        unsigned stamp;
-        unsigned kept;
-    };
-    bool walk(int r, int terminal);
-    std::vector<signed char> value_;  // per BDD variable: 0, 1, or -1 (free)
-    unsigned epoch_ = 0;              // the current question's stamp
-    void new_sequence_number();
-    unsigned sequence_ = 0;       // never reused while a kept mark may hold it
-    bool in_sequence_ = false;
-    std::vector<int> marked_;     // the nodes the last question marked
-    // The nodes read so far, until the next garbage collection. A node's variable and arcs
-    // never change while it is in BuDDy's table: new nodes only take slots a collection has
-    // freed, and a reordering (which rewrites nodes in place) ends with a collection
-    // (bdd_reorder calls bdd_gbc). So the entries stay valid while bdd_stats' gbcnum, the
-    // count of collections, is the one they were read under.
-    std::vector<Node> nodes_;
-    unsigned generation_ = 0;
-    int collections_ = -1;  // gbcnum when generation_ began
-};
-
 /// `s` with JSON string escapes.
 std::string json_escape(const std::string& s);
 

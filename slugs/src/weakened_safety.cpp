@@ -154,21 +154,17 @@ void compute_weakened_safety(Game& g, std::ostream& out, bool verbose) {
         std::vector<bdd> after(order.size(), bddtrue);
         for (size_t k = order.size(); k-- > 1;) after[k - 1] = after[k] & clause_bdds[order[k]];
         // The conjunction of every clause not yet dropped, S = kept & clause k & after[k], is
-        // realizable (it is A at first, and then the last candidate found realizable), and
-        // `known` holds its game. So when the others imply clause k (candidate & !clause k
-        // is FALSE: candidate misses the cube that falsifies the clause, a walk), candidate
-        // = S is realizable with no game to solve, and clause k goes.
+        // the rho_e of the last candidate found realizable, known_env: at first both are A
+        // (the clauses' cubes partition !A, so their conjunction is A, the BDD known_env holds
+        // since step 1), then a realizable candidate is the next S, and an unrealizable one
+        // leaves S as it was. So when the others imply clause k, candidate = S = known_env,
+        // and realizable() settles it with no game (its first test: one bdd_apply of two
+        // equal BDDs); no separate test for implication is needed.
         bdd kept = bddtrue;
-        PartialAssignment outside;  // the cube !clause k
         for (size_t k = 0; k < order.size(); ++k) {
             const bdd candidate = after[k] & kept;
             after[k] = bddfalse;  // each suffix is read once
             const Literals& lits = found[order[k]];
-            for (size_t i = 0; i < vars.size(); ++i)
-                if (lits[i] != 0) outside.set(vars[i].var(), lits[i] > 0 ? 0 : 1);
-            const bool implied = !outside.reaches(candidate, 1);
-            for (const Var& v : vars) outside.clear(v.var());
-            if (implied) continue;
             if (!realizable(candidate)) {
                 kept &= clause_bdds[order[k]];
                 kept_lits.push_back(lits);
