@@ -64,21 +64,21 @@ void LexBdd::prepare() {
 }
 
 int LexBdd::from_buddy(const bdd& f, const std::vector<int>& index) {
-    converted_.assign(static_cast<size_t>(bdd_getallocnum()), -1);
+    converted_.clear();  // (a map: f has few nodes, BuDDy's table may have millions)
     converted_[0] = kFalse;
     converted_[1] = kTrue;
     return convert(f.id(), index);
 }
 
 int LexBdd::convert(int r, const std::vector<int>& index) {
-    if (converted_[static_cast<size_t>(r)] != -1) return converted_[static_cast<size_t>(r)];
+    if (auto it = converted_.find(r); it != converted_.end()) return it->second;
     const int v = index[static_cast<size_t>(bdd_var(r))];
     assert(v >= 0);
     const int low = convert(bdd_low(r), index);
     const int high = convert(bdd_high(r), index);
     ite_memo_.clear();
     const int result = ite_var(v, high, low);
-    converted_[static_cast<size_t>(r)] = result;
+    converted_.emplace(r, result);
     return result;
 }
 
@@ -112,8 +112,10 @@ int LexBdd::set_on_cube(int f, const std::vector<signed char>& cube, int value) 
 }
 
 int LexBdd::set_on_cube_rec(int f, size_t t) {
-    // t: the first of the cube's fixed variables not yet decided on the way down. Every node
-    // the recursion is called on is one of f's, so it has a stamp (new nodes are results only).
+    // t: the first of the cube's fixed variables not yet decided on the way down; those before
+    // it lie above f's level. So a node at or above fixed_[t] is only ever reached with this t,
+    // and its result is remembered by the node alone. Every node the recursion is called on
+    // is one of f's, so it has a stamp (new nodes are results only).
     if (f == value_) return f;
     if (t == fixed_.size()) return value_;  // inside the cube
     const int q = fixed_[t];

@@ -104,7 +104,7 @@ private:
     std::vector<unsigned> seen_;
     unsigned seen_epoch_ = 0;
     // from_buddy: BuDDy node -> node here (-1 not yet), and the memo of one ite_var.
-    std::vector<int> converted_;
+    std::unordered_map<int, int> converted_;
     std::unordered_map<std::uint64_t, int> ite_memo_;
 };
 
