@@ -480,6 +480,7 @@ FusedCpre::FusedCpre(const Game& g, const bdd& trans, bool verbose) {
         active_ = active_ || fused[k];
     }
     if (!active_) return;
+    verbose_ = verbose;
 
     bdd all_single = bddtrue, c_f = bddtrue, q_f = bddtrue;
     no_value_ = bddfalse;
@@ -512,16 +513,33 @@ FusedCpre::FusedCpre(const Game& g, const bdd& trans, bool verbose) {
                      bdd_nodecount(unread_));
 }
 
+bdd FusedCpre::multi_form(const bdd& t) const {
+    // TRUE off multi_, since C_k & multi_ is FALSE there.
+    bdd m = bdd_appex(multi_rel_, t, bddop_and, cube_next_out_);
+    for (size_t k = multi_parts_.size(); k-- > 0;) m = bdd_appall(multi_parts_[k], m, bddop_imp, multi_cubes_[k]);
+    return m;
+}
+
+void FusedCpre::bound_targets(const bdd& lo, const bdd& hi) {
+    // For lo <= T <= hi on the reachable states within rho_e's range: at a point (x, y, x')
+    // of multi_ whose x' the other clusters allow, the old form reads T only at successors
+    // of a reachable state, which are reachable and in range, so it lies between its values
+    // for lo and hi there; where those are equal it equals them. At the other points its value
+    // is never read (the other clusters' forall skips the x' they do not allow, and a point
+    // off multi_ is TRUE for every target).
+    multi_fixed_ = false;
+    multi_value_ = bddfalse;
+    if (multi_ == bddfalse) return;
+    const bdd m_lo = multi_form(lo);
+    if (multi_form(hi) == m_lo) multi_fixed_ = true, multi_value_ = m_lo;
+    if (verbose_) std::fprintf(stderr, "[gr1] fused cpre: the old form on the multi-valued states is %s for this mu Y\n", multi_fixed_ ? "the same for both bounds (reused)" : "not the same for both bounds");
+}
+
 bdd FusedCpre::cpre(const bdd& t) const {
     // Inside: forall Q_F. (C_F -> exists y'. (B & T')), over x, y and the other primed inputs.
     bdd inner = bdd_appex(rel_, t, bddop_and, rel_cube_) | no_value_ | unread_;
-    if (multi_ != bddfalse) {
-        // The old form on the multi-valued read states (TRUE elsewhere, since C_k & multi_ is
-        // FALSE there).
-        bdd m = bdd_appex(multi_rel_, t, bddop_and, cube_next_out_);
-        for (size_t k = multi_parts_.size(); k-- > 0;) m = bdd_appall(multi_parts_[k], m, bddop_imp, multi_cubes_[k]);
-        inner = (inner | multi_) & m;
-    }
+    // The old form on the multi-valued read states.
+    if (multi_ != bddfalse) inner = (inner | multi_) & (multi_fixed_ ? multi_value_ : multi_form(t));
     if (free_ != bddtrue) inner = bdd_forall(inner, free_);
     for (size_t k = rest_parts_.size(); k-- > 0;) inner = bdd_appall(rest_parts_[k], inner, bddop_imp, rest_cubes_[k]);
     return inner;

@@ -103,6 +103,15 @@ public:
     bool active() const { return active_; }
     /// cpre(T) for T' = `target_primed`: exact on the reachable states.
     bdd cpre(const bdd& target_primed) const;
+    /// Bounds on the targets to come: until the next call, every `target_primed` passed to
+    /// cpre() lies between `lo` and `hi` (primed targets) on the reachable states within
+    /// rho_e's range. The old form on the multi-valued states is monotone in the target, so
+    /// where it gives the same BDD for both bounds it gives that BDD (on the states it is read
+    /// at) for every target between them, and cpre() then reuses it. Computes the old form for
+    /// both bounds. On the fine spec the two are equal in every Z iteration (the multi-valued
+    /// states are those where the kinematics leaves the robot's next cell free), so the old
+    /// form is computed 10 times instead of 109.
+    void bound_targets(const bdd& lo, const bdd& hi);
     /// N (over unprimed bits; an over-approximation of the reachable states, closed under
     /// successors).
     const bdd& reachable() const { return reachable_; }
@@ -120,6 +129,11 @@ private:
     std::vector<bdd> multi_parts_, multi_cubes_;  ///< C_k & multi_ and Q_k, per fused cluster
     std::vector<bdd> rest_parts_, rest_cubes_;    ///< the other clusters, outermost first, and their schedule's cubes
     bdd free_;       ///< primed inputs that no cluster mentions (quantified universally)
+    bool verbose_ = false;
+    bool multi_fixed_ = false;  ///< the old form is `multi_value_` for every target within the bounds
+    bdd multi_value_;
+    /// The old form forall Q_F. (C_F & multi_ -> exists y'. (B & multi_ & T')): TRUE off multi_.
+    bdd multi_form(const bdd& target_primed) const;
 };
 
 /// The game of a Spec (Bloem et al., JCSS 2012, Sec. 3): theta_e, theta_s, rho_e, rho_s as

@@ -132,6 +132,9 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
                 layers[j].x.clear();
             }
             bdd y = bounds.y_floor & z;
+            // Every target of this mu Y, goal_and_z | Y', lies between goal_and_z | Y_0' and
+            // Z' (Y grows from Y_0 inside Z, and goal_and_z is within Z').
+            if (fused.active()) fused.bound_targets(goal_and_z | target(y), z_primed);
             size_t layers_count = 0;
             for (size_t k = 0;; ++k, ++layers_count) {
                 // Targets that do not depend on X: the goal inside Z, or a lower Y layer;
