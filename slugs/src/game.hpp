@@ -79,8 +79,9 @@ class Game;
 /// The controllable predecessor of a game whose every nu X is one step,
 ///   cpre(T) = forall x'. (rho_e -> exists y'. (B & T'))    (B: rho_s, or its factor B)
 /// with the single-valued clusters of rho_e quantified inside the relational product, exact
-/// on the reachable states only: for the realizability verdict (docs/slugs.md, "Levers,
-/// ninth round").
+/// on the reachable states only: for the realizability verdict and the explicit strategy,
+/// which read the fixpoint there only (docs/slugs.md, "Levers, ninth round" and "tenth
+/// round").
 ///
 /// A cluster C_k that is a component of its own (no other cluster mentions its primed inputs
 /// Q_k, so it reads only current bits besides them) is single-valued at a state where it allows
@@ -92,6 +93,8 @@ class Game;
 /// state's cpre reads its target at successors, which are reachable, and the initial
 /// condition reads initial states, so every iterate of the fixpoint is exact on N whatever
 /// cpre() gives elsewhere (TRUE on the unreachable multi-valued states), and so is the verdict.
+/// An explicit strategy (strategy.cpp) reads Z at the initial states and Z and the layers at
+/// successors of the states it visits, which are reachable, so it is the same too.
 class FusedCpre {
 public:
     FusedCpre() = default;

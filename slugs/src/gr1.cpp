@@ -102,11 +102,11 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
 
     std::vector<GoalLayers> layers(opts.keep_layers ? nj : 0);
 
-    // When every nu X is one cpre and only the verdict is read, the single-valued clusters of
-    // rho_e are quantified inside the relational product (game.hpp, FusedCpre): the iterates
-    // are then exact on the reachable states only.
+    // When every nu X is one cpre and the result is read at reachable states only, the
+    // single-valued clusters of rho_e are quantified inside the relational product (game.hpp,
+    // FusedCpre): the iterates are then exact on the reachable states only.
     FusedCpre fused;
-    if (opts.verdict_only && !stays_possible && !opts.keep_layers && bounds.z_start == bddtrue && bounds.y_floor == bddfalse)
+    if (opts.reachable_only && !stays_possible && bounds.z_start == bddtrue && bounds.y_floor == bddfalse)
         fused = FusedCpre(g, trans_b, opts.verbose);
     // Targets are primed through prime_target: simplified to the inputs rho_e can move to,
     // which changes no cpre (see Game::prime_target) and shrinks what forall_env works on.

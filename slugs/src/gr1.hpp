@@ -14,11 +14,13 @@ struct SolveOptions {
     bool early_exit = true;           ///< stop as soon as the initial condition fails
     bool verbose = false;             ///< progress on stderr
     bool sift_first_layer = true;     ///< sift the order once the first Y layer exists
-    /// The caller reads the verdict only (main's realizability check without a strategy or an
-    /// analysis): the iterates may then be exact on the reachable states only (FusedCpre, and
-    /// targets simplified to those), so Gr1Result::winning is exact there and arbitrary
-    /// elsewhere; the verdict is exact (the initial condition reads initial states).
-    bool verdict_only = false;
+    /// The caller reads the result at reachable states only: the verdict (the initial
+    /// condition reads initial states) and, with keep_layers, the explicit strategy of
+    /// strategy.cpp (Z at the initial states, Z and the layers at the successors of the states
+    /// it visits, all reachable), not an analysis. The iterates may then be exact on the
+    /// reachable states only (FusedCpre, and targets simplified to those), so
+    /// Gr1Result::winning and the layers are exact there and arbitrary elsewhere.
+    bool reachable_only = false;
 };
 
 /// The system's side of a game: theta_s, rho_s and the goals J^s_j (never empty). The

@@ -57,9 +57,9 @@ int run_game(const gk::Options& opts, gk::Game& game, std::chrono::steady_clock:
     sopts.recycling = opts.recycling;
     sopts.keep_layers = opts.explicit_strategy;
     if (opts.uses_extension()) gk::adjust_solve_options(opts, sopts);
-    // Without an extension and an explicit strategy nothing but res.realizable is read (the
-    // counterstrategy solves its own game).
-    sopts.verdict_only = !opts.uses_extension() && !opts.explicit_strategy;
+    // Without an extension only res.realizable and, for the explicit strategy, Z and the
+    // layers at reachable states are read (the counterstrategy solves its own game).
+    sopts.reachable_only = !opts.uses_extension();
     sopts.verbose = opts.verbose;
     // The analyses that solve their own games skip the main synthesis (their output does not
     // read it). res.realizable is then only known where ENV_INIT is unsatisfiable (every game
