@@ -120,6 +120,13 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
     bdd z = bounds.z_start;
     for (;;) {
         ++res.outer_iterations;
+        // With the fused cpre, sift once more when Z iteration 2 starts, the first time the
+        // targets carry a Z other than TRUE. Its operations produce fewer nodes per CPU second
+        // (about 2.2 us a node on the fine spec, against 0.9-1.9 us elsewhere), so the
+        // node-counted trigger (Game::checkpoint) no longer fires after the first layer: the
+        // budget it sets there (11M nodes) outlasts the fixpoint's 9.6M. On the fine spec this
+        // sifting makes the run 0.87x (docs/slugs.md, tenth round); other games are unchanged.
+        if (fused.active() && res.outer_iterations == 2) g.checkpoint(true);
         bdd z_next = z;
         const bdd z_primed = target(z);
         for (size_t j = 0; j < nj; ++j) {
