@@ -110,6 +110,15 @@ pace="cassie")``: 0.2 m steps every 0.451 s once psp has sped up).  Measured: ps
 first steps from rest still fall (2.99 s in scenario 2 short; docs/sim-mujoco.md, Physics,
 session 12).
 
+Session 13 (pace13; all off by default): ``hold_max`` caps a one-to-one hold after a touch-down
+(not the hold before psp's restart), and one to one follows psp's order of feet
+(:meth:`PspFootholds.earliest`: psp restarts on the foot it set down beside its stop foot).
+Measured on psp's quick start (``scenarios.build(..., pace="cassie_quick")``, psp's start from
+rest at 0.35 m/s, every step at the walker's period): scenario 2 short is walked one own step per
+psp step and completed without a fall; the full scenario 2 takes all 52 psp footholds one to one
+and falls in the stop steps after them; scenario 4 short falls in the restarted walk
+(docs/sim-mujoco.md, Physics, session 13).
+
 Session 11, stairs (all off by default): ``stair_plan`` (each step's sagittal foothold planned
 with the next ones on the treads, :func:`stair_preview` over :func:`tread_windows`; a pinned step
 it takes out of the bound is released, reason "tread"), ``alip_drop`` (a step onto other ground
@@ -135,6 +144,16 @@ unclipped, ``stand_trust_within``, and a floor per foot while standing, ``stand_
 ``Gains.fz_min_foot``), and ``max_ahead`` 0.6 m.  Measured: scenarios 2, 3 and 4, short and full,
 walk the whole plan and stand to the run's end without a fall (footholds released, so not
 completed; docs/sim-mujoco.md, Physics, session 12).
+
+Session 13 (release13; opt-in): ``k_int``, the integral of psp's CoM error in the foot placement's
+wanted velocity (:func:`integrate_goal_error`, :func:`goal_integral_velocity`).  At Cassie's pace the
+keyframe walker limps because three things pull its own footholds off psp's: its touch-downs drift
+0.018 s per step through psp's (0.433 s steps against psp's 0.451 s), its CoM lags psp's by
+0.14-0.34 m (0.17 m in the free walker: its steps end slower than ALIP aims them) and its own steps
+are 0.36 m wide where psp's are 0.29 m; every pin against its own foothold then swings the next one
+the other way.  ``k_int`` closes the lag and ``W`` 0.16 the width: scenario 2 short at that pace
+releases 3 of 14 footholds (9 before), all in psp's start from rest; the phase is not fixed
+(docs/sim-mujoco.md, Physics, session 13).
 """
 
 from __future__ import annotations
@@ -392,6 +411,25 @@ class Cadence:
     # weight off the other foot) and from which the single support diverges (0: psp's lateral
     # CoM tracked while held)
     hold_launch: float = 0.0
+    # session 13 (pace13; None: off): with ``one_to_one``, a hold after a touch-down lasts at most
+    # ``hold_max`` [s], except before psp's restart on the landed foot (held and launched as at the
+    # walk's start); the next own step then lands before psp's time (the holds after it wait
+    # for psp's times again).  Why: psp's stop brings its CoM to rest over the stop foot for
+    # 0.74 s before the other foot is set down beside it, and the walker held on line feet there
+    # (0.26 s) could not keep its CoM inside them (docs/sim-mujoco.md, Physics, session 13)
+    hold_max: float | None = None
+    # session 13 (release13): the foot placement's wanted velocity also gets the integral of
+    # psp's CoM error (goal less CoM, per heading axis: sagittal, lateral), times ``k_int``
+    # [1/s^2], that contribution clipped to ``k_int_max`` [m/s] per axis; integrated over the walk
+    # (single and double supports from psp's start, not the settle or the stand; not applied in
+    # keyframe mode's stop steps after psp's last foothold).  Why: the
+    # walker's steps end slower than ALIP aims them (each step's own ALIP foothold lies 0.06-0.12 m
+    # behind the one the step before predicted for it, ``model_miss``), so with ``k_pos`` alone
+    # the CoM settles 0.17 m behind psp's (the free walker on psp's plan at Cassie's pace, 6-25 s),
+    # and psp's footholds then lie where the walker's own do only if it steps 0.4 s after psp
+    # ((0, 0): off; docs/sim-mujoco.md, Physics, session 13)
+    k_int: tuple = (0.0, 0.0)
+    k_int_max: float = 0.2
 
 
 @dataclass(frozen=True)
@@ -444,6 +482,13 @@ class PspFootholds:
     def next(self, foot: str) -> OwnStep | None:
         """``foot``'s next pending psp foothold, or None (``Cadence.one_to_one``)."""
         return self.pending[foot][0] if self.pending[foot] else None
+
+    def earliest(self) -> OwnStep | None:
+        """The pending psp foothold with the earliest time, of either foot, or None: the next one
+        psp steps on (``Cadence.one_to_one``; after a stop psp may restart on the foot it set down
+        last)."""
+        heads = [q[0] for q in self.pending.values() if q]
+        return min(heads, key=lambda st: st.time) if heads else None
 
     def claim_next(self, foot: str) -> OwnStep | None:
         """:meth:`next`, and it is no longer pending: the own steps of a foot take that foot's
@@ -1054,6 +1099,32 @@ def hold_lateral(ref_xy, ref_v, new_xy, old_xy, yaw: float, t_launch: float, lau
     return pos, vel
 
 
+def integrate_goal_error(e_int, err_xy, yaw: float, dt: float, k_int, k_max: float) -> None:
+    """One control tick of ``Cadence.k_int``'s integral, in place: ``e_int`` (2,) [m s], psp's CoM
+    error integrated per heading axis (sagittal, lateral), grows by ``err_xy`` (2,) [m] (world
+    x, y: the goal less the CoM) turned into the heading frame of ``yaw`` [rad], times ``dt`` [s];
+    on an axis with gain ``k_int[ax]`` > 0 it stays within ``k_max / k_int[ax]``, where its
+    contribution (:func:`goal_integral_velocity`) reaches the clip, so it never winds up past it
+    (an error of the other sign then acts at once)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    e_int[0] += float(err_xy[0] * c + err_xy[1] * s) * dt
+    e_int[1] += float(-err_xy[0] * s + err_xy[1] * c) * dt
+    for ax in (0, 1):
+        if k_int[ax]:
+            lim = k_max / k_int[ax]
+            e_int[ax] = min(max(e_int[ax], -lim), lim)
+
+
+def goal_integral_velocity(e_int, yaw: float, k_int, k_max: float) -> np.ndarray:
+    """``Cadence.k_int``'s part of the foot placement's wanted velocity (world x, y) [m/s]: per
+    heading axis ``k_int[ax] e_int[ax]`` clipped to +-``k_max``, turned back into the world by
+    ``yaw`` [rad] (``e_int`` from :func:`integrate_goal_error`)."""
+    fw = np.array([math.cos(yaw), math.sin(yaw)])
+    nl = np.array([-fw[1], fw[0]])
+    return (float(np.clip(k_int[0] * e_int[0], -k_max, k_max)) * fw
+            + float(np.clip(k_int[1] * e_int[1], -k_max, k_max)) * nl)
+
+
 def _site_yaw(d: mujoco.MjData, site: int) -> float:
     """The yaw [rad] of site ``site``'s frame."""
     R = d.site_xmat[site]
@@ -1194,12 +1265,16 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     sw_hold_next = 0.0  # Cadence.one_to_one: how long the double support after this step will be held (psp's times)
     hold_len = 0.0  # Cadence.hold_launch: this hold's launch [s]
     ds_hold = 0.0  # Cadence.one_to_one: how long [s] this double support is held before its own T_ds
+    last_psp = {}  # Cadence.one_to_one: each foot's last psp foothold (x, y) stepped on
     g_hold = dataclasses.replace(g, com_w=(cad.hold_com_w, cad.hold_com_w, g.com_w[2]))
     psp_vel = np.stack([np.interp(grid, times, plan.com_vel[:, k]) for k in range(2)], axis=1)
     t_go = t0  # the first swing starts then (Cadence.one_to_one: T_ss before psp's first touch-down)
     if psp_feet is not None and cad.one_to_one and psp_feet.next(swing_foot) is not None:
         t_go = max(t0, psp_feet.next(swing_foot).time - cad.T_ss)
     ds_both = None
+    use_int = any(cad.k_int)
+    e_int = np.zeros(2)  # Cadence.k_int: psp's CoM error integrated (sagittal, lateral) [m s]
+    dt_ctrl = dt * every
 
     def begin_step(t_now, foot):
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
@@ -1215,10 +1290,12 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
         if cad.one_to_one:
             # Cadence.one_to_one: this foot's next psp foothold, and the other foot's after it
             nominal = psp_feet.claim_next(foot)
-            upcoming = psp_feet.next("right" if foot == "left" else "left")
+            upcoming = psp_feet.earliest()  # psp's next foothold, of either foot
             upcoming_in = 1 if upcoming is not None else 0
             sw_hold_next = (upcoming.time - cad.T_ss - (nominal.time + cad.T_ds)
                             if nominal is not None and upcoming is not None else 0.0)
+            if cad.hold_max is not None and (upcoming is None or upcoming.foot != foot):
+                sw_hold_next = min(sw_hold_next, cad.hold_max)  # Cadence.hold_max (not before a restart)
             return
         t_td = t_now + cad.T_ss
         nominal = psp_feet.claim(foot, t_td)
@@ -1292,6 +1369,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 touching[f] = sp[2] - FOOT_RADIUS - terrain.height_at(sp[0], sp[1]) < g.touch_gap
         com = d.subtree_com[pelvis]
         psp_c, v_des, yaw_ref, goal, yaw_rate = lookup(t)
+        if use_int and t >= t0 and phase in ("ss", "ds"):
+            integrate_goal_error(e_int, goal - com[:2], yaw_ref, dt_ctrl, cad.k_int, cad.k_int_max)
         st = {"left": 1.0, "right": 1.0}
         sw = None
         sp_st = d.site_xpos[sole_site[stance]]
@@ -1382,6 +1461,11 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 fw0 = np.array([math.cos(yaw_ref), math.sin(yaw_ref)])
                 err = goal - com[:2]
                 v_fb = cad.k_pos[0] * float(err @ fw0) * fw0 + cad.k_pos[1] * float(err @ nl) * nl
+                if use_int and not (psp_feet is not None and psp_feet.done()):
+                    # Cadence.k_int: and the error's integral, clipped per axis (not in the stop
+                    # steps after psp's last foothold: the lag it made up would carry Cassie past
+                    # psp's final CoM)
+                    v_fb = v_fb + goal_integral_velocity(e_int, yaw_ref, cad.k_int, cad.k_int_max)
                 # psp's velocity where the momentum is wanted, at the end of the next step (in a
                 # turn the velocity read now lags the rotation by ~0.6 s: Cassie drifted outwards)
                 v_end = lookup(t + max(t_left, 0.0) + tn)[1] if cad.v_preview else v_des
@@ -1671,9 +1755,20 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 touchdowns.append(td)
                 phase, t_phase, sw = "ds", t, None
                 ds_hold = 0.0
+                if nominal is not None and not sw_released:
+                    last_psp[swing_foot] = np.asarray(nominal.position[:2], float)
+                restart = cad.one_to_one and psp_feet is not None and psp_feet.earliest() is not None \
+                    and psp_feet.earliest().foot == swing_foot
+                if restart:
+                    # psp's next foothold is the landed foot's again (psp's restart after a stop, on
+                    # the foot it set down beside the stop foot): the other foot is the new stance
+                    # and the landed one leaves in this double support
+                    stance, swing_foot = swing_foot, stance
                 if cad.one_to_one and psp_feet is not None and psp_feet.next(stance) is not None:
                     # the next swing (the leaving foot's) starts T_ss before its psp foothold's time
                     ds_hold = max(psp_feet.next(stance).time - cad.T_ss - (t + cad.T_ds), 0.0)
+                    if cad.hold_max is not None and not restart:
+                        ds_hold = min(ds_hold, cad.hold_max)  # Cadence.hold_max (a restart is held)
                     td["hold"] = round(ds_hold, 4)
                 hold_len = min(cad.hold_launch, ds_hold)  # the launch within the hold
                 final_ds = None  # Cadence.stand_hold: decided early in this double support
@@ -1691,10 +1786,11 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 if holding:  # Cadence.one_to_one: held, the CoM to psp's
                     ref_com[:2] = psp_c[:2]
                     ref_vel[:2] = psp_vel[grid_index(t)]
-                    if nominal is not None:
-                        # ... relative to the landed foot: psp's CoM moved by the landing's miss
-                        # of psp's foothold (the pendulum after the hold swings about the real foot)
-                        ref_com[:2] += d.site_xpos[sole_site[swing_foot]][:2] - np.asarray(nominal.position[:2])
+                    if swing_foot in last_psp:
+                        # ... relative to the new stance foot: psp's CoM moved by its landing's miss
+                        # of psp's foothold (the pendulum after the hold swings about the real foot;
+                        # the landed foot, or before psp's restart the other one)
+                        ref_com[:2] += d.site_xpos[sole_site[swing_foot]][:2] - last_psp[swing_foot]
                     if cad.hold_launch:
                         # Cadence.hold_launch: across the heading at the feet's middle, then
                         # launched towards the new stance foot (the landed one)
@@ -1787,7 +1883,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
         d.ctrl[:] = u
         mujoco.mj_step2(m, d)
         ticks += 1
-        if np.any(np.abs(u) >= sat_lim):
+        if (np.abs(u) >= sat_lim).any():
             sat += 1
         com = d.subtree_com[pelvis]
         if t >= t0:

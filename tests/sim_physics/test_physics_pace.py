@@ -20,20 +20,25 @@ def _touchdowns(plan):
     return np.array(sorted(f.touchdown for f in plan.footholds if f.touchdown > 0.0))
 
 
+@pytest.mark.parametrize("pace", ["cassie", "cassie_quick"])
 @pytest.mark.parametrize("name,short", [("straight", True), ("straight", False), ("stop_restart", True)])
-def test_cassie_pace_plan_is_psps_own_and_passes_its_checks(name, short):
+def test_cassie_pace_plan_is_psps_own_and_passes_its_checks(name, short, pace):
     """Every step of the paced plan, recomputed by psp's transition map from the apex states and
     the executed actions, is viable (Theorem 3.1's checks), uses the pace's step length, and lands
-    each foot where the plan has it (a round trip through psp.transition)."""
+    each foot where the plan has it (a round trip through psp.transition); the quick start's plan
+    too (session 13)."""
     from psp.policy import KeyframePolicy
     from psp.trajectory import plan as psp_plan
 
-    _, plan, _ = scenarios.build(name, short=short, pace="cassie")
+    _, plan, _ = scenarios.build(name, short=short, pace=pace)
     rows = [("none", "large", "flat", False)] * (12 if short else 50) + [("none", "small", "flat", True)]
     if name == "stop_restart":
         rows = ([("none", "large", "flat", False)] * 6 + [("none", "small", "flat", True)]) * 2
-    traj = psp_plan(scenarios.paced_actions(rows, scenarios.CASSIE_PACE["d"]), x=1.0, y=1.35,
-                    policy=KeyframePolicy(v_target=scenarios.CASSIE_PACE["v_target"]))
+    policy = KeyframePolicy(v_target=scenarios.CASSIE_PACE["v_target"],
+                            v_start=scenarios.CASSIE_QUICK["v_start"] if pace == "cassie_quick" else None)
+    traj = psp_plan(scenarios.paced_actions(rows, scenarios.CASSIE_PACE["d"]), x=1.0, y=1.35, policy=policy)
+    starts = [n.v_apex for s, n in zip(traj.states, traj.states[1:]) if s.standing and n.v_apex > 0.0]
+    assert starts and np.allclose(starts, 0.35 if pace == "cassie_quick" else 0.1)
     assert np.allclose(sorted(f.touchdown for f in plan.footholds), sorted(traj.foot_times))
     # the step lengths and every transition's viability, from psp's own map
     moving = [(s, a, n) for s, a, n in zip(traj.states, traj.actions, traj.states[1:]) if not (s.standing and a.c_stop)]
@@ -62,11 +67,44 @@ def test_cassie_pace_steady_step_time_is_the_pendulums_and_the_walkers():
     assert gaps[0] > 1.0 and np.all(np.diff(gaps[:7]) < 0.0)
 
 
+def test_quick_start_steps_fit_the_walkers_step_from_the_first_one():
+    """psp's quick start (``pace="cassie_quick"``, ``KeyframePolicy(v_start=0.35)``): every
+    touch-down interval of scenario 2's plan up to the stop lies within 0.03 s of the walker's
+    T_ss + T_ds = 0.45 s, where from rest at 0.1 m/s (``pace="cassie"``) the first lasts 1.14 s.
+    The first two intervals against the pendulum by hand (x(t) = (v / omega) sinh(omega t) from an
+    apex at v; the switch where both feet's orbital energies agree, v_a^2 + (omega x)^2 =
+    v_b^2 + (omega (D - x))^2 for feet D apart, x from the first; the start leaves on the
+    asymptote, v_a = 0, from STOP_OFFSET ahead of its foot, so its feet are d + STOP_OFFSET apart):
+    interval k is the rest of one step after its switch plus the next step up to its switch."""
+    d, w, eps = scenarios.CASSIE_PACE["d"], K.OMEGA, K.STOP_OFFSET
+    _, slow, _ = scenarios.build("straight", short=True, pace="cassie")
+    assert np.diff(_touchdowns(slow))[0] > 1.1
+    _, plan, _ = scenarios.build("straight", short=True, pace="cassie_quick")
+    gaps = np.diff(_touchdowns(plan))[:-2]  # up to the stop
+    assert np.all(np.abs(gaps - 0.45) < 0.03), gaps
+
+    def switch(v_a, v_b, D):
+        return (v_b ** 2 - v_a ** 2 + (w * D) ** 2) / (2 * w ** 2 * D)
+
+    def t_to(x, v):  # from the apex at v to x ahead of the foot, or from -x behind it to the apex
+        return math.asinh(w * x / v) / w
+
+    v1, v2 = scenarios.CASSIE_QUICK["v_start"], scenarios.CASSIE_QUICK["v_target"]
+    D1 = d + eps
+    x1 = switch(0.0, v1, D1)  # the start, from the standing foot
+    x2 = switch(v1, v2, d)
+    x3 = switch(v2, v2, d)
+    hand = (t_to(D1 - x1, v1) + t_to(x2, v1), t_to(d - x2, v2) + t_to(x3, v2))
+    assert np.allclose(gaps[:2], hand, atol=2e-3), (gaps[:2], hand)
+
+
 def test_cassie_pace_is_offered_for_the_straight_scenarios_only():
     with pytest.raises(ValueError):
         scenarios.build("turns", short=True, pace="cassie")
     with pytest.raises(ValueError):
         scenarios.build("straight", short=True, pace="trot")
+    with pytest.raises(ValueError):
+        scenarios.build("stairs", short=True, pace="cassie_quick")
     _, default, _ = scenarios.build("straight", short=True)
     _, paced, _ = scenarios.build("straight", short=True, pace="cassie")
     span = lambda p: max(f.position[0] for f in p.footholds) - min(f.position[0] for f in p.footholds)  # noqa: E731
@@ -161,15 +199,56 @@ def test_one_to_one_steps_on_psps_footholds_in_order_at_psps_times(paced_run):
         assert math.hypot(td["actual"][0] - td["planned"][0], td["actual"][1] - td["planned"][1]) < 0.05
 
 
-@pytest.mark.xfail(strict=True, reason="session 12: psp's slow, narrow first steps at Cassie's pace fall "
-                                       "(2.99 s); docs/sim-mujoco.md, Physics, session 12")
-def test_one_to_one_walks_scenario_2_short_at_cassies_pace_completed(paced_run):
-    """Issue 12's aim for scenario 2 short, planned at Cassie's pace: every psp foothold stepped on,
-    no fall, foothold error within 0.03 m mean and 0.08 m max."""
-    plan, cad, r = paced_run
+#: the one-to-one setting on psp's quick start (session 13; docs/sim-mujoco.md, Physics, session 13):
+#: session 12's holds, psp's unaveraged CoM as the foot placement's goal, each step landing 25 ms
+#: before psp's touch-down and no hold after a touch-down longer than 0.05 s
+QUICK = dict(ONE_TO_ONE, v_window=0.02, v_window_lat=0.02, W=0.0, psp_delay=-0.025, hold_max=0.05)
+
+
+@pytest.fixture(scope="module")
+def quick_run(cassie_xml):
+    """Scenario 2 short planned at Cassie's pace with psp's quick start (``pace="cassie_quick"``),
+    walked in the :data:`QUICK` setting: (plan, cadence, run)."""
+    from sim.physics.cadence import keyframe_cadence, simulate_cadence
+    from sim.world import build_world
+
+    terrain, plan, _ = scenarios.build("straight", short=True, pace="cassie_quick")
+    cad = keyframe_cadence(**QUICK)
+    return plan, cad, simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+
+
+def test_one_to_one_walks_scenario_2_short_with_psps_quick_start_completed(quick_run):
+    """Issue 12's `completed` for scenario 2 short, planned by psp at Cassie's pace with its quick
+    start: no fall, no assistance, the whole run walked and stood, and every psp foothold stepped
+    on by one own step each, in psp's order, none released, every correction within psp's bound;
+    the holds are psp's times (by hand, against the recorded times) capped at ``hold_max``; the
+    paper's criteria hold on the physical CoM at every checked step."""
+    plan, cad, r = quick_run
     m = r.metrics
-    assert m["falls"] == 0 and m["completed"]
+    assert m["falls"] == 0, m["fall"]
+    assert m["completed"] and m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    assert m["footholds_unmatched"] == 0 and m["keyframes_released"] == 0
+    assert m["foothold_correction_max"] <= cad.psp_bound
+    assert m["criteria_violations"] == 0 and m["checked"] > 0
+    psp_order = sorted(((fh.touchdown, f, k) for f in ("left", "right") for k, fh in enumerate(plan.foot_sequence(f))
+                        if k >= 1))
+    tds = r.touchdowns
+    assert [td.get("psp") for td in tds[:len(psp_order)]] == [[f, k] for _, f, k in psp_order]
+    assert all("psp" not in td and "released" not in td for td in tds[len(psp_order):])  # the stop steps
+    for td, (t_next, _, _) in zip(tds, psp_order[1:]):
+        hand = min(max(t_next + cad.psp_delay - cad.T_ss - (td["time"] + cad.T_ds), 0.0), cad.hold_max)
+        assert abs(td["hold"] - hand) < 1e-3
+
+
+@pytest.mark.xfail(strict=True, reason="session 13: completed, but foothold error 0.037 m mean, 0.086 m max and "
+                                       "CoM RMS 0.23 m; docs/sim-mujoco.md, Physics, session 13")
+def test_one_to_one_quick_start_meets_issue_12s_foothold_and_com_bounds(quick_run):
+    """Issue 12's bounds on the same run: foothold error within 0.03 m mean and 0.08 m max, CoM
+    RMS error within 0.05 m."""
+    _plan, _cad, r = quick_run
+    m = r.metrics
     assert m["foothold_error_mean"] <= 0.03 and m["foothold_error_max"] <= 0.08
+    assert m["com_rms_error"] <= 0.05
 
 
 def test_keyframe_setting_walks_scenario_2_short_at_cassies_pace_without_a_fall(cassie_xml):
