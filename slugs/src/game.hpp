@@ -98,8 +98,9 @@ class Game;
 /// The controllable predecessor of a game whose every nu X is one step,
 ///   cpre(T) = forall x'. (rho_e -> exists y'. (B & T'))    (B: rho_s, or its factor B)
 /// with the single-valued clusters of rho_e quantified inside the relational product, exact
-/// on the reachable states only: for the realizability verdict (docs/slugs.md, "Levers,
-/// ninth round").
+/// on the reachable states only: for the realizability verdict and the explicit strategy,
+/// which read the fixpoint there only (docs/slugs.md, "Levers, ninth round" and "tenth
+/// round").
 ///
 /// A cluster C_k that is a component of its own (no other cluster mentions its primed inputs
 /// Q_k, so it reads only current bits besides them) is single-valued at a state where it allows
@@ -111,6 +112,8 @@ class Game;
 /// state's cpre reads its target at successors, which are reachable, and the initial
 /// condition reads initial states, so every iterate of the fixpoint is exact on N whatever
 /// cpre() gives elsewhere (TRUE on the unreachable multi-valued states), and so is the verdict.
+/// An explicit strategy (strategy.cpp) reads Z at the initial states and Z and the layers at
+/// successors of the states it visits, which are reachable, so it is the same too.
 class FusedCpre {
 public:
     FusedCpre() = default;
@@ -122,6 +125,15 @@ public:
     bool active() const { return active_; }
     /// cpre(T) for T' = `target_primed`: exact on the reachable states.
     bdd cpre(const bdd& target_primed) const;
+    /// Bounds on the targets to come: until the next call, every `target_primed` passed to
+    /// cpre() lies between `lo` and `hi` (primed targets) on the reachable states within
+    /// rho_e's range. The old form on the multi-valued states is monotone in the target, so
+    /// where it gives the same BDD for both bounds it gives that BDD (on the states it is read
+    /// at) for every target between them, and cpre() then reuses it. Computes the old form for
+    /// both bounds. On the fine spec the two are equal in every Z iteration (the multi-valued
+    /// states are those where the kinematics leaves the robot's next cell free), so the old
+    /// form is computed 10 times instead of 109.
+    void bound_targets(const bdd& lo, const bdd& hi);
     /// N (over unprimed bits; an over-approximation of the reachable states, closed under
     /// successors).
     const bdd& reachable() const { return reachable_; }
@@ -139,6 +151,11 @@ private:
     std::vector<bdd> multi_parts_, multi_cubes_;  ///< C_k & multi_ and Q_k, per fused cluster
     std::vector<bdd> rest_parts_, rest_cubes_;    ///< the other clusters, outermost first, and their schedule's cubes
     bdd free_;       ///< primed inputs that no cluster mentions (quantified universally)
+    bool verbose_ = false;
+    bool multi_fixed_ = false;  ///< the old form is `multi_value_` for every target within the bounds
+    bdd multi_value_;
+    /// The old form forall Q_F. (C_F & multi_ -> exists y'. (B & multi_ & T')): TRUE off multi_.
+    bdd multi_form(const bdd& target_primed) const;
 };
 
 /// The game of a Spec (Bloem et al., JCSS 2012, Sec. 3): theta_e, theta_s, rho_e, rho_s as

@@ -102,11 +102,11 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
 
     std::vector<GoalLayers> layers(opts.keep_layers ? nj : 0);
 
-    // When every nu X is one cpre and only the verdict is read, the single-valued clusters of
-    // rho_e are quantified inside the relational product (game.hpp, FusedCpre): the iterates
-    // are then exact on the reachable states only.
+    // When every nu X is one cpre and the result is read at reachable states only, the
+    // single-valued clusters of rho_e are quantified inside the relational product (game.hpp,
+    // FusedCpre): the iterates are then exact on the reachable states only.
     FusedCpre fused;
-    if (opts.verdict_only && !stays_possible && !opts.keep_layers && bounds.z_start == bddtrue && bounds.y_floor == bddfalse)
+    if (opts.reachable_only && !stays_possible && bounds.z_start == bddtrue && bounds.y_floor == bddfalse)
         fused = FusedCpre(g, trans_b, opts.verbose);
     // Targets are primed through prime_target: simplified to the inputs rho_e can move to,
     // which changes no cpre (see Game::prime_target) and shrinks what forall_env works on.
@@ -120,6 +120,13 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
     bdd z = bounds.z_start;
     for (;;) {
         ++res.outer_iterations;
+        // With the fused cpre, sift once more when Z iteration 2 starts, the first time the
+        // targets carry a Z other than TRUE. Its operations produce fewer nodes per CPU second
+        // (about 2.2 us a node on the fine spec, against 0.9-1.9 us elsewhere), so the
+        // node-counted trigger (Game::checkpoint) no longer fires after the first layer: the
+        // budget it sets there (11M nodes) outlasts the fixpoint's 9.6M. On the fine spec this
+        // sifting makes the run 0.87x (docs/slugs.md, tenth round); other games are unchanged.
+        if (fused.active() && res.outer_iterations == 2) g.checkpoint(true);
         bdd z_next = z;
         const bdd z_primed = target(z);
         for (size_t j = 0; j < nj; ++j) {
@@ -132,6 +139,9 @@ Gr1Result solve_gr1(Game& g, const Guarantees& sys, const SolveOptions& opts, co
                 layers[j].x.clear();
             }
             bdd y = bounds.y_floor & z;
+            // Every target of this mu Y, goal_and_z | Y', lies between goal_and_z | Y_0' and
+            // Z' (Y grows from Y_0 inside Z, and goal_and_z is within Z').
+            if (fused.active()) fused.bound_targets(goal_and_z | target(y), z_primed);
             size_t layers_count = 0;
             for (size_t k = 0;; ++k, ++layers_count) {
                 // Targets that do not depend on X: the goal inside Z, or a lower Y layer;
