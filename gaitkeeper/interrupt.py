@@ -42,12 +42,32 @@ def _raise_interrupt(signum, frame):  # noqa: ARG001 - the signal module's signa
     raise KeyboardInterrupt(signal.Signals(signum).name)
 
 
+def _unraisable(unraisable) -> None:
+    """``sys.unraisablehook`` while :func:`install` is in force: our handler's
+    ``KeyboardInterrupt``, raised where Python cannot propagate it (an at-fork hook, a
+    ``__del__``, a weakref callback such as importlib's module-lock one), is not printed as
+    "Exception ignored in ... Traceback": the signal is remembered and :func:`check` (called by
+    :func:`spawn` and :func:`wait`) raises it again where it can propagate. Anything else goes
+    to the hook that was there before."""
+    if isinstance(unraisable.exc_value, KeyboardInterrupt) and _pending is not None:
+        return
+    _previous_unraisable(unraisable)
+
+
+_previous_unraisable = sys.unraisablehook
+
+
 def install() -> None:
     """In the main thread: SIGINT and SIGTERM raise ``KeyboardInterrupt`` (SIGINT's handler is
     ours where it was Python's own, or where a parent left it ignored) and remember the signal
-    for :func:`check`."""
+    for :func:`check`; such an interrupt raised where Python must ignore it is not printed
+    (:func:`_unraisable`)."""
+    global _previous_unraisable
     if threading.current_thread() is not threading.main_thread():
         return
+    if sys.unraisablehook is not _unraisable:
+        _previous_unraisable = sys.unraisablehook
+        sys.unraisablehook = _unraisable
     signal.signal(signal.SIGTERM, _raise_interrupt)
     if signal.getsignal(signal.SIGINT) in (signal.SIG_IGN, signal.SIG_DFL, signal.default_int_handler):
         signal.signal(signal.SIGINT, _raise_interrupt)

@@ -6,10 +6,13 @@ synth`` then waited for its child (the CI run of session 12 saw it once, at load
 ``gaitkeeper.interrupt.spawn`` checks after the fork. The hook below delivers the signal at
 exactly that moment, so the test is deterministic. The same holds for a signal handled inside a
 finaliser (``__del__``, a weakref callback, the garbage collector): ``gaitkeeper.interrupt.wait``
-checks while it waits for a child, where a plain ``wait()`` would block until the child ends."""
+checks while it waits for a child, where a plain ``wait()`` would block until the child ends; and
+Python's "Exception ignored in ... Traceback" for such an interrupt is not printed (a SIGTERM that
+landed in importlib's module-lock weakref callback printed one in session 13's CI)."""
 
 from __future__ import annotations
 
+import signal
 import subprocess
 import sys
 
@@ -28,7 +31,7 @@ try:
 except KeyboardInterrupt:
     print("interrupted")
     sys.exit(130)
-print("not interrupted, child", proc.pid)
+print("not interrupted, child", proc.pid, "pending", interrupt._pending)
 proc.kill()
 sys.exit(0)
 """
@@ -39,6 +42,7 @@ def test_a_signal_during_the_fork_is_not_lost(sig):
     code = CHILD.format(sig=sig, spawn="interrupt.spawn")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 130 and proc.stdout.strip() == "interrupted", (proc.stdout, proc.stderr)
+    assert "Exception ignored" not in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
 
 
 def test_the_hook_does_lose_the_exception_of_a_plain_popen():
@@ -46,7 +50,8 @@ def test_the_hook_does_lose_the_exception_of_a_plain_popen():
     code = CHILD.format(sig="SIGINT", spawn="subprocess.Popen")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0 and proc.stdout.startswith("not interrupted"), (proc.stdout, proc.stderr)
-    assert "KeyboardInterrupt" in proc.stderr  # printed as "Exception ignored in ..."
+    # the signal did arrive (the handler remembered it), yet no exception reached the caller
+    assert proc.stdout.split()[-1] == str(int(signal.SIGINT)), proc.stdout
 
 
 # A signal handled inside a __del__ method (as the garbage collector may run one at any
@@ -69,7 +74,7 @@ except KeyboardInterrupt:
     print("interrupted after %.1f s" % (time.monotonic() - started))
     proc.kill()
     sys.exit(130)
-print("not interrupted, waited %.1f s" % (time.monotonic() - started))
+print("not interrupted, waited %.1f s, pending %s" % (time.monotonic() - started, interrupt._pending))
 """
 
 
@@ -78,6 +83,8 @@ def test_a_signal_lost_in_a_finaliser_still_stops_the_wait():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 130 and proc.stdout.startswith("interrupted"), (proc.stdout, proc.stderr)
     assert float(proc.stdout.split()[2]) < 5.0  # not the child's 30 s
+    # the ignored exception is not printed either (interrupt._unraisable): exit 130, no traceback
+    assert "Exception ignored" not in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
 
 
 def test_a_plain_wait_does_lose_the_signal_of_a_finaliser():
@@ -86,5 +93,16 @@ def test_a_plain_wait_does_lose_the_signal_of_a_finaliser():
     code = WAITER.format(sleep=2, wait="proc.wait()")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0 and proc.stdout.startswith("not interrupted"), (proc.stdout, proc.stderr)
-    assert float(proc.stdout.split()[3]) >= 1.5
-    assert "KeyboardInterrupt" in proc.stderr  # printed as "Exception ignored in ..."
+    assert float(proc.stdout.split()[3].rstrip(",")) >= 1.5
+    assert proc.stdout.split()[-1] == str(int(signal.SIGTERM)), proc.stdout  # it did arrive
+
+
+def test_other_ignored_exceptions_are_still_printed():
+    """Only our handler's interrupt is kept quiet: any other exception Python must ignore (here a
+    ``ValueError`` in a ``__del__``) still reaches the hook that was there before."""
+    code = ("from gaitkeeper import interrupt\ninterrupt.install()\n"
+            "class Broken:\n    def __del__(self):\n        raise ValueError('planted')\n"
+            "Broken()\nprint('ran on')\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0 and proc.stdout.strip() == "ran on", (proc.stdout, proc.stderr)
+    assert "Exception ignored in" in proc.stderr and "ValueError: planted" in proc.stderr, proc.stderr
