@@ -430,6 +430,16 @@ class Cadence:
     # ((0, 0): off; docs/sim-mujoco.md, Physics, session 13)
     k_int: tuple = (0.0, 0.0)
     k_int_max: float = 0.2
+    # session 13 (stop13; False: off): with ``one_to_one``, psp's stop is aimed at the capture
+    # point of the CoM's own state (:func:`capture_stop_foothold`), not psp's: along the heading
+    # psp's stop foot lands on it and the foot psp sets down beside the stop foot (its last
+    # foothold, or the one before psp's restart on that foot) so that the feet's middle lies on it
+    # (:func:`stop_capture_foothold`: the change from psp's foothold within ``psp_bound``, the
+    # along-heading part first, reported as the step's correction; across the heading ALIP's
+    # correction in what room is left).  Why: psp's CoM comes to rest exactly over its stop foot;
+    # the walker's, a few cm behind and slower, stopped short of the feet and fell back or stepped
+    # back (docs/sim-mujoco.md, Physics, session 13 (the stop; stop13))
+    stop_capture: bool = False
 
 
 @dataclass(frozen=True)
@@ -489,6 +499,15 @@ class PspFootholds:
         last)."""
         heads = [q[0] for q in self.pending.values() if q]
         return min(heads, key=lambda st: st.time) if heads else None
+
+    def beside(self, st: OwnStep) -> bool:
+        """Whether pending ``st`` (the head of its foot's queue) is the foot psp sets down beside
+        its stop foot (``Cadence.stop_capture``): psp's next foothold after it is none, or the
+        same foot's again (psp's restart on it)."""
+        q = self.pending[st.foot]
+        own = q[1] if len(q) > 1 and q[0] is st else None
+        other = self.pending["right" if st.foot == "left" else "left"]
+        return not other or (own is not None and own.time < other[0].time)
 
     def claim_next(self, foot: str) -> OwnStep | None:
         """:meth:`next`, and it is no longer pending: the own steps of a foot take that foot's
@@ -954,6 +973,21 @@ def capture_stop_foothold(x_rel, L, t_switch: float, omega: float, mass: float, 
     return 2.0 * (x_s + L_s / (mass * height * omega))
 
 
+def stop_capture_foothold(xy, nominal_xy, capture_xy, fw, bound: float):
+    """psp's stop aimed at the CoM's own capture point (``Cadence.stop_capture``): the foothold
+    (x, y) [m] whose change from psp's foothold ``nominal_xy`` is, along the heading ``fw`` (unit,
+    (2,)), that of ``capture_xy`` (the wanted foothold: the capture point for psp's stop foot,
+    :func:`capture_stop_foothold` for the foot beside it, plus the stance contact) clipped to
+    ``bound`` [m] (``Cadence.psp_bound``), and across it that of ``xy`` (psp's foothold as ALIP
+    corrected it) clipped to the room the bound leaves: the change's length is at most
+    ``bound``."""
+    xy, nom, fw = (np.asarray(a, float) for a in (xy, nominal_xy, fw))
+    nl = np.array([-fw[1], fw[0]])
+    sag = float(np.clip((np.asarray(capture_xy, float) - nom) @ fw, -bound, bound))
+    room = math.sqrt(max(bound * bound - sag * sag, 0.0))
+    return nom + sag * fw + float(np.clip((xy - nom) @ nl, -room, room)) * nl
+
+
 def cop_floor_polygon(points, fz_min: float, weight: float):
     """The corners of the region the centre of pressure can reach when each of the contact
     ``points`` (k, 2+) carries at least ``fz_min`` [N] of the total normal force ``weight`` [N]
@@ -1250,6 +1284,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     bias = {f: np.array(cad.observer_init, float) for f in FEET}  # the observed model miss per foot (sagittal, outwards), Cadence.observer
     sw_apex = 0.0
     sw_tread = 0.0  # Cadence.tread_back: this step's shift along the heading onto a tread [m]
+    sw_psp_stop = 0.0  # Cadence.stop_capture: 1 psp's foot beside its stop foot, 0.5 the stop foot, else 0
     sw_stop = None  # Cadence.stand_capture: this stop step's kind ("capture" or "alip"), else None
     landed_stop = None  # ... and the kind of the step that landed last
     sw_ground0 = 0.0  # the ground under the swing foot where it lifted off (Cadence.height_blend)
@@ -1280,9 +1315,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
         """Keyframe mode: psp's foothold the step of ``foot`` starting now lands on (or None),
         and psp's foothold of the step after it (or None); the step's release state is reset."""
         nonlocal nominal, upcoming, upcoming_in, T_sw, sw_release_next, sw_release_pred, sw_release_limit
-        nonlocal sw_release_tread, sw_hold_next
+        nonlocal sw_release_tread, sw_hold_next, sw_psp_stop
         T_sw = cad.T_ss
         sw_hold_next = 0.0
+        sw_psp_stop = 0.0
         sw_release_next, sw_release_pred, sw_release_limit = False, None, ""
         sw_release_tread = False
         if psp_feet is None:
@@ -1296,6 +1332,13 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                             if nominal is not None and upcoming is not None else 0.0)
             if cad.hold_max is not None and (upcoming is None or upcoming.foot != foot):
                 sw_hold_next = min(sw_hold_next, cad.hold_max)  # Cadence.hold_max (not before a restart)
+            if cad.stop_capture and nominal is not None:
+                # Cadence.stop_capture: psp's stop foot (the next one is set down beside it) lands
+                # on the capture point, the foot beside it puts the feet's middle there
+                if upcoming is None or upcoming.foot == foot:
+                    sw_psp_stop = 1.0
+                elif upcoming.foot != foot and psp_feet.beside(upcoming):
+                    sw_psp_stop = 0.5
             return
         t_td = t_now + cad.T_ss
         nominal = psp_feet.claim(foot, t_td)
@@ -1590,6 +1633,14 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         lim = release_limit(pr, cad)
                         if lim:
                             sw_release_next, sw_release_limit = True, lim
+                    if ok and sw_psp_stop:
+                        # Cadence.stop_capture: psp's stop along the heading on the CoM's own
+                        # capture point (the stop foot) or the feet's middle there (the foot
+                        # beside it), within psp's bound
+                        p_stop = sw_psp_stop * capture_stop_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t,
+                                                                     w, mass, h)
+                        kf_xy = stop_capture_foothold(kf_xy, nominal.position[:2], contact[:2] + p_stop, fw,
+                                                      cad.psp_bound)
                     if ok and not sw_release_next and not sw_release_tread:
                         xy = kf_xy
                     else:

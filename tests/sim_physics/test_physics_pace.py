@@ -130,6 +130,43 @@ def test_claim_next_hands_each_foots_footholds_out_in_order_whatever_the_time():
     assert feet.claim_next("left") is None
 
 
+@pytest.mark.parametrize("name,n_stops", [("straight", 1), ("stop_restart", 2)])
+def test_beside_finds_the_foot_psp_sets_down_beside_its_stop_foot(name, n_stops):
+    """``PspFootholds.beside`` (session 13, stop13) holds for exactly the psp footholds set down
+    beside the foot before them (along the heading within 5 cm of it, where psp's walking steps
+    are 0.2 m apart: the geometry, not psp's order of feet): scenario 2 has one (its end), scenario
+    4 two (its stop in the middle, then the end)."""
+    _, plan, _ = scenarios.build(name, short=True, pace="cassie_quick")
+    feet = PspFootholds(plan, window=0.45)
+    prev, found = None, 0
+    while not feet.done():
+        st = feet.earliest()
+        side_by_side = prev is not None and prev.foot != st.foot and abs(st.position[0] - prev.position[0]) < 0.05
+        assert feet.beside(st) == side_by_side, (st.psp, st.position, prev and prev.position)
+        found += side_by_side
+        prev = feet.claim_next(st.foot)
+        assert prev is st
+    assert found == n_stops
+
+
+def test_stop_capture_foothold_takes_the_capture_point_along_the_heading_first():
+    """``stop_capture_foothold`` against hand values on a heading of 30 degrees: the change from
+    psp's foothold along the heading is the wanted foothold's (clipped to the bound), across it
+    ALIP's within the room the bound leaves (sqrt(0.08^2 - 0.05^2) = 0.06245 m)."""
+    from sim.physics.cadence import stop_capture_foothold
+
+    fw = np.array([math.cos(math.pi / 6), math.sin(math.pi / 6)])
+    nl = np.array([-fw[1], fw[0]])
+    nom = np.array([1.0, 2.0])
+    got = stop_capture_foothold(nom + 0.1 * nl, nom, nom + 0.05 * fw + 0.3 * nl, fw, 0.08)
+    assert np.allclose(got, nom + 0.05 * fw + math.sqrt(0.08 ** 2 - 0.05 ** 2) * nl, atol=1e-12)
+    got = stop_capture_foothold(nom - 0.03 * nl, nom, nom + 0.02 * fw, fw, 0.08)  # both within: as asked
+    assert np.allclose(got, nom + 0.02 * fw - 0.03 * nl, atol=1e-12)
+    got = stop_capture_foothold(nom + 0.05 * nl, nom, nom - 0.2 * fw, fw, 0.08)  # behind, past the bound
+    assert np.allclose(got, nom - 0.08 * fw, atol=1e-12)
+    assert np.linalg.norm(got - nom) <= 0.08 + 1e-12
+
+
 def test_hold_launch_lands_the_capture_point_half_way_to_the_next_foot():
     """hold_lateral's launch, integrated as the linear inverted pendulum it is (a centre of
     pressure D behind the middle, then the new stance foot's line for ``t_touch``), ends with the
@@ -265,3 +302,37 @@ def test_keyframe_setting_walks_scenario_2_short_at_cassies_pace_without_a_fall(
     _r, m = keyframe_walk(cassie_xml, terrain, plan, cad)  # each psp foothold stepped on or released, once
     assert m["footholds_unmatched"] == m["keyframes_released"] <= 9
     assert m["criteria_violations"] == 0 and m["checked"] > 0
+
+
+#: psp's stop aimed at the CoM's own capture point (session 13, stop13; docs/sim-mujoco.md,
+#: Physics, session 13 (the stop; stop13)): :data:`QUICK`, twice the sagittal position feedback
+#: (which the full walk needs: with ``k_pos`` 1 it drifts behind and falls walking) and
+#: ``stop_capture``
+STOP = dict(QUICK, k_pos=(2.0, 1.0), stop_capture=True)
+
+
+def test_stop_capture_walks_the_full_scenario_2_with_psps_quick_start_completed(cassie_xml):
+    """Issue 12's `completed` for the full scenario 2 (10 m), planned by psp at Cassie's pace with
+    its quick start, walked in the :data:`STOP` setting: no fall, no assistance, every one of psp's
+    footholds stepped on by one own step each in psp's order, none released, every correction
+    within psp's bound, and the stand after psp's last foothold reached without a stop step (psp's
+    stop foot and the foot beside it aimed at the CoM's own capture point: before, the walker
+    stepped back and forth there and fell at 26.68 s); the paper's criteria hold on the physical
+    CoM at every checked step."""
+    from sim.physics.cadence import keyframe_cadence, simulate_cadence
+    from sim.world import build_world
+
+    terrain, plan, _ = scenarios.build("straight", short=False, pace="cassie_quick")
+    cad = keyframe_cadence(**STOP)
+    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+    m = r.metrics
+    assert m["falls"] == 0, m["fall"]
+    assert m["completed"] and m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    assert m["footholds_unmatched"] == 0 and m["keyframes_released"] == 0
+    assert m["foothold_correction_max"] <= cad.psp_bound + 1e-9
+    assert m["criteria_violations"] == 0 and m["checked"] > 0
+    psp_order = sorted(((fh.touchdown, f, k) for f in ("left", "right") for k, fh in enumerate(plan.foot_sequence(f))
+                        if k >= 1))
+    tds = r.touchdowns
+    assert [td.get("psp") for td in tds] == [[f, k] for _, f, k in psp_order]  # and no stop step after them
+    assert all(td["correction_norm"] <= cad.psp_bound + 1e-9 for td in tds)
