@@ -311,18 +311,20 @@ def test_keyframe_setting_walks_scenario_2_short_at_cassies_pace_without_a_fall(
 STOP = dict(QUICK, k_pos=(2.0, 1.0), stop_capture=True)
 
 
-def test_stop_capture_walks_the_full_scenario_2_with_psps_quick_start_completed(cassie_xml):
-    """Issue 12's `completed` for the full scenario 2 (10 m), planned by psp at Cassie's pace with
-    its quick start, walked in the :data:`STOP` setting: no fall, no assistance, every one of psp's
+@pytest.mark.parametrize("short", [True, False])
+def test_stop_capture_walks_scenario_2_with_psps_quick_start_completed(cassie_xml, short):
+    """Issue 12's `completed` for scenario 2, short and full (10 m), planned by psp at Cassie's
+    pace with its quick start, walked in the :data:`STOP` setting: no fall, no assistance, every one of psp's
     footholds stepped on by one own step each in psp's order, none released, every correction
     within psp's bound, and the stand after psp's last foothold reached without a stop step (psp's
     stop foot and the foot beside it aimed at the CoM's own capture point: before, the walker
-    stepped back and forth there and fell at 26.68 s); the paper's criteria hold on the physical
+    stepped back and forth there: the full walk fell at 26.68 s, the short one at 8.57 s in this
+    setting without ``stop_capture``); the paper's criteria hold on the physical
     CoM at every checked step."""
     from sim.physics.cadence import keyframe_cadence, simulate_cadence
     from sim.world import build_world
 
-    terrain, plan, _ = scenarios.build("straight", short=False, pace="cassie_quick")
+    terrain, plan, _ = scenarios.build("straight", short=short, pace="cassie_quick")
     cad = keyframe_cadence(**STOP)
     r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
     m = r.metrics
