@@ -441,7 +441,8 @@ class Cadence:
     # back (docs/sim-mujoco.md, Physics, session 13 (the stop; stop13))
     stop_capture: bool = False
     # ... and at psp's stop before its restart: "both" feet so aimed, only the "stop" foot (the
-    # foot beside it, the restart's first, psp's as ALIP corrects it), or "none"
+    # foot beside it, the restart's first, psp's as ALIP corrects it), only the foot "beside" it,
+    # or "none"
     stop_capture_restart: str = "both"
 
 
@@ -1339,10 +1340,10 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 # Cadence.stop_capture: psp's stop foot (the next one is set down beside it) lands
                 # on the capture point, the foot beside it puts the feet's middle there
                 restart = cad.stop_capture_restart
-                if upcoming is None or (upcoming.foot == foot and restart == "both"):
+                if upcoming is None or (upcoming.foot == foot and restart in ("both", "beside")):
                     sw_psp_stop = 1.0
                 elif upcoming.foot != foot and psp_feet.beside(upcoming) and (
-                        restart != "none" or psp_feet.next(foot) is None):
+                        restart in ("both", "stop") or psp_feet.next(foot) is None):
                     sw_psp_stop = 0.5
             return
         t_td = t_now + cad.T_ss
