@@ -119,6 +119,13 @@ psp step and completed without a fall; the full scenario 2 takes all 52 psp foot
 and falls in the stop steps after them; scenario 4 short falls in the restarted walk
 (docs/sim-mujoco.md, Physics, session 13).
 
+Session 13 (stop13; off by default): ``stop_capture`` aims psp's stop at the capture point of the
+CoM's own state, not psp's (:meth:`PspFootholds.beside`, :func:`stop_capture_foothold`): psp's
+stop foot on it along the heading, the foot beside it so that the feet's middle is there, each
+within ``psp_bound``.  Measured: the full scenario 2 on psp's quick start is then walked one own
+step per psp step and completed without a fall and without a stop step; scenario 4 short still
+falls (docs/sim-mujoco.md, Physics, session 13 (psp's stop at the CoM's own capture point)).
+
 Session 11, stairs (all off by default): ``stair_plan`` (each step's sagittal foothold planned
 with the next ones on the treads, :func:`stair_preview` over :func:`tread_windows`; a pinned step
 it takes out of the bound is released, reason "tread"), ``alip_drop`` (a step onto other ground
