@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 
+from sim.physics import scenarios
 from sim.physics.alip import G, alip_flow, alip_foothold
 from sim.physics.cadence import stair_preview, tread_windows
 
@@ -158,3 +159,102 @@ def test_stair_plan_puts_every_planned_step_on_a_tread_down_to_the_third(cassie_
         assert on_one_tread(*td["target"]), td
     assert max(td["target"][0] for td in planned) > 2.81  # the third tread (2.81-3.21 m)
     assert m["foothold_correction_max"] <= cad.psp_bound
+
+
+# -- session 13 (stairs13): psp's plan of the stair cell at Cassie's pace ---------------------------
+
+#: the short plan's sagittal footholds by hand (treads 2.01-2.41, 2.41-2.81, 2.81-3.21 m at 0.3,
+#: 0.2, 0.1 m; the ground from 3.21 m): 0.2 m steps on top from 1.21 m while the toe stays 0.1 m
+#: short of the nose (1.81 + 0.1 <= 1.91), two footholds 0.17 and 0.27 m past each nose, 0.2 m
+#: steps on the ground for 0.6 m, then psp's 0.2 m stop (both feet together)
+_PACED_SHORT = [(1.21, 0.4), (1.41, 0.4), (1.61, 0.4), (1.81, 0.4), (2.18, 0.3), (2.28, 0.3), (2.58, 0.2),
+                (2.68, 0.2), (2.98, 0.1), (3.08, 0.1), (3.38, 0.0), (3.58, 0.0), (3.78, 0.0), (3.98, 0.0), (3.98, 0.0)]
+
+
+@pytest.mark.parametrize("short,pace", [(True, "cassie"), (False, "cassie"), (True, "cassie_quick")])
+def test_paced_stairs_are_psps_own_plan_of_the_same_cell_two_footholds_a_tread(short, pace):
+    """``build("stairs", pace="cassie")``: the default plan's stair cell (the same boxes), psp's
+    plan on it (every transition recomputed by psp's transition map is viable, Theorem 3.1's
+    checks, and the plan's touch-downs are the trajectory's), every foothold with the whole 0.2 m
+    foot on one level at the foothold's own height (the terrain sampled every 1 cm), two footholds
+    on each tread of the cell, and the short plan's footholds the hand-derived ones."""
+    from psp.transition import transition
+
+    terrain, plan, push = scenarios.build("stairs", short=short, pace=pace)
+    default_terrain, default_plan, _ = scenarios.build("stairs", short=short)
+    assert push is None and terrain.stairs == default_terrain.stairs
+    traj = scenarios.paced_stairs_trajectory(terrain, short, pace)
+    assert np.allclose(sorted(f.touchdown for f in plan.footholds), sorted(traj.foot_times))
+    moving = [(s, a, n) for s, a, n in zip(traj.states, traj.actions, traj.states[1:]) if not (s.standing and a.c_stop)]
+    assert len(moving) >= 13
+    for s, a, n in moving:
+        step = transition(s.v_apex, s.dy2, a.i_st.lateral_sign, a.d, a.dtheta, n.v_apex, a.dz_foot)
+        assert bool(np.all(step.viable)), step.failed()
+    feet = sorted((f for f in plan.footholds if f.touchdown > 0.0), key=lambda f: f.touchdown)
+    for f in feet:
+        x, y, z = f.position
+        for u in np.arange(-0.1, 0.1 + 1e-9, 0.01):
+            assert terrain.height_at(x + u, y) == pytest.approx(z, abs=1e-9), (f, u)
+    for st in terrain.stairs:
+        if st.x_max - st.x_min < 0.5:  # a tread
+            on = [f.position[0] for f in feet if st.x_min <= f.position[0] < st.x_max]
+            assert len(on) == 2 and on[1] - on[0] == pytest.approx(0.1)
+    if short:
+        assert [(round(f.position[0], 6), round(f.position[2], 6)) for f in feet] == _PACED_SHORT
+        assert len(feet) > len([f for f in default_plan.footholds if f.touchdown > 0.0]) + 4
+    else:  # down and up: the same cell's eight treads walked, ending 0.4 m up
+        assert max(f.position[0] for f in feet) > 5.61 and feet[-1].position[2] == pytest.approx(0.4)
+
+
+
+#: session 13's best setting on psp's stairs at Cassie's pace (docs/sim-mujoco.md, Physics, session
+#: 13 (stairs at Cassie's pace)): keyframe mode, session 10's stairs fields, psp's footholds aimed at
+#: psp's own times
+PACED_STAIRS = dict(tread_back=0.16, tread_front=0.12, terrain_apex=True, height_blend=True, psp_delay=0.0)
+
+
+@pytest.fixture(scope="module")
+def paced_stairs_run(cassie_xml):
+    """Scenario 5 short planned by psp at Cassie's pace, walked in :data:`PACED_STAIRS` (one run for
+    the two tests below): (terrain, plan, cadence, run)."""
+    from sim.physics.cadence import keyframe_cadence, simulate_cadence
+    from sim.world import build_world
+
+    terrain, plan, _ = scenarios.build("stairs", short=True, pace="cassie")
+    cad = keyframe_cadence(**PACED_STAIRS)
+    return terrain, plan, cad, simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
+
+
+def test_paced_stairs_are_walked_down_all_four_risers(paced_stairs_run):
+    """On psp's stairs at Cassie's pace the keyframe walker steps down all four risers: a foot
+    touches down on the ground past the last nose (3.21 m; the default plan's best setting never
+    passes the third tread, docs: 6.8 s), each psp foothold handled at most once, every claimed one
+    within psp's bound and every other reported as released; no assistance, QP failure or
+    collision.  Measured: it then falls on the ground at 7.70 s (the xfail below)."""
+    terrain, plan, cad, r = paced_stairs_run
+    m = r.metrics
+    assert m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    nose = max(st.x_max for st in terrain.stairs)
+    down = [td for td in r.touchdowns if td["actual"][0] > nose + 0.1]
+    assert down and all(terrain.height_at(*td["actual"]) == 0.0 for td in down)
+    handled = [tuple(td["psp"]) for td in r.touchdowns if "psp" in td] + \
+        [tuple(td["released"]) for td in r.touchdowns if "released" in td]
+    assert len(handled) == len(set(handled)) and len(handled) >= 8
+    for td in r.touchdowns:
+        if "psp" in td:
+            assert td["correction_norm"] <= cad.psp_bound + 1e-9, td
+    assert m["foothold_correction_max"] <= cad.psp_bound
+
+
+@pytest.mark.xfail(strict=True, reason="session 13: psp's stairs at Cassie's pace are walked down all four "
+                                       "risers, then Cassie runs away on the ground and falls (7.70 s); "
+                                       "docs/sim-mujoco.md, Physics, session 13 (stairs at Cassie's pace)")
+def test_paced_stairs_walked_without_a_fall(paced_stairs_run):
+    """Issue 12's aim for scenario 5 short on psp's plan at Cassie's pace: no fall, every psp
+    foothold stepped on within the bound or released (each reported once)."""
+    from tests.sim_physics.walking import walked_every_psp_foothold
+
+    _terrain, plan, cad, r = paced_stairs_run
+    assert r.metrics["falls"] == 0, r.metrics["fall"]
+    assert walked_every_psp_foothold(plan, r)
+    assert r.metrics["foothold_correction_max"] <= cad.psp_bound
