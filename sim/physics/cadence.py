@@ -445,7 +445,7 @@ class Cadence:
     # along-heading part first, reported as the step's correction; across the heading ALIP's
     # correction in what room is left).  Why: psp's CoM comes to rest exactly over its stop foot;
     # the walker's, a few cm behind and slower, stopped short of the feet and fell back or stepped
-    # back (docs/sim-mujoco.md, Physics, session 13 (the stop; stop13))
+    # back (docs/sim-mujoco.md, Physics, session 13 (psp's stop at the CoM's own capture point))
     stop_capture: bool = False
     # ... and at psp's stop before its restart: "both" feet so aimed, only the "stop" foot (the
     # foot beside it, the restart's first, psp's as ALIP corrects it), only the foot "beside" it,
