@@ -984,19 +984,31 @@ def capture_stop_foothold(x_rel, L, t_switch: float, omega: float, mass: float, 
     return 2.0 * (x_s + L_s / (mass * height * omega))
 
 
-def stop_capture_foothold(xy, nominal_xy, capture_xy, fw, bound: float):
+def stop_capture_foothold(xy, nominal_xy, capture_xy, fw, bound: float, contact_xy=None, outward=None,
+                          min_width: float | None = None):
     """psp's stop aimed at the CoM's own capture point (``Cadence.stop_capture``): the foothold
     (x, y) [m] whose change from psp's foothold ``nominal_xy`` is, along the heading ``fw`` (unit,
     (2,)), that of ``capture_xy`` (the wanted foothold: the capture point for psp's stop foot,
     :func:`capture_stop_foothold` for the foot beside it, plus the stance contact) clipped to
     ``bound`` [m] (``Cadence.psp_bound``), and across it that of ``xy`` (psp's foothold as ALIP
     corrected it) clipped to the room the bound leaves: the change's length is at most
-    ``bound``."""
+    ``bound``.
+
+    With ``contact_xy``, ``outward`` and ``min_width`` (the stance contact, the unit vector towards
+    the swing side, ``Cadence.min_width``) the no-crossing line holds too: a foothold less than
+    ``min_width`` outwards of the contact (clipping the change across the heading can bring it
+    inside) is moved, as :func:`keyframe_foothold` moves one, to the nearest point within the
+    bound and on the line's outer side; elsewhere it is returned as computed."""
     xy, nom, fw = (np.asarray(a, float) for a in (xy, nominal_xy, fw))
     nl = np.array([-fw[1], fw[0]])
     sag = float(np.clip((np.asarray(capture_xy, float) - nom) @ fw, -bound, bound))
     room = math.sqrt(max(bound * bound - sag * sag, 0.0))
-    return nom + sag * fw + float(np.clip((xy - nom) @ nl, -room, room)) * nl
+    out = nom + sag * fw + float(np.clip((xy - nom) @ nl, -room, room)) * nl
+    if min_width is not None and float((out - np.asarray(contact_xy, float)) @ np.asarray(outward, float)) < min_width:
+        moved, ok = keyframe_foothold(out, nom, contact_xy, outward, bound, min_width)
+        if ok:
+            out = moved
+    return out
 
 
 def cop_floor_polygon(points, fz_min: float, weight: float):
@@ -1653,7 +1665,7 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                         p_stop = sw_psp_stop * capture_stop_foothold(com[:2] - contact[:2], L, max(t_left, 0.0) + shift_t,
                                                                      w, mass, h)
                         kf_xy = stop_capture_foothold(kf_xy, nominal.position[:2], contact[:2] + p_stop, fw,
-                                                      cad.psp_bound)
+                                                      cad.psp_bound, contact[:2], side * nl, cad.min_width)
                     if ok and not sw_release_next and not sw_release_tread:
                         xy = kf_xy
                     else:

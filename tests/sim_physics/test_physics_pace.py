@@ -167,6 +167,26 @@ def test_stop_capture_foothold_takes_the_capture_point_along_the_heading_first()
     assert np.linalg.norm(got - nom) <= 0.08 + 1e-12
 
 
+def test_stop_capture_foothold_keeps_the_no_crossing_line():
+    """With the stance contact given, the aimed stop foothold stays ``min_width`` outwards of it.
+    Hand values (heading +x, swing side +y, contact at the origin, min_width 0.1, bound 0.08):
+    psp's foothold 0.05 m out, ALIP's 0.1 m out, the capture point 0.07 m ahead. Clipped across
+    to the room sqrt(0.08^2 - 0.07^2) = 0.0387 m the foothold would lie 0.0887 m out, inside the
+    line; it moves onto the line (0.1 m out), as far ahead as the bound allows there:
+    sqrt(0.08^2 - 0.05^2) = 0.06245 m. A foothold already outside the line is unchanged."""
+    from sim.physics.cadence import stop_capture_foothold
+
+    fw, out, contact, nom = np.array([1.0, 0.0]), np.array([0.0, 1.0]), np.zeros(2), np.array([0.3, 0.05])
+    alip = nom + np.array([0.0, 0.05])
+    free = stop_capture_foothold(alip, nom, nom + 0.07 * fw, fw, 0.08)
+    assert abs(free[1] - (0.05 + math.sqrt(0.08 ** 2 - 0.07 ** 2))) < 1e-12 and free[1] < 0.1  # it would cross
+    got = stop_capture_foothold(alip, nom, nom + 0.07 * fw, fw, 0.08, contact, out, 0.1)
+    assert np.allclose(got, [0.3 + math.sqrt(0.08 ** 2 - 0.05 ** 2), 0.1], atol=1e-12)
+    assert np.linalg.norm(got - nom) <= 0.08 + 1e-12
+    wide = stop_capture_foothold(alip, nom, nom + 0.07 * fw, fw, 0.08, contact, out, 0.05)
+    assert np.array_equal(wide, free)
+
+
 def test_hold_launch_lands_the_capture_point_half_way_to_the_next_foot():
     """hold_lateral's launch, integrated as the linear inverted pendulum it is (a centre of
     pressure D behind the middle, then the new stance foot's line for ``t_touch``), ends with the
