@@ -97,12 +97,16 @@ def wait(proc: subprocess.Popen, poll: float = 0.1) -> int:
     ``poll``-second slices and calls :func:`check` between them. Besides an at-fork hook, Python
     also ignores an exception raised in a ``__del__`` method, a weakref callback or the garbage
     collector, any of which may run when a signal lands; a plain ``wait()`` would then block until
-    the child ends on its own. Returns the child's exit status."""
+    the child ends on its own. A signal remembered before or during the wait is raised even when
+    the child has ended by then. Returns the child's exit status."""
     while True:
         try:
-            return proc.wait(timeout=poll)
+            rc = proc.wait(timeout=poll)
         except subprocess.TimeoutExpired:
             check()
+        else:
+            check()
+            return rc
 
 
 def die_with_parent(sig: int = signal.SIGKILL) -> None:

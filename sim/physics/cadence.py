@@ -1160,7 +1160,8 @@ def integrate_goal_error(e_int, err_xy, yaw: float, dt: float, k_int, k_max: flo
     """One control tick of ``Cadence.k_int``'s integral, in place: ``e_int`` (2,) [m s], psp's CoM
     error integrated per heading axis (sagittal, lateral), grows by ``err_xy`` (2,) [m] (world
     x, y: the goal less the CoM) turned into the heading frame of ``yaw`` [rad], times ``dt`` [s];
-    on an axis with gain ``k_int[ax]`` > 0 it stays within ``k_max / k_int[ax]``, where its
+    on an axis with gain ``k_int[ax]`` > 0 (gains are >= 0; simulate_cadence refuses others) it
+    stays within ``k_max / k_int[ax]``, where its
     contribution (:func:`goal_integral_velocity`) reaches the clip, so it never winds up past it
     (an error of the other sign then acts at once)."""
     c, s = math.cos(yaw), math.sin(yaw)
@@ -1330,6 +1331,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
     if psp_feet is not None and cad.one_to_one and psp_feet.next(swing_foot) is not None:
         t_go = max(t0, psp_feet.next(swing_foot).time - cad.T_ss)
     ds_both = None
+    if any(k < 0 for k in cad.k_int) or cad.k_int_max < 0:  # a negative gain would pin the clip
+        raise ValueError(f"Cadence.k_int {cad.k_int} and k_int_max {cad.k_int_max} must be >= 0")
     use_int = any(cad.k_int)
     e_int = np.zeros(2)  # Cadence.k_int: psp's CoM error integrated (sagittal, lateral) [m s]
     dt_ctrl = dt * every
@@ -1833,6 +1836,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                 ds_hold = 0.0
                 if nominal is not None and not sw_released:
                     last_psp[swing_foot] = np.asarray(nominal.position[:2], float)
+                else:  # not on a psp foothold (released, or an own step): no miss to move psp's CoM by
+                    last_psp.pop(swing_foot, None)
                 restart = cad.one_to_one and psp_feet is not None and psp_feet.earliest() is not None \
                     and psp_feet.earliest().foot == swing_foot
                 if restart:

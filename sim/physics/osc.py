@@ -422,7 +422,12 @@ try:  # numpy's own LAPACK solve (gesv) without np.linalg.solve's Python checks:
     from numpy.linalg import _umath_linalg
 
     def _solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """``np.linalg.solve(a, b)`` for a square non-singular ``a`` and a matrix ``b``."""
-        return _umath_linalg.solve(a, b, signature="dd->d")
+        """``np.linalg.solve(a, b)`` for a square ``a`` and a matrix ``b``, without its Python-level
+        checks; a singular ``a`` (or non-finite input), which the gufunc answers with NaNs where
+        ``np.linalg.solve`` raises, raises ``np.linalg.LinAlgError`` here too."""
+        x = _umath_linalg.solve(a, b, signature="dd->d")
+        if not np.isfinite(x).all():
+            raise np.linalg.LinAlgError("the OSC's constrained mass matrix is singular or not finite")
+        return x
 except ImportError:  # pragma: no cover (a numpy without the private module)
     _solve = np.linalg.solve

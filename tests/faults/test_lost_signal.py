@@ -87,6 +87,14 @@ def test_a_signal_lost_in_a_finaliser_still_stops_the_wait():
     assert "Exception ignored" not in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
 
 
+def test_a_signal_lost_before_the_child_ended_is_raised_by_the_wait():
+    """The child has already ended when the wait begins (the signal was lost while its output was
+    read, say): the remembered signal is still raised, not the exit status returned."""
+    code = WAITER.format(sleep=0, wait="proc.communicate(); interrupt.wait(proc)")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 130 and proc.stdout.startswith("interrupted"), (proc.stdout, proc.stderr)
+
+
 def test_a_plain_wait_does_lose_the_signal_of_a_finaliser():
     """The negative control: the same finaliser makes a plain ``wait()`` block until the child
     ends on its own (2 s here)."""

@@ -87,3 +87,23 @@ def test_angular_momentum_about_equals_the_np_cross_form_bit_for_bit():
         mass = float(rng.uniform(20.0, 40.0))
         Lp = L_com + mass * np.cross(com - point, vel)
         assert np.array_equal(angular_momentum_about(point, com, vel, L_com, mass), np.array([Lp[1], -Lp[0]]))
+
+
+def test_the_osc_linear_solve_equals_numpys_and_refuses_a_singular_matrix():
+    """osc._solve (LAPACK's gesv without np.linalg.solve's checks) gives np.linalg.solve's bits on
+    a regular system, and raises LinAlgError, as np.linalg.solve does, on a singular one (the bare
+    gufunc would answer NaNs that would flow into the QP and the torques)."""
+    import pytest
+
+    from sim.physics.osc import _solve
+
+    rng = np.random.default_rng(7)
+    a, b = rng.standard_normal((6, 6)), rng.standard_normal((6, 3))
+    assert np.array_equal(_solve(a, b), np.linalg.solve(a, b))
+    singular = a.copy()
+    singular[5] = singular[0] + singular[1]
+    singular[:, 4] = 0.0
+    with pytest.raises(np.linalg.LinAlgError):
+        np.linalg.solve(singular, b)
+    with pytest.raises(np.linalg.LinAlgError), np.errstate(invalid="ignore", divide="ignore"):
+        _solve(singular, b)

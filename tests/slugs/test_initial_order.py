@@ -70,5 +70,7 @@ def test_interleaved_order_changes_no_output(index, text, variant, tmp_path):
     expected_order = " ".join(f"{name}{i}" for i in reversed(range(w)) for name in ("e", "s"))
     _, _, err = run_ours(["--verbose"], moved)
     assert f"[bdd] initial order: coordinates interleaved, moved: {expected_order}" in err.splitlines()[0]
+    _, _, err_plain = run_ours(["--verbose"], plain)  # the game as drawn keeps the numbering, so the
+    assert err_plain.splitlines()[0].endswith("initial order: the bits' numbering")  # pair compares two orders
     for flags in FLAGS:
         assert run_ours(flags, moved) == run_ours(flags, plain), flags
