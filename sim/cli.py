@@ -301,6 +301,11 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
     mode.add_argument("--physics", action="store_true",
                       help="walk the plan under MuJoCo physics with the torque controller (issue 12; "
                            "fails the run when Cassie falls)")
+    from sim.physics.run import WALKERS
+
+    p.add_argument("--walker", choices=WALKERS, default=None,
+                   help="with --physics: the walker, psp's (the default) or the cadence walker of the "
+                        "straight, turn and stop scenarios (docs/sim-mujoco.md, session 13)")
     args = p.parse_args(argv)
     if args.steps < 1:
         p.error("--steps must be positive")
@@ -310,6 +315,8 @@ def sim_main(argv: list[str], prog: str = "gaitkeeper sim") -> int:
         p.error("--patience must be positive")
     if args.physics and args.no_cassie:
         p.error("--physics needs the Cassie model; drop --no-cassie")
+    if args.walker is not None and not args.physics:
+        p.error("--walker chooses the physics walker; it needs --physics")
     if args.action_spec in ("none", ""):
         p.error(f"--action-spec {args.action_spec!r}: the simulation needs the action planner's spec")
     out = Path(args.out)

@@ -14,12 +14,13 @@ from gaitkeeper import fileio
 def physics_sim(prog: str, args, plan, terrain, run, motion, action, out: Path) -> int:
     """Reads the parsed ``gaitkeeper sim`` arguments and the executor's plan; returns the exit
     status (1 when Cassie fell, collided, violated a criterion, or could not run)."""
-    from sim.physics.run import run_physics
+    from sim.physics.run import WALKERS, run_physics
     from sim.world import ModelUnavailable
 
     nav_summary = run.summary()
     try:
-        res = run_physics(plan, terrain, out, video=not args.no_video, progress=True)
+        res = run_physics(plan, terrain, out, video=not args.no_video, progress=True,
+                          walker=args.walker or WALKERS[0])
     except ModelUnavailable as exc:
         print(f"{prog}: error: Cassie: {exc}; point MENAGERIE_ROOT at a mujoco-menagerie checkout, "
               "or pass --no-cassie to skip Cassie", file=sys.stderr)
@@ -27,7 +28,7 @@ def physics_sim(prog: str, args, plan, terrain, run, motion, action, out: Path) 
     phys = res["physics"]
     metrics = {
         "spec": args.spec, "action_spec": action, "seed": args.seed, "obstacle": args.obstacle,
-        "navigation": nav_summary, "motion": motion, "physics": phys,
+        "navigation": nav_summary, "motion": motion, "physics": phys, "walker": args.walker or WALKERS[0],
         "physics_touchdowns": res["touchdowns"],
         "files": {k: res.get(k) for k in ("video", "topdown", "trajectory")},
     }

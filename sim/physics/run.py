@@ -1,6 +1,8 @@
 """A plan walked under physics, with its video, figures and metrics (``gaitkeeper sim``).
 
-:func:`run_physics` builds the world, runs :func:`sim.physics.walker.simulate`, renders the
+:func:`run_physics` builds the world, runs :func:`sim.physics.walker.simulate` (psp's walker, the
+default) or, with ``walker="cadence"``, :func:`sim.physics.cadence.simulate_cadence` with
+:func:`sim.physics.cadence.keyframe_cadence` (the walker of scenarios 2-4), renders the
 physical Cassie (``sim.render.render_video`` on the simulated frames), draws Fig. 8 with the
 planned and the physical CoM and footholds, and returns the ``"physics"`` metrics of
 ``build/sim/metrics.json`` (issue 12's keys).
@@ -16,6 +18,7 @@ import numpy as np
 from sim.plan import LEFT, MotionPlan, Terrain
 
 TRAJECTORY_NAME = "trajectory3d.png"
+WALKERS = ("psp", "cadence")  # ``gaitkeeper sim --physics --walker``; the first is the default
 
 
 def animation_of(run, com_target=None):
@@ -59,11 +62,23 @@ def physics_figure(terrain: Terrain, plan: MotionPlan, run, path: Path) -> str:
 
 
 def run_physics(plan: MotionPlan, terrain: Terrain, out_dir: Path, *, video: bool = True,
-                progress: bool = False, workers: int = 2) -> dict:
-    """Walk ``plan`` on ``terrain`` under physics; write the video, Fig. 7 and Fig. 8 into
-    ``out_dir``.  Returns {"physics": metrics, "video", "topdown", "trajectory", "skipped",
-    "touchdowns"}; raises :class:`sim.world.ModelUnavailable` without a Cassie model."""
-    from sim.physics.walker import simulate
+                progress: bool = False, workers: int = 2, walker: str = WALKERS[0]) -> dict:
+    """Walk ``plan`` on ``terrain`` under physics with ``walker`` (one of :data:`WALKERS`: "psp"
+    is :func:`sim.physics.walker.simulate`, "cadence" is
+    :func:`sim.physics.cadence.simulate_cadence` with :func:`sim.physics.cadence.keyframe_cadence`;
+    docs/sim-mujoco.md, "The default mission under physics (session 13)"); write the video, Fig. 7
+    and Fig. 8 into ``out_dir``.  Returns {"physics": metrics, "video", "topdown", "trajectory",
+    "skipped", "touchdowns"}; raises :class:`sim.world.ModelUnavailable` without a Cassie model and
+    ValueError for an unknown ``walker``."""
+    if walker not in WALKERS:
+        raise ValueError(f"walker {walker!r}: expected one of {', '.join(WALKERS)}")
+    if walker == "cadence":
+        from sim.physics.cadence import keyframe_cadence, simulate_cadence
+
+        def simulate(world, plan, progress=None):
+            return simulate_cadence(world, plan, keyframe_cadence(), progress=progress)
+    else:
+        from sim.physics.walker import simulate
     from sim.render import VIDEO_NAME, render_video, topdown_figure, TOPDOWN_NAME
     from sim.world import build_world
 

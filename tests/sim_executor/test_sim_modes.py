@@ -110,3 +110,80 @@ def test_an_unreached_goal_is_named_in_one_line_and_fails_the_run(recorded, caps
     monkeypatch.setattr(_Run, "visits", {})
     assert sim_main(["--no-video", "--out", str(tmp_path), *flags], "gaitkeeper sim") == 0
     assert "not reached" not in capsys.readouterr().err
+
+
+_PHYSICS_SIM = sim.physics.cli.physics_sim  # the real one (the fixture replaces it by a recorder)
+_PHYS_OK = {"falls": 0, "completed": True, "steps_taken": 3, "steps_planned": 3, "foothold_error_mean": 0.0,
+            "foothold_error_max": 0.0, "com_rms_error": 0.0, "heading_error_max": 0.0, "torque_saturation": 0.0,
+            "realtime_factor": 1.0, "criteria_violations": 0, "checked": 3, "collisions": 0, "assist": "none",
+            "fall": None}
+
+
+@pytest.mark.parametrize("flags, walker", [([], "psp"), (["--walker", "psp"], "psp"),
+                                           (["--walker", "cadence"], "cadence")])
+def test_the_walker_option_reaches_run_physics(recorded, monkeypatch, tmp_path, flags, walker):
+    """`--physics --walker cadence` hands run_physics walker="cadence"; without it (or with
+    `--walker psp`) psp's walker stays the default; metrics.json names the walker (session 13).
+    run_physics is a recorder here: no simulation runs."""
+    import json
+
+    import sim.physics.run
+
+    handed = []
+
+    def fake_run_physics(plan, terrain, out, **kw):
+        handed.append((plan, kw["walker"]))
+        return {"physics": dict(_PHYS_OK), "skipped": [], "touchdowns": [], "video": None}
+
+    monkeypatch.setattr(sim.physics.cli, "physics_sim", _PHYSICS_SIM)
+    monkeypatch.setattr(sim.physics.run, "run_physics", fake_run_physics)
+    assert sim_main(["--no-video", "--out", str(tmp_path), "--physics", *flags], "gaitkeeper sim") == 0
+    assert handed == [(PLAN, walker)]
+    assert json.loads((tmp_path / "metrics.json").read_text())["walker"] == walker
+
+
+def test_the_walker_option_needs_physics(recorded, capsys):
+    for flags in (["--walker", "cadence"], ["--kinematic", "--walker", "psp"]):
+        assert sim_main(flags, "gaitkeeper sim") == 2
+        err = capsys.readouterr().err
+        assert "--walker" in err and "--physics" in err and len(err.strip().splitlines()) == 1
+    assert sim_main(["--physics", "--walker", "ik"], "gaitkeeper sim") == 2
+    assert "invalid choice" in capsys.readouterr().err
+    assert recorded == []
+
+
+@pytest.mark.parametrize("walker, called", [("psp", "simulate"), ("cadence", "simulate_cadence")])
+def test_run_physics_walks_with_the_walker_named(monkeypatch, tmp_path, walker, called):
+    """run_physics builds the world as before and hands it and the plan to psp's walker
+    (sim.physics.walker.simulate) or to simulate_cadence with keyframe_cadence() (the first
+    call's arguments are recorded, then the run is stopped: no simulation); any other name is a
+    ValueError before anything is built."""
+    import sim.physics.cadence
+    import sim.physics.walker
+    import sim.world
+    from sim.physics.run import run_physics
+
+    class Stop(Exception):
+        pass
+
+    calls = []
+
+    def recorder(name):
+        def record(*args, **kw):
+            calls.append((name, args, kw))
+            raise Stop
+        return record
+
+    world = object()
+    monkeypatch.setattr(sim.world, "build_world", lambda terrain: world)
+    monkeypatch.setattr(sim.physics.walker, "simulate", recorder("simulate"))
+    monkeypatch.setattr(sim.physics.cadence, "simulate_cadence", recorder("simulate_cadence"))
+    with pytest.raises(Stop):
+        run_physics(PLAN, None, tmp_path, video=False, walker=walker)
+    ((name, args, kw),) = calls
+    assert name == called and args[:2] == (world, PLAN)
+    if walker == "cadence":
+        assert args[2] == sim.physics.cadence.keyframe_cadence()
+    with pytest.raises(ValueError, match="walker 'ik'"):
+        run_physics(PLAN, None, tmp_path, video=False, walker="ik")
+    assert len(calls) == 1
