@@ -94,9 +94,15 @@ def alip_step_map(T: float, omega: float, mass: float, height: float):
 
     i.e. ``(c_end, L_end) = A (c, L) + B p`` with ``A = [[C, S/k], [k S, C]]`` and
     ``B = (1 - C, -k S)``.  Returns ``(A (2, 2), B (2,))``."""
+    a00, a01, a10, a11, b0, b1 = _step_map_entries(T, omega, mass * height * omega)
+    return np.array([[a00, a01], [a10, a11]]), np.array([b0, b1])
+
+
+def _step_map_entries(T: float, omega: float, k: float) -> tuple:
+    """:func:`alip_step_map`'s entries as plain floats ``(A00, A01, A10, A11, B0, B1)``, with
+    ``k = m H omega`` (the multi-step preview's inner loop reads them without building arrays)."""
     C, S = math.cosh(omega * T), math.sinh(omega * T)
-    k = mass * height * omega
-    return np.array([[C, S / k], [k * S, C]]), np.array([1.0 - C, -k * S])
+    return C, S / k, k * S, C, 1.0 - C, -k * S
 
 
 def alip_multistep_preview(x_rel: float, L: float, t_left: float, durations, L_des, target: float,
@@ -170,9 +176,8 @@ def alip_multistep_preview(x_rel: float, L: float, t_left: float, durations, L_d
     qg, q0 = [0.0] * nz, 0.0  # the contact before the current step (p_0 = 0), affine in z
     rows, rhs = [], []  # residual rows: r = R z - q
     for i in range(n):
-        # alip_step_map(max(T[i], 1e-3), ...)'s entries: A = [[a00, a01], [a10, a11]], B = (b0, b1)
-        Ci, Si = math.cosh(omega * max(T[i], 1e-3)), math.sinh(omega * max(T[i], 1e-3))
-        a00, a01, a10, a11, b0, b1 = Ci, Si / k, k * Si, Ci, 1.0 - Ci, -k * Si
+        # alip_step_map(max(T[i], 1e-3), ...): A = [[a00, a01], [a10, a11]], B = (b0, b1)
+        a00, a01, a10, a11, b0, b1 = _step_map_entries(max(T[i], 1e-3), omega, k)
         C, S = a00, a10 / k
         # nat_i = c - (L_des - C L) / (k S)
         cg = C / (k * S)

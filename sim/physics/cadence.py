@@ -1161,9 +1161,8 @@ def integrate_goal_error(e_int, err_xy, yaw: float, dt: float, k_int, k_max: flo
     error integrated per heading axis (sagittal, lateral), grows by ``err_xy`` (2,) [m] (world
     x, y: the goal less the CoM) turned into the heading frame of ``yaw`` [rad], times ``dt`` [s];
     on an axis with gain ``k_int[ax]`` > 0 (gains are >= 0; simulate_cadence refuses others) it
-    stays within ``k_max / k_int[ax]``, where its
-    contribution (:func:`goal_integral_velocity`) reaches the clip, so it never winds up past it
-    (an error of the other sign then acts at once)."""
+    stays within ``k_max / k_int[ax]``, where its contribution (:func:`goal_integral_velocity`)
+    reaches the clip, so it never winds up past it (an error of the other sign then acts at once)."""
     c, s = math.cos(yaw), math.sin(yaw)
     e_int[0] += float(err_xy[0] * c + err_xy[1] * s) * dt
     e_int[1] += float(-err_xy[0] * s + err_xy[1] * c) * dt
@@ -1838,8 +1837,8 @@ def simulate_cadence(world: World, plan: MotionPlan, cad: Cadence = Cadence(), *
                     last_psp[swing_foot] = np.asarray(nominal.position[:2], float)
                 else:  # not on a psp foothold (released, or an own step): no miss to move psp's CoM by
                     last_psp.pop(swing_foot, None)
-                restart = cad.one_to_one and psp_feet is not None and psp_feet.earliest() is not None \
-                    and psp_feet.earliest().foot == swing_foot
+                next_psp = psp_feet.earliest() if cad.one_to_one and psp_feet is not None else None
+                restart = next_psp is not None and next_psp.foot == swing_foot
                 if restart:
                     # psp's next foothold is the landed foot's again (psp's restart after a stop, on
                     # the foot it set down beside the stop foot): the other foot is the new stance

@@ -111,14 +111,14 @@ def _paced(rows, pace):
     actions with psp's default policy; "cassie": :data:`CASSIE_PACE`)."""
     if pace is None:
         return psp_plan(alternating_actions(rows), x=1.0, y=1.35, yaw=0.0, z_foot=0.0)
-    if pace not in PACES:
-        raise ValueError(f"unknown pace {pace!r}; known: {', '.join(p for p in PACES if p)}")
     return psp_plan(paced_actions(rows, CASSIE_PACE["d"]), x=1.0, y=1.35, yaw=0.0, z_foot=0.0, policy=pace_policy(pace))
 
 
 def pace_policy(pace: str) -> KeyframePolicy:
     """psp's keyframe policy for a paced plan: "cassie" (:data:`CASSIE_PACE`) or "cassie_quick"
-    (:data:`CASSIE_QUICK`, the same with its quick start from standing)."""
+    (:data:`CASSIE_QUICK`, the same with its quick start from standing); ValueError otherwise."""
+    if pace is None or pace not in PACES:
+        raise ValueError(f"unknown pace {pace!r}; known: {', '.join(p for p in PACES if p)}")
     if pace == "cassie_quick":
         return KeyframePolicy(v_target=CASSIE_QUICK["v_target"], v_start=CASSIE_QUICK["v_start"])
     return KeyframePolicy(v_target=CASSIE_PACE["v_target"])

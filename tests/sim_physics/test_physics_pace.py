@@ -12,7 +12,7 @@ from psp import constants as K
 from psp.transition import transition
 from sim.physics import scenarios
 from sim.physics.cadence import PspFootholds, hold_lateral
-from tests.sim_physics.walking import keyframe_walk
+from tests.sim_physics.walking import keyframe_walk, psp_order
 
 
 def _touchdowns(plan):
@@ -243,12 +243,11 @@ def test_one_to_one_steps_on_psps_footholds_in_order_at_psps_times(paced_run):
     plan, cad, r = paced_run
     tds = r.touchdowns
     assert len(tds) >= 3
-    psp_order = sorted(((fh.touchdown, f, k) for f in ("left", "right") for k, fh in enumerate(plan.foot_sequence(f))
-                        if k >= 1))
-    for td, (t_psp, f, k) in zip(tds, psp_order):
+    order = psp_order(plan)
+    for td, (t_psp, f, k) in zip(tds, order):
         assert td["psp"] == [f, k] and td["foot"] == f
         assert abs(td["time"] - t_psp) < 0.05, (td["time"], t_psp)
-    for td, (t_next, _, _) in zip(tds, psp_order[1:]):
+    for td, (t_next, _, _) in zip(tds, order[1:]):
         hand = max(t_next - cad.T_ss - (td["time"] + cad.T_ds), 0.0)
         assert abs(td["hold"] - hand) < 1e-3
         assert td["hold"] > cad.hold_pin and td["correction_norm"] == 0.0
@@ -287,12 +286,11 @@ def test_one_to_one_walks_scenario_2_short_with_psps_quick_start_completed(quick
     assert m["footholds_unmatched"] == 0 and m["keyframes_released"] == 0
     assert m["foothold_correction_max"] <= cad.psp_bound
     assert m["criteria_violations"] == 0 and m["checked"] > 0
-    psp_order = sorted(((fh.touchdown, f, k) for f in ("left", "right") for k, fh in enumerate(plan.foot_sequence(f))
-                        if k >= 1))
+    order = psp_order(plan)
     tds = r.touchdowns
-    assert [td.get("psp") for td in tds[:len(psp_order)]] == [[f, k] for _, f, k in psp_order]
-    assert all("psp" not in td and "released" not in td for td in tds[len(psp_order):])  # the stop steps
-    for td, (t_next, _, _) in zip(tds, psp_order[1:]):
+    assert [td.get("psp") for td in tds[:len(order)]] == [[f, k] for _, f, k in order]
+    assert all("psp" not in td and "released" not in td for td in tds[len(order):])  # the stop steps
+    for td, (t_next, _, _) in zip(tds, order[1:]):
         hand = min(max(t_next + cad.psp_delay - cad.T_ss - (td["time"] + cad.T_ds), 0.0), cad.hold_max)
         assert abs(td["hold"] - hand) < 1e-3
 
@@ -341,20 +339,14 @@ def test_stop_capture_walks_scenario_2_with_psps_quick_start_completed(cassie_xm
     stepped back and forth there: the full walk fell at 26.68 s, the short one at 8.57 s in this
     setting without ``stop_capture``); the paper's criteria hold on the physical
     CoM at every checked step."""
-    from sim.physics.cadence import keyframe_cadence, simulate_cadence
-    from sim.world import build_world
+    from sim.physics.cadence import keyframe_cadence
 
     terrain, plan, _ = scenarios.build("straight", short=short, pace="cassie_quick")
     cad = keyframe_cadence(**STOP)
-    r = simulate_cadence(build_world(terrain, cassie_xml), plan, cad, fps=5)
-    m = r.metrics
-    assert m["falls"] == 0, m["fall"]
-    assert m["completed"] and m["assist"] == "none" and m["qp_failures"] == 0 and m["collisions"] == 0
+    r, m = keyframe_walk(cassie_xml, terrain, plan, cad)  # no fall, no assistance, psp's bound, ...
+    assert m["completed"]
     assert m["footholds_unmatched"] == 0 and m["keyframes_released"] == 0
-    assert m["foothold_correction_max"] <= cad.psp_bound + 1e-9
     assert m["criteria_violations"] == 0 and m["checked"] > 0
-    psp_order = sorted(((fh.touchdown, f, k) for f in ("left", "right") for k, fh in enumerate(plan.foot_sequence(f))
-                        if k >= 1))
     tds = r.touchdowns
-    assert [td.get("psp") for td in tds] == [[f, k] for _, f, k in psp_order]  # and no stop step after them
+    assert [td.get("psp") for td in tds] == [[f, k] for _, f, k in psp_order(plan)]  # and no stop step after them
     assert all(td["correction_norm"] <= cad.psp_bound + 1e-9 for td in tds)

@@ -78,14 +78,13 @@ def test_steady_pace_setting_steps_on_every_footholds_of_psps_steady_walk(cassie
     0.45 s (measured: 3 of 14, against 9 with ``keyframe_cadence(psp_delay=0.0)``)."""
     from sim.physics import scenarios
     from sim.physics.cadence import keyframe_cadence
-    from tests.sim_physics.walking import keyframe_walk, stood_at_rest
+    from tests.sim_physics.walking import keyframe_walk, psp_order, stood_at_rest
 
     terrain, plan, _ = scenarios.build("straight", short=True, pace="cassie")
     cad = keyframe_cadence(**STEADY_PACE)
     r, m = keyframe_walk(cassie_xml, terrain, plan, cad)
     stood_at_rest(r)
-    tds = sorted((fh.touchdown, f, k) for f in ("left", "right") for k, fh in enumerate(plan.foot_sequence(f))
-                 if k >= 1)
+    tds = psp_order(plan)
     psp_step = {(f, k): t - (tds[i - 1][0] if i else 0.0) for i, (t, f, k) in enumerate(tds)}
     released = [tuple(td["released"]) for td in r.touchdowns if "released" in td]
     assert all(psp_step[key] > 0.6 for key in released), released

@@ -1,6 +1,7 @@
 """What the keyframe walking tests of tests/sim_physics assert about every run, in one place:
 the run itself (:func:`keyframe_walk`), every psp foothold handled once
-(:func:`walked_every_psp_foothold`) and the stand at the end (:func:`stood_at_rest`)."""
+(:func:`walked_every_psp_foothold`), psp's order of footholds (:func:`psp_order`) and the stand
+at the end (:func:`stood_at_rest`)."""
 
 from __future__ import annotations
 
@@ -15,6 +16,14 @@ def walked_every_psp_foothold(plan, r) -> bool:
     handled = sorted([td["psp"] for td in r.touchdowns if "psp" in td]
                      + [td["released"] for td in r.touchdowns if "released" in td])
     return handled == every
+
+
+def psp_order(plan) -> list[tuple]:
+    """psp's footholds after each foot's first, as ``(touchdown, foot, index)`` in the order of
+    their touch-down times (``[foot, index]`` is what a one-to-one walk's touch-downs record under
+    ``"psp"``)."""
+    return sorted((fh.touchdown, f, k) for f in ("left", "right") for k, fh in enumerate(plan.foot_sequence(f))
+                  if k >= 1)
 
 
 def keyframe_walk(cassie_xml, terrain, plan, cad):
