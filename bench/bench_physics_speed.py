@@ -49,6 +49,8 @@ except ModelUnavailable as exc:
 
 
 def bare(seconds=2.0):
+    # bench_physics's bare loop, spelt out here: this script runs against the baseline
+    # revision's tree too, which need not have that helper (or the same one)
     d = mujoco.MjData(world.model)
     d.qpos[:] = world.home_qpos
     n = int(seconds / world.model.opt.timestep)
